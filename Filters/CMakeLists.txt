@@ -1,0 +1,27 @@
+set(classes
+  vtkMetropolisPointSampler
+  vtkTornadoSource)
+
+# The sampling core: plain C++ (GLM), no VTK types; tests and benchmarks use it directly.
+set(core_sources
+  Core/AliasTable.cxx
+  Core/MetropolisRandom.cxx
+  Core/RegularGridDensity.cxx
+  Core/TransferFunction.cxx)
+set(core_headers
+  Core/AliasTable.h
+  Core/CellQuadrature.h
+  Core/DensityField.h
+  Core/MetropolisChain.h
+  Core/MetropolisRandom.h
+  Core/RegularGridDensity.h
+  Core/SamplingTables.h
+  Core/TransferFunction.h)
+
+vtk_module_add_module(MetropolisSampling::Filters
+  CLASSES ${classes}
+  SOURCES ${core_sources} MetropolisDataSetDensity.cxx
+  NOWRAP_HEADERS ${core_headers} MetropolisDataSetDensity.h)
+vtk_module_link(MetropolisSampling::Filters PUBLIC glm::glm PRIVATE OpenMP::OpenMP_CXX)
+vtk_module_include(MetropolisSampling::Filters PUBLIC
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/Core>")

@@ -1,0 +1,50 @@
+// Walker's alias table (Vose's construction): O(n) to build, O(1) per draw.
+// The sampler uses it for Rule 3 jumps, choosing a non-zero cell with
+// probability proportional to its volume.
+#ifndef AliasTable_h
+#define AliasTable_h
+
+#include "MetropolisRandom.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace metropolis
+{
+
+class AliasTable
+{
+public:
+  /// Build from non-negative weights. Returns false (and leaves the table empty)
+  /// when no weight is positive and finite, or a weight is negative or NaN.
+  bool Build(const std::vector<double>& weights);
+
+  /// An index drawn with probability weight[i] / sum(weights).
+  std::size_t Sample(RandomStream& rng) const
+  {
+    const std::size_t column = static_cast<std::size_t>(rng.Below(this->Threshold.size()));
+    if (this->Uniformly)
+    {
+      return column;
+    }
+    return rng.Uniform() < this->Threshold[column] ? column : this->Alias[column];
+  }
+
+  std::size_t Size() const { return this->Threshold.size(); }
+  bool Empty() const { return this->Threshold.empty(); }
+  double TotalWeight() const { return this->Total; }
+
+  /// The probability with which Sample returns i, reconstructed from the table
+  /// (for tests: it must equal weight[i] / sum(weights)).
+  std::vector<double> Probabilities() const;
+
+private:
+  std::vector<double> Threshold;
+  std::vector<std::uint32_t> Alias;
+  double Total = 0.0;
+  bool Uniformly = false;
+};
+
+} // namespace metropolis
+
+#endif

@@ -1,0 +1,346 @@
+// The Metropolis chain of the paper (section 2.2, steps 1-5) with its proposal
+// rules, over any density that provides:
+//   Cursor NewCursor() const;                                  per-chain scratch
+//   bool Evaluate(const glm::dvec3&, Cursor&, Evaluation&) const;  false outside
+//   glm::dvec3 UniformPointInCell(std::int64_t, RandomStream&, Cursor&) const;
+//   glm::dvec3 SitePosition(std::int64_t) const;
+// Grid-specific code lives only in those functions.
+#ifndef MetropolisChain_h
+#define MetropolisChain_h
+
+#include "DensityField.h"
+#include "MetropolisRandom.h"
+#include "SamplingTables.h"
+
+#include <glm/glm.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace metropolis
+{
+
+enum class ProposalRules
+{
+  /// Rules 2 and 3 as the paper writes them: a walk that leaves the data is replaced by a
+  /// jump, and jumps go to a random non-zero site. Heuristic: not exactly invariant.
+  Paper,
+  /// Every kernel leaves rho invariant: a walk outside the data or to zero density is a
+  /// rejection; a jump proposes a point uniform over the union of the non-zero cells.
+  Exact
+};
+
+struct ChainSettings
+{
+  double StepLength = 1.0;     ///< lambda, world units: x' = x + lambda (eta_x, eta_y, eta_z)
+  int JumpInterval = 30;       ///< a jump with probability 1/JumpInterval per step; 0: none
+  std::uint64_t BurnIn = 0;    ///< steps discarded at the start of each chain
+  ProposalRules Rules = ProposalRules::Exact;
+  /// A rejected step records the current point again (step 5). Turning this off reproduces
+  /// samplers that keep only accepted moves, which draw from the wrong distribution; it
+  /// exists so that tests can show their checks catch that bug.
+  bool RepeatRejected = true;
+};
+
+struct ChainStatistics
+{
+  std::uint64_t Steps = 0;
+  std::uint64_t Accepted = 0;
+  std::uint64_t Jumps = 0;
+  std::uint64_t JumpsAccepted = 0;
+  std::uint64_t LeftData = 0; ///< walk proposals outside the data set
+
+  void Add(const ChainStatistics& o)
+  {
+    this->Steps += o.Steps;
+    this->Accepted += o.Accepted;
+    this->Jumps += o.Jumps;
+    this->JumpsAccepted += o.JumpsAccepted;
+    this->LeftData += o.LeftData;
+  }
+  double AcceptanceRate() const
+  {
+    return this->Steps ? static_cast<double>(this->Accepted) / static_cast<double>(this->Steps)
+                       : 0.0;
+  }
+};
+
+/// Run one chain from (x, current), which must have positive density. record(i, x, e) is
+/// called for i = 0..count-1; poll(steps) every few thousand steps, and a false return
+/// stops the chain. Returns the statistics of the steps taken.
+template <class Density, class Record, class Poll>
+ChainStatistics RunChain(const Density& density, const SamplingTables& tables,
+  const ChainSettings& settings, RandomStream& rng, glm::dvec3 x, Evaluation current,
+  std::uint64_t count, Record&& record, Poll&& poll)
+{
+  ChainStatistics stats;
+  auto cursor = density.NewCursor();
+  const double jumpProbability = settings.JumpInterval > 0 ? 1.0 / settings.JumpInterval : 0.0;
+  const bool paper = settings.Rules == ProposalRules::Paper;
+  const bool canJump = paper ? !tables.Sites.empty() : !tables.Cells.empty();
+  std::uint64_t recorded = 0;
+  std::uint64_t sincePoll = 0;
+  auto randomSite = [&]() {
+    return density.SitePosition(tables.Sites[rng.Below(tables.Sites.size())]);
+  };
+  while (recorded < count)
+  {
+    glm::dvec3 proposal;
+    Evaluation candidate;
+    bool inside;
+    const bool jump = canJump && jumpProbability > 0.0 && rng.Uniform() < jumpProbability;
+    if (jump)
+    {
+      // Rule 3.
+      ++stats.Jumps;
+      proposal = paper
+        ? randomSite()
+        : density.UniformPointInCell(tables.Cells[tables.CellsByVolume.Sample(rng)], rng, cursor);
+      inside = density.Evaluate(proposal, cursor, candidate);
+    }
+    else
+    {
+      // Rule 1.
+      proposal = x + settings.StepLength * glm::dvec3(rng.Symmetric(), rng.Symmetric(), rng.Symmetric());
+      inside = density.Evaluate(proposal, cursor, candidate);
+      if (!inside)
+      {
+        ++stats.LeftData;
+        if (paper && canJump)
+        {
+          // Rule 2: abandon the walk and propose a random non-zero site instead.
+          proposal = randomSite();
+          inside = density.Evaluate(proposal, cursor, candidate);
+        }
+      }
+    }
+    // Steps 3-5: accept with probability min(1, W), W = rho(x') / rho(x).
+    const double u = rng.Uniform();
+    const bool accept = inside && candidate.Density > 0.0 &&
+      (candidate.Density >= current.Density || u * current.Density < candidate.Density);
+    ++stats.Steps;
+    if (accept)
+    {
+      ++stats.Accepted;
+      stats.JumpsAccepted += jump ? 1 : 0;
+      x = proposal;
+      current = candidate;
+    }
+    if (stats.Steps > settings.BurnIn && (accept || settings.RepeatRejected))
+    {
+      record(recorded, x, current);
+      ++recorded;
+    }
+    if (++sincePoll == 4096)
+    {
+      if (!poll(sincePoll))
+      {
+        break;
+      }
+      sincePoll = 0;
+    }
+  }
+  poll(sincePoll);
+  return stats;
+}
+
+struct SamplerSettings
+{
+  std::uint64_t NumberOfPoints = 0;
+  std::uint64_t NumberOfChains = 1;
+  std::uint64_t Seed = 0;
+  int NumberOfThreads = 0; ///< 0: all cores
+  ChainSettings Chain;
+};
+
+struct SamplerResult
+{
+  ChainStatistics Statistics;
+  std::vector<std::uint64_t> ChainOffsets; ///< chain c wrote points [offsets[c], offsets[c+1])
+  bool Completed = false;                  ///< false if aborted or the start draws failed
+  bool StartFailed = false;
+};
+
+/// Points of chain c: N / C each, the first N % C chains one more.
+inline std::vector<std::uint64_t> ChainOffsets(std::uint64_t points, std::uint64_t chains)
+{
+  std::vector<std::uint64_t> offsets(chains + 1, 0);
+  for (std::uint64_t c = 0; c < chains; ++c)
+  {
+    offsets[c + 1] = offsets[c] + points / chains + (c < points % chains ? 1 : 0);
+  }
+  return offsets;
+}
+
+inline int ResolveThreads(int requested)
+{
+#ifdef _OPENMP
+  return requested > 0 ? requested : omp_get_max_threads();
+#else
+  (void)requested;
+  return 1;
+#endif
+}
+
+/// Run NumberOfChains independent chains over the threads and write the points in chain
+/// order: out(i, x, e) for i in [0, NumberOfPoints). Chains start at exact draws from rho
+/// (stream C), chain c uses stream c, so the output does not depend on the thread count.
+/// progress(fraction) is called from the calling thread only; a false return aborts.
+template <class Density, class Out>
+SamplerResult RunSampler(const Density& density, const SamplingTables& tables,
+  const SamplerSettings& settings, Out&& out, const std::function<bool(double)>& progress)
+{
+  SamplerResult result;
+  const std::uint64_t chains = std::max<std::uint64_t>(1, settings.NumberOfChains);
+  result.ChainOffsets = ChainOffsets(settings.NumberOfPoints, chains);
+  std::vector<RandomStream> streams = RandomStream::MakeStreams(settings.Seed, chains + 1);
+  std::vector<glm::dvec3> starts;
+  std::vector<Evaluation> startValues;
+  if (!DrawExact(density, tables, streams[chains], chains, starts, startValues))
+  {
+    result.StartFailed = true;
+    return result;
+  }
+  const int threads = ResolveThreads(settings.NumberOfThreads);
+  std::vector<ChainStatistics> perChain(chains);
+  std::atomic<bool> aborted(false);
+  std::atomic<std::uint64_t> stepsDone(0);
+  const double expectedSteps =
+    static_cast<double>(settings.NumberOfPoints + chains * settings.Chain.BurnIn);
+#ifdef _OPENMP
+  const int caller = omp_get_thread_num();
+  (void)caller;
+  double lastReport = omp_get_wtime();
+#endif
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (std::int64_t c = 0; c < static_cast<std::int64_t>(chains); ++c)
+  {
+    if (aborted.load(std::memory_order_relaxed))
+    {
+      continue;
+    }
+    const std::uint64_t begin = result.ChainOffsets[c];
+    const std::uint64_t n = result.ChainOffsets[c + 1] - begin;
+    auto poll = [&](std::uint64_t steps) {
+      const std::uint64_t done = stepsDone.fetch_add(steps, std::memory_order_relaxed) + steps;
+#ifdef _OPENMP
+      if (omp_get_thread_num() == 0 && progress)
+      {
+        const double now = omp_get_wtime();
+        if (now - lastReport > 0.05)
+        {
+          lastReport = now;
+          if (!progress(std::min(1.0, static_cast<double>(done) / std::max(1.0, expectedSteps))))
+          {
+            aborted.store(true);
+          }
+        }
+      }
+#else
+      if (progress && !progress(static_cast<double>(done) / std::max(1.0, expectedSteps)))
+      {
+        aborted.store(true);
+      }
+#endif
+      return !aborted.load(std::memory_order_relaxed);
+    };
+    perChain[c] = RunChain(
+      density, tables, settings.Chain, streams[c], starts[c], startValues[c], n,
+      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation& e) { out(begin + i, x, e); },
+      poll);
+  }
+  for (const ChainStatistics& s : perChain)
+  {
+    result.Statistics.Add(s);
+  }
+  result.Completed = !aborted.load();
+  return result;
+}
+
+/// Effective sample size by batch means. For each of x, y, z and rho, the integrated
+/// autocorrelation time is tau = b Var(batch means) / Var(samples), with batches of
+/// b = floor(sqrt(n_c)) consecutive points inside each chain and deviations taken from the
+/// pooled mean, so chains stuck in different regions raise tau. ESS = N / max tau.
+template <class PointAt, class DensityAt>
+double EffectiveSampleSize(
+  const std::vector<std::uint64_t>& offsets, PointAt&& pointAt, DensityAt&& densityAt)
+{
+  const std::uint64_t total = offsets.back();
+  if (total < 2)
+  {
+    return static_cast<double>(total);
+  }
+  double mean[4] = { 0, 0, 0, 0 };
+  auto statistic = [&](std::uint64_t i, double v[4]) {
+    const glm::dvec3 p = pointAt(i);
+    v[0] = p.x;
+    v[1] = p.y;
+    v[2] = p.z;
+    v[3] = densityAt(i);
+  };
+  for (std::uint64_t i = 0; i < total; ++i)
+  {
+    double v[4];
+    statistic(i, v);
+    for (int s = 0; s < 4; ++s)
+    {
+      mean[s] += v[s];
+    }
+  }
+  for (double& m : mean)
+  {
+    m /= static_cast<double>(total);
+  }
+  double variance[4] = { 0, 0, 0, 0 };
+  double batchVariance[4] = { 0, 0, 0, 0 };
+  std::uint64_t batches = 0;
+  for (std::size_t c = 0; c + 1 < offsets.size(); ++c)
+  {
+    const std::uint64_t n = offsets[c + 1] - offsets[c];
+    const std::uint64_t b = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::sqrt(static_cast<double>(n))));
+    for (std::uint64_t start = offsets[c]; start + b <= offsets[c + 1]; start += b)
+    {
+      double sum[4] = { 0, 0, 0, 0 };
+      for (std::uint64_t i = start; i < start + b; ++i)
+      {
+        double v[4];
+        statistic(i, v);
+        for (int s = 0; s < 4; ++s)
+        {
+          sum[s] += v[s];
+          variance[s] += (v[s] - mean[s]) * (v[s] - mean[s]);
+        }
+      }
+      for (int s = 0; s < 4; ++s)
+      {
+        const double d = sum[s] / static_cast<double>(b) - mean[s];
+        batchVariance[s] += static_cast<double>(b) * static_cast<double>(b) * d * d;
+      }
+      ++batches;
+    }
+  }
+  if (batches == 0)
+  {
+    return static_cast<double>(total);
+  }
+  // tau = b Var(batch means) / Var(x) = sum_j b^2 d_j^2 / sum_i (x_i - mean)^2; at least 1.
+  double tau = 1.0;
+  for (int s = 0; s < 4; ++s)
+  {
+    if (variance[s] > 0.0)
+    {
+      tau = std::max(tau, batchVariance[s] / variance[s]);
+    }
+  }
+  return static_cast<double>(total) / tau;
+}
+
+} // namespace metropolis
+
+#endif

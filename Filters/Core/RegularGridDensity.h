@@ -1,0 +1,94 @@
+// rho on an axis-aligned regular grid (vtkImageData with an identity direction
+// matrix): the cell is found by arithmetic and rho is trilinear, the same
+// interpolant vtkVoxel gives. A test checks it against the general path.
+#ifndef RegularGridDensity_h
+#define RegularGridDensity_h
+
+#include "DensityField.h"
+#include "MetropolisRandom.h"
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+
+namespace metropolis
+{
+
+class RegularGridDensity
+{
+public:
+  struct Cursor
+  {
+  };
+
+  /// dims are point counts (each >= 2), spacing positive.
+  RegularGridDensity(const int dims[3], const glm::dvec3& origin, const glm::dvec3& spacing,
+    const DensityField& field);
+
+  Cursor NewCursor() const { return {}; }
+
+  bool Evaluate(const glm::dvec3& x, Cursor&, Evaluation& e) const
+  {
+    const glm::dvec3 t = (x - this->Origin) * this->InverseSpacing;
+    // Written so that NaN fails the test.
+    if (!(t.x >= 0.0 && t.y >= 0.0 && t.z >= 0.0 && t.x <= this->Last.x && t.y <= this->Last.y &&
+          t.z <= this->Last.z))
+    {
+      return false;
+    }
+    const std::int64_t i = std::min(static_cast<std::int64_t>(t.x), this->Dims[0] - 2);
+    const std::int64_t j = std::min(static_cast<std::int64_t>(t.y), this->Dims[1] - 2);
+    const std::int64_t k = std::min(static_cast<std::int64_t>(t.z), this->Dims[2] - 2);
+    if (this->Field->CellCentred)
+    {
+      this->Field->AtCell(i + this->CellStride[1] * j + this->CellStride[2] * k, e);
+      return true;
+    }
+    const double fx = t.x - static_cast<double>(i);
+    const double fy = t.y - static_cast<double>(j);
+    const double fz = t.z - static_cast<double>(k);
+    const std::int64_t v = i + this->PointStride[1] * j + this->PointStride[2] * k;
+    const std::int64_t ids[8] = { v, v + 1, v + this->PointStride[1], v + 1 + this->PointStride[1],
+      v + this->PointStride[2], v + 1 + this->PointStride[2],
+      v + this->PointStride[1] + this->PointStride[2],
+      v + 1 + this->PointStride[1] + this->PointStride[2] };
+    const double gx = 1.0 - fx;
+    const double gy = 1.0 - fy;
+    const double gz = 1.0 - fz;
+    // vtkVoxel's point order and weights.
+    const double w[8] = { gx * gy * gz, fx * gy * gz, gx * fy * gz, fx * fy * gz, gx * gy * fz,
+      fx * gy * fz, gx * fy * fz, fx * fy * fz };
+    this->Field->Interpolate(ids, w, 8, e);
+    return true;
+  }
+
+  std::int64_t NumberOfCells() const { return this->CellStride[2] * (this->Dims[2] - 1); }
+  CellSummary Summarize(std::int64_t cell, Cursor&) const;
+  glm::dvec3 UniformPointInCell(std::int64_t cell, RandomStream& rng, Cursor&) const
+  {
+    const glm::dvec3 corner = this->CellCorner(cell);
+    return corner + this->Spacing * glm::dvec3(rng.Uniform(), rng.Uniform(), rng.Uniform());
+  }
+
+  /// Paper Rules 2 and 3 jump to "a voxel position with non-zero rho": the grid's
+  /// vertices (or, for cell data, the cell centres).
+  std::int64_t NumberOfSites() const;
+  glm::dvec3 SitePosition(std::int64_t site) const;
+  double SiteDensity(std::int64_t site) const { return this->Field->At(site); }
+
+private:
+  glm::dvec3 CellCorner(std::int64_t cell) const;
+
+  std::int64_t Dims[3];
+  std::int64_t PointStride[3];
+  std::int64_t CellStride[3];
+  glm::dvec3 Origin;
+  glm::dvec3 Spacing;
+  glm::dvec3 InverseSpacing;
+  glm::dvec3 Last;
+  const DensityField* Field;
+};
+
+} // namespace metropolis
+
+#endif

@@ -1,0 +1,76 @@
+// rho on any vtkDataSet with 3-D cells, through VTK's cell location: the cell
+// holding a point is found by a vtkAbstractCellLocator (the chain's current cell
+// is tried first), and rho comes from the cell's own interpolation functions
+// (trilinear on voxels and hexahedra, barycentric on tetrahedra, VTK's shape
+// functions on wedges and pyramids). It satisfies the density interface of
+// MetropolisChain.h, so regular and irregular grids share one chain.
+#ifndef MetropolisDataSetDensity_h
+#define MetropolisDataSetDensity_h
+
+#include "Core/DensityField.h"
+#include "Core/MetropolisRandom.h"
+#include "MetropolisSamplingFiltersModule.h"
+
+#include <vtkSmartPointer.h>
+#include <vtkType.h>
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <vector>
+
+class vtkAbstractCellLocator;
+class vtkDataSet;
+class vtkGenericCell;
+class vtkIdList;
+class vtkPoints;
+
+namespace metropolis
+{
+
+class METROPOLISSAMPLINGFILTERS_EXPORT DataSetDensity
+{
+public:
+  struct Cursor
+  {
+    vtkSmartPointer<vtkGenericCell> Cell;
+    vtkIdType CellId = -1;
+    double Bounds[6] = { 0, 0, 0, 0, 0, 0 };
+    std::vector<double> Weights;
+    std::vector<double> Derivatives;
+    vtkSmartPointer<vtkIdList> TetraIds;
+    vtkSmartPointer<vtkPoints> TetraPoints;
+  };
+
+  /// The locator must be built on data; both must outlive this object and stay unchanged.
+  DataSetDensity(vtkDataSet* data, vtkAbstractCellLocator* locator, const DensityField& field);
+
+  Cursor NewCursor() const;
+  bool Evaluate(const glm::dvec3& x, Cursor& cursor, Evaluation& e) const;
+
+  std::int64_t NumberOfCells() const;
+  /// Volume -1 marks a cell that is not 3-D (it is not sampled).
+  CellSummary Summarize(std::int64_t cell, Cursor& cursor) const;
+  /// Uniform in the cell: voxels as boxes, tetrahedra directly, other cells through VTK's
+  /// tetrahedral decomposition (exact for cells with planar faces).
+  glm::dvec3 UniformPointInCell(std::int64_t cell, RandomStream& rng, Cursor& cursor) const;
+
+  std::int64_t NumberOfSites() const;
+  glm::dvec3 SitePosition(std::int64_t site) const;
+  double SiteDensity(std::int64_t site) const { return this->Field->At(site); }
+
+private:
+  void LoadCell(vtkIdType cell, Cursor& cursor) const;
+  double DecompositionVolume(Cursor& cursor) const;
+  double IntegrateParametric(int type, Cursor& cursor, bool densityToo) const;
+
+  vtkDataSet* Data;
+  vtkAbstractCellLocator* Locator;
+  const DensityField* Field;
+  int MaxCellSize;
+  std::vector<glm::dvec3> CellCentres; ///< Paper-rule sites for cell data
+};
+
+} // namespace metropolis
+
+#endif

@@ -1,0 +1,518 @@
+#include "vtkMetropolisPointSampler.h"
+
+#include "Core/MetropolisChain.h"
+#include "Core/RegularGridDensity.h"
+#include "MetropolisDataSetDensity.h"
+
+#include <vtkArrayDispatch.h>
+#include <vtkCellArray.h>
+#include <vtkCellTypes.h>
+#include <vtkDataArrayRange.h>
+#include <vtkDataSet.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkFloatArray.h>
+#include <vtkIdTypeArray.h>
+#include <vtkImageData.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkMatrix3x3.h>
+#include <vtkObjectFactory.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkStaticCellLocator.h>
+#include <vtkTypeInt32Array.h>
+#include <vtkTypeUInt64Array.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+
+vtkStandardNewMacro(vtkMetropolisPointSampler);
+vtkCxxSetObjectMacro(vtkMetropolisPointSampler, TransferFunction, vtkPiecewiseFunction);
+vtkCxxSetObjectMacro(vtkMetropolisPointSampler, CellLocator, vtkAbstractCellLocator);
+
+namespace
+{
+
+// The chosen component of any array (or its magnitude) as doubles.
+struct ExtractScalars
+{
+  template <typename ArrayT>
+  void operator()(ArrayT* array, int component, std::vector<double>& out) const
+  {
+    const auto tuples = vtk::DataArrayTupleRange(array);
+    const vtkIdType n = tuples.size();
+    const int width = tuples.GetTupleSize();
+    out.resize(static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static)
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      const auto tuple = tuples[i];
+      double value;
+      if (component >= 0)
+      {
+        value = static_cast<double>(tuple[component]);
+      }
+      else if (width == 1)
+      {
+        value = static_cast<double>(tuple[0]);
+      }
+      else
+      {
+        double sum = 0.0;
+        for (int c = 0; c < width; ++c)
+        {
+          const double v = static_cast<double>(tuple[c]);
+          sum += v * v;
+        }
+        value = std::sqrt(sum);
+      }
+      out[static_cast<std::size_t>(i)] = value;
+    }
+  }
+};
+
+metropolis::TransferFunction ConvertTransferFunction(vtkPiecewiseFunction* function)
+{
+  std::vector<metropolis::TransferFunctionNode> nodes;
+  for (int i = 0; i < function->GetSize(); ++i)
+  {
+    double v[4];
+    function->GetNodeValue(i, v);
+    nodes.push_back({ v[0], v[1], v[2], v[3] });
+  }
+  return metropolis::TransferFunction(std::move(nodes), function->GetClamping() != 0);
+}
+
+bool HasThreeDimensionalCells(vtkDataSet* input)
+{
+  if (auto image = vtkImageData::SafeDownCast(input))
+  {
+    const int* dims = image->GetDimensions();
+    return dims[0] > 1 && dims[1] > 1 && dims[2] > 1;
+  }
+  vtkNew<vtkCellTypes> types;
+  input->GetCellTypes(types);
+  for (vtkIdType i = 0; i < types->GetNumberOfTypes(); ++i)
+  {
+    if (vtkCellTypes::GetDimension(types->GetCellType(i)) == 3)
+    {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Everything one execution needs once the density is chosen.
+struct Job
+{
+  vtkMetropolisPointSampler* Self;
+  vtkPolyData* Output;
+  const metropolis::DensityField* Field;
+  std::string ScalarName;
+  double Bounds[6];
+  int Precision;
+  bool Vertices;
+  metropolis::SamplerSettings Settings;
+  double RelativeStep;
+  std::function<bool(double)> Progress;
+
+  template <class Density>
+  bool Run(const Density& density, int threads)
+  {
+    this->Progress(0.0);
+    const metropolis::SamplingTables tables = metropolis::BuildSamplingTables(density, threads);
+    if (tables.DegenerateCells > 0)
+    {
+      vtkWarningWithObjectMacro(this->Self,
+        << tables.DegenerateCells << " cells with zero or non-finite volume were skipped.");
+    }
+    if (tables.Cells.empty() || !(tables.TotalMass > 0.0))
+    {
+      vtkErrorWithObjectMacro(this->Self,
+        "The transfer function maps the whole data set to zero density: nothing to sample. "
+        "Raise the function where the data's values lie.");
+      return false;
+    }
+    const double h = tables.CharacteristicCellSize();
+    this->Settings.Chain.StepLength = this->RelativeStep * h;
+    if (!this->Progress(0.05))
+    {
+      return false;
+    }
+
+    const vtkIdType n = static_cast<vtkIdType>(this->Settings.NumberOfPoints);
+    double maxAbs = 0.0;
+    for (double b : this->Bounds)
+    {
+      maxAbs = std::max(maxAbs, std::abs(b));
+    }
+    bool useDouble = this->Precision == vtkAlgorithm::DOUBLE_PRECISION;
+    if (this->Precision == vtkAlgorithm::DEFAULT_PRECISION)
+    {
+      // float resolves maxAbs * 2^-23; ask for a thousandth of a cell.
+      useDouble = maxAbs * std::ldexp(1.0, -23) > 1e-3 * h;
+    }
+    vtkSmartPointer<vtkDataArray> coordinates;
+    if (useDouble)
+    {
+      coordinates = vtkSmartPointer<vtkDoubleArray>::New();
+    }
+    else
+    {
+      coordinates = vtkSmartPointer<vtkFloatArray>::New();
+    }
+    coordinates->SetNumberOfComponents(3);
+    coordinates->SetNumberOfTuples(n);
+    vtkNew<vtkDoubleArray> densities;
+    densities->SetName("Density");
+    densities->SetNumberOfTuples(n);
+    vtkNew<vtkDoubleArray> scalars;
+    scalars->SetName(this->ScalarName.c_str());
+    scalars->SetNumberOfTuples(n);
+    double* rho = densities->GetPointer(0);
+    double* s = scalars->GetPointer(0);
+    float* xf = useDouble ? nullptr : vtkFloatArray::SafeDownCast(coordinates)->GetPointer(0);
+    double* xd = useDouble ? vtkDoubleArray::SafeDownCast(coordinates)->GetPointer(0) : nullptr;
+
+    auto progress = [this](double f) { return this->Progress(0.05 + 0.9 * f); };
+    const metropolis::SamplerResult result = metropolis::RunSampler(
+      density, tables, this->Settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& e) {
+        if (xd)
+        {
+          xd[3 * i] = x.x;
+          xd[3 * i + 1] = x.y;
+          xd[3 * i + 2] = x.z;
+        }
+        else
+        {
+          xf[3 * i] = static_cast<float>(x.x);
+          xf[3 * i + 1] = static_cast<float>(x.y);
+          xf[3 * i + 2] = static_cast<float>(x.z);
+        }
+        rho[i] = e.Density;
+        s[i] = e.Scalar;
+      },
+      progress);
+    if (result.StartFailed)
+    {
+      vtkErrorWithObjectMacro(this->Self,
+        "Could not draw starting points: the density is numerically zero on its support.");
+      return false;
+    }
+    if (!result.Completed)
+    {
+      return false;
+    }
+
+    vtkNew<vtkPoints> points;
+    points->SetData(coordinates);
+    this->Output->SetPoints(points);
+    this->Output->GetPointData()->AddArray(densities);
+    this->Output->GetPointData()->SetScalars(densities);
+    this->Output->GetPointData()->AddArray(scalars);
+    if (this->Vertices)
+    {
+      vtkNew<vtkCellArray> verts;
+      if (n < std::numeric_limits<vtkTypeInt32>::max())
+      {
+        vtkNew<vtkTypeInt32Array> offsets;
+        vtkNew<vtkTypeInt32Array> connectivity;
+        offsets->SetNumberOfValues(n + 1);
+        connectivity->SetNumberOfValues(n);
+        for (vtkIdType i = 0; i < n; ++i)
+        {
+          offsets->SetValue(i, static_cast<vtkTypeInt32>(i));
+          connectivity->SetValue(i, static_cast<vtkTypeInt32>(i));
+        }
+        offsets->SetValue(n, static_cast<vtkTypeInt32>(n));
+        verts->SetData(offsets, connectivity);
+      }
+      else
+      {
+        vtkNew<vtkTypeInt64Array> offsets;
+        vtkNew<vtkTypeInt64Array> connectivity;
+        offsets->SetNumberOfValues(n + 1);
+        connectivity->SetNumberOfValues(n);
+        for (vtkIdType i = 0; i < n; ++i)
+        {
+          offsets->SetValue(i, i);
+          connectivity->SetValue(i, i);
+        }
+        offsets->SetValue(n, n);
+        verts->SetData(offsets, connectivity);
+      }
+      this->Output->SetVerts(verts);
+    }
+
+    const double ess = metropolis::EffectiveSampleSize(
+      result.ChainOffsets,
+      [&](std::uint64_t i) {
+        return xd ? glm::dvec3(xd[3 * i], xd[3 * i + 1], xd[3 * i + 2])
+                  : glm::dvec3(xf[3 * i], xf[3 * i + 1], xf[3 * i + 2]);
+      },
+      [&](std::uint64_t i) { return rho[i]; });
+
+    vtkFieldData* fd = this->Output->GetFieldData();
+    auto addScalar = [fd](const char* name, double value) {
+      vtkNew<vtkDoubleArray> a;
+      a->SetName(name);
+      a->InsertNextValue(value);
+      fd->AddArray(a);
+    };
+    addScalar("TotalMass", tables.TotalMass);
+    vtkNew<vtkDoubleArray> bounds;
+    bounds->SetName("SourceBounds");
+    bounds->SetNumberOfValues(6);
+    for (int i = 0; i < 6; ++i)
+    {
+      bounds->SetValue(i, this->Bounds[i]);
+    }
+    fd->AddArray(bounds);
+    addScalar("AcceptanceRate", result.Statistics.AcceptanceRate());
+    addScalar("EffectiveSampleSize", ess);
+    addScalar("StepLength", this->Settings.Chain.StepLength);
+    addScalar("CharacteristicCellSize", h);
+    vtkNew<vtkIdTypeArray> chains;
+    chains->SetName("NumberOfChains");
+    chains->InsertNextValue(static_cast<vtkIdType>(this->Settings.NumberOfChains));
+    fd->AddArray(chains);
+    vtkNew<vtkTypeUInt64Array> seed;
+    seed->SetName("Seed");
+    seed->InsertNextValue(this->Settings.Seed);
+    fd->AddArray(seed);
+    this->Progress(1.0);
+    return true;
+  }
+};
+
+} // namespace
+
+vtkMetropolisPointSampler::vtkMetropolisPointSampler()
+{
+  this->SetInputArrayToProcess(
+    0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
+}
+
+vtkMetropolisPointSampler::~vtkMetropolisPointSampler()
+{
+  this->SetTransferFunction(nullptr);
+  this->SetCellLocator(nullptr);
+}
+
+vtkMTimeType vtkMetropolisPointSampler::GetMTime()
+{
+  vtkMTimeType t = this->Superclass::GetMTime();
+  if (this->TransferFunction)
+  {
+    t = std::max(t, this->TransferFunction->GetMTime());
+  }
+  return t;
+}
+
+int vtkMetropolisPointSampler::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+  return 1;
+}
+
+int vtkMetropolisPointSampler::RequestData(
+  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  vtkDataSet* input = vtkDataSet::GetData(inputVector[0], 0);
+  vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
+  if (!input || !output)
+  {
+    vtkErrorMacro("Missing input or output.");
+    return 0;
+  }
+  output->Initialize();
+  if (!(this->StepLength > 0.0) || !std::isfinite(this->StepLength))
+  {
+    vtkErrorMacro("StepLength must be positive and finite; it is " << this->StepLength << ".");
+    return 0;
+  }
+  if (input->GetNumberOfCells() == 0 || !HasThreeDimensionalCells(input))
+  {
+    vtkErrorMacro("The input has no 3-D cells: the sampler needs a volume (image data with "
+                  "at least two points along every axis, or a grid of 3-D cells).");
+    return 0;
+  }
+  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
+  if (!array)
+  {
+    vtkErrorMacro("No input scalar array: choose one with SetInputArrayToProcess (Scalars).");
+    return 0;
+  }
+  metropolis::DensityField field;
+  if (association == vtkDataObject::FIELD_ASSOCIATION_CELLS)
+  {
+    field.CellCentred = true;
+  }
+  else if (association != vtkDataObject::FIELD_ASSOCIATION_POINTS)
+  {
+    vtkErrorMacro("The scalar array must be point data or cell data.");
+    return 0;
+  }
+  const vtkIdType expected = field.CellCentred ? input->GetNumberOfCells() : input->GetNumberOfPoints();
+  if (array->GetNumberOfTuples() != expected)
+  {
+    vtkErrorMacro("Array " << (array->GetName() ? array->GetName() : "(unnamed)") << " has "
+                           << array->GetNumberOfTuples() << " tuples; expected " << expected << ".");
+    return 0;
+  }
+  if (this->ScalarComponent >= array->GetNumberOfComponents())
+  {
+    vtkErrorMacro("ScalarComponent " << this->ScalarComponent << " does not exist: the array has "
+                                     << array->GetNumberOfComponents() << " components.");
+    return 0;
+  }
+  const int component = array->GetNumberOfComponents() == 1 ? 0 : this->ScalarComponent;
+  if (!vtkArrayDispatch::Dispatch::Execute(array, ExtractScalars{}, component, field.Scalar))
+  {
+    ExtractScalars{}(array, component, field.Scalar);
+  }
+  const vtkIdType values = static_cast<vtkIdType>(field.Scalar.size());
+  std::int64_t nonFinite = 0;
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (double& v : field.Scalar)
+  {
+    if (!std::isfinite(v))
+    {
+      ++nonFinite;
+      continue;
+    }
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+  if (this->TransferFunction)
+  {
+    field.Function = ConvertTransferFunction(this->TransferFunction);
+    if (field.Function.HasNegativeValues())
+    {
+      vtkErrorMacro("The transfer function has negative values; densities must be >= 0.");
+      return 0;
+    }
+  }
+  else
+  {
+    field.Function = metropolis::TransferFunction::Ramp(lo, hi);
+  }
+  field.Mode = (this->Classification == POST_CLASSIFICATION && !field.CellCentred)
+    ? metropolis::Classification::Post
+    : metropolis::Classification::Pre;
+  if (nonFinite > 0)
+  {
+    vtkWarningMacro(<< nonFinite << " non-finite scalar values: the density is 0 there.");
+  }
+  if (field.Mode == metropolis::Classification::Pre)
+  {
+    field.Density.resize(field.Scalar.size());
+#pragma omp parallel for schedule(static)
+    for (vtkIdType i = 0; i < values; ++i)
+    {
+      const double v = field.Scalar[i];
+      field.Density[i] = std::isfinite(v) ? field.Function(v) : 0.0;
+    }
+  }
+  for (double& v : field.Scalar)
+  {
+    // Non-finite scalars carry density 0 (pre) and must not poison interpolation.
+    v = std::isfinite(v) ? v : 0.0;
+  }
+
+  const int threads = metropolis::ResolveThreads(this->NumberOfThreads);
+  Job job;
+  job.Self = this;
+  job.Output = output;
+  job.Field = &field;
+  const std::string name = array->GetName() ? array->GetName() : "Scalars";
+  job.ScalarName = name == "Density" ? std::string("InputDensity") : name;
+  input->GetBounds(job.Bounds);
+  job.Precision = this->OutputPointsPrecision;
+  job.Vertices = this->GenerateVertices;
+  job.RelativeStep = this->StepLength;
+  job.Settings.NumberOfPoints = static_cast<std::uint64_t>(this->NumberOfPoints);
+  job.Settings.NumberOfChains = static_cast<std::uint64_t>(this->NumberOfChains);
+  job.Settings.Seed = this->Seed;
+  job.Settings.NumberOfThreads = threads;
+  job.Settings.Chain.JumpInterval = this->JumpInterval;
+  job.Settings.Chain.BurnIn = static_cast<std::uint64_t>(this->BurnIn);
+  job.Settings.Chain.Rules = this->ProposalRules == PAPER ? metropolis::ProposalRules::Paper
+                                                          : metropolis::ProposalRules::Exact;
+  job.Progress = [this](double f) {
+    this->UpdateProgress(f);
+    return !this->CheckAbort();
+  };
+
+  bool ok = false;
+  vtkImageData* image = vtkImageData::SafeDownCast(input);
+  const double* spacing = image ? image->GetSpacing() : nullptr;
+  if (image && this->UseImageFastPath && image->GetDirectionMatrix()->IsIdentity() &&
+    spacing[0] > 0 && spacing[1] > 0 && spacing[2] > 0)
+  {
+    double origin[3];
+    // The first point of the extent, which need not start at 0.
+    image->GetPoint(0, origin);
+    const metropolis::RegularGridDensity density(image->GetDimensions(),
+      glm::dvec3(origin[0], origin[1], origin[2]), glm::dvec3(spacing[0], spacing[1], spacing[2]),
+      field);
+    ok = job.Run(density, threads);
+  }
+  else
+  {
+    // A fresh locator of the chosen kind, so that executing never modifies this filter's members.
+    vtkSmartPointer<vtkAbstractCellLocator> locator;
+    if (this->CellLocator)
+    {
+      locator = vtk::TakeSmartPointer(this->CellLocator->NewInstance());
+      locator->SetNumberOfCellsPerNode(this->CellLocator->GetNumberOfCellsPerNode());
+    }
+    else
+    {
+      locator = vtkSmartPointer<vtkStaticCellLocator>::New();
+    }
+    // Locate in a shallow copy so that the user's data set is never touched.
+    vtkSmartPointer<vtkDataSet> data = vtk::TakeSmartPointer(input->NewInstance());
+    data->ShallowCopy(input);
+    locator->SetDataSet(data);
+    locator->BuildLocator();
+    const metropolis::DataSetDensity density(data, locator, field);
+    ok = job.Run(density, threads);
+    locator->SetDataSet(nullptr);
+  }
+  if (!ok)
+  {
+    output->Initialize();
+    return this->CheckAbort() ? 1 : 0;
+  }
+  return 1;
+}
+
+void vtkMetropolisPointSampler::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "TransferFunction: " << this->TransferFunction << "\n";
+  os << indent << "NumberOfPoints: " << this->NumberOfPoints << "\n";
+  os << indent << "StepLength: " << this->StepLength << "\n";
+  os << indent << "JumpInterval: " << this->JumpInterval << "\n";
+  os << indent << "BurnIn: " << this->BurnIn << "\n";
+  os << indent << "Seed: " << this->Seed << "\n";
+  os << indent << "NumberOfChains: " << this->NumberOfChains << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "ProposalRules: " << (this->ProposalRules == PAPER ? "Paper" : "Exact") << "\n";
+  os << indent << "Classification: "
+     << (this->Classification == PRE_CLASSIFICATION ? "PreClassification" : "PostClassification")
+     << "\n";
+  os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
+  os << indent << "OutputPointsPrecision: " << this->OutputPointsPrecision << "\n";
+  os << indent << "GenerateVertices: " << this->GenerateVertices << "\n";
+  os << indent << "UseImageFastPath: " << this->UseImageFastPath << "\n";
+  os << indent << "CellLocator: " << this->CellLocator << "\n";
+}

@@ -1,0 +1,194 @@
+/**
+ * @class   vtkMetropolisPointSampler
+ * @brief   draw a point cloud distributed as a transfer-function density
+ *
+ * vtkMetropolisPointSampler implements the grid-independent Metropolis
+ * sampling of Tanaka et al. (EUROSIM 2007). A transfer function turns the
+ * chosen input scalar into a density rho >= 0 and Metropolis chains draw
+ * NumberOfPoints points distributed as rho. The input is any vtkDataSet with
+ * 3-D cells (image data, rectilinear and structured grids, unstructured grids
+ * of tetrahedra, hexahedra, wedges and pyramids, mixed).
+ *
+ * Density (paper section 2.1). With PreClassification (the default, the
+ * paper's order) the transfer function is applied at the vertices and rho is
+ * the cell's own interpolant of those values; with PostClassification the
+ * scalar is interpolated and the function applied afterwards. Cell data give a
+ * density constant over each cell. Without a transfer function rho ramps from
+ * 0 at the array's minimum to 1 at its maximum.
+ *
+ * Chain (section 2.2). A random walk (Rule 1) of step StepLength times the
+ * characteristic cell size h (the cube root of the mean volume of the cells
+ * where rho is not zero; on image data, the voxel width), and with probability
+ * 1/JumpInterval a jump (Rule 3). ProposalRules selects the rules that are
+ * exact (every kernel leaves rho invariant; the default) or the paper's
+ * heuristics. A rejected step records the current point again. The chains
+ * start at exact independent draws from rho, so no burn-in is needed for
+ * unbiasedness; BurnIn steps are discarded per chain if requested.
+ *
+ * Output: the points with one vertex cell each, point arrays "Density" and
+ * the interpolated input scalar (under its own name), and field data
+ * TotalMass, SourceBounds, AcceptanceRate, EffectiveSampleSize,
+ * NumberOfChains, Seed, StepLength (world units) and CharacteristicCellSize.
+ *
+ * The output depends on Seed and NumberOfChains only, never on the number of
+ * threads. The input is never modified.
+ */
+#ifndef vtkMetropolisPointSampler_h
+#define vtkMetropolisPointSampler_h
+
+#include "MetropolisSamplingFiltersModule.h"
+#include "vtkPolyDataAlgorithm.h"
+
+class vtkAbstractCellLocator;
+class vtkPiecewiseFunction;
+
+class METROPOLISSAMPLINGFILTERS_EXPORT vtkMetropolisPointSampler : public vtkPolyDataAlgorithm
+{
+public:
+  static vtkMetropolisPointSampler* New();
+  vtkTypeMacro(vtkMetropolisPointSampler, vtkPolyDataAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum ProposalRulesType
+  {
+    PAPER = 0,
+    EXACT = 1
+  };
+  enum ClassificationType
+  {
+    PRE_CLASSIFICATION = 0,
+    POST_CLASSIFICATION = 1
+  };
+
+  ///@{
+  /// Scalar to density. nullptr: a ramp from 0 at the array minimum to 1 at its maximum.
+  virtual void SetTransferFunction(vtkPiecewiseFunction*);
+  vtkGetObjectMacro(TransferFunction, vtkPiecewiseFunction);
+  ///@}
+
+  ///@{
+  /// Total number of points (all chains together). Default 1,000,000.
+  vtkSetClampMacro(NumberOfPoints, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(NumberOfPoints, vtkIdType);
+  ///@}
+
+  ///@{
+  /// lambda of Rule 1 in units of the characteristic cell size h. Default 5 (the paper's
+  /// 5 voxel widths). Must be positive.
+  vtkSetMacro(StepLength, double);
+  vtkGetMacro(StepLength, double);
+  ///@}
+
+  ///@{
+  /// Mean number of steps between jumps (Rule 3); 0 disables jumps. Default 30.
+  vtkSetClampMacro(JumpInterval, int, 0, VTK_INT_MAX);
+  vtkGetMacro(JumpInterval, int);
+  ///@}
+
+  ///@{
+  /// Steps discarded at the start of each chain. Default 0.
+  vtkSetClampMacro(BurnIn, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(BurnIn, vtkIdType);
+  ///@}
+
+  ///@{
+  /// Seed of the random streams. Default 0.
+  vtkSetMacro(Seed, vtkTypeUInt32);
+  vtkGetMacro(Seed, vtkTypeUInt32);
+  ///@}
+
+  ///@{
+  /// Number of independent chains. Default 16. The output depends on it.
+  vtkSetClampMacro(NumberOfChains, int, 1, VTK_INT_MAX);
+  vtkGetMacro(NumberOfChains, int);
+  ///@}
+
+  ///@{
+  /// OpenMP threads; 0 uses all cores. Never changes the output.
+  vtkSetClampMacro(NumberOfThreads, int, 0, VTK_INT_MAX);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  ///@{
+  /// EXACT (default) or PAPER proposal rules.
+  vtkSetClampMacro(ProposalRules, int, PAPER, EXACT);
+  vtkGetMacro(ProposalRules, int);
+  void SetProposalRulesToPaper() { this->SetProposalRules(PAPER); }
+  void SetProposalRulesToExact() { this->SetProposalRules(EXACT); }
+  ///@}
+
+  ///@{
+  /// PRE_CLASSIFICATION (default, the paper's) or POST_CLASSIFICATION.
+  vtkSetClampMacro(Classification, int, PRE_CLASSIFICATION, POST_CLASSIFICATION);
+  vtkGetMacro(Classification, int);
+  void SetClassificationToPre() { this->SetClassification(PRE_CLASSIFICATION); }
+  void SetClassificationToPost() { this->SetClassification(POST_CLASSIFICATION); }
+  ///@}
+
+  ///@{
+  /// Component of a multi-component array; -1 (default) uses the magnitude.
+  vtkSetClampMacro(ScalarComponent, int, -1, VTK_INT_MAX);
+  vtkGetMacro(ScalarComponent, int);
+  ///@}
+
+  ///@{
+  /// vtkAlgorithm::SINGLE_PRECISION, DOUBLE_PRECISION or DEFAULT_PRECISION (default): single
+  /// precision where it resolves a thousandth of the cell size h everywhere in the data,
+  /// double precision otherwise (data far from the origin).
+  vtkSetClampMacro(OutputPointsPrecision, int, SINGLE_PRECISION, DEFAULT_PRECISION);
+  vtkGetMacro(OutputPointsPrecision, int);
+  ///@}
+
+  ///@{
+  /// One vertex cell per point, so the cloud renders as it is. Default on.
+  vtkSetMacro(GenerateVertices, bool);
+  vtkGetMacro(GenerateVertices, bool);
+  vtkBooleanMacro(GenerateVertices, bool);
+  ///@}
+
+  ///@{
+  /// Locate cells of vtkImageData by arithmetic instead of the cell locator (same
+  /// densities, tested). Default on.
+  vtkSetMacro(UseImageFastPath, bool);
+  vtkGetMacro(UseImageFastPath, bool);
+  vtkBooleanMacro(UseImageFastPath, bool);
+  ///@}
+
+  ///@{
+  /// The cell locator of the general path. Default vtkStaticCellLocator.
+  virtual void SetCellLocator(vtkAbstractCellLocator*);
+  vtkGetObjectMacro(CellLocator, vtkAbstractCellLocator);
+  ///@}
+
+  /// Include the transfer function's modification time.
+  vtkMTimeType GetMTime() override;
+
+protected:
+  vtkMetropolisPointSampler();
+  ~vtkMetropolisPointSampler() override;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  vtkPiecewiseFunction* TransferFunction = nullptr;
+  vtkAbstractCellLocator* CellLocator = nullptr;
+  vtkIdType NumberOfPoints = 1000000;
+  double StepLength = 5.0;
+  int JumpInterval = 30;
+  vtkIdType BurnIn = 0;
+  vtkTypeUInt32 Seed = 0;
+  int NumberOfChains = 16;
+  int NumberOfThreads = 0;
+  int ProposalRules = EXACT;
+  int Classification = PRE_CLASSIFICATION;
+  int ScalarComponent = -1;
+  int OutputPointsPrecision = DEFAULT_PRECISION;
+  bool GenerateVertices = true;
+  bool UseImageFastPath = true;
+
+private:
+  vtkMetropolisPointSampler(const vtkMetropolisPointSampler&) = delete;
+  void operator=(const vtkMetropolisPointSampler&) = delete;
+};
+
+#endif
