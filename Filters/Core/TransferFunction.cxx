@@ -86,8 +86,9 @@ double TransferFunction::operator()(double x) const
 double TransferFunction::Maximum(double lo, double hi) const
 {
   double best = std::max((*this)(lo), (*this)(hi));
-  if (this->Constant)
+  if (this->Constant || this->Nodes.size() < 2)
   {
+    // One node: a constant (clamping) or zero everywhere but at the node itself.
     return best;
   }
   for (const TransferFunctionNode& node : this->Nodes)

@@ -1,0 +1,486 @@
+// Unit tests of the sampling core, without a pipeline: random streams, the alias
+// table, the transfer function, the uniform-in-cell kernels, exact draws, the
+// chain's invariance under each proposal kernel, and the ESS estimator.
+#include "Core/AliasTable.h"
+#include "Core/CellQuadrature.h"
+#include "Core/MetropolisChain.h"
+#include "Core/MetropolisRandom.h"
+#include "Core/RegularGridDensity.h"
+#include "Core/SamplingTables.h"
+#include "Core/TransferFunction.h"
+
+#include <vtkNew.h>
+#include <vtkPiecewiseFunction.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numeric>
+
+using namespace metropolis;
+
+namespace
+{
+// Pearson's statistic against expected probabilities.
+double ChiSquare(const std::vector<double>& counts, const std::vector<double>& p, double n)
+{
+  double chi2 = 0.0;
+  for (std::size_t i = 0; i < counts.size(); ++i)
+  {
+    if (p[i] > 0)
+    {
+      const double e = n * p[i];
+      chi2 += (counts[i] - e) * (counts[i] - e) / e;
+    }
+  }
+  return chi2;
+}
+// The chi-square quantile for a small false-alarm rate (Wilson-Hilferty, z = 4.26: p = 1e-5).
+double ChiSquareBound(double dof)
+{
+  const double z = 4.26;
+  const double a = 2.0 / (9.0 * dof);
+  return dof * std::pow(1.0 - a + z * std::sqrt(a), 3.0);
+}
+}
+
+// The same seed and stream index reproduce the sequence; different streams differ.
+TEST(RandomStream, ReproducibleAndDistinctStreams)
+{
+  auto a = RandomStream::MakeStreams(42, 4);
+  auto b = RandomStream::MakeStreams(42, 4);
+  for (int i = 0; i < 1000; ++i)
+  {
+    for (int s = 0; s < 4; ++s)
+    {
+      ASSERT_EQ(a[s].Next(), b[s].Next());
+    }
+  }
+  auto c = RandomStream::MakeStreams(42, 2);
+  EXPECT_NE(c[0].Next(), c[1].Next());
+  RandomStream other(43);
+  RandomStream same(42);
+  EXPECT_NE(other.Next(), same.Next());
+}
+
+// Uniform() on [0,1): 100 equiprobable bins pass a chi-square test at 1e-5; the mean is
+// within 5 standard errors (sd of U is 1/sqrt(12)).
+TEST(RandomStream, UniformIsUniform)
+{
+  RandomStream rng(7);
+  const int n = 1000000;
+  std::vector<double> bins(100, 0.0);
+  double sum = 0.0;
+  for (int i = 0; i < n; ++i)
+  {
+    const double u = rng.Uniform();
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    bins[static_cast<int>(u * 100)] += 1;
+    sum += u;
+  }
+  EXPECT_LT(ChiSquare(bins, std::vector<double>(100, 0.01), n), ChiSquareBound(99));
+  EXPECT_NEAR(sum / n, 0.5, 5.0 / std::sqrt(12.0 * n));
+}
+
+// Below(n) is uniform over 0..n-1 for an n that is not a power of two.
+TEST(RandomStream, BelowIsUniform)
+{
+  RandomStream rng(9);
+  const int n = 600000;
+  std::vector<double> bins(7, 0.0);
+  for (int i = 0; i < n; ++i)
+  {
+    bins[rng.Below(7)] += 1;
+  }
+  EXPECT_LT(ChiSquare(bins, std::vector<double>(7, 1.0 / 7), n), ChiSquareBound(6));
+}
+
+// Streams cut by Jump are uncorrelated: the sample correlation of two streams' uniforms
+// is within 5 / sqrt(n) of zero.
+TEST(RandomStream, StreamsAreUncorrelated)
+{
+  auto s = RandomStream::MakeStreams(1, 3);
+  const int n = 200000;
+  for (int pair = 0; pair < 2; ++pair)
+  {
+    double sxy = 0, sx = 0, sy = 0, sxx = 0, syy = 0;
+    for (int i = 0; i < n; ++i)
+    {
+      const double x = s[pair].Uniform();
+      const double y = s[pair + 1].Uniform();
+      sxy += x * y;
+      sx += x;
+      sy += y;
+      sxx += x * x;
+      syy += y * y;
+    }
+    const double cov = sxy / n - sx / n * sy / n;
+    const double r = cov / std::sqrt((sxx / n - sx * sx / n / n) * (syy / n - sy * sy / n / n));
+    EXPECT_LT(std::abs(r), 5.0 / std::sqrt(double(n)));
+  }
+}
+
+// The table reproduces weight / sum exactly (up to rounding), never returns a zero
+// weight, and its draws pass a chi-square test.
+TEST(AliasTable, ExactProbabilitiesAndDraws)
+{
+  std::vector<double> w = { 0.0, 1.0, 2.5, 0.0, 10.0, 0.25, 3.0, 7.0, 0.0, 1e-3 };
+  AliasTable table;
+  ASSERT_TRUE(table.Build(w));
+  const double total = std::accumulate(w.begin(), w.end(), 0.0);
+  const std::vector<double> p = table.Probabilities();
+  std::vector<double> expected;
+  for (std::size_t i = 0; i < w.size(); ++i)
+  {
+    expected.push_back(w[i] / total);
+    EXPECT_NEAR(p[i], w[i] / total, 1e-14);
+  }
+  RandomStream rng(3);
+  const int n = 1000000;
+  std::vector<double> counts(w.size(), 0.0);
+  for (int i = 0; i < n; ++i)
+  {
+    const std::size_t k = table.Sample(rng);
+    ASSERT_GT(w[k], 0.0) << "drew a zero weight";
+    counts[k] += 1;
+  }
+  EXPECT_LT(ChiSquare(counts, expected, n), ChiSquareBound(6));
+}
+
+TEST(AliasTable, EqualWeightsAndInvalidInput)
+{
+  AliasTable table;
+  ASSERT_TRUE(table.Build(std::vector<double>(5, 2.0)));
+  for (double p : table.Probabilities())
+  {
+    EXPECT_DOUBLE_EQ(p, 0.2);
+  }
+  EXPECT_FALSE(table.Build({}));
+  EXPECT_FALSE(table.Build({ 0.0, 0.0 }));
+  EXPECT_FALSE(table.Build({ 1.0, -1.0 }));
+  EXPECT_FALSE(table.Build({ 1.0, std::nan("") }));
+  EXPECT_TRUE(table.Empty());
+}
+
+// The core's transfer function equals vtkPiecewiseFunction::GetValue everywhere, for
+// random nodes with midpoints and sharpness, clamping on and off, at and between nodes.
+TEST(TransferFunction, MatchesVtkPiecewiseFunction)
+{
+  RandomStream rng(11);
+  for (int trial = 0; trial < 200; ++trial)
+  {
+    vtkNew<vtkPiecewiseFunction> vtkf;
+    vtkf->SetClamping(trial % 2);
+    std::vector<TransferFunctionNode> nodes;
+    const int count = 1 + static_cast<int>(rng.Below(6));
+    for (int i = 0; i < count; ++i)
+    {
+      const double x = 10.0 * rng.Uniform() - 5.0;
+      const double y = rng.Uniform() < 0.2 ? 0.0 : rng.Uniform();
+      const double mid = rng.Uniform();
+      const double sharp = trial % 3 == 0 ? 0.0 : rng.Uniform();
+      vtkf->AddPoint(x, y, mid, sharp);
+    }
+    for (int i = 0; i < vtkf->GetSize(); ++i)
+    {
+      double v[4];
+      vtkf->GetNodeValue(i, v);
+      nodes.push_back({ v[0], v[1], v[2], v[3] });
+    }
+    const TransferFunction f(nodes, vtkf->GetClamping() != 0);
+    for (int i = 0; i < 200; ++i)
+    {
+      const double x = 12.0 * rng.Uniform() - 6.0;
+      ASSERT_NEAR(f(x), vtkf->GetValue(x), 1e-12) << "trial " << trial << " x " << x;
+    }
+    for (const auto& node : nodes)
+    {
+      ASSERT_NEAR(f(node.X), vtkf->GetValue(node.X), 1e-12);
+    }
+    // Maximum is a supremum: no sampled value exceeds it, and a scan that includes points
+    // next to every node reaches it on piecewise-linear functions.
+    const double lo = -3.0 + rng.Uniform();
+    const double hi = lo + 4.0 * rng.Uniform();
+    const double m = f.Maximum(lo, hi);
+    double scanned = 0.0;
+    for (int i = 0; i <= 2000; ++i)
+    {
+      const double v = f(lo + (hi - lo) * i / 2000.0);
+      ASSERT_LE(v, m + 1e-15);
+      scanned = std::max(scanned, v);
+    }
+    for (const auto& node : nodes)
+    {
+      for (double x : { node.X - 1e-9, node.X, node.X + 1e-9 })
+      {
+        if (x >= lo && x <= hi)
+        {
+          scanned = std::max(scanned, f(x));
+        }
+      }
+    }
+    if (trial % 3 == 0)
+    {
+      EXPECT_NEAR(scanned, m, 1e-6) << "trial " << trial;
+    }
+  }
+}
+
+TEST(TransferFunction, RampAndSigns)
+{
+  const TransferFunction ramp = TransferFunction::Ramp(2.0, 4.0);
+  EXPECT_DOUBLE_EQ(ramp(2.0), 0.0);
+  EXPECT_DOUBLE_EQ(ramp(3.0), 0.5);
+  EXPECT_DOUBLE_EQ(ramp(4.0), 1.0);
+  EXPECT_DOUBLE_EQ(TransferFunction::Ramp(1.0, 1.0)(7.0), 1.0);
+  EXPECT_TRUE(TransferFunction({ { 0, -0.1, 0.5, 0 } }, true).HasNegativeValues());
+  EXPECT_FALSE(TransferFunction({ { 0, 0.0, 0.5, 0 } }, true).HasPositiveValues());
+}
+
+// Uniform in a tetrahedron: each barycentric coordinate exceeds 1/2 with probability
+// (1/2)^3 = 1/8 (the four corner tetrahedra), the rest has 1/2; chi-square at 1e-5.
+TEST(Kernels, UniformInTetrahedron)
+{
+  const glm::dvec3 p[4] = { { 0, 0, 0 }, { 2, 0, 0 }, { 0.3, 1, 0 }, { 0.2, 0.4, 3 } };
+  RandomStream rng(5);
+  const int n = 400000;
+  std::vector<double> counts(5, 0.0);
+  const glm::dmat3 m(p[1] - p[0], p[2] - p[0], p[3] - p[0]);
+  const glm::dmat3 inv = glm::inverse(m);
+  for (int i = 0; i < n; ++i)
+  {
+    const glm::dvec3 x = UniformInTetrahedron(p[0], p[1], p[2], p[3], rng);
+    const glm::dvec3 b = inv * (x - p[0]);
+    const double l[4] = { 1.0 - b.x - b.y - b.z, b.x, b.y, b.z };
+    int which = 4;
+    for (int k = 0; k < 4; ++k)
+    {
+      ASSERT_GE(l[k], -1e-12);
+      if (l[k] > 0.5)
+      {
+        which = k;
+      }
+    }
+    counts[which] += 1;
+  }
+  EXPECT_LT(ChiSquare(counts, { 0.125, 0.125, 0.125, 0.125, 0.5 }, n), ChiSquareBound(4));
+}
+
+// Gauss quadrature on the cube integrates degree-5 polynomials per variable exactly.
+TEST(Kernels, CubeQuadrature)
+{
+  const double v = IntegrateOverUnitCube([](const glm::dvec3& r) {
+    return std::pow(r.x, 5) * r.y * r.y * (1 - r.z) + 3.0;
+  });
+  EXPECT_NEAR(v, 1.0 / 6 * 1.0 / 3 * 0.5 + 3.0, 1e-14);
+}
+
+namespace
+{
+// A 5x4x3-point grid with a density that vanishes on part of it.
+struct SmallGrid
+{
+  int Dims[3] = { 5, 4, 3 };
+  DensityField Field;
+  RegularGridDensity Density;
+  SmallGrid()
+    : Density(Dims, glm::dvec3(0.0), glm::dvec3(1.0, 2.0, 0.5), Fill(Field, Dims))
+  {
+  }
+  static const DensityField& Fill(DensityField& f, const int dims[3])
+  {
+    RandomStream rng(21);
+    const int n = dims[0] * dims[1] * dims[2];
+    for (int i = 0; i < n; ++i)
+    {
+      const double v = rng.Uniform() < 0.3 ? 0.0 : rng.Uniform();
+      f.Scalar.push_back(v);
+      f.Density.push_back(v);
+    }
+    return f;
+  }
+  std::vector<double> CellProbabilities(const SamplingTables& tables) const
+  {
+    auto cursor = this->Density.NewCursor();
+    std::vector<double> p(static_cast<std::size_t>(this->Density.NumberOfCells()), 0.0);
+    for (std::int64_t c = 0; c < this->Density.NumberOfCells(); ++c)
+    {
+      p[c] = this->Density.Summarize(c, cursor).Mass / tables.TotalMass;
+    }
+    return p;
+  }
+  std::int64_t CellOf(const glm::dvec3& x) const
+  {
+    const int i = std::min(static_cast<int>(x.x / 1.0), Dims[0] - 2);
+    const int j = std::min(static_cast<int>(x.y / 2.0), Dims[1] - 2);
+    const int k = std::min(static_cast<int>(x.z / 0.5), Dims[2] - 2);
+    return i + (Dims[0] - 1) * (j + (Dims[1] - 1) * k);
+  }
+};
+
+// Run the sampler and return (cell of each point, chain offsets).
+std::vector<std::int64_t> SampleCells(const SmallGrid& grid, const SamplingTables& tables,
+  ChainSettings chain, std::uint64_t n, std::uint64_t chains)
+{
+  SamplerSettings settings;
+  settings.NumberOfPoints = n;
+  settings.NumberOfChains = chains;
+  settings.Seed = 1234;
+  settings.NumberOfThreads = 2;
+  settings.Chain = chain;
+  std::vector<std::int64_t> cells(n);
+  const SamplerResult result = RunSampler(
+    grid.Density, tables, settings,
+    [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { cells[i] = grid.CellOf(x); },
+    nullptr);
+  EXPECT_TRUE(result.Completed);
+  return cells;
+}
+
+// Standardised deviation of each cell's count, variance p(1-p) tau / N with tau measured
+// by batch means (batches of sqrt(n) points inside a chain).
+double MaxAbsZ(const std::vector<std::int64_t>& cells, const std::vector<double>& p,
+  std::uint64_t chains)
+{
+  const std::uint64_t n = cells.size();
+  const auto offsets = ChainOffsets(n, chains);
+  double worst = 0.0;
+  for (std::size_t c = 0; c < p.size(); ++c)
+  {
+    double observed = 0.0;
+    for (std::int64_t k : cells)
+    {
+      observed += k == static_cast<std::int64_t>(c) ? 1.0 : 0.0;
+    }
+    observed /= n;
+    double num = 0.0;
+    double den = 0.0;
+    for (std::uint64_t ch = 0; ch < chains; ++ch)
+    {
+      const std::uint64_t m = offsets[ch + 1] - offsets[ch];
+      const std::uint64_t b = static_cast<std::uint64_t>(std::sqrt(double(m)));
+      for (std::uint64_t s = offsets[ch]; s + b <= offsets[ch + 1]; s += b)
+      {
+        double sum = 0.0;
+        for (std::uint64_t i = s; i < s + b; ++i)
+        {
+          const double v = cells[i] == static_cast<std::int64_t>(c) ? 1.0 : 0.0;
+          sum += v;
+          den += (v - observed) * (v - observed);
+        }
+        num += double(b) * double(b) * (sum / b - observed) * (sum / b - observed);
+      }
+    }
+    const double tau = den > 0 ? std::max(1.0, num / den) : 1.0;
+    if (p[c] <= 0.0)
+    {
+      EXPECT_EQ(observed, 0.0) << "points in a zero-mass cell " << c;
+      continue;
+    }
+    const double z = (observed - p[c]) / std::sqrt(p[c] * (1 - p[c]) * tau / n);
+    worst = std::max(worst, std::abs(z));
+  }
+  return worst;
+}
+}
+
+// Exact independent draws: cell frequencies match the exact masses (chi-square at 1e-5;
+// the draws are independent, so no autocorrelation enters).
+TEST(Sampling, ExactDrawsFollowTheMasses)
+{
+  SmallGrid grid;
+  const SamplingTables tables = BuildSamplingTables(grid.Density, 1);
+  const std::vector<double> p = grid.CellProbabilities(tables);
+  RandomStream rng(77);
+  std::vector<glm::dvec3> x;
+  std::vector<Evaluation> e;
+  const std::size_t n = 200000;
+  ASSERT_TRUE(DrawExact(grid.Density, tables, rng, n, x, e));
+  std::vector<double> counts(p.size(), 0.0);
+  for (const auto& point : x)
+  {
+    counts[grid.CellOf(point)] += 1;
+  }
+  int dof = -1;
+  for (double q : p)
+  {
+    dof += q > 0 ? 1 : 0;
+  }
+  EXPECT_LT(ChiSquare(counts, p, n), ChiSquareBound(dof));
+}
+
+// Each proposal kernel alone, and their mixture, leaves rho invariant: with the Exact
+// rules the cell frequencies match the masses within 4.5 standard deviations (tau
+// included) for walks only, jumps only, and the default mixture.
+TEST(Sampling, EveryExactKernelIsInvariant)
+{
+  SmallGrid grid;
+  const SamplingTables tables = BuildSamplingTables(grid.Density, 1);
+  const std::vector<double> p = grid.CellProbabilities(tables);
+  struct Case
+  {
+    const char* Name;
+    int JumpInterval;
+    double Step;
+  };
+  for (const Case& c : { Case{ "walk only", 0, 1.5 }, Case{ "jump only", 1, 1.5 },
+         Case{ "mixture", 30, 1.5 }, Case{ "long walk", 10, 8.0 } })
+  {
+    ChainSettings chain;
+    chain.JumpInterval = c.JumpInterval;
+    chain.StepLength = c.Step;
+    chain.Rules = ProposalRules::Exact;
+    const auto cells = SampleCells(grid, tables, chain, 400000, 8);
+    EXPECT_LT(MaxAbsZ(cells, p, 8), 4.5) << c.Name;
+  }
+}
+
+// The same check fails for a chain that keeps only accepted moves (the bug the paper's
+// step 5 warns against): its deviations exceed 10 standard deviations.
+TEST(Sampling, DroppingRejectedStepsIsCaught)
+{
+  SmallGrid grid;
+  const SamplingTables tables = BuildSamplingTables(grid.Density, 1);
+  const std::vector<double> p = grid.CellProbabilities(tables);
+  ChainSettings chain;
+  chain.StepLength = 1.5;
+  chain.RepeatRejected = false;
+  const auto cells = SampleCells(grid, tables, chain, 400000, 8);
+  EXPECT_GT(MaxAbsZ(cells, p, 8), 10.0);
+}
+
+// The batch-means ESS is about N for independent points and about N (1 - phi) / (1 + phi)
+// for an AR(1) sequence with coefficient phi (within 25%: batch means with ~sqrt(n)
+// batches per chain estimate tau to a few per cent, minus a small downward bias).
+TEST(Sampling, EffectiveSampleSize)
+{
+  const std::uint64_t chains = 4;
+  const std::uint64_t n = 400000;
+  const auto offsets = ChainOffsets(n, chains);
+  for (double phi : { 0.0, 0.9 })
+  {
+    std::vector<double> v(n);
+    RandomStream rng(3);
+    for (std::uint64_t c = 0; c < chains; ++c)
+    {
+      double x = 0.0;
+      for (std::uint64_t i = offsets[c]; i < offsets[c + 1]; ++i)
+      {
+        // Sum of 12 uniforms: close to a normal.
+        double g = -6.0;
+        for (int k = 0; k < 12; ++k)
+        {
+          g += rng.Uniform();
+        }
+        x = (i == offsets[c] ? g / std::sqrt(1 - phi * phi) : phi * x + g);
+        v[i] = x;
+      }
+    }
+    const double ess = EffectiveSampleSize(
+      offsets, [&](std::uint64_t i) { return glm::dvec3(v[i], 0.0, 0.0); },
+      [&](std::uint64_t) { return 1.0; });
+    const double expected = n * (1 - phi) / (1 + phi);
+    EXPECT_NEAR(ess / expected, 1.0, 0.25) << "phi " << phi;
+  }
+}
