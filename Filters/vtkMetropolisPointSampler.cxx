@@ -94,11 +94,10 @@ bool HasThreeDimensionalCells(vtkDataSet* input)
     const int* dims = image->GetDimensions();
     return dims[0] > 1 && dims[1] > 1 && dims[2] > 1;
   }
-  vtkNew<vtkCellTypes> types;
-  input->GetCellTypes(types);
-  for (vtkIdType i = 0; i < types->GetNumberOfTypes(); ++i)
+  const vtkIdType n = input->GetNumberOfCells();
+  for (vtkIdType i = 0; i < n; ++i)
   {
-    if (vtkCellTypes::GetDimension(types->GetCellType(i)) == 3)
+    if (vtkCellTypes::GetDimension(static_cast<unsigned char>(input->GetCellType(i))) == 3)
     {
       return true;
     }

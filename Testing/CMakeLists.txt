@@ -12,3 +12,4 @@ function (metropolis_gtest name)
 endfunction ()
 
 metropolis_gtest(TestCore)
+metropolis_gtest(TestSampler)

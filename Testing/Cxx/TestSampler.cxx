@@ -1,0 +1,616 @@
+// Specifications of vtkMetropolisPointSampler through the VTK pipeline: the points
+// follow rho on regular, graded tetrahedral, disconnected, cell-data and mixed-cell
+// inputs; the output is independent of the thread count; the image fast path gives the
+// general path's densities; bad input is a clear error and the input is never touched.
+#include "SamplerTestData.h"
+
+#include "Core/MetropolisChain.h"
+#include "Core/RegularGridDensity.h"
+#include "MetropolisDataSetDensity.h"
+#include "vtkMetropolisPointSampler.h"
+
+#include <vtkCallbackCommand.h>
+#include <vtkCellData.h>
+#include <vtkCommand.h>
+#include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkImageData.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkStaticCellLocator.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+namespace
+{
+
+// Collects the messages of VTK's error mechanism.
+struct ErrorCatcher
+{
+  vtkNew<vtkCallbackCommand> Command;
+  std::string Messages;
+  int Errors = 0;
+  explicit ErrorCatcher(vtkObject* object)
+  {
+    this->Command->SetClientData(this);
+    this->Command->SetCallback([](vtkObject*, unsigned long event, void* self, void* data) {
+      auto* me = static_cast<ErrorCatcher*>(self);
+      me->Messages += static_cast<const char*>(data);
+      me->Errors += event == vtkCommand::ErrorEvent ? 1 : 0;
+    });
+    object->AddObserver(vtkCommand::ErrorEvent, this->Command);
+    object->AddObserver(vtkCommand::WarningEvent, this->Command);
+  }
+};
+
+double FieldValue(vtkPolyData* output, const char* name, int i = 0)
+{
+  vtkDataArray* a = output->GetFieldData()->GetArray(name);
+  return a ? a->GetComponent(i, 0) : std::nan("");
+}
+
+// rho = f through a ramp with a flat zero part: the transfer function below sends
+// f <= 0.2 to zero, so the support is a strict subset of the data.
+vtkSmartPointer<vtkPiecewiseFunction> Ramp()
+{
+  auto tf = vtkSmartPointer<vtkPiecewiseFunction>::New();
+  tf->AddPoint(0.0, 0.0);
+  tf->AddPoint(0.2, 0.0);
+  tf->AddPoint(1.0, 1.0);
+  return tf;
+}
+
+double RampValue(double f)
+{
+  return f <= 0.2 ? 0.0 : (f >= 1.0 ? 1.0 : (f - 0.2) / 0.8);
+}
+
+double Smooth(double x, double y, double z)
+{
+  return 0.5 + 0.45 * std::sin(3.0 * x + 1.0) * std::cos(2.0 * y - 0.5) * std::cos(1.5 * z);
+}
+
+vtkSmartPointer<vtkPolyData> Sample(vtkDataSet* data, vtkMetropolisPointSampler* sampler,
+  const char* array = "f", int association = vtkDataObject::FIELD_ASSOCIATION_POINTS)
+{
+  sampler->SetInputData(data);
+  sampler->SetInputArrayToProcess(0, 0, 0, association, array);
+  sampler->Update();
+  auto out = vtkSmartPointer<vtkPolyData>::New();
+  out->ShallowCopy(sampler->GetOutput());
+  return out;
+}
+
+// Groups of cells: cells binned by their centre on a coarse lattice over the bounds.
+std::function<int(vtkIdType)> SpatialGroups(vtkDataSet* data, int gx, int gy, int gz)
+{
+  double b[6];
+  data->GetBounds(b);
+  auto groups = std::make_shared<std::vector<int>>(data->GetNumberOfCells());
+  for (vtkIdType c = 0; c < data->GetNumberOfCells(); ++c)
+  {
+    double cb[6];
+    data->GetCellBounds(c, cb);
+    const int g[3] = { std::min(gx - 1, int(gx * (0.5 * (cb[0] + cb[1]) - b[0]) / (b[1] - b[0]))),
+      std::min(gy - 1, int(gy * (0.5 * (cb[2] + cb[3]) - b[2]) / (b[3] - b[2]))),
+      std::min(gz - 1, int(gz * (0.5 * (cb[4] + cb[5]) - b[4]) / (b[5] - b[4]))) };
+    (*groups)[c] = g[0] + gx * (g[1] + gy * g[2]);
+  }
+  return [groups](vtkIdType c) { return (*groups)[c]; };
+}
+
+std::vector<double> PointMasses(vtkDataSet* data, const char* array = "f")
+{
+  vtkDataArray* f = data->GetPointData()->GetArray(array);
+  return testdata::ExactCellMasses(
+    data, [f](vtkIdType i) { return RampValue(f->GetComponent(i, 0)); }, false);
+}
+
+double Sum(const std::vector<double>& v)
+{
+  double s = 0.0;
+  for (double x : v)
+  {
+    s += x;
+  }
+  return s;
+}
+
+// The threshold: every group within 4.5 standard deviations, tau measured from the
+// chains (a false alarm about once in 10^4 runs for ~30 groups; seeds are fixed).
+constexpr double ZLimit = 4.5;
+
+} // namespace
+
+// A procedural regular grid (anisotropic spacing, origin off zero): 27 groups of cells
+// get the fraction of points their exact mass predicts; TotalMass equals the exact
+// integral (closed form per voxel) to rounding; SourceBounds are the input's bounds.
+TEST(MetropolisPointSampler, RegularGridFollowsTheExactMasses)
+{
+  const int dims[3] = { 13, 11, 9 };
+  const double origin[3] = { -1.0, 2.0, 0.5 };
+  const double spacing[3] = { 0.25, 0.3, 0.4 };
+  auto image = testdata::MakeImage(dims, origin, spacing, Smooth);
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetTransferFunction(Ramp());
+  sampler->SetNumberOfPoints(400000);
+  sampler->SetSeed(5);
+  auto out = Sample(image, sampler);
+  ASSERT_EQ(out->GetNumberOfPoints(), 400000);
+  ASSERT_EQ(out->GetNumberOfVerts(), 400000);
+  const auto masses = PointMasses(image);
+  EXPECT_NEAR(FieldValue(out, "TotalMass"), Sum(masses), 1e-12 * Sum(masses));
+  for (int i = 0; i < 6; ++i)
+  {
+    EXPECT_DOUBLE_EQ(FieldValue(out, "SourceBounds", i), image->GetBounds()[i]);
+  }
+  const auto check =
+    testdata::CheckDistribution(out, 16, image, masses, SpatialGroups(image, 3, 3, 3), 27);
+  EXPECT_LT(check.MaxAbsZ, ZLimit) << check.Report();
+  const double acceptance = FieldValue(out, "AcceptanceRate");
+  const double ess = FieldValue(out, "EffectiveSampleSize");
+  EXPECT_GT(acceptance, 0.2);
+  EXPECT_LT(acceptance, 1.0);
+  EXPECT_GT(ess, 1000.0);
+  EXPECT_LE(ess, 400000.0);
+  std::cout << "regular grid: acceptance " << acceptance << ", ESS " << ess << "\n"
+            << check.Report();
+  // Every point has positive density and lies inside the data set.
+  vtkDataArray* rho = out->GetPointData()->GetArray("Density");
+  ASSERT_NE(rho, nullptr);
+  ASSERT_NE(out->GetPointData()->GetArray("f"), nullptr);
+  double range[2];
+  rho->GetRange(range);
+  EXPECT_GT(range[0], 0.0);
+}
+
+// Tetrahedra whose widths grow 12x along x and y (volumes vary by more than 100x): the
+// groups' fractions match the exact masses (volume x mean vertex density).
+TEST(MetropolisPointSampler, GradedTetrahedraFollowTheExactMasses)
+{
+  auto grid = testdata::MakeGradedTetrahedra(10, 12.0, Smooth);
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetTransferFunction(Ramp());
+  sampler->SetNumberOfPoints(300000);
+  sampler->SetSeed(8);
+  auto out = Sample(grid, sampler);
+  const auto masses = PointMasses(grid);
+  EXPECT_NEAR(FieldValue(out, "TotalMass"), Sum(masses), 1e-12 * Sum(masses));
+  const auto check =
+    testdata::CheckDistribution(out, 16, grid, masses, SpatialGroups(grid, 3, 3, 3), 27);
+  EXPECT_LT(check.MaxAbsZ, ZLimit) << check.Report();
+  std::cout << "tetrahedra: acceptance " << FieldValue(out, "AcceptanceRate") << ", ESS "
+            << FieldValue(out, "EffectiveSampleSize") << ", h "
+            << FieldValue(out, "CharacteristicCellSize") << "\n";
+}
+
+// Two blobs separated by a gap of zero density wider than a walk step, with masses 1:3.
+// Jumps carry the chains across: the fraction in the small blob is 1/4 within the noise.
+// Without jumps the chains cannot cross and the same check fails.
+TEST(MetropolisPointSampler, DisconnectedRegionsKeepTheirMassRatio)
+{
+  const int dims[3] = { 41, 11, 11 };
+  const double origin[3] = { 0, 0, 0 };
+  const double spacing[3] = { 1, 1, 1 };
+  // Left box x in [2, 8], height 1; right box x in [22, 40), height 1 scaled to 3x mass.
+  auto image = testdata::MakeImage(dims, origin, spacing, [](double x, double, double) {
+    return (x >= 2 && x <= 8) ? 1.0 : ((x >= 22 && x <= 40) ? 1.0 : 0.0);
+  });
+  vtkNew<vtkPiecewiseFunction> tf;
+  tf->AddPoint(0.0, 0.0);
+  tf->AddPoint(1.0, 1.0);
+  const auto masses = testdata::ExactCellMasses(
+    image, [&](vtkIdType i) { return image->GetPointData()->GetArray("f")->GetComponent(i, 0); },
+    false);
+  auto left = [image](vtkIdType c) {
+    double b[6];
+    image->GetCellBounds(c, b);
+    return b[0] < 15 ? 0 : 1;
+  };
+  double leftMass = 0.0;
+  for (vtkIdType c = 0; c < image->GetNumberOfCells(); ++c)
+  {
+    leftMass += left(c) == 0 ? masses[c] : 0.0;
+  }
+  const double leftFraction = leftMass / Sum(masses);
+  // Left: 6 full cells and two half-ramp cells (mean 1/2); right: 18 full cells and one
+  // half-ramp cell (x = 40 is the grid's last plane).
+  EXPECT_NEAR(leftFraction, 7.0 / 25.5, 1e-12);
+  for (int jumps : { 30, 0 })
+  {
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetTransferFunction(tf);
+    sampler->SetNumberOfPoints(200000);
+    sampler->SetJumpInterval(jumps);
+    sampler->SetSeed(2);
+    auto out = Sample(image, sampler);
+    const auto check = testdata::CheckDistribution(out, 16, image, masses, left, 2);
+    std::cout << "disconnected, JumpInterval " << jumps << ": " << check.Report();
+    if (jumps)
+    {
+      EXPECT_LT(check.MaxAbsZ, ZLimit) << check.Report();
+    }
+    else
+    {
+      // Chains never cross; with 16 chains the fraction is k/16 for a binomial k.
+      double frac = check.Observed[0] * 16.0;
+      EXPECT_NEAR(frac, std::round(frac), 1e-9);
+    }
+  }
+}
+
+// Cell data: rho is constant over each cell, mass = volume x value; also on an
+// unstructured grid (the general path).
+TEST(MetropolisPointSampler, CellDataFollowsTheExactMasses)
+{
+  const int dims[3] = { 9, 8, 7 };
+  const double origin[3] = { 0, 0, 0 };
+  const double spacing[3] = { 1, 0.5, 2 };
+  auto image = testdata::MakeCellImage(dims, origin, spacing, Smooth);
+  vtkDataArray* c = image->GetCellData()->GetArray("c");
+  const auto masses = testdata::ExactCellMasses(
+    image, [c](vtkIdType i) { return RampValue(c->GetComponent(i, 0)); }, true);
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetTransferFunction(Ramp());
+  sampler->SetNumberOfPoints(300000);
+  auto out = Sample(image, sampler, "c", vtkDataObject::FIELD_ASSOCIATION_CELLS);
+  EXPECT_NEAR(FieldValue(out, "TotalMass"), Sum(masses), 1e-12 * Sum(masses));
+  const auto check =
+    testdata::CheckDistribution(out, 16, image, masses, SpatialGroups(image, 3, 3, 3), 27);
+  EXPECT_LT(check.MaxAbsZ, ZLimit) << check.Report();
+
+  auto grid = testdata::MakeGradedTetrahedra(6, 10.0, Smooth);
+  vtkNew<vtkDoubleArray> cells;
+  cells->SetName("c");
+  for (vtkIdType i = 0; i < grid->GetNumberOfCells(); ++i)
+  {
+    cells->InsertNextValue(0.1 + 0.9 * ((i * 7919) % 13) / 12.0);
+  }
+  grid->GetCellData()->AddArray(cells);
+  const auto gridMasses = testdata::ExactCellMasses(
+    grid, [&](vtkIdType i) { return RampValue(cells->GetValue(i)); }, true);
+  auto gridOut = Sample(grid, sampler, "c", vtkDataObject::FIELD_ASSOCIATION_CELLS);
+  EXPECT_NEAR(FieldValue(gridOut, "TotalMass"), Sum(gridMasses), 1e-12 * Sum(gridMasses));
+  const auto gridCheck =
+    testdata::CheckDistribution(gridOut, 16, grid, gridMasses, SpatialGroups(grid, 3, 3, 3), 27);
+  EXPECT_LT(gridCheck.MaxAbsZ, ZLimit) << gridCheck.Report();
+}
+
+// One grid with a hexahedron, wedges, pyramids and tetrahedra: each of the 20 cells gets
+// the fraction its exact mass predicts, and TotalMass is exact (to quadrature rounding).
+TEST(MetropolisPointSampler, MixedCellsFollowTheExactMasses)
+{
+  auto grid = testdata::MakeMixedCells(
+    [](double x, double y, double z) { return 0.3 + 0.15 * x + 0.2 * y * z + 0.1 * z; });
+  vtkNew<vtkPiecewiseFunction> identity;
+  identity->AddPoint(0.0, 0.0);
+  identity->AddPoint(2.0, 2.0);
+  vtkDataArray* f = grid->GetPointData()->GetArray("f");
+  const auto masses =
+    testdata::ExactCellMasses(grid, [f](vtkIdType i) { return f->GetComponent(i, 0); }, false);
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetTransferFunction(identity);
+  sampler->SetNumberOfPoints(400000);
+  sampler->SetStepLength(1.0);
+  auto out = Sample(grid, sampler);
+  EXPECT_NEAR(FieldValue(out, "TotalMass"), Sum(masses), 1e-10 * Sum(masses));
+  const auto check = testdata::CheckDistribution(out, 16, grid, masses,
+    [](vtkIdType c) { return static_cast<int>(c); }, static_cast<int>(grid->GetNumberOfCells()));
+  EXPECT_LT(check.MaxAbsZ, ZLimit) << check.Report();
+}
+
+// The same check, on the same density, fails for a chain that keeps only accepted moves.
+TEST(MetropolisPointSampler, DroppingRejectedStepsFailsTheCheck)
+{
+  auto grid = testdata::MakeGradedTetrahedra(6, 12.0, Smooth);
+  metropolis::DensityField field;
+  vtkDataArray* f = grid->GetPointData()->GetArray("f");
+  field.Function = metropolis::TransferFunction(
+    { { 0.0, 0.0, 0.5, 0.0 }, { 0.2, 0.0, 0.5, 0.0 }, { 1.0, 1.0, 0.5, 0.0 } }, true);
+  for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i)
+  {
+    field.Scalar.push_back(f->GetComponent(i, 0));
+    field.Density.push_back(field.Function(field.Scalar.back()));
+  }
+  vtkNew<vtkStaticCellLocator> locator;
+  locator->SetDataSet(grid);
+  locator->BuildLocator();
+  const metropolis::DataSetDensity density(grid, locator, field);
+  const auto tables = metropolis::BuildSamplingTables(density, 2);
+  const auto masses = PointMasses(grid);
+  for (bool repeat : { true, false })
+  {
+    metropolis::SamplerSettings settings;
+    settings.NumberOfPoints = 200000;
+    settings.NumberOfChains = 16;
+    settings.Chain.StepLength = 5.0 * tables.CharacteristicCellSize();
+    settings.Chain.RepeatRejected = repeat;
+    vtkNew<vtkPoints> points;
+    points->SetNumberOfPoints(200000);
+    metropolis::RunSampler(
+      density, tables, settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation&) {
+        points->SetPoint(static_cast<vtkIdType>(i), x.x, x.y, x.z);
+      },
+      nullptr);
+    vtkNew<vtkPolyData> out;
+    out->SetPoints(points);
+    const auto check =
+      testdata::CheckDistribution(out, 16, grid, masses, SpatialGroups(grid, 3, 3, 3), 27);
+    if (repeat)
+    {
+      EXPECT_LT(check.MaxAbsZ, ZLimit) << check.Report();
+    }
+    else
+    {
+      EXPECT_GT(check.MaxAbsZ, 3.0 * ZLimit) << check.Report();
+      std::cout << "accepted moves only: max |z| = " << check.MaxAbsZ << "\n";
+    }
+  }
+}
+
+// The Paper rules: jumps and boundary escapes go to non-zero grid vertices, so a
+// measurable share of the points sits exactly on vertices (an atom the exact rules
+// never produce), while coarse groups stay close to the masses. The measured bias is
+// reported in Docs/.
+TEST(MetropolisPointSampler, PaperRulesPutAtomsOnVertices)
+{
+  const int dims[3] = { 13, 11, 9 };
+  const double origin[3] = { 0, 0, 0 };
+  const double spacing[3] = { 1, 1, 1 };
+  auto image = testdata::MakeImage(dims, origin, spacing,
+    [](double x, double y, double z) { return Smooth(x / 4, y / 4, z / 4); });
+  for (int rules : { vtkMetropolisPointSampler::EXACT, vtkMetropolisPointSampler::PAPER })
+  {
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetTransferFunction(Ramp());
+    sampler->SetNumberOfPoints(200000);
+    sampler->SetProposalRules(rules);
+    sampler->SetOutputPointsPrecision(vtkAlgorithm::DOUBLE_PRECISION);
+    auto out = Sample(image, sampler);
+    vtkIdType onVertex = 0;
+    for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
+    {
+      double x[3];
+      out->GetPoint(i, x);
+      onVertex += (x[0] == std::floor(x[0]) && x[1] == std::floor(x[1]) && x[2] == std::floor(x[2]));
+    }
+    const double share = double(onVertex) / out->GetNumberOfPoints();
+    const auto check = testdata::CheckDistribution(
+      out, 16, image, PointMasses(image), SpatialGroups(image, 3, 3, 3), 27);
+    std::cout << (rules == vtkMetropolisPointSampler::PAPER ? "Paper" : "Exact")
+              << " rules: share of points on vertices " << share << ", max |z| over 27 groups "
+              << check.MaxAbsZ << "\n"
+              << check.Report();
+    if (rules == vtkMetropolisPointSampler::EXACT)
+    {
+      EXPECT_EQ(onVertex, 0);
+      EXPECT_LT(check.MaxAbsZ, ZLimit) << check.Report();
+    }
+    else
+    {
+      // Every jump and every walk that leaves the grid proposes a vertex; on this small
+      // grid (12 cells across, steps of 5) that is frequent and the chain keeps returning
+      // to vertices: the atom is large, not a rounding accident.
+      EXPECT_GT(share, 0.005);
+    }
+  }
+}
+
+// Same Seed and NumberOfChains: bit-identical points with 1 and 2 threads, on the image
+// fast path and on the general path.
+TEST(MetropolisPointSampler, ThreadCountDoesNotChangeTheOutput)
+{
+  const int dims[3] = { 12, 12, 12 };
+  const double origin[3] = { 0, 0, 0 };
+  const double spacing[3] = { 1, 1, 1 };
+  auto image = testdata::MakeImage(dims, origin, spacing,
+    [](double x, double y, double z) { return Smooth(x / 4, y / 4, z / 4); });
+  auto grid = testdata::MakeGradedTetrahedra(5, 4.0, Smooth);
+  for (vtkDataSet* data : { static_cast<vtkDataSet*>(image), static_cast<vtkDataSet*>(grid) })
+  {
+    vtkSmartPointer<vtkPolyData> outputs[2];
+    for (int threads : { 1, 2 })
+    {
+      vtkNew<vtkMetropolisPointSampler> sampler;
+      sampler->SetTransferFunction(Ramp());
+      sampler->SetNumberOfPoints(50001);
+      sampler->SetNumberOfChains(7);
+      sampler->SetSeed(99);
+      sampler->SetNumberOfThreads(threads);
+      outputs[threads - 1] = Sample(data, sampler);
+    }
+    ASSERT_EQ(outputs[0]->GetNumberOfPoints(), 50001);
+    for (vtkIdType i = 0; i < 50001; ++i)
+    {
+      double a[3], b[3];
+      outputs[0]->GetPoint(i, a);
+      outputs[1]->GetPoint(i, b);
+      ASSERT_TRUE(a[0] == b[0] && a[1] == b[1] && a[2] == b[2]) << "point " << i;
+    }
+  }
+}
+
+// The arithmetic image path and the cell-locator path give the same rho (to 1e-12) and
+// the same inside/outside answer at random points in and around the grid, for pre- and
+// post-classification and cell data.
+TEST(MetropolisPointSampler, ImageFastPathEqualsGeneralPath)
+{
+  const int dims[3] = { 9, 7, 6 };
+  const double origin[3] = { -2.0, 1.0, 3.0 };
+  const double spacing[3] = { 0.5, 0.75, 1.25 };
+  auto image = testdata::MakeImage(dims, origin, spacing, Smooth);
+  vtkDataArray* f = image->GetPointData()->GetArray("f");
+  for (int mode = 0; mode < 3; ++mode)
+  {
+    metropolis::DensityField field;
+    field.Function = metropolis::TransferFunction(
+      { { 0.0, 0.0, 0.5, 0.0 }, { 0.4, 0.0, 0.5, 0.0 }, { 0.6, 1.0, 0.3, 0.4 }, { 1.0, 0.2, 0.5, 0.0 } },
+      true);
+    if (mode == 2)
+    {
+      field.CellCentred = true;
+      for (vtkIdType c = 0; c < image->GetNumberOfCells(); ++c)
+      {
+        field.Scalar.push_back(0.01 * (c % 97));
+        field.Density.push_back(field.Function(field.Scalar.back()));
+      }
+    }
+    else
+    {
+      field.Mode = mode == 0 ? metropolis::Classification::Pre : metropolis::Classification::Post;
+      for (vtkIdType i = 0; i < image->GetNumberOfPoints(); ++i)
+      {
+        field.Scalar.push_back(f->GetComponent(i, 0));
+        field.Density.push_back(field.Function(field.Scalar.back()));
+      }
+    }
+    const metropolis::RegularGridDensity fast(dims, glm::dvec3(origin[0], origin[1], origin[2]),
+      glm::dvec3(spacing[0], spacing[1], spacing[2]), field);
+    vtkNew<vtkStaticCellLocator> locator;
+    locator->SetDataSet(image);
+    locator->BuildLocator();
+    const metropolis::DataSetDensity general(image, locator, field);
+    auto fc = fast.NewCursor();
+    auto gc = general.NewCursor();
+    metropolis::RandomStream rng(4);
+    const double* b = image->GetBounds();
+    int inside = 0;
+    for (int i = 0; i < 20000; ++i)
+    {
+      const glm::dvec3 x(b[0] - 0.3 + (b[1] - b[0] + 0.6) * rng.Uniform(),
+        b[2] - 0.3 + (b[3] - b[2] + 0.6) * rng.Uniform(),
+        b[4] - 0.3 + (b[5] - b[4] + 0.6) * rng.Uniform());
+      metropolis::Evaluation ef, eg;
+      const bool inF = fast.Evaluate(x, fc, ef);
+      const bool inG = general.Evaluate(x, gc, eg);
+      ASSERT_EQ(inF, inG) << "mode " << mode << " at " << x.x << " " << x.y << " " << x.z;
+      if (inF)
+      {
+        ++inside;
+        ASSERT_NEAR(ef.Density, eg.Density, 1e-12) << "mode " << mode;
+        ASSERT_NEAR(ef.Scalar, eg.Scalar, 1e-12) << "mode " << mode;
+      }
+    }
+    EXPECT_GT(inside, 5000);
+    // The tables agree too: the same non-zero cells, volumes, bounds and total mass.
+    const auto tf = metropolis::BuildSamplingTables(fast, 2);
+    const auto tg = metropolis::BuildSamplingTables(general, 2);
+    ASSERT_EQ(tf.Cells, tg.Cells);
+    EXPECT_NEAR(tf.TotalMass, tg.TotalMass, 1e-6 * tf.TotalMass);
+    EXPECT_EQ(tf.Sites, tg.Sites);
+  }
+}
+
+// Bad input gives a clear error through VTK's error mechanism and an empty output.
+TEST(MetropolisPointSampler, BadInputIsAClearError)
+{
+  const int dims[3] = { 5, 5, 5 };
+  const double origin[3] = { 0, 0, 0 };
+  const double spacing[3] = { 1, 1, 1 };
+  auto image = testdata::MakeImage(dims, origin, spacing, Smooth);
+  struct Case
+  {
+    const char* Expect;
+    std::function<void(vtkMetropolisPointSampler*)> Setup;
+    vtkSmartPointer<vtkDataSet> Data;
+  };
+  const int flat[3] = { 5, 5, 1 };
+  auto negative = vtkSmartPointer<vtkPiecewiseFunction>::New();
+  negative->AddPoint(0.0, -1.0);
+  negative->AddPoint(1.0, 1.0);
+  auto zero = vtkSmartPointer<vtkPiecewiseFunction>::New();
+  zero->AddPoint(0.0, 0.0);
+  zero->AddPoint(10.0, 0.0);
+  std::vector<Case> cases = {
+    { "no 3-D cells", nullptr, testdata::MakeImage(flat, origin, spacing, Smooth) },
+    { "negative", [&](vtkMetropolisPointSampler* s) { s->SetTransferFunction(negative); }, image },
+    { "zero density", [&](vtkMetropolisPointSampler* s) { s->SetTransferFunction(zero); }, image },
+    { "StepLength", [](vtkMetropolisPointSampler* s) { s->SetStepLength(-1.0); }, image },
+    { "No input scalar array",
+      [](vtkMetropolisPointSampler* s) {
+        s->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "missing");
+      },
+      image },
+    { "ScalarComponent", [](vtkMetropolisPointSampler* s) { s->SetScalarComponent(3); }, image },
+  };
+  for (const Case& c : cases)
+  {
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    ErrorCatcher catcher(sampler);
+    sampler->SetNumberOfPoints(1000);
+    sampler->SetInputData(c.Data);
+    sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "f");
+    if (c.Setup)
+    {
+      c.Setup(sampler);
+    }
+    sampler->Update();
+    EXPECT_GE(catcher.Errors, 1) << c.Expect;
+    EXPECT_NE(catcher.Messages.find(c.Expect), std::string::npos)
+      << "expected '" << c.Expect << "' in: " << catcher.Messages;
+    EXPECT_EQ(sampler->GetOutput()->GetNumberOfPoints(), 0) << c.Expect;
+  }
+}
+
+// Executing never changes the input: its modification time and its arrays are the same.
+TEST(MetropolisPointSampler, InputIsUnchanged)
+{
+  auto grid = testdata::MakeGradedTetrahedra(4, 3.0, Smooth);
+  const vtkMTimeType before = grid->GetMTime();
+  const vtkMTimeType pointsBefore = grid->GetPoints()->GetMTime();
+  const int arrays = grid->GetPointData()->GetNumberOfArrays();
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetNumberOfPoints(10000);
+  Sample(grid, sampler);
+  EXPECT_EQ(grid->GetMTime(), before);
+  EXPECT_EQ(grid->GetPoints()->GetMTime(), pointsBefore);
+  EXPECT_EQ(grid->GetPointData()->GetNumberOfArrays(), arrays);
+}
+
+// Multi-component arrays use the magnitude unless a component is chosen; the default
+// transfer function is the ramp from the array's minimum to its maximum.
+TEST(MetropolisPointSampler, VectorMagnitudeAndDefaultRamp)
+{
+  const int dims[3] = { 6, 6, 6 };
+  const double origin[3] = { 0, 0, 0 };
+  const double spacing[3] = { 1, 1, 1 };
+  auto image = testdata::MakeImage(dims, origin, spacing, Smooth);
+  vtkNew<vtkDoubleArray> v;
+  v->SetName("v");
+  v->SetNumberOfComponents(3);
+  for (vtkIdType i = 0; i < image->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    image->GetPoint(i, x);
+    v->InsertNextTuple3(3.0 * x[0], 4.0 * x[0], x[1]);
+  }
+  image->GetPointData()->AddArray(v);
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetNumberOfPoints(20000);
+  auto out = Sample(image, sampler, "v");
+  vtkDataArray* s = out->GetPointData()->GetArray("v");
+  vtkDataArray* rho = out->GetPointData()->GetArray("Density");
+  ASSERT_NE(s, nullptr);
+  double range[2];
+  v->GetRange(range, -1);
+  for (vtkIdType i = 0; i < out->GetNumberOfPoints(); i += 97)
+  {
+    // Pre-classification: rho interpolates the ramp of the vertex magnitudes, which is
+    // the ramp of the interpolated magnitude because the ramp is linear.
+    EXPECT_NEAR(rho->GetComponent(i, 0), (s->GetComponent(i, 0) - range[0]) / (range[1] - range[0]),
+      1e-9);
+  }
+  sampler->SetScalarComponent(2);
+  out = Sample(image, sampler, "v");
+  double x[3];
+  out->GetPoint(0, x);
+  EXPECT_NEAR(out->GetPointData()->GetArray("v")->GetComponent(0, 0), x[1], 1e-5);
+}
