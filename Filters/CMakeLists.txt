@@ -25,3 +25,6 @@ vtk_module_add_module(MetropolisSampling::Filters
 vtk_module_link(MetropolisSampling::Filters PUBLIC glm::glm PRIVATE OpenMP::OpenMP_CXX)
 vtk_module_include(MetropolisSampling::Filters PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/Core>")
+if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  vtk_module_compile_options(MetropolisSampling::Filters PRIVATE -Wall -Wextra)
+endif ()

@@ -15,8 +15,23 @@
 namespace metropolis
 {
 
-DataSetDensity::DataSetDensity(
-  vtkDataSet* data, vtkAbstractCellLocator* locator, const DensityField& field)
+namespace
+{
+// The corners of tetrahedron t of a decomposition (four points per tetrahedron).
+void TetraCorners(vtkPoints* points, vtkIdType t, glm::dvec3 q[4])
+{
+  for (int k = 0; k < 4; ++k)
+  {
+    double v[3];
+    points->GetPoint(4 * t + k, v);
+    q[k] = glm::dvec3(v[0], v[1], v[2]);
+  }
+}
+}
+
+DataSetDensity::DataSetDensity(vtkDataSet* data,
+  vtkAbstractCellLocator* locator,
+  const DensityField& field)
   : Data(data)
   , Locator(locator)
   , Field(&field)
@@ -73,11 +88,12 @@ bool DataSetDensity::Evaluate(const glm::dvec3& x, Cursor& cursor, Evaluation& e
   vtkIdType found = -1;
   const double* b = cursor.Bounds;
   if (cursor.CellId >= 0 && p[0] >= b[0] && p[0] <= b[1] && p[1] >= b[2] && p[1] <= b[3] &&
-    p[2] >= b[4] && p[2] <= b[5])
+      p[2] >= b[4] && p[2] <= b[5])
   {
     // Most accepted moves of a short walk stay near the current cell: try it first.
     double dist2;
-    if (cursor.Cell->EvaluatePosition(p, nullptr, subId, pcoords, dist2, cursor.Weights.data()) == 1)
+    if (cursor.Cell->EvaluatePosition(p, nullptr, subId, pcoords, dist2, cursor.Weights.data()) ==
+        1)
     {
       found = cursor.CellId;
     }
@@ -103,8 +119,10 @@ bool DataSetDensity::Evaluate(const glm::dvec3& x, Cursor& cursor, Evaluation& e
   }
   else
   {
-    this->Field->Interpolate(cursor.Cell->GetPointIds()->GetPointer(0), cursor.Weights.data(),
-      static_cast<int>(cursor.Cell->GetNumberOfPoints()), e);
+    this->Field->Interpolate(cursor.Cell->GetPointIds()->GetPointer(0),
+      cursor.Weights.data(),
+      static_cast<int>(cursor.Cell->GetNumberOfPoints()),
+      e);
   }
   return true;
 }
@@ -122,12 +140,7 @@ double DataSetDensity::DecompositionVolume(Cursor& cursor) const
   for (vtkIdType t = 0; t < n; ++t)
   {
     glm::dvec3 q[4];
-    for (int k = 0; k < 4; ++k)
-    {
-      double v[3];
-      cursor.TetraPoints->GetPoint(4 * t + k, v);
-      q[k] = glm::dvec3(v[0], v[1], v[2]);
-    }
+    TetraCorners(cursor.TetraPoints, t, q);
     volume += TetrahedronVolume(q[0], q[1], q[2], q[3]);
   }
   return volume;
@@ -141,60 +154,62 @@ double DataSetDensity::IntegrateParametric(int type, Cursor& cursor, bool densit
   const int n = static_cast<int>(cell->GetNumberOfPoints());
   vtkPoints* points = cell->GetPoints();
   const vtkIdType* ids = cell->GetPointIds()->GetPointer(0);
-  return IntegrateOverUnitCube([&](const glm::dvec3& u) {
-    double r[3];
-    double collapse = 1.0;
-    if (type == VTK_WEDGE)
+  return IntegrateOverUnitCube(
+    [&](const glm::dvec3& u)
     {
-      r[0] = u.x;
-      r[1] = (1.0 - u.x) * u.y;
-      r[2] = u.z;
-      collapse = 1.0 - u.x;
-    }
-    else if (type == VTK_TETRA)
-    {
-      r[0] = u.x;
-      r[1] = (1.0 - u.x) * u.y;
-      r[2] = (1.0 - u.x) * (1.0 - u.y) * u.z;
-      collapse = (1.0 - u.x) * (1.0 - u.x) * (1.0 - u.y);
-    }
-    else
-    {
-      r[0] = u.x;
-      r[1] = u.y;
-      r[2] = u.z;
-    }
-    cell->InterpolateDerivs(r, cursor.Derivatives.data());
-    glm::dmat3 jacobian(0.0);
-    for (int i = 0; i < n; ++i)
-    {
-      double x[3];
-      points->GetPoint(i, x);
-      for (int a = 0; a < 3; ++a)
+      double r[3];
+      double collapse = 1.0;
+      if (type == VTK_WEDGE)
       {
-        for (int d = 0; d < 3; ++d)
+        r[0] = u.x;
+        r[1] = (1.0 - u.x) * u.y;
+        r[2] = u.z;
+        collapse = 1.0 - u.x;
+      }
+      else if (type == VTK_TETRA)
+      {
+        r[0] = u.x;
+        r[1] = (1.0 - u.x) * u.y;
+        r[2] = (1.0 - u.x) * (1.0 - u.y) * u.z;
+        collapse = (1.0 - u.x) * (1.0 - u.x) * (1.0 - u.y);
+      }
+      else
+      {
+        r[0] = u.x;
+        r[1] = u.y;
+        r[2] = u.z;
+      }
+      cell->InterpolateDerivs(r, cursor.Derivatives.data());
+      glm::dmat3 jacobian(0.0);
+      for (int i = 0; i < n; ++i)
+      {
+        double x[3];
+        points->GetPoint(i, x);
+        for (int a = 0; a < 3; ++a)
         {
-          jacobian[d][a] += x[a] * cursor.Derivatives[d * n + i];
+          for (int d = 0; d < 3; ++d)
+          {
+            jacobian[d][a] += x[a] * cursor.Derivatives[d * n + i];
+          }
         }
       }
-    }
-    const double volumeFactor = std::abs(glm::determinant(jacobian)) * collapse;
-    if (!densityToo)
-    {
-      return volumeFactor;
-    }
-    Evaluation e;
-    if (this->Field->CellCentred)
-    {
-      this->Field->AtCell(cursor.CellId, e);
-    }
-    else
-    {
-      cell->InterpolateFunctions(r, cursor.Weights.data());
-      this->Field->Interpolate(ids, cursor.Weights.data(), n, e);
-    }
-    return volumeFactor * e.Density;
-  });
+      const double volumeFactor = std::abs(glm::determinant(jacobian)) * collapse;
+      if (!densityToo)
+      {
+        return volumeFactor;
+      }
+      Evaluation e;
+      if (this->Field->CellCentred)
+      {
+        this->Field->AtCell(cursor.CellId, e);
+      }
+      else
+      {
+        cell->InterpolateFunctions(r, cursor.Weights.data());
+        this->Field->Interpolate(ids, cursor.Weights.data(), n, e);
+      }
+      return volumeFactor * e.Density;
+    });
 }
 
 CellSummary DataSetDensity::Summarize(std::int64_t cellId, Cursor& cursor) const
@@ -218,12 +233,7 @@ CellSummary DataSetDensity::Summarize(std::int64_t cellId, Cursor& cursor) const
   else if (type == VTK_TETRA)
   {
     glm::dvec3 q[4];
-    for (int k = 0; k < 4; ++k)
-    {
-      double v[3];
-      cell->GetPoints()->GetPoint(k, v);
-      q[k] = glm::dvec3(v[0], v[1], v[2]);
-    }
+    TetraCorners(cell->GetPoints(), 0, q);
     summary.Volume = TetrahedronVolume(q[0], q[1], q[2], q[3]);
   }
   else
@@ -240,10 +250,10 @@ CellSummary DataSetDensity::Summarize(std::int64_t cellId, Cursor& cursor) const
   const bool closedForm = type == VTK_VOXEL || type == VTK_TETRA;
   if (this->Field->CellCentred)
   {
-    summary.Mass = summary.Bound *
-      (closedForm || !(type == VTK_HEXAHEDRON || type == VTK_WEDGE || type == VTK_PYRAMID)
-          ? summary.Volume
-          : this->IntegrateParametric(type, cursor, false));
+    summary.Mass = summary.Bound * (closedForm || !(type == VTK_HEXAHEDRON || type == VTK_WEDGE ||
+                                                    type == VTK_PYRAMID)
+                                       ? summary.Volume
+                                       : this->IntegrateParametric(type, cursor, false));
   }
   else if (closedForm && this->Field->Mode == Classification::Pre)
   {
@@ -255,8 +265,8 @@ CellSummary DataSetDensity::Summarize(std::int64_t cellId, Cursor& cursor) const
     }
     summary.Mass = summary.Volume * sum / n;
   }
-  else if (type == VTK_VOXEL || type == VTK_TETRA || type == VTK_HEXAHEDRON ||
-    type == VTK_WEDGE || type == VTK_PYRAMID)
+  else if (type == VTK_VOXEL || type == VTK_TETRA || type == VTK_HEXAHEDRON || type == VTK_WEDGE ||
+           type == VTK_PYRAMID)
   {
     summary.Mass = this->IntegrateParametric(type, cursor, true);
   }
@@ -267,12 +277,7 @@ CellSummary DataSetDensity::Summarize(std::int64_t cellId, Cursor& cursor) const
     for (vtkIdType t = 0; t < tets; ++t)
     {
       glm::dvec3 q[4];
-      for (int k = 0; k < 4; ++k)
-      {
-        double v[3];
-        cursor.TetraPoints->GetPoint(4 * t + k, v);
-        q[k] = glm::dvec3(v[0], v[1], v[2]);
-      }
+      TetraCorners(cursor.TetraPoints, t, q);
       double centre[3] = { 0, 0, 0 };
       for (int a = 0; a < 3; ++a)
       {
@@ -290,15 +295,17 @@ CellSummary DataSetDensity::Summarize(std::int64_t cellId, Cursor& cursor) const
   return summary;
 }
 
-glm::dvec3 DataSetDensity::UniformPointInCell(
-  std::int64_t cellId, RandomStream& rng, Cursor& cursor) const
+glm::dvec3 DataSetDensity::UniformPointInCell(std::int64_t cellId,
+  RandomStream& rng,
+  Cursor& cursor) const
 {
   this->LoadCell(cellId, cursor);
   const int type = cursor.Cell->GetCellType();
   if (type == VTK_VOXEL)
   {
     const double* b = cursor.Bounds;
-    return glm::dvec3(b[0] + (b[1] - b[0]) * rng.Uniform(), b[2] + (b[3] - b[2]) * rng.Uniform(),
+    return glm::dvec3(b[0] + (b[1] - b[0]) * rng.Uniform(),
+      b[2] + (b[3] - b[2]) * rng.Uniform(),
       b[4] + (b[5] - b[4]) * rng.Uniform());
   }
   vtkPoints* points = cursor.Cell->GetPoints();
@@ -308,12 +315,8 @@ glm::dvec3 DataSetDensity::UniformPointInCell(
     points = cursor.TetraPoints;
   }
   const vtkIdType tets = points->GetNumberOfPoints() / 4;
-  auto corner = [&](vtkIdType t, int k) {
-    double v[3];
-    points->GetPoint(4 * t + k, v);
-    return glm::dvec3(v[0], v[1], v[2]);
-  };
   vtkIdType chosen = 0;
+  glm::dvec3 q[4];
   if (tets > 1)
   {
     double total = 0.0;
@@ -321,7 +324,8 @@ glm::dvec3 DataSetDensity::UniformPointInCell(
     const vtkIdType counted = std::min<vtkIdType>(tets, 16);
     for (vtkIdType t = 0; t < counted; ++t)
     {
-      volumes[t] = TetrahedronVolume(corner(t, 0), corner(t, 1), corner(t, 2), corner(t, 3));
+      TetraCorners(points, t, q);
+      volumes[t] = TetrahedronVolume(q[0], q[1], q[2], q[3]);
       total += volumes[t];
     }
     double u = rng.Uniform() * total;
@@ -330,8 +334,8 @@ glm::dvec3 DataSetDensity::UniformPointInCell(
       u -= volumes[chosen];
     }
   }
-  return UniformInTetrahedron(
-    corner(chosen, 0), corner(chosen, 1), corner(chosen, 2), corner(chosen, 3), rng);
+  TetraCorners(points, chosen, q);
+  return UniformInTetrahedron(q[0], q[1], q[2], q[3], rng);
 }
 
 std::int64_t DataSetDensity::NumberOfSites() const

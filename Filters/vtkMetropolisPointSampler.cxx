@@ -40,7 +40,7 @@ namespace
 // The chosen component of any array (or its magnitude) as doubles.
 struct ExtractScalars
 {
-  template <typename ArrayT>
+  template<typename ArrayT>
   void operator()(ArrayT* array, int component, std::vector<double>& out) const
   {
     const auto tuples = vtk::DataArrayTupleRange(array);
@@ -87,6 +87,25 @@ metropolis::TransferFunction ConvertTransferFunction(vtkPiecewiseFunction* funct
   return metropolis::TransferFunction(std::move(nodes), function->GetClamping() != 0);
 }
 
+// One vertex cell per point, in the smallest index type that holds n.
+template<typename IdArray>
+void SetIdentityVertices(vtkCellArray* verts, vtkIdType n)
+{
+  vtkNew<IdArray> offsets;
+  vtkNew<IdArray> connectivity;
+  offsets->SetNumberOfValues(n + 1);
+  connectivity->SetNumberOfValues(n);
+  auto* o = offsets->GetPointer(0);
+  auto* c = connectivity->GetPointer(0);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    o[i] = static_cast<typename IdArray::ValueType>(i);
+    c[i] = static_cast<typename IdArray::ValueType>(i);
+  }
+  o[n] = static_cast<typename IdArray::ValueType>(n);
+  verts->SetData(offsets, connectivity);
+}
+
 bool HasThreeDimensionalCells(vtkDataSet* input)
 {
   if (auto image = vtkImageData::SafeDownCast(input))
@@ -119,7 +138,7 @@ struct Job
   double RelativeStep;
   std::function<bool(double)> Progress;
 
-  template <class Density>
+  template<class Density>
   bool Run(const Density& density, int threads)
   {
     this->Progress(0.0);
@@ -179,8 +198,11 @@ struct Job
 
     auto progress = [this](double f) { return this->Progress(0.05 + 0.9 * f); };
     const metropolis::SamplerResult result = metropolis::RunSampler(
-      density, tables, this->Settings,
-      [&](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& e) {
+      density,
+      tables,
+      this->Settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& e)
+      {
         if (xd)
         {
           xd[3 * i] = x.x;
@@ -219,45 +241,27 @@ struct Job
       vtkNew<vtkCellArray> verts;
       if (n < std::numeric_limits<vtkTypeInt32>::max())
       {
-        vtkNew<vtkTypeInt32Array> offsets;
-        vtkNew<vtkTypeInt32Array> connectivity;
-        offsets->SetNumberOfValues(n + 1);
-        connectivity->SetNumberOfValues(n);
-        for (vtkIdType i = 0; i < n; ++i)
-        {
-          offsets->SetValue(i, static_cast<vtkTypeInt32>(i));
-          connectivity->SetValue(i, static_cast<vtkTypeInt32>(i));
-        }
-        offsets->SetValue(n, static_cast<vtkTypeInt32>(n));
-        verts->SetData(offsets, connectivity);
+        SetIdentityVertices<vtkTypeInt32Array>(verts, n);
       }
       else
       {
-        vtkNew<vtkTypeInt64Array> offsets;
-        vtkNew<vtkTypeInt64Array> connectivity;
-        offsets->SetNumberOfValues(n + 1);
-        connectivity->SetNumberOfValues(n);
-        for (vtkIdType i = 0; i < n; ++i)
-        {
-          offsets->SetValue(i, i);
-          connectivity->SetValue(i, i);
-        }
-        offsets->SetValue(n, n);
-        verts->SetData(offsets, connectivity);
+        SetIdentityVertices<vtkTypeInt64Array>(verts, n);
       }
       this->Output->SetVerts(verts);
     }
 
     const double ess = metropolis::EffectiveSampleSize(
       result.ChainOffsets,
-      [&](std::uint64_t i) {
+      [&](std::uint64_t i)
+      {
         return xd ? glm::dvec3(xd[3 * i], xd[3 * i + 1], xd[3 * i + 2])
                   : glm::dvec3(xf[3 * i], xf[3 * i + 1], xf[3 * i + 2]);
       },
       [&](std::uint64_t i) { return rho[i]; });
 
     vtkFieldData* fd = this->Output->GetFieldData();
-    auto addScalar = [fd](const char* name, double value) {
+    auto addScalar = [fd](const char* name, double value)
+    {
       vtkNew<vtkDoubleArray> a;
       a->SetName(name);
       a->InsertNextValue(value);
@@ -319,8 +323,9 @@ int vtkMetropolisPointSampler::FillInputPortInformation(int, vtkInformation* inf
   return 1;
 }
 
-int vtkMetropolisPointSampler::RequestData(
-  vtkInformation*, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+int vtkMetropolisPointSampler::RequestData(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
 {
   vtkDataSet* input = vtkDataSet::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
@@ -358,11 +363,13 @@ int vtkMetropolisPointSampler::RequestData(
     vtkErrorMacro("The scalar array must be point data or cell data.");
     return 0;
   }
-  const vtkIdType expected = field.CellCentred ? input->GetNumberOfCells() : input->GetNumberOfPoints();
+  const vtkIdType expected =
+    field.CellCentred ? input->GetNumberOfCells() : input->GetNumberOfPoints();
   if (array->GetNumberOfTuples() != expected)
   {
     vtkErrorMacro("Array " << (array->GetName() ? array->GetName() : "(unnamed)") << " has "
-                           << array->GetNumberOfTuples() << " tuples; expected " << expected << ".");
+                           << array->GetNumberOfTuples() << " tuples; expected " << expected
+                           << ".");
     return 0;
   }
   if (this->ScalarComponent >= array->GetNumberOfComponents())
@@ -404,8 +411,8 @@ int vtkMetropolisPointSampler::RequestData(
     field.Function = metropolis::TransferFunction::Ramp(lo, hi);
   }
   field.Mode = (this->Classification == POST_CLASSIFICATION && !field.CellCentred)
-    ? metropolis::Classification::Post
-    : metropolis::Classification::Pre;
+                 ? metropolis::Classification::Post
+                 : metropolis::Classification::Pre;
   if (nonFinite > 0)
   {
     vtkWarningMacro(<< nonFinite << " non-finite scalar values: the density is 0 there.");
@@ -445,7 +452,8 @@ int vtkMetropolisPointSampler::RequestData(
   job.Settings.Chain.BurnIn = static_cast<std::uint64_t>(this->BurnIn);
   job.Settings.Chain.Rules = this->ProposalRules == PAPER ? metropolis::ProposalRules::Paper
                                                           : metropolis::ProposalRules::Exact;
-  job.Progress = [this](double f) {
+  job.Progress = [this](double f)
+  {
     this->UpdateProgress(f);
     return !this->CheckAbort();
   };
@@ -454,13 +462,14 @@ int vtkMetropolisPointSampler::RequestData(
   vtkImageData* image = vtkImageData::SafeDownCast(input);
   const double* spacing = image ? image->GetSpacing() : nullptr;
   if (image && this->UseImageFastPath && image->GetDirectionMatrix()->IsIdentity() &&
-    spacing[0] > 0 && spacing[1] > 0 && spacing[2] > 0)
+      spacing[0] > 0 && spacing[1] > 0 && spacing[2] > 0)
   {
     double origin[3];
     // The first point of the extent, which need not start at 0.
     image->GetPoint(0, origin);
     const metropolis::RegularGridDensity density(image->GetDimensions(),
-      glm::dvec3(origin[0], origin[1], origin[2]), glm::dvec3(spacing[0], spacing[1], spacing[2]),
+      glm::dvec3(origin[0], origin[1], origin[2]),
+      glm::dvec3(spacing[0], spacing[1], spacing[2]),
       field);
     ok = job.Run(density, threads);
   }

@@ -17,8 +17,9 @@ vtkTornadoSource::vtkTornadoSource()
   this->SetNumberOfInputPorts(0);
 }
 
-int vtkTornadoSource::RequestInformation(
-  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+int vtkTornadoSource::RequestInformation(vtkInformation*,
+  vtkInformationVector**,
+  vtkInformationVector* outputVector)
 {
   for (int a = 0; a < 3; ++a)
   {
@@ -29,8 +30,9 @@ int vtkTornadoSource::RequestInformation(
     }
   }
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  const int extent[6] = { 0, this->Dimensions[0] - 1, 0, this->Dimensions[1] - 1, 0,
-    this->Dimensions[2] - 1 };
+  const int extent[6] = {
+    0, this->Dimensions[0] - 1, 0, this->Dimensions[1] - 1, 0, this->Dimensions[2] - 1
+  };
   const double origin[3] = { 0, 0, 0 };
   const double spacing[3] = { 1, 1, 1 };
   outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
@@ -40,8 +42,9 @@ int vtkTornadoSource::RequestInformation(
   return 1;
 }
 
-int vtkTornadoSource::RequestData(
-  vtkInformation*, vtkInformationVector**, vtkInformationVector* outputVector)
+int vtkTornadoSource::RequestData(vtkInformation*,
+  vtkInformationVector**,
+  vtkInformationVector* outputVector)
 {
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   vtkImageData* output = vtkImageData::GetData(outInfo);
@@ -89,8 +92,9 @@ int vtkTornadoSource::RequestData(
         temp = std::sqrt(temp * temp + z0 * z0);
         scale = (r + r2 - temp) * scale / (temp + 1e-11);
         scale = scale / (1.0 + z);
-        const double u[3] = { scale * (y - yc) + 0.1 * (x - xc), scale * -(x - xc) + 0.1 * (y - yc),
-          scale * z0 };
+        const double u[3] = {
+          scale * (y - yc) + 0.1 * (x - xc), scale * -(x - xc) + 0.1 * (y - yc), scale * z0
+        };
         const vtkIdType id = kx + nx * (ky + ny * kz);
         for (int c = 0; c < 3; ++c)
         {

@@ -7,9 +7,31 @@ target_link_libraries(SamplerTestData PUBLIC MetropolisSampling::Filters VTK::Co
 function (metropolis_gtest name)
   add_executable(${name} Cxx/${name}.cxx)
   target_link_libraries(${name} PRIVATE SamplerTestData GTest::gtest_main ${ARGN})
+  target_compile_options(${name} PRIVATE -Wall -Wextra)
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
 endfunction ()
 
 metropolis_gtest(TestCore)
 metropolis_gtest(TestSampler)
+
+# The C++ pipeline route.
+add_executable(MetropolisPipeline Cxx/MetropolisPipeline.cxx)
+target_link_libraries(MetropolisPipeline PRIVATE MetropolisSampling::Filters VTK::IOXML)
+add_test(NAME MetropolisPipeline
+  COMMAND MetropolisPipeline "${CMAKE_CURRENT_BINARY_DIR}/pipeline.vtp" 100000 64)
+
+# pvpython and pvbatch with the plugin.
+find_program(PVPYTHON pvpython REQUIRED)
+find_program(PVBATCH pvbatch REQUIRED)
+set(plugin_file "$<TARGET_FILE:MetropolisSampling>")
+add_test(NAME PvpythonSampler
+  COMMAND ${PVPYTHON} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_sampler.py" "${plugin_file}")
+add_test(NAME PvbatchSampler
+  COMMAND ${PVBATCH} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_sampler.py" "${plugin_file}")
+add_test(NAME DocsExample
+  COMMAND ${PVPYTHON} --force-offscreen-rendering "${PROJECT_SOURCE_DIR}/Docs/examples/default_scene.py"
+    --plugin "${plugin_file}" --dimension 64 --points 200000
+    --output "${CMAKE_CURRENT_BINARY_DIR}/docs-example")
+set_tests_properties(PvpythonSampler PvbatchSampler DocsExample PROPERTIES
+  ENVIRONMENT "OMP_NUM_THREADS=2")

@@ -14,7 +14,7 @@ namespace metropolis
 
 /// 3x3x3 Gauss-Legendre on [0,1]^3: exact for polynomials of degree 5 in each variable,
 /// which covers rho |J| for trilinear cells, wedges and pyramids under pre-classification.
-template <typename F>
+template<typename F>
 double IntegrateOverUnitCube(F&& f)
 {
   const double a = 0.5 * std::sqrt(0.6);
@@ -34,16 +34,21 @@ double IntegrateOverUnitCube(F&& f)
   return sum;
 }
 
-inline double TetrahedronVolume(
-  const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& p2, const glm::dvec3& p3)
+inline double TetrahedronVolume(const glm::dvec3& p0,
+  const glm::dvec3& p1,
+  const glm::dvec3& p2,
+  const glm::dvec3& p3)
 {
   return std::abs(glm::dot(p1 - p0, glm::cross(p2 - p0, p3 - p0))) / 6.0;
 }
 
 /// A point uniform in the tetrahedron: three uniforms folded into the unit simplex
 /// (Rocchini and Cignoni, 2000), a measure-preserving map.
-inline glm::dvec3 UniformInTetrahedron(const glm::dvec3& p0, const glm::dvec3& p1,
-  const glm::dvec3& p2, const glm::dvec3& p3, RandomStream& rng)
+inline glm::dvec3 UniformInTetrahedron(const glm::dvec3& p0,
+  const glm::dvec3& p1,
+  const glm::dvec3& p2,
+  const glm::dvec3& p3,
+  RandomStream& rng)
 {
   double s = rng.Uniform();
   double t = rng.Uniform();

@@ -40,14 +40,15 @@ struct DensityField
 {
   bool CellCentred = false;
   Classification Mode = Classification::Pre;
-  /// rho at each vertex (pre-classification) or cell (cell data); empty for post-classified point data.
+  /// rho at each vertex (pre-classification) or cell (cell data); empty for post-classified point
+  /// data.
   std::vector<double> Density;
   /// The input scalar at each vertex or cell.
   std::vector<double> Scalar;
   TransferFunction Function;
 
   /// Evaluate from interpolation weights over the listed vertices.
-  template <typename Id>
+  template<typename Id>
   void Interpolate(const Id* ids, const double* weights, int n, Evaluation& e) const
   {
     double s = 0.0;
@@ -80,14 +81,14 @@ struct DensityField
   double At(std::int64_t id) const
   {
     return (this->Mode == Classification::Post && !this->CellCentred)
-      ? this->Function(this->Scalar[id])
-      : this->Density[id];
+             ? this->Function(this->Scalar[id])
+             : this->Density[id];
   }
 
   /// Upper bound of rho over a cell with these vertices. The cells' interpolation
   /// weights are convex, so rho stays within the vertex values (pre) and the scalar
   /// within the vertex scalars (post).
-  template <typename Id>
+  template<typename Id>
   double Bound(const Id* ids, int n) const
   {
     if (this->Mode == Classification::Post)

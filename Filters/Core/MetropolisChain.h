@@ -38,9 +38,9 @@ enum class ProposalRules
 
 struct ChainSettings
 {
-  double StepLength = 1.0;     ///< lambda, world units: x' = x + lambda (eta_x, eta_y, eta_z)
-  int JumpInterval = 30;       ///< a jump with probability 1/JumpInterval per step; 0: none
-  std::uint64_t BurnIn = 0;    ///< steps discarded at the start of each chain
+  double StepLength = 1.0;  ///< lambda, world units: x' = x + lambda (eta_x, eta_y, eta_z)
+  int JumpInterval = 30;    ///< a jump with probability 1/JumpInterval per step; 0: none
+  std::uint64_t BurnIn = 0; ///< steps discarded at the start of each chain
   ProposalRules Rules = ProposalRules::Exact;
   /// A rejected step records the current point again (step 5). Turning this off reproduces
   /// samplers that keep only accepted moves, which draw from the wrong distribution; it
@@ -74,10 +74,16 @@ struct ChainStatistics
 /// Run one chain from (x, current), which must have positive density. record(i, x, e) is
 /// called for i = 0..count-1; poll(steps) every few thousand steps, and a false return
 /// stops the chain. Returns the statistics of the steps taken.
-template <class Density, class Record, class Poll>
-ChainStatistics RunChain(const Density& density, const SamplingTables& tables,
-  const ChainSettings& settings, RandomStream& rng, glm::dvec3 x, Evaluation current,
-  std::uint64_t count, Record&& record, Poll&& poll)
+template<class Density, class Record, class Poll>
+ChainStatistics RunChain(const Density& density,
+  const SamplingTables& tables,
+  const ChainSettings& settings,
+  RandomStream& rng,
+  glm::dvec3 x,
+  Evaluation current,
+  std::uint64_t count,
+  Record&& record,
+  Poll&& poll)
 {
   ChainStatistics stats;
   auto cursor = density.NewCursor();
@@ -86,9 +92,8 @@ ChainStatistics RunChain(const Density& density, const SamplingTables& tables,
   const bool canJump = paper ? !tables.Sites.empty() : !tables.Cells.empty();
   std::uint64_t recorded = 0;
   std::uint64_t sincePoll = 0;
-  auto randomSite = [&]() {
-    return density.SitePosition(tables.Sites[rng.Below(tables.Sites.size())]);
-  };
+  auto randomSite = [&]()
+  { return density.SitePosition(tables.Sites[rng.Below(tables.Sites.size())]); };
   while (recorded < count)
   {
     glm::dvec3 proposal;
@@ -99,15 +104,16 @@ ChainStatistics RunChain(const Density& density, const SamplingTables& tables,
     {
       // Rule 3.
       ++stats.Jumps;
-      proposal = paper
-        ? randomSite()
-        : density.UniformPointInCell(tables.Cells[tables.CellsByVolume.Sample(rng)], rng, cursor);
+      proposal = paper ? randomSite()
+                       : density.UniformPointInCell(
+                           tables.Cells[tables.CellsByVolume.Sample(rng)], rng, cursor);
       inside = density.Evaluate(proposal, cursor, candidate);
     }
     else
     {
       // Rule 1.
-      proposal = x + settings.StepLength * glm::dvec3(rng.Symmetric(), rng.Symmetric(), rng.Symmetric());
+      proposal =
+        x + settings.StepLength * glm::dvec3(rng.Symmetric(), rng.Symmetric(), rng.Symmetric());
       inside = density.Evaluate(proposal, cursor, candidate);
       if (!inside)
       {
@@ -122,7 +128,8 @@ ChainStatistics RunChain(const Density& density, const SamplingTables& tables,
     }
     // Steps 3-5: accept with probability min(1, W), W = rho(x') / rho(x).
     const double u = rng.Uniform();
-    const bool accept = inside && candidate.Density > 0.0 &&
+    const bool accept =
+      inside && candidate.Density > 0.0 &&
       (candidate.Density >= current.Density || u * current.Density < candidate.Density);
     ++stats.Steps;
     if (accept)
@@ -192,9 +199,12 @@ inline int ResolveThreads(int requested)
 /// order: out(i, x, e) for i in [0, NumberOfPoints). Chains start at exact draws from rho
 /// (stream C), chain c uses stream c, so the output does not depend on the thread count.
 /// progress(fraction) is called from the calling thread only; a false return aborts.
-template <class Density, class Out>
-SamplerResult RunSampler(const Density& density, const SamplingTables& tables,
-  const SamplerSettings& settings, Out&& out, const std::function<bool(double)>& progress)
+template<class Density, class Out>
+SamplerResult RunSampler(const Density& density,
+  const SamplingTables& tables,
+  const SamplerSettings& settings,
+  Out&& out,
+  const std::function<bool(double)>& progress)
 {
   SamplerResult result;
   const std::uint64_t chains = std::max<std::uint64_t>(1, settings.NumberOfChains);
@@ -227,7 +237,8 @@ SamplerResult RunSampler(const Density& density, const SamplingTables& tables,
     }
     const std::uint64_t begin = result.ChainOffsets[c];
     const std::uint64_t n = result.ChainOffsets[c + 1] - begin;
-    auto poll = [&](std::uint64_t steps) {
+    auto poll = [&](std::uint64_t steps)
+    {
       const std::uint64_t done = stepsDone.fetch_add(steps, std::memory_order_relaxed) + steps;
 #ifdef _OPENMP
       if (omp_get_thread_num() == 0 && progress)
@@ -251,7 +262,13 @@ SamplerResult RunSampler(const Density& density, const SamplingTables& tables,
       return !aborted.load(std::memory_order_relaxed);
     };
     perChain[c] = RunChain(
-      density, tables, settings.Chain, streams[c], starts[c], startValues[c], n,
+      density,
+      tables,
+      settings.Chain,
+      streams[c],
+      starts[c],
+      startValues[c],
+      n,
       [&](std::uint64_t i, const glm::dvec3& x, const Evaluation& e) { out(begin + i, x, e); },
       poll);
   }
@@ -267,9 +284,10 @@ SamplerResult RunSampler(const Density& density, const SamplingTables& tables,
 /// autocorrelation time is tau = b Var(batch means) / Var(samples), with batches of
 /// b = floor(sqrt(n_c)) consecutive points inside each chain and deviations taken from the
 /// pooled mean, so chains stuck in different regions raise tau. ESS = N / max tau.
-template <class PointAt, class DensityAt>
-double EffectiveSampleSize(
-  const std::vector<std::uint64_t>& offsets, PointAt&& pointAt, DensityAt&& densityAt)
+template<class PointAt, class DensityAt>
+double EffectiveSampleSize(const std::vector<std::uint64_t>& offsets,
+  PointAt&& pointAt,
+  DensityAt&& densityAt)
 {
   const std::uint64_t total = offsets.back();
   if (total < 2)
@@ -277,7 +295,8 @@ double EffectiveSampleSize(
     return static_cast<double>(total);
   }
   double mean[4] = { 0, 0, 0, 0 };
-  auto statistic = [&](std::uint64_t i, double v[4]) {
+  auto statistic = [&](std::uint64_t i, double v[4])
+  {
     const glm::dvec3 p = pointAt(i);
     v[0] = p.x;
     v[1] = p.y;
@@ -303,7 +322,8 @@ double EffectiveSampleSize(
   for (std::size_t c = 0; c + 1 < offsets.size(); ++c)
   {
     const std::uint64_t n = offsets[c + 1] - offsets[c];
-    const std::uint64_t b = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::sqrt(static_cast<double>(n))));
+    const std::uint64_t b =
+      std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::sqrt(static_cast<double>(n))));
     for (std::uint64_t start = offsets[c]; start + b <= offsets[c + 1]; start += b)
     {
       double sum[4] = { 0, 0, 0, 0 };

@@ -40,8 +40,9 @@ std::vector<RandomStream> RandomStream::MakeStreams(std::uint64_t seed, std::siz
 void RandomStream::Jump()
 {
   // The jump polynomial published with xoshiro256++.
-  static const std::uint64_t jump[] = { 0x180ec6d33cfd0abaull, 0xd5a61266f0c9392cull,
-    0xa9582618e03fc9aaull, 0x39abdc4529b1661cull };
+  static const std::uint64_t jump[] = {
+    0x180ec6d33cfd0abaull, 0xd5a61266f0c9392cull, 0xa9582618e03fc9aaull, 0x39abdc4529b1661cull
+  };
   std::uint64_t s[4] = { 0, 0, 0, 0 };
   for (std::uint64_t word : jump)
   {

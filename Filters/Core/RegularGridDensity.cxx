@@ -5,8 +5,10 @@
 namespace metropolis
 {
 
-RegularGridDensity::RegularGridDensity(const int dims[3], const glm::dvec3& origin,
-  const glm::dvec3& spacing, const DensityField& field)
+RegularGridDensity::RegularGridDensity(const int dims[3],
+  const glm::dvec3& origin,
+  const glm::dvec3& spacing,
+  const DensityField& field)
   : Origin(origin)
   , Spacing(spacing)
   , InverseSpacing(1.0 / spacing)
@@ -46,11 +48,8 @@ CellSummary RegularGridDensity::Summarize(std::int64_t cell, Cursor&) const
   const std::int64_t i = cell % this->CellStride[1];
   const std::int64_t j = (cell / this->CellStride[1]) % (this->Dims[1] - 1);
   const std::int64_t k = cell / this->CellStride[2];
-  const std::int64_t v = i + this->PointStride[1] * j + this->PointStride[2] * k;
-  const std::int64_t ids[8] = { v, v + 1, v + this->PointStride[1], v + 1 + this->PointStride[1],
-    v + this->PointStride[2], v + 1 + this->PointStride[2],
-    v + this->PointStride[1] + this->PointStride[2],
-    v + 1 + this->PointStride[1] + this->PointStride[2] };
+  std::int64_t ids[8];
+  this->CornerIds(i, j, k, ids);
   summary.Bound = this->Field->Bound(ids, 8);
   if (summary.Bound <= 0.0)
   {
@@ -67,15 +66,21 @@ CellSummary RegularGridDensity::Summarize(std::int64_t cell, Cursor&) const
     summary.Mass = summary.Volume * sum / 8.0;
     return summary;
   }
-  summary.Mass = summary.Volume *
-    IntegrateOverUnitCube([&](const glm::dvec3& r) {
-      const double w[8] = { (1 - r.x) * (1 - r.y) * (1 - r.z), r.x * (1 - r.y) * (1 - r.z),
-        (1 - r.x) * r.y * (1 - r.z), r.x * r.y * (1 - r.z), (1 - r.x) * (1 - r.y) * r.z,
-        r.x * (1 - r.y) * r.z, (1 - r.x) * r.y * r.z, r.x * r.y * r.z };
-      Evaluation e;
-      this->Field->Interpolate(ids, w, 8, e);
-      return e.Density;
-    });
+  summary.Mass = summary.Volume * IntegrateOverUnitCube(
+                                    [&](const glm::dvec3& r)
+                                    {
+                                      const double w[8] = { (1 - r.x) * (1 - r.y) * (1 - r.z),
+                                        r.x * (1 - r.y) * (1 - r.z),
+                                        (1 - r.x) * r.y * (1 - r.z),
+                                        r.x * r.y * (1 - r.z),
+                                        (1 - r.x) * (1 - r.y) * r.z,
+                                        r.x * (1 - r.y) * r.z,
+                                        (1 - r.x) * r.y * r.z,
+                                        r.x * r.y * r.z };
+                                      Evaluation e;
+                                      this->Field->Interpolate(ids, w, 8, e);
+                                      return e.Density;
+                                    });
   return summary;
 }
 

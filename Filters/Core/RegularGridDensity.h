@@ -9,6 +9,7 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <cstdint>
 
 namespace metropolis
@@ -22,7 +23,9 @@ public:
   };
 
   /// dims are point counts (each >= 2), spacing positive.
-  RegularGridDensity(const int dims[3], const glm::dvec3& origin, const glm::dvec3& spacing,
+  RegularGridDensity(const int dims[3],
+    const glm::dvec3& origin,
+    const glm::dvec3& spacing,
     const DensityField& field);
 
   Cursor NewCursor() const { return {}; }
@@ -47,17 +50,20 @@ public:
     const double fx = t.x - static_cast<double>(i);
     const double fy = t.y - static_cast<double>(j);
     const double fz = t.z - static_cast<double>(k);
-    const std::int64_t v = i + this->PointStride[1] * j + this->PointStride[2] * k;
-    const std::int64_t ids[8] = { v, v + 1, v + this->PointStride[1], v + 1 + this->PointStride[1],
-      v + this->PointStride[2], v + 1 + this->PointStride[2],
-      v + this->PointStride[1] + this->PointStride[2],
-      v + 1 + this->PointStride[1] + this->PointStride[2] };
+    std::int64_t ids[8];
+    this->CornerIds(i, j, k, ids);
     const double gx = 1.0 - fx;
     const double gy = 1.0 - fy;
     const double gz = 1.0 - fz;
     // vtkVoxel's point order and weights.
-    const double w[8] = { gx * gy * gz, fx * gy * gz, gx * fy * gz, fx * fy * gz, gx * gy * fz,
-      fx * gy * fz, gx * fy * fz, fx * fy * fz };
+    const double w[8] = { gx * gy * gz,
+      fx * gy * gz,
+      gx * fy * gz,
+      fx * fy * gz,
+      gx * gy * fz,
+      fx * gy * fz,
+      gx * fy * fz,
+      fx * fy * fz };
     this->Field->Interpolate(ids, w, 8, e);
     return true;
   }
@@ -78,6 +84,17 @@ public:
 
 private:
   glm::dvec3 CellCorner(std::int64_t cell) const;
+  /// The cell's vertices in vtkVoxel's order.
+  void CornerIds(std::int64_t i, std::int64_t j, std::int64_t k, std::int64_t ids[8]) const
+  {
+    const std::int64_t v = i + this->PointStride[1] * j + this->PointStride[2] * k;
+    const std::int64_t sy = this->PointStride[1];
+    const std::int64_t sz = this->PointStride[2];
+    const std::int64_t corners[8] = {
+      v, v + 1, v + sy, v + 1 + sy, v + sz, v + 1 + sz, v + sy + sz, v + 1 + sy + sz
+    };
+    std::copy(corners, corners + 8, ids);
+  }
 
   std::int64_t Dims[3];
   std::int64_t PointStride[3];

@@ -39,13 +39,13 @@ struct SamplingTables
   double CharacteristicCellSize() const
   {
     return this->Cells.empty()
-      ? 0.0
-      : std::cbrt(this->SupportVolume / static_cast<double>(this->Cells.size()));
+             ? 0.0
+             : std::cbrt(this->SupportVolume / static_cast<double>(this->Cells.size()));
   }
 };
 
 /// Build the tables. Deterministic (block order) whatever the number of threads.
-template <class Density>
+template<class Density>
 SamplingTables BuildSamplingTables(const Density& density, int threads)
 {
   SamplingTables tables;
@@ -124,9 +124,13 @@ SamplingTables BuildSamplingTables(const Density& density, int threads)
 /// Exact independent draws from rho: a cell with probability ~ volume x bound, a point
 /// uniform in it, accepted with probability rho / bound. Each accepted point is
 /// distributed as rho / TotalMass exactly. Returns false if the draws do not finish.
-template <class Density>
-bool DrawExact(const Density& density, const SamplingTables& tables, RandomStream& rng,
-  std::size_t count, std::vector<glm::dvec3>& points, std::vector<Evaluation>& values)
+template<class Density>
+bool DrawExact(const Density& density,
+  const SamplingTables& tables,
+  RandomStream& rng,
+  std::size_t count,
+  std::vector<glm::dvec3>& points,
+  std::vector<Evaluation>& values)
 {
   points.assign(count, glm::dvec3(0.0));
   values.assign(count, Evaluation());

@@ -10,7 +10,8 @@ TransferFunction::TransferFunction(std::vector<TransferFunctionNode> nodes, bool
   : Nodes(std::move(nodes))
   , Clamping(clamping)
 {
-  std::stable_sort(this->Nodes.begin(), this->Nodes.end(),
+  std::stable_sort(this->Nodes.begin(),
+    this->Nodes.end(),
     [](const TransferFunctionNode& a, const TransferFunctionNode& b) { return a.X < b.X; });
 }
 
@@ -37,7 +38,9 @@ double TransferFunction::operator()(double x) const
     return this->Nodes[0].Y;
   }
   // First node with X >= x; vtkPiecewiseFunction walks to the same node.
-  const auto it = std::lower_bound(this->Nodes.begin(), this->Nodes.end(), x,
+  const auto it = std::lower_bound(this->Nodes.begin(),
+    this->Nodes.end(),
+    x,
     [](const TransferFunctionNode& node, double v) { return node.X < v; });
   const std::size_t idx = static_cast<std::size_t>(it - this->Nodes.begin());
   if (idx >= n)
@@ -103,13 +106,15 @@ double TransferFunction::Maximum(double lo, double hi) const
 
 bool TransferFunction::HasNegativeValues() const
 {
-  return std::any_of(this->Nodes.begin(), this->Nodes.end(),
+  return std::any_of(this->Nodes.begin(),
+    this->Nodes.end(),
     [](const TransferFunctionNode& node) { return !(node.Y >= 0.0); });
 }
 
 bool TransferFunction::HasPositiveValues() const
 {
-  return std::any_of(this->Nodes.begin(), this->Nodes.end(),
+  return std::any_of(this->Nodes.begin(),
+    this->Nodes.end(),
     [](const TransferFunctionNode& node) { return node.Y > 0.0; });
 }
 

@@ -19,13 +19,26 @@
 namespace testdata
 {
 
-vtkSmartPointer<vtkImageData> MakeImage(
-  const int dims[3], const double origin[3], const double spacing[3], const Field& f)
+namespace
+{
+vtkSmartPointer<vtkImageData> NewImage(const int dims[3],
+  const double origin[3],
+  const double spacing[3])
 {
   auto image = vtkSmartPointer<vtkImageData>::New();
   image->SetDimensions(dims);
   image->SetOrigin(origin);
   image->SetSpacing(spacing);
+  return image;
+}
+}
+
+vtkSmartPointer<vtkImageData> MakeImage(const int dims[3],
+  const double origin[3],
+  const double spacing[3],
+  const Field& f)
+{
+  auto image = NewImage(dims, origin, spacing);
   vtkNew<vtkDoubleArray> a;
   a->SetName("f");
   a->SetNumberOfTuples(image->GetNumberOfPoints());
@@ -39,13 +52,12 @@ vtkSmartPointer<vtkImageData> MakeImage(
   return image;
 }
 
-vtkSmartPointer<vtkImageData> MakeCellImage(
-  const int dims[3], const double origin[3], const double spacing[3], const Field& f)
+vtkSmartPointer<vtkImageData> MakeCellImage(const int dims[3],
+  const double origin[3],
+  const double spacing[3],
+  const Field& f)
 {
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->SetDimensions(dims);
-  image->SetOrigin(origin);
-  image->SetSpacing(spacing);
+  auto image = NewImage(dims, origin, spacing);
   vtkNew<vtkDoubleArray> a;
   a->SetName("c");
   a->SetNumberOfTuples(image->GetNumberOfCells());
@@ -80,8 +92,9 @@ void AddField(vtkUnstructuredGrid* grid, const Field& f)
 // faces the same way, so the mesh is conforming.
 void AddKuhnTetrahedra(vtkUnstructuredGrid* grid, const vtkIdType c[8])
 {
-  const int orders[6][3] = { { 1, 2, 4 }, { 1, 4, 2 }, { 2, 1, 4 }, { 2, 4, 1 }, { 4, 1, 2 },
-    { 4, 2, 1 } };
+  const int orders[6][3] = {
+    { 1, 2, 4 }, { 1, 4, 2 }, { 2, 1, 4 }, { 2, 4, 1 }, { 4, 1, 2 }, { 4, 2, 1 }
+  };
   for (const auto& order : orders)
   {
     int corner = 0;
@@ -157,7 +170,8 @@ vtkSmartPointer<vtkUnstructuredGrid> MakeMixedCells(const Field& f)
   auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
   vtkNew<vtkPoints> points;
   points->SetDataTypeToDouble();
-  auto cube = [&](double x0, vtkIdType c[8]) {
+  auto cube = [&](double x0, vtkIdType c[8])
+  {
     for (int b = 0; b < 8; ++b)
     {
       c[b] = points->InsertNextPoint(x0 + (b & 1), (b >> 1) & 1, (b >> 2) & 1);
@@ -177,8 +191,9 @@ vtkSmartPointer<vtkUnstructuredGrid> MakeMixedCells(const Field& f)
   // Cube 2: six pyramids, one per face, apex at the centre.
   cube(2.0, c);
   const vtkIdType apex = points->InsertNextPoint(2.5, 0.5, 0.5);
-  const int faces[6][4] = { { 0, 1, 3, 2 }, { 4, 6, 7, 5 }, { 0, 4, 5, 1 }, { 2, 3, 7, 6 },
-    { 0, 2, 6, 4 }, { 1, 5, 7, 3 } };
+  const int faces[6][4] = {
+    { 0, 1, 3, 2 }, { 4, 6, 7, 5 }, { 0, 4, 5, 1 }, { 2, 3, 7, 6 }, { 0, 2, 6, 4 }, { 1, 5, 7, 3 }
+  };
   for (const auto& face : faces)
   {
     // VTK's pyramid: the base's normal (right-hand rule) points to the apex.
@@ -205,15 +220,17 @@ vtkSmartPointer<vtkUnstructuredGrid> MakeMixedCells(const Field& f)
   grid->Allocate(20);
   for (const auto& cell : cells)
   {
-    grid->InsertNextCell(cell.first, static_cast<vtkIdType>(cell.second.size()), cell.second.data());
+    grid->InsertNextCell(
+      cell.first, static_cast<vtkIdType>(cell.second.size()), cell.second.data());
   }
   AddKuhnTetrahedra(grid, c);
   AddField(grid, f);
   return grid;
 }
 
-std::vector<double> ExactCellMasses(
-  vtkDataSet* data, const std::function<double(vtkIdType)>& rhoOfId, bool cellData)
+std::vector<double> ExactCellMasses(vtkDataSet* data,
+  const std::function<double(vtkIdType)>& rhoOfId,
+  bool cellData)
 {
   std::vector<double> masses(static_cast<std::size_t>(data->GetNumberOfCells()), 0.0);
   vtkNew<vtkIdList> ids;
@@ -284,8 +301,11 @@ std::string DistributionCheck::Report() const
   return os.str();
 }
 
-DistributionCheck CheckDistribution(vtkPolyData* output, int chains, vtkDataSet* data,
-  const std::vector<double>& cellMass, const std::function<int(vtkIdType)>& groupOfCell,
+DistributionCheck CheckDistribution(vtkPolyData* output,
+  int chains,
+  vtkDataSet* data,
+  const std::vector<double>& cellMass,
+  const std::function<int(vtkIdType)>& groupOfCell,
   int groups)
 {
   DistributionCheck check;
@@ -335,7 +355,8 @@ DistributionCheck CheckDistribution(vtkPolyData* output, int chains, vtkDataSet*
     for (int ch = 0; ch < chains; ++ch)
     {
       const std::uint64_t m = offsets[ch + 1] - offsets[ch];
-      const std::uint64_t b = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::sqrt(double(m))));
+      const std::uint64_t b =
+        std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::sqrt(double(m))));
       for (std::uint64_t s = offsets[ch]; s + b <= offsets[ch + 1]; s += b)
       {
         double sum = 0.0;

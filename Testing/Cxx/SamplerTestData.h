@@ -19,17 +19,23 @@ namespace testdata
 using Field = std::function<double(double, double, double)>;
 
 /// Image data with point array "f" = f(x, y, z).
-vtkSmartPointer<vtkImageData> MakeImage(
-  const int dims[3], const double origin[3], const double spacing[3], const Field& f);
+vtkSmartPointer<vtkImageData> MakeImage(const int dims[3],
+  const double origin[3],
+  const double spacing[3],
+  const Field& f);
 
 /// Image data with cell array "c" = f(cell centre).
-vtkSmartPointer<vtkImageData> MakeCellImage(
-  const int dims[3], const double origin[3], const double spacing[3], const Field& f);
+vtkSmartPointer<vtkImageData> MakeCellImage(const int dims[3],
+  const double origin[3],
+  const double spacing[3],
+  const Field& f);
 
 /// Tetrahedra filling [0,1]^3: a tensor grid graded along x and y (cell widths growing by
 /// a factor `grading` across the box), each box split into six tetrahedra (Kuhn). Point
 /// array "f".
-vtkSmartPointer<vtkUnstructuredGrid> MakeGradedTetrahedra(int cells, double grading, const Field& f);
+vtkSmartPointer<vtkUnstructuredGrid> MakeGradedTetrahedra(int cells,
+  double grading,
+  const Field& f);
 
 /// Four unit cubes along x: one hexahedron, two wedges, six pyramids around the cube's
 /// centre, six tetrahedra. Point array "f".
@@ -39,13 +45,14 @@ vtkSmartPointer<vtkUnstructuredGrid> MakeMixedCells(const Field& f);
 /// the closed forms: volume times the mean of the vertex values for boxes, tetrahedra and
 /// right prisms; volume times (3/16 sum(base) + 1/4 apex) for pyramids with a parallelogram
 /// base. rhoOfId gives rho at a vertex id (or a cell id when cellData).
-std::vector<double> ExactCellMasses(
-  vtkDataSet* data, const std::function<double(vtkIdType)>& rhoOfId, bool cellData);
+std::vector<double> ExactCellMasses(vtkDataSet* data,
+  const std::function<double(vtkIdType)>& rhoOfId,
+  bool cellData);
 
 struct DistributionCheck
 {
-  std::vector<double> Z;       ///< standardised deviation of each group
-  std::vector<double> Tau;     ///< measured integrated autocorrelation time of each group
+  std::vector<double> Z;        ///< standardised deviation of each group
+  std::vector<double> Tau;      ///< measured integrated autocorrelation time of each group
   std::vector<double> Observed; ///< fraction of points per group
   std::vector<double> Expected; ///< exact probability per group
   double MaxAbsZ = 0.0;
@@ -56,8 +63,11 @@ struct DistributionCheck
 /// variance of a group's fraction is p (1 - p) tau / N, tau measured from the chains by
 /// batch means (batches of sqrt(n) consecutive points of one chain): correlated chains
 /// widen the threshold by exactly the amount their correlation costs.
-DistributionCheck CheckDistribution(vtkPolyData* points, int chains, vtkDataSet* data,
-  const std::vector<double>& cellMass, const std::function<int(vtkIdType)>& groupOfCell,
+DistributionCheck CheckDistribution(vtkPolyData* points,
+  int chains,
+  vtkDataSet* data,
+  const std::vector<double>& cellMass,
+  const std::function<int(vtkIdType)>& groupOfCell,
   int groups);
 
 } // namespace testdata

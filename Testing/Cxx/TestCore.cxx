@@ -270,9 +270,8 @@ TEST(Kernels, UniformInTetrahedron)
 // Gauss quadrature on the cube integrates degree-5 polynomials per variable exactly.
 TEST(Kernels, CubeQuadrature)
 {
-  const double v = IntegrateOverUnitCube([](const glm::dvec3& r) {
-    return std::pow(r.x, 5) * r.y * r.y * (1 - r.z) + 3.0;
-  });
+  const double v = IntegrateOverUnitCube(
+    [](const glm::dvec3& r) { return std::pow(r.x, 5) * r.y * r.y * (1 - r.z) + 3.0; });
   EXPECT_NEAR(v, 1.0 / 6 * 1.0 / 3 * 0.5 + 3.0, 1e-14);
 }
 
@@ -320,8 +319,11 @@ struct SmallGrid
 };
 
 // Run the sampler and return (cell of each point, chain offsets).
-std::vector<std::int64_t> SampleCells(const SmallGrid& grid, const SamplingTables& tables,
-  ChainSettings chain, std::uint64_t n, std::uint64_t chains)
+std::vector<std::int64_t> SampleCells(const SmallGrid& grid,
+  const SamplingTables& tables,
+  ChainSettings chain,
+  std::uint64_t n,
+  std::uint64_t chains)
 {
   SamplerSettings settings;
   settings.NumberOfPoints = n;
@@ -331,7 +333,9 @@ std::vector<std::int64_t> SampleCells(const SmallGrid& grid, const SamplingTable
   settings.Chain = chain;
   std::vector<std::int64_t> cells(n);
   const SamplerResult result = RunSampler(
-    grid.Density, tables, settings,
+    grid.Density,
+    tables,
+    settings,
     [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { cells[i] = grid.CellOf(x); },
     nullptr);
   EXPECT_TRUE(result.Completed);
@@ -340,7 +344,8 @@ std::vector<std::int64_t> SampleCells(const SmallGrid& grid, const SamplingTable
 
 // Standardised deviation of each cell's count, variance p(1-p) tau / N with tau measured
 // by batch means (batches of sqrt(n) points inside a chain).
-double MaxAbsZ(const std::vector<std::int64_t>& cells, const std::vector<double>& p,
+double MaxAbsZ(const std::vector<std::int64_t>& cells,
+  const std::vector<double>& p,
   std::uint64_t chains)
 {
   const std::uint64_t n = cells.size();
@@ -424,8 +429,10 @@ TEST(Sampling, EveryExactKernelIsInvariant)
     int JumpInterval;
     double Step;
   };
-  for (const Case& c : { Case{ "walk only", 0, 1.5 }, Case{ "jump only", 1, 1.5 },
-         Case{ "mixture", 30, 1.5 }, Case{ "long walk", 10, 8.0 } })
+  for (const Case& c : { Case{ "walk only", 0, 1.5 },
+         Case{ "jump only", 1, 1.5 },
+         Case{ "mixture", 30, 1.5 },
+         Case{ "long walk", 10, 8.0 } })
   {
     ChainSettings chain;
     chain.JumpInterval = c.JumpInterval;
@@ -478,7 +485,8 @@ TEST(Sampling, EffectiveSampleSize)
       }
     }
     const double ess = EffectiveSampleSize(
-      offsets, [&](std::uint64_t i) { return glm::dvec3(v[i], 0.0, 0.0); },
+      offsets,
+      [&](std::uint64_t i) { return glm::dvec3(v[i], 0.0, 0.0); },
       [&](std::uint64_t) { return 1.0; });
     const double expected = n * (1 - phi) / (1 + phi);
     EXPECT_NEAR(ess / expected, 1.0, 0.25) << "phi " << phi;

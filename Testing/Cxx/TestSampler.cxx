@@ -40,11 +40,13 @@ struct ErrorCatcher
   explicit ErrorCatcher(vtkObject* object)
   {
     this->Command->SetClientData(this);
-    this->Command->SetCallback([](vtkObject*, unsigned long event, void* self, void* data) {
-      auto* me = static_cast<ErrorCatcher*>(self);
-      me->Messages += static_cast<const char*>(data);
-      me->Errors += event == vtkCommand::ErrorEvent ? 1 : 0;
-    });
+    this->Command->SetCallback(
+      [](vtkObject*, unsigned long event, void* self, void* data)
+      {
+        auto* me = static_cast<ErrorCatcher*>(self);
+        me->Messages += static_cast<const char*>(data);
+        me->Errors += event == vtkCommand::ErrorEvent ? 1 : 0;
+      });
     object->AddObserver(vtkCommand::ErrorEvent, this->Command);
     object->AddObserver(vtkCommand::WarningEvent, this->Command);
   }
@@ -77,8 +79,10 @@ double Smooth(double x, double y, double z)
   return 0.5 + 0.45 * std::sin(3.0 * x + 1.0) * std::cos(2.0 * y - 0.5) * std::cos(1.5 * z);
 }
 
-vtkSmartPointer<vtkPolyData> Sample(vtkDataSet* data, vtkMetropolisPointSampler* sampler,
-  const char* array = "f", int association = vtkDataObject::FIELD_ASSOCIATION_POINTS)
+vtkSmartPointer<vtkPolyData> Sample(vtkDataSet* data,
+  vtkMetropolisPointSampler* sampler,
+  const char* array = "f",
+  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS)
 {
   sampler->SetInputData(data);
   sampler->SetInputArrayToProcess(0, 0, 0, association, array);
@@ -200,16 +204,20 @@ TEST(MetropolisPointSampler, DisconnectedRegionsKeepTheirMassRatio)
   const double origin[3] = { 0, 0, 0 };
   const double spacing[3] = { 1, 1, 1 };
   // Left box x in [2, 8], height 1; right box x in [22, 40), height 1 scaled to 3x mass.
-  auto image = testdata::MakeImage(dims, origin, spacing, [](double x, double, double) {
-    return (x >= 2 && x <= 8) ? 1.0 : ((x >= 22 && x <= 40) ? 1.0 : 0.0);
-  });
+  auto image = testdata::MakeImage(dims,
+    origin,
+    spacing,
+    [](double x, double, double)
+    { return (x >= 2 && x <= 8) ? 1.0 : ((x >= 22 && x <= 40) ? 1.0 : 0.0); });
   vtkNew<vtkPiecewiseFunction> tf;
   tf->AddPoint(0.0, 0.0);
   tf->AddPoint(1.0, 1.0);
   const auto masses = testdata::ExactCellMasses(
-    image, [&](vtkIdType i) { return image->GetPointData()->GetArray("f")->GetComponent(i, 0); },
+    image,
+    [&](vtkIdType i) { return image->GetPointData()->GetArray("f")->GetComponent(i, 0); },
     false);
-  auto left = [image](vtkIdType c) {
+  auto left = [image](vtkIdType c)
+  {
     double b[6];
     image->GetCellBounds(c, b);
     return b[0] < 15 ? 0 : 1;
@@ -293,16 +301,21 @@ TEST(MetropolisPointSampler, MixedCellsFollowTheExactMasses)
   identity->AddPoint(0.0, 0.0);
   identity->AddPoint(2.0, 2.0);
   vtkDataArray* f = grid->GetPointData()->GetArray("f");
-  const auto masses =
-    testdata::ExactCellMasses(grid, [f](vtkIdType i) { return f->GetComponent(i, 0); }, false);
+  const auto masses = testdata::ExactCellMasses(
+    grid, [f](vtkIdType i) { return f->GetComponent(i, 0); }, false);
   vtkNew<vtkMetropolisPointSampler> sampler;
   sampler->SetTransferFunction(identity);
   sampler->SetNumberOfPoints(400000);
   sampler->SetStepLength(1.0);
   auto out = Sample(grid, sampler);
   EXPECT_NEAR(FieldValue(out, "TotalMass"), Sum(masses), 1e-10 * Sum(masses));
-  const auto check = testdata::CheckDistribution(out, 16, grid, masses,
-    [](vtkIdType c) { return static_cast<int>(c); }, static_cast<int>(grid->GetNumberOfCells()));
+  const auto check = testdata::CheckDistribution(
+    out,
+    16,
+    grid,
+    masses,
+    [](vtkIdType c) { return static_cast<int>(c); },
+    static_cast<int>(grid->GetNumberOfCells()));
   EXPECT_LT(check.MaxAbsZ, ZLimit) << check.Report();
 }
 
@@ -335,10 +348,11 @@ TEST(MetropolisPointSampler, DroppingRejectedStepsFailsTheCheck)
     vtkNew<vtkPoints> points;
     points->SetNumberOfPoints(200000);
     metropolis::RunSampler(
-      density, tables, settings,
-      [&](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation&) {
-        points->SetPoint(static_cast<vtkIdType>(i), x.x, x.y, x.z);
-      },
+      density,
+      tables,
+      settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation&)
+      { points->SetPoint(static_cast<vtkIdType>(i), x.x, x.y, x.z); },
       nullptr);
     vtkNew<vtkPolyData> out;
     out->SetPoints(points);
@@ -365,7 +379,9 @@ TEST(MetropolisPointSampler, PaperRulesPutAtomsOnVertices)
   const int dims[3] = { 13, 11, 9 };
   const double origin[3] = { 0, 0, 0 };
   const double spacing[3] = { 1, 1, 1 };
-  auto image = testdata::MakeImage(dims, origin, spacing,
+  auto image = testdata::MakeImage(dims,
+    origin,
+    spacing,
     [](double x, double y, double z) { return Smooth(x / 4, y / 4, z / 4); });
   for (int rules : { vtkMetropolisPointSampler::EXACT, vtkMetropolisPointSampler::PAPER })
   {
@@ -380,7 +396,8 @@ TEST(MetropolisPointSampler, PaperRulesPutAtomsOnVertices)
     {
       double x[3];
       out->GetPoint(i, x);
-      onVertex += (x[0] == std::floor(x[0]) && x[1] == std::floor(x[1]) && x[2] == std::floor(x[2]));
+      onVertex +=
+        (x[0] == std::floor(x[0]) && x[1] == std::floor(x[1]) && x[2] == std::floor(x[2]));
     }
     const double share = double(onVertex) / out->GetNumberOfPoints();
     const auto check = testdata::CheckDistribution(
@@ -411,7 +428,9 @@ TEST(MetropolisPointSampler, ThreadCountDoesNotChangeTheOutput)
   const int dims[3] = { 12, 12, 12 };
   const double origin[3] = { 0, 0, 0 };
   const double spacing[3] = { 1, 1, 1 };
-  auto image = testdata::MakeImage(dims, origin, spacing,
+  auto image = testdata::MakeImage(dims,
+    origin,
+    spacing,
     [](double x, double y, double z) { return Smooth(x / 4, y / 4, z / 4); });
   auto grid = testdata::MakeGradedTetrahedra(5, 4.0, Smooth);
   for (vtkDataSet* data : { static_cast<vtkDataSet*>(image), static_cast<vtkDataSet*>(grid) })
@@ -451,8 +470,10 @@ TEST(MetropolisPointSampler, ImageFastPathEqualsGeneralPath)
   for (int mode = 0; mode < 3; ++mode)
   {
     metropolis::DensityField field;
-    field.Function = metropolis::TransferFunction(
-      { { 0.0, 0.0, 0.5, 0.0 }, { 0.4, 0.0, 0.5, 0.0 }, { 0.6, 1.0, 0.3, 0.4 }, { 1.0, 0.2, 0.5, 0.0 } },
+    field.Function = metropolis::TransferFunction({ { 0.0, 0.0, 0.5, 0.0 },
+                                                    { 0.4, 0.0, 0.5, 0.0 },
+                                                    { 0.6, 1.0, 0.3, 0.4 },
+                                                    { 1.0, 0.2, 0.5, 0.0 } },
       true);
     if (mode == 2)
     {
@@ -472,8 +493,10 @@ TEST(MetropolisPointSampler, ImageFastPathEqualsGeneralPath)
         field.Density.push_back(field.Function(field.Scalar.back()));
       }
     }
-    const metropolis::RegularGridDensity fast(dims, glm::dvec3(origin[0], origin[1], origin[2]),
-      glm::dvec3(spacing[0], spacing[1], spacing[2]), field);
+    const metropolis::RegularGridDensity fast(dims,
+      glm::dvec3(origin[0], origin[1], origin[2]),
+      glm::dvec3(spacing[0], spacing[1], spacing[2]),
+      field);
     vtkNew<vtkStaticCellLocator> locator;
     locator->SetDataSet(image);
     locator->BuildLocator();
@@ -535,9 +558,8 @@ TEST(MetropolisPointSampler, BadInputIsAClearError)
     { "zero density", [&](vtkMetropolisPointSampler* s) { s->SetTransferFunction(zero); }, image },
     { "StepLength", [](vtkMetropolisPointSampler* s) { s->SetStepLength(-1.0); }, image },
     { "No input scalar array",
-      [](vtkMetropolisPointSampler* s) {
-        s->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "missing");
-      },
+      [](vtkMetropolisPointSampler* s)
+      { s->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "missing"); },
       image },
     { "ScalarComponent", [](vtkMetropolisPointSampler* s) { s->SetScalarComponent(3); }, image },
   };
@@ -605,8 +627,8 @@ TEST(MetropolisPointSampler, VectorMagnitudeAndDefaultRamp)
   {
     // Pre-classification: rho interpolates the ramp of the vertex magnitudes, which is
     // the ramp of the interpolated magnitude because the ramp is linear.
-    EXPECT_NEAR(rho->GetComponent(i, 0), (s->GetComponent(i, 0) - range[0]) / (range[1] - range[0]),
-      1e-9);
+    EXPECT_NEAR(
+      rho->GetComponent(i, 0), (s->GetComponent(i, 0) - range[0]) / (range[1] - range[0]), 1e-9);
   }
   sampler->SetScalarComponent(2);
   out = Sample(image, sampler, "v");
