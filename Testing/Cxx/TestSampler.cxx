@@ -20,12 +20,16 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkRectilinearGrid.h>
 #include <vtkStaticCellLocator.h>
+#include <vtkStructuredGrid.h>
 #include <vtkUnstructuredGrid.h>
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
+#include <set>
 #include <string>
 
 namespace
@@ -635,4 +639,153 @@ TEST(MetropolisPointSampler, VectorMagnitudeAndDefaultRamp)
   double x[3];
   out->GetPoint(0, x);
   EXPECT_NEAR(out->GetPointData()->GetArray("v")->GetComponent(0, 0), x[1], 1e-5);
+}
+
+// Progress reaches observers from inside the chains, and an abort request made there stops
+// the run within a fraction of a second, leaving an empty output.
+TEST(MetropolisPointSampler, AbortStopsQuickly)
+{
+  const int dims[3] = { 32, 32, 32 };
+  const double origin[3] = { 0, 0, 0 };
+  const double spacing[3] = { 1, 1, 1 };
+  auto image = testdata::MakeImage(dims,
+    origin,
+    spacing,
+    [](double x, double y, double z) { return Smooth(x / 8, y / 8, z / 8); });
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetTransferFunction(Ramp());
+  // Far more points than the test lets it draw: about ten seconds of chains.
+  sampler->SetNumberOfPoints(100000000);
+  sampler->SetGenerateVertices(false);
+  struct State
+  {
+    vtkMetropolisPointSampler* Sampler;
+    std::chrono::steady_clock::time_point AbortedAt;
+    bool Aborted = false;
+    double Progress = 0.0;
+  } state{ sampler };
+  vtkNew<vtkCallbackCommand> onProgress;
+  onProgress->SetClientData(&state);
+  onProgress->SetCallback(
+    [](vtkObject*, unsigned long, void* client, void* data)
+    {
+      auto* s = static_cast<State*>(client);
+      s->Progress = *static_cast<double*>(data);
+      // The executive reports 1.0 when RequestData returns; abort early in the chains.
+      if (!s->Aborted && s->Progress > 0.06 && s->Progress < 0.2)
+      {
+        s->Aborted = true;
+        s->AbortedAt = std::chrono::steady_clock::now();
+        s->Sampler->SetAbortExecuteAndUpdateTime();
+      }
+    });
+  sampler->AddObserver(vtkCommand::ProgressEvent, onProgress);
+  Sample(image, sampler);
+  const double seconds =
+    std::chrono::duration<double>(std::chrono::steady_clock::now() - state.AbortedAt).count();
+  ASSERT_TRUE(state.Aborted) << "no progress from inside the chains";
+  EXPECT_LT(seconds, 0.5);
+  EXPECT_EQ(sampler->GetOutput()->GetNumberOfPoints(), 0);
+  std::cout << "abort honoured after " << seconds << " s\n";
+}
+
+// Rectilinear grids (voxels, graded spacing) and structured grids (hexahedra) take the
+// general path and follow the exact masses like image data.
+TEST(MetropolisPointSampler, RectilinearAndStructuredGridsFollowTheExactMasses)
+{
+  const int n[3] = { 12, 10, 8 };
+  vtkNew<vtkRectilinearGrid> rectilinear;
+  rectilinear->SetDimensions(n[0], n[1], n[2]);
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  vtkSmartPointer<vtkDoubleArray> axes[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    axes[a] = vtkSmartPointer<vtkDoubleArray>::New();
+    double x = 0.0;
+    for (int i = 0; i < n[a]; ++i)
+    {
+      axes[a]->InsertNextValue(x);
+      x += 0.1 * (1.0 + i % 3);
+    }
+  }
+  rectilinear->SetXCoordinates(axes[0]);
+  rectilinear->SetYCoordinates(axes[1]);
+  rectilinear->SetZCoordinates(axes[2]);
+  vtkNew<vtkDoubleArray> f;
+  f->SetName("f");
+  for (vtkIdType i = 0; i < rectilinear->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    rectilinear->GetPoint(i, x);
+    points->InsertNextPoint(x);
+    f->InsertNextValue(Smooth(x[0], x[1], x[2]));
+  }
+  rectilinear->GetPointData()->SetScalars(f);
+  vtkNew<vtkStructuredGrid> structured;
+  structured->SetDimensions(n[0], n[1], n[2]);
+  structured->SetPoints(points);
+  structured->GetPointData()->SetScalars(f);
+  for (vtkDataSet* data : { static_cast<vtkDataSet*>(rectilinear.GetPointer()),
+         static_cast<vtkDataSet*>(structured.GetPointer()) })
+  {
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetTransferFunction(Ramp());
+    sampler->SetNumberOfPoints(200000);
+    auto out = Sample(data, sampler);
+    const auto masses = PointMasses(data);
+    EXPECT_NEAR(FieldValue(out, "TotalMass"), Sum(masses), 1e-10 * Sum(masses))
+      << data->GetClassName();
+    const auto check =
+      testdata::CheckDistribution(out, 16, data, masses, SpatialGroups(data, 3, 3, 3), 27);
+    EXPECT_LT(check.MaxAbsZ, ZLimit) << data->GetClassName() << "\n" << check.Report();
+  }
+}
+
+// Default precision: single precision near the origin; double for millimetre cells ten
+// kilometres away, where single precision would collapse the points onto a few planes.
+TEST(MetropolisPointSampler, DefaultPrecisionKeepsSubCellPrecision)
+{
+  const int dims[3] = { 6, 6, 6 };
+  const double spacing[3] = { 1e-3, 1e-3, 1e-3 };
+  const double near[3] = { 0, 0, 0 };
+  const double far[3] = { 1e4, 1e4, 0.0 };
+  for (const double* origin : { near, far })
+  {
+    auto image = testdata::MakeImage(dims,
+      origin,
+      spacing,
+      [origin](double x, double y, double z)
+      { return Smooth((x - origin[0]) * 500, (y - origin[1]) * 500, (z - origin[2]) * 500); });
+    std::size_t distinct[3];
+    int types[3];
+    for (int precision : { vtkAlgorithm::SINGLE_PRECISION,
+           vtkAlgorithm::DOUBLE_PRECISION,
+           vtkAlgorithm::DEFAULT_PRECISION })
+    {
+      vtkNew<vtkMetropolisPointSampler> sampler;
+      sampler->SetTransferFunction(Ramp());
+      sampler->SetNumberOfPoints(5000);
+      sampler->SetOutputPointsPrecision(precision);
+      auto out = Sample(image, sampler);
+      types[precision] = out->GetPoints()->GetDataType();
+      std::set<double> xs;
+      for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
+      {
+        double x[3];
+        out->GetPoint(i, x);
+        xs.insert(x[0]);
+      }
+      distinct[precision] = xs.size();
+    }
+    EXPECT_EQ(types[vtkAlgorithm::DEFAULT_PRECISION], origin == near ? VTK_FLOAT : VTK_DOUBLE);
+    // Default keeps every distinct position that double precision has.
+    EXPECT_EQ(distinct[vtkAlgorithm::DEFAULT_PRECISION], distinct[vtkAlgorithm::DOUBLE_PRECISION]);
+    if (origin == far)
+    {
+      // Float at 1e4 resolves 1e-3: the 5e-3 wide grid has at most 6 representable x.
+      EXPECT_LE(distinct[vtkAlgorithm::SINGLE_PRECISION], 6u);
+      EXPECT_GT(distinct[vtkAlgorithm::DOUBLE_PRECISION], 100u);
+    }
+  }
 }
