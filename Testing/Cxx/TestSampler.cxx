@@ -83,6 +83,18 @@ double Smooth(double x, double y, double z)
   return 0.5 + 0.45 * std::sin(3.0 * x + 1.0) * std::cos(2.0 * y - 0.5) * std::cos(1.5 * z);
 }
 
+// Unit-spacing image data at the origin with f = Smooth(x / scale, y / scale, z / scale).
+vtkSmartPointer<vtkImageData> SmoothImage(int nx, int ny, int nz, double scale)
+{
+  const int dims[3] = { nx, ny, nz };
+  const double origin[3] = { 0, 0, 0 };
+  const double spacing[3] = { 1, 1, 1 };
+  return testdata::MakeImage(dims,
+    origin,
+    spacing,
+    [scale](double x, double y, double z) { return Smooth(x / scale, y / scale, z / scale); });
+}
+
 vtkSmartPointer<vtkPolyData> Sample(vtkDataSet* data,
   vtkMetropolisPointSampler* sampler,
   const char* array = "f",
@@ -380,13 +392,7 @@ TEST(MetropolisPointSampler, DroppingRejectedStepsFailsTheCheck)
 // reported in Docs/.
 TEST(MetropolisPointSampler, PaperRulesPutAtomsOnVertices)
 {
-  const int dims[3] = { 13, 11, 9 };
-  const double origin[3] = { 0, 0, 0 };
-  const double spacing[3] = { 1, 1, 1 };
-  auto image = testdata::MakeImage(dims,
-    origin,
-    spacing,
-    [](double x, double y, double z) { return Smooth(x / 4, y / 4, z / 4); });
+  auto image = SmoothImage(13, 11, 9, 4);
   for (int rules : { vtkMetropolisPointSampler::EXACT, vtkMetropolisPointSampler::PAPER })
   {
     vtkNew<vtkMetropolisPointSampler> sampler;
@@ -429,13 +435,7 @@ TEST(MetropolisPointSampler, PaperRulesPutAtomsOnVertices)
 // fast path and on the general path.
 TEST(MetropolisPointSampler, ThreadCountDoesNotChangeTheOutput)
 {
-  const int dims[3] = { 12, 12, 12 };
-  const double origin[3] = { 0, 0, 0 };
-  const double spacing[3] = { 1, 1, 1 };
-  auto image = testdata::MakeImage(dims,
-    origin,
-    spacing,
-    [](double x, double y, double z) { return Smooth(x / 4, y / 4, z / 4); });
+  auto image = SmoothImage(12, 12, 12, 4);
   auto grid = testdata::MakeGradedTetrahedra(5, 4.0, Smooth);
   for (vtkDataSet* data : { static_cast<vtkDataSet*>(image), static_cast<vtkDataSet*>(grid) })
   {
@@ -645,13 +645,7 @@ TEST(MetropolisPointSampler, VectorMagnitudeAndDefaultRamp)
 // the run within a fraction of a second, leaving an empty output.
 TEST(MetropolisPointSampler, AbortStopsQuickly)
 {
-  const int dims[3] = { 32, 32, 32 };
-  const double origin[3] = { 0, 0, 0 };
-  const double spacing[3] = { 1, 1, 1 };
-  auto image = testdata::MakeImage(dims,
-    origin,
-    spacing,
-    [](double x, double y, double z) { return Smooth(x / 8, y / 8, z / 8); });
+  auto image = SmoothImage(32, 32, 32, 8);
   vtkNew<vtkMetropolisPointSampler> sampler;
   sampler->SetTransferFunction(Ramp());
   // Far more points than the test lets it draw: about ten seconds of chains.
@@ -659,11 +653,12 @@ TEST(MetropolisPointSampler, AbortStopsQuickly)
   sampler->SetGenerateVertices(false);
   struct State
   {
-    vtkMetropolisPointSampler* Sampler;
+    vtkMetropolisPointSampler* Sampler = nullptr;
     std::chrono::steady_clock::time_point AbortedAt;
     bool Aborted = false;
     double Progress = 0.0;
-  } state{ sampler };
+  } state;
+  state.Sampler = sampler;
   vtkNew<vtkCallbackCommand> onProgress;
   onProgress->SetClientData(&state);
   onProgress->SetCallback(
