@@ -12,6 +12,8 @@ set(core_headers
   Core/AliasTable.h
   Core/CellQuadrature.h
   Core/DensityField.h
+  Core/ImagePlane.h
+  Core/ParticleAccumulator.h
   Core/MetropolisChain.h
   Core/MetropolisRandom.h
   Core/RegularGridDensity.h

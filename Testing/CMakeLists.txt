@@ -14,6 +14,7 @@ endfunction ()
 
 metropolis_gtest(TestCore)
 metropolis_gtest(TestSampler)
+metropolis_gtest(TestAccumulatorCore)
 
 # The C++ pipeline route.
 add_executable(MetropolisPipeline Cxx/MetropolisPipeline.cxx)
