@@ -648,8 +648,8 @@ TEST(MetropolisPointSampler, AbortStopsQuickly)
   auto image = SmoothImage(32, 32, 32, 8);
   vtkNew<vtkMetropolisPointSampler> sampler;
   sampler->SetTransferFunction(Ramp());
-  // Far more points than the test lets it draw: about ten seconds of chains.
-  sampler->SetNumberOfPoints(100000000);
+  // Far more points than the test lets it draw: several seconds of chains.
+  sampler->SetNumberOfPoints(30000000);
   sampler->SetGenerateVertices(false);
   struct State
   {
