@@ -218,7 +218,7 @@ CellSummary DataSetDensity::Summarize(std::int64_t cellId, Cursor& cursor) const
   const int type = this->Data->GetCellType(cellId);
   if (vtkCellTypes::GetDimension(static_cast<unsigned char>(type)) != 3)
   {
-    summary.Volume = -1.0;
+    summary.ThreeDimensional = false;
     return summary;
   }
   this->LoadCell(cellId, cursor);
@@ -248,12 +248,14 @@ CellSummary DataSetDensity::Summarize(std::int64_t cellId, Cursor& cursor) const
     return summary;
   }
   const bool closedForm = type == VTK_VOXEL || type == VTK_TETRA;
+  const bool parametric =
+    closedForm || type == VTK_HEXAHEDRON || type == VTK_WEDGE || type == VTK_PYRAMID;
   if (this->Field->CellCentred)
   {
-    summary.Mass = summary.Bound * (closedForm || !(type == VTK_HEXAHEDRON || type == VTK_WEDGE ||
-                                                    type == VTK_PYRAMID)
-                                       ? summary.Volume
-                                       : this->IntegrateParametric(type, cursor, false));
+    // Planar-faced cells: the decomposition volume is exact; warped hexahedra need |J|.
+    summary.Mass =
+      summary.Bound *
+      (parametric && !closedForm ? this->IntegrateParametric(type, cursor, false) : summary.Volume);
   }
   else if (closedForm && this->Field->Mode == Classification::Pre)
   {
@@ -265,8 +267,7 @@ CellSummary DataSetDensity::Summarize(std::int64_t cellId, Cursor& cursor) const
     }
     summary.Mass = summary.Volume * sum / n;
   }
-  else if (type == VTK_VOXEL || type == VTK_TETRA || type == VTK_HEXAHEDRON || type == VTK_WEDGE ||
-           type == VTK_PYRAMID)
+  else if (parametric)
   {
     summary.Mass = this->IntegrateParametric(type, cursor, true);
   }

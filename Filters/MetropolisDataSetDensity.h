@@ -49,7 +49,7 @@ public:
   bool Evaluate(const glm::dvec3& x, Cursor& cursor, Evaluation& e) const;
 
   std::int64_t NumberOfCells() const;
-  /// Volume -1 marks a cell that is not 3-D (it is not sampled).
+  /// Cells that are not 3-D come back with ThreeDimensional false (they are not sampled).
   CellSummary Summarize(std::int64_t cell, Cursor& cursor) const;
   /// Uniform in the cell: voxels as boxes, tetrahedra directly, other cells through VTK's
   /// tetrahedral decomposition (exact for cells with planar faces).

@@ -31,9 +31,10 @@ struct Evaluation
 /// What the sampling tables need to know about one cell.
 struct CellSummary
 {
-  double Volume = 0.0; ///< volume of the region the cell's uniform draw covers
-  double Bound = 0.0;  ///< an upper bound of rho over the cell (0: rho vanishes there)
-  double Mass = 0.0;   ///< the integral of rho over the cell
+  double Volume = 0.0;          ///< volume of the region the cell's uniform draw covers
+  double Bound = 0.0;           ///< an upper bound of rho over the cell (0: rho vanishes there)
+  double Mass = 0.0;            ///< the integral of rho over the cell
+  bool ThreeDimensional = true; ///< false: not a volume cell, skipped without a warning
 };
 
 struct DensityField

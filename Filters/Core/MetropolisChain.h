@@ -224,8 +224,6 @@ SamplerResult RunSampler(const Density& density,
   const double expectedSteps =
     static_cast<double>(settings.NumberOfPoints + chains * settings.Chain.BurnIn);
 #ifdef _OPENMP
-  const int caller = omp_get_thread_num();
-  (void)caller;
   double lastReport = omp_get_wtime();
 #endif
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)

@@ -72,9 +72,13 @@ SamplingTables BuildSamplingTables(const Density& density, int threads)
       for (std::int64_t c = b * blockSize; c < end; ++c)
       {
         const CellSummary s = density.Summarize(c, cursor);
+        if (!s.ThreeDimensional)
+        {
+          continue;
+        }
         if (!(s.Volume > 0.0) || !std::isfinite(s.Volume))
         {
-          part.Degenerate += s.Volume == -1.0 ? 0 : 1;
+          ++part.Degenerate;
           continue;
         }
         if (s.Bound > 0.0)
