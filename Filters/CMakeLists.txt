@@ -1,5 +1,7 @@
 set(classes
+  vtkInformationMetropolisMetaDataKey
   vtkMetropolisPointSampler
+  vtkParticleImageAccumulator
   vtkTornadoSource)
 
 # The sampling core: plain C++ (GLM), no VTK types; tests and benchmarks use it directly.
@@ -22,8 +24,14 @@ set(core_headers
 
 vtk_module_add_module(MetropolisSampling::Filters
   CLASSES ${classes}
-  SOURCES ${core_sources} MetropolisDataSetDensity.cxx
-  NOWRAP_HEADERS ${core_headers} MetropolisDataSetDensity.h)
+  SOURCES ${core_sources}
+    MetropolisDataSetDensity.cxx
+    MetropolisImageGeometry.cxx
+    MetropolisSupportDepth.cxx
+  NOWRAP_HEADERS ${core_headers}
+    MetropolisDataSetDensity.h
+    MetropolisImageGeometry.h
+    MetropolisSupportDepth.h)
 vtk_module_link(MetropolisSampling::Filters PUBLIC glm::glm PRIVATE OpenMP::OpenMP_CXX)
 vtk_module_include(MetropolisSampling::Filters PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/Core>")

@@ -3,9 +3,12 @@
 #include "Core/MetropolisChain.h"
 #include "Core/RegularGridDensity.h"
 #include "MetropolisDataSetDensity.h"
+#include "MetropolisImageGeometry.h"
+#include "vtkInformationMetropolisMetaDataKey.h"
 
 #include <vtkArrayDispatch.h>
 #include <vtkCellArray.h>
+#include <vtkCellData.h>
 #include <vtkCellTypes.h>
 #include <vtkDataArrayRange.h>
 #include <vtkDataSet.h>
@@ -15,6 +18,7 @@
 #include <vtkIdTypeArray.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
+#include <vtkInformationDoubleVectorKey.h>
 #include <vtkInformationVector.h>
 #include <vtkMatrix3x3.h>
 #include <vtkObjectFactory.h>
@@ -23,6 +27,7 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkStaticCellLocator.h>
+#include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkTypeInt32Array.h>
 #include <vtkTypeUInt64Array.h>
 
@@ -31,6 +36,18 @@
 #include <string>
 
 vtkStandardNewMacro(vtkMetropolisPointSampler);
+vtkInformationKeySubclassMacro(vtkMetropolisPointSampler,
+  SOURCE_BOUNDS,
+  MetropolisMetaData,
+  DoubleVector);
+vtkInformationKeySubclassMacro(vtkMetropolisPointSampler,
+  SOURCE_DIMENSIONS,
+  MetropolisMetaData,
+  DoubleVector);
+vtkInformationKeySubclassMacro(vtkMetropolisPointSampler,
+  SOURCE_AXES,
+  MetropolisMetaData,
+  DoubleVector);
 vtkCxxSetObjectMacro(vtkMetropolisPointSampler, TransferFunction, vtkPiecewiseFunction);
 vtkCxxSetObjectMacro(vtkMetropolisPointSampler, CellLocator, vtkAbstractCellLocator);
 
@@ -129,6 +146,7 @@ struct Job
 {
   vtkMetropolisPointSampler* Self;
   vtkPolyData* Output;
+  vtkDataSet* FieldOutput; // port 1: the input with the cell-mean density
   const metropolis::DensityField* Field;
   std::string ScalarName;
   double Bounds[6];
@@ -288,6 +306,24 @@ struct Job
     seed->SetName("Seed");
     seed->InsertNextValue(this->Settings.Seed);
     fd->AddArray(seed);
+
+    // Port 1: the cell averages of rho (mass / volume; 0 off the support), so that
+    // downstream filters (the accumulator's z_max) see exactly where rho is not zero.
+    vtkNew<vtkFloatArray> mean;
+    mean->SetName("Density");
+    mean->SetNumberOfTuples(this->FieldOutput->GetNumberOfCells());
+    mean->Fill(0.0);
+    float* m = mean->GetPointer(0);
+    for (std::size_t c = 0; c < tables.Cells.size(); ++c)
+    {
+      const double value = tables.CellMass[c] / tables.CellVolume[c];
+      // A positive mean stays positive in single precision.
+      m[tables.Cells[c]] =
+        value > 0.0 ? std::max(static_cast<float>(value), std::numeric_limits<float>::denorm_min())
+                    : 0.0f;
+    }
+    this->FieldOutput->GetCellData()->AddArray(mean);
+    this->FieldOutput->GetFieldData()->AddArray(fd->GetAbstractArray("TotalMass"));
     this->Progress(1.0);
     return true;
   }
@@ -297,6 +333,7 @@ struct Job
 
 vtkMetropolisPointSampler::vtkMetropolisPointSampler()
 {
+  this->SetNumberOfOutputPorts(2);
   this->SetInputArrayToProcess(
     0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, vtkDataSetAttributes::SCALARS);
 }
@@ -323,18 +360,94 @@ int vtkMetropolisPointSampler::FillInputPortInformation(int, vtkInformation* inf
   return 1;
 }
 
+int vtkMetropolisPointSampler::FillOutputPortInformation(int port, vtkInformation* info)
+{
+  if (port == 0)
+  {
+    return this->Superclass::FillOutputPortInformation(port, info);
+  }
+  // The type of the input, created in RequestDataObject.
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkDataSet");
+  return 1;
+}
+
+vtkTypeBool vtkMetropolisPointSampler::ProcessRequest(vtkInformation* request,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
+{
+  if (request->Has(vtkDemandDrivenPipeline::REQUEST_DATA_OBJECT()))
+  {
+    vtkDataSet* input = vtkDataSet::GetData(inputVector[0], 0);
+    if (!input)
+    {
+      return 0;
+    }
+    vtkInformation* info = outputVector->GetInformationObject(1);
+    vtkDataObject* current = info->Get(vtkDataObject::DATA_OBJECT());
+    if (!current || !current->IsA(input->GetClassName()))
+    {
+      vtkSmartPointer<vtkDataSet> field = vtk::TakeSmartPointer(input->NewInstance());
+      info->Set(vtkDataObject::DATA_OBJECT(), field);
+    }
+  }
+  return this->Superclass::ProcessRequest(request, inputVector, outputVector);
+}
+
+int vtkMetropolisPointSampler::RequestInformation(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
+{
+  // For image data the source's geometry is known before any data flows: publish it so
+  // that downstream filters (the accumulator's default resolution) can size their output.
+  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  outInfo->Remove(SOURCE_BOUNDS());
+  outInfo->Remove(SOURCE_DIMENSIONS());
+  outInfo->Remove(SOURCE_AXES());
+  metropolis::ImageGeometry geometry;
+  if (!metropolis::ImageGeometryFromInformation(inInfo, geometry))
+  {
+    return 1;
+  }
+  outInfo->Set(SOURCE_BOUNDS(), geometry.Bounds, 6);
+  const double dims[3] = { static_cast<double>(geometry.Dimensions[0]),
+    static_cast<double>(geometry.Dimensions[1]),
+    static_cast<double>(geometry.Dimensions[2]) };
+  outInfo->Set(SOURCE_DIMENSIONS(), dims, 3);
+  outInfo->Set(SOURCE_AXES(), geometry.Axes, 9);
+  return 1;
+}
+
+int vtkMetropolisPointSampler::RequestUpdateExtent(vtkInformation*,
+  vtkInformationVector** inputVector,
+  vtkInformationVector*)
+{
+  // The density is defined by the whole grid: never let a downstream image extent (the
+  // accumulator's) shrink the request for a structured input.
+  vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+  if (inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
+      inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()),
+      6);
+  }
+  return 1;
+}
+
 int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
 {
   vtkDataSet* input = vtkDataSet::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
-  if (!input || !output)
+  vtkDataSet* fieldOutput = vtkDataSet::GetData(outputVector, 1);
+  if (!input || !output || !fieldOutput)
   {
     vtkErrorMacro("Missing input or output.");
     return 0;
   }
   output->Initialize();
+  fieldOutput->Initialize();
   if (!(this->StepLength > 0.0) || !std::isfinite(this->StepLength))
   {
     vtkErrorMacro("StepLength must be positive and finite; it is " << this->StepLength << ".");
@@ -437,6 +550,11 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   Job job;
   job.Self = this;
   job.Output = output;
+  // Port 1 shares the input's structure and arrays; it only adds the cell-mean density.
+  fieldOutput->CopyStructure(input);
+  fieldOutput->GetPointData()->PassData(input->GetPointData());
+  fieldOutput->GetCellData()->PassData(input->GetCellData());
+  job.FieldOutput = fieldOutput;
   job.Field = &field;
   const std::string name = array->GetName() ? array->GetName() : "Scalars";
   job.ScalarName = name == "Density" ? std::string("InputDensity") : name;
@@ -498,6 +616,7 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   if (!ok)
   {
     output->Initialize();
+    fieldOutput->Initialize();
     return this->CheckAbort() ? 1 : 0;
   }
   return 1;

@@ -25,10 +25,15 @@
  * start at exact independent draws from rho, so no burn-in is needed for
  * unbiasedness; BurnIn steps are discarded per chain if requested.
  *
- * Output: the points with one vertex cell each, point arrays "Density" and
- * the interpolated input scalar (under its own name), and field data
+ * Output port 0: the points with one vertex cell each, point arrays "Density"
+ * and the interpolated input scalar (under its own name), and field data
  * TotalMass, SourceBounds, AcceptanceRate, EffectiveSampleSize,
  * NumberOfChains, Seed, StepLength (world units) and CharacteristicCellSize.
+ *
+ * Output port 1: the input's structure (shared, not copied) with one cell
+ * array "Density", the cell average of rho (its exact mass over its volume;
+ * zero exactly where rho vanishes on the whole cell). It is what
+ * vtkParticleImageAccumulator takes as its Source to find z_max.
  *
  * The output depends on Seed and NumberOfChains only, never on the number of
  * threads. The input is never modified.
@@ -40,6 +45,7 @@
 #include "vtkPolyDataAlgorithm.h"
 
 class vtkAbstractCellLocator;
+class vtkInformationDoubleVectorKey;
 class vtkPiecewiseFunction;
 
 class METROPOLISSAMPLINGFILTERS_EXPORT vtkMetropolisPointSampler : public vtkPolyDataAlgorithm
@@ -160,6 +166,16 @@ public:
   vtkGetObjectMacro(CellLocator, vtkAbstractCellLocator);
   ///@}
 
+  ///@{
+  /// Information keys published on output port 0 when the input is image data, before any
+  /// data flows: the input's bounds, point counts and axes (3 unit vectors). They travel
+  /// downstream through other filters; the accumulator reads them to choose its default
+  /// resolution.
+  static vtkInformationDoubleVectorKey* SOURCE_BOUNDS();
+  static vtkInformationDoubleVectorKey* SOURCE_DIMENSIONS();
+  static vtkInformationDoubleVectorKey* SOURCE_AXES();
+  ///@}
+
   /// Include the transfer function's modification time.
   vtkMTimeType GetMTime() override;
 
@@ -168,6 +184,12 @@ protected:
   ~vtkMetropolisPointSampler() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
+  int FillOutputPortInformation(int port, vtkInformation* info) override;
+  vtkTypeBool ProcessRequest(vtkInformation*,
+    vtkInformationVector**,
+    vtkInformationVector*) override;
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   vtkPiecewiseFunction* TransferFunction = nullptr;

@@ -159,8 +159,112 @@
         <Documentation>On image data, locate cells by arithmetic instead of the cell
         locator: the same densities, several times faster.</Documentation>
       </IntVectorProperty>
+      <OutputPort name="Points" index="0"/>
+      <OutputPort name="Density Field" index="1"/>
       <Hints>
         <ShowInMenu category="Metropolis Sampling"/>
+        <Visibility replace_input="0"/>
+      </Hints>
+    </SourceProxy>
+
+    <SourceProxy name="ParticleImageAccumulator" class="vtkParticleImageAccumulator"
+                 label="Particle Image Accumulator">
+      <Documentation short_help="Project sampled points into an image (X-ray, illuminant, attenuated)."
+                     long_help="The three rendering models of Metropolis point sampling (Tanaka et al. 2007).">
+        Projects the points (parallel projection along ViewDirection) and averages them per
+        pixel: XRay counts points (the column integral of rho); Illuminant averages rho (int
+        rho^2 / int rho along the ray); AttenuatedIlluminant weights each point by
+        a / ((z_max - z)^2 + a), z_max being the front face of the region where rho &gt; 0,
+        found from the Source grid (connect the sampler's Density Field output) or, without
+        it, from the points (slightly biased towards the front). The image covers the
+        projected SourceBounds, so images of one scene align whatever the seed or point
+        count. Point arrays: Intensity (0..MaximumIntensity), Estimate (the model's limit)
+        and the model's raw sums (Count, DensitySum, WeightSum, WeightedDensitySum, ZMax).
+      </Documentation>
+      <InputProperty name="Input" port_index="0" command="SetInputConnection">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkPointSet"/>
+        </DataTypeDomain>
+        <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1"/>
+        <Documentation>Points with a point array Density: the sampler's Points output.</Documentation>
+      </InputProperty>
+      <InputProperty name="Source" port_index="1" command="SetInputConnection"
+                     null_on_empty="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkDataSet"/>
+        </DataTypeDomain>
+        <Documentation>Optional: the grid with a cell or point array Density (the sampler's
+        Density Field output), from which AttenuatedIlluminant finds z_max exactly.</Documentation>
+      </InputProperty>
+      <IntVectorProperty name="RenderingModel" command="SetRenderingModel"
+                         number_of_elements="1" default_values="0">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="XRay"/>
+          <Entry value="1" text="Illuminant"/>
+          <Entry value="2" text="AttenuatedIlluminant"/>
+        </EnumerationDomain>
+        <Documentation>XRay (eq. 4): points per pixel. Illuminant (eq. 5): mean density of
+        the pixel's points. AttenuatedIlluminant (eqs. 6-7): depth-weighted mean density, an
+        effect like opacity without sorting. Each costs one pass over the points; the
+        attenuated model also intersects one ray per pixel with the grid.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="AttenuationA" command="SetAttenuationA"
+                            number_of_elements="1" default_values="50">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>a of eq. 7, in squared world units (must be &gt; 0): a point sqrt(a)
+        behind the front face weighs half as much as one on it. The paper uses 50, 100 and
+        300 on unit-spacing grids. Very large a gives the Illuminant image.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                   property="RenderingModel" value="2"/>
+        </Hints>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MaximumIntensity" command="SetMaximumIntensity"
+                            number_of_elements="1" default_values="255">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>I_max: the Intensity of the brightest pixel.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="ViewDirection" command="SetViewDirection"
+                            number_of_elements="3" default_values="0 0 -1">
+        <Documentation>The direction the viewer looks along (parallel projection). The
+        default looks down -z from above: z_max is the face nearest +z.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="ViewUp" command="SetViewUp" number_of_elements="3"
+                            default_values="0 1 0">
+        <Documentation>Up in the image; must not be parallel to ViewDirection.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="Resolution" command="SetResolution" number_of_elements="2"
+                         default_values="0 0">
+        <IntRangeDomain name="range" min="0 0"/>
+        <Documentation>Image size W x H. 0 chooses: image data seen along an axis gets its
+        point counts (256 x 256 for the 256^3 tornado), anything else 512 pixels along the
+        longer side. Pixel noise grows with resolution at a fixed number of points (X-ray
+        relative error about sqrt(pixels / points) for a uniform column).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="UseImageFastPath" command="SetUseImageFastPath"
+                         number_of_elements="1" default_values="1"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>z_max on image data seen along an axis by walking cell columns
+        instead of intersecting cells: identical depths.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads"
+                         number_of_elements="1" default_values="0"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>OpenMP threads for z_max; 0 uses all cores.</Documentation>
+      </IntVectorProperty>
+      <Hints>
+        <ShowInMenu category="Metropolis Sampling"/>
+        <Visibility replace_input="0"/>
       </Hints>
     </SourceProxy>
   </ProxyGroup>

@@ -101,6 +101,54 @@ public:
   double Dv = 1.0;
 };
 
+/// The default resolution. Image data seen along one of its axes (axes: three unit
+/// vectors, dims: point counts) gets its point counts along the axes that map to right and
+/// up, as the paper renders the 301x324x56 lobster at 301x324; anything else gets `longer`
+/// pixels along the longer side of the projected bounds and the other side in proportion
+/// (at least 1). False when the view is invalid.
+inline bool DefaultResolution(const glm::dvec3& direction,
+  const glm::dvec3& up,
+  const double bounds[6],
+  const int* dims,
+  const double* axes,
+  int& width,
+  int& height,
+  int longer = 512)
+{
+  ImagePlane plane;
+  if (!plane.Set(direction, up, bounds, 1, 1))
+  {
+    return false;
+  }
+  if (dims && axes)
+  {
+    int along = -1, right = -1, upward = -1;
+    for (int a = 0; a < 3; ++a)
+    {
+      const glm::dvec3 axis =
+        glm::normalize(glm::dvec3(axes[3 * a], axes[3 * a + 1], axes[3 * a + 2]));
+      const double tight = 1.0 - 1e-9;
+      along = std::abs(glm::dot(axis, plane.Direction)) > tight ? a : along;
+      right = std::abs(glm::dot(axis, plane.Right)) > tight ? a : right;
+      upward = std::abs(glm::dot(axis, plane.Up)) > tight ? a : upward;
+    }
+    if (along >= 0 && right >= 0 && upward >= 0)
+    {
+      width = dims[right];
+      height = dims[upward];
+      return true;
+    }
+  }
+  // With a 1 x 1 plane the pixel sizes are the projected extents.
+  const double lu = plane.Du;
+  const double lv = plane.Dv;
+  const auto shorter = [longer](double ratio)
+  { return std::max(1, static_cast<int>(std::lround(longer * ratio))); };
+  width = lu >= lv ? longer : shorter(lu / lv);
+  height = lu >= lv ? shorter(lv / lu) : longer;
+  return true;
+}
+
 } // namespace metropolis
 
 #endif

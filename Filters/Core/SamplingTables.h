@@ -29,6 +29,7 @@ struct SamplingTables
   std::vector<std::int64_t> Cells;  ///< cells where rho is not identically zero
   std::vector<double> CellVolume;   ///< aligned with Cells
   std::vector<double> CellBound;    ///< aligned with Cells: sup of rho over the cell
+  std::vector<double> CellMass;     ///< aligned with Cells: the integral of rho over the cell
   AliasTable CellsByVolume;         ///< draws an index into Cells with probability ~ volume
   std::vector<std::int64_t> Sites;  ///< sites (vertices or cell centres) with rho > 0
   double TotalMass = 0.0;           ///< integral of rho over the data set
@@ -57,6 +58,7 @@ SamplingTables BuildSamplingTables(const Density& density, int threads)
     std::vector<std::int64_t> Cells;
     std::vector<double> Volume;
     std::vector<double> Bound;
+    std::vector<double> CellMass;
     double Mass = 0.0;
     std::int64_t Degenerate = 0;
   };
@@ -86,6 +88,7 @@ SamplingTables BuildSamplingTables(const Density& density, int threads)
           part.Cells.push_back(c);
           part.Volume.push_back(s.Volume);
           part.Bound.push_back(s.Bound);
+          part.CellMass.push_back(s.Mass);
           part.Mass += s.Mass;
         }
       }
@@ -99,11 +102,13 @@ SamplingTables BuildSamplingTables(const Density& density, int threads)
   tables.Cells.reserve(total);
   tables.CellVolume.reserve(total);
   tables.CellBound.reserve(total);
+  tables.CellMass.reserve(total);
   for (Block& part : parts)
   {
     tables.Cells.insert(tables.Cells.end(), part.Cells.begin(), part.Cells.end());
     tables.CellVolume.insert(tables.CellVolume.end(), part.Volume.begin(), part.Volume.end());
     tables.CellBound.insert(tables.CellBound.end(), part.Bound.begin(), part.Bound.end());
+    tables.CellMass.insert(tables.CellMass.end(), part.CellMass.begin(), part.CellMass.end());
     tables.TotalMass += part.Mass;
     tables.DegenerateCells += part.Degenerate;
     part = Block();

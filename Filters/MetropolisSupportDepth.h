@@ -1,0 +1,46 @@
+// z_max of the attenuated model (paper, eqs. 6-7): per pixel, the largest depth of the
+// region where rho > 0 on the line through the pixel's centre, from the grid.
+//
+// The support is a set of cells: those whose cell array "Density" is positive, or, without
+// one, those with a vertex whose point array "Density" is positive. For pre-classified and
+// cell densities this is exact: rho is a positive combination of the vertex values inside
+// a cell, so it is positive on the whole open cell as soon as one vertex value is. (For
+// post-classification the cell is in the support when rho is positive somewhere in it, and
+// z_max is then the face of that cell: at most one cell in front of the true surface.)
+//
+// General path: every support cell is rasterised over the pixel centres its projected
+// bounding box covers, and the line through each is intersected with the cell by the
+// cell's own IntersectWithLine (VTK's cell machinery, any cell type). Image path (image
+// data seen along one of its axes): the same depths by walking the cell column under each
+// pixel centre from the viewer's side. Both give identical results (tested).
+#ifndef MetropolisSupportDepth_h
+#define MetropolisSupportDepth_h
+
+#include "Core/ImagePlane.h"
+
+#include <string>
+#include <vector>
+
+class vtkDataSet;
+
+namespace metropolis
+{
+
+struct SupportDepthResult
+{
+  std::vector<double> ZMax; ///< per pixel (i + W j); NaN where the line misses the support
+  std::int64_t SupportCells = 0;
+  bool UsedImagePath = false;
+};
+
+/// False with `error` set when the source has no usable "Density" array.
+bool ComputeSupportDepth(vtkDataSet* source,
+  const ImagePlane& plane,
+  bool allowImagePath,
+  int threads,
+  SupportDepthResult& result,
+  std::string& error);
+
+} // namespace metropolis
+
+#endif

@@ -1,0 +1,155 @@
+/**
+ * @class   vtkParticleImageAccumulator
+ * @brief   project a point cloud into an image under the paper's rendering models
+ *
+ * vtkParticleImageAccumulator forms the images of section 2.3 of Tanaka et al.
+ * (EUROSIM 2007) from points distributed as a density rho (the output of
+ * vtkMetropolisPointSampler, or any point set with a point array "Density"):
+ *
+ * - XRAY (eq. 4): C_p = N_p I_max / N_max. Estimate: the column integral of
+ *   rho per unit pixel area, (N_p / N) TotalMass / pixel area.
+ * - ILLUMINANT (eq. 5): c_p = sum rho_j / N_p, which tends to
+ *   int rho^2 dl / int rho dl over the pixel's column.
+ * - ATTENUATED_ILLUMINANT (eqs. 6-7): c_p = sum w rho / sum w with
+ *   w = a / ((z_max - z)^2 + a); z_max is the depth of the front face of the
+ *   region where rho > 0 on the line through the pixel's centre.
+ *
+ * Only the sums the chosen model needs are accumulated and stored.
+ *
+ * z_max comes from the grid when the optional second input (port 1,
+ * SetSourceConnection) is connected: the sampler's second output (the input
+ * with the cell-mean "Density"), or any data set with a cell or point array
+ * "Density". Rays through the pixel centres are intersected with the cells
+ * where rho > 0 by VTK's cell intersection (any cell type; image data seen
+ * along an axis walks its columns instead, with identical results). A pixel
+ * whose centre line misses the support but which holds points (an edge
+ * pixel) takes the points' largest depth. Without the Source, z_max is the
+ * largest depth of the pixel's points: it lies behind the true face by about
+ * the points' spacing along the ray, so the front points weigh slightly more
+ * than the paper's model gives (field data ZMaxSource says which was used).
+ *
+ * Image plane (parallel projection; the one definition is metropolis::ImagePlane):
+ * the viewer looks along ViewDirection d; right = d x ViewUp (normalised),
+ * up = right x d, depth z = -d.x (larger is nearer the viewer). The plane
+ * covers the projection of the sampler's SourceBounds (field data), so images
+ * of the same scene align pixel for pixel whatever the seed or the number of
+ * points. The output is W x H x 1 image data with origin at the centre of
+ * pixel (0,0) and spacing the pixel size, in plane coordinates (u, v) =
+ * (right.x, up.x): for the default view world x and y. Field data ViewRight,
+ * ViewUp and ViewDirection give the axes. Point i + W j covers
+ * u in [U0 + i du, U0 + (i+1) du).
+ *
+ * Resolution (W, H); 0 (the default) chooses: image data seen along one of
+ * its axes gets its point counts along the two image axes, anything else 512
+ * pixels along the longer projected side, keeping the aspect. For image data
+ * the choice is made from pipeline information; for other data the input is
+ * brought up to date during RequestInformation to read its SourceBounds.
+ *
+ * Point arrays: Intensity (C_p in [0, MaximumIntensity], the active scalars),
+ * Estimate (the model's unnormalised limit), and the raw sums of the model:
+ * Count (64-bit; X-ray and illuminant), DensitySum (illuminant), WeightSum,
+ * WeightedDensitySum and ZMax (attenuated). Empty pixels are 0.
+ */
+#ifndef vtkParticleImageAccumulator_h
+#define vtkParticleImageAccumulator_h
+
+#include "MetropolisSamplingFiltersModule.h"
+#include "vtkImageAlgorithm.h"
+
+class METROPOLISSAMPLINGFILTERS_EXPORT vtkParticleImageAccumulator : public vtkImageAlgorithm
+{
+public:
+  static vtkParticleImageAccumulator* New();
+  vtkTypeMacro(vtkParticleImageAccumulator, vtkImageAlgorithm);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  enum RenderingModelType
+  {
+    XRAY = 0,
+    ILLUMINANT = 1,
+    ATTENUATED_ILLUMINANT = 2
+  };
+
+  ///@{
+  /// XRAY (default), ILLUMINANT or ATTENUATED_ILLUMINANT.
+  vtkSetClampMacro(RenderingModel, int, XRAY, ATTENUATED_ILLUMINANT);
+  vtkGetMacro(RenderingModel, int);
+  void SetRenderingModelToXRay() { this->SetRenderingModel(XRAY); }
+  void SetRenderingModelToIlluminant() { this->SetRenderingModel(ILLUMINANT); }
+  void SetRenderingModelToAttenuatedIlluminant() { this->SetRenderingModel(ATTENUATED_ILLUMINANT); }
+  ///@}
+
+  ///@{
+  /// a of eq. 7 (squared world units), > 0. Default 50 (the paper uses 50, 100, 300 on
+  /// grids of unit spacing): light falls to half at depth sqrt(a) behind z_max.
+  vtkSetMacro(AttenuationA, double);
+  vtkGetMacro(AttenuationA, double);
+  ///@}
+
+  ///@{
+  /// I_max, the intensity of the brightest pixel. Default 255.
+  vtkSetMacro(MaximumIntensity, double);
+  vtkGetMacro(MaximumIntensity, double);
+  ///@}
+
+  ///@{
+  /// The direction the viewer looks along. Default (0, 0, -1).
+  vtkSetVector3Macro(ViewDirection, double);
+  vtkGetVector3Macro(ViewDirection, double);
+  ///@}
+
+  ///@{
+  /// Up in the image. Default (0, 1, 0). Must not be parallel to ViewDirection.
+  vtkSetVector3Macro(ViewUp, double);
+  vtkGetVector3Macro(ViewUp, double);
+  ///@}
+
+  ///@{
+  /// Image size (W, H); a 0 chooses automatically (see the class description).
+  vtkSetVector2Macro(Resolution, int);
+  vtkGetVector2Macro(Resolution, int);
+  ///@}
+
+  ///@{
+  /// Find z_max on image data seen along an axis by walking cell columns instead of
+  /// intersecting cells (same depths, tested). Default on.
+  vtkSetMacro(UseImageFastPath, bool);
+  vtkGetMacro(UseImageFastPath, bool);
+  vtkBooleanMacro(UseImageFastPath, bool);
+  ///@}
+
+  ///@{
+  /// OpenMP threads for z_max; 0 uses all cores. Never changes the output.
+  vtkSetClampMacro(NumberOfThreads, int, 0, VTK_INT_MAX);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  /// The grid (port 1, optional) for z_max: the sampler's second output port.
+  void SetSourceConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
+
+protected:
+  vtkParticleImageAccumulator();
+  ~vtkParticleImageAccumulator() override = default;
+
+  int FillInputPortInformation(int port, vtkInformation* info) override;
+  int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+
+  int RenderingModel = XRAY;
+  double AttenuationA = 50.0;
+  double MaximumIntensity = 255.0;
+  double ViewDirection[3] = { 0.0, 0.0, -1.0 };
+  double ViewUp[3] = { 0.0, 1.0, 0.0 };
+  int Resolution[2] = { 0, 0 };
+  bool UseImageFastPath = true;
+  int NumberOfThreads = 0;
+
+private:
+  vtkParticleImageAccumulator(const vtkParticleImageAccumulator&) = delete;
+  void operator=(const vtkParticleImageAccumulator&) = delete;
+
+  bool BoundsFromUpdatedInput(double bounds[6]);
+};
+
+#endif
