@@ -15,6 +15,7 @@ endfunction ()
 metropolis_gtest(TestCore)
 metropolis_gtest(TestSampler)
 metropolis_gtest(TestAccumulatorCore)
+metropolis_gtest(TestAccumulator)
 
 # The C++ pipeline route.
 add_executable(MetropolisPipeline Cxx/MetropolisPipeline.cxx)

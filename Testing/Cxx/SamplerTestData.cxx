@@ -4,6 +4,7 @@
 
 #include <vtkCellData.h>
 #include <vtkCellType.h>
+#include <vtkCommand.h>
 #include <vtkDoubleArray.h>
 #include <vtkGenericCell.h>
 #include <vtkIdList.h>
@@ -110,59 +111,101 @@ void AddKuhnTetrahedra(vtkUnstructuredGrid* grid, const vtkIdType c[8])
 }
 }
 
+vtkSmartPointer<vtkUnstructuredGrid> MakeTensorGrid(const std::vector<double>& xs,
+  const std::vector<double>& ys,
+  const std::vector<double>& zs,
+  const Field& f,
+  bool tetrahedra,
+  const Transform& transform)
+{
+  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  vtkNew<vtkDoubleArray> values;
+  values->SetName("f");
+  const vtkIdType nx = static_cast<vtkIdType>(xs.size());
+  const vtkIdType ny = static_cast<vtkIdType>(ys.size());
+  const vtkIdType nz = static_cast<vtkIdType>(zs.size());
+  for (vtkIdType k = 0; k < nz; ++k)
+  {
+    for (vtkIdType j = 0; j < ny; ++j)
+    {
+      for (vtkIdType i = 0; i < nx; ++i)
+      {
+        double x[3] = { xs[i], ys[j], zs[k] };
+        values->InsertNextValue(f(x[0], x[1], x[2]));
+        if (transform)
+        {
+          transform(x);
+        }
+        points->InsertNextPoint(x);
+      }
+    }
+  }
+  grid->SetPoints(points);
+  grid->Allocate((tetrahedra ? 6 : 1) * (nx - 1) * (ny - 1) * (nz - 1));
+  for (vtkIdType k = 0; k + 1 < nz; ++k)
+  {
+    for (vtkIdType j = 0; j + 1 < ny; ++j)
+    {
+      for (vtkIdType i = 0; i + 1 < nx; ++i)
+      {
+        vtkIdType c[8];
+        for (int b = 0; b < 8; ++b)
+        {
+          c[b] = (i + (b & 1)) + nx * ((j + ((b >> 1) & 1)) + ny * (k + ((b >> 2) & 1)));
+        }
+        if (tetrahedra)
+        {
+          AddKuhnTetrahedra(grid, c);
+        }
+        else
+        {
+          const vtkIdType hex[8] = { c[0], c[1], c[3], c[2], c[4], c[5], c[7], c[6] };
+          grid->InsertNextCell(VTK_HEXAHEDRON, 8, hex);
+        }
+      }
+    }
+  }
+  grid->GetPointData()->SetScalars(values);
+  return grid;
+}
+
 vtkSmartPointer<vtkUnstructuredGrid> MakeGradedTetrahedra(int cells, double grading, const Field& f)
+{
+  return MakeTensorGrid(GradedCoordinates(cells, grading),
+    GradedCoordinates(cells, grading),
+    UniformCoordinates(cells),
+    f);
+}
+
+std::vector<double> GradedCoordinates(int cells, double grading, double length)
 {
   // Widths in geometric progression: the last is `grading` times the first.
   std::vector<double> graded(cells + 1, 0.0);
-  const double ratio = std::pow(grading, 1.0 / (cells - 1));
+  const double ratio = cells > 1 ? std::pow(grading, 1.0 / (cells - 1)) : 1.0;
   double width = 1.0;
   for (int i = 0; i < cells; ++i)
   {
     graded[i + 1] = graded[i] + width;
     width *= ratio;
   }
+  const double total = graded[cells];
   for (double& g : graded)
   {
-    g /= graded[cells];
+    g *= length / total;
   }
+  return graded;
+}
+
+std::vector<double> UniformCoordinates(int cells, double length, double start)
+{
   std::vector<double> uniform(cells + 1);
   for (int i = 0; i <= cells; ++i)
   {
-    uniform[i] = static_cast<double>(i) / cells;
+    uniform[i] = start + length * static_cast<double>(i) / cells;
   }
-  auto grid = vtkSmartPointer<vtkUnstructuredGrid>::New();
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  const int n = cells + 1;
-  for (int k = 0; k < n; ++k)
-  {
-    for (int j = 0; j < n; ++j)
-    {
-      for (int i = 0; i < n; ++i)
-      {
-        points->InsertNextPoint(graded[i], graded[j], uniform[k]);
-      }
-    }
-  }
-  grid->SetPoints(points);
-  grid->Allocate(6 * cells * cells * cells);
-  for (int k = 0; k < cells; ++k)
-  {
-    for (int j = 0; j < cells; ++j)
-    {
-      for (int i = 0; i < cells; ++i)
-      {
-        vtkIdType c[8];
-        for (int b = 0; b < 8; ++b)
-        {
-          c[b] = (i + (b & 1)) + n * ((j + ((b >> 1) & 1)) + n * (k + ((b >> 2) & 1)));
-        }
-        AddKuhnTetrahedra(grid, c);
-      }
-    }
-  }
-  AddField(grid, f);
-  return grid;
+  return uniform;
 }
 
 vtkSmartPointer<vtkUnstructuredGrid> MakeMixedCells(const Field& f)
@@ -226,6 +269,21 @@ vtkSmartPointer<vtkUnstructuredGrid> MakeMixedCells(const Field& f)
   AddKuhnTetrahedra(grid, c);
   AddField(grid, f);
   return grid;
+}
+
+ErrorCatcher::ErrorCatcher(vtkObject* object)
+{
+  this->Command->SetClientData(this);
+  this->Command->SetCallback(
+    [](vtkObject*, unsigned long event, void* self, void* data)
+    {
+      auto* me = static_cast<ErrorCatcher*>(self);
+      me->Messages += static_cast<const char*>(data);
+      me->Errors += event == vtkCommand::ErrorEvent ? 1 : 0;
+      me->Warnings += event == vtkCommand::WarningEvent ? 1 : 0;
+    });
+  object->AddObserver(vtkCommand::ErrorEvent, this->Command);
+  object->AddObserver(vtkCommand::WarningEvent, this->Command);
 }
 
 std::vector<double> ExactCellMasses(vtkDataSet* data,

@@ -3,8 +3,10 @@
 #ifndef SamplerTestData_h
 #define SamplerTestData_h
 
+#include <vtkCallbackCommand.h>
 #include <vtkDataSet.h>
 #include <vtkImageData.h>
+#include <vtkNew.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
@@ -36,6 +38,35 @@ vtkSmartPointer<vtkImageData> MakeCellImage(const int dims[3],
 vtkSmartPointer<vtkUnstructuredGrid> MakeGradedTetrahedra(int cells,
   double grading,
   const Field& f);
+
+/// Maps a point in place (for example a rotation).
+using Transform = std::function<void(double[3])>;
+
+/// The tensor grid xs x ys x zs as hexahedra, or each box split into six Kuhn tetrahedra.
+/// Point array "f" = f at the untransformed position; the points are then transformed.
+vtkSmartPointer<vtkUnstructuredGrid> MakeTensorGrid(const std::vector<double>& xs,
+  const std::vector<double>& ys,
+  const std::vector<double>& zs,
+  const Field& f,
+  bool tetrahedra = true,
+  const Transform& transform = {});
+
+/// cells + 1 coordinates from 0 to length, widths in geometric progression (last/first =
+/// grading).
+std::vector<double> GradedCoordinates(int cells, double grading, double length = 1.0);
+
+/// cells + 1 evenly spaced coordinates from start to start + length.
+std::vector<double> UniformCoordinates(int cells, double length = 1.0, double start = 0.0);
+
+/// Collects the messages of VTK's error mechanism (errors and warnings) from one object.
+struct ErrorCatcher
+{
+  vtkNew<vtkCallbackCommand> Command;
+  std::string Messages;
+  int Errors = 0;
+  int Warnings = 0;
+  explicit ErrorCatcher(vtkObject* object);
+};
 
 /// Four unit cubes along x: one hexahedron, two wedges, six pyramids around the cube's
 /// centre, six tetrahedra. Point array "f".

@@ -35,26 +35,7 @@
 namespace
 {
 
-// Collects the messages of VTK's error mechanism.
-struct ErrorCatcher
-{
-  vtkNew<vtkCallbackCommand> Command;
-  std::string Messages;
-  int Errors = 0;
-  explicit ErrorCatcher(vtkObject* object)
-  {
-    this->Command->SetClientData(this);
-    this->Command->SetCallback(
-      [](vtkObject*, unsigned long event, void* self, void* data)
-      {
-        auto* me = static_cast<ErrorCatcher*>(self);
-        me->Messages += static_cast<const char*>(data);
-        me->Errors += event == vtkCommand::ErrorEvent ? 1 : 0;
-      });
-    object->AddObserver(vtkCommand::ErrorEvent, this->Command);
-    object->AddObserver(vtkCommand::WarningEvent, this->Command);
-  }
-};
+using testdata::ErrorCatcher;
 
 double FieldValue(vtkPolyData* output, const char* name, int i = 0)
 {
