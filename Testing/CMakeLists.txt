@@ -19,7 +19,8 @@ metropolis_gtest(TestAccumulator)
 
 # The C++ pipeline route.
 add_executable(MetropolisPipeline Cxx/MetropolisPipeline.cxx)
-target_link_libraries(MetropolisPipeline PRIVATE MetropolisSampling::Filters VTK::IOXML)
+target_link_libraries(MetropolisPipeline PRIVATE MetropolisSampling::Filters VTK::IOXML VTK::IOImage
+  VTK::ImagingCore)
 add_test(NAME MetropolisPipeline
   COMMAND MetropolisPipeline "${CMAKE_CURRENT_BINARY_DIR}/pipeline.vtp" 100000 64)
 
@@ -36,4 +37,10 @@ add_test(NAME DocsExample
     --plugin "${plugin_file}" --dimension 64 --points 200000
     --output "${CMAKE_CURRENT_BINARY_DIR}/docs-example")
 set_tests_properties(PvpythonSampler PvbatchSampler DocsExample PROPERTIES
+  ENVIRONMENT "OMP_NUM_THREADS=2")
+add_test(NAME PvpythonAccumulator
+  COMMAND ${PVPYTHON} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_accumulator.py" "${plugin_file}")
+add_test(NAME PvbatchAccumulator
+  COMMAND ${PVBATCH} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_accumulator.py" "${plugin_file}")
+set_tests_properties(PvpythonAccumulator PvbatchAccumulator PROPERTIES
   ENVIRONMENT "OMP_NUM_THREADS=2")

@@ -1,12 +1,18 @@
 // The C++ route: a VTK pipeline built with the module (tornado source -> sampler ->
-// XML writer), then the written file read back and checked.
+// XML writer, and sampler -> accumulator -> PNG writer for the attenuated model), then
+// the written files read back and checked.
 //   MetropolisPipeline <output.vtp> [points] [dimension]
 #include "vtkMetropolisPointSampler.h"
+#include "vtkParticleImageAccumulator.h"
 #include "vtkTornadoSource.h"
 
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
+#include <vtkImageCast.h>
+#include <vtkImageData.h>
 #include <vtkNew.h>
+#include <vtkPNGReader.h>
+#include <vtkPNGWriter.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
@@ -15,6 +21,7 @@
 
 #include <cstdlib>
 #include <iostream>
+#include <string>
 
 int main(int argc, char* argv[])
 {
@@ -75,5 +82,40 @@ int main(int argc, char* argv[])
   std::cout << cloud->GetNumberOfPoints() << " points written to " << argv[1] << ", TotalMass "
             << mass->GetComponent(0, 0) << ", acceptance "
             << cloud->GetFieldData()->GetArray("AcceptanceRate")->GetComponent(0, 0) << "\n";
+
+  // The same points as an image: attenuated illuminant particles (a = 50), z_max from the
+  // sampler's density field (its second output). Changing the view re-runs only this.
+  vtkNew<vtkParticleImageAccumulator> accumulator;
+  accumulator->SetInputConnection(sampler->GetOutputPort(0));
+  accumulator->SetSourceConnection(sampler->GetOutputPort(1));
+  accumulator->SetRenderingModelToAttenuatedIlluminant();
+  accumulator->SetAttenuationA(50.0);
+  vtkNew<vtkImageCast> cast;
+  cast->SetInputConnection(accumulator->GetOutputPort());
+  cast->SetOutputScalarTypeToUnsignedChar();
+  cast->ClampOverflowOn();
+  const std::string png = std::string(argv[1]) + ".png";
+  vtkNew<vtkPNGWriter> pngWriter;
+  pngWriter->SetInputConnection(cast->GetOutputPort());
+  pngWriter->SetFileName(png.c_str());
+  pngWriter->Write();
+  vtkNew<vtkPNGReader> pngReader;
+  pngReader->SetFileName(png.c_str());
+  pngReader->Update();
+  const int* dims = pngReader->GetOutput()->GetDimensions();
+  if (dims[0] != dimension || dims[1] != dimension)
+  {
+    std::cerr << "unexpected image: " << dims[0] << " x " << dims[1] << "\n";
+    return 1;
+  }
+  double intensity[2];
+  pngReader->GetOutput()->GetPointData()->GetScalars()->GetRange(intensity);
+  if (intensity[1] != 255.0)
+  {
+    std::cerr << "the brightest pixel is " << intensity[1] << ", not 255\n";
+    return 1;
+  }
+  std::cout << "attenuated illuminant image " << dims[0] << " x " << dims[1] << " written to "
+            << png << "\n";
   return 0;
 }

@@ -1,0 +1,72 @@
+"""The accumulator from ParaView's Python (run by ctest under pvpython and under pvbatch).
+
+Checks: the documented call ParticleImageAccumulator(Input=sampler,
+RenderingModel='AttenuatedIlluminant', AttenuationA=50) works and falls back to z_max from
+the points; with Source=OutputPort(sampler, 1) z_max comes from the grid; the image has the
+default resolution of the tornado (its x-y point counts), the documented arrays and no NaN;
+changing the view re-executes the accumulator and not the sampler; bad input is an error,
+not a crash.
+"""
+import math
+import sys
+
+from paraview.simple import *  # noqa: F401,F403
+from paraview import servermanager as sm
+
+LoadPlugin(sys.argv[1], remote=False, ns=globals())
+
+N = 60000
+source = TornadoSource(Dimensions=[48, 40, 32])
+function = CreatePiecewiseFunction(Points=[0.0, 0.0, 0.5, 0.0, 0.2, 0.0, 0.5, 0.0,
+                                           0.32, 1.0, 0.5, 0.0])
+sampler = MetropolisPointSampler(Input=source, Scalars=['POINTS', 'VelocityMagnitude'],
+                                 TransferFunction=function, NumberOfPoints=N, Seed=5)
+for name in ['RenderingModel', 'AttenuationA', 'MaximumIntensity', 'ViewDirection', 'ViewUp',
+             'Resolution', 'Source']:
+    assert name in ParticleImageAccumulator(Input=sampler).ListProperties(), name
+
+# The call as the documentation writes it: no grid, z_max from the points.
+plain = ParticleImageAccumulator(Input=sampler, RenderingModel='AttenuatedIlluminant',
+                                 AttenuationA=50)
+plain.UpdatePipeline()
+image = sm.Fetch(plain)
+assert image.GetExtent() == (0, 47, 0, 39, 0, 0), image.GetExtent()
+assert image.GetFieldData().GetAbstractArray('ZMaxSource').GetValue(0) == 'Points'
+for name in ['Intensity', 'Estimate', 'WeightSum', 'WeightedDensitySum', 'ZMax']:
+    assert image.GetPointData().GetArray(name) is not None, name
+assert image.GetPointData().GetArray('Count') is None, 'only the sums the model needs'
+intensity = image.GetPointData().GetArray('Intensity')
+values = [intensity.GetValue(i) for i in range(intensity.GetNumberOfTuples())]
+assert all(not math.isnan(v) and 0.0 <= v <= 255.0 for v in values)
+assert max(values) == 255.0
+
+# With the sampler's density field, z_max comes from the grid.
+sampler_object = sampler.GetClientSideObject()
+points_time = sampler_object.GetOutputDataObject(0).GetMTime()
+grid = ParticleImageAccumulator(Input=OutputPort(sampler, 0), Source=OutputPort(sampler, 1),
+                                RenderingModel='AttenuatedIlluminant', AttenuationA=50)
+grid.UpdatePipeline()
+image = sm.Fetch(grid)
+assert image.GetFieldData().GetAbstractArray('ZMaxSource').GetValue(0).startswith('Grid')
+assert sampler_object.GetOutputDataObject(0).GetMTime() == points_time, 'no resampling'
+
+# X-ray counts sum to N; changing the view, model or resolution does not resample.
+xray = ParticleImageAccumulator(Input=sampler, RenderingModel='XRay')
+xray.UpdatePipeline()
+count = sm.Fetch(xray).GetPointData().GetArray('Count')
+assert sum(count.GetValue(i) for i in range(count.GetNumberOfTuples())) == N
+xray.ViewDirection = [1, 0, 0]
+xray.ViewUp = [0, 0, 1]
+xray.UpdatePipeline()
+assert sm.Fetch(xray).GetExtent() == (0, 39, 0, 31, 0, 0), 'y-z point counts'
+xray.Resolution = [64, 20]
+xray.RenderingModel = 'Illuminant'
+xray.UpdatePipeline()
+assert sm.Fetch(xray).GetExtent() == (0, 63, 0, 19, 0, 0)
+assert sampler_object.GetOutputDataObject(0).GetMTime() == points_time, 'no resampling'
+
+# Bad input: an error message and an empty image, no crash.
+bad = ParticleImageAccumulator(Input=source)  # a grid without a Density array
+bad.UpdatePipeline()
+assert sm.Fetch(bad).GetNumberOfPoints() == 0
+print('pvpython accumulator test passed')
