@@ -16,6 +16,9 @@
                             default_values="0">
         <Documentation>The formula's time argument: the funnel turns as it grows.</Documentation>
       </DoubleVectorProperty>
+      <Hints>
+        <ShowInMenu category="Metropolis Sampling"/>
+      </Hints>
     </SourceProxy>
   </ProxyGroup>
 
@@ -164,6 +167,8 @@
       <Hints>
         <ShowInMenu category="Metropolis Sampling"/>
         <Visibility replace_input="0"/>
+        <RepresentationType view="RenderView" type="Point Gaussian" port="0"/>
+        <RepresentationType view="RenderView" type="Outline" port="1"/>
       </Hints>
     </SourceProxy>
 
@@ -265,6 +270,7 @@
       <Hints>
         <ShowInMenu category="Metropolis Sampling"/>
         <Visibility replace_input="0"/>
+        <RepresentationType view="RenderView" type="Slice"/>
       </Hints>
     </SourceProxy>
   </ProxyGroup>

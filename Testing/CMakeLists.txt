@@ -44,3 +44,12 @@ add_test(NAME PvbatchAccumulator
   COMMAND ${PVBATCH} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_accumulator.py" "${plugin_file}")
 set_tests_properties(PvpythonAccumulator PvbatchAccumulator PROPERTIES
   ENVIRONMENT "OMP_NUM_THREADS=2")
+
+# The real application: the ParaView GUI under Xvfb runs Testing/GUI/test_gui.py and
+# leaves its screenshots in the build folder (gui/).
+find_program(XVFB_RUN xvfb-run REQUIRED)
+find_program(PARAVIEW_GUI paraview REQUIRED)
+add_test(NAME GuiApplication
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/GUI/run_gui_test.sh" "${plugin_file}"
+    "${CMAKE_CURRENT_BINARY_DIR}/gui")
+set_tests_properties(GuiApplication PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
