@@ -53,3 +53,6 @@ add_test(NAME GuiApplication
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/GUI/run_gui_test.sh" "${plugin_file}"
     "${CMAKE_CURRENT_BINARY_DIR}/gui")
 set_tests_properties(GuiApplication PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+add_test(NAME PvpythonTraceState
+  COMMAND ${PVPYTHON} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_trace_state.py" "${plugin_file}")
+set_tests_properties(PvpythonTraceState PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
