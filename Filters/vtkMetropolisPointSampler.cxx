@@ -26,10 +26,12 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkScalarsToColors.h>
 #include <vtkStaticCellLocator.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkTypeInt32Array.h>
 #include <vtkTypeUInt64Array.h>
+#include <vtkUnsignedCharArray.h>
 
 #include <cmath>
 #include <limits>
@@ -50,6 +52,7 @@ vtkInformationKeySubclassMacro(vtkMetropolisPointSampler,
   DoubleVector);
 vtkCxxSetObjectMacro(vtkMetropolisPointSampler, TransferFunction, vtkPiecewiseFunction);
 vtkCxxSetObjectMacro(vtkMetropolisPointSampler, CellLocator, vtkAbstractCellLocator);
+vtkCxxSetObjectMacro(vtkMetropolisPointSampler, ColorTransferFunction, vtkScalarsToColors);
 
 namespace
 {
@@ -254,6 +257,14 @@ struct Job
     this->Output->GetPointData()->AddArray(densities);
     this->Output->GetPointData()->SetScalars(densities);
     this->Output->GetPointData()->AddArray(scalars);
+    if (vtkScalarsToColors* lut = this->Self->GetColorTransferFunction())
+    {
+      // The lookup table's own mapping (range, log scale, NaN colour), once for all points.
+      vtkSmartPointer<vtkUnsignedCharArray> colors =
+        vtk::TakeSmartPointer(lut->MapScalars(scalars, VTK_COLOR_MODE_MAP_SCALARS, -1, VTK_RGB));
+      colors->SetName("Colors");
+      this->Output->GetPointData()->AddArray(colors);
+    }
     if (this->Vertices)
     {
       vtkNew<vtkCellArray> verts;
@@ -341,6 +352,7 @@ vtkMetropolisPointSampler::vtkMetropolisPointSampler()
 vtkMetropolisPointSampler::~vtkMetropolisPointSampler()
 {
   this->SetTransferFunction(nullptr);
+  this->SetColorTransferFunction(nullptr);
   this->SetCellLocator(nullptr);
 }
 
@@ -350,6 +362,10 @@ vtkMTimeType vtkMetropolisPointSampler::GetMTime()
   if (this->TransferFunction)
   {
     t = std::max(t, this->TransferFunction->GetMTime());
+  }
+  if (this->ColorTransferFunction)
+  {
+    t = std::max(t, this->ColorTransferFunction->GetMTime());
   }
   return t;
 }
@@ -626,6 +642,7 @@ void vtkMetropolisPointSampler::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "TransferFunction: " << this->TransferFunction << "\n";
+  os << indent << "ColorTransferFunction: " << this->ColorTransferFunction << "\n";
   os << indent << "NumberOfPoints: " << this->NumberOfPoints << "\n";
   os << indent << "StepLength: " << this->StepLength << "\n";
   os << indent << "JumpInterval: " << this->JumpInterval << "\n";

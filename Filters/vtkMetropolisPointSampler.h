@@ -29,6 +29,7 @@
  * and the interpolated input scalar (under its own name), and field data
  * TotalMass, SourceBounds, AcceptanceRate, EffectiveSampleSize,
  * NumberOfChains, Seed, StepLength (world units) and CharacteristicCellSize.
+ * With a ColorTransferFunction, also the point array "Colors" (RGB bytes).
  *
  * Output port 1: the input's structure (shared, not copied) with one cell
  * array "Density", the cell average of rho (its exact mass over its volume;
@@ -47,6 +48,7 @@
 class vtkAbstractCellLocator;
 class vtkInformationDoubleVectorKey;
 class vtkPiecewiseFunction;
+class vtkScalarsToColors;
 
 class METROPOLISSAMPLINGFILTERS_EXPORT vtkMetropolisPointSampler : public vtkPolyDataAlgorithm
 {
@@ -70,6 +72,14 @@ public:
   /// Scalar to density. nullptr: a ramp from 0 at the array minimum to 1 at its maximum.
   virtual void SetTransferFunction(vtkPiecewiseFunction*);
   vtkGetObjectMacro(TransferFunction, vtkPiecewiseFunction);
+  ///@}
+
+  ///@{
+  /// Optional scalar to colour (for example ParaView's lookup table of the array): each
+  /// point gets an RGB point array "Colors" from its interpolated scalar, which the
+  /// accumulator's illuminant models average into a colour image. nullptr: no colours.
+  virtual void SetColorTransferFunction(vtkScalarsToColors*);
+  vtkGetObjectMacro(ColorTransferFunction, vtkScalarsToColors);
   ///@}
 
   ///@{
@@ -176,7 +186,7 @@ public:
   static vtkInformationDoubleVectorKey* SOURCE_AXES();
   ///@}
 
-  /// Include the transfer function's modification time.
+  /// Include the transfer functions' modification times.
   vtkMTimeType GetMTime() override;
 
 protected:
@@ -193,6 +203,7 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
 
   vtkPiecewiseFunction* TransferFunction = nullptr;
+  vtkScalarsToColors* ColorTransferFunction = nullptr;
   vtkAbstractCellLocator* CellLocator = nullptr;
   vtkIdType NumberOfPoints = 1000000;
   double StepLength = 5.0;

@@ -25,6 +25,7 @@
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkStringArray.h>
 #include <vtkTypeUInt64Array.h>
+#include <vtkUnsignedCharArray.h>
 
 #include <cmath>
 #include <vector>
@@ -116,11 +117,14 @@ void WithPointAccess(vtkPoints* points, F&& f)
   }
 }
 
-vtkSmartPointer<vtkDoubleArray> DoubleArray(const char* name, const std::vector<double>& values)
+vtkSmartPointer<vtkDoubleArray> DoubleArray(const char* name,
+  const std::vector<double>& values,
+  int components = 1)
 {
   auto array = vtkSmartPointer<vtkDoubleArray>::New();
   array->SetName(name);
-  array->SetNumberOfValues(static_cast<vtkIdType>(values.size()));
+  array->SetNumberOfComponents(components);
+  array->SetNumberOfTuples(static_cast<vtkIdType>(values.size() / components));
   std::copy(values.begin(), values.end(), array->GetPointer(0));
   return array;
 }
@@ -477,13 +481,27 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation*,
   {
     return 1;
   }
+  metropolis::PointColors colors;
+  vtkUnsignedCharArray* colorArray =
+    vtkUnsignedCharArray::SafeDownCast(input->GetPointData()->GetArray("Colors"));
+  if (this->UseColors && colorArray && colorArray->GetNumberOfTuples() == n &&
+      (colorArray->GetNumberOfComponents() == 3 || colorArray->GetNumberOfComponents() == 4))
+  {
+    colors.Data = colorArray->GetPointer(0);
+    colors.Stride = colorArray->GetNumberOfComponents();
+  }
+  else if (this->UseColors && input->GetPointData()->GetArray("Colors"))
+  {
+    vtkWarningMacro("The point array \"Colors\" is not RGB or RGBA bytes, one per point: "
+                    "no colour image.");
+  }
   if (n > 0)
   {
     WithPointAccess(input->GetPoints(),
       [&](auto&& point)
       {
         metropolis::Accumulate(
-          plane, static_cast<std::uint64_t>(n), point, density, this->AttenuationA, sums);
+          plane, static_cast<std::uint64_t>(n), point, density, this->AttenuationA, sums, colors);
       });
   }
   else
@@ -535,6 +553,20 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation*,
     pd->AddArray(DoubleArray("WeightedDensitySum", sums.WeightedDensitySum));
     pd->AddArray(DoubleArray("ZMax", sums.ZMax));
   }
+  if (!sums.ColorSum.empty())
+  {
+    std::vector<double> colorEstimate;
+    std::vector<unsigned char> rgb;
+    metropolis::FinishColors(sums, estimate, colorEstimate, rgb);
+    pd->AddArray(DoubleArray("ColorSum", sums.ColorSum, 3));
+    pd->AddArray(DoubleArray("ColorEstimate", colorEstimate, 3));
+    vtkNew<vtkUnsignedCharArray> rgbArray;
+    rgbArray->SetName("RGB");
+    rgbArray->SetNumberOfComponents(3);
+    rgbArray->SetNumberOfTuples(static_cast<vtkIdType>(pixels));
+    std::copy(rgb.begin(), rgb.end(), rgbArray->GetPointer(0));
+    pd->AddArray(rgbArray);
+  }
 
   vtkFieldData* fd = output->GetFieldData();
   AddString(fd, "RenderingModel", ModelName(this->RenderingModel));
@@ -575,5 +607,6 @@ void vtkParticleImageAccumulator::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "Resolution: " << this->Resolution[0] << " " << this->Resolution[1] << "\n";
   os << indent << "UseImageFastPath: " << this->UseImageFastPath << "\n";
+  os << indent << "UseColors: " << this->UseColors << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
 }

@@ -48,7 +48,8 @@
  * Point arrays: Intensity (C_p in [0, MaximumIntensity], the active scalars),
  * Estimate (the model's unnormalised limit), and the raw sums of the model:
  * Count (64-bit; X-ray and illuminant), DensitySum (illuminant), WeightSum,
- * WeightedDensitySum and ZMax (attenuated). Empty pixels are 0.
+ * WeightedDensitySum and ZMax (attenuated). Empty pixels are 0. With point
+ * colours (UseColors), the illuminant models add ColorSum, ColorEstimate and RGB.
  */
 #ifndef vtkParticleImageAccumulator_h
 #define vtkParticleImageAccumulator_h
@@ -111,6 +112,17 @@ public:
   ///@}
 
   ///@{
+  /// When the points carry an RGB(A) byte array "Colors" (the sampler's
+  /// ColorTransferFunction), the illuminant models also form a colour image: point arrays
+  /// ColorSum (sum rho c, or sum w rho c), ColorEstimate (the colour the pixel converges
+  /// to, normalised as Estimate is) and RGB (bytes, 255 ColorEstimate / max Estimate: the
+  /// grey Intensity for white particles). X-ray ignores colours. Default on.
+  vtkSetMacro(UseColors, bool);
+  vtkGetMacro(UseColors, bool);
+  vtkBooleanMacro(UseColors, bool);
+  ///@}
+
+  ///@{
   /// Find z_max on image data seen along an axis by walking cell columns instead of
   /// intersecting cells (same depths, tested). Default on.
   vtkSetMacro(UseImageFastPath, bool);
@@ -143,6 +155,7 @@ protected:
   double ViewUp[3] = { 0.0, 1.0, 0.0 };
   int Resolution[2] = { 0, 0 };
   bool UseImageFastPath = true;
+  bool UseColors = true;
   int NumberOfThreads = 0;
 
 private:

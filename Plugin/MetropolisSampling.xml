@@ -65,6 +65,16 @@
         opacity transfer function). Unset: a ramp from 0 at the array's minimum to 1 at its
         maximum. Negative values are an error.</Documentation>
       </ProxyProperty>
+      <ProxyProperty name="ColorTransferFunction" command="SetColorTransferFunction"
+                     null_on_empty="1">
+        <ProxyGroupDomain name="groups">
+          <Group name="lookup_tables"/>
+        </ProxyGroupDomain>
+        <Documentation>Optional scalar to colour, for example the array's colour map
+        (GetColorTransferFunction('VelocityMagnitude')): each point gets an RGB array Colors
+        from its scalar, and the accumulator's illuminant models average it into a colour
+        image (RGB). Costs 3 bytes and about 20 ns a point; unset: no colours.</Documentation>
+      </ProxyProperty>
       <IdTypeVectorProperty name="NumberOfPoints" command="SetNumberOfPoints"
                             number_of_elements="1" default_values="1000000">
         <IntRangeDomain name="range" min="0"/>
@@ -253,6 +263,15 @@
         point counts (256 x 256 for the 256^3 tornado), anything else 512 pixels along the
         longer side. Pixel noise grows with resolution at a fixed number of points (X-ray
         relative error about sqrt(pixels / points) for a uniform column).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="UseColors" command="SetUseColors" number_of_elements="1"
+                         default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>When the points carry Colors (the sampler's ColorTransferFunction),
+        Illuminant and AttenuatedIlluminant also output an RGB image: each particle glows
+        with its density times its colour, averaged as the density is (white particles give
+        the grey image). Colour by RGB with Map Scalars off to see it. Costs about 30% more
+        accumulation time; X-ray ignores colours.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="UseImageFastPath" command="SetUseImageFastPath"
                          number_of_elements="1" default_values="1"

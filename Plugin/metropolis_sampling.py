@@ -9,8 +9,15 @@ After ``LoadPlugin(...)`` (or Tools > Manage Plugins in the GUI) the module impo
 - ``show_image(accumulator, view=None, colour_map='Grayscale')``: show an accumulator's
   image the way the paper's figures look: a 2-D image, one texel per pixel (no
   interpolation), coloured by Intensity through a colour map.
+- ``use_array_functions(sampler, colour=True)``: make the sampler use the opacity
+  transfer function (and colour map) of its Scalars array, the ones the Color Map Editor
+  edits: edit them there, press Apply, and the points follow.
 - ``paper_figures(source, scalars, ...)``: the sampler and the three accumulators of the
-  paper's figures on one sample set, returned as a dict.
+  paper's figures on one sample set, returned as a dict; ``show_figures(figures, view)``
+  shows the three images side by side in one 2-D view.
+
+The macros in the plugin's Macros folder (Macros > Import new macro... in the GUI) call
+these on the active source and view.
 """
 import math
 
@@ -19,11 +26,48 @@ from paraview import simple
 MODELS = ('XRay', 'Illuminant', 'AttenuatedIlluminant')
 
 
+def _constructor(name):
+    """paraview.simple's creation function of one of the plugin's proxies, wherever the
+    plugin was loaded from (GUI, or LoadPlugin with another namespace)."""
+    function = getattr(simple, name, None)
+    if function is None:
+        simple._add_functions(vars(simple))
+        function = getattr(simple, name)
+    return function
+
+
+def sampler(source, **properties):
+    """A Metropolis Point Sampler on ``source`` (registered like any filter)."""
+    return _constructor('MetropolisPointSampler')(Input=source, **properties)
+
+
+def accumulator(sampler_proxy, **properties):
+    """A Particle Image Accumulator on ``sampler_proxy``'s points, z_max from its grid."""
+    return _constructor('ParticleImageAccumulator')(Input=simple.OutputPort(sampler_proxy, 0),
+                                                    Source=simple.OutputPort(sampler_proxy, 1),
+                                                    **properties)
+
+
 def _normalised(v):
     length = math.sqrt(sum(c * c for c in v))
     if length == 0.0:
         raise ValueError('zero vector')
     return [c / length for c in v]
+
+
+def use_array_functions(sampler, colour=True):
+    """Link ``sampler``'s TransferFunction to the opacity function of its Scalars array
+    (and its ColorTransferFunction to the array's colour map when ``colour``). Returns
+    the (opacity, colour map) proxies."""
+    association, name = sampler.Scalars[0], sampler.Scalars[1]
+    if not name:
+        raise ValueError('choose the sampler\'s Scalars array first')
+    opacity = simple.GetOpacityTransferFunction(name)
+    sampler.TransferFunction = opacity
+    lut = simple.GetColorTransferFunction(name)
+    if colour:
+        sampler.ColorTransferFunction = lut
+    return opacity, lut
 
 
 def image_from_camera(accumulator, view=None, resolution=None):
@@ -49,23 +93,66 @@ def image_from_camera(accumulator, view=None, resolution=None):
     return direction, up, size
 
 
-def show_image(accumulator, view=None, colour_map='Grayscale'):
-    """Show the accumulator's image like the paper's figures; returns the display."""
+def show_image(accumulator, view=None, colour_map='Grayscale', rgb=False):
+    """Show the accumulator's image like the paper's figures; returns the display.
+
+    ``colour_map`` colours Intensity (for example 'Grayscale', 'Jet', 'Rainbow Uniform');
+    ``rgb=True`` shows the colour image of the illuminant models (the RGB array, as is).
+    """
     view = view or simple.GetActiveViewOrCreate('RenderView')
     display = simple.Show(accumulator, view)
     display.SetRepresentationType('Slice')
-    simple.ColorBy(display, ('POINTS', 'Intensity'))
-    lut = simple.GetColorTransferFunction('Intensity')
-    lut.ApplyPreset(colour_map, True)
-    lut.RescaleTransferFunction(0.0, float(accumulator.MaximumIntensity))
-    lut.AutomaticRescaleRangeMode = 'Never'
-    display.MapScalars = 1
+    if rgb:
+        simple.ColorBy(display, ('POINTS', 'RGB'))
+        display.MapScalars = 0
+    else:
+        simple.ColorBy(display, ('POINTS', 'Intensity'))
+        lut = simple.GetColorTransferFunction('Intensity')
+        lut.ApplyPreset(colour_map, True)
+        lut.RescaleTransferFunction(0.0, float(accumulator.MaximumIntensity))
+        lut.AutomaticRescaleRangeMode = 'Never'
+        display.MapScalars = 1
     if hasattr(display, 'Interpolation'):
         display.Interpolation = 'Flat'
+    _face_the_image_plane(view)
+    return display
+
+
+def _face_the_image_plane(view):
+    """Images lie in the z = 0 plane in (right, up) coordinates: look at them from +z."""
     view.InteractionMode = '2D'
     view.OrientationAxesVisibility = 0
+    view.CameraFocalPoint = [0.0, 0.0, 0.0]
+    view.CameraPosition = [0.0, 0.0, 1.0]
+    view.CameraViewUp = [0.0, 1.0, 0.0]
     view.ResetCamera()
-    return display
+
+
+def show_figures(figures, view=None, colour_map='Jet', aspect=None):
+    """Show the three images of ``paper_figures`` side by side in one 2-D view (X-ray,
+    illuminant, attenuated from left to right), framed for a view (or screenshot) of
+    width / height ``aspect`` (default: the view's); returns the displays."""
+    view = view or simple.GetActiveViewOrCreate('RenderView')
+    displays = []
+    offset = 0.0
+    for model in MODELS:
+        display = show_image(figures[model], view, colour_map=colour_map)
+        bounds = figures[model].GetDataInformation().GetBounds()
+        display.Position = [offset, 0.0, 0.0]
+        offset += 1.08 * (bounds[1] - bounds[0])
+        displays.append(display)
+    # Frame the row (the camera reset does not see the displays' offsets).
+    bounds = figures[MODELS[0]].GetDataInformation().GetBounds()
+    width = offset - 0.08 * (bounds[1] - bounds[0])
+    height = bounds[3] - bounds[2]
+    centre = [bounds[0] + 0.5 * width, 0.5 * (bounds[2] + bounds[3]), 0.0]
+    aspect = aspect or view.ViewSize[0] / max(1, view.ViewSize[1])
+    view.CameraFocalPoint = centre
+    view.CameraPosition = [centre[0], centre[1], 10.0 * max(width, height)]
+    view.CameraViewUp = [0.0, 1.0, 0.0]
+    view.CameraParallelProjection = 1
+    view.CameraParallelScale = 0.52 * max(height, width / aspect)
+    return displays
 
 
 def paper_figures(source, scalars, transfer_function=None, points=10000000, attenuation=50.0,
@@ -73,13 +160,10 @@ def paper_figures(source, scalars, transfer_function=None, points=10000000, atte
     """The sampler on ``source`` (``scalars`` as for its Scalars property) and one accumulator
     per rendering model sharing its points, z_max from the grid. Returns a dict with keys
     'sampler' and the model names."""
-    sampler = simple.MetropolisPointSampler(Input=source, Scalars=scalars,
-                                            NumberOfPoints=points, **sampler_properties)
+    points_proxy = sampler(source, Scalars=scalars, NumberOfPoints=points, **sampler_properties)
     if transfer_function is not None:
-        sampler.TransferFunction = transfer_function
-    result = {'sampler': sampler}
+        points_proxy.TransferFunction = transfer_function
+    result = {'sampler': points_proxy}
     for model in MODELS:
-        result[model] = simple.ParticleImageAccumulator(
-            Input=simple.OutputPort(sampler, 0), Source=simple.OutputPort(sampler, 1),
-            RenderingModel=model, AttenuationA=attenuation)
+        result[model] = accumulator(points_proxy, RenderingModel=model, AttenuationA=attenuation)
     return result

@@ -15,7 +15,7 @@ endfunction ()
 metropolis_gtest(TestCore)
 metropolis_gtest(TestSampler)
 metropolis_gtest(TestAccumulatorCore)
-metropolis_gtest(TestAccumulator)
+metropolis_gtest(TestAccumulator VTK::RenderingCore)
 
 # The C++ pipeline route.
 add_executable(MetropolisPipeline Cxx/MetropolisPipeline.cxx)

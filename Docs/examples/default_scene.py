@@ -34,9 +34,12 @@ PAPER = {'XRay': 7.8, 'Illuminant': 8.0, 'AttenuatedIlluminant': 8.7}
 
 
 def write_png(image, name, colour):
-    """Intensity (0-255) as an 8-bit grey PNG, or through a rainbow map (empty = black)."""
-    image.GetPointData().SetActiveScalars('Intensity')
-    if colour:
+    """Intensity (0-255) as an 8-bit grey PNG, through a rainbow map (empty = black), or
+    the illuminant models' colour image (colour='rgb')."""
+    image.GetPointData().SetActiveScalars('RGB' if colour == 'rgb' else 'Intensity')
+    if colour == 'rgb':
+        last = None
+    elif colour:
         table = vtkLookupTable()
         table.SetRange(0.0, 255.0)
         table.SetHueRange(0.667, 0.0)
@@ -56,7 +59,10 @@ def write_png(image, name, colour):
         last = cast
     writer = vtkPNGWriter()
     writer.SetFileName(name)
-    writer.SetInputConnection(last.GetOutputPort())
+    if last is None:
+        writer.SetInputData(image)
+    else:
+        writer.SetInputConnection(last.GetOutputPort())
     writer.Write()
 
 LoadPlugin(args.plugin, remote=False, ns=globals())
@@ -70,9 +76,15 @@ generated = time.perf_counter() - start
 funnel = CreatePiecewiseFunction(Points=[0.0, 0.0, 0.5, 0.0,
                                          0.2, 0.0, 0.5, 0.0,
                                          0.32, 1.0, 0.5, 0.0])
+# Colour (beyond the paper): the particles take the array's colour map, so the illuminant
+# models also give an RGB image.
+colours = GetColorTransferFunction('VelocityMagnitude')
+colours.ApplyPreset('Jet', True)
+colours.RescaleTransferFunction(0.2, 0.32)
 sampler = MetropolisPointSampler(Input=tornado, Scalars=['POINTS', 'VelocityMagnitude'],
-                                 TransferFunction=funnel, NumberOfPoints=args.points,
-                                 Seed=args.seed, NumberOfThreads=args.threads)
+                                 TransferFunction=funnel, ColorTransferFunction=colours,
+                                 NumberOfPoints=args.points, Seed=args.seed,
+                                 NumberOfThreads=args.threads)
 start = time.perf_counter()
 sampler.UpdatePipeline()
 seconds = time.perf_counter() - start
@@ -99,6 +111,8 @@ for model in PAPER:
     stem = os.path.join(args.output, 'tornado_' + model.lower())
     write_png(image, stem + '.png', colour=False)
     write_png(image, stem + '_colour.png', colour=True)
+    if image.GetPointData().GetArray('RGB'):
+        write_png(image, stem + '_rgb.png', colour='rgb')
     SaveData(stem + '.vti', proxy=accumulator, DataMode='Binary')
     images[model] = (stem, image.GetDimensions())
 
@@ -123,11 +137,12 @@ print(f'model                 image     accumulate  sampling+model  paper (Table
 for model, (stem, dims) in images.items():
     print(f'{model:<21} {dims[0]}x{dims[1]:<5} {timings[model]:8.3f} s  {seconds + timings[model]:10.2f} s'
           f'    {PAPER[model]:.1f} s')
-    print(f'  {stem}.png, {stem}_colour.png, {stem}.vti')
+    rgb = f', {stem}_rgb.png' if model != 'XRay' else ''
+    print(f'  {stem}.png, {stem}_colour.png{rgb}, {stem}.vti')
 print('paper: tornado 256^3, 10M points, sampling plus rendering on one 3.0 GHz Xeon core; '
       f'here {os.cpu_count()} cores')
 
 for model, (stem, dims) in images.items():
     assert dims[:2] == (args.dimension, args.dimension), (model, dims)
-    for suffix in ('.png', '_colour.png', '.vti'):
+    for suffix in ('.png', '_colour.png', '.vti') + (('_rgb.png',) if model != 'XRay' else ()):
         assert os.path.getsize(stem + suffix) > 0, stem + suffix

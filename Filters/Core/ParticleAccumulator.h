@@ -30,20 +30,49 @@ struct PixelSums
   std::vector<double> WeightSum;          ///< AttenuatedIlluminant
   std::vector<double> WeightedDensitySum; ///< AttenuatedIlluminant
   std::vector<double> ZMax;               ///< AttenuatedIlluminant: nearest depth of rho > 0
-  std::uint64_t Outside = 0;              ///< points that fell outside the plane
+  /// Illuminant: sum rho c, AttenuatedIlluminant: sum w rho c, per pixel (3 per pixel,
+  /// c the point's RGB in [0, 1]); empty without colours or for XRay.
+  std::vector<double> ColorSum;
+  std::uint64_t Outside = 0; ///< points that fell outside the plane
 };
 
+/// Per-point colours for the illuminant models: RGB bytes, Stride bytes apart (3 or 4).
+struct PointColors
+{
+  const unsigned char* Data = nullptr;
+  int Stride = 3;
+  explicit operator bool() const { return this->Data != nullptr; }
+};
+
+inline void AddColor(std::vector<double>& sum,
+  std::int64_t pixel,
+  double weight,
+  const PointColors& colors,
+  std::uint64_t i)
+{
+  const unsigned char* c = colors.Data + static_cast<std::size_t>(colors.Stride) * i;
+  double* s = sum.data() + 3 * pixel;
+  s[0] += weight * (c[0] / 255.0);
+  s[1] += weight * (c[1] / 255.0);
+  s[2] += weight * (c[2] / 255.0);
+}
+
 /// Accumulate n points (point(i) gives the position, density[i] rho there). For the
-/// attenuated model, sums.ZMax must hold z_max per pixel already.
+/// attenuated model, sums.ZMax must hold z_max per pixel already. With colours, the
+/// illuminant models also sum each point's colour with the weight its density gets: a
+/// particle glows with rho times its colour, so white particles give the grey image.
 template<class PointAt>
 void Accumulate(const ImagePlane& plane,
   std::uint64_t n,
   PointAt&& point,
   const double* density,
   double attenuation,
-  PixelSums& sums)
+  PixelSums& sums,
+  PointColors colors = {})
 {
   const std::size_t pixels = static_cast<std::size_t>(plane.Width) * plane.Height;
+  const bool colored = colors && sums.Model != RenderingModel::XRay;
+  sums.ColorSum.assign(colored ? 3 * pixels : 0, 0.0);
   if (sums.Model == RenderingModel::AttenuatedIlluminant)
   {
     sums.WeightSum.assign(pixels, 0.0);
@@ -75,6 +104,10 @@ void Accumulate(const ImagePlane& plane,
       case RenderingModel::Illuminant:
         ++sums.Count[pixel];
         sums.DensitySum[pixel] += density[i];
+        if (colored)
+        {
+          AddColor(sums.ColorSum, pixel, density[i], colors, i);
+        }
         break;
       case RenderingModel::AttenuatedIlluminant:
       {
@@ -82,6 +115,10 @@ void Accumulate(const ImagePlane& plane,
         const double w = attenuation / (d * d + attenuation);
         sums.WeightSum[pixel] += w;
         sums.WeightedDensitySum[pixel] += w * density[i];
+        if (colored)
+        {
+          AddColor(sums.ColorSum, pixel, w * density[i], colors, i);
+        }
         break;
       }
     }
@@ -154,6 +191,43 @@ inline void FinishImage(const PixelSums& sums,
     for (std::size_t p = 0; p < pixels; ++p)
     {
       intensity[p] = std::min(maxIntensity, estimate[p] * maxIntensity / peak);
+    }
+  }
+}
+
+/// The colour image of the illuminant models: per pixel the colour sum normalised as the
+/// density is (by N_p or sum w), so `colorEstimate` tends to int rho^2 c / int rho
+/// (attenuated: with the weights), and `rgb` = 255 colorEstimate / max Estimate, the
+/// grey Intensity for white particles. Empty pixels 0.
+inline void FinishColors(const PixelSums& sums,
+  const std::vector<double>& estimate,
+  std::vector<double>& colorEstimate,
+  std::vector<unsigned char>& rgb)
+{
+  const std::size_t pixels = sums.ColorSum.size() / 3;
+  colorEstimate.assign(3 * pixels, 0.0);
+  rgb.assign(3 * pixels, 0);
+  double peak = 0.0;
+  for (double e : estimate)
+  {
+    peak = std::max(peak, e);
+  }
+  for (std::size_t p = 0; p < pixels; ++p)
+  {
+    const double norm = sums.Model == RenderingModel::AttenuatedIlluminant
+                          ? sums.WeightSum[p]
+                          : static_cast<double>(sums.Count[p]);
+    if (!(norm > 0.0))
+    {
+      continue;
+    }
+    for (int k = 0; k < 3; ++k)
+    {
+      const double value = sums.ColorSum[3 * p + k] / norm;
+      colorEstimate[3 * p + k] = value;
+      rgb[3 * p + k] =
+        peak > 0.0 ? static_cast<unsigned char>(std::lround(std::min(255.0, 255.0 * value / peak)))
+                   : 0;
     }
   }
 }

@@ -12,6 +12,7 @@
 
 #include <vtkCallbackCommand.h>
 #include <vtkCellData.h>
+#include <vtkColorTransferFunction.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
@@ -121,10 +122,10 @@ void Gauss(int n, std::vector<double>& x, std::vector<double>& w)
 
 struct ColumnLimits
 {
-  double I1 = 0, I2 = 0, I3 = 0; // int rho^k over the column
-  double W1 = 0, W2 = 0;         // int w rho, int w rho^2
-  double K1 = 0, K2 = 0, K3 = 0; // int w^2 rho^k
-  double ZMax = -INFINITY;       // front face of the support on the centre line
+  double I1 = 0, I2 = 0, I3 = 0, I5 = 0; // int rho^k over the column
+  double W1 = 0, W2 = 0;                 // int w rho, int w rho^2
+  double K1 = 0, K2 = 0, K3 = 0;         // int w^2 rho^k
+  double ZMax = -INFINITY;               // front face of the support on the centre line
   double XRay(double area) const { return this->I1 / area; }
   double Illuminant() const { return this->I1 > 0 ? this->I2 / this->I1 : 0.0; }
   double Attenuated() const { return this->W1 > 0 ? this->W2 / this->W1 : 0.0; }
@@ -137,7 +138,7 @@ struct SceneLimits
 };
 
 // Quadrature nodes of the voxel (i, j, k) of the image scene: trilinear rho, 3 x 3 x 10
-// Gauss points (exact for rho^3 along x and y; w(z) is smooth over a unit cell).
+// Gauss points (exact for rho^5 along x and y; w(z) is smooth over a unit cell).
 template<class Visit>
 void VoxelNodes(vtkImageData* image, int i, int j, int k, Visit&& visit)
 {
@@ -204,6 +205,7 @@ void Add(ColumnLimits& col, const Node& n, bool weighted)
     col.I1 += n.Weight * n.Rho;
     col.I2 += n.Weight * n.Rho * n.Rho;
     col.I3 += n.Weight * n.Rho * n.Rho * n.Rho;
+    col.I5 += n.Weight * std::pow(n.Rho, 5);
     return;
   }
   const double d = col.ZMax - n.Z;
@@ -1100,4 +1102,128 @@ TEST(ParticleImageAccumulator, BadInputIsAClearError)
   }
   EXPECT_EQ(points->GetMTime(), before);
   EXPECT_EQ(points->GetPointData()->GetArray("Density")->GetComponent(0, 0), R);
+}
+
+namespace
+{
+
+// Colour through the sampler's ColorTransferFunction: c(s) = (s / 2, 0, 1 - s / 2) on
+// [0, 2] (the scene's scalar is rho itself), or white.
+vtkSmartPointer<vtkColorTransferFunction> Colors(bool white)
+{
+  auto ctf = vtkSmartPointer<vtkColorTransferFunction>::New();
+  if (white)
+  {
+    ctf->AddRGBPoint(0.0, 1.0, 1.0, 1.0);
+    ctf->AddRGBPoint(2.0, 1.0, 1.0, 1.0);
+  }
+  else
+  {
+    ctf->AddRGBPoint(0.0, 0.0, 0.0, 1.0);
+    ctf->AddRGBPoint(2.0, 1.0, 0.0, 0.0);
+  }
+  return ctf;
+}
+
+std::vector<double> Component(vtkImageData* image, const char* name, int component)
+{
+  vtkDataArray* a = image->GetPointData()->GetArray(name);
+  std::vector<double> v;
+  for (vtkIdType i = 0; a && i < a->GetNumberOfTuples(); ++i)
+  {
+    v.push_back(a->GetComponent(i, component));
+  }
+  return v;
+}
+
+} // namespace
+
+// White particles give the grey image exactly: ColorEstimate = Estimate in each channel
+// and RGB = Intensity (I_max 255), for both illuminant models. X-ray ignores colours.
+TEST(ParticleImageAccumulator, WhiteParticlesGiveTheGreyImage)
+{
+  auto image = SceneImage();
+  Pipeline pipeline(image);
+  pipeline.Sampler->SetColorTransferFunction(Colors(true));
+  for (int model :
+    { vtkParticleImageAccumulator::ILLUMINANT, vtkParticleImageAccumulator::ATTENUATED_ILLUMINANT })
+  {
+    const Image out = pipeline.Run(model, 40000);
+    ASSERT_NE(out.Points->GetPointData()->GetArray("Colors"), nullptr);
+    const std::vector<double> estimate = PointArray(out.Data, "Estimate");
+    const std::vector<double> intensity = PointArray(out.Data, "Intensity");
+    for (int k = 0; k < 3; ++k)
+    {
+      const std::vector<double> colour = Component(out.Data, "ColorEstimate", k);
+      const std::vector<double> rgb = Component(out.Data, "RGB", k);
+      ASSERT_EQ(colour.size(), estimate.size());
+      for (std::size_t p = 0; p < estimate.size(); ++p)
+      {
+        EXPECT_NEAR(colour[p], estimate[p], 1e-12 * (1.0 + estimate[p]));
+        EXPECT_EQ(rgb[p], std::round(intensity[p])) << ModelName(model) << " pixel " << p;
+      }
+    }
+  }
+  const Image xray = pipeline.Run(vtkParticleImageAccumulator::XRAY, 40000);
+  EXPECT_EQ(xray.Data->GetPointData()->GetArray("RGB"), nullptr);
+  pipeline.Accumulator->UseColorsOff();
+  const Image plain = pipeline.Run(vtkParticleImageAccumulator::ILLUMINANT, 40000);
+  EXPECT_EQ(plain.Data->GetPointData()->GetArray("RGB"), nullptr);
+}
+
+// A colour ramp c(s) = (s/2, 0, 1 - s/2) with s = rho: the channels split the estimate
+// (red + blue = Estimate, to the bytes' rounding) and red converges to its exact limit
+// int rho^3 / (2 int rho): at 4N the error is at most 0.6 times that at N, and at most 1.5
+// times the prediction tau_p Var(rho^2 / 2) / N_p (moments by the same quadrature, tau_p
+// by batch means as in the convergence tests) plus the bytes' rounding.
+TEST(ParticleImageAccumulator, ColoursConvergeToTheirLimit)
+{
+  auto image = SceneImage();
+  const SceneLimits limits = ImageLimits(image);
+  vtkDataArray* f = image->GetPointData()->GetArray("f");
+  const std::vector<double> cellMass = testdata::ExactCellMasses(
+    image, [f](vtkIdType i) { return f->GetComponent(i, 0); }, false);
+  Pipeline pipeline(image);
+  pipeline.Accumulator->SetResolution(NX, NY);
+  pipeline.Sampler->SetColorTransferFunction(Colors(false));
+  double previous = 0.0;
+  for (int level = 0; level < 2; ++level)
+  {
+    const vtkIdType n = 80000 << (2 * level);
+    const Image out = pipeline.Run(vtkParticleImageAccumulator::ILLUMINANT, n, 2);
+    const testdata::DistributionCheck chains =
+      testdata::CheckDistribution(out.Points, 16, image, cellMass, ColumnOfCell(image), NX * NY);
+    const std::vector<double> estimate = PointArray(out.Data, "Estimate");
+    const std::vector<double> red = Component(out.Data, "ColorEstimate", 0);
+    const std::vector<double> green = Component(out.Data, "ColorEstimate", 1);
+    const std::vector<double> blue = Component(out.Data, "ColorEstimate", 2);
+    double squared = 0.0, predicted = 0.0;
+    int used = 0;
+    for (std::size_t p = 0; p < estimate.size(); ++p)
+    {
+      EXPECT_NEAR(red[p] + blue[p], estimate[p], 1.0 / 255.0 * estimate[p] + 1e-12);
+      EXPECT_EQ(green[p], 0.0);
+      const ColumnLimits& c = limits.Columns[p];
+      if (c.I1 < 0.25 * limits.Mass / limits.Columns.size())
+      {
+        continue;
+      }
+      const double exact = c.I3 / (2.0 * c.I1);
+      const double variance = (c.I5 / (4.0 * c.I1) - exact * exact) / (n * c.I1 / limits.Mass);
+      squared += (red[p] - exact) * (red[p] - exact) / (exact * exact);
+      predicted += chains.Tau[p] * variance / (exact * exact);
+      ++used;
+    }
+    const double rms = std::sqrt(squared / used);
+    // Bytes round each colour by at most 1/510: a relative bias of at most 1/255 for red.
+    const double bound = 1.5 * std::sqrt(predicted / used) + 1.0 / 255.0;
+    std::cout << "red channel N=" << n << ": RMS relative error " << rms << ", predicted "
+              << std::sqrt(predicted / used) << "\n";
+    if (level > 0)
+    {
+      EXPECT_LE(rms, 0.6 * previous);
+    }
+    EXPECT_LT(rms, bound);
+    previous = rms;
+  }
 }

@@ -6,6 +6,7 @@ set -u
 here=$(cd "$(dirname "$0")" && pwd)
 export METROPOLIS_PLUGIN="$1"
 export METROPOLIS_GUI_OUTPUT="$2"
+export METROPOLIS_MACROS="$here/../../Plugin/Macros"
 rm -rf "$METROPOLIS_GUI_OUTPUT"
 mkdir -p "$METROPOLIS_GUI_OUTPUT"
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"

@@ -13,6 +13,7 @@ from paraview.simple import *  # noqa: F401,F403
 from paraview import servermanager as sm
 
 PLUGIN = os.environ['METROPOLIS_PLUGIN']
+MACROS = os.environ['METROPOLIS_MACROS']
 OUTPUT = os.environ['METROPOLIS_GUI_OUTPUT']
 os.makedirs(OUTPUT, exist_ok=True)
 log = open(os.path.join(OUTPUT, 'RESULT'), 'w')
@@ -54,6 +55,52 @@ def screenshot_stats(path):
                   fraction(0, bw, h - bh, h), fraction(w - bw, w, h - bh, h))
     centre = fraction(w // 2 - bw, w // 2 + bw, h // 2 - bh, h // 2 + bh)
     return fraction(0, w, 0, h, 4), centre, corners
+
+
+def third_stats(path, k):
+    """Centre and corner lit fractions of the k-th third (left to right) of a screenshot."""
+    from vtkmodules.vtkIOImage import vtkPNGReader
+    reader = vtkPNGReader()
+    reader.SetFileName(path)
+    reader.Update()
+    image = reader.GetOutput()
+    w, h, _ = image.GetDimensions()
+    scalars = image.GetPointData().GetScalars()
+    x0, x1 = k * w // 3, (k + 1) * w // 3
+
+    def lit(i, j):
+        return max(scalars.GetTuple(i + w * j)[:3]) > 20
+
+    def fraction(i0, i1, j0, j1):
+        cells = [(i, j) for i in range(i0, i1, 2) for j in range(j0, j1, 2)]
+        return sum(lit(i, j) for i, j in cells) / len(cells)
+
+    bw, bh = (x1 - x0) // 12, h // 12
+    cx = (x0 + x1) // 2
+    centre = fraction(cx - bw, cx + bw, h // 2 - bh, h // 2 + bh)
+    corners = max(fraction(x0 + 2, x0 + bw, 2, bh), fraction(x1 - bw, x1 - 2, h - bh, h - 2))
+    return centre, corners
+
+
+def colourful_fraction(path):
+    from vtkmodules.vtkIOImage import vtkPNGReader
+    reader = vtkPNGReader()
+    reader.SetFileName(path)
+    reader.Update()
+    scalars = reader.GetOutput().GetPointData().GetScalars()
+    n = scalars.GetNumberOfTuples()
+    colourful = 0
+    for i in range(0, n, 7):
+        t = scalars.GetTuple(i)[:3]
+        colourful += max(t) - min(t) > 40
+    return colourful / len(range(0, n, 7))
+
+
+def run_macro(name):
+    path = os.path.join(MACROS, name)
+    with open(path) as f:
+        code = compile(f.read(), path, 'exec')
+    exec(code, {'__name__': '__main__'})
 
 
 def run():
@@ -127,9 +174,34 @@ def run():
         info = accumulator.GetDataInformation()
         check(info.GetExtent() == (0, 63, 0, 63, 0, 0), f'{model}: 64 x 64 from the grid')
         Hide(accumulator, view)
+    # Colour: the array's colour map colours the particles; the attenuated model's RGB
+    # image shows in the view as it is.
+    lut = GetColorTransferFunction('VelocityMagnitude')
+    lut.ApplyPreset('Jet', True)
+    lut.RescaleTransferFunction(0.2, 0.32)
+    sampler.ColorTransferFunction = lut
+    coloured = ParticleImageAccumulator(Input=OutputPort(sampler, 0), Source=OutputPort(sampler, 1),
+                                        RenderingModel='AttenuatedIlluminant', AttenuationA=50)
+    shown = metropolis_sampling.show_image(coloured, view, rgb=True)
+    check(list(shown.ColorArrayName) == ['POINTS', 'RGB'] and shown.MapScalars == 0,
+          'the colour image shows its RGB as it is')
+    Render(view)
+    png = os.path.join(OUTPUT, 'gui_attenuatedilluminant_rgb.png')
+    SaveScreenshot(png, view, ImageResolution=[500, 500])
+    check(colourful_fraction(png) > 0.05, 'the colour image is in colour')
+    Hide(coloured, view)
     view.InteractionMode = '3D'
     view.CameraParallelProjection = 0
     Show(sampler, view)
+
+    # The macro links the sampler to the array's opacity function and colour map, the
+    # ones the Color Map Editor edits.
+    SetActiveSource(sampler)
+    run_macro('Metropolis_Use_Array_Color_Map.py')
+    check(sampler.TransferFunction.SMProxy == GetOpacityTransferFunction('VelocityMagnitude').SMProxy,
+          'macro: the sampler uses the array\'s opacity function')
+    check(sampler.ColorTransferFunction.SMProxy == GetColorTransferFunction('VelocityMagnitude').SMProxy,
+          'macro: the sampler uses the array\'s colour map')
 
     # Render what the user looks at: an oblique camera drives the accumulator.
     SetActiveView(view)
@@ -147,6 +219,35 @@ def run():
     d = follow.FieldData['ViewDirection']
     check(all(abs(d.GetRange(k)[0] - direction[k]) < 1e-9 for k in range(3)),
           'image_from_camera: the accumulator looks along the camera')
+    SetActiveSource(sampler)
+    SetActiveView(view)
+    run_macro('Metropolis_Image_From_Camera.py')
+    made = GetActiveSource()
+    check(made.GetXMLName() == 'ParticleImageAccumulator' and
+          list(made.Resolution) == list(view.ViewSize), 'macro: an image of what the view shows')
+
+    # The paper's three pictures of the default scene: the macro with nothing selected.
+    SetActiveSource(None)
+    run_macro('Metropolis_Paper_Figures.py')
+    figures = {metropolis_sampling.MODELS[p.SMProxy.GetProperty('RenderingModel').GetElement(0)]: p
+               for p in GetSources().values()
+               if p.GetXMLName() == 'ParticleImageAccumulator'
+               and p.Input.GetDataInformation().GetNumberOfPoints() == 10000000}
+    check(len(figures) == 3, 'macro: three accumulators on the 10M points')
+    metropolis_sampling.show_figures(figures, view, aspect=3.0)
+    SaveScreenshot(os.path.join(OUTPUT, 'gui_paper_figures_jet.png'), view,
+                   ImageResolution=[1200, 400])
+    # The structure check on grey (Jet paints empty pixels dark blue).
+    GetColorTransferFunction('Intensity').ApplyPreset('Grayscale', True)
+    Render(view)
+    png = os.path.join(OUTPUT, 'gui_paper_figures.png')
+    SaveScreenshot(png, view, ImageResolution=[1200, 400])
+    thirds = [third_stats(png, k) for k in range(3)]
+    say('paper figures: ' + ', '.join(f'centre {c:.2f} corners {k:.2f}' for c, k in thirds))
+    check(all(c > 0.5 and k < 0.05 for c, k in thirds), 'macro: three pictures of the funnel')
+    sampler10m = [p for p in GetSources().values() if p.GetXMLName() == 'MetropolisPointSampler'
+                  and p.NumberOfPoints == 10000000]
+    check(len(sampler10m) == 1, 'macro: the default scene is sampled with 10M points')
     say('passed')
 
 

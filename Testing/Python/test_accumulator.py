@@ -65,6 +65,31 @@ xray.UpdatePipeline()
 assert sm.Fetch(xray).GetExtent() == (0, 63, 0, 19, 0, 0)
 assert sampler_object.GetOutputDataObject(0).GetMTime() == points_time, 'no resampling'
 
+# Colour: the array's colour map gives each particle a colour; the illuminant models
+# average it into an RGB image; editing the colour map re-samples the colours.
+lut = GetColorTransferFunction('VelocityMagnitude')
+lut.ApplyPreset('Jet', True)
+lut.RescaleTransferFunction(0.2, 0.32)
+coloured = MetropolisPointSampler(Input=source, Scalars=['POINTS', 'VelocityMagnitude'],
+                                  TransferFunction=function, ColorTransferFunction=lut,
+                                  NumberOfPoints=N, Seed=5)
+cloud = sm.Fetch(coloured)
+colours = cloud.GetPointData().GetArray('Colors')
+assert colours is not None and colours.GetNumberOfComponents() == 3
+rgb_image = ParticleImageAccumulator(Input=coloured, RenderingModel='Illuminant')
+rgb_image.UpdatePipeline()
+rgb = sm.Fetch(rgb_image).GetPointData().GetArray('RGB')
+assert rgb is not None and rgb.GetNumberOfComponents() == 3
+tuples = [rgb.GetTuple3(i) for i in range(rgb.GetNumberOfTuples())]
+assert sum(1 for r, g, b in tuples if max(r, g, b) - min(r, g, b) > 40) > 0.05 * len(tuples), \
+    'a colour image, not grey'
+before = colours.GetTuple3(0)
+lut.ApplyPreset('Grayscale', True)
+lut.RescaleTransferFunction(0.2, 0.32)
+grey = sm.Fetch(coloured).GetPointData().GetArray('Colors')
+assert grey.GetTuple3(0)[0] == grey.GetTuple3(0)[1] == grey.GetTuple3(0)[2] and \
+    grey.GetTuple3(0) != before, 'editing the colour map re-colours the points'
+
 # Bad input: an error message and an empty image, no crash.
 bad = ParticleImageAccumulator(Input=source)  # a grid without a Density array
 bad.UpdatePipeline()
