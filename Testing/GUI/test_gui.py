@@ -31,8 +31,8 @@ def check(condition, text):
     say('ok   ' + text)
 
 
-def screenshot_stats(path):
-    """Fractions of foreground (non-black) pixels: whole image, centre box, corner boxes."""
+def read_png(path):
+    """(width, height, lit(i, j)): lit is True where a pixel is not black."""
     from vtkmodules.vtkIOImage import vtkPNGReader
     reader = vtkPNGReader()
     reader.SetFileName(path)
@@ -40,15 +40,21 @@ def screenshot_stats(path):
     image = reader.GetOutput()
     w, h, _ = image.GetDimensions()
     scalars = image.GetPointData().GetScalars()
-    comps = scalars.GetNumberOfComponents()
+    comps = min(3, scalars.GetNumberOfComponents())
+    return w, h, lambda i, j: max(scalars.GetTuple(i + w * j)[:comps]) > 20
 
-    def lit(i, j):
-        t = scalars.GetTuple(i + w * j)
-        return max(t[:min(3, comps)]) > 20
+
+def lit_fraction(lit, i0, i1, j0, j1, step=2):
+    cells = [(i, j) for i in range(i0, i1, step) for j in range(j0, j1, step)]
+    return sum(lit(i, j) for i, j in cells) / len(cells)
+
+
+def screenshot_stats(path):
+    """Fractions of foreground (non-black) pixels: whole image, centre box, corner boxes."""
+    w, h, lit = read_png(path)
 
     def fraction(i0, i1, j0, j1, step=2):
-        cells = [(i, j) for i in range(i0, i1, step) for j in range(j0, j1, step)]
-        return sum(lit(i, j) for i, j in cells) / len(cells)
+        return lit_fraction(lit, i0, i1, j0, j1, step)
 
     bw, bh = w // 12, h // 12
     corners = max(fraction(0, bw, 0, bh), fraction(w - bw, w, 0, bh),
@@ -59,21 +65,11 @@ def screenshot_stats(path):
 
 def third_stats(path, k):
     """Centre and corner lit fractions of the k-th third (left to right) of a screenshot."""
-    from vtkmodules.vtkIOImage import vtkPNGReader
-    reader = vtkPNGReader()
-    reader.SetFileName(path)
-    reader.Update()
-    image = reader.GetOutput()
-    w, h, _ = image.GetDimensions()
-    scalars = image.GetPointData().GetScalars()
+    w, h, lit = read_png(path)
     x0, x1 = k * w // 3, (k + 1) * w // 3
 
-    def lit(i, j):
-        return max(scalars.GetTuple(i + w * j)[:3]) > 20
-
     def fraction(i0, i1, j0, j1):
-        cells = [(i, j) for i in range(i0, i1, 2) for j in range(j0, j1, 2)]
-        return sum(lit(i, j) for i, j in cells) / len(cells)
+        return lit_fraction(lit, i0, i1, j0, j1)
 
     bw, bh = (x1 - x0) // 12, h // 12
     cx = (x0 + x1) // 2
