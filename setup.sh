@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Set-up, build and the two README commands.
 #   ./setup.sh demo [args]   install what is missing, build, render the default scene
+#   ./setup.sh gui           the same, then ParaView with the plugin and its macros
 #   ./setup.sh test          install what is missing, build, run every test through ctest
 #   ./setup.sh build         install what is missing and build
 # Debian 12 packages only; apt-get runs only when something is missing.
@@ -62,8 +63,18 @@ case "${1:-test}" in
     build
     ctest --test-dir build --output-on-failure -j "$(nproc)"
     ;;
+  gui)
+    # ParaView with the plugin loaded at start-up and the plugin's macros in the Macros
+    # menu (copied into ParaView's user macro folder, as Macros > Import new macro does).
+    install_packages
+    build
+    macros="${XDG_CONFIG_HOME:-$HOME/.config}/ParaView/Macros"
+    mkdir -p "$macros"
+    cp Plugin/Macros/*.py "$macros/"
+    PV_PLUGIN_PATH="$(pwd)/$(dirname "$PLUGIN")" paraview
+    ;;
   *)
-    echo "usage: $0 demo|test|build" >&2
+    echo "usage: $0 demo|test|build|gui" >&2
     exit 2
     ;;
 esac

@@ -73,7 +73,7 @@
         <Documentation>Optional scalar to colour, for example the array's colour map
         (GetColorTransferFunction('VelocityMagnitude')): each point gets an RGB array Colors
         from its scalar, and the accumulator's illuminant models average it into a colour
-        image (RGB). Costs 3 bytes and about 20 ns a point; unset: no colours.</Documentation>
+        image (RGB). Costs 3 bytes and about 14 ns a point; unset: no colours.</Documentation>
       </ProxyProperty>
       <IdTypeVectorProperty name="NumberOfPoints" command="SetNumberOfPoints"
                             number_of_elements="1" default_values="1000000">
@@ -270,8 +270,8 @@
         <Documentation>When the points carry Colors (the sampler's ColorTransferFunction),
         Illuminant and AttenuatedIlluminant also output an RGB image: each particle glows
         with its density times its colour, averaged as the density is (white particles give
-        the grey image). Colour by RGB with Map Scalars off to see it. Costs about 30% more
-        accumulation time; X-ray ignores colours.</Documentation>
+        the grey image). Colour by RGB with Map Scalars off to see it. Costs 1.35-1.5x the
+        accumulation time (10M points: +0.03 s); X-ray ignores colours.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="UseImageFastPath" command="SetUseImageFastPath"
                          number_of_elements="1" default_values="1"
