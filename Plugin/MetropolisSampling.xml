@@ -82,7 +82,7 @@
         40 bytes a point); the image noise falls as 1/sqrt(points).</Documentation>
       </IdTypeVectorProperty>
       <DoubleVectorProperty name="StepLength" command="SetStepLength" number_of_elements="1"
-                            default_values="5">
+                            default_values="5" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0"/>
         <Documentation>Rule 1's lambda in units of the characteristic cell size h (the cube
         root of the mean volume of the non-zero cells: the voxel width on image data). The
@@ -90,7 +90,7 @@
         mixes.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="JumpInterval" command="SetJumpInterval" number_of_elements="1"
-                         default_values="30">
+                         default_values="30" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0"/>
         <Documentation>Mean steps between random jumps (Rule 3), which let the chain move
         between disconnected regions. 0 disables jumps.</Documentation>
@@ -243,7 +243,8 @@
         </Hints>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="MaximumIntensity" command="SetMaximumIntensity"
-                            number_of_elements="1" default_values="255">
+                            number_of_elements="1" default_values="255"
+                            panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0"/>
         <Documentation>I_max: the Intensity of the brightest pixel.</Documentation>
       </DoubleVectorProperty>
