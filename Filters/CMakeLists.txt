@@ -15,6 +15,7 @@ set(core_headers
   Core/CellQuadrature.h
   Core/DensityField.h
   Core/ImagePlane.h
+  Core/LargeAllocation.h
   Core/ParticleAccumulator.h
   Core/MetropolisChain.h
   Core/MetropolisRandom.h
@@ -31,6 +32,7 @@ vtk_module_add_module(MetropolisSampling::Filters
   NOWRAP_HEADERS ${core_headers}
     MetropolisDataSetDensity.h
     MetropolisImageGeometry.h
+    MetropolisLargeArrays.h
     MetropolisSupportDepth.h)
 vtk_module_link(MetropolisSampling::Filters PUBLIC glm::glm PRIVATE OpenMP::OpenMP_CXX)
 vtk_module_include(MetropolisSampling::Filters PUBLIC

@@ -4,6 +4,7 @@
 #include "Core/RegularGridDensity.h"
 #include "MetropolisDataSetDensity.h"
 #include "MetropolisImageGeometry.h"
+#include "MetropolisLargeArrays.h"
 #include "vtkInformationMetropolisMetaDataKey.h"
 
 #include <vtkArrayDispatch.h>
@@ -61,7 +62,7 @@ namespace
 struct ExtractScalars
 {
   template<typename ArrayT>
-  void operator()(ArrayT* array, int component, std::vector<double>& out) const
+  void operator()(ArrayT* array, int component, metropolis::LargeVector<double>& out) const
   {
     const auto tuples = vtk::DataArrayTupleRange(array);
     const vtkIdType n = tuples.size();
@@ -113,8 +114,8 @@ void SetIdentityVertices(vtkCellArray* verts, vtkIdType n)
 {
   vtkNew<IdArray> offsets;
   vtkNew<IdArray> connectivity;
-  offsets->SetNumberOfValues(n + 1);
-  connectivity->SetNumberOfValues(n);
+  metropolis::AllocateLargeTuples(offsets.GetPointer(), n + 1);
+  metropolis::AllocateLargeTuples(connectivity.GetPointer(), n);
   auto* o = offsets->GetPointer(0);
   auto* c = connectivity->GetPointer(0);
   for (vtkIdType i = 0; i < n; ++i)
@@ -198,20 +199,24 @@ struct Job
     vtkSmartPointer<vtkDataArray> coordinates;
     if (useDouble)
     {
-      coordinates = vtkSmartPointer<vtkDoubleArray>::New();
+      auto doubles = vtkSmartPointer<vtkDoubleArray>::New();
+      doubles->SetNumberOfComponents(3);
+      metropolis::AllocateLargeTuples(doubles.GetPointer(), n);
+      coordinates = doubles;
     }
     else
     {
-      coordinates = vtkSmartPointer<vtkFloatArray>::New();
+      auto floats = vtkSmartPointer<vtkFloatArray>::New();
+      floats->SetNumberOfComponents(3);
+      metropolis::AllocateLargeTuples(floats.GetPointer(), n);
+      coordinates = floats;
     }
-    coordinates->SetNumberOfComponents(3);
-    coordinates->SetNumberOfTuples(n);
     vtkNew<vtkDoubleArray> densities;
     densities->SetName("Density");
-    densities->SetNumberOfTuples(n);
+    metropolis::AllocateLargeTuples(densities.GetPointer(), n);
     vtkNew<vtkDoubleArray> scalars;
     scalars->SetName(this->ScalarName.c_str());
-    scalars->SetNumberOfTuples(n);
+    metropolis::AllocateLargeTuples(scalars.GetPointer(), n);
     double* rho = densities->GetPointer(0);
     double* s = scalars->GetPointer(0);
     float* xf = useDouble ? nullptr : vtkFloatArray::SafeDownCast(coordinates)->GetPointer(0);
@@ -322,7 +327,7 @@ struct Job
     // downstream filters (the accumulator's z_max) see exactly where rho is not zero.
     vtkNew<vtkFloatArray> mean;
     mean->SetName("Density");
-    mean->SetNumberOfTuples(this->FieldOutput->GetNumberOfCells());
+    metropolis::AllocateLargeTuples(mean.GetPointer(), this->FieldOutput->GetNumberOfCells());
     mean->Fill(0.0);
     float* m = mean->GetPointer(0);
     for (std::size_t c = 0; c < tables.Cells.size(); ++c)

@@ -1,5 +1,7 @@
 #include "vtkTornadoSource.h"
 
+#include "MetropolisLargeArrays.h"
+
 #include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
@@ -59,10 +61,10 @@ int vtkTornadoSource::RequestData(vtkInformation*,
   vtkNew<vtkFloatArray> velocity;
   velocity->SetName("Velocity");
   velocity->SetNumberOfComponents(3);
-  velocity->SetNumberOfTuples(nx * ny * nz);
+  metropolis::AllocateLargeTuples(velocity.GetPointer(), nx * ny * nz);
   vtkNew<vtkFloatArray> magnitude;
   magnitude->SetName("VelocityMagnitude");
-  magnitude->SetNumberOfTuples(nx * ny * nz);
+  metropolis::AllocateLargeTuples(magnitude.GetPointer(), nx * ny * nz);
   float* v = velocity->GetPointer(0);
   float* m = magnitude->GetPointer(0);
   const double dx = 1.0 / (this->Dimensions[0] - 1.0);

@@ -6,21 +6,21 @@
 namespace metropolis
 {
 
-bool AliasTable::Build(const std::vector<double>& weights)
+bool AliasTable::Build(const double* weights, std::size_t n)
 {
   this->Threshold.clear();
   this->Alias.clear();
   this->Total = 0.0;
   this->Uniformly = false;
-  const std::size_t n = weights.size();
   if (n == 0 || n > std::numeric_limits<std::uint32_t>::max())
   {
     return false;
   }
   double total = 0.0;
   bool allEqual = true;
-  for (double w : weights)
+  for (std::size_t i = 0; i < n; ++i)
   {
+    const double w = weights[i];
     if (!(w >= 0.0) || !std::isfinite(w))
     {
       return false;

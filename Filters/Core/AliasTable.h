@@ -17,7 +17,11 @@ class AliasTable
 public:
   /// Build from non-negative weights. Returns false (and leaves the table empty)
   /// when no weight is positive and finite, or a weight is negative or NaN.
-  bool Build(const std::vector<double>& weights);
+  bool Build(const double* weights, std::size_t n);
+  bool Build(const std::vector<double>& weights)
+  {
+    return this->Build(weights.data(), weights.size());
+  }
 
   /// An index drawn with probability weight[i] / sum(weights).
   std::size_t Sample(RandomStream& rng) const

@@ -4,6 +4,7 @@
 #ifndef DensityField_h
 #define DensityField_h
 
+#include "LargeAllocation.h"
 #include "TransferFunction.h"
 
 #include <algorithm>
@@ -12,6 +13,10 @@
 
 namespace metropolis
 {
+
+/// A vector for the per-vertex and per-cell arrays (huge pages when large).
+template<class T>
+using LargeVector = std::vector<T, LargeAllocator<T>>;
 
 enum class Classification
 {
@@ -43,9 +48,9 @@ struct DensityField
   Classification Mode = Classification::Pre;
   /// rho at each vertex (pre-classification) or cell (cell data); empty for post-classified point
   /// data.
-  std::vector<double> Density;
+  LargeVector<double> Density;
   /// The input scalar at each vertex or cell.
-  std::vector<double> Scalar;
+  LargeVector<double> Scalar;
   TransferFunction Function;
 
   /// Evaluate from interpolation weights over the listed vertices.

@@ -17,6 +17,8 @@
 #include <atomic>
 #include <cstdint>
 #include <functional>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #ifdef _OPENMP
@@ -71,6 +73,145 @@ struct ChainStatistics
   }
 };
 
+/// Densities may offer Prefetch(x) to start loading what Evaluate(x) will read; the
+/// chains below call it when available.
+template<class Density, class = void>
+struct HasPrefetch : std::false_type
+{
+};
+template<class Density>
+struct HasPrefetch<Density,
+  std::void_t<decltype(std::declval<const Density&>().Prefetch(glm::dvec3()))>> : std::true_type
+{
+};
+
+/// One chain's state between steps.
+template<class Density>
+struct ChainState
+{
+  RandomStream* Rng = nullptr;
+  typename Density::Cursor Cursor;
+  glm::dvec3 X{ 0.0 };
+  Evaluation Current;
+  std::uint64_t Count = 0;    ///< points to record
+  std::uint64_t Recorded = 0; ///< points recorded so far
+  ChainStatistics Statistics;
+  // The pending proposal of this step.
+  glm::dvec3 Proposal{ 0.0 };
+  bool Jump = false;
+};
+
+/// Run a group of chains in lockstep: each round proposes a step for every chain (and
+/// prefetches the density there), then evaluates and accepts them. A chain's random
+/// numbers are drawn in the same order as alone, so its points do not depend on the
+/// group; interleaving only overlaps the memory latency of the chains' density lookups.
+/// record(c, i, x, e) is called for chain c of the group, i = 0..Count-1; poll(steps)
+/// every few thousand steps, and a false return stops all chains.
+template<class Density, class Record, class Poll>
+void RunChainGroup(const Density& density,
+  const SamplingTables& tables,
+  const ChainSettings& settings,
+  ChainState<Density>* chains,
+  std::size_t k,
+  Record&& record,
+  Poll&& poll)
+{
+  const double jumpProbability = settings.JumpInterval > 0 ? 1.0 / settings.JumpInterval : 0.0;
+  const bool paper = settings.Rules == ProposalRules::Paper;
+  const bool canJump = (paper ? !tables.Sites.empty() : !tables.Cells.empty()) && jumpProbability > 0.0;
+  auto randomSite = [&](RandomStream& rng)
+  { return density.SitePosition(tables.Sites[rng.Below(tables.Sites.size())]); };
+  std::uint64_t sincePoll = 0;
+  for (;;)
+  {
+    std::size_t active = 0;
+    // Steps 1-2: propose (Rule 1 walk, or a Rule 3 jump).
+    for (std::size_t c = 0; c < k; ++c)
+    {
+      ChainState<Density>& chain = chains[c];
+      if (chain.Recorded >= chain.Count)
+      {
+        continue;
+      }
+      ++active;
+      RandomStream& rng = *chain.Rng;
+      chain.Jump = canJump && rng.Uniform() < jumpProbability;
+      if (chain.Jump)
+      {
+        chain.Proposal = paper ? randomSite(rng)
+                               : density.UniformPointInCell(
+                                   tables.Cells[tables.CellsByVolume.Sample(rng)], rng, chain.Cursor);
+      }
+      else
+      {
+        chain.Proposal = chain.X +
+          settings.StepLength * glm::dvec3(rng.Symmetric(), rng.Symmetric(), rng.Symmetric());
+      }
+      if constexpr (HasPrefetch<Density>::value)
+      {
+        density.Prefetch(chain.Proposal);
+      }
+    }
+    if (active == 0)
+    {
+      break;
+    }
+    // Steps 3-5: evaluate, accept with probability min(1, rho(x') / rho(x)), record.
+    for (std::size_t c = 0; c < k; ++c)
+    {
+      ChainState<Density>& chain = chains[c];
+      if (chain.Recorded >= chain.Count)
+      {
+        continue;
+      }
+      RandomStream& rng = *chain.Rng;
+      ChainStatistics& stats = chain.Statistics;
+      Evaluation candidate;
+      bool inside = density.Evaluate(chain.Proposal, chain.Cursor, candidate);
+      if (chain.Jump)
+      {
+        ++stats.Jumps;
+      }
+      else if (!inside)
+      {
+        ++stats.LeftData;
+        if (paper && canJump)
+        {
+          // Rule 2: abandon the walk and propose a random non-zero site instead.
+          chain.Proposal = randomSite(rng);
+          inside = density.Evaluate(chain.Proposal, chain.Cursor, candidate);
+        }
+      }
+      const double u = rng.Uniform();
+      const bool accept = inside && candidate.Density > 0.0 &&
+        (candidate.Density >= chain.Current.Density || u * chain.Current.Density < candidate.Density);
+      ++stats.Steps;
+      if (accept)
+      {
+        ++stats.Accepted;
+        stats.JumpsAccepted += chain.Jump ? 1 : 0;
+        chain.X = chain.Proposal;
+        chain.Current = candidate;
+      }
+      if (stats.Steps > settings.BurnIn && (accept || settings.RepeatRejected))
+      {
+        record(c, chain.Recorded, chain.X, chain.Current);
+        ++chain.Recorded;
+      }
+    }
+    sincePoll += active;
+    if (sincePoll >= 4096)
+    {
+      if (!poll(sincePoll))
+      {
+        return;
+      }
+      sincePoll = 0;
+    }
+  }
+  poll(sincePoll);
+}
+
 /// Run one chain from (x, current), which must have positive density. record(i, x, e) is
 /// called for i = 0..count-1; poll(steps) every few thousand steps, and a false return
 /// stops the chain. Returns the statistics of the steps taken.
@@ -85,76 +226,16 @@ ChainStatistics RunChain(const Density& density,
   Record&& record,
   Poll&& poll)
 {
-  ChainStatistics stats;
-  auto cursor = density.NewCursor();
-  const double jumpProbability = settings.JumpInterval > 0 ? 1.0 / settings.JumpInterval : 0.0;
-  const bool paper = settings.Rules == ProposalRules::Paper;
-  const bool canJump = paper ? !tables.Sites.empty() : !tables.Cells.empty();
-  std::uint64_t recorded = 0;
-  std::uint64_t sincePoll = 0;
-  auto randomSite = [&]()
-  { return density.SitePosition(tables.Sites[rng.Below(tables.Sites.size())]); };
-  while (recorded < count)
-  {
-    glm::dvec3 proposal;
-    Evaluation candidate;
-    bool inside;
-    const bool jump = canJump && jumpProbability > 0.0 && rng.Uniform() < jumpProbability;
-    if (jump)
-    {
-      // Rule 3.
-      ++stats.Jumps;
-      proposal = paper ? randomSite()
-                       : density.UniformPointInCell(
-                           tables.Cells[tables.CellsByVolume.Sample(rng)], rng, cursor);
-      inside = density.Evaluate(proposal, cursor, candidate);
-    }
-    else
-    {
-      // Rule 1.
-      proposal =
-        x + settings.StepLength * glm::dvec3(rng.Symmetric(), rng.Symmetric(), rng.Symmetric());
-      inside = density.Evaluate(proposal, cursor, candidate);
-      if (!inside)
-      {
-        ++stats.LeftData;
-        if (paper && canJump)
-        {
-          // Rule 2: abandon the walk and propose a random non-zero site instead.
-          proposal = randomSite();
-          inside = density.Evaluate(proposal, cursor, candidate);
-        }
-      }
-    }
-    // Steps 3-5: accept with probability min(1, W), W = rho(x') / rho(x).
-    const double u = rng.Uniform();
-    const bool accept =
-      inside && candidate.Density > 0.0 &&
-      (candidate.Density >= current.Density || u * current.Density < candidate.Density);
-    ++stats.Steps;
-    if (accept)
-    {
-      ++stats.Accepted;
-      stats.JumpsAccepted += jump ? 1 : 0;
-      x = proposal;
-      current = candidate;
-    }
-    if (stats.Steps > settings.BurnIn && (accept || settings.RepeatRejected))
-    {
-      record(recorded, x, current);
-      ++recorded;
-    }
-    if (++sincePoll == 4096)
-    {
-      if (!poll(sincePoll))
-      {
-        break;
-      }
-      sincePoll = 0;
-    }
-  }
-  poll(sincePoll);
-  return stats;
+  ChainState<Density> chain;
+  chain.Rng = &rng;
+  chain.Cursor = density.NewCursor();
+  chain.X = x;
+  chain.Current = current;
+  chain.Count = count;
+  RunChainGroup(density, tables, settings, &chain, 1,
+    [&](std::size_t, std::uint64_t i, const glm::dvec3& p, const Evaluation& e) { record(i, p, e); },
+    poll);
+  return chain.Statistics;
 }
 
 struct SamplerSettings
@@ -184,6 +265,10 @@ inline std::vector<std::uint64_t> ChainOffsets(std::uint64_t points, std::uint64
   }
   return offsets;
 }
+
+/// Chains interleaved on one thread at most (enough to overlap the cache misses of the
+/// density lookups; more only adds state).
+constexpr std::uint64_t MaximumGroupSize = 8;
 
 inline int ResolveThreads(int requested)
 {
@@ -226,15 +311,29 @@ SamplerResult RunSampler(const Density& density,
 #ifdef _OPENMP
   double lastReport = omp_get_wtime();
 #endif
+  // Chains run in groups of up to GroupSize in lockstep on one thread (to overlap their
+  // memory accesses); groups are spread over the threads. Neither changes any chain.
+  const std::uint64_t groupSize = std::max<std::uint64_t>(1,
+    std::min<std::uint64_t>(MaximumGroupSize, (chains + threads - 1) / std::max(1, threads)));
+  const std::int64_t groups = static_cast<std::int64_t>((chains + groupSize - 1) / groupSize);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (std::int64_t c = 0; c < static_cast<std::int64_t>(chains); ++c)
+  for (std::int64_t g = 0; g < groups; ++g)
   {
     if (aborted.load(std::memory_order_relaxed))
     {
       continue;
     }
-    const std::uint64_t begin = result.ChainOffsets[c];
-    const std::uint64_t n = result.ChainOffsets[c + 1] - begin;
+    const std::uint64_t first = static_cast<std::uint64_t>(g) * groupSize;
+    const std::uint64_t k = std::min(groupSize, chains - first);
+    std::vector<ChainState<Density>> group(k);
+    for (std::uint64_t c = 0; c < k; ++c)
+    {
+      group[c].Rng = &streams[first + c];
+      group[c].Cursor = density.NewCursor();
+      group[c].X = starts[first + c];
+      group[c].Current = startValues[first + c];
+      group[c].Count = result.ChainOffsets[first + c + 1] - result.ChainOffsets[first + c];
+    }
     auto poll = [&](std::uint64_t steps)
     {
       const std::uint64_t done = stepsDone.fetch_add(steps, std::memory_order_relaxed) + steps;
@@ -259,16 +358,19 @@ SamplerResult RunSampler(const Density& density,
 #endif
       return !aborted.load(std::memory_order_relaxed);
     };
-    perChain[c] = RunChain(
+    RunChainGroup(
       density,
       tables,
       settings.Chain,
-      streams[c],
-      starts[c],
-      startValues[c],
-      n,
-      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation& e) { out(begin + i, x, e); },
+      group.data(),
+      k,
+      [&](std::size_t c, std::uint64_t i, const glm::dvec3& x, const Evaluation& e)
+      { out(result.ChainOffsets[first + c] + i, x, e); },
       poll);
+    for (std::uint64_t c = 0; c < k; ++c)
+    {
+      perChain[first + c] = group[c].Statistics;
+    }
   }
   for (const ChainStatistics& s : perChain)
   {

@@ -68,6 +68,43 @@ public:
     return true;
   }
 
+  /// Start loading the cache lines Evaluate(x) reads (its four rows of two vertices, in
+  /// each array it interpolates). No effect on results.
+  void Prefetch(const glm::dvec3& x) const
+  {
+    const glm::dvec3 t = (x - this->Origin) * this->InverseSpacing;
+    if (!(t.x >= 0.0 && t.y >= 0.0 && t.z >= 0.0 && t.x <= this->Last.x && t.y <= this->Last.y &&
+          t.z <= this->Last.z))
+    {
+      return;
+    }
+    const std::int64_t i = std::min(static_cast<std::int64_t>(t.x), this->Dims[0] - 2);
+    const std::int64_t j = std::min(static_cast<std::int64_t>(t.y), this->Dims[1] - 2);
+    const std::int64_t k = std::min(static_cast<std::int64_t>(t.z), this->Dims[2] - 2);
+    const double* scalar = this->Field->Scalar.data();
+    const double* density = this->Field->Density.empty() ? nullptr : this->Field->Density.data();
+    if (this->Field->CellCentred)
+    {
+      const std::int64_t cell = i + this->CellStride[1] * j + this->CellStride[2] * k;
+      __builtin_prefetch(scalar + cell);
+      __builtin_prefetch(density + cell);
+      return;
+    }
+    const std::int64_t v = i + this->PointStride[1] * j + this->PointStride[2] * k;
+    const std::int64_t rows[4] = { v, v + this->PointStride[1], v + this->PointStride[2],
+      v + this->PointStride[1] + this->PointStride[2] };
+    for (std::int64_t r : rows)
+    {
+      __builtin_prefetch(scalar + r);
+      __builtin_prefetch(scalar + r + 1);
+      if (density)
+      {
+        __builtin_prefetch(density + r);
+        __builtin_prefetch(density + r + 1);
+      }
+    }
+  }
+
   std::int64_t NumberOfCells() const { return this->CellStride[2] * (this->Dims[2] - 1); }
   CellSummary Summarize(std::int64_t cell, Cursor&) const;
   glm::dvec3 UniformPointInCell(std::int64_t cell, RandomStream& rng, Cursor&) const

@@ -26,10 +26,10 @@ namespace metropolis
 
 struct SamplingTables
 {
-  std::vector<std::int64_t> Cells;  ///< cells where rho is not identically zero
-  std::vector<double> CellVolume;   ///< aligned with Cells
-  std::vector<double> CellBound;    ///< aligned with Cells: sup of rho over the cell
-  std::vector<double> CellMass;     ///< aligned with Cells: the integral of rho over the cell
+  LargeVector<std::int64_t> Cells; ///< cells where rho is not identically zero
+  LargeVector<double> CellVolume;  ///< aligned with Cells
+  LargeVector<double> CellBound;   ///< aligned with Cells: sup of rho over the cell
+  LargeVector<double> CellMass;    ///< aligned with Cells: the integral of rho over the cell
   AliasTable CellsByVolume;         ///< draws an index into Cells with probability ~ volume
   std::vector<std::int64_t> Sites;  ///< sites (vertices or cell centres) with rho > 0
   double TotalMass = 0.0;           ///< integral of rho over the data set
@@ -117,7 +117,7 @@ SamplingTables BuildSamplingTables(const Density& density, int threads)
   {
     tables.SupportVolume += v;
   }
-  tables.CellsByVolume.Build(tables.CellVolume);
+  tables.CellsByVolume.Build(tables.CellVolume.data(), tables.CellVolume.size());
 
   const std::int64_t sites = density.NumberOfSites();
   for (std::int64_t s = 0; s < sites; ++s)

@@ -1,0 +1,73 @@
+// Large buffers backed by transparent huge pages where the kernel allows it (Linux
+// madvise mode, Debian's default). The chains read the per-vertex arrays at random, and a
+// fresh output of 10M points is written once: with 4 KiB pages both are dominated by TLB
+// misses and page faults (measured on the tornado 256^3: 1.6 s of set-up became 0.27 s).
+// Memory from AllocateLarge is released with std::free, so VTK arrays can own it
+// (VTK_DATA_ARRAY_FREE).
+#ifndef LargeAllocation_h
+#define LargeAllocation_h
+
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+
+#if defined(__linux__)
+#include <sys/mman.h>
+#endif
+
+namespace metropolis
+{
+
+/// At least `bytes` bytes, aligned to 2 MiB and advised for huge pages when large; free
+/// with std::free. Throws std::bad_alloc on failure.
+inline void* AllocateLarge(std::size_t bytes)
+{
+  constexpr std::size_t huge = std::size_t(2) << 20;
+  void* p = nullptr;
+  if (bytes >= 2 * huge)
+  {
+    const std::size_t rounded = (bytes + huge - 1) / huge * huge;
+    if (posix_memalign(&p, huge, rounded) != 0)
+    {
+      throw std::bad_alloc();
+    }
+#if defined(__linux__) && defined(MADV_HUGEPAGE)
+    madvise(p, rounded, MADV_HUGEPAGE);
+#endif
+    return p;
+  }
+  p = std::malloc(bytes > 0 ? bytes : 1);
+  if (!p)
+  {
+    throw std::bad_alloc();
+  }
+  return p;
+}
+
+/// A std::allocator that uses AllocateLarge.
+template<class T>
+struct LargeAllocator
+{
+  using value_type = T;
+  LargeAllocator() = default;
+  template<class U>
+  LargeAllocator(const LargeAllocator<U>&) noexcept
+  {
+  }
+  T* allocate(std::size_t n) { return static_cast<T*>(AllocateLarge(n * sizeof(T))); }
+  void deallocate(T* p, std::size_t) noexcept { std::free(p); }
+  template<class U>
+  bool operator==(const LargeAllocator<U>&) const noexcept
+  {
+    return true;
+  }
+  template<class U>
+  bool operator!=(const LargeAllocator<U>&) const noexcept
+  {
+    return false;
+  }
+};
+
+} // namespace metropolis
+
+#endif
