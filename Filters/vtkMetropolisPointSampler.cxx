@@ -118,6 +118,7 @@ void SetIdentityVertices(vtkCellArray* verts, vtkIdType n)
   metropolis::AllocateLargeTuples(connectivity.GetPointer(), n);
   auto* o = offsets->GetPointer(0);
   auto* c = connectivity->GetPointer(0);
+#pragma omp parallel for schedule(static)
   for (vtkIdType i = 0; i < n; ++i)
   {
     o[i] = static_cast<typename IdArray::ValueType>(i);

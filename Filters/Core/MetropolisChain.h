@@ -394,7 +394,6 @@ double EffectiveSampleSize(const std::vector<std::uint64_t>& offsets,
   {
     return static_cast<double>(total);
   }
-  double mean[4] = { 0, 0, 0, 0 };
   auto statistic = [&](std::uint64_t i, double v[4])
   {
     const glm::dvec3 p = pointAt(i);
@@ -403,24 +402,46 @@ double EffectiveSampleSize(const std::vector<std::uint64_t>& offsets,
     v[2] = p.z;
     v[3] = densityAt(i);
   };
-  for (std::uint64_t i = 0; i < total; ++i)
+  // Per-chain partial sums in parallel, combined in chain order: the result does not
+  // depend on the number of threads.
+  const std::int64_t chains = static_cast<std::int64_t>(offsets.size()) - 1;
+  struct Partial
   {
-    double v[4];
-    statistic(i, v);
+    double Sum[4] = { 0, 0, 0, 0 };
+    double Variance[4] = { 0, 0, 0, 0 };
+    double BatchVariance[4] = { 0, 0, 0, 0 };
+    std::uint64_t Batches = 0;
+  };
+  std::vector<Partial> partial(static_cast<std::size_t>(chains));
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::int64_t c = 0; c < chains; ++c)
+  {
+    for (std::uint64_t i = offsets[c]; i < offsets[c + 1]; ++i)
+    {
+      double v[4];
+      statistic(i, v);
+      for (int s = 0; s < 4; ++s)
+      {
+        partial[c].Sum[s] += v[s];
+      }
+    }
+  }
+  double mean[4] = { 0, 0, 0, 0 };
+  for (const Partial& p : partial)
+  {
     for (int s = 0; s < 4; ++s)
     {
-      mean[s] += v[s];
+      mean[s] += p.Sum[s];
     }
   }
   for (double& m : mean)
   {
     m /= static_cast<double>(total);
   }
-  double variance[4] = { 0, 0, 0, 0 };
-  double batchVariance[4] = { 0, 0, 0, 0 };
-  std::uint64_t batches = 0;
-  for (std::size_t c = 0; c + 1 < offsets.size(); ++c)
+#pragma omp parallel for schedule(dynamic, 1)
+  for (std::int64_t c = 0; c < chains; ++c)
   {
+    Partial& part = partial[c];
     const std::uint64_t n = offsets[c + 1] - offsets[c];
     const std::uint64_t b =
       std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::sqrt(static_cast<double>(n))));
@@ -434,16 +455,28 @@ double EffectiveSampleSize(const std::vector<std::uint64_t>& offsets,
         for (int s = 0; s < 4; ++s)
         {
           sum[s] += v[s];
-          variance[s] += (v[s] - mean[s]) * (v[s] - mean[s]);
+          part.Variance[s] += (v[s] - mean[s]) * (v[s] - mean[s]);
         }
       }
       for (int s = 0; s < 4; ++s)
       {
         const double d = sum[s] / static_cast<double>(b) - mean[s];
-        batchVariance[s] += static_cast<double>(b) * static_cast<double>(b) * d * d;
+        part.BatchVariance[s] += static_cast<double>(b) * static_cast<double>(b) * d * d;
       }
-      ++batches;
+      ++part.Batches;
     }
+  }
+  double variance[4] = { 0, 0, 0, 0 };
+  double batchVariance[4] = { 0, 0, 0, 0 };
+  std::uint64_t batches = 0;
+  for (const Partial& p : partial)
+  {
+    for (int s = 0; s < 4; ++s)
+    {
+      variance[s] += p.Variance[s];
+      batchVariance[s] += p.BatchVariance[s];
+    }
+    batches += p.Batches;
   }
   if (batches == 0)
   {
