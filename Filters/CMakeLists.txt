@@ -9,6 +9,7 @@ set(core_sources
   Core/AliasTable.cxx
   Core/MetropolisRandom.cxx
   Core/RegularGridDensity.cxx
+  Core/TetrahedralMeshDensity.cxx
   Core/TransferFunction.cxx)
 set(core_headers
   Core/AliasTable.h
@@ -20,6 +21,7 @@ set(core_headers
   Core/MetropolisChain.h
   Core/MetropolisRandom.h
   Core/RegularGridDensity.h
+  Core/TetrahedralMeshDensity.h
   Core/SamplingTables.h
   Core/TransferFunction.h)
 

@@ -92,8 +92,13 @@ bool DataSetDensity::Evaluate(const glm::dvec3& x, Cursor& cursor, Evaluation& e
   {
     // Most accepted moves of a short walk stay near the current cell: try it first.
     double dist2;
+    // VTK's cells answer "inside" up to 1e-3 outside their parametric range; interpolating
+    // there would extrapolate this cell's rho across the face. Keep the hint only when the
+    // point is inside to rounding (no negative weight).
     if (cursor.Cell->EvaluatePosition(p, nullptr, subId, pcoords, dist2, cursor.Weights.data()) ==
-        1)
+          1 &&
+        *std::min_element(cursor.Weights.begin(),
+          cursor.Weights.begin() + cursor.Cell->GetNumberOfPoints()) >= -1e-12)
     {
       found = cursor.CellId;
     }

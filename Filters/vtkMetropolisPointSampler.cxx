@@ -2,6 +2,7 @@
 
 #include "Core/MetropolisChain.h"
 #include "Core/RegularGridDensity.h"
+#include "Core/TetrahedralMeshDensity.h"
 #include "MetropolisDataSetDensity.h"
 #include "MetropolisImageGeometry.h"
 #include "MetropolisLargeArrays.h"
@@ -33,6 +34,7 @@
 #include <vtkTypeInt32Array.h>
 #include <vtkTypeUInt64Array.h>
 #include <vtkUnsignedCharArray.h>
+#include <vtkUnstructuredGrid.h>
 
 #include <cmath>
 #include <limits>
@@ -128,6 +130,27 @@ void SetIdentityVertices(vtkCellArray* verts, vtkIdType n)
   verts->SetData(offsets, connectivity);
 }
 
+// The input as an unstructured grid of tetrahedra only (and few enough for 32-bit cell
+// lists), or nullptr.
+vtkUnstructuredGrid* TetrahedraOnly(vtkDataSet* input, bool allowed)
+{
+  vtkUnstructuredGrid* grid = vtkUnstructuredGrid::SafeDownCast(input);
+  if (!allowed || !grid || grid->GetNumberOfCells() == 0 ||
+      grid->GetNumberOfCells() >= std::numeric_limits<std::int32_t>::max())
+  {
+    return nullptr;
+  }
+  const vtkIdType n = grid->GetNumberOfCells();
+  for (vtkIdType c = 0; c < n; ++c)
+  {
+    if (grid->GetCellType(c) != VTK_TETRA)
+    {
+      return nullptr;
+    }
+  }
+  return grid;
+}
+
 bool HasThreeDimensionalCells(vtkDataSet* input)
 {
   if (auto image = vtkImageData::SafeDownCast(input))
@@ -164,8 +187,16 @@ struct Job
   template<class Density>
   bool Run(const Density& density, int threads)
   {
+    return this->Run(density, density, threads);
+  }
+
+  /// The tables from one density (cell summaries), the chains on another that gives the
+  /// same rho and cell ids faster.
+  template<class TableDensity, class Density>
+  bool Run(const TableDensity& summaries, const Density& density, int threads)
+  {
     this->Progress(0.0);
-    const metropolis::SamplingTables tables = metropolis::BuildSamplingTables(density, threads);
+    const metropolis::SamplingTables tables = metropolis::BuildSamplingTables(summaries, threads);
     if (tables.DegenerateCells > 0)
     {
       vtkWarningWithObjectMacro(this->Self,
@@ -613,6 +644,33 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
       field);
     ok = job.Run(density, threads);
   }
+  else if (vtkUnstructuredGrid* tetrahedra = TetrahedraOnly(input, this->UseTetrahedralFastPath))
+  {
+    // Tetrahedra located by their own barycentric maps and a bin grid; the tables come
+    // from the general path's cell summaries (no locator needed for those).
+    const vtkIdType nPoints = tetrahedra->GetNumberOfPoints();
+    const vtkIdType nCells = tetrahedra->GetNumberOfCells();
+    metropolis::LargeVector<double> points(static_cast<std::size_t>(3 * nPoints));
+    for (vtkIdType i = 0; i < nPoints; ++i)
+    {
+      tetrahedra->GetPoint(i, points.data() + 3 * i);
+    }
+    metropolis::LargeVector<std::int64_t> ids(static_cast<std::size_t>(4 * nCells));
+    vtkCellArray* cells = tetrahedra->GetCells();
+    for (vtkIdType c = 0; c < nCells; ++c)
+    {
+      vtkIdType count;
+      const vtkIdType* cellIds;
+      cells->GetCellAtId(c, count, cellIds);
+      std::copy(cellIds, cellIds + 4, ids.data() + 4 * c);
+    }
+    vtkSmartPointer<vtkDataSet> data = vtk::TakeSmartPointer(input->NewInstance());
+    data->ShallowCopy(input);
+    const metropolis::DataSetDensity summaries(data, nullptr, field);
+    const metropolis::TetrahedralMeshDensity density(
+      points.data(), nPoints, ids.data(), nCells, field);
+    ok = job.Run(summaries, density, threads);
+  }
   else
   {
     // A fresh locator of the chosen kind, so that executing never modifies this filter's members.
@@ -664,5 +722,6 @@ void vtkMetropolisPointSampler::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "OutputPointsPrecision: " << this->OutputPointsPrecision << "\n";
   os << indent << "GenerateVertices: " << this->GenerateVertices << "\n";
   os << indent << "UseImageFastPath: " << this->UseImageFastPath << "\n";
+  os << indent << "UseTetrahedralFastPath: " << this->UseTetrahedralFastPath << "\n";
   os << indent << "CellLocator: " << this->CellLocator << "\n";
 }

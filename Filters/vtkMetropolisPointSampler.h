@@ -171,6 +171,14 @@ public:
   ///@}
 
   ///@{
+  /// Locate cells of unstructured grids made only of tetrahedra by their own barycentric
+  /// maps and a bin grid instead of the cell locator (same densities, tested). Default on.
+  vtkSetMacro(UseTetrahedralFastPath, bool);
+  vtkGetMacro(UseTetrahedralFastPath, bool);
+  vtkBooleanMacro(UseTetrahedralFastPath, bool);
+  ///@}
+
+  ///@{
   /// The cell locator of the general path. Default vtkStaticCellLocator.
   virtual void SetCellLocator(vtkAbstractCellLocator*);
   vtkGetObjectMacro(CellLocator, vtkAbstractCellLocator);
@@ -218,6 +226,7 @@ protected:
   int OutputPointsPrecision = DEFAULT_PRECISION;
   bool GenerateVertices = true;
   bool UseImageFastPath = true;
+  bool UseTetrahedralFastPath = true;
 
 private:
   vtkMetropolisPointSampler(const vtkMetropolisPointSampler&) = delete;

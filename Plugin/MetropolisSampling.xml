@@ -172,6 +172,15 @@
         <Documentation>On image data, locate cells by arithmetic instead of the cell
         locator: the same densities, several times faster.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="UseTetrahedralFastPath" command="SetUseTetrahedralFastPath"
+                         number_of_elements="1" default_values="1"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>On unstructured grids of tetrahedra only, locate cells by their
+        barycentric maps and a bin grid instead of the cell locator: the same densities
+        (exact inside each cell, where VTK's cells extrapolate up to 1e-3 outside), many
+        times faster; about 130 bytes a tetrahedron of extra memory.</Documentation>
+      </IntVectorProperty>
       <OutputPort name="Points" index="0"/>
       <OutputPort name="Density Field" index="1"/>
       <Hints>

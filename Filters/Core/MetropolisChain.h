@@ -118,7 +118,8 @@ void RunChainGroup(const Density& density,
 {
   const double jumpProbability = settings.JumpInterval > 0 ? 1.0 / settings.JumpInterval : 0.0;
   const bool paper = settings.Rules == ProposalRules::Paper;
-  const bool canJump = (paper ? !tables.Sites.empty() : !tables.Cells.empty()) && jumpProbability > 0.0;
+  const bool canJump =
+    (paper ? !tables.Sites.empty() : !tables.Cells.empty()) && jumpProbability > 0.0;
   auto randomSite = [&](RandomStream& rng)
   { return density.SitePosition(tables.Sites[rng.Below(tables.Sites.size())]); };
   std::uint64_t sincePoll = 0;
@@ -138,14 +139,15 @@ void RunChainGroup(const Density& density,
       chain.Jump = canJump && rng.Uniform() < jumpProbability;
       if (chain.Jump)
       {
-        chain.Proposal = paper ? randomSite(rng)
-                               : density.UniformPointInCell(
-                                   tables.Cells[tables.CellsByVolume.Sample(rng)], rng, chain.Cursor);
+        chain.Proposal = paper
+                           ? randomSite(rng)
+                           : density.UniformPointInCell(
+                               tables.Cells[tables.CellsByVolume.Sample(rng)], rng, chain.Cursor);
       }
       else
       {
-        chain.Proposal = chain.X +
-          settings.StepLength * glm::dvec3(rng.Symmetric(), rng.Symmetric(), rng.Symmetric());
+        chain.Proposal = chain.X + settings.StepLength *
+                                     glm::dvec3(rng.Symmetric(), rng.Symmetric(), rng.Symmetric());
       }
       if constexpr (HasPrefetch<Density>::value)
       {
@@ -184,7 +186,8 @@ void RunChainGroup(const Density& density,
       }
       const double u = rng.Uniform();
       const bool accept = inside && candidate.Density > 0.0 &&
-        (candidate.Density >= chain.Current.Density || u * chain.Current.Density < candidate.Density);
+                          (candidate.Density >= chain.Current.Density ||
+                            u * chain.Current.Density < candidate.Density);
       ++stats.Steps;
       if (accept)
       {
@@ -232,8 +235,14 @@ ChainStatistics RunChain(const Density& density,
   chain.X = x;
   chain.Current = current;
   chain.Count = count;
-  RunChainGroup(density, tables, settings, &chain, 1,
-    [&](std::size_t, std::uint64_t i, const glm::dvec3& p, const Evaluation& e) { record(i, p, e); },
+  RunChainGroup(
+    density,
+    tables,
+    settings,
+    &chain,
+    1,
+    [&](std::size_t, std::uint64_t i, const glm::dvec3& p, const Evaluation& e)
+    { record(i, p, e); },
     poll);
   return chain.Statistics;
 }
@@ -313,8 +322,8 @@ SamplerResult RunSampler(const Density& density,
 #endif
   // Chains run in groups of up to GroupSize in lockstep on one thread (to overlap their
   // memory accesses); groups are spread over the threads. Neither changes any chain.
-  const std::uint64_t groupSize = std::max<std::uint64_t>(1,
-    std::min<std::uint64_t>(MaximumGroupSize, (chains + threads - 1) / std::max(1, threads)));
+  const std::uint64_t groupSize = std::max<std::uint64_t>(
+    1, std::min<std::uint64_t>(MaximumGroupSize, (chains + threads - 1) / std::max(1, threads)));
   const std::int64_t groups = static_cast<std::int64_t>((chains + groupSize - 1) / groupSize);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t g = 0; g < groups; ++g)

@@ -91,7 +91,9 @@ public:
       return;
     }
     const std::int64_t v = i + this->PointStride[1] * j + this->PointStride[2] * k;
-    const std::int64_t rows[4] = { v, v + this->PointStride[1], v + this->PointStride[2],
+    const std::int64_t rows[4] = { v,
+      v + this->PointStride[1],
+      v + this->PointStride[2],
       v + this->PointStride[1] + this->PointStride[2] };
     for (std::int64_t r : rows)
     {

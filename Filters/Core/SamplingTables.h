@@ -26,10 +26,10 @@ namespace metropolis
 
 struct SamplingTables
 {
-  LargeVector<std::int64_t> Cells; ///< cells where rho is not identically zero
-  LargeVector<double> CellVolume;  ///< aligned with Cells
-  LargeVector<double> CellBound;   ///< aligned with Cells: sup of rho over the cell
-  LargeVector<double> CellMass;    ///< aligned with Cells: the integral of rho over the cell
+  LargeVector<std::int64_t> Cells;  ///< cells where rho is not identically zero
+  LargeVector<double> CellVolume;   ///< aligned with Cells
+  LargeVector<double> CellBound;    ///< aligned with Cells: sup of rho over the cell
+  LargeVector<double> CellMass;     ///< aligned with Cells: the integral of rho over the cell
   AliasTable CellsByVolume;         ///< draws an index into Cells with probability ~ volume
   std::vector<std::int64_t> Sites;  ///< sites (vertices or cell centres) with rho > 0
   double TotalMass = 0.0;           ///< integral of rho over the data set

@@ -6,6 +6,7 @@
 
 #include "Core/MetropolisChain.h"
 #include "Core/RegularGridDensity.h"
+#include "Core/TetrahedralMeshDensity.h"
 #include "MetropolisDataSetDensity.h"
 #include "vtkMetropolisPointSampler.h"
 
@@ -445,6 +446,95 @@ TEST(MetropolisPointSampler, ThreadCountDoesNotChangeTheOutput)
 // The arithmetic image path and the cell-locator path give the same rho (to 1e-12) and
 // the same inside/outside answer at random points in and around the grid, for pre- and
 // post-classification and cell data.
+// The tetrahedral path (barycentric maps and bins) and the cell-locator path give the
+// same rho (to 1e-12) and the same inside/outside answer at random points in and around a
+// graded mesh, for pre- and post-classification and cell data; the same uniform draw in a
+// cell from the same random numbers; and the sampler's output follows the exact masses
+// with either (GradedTetrahedraFollowTheExactMasses runs the fast path).
+TEST(MetropolisPointSampler, TetrahedralFastPathEqualsGeneralPath)
+{
+  auto grid = testdata::MakeGradedTetrahedra(6, 5.0, Smooth);
+  vtkDataArray* f = grid->GetPointData()->GetArray("f");
+  std::vector<double> points(3 * grid->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i)
+  {
+    grid->GetPoint(i, points.data() + 3 * i);
+  }
+  std::vector<std::int64_t> ids;
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
+  {
+    vtkIdType n;
+    const vtkIdType* cell;
+    grid->GetCellPoints(c, n, cell);
+    ids.insert(ids.end(), cell, cell + 4);
+  }
+  vtkNew<vtkStaticCellLocator> locator;
+  locator->SetDataSet(grid);
+  locator->BuildLocator();
+  for (int mode = 0; mode < 3; ++mode)
+  {
+    metropolis::DensityField field;
+    field.Function = metropolis::TransferFunction({ { 0.0, 0.0, 0.5, 0.0 },
+                                                    { 0.4, 0.0, 0.5, 0.0 },
+                                                    { 0.6, 1.0, 0.3, 0.4 },
+                                                    { 1.0, 0.2, 0.5, 0.0 } },
+      true);
+    field.CellCentred = mode == 2;
+    field.Mode = mode == 1 ? metropolis::Classification::Post : metropolis::Classification::Pre;
+    const vtkIdType values =
+      field.CellCentred ? grid->GetNumberOfCells() : grid->GetNumberOfPoints();
+    for (vtkIdType i = 0; i < values; ++i)
+    {
+      field.Scalar.push_back(field.CellCentred ? 0.01 * (i % 97) : f->GetComponent(i, 0));
+      field.Density.push_back(field.Function(field.Scalar.back()));
+    }
+    const metropolis::TetrahedralMeshDensity fast(
+      points.data(), grid->GetNumberOfPoints(), ids.data(), grid->GetNumberOfCells(), field);
+    const metropolis::DataSetDensity general(grid, locator, field);
+    auto fc = fast.NewCursor();
+    auto gc = general.NewCursor();
+    metropolis::RandomStream rng(6);
+    int inside = 0;
+    int nearFaces = 0;
+    for (int i = 0; i < 20000; ++i)
+    {
+      const glm::dvec3 x(
+        -0.1 + 1.2 * rng.Uniform(), -0.1 + 1.2 * rng.Uniform(), -0.1 + 1.2 * rng.Uniform());
+      metropolis::Evaluation ef, eg;
+      const bool inF = fast.Evaluate(x, fc, ef);
+      const bool inG = general.Evaluate(x, gc, eg);
+      ASSERT_EQ(inF, inG) << "mode " << mode << " at " << x.x << " " << x.y << " " << x.z;
+      if (inF)
+      {
+        ++inside;
+        // VTK's cells count a point up to 1e-3 (parametric) outside as inside, so next
+        // to a face the locator may extrapolate a neighbour's rho; the fast path takes
+        // the cell that contains the point (with cell data the values jump there).
+        const double gap =
+          std::max(std::abs(ef.Density - eg.Density), std::abs(ef.Scalar - eg.Scalar));
+        if (gap > 1e-12)
+        {
+          ++nearFaces;
+          if (!field.CellCentred)
+          {
+            ASSERT_LT(gap, 1e-3) << "mode " << mode;
+          }
+        }
+      }
+    }
+    EXPECT_GT(inside, 10000);
+    EXPECT_LT(nearFaces, inside / 100) << "mode " << mode;
+    for (std::int64_t c = 0; c < fast.NumberOfCells(); c += 37)
+    {
+      metropolis::RandomStream a(c), b(c);
+      const glm::dvec3 pf = fast.UniformPointInCell(c, a, fc);
+      const glm::dvec3 pg = general.UniformPointInCell(c, b, gc);
+      ASSERT_NEAR(glm::length(pf - pg), 0.0, 1e-12) << "cell " << c;
+    }
+    EXPECT_EQ(fast.NumberOfSites(), general.NumberOfSites());
+  }
+}
+
 TEST(MetropolisPointSampler, ImageFastPathEqualsGeneralPath)
 {
   const int dims[3] = { 9, 7, 6 };

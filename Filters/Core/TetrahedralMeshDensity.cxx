@@ -1,0 +1,154 @@
+#include "TetrahedralMeshDensity.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace metropolis
+{
+
+TetrahedralMeshDensity::TetrahedralMeshDensity(const double* points,
+  std::int64_t numberOfPoints,
+  const std::int64_t* tetrahedra,
+  std::int64_t numberOfTetrahedra,
+  const DensityField& field)
+  : Points(points)
+  , NumberOfPoints(numberOfPoints)
+  , Tetrahedra(tetrahedra)
+  , NumberOfTetrahedra(numberOfTetrahedra)
+  , Field(&field)
+{
+  const std::size_t n = static_cast<std::size_t>(numberOfTetrahedra);
+  this->Maps.resize(n);
+  glm::dvec3 lower(INFINITY), upper(-INFINITY);
+  for (std::int64_t p = 0; p < numberOfPoints; ++p)
+  {
+    lower = glm::min(lower, this->Point(p));
+    upper = glm::max(upper, this->Point(p));
+  }
+#pragma omp parallel for schedule(static)
+  for (std::int64_t c = 0; c < numberOfTetrahedra; ++c)
+  {
+    const std::int64_t* ids = tetrahedra + 4 * c;
+    const glm::dvec3 p0 = this->Point(ids[0]);
+    const glm::dmat3 edges(
+      this->Point(ids[1]) - p0, this->Point(ids[2]) - p0, this->Point(ids[3]) - p0);
+    const double det = glm::determinant(edges);
+    const double scale = glm::length(edges[0]) * glm::length(edges[1]) * glm::length(edges[2]);
+    Affine& a = this->Maps[static_cast<std::size_t>(c)];
+    if (!(std::abs(det) > 1e-14 * scale) || !std::isfinite(det))
+    {
+      continue; // degenerate: never found, as VTK's cells never contain a point either
+    }
+    // Barycentric l1..l3 = inverse(edges) (x - p0): the rows of the inverse.
+    const glm::dmat3 inverse = glm::inverse(edges);
+    for (int r = 0; r < 3; ++r)
+    {
+      a.Rows[r] = glm::dvec3(inverse[0][r], inverse[1][r], inverse[2][r]);
+    }
+    a.Origin = p0;
+    a.Valid = true;
+  }
+  // About two tetrahedra per bin, bins as cubic as the box allows.
+  const glm::dvec3 extent = glm::max(upper - lower, glm::dvec3(1e-300));
+  const double target = std::max(1.0, static_cast<double>(numberOfTetrahedra) / 2.0);
+  const double side = std::cbrt(extent.x * extent.y * extent.z / target);
+  for (int a = 0; a < 3; ++a)
+  {
+    this->Bins[a] = std::max<std::int64_t>(
+      1, std::min<std::int64_t>(1024, static_cast<std::int64_t>(std::ceil(extent[a] / side))));
+  }
+  this->Lower = lower;
+  this->InverseBinSize = glm::dvec3(this->Bins[0], this->Bins[1], this->Bins[2]) / extent;
+  const std::int64_t bins = this->Bins[0] * this->Bins[1] * this->Bins[2];
+  auto binRange = [&](std::int64_t c, std::int64_t lo[3], std::int64_t hi[3])
+  {
+    const std::int64_t* ids = tetrahedra + 4 * c;
+    glm::dvec3 bl = this->Point(ids[0]), bu = bl;
+    for (int k = 1; k < 4; ++k)
+    {
+      bl = glm::min(bl, this->Point(ids[k]));
+      bu = glm::max(bu, this->Point(ids[k]));
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = std::clamp<std::int64_t>(
+        static_cast<std::int64_t>((bl[a] - lower[a]) * this->InverseBinSize[a]),
+        0,
+        this->Bins[a] - 1);
+      hi[a] = std::clamp<std::int64_t>(
+        static_cast<std::int64_t>((bu[a] - lower[a]) * this->InverseBinSize[a]),
+        0,
+        this->Bins[a] - 1);
+    }
+  };
+  this->BinStart.assign(static_cast<std::size_t>(bins + 1), 0);
+  for (std::int64_t c = 0; c < numberOfTetrahedra; ++c)
+  {
+    std::int64_t lo[3], hi[3];
+    binRange(c, lo, hi);
+    for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
+      for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+        for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
+          ++this
+              ->BinStart[static_cast<std::size_t>(1 + i + this->Bins[0] * (j + this->Bins[1] * k))];
+  }
+  for (std::int64_t b = 0; b < bins; ++b)
+  {
+    this->BinStart[b + 1] += this->BinStart[b];
+  }
+  this->BinCells.resize(static_cast<std::size_t>(this->BinStart[bins]));
+  LargeVector<std::int64_t> fill(this->BinStart.begin(), this->BinStart.end() - 1);
+  for (std::int64_t c = 0; c < numberOfTetrahedra; ++c)
+  {
+    std::int64_t lo[3], hi[3];
+    binRange(c, lo, hi);
+    for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
+      for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+        for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
+          this->BinCells[static_cast<std::size_t>(
+            fill[static_cast<std::size_t>(i + this->Bins[0] * (j + this->Bins[1] * k))]++)] =
+            static_cast<std::int32_t>(c);
+  }
+}
+
+std::int64_t TetrahedralMeshDensity::Locate(const glm::dvec3& x, double w[4]) const
+{
+  const glm::dvec3 t = (x - this->Lower) * this->InverseBinSize;
+  // Written so that NaN fails the test; the far faces belong to the last bin.
+  if (!(t.x >= 0.0 && t.y >= 0.0 && t.z >= 0.0 && t.x <= this->Bins[0] && t.y <= this->Bins[1] &&
+        t.z <= this->Bins[2]))
+  {
+    return -1;
+  }
+  const std::int64_t i = std::min(static_cast<std::int64_t>(t.x), this->Bins[0] - 1);
+  const std::int64_t j = std::min(static_cast<std::int64_t>(t.y), this->Bins[1] - 1);
+  const std::int64_t k = std::min(static_cast<std::int64_t>(t.z), this->Bins[2] - 1);
+  const std::size_t b = static_cast<std::size_t>(i + this->Bins[0] * (j + this->Bins[1] * k));
+  for (std::int64_t s = this->BinStart[b]; s < this->BinStart[b + 1]; ++s)
+  {
+    const std::int64_t cell = this->BinCells[static_cast<std::size_t>(s)];
+    if (this->Inside(cell, x, w))
+    {
+      return cell;
+    }
+  }
+  return -1;
+}
+
+std::int64_t TetrahedralMeshDensity::NumberOfSites() const
+{
+  return this->Field->CellCentred ? this->NumberOfTetrahedra : this->NumberOfPoints;
+}
+
+glm::dvec3 TetrahedralMeshDensity::SitePosition(std::int64_t site) const
+{
+  if (this->Field->CellCentred)
+  {
+    const std::int64_t* ids = this->Tetrahedra + 4 * site;
+    return 0.25 *
+           (this->Point(ids[0]) + this->Point(ids[1]) + this->Point(ids[2]) + this->Point(ids[3]));
+  }
+  return this->Point(site);
+}
+
+} // namespace metropolis

@@ -1,0 +1,134 @@
+// rho on a mesh of tetrahedra located without VTK's virtual cell machinery: each
+// tetrahedron keeps the affine map from world to barycentric coordinates, and a uniform
+// bin grid lists the tetrahedra overlapping each bin. rho is the linear interpolant of
+// the vertex values, the same as vtkTetra gives (a test checks it against the general
+// locator path). Cell ids are the mesh's own, so the sampling tables built by the general
+// path apply unchanged.
+#ifndef TetrahedralMeshDensity_h
+#define TetrahedralMeshDensity_h
+
+#include "CellQuadrature.h"
+#include "DensityField.h"
+#include "MetropolisRandom.h"
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+
+namespace metropolis
+{
+
+class TetrahedralMeshDensity
+{
+public:
+  struct Cursor
+  {
+    std::int64_t Cell = -1; ///< the cell of the last point found: tried first
+  };
+
+  /// points: 3 per point; tetrahedra: 4 point ids per cell. Both must outlive this object.
+  TetrahedralMeshDensity(const double* points,
+    std::int64_t numberOfPoints,
+    const std::int64_t* tetrahedra,
+    std::int64_t numberOfTetrahedra,
+    const DensityField& field);
+
+  Cursor NewCursor() const { return {}; }
+
+  bool Evaluate(const glm::dvec3& x, Cursor& cursor, Evaluation& e) const
+  {
+    double w[4];
+    std::int64_t cell = -1;
+    if (cursor.Cell >= 0 && this->Inside(cursor.Cell, x, w))
+    {
+      cell = cursor.Cell;
+    }
+    else
+    {
+      cell = this->Locate(x, w);
+      if (cell < 0)
+      {
+        return false;
+      }
+      cursor.Cell = cell;
+    }
+    if (this->Field->CellCentred)
+    {
+      this->Field->AtCell(cell, e);
+    }
+    else
+    {
+      this->Field->Interpolate(this->Tetrahedra + 4 * cell, w, 4, e);
+    }
+    return true;
+  }
+
+  glm::dvec3 UniformPointInCell(std::int64_t cell, RandomStream& rng, Cursor&) const
+  {
+    const std::int64_t* ids = this->Tetrahedra + 4 * cell;
+    return UniformInTetrahedron(
+      this->Point(ids[0]), this->Point(ids[1]), this->Point(ids[2]), this->Point(ids[3]), rng);
+  }
+
+  std::int64_t NumberOfCells() const { return this->NumberOfTetrahedra; }
+  std::int64_t NumberOfSites() const;
+  glm::dvec3 SitePosition(std::int64_t site) const;
+  double SiteDensity(std::int64_t site) const { return this->Field->At(site); }
+
+private:
+  glm::dvec3 Point(std::int64_t id) const
+  {
+    return glm::dvec3(this->Points[3 * id], this->Points[3 * id + 1], this->Points[3 * id + 2]);
+  }
+
+  /// Barycentric weights of x in the cell (vertex order); false outside (or degenerate).
+  bool Inside(std::int64_t cell, const glm::dvec3& x, double w[4]) const
+  {
+    const Affine& a = this->Maps[static_cast<std::size_t>(cell)];
+    if (!a.Valid)
+    {
+      return false;
+    }
+    const glm::dvec3 d = x - a.Origin;
+    const double l1 = a.Rows[0].x * d.x + a.Rows[0].y * d.y + a.Rows[0].z * d.z;
+    const double l2 = a.Rows[1].x * d.x + a.Rows[1].y * d.y + a.Rows[1].z * d.z;
+    const double l3 = a.Rows[2].x * d.x + a.Rows[2].y * d.y + a.Rows[2].z * d.z;
+    const double l0 = 1.0 - l1 - l2 - l3;
+    constexpr double slack = -1e-12;
+    if (!(l0 >= slack && l1 >= slack && l2 >= slack && l3 >= slack))
+    {
+      return false;
+    }
+    w[0] = l0;
+    w[1] = l1;
+    w[2] = l2;
+    w[3] = l3;
+    return true;
+  }
+
+  std::int64_t Locate(const glm::dvec3& x, double w[4]) const;
+
+  struct Affine
+  {
+    glm::dvec3 Origin{ 0.0 };
+    glm::dvec3 Rows[3];
+    bool Valid = false;
+  };
+
+  const double* Points;
+  std::int64_t NumberOfPoints;
+  const std::int64_t* Tetrahedra;
+  std::int64_t NumberOfTetrahedra;
+  const DensityField* Field;
+  LargeVector<Affine> Maps;
+  // The bin grid: bin b lists BinCells[BinStart[b] .. BinStart[b + 1]).
+  glm::dvec3 Lower{ 0.0 };
+  glm::dvec3 InverseBinSize{ 1.0 };
+  std::int64_t Bins[3] = { 1, 1, 1 };
+  LargeVector<std::int64_t> BinStart;
+  LargeVector<std::int32_t> BinCells;
+};
+
+} // namespace metropolis
+
+#endif
