@@ -182,6 +182,7 @@ struct Job
   bool Vertices;
   metropolis::SamplerSettings Settings;
   double RelativeStep;
+  bool Independent = false;
   std::function<bool(double)> Progress;
 
   template<class Density>
@@ -255,28 +256,27 @@ struct Job
     double* xd = useDouble ? vtkDoubleArray::SafeDownCast(coordinates)->GetPointer(0) : nullptr;
 
     auto progress = [this](double f) { return this->Progress(0.05 + 0.9 * f); };
-    const metropolis::SamplerResult result = metropolis::RunSampler(
-      density,
-      tables,
-      this->Settings,
-      [&](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& e)
+    auto write = [&](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& e)
+    {
+      if (xd)
       {
-        if (xd)
-        {
-          xd[3 * i] = x.x;
-          xd[3 * i + 1] = x.y;
-          xd[3 * i + 2] = x.z;
-        }
-        else
-        {
-          xf[3 * i] = static_cast<float>(x.x);
-          xf[3 * i + 1] = static_cast<float>(x.y);
-          xf[3 * i + 2] = static_cast<float>(x.z);
-        }
-        rho[i] = e.Density;
-        s[i] = e.Scalar;
-      },
-      progress);
+        xd[3 * i] = x.x;
+        xd[3 * i + 1] = x.y;
+        xd[3 * i + 2] = x.z;
+      }
+      else
+      {
+        xf[3 * i] = static_cast<float>(x.x);
+        xf[3 * i + 1] = static_cast<float>(x.y);
+        xf[3 * i + 2] = static_cast<float>(x.z);
+      }
+      rho[i] = e.Density;
+      s[i] = e.Scalar;
+    };
+    const metropolis::SamplerResult result =
+      this->Independent
+        ? metropolis::RunIndependentSampler(density, tables, this->Settings, write, progress)
+        : metropolis::RunSampler(density, tables, this->Settings, write, progress);
     if (result.StartFailed)
     {
       vtkErrorWithObjectMacro(this->Self,
@@ -615,6 +615,7 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   job.Precision = this->OutputPointsPrecision;
   job.Vertices = this->GenerateVertices;
   job.RelativeStep = this->StepLength;
+  job.Independent = this->SamplingMethod == INDEPENDENT;
   job.Settings.NumberOfPoints = static_cast<std::uint64_t>(this->NumberOfPoints);
   job.Settings.NumberOfChains = static_cast<std::uint64_t>(this->NumberOfChains);
   job.Settings.Seed = this->Seed;
@@ -714,6 +715,9 @@ void vtkMetropolisPointSampler::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Seed: " << this->Seed << "\n";
   os << indent << "NumberOfChains: " << this->NumberOfChains << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent
+     << "SamplingMethod: " << (this->SamplingMethod == INDEPENDENT ? "Independent" : "Metropolis")
+     << "\n";
   os << indent << "ProposalRules: " << (this->ProposalRules == PAPER ? "Paper" : "Exact") << "\n";
   os << indent << "Classification: "
      << (this->Classification == PRE_CLASSIFICATION ? "PreClassification" : "PostClassification")

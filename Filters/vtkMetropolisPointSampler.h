@@ -62,6 +62,11 @@ public:
     PAPER = 0,
     EXACT = 1
   };
+  enum SamplingMethodType
+  {
+    METROPOLIS = 0,
+    INDEPENDENT = 1
+  };
   enum ClassificationType
   {
     PRE_CLASSIFICATION = 0,
@@ -123,6 +128,17 @@ public:
   /// OpenMP threads; 0 uses all cores. Never changes the output.
   vtkSetClampMacro(NumberOfThreads, int, 0, VTK_INT_MAX);
   vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  ///@{
+  /// METROPOLIS (default: the paper's chains) or INDEPENDENT: exact independent draws
+  /// (a cell by volume x bound, a uniform point in it, accepted with probability
+  /// rho / bound), the statistical limit (no correlation) at the cost of the rejections.
+  /// The chain knobs then have no effect.
+  vtkSetClampMacro(SamplingMethod, int, METROPOLIS, INDEPENDENT);
+  vtkGetMacro(SamplingMethod, int);
+  void SetSamplingMethodToMetropolis() { this->SetSamplingMethod(METROPOLIS); }
+  void SetSamplingMethodToIndependent() { this->SetSamplingMethod(INDEPENDENT); }
   ///@}
 
   ///@{
@@ -221,6 +237,7 @@ protected:
   int NumberOfChains = 16;
   int NumberOfThreads = 0;
   int ProposalRules = EXACT;
+  int SamplingMethod = METROPOLIS;
   int Classification = PRE_CLASSIFICATION;
   int ScalarComponent = -1;
   int OutputPointsPrecision = DEFAULT_PRECISION;

@@ -119,6 +119,19 @@
         <IntRangeDomain name="range" min="0"/>
         <Documentation>OpenMP threads; 0 uses all cores. Never changes the output.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="SamplingMethod" command="SetSamplingMethod"
+                         number_of_elements="1" default_values="0"
+                         panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Metropolis"/>
+          <Entry value="1" text="Independent"/>
+        </EnumerationDomain>
+        <Documentation>Metropolis (the paper's chains) or Independent: exact independent
+        draws (a cell by volume x bound, a uniform point in it, accepted with probability
+        rho / bound). Independent points have no correlation (the statistical limit of the
+        image noise) and cost one rejection test per proposal; the chain knobs do not apply
+        to it.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="ProposalRules" command="SetProposalRules"
                          number_of_elements="1" default_values="1"
                          panel_visibility="advanced">

@@ -389,6 +389,99 @@ SamplerResult RunSampler(const Density& density,
   return result;
 }
 
+/// Exact independent draws (the statistical limit, tau = 1): a cell with probability
+/// proportional to volume x bound (alias table), a point uniform in it, accepted with
+/// probability rho / bound. Points are written in chain order like RunSampler's, chain c
+/// drawing from stream c, so the output does not depend on the thread count. The
+/// statistics count each proposal as a step and each accepted draw as accepted.
+template<class Density, class Out>
+SamplerResult RunIndependentSampler(const Density& density,
+  const SamplingTables& tables,
+  const SamplerSettings& settings,
+  Out&& out,
+  const std::function<bool(double)>& progress)
+{
+  SamplerResult result;
+  const std::uint64_t chains = std::max<std::uint64_t>(1, settings.NumberOfChains);
+  result.ChainOffsets = ChainOffsets(settings.NumberOfPoints, chains);
+  std::vector<RandomStream> streams = RandomStream::MakeStreams(settings.Seed, chains + 1);
+  LargeVector<double> weights(tables.Cells.size());
+  for (std::size_t c = 0; c < weights.size(); ++c)
+  {
+    weights[c] = tables.CellVolume[c] * tables.CellBound[c];
+  }
+  AliasTable cells;
+  if (!cells.Build(weights.data(), weights.size()))
+  {
+    result.StartFailed = true;
+    return result;
+  }
+  const int threads = ResolveThreads(settings.NumberOfThreads);
+  std::vector<ChainStatistics> perChain(chains);
+  std::atomic<bool> aborted(false);
+  std::atomic<bool> failed(false);
+  std::atomic<std::uint64_t> done(0);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (std::int64_t c = 0; c < static_cast<std::int64_t>(chains); ++c)
+  {
+    RandomStream& rng = streams[c];
+    auto cursor = density.NewCursor();
+    ChainStatistics& stats = perChain[c];
+    std::uint64_t misses = 0;
+    for (std::uint64_t i = result.ChainOffsets[c]; i < result.ChainOffsets[c + 1]; ++i)
+    {
+      for (;;)
+      {
+        if (aborted.load(std::memory_order_relaxed) || failed.load(std::memory_order_relaxed))
+        {
+          break;
+        }
+        const std::size_t k = cells.Sample(rng);
+        const glm::dvec3 x = density.UniformPointInCell(tables.Cells[k], rng, cursor);
+        Evaluation e;
+        const double u = rng.Uniform();
+        ++stats.Steps;
+        if (density.Evaluate(x, cursor, e) && e.Density > 0.0 &&
+            u * tables.CellBound[k] < e.Density)
+        {
+          ++stats.Accepted;
+          out(i, x, e);
+          misses = 0;
+          break;
+        }
+        if (++misses > 1000000)
+        {
+          failed.store(true); // rho is numerically zero on the candidates
+        }
+      }
+      if ((i & 4095) == 4095)
+      {
+        const std::uint64_t total = done.fetch_add(4096, std::memory_order_relaxed) + 4096;
+#ifdef _OPENMP
+        if (omp_get_thread_num() == 0 && progress &&
+            !progress(static_cast<double>(total) / std::max<double>(1.0, settings.NumberOfPoints)))
+        {
+          aborted.store(true);
+        }
+#else
+        if (progress &&
+            !progress(static_cast<double>(total) / std::max<double>(1.0, settings.NumberOfPoints)))
+        {
+          aborted.store(true);
+        }
+#endif
+      }
+    }
+  }
+  for (const ChainStatistics& s : perChain)
+  {
+    result.Statistics.Add(s);
+  }
+  result.StartFailed = failed.load();
+  result.Completed = !aborted.load() && !failed.load();
+  return result;
+}
+
 /// Effective sample size by batch means. For each of x, y, z and rho, the integrated
 /// autocorrelation time is tau = b Var(batch means) / Var(samples), with batches of
 /// b = floor(sqrt(n_c)) consecutive points inside each chain and deviations taken from the

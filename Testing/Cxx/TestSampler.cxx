@@ -193,6 +193,43 @@ TEST(MetropolisPointSampler, GradedTetrahedraFollowTheExactMasses)
             << FieldValue(out, "CharacteristicCellSize") << "\n";
 }
 
+// The independent method draws exactly from rho with no correlation: on the regular grid
+// and the graded tetrahedra every group of cells gets its exact mass within 4.5 sd, with
+// the measured correlation time near 1 (tau is at least 1 by construction; mean < 1.3);
+// the acceptance of the rejection step is TotalMass / sum(volume x bound).
+TEST(MetropolisPointSampler, IndependentMethodIsExactAndUncorrelated)
+{
+  const int dims[3] = { 13, 11, 9 };
+  const double origin[3] = { -1.0, 2.0, 0.5 };
+  const double spacing[3] = { 0.25, 0.3, 0.4 };
+  auto image = testdata::MakeImage(dims, origin, spacing, Smooth);
+  auto grid = testdata::MakeGradedTetrahedra(8, 6.0, Smooth);
+  for (vtkDataSet* data : { static_cast<vtkDataSet*>(image), static_cast<vtkDataSet*>(grid) })
+  {
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetTransferFunction(Ramp());
+    sampler->SetNumberOfPoints(200000);
+    sampler->SetSeed(5);
+    sampler->SetSamplingMethodToIndependent();
+    auto out = Sample(data, sampler);
+    ASSERT_EQ(out->GetNumberOfPoints(), 200000);
+    const auto masses = PointMasses(data);
+    const auto check =
+      testdata::CheckDistribution(out, 16, data, masses, SpatialGroups(data, 3, 3, 3), 27);
+    EXPECT_LT(check.MaxAbsZ, ZLimit) << check.Report();
+    double meanTau = 0.0;
+    for (double t : check.Tau)
+    {
+      meanTau += t / check.Tau.size();
+    }
+    EXPECT_LT(meanTau, 1.3);
+    EXPECT_GT(FieldValue(out, "EffectiveSampleSize"), 0.5 * 200000);
+    std::cout << data->GetClassName() << " independent: acceptance "
+              << FieldValue(out, "AcceptanceRate") << ", mean tau " << meanTau << ", ESS "
+              << FieldValue(out, "EffectiveSampleSize") << "\n";
+  }
+}
+
 // Two blobs separated by a gap of zero density wider than a walk step, with masses 1:3.
 // Jumps carry the chains across: the fraction in the small blob is 1/4 within the noise.
 // Without jumps the chains cannot cross and the same check fails.
