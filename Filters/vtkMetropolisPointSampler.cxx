@@ -37,8 +37,11 @@
 #include <vtkUnstructuredGrid.h>
 
 #include <cmath>
+#include <new>
+
 #include <limits>
 #include <string>
+#include <unistd.h>
 
 vtkStandardNewMacro(vtkMetropolisPointSampler);
 vtkInformationKeySubclassMacro(vtkMetropolisPointSampler,
@@ -229,6 +232,22 @@ struct Job
       // float resolves maxAbs * 2^-23; ask for a thousandth of a cell.
       useDouble = maxAbs * std::ldexp(1.0, -23) > 1e-3 * h;
     }
+    // Refuse what cannot fit before allocating it (the outputs are the bulk).
+    const double bytesPerPoint =
+      (useDouble ? 24.0 : 12.0) + 16.0 +
+      (this->Vertices ? (n < std::numeric_limits<vtkTypeInt32>::max() ? 8.0 : 16.0) : 0.0) +
+      (this->Self->GetColorTransferFunction() ? 3.0 : 0.0);
+    const double required = bytesPerPoint * static_cast<double>(n);
+    const double physical =
+      static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+    if (physical > 0.0 && required > physical)
+    {
+      vtkErrorWithObjectMacro(this->Self,
+        "NumberOfPoints " << n << " needs " << required / 1e9 << " GB for the output; this "
+                          << "machine has " << physical / 1e9
+                          << " GB of memory. Lower NumberOfPoints.");
+      return false;
+    }
     vtkSmartPointer<vtkDataArray> coordinates;
     if (useDouble)
     {
@@ -376,6 +395,86 @@ struct Job
     return true;
   }
 };
+
+} // namespace
+
+namespace
+{
+
+// Choose the density evaluation for the input (image, tetrahedra, any data set) and run.
+bool Execute(vtkMetropolisPointSampler* self,
+  vtkDataSet* input,
+  const metropolis::DensityField& field,
+  Job& job,
+  int threads)
+{
+  bool ok = false;
+  vtkImageData* image = vtkImageData::SafeDownCast(input);
+  const double* spacing = image ? image->GetSpacing() : nullptr;
+  if (image && self->GetUseImageFastPath() && image->GetDirectionMatrix()->IsIdentity() &&
+      spacing[0] > 0 && spacing[1] > 0 && spacing[2] > 0)
+  {
+    double origin[3];
+    // The first point of the extent, which need not start at 0.
+    image->GetPoint(0, origin);
+    const metropolis::RegularGridDensity density(image->GetDimensions(),
+      glm::dvec3(origin[0], origin[1], origin[2]),
+      glm::dvec3(spacing[0], spacing[1], spacing[2]),
+      field);
+    ok = job.Run(density, threads);
+  }
+  else if (vtkUnstructuredGrid* tetrahedra =
+             TetrahedraOnly(input, self->GetUseTetrahedralFastPath()))
+  {
+    // Tetrahedra located by their own barycentric maps and a bin grid; the tables come
+    // from the general path's cell summaries (no locator needed for those).
+    const vtkIdType nPoints = tetrahedra->GetNumberOfPoints();
+    const vtkIdType nCells = tetrahedra->GetNumberOfCells();
+    metropolis::LargeVector<double> points(static_cast<std::size_t>(3 * nPoints));
+    for (vtkIdType i = 0; i < nPoints; ++i)
+    {
+      tetrahedra->GetPoint(i, points.data() + 3 * i);
+    }
+    metropolis::LargeVector<std::int64_t> ids(static_cast<std::size_t>(4 * nCells));
+    vtkCellArray* cells = tetrahedra->GetCells();
+    for (vtkIdType c = 0; c < nCells; ++c)
+    {
+      vtkIdType count;
+      const vtkIdType* cellIds;
+      cells->GetCellAtId(c, count, cellIds);
+      std::copy(cellIds, cellIds + 4, ids.data() + 4 * c);
+    }
+    vtkSmartPointer<vtkDataSet> data = vtk::TakeSmartPointer(input->NewInstance());
+    data->ShallowCopy(input);
+    const metropolis::DataSetDensity summaries(data, nullptr, field);
+    const metropolis::TetrahedralMeshDensity density(
+      points.data(), nPoints, ids.data(), nCells, field);
+    ok = job.Run(summaries, density, threads);
+  }
+  else
+  {
+    // A fresh locator of the chosen kind, so that executing never modifies this filter's members.
+    vtkSmartPointer<vtkAbstractCellLocator> locator;
+    if (self->GetCellLocator())
+    {
+      locator = vtk::TakeSmartPointer(self->GetCellLocator()->NewInstance());
+      locator->SetNumberOfCellsPerNode(self->GetCellLocator()->GetNumberOfCellsPerNode());
+    }
+    else
+    {
+      locator = vtkSmartPointer<vtkStaticCellLocator>::New();
+    }
+    // Locate in a shallow copy so that the user's data set is never touched.
+    vtkSmartPointer<vtkDataSet> data = vtk::TakeSmartPointer(input->NewInstance());
+    data->ShallowCopy(input);
+    locator->SetDataSet(data);
+    locator->BuildLocator();
+    const metropolis::DataSetDensity density(data, locator, field);
+    ok = job.Run(density, threads);
+    locator->SetDataSet(nullptr);
+  }
+  return ok;
+}
 
 } // namespace
 
@@ -631,68 +730,14 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   };
 
   bool ok = false;
-  vtkImageData* image = vtkImageData::SafeDownCast(input);
-  const double* spacing = image ? image->GetSpacing() : nullptr;
-  if (image && this->UseImageFastPath && image->GetDirectionMatrix()->IsIdentity() &&
-      spacing[0] > 0 && spacing[1] > 0 && spacing[2] > 0)
+  try
   {
-    double origin[3];
-    // The first point of the extent, which need not start at 0.
-    image->GetPoint(0, origin);
-    const metropolis::RegularGridDensity density(image->GetDimensions(),
-      glm::dvec3(origin[0], origin[1], origin[2]),
-      glm::dvec3(spacing[0], spacing[1], spacing[2]),
-      field);
-    ok = job.Run(density, threads);
+    ok = Execute(this, input, field, job, threads);
   }
-  else if (vtkUnstructuredGrid* tetrahedra = TetrahedraOnly(input, this->UseTetrahedralFastPath))
+  catch (const std::bad_alloc&)
   {
-    // Tetrahedra located by their own barycentric maps and a bin grid; the tables come
-    // from the general path's cell summaries (no locator needed for those).
-    const vtkIdType nPoints = tetrahedra->GetNumberOfPoints();
-    const vtkIdType nCells = tetrahedra->GetNumberOfCells();
-    metropolis::LargeVector<double> points(static_cast<std::size_t>(3 * nPoints));
-    for (vtkIdType i = 0; i < nPoints; ++i)
-    {
-      tetrahedra->GetPoint(i, points.data() + 3 * i);
-    }
-    metropolis::LargeVector<std::int64_t> ids(static_cast<std::size_t>(4 * nCells));
-    vtkCellArray* cells = tetrahedra->GetCells();
-    for (vtkIdType c = 0; c < nCells; ++c)
-    {
-      vtkIdType count;
-      const vtkIdType* cellIds;
-      cells->GetCellAtId(c, count, cellIds);
-      std::copy(cellIds, cellIds + 4, ids.data() + 4 * c);
-    }
-    vtkSmartPointer<vtkDataSet> data = vtk::TakeSmartPointer(input->NewInstance());
-    data->ShallowCopy(input);
-    const metropolis::DataSetDensity summaries(data, nullptr, field);
-    const metropolis::TetrahedralMeshDensity density(
-      points.data(), nPoints, ids.data(), nCells, field);
-    ok = job.Run(summaries, density, threads);
-  }
-  else
-  {
-    // A fresh locator of the chosen kind, so that executing never modifies this filter's members.
-    vtkSmartPointer<vtkAbstractCellLocator> locator;
-    if (this->CellLocator)
-    {
-      locator = vtk::TakeSmartPointer(this->CellLocator->NewInstance());
-      locator->SetNumberOfCellsPerNode(this->CellLocator->GetNumberOfCellsPerNode());
-    }
-    else
-    {
-      locator = vtkSmartPointer<vtkStaticCellLocator>::New();
-    }
-    // Locate in a shallow copy so that the user's data set is never touched.
-    vtkSmartPointer<vtkDataSet> data = vtk::TakeSmartPointer(input->NewInstance());
-    data->ShallowCopy(input);
-    locator->SetDataSet(data);
-    locator->BuildLocator();
-    const metropolis::DataSetDensity density(data, locator, field);
-    ok = job.Run(density, threads);
-    locator->SetDataSet(nullptr);
+    vtkErrorMacro("Out of memory: lower NumberOfPoints or sample a smaller data set.");
+    ok = false;
   }
   if (!ok)
   {

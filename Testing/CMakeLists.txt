@@ -16,6 +16,7 @@ metropolis_gtest(TestCore)
 metropolis_gtest(TestSampler)
 metropolis_gtest(TestAccumulatorCore)
 metropolis_gtest(TestAccumulator VTK::RenderingCore)
+metropolis_gtest(TestExtremes)
 
 # The C++ pipeline route.
 add_executable(MetropolisPipeline Cxx/MetropolisPipeline.cxx)

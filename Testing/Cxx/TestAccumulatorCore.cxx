@@ -285,3 +285,61 @@ TEST(RenderingModels, LargeAttenuationIsIlluminant)
   const auto front = Render(scene, RenderingModel::AttenuatedIlluminant, 50000, 3, 0.5);
   EXPECT_GT(RelativeError(front, illuminant), 0.01);
 }
+
+// More than 2^24 points in one pixel are counted exactly (64-bit counts; a float count
+// would stop at 2^24), and a cloud that lands in one pixel gives one bright pixel.
+TEST(ParticleAccumulator, CountsAreExactBeyondFloatPrecision)
+{
+  const double bounds[6] = { 0, 1, 0, 1, 0, 1 };
+  ImagePlane plane;
+  ASSERT_TRUE(plane.Set({ 0, 0, -1 }, { 0, 1, 0 }, bounds, 2, 1));
+  const std::uint64_t n = (std::uint64_t(1) << 25) + 3;
+  std::vector<double> density(1, 0.5);
+  PixelSums sums;
+  sums.Model = RenderingModel::XRay;
+  // Every point at the same place in pixel 0; density is read at index 0 only by the
+  // illuminant models, so the X-ray run needs no per-point array.
+  Accumulate(
+    plane, n, [](std::uint64_t) { return glm::dvec3(0.25, 0.5, 0.5); }, density.data(), 50.0, sums);
+  EXPECT_EQ(sums.Count[0], n);
+  EXPECT_EQ(sums.Count[1], 0u);
+  std::vector<double> estimate, intensity;
+  FinishImage(sums, n, 2.0, 0.5, 255.0, estimate, intensity);
+  EXPECT_DOUBLE_EQ(estimate[0], 4.0); // mass 2 over area 0.5
+  EXPECT_EQ(intensity[0], 255.0);
+  EXPECT_EQ(intensity[1], 0.0);
+}
+
+// AttenuationA at 1e-12 and 1e12: finite weights and estimates; empty pixels 0.
+TEST(ParticleAccumulator, ExtremeAttenuation)
+{
+  const double bounds[6] = { 0, 4, 0, 4, 0, 4 };
+  ImagePlane plane;
+  ASSERT_TRUE(plane.Set({ 0, 0, -1 }, { 0, 1, 0 }, bounds, 4, 4));
+  RandomStream rng(3);
+  std::vector<glm::dvec3> points;
+  std::vector<double> density;
+  for (int i = 0; i < 5000; ++i)
+  {
+    points.emplace_back(2.0 * rng.Uniform(), 4.0 * rng.Uniform(), 4.0 * rng.Uniform());
+    density.push_back(0.1 + rng.Uniform());
+  }
+  for (double a : { 1e-12, 1e12 })
+  {
+    PixelSums sums;
+    sums.Model = RenderingModel::AttenuatedIlluminant;
+    sums.ZMax = ZMaxFromPoints(plane, points.size(), [&](std::uint64_t i) { return points[i]; });
+    Accumulate(
+      plane, points.size(), [&](std::uint64_t i) { return points[i]; }, density.data(), a, sums);
+    std::vector<double> estimate, intensity;
+    FinishImage(sums, points.size(), 1.0, 1.0, 255.0, estimate, intensity);
+    for (std::size_t p = 0; p < estimate.size(); ++p)
+    {
+      ASSERT_TRUE(std::isfinite(estimate[p]) && std::isfinite(intensity[p])) << a;
+      const bool empty = (p % 4) >= 2; // x in [2, 4): no points
+      EXPECT_EQ(estimate[p] == 0.0, empty) << "a " << a << " pixel " << p;
+      EXPECT_GE(intensity[p], 0.0);
+      EXPECT_LE(intensity[p], 255.0);
+    }
+  }
+}

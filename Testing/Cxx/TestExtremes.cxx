@@ -1,0 +1,463 @@
+// Issue 6's extremes, each with the behaviour it specifies: huge and zero point counts,
+// a tiny support, masses far apart, a dynamic range of 1e-300 and scalars near 1e30,
+// every VTK array type, NaN and Inf, degenerate and inverted tetrahedra, data far from the
+// origin, extreme anisotropy, one cell, and two samplers running at once.
+#include "SamplerTestData.h"
+
+#include "vtkMetropolisPointSampler.h"
+
+#include <vtkCharArray.h>
+#include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkExecutive.h>
+#include <vtkFieldData.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkIntArray.h>
+#include <vtkLongLongArray.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkShortArray.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnsignedIntArray.h>
+#include <vtkUnsignedShortArray.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <thread>
+
+using testdata::ErrorCatcher;
+
+namespace
+{
+
+double Smooth(double x, double y, double z)
+{
+  return 0.5 + 0.45 * std::sin(3.0 * x + 1.0) * std::cos(2.0 * y - 0.5) * std::cos(1.5 * z);
+}
+
+vtkSmartPointer<vtkPiecewiseFunction> Linear(double x0, double y0, double x1, double y1)
+{
+  auto tf = vtkSmartPointer<vtkPiecewiseFunction>::New();
+  tf->AddPoint(x0, y0);
+  tf->AddPoint(x1, y1);
+  return tf;
+}
+
+vtkSmartPointer<vtkPolyData> Sample(vtkDataSet* data, vtkMetropolisPointSampler* sampler)
+{
+  sampler->SetInputData(data);
+  sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "f");
+  sampler->Update();
+  auto out = vtkSmartPointer<vtkPolyData>::New();
+  out->ShallowCopy(sampler->GetOutput());
+  return out;
+}
+
+double Field(vtkPolyData* out, const char* name)
+{
+  vtkDataArray* a = out->GetFieldData()->GetArray(name);
+  return a ? a->GetComponent(0, 0) : std::nan("");
+}
+
+// Exact cell masses of rho = tf(f) for a linear transfer function rho = a f + b >= 0.
+std::vector<double> Masses(vtkDataSet* data, double a, double b)
+{
+  vtkDataArray* f = data->GetPointData()->GetArray("f");
+  return testdata::ExactCellMasses(
+    data, [f, a, b](vtkIdType i) { return std::max(0.0, a * f->GetComponent(i, 0) + b); }, false);
+}
+
+// Cells binned by centre on a 3 x 3 x 3 lattice over the bounds.
+std::function<int(vtkIdType)> Groups(vtkDataSet* data)
+{
+  double b[6];
+  data->GetBounds(b);
+  auto groups = std::make_shared<std::vector<int>>(data->GetNumberOfCells());
+  for (vtkIdType c = 0; c < data->GetNumberOfCells(); ++c)
+  {
+    double cb[6];
+    data->GetCellBounds(c, cb);
+    int g[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      const double t = (0.5 * (cb[2 * k] + cb[2 * k + 1]) - b[2 * k]) / (b[2 * k + 1] - b[2 * k]);
+      g[k] = std::min(2, std::max(0, static_cast<int>(3 * t)));
+    }
+    (*groups)[c] = g[0] + 3 * (g[1] + 3 * g[2]);
+  }
+  return [groups](vtkIdType c) { return (*groups)[c]; };
+}
+
+void ExpectFinite(vtkPolyData* out)
+{
+  for (const char* name : { "Density", "f" })
+  {
+    vtkDataArray* a = out->GetPointData()->GetArray(name);
+    ASSERT_NE(a, nullptr) << name;
+    for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+    {
+      ASSERT_TRUE(std::isfinite(a->GetComponent(i, 0))) << name << " " << i;
+    }
+  }
+  vtkDataArray* rho = out->GetPointData()->GetArray("Density");
+  double range[2];
+  rho->GetRange(range);
+  EXPECT_GT(range[0], 0.0) << "every point has positive density";
+}
+
+} // namespace
+
+// NumberOfPoints 0: an empty output without error; 1e12: a clear error at once, before
+// allocating anything.
+TEST(Extremes, PointCounts)
+{
+  const int dims[3] = { 6, 6, 6 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 0.2, 0.2, 0.2 };
+  auto image = testdata::MakeImage(dims, origin, spacing, Smooth);
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetNumberOfPoints(0);
+  ErrorCatcher zero(sampler);
+  EXPECT_EQ(Sample(image, sampler)->GetNumberOfPoints(), 0);
+  EXPECT_EQ(zero.Errors, 0) << zero.Messages;
+  vtkNew<vtkMetropolisPointSampler> huge;
+  huge->SetNumberOfPoints(1000000000000LL);
+  ErrorCatcher errors(huge);
+  ErrorCatcher executive(huge->GetExecutive());
+  const auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(Sample(image, huge)->GetNumberOfPoints(), 0);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+  EXPECT_NE(errors.Messages.find("Lower NumberOfPoints"), std::string::npos) << errors.Messages;
+}
+
+// A support of one vertex in a 101^3 grid (8 of 10^6 cells): the points stay in those
+// cells and split between them as their exact masses say; the total mass is exact.
+TEST(Extremes, TinySupport)
+{
+  const int dims[3] = { 101, 101, 101 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
+  auto image = testdata::MakeImage(dims,
+    origin,
+    spacing,
+    [](double x, double y, double z) {
+      return (x == 37 && y == 52 && z == 61) ? 1.0 : (x == 38 && y == 52 && z == 61 ? 0.5 : 0.0);
+    });
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetTransferFunction(Linear(0.0, 0.0, 1.0, 1.0));
+  sampler->SetNumberOfPoints(100000);
+  auto out = Sample(image, sampler);
+  ASSERT_EQ(out->GetNumberOfPoints(), 100000);
+  const std::vector<double> masses = Masses(image, 1.0, 0.0);
+  double total = 0.0;
+  for (double m : masses)
+  {
+    total += m;
+  }
+  EXPECT_NEAR(Field(out, "TotalMass"), total, 1e-12 * total);
+  for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    out->GetPoint(i, x);
+    ASSERT_TRUE(x[0] >= 36 && x[0] <= 39 && x[1] >= 51 && x[1] <= 53 && x[2] >= 60 && x[2] <= 62);
+  }
+  // Groups: the 12 cells with a positive vertex, one group each; the rest in one group.
+  auto group = [&](vtkIdType c)
+  {
+    const vtkIdType i = c % 100, j = (c / 100) % 100, k = c / 10000;
+    if (i >= 36 && i <= 38 && j >= 51 && j <= 52 && k >= 60 && k <= 61)
+    {
+      return static_cast<int>((i - 36) + 3 * ((j - 51) + 2 * (k - 60)));
+    }
+    return 12;
+  };
+  const auto check = testdata::CheckDistribution(out, 16, image, masses, group, 13);
+  EXPECT_LT(check.MaxAbsZ, 4.5) << check.Report();
+}
+
+// Two blobs 10^4 apart in mass, far apart in space: the small one gets its share.
+TEST(Extremes, MassesFarApart)
+{
+  const int dims[3] = { 41, 11, 11 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
+  auto image = testdata::MakeImage(dims,
+    origin,
+    spacing,
+    [](double x, double y, double z)
+    {
+      const double r2 = (y - 5) * (y - 5) + (z - 5) * (z - 5);
+      const double big = std::max(0.0, 9.0 - (x - 6) * (x - 6) - r2);
+      const double small = std::max(0.0, 9.0 - (x - 34) * (x - 34) - r2) * 1e-4;
+      return big + small;
+    });
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetTransferFunction(Linear(0.0, 0.0, 10.0, 10.0));
+  sampler->SetNumberOfPoints(2000000);
+  sampler->SetJumpInterval(5);
+  auto out = Sample(image, sampler);
+  const std::vector<double> masses = Masses(image, 1.0, 0.0);
+  auto side = [](vtkIdType c) { return (c % 40) >= 20 ? 1 : 0; };
+  const auto check = testdata::CheckDistribution(out, 16, image, masses, side, 2);
+  EXPECT_LT(check.MaxAbsZ, 4.5) << check.Report();
+  EXPECT_NEAR(check.Expected[1], 1e-4, 0.2e-4);
+  EXPECT_GT(check.Observed[1] * out->GetNumberOfPoints(), 50) << "the small blob is visited";
+}
+
+// Densities of 1e-300 and scalars near 1e30 or 1e-30 give the same distribution as the
+// same shapes near 1: nothing underflows or overflows (ratios, masses, bounds).
+TEST(Extremes, DynamicRange)
+{
+  const int dims[3] = { 9, 8, 7 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 0.2, 0.2, 0.2 };
+  for (double scale : { 1e-300, 1e-30, 1e30 })
+  {
+    auto image = testdata::MakeImage(dims,
+      origin,
+      spacing,
+      [scale](double x, double y, double z) { return scale * Smooth(x, y, z); });
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    // rho = f for the tiny scales (rho down to 1e-300), rho = f / 1e30 for the large.
+    const double slope = scale > 1 ? 1.0 / scale : 1.0;
+    sampler->SetTransferFunction(Linear(0.0, 0.0, 2.0 * scale, 2.0 * scale * slope));
+    sampler->SetNumberOfPoints(200000);
+    auto out = Sample(image, sampler);
+    ASSERT_EQ(out->GetNumberOfPoints(), 200000) << scale;
+    ExpectFinite(out);
+    const std::vector<double> masses = Masses(image, slope, 0.0);
+    const auto check = testdata::CheckDistribution(out, 16, image, masses, Groups(image), 27);
+    EXPECT_LT(check.MaxAbsZ, 4.5) << "scale " << scale << " " << check.Report();
+    double total = 0.0;
+    for (double m : masses)
+    {
+      total += m;
+    }
+    EXPECT_NEAR(Field(out, "TotalMass") / total, 1.0, 1e-12) << scale;
+  }
+}
+
+// Every VTK numeric array type gives the points the double array gives (same values, same
+// seed): the scalar is read exactly whatever its type.
+TEST(Extremes, EveryArrayType)
+{
+  const int dims[3] = { 7, 6, 5 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
+  auto reference = testdata::MakeImage(dims,
+    origin,
+    spacing,
+    [](double x, double y, double z) { return std::floor(20 + 30 * Smooth(x / 4, y / 4, z / 4)); });
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetTransferFunction(Linear(0.0, 0.0, 60.0, 1.0));
+  sampler->SetNumberOfPoints(5000);
+  sampler->SetSeed(3);
+  auto expected = Sample(reference, sampler);
+  std::vector<vtkSmartPointer<vtkDataArray>> arrays = { vtkSmartPointer<vtkCharArray>::New(),
+    vtkSmartPointer<vtkUnsignedCharArray>::New(),
+    vtkSmartPointer<vtkShortArray>::New(),
+    vtkSmartPointer<vtkUnsignedShortArray>::New(),
+    vtkSmartPointer<vtkIntArray>::New(),
+    vtkSmartPointer<vtkUnsignedIntArray>::New(),
+    vtkSmartPointer<vtkLongLongArray>::New(),
+    vtkSmartPointer<vtkFloatArray>::New() };
+  vtkDataArray* values = reference->GetPointData()->GetArray("f");
+  for (auto& array : arrays)
+  {
+    array->SetName("f");
+    array->SetNumberOfTuples(values->GetNumberOfTuples());
+    for (vtkIdType i = 0; i < values->GetNumberOfTuples(); ++i)
+    {
+      array->SetComponent(i, 0, values->GetComponent(i, 0));
+    }
+    auto image = vtkSmartPointer<vtkImageData>::New();
+    image->ShallowCopy(reference);
+    image->GetPointData()->RemoveArray("f");
+    image->GetPointData()->AddArray(array);
+    auto out = Sample(image, sampler);
+    ASSERT_EQ(out->GetNumberOfPoints(), 5000) << array->GetClassName();
+    for (vtkIdType i = 0; i < 5000; i += 7)
+    {
+      double a[3], b[3];
+      out->GetPoint(i, a);
+      expected->GetPoint(i, b);
+      ASSERT_TRUE(a[0] == b[0] && a[1] == b[1] && a[2] == b[2]) << array->GetClassName();
+    }
+  }
+}
+
+// NaN and Inf scalars: density 0 there, one warning, nothing non-finite in the output,
+// and the rest follows the exact masses (computed with rho = 0 at those vertices).
+TEST(Extremes, NaNAndInfScalars)
+{
+  const int dims[3] = { 9, 8, 7 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 0.2, 0.2, 0.2 };
+  auto image = testdata::MakeImage(dims, origin, spacing, Smooth);
+  vtkDataArray* f = image->GetPointData()->GetArray("f");
+  for (vtkIdType i = 0; i < f->GetNumberOfTuples(); i += 11)
+  {
+    f->SetComponent(i, 0, i % 2 ? std::nan("") : INFINITY);
+  }
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetTransferFunction(Linear(0.0, 0.0, 1.0, 1.0));
+  sampler->SetNumberOfPoints(200000);
+  ErrorCatcher messages(sampler);
+  auto out = Sample(image, sampler);
+  EXPECT_EQ(messages.Warnings, 1) << messages.Messages;
+  EXPECT_NE(messages.Messages.find("non-finite"), std::string::npos);
+  ExpectFinite(out);
+  const std::vector<double> masses = testdata::ExactCellMasses(
+    image,
+    [f](vtkIdType i)
+    {
+      const double v = f->GetComponent(i, 0);
+      return std::isfinite(v) ? std::min(1.0, std::max(0.0, v)) : 0.0;
+    },
+    false);
+  const auto check = testdata::CheckDistribution(out, 16, image, masses, Groups(image), 27);
+  EXPECT_LT(check.MaxAbsZ, 4.5) << check.Report();
+}
+
+// Zero-volume tetrahedra (flat, duplicate points) are skipped with a warning; inverted
+// ones (negative orientation) are ordinary cells; the rest follows the exact masses.
+TEST(Extremes, DegenerateAndInvertedTetrahedra)
+{
+  auto grid = testdata::MakeGradedTetrahedra(6, 3.0, Smooth);
+  // Invert every third tetrahedron (swap two vertices) and add flat ones.
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); c += 3)
+  {
+    vtkNew<vtkIdList> ids;
+    grid->GetCellPoints(c, ids);
+    const vtkIdType swapped[4] = { ids->GetId(1), ids->GetId(0), ids->GetId(2), ids->GetId(3) };
+    grid->ReplaceCell(c, 4, swapped);
+  }
+  const vtkIdType flat[4] = { 0, 1, 1, 2 };
+  const vtkIdType planar[4] = { 0, 1, 2, 3 }; // four points of the first row: collinear
+  grid->InsertNextCell(VTK_TETRA, 4, flat);
+  grid->InsertNextCell(VTK_TETRA, 4, planar);
+  for (bool fast : { true, false })
+  {
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetTransferFunction(Linear(0.0, 0.0, 1.0, 1.0));
+    sampler->SetNumberOfPoints(200000);
+    sampler->SetUseTetrahedralFastPath(fast);
+    ErrorCatcher messages(sampler);
+    auto out = Sample(grid, sampler);
+    EXPECT_NE(messages.Messages.find("2 cells with zero or non-finite volume"), std::string::npos)
+      << messages.Messages;
+    ExpectFinite(out);
+    std::vector<double> masses = Masses(grid, 1.0, 0.0);
+    const auto check = testdata::CheckDistribution(out, 16, grid, masses, Groups(grid), 27);
+    EXPECT_LT(check.MaxAbsZ, 4.5) << "fast " << fast << " " << check.Report();
+  }
+}
+
+// Data 1e7 from the origin with 1e-3 cells: exact at the cell scale (groups of single
+// cells), and the points keep sub-cell precision (double coordinates).
+TEST(Extremes, FarFromTheOrigin)
+{
+  const int dims[3] = { 5, 4, 4 };
+  const double origin[3] = { 1e7, -1e7, 1e7 }, spacing[3] = { 1e-3, 1e-3, 1e-3 };
+  auto image = testdata::MakeImage(dims,
+    origin,
+    spacing,
+    [&](double x, double y, double z)
+    { return Smooth((x - origin[0]) * 400, (y - origin[1]) * 400, (z - origin[2]) * 400); });
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetTransferFunction(Linear(0.0, 0.0, 1.0, 1.0));
+  sampler->SetNumberOfPoints(200000);
+  auto out = Sample(image, sampler);
+  EXPECT_EQ(out->GetPoints()->GetDataType(), VTK_DOUBLE);
+  const std::vector<double> masses = Masses(image, 1.0, 0.0);
+  const auto check = testdata::CheckDistribution(
+    out,
+    16,
+    image,
+    masses,
+    [](vtkIdType c) { return static_cast<int>(c); },
+    image->GetNumberOfCells());
+  EXPECT_LT(check.MaxAbsZ, 4.5) << check.Report();
+}
+
+// Spacing 1e4 times larger along x than along z: the step (a multiple of the cube root of
+// the cell volume) is huge along z and small along x, and the jumps still mix.
+TEST(Extremes, ExtremeAnisotropy)
+{
+  const int dims[3] = { 9, 7, 6 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 10.0, 0.1, 1e-3 };
+  auto image = testdata::MakeImage(dims,
+    origin,
+    spacing,
+    [](double x, double y, double z) { return Smooth(x / 40.0, y * 2.0, z * 400.0); });
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetTransferFunction(Linear(0.0, 0.0, 1.0, 1.0));
+  sampler->SetNumberOfPoints(300000);
+  auto out = Sample(image, sampler);
+  const std::vector<double> masses = Masses(image, 1.0, 0.0);
+  const auto check = testdata::CheckDistribution(out, 16, image, masses, Groups(image), 27);
+  EXPECT_LT(check.MaxAbsZ, 4.5) << check.Report();
+}
+
+// One cell, and one voxel thick: sampled correctly (uniform density: the points fill
+// the cell uniformly, each half with half of them).
+TEST(Extremes, OneCell)
+{
+  const int dims[3] = { 2, 2, 2 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 2, 3 };
+  auto image =
+    testdata::MakeImage(dims, origin, spacing, [](double, double, double) { return 1.0; });
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetTransferFunction(Linear(0.0, 1.0, 2.0, 1.0));
+  sampler->SetNumberOfPoints(100000);
+  auto out = Sample(image, sampler);
+  ASSERT_EQ(out->GetNumberOfPoints(), 100000);
+  double low = 0.0;
+  for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    out->GetPoint(i, x);
+    ASSERT_TRUE(x[0] >= 0 && x[0] <= 1 && x[1] >= 0 && x[1] <= 2 && x[2] >= 0 && x[2] <= 3);
+    low += x[2] < 1.5 ? 1.0 : 0.0;
+  }
+  const double tau = 100000.0 / Field(out, "EffectiveSampleSize");
+  EXPECT_NEAR(low / 100000.0, 0.5, 4.5 * std::sqrt(0.25 * tau / 100000.0));
+  EXPECT_NEAR(Field(out, "TotalMass"), 6.0, 1e-12);
+}
+
+// Two samplers executing at once in two threads give what each gives alone.
+TEST(Extremes, TwoSamplersAtOnce)
+{
+  const int dims[3] = { 12, 11, 10 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 0.2, 0.2, 0.2 };
+  auto image = testdata::MakeImage(dims, origin, spacing, Smooth);
+  auto grid = testdata::MakeGradedTetrahedra(6, 3.0, Smooth);
+  auto run = [](vtkDataSet* data, vtkSmartPointer<vtkPolyData>& out)
+  {
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetTransferFunction(Linear(0.0, 0.0, 1.0, 1.0));
+    sampler->SetNumberOfPoints(100000);
+    sampler->SetNumberOfThreads(1);
+    out = Sample(data, sampler);
+  };
+  vtkSmartPointer<vtkPolyData> alone[2], together[2];
+  run(image, alone[0]);
+  run(grid, alone[1]);
+  std::thread a([&] { run(image, together[0]); });
+  std::thread b([&] { run(grid, together[1]); });
+  a.join();
+  b.join();
+  for (int k = 0; k < 2; ++k)
+  {
+    ASSERT_EQ(alone[k]->GetNumberOfPoints(), together[k]->GetNumberOfPoints());
+    for (vtkIdType i = 0; i < alone[k]->GetNumberOfPoints(); i += 13)
+    {
+      double p[3], q[3];
+      alone[k]->GetPoint(i, p);
+      together[k]->GetPoint(i, q);
+      ASSERT_TRUE(p[0] == q[0] && p[1] == q[1] && p[2] == q[2]) << k << " " << i;
+    }
+  }
+}
