@@ -275,6 +275,22 @@ struct Job
     double* xd = useDouble ? vtkDoubleArray::SafeDownCast(coordinates)->GetPointer(0) : nullptr;
 
     auto progress = [this](double f) { return this->Progress(0.05 + 0.9 * f); };
+    // The largest float box inside the bounds.
+    float lower[3], upper[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      lower[a] = static_cast<float>(this->Bounds[2 * a]);
+      if (static_cast<double>(lower[a]) < this->Bounds[2 * a])
+      {
+        lower[a] = std::nextafter(lower[a], std::numeric_limits<float>::infinity());
+      }
+      upper[a] = static_cast<float>(this->Bounds[2 * a + 1]);
+      if (static_cast<double>(upper[a]) > this->Bounds[2 * a + 1])
+      {
+        upper[a] = std::nextafter(upper[a], -std::numeric_limits<float>::infinity());
+      }
+      upper[a] = std::max(upper[a], lower[a]);
+    }
     auto write = [&](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& e)
     {
       if (xd)
@@ -285,9 +301,11 @@ struct Job
       }
       else
       {
-        xf[3 * i] = static_cast<float>(x.x);
-        xf[3 * i + 1] = static_cast<float>(x.y);
-        xf[3 * i + 2] = static_cast<float>(x.z);
+        // Rounded to float, a point on the data's boundary (the Paper rules jump to
+        // vertices) could land an ulp outside: keep it within the float-rounded bounds.
+        xf[3 * i] = std::min(std::max(static_cast<float>(x.x), lower[0]), upper[0]);
+        xf[3 * i + 1] = std::min(std::max(static_cast<float>(x.y), lower[1]), upper[1]);
+        xf[3 * i + 2] = std::min(std::max(static_cast<float>(x.z), lower[2]), upper[2]);
       }
       rho[i] = e.Density;
       s[i] = e.Scalar;

@@ -17,6 +17,7 @@ metropolis_gtest(TestSampler)
 metropolis_gtest(TestAccumulatorCore)
 metropolis_gtest(TestAccumulator VTK::RenderingCore)
 metropolis_gtest(TestExtremes)
+metropolis_gtest(TestSweep)
 
 # The C++ pipeline route.
 add_executable(MetropolisPipeline Cxx/MetropolisPipeline.cxx)
@@ -57,3 +58,23 @@ set_tests_properties(GuiApplication PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" T
 add_test(NAME PvpythonTraceState
   COMMAND ${PVPYTHON} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_trace_state.py" "${plugin_file}")
 set_tests_properties(PvpythonTraceState PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+
+# The plain-C++ core again, compiled into the tests under AddressSanitizer and
+# UndefinedBehaviorSanitizer (any finding stops the test).
+set(core_dir "${PROJECT_SOURCE_DIR}/Filters/Core")
+set(sanitized_core_sources "${core_dir}/AliasTable.cxx" "${core_dir}/MetropolisRandom.cxx"
+  "${core_dir}/RegularGridDensity.cxx" "${core_dir}/TransferFunction.cxx"
+  "${core_dir}/TetrahedralMeshDensity.cxx")
+foreach (name IN ITEMS TestCore TestAccumulatorCore)
+  add_executable(${name}Sanitized Cxx/${name}.cxx ${sanitized_core_sources})
+  target_include_directories(${name}Sanitized PRIVATE "${PROJECT_SOURCE_DIR}/Filters" "${core_dir}")
+  target_compile_options(${name}Sanitized PRIVATE -O1 -g -fno-omit-frame-pointer
+    -fsanitize=address,undefined -fno-sanitize-recover=all)
+  target_link_options(${name}Sanitized PRIVATE -fsanitize=address,undefined)
+  target_link_libraries(${name}Sanitized PRIVATE GTest::gtest_main glm::glm OpenMP::OpenMP_CXX
+    VTK::CommonDataModel)
+  add_test(NAME ${name}Sanitized COMMAND ${name}Sanitized)
+  # Leak checks off: VTK's and OpenMP's process-lifetime singletons are not ours.
+  set_tests_properties(${name}Sanitized PROPERTIES ENVIRONMENT
+    "OMP_NUM_THREADS=2;ASAN_OPTIONS=detect_leaks=0:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1")
+endforeach ()
