@@ -1060,6 +1060,7 @@ TEST(ParticleImageAccumulator, BadInputIsAClearError)
       [](vtkParticleImageAccumulator* f) { f->SetViewDirection(0, 0, 0); } },
     { "Resolution must be positive",
       [](vtkParticleImageAccumulator* f) { f->SetResolution(-3, 4); } },
+    { "pixels", [](vtkParticleImageAccumulator* f) { f->SetResolution(1000000, 1000000); } },
     { "no \"Density\" array",
       [&](vtkParticleImageAccumulator* f)
       {

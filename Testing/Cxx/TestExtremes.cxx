@@ -20,6 +20,7 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkShortArray.h>
+#include <vtkStringArray.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnsignedIntArray.h>
 #include <vtkUnsignedShortArray.h>
@@ -459,5 +460,66 @@ TEST(Extremes, TwoSamplersAtOnce)
       together[k]->GetPoint(i, q);
       ASSERT_TRUE(p[0] == q[0] && p[1] == q[1] && p[2] == q[2]) << k << " " << i;
     }
+  }
+}
+
+// A support of measure zero (a post-classified spike 2e-10 wide that no cell's scalar
+// range holds mass in) is a clear error at once; a StepLength a billion times the cell
+// makes every walk leave the data (rejections) while jumps still give the right
+// distribution; an empty data set, and a string array as the scalars, are clear errors.
+TEST(Extremes, DegenerateRequests)
+{
+  const int dims[3] = { 8, 7, 6 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 0.2, 0.2, 0.2 };
+  auto image = testdata::MakeImage(dims, origin, spacing, Smooth);
+  {
+    vtkNew<vtkPiecewiseFunction> spike;
+    spike->AddPoint(0.0, 0.0);
+    spike->AddPoint(0.3, 0.0);
+    spike->AddPoint(0.3 + 1e-10, 1.0);
+    spike->AddPoint(0.3 + 2e-10, 0.0);
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetTransferFunction(spike);
+    sampler->SetClassificationToPost();
+    sampler->SetNumberOfPoints(1000);
+    ErrorCatcher errors(sampler);
+    ErrorCatcher executive(sampler->GetExecutive());
+    const auto start = std::chrono::steady_clock::now();
+    EXPECT_EQ(Sample(image, sampler)->GetNumberOfPoints(), 0);
+    EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 5.0);
+    EXPECT_GE(errors.Errors, 1) << errors.Messages;
+  }
+  {
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetTransferFunction(Linear(0.0, 0.0, 1.0, 1.0));
+    sampler->SetNumberOfPoints(200000);
+    sampler->SetStepLength(1e9);
+    auto out = Sample(image, sampler);
+    ASSERT_EQ(out->GetNumberOfPoints(), 200000);
+    const auto check =
+      testdata::CheckDistribution(out, 16, image, Masses(image, 1.0, 0.0), Groups(image), 27);
+    EXPECT_LT(check.MaxAbsZ, 4.5) << check.Report();
+  }
+  {
+    vtkNew<vtkImageData> empty;
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    ErrorCatcher errors(sampler);
+    ErrorCatcher executive(sampler->GetExecutive());
+    EXPECT_EQ(Sample(empty, sampler)->GetNumberOfPoints(), 0);
+    EXPECT_GE(errors.Errors, 1);
+  }
+  {
+    auto strings = vtkSmartPointer<vtkImageData>::New();
+    strings->ShallowCopy(image);
+    strings->GetPointData()->RemoveArray("f");
+    vtkNew<vtkStringArray> names;
+    names->SetName("f");
+    names->SetNumberOfValues(strings->GetNumberOfPoints());
+    strings->GetPointData()->AddArray(names);
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    ErrorCatcher errors(sampler);
+    ErrorCatcher executive(sampler->GetExecutive());
+    EXPECT_EQ(Sample(strings, sampler)->GetNumberOfPoints(), 0);
+    EXPECT_NE(errors.Messages.find("No input scalar array"), std::string::npos) << errors.Messages;
   }
 }
