@@ -5,6 +5,7 @@
 #include "SamplerTestData.h"
 
 #include "vtkMetropolisPointSampler.h"
+#include "vtkParticleImageAccumulator.h"
 
 #include <vtkCharArray.h>
 #include <vtkDataArray.h>
@@ -182,32 +183,62 @@ TEST(Extremes, TinySupport)
   EXPECT_LT(check.MaxAbsZ, 4.5) << check.Report();
 }
 
-// Two blobs 10^4 apart in mass, far apart in space: the small one gets its share.
+// Two blobs 10^4 and 10^6 apart in mass, far apart in space: the small one gets its
+// share (for 10^6, about 4 of 4M points: the z-score with the measured tau still holds).
 TEST(Extremes, MassesFarApart)
 {
   const int dims[3] = { 41, 11, 11 };
   const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
+  for (double ratio : { 1e-4, 1e-6 })
+  {
+    auto image = testdata::MakeImage(dims,
+      origin,
+      spacing,
+      [ratio](double x, double y, double z)
+      {
+        const double r2 = (y - 5) * (y - 5) + (z - 5) * (z - 5);
+        const double big = std::max(0.0, 9.0 - (x - 6) * (x - 6) - r2);
+        const double small = std::max(0.0, 9.0 - (x - 34) * (x - 34) - r2) * ratio;
+        return big + small;
+      });
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetTransferFunction(Linear(0.0, 0.0, 10.0, 10.0));
+    sampler->SetNumberOfPoints(ratio > 1e-5 ? 2000000 : 4000000);
+    sampler->SetJumpInterval(5);
+    auto out = Sample(image, sampler);
+    const std::vector<double> masses = Masses(image, 1.0, 0.0);
+    auto side = [](vtkIdType c) { return (c % 40) >= 20 ? 1 : 0; };
+    const auto check = testdata::CheckDistribution(out, 16, image, masses, side, 2);
+    EXPECT_LT(check.MaxAbsZ, 4.5) << ratio << " " << check.Report();
+    EXPECT_NEAR(check.Expected[1] / ratio, 1.0, 0.2);
+    if (ratio > 1e-5)
+    {
+      EXPECT_GT(check.Observed[1] * out->GetNumberOfPoints(), 50) << "the small blob is visited";
+    }
+  }
+}
+
+// One data set whose density spans 1e-300 to 1 (rho = 10^(-300 t) along x): the
+// distribution follows the exact masses; nothing underflows in the ratios or the tables.
+TEST(Extremes, DensityFrom1e300To1)
+{
+  const int dims[3] = { 31, 5, 5 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1.0 / 30.0, 0.25, 0.25 };
   auto image = testdata::MakeImage(dims,
     origin,
     spacing,
-    [](double x, double y, double z)
-    {
-      const double r2 = (y - 5) * (y - 5) + (z - 5) * (z - 5);
-      const double big = std::max(0.0, 9.0 - (x - 6) * (x - 6) - r2);
-      const double small = std::max(0.0, 9.0 - (x - 34) * (x - 34) - r2) * 1e-4;
-      return big + small;
-    });
+    [](double x, double, double) { return std::pow(10.0, -300.0 * (1.0 - x)); });
   vtkNew<vtkMetropolisPointSampler> sampler;
-  sampler->SetTransferFunction(Linear(0.0, 0.0, 10.0, 10.0));
-  sampler->SetNumberOfPoints(2000000);
-  sampler->SetJumpInterval(5);
+  sampler->SetTransferFunction(Linear(0.0, 0.0, 1.0, 1.0));
+  sampler->SetNumberOfPoints(300000);
   auto out = Sample(image, sampler);
+  ASSERT_EQ(out->GetNumberOfPoints(), 300000);
+  ExpectFinite(out);
   const std::vector<double> masses = Masses(image, 1.0, 0.0);
-  auto side = [](vtkIdType c) { return (c % 40) >= 20 ? 1 : 0; };
-  const auto check = testdata::CheckDistribution(out, 16, image, masses, side, 2);
+  // Groups: the last three slabs of cells along x, and the rest.
+  auto slab = [](vtkIdType c) { return std::max(0, static_cast<int>(c % 30) - 26); };
+  const auto check = testdata::CheckDistribution(out, 16, image, masses, slab, 4);
   EXPECT_LT(check.MaxAbsZ, 4.5) << check.Report();
-  EXPECT_NEAR(check.Expected[1], 1e-4, 0.2e-4);
-  EXPECT_GT(check.Observed[1] * out->GetNumberOfPoints(), 50) << "the small blob is visited";
 }
 
 // Densities of 1e-300 and scalars near 1e30 or 1e-30 give the same distribution as the
@@ -428,26 +459,41 @@ TEST(Extremes, OneCell)
   EXPECT_NEAR(Field(out, "TotalMass"), 6.0, 1e-12);
 }
 
-// Two samplers executing at once in two threads give what each gives alone.
+// Two samplers (each feeding an accumulator) executing at once in two threads give what
+// each gives alone.
 TEST(Extremes, TwoSamplersAtOnce)
 {
   const int dims[3] = { 12, 11, 10 };
   const double origin[3] = { 0, 0, 0 }, spacing[3] = { 0.2, 0.2, 0.2 };
   auto image = testdata::MakeImage(dims, origin, spacing, Smooth);
   auto grid = testdata::MakeGradedTetrahedra(6, 3.0, Smooth);
-  auto run = [](vtkDataSet* data, vtkSmartPointer<vtkPolyData>& out)
+  auto run = [](vtkDataSet* data, vtkSmartPointer<vtkPolyData>& out, std::vector<double>& image)
   {
     vtkNew<vtkMetropolisPointSampler> sampler;
     sampler->SetTransferFunction(Linear(0.0, 0.0, 1.0, 1.0));
     sampler->SetNumberOfPoints(100000);
     sampler->SetNumberOfThreads(1);
     out = Sample(data, sampler);
+    vtkNew<vtkParticleImageAccumulator> accumulator;
+    accumulator->SetInputConnection(sampler->GetOutputPort(0));
+    accumulator->SetSourceConnection(sampler->GetOutputPort(1));
+    accumulator->SetRenderingModelToAttenuatedIlluminant();
+    accumulator->SetResolution(64, 64);
+    accumulator->SetNumberOfThreads(1);
+    accumulator->Update();
+    vtkDataArray* estimate = accumulator->GetOutput()->GetPointData()->GetArray("Estimate");
+    image.clear();
+    for (vtkIdType p = 0; estimate && p < estimate->GetNumberOfTuples(); ++p)
+    {
+      image.push_back(estimate->GetComponent(p, 0));
+    }
   };
   vtkSmartPointer<vtkPolyData> alone[2], together[2];
-  run(image, alone[0]);
-  run(grid, alone[1]);
-  std::thread a([&] { run(image, together[0]); });
-  std::thread b([&] { run(grid, together[1]); });
+  std::vector<double> aloneImage[2], togetherImage[2];
+  run(image, alone[0], aloneImage[0]);
+  run(grid, alone[1], aloneImage[1]);
+  std::thread a([&] { run(image, together[0], togetherImage[0]); });
+  std::thread b([&] { run(grid, together[1], togetherImage[1]); });
   a.join();
   b.join();
   for (int k = 0; k < 2; ++k)
@@ -460,6 +506,8 @@ TEST(Extremes, TwoSamplersAtOnce)
       together[k]->GetPoint(i, q);
       ASSERT_TRUE(p[0] == q[0] && p[1] == q[1] && p[2] == q[2]) << k << " " << i;
     }
+    EXPECT_FALSE(aloneImage[k].empty());
+    EXPECT_EQ(aloneImage[k], togetherImage[k]) << k;
   }
 }
 
