@@ -15,6 +15,7 @@
 #include <vtkDataArrayRange.h>
 #include <vtkDataSet.h>
 #include <vtkDoubleArray.h>
+#include <vtkExtentTranslator.h>
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
 #include <vtkIdTypeArray.h>
@@ -23,6 +24,7 @@
 #include <vtkInformationDoubleVectorKey.h>
 #include <vtkInformationVector.h>
 #include <vtkMatrix3x3.h>
+#include <vtkMultiProcessController.h>
 #include <vtkObjectFactory.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
@@ -42,6 +44,8 @@
 #include <limits>
 #include <string>
 #include <unistd.h>
+#include <utility>
+#include <vector>
 
 vtkStandardNewMacro(vtkMetropolisPointSampler);
 vtkInformationKeySubclassMacro(vtkMetropolisPointSampler,
@@ -187,6 +191,97 @@ struct Job
   double RelativeStep;
   bool Independent = false;
   std::function<bool(double)> Progress;
+  /// Distributed runs (MPI pieces): called once with the piece's mass and bounds; sets
+  /// this rank's share of the points, its seed, and the global mass and bounds. False:
+  /// some rank failed, or the global mass is zero.
+  std::function<bool(double, bool)> Distribute;
+  double GlobalMass = -1.0; ///< set by Distribute; -1: not distributed
+
+  void AddFieldData(double pieceMass, double acceptance, double ess, double stepLength, double h)
+  {
+    vtkFieldData* fd = this->Output->GetFieldData();
+    auto addScalar = [fd](const char* name, double value)
+    {
+      vtkNew<vtkDoubleArray> a;
+      a->SetName(name);
+      a->InsertNextValue(value);
+      fd->AddArray(a);
+    };
+    addScalar("TotalMass", this->GlobalMass >= 0.0 ? this->GlobalMass : pieceMass);
+    if (this->GlobalMass >= 0.0)
+    {
+      addScalar("PieceMass", pieceMass);
+    }
+    vtkNew<vtkDoubleArray> bounds;
+    bounds->SetName("SourceBounds");
+    bounds->SetNumberOfValues(6);
+    for (int i = 0; i < 6; ++i)
+    {
+      bounds->SetValue(i, this->Bounds[i]);
+    }
+    fd->AddArray(bounds);
+    addScalar("AcceptanceRate", acceptance);
+    addScalar("EffectiveSampleSize", ess);
+    addScalar("StepLength", stepLength);
+    addScalar("CharacteristicCellSize", h);
+    vtkNew<vtkIdTypeArray> chains;
+    chains->SetName("NumberOfChains");
+    chains->InsertNextValue(static_cast<vtkIdType>(this->Settings.NumberOfChains));
+    fd->AddArray(chains);
+    vtkNew<vtkTypeUInt64Array> seed;
+    seed->SetName("Seed");
+    seed->InsertNextValue(this->Settings.Seed);
+    fd->AddArray(seed);
+  }
+
+  void AddCellMeans(const metropolis::SamplingTables& tables)
+  {
+    // Port 1: the cell averages of rho (mass / volume; 0 off the support), so that
+    // downstream filters (the accumulator's z_max) see exactly where rho is not zero.
+    vtkNew<vtkFloatArray> mean;
+    mean->SetName("Density");
+    metropolis::AllocateLargeTuples(mean.GetPointer(), this->FieldOutput->GetNumberOfCells());
+    mean->Fill(0.0);
+    float* m = mean->GetPointer(0);
+    for (std::size_t c = 0; c < tables.Cells.size(); ++c)
+    {
+      const double value = tables.CellMass[c] / tables.CellVolume[c];
+      // A positive mean stays positive in single precision.
+      m[tables.Cells[c]] =
+        value > 0.0 ? std::max(static_cast<float>(value), std::numeric_limits<float>::denorm_min())
+                    : 0.0f;
+    }
+    this->FieldOutput->GetCellData()->AddArray(mean);
+    this->FieldOutput->GetFieldData()->AddArray(
+      this->Output->GetFieldData()->GetAbstractArray("TotalMass"));
+  }
+
+  /// A piece that gets no points: empty arrays of the right names, the field data.
+  void EmptyPiece(const metropolis::SamplingTables* tables)
+  {
+    vtkNew<vtkPoints> points;
+    this->Output->SetPoints(points);
+    vtkNew<vtkDoubleArray> densities;
+    densities->SetName("Density");
+    this->Output->GetPointData()->AddArray(densities);
+    this->Output->GetPointData()->SetScalars(densities);
+    vtkNew<vtkDoubleArray> scalars;
+    scalars->SetName(this->ScalarName.c_str());
+    this->Output->GetPointData()->AddArray(scalars);
+    this->AddFieldData(tables ? std::max(0.0, tables->TotalMass) : 0.0, 0.0, 0.0, 0.0, 0.0);
+    if (tables)
+    {
+      this->AddCellMeans(*tables);
+    }
+    else
+    {
+      vtkNew<vtkFloatArray> mean;
+      mean->SetName("Density");
+      mean->SetNumberOfTuples(this->FieldOutput->GetNumberOfCells());
+      mean->Fill(0.0);
+      this->FieldOutput->GetCellData()->AddArray(mean);
+    }
+  }
 
   template<class Density>
   bool Run(const Density& density, int threads)
@@ -206,7 +301,19 @@ struct Job
       vtkWarningWithObjectMacro(this->Self,
         << tables.DegenerateCells << " cells with zero or non-finite volume were skipped.");
     }
-    if (tables.Cells.empty() || !(tables.TotalMass > 0.0))
+    if (this->Distribute)
+    {
+      if (!this->Distribute(tables.TotalMass > 0.0 ? tables.TotalMass : 0.0, false))
+      {
+        return false;
+      }
+      if (this->Settings.NumberOfPoints == 0 || tables.Cells.empty())
+      {
+        this->EmptyPiece(&tables);
+        return true; // this piece gets no points
+      }
+    }
+    else if (tables.Cells.empty() || !(tables.TotalMass > 0.0))
     {
       vtkErrorWithObjectMacro(this->Self,
         "The transfer function maps the whole data set to zero density: nothing to sample. "
@@ -362,53 +469,12 @@ struct Job
       },
       [&](std::uint64_t i) { return rho[i]; });
 
-    vtkFieldData* fd = this->Output->GetFieldData();
-    auto addScalar = [fd](const char* name, double value)
-    {
-      vtkNew<vtkDoubleArray> a;
-      a->SetName(name);
-      a->InsertNextValue(value);
-      fd->AddArray(a);
-    };
-    addScalar("TotalMass", tables.TotalMass);
-    vtkNew<vtkDoubleArray> bounds;
-    bounds->SetName("SourceBounds");
-    bounds->SetNumberOfValues(6);
-    for (int i = 0; i < 6; ++i)
-    {
-      bounds->SetValue(i, this->Bounds[i]);
-    }
-    fd->AddArray(bounds);
-    addScalar("AcceptanceRate", result.Statistics.AcceptanceRate());
-    addScalar("EffectiveSampleSize", ess);
-    addScalar("StepLength", this->Settings.Chain.StepLength);
-    addScalar("CharacteristicCellSize", h);
-    vtkNew<vtkIdTypeArray> chains;
-    chains->SetName("NumberOfChains");
-    chains->InsertNextValue(static_cast<vtkIdType>(this->Settings.NumberOfChains));
-    fd->AddArray(chains);
-    vtkNew<vtkTypeUInt64Array> seed;
-    seed->SetName("Seed");
-    seed->InsertNextValue(this->Settings.Seed);
-    fd->AddArray(seed);
-
-    // Port 1: the cell averages of rho (mass / volume; 0 off the support), so that
-    // downstream filters (the accumulator's z_max) see exactly where rho is not zero.
-    vtkNew<vtkFloatArray> mean;
-    mean->SetName("Density");
-    metropolis::AllocateLargeTuples(mean.GetPointer(), this->FieldOutput->GetNumberOfCells());
-    mean->Fill(0.0);
-    float* m = mean->GetPointer(0);
-    for (std::size_t c = 0; c < tables.Cells.size(); ++c)
-    {
-      const double value = tables.CellMass[c] / tables.CellVolume[c];
-      // A positive mean stays positive in single precision.
-      m[tables.Cells[c]] =
-        value > 0.0 ? std::max(static_cast<float>(value), std::numeric_limits<float>::denorm_min())
-                    : 0.0f;
-    }
-    this->FieldOutput->GetCellData()->AddArray(mean);
-    this->FieldOutput->GetFieldData()->AddArray(fd->GetAbstractArray("TotalMass"));
+    this->AddFieldData(tables.TotalMass,
+      result.Statistics.AcceptanceRate(),
+      ess,
+      this->Settings.Chain.StepLength,
+      h);
+    this->AddCellMeans(tables);
     this->Progress(1.0);
     return true;
   }
@@ -590,11 +656,37 @@ int vtkMetropolisPointSampler::RequestInformation(vtkInformation*,
 
 int vtkMetropolisPointSampler::RequestUpdateExtent(vtkInformation*,
   vtkInformationVector** inputVector,
-  vtkInformationVector*)
+  vtkInformationVector* outputVector)
 {
   // The density is defined by the whole grid: never let a downstream image extent (the
   // accumulator's) shrink the request for a structured input.
   vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  const int pieces = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+                       ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+                       : 1;
+  if (pieces > 1)
+  {
+    // Distributed: each rank takes its piece (an extent split for structured data).
+    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(),
+      outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()));
+    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), pieces);
+    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+    if (inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    {
+      vtkNew<vtkExtentTranslator> translator;
+      translator->SetWholeExtent(inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()));
+      translator->SetPiece(outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()));
+      translator->SetNumberOfPieces(pieces);
+      translator->SetGhostLevel(0);
+      translator->PieceToExtent();
+      inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), translator->GetExtent(), 6);
+      // The extent is the piece: upstream must not split it again.
+      inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
+      inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
+    }
+    return 1;
+  }
   if (inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
   {
     inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
@@ -618,10 +710,127 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   }
   output->Initialize();
   fieldOutput->Initialize();
+
+  // Distributed (MPI pieces, pvbatch/pvserver): every rank samples the piece it holds and
+  // the points are shared by mass. Every rank takes part in exactly one collective: at the
+  // share below, or on its way out if it failed before (so no rank waits forever).
+  vtkMultiProcessController* controller =
+    metropolis::DistributedController(outputVector->GetInformationObject(0));
+  const bool distributed = controller != nullptr;
+  bool shared = false;
+  double pieceBounds[6] = {
+    VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN
+  };
+  if (input->GetNumberOfCells() > 0)
+  {
+    input->GetBounds(pieceBounds);
+  }
+  auto share = [&](double mass, bool failed, Job& job) -> bool
+  {
+    shared = true;
+    const int ranks = controller->GetNumberOfProcesses();
+    const int rank = controller->GetLocalProcessId();
+    double local[8] = { mass,
+      failed ? 1.0 : 0.0,
+      pieceBounds[0],
+      pieceBounds[1],
+      pieceBounds[2],
+      pieceBounds[3],
+      pieceBounds[4],
+      pieceBounds[5] };
+    std::vector<double> all(8 * static_cast<std::size_t>(ranks));
+    controller->AllGather(local, all.data(), 8);
+    double total = 0.0;
+    bool anyFailed = false;
+    double bounds[6] = {
+      VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN
+    };
+    for (int r = 0; r < ranks; ++r)
+    {
+      const double* v = all.data() + 8 * r;
+      total += v[0];
+      anyFailed = anyFailed || v[1] != 0.0;
+      for (int a = 0; a < 3; ++a)
+      {
+        bounds[2 * a] = std::min(bounds[2 * a], v[2 + 2 * a]);
+        bounds[2 * a + 1] = std::max(bounds[2 * a + 1], v[3 + 2 * a]);
+      }
+    }
+    if (anyFailed)
+    {
+      if (!failed)
+      {
+        vtkErrorMacro("Another rank failed: nothing sampled (see its message).");
+      }
+      return false;
+    }
+    if (!(total > 0.0))
+    {
+      vtkErrorMacro("The transfer function maps the whole data set (all pieces) to zero "
+                    "density: nothing to sample.");
+      return false;
+    }
+    // Rank r draws N M_r / M points, the remainder going to the largest fractional parts.
+    const std::uint64_t n = static_cast<std::uint64_t>(this->NumberOfPoints);
+    std::vector<std::uint64_t> counts(static_cast<std::size_t>(ranks));
+    std::vector<std::pair<double, int>> fractions;
+    std::uint64_t given = 0;
+    for (int r = 0; r < ranks; ++r)
+    {
+      const double exact = static_cast<double>(n) * all[8 * r] / total;
+      counts[r] = static_cast<std::uint64_t>(std::floor(exact));
+      given += counts[r];
+      fractions.emplace_back(-(exact - std::floor(exact)), r);
+    }
+    std::sort(fractions.begin(), fractions.end());
+    for (std::size_t k = 0; given < n && k < fractions.size(); ++k, ++given)
+    {
+      ++counts[fractions[k].second];
+    }
+    job.Settings.NumberOfPoints = counts[rank];
+    // Distinct, deterministic streams per rank.
+    job.Settings.Seed = static_cast<std::uint64_t>(this->Seed) ^
+                        (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(rank + 1));
+    job.GlobalMass = total;
+    std::copy(bounds, bounds + 6, job.Bounds);
+    return true;
+  };
+  Job exitJob;
+  struct ExitShare
+  {
+    std::function<void()> Run;
+    ~ExitShare() { this->Run(); }
+  } exitShare{ [&]()
+    {
+      if (distributed && !shared)
+      {
+        share(0.0, true, exitJob);
+      }
+    } };
+
   if (!(this->StepLength > 0.0) || !std::isfinite(this->StepLength))
   {
     vtkErrorMacro("StepLength must be positive and finite; it is " << this->StepLength << ".");
     return 0;
+  }
+  if (distributed && input->GetNumberOfCells() == 0)
+  {
+    // An empty piece: no mass, no points, but the same arrays and the global field data.
+    Job empty;
+    empty.Self = this;
+    empty.Output = output;
+    fieldOutput->CopyStructure(input);
+    empty.FieldOutput = fieldOutput;
+    int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+    vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
+    empty.ScalarName = array && array->GetName() ? array->GetName() : "Scalars";
+    empty.Settings.NumberOfChains = static_cast<std::uint64_t>(this->NumberOfChains);
+    if (!share(0.0, false, empty))
+    {
+      return 0;
+    }
+    empty.EmptyPiece(nullptr);
+    return 1;
   }
   if (input->GetNumberOfCells() == 0 || !HasThreeDimensionalCells(input))
   {
@@ -746,6 +955,10 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
     this->UpdateProgress(f);
     return !this->CheckAbort();
   };
+  if (distributed)
+  {
+    job.Distribute = [&](double mass, bool failed) { return share(mass, failed, job); };
+  }
 
   bool ok = false;
   try

@@ -7,6 +7,7 @@
 #include "vtkMetropolisPointSampler.h"
 
 #include <vtkAlgorithmOutput.h>
+#include <vtkCommunicator.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
@@ -28,6 +29,7 @@
 #include <vtkUnsignedCharArray.h>
 
 #include <cmath>
+#include <functional>
 #include <vector>
 
 vtkStandardNewMacro(vtkParticleImageAccumulator);
@@ -322,7 +324,7 @@ int vtkParticleImageAccumulator::RequestUpdateExtent(vtkInformation*,
     sourceInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), piece);
     sourceInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), pieces);
     sourceInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
-    if (sourceInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    if (pieces == 1 && sourceInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
     {
       sourceInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
         sourceInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()),
@@ -347,6 +349,38 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation*,
     return 0;
   }
   output->Initialize();
+
+  // Distributed (MPI pieces): each rank projects its own points; the per-pixel sums (and
+  // z_max, by maximum) are reduced over all ranks, which all hold the whole image. Every
+  // rank passes the checkpoint once, on its way out if it failed before it.
+  vtkMultiProcessController* controller =
+    metropolis::DistributedController(outputVector->GetInformationObject(0));
+  const bool distributed = controller != nullptr;
+  bool checked = false;
+  auto checkpoint = [&](bool failed)
+  {
+    checked = true;
+    const int local = failed ? 1 : 0;
+    int global = 0;
+    controller->AllReduce(&local, &global, 1, vtkCommunicator::MAX_OP);
+    if (global && !failed)
+    {
+      vtkErrorMacro("Another rank failed: no image (see its message).");
+    }
+    return global == 0;
+  };
+  struct ExitCheckpoint
+  {
+    std::function<void()> Run;
+    ~ExitCheckpoint() { this->Run(); }
+  } exitCheckpoint{ [&]()
+    {
+      if (distributed && !checked)
+      {
+        checkpoint(true);
+      }
+    } };
+
   if (!(this->AttenuationA > 0.0) || !std::isfinite(this->AttenuationA))
   {
     vtkErrorMacro("AttenuationA must be positive and finite; it is " << this->AttenuationA << ".");
@@ -360,13 +394,14 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation*,
   }
   const vtkIdType n = input->GetNumberOfPoints();
   vtkDataArray* densityArray = input->GetPointData()->GetArray("Density");
-  if (!densityArray)
+  if (!densityArray && !(distributed && n == 0))
   {
     vtkErrorMacro("The input points have no point array \"Density\" (rho at each point): use "
                   "the output of the Metropolis Point Sampler, or add the array.");
     return 0;
   }
-  if (densityArray->GetNumberOfComponents() != 1 || densityArray->GetNumberOfTuples() != n)
+  if (densityArray &&
+      (densityArray->GetNumberOfComponents() != 1 || densityArray->GetNumberOfTuples() != n))
   {
     vtkErrorMacro("The point array \"Density\" must have one component and one value per "
                   "point; it has "
@@ -380,7 +415,7 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation*,
   {
     density = doubles->GetPointer(0);
   }
-  else
+  else if (densityArray)
   {
     converted.resize(static_cast<std::size_t>(n));
     for (vtkIdType i = 0; i < n; ++i)
@@ -442,13 +477,18 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation*,
   std::int64_t supportCells = -1;
   if (sums.Model == metropolis::RenderingModel::AttenuatedIlluminant)
   {
-    std::vector<double> fromPoints(pixels, 0.0);
+    // The points' largest depth per pixel (-inf where a pixel has none).
+    std::vector<double> fromPoints(pixels, -INFINITY);
     if (n > 0)
     {
       WithPointAccess(input->GetPoints(),
         [&](auto&& point)
-        { fromPoints = metropolis::ZMaxFromPoints(plane, static_cast<std::uint64_t>(n), point); });
+        {
+          fromPoints =
+            metropolis::ZMaxFromPoints(plane, static_cast<std::uint64_t>(n), point, -INFINITY);
+        });
     }
+    std::vector<double> fromGrid(pixels, -INFINITY);
     if (source)
     {
       metropolis::SupportDepthResult depth;
@@ -459,13 +499,9 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation*,
         vtkErrorMacro(<< error);
         return 0;
       }
-      // Lines that miss the support keep the points' depth (edge pixels) or 0 (empty).
       for (std::size_t p = 0; p < pixels; ++p)
       {
-        if (!std::isnan(depth.ZMax[p]))
-        {
-          fromPoints[p] = depth.ZMax[p];
-        }
+        fromGrid[p] = std::isnan(depth.ZMax[p]) ? -INFINITY : depth.ZMax[p];
       }
       supportCells = depth.SupportCells;
       zmaxFrom = depth.UsedImagePath ? "Grid (image columns)" : "Grid (cell intersection)";
@@ -474,10 +510,39 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation*,
     {
       zmaxFrom = "Points";
     }
-    sums.ZMax = std::move(fromPoints);
+    if (distributed)
+    {
+      if (!checkpoint(false))
+      {
+        return 0;
+      }
+      std::vector<double> reduced(pixels);
+      controller->AllReduce(
+        fromGrid.data(), reduced.data(), static_cast<vtkIdType>(pixels), vtkCommunicator::MAX_OP);
+      fromGrid.swap(reduced);
+      controller->AllReduce(
+        fromPoints.data(), reduced.data(), static_cast<vtkIdType>(pixels), vtkCommunicator::MAX_OP);
+      fromPoints.swap(reduced);
+      const long long local = supportCells;
+      long long total = 0;
+      controller->AllReduce(&local, &total, 1, vtkCommunicator::SUM_OP);
+      supportCells = supportCells >= 0 ? total : -1;
+    }
+    // Lines that miss the support keep the points' depth (edge pixels) or 0 (empty).
+    sums.ZMax.assign(pixels, 0.0);
+    for (std::size_t p = 0; p < pixels; ++p)
+    {
+      sums.ZMax[p] = std::isfinite(fromGrid[p])
+                       ? fromGrid[p]
+                       : (std::isfinite(fromPoints[p]) ? fromPoints[p] : 0.0);
+    }
+  }
+  if (distributed && !checked && !checkpoint(false))
+  {
+    return 0;
   }
   this->UpdateProgress(0.3);
-  if (this->CheckAbort())
+  if (!distributed && this->CheckAbort())
   {
     return 1;
   }
@@ -495,6 +560,19 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation*,
     vtkWarningMacro("The point array \"Colors\" is not RGB or RGBA bytes, one per point: "
                     "no colour image.");
   }
+  bool colored = static_cast<bool>(colors);
+  if (distributed)
+  {
+    // A colour image only if every rank that has points has colours.
+    const int local = (n == 0 || colored) ? 1 : 0;
+    int all = 0;
+    controller->AllReduce(&local, &all, 1, vtkCommunicator::MIN_OP);
+    colored = all == 1;
+    if (!colored)
+    {
+      colors = metropolis::PointColors();
+    }
+  }
   if (n > 0)
   {
     WithPointAccess(input->GetPoints(),
@@ -509,6 +587,38 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation*,
     metropolis::Accumulate(
       plane, 0, [](std::uint64_t) { return glm::dvec3(0.0); }, density, this->AttenuationA, sums);
   }
+  if (distributed && sums.Model != metropolis::RenderingModel::XRay && colored &&
+      sums.ColorSum.empty())
+  {
+    sums.ColorSum.assign(3 * pixels, 0.0);
+  }
+  std::uint64_t totalPoints = static_cast<std::uint64_t>(n);
+  if (distributed)
+  {
+    if (!sums.Count.empty())
+    {
+      std::vector<std::uint64_t> r(sums.Count.size());
+      controller->AllReduce(
+        sums.Count.data(), r.data(), static_cast<vtkIdType>(r.size()), vtkCommunicator::SUM_OP);
+      sums.Count.swap(r);
+    }
+    for (std::vector<double>* v :
+      { &sums.DensitySum, &sums.WeightSum, &sums.WeightedDensitySum, &sums.ColorSum })
+    {
+      if (!v->empty())
+      {
+        std::vector<double> r(v->size());
+        controller->AllReduce(
+          v->data(), r.data(), static_cast<vtkIdType>(r.size()), vtkCommunicator::SUM_OP);
+        v->swap(r);
+      }
+    }
+    const std::uint64_t local[2] = { static_cast<std::uint64_t>(n), sums.Outside };
+    std::uint64_t total[2] = { 0, 0 };
+    controller->AllReduce(local, total, 2, vtkCommunicator::SUM_OP);
+    totalPoints = total[0];
+    sums.Outside = total[1];
+  }
   if (sums.Outside > 0)
   {
     vtkWarningMacro(<< sums.Outside << " of " << n
@@ -518,13 +628,8 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation*,
   const double totalMass = FieldScalar(input, "TotalMass", 1.0);
   std::vector<double> estimate;
   std::vector<double> intensity;
-  metropolis::FinishImage(sums,
-    static_cast<std::uint64_t>(n),
-    totalMass,
-    plane.Du * plane.Dv,
-    this->MaximumIntensity,
-    estimate,
-    intensity);
+  metropolis::FinishImage(
+    sums, totalPoints, totalMass, plane.Du * plane.Dv, this->MaximumIntensity, estimate, intensity);
   this->UpdateProgress(0.9);
 
   output->SetExtent(extent);
@@ -570,7 +675,7 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation*,
 
   vtkFieldData* fd = output->GetFieldData();
   AddString(fd, "RenderingModel", ModelName(this->RenderingModel));
-  AddScalar(fd, "NumberOfPoints", static_cast<double>(n));
+  AddScalar(fd, "NumberOfPoints", static_cast<double>(totalPoints));
   AddScalar(fd, "OutsidePoints", static_cast<double>(sums.Outside));
   AddScalar(fd, "TotalMass", totalMass);
   double peak = 0.0;

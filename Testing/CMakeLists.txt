@@ -78,3 +78,17 @@ foreach (name IN ITEMS TestCore TestAccumulatorCore)
   set_tests_properties(${name}Sanitized PROPERTIES ENVIRONMENT
     "OMP_NUM_THREADS=2;ASAN_OPTIONS=detect_leaks=0:abort_on_error=1;UBSAN_OPTIONS=print_stacktrace=1")
 endforeach ()
+
+# MPI: the serial reference, then 2 ranks under mpirun against it.
+find_program(MPIRUN mpirun REQUIRED)
+add_test(NAME MpiReference
+  COMMAND ${PVBATCH} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_mpi.py"
+    "${plugin_file}" reference "${CMAKE_CURRENT_BINARY_DIR}/mpi_reference.npz")
+add_test(NAME MpiTwoRanks
+  COMMAND ${MPIRUN} --allow-run-as-root --oversubscribe -np 2
+    ${PVBATCH} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_mpi.py"
+    "${plugin_file}" compare "${CMAKE_CURRENT_BINARY_DIR}/mpi_reference.npz")
+set_tests_properties(MpiReference PROPERTIES FIXTURES_SETUP mpi_reference
+  ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+set_tests_properties(MpiTwoRanks PROPERTIES FIXTURES_REQUIRED mpi_reference
+  ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)

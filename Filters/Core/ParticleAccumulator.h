@@ -129,7 +129,10 @@ void Accumulate(const ImagePlane& plane,
 /// below the true front face by about the points' spacing along the ray, so it weights
 /// the front points slightly more than the grid's z_max would.
 template<class PointAt>
-std::vector<double> ZMaxFromPoints(const ImagePlane& plane, std::uint64_t n, PointAt&& point)
+std::vector<double> ZMaxFromPoints(const ImagePlane& plane,
+  std::uint64_t n,
+  PointAt&& point,
+  double empty = 0.0)
 {
   std::vector<double> zmax(static_cast<std::size_t>(plane.Width) * plane.Height, -INFINITY);
   for (std::uint64_t i = 0; i < n; ++i)
@@ -143,7 +146,7 @@ std::vector<double> ZMaxFromPoints(const ImagePlane& plane, std::uint64_t n, Poi
   }
   for (double& z : zmax)
   {
-    z = std::isfinite(z) ? z : 0.0;
+    z = std::isfinite(z) ? z : empty;
   }
   return zmax;
 }

@@ -1,0 +1,100 @@
+"""Distributed sampling and images under MPI (pvbatch), against the serial ones.
+
+    pvbatch test_mpi.py <plugin> reference <file.npz>          (one rank)
+    mpirun -np 2 pvbatch test_mpi.py <plugin> compare <file.npz>
+
+Scenes: the tornado (image data, split by extent over the ranks) and the same tornado
+tetrahedralised (unstructured pieces). The reference run (one rank) makes each model's
+image with two seeds; their RMS relative difference is the noise of two independent
+images. Under MPI each rank samples its piece with its share of the points (N M_r / M) and
+the accumulator reduces the per-pixel sums: each image must differ from the serial one by
+no more than 1.5 times that noise, the counts must sum to N, the rank-0 share must be its
+mass share, and the same seed must give the same image twice.
+"""
+import sys
+
+import numpy as np
+from paraview.simple import *  # noqa: F401,F403
+from paraview import servermanager as sm
+from vtk.numpy_interface import dataset_adapter as dsa
+
+plugin, mode, path = sys.argv[1], sys.argv[2], sys.argv[3]
+LoadPlugin(plugin, remote=False, ns=globals())
+N = 300000
+MODELS = ('XRay', 'Illuminant', 'AttenuatedIlluminant')
+funnel = CreatePiecewiseFunction(Points=[0, 0, .5, 0, .2, 0, .5, 0, .32, 1, .5, 0])
+
+
+def scene(kind):
+    tornado = TornadoSource(Dimensions=[40, 36, 30] if kind == 'image' else [24, 22, 20])
+    return tornado if kind == 'image' else Tetrahedralize(Input=tornado)
+
+
+def images(source, seed):
+    sampler = MetropolisPointSampler(Input=source, Scalars=['POINTS', 'VelocityMagnitude'],
+                                     TransferFunction=funnel, NumberOfPoints=N, Seed=seed)
+    out = {}
+    for model in MODELS:
+        accumulator = ParticleImageAccumulator(Input=OutputPort(sampler, 0),
+                                               Source=OutputPort(sampler, 1),
+                                               RenderingModel=model, Resolution=[30, 27])
+        accumulator.UpdatePipeline()
+        image = dsa.WrapDataObject(sm.Fetch(accumulator))
+        out[model] = np.asarray(image.PointData['Estimate']).copy()
+        if model == 'XRay':
+            out['count'] = np.asarray(image.PointData['Count']).copy()
+        Delete(accumulator)
+    return sampler, out
+
+
+def rms_relative(a, b, reference):
+    keep = reference > 0.25 * reference[reference > 0].mean()
+    return float(np.sqrt(np.mean(((a[keep] - b[keep]) / reference[keep]) ** 2)))
+
+
+if mode == 'reference':
+    saved = {}
+    for kind in ('image', 'tetrahedra'):
+        source = scene(kind)
+        _, first = images(source, 1)
+        _, second = images(source, 2)
+        for model in MODELS:
+            saved[f'{kind}_{model}'] = first[model]
+            saved[f'{kind}_{model}_noise'] = rms_relative(first[model], second[model], first[model])
+            print(f'{kind} {model}: serial noise (RMS relative difference of two seeds) '
+                  f'{saved[f"{kind}_{model}_noise"]:.4f}')
+    np.savez(path, **saved)
+    print('reference written')
+    sys.exit(0)
+
+reference = np.load(path)
+from paraview.modules.vtkRemotingCore import vtkProcessModule  # noqa: E402
+ranks = vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
+assert ranks == 2, f'run under mpirun -np 2 (got {ranks} ranks)'
+for kind in ('image', 'tetrahedra'):
+    source = scene(kind)
+    sampler, distributed = images(source, 1)
+    assert distributed['count'].sum() == N, (kind, distributed['count'].sum())
+    # Rank 0's share of the points is its share of the mass.
+    local = sampler.GetClientSideObject().GetOutputDataObject(0)
+    fd = local.GetFieldData()
+    share = N * fd.GetArray('PieceMass').GetValue(0) / fd.GetArray('TotalMass').GetValue(0)
+    assert abs(local.GetNumberOfPoints() - share) <= 1.0, (kind, local.GetNumberOfPoints(), share)
+    assert 0 < local.GetNumberOfPoints() < N, 'both ranks sample'
+    for model in MODELS:
+        serial = reference[f'{kind}_{model}']
+        noise = float(reference[f'{kind}_{model}_noise'])
+        difference = rms_relative(distributed[model], serial, serial)
+        print(f'{kind} {model}: 2 ranks vs serial {difference:.4f} (noise {noise:.4f}), '
+              f'rank 0 drew {local.GetNumberOfPoints()} of {N}')
+        assert difference < 1.5 * noise, (kind, model, difference, noise)
+    # Deterministic: the same seed gives the same image again.
+    sampler.Seed = 5
+    sampler.UpdatePipeline()
+    sampler.Seed = 1
+    again = ParticleImageAccumulator(Input=OutputPort(sampler, 0), Source=OutputPort(sampler, 1),
+                                     RenderingModel='XRay', Resolution=[30, 27])
+    again.UpdatePipeline()
+    repeat = np.asarray(dsa.WrapDataObject(sm.Fetch(again)).PointData['Estimate'])
+    assert np.array_equal(repeat, distributed['XRay']), 'same seed, same image'
+print('mpi test passed')
