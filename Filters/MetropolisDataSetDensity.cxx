@@ -114,7 +114,7 @@ bool DataSetDensity::Evaluate(const glm::dvec3& x, Cursor& cursor, Evaluation& e
     cursor.CellId = found;
     cursor.Cell->GetBounds(cursor.Bounds);
   }
-  if (cursor.Cell->GetCellDimension() != 3)
+  if (cursor.Cell->GetCellDimension() != 3 || this->Field->IsExcluded(found))
   {
     return false;
   }
@@ -220,6 +220,11 @@ double DataSetDensity::IntegrateParametric(int type, Cursor& cursor, bool densit
 CellSummary DataSetDensity::Summarize(std::int64_t cellId, Cursor& cursor) const
 {
   CellSummary summary;
+  if (this->Field->IsExcluded(cellId))
+  {
+    summary.ThreeDimensional = false;
+    return summary;
+  }
   const int type = this->Data->GetCellType(cellId);
   if (vtkCellTypes::GetDimension(static_cast<unsigned char>(type)) != 3)
   {

@@ -905,6 +905,17 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   field.Mode = (this->Classification == POST_CLASSIFICATION && !field.CellCentred)
                  ? metropolis::Classification::Post
                  : metropolis::Classification::Pre;
+  // Ghost cells belong to another rank's piece: they must not be sampled twice.
+  if (vtkUnsignedCharArray* ghosts = input->GetCellGhostArray())
+  {
+    const vtkIdType cells = input->GetNumberOfCells();
+    field.Excluded.assign(static_cast<std::size_t>(cells), 0);
+    for (vtkIdType c = 0; c < cells && c < ghosts->GetNumberOfTuples(); ++c)
+    {
+      field.Excluded[static_cast<std::size_t>(c)] =
+        (ghosts->GetValue(c) & vtkDataSetAttributes::DUPLICATECELL) ? 1 : 0;
+    }
+  }
   if (nonFinite > 0)
   {
     vtkWarningMacro(<< nonFinite << " non-finite scalar values: the density is 0 there.");

@@ -52,6 +52,13 @@ struct DensityField
   /// The input scalar at each vertex or cell.
   LargeVector<double> Scalar;
   TransferFunction Function;
+  /// Cells left out of the density (rho = 0 there, never sampled): ghost cells of a
+  /// distributed piece, which another rank owns. Empty: none.
+  LargeVector<unsigned char> Excluded;
+  bool IsExcluded(std::int64_t cell) const
+  {
+    return !this->Excluded.empty() && this->Excluded[static_cast<std::size_t>(cell)] != 0;
+  }
 
   /// Evaluate from interpolation weights over the listed vertices.
   template<typename Id>

@@ -38,6 +38,11 @@ glm::dvec3 RegularGridDensity::CellCorner(std::int64_t cell) const
 CellSummary RegularGridDensity::Summarize(std::int64_t cell, Cursor&) const
 {
   CellSummary summary;
+  if (this->Field->IsExcluded(cell))
+  {
+    summary.ThreeDimensional = false;
+    return summary;
+  }
   summary.Volume = this->Spacing.x * this->Spacing.y * this->Spacing.z;
   if (this->Field->CellCentred)
   {

@@ -42,6 +42,10 @@ public:
     const std::int64_t i = std::min(static_cast<std::int64_t>(t.x), this->Dims[0] - 2);
     const std::int64_t j = std::min(static_cast<std::int64_t>(t.y), this->Dims[1] - 2);
     const std::int64_t k = std::min(static_cast<std::int64_t>(t.z), this->Dims[2] - 2);
+    if (this->Field->IsExcluded(i + this->CellStride[1] * j + this->CellStride[2] * k))
+    {
+      return false;
+    }
     if (this->Field->CellCentred)
     {
       this->Field->AtCell(i + this->CellStride[1] * j + this->CellStride[2] * k, e);

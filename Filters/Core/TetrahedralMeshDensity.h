@@ -52,6 +52,10 @@ public:
       }
       cursor.Cell = cell;
     }
+    if (this->Field->IsExcluded(cell))
+    {
+      return false;
+    }
     if (this->Field->CellCentred)
     {
       this->Field->AtCell(cell, e);

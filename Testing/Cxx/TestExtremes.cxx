@@ -7,12 +7,14 @@
 #include "vtkMetropolisPointSampler.h"
 #include "vtkParticleImageAccumulator.h"
 
+#include <vtkCellData.h>
 #include <vtkCharArray.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkExecutive.h>
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
+#include <vtkGenericCell.h>
 #include <vtkImageData.h>
 #include <vtkIntArray.h>
 #include <vtkLongLongArray.h>
@@ -21,6 +23,7 @@
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkShortArray.h>
+#include <vtkStaticCellLocator.h>
 #include <vtkStringArray.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnsignedIntArray.h>
@@ -569,5 +572,62 @@ TEST(Extremes, DegenerateRequests)
     ErrorCatcher executive(sampler->GetExecutive());
     EXPECT_EQ(Sample(strings, sampler)->GetNumberOfPoints(), 0);
     EXPECT_NE(errors.Messages.find("No input scalar array"), std::string::npos) << errors.Messages;
+  }
+}
+
+// Ghost cells (DUPLICATECELL: another rank's) are neither sampled nor counted: on image
+// data and on tetrahedra with half the cells marked, every point lies in an owned cell,
+// TotalMass is the owned cells' mass, and the owned cells follow their exact masses.
+TEST(Extremes, GhostCellsAreNotSampled)
+{
+  const int dims[3] = { 12, 10, 8 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 0.2, 0.2, 0.2 };
+  auto image = testdata::MakeImage(dims, origin, spacing, Smooth);
+  auto grid = testdata::MakeGradedTetrahedra(6, 3.0, Smooth);
+  for (vtkDataSet* data : { static_cast<vtkDataSet*>(image), static_cast<vtkDataSet*>(grid) })
+  {
+    double b[6];
+    data->GetBounds(b);
+    const double split = 0.5 * (b[0] + b[1]); // owned: cells whose centre is below
+    vtkNew<vtkUnsignedCharArray> ghosts;
+    ghosts->SetName(vtkDataSetAttributes::GhostArrayName());
+    ghosts->SetNumberOfTuples(data->GetNumberOfCells());
+    std::vector<bool> owned(data->GetNumberOfCells());
+    for (vtkIdType c = 0; c < data->GetNumberOfCells(); ++c)
+    {
+      double cb[6];
+      data->GetCellBounds(c, cb);
+      owned[c] = 0.5 * (cb[0] + cb[1]) < split;
+      ghosts->SetValue(c, owned[c] ? 0 : vtkDataSetAttributes::DUPLICATECELL);
+    }
+    data->GetCellData()->AddArray(ghosts);
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetTransferFunction(Linear(0.0, 0.0, 1.0, 1.0));
+    sampler->SetNumberOfPoints(200000);
+    auto out = Sample(data, sampler);
+    ASSERT_EQ(out->GetNumberOfPoints(), 200000);
+    std::vector<double> masses = Masses(data, 1.0, 0.0);
+    double total = 0.0;
+    for (vtkIdType c = 0; c < data->GetNumberOfCells(); ++c)
+    {
+      masses[c] = owned[c] ? masses[c] : 0.0;
+      total += masses[c];
+    }
+    EXPECT_NEAR(Field(out, "TotalMass"), total, 1e-12 * total) << data->GetClassName();
+    vtkNew<vtkStaticCellLocator> locator;
+    locator->SetDataSet(data);
+    locator->BuildLocator();
+    vtkNew<vtkGenericCell> cell;
+    double pc[3], w[8];
+    int subId, inGhosts = 0;
+    for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
+    {
+      const vtkIdType c = locator->FindCell(out->GetPoint(i), 0.0, cell, subId, pc, w);
+      inGhosts += (c >= 0 && !owned[c]) ? 1 : 0;
+    }
+    EXPECT_EQ(inGhosts, 0) << data->GetClassName();
+    const auto check = testdata::CheckDistribution(out, 16, data, masses, Groups(data), 27);
+    EXPECT_LT(check.MaxAbsZ, 4.5) << data->GetClassName() << " " << check.Report();
+    data->GetCellData()->RemoveArray(vtkDataSetAttributes::GhostArrayName());
   }
 }
