@@ -92,3 +92,10 @@ set_tests_properties(MpiReference PROPERTIES FIXTURES_SETUP mpi_reference
   ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
 set_tests_properties(MpiTwoRanks PROPERTIES FIXTURES_REQUIRED mpi_reference
   ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
+find_program(PVSERVER pvserver REQUIRED)
+add_test(NAME MpiPvserverClient
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_pvserver_test.sh" ${MPIRUN} ${PVSERVER} ${PVPYTHON}
+    "${plugin_file}" "${CMAKE_CURRENT_BINARY_DIR}/mpi_reference.npz"
+    "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_mpi.py")
+set_tests_properties(MpiPvserverClient PROPERTIES FIXTURES_REQUIRED mpi_reference
+  ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)

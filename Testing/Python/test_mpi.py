@@ -2,6 +2,7 @@
 
     pvbatch test_mpi.py <plugin> reference <file.npz>          (one rank)
     mpirun -np 2 pvbatch test_mpi.py <plugin> compare <file.npz>
+    pvpython test_mpi.py <plugin> client <file.npz> <port>     (a 2-rank pvserver on port)
 
 Scenes: the tornado (image data, split by extent over the ranks) and the same tornado
 tetrahedralised (unstructured pieces). The reference run (one rank) makes each model's
@@ -19,6 +20,10 @@ from paraview import servermanager as sm
 from vtk.numpy_interface import dataset_adapter as dsa
 
 plugin, mode, path = sys.argv[1], sys.argv[2], sys.argv[3]
+if mode == 'client':
+    # The GUI's route to a cluster: a client connected to pvserver ranks.
+    Connect('localhost', int(sys.argv[4]))
+    LoadPlugin(plugin, remote=True, ns=globals())
 LoadPlugin(plugin, remote=False, ns=globals())
 N = 300000
 MODELS = ('XRay', 'Illuminant', 'AttenuatedIlluminant')
@@ -68,25 +73,29 @@ if mode == 'reference':
     sys.exit(0)
 
 reference = np.load(path)
-from paraview.modules.vtkRemotingCore import vtkProcessModule  # noqa: E402
-ranks = vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
-assert ranks == 2, f'run under mpirun -np 2 (got {ranks} ranks)'
+if mode == 'compare':
+    from paraview.modules.vtkRemotingCore import vtkProcessModule  # noqa: E402
+    ranks = vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
+    assert ranks == 2, f'run under mpirun -np 2 (got {ranks} ranks)'
 for kind in ('image', 'tetrahedra'):
     source = scene(kind)
     sampler, distributed = images(source, 1)
     assert distributed['count'].sum() == N, (kind, distributed['count'].sum())
-    # Rank 0's share of the points is its share of the mass.
-    local = sampler.GetClientSideObject().GetOutputDataObject(0)
-    fd = local.GetFieldData()
-    share = N * fd.GetArray('PieceMass').GetValue(0) / fd.GetArray('TotalMass').GetValue(0)
-    assert abs(local.GetNumberOfPoints() - share) <= 1.0, (kind, local.GetNumberOfPoints(), share)
-    assert 0 < local.GetNumberOfPoints() < N, 'both ranks sample'
+    drawn = 'n/a (client)'
+    if mode == 'compare':
+        # Rank 0's share of the points is its share of the mass.
+        local = sampler.GetClientSideObject().GetOutputDataObject(0)
+        fd = local.GetFieldData()
+        share = N * fd.GetArray('PieceMass').GetValue(0) / fd.GetArray('TotalMass').GetValue(0)
+        assert abs(local.GetNumberOfPoints() - share) <= 1.0, (kind, local.GetNumberOfPoints(), share)
+        assert 0 < local.GetNumberOfPoints() < N, 'both ranks sample'
+        drawn = local.GetNumberOfPoints()
     for model in MODELS:
         serial = reference[f'{kind}_{model}']
         noise = float(reference[f'{kind}_{model}_noise'])
         difference = rms_relative(distributed[model], serial, serial)
         print(f'{kind} {model}: 2 ranks vs serial {difference:.4f} (noise {noise:.4f}), '
-              f'rank 0 drew {local.GetNumberOfPoints()} of {N}')
+              f'rank 0 drew {drawn} of {N}')
         assert difference < 1.5 * noise, (kind, model, difference, noise)
     # Deterministic: the same seed gives the same image again.
     sampler.Seed = 5
