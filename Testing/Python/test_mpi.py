@@ -4,8 +4,9 @@
     mpirun -np 2 pvbatch test_mpi.py <plugin> compare <file.npz>
     pvpython test_mpi.py <plugin> client <file.npz> <port>     (a 2-rank pvserver on port)
 
-Scenes: the tornado (image data, split by extent over the ranks) and the same tornado
-tetrahedralised (unstructured pieces). The reference run (one rank) makes each model's
+Scenes: the tornado (image data, split by extent over the ranks), the same tornado
+tetrahedralised (unstructured pieces), and a density that lives in the first third along x
+only (the second rank's piece has no mass). The reference run (one rank) makes each model's
 image with two seeds; their RMS relative difference is the noise of two independent
 images. Under MPI each rank samples its piece with its share of the points (N M_r / M) and
 the accumulator reduces the per-pixel sums: each image must differ from the serial one by
@@ -30,14 +31,24 @@ MODELS = ('XRay', 'Illuminant', 'AttenuatedIlluminant')
 funnel = CreatePiecewiseFunction(Points=[0, 0, .5, 0, .2, 0, .5, 0, .32, 1, .5, 0])
 
 
+KINDS = ('image', 'tetrahedra', 'lopsided')
+# lopsided: rho = 1 - x / 12 for x < 12 only, so the rank holding x > 20 has no mass.
+lopsided = CreatePiecewiseFunction(Points=[0, 1, .5, 0, 12, 0, .5, 0, 40, 0, .5, 0])
+
+
 def scene(kind):
+    if kind == 'lopsided':
+        tornado = TornadoSource(Dimensions=[40, 36, 30])
+        return Calculator(Input=tornado, Function='coordsX', ResultArrayName='X')
     tornado = TornadoSource(Dimensions=[40, 36, 30] if kind == 'image' else [24, 22, 20])
     return tornado if kind == 'image' else Tetrahedralize(Input=tornado)
 
 
-def images(source, seed):
-    sampler = MetropolisPointSampler(Input=source, Scalars=['POINTS', 'VelocityMagnitude'],
-                                     TransferFunction=funnel, NumberOfPoints=N, Seed=seed)
+def images(source, seed, kind):
+    scalars = ['POINTS', 'X' if kind == 'lopsided' else 'VelocityMagnitude']
+    function = lopsided if kind == 'lopsided' else funnel
+    sampler = MetropolisPointSampler(Input=source, Scalars=scalars,
+                                     TransferFunction=function, NumberOfPoints=N, Seed=seed)
     out = {}
     for model in MODELS:
         accumulator = ParticleImageAccumulator(Input=OutputPort(sampler, 0),
@@ -59,10 +70,10 @@ def rms_relative(a, b, reference):
 
 if mode == 'reference':
     saved = {}
-    for kind in ('image', 'tetrahedra'):
+    for kind in KINDS:
         source = scene(kind)
-        _, first = images(source, 1)
-        _, second = images(source, 2)
+        _, first = images(source, 1, kind)
+        _, second = images(source, 2, kind)
         for model in MODELS:
             saved[f'{kind}_{model}'] = first[model]
             saved[f'{kind}_{model}_noise'] = rms_relative(first[model], second[model], first[model])
@@ -77,9 +88,9 @@ if mode == 'compare':
     from paraview.modules.vtkRemotingCore import vtkProcessModule  # noqa: E402
     ranks = vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
     assert ranks == 2, f'run under mpirun -np 2 (got {ranks} ranks)'
-for kind in ('image', 'tetrahedra'):
+for kind in KINDS:
     source = scene(kind)
-    sampler, distributed = images(source, 1)
+    sampler, distributed = images(source, 1, kind)
     assert distributed['count'].sum() == N, (kind, distributed['count'].sum())
     drawn = 'n/a (client)'
     if mode == 'compare':
@@ -88,7 +99,10 @@ for kind in ('image', 'tetrahedra'):
         fd = local.GetFieldData()
         share = N * fd.GetArray('PieceMass').GetValue(0) / fd.GetArray('TotalMass').GetValue(0)
         assert abs(local.GetNumberOfPoints() - share) <= 1.0, (kind, local.GetNumberOfPoints(), share)
-        assert 0 < local.GetNumberOfPoints() < N, 'both ranks sample'
+        if kind == 'lopsided':
+            assert local.GetNumberOfPoints() == N, 'rank 1 holds no mass: rank 0 draws all'
+        else:
+            assert 0 < local.GetNumberOfPoints() < N, 'both ranks sample'
         drawn = local.GetNumberOfPoints()
     for model in MODELS:
         serial = reference[f'{kind}_{model}']
