@@ -12,6 +12,10 @@ After ``LoadPlugin(...)`` (or Tools > Manage Plugins in the GUI) the module impo
 - ``use_array_functions(sampler, colour=True)``: make the sampler use the opacity
   transfer function (and colour map) of its Scalars array, the ones the Color Map Editor
   edits: edit them there, press Apply, and the points follow.
+- ``points_for_error(sampler, accumulator, target)``: the accuracy knob. Two pilot runs
+  measure the image's noise, and the sampler's NumberOfPoints is set so that the RMS
+  relative error of the accumulator's Estimate (over the pixels holding at least a quarter
+  of the mean) is ``target``.
 - ``paper_figures(source, scalars, ...)``: the sampler and the three accumulators of the
   paper's figures on one sample set, returned as a dict; ``show_figures(figures, view)``
   shows the three images side by side in one 2-D view.
@@ -68,6 +72,40 @@ def use_array_functions(sampler, colour=True):
     if colour:
         sampler.ColorTransferFunction = lut
     return opacity, lut
+
+
+def _estimate(accumulator):
+    from paraview import servermanager
+    image = servermanager.Fetch(accumulator)
+    array = image.GetPointData().GetArray('Estimate')
+    return [array.GetValue(i) for i in range(array.GetNumberOfTuples())]
+
+
+def points_for_error(sampler, accumulator, target, pilot=200000):
+    """Set ``sampler.NumberOfPoints`` so that ``accumulator``'s image has RMS relative error
+    ``target`` (over the pixels holding at least a quarter of the mean Estimate). Two pilot
+    runs of ``pilot`` points with different seeds measure the noise: their RMS relative
+    difference is sqrt(2) times one image's error, which falls as 1/sqrt(N). The chain's
+    correlation is included, since it is measured. Returns the number of points chosen."""
+    if not target > 0:
+        raise ValueError('target must be positive')
+    seed = sampler.Seed
+    sampler.NumberOfPoints = pilot
+    first = _estimate(accumulator)
+    sampler.Seed = seed + 1
+    second = _estimate(accumulator)
+    sampler.Seed = seed
+    values = [0.5 * (a + b) for a, b in zip(first, second)]
+    positive = [v for v in values if v > 0]
+    if not positive:
+        raise ValueError('the pilot image is empty')
+    floor = 0.25 * sum(positive) / len(positive)
+    terms = [((a - b) / (0.5 * (a + b))) ** 2 for a, b in zip(first, second)
+             if 0.5 * (a + b) >= floor]
+    error = math.sqrt(sum(terms) / len(terms) / 2.0)
+    points = max(1000, int(math.ceil(pilot * (error / target) ** 2)))
+    sampler.NumberOfPoints = points
+    return points
 
 
 def image_from_camera(accumulator, view=None, resolution=None):

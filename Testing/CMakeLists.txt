@@ -99,3 +99,6 @@ add_test(NAME MpiPvserverClient
     "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_mpi.py")
 set_tests_properties(MpiPvserverClient PROPERTIES FIXTURES_REQUIRED mpi_reference
   ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
+add_test(NAME PvpythonAccuracyKnob
+  COMMAND ${PVPYTHON} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_accuracy.py" "${plugin_file}")
+set_tests_properties(PvpythonAccuracyKnob PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
