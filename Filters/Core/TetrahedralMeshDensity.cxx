@@ -81,16 +81,27 @@ TetrahedralMeshDensity::TetrahedralMeshDensity(const double* points,
         this->Bins[a] - 1);
     }
   };
-  this->BinStart.assign(static_cast<std::size_t>(bins + 1), 0);
-  for (std::int64_t c = 0; c < numberOfTetrahedra; ++c)
+  // visit(b) for every bin b that cell c's bounding box overlaps.
+  auto forEachBin = [&](std::int64_t c, auto&& visit)
   {
     std::int64_t lo[3], hi[3];
     binRange(c, lo, hi);
     for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
+    {
       for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+      {
         for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
-          ++this
-              ->BinStart[static_cast<std::size_t>(1 + i + this->Bins[0] * (j + this->Bins[1] * k))];
+        {
+          visit(static_cast<std::size_t>(i + this->Bins[0] * (j + this->Bins[1] * k)));
+        }
+      }
+    }
+  };
+  // Counting pass, prefix sums, filling pass (compressed rows of cells per bin).
+  this->BinStart.assign(static_cast<std::size_t>(bins + 1), 0);
+  for (std::int64_t c = 0; c < numberOfTetrahedra; ++c)
+  {
+    forEachBin(c, [&](std::size_t bin) { ++this->BinStart[bin + 1]; });
   }
   for (std::int64_t b = 0; b < bins; ++b)
   {
@@ -100,14 +111,9 @@ TetrahedralMeshDensity::TetrahedralMeshDensity(const double* points,
   LargeVector<std::int64_t> fill(this->BinStart.begin(), this->BinStart.end() - 1);
   for (std::int64_t c = 0; c < numberOfTetrahedra; ++c)
   {
-    std::int64_t lo[3], hi[3];
-    binRange(c, lo, hi);
-    for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
-      for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
-        for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
-          this->BinCells[static_cast<std::size_t>(
-            fill[static_cast<std::size_t>(i + this->Bins[0] * (j + this->Bins[1] * k))]++)] =
-            static_cast<std::int32_t>(c);
+    forEachBin(c,
+      [&](std::size_t bin)
+      { this->BinCells[static_cast<std::size_t>(fill[bin]++)] = static_cast<std::int32_t>(c); });
   }
 }
 

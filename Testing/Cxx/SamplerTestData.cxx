@@ -1,6 +1,7 @@
 #include "SamplerTestData.h"
 
 #include "Core/MetropolisChain.h"
+#include "vtkMetropolisPointSampler.h"
 
 #include <vtkCellData.h>
 #include <vtkCellType.h>
@@ -269,6 +270,40 @@ vtkSmartPointer<vtkUnstructuredGrid> MakeMixedCells(const Field& f)
   AddKuhnTetrahedra(grid, c);
   AddField(grid, f);
   return grid;
+}
+
+vtkSmartPointer<vtkPolyData> Sample(vtkDataSet* data,
+  vtkMetropolisPointSampler* sampler,
+  const char* array,
+  int association)
+{
+  sampler->SetInputData(data);
+  sampler->SetInputArrayToProcess(0, 0, 0, association, array);
+  sampler->Update();
+  auto out = vtkSmartPointer<vtkPolyData>::New();
+  out->ShallowCopy(sampler->GetOutput());
+  return out;
+}
+
+std::function<int(vtkIdType)> SpatialGroups(vtkDataSet* data, int gx, int gy, int gz)
+{
+  double b[6];
+  data->GetBounds(b);
+  const int lattice[3] = { gx, gy, gz };
+  auto groups = std::make_shared<std::vector<int>>(data->GetNumberOfCells());
+  for (vtkIdType c = 0; c < data->GetNumberOfCells(); ++c)
+  {
+    double cb[6];
+    data->GetCellBounds(c, cb);
+    int g[3];
+    for (int k = 0; k < 3; ++k)
+    {
+      const double t = (0.5 * (cb[2 * k] + cb[2 * k + 1]) - b[2 * k]) / (b[2 * k + 1] - b[2 * k]);
+      g[k] = std::min(lattice[k] - 1, std::max(0, static_cast<int>(lattice[k] * t)));
+    }
+    (*groups)[c] = g[0] + gx * (g[1] + gy * g[2]);
+  }
+  return [groups](vtkIdType c) { return (*groups)[c]; };
 }
 
 ErrorCatcher::ErrorCatcher(vtkObject* object)

@@ -12,8 +12,11 @@
 #include <vtkUnstructuredGrid.h>
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
+
+class vtkMetropolisPointSampler;
 
 namespace testdata
 {
@@ -79,6 +82,15 @@ vtkSmartPointer<vtkUnstructuredGrid> MakeMixedCells(const Field& f);
 std::vector<double> ExactCellMasses(vtkDataSet* data,
   const std::function<double(vtkIdType)>& rhoOfId,
   bool cellData);
+
+/// Run the sampler on data with the given input array and return a copy of its points.
+vtkSmartPointer<vtkPolyData> Sample(vtkDataSet* data,
+  vtkMetropolisPointSampler* sampler,
+  const char* array = "f",
+  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS);
+
+/// Groups of cells: each cell's centre binned on a gx x gy x gz lattice over the bounds.
+std::function<int(vtkIdType)> SpatialGroups(vtkDataSet* data, int gx, int gy, int gz);
 
 struct DistributionCheck
 {

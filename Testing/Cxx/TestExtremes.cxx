@@ -39,6 +39,7 @@
 #include <thread>
 
 using testdata::ErrorCatcher;
+using testdata::Sample;
 
 namespace
 {
@@ -54,16 +55,6 @@ vtkSmartPointer<vtkPiecewiseFunction> Linear(double x0, double y0, double x1, do
   tf->AddPoint(x0, y0);
   tf->AddPoint(x1, y1);
   return tf;
-}
-
-vtkSmartPointer<vtkPolyData> Sample(vtkDataSet* data, vtkMetropolisPointSampler* sampler)
-{
-  sampler->SetInputData(data);
-  sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "f");
-  sampler->Update();
-  auto out = vtkSmartPointer<vtkPolyData>::New();
-  out->ShallowCopy(sampler->GetOutput());
-  return out;
 }
 
 double Field(vtkPolyData* out, const char* name)
@@ -83,22 +74,7 @@ std::vector<double> Masses(vtkDataSet* data, double a, double b)
 // Cells binned by centre on a 3 x 3 x 3 lattice over the bounds.
 std::function<int(vtkIdType)> Groups(vtkDataSet* data)
 {
-  double b[6];
-  data->GetBounds(b);
-  auto groups = std::make_shared<std::vector<int>>(data->GetNumberOfCells());
-  for (vtkIdType c = 0; c < data->GetNumberOfCells(); ++c)
-  {
-    double cb[6];
-    data->GetCellBounds(c, cb);
-    int g[3];
-    for (int k = 0; k < 3; ++k)
-    {
-      const double t = (0.5 * (cb[2 * k] + cb[2 * k + 1]) - b[2 * k]) / (b[2 * k + 1] - b[2 * k]);
-      g[k] = std::min(2, std::max(0, static_cast<int>(3 * t)));
-    }
-    (*groups)[c] = g[0] + 3 * (g[1] + 3 * g[2]);
-  }
-  return [groups](vtkIdType c) { return (*groups)[c]; };
+  return testdata::SpatialGroups(data, 3, 3, 3);
 }
 
 void ExpectFinite(vtkPolyData* out)

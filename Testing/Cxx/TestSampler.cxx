@@ -77,35 +77,28 @@ vtkSmartPointer<vtkImageData> SmoothImage(int nx, int ny, int nz, double scale)
     [scale](double x, double y, double z) { return Smooth(x / scale, y / scale, z / scale); });
 }
 
-vtkSmartPointer<vtkPolyData> Sample(vtkDataSet* data,
-  vtkMetropolisPointSampler* sampler,
-  const char* array = "f",
-  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS)
-{
-  sampler->SetInputData(data);
-  sampler->SetInputArrayToProcess(0, 0, 0, association, array);
-  sampler->Update();
-  auto out = vtkSmartPointer<vtkPolyData>::New();
-  out->ShallowCopy(sampler->GetOutput());
-  return out;
-}
+using testdata::Sample;
+using testdata::SpatialGroups;
 
-// Groups of cells: cells binned by their centre on a coarse lattice over the bounds.
-std::function<int(vtkIdType)> SpatialGroups(vtkDataSet* data, int gx, int gy, int gz)
+// The fields the fast-path equivalence tests compare: mode 0 pre-classified and 1
+// post-classified point data f, mode 2 cell data; one transfer function with a flat zero.
+metropolis::DensityField EquivalenceField(int mode, vtkDataSet* data, vtkDataArray* f)
 {
-  double b[6];
-  data->GetBounds(b);
-  auto groups = std::make_shared<std::vector<int>>(data->GetNumberOfCells());
-  for (vtkIdType c = 0; c < data->GetNumberOfCells(); ++c)
+  metropolis::DensityField field;
+  field.Function = metropolis::TransferFunction({ { 0.0, 0.0, 0.5, 0.0 },
+                                                  { 0.4, 0.0, 0.5, 0.0 },
+                                                  { 0.6, 1.0, 0.3, 0.4 },
+                                                  { 1.0, 0.2, 0.5, 0.0 } },
+    true);
+  field.CellCentred = mode == 2;
+  field.Mode = mode == 1 ? metropolis::Classification::Post : metropolis::Classification::Pre;
+  const vtkIdType values = field.CellCentred ? data->GetNumberOfCells() : data->GetNumberOfPoints();
+  for (vtkIdType i = 0; i < values; ++i)
   {
-    double cb[6];
-    data->GetCellBounds(c, cb);
-    const int g[3] = { std::min(gx - 1, int(gx * (0.5 * (cb[0] + cb[1]) - b[0]) / (b[1] - b[0]))),
-      std::min(gy - 1, int(gy * (0.5 * (cb[2] + cb[3]) - b[2]) / (b[3] - b[2]))),
-      std::min(gz - 1, int(gz * (0.5 * (cb[4] + cb[5]) - b[4]) / (b[5] - b[4]))) };
-    (*groups)[c] = g[0] + gx * (g[1] + gy * g[2]);
+    field.Scalar.push_back(field.CellCentred ? 0.01 * (i % 97) : f->GetComponent(i, 0));
+    field.Density.push_back(field.Function(field.Scalar.back()));
   }
-  return [groups](vtkIdType c) { return (*groups)[c]; };
+  return field;
 }
 
 std::vector<double> PointMasses(vtkDataSet* data, const char* array = "f")
@@ -510,21 +503,7 @@ TEST(MetropolisPointSampler, TetrahedralFastPathEqualsGeneralPath)
   locator->BuildLocator();
   for (int mode = 0; mode < 3; ++mode)
   {
-    metropolis::DensityField field;
-    field.Function = metropolis::TransferFunction({ { 0.0, 0.0, 0.5, 0.0 },
-                                                    { 0.4, 0.0, 0.5, 0.0 },
-                                                    { 0.6, 1.0, 0.3, 0.4 },
-                                                    { 1.0, 0.2, 0.5, 0.0 } },
-      true);
-    field.CellCentred = mode == 2;
-    field.Mode = mode == 1 ? metropolis::Classification::Post : metropolis::Classification::Pre;
-    const vtkIdType values =
-      field.CellCentred ? grid->GetNumberOfCells() : grid->GetNumberOfPoints();
-    for (vtkIdType i = 0; i < values; ++i)
-    {
-      field.Scalar.push_back(field.CellCentred ? 0.01 * (i % 97) : f->GetComponent(i, 0));
-      field.Density.push_back(field.Function(field.Scalar.back()));
-    }
+    const metropolis::DensityField field = EquivalenceField(mode, grid, f);
     const metropolis::TetrahedralMeshDensity fast(
       points.data(), grid->GetNumberOfPoints(), ids.data(), grid->GetNumberOfCells(), field);
     const metropolis::DataSetDensity general(grid, locator, field);
@@ -581,30 +560,7 @@ TEST(MetropolisPointSampler, ImageFastPathEqualsGeneralPath)
   vtkDataArray* f = image->GetPointData()->GetArray("f");
   for (int mode = 0; mode < 3; ++mode)
   {
-    metropolis::DensityField field;
-    field.Function = metropolis::TransferFunction({ { 0.0, 0.0, 0.5, 0.0 },
-                                                    { 0.4, 0.0, 0.5, 0.0 },
-                                                    { 0.6, 1.0, 0.3, 0.4 },
-                                                    { 1.0, 0.2, 0.5, 0.0 } },
-      true);
-    if (mode == 2)
-    {
-      field.CellCentred = true;
-      for (vtkIdType c = 0; c < image->GetNumberOfCells(); ++c)
-      {
-        field.Scalar.push_back(0.01 * (c % 97));
-        field.Density.push_back(field.Function(field.Scalar.back()));
-      }
-    }
-    else
-    {
-      field.Mode = mode == 0 ? metropolis::Classification::Pre : metropolis::Classification::Post;
-      for (vtkIdType i = 0; i < image->GetNumberOfPoints(); ++i)
-      {
-        field.Scalar.push_back(f->GetComponent(i, 0));
-        field.Density.push_back(field.Function(field.Scalar.back()));
-      }
-    }
+    const metropolis::DensityField field = EquivalenceField(mode, image, f);
     const metropolis::RegularGridDensity fast(dims,
       glm::dvec3(origin[0], origin[1], origin[2]),
       glm::dvec3(spacing[0], spacing[1], spacing[2]),
