@@ -12,6 +12,7 @@
 
 #include "MetropolisSamplingFiltersModule.h"
 #include "vtkInformationDoubleVectorKey.h"
+#include "vtkInformationIntegerVectorKey.h"
 
 class METROPOLISSAMPLINGFILTERS_EXPORT vtkInformationMetropolisMetaDataKey
   : public vtkInformationDoubleVectorKey
@@ -31,6 +32,48 @@ public:
 private:
   vtkInformationMetropolisMetaDataKey(const vtkInformationMetropolisMetaDataKey&) = delete;
   void operator=(const vtkInformationMetropolisMetaDataKey&) = delete;
+};
+
+/**
+ * @class   vtkInformationMetropolisPassKey
+ * @brief   the streamed-sampling request (pass, passes) of vtkMetropolisPointSampler::PASS
+ *
+ * A request key: it travels upstream (copied from a filter's output to its inputs during
+ * REQUEST_UPDATE_EXTENT, so pass-through filters forward it), makes the producer execute
+ * again when the requested pass differs from the one its data holds, and stores the pass
+ * in the data's information (the DATA key) after execution. No request means (0, 1): the
+ * whole output.
+ */
+class METROPOLISSAMPLINGFILTERS_EXPORT vtkInformationMetropolisPassKey
+  : public vtkInformationIntegerVectorKey
+{
+public:
+  vtkTypeMacro(vtkInformationMetropolisPassKey, vtkInformationIntegerVectorKey);
+
+  vtkInformationMetropolisPassKey(const char* name,
+    const char* location,
+    vtkInformationIntegerVectorKey* dataKey)
+    : vtkInformationIntegerVectorKey(name, location, 2)
+    , DataKey(dataKey)
+  {
+  }
+
+  /// (pass, passes) requested in info, or (0, 1).
+  void GetPass(vtkInformation* info, int pass[2]);
+
+  void CopyDefaultInformation(vtkInformation* request,
+    vtkInformation* fromInfo,
+    vtkInformation* toInfo) override;
+  bool NeedToExecute(vtkInformation* pipelineInfo, vtkInformation* dobjInfo) override;
+  void StoreMetaData(vtkInformation* request,
+    vtkInformation* pipelineInfo,
+    vtkInformation* dobjInfo) override;
+
+private:
+  vtkInformationIntegerVectorKey* DataKey;
+
+  vtkInformationMetropolisPassKey(const vtkInformationMetropolisPassKey&) = delete;
+  void operator=(const vtkInformationMetropolisPassKey&) = delete;
 };
 
 #endif

@@ -22,7 +22,9 @@
 #include <vtkImageData.h>
 #include <vtkInformation.h>
 #include <vtkInformationDoubleVectorKey.h>
+#include <vtkInformationIntegerVectorKey.h>
 #include <vtkInformationVector.h>
+#include <vtkIntArray.h>
 #include <vtkMatrix3x3.h>
 #include <vtkMultiProcessController.h>
 #include <vtkObjectFactory.h>
@@ -42,6 +44,7 @@
 #include <new>
 
 #include <limits>
+#include <memory>
 #include <string>
 #include <unistd.h>
 #include <utility>
@@ -60,6 +63,16 @@ vtkInformationKeySubclassMacro(vtkMetropolisPointSampler,
   SOURCE_AXES,
   MetropolisMetaData,
   DoubleVector);
+vtkInformationKeyRestrictedMacro(vtkMetropolisPointSampler, DATA_PASS, IntegerVector, 2);
+
+vtkInformationIntegerVectorKey* vtkMetropolisPointSampler::PASS()
+{
+  // Never deleted: the key manager would delete it after this library (a plugin) is gone.
+  static vtkInformationMetropolisPassKey* key = new vtkInformationMetropolisPassKey(
+    "PASS", "vtkMetropolisPointSampler", vtkMetropolisPointSampler::DATA_PASS());
+  return key;
+}
+
 vtkCxxSetObjectMacro(vtkMetropolisPointSampler, TransferFunction, vtkPiecewiseFunction);
 vtkCxxSetObjectMacro(vtkMetropolisPointSampler, CellLocator, vtkAbstractCellLocator);
 vtkCxxSetObjectMacro(vtkMetropolisPointSampler, ColorTransferFunction, vtkScalarsToColors);
@@ -176,6 +189,46 @@ bool HasThreeDimensionalCells(vtkDataSet* input)
   return false;
 }
 
+} // namespace
+
+namespace metropolis
+{
+namespace detail
+{
+
+struct Job;
+
+/// What one pass leaves for the next (streamed sampling): the tables from the cell
+/// summaries, the chains' state, and the cell-mean density of port 1.
+template<class Density>
+struct PassState
+{
+  bool HaveTables = false;
+  metropolis::SamplingTables Tables;
+  metropolis::SamplerState<Density> Chains;
+  vtkSmartPointer<vtkFloatArray> CellMeans;
+};
+
+/// A density set-up with everything it refers to, kept alive between the passes.
+struct Session
+{
+  virtual ~Session() = default;
+  /// Run pass `pass` of `passes`, replaying earlier passes (without output) if needed.
+  virtual bool Pass(Job& job, int pass, int passes, int threads) = 0;
+
+  // What the set-up was built from: reused only for the same input, filter settings and
+  // number of passes.
+  vtkDataSet* Input = nullptr;
+  vtkMTimeType InputTime = 0;
+  vtkMTimeType FilterTime = 0;
+  int Passes = 0;
+  metropolis::DensityField Field;
+  vtkSmartPointer<vtkDataSet> Data;
+  vtkSmartPointer<vtkAbstractCellLocator> Locator;
+  metropolis::LargeVector<double> Points;
+  metropolis::LargeVector<std::int64_t> Ids;
+};
+
 // Everything one execution needs once the density is chosen.
 struct Job
 {
@@ -234,8 +287,16 @@ struct Job
     fd->AddArray(seed);
   }
 
-  void AddCellMeans(const metropolis::SamplingTables& tables)
+  void AddCellMeans(const metropolis::SamplingTables& tables,
+    vtkSmartPointer<vtkFloatArray>& cached)
   {
+    if (cached)
+    {
+      this->FieldOutput->GetCellData()->AddArray(cached);
+      this->FieldOutput->GetFieldData()->AddArray(
+        this->Output->GetFieldData()->GetAbstractArray("TotalMass"));
+      return;
+    }
     // Port 1: the cell averages of rho (mass / volume; 0 off the support), so that
     // downstream filters (the accumulator's z_max) see exactly where rho is not zero.
     vtkNew<vtkFloatArray> mean;
@@ -254,6 +315,7 @@ struct Job
     this->FieldOutput->GetCellData()->AddArray(mean);
     this->FieldOutput->GetFieldData()->AddArray(
       this->Output->GetFieldData()->GetAbstractArray("TotalMass"));
+    cached = mean.GetPointer();
   }
 
   /// A piece that gets no points: empty arrays of the right names, the field data.
@@ -271,7 +333,8 @@ struct Job
     this->AddFieldData(tables ? std::max(0.0, tables->TotalMass) : 0.0, 0.0, 0.0, 0.0, 0.0);
     if (tables)
     {
-      this->AddCellMeans(*tables);
+      vtkSmartPointer<vtkFloatArray> means;
+      this->AddCellMeans(*tables, means);
     }
     else
     {
@@ -283,34 +346,40 @@ struct Job
     }
   }
 
-  template<class Density>
-  bool Run(const Density& density, int threads)
+  enum class Prepared
   {
-    return this->Run(density, density, threads);
-  }
+    Failed,
+    EmptyPiece, ///< distributed: this rank gets no points (its empty output is written)
+    Ready
+  };
 
-  /// The tables from one density (cell summaries), the chains on another that gives the
-  /// same rho and cell ids faster.
+  /// The tables from the cell summaries (once per set-up) and, distributed, this rank's
+  /// share of the points and its seed (the one collective of each execution).
   template<class TableDensity, class Density>
-  bool Run(const TableDensity& summaries, const Density& density, int threads)
+  Prepared Prepare(const TableDensity& summaries, PassState<Density>& state, int threads)
   {
     this->Progress(0.0);
-    const metropolis::SamplingTables tables = metropolis::BuildSamplingTables(summaries, threads);
-    if (tables.DegenerateCells > 0)
+    if (!state.HaveTables)
     {
-      vtkWarningWithObjectMacro(this->Self,
-        << tables.DegenerateCells << " cells with zero or non-finite volume were skipped.");
+      state.Tables = metropolis::BuildSamplingTables(summaries, threads);
+      state.HaveTables = true;
+      if (state.Tables.DegenerateCells > 0)
+      {
+        vtkWarningWithObjectMacro(this->Self,
+          << state.Tables.DegenerateCells << " cells with zero or non-finite volume were skipped.");
+      }
     }
+    const metropolis::SamplingTables& tables = state.Tables;
     if (this->Distribute)
     {
       if (!this->Distribute(tables.TotalMass > 0.0 ? tables.TotalMass : 0.0, false))
       {
-        return false;
+        return Prepared::Failed;
       }
       if (this->Settings.NumberOfPoints == 0 || tables.Cells.empty())
       {
         this->EmptyPiece(&tables);
-        return true; // this piece gets no points
+        return Prepared::EmptyPiece;
       }
     }
     else if (tables.Cells.empty() || !(tables.TotalMass > 0.0))
@@ -318,8 +387,17 @@ struct Job
       vtkErrorWithObjectMacro(this->Self,
         "The transfer function maps the whole data set to zero density: nothing to sample. "
         "Raise the function where the data's values lie.");
-      return false;
+      return Prepared::Failed;
     }
+    return Prepared::Ready;
+  }
+
+  /// One pass of `passes` on the chains' density (after Prepare); discard replays a pass
+  /// without output.
+  template<class Density>
+  bool Run(const Density& density, PassState<Density>& state, int pass, int passes, bool discard)
+  {
+    const metropolis::SamplingTables& tables = state.Tables;
     const double h = tables.CharacteristicCellSize();
     this->Settings.Chain.StepLength = this->RelativeStep * h;
     if (!this->Progress(0.05))
@@ -327,7 +405,23 @@ struct Job
       return false;
     }
 
-    const vtkIdType n = static_cast<vtkIdType>(this->Settings.NumberOfPoints);
+    if (discard)
+    {
+      // Replaying a pass nobody asked for (passes requested out of order): the chains
+      // must advance through it, its points go nowhere.
+      auto nowhere = [](std::uint64_t, const glm::dvec3&, const metropolis::Evaluation&) {};
+      const metropolis::SamplerResult skipped =
+        this->Independent
+          ? metropolis::RunIndependentSamplerPass(
+              density, tables, this->Settings, state.Chains, pass, passes, nowhere, nullptr)
+          : metropolis::RunSamplerPass(
+              density, tables, this->Settings, state.Chains, pass, passes, nowhere, nullptr);
+      return skipped.Completed;
+    }
+    const std::uint64_t chainCount = std::max<std::uint64_t>(1, this->Settings.NumberOfChains);
+    const vtkIdType n = static_cast<vtkIdType>(metropolis::PassOffsets(
+      metropolis::ChainOffsets(this->Settings.NumberOfPoints, chainCount), pass, passes)
+                                                 .back());
     double maxAbs = 0.0;
     for (double b : this->Bounds)
     {
@@ -350,9 +444,11 @@ struct Job
     if (physical > 0.0 && required > physical)
     {
       vtkErrorWithObjectMacro(this->Self,
-        "NumberOfPoints " << n << " needs " << required / 1e9 << " GB for the output; this "
-                          << "machine has " << physical / 1e9
-                          << " GB of memory. Lower NumberOfPoints.");
+        << (passes > 1 ? "One pass of " : "NumberOfPoints ") << n << (passes > 1 ? " points" : "")
+        << " needs " << required / 1e9 << " GB for the output; this "
+        << "machine has " << physical / 1e9
+        << " GB of memory. Lower NumberOfPoints, or stream them in more passes (the "
+           "accumulator's NumberOfPasses).");
       return false;
     }
     vtkSmartPointer<vtkDataArray> coordinates;
@@ -419,8 +515,10 @@ struct Job
     };
     const metropolis::SamplerResult result =
       this->Independent
-        ? metropolis::RunIndependentSampler(density, tables, this->Settings, write, progress)
-        : metropolis::RunSampler(density, tables, this->Settings, write, progress);
+        ? metropolis::RunIndependentSamplerPass(
+            density, tables, this->Settings, state.Chains, pass, passes, write, progress)
+        : metropolis::RunSamplerPass(
+            density, tables, this->Settings, state.Chains, pass, passes, write, progress);
     if (result.StartFailed)
     {
       vtkErrorWithObjectMacro(this->Self,
@@ -474,95 +572,158 @@ struct Job
       ess,
       this->Settings.Chain.StepLength,
       h);
-    this->AddCellMeans(tables);
+    if (passes > 1)
+    {
+      vtkFieldData* fd = this->Output->GetFieldData();
+      vtkNew<vtkIntArray> passArray;
+      passArray->SetName("Pass");
+      passArray->SetNumberOfComponents(2);
+      passArray->InsertNextTuple2(pass, passes);
+      fd->AddArray(passArray);
+    }
+    this->AddCellMeans(tables, state.CellMeans);
     this->Progress(1.0);
     return true;
   }
 };
 
-} // namespace
+/// The set-up of one density type (TableDensity gives the cell summaries, Density runs
+/// the chains; they may be the same object).
+template<class TableDensity, class Density>
+struct SessionOf : Session
+{
+  std::unique_ptr<TableDensity> SummaryOwner;
+  std::unique_ptr<Density> DensityOwner;
+  const TableDensity* Summaries = nullptr;
+  PassState<Density> State;
+
+  bool Pass(Job& job, int pass, int passes, int threads) override
+  {
+    switch (job.Prepare(*this->Summaries, this->State, threads))
+    {
+      case Job::Prepared::Failed:
+        return false;
+      case Job::Prepared::EmptyPiece:
+        return true;
+      case Job::Prepared::Ready:
+        break;
+    }
+    if (this->State.Chains.Started &&
+        this->State.Chains.NextPass > static_cast<std::uint64_t>(pass))
+    {
+      this->State.Chains = metropolis::SamplerState<Density>();
+    }
+    for (int p = static_cast<int>(this->State.Chains.NextPass); p < pass; ++p)
+    {
+      if (!job.Run(*this->DensityOwner, this->State, p, passes, true))
+      {
+        return false;
+      }
+    }
+    return job.Run(*this->DensityOwner, this->State, pass, passes, false);
+  }
+};
+
+} // namespace detail
+} // namespace metropolis
 
 namespace
 {
 
-// Choose the density evaluation for the input (image, tetrahedra, any data set) and run.
-bool Execute(vtkMetropolisPointSampler* self,
+using metropolis::detail::Job;
+using metropolis::detail::Session;
+using metropolis::detail::SessionOf;
+
+// Choose the density evaluation for the input (image, tetrahedra, any data set). The
+// session owns the field and everything the density refers to.
+std::unique_ptr<Session> BuildSession(vtkMetropolisPointSampler* self,
   vtkDataSet* input,
-  const metropolis::DensityField& field,
-  Job& job,
-  int threads)
+  metropolis::DensityField&& field)
 {
-  bool ok = false;
   vtkImageData* image = vtkImageData::SafeDownCast(input);
   const double* spacing = image ? image->GetSpacing() : nullptr;
   if (image && self->GetUseImageFastPath() && image->GetDirectionMatrix()->IsIdentity() &&
       spacing[0] > 0 && spacing[1] > 0 && spacing[2] > 0)
   {
+    using Grid = metropolis::RegularGridDensity;
+    auto session = std::make_unique<SessionOf<Grid, Grid>>();
+    session->Field = std::move(field);
     double origin[3];
     // The first point of the extent, which need not start at 0.
     image->GetPoint(0, origin);
-    const metropolis::RegularGridDensity density(image->GetDimensions(),
+    session->DensityOwner = std::make_unique<Grid>(image->GetDimensions(),
       glm::dvec3(origin[0], origin[1], origin[2]),
       glm::dvec3(spacing[0], spacing[1], spacing[2]),
-      field);
-    ok = job.Run(density, threads);
+      session->Field);
+    session->Summaries = session->DensityOwner.get();
+    return session;
   }
-  else if (vtkUnstructuredGrid* tetrahedra =
-             TetrahedraOnly(input, self->GetUseTetrahedralFastPath()))
+  if (vtkUnstructuredGrid* tetrahedra = TetrahedraOnly(input, self->GetUseTetrahedralFastPath()))
   {
     // Tetrahedra located by their own barycentric maps and a bin grid; the tables come
     // from the general path's cell summaries (no locator needed for those).
+    auto session =
+      std::make_unique<SessionOf<metropolis::DataSetDensity, metropolis::TetrahedralMeshDensity>>();
+    session->Field = std::move(field);
     const vtkIdType nPoints = tetrahedra->GetNumberOfPoints();
     const vtkIdType nCells = tetrahedra->GetNumberOfCells();
-    metropolis::LargeVector<double> points(static_cast<std::size_t>(3 * nPoints));
+    session->Points.resize(static_cast<std::size_t>(3 * nPoints));
     for (vtkIdType i = 0; i < nPoints; ++i)
     {
-      tetrahedra->GetPoint(i, points.data() + 3 * i);
+      tetrahedra->GetPoint(i, session->Points.data() + 3 * i);
     }
-    metropolis::LargeVector<std::int64_t> ids(static_cast<std::size_t>(4 * nCells));
+    session->Ids.resize(static_cast<std::size_t>(4 * nCells));
     vtkCellArray* cells = tetrahedra->GetCells();
     for (vtkIdType c = 0; c < nCells; ++c)
     {
       vtkIdType count;
       const vtkIdType* cellIds;
       cells->GetCellAtId(c, count, cellIds);
-      std::copy(cellIds, cellIds + 4, ids.data() + 4 * c);
+      std::copy(cellIds, cellIds + 4, session->Ids.data() + 4 * c);
     }
-    vtkSmartPointer<vtkDataSet> data = vtk::TakeSmartPointer(input->NewInstance());
-    data->ShallowCopy(input);
-    const metropolis::DataSetDensity summaries(data, nullptr, field);
-    const metropolis::TetrahedralMeshDensity density(
-      points.data(), nPoints, ids.data(), nCells, field);
-    ok = job.Run(summaries, density, threads);
+    session->Data = vtk::TakeSmartPointer(input->NewInstance());
+    session->Data->ShallowCopy(input);
+    session->SummaryOwner =
+      std::make_unique<metropolis::DataSetDensity>(session->Data, nullptr, session->Field);
+    session->Summaries = session->SummaryOwner.get();
+    session->DensityOwner = std::make_unique<metropolis::TetrahedralMeshDensity>(
+      session->Points.data(), nPoints, session->Ids.data(), nCells, session->Field);
+    return session;
+  }
+  using General = metropolis::DataSetDensity;
+  auto session = std::make_unique<SessionOf<General, General>>();
+  session->Field = std::move(field);
+  // A fresh locator of the chosen kind, so that executing never modifies this filter's members.
+  if (self->GetCellLocator())
+  {
+    session->Locator = vtk::TakeSmartPointer(self->GetCellLocator()->NewInstance());
+    session->Locator->SetNumberOfCellsPerNode(self->GetCellLocator()->GetNumberOfCellsPerNode());
   }
   else
   {
-    // A fresh locator of the chosen kind, so that executing never modifies this filter's members.
-    vtkSmartPointer<vtkAbstractCellLocator> locator;
-    if (self->GetCellLocator())
-    {
-      locator = vtk::TakeSmartPointer(self->GetCellLocator()->NewInstance());
-      locator->SetNumberOfCellsPerNode(self->GetCellLocator()->GetNumberOfCellsPerNode());
-    }
-    else
-    {
-      locator = vtkSmartPointer<vtkStaticCellLocator>::New();
-    }
-    // Locate in a shallow copy so that the user's data set is never touched.
-    vtkSmartPointer<vtkDataSet> data = vtk::TakeSmartPointer(input->NewInstance());
-    data->ShallowCopy(input);
-    locator->SetDataSet(data);
-    locator->BuildLocator();
-    const metropolis::DataSetDensity density(data, locator, field);
-    ok = job.Run(density, threads);
-    locator->SetDataSet(nullptr);
+    session->Locator = vtkSmartPointer<vtkStaticCellLocator>::New();
   }
-  return ok;
+  // Locate in a shallow copy so that the user's data set is never touched.
+  session->Data = vtk::TakeSmartPointer(input->NewInstance());
+  session->Data->ShallowCopy(input);
+  session->Locator->SetDataSet(session->Data);
+  session->Locator->BuildLocator();
+  session->DensityOwner =
+    std::make_unique<General>(session->Data, session->Locator, session->Field);
+  session->Summaries = session->DensityOwner.get();
+  return session;
 }
 
 } // namespace
 
+class vtkMetropolisPointSampler::vtkInternals
+{
+public:
+  std::unique_ptr<Session> Kept; // between the passes of a streamed run
+};
+
 vtkMetropolisPointSampler::vtkMetropolisPointSampler()
+  : Internals(new vtkInternals)
 {
   this->SetNumberOfOutputPorts(2);
   this->SetInputArrayToProcess(
@@ -574,6 +735,7 @@ vtkMetropolisPointSampler::~vtkMetropolisPointSampler()
   this->SetTransferFunction(nullptr);
   this->SetColorTransferFunction(nullptr);
   this->SetCellLocator(nullptr);
+  delete this->Internals;
 }
 
 vtkMTimeType vtkMetropolisPointSampler::GetMTime()
@@ -710,6 +872,11 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   }
   output->Initialize();
   fieldOutput->Initialize();
+  int passRequest[2];
+  static_cast<vtkInformationMetropolisPassKey*>(PASS())->GetPass(
+    outputVector->GetInformationObject(0), passRequest);
+  const int pass = passRequest[0];
+  const int passes = passRequest[1];
 
   // Distributed (MPI pieces, pvbatch/pvserver): every rank samples the piece it holds and
   // the points are shared by mass. Every rank takes part in exactly one collective: at the
@@ -813,6 +980,19 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
     vtkErrorMacro("StepLength must be positive and finite; it is " << this->StepLength << ".");
     return 0;
   }
+  if (passes < 1 || pass < 0 || pass >= passes)
+  {
+    vtkErrorMacro("Pass " << pass << " of " << passes << " was requested: passes are 0 to "
+                          << "NumberOfPasses - 1, and NumberOfPasses is at least 1.");
+    return 0;
+  }
+  // A streamed run reuses the set-up of its earlier passes when nothing changed since.
+  std::unique_ptr<Session>& kept = this->Internals->Kept;
+  if (passes == 1 || (kept && (kept->Input != input || kept->InputTime != input->GetMTime() ||
+                                kept->FilterTime != this->GetMTime() || kept->Passes != passes)))
+  {
+    kept.reset();
+  }
   if (distributed && input->GetNumberOfCells() == 0)
   {
     // An empty piece: no mass, no points, but the same arrays and the global field data.
@@ -845,97 +1025,106 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
     vtkErrorMacro("No input scalar array: choose one with SetInputArrayToProcess (Scalars).");
     return 0;
   }
-  metropolis::DensityField field;
-  if (association == vtkDataObject::FIELD_ASSOCIATION_CELLS)
+  std::unique_ptr<Session> fresh;
+  if (!kept)
   {
-    field.CellCentred = true;
-  }
-  else if (association != vtkDataObject::FIELD_ASSOCIATION_POINTS)
-  {
-    vtkErrorMacro("The scalar array must be point data or cell data.");
-    return 0;
-  }
-  const vtkIdType expected =
-    field.CellCentred ? input->GetNumberOfCells() : input->GetNumberOfPoints();
-  if (array->GetNumberOfTuples() != expected)
-  {
-    vtkErrorMacro("Array " << (array->GetName() ? array->GetName() : "(unnamed)") << " has "
-                           << array->GetNumberOfTuples() << " tuples; expected " << expected
-                           << ".");
-    return 0;
-  }
-  if (this->ScalarComponent >= array->GetNumberOfComponents())
-  {
-    vtkErrorMacro("ScalarComponent " << this->ScalarComponent << " does not exist: the array has "
-                                     << array->GetNumberOfComponents() << " components.");
-    return 0;
-  }
-  const int component = array->GetNumberOfComponents() == 1 ? 0 : this->ScalarComponent;
-  if (!vtkArrayDispatch::Dispatch::Execute(array, ExtractScalars{}, component, field.Scalar))
-  {
-    ExtractScalars{}(array, component, field.Scalar);
-  }
-  const vtkIdType values = static_cast<vtkIdType>(field.Scalar.size());
-  std::int64_t nonFinite = 0;
-  double lo = std::numeric_limits<double>::infinity();
-  double hi = -lo;
-  for (double& v : field.Scalar)
-  {
-    if (!std::isfinite(v))
+    metropolis::DensityField field;
+    if (association == vtkDataObject::FIELD_ASSOCIATION_CELLS)
     {
-      ++nonFinite;
-      continue;
+      field.CellCentred = true;
     }
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
-  if (this->TransferFunction)
-  {
-    field.Function = ConvertTransferFunction(this->TransferFunction);
-    if (field.Function.HasNegativeValues())
+    else if (association != vtkDataObject::FIELD_ASSOCIATION_POINTS)
     {
-      vtkErrorMacro("The transfer function has negative values; densities must be >= 0.");
+      vtkErrorMacro("The scalar array must be point data or cell data.");
       return 0;
     }
-  }
-  else
-  {
-    field.Function = metropolis::TransferFunction::Ramp(lo, hi);
-  }
-  field.Mode = (this->Classification == POST_CLASSIFICATION && !field.CellCentred)
-                 ? metropolis::Classification::Post
-                 : metropolis::Classification::Pre;
-  // Ghost cells belong to another rank's piece: they must not be sampled twice.
-  if (vtkUnsignedCharArray* ghosts = input->GetCellGhostArray())
-  {
-    const vtkIdType cells = input->GetNumberOfCells();
-    field.Excluded.assign(static_cast<std::size_t>(cells), 0);
-    for (vtkIdType c = 0; c < cells && c < ghosts->GetNumberOfTuples(); ++c)
+    const vtkIdType expected =
+      field.CellCentred ? input->GetNumberOfCells() : input->GetNumberOfPoints();
+    if (array->GetNumberOfTuples() != expected)
     {
-      field.Excluded[static_cast<std::size_t>(c)] =
-        (ghosts->GetValue(c) & vtkDataSetAttributes::DUPLICATECELL) ? 1 : 0;
+      vtkErrorMacro("Array " << (array->GetName() ? array->GetName() : "(unnamed)") << " has "
+                             << array->GetNumberOfTuples() << " tuples; expected " << expected
+                             << ".");
+      return 0;
     }
-  }
-  if (nonFinite > 0)
-  {
-    vtkWarningMacro(<< nonFinite << " non-finite scalar values: the density is 0 there.");
-  }
-  if (field.Mode == metropolis::Classification::Pre)
-  {
-    field.Density.resize(field.Scalar.size());
+    if (this->ScalarComponent >= array->GetNumberOfComponents())
+    {
+      vtkErrorMacro("ScalarComponent " << this->ScalarComponent << " does not exist: the array has "
+                                       << array->GetNumberOfComponents() << " components.");
+      return 0;
+    }
+    const int component = array->GetNumberOfComponents() == 1 ? 0 : this->ScalarComponent;
+    if (!vtkArrayDispatch::Dispatch::Execute(array, ExtractScalars{}, component, field.Scalar))
+    {
+      ExtractScalars{}(array, component, field.Scalar);
+    }
+    const vtkIdType values = static_cast<vtkIdType>(field.Scalar.size());
+    std::int64_t nonFinite = 0;
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (double& v : field.Scalar)
+    {
+      if (!std::isfinite(v))
+      {
+        ++nonFinite;
+        continue;
+      }
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    if (this->TransferFunction)
+    {
+      field.Function = ConvertTransferFunction(this->TransferFunction);
+      if (field.Function.HasNegativeValues())
+      {
+        vtkErrorMacro("The transfer function has negative values; densities must be >= 0.");
+        return 0;
+      }
+    }
+    else
+    {
+      field.Function = metropolis::TransferFunction::Ramp(lo, hi);
+    }
+    field.Mode = (this->Classification == POST_CLASSIFICATION && !field.CellCentred)
+                   ? metropolis::Classification::Post
+                   : metropolis::Classification::Pre;
+    // Ghost cells belong to another rank's piece: they must not be sampled twice.
+    if (vtkUnsignedCharArray* ghosts = input->GetCellGhostArray())
+    {
+      const vtkIdType cells = input->GetNumberOfCells();
+      field.Excluded.assign(static_cast<std::size_t>(cells), 0);
+      for (vtkIdType c = 0; c < cells && c < ghosts->GetNumberOfTuples(); ++c)
+      {
+        field.Excluded[static_cast<std::size_t>(c)] =
+          (ghosts->GetValue(c) & vtkDataSetAttributes::DUPLICATECELL) ? 1 : 0;
+      }
+    }
+    if (nonFinite > 0)
+    {
+      vtkWarningMacro(<< nonFinite << " non-finite scalar values: the density is 0 there.");
+    }
+    if (field.Mode == metropolis::Classification::Pre)
+    {
+      field.Density.resize(field.Scalar.size());
 #pragma omp parallel for schedule(static)
-    for (vtkIdType i = 0; i < values; ++i)
-    {
-      const double v = field.Scalar[i];
-      field.Density[i] = std::isfinite(v) ? field.Function(v) : 0.0;
+      for (vtkIdType i = 0; i < values; ++i)
+      {
+        const double v = field.Scalar[i];
+        field.Density[i] = std::isfinite(v) ? field.Function(v) : 0.0;
+      }
     }
+    for (double& v : field.Scalar)
+    {
+      // Non-finite scalars carry density 0 (pre) and must not poison interpolation.
+      v = std::isfinite(v) ? v : 0.0;
+    }
+    fresh = BuildSession(this, input, std::move(field));
+    fresh->Input = input;
+    fresh->InputTime = input->GetMTime();
+    fresh->FilterTime = this->GetMTime();
+    fresh->Passes = passes;
   }
-  for (double& v : field.Scalar)
-  {
-    // Non-finite scalars carry density 0 (pre) and must not poison interpolation.
-    v = std::isfinite(v) ? v : 0.0;
-  }
-
+  Session* session = kept ? kept.get() : fresh.get();
   const int threads = metropolis::ResolveThreads(this->NumberOfThreads);
   Job job;
   job.Self = this;
@@ -945,7 +1134,7 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   fieldOutput->GetPointData()->PassData(input->GetPointData());
   fieldOutput->GetCellData()->PassData(input->GetCellData());
   job.FieldOutput = fieldOutput;
-  job.Field = &field;
+  job.Field = &session->Field;
   const std::string name = array->GetName() ? array->GetName() : "Scalars";
   job.ScalarName = name == "Density" ? std::string("InputDensity") : name;
   input->GetBounds(job.Bounds);
@@ -974,12 +1163,24 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   bool ok = false;
   try
   {
-    ok = Execute(this, input, field, job, threads);
+    ok = session->Pass(job, pass, passes, threads);
   }
   catch (const std::bad_alloc&)
   {
-    vtkErrorMacro("Out of memory: lower NumberOfPoints or sample a smaller data set.");
+    vtkErrorMacro("Out of memory: lower NumberOfPoints, stream them in more passes (the "
+                  "accumulator's NumberOfPasses), or sample a smaller data set.");
     ok = false;
+  }
+  if (ok && passes > 1 && pass + 1 < passes)
+  {
+    if (fresh)
+    {
+      kept = std::move(fresh);
+    }
+  }
+  else
+  {
+    kept.reset();
   }
   if (!ok)
   {

@@ -47,6 +47,7 @@
 
 class vtkAbstractCellLocator;
 class vtkInformationDoubleVectorKey;
+class vtkInformationIntegerVectorKey;
 class vtkPiecewiseFunction;
 class vtkScalarsToColors;
 
@@ -210,6 +211,18 @@ public:
   static vtkInformationDoubleVectorKey* SOURCE_AXES();
   ///@}
 
+  ///@{
+  /// Streamed sampling. A consumer that sets PASS = (k, K) on its request for output port 0
+  /// (vtkParticleImageAccumulator does, for its NumberOfPasses) gets pass k of K: of every
+  /// chain, the k-th K-th of the points that chain draws in one execution. The chains carry
+  /// on between passes, so the K passes together are exactly the one-pass output, point for
+  /// point, while only a K-th of the points exists at a time. Passes asked for in order
+  /// reuse the set-up (densities, tables) of pass 0; another order is correct but replays
+  /// the passes before it. DATA_PASS is the pass an output holds (pipeline meta-data).
+  static vtkInformationIntegerVectorKey* PASS();
+  static vtkInformationIntegerVectorKey* DATA_PASS();
+  ///@}
+
   /// Include the transfer functions' modification times.
   vtkMTimeType GetMTime() override;
 
@@ -246,6 +259,9 @@ protected:
   bool UseTetrahedralFastPath = true;
 
 private:
+  class vtkInternals;
+  vtkInternals* Internals; // the set-up kept between the passes of a streamed run
+
   vtkMetropolisPointSampler(const vtkMetropolisPointSampler&) = delete;
   void operator=(const vtkMetropolisPointSampler&) = delete;
 };

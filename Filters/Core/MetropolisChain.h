@@ -289,34 +289,94 @@ inline int ResolveThreads(int requested)
 #endif
 }
 
+/// Passes (streamed sampling). One execution's points can be drawn in K passes that hold
+/// 1/K of them each: pass k records, in every chain c, the points
+/// [PassBegin(n_c, k, K), PassBegin(n_c, k + 1, K)) of the n_c that chain draws in one
+/// pass, and the chains carry on between passes where they stopped. The union of the K
+/// passes is therefore exactly the one-pass sample, point for point.
+inline std::uint64_t PassBegin(std::uint64_t n, std::uint64_t pass, std::uint64_t passes)
+{
+  return static_cast<std::uint64_t>(
+    (static_cast<unsigned __int128>(n) * pass) / std::max<std::uint64_t>(1, passes));
+}
+
+/// Output offsets of one pass: chain c writes [offsets[c], offsets[c + 1]).
+inline std::vector<std::uint64_t> PassOffsets(const std::vector<std::uint64_t>& chainOffsets,
+  std::uint64_t pass,
+  std::uint64_t passes)
+{
+  const std::size_t chains = chainOffsets.size() - 1;
+  std::vector<std::uint64_t> offsets(chains + 1, 0);
+  for (std::size_t c = 0; c < chains; ++c)
+  {
+    const std::uint64_t n = chainOffsets[c + 1] - chainOffsets[c];
+    offsets[c + 1] = offsets[c] + PassBegin(n, pass + 1, passes) - PassBegin(n, pass, passes);
+  }
+  return offsets;
+}
+
+/// Where the chains of one run stand between its passes (RunSampler and
+/// RunIndependentSampler create it at pass 0 and advance it one pass at a time).
+template<class Density>
+struct SamplerState
+{
+  bool Started = false;
+  std::uint64_t NextPass = 0;
+  std::vector<std::uint64_t> ChainOffsets; ///< the one-pass layout: n_c per chain
+  std::vector<RandomStream> Streams;       ///< chain c uses stream c; the starts, the last
+  std::vector<ChainState<Density>> Chains; ///< Metropolis: state after the last pass
+  AliasTable IndependentCells;             ///< Independent: cells by volume x bound
+};
+
 /// Run NumberOfChains independent chains over the threads and write the points in chain
 /// order: out(i, x, e) for i in [0, NumberOfPoints). Chains start at exact draws from rho
 /// (stream C), chain c uses stream c, so the output does not depend on the thread count.
 /// progress(fraction) is called from the calling thread only; a false return aborts.
+///
+/// With a state, pass `pass` of `passes` (state.NextPass, starting at 0) writes only that
+/// pass's points, i in [0, offsets.back()) of the result's ChainOffsets. An aborted pass
+/// leaves the state unusable.
 template<class Density, class Out>
-SamplerResult RunSampler(const Density& density,
+SamplerResult RunSamplerPass(const Density& density,
   const SamplingTables& tables,
   const SamplerSettings& settings,
+  SamplerState<Density>& state,
+  std::uint64_t pass,
+  std::uint64_t passes,
   Out&& out,
   const std::function<bool(double)>& progress)
 {
   SamplerResult result;
   const std::uint64_t chains = std::max<std::uint64_t>(1, settings.NumberOfChains);
-  result.ChainOffsets = ChainOffsets(settings.NumberOfPoints, chains);
-  std::vector<RandomStream> streams = RandomStream::MakeStreams(settings.Seed, chains + 1);
-  std::vector<glm::dvec3> starts;
-  std::vector<Evaluation> startValues;
-  if (!DrawExact(density, tables, streams[chains], chains, starts, startValues))
+  if (!state.Started)
   {
-    result.StartFailed = true;
-    return result;
+    state.ChainOffsets = ChainOffsets(settings.NumberOfPoints, chains);
+    state.Streams = RandomStream::MakeStreams(settings.Seed, chains + 1);
+    std::vector<glm::dvec3> starts;
+    std::vector<Evaluation> startValues;
+    if (!DrawExact(density, tables, state.Streams[chains], chains, starts, startValues))
+    {
+      result.StartFailed = true;
+      return result;
+    }
+    state.Chains.assign(chains, ChainState<Density>());
+    for (std::uint64_t c = 0; c < chains; ++c)
+    {
+      ChainState<Density>& chain = state.Chains[c];
+      chain.Rng = &state.Streams[c];
+      chain.Cursor = density.NewCursor();
+      chain.X = starts[c];
+      chain.Current = startValues[c];
+    }
+    state.Started = true;
+    state.NextPass = 0;
   }
+  result.ChainOffsets = PassOffsets(state.ChainOffsets, pass, passes);
   const int threads = ResolveThreads(settings.NumberOfThreads);
-  std::vector<ChainStatistics> perChain(chains);
   std::atomic<bool> aborted(false);
   std::atomic<std::uint64_t> stepsDone(0);
-  const double expectedSteps =
-    static_cast<double>(settings.NumberOfPoints + chains * settings.Chain.BurnIn);
+  const double expectedSteps = static_cast<double>(
+    result.ChainOffsets.back() + (pass == 0 ? chains * settings.Chain.BurnIn : 0));
 #ifdef _OPENMP
   double lastReport = omp_get_wtime();
 #endif
@@ -334,14 +394,14 @@ SamplerResult RunSampler(const Density& density,
     }
     const std::uint64_t first = static_cast<std::uint64_t>(g) * groupSize;
     const std::uint64_t k = std::min(groupSize, chains - first);
-    std::vector<ChainState<Density>> group(k);
+    ChainState<Density>* group = state.Chains.data() + first;
+    std::uint64_t begin[MaximumGroupSize];
     for (std::uint64_t c = 0; c < k; ++c)
     {
-      group[c].Rng = &streams[first + c];
-      group[c].Cursor = density.NewCursor();
-      group[c].X = starts[first + c];
-      group[c].Current = startValues[first + c];
-      group[c].Count = result.ChainOffsets[first + c + 1] - result.ChainOffsets[first + c];
+      const std::uint64_t n = state.ChainOffsets[first + c + 1] - state.ChainOffsets[first + c];
+      begin[c] = PassBegin(n, pass, passes);
+      group[c].Recorded = begin[c];
+      group[c].Count = PassBegin(n, pass + 1, passes);
     }
     auto poll = [&](std::uint64_t steps)
     {
@@ -371,62 +431,82 @@ SamplerResult RunSampler(const Density& density,
       density,
       tables,
       settings.Chain,
-      group.data(),
+      group,
       k,
       [&](std::size_t c, std::uint64_t i, const glm::dvec3& x, const Evaluation& e)
-      { out(result.ChainOffsets[first + c] + i, x, e); },
+      { out(result.ChainOffsets[first + c] + (i - begin[c]), x, e); },
       poll);
-    for (std::uint64_t c = 0; c < k; ++c)
-    {
-      perChain[first + c] = group[c].Statistics;
-    }
   }
-  for (const ChainStatistics& s : perChain)
+  for (const ChainState<Density>& chain : state.Chains)
   {
-    result.Statistics.Add(s);
+    result.Statistics.Add(chain.Statistics);
   }
   result.Completed = !aborted.load();
+  state.NextPass = pass + 1;
   return result;
+}
+
+/// All points in one pass.
+template<class Density, class Out>
+SamplerResult RunSampler(const Density& density,
+  const SamplingTables& tables,
+  const SamplerSettings& settings,
+  Out&& out,
+  const std::function<bool(double)>& progress)
+{
+  SamplerState<Density> state;
+  return RunSamplerPass(density, tables, settings, state, 0, 1, out, progress);
 }
 
 /// Exact independent draws (the statistical limit, tau = 1): a cell with probability
 /// proportional to volume x bound (alias table), a point uniform in it, accepted with
 /// probability rho / bound. Points are written in chain order like RunSampler's, chain c
 /// drawing from stream c, so the output does not depend on the thread count. The
-/// statistics count each proposal as a step and each accepted draw as accepted.
+/// statistics count each proposal as a step and each accepted draw as accepted. Passes
+/// work as for RunSamplerPass.
 template<class Density, class Out>
-SamplerResult RunIndependentSampler(const Density& density,
+SamplerResult RunIndependentSamplerPass(const Density& density,
   const SamplingTables& tables,
   const SamplerSettings& settings,
+  SamplerState<Density>& state,
+  std::uint64_t pass,
+  std::uint64_t passes,
   Out&& out,
   const std::function<bool(double)>& progress)
 {
   SamplerResult result;
   const std::uint64_t chains = std::max<std::uint64_t>(1, settings.NumberOfChains);
-  result.ChainOffsets = ChainOffsets(settings.NumberOfPoints, chains);
-  std::vector<RandomStream> streams = RandomStream::MakeStreams(settings.Seed, chains + 1);
-  LargeVector<double> weights(tables.Cells.size());
-  for (std::size_t c = 0; c < weights.size(); ++c)
+  if (!state.Started)
   {
-    weights[c] = tables.CellVolume[c] * tables.CellBound[c];
+    state.ChainOffsets = ChainOffsets(settings.NumberOfPoints, chains);
+    state.Streams = RandomStream::MakeStreams(settings.Seed, chains + 1);
+    state.Chains.assign(chains, ChainState<Density>());
+    LargeVector<double> weights(tables.Cells.size());
+    for (std::size_t c = 0; c < weights.size(); ++c)
+    {
+      weights[c] = tables.CellVolume[c] * tables.CellBound[c];
+    }
+    if (!state.IndependentCells.Build(weights.data(), weights.size()))
+    {
+      result.StartFailed = true;
+      return result;
+    }
+    state.Started = true;
+    state.NextPass = 0;
   }
-  AliasTable cells;
-  if (!cells.Build(weights.data(), weights.size()))
-  {
-    result.StartFailed = true;
-    return result;
-  }
+  const AliasTable& cells = state.IndependentCells;
+  result.ChainOffsets = PassOffsets(state.ChainOffsets, pass, passes);
   const int threads = ResolveThreads(settings.NumberOfThreads);
-  std::vector<ChainStatistics> perChain(chains);
   std::atomic<bool> aborted(false);
   std::atomic<bool> failed(false);
   std::atomic<std::uint64_t> done(0);
+  const double expected = std::max<double>(1.0, static_cast<double>(result.ChainOffsets.back()));
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t c = 0; c < static_cast<std::int64_t>(chains); ++c)
   {
-    RandomStream& rng = streams[c];
+    RandomStream& rng = state.Streams[c];
     auto cursor = density.NewCursor();
-    ChainStatistics& stats = perChain[c];
+    ChainStatistics& stats = state.Chains[c].Statistics;
     std::uint64_t misses = 0;
     for (std::uint64_t i = result.ChainOffsets[c]; i < result.ChainOffsets[c + 1]; ++i)
     {
@@ -459,13 +539,12 @@ SamplerResult RunIndependentSampler(const Density& density,
         const std::uint64_t total = done.fetch_add(4096, std::memory_order_relaxed) + 4096;
 #ifdef _OPENMP
         if (omp_get_thread_num() == 0 && progress &&
-            !progress(static_cast<double>(total) / std::max<double>(1.0, settings.NumberOfPoints)))
+            !progress(static_cast<double>(total) / expected))
         {
           aborted.store(true);
         }
 #else
-        if (progress &&
-            !progress(static_cast<double>(total) / std::max<double>(1.0, settings.NumberOfPoints)))
+        if (progress && !progress(static_cast<double>(total) / expected))
         {
           aborted.store(true);
         }
@@ -473,13 +552,26 @@ SamplerResult RunIndependentSampler(const Density& density,
       }
     }
   }
-  for (const ChainStatistics& s : perChain)
+  for (const ChainState<Density>& chain : state.Chains)
   {
-    result.Statistics.Add(s);
+    result.Statistics.Add(chain.Statistics);
   }
   result.StartFailed = failed.load();
   result.Completed = !aborted.load() && !failed.load();
+  state.NextPass = pass + 1;
   return result;
+}
+
+/// All independent draws in one pass.
+template<class Density, class Out>
+SamplerResult RunIndependentSampler(const Density& density,
+  const SamplingTables& tables,
+  const SamplerSettings& settings,
+  Out&& out,
+  const std::function<bool(double)>& progress)
+{
+  SamplerState<Density> state;
+  return RunIndependentSamplerPass(density, tables, settings, state, 0, 1, out, progress);
 }
 
 /// Effective sample size by batch means. For each of x, y, z and rho, the integrated
