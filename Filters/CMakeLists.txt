@@ -18,6 +18,7 @@ set(core_headers
   Core/ImagePlane.h
   Core/LargeAllocation.h
   Core/ParticleAccumulator.h
+  Core/RayIntegration.h
   Core/MetropolisChain.h
   Core/MetropolisRandom.h
   Core/RegularGridDensity.h

@@ -18,6 +18,7 @@ metropolis_gtest(TestAccumulatorCore)
 metropolis_gtest(TestAccumulator VTK::RenderingCore)
 metropolis_gtest(TestExtremes)
 metropolis_gtest(TestSweep)
+metropolis_gtest(TestRayIntegration)
 
 # The C++ pipeline route.
 add_executable(MetropolisPipeline Cxx/MetropolisPipeline.cxx)

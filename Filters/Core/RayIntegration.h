@@ -1,0 +1,249 @@
+// Deterministic ray integration of the three rendering models' per-pixel limits: what
+// ray casting computes for the picture the Metropolis points converge to (issue 5).
+//
+// For pixel p of a metropolis::ImagePlane (the pixels of vtkParticleImageAccumulator)
+// the column is the pixel's footprint times the depth range of the source's bounds, and
+//   I1 = int rho,  I2 = int rho^2,  W1 = int w rho,  W2 = int w rho^2  over the column,
+// with w = a / ((z_max - z)^2 + a), z the plane's depth (larger nearer the viewer) and
+// z_max the pixel's front face of the support (the accumulator's ZMax array). The limits:
+//   X-ray I1 / area, Illuminant I2 / I1, Attenuated W2 / W1.
+//
+// Quadrature: S x S rays per pixel at the Gauss-Legendre positions of the footprint
+// (S = 1: the pixel centre, the one ray of a ray caster), and along each ray the depth
+// range cut into n = ceil(L / h) equal segments (the step is L / n <= h, so the segments
+// end on the range's ends) with the midpoint rule, the trapezoid rule, or Q Gauss-Legendre
+// nodes per segment. When pixels are voxel columns and segments are cells, Gauss with
+// S = 3 and Q = 10 is exact for the trilinear rho and rho^2 (degree 2 per axis) and
+// near-exact for the smooth w: the exact reference of the benchmarks.
+//
+// Generic over the density classes of Filters/Core (Cursor NewCursor(), bool
+// Evaluate(x, Cursor&, Evaluation&)); rho = 0 where Evaluate fails (outside the mesh).
+// OpenMP over pixels, each pixel's sums in a fixed order: the result does not depend on
+// the number of threads.
+#ifndef RayIntegration_h
+#define RayIntegration_h
+
+#include "DensityField.h"
+#include "ImagePlane.h"
+
+#include <glm/glm.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace metropolis
+{
+
+/// Gauss-Legendre nodes and weights on [0, 1] (n >= 1), by Newton on P_n.
+inline void GaussLegendre01(int n, std::vector<double>& x, std::vector<double>& w)
+{
+  x.assign(static_cast<std::size_t>(n), 0.0);
+  w.assign(static_cast<std::size_t>(n), 0.0);
+  for (int i = 0; i < n; ++i)
+  {
+    double t = std::cos(M_PI * (i + 0.75) / (n + 0.5));
+    double dp = 1.0;
+    for (int it = 0; it < 100; ++it)
+    {
+      double p0 = 1.0, p1 = t;
+      for (int k = 2; k <= n; ++k)
+      {
+        const double p2 = ((2 * k - 1) * t * p1 - (k - 1) * p0) / k;
+        p0 = p1;
+        p1 = p2;
+      }
+      dp = n * (t * p1 - p0) / (t * t - 1.0);
+      const double dt = p1 / dp;
+      t -= dt;
+      if (std::abs(dt) < 1e-15)
+      {
+        break;
+      }
+    }
+    x[static_cast<std::size_t>(i)] = 0.5 * (1.0 - t);
+    w[static_cast<std::size_t>(i)] = 1.0 / ((1.0 - t * t) * dp * dp);
+  }
+}
+
+enum class RayRule
+{
+  Midpoint,  ///< one node per segment, at its centre
+  Trapezoid, ///< the segments' ends, halved at the range's two ends
+  Gauss      ///< GaussNodes Gauss-Legendre nodes per segment
+};
+
+struct RaySettings
+{
+  int RaysPerSide = 1; ///< S: S x S rays per pixel at Gauss-Legendre positions
+  double Step = 1.0;   ///< h: the largest segment length along the ray (world units)
+  RayRule Rule = RayRule::Midpoint;
+  int GaussNodes = 1; ///< Q, for RayRule::Gauss
+  double AttenuationA = 50.0;
+  int NumberOfThreads = 0; ///< 0: OpenMP's default
+};
+
+/// The per-pixel integrals over the columns, pixel i + W j.
+struct RayIntegrals
+{
+  int Width = 0;
+  int Height = 0;
+  double PixelArea = 1.0;
+  std::vector<double> I1, I2, W1, W2;
+  std::uint64_t Samples = 0; ///< density evaluations
+  double XRay(std::size_t p) const { return this->I1[p] / this->PixelArea; }
+  double Illuminant(std::size_t p) const
+  {
+    return this->I1[p] > 0 ? this->I2[p] / this->I1[p] : 0.0;
+  }
+  double Attenuated(std::size_t p) const
+  {
+    return this->W1[p] > 0 ? this->W2[p] / this->W1[p] : 0.0;
+  }
+  /// model: 0 X-ray, 1 Illuminant, 2 Attenuated (vtkParticleImageAccumulator's numbering).
+  double Estimate(int model, std::size_t p) const
+  {
+    return model == 0 ? this->XRay(p) : (model == 1 ? this->Illuminant(p) : this->Attenuated(p));
+  }
+};
+
+/// The depth nodes along a ray over [zlo, zhi]: positions and weights (world units).
+inline void DepthNodes(double zlo,
+  double zhi,
+  const RaySettings& s,
+  std::vector<double>& z,
+  std::vector<double>& w)
+{
+  z.clear();
+  w.clear();
+  const double length = zhi - zlo;
+  if (!(length > 0.0) || !(s.Step > 0.0))
+  {
+    return;
+  }
+  const auto n = static_cast<std::int64_t>(std::max(1.0, std::ceil(length / s.Step - 1e-9)));
+  const double h = length / static_cast<double>(n);
+  if (s.Rule == RayRule::Trapezoid)
+  {
+    for (std::int64_t k = 0; k <= n; ++k)
+    {
+      z.push_back(k == n ? zhi : zlo + static_cast<double>(k) * h);
+      w.push_back(k == 0 || k == n ? 0.5 * h : h);
+    }
+    return;
+  }
+  std::vector<double> gx, gw;
+  GaussLegendre01(s.Rule == RayRule::Midpoint ? 1 : std::max(1, s.GaussNodes), gx, gw);
+  for (std::int64_t k = 0; k < n; ++k)
+  {
+    const double start = zlo + static_cast<double>(k) * h;
+    for (std::size_t q = 0; q < gx.size(); ++q)
+    {
+      z.push_back(start + gx[q] * h);
+      w.push_back(gw[q] * h);
+    }
+  }
+}
+
+/// Integrate the columns of every pixel of the plane. bounds: the source's bounds (the
+/// depth range is their projection's); zmax: W x H depths (nullptr: W1 = W2 = 0).
+template<class Density>
+RayIntegrals IntegrateRays(const Density& density,
+  const ImagePlane& plane,
+  const double bounds[6],
+  const double* zmax,
+  const RaySettings& settings)
+{
+  RayIntegrals out;
+  out.Width = plane.Width;
+  out.Height = plane.Height;
+  out.PixelArea = plane.Du * plane.Dv;
+  const std::size_t pixels =
+    static_cast<std::size_t>(plane.Width) * static_cast<std::size_t>(plane.Height);
+  out.I1.assign(pixels, 0.0);
+  out.I2.assign(pixels, 0.0);
+  out.W1.assign(pixels, 0.0);
+  out.W2.assign(pixels, 0.0);
+
+  double zlo = INFINITY, zhi = -INFINITY;
+  for (int c = 0; c < 8; ++c)
+  {
+    const glm::dvec3 corner(bounds[c & 1], bounds[2 + ((c >> 1) & 1)], bounds[4 + ((c >> 2) & 1)]);
+    const double z = plane.Project(corner).z;
+    zlo = std::min(zlo, z);
+    zhi = std::max(zhi, z);
+  }
+  std::vector<double> zs, zw;
+  DepthNodes(zlo, zhi, settings, zs, zw);
+  std::vector<double> gx, gw;
+  const int side = std::max(1, settings.RaysPerSide);
+  GaussLegendre01(side, gx, gw);
+  out.Samples = static_cast<std::uint64_t>(pixels) * static_cast<std::uint64_t>(side * side) *
+                static_cast<std::uint64_t>(zs.size());
+  const double a = settings.AttenuationA;
+  const std::int64_t count = static_cast<std::int64_t>(pixels);
+  int threads = settings.NumberOfThreads > 0 ? settings.NumberOfThreads : 1;
+#ifdef _OPENMP
+  threads = settings.NumberOfThreads > 0 ? settings.NumberOfThreads : omp_get_max_threads();
+#endif
+  (void)threads;
+
+#pragma omp parallel num_threads(threads)
+  {
+    typename Density::Cursor cursor = density.NewCursor();
+    Evaluation e;
+#pragma omp for schedule(dynamic, 16)
+    for (std::int64_t p = 0; p < count; ++p)
+    {
+      const std::int64_t i = p % plane.Width;
+      const std::int64_t j = p / plane.Width;
+      const double zm = zmax ? zmax[p] : 0.0;
+      double i1 = 0.0, i2 = 0.0, w1 = 0.0, w2 = 0.0;
+      for (int b = 0; b < side; ++b)
+      {
+        const double v = plane.V0 + (static_cast<double>(j) + gx[b]) * plane.Dv;
+        for (int c = 0; c < side; ++c)
+        {
+          const double u = plane.U0 + (static_cast<double>(i) + gx[c]) * plane.Du;
+          const double area = gw[b] * gw[c];
+          const glm::dvec3 base = u * plane.Right + v * plane.Up;
+          double r1 = 0.0, r2 = 0.0, s1 = 0.0, s2 = 0.0;
+          for (std::size_t k = 0; k < zs.size(); ++k)
+          {
+            const glm::dvec3 x = base - zs[k] * plane.Direction;
+            const double r = density.Evaluate(x, cursor, e) ? e.Density : 0.0;
+            const double wr = zw[k] * r;
+            r1 += wr;
+            r2 += wr * r;
+            if (zmax)
+            {
+              const double d = zm - zs[k];
+              const double att = a / (d * d + a);
+              s1 += att * wr;
+              s2 += att * wr * r;
+            }
+          }
+          i1 += area * r1;
+          i2 += area * r2;
+          w1 += area * s1;
+          w2 += area * s2;
+        }
+      }
+      // Gauss weights on [0,1]^2 sum to 1: scale to the footprint's area.
+      out.I1[static_cast<std::size_t>(p)] = out.PixelArea * i1;
+      out.I2[static_cast<std::size_t>(p)] = out.PixelArea * i2;
+      out.W1[static_cast<std::size_t>(p)] = out.PixelArea * w1;
+      out.W2[static_cast<std::size_t>(p)] = out.PixelArea * w2;
+    }
+  }
+  return out;
+}
+
+} // namespace metropolis
+
+#endif
