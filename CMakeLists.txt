@@ -30,6 +30,8 @@ paraview_plugin_build(
   LIBRARY_DESTINATION "${CMAKE_INSTALL_LIBDIR}"
   LIBRARY_SUBDIRECTORY "paraview-plugins")
 
+add_subdirectory(Docs/benchmarks)
+
 include(CTest)
 if (BUILD_TESTING)
   add_subdirectory(Testing)
