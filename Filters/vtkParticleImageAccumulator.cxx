@@ -14,6 +14,7 @@
 #include <vtkFloatArray.h>
 #include <vtkIdTypeArray.h>
 #include <vtkImageData.h>
+#include <vtkIntArray.h>
 #include <vtkInformation.h>
 #include <vtkInformationDoubleVectorKey.h>
 #include <vtkInformationVector.h>
@@ -158,9 +159,34 @@ void AddString(vtkFieldData* fd, const char* name, const char* value)
 
 } // namespace
 
+// What the passes of a streamed run (NumberOfPasses > 1) add up between executions.
+class vtkParticleImageAccumulator::vtkInternals
+{
+public:
+  bool Active = false; ///< a run is in progress: the next execution continues it
+  int Sweep = 0;       ///< 0: all pixels; 1: the pixels that needed z_max from the points
+  int Pass = 0;        ///< the pass the next execution asks the sampler for
+  metropolis::PixelSums Sums;
+  bool Colored = false;
+  std::vector<double> FromGrid;   ///< z_max from the grid, -inf where the line misses it
+  std::vector<double> FromPoints; ///< the points' largest depth per pixel so far
+  std::uint64_t Points = 0;       ///< this rank's points, all passes
+  std::uint64_t Outside = 0;      ///< after the first sweep
+  std::int64_t SupportCells = -1;
+  const char* ZMaxFrom = nullptr;
+
+  void Reset() { *this = vtkInternals(); }
+};
+
 vtkParticleImageAccumulator::vtkParticleImageAccumulator()
+  : Internals(new vtkInternals)
 {
   this->SetNumberOfInputPorts(2);
+}
+
+vtkParticleImageAccumulator::~vtkParticleImageAccumulator()
+{
+  delete this->Internals;
 }
 
 int vtkParticleImageAccumulator::FillInputPortInformation(int port, vtkInformation* info)
@@ -199,6 +225,9 @@ bool vtkParticleImageAccumulator::BoundsFromUpdatedInput(double bounds[6])
   request->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), piece);
   request->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), pieces);
   request->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+  // Streaming: the first pass (a sampler upstream would otherwise draw all points at once).
+  const int first[2] = { 0, this->NumberOfPasses };
+  request->Set(vtkMetropolisPointSampler::PASS(), first, 2);
   producer->Update(connection->GetIndex(), requests);
   vtkDataObject* points = producer->GetOutputDataObject(connection->GetIndex());
   if (SourceBoundsOf(points, bounds))
@@ -318,6 +347,10 @@ int vtkParticleImageAccumulator::RequestUpdateExtent(vtkInformation*,
   inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), piece);
   inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), pieces);
   inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+  // Streaming: the pass this execution forms (the first, unless a run is in progress).
+  const int pass = this->Internals->Active ? this->Internals->Pass : 0;
+  const int passRequest[2] = { pass, this->NumberOfPasses };
+  inInfo->Set(vtkMetropolisPointSampler::PASS(), passRequest, 2);
   if (this->GetNumberOfInputConnections(1) > 0)
   {
     vtkInformation* sourceInfo = inputVector[1]->GetInformationObject(0);
@@ -334,10 +367,45 @@ int vtkParticleImageAccumulator::RequestUpdateExtent(vtkInformation*,
   return 1;
 }
 
-int vtkParticleImageAccumulator::RequestData(vtkInformation*,
+int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
 {
+  // A streamed run continues only when this execution asks for the next pass; any other
+  // way out (an error, an abort, the last pass) ends it.
+  vtkInternals& stream = *this->Internals;
+  bool continuing = false;
+  struct EndRun
+  {
+    vtkInternals& Stream;
+    bool& Continuing;
+    vtkInformation* Request;
+    vtkInformation* InputInfo;
+    ~EndRun()
+    {
+      if (this->Continuing)
+      {
+        this->Request->Set(vtkStreamingDemandDrivenPipeline::CONTINUE_EXECUTING(), 1);
+        return;
+      }
+      this->Request->Remove(vtkStreamingDemandDrivenPipeline::CONTINUE_EXECUTING());
+      if (this->Stream.Active && this->InputInfo)
+      {
+        // Other consumers of the sampler must not get the last pass as if it were the
+        // whole output: ask for all of it again (the sampler re-executes if they update).
+        const int whole[2] = { 0, 1 };
+        this->InputInfo->Set(vtkMetropolisPointSampler::PASS(), whole, 2);
+      }
+      this->Stream.Reset();
+    }
+  } endRun{ stream, continuing, request, inputVector[0]->GetInformationObject(0) };
+  const int passes = this->NumberOfPasses;
+  if (!stream.Active)
+  {
+    stream.Reset();
+    stream.Active = passes > 1;
+  }
+
   vtkPointSet* input = vtkPointSet::GetData(inputVector[0], 0);
   vtkDataSet* source =
     this->GetNumberOfInputConnections(1) > 0 ? vtkDataSet::GetData(inputVector[1], 0) : nullptr;
@@ -470,82 +538,25 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation*,
   this->UpdateProgress(0.05);
 
   const int threads = metropolis::ResolveThreads(this->NumberOfThreads);
-  metropolis::PixelSums sums;
-  sums.Model = ModelOf(this->RenderingModel);
   const std::size_t pixels = static_cast<std::size_t>(width) * height;
-  const char* zmaxFrom = nullptr;
-  std::int64_t supportCells = -1;
-  if (sums.Model == metropolis::RenderingModel::AttenuatedIlluminant)
+  const bool attenuated = this->RenderingModel == ATTENUATED_ILLUMINANT;
+  // Streaming: the input must be the pass asked for (the sampler says which it holds).
+  if (passes > 1)
   {
-    // The points' largest depth per pixel (-inf where a pixel has none).
-    std::vector<double> fromPoints(pixels, -INFINITY);
-    if (n > 0)
+    vtkIntArray* held = vtkIntArray::SafeDownCast(input->GetFieldData()->GetArray("Pass"));
+    if (!held || held->GetNumberOfComponents() != 2 || held->GetNumberOfTuples() != 1 ||
+        held->GetValue(0) != stream.Pass || held->GetValue(1) != passes)
     {
-      WithPointAccess(input->GetPoints(),
-        [&](auto&& point)
-        {
-          fromPoints =
-            metropolis::ZMaxFromPoints(plane, static_cast<std::uint64_t>(n), point, -INFINITY);
-        });
-    }
-    std::vector<double> fromGrid(pixels, -INFINITY);
-    if (source)
-    {
-      metropolis::SupportDepthResult depth;
-      std::string error;
-      if (!metropolis::ComputeSupportDepth(
-            source, plane, this->UseImageFastPath, threads, depth, error))
-      {
-        vtkErrorMacro(<< error);
-        return 0;
-      }
-      for (std::size_t p = 0; p < pixels; ++p)
-      {
-        fromGrid[p] = std::isnan(depth.ZMax[p]) ? -INFINITY : depth.ZMax[p];
-      }
-      supportCells = depth.SupportCells;
-      zmaxFrom = depth.UsedImagePath ? "Grid (image columns)" : "Grid (cell intersection)";
-    }
-    else
-    {
-      zmaxFrom = "Points";
-    }
-    if (distributed)
-    {
-      if (!checkpoint(false))
-      {
-        return 0;
-      }
-      std::vector<double> reduced(pixels);
-      controller->AllReduce(
-        fromGrid.data(), reduced.data(), static_cast<vtkIdType>(pixels), vtkCommunicator::MAX_OP);
-      fromGrid.swap(reduced);
-      controller->AllReduce(
-        fromPoints.data(), reduced.data(), static_cast<vtkIdType>(pixels), vtkCommunicator::MAX_OP);
-      fromPoints.swap(reduced);
-      const long long local = supportCells;
-      long long total = 0;
-      controller->AllReduce(&local, &total, 1, vtkCommunicator::SUM_OP);
-      supportCells = supportCells >= 0 ? total : -1;
-    }
-    // Lines that miss the support keep the points' depth (edge pixels) or 0 (empty).
-    sums.ZMax.assign(pixels, 0.0);
-    for (std::size_t p = 0; p < pixels; ++p)
-    {
-      sums.ZMax[p] = std::isfinite(fromGrid[p])
-                       ? fromGrid[p]
-                       : (std::isfinite(fromPoints[p]) ? fromPoints[p] : 0.0);
+      vtkErrorMacro("NumberOfPasses " << passes << " streams the points of a Metropolis Point "
+                                      << "Sampler upstream, pass by pass; this input is not pass "
+                                      << stream.Pass << " of " << passes
+                                      << " (is the sampler upstream?). Set NumberOfPasses to 1 "
+                                         "for other point sets.");
+      return 0;
     }
   }
-  if (distributed && !checked && !checkpoint(false))
-  {
-    return 0;
-  }
-  this->UpdateProgress(0.3);
-  if (!distributed && this->CheckAbort())
-  {
-    return 1;
-  }
+  const bool firstExecution = stream.Sweep == 0 && stream.Pass == 0;
+  metropolis::PixelSums& sums = stream.Sums;
   metropolis::PointColors colors;
   vtkUnsignedCharArray* colorArray =
     vtkUnsignedCharArray::SafeDownCast(input->GetPointData()->GetArray("Colors"));
@@ -555,44 +566,201 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation*,
     colors.Data = colorArray->GetPointer(0);
     colors.Stride = colorArray->GetNumberOfComponents();
   }
-  else if (this->UseColors && input->GetPointData()->GetArray("Colors"))
+  else if (this->UseColors && input->GetPointData()->GetArray("Colors") && firstExecution)
   {
     vtkWarningMacro("The point array \"Colors\" is not RGB or RGBA bytes, one per point: "
                     "no colour image.");
   }
-  bool colored = static_cast<bool>(colors);
-  if (distributed)
+  if (firstExecution)
   {
-    // A colour image only if every rank that has points has colours.
-    const int local = (n == 0 || colored) ? 1 : 0;
-    int all = 0;
-    controller->AllReduce(&local, &all, 1, vtkCommunicator::MIN_OP);
-    colored = all == 1;
-    if (!colored)
+    sums.Model = ModelOf(this->RenderingModel);
+    if (attenuated)
     {
-      colors = metropolis::PointColors();
+      stream.FromGrid.assign(pixels, -INFINITY);
+      stream.FromPoints.assign(pixels, -INFINITY);
+      if (source)
+      {
+        metropolis::SupportDepthResult depth;
+        std::string error;
+        if (!metropolis::ComputeSupportDepth(
+              source, plane, this->UseImageFastPath, threads, depth, error))
+        {
+          vtkErrorMacro(<< error);
+          return 0;
+        }
+        for (std::size_t p = 0; p < pixels; ++p)
+        {
+          stream.FromGrid[p] = std::isnan(depth.ZMax[p]) ? -INFINITY : depth.ZMax[p];
+        }
+        stream.SupportCells = depth.SupportCells;
+        stream.ZMaxFrom =
+          depth.UsedImagePath ? "Grid (image columns)" : "Grid (cell intersection)";
+      }
+      else
+      {
+        stream.ZMaxFrom = "Points";
+      }
     }
   }
-  if (n > 0)
+  if (distributed && !checkpoint(false))
   {
-    WithPointAccess(input->GetPoints(),
-      [&](auto&& point)
+    return 0;
+  }
+  if (firstExecution)
+  {
+    stream.Colored = static_cast<bool>(colors);
+    if (distributed)
+    {
+      if (attenuated)
       {
-        metropolis::Accumulate(
-          plane, static_cast<std::uint64_t>(n), point, density, this->AttenuationA, sums, colors);
-      });
+        std::vector<double> reduced(pixels);
+        controller->AllReduce(stream.FromGrid.data(),
+          reduced.data(),
+          static_cast<vtkIdType>(pixels),
+          vtkCommunicator::MAX_OP);
+        stream.FromGrid.swap(reduced);
+        const long long local = stream.SupportCells;
+        long long total = 0;
+        controller->AllReduce(&local, &total, 1, vtkCommunicator::SUM_OP);
+        stream.SupportCells = stream.SupportCells >= 0 ? total : -1;
+      }
+      // A colour image only if every rank that has points has colours.
+      const int local = (n == 0 || stream.Colored) ? 1 : 0;
+      int all = 0;
+      controller->AllReduce(&local, &all, 1, vtkCommunicator::MIN_OP);
+      stream.Colored = all == 1;
+    }
+    metropolis::ResetSums(plane, sums, stream.Colored);
+    if (attenuated)
+    {
+      // The first sweep weights the pixels whose line meets the support; the others (NaN)
+      // wait for the points' z_max.
+      sums.ZMax.assign(pixels, std::nan(""));
+      for (std::size_t p = 0; p < pixels; ++p)
+      {
+        if (std::isfinite(stream.FromGrid[p]))
+        {
+          sums.ZMax[p] = stream.FromGrid[p];
+        }
+      }
+    }
+  }
+  if (!stream.Colored || (n > 0 && !colors))
+  {
+    if (stream.Colored && n > 0)
+    {
+      vtkErrorMacro("The points of one pass have colours and those of another do not.");
+      return 0;
+    }
+    colors = metropolis::PointColors();
+  }
+  this->UpdateProgress(0.3);
+  if (!distributed && this->CheckAbort())
+  {
+    return 1;
+  }
+
+  auto accumulate = [&]()
+  {
+    if (n > 0)
+    {
+      WithPointAccess(input->GetPoints(),
+        [&](auto&& point)
+        {
+          metropolis::AccumulateMore(plane,
+            static_cast<std::uint64_t>(n),
+            point,
+            density,
+            this->AttenuationA,
+            sums,
+            colors);
+        });
+    }
+  };
+  if (stream.Sweep == 0)
+  {
+    if (attenuated && n > 0)
+    {
+      WithPointAccess(input->GetPoints(),
+        [&](auto&& point)
+        {
+          const std::vector<double> z =
+            metropolis::ZMaxFromPoints(plane, static_cast<std::uint64_t>(n), point, -INFINITY);
+          for (std::size_t p = 0; p < pixels; ++p)
+          {
+            stream.FromPoints[p] = std::max(stream.FromPoints[p], z[p]);
+          }
+        });
+    }
+    accumulate();
+    stream.Points += static_cast<std::uint64_t>(n);
   }
   else
   {
-    metropolis::Accumulate(
-      plane, 0, [](std::uint64_t) { return glm::dvec3(0.0); }, density, this->AttenuationA, sums);
+    const std::uint64_t outside = sums.Outside;
+    accumulate();
+    sums.Outside = outside;
   }
+  if (stream.Pass + 1 < passes)
+  {
+    // More passes of this sweep: the pipeline executes again with the next one.
+    ++stream.Pass;
+    continuing = true;
+    return 1;
+  }
+  if (stream.Sweep == 0 && attenuated)
+  {
+    if (distributed)
+    {
+      std::vector<double> reduced(pixels);
+      controller->AllReduce(stream.FromPoints.data(),
+        reduced.data(),
+        static_cast<vtkIdType>(pixels),
+        vtkCommunicator::MAX_OP);
+      stream.FromPoints.swap(reduced);
+    }
+    // Pixels with points but no z_max from the grid: weight their points with the points'
+    // z_max, in a second sweep (streamed) or now (all points are here).
+    bool pending = false;
+    for (std::size_t p = 0; p < pixels; ++p)
+    {
+      const bool waiting = std::isnan(sums.ZMax[p]) && std::isfinite(stream.FromPoints[p]);
+      pending = pending || waiting;
+      sums.ZMax[p] = waiting ? stream.FromPoints[p] : std::nan("");
+    }
+    if (pending)
+    {
+      if (passes > 1)
+      {
+        stream.Sweep = 1;
+        stream.Pass = 0;
+        continuing = true;
+        return 1;
+      }
+      const std::uint64_t outside = sums.Outside;
+      accumulate();
+      sums.Outside = outside;
+    }
+  }
+  if (attenuated)
+  {
+    // Lines that miss the support keep the points' depth (edge pixels) or 0 (empty).
+    for (std::size_t p = 0; p < pixels; ++p)
+    {
+      sums.ZMax[p] = std::isfinite(stream.FromGrid[p])
+                       ? stream.FromGrid[p]
+                       : (std::isfinite(stream.FromPoints[p]) ? stream.FromPoints[p] : 0.0);
+    }
+  }
+  const char* zmaxFrom = stream.ZMaxFrom;
+  const std::int64_t supportCells = stream.SupportCells;
+  const bool colored = stream.Colored;
   if (distributed && sums.Model != metropolis::RenderingModel::XRay && colored &&
       sums.ColorSum.empty())
   {
     sums.ColorSum.assign(3 * pixels, 0.0);
   }
-  std::uint64_t totalPoints = static_cast<std::uint64_t>(n);
+  std::uint64_t totalPoints = stream.Points;
   if (distributed)
   {
     if (!sums.Count.empty())
@@ -613,7 +781,7 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation*,
         v->swap(r);
       }
     }
-    const std::uint64_t local[2] = { static_cast<std::uint64_t>(n), sums.Outside };
+    const std::uint64_t local[2] = { stream.Points, sums.Outside };
     std::uint64_t total[2] = { 0, 0 };
     controller->AllReduce(local, total, 2, vtkCommunicator::SUM_OP);
     totalPoints = total[0];
@@ -621,7 +789,7 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation*,
   }
   if (sums.Outside > 0)
   {
-    vtkWarningMacro(<< sums.Outside << " of " << n
+    vtkWarningMacro(<< sums.Outside << " of " << totalPoints
                     << " points lie outside the image plane (outside SourceBounds) and "
                        "were not counted.");
   }

@@ -136,12 +136,26 @@ public:
   vtkGetMacro(NumberOfThreads, int);
   ///@}
 
+  ///@{
+  /// Streaming: form the image from the sampler's points in this many passes, each drawing
+  /// and accumulating 1/NumberOfPasses of them, so that only that fraction of the points
+  /// exists at any time (memory: the grid, the image and N / NumberOfPasses points). The
+  /// image is the one-pass image: the sampler's chains carry on between passes, so the
+  /// points are the same; counts are equal exactly, sums to rounding. Costs: the sampler's
+  /// per-pass overhead (small: its set-up is kept between passes), and for the attenuated
+  /// model a second sweep over the passes when pixels need z_max from the points (no grid
+  /// connected, or edge pixels the grid's support misses). Needs a
+  /// vtkMetropolisPointSampler upstream. Default 1 (all points at once).
+  vtkSetClampMacro(NumberOfPasses, int, 1, VTK_INT_MAX);
+  vtkGetMacro(NumberOfPasses, int);
+  ///@}
+
   /// The grid (port 1, optional) for z_max: the sampler's second output port.
   void SetSourceConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
 
 protected:
   vtkParticleImageAccumulator();
-  ~vtkParticleImageAccumulator() override = default;
+  ~vtkParticleImageAccumulator() override;
 
   int FillInputPortInformation(int port, vtkInformation* info) override;
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
@@ -157,8 +171,12 @@ protected:
   bool UseImageFastPath = true;
   bool UseColors = true;
   int NumberOfThreads = 0;
+  int NumberOfPasses = 1;
 
 private:
+  class vtkInternals;
+  vtkInternals* Internals; // the streamed run in progress
+
   vtkParticleImageAccumulator(const vtkParticleImageAccumulator&) = delete;
   void operator=(const vtkParticleImageAccumulator&) = delete;
 

@@ -18,6 +18,7 @@ metropolis_gtest(TestAccumulatorCore)
 metropolis_gtest(TestAccumulator VTK::RenderingCore)
 metropolis_gtest(TestExtremes)
 metropolis_gtest(TestSweep)
+metropolis_gtest(TestStreaming VTK::RenderingCore)
 metropolis_gtest(TestRayIntegration)
 
 # The C++ pipeline route.

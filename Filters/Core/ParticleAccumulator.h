@@ -57,22 +57,16 @@ inline void AddColor(std::vector<double>& sum,
   s[2] += weight * (c[2] / 255.0);
 }
 
-/// Accumulate n points (point(i) gives the position, density[i] rho there). For the
-/// attenuated model, sums.ZMax must hold z_max per pixel already. With colours, the
-/// illuminant models also sum each point's colour with the weight its density gets: a
-/// particle glows with rho times its colour, so white particles give the grey image.
-template<class PointAt>
-void Accumulate(const ImagePlane& plane,
-  std::uint64_t n,
-  PointAt&& point,
-  const double* density,
-  double attenuation,
-  PixelSums& sums,
-  PointColors colors = {})
+/// Zeroed sums for the model (ZMax is kept), with colour sums when colored.
+inline void ResetSums(const ImagePlane& plane, PixelSums& sums, bool colored)
 {
   const std::size_t pixels = static_cast<std::size_t>(plane.Width) * plane.Height;
-  const bool colored = colors && sums.Model != RenderingModel::XRay;
+  colored = colored && sums.Model != RenderingModel::XRay;
   sums.ColorSum.assign(colored ? 3 * pixels : 0, 0.0);
+  sums.Count.clear();
+  sums.DensitySum.clear();
+  sums.WeightSum.clear();
+  sums.WeightedDensitySum.clear();
   if (sums.Model == RenderingModel::AttenuatedIlluminant)
   {
     sums.WeightSum.assign(pixels, 0.0);
@@ -87,6 +81,25 @@ void Accumulate(const ImagePlane& plane,
     }
   }
   sums.Outside = 0;
+}
+
+/// Add n points to sums (set up by ResetSums): point(i) gives the position, density[i]
+/// rho there. For the attenuated model, sums.ZMax must hold z_max per pixel already; the
+/// points of a pixel whose z_max is NaN are left out (a later call adds them once that
+/// z_max is known). With colours (and colour sums), the illuminant models also sum each
+/// point's colour with the weight its density gets: a particle glows with rho times its
+/// colour, so white particles give the grey image. Points added over several calls give
+/// the sums of one call over all of them (the same additions; counts exactly equal).
+template<class PointAt>
+void AccumulateMore(const ImagePlane& plane,
+  std::uint64_t n,
+  PointAt&& point,
+  const double* density,
+  double attenuation,
+  PixelSums& sums,
+  PointColors colors = {})
+{
+  const bool colored = colors && !sums.ColorSum.empty();
   for (std::uint64_t i = 0; i < n; ++i)
   {
     const glm::dvec3 p = plane.Project(point(i));
@@ -111,6 +124,10 @@ void Accumulate(const ImagePlane& plane,
         break;
       case RenderingModel::AttenuatedIlluminant:
       {
+        if (std::isnan(sums.ZMax[pixel]))
+        {
+          break;
+        }
         const double d = sums.ZMax[pixel] - p.z;
         const double w = attenuation / (d * d + attenuation);
         sums.WeightSum[pixel] += w;
@@ -123,6 +140,20 @@ void Accumulate(const ImagePlane& plane,
       }
     }
   }
+}
+
+/// Accumulate n points into fresh sums (ResetSums, then AccumulateMore).
+template<class PointAt>
+void Accumulate(const ImagePlane& plane,
+  std::uint64_t n,
+  PointAt&& point,
+  const double* density,
+  double attenuation,
+  PixelSums& sums,
+  PointColors colors = {})
+{
+  ResetSums(plane, sums, static_cast<bool>(colors));
+  AccumulateMore(plane, n, point, density, attenuation, sums, colors);
 }
 
 /// z_max estimated from the points: the largest depth of a point in each pixel. It lies
