@@ -249,6 +249,8 @@ struct Job
   /// some rank failed, or the global mass is zero.
   std::function<bool(double, bool)> Distribute;
   double GlobalMass = -1.0; ///< set by Distribute; -1: not distributed
+  int Pass = 0;             ///< streamed: this execution's pass of Passes
+  int Passes = 1;
 
   void AddFieldData(double pieceMass, double acceptance, double ess, double stepLength, double h)
   {
@@ -285,6 +287,15 @@ struct Job
     seed->SetName("Seed");
     seed->InsertNextValue(this->Settings.Seed);
     fd->AddArray(seed);
+    if (this->Passes > 1)
+    {
+      // Streamed: which pass of how many these points are (the accumulator checks it).
+      vtkNew<vtkIntArray> passArray;
+      passArray->SetName("Pass");
+      passArray->SetNumberOfComponents(2);
+      passArray->InsertNextTuple2(this->Pass, this->Passes);
+      fd->AddArray(passArray);
+    }
   }
 
   void AddCellMeans(const metropolis::SamplingTables& tables,
@@ -572,15 +583,6 @@ struct Job
       ess,
       this->Settings.Chain.StepLength,
       h);
-    if (passes > 1)
-    {
-      vtkFieldData* fd = this->Output->GetFieldData();
-      vtkNew<vtkIntArray> passArray;
-      passArray->SetName("Pass");
-      passArray->SetNumberOfComponents(2);
-      passArray->InsertNextTuple2(pass, passes);
-      fd->AddArray(passArray);
-    }
     this->AddCellMeans(tables, state.CellMeans);
     this->Progress(1.0);
     return true;
@@ -1005,6 +1007,8 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
     vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
     empty.ScalarName = array && array->GetName() ? array->GetName() : "Scalars";
     empty.Settings.NumberOfChains = static_cast<std::uint64_t>(this->NumberOfChains);
+    empty.Pass = pass;
+    empty.Passes = passes;
     if (!share(0.0, false, empty))
     {
       return 0;
@@ -1142,6 +1146,8 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   job.Vertices = this->GenerateVertices;
   job.RelativeStep = this->StepLength;
   job.Independent = this->SamplingMethod == INDEPENDENT;
+  job.Pass = pass;
+  job.Passes = passes;
   job.Settings.NumberOfPoints = static_cast<std::uint64_t>(this->NumberOfPoints);
   job.Settings.NumberOfChains = static_cast<std::uint64_t>(this->NumberOfChains);
   job.Settings.Seed = this->Seed;

@@ -14,10 +14,10 @@
 #include <vtkFloatArray.h>
 #include <vtkIdTypeArray.h>
 #include <vtkImageData.h>
-#include <vtkIntArray.h>
 #include <vtkInformation.h>
 #include <vtkInformationDoubleVectorKey.h>
 #include <vtkInformationVector.h>
+#include <vtkIntArray.h>
 #include <vtkMultiProcessController.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
@@ -593,8 +593,7 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
           stream.FromGrid[p] = std::isnan(depth.ZMax[p]) ? -INFINITY : depth.ZMax[p];
         }
         stream.SupportCells = depth.SupportCells;
-        stream.ZMaxFrom =
-          depth.UsedImagePath ? "Grid (image columns)" : "Grid (cell intersection)";
+        stream.ZMaxFrom = depth.UsedImagePath ? "Grid (image columns)" : "Grid (cell intersection)";
       }
       else
       {
@@ -667,13 +666,8 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
       WithPointAccess(input->GetPoints(),
         [&](auto&& point)
         {
-          metropolis::AccumulateMore(plane,
-            static_cast<std::uint64_t>(n),
-            point,
-            density,
-            this->AttenuationA,
-            sums,
-            colors);
+          metropolis::AccumulateMore(
+            plane, static_cast<std::uint64_t>(n), point, density, this->AttenuationA, sums, colors);
         });
     }
   };

@@ -146,8 +146,7 @@ struct Streamed
 void ExpectSameImage(vtkImageData* a, vtkImageData* b, const std::string& what)
 {
   ASSERT_GT(a->GetPointData()->GetNumberOfArrays(), 1) << what;
-  ASSERT_EQ(a->GetPointData()->GetNumberOfArrays(), b->GetPointData()->GetNumberOfArrays())
-    << what;
+  ASSERT_EQ(a->GetPointData()->GetNumberOfArrays(), b->GetPointData()->GetNumberOfArrays()) << what;
   for (int k = 0; k < a->GetPointData()->GetNumberOfArrays(); ++k)
   {
     vtkDataArray* x = a->GetPointData()->GetArray(k);
@@ -218,8 +217,8 @@ void CheckStreamingIsExact(vtkDataSet* data, const char* mesh)
         Counter counter(pipeline.Sampler);
         const auto streamed = pipeline.Run(passes);
         const std::string what = std::string(mesh) + " " + ModelName(model) +
-          (grid ? " grid" : " points") + (oblique ? " oblique" : "") + " passes " +
-          std::to_string(passes);
+                                 (grid ? " grid" : " points") + (oblique ? " oblique" : "") +
+                                 " passes " + std::to_string(passes);
         ExpectSameImage(whole, streamed, what);
         // The attenuated model sweeps twice when pixels need z_max from the points: always
         // without the grid, with it only for pixels whose centre line misses the support
@@ -286,7 +285,8 @@ TEST(Streaming, ImageEqualsTheOnePassImageOnTetrahedra)
 TEST(Streaming, PassesAreTheOnePassPointsInAnyOrder)
 {
   auto image = Scene();
-  for (int method : { vtkMetropolisPointSampler::METROPOLIS, vtkMetropolisPointSampler::INDEPENDENT })
+  for (int method :
+    { vtkMetropolisPointSampler::METROPOLIS, vtkMetropolisPointSampler::INDEPENDENT })
   {
     vtkNew<vtkMetropolisPointSampler> sampler;
     sampler->SetInputData(image);
@@ -346,8 +346,8 @@ TEST(Streaming, OtherConsumersGetTheWholeOutputAfterwards)
   other->SetResolution(24, 20);
   pipeline.Run(3);
   other->Update();
-  EXPECT_EQ(other->GetOutput()->GetFieldData()->GetArray("NumberOfPoints")->GetComponent(0, 0),
-    30000.0);
+  EXPECT_EQ(
+    other->GetOutput()->GetFieldData()->GetArray("NumberOfPoints")->GetComponent(0, 0), 30000.0);
   // And streaming again after that gives the same image as the first streamed run.
   const auto again = pipeline.Run(5);
   const auto once = pipeline.Run(1);

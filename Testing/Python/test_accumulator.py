@@ -90,6 +90,32 @@ grey = sm.Fetch(coloured).GetPointData().GetArray('Colors')
 assert grey.GetTuple3(0)[0] == grey.GetTuple3(0)[1] == grey.GetTuple3(0)[2] and \
     grey.GetTuple3(0) != before, 'editing the colour map re-colours the points'
 
+# Streaming through ParaView's proxies (a post filter sits between the two filters): the
+# image in 5 passes equals the one-pass image, counts exactly; the attenuated model
+# without a grid (two sweeps) too; afterwards the sampler's own output is whole again.
+def arrays(proxy, name):
+    a = sm.Fetch(proxy).GetPointData().GetArray(name)
+    return [a.GetValue(i) for i in range(a.GetNumberOfTuples())]
+
+
+for model, array, grid_port in (('XRay', 'Count', True), ('Illuminant', 'DensitySum', True),
+                                ('AttenuatedIlluminant', 'WeightedDensitySum', False)):
+    inputs = dict(Input=OutputPort(coloured, 0))
+    if grid_port:
+        inputs['Source'] = OutputPort(coloured, 1)
+    whole = ParticleImageAccumulator(RenderingModel=model, **inputs)
+    streamed = ParticleImageAccumulator(RenderingModel=model, NumberOfPasses=5, **inputs)
+    a, b = arrays(whole, array), arrays(streamed, array)
+    assert len(a) == len(b) and max(a) > 0, model
+    scale = max(abs(v) for v in a)
+    assert all(abs(x - y) <= 1e-12 * scale for x, y in zip(a, b)), f'{model}: streamed image differs'
+    if array == 'Count':
+        assert a == b
+    assert sm.Fetch(streamed).GetFieldData().GetArray('NumberOfPoints').GetValue(0) == N
+    Delete(streamed)
+    Delete(whole)
+assert sm.Fetch(coloured).GetNumberOfPoints() == N, 'the whole cloud after streaming'
+
 # Bad input: an error message and an empty image, no crash.
 bad = ParticleImageAccumulator(Input=source)  # a grid without a Density array
 bad.UpdatePipeline()

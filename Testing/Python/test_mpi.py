@@ -11,7 +11,8 @@ image with two seeds; their RMS relative difference is the noise of two independ
 images. Under MPI each rank samples its piece with its share of the points (N M_r / M) and
 the accumulator reduces the per-pixel sums: each image must differ from the serial one by
 no more than 1.5 times that noise, the counts must sum to N, the rank-0 share must be its
-mass share, and the same seed must give the same image twice.
+mass share, the same seed must give the same image twice, and the image streamed in 3
+passes must equal the one-pass image.
 """
 import sys
 
@@ -111,6 +112,21 @@ for kind in KINDS:
         print(f'{kind} {model}: 2 ranks vs serial {difference:.4f} (noise {noise:.4f}), '
               f'rank 0 drew {drawn} of {N}')
         assert difference < 1.5 * noise, (kind, model, difference, noise)
+    # Streamed under MPI: each rank's sampler draws its share in 3 passes; the image equals
+    # the one-pass distributed image (to rounding; counts exactly).
+    for model in MODELS:
+        streamed = ParticleImageAccumulator(Input=OutputPort(sampler, 0),
+                                            Source=OutputPort(sampler, 1), RenderingModel=model,
+                                            Resolution=[30, 27], NumberOfPasses=3)
+        streamed.UpdatePipeline()
+        data = dsa.WrapDataObject(sm.Fetch(streamed))
+        estimate = np.asarray(data.PointData['Estimate'])
+        scale = np.abs(distributed[model]).max()
+        assert np.abs(estimate - distributed[model]).max() <= 1e-12 * scale, (kind, model)
+        if model == 'XRay':
+            assert np.array_equal(np.asarray(data.PointData['Count']), distributed['count'])
+        Delete(streamed)
+    print(f'{kind}: the 3-pass streamed images equal the one-pass images')
     # Deterministic: the same seed gives the same image again.
     sampler.Seed = 5
     sampler.UpdatePipeline()
