@@ -30,6 +30,7 @@
 #include <vtkObjectFactory.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
+#include <vtkPointSet.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkScalarsToColors.h>
@@ -41,6 +42,7 @@
 #include <vtkUnstructuredGrid.h>
 
 #include <cmath>
+#include <cstring>
 #include <new>
 
 #include <limits>
@@ -171,6 +173,68 @@ vtkUnstructuredGrid* TetrahedraOnly(vtkDataSet* input, bool allowed)
   return grid;
 }
 
+// What identifies the data a set-up was built from, shared by shallow copies: the scalar
+// array, the geometry and the cells (the arrays themselves and their modification times),
+// the ghost array.
+std::vector<std::uint64_t> Fingerprint(vtkDataSet* input, vtkDataArray* scalars)
+{
+  std::vector<std::uint64_t> f;
+  auto add = [&f](vtkObject* o)
+  {
+    f.push_back(reinterpret_cast<std::uintptr_t>(o));
+    f.push_back(o ? static_cast<std::uint64_t>(o->GetMTime()) : 0);
+  };
+  f.push_back(static_cast<std::uint64_t>(input->GetDataObjectType()));
+  f.push_back(static_cast<std::uint64_t>(input->GetNumberOfPoints()));
+  f.push_back(static_cast<std::uint64_t>(input->GetNumberOfCells()));
+  add(scalars);
+  add(input->GetCellGhostArray());
+  if (auto* image = vtkImageData::SafeDownCast(input))
+  {
+    const int* extent = image->GetExtent();
+    const double* origin = image->GetOrigin();
+    const double* spacing = image->GetSpacing();
+    const double* direction = image->GetDirectionMatrix()->GetData();
+    for (int i = 0; i < 6; ++i)
+    {
+      f.push_back(static_cast<std::uint64_t>(static_cast<std::int64_t>(extent[i])));
+    }
+    auto bits = [&f](double v)
+    {
+      std::uint64_t b;
+      std::memcpy(&b, &v, sizeof b);
+      f.push_back(b);
+    };
+    for (int i = 0; i < 3; ++i)
+    {
+      bits(origin[i]);
+      bits(spacing[i]);
+    }
+    for (int i = 0; i < 9; ++i)
+    {
+      bits(direction[i]);
+    }
+  }
+  else if (auto* points = vtkPointSet::SafeDownCast(input))
+  {
+    add(points->GetPoints() ? points->GetPoints()->GetData() : nullptr);
+    if (auto* grid = vtkUnstructuredGrid::SafeDownCast(input))
+    {
+      add(grid->GetCells() ? grid->GetCells()->GetConnectivityArray() : nullptr);
+      add(grid->GetCellTypesArray());
+    }
+    else
+    {
+      f.push_back(static_cast<std::uint64_t>(input->GetMTime())); // other point sets
+    }
+  }
+  else
+  {
+    f.push_back(static_cast<std::uint64_t>(input->GetMTime())); // other data sets
+  }
+  return f;
+}
+
 bool HasThreeDimensionalCells(vtkDataSet* input)
 {
   if (auto image = vtkImageData::SafeDownCast(input))
@@ -218,8 +282,7 @@ struct Session
 
   // What the set-up was built from: reused only for the same input, filter settings and
   // number of passes.
-  vtkDataSet* Input = nullptr;
-  vtkMTimeType InputTime = 0;
+  std::vector<std::uint64_t> Fingerprint;
   vtkMTimeType FilterTime = 0;
   int Passes = 0;
   metropolis::DensityField Field;
@@ -826,6 +889,9 @@ int vtkMetropolisPointSampler::RequestUpdateExtent(vtkInformation*,
   // accumulator's) shrink the request for a structured input.
   vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  // The pass request is this filter's: the pipeline copied it upstream (so that it crosses
+  // pass-through filters), but the input must not re-execute for every pass.
+  inInfo->Remove(PASS());
   const int pieces = outInfo->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
                        ? outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
                        : 1;
@@ -988,10 +1054,16 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
                           << "NumberOfPasses - 1, and NumberOfPasses is at least 1.");
     return 0;
   }
-  // A streamed run reuses the set-up of its earlier passes when nothing changed since.
+  // A streamed run reuses the set-up of its earlier passes when nothing changed since:
+  // the same settings and the same data (compared by content, because ParaView hands each
+  // execution a fresh shallow copy of the input).
   std::unique_ptr<Session>& kept = this->Internals->Kept;
-  if (passes == 1 || (kept && (kept->Input != input || kept->InputTime != input->GetMTime() ||
-                                kept->FilterTime != this->GetMTime() || kept->Passes != passes)))
+  int scalarAssociation = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  const std::vector<std::uint64_t> fingerprint =
+    Fingerprint(input, this->GetInputArrayToProcess(0, inputVector, scalarAssociation));
+  if (passes == 1 || pass == 0 ||
+      (kept && (kept->Fingerprint != fingerprint || kept->FilterTime != this->GetMTime() ||
+                 kept->Passes != passes)))
   {
     kept.reset();
   }
@@ -1123,8 +1195,8 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
       v = std::isfinite(v) ? v : 0.0;
     }
     fresh = BuildSession(this, input, std::move(field));
-    fresh->Input = input;
-    fresh->InputTime = input->GetMTime();
+    ++this->NumberOfSetUps;
+    fresh->Fingerprint = fingerprint;
     fresh->FilterTime = this->GetMTime();
     fresh->Passes = passes;
   }

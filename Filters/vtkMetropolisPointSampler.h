@@ -223,6 +223,11 @@ public:
   static vtkInformationIntegerVectorKey* DATA_PASS();
   ///@}
 
+  /// How many times this filter has built a density set-up (scalars, densities, cell
+  /// tables, locator): once per execution, except that the passes of a streamed run after
+  /// the first reuse it. A diagnostic, for tests and benchmarks.
+  vtkGetMacro(NumberOfSetUps, vtkIdType);
+
   /// Include the transfer functions' modification times.
   vtkMTimeType GetMTime() override;
 
@@ -261,6 +266,7 @@ protected:
 private:
   class vtkInternals;
   vtkInternals* Internals; // the set-up kept between the passes of a streamed run
+  vtkIdType NumberOfSetUps = 0;
 
   vtkMetropolisPointSampler(const vtkMetropolisPointSampler&) = delete;
   void operator=(const vtkMetropolisPointSampler&) = delete;

@@ -185,6 +185,13 @@
         <Documentation>On image data, locate cells by arithmetic instead of the cell
         locator: the same densities, several times faster.</Documentation>
       </IntVectorProperty>
+      <IdTypeVectorProperty name="NumberOfSetUps" command="GetNumberOfSetUps"
+                            information_only="1" panel_visibility="never">
+        <SimpleIdTypeInformationHelper/>
+        <Documentation>How many times the sampler has built its density set-up (scalars,
+        densities, cell tables, locator): once per execution, except that the passes of a
+        streamed run after the first reuse it. A diagnostic.</Documentation>
+      </IdTypeVectorProperty>
       <IntVectorProperty name="UseTetrahedralFastPath" command="SetUseTetrahedralFastPath"
                          number_of_elements="1" default_values="1"
                          panel_visibility="advanced">

@@ -3,7 +3,10 @@
 - Regular grids (the tornado, D^3 for D in --sizes): the sampler's set-up (N = 1000) and
   N = --points points on all cores and on one thread; the chains' throughput is
   (N - 1000) / (t_N - t_setup), per core.
-- Tetrahedral meshes (the tornado tetrahedralised, 6 tetrahedra per voxel): the same.
+- Tetrahedral meshes (the tornado tetrahedralised, 5 tetrahedra per voxel; 26^3, 56^3, 80^3,
+  128^3 points: 78k to 10.2M cells): the same, on the tetrahedral fast path.
+- Mixed cells (the tornado at --mixed-size clipped by an oblique plane: hexahedra, wedges,
+  pyramids and tetrahedra in one unstructured grid): the general path (cell locator).
 - The paper's Table 1 settings: tornado 256^3 with 10M points, and a 301x324x56 volume
   (the lobster's size; the tornado's field) with 5M, each with the three models.
 - Re-projection: accumulating an existing cloud from a new view.
@@ -20,7 +23,8 @@ from paraview.simple import *  # noqa: F401,F403
 parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
 parser.add_argument('--plugin', required=True, help='path of MetropolisSampling.so')
 parser.add_argument('--sizes', type=int, nargs='+', default=[64, 128, 256, 512])
-parser.add_argument('--tetra-sizes', type=int, nargs='+', default=[26, 56])
+parser.add_argument('--tetra-sizes', type=int, nargs='+', default=[26, 56, 80, 128])
+parser.add_argument('--mixed-size', type=int, default=56)
 parser.add_argument('--points', type=int, default=10000000)
 parser.add_argument('--csv', default=os.path.join(os.path.dirname(__file__), 'performance.csv'))
 args = parser.parse_args()
@@ -77,8 +81,20 @@ for d in args.tetra_sizes:
     tets = Tetrahedralize(Input=tornado)
     tets.UpdatePipeline()
     cells = tets.GetDataInformation().GetNumberOfCells()
-    throughput('tetrahedra', f'{d}^3 x 6', tets, cells)
+    throughput('tetrahedra', f'{d}^3 points x 5', tets, cells)
     Delete(tets)
+    Delete(tornado)
+
+if args.mixed_size:
+    d = args.mixed_size
+    tornado = TornadoSource(Dimensions=[d] * 3)
+    mixed = Clip(Input=tornado, ClipType='Plane')
+    mixed.ClipType.Origin = [0.4 * (d - 1)] * 3
+    mixed.ClipType.Normal = [1.0, 0.6, 0.3]
+    mixed.UpdatePipeline()
+    cells = mixed.GetDataInformation().GetNumberOfCells()
+    throughput('mixed', f'{d}^3 clipped', mixed, cells)
+    Delete(mixed)
     Delete(tornado)
 
 print()

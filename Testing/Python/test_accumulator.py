@@ -105,7 +105,17 @@ for model, array, grid_port in (('XRay', 'Count', True), ('Illuminant', 'Density
         inputs['Source'] = OutputPort(coloured, 1)
     whole = ParticleImageAccumulator(RenderingModel=model, **inputs)
     streamed = ParticleImageAccumulator(RenderingModel=model, NumberOfPasses=5, **inputs)
-    a, b = arrays(whole, array), arrays(streamed, array)
+    a = arrays(whole, array)
+    def set_ups():
+        coloured.UpdatePropertyInformation()
+        return coloured.GetPropertyValue('NumberOfSetUps')
+    before = set_ups()
+    b = arrays(streamed, array)
+    # ParaView gives the sampler a fresh shallow copy of its input at every pass: the set-up
+    # is still built once per sweep (two for the attenuated model without a grid).
+    assert set_ups() - before == (1 if grid_port else 2), \
+        'the streamed passes reuse the set-up'
+
     assert len(a) == len(b) and max(a) > 0, model
     scale = max(abs(v) for v in a)
     assert all(abs(x - y) <= 1e-12 * scale for x, y in zip(a, b)), f'{model}: streamed image differs'
