@@ -9,6 +9,7 @@
 
 #include "vtkMetropolisPointSampler.h"
 #include "vtkParticleImageAccumulator.h"
+#include "vtkTornadoSource.h"
 
 #include <vtkCallbackCommand.h>
 #include <vtkColorTransferFunction.h>
@@ -381,4 +382,31 @@ TEST(Streaming, PointsThatAreNotTheSamplersAreRefused)
   EXPECT_EQ(
     accumulator->GetOutput()->GetFieldData()->GetArray("NumberOfPoints")->GetComponent(0, 0),
     static_cast<double>(points->GetNumberOfPoints()));
+}
+
+// The pass request is the sampler's: a source upstream executes once for the whole run.
+TEST(Streaming, TheSourceUpstreamExecutesOnce)
+{
+  vtkNew<vtkTornadoSource> tornado;
+  tornado->SetDimensions(24, 24, 24);
+  int runs = 0;
+  vtkNew<vtkCallbackCommand> count;
+  count->SetClientData(&runs);
+  count->SetCallback([](vtkObject*, unsigned long, void* n, void*) { ++*static_cast<int*>(n); });
+  tornado->AddObserver(vtkCommand::EndEvent, count);
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetInputConnection(tornado->GetOutputPort());
+  sampler->SetInputArrayToProcess(
+    0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "VelocityMagnitude");
+  sampler->SetNumberOfPoints(40000);
+  vtkNew<vtkParticleImageAccumulator> accumulator;
+  accumulator->SetInputConnection(sampler->GetOutputPort(0));
+  accumulator->SetSourceConnection(sampler->GetOutputPort(1));
+  accumulator->SetNumberOfPasses(6);
+  accumulator->Update();
+  EXPECT_EQ(runs, 1);
+  EXPECT_EQ(sampler->GetNumberOfSetUps(), 1);
+  EXPECT_EQ(
+    accumulator->GetOutput()->GetFieldData()->GetArray("NumberOfPoints")->GetComponent(0, 0),
+    40000.0);
 }
