@@ -308,13 +308,13 @@
         <IntRangeDomain name="range" min="1"/>
         <Documentation>Streaming for point counts beyond memory: the sampler draws and this
         filter adds the points in this many passes, so only 1/NumberOfPasses of them exists at
-        a time (about 45 bytes a point: 320M points in 32 passes hold 10M, 0.45 GB, instead of
-        14 GB). The image is the one-pass image (the chains carry on between passes; counts
-        equal exactly). Costs little for X-ray and Illuminant (the sampler keeps its set-up
-        between passes; see Docs/PERFORMANCE.md); the attenuated model sweeps twice when
-        pixels need z_max from the points (no Source connected). Needs the Metropolis Point
-        Sampler upstream; hide its point display (showing the points asks for all of
-        them).</Documentation>
+        a time (about 35 bytes a point: 320M points in 32 passes peak at 1.8 GB instead of
+        about 12 GB, 55 s on the tornado 256^3). The image is the one-pass image (the chains
+        carry on between passes; counts equal exactly). No measurable cost for X-ray and
+        Illuminant (the sampler keeps its set-up between passes: 80M points took 10.6 s in 8
+        passes, 12.2 s in one); the attenuated model sweeps twice when pixels need z_max
+        from the points (no Source connected). Needs the Metropolis Point Sampler upstream;
+        hide its point display (showing the points asks for all of them).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="UseImageFastPath" command="SetUseImageFastPath"
                          number_of_elements="1" default_values="1"

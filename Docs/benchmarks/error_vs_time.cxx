@@ -15,25 +15,44 @@
 // plus that model's accumulation (wall clock); for ray integration one pass that forms
 // all four column integrals (the same time is given to each model).
 //
-//   MetropolisErrorVsTime [--dimension 256] [--points 500000,1000000,...] [--seed 1]
-//                         [--attenuation 50] [--csv Docs/benchmarks/error_vs_time.csv]
+// --mesh tetrahedra: the same tornado (default 64^3 points) cut by vtkDataSetTriangleFilter
+// into 5 tetrahedra per voxel (VelocityMagnitude carried over); the sampler takes the
+// vtkUnstructuredGrid (its tetrahedral fast path) and the ray integrator evaluates rho
+// through metropolis::TetrahedralMeshDensity, built as the sampler builds it. rho is linear
+// per tetrahedron, so neither the columns (kinks where a ray crosses a face) nor the
+// column integrals across a pixel (kinks along the projected tetrahedron edges: the pixel's
+// diagonals) are polynomial: the reference is the same integrator with many rays, small
+// steps and Gauss nodes (S = 6 rays per side, h = 0.05 cell, Q = 2), and its convergence
+// is printed (the differences to S = 5 and to h = 0.1 over the counted pixels) against the
+// smallest error the run reports. Default CSV: error_vs_time_tetrahedra.csv.
+//
+//   MetropolisErrorVsTime [--mesh image|tetrahedra] [--dimension 256 (image), 64 (tetrahedra)]
+//                         [--points 500000,1000000,... (image), 250000,...,8000000 (tetrahedra)]
+//                         [--seed 1] [--attenuation 50]
+//                         [--csv Docs/benchmarks/error_vs_time.csv (image),
+//                                Docs/benchmarks/error_vs_time_tetrahedra.csv (tetrahedra)]
+//                         [--reference S,h,Q (tetrahedra; default 6,0.05,2)]
 #include "DensityField.h"
 #include "ImagePlane.h"
 #include "RayIntegration.h"
 #include "RegularGridDensity.h"
+#include "TetrahedralMeshDensity.h"
 #include "TransferFunction.h"
 
 #include "vtkMetropolisPointSampler.h"
 #include "vtkParticleImageAccumulator.h"
 #include "vtkTornadoSource.h"
 
+#include <vtkCellArray.h>
 #include <vtkDataArray.h>
+#include <vtkDataSetTriangleFilter.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
+#include <vtkUnstructuredGrid.h>
 
 #include <algorithm>
 #include <chrono>
@@ -42,12 +61,16 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <memory>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #ifndef METROPOLIS_DEFAULT_CSV
 #define METROPOLIS_DEFAULT_CSV "error_vs_time.csv"
+#endif
+#ifndef METROPOLIS_DEFAULT_TETRAHEDRA_CSV
+#define METROPOLIS_DEFAULT_TETRAHEDRA_CSV "error_vs_time_tetrahedra.csv"
 #endif
 
 namespace
