@@ -251,7 +251,7 @@ CellSummary DataSetDensity::Summarize(std::int64_t cellId, Cursor& cursor) const
     summary.Volume = this->DecompositionVolume(cursor);
   }
   summary.Bound =
-    this->Field->CellCentred ? this->Field->Density[cellId] : this->Field->Bound(ids, n);
+    this->Field->CellCentred ? this->Field->DensityAt(cellId) : this->Field->Bound(ids, n);
   if (!(summary.Bound > 0.0) || !(summary.Volume > 0.0))
   {
     summary.Bound = std::max(0.0, summary.Bound);
@@ -273,7 +273,7 @@ CellSummary DataSetDensity::Summarize(std::int64_t cellId, Cursor& cursor) const
     double sum = 0.0;
     for (int i = 0; i < n; ++i)
     {
-      sum += this->Field->Density[ids[i]];
+      sum += this->Field->DensityAt(ids[i]);
     }
     summary.Mass = summary.Volume * sum / n;
   }

@@ -1194,6 +1194,8 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
       // Non-finite scalars carry density 0 (pre) and must not poison interpolation.
       v = std::isfinite(v) ? v : 0.0;
     }
+    // (rho, scalar) side by side: a chain step reads half the cache lines.
+    field.Interleave();
     fresh = BuildSession(this, input, std::move(field));
     ++this->NumberOfSetUps;
     fresh->Fingerprint = fingerprint;

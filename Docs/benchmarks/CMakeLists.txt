@@ -1,9 +1,11 @@
 # Benchmark programs built with the project (run by hand, not by ctest).
 add_executable(MetropolisErrorVsTime error_vs_time.cxx)
 target_link_libraries(MetropolisErrorVsTime PRIVATE MetropolisSampling::Filters
-  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel OpenMP::OpenMP_CXX)
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersGeneral
+  OpenMP::OpenMP_CXX)
 target_compile_definitions(MetropolisErrorVsTime PRIVATE
-  METROPOLIS_DEFAULT_CSV="${CMAKE_CURRENT_SOURCE_DIR}/error_vs_time.csv")
+  METROPOLIS_DEFAULT_CSV="${CMAKE_CURRENT_SOURCE_DIR}/error_vs_time.csv"
+  METROPOLIS_DEFAULT_TETRAHEDRA_CSV="${CMAKE_CURRENT_SOURCE_DIR}/error_vs_time_tetrahedra.csv")
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(MetropolisErrorVsTime PRIVATE -Wall -Wextra)
 endif ()

@@ -22,8 +22,8 @@
 // per tetrahedron, so neither the columns (kinks where a ray crosses a face) nor the
 // column integrals across a pixel (kinks along the projected tetrahedron edges: the pixel's
 // diagonals) are polynomial: the reference is the same integrator with many rays, small
-// steps and Gauss nodes (S = 6 rays per side, h = 0.05 cell, Q = 2), and its convergence
-// is printed (the differences to S = 5 and to h = 0.1 over the counted pixels) against the
+// steps and Gauss nodes (S = 8 rays per side, h = 0.025 cell, Q = 2), and its convergence
+// is printed (the differences to S = 7 and to h = 0.05 over the counted pixels) against the
 // smallest error the run reports. Default CSV: error_vs_time_tetrahedra.csv.
 //
 //   MetropolisErrorVsTime [--mesh image|tetrahedra] [--dimension 256 (image), 64 (tetrahedra)]
@@ -31,7 +31,7 @@
 //                         [--seed 1] [--attenuation 50]
 //                         [--csv Docs/benchmarks/error_vs_time.csv (image),
 //                                Docs/benchmarks/error_vs_time_tetrahedra.csv (tetrahedra)]
-//                         [--reference S,h,Q (tetrahedra; default 6,0.05,2)]
+//                         [--reference S,h,Q (tetrahedra; default 8,0.025,2)]
 #include "DensityField.h"
 #include "ImagePlane.h"
 #include "RayIntegration.h"
@@ -159,11 +159,16 @@ double TimeAtError(const std::vector<Row>& rows, double error, bool& extrapolate
 
 int main(int argc, char* argv[])
 {
-  int dimension = 256;
-  std::vector<long long> counts = { 500000, 1000000, 2000000, 4000000, 8000000, 16000000 };
+  int dimension = 0;
+  std::vector<long long> counts;
   unsigned seed = 1;
   double a = 50.0;
-  std::string csv = METROPOLIS_DEFAULT_CSV;
+  std::string csv;
+  std::string mesh = "image";
+  // The tetrahedral reference: S x S rays per pixel, steps of at most h cells, Q Gauss nodes.
+  int referenceS = 8;
+  double referenceH = 0.025;
+  int referenceQ = 2;
   for (int i = 1; i < argc; ++i)
   {
     const std::string arg = argv[i];
@@ -171,6 +176,19 @@ int main(int argc, char* argv[])
     if (arg == "--dimension" && more)
     {
       dimension = std::atoi(argv[++i]);
+    }
+    else if (arg == "--mesh" && more)
+    {
+      mesh = argv[++i];
+    }
+    else if (arg == "--reference" && more)
+    {
+      if (std::sscanf(argv[++i], "%d,%lf,%d", &referenceS, &referenceH, &referenceQ) != 3 ||
+        referenceS < 2 || !(referenceH > 0.0) || referenceQ < 1)
+      {
+        std::cerr << "--reference takes S,h,Q (S >= 2, h > 0, Q >= 1)\n";
+        return 2;
+      }
     }
     else if (arg == "--points" && more)
     {
@@ -197,10 +215,31 @@ int main(int argc, char* argv[])
     else
     {
       std::cerr << "usage: " << argv[0]
-                << " [--dimension 256] [--points 500000,1000000,...] [--seed 1]"
-                   " [--attenuation 50] [--csv file]\n";
+                << " [--mesh image|tetrahedra] [--dimension 256|64]"
+                   " [--points 500000,1000000,...] [--seed 1] [--attenuation 50] [--csv file]"
+                   " [--reference S,h,Q]\n";
       return 2;
     }
+  }
+  if (mesh != "image" && mesh != "tetrahedra")
+  {
+    std::cerr << "--mesh is image or tetrahedra\n";
+    return 2;
+  }
+  const bool tetrahedral = mesh == "tetrahedra";
+  if (dimension <= 0)
+  {
+    dimension = tetrahedral ? 64 : 256;
+  }
+  if (counts.empty())
+  {
+    counts = tetrahedral
+      ? std::vector<long long>{ 250000, 500000, 1000000, 2000000, 4000000, 8000000 }
+      : std::vector<long long>{ 500000, 1000000, 2000000, 4000000, 8000000, 16000000 };
+  }
+  if (csv.empty())
+  {
+    csv = tetrahedral ? METROPOLIS_DEFAULT_TETRAHEDRA_CSV : METROPOLIS_DEFAULT_CSV;
   }
 
   // The scene.
@@ -210,6 +249,28 @@ int main(int argc, char* argv[])
   tornado->Update();
   vtkImageData* grid = tornado->GetOutput();
   std::printf("tornado %d^3 generated in %.2f s\n", dimension, Seconds(start));
+  // The data set the sampler takes: the image, or its tetrahedra (5 per voxel).
+  vtkNew<vtkDataSetTriangleFilter> triangulate;
+  vtkDataSet* input = grid;
+  if (tetrahedral)
+  {
+    start = std::chrono::steady_clock::now();
+    triangulate->SetInputConnection(tornado->GetOutputPort());
+    triangulate->Update();
+    input = triangulate->GetOutput();
+    if (input->GetNumberOfCells() != 5 * static_cast<vtkIdType>(dimension - 1) * (dimension - 1) *
+          (dimension - 1) ||
+      !input->GetPointData()->GetArray("VelocityMagnitude"))
+    {
+      std::cerr << "the tetrahedralised tornado is not 5 tetrahedra per voxel with "
+                   "VelocityMagnitude\n";
+      return 1;
+    }
+    std::printf("%lld tetrahedra, %lld points, in %.2f s\n",
+      static_cast<long long>(input->GetNumberOfCells()),
+      static_cast<long long>(input->GetNumberOfPoints()),
+      Seconds(start));
+  }
   vtkNew<vtkPiecewiseFunction> funnel;
   funnel->AddPoint(0.0, 0.0);
   funnel->AddPoint(0.2, 0.0);
@@ -217,7 +278,14 @@ int main(int argc, char* argv[])
   const int width = dimension - 1, height = dimension - 1;
 
   vtkNew<vtkMetropolisPointSampler> sampler;
-  sampler->SetInputConnection(tornado->GetOutputPort());
+  if (tetrahedral)
+  {
+    sampler->SetInputConnection(triangulate->GetOutputPort());
+  }
+  else
+  {
+    sampler->SetInputConnection(tornado->GetOutputPort());
+  }
   sampler->SetInputArrayToProcess(
     0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "VelocityMagnitude");
   sampler->SetTransferFunction(funnel);
@@ -239,7 +307,7 @@ int main(int argc, char* argv[])
   const std::vector<double> zmax = Array(accumulators[2]->GetOutput(), "ZMax");
 
   // The same density as the sampler's: pre-classification, rho = TF(scalar) at the
-  // vertices, trilinear in the voxels.
+  // vertices, trilinear in the voxels (linear in the tetrahedra).
   metropolis::DensityField field;
   {
     std::vector<metropolis::TransferFunctionNode> nodes;
@@ -250,7 +318,7 @@ int main(int argc, char* argv[])
       nodes.push_back({ v[0], v[1], v[2], v[3] });
     }
     field.Function = metropolis::TransferFunction(nodes, funnel->GetClamping() != 0);
-    vtkDataArray* s = grid->GetPointData()->GetArray("VelocityMagnitude");
+    vtkDataArray* s = input->GetPointData()->GetArray("VelocityMagnitude");
     const vtkIdType n = s->GetNumberOfTuples();
     field.Scalar.resize(static_cast<std::size_t>(n));
     field.Density.resize(static_cast<std::size_t>(n));
@@ -264,12 +332,47 @@ int main(int argc, char* argv[])
   double origin[3];
   grid->GetPoint(0, origin);
   const double* spacing = grid->GetSpacing();
-  const metropolis::RegularGridDensity density(grid->GetDimensions(),
-    glm::dvec3(origin[0], origin[1], origin[2]),
-    glm::dvec3(spacing[0], spacing[1], spacing[2]),
-    field);
+  std::unique_ptr<metropolis::RegularGridDensity> gridDensity;
+  std::unique_ptr<metropolis::TetrahedralMeshDensity> tetrahedralDensity;
+  std::vector<double> tetrahedralPoints;
+  std::vector<std::int64_t> tetrahedralIds;
+  if (tetrahedral)
+  {
+    // As the sampler's tetrahedral fast path builds it: points as doubles, 4 ids per cell.
+    vtkUnstructuredGrid* tetrahedra = triangulate->GetOutput();
+    const vtkIdType nPoints = tetrahedra->GetNumberOfPoints();
+    const vtkIdType nCells = tetrahedra->GetNumberOfCells();
+    tetrahedralPoints.resize(static_cast<std::size_t>(3 * nPoints));
+    for (vtkIdType i = 0; i < nPoints; ++i)
+    {
+      tetrahedra->GetPoint(i, tetrahedralPoints.data() + 3 * i);
+    }
+    tetrahedralIds.resize(static_cast<std::size_t>(4 * nCells));
+    vtkCellArray* cells = tetrahedra->GetCells();
+    for (vtkIdType c = 0; c < nCells; ++c)
+    {
+      vtkIdType count;
+      const vtkIdType* cellIds;
+      cells->GetCellAtId(c, count, cellIds);
+      if (count != 4 || tetrahedra->GetCellType(c) != VTK_TETRA)
+      {
+        std::cerr << "cell " << c << " is not a tetrahedron\n";
+        return 1;
+      }
+      std::copy(cellIds, cellIds + 4, tetrahedralIds.data() + 4 * c);
+    }
+    tetrahedralDensity = std::make_unique<metropolis::TetrahedralMeshDensity>(
+      tetrahedralPoints.data(), nPoints, tetrahedralIds.data(), nCells, field);
+  }
+  else
+  {
+    gridDensity = std::make_unique<metropolis::RegularGridDensity>(grid->GetDimensions(),
+      glm::dvec3(origin[0], origin[1], origin[2]),
+      glm::dvec3(spacing[0], spacing[1], spacing[2]),
+      field);
+  }
   double bounds[6];
-  grid->GetBounds(bounds);
+  input->GetBounds(bounds);
   metropolis::ImagePlane plane;
   plane.Set(glm::dvec3(0, 0, -1), glm::dvec3(0, 1, 0), bounds, width, height);
   {
@@ -285,6 +388,12 @@ int main(int argc, char* argv[])
     }
   }
 
+  auto integrate = [&](const metropolis::RaySettings& s, const double* zm)
+  {
+    return tetrahedral ? metropolis::IntegrateRays(*tetrahedralDensity, plane, bounds, zm, s)
+                       : metropolis::IntegrateRays(*gridDensity, plane, bounds, zm, s);
+  };
+
   std::vector<Row> rows;
   auto rayRow = [&](const metropolis::RaySettings& s,
                   const char* method,
@@ -292,8 +401,7 @@ int main(int argc, char* argv[])
                   const std::string& parameter)
   {
     auto t0 = std::chrono::steady_clock::now();
-    const metropolis::RayIntegrals r =
-      metropolis::IntegrateRays(density, plane, bounds, zmax.data(), s);
+    const metropolis::RayIntegrals r = integrate(s, zmax.data());
     const double seconds = Seconds(t0);
     std::vector<double> estimate[3];
     for (int m = 0; m < 3; ++m)
@@ -342,13 +450,69 @@ int main(int argc, char* argv[])
   exact.Rule = metropolis::RayRule::Gauss;
   exact.GaussNodes = 10;
   exact.AttenuationA = a;
-  rayRow(exact, "ExactReference", &reference, "S=3,h=1,Gauss10");
+  std::string exactName = "S=3,h=1,Gauss10";
+  if (tetrahedral)
+  {
+    exact.RaysPerSide = referenceS;
+    exact.Step = referenceH * spacing[2];
+    exact.GaussNodes = referenceQ;
+    std::ostringstream name;
+    name << "S=" << referenceS << ",h=" << referenceH << ",Gauss" << referenceQ;
+    exactName = name.str();
+  }
+  rayRow(exact, "ExactReference", &reference, exactName);
   const long long masked = std::count(reference.Mask.begin(), reference.Mask.end(), 1);
   std::printf("exact reference in %.2f s; %lld of %d pixels hold at least 1/4 of the mean "
               "column mass\n",
     rows.back().Seconds,
     masked,
     width * height);
+
+  // The tetrahedral reference is not exact: its differences to coarser settings of itself
+  // (fewer rays per side; twice the step), RMS and largest relative over the counted pixels.
+  double referenceChange = 0.0;
+  if (tetrahedral)
+  {
+    struct Check
+    {
+      int S;
+      double H;
+    };
+    const Check checks[2] = { { referenceS - 1, referenceH }, { referenceS, 2.0 * referenceH } };
+    for (const Check& c : checks)
+    {
+      metropolis::RaySettings s = exact;
+      s.RaysPerSide = c.S;
+      s.Step = c.H * spacing[2];
+      auto t0 = std::chrono::steady_clock::now();
+      const metropolis::RayIntegrals r = integrate(s, zmax.data());
+      const double seconds = Seconds(t0);
+      std::printf("reference check S=%d,h=%g,Gauss%d (%.2f s) against %s:",
+        c.S,
+        c.H,
+        referenceQ,
+        seconds,
+        exactName.c_str());
+      for (int m = 0; m < 3; ++m)
+      {
+        std::vector<double> estimate;
+        double largest = 0.0;
+        for (std::size_t p = 0; p < r.I1.size(); ++p)
+        {
+          estimate.push_back(r.Estimate(m, p));
+          if (reference.Mask[p])
+          {
+            largest = std::max(largest,
+              std::abs(estimate.back() - reference.Exact[m][p]) / reference.Exact[m][p]);
+          }
+        }
+        const double rms = reference.Error(m, estimate);
+        referenceChange = std::max(referenceChange, rms);
+        std::printf(" %s rms %.2e max %.2e;", Models[m], rms, largest);
+      }
+      std::printf("\n");
+    }
+  }
 
   // The samplers.
   struct Method
@@ -506,6 +670,29 @@ int main(int argc, char* argv[])
         extrapolated ? "*" : " ",
         t / ray->Seconds);
     }
+  }
+  if (tetrahedral)
+  {
+    // The reference's own change must sit well below every error it measures.
+    double smallest = INFINITY;
+    const Row* at = nullptr;
+    for (const Row& r : rows)
+    {
+      if (r.Method != "ExactReference" && r.Error < smallest)
+      {
+        smallest = r.Error;
+        at = &r;
+      }
+    }
+    std::printf("\nReference convergence: largest RMS change to the coarser references %.2e; "
+                "smallest reported error %.2e (%s %s %s): %.1fx below%s\n",
+      referenceChange,
+      smallest,
+      at ? at->Method.c_str() : "",
+      at ? at->Model.c_str() : "",
+      at ? at->Parameter.c_str() : "",
+      smallest / referenceChange,
+      smallest >= 10.0 * referenceChange ? "" : "  (WARNING: less than 10x)");
   }
   std::printf("\nCSV: %s\n", csv.c_str());
   return 0;

@@ -51,10 +51,47 @@ struct DensityField
   LargeVector<double> Density;
   /// The input scalar at each vertex or cell.
   LargeVector<double> Scalar;
+  /// Pre-classified values may instead be stored interleaved, (rho, scalar) per vertex or
+  /// cell (Interleave()): the 2 x 8 values a trilinear evaluation reads then lie in 4 to 8
+  /// cache lines instead of 8 to 16. Empty: Density and Scalar hold them.
+  LargeVector<double> Interleaved;
   TransferFunction Function;
   /// Cells left out of the density (rho = 0 there, never sampled): ghost cells of a
   /// distributed piece, which another rank owns. Empty: none.
   LargeVector<unsigned char> Excluded;
+  /// rho and the scalar at a vertex or cell, from whichever layout holds them.
+  double DensityAt(std::int64_t id) const
+  {
+    return this->Interleaved.empty() ? this->Density[static_cast<std::size_t>(id)]
+                                     : this->Interleaved[2 * static_cast<std::size_t>(id)];
+  }
+  double ScalarAt(std::int64_t id) const
+  {
+    return this->Interleaved.empty() ? this->Scalar[static_cast<std::size_t>(id)]
+                                     : this->Interleaved[2 * static_cast<std::size_t>(id) + 1];
+  }
+
+  /// Move pre-classified Density and Scalar into Interleaved (they become empty). The
+  /// values, and so every evaluation, stay bit for bit the same.
+  void Interleave()
+  {
+    if (this->Mode != Classification::Pre || this->Density.size() != this->Scalar.size() ||
+        !this->Interleaved.empty())
+    {
+      return;
+    }
+    const std::int64_t n = static_cast<std::int64_t>(this->Density.size());
+    this->Interleaved.resize(2 * static_cast<std::size_t>(n));
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      this->Interleaved[2 * i] = this->Density[i];
+      this->Interleaved[2 * i + 1] = this->Scalar[i];
+    }
+    LargeVector<double>().swap(this->Density);
+    LargeVector<double>().swap(this->Scalar);
+  }
+
   bool IsExcluded(std::int64_t cell) const
   {
     return !this->Excluded.empty() && this->Excluded[static_cast<std::size_t>(cell)] != 0;
@@ -64,6 +101,22 @@ struct DensityField
   template<typename Id>
   void Interpolate(const Id* ids, const double* weights, int n, Evaluation& e) const
   {
+    if (!this->Interleaved.empty())
+    {
+      // The same sums in the same order as below, from one array.
+      const double* v = this->Interleaved.data();
+      double s = 0.0;
+      double rho = 0.0;
+      for (int i = 0; i < n; ++i)
+      {
+        const double* pair = v + 2 * static_cast<std::size_t>(ids[i]);
+        rho += weights[i] * pair[0];
+        s += weights[i] * pair[1];
+      }
+      e.Scalar = s;
+      e.Density = rho > 0.0 ? rho : 0.0;
+      return;
+    }
     double s = 0.0;
     for (int i = 0; i < n; ++i)
     {
@@ -86,8 +139,8 @@ struct DensityField
 
   void AtCell(std::int64_t cell, Evaluation& e) const
   {
-    e.Scalar = this->Scalar[cell];
-    e.Density = this->Density[cell];
+    e.Scalar = this->ScalarAt(cell);
+    e.Density = this->DensityAt(cell);
   }
 
   /// rho at a vertex (point data) or in a cell (cell data).
@@ -95,7 +148,7 @@ struct DensityField
   {
     return (this->Mode == Classification::Post && !this->CellCentred)
              ? this->Function(this->Scalar[id])
-             : this->Density[id];
+             : this->DensityAt(id);
   }
 
   /// Upper bound of rho over a cell with these vertices. The cells' interpolation
@@ -118,7 +171,7 @@ struct DensityField
     double hi = 0.0;
     for (int i = 0; i < n; ++i)
     {
-      hi = std::max(hi, this->Density[ids[i]]);
+      hi = std::max(hi, this->DensityAt(ids[i]));
     }
     return hi;
   }

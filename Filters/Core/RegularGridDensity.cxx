@@ -46,7 +46,7 @@ CellSummary RegularGridDensity::Summarize(std::int64_t cell, Cursor&) const
   summary.Volume = this->Spacing.x * this->Spacing.y * this->Spacing.z;
   if (this->Field->CellCentred)
   {
-    summary.Bound = this->Field->Density[cell];
+    summary.Bound = this->Field->DensityAt(cell);
     summary.Mass = summary.Volume * summary.Bound;
     return summary;
   }
@@ -66,7 +66,7 @@ CellSummary RegularGridDensity::Summarize(std::int64_t cell, Cursor&) const
     double sum = 0.0;
     for (std::int64_t id : ids)
     {
-      sum += this->Field->Density[id];
+      sum += this->Field->DensityAt(id);
     }
     summary.Mass = summary.Volume * sum / 8.0;
     return summary;

@@ -85,13 +85,20 @@ public:
     const std::int64_t i = std::min(static_cast<std::int64_t>(t.x), this->Dims[0] - 2);
     const std::int64_t j = std::min(static_cast<std::int64_t>(t.y), this->Dims[1] - 2);
     const std::int64_t k = std::min(static_cast<std::int64_t>(t.z), this->Dims[2] - 2);
-    const double* scalar = this->Field->Scalar.data();
-    const double* density = this->Field->Density.empty() ? nullptr : this->Field->Density.data();
+    const bool interleaved = !this->Field->Interleaved.empty();
+    const double* scalar =
+      interleaved ? this->Field->Interleaved.data() : this->Field->Scalar.data();
+    const double* density =
+      (interleaved || this->Field->Density.empty()) ? nullptr : this->Field->Density.data();
+    const std::int64_t width = interleaved ? 2 : 1; // doubles per vertex in `scalar`
     if (this->Field->CellCentred)
     {
       const std::int64_t cell = i + this->CellStride[1] * j + this->CellStride[2] * k;
-      __builtin_prefetch(scalar + cell);
-      __builtin_prefetch(density + cell);
+      __builtin_prefetch(scalar + width * cell);
+      if (density)
+      {
+        __builtin_prefetch(density + cell);
+      }
       return;
     }
     const std::int64_t v = i + this->PointStride[1] * j + this->PointStride[2] * k;
@@ -101,8 +108,9 @@ public:
       v + this->PointStride[1] + this->PointStride[2] };
     for (std::int64_t r : rows)
     {
-      __builtin_prefetch(scalar + r);
-      __builtin_prefetch(scalar + r + 1);
+      // The row's two vertices: their first and last bytes.
+      __builtin_prefetch(scalar + width * r);
+      __builtin_prefetch(scalar + width * (r + 2) - 1);
       if (density)
       {
         __builtin_prefetch(density + r);

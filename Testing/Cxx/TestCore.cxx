@@ -492,3 +492,74 @@ TEST(Sampling, EffectiveSampleSize)
     EXPECT_NEAR(ess / expected, 1.0, 0.25) << "phi " << phi;
   }
 }
+
+// The interleaved layout holds the same values: every evaluation, cell summary and chain
+// point is bit for bit the one of the two separate arrays, for vertex and cell data.
+TEST(Sampling, InterleavedLayoutChangesNothing)
+{
+  for (bool cells : { false, true })
+  {
+    const int dims[3] = { 7, 6, 5 };
+    const std::int64_t n = cells ? 6 * 5 * 4 : 7 * 6 * 5;
+    DensityField separate;
+    separate.CellCentred = cells;
+    RandomStream values(3);
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      const double v = values.Uniform() < 0.3 ? 0.0 : values.Uniform();
+      separate.Scalar.push_back(2.0 * v + 1.0);
+      separate.Density.push_back(v);
+    }
+    DensityField interleaved = separate;
+    interleaved.Interleave();
+    ASSERT_TRUE(interleaved.Density.empty());
+    ASSERT_TRUE(interleaved.Scalar.empty());
+    ASSERT_EQ(interleaved.Interleaved.size(), static_cast<std::size_t>(2 * n));
+    const RegularGridDensity a(dims, glm::dvec3(0.5), glm::dvec3(1.0, 2.0, 0.5), separate);
+    const RegularGridDensity b(dims, glm::dvec3(0.5), glm::dvec3(1.0, 2.0, 0.5), interleaved);
+    auto ca = a.NewCursor();
+    auto cb = b.NewCursor();
+    RandomStream rng(4);
+    for (int t = 0; t < 20000; ++t)
+    {
+      const glm::dvec3 x(
+        0.5 + 6.2 * rng.Uniform(), 0.5 + 10.2 * rng.Uniform(), 0.5 + 2.2 * rng.Uniform());
+      Evaluation ea, eb;
+      ASSERT_EQ(a.Evaluate(x, ca, ea), b.Evaluate(x, cb, eb));
+      ASSERT_EQ(ea.Density, eb.Density);
+      ASSERT_EQ(ea.Scalar, eb.Scalar);
+    }
+    for (std::int64_t c = 0; c < a.NumberOfCells(); ++c)
+    {
+      const CellSummary sa = a.Summarize(c, ca);
+      const CellSummary sb = b.Summarize(c, cb);
+      ASSERT_EQ(sa.Mass, sb.Mass);
+      ASSERT_EQ(sa.Bound, sb.Bound);
+    }
+    for (std::int64_t s = 0; s < a.NumberOfSites(); ++s)
+    {
+      ASSERT_EQ(a.SiteDensity(s), b.SiteDensity(s));
+    }
+    const SamplingTables ta = BuildSamplingTables(a, 1);
+    const SamplingTables tb = BuildSamplingTables(b, 1);
+    SamplerSettings settings;
+    settings.NumberOfPoints = 5000;
+    settings.NumberOfChains = 3;
+    settings.Seed = 9;
+    settings.Chain.StepLength = 1.5;
+    std::vector<glm::dvec3> pa(5000), pb(5000);
+    RunSampler(
+      a,
+      ta,
+      settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { pa[i] = x; },
+      nullptr);
+    RunSampler(
+      b,
+      tb,
+      settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { pb[i] = x; },
+      nullptr);
+    EXPECT_TRUE(pa == pb) << (cells ? "cell data" : "point data");
+  }
+}
