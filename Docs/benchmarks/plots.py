@@ -8,7 +8,8 @@
 - Docs/benchmarks/error_vs_time.csv (columns method, model, parameter,
   points_or_samples, seconds, rms_relative_error): RMS relative error against seconds,
   log-log, one line per method, one plot per rendering model
-  -> Docs/images/error_vs_time_<model>.svg
+  -> Docs/images/error_vs_time_<model>.svg (and error_vs_time_tetrahedra.csv ->
+  Docs/images/error_vs_time_<model>_tetrahedra.svg)
 - Docs/benchmarks/volume_mappers.csv (volume_mappers.py): first and next render seconds
   of VTK's volume mappers and of Metropolis sampling, horizontal bars on a log scale
   -> Docs/images/volume_mappers.svg
@@ -297,7 +298,7 @@ METHODS = ['Metropolis-Exact', 'Metropolis-Paper', 'Independent', 'RayIntegratio
 MODELS = ['XRay', 'Illuminant', 'AttenuatedIlluminant']
 
 
-def error_vs_time(rows, out):
+def error_vs_time(rows, out, suffix='', scene='tornado 256^3', source='error_vs_time.csv'):
     missing = {'method', 'model', 'seconds', 'rms_relative_error'} - set(rows[0] if rows else {})
     if missing:
         print(f'error_vs_time.csv: missing columns {sorted(missing)}; skipped')
@@ -323,11 +324,16 @@ def error_vs_time(rows, out):
         if not any(pts for _, pts in series):
             print(f'error_vs_time.csv: no positive points for {model}; skipped')
             continue
-        line_plot(os.path.join(out, f'error_vs_time_{model.lower()}.svg'), series,
-                  f'Error against time: {model}', 'time (s, log scale)',
+        line_plot(os.path.join(out, f'error_vs_time_{model.lower()}{suffix}.svg'), series,
+                  f'Error against time: {model}, {scene}', 'time (s, log scale)',
                   'RMS relative error (log scale)', xlog=True, ylog=True, vlines=vlines,
-                  note='tornado; RMS relative error of the image against the exact reference '
-                       '(error_vs_time.csv)')
+                  note=f'{scene}; RMS relative error of the image against the exact '
+                       f'reference ({source})')
+
+
+def error_vs_time_tetrahedra(rows, out):
+    error_vs_time(rows, out, '_tetrahedra', 'tornado 64^3 as 1.25M tetrahedra',
+                  'error_vs_time_tetrahedra.csv')
 
 
 def volume_mappers(rows, out):
@@ -368,6 +374,7 @@ def main():
     out = args.output or os.path.join(args.root, 'Docs', 'images')
     jobs = [(args.performance or os.path.join(bench, 'performance.csv'), throughput),
             (args.error or os.path.join(bench, 'error_vs_time.csv'), error_vs_time),
+            (os.path.join(bench, 'error_vs_time_tetrahedra.csv'), error_vs_time_tetrahedra),
             (args.mappers or os.path.join(bench, 'volume_mappers.csv'), volume_mappers)]
     for path, plot in jobs:
         if not os.path.exists(path):

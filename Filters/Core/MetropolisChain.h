@@ -394,12 +394,19 @@ SamplerResult RunSamplerPass(const Density& density,
     }
     const std::uint64_t first = static_cast<std::uint64_t>(g) * groupSize;
     const std::uint64_t k = std::min(groupSize, chains - first);
-    ChainState<Density>* group = state.Chains.data() + first;
+    // The group's chains and streams are copied to this thread while they run (they are
+    // written at every step; neighbours in the shared state belong to other threads).
+    std::vector<ChainState<Density>> group(
+      state.Chains.begin() + static_cast<std::ptrdiff_t>(first),
+      state.Chains.begin() + static_cast<std::ptrdiff_t>(first + k));
+    std::vector<RandomStream> rngs(state.Streams.begin() + static_cast<std::ptrdiff_t>(first),
+      state.Streams.begin() + static_cast<std::ptrdiff_t>(first + k));
     std::uint64_t begin[MaximumGroupSize];
     for (std::uint64_t c = 0; c < k; ++c)
     {
       const std::uint64_t n = state.ChainOffsets[first + c + 1] - state.ChainOffsets[first + c];
       begin[c] = PassBegin(n, pass, passes);
+      group[c].Rng = &rngs[c];
       group[c].Recorded = begin[c];
       group[c].Count = PassBegin(n, pass + 1, passes);
     }
@@ -431,11 +438,17 @@ SamplerResult RunSamplerPass(const Density& density,
       density,
       tables,
       settings.Chain,
-      group,
+      group.data(),
       k,
       [&](std::size_t c, std::uint64_t i, const glm::dvec3& x, const Evaluation& e)
       { out(result.ChainOffsets[first + c] + (i - begin[c]), x, e); },
       poll);
+    for (std::uint64_t c = 0; c < k; ++c)
+    {
+      state.Streams[first + c] = rngs[c];
+      group[c].Rng = &state.Streams[first + c];
+      state.Chains[first + c] = group[c];
+    }
   }
   for (const ChainState<Density>& chain : state.Chains)
   {
@@ -504,9 +517,10 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t c = 0; c < static_cast<std::int64_t>(chains); ++c)
   {
-    RandomStream& rng = state.Streams[c];
+    // Thread-local copies while drawing (neighbouring chains run on other threads).
+    RandomStream rng = state.Streams[c];
     auto cursor = density.NewCursor();
-    ChainStatistics& stats = state.Chains[c].Statistics;
+    ChainStatistics stats = state.Chains[c].Statistics;
     std::uint64_t misses = 0;
     for (std::uint64_t i = result.ChainOffsets[c]; i < result.ChainOffsets[c + 1]; ++i)
     {
@@ -551,6 +565,8 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
 #endif
       }
     }
+    state.Streams[c] = rng;
+    state.Chains[c].Statistics = stats;
   }
   for (const ChainState<Density>& chain : state.Chains)
   {
