@@ -104,3 +104,30 @@ set_tests_properties(MpiPvserverClient PROPERTIES FIXTURES_REQUIRED mpi_referenc
 add_test(NAME PvpythonAccuracyKnob
   COMMAND ${PVPYTHON} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_accuracy.py" "${plugin_file}")
 set_tests_properties(PvpythonAccuracyKnob PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
+
+# The benchmarks run from a clean build with their documented commands (tiny sizes here:
+# these check that they work, not how fast).
+set(bench "${PROJECT_SOURCE_DIR}/Docs/benchmarks")
+set(smoke "${CMAKE_CURRENT_BINARY_DIR}/benchmark-smoke")
+file(MAKE_DIRECTORY "${smoke}")
+add_test(NAME BenchmarkErrorVsTime
+  COMMAND MetropolisErrorVsTime --dimension 24 --points 20000,40000 --csv "${smoke}/error.csv")
+add_test(NAME BenchmarkErrorVsTimeTetrahedra
+  COMMAND MetropolisErrorVsTime --mesh tetrahedra --dimension 12 --points 20000,40000
+    --reference 3,0.2,2 --csv "${smoke}/error_tetrahedra.csv")
+add_test(NAME BenchmarkPerformance
+  COMMAND ${PVPYTHON} "${bench}/performance.py" --plugin "${plugin_file}" --sizes 16
+    --tetra-sizes 8 --mixed-size 10 --points 20000 --no-table1 --csv "${smoke}/performance.csv")
+add_test(NAME BenchmarkStreaming
+  COMMAND ${PVPYTHON} "${bench}/streaming.py" --plugin "${plugin_file}" --dimension 24
+    --configurations 20000:1,20000:4 --csv "${smoke}/streaming.csv")
+add_test(NAME BenchmarkVolumeMappers
+  COMMAND ${XVFB_RUN} -a ${PVPYTHON} "${bench}/volume_mappers.py" --plugin "${plugin_file}"
+    --dimension 20 --resolution 32 --tets-dimension 8 --points 20000 --tets-points 10000
+    --repeat 1 --csv "${smoke}/volume_mappers.csv")
+find_program(PYTHON3 python3 REQUIRED)
+add_test(NAME BenchmarkPlots
+  COMMAND ${PYTHON3} "${bench}/plots.py" --output "${smoke}/plots")
+set_tests_properties(BenchmarkErrorVsTime BenchmarkErrorVsTimeTetrahedra BenchmarkPerformance
+  BenchmarkStreaming BenchmarkVolumeMappers BenchmarkPlots PROPERTIES
+  ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)

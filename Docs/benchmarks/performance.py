@@ -25,6 +25,8 @@ parser.add_argument('--plugin', required=True, help='path of MetropolisSampling.
 parser.add_argument('--sizes', type=int, nargs='+', default=[64, 128, 256, 512])
 parser.add_argument('--tetra-sizes', type=int, nargs='+', default=[26, 56, 80, 128])
 parser.add_argument('--mixed-size', type=int, default=56)
+parser.add_argument('--no-table1', action='store_true',
+                    help='skip the Table 1 settings and re-projection (a quick run)')
 parser.add_argument('--points', type=int, default=10000000)
 parser.add_argument('--csv', default=os.path.join(os.path.dirname(__file__), 'performance.csv'))
 args = parser.parse_args()
@@ -100,7 +102,7 @@ if args.mixed_size:
 print()
 PAPER = {'tornado 256x256x256': (10000000, [256, 256, 256], (7.8, 8.0, 8.7)),
          'lobster-sized 301x324x56': (5000000, [301, 324, 56], (3.2, 3.3, 3.5))}
-for name, (n, dims, paper) in PAPER.items():
+for name, (n, dims, paper) in ({} if args.no_table1 else PAPER).items():
     tornado = TornadoSource(Dimensions=dims)
     tornado.UpdatePipeline()
     sampler, seconds = sample(tornado, n)
