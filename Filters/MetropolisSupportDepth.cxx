@@ -1,7 +1,9 @@
 #include "MetropolisSupportDepth.h"
 
 #include <vtkCell.h>
+#include <vtkCellArray.h>
 #include <vtkCellData.h>
+#include <vtkCellType.h>
 #include <vtkDataArray.h>
 #include <vtkDataSet.h>
 #include <vtkGenericCell.h>
@@ -10,10 +12,13 @@
 #include <vtkMatrix3x3.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
+#include <vtkSmartPointer.h>
+#include <vtkUnstructuredGrid.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <glm/glm.hpp>
 #include <limits>
 
 namespace metropolis
@@ -192,11 +197,19 @@ bool ImageDepth(vtkDataSet* source,
 }
 
 // Any data set: rasterise each support cell over the pixel centres of its projected box.
-void GeneralDepth(vtkDataSet* source,
+// Every support cell rasterised over the pixel centres its projected bounding box covers;
+// the line through each centre meets the cell where CellKind::Depth says (the largest
+// depth on the line inside the cell). CellKind is made once per thread:
+//   bool Bounds(vtkIdType c, double b[6]);
+//   bool Depth(vtkIdType c, const glm::dvec3& front, const glm::dvec3& back, double& z);
+// front and back are the line's ends in front of and behind the data.
+template<class MakeKind>
+void RasteriseDepth(vtkDataSet* source,
   const ImagePlane& plane,
   const std::vector<unsigned char>& mask,
   std::vector<double>& zmax,
-  int threads)
+  int threads,
+  MakeKind&& makeKind)
 {
   double bounds[6];
   source->GetBounds(bounds);
@@ -215,7 +228,6 @@ void GeneralDepth(vtkDataSet* source,
   const double margin = 0.01 * std::max(extent, 1e-300);
   const double zFront = zhi + margin;
   const double zBack = zlo - margin;
-  const double tolerance = 1e-9 * std::max(extent, 1e-300);
 
   const std::size_t pixels = static_cast<std::size_t>(plane.Width) * plane.Height;
   std::vector<std::atomic<double>> best(pixels);
@@ -234,7 +246,7 @@ void GeneralDepth(vtkDataSet* source,
   }
 #pragma omp parallel num_threads(threads)
   {
-    vtkNew<vtkGenericCell> cell;
+    auto kind = makeKind();
 #pragma omp for schedule(dynamic, 4096)
     for (vtkIdType c = 0; c < cells; ++c)
     {
@@ -243,7 +255,10 @@ void GeneralDepth(vtkDataSet* source,
         continue;
       }
       double b[6];
-      source->GetCellBounds(c, b);
+      if (!kind.Bounds(c, b))
+      {
+        continue;
+      }
       double ulo = INFINITY, uhi = -INFINITY, vlo = INFINITY, vhi = -INFINITY;
       for (int k = 0; k < 8; ++k)
       {
@@ -263,11 +278,6 @@ void GeneralDepth(vtkDataSet* source,
         std::max(0, static_cast<int>(std::ceil((vlo - plane.V0) / plane.Dv - 0.5 - FaceSlack)));
       const int j1 = std::min(plane.Height - 1,
         static_cast<int>(std::floor((vhi - plane.V0) / plane.Dv - 0.5 + FaceSlack)));
-      if (i0 > i1 || j0 > j1)
-      {
-        continue;
-      }
-      source->GetCell(c, cell);
       for (int j = j0; j <= j1; ++j)
       {
         const double v = plane.V0 + (j + 0.5) * plane.Dv;
@@ -276,13 +286,9 @@ void GeneralDepth(vtkDataSet* source,
           const double u = plane.U0 + (i + 0.5) * plane.Du;
           const glm::dvec3 front = u * plane.Right + v * plane.Up - zFront * plane.Direction;
           const glm::dvec3 back = u * plane.Right + v * plane.Up - zBack * plane.Direction;
-          double p1[3] = { front.x, front.y, front.z };
-          double p2[3] = { back.x, back.y, back.z };
-          double t, x[3], pcoords[3];
-          int subId;
-          if (cell->IntersectWithLine(p1, p2, tolerance, t, x, pcoords, subId))
+          double z;
+          if (kind.Depth(c, front, back, z))
           {
-            const double z = -glm::dot(plane.Direction, glm::dvec3(x[0], x[1], x[2]));
             std::atomic<double>& slot =
               best[static_cast<std::size_t>(i) + plane.Width * static_cast<std::size_t>(j)];
             double previous = slot.load(std::memory_order_relaxed);
@@ -302,11 +308,216 @@ void GeneralDepth(vtkDataSet* source,
   }
 }
 
+// Any cell type: the cell's own IntersectWithLine (VTK's cell machinery).
+struct VtkCellKind
+{
+  vtkDataSet* Source;
+  const ImagePlane* Plane;
+  double Tolerance;
+  vtkSmartPointer<vtkGenericCell> Cell = vtkSmartPointer<vtkGenericCell>::New();
+  vtkIdType Loaded = -1;
+
+  bool Bounds(vtkIdType c, double b[6])
+  {
+    this->Source->GetCellBounds(c, b);
+    return true;
+  }
+  bool Depth(vtkIdType c, const glm::dvec3& front, const glm::dvec3& back, double& z)
+  {
+    if (this->Loaded != c)
+    {
+      this->Source->GetCell(c, this->Cell);
+      this->Loaded = c;
+    }
+    double p1[3] = { front.x, front.y, front.z };
+    double p2[3] = { back.x, back.y, back.z };
+    double t, x[3], pcoords[3];
+    int subId;
+    if (!this->Cell->IntersectWithLine(p1, p2, this->Tolerance, t, x, pcoords, subId))
+    {
+      return false;
+    }
+    z = -glm::dot(this->Plane->Direction, glm::dvec3(x[0], x[1], x[2]));
+    return true;
+  }
+};
+
+// Where the line front + s (back - front), s in [0, 1], enters a convex cell whose inside
+// is {x : l_q(x) >= 0} for affine l_q, given l_q at both ends: the largest s at which some
+// l_q turns non-negative, if all are non-negative there. The depth there, linearly.
+inline bool EnterConvex(const double* l0,
+  const double* l1,
+  int n,
+  double zFront,
+  double zBack,
+  double& z)
+{
+  double enter = 0.0, leave = 1.0;
+  for (int q = 0; q < n; ++q)
+  {
+    const double d = l1[q] - l0[q];
+    if (d == 0.0)
+    {
+      if (l0[q] < 0.0)
+      {
+        return false;
+      }
+      continue;
+    }
+    const double s = -l0[q] / d;
+    if (d > 0.0)
+    {
+      enter = std::max(enter, s);
+    }
+    else
+    {
+      leave = std::min(leave, s);
+    }
+  }
+  if (enter > leave)
+  {
+    return false;
+  }
+  z = zFront + enter * (zBack - zFront);
+  return true;
+}
+
+// The voxels of image data (identity direction matrix), any view: boxes, so the line's
+// entry follows from the slab method (the six faces' signed distances).
+struct BoxKind
+{
+  const double* Origin;
+  const double* Spacing;
+  const std::int64_t* Cells; // cells along x, y
+  const ImagePlane* Plane;
+
+  void Box(vtkIdType c, double b[6]) const
+  {
+    const std::int64_t ijk[3] = { c % this->Cells[0],
+      (c / this->Cells[0]) % this->Cells[1],
+      c / (this->Cells[0] * this->Cells[1]) };
+    for (int a = 0; a < 3; ++a)
+    {
+      b[2 * a] = this->Origin[a] + this->Spacing[a] * static_cast<double>(ijk[a]);
+      b[2 * a + 1] = this->Origin[a] + this->Spacing[a] * static_cast<double>(ijk[a] + 1);
+    }
+  }
+  bool Bounds(vtkIdType c, double b[6])
+  {
+    this->Box(c, b);
+    return true;
+  }
+  bool Depth(vtkIdType c, const glm::dvec3& front, const glm::dvec3& back, double& z) const
+  {
+    double b[6];
+    this->Box(c, b);
+    double l0[6], l1[6];
+    for (int a = 0; a < 3; ++a)
+    {
+      l0[2 * a] = front[a] - b[2 * a];
+      l1[2 * a] = back[a] - b[2 * a];
+      l0[2 * a + 1] = b[2 * a + 1] - front[a];
+      l1[2 * a + 1] = b[2 * a + 1] - back[a];
+    }
+    return EnterConvex(l0,
+      l1,
+      6,
+      -glm::dot(this->Plane->Direction, front),
+      -glm::dot(this->Plane->Direction, back),
+      z);
+  }
+};
+
+// Tetrahedra: the line's barycentric coordinates are affine along it.
+struct TetraKind
+{
+  vtkUnstructuredGrid* Grid;
+  const ImagePlane* Plane;
+  vtkSmartPointer<vtkIdList> Ids = vtkSmartPointer<vtkIdList>::New();
+  glm::dvec3 P[4];
+  glm::dmat3 Inverse{ 1.0 };
+  bool Flat = false;
+  vtkIdType Loaded = -1;
+
+  bool Load(vtkIdType c)
+  {
+    if (this->Loaded == c)
+    {
+      return !this->Flat;
+    }
+    this->Loaded = c;
+    vtkIdType n;
+    const vtkIdType* ids;
+    this->Grid->GetCells()->GetCellAtId(c, n, ids, this->Ids);
+    for (int k = 0; k < 4; ++k)
+    {
+      double x[3];
+      this->Grid->GetPoint(ids[k], x);
+      this->P[k] = glm::dvec3(x[0], x[1], x[2]);
+    }
+    const glm::dmat3 m(this->P[1] - this->P[0], this->P[2] - this->P[0], this->P[3] - this->P[0]);
+    const double det = glm::determinant(m);
+    this->Flat = !(std::abs(det) > 0.0) || !std::isfinite(det);
+    if (!this->Flat)
+    {
+      this->Inverse = glm::inverse(m);
+    }
+    return !this->Flat;
+  }
+  bool Bounds(vtkIdType c, double b[6])
+  {
+    if (!this->Load(c))
+    {
+      return false;
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      b[2 * a] = std::min({ this->P[0][a], this->P[1][a], this->P[2][a], this->P[3][a] });
+      b[2 * a + 1] = std::max({ this->P[0][a], this->P[1][a], this->P[2][a], this->P[3][a] });
+    }
+    return true;
+  }
+  bool Depth(vtkIdType c, const glm::dvec3& front, const glm::dvec3& back, double& z)
+  {
+    if (!this->Load(c))
+    {
+      return false;
+    }
+    const glm::dvec3 b0 = this->Inverse * (front - this->P[0]);
+    const glm::dvec3 b1 = this->Inverse * (back - this->P[0]);
+    const double l0[4] = { 1.0 - b0.x - b0.y - b0.z, b0.x, b0.y, b0.z };
+    const double l1[4] = { 1.0 - b1.x - b1.y - b1.z, b1.x, b1.y, b1.z };
+    return EnterConvex(l0,
+      l1,
+      4,
+      -glm::dot(this->Plane->Direction, front),
+      -glm::dot(this->Plane->Direction, back),
+      z);
+  }
+};
+
+bool AllTetrahedra(vtkDataSet* source)
+{
+  vtkUnstructuredGrid* grid = vtkUnstructuredGrid::SafeDownCast(source);
+  if (!grid || grid->GetNumberOfCells() == 0)
+  {
+    return false;
+  }
+  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
+  {
+    if (grid->GetCellType(c) != VTK_TETRA)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
 } // namespace
 
 bool ComputeSupportDepth(vtkDataSet* source,
   const ImagePlane& plane,
-  bool allowImagePath,
+  bool allowFastPaths,
   int threads,
   SupportDepthResult& result,
   std::string& error)
@@ -319,11 +530,62 @@ bool ComputeSupportDepth(vtkDataSet* source,
   result.SupportCells = std::count(mask.begin(), mask.end(), static_cast<unsigned char>(1));
   result.ZMax.assign(
     static_cast<std::size_t>(plane.Width) * plane.Height, std::numeric_limits<double>::quiet_NaN());
-  result.UsedImagePath = allowImagePath && ImageDepth(source, plane, mask, result.ZMax, threads);
-  if (!result.UsedImagePath)
+  if (allowFastPaths && ImageDepth(source, plane, mask, result.ZMax, threads))
   {
-    GeneralDepth(source, plane, mask, result.ZMax, threads);
+    result.Method = "Grid (image columns)";
+    return true;
   }
+  vtkImageData* image = vtkImageData::SafeDownCast(source);
+  if (allowFastPaths && image && image->GetDirectionMatrix()->IsIdentity() &&
+      image->GetSpacing()[0] > 0 && image->GetSpacing()[1] > 0 && image->GetSpacing()[2] > 0)
+  {
+    const int* dims = image->GetDimensions();
+    const std::int64_t cells[2] = { dims[0] - 1, dims[1] - 1 };
+    double origin[3];
+    image->GetPoint(0, origin);
+    const double* spacing = image->GetSpacing();
+    RasteriseDepth(source,
+      plane,
+      mask,
+      result.ZMax,
+      threads,
+      [&]() {
+        return BoxKind{ origin, spacing, cells, &plane };
+      });
+    result.Method = "Grid (voxel boxes)";
+    return true;
+  }
+  if (allowFastPaths && AllTetrahedra(source))
+  {
+    vtkUnstructuredGrid* grid = vtkUnstructuredGrid::SafeDownCast(source);
+    RasteriseDepth(source,
+      plane,
+      mask,
+      result.ZMax,
+      threads,
+      [&]() {
+        return TetraKind{ grid, &plane };
+      });
+    result.Method = "Grid (tetrahedra)";
+    return true;
+  }
+  double bounds[6];
+  source->GetBounds(bounds);
+  double extent = 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    extent = std::max(extent, bounds[2 * a + 1] - bounds[2 * a]);
+  }
+  const double tolerance = 1e-9 * std::max(extent, 1e-300);
+  RasteriseDepth(source,
+    plane,
+    mask,
+    result.ZMax,
+    threads,
+    [&]() {
+      return VtkCellKind{ source, &plane, tolerance };
+    });
+  result.Method = "Grid (cell intersection)";
   return true;
 }
 

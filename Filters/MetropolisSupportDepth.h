@@ -10,9 +10,11 @@
 //
 // General path: every support cell is rasterised over the pixel centres its projected
 // bounding box covers, and the line through each is intersected with the cell by the
-// cell's own IntersectWithLine (VTK's cell machinery, any cell type). Image path (image
-// data seen along one of its axes): the same depths by walking the cell column under each
-// pixel centre from the viewer's side. Both give identical results (tested).
+// cell's own IntersectWithLine (VTK's cell machinery, any cell type). Fast paths: image
+// data seen along one of its axes walks the cell column under each pixel centre from the
+// viewer's side; image data seen from any other direction and all-tetrahedra grids are
+// rasterised like the general path but meet each line in closed form (a box's slabs, a
+// tetrahedron's barycentric coordinates). All give the same depths (tested).
 #ifndef MetropolisSupportDepth_h
 #define MetropolisSupportDepth_h
 
@@ -30,13 +32,16 @@ struct SupportDepthResult
 {
   std::vector<double> ZMax; ///< per pixel (i + W j); NaN where the line misses the support
   std::int64_t SupportCells = 0;
-  bool UsedImagePath = false;
+  const char* Method =
+    ""; ///< "Grid (image columns)", "(voxel boxes)", "(tetrahedra)" or "(cell intersection)"
 };
 
-/// False with `error` set when the source has no usable "Density" array.
+/// False with `error` set when the source has no usable "Density" array. With
+/// allowFastPaths, image data and all-tetrahedra grids use closed forms (the same depths as
+/// VTK's cell intersection, tested); otherwise every cell goes through IntersectWithLine.
 bool ComputeSupportDepth(vtkDataSet* source,
   const ImagePlane& plane,
-  bool allowImagePath,
+  bool allowFastPaths,
   int threads,
   SupportDepthResult& result,
   std::string& error);

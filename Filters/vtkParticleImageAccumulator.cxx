@@ -593,7 +593,7 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
           stream.FromGrid[p] = std::isnan(depth.ZMax[p]) ? -INFINITY : depth.ZMax[p];
         }
         stream.SupportCells = depth.SupportCells;
-        stream.ZMaxFrom = depth.UsedImagePath ? "Grid (image columns)" : "Grid (cell intersection)";
+        stream.ZMaxFrom = depth.Method;
       }
       else
       {

@@ -20,8 +20,9 @@
  * SetSourceConnection) is connected: the sampler's second output (the input
  * with the cell-mean "Density"), or any data set with a cell or point array
  * "Density". Rays through the pixel centres are intersected with the cells
- * where rho > 0 by VTK's cell intersection (any cell type; image data seen
- * along an axis walks its columns instead, with identical results). A pixel
+ * where rho > 0 by VTK's cell intersection (any cell type; image data walks
+ * its columns or meets voxels in closed form, tetrahedra in closed form, with the
+ * same results: UseImageFastPath). A pixel
  * whose centre line misses the support but which holds points (an edge
  * pixel) takes the points' largest depth. Without the Source, z_max is the
  * largest depth of the pixel's points: it lies behind the true face by about
@@ -123,8 +124,11 @@ public:
   ///@}
 
   ///@{
-  /// Find z_max on image data seen along an axis by walking cell columns instead of
-  /// intersecting cells (same depths, tested). Default on.
+  /// Fast z_max paths (same depths as VTK's cell intersection, tested): image data seen
+  /// along an axis walks its cell columns; image data seen from any other direction and
+  /// all-tetrahedra grids meet each pixel's line in closed form (a voxel's slabs, a
+  /// tetrahedron's barycentric coordinates). Off: every support cell through its
+  /// IntersectWithLine. Default on.
   vtkSetMacro(UseImageFastPath, bool);
   vtkGetMacro(UseImageFastPath, bool);
   vtkBooleanMacro(UseImageFastPath, bool);

@@ -323,8 +323,11 @@
                          number_of_elements="1" default_values="1"
                          panel_visibility="advanced">
         <BooleanDomain name="bool"/>
-        <Documentation>z_max on image data seen along an axis by walking cell columns
-        instead of intersecting cells: identical depths.</Documentation>
+        <Documentation>Fast z_max from the grid, the same depths as VTK's cell
+        intersection: image data seen along an axis walks its cell columns, image data seen
+        obliquely and all-tetrahedra grids meet each pixel's line in closed form. Tornado
+        256^3, 10M points, attenuated: 0.19 s along the axis (0.72 s off), 0.33 s oblique
+        (0.98 s off); 0.83M tetrahedra: 0.085 s (1.55 s off).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads"
                          number_of_elements="1" default_values="0"

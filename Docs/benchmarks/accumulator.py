@@ -37,6 +37,12 @@ configurations = [
      dict(Input=points, Source=grid, RenderingModel='AttenuatedIlluminant')),
     ('Attenuated, z_max from the grid (cell intersection)',
      dict(Input=points, Source=grid, RenderingModel='AttenuatedIlluminant', UseImageFastPath=0)),
+    ('Attenuated, oblique view, z_max from the grid (voxel boxes)',
+     dict(Input=points, Source=grid, RenderingModel='AttenuatedIlluminant',
+          ViewDirection=[1, 1, -1], ViewUp=[0, 0, 1])),
+    ('Attenuated, oblique view, z_max from the grid (cell intersection)',
+     dict(Input=points, Source=grid, RenderingModel='AttenuatedIlluminant',
+          ViewDirection=[1, 1, -1], ViewUp=[0, 0, 1], UseImageFastPath=0)),
     ('XRay at 1024x1024', dict(Input=points, RenderingModel='XRay', Resolution=[1024, 1024])),
 ]
 print(f'{"configuration":52} | seconds | ratio to XRay | points/s')

@@ -715,6 +715,21 @@ std::vector<double> BallDepths(vtkDataSet* source,
   return PointArray(accumulator->GetOutput(), "ZMax");
 }
 
+// The closed-form depths (boxes, tetrahedra) are VTK's cell intersection's: the same
+// pixels are hit, at the same depth to rounding.
+void ExpectSameDepths(const std::vector<double>& a, const std::vector<double>& b, const char* what)
+{
+  ASSERT_EQ(a.size(), b.size()) << what;
+  int hit = 0;
+  for (std::size_t p = 0; p < a.size(); ++p)
+  {
+    // ZMax is 0 where the line misses the support and no point lies in the pixel.
+    EXPECT_NEAR(a[p], b[p], 1e-9) << what << " pixel " << p;
+    hit += a[p] != 0.0 ? 1 : 0;
+  }
+  EXPECT_GT(hit, 300) << what;
+}
+
 // Checks depths against the ball: z_max = C.(-d) + sqrt(R^2 - s^2), s the distance of the
 // pixel's line from C, wherever the line is well inside the silhouette (s < 0.8 R). The
 // support cells are those with a vertex inside the ball: their front face lies at most one
@@ -796,15 +811,31 @@ TEST(ParticleImageAccumulator, ZMaxMatchesABall)
     EXPECT_NEAR(xFast[p], xGeneral[p], 1e-12) << "pixel " << p;
   }
   const glm::dvec3 oblique(0.3, -0.5, -0.8);
-  CheckBall(BallDepths(image, oblique, up, true, out), out, "image, oblique view");
+  const std::vector<double> boxes = BallDepths(image, oblique, up, true, out);
+  EXPECT_EQ(
+    std::string(out->GetFieldData()->GetAbstractArray("ZMaxSource")->GetVariantValue(0).ToString()),
+    "Grid (voxel boxes)");
+  CheckBall(boxes, out, "image, oblique view, boxes");
+  const std::vector<double> obliqueGeneral = BallDepths(image, oblique, up, false, out);
+  CheckBall(obliqueGeneral, out, "image, oblique view, cell intersection");
+  ExpectSameDepths(boxes, obliqueGeneral, "image, oblique: boxes vs cell intersection");
 
   auto tets = testdata::MakeTensorGrid(testdata::UniformCoordinates(40, 2.0, -1.0),
     testdata::UniformCoordinates(40, 2.0, -1.0),
     testdata::UniformCoordinates(40, 2.0, -1.0),
     Ball);
   RenameToDensity(tets);
-  CheckBall(BallDepths(tets, down, up, true, out), out, "tetrahedra, axis view");
-  CheckBall(BallDepths(tets, oblique, up, true, out), out, "tetrahedra, oblique view");
+  for (const glm::dvec3& view : { down, oblique })
+  {
+    const std::vector<double> closed = BallDepths(tets, view, up, true, out);
+    EXPECT_EQ(std::string(
+                out->GetFieldData()->GetAbstractArray("ZMaxSource")->GetVariantValue(0).ToString()),
+      "Grid (tetrahedra)");
+    CheckBall(closed, out, "tetrahedra, closed form");
+    const std::vector<double> vtk = BallDepths(tets, view, up, false, out);
+    CheckBall(vtk, out, "tetrahedra, cell intersection");
+    ExpectSameDepths(closed, vtk, "tetrahedra: closed form vs cell intersection");
+  }
 }
 
 // Without the grid z_max is the front-most point of each pixel: never in front of the
