@@ -1181,21 +1181,28 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
     }
     if (field.Mode == metropolis::Classification::Pre)
     {
-      field.Density.resize(field.Scalar.size());
+      // (rho, scalar) side by side (DensityField::Interleaved): a chain step reads half the
+      // cache lines. Non-finite scalars carry density 0 and must not poison interpolation.
+      field.Interleaved.resize(2 * field.Scalar.size());
+      double* pairs = field.Interleaved.data();
 #pragma omp parallel for schedule(static)
       for (vtkIdType i = 0; i < values; ++i)
       {
         const double v = field.Scalar[i];
-        field.Density[i] = std::isfinite(v) ? field.Function(v) : 0.0;
+        const bool finite = std::isfinite(v);
+        pairs[2 * i] = finite ? field.Function(v) : 0.0;
+        pairs[2 * i + 1] = finite ? v : 0.0;
+      }
+      metropolis::LargeVector<double>().swap(field.Scalar);
+    }
+    else
+    {
+      for (double& v : field.Scalar)
+      {
+        // Non-finite scalars must not poison interpolation.
+        v = std::isfinite(v) ? v : 0.0;
       }
     }
-    for (double& v : field.Scalar)
-    {
-      // Non-finite scalars carry density 0 (pre) and must not poison interpolation.
-      v = std::isfinite(v) ? v : 0.0;
-    }
-    // (rho, scalar) side by side: a chain step reads half the cache lines.
-    field.Interleave();
     fresh = BuildSession(this, input, std::move(field));
     ++this->NumberOfSetUps;
     fresh->Fingerprint = fingerprint;

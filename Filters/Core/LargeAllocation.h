@@ -10,6 +10,8 @@
 #include <cstddef>
 #include <cstdlib>
 #include <new>
+#include <type_traits>
+#include <utility>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -55,6 +57,20 @@ struct LargeAllocator
   {
   }
   T* allocate(std::size_t n) { return static_cast<T*>(AllocateLarge(n * sizeof(T))); }
+  /// New elements from resize() or a sized constructor are default-initialised, not
+  /// zeroed: the kernel already zeroes fresh pages, and a second pass over gigabytes costs
+  /// as much again (every buffer kept in a LargeVector is written in full before it is
+  /// read; assign(n, value) still writes value).
+  template<class U>
+  void construct(U* p) noexcept(std::is_nothrow_default_constructible<U>::value)
+  {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template<class U, class... Args>
+  void construct(U* p, Args&&... args)
+  {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
   void deallocate(T* p, std::size_t) noexcept { std::free(p); }
   template<class U>
   bool operator==(const LargeAllocator<U>&) const noexcept
