@@ -131,7 +131,7 @@
         rho / bound). Independent points have no correlation (the statistical limit of the
         image noise) and cost one rejection test per proposal; the chain knobs do not apply
         to it. Which is faster for a given image error depends on the grid (measured, error^2
-        x seconds): on tetrahedral meshes Independent is 2.8x faster (it knows each point's
+        x seconds): on tetrahedral meshes Independent is 1.7x faster (it knows each point's
         cell; the chains locate every step), on the regular tornado 256^3 Metropolis is 1.1-1.4x
         faster (its steps are cheap, its points correlated: tau 1.7).</Documentation>
       </IntVectorProperty>
