@@ -312,10 +312,10 @@
         <Documentation>Streaming for point counts beyond memory: the sampler draws and this
         filter adds the points in this many passes, so only 1/NumberOfPasses of them exists at
         a time (about 35 bytes a point: 320M points in 32 passes peak at 1.8 GB instead of
-        about 12 GB, 55 s on the tornado 256^3). The image is the one-pass image (the chains
+        about 12 GB, 32-55 s on the tornado 256^3). The image is the one-pass image (the chains
         carry on between passes; counts equal exactly). No measurable cost for X-ray and
-        Illuminant (the sampler keeps its set-up between passes: 80M points took 10.6 s in 8
-        passes, 12.2 s in one); the attenuated model sweeps twice when pixels need z_max
+        Illuminant (the sampler keeps its set-up between passes: 80M points took 13.7 s in 8
+        passes, 17.2 s in one); the attenuated model sweeps twice when pixels need z_max
         from the points (no Source connected). Needs the Metropolis Point Sampler upstream;
         hide its point display (showing the points asks for all of them).</Documentation>
       </IntVectorProperty>
