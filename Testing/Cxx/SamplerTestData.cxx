@@ -9,17 +9,32 @@
 #include <vtkDoubleArray.h>
 #include <vtkGenericCell.h>
 #include <vtkIdList.h>
+#include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkStaticCellLocator.h>
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 namespace testdata
 {
+
+double SlopingField(double x, double y, double z)
+{
+  return std::max(0.0, 1.0 + 0.5 * std::sin(x / 4.0) * std::cos(y / 5.0) - z / 6.0);
+}
+
+vtkSmartPointer<vtkPiecewiseFunction> IdentityFunction()
+{
+  auto tf = vtkSmartPointer<vtkPiecewiseFunction>::New();
+  tf->AddPoint(0.0, 0.0);
+  tf->AddPoint(2.0, 2.0);
+  return tf;
+}
 
 namespace
 {

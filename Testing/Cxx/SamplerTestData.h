@@ -17,11 +17,19 @@
 #include <vector>
 
 class vtkMetropolisPointSampler;
+class vtkPiecewiseFunction;
 
 namespace testdata
 {
 
 using Field = std::function<double(double, double, double)>;
+
+/// The accumulator tests' density: max(0, 1 + sin(x/4) cos(y/5) / 2 - z/6), which falls
+/// to zero between z = 3 and z = 9 depending on (x, y), so z_max differs between columns.
+double SlopingField(double x, double y, double z);
+
+/// The identity transfer function on [0, 2] (rho = the scalar).
+vtkSmartPointer<vtkPiecewiseFunction> IdentityFunction();
 
 /// Image data with point array "f" = f(x, y, z).
 vtkSmartPointer<vtkImageData> MakeImage(const int dims[3],

@@ -43,15 +43,12 @@ namespace
 // the edge columns need z_max from the points.
 double G(double x, double y, double z)
 {
-  return std::max(0.0, 1.0 + 0.5 * std::sin(x / 4.0) * std::cos(y / 5.0) - z / 6.0);
+  return testdata::SlopingField(x, y, z);
 }
 
 vtkSmartPointer<vtkPiecewiseFunction> Identity()
 {
-  auto tf = vtkSmartPointer<vtkPiecewiseFunction>::New();
-  tf->AddPoint(0.0, 0.0);
-  tf->AddPoint(2.0, 2.0);
-  return tf;
+  return testdata::IdentityFunction();
 }
 
 vtkSmartPointer<vtkImageData> Scene()
