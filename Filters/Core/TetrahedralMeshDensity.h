@@ -13,6 +13,7 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <cstdint>
 
 namespace metropolis
@@ -65,6 +66,29 @@ public:
       this->Field->Interpolate(this->Tetrahedra + 4 * cell, w, 4, e);
     }
     return true;
+  }
+
+  /// Start loading what Evaluate(x) is likely to read when x leaves the current cell: the
+  /// bin's list of candidates and the maps of its first ones. No effect on results.
+  void Prefetch(const glm::dvec3& x) const
+  {
+    const glm::dvec3 t = (x - this->Lower) * this->InverseBinSize;
+    if (!(t.x >= 0.0 && t.y >= 0.0 && t.z >= 0.0 && t.x <= this->Bins[0] && t.y <= this->Bins[1] &&
+          t.z <= this->Bins[2]))
+    {
+      return;
+    }
+    const std::int64_t i = std::min(static_cast<std::int64_t>(t.x), this->Bins[0] - 1);
+    const std::int64_t j = std::min(static_cast<std::int64_t>(t.y), this->Bins[1] - 1);
+    const std::int64_t k = std::min(static_cast<std::int64_t>(t.z), this->Bins[2] - 1);
+    const std::size_t b = static_cast<std::size_t>(i + this->Bins[0] * (j + this->Bins[1] * k));
+    const std::int64_t first = this->BinStart[b];
+    const std::int64_t last = std::min<std::int64_t>(this->BinStart[b + 1], first + 4);
+    for (std::int64_t s = first; s < last; ++s)
+    {
+      __builtin_prefetch(
+        &this->Maps[static_cast<std::size_t>(this->BinCells[static_cast<std::size_t>(s)])]);
+    }
   }
 
   glm::dvec3 UniformPointInCell(std::int64_t cell, RandomStream& rng, Cursor&) const
