@@ -186,6 +186,27 @@ def run():
     SaveScreenshot(png, view, ImageResolution=[500, 500])
     check(colourful_fraction(png) > 0.05, 'the colour image is in colour')
     Hide(coloured, view)
+    # Streaming in the application: the image formed in 4 passes (the pipeline executes
+    # the sampler once per pass) is shown like the others and is the one-pass image.
+    whole = ParticleImageAccumulator(Input=OutputPort(sampler, 0), Source=OutputPort(sampler, 1),
+                                     RenderingModel='Illuminant')
+    streamed = ParticleImageAccumulator(Input=OutputPort(sampler, 0),
+                                        Source=OutputPort(sampler, 1),
+                                        RenderingModel='Illuminant', NumberOfPasses=4)
+    metropolis_sampling.show_image(streamed, view)
+    Render(view)
+    png = os.path.join(OUTPUT, 'gui_streamed.png')
+    SaveScreenshot(png, view, ImageResolution=[500, 500])
+    total, centre, corners = screenshot_stats(png)
+    check(0.05 < total < 0.95 and centre > 0.5 and corners < 0.05,
+          'streamed: the image shows the funnel')
+    counts = [sm.Fetch(p).GetPointData().GetArray('Count') for p in (whole, streamed)]
+    check(counts[0].GetNumberOfTuples() == 64 * 64 and
+          all(counts[0].GetValue(i) == counts[1].GetValue(i) for i in range(64 * 64)),
+          'streamed in 4 passes: the counts of the one-pass image')
+    Hide(streamed, view)
+    Delete(streamed)
+    Delete(whole)
     view.InteractionMode = '3D'
     view.CameraParallelProjection = 0
     Show(sampler, view)
