@@ -1134,7 +1134,6 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
     {
       ExtractScalars{}(array, component, field.Scalar);
     }
-    const vtkIdType values = static_cast<vtkIdType>(field.Scalar.size());
     std::int64_t nonFinite = 0;
     double lo = std::numeric_limits<double>::infinity();
     double hi = -lo;
@@ -1181,19 +1180,8 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
     }
     if (field.Mode == metropolis::Classification::Pre)
     {
-      // (rho, scalar) side by side (DensityField::Interleaved): a chain step reads half the
-      // cache lines. Non-finite scalars carry density 0 and must not poison interpolation.
-      field.Interleaved.resize(2 * field.Scalar.size());
-      double* pairs = field.Interleaved.data();
-#pragma omp parallel for schedule(static)
-      for (vtkIdType i = 0; i < values; ++i)
-      {
-        const double v = field.Scalar[i];
-        const bool finite = std::isfinite(v);
-        pairs[2 * i] = finite ? field.Function(v) : 0.0;
-        pairs[2 * i + 1] = finite ? v : 0.0;
-      }
-      metropolis::LargeVector<double>().swap(field.Scalar);
+      // (rho, scalar) side by side: a chain step reads half the cache lines.
+      field.PreClassify();
     }
     else
     {

@@ -8,6 +8,7 @@
 #include "TransferFunction.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -52,7 +53,7 @@ struct DensityField
   /// The input scalar at each vertex or cell.
   LargeVector<double> Scalar;
   /// Pre-classified values may instead be stored interleaved, (rho, scalar) per vertex or
-  /// cell (Interleave()): the 2 x 8 values a trilinear evaluation reads then lie in 4 to 8
+  /// cell (PreClassify()): the 2 x 8 values a trilinear evaluation reads then lie in 4 to 8
   /// cache lines instead of 8 to 16. Empty: Density and Scalar hold them.
   LargeVector<double> Interleaved;
   TransferFunction Function;
@@ -71,24 +72,26 @@ struct DensityField
                                      : this->Interleaved[2 * static_cast<std::size_t>(id) + 1];
   }
 
-  /// Move pre-classified Density and Scalar into Interleaved (they become empty). The
-  /// values, and so every evaluation, stay bit for bit the same.
-  void Interleave()
+  /// Pre-classification of the scalars: Interleaved = (Function(scalar), scalar) per
+  /// vertex or cell, and Scalar is released. A non-finite scalar gets density 0 and scalar
+  /// 0 (so it cannot poison interpolation). Every evaluation equals that of separate
+  /// Density and Scalar arrays holding the same values, bit for bit.
+  void PreClassify()
   {
-    if (this->Mode != Classification::Pre || this->Density.size() != this->Scalar.size() ||
-        !this->Interleaved.empty())
-    {
-      return;
-    }
-    const std::int64_t n = static_cast<std::int64_t>(this->Density.size());
+    const std::int64_t n = static_cast<std::int64_t>(this->Scalar.size());
+    this->Mode = Classification::Pre;
+    LargeVector<double>().swap(this->Density);
     this->Interleaved.resize(2 * static_cast<std::size_t>(n));
+    double* pairs = this->Interleaved.data();
+    const double* scalar = this->Scalar.data();
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < n; ++i)
     {
-      this->Interleaved[2 * i] = this->Density[i];
-      this->Interleaved[2 * i + 1] = this->Scalar[i];
+      const double v = scalar[i];
+      const bool finite = std::isfinite(v);
+      pairs[2 * i] = finite ? this->Function(v) : 0.0;
+      pairs[2 * i + 1] = finite ? v : 0.0;
     }
-    LargeVector<double>().swap(this->Density);
     LargeVector<double>().swap(this->Scalar);
   }
 

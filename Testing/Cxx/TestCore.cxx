@@ -493,28 +493,39 @@ TEST(Sampling, EffectiveSampleSize)
   }
 }
 
-// The interleaved layout holds the same values: every evaluation, cell summary and chain
-// point is bit for bit the one of the two separate arrays, for vertex and cell data.
+// The sampler's pre-classification (PreClassify: rho and the scalar interleaved) holds the
+// values of two separate arrays classified one by one (non-finite scalars: rho 0, scalar
+// 0): every evaluation, cell summary and chain point is bit for bit the same, for vertex
+// and cell data.
 TEST(Sampling, InterleavedLayoutChangesNothing)
 {
   for (bool cells : { false, true })
   {
     const int dims[3] = { 7, 6, 5 };
     const std::int64_t n = cells ? 6 * 5 * 4 : 7 * 6 * 5;
+    const TransferFunction function({ { 1.0, 0.0, 0.5, 0.0 },
+                                      { 1.4, 0.0, 0.5, 0.0 },
+                                      { 2.2, 0.7, 0.5, 0.0 },
+                                      { 3.0, 1.0, 0.5, 0.0 } },
+      true);
     DensityField separate;
-    separate.CellCentred = cells;
+    DensityField interleaved;
+    separate.CellCentred = interleaved.CellCentred = cells;
+    separate.Function = interleaved.Function = function;
     RandomStream values(3);
     for (std::int64_t i = 0; i < n; ++i)
     {
-      const double v = values.Uniform() < 0.3 ? 0.0 : values.Uniform();
-      separate.Scalar.push_back(2.0 * v + 1.0);
-      separate.Density.push_back(v);
+      const double s = i == 5 ? std::nan("") : (i == 9 ? INFINITY : 1.0 + 2.0 * values.Uniform());
+      interleaved.Scalar.push_back(s);
+      separate.Scalar.push_back(std::isfinite(s) ? s : 0.0);
+      separate.Density.push_back(std::isfinite(s) ? function(s) : 0.0);
     }
-    DensityField interleaved = separate;
-    interleaved.Interleave();
+    interleaved.PreClassify();
     ASSERT_TRUE(interleaved.Density.empty());
     ASSERT_TRUE(interleaved.Scalar.empty());
     ASSERT_EQ(interleaved.Interleaved.size(), static_cast<std::size_t>(2 * n));
+    EXPECT_EQ(interleaved.DensityAt(5), 0.0);
+    EXPECT_EQ(interleaved.ScalarAt(9), 0.0);
     const RegularGridDensity a(dims, glm::dvec3(0.5), glm::dvec3(1.0, 2.0, 0.5), separate);
     const RegularGridDensity b(dims, glm::dvec3(0.5), glm::dvec3(1.0, 2.0, 0.5), interleaved);
     auto ca = a.NewCursor();
