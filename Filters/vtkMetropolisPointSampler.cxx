@@ -1,6 +1,7 @@
 #include "vtkMetropolisPointSampler.h"
 
 #include "Core/MetropolisChain.h"
+#include "Core/PointShare.h"
 #include "Core/RegularGridDensity.h"
 #include "Core/TetrahedralMeshDensity.h"
 #include "MetropolisDataSetDensity.h"
@@ -12,6 +13,8 @@
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellTypes.h>
+#include <vtkCompositeDataIterator.h>
+#include <vtkCompositeDataSet.h>
 #include <vtkDataArrayRange.h>
 #include <vtkDataSet.h>
 #include <vtkDoubleArray.h>
@@ -39,6 +42,7 @@
 #include <vtkTypeInt32Array.h>
 #include <vtkTypeUInt64Array.h>
 #include <vtkUnsignedCharArray.h>
+#include <vtkUnsignedIntArray.h>
 #include <vtkUnstructuredGrid.h>
 
 #include <cmath>
@@ -277,8 +281,11 @@ struct PassState
 struct Session
 {
   virtual ~Session() = default;
-  /// Run pass `pass` of `passes`, replaying earlier passes (without output) if needed.
-  virtual bool Pass(Job& job, int pass, int passes, int threads) = 0;
+  /// The cell tables (built on the first call): the mass, the cells, the cell size.
+  virtual const metropolis::SamplingTables& Tables(Job& job, int threads) = 0;
+  /// Run pass `pass` of `passes` with job.Settings (after Tables), replaying earlier
+  /// passes (without output) if needed.
+  virtual bool Pass(Job& job, int pass, int passes) = 0;
 
   // What the set-up was built from: reused only for the same input, filter settings and
   // number of passes.
@@ -298,7 +305,6 @@ struct Job
   vtkMetropolisPointSampler* Self;
   vtkPolyData* Output;
   vtkDataSet* FieldOutput; // port 1: the input with the cell-mean density
-  const metropolis::DensityField* Field;
   std::string ScalarName;
   double Bounds[6];
   int Precision;
@@ -307,11 +313,7 @@ struct Job
   double RelativeStep;
   bool Independent = false;
   std::function<bool(double)> Progress;
-  /// Distributed runs (MPI pieces): called once with the piece's mass and bounds; sets
-  /// this rank's share of the points, its seed, and the global mass and bounds. False:
-  /// some rank failed, or the global mass is zero.
-  std::function<bool(double, bool)> Distribute;
-  double GlobalMass = -1.0; ///< set by Distribute; -1: not distributed
+  double GlobalMass = -1.0; ///< distributed: the mass of all pieces; -1: not distributed
   int Pass = 0;             ///< streamed: this execution's pass of Passes
   int Passes = 1;
 
@@ -420,19 +422,12 @@ struct Job
     }
   }
 
-  enum class Prepared
-  {
-    Failed,
-    EmptyPiece, ///< distributed: this rank gets no points (its empty output is written)
-    Ready
-  };
-
-  /// The tables from the cell summaries (once per set-up) and, distributed, this rank's
-  /// share of the points and its seed (the one collective of each execution).
+  /// The tables from the cell summaries, once per set-up.
   template<class TableDensity, class Density>
-  Prepared Prepare(const TableDensity& summaries, PassState<Density>& state, int threads)
+  const metropolis::SamplingTables& Tables(const TableDensity& summaries,
+    PassState<Density>& state,
+    int threads)
   {
-    this->Progress(0.0);
     if (!state.HaveTables)
     {
       state.Tables = metropolis::BuildSamplingTables(summaries, threads);
@@ -443,27 +438,7 @@ struct Job
           << state.Tables.DegenerateCells << " cells with zero or non-finite volume were skipped.");
       }
     }
-    const metropolis::SamplingTables& tables = state.Tables;
-    if (this->Distribute)
-    {
-      if (!this->Distribute(tables.TotalMass > 0.0 ? tables.TotalMass : 0.0, false))
-      {
-        return Prepared::Failed;
-      }
-      if (this->Settings.NumberOfPoints == 0 || tables.Cells.empty())
-      {
-        this->EmptyPiece(&tables);
-        return Prepared::EmptyPiece;
-      }
-    }
-    else if (tables.Cells.empty() || !(tables.TotalMass > 0.0))
-    {
-      vtkErrorWithObjectMacro(this->Self,
-        "The transfer function maps the whole data set to zero density: nothing to sample. "
-        "Raise the function where the data's values lie.");
-      return Prepared::Failed;
-    }
-    return Prepared::Ready;
+    return state.Tables;
   }
 
   /// One pass of `passes` on the chains' density (after Prepare); discard replays a pass
@@ -662,17 +637,13 @@ struct SessionOf : Session
   const TableDensity* Summaries = nullptr;
   PassState<Density> State;
 
-  bool Pass(Job& job, int pass, int passes, int threads) override
+  const metropolis::SamplingTables& Tables(Job& job, int threads) override
   {
-    switch (job.Prepare(*this->Summaries, this->State, threads))
-    {
-      case Job::Prepared::Failed:
-        return false;
-      case Job::Prepared::EmptyPiece:
-        return true;
-      case Job::Prepared::Ready:
-        break;
-    }
+    return job.Tables(*this->Summaries, this->State, threads);
+  }
+
+  bool Pass(Job& job, int pass, int passes) override
+  {
     if (this->State.Chains.Started &&
         this->State.Chains.NextPass > static_cast<std::uint64_t>(pass))
     {
@@ -784,7 +755,7 @@ std::unique_ptr<Session> BuildSession(vtkMetropolisPointSampler* self,
 class vtkMetropolisPointSampler::vtkInternals
 {
 public:
-  std::unique_ptr<Session> Kept; // between the passes of a streamed run
+  std::vector<std::unique_ptr<Session>> Kept; // per leaf, between the passes of a streamed run
 };
 
 vtkMetropolisPointSampler::vtkMetropolisPointSampler()
@@ -820,6 +791,9 @@ vtkMTimeType vtkMetropolisPointSampler::GetMTime()
 int vtkMetropolisPointSampler::FillInputPortInformation(int, vtkInformation* info)
 {
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+  // A composite is one volume (its leaves share one budget): the pipeline must hand it
+  // over whole rather than run the filter once per block.
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
   return 1;
 }
 
@@ -830,7 +804,7 @@ int vtkMetropolisPointSampler::FillOutputPortInformation(int port, vtkInformatio
     return this->Superclass::FillOutputPortInformation(port, info);
   }
   // The type of the input, created in RequestDataObject.
-  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkDataSet");
+  info->Set(vtkDataObject::DATA_TYPE_NAME(), "vtkDataObject");
   return 1;
 }
 
@@ -840,16 +814,20 @@ vtkTypeBool vtkMetropolisPointSampler::ProcessRequest(vtkInformation* request,
 {
   if (request->Has(vtkDemandDrivenPipeline::REQUEST_DATA_OBJECT()))
   {
-    vtkDataSet* input = vtkDataSet::GetData(inputVector[0], 0);
-    if (!input)
+    // Port 1 has the input's type: a data set, or a composite of the same structure.
+    vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
+    if (!input || !(input->IsA("vtkDataSet") || input->IsA("vtkCompositeDataSet")))
     {
+      vtkErrorMacro("The input is a " << (input ? input->GetClassName() : "null object")
+                                      << ": the sampler needs a vtkDataSet with 3-D cells or a "
+                                         "composite data set of them.");
       return 0;
     }
     vtkInformation* info = outputVector->GetInformationObject(1);
     vtkDataObject* current = info->Get(vtkDataObject::DATA_OBJECT());
     if (!current || !current->IsA(input->GetClassName()))
     {
-      vtkSmartPointer<vtkDataSet> field = vtk::TakeSmartPointer(input->NewInstance());
+      vtkSmartPointer<vtkDataObject> field = vtk::TakeSmartPointer(input->NewInstance());
       info->Set(vtkDataObject::DATA_OBJECT(), field);
     }
   }
@@ -926,13 +904,604 @@ int vtkMetropolisPointSampler::RequestUpdateExtent(vtkInformation*,
   return 1;
 }
 
+namespace
+{
+
+// The sampled scalar's name on the points: its own, except that "Density" is rho's.
+std::string OutputScalarName(const char* name)
+{
+  const std::string n = name ? name : "Scalars";
+  return n == "Density" ? std::string("InputDensity") : n;
+}
+
+/// One data set to sample: the input itself, or one leaf of a composite input.
+struct Leaf
+{
+  vtkDataSet* Data = nullptr;
+  unsigned int FlatIndex = 0; ///< the leaf's flat index in the composite (0: no composite)
+  vtkDataArray* Array = nullptr;
+  int Association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  std::vector<std::uint64_t> Fingerprint;
+  std::unique_ptr<Session> Fresh; ///< built by this execution
+  Session* Set = nullptr;         ///< Fresh, or the one kept from the passes before
+  double Mass = 0.0;
+  bool Sampled = false; ///< tables with cells of positive mass
+  std::uint64_t Points = 0;
+  vtkSmartPointer<vtkPolyData> Output;
+  vtkSmartPointer<vtkDataSet> FieldOutput;
+};
+
+/// The settings that do not depend on the data.
+bool CheckSettings(vtkMetropolisPointSampler* self, int pass, int passes)
+{
+  const double step = self->GetStepLength();
+  if (!(step > 0.0) || !std::isfinite(step))
+  {
+    vtkErrorWithObjectMacro(self, "StepLength must be positive and finite; it is " << step << ".");
+    return false;
+  }
+  if (passes < 1 || pass < 0 || pass >= passes)
+  {
+    vtkErrorWithObjectMacro(self,
+      "Pass " << pass << " of " << passes << " was requested: passes are 0 to "
+              << "NumberOfPasses - 1, and NumberOfPasses is at least 1.");
+    return false;
+  }
+  if (self->GetTransferFunction() &&
+      ConvertTransferFunction(self->GetTransferFunction()).HasNegativeValues())
+  {
+    vtkErrorWithObjectMacro(self, "The transfer function has negative values; densities must be >= 0.");
+    return false;
+  }
+  return true;
+}
+
+/// Why a data set cannot be sampled, or nullptr: it has cells, 3-D ones, and the array.
+/// The chosen scalar array of a data set and its association (GetInputArrayToProcess).
+using ArrayOf = std::function<vtkDataArray*(vtkDataSet*, int&)>;
+
+const char* Unusable(const ArrayOf& arrayOf, vtkDataSet* data, Leaf& leaf)
+{
+  if (data->GetNumberOfCells() == 0)
+  {
+    return "no cells";
+  }
+  if (!HasThreeDimensionalCells(data))
+  {
+    return "no 3-D cells";
+  }
+  leaf.Association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  leaf.Array = arrayOf(data, leaf.Association);
+  if (!leaf.Array)
+  {
+    return "no scalar array";
+  }
+  return nullptr;
+}
+
+/// The array is usable: point or cell data of the right length, the component exists.
+bool CheckArray(vtkMetropolisPointSampler* self, const Leaf& leaf)
+{
+  vtkDataArray* array = leaf.Array;
+  if (leaf.Association != vtkDataObject::FIELD_ASSOCIATION_POINTS &&
+      leaf.Association != vtkDataObject::FIELD_ASSOCIATION_CELLS)
+  {
+    vtkErrorWithObjectMacro(self, "The scalar array must be point data or cell data.");
+    return false;
+  }
+  const vtkIdType expected = leaf.Association == vtkDataObject::FIELD_ASSOCIATION_CELLS
+    ? leaf.Data->GetNumberOfCells()
+    : leaf.Data->GetNumberOfPoints();
+  if (array->GetNumberOfTuples() != expected)
+  {
+    vtkErrorWithObjectMacro(self,
+      "Array " << (array->GetName() ? array->GetName() : "(unnamed)") << " has "
+               << array->GetNumberOfTuples() << " tuples; expected " << expected << ".");
+    return false;
+  }
+  if (self->GetScalarComponent() >= array->GetNumberOfComponents())
+  {
+    vtkErrorWithObjectMacro(self,
+      "ScalarComponent " << self->GetScalarComponent() << " does not exist: the array has "
+                         << array->GetNumberOfComponents() << " components.");
+    return false;
+  }
+  return true;
+}
+
+/// The data sets to sample. A data set is one leaf (an error if it is no volume, except an
+/// empty MPI piece); a composite gives its leaves that are volumes with the array, the
+/// others skipped with one warning, and is an error if none is (serially).
+bool CollectLeaves(vtkMetropolisPointSampler* self,
+  const ArrayOf& arrayOf,
+  vtkDataObject* input,
+  bool distributed,
+  std::vector<Leaf>& leaves)
+{
+  if (auto* data = vtkDataSet::SafeDownCast(input))
+  {
+    if (distributed && data->GetNumberOfCells() == 0)
+    {
+      return true; // an empty piece
+    }
+    Leaf leaf;
+    leaf.Data = data;
+    const char* why = Unusable(arrayOf, data, leaf);
+    if (why && std::strcmp(why, "no scalar array") == 0)
+    {
+      vtkErrorWithObjectMacro(
+        self, "No input scalar array: choose one with SetInputArrayToProcess (Scalars).");
+      return false;
+    }
+    if (why)
+    {
+      vtkErrorWithObjectMacro(self,
+        "The input has no 3-D cells: the sampler needs a volume (image data with at least two "
+        "points along every axis, or a grid of 3-D cells).");
+      return false;
+    }
+    if (!CheckArray(self, leaf))
+    {
+      return false;
+    }
+    leaves.push_back(std::move(leaf));
+    return true;
+  }
+  auto* composite = vtkCompositeDataSet::SafeDownCast(input);
+  if (!composite)
+  {
+    vtkErrorWithObjectMacro(self,
+      "The input is a " << (input ? input->GetClassName() : "null object")
+                        << ": the sampler needs a volume (a vtkDataSet with 3-D cells, or a "
+                           "composite data set of them).");
+    return false;
+  }
+  vtkSmartPointer<vtkCompositeDataIterator> it = vtk::TakeSmartPointer(composite->NewIterator());
+  it->SkipEmptyNodesOn();
+  std::size_t total = 0;
+  std::vector<std::string> skipped;
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  {
+    ++total;
+    vtkDataSet* data = vtkDataSet::SafeDownCast(it->GetCurrentDataObject());
+    Leaf leaf;
+    leaf.Data = data;
+    leaf.FlatIndex = it->GetCurrentFlatIndex();
+    const char* why = data ? Unusable(arrayOf, data, leaf) : "not a data set";
+    if (why)
+    {
+      // Empty pieces (no cells at all) are routine in partitioned data: not worth a word.
+      if (std::strcmp(why, "no cells") != 0)
+      {
+        skipped.push_back(std::to_string(leaf.FlatIndex) + " (" + why + ")");
+      }
+      continue;
+    }
+    if (!CheckArray(self, leaf))
+    {
+      return false;
+    }
+    leaves.push_back(std::move(leaf));
+  }
+  if (!skipped.empty())
+  {
+    std::string list;
+    for (std::size_t i = 0; i < skipped.size() && i < 8; ++i)
+    {
+      list += (i ? ", " : "") + skipped[i];
+    }
+    vtkWarningWithObjectMacro(self,
+      << skipped.size() << " of " << total << " leaves of the " << composite->GetClassName()
+      << " were skipped (flat index and why: " << list << (skipped.size() > 8 ? ", ..." : "")
+      << ").");
+  }
+  if (leaves.empty() && !distributed)
+  {
+    vtkErrorWithObjectMacro(self,
+      "The " << composite->GetClassName() << " holds no volume: none of its " << total
+             << " leaves is a data set with 3-D cells and the chosen scalar array.");
+    return false;
+  }
+  return true;
+}
+
+/// A leaf's scalars (the chosen component or the magnitude, as doubles); counts the
+/// non-finite ones and widens [lo, hi] by the finite ones.
+void ExtractLeafScalars(vtkMetropolisPointSampler* self,
+  const Leaf& leaf,
+  metropolis::DensityField& field,
+  std::int64_t& nonFinite,
+  double& lo,
+  double& hi)
+{
+  field.CellCentred = leaf.Association == vtkDataObject::FIELD_ASSOCIATION_CELLS;
+  vtkDataArray* array = leaf.Array;
+  const int component = array->GetNumberOfComponents() == 1 ? 0 : self->GetScalarComponent();
+  if (!vtkArrayDispatch::Dispatch::Execute(array, ExtractScalars{}, component, field.Scalar))
+  {
+    ExtractScalars{}(array, component, field.Scalar);
+  }
+  for (double v : field.Scalar)
+  {
+    if (!std::isfinite(v))
+    {
+      ++nonFinite;
+      continue;
+    }
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+}
+
+/// The density of a leaf from its scalars: the transfer function (or the ramp over
+/// [lo, hi], the whole input's range), the classification, the cells that carry no
+/// density (ghosts owned by another piece, cells hidden by a finer AMR level).
+void FinishDensityField(vtkMetropolisPointSampler* self,
+  const Leaf& leaf,
+  metropolis::DensityField& field,
+  double lo,
+  double hi)
+{
+  field.Function = self->GetTransferFunction()
+    ? ConvertTransferFunction(self->GetTransferFunction())
+    : metropolis::TransferFunction::Ramp(lo, hi);
+  field.Mode = (self->GetClassification() == vtkMetropolisPointSampler::POST_CLASSIFICATION &&
+                 !field.CellCentred)
+    ? metropolis::Classification::Post
+    : metropolis::Classification::Pre;
+  if (vtkUnsignedCharArray* ghosts = leaf.Data->GetCellGhostArray())
+  {
+    const vtkIdType cells = leaf.Data->GetNumberOfCells();
+    const unsigned char excluded =
+      vtkDataSetAttributes::DUPLICATECELL | vtkDataSetAttributes::HIDDENCELL;
+    field.Excluded.assign(static_cast<std::size_t>(cells), 0);
+    for (vtkIdType c = 0; c < cells && c < ghosts->GetNumberOfTuples(); ++c)
+    {
+      field.Excluded[static_cast<std::size_t>(c)] = (ghosts->GetValue(c) & excluded) ? 1 : 0;
+    }
+  }
+  if (field.Mode == metropolis::Classification::Pre)
+  {
+    // (rho, scalar) side by side: a chain step reads half the cache lines.
+    field.PreClassify();
+  }
+  else
+  {
+    for (double& v : field.Scalar)
+    {
+      // Non-finite scalars must not poison interpolation.
+      v = std::isfinite(v) ? v : 0.0;
+    }
+  }
+}
+
+/// This rank's share of the points (distributed runs): the one collective of an
+/// execution. Every rank calls it exactly once, failed or not.
+struct RankShare
+{
+  bool Ok = false;
+  std::uint64_t Points = 0;
+  std::uint64_t Seed = 0;
+  double GlobalMass = 0.0;
+  double Bounds[6];
+};
+
+RankShare ShareOverRanks(vtkMetropolisPointSampler* self,
+  vtkMultiProcessController* controller,
+  double mass,
+  bool failed,
+  const double pieceBounds[6])
+{
+  RankShare share;
+  const int ranks = controller->GetNumberOfProcesses();
+  const int rank = controller->GetLocalProcessId();
+  double local[8] = { mass, failed ? 1.0 : 0.0, pieceBounds[0], pieceBounds[1], pieceBounds[2],
+    pieceBounds[3], pieceBounds[4], pieceBounds[5] };
+  std::vector<double> all(8 * static_cast<std::size_t>(ranks));
+  controller->AllGather(local, all.data(), 8);
+  bool anyFailed = false;
+  std::vector<double> masses(static_cast<std::size_t>(ranks));
+  double bounds[6] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN,
+    VTK_DOUBLE_MAX, VTK_DOUBLE_MIN };
+  for (int r = 0; r < ranks; ++r)
+  {
+    const double* v = all.data() + 8 * r;
+    masses[static_cast<std::size_t>(r)] = v[0];
+    share.GlobalMass += v[0];
+    anyFailed = anyFailed || v[1] != 0.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      bounds[2 * a] = std::min(bounds[2 * a], v[2 + 2 * a]);
+      bounds[2 * a + 1] = std::max(bounds[2 * a + 1], v[3 + 2 * a]);
+    }
+  }
+  if (anyFailed)
+  {
+    if (!failed)
+    {
+      vtkErrorWithObjectMacro(self, "Another rank failed: nothing sampled (see its message).");
+    }
+    return share;
+  }
+  if (!(share.GlobalMass > 0.0))
+  {
+    vtkErrorWithObjectMacro(self,
+      "The transfer function maps the whole data set (all pieces) to zero density: nothing "
+      "to sample.");
+    return share;
+  }
+  share.Points = metropolis::ShareByMass(masses,
+    static_cast<std::uint64_t>(self->GetNumberOfPoints()))[static_cast<std::size_t>(rank)];
+  // Distinct, deterministic streams per rank.
+  share.Seed = static_cast<std::uint64_t>(self->GetSeed()) ^
+    (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(rank + 1));
+  std::copy(bounds, bounds + 6, share.Bounds);
+  share.Ok = true;
+  return share;
+}
+
+double FieldValue(vtkPolyData* data, const char* name)
+{
+  vtkDataArray* a = data->GetFieldData()->GetArray(name);
+  return a && a->GetNumberOfTuples() > 0 ? a->GetComponent(0, 0) : 0.0;
+}
+
+/// Copy `n` tuples of `from` (if it exists) into `to` at tuple `at`.
+void CopyTuples(vtkDataArray* from, vtkDataArray* to, vtkIdType at)
+{
+  if (!from || from->GetNumberOfTuples() == 0)
+  {
+    return;
+  }
+  const vtkIdType n = from->GetNumberOfTuples();
+  const int width = to->GetNumberOfComponents();
+  if (from->GetDataType() == to->GetDataType() && from->GetNumberOfComponents() == width)
+  {
+    std::memcpy(to->GetVoidPointer(at * width), from->GetVoidPointer(0),
+      static_cast<std::size_t>(n * width) * static_cast<std::size_t>(from->GetDataTypeSize()));
+    return;
+  }
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    for (int c = 0; c < width; ++c)
+    {
+      to->SetComponent(at + i, c, from->GetComponent(i, c));
+    }
+  }
+}
+
+/// A composite input's points: the leaves' outputs one after the other (each freed once
+/// copied), a point array CompositeIndex naming the leaf, the field data of the whole
+/// (rates weighted by points, sizes by mass) and per leaf (Leaf* arrays).
+void AppendLeafOutputs(vtkMetropolisPointSampler* self,
+  std::vector<Leaf>& leaves,
+  const std::string& scalarName,
+  vtkPolyData* output,
+  double totalMass,
+  double pieceMass,
+  bool distributed,
+  const double bounds[6],
+  std::uint64_t seed,
+  int pass,
+  int passes)
+{
+  vtkIdType total = 0;
+  bool useDouble = false;
+  bool colors = false;
+  for (const Leaf& leaf : leaves)
+  {
+    if (leaf.Output && leaf.Output->GetPoints())
+    {
+      total += leaf.Output->GetNumberOfPoints();
+      useDouble = useDouble || leaf.Output->GetPoints()->GetDataType() == VTK_DOUBLE;
+      colors = colors || leaf.Output->GetPointData()->GetArray("Colors");
+    }
+  }
+  vtkSmartPointer<vtkDataArray> coordinates;
+  if (useDouble)
+  {
+    auto doubles = vtkSmartPointer<vtkDoubleArray>::New();
+    doubles->SetNumberOfComponents(3);
+    metropolis::AllocateLargeTuples(doubles.GetPointer(), total);
+    coordinates = doubles;
+  }
+  else
+  {
+    auto floats = vtkSmartPointer<vtkFloatArray>::New();
+    floats->SetNumberOfComponents(3);
+    metropolis::AllocateLargeTuples(floats.GetPointer(), total);
+    coordinates = floats;
+  }
+  vtkNew<vtkPoints> points;
+  points->SetData(coordinates);
+  vtkNew<vtkDoubleArray> densities;
+  densities->SetName("Density");
+  metropolis::AllocateLargeTuples(densities.GetPointer(), total);
+  vtkNew<vtkDoubleArray> scalars;
+  scalars->SetName(scalarName.c_str());
+  metropolis::AllocateLargeTuples(scalars.GetPointer(), total);
+  vtkNew<vtkUnsignedCharArray> rgb;
+  rgb->SetName("Colors");
+  rgb->SetNumberOfComponents(3);
+  if (colors)
+  {
+    metropolis::AllocateLargeTuples(rgb.GetPointer(), total);
+  }
+  vtkNew<vtkUnsignedIntArray> index;
+  index->SetName("CompositeIndex");
+  metropolis::AllocateLargeTuples(index.GetPointer(), total);
+
+  vtkNew<vtkUnsignedIntArray> leafIndex;
+  leafIndex->SetName("LeafCompositeIndex");
+  vtkNew<vtkDoubleArray> leafMass;
+  leafMass->SetName("LeafMass");
+  vtkNew<vtkTypeUInt64Array> leafPoints;
+  leafPoints->SetName("LeafNumberOfPoints");
+  vtkNew<vtkDoubleArray> leafStep;
+  leafStep->SetName("LeafStepLength");
+  vtkNew<vtkDoubleArray> leafSize;
+  leafSize->SetName("LeafCharacteristicCellSize");
+  vtkNew<vtkDoubleArray> leafAcceptance;
+  leafAcceptance->SetName("LeafAcceptanceRate");
+  double accepted = 0.0, ess = 0.0, step = 0.0, size = 0.0, massSum = 0.0;
+  vtkIdType at = 0;
+  for (Leaf& leaf : leaves)
+  {
+    vtkPolyData* out = leaf.Output;
+    const vtkIdType n = out && out->GetPoints() ? out->GetNumberOfPoints() : 0;
+    if (n > 0)
+    {
+      CopyTuples(out->GetPoints()->GetData(), points->GetData(), at);
+      CopyTuples(out->GetPointData()->GetArray("Density"), densities, at);
+      CopyTuples(out->GetPointData()->GetArray(scalarName.c_str()), scalars, at);
+      if (colors)
+      {
+        CopyTuples(out->GetPointData()->GetArray("Colors"), rgb, at);
+      }
+      std::fill(index->GetPointer(at), index->GetPointer(at) + n, leaf.FlatIndex);
+    }
+    const double rate = out ? FieldValue(out, "AcceptanceRate") : 0.0;
+    const double h = out ? FieldValue(out, "CharacteristicCellSize") : 0.0;
+    const double lambda = out ? FieldValue(out, "StepLength") : 0.0;
+    leafIndex->InsertNextValue(leaf.FlatIndex);
+    leafMass->InsertNextValue(leaf.Mass);
+    leafPoints->InsertNextValue(static_cast<vtkTypeUInt64>(n));
+    leafStep->InsertNextValue(lambda);
+    leafSize->InsertNextValue(h);
+    leafAcceptance->InsertNextValue(rate);
+    accepted += rate * static_cast<double>(n);
+    ess += out ? FieldValue(out, "EffectiveSampleSize") : 0.0;
+    if (n > 0)
+    {
+      step += lambda * leaf.Mass;
+      size += h * leaf.Mass;
+      massSum += leaf.Mass;
+    }
+    at += n;
+    leaf.Output = nullptr; // its points are copied: free them before the next leaf's
+  }
+  output->SetPoints(points);
+  output->GetPointData()->AddArray(densities);
+  output->GetPointData()->SetScalars(densities);
+  output->GetPointData()->AddArray(scalars);
+  if (colors)
+  {
+    output->GetPointData()->AddArray(rgb);
+  }
+  output->GetPointData()->AddArray(index);
+  if (self->GetGenerateVertices())
+  {
+    vtkNew<vtkCellArray> verts;
+    if (total < std::numeric_limits<vtkTypeInt32>::max())
+    {
+      SetIdentityVertices<vtkTypeInt32Array>(verts, total);
+    }
+    else
+    {
+      SetIdentityVertices<vtkTypeInt64Array>(verts, total);
+    }
+    output->SetVerts(verts);
+  }
+  vtkFieldData* fd = output->GetFieldData();
+  auto addScalar = [fd](const char* name, double value)
+  {
+    vtkNew<vtkDoubleArray> a;
+    a->SetName(name);
+    a->InsertNextValue(value);
+    fd->AddArray(a);
+  };
+  addScalar("TotalMass", totalMass);
+  if (distributed)
+  {
+    addScalar("PieceMass", pieceMass);
+  }
+  vtkNew<vtkDoubleArray> sourceBounds;
+  sourceBounds->SetName("SourceBounds");
+  sourceBounds->SetNumberOfValues(6);
+  for (int i = 0; i < 6; ++i)
+  {
+    sourceBounds->SetValue(i, bounds[i]);
+  }
+  fd->AddArray(sourceBounds);
+  addScalar("AcceptanceRate", total > 0 ? accepted / static_cast<double>(total) : 0.0);
+  addScalar("EffectiveSampleSize", ess);
+  addScalar("StepLength", massSum > 0.0 ? step / massSum : 0.0);
+  addScalar("CharacteristicCellSize", massSum > 0.0 ? size / massSum : 0.0);
+  vtkNew<vtkIdTypeArray> chains;
+  chains->SetName("NumberOfChains");
+  chains->InsertNextValue(static_cast<vtkIdType>(self->GetNumberOfChains()));
+  fd->AddArray(chains);
+  vtkNew<vtkTypeUInt64Array> seedArray;
+  seedArray->SetName("Seed");
+  seedArray->InsertNextValue(seed);
+  fd->AddArray(seedArray);
+  if (passes > 1)
+  {
+    vtkNew<vtkIntArray> passArray;
+    passArray->SetName("Pass");
+    passArray->SetNumberOfComponents(2);
+    passArray->InsertNextTuple2(pass, passes);
+    fd->AddArray(passArray);
+  }
+  for (vtkAbstractArray* a : { static_cast<vtkAbstractArray*>(leafIndex.GetPointer()),
+         static_cast<vtkAbstractArray*>(leafMass.GetPointer()),
+         static_cast<vtkAbstractArray*>(leafPoints.GetPointer()),
+         static_cast<vtkAbstractArray*>(leafStep.GetPointer()),
+         static_cast<vtkAbstractArray*>(leafSize.GetPointer()),
+         static_cast<vtkAbstractArray*>(leafAcceptance.GetPointer()) })
+  {
+    fd->AddArray(a);
+  }
+}
+
+/// Port 1 of a composite input: its structure, each sampled leaf with its cell-mean
+/// Density, the others shallow copies with Density 0 (they carry no density).
+void AssembleCompositeField(vtkCompositeDataSet* input,
+  vtkCompositeDataSet* fieldOutput,
+  std::vector<Leaf>& leaves,
+  double totalMass)
+{
+  fieldOutput->CopyStructure(input);
+  std::size_t next = 0;
+  vtkSmartPointer<vtkCompositeDataIterator> it = vtk::TakeSmartPointer(input->NewIterator());
+  it->SkipEmptyNodesOn();
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  {
+    if (next < leaves.size() && leaves[next].FlatIndex == it->GetCurrentFlatIndex())
+    {
+      fieldOutput->SetDataSet(it, leaves[next].FieldOutput);
+      ++next;
+      continue;
+    }
+    vtkDataSet* data = vtkDataSet::SafeDownCast(it->GetCurrentDataObject());
+    if (!data)
+    {
+      continue;
+    }
+    vtkSmartPointer<vtkDataSet> copy = vtk::TakeSmartPointer(data->NewInstance());
+    copy->ShallowCopy(data);
+    vtkNew<vtkFloatArray> zero;
+    zero->SetName("Density");
+    zero->SetNumberOfTuples(copy->GetNumberOfCells());
+    zero->Fill(0.0);
+    copy->GetCellData()->AddArray(zero);
+    fieldOutput->SetDataSet(it, copy);
+  }
+  vtkNew<vtkDoubleArray> mass;
+  mass->SetName("TotalMass");
+  mass->InsertNextValue(totalMass);
+  fieldOutput->GetFieldData()->AddArray(mass);
+}
+
+} // namespace
+
 int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
 {
-  vtkDataSet* input = vtkDataSet::GetData(inputVector[0], 0);
+  vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
   vtkPolyData* output = vtkPolyData::GetData(outputVector, 0);
-  vtkDataSet* fieldOutput = vtkDataSet::GetData(outputVector, 1);
+  vtkDataObject* fieldOutput = vtkDataObject::GetData(outputVector, 1);
   if (!input || !output || !fieldOutput)
   {
     vtkErrorMacro("Missing input or output.");
@@ -953,84 +1522,8 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
     metropolis::DistributedController(outputVector->GetInformationObject(0));
   const bool distributed = controller != nullptr;
   bool shared = false;
-  double pieceBounds[6] = {
-    VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN
-  };
-  if (input->GetNumberOfCells() > 0)
-  {
-    input->GetBounds(pieceBounds);
-  }
-  auto share = [&](double mass, bool failed, Job& job) -> bool
-  {
-    shared = true;
-    const int ranks = controller->GetNumberOfProcesses();
-    const int rank = controller->GetLocalProcessId();
-    double local[8] = { mass,
-      failed ? 1.0 : 0.0,
-      pieceBounds[0],
-      pieceBounds[1],
-      pieceBounds[2],
-      pieceBounds[3],
-      pieceBounds[4],
-      pieceBounds[5] };
-    std::vector<double> all(8 * static_cast<std::size_t>(ranks));
-    controller->AllGather(local, all.data(), 8);
-    double total = 0.0;
-    bool anyFailed = false;
-    double bounds[6] = {
-      VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN
-    };
-    for (int r = 0; r < ranks; ++r)
-    {
-      const double* v = all.data() + 8 * r;
-      total += v[0];
-      anyFailed = anyFailed || v[1] != 0.0;
-      for (int a = 0; a < 3; ++a)
-      {
-        bounds[2 * a] = std::min(bounds[2 * a], v[2 + 2 * a]);
-        bounds[2 * a + 1] = std::max(bounds[2 * a + 1], v[3 + 2 * a]);
-      }
-    }
-    if (anyFailed)
-    {
-      if (!failed)
-      {
-        vtkErrorMacro("Another rank failed: nothing sampled (see its message).");
-      }
-      return false;
-    }
-    if (!(total > 0.0))
-    {
-      vtkErrorMacro("The transfer function maps the whole data set (all pieces) to zero "
-                    "density: nothing to sample.");
-      return false;
-    }
-    // Rank r draws N M_r / M points, the remainder going to the largest fractional parts.
-    const std::uint64_t n = static_cast<std::uint64_t>(this->NumberOfPoints);
-    std::vector<std::uint64_t> counts(static_cast<std::size_t>(ranks));
-    std::vector<std::pair<double, int>> fractions;
-    std::uint64_t given = 0;
-    for (int r = 0; r < ranks; ++r)
-    {
-      const double exact = static_cast<double>(n) * all[8 * r] / total;
-      counts[r] = static_cast<std::uint64_t>(std::floor(exact));
-      given += counts[r];
-      fractions.emplace_back(-(exact - std::floor(exact)), r);
-    }
-    std::sort(fractions.begin(), fractions.end());
-    for (std::size_t k = 0; given < n && k < fractions.size(); ++k, ++given)
-    {
-      ++counts[fractions[k].second];
-    }
-    job.Settings.NumberOfPoints = counts[rank];
-    // Distinct, deterministic streams per rank.
-    job.Settings.Seed = static_cast<std::uint64_t>(this->Seed) ^
-                        (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(rank + 1));
-    job.GlobalMass = total;
-    std::copy(bounds, bounds + 6, job.Bounds);
-    return true;
-  };
-  Job exitJob;
+  double pieceBounds[6] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN,
+    VTK_DOUBLE_MAX, VTK_DOUBLE_MIN };
   struct ExitShare
   {
     std::function<void()> Run;
@@ -1039,206 +1532,203 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
     {
       if (distributed && !shared)
       {
-        share(0.0, true, exitJob);
+        ShareOverRanks(this, controller, 0.0, true, pieceBounds);
       }
     } };
 
-  if (!(this->StepLength > 0.0) || !std::isfinite(this->StepLength))
+  if (!CheckSettings(this, pass, passes))
   {
-    vtkErrorMacro("StepLength must be positive and finite; it is " << this->StepLength << ".");
     return 0;
   }
-  if (passes < 1 || pass < 0 || pass >= passes)
+  std::vector<Leaf> leaves;
+  auto arrayOf = [this](vtkDataSet* data, int& association)
+  { return this->GetInputArrayToProcess(0, data, association); };
+  if (!CollectLeaves(this, arrayOf, input, distributed, leaves))
   {
-    vtkErrorMacro("Pass " << pass << " of " << passes << " was requested: passes are 0 to "
-                          << "NumberOfPasses - 1, and NumberOfPasses is at least 1.");
     return 0;
   }
-  // A streamed run reuses the set-up of its earlier passes when nothing changed since:
+  const bool composite = input->IsA("vtkCompositeDataSet") != 0;
+
+  // A streamed run reuses the set-ups of its earlier passes when nothing changed since:
   // the same settings and the same data (compared by content, because ParaView hands each
   // execution a fresh shallow copy of the input).
-  std::unique_ptr<Session>& kept = this->Internals->Kept;
-  int scalarAssociation = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  const std::vector<std::uint64_t> fingerprint =
-    Fingerprint(input, this->GetInputArrayToProcess(0, inputVector, scalarAssociation));
-  if (passes == 1 || pass == 0 ||
-      (kept && (kept->Fingerprint != fingerprint || kept->FilterTime != this->GetMTime() ||
-                 kept->Passes != passes)))
+  std::vector<std::unique_ptr<Session>>& kept = this->Internals->Kept;
+  bool reuse = passes > 1 && pass > 0 && kept.size() == leaves.size() && !leaves.empty();
+  for (std::size_t i = 0; i < leaves.size(); ++i)
   {
-    kept.reset();
+    Leaf& leaf = leaves[i];
+    leaf.Fingerprint = Fingerprint(leaf.Data, leaf.Array);
+    leaf.Fingerprint.push_back(leaf.FlatIndex);
+    reuse = reuse && kept[i] && kept[i]->Fingerprint == leaf.Fingerprint &&
+      kept[i]->FilterTime == this->GetMTime() && kept[i]->Passes == passes;
   }
-  if (distributed && input->GetNumberOfCells() == 0)
+  if (!reuse)
   {
-    // An empty piece: no mass, no points, but the same arrays and the global field data.
-    Job empty;
-    empty.Self = this;
-    empty.Output = output;
-    fieldOutput->CopyStructure(input);
-    empty.FieldOutput = fieldOutput;
-    int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-    vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
-    empty.ScalarName = array && array->GetName() ? array->GetName() : "Scalars";
-    empty.Settings.NumberOfChains = static_cast<std::uint64_t>(this->NumberOfChains);
-    empty.Pass = pass;
-    empty.Passes = passes;
-    if (!share(0.0, false, empty))
-    {
-      return 0;
-    }
-    empty.EmptyPiece(nullptr);
-    return 1;
-  }
-  if (input->GetNumberOfCells() == 0 || !HasThreeDimensionalCells(input))
-  {
-    vtkErrorMacro("The input has no 3-D cells: the sampler needs a volume (image data with "
-                  "at least two points along every axis, or a grid of 3-D cells).");
-    return 0;
-  }
-  int association = vtkDataObject::FIELD_ASSOCIATION_POINTS;
-  vtkDataArray* array = this->GetInputArrayToProcess(0, inputVector, association);
-  if (!array)
-  {
-    vtkErrorMacro("No input scalar array: choose one with SetInputArrayToProcess (Scalars).");
-    return 0;
-  }
-  std::unique_ptr<Session> fresh;
-  if (!kept)
-  {
-    metropolis::DensityField field;
-    if (association == vtkDataObject::FIELD_ASSOCIATION_CELLS)
-    {
-      field.CellCentred = true;
-    }
-    else if (association != vtkDataObject::FIELD_ASSOCIATION_POINTS)
-    {
-      vtkErrorMacro("The scalar array must be point data or cell data.");
-      return 0;
-    }
-    const vtkIdType expected =
-      field.CellCentred ? input->GetNumberOfCells() : input->GetNumberOfPoints();
-    if (array->GetNumberOfTuples() != expected)
-    {
-      vtkErrorMacro("Array " << (array->GetName() ? array->GetName() : "(unnamed)") << " has "
-                             << array->GetNumberOfTuples() << " tuples; expected " << expected
-                             << ".");
-      return 0;
-    }
-    if (this->ScalarComponent >= array->GetNumberOfComponents())
-    {
-      vtkErrorMacro("ScalarComponent " << this->ScalarComponent << " does not exist: the array has "
-                                       << array->GetNumberOfComponents() << " components.");
-      return 0;
-    }
-    const int component = array->GetNumberOfComponents() == 1 ? 0 : this->ScalarComponent;
-    if (!vtkArrayDispatch::Dispatch::Execute(array, ExtractScalars{}, component, field.Scalar))
-    {
-      ExtractScalars{}(array, component, field.Scalar);
-    }
+    kept.clear();
+    // The scalars of every leaf first: without a transfer function the ramp spans the
+    // whole input's range, not each leaf's.
+    std::vector<metropolis::DensityField> fields(leaves.size());
     std::int64_t nonFinite = 0;
     double lo = std::numeric_limits<double>::infinity();
     double hi = -lo;
-    for (double& v : field.Scalar)
+    for (std::size_t i = 0; i < leaves.size(); ++i)
     {
-      if (!std::isfinite(v))
-      {
-        ++nonFinite;
-        continue;
-      }
-      lo = std::min(lo, v);
-      hi = std::max(hi, v);
-    }
-    if (this->TransferFunction)
-    {
-      field.Function = ConvertTransferFunction(this->TransferFunction);
-      if (field.Function.HasNegativeValues())
-      {
-        vtkErrorMacro("The transfer function has negative values; densities must be >= 0.");
-        return 0;
-      }
-    }
-    else
-    {
-      field.Function = metropolis::TransferFunction::Ramp(lo, hi);
-    }
-    field.Mode = (this->Classification == POST_CLASSIFICATION && !field.CellCentred)
-                   ? metropolis::Classification::Post
-                   : metropolis::Classification::Pre;
-    // Ghost cells belong to another rank's piece: they must not be sampled twice.
-    if (vtkUnsignedCharArray* ghosts = input->GetCellGhostArray())
-    {
-      const vtkIdType cells = input->GetNumberOfCells();
-      field.Excluded.assign(static_cast<std::size_t>(cells), 0);
-      for (vtkIdType c = 0; c < cells && c < ghosts->GetNumberOfTuples(); ++c)
-      {
-        field.Excluded[static_cast<std::size_t>(c)] =
-          (ghosts->GetValue(c) & vtkDataSetAttributes::DUPLICATECELL) ? 1 : 0;
-      }
+      ExtractLeafScalars(this, leaves[i], fields[i], nonFinite, lo, hi);
     }
     if (nonFinite > 0)
     {
       vtkWarningMacro(<< nonFinite << " non-finite scalar values: the density is 0 there.");
     }
-    if (field.Mode == metropolis::Classification::Pre)
+    for (std::size_t i = 0; i < leaves.size(); ++i)
     {
-      // (rho, scalar) side by side: a chain step reads half the cache lines.
-      field.PreClassify();
+      FinishDensityField(this, leaves[i], fields[i], lo, hi);
+      leaves[i].Fresh = BuildSession(this, leaves[i].Data, std::move(fields[i]));
+      leaves[i].Fresh->Fingerprint = leaves[i].Fingerprint;
+      leaves[i].Fresh->FilterTime = this->GetMTime();
+      leaves[i].Fresh->Passes = passes;
+      leaves[i].Set = leaves[i].Fresh.get();
     }
-    else
+    if (!leaves.empty())
     {
-      for (double& v : field.Scalar)
-      {
-        // Non-finite scalars must not poison interpolation.
-        v = std::isfinite(v) ? v : 0.0;
-      }
+      ++this->NumberOfSetUps;
     }
-    fresh = BuildSession(this, input, std::move(field));
-    ++this->NumberOfSetUps;
-    fresh->Fingerprint = fingerprint;
-    fresh->FilterTime = this->GetMTime();
-    fresh->Passes = passes;
   }
-  Session* session = kept ? kept.get() : fresh.get();
-  const int threads = metropolis::ResolveThreads(this->NumberOfThreads);
-  Job job;
-  job.Self = this;
-  job.Output = output;
-  // Port 1 shares the input's structure and arrays; it only adds the cell-mean density.
-  fieldOutput->CopyStructure(input);
-  fieldOutput->GetPointData()->PassData(input->GetPointData());
-  fieldOutput->GetCellData()->PassData(input->GetCellData());
-  job.FieldOutput = fieldOutput;
-  job.Field = &session->Field;
-  const std::string name = array->GetName() ? array->GetName() : "Scalars";
-  job.ScalarName = name == "Density" ? std::string("InputDensity") : name;
-  input->GetBounds(job.Bounds);
-  job.Precision = this->OutputPointsPrecision;
-  job.Vertices = this->GenerateVertices;
-  job.RelativeStep = this->StepLength;
-  job.Independent = this->SamplingMethod == INDEPENDENT;
-  job.Pass = pass;
-  job.Passes = passes;
-  job.Settings.NumberOfPoints = static_cast<std::uint64_t>(this->NumberOfPoints);
-  job.Settings.NumberOfChains = static_cast<std::uint64_t>(this->NumberOfChains);
-  job.Settings.Seed = this->Seed;
-  job.Settings.NumberOfThreads = threads;
-  job.Settings.Chain.JumpInterval = this->JumpInterval;
-  job.Settings.Chain.BurnIn = static_cast<std::uint64_t>(this->BurnIn);
-  job.Settings.Chain.Rules = this->ProposalRules == PAPER ? metropolis::ProposalRules::Paper
-                                                          : metropolis::ProposalRules::Exact;
-  job.Progress = [this](double f)
+  else
   {
-    this->UpdateProgress(f);
-    return !this->CheckAbort();
-  };
-  if (distributed)
-  {
-    job.Distribute = [&](double mass, bool failed) { return share(mass, failed, job); };
+    for (std::size_t i = 0; i < leaves.size(); ++i)
+    {
+      leaves[i].Set = kept[i].get();
+    }
   }
 
-  bool ok = false;
+  const int threads = metropolis::ResolveThreads(this->NumberOfThreads);
+  auto progressOf = [this](std::size_t k, std::size_t count)
+  {
+    return [this, k, count](double f)
+    {
+      this->UpdateProgress((static_cast<double>(k) + f) / static_cast<double>(count));
+      return !this->CheckAbort();
+    };
+  };
+  // Each leaf's job: its outputs (the filter's own for a data set input), the settings.
+  std::vector<Job> jobs(leaves.size());
+  const std::string scalarName = OutputScalarName(leaves.empty()
+      ? this->GetInputArrayInformation(0)->Get(vtkDataObject::FIELD_NAME())
+      : leaves.front().Array->GetName());
+  double mass = 0.0;
+  bool ok = true;
   try
   {
-    ok = session->Pass(job, pass, passes, threads);
+    for (std::size_t i = 0; i < leaves.size(); ++i)
+    {
+      Leaf& leaf = leaves[i];
+      Job& job = jobs[i];
+      job.Self = this;
+      if (composite)
+      {
+        leaf.Output = vtkSmartPointer<vtkPolyData>::New();
+        leaf.FieldOutput = vtk::TakeSmartPointer(leaf.Data->NewInstance());
+      }
+      else
+      {
+        leaf.Output = output;
+        leaf.FieldOutput = vtkDataSet::SafeDownCast(fieldOutput);
+      }
+      job.Output = leaf.Output;
+      // Port 1 shares the input's structure and arrays; it only adds the cell-mean density.
+      leaf.FieldOutput->CopyStructure(leaf.Data);
+      leaf.FieldOutput->GetPointData()->PassData(leaf.Data->GetPointData());
+      leaf.FieldOutput->GetCellData()->PassData(leaf.Data->GetCellData());
+      job.FieldOutput = leaf.FieldOutput;
+      job.ScalarName = scalarName;
+      leaf.Data->GetBounds(job.Bounds);
+      for (int a = 0; a < 3; ++a)
+      {
+        pieceBounds[2 * a] = std::min(pieceBounds[2 * a], job.Bounds[2 * a]);
+        pieceBounds[2 * a + 1] = std::max(pieceBounds[2 * a + 1], job.Bounds[2 * a + 1]);
+      }
+      job.Precision = this->OutputPointsPrecision;
+      job.Vertices = this->GenerateVertices && !composite;
+      job.RelativeStep = this->StepLength;
+      job.Independent = this->SamplingMethod == INDEPENDENT;
+      job.Pass = pass;
+      job.Passes = passes;
+      job.Settings.NumberOfChains = static_cast<std::uint64_t>(this->NumberOfChains);
+      job.Settings.NumberOfThreads = threads;
+      job.Settings.Chain.JumpInterval = this->JumpInterval;
+      job.Settings.Chain.BurnIn = static_cast<std::uint64_t>(this->BurnIn);
+      job.Settings.Chain.Rules = this->ProposalRules == PAPER ? metropolis::ProposalRules::Paper
+                                                              : metropolis::ProposalRules::Exact;
+      job.Progress = progressOf(i, leaves.size());
+      const metropolis::SamplingTables& tables = leaf.Set->Tables(job, threads);
+      leaf.Sampled = !tables.Cells.empty() && tables.TotalMass > 0.0;
+      leaf.Mass = leaf.Sampled ? tables.TotalMass : 0.0;
+      mass += leaf.Mass;
+    }
+  }
+  catch (const std::bad_alloc&)
+  {
+    vtkErrorMacro("Out of memory while setting up: sample a smaller data set.");
+    ok = false;
+  }
+  if (!ok)
+  {
+    return 0;
+  }
+
+  // The share of the points: over the ranks (the one collective), then over the leaves.
+  std::uint64_t points = static_cast<std::uint64_t>(this->NumberOfPoints);
+  std::uint64_t seed = this->Seed;
+  double totalMass = mass;
+  double bounds[6];
+  std::copy(pieceBounds, pieceBounds + 6, bounds);
+  if (distributed)
+  {
+    shared = true;
+    const RankShare share = ShareOverRanks(this, controller, mass, false, pieceBounds);
+    if (!share.Ok)
+    {
+      return 0;
+    }
+    points = share.Points;
+    seed = share.Seed;
+    totalMass = share.GlobalMass;
+    std::copy(share.Bounds, share.Bounds + 6, bounds);
+  }
+  else if (!(mass > 0.0))
+  {
+    vtkErrorMacro("The transfer function maps the whole data set to zero density: nothing to "
+                  "sample. Raise the function where the data's values lie.");
+    return 0;
+  }
+  std::vector<double> masses;
+  for (const Leaf& leaf : leaves)
+  {
+    masses.push_back(leaf.Mass);
+  }
+  const std::vector<std::uint64_t> counts = metropolis::ShareByMass(masses, points);
+
+  try
+  {
+    for (std::size_t i = 0; i < leaves.size() && ok; ++i)
+    {
+      Leaf& leaf = leaves[i];
+      Job& job = jobs[i];
+      leaf.Points = counts[i];
+      job.Settings.NumberOfPoints = counts[i];
+      job.Settings.Seed = composite ? metropolis::PartSeed(seed, leaf.FlatIndex) : seed;
+      job.GlobalMass = distributed ? totalMass : -1.0;
+      if (composite || distributed)
+      {
+        std::copy(bounds, bounds + 6, job.Bounds);
+      }
+      if (counts[i] == 0)
+      {
+        job.EmptyPiece(&leaf.Set->Tables(job, threads));
+        continue;
+      }
+      ok = leaf.Set->Pass(job, pass, passes);
+    }
   }
   catch (const std::bad_alloc&)
   {
@@ -1248,14 +1738,17 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   }
   if (ok && passes > 1 && pass + 1 < passes)
   {
-    if (fresh)
+    if (!reuse)
     {
-      kept = std::move(fresh);
+      for (Leaf& leaf : leaves)
+      {
+        kept.push_back(std::move(leaf.Fresh));
+      }
     }
   }
   else
   {
-    kept.reset();
+    kept.clear();
   }
   if (!ok)
   {
@@ -1263,6 +1756,50 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
     fieldOutput->Initialize();
     return this->CheckAbort() ? 1 : 0;
   }
+
+  if (leaves.empty())
+  {
+    // An empty piece: no mass, no points, but the same arrays and the global field data.
+    Job empty;
+    empty.Self = this;
+    empty.Output = output;
+    empty.ScalarName = scalarName;
+    std::copy(bounds, bounds + 6, empty.Bounds);
+    empty.Settings.NumberOfChains = static_cast<std::uint64_t>(this->NumberOfChains);
+    empty.Settings.Seed = seed;
+    empty.GlobalMass = totalMass;
+    empty.Pass = pass;
+    empty.Passes = passes;
+    vtkSmartPointer<vtkDataSet> scratch;
+    if (auto* data = vtkDataSet::SafeDownCast(input))
+    {
+      vtkDataSet::SafeDownCast(fieldOutput)->CopyStructure(data);
+      empty.FieldOutput = vtkDataSet::SafeDownCast(fieldOutput);
+    }
+    else
+    {
+      scratch = vtkSmartPointer<vtkPolyData>::New();
+      empty.FieldOutput = scratch;
+      vtkCompositeDataSet::SafeDownCast(fieldOutput)
+        ->CopyStructure(vtkCompositeDataSet::SafeDownCast(input));
+    }
+    empty.EmptyPiece(nullptr);
+    if (composite)
+    {
+      std::vector<Leaf> none;
+      AppendLeafOutputs(
+        this, none, scalarName, output, totalMass, 0.0, distributed, bounds, seed, pass, passes);
+    }
+    return 1;
+  }
+  if (composite)
+  {
+    AppendLeafOutputs(
+      this, leaves, scalarName, output, totalMass, mass, distributed, bounds, seed, pass, passes);
+    AssembleCompositeField(vtkCompositeDataSet::SafeDownCast(input),
+      vtkCompositeDataSet::SafeDownCast(fieldOutput), leaves, totalMass);
+  }
+  this->UpdateProgress(1.0);
   return 1;
 }
 
