@@ -8,6 +8,8 @@
 
 #include <vtkAlgorithmOutput.h>
 #include <vtkCommunicator.h>
+#include <vtkCompositeDataIterator.h>
+#include <vtkCompositeDataSet.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
@@ -30,6 +32,7 @@
 #include <vtkUnsignedCharArray.h>
 
 #include <cmath>
+#include <type_traits>
 #include <functional>
 #include <vector>
 
@@ -65,6 +68,29 @@ double FieldScalar(vtkDataObject* data, const char* name, double fallback)
 {
   vtkDataArray* array = data->GetFieldData() ? data->GetFieldData()->GetArray(name) : nullptr;
   return array && array->GetNumberOfTuples() > 0 ? array->GetComponent(0, 0) : fallback;
+}
+
+/// The union of the bounds of the data sets that have points; false if none has.
+template<class T>
+bool UnionOfBounds(const std::vector<T*>& sets, double bounds[6])
+{
+  bool any = false;
+  for (T* set : sets)
+  {
+    if (set->GetNumberOfPoints() == 0)
+    {
+      continue;
+    }
+    double b[6];
+    set->GetBounds(b);
+    for (int a = 0; a < 3; ++a)
+    {
+      bounds[2 * a] = any ? std::min(bounds[2 * a], b[2 * a]) : b[2 * a];
+      bounds[2 * a + 1] = any ? std::max(bounds[2 * a + 1], b[2 * a + 1]) : b[2 * a + 1];
+    }
+    any = true;
+  }
+  return any;
 }
 
 metropolis::RenderingModel ModelOf(int model)
@@ -157,6 +183,85 @@ void AddString(vtkFieldData* fd, const char* name, const char* value)
   fd->AddArray(array);
 }
 
+/// The point sets (or data sets) of a data object: itself, or the leaves of a composite
+/// (empty leaves skipped). False, with `error` set, for anything else.
+template<class T>
+bool LeavesOf(vtkDataObject* data, const char* what, std::vector<T*>& leaves, std::string& error)
+{
+  const char* type = std::is_same<T, vtkPointSet>::value ? "vtkPointSet" : "vtkDataSet";
+  if (auto* one = T::SafeDownCast(data))
+  {
+    leaves.push_back(one);
+    return true;
+  }
+  auto* composite = vtkCompositeDataSet::SafeDownCast(data);
+  if (!composite)
+  {
+    error = std::string("The ") + what + " input is a " +
+      (data ? data->GetClassName() : "null object") + ", not a " + type +
+      " or a composite data set of them.";
+    return false;
+  }
+  vtkSmartPointer<vtkCompositeDataIterator> it = vtk::TakeSmartPointer(composite->NewIterator());
+  it->SkipEmptyNodesOn();
+  for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
+  {
+    vtkDataObject* leaf = it->GetCurrentDataObject();
+    if (auto* one = T::SafeDownCast(leaf))
+    {
+      leaves.push_back(one);
+      continue;
+    }
+    error = std::string("Leaf ") + std::to_string(it->GetCurrentFlatIndex()) + " of the " + what +
+      " input is a " + leaf->GetClassName() + ", not a " + type + ".";
+    return false;
+  }
+  return true;
+}
+
+/// Where the sampler's field data (TotalMass, SourceBounds, Pass) is: the point set itself,
+/// or for a composite its own field data, else its first leaf's that has TotalMass. Leaves
+/// from different samplers (different TotalMass) cannot form one image: nullptr, error set.
+vtkDataObject* MetaDataOf(vtkDataObject* data,
+  const std::vector<vtkPointSet*>& leaves,
+  std::string& error)
+{
+  if (vtkPointSet::SafeDownCast(data))
+  {
+    return data;
+  }
+  vtkDataObject* first = nullptr;
+  for (vtkPointSet* leaf : leaves)
+  {
+    const double mass = FieldScalar(leaf, "TotalMass", -1.0);
+    if (mass < 0.0)
+    {
+      continue;
+    }
+    if (!first)
+    {
+      first = leaf;
+    }
+    else if (mass != FieldScalar(first, "TotalMass", -1.0))
+    {
+      error = "The leaves of the points input have different TotalMass: they come from "
+              "different samplers and do not form one image. Accumulate them separately.";
+      return nullptr;
+    }
+  }
+  return FieldScalar(data, "TotalMass", -1.0) >= 0.0 || !first ? data : first;
+}
+
+/// One point set of the input with its densities (as doubles) and colours.
+struct PointLeaf
+{
+  vtkPointSet* Data = nullptr;
+  vtkIdType Size = 0;
+  const double* Density = nullptr;
+  std::vector<double> Converted;
+  metropolis::PointColors Colors;
+};
+
 } // namespace
 
 // What the passes of a streamed run (NumberOfPasses > 1) add up between executions.
@@ -191,12 +296,15 @@ vtkParticleImageAccumulator::~vtkParticleImageAccumulator()
 
 int vtkParticleImageAccumulator::FillInputPortInformation(int port, vtkInformation* info)
 {
+  // Composites are taken whole (their leaves are reduced like ranks), never per block.
   if (port == 0)
   {
     info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet");
+    info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
     return 1;
   }
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
   info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
   return 1;
 }
@@ -208,10 +316,20 @@ bool vtkParticleImageAccumulator::BoundsFromUpdatedInput(double bounds[6])
   // is requested as the data pass will, so the producer does not execute twice.
   vtkAlgorithm* producer = this->GetInputAlgorithm(0, 0);
   vtkAlgorithmOutput* connection = this->GetInputConnection(0, 0);
-  if (!producer || !connection)
+  if (!producer || !connection || this->UpdatingInput)
   {
-    return false;
+    return false; // never re-entered: an update that leads back here gives up
   }
+  struct Guard
+  {
+    bool& Flag;
+    explicit Guard(bool& flag)
+      : Flag(flag)
+    {
+      this->Flag = true;
+    }
+    ~Guard() { this->Flag = false; }
+  } guard(this->UpdatingInput);
   int piece = 0;
   int pieces = 1;
   if (vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController())
@@ -234,13 +352,21 @@ bool vtkParticleImageAccumulator::BoundsFromUpdatedInput(double bounds[6])
   {
     return true;
   }
-  vtkDataSet* data = vtkDataSet::SafeDownCast(points);
-  if (data && data->GetNumberOfPoints() > 0)
+  std::vector<vtkPointSet*> leaves;
+  std::string error;
+  if (!points || !LeavesOf(points, "points", leaves, error))
   {
-    data->GetBounds(bounds);
-    return true;
+    return false;
   }
-  return false;
+  std::vector<vtkPointSet*> withBounds;
+  for (vtkPointSet* leaf : leaves)
+  {
+    if (SourceBoundsOf(leaf, bounds))
+    {
+      return true;
+    }
+  }
+  return UnionOfBounds(leaves, bounds);
 }
 
 int vtkParticleImageAccumulator::RequestInformation(vtkInformation*,
@@ -367,6 +493,57 @@ int vtkParticleImageAccumulator::RequestUpdateExtent(vtkInformation*,
   return 1;
 }
 
+bool vtkParticleImageAccumulator::CheckDensities(vtkPointSet* input,
+  bool allowEmpty,
+  const double*& density,
+  std::vector<double>& converted)
+{
+  const vtkIdType n = input->GetNumberOfPoints();
+  vtkDataArray* densityArray = input->GetPointData()->GetArray("Density");
+  density = nullptr;
+  if (n == 0 && allowEmpty)
+  {
+    return true; // an empty MPI piece or composite leaf adds nothing
+  }
+  if (!densityArray)
+  {
+    vtkErrorMacro("The input points have no point array \"Density\" (rho at each point): use "
+                  "the output of the Metropolis Point Sampler, or add the array.");
+    return false;
+  }
+  if (densityArray->GetNumberOfComponents() != 1 || densityArray->GetNumberOfTuples() != n)
+  {
+    vtkErrorMacro("The point array \"Density\" must have one component and one value per "
+                  "point; it has "
+                  << densityArray->GetNumberOfComponents() << " components and "
+                  << densityArray->GetNumberOfTuples() << " tuples for " << n << " points.");
+    return false;
+  }
+  if (auto* doubles = vtkDoubleArray::FastDownCast(densityArray))
+  {
+    density = doubles->GetPointer(0);
+  }
+  else
+  {
+    converted.resize(static_cast<std::size_t>(n));
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      converted[static_cast<std::size_t>(i)] = densityArray->GetComponent(i, 0);
+    }
+    density = converted.data();
+  }
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    if (!(density[i] >= 0.0) || !std::isfinite(density[i]))
+    {
+      vtkErrorMacro(
+        "Point " << i << " has Density " << density[i] << ": densities must be finite and >= 0.");
+      return false;
+    }
+  }
+  return true;
+}
+
 int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
@@ -406,9 +583,9 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
     stream.Active = passes > 1;
   }
 
-  vtkPointSet* input = vtkPointSet::GetData(inputVector[0], 0);
-  vtkDataSet* source =
-    this->GetNumberOfInputConnections(1) > 0 ? vtkDataSet::GetData(inputVector[1], 0) : nullptr;
+  vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
+  vtkDataObject* source =
+    this->GetNumberOfInputConnections(1) > 0 ? vtkDataObject::GetData(inputVector[1], 0) : nullptr;
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   vtkImageData* output = vtkImageData::GetData(outputVector, 0);
   if (!input || !output)
@@ -460,60 +637,43 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
       "MaximumIntensity must be positive and finite; it is " << this->MaximumIntensity << ".");
     return 0;
   }
-  const vtkIdType n = input->GetNumberOfPoints();
-  vtkDataArray* densityArray = input->GetPointData()->GetArray("Density");
-  if (!densityArray && !(distributed && n == 0))
+  // The points: a point set, or the leaves of a composite, reduced exactly as ranks are.
+  std::vector<vtkPointSet*> pointSets;
+  std::vector<vtkDataSet*> sources;
+  std::string error;
+  vtkDataObject* meta = nullptr;
+  if (!LeavesOf(input, "points", pointSets, error) ||
+      (source && !LeavesOf(source, "Source", sources, error)) ||
+      !(meta = MetaDataOf(input, pointSets, error)))
   {
-    vtkErrorMacro("The input points have no point array \"Density\" (rho at each point): use "
-                  "the output of the Metropolis Point Sampler, or add the array.");
+    vtkErrorMacro(<< error);
     return 0;
   }
-  if (densityArray &&
-      (densityArray->GetNumberOfComponents() != 1 || densityArray->GetNumberOfTuples() != n))
+  std::vector<PointLeaf> parts(pointSets.size());
+  vtkIdType n = 0;
+  for (std::size_t k = 0; k < pointSets.size(); ++k)
   {
-    vtkErrorMacro("The point array \"Density\" must have one component and one value per "
-                  "point; it has "
-                  << densityArray->GetNumberOfComponents() << " components and "
-                  << densityArray->GetNumberOfTuples() << " tuples for " << n << " points.");
-    return 0;
-  }
-  std::vector<double> converted;
-  const double* density = nullptr;
-  if (auto* doubles = vtkDoubleArray::FastDownCast(densityArray))
-  {
-    density = doubles->GetPointer(0);
-  }
-  else if (densityArray)
-  {
-    converted.resize(static_cast<std::size_t>(n));
-    for (vtkIdType i = 0; i < n; ++i)
+    PointLeaf& part = parts[k];
+    part.Data = pointSets[k];
+    part.Size = part.Data->GetNumberOfPoints();
+    n += part.Size;
+    const bool allowEmpty = distributed || input->IsA("vtkCompositeDataSet");
+    if (!this->CheckDensities(part.Data, allowEmpty, part.Density, part.Converted))
     {
-      converted[static_cast<std::size_t>(i)] = densityArray->GetComponent(i, 0);
-    }
-    density = converted.data();
-  }
-  for (vtkIdType i = 0; i < n; ++i)
-  {
-    if (!(density[i] >= 0.0) || !std::isfinite(density[i]))
-    {
-      vtkErrorMacro(
-        "Point " << i << " has Density " << density[i] << ": densities must be finite and >= 0.");
       return 0;
     }
   }
 
   double bounds[6];
   const char* boundsFrom = "SourceBounds";
-  if (!SourceBoundsOf(input, bounds))
+  if (!SourceBoundsOf(meta, bounds))
   {
-    if (source && source->GetNumberOfPoints() > 0)
+    if (UnionOfBounds(sources, bounds))
     {
-      source->GetBounds(bounds);
       boundsFrom = "Source";
     }
-    else if (n > 0)
+    else if (UnionOfBounds(pointSets, bounds))
     {
-      input->GetBounds(bounds);
       boundsFrom = "Points";
     }
     else
@@ -543,7 +703,7 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
   // Streaming: the input must be the pass asked for (the sampler says which it holds).
   if (passes > 1)
   {
-    vtkIntArray* held = vtkIntArray::SafeDownCast(input->GetFieldData()->GetArray("Pass"));
+    vtkIntArray* held = vtkIntArray::SafeDownCast(meta->GetFieldData()->GetArray("Pass"));
     if (!held || held->GetNumberOfComponents() != 2 || held->GetNumberOfTuples() != 1 ||
         held->GetValue(0) != stream.Pass || held->GetValue(1) != passes)
     {
@@ -557,16 +717,26 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
   }
   const bool firstExecution = stream.Sweep == 0 && stream.Pass == 0;
   metropolis::PixelSums& sums = stream.Sums;
-  metropolis::PointColors colors;
-  vtkUnsignedCharArray* colorArray =
-    vtkUnsignedCharArray::SafeDownCast(input->GetPointData()->GetArray("Colors"));
-  if (this->UseColors && colorArray && colorArray->GetNumberOfTuples() == n &&
-      (colorArray->GetNumberOfComponents() == 3 || colorArray->GetNumberOfComponents() == 4))
+  // Colours: only if every point set with points has them.
+  bool colors = this->UseColors && n > 0;
+  bool badColors = false;
+  for (PointLeaf& part : parts)
   {
-    colors.Data = colorArray->GetPointer(0);
-    colors.Stride = colorArray->GetNumberOfComponents();
+    vtkUnsignedCharArray* colorArray =
+      vtkUnsignedCharArray::SafeDownCast(part.Data->GetPointData()->GetArray("Colors"));
+    if (colorArray && colorArray->GetNumberOfTuples() == part.Size &&
+        (colorArray->GetNumberOfComponents() == 3 || colorArray->GetNumberOfComponents() == 4))
+    {
+      part.Colors.Data = colorArray->GetPointer(0);
+      part.Colors.Stride = colorArray->GetNumberOfComponents();
+    }
+    else if (part.Size > 0)
+    {
+      colors = false;
+      badColors = badColors || part.Data->GetPointData()->GetArray("Colors");
+    }
   }
-  else if (this->UseColors && input->GetPointData()->GetArray("Colors") && firstExecution)
+  if (this->UseColors && badColors && firstExecution)
   {
     vtkWarningMacro("The point array \"Colors\" is not RGB or RGBA bytes, one per point: "
                     "no colour image.");
@@ -580,20 +750,32 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
       stream.FromPoints.assign(pixels, -INFINITY);
       if (source)
       {
-        metropolis::SupportDepthResult depth;
-        std::string error;
-        if (!metropolis::ComputeSupportDepth(
-              source, plane, this->UseImageFastPath, threads, depth, error))
+        // Over the leaves of a composite Source as over ranks: the largest depth.
+        stream.SupportCells = 0;
+        stream.ZMaxFrom = "Grid";
+        for (vtkDataSet* leaf : sources)
         {
-          vtkErrorMacro(<< error);
-          return 0;
+          if (leaf->GetNumberOfCells() == 0)
+          {
+            continue;
+          }
+          metropolis::SupportDepthResult depth;
+          if (!metropolis::ComputeSupportDepth(
+                leaf, plane, this->UseImageFastPath, threads, depth, error))
+          {
+            vtkErrorMacro(<< error);
+            return 0;
+          }
+          for (std::size_t p = 0; p < pixels; ++p)
+          {
+            if (!std::isnan(depth.ZMax[p]))
+            {
+              stream.FromGrid[p] = std::max(stream.FromGrid[p], depth.ZMax[p]);
+            }
+          }
+          stream.SupportCells += depth.SupportCells;
+          stream.ZMaxFrom = sources.size() == 1 ? depth.Method : "Grid (composite)";
         }
-        for (std::size_t p = 0; p < pixels; ++p)
-        {
-          stream.FromGrid[p] = std::isnan(depth.ZMax[p]) ? -INFINITY : depth.ZMax[p];
-        }
-        stream.SupportCells = depth.SupportCells;
-        stream.ZMaxFrom = depth.Method;
       }
       else
       {
@@ -607,7 +789,7 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
   }
   if (firstExecution)
   {
-    stream.Colored = static_cast<bool>(colors);
+    stream.Colored = colors;
     if (distributed)
     {
       if (attenuated)
@@ -644,14 +826,10 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
       }
     }
   }
-  if (!stream.Colored || (n > 0 && !colors))
+  if (stream.Colored && n > 0 && !colors)
   {
-    if (stream.Colored && n > 0)
-    {
-      vtkErrorMacro("The points of one pass have colours and those of another do not.");
-      return 0;
-    }
-    colors = metropolis::PointColors();
+    vtkErrorMacro("The points of one pass have colours and those of another do not.");
+    return 0;
   }
   this->UpdateProgress(0.3);
   if (!distributed && this->CheckAbort())
@@ -661,25 +839,35 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
 
   auto accumulate = [&]()
   {
-    if (n > 0)
+    for (const PointLeaf& part : parts)
     {
-      WithPointAccess(input->GetPoints(),
+      if (part.Size == 0)
+      {
+        continue;
+      }
+      const metropolis::PointColors partColors =
+        stream.Colored ? part.Colors : metropolis::PointColors();
+      WithPointAccess(part.Data->GetPoints(),
         [&](auto&& point)
         {
-          metropolis::AccumulateMore(
-            plane, static_cast<std::uint64_t>(n), point, density, this->AttenuationA, sums, colors);
+          metropolis::AccumulateMore(plane, static_cast<std::uint64_t>(part.Size), point,
+            part.Density, this->AttenuationA, sums, partColors);
         });
     }
   };
   if (stream.Sweep == 0)
   {
-    if (attenuated && n > 0)
+    for (const PointLeaf& part : parts)
     {
-      WithPointAccess(input->GetPoints(),
+      if (!attenuated || part.Size == 0)
+      {
+        continue;
+      }
+      WithPointAccess(part.Data->GetPoints(),
         [&](auto&& point)
         {
-          const std::vector<double> z =
-            metropolis::ZMaxFromPoints(plane, static_cast<std::uint64_t>(n), point, -INFINITY);
+          const std::vector<double> z = metropolis::ZMaxFromPoints(
+            plane, static_cast<std::uint64_t>(part.Size), point, -INFINITY);
           for (std::size_t p = 0; p < pixels; ++p)
           {
             stream.FromPoints[p] = std::max(stream.FromPoints[p], z[p]);
@@ -787,7 +975,7 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
                     << " points lie outside the image plane (outside SourceBounds) and "
                        "were not counted.");
   }
-  const double totalMass = FieldScalar(input, "TotalMass", 1.0);
+  const double totalMass = FieldScalar(meta, "TotalMass", 1.0);
   std::vector<double> estimate;
   std::vector<double> intensity;
   metropolis::FinishImage(

@@ -58,6 +58,10 @@
 #include "MetropolisSamplingFiltersModule.h"
 #include "vtkImageAlgorithm.h"
 
+#include <vector> // for CheckDensities
+
+class vtkPointSet;
+
 class METROPOLISSAMPLINGFILTERS_EXPORT vtkParticleImageAccumulator : public vtkImageAlgorithm
 {
 public:
@@ -185,6 +189,13 @@ private:
   void operator=(const vtkParticleImageAccumulator&) = delete;
 
   bool BoundsFromUpdatedInput(double bounds[6]);
+  /// The point array "Density" of one point set as doubles (a pointer into the array, or
+  /// into `converted`); false, with an error, if it is missing, misshapen or negative.
+  bool CheckDensities(vtkPointSet* input,
+    bool allowEmpty,
+    const double*& density,
+    std::vector<double>& converted);
+  bool UpdatingInput = false; ///< BoundsFromUpdatedInput is updating the input
 };
 
 #endif
