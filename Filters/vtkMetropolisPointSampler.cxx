@@ -1152,8 +1152,10 @@ void FinishDensityField(vtkMetropolisPointSampler* self,
   if (vtkUnsignedCharArray* ghosts = leaf.Data->GetCellGhostArray())
   {
     const vtkIdType cells = leaf.Data->GetNumberOfCells();
-    const unsigned char excluded =
-      vtkDataSetAttributes::DUPLICATECELL | vtkDataSetAttributes::HIDDENCELL;
+    // REFINEDCELL: covered by a finer AMR level (vtkAMRUtilities::BlankCells), which
+    // carries that region's density; HIDDENCELL: blanked.
+    const unsigned char excluded = vtkDataSetAttributes::DUPLICATECELL |
+      vtkDataSetAttributes::HIDDENCELL | vtkDataSetAttributes::REFINEDCELL;
     field.Excluded.assign(static_cast<std::size_t>(cells), 0);
     for (vtkIdType c = 0; c < cells && c < ghosts->GetNumberOfTuples(); ++c)
     {
@@ -1553,7 +1555,9 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   // the same settings and the same data (compared by content, because ParaView hands each
   // execution a fresh shallow copy of the input).
   std::vector<std::unique_ptr<Session>>& kept = this->Internals->Kept;
-  bool reuse = passes > 1 && pass > 0 && kept.size() == leaves.size() && !leaves.empty();
+  // A set-up is kept after every execution and reused whenever the data, the settings and
+  // the number of passes are the same (the chains restart at pass 0 by themselves).
+  bool reuse = kept.size() == leaves.size() && !leaves.empty();
   for (std::size_t i = 0; i < leaves.size(); ++i)
   {
     Leaf& leaf = leaves[i];
@@ -1736,17 +1740,14 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
                   "accumulator's NumberOfPasses), or sample a smaller data set.");
     ok = false;
   }
-  if (ok && passes > 1 && pass + 1 < passes)
+  if (ok && !reuse)
   {
-    if (!reuse)
+    for (Leaf& leaf : leaves)
     {
-      for (Leaf& leaf : leaves)
-      {
-        kept.push_back(std::move(leaf.Fresh));
-      }
+      kept.push_back(std::move(leaf.Fresh));
     }
   }
-  else
+  else if (!ok)
   {
     kept.clear();
   }

@@ -29,9 +29,12 @@
                      long_help="Grid-independent Metropolis sampling of a volume (Tanaka et al. 2007).">
         A transfer function turns the chosen scalar into a density rho &gt;= 0 and Metropolis
         chains draw NumberOfPoints points distributed as rho, on any data set with 3-D cells
-        (image data, rectilinear, structured and unstructured grids). Output: the points with
-        point arrays Density and the interpolated scalar, and field data TotalMass,
-        SourceBounds, AcceptanceRate, EffectiveSampleSize, NumberOfChains and Seed.
+        (image data, rectilinear, structured and unstructured grids) or a composite of them.
+        Output Points: the points with point arrays Density and the interpolated scalar (and
+        Colors with a ColorTransferFunction) and field data on the sampling (the total mass,
+        the source bounds, chain diagnostics). Output Density Field: the input's cells with
+        their mean density. The full list of arrays is in vtkMetropolisPointSampler.h and
+        Docs/Sampler.md.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -40,11 +43,15 @@
         </ProxyGroupDomain>
         <DataTypeDomain name="input_type">
           <DataType value="vtkDataSet"/>
+          <DataType value="vtkCompositeDataSet"/>
         </DataTypeDomain>
         <InputArrayDomain name="input_array" number_of_components="any"
                           attribute_type="any"/>
-        <Documentation>A volume: any vtkDataSet with 3-D cells.</Documentation>
+        <Documentation>A volume: any vtkDataSet with 3-D cells, or a composite data set
+        of them.</Documentation>
       </InputProperty>
+
+      <!-- Density -->
       <StringVectorProperty name="Scalars" command="SetInputArrayToProcess"
                             number_of_elements="5" element_types="0 0 0 0 2"
                             label="Scalars">
@@ -72,81 +79,9 @@
         </ProxyGroupDomain>
         <Documentation>Optional scalar to colour, for example the array's colour map
         (GetColorTransferFunction('VelocityMagnitude')): each point gets an RGB array Colors
-        from its scalar, and the accumulator's illuminant models average it into a colour
-        image (RGB). Costs 3 bytes and about 14 ns a point; unset: no colours.</Documentation>
+        (3 bytes) from its scalar, and the accumulator's illuminant models average it into a
+        colour image (RGB). Unset: no colours. Its cost: see Docs/PERFORMANCE.md.</Documentation>
       </ProxyProperty>
-      <IdTypeVectorProperty name="NumberOfPoints" command="SetNumberOfPoints"
-                            number_of_elements="1" default_values="1000000">
-        <IntRangeDomain name="range" min="0"/>
-        <Documentation>Total points over all chains. Time and memory grow linearly (about
-        40 bytes a point); the image noise falls as 1/sqrt(points).</Documentation>
-      </IdTypeVectorProperty>
-      <DoubleVectorProperty name="StepLength" command="SetStepLength" number_of_elements="1"
-                            default_values="5" panel_visibility="advanced">
-        <DoubleRangeDomain name="range" min="0"/>
-        <Documentation>Rule 1's lambda in units of the characteristic cell size h (the cube
-        root of the mean volume of the non-zero cells: the voxel width on image data). The
-        paper uses 5. Every positive value is exact; it changes only how fast the chain
-        mixes.</Documentation>
-      </DoubleVectorProperty>
-      <IntVectorProperty name="JumpInterval" command="SetJumpInterval" number_of_elements="1"
-                         default_values="30" panel_visibility="advanced">
-        <IntRangeDomain name="range" min="0"/>
-        <Documentation>Mean steps between random jumps (Rule 3), which let the chain move
-        between disconnected regions. 0 disables jumps.</Documentation>
-      </IntVectorProperty>
-      <IdTypeVectorProperty name="BurnIn" command="SetBurnIn" number_of_elements="1"
-                            default_values="0" panel_visibility="advanced">
-        <IntRangeDomain name="range" min="0"/>
-        <Documentation>Steps discarded at the start of each chain. Chains start at exact
-        draws from the density, so 0 is unbiased.</Documentation>
-      </IdTypeVectorProperty>
-      <IntVectorProperty name="Seed" command="SetSeed" number_of_elements="1"
-                         default_values="0">
-        <Documentation>Seed of the random streams. Same seed and chains: same points,
-        whatever the thread count.</Documentation>
-      </IntVectorProperty>
-      <IntVectorProperty name="NumberOfChains" command="SetNumberOfChains"
-                         number_of_elements="1" default_values="16"
-                         panel_visibility="advanced">
-        <IntRangeDomain name="range" min="1"/>
-        <Documentation>Independent chains sharing the points; also the most threads that
-        can work at once. The output depends on it.</Documentation>
-      </IntVectorProperty>
-      <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads"
-                         number_of_elements="1" default_values="0"
-                         panel_visibility="advanced">
-        <IntRangeDomain name="range" min="0"/>
-        <Documentation>OpenMP threads; 0 uses all cores. Never changes the output.</Documentation>
-      </IntVectorProperty>
-      <IntVectorProperty name="SamplingMethod" command="SetSamplingMethod"
-                         number_of_elements="1" default_values="0"
-                         panel_visibility="advanced">
-        <EnumerationDomain name="enum">
-          <Entry value="0" text="Metropolis"/>
-          <Entry value="1" text="Independent"/>
-        </EnumerationDomain>
-        <Documentation>Metropolis (the paper's chains) or Independent: exact independent
-        draws (a cell by volume x bound, a uniform point in it, accepted with probability
-        rho / bound). Independent points have no correlation (the statistical limit of the
-        image noise) and cost one rejection test per proposal; the chain knobs do not apply
-        to it. Which is faster for a given image error depends on the grid (measured, error^2
-        x seconds): on tetrahedral meshes Independent is 1.7x faster (it knows each point's
-        cell; the chains locate every step), on the regular tornado 256^3 Metropolis is 1.1-1.4x
-        faster (its steps are cheap, its points correlated: tau 1.7).</Documentation>
-      </IntVectorProperty>
-      <IntVectorProperty name="ProposalRules" command="SetProposalRules"
-                         number_of_elements="1" default_values="1"
-                         panel_visibility="advanced">
-        <EnumerationDomain name="enum">
-          <Entry value="0" text="Paper"/>
-          <Entry value="1" text="Exact"/>
-        </EnumerationDomain>
-        <Documentation>Exact: every proposal kernel leaves the density invariant (walks
-        outside the data are rejections; jumps land uniformly in the non-zero cells). Paper:
-        Rules 2 and 3 as written (jumps to non-zero grid vertices), a heuristic with a small
-        measurable bias.</Documentation>
-      </IntVectorProperty>
       <IntVectorProperty name="Classification" command="SetClassification"
                          number_of_elements="1" default_values="0"
                          panel_visibility="advanced">
@@ -164,6 +99,74 @@
         <IntRangeDomain name="range" min="-1"/>
         <Documentation>Component of a multi-component array; -1 uses the magnitude.</Documentation>
       </IntVectorProperty>
+
+      <!-- Sampling -->
+      <IntVectorProperty name="NumberOfPoints" command="SetNumberOfPoints"
+                         number_of_elements="1" default_values="1000000">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>Total points over all chains (up to 2^31 - 1 here; stream more with
+        the accumulator's NumberOfPasses). Time and memory grow linearly; the image noise
+        falls as 1/sqrt(points).</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="Seed" command="SetSeed" number_of_elements="1"
+                         default_values="0">
+        <Documentation>Seed of the random streams. Same seed and chains: same points,
+        whatever the thread count.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="SamplingMethod" command="SetSamplingMethod"
+                         number_of_elements="1" default_values="0"
+                         panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Metropolis"/>
+          <Entry value="1" text="Independent"/>
+        </EnumerationDomain>
+        <Documentation>Metropolis (the paper's chains) or Independent: exact independent
+        draws (a cell by volume x bound, a uniform point in it, accepted with probability
+        rho / bound). Independent points are uncorrelated and cost one rejection test per
+        proposal; the chain settings do not apply to them. Which reaches a given image error
+        sooner depends on the grid: see Docs/PERFORMANCE.md.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="ProposalRules" command="SetProposalRules"
+                         number_of_elements="1" default_values="1"
+                         panel_visibility="advanced">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Paper"/>
+          <Entry value="1" text="Exact"/>
+        </EnumerationDomain>
+        <Documentation>Exact: every proposal kernel leaves the density invariant (walks
+        outside the data are rejections; jumps land uniformly in the non-zero cells). Paper:
+        Rules 2 and 3 as written (jumps to non-zero grid vertices), a heuristic with a small
+        bias.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="StepLength" command="SetStepLength" number_of_elements="1"
+                            default_values="5" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Rule 1's lambda in units of the characteristic cell size h (the cube
+        root of the mean volume of the non-zero cells: the voxel width on image data). The
+        paper uses 5. Every positive value is exact; it changes only how fast the chain
+        mixes.</Documentation>
+      </DoubleVectorProperty>
+      <IntVectorProperty name="JumpInterval" command="SetJumpInterval" number_of_elements="1"
+                         default_values="30" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>Mean steps between random jumps (Rule 3), which let the chain move
+        between disconnected regions. 0 disables jumps.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="BurnIn" command="SetBurnIn" number_of_elements="1"
+                         default_values="0" panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>Steps discarded at the start of each chain. Chains start at exact
+        draws from the density, so 0 is unbiased.</Documentation>
+      </IntVectorProperty>
+      <IntVectorProperty name="NumberOfChains" command="SetNumberOfChains"
+                         number_of_elements="1" default_values="16"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1"/>
+        <Documentation>Independent chains sharing the points; also the most threads that
+        can work at once. The output depends on it.</Documentation>
+      </IntVectorProperty>
+
+      <!-- Output -->
       <IntVectorProperty name="OutputPointsPrecision" command="SetOutputPointsPrecision"
                          number_of_elements="1" default_values="2"
                          panel_visibility="advanced">
@@ -181,13 +184,32 @@
         <BooleanDomain name="bool"/>
         <Documentation>One vertex cell per point so the cloud renders as it is.</Documentation>
       </IntVectorProperty>
+
+      <!-- Performance: none of these changes the output. -->
+      <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads"
+                         number_of_elements="1" default_values="0"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>OpenMP threads; 0 uses all cores. Never changes the output.</Documentation>
+      </IntVectorProperty>
       <IntVectorProperty name="UseImageFastPath" command="SetUseImageFastPath"
                          number_of_elements="1" default_values="1"
                          panel_visibility="advanced">
         <BooleanDomain name="bool"/>
         <Documentation>On image data, locate cells by arithmetic instead of the cell
-        locator: the same densities, several times faster.</Documentation>
+        locator: the same densities, faster.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="UseTetrahedralFastPath" command="SetUseTetrahedralFastPath"
+                         number_of_elements="1" default_values="1"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>On unstructured grids of tetrahedra only, locate cells by their
+        barycentric maps and a bin grid instead of the cell locator: the same densities
+        (exact inside each cell, where VTK's cells extrapolate up to 1e-3 outside), faster,
+        for extra memory per tetrahedron.</Documentation>
+      </IntVectorProperty>
+
+      <!-- Information only (a diagnostic for tests): never shown. -->
       <IdTypeVectorProperty name="NumberOfSetUps" command="GetNumberOfSetUps"
                             information_only="1" panel_visibility="never">
         <SimpleIdTypeInformationHelper/>
@@ -195,15 +217,34 @@
         densities, cell tables, locator): once per execution, except that the passes of a
         streamed run after the first reuse it. A diagnostic.</Documentation>
       </IdTypeVectorProperty>
-      <IntVectorProperty name="UseTetrahedralFastPath" command="SetUseTetrahedralFastPath"
-                         number_of_elements="1" default_values="1"
-                         panel_visibility="advanced">
-        <BooleanDomain name="bool"/>
-        <Documentation>On unstructured grids of tetrahedra only, locate cells by their
-        barycentric maps and a bin grid instead of the cell locator: the same densities
-        (exact inside each cell, where VTK's cells extrapolate up to 1e-3 outside), many
-        times faster; about 130 bytes a tetrahedron of extra memory.</Documentation>
-      </IntVectorProperty>
+
+      <PropertyGroup label="Density">
+        <Property name="Scalars"/>
+        <Property name="TransferFunction"/>
+        <Property name="ColorTransferFunction"/>
+        <Property name="Classification"/>
+        <Property name="ScalarComponent"/>
+      </PropertyGroup>
+      <PropertyGroup label="Sampling">
+        <Property name="NumberOfPoints"/>
+        <Property name="Seed"/>
+        <Property name="SamplingMethod"/>
+        <Property name="ProposalRules"/>
+        <Property name="StepLength"/>
+        <Property name="JumpInterval"/>
+        <Property name="BurnIn"/>
+        <Property name="NumberOfChains"/>
+      </PropertyGroup>
+      <PropertyGroup label="Output">
+        <Property name="OutputPointsPrecision"/>
+        <Property name="GenerateVertices"/>
+      </PropertyGroup>
+      <PropertyGroup label="Performance">
+        <Property name="NumberOfThreads"/>
+        <Property name="UseImageFastPath"/>
+        <Property name="UseTetrahedralFastPath"/>
+      </PropertyGroup>
+
       <OutputPort name="Points" index="0"/>
       <OutputPort name="Density Field" index="1"/>
       <Hints>
@@ -225,8 +266,9 @@
         found from the Source grid (connect the sampler's Density Field output) or, without
         it, from the points (slightly biased towards the front). The image covers the
         projected SourceBounds, so images of one scene align whatever the seed or point
-        count. Point arrays: Intensity (0..MaximumIntensity), Estimate (the model's limit)
-        and the model's raw sums (Count, DensitySum, WeightSum, WeightedDensitySum, ZMax).
+        count. Point arrays: Intensity (0..MaximumIntensity), Estimate (the model's limit),
+        the model's raw sums and, with coloured points, the colour image RGB; the full list
+        is in vtkParticleImageAccumulator.h and Docs/Accumulator.md.
       </Documentation>
       <InputProperty name="Input" port_index="0" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -235,9 +277,11 @@
         </ProxyGroupDomain>
         <DataTypeDomain name="input_type">
           <DataType value="vtkPointSet"/>
+          <DataType value="vtkCompositeDataSet"/>
         </DataTypeDomain>
         <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1"/>
-        <Documentation>Points with a point array Density: the sampler's Points output.</Documentation>
+        <Documentation>Points with a point array Density: the sampler's Points output (a
+        point set, or a composite data set of them).</Documentation>
       </InputProperty>
       <InputProperty name="Source" port_index="1" command="SetInputConnection"
                      null_on_empty="1">
@@ -247,10 +291,14 @@
         </ProxyGroupDomain>
         <DataTypeDomain name="input_type">
           <DataType value="vtkDataSet"/>
+          <DataType value="vtkCompositeDataSet"/>
         </DataTypeDomain>
         <Documentation>Optional: the grid with a cell or point array Density (the sampler's
-        Density Field output), from which AttenuatedIlluminant finds z_max exactly.</Documentation>
+        Density Field output, a data set or a composite of them), from which
+        AttenuatedIlluminant finds z_max exactly.</Documentation>
       </InputProperty>
+
+      <!-- Model -->
       <IntVectorProperty name="RenderingModel" command="SetRenderingModel"
                          number_of_elements="1" default_values="0">
         <EnumerationDomain name="enum">
@@ -274,12 +322,17 @@
                                    property="RenderingModel" value="2"/>
         </Hints>
       </DoubleVectorProperty>
-      <DoubleVectorProperty name="MaximumIntensity" command="SetMaximumIntensity"
-                            number_of_elements="1" default_values="255"
-                            panel_visibility="advanced">
-        <DoubleRangeDomain name="range" min="0"/>
-        <Documentation>I_max: the Intensity of the brightest pixel.</Documentation>
-      </DoubleVectorProperty>
+      <IntVectorProperty name="UseColors" command="SetUseColors" number_of_elements="1"
+                         default_values="1">
+        <BooleanDomain name="bool"/>
+        <Documentation>When the points carry Colors (the sampler's ColorTransferFunction),
+        Illuminant and AttenuatedIlluminant also output an RGB image: each particle glows
+        with its density times its colour, averaged as the density is (white particles give
+        the grey image). Colour by RGB with Map Scalars off to see it. X-ray ignores colours.
+        Its cost: see Docs/PERFORMANCE.md.</Documentation>
+      </IntVectorProperty>
+
+      <!-- Image -->
       <DoubleVectorProperty name="ViewDirection" command="SetViewDirection"
                             number_of_elements="3" default_values="0 0 -1">
         <Documentation>The direction the viewer looks along (parallel projection). The
@@ -293,41 +346,28 @@
                          default_values="0 0">
         <IntRangeDomain name="range" min="0 0"/>
         <Documentation>Image size W x H. 0 chooses: image data seen along an axis gets its
-        point counts (256 x 256 for the 256^3 tornado), anything else 512 pixels along the
-        longer side. Pixel noise grows with resolution at a fixed number of points (X-ray
-        relative error about sqrt(pixels / points) for a uniform column).</Documentation>
+        point counts (256 x 256 for a 256^3 volume), anything else 512 pixels along the
+        longer side. At a fixed number of points the pixel noise grows with the resolution
+        (X-ray relative error about sqrt(pixels / points) for a uniform column).</Documentation>
       </IntVectorProperty>
-      <IntVectorProperty name="UseColors" command="SetUseColors" number_of_elements="1"
-                         default_values="1">
-        <BooleanDomain name="bool"/>
-        <Documentation>When the points carry Colors (the sampler's ColorTransferFunction),
-        Illuminant and AttenuatedIlluminant also output an RGB image: each particle glows
-        with its density times its colour, averaged as the density is (white particles give
-        the grey image). Colour by RGB with Map Scalars off to see it. Costs 1.35-1.5x the
-        accumulation time (10M points: +0.03 s); X-ray ignores colours.</Documentation>
-      </IntVectorProperty>
+      <DoubleVectorProperty name="MaximumIntensity" command="SetMaximumIntensity"
+                            number_of_elements="1" default_values="255"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>I_max: the Intensity of the brightest pixel.</Documentation>
+      </DoubleVectorProperty>
+
+      <!-- Performance and streaming: none of these changes the image. -->
       <IntVectorProperty name="NumberOfPasses" command="SetNumberOfPasses"
                          number_of_elements="1" default_values="1">
         <IntRangeDomain name="range" min="1"/>
         <Documentation>Streaming for point counts beyond memory: the sampler draws and this
         filter adds the points in this many passes, so only 1/NumberOfPasses of them exists at
-        a time (about 35 bytes a point: 320M points in 32 passes peak at 1.8 GB instead of
-        about 12 GB, 32-55 s on the tornado 256^3). The image is the one-pass image (the chains
-        carry on between passes; counts equal exactly). No measurable cost for X-ray and
-        Illuminant (the sampler keeps its set-up between passes: 80M points took 13.7 s in 8
-        passes, 17.2 s in one); the attenuated model sweeps twice when pixels need z_max
-        from the points (no Source connected). Needs the Metropolis Point Sampler upstream;
-        hide its point display (showing the points asks for all of them).</Documentation>
-      </IntVectorProperty>
-      <IntVectorProperty name="UseImageFastPath" command="SetUseImageFastPath"
-                         number_of_elements="1" default_values="1"
-                         panel_visibility="advanced">
-        <BooleanDomain name="bool"/>
-        <Documentation>Fast z_max from the grid, the same depths as VTK's cell
-        intersection: image data seen along an axis walks its cell columns, image data seen
-        obliquely and all-tetrahedra grids meet each pixel's line in closed form. Tornado
-        256^3, 10M points, attenuated: 0.19 s along the axis (0.72 s off), 0.33 s oblique
-        (0.98 s off); 0.83M tetrahedra: 0.085 s (1.55 s off).</Documentation>
+        a time. The image is the one-pass image (the chains carry on between passes; counts
+        equal exactly), and the sampler keeps its set-up between passes; the attenuated
+        model sweeps twice when pixels need z_max from the points (no Source connected).
+        Needs the Metropolis Point Sampler upstream; hide its point display (showing the
+        points asks for all of them). Memory and time: see Docs/PERFORMANCE.md.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads"
                          number_of_elements="1" default_values="0"
@@ -335,6 +375,33 @@
         <IntRangeDomain name="range" min="0"/>
         <Documentation>OpenMP threads for z_max; 0 uses all cores.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="UseImageFastPath" command="SetUseImageFastPath"
+                         number_of_elements="1" default_values="1"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Find z_max from the grid in closed form instead of VTK's cell
+        intersection, with the same depths: image data seen along an axis walks its cell
+        columns, image data seen obliquely and all-tetrahedra grids meet each pixel's line
+        directly. Its speed-up: see Docs/PERFORMANCE.md.</Documentation>
+      </IntVectorProperty>
+
+      <PropertyGroup label="Model">
+        <Property name="RenderingModel"/>
+        <Property name="AttenuationA"/>
+        <Property name="UseColors"/>
+      </PropertyGroup>
+      <PropertyGroup label="Image">
+        <Property name="ViewDirection"/>
+        <Property name="ViewUp"/>
+        <Property name="Resolution"/>
+        <Property name="MaximumIntensity"/>
+      </PropertyGroup>
+      <PropertyGroup label="Performance and Streaming">
+        <Property name="NumberOfPasses"/>
+        <Property name="NumberOfThreads"/>
+        <Property name="UseImageFastPath"/>
+      </PropertyGroup>
+
       <Hints>
         <ShowInMenu category="Metropolis Sampling"/>
         <Visibility replace_input="0"/>

@@ -20,6 +20,7 @@ metropolis_gtest(TestExtremes)
 metropolis_gtest(TestSweep)
 metropolis_gtest(TestStreaming VTK::RenderingCore)
 metropolis_gtest(TestRayIntegration)
+metropolis_gtest(TestComposite VTK::ImagingCore)
 
 # The C++ pipeline route.
 add_executable(MetropolisPipeline Cxx/MetropolisPipeline.cxx)
@@ -131,3 +132,13 @@ add_test(NAME BenchmarkPlots
 set_tests_properties(BenchmarkErrorVsTime BenchmarkErrorVsTimeTetrahedra BenchmarkPerformance
   BenchmarkStreaming BenchmarkVolumeMappers BenchmarkPlots PROPERTIES
   ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+
+# Composite, AMR, Exodus (through ParaView's own reader) and time-series inputs through
+# both filters in pvpython and pvbatch.
+foreach (runner IN ITEMS PVPYTHON PVBATCH)
+  string(TOLOWER "${runner}" label)
+  add_test(NAME Composite_${label}
+    COMMAND ${${runner}} --force-offscreen-rendering
+      "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_composite.py" "${plugin_file}")
+  set_tests_properties(Composite_${label} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+endforeach ()

@@ -225,8 +225,8 @@ void CheckStreamingIsExact(vtkDataSet* data, const char* mesh)
         // corners of the oblique view).
         const int sweeps = attenuated && (!grid || oblique) ? 2 : 1;
         EXPECT_EQ(counter.Runs, sweeps * passes) << what;
-        // The set-up is built at the first pass of each sweep and kept for the others.
-        EXPECT_EQ(pipeline.Sampler->GetNumberOfSetUps() - setUps, sweeps) << what;
+        // The set-up is built once and kept for every pass of both sweeps.
+        EXPECT_EQ(pipeline.Sampler->GetNumberOfSetUps() - setUps, 1) << what;
         // 16 chains, each split into `passes` parts: at most one extra point per chain.
         EXPECT_LE(counter.MostPoints, n / passes + 16) << what;
         EXPECT_GE(counter.MostPoints, n / passes - 16) << what;

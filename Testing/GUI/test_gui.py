@@ -99,6 +99,76 @@ def run_macro(name):
     exec(code, {'__name__': '__main__'})
 
 
+SAMPLER_GROUPS = {
+    'Density': ['Scalars', 'TransferFunction', 'ColorTransferFunction', 'Classification',
+                'ScalarComponent'],
+    'Sampling': ['NumberOfPoints', 'Seed', 'SamplingMethod', 'ProposalRules', 'StepLength',
+                 'JumpInterval', 'BurnIn', 'NumberOfChains'],
+    'Output': ['OutputPointsPrecision', 'GenerateVertices'],
+    'Performance': ['NumberOfThreads', 'UseImageFastPath', 'UseTetrahedralFastPath'],
+}
+ACCUMULATOR_GROUPS = {
+    'Model': ['RenderingModel', 'AttenuationA', 'UseColors'],
+    'Image': ['ViewDirection', 'ViewUp', 'Resolution', 'MaximumIntensity'],
+    'Performance and Streaming': ['NumberOfPasses', 'NumberOfThreads', 'UseImageFastPath'],
+}
+
+
+def groups_of(proxy):
+    groups = {}
+    for i in range(proxy.GetNumberOfPropertyGroups()):
+        group = proxy.GetPropertyGroup(i)
+        groups[group.GetXMLLabel()] = [group.GetPropertyName(k)
+                                       for k in range(group.GetNumberOfProperties())]
+    return groups
+
+
+def check_panel(pxm):
+    """What the Properties panel is built from: the panel makes widgets for int, double,
+    string and proxy properties only (an IdTypeVectorProperty gets none), in the groups."""
+    sampler = pxm.GetPrototypeProxy('filters', 'MetropolisPointSampler')
+    for name in ('NumberOfPoints', 'BurnIn'):
+        check(sampler.GetProperty(name).IsA('vtkSMIntVectorProperty'),
+              f'{name} is an int property (the panel shows a widget for it)')
+    check(sampler.GetProperty('NumberOfPoints').GetDefaultValue(0) == 1000000,
+          'NumberOfPoints defaults to 1000000')
+    check(groups_of(sampler) == SAMPLER_GROUPS, 'the sampler\'s property groups')
+    accumulator = pxm.GetPrototypeProxy('filters', 'ParticleImageAccumulator')
+    check(groups_of(accumulator) == ACCUMULATOR_GROUPS, 'the accumulator\'s property groups')
+    # The diagnostic is the last property and never shown.
+    iterator = sm.vtkSMOrderedPropertyIterator()
+    iterator.SetProxy(sampler)
+    names = []
+    iterator.Begin()
+    while not iterator.IsAtEnd():
+        names.append(iterator.GetKey())
+        iterator.Next()
+    check(names[-1] == 'NumberOfSetUps' and
+          sampler.GetProperty('NumberOfSetUps').GetPanelVisibility() == 'never',
+          'NumberOfSetUps comes last and is hidden')
+    # Composite inputs are in the input domains (the filters menu offers the filters).
+    for proxy, port, types in ((sampler, 'Input', ['vtkDataSet', 'vtkCompositeDataSet']),
+                               (accumulator, 'Input', ['vtkPointSet', 'vtkCompositeDataSet']),
+                               (accumulator, 'Source', ['vtkDataSet', 'vtkCompositeDataSet'])):
+        domain = proxy.GetProperty(port).FindDomain('vtkSMDataTypeDomain')
+        text = domain.GetDomainDescription()
+        check(all(t in text for t in types),
+              f'{proxy.GetXMLName()}.{port} accepts {" and ".join(types)}')
+
+
+def check_composite_domain(tornado):
+    """A multiblock of the tornado is a valid sampler input in the GUI's sense."""
+    group = GroupDatasets(Input=[tornado])
+    group.UpdatePipeline()
+    pxm = sm.vtkSMProxyManager.GetProxyManager().GetActiveSessionProxyManager()
+    sampler = pxm.GetPrototypeProxy('filters', 'MetropolisPointSampler')
+    domain = sampler.GetProperty('Input').FindDomain('vtkSMDataTypeDomain')
+    check(group.GetDataInformation().DataInformation.GetCompositeDataClassName() is not None
+          and domain.IsInDomain(group.SMProxy, 0) == 1,
+          'a multiblock data set is in the sampler\'s input domain')
+    Delete(group)
+
+
 def run():
     LoadPlugin(PLUGIN, remote=False, ns=globals())
     import metropolis_sampling
@@ -111,6 +181,7 @@ def run():
         check(menu is not None and menu.GetAttribute('category') == 'Metropolis Sampling',
               f'{name} is in the Metropolis Sampling menu category')
         check(prototype.GetDocumentation().GetShortHelp() is not None, f'{name} has short help')
+    check_panel(pxm)
 
     view = GetActiveViewOrCreate('RenderView')
     view.ViewSize = [600, 500]
@@ -119,6 +190,7 @@ def run():
     view.OrientationAxesVisibility = 0
 
     tornado = TornadoSource(Dimensions=[64, 64, 64])
+    check_composite_domain(tornado)
     funnel = GetOpacityTransferFunction('VelocityMagnitude')
     funnel.Points = [0.0, 0.0, 0.5, 0.0, 0.2, 0.0, 0.5, 0.0, 0.32, 1.0, 0.5, 0.0]
     sampler = MetropolisPointSampler(Input=tornado, Scalars=['POINTS', 'VelocityMagnitude'],

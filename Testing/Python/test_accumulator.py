@@ -112,8 +112,8 @@ for model, array, grid_port in (('XRay', 'Count', True), ('Illuminant', 'Density
     before = set_ups()
     b = arrays(streamed, array)
     # ParaView gives the sampler a fresh shallow copy of its input at every pass: the set-up
-    # is still built once per sweep (two for the attenuated model without a grid).
-    assert set_ups() - before == (1 if grid_port else 2), \
+    # is still built once for the run (both sweeps of the attenuated model without a grid).
+    assert set_ups() - before == 1, \
         'the streamed passes reuse the set-up'
 
     assert len(a) == len(b) and max(a) > 0, model
