@@ -264,7 +264,46 @@ struct PointLeaf
 
 } // namespace
 
-// What the passes of a streamed run (NumberOfPasses > 1) add up between executions.
+namespace
+{
+
+/// Element-wise reduction of a vector over the ranks, in place.
+template<class T>
+void ReduceVector(vtkMultiProcessController* controller, std::vector<T>& v, int operation)
+{
+  if (v.empty())
+  {
+    return;
+  }
+  std::vector<T> r(v.size());
+  controller->AllReduce(v.data(), r.data(), static_cast<vtkIdType>(v.size()), operation);
+  v.swap(r);
+}
+
+} // namespace
+
+/// What one execution sees: the points and the Source as leaves, the image plane, the
+/// MPI controller (null: serial).
+class vtkParticleImageAccumulator::vtkExecution
+{
+public:
+  vtkParticleImageAccumulator* Self = nullptr;
+  vtkMultiProcessController* Controller = nullptr;
+  std::vector<PointLeaf> Parts;
+  std::vector<vtkDataSet*> Sources;
+  std::vector<vtkPointSet*> PointSets;
+  vtkDataObject* Meta = nullptr; ///< where the sampler's field data is
+  vtkIdType Points = 0;          ///< this rank's points in this execution
+  bool Colors = false;           ///< every point set with points has RGB(A) colours
+  metropolis::ImagePlane Plane;
+  int Extent[6];
+  std::size_t Pixels = 0;
+  const char* BoundsFrom = "SourceBounds";
+  int Threads = 1;
+};
+
+// A run (one execution, or the passes and sweeps of a streamed run, NumberOfPasses > 1)
+// as begin / accumulate a pass / finish, with what it adds up between executions.
 class vtkParticleImageAccumulator::vtkInternals
 {
 public:
@@ -281,7 +320,312 @@ public:
   const char* ZMaxFrom = nullptr;
 
   void Reset() { *this = vtkInternals(); }
+  bool FirstExecution() const { return this->Sweep == 0 && this->Pass == 0; }
+
+  /// First execution, local part: the model, and z_max from the grid (the largest over the
+  /// Source's leaves, as over ranks). False with an error if the Source has no density.
+  bool BeginLocal(const vtkExecution& e, int model, bool fastPaths)
+  {
+    this->Sums.Model = ModelOf(model);
+    if (this->Sums.Model != metropolis::RenderingModel::AttenuatedIlluminant)
+    {
+      return true;
+    }
+    this->FromGrid.assign(e.Pixels, -INFINITY);
+    this->FromPoints.assign(e.Pixels, -INFINITY);
+    if (e.Sources.empty())
+    {
+      this->ZMaxFrom = "Points";
+      return true;
+    }
+    this->SupportCells = 0;
+    this->ZMaxFrom = "Grid";
+    for (vtkDataSet* leaf : e.Sources)
+    {
+      if (leaf->GetNumberOfCells() == 0)
+      {
+        continue;
+      }
+      metropolis::SupportDepthResult depth;
+      std::string error;
+      if (!metropolis::ComputeSupportDepth(leaf, e.Plane, fastPaths, e.Threads, depth, error))
+      {
+        vtkErrorWithObjectMacro(e.Self, << error);
+        return false;
+      }
+      for (std::size_t p = 0; p < e.Pixels; ++p)
+      {
+        if (!std::isnan(depth.ZMax[p]))
+        {
+          this->FromGrid[p] = std::max(this->FromGrid[p], depth.ZMax[p]);
+        }
+      }
+      this->SupportCells += depth.SupportCells;
+      this->ZMaxFrom = e.Sources.size() == 1 ? depth.Method : "Grid (composite)";
+    }
+    return true;
+  }
+
+  /// First execution, after the checkpoint: z_max and the colour decision reduced over
+  /// the ranks, fresh sums; the first sweep weights the pixels whose line meets the
+  /// support, the others (NaN) wait for the points' z_max.
+  void BeginShared(const vtkExecution& e)
+  {
+    this->Colored = e.Colors;
+    if (e.Controller)
+    {
+      if (this->Sums.Model == metropolis::RenderingModel::AttenuatedIlluminant)
+      {
+        ReduceVector(e.Controller, this->FromGrid, vtkCommunicator::MAX_OP);
+        const long long local = this->SupportCells;
+        long long total = 0;
+        e.Controller->AllReduce(&local, &total, 1, vtkCommunicator::SUM_OP);
+        this->SupportCells = this->SupportCells >= 0 ? total : -1;
+      }
+      // A colour image only if every rank that has points has colours.
+      const int local = (e.Points == 0 || this->Colored) ? 1 : 0;
+      int all = 0;
+      e.Controller->AllReduce(&local, &all, 1, vtkCommunicator::MIN_OP);
+      this->Colored = all == 1;
+    }
+    metropolis::ResetSums(e.Plane, this->Sums, this->Colored);
+    if (this->Sums.Model == metropolis::RenderingModel::AttenuatedIlluminant)
+    {
+      this->Sums.ZMax.assign(e.Pixels, std::nan(""));
+      for (std::size_t p = 0; p < e.Pixels; ++p)
+      {
+        if (std::isfinite(this->FromGrid[p]))
+        {
+          this->Sums.ZMax[p] = this->FromGrid[p];
+        }
+      }
+    }
+  }
+
+  /// Add this execution's points: in the first sweep all of them (and their depths); in
+  /// the second only the pixels waiting for z_max gain weight, and Outside is not
+  /// counted again.
+  void AccumulatePass(const vtkExecution& e, double attenuation)
+  {
+    const bool attenuated =
+      this->Sums.Model == metropolis::RenderingModel::AttenuatedIlluminant;
+    if (this->Sweep == 0)
+    {
+      for (const PointLeaf& part : e.Parts)
+      {
+        if (!attenuated || part.Size == 0)
+        {
+          continue;
+        }
+        WithPointAccess(part.Data->GetPoints(),
+          [&](auto&& point)
+          {
+            const std::vector<double> z = metropolis::ZMaxFromPoints(
+              e.Plane, static_cast<std::uint64_t>(part.Size), point, -INFINITY);
+            for (std::size_t p = 0; p < e.Pixels; ++p)
+            {
+              this->FromPoints[p] = std::max(this->FromPoints[p], z[p]);
+            }
+          });
+      }
+      this->AccumulatePoints(e, attenuation);
+      this->Points += static_cast<std::uint64_t>(e.Points);
+      return;
+    }
+    const std::uint64_t outside = this->Sums.Outside;
+    this->AccumulatePoints(e, attenuation);
+    this->Sums.Outside = outside;
+  }
+
+  void AccumulatePoints(const vtkExecution& e, double attenuation)
+  {
+    for (const PointLeaf& part : e.Parts)
+    {
+      if (part.Size == 0)
+      {
+        continue;
+      }
+      const metropolis::PointColors colors =
+        this->Colored ? part.Colors : metropolis::PointColors();
+      WithPointAccess(part.Data->GetPoints(),
+        [&](auto&& point)
+        {
+          metropolis::AccumulateMore(e.Plane, static_cast<std::uint64_t>(part.Size), point,
+            part.Density, attenuation, this->Sums, colors);
+        });
+    }
+  }
+
+  enum class Next
+  {
+    Pass,  ///< the pipeline executes again with the next pass of this sweep
+    Sweep, ///< again from pass 0, for the pixels that need the points' z_max
+    Image  ///< all points are in: write the image
+  };
+
+  /// After a pass: the next pass, the second sweep (streamed; unstreamed it runs now, all
+  /// points being here) or the image, with each pixel's final z_max.
+  Next FinishPass(const vtkExecution& e, int passes, double attenuation)
+  {
+    if (this->Pass + 1 < passes)
+    {
+      ++this->Pass;
+      return Next::Pass;
+    }
+    const bool attenuated =
+      this->Sums.Model == metropolis::RenderingModel::AttenuatedIlluminant;
+    if (this->Sweep == 0 && attenuated)
+    {
+      if (e.Controller)
+      {
+        ReduceVector(e.Controller, this->FromPoints, vtkCommunicator::MAX_OP);
+      }
+      // Pixels with points but no z_max from the grid: weight their points with the
+      // points' z_max.
+      bool pending = false;
+      for (std::size_t p = 0; p < e.Pixels; ++p)
+      {
+        const bool waiting =
+          std::isnan(this->Sums.ZMax[p]) && std::isfinite(this->FromPoints[p]);
+        pending = pending || waiting;
+        this->Sums.ZMax[p] = waiting ? this->FromPoints[p] : std::nan("");
+      }
+      if (pending)
+      {
+        this->Sweep = 1;
+        this->Pass = 0;
+        if (passes > 1)
+        {
+          return Next::Sweep;
+        }
+        this->AccumulatePass(e, attenuation);
+      }
+    }
+    if (attenuated)
+    {
+      // Lines that miss the support keep the points' depth (edge pixels) or 0 (empty).
+      for (std::size_t p = 0; p < e.Pixels; ++p)
+      {
+        this->Sums.ZMax[p] = std::isfinite(this->FromGrid[p])
+          ? this->FromGrid[p]
+          : (std::isfinite(this->FromPoints[p]) ? this->FromPoints[p] : 0.0);
+      }
+    }
+    return Next::Image;
+  }
+
+  /// The per-pixel sums and the point counts added over the ranks (every rank then holds
+  /// the whole image); returns the number of points of all ranks.
+  std::uint64_t ReduceOverRanks(const vtkExecution& e)
+  {
+    metropolis::PixelSums& sums = this->Sums;
+    if (!e.Controller)
+    {
+      return this->Points;
+    }
+    if (sums.Model != metropolis::RenderingModel::XRay && this->Colored && sums.ColorSum.empty())
+    {
+      sums.ColorSum.assign(3 * e.Pixels, 0.0);
+    }
+    ReduceVector(e.Controller, sums.Count, vtkCommunicator::SUM_OP);
+    for (std::vector<double>* v :
+      { &sums.DensitySum, &sums.WeightSum, &sums.WeightedDensitySum, &sums.ColorSum })
+    {
+      ReduceVector(e.Controller, *v, vtkCommunicator::SUM_OP);
+    }
+    const std::uint64_t local[2] = { this->Points, sums.Outside };
+    std::uint64_t total[2] = { 0, 0 };
+    e.Controller->AllReduce(local, total, 2, vtkCommunicator::SUM_OP);
+    sums.Outside = total[1];
+    return total[0];
+  }
 };
+
+/// The image from the sums: Intensity (the scalars), Estimate, the model's sums, colours,
+/// and field data saying how it was formed.
+void vtkParticleImageAccumulator::WriteImage(const vtkExecution& e,
+  std::uint64_t totalPoints,
+  vtkImageData* output)
+{
+  vtkParticleImageAccumulator* self = this;
+  metropolis::PixelSums& sums = this->Internals->Sums;
+  const char* zmaxFrom = this->Internals->ZMaxFrom;
+  const std::int64_t supportCells = this->Internals->SupportCells;
+  const metropolis::ImagePlane& plane = e.Plane;
+  const double totalMass = FieldScalar(e.Meta, "TotalMass", 1.0);
+  std::vector<double> estimate;
+  std::vector<double> intensity;
+  metropolis::FinishImage(sums, totalPoints, totalMass, plane.Du * plane.Dv,
+    self->GetMaximumIntensity(), estimate, intensity);
+  self->UpdateProgress(0.9);
+
+  output->SetExtent(const_cast<int*>(e.Extent));
+  output->SetOrigin(plane.U0 + 0.5 * plane.Du, plane.V0 + 0.5 * plane.Dv, 0.0);
+  output->SetSpacing(plane.Du, plane.Dv, 1.0);
+  vtkPointData* pd = output->GetPointData();
+  vtkSmartPointer<vtkDoubleArray> intensityArray = DoubleArray("Intensity", intensity);
+  pd->AddArray(intensityArray);
+  pd->SetScalars(intensityArray);
+  pd->AddArray(DoubleArray("Estimate", estimate));
+  if (!sums.Count.empty())
+  {
+    vtkNew<vtkTypeUInt64Array> count;
+    count->SetName("Count");
+    count->SetNumberOfValues(static_cast<vtkIdType>(e.Pixels));
+    std::copy(sums.Count.begin(), sums.Count.end(), count->GetPointer(0));
+    pd->AddArray(count);
+  }
+  if (!sums.DensitySum.empty())
+  {
+    pd->AddArray(DoubleArray("DensitySum", sums.DensitySum));
+  }
+  if (!sums.WeightSum.empty())
+  {
+    pd->AddArray(DoubleArray("WeightSum", sums.WeightSum));
+    pd->AddArray(DoubleArray("WeightedDensitySum", sums.WeightedDensitySum));
+    pd->AddArray(DoubleArray("ZMax", sums.ZMax));
+  }
+  if (!sums.ColorSum.empty())
+  {
+    std::vector<double> colorEstimate;
+    std::vector<unsigned char> rgb;
+    metropolis::FinishColors(sums, estimate, colorEstimate, rgb);
+    pd->AddArray(DoubleArray("ColorSum", sums.ColorSum, 3));
+    pd->AddArray(DoubleArray("ColorEstimate", colorEstimate, 3));
+    vtkNew<vtkUnsignedCharArray> rgbArray;
+    rgbArray->SetName("RGB");
+    rgbArray->SetNumberOfComponents(3);
+    rgbArray->SetNumberOfTuples(static_cast<vtkIdType>(e.Pixels));
+    std::copy(rgb.begin(), rgb.end(), rgbArray->GetPointer(0));
+    pd->AddArray(rgbArray);
+  }
+
+  vtkFieldData* fd = output->GetFieldData();
+  AddString(fd, "RenderingModel", ModelName(self->GetRenderingModel()));
+  AddScalar(fd, "NumberOfPoints", static_cast<double>(totalPoints));
+  AddScalar(fd, "OutsidePoints", static_cast<double>(sums.Outside));
+  AddScalar(fd, "TotalMass", totalMass);
+  double peak = 0.0;
+  for (double v : estimate)
+  {
+    peak = std::max(peak, v);
+  }
+  AddScalar(fd, "MaximumEstimate", peak);
+  AddVector(fd, "ViewDirection", plane.Direction);
+  AddVector(fd, "ViewRight", plane.Right);
+  AddVector(fd, "ViewUp", plane.Up);
+  AddString(fd, "PlaneBoundsFrom", e.BoundsFrom);
+  if (zmaxFrom)
+  {
+    AddString(fd, "ZMaxSource", zmaxFrom);
+    AddScalar(fd, "AttenuationA", self->GetAttenuationA());
+    if (supportCells >= 0)
+    {
+      AddScalar(fd, "SupportCells", static_cast<double>(supportCells));
+    }
+  }
+}
+
 
 vtkParticleImageAccumulator::vtkParticleImageAccumulator()
   : Internals(new vtkInternals)
@@ -473,6 +817,13 @@ int vtkParticleImageAccumulator::RequestUpdateExtent(vtkInformation*,
   inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), piece);
   inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), pieces);
   inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+  if (pieces == 1 && inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+  {
+    // Structured points (a structured grid as a point set): all of them, never the
+    // image's own extent.
+    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
+      inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
+  }
   // Streaming: the pass this execution forms (the first, unless a run is in progress).
   const int pass = this->Internals->Active ? this->Internals->Pass : 0;
   const int passRequest[2] = { pass, this->NumberOfPasses };
@@ -544,17 +895,124 @@ bool vtkParticleImageAccumulator::CheckDensities(vtkPointSet* input,
   return true;
 }
 
+bool vtkParticleImageAccumulator::GatherInputs(vtkDataObject* input,
+  vtkDataObject* source,
+  vtkExecution& e)
+{
+  // The points: a point set, or the leaves of a composite, reduced exactly as ranks are.
+  std::string error;
+  if (!LeavesOf(input, "points", e.PointSets, error) ||
+      (source && !LeavesOf(source, "Source", e.Sources, error)) ||
+      !(e.Meta = MetaDataOf(input, e.PointSets, error)))
+  {
+    vtkErrorMacro(<< error);
+    return false;
+  }
+  const bool allowEmpty = e.Controller || input->IsA("vtkCompositeDataSet");
+  e.Parts.resize(e.PointSets.size());
+  e.Colors = this->UseColors;
+  bool badColors = false;
+  for (std::size_t k = 0; k < e.PointSets.size(); ++k)
+  {
+    PointLeaf& part = e.Parts[k];
+    part.Data = e.PointSets[k];
+    part.Size = part.Data->GetNumberOfPoints();
+    e.Points += part.Size;
+    if (!this->CheckDensities(part.Data, allowEmpty, part.Density, part.Converted))
+    {
+      return false;
+    }
+    // Colours: only if every point set with points has them.
+    vtkUnsignedCharArray* colorArray =
+      vtkUnsignedCharArray::SafeDownCast(part.Data->GetPointData()->GetArray("Colors"));
+    if (colorArray && colorArray->GetNumberOfTuples() == part.Size &&
+        (colorArray->GetNumberOfComponents() == 3 || colorArray->GetNumberOfComponents() == 4))
+    {
+      part.Colors.Data = colorArray->GetPointer(0);
+      part.Colors.Stride = colorArray->GetNumberOfComponents();
+    }
+    else if (part.Size > 0)
+    {
+      e.Colors = false;
+      badColors = badColors || part.Data->GetPointData()->GetArray("Colors");
+    }
+  }
+  e.Colors = e.Colors && e.Points > 0;
+  if (this->UseColors && badColors && this->Internals->FirstExecution())
+  {
+    vtkWarningMacro("The point array \"Colors\" is not RGB or RGBA bytes, one per point: "
+                    "no colour image.");
+  }
+  return true;
+}
+
+bool vtkParticleImageAccumulator::SetUpPlane(vtkInformation* outInfo, vtkExecution& e)
+{
+  double bounds[6];
+  if (!SourceBoundsOf(e.Meta, bounds))
+  {
+    if (UnionOfBounds(e.Sources, bounds))
+    {
+      e.BoundsFrom = "Source";
+    }
+    else if (UnionOfBounds(e.PointSets, bounds))
+    {
+      e.BoundsFrom = "Points";
+    }
+    else
+    {
+      vtkErrorMacro("No SourceBounds, no Source and no points: nothing defines the image plane.");
+      return false;
+    }
+  }
+  outInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), e.Extent);
+  const int width = e.Extent[1] - e.Extent[0] + 1;
+  const int height = e.Extent[3] - e.Extent[2] + 1;
+  e.Pixels = static_cast<std::size_t>(width) * height;
+  const glm::dvec3 direction(
+    this->ViewDirection[0], this->ViewDirection[1], this->ViewDirection[2]);
+  const glm::dvec3 up(this->ViewUp[0], this->ViewUp[1], this->ViewUp[2]);
+  if (!e.Plane.Set(direction, up, bounds, width, height))
+  {
+    vtkErrorMacro("ViewDirection must be non-zero and not parallel to ViewUp.");
+    return false;
+  }
+  return true;
+}
+
+bool vtkParticleImageAccumulator::CheckPass(vtkDataObject* meta, int passes)
+{
+  // Streaming: the input must be the pass asked for (the sampler says which it holds).
+  if (passes == 1)
+  {
+    return true;
+  }
+  const int expected = this->Internals->Pass;
+  vtkIntArray* held = vtkIntArray::SafeDownCast(meta->GetFieldData()->GetArray("Pass"));
+  if (!held || held->GetNumberOfComponents() != 2 || held->GetNumberOfTuples() != 1 ||
+      held->GetValue(0) != expected || held->GetValue(1) != passes)
+  {
+    vtkErrorMacro("NumberOfPasses " << passes << " streams the points of a Metropolis Point "
+                                    << "Sampler upstream, pass by pass; this input is not pass "
+                                    << expected << " of " << passes
+                                    << " (is the sampler upstream?). Set NumberOfPasses to 1 "
+                                       "for other point sets.");
+    return false;
+  }
+  return true;
+}
+
 int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
 {
   // A streamed run continues only when this execution asks for the next pass; any other
   // way out (an error, an abort, the last pass) ends it.
-  vtkInternals& stream = *this->Internals;
+  vtkInternals& run = *this->Internals;
   bool continuing = false;
   struct EndRun
   {
-    vtkInternals& Stream;
+    vtkInternals& Run;
     bool& Continuing;
     vtkInformation* Request;
     vtkInformation* InputInfo;
@@ -566,27 +1024,26 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
         return;
       }
       this->Request->Remove(vtkStreamingDemandDrivenPipeline::CONTINUE_EXECUTING());
-      if (this->Stream.Active && this->InputInfo)
+      if (this->Run.Active && this->InputInfo)
       {
         // Other consumers of the sampler must not get the last pass as if it were the
         // whole output: ask for all of it again (the sampler re-executes if they update).
         const int whole[2] = { 0, 1 };
         this->InputInfo->Set(vtkMetropolisPointSampler::PASS(), whole, 2);
       }
-      this->Stream.Reset();
+      this->Run.Reset();
     }
-  } endRun{ stream, continuing, request, inputVector[0]->GetInformationObject(0) };
+  } endRun{ run, continuing, request, inputVector[0]->GetInformationObject(0) };
   const int passes = this->NumberOfPasses;
-  if (!stream.Active)
+  if (!run.Active)
   {
-    stream.Reset();
-    stream.Active = passes > 1;
+    run.Reset();
+    run.Active = passes > 1;
   }
 
   vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
   vtkDataObject* source =
     this->GetNumberOfInputConnections(1) > 0 ? vtkDataObject::GetData(inputVector[1], 0) : nullptr;
-  vtkInformation* outInfo = outputVector->GetInformationObject(0);
   vtkImageData* output = vtkImageData::GetData(outputVector, 0);
   if (!input || !output)
   {
@@ -598,16 +1055,16 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
   // Distributed (MPI pieces): each rank projects its own points; the per-pixel sums (and
   // z_max, by maximum) are reduced over all ranks, which all hold the whole image. Every
   // rank passes the checkpoint once, on its way out if it failed before it.
-  vtkMultiProcessController* controller =
-    metropolis::DistributedController(outputVector->GetInformationObject(0));
-  const bool distributed = controller != nullptr;
+  vtkExecution e;
+  e.Self = this;
+  e.Controller = metropolis::DistributedController(outputVector->GetInformationObject(0));
   bool checked = false;
   auto checkpoint = [&](bool failed)
   {
     checked = true;
     const int local = failed ? 1 : 0;
     int global = 0;
-    controller->AllReduce(&local, &global, 1, vtkCommunicator::MAX_OP);
+    e.Controller->AllReduce(&local, &global, 1, vtkCommunicator::MAX_OP);
     if (global && !failed)
     {
       vtkErrorMacro("Another rank failed: no image (see its message).");
@@ -620,7 +1077,7 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
     ~ExitCheckpoint() { this->Run(); }
   } exitCheckpoint{ [&]()
     {
-      if (distributed && !checked)
+      if (e.Controller && !checked)
       {
         checkpoint(true);
       }
@@ -637,416 +1094,56 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
       "MaximumIntensity must be positive and finite; it is " << this->MaximumIntensity << ".");
     return 0;
   }
-  // The points: a point set, or the leaves of a composite, reduced exactly as ranks are.
-  std::vector<vtkPointSet*> pointSets;
-  std::vector<vtkDataSet*> sources;
-  std::string error;
-  vtkDataObject* meta = nullptr;
-  if (!LeavesOf(input, "points", pointSets, error) ||
-      (source && !LeavesOf(source, "Source", sources, error)) ||
-      !(meta = MetaDataOf(input, pointSets, error)))
+  if (!this->GatherInputs(input, source, e) ||
+      !this->SetUpPlane(outputVector->GetInformationObject(0), e) ||
+      !this->CheckPass(e.Meta, passes))
   {
-    vtkErrorMacro(<< error);
-    return 0;
-  }
-  std::vector<PointLeaf> parts(pointSets.size());
-  vtkIdType n = 0;
-  for (std::size_t k = 0; k < pointSets.size(); ++k)
-  {
-    PointLeaf& part = parts[k];
-    part.Data = pointSets[k];
-    part.Size = part.Data->GetNumberOfPoints();
-    n += part.Size;
-    const bool allowEmpty = distributed || input->IsA("vtkCompositeDataSet");
-    if (!this->CheckDensities(part.Data, allowEmpty, part.Density, part.Converted))
-    {
-      return 0;
-    }
-  }
-
-  double bounds[6];
-  const char* boundsFrom = "SourceBounds";
-  if (!SourceBoundsOf(meta, bounds))
-  {
-    if (UnionOfBounds(sources, bounds))
-    {
-      boundsFrom = "Source";
-    }
-    else if (UnionOfBounds(pointSets, bounds))
-    {
-      boundsFrom = "Points";
-    }
-    else
-    {
-      vtkErrorMacro("No SourceBounds, no Source and no points: nothing defines the image plane.");
-      return 0;
-    }
-  }
-  int extent[6];
-  outInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent);
-  const int width = extent[1] - extent[0] + 1;
-  const int height = extent[3] - extent[2] + 1;
-  metropolis::ImagePlane plane;
-  const glm::dvec3 direction(
-    this->ViewDirection[0], this->ViewDirection[1], this->ViewDirection[2]);
-  const glm::dvec3 up(this->ViewUp[0], this->ViewUp[1], this->ViewUp[2]);
-  if (!plane.Set(direction, up, bounds, width, height))
-  {
-    vtkErrorMacro("ViewDirection must be non-zero and not parallel to ViewUp.");
     return 0;
   }
   this->UpdateProgress(0.05);
-
-  const int threads = metropolis::ResolveThreads(this->NumberOfThreads);
-  const std::size_t pixels = static_cast<std::size_t>(width) * height;
-  const bool attenuated = this->RenderingModel == ATTENUATED_ILLUMINANT;
-  // Streaming: the input must be the pass asked for (the sampler says which it holds).
-  if (passes > 1)
-  {
-    vtkIntArray* held = vtkIntArray::SafeDownCast(meta->GetFieldData()->GetArray("Pass"));
-    if (!held || held->GetNumberOfComponents() != 2 || held->GetNumberOfTuples() != 1 ||
-        held->GetValue(0) != stream.Pass || held->GetValue(1) != passes)
-    {
-      vtkErrorMacro("NumberOfPasses " << passes << " streams the points of a Metropolis Point "
-                                      << "Sampler upstream, pass by pass; this input is not pass "
-                                      << stream.Pass << " of " << passes
-                                      << " (is the sampler upstream?). Set NumberOfPasses to 1 "
-                                         "for other point sets.");
-      return 0;
-    }
-  }
-  const bool firstExecution = stream.Sweep == 0 && stream.Pass == 0;
-  metropolis::PixelSums& sums = stream.Sums;
-  // Colours: only if every point set with points has them.
-  bool colors = this->UseColors && n > 0;
-  bool badColors = false;
-  for (PointLeaf& part : parts)
-  {
-    vtkUnsignedCharArray* colorArray =
-      vtkUnsignedCharArray::SafeDownCast(part.Data->GetPointData()->GetArray("Colors"));
-    if (colorArray && colorArray->GetNumberOfTuples() == part.Size &&
-        (colorArray->GetNumberOfComponents() == 3 || colorArray->GetNumberOfComponents() == 4))
-    {
-      part.Colors.Data = colorArray->GetPointer(0);
-      part.Colors.Stride = colorArray->GetNumberOfComponents();
-    }
-    else if (part.Size > 0)
-    {
-      colors = false;
-      badColors = badColors || part.Data->GetPointData()->GetArray("Colors");
-    }
-  }
-  if (this->UseColors && badColors && firstExecution)
-  {
-    vtkWarningMacro("The point array \"Colors\" is not RGB or RGBA bytes, one per point: "
-                    "no colour image.");
-  }
-  if (firstExecution)
-  {
-    sums.Model = ModelOf(this->RenderingModel);
-    if (attenuated)
-    {
-      stream.FromGrid.assign(pixels, -INFINITY);
-      stream.FromPoints.assign(pixels, -INFINITY);
-      if (source)
-      {
-        // Over the leaves of a composite Source as over ranks: the largest depth.
-        stream.SupportCells = 0;
-        stream.ZMaxFrom = "Grid";
-        for (vtkDataSet* leaf : sources)
-        {
-          if (leaf->GetNumberOfCells() == 0)
-          {
-            continue;
-          }
-          metropolis::SupportDepthResult depth;
-          if (!metropolis::ComputeSupportDepth(
-                leaf, plane, this->UseImageFastPath, threads, depth, error))
-          {
-            vtkErrorMacro(<< error);
-            return 0;
-          }
-          for (std::size_t p = 0; p < pixels; ++p)
-          {
-            if (!std::isnan(depth.ZMax[p]))
-            {
-              stream.FromGrid[p] = std::max(stream.FromGrid[p], depth.ZMax[p]);
-            }
-          }
-          stream.SupportCells += depth.SupportCells;
-          stream.ZMaxFrom = sources.size() == 1 ? depth.Method : "Grid (composite)";
-        }
-      }
-      else
-      {
-        stream.ZMaxFrom = "Points";
-      }
-    }
-  }
-  if (distributed && !checkpoint(false))
+  e.Threads = metropolis::ResolveThreads(this->NumberOfThreads);
+  const bool first = run.FirstExecution();
+  if (first && !run.BeginLocal(e, this->RenderingModel, this->UseImageFastPath))
   {
     return 0;
   }
-  if (firstExecution)
+  if (e.Controller && !checkpoint(false))
   {
-    stream.Colored = colors;
-    if (distributed)
-    {
-      if (attenuated)
-      {
-        std::vector<double> reduced(pixels);
-        controller->AllReduce(stream.FromGrid.data(),
-          reduced.data(),
-          static_cast<vtkIdType>(pixels),
-          vtkCommunicator::MAX_OP);
-        stream.FromGrid.swap(reduced);
-        const long long local = stream.SupportCells;
-        long long total = 0;
-        controller->AllReduce(&local, &total, 1, vtkCommunicator::SUM_OP);
-        stream.SupportCells = stream.SupportCells >= 0 ? total : -1;
-      }
-      // A colour image only if every rank that has points has colours.
-      const int local = (n == 0 || stream.Colored) ? 1 : 0;
-      int all = 0;
-      controller->AllReduce(&local, &all, 1, vtkCommunicator::MIN_OP);
-      stream.Colored = all == 1;
-    }
-    metropolis::ResetSums(plane, sums, stream.Colored);
-    if (attenuated)
-    {
-      // The first sweep weights the pixels whose line meets the support; the others (NaN)
-      // wait for the points' z_max.
-      sums.ZMax.assign(pixels, std::nan(""));
-      for (std::size_t p = 0; p < pixels; ++p)
-      {
-        if (std::isfinite(stream.FromGrid[p]))
-        {
-          sums.ZMax[p] = stream.FromGrid[p];
-        }
-      }
-    }
+    return 0;
   }
-  if (stream.Colored && n > 0 && !colors)
+  if (first)
+  {
+    run.BeginShared(e);
+  }
+  if (run.Colored && e.Points > 0 && !e.Colors)
   {
     vtkErrorMacro("The points of one pass have colours and those of another do not.");
     return 0;
   }
   this->UpdateProgress(0.3);
-  if (!distributed && this->CheckAbort())
+  if (!e.Controller && this->CheckAbort())
   {
     return 1;
   }
 
-  auto accumulate = [&]()
+  run.AccumulatePass(e, this->AttenuationA);
+  switch (run.FinishPass(e, passes, this->AttenuationA))
   {
-    for (const PointLeaf& part : parts)
-    {
-      if (part.Size == 0)
-      {
-        continue;
-      }
-      const metropolis::PointColors partColors =
-        stream.Colored ? part.Colors : metropolis::PointColors();
-      WithPointAccess(part.Data->GetPoints(),
-        [&](auto&& point)
-        {
-          metropolis::AccumulateMore(plane, static_cast<std::uint64_t>(part.Size), point,
-            part.Density, this->AttenuationA, sums, partColors);
-        });
-    }
-  };
-  if (stream.Sweep == 0)
-  {
-    for (const PointLeaf& part : parts)
-    {
-      if (!attenuated || part.Size == 0)
-      {
-        continue;
-      }
-      WithPointAccess(part.Data->GetPoints(),
-        [&](auto&& point)
-        {
-          const std::vector<double> z = metropolis::ZMaxFromPoints(
-            plane, static_cast<std::uint64_t>(part.Size), point, -INFINITY);
-          for (std::size_t p = 0; p < pixels; ++p)
-          {
-            stream.FromPoints[p] = std::max(stream.FromPoints[p], z[p]);
-          }
-        });
-    }
-    accumulate();
-    stream.Points += static_cast<std::uint64_t>(n);
+    case vtkInternals::Next::Pass:
+    case vtkInternals::Next::Sweep:
+      continuing = true; // the pipeline executes again with the next pass
+      return 1;
+    case vtkInternals::Next::Image:
+      break;
   }
-  else
+  const std::uint64_t totalPoints = run.ReduceOverRanks(e);
+  if (run.Sums.Outside > 0)
   {
-    const std::uint64_t outside = sums.Outside;
-    accumulate();
-    sums.Outside = outside;
-  }
-  if (stream.Pass + 1 < passes)
-  {
-    // More passes of this sweep: the pipeline executes again with the next one.
-    ++stream.Pass;
-    continuing = true;
-    return 1;
-  }
-  if (stream.Sweep == 0 && attenuated)
-  {
-    if (distributed)
-    {
-      std::vector<double> reduced(pixels);
-      controller->AllReduce(stream.FromPoints.data(),
-        reduced.data(),
-        static_cast<vtkIdType>(pixels),
-        vtkCommunicator::MAX_OP);
-      stream.FromPoints.swap(reduced);
-    }
-    // Pixels with points but no z_max from the grid: weight their points with the points'
-    // z_max, in a second sweep (streamed) or now (all points are here).
-    bool pending = false;
-    for (std::size_t p = 0; p < pixels; ++p)
-    {
-      const bool waiting = std::isnan(sums.ZMax[p]) && std::isfinite(stream.FromPoints[p]);
-      pending = pending || waiting;
-      sums.ZMax[p] = waiting ? stream.FromPoints[p] : std::nan("");
-    }
-    if (pending)
-    {
-      if (passes > 1)
-      {
-        stream.Sweep = 1;
-        stream.Pass = 0;
-        continuing = true;
-        return 1;
-      }
-      const std::uint64_t outside = sums.Outside;
-      accumulate();
-      sums.Outside = outside;
-    }
-  }
-  if (attenuated)
-  {
-    // Lines that miss the support keep the points' depth (edge pixels) or 0 (empty).
-    for (std::size_t p = 0; p < pixels; ++p)
-    {
-      sums.ZMax[p] = std::isfinite(stream.FromGrid[p])
-                       ? stream.FromGrid[p]
-                       : (std::isfinite(stream.FromPoints[p]) ? stream.FromPoints[p] : 0.0);
-    }
-  }
-  const char* zmaxFrom = stream.ZMaxFrom;
-  const std::int64_t supportCells = stream.SupportCells;
-  const bool colored = stream.Colored;
-  if (distributed && sums.Model != metropolis::RenderingModel::XRay && colored &&
-      sums.ColorSum.empty())
-  {
-    sums.ColorSum.assign(3 * pixels, 0.0);
-  }
-  std::uint64_t totalPoints = stream.Points;
-  if (distributed)
-  {
-    if (!sums.Count.empty())
-    {
-      std::vector<std::uint64_t> r(sums.Count.size());
-      controller->AllReduce(
-        sums.Count.data(), r.data(), static_cast<vtkIdType>(r.size()), vtkCommunicator::SUM_OP);
-      sums.Count.swap(r);
-    }
-    for (std::vector<double>* v :
-      { &sums.DensitySum, &sums.WeightSum, &sums.WeightedDensitySum, &sums.ColorSum })
-    {
-      if (!v->empty())
-      {
-        std::vector<double> r(v->size());
-        controller->AllReduce(
-          v->data(), r.data(), static_cast<vtkIdType>(r.size()), vtkCommunicator::SUM_OP);
-        v->swap(r);
-      }
-    }
-    const std::uint64_t local[2] = { stream.Points, sums.Outside };
-    std::uint64_t total[2] = { 0, 0 };
-    controller->AllReduce(local, total, 2, vtkCommunicator::SUM_OP);
-    totalPoints = total[0];
-    sums.Outside = total[1];
-  }
-  if (sums.Outside > 0)
-  {
-    vtkWarningMacro(<< sums.Outside << " of " << totalPoints
+    vtkWarningMacro(<< run.Sums.Outside << " of " << totalPoints
                     << " points lie outside the image plane (outside SourceBounds) and "
                        "were not counted.");
   }
-  const double totalMass = FieldScalar(meta, "TotalMass", 1.0);
-  std::vector<double> estimate;
-  std::vector<double> intensity;
-  metropolis::FinishImage(
-    sums, totalPoints, totalMass, plane.Du * plane.Dv, this->MaximumIntensity, estimate, intensity);
-  this->UpdateProgress(0.9);
-
-  output->SetExtent(extent);
-  output->SetOrigin(plane.U0 + 0.5 * plane.Du, plane.V0 + 0.5 * plane.Dv, 0.0);
-  output->SetSpacing(plane.Du, plane.Dv, 1.0);
-  vtkPointData* pd = output->GetPointData();
-  vtkSmartPointer<vtkDoubleArray> intensityArray = DoubleArray("Intensity", intensity);
-  pd->AddArray(intensityArray);
-  pd->SetScalars(intensityArray);
-  pd->AddArray(DoubleArray("Estimate", estimate));
-  if (!sums.Count.empty())
-  {
-    vtkNew<vtkTypeUInt64Array> count;
-    count->SetName("Count");
-    count->SetNumberOfValues(static_cast<vtkIdType>(pixels));
-    std::copy(sums.Count.begin(), sums.Count.end(), count->GetPointer(0));
-    pd->AddArray(count);
-  }
-  if (!sums.DensitySum.empty())
-  {
-    pd->AddArray(DoubleArray("DensitySum", sums.DensitySum));
-  }
-  if (!sums.WeightSum.empty())
-  {
-    pd->AddArray(DoubleArray("WeightSum", sums.WeightSum));
-    pd->AddArray(DoubleArray("WeightedDensitySum", sums.WeightedDensitySum));
-    pd->AddArray(DoubleArray("ZMax", sums.ZMax));
-  }
-  if (!sums.ColorSum.empty())
-  {
-    std::vector<double> colorEstimate;
-    std::vector<unsigned char> rgb;
-    metropolis::FinishColors(sums, estimate, colorEstimate, rgb);
-    pd->AddArray(DoubleArray("ColorSum", sums.ColorSum, 3));
-    pd->AddArray(DoubleArray("ColorEstimate", colorEstimate, 3));
-    vtkNew<vtkUnsignedCharArray> rgbArray;
-    rgbArray->SetName("RGB");
-    rgbArray->SetNumberOfComponents(3);
-    rgbArray->SetNumberOfTuples(static_cast<vtkIdType>(pixels));
-    std::copy(rgb.begin(), rgb.end(), rgbArray->GetPointer(0));
-    pd->AddArray(rgbArray);
-  }
-
-  vtkFieldData* fd = output->GetFieldData();
-  AddString(fd, "RenderingModel", ModelName(this->RenderingModel));
-  AddScalar(fd, "NumberOfPoints", static_cast<double>(totalPoints));
-  AddScalar(fd, "OutsidePoints", static_cast<double>(sums.Outside));
-  AddScalar(fd, "TotalMass", totalMass);
-  double peak = 0.0;
-  for (double e : estimate)
-  {
-    peak = std::max(peak, e);
-  }
-  AddScalar(fd, "MaximumEstimate", peak);
-  AddVector(fd, "ViewDirection", plane.Direction);
-  AddVector(fd, "ViewRight", plane.Right);
-  AddVector(fd, "ViewUp", plane.Up);
-  AddString(fd, "PlaneBoundsFrom", boundsFrom);
-  if (zmaxFrom)
-  {
-    AddString(fd, "ZMaxSource", zmaxFrom);
-    AddScalar(fd, "AttenuationA", this->AttenuationA);
-    if (supportCells >= 0)
-    {
-      AddScalar(fd, "SupportCells", static_cast<double>(supportCells));
-    }
-  }
+  this->WriteImage(e, totalPoints, output);
   return 1;
 }
 

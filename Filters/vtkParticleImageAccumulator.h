@@ -58,9 +58,12 @@
 #include "MetropolisSamplingFiltersModule.h"
 #include "vtkImageAlgorithm.h"
 
-#include <vector> // for CheckDensities
+#include <cstdint> // for WriteImage
+#include <vector>  // for CheckDensities
 
 class vtkPointSet;
+class vtkDataObject;
+class vtkImageData;
 
 class METROPOLISSAMPLINGFILTERS_EXPORT vtkParticleImageAccumulator : public vtkImageAlgorithm
 {
@@ -182,8 +185,8 @@ protected:
   int NumberOfPasses = 1;
 
 private:
-  class vtkInternals;
-  vtkInternals* Internals; // the streamed run in progress
+  class vtkInternals; // the run in progress: begin, accumulate a pass, finish
+  vtkInternals* Internals;
 
   vtkParticleImageAccumulator(const vtkParticleImageAccumulator&) = delete;
   void operator=(const vtkParticleImageAccumulator&) = delete;
@@ -196,6 +199,12 @@ private:
     const double*& density,
     std::vector<double>& converted);
   bool UpdatingInput = false; ///< BoundsFromUpdatedInput is updating the input
+  // The steps of RequestData.
+  class vtkExecution; // what one execution sees: its inputs as leaves, the image plane
+  bool GatherInputs(vtkDataObject* input, vtkDataObject* source, vtkExecution& e);
+  bool SetUpPlane(vtkInformation* outInfo, vtkExecution& e);
+  bool CheckPass(vtkDataObject* meta, int passes);
+  void WriteImage(const vtkExecution& e, std::uint64_t totalPoints, vtkImageData* output);
 };
 
 #endif

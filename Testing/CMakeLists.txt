@@ -21,6 +21,7 @@ metropolis_gtest(TestSweep)
 metropolis_gtest(TestStreaming VTK::RenderingCore)
 metropolis_gtest(TestRayIntegration)
 metropolis_gtest(TestComposite VTK::ImagingCore)
+include(DataObjectTypes.cmake)
 
 # The C++ pipeline route.
 add_executable(MetropolisPipeline Cxx/MetropolisPipeline.cxx)

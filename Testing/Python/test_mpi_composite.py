@@ -1,0 +1,407 @@
+"""Composite inputs sampled as one volume under MPI (pvbatch), against the serial ones.
+
+    pvbatch test_mpi_composite.py <plugin> reference <file.npz>          (one rank)
+    mpirun -np 2 pvbatch test_mpi_composite.py <plugin> compare <file.npz>
+
+Scenes (every leaf disjoint from the others along x, so that a leaf's points project to
+pixel columns of their own when the viewer looks down z):
+- group: GroupDatasets of two Wavelet images of different sizes (and so masses); under
+  MPI every rank holds one extent piece of each block.
+- partitioned: a ProgrammableSource making a vtkPartitionedDataSet of three partitions
+  (two images, one tetrahedral grid) where partition k lives on rank k % ranks; the
+  other ranks hold a null node or an empty image in its place (same flat indices).
+- lopsided: the same volume with every partition on rank 0 (rank 1 holds only null and
+  empty nodes: no leaf to sample, no points); compared with the partitioned reference.
+
+Reference mode (one rank) saves, per scene, the TotalMass, each leaf's mass (by flat
+index) and the images of the three rendering models for two seeds (Count from the X-ray
+image). Compare mode (2 ranks) checks, on every rank:
+- the share: the ranks' counts sum to N; each rank's count = the largest-remainder share
+  of the gathered PieceMasses (exactly, and within 1 of N PieceMass / TotalMass); each
+  leaf's count = the largest-remainder share of the rank's count over its LeafMasses
+  (exactly, and within 1 of rankCount LeafMass / PieceMass); CompositeIndex counts equal
+  LeafNumberOfPoints; so each block's total over the ranks is within
+  (ranks holding it) + 1 points of N blockMass / TotalMass (the bound of two nested
+  roundings with 2 ranks);
+- the masses: TotalMass equals the sum of the PieceMasses and the serial TotalMass
+  (1e-9 relative); the block masses summed over the ranks equal the serial ones (1e-9);
+- the images: identical on both ranks; NumberOfPoints = N and TotalMass = the sampler's;
+  X-ray sum Estimate x pixel area = TotalMass (1e-9) and Count sums to N; the Count over a
+  block's pixel columns is the block's points over the ranks (exactly), so that region's
+  X-ray integral is N_b M / N, within the share bound of the serial leaf mass (exact, no
+  noise); per pixel, the 2-rank image differs from the serial one no more than two serial
+  seeds differ from each other: T(a, b) = mean over pixels with >= MIN_COUNT points in both
+  of (E_a - E_b)^2 / (1/n_a + 1/n_b) (for X-ray (n_a - n_b)^2 / (n_a + n_b), a two-sample
+  chi-square per degree of freedom: 1 for independent points, the chains' correlation
+  time above that), n the pixels' Counts; T(2 ranks, serial seed 1) <= RATIO x
+  T(serial seed 1, serial seed 2).
+"""
+import runpy
+import sys
+
+if __name__ == '__main__':
+    # ProgrammableSource runs its preamble (from numpy import *, ...) in __main__: run the
+    # test in a namespace of its own so that sum, min, max stay Python's.
+    runpy.run_path(__file__, run_name='metropolis_mpi_composite')
+    sys.exit(0)
+
+import time
+
+import numpy as np
+from paraview.simple import *  # noqa: F401,F403
+from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
+from vtkmodules.vtkParallelCore import vtkCommunicator, vtkMultiProcessController
+
+START = time.time()
+plugin, mode, path = sys.argv[1], sys.argv[2], sys.argv[3]
+LoadPlugin(plugin, remote=False, ns=globals())
+controller = vtkMultiProcessController.GetGlobalController()
+RANKS = controller.GetNumberOfProcesses()
+RANK = controller.GetLocalProcessId()
+if mode == 'compare':
+    assert RANKS == 2, f'run under mpirun -np 2 (got {RANKS} ranks)'
+else:
+    assert mode == 'reference' and RANKS == 1, 'the reference is made on one rank'
+
+N = 400000
+MODELS = ('XRay', 'Illuminant', 'AttenuatedIlluminant')
+RESOLUTION = [64, 32]
+SEEDS = (1, 2)
+MIN_COUNT = 25      # pixels compared per pixel: at least this many points in both images
+RATIO = 1.5         # allowed T(2 ranks, serial) / T(serial seed 1, serial seed 2)
+SLOTS = 8           # flat indices 0..7 (the scenes use 1..3)
+
+# Pixel-centre intervals along x (= image u, viewer down z) holding each leaf's points:
+# the leaves' x ranges with the gaps between them split in the middle.
+REGIONS = {
+    'group': {1: (-1e30, 18.0), 2: (18.0, 1e30)},              # x in [0, 16] and [20, 30]
+    'partitioned': {1: (-1e30, 7.0), 2: (7.0, 15.0), 3: (15.0, 1e30)},  # [0,6] [8,14] [16,22]
+}
+
+PARTITIONS = r'''
+import numpy as np
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPartitionedDataSet, vtkUnstructuredGrid
+from vtkmodules.vtkFiltersGeneral import vtkDataSetTriangleFilter
+from vtkmodules.vtkParallelCore import vtkMultiProcessController
+from vtkmodules.util.numpy_support import numpy_to_vtk
+
+def image(dims, origin, spacing):
+    im = vtkImageData()
+    im.SetDimensions(dims); im.SetOrigin(origin); im.SetSpacing(spacing)
+    z, y, x = np.meshgrid(*[origin[a] + spacing[a] * np.arange(dims[a]) for a in (2, 1, 0)],
+                          indexing='ij')
+    v = 0.3 + np.exp(-((x - origin[0] - 3.0) ** 2 + (y - 2.0) ** 2 + (z - 2.0) ** 2) / 4.0)
+    a = numpy_to_vtk(np.ascontiguousarray(v.ravel(), dtype=np.float64), deep=1)
+    a.SetName('Scalar')
+    im.GetPointData().AddArray(a)
+    return im
+
+def tetrahedra(dims, origin, spacing):
+    t = vtkDataSetTriangleFilter()
+    t.SetInputData(image(dims, origin, spacing))
+    t.Update()
+    ug = vtkUnstructuredGrid()
+    ug.ShallowCopy(t.GetOutput())
+    return ug
+
+c = vtkMultiProcessController.GetGlobalController()
+rank = c.GetLocalProcessId() if c else 0
+ranks = c.GetNumberOfProcesses() if c else 1
+makers = [lambda: image((13, 9, 9), (0.0, 0.0, 0.0), (0.5, 0.5, 0.5)),
+          lambda: tetrahedra((7, 6, 5), (8.0, 0.0, 0.0), (1.0, 0.5, 1.0)),
+          lambda: image((25, 29, 13), (16.0, 0.0, 0.0), (0.25, 0.25, 0.3333333333333333))]
+pds = vtkPartitionedDataSet()
+pds.SetNumberOfPartitions(len(makers))
+for k, make in enumerate(makers):
+    owner = 0 if LOPSIDED else k % ranks
+    if owner == rank:
+        pds.SetPartition(k, make())
+    elif k == 1:
+        pds.SetPartition(k, vtkImageData())   # an empty image: no cells, skipped silently
+    # else: a null node
+self.GetOutputDataObject(0).ShallowCopy(pds)
+'''
+
+
+def scene(kind):
+    """(source proxy, transfer function points, scalars)."""
+    if kind == 'group':
+        a = Wavelet(WholeExtent=[0, 16, 0, 12, 0, 10], Center=[8.0, 6.0, 5.0])
+        b = Wavelet(WholeExtent=[20, 30, -6, 6, 0, 14], Center=[25.0, 0.0, 7.0])
+        return GroupDatasets(Input=[a, b]), [30.0, 0.0, 0.5, 0.0, 280.0, 1.0, 0.5, 0.0], \
+            ['POINTS', 'RTData']
+    script = f'LOPSIDED = {kind == "lopsided"}\n' + PARTITIONS
+    source = ProgrammableSource(OutputDataSetType='vtkPartitionedDataSet', Script=script)
+    return source, [0.0, 0.0, 0.5, 0.0, 2.0, 2.0, 0.5, 0.0], ['POINTS', 'Scalar']
+
+
+def field(data, name):
+    a = data.GetFieldData().GetArray(name)
+    assert a is not None, f'field array {name} missing'
+    return np.array([a.GetComponent(i, 0) for i in range(a.GetNumberOfTuples())])
+
+
+def allreduce(values, op=vtkCommunicator.SUM_OP):
+    """The element-wise reduction of a small float64 array over the ranks."""
+    send = numpy_to_vtk(np.ascontiguousarray(values, dtype=np.float64), deep=1)
+    receive = send.NewInstance()
+    receive.SetNumberOfComponents(send.GetNumberOfComponents())
+    receive.SetNumberOfTuples(send.GetNumberOfTuples())
+    assert controller.AllReduce(send, receive, op), 'AllReduce failed'
+    return vtk_to_numpy(receive).astype(np.float64).copy()
+
+
+def largest_remainder(masses, points):
+    """metropolis::ShareByMass in numpy: floor of points m_i / M, the rest one each to the
+    largest fractional parts (ties to the lower index), in the same floating order."""
+    masses = [m if np.isfinite(m) and m > 0.0 else 0.0 for m in masses]
+    total = 0.0
+    for m in masses:
+        total += m
+    counts = [0] * len(masses)
+    if not total > 0.0 or points == 0:
+        return counts
+    fractions = []
+    for i, m in enumerate(masses):
+        exact = float(points) * (m / total)
+        counts[i] = int(np.floor(exact))
+        if m > 0.0:
+            fractions.append((exact - np.floor(exact), i))
+    fractions.sort(key=lambda f: -f[0])     # stable: equal fractions keep index order
+    k = 0
+    while sum(counts) < points:
+        counts[fractions[k % len(fractions)][1]] += 1
+        k += 1
+    return counts
+
+
+def run(kind, seed):
+    """Sample the scene and make the three images; returns (cloud facts, images)."""
+    source, tf, scalars = scene(kind)
+    function = CreatePiecewiseFunction(Points=tf)
+    sampler = MetropolisPointSampler(Input=source, Scalars=scalars, TransferFunction=function,
+                                     NumberOfPoints=N, Seed=seed)
+    sampler.UpdatePipeline()
+    cloud = sampler.GetClientSideObject().GetOutputDataObject(0)
+    assert cloud is not None and cloud.IsA('vtkPolyData'), 'port 0 is one vtkPolyData'
+    index = cloud.GetPointData().GetArray('CompositeIndex')
+    facts = dict(
+        points=cloud.GetNumberOfPoints(),
+        total=float(field(cloud, 'TotalMass')[0]),
+        piece=float(field(cloud, 'PieceMass')[0]) if mode == 'compare' else None,
+        leaf_index=field(cloud, 'LeafCompositeIndex').astype(np.int64),
+        leaf_mass=field(cloud, 'LeafMass'),
+        leaf_points=field(cloud, 'LeafNumberOfPoints').astype(np.int64),
+        index=(vtk_to_numpy(index).astype(np.int64).ravel() if index is not None and
+               cloud.GetNumberOfPoints() > 0 else np.zeros(0, np.int64)))
+    assert index is not None, 'point array CompositeIndex'
+    images = {}
+    for model in MODELS:
+        accumulator = ParticleImageAccumulator(Input=OutputPort(sampler, 0),
+                                               Source=OutputPort(sampler, 1),
+                                               RenderingModel=model, Resolution=RESOLUTION)
+        accumulator.UpdatePipeline()
+        image = accumulator.GetClientSideObject().GetOutputDataObject(0)
+        assert tuple(image.GetDimensions()[:2]) == tuple(RESOLUTION), image.GetDimensions()
+        images[model] = vtk_to_numpy(image.GetPointData().GetArray('Estimate')).astype(
+            np.float64).copy()
+        images[f'{model}_points'] = float(field(image, 'NumberOfPoints')[0])
+        images[f'{model}_total'] = float(field(image, 'TotalMass')[0])
+        if model == 'XRay':
+            images['count'] = vtk_to_numpy(image.GetPointData().GetArray('Count')).astype(
+                np.int64).copy()
+            du, dv = image.GetSpacing()[:2]
+            images['area'] = du * dv
+            images['u'] = image.GetOrigin()[0] + du * np.arange(RESOLUTION[0])
+        Delete(accumulator)
+    Delete(sampler)
+    Delete(function)
+    return facts, images
+
+
+def statistic(model, a, b, count_a, count_b):
+    """T(a, b): the mean per-pixel squared difference over its expected size from the
+    counts (see the docstring); and the number of pixels compared."""
+    keep = (count_a >= MIN_COUNT) & (count_b >= MIN_COUNT)
+    na, nb = count_a[keep].astype(np.float64), count_b[keep].astype(np.float64)
+    if model == 'XRay':
+        t = (na - nb) ** 2 / (na + nb)
+    else:
+        t = (a[keep] - b[keep]) ** 2 / (1.0 / na + 1.0 / nb)
+    return float(t.mean()), int(keep.sum())
+
+
+def region_counts(kind, images):
+    """The X-ray Count over each leaf's pixel columns, by flat index."""
+    count = images['count'].reshape(RESOLUTION[1], RESOLUTION[0])
+    u = images['u']
+    return {key: int(count[:, (u >= lo) & (u < hi)].sum())
+            for key, (lo, hi) in REGIONS[kind].items()}
+
+
+KINDS = ('group', 'partitioned') if mode == 'reference' else ('group', 'partitioned',
+                                                                 'lopsided')
+
+
+if mode == 'reference':
+    saved = {}
+    for kind in KINDS:
+        runs = [run(kind, seed) for seed in SEEDS]
+        facts, first = runs[0]
+        assert facts['points'] == N and first['count'].sum() == N
+        assert abs(first['XRay'].sum() * first['area'] - facts['total']) <= 1e-9 * facts['total']
+        masses = np.zeros(SLOTS)
+        masses[facts['leaf_index']] = facts['leaf_mass']
+        regions = region_counts(kind, first)
+        for key, n_b in regions.items():
+            assert n_b == int((facts['index'] == key).sum()), (kind, key, n_b)
+        saved[f'{kind}_total'] = facts['total']
+        saved[f'{kind}_masses'] = masses
+        saved[f'{kind}_count'] = first['count']
+        saved[f'{kind}_count2'] = runs[1][1]['count']
+        for model in MODELS:
+            saved[f'{kind}_{model}'] = first[model]
+            saved[f'{kind}_{model}2'] = runs[1][1][model]
+            t, pixels = statistic(model, first[model], runs[1][1][model], first['count'],
+                                  runs[1][1]['count'])
+            saved[f'{kind}_{model}_noise'] = t
+            print(f'{kind} {model}: T(seed 1, seed 2) = {t:.3f} over {pixels} pixels')
+        print(f'{kind}: TotalMass {facts["total"]:.12g}, leaves '
+              f'{dict(zip(facts["leaf_index"].tolist(), facts["leaf_mass"].tolist()))}, '
+              f'region counts {regions}')
+    np.savez(path, **saved)
+    print(f'reference written ({time.time() - START:.1f} s)')
+    sys.exit(0)
+
+reference = np.load(path)
+failures = []
+
+
+def expect(condition, message):
+    if not condition:
+        failures.append(message)
+        print(f'  FAIL [rank {RANK}] {message}', flush=True)
+
+
+for kind in KINDS:
+    ref = 'partitioned' if kind == 'lopsided' else kind
+    facts, images = run(kind, SEEDS[0])
+    n_r, M, m_r = facts['points'], facts['total'], facts['piece']
+    # The share over the ranks.
+    counts = allreduce(np.eye(RANKS)[RANK] * n_r).astype(np.int64)
+    pieces = allreduce(np.eye(RANKS)[RANK] * m_r)
+    expect(counts.sum() == N, f'{kind}: the ranks drew {counts.tolist()}, sum != {N}')
+    expect(abs(M - pieces.sum()) <= 1e-12 * M,
+           f'{kind}: TotalMass {M!r} != sum of PieceMass {pieces.sum()!r}')
+    expect(abs(n_r - N * m_r / M) < 1.0, f'{kind}: rank {RANK} drew {n_r}, N PieceMass / '
+           f'TotalMass = {N * m_r / M:.3f}')
+    expect(counts.tolist() == largest_remainder(pieces.tolist(), N),
+           f'{kind}: rank counts {counts.tolist()} != largest remainder '
+           f'{largest_remainder(pieces.tolist(), N)} of {pieces.tolist()}')
+    # The share over this rank's leaves.
+    leaf_index, leaf_mass, leaf_points = facts['leaf_index'], facts['leaf_mass'], \
+        facts['leaf_points']
+    expect(abs(leaf_mass.sum() - m_r) <= 1e-12 * max(M, 1.0),
+           f'{kind}: sum LeafMass {leaf_mass.sum()} != PieceMass {m_r}')
+    expect(leaf_points.sum() == n_r, f'{kind}: LeafNumberOfPoints {leaf_points.tolist()} '
+           f'do not sum to the rank\'s {n_r} points')
+    for key, mass, n_l in zip(leaf_index, leaf_mass, leaf_points):
+        expect(int((facts['index'] == key).sum()) == n_l,
+               f'{kind}: leaf {key}: {int((facts["index"] == key).sum())} points carry its '
+               f'CompositeIndex, LeafNumberOfPoints says {n_l}')
+        if m_r > 0:
+            expect(abs(n_l - n_r * mass / m_r) < 1.0,
+                   f'{kind}: leaf {key} drew {n_l}, rankCount LeafMass / PieceMass = '
+                   f'{n_r * mass / m_r:.3f}')
+    expect(leaf_points.tolist() == largest_remainder(leaf_mass.tolist(), n_r),
+           f'{kind}: leaf counts {leaf_points.tolist()} != largest remainder '
+           f'{largest_remainder(leaf_mass.tolist(), n_r)}')
+    expect(set(np.unique(facts['index']).tolist()) <= set(leaf_index.tolist()),
+           f'{kind}: CompositeIndex values outside LeafCompositeIndex')
+    # Per block over the ranks: slot = flat index.
+    local_mass, local_points, local_holds = np.zeros(SLOTS), np.zeros(SLOTS), np.zeros(SLOTS)
+    local_mass[leaf_index] = leaf_mass
+    local_points[leaf_index] = leaf_points
+    local_holds[leaf_index] = leaf_mass > 0
+    block_mass, block_points = allreduce(local_mass), allreduce(local_points).astype(np.int64)
+    holders = allreduce(local_holds).astype(np.int64)
+    # A rank's count is off its quota by < 1, and so is each leaf's off its share of the
+    # rank's count; with 2 ranks the first errors cancel up to one point (they sum to 0).
+    serial_masses = reference[f'{ref}_masses']
+    serial_total = float(reference[f'{ref}_total'])
+    for key in np.nonzero(serial_masses)[0]:
+        quota = N * block_mass[key] / M
+        bound = holders[key] + 1
+        expect(abs(block_points[key] - quota) < bound,
+               f'{kind}: block {key}: {block_points[key]} points over the ranks, N m_b / M = '
+               f'{quota:.3f} (bound {bound})')
+        expect(abs(block_mass[key] - serial_masses[key]) <= 1e-9 * serial_masses[key],
+               f'{kind}: block {key} mass over the ranks {block_mass[key]!r} != serial '
+               f'{serial_masses[key]!r}')
+    expect(set(np.nonzero(block_mass)[0].tolist()) == set(np.nonzero(serial_masses)[0].tolist()),
+           f'{kind}: blocks with mass {np.nonzero(block_mass)[0].tolist()} != serial '
+           f'{np.nonzero(serial_masses)[0].tolist()}')
+    expect(abs(M - serial_total) <= 1e-9 * serial_total,
+           f'{kind}: TotalMass {M!r} != serial {serial_total!r}')
+    if kind == 'lopsided':
+        expect(counts.tolist() == [N, 0], f'lopsided: rank 1 holds no leaf, counts {counts}')
+    else:
+        expect(all(0 < c < N for c in counts), f'{kind}: both ranks sample ({counts})')
+    deviation = max(abs(block_points[k] - N * block_mass[k] / M)
+                    for k in np.nonzero(serial_masses)[0])
+    print(f'{kind}: rank {RANK} drew {n_r} of {N} (ranks {counts.tolist()}), leaves '
+          f'{dict(zip(leaf_index.tolist(), leaf_points.tolist()))}, blocks '
+          f'{dict((int(k), int(block_points[k])) for k in np.nonzero(serial_masses)[0])}, '
+          f'largest block deviation from N m_b / M {deviation:.3f} points', flush=True)
+
+    # The images: the same on every rank.
+    for model in MODELS:
+        estimate = images[model]
+        spread = allreduce(estimate, vtkCommunicator.MAX_OP) - \
+            allreduce(estimate, vtkCommunicator.MIN_OP)
+        expect(np.all(spread == 0.0), f'{kind} {model}: the ranks\' images differ')
+        expect(images[f'{model}_points'] == N,
+               f'{kind} {model}: NumberOfPoints {images[f"{model}_points"]} != {N}')
+        expect(abs(images[f'{model}_total'] - M) <= 1e-12 * M,
+               f'{kind} {model}: TotalMass {images[f"{model}_total"]} != sampler\'s {M}')
+        expect(np.all(np.isfinite(estimate)) and np.all(estimate >= 0.0),
+               f'{kind} {model}: Estimate not finite and >= 0')
+    count = images['count']
+    expect(count.sum() == N, f'{kind}: X-ray Count sums to {count.sum()}, not {N}')
+    integral = images['XRay'].sum() * images['area']
+    expect(abs(integral - M) <= 1e-9 * M,
+           f'{kind}: X-ray sum Estimate x pixel area {integral!r} != TotalMass {M!r}')
+    # Exact per-block regions: the Count over a leaf's columns is its points over the
+    # ranks, so the region's X-ray integral is N_b M / N, within the share's bound of the
+    # serial leaf mass.
+    xray = images['XRay'].reshape(RESOLUTION[1], RESOLUTION[0])
+    u = images['u']
+    for key, n_b in region_counts(ref, images).items():
+        expect(n_b == block_points[key],
+               f'{kind}: {n_b} X-ray counts over block {key}\'s pixels, it has '
+               f'{block_points[key]} points over the ranks')
+        lo, hi = REGIONS[ref][key]
+        region = xray[:, (u >= lo) & (u < hi)].sum() * images['area']
+        expect(abs(region - n_b * M / N) <= 1e-9 * M,
+               f'{kind}: block {key} region integral {region} != N_b M / N {n_b * M / N}')
+        expect(abs(region - serial_masses[key]) <= (holders[key] + 1) * M / N + 1e-9 * M,
+               f'{kind}: block {key} region integral {region} vs serial leaf mass '
+               f'{serial_masses[key]} (bound {(holders[key] + 1) * M / N:.3g})')
+    # Per pixel against the serial images, within the serial two-seed noise.
+    for model in MODELS:
+        t, pixels = statistic(model, images[model], reference[f'{ref}_{model}'], count,
+                              reference[f'{ref}_count'])
+        noise = float(reference[f'{ref}_{model}_noise'])
+        print(f'{kind} {model}: T(2 ranks, serial) = {t:.3f} over {pixels} pixels, '
+              f'T(serial seeds 1, 2) = {noise:.3f}, ratio {t / noise:.3f}', flush=True)
+        expect(pixels >= 100, f'{kind} {model}: only {pixels} pixels compared')
+        expect(t <= RATIO * noise,
+               f'{kind} {model}: T(2 ranks, serial) {t:.3f} > {RATIO} x serial noise '
+               f'{noise:.3f}')
+
+# Every rank's verdict: all must pass.
+failed = allreduce(np.array([1.0 if failures else 0.0]), vtkCommunicator.MAX_OP)[0]
+print(f'rank {RANK}: {len(failures)} failures ({time.time() - START:.1f} s)', flush=True)
+if failed:
+    sys.exit(1)
+print('mpi composite test passed')
