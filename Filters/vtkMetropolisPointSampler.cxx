@@ -1242,6 +1242,26 @@ RankShare ShareOverRanks(vtkMetropolisPointSampler* self,
   return share;
 }
 
+/// The serial run's "share": all the points, the filter's seed; an error if nothing has
+/// density.
+RankShare SerialShare(vtkMetropolisPointSampler* self, double mass, const double bounds[6])
+{
+  RankShare share;
+  if (!(mass > 0.0))
+  {
+    vtkErrorWithObjectMacro(self,
+      "The transfer function maps the whole data set to zero density: nothing to sample. "
+      "Raise the function where the data's values lie.");
+    return share;
+  }
+  share.Points = static_cast<std::uint64_t>(self->GetNumberOfPoints());
+  share.Seed = self->GetSeed();
+  share.GlobalMass = mass;
+  std::copy(bounds, bounds + 6, share.Bounds);
+  share.Ok = true;
+  return share;
+}
+
 double FieldValue(vtkPolyData* data, const char* name)
 {
   vtkDataArray* a = data->GetFieldData()->GetArray(name);
@@ -1495,6 +1515,218 @@ void AssembleCompositeField(vtkCompositeDataSet* input,
   fieldOutput->GetFieldData()->AddArray(mass);
 }
 
+/// The set-up of every leaf: the ones kept from the executions before when the data, the
+/// settings and the number of passes are the same (the chains restart at pass 0 by
+/// themselves), else built now. Returns whether they were reused.
+bool SetUpLeaves(vtkMetropolisPointSampler* self,
+  std::vector<Leaf>& leaves,
+  std::vector<std::unique_ptr<Session>>& kept,
+  int passes,
+  vtkIdType& setUps)
+{
+  bool reuse = kept.size() == leaves.size() && !leaves.empty();
+  for (std::size_t i = 0; i < leaves.size(); ++i)
+  {
+    Leaf& leaf = leaves[i];
+    leaf.Fingerprint = Fingerprint(leaf.Data, leaf.Array);
+    leaf.Fingerprint.push_back(leaf.FlatIndex);
+    reuse = reuse && kept[i] && kept[i]->Fingerprint == leaf.Fingerprint &&
+      kept[i]->FilterTime == self->GetMTime() && kept[i]->Passes == passes;
+  }
+  if (reuse)
+  {
+    for (std::size_t i = 0; i < leaves.size(); ++i)
+    {
+      leaves[i].Set = kept[i].get();
+    }
+    return true;
+  }
+  kept.clear();
+  // The scalars of every leaf first: without a transfer function the ramp spans the
+  // whole input's range, not each leaf's.
+  std::vector<metropolis::DensityField> fields(leaves.size());
+  std::int64_t nonFinite = 0;
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  for (std::size_t i = 0; i < leaves.size(); ++i)
+  {
+    ExtractLeafScalars(self, leaves[i], fields[i], nonFinite, lo, hi);
+  }
+  if (nonFinite > 0)
+  {
+    vtkWarningWithObjectMacro(
+      self, << nonFinite << " non-finite scalar values: the density is 0 there.");
+  }
+  for (std::size_t i = 0; i < leaves.size(); ++i)
+  {
+    Leaf& leaf = leaves[i];
+    FinishDensityField(self, leaf, fields[i], lo, hi);
+    leaf.Fresh = BuildSession(self, leaf.Data, std::move(fields[i]));
+    leaf.Fresh->Fingerprint = leaf.Fingerprint;
+    leaf.Fresh->FilterTime = self->GetMTime();
+    leaf.Fresh->Passes = passes;
+    leaf.Set = leaf.Fresh.get();
+  }
+  if (!leaves.empty())
+  {
+    ++setUps;
+  }
+  return false;
+}
+
+/// Each leaf's job (its outputs: the filter's own for a data set input; the settings) and
+/// its tables; returns the mass of this piece's leaves and widens pieceBounds by theirs.
+double PrepareJobs(vtkMetropolisPointSampler* self,
+  std::vector<Leaf>& leaves,
+  std::vector<Job>& jobs,
+  bool composite,
+  vtkPolyData* output,
+  vtkDataObject* fieldOutput,
+  const std::string& scalarName,
+  int pass,
+  int passes,
+  int threads,
+  double pieceBounds[6])
+{
+  double mass = 0.0;
+  for (std::size_t i = 0; i < leaves.size(); ++i)
+  {
+    Leaf& leaf = leaves[i];
+    Job& job = jobs[i];
+    job.Self = self;
+    if (composite)
+    {
+      leaf.Output = vtkSmartPointer<vtkPolyData>::New();
+      leaf.FieldOutput = vtk::TakeSmartPointer(leaf.Data->NewInstance());
+    }
+    else
+    {
+      leaf.Output = output;
+      leaf.FieldOutput = vtkDataSet::SafeDownCast(fieldOutput);
+    }
+    job.Output = leaf.Output;
+    // Port 1 shares the input's structure and arrays; it only adds the cell-mean density.
+    leaf.FieldOutput->CopyStructure(leaf.Data);
+    leaf.FieldOutput->GetPointData()->PassData(leaf.Data->GetPointData());
+    leaf.FieldOutput->GetCellData()->PassData(leaf.Data->GetCellData());
+    job.FieldOutput = leaf.FieldOutput;
+    job.ScalarName = scalarName;
+    leaf.Data->GetBounds(job.Bounds);
+    for (int a = 0; a < 3; ++a)
+    {
+      pieceBounds[2 * a] = std::min(pieceBounds[2 * a], job.Bounds[2 * a]);
+      pieceBounds[2 * a + 1] = std::max(pieceBounds[2 * a + 1], job.Bounds[2 * a + 1]);
+    }
+    job.Precision = self->GetOutputPointsPrecision();
+    job.Vertices = self->GetGenerateVertices() && !composite;
+    job.RelativeStep = self->GetStepLength();
+    job.Independent = self->GetSamplingMethod() == vtkMetropolisPointSampler::INDEPENDENT;
+    job.Pass = pass;
+    job.Passes = passes;
+    job.Settings.NumberOfChains = static_cast<std::uint64_t>(self->GetNumberOfChains());
+    job.Settings.NumberOfThreads = threads;
+    job.Settings.Chain.JumpInterval = self->GetJumpInterval();
+    job.Settings.Chain.BurnIn = static_cast<std::uint64_t>(self->GetBurnIn());
+    job.Settings.Chain.Rules = self->GetProposalRules() == vtkMetropolisPointSampler::PAPER
+      ? metropolis::ProposalRules::Paper
+      : metropolis::ProposalRules::Exact;
+    const std::size_t count = leaves.size();
+    job.Progress = [self, i, count](double f)
+    {
+      self->UpdateProgress((static_cast<double>(i) + f) / static_cast<double>(count));
+      return !self->CheckAbort();
+    };
+    const metropolis::SamplingTables& tables = leaf.Set->Tables(job, threads);
+    leaf.Sampled = !tables.Cells.empty() && tables.TotalMass > 0.0;
+    leaf.Mass = leaf.Sampled ? tables.TotalMass : 0.0;
+    mass += leaf.Mass;
+  }
+  return mass;
+}
+
+/// Every leaf's chains with its share of the points and its own streams (a leaf without
+/// points writes its empty arrays and field data).
+bool RunLeaves(std::vector<Leaf>& leaves,
+  std::vector<Job>& jobs,
+  const std::vector<std::uint64_t>& counts,
+  bool composite,
+  bool distributed,
+  std::uint64_t seed,
+  double totalMass,
+  const double bounds[6],
+  int pass,
+  int passes,
+  int threads)
+{
+  for (std::size_t i = 0; i < leaves.size(); ++i)
+  {
+    Leaf& leaf = leaves[i];
+    Job& job = jobs[i];
+    leaf.Points = counts[i];
+    job.Settings.NumberOfPoints = counts[i];
+    job.Settings.Seed = composite ? metropolis::PartSeed(seed, leaf.FlatIndex) : seed;
+    job.GlobalMass = distributed ? totalMass : -1.0;
+    if (composite || distributed)
+    {
+      std::copy(bounds, bounds + 6, job.Bounds);
+    }
+    if (counts[i] == 0)
+    {
+      job.EmptyPiece(&leaf.Set->Tables(job, threads));
+      continue;
+    }
+    if (!leaf.Set->Pass(job, pass, passes))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+/// An empty MPI piece: no mass, no points, but the same arrays and the global field data.
+void WriteEmptyPiece(vtkMetropolisPointSampler* self,
+  vtkDataObject* input,
+  vtkPolyData* output,
+  vtkDataObject* fieldOutput,
+  const std::string& scalarName,
+  double totalMass,
+  const double bounds[6],
+  std::uint64_t seed,
+  int pass,
+  int passes)
+{
+  Job empty;
+  empty.Self = self;
+  empty.Output = output;
+  empty.ScalarName = scalarName;
+  std::copy(bounds, bounds + 6, empty.Bounds);
+  empty.Settings.NumberOfChains = static_cast<std::uint64_t>(self->GetNumberOfChains());
+  empty.Settings.Seed = seed;
+  empty.GlobalMass = totalMass;
+  empty.Pass = pass;
+  empty.Passes = passes;
+  vtkSmartPointer<vtkDataSet> scratch;
+  if (auto* data = vtkDataSet::SafeDownCast(input))
+  {
+    vtkDataSet::SafeDownCast(fieldOutput)->CopyStructure(data);
+    empty.FieldOutput = vtkDataSet::SafeDownCast(fieldOutput);
+  }
+  else
+  {
+    scratch = vtkSmartPointer<vtkPolyData>::New();
+    empty.FieldOutput = scratch;
+    vtkCompositeDataSet::SafeDownCast(fieldOutput)
+      ->CopyStructure(vtkCompositeDataSet::SafeDownCast(input));
+  }
+  empty.EmptyPiece(nullptr);
+  if (scratch)
+  {
+    std::vector<Leaf> none;
+    AppendLeafOutputs(
+      self, none, scalarName, output, totalMass, 0.0, true, bounds, seed, pass, passes);
+  }
+}
+
 } // namespace
 
 int vtkMetropolisPointSampler::RequestData(vtkInformation*,
@@ -1551,188 +1783,49 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   }
   const bool composite = input->IsA("vtkCompositeDataSet") != 0;
 
-  // A streamed run reuses the set-ups of its earlier passes when nothing changed since:
-  // the same settings and the same data (compared by content, because ParaView hands each
-  // execution a fresh shallow copy of the input).
   std::vector<std::unique_ptr<Session>>& kept = this->Internals->Kept;
-  // A set-up is kept after every execution and reused whenever the data, the settings and
-  // the number of passes are the same (the chains restart at pass 0 by themselves).
-  bool reuse = kept.size() == leaves.size() && !leaves.empty();
-  for (std::size_t i = 0; i < leaves.size(); ++i)
-  {
-    Leaf& leaf = leaves[i];
-    leaf.Fingerprint = Fingerprint(leaf.Data, leaf.Array);
-    leaf.Fingerprint.push_back(leaf.FlatIndex);
-    reuse = reuse && kept[i] && kept[i]->Fingerprint == leaf.Fingerprint &&
-      kept[i]->FilterTime == this->GetMTime() && kept[i]->Passes == passes;
-  }
-  if (!reuse)
-  {
-    kept.clear();
-    // The scalars of every leaf first: without a transfer function the ramp spans the
-    // whole input's range, not each leaf's.
-    std::vector<metropolis::DensityField> fields(leaves.size());
-    std::int64_t nonFinite = 0;
-    double lo = std::numeric_limits<double>::infinity();
-    double hi = -lo;
-    for (std::size_t i = 0; i < leaves.size(); ++i)
-    {
-      ExtractLeafScalars(this, leaves[i], fields[i], nonFinite, lo, hi);
-    }
-    if (nonFinite > 0)
-    {
-      vtkWarningMacro(<< nonFinite << " non-finite scalar values: the density is 0 there.");
-    }
-    for (std::size_t i = 0; i < leaves.size(); ++i)
-    {
-      FinishDensityField(this, leaves[i], fields[i], lo, hi);
-      leaves[i].Fresh = BuildSession(this, leaves[i].Data, std::move(fields[i]));
-      leaves[i].Fresh->Fingerprint = leaves[i].Fingerprint;
-      leaves[i].Fresh->FilterTime = this->GetMTime();
-      leaves[i].Fresh->Passes = passes;
-      leaves[i].Set = leaves[i].Fresh.get();
-    }
-    if (!leaves.empty())
-    {
-      ++this->NumberOfSetUps;
-    }
-  }
-  else
-  {
-    for (std::size_t i = 0; i < leaves.size(); ++i)
-    {
-      leaves[i].Set = kept[i].get();
-    }
-  }
-
+  const bool reuse = SetUpLeaves(this, leaves, kept, passes, this->NumberOfSetUps);
   const int threads = metropolis::ResolveThreads(this->NumberOfThreads);
-  auto progressOf = [this](std::size_t k, std::size_t count)
-  {
-    return [this, k, count](double f)
-    {
-      this->UpdateProgress((static_cast<double>(k) + f) / static_cast<double>(count));
-      return !this->CheckAbort();
-    };
-  };
-  // Each leaf's job: its outputs (the filter's own for a data set input), the settings.
   std::vector<Job> jobs(leaves.size());
   const std::string scalarName = OutputScalarName(leaves.empty()
       ? this->GetInputArrayInformation(0)->Get(vtkDataObject::FIELD_NAME())
       : leaves.front().Array->GetName());
   double mass = 0.0;
-  bool ok = true;
   try
   {
-    for (std::size_t i = 0; i < leaves.size(); ++i)
-    {
-      Leaf& leaf = leaves[i];
-      Job& job = jobs[i];
-      job.Self = this;
-      if (composite)
-      {
-        leaf.Output = vtkSmartPointer<vtkPolyData>::New();
-        leaf.FieldOutput = vtk::TakeSmartPointer(leaf.Data->NewInstance());
-      }
-      else
-      {
-        leaf.Output = output;
-        leaf.FieldOutput = vtkDataSet::SafeDownCast(fieldOutput);
-      }
-      job.Output = leaf.Output;
-      // Port 1 shares the input's structure and arrays; it only adds the cell-mean density.
-      leaf.FieldOutput->CopyStructure(leaf.Data);
-      leaf.FieldOutput->GetPointData()->PassData(leaf.Data->GetPointData());
-      leaf.FieldOutput->GetCellData()->PassData(leaf.Data->GetCellData());
-      job.FieldOutput = leaf.FieldOutput;
-      job.ScalarName = scalarName;
-      leaf.Data->GetBounds(job.Bounds);
-      for (int a = 0; a < 3; ++a)
-      {
-        pieceBounds[2 * a] = std::min(pieceBounds[2 * a], job.Bounds[2 * a]);
-        pieceBounds[2 * a + 1] = std::max(pieceBounds[2 * a + 1], job.Bounds[2 * a + 1]);
-      }
-      job.Precision = this->OutputPointsPrecision;
-      job.Vertices = this->GenerateVertices && !composite;
-      job.RelativeStep = this->StepLength;
-      job.Independent = this->SamplingMethod == INDEPENDENT;
-      job.Pass = pass;
-      job.Passes = passes;
-      job.Settings.NumberOfChains = static_cast<std::uint64_t>(this->NumberOfChains);
-      job.Settings.NumberOfThreads = threads;
-      job.Settings.Chain.JumpInterval = this->JumpInterval;
-      job.Settings.Chain.BurnIn = static_cast<std::uint64_t>(this->BurnIn);
-      job.Settings.Chain.Rules = this->ProposalRules == PAPER ? metropolis::ProposalRules::Paper
-                                                              : metropolis::ProposalRules::Exact;
-      job.Progress = progressOf(i, leaves.size());
-      const metropolis::SamplingTables& tables = leaf.Set->Tables(job, threads);
-      leaf.Sampled = !tables.Cells.empty() && tables.TotalMass > 0.0;
-      leaf.Mass = leaf.Sampled ? tables.TotalMass : 0.0;
-      mass += leaf.Mass;
-    }
+    mass = PrepareJobs(this, leaves, jobs, composite, output, fieldOutput, scalarName, pass,
+      passes, threads, pieceBounds);
   }
   catch (const std::bad_alloc&)
   {
     vtkErrorMacro("Out of memory while setting up: sample a smaller data set.");
-    ok = false;
-  }
-  if (!ok)
-  {
     return 0;
   }
 
   // The share of the points: over the ranks (the one collective), then over the leaves.
-  std::uint64_t points = static_cast<std::uint64_t>(this->NumberOfPoints);
-  std::uint64_t seed = this->Seed;
-  double totalMass = mass;
-  double bounds[6];
-  std::copy(pieceBounds, pieceBounds + 6, bounds);
-  if (distributed)
+  shared = distributed;
+  const RankShare share = distributed
+    ? ShareOverRanks(this, controller, mass, false, pieceBounds)
+    : SerialShare(this, mass, pieceBounds);
+  if (!share.Ok)
   {
-    shared = true;
-    const RankShare share = ShareOverRanks(this, controller, mass, false, pieceBounds);
-    if (!share.Ok)
-    {
-      return 0;
-    }
-    points = share.Points;
-    seed = share.Seed;
-    totalMass = share.GlobalMass;
-    std::copy(share.Bounds, share.Bounds + 6, bounds);
-  }
-  else if (!(mass > 0.0))
-  {
-    vtkErrorMacro("The transfer function maps the whole data set to zero density: nothing to "
-                  "sample. Raise the function where the data's values lie.");
     return 0;
   }
+  const double totalMass = share.GlobalMass;
+  const std::uint64_t seed = share.Seed;
+  const double* bounds = share.Bounds;
   std::vector<double> masses;
   for (const Leaf& leaf : leaves)
   {
     masses.push_back(leaf.Mass);
   }
-  const std::vector<std::uint64_t> counts = metropolis::ShareByMass(masses, points);
+  const std::vector<std::uint64_t> counts = metropolis::ShareByMass(masses, share.Points);
 
+  bool ok = false;
   try
   {
-    for (std::size_t i = 0; i < leaves.size() && ok; ++i)
-    {
-      Leaf& leaf = leaves[i];
-      Job& job = jobs[i];
-      leaf.Points = counts[i];
-      job.Settings.NumberOfPoints = counts[i];
-      job.Settings.Seed = composite ? metropolis::PartSeed(seed, leaf.FlatIndex) : seed;
-      job.GlobalMass = distributed ? totalMass : -1.0;
-      if (composite || distributed)
-      {
-        std::copy(bounds, bounds + 6, job.Bounds);
-      }
-      if (counts[i] == 0)
-      {
-        job.EmptyPiece(&leaf.Set->Tables(job, threads));
-        continue;
-      }
-      ok = leaf.Set->Pass(job, pass, passes);
-    }
+    ok = RunLeaves(leaves, jobs, counts, composite, distributed, seed, totalMass, bounds, pass,
+      passes, threads);
   }
   catch (const std::bad_alloc&)
   {
@@ -1760,37 +1853,8 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
 
   if (leaves.empty())
   {
-    // An empty piece: no mass, no points, but the same arrays and the global field data.
-    Job empty;
-    empty.Self = this;
-    empty.Output = output;
-    empty.ScalarName = scalarName;
-    std::copy(bounds, bounds + 6, empty.Bounds);
-    empty.Settings.NumberOfChains = static_cast<std::uint64_t>(this->NumberOfChains);
-    empty.Settings.Seed = seed;
-    empty.GlobalMass = totalMass;
-    empty.Pass = pass;
-    empty.Passes = passes;
-    vtkSmartPointer<vtkDataSet> scratch;
-    if (auto* data = vtkDataSet::SafeDownCast(input))
-    {
-      vtkDataSet::SafeDownCast(fieldOutput)->CopyStructure(data);
-      empty.FieldOutput = vtkDataSet::SafeDownCast(fieldOutput);
-    }
-    else
-    {
-      scratch = vtkSmartPointer<vtkPolyData>::New();
-      empty.FieldOutput = scratch;
-      vtkCompositeDataSet::SafeDownCast(fieldOutput)
-        ->CopyStructure(vtkCompositeDataSet::SafeDownCast(input));
-    }
-    empty.EmptyPiece(nullptr);
-    if (composite)
-    {
-      std::vector<Leaf> none;
-      AppendLeafOutputs(
-        this, none, scalarName, output, totalMass, 0.0, distributed, bounds, seed, pass, passes);
-    }
+    WriteEmptyPiece(this, input, output, fieldOutput, scalarName, totalMass, bounds, seed, pass,
+      passes);
     return 1;
   }
   if (composite)
