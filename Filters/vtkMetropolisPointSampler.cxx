@@ -257,6 +257,154 @@ bool HasThreeDimensionalCells(vtkDataSet* input)
   return false;
 }
 
+/// Double-precision output points when asked for, or by default when float cannot resolve
+/// a thousandth of a cell (h) at the largest coordinate.
+bool UseDoublePoints(int precision, const double bounds[6], double h)
+{
+  if (precision != vtkAlgorithm::DEFAULT_PRECISION)
+  {
+    return precision == vtkAlgorithm::DOUBLE_PRECISION;
+  }
+  double maxAbs = 0.0;
+  for (int i = 0; i < 6; ++i)
+  {
+    maxAbs = std::max(maxAbs, std::abs(bounds[i]));
+  }
+  return maxAbs * std::ldexp(1.0, -23) > 1e-3 * h;
+}
+
+/// Refuse what cannot fit before allocating it (the outputs are the bulk).
+bool FitsInMemory(vtkObject* self, vtkIdType n, bool useDouble, bool vertices, bool colors,
+  int passes)
+{
+  const double bytesPerPoint = (useDouble ? 24.0 : 12.0) + 16.0 +
+    (vertices ? (n < std::numeric_limits<vtkTypeInt32>::max() ? 8.0 : 16.0) : 0.0) +
+    (colors ? 3.0 : 0.0);
+  const double required = bytesPerPoint * static_cast<double>(n);
+  const double physical =
+    static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  if (physical > 0.0 && required > physical)
+  {
+    vtkErrorWithObjectMacro(self,
+      << (passes > 1 ? "One pass of " : "NumberOfPoints ") << n << (passes > 1 ? " points" : "")
+      << " needs " << required / 1e9 << " GB for the output; this machine has "
+      << physical / 1e9
+      << " GB of memory. Lower NumberOfPoints, or stream them in more passes (the "
+         "accumulator's NumberOfPasses).");
+    return false;
+  }
+  return true;
+}
+
+/// The point arrays a pass writes into (coordinates, Density, the scalar), and how they
+/// become the output (colours through the lookup table, one vertex per point).
+struct PointArrays
+{
+  vtkSmartPointer<vtkDataArray> Coordinates;
+  vtkNew<vtkDoubleArray> Densities;
+  vtkNew<vtkDoubleArray> Scalars;
+  double* Doubles = nullptr;
+  float* Floats = nullptr;
+  double* Rho = nullptr;
+  double* S = nullptr;
+  float Lower[3], Upper[3]; ///< the largest float box inside the bounds
+  vtkIdType Size;
+
+  PointArrays(vtkIdType n, bool useDouble, const std::string& scalarName, const double bounds[6])
+    : Size(n)
+  {
+    if (useDouble)
+    {
+      auto doubles = vtkSmartPointer<vtkDoubleArray>::New();
+      doubles->SetNumberOfComponents(3);
+      metropolis::AllocateLargeTuples(doubles.GetPointer(), n);
+      this->Doubles = doubles->GetPointer(0);
+      this->Coordinates = doubles;
+    }
+    else
+    {
+      auto floats = vtkSmartPointer<vtkFloatArray>::New();
+      floats->SetNumberOfComponents(3);
+      metropolis::AllocateLargeTuples(floats.GetPointer(), n);
+      this->Floats = floats->GetPointer(0);
+      this->Coordinates = floats;
+    }
+    this->Densities->SetName("Density");
+    metropolis::AllocateLargeTuples(this->Densities.GetPointer(), n);
+    this->Scalars->SetName(scalarName.c_str());
+    metropolis::AllocateLargeTuples(this->Scalars.GetPointer(), n);
+    this->Rho = this->Densities->GetPointer(0);
+    this->S = this->Scalars->GetPointer(0);
+    for (int a = 0; a < 3; ++a)
+    {
+      this->Lower[a] = static_cast<float>(bounds[2 * a]);
+      if (static_cast<double>(this->Lower[a]) < bounds[2 * a])
+      {
+        this->Lower[a] = std::nextafter(this->Lower[a], std::numeric_limits<float>::infinity());
+      }
+      this->Upper[a] = static_cast<float>(bounds[2 * a + 1]);
+      if (static_cast<double>(this->Upper[a]) > bounds[2 * a + 1])
+      {
+        this->Upper[a] = std::nextafter(this->Upper[a], -std::numeric_limits<float>::infinity());
+      }
+      this->Upper[a] = std::max(this->Upper[a], this->Lower[a]);
+    }
+  }
+
+  void Write(std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& e)
+  {
+    if (this->Doubles)
+    {
+      this->Doubles[3 * i] = x.x;
+      this->Doubles[3 * i + 1] = x.y;
+      this->Doubles[3 * i + 2] = x.z;
+    }
+    else
+    {
+      // Rounded to float, a point on the data's boundary (the Paper rules jump to
+      // vertices) could land an ulp outside: keep it within the float-rounded bounds.
+      for (int a = 0; a < 3; ++a)
+      {
+        this->Floats[3 * i + a] =
+          std::min(std::max(static_cast<float>(x[a]), this->Lower[a]), this->Upper[a]);
+      }
+    }
+    this->Rho[i] = e.Density;
+    this->S[i] = e.Scalar;
+  }
+
+  void Attach(vtkPolyData* output, vtkScalarsToColors* lut, bool vertices)
+  {
+    vtkNew<vtkPoints> points;
+    points->SetData(this->Coordinates);
+    output->SetPoints(points);
+    output->GetPointData()->AddArray(this->Densities);
+    output->GetPointData()->SetScalars(this->Densities);
+    output->GetPointData()->AddArray(this->Scalars);
+    if (lut)
+    {
+      // The lookup table's own mapping (range, log scale, NaN colour), once for all points.
+      vtkSmartPointer<vtkUnsignedCharArray> colors = vtk::TakeSmartPointer(
+        lut->MapScalars(this->Scalars, VTK_COLOR_MODE_MAP_SCALARS, -1, VTK_RGB));
+      colors->SetName("Colors");
+      output->GetPointData()->AddArray(colors);
+    }
+    if (vertices)
+    {
+      vtkNew<vtkCellArray> verts;
+      if (this->Size < std::numeric_limits<vtkTypeInt32>::max())
+      {
+        SetIdentityVertices<vtkTypeInt32Array>(verts, this->Size);
+      }
+      else
+      {
+        SetIdentityVertices<vtkTypeInt64Array>(verts, this->Size);
+      }
+      output->SetVerts(verts);
+    }
+  }
+};
+
 } // namespace
 
 namespace metropolis
@@ -471,97 +619,16 @@ struct Job
     const vtkIdType n = static_cast<vtkIdType>(metropolis::PassOffsets(
       metropolis::ChainOffsets(this->Settings.NumberOfPoints, chainCount), pass, passes)
                                                  .back());
-    double maxAbs = 0.0;
-    for (double b : this->Bounds)
+    const bool useDouble = UseDoublePoints(this->Precision, this->Bounds, h);
+    if (!FitsInMemory(this->Self, n, useDouble, this->Vertices,
+          this->Self->GetColorTransferFunction() != nullptr, passes))
     {
-      maxAbs = std::max(maxAbs, std::abs(b));
-    }
-    bool useDouble = this->Precision == vtkAlgorithm::DOUBLE_PRECISION;
-    if (this->Precision == vtkAlgorithm::DEFAULT_PRECISION)
-    {
-      // float resolves maxAbs * 2^-23; ask for a thousandth of a cell.
-      useDouble = maxAbs * std::ldexp(1.0, -23) > 1e-3 * h;
-    }
-    // Refuse what cannot fit before allocating it (the outputs are the bulk).
-    const double bytesPerPoint =
-      (useDouble ? 24.0 : 12.0) + 16.0 +
-      (this->Vertices ? (n < std::numeric_limits<vtkTypeInt32>::max() ? 8.0 : 16.0) : 0.0) +
-      (this->Self->GetColorTransferFunction() ? 3.0 : 0.0);
-    const double required = bytesPerPoint * static_cast<double>(n);
-    const double physical =
-      static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
-    if (physical > 0.0 && required > physical)
-    {
-      vtkErrorWithObjectMacro(this->Self,
-        << (passes > 1 ? "One pass of " : "NumberOfPoints ") << n << (passes > 1 ? " points" : "")
-        << " needs " << required / 1e9 << " GB for the output; this "
-        << "machine has " << physical / 1e9
-        << " GB of memory. Lower NumberOfPoints, or stream them in more passes (the "
-           "accumulator's NumberOfPasses).");
       return false;
     }
-    vtkSmartPointer<vtkDataArray> coordinates;
-    if (useDouble)
-    {
-      auto doubles = vtkSmartPointer<vtkDoubleArray>::New();
-      doubles->SetNumberOfComponents(3);
-      metropolis::AllocateLargeTuples(doubles.GetPointer(), n);
-      coordinates = doubles;
-    }
-    else
-    {
-      auto floats = vtkSmartPointer<vtkFloatArray>::New();
-      floats->SetNumberOfComponents(3);
-      metropolis::AllocateLargeTuples(floats.GetPointer(), n);
-      coordinates = floats;
-    }
-    vtkNew<vtkDoubleArray> densities;
-    densities->SetName("Density");
-    metropolis::AllocateLargeTuples(densities.GetPointer(), n);
-    vtkNew<vtkDoubleArray> scalars;
-    scalars->SetName(this->ScalarName.c_str());
-    metropolis::AllocateLargeTuples(scalars.GetPointer(), n);
-    double* rho = densities->GetPointer(0);
-    double* s = scalars->GetPointer(0);
-    float* xf = useDouble ? nullptr : vtkFloatArray::SafeDownCast(coordinates)->GetPointer(0);
-    double* xd = useDouble ? vtkDoubleArray::SafeDownCast(coordinates)->GetPointer(0) : nullptr;
-
+    PointArrays arrays(n, useDouble, this->ScalarName, this->Bounds);
     auto progress = [this](double f) { return this->Progress(0.05 + 0.9 * f); };
-    // The largest float box inside the bounds.
-    float lower[3], upper[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      lower[a] = static_cast<float>(this->Bounds[2 * a]);
-      if (static_cast<double>(lower[a]) < this->Bounds[2 * a])
-      {
-        lower[a] = std::nextafter(lower[a], std::numeric_limits<float>::infinity());
-      }
-      upper[a] = static_cast<float>(this->Bounds[2 * a + 1]);
-      if (static_cast<double>(upper[a]) > this->Bounds[2 * a + 1])
-      {
-        upper[a] = std::nextafter(upper[a], -std::numeric_limits<float>::infinity());
-      }
-      upper[a] = std::max(upper[a], lower[a]);
-    }
-    auto write = [&](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& e)
-    {
-      if (xd)
-      {
-        xd[3 * i] = x.x;
-        xd[3 * i + 1] = x.y;
-        xd[3 * i + 2] = x.z;
-      }
-      else
-      {
-        // Rounded to float, a point on the data's boundary (the Paper rules jump to
-        // vertices) could land an ulp outside: keep it within the float-rounded bounds.
-        xf[3 * i] = std::min(std::max(static_cast<float>(x.x), lower[0]), upper[0]);
-        xf[3 * i + 1] = std::min(std::max(static_cast<float>(x.y), lower[1]), upper[1]);
-        xf[3 * i + 2] = std::min(std::max(static_cast<float>(x.z), lower[2]), upper[2]);
-      }
-      rho[i] = e.Density;
-      s[i] = e.Scalar;
-    };
+    auto write = [&arrays](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& e)
+    { arrays.Write(i, x, e); };
     const metropolis::SamplerResult result =
       this->Independent
         ? metropolis::RunIndependentSamplerPass(
@@ -578,35 +645,10 @@ struct Job
     {
       return false;
     }
-
-    vtkNew<vtkPoints> points;
-    points->SetData(coordinates);
-    this->Output->SetPoints(points);
-    this->Output->GetPointData()->AddArray(densities);
-    this->Output->GetPointData()->SetScalars(densities);
-    this->Output->GetPointData()->AddArray(scalars);
-    if (vtkScalarsToColors* lut = this->Self->GetColorTransferFunction())
-    {
-      // The lookup table's own mapping (range, log scale, NaN colour), once for all points.
-      vtkSmartPointer<vtkUnsignedCharArray> colors =
-        vtk::TakeSmartPointer(lut->MapScalars(scalars, VTK_COLOR_MODE_MAP_SCALARS, -1, VTK_RGB));
-      colors->SetName("Colors");
-      this->Output->GetPointData()->AddArray(colors);
-    }
-    if (this->Vertices)
-    {
-      vtkNew<vtkCellArray> verts;
-      if (n < std::numeric_limits<vtkTypeInt32>::max())
-      {
-        SetIdentityVertices<vtkTypeInt32Array>(verts, n);
-      }
-      else
-      {
-        SetIdentityVertices<vtkTypeInt64Array>(verts, n);
-      }
-      this->Output->SetVerts(verts);
-    }
-
+    arrays.Attach(this->Output, this->Self->GetColorTransferFunction(), this->Vertices);
+    const double* xd = arrays.Doubles;
+    const float* xf = arrays.Floats;
+    const double* rho = arrays.Rho;
     const double ess = metropolis::EffectiveSampleSize(
       result.ChainOffsets,
       [&](std::uint64_t i)
@@ -1292,20 +1334,21 @@ void CopyTuples(vtkDataArray* from, vtkDataArray* to, vtkIdType at)
   }
 }
 
+/// What a leaf's run reported (its field data), kept once its points are copied.
+struct LeafReport
+{
+  unsigned int FlatIndex;
+  double Mass;
+  vtkIdType Points;
+  double AcceptanceRate, EffectiveSampleSize, StepLength, CellSize;
+};
+
 /// A composite input's points: the leaves' outputs one after the other (each freed once
-/// copied), a point array CompositeIndex naming the leaf, the field data of the whole
-/// (rates weighted by points, sizes by mass) and per leaf (Leaf* arrays).
-void AppendLeafOutputs(vtkMetropolisPointSampler* self,
+/// copied), with a point array CompositeIndex naming the leaf.
+std::vector<LeafReport> ConcatenateLeaves(vtkMetropolisPointSampler* self,
   std::vector<Leaf>& leaves,
   const std::string& scalarName,
-  vtkPolyData* output,
-  double totalMass,
-  double pieceMass,
-  bool distributed,
-  const double bounds[6],
-  std::uint64_t seed,
-  int pass,
-  int passes)
+  vtkPolyData* output)
 {
   vtkIdType total = 0;
   bool useDouble = false;
@@ -1319,29 +1362,8 @@ void AppendLeafOutputs(vtkMetropolisPointSampler* self,
       colors = colors || leaf.Output->GetPointData()->GetArray("Colors");
     }
   }
-  vtkSmartPointer<vtkDataArray> coordinates;
-  if (useDouble)
-  {
-    auto doubles = vtkSmartPointer<vtkDoubleArray>::New();
-    doubles->SetNumberOfComponents(3);
-    metropolis::AllocateLargeTuples(doubles.GetPointer(), total);
-    coordinates = doubles;
-  }
-  else
-  {
-    auto floats = vtkSmartPointer<vtkFloatArray>::New();
-    floats->SetNumberOfComponents(3);
-    metropolis::AllocateLargeTuples(floats.GetPointer(), total);
-    coordinates = floats;
-  }
-  vtkNew<vtkPoints> points;
-  points->SetData(coordinates);
-  vtkNew<vtkDoubleArray> densities;
-  densities->SetName("Density");
-  metropolis::AllocateLargeTuples(densities.GetPointer(), total);
-  vtkNew<vtkDoubleArray> scalars;
-  scalars->SetName(scalarName.c_str());
-  metropolis::AllocateLargeTuples(scalars.GetPointer(), total);
+  const double noBounds[6] = { 0, 0, 0, 0, 0, 0 };
+  PointArrays arrays(total, useDouble, scalarName, noBounds);
   vtkNew<vtkUnsignedCharArray> rgb;
   rgb->SetName("Colors");
   rgb->SetNumberOfComponents(3);
@@ -1352,20 +1374,7 @@ void AppendLeafOutputs(vtkMetropolisPointSampler* self,
   vtkNew<vtkUnsignedIntArray> index;
   index->SetName("CompositeIndex");
   metropolis::AllocateLargeTuples(index.GetPointer(), total);
-
-  vtkNew<vtkUnsignedIntArray> leafIndex;
-  leafIndex->SetName("LeafCompositeIndex");
-  vtkNew<vtkDoubleArray> leafMass;
-  leafMass->SetName("LeafMass");
-  vtkNew<vtkTypeUInt64Array> leafPoints;
-  leafPoints->SetName("LeafNumberOfPoints");
-  vtkNew<vtkDoubleArray> leafStep;
-  leafStep->SetName("LeafStepLength");
-  vtkNew<vtkDoubleArray> leafSize;
-  leafSize->SetName("LeafCharacteristicCellSize");
-  vtkNew<vtkDoubleArray> leafAcceptance;
-  leafAcceptance->SetName("LeafAcceptanceRate");
-  double accepted = 0.0, ess = 0.0, step = 0.0, size = 0.0, massSum = 0.0;
+  std::vector<LeafReport> reports;
   vtkIdType at = 0;
   for (Leaf& leaf : leaves)
   {
@@ -1373,57 +1382,46 @@ void AppendLeafOutputs(vtkMetropolisPointSampler* self,
     const vtkIdType n = out && out->GetPoints() ? out->GetNumberOfPoints() : 0;
     if (n > 0)
     {
-      CopyTuples(out->GetPoints()->GetData(), points->GetData(), at);
-      CopyTuples(out->GetPointData()->GetArray("Density"), densities, at);
-      CopyTuples(out->GetPointData()->GetArray(scalarName.c_str()), scalars, at);
+      CopyTuples(out->GetPoints()->GetData(), arrays.Coordinates, at);
+      CopyTuples(out->GetPointData()->GetArray("Density"), arrays.Densities, at);
+      CopyTuples(out->GetPointData()->GetArray(scalarName.c_str()), arrays.Scalars, at);
       if (colors)
       {
         CopyTuples(out->GetPointData()->GetArray("Colors"), rgb, at);
       }
       std::fill(index->GetPointer(at), index->GetPointer(at) + n, leaf.FlatIndex);
     }
-    const double rate = out ? FieldValue(out, "AcceptanceRate") : 0.0;
-    const double h = out ? FieldValue(out, "CharacteristicCellSize") : 0.0;
-    const double lambda = out ? FieldValue(out, "StepLength") : 0.0;
-    leafIndex->InsertNextValue(leaf.FlatIndex);
-    leafMass->InsertNextValue(leaf.Mass);
-    leafPoints->InsertNextValue(static_cast<vtkTypeUInt64>(n));
-    leafStep->InsertNextValue(lambda);
-    leafSize->InsertNextValue(h);
-    leafAcceptance->InsertNextValue(rate);
-    accepted += rate * static_cast<double>(n);
-    ess += out ? FieldValue(out, "EffectiveSampleSize") : 0.0;
-    if (n > 0)
-    {
-      step += lambda * leaf.Mass;
-      size += h * leaf.Mass;
-      massSum += leaf.Mass;
-    }
+    reports.push_back({ leaf.FlatIndex, leaf.Mass, n,
+      out ? FieldValue(out, "AcceptanceRate") : 0.0,
+      out ? FieldValue(out, "EffectiveSampleSize") : 0.0,
+      out ? FieldValue(out, "StepLength") : 0.0,
+      out ? FieldValue(out, "CharacteristicCellSize") : 0.0 });
     at += n;
     leaf.Output = nullptr; // its points are copied: free them before the next leaf's
   }
-  output->SetPoints(points);
-  output->GetPointData()->AddArray(densities);
-  output->GetPointData()->SetScalars(densities);
-  output->GetPointData()->AddArray(scalars);
+  // Colours were mapped per leaf; the vertices are made once for all points.
+  arrays.Attach(output, nullptr, self->GetGenerateVertices());
   if (colors)
   {
     output->GetPointData()->AddArray(rgb);
   }
   output->GetPointData()->AddArray(index);
-  if (self->GetGenerateVertices())
-  {
-    vtkNew<vtkCellArray> verts;
-    if (total < std::numeric_limits<vtkTypeInt32>::max())
-    {
-      SetIdentityVertices<vtkTypeInt32Array>(verts, total);
-    }
-    else
-    {
-      SetIdentityVertices<vtkTypeInt64Array>(verts, total);
-    }
-    output->SetVerts(verts);
-  }
+  return reports;
+}
+
+/// The field data of a composite input's points: the whole's (acceptance weighted by
+/// points, step and cell size by mass, ESS summed) and one tuple per leaf (Leaf* arrays).
+void AddCompositeFieldData(vtkMetropolisPointSampler* self,
+  const std::vector<LeafReport>& reports,
+  vtkPolyData* output,
+  double totalMass,
+  double pieceMass,
+  bool distributed,
+  const double bounds[6],
+  std::uint64_t seed,
+  int pass,
+  int passes)
+{
   vtkFieldData* fd = output->GetFieldData();
   auto addScalar = [fd](const char* name, double value)
   {
@@ -1432,6 +1430,28 @@ void AppendLeafOutputs(vtkMetropolisPointSampler* self,
     a->InsertNextValue(value);
     fd->AddArray(a);
   };
+  auto addPerLeaf = [fd, &reports](vtkDataArray* a, const char* name, auto value)
+  {
+    a->SetName(name);
+    for (const LeafReport& r : reports)
+    {
+      a->InsertNextTuple1(static_cast<double>(value(r)));
+    }
+    fd->AddArray(a);
+  };
+  double points = 0.0, accepted = 0.0, ess = 0.0, step = 0.0, size = 0.0, mass = 0.0;
+  for (const LeafReport& r : reports)
+  {
+    points += static_cast<double>(r.Points);
+    accepted += r.AcceptanceRate * static_cast<double>(r.Points);
+    ess += r.EffectiveSampleSize;
+    if (r.Points > 0)
+    {
+      step += r.StepLength * r.Mass;
+      size += r.CellSize * r.Mass;
+      mass += r.Mass;
+    }
+  }
   addScalar("TotalMass", totalMass);
   if (distributed)
   {
@@ -1445,10 +1465,10 @@ void AppendLeafOutputs(vtkMetropolisPointSampler* self,
     sourceBounds->SetValue(i, bounds[i]);
   }
   fd->AddArray(sourceBounds);
-  addScalar("AcceptanceRate", total > 0 ? accepted / static_cast<double>(total) : 0.0);
+  addScalar("AcceptanceRate", points > 0.0 ? accepted / points : 0.0);
   addScalar("EffectiveSampleSize", ess);
-  addScalar("StepLength", massSum > 0.0 ? step / massSum : 0.0);
-  addScalar("CharacteristicCellSize", massSum > 0.0 ? size / massSum : 0.0);
+  addScalar("StepLength", mass > 0.0 ? step / mass : 0.0);
+  addScalar("CharacteristicCellSize", mass > 0.0 ? size / mass : 0.0);
   vtkNew<vtkIdTypeArray> chains;
   chains->SetName("NumberOfChains");
   chains->InsertNextValue(static_cast<vtkIdType>(self->GetNumberOfChains()));
@@ -1465,15 +1485,18 @@ void AppendLeafOutputs(vtkMetropolisPointSampler* self,
     passArray->InsertNextTuple2(pass, passes);
     fd->AddArray(passArray);
   }
-  for (vtkAbstractArray* a : { static_cast<vtkAbstractArray*>(leafIndex.GetPointer()),
-         static_cast<vtkAbstractArray*>(leafMass.GetPointer()),
-         static_cast<vtkAbstractArray*>(leafPoints.GetPointer()),
-         static_cast<vtkAbstractArray*>(leafStep.GetPointer()),
-         static_cast<vtkAbstractArray*>(leafSize.GetPointer()),
-         static_cast<vtkAbstractArray*>(leafAcceptance.GetPointer()) })
-  {
-    fd->AddArray(a);
-  }
+  addPerLeaf(vtkSmartPointer<vtkUnsignedIntArray>::New(), "LeafCompositeIndex",
+    [](const LeafReport& r) { return r.FlatIndex; });
+  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafMass",
+    [](const LeafReport& r) { return r.Mass; });
+  addPerLeaf(vtkSmartPointer<vtkTypeUInt64Array>::New(), "LeafNumberOfPoints",
+    [](const LeafReport& r) { return r.Points; });
+  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafStepLength",
+    [](const LeafReport& r) { return r.StepLength; });
+  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafCharacteristicCellSize",
+    [](const LeafReport& r) { return r.CellSize; });
+  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafAcceptanceRate",
+    [](const LeafReport& r) { return r.AcceptanceRate; });
 }
 
 /// Port 1 of a composite input: its structure, each sampled leaf with its cell-mean
@@ -1722,8 +1745,8 @@ void WriteEmptyPiece(vtkMetropolisPointSampler* self,
   if (scratch)
   {
     std::vector<Leaf> none;
-    AppendLeafOutputs(
-      self, none, scalarName, output, totalMass, 0.0, true, bounds, seed, pass, passes);
+    AddCompositeFieldData(self, ConcatenateLeaves(self, none, scalarName, output), output,
+      totalMass, 0.0, true, bounds, seed, pass, passes);
   }
 }
 
@@ -1859,8 +1882,8 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   }
   if (composite)
   {
-    AppendLeafOutputs(
-      this, leaves, scalarName, output, totalMass, mass, distributed, bounds, seed, pass, passes);
+    AddCompositeFieldData(this, ConcatenateLeaves(this, leaves, scalarName, output), output,
+      totalMass, mass, distributed, bounds, seed, pass, passes);
     AssembleCompositeField(vtkCompositeDataSet::SafeDownCast(input),
       vtkCompositeDataSet::SafeDownCast(fieldOutput), leaves, totalMass);
   }

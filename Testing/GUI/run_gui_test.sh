@@ -1,6 +1,8 @@
 #!/bin/sh
-# Run the ParaView GUI under a virtual X server with test_gui.py; pass only if the script
-# wrote 'passed' as the last line of its RESULT file.
+# Run the ParaView GUI under a virtual X server: test_gui.py (--script), then the
+# multiblock case played as a user would through the widgets (multiblock.xml: the Python
+# shell writes a .vtm, the File Open dialog opens it, Apply, the shell runs
+# test_gui_multiblock.py). Pass only if RESULT and RESULT_MULTIBLOCK both end with 'passed'.
 #   run_gui_test.sh <plugin.so> <output folder>
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
@@ -10,11 +12,20 @@ export METROPOLIS_MACROS="$here/../../Plugin/Macros"
 rm -rf "$METROPOLIS_GUI_OUTPUT"
 mkdir -p "$METROPOLIS_GUI_OUTPUT"
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
+# --dr: no saved settings, so the docks and menus the events use start as in a new install.
 xvfb-run -a -s "-screen 0 1600x1200x24" \
-  paraview --script="$here/test_gui.py" --exit > "$METROPOLIS_GUI_OUTPUT/paraview.log" 2>&1
+  paraview --dr --script="$here/test_gui.py" --test-script="$here/multiblock.xml" \
+  --data-directory="$here" --test-directory="$METROPOLIS_GUI_OUTPUT" --exit \
+  > "$METROPOLIS_GUI_OUTPUT/paraview.log" 2>&1
 status=$?
-cat "$METROPOLIS_GUI_OUTPUT/RESULT" 2>/dev/null
-if [ "$(tail -n 1 "$METROPOLIS_GUI_OUTPUT/RESULT" 2>/dev/null)" = "passed" ]; then
+passed=yes
+for result in RESULT RESULT_MULTIBLOCK; do
+  cat "$METROPOLIS_GUI_OUTPUT/$result" 2>/dev/null || echo "no $result written"
+  if [ "$(tail -n 1 "$METROPOLIS_GUI_OUTPUT/$result" 2>/dev/null)" != "passed" ]; then
+    passed=no
+  fi
+done
+if [ $passed = yes ]; then
   exit 0
 fi
 echo "paraview exited with $status; its log:" >&2

@@ -3,7 +3,9 @@
 The plugin is loaded as the GUI's plugin manager does; the filters are created through
 the same server-manager controller the GUI's Apply uses, shown in the GUI's own render
 view, and screenshots are saved and checked for structure. Writes RESULT (the last line
-says 'passed') into the output folder; any failure is written there too.
+says 'passed') into the output folder; any failure is written there too. The multiblock
+case follows it in the same application, played through the widgets (multiblock.xml,
+test_gui_multiblock.py).
 """
 import os
 import sys
