@@ -23,6 +23,8 @@ set(core_headers
   Core/MetropolisRandom.h
   Core/RegularGridDensity.h
   Core/TetrahedralMeshDensity.h
+  Core/Threads.h
+  Core/PointShare.h
   Core/SamplingTables.h
   Core/TransferFunction.h)
 

@@ -90,13 +90,16 @@ namespace
 struct ExtractScalars
 {
   template<typename ArrayT>
-  void operator()(ArrayT* array, int component, metropolis::LargeVector<double>& out) const
+  void operator()(ArrayT* array,
+    int component,
+    int threads,
+    metropolis::LargeVector<double>& out) const
   {
     const auto tuples = vtk::DataArrayTupleRange(array);
     const vtkIdType n = tuples.size();
     const int width = tuples.GetTupleSize();
     out.resize(static_cast<std::size_t>(n));
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads)
     for (vtkIdType i = 0; i < n; ++i)
     {
       const auto tuple = tuples[i];
@@ -138,7 +141,7 @@ metropolis::TransferFunction ConvertTransferFunction(vtkPiecewiseFunction* funct
 
 // One vertex cell per point, in the smallest index type that holds n.
 template<typename IdArray>
-void SetIdentityVertices(vtkCellArray* verts, vtkIdType n)
+void SetIdentityVertices(vtkCellArray* verts, vtkIdType n, int threads)
 {
   vtkNew<IdArray> offsets;
   vtkNew<IdArray> connectivity;
@@ -146,7 +149,7 @@ void SetIdentityVertices(vtkCellArray* verts, vtkIdType n)
   metropolis::AllocateLargeTuples(connectivity.GetPointer(), n);
   auto* o = offsets->GetPointer(0);
   auto* c = connectivity->GetPointer(0);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (vtkIdType i = 0; i < n; ++i)
   {
     o[i] = static_cast<typename IdArray::ValueType>(i);
@@ -373,7 +376,7 @@ struct PointArrays
     this->S[i] = e.Scalar;
   }
 
-  void Attach(vtkPolyData* output, vtkScalarsToColors* lut, bool vertices)
+  void Attach(vtkPolyData* output, vtkScalarsToColors* lut, bool vertices, int threads)
   {
     vtkNew<vtkPoints> points;
     points->SetData(this->Coordinates);
@@ -394,11 +397,11 @@ struct PointArrays
       vtkNew<vtkCellArray> verts;
       if (this->Size < std::numeric_limits<vtkTypeInt32>::max())
       {
-        SetIdentityVertices<vtkTypeInt32Array>(verts, this->Size);
+        SetIdentityVertices<vtkTypeInt32Array>(verts, this->Size, threads);
       }
       else
       {
-        SetIdentityVertices<vtkTypeInt64Array>(verts, this->Size);
+        SetIdentityVertices<vtkTypeInt64Array>(verts, this->Size, threads);
       }
       output->SetVerts(verts);
     }
@@ -645,7 +648,8 @@ struct Job
     {
       return false;
     }
-    arrays.Attach(this->Output, this->Self->GetColorTransferFunction(), this->Vertices);
+    arrays.Attach(
+      this->Output, this->Self->GetColorTransferFunction(), this->Vertices, this->Settings.NumberOfThreads);
     const double* xd = arrays.Doubles;
     const float* xf = arrays.Floats;
     const double* rho = arrays.Rho;
@@ -656,7 +660,8 @@ struct Job
         return xd ? glm::dvec3(xd[3 * i], xd[3 * i + 1], xd[3 * i + 2])
                   : glm::dvec3(xf[3 * i], xf[3 * i + 1], xf[3 * i + 2]);
       },
-      [&](std::uint64_t i) { return rho[i]; });
+      [&](std::uint64_t i) { return rho[i]; },
+      this->Settings.NumberOfThreads);
 
     this->AddFieldData(tables.TotalMass,
       result.Statistics.AcceptanceRate(),
@@ -765,7 +770,8 @@ std::unique_ptr<Session> BuildSession(vtkMetropolisPointSampler* self,
       std::make_unique<metropolis::DataSetDensity>(session->Data, nullptr, session->Field);
     session->Summaries = session->SummaryOwner.get();
     session->DensityOwner = std::make_unique<metropolis::TetrahedralMeshDensity>(
-      session->Points.data(), nPoints, session->Ids.data(), nCells, session->Field);
+      session->Points.data(), nPoints, session->Ids.data(), nCells, session->Field,
+      metropolis::ResolveThreads(self->GetNumberOfThreads()));
     return session;
   }
   using General = metropolis::DataSetDensity;
@@ -1159,9 +1165,11 @@ void ExtractLeafScalars(vtkMetropolisPointSampler* self,
   field.CellCentred = leaf.Association == vtkDataObject::FIELD_ASSOCIATION_CELLS;
   vtkDataArray* array = leaf.Array;
   const int component = array->GetNumberOfComponents() == 1 ? 0 : self->GetScalarComponent();
-  if (!vtkArrayDispatch::Dispatch::Execute(array, ExtractScalars{}, component, field.Scalar))
+  const int threads = metropolis::ResolveThreads(self->GetNumberOfThreads());
+  if (!vtkArrayDispatch::Dispatch::Execute(
+        array, ExtractScalars{}, component, threads, field.Scalar))
   {
-    ExtractScalars{}(array, component, field.Scalar);
+    ExtractScalars{}(array, component, threads, field.Scalar);
   }
   for (double v : field.Scalar)
   {
@@ -1207,7 +1215,7 @@ void FinishDensityField(vtkMetropolisPointSampler* self,
   if (field.Mode == metropolis::Classification::Pre)
   {
     // (rho, scalar) side by side: a chain step reads half the cache lines.
-    field.PreClassify();
+    field.PreClassify(metropolis::ResolveThreads(self->GetNumberOfThreads()));
   }
   else
   {
@@ -1400,7 +1408,8 @@ std::vector<LeafReport> ConcatenateLeaves(vtkMetropolisPointSampler* self,
     leaf.Output = nullptr; // its points are copied: free them before the next leaf's
   }
   // Colours were mapped per leaf; the vertices are made once for all points.
-  arrays.Attach(output, nullptr, self->GetGenerateVertices());
+  arrays.Attach(output, nullptr, self->GetGenerateVertices(),
+    metropolis::ResolveThreads(self->GetNumberOfThreads()));
   if (colors)
   {
     output->GetPointData()->AddArray(rgb);

@@ -4,6 +4,7 @@
 #ifndef DensityField_h
 #define DensityField_h
 
+#include "Threads.h"
 #include "LargeAllocation.h"
 #include "TransferFunction.h"
 
@@ -76,7 +77,7 @@ struct DensityField
   /// vertex or cell, and Scalar is released. A non-finite scalar gets density 0 and scalar
   /// 0 (so it cannot poison interpolation). Every evaluation equals that of separate
   /// Density and Scalar arrays holding the same values, bit for bit.
-  void PreClassify()
+  void PreClassify(int numberOfThreads = 0)
   {
     const std::int64_t n = static_cast<std::int64_t>(this->Scalar.size());
     this->Mode = Classification::Pre;
@@ -84,7 +85,8 @@ struct DensityField
     this->Interleaved.resize(2 * static_cast<std::size_t>(n));
     double* pairs = this->Interleaved.data();
     const double* scalar = this->Scalar.data();
-#pragma omp parallel for schedule(static)
+    const int threads = ResolveThreads(numberOfThreads);
+#pragma omp parallel for schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < n; ++i)
     {
       const double v = scalar[i];

@@ -11,6 +11,7 @@
 #include "DensityField.h"
 #include "MetropolisRandom.h"
 #include "SamplingTables.h"
+#include "Threads.h"
 
 #include <glm/glm.hpp>
 
@@ -279,15 +280,6 @@ inline std::vector<std::uint64_t> ChainOffsets(std::uint64_t points, std::uint64
 /// density lookups; more only adds state).
 constexpr std::uint64_t MaximumGroupSize = 8;
 
-inline int ResolveThreads(int requested)
-{
-#ifdef _OPENMP
-  return requested > 0 ? requested : omp_get_max_threads();
-#else
-  (void)requested;
-  return 1;
-#endif
-}
 
 /// Passes (streamed sampling). One execution's points can be drawn in K passes that hold
 /// 1/K of them each: pass k records, in every chain c, the points
@@ -597,8 +589,10 @@ SamplerResult RunIndependentSampler(const Density& density,
 template<class PointAt, class DensityAt>
 double EffectiveSampleSize(const std::vector<std::uint64_t>& offsets,
   PointAt&& pointAt,
-  DensityAt&& densityAt)
+  DensityAt&& densityAt,
+  int numberOfThreads = 0)
 {
+  const int threads = ResolveThreads(numberOfThreads);
   const std::uint64_t total = offsets.back();
   if (total < 2)
   {
@@ -623,7 +617,7 @@ double EffectiveSampleSize(const std::vector<std::uint64_t>& offsets,
     std::uint64_t Batches = 0;
   };
   std::vector<Partial> partial(static_cast<std::size_t>(chains));
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t c = 0; c < chains; ++c)
   {
     for (std::uint64_t i = offsets[c]; i < offsets[c + 1]; ++i)
@@ -648,7 +642,7 @@ double EffectiveSampleSize(const std::vector<std::uint64_t>& offsets,
   {
     m /= static_cast<double>(total);
   }
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t c = 0; c < chains; ++c)
   {
     Partial& part = partial[c];

@@ -10,7 +10,8 @@ TetrahedralMeshDensity::TetrahedralMeshDensity(const double* points,
   std::int64_t numberOfPoints,
   const std::int64_t* tetrahedra,
   std::int64_t numberOfTetrahedra,
-  const DensityField& field)
+  const DensityField& field,
+  int numberOfThreads)
   : Points(points)
   , NumberOfPoints(numberOfPoints)
   , Tetrahedra(tetrahedra)
@@ -25,7 +26,8 @@ TetrahedralMeshDensity::TetrahedralMeshDensity(const double* points,
     lower = glm::min(lower, this->Point(p));
     upper = glm::max(upper, this->Point(p));
   }
-#pragma omp parallel for schedule(static)
+  const int threads = ResolveThreads(numberOfThreads);
+#pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t c = 0; c < numberOfTetrahedra; ++c)
   {
     const std::int64_t* ids = tetrahedra + 4 * c;

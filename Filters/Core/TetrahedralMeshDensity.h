@@ -32,7 +32,8 @@ public:
     std::int64_t numberOfPoints,
     const std::int64_t* tetrahedra,
     std::int64_t numberOfTetrahedra,
-    const DensityField& field);
+    const DensityField& field,
+    int numberOfThreads = 0);
 
   Cursor NewCursor() const { return {}; }
 
