@@ -20,6 +20,11 @@ set(core_headers
   Core/ParticleAccumulator.h
   Core/RayIntegration.h
   Core/MetropolisChain.h
+  Core/ChainKernel.h
+  Core/SamplerPasses.h
+  Core/MetropolisSampler.h
+  Core/IndependentSampler.h
+  Core/EffectiveSampleSize.h
   Core/MetropolisRandom.h
   Core/RegularGridDensity.h
   Core/TetrahedralMeshDensity.h

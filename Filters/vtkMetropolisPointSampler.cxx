@@ -941,6 +941,12 @@ int vtkMetropolisPointSampler::RequestUpdateExtent(vtkInformation*,
       inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
       inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
     }
+    else
+    {
+      // No whole extent (a composite, unstructured data): the pieces alone say what to
+      // read; a downstream image's extent must not reach structured leaves upstream.
+      inInfo->Remove(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT());
+    }
     return 1;
   }
   if (inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
@@ -948,6 +954,10 @@ int vtkMetropolisPointSampler::RequestUpdateExtent(vtkInformation*,
     inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
       inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()),
       6);
+  }
+  else
+  {
+    inInfo->Remove(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT());
   }
   return 1;
 }

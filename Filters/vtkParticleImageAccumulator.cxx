@@ -1,6 +1,6 @@
 #include "vtkParticleImageAccumulator.h"
 
-#include "Core/MetropolisChain.h"
+#include "Core/Threads.h"
 #include "Core/ParticleAccumulator.h"
 #include "MetropolisImageGeometry.h"
 #include "MetropolisSupportDepth.h"

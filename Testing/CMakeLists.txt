@@ -20,7 +20,7 @@ metropolis_gtest(TestExtremes)
 metropolis_gtest(TestSweep)
 metropolis_gtest(TestStreaming VTK::RenderingCore)
 metropolis_gtest(TestRayIntegration)
-metropolis_gtest(TestComposite VTK::ImagingCore)
+metropolis_gtest(TestComposite VTK::ImagingCore VTK::FiltersGeneral)
 include(DataObjectTypes.cmake)
 
 # The C++ pipeline route.
@@ -143,3 +143,16 @@ foreach (runner IN ITEMS PVPYTHON PVBATCH)
       "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_composite.py" "${plugin_file}")
   set_tests_properties(Composite_${label} PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
 endforeach ()
+
+# MPI with a composite input: ranks hold pieces of the leaves, the share is global.
+add_test(NAME MpiCompositeReference
+  COMMAND ${PVBATCH} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_mpi_composite.py"
+    "${plugin_file}" reference "${CMAKE_CURRENT_BINARY_DIR}/mpi_composite_reference.npz")
+add_test(NAME MpiCompositeTwoRanks
+  COMMAND ${MPIRUN} --allow-run-as-root --oversubscribe -np 2
+    ${PVBATCH} --symmetric --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_mpi_composite.py"
+    "${plugin_file}" compare "${CMAKE_CURRENT_BINARY_DIR}/mpi_composite_reference.npz")
+set_tests_properties(MpiCompositeReference PROPERTIES FIXTURES_SETUP mpi_composite_reference
+  ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+set_tests_properties(MpiCompositeTwoRanks PROPERTIES FIXTURES_REQUIRED mpi_composite_reference
+  ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)

@@ -16,6 +16,7 @@
 #include <vtkExtractVOI.h>
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
+#include <vtkGroupDataSetsFilter.h>
 #include <vtkMultiBlockDataSet.h>
 #include <vtkNonOverlappingAMR.h>
 #include <vtkOverlappingAMR.h>
@@ -24,6 +25,7 @@
 #include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
+#include <vtkRTAnalyticSource.h>
 #include <vtkTable.h>
 #include <vtkTrivialProducer.h>
 #include <vtkTypeUInt64Array.h>
@@ -658,4 +660,49 @@ TEST(CompositeAccumulator, EmptyCompositesAndForeignLeavesAreErrors)
     accumulator->Update();
     EXPECT_GE(catcher.Errors, 1) << c;
   }
+}
+
+TEST(CompositeAccumulator, TheImageExtentNeverReachesStructuredLeavesUpstream)
+{
+  CompositeExecutive executive;
+  // A group of two image sources below the sampler, the accumulator updated first (as a
+  // user's pipeline does). The image's extent (0..7, 0..5, 0..0) lies inside the sources'
+  // whole extents: passed upstream, each leaf would shrink to a flat slab.
+  double masses[2];
+  for (int accumulatorFirst = 0; accumulatorFirst < 2; ++accumulatorFirst)
+  {
+    vtkNew<vtkRTAnalyticSource> a, b;
+    a->SetWholeExtent(-10, 10, -10, 10, -10, 10);
+    b->SetWholeExtent(0, 12, 0, 12, 0, 12);
+    b->SetCenter(6, 6, 6);
+    vtkNew<vtkGroupDataSetsFilter> group; // ParaView's GroupDatasets
+    group->SetOutputTypeToMultiBlockDataSet();
+    group->AddInputConnection(a->GetOutputPort());
+    group->AddInputConnection(b->GetOutputPort());
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetInputConnection(group->GetOutputPort());
+    sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "RTData");
+    sampler->SetNumberOfPoints(20000);
+    vtkNew<vtkParticleImageAccumulator> accumulator;
+    accumulator->SetInputConnection(0, sampler->GetOutputPort(0));
+    accumulator->SetInputConnection(1, sampler->GetOutputPort(1));
+    accumulator->SetResolution(8, 6);
+    ErrorCatcher samplerErrors(sampler);
+    ErrorCatcher accumulatorErrors(accumulator);
+    if (accumulatorFirst)
+    {
+      accumulator->Update();
+    }
+    else
+    {
+      sampler->Update();
+      accumulator->Update();
+    }
+    EXPECT_EQ(samplerErrors.Errors + samplerErrors.Warnings, 0) << samplerErrors.Messages;
+    EXPECT_EQ(accumulatorErrors.Errors, 0) << accumulatorErrors.Messages;
+    masses[accumulatorFirst] = Field(sampler->GetOutput(), "TotalMass");
+    EXPECT_EQ(CountsPerLeaf(sampler->GetOutput()).size(), 2u);
+  }
+  EXPECT_GT(masses[0], 0.0);
+  EXPECT_EQ(masses[0], masses[1]);
 }

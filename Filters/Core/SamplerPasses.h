@@ -1,0 +1,89 @@
+// The settings and results of a sampling run over many chains, and its arithmetic: how
+// the points are split over the chains and, streamed, over passes; where the chains
+// stand between passes.
+#ifndef MetropolisSamplerPasses_h
+#define MetropolisSamplerPasses_h
+
+#include "ChainKernel.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace metropolis
+{
+
+struct SamplerSettings
+{
+  std::uint64_t NumberOfPoints = 0;
+  std::uint64_t NumberOfChains = 1;
+  std::uint64_t Seed = 0;
+  int NumberOfThreads = 0; ///< 0: all cores
+  ChainSettings Chain;
+};
+
+struct SamplerResult
+{
+  ChainStatistics Statistics;
+  std::vector<std::uint64_t> ChainOffsets; ///< chain c wrote points [offsets[c], offsets[c+1])
+  bool Completed = false;                  ///< false if aborted or the start draws failed
+  bool StartFailed = false;
+};
+
+/// Points of chain c: N / C each, the first N % C chains one more.
+inline std::vector<std::uint64_t> ChainOffsets(std::uint64_t points, std::uint64_t chains)
+{
+  std::vector<std::uint64_t> offsets(chains + 1, 0);
+  for (std::uint64_t c = 0; c < chains; ++c)
+  {
+    offsets[c + 1] = offsets[c] + points / chains + (c < points % chains ? 1 : 0);
+  }
+  return offsets;
+}
+
+/// Chains interleaved on one thread at most (enough to overlap the cache misses of the
+/// density lookups; more only adds state).
+constexpr std::uint64_t MaximumGroupSize = 8;
+
+
+/// Passes (streamed sampling). One execution's points can be drawn in K passes that hold
+/// 1/K of them each: pass k records, in every chain c, the points
+/// [PassBegin(n_c, k, K), PassBegin(n_c, k + 1, K)) of the n_c that chain draws in one
+/// pass, and the chains carry on between passes where they stopped. The union of the K
+/// passes is therefore exactly the one-pass sample, point for point.
+inline std::uint64_t PassBegin(std::uint64_t n, std::uint64_t pass, std::uint64_t passes)
+{
+  return static_cast<std::uint64_t>(
+    (static_cast<unsigned __int128>(n) * pass) / std::max<std::uint64_t>(1, passes));
+}
+
+/// Output offsets of one pass: chain c writes [offsets[c], offsets[c + 1]).
+inline std::vector<std::uint64_t> PassOffsets(const std::vector<std::uint64_t>& chainOffsets,
+  std::uint64_t pass,
+  std::uint64_t passes)
+{
+  const std::size_t chains = chainOffsets.size() - 1;
+  std::vector<std::uint64_t> offsets(chains + 1, 0);
+  for (std::size_t c = 0; c < chains; ++c)
+  {
+    const std::uint64_t n = chainOffsets[c + 1] - chainOffsets[c];
+    offsets[c + 1] = offsets[c] + PassBegin(n, pass + 1, passes) - PassBegin(n, pass, passes);
+  }
+  return offsets;
+}
+
+/// Where the chains of one run stand between its passes (RunSampler and
+/// RunIndependentSampler create it at pass 0 and advance it one pass at a time).
+template<class Density>
+struct SamplerState
+{
+  bool Started = false;
+  std::uint64_t NextPass = 0;
+  std::vector<std::uint64_t> ChainOffsets; ///< the one-pass layout: n_c per chain
+  std::vector<RandomStream> Streams;       ///< chain c uses stream c; the starts, the last
+  std::vector<ChainState<Density>> Chains; ///< Metropolis: state after the last pass
+  AliasTable IndependentCells;             ///< Independent: cells by volume x bound
+};
+
+} // namespace metropolis
+
+#endif
