@@ -36,6 +36,9 @@
 #include <vtkPointSet.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkColorTransferFunction.h>
+#include <vtkDiscretizableColorTransferFunction.h>
+#include <vtkExecutive.h>
 #include <vtkScalarsToColors.h>
 #include <vtkStaticCellLocator.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
@@ -822,6 +825,57 @@ vtkMetropolisPointSampler::~vtkMetropolisPointSampler()
   delete this->Internals;
 }
 
+namespace
+{
+// What a colour map maps, read without building it (no side effects).
+std::vector<double> ColorMapDigestOf(vtkScalarsToColors* lut)
+{
+  std::vector<double> d = { static_cast<double>(lut->GetVectorMode()),
+    static_cast<double>(lut->GetVectorComponent()), static_cast<double>(lut->GetVectorSize()),
+    static_cast<double>(lut->GetIndexedLookup()), lut->GetAlpha() };
+  if (lut->GetIndexedLookup())
+  {
+    for (vtkIdType i = 0; i < lut->GetNumberOfAnnotatedValues(); ++i)
+    {
+      d.push_back(lut->GetAnnotatedValue(i).ToDouble());
+    }
+  }
+  if (auto* ctf = vtkColorTransferFunction::SafeDownCast(lut))
+  {
+    d.insert(d.end(), { static_cast<double>(ctf->GetColorSpace()),
+      static_cast<double>(ctf->GetHSVWrap()), static_cast<double>(ctf->GetScale()),
+      static_cast<double>(ctf->GetClamping()), ctf->GetNanOpacity(),
+      static_cast<double>(ctf->GetUseBelowRangeColor()),
+      static_cast<double>(ctf->GetUseAboveRangeColor()) });
+    d.insert(d.end(), ctf->GetNanColor(), ctf->GetNanColor() + 3);
+    d.insert(d.end(), ctf->GetBelowRangeColor(), ctf->GetBelowRangeColor() + 3);
+    d.insert(d.end(), ctf->GetAboveRangeColor(), ctf->GetAboveRangeColor() + 3);
+    for (int i = 0; i < ctf->GetSize(); ++i)
+    {
+      double node[6];
+      ctf->GetNodeValue(i, node);
+      d.insert(d.end(), node, node + 6);
+    }
+    if (auto* dctf = vtkDiscretizableColorTransferFunction::SafeDownCast(lut))
+    {
+      d.push_back(dctf->GetDiscretize());
+      d.push_back(static_cast<double>(dctf->GetNumberOfValues()));
+      for (unsigned int i = 0; i < dctf->GetNumberOfIndexedColors(); ++i)
+      {
+        double rgba[4];
+        dctf->GetIndexedColor(i, rgba);
+        d.insert(d.end(), rgba, rgba + 4);
+      }
+    }
+  }
+  else
+  {
+    d.push_back(static_cast<double>(lut->GetMTime())); // another kind: its time
+  }
+  return d;
+}
+} // namespace
+
 vtkMTimeType vtkMetropolisPointSampler::GetMTime()
 {
   vtkMTimeType t = this->Superclass::GetMTime();
@@ -831,7 +885,21 @@ vtkMTimeType vtkMetropolisPointSampler::GetMTime()
   }
   if (this->ColorTransferFunction)
   {
-    t = std::max(t, this->ColorTransferFunction->GetMTime());
+    // By content: ParaView's colour maps call Modified() when a mapper builds them to render
+    // (vtkPVDiscretizableColorTransferFunction::Build -> ResetAnnotations), with nothing
+    // changed; by MTime, the next update through the sampler (a new accumulator) re-samples.
+    const vtkMTimeType lutTime = this->ColorTransferFunction->GetMTime();
+    if (lutTime != this->ColorMapCheckedTime)
+    {
+      std::vector<double> digest = ColorMapDigestOf(this->ColorTransferFunction);
+      if (digest != this->ColorMapDigest)
+      {
+        this->ColorMapDigest.swap(digest);
+        this->ColorMapTime.Modified();
+      }
+      this->ColorMapCheckedTime = lutTime;
+    }
+    t = std::max(t, this->ColorMapTime.GetMTime());
   }
   return t;
 }
@@ -907,14 +975,36 @@ int vtkMetropolisPointSampler::RequestInformation(vtkInformation*,
   return 1;
 }
 
-int vtkMetropolisPointSampler::RequestUpdateExtent(vtkInformation*,
+int vtkMetropolisPointSampler::RequestUpdateExtent(vtkInformation* request,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
 {
+  // One execution makes both outputs: every port gets the piece request of the port that
+  // asked, so that the executive records each port's data as that piece of its whole
+  // extent (ALL_PIECES_EXTENT) and a later request of the other port finds it up to date.
+  const int from = request->Has(vtkExecutive::FROM_OUTPUT_PORT())
+    ? std::max(0, request->Get(vtkExecutive::FROM_OUTPUT_PORT()))
+    : 0;
+  vtkInformation* outInfo = outputVector->GetInformationObject(from);
+  for (int port = 0; port < outputVector->GetNumberOfInformationObjects(); ++port)
+  {
+    vtkInformation* other = outputVector->GetInformationObject(port);
+    if (port == from)
+    {
+      continue;
+    }
+    other->CopyEntry(outInfo, vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER());
+    other->CopyEntry(outInfo, vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES());
+    other->CopyEntry(outInfo, vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS());
+    if (other->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
+    {
+      other->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
+        other->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
+    }
+  }
   // The density is defined by the whole grid: never let a downstream image extent (the
   // accumulator's) shrink the request for a structured input.
   vtkInformation* inInfo = inputVector[0]->GetInformationObject(0);
-  vtkInformation* outInfo = outputVector->GetInformationObject(0);
   // The pass request is this filter's: the pipeline copied it upstream (so that it crosses
   // pass-through filters), but the input must not re-execute for every pass.
   inInfo->Remove(PASS());

@@ -44,6 +44,9 @@
 
 #include "MetropolisSamplingFiltersModule.h"
 #include "vtkPolyDataAlgorithm.h"
+#include "vtkTimeStamp.h" // for ColorMapTime
+
+#include <vector> // for ColorMapDigest
 
 class vtkAbstractCellLocator;
 class vtkInformationDoubleVectorKey;
@@ -267,6 +270,10 @@ private:
   class vtkInternals;
   vtkInternals* Internals; // the set-up kept between the passes of a streamed run
   vtkIdType NumberOfSetUps = 0;
+  // The colour map counts by what it maps, not by its MTime (see GetMTime).
+  std::vector<double> ColorMapDigest;
+  vtkMTimeType ColorMapCheckedTime = 0;
+  vtkTimeStamp ColorMapTime;
 
   vtkMetropolisPointSampler(const vtkMetropolisPointSampler&) = delete;
   void operator=(const vtkMetropolisPointSampler&) = delete;

@@ -13,7 +13,7 @@ function (metropolis_gtest name)
 endfunction ()
 
 metropolis_gtest(TestCore)
-metropolis_gtest(TestSampler)
+metropolis_gtest(TestSampler VTK::RenderingCore)
 metropolis_gtest(TestAccumulatorCore)
 metropolis_gtest(TestAccumulator VTK::RenderingCore)
 metropolis_gtest(TestExtremes)

@@ -12,6 +12,7 @@
 
 #include <vtkCallbackCommand.h>
 #include <vtkCellData.h>
+#include <vtkDiscretizableColorTransferFunction.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
@@ -847,4 +848,42 @@ TEST(MetropolisPointSampler, DefaultPrecisionKeepsSubCellPrecision)
       EXPECT_GT(distinct[vtkAlgorithm::DOUBLE_PRECISION], 100u);
     }
   }
+}
+
+TEST(MetropolisPointSampler, AColourMapTouchedWithoutAChangeDoesNotReSample)
+{
+  // ParaView's colour maps call Modified() when a mapper builds them to render, with
+  // nothing changed: the sampler compares what the map maps, not its modification time.
+  const int dims[3] = { 9, 9, 9 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
+  vtkSmartPointer<vtkImageData> image = testdata::MakeImage(
+    dims, origin, spacing, [](double x, double, double) { return 0.5 + x / 16; });
+  vtkNew<vtkDiscretizableColorTransferFunction> lut;
+  lut->AddRGBPoint(0.5, 0, 0, 1);
+  lut->AddRGBPoint(1.0, 1, 0, 0);
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetInputData(image);
+  sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "f");
+  sampler->SetColorTransferFunction(lut);
+  sampler->SetNumberOfPoints(1000);
+  sampler->Update();
+  const vtkMTimeType executed = sampler->GetOutput()->GetMTime();
+  const vtkIdType setUps = sampler->GetNumberOfSetUps();
+  lut->Modified();
+  lut->Build();
+  sampler->Update();
+  EXPECT_EQ(sampler->GetOutput()->GetMTime(), executed);
+  EXPECT_EQ(sampler->GetNumberOfSetUps(), setUps);
+  // A real change re-samples, with the new colours.
+  lut->AddRGBPoint(0.75, 0, 1, 0);
+  sampler->Update();
+  EXPECT_GT(sampler->GetOutput()->GetMTime(), executed);
+  vtkDataArray* colors = sampler->GetOutput()->GetPointData()->GetArray("Colors");
+  ASSERT_NE(colors, nullptr);
+  double green = 0.0;
+  for (vtkIdType i = 0; i < colors->GetNumberOfTuples(); ++i)
+  {
+    green = std::max(green, colors->GetComponent(i, 1));
+  }
+  EXPECT_GT(green, 200.0);
 }

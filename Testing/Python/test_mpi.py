@@ -136,4 +136,18 @@ for kind in KINDS:
     again.UpdatePipeline()
     repeat = np.asarray(dsa.WrapDataObject(sm.Fetch(again)).PointData['Estimate'])
     assert np.array_equal(repeat, distributed['XRay']), 'same seed, same image'
+    # Updated by itself first (port 0 only, as Show does), the sampler must not execute
+    # again when an accumulator then asks for both of its ports. (Counted on the object that
+    # executes: under pvbatch; a pvserver client holds only a proxy.)
+    executing = sampler.GetClientSideObject()
+    runs = [0]
+    if executing:
+        executing.AddObserver('StartEvent', lambda *args: runs.__setitem__(0, runs[0] + 1))
+    sampler.Seed = 7
+    sampler.UpdatePipeline()
+    later = ParticleImageAccumulator(Input=OutputPort(sampler, 0), Source=OutputPort(sampler, 1),
+                                     RenderingModel='XRay', Resolution=[30, 27])
+    later.UpdatePipeline()
+    assert not executing or runs[0] == 1, f'{kind}: the sampler executed {runs[0]} times (once expected)'
+    Delete(later)
 print('mpi test passed')

@@ -227,6 +227,15 @@ def run(kind, seed):
     function = CreatePiecewiseFunction(Points=tf)
     sampler = MetropolisPointSampler(Input=source, Scalars=scalars, TransferFunction=function,
                                      NumberOfPoints=N, Seed=seed)
+    # Executions of the sampler: one for all three accumulators and both of its ports (a
+    # port-1 request after a port-0 execution must find that piece up to date).
+    executions = [0]
+    sampler.GetClientSideObject().AddObserver(
+        'StartEvent', lambda *args: executions.__setitem__(0, executions[0] + 1))
+    if seed != SEEDS[0]:
+        # Updated by itself first (port 0 only), as Show(sampler) does: the accumulators'
+        # later requests of both ports must not execute it again.
+        sampler.UpdatePipeline()
     images = {}
     for model in MODELS:
         accumulator = ParticleImageAccumulator(Input=OutputPort(sampler, 0),
@@ -252,6 +261,7 @@ def run(kind, seed):
     assert cloud is not None and cloud.IsA('vtkPolyData'), 'port 0 is one vtkPolyData'
     index = cloud.GetPointData().GetArray('CompositeIndex')
     facts = dict(
+        executions=executions[0],
         points=cloud.GetNumberOfPoints(),
         total=float(field(cloud, 'TotalMass')[0]),
         piece=float(field(cloud, 'PieceMass')[0]) if mode == 'compare' else None,
@@ -340,6 +350,9 @@ def compare():
         ref = 'partitioned' if kind == 'lopsided' else kind
         facts, images = run(kind, SEEDS[0])
         n_r, M, m_r = facts['points'], facts['total'], facts['piece']
+        expect(facts['executions'] == 1,
+               f'{kind}: the sampler executed {facts["executions"]} times for three '
+               'accumulators (once expected)')
         # The share over the ranks.
         counts = allreduce(np.eye(RANKS)[RANK] * n_r).astype(np.int64)
         pieces = allreduce(np.eye(RANKS)[RANK] * m_r)
@@ -459,7 +472,10 @@ def compare():
         # the chains also stop at the cut between the ranks' pieces), the reference's two
         # serial seeds tau_serial; an unbiased 2-rank image meets T(2 ranks, serial) of
         # their mean, a biased one exceeds it.
-        _, second = run(kind, SEEDS[1])
+        second_facts, second = run(kind, SEEDS[1])
+        expect(second_facts['executions'] == 1,
+               f'{kind}: updated first, the sampler executed {second_facts["executions"]} '
+               'times in all for three accumulators (once expected)')
         for model in MODELS:
             t, pixels = statistic(model, images[model], reference[f'{ref}_{model}'], count,
                                   reference[f'{ref}_count'])
