@@ -431,7 +431,7 @@ struct PassState
   vtkSmartPointer<vtkFloatArray> CellMeans;
 };
 
-/// A density set-up with everything it refers to, kept alive between the passes.
+/// A density set-up with everything it refers to, kept alive between executions.
 struct Session
 {
   virtual ~Session() = default;
@@ -806,7 +806,7 @@ std::unique_ptr<Session> BuildSession(vtkMetropolisPointSampler* self,
 class vtkMetropolisPointSampler::vtkInternals
 {
 public:
-  std::vector<std::unique_ptr<Session>> Kept; // per leaf, between the passes of a streamed run
+  std::vector<std::unique_ptr<Session>> Kept; // per leaf, between executions
 };
 
 vtkMetropolisPointSampler::vtkMetropolisPointSampler()

@@ -7,7 +7,13 @@
  * chosen input scalar into a density rho >= 0 and Metropolis chains draw
  * NumberOfPoints points distributed as rho. The input is any vtkDataSet with
  * 3-D cells (image data, rectilinear and structured grids, unstructured grids
- * of tetrahedra, hexahedra, wedges and pyramids, mixed).
+ * of tetrahedra, hexahedra, wedges and pyramids, mixed), or a composite of them
+ * (vtkMultiBlockDataSet, vtkPartitionedDataSet(Collection), overlapping and
+ * non-overlapping AMR): one volume, NumberOfPoints shared over its leaves by
+ * mass (as over MPI ranks), one point cloud with the point array
+ * CompositeIndex (the leaf's flat index) and the field data Leaf* (one tuple
+ * per leaf). Cells flagged DUPLICATECELL, HIDDENCELL or REFINEDCELL (covered
+ * by a finer AMR level) carry no density.
  *
  * Density (paper section 2.1). With PreClassification (the default, the
  * paper's order) the transfer function is applied at the vertices and rho is
@@ -33,8 +39,9 @@
  *
  * Output port 1: the input's structure (shared, not copied) with one cell
  * array "Density", the cell average of rho (its exact mass over its volume;
- * zero exactly where rho vanishes on the whole cell). It is what
- * vtkParticleImageAccumulator takes as its Source to find z_max.
+ * zero exactly where rho vanishes on the whole cell); for a composite input, a
+ * composite of the same structure. It is what vtkParticleImageAccumulator takes
+ * as its Source to find z_max.
  *
  * The output depends on Seed and NumberOfChains only, never on the number of
  * threads. The input is never modified.
@@ -227,8 +234,9 @@ public:
   ///@}
 
   /// How many times this filter has built a density set-up (scalars, densities, cell
-  /// tables, locator): once per execution, except that the passes of a streamed run after
-  /// the first reuse it. A diagnostic, for tests and benchmarks.
+  /// tables, locator). The set-up is kept between executions and reused while the data
+  /// (its arrays, compared by identity and modification time), this filter's settings and
+  /// the number of passes are unchanged. A diagnostic, for tests and benchmarks.
   vtkGetMacro(NumberOfSetUps, vtkIdType);
 
   /// Include the transfer functions' modification times.
@@ -268,7 +276,7 @@ protected:
 
 private:
   class vtkInternals;
-  vtkInternals* Internals; // the set-up kept between the passes of a streamed run
+  vtkInternals* Internals; // the set-ups kept between executions
   vtkIdType NumberOfSetUps = 0;
   // The colour map counts by what it maps, not by its MTime (see GetMTime).
   std::vector<double> ColorMapDigest;

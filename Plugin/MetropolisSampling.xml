@@ -104,9 +104,10 @@
       <IntVectorProperty name="NumberOfPoints" command="SetNumberOfPoints"
                          number_of_elements="1" default_values="1000000">
         <IntRangeDomain name="range" min="0"/>
-        <Documentation>Total points over all chains (up to 2^31 - 1 here; stream more with
-        the accumulator's NumberOfPasses). Time and memory grow linearly; the image noise
-        falls as 1/sqrt(points).</Documentation>
+        <Documentation>Total points over all chains and all blocks of a composite input (at
+        most 2^31 - 1 from ParaView; the accumulator's NumberOfPasses keeps only a part of
+        them in memory at a time). Time and memory grow linearly; the image noise falls as
+        1/sqrt(points).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Seed" command="SetSeed" number_of_elements="1"
                          default_values="0">
@@ -214,8 +215,9 @@
                             information_only="1" panel_visibility="never">
         <SimpleIdTypeInformationHelper/>
         <Documentation>How many times the sampler has built its density set-up (scalars,
-        densities, cell tables, locator): once per execution, except that the passes of a
-        streamed run after the first reuse it. A diagnostic.</Documentation>
+        densities, cell tables, locator). It is kept between executions and reused while the
+        data, the sampler's properties and the number of passes are unchanged. A
+        diagnostic.</Documentation>
       </IdTypeVectorProperty>
 
       <PropertyGroup label="Density">

@@ -42,7 +42,11 @@ add_test(NAME DocsExample
   COMMAND ${PVPYTHON} --force-offscreen-rendering "${PROJECT_SOURCE_DIR}/Docs/examples/default_scene.py"
     --plugin "${plugin_file}" --dimension 64 --points 200000
     --output "${CMAKE_CURRENT_BINARY_DIR}/docs-example")
-set_tests_properties(PvpythonSampler PvbatchSampler DocsExample PROPERTIES
+# The user guide's composite, Exodus, AMR and time-series examples, with the figures it quotes.
+add_test(NAME DocsCompositeExamples
+  COMMAND ${PVPYTHON} --force-offscreen-rendering
+    "${PROJECT_SOURCE_DIR}/Docs/examples/composite_examples.py" --plugin "${plugin_file}")
+set_tests_properties(PvpythonSampler PvbatchSampler DocsExample DocsCompositeExamples PROPERTIES
   ENVIRONMENT "OMP_NUM_THREADS=2")
 add_test(NAME PvpythonAccumulator
   COMMAND ${PVPYTHON} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_accumulator.py" "${plugin_file}")
