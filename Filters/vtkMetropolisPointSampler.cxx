@@ -13,6 +13,7 @@
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellTypes.h>
+#include <vtkCommunicator.h>
 #include <vtkCompositeDataIterator.h>
 #include <vtkCompositeDataSet.h>
 #include <vtkDataArrayRange.h>
@@ -446,6 +447,8 @@ struct Session
   std::vector<std::uint64_t> Fingerprint;
   vtkMTimeType FilterTime = 0;
   int Passes = 0;
+  double ScalarLow = 0.0, ScalarHigh = 0.0; ///< this leaf's finite scalar range
+  double RampLow = 0.0, RampHigh = 0.0;     ///< the default ramp's range (all leaves, ranks)
   metropolis::DensityField Field;
   vtkSmartPointer<vtkDataSet> Data;
   vtkSmartPointer<vtkAbstractCellLocator> Locator;
@@ -1647,14 +1650,43 @@ void AssembleCompositeField(vtkCompositeDataSet* input,
   fieldOutput->GetFieldData()->AddArray(mass);
 }
 
+enum class SetUp
+{
+  Failed, ///< another rank failed (the range collective said so)
+  Reused,
+  Built
+};
+
+/// The default ramp's range over all ranks (distributed, no transfer function): a
+/// collective every rank makes once per execution, failed or not, before the share.
+bool RangeOverRanks(vtkMetropolisPointSampler* self,
+  vtkMultiProcessController* controller,
+  double& lo,
+  double& hi,
+  bool failed)
+{
+  const double local[3] = { -lo, hi, failed ? 1.0 : 0.0 };
+  double global[3] = { 0, 0, 0 };
+  controller->AllReduce(local, global, 3, vtkCommunicator::MAX_OP);
+  lo = -global[0];
+  hi = global[1];
+  if (global[2] != 0.0 && !failed)
+  {
+    vtkErrorWithObjectMacro(self, "Another rank failed: nothing sampled (see its message).");
+  }
+  return global[2] == 0.0;
+}
+
 /// The set-up of every leaf: the ones kept from the executions before when the data, the
-/// settings and the number of passes are the same (the chains restart at pass 0 by
-/// themselves), else built now. Returns whether they were reused.
-bool SetUpLeaves(vtkMetropolisPointSampler* self,
+/// settings, the number of passes and the default ramp's range are the same (the chains
+/// restart at pass 0 by themselves), else built now. rampOverRanks widens a local range
+/// to the global one (distributed runs without a transfer function; else it is null).
+SetUp SetUpLeaves(vtkMetropolisPointSampler* self,
   std::vector<Leaf>& leaves,
   std::vector<std::unique_ptr<Session>>& kept,
   int passes,
-  vtkIdType& setUps)
+  vtkIdType& setUps,
+  const std::function<bool(double&, double&)>& rampOverRanks)
 {
   bool reuse = kept.size() == leaves.size() && !leaves.empty();
   for (std::size_t i = 0; i < leaves.size(); ++i)
@@ -1665,45 +1697,82 @@ bool SetUpLeaves(vtkMetropolisPointSampler* self,
     reuse = reuse && kept[i] && kept[i]->Fingerprint == leaf.Fingerprint &&
       kept[i]->FilterTime == self->GetMTime() && kept[i]->Passes == passes;
   }
+  // The scalars of every leaf first: without a transfer function the ramp spans the
+  // whole input's range (all leaves, all ranks), not each leaf's.
+  std::vector<metropolis::DensityField> fields;
+  std::vector<std::pair<double, double>> ranges(leaves.size());
+  double lo = std::numeric_limits<double>::infinity();
+  double hi = -lo;
+  auto extract = [&]()
+  {
+    fields.assign(leaves.size(), metropolis::DensityField());
+    std::int64_t nonFinite = 0;
+    lo = std::numeric_limits<double>::infinity();
+    hi = -lo;
+    for (std::size_t i = 0; i < leaves.size(); ++i)
+    {
+      double leafLo = std::numeric_limits<double>::infinity(), leafHi = -leafLo;
+      ExtractLeafScalars(self, leaves[i], fields[i], nonFinite, leafLo, leafHi);
+      ranges[i] = { leafLo, leafHi };
+      lo = std::min(lo, leafLo);
+      hi = std::max(hi, leafHi);
+    }
+    if (nonFinite > 0)
+    {
+      vtkWarningWithObjectMacro(
+        self, << nonFinite << " non-finite scalar values: the density is 0 there.");
+    }
+  };
+  if (reuse)
+  {
+    for (const auto& session : kept)
+    {
+      lo = std::min(lo, session->ScalarLow);
+      hi = std::max(hi, session->ScalarHigh);
+    }
+  }
+  else
+  {
+    extract();
+  }
+  double rampLo = lo, rampHi = hi;
+  if (rampOverRanks && !rampOverRanks(rampLo, rampHi))
+  {
+    return SetUp::Failed;
+  }
+  if (reuse && (kept.front()->RampLow != rampLo || kept.front()->RampHigh != rampHi))
+  {
+    reuse = false; // another rank's data changed the default ramp
+    extract();
+  }
   if (reuse)
   {
     for (std::size_t i = 0; i < leaves.size(); ++i)
     {
       leaves[i].Set = kept[i].get();
     }
-    return true;
+    return SetUp::Reused;
   }
   kept.clear();
-  // The scalars of every leaf first: without a transfer function the ramp spans the
-  // whole input's range, not each leaf's.
-  std::vector<metropolis::DensityField> fields(leaves.size());
-  std::int64_t nonFinite = 0;
-  double lo = std::numeric_limits<double>::infinity();
-  double hi = -lo;
-  for (std::size_t i = 0; i < leaves.size(); ++i)
-  {
-    ExtractLeafScalars(self, leaves[i], fields[i], nonFinite, lo, hi);
-  }
-  if (nonFinite > 0)
-  {
-    vtkWarningWithObjectMacro(
-      self, << nonFinite << " non-finite scalar values: the density is 0 there.");
-  }
   for (std::size_t i = 0; i < leaves.size(); ++i)
   {
     Leaf& leaf = leaves[i];
-    FinishDensityField(self, leaf, fields[i], lo, hi);
+    FinishDensityField(self, leaf, fields[i], rampLo, rampHi);
     leaf.Fresh = BuildSession(self, leaf.Data, std::move(fields[i]));
     leaf.Fresh->Fingerprint = leaf.Fingerprint;
     leaf.Fresh->FilterTime = self->GetMTime();
     leaf.Fresh->Passes = passes;
+    leaf.Fresh->ScalarLow = ranges[i].first;
+    leaf.Fresh->ScalarHigh = ranges[i].second;
+    leaf.Fresh->RampLow = rampLo;
+    leaf.Fresh->RampHigh = rampHi;
     leaf.Set = leaf.Fresh.get();
   }
   if (!leaves.empty())
   {
     ++setUps;
   }
-  return false;
+  return SetUp::Built;
 }
 
 /// Each leaf's job (its outputs: the filter's own for a data set input; the settings) and
@@ -1888,6 +1957,9 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
     metropolis::DistributedController(outputVector->GetInformationObject(0));
   const bool distributed = controller != nullptr;
   bool shared = false;
+  // Without a transfer function the default ramp's range is a collective too (first).
+  const bool needRange = distributed && !this->TransferFunction;
+  bool ranged = false;
   double pieceBounds[6] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN,
     VTK_DOUBLE_MAX, VTK_DOUBLE_MIN };
   struct ExitShare
@@ -1896,6 +1968,11 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
     ~ExitShare() { this->Run(); }
   } exitShare{ [&]()
     {
+      if (needRange && !ranged)
+      {
+        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+        RangeOverRanks(this, controller, lo, hi, true);
+      }
       if (distributed && !shared)
       {
         ShareOverRanks(this, controller, 0.0, true, pieceBounds);
@@ -1916,7 +1993,22 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   const bool composite = input->IsA("vtkCompositeDataSet") != 0;
 
   std::vector<std::unique_ptr<Session>>& kept = this->Internals->Kept;
-  const bool reuse = SetUpLeaves(this, leaves, kept, passes, this->NumberOfSetUps);
+  std::function<bool(double&, double&)> rampOverRanks;
+  if (needRange)
+  {
+    rampOverRanks = [&](double& lo, double& hi)
+    {
+      ranged = true;
+      return RangeOverRanks(this, controller, lo, hi, false);
+    };
+  }
+  const SetUp setUp =
+    SetUpLeaves(this, leaves, kept, passes, this->NumberOfSetUps, rampOverRanks);
+  if (setUp == SetUp::Failed)
+  {
+    return 0;
+  }
+  const bool reuse = setUp == SetUp::Reused;
   const int threads = metropolis::ResolveThreads(this->NumberOfThreads);
   std::vector<Job> jobs(leaves.size());
   const std::string scalarName = OutputScalarName(leaves.empty()

@@ -69,8 +69,19 @@ def rms_relative(a, b, reference):
     return float(np.sqrt(np.mean(((a[keep] - b[keep]) / reference[keep]) ** 2)))
 
 
+def ramp_mass():
+    """TotalMass without a transfer function: the default ramp spans the whole input's
+    range, over all ranks (a rank's own range would give a different density)."""
+    sampler = MetropolisPointSampler(Input=Wavelet(WholeExtent=[-10, 10, -10, 10, 0, 20]),
+                                     Scalars=['POINTS', 'RTData'], NumberOfPoints=20000)
+    data = sm.Fetch(sampler)
+    mass = data.GetFieldData().GetArray('TotalMass').GetValue(0)
+    Delete(sampler)
+    return mass
+
+
 if mode == 'reference':
-    saved = {}
+    saved = {'ramp_mass': ramp_mass()}
     for kind in KINDS:
         source = scene(kind)
         _, first = images(source, 1, kind)
@@ -85,6 +96,9 @@ if mode == 'reference':
     sys.exit(0)
 
 reference = np.load(path)
+mass = ramp_mass()
+assert abs(mass - reference['ramp_mass']) <= 1e-9 * reference['ramp_mass'], \
+    f'default ramp: TotalMass {mass} under MPI, {reference["ramp_mass"]} serially'
 if mode == 'compare':
     from paraview.modules.vtkRemotingCore import vtkProcessModule  # noqa: E402
     ranks = vtkProcessModule.GetProcessModule().GetNumberOfLocalPartitions()
