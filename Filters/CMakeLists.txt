@@ -33,20 +33,32 @@ set(core_headers
   Core/SamplingTables.h
   Core/TransferFunction.h)
 
+# The core as its own static library: it links no VTK. The VTK module uses it privately;
+# the tests and benchmarks link it directly. Its headers are private to this project.
+list(TRANSFORM core_sources PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
+add_library(MetropolisCore STATIC ${core_sources})
+target_include_directories(MetropolisCore PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/Core>")
+# OpenMP is public: the samplers are templates whose parallel loops compile in the caller.
+target_link_libraries(MetropolisCore PUBLIC glm::glm OpenMP::OpenMP_CXX)
+set_target_properties(MetropolisCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
+if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(MetropolisCore PRIVATE -Wall -Wextra)
+endif ()
+# The sanitizer tests compile the same sources again with their own flags.
+set_property(GLOBAL PROPERTY METROPOLIS_CORE_SOURCES "${core_sources}")
+
 vtk_module_add_module(MetropolisSampling::Filters
   CLASSES ${classes}
-  SOURCES ${core_sources}
+  SOURCES
     MetropolisDataSetDensity.cxx
     MetropolisImageGeometry.cxx
     MetropolisSupportDepth.cxx
-  NOWRAP_HEADERS ${core_headers}
+  PRIVATE_HEADERS ${core_headers}
     MetropolisDataSetDensity.h
     MetropolisImageGeometry.h
     MetropolisLargeArrays.h
     MetropolisSupportDepth.h)
-vtk_module_link(MetropolisSampling::Filters PUBLIC glm::glm PRIVATE OpenMP::OpenMP_CXX)
-vtk_module_include(MetropolisSampling::Filters PUBLIC
-  "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/Core>")
+vtk_module_link(MetropolisSampling::Filters PRIVATE MetropolisCore)
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   vtk_module_compile_options(MetropolisSampling::Filters PRIVATE -Wall -Wextra)
 endif ()

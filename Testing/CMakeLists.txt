@@ -1,8 +1,8 @@
 find_package(GTest REQUIRED)
 
 add_library(SamplerTestData STATIC Cxx/SamplerTestData.cxx)
-target_link_libraries(SamplerTestData PUBLIC MetropolisSampling::Filters VTK::CommonDataModel
-  OpenMP::OpenMP_CXX)
+target_link_libraries(SamplerTestData PUBLIC MetropolisSampling::Filters MetropolisCore
+  VTK::CommonDataModel)
 
 function (metropolis_gtest name)
   add_executable(${name} Cxx/${name}.cxx)
@@ -70,9 +70,7 @@ set_tests_properties(PvpythonTraceState PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=
 # The plain-C++ core again, compiled into the tests under AddressSanitizer and
 # UndefinedBehaviorSanitizer (any finding stops the test).
 set(core_dir "${PROJECT_SOURCE_DIR}/Filters/Core")
-set(sanitized_core_sources "${core_dir}/AliasTable.cxx" "${core_dir}/MetropolisRandom.cxx"
-  "${core_dir}/RegularGridDensity.cxx" "${core_dir}/TransferFunction.cxx"
-  "${core_dir}/TetrahedralMeshDensity.cxx")
+get_property(sanitized_core_sources GLOBAL PROPERTY METROPOLIS_CORE_SOURCES)
 foreach (name IN ITEMS TestCore TestAccumulatorCore)
   add_executable(${name}Sanitized Cxx/${name}.cxx ${sanitized_core_sources})
   target_include_directories(${name}Sanitized PRIVATE "${PROJECT_SOURCE_DIR}/Filters" "${core_dir}")

@@ -1,6 +1,6 @@
 # Benchmark programs built with the project (run by hand, not by ctest).
 add_executable(MetropolisErrorVsTime error_vs_time.cxx)
-target_link_libraries(MetropolisErrorVsTime PRIVATE MetropolisSampling::Filters
+target_link_libraries(MetropolisErrorVsTime PRIVATE MetropolisSampling::Filters MetropolisCore
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersGeneral
   OpenMP::OpenMP_CXX)
 target_compile_definitions(MetropolisErrorVsTime PRIVATE
