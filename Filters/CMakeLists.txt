@@ -52,11 +52,13 @@ vtk_module_add_module(MetropolisSampling::Filters
   SOURCES
     MetropolisDataSetDensity.cxx
     MetropolisImageGeometry.cxx
+    MetropolisPipelineHelpers.cxx
     MetropolisSupportDepth.cxx
   PRIVATE_HEADERS ${core_headers}
     MetropolisDataSetDensity.h
     MetropolisImageGeometry.h
     MetropolisLargeArrays.h
+    MetropolisPipelineHelpers.h
     MetropolisSupportDepth.h)
 vtk_module_link(MetropolisSampling::Filters PRIVATE MetropolisCore)
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

@@ -3,7 +3,6 @@
 #include <vtkDataObject.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
-#include <vtkMultiProcessController.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 
 #include <algorithm>
@@ -63,17 +62,6 @@ bool ImageGeometryFromInformation(vtkInformation* info, ImageGeometry& geometry)
     }
   }
   return true;
-}
-
-vtkMultiProcessController* DistributedController(vtkInformation* outputInformation)
-{
-  const int pieces =
-    outputInformation->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
-      ? outputInformation->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
-      : 1;
-  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
-  return pieces > 1 && controller && controller->GetNumberOfProcesses() == pieces ? controller
-                                                                                  : nullptr;
 }
 
 } // namespace metropolis

@@ -4,7 +4,6 @@
 #define MetropolisImageGeometry_h
 
 class vtkInformation;
-class vtkMultiProcessController;
 
 namespace metropolis
 {
@@ -18,10 +17,6 @@ struct ImageGeometry
 
 /// False unless the information describes image data with a whole extent.
 bool ImageGeometryFromInformation(vtkInformation* info, ImageGeometry& geometry);
-
-/// The MPI controller when the request on this output (UPDATE_NUMBER_OF_PIECES) is one
-/// piece per rank of the global controller, else nullptr: the filters then run serially.
-vtkMultiProcessController* DistributedController(vtkInformation* outputInformation);
 
 } // namespace metropolis
 

@@ -1,5 +1,7 @@
 #include "MetropolisSupportDepth.h"
 
+#include "MetropolisPipelineHelpers.h"
+
 #include <vtkCell.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -132,8 +134,8 @@ bool ImageDepth(vtkDataSet* source,
   std::vector<double>& zmax,
   int threads)
 {
-  vtkImageData* image = vtkImageData::SafeDownCast(source);
-  if (!image || !image->GetDirectionMatrix()->IsIdentity())
+  vtkImageData* image = AxisAlignedImage(source);
+  if (!image)
   {
     return false;
   }
@@ -142,8 +144,7 @@ bool ImageDepth(vtkDataSet* source,
   const int a = AxisOf(plane.Direction);
   const int b = AxisOf(plane.Right);
   const int c = AxisOf(plane.Up);
-  if (a < 0 || b < 0 || c < 0 || dims[0] < 2 || dims[1] < 2 || dims[2] < 2 ||
-      !(spacing[0] > 0 && spacing[1] > 0 && spacing[2] > 0))
+  if (a < 0 || b < 0 || c < 0 || dims[0] < 2 || dims[1] < 2 || dims[2] < 2)
   {
     return false;
   }
@@ -496,22 +497,6 @@ struct TetraKind
   }
 };
 
-bool AllTetrahedra(vtkDataSet* source)
-{
-  vtkUnstructuredGrid* grid = vtkUnstructuredGrid::SafeDownCast(source);
-  if (!grid || grid->GetNumberOfCells() == 0)
-  {
-    return false;
-  }
-  for (vtkIdType c = 0; c < grid->GetNumberOfCells(); ++c)
-  {
-    if (grid->GetCellType(c) != VTK_TETRA)
-    {
-      return false;
-    }
-  }
-  return true;
-}
 
 } // namespace
 
@@ -535,9 +520,8 @@ bool ComputeSupportDepth(vtkDataSet* source,
     result.Method = "Grid (image columns)";
     return true;
   }
-  vtkImageData* image = vtkImageData::SafeDownCast(source);
-  if (allowFastPaths && image && image->GetDirectionMatrix()->IsIdentity() &&
-      image->GetSpacing()[0] > 0 && image->GetSpacing()[1] > 0 && image->GetSpacing()[2] > 0)
+  vtkImageData* image = AxisAlignedImage(source);
+  if (allowFastPaths && image)
   {
     const int* dims = image->GetDimensions();
     const std::int64_t cells[2] = { dims[0] - 1, dims[1] - 1 };
@@ -555,7 +539,7 @@ bool ComputeSupportDepth(vtkDataSet* source,
     result.Method = "Grid (voxel boxes)";
     return true;
   }
-  if (allowFastPaths && AllTetrahedra(source))
+  if (allowFastPaths && metropolis::TetrahedralGrid(source) != nullptr)
   {
     vtkUnstructuredGrid* grid = vtkUnstructuredGrid::SafeDownCast(source);
     RasteriseDepth(source,

@@ -6,6 +6,7 @@
 #include "Core/TetrahedralMeshDensity.h"
 #include "MetropolisDataSetDensity.h"
 #include "MetropolisImageGeometry.h"
+#include "MetropolisPipelineHelpers.h"
 #include "MetropolisLargeArrays.h"
 #include "vtkInformationMetropolisMetaDataKey.h"
 
@@ -167,21 +168,9 @@ void SetIdentityVertices(vtkCellArray* verts, vtkIdType n, int threads)
 // lists), or nullptr.
 vtkUnstructuredGrid* TetrahedraOnly(vtkDataSet* input, bool allowed)
 {
-  vtkUnstructuredGrid* grid = vtkUnstructuredGrid::SafeDownCast(input);
-  if (!allowed || !grid || grid->GetNumberOfCells() == 0 ||
-      grid->GetNumberOfCells() >= std::numeric_limits<std::int32_t>::max())
-  {
-    return nullptr;
-  }
-  const vtkIdType n = grid->GetNumberOfCells();
-  for (vtkIdType c = 0; c < n; ++c)
-  {
-    if (grid->GetCellType(c) != VTK_TETRA)
-    {
-      return nullptr;
-    }
-  }
-  return grid;
+  vtkUnstructuredGrid* grid = allowed ? metropolis::TetrahedralGrid(input) : nullptr;
+  return grid && grid->GetNumberOfCells() < std::numeric_limits<std::int32_t>::max() ? grid
+                                                                                     : nullptr;
 }
 
 // What identifies the data a set-up was built from, shared by shallow copies: the scalar
@@ -729,11 +718,10 @@ std::unique_ptr<Session> BuildSession(vtkMetropolisPointSampler* self,
   vtkDataSet* input,
   metropolis::DensityField&& field)
 {
-  vtkImageData* image = vtkImageData::SafeDownCast(input);
-  const double* spacing = image ? image->GetSpacing() : nullptr;
-  if (image && self->GetUseImageFastPath() && image->GetDirectionMatrix()->IsIdentity() &&
-      spacing[0] > 0 && spacing[1] > 0 && spacing[2] > 0)
+  vtkImageData* image = metropolis::AxisAlignedImage(input);
+  if (image && self->GetUseImageFastPath())
   {
+    const double* spacing = image->GetSpacing();
     using Grid = metropolis::RegularGridDensity;
     auto session = std::make_unique<SessionOf<Grid, Grid>>();
     session->Field = std::move(field);
@@ -1962,11 +1950,7 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   bool ranged = false;
   double pieceBounds[6] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN,
     VTK_DOUBLE_MAX, VTK_DOUBLE_MIN };
-  struct ExitShare
-  {
-    std::function<void()> Run;
-    ~ExitShare() { this->Run(); }
-  } exitShare{ [&]()
+  metropolis::CollectiveGuard exitShare([&]()
     {
       if (needRange && !ranged)
       {
@@ -1977,7 +1961,7 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
       {
         ShareOverRanks(this, controller, 0.0, true, pieceBounds);
       }
-    } };
+    });
 
   if (!CheckSettings(this, pass, passes))
   {

@@ -3,6 +3,7 @@
 #include "Core/Threads.h"
 #include "Core/ParticleAccumulator.h"
 #include "MetropolisImageGeometry.h"
+#include "MetropolisPipelineHelpers.h"
 #include "MetropolisSupportDepth.h"
 #include "vtkMetropolisPointSampler.h"
 
@@ -1071,17 +1072,13 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
     }
     return global == 0;
   };
-  struct ExitCheckpoint
-  {
-    std::function<void()> Run;
-    ~ExitCheckpoint() { this->Run(); }
-  } exitCheckpoint{ [&]()
+  metropolis::CollectiveGuard exitCheckpoint([&]()
     {
       if (e.Controller && !checked)
       {
         checkpoint(true);
       }
-    } };
+    });
 
   if (!(this->AttenuationA > 0.0) || !std::isfinite(this->AttenuationA))
   {

@@ -1,0 +1,54 @@
+// What both filters ask of their inputs and of the MPI set-up, written once: which fast
+// path a data set can take, whether the run is distributed, and the guard that makes a
+// rank take part in its collective on every way out of an execution.
+#ifndef MetropolisPipelineHelpers_h
+#define MetropolisPipelineHelpers_h
+
+#include <functional>
+
+class vtkDataSet;
+class vtkImageData;
+class vtkInformation;
+class vtkMultiProcessController;
+class vtkUnstructuredGrid;
+
+namespace metropolis
+{
+
+/// Image data whose closed forms apply (axis-aligned: identity direction, positive
+/// spacing), or nullptr.
+vtkImageData* AxisAlignedImage(vtkDataSet* data);
+
+/// An unstructured grid of tetrahedra only (at least one), or nullptr.
+vtkUnstructuredGrid* TetrahedralGrid(vtkDataSet* data);
+
+/// The MPI controller when the request on this output (UPDATE_NUMBER_OF_PIECES) is one
+/// piece per rank of the global controller, else nullptr: the filters then run serially.
+vtkMultiProcessController* DistributedController(vtkInformation* outputInformation);
+
+/// Runs `collective` when destroyed unless Done() was called: a rank that fails before its
+/// collective still takes part in it (failed), so no other rank waits forever.
+class CollectiveGuard
+{
+public:
+  explicit CollectiveGuard(std::function<void()> collective)
+    : Collective(std::move(collective))
+  {
+  }
+  ~CollectiveGuard()
+  {
+    if (this->Collective)
+    {
+      this->Collective();
+    }
+  }
+  CollectiveGuard(const CollectiveGuard&) = delete;
+  CollectiveGuard& operator=(const CollectiveGuard&) = delete;
+
+private:
+  std::function<void()> Collective;
+};
+
+} // namespace metropolis
+
+#endif
