@@ -32,6 +32,7 @@
 #include <vtkTypeUInt64Array.h>
 #include <vtkUnsignedCharArray.h>
 
+#include <algorithm>
 #include <cmath>
 #include <type_traits>
 #include <functional>
@@ -907,6 +908,17 @@ bool vtkParticleImageAccumulator::GatherInputs(vtkDataObject* input,
       !(e.Meta = MetaDataOf(input, e.PointSets, error)))
   {
     vtkErrorMacro(<< error);
+    return false;
+  }
+  // A Source must hold cells: it is there to find z_max (and the plane) from. (Under MPI a
+  // rank's piece of it may be empty.)
+  if (source && !e.Controller &&
+      std::none_of(e.Sources.begin(), e.Sources.end(),
+        [](vtkDataSet* leaf) { return leaf->GetNumberOfCells() > 0; }))
+  {
+    vtkErrorMacro("The Source (a " << source->GetClassName()
+                                   << ") has no cells: nothing to find z_max from. Connect the "
+                                      "sampler's Density Field, or no Source.");
     return false;
   }
   const bool allowEmpty = e.Controller || input->IsA("vtkCompositeDataSet");

@@ -20,7 +20,6 @@
 //           Intensity.
 //   Error   at least one VTK error reported through the error mechanism, and empty
 //           outputs.
-//   Either  one of those two, consistently (for cases whose policy is open).
 // and in every case: no crash (signals are reported, then re-raised), no hang (a watchdog
 // at 50 s; ctest's TIMEOUT is 60 s), and the input unchanged (the MTimes of every object
 // in it and a checksum of its structure and arrays, before and after).
@@ -742,8 +741,7 @@ vtkSmartPointer<vtkDataObject> Selection()
 enum class Expect
 {
   Output,
-  Error,
-  Either
+  Error
 };
 
 struct Case
@@ -773,14 +771,14 @@ const std::vector<Case>& Cases()
     DOT_CASE("ug-tets", Tets, Output, Output, Output, "tetrahedra"),
     DOT_CASE("ug-mixed", Mixed, Output, Output, Output, "hexahedron, wedges, pyramids, tetrahedra"),
     DOT_CASE("ug-2d-cells", SurfaceGrid, Error, Output, Output, "quads and triangles only: no volume"),
-    DOT_CASE("ug-no-cells", GridWithoutCells, Error, Output, Either, "points only; a Source without cells adds nothing"),
-    DOT_CASE("ug-no-points", GridWithoutPoints, Error, Error, Either, "empty grid, zero-length arrays"),
-    DOT_CASE("polydata-points", Cloud, Error, Output, Either, "a point cloud without cells"),
+    DOT_CASE("ug-no-cells", GridWithoutCells, Error, Output, Error, "points only; as Source: no cells to find z_max from (an error)"),
+    DOT_CASE("ug-no-points", GridWithoutPoints, Error, Error, Error, "empty grid, zero-length arrays"),
+    DOT_CASE("polydata-points", Cloud, Error, Output, Error, "a point cloud without cells"),
     DOT_CASE("polydata-triangles", Triangles, Error, Output, Output, "a surface, not a volume"),
-    DOT_CASE("polydata-nonfinite", NonFiniteCloud, Error, Error, Either, "points with NaN/inf Density"),
+    DOT_CASE("polydata-nonfinite", NonFiniteCloud, Error, Error, Error, "points with NaN/inf Density"),
     DOT_CASE("table", Table, Error, Error, Error, "not a data set"),
     DOT_CASE("image-nonfinite", NonFiniteImage, Output, Error, Output, "NaN/inf scalars: density 0 there (a warning)"),
-    DOT_CASE("mb-empty", EmptyMultiBlock, Error, Error, Either, "a composite with nothing in it; as Source like ug-no-points"),
+    DOT_CASE("mb-empty", EmptyMultiBlock, Error, Error, Error, "a composite with nothing in it; as Source: no cells (an error)"),
     DOT_CASE("mb-null-leaves", MultiBlockNullLeaves, Output, Output, Output, "{nullptr, tets, nullptr}"),
     DOT_CASE("mb-nested-empty", MultiBlockNestedEmpty, Output, Output, Output, "{{}, {tets}}"),
     DOT_CASE("mb-two-blocks", MultiBlockTwo, Output, Output, Output, "{tets, structured grid beside it}"),
@@ -1277,7 +1275,7 @@ vtkSmartPointer<vtkPolyData> GoodCloud()
 
 const char* Name(Expect e)
 {
-  return e == Expect::Output ? "output" : e == Expect::Error ? "error" : "output or error";
+  return e == Expect::Output ? "output" : "error";
 }
 
 int Run(const std::string& filter, const Case& c)
@@ -1414,9 +1412,7 @@ int Run(const std::string& filter, const Case& c)
   {
     pass = false;
   }
-  const bool asExpected = expected == Expect::Output ? output
-                          : expected == Expect::Error ? error
-                                                      : (output || error);
+  const bool asExpected = expected == Expect::Output ? output : error;
   if (!asExpected)
   {
     std::cout << "FAIL: expected " << Name(expected) << std::endl;
