@@ -5,6 +5,7 @@
 #define MetropolisPipelineHelpers_h
 
 #include <functional>
+#include <utility>
 
 class vtkDataSet;
 class vtkImageData;
@@ -26,27 +27,28 @@ vtkUnstructuredGrid* TetrahedralGrid(vtkDataSet* data);
 /// piece per rank of the global controller, else nullptr: the filters then run serially.
 vtkMultiProcessController* DistributedController(vtkInformation* outputInformation);
 
-/// Runs `collective` when destroyed unless Done() was called: a rank that fails before its
-/// collective still takes part in it (failed), so no other rank waits forever.
-class CollectiveGuard
+/// Runs `last` when it goes out of scope, on every way out of an execution: a rank that
+/// fails before its collective still takes part in it (failed), so no other rank waits
+/// forever; a streamed run ends unless the execution asked for the next pass.
+class OnExit
 {
 public:
-  explicit CollectiveGuard(std::function<void()> collective)
-    : Collective(std::move(collective))
+  explicit OnExit(std::function<void()> last)
+    : Last(std::move(last))
   {
   }
-  ~CollectiveGuard()
+  ~OnExit()
   {
-    if (this->Collective)
+    if (this->Last)
     {
-      this->Collective();
+      this->Last();
     }
   }
-  CollectiveGuard(const CollectiveGuard&) = delete;
-  CollectiveGuard& operator=(const CollectiveGuard&) = delete;
+  OnExit(const OnExit&) = delete;
+  OnExit& operator=(const OnExit&) = delete;
 
 private:
-  std::function<void()> Collective;
+  std::function<void()> Last;
 };
 
 } // namespace metropolis

@@ -50,6 +50,7 @@
 #include <vtkUnsignedIntArray.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <new>
@@ -1872,6 +1873,26 @@ bool RunLeaves(std::vector<Leaf>& leaves,
   return true;
 }
 
+/// After the run: a built set-up is kept for the next execution; a failed run keeps none.
+void KeepSetUps(std::vector<Leaf>& leaves,
+  std::vector<std::unique_ptr<Session>>& kept,
+  bool ok,
+  bool reused)
+{
+  if (!ok)
+  {
+    kept.clear();
+    return;
+  }
+  if (!reused)
+  {
+    for (Leaf& leaf : leaves)
+    {
+      kept.push_back(std::move(leaf.Fresh));
+    }
+  }
+}
+
 /// An empty MPI piece: no mass, no points, but the same arrays and the global field data.
 void WriteEmptyPiece(vtkMetropolisPointSampler* self,
   vtkDataObject* input,
@@ -1950,7 +1971,7 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   bool ranged = false;
   double pieceBounds[6] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN,
     VTK_DOUBLE_MAX, VTK_DOUBLE_MIN };
-  metropolis::CollectiveGuard exitShare([&]()
+  metropolis::OnExit exitShare([&]()
     {
       if (needRange && !ranged)
       {
@@ -2022,11 +2043,8 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   const double totalMass = share.GlobalMass;
   const std::uint64_t seed = share.Seed;
   const double* bounds = share.Bounds;
-  std::vector<double> masses;
-  for (const Leaf& leaf : leaves)
-  {
-    masses.push_back(leaf.Mass);
-  }
+  std::vector<double> masses(leaves.size());
+  std::transform(leaves.begin(), leaves.end(), masses.begin(), [](const Leaf& l) { return l.Mass; });
   const std::vector<std::uint64_t> counts = metropolis::ShareByMass(masses, share.Points);
 
   bool ok = false;
@@ -2041,17 +2059,7 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
                   "accumulator's NumberOfPasses), or sample a smaller data set.");
     ok = false;
   }
-  if (ok && !reuse)
-  {
-    for (Leaf& leaf : leaves)
-    {
-      kept.push_back(std::move(leaf.Fresh));
-    }
-  }
-  else if (!ok)
-  {
-    kept.clear();
-  }
+  KeepSetUps(leaves, kept, ok, reuse);
   if (!ok)
   {
     output->Initialize();
@@ -2063,9 +2071,8 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   {
     WriteEmptyPiece(this, input, output, fieldOutput, scalarName, totalMass, bounds, seed, pass,
       passes);
-    return 1;
   }
-  if (composite)
+  else if (composite)
   {
     AddCompositeFieldData(this, ConcatenateLeaves(this, leaves, scalarName, output), output,
       totalMass, mass, distributed, bounds, seed, pass, passes);

@@ -322,6 +322,26 @@ public:
   const char* ZMaxFrom = nullptr;
 
   void Reset() { *this = vtkInternals(); }
+
+  /// After every execution: continue with the next pass, or end the run (an error, an
+  /// abort, the last pass). Other consumers of the sampler must not get the last pass as
+  /// if it were the whole output: the whole is asked for again (the sampler re-executes
+  /// if they update).
+  void EndExecution(vtkInformation* request, vtkInformation* inputInfo, bool continuing)
+  {
+    if (continuing)
+    {
+      request->Set(vtkStreamingDemandDrivenPipeline::CONTINUE_EXECUTING(), 1);
+      return;
+    }
+    request->Remove(vtkStreamingDemandDrivenPipeline::CONTINUE_EXECUTING());
+    if (this->Active && inputInfo)
+    {
+      const int whole[2] = { 0, 1 };
+      inputInfo->Set(vtkMetropolisPointSampler::PASS(), whole, 2);
+    }
+    this->Reset();
+  }
   bool FirstExecution() const { return this->Sweep == 0 && this->Pass == 0; }
 
   /// First execution, local part: the model, and z_max from the grid (the largest over the
@@ -1023,30 +1043,8 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
   // way out (an error, an abort, the last pass) ends it.
   vtkInternals& run = *this->Internals;
   bool continuing = false;
-  struct EndRun
-  {
-    vtkInternals& Run;
-    bool& Continuing;
-    vtkInformation* Request;
-    vtkInformation* InputInfo;
-    ~EndRun()
-    {
-      if (this->Continuing)
-      {
-        this->Request->Set(vtkStreamingDemandDrivenPipeline::CONTINUE_EXECUTING(), 1);
-        return;
-      }
-      this->Request->Remove(vtkStreamingDemandDrivenPipeline::CONTINUE_EXECUTING());
-      if (this->Run.Active && this->InputInfo)
-      {
-        // Other consumers of the sampler must not get the last pass as if it were the
-        // whole output: ask for all of it again (the sampler re-executes if they update).
-        const int whole[2] = { 0, 1 };
-        this->InputInfo->Set(vtkMetropolisPointSampler::PASS(), whole, 2);
-      }
-      this->Run.Reset();
-    }
-  } endRun{ run, continuing, request, inputVector[0]->GetInformationObject(0) };
+  metropolis::OnExit endRun(
+    [&]() { run.EndExecution(request, inputVector[0]->GetInformationObject(0), continuing); });
   const int passes = this->NumberOfPasses;
   if (!run.Active)
   {
@@ -1084,7 +1082,7 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
     }
     return global == 0;
   };
-  metropolis::CollectiveGuard exitCheckpoint([&]()
+  metropolis::OnExit exitCheckpoint([&]()
     {
       if (e.Controller && !checked)
       {
