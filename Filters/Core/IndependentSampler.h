@@ -61,10 +61,8 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
   const AliasTable& cells = state.IndependentCells;
   result.ChainOffsets = PassOffsets(state.ChainOffsets, pass, passes);
   const int threads = ResolveThreads(settings.NumberOfThreads);
-  std::atomic<bool> aborted(false);
   std::atomic<bool> failed(false);
-  std::atomic<std::uint64_t> done(0);
-  const double expected = std::max<double>(1.0, static_cast<double>(result.ChainOffsets.back()));
+  ProgressPoll poll(progress, static_cast<double>(result.ChainOffsets.back()));
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t c = 0; c < static_cast<std::int64_t>(chains); ++c)
   {
@@ -77,7 +75,7 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
     {
       for (;;)
       {
-        if (aborted.load(std::memory_order_relaxed) || failed.load(std::memory_order_relaxed))
+        if (poll.Stopped() || failed.load(std::memory_order_relaxed))
         {
           break;
         }
@@ -101,19 +99,7 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
       }
       if ((i & 4095) == 4095)
       {
-        const std::uint64_t total = done.fetch_add(4096, std::memory_order_relaxed) + 4096;
-#ifdef _OPENMP
-        if (omp_get_thread_num() == 0 && progress &&
-            !progress(static_cast<double>(total) / expected))
-        {
-          aborted.store(true);
-        }
-#else
-        if (progress && !progress(static_cast<double>(total) / expected))
-        {
-          aborted.store(true);
-        }
-#endif
+        poll.Add(4096);
       }
     }
     state.Streams[c] = rng;
@@ -124,7 +110,7 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
     result.Statistics.Add(chain.Statistics);
   }
   result.StartFailed = failed.load();
-  result.Completed = !aborted.load() && !failed.load();
+  result.Completed = !poll.Stopped() && !failed.load();
   state.NextPass = pass + 1;
   return result;
 }

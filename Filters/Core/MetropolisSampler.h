@@ -67,13 +67,9 @@ SamplerResult RunSamplerPass(const Density& density,
   }
   result.ChainOffsets = PassOffsets(state.ChainOffsets, pass, passes);
   const int threads = ResolveThreads(settings.NumberOfThreads);
-  std::atomic<bool> aborted(false);
-  std::atomic<std::uint64_t> stepsDone(0);
-  const double expectedSteps = static_cast<double>(
-    result.ChainOffsets.back() + (pass == 0 ? chains * settings.Chain.BurnIn : 0));
-#ifdef _OPENMP
-  double lastReport = omp_get_wtime();
-#endif
+  ProgressPoll poll(progress,
+    static_cast<double>(
+      result.ChainOffsets.back() + (pass == 0 ? chains * settings.Chain.BurnIn : 0)));
   // Chains run in groups of up to GroupSize in lockstep on one thread (to overlap their
   // memory accesses); groups are spread over the threads. Neither changes any chain.
   const std::uint64_t groupSize = std::max<std::uint64_t>(
@@ -82,7 +78,7 @@ SamplerResult RunSamplerPass(const Density& density,
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t g = 0; g < groups; ++g)
   {
-    if (aborted.load(std::memory_order_relaxed))
+    if (poll.Stopped())
     {
       continue;
     }
@@ -104,30 +100,6 @@ SamplerResult RunSamplerPass(const Density& density,
       group[c].Recorded = begin[c];
       group[c].Count = PassBegin(n, pass + 1, passes);
     }
-    auto poll = [&](std::uint64_t steps)
-    {
-      const std::uint64_t done = stepsDone.fetch_add(steps, std::memory_order_relaxed) + steps;
-#ifdef _OPENMP
-      if (omp_get_thread_num() == 0 && progress)
-      {
-        const double now = omp_get_wtime();
-        if (now - lastReport > 0.05)
-        {
-          lastReport = now;
-          if (!progress(std::min(1.0, static_cast<double>(done) / std::max(1.0, expectedSteps))))
-          {
-            aborted.store(true);
-          }
-        }
-      }
-#else
-      if (progress && !progress(static_cast<double>(done) / std::max(1.0, expectedSteps)))
-      {
-        aborted.store(true);
-      }
-#endif
-      return !aborted.load(std::memory_order_relaxed);
-    };
     RunChainGroup(
       density,
       tables,
@@ -136,7 +108,7 @@ SamplerResult RunSamplerPass(const Density& density,
       k,
       [&](std::size_t c, std::uint64_t i, const glm::dvec3& x, const Evaluation& e)
       { out(result.ChainOffsets[first + c] + (i - begin[c]), x, e); },
-      poll);
+      [&poll](std::uint64_t steps) { return poll.Add(steps); });
     for (std::uint64_t c = 0; c < k; ++c)
     {
       state.Streams[first + c] = rngs[c];
@@ -148,7 +120,7 @@ SamplerResult RunSamplerPass(const Density& density,
   {
     result.Statistics.Add(chain.Statistics);
   }
-  result.Completed = !aborted.load();
+  result.Completed = !poll.Stopped();
   state.NextPass = pass + 1;
   return result;
 }

@@ -6,8 +6,15 @@
 
 #include "ChainKernel.h"
 
+#include <algorithm>
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <vector>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 namespace metropolis
 {
@@ -82,6 +89,62 @@ struct SamplerState
   std::vector<RandomStream> Streams;       ///< chain c uses stream c; the starts, the last
   std::vector<ChainState<Density>> Chains; ///< Metropolis: state after the last pass
   AliasTable IndependentCells;             ///< Independent: cells by volume x bound
+};
+
+/// Progress and abort for the threads of one pass: any thread adds the steps it took; the
+/// calling thread (OpenMP thread 0) reports the fraction done, at most every 50 ms, and a
+/// false return of progress stops every thread (Stopped()).
+class ProgressPoll
+{
+public:
+  ProgressPoll(const std::function<bool(double)>& progress, double expectedSteps)
+    : Progress(progress)
+    , Expected(std::max(1.0, expectedSteps))
+  {
+#ifdef _OPENMP
+    this->LastReport = omp_get_wtime();
+#endif
+  }
+
+  /// Count `steps` more; false once the run is stopped.
+  bool Add(std::uint64_t steps)
+  {
+    const std::uint64_t done = this->Done.fetch_add(steps, std::memory_order_relaxed) + steps;
+    if (this->Progress)
+    {
+#ifdef _OPENMP
+      if (omp_get_thread_num() == 0)
+      {
+        const double now = omp_get_wtime();
+        if (now - this->LastReport > 0.05)
+        {
+          this->LastReport = now;
+          this->Report(done);
+        }
+      }
+#else
+      this->Report(done);
+#endif
+    }
+    return !this->Stopped();
+  }
+
+  bool Stopped() const { return this->Stop.load(std::memory_order_relaxed); }
+
+private:
+  void Report(std::uint64_t done)
+  {
+    if (!this->Progress(std::min(1.0, static_cast<double>(done) / this->Expected)))
+    {
+      this->Stop.store(true);
+    }
+  }
+
+  const std::function<bool(double)>& Progress;
+  const double Expected;
+  std::atomic<std::uint64_t> Done{ 0 };
+  std::atomic<bool> Stop{ false };
+  double LastReport = 0.0;
 };
 
 } // namespace metropolis
