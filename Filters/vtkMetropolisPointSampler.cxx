@@ -451,6 +451,10 @@ struct Job
 {
   vtkMetropolisPointSampler* Self;
   vtkPolyData* Output;
+  /// Composite inputs: every leaf writes its points into its slice of one set of arrays
+  /// (from Offset), so that no second copy is made; null: the job owns its arrays.
+  PointArrays* Shared = nullptr;
+  vtkIdType Offset = 0;
   vtkDataSet* FieldOutput; // port 1: the input with the cell-mean density
   std::string ScalarName;
   double Bounds[6];
@@ -619,15 +623,23 @@ struct Job
       metropolis::ChainOffsets(this->Settings.NumberOfPoints, chainCount), pass, passes)
                                                  .back());
     const bool useDouble = UseDoublePoints(this->Precision, this->Bounds, h);
-    if (!FitsInMemory(this->Self, n, useDouble, this->Vertices,
+    if (!this->Shared &&
+        !FitsInMemory(this->Self, n, useDouble, this->Vertices,
           this->Self->GetColorTransferFunction() != nullptr, passes))
     {
       return false;
     }
-    PointArrays arrays(n, useDouble, this->ScalarName, this->Bounds);
+    std::unique_ptr<PointArrays> own;
+    PointArrays* arrays = this->Shared;
+    const std::uint64_t at = arrays ? static_cast<std::uint64_t>(this->Offset) : 0;
+    if (!arrays)
+    {
+      own = std::make_unique<PointArrays>(n, useDouble, this->ScalarName, this->Bounds);
+      arrays = own.get();
+    }
     auto progress = [this](double f) { return this->Progress(0.05 + 0.9 * f); };
-    auto write = [&arrays](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& e)
-    { arrays.Write(i, x, e); };
+    auto write = [arrays, at](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& e)
+    { arrays->Write(at + i, x, e); };
     const metropolis::SamplerResult result =
       this->Independent
         ? metropolis::RunIndependentSamplerPass(
@@ -644,11 +656,14 @@ struct Job
     {
       return false;
     }
-    arrays.Attach(
-      this->Output, this->Self->GetColorTransferFunction(), this->Vertices, this->Settings.NumberOfThreads);
-    const double* xd = arrays.Doubles;
-    const float* xf = arrays.Floats;
-    const double* rho = arrays.Rho;
+    if (own)
+    {
+      own->Attach(this->Output, this->Self->GetColorTransferFunction(), this->Vertices,
+        this->Settings.NumberOfThreads);
+    }
+    const double* xd = arrays->Doubles ? arrays->Doubles + 3 * at : nullptr;
+    const float* xf = arrays->Floats ? arrays->Floats + 3 * at : nullptr;
+    const double* rho = arrays->Rho + at;
     const double ess = metropolis::EffectiveSampleSize(
       result.ChainOffsets,
       [&](std::uint64_t i)
@@ -1410,29 +1425,6 @@ double FieldValue(vtkPolyData* data, const char* name)
   return a && a->GetNumberOfTuples() > 0 ? a->GetComponent(0, 0) : 0.0;
 }
 
-/// Copy `n` tuples of `from` (if it exists) into `to` at tuple `at`.
-void CopyTuples(vtkDataArray* from, vtkDataArray* to, vtkIdType at)
-{
-  if (!from || from->GetNumberOfTuples() == 0)
-  {
-    return;
-  }
-  const vtkIdType n = from->GetNumberOfTuples();
-  const int width = to->GetNumberOfComponents();
-  if (from->GetDataType() == to->GetDataType() && from->GetNumberOfComponents() == width)
-  {
-    std::memcpy(to->GetVoidPointer(at * width), from->GetVoidPointer(0),
-      static_cast<std::size_t>(n * width) * static_cast<std::size_t>(from->GetDataTypeSize()));
-    return;
-  }
-  for (vtkIdType i = 0; i < n; ++i)
-  {
-    for (int c = 0; c < width; ++c)
-    {
-      to->SetComponent(at + i, c, from->GetComponent(i, c));
-    }
-  }
-}
 
 /// What a leaf's run reported (its field data), kept once its points are copied.
 struct LeafReport
@@ -1443,69 +1435,75 @@ struct LeafReport
   double AcceptanceRate, EffectiveSampleSize, StepLength, CellSize;
 };
 
-/// A composite input's points: the leaves' outputs one after the other (each freed once
-/// copied), with a point array CompositeIndex naming the leaf.
-std::vector<LeafReport> ConcatenateLeaves(vtkMetropolisPointSampler* self,
+/// A composite input's points, one set of arrays for all leaves, each leaf writing its
+/// slice: allocated for this pass's share of every leaf, in double precision if any leaf
+/// needs it. Null (with an error) if it cannot fit in memory.
+std::unique_ptr<PointArrays> AllocateLeafPoints(vtkMetropolisPointSampler* self,
   std::vector<Leaf>& leaves,
+  std::vector<Job>& jobs,
+  const std::vector<std::uint64_t>& counts,
   const std::string& scalarName,
-  vtkPolyData* output)
+  const double bounds[6],
+  int pass,
+  int passes,
+  int threads)
 {
   vtkIdType total = 0;
   bool useDouble = false;
-  bool colors = false;
-  for (const Leaf& leaf : leaves)
+  for (std::size_t i = 0; i < leaves.size(); ++i)
   {
-    if (leaf.Output && leaf.Output->GetPoints())
-    {
-      total += leaf.Output->GetNumberOfPoints();
-      useDouble = useDouble || leaf.Output->GetPoints()->GetDataType() == VTK_DOUBLE;
-      colors = colors || leaf.Output->GetPointData()->GetArray("Colors");
-    }
-  }
-  const double noBounds[6] = { 0, 0, 0, 0, 0, 0 };
-  PointArrays arrays(total, useDouble, scalarName, noBounds);
-  vtkNew<vtkUnsignedCharArray> rgb;
-  rgb->SetName("Colors");
-  rgb->SetNumberOfComponents(3);
-  if (colors)
-  {
-    metropolis::AllocateLargeTuples(rgb.GetPointer(), total);
-  }
-  vtkNew<vtkUnsignedIntArray> index;
-  index->SetName("CompositeIndex");
-  metropolis::AllocateLargeTuples(index.GetPointer(), total);
-  std::vector<LeafReport> reports;
-  vtkIdType at = 0;
-  for (Leaf& leaf : leaves)
-  {
-    vtkPolyData* out = leaf.Output;
-    const vtkIdType n = out && out->GetPoints() ? out->GetNumberOfPoints() : 0;
+    const std::uint64_t chains = std::max<std::uint64_t>(1, jobs[i].Settings.NumberOfChains);
+    const vtkIdType n = static_cast<vtkIdType>(
+      metropolis::PassOffsets(metropolis::ChainOffsets(counts[i], chains), pass, passes).back());
+    jobs[i].Offset = total;
+    total += n;
     if (n > 0)
     {
-      CopyTuples(out->GetPoints()->GetData(), arrays.Coordinates, at);
-      CopyTuples(out->GetPointData()->GetArray("Density"), arrays.Densities, at);
-      CopyTuples(out->GetPointData()->GetArray(scalarName.c_str()), arrays.Scalars, at);
-      if (colors)
-      {
-        CopyTuples(out->GetPointData()->GetArray("Colors"), rgb, at);
-      }
-      std::fill(index->GetPointer(at), index->GetPointer(at) + n, leaf.FlatIndex);
+      const double h = leaves[i].Set->Tables(jobs[i], threads).CharacteristicCellSize();
+      useDouble = useDouble || UseDoublePoints(self->GetOutputPointsPrecision(), bounds, h);
     }
-    reports.push_back({ leaf.FlatIndex, leaf.Mass, n,
+  }
+  if (!FitsInMemory(self, total, useDouble, self->GetGenerateVertices(),
+        self->GetColorTransferFunction() != nullptr, passes))
+  {
+    return nullptr;
+  }
+  auto arrays = std::make_unique<PointArrays>(total, useDouble, scalarName, bounds);
+  for (Job& job : jobs)
+  {
+    job.Shared = arrays.get();
+  }
+  return arrays;
+}
+
+
+/// A composite input's points become the output: the leaves' slices with a point array
+/// CompositeIndex naming the leaf (colours mapped once for all points, one vertex each).
+std::vector<LeafReport> FinishLeafPoints(vtkMetropolisPointSampler* self,
+  std::vector<Leaf>& leaves,
+  const std::vector<Job>& jobs,
+  PointArrays& arrays,
+  vtkPolyData* output)
+{
+  vtkNew<vtkUnsignedIntArray> index;
+  index->SetName("CompositeIndex");
+  metropolis::AllocateLargeTuples(index.GetPointer(), arrays.Size);
+  std::vector<LeafReport> reports;
+  for (std::size_t i = 0; i < leaves.size(); ++i)
+  {
+    const Leaf& leaf = leaves[i];
+    const vtkIdType begin = jobs[i].Offset;
+    const vtkIdType end = i + 1 < leaves.size() ? jobs[i + 1].Offset : arrays.Size;
+    std::fill(index->GetPointer(begin), index->GetPointer(end), leaf.FlatIndex);
+    vtkPolyData* out = leaf.Output;
+    reports.push_back({ leaf.FlatIndex, leaf.Mass, end - begin,
       out ? FieldValue(out, "AcceptanceRate") : 0.0,
       out ? FieldValue(out, "EffectiveSampleSize") : 0.0,
       out ? FieldValue(out, "StepLength") : 0.0,
       out ? FieldValue(out, "CharacteristicCellSize") : 0.0 });
-    at += n;
-    leaf.Output = nullptr; // its points are copied: free them before the next leaf's
   }
-  // Colours were mapped per leaf; the vertices are made once for all points.
-  arrays.Attach(output, nullptr, self->GetGenerateVertices(),
+  arrays.Attach(output, self->GetColorTransferFunction(), self->GetGenerateVertices(),
     metropolis::ResolveThreads(self->GetNumberOfThreads()));
-  if (colors)
-  {
-    output->GetPointData()->AddArray(rgb);
-  }
   output->GetPointData()->AddArray(index);
   return reports;
 }
@@ -1932,7 +1930,8 @@ void WriteEmptyPiece(vtkMetropolisPointSampler* self,
   if (scratch)
   {
     std::vector<Leaf> none;
-    AddCompositeFieldData(self, ConcatenateLeaves(self, none, scalarName, output), output,
+    PointArrays nothing(0, false, scalarName, bounds);
+    AddCompositeFieldData(self, FinishLeafPoints(self, none, {}, nothing, output), output,
       totalMass, 0.0, true, bounds, seed, pass, passes);
   }
 }
@@ -2048,10 +2047,17 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   const std::vector<std::uint64_t> counts = metropolis::ShareByMass(masses, share.Points);
 
   bool ok = false;
+  std::unique_ptr<PointArrays> leafPoints;
   try
   {
-    ok = RunLeaves(leaves, jobs, counts, composite, distributed, seed, totalMass, bounds, pass,
-      passes, threads);
+    if (composite)
+    {
+      leafPoints = AllocateLeafPoints(
+        this, leaves, jobs, counts, scalarName, bounds, pass, passes, threads);
+    }
+    ok = (!composite || leafPoints) &&
+      RunLeaves(leaves, jobs, counts, composite, distributed, seed, totalMass, bounds, pass,
+        passes, threads);
   }
   catch (const std::bad_alloc&)
   {
@@ -2074,8 +2080,8 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   }
   else if (composite)
   {
-    AddCompositeFieldData(this, ConcatenateLeaves(this, leaves, scalarName, output), output,
-      totalMass, mass, distributed, bounds, seed, pass, passes);
+    AddCompositeFieldData(this, FinishLeafPoints(this, leaves, jobs, *leafPoints, output),
+      output, totalMass, mass, distributed, bounds, seed, pass, passes);
     AssembleCompositeField(vtkCompositeDataSet::SafeDownCast(input),
       vtkCompositeDataSet::SafeDownCast(fieldOutput), leaves, totalMass);
   }

@@ -20,7 +20,7 @@ metropolis_gtest(TestExtremes)
 metropolis_gtest(TestSweep)
 metropolis_gtest(TestStreaming VTK::RenderingCore)
 metropolis_gtest(TestRayIntegration)
-metropolis_gtest(TestComposite VTK::ImagingCore VTK::FiltersGeneral)
+metropolis_gtest(TestComposite VTK::ImagingCore VTK::FiltersGeneral VTK::RenderingCore)
 include(DataObjectTypes.cmake)
 
 # The C++ pipeline route.

@@ -10,6 +10,7 @@
 #include <vtkAMRBox.h>
 #include <vtkAMRUtilities.h>
 #include <vtkCellData.h>
+#include <vtkColorTransferFunction.h>
 #include <vtkCompositeDataPipeline.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
@@ -705,4 +706,44 @@ TEST(CompositeAccumulator, TheImageExtentNeverReachesStructuredLeavesUpstream)
   }
   EXPECT_GT(masses[0], 0.0);
   EXPECT_EQ(masses[0], masses[1]);
+}
+
+TEST(CompositeSampler, ColoursAndPrecisionCoverEveryLeaf)
+{
+  CompositeExecutive executive;
+  // A block at the origin and one far from it with fine cells: float cannot resolve a
+  // thousandth of those cells there, so the whole cloud is double; every point has its
+  // colour, mapped once for all leaves.
+  const double near[3] = { 0, 0, 0 }, far[3] = { 1e5, 0, 0 };
+  vtkNew<vtkMultiBlockDataSet> input;
+  input->SetBlock(0, Block(near, 4, 0.1));
+  input->SetBlock(1, Block(far, 40, 0.01));
+  vtkNew<vtkTrivialProducer> producer;
+  producer->SetOutput(input);
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetInputConnection(producer->GetOutputPort());
+  sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "f");
+  sampler->SetTransferFunction(testdata::IdentityFunction());
+  vtkNew<vtkColorTransferFunction> lut;
+  lut->AddRGBPoint(0.25, 0, 0, 1);
+  lut->AddRGBPoint(1.75, 1, 0, 0);
+  sampler->SetColorTransferFunction(lut);
+  sampler->SetNumberOfPoints(5000);
+  sampler->Update();
+  vtkPolyData* points = sampler->GetOutput();
+  ASSERT_EQ(points->GetNumberOfPoints(), 5000);
+  EXPECT_EQ(points->GetPoints()->GetDataType(), VTK_DOUBLE);
+  EXPECT_EQ(CountsPerLeaf(points).size(), 2u);
+  vtkDataArray* colors = points->GetPointData()->GetArray("Colors");
+  vtkDataArray* scalars = points->GetPointData()->GetArray("f");
+  ASSERT_NE(colors, nullptr);
+  ASSERT_NE(scalars, nullptr);
+  ASSERT_EQ(colors->GetNumberOfTuples(), 5000);
+  for (vtkIdType i = 0; i < 5000; i += 97)
+  {
+    double rgb[3];
+    lut->GetColor(scalars->GetComponent(i, 0), rgb);
+    EXPECT_NEAR(colors->GetComponent(i, 0), 255.0 * rgb[0], 1.0) << i;
+    EXPECT_NEAR(colors->GetComponent(i, 2), 255.0 * rgb[2], 1.0) << i;
+  }
 }
