@@ -21,6 +21,7 @@ metropolis_gtest(TestSweep)
 metropolis_gtest(TestStreaming VTK::RenderingCore)
 metropolis_gtest(TestRayIntegration)
 metropolis_gtest(TestComposite VTK::ImagingCore VTK::FiltersGeneral VTK::RenderingCore)
+metropolis_gtest(TestAccumulatorPower VTK::RenderingCore)
 include(DataObjectTypes.cmake)
 
 # The C++ pipeline route.
