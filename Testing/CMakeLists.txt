@@ -22,6 +22,7 @@ metropolis_gtest(TestStreaming VTK::RenderingCore)
 metropolis_gtest(TestRayIntegration)
 metropolis_gtest(TestComposite VTK::ImagingCore VTK::FiltersGeneral VTK::RenderingCore)
 metropolis_gtest(TestAccumulatorPower VTK::RenderingCore)
+metropolis_gtest(TestPower)
 include(DataObjectTypes.cmake)
 
 # The C++ pipeline route.
