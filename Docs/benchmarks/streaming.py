@@ -46,11 +46,15 @@ def one(n, passes):
     image.UpdatePipeline()
     seconds = time.perf_counter() - start
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
-    fd = image.GetClientSideObject().GetOutput().GetFieldData()
+    output = image.GetClientSideObject().GetOutput()
+    fd = output.GetFieldData()
+    estimate = output.GetPointData().GetArray('Estimate')
     return dict(points=n, passes=passes, seconds=seconds,
                 peak_rss_gb=peak * 1024 / 1e9, grid_rss_gb=before * 1024 / 1e9,
                 points_per_pass=n // passes,
-                counted=fd.GetArray('NumberOfPoints').GetValue(0))
+                counted=fd.GetArray('NumberOfPoints').GetValue(0),
+                # the image itself, to check that K passes give the one-pass image
+                estimate_sum=sum(estimate.GetValue(i) for i in range(estimate.GetNumberOfTuples())))
 
 
 if args.one:
@@ -59,6 +63,8 @@ if args.one:
     sys.exit(0)
 
 rows = []
+failures = []
+images = {}
 print(f'tornado {args.dimension}^3, {args.model}, grid z_max; each row a fresh process')
 print('points | passes | points per pass | seconds | peak RSS GB | RSS before sampling GB | ratio to K=1 time')
 first = {}
@@ -68,19 +74,30 @@ for item in args.configurations.split(','):
                str(args.dimension), '--model', args.model, '--one', item]
     out = subprocess.run(command, capture_output=True, text=True)
     line = [x for x in out.stdout.splitlines() if x.startswith('RESULT ')]
-    if not line:
+    if not line or out.returncode != 0:
         print(f'{item}: failed\n{out.stdout[-2000:]}\n{out.stderr[-2000:]}')
+        failures.append(f'{item}: no result (exit status {out.returncode})')
         continue
     r = json.loads(line[0][7:])
-    assert r['counted'] == r['points'], r
+    if r['counted'] != r['points']:
+        failures.append(f'{item}: the image counted {r["counted"]} of {r["points"]} points')
+    # The same points in K passes are the one-pass image (equal to rounding).
+    same = images.setdefault(r['points'], r['estimate_sum'])
+    if abs(r['estimate_sum'] - same) > 1e-9 * abs(same):
+        failures.append(f'{item}: the streamed image differs from the first of its points '
+                        f'({r["estimate_sum"]} vs {same})')
     first.setdefault(r['points'], r['seconds'] if r['passes'] == 1 else None)
     base = first.get(r['points'])
     ratio = f'{r["seconds"] / base:.2f}' if base else '-'
     print(f'{r["points"]:>11,} | {r["passes"]:>4} | {r["points_per_pass"]:>11,} | '
           f'{r["seconds"]:7.2f} | {r["peak_rss_gb"]:6.2f} | {r["grid_rss_gb"]:6.2f} | {ratio}')
     rows.append(r)
-with open(args.csv, 'w', newline='') as f:
-    writer = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
-    writer.writeheader()
-    writer.writerows(rows)
-print('wrote', args.csv)
+if rows:
+    with open(args.csv, 'w', newline='') as f:
+        writer = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        writer.writeheader()
+        writer.writerows(rows)
+    print('wrote', args.csv)
+if failures:
+    print('FAILED:\n  ' + '\n  '.join(failures))
+    sys.exit(1)
