@@ -28,6 +28,7 @@ import argparse
 import csv
 import math
 import os
+import sys
 import platform
 import subprocess
 import time
@@ -358,3 +359,10 @@ machine_file = os.path.splitext(args.csv)[0] + '_machine.txt'
 with open(machine_file, 'w') as f:
     f.write(f'{platform.node()}, {os.cpu_count()} cores\n' + '\n'.join(cpu + gl) + '\n')
 print(f'\nwrote {args.csv} and {machine_file}')
+# A configuration that failed, or a mapper that drew nothing, fails the benchmark (skips
+# asked for with --skip do not).
+failed = [r['what'] + ' on ' + r['data'] + ': ' + r['notes'] for r in rows
+          if str(r['notes']).startswith('failed') or 'BLANK IMAGE' in str(r['notes'])]
+if failed:
+    print('FAILED:\n  ' + '\n  '.join(failed))
+    sys.exit(1)
