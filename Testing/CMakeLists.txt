@@ -160,3 +160,8 @@ set_tests_properties(MpiCompositeReference PROPERTIES FIXTURES_SETUP mpi_composi
   ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
 set_tests_properties(MpiCompositeTwoRanks PROPERTIES FIXTURES_REQUIRED mpi_composite_reference
   ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
+add_test(NAME BenchmarkCompositeCost
+  COMMAND ${PVPYTHON} "${PROJECT_SOURCE_DIR}/Docs/benchmarks/composite_cost.py" --plugin "${plugin_file}"
+    --mode composite --dimension 24 --points 20000)
+set_tests_properties(BenchmarkCompositeCost PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "\"points\": 20000, \"cls\": \"vtkPolyData\"")
