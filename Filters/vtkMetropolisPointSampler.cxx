@@ -1720,6 +1720,7 @@ SetUp SetUpLeaves(vtkMetropolisPointSampler* self,
   }
   else
   {
+    kept.clear(); // free the old set-up before building the new one (peak memory)
     extract();
   }
   double rampLo = lo, rampHi = hi;
@@ -1730,6 +1731,7 @@ SetUp SetUpLeaves(vtkMetropolisPointSampler* self,
   if (reuse && (kept.front()->RampLow != rampLo || kept.front()->RampHigh != rampHi))
   {
     reuse = false; // another rank's data changed the default ramp
+    kept.clear();
     extract();
   }
   if (reuse)
