@@ -165,3 +165,7 @@ add_test(NAME BenchmarkCompositeCost
     --mode composite --dimension 24 --points 20000)
 set_tests_properties(BenchmarkCompositeCost PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300
   PASS_REGULAR_EXPRESSION "\"points\": 20000, \"cls\": \"vtkPolyData\"")
+
+# Both start an X server with `xvfb-run -a`, which races when two start at once (both pick
+# the same free display and one fails): never run them together.
+set_tests_properties(GuiApplication BenchmarkVolumeMappers PROPERTIES RESOURCE_LOCK xvfb)
