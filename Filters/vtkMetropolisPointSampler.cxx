@@ -1164,53 +1164,14 @@ bool CheckArray(vtkMetropolisPointSampler* self, const Leaf& leaf)
   return true;
 }
 
-/// The data sets to sample. A data set is one leaf (an error if it is no volume, except an
-/// empty MPI piece); a composite gives its leaves that are volumes with the array, the
-/// others skipped with one warning, and is an error if none is (serially).
-bool CollectLeaves(vtkMetropolisPointSampler* self,
+/// The leaves of a composite input that are volumes with the array (the others skipped
+/// with one warning); an error if none is (serially).
+bool CollectCompositeLeaves(vtkMetropolisPointSampler* self,
   const ArrayOf& arrayOf,
-  vtkDataObject* input,
+  vtkCompositeDataSet* composite,
   bool distributed,
   std::vector<Leaf>& leaves)
 {
-  if (auto* data = vtkDataSet::SafeDownCast(input))
-  {
-    if (distributed && data->GetNumberOfCells() == 0)
-    {
-      return true; // an empty piece
-    }
-    Leaf leaf;
-    leaf.Data = data;
-    const char* why = Unusable(arrayOf, data, leaf);
-    if (why && std::strcmp(why, "no scalar array") == 0)
-    {
-      vtkErrorWithObjectMacro(
-        self, "No input scalar array: choose one with SetInputArrayToProcess (Scalars).");
-      return false;
-    }
-    if (why)
-    {
-      vtkErrorWithObjectMacro(self,
-        "The input has no 3-D cells: the sampler needs a volume (image data with at least two "
-        "points along every axis, or a grid of 3-D cells).");
-      return false;
-    }
-    if (!CheckArray(self, leaf))
-    {
-      return false;
-    }
-    leaves.push_back(std::move(leaf));
-    return true;
-  }
-  auto* composite = vtkCompositeDataSet::SafeDownCast(input);
-  if (!composite)
-  {
-    vtkErrorWithObjectMacro(self,
-      "The input is a " << (input ? input->GetClassName() : "null object")
-                        << ": the sampler needs a volume (a vtkDataSet with 3-D cells, or a "
-                           "composite data set of them).");
-    return false;
-  }
   vtkSmartPointer<vtkCompositeDataIterator> it = vtk::TakeSmartPointer(composite->NewIterator());
   it->SkipEmptyNodesOn();
   std::size_t total = 0;
@@ -1258,6 +1219,56 @@ bool CollectLeaves(vtkMetropolisPointSampler* self,
     return false;
   }
   return true;
+}
+
+/// The data sets to sample. A data set is one leaf (an error if it is no volume, except an
+/// empty MPI piece); a composite gives its leaves that are volumes with the array, the
+/// others skipped with one warning, and is an error if none is (serially).
+bool CollectLeaves(vtkMetropolisPointSampler* self,
+  const ArrayOf& arrayOf,
+  vtkDataObject* input,
+  bool distributed,
+  std::vector<Leaf>& leaves)
+{
+  if (auto* data = vtkDataSet::SafeDownCast(input))
+  {
+    if (distributed && data->GetNumberOfCells() == 0)
+    {
+      return true; // an empty piece
+    }
+    Leaf leaf;
+    leaf.Data = data;
+    const char* why = Unusable(arrayOf, data, leaf);
+    if (why && std::strcmp(why, "no scalar array") == 0)
+    {
+      vtkErrorWithObjectMacro(
+        self, "No input scalar array: choose one with SetInputArrayToProcess (Scalars).");
+      return false;
+    }
+    if (why)
+    {
+      vtkErrorWithObjectMacro(self,
+        "The input has no 3-D cells: the sampler needs a volume (image data with at least two "
+        "points along every axis, or a grid of 3-D cells).");
+      return false;
+    }
+    if (!CheckArray(self, leaf))
+    {
+      return false;
+    }
+    leaves.push_back(std::move(leaf));
+    return true;
+  }
+  auto* composite = vtkCompositeDataSet::SafeDownCast(input);
+  if (!composite)
+  {
+    vtkErrorWithObjectMacro(self,
+      "The input is a " << (input ? input->GetClassName() : "null object")
+                        << ": the sampler needs a volume (a vtkDataSet with 3-D cells, or a "
+                           "composite data set of them).");
+    return false;
+  }
+  return CollectCompositeLeaves(self, arrayOf, composite, distributed, leaves);
 }
 
 /// A leaf's scalars (the chosen component or the magnitude, as doubles); counts the
@@ -1508,6 +1519,33 @@ std::vector<LeafReport> FinishLeafPoints(vtkMetropolisPointSampler* self,
   return reports;
 }
 
+/// One tuple per leaf: LeafCompositeIndex, LeafMass, LeafNumberOfPoints, LeafStepLength,
+/// LeafCharacteristicCellSize, LeafAcceptanceRate.
+void AddLeafArrays(const std::vector<LeafReport>& reports, vtkFieldData* fd)
+{
+  auto addPerLeaf = [fd, &reports](vtkDataArray* a, const char* name, auto value)
+  {
+    a->SetName(name);
+    for (const LeafReport& r : reports)
+    {
+      a->InsertNextTuple1(static_cast<double>(value(r)));
+    }
+    fd->AddArray(a);
+  };
+  addPerLeaf(vtkSmartPointer<vtkUnsignedIntArray>::New(), "LeafCompositeIndex",
+    [](const LeafReport& r) { return r.FlatIndex; });
+  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafMass",
+    [](const LeafReport& r) { return r.Mass; });
+  addPerLeaf(vtkSmartPointer<vtkTypeUInt64Array>::New(), "LeafNumberOfPoints",
+    [](const LeafReport& r) { return r.Points; });
+  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafStepLength",
+    [](const LeafReport& r) { return r.StepLength; });
+  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafCharacteristicCellSize",
+    [](const LeafReport& r) { return r.CellSize; });
+  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafAcceptanceRate",
+    [](const LeafReport& r) { return r.AcceptanceRate; });
+}
+
 /// The field data of a composite input's points: the whole's (acceptance weighted by
 /// points, step and cell size by mass, ESS summed) and one tuple per leaf (Leaf* arrays).
 void AddCompositeFieldData(vtkMetropolisPointSampler* self,
@@ -1527,15 +1565,6 @@ void AddCompositeFieldData(vtkMetropolisPointSampler* self,
     vtkNew<vtkDoubleArray> a;
     a->SetName(name);
     a->InsertNextValue(value);
-    fd->AddArray(a);
-  };
-  auto addPerLeaf = [fd, &reports](vtkDataArray* a, const char* name, auto value)
-  {
-    a->SetName(name);
-    for (const LeafReport& r : reports)
-    {
-      a->InsertNextTuple1(static_cast<double>(value(r)));
-    }
     fd->AddArray(a);
   };
   double points = 0.0, accepted = 0.0, ess = 0.0, step = 0.0, size = 0.0, mass = 0.0;
@@ -1584,18 +1613,7 @@ void AddCompositeFieldData(vtkMetropolisPointSampler* self,
     passArray->InsertNextTuple2(pass, passes);
     fd->AddArray(passArray);
   }
-  addPerLeaf(vtkSmartPointer<vtkUnsignedIntArray>::New(), "LeafCompositeIndex",
-    [](const LeafReport& r) { return r.FlatIndex; });
-  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafMass",
-    [](const LeafReport& r) { return r.Mass; });
-  addPerLeaf(vtkSmartPointer<vtkTypeUInt64Array>::New(), "LeafNumberOfPoints",
-    [](const LeafReport& r) { return r.Points; });
-  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafStepLength",
-    [](const LeafReport& r) { return r.StepLength; });
-  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafCharacteristicCellSize",
-    [](const LeafReport& r) { return r.CellSize; });
-  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafAcceptanceRate",
-    [](const LeafReport& r) { return r.AcceptanceRate; });
+  AddLeafArrays(reports, fd);
 }
 
 /// Port 1 of a composite input: its structure, each sampled leaf with its cell-mean
@@ -1664,6 +1682,34 @@ bool RangeOverRanks(vtkMetropolisPointSampler* self,
   return global[2] == 0.0;
 }
 
+/// Every leaf's scalars, each leaf's finite range and the whole range [lo, hi]; one warning
+/// for all non-finite values.
+void ExtractAllScalars(vtkMetropolisPointSampler* self,
+  const std::vector<Leaf>& leaves,
+  std::vector<metropolis::DensityField>& fields,
+  std::vector<std::pair<double, double>>& ranges,
+  double& lo,
+  double& hi)
+{
+  fields.assign(leaves.size(), metropolis::DensityField());
+  std::int64_t nonFinite = 0;
+  lo = std::numeric_limits<double>::infinity();
+  hi = -lo;
+  for (std::size_t i = 0; i < leaves.size(); ++i)
+  {
+    double leafLo = std::numeric_limits<double>::infinity(), leafHi = -leafLo;
+    ExtractLeafScalars(self, leaves[i], fields[i], nonFinite, leafLo, leafHi);
+    ranges[i] = { leafLo, leafHi };
+    lo = std::min(lo, leafLo);
+    hi = std::max(hi, leafHi);
+  }
+  if (nonFinite > 0)
+  {
+    vtkWarningWithObjectMacro(
+      self, << nonFinite << " non-finite scalar values: the density is 0 there.");
+  }
+}
+
 /// The set-up of every leaf: the ones kept from the executions before when the data, the
 /// settings, the number of passes and the default ramp's range are the same (the chains
 /// restart at pass 0 by themselves), else built now. rampOverRanks widens a local range
@@ -1690,26 +1736,7 @@ SetUp SetUpLeaves(vtkMetropolisPointSampler* self,
   std::vector<std::pair<double, double>> ranges(leaves.size());
   double lo = std::numeric_limits<double>::infinity();
   double hi = -lo;
-  auto extract = [&]()
-  {
-    fields.assign(leaves.size(), metropolis::DensityField());
-    std::int64_t nonFinite = 0;
-    lo = std::numeric_limits<double>::infinity();
-    hi = -lo;
-    for (std::size_t i = 0; i < leaves.size(); ++i)
-    {
-      double leafLo = std::numeric_limits<double>::infinity(), leafHi = -leafLo;
-      ExtractLeafScalars(self, leaves[i], fields[i], nonFinite, leafLo, leafHi);
-      ranges[i] = { leafLo, leafHi };
-      lo = std::min(lo, leafLo);
-      hi = std::max(hi, leafHi);
-    }
-    if (nonFinite > 0)
-    {
-      vtkWarningWithObjectMacro(
-        self, << nonFinite << " non-finite scalar values: the density is 0 there.");
-    }
-  };
+  auto extract = [&]() { ExtractAllScalars(self, leaves, fields, ranges, lo, hi); };
   if (reuse)
   {
     for (const auto& session : kept)
@@ -1871,6 +1898,47 @@ bool RunLeaves(std::vector<Leaf>& leaves,
     }
   }
   return true;
+}
+
+/// The share of this piece's points over its leaves, then every leaf's chains: for a
+/// composite into one set of arrays (leafPoints). False on an error, abort or lack of memory.
+bool SampleLeaves(vtkMetropolisPointSampler* self,
+  std::vector<Leaf>& leaves,
+  std::vector<Job>& jobs,
+  const RankShare& share,
+  bool composite,
+  bool distributed,
+  const std::string& scalarName,
+  int pass,
+  int passes,
+  int threads,
+  std::unique_ptr<PointArrays>& leafPoints)
+{
+  std::vector<double> masses(leaves.size());
+  std::transform(
+    leaves.begin(), leaves.end(), masses.begin(), [](const Leaf& l) { return l.Mass; });
+  const std::vector<std::uint64_t> counts = metropolis::ShareByMass(masses, share.Points);
+  try
+  {
+    if (composite)
+    {
+      leafPoints = AllocateLeafPoints(
+        self, leaves, jobs, counts, scalarName, share.Bounds, pass, passes, threads);
+      if (!leafPoints)
+      {
+        return false;
+      }
+    }
+    return RunLeaves(leaves, jobs, counts, composite, distributed, share.Seed,
+      share.GlobalMass, share.Bounds, pass, passes, threads);
+  }
+  catch (const std::bad_alloc&)
+  {
+    vtkErrorWithObjectMacro(self,
+      "Out of memory: lower NumberOfPoints, stream them in more passes (the accumulator's "
+      "NumberOfPasses), or sample a smaller data set.");
+    return false;
+  }
 }
 
 /// After the run: a built set-up is kept for the next execution; a failed run keeps none.
@@ -2044,29 +2112,9 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   const double totalMass = share.GlobalMass;
   const std::uint64_t seed = share.Seed;
   const double* bounds = share.Bounds;
-  std::vector<double> masses(leaves.size());
-  std::transform(leaves.begin(), leaves.end(), masses.begin(), [](const Leaf& l) { return l.Mass; });
-  const std::vector<std::uint64_t> counts = metropolis::ShareByMass(masses, share.Points);
-
-  bool ok = false;
   std::unique_ptr<PointArrays> leafPoints;
-  try
-  {
-    if (composite)
-    {
-      leafPoints = AllocateLeafPoints(
-        this, leaves, jobs, counts, scalarName, bounds, pass, passes, threads);
-    }
-    ok = (!composite || leafPoints) &&
-      RunLeaves(leaves, jobs, counts, composite, distributed, seed, totalMass, bounds, pass,
-        passes, threads);
-  }
-  catch (const std::bad_alloc&)
-  {
-    vtkErrorMacro("Out of memory: lower NumberOfPoints, stream them in more passes (the "
-                  "accumulator's NumberOfPasses), or sample a smaller data set.");
-    ok = false;
-  }
+  const bool ok = SampleLeaves(this, leaves, jobs, share, composite, distributed, scalarName,
+    pass, passes, threads, leafPoints);
   KeepSetUps(leaves, kept, ok, reuse);
   if (!ok)
   {
