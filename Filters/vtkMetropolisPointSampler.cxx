@@ -432,9 +432,14 @@ struct Session
   /// passes (without output) if needed.
   virtual bool Pass(Job& job, int pass, int passes) = 0;
 
-  // What the set-up was built from: reused only for the same input, filter settings and
-  // number of passes.
+  /// Back to the first pass: the chains restart (the tables are kept).
+  virtual void ResetChains() = 0;
+
+  // What the set-up was built from: the input (Fingerprint) and the settings the field and
+  // the tables depend on (SetUpDigest); reused whatever the chains' knobs. The chains'
+  // state is kept only for the same filter settings and number of passes.
   std::vector<std::uint64_t> Fingerprint;
+  std::vector<double> SetUpDigest;
   vtkMTimeType FilterTime = 0;
   int Passes = 0;
   double ScalarLow = 0.0, ScalarHigh = 0.0; ///< this leaf's finite scalar range
@@ -699,6 +704,8 @@ struct SessionOf : Session
   {
     return job.Tables(*this->Summaries, this->State, threads);
   }
+
+  void ResetChains() override { this->State.Chains = metropolis::SamplerState<Density>(); }
 
   bool Pass(Job& job, int pass, int passes) override
   {
@@ -1710,9 +1717,43 @@ void ExtractAllScalars(vtkMetropolisPointSampler* self,
   }
 }
 
+/// The filter settings a set-up (the density field, the tables, the locator) depends on:
+/// the transfer function's content, the classification, the component, the fast paths and
+/// the cell locator. Not the chains' knobs (points, seed, chains, burn-in, step, jumps,
+/// method, rules, threads: the set-up is bit-identical for any number of threads) nor the
+/// output's (precision, vertices, colours).
+std::vector<double> SetUpDigest(vtkMetropolisPointSampler* self)
+{
+  std::vector<double> d;
+  if (vtkPiecewiseFunction* tf = self->GetTransferFunction())
+  {
+    d.push_back(static_cast<double>(tf->GetSize()));
+    d.push_back(tf->GetClamping());
+    for (int i = 0; i < tf->GetSize(); ++i)
+    {
+      double node[4];
+      tf->GetNodeValue(i, node);
+      d.insert(d.end(), node, node + 4);
+    }
+  }
+  else
+  {
+    d.push_back(-1.0); // the default ramp (its range is compared separately)
+  }
+  d.push_back(self->GetClassification());
+  d.push_back(self->GetScalarComponent());
+  d.push_back(self->GetUseImageFastPath());
+  d.push_back(self->GetUseTetrahedralFastPath());
+  vtkAbstractCellLocator* locator = self->GetCellLocator();
+  d.push_back(static_cast<double>(reinterpret_cast<std::uintptr_t>(locator)));
+  d.push_back(locator ? static_cast<double>(locator->GetMTime()) : 0.0);
+  d.push_back(locator ? locator->GetNumberOfCellsPerNode() : 0.0);
+  return d;
+}
+
 /// The set-up of every leaf: the ones kept from the executions before when the data, the
-/// settings, the number of passes and the default ramp's range are the same (the chains
-/// restart at pass 0 by themselves), else built now. rampOverRanks widens a local range
+/// set-up's settings (SetUpDigest) and the default ramp's range are the same (the chains
+/// restart when another knob or the number of passes changed), else built now. rampOverRanks widens a local range
 /// to the global one (distributed runs without a transfer function; else it is null).
 SetUp SetUpLeaves(vtkMetropolisPointSampler* self,
   std::vector<Leaf>& leaves,
@@ -1722,13 +1763,14 @@ SetUp SetUpLeaves(vtkMetropolisPointSampler* self,
   const std::function<bool(double&, double&)>& rampOverRanks)
 {
   bool reuse = kept.size() == leaves.size() && !leaves.empty();
+  const std::vector<double> digest = SetUpDigest(self);
   for (std::size_t i = 0; i < leaves.size(); ++i)
   {
     Leaf& leaf = leaves[i];
     leaf.Fingerprint = Fingerprint(leaf.Data, leaf.Array);
     leaf.Fingerprint.push_back(leaf.FlatIndex);
     reuse = reuse && kept[i] && kept[i]->Fingerprint == leaf.Fingerprint &&
-      kept[i]->FilterTime == self->GetMTime() && kept[i]->Passes == passes;
+      kept[i]->SetUpDigest == digest;
   }
   // The scalars of every leaf first: without a transfer function the ramp spans the
   // whole input's range (all leaves, all ranks), not each leaf's.
@@ -1765,7 +1807,14 @@ SetUp SetUpLeaves(vtkMetropolisPointSampler* self,
   {
     for (std::size_t i = 0; i < leaves.size(); ++i)
     {
-      leaves[i].Set = kept[i].get();
+      Session& session = *kept[i];
+      if (session.FilterTime != self->GetMTime() || session.Passes != passes)
+      {
+        session.ResetChains(); // a chain's knob changed (Seed, NumberOfPoints, ...)
+        session.FilterTime = self->GetMTime();
+        session.Passes = passes;
+      }
+      leaves[i].Set = &session;
     }
     return SetUp::Reused;
   }
@@ -1776,6 +1825,7 @@ SetUp SetUpLeaves(vtkMetropolisPointSampler* self,
     FinishDensityField(self, leaf, fields[i], rampLo, rampHi);
     leaf.Fresh = BuildSession(self, leaf.Data, std::move(fields[i]));
     leaf.Fresh->Fingerprint = leaf.Fingerprint;
+    leaf.Fresh->SetUpDigest = digest;
     leaf.Fresh->FilterTime = self->GetMTime();
     leaf.Fresh->Passes = passes;
     leaf.Fresh->ScalarLow = ranges[i].first;

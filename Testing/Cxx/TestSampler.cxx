@@ -887,3 +887,85 @@ TEST(MetropolisPointSampler, AColourMapTouchedWithoutAChangeDoesNotReSample)
   }
   EXPECT_GT(green, 200.0);
 }
+
+// The set-up (density field, tables, locator) depends on the data and the transfer
+// function, never on the chains' knobs: changing Seed, NumberOfPoints, NumberOfChains,
+// BurnIn, the method or the threads re-runs the chains on the kept set-up, and the output is
+// the one a fresh sampler with the same knobs gives, point for point (so the chains really
+// restart). Changing the transfer function, the classification or a fast path rebuilds it.
+TEST(MetropolisPointSampler, ChainKnobsReuseTheSetUpAndGiveAFreshSamplersOutput)
+{
+  auto image = SmoothImage(10, 9, 8, 3);
+  auto grid = testdata::MakeGradedTetrahedra(4, 3.0, Smooth);
+  for (vtkDataSet* data : { static_cast<vtkDataSet*>(image), static_cast<vtkDataSet*>(grid) })
+  {
+    vtkNew<vtkMetropolisPointSampler> kept;
+    kept->SetTransferFunction(Ramp());
+    kept->SetNumberOfPoints(3001);
+    kept->SetNumberOfThreads(2);
+    Sample(data, kept);
+    ASSERT_EQ(kept->GetNumberOfSetUps(), 1);
+    using Knob = std::function<void(vtkMetropolisPointSampler*)>;
+    const std::vector<std::pair<std::string, Knob>> knobs = {
+      { "seed", [](vtkMetropolisPointSampler* s) { s->SetSeed(4242); } },
+      { "points", [](vtkMetropolisPointSampler* s) { s->SetNumberOfPoints(5003); } },
+      { "chains", [](vtkMetropolisPointSampler* s) { s->SetNumberOfChains(5); } },
+      { "burn-in", [](vtkMetropolisPointSampler* s) { s->SetBurnIn(17); } },
+      { "step", [](vtkMetropolisPointSampler* s) { s->SetStepLength(0.7); } },
+      { "threads", [](vtkMetropolisPointSampler* s) { s->SetNumberOfThreads(1); } },
+      { "independent", [](vtkMetropolisPointSampler* s) { s->SetSamplingMethodToIndependent(); } },
+      { "metropolis", [](vtkMetropolisPointSampler* s) { s->SetSamplingMethodToMetropolis(); } },
+    };
+    vtkNew<vtkMetropolisPointSampler> fresh;
+    fresh->SetTransferFunction(Ramp());
+    fresh->SetNumberOfPoints(3001);
+    fresh->SetNumberOfThreads(2);
+    for (const auto& knob : knobs)
+    {
+      knob.second(kept);
+      const vtkSmartPointer<vtkPolyData> a = Sample(data, kept);
+      EXPECT_EQ(kept->GetNumberOfSetUps(), 1) << knob.first;
+      // The same knobs on a sampler that has never run.
+      knob.second(fresh);
+      vtkNew<vtkMetropolisPointSampler> once;
+      once->SetTransferFunction(Ramp());
+      once->SetNumberOfPoints(fresh->GetNumberOfPoints());
+      once->SetNumberOfThreads(fresh->GetNumberOfThreads());
+      once->SetSeed(fresh->GetSeed());
+      once->SetNumberOfChains(fresh->GetNumberOfChains());
+      once->SetBurnIn(fresh->GetBurnIn());
+      once->SetStepLength(fresh->GetStepLength());
+      once->SetSamplingMethod(fresh->GetSamplingMethod());
+      const vtkSmartPointer<vtkPolyData> b = Sample(data, once);
+      ASSERT_EQ(a->GetNumberOfPoints(), b->GetNumberOfPoints()) << knob.first;
+      for (vtkIdType i = 0; i < a->GetNumberOfPoints(); ++i)
+      {
+        double p[3], q[3];
+        a->GetPoint(i, p);
+        b->GetPoint(i, q);
+        ASSERT_TRUE(p[0] == q[0] && p[1] == q[1] && p[2] == q[2]) << knob.first << " point " << i;
+      }
+    }
+    // What the set-up depends on: each change builds a new one.
+    vtkNew<vtkPiecewiseFunction> other;
+    other->AddPoint(0.0, 0.0);
+    other->AddPoint(4.0, 2.0);
+    kept->SetTransferFunction(other);
+    Sample(data, kept);
+    EXPECT_EQ(kept->GetNumberOfSetUps(), 2) << "a new transfer function";
+    other->AddPoint(2.0, 0.5); // an edit of the same object
+    Sample(data, kept);
+    EXPECT_EQ(kept->GetNumberOfSetUps(), 3) << "an edited transfer function";
+    kept->SetClassificationToPost();
+    Sample(data, kept);
+    EXPECT_EQ(kept->GetNumberOfSetUps(), 4) << "post-classification";
+    kept->SetUseImageFastPath(false);
+    kept->SetUseTetrahedralFastPath(false);
+    Sample(data, kept);
+    EXPECT_EQ(kept->GetNumberOfSetUps(), 5) << "the general path";
+    // Touching the transfer function without a change keeps the set-up.
+    other->Modified();
+    Sample(data, kept);
+    EXPECT_EQ(kept->GetNumberOfSetUps(), 5) << "a transfer function touched, unchanged";
+  }
+}

@@ -225,8 +225,9 @@ void CheckStreamingIsExact(vtkDataSet* data, const char* mesh)
         // corners of the oblique view).
         const int sweeps = attenuated && (!grid || oblique) ? 2 : 1;
         EXPECT_EQ(counter.Runs, sweeps * passes) << what;
-        // The set-up is built once and kept for every pass of both sweeps.
-        EXPECT_EQ(pipeline.Sampler->GetNumberOfSetUps() - setUps, 1) << what;
+        // The one-pass run's set-up is kept for every pass of both sweeps: the number of
+        // passes is a chain knob, not the set-up's.
+        EXPECT_EQ(pipeline.Sampler->GetNumberOfSetUps() - setUps, 0) << what;
         // 16 chains, each split into `passes` parts: at most one extra point per chain.
         EXPECT_LE(counter.MostPoints, n / passes + 16) << what;
         EXPECT_GE(counter.MostPoints, n / passes - 16) << what;

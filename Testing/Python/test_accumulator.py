@@ -112,8 +112,9 @@ for model, array, grid_port in (('XRay', 'Count', True), ('Illuminant', 'Density
     before = set_ups()
     b = arrays(streamed, array)
     # ParaView gives the sampler a fresh shallow copy of its input at every pass: the set-up
-    # is still built once for the run (both sweeps of the attenuated model without a grid).
-    assert set_ups() - before == 1, \
+    # the one-pass image built serves every pass (and both sweeps of the attenuated model
+    # without a grid): the number of passes is a chain knob, not the set-up's.
+    assert set_ups() - before == 0, \
         'the streamed passes reuse the set-up'
 
     assert len(a) == len(b) and max(a) > 0, model
