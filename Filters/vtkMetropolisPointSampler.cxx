@@ -95,17 +95,27 @@ namespace
 // The chosen component of any array (or its magnitude) as doubles.
 struct ExtractScalars
 {
+  /// The chosen component (or the magnitude) of every tuple as a double, written to
+  /// out[stride * i] (stride 2: straight into the (rho, scalar) pairs of a pre-classified
+  /// field); in the same pass, the finite values' range and the non-finite count.
+  struct Range
+  {
+    double Low = std::numeric_limits<double>::infinity();
+    double High = -std::numeric_limits<double>::infinity();
+    std::int64_t NonFinite = 0;
+  };
+
   template<typename ArrayT>
-  void operator()(ArrayT* array,
-    int component,
-    int threads,
-    metropolis::LargeVector<double>& out) const
+  void operator()(ArrayT* array, int component, int threads, double* out, int stride,
+    Range& range) const
   {
     const auto tuples = vtk::DataArrayTupleRange(array);
     const vtkIdType n = tuples.size();
     const int width = tuples.GetTupleSize();
-    out.resize(static_cast<std::size_t>(n));
-#pragma omp parallel for schedule(static) num_threads(threads)
+    double lo = range.Low, hi = range.High;
+    std::int64_t bad = 0;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(min : lo) \
+  reduction(max : hi) reduction(+ : bad)
     for (vtkIdType i = 0; i < n; ++i)
     {
       const auto tuple = tuples[i];
@@ -128,8 +138,20 @@ struct ExtractScalars
         }
         value = std::sqrt(sum);
       }
-      out[static_cast<std::size_t>(i)] = value;
+      out[static_cast<std::size_t>(stride) * static_cast<std::size_t>(i)] = value;
+      if (std::isfinite(value))
+      {
+        lo = std::min(lo, value);
+        hi = std::max(hi, value);
+      }
+      else
+      {
+        ++bad;
+      }
     }
+    range.Low = lo;
+    range.High = hi;
+    range.NonFinite += bad;
   }
 };
 
@@ -538,7 +560,7 @@ struct Job
     float* m = mean->GetPointer(0);
     for (std::size_t c = 0; c < tables.Cells.size(); ++c)
     {
-      const double value = tables.CellMass[c] / tables.CellVolume[c];
+      const double value = tables.CellMass[c] / tables.Volume(c);
       // A positive mean stays positive in single precision.
       m[tables.Cells[c]] =
         value > 0.0 ? std::max(static_cast<float>(value), std::numeric_limits<float>::denorm_min())
@@ -593,6 +615,10 @@ struct Job
         vtkWarningWithObjectMacro(this->Self,
           << state.Tables.DegenerateCells << " cells with zero or non-finite volume were skipped.");
       }
+    }
+    if (this->Settings.Chain.Rules == metropolis::ProposalRules::Paper)
+    {
+      metropolis::BuildSites(summaries, state.Tables, threads); // once, when first needed
     }
     return state.Tables;
   }
@@ -1278,8 +1304,17 @@ bool CollectLeaves(vtkMetropolisPointSampler* self,
   return CollectCompositeLeaves(self, arrayOf, composite, distributed, leaves);
 }
 
+/// Whether a field is pre-classified: the transfer function at the vertices (the paper's
+/// order), or cell data (one value a cell either way). FinishDensityField sets the mode.
+bool PreClassified(vtkMetropolisPointSampler* self, const metropolis::DensityField& field)
+{
+  return !(self->GetClassification() == vtkMetropolisPointSampler::POST_CLASSIFICATION &&
+    !field.CellCentred);
+}
+
 /// A leaf's scalars (the chosen component or the magnitude, as doubles); counts the
-/// non-finite ones and widens [lo, hi] by the finite ones.
+/// non-finite ones and widens [lo, hi] by the finite ones. A field that will be
+/// pre-classified gets them straight in the odd slots of its (rho, scalar) pairs.
 void ExtractLeafScalars(vtkMetropolisPointSampler* self,
   const Leaf& leaf,
   metropolis::DensityField& field,
@@ -1291,21 +1326,22 @@ void ExtractLeafScalars(vtkMetropolisPointSampler* self,
   vtkDataArray* array = leaf.Array;
   const int component = array->GetNumberOfComponents() == 1 ? 0 : self->GetScalarComponent();
   const int threads = metropolis::ResolveThreads(self->GetNumberOfThreads());
+  const bool pairs = PreClassified(self, field);
+  const std::size_t n = static_cast<std::size_t>(array->GetNumberOfTuples());
+  metropolis::LargeVector<double>& out = pairs ? field.Interleaved : field.Scalar;
+  out.resize(pairs ? 2 * n : n);
+  ExtractScalars::Range range;
+  range.Low = lo;
+  range.High = hi;
   if (!vtkArrayDispatch::Dispatch::Execute(
-        array, ExtractScalars{}, component, threads, field.Scalar))
+        array, ExtractScalars{}, component, threads, out.data() + (pairs ? 1 : 0), pairs ? 2 : 1,
+        range))
   {
-    ExtractScalars{}(array, component, threads, field.Scalar);
+    ExtractScalars{}(array, component, threads, out.data() + (pairs ? 1 : 0), pairs ? 2 : 1, range);
   }
-  for (double v : field.Scalar)
-  {
-    if (!std::isfinite(v))
-    {
-      ++nonFinite;
-      continue;
-    }
-    lo = std::min(lo, v);
-    hi = std::max(hi, v);
-  }
+  lo = range.Low;
+  hi = range.High;
+  nonFinite += range.NonFinite;
 }
 
 /// The density of a leaf from its scalars: the transfer function (or the ramp over
@@ -1320,10 +1356,8 @@ void FinishDensityField(vtkMetropolisPointSampler* self,
   field.Function = self->GetTransferFunction()
     ? ConvertTransferFunction(self->GetTransferFunction())
     : metropolis::TransferFunction::Ramp(lo, hi);
-  field.Mode = (self->GetClassification() == vtkMetropolisPointSampler::POST_CLASSIFICATION &&
-                 !field.CellCentred)
-    ? metropolis::Classification::Post
-    : metropolis::Classification::Pre;
+  field.Mode = PreClassified(self, field) ? metropolis::Classification::Pre
+                                          : metropolis::Classification::Post;
   if (vtkUnsignedCharArray* ghosts = leaf.Data->GetCellGhostArray())
   {
     const vtkIdType cells = leaf.Data->GetNumberOfCells();
@@ -1339,8 +1373,9 @@ void FinishDensityField(vtkMetropolisPointSampler* self,
   }
   if (field.Mode == metropolis::Classification::Pre)
   {
-    // (rho, scalar) side by side: a chain step reads half the cache lines.
-    field.PreClassify(metropolis::ResolveThreads(self->GetNumberOfThreads()));
+    // (rho, scalar) side by side: a chain step reads half the cache lines. The scalars
+    // are already in place (ExtractLeafScalars).
+    field.PreClassifyInterleaved(metropolis::ResolveThreads(self->GetNumberOfThreads()));
   }
   else
   {

@@ -61,11 +61,14 @@ int vtkTornadoSource::RequestData(vtkInformation*,
   vtkNew<vtkFloatArray> velocity;
   velocity->SetName("Velocity");
   velocity->SetNumberOfComponents(3);
-  metropolis::AllocateLargeTuples(velocity.GetPointer(), nx * ny * nz);
+  if (this->GenerateVelocity)
+  {
+    metropolis::AllocateLargeTuples(velocity.GetPointer(), nx * ny * nz);
+  }
   vtkNew<vtkFloatArray> magnitude;
   magnitude->SetName("VelocityMagnitude");
   metropolis::AllocateLargeTuples(magnitude.GetPointer(), nx * ny * nz);
-  float* v = velocity->GetPointer(0);
+  float* v = this->GenerateVelocity ? velocity->GetPointer(0) : nullptr;
   float* m = magnitude->GetPointer(0);
   const double dx = 1.0 / (this->Dimensions[0] - 1.0);
   const double dy = 1.0 / (this->Dimensions[1] - 1.0);
@@ -98,7 +101,7 @@ int vtkTornadoSource::RequestData(vtkInformation*,
           scale * (y - yc) + 0.1 * (x - xc), scale * -(x - xc) + 0.1 * (y - yc), scale * z0
         };
         const vtkIdType id = kx + nx * (ky + ny * kz);
-        for (int c = 0; c < 3; ++c)
+        for (int c = 0; v && c < 3; ++c)
         {
           v[3 * id + c] = static_cast<float>(u[c]);
         }
@@ -106,7 +109,10 @@ int vtkTornadoSource::RequestData(vtkInformation*,
       }
     }
   }
-  output->GetPointData()->SetVectors(velocity);
+  if (this->GenerateVelocity)
+  {
+    output->GetPointData()->SetVectors(velocity);
+  }
   output->GetPointData()->SetScalars(magnitude);
   return 1;
 }
@@ -117,4 +123,5 @@ void vtkTornadoSource::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Dimensions: " << this->Dimensions[0] << " " << this->Dimensions[1] << " "
      << this->Dimensions[2] << "\n";
   os << indent << "Time: " << this->Time << "\n";
+  os << indent << "GenerateVelocity: " << this->GenerateVelocity << "\n";
 }

@@ -33,6 +33,15 @@ public:
   vtkGetMacro(Time, double);
   ///@}
 
+  ///@{
+  /// Also generate the 3-component "Velocity" array (12 bytes a point); off: only
+  /// "VelocityMagnitude" (4 bytes a point), so that a 1024^3 tornado is a 4.3 GB volume,
+  /// not 17 GB. Default on.
+  vtkSetMacro(GenerateVelocity, bool);
+  vtkGetMacro(GenerateVelocity, bool);
+  vtkBooleanMacro(GenerateVelocity, bool);
+  ///@}
+
 protected:
   vtkTornadoSource();
   ~vtkTornadoSource() override = default;
@@ -42,6 +51,7 @@ protected:
 
   int Dimensions[3] = { 256, 256, 256 };
   double Time = 0.0;
+  bool GenerateVelocity = true;
 
 private:
   vtkTornadoSource(const vtkTornadoSource&) = delete;

@@ -16,6 +16,13 @@
                             default_values="0">
         <Documentation>The formula's time argument: the funnel turns as it grows.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="GenerateVelocity" command="SetGenerateVelocity"
+                         number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Also generate the 3-component Velocity array (12 bytes a point). Off:
+        only VelocityMagnitude (4 bytes a point), so that a 1024^3 tornado is a 4.3 GB volume
+        instead of 17 GB.</Documentation>
+      </IntVectorProperty>
       <Hints>
         <ShowInMenu category="Metropolis Sampling"/>
       </Hints>

@@ -11,6 +11,7 @@ bool AliasTable::Build(const double* weights, std::size_t n)
   this->Threshold.clear();
   this->Alias.clear();
   this->Total = 0.0;
+  this->Count = 0;
   this->Uniformly = false;
   if (n == 0 || n > std::numeric_limits<std::uint32_t>::max())
   {
@@ -33,13 +34,14 @@ bool AliasTable::Build(const double* weights, std::size_t n)
     return false;
   }
   this->Total = total;
-  this->Threshold.assign(n, 1.0);
+  this->Count = n;
   if (allEqual)
   {
-    // Equal weights (every voxel of an image): a uniform index is exact and needs no alias.
+    // Equal weights (every voxel of an image): a uniform index is exact and needs no table.
     this->Uniformly = true;
     return true;
   }
+  this->Threshold.assign(n, 1.0);
   this->Alias.resize(n);
   std::vector<double> scaled(n);
   std::vector<std::uint32_t> small;
@@ -78,7 +80,7 @@ bool AliasTable::Build(const double* weights, std::size_t n)
 
 std::vector<double> AliasTable::Probabilities() const
 {
-  const std::size_t n = this->Threshold.size();
+  const std::size_t n = this->Count;
   std::vector<double> p(n, 0.0);
   for (std::size_t i = 0; i < n; ++i)
   {

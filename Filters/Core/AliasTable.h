@@ -26,7 +26,7 @@ public:
   /// An index drawn with probability weight[i] / sum(weights).
   std::size_t Sample(RandomStream& rng) const
   {
-    const std::size_t column = static_cast<std::size_t>(rng.Below(this->Threshold.size()));
+    const std::size_t column = static_cast<std::size_t>(rng.Below(this->Count));
     if (this->Uniformly)
     {
       return column;
@@ -34,8 +34,10 @@ public:
     return rng.Uniform() < this->Threshold[column] ? column : this->Alias[column];
   }
 
-  std::size_t Size() const { return this->Threshold.size(); }
-  bool Empty() const { return this->Threshold.empty(); }
+  std::size_t Size() const { return this->Count; }
+  /// True when every weight was the same (Sample draws a uniform index).
+  bool Uniform() const { return this->Uniformly; }
+  bool Empty() const { return this->Count == 0; }
   double TotalWeight() const { return this->Total; }
 
   /// The probability with which Sample returns i, reconstructed from the table
@@ -43,7 +45,8 @@ public:
   std::vector<double> Probabilities() const;
 
 private:
-  std::vector<double> Threshold;
+  std::size_t Count = 0;
+  std::vector<double> Threshold; ///< empty when Uniformly (no column needs an alias)
   std::vector<std::uint32_t> Alias;
   double Total = 0.0;
   bool Uniformly = false;

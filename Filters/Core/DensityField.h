@@ -97,6 +97,28 @@ struct DensityField
     LargeVector<double>().swap(this->Scalar);
   }
 
+  /// Pre-classification when the scalars were written straight into Interleaved's odd
+  /// slots (2 i + 1; Scalar empty): fills the even ones with Function(scalar). The same
+  /// values as PreClassify, without the separate Scalar array (8 bytes a vertex less at the
+  /// peak of the set-up, and one pass less).
+  void PreClassifyInterleaved(int numberOfThreads = 0)
+  {
+    const std::int64_t n = static_cast<std::int64_t>(this->Interleaved.size() / 2);
+    this->Mode = Classification::Pre;
+    LargeVector<double>().swap(this->Density);
+    LargeVector<double>().swap(this->Scalar);
+    double* pairs = this->Interleaved.data();
+    const int threads = ResolveThreads(numberOfThreads);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      const double v = pairs[2 * i + 1];
+      const bool finite = std::isfinite(v);
+      pairs[2 * i] = finite ? this->Function(v) : 0.0;
+      pairs[2 * i + 1] = finite ? v : 0.0;
+    }
+  }
+
   bool IsExcluded(std::int64_t cell) const
   {
     return !this->Excluded.empty() && this->Excluded[static_cast<std::size_t>(cell)] != 0;

@@ -48,7 +48,7 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
     LargeVector<double> weights(tables.Cells.size());
     for (std::size_t c = 0; c < weights.size(); ++c)
     {
-      weights[c] = tables.CellVolume[c] * tables.CellBound[c];
+      weights[c] = tables.Volume(c) * tables.CellBound[c];
     }
     if (!state.IndependentCells.Build(weights.data(), weights.size()))
     {

@@ -27,14 +27,25 @@ namespace metropolis
 struct SamplingTables
 {
   LargeVector<std::int64_t> Cells;  ///< cells where rho is not identically zero
-  LargeVector<double> CellVolume;   ///< aligned with Cells
+  /// Aligned with Cells; empty when every cell has the same volume (an image's voxels),
+  /// which is then UniformCellVolume: use Volume(c).
+  LargeVector<double> CellVolume;
+  double UniformCellVolume = 0.0;
   LargeVector<double> CellBound;    ///< aligned with Cells: sup of rho over the cell
   LargeVector<double> CellMass;     ///< aligned with Cells: the integral of rho over the cell
   AliasTable CellsByVolume;         ///< draws an index into Cells with probability ~ volume
-  std::vector<std::int64_t> Sites;  ///< sites (vertices or cell centres) with rho > 0
+  /// Sites (vertices or cell centres) with rho > 0, for the paper's Rules 2 and 3 only:
+  /// built by BuildSites when a run uses them (8 bytes a site; the exact rules never do).
+  std::vector<std::int64_t> Sites;
+  bool HaveSites = false;
   double TotalMass = 0.0;           ///< integral of rho over the data set
   double SupportVolume = 0.0;       ///< total volume of Cells
   std::int64_t DegenerateCells = 0; ///< cells skipped for zero or non-finite volume
+
+  double Volume(std::size_t c) const
+  {
+    return this->CellVolume.empty() ? this->UniformCellVolume : this->CellVolume[c];
+  }
 
   /// The characteristic cell size h: cube root of the mean volume of the non-zero cells.
   double CharacteristicCellSize() const
@@ -118,16 +129,52 @@ SamplingTables BuildSamplingTables(const Density& density, int threads)
     tables.SupportVolume += v;
   }
   tables.CellsByVolume.Build(tables.CellVolume.data(), tables.CellVolume.size());
-
-  const std::int64_t sites = density.NumberOfSites();
-  for (std::int64_t s = 0; s < sites; ++s)
+  if (tables.CellsByVolume.Uniform())
   {
-    if (density.SiteDensity(s) > 0.0)
-    {
-      tables.Sites.push_back(s);
-    }
+    // Equal volumes (an image's voxels): one value for all (8 bytes a cell less).
+    tables.UniformCellVolume = tables.CellVolume.front();
+    LargeVector<double>().swap(tables.CellVolume);
   }
   return tables;
+}
+
+/// The sites with rho > 0 (paper Rules 2 and 3), in increasing order whatever the number of
+/// threads; once per set-up.
+template<class Density>
+void BuildSites(const Density& density, SamplingTables& tables, int threads)
+{
+  if (tables.HaveSites)
+  {
+    return;
+  }
+  const std::int64_t n = density.NumberOfSites();
+  const std::int64_t blockSize = 1 << 18;
+  const std::int64_t blocks = (n + blockSize - 1) / blockSize;
+  std::vector<std::vector<std::int64_t>> parts(static_cast<std::size_t>(blocks));
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (std::int64_t b = 0; b < blocks; ++b)
+  {
+    std::vector<std::int64_t>& part = parts[static_cast<std::size_t>(b)];
+    for (std::int64_t s = b * blockSize; s < std::min(n, (b + 1) * blockSize); ++s)
+    {
+      if (density.SiteDensity(s) > 0.0)
+      {
+        part.push_back(s);
+      }
+    }
+  }
+  std::size_t total = 0;
+  for (const auto& part : parts)
+  {
+    total += part.size();
+  }
+  tables.Sites.reserve(total);
+  for (auto& part : parts)
+  {
+    tables.Sites.insert(tables.Sites.end(), part.begin(), part.end());
+    std::vector<std::int64_t>().swap(part);
+  }
+  tables.HaveSites = true;
 }
 
 /// Exact independent draws from rho: a cell with probability ~ volume x bound, a point
@@ -155,7 +202,7 @@ bool DrawExact(const Density& density,
   double running = 0.0;
   for (std::size_t c = 0; c < tables.Cells.size(); ++c)
   {
-    running += tables.CellVolume[c] * tables.CellBound[c];
+    running += tables.Volume(c) * tables.CellBound[c];
     cumulative[c] = running;
   }
   auto cursor = density.NewCursor();

@@ -593,10 +593,15 @@ TEST(MetropolisPointSampler, ImageFastPathEqualsGeneralPath)
     }
     EXPECT_GT(inside, 5000);
     // The tables agree too: the same non-zero cells, volumes, bounds and total mass.
-    const auto tf = metropolis::BuildSamplingTables(fast, 2);
-    const auto tg = metropolis::BuildSamplingTables(general, 2);
+    auto tf = metropolis::BuildSamplingTables(fast, 2);
+    auto tg = metropolis::BuildSamplingTables(general, 2);
     ASSERT_EQ(tf.Cells, tg.Cells);
     EXPECT_NEAR(tf.TotalMass, tg.TotalMass, 1e-6 * tf.TotalMass);
+    // The paper rules' sites, built on demand: the same, in the same order with 1 or 2
+    // threads.
+    metropolis::BuildSites(fast, tf, 2);
+    metropolis::BuildSites(general, tg, 1);
+    EXPECT_FALSE(tf.Sites.empty());
     EXPECT_EQ(tf.Sites, tg.Sites);
   }
 }
