@@ -105,8 +105,8 @@ struct ExtractScalars
     std::int64_t NonFinite = 0;
   };
 
-  template<typename ArrayT>
-  void operator()(ArrayT* array, int component, int threads, double* out, int stride,
+  template<typename ArrayT, typename Out>
+  void operator()(ArrayT* array, int component, int threads, Out* out, int stride,
     Range& range) const
   {
     const auto tuples = vtk::DataArrayTupleRange(array);
@@ -138,7 +138,7 @@ struct ExtractScalars
         }
         value = std::sqrt(sum);
       }
-      out[static_cast<std::size_t>(stride) * static_cast<std::size_t>(i)] = value;
+      out[static_cast<std::size_t>(stride) * static_cast<std::size_t>(i)] = static_cast<Out>(value);
       if (std::isfinite(value))
       {
         lo = std::min(lo, value);
@@ -1312,6 +1312,28 @@ bool PreClassified(vtkMetropolisPointSampler* self, const metropolis::DensityFie
     !field.CellCentred);
 }
 
+/// Whether an array's scalars are all exactly floats: one component of a float or a
+/// 8- or 16-bit integer array (a magnitude is computed in double, and is not).
+bool CompactScalars(vtkDataArray* array, int component)
+{
+  if (component < 0 && array->GetNumberOfComponents() > 1)
+  {
+    return false;
+  }
+  switch (array->GetDataType())
+  {
+    case VTK_FLOAT:
+    case VTK_CHAR:
+    case VTK_SIGNED_CHAR:
+    case VTK_UNSIGNED_CHAR:
+    case VTK_SHORT:
+    case VTK_UNSIGNED_SHORT:
+      return true;
+    default:
+      return false;
+  }
+}
+
 /// A leaf's scalars (the chosen component or the magnitude, as doubles); counts the
 /// non-finite ones and widens [lo, hi] by the finite ones. A field that will be
 /// pre-classified gets them straight in the odd slots of its (rho, scalar) pairs.
@@ -1328,16 +1350,27 @@ void ExtractLeafScalars(vtkMetropolisPointSampler* self,
   const int threads = metropolis::ResolveThreads(self->GetNumberOfThreads());
   const bool pairs = PreClassified(self, field);
   const std::size_t n = static_cast<std::size_t>(array->GetNumberOfTuples());
-  metropolis::LargeVector<double>& out = pairs ? field.Interleaved : field.Scalar;
-  out.resize(pairs ? 2 * n : n);
   ExtractScalars::Range range;
   range.Low = lo;
   range.High = hi;
-  if (!vtkArrayDispatch::Dispatch::Execute(
-        array, ExtractScalars{}, component, threads, out.data() + (pairs ? 1 : 0), pairs ? 2 : 1,
-        range))
+  auto extract = [&](auto* out, int stride)
   {
-    ExtractScalars{}(array, component, threads, out.data() + (pairs ? 1 : 0), pairs ? 2 : 1, range);
+    if (!vtkArrayDispatch::Dispatch::Execute(
+          array, ExtractScalars{}, component, threads, out, stride, range))
+    {
+      ExtractScalars{}(array, component, threads, out, stride, range);
+    }
+  };
+  if (pairs && CompactScalars(array, component))
+  {
+    field.Compact.resize(2 * n); // (rho, scalar) as floats: PreClassifyCompact
+    extract(field.Compact.data() + 1, 2);
+  }
+  else
+  {
+    metropolis::LargeVector<double>& out = pairs ? field.Interleaved : field.Scalar;
+    out.resize(pairs ? 2 * n : n);
+    extract(out.data() + (pairs ? 1 : 0), pairs ? 2 : 1);
   }
   lo = range.Low;
   hi = range.High;
@@ -1375,7 +1408,15 @@ void FinishDensityField(vtkMetropolisPointSampler* self,
   {
     // (rho, scalar) side by side: a chain step reads half the cache lines. The scalars
     // are already in place (ExtractLeafScalars).
-    field.PreClassifyInterleaved(metropolis::ResolveThreads(self->GetNumberOfThreads()));
+    const int threads = metropolis::ResolveThreads(self->GetNumberOfThreads());
+    if (!field.Compact.empty())
+    {
+      field.PreClassifyCompact(threads); // else it falls back to double pairs by itself
+    }
+    else
+    {
+      field.PreClassifyInterleaved(threads);
+    }
   }
   else
   {

@@ -238,9 +238,11 @@ def example_multiblock():
     print(f'  the same streamed run again (a new AttenuationA): +{after_again - after_stream};'
           f' then the whole cloud fetched ({whole.GetNumberOfPoints()} points, 1 pass instead '
           f'of 4): +{after_whole - after_again}; then a new Seed: +{after_seed - after_whole}')
-    check(after_stream - built == 1 and after_again == after_stream and
-          after_whole - after_again == 1 and whole.GetNumberOfPoints() == n and
-          after_seed - after_whole == 1, 'set-up reuse as documented')
+    # The set-up depends on the data and the transfer function only: another number of
+    # passes, the whole cloud and a new Seed re-run the chains on it.
+    check(after_stream == built and after_again == after_stream and
+          after_whole == after_again and whole.GetNumberOfPoints() == n and
+          after_seed == after_whole, 'set-up reuse as documented')
 
     # The GUI's route: the same multiblock saved as .vtm (inline binary) and opened.
     name = os.path.join(SCRATCH, 'two_blocks.vtm')

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 namespace metropolis
@@ -57,6 +58,12 @@ struct DensityField
   /// cell (PreClassify()): the 2 x 8 values a trilinear evaluation reads then lie in 4 to 8
   /// cache lines instead of 8 to 16. Empty: Density and Scalar hold them.
   LargeVector<double> Interleaved;
+  /// The compact layout, when the scalars are exactly floats (float, 8- and 16-bit integer
+  /// arrays) and every non-zero rho is a normal float: (rho, scalar) per vertex or cell as two
+  /// floats (8 bytes instead of 16; PreClassifyCompact). rho is then the transfer function
+  /// rounded to float (a relative 6e-8), and every evaluation, bound, mass and output uses
+  /// that same rho: the sampler is exact for the density it reports. Empty: not used.
+  LargeVector<float> Compact;
   TransferFunction Function;
   /// Cells left out of the density (rho = 0 there, never sampled): ghost cells of a
   /// distributed piece, which another rank owns. Empty: none.
@@ -64,11 +71,19 @@ struct DensityField
   /// rho and the scalar at a vertex or cell, from whichever layout holds them.
   double DensityAt(std::int64_t id) const
   {
+    if (!this->Compact.empty())
+    {
+      return static_cast<double>(this->Compact[2 * static_cast<std::size_t>(id)]);
+    }
     return this->Interleaved.empty() ? this->Density[static_cast<std::size_t>(id)]
                                      : this->Interleaved[2 * static_cast<std::size_t>(id)];
   }
   double ScalarAt(std::int64_t id) const
   {
+    if (!this->Compact.empty())
+    {
+      return static_cast<double>(this->Compact[2 * static_cast<std::size_t>(id) + 1]);
+    }
     return this->Interleaved.empty() ? this->Scalar[static_cast<std::size_t>(id)]
                                      : this->Interleaved[2 * static_cast<std::size_t>(id) + 1];
   }
@@ -119,6 +134,52 @@ struct DensityField
     }
   }
 
+  /// Pre-classification in the compact layout, when the scalars were written (exactly) as
+  /// floats into Compact's odd slots: fills the even ones with Function(scalar) as a float.
+  /// Returns false, and leaves the field in the double layout (Interleaved, the same
+  /// scalars), when some non-zero rho is not a normal float (below 1.2e-38 or above 3.4e38).
+  bool PreClassifyCompact(int numberOfThreads = 0)
+  {
+    const std::int64_t n = static_cast<std::int64_t>(this->Compact.size() / 2);
+    this->Mode = Classification::Pre;
+    LargeVector<double>().swap(this->Density);
+    LargeVector<double>().swap(this->Scalar);
+    LargeVector<double>().swap(this->Interleaved);
+    float* pairs = this->Compact.data();
+    const int threads = ResolveThreads(numberOfThreads);
+    std::int64_t outOfRange = 0;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : outOfRange)
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      const double v = static_cast<double>(pairs[2 * i + 1]);
+      const bool finite = std::isfinite(v);
+      const double rho = finite ? this->Function(v) : 0.0;
+      if (rho != 0.0 && !(rho >= static_cast<double>(std::numeric_limits<float>::min()) &&
+                           rho <= static_cast<double>(std::numeric_limits<float>::max())))
+      {
+        ++outOfRange;
+      }
+      pairs[2 * i] = static_cast<float>(rho);
+      pairs[2 * i + 1] = finite ? pairs[2 * i + 1] : 0.0f;
+    }
+    if (outOfRange == 0)
+    {
+      return true;
+    }
+    // The field spans more than a float can hold: double pairs, the same scalars.
+    this->Interleaved.resize(2 * static_cast<std::size_t>(n));
+    double* wide = this->Interleaved.data();
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      const double v = static_cast<double>(pairs[2 * i + 1]);
+      wide[2 * i] = this->Function(v);
+      wide[2 * i + 1] = v;
+    }
+    LargeVector<float>().swap(this->Compact);
+    return false;
+  }
+
   bool IsExcluded(std::int64_t cell) const
   {
     return !this->Excluded.empty() && this->Excluded[static_cast<std::size_t>(cell)] != 0;
@@ -128,6 +189,21 @@ struct DensityField
   template<typename Id>
   void Interpolate(const Id* ids, const double* weights, int n, Evaluation& e) const
   {
+    if (!this->Compact.empty())
+    {
+      const float* v = this->Compact.data();
+      double s = 0.0;
+      double rho = 0.0;
+      for (int i = 0; i < n; ++i)
+      {
+        const float* pair = v + 2 * static_cast<std::size_t>(ids[i]);
+        rho += weights[i] * static_cast<double>(pair[0]);
+        s += weights[i] * static_cast<double>(pair[1]);
+      }
+      e.Scalar = s;
+      e.Density = rho > 0.0 ? rho : 0.0;
+      return;
+    }
     if (!this->Interleaved.empty())
     {
       // The same sums in the same order as below, from one array.

@@ -85,12 +85,16 @@ public:
     const std::int64_t i = std::min(static_cast<std::int64_t>(t.x), this->Dims[0] - 2);
     const std::int64_t j = std::min(static_cast<std::int64_t>(t.y), this->Dims[1] - 2);
     const std::int64_t k = std::min(static_cast<std::int64_t>(t.z), this->Dims[2] - 2);
-    const bool interleaved = !this->Field->Interleaved.empty();
-    const double* scalar =
-      interleaved ? this->Field->Interleaved.data() : this->Field->Scalar.data();
+    const bool compact = !this->Field->Compact.empty();
+    const bool interleaved = compact || !this->Field->Interleaved.empty();
+    // `scalar` holds the pairs (8 or 16 bytes a vertex) or the scalars alone (8 bytes).
+    const char* scalar = compact
+      ? reinterpret_cast<const char*>(this->Field->Compact.data())
+      : reinterpret_cast<const char*>(interleaved ? this->Field->Interleaved.data()
+                                                  : this->Field->Scalar.data());
     const double* density =
       (interleaved || this->Field->Density.empty()) ? nullptr : this->Field->Density.data();
-    const std::int64_t width = interleaved ? 2 : 1; // doubles per vertex in `scalar`
+    const std::int64_t width = compact ? 8 : (interleaved ? 16 : 8); // bytes a vertex
     if (this->Field->CellCentred)
     {
       const std::int64_t cell = i + this->CellStride[1] * j + this->CellStride[2] * k;

@@ -493,6 +493,101 @@ TEST(Sampling, EffectiveSampleSize)
   }
 }
 
+// The compact layout (PreClassifyCompact: rho and the scalar as two floats, for scalars
+// that are exactly floats) holds the values of two separate double arrays with the scalars
+// and float-rounded rho: every evaluation, cell summary and chain point is bit for bit
+// the same, and rho differs from the transfer function by a float's rounding only. A field
+// with a non-zero rho below the smallest normal float falls back to double pairs with the
+// exact values.
+TEST(Sampling, CompactLayoutIsTheFloatRoundedField)
+{
+  for (bool cells : { false, true })
+  {
+    const int dims[3] = { 7, 6, 5 };
+    const std::int64_t n = cells ? 6 * 5 * 4 : 7 * 6 * 5;
+    const TransferFunction function({ { 1.0, 0.0, 0.5, 0.0 },
+                                      { 1.4, 0.0, 0.5, 0.0 },
+                                      { 2.2, 0.7, 0.5, 0.3 },
+                                      { 3.0, 1.0, 0.5, 0.0 } },
+      true);
+    DensityField separate;
+    DensityField compact;
+    separate.CellCentred = compact.CellCentred = cells;
+    separate.Function = compact.Function = function;
+    compact.Compact.resize(2 * static_cast<std::size_t>(n));
+    RandomStream values(3);
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      const float s = i == 5 ? std::nanf("")
+                             : (i == 9 ? INFINITY : static_cast<float>(1.0 + 2.0 * values.Uniform()));
+      compact.Compact[2 * static_cast<std::size_t>(i) + 1] = s;
+      const bool finite = std::isfinite(s);
+      separate.Scalar.push_back(finite ? s : 0.0);
+      separate.Density.push_back(finite ? static_cast<float>(function(s)) : 0.0);
+      if (finite)
+      {
+        EXPECT_LE(std::abs(separate.Density.back() - function(s)), 0x1.0p-24 * function(s));
+      }
+    }
+    ASSERT_TRUE(compact.PreClassifyCompact());
+    ASSERT_TRUE(compact.Interleaved.empty());
+    EXPECT_EQ(compact.DensityAt(5), 0.0);
+    EXPECT_EQ(compact.ScalarAt(9), 0.0);
+    const RegularGridDensity a(dims, glm::dvec3(0.5), glm::dvec3(1.0, 2.0, 0.5), separate);
+    const RegularGridDensity b(dims, glm::dvec3(0.5), glm::dvec3(1.0, 2.0, 0.5), compact);
+    auto ca = a.NewCursor();
+    auto cb = b.NewCursor();
+    RandomStream rng(4);
+    for (int t = 0; t < 20000; ++t)
+    {
+      const glm::dvec3 x(
+        0.5 + 6.2 * rng.Uniform(), 0.5 + 10.2 * rng.Uniform(), 0.5 + 2.2 * rng.Uniform());
+      Evaluation ea, eb;
+      ASSERT_EQ(a.Evaluate(x, ca, ea), b.Evaluate(x, cb, eb));
+      ASSERT_EQ(ea.Density, eb.Density);
+      ASSERT_EQ(ea.Scalar, eb.Scalar);
+    }
+    for (std::int64_t c = 0; c < a.NumberOfCells(); ++c)
+    {
+      const CellSummary sa = a.Summarize(c, ca);
+      const CellSummary sb = b.Summarize(c, cb);
+      ASSERT_EQ(sa.Mass, sb.Mass);
+      ASSERT_EQ(sa.Bound, sb.Bound);
+    }
+    const SamplingTables ta = BuildSamplingTables(a, 1);
+    const SamplingTables tb = BuildSamplingTables(b, 1);
+    SamplerSettings settings;
+    settings.NumberOfPoints = 5000;
+    settings.NumberOfChains = 3;
+    settings.Seed = 9;
+    settings.Chain.StepLength = 1.5;
+    std::vector<glm::dvec3> pa(5000), pb(5000);
+    RunSampler(
+      a, ta, settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { pa[i] = x; }, nullptr);
+    RunSampler(
+      b, tb, settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { pb[i] = x; }, nullptr);
+    EXPECT_TRUE(pa == pb) << (cells ? "cell data" : "point data");
+
+    // rho down to 1e-300 (the extremes tests' range): not a float; the exact double pairs.
+    DensityField tiny;
+    tiny.CellCentred = cells;
+    tiny.Function = TransferFunction({ { 1.0, 1e-300, 0.5, 0.0 }, { 3.0, 1.0, 0.5, 0.0 } }, true);
+    tiny.Compact = compact.Compact;
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      tiny.Compact[2 * static_cast<std::size_t>(i) + 1] = i == 0 ? 1.0f : static_cast<float>(2.0 + i % 2);
+    }
+    EXPECT_FALSE(tiny.PreClassifyCompact());
+    ASSERT_TRUE(tiny.Compact.empty());
+    ASSERT_EQ(tiny.Interleaved.size(), 2 * static_cast<std::size_t>(n));
+    EXPECT_EQ(tiny.DensityAt(0), 1e-300);
+    EXPECT_EQ(tiny.DensityAt(1), tiny.Function(3.0));
+    EXPECT_EQ(tiny.ScalarAt(1), 3.0);
+  }
+}
+
 // The sampler's pre-classification (PreClassify: rho and the scalar interleaved) holds the
 // values of two separate arrays classified one by one (non-finite scalars: rho 0, scalar
 // 0): every evaluation, cell summary and chain point is bit for bit the same, for vertex
