@@ -450,6 +450,8 @@ struct Session
   virtual ~Session() = default;
   /// The cell tables (built on the first call): the mass, the cells, the cell size.
   virtual const metropolis::SamplingTables& Tables(Job& job, int threads) = 0;
+  /// Port 1's cell-mean density (built with the tables).
+  virtual vtkFloatArray* CellMeans() = 0;
   /// Run pass `pass` of `passes` with job.Settings (after Tables), replaying earlier
   /// passes (without output) if needed.
   virtual bool Pass(Job& job, int pass, int passes) = 0;
@@ -541,39 +543,18 @@ struct Job
     }
   }
 
-  void AddCellMeans(const metropolis::SamplingTables& tables,
-    vtkSmartPointer<vtkFloatArray>& cached)
+  /// Port 1: the cell averages of rho (mass / volume; 0 off the support), so that
+  /// downstream filters (the accumulator's z_max) see exactly where rho is not zero. Written
+  /// by the tables' build (Tables), once per set-up.
+  void AddCellMeans(vtkFloatArray* means)
   {
-    if (cached)
-    {
-      this->FieldOutput->GetCellData()->AddArray(cached);
-      this->FieldOutput->GetFieldData()->AddArray(
-        this->Output->GetFieldData()->GetAbstractArray("TotalMass"));
-      return;
-    }
-    // Port 1: the cell averages of rho (mass / volume; 0 off the support), so that
-    // downstream filters (the accumulator's z_max) see exactly where rho is not zero.
-    vtkNew<vtkFloatArray> mean;
-    mean->SetName("Density");
-    metropolis::AllocateLargeTuples(mean.GetPointer(), this->FieldOutput->GetNumberOfCells());
-    mean->Fill(0.0);
-    float* m = mean->GetPointer(0);
-    for (std::size_t c = 0; c < tables.Cells.size(); ++c)
-    {
-      const double value = tables.CellMass[c] / tables.Volume(c);
-      // A positive mean stays positive in single precision.
-      m[tables.Cells[c]] =
-        value > 0.0 ? std::max(static_cast<float>(value), std::numeric_limits<float>::denorm_min())
-                    : 0.0f;
-    }
-    this->FieldOutput->GetCellData()->AddArray(mean);
+    this->FieldOutput->GetCellData()->AddArray(means);
     this->FieldOutput->GetFieldData()->AddArray(
       this->Output->GetFieldData()->GetAbstractArray("TotalMass"));
-    cached = mean.GetPointer();
   }
 
   /// A piece that gets no points: empty arrays of the right names, the field data.
-  void EmptyPiece(const metropolis::SamplingTables* tables)
+  void EmptyPiece(const metropolis::SamplingTables* tables, vtkFloatArray* means)
   {
     vtkNew<vtkPoints> points;
     this->Output->SetPoints(points);
@@ -585,10 +566,9 @@ struct Job
     scalars->SetName(this->ScalarName.c_str());
     this->Output->GetPointData()->AddArray(scalars);
     this->AddFieldData(tables ? std::max(0.0, tables->TotalMass) : 0.0, 0.0, 0.0, 0.0, 0.0);
-    if (tables)
+    if (tables && means)
     {
-      vtkSmartPointer<vtkFloatArray> means;
-      this->AddCellMeans(*tables, means);
+      this->AddCellMeans(means);
     }
     else
     {
@@ -608,7 +588,12 @@ struct Job
   {
     if (!state.HaveTables)
     {
-      state.Tables = metropolis::BuildSamplingTables(summaries, threads);
+      state.CellMeans = vtkSmartPointer<vtkFloatArray>::New();
+      state.CellMeans->SetName("Density");
+      metropolis::AllocateLargeTuples(state.CellMeans.GetPointer(), summaries.NumberOfCells());
+      state.CellMeans->Fill(0.0);
+      state.Tables =
+        metropolis::BuildSamplingTables(summaries, threads, state.CellMeans->GetPointer(0));
       state.HaveTables = true;
       if (state.Tables.DegenerateCells > 0)
       {
@@ -710,7 +695,7 @@ struct Job
       ess,
       this->Settings.Chain.StepLength,
       h);
-    this->AddCellMeans(tables, state.CellMeans);
+    this->AddCellMeans(state.CellMeans);
     this->Progress(1.0);
     return true;
   }
@@ -732,6 +717,7 @@ struct SessionOf : Session
   }
 
   void ResetChains() override { this->State.Chains = metropolis::SamplerState<Density>(); }
+  vtkFloatArray* CellMeans() override { return this->State.CellMeans; }
 
   bool Pass(Job& job, int pass, int passes) override
   {
@@ -2015,7 +2001,7 @@ bool RunLeaves(std::vector<Leaf>& leaves,
     }
     if (counts[i] == 0)
     {
-      job.EmptyPiece(&leaf.Set->Tables(job, threads));
+      job.EmptyPiece(&leaf.Set->Tables(job, threads), leaf.Set->CellMeans());
       continue;
     }
     if (!leaf.Set->Pass(job, pass, passes))
@@ -2122,7 +2108,7 @@ void WriteEmptyPiece(vtkMetropolisPointSampler* self,
     vtkCompositeDataSet::SafeDownCast(fieldOutput)
       ->CopyStructure(vtkCompositeDataSet::SafeDownCast(input));
   }
-  empty.EmptyPiece(nullptr);
+  empty.EmptyPiece(nullptr, nullptr);
   if (scratch)
   {
     std::vector<Leaf> none;

@@ -6,6 +6,7 @@
 
 #include "MetropolisRandom.h"
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -18,6 +19,23 @@ public:
   /// Build from non-negative weights. Returns false (and leaves the table empty)
   /// when no weight is positive and finite, or a weight is negative or NaN.
   bool Build(const double* weights, std::size_t n);
+  /// n equal weights w (> 0, finite): a uniform draw, no table.
+  bool BuildUniform(std::size_t n, double w)
+  {
+    this->Threshold.clear();
+    this->Alias.clear();
+    this->Count = 0;
+    this->Total = 0.0;
+    this->Uniformly = false;
+    if (n == 0 || n > UINT32_MAX || !(w > 0.0) || !std::isfinite(w))
+    {
+      return false;
+    }
+    this->Count = n;
+    this->Total = static_cast<double>(n) * w;
+    this->Uniformly = true;
+    return true;
+  }
   bool Build(const std::vector<double>& weights)
   {
     return this->Build(weights.data(), weights.size());

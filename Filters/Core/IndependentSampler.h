@@ -48,7 +48,7 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
     LargeVector<double> weights(tables.Cells.size());
     for (std::size_t c = 0; c < weights.size(); ++c)
     {
-      weights[c] = tables.Volume(c) * tables.CellBound[c];
+      weights[c] = tables.Volume(c) * tables.Bound(c);
     }
     if (!state.IndependentCells.Build(weights.data(), weights.size()))
     {
@@ -85,7 +85,7 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
         const double u = rng.Uniform();
         ++stats.Steps;
         if (density.Evaluate(x, cursor, e) && e.Density > 0.0 &&
-            u * tables.CellBound[k] < e.Density)
+            u * tables.Bound(k) < e.Density)
         {
           ++stats.Accepted;
           out(i, x, e);

@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -24,16 +25,78 @@
 namespace metropolis
 {
 
+/// The ids of the cells where rho is not identically zero, 4 bytes each when every id of
+/// the data set fits (fewer than 2^32 cells), else 8.
+class CellIdList
+{
+public:
+  std::size_t size() const { return this->Wide ? this->WideIds.size() : this->NarrowIds.size(); }
+  bool empty() const { return this->size() == 0; }
+  std::int64_t operator[](std::size_t i) const
+  {
+    return this->Wide ? this->WideIds[i] : static_cast<std::int64_t>(this->NarrowIds[i]);
+  }
+  bool operator==(const CellIdList& o) const
+  {
+    if (this->size() != o.size())
+    {
+      return false;
+    }
+    for (std::size_t i = 0; i < this->size(); ++i)
+    {
+      if ((*this)[i] != o[i])
+      {
+        return false;
+      }
+    }
+    return true;
+  }
+  /// Room for `count` ids of a data set of `cells` cells (their width chosen from it).
+  void Reserve(std::int64_t cells, std::size_t count)
+  {
+    this->Wide = cells > static_cast<std::int64_t>(UINT32_MAX);
+    this->NarrowIds.clear();
+    this->WideIds.clear();
+    if (this->Wide)
+    {
+      this->WideIds.reserve(count);
+    }
+    else
+    {
+      this->NarrowIds.reserve(count);
+    }
+  }
+  void Append(std::int64_t id)
+  {
+    if (this->Wide)
+    {
+      this->WideIds.push_back(id);
+    }
+    else
+    {
+      this->NarrowIds.push_back(static_cast<std::uint32_t>(id));
+    }
+  }
+
+private:
+  bool Wide = false;
+  LargeVector<std::uint32_t> NarrowIds;
+  LargeVector<std::int64_t> WideIds;
+};
+
 struct SamplingTables
 {
-  LargeVector<std::int64_t> Cells;  ///< cells where rho is not identically zero
+  CellIdList Cells; ///< cells where rho is not identically zero
   /// Aligned with Cells; empty when every cell has the same volume (an image's voxels),
   /// which is then UniformCellVolume: use Volume(c).
   LargeVector<double> CellVolume;
   double UniformCellVolume = 0.0;
-  LargeVector<double> CellBound;    ///< aligned with Cells: sup of rho over the cell
-  LargeVector<double> CellMass;     ///< aligned with Cells: the integral of rho over the cell
-  AliasTable CellsByVolume;         ///< draws an index into Cells with probability ~ volume
+  /// Aligned with Cells: an upper bound of rho over the cell, as a float relative to
+  /// BoundScale (the largest bound), rounded up: use Bound(c), which is >= the cell's
+  /// supremum (4 bytes a cell; a bound only has to bound).
+  LargeVector<float> CellBound;
+  double BoundScale = 0.0;
+  AliasTable CellsByVolume; ///< draws an index into Cells with probability ~ volume
   /// Sites (vertices or cell centres) with rho > 0, for the paper's Rules 2 and 3 only:
   /// built by BuildSites when a run uses them (8 bytes a site; the exact rules never do).
   std::vector<std::int64_t> Sites;
@@ -46,6 +109,7 @@ struct SamplingTables
   {
     return this->CellVolume.empty() ? this->UniformCellVolume : this->CellVolume[c];
   }
+  double Bound(std::size_t c) const { return static_cast<double>(this->CellBound[c]) * this->BoundScale; }
 
   /// The characteristic cell size h: cube root of the mean volume of the non-zero cells.
   double CharacteristicCellSize() const
@@ -56,22 +120,60 @@ struct SamplingTables
   }
 };
 
-/// Build the tables. Deterministic (block order) whatever the number of threads.
+/// b / scale as a float no smaller than it: rounded up, then one float step more, so that
+/// float x scale, in double, stays >= b whatever the roundings (b > 0, 0 < b <= scale).
+inline float RelativeBoundUp(double b, double scale)
+{
+  const double r = b / scale;
+  float f = static_cast<float>(r);
+  if (static_cast<double>(f) < r)
+  {
+    f = std::nextafter(f, std::numeric_limits<float>::infinity());
+  }
+  return std::nextafter(f, std::numeric_limits<float>::infinity());
+}
+
+/// Build the tables. Deterministic (block order) whatever the number of threads. With
+/// cellMeans (one float per cell of the data set, zeroed), each non-zero cell's mean
+/// density mass / volume is written there (a positive mean stays positive), so that the
+/// cell masses need not be kept.
 template<class Density>
-SamplingTables BuildSamplingTables(const Density& density, int threads)
+SamplingTables BuildSamplingTables(const Density& density, int threads, float* cellMeans = nullptr)
 {
   SamplingTables tables;
   const std::int64_t n = density.NumberOfCells();
-  const std::int64_t blockSize = 1 << 16;
+  constexpr std::int64_t blockSize = 1 << 16;
   const std::int64_t blocks = (n + blockSize - 1) / blockSize;
+  // A block's non-zero cells, as compactly as the build allows (this is the set-up's peak):
+  // 2-byte offsets in the block, the bounds, and the volumes only when they differ.
+  static_assert(blockSize <= 65536, "offsets are 16-bit");
   struct Block
   {
-    std::vector<std::int64_t> Cells;
-    std::vector<double> Volume;
+    std::vector<std::uint16_t> Offsets;
     std::vector<double> Bound;
-    std::vector<double> CellMass;
+    double FirstVolume = -1.0;
+    std::vector<double> Volume; ///< empty while every volume equals FirstVolume
     double Mass = 0.0;
     std::int64_t Degenerate = 0;
+    void AddVolume(double v)
+    {
+      if (this->FirstVolume < 0.0)
+      {
+        this->FirstVolume = v;
+      }
+      if (this->Volume.empty() && v != this->FirstVolume)
+      {
+        this->Volume.assign(this->Offsets.size() - 1, this->FirstVolume);
+      }
+      if (!this->Volume.empty())
+      {
+        this->Volume.push_back(v);
+      }
+    }
+    double VolumeAt(std::size_t i) const
+    {
+      return this->Volume.empty() ? this->FirstVolume : this->Volume[i];
+    }
   };
   std::vector<Block> parts(static_cast<std::size_t>(blocks));
 #pragma omp parallel num_threads(threads)
@@ -96,44 +198,69 @@ SamplingTables BuildSamplingTables(const Density& density, int threads)
         }
         if (s.Bound > 0.0)
         {
-          part.Cells.push_back(c);
-          part.Volume.push_back(s.Volume);
+          part.Offsets.push_back(static_cast<std::uint16_t>(c - b * blockSize));
+          part.AddVolume(s.Volume);
           part.Bound.push_back(s.Bound);
-          part.CellMass.push_back(s.Mass);
           part.Mass += s.Mass;
+          if (cellMeans)
+          {
+            const double mean = s.Mass / s.Volume;
+            cellMeans[c] = mean > 0.0
+              ? std::max(static_cast<float>(mean), std::numeric_limits<float>::denorm_min())
+              : 0.0f;
+          }
         }
       }
     }
   }
   std::size_t total = 0;
+  double largest = 0.0;
+  bool equalVolumes = true;
+  double firstVolume = -1.0;
   for (const Block& part : parts)
   {
-    total += part.Cells.size();
+    total += part.Offsets.size();
+    for (std::size_t i = 0; i < part.Offsets.size(); ++i)
+    {
+      largest = std::max(largest, part.Bound[i]);
+      firstVolume = firstVolume < 0.0 ? part.VolumeAt(i) : firstVolume;
+      equalVolumes = equalVolumes && part.VolumeAt(i) == firstVolume;
+    }
   }
-  tables.Cells.reserve(total);
-  tables.CellVolume.reserve(total);
+  tables.Cells.Reserve(n, total);
   tables.CellBound.reserve(total);
-  tables.CellMass.reserve(total);
-  for (Block& part : parts)
+  tables.BoundScale = largest;
+  if (!equalVolumes)
   {
-    tables.Cells.insert(tables.Cells.end(), part.Cells.begin(), part.Cells.end());
-    tables.CellVolume.insert(tables.CellVolume.end(), part.Volume.begin(), part.Volume.end());
-    tables.CellBound.insert(tables.CellBound.end(), part.Bound.begin(), part.Bound.end());
-    tables.CellMass.insert(tables.CellMass.end(), part.CellMass.begin(), part.CellMass.end());
+    tables.CellVolume.reserve(total);
+  }
+  for (std::size_t b = 0; b < parts.size(); ++b)
+  {
+    Block& part = parts[b];
+    const std::int64_t first = static_cast<std::int64_t>(b) * blockSize;
+    for (std::size_t i = 0; i < part.Offsets.size(); ++i)
+    {
+      tables.Cells.Append(first + part.Offsets[i]);
+      tables.CellBound.push_back(RelativeBoundUp(part.Bound[i], largest));
+      tables.SupportVolume += part.VolumeAt(i);
+      if (!equalVolumes)
+      {
+        tables.CellVolume.push_back(part.VolumeAt(i));
+      }
+    }
     tables.TotalMass += part.Mass;
     tables.DegenerateCells += part.Degenerate;
     part = Block();
   }
-  for (double v : tables.CellVolume)
+  if (total > 0 && equalVolumes)
   {
-    tables.SupportVolume += v;
+    // Equal volumes (an image's voxels): one value for all, and a uniform draw.
+    tables.UniformCellVolume = firstVolume;
+    tables.CellsByVolume.BuildUniform(total, firstVolume);
   }
-  tables.CellsByVolume.Build(tables.CellVolume.data(), tables.CellVolume.size());
-  if (tables.CellsByVolume.Uniform())
+  else
   {
-    // Equal volumes (an image's voxels): one value for all (8 bytes a cell less).
-    tables.UniformCellVolume = tables.CellVolume.front();
-    LargeVector<double>().swap(tables.CellVolume);
+    tables.CellsByVolume.Build(tables.CellVolume.data(), tables.CellVolume.size());
   }
   return tables;
 }
@@ -202,7 +329,7 @@ bool DrawExact(const Density& density,
   double running = 0.0;
   for (std::size_t c = 0; c < tables.Cells.size(); ++c)
   {
-    running += tables.Volume(c) * tables.CellBound[c];
+    running += tables.Volume(c) * tables.Bound(c);
     cumulative[c] = running;
   }
   auto cursor = density.NewCursor();
@@ -222,7 +349,7 @@ bool DrawExact(const Density& density,
       const glm::dvec3 x = density.UniformPointInCell(tables.Cells[c], rng, cursor);
       Evaluation e;
       const double r = rng.Uniform();
-      if (density.Evaluate(x, cursor, e) && e.Density > 0.0 && r * tables.CellBound[c] < e.Density)
+      if (density.Evaluate(x, cursor, e) && e.Density > 0.0 && r * tables.Bound(c) < e.Density)
       {
         points[which] = x;
         values[which] = e;

@@ -493,6 +493,64 @@ TEST(Sampling, EffectiveSampleSize)
   }
 }
 
+// The tables keep each non-zero cell's bound as a float relative to the largest, rounded
+// up: never below the cell's supremum (what exact rejection needs), within two float steps
+// of it when it is a normal float, for bounds from 1e-300 to 1; the cell means written for
+// port 1 are mass / volume in float, positive where the mass is.
+TEST(Sampling, TablesBoundEveryCellFromAboveInFloats)
+{
+  const int dims[3] = { 9, 8, 7 };
+  DensityField field;
+  field.Function = TransferFunction({ { 0.0, 0.0, 0.5, 0.0 }, { 1.0, 1.0, 0.5, 0.0 } }, true);
+  RandomStream values(5);
+  const std::int64_t n = 9 * 8 * 7;
+  for (std::int64_t i = 0; i < n; ++i)
+  {
+    // rho = 10^-(300 u) for most vertices, 0 for some.
+    const double u = values.Uniform();
+    field.Scalar.push_back(i % 7 == 3 ? 0.0 : std::pow(10.0, -300.0 * u * u));
+  }
+  field.PreClassify();
+  const RegularGridDensity grid(dims, glm::dvec3(0.0), glm::dvec3(1.0, 0.5, 2.0), field);
+  std::vector<float> means(static_cast<std::size_t>(grid.NumberOfCells()), -1.0f);
+  std::fill(means.begin(), means.end(), 0.0f);
+  const SamplingTables tables = BuildSamplingTables(grid, 2, means.data());
+  ASSERT_FALSE(tables.Cells.empty());
+  EXPECT_TRUE(tables.CellVolume.empty()); // equal voxels: one volume
+  EXPECT_EQ(tables.UniformCellVolume, 1.0);
+  auto cursor = grid.NewCursor();
+  std::size_t k = 0;
+  double tightest = 0.0;
+  for (std::int64_t c = 0; c < grid.NumberOfCells(); ++c)
+  {
+    const CellSummary s = grid.Summarize(c, cursor);
+    if (!(s.Bound > 0.0))
+    {
+      EXPECT_EQ(means[static_cast<std::size_t>(c)], 0.0f) << c;
+      continue;
+    }
+    ASSERT_LT(k, tables.Cells.size());
+    ASSERT_EQ(tables.Cells[k], c);
+    ASSERT_GE(tables.Bound(k), s.Bound) << "cell " << c;
+    if (s.Bound / tables.BoundScale > 1e-37)
+    {
+      // Two float steps of at most 2^-23 relative each.
+      EXPECT_LE(tables.Bound(k), s.Bound * (1.0 + 0x1.0p-22 + 1e-15)) << "cell " << c;
+      tightest = std::max(tightest, tables.Bound(k) / s.Bound - 1.0);
+    }
+    EXPECT_GT(means[static_cast<std::size_t>(c)], 0.0f);
+    EXPECT_EQ(means[static_cast<std::size_t>(c)],
+      std::max(static_cast<float>(s.Mass / s.Volume), std::numeric_limits<float>::denorm_min()));
+    ++k;
+  }
+  EXPECT_EQ(k, tables.Cells.size());
+  EXPECT_GT(tightest, 0.0);
+  for (std::uint32_t v : { 1u, 7u, 1000000u })
+  {
+    EXPECT_GE(static_cast<double>(RelativeBoundUp(v * 1e-300, 1.0)), v * 1e-300);
+  }
+}
+
 // The compact layout (PreClassifyCompact: rho and the scalar as two floats, for scalars
 // that are exactly floats) holds the values of two separate double arrays with the scalars
 // and float-rounded rho: every evaluation, cell summary and chain point is bit for bit
