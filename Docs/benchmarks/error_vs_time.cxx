@@ -26,9 +26,28 @@
 // is printed (the differences to S = 7 and to h = 0.05 over the counted pixels) against the
 // smallest error the run reports. Default CSV: error_vs_time_tetrahedra.csv.
 //
+// Seeds: every sampler runs at every N with --seeds seeds (seed, seed + 1, ...); a row's
+// error is the RMS over all of them (their pixels pooled), its time their mean, and the
+// spread of log(error) between the seeds is the noise the checks below are measured in.
+//
+// Checks (after the CSV is written; exit status 1 if any fails, at any size, so the smoke
+// test and a full run hold the program to the same shape; derivations at each check):
+// - every sampler run produced exactly N points and every image counted them, its
+//   estimates finite and >= 0; every time positive and finite; every error finite and
+//   below 1, the error of the all-zero image;
+// - image mesh: X-ray ray integration with steps of at most one cell is exact (<= 1e-9);
+// - tetrahedra: the reference's change to coarser settings is 10x below every error;
+// - the independent sampler's X-ray image tau (its mean square error over the exact iid
+//   prediction from the reference's column masses) is 1 within z standard deviations of
+//   that prediction's own noise, at every N;
+// - the error falls with N: from N to kN, E(kN) / E(N) <= 1/sqrt(k) (1/2 for k = 4) plus
+//   t standard errors of the seeds' noise, for the Exact rules and the independent sampler
+//   in all three models; for the Paper rules (biased by design) only "does not grow".
+// The statistical checks share a false-alarm rate of 1e-3 (Bonferroni over all of them).
+//
 //   MetropolisErrorVsTime [--mesh image|tetrahedra] [--dimension 256 (image), 64 (tetrahedra)]
 //                         [--points 500000,1000000,... (image), 250000,...,8000000 (tetrahedra)]
-//                         [--seed 1] [--attenuation 50]
+//                         [--seed 1] [--seeds 2 (at least 2)] [--attenuation 50]
 //                         [--csv Docs/benchmarks/error_vs_time.csv (image),
 //                                Docs/benchmarks/error_vs_time_tetrahedra.csv (tetrahedra)]
 //                         [--reference S,h,Q (tetrahedra; default 8,0.025,2)]
@@ -89,6 +108,8 @@ struct Row
   double Count = 0.0; // points or density evaluations
   double Seconds = 0.0;
   double Error = 0.0;
+  int Seeds = 1;          // sampler rows: the seeds pooled in Error
+  double LogErrorSd = 0.0; // sampler rows: the standard deviation of log(error) between seeds
 };
 
 std::vector<double> Array(vtkImageData* image, const char* name)
@@ -155,6 +176,91 @@ double TimeAtError(const std::vector<Row>& rows, double error, bool& extrapolate
   return std::exp(y0 + t * (y1 - y0));
 }
 
+
+// Student's t and the normal distribution, for the thresholds of the shape checks below.
+// The regularised incomplete beta function I_x(a, b) by its continued fraction (modified
+// Lentz), as in Numerical Recipes' betacf; accurate to ~1e-14 here.
+double IncompleteBeta(double a, double b, double x)
+{
+  if (x <= 0.0)
+  {
+    return 0.0;
+  }
+  if (x >= 1.0)
+  {
+    return 1.0;
+  }
+  if (x > (a + 1.0) / (a + b + 2.0))
+  {
+    return 1.0 - IncompleteBeta(b, a, 1.0 - x);
+  }
+  const double front =
+    std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) +
+      b * std::log1p(-x)) /
+    a;
+  const double tiny = 1e-300;
+  double f = 1.0, c = 1.0, d = 0.0;
+  for (int i = 0; i <= 400; ++i)
+  {
+    const int m = i / 2;
+    double numerator;
+    if (i == 0)
+    {
+      numerator = 1.0;
+    }
+    else if (i % 2 == 0)
+    {
+      numerator = (m * (b - m) * x) / ((a + 2.0 * m - 1.0) * (a + 2.0 * m));
+    }
+    else
+    {
+      numerator = -((a + m) * (a + b + m) * x) / ((a + 2.0 * m) * (a + 2.0 * m + 1.0));
+    }
+    d = 1.0 + numerator * d;
+    d = std::abs(d) < tiny ? tiny : d;
+    d = 1.0 / d;
+    c = 1.0 + numerator / c;
+    c = std::abs(c) < tiny ? tiny : c;
+    const double cd = c * d;
+    f *= cd;
+    if (std::abs(1.0 - cd) < 1e-15)
+    {
+      break;
+    }
+  }
+  return front * (f - 1.0);
+}
+
+/// P(T > t) for Student's t with nu degrees of freedom, t >= 0.
+double StudentUpperTail(double t, double nu)
+{
+  return 0.5 * IncompleteBeta(0.5 * nu, 0.5, nu / (nu + t * t));
+}
+
+/// The t with P(T > t) = p (0 < p < 1/2), by bisection.
+double StudentUpperQuantile(double p, double nu)
+{
+  double lo = 0.0, hi = 1e7;
+  for (int i = 0; i < 200; ++i)
+  {
+    const double mid = 0.5 * (lo + hi);
+    (StudentUpperTail(mid, nu) > p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+/// The z with P(Z > z) = p for the standard normal (0 < p < 1/2), by bisection.
+double NormalUpperQuantile(double p)
+{
+  double lo = 0.0, hi = 40.0;
+  for (int i = 0; i < 200; ++i)
+  {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * std::erfc(mid / std::sqrt(2.0)) > p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
 } // namespace
 
 int main(int argc, char* argv[])
@@ -162,6 +268,7 @@ int main(int argc, char* argv[])
   int dimension = 0;
   std::vector<long long> counts;
   unsigned seed = 1;
+  int seeds = 2;
   double a = 50.0;
   std::string csv;
   std::string mesh = "image";
@@ -204,6 +311,10 @@ int main(int argc, char* argv[])
     {
       seed = static_cast<unsigned>(std::atoi(argv[++i]));
     }
+    else if (arg == "--seeds" && more)
+    {
+      seeds = std::atoi(argv[++i]);
+    }
     else if (arg == "--attenuation" && more)
     {
       a = std::atof(argv[++i]);
@@ -216,7 +327,8 @@ int main(int argc, char* argv[])
     {
       std::cerr << "usage: " << argv[0]
                 << " [--mesh image|tetrahedra] [--dimension 256|64]"
-                   " [--points 500000,1000000,...] [--seed 1] [--attenuation 50] [--csv file]"
+                   " [--points 500000,1000000,...] [--seed 1] [--seeds 2] [--attenuation 50]"
+                   " [--csv file]"
                    " [--reference S,h,Q]\n";
       return 2;
     }
@@ -240,6 +352,19 @@ int main(int argc, char* argv[])
   if (csv.empty())
   {
     csv = tetrahedral ? METROPOLIS_DEFAULT_TETRAHEDRA_CSV : METROPOLIS_DEFAULT_CSV;
+  }
+  // The shape checks compare errors across N and across seeds: at least two N, increasing,
+  // and at least two seeds (the noise of the error is measured from their spread).
+  bool increasing = counts.size() >= 2 && counts.front() > 0;
+  for (std::size_t i = 1; i < counts.size(); ++i)
+  {
+    increasing = increasing && counts[i] > counts[i - 1];
+  }
+  if (!increasing || seeds < 2)
+  {
+    std::cerr << "--points must list at least two positive, strictly increasing counts and "
+                 "--seeds must be at least 2 (the error-falls-with-N checks need both)\n";
+    return 2;
   }
 
   // The scene.
@@ -514,7 +639,10 @@ int main(int argc, char* argv[])
     }
   }
 
-  // The samplers.
+  // The samplers: each method with `seeds` seeds (seed, seed + 1, ...), each seed through
+  // the N in turn (a seed's first N pays the set-up, as a method's first N did before).
+  // A row is one (method, model, N): its error the RMS over the seeds' runs (the pixels of
+  // all of them pooled), its seconds their mean. Every run is checked as it comes.
   struct Method
   {
     const char* Name;
@@ -525,43 +653,117 @@ int main(int argc, char* argv[])
     { "Metropolis-Paper", vtkMetropolisPointSampler::METROPOLIS, vtkMetropolisPointSampler::PAPER },
     { "Independent", vtkMetropolisPointSampler::INDEPENDENT, vtkMetropolisPointSampler::EXACT },
   };
-  std::size_t zmaxChanged = 0;
-  for (const Method& method : methods)
+  const std::size_t levels = counts.size();
+  const std::size_t nSeeds = static_cast<std::size_t>(seeds);
+  // runError[((method * 3 + model) * seeds + s) * levels + level], runSeconds likewise.
+  std::vector<double> runError(3 * 3 * nSeeds * levels), runSeconds(runError.size());
+  auto at = [&](std::size_t method, int model, std::size_t s, std::size_t level)
+  { return ((method * 3 + static_cast<std::size_t>(model)) * nSeeds + s) * levels + level; };
+  std::vector<std::string> failures;
+  auto fail = [&failures](const std::string& what)
   {
+    std::fprintf(stderr, "FAILED: %s\n", what.c_str());
+    failures.push_back(what);
+  };
+  double accumulatorMass = NAN;
+  std::size_t zmaxChanged = 0;
+  for (std::size_t k = 0; k < 3; ++k)
+  {
+    const Method& method = methods[k];
     sampler->SetSamplingMethod(method.Sampling);
     sampler->SetProposalRules(method.Rules);
-    for (long long n : counts)
+    for (std::size_t s = 0; s < nSeeds; ++s)
     {
-      sampler->SetNumberOfPoints(n);
-      auto t0 = std::chrono::steady_clock::now();
-      sampler->Update();
-      const double sampling = Seconds(t0);
+      sampler->SetSeed(seed + static_cast<unsigned>(s));
+      for (std::size_t level = 0; level < levels; ++level)
+      {
+        const long long n = counts[level];
+        const std::string run = std::string(method.Name) + " seed " +
+          std::to_string(seed + s) + " N=" + std::to_string(n);
+        sampler->SetNumberOfPoints(n);
+        auto t0 = std::chrono::steady_clock::now();
+        sampler->Update();
+        const double sampling = Seconds(t0);
+        vtkPolyData* points = vtkPolyData::SafeDownCast(sampler->GetOutputDataObject(0));
+        const long long produced = points ? static_cast<long long>(points->GetNumberOfPoints()) : -1;
+        if (produced != n)
+        {
+          fail(run + ": the sampler produced " + std::to_string(produced) + " points");
+        }
+        for (int m = 0; m < 3; ++m)
+        {
+          t0 = std::chrono::steady_clock::now();
+          accumulators[m]->Update();
+          const double accumulation = Seconds(t0);
+          vtkImageData* image = accumulators[m]->GetOutput();
+          const std::vector<double> estimate = Array(image, "Estimate");
+          vtkDataArray* counted = image->GetFieldData()->GetArray("NumberOfPoints");
+          const double countedPoints = counted ? counted->GetComponent(0, 0) : -1.0;
+          if (countedPoints != static_cast<double>(n))
+          {
+            fail(run + " " + Models[m] + ": the image counted " + std::to_string(countedPoints) +
+              " points");
+          }
+          if (vtkDataArray* mass = image->GetFieldData()->GetArray("TotalMass"))
+          {
+            accumulatorMass = mass->GetComponent(0, 0);
+          }
+          bool valid = estimate.size() == static_cast<std::size_t>(width * height);
+          for (double v : estimate)
+          {
+            valid = valid && std::isfinite(v) && v >= 0.0;
+          }
+          if (!valid)
+          {
+            fail(run + " " + Models[m] + ": the image is missing, of the wrong size, or holds a "
+                                         "negative or non-finite estimate");
+            runError[at(k, m, s, level)] = NAN;
+            runSeconds[at(k, m, s, level)] = sampling + accumulation;
+            continue;
+          }
+          if (m == 2)
+          {
+            // Edge pixels whose centre line misses the support take z_max from their points.
+            const std::vector<double> z = Array(image, "ZMax");
+            std::size_t changed = 0;
+            for (std::size_t p = 0; p < z.size(); ++p)
+            {
+              changed += reference.Mask[p] && z[p] != zmax[p];
+            }
+            zmaxChanged = std::max(zmaxChanged, changed);
+          }
+          runError[at(k, m, s, level)] = reference.Error(m, estimate);
+          runSeconds[at(k, m, s, level)] = sampling + accumulation;
+        }
+        std::fprintf(stderr, "%s: sampling %.2f s\n", run.c_str(), sampling);
+      }
+    }
+    for (std::size_t level = 0; level < levels; ++level)
+    {
       for (int m = 0; m < 3; ++m)
       {
-        t0 = std::chrono::steady_clock::now();
-        accumulators[m]->Update();
-        const double accumulation = Seconds(t0);
-        vtkImageData* image = accumulators[m]->GetOutput();
-        const std::vector<double> estimate = Array(image, "Estimate");
-        if (m == 2)
+        double squares = 0.0, seconds = 0.0, logs = 0.0, logSquares = 0.0;
+        for (std::size_t s = 0; s < nSeeds; ++s)
         {
-          // Edge pixels whose centre line misses the support take z_max from their points.
-          const std::vector<double> z = Array(image, "ZMax");
-          std::size_t changed = 0;
-          for (std::size_t p = 0; p < z.size(); ++p)
-          {
-            changed += reference.Mask[p] && z[p] != zmax[p];
-          }
-          zmaxChanged = std::max(zmaxChanged, changed);
+          const double e = runError[at(k, m, s, level)];
+          squares += e * e / static_cast<double>(nSeeds);
+          seconds += runSeconds[at(k, m, s, level)] / static_cast<double>(nSeeds);
+          logs += std::log(e);
+          logSquares += std::log(e) * std::log(e);
         }
-        rows.push_back({ method.Name,
+        Row row{ method.Name,
           Models[m],
-          "N=" + std::to_string(n),
-          static_cast<double>(n),
-          sampling + accumulation,
-          reference.Error(m, estimate) });
+          "N=" + std::to_string(counts[level]),
+          static_cast<double>(counts[level]),
+          seconds,
+          std::sqrt(squares) };
+        row.Seeds = seeds;
+        const double meanLog = logs / static_cast<double>(nSeeds);
+        row.LogErrorSd = std::sqrt(std::max(0.0,
+          (logSquares - static_cast<double>(nSeeds) * meanLog * meanLog) /
+            static_cast<double>(nSeeds - 1)));
+        rows.push_back(row);
       }
-      std::fprintf(stderr, "%s N=%lld: sampling %.2f s\n", method.Name, n, sampling);
     }
   }
 
@@ -588,7 +790,8 @@ int main(int argc, char* argv[])
 
   // The table and the CSV.
   std::ofstream out(csv);
-  out << "method,model,parameter,points_or_samples,seconds,rms_relative_error\n";
+  out << "method,model,parameter,points_or_samples,seconds,rms_relative_error,seeds,"
+         "log_error_sd\n";
   for (int m = 0; m < 3; ++m)
   {
     std::printf("\n%s\n%-18s %-18s %14s %10s %12s\n",
@@ -613,13 +816,15 @@ int main(int argc, char* argv[])
       char line[512];
       std::snprintf(line,
         sizeof line,
-        "%s,%s,\"%s\",%.0f,%.6g,%.6g\n",
+        "%s,%s,\"%s\",%.0f,%.6g,%.6g,%d,%.4g\n",
         r.Method.c_str(),
         r.Model.c_str(),
         r.Parameter.c_str(),
         r.Count,
         r.Seconds,
-        r.Error);
+        r.Error,
+        r.Seeds,
+        r.LogErrorSd);
       out << line;
     }
   }
@@ -671,29 +876,255 @@ int main(int argc, char* argv[])
         t / ray->Seconds);
     }
   }
+  // ---- The shape checks: the program fails (exit status 1) if any does not hold. --------
+  // One family of statistical checks with a false-alarm rate of at most 1e-3 for a correct
+  // sampler (Bonferroni: each of the m checks at 1e-3 / m); the others are exact.
+  std::printf("\nChecks\n");
+  const double familyAlpha = 1e-3;
+  auto report = [&](bool ok, const std::string& what)
+  {
+    std::printf("  %s %s\n", ok ? "ok  " : "FAIL", what.c_str());
+    if (!ok)
+    {
+      failures.push_back(what);
+    }
+  };
+  char text[1024];
+
+  // Times positive and finite; errors finite and below 1, the error of the all-zero image
+  // (an estimate that does worse carries no information; at the N used here every sampler
+  // stays far below it: the iid prediction of the X-ray error is printed below, and the
+  // chains' image tau would have to exceed 1 / prediction^2 to reach 1).
+  {
+    std::size_t bad = 0;
+    for (const Row& r : rows)
+    {
+      const bool ok = std::isfinite(r.Seconds) && r.Seconds > 0.0 && std::isfinite(r.Error) &&
+        r.Error >= 0.0 && r.Error < 1.0;
+      if (!ok)
+      {
+        std::snprintf(text, sizeof text, "%s %s %s: seconds %g, error %g", r.Method.c_str(),
+          r.Model.c_str(), r.Parameter.c_str(), r.Seconds, r.Error);
+        report(false, text);
+        ++bad;
+      }
+    }
+    for (std::size_t i = 0; i < runError.size(); ++i)
+    {
+      if (!(std::isfinite(runSeconds[i]) && runSeconds[i] > 0.0 && std::isfinite(runError[i]) &&
+            runError[i] < 1.0))
+      {
+        ++bad;
+      }
+    }
+    std::snprintf(text, sizeof text,
+      "every run: seconds positive and finite, error finite and below 1 (%zu rows, %zu sampler "
+      "runs; %zu bad)",
+      rows.size(), runError.size(), bad);
+    report(bad == 0, text);
+    std::snprintf(text, sizeof text,
+      "every sampler run produced and imaged its N points (%zu runs x 3 images; %zu failures "
+      "above)",
+      runError.size() / 3, failures.size());
+    report(failures.empty(), text);
+  }
+
+  // The image mesh: X-ray by the midpoint rule with a step of at most one cell (aligned to
+  // the cells) and S x S rays is exact: rho is linear in z along a ray inside a voxel and the
+  // column integral is bilinear in (x, y) over a pixel (= a voxel column), whose mean the
+  // centre ray (S = 1) or the 2 x 2 / 4 x 4 symmetric rays give exactly. So its difference
+  // to the Gauss reference (two different quadratures) is rounding only: measured ~1e-14;
+  // 1e-9 leaves 5 orders of magnitude for rounding and is 7 below any sampler's error.
+  if (!tetrahedral)
+  {
+    double worst = 0.0;
+    for (const Row& r : rows)
+    {
+      if (r.Method == "RayIntegration" && r.Model == "XRay" && r.Parameter != "S=1,h=2")
+      {
+        worst = std::max(worst, r.Error);
+      }
+    }
+    std::snprintf(text, sizeof text,
+      "X-ray ray integration with h <= 1 cell equals the exact reference: largest RMS "
+      "difference %.2e <= 1e-9",
+      worst);
+    report(worst <= 1e-9, text);
+  }
+
+  // The tetrahedral reference is not exact: its change to coarser settings of itself (an
+  // estimate of the coarser ones' error, so a bound on its own) must sit 10x below every
+  // error it measures, so that it moves a measured error by at most sqrt(1 + 0.1^2) - 1 =
+  // 0.5%. R, that change, also enters the error-falls-with-N bound below.
+  const double R = tetrahedral ? referenceChange : 0.0;
   if (tetrahedral)
   {
-    // The reference's own change must sit well below every error it measures.
     double smallest = INFINITY;
-    const Row* at = nullptr;
+    const Row* smallestRow = nullptr;
     for (const Row& r : rows)
     {
       if (r.Method != "ExactReference" && r.Error < smallest)
       {
         smallest = r.Error;
-        at = &r;
+        smallestRow = &r;
       }
     }
-    std::printf("\nReference convergence: largest RMS change to the coarser references %.2e; "
-                "smallest reported error %.2e (%s %s %s): %.1fx below%s\n",
-      referenceChange,
-      smallest,
-      at ? at->Method.c_str() : "",
-      at ? at->Model.c_str() : "",
-      at ? at->Parameter.c_str() : "",
-      smallest / referenceChange,
-      smallest >= 10.0 * referenceChange ? "" : "  (WARNING: less than 10x)");
+    std::snprintf(text, sizeof text,
+      "reference convergence: largest RMS change to the coarser references %.2e is at least "
+      "10x below the smallest reported error %.2e (%s %s %s): %.1fx",
+      referenceChange, smallest, smallestRow ? smallestRow->Method.c_str() : "",
+      smallestRow ? smallestRow->Model.c_str() : "",
+      smallestRow ? smallestRow->Parameter.c_str() : "", smallest / referenceChange);
+    report(smallest >= 10.0 * referenceChange, text);
+  }
+
+  // The statistical checks: m of them in all.
+  const std::size_t slopeChecks = 3 * 3 * (levels - 1);
+  const std::size_t tauChecks = levels;
+  const double alpha = familyAlpha / static_cast<double>(slopeChecks + tauChecks);
+
+  // (1) The X-ray image of the independent sampler against its exact prediction. X-ray
+  // estimates are counts: pixel p (exact column mass share q_p = I1_p / sum I1 from the
+  // reference) receives c_p ~ Binomial(N, q_p) of N iid points, so r_p = c_p / (N q_p) - 1
+  // has E[r_p^2] = (1 - q_p) / (N q_p) and Var[r_p^2] = 2 / lambda^2 + 1 / lambda^3
+  // (lambda = N q_p; Poisson moments), the pixels nearly independent (multinomial
+  // covariance -N q_p q_p'). So the mean square error over the P counted pixels has
+  // E[E^2] = (1/P) sum (1 - q_p) / lambda_p and a known relative standard deviation
+  // sqrt(sum (2 / lambda^2 + 1 / lambda^3)) / sum ((1 - q_p) / lambda_p) per run. The
+  // image tau = (mean of the seeds' E^2) / E[E^2] must be 1 within z (two-sided, alpha / m)
+  // of these standard deviations / sqrt(seeds). For the chains it is their image tau
+  // (printed, not checked: it is not 1).
+  {
+    double total = 0.0;
+    for (double v : reference.Exact[0])
+    {
+      total += v;
+    }
+    const double z = NormalUpperQuantile(0.5 * alpha);
+    // The total mass the images are scaled by (the sampler's closed-form cell masses) and
+    // the reference image's (its quadrature: exact for the X-ray column integrals on the
+    // image mesh, within its measured change R on tetrahedra) are the same integral, up to
+    // the sampler's storage: it may keep rho at the vertices as floats (float scalars),
+    // each rounded by at most 2^-24 relative, so the masses agree to 2^-24, plus 1e-9 for
+    // the double sums of 1e4-1e7 terms (which round at ~1e-12), plus R.
+    const double massRatio = accumulatorMass / (total * plane.Du * plane.Dv);
+    const double massTolerance = std::ldexp(1.0, -24) + 1e-9 + R;
+    std::snprintf(text, sizeof text,
+      "the images' total mass / the reference image's mass = %.12f, 1 within %.2e", massRatio,
+      massTolerance);
+    report(std::abs(massRatio - 1.0) <= massTolerance, text);
+    for (std::size_t level = 0; level < levels; ++level)
+    {
+      const double n = static_cast<double>(counts[level]);
+      double predicted = 0.0, variance = 0.0, fewest = INFINITY;
+      for (std::size_t p = 0; p < reference.Mask.size(); ++p)
+      {
+        if (reference.Mask[p])
+        {
+          const double q = reference.Exact[0][p] / total;
+          const double lambda = n * q;
+          predicted += (1.0 - q) / lambda;
+          variance += 2.0 / (lambda * lambda) + 1.0 / (lambda * lambda * lambda);
+          fewest = std::min(fewest, lambda);
+        }
+      }
+      const double relativeSd = std::sqrt(variance) / predicted;
+      predicted /= static_cast<double>(masked);
+      std::printf("  X-ray N=%lld: iid prediction of the RMS error %.4f (fewest expected points "
+                  "in a counted pixel %.1f); image tau:",
+        counts[level], std::sqrt(predicted), fewest);
+      double tau[3];
+      for (std::size_t k = 0; k < 3; ++k)
+      {
+        double squares = 0.0;
+        for (std::size_t s = 0; s < nSeeds; ++s)
+        {
+          squares += runError[at(k, 0, s, level)] * runError[at(k, 0, s, level)];
+        }
+        tau[k] = squares / static_cast<double>(nSeeds) / predicted;
+        std::printf(" %s %.3f", methods[k].Name, tau[k]);
+      }
+      std::printf("\n");
+      const double tolerance = z * relativeSd / std::sqrt(static_cast<double>(nSeeds));
+      std::snprintf(text, sizeof text,
+        "independent sampler, X-ray, N=%lld: image tau %.3f within 1 +- %.3f (z %.2f x the "
+        "predicted sd %.4f / sqrt(%d))",
+        counts[level], tau[2], tolerance, z, relativeSd, seeds);
+      report(std::abs(tau[2] - 1.0) <= tolerance, text);
+    }
+  }
+
+  // (2) The error falls with N. An unbiased Monte-Carlo image has E^2 = V / N (X-ray
+  // exactly; the ratio models Illuminant and Attenuated approach it from above, their
+  // empty-pixel and ratio-estimator excess falling faster than 1/N), so from N_i to
+  // N_j = k N_i log E falls by at least log(k) / 2: E_j / E_i <= 1 / sqrt(k), e.g. 1/2 for
+  // k = 4. A wrong reference adds R^2 to both E^2, which raises the ratio's logarithm by
+  // at most delta = -log(1 - R^2 / E_j^2) / 2. The noise: y = log E of each seed's run; its
+  // variance s^2 pooled over the N (within-N spread; nu = levels x (seeds - 1) degrees of
+  // freedom: the relative noise of E is set by the number of effectively independent
+  // pixels, not by N); the mean over seeds at two N differs with standard error
+  // s sqrt(2 / seeds) (runs of one seed at two N share their first points, which only
+  // makes the true error of the difference smaller). One-sided (a bias floor or a broken
+  // estimate makes the error fall too slowly):
+  //   mean y_j - mean y_i <= -log(k) / 2 + delta + t(nu, alpha / m) s sqrt(2 / seeds).
+  // The Paper rules are biased by design (the error floors): for them only "the error does
+  // not grow with N": mean y_j - mean y_i <= delta + t s sqrt(2 / seeds).
+  {
+    const double nu = static_cast<double>(levels * (nSeeds - 1));
+    const double t = StudentUpperQuantile(alpha, nu);
+    std::printf("  error falls with N: t(nu = %.0f, one-sided %.2e) = %.2f\n", nu, alpha, t);
+    for (std::size_t k = 0; k < 3; ++k)
+    {
+      const bool unbiased = k != 1;
+      for (int m = 0; m < 3; ++m)
+      {
+        std::vector<double> mean(levels, 0.0);
+        double within = 0.0;
+        for (std::size_t level = 0; level < levels; ++level)
+        {
+          for (std::size_t s = 0; s < nSeeds; ++s)
+          {
+            mean[level] += std::log(runError[at(k, m, s, level)]) / static_cast<double>(nSeeds);
+          }
+          for (std::size_t s = 0; s < nSeeds; ++s)
+          {
+            const double d = std::log(runError[at(k, m, s, level)]) - mean[level];
+            within += d * d;
+          }
+        }
+        const double sd = std::sqrt(within / nu);
+        const double se = sd * std::sqrt(2.0 / static_cast<double>(nSeeds));
+        for (std::size_t level = 0; level + 1 < levels; ++level)
+        {
+          const double ratioN =
+            static_cast<double>(counts[level + 1]) / static_cast<double>(counts[level]);
+          const double upper = std::exp(mean[level + 1]);
+          const double delta =
+            R < upper ? -0.5 * std::log1p(-(R * R) / (upper * upper)) : INFINITY;
+          const double expected = unbiased ? -0.5 * std::log(ratioN) : 0.0;
+          const double bound = expected + delta + t * se;
+          const double d = mean[level + 1] - mean[level];
+          std::snprintf(text, sizeof text,
+            "%s %s N=%lld->%lld: error ratio %.3f <= %.3f (%s %.3f; delta %.1e, noise sd of "
+            "log E %.3f)",
+            methods[k].Name, Models[m], counts[level], counts[level + 1], std::exp(d),
+            std::exp(bound), unbiased ? "1/sqrt(k)" : "no growth", std::exp(expected), delta,
+            sd);
+          report(std::isfinite(d) && d <= bound, text);
+        }
+      }
+    }
   }
   std::printf("\nCSV: %s\n", csv.c_str());
+  if (!failures.empty())
+  {
+    std::printf("\nFAILED (%zu):\n", failures.size());
+    for (const std::string& f : failures)
+    {
+      std::printf("  %s\n", f.c_str());
+    }
+    return 1;
+  }
+  std::printf("All checks passed.\n");
   return 0;
 }

@@ -14,9 +14,17 @@
   of VTK's volume mappers and of Metropolis sampling, horizontal bars on a log scale
   -> Docs/images/volume_mappers.svg
 
-A missing CSV is skipped with a message.
+Each input is checked before it is plotted, and the program exits with status 1 if any
+fails: the CSV exists and has rows; it has the columns named above (the error CSVs:
+method, model, parameter, points_or_samples, seconds, rms_relative_error; performance:
+kind, size, cells, threads, points, total_s, points_per_s, chain_points_per_s_per_core;
+volume mappers: what, data, resolution, first_render_s, next_render_s, notes); every value
+a plot reads is a finite number (times and rates positive, errors >= 0; a volume mapper's
+times may be empty only with a note saying why); the error CSVs hold sampler rows for
+each of the three models; and each input gave at least one plot.
 
     python3 Docs/benchmarks/plots.py [--root REPO] [--output Docs/images]
+        [--performance CSV] [--error CSV] [--error-tetrahedra CSV] [--mappers CSV]
 """
 import argparse
 import csv
@@ -270,6 +278,58 @@ def bar_chart(path, groups, bars, title, xlabel, note=None):
     svg.write(path)
 
 
+# ---------------------------------------------------------------- the inputs' checks
+ERROR_COLUMNS = ['method', 'model', 'parameter', 'points_or_samples', 'seconds', 'rms_relative_error']
+COLUMNS = {
+    'performance': ['kind', 'size', 'cells', 'threads', 'points', 'total_s', 'points_per_s',
+                    'chain_points_per_s_per_core'],
+    'error': ERROR_COLUMNS,
+    'error_tetrahedra': ERROR_COLUMNS,
+    'mappers': ['what', 'data', 'resolution', 'first_render_s', 'next_render_s', 'notes'],
+}
+
+
+def problems_of(kind, rows):
+    """What is wrong with an input's rows (an empty list: nothing)."""
+    missing = [c for c in COLUMNS[kind] if c not in (rows[0] if rows else {})]
+    if missing:
+        return [f'missing columns {missing}']
+    out = []
+
+    def finite(row, key, positive=False, allow_empty=False):
+        value = number(row.get(key))
+        if value is None and allow_empty and not (row.get(key) or '').strip():
+            return
+        if value is None or not math.isfinite(value) or (value <= 0 if positive else value < 0):
+            out.append(f'row {rows.index(row) + 2}: {key} = {row.get(key)!r} is not a finite '
+                       f'{"positive" if positive else "non-negative"} number')
+
+    if kind == 'performance':
+        sampled = [r for r in rows if r['kind'] in ('regular', 'tetrahedra')]
+        if not sampled:
+            out.append('no regular or tetrahedra rows')
+        for r in sampled:
+            for key in ('cells', 'threads', 'points', 'total_s', 'points_per_s', 'chain_points_per_s_per_core'):
+                finite(r, key, positive=True)
+    elif kind.startswith('error'):
+        for r in rows:
+            finite(r, 'points_or_samples', positive=True)
+            finite(r, 'seconds')
+            finite(r, 'rms_relative_error')
+        for model in MODELS:
+            if not any(r['model'] == model and r['method'] not in ('ExactReference', 'RayIntegration')
+                       for r in rows):
+                out.append(f'no sampler rows for {model}')
+    elif kind == 'mappers':
+        for r in rows:
+            empty = not (r['first_render_s'] or '').strip() and not (r['next_render_s'] or '').strip()
+            if empty and not (r['notes'] or '').strip():
+                out.append(f'row {rows.index(r) + 2}: {r["what"]} has no times and no note why')
+            finite(r, 'first_render_s', positive=True, allow_empty=True)
+            finite(r, 'next_render_s', positive=True, allow_empty=True)
+    return out
+
+
 # ---------------------------------------------------------------- the three CSVs
 def throughput(rows, out):
     series = {}
@@ -284,7 +344,7 @@ def throughput(rows, out):
             series.setdefault(label, []).append((cells, rate / 1e6))
     if not series:
         print('performance.csv: no regular/tetrahedra rows; skipped')
-        return
+        return 0
     order = sorted(series, key=lambda s: (not s.startswith('regular'), s))
     line_plot(os.path.join(out, 'throughput.svg'), [(s, series[s]) for s in order],
               'Metropolis sampling throughput against grid size',
@@ -292,6 +352,7 @@ def throughput(rows, out):
               xlog=True, ylog=False,
               note='tornado, VelocityMagnitude funnel; (N - 1000) points / (t_N - t_set-up), '
                    'per core (performance.py)')
+    return 1
 
 
 METHODS = ['Metropolis-Exact', 'Metropolis-Paper', 'Independent', 'RayIntegration']
@@ -302,7 +363,8 @@ def error_vs_time(rows, out, suffix='', scene='tornado 256^3', source='error_vs_
     missing = {'method', 'model', 'seconds', 'rms_relative_error'} - set(rows[0] if rows else {})
     if missing:
         print(f'error_vs_time.csv: missing columns {sorted(missing)}; skipped')
-        return
+        return 0
+    written = 0
     models = [m for m in MODELS if any(r['model'] == m for r in rows)]
     models += sorted({r['model'] for r in rows} - set(models))
     for model in models:
@@ -329,10 +391,12 @@ def error_vs_time(rows, out, suffix='', scene='tornado 256^3', source='error_vs_
                   'RMS relative error (log scale)', xlog=True, ylog=True, vlines=vlines,
                   note=f'{scene}; RMS relative error of the image against the exact '
                        f'reference ({source})')
+        written += 1
+    return written
 
 
 def error_vs_time_tetrahedra(rows, out):
-    error_vs_time(rows, out, '_tetrahedra', 'tornado 64^3 as 1.25M tetrahedra',
+    return error_vs_time(rows, out, '_tetrahedra', 'tornado 64^3 as 1.25M tetrahedra',
                   'error_vs_time_tetrahedra.csv')
 
 
@@ -350,7 +414,7 @@ def volume_mappers(rows, out):
         groups.append((f'{what} ({short} {dims})', [first, nxt]))
     if not groups:
         print('volume_mappers.csv: no rows with times; skipped')
-        return
+        return 0
     resolution = rows[0].get('resolution', '')
     bar_chart(os.path.join(out, 'volume_mappers.svg'), groups,
               ['first render (incl. set-up; ours: sampling + image)',
@@ -359,6 +423,7 @@ def volume_mappers(rows, out):
               'seconds (log scale, best of 3)',
               note='OpenGL mappers ran on Mesa llvmpipe (software) under Xvfb; see '
                    'volume_mappers.csv and volume_mappers_machine.txt')
+    return 1
 
 
 def main():
@@ -368,23 +433,32 @@ def main():
     parser.add_argument('--output', default=None, help='folder for the SVGs (Docs/images)')
     parser.add_argument('--performance', default=None, help='performance.csv')
     parser.add_argument('--error', default=None, help='error_vs_time.csv')
+    parser.add_argument('--error-tetrahedra', default=None, help='error_vs_time_tetrahedra.csv')
     parser.add_argument('--mappers', default=None, help='volume_mappers.csv')
     args = parser.parse_args()
     bench = os.path.join(args.root, 'Docs', 'benchmarks')
     out = args.output or os.path.join(args.root, 'Docs', 'images')
-    jobs = [(args.performance or os.path.join(bench, 'performance.csv'), throughput),
-            (args.error or os.path.join(bench, 'error_vs_time.csv'), error_vs_time),
-            (os.path.join(bench, 'error_vs_time_tetrahedra.csv'), error_vs_time_tetrahedra),
-            (args.mappers or os.path.join(bench, 'volume_mappers.csv'), volume_mappers)]
-    for path, plot in jobs:
+    jobs = [('performance', args.performance or os.path.join(bench, 'performance.csv'), throughput),
+            ('error', args.error or os.path.join(bench, 'error_vs_time.csv'), error_vs_time),
+            ('error_tetrahedra', args.error_tetrahedra or os.path.join(bench, 'error_vs_time_tetrahedra.csv'),
+             error_vs_time_tetrahedra),
+            ('mappers', args.mappers or os.path.join(bench, 'volume_mappers.csv'), volume_mappers)]
+    failures = []
+    for kind, path, plot in jobs:
         if not os.path.exists(path):
-            print(f'{path}: not found; skipped')
+            failures.append(f'{path}: not found')
             continue
         rows = read_csv(path)
-        if not rows:
-            print(f'{path}: empty; skipped')
+        problems = problems_of(kind, rows) if rows else ['no rows']
+        if problems:
+            failures += [f'{path}: {p}' for p in problems]
             continue
-        plot(rows, out)
+        if plot(rows, out) < 1:
+            failures.append(f'{path}: gave no plot')
+    if failures:
+        print('FAILED:\n  ' + '\n  '.join(failures))
+        return 1
+    print('All inputs present and well-formed.')
     return 0
 
 
