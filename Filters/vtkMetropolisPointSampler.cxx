@@ -590,8 +590,15 @@ struct Job
     {
       state.CellMeans = vtkSmartPointer<vtkFloatArray>::New();
       state.CellMeans->SetName("Density");
-      metropolis::AllocateLargeTuples(state.CellMeans.GetPointer(), summaries.NumberOfCells());
-      state.CellMeans->Fill(0.0);
+      const vtkIdType cells = summaries.NumberOfCells();
+      metropolis::AllocateLargeTuples(state.CellMeans.GetPointer(), cells);
+      float* means = state.CellMeans->GetPointer(0);
+      // Zeroed by all threads: the first touch of fresh pages is much of the set-up's cost.
+#pragma omp parallel for schedule(static) num_threads(threads)
+      for (vtkIdType c = 0; c < cells; ++c)
+      {
+        means[c] = 0.0f;
+      }
       state.Tables =
         metropolis::BuildSamplingTables(summaries, threads, state.CellMeans->GetPointer(0));
       state.HaveTables = true;

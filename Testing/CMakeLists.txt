@@ -112,18 +112,30 @@ add_test(NAME PvpythonAccuracyKnob
 set_tests_properties(PvpythonAccuracyKnob PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
 
 # The benchmarks run from a clean build with their documented commands (tiny sizes here:
-# these check that they work, not how fast).
+# not how fast, but that every configuration runs and its results have their basic shape;
+# each program checks itself and exits non-zero otherwise, at any size: see its header).
+# Error vs time: N spans a factor 16 in steps of 4 (the 1/sqrt(N) law: the error halves
+# per step) with 6 seeds per N (the noise of the error, measured from their spread, sets
+# each bound); at 40000 points the least massive counted pixel expects 19 (image) / 28
+# (tetrahedra) points, so the law holds from the first N. Tetrahedra: 20^3 (231 counted
+# pixels instead of 80 at 12^3: a 1.7x smaller noise) and the default reference, whose
+# change to coarser settings (2.5e-6) must be 10x below every reported error.
 set(bench "${PROJECT_SOURCE_DIR}/Docs/benchmarks")
 set(smoke "${CMAKE_CURRENT_BINARY_DIR}/benchmark-smoke")
 file(MAKE_DIRECTORY "${smoke}")
 add_test(NAME BenchmarkErrorVsTime
-  COMMAND MetropolisErrorVsTime --dimension 24 --points 20000,40000 --csv "${smoke}/error.csv")
+  COMMAND MetropolisErrorVsTime --dimension 24 --points 40000,160000,640000 --seeds 6
+    --csv "${smoke}/error.csv")
 add_test(NAME BenchmarkErrorVsTimeTetrahedra
-  COMMAND MetropolisErrorVsTime --mesh tetrahedra --dimension 12 --points 20000,40000
-    --reference 3,0.2,2 --csv "${smoke}/error_tetrahedra.csv")
+  COMMAND MetropolisErrorVsTime --mesh tetrahedra --dimension 20 --points 40000,160000,640000
+    --seeds 6 --csv "${smoke}/error_tetrahedra.csv")
+# Performance: N = 1e6 (2e5 on the slow general path of the mixed cells) so that the chains'
+# time (0.14-0.34 s) stands well above the N = 1000 set-up's, including the tens of
+# milliseconds a 2-thread run loses on a loaded 2-core machine; Table 1 at 1/8 of each side.
 add_test(NAME BenchmarkPerformance
   COMMAND ${PVPYTHON} "${bench}/performance.py" --plugin "${plugin_file}" --sizes 16
-    --tetra-sizes 8 --mixed-size 10 --points 20000 --no-table1 --csv "${smoke}/performance.csv")
+    --tetra-sizes 8 --mixed-size 10 --points 1000000 --mixed-points 200000 --repeats 3
+    --table1-scale 0.125 --csv "${smoke}/performance.csv")
 add_test(NAME BenchmarkStreaming
   COMMAND ${PVPYTHON} "${bench}/streaming.py" --plugin "${plugin_file}" --dimension 24
     --configurations 20000:1,20000:4 --csv "${smoke}/streaming.csv")
@@ -132,11 +144,18 @@ add_test(NAME BenchmarkVolumeMappers
     --dimension 20 --resolution 32 --tets-dimension 8 --points 20000 --tets-points 10000
     --repeat 1 --csv "${smoke}/volume_mappers.csv")
 find_program(PYTHON3 python3 REQUIRED)
+# The plots of the smoke runs' own CSVs (the committed ones are checked by the same code
+# whenever the documented command regenerates Docs/images).
 add_test(NAME BenchmarkPlots
-  COMMAND ${PYTHON3} "${bench}/plots.py" --output "${smoke}/plots")
+  COMMAND ${PYTHON3} "${bench}/plots.py" --output "${smoke}/plots"
+    --performance "${smoke}/performance.csv" --error "${smoke}/error.csv"
+    --error-tetrahedra "${smoke}/error_tetrahedra.csv" --mappers "${smoke}/volume_mappers.csv")
 set_tests_properties(BenchmarkErrorVsTime BenchmarkErrorVsTimeTetrahedra BenchmarkPerformance
   BenchmarkStreaming BenchmarkVolumeMappers BenchmarkPlots PROPERTIES
   ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+set_tests_properties(BenchmarkErrorVsTime BenchmarkErrorVsTimeTetrahedra BenchmarkPerformance
+  BenchmarkVolumeMappers PROPERTIES FIXTURES_SETUP benchmark_csvs)
+set_tests_properties(BenchmarkPlots PROPERTIES FIXTURES_REQUIRED benchmark_csvs)
 
 # Composite, AMR, Exodus (through ParaView's own reader) and time-series inputs through
 # both filters in pvpython and pvbatch.
@@ -160,11 +179,22 @@ set_tests_properties(MpiCompositeReference PROPERTIES FIXTURES_SETUP mpi_composi
   ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
 set_tests_properties(MpiCompositeTwoRanks PROPERTIES FIXTURES_REQUIRED mpi_composite_reference
   ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
+# The script checks its output itself (point count, the halves' mass shares against masses
+# it computes independently) and exits non-zero otherwise; both modes.
 add_test(NAME BenchmarkCompositeCost
   COMMAND ${PVPYTHON} "${PROJECT_SOURCE_DIR}/Docs/benchmarks/composite_cost.py" --plugin "${plugin_file}"
     --mode composite --dimension 24 --points 20000)
-set_tests_properties(BenchmarkCompositeCost PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "\"points\": 20000, \"cls\": \"vtkPolyData\"")
+add_test(NAME BenchmarkCompositeCostSingle
+  COMMAND ${PVPYTHON} "${PROJECT_SOURCE_DIR}/Docs/benchmarks/composite_cost.py" --plugin "${plugin_file}"
+    --mode single --dimension 24 --points 20000)
+set_tests_properties(BenchmarkCompositeCost BenchmarkCompositeCostSingle PROPERTIES
+  ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+# The scale benchmark at smoke size: it fails when a run returns the wrong number of
+# points, a chain knob (Seed, NumberOfPoints) rebuilds the set-up, or the streamed image
+# misses points.
+add_test(NAME BenchmarkScale
+  COMMAND MetropolisScale --dimensions 24,40 --points 20000 --threads 1,2 --stream 60000:3)
+set_tests_properties(BenchmarkScale PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
 
 # Both start an X server with `xvfb-run -a`, which races when two start at once (both pick
 # the same free display and one fails): never run them together.

@@ -4,7 +4,12 @@
 // reference Metropolis loop run in the same process (so a noisy machine moves both).
 //
 //   MetropolisScale [--dimensions 64,256,512] [--points 4000000] [--threads 1,2]
-//                   [--csv FILE]
+//                   [--no-reference] [--stream POINTS:PASSES] [--csv FILE]
+//
+// --no-reference skips the reference loop and its float grid (4 bytes a vertex more: at
+// 1024^3 it would not fit beside the sampler on a 23 GB machine); --stream then runs an
+// X-ray accumulator (512 x 512) over POINTS points in PASSES passes on the kept set-up and
+// reports its time and peak memory beyond the input.
 //
 // The volume is vtkTornadoSource's VelocityMagnitude only (a float per vertex), with the
 // transfer function of performance.py (0 below 0.2, a ramp to 1 at 0.32, 1 above). The
@@ -20,6 +25,7 @@
 // is the execution's peak minus the resident memory before it (the input is resident).
 // Exit status 1 when a run fails or returns the wrong number of points.
 #include "vtkMetropolisPointSampler.h"
+#include "vtkParticleImageAccumulator.h"
 #include "vtkTornadoSource.h"
 
 #include <vtkFieldData.h>
@@ -206,7 +212,22 @@ int main(int argc, char* argv[])
   std::vector<long> dims = { 64, 256, 512 };
   std::vector<long> threadCounts = { 1, 2 };
   long points = 4000000;
+  bool reference = true;
+  long streamPoints = 0, streamPasses = 0;
   std::string csv;
+  for (int i = 1; i < argc; ++i)
+  {
+    if (std::string(argv[i]) == "--no-reference")
+    {
+      reference = false;
+      for (int j = i; j + 1 < argc; ++j)
+      {
+        argv[j] = argv[j + 1];
+      }
+      --argc;
+      break;
+    }
+  }
   for (int i = 1; i + 1 < argc; i += 2)
   {
     const std::string key = argv[i];
@@ -216,6 +237,12 @@ int main(int argc, char* argv[])
       points = std::stol(argv[i + 1]);
     else if (key == "--threads")
       threadCounts = ParseList(argv[i + 1]);
+    else if (key == "--stream")
+    {
+      const std::string v = argv[i + 1];
+      streamPoints = std::stol(v.substr(0, v.find(':')));
+      streamPasses = std::stol(v.substr(v.find(':') + 1));
+    }
     else if (key == "--csv")
       csv = argv[i + 1];
     else
@@ -279,6 +306,43 @@ int main(int argc, char* argv[])
     // The set-up's peak (1000 points: nothing else), and the points' own (the set-up kept).
     const double peakBeyond = first.Peak - first.Before;
     const double perPoint = (withPoints.Peak - withPoints.Before) / static_cast<double>(points);
+    if (streamPoints > 0)
+    {
+      vtkNew<vtkParticleImageAccumulator> accumulator;
+      accumulator->SetInputConnection(sampler->GetOutputPort(0));
+      accumulator->SetRenderingModel(vtkParticleImageAccumulator::XRAY);
+      accumulator->SetResolution(512, 512);
+      accumulator->SetNumberOfPasses(static_cast<int>(streamPasses));
+      sampler->SetNumberOfPoints(streamPoints);
+      const double before = Status("VmRSS");
+      ResetPeak();
+      const double t0 = Now();
+      accumulator->Update();
+      const double seconds = Now() - t0;
+      const double peak = Status("VmHWM");
+      vtkDataArray* total = accumulator->GetOutput()->GetFieldData()->GetArray("NumberOfPoints");
+      const bool whole = total && total->GetComponent(0, 0) == static_cast<double>(streamPoints);
+      ok = ok && whole && sampler->GetNumberOfSetUps() == 1;
+      std::printf("%4ld^3: %ld points in %ld passes (X-ray 512^2): %.1f s = %.2f M points/s, "
+                  "peak %.0f MB above the resident %.0f MB (input %.0f MB)%s\n",
+        d, streamPoints, streamPasses, seconds, streamPoints / seconds / 1e6, (peak - before) / 1e6,
+        before / 1e6, 4.0 * vertices / 1e6, whole ? "" : " WRONG POINT COUNT");
+      sampler->SetNumberOfPoints(points);
+    }
+    if (!reference)
+    {
+      std::printf("%4ld^3: input %.0f MB, read pass %.3f s, set-up %.2f s = %.0fx, peak beyond "
+                  "input %.0f MB = %.1f B/vertex, %.1f B/point; re-execution after Seed %.2f s, "
+                  "after NumberOfPoints %.2f s\n",
+        d, 4.0 * vertices / 1e6, readPass, first.Seconds, first.Seconds / readPass,
+        peakBeyond / 1e6, peakBeyond / vertices, perPoint, seed.Seconds, more.Seconds);
+      table << d << "," << vertices << "," << 4.0 * vertices / 1e6 << "," << readPass << ","
+            << first.Seconds << "," << first.Seconds / readPass << "," << peakBeyond / 1e6 << ","
+            << peakBeyond / vertices << "," << perPoint << "," << seed.Seconds << ","
+            << more.Seconds << "," << more.SetUps << ",,,,\n";
+      ok = ok && more.SetUps == 1;
+      continue;
+    }
     // The reference's grid: rho as floats, built outside its timing.
     std::vector<float> rho(static_cast<std::size_t>(vertices));
 #pragma omp parallel for schedule(static)

@@ -325,13 +325,40 @@ bool DrawExact(const Density& density,
   {
     return false;
   }
-  std::vector<double> cumulative(tables.Cells.size());
+  // Cumulative weights (volume x bound) per run of 4096 cells, and a scan inside the run:
+  // 2 bytes a cell instead of 8 (at 1024^3 a full cumulative array was 1.5 GB), for the few
+  // draws (one per chain) this serves.
+  const std::size_t cells = tables.Cells.size();
+  const std::size_t run = 4096;
+  std::vector<double> cumulative((cells + run - 1) / run);
   double running = 0.0;
-  for (std::size_t c = 0; c < tables.Cells.size(); ++c)
+  for (std::size_t r = 0; r < cumulative.size(); ++r)
   {
-    running += tables.Volume(c) * tables.Bound(c);
-    cumulative[c] = running;
+    double sum = 0.0;
+    for (std::size_t c = r * run; c < std::min(cells, (r + 1) * run); ++c)
+    {
+      sum += tables.Volume(c) * tables.Bound(c);
+    }
+    running += sum;
+    cumulative[r] = running;
   }
+  auto drawCell = [&](double u)
+  {
+    std::size_t r = static_cast<std::size_t>(
+      std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin());
+    r = std::min(r, cumulative.size() - 1);
+    double at = r > 0 ? cumulative[r - 1] : 0.0;
+    const std::size_t end = std::min(cells, (r + 1) * run);
+    for (std::size_t c = r * run; c < end; ++c)
+    {
+      at += tables.Volume(c) * tables.Bound(c);
+      if (u < at)
+      {
+        return c;
+      }
+    }
+    return end - 1; // u at the run's upper edge by rounding
+  };
   auto cursor = density.NewCursor();
   std::vector<std::size_t> pending(count);
   std::iota(pending.begin(), pending.end(), std::size_t{ 0 });
@@ -342,10 +369,7 @@ bool DrawExact(const Density& density,
     std::vector<std::size_t> missed;
     for (std::size_t which : pending)
     {
-      const double u = rng.Uniform() * running;
-      std::size_t c = static_cast<std::size_t>(
-        std::upper_bound(cumulative.begin(), cumulative.end(), u) - cumulative.begin());
-      c = std::min(c, cumulative.size() - 1);
+      const std::size_t c = drawCell(rng.Uniform() * running);
       const glm::dvec3 x = density.UniformPointInCell(tables.Cells[c], rng, cursor);
       Evaluation e;
       const double r = rng.Uniform();
