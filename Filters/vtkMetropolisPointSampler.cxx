@@ -138,7 +138,10 @@ struct ExtractScalars
         }
         value = std::sqrt(sum);
       }
-      out[static_cast<std::size_t>(stride) * static_cast<std::size_t>(i)] = static_cast<Out>(value);
+      if (out) // null: the range only
+      {
+        out[static_cast<std::size_t>(stride) * static_cast<std::size_t>(i)] = static_cast<Out>(value);
+      }
       if (std::isfinite(value))
       {
         lo = std::min(lo, value);
@@ -469,6 +472,8 @@ struct Session
   double ScalarLow = 0.0, ScalarHigh = 0.0; ///< this leaf's finite scalar range
   double RampLow = 0.0, RampHigh = 0.0;     ///< the default ramp's range (all leaves, ranks)
   metropolis::DensityField Field;
+  /// The input's scalar array, which Field may read in place (ScalarInPlace).
+  vtkSmartPointer<vtkDataArray> Scalars;
   vtkSmartPointer<vtkDataSet> Data;
   vtkSmartPointer<vtkAbstractCellLocator> Locator;
   metropolis::LargeVector<double> Points;
@@ -1354,6 +1359,19 @@ void ExtractLeafScalars(vtkMetropolisPointSampler* self,
       ExtractScalars{}(array, component, threads, out, stride, range);
     }
   };
+  auto* floats = vtkFloatArray::SafeDownCast(array);
+  if (pairs && floats && floats->GetNumberOfComponents() == 1)
+  {
+    // A float array read in place (FinishDensityField): only its range here.
+    extract(static_cast<float*>(nullptr), 1);
+    if (range.NonFinite == 0)
+    {
+      field.ScalarInPlace = floats->GetPointer(0);
+      lo = range.Low;
+      hi = range.High;
+      return;
+    }
+  }
   if (pairs && CompactScalars(array, component))
   {
     field.Compact.resize(2 * n); // (rho, scalar) as floats: PreClassifyCompact
@@ -1402,7 +1420,26 @@ void FinishDensityField(vtkMetropolisPointSampler* self,
     // (rho, scalar) side by side: a chain step reads half the cache lines. The scalars
     // are already in place (ExtractLeafScalars).
     const int threads = metropolis::ResolveThreads(self->GetNumberOfThreads());
-    if (!field.Compact.empty())
+    if (field.ScalarInPlace && field.RhoFloat.empty())
+    {
+      // The float array in place (ExtractLeafScalars found it finite): rho as floats only.
+      const float* scalars = field.ScalarInPlace;
+      field.ScalarInPlace = nullptr;
+      const vtkIdType n = leaf.Array->GetNumberOfTuples();
+      if (!field.PreClassifyInPlace(scalars, n, threads))
+      {
+        // rho beyond a float's range: the scalars copied, in double pairs.
+        field.Interleaved.resize(2 * static_cast<std::size_t>(n));
+        double* pairs = field.Interleaved.data();
+#pragma omp parallel for schedule(static) num_threads(threads)
+        for (vtkIdType i = 0; i < n; ++i)
+        {
+          pairs[2 * i + 1] = static_cast<double>(scalars[i]);
+        }
+        field.PreClassifyInterleaved(threads);
+      }
+    }
+    else if (!field.Compact.empty())
     {
       field.PreClassifyCompact(threads); // else it falls back to double pairs by itself
     }
@@ -1893,6 +1930,7 @@ SetUp SetUpLeaves(vtkMetropolisPointSampler* self,
     Leaf& leaf = leaves[i];
     FinishDensityField(self, leaf, fields[i], rampLo, rampHi);
     leaf.Fresh = BuildSession(self, leaf.Data, std::move(fields[i]));
+    leaf.Fresh->Scalars = leaf.Array;
     leaf.Fresh->Fingerprint = leaf.Fingerprint;
     leaf.Fresh->SetUpDigest = digest;
     leaf.Fresh->FilterTime = self->GetMTime();

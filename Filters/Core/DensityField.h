@@ -64,6 +64,12 @@ struct DensityField
   /// rounded to float (a relative 6e-8), and every evaluation, bound, mass and output uses
   /// that same rho: the sampler is exact for the density it reports. Empty: not used.
   LargeVector<float> Compact;
+  /// The split layout, for a float input array read in place: rho as a float per vertex or
+  /// cell (RhoFloat, 4 bytes) and the scalar from the input's own array (ScalarInPlace,
+  /// which must outlive the field and stay unchanged; no copy). The same values as the
+  /// compact layout, bit for bit (PreClassifyInPlace). Empty / null: not used.
+  LargeVector<float> RhoFloat;
+  const float* ScalarInPlace = nullptr;
   TransferFunction Function;
   /// Cells left out of the density (rho = 0 there, never sampled): ghost cells of a
   /// distributed piece, which another rank owns. Empty: none.
@@ -71,6 +77,10 @@ struct DensityField
   /// rho and the scalar at a vertex or cell, from whichever layout holds them.
   double DensityAt(std::int64_t id) const
   {
+    if (this->ScalarInPlace)
+    {
+      return static_cast<double>(this->RhoFloat[static_cast<std::size_t>(id)]);
+    }
     if (!this->Compact.empty())
     {
       return static_cast<double>(this->Compact[2 * static_cast<std::size_t>(id)]);
@@ -80,6 +90,10 @@ struct DensityField
   }
   double ScalarAt(std::int64_t id) const
   {
+    if (this->ScalarInPlace)
+    {
+      return static_cast<double>(this->ScalarInPlace[id]);
+    }
     if (!this->Compact.empty())
     {
       return static_cast<double>(this->Compact[2 * static_cast<std::size_t>(id) + 1]);
@@ -180,6 +194,40 @@ struct DensityField
     return false;
   }
 
+  /// Pre-classification of n float scalars read in place (every one finite): RhoFloat =
+  /// Function(scalar) as floats. Returns false, and uses nothing in place, when some non-zero
+  /// rho is not a normal float; the caller then copies the scalars (compact or double pairs).
+  bool PreClassifyInPlace(const float* scalars, std::int64_t n, int numberOfThreads = 0)
+  {
+    this->Mode = Classification::Pre;
+    LargeVector<double>().swap(this->Density);
+    LargeVector<double>().swap(this->Scalar);
+    LargeVector<double>().swap(this->Interleaved);
+    LargeVector<float>().swap(this->Compact);
+    this->RhoFloat.resize(static_cast<std::size_t>(n));
+    float* rho = this->RhoFloat.data();
+    const int threads = ResolveThreads(numberOfThreads);
+    std::int64_t outOfRange = 0;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : outOfRange)
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      const double r = this->Function(static_cast<double>(scalars[i]));
+      if (r != 0.0 && !(r >= static_cast<double>(std::numeric_limits<float>::min()) &&
+                         r <= static_cast<double>(std::numeric_limits<float>::max())))
+      {
+        ++outOfRange;
+      }
+      rho[i] = static_cast<float>(r);
+    }
+    if (outOfRange > 0)
+    {
+      LargeVector<float>().swap(this->RhoFloat);
+      return false;
+    }
+    this->ScalarInPlace = scalars;
+    return true;
+  }
+
   bool IsExcluded(std::int64_t cell) const
   {
     return !this->Excluded.empty() && this->Excluded[static_cast<std::size_t>(cell)] != 0;
@@ -189,6 +237,23 @@ struct DensityField
   template<typename Id>
   void Interpolate(const Id* ids, const double* weights, int n, Evaluation& e) const
   {
+    if (this->ScalarInPlace)
+    {
+      // The compact layout's sums in the same order, from the two arrays.
+      const float* r = this->RhoFloat.data();
+      const float* v = this->ScalarInPlace;
+      double s = 0.0;
+      double rho = 0.0;
+      for (int i = 0; i < n; ++i)
+      {
+        const std::size_t id = static_cast<std::size_t>(ids[i]);
+        rho += weights[i] * static_cast<double>(r[id]);
+        s += weights[i] * static_cast<double>(v[id]);
+      }
+      e.Scalar = s;
+      e.Density = rho > 0.0 ? rho : 0.0;
+      return;
+    }
     if (!this->Compact.empty())
     {
       const float* v = this->Compact.data();

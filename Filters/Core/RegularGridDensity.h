@@ -85,6 +85,12 @@ public:
     const std::int64_t i = std::min(static_cast<std::int64_t>(t.x), this->Dims[0] - 2);
     const std::int64_t j = std::min(static_cast<std::int64_t>(t.y), this->Dims[1] - 2);
     const std::int64_t k = std::min(static_cast<std::int64_t>(t.z), this->Dims[2] - 2);
+    if (this->Field->ScalarInPlace)
+    {
+      this->PrefetchCell(i, j, k, reinterpret_cast<const char*>(this->Field->RhoFloat.data()),
+        reinterpret_cast<const char*>(this->Field->ScalarInPlace), 4);
+      return;
+    }
     const bool compact = !this->Field->Compact.empty();
     const bool interleaved = compact || !this->Field->Interleaved.empty();
     // `scalar` holds the pairs (8 or 16 bytes a vertex) or the scalars alone (8 bytes).
@@ -124,6 +130,32 @@ public:
   }
 
   std::int64_t NumberOfCells() const { return this->CellStride[2] * (this->Dims[2] - 1); }
+
+  /// Prefetch cell (i, j, k)'s vertices (or the cell) in two arrays of `width` bytes an item.
+  void PrefetchCell(std::int64_t i, std::int64_t j, std::int64_t k, const char* a, const char* b,
+    std::int64_t width) const
+  {
+    if (this->Field->CellCentred)
+    {
+      const std::int64_t cell = i + this->CellStride[1] * j + this->CellStride[2] * k;
+      __builtin_prefetch(a + width * cell);
+      __builtin_prefetch(b + width * cell);
+      return;
+    }
+    const std::int64_t v = i + this->PointStride[1] * j + this->PointStride[2] * k;
+    const std::int64_t rows[4] = { v,
+      v + this->PointStride[1],
+      v + this->PointStride[2],
+      v + this->PointStride[1] + this->PointStride[2] };
+    for (std::int64_t r : rows)
+    {
+      // The row's two vertices: their first and last bytes, in both arrays.
+      __builtin_prefetch(a + width * r);
+      __builtin_prefetch(a + width * (r + 2) - 1);
+      __builtin_prefetch(b + width * r);
+      __builtin_prefetch(b + width * (r + 2) - 1);
+    }
+  }
   CellSummary Summarize(std::int64_t cell, Cursor&) const;
   glm::dvec3 UniformPointInCell(std::int64_t cell, RandomStream& rng, Cursor&) const
   {

@@ -628,6 +628,43 @@ TEST(Sampling, CompactLayoutIsTheFloatRoundedField)
       [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { pb[i] = x; }, nullptr);
     EXPECT_TRUE(pa == pb) << (cells ? "cell data" : "point data");
 
+    // The split layout (a finite float array read in place, rho as floats): the compact
+    // layout's values, bit for bit.
+    std::vector<float> inPlace(static_cast<std::size_t>(n));
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      inPlace[static_cast<std::size_t>(i)] = static_cast<float>(compact.ScalarAt(i));
+    }
+    DensityField split;
+    split.CellCentred = cells;
+    split.Function = function;
+    ASSERT_TRUE(split.PreClassifyInPlace(inPlace.data(), n));
+    ASSERT_EQ(split.ScalarInPlace, inPlace.data());
+    ASSERT_EQ(split.RhoFloat.size(), static_cast<std::size_t>(n));
+    const RegularGridDensity c(dims, glm::dvec3(0.5), glm::dvec3(1.0, 2.0, 0.5), split);
+    auto cc = c.NewCursor();
+    for (int t = 0; t < 20000; ++t)
+    {
+      const glm::dvec3 x(
+        0.5 + 6.2 * rng.Uniform(), 0.5 + 10.2 * rng.Uniform(), 0.5 + 2.2 * rng.Uniform());
+      Evaluation eb, ec;
+      ASSERT_EQ(b.Evaluate(x, cb, eb), c.Evaluate(x, cc, ec));
+      ASSERT_EQ(eb.Density, ec.Density);
+      ASSERT_EQ(eb.Scalar, ec.Scalar);
+    }
+    const SamplingTables tc = BuildSamplingTables(c, 2);
+    std::vector<glm::dvec3> pc(5000);
+    RunSampler(
+      c, tc, settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { pc[i] = x; }, nullptr);
+    EXPECT_TRUE(pb == pc) << (cells ? "cell data" : "point data") << ": in place";
+    // Out of a float's range: nothing is used in place.
+    DensityField wide;
+    wide.Function = TransferFunction({ { 0.0, 1e-300, 0.5, 0.0 }, { 9.0, 1.0, 0.5, 0.0 } }, true);
+    EXPECT_FALSE(wide.PreClassifyInPlace(inPlace.data(), n));
+    EXPECT_EQ(wide.ScalarInPlace, nullptr);
+    EXPECT_TRUE(wide.RhoFloat.empty());
+
     // rho down to 1e-300 (the extremes tests' range): not a float; the exact double pairs.
     DensityField tiny;
     tiny.CellCentred = cells;

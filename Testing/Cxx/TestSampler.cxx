@@ -17,6 +17,7 @@
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
+#include <vtkFloatArray.h>
 #include <vtkImageData.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
@@ -973,4 +974,79 @@ TEST(MetropolisPointSampler, ChainKnobsReuseTheSetUpAndGiveAFreshSamplersOutput)
     Sample(data, kept);
     EXPECT_EQ(kept->GetNumberOfSetUps(), 5) << "a transfer function touched, unchanged";
   }
+}
+
+// The storage a field gets follows its values, and never changes what is sampled beyond a
+// float's rounding of rho: a finite float array is read in place (rho as floats); the same
+// values with a NaN where rho is 0 anyway take the compact copy, and give the same points;
+// a transfer function down to 1e-300 takes exact double pairs, the same points as a double
+// array of the same values. The input is never changed.
+TEST(MetropolisPointSampler, FloatInputsAreReadInPlaceOrCopiedAsTheirValuesRequire)
+{
+  const int dims[3] = { 11, 9, 8 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
+  auto base = testdata::MakeImage(
+    dims, origin, spacing, [](double x, double y, double z) { return 0.2 + (x + y + z) / 30.0; });
+  vtkDataArray* f = base->GetPointData()->GetArray("f");
+  auto withArray = [&](vtkDataArray* a)
+  {
+    auto image = vtkSmartPointer<vtkImageData>::New();
+    image->CopyStructure(base);
+    image->GetPointData()->SetScalars(a);
+    return image;
+  };
+  vtkNew<vtkFloatArray> floats, floatsNaN;
+  vtkNew<vtkDoubleArray> doubles;
+  for (vtkDataArray* a : { static_cast<vtkDataArray*>(floats), static_cast<vtkDataArray*>(floatsNaN),
+         static_cast<vtkDataArray*>(doubles) })
+  {
+    a->SetName("f");
+    a->SetNumberOfTuples(f->GetNumberOfTuples());
+    for (vtkIdType i = 0; i < f->GetNumberOfTuples(); ++i)
+    {
+      a->SetTuple1(i, static_cast<float>(f->GetTuple1(i)));
+    }
+  }
+  // Vertex 0 (scalar 0.2, below the ramp): 0 in one copy, NaN in the other; rho 0 in both.
+  floats->SetValue(0, 0.0f);
+  doubles->SetValue(0, 0.0);
+  floatsNaN->SetValue(0, std::nanf(""));
+  auto sample = [&](vtkDataArray* a, vtkPiecewiseFunction* tf)
+  {
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetTransferFunction(tf);
+    sampler->SetNumberOfPoints(20000);
+    sampler->SetSeed(5);
+    return Sample(withArray(a), sampler);
+  };
+  auto same = [](vtkPolyData* a, vtkPolyData* b, const char* what)
+  {
+    ASSERT_EQ(a->GetNumberOfPoints(), b->GetNumberOfPoints()) << what;
+    vtkDataArray* ra = a->GetPointData()->GetArray("Density");
+    vtkDataArray* rb = b->GetPointData()->GetArray("Density");
+    for (vtkIdType i = 0; i < a->GetNumberOfPoints(); ++i)
+    {
+      double p[3], q[3];
+      a->GetPoint(i, p);
+      b->GetPoint(i, q);
+      ASSERT_TRUE(p[0] == q[0] && p[1] == q[1] && p[2] == q[2] &&
+        ra->GetTuple1(i) == rb->GetTuple1(i))
+        << what << " point " << i;
+    }
+  };
+  vtkNew<vtkPiecewiseFunction> ramp;
+  ramp->AddPoint(0.3, 0.0);
+  ramp->AddPoint(1.0, 1.0);
+  const vtkMTimeType before = floats->GetMTime();
+  auto inPlace = sample(floats, ramp);
+  auto copied = sample(floatsNaN, ramp);
+  same(inPlace, copied, "in place vs the compact copy");
+  EXPECT_EQ(floats->GetMTime(), before);
+  EXPECT_EQ(floats->GetValue(0), 0.0f);
+  EXPECT_TRUE(std::isnan(floatsNaN->GetValue(0)));
+  // rho from 1e-300: doubles for both, whatever the input type.
+  vtkNew<vtkPiecewiseFunction> deep;
+  deep->AddPoint(0.0, 1e-300);
+  deep->AddPoint(1.0, 1.0);
+  same(sample(floats, deep), sample(doubles, deep), "float vs double input, rho to 1e-300");
 }
