@@ -52,6 +52,7 @@ import sys
 import time
 
 import numpy as np
+from share_reference import largest_remainder  # noqa: E402 (the script's folder)
 from paraview.simple import *  # noqa: F401,F403
 from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
 from vtkmodules.vtkParallelCore import vtkCommunicator, vtkMultiProcessController
@@ -161,30 +162,6 @@ def allreduce(values, op=vtkCommunicator.SUM_OP):
     receive.SetNumberOfTuples(send.GetNumberOfTuples())
     assert controller.AllReduce(send, receive, op), 'AllReduce failed'
     return vtk_to_numpy(receive).astype(np.float64).copy()
-
-
-def largest_remainder(masses, points):
-    """metropolis::ShareByMass in numpy: floor of points m_i / M, the rest one each to the
-    largest fractional parts (ties to the lower index), in the same floating order."""
-    masses = [m if np.isfinite(m) and m > 0.0 else 0.0 for m in masses]
-    total = 0.0
-    for m in masses:
-        total += m
-    counts = [0] * len(masses)
-    if not total > 0.0 or points == 0:
-        return counts
-    fractions = []
-    for i, m in enumerate(masses):
-        exact = float(points) * (m / total)
-        counts[i] = int(np.floor(exact))
-        if m > 0.0:
-            fractions.append((exact - np.floor(exact), i))
-    fractions.sort(key=lambda f: -f[0])     # stable: equal fractions keep index order
-    k = 0
-    while sum(counts) < points:
-        counts[fractions[k % len(fractions)][1]] += 1
-        k += 1
-    return counts
 
 
 def exact_leaf_masses(composite, tf, name):
