@@ -87,7 +87,7 @@ public:
     const std::int64_t k = std::min(static_cast<std::int64_t>(t.z), this->Dims[2] - 2);
     if (this->Field->ScalarInPlace)
     {
-      this->PrefetchCell(i, j, k, reinterpret_cast<const char*>(this->Field->RhoFloat.data()),
+      this->PrefetchCell(i, j, k, reinterpret_cast<const char*>(this->Field->RhoFloat.data()), 4,
         reinterpret_cast<const char*>(this->Field->ScalarInPlace), 4);
       return;
     }
@@ -98,48 +98,28 @@ public:
       ? reinterpret_cast<const char*>(this->Field->Compact.data())
       : reinterpret_cast<const char*>(interleaved ? this->Field->Interleaved.data()
                                                   : this->Field->Scalar.data());
-    const double* density =
-      (interleaved || this->Field->Density.empty()) ? nullptr : this->Field->Density.data();
-    const std::int64_t width = compact ? 8 : (interleaved ? 16 : 8); // bytes a vertex
-    if (this->Field->CellCentred)
-    {
-      const std::int64_t cell = i + this->CellStride[1] * j + this->CellStride[2] * k;
-      __builtin_prefetch(scalar + width * cell);
-      if (density)
-      {
-        __builtin_prefetch(density + cell);
-      }
-      return;
-    }
-    const std::int64_t v = i + this->PointStride[1] * j + this->PointStride[2] * k;
-    const std::int64_t rows[4] = { v,
-      v + this->PointStride[1],
-      v + this->PointStride[2],
-      v + this->PointStride[1] + this->PointStride[2] };
-    for (std::int64_t r : rows)
-    {
-      // The row's two vertices: their first and last bytes.
-      __builtin_prefetch(scalar + width * r);
-      __builtin_prefetch(scalar + width * (r + 2) - 1);
-      if (density)
-      {
-        __builtin_prefetch(density + r);
-        __builtin_prefetch(density + r + 1);
-      }
-    }
+    const char* density = (interleaved || this->Field->Density.empty())
+      ? nullptr
+      : reinterpret_cast<const char*>(this->Field->Density.data());
+    this->PrefetchCell(i, j, k, scalar, compact ? 8 : (interleaved ? 16 : 8), density, 8);
   }
 
   std::int64_t NumberOfCells() const { return this->CellStride[2] * (this->Dims[2] - 1); }
 
-  /// Prefetch cell (i, j, k)'s vertices (or the cell) in two arrays of `width` bytes an item.
-  void PrefetchCell(std::int64_t i, std::int64_t j, std::int64_t k, const char* a, const char* b,
-    std::int64_t width) const
+  /// Prefetch cell (i, j, k)'s vertices (or the cell) in array a (widthA bytes an item) and
+  /// array b (widthB bytes; null: none): each of the cell's four rows of two vertices, its
+  /// first and last bytes.
+  void PrefetchCell(std::int64_t i, std::int64_t j, std::int64_t k, const char* a,
+    std::int64_t widthA, const char* b, std::int64_t widthB) const
   {
     if (this->Field->CellCentred)
     {
       const std::int64_t cell = i + this->CellStride[1] * j + this->CellStride[2] * k;
-      __builtin_prefetch(a + width * cell);
-      __builtin_prefetch(b + width * cell);
+      __builtin_prefetch(a + widthA * cell);
+      if (b)
+      {
+        __builtin_prefetch(b + widthB * cell);
+      }
       return;
     }
     const std::int64_t v = i + this->PointStride[1] * j + this->PointStride[2] * k;
@@ -149,13 +129,16 @@ public:
       v + this->PointStride[1] + this->PointStride[2] };
     for (std::int64_t r : rows)
     {
-      // The row's two vertices: their first and last bytes, in both arrays.
-      __builtin_prefetch(a + width * r);
-      __builtin_prefetch(a + width * (r + 2) - 1);
-      __builtin_prefetch(b + width * r);
-      __builtin_prefetch(b + width * (r + 2) - 1);
+      __builtin_prefetch(a + widthA * r);
+      __builtin_prefetch(a + widthA * (r + 2) - 1);
+      if (b)
+      {
+        __builtin_prefetch(b + widthB * r);
+        __builtin_prefetch(b + widthB * (r + 2) - 1);
+      }
     }
   }
+
   CellSummary Summarize(std::int64_t cell, Cursor&) const;
   glm::dvec3 UniformPointInCell(std::int64_t cell, RandomStream& rng, Cursor&) const
   {
