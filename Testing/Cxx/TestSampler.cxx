@@ -1011,12 +1011,13 @@ TEST(MetropolisPointSampler, FloatInputsAreReadInPlaceOrCopiedAsTheirValuesRequi
   floats->SetValue(0, 0.0f);
   doubles->SetValue(0, 0.0);
   floatsNaN->SetValue(0, std::nanf(""));
-  auto sample = [&](vtkDataArray* a, vtkPiecewiseFunction* tf)
+  auto sample = [&](vtkDataArray* a, vtkPiecewiseFunction* tf, int threads = 2)
   {
     vtkNew<vtkMetropolisPointSampler> sampler;
     sampler->SetTransferFunction(tf);
     sampler->SetNumberOfPoints(20000);
     sampler->SetSeed(5);
+    sampler->SetNumberOfThreads(threads);
     return Sample(withArray(a), sampler);
   };
   auto same = [](vtkPolyData* a, vtkPolyData* b, const char* what)
@@ -1041,6 +1042,7 @@ TEST(MetropolisPointSampler, FloatInputsAreReadInPlaceOrCopiedAsTheirValuesRequi
   auto inPlace = sample(floats, ramp);
   auto copied = sample(floatsNaN, ramp);
   same(inPlace, copied, "in place vs the compact copy");
+  same(inPlace, sample(floats, ramp, 1), "in place, 1 thread vs 2");
   EXPECT_EQ(floats->GetMTime(), before);
   EXPECT_EQ(floats->GetValue(0), 0.0f);
   EXPECT_TRUE(std::isnan(floatsNaN->GetValue(0)));
