@@ -140,7 +140,8 @@ add_test(NAME BenchmarkStreaming
   COMMAND ${PVPYTHON} "${bench}/streaming.py" --plugin "${plugin_file}" --dimension 24
     --configurations 20000:1,20000:4 --csv "${smoke}/streaming.csv")
 add_test(NAME BenchmarkVolumeMappers
-  COMMAND ${XVFB_RUN} -a ${PVPYTHON} "${bench}/volume_mappers.py" --plugin "${plugin_file}"
+  COMMAND sh -c "exec ${XVFB_RUN} -a -n $((100 + $$ % 800)) \"$@\"" xvfb
+    ${PVPYTHON} "${bench}/volume_mappers.py" --plugin "${plugin_file}"
     --dimension 20 --resolution 32 --tets-dimension 8 --points 20000 --tets-points 10000
     --repeat 1 --csv "${smoke}/volume_mappers.csv")
 find_program(PYTHON3 python3 REQUIRED)
@@ -197,5 +198,6 @@ add_test(NAME BenchmarkScale
 set_tests_properties(BenchmarkScale PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
 
 # Both start an X server with `xvfb-run -a`, which races when two start at once (both pick
-# the same free display and one fails): never run them together.
+# the same free display and one fails): never run them together. Each also starts its
+# search at a display number of its own (-n), for runs outside this ctest.
 set_tests_properties(GuiApplication BenchmarkVolumeMappers PROPERTIES RESOURCE_LOCK xvfb)

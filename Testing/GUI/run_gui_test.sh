@@ -13,7 +13,9 @@ rm -rf "$METROPOLIS_GUI_OUTPUT"
 mkdir -p "$METROPOLIS_GUI_OUTPUT"
 export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
 # --dr: no saved settings, so the docks and menus the events use start as in a new install.
-xvfb-run -a -s "-screen 0 1600x1200x24" \
+# -n: the first display number tried depends on this process, so that another xvfb-run -a
+# started at the same moment (another ctest, a mutation run) does not pick the same one.
+xvfb-run -a -n $((100 + $$ % 800)) -s "-screen 0 1600x1200x24" \
   paraview --dr --script="$here/test_gui.py" --test-script="$here/multiblock.xml" \
   --data-directory="$here" --test-directory="$METROPOLIS_GUI_OUTPUT" --exit \
   > "$METROPOLIS_GUI_OUTPUT/paraview.log" 2>&1
