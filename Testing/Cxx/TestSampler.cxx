@@ -962,17 +962,42 @@ TEST(MetropolisPointSampler, ChainKnobsReuseTheSetUpAndGiveAFreshSamplersOutput)
     other->AddPoint(2.0, 0.5); // an edit of the same object
     Sample(data, kept);
     EXPECT_EQ(kept->GetNumberOfSetUps(), 3) << "an edited transfer function";
+    // A node dragged (the Color Map Editor's usual edit: the same number of nodes) rebuilds
+    // too, and the output is the new density's: the one a fresh sampler gives.
+    double moved[4] = { 2.0, 1.5, 0.5, 0.0 };
+    other->SetNodeValue(1, moved);
+    const vtkSmartPointer<vtkPolyData> dragged = Sample(data, kept);
+    EXPECT_EQ(kept->GetNumberOfSetUps(), 4) << "a node moved";
+    {
+      vtkNew<vtkMetropolisPointSampler> once;
+      once->SetTransferFunction(other);
+      once->SetNumberOfPoints(kept->GetNumberOfPoints());
+      once->SetNumberOfThreads(kept->GetNumberOfThreads());
+      once->SetSeed(kept->GetSeed());
+      once->SetNumberOfChains(kept->GetNumberOfChains());
+      once->SetBurnIn(kept->GetBurnIn());
+      once->SetStepLength(kept->GetStepLength());
+      once->SetSamplingMethod(kept->GetSamplingMethod());
+      const vtkSmartPointer<vtkPolyData> b = Sample(data, once);
+      ASSERT_EQ(dragged->GetNumberOfPoints(), b->GetNumberOfPoints());
+      vtkDataArray* ra = dragged->GetPointData()->GetArray("Density");
+      vtkDataArray* rb = b->GetPointData()->GetArray("Density");
+      for (vtkIdType i = 0; i < b->GetNumberOfPoints(); ++i)
+      {
+        ASSERT_EQ(ra->GetTuple1(i), rb->GetTuple1(i)) << "a node moved: point " << i;
+      }
+    }
     kept->SetClassificationToPost();
     Sample(data, kept);
-    EXPECT_EQ(kept->GetNumberOfSetUps(), 4) << "post-classification";
+    EXPECT_EQ(kept->GetNumberOfSetUps(), 5) << "post-classification";
     kept->SetUseImageFastPath(false);
     kept->SetUseTetrahedralFastPath(false);
     Sample(data, kept);
-    EXPECT_EQ(kept->GetNumberOfSetUps(), 5) << "the general path";
+    EXPECT_EQ(kept->GetNumberOfSetUps(), 6) << "the general path";
     // Touching the transfer function without a change keeps the set-up.
     other->Modified();
     Sample(data, kept);
-    EXPECT_EQ(kept->GetNumberOfSetUps(), 5) << "a transfer function touched, unchanged";
+    EXPECT_EQ(kept->GetNumberOfSetUps(), 6) << "a transfer function touched, unchanged";
   }
 }
 
