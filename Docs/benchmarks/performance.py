@@ -1,9 +1,10 @@
 """Sampling and rendering throughput, side by side in one run, written as a table and CSV.
 
-- Regular grids (the tornado, D^3 for D in --sizes): the sampler's set-up (an execution
-  with N = 1000) and N = --points points, each on all cores and on one thread (the set-up
-  measured on the same threads as the run it is subtracted from); the chains' throughput
-  is (N - 1000) / (t_N - t_setup), per core. Each time is the best of --repeats executions.
+- Regular grids (the tornado, D^3 for D in --sizes): the sampler's set-up (a fresh
+  sampler's first execution with N = 1000) and the chains with N = --points points (a
+  re-execution, which keeps the set-up), each on all cores and on one thread; the chains'
+  throughput is N / t_chains, per core, and the end-to-end total is t_setup + t_chains.
+  Each time is the best of --repeats executions.
 - Tetrahedral meshes (the tornado tetrahedralised, 5 tetrahedra per voxel; 26^3, 56^3, 80^3,
   128^3 points: 78k to 10.2M cells): the same, on the tetrahedral fast path.
 - Mixed cells (the tornado at --mixed-size clipped by an oblique plane: hexahedra, wedges,
@@ -78,6 +79,23 @@ def rate(count, seconds):
     return round(count / seconds) if seconds > 0 and math.isfinite(count / seconds) else float('nan')
 
 
+def first_execution(source, n, threads, what, repeats=None):
+    """The best of fresh samplers' first executions with n points: the set-up plus n points
+    (a sampler keeps its set-up between executions, so only a new one builds it again)."""
+    best = float('inf')
+    for _ in range(repeats or args.repeats):
+        sampler = MetropolisPointSampler(Input=source, Scalars=['POINTS', 'VelocityMagnitude'],
+                                         TransferFunction=CreatePiecewiseFunction(Points=FUNNEL),
+                                         NumberOfPoints=n, NumberOfThreads=threads)
+        start = time.perf_counter()
+        sampler.GetClientSideObject().Update()
+        best = min(best, time.perf_counter() - start)
+        check_points(sampler, n, source, f'{what} N={n} threads={threads} (first execution)')
+        Delete(sampler)
+    positive_time(best, f'{what} N={n} threads={threads} (first execution)')
+    return best
+
+
 def best_of(proxy, repeats=None):
     vtk_object = proxy.GetClientSideObject()
     vtk_object.Update()
@@ -132,14 +150,14 @@ def sample(source, n, threads=0, what='', **extra):
 def throughput(kind, size, source, cells, points=None):
     points = points or args.points
     for threads in (0, 1):
-        # The set-up: an execution with N = 1000 on the same number of threads.
-        setup_sampler, setup = sample(source, 1000, threads, f'{kind} {size}')
-        Delete(setup_sampler)
-        sampler, seconds = sample(source, points, threads, f'{kind} {size}')
+        # The set-up: a fresh sampler's first execution with N = 1000, on the same threads.
+        setup = first_execution(source, 1000, threads, f'{kind} {size}')
+        # The chains alone: re-executions of one sampler keep its set-up (only the chains'
+        # knobs change nothing it depends on), so best_of times the chains with N points.
+        sampler, chain_seconds = sample(source, points, threads, f'{kind} {size}')
         used = cores if threads == 0 else 1
-        check(seconds > setup, f'{kind} {size} threads={used}: N={points} took {seconds:.4f} s, '
-              f'not more than the set-up\'s {setup:.4f} s: the chains\' rate is undefined (raise --points)')
-        chains = (points - 1000) / (seconds - setup) if seconds > setup else float('nan')
+        seconds = setup + chain_seconds   # end to end: set-up plus chains
+        chains = points / chain_seconds
         rows.append(dict(kind=kind, size=size, cells=cells, threads=used, points=points,
                          setup_s=round(setup, 6), total_s=round(seconds, 6),
                          points_per_s=rate(points, seconds),
