@@ -1359,14 +1359,14 @@ void ExtractLeafScalars(vtkMetropolisPointSampler* self,
       ExtractScalars{}(array, component, threads, out, stride, range);
     }
   };
-  auto* floats = vtkFloatArray::SafeDownCast(array);
-  if (pairs && floats && floats->GetNumberOfComponents() == 1)
+  if (pairs && array->GetNumberOfComponents() == 1 && array->HasStandardMemoryLayout() &&
+      CompactScalars(array, component))
   {
-    // A float array read in place (FinishDensityField): only its range here.
+    // A float or 8/16-bit array read in place (FinishDensityField): only its range here.
     extract(static_cast<float*>(nullptr), 1);
     if (range.NonFinite == 0)
     {
-      field.ScalarInPlace = floats->GetPointer(0);
+      field.ScalarInPlace = array->GetVoidPointer(0);
       lo = range.Low;
       hi = range.High;
       return;
@@ -1422,12 +1422,16 @@ void FinishDensityField(vtkMetropolisPointSampler* self,
     const int threads = metropolis::ResolveThreads(self->GetNumberOfThreads());
     if (field.ScalarInPlace && field.RhoFloat.empty())
     {
-      // The float array in place (ExtractLeafScalars found it finite): rho as floats only.
-      const float* scalars = field.ScalarInPlace;
+      // The array in place (ExtractLeafScalars found it finite): rho as floats only.
+      const void* data = field.ScalarInPlace;
       field.ScalarInPlace = nullptr;
       const vtkIdType n = leaf.Array->GetNumberOfTuples();
-      if (!field.PreClassifyInPlace(scalars, n, threads))
+      auto classify = [&](const auto* scalars)
       {
+        if (field.PreClassifyInPlace(scalars, n, threads))
+        {
+          return;
+        }
         // rho beyond a float's range: the scalars copied, in double pairs.
         field.Interleaved.resize(2 * static_cast<std::size_t>(n));
         double* pairs = field.Interleaved.data();
@@ -1437,6 +1441,25 @@ void FinishDensityField(vtkMetropolisPointSampler* self,
           pairs[2 * i + 1] = static_cast<double>(scalars[i]);
         }
         field.PreClassifyInterleaved(threads);
+      };
+      switch (leaf.Array->GetDataType())
+      {
+        case VTK_CHAR:
+        case VTK_SIGNED_CHAR:
+          classify(static_cast<const signed char*>(data));
+          break;
+        case VTK_UNSIGNED_CHAR:
+          classify(static_cast<const unsigned char*>(data));
+          break;
+        case VTK_SHORT:
+          classify(static_cast<const std::int16_t*>(data));
+          break;
+        case VTK_UNSIGNED_SHORT:
+          classify(static_cast<const std::uint16_t*>(data));
+          break;
+        default:
+          classify(static_cast<const float*>(data));
+          break;
       }
     }
     else if (!field.Compact.empty())

@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 namespace metropolis
@@ -64,12 +65,64 @@ struct DensityField
   /// rounded to float (a relative 6e-8), and every evaluation, bound, mass and output uses
   /// that same rho: the sampler is exact for the density it reports. Empty: not used.
   LargeVector<float> Compact;
-  /// The split layout, for a float input array read in place: rho as a float per vertex or
-  /// cell (RhoFloat, 4 bytes) and the scalar from the input's own array (ScalarInPlace,
-  /// which must outlive the field and stay unchanged; no copy). The same values as the
-  /// compact layout, bit for bit (PreClassifyInPlace). Empty / null: not used.
+  /// The split layout, for a float or 8- or 16-bit integer input array read in place: rho
+  /// as a float per vertex or cell (RhoFloat, 4 bytes) and the scalar from the input's own
+  /// array (ScalarInPlace, of type InPlaceKind, which must outlive the field and stay
+  /// unchanged; no copy). The same values as the compact layout, bit for bit
+  /// (PreClassifyInPlace). Empty / null: not used.
+  enum class InPlaceType
+  {
+    Float,
+    Int8,
+    UInt8,
+    Int16,
+    UInt16
+  };
   LargeVector<float> RhoFloat;
-  const float* ScalarInPlace = nullptr;
+  const void* ScalarInPlace = nullptr;
+  InPlaceType InPlaceKind = InPlaceType::Float;
+
+  /// f(const T* scalars) for the in-place array's type T.
+  template<class F>
+  decltype(auto) WithScalarsInPlace(F&& f) const
+  {
+    switch (this->InPlaceKind)
+    {
+      case InPlaceType::Int8:
+        return f(static_cast<const signed char*>(this->ScalarInPlace));
+      case InPlaceType::UInt8:
+        return f(static_cast<const unsigned char*>(this->ScalarInPlace));
+      case InPlaceType::Int16:
+        return f(static_cast<const std::int16_t*>(this->ScalarInPlace));
+      case InPlaceType::UInt16:
+        return f(static_cast<const std::uint16_t*>(this->ScalarInPlace));
+      case InPlaceType::Float:
+      default:
+        return f(static_cast<const float*>(this->ScalarInPlace));
+    }
+  }
+  /// Bytes a scalar of the in-place array.
+  int InPlaceWidth() const
+  {
+    return this->WithScalarsInPlace([](const auto* v) { return static_cast<int>(sizeof(*v)); });
+  }
+  template<class T>
+  static constexpr InPlaceType InPlaceTypeOf()
+  {
+    if constexpr (std::is_same_v<T, signed char>)
+      return InPlaceType::Int8;
+    else if constexpr (std::is_same_v<T, unsigned char>)
+      return InPlaceType::UInt8;
+    else if constexpr (std::is_same_v<T, std::int16_t>)
+      return InPlaceType::Int16;
+    else if constexpr (std::is_same_v<T, std::uint16_t>)
+      return InPlaceType::UInt16;
+    else
+    {
+      static_assert(std::is_same_v<T, float>, "float, 8- or 16-bit integers");
+      return InPlaceType::Float;
+    }
+  }
   TransferFunction Function;
   /// Cells left out of the density (rho = 0 there, never sampled): ghost cells of a
   /// distributed piece, which another rank owns. Empty: none.
@@ -92,7 +145,7 @@ struct DensityField
   {
     if (this->ScalarInPlace)
     {
-      return static_cast<double>(this->ScalarInPlace[id]);
+      return this->WithScalarsInPlace([id](const auto* v) { return static_cast<double>(v[id]); });
     }
     if (!this->Compact.empty())
     {
@@ -194,10 +247,12 @@ struct DensityField
     return false;
   }
 
-  /// Pre-classification of n float scalars read in place (every one finite): RhoFloat =
-  /// Function(scalar) as floats. Returns false, and uses nothing in place, when some non-zero
-  /// rho is not a normal float; the caller then copies the scalars (compact or double pairs).
-  bool PreClassifyInPlace(const float* scalars, std::int64_t n, int numberOfThreads = 0)
+  /// Pre-classification of n scalars read in place (float, every one finite, or 8- or
+  /// 16-bit integers): RhoFloat = Function(scalar) as floats. Returns false, and uses
+  /// nothing in place, when some non-zero rho is not a normal float; the caller then copies
+  /// the scalars (double pairs).
+  template<class T>
+  bool PreClassifyInPlace(const T* scalars, std::int64_t n, int numberOfThreads = 0)
   {
     this->Mode = Classification::Pre;
     LargeVector<double>().swap(this->Density);
@@ -225,6 +280,7 @@ struct DensityField
       return false;
     }
     this->ScalarInPlace = scalars;
+    this->InPlaceKind = InPlaceTypeOf<T>();
     return true;
   }
 
@@ -241,17 +297,20 @@ struct DensityField
     {
       // The compact layout's sums in the same order, from the two arrays.
       const float* r = this->RhoFloat.data();
-      const float* v = this->ScalarInPlace;
-      double s = 0.0;
-      double rho = 0.0;
-      for (int i = 0; i < n; ++i)
-      {
-        const std::size_t id = static_cast<std::size_t>(ids[i]);
-        rho += weights[i] * static_cast<double>(r[id]);
-        s += weights[i] * static_cast<double>(v[id]);
-      }
-      e.Scalar = s;
-      e.Density = rho > 0.0 ? rho : 0.0;
+      this->WithScalarsInPlace(
+        [&](const auto* v)
+        {
+          double s = 0.0;
+          double rho = 0.0;
+          for (int i = 0; i < n; ++i)
+          {
+            const std::size_t id = static_cast<std::size_t>(ids[i]);
+            rho += weights[i] * static_cast<double>(r[id]);
+            s += weights[i] * static_cast<double>(v[id]);
+          }
+          e.Scalar = s;
+          e.Density = rho > 0.0 ? rho : 0.0;
+        });
       return;
     }
     if (!this->Compact.empty())

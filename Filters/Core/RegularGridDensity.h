@@ -88,7 +88,7 @@ public:
     if (this->Field->ScalarInPlace)
     {
       this->PrefetchCell(i, j, k, reinterpret_cast<const char*>(this->Field->RhoFloat.data()), 4,
-        reinterpret_cast<const char*>(this->Field->ScalarInPlace), 4);
+        static_cast<const char*>(this->Field->ScalarInPlace), this->Field->InPlaceWidth());
       return;
     }
     const bool compact = !this->Field->Compact.empty();

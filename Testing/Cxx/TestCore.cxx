@@ -551,6 +551,51 @@ TEST(Sampling, TablesBoundEveryCellFromAboveInFloats)
   }
 }
 
+// 8- and 16-bit scalars read in place give the evaluations of a float array of the same
+// values, bit for bit, and report their own width for prefetching.
+TEST(Sampling, IntegerScalarsInPlaceEqualTheirFloatValues)
+{
+  const int dims[3] = { 6, 5, 4 };
+  const std::int64_t n = 6 * 5 * 4;
+  const TransferFunction function({ { 10.0, 0.0, 0.5, 0.0 }, { 200.0, 1.0, 0.5, 0.0 } }, true);
+  std::vector<float> asFloat(static_cast<std::size_t>(n));
+  std::vector<unsigned char> bytes(static_cast<std::size_t>(n));
+  std::vector<std::int16_t> shorts(static_cast<std::size_t>(n));
+  RandomStream values(11);
+  for (std::size_t i = 0; i < asFloat.size(); ++i)
+  {
+    bytes[i] = static_cast<unsigned char>(255.0 * values.Uniform());
+    shorts[i] = static_cast<std::int16_t>(bytes[i]);
+    asFloat[i] = static_cast<float>(bytes[i]);
+  }
+  DensityField a, b, c;
+  a.Function = b.Function = c.Function = function;
+  ASSERT_TRUE(a.PreClassifyInPlace(asFloat.data(), n));
+  ASSERT_TRUE(b.PreClassifyInPlace(bytes.data(), n));
+  ASSERT_TRUE(c.PreClassifyInPlace(shorts.data(), n));
+  EXPECT_EQ(a.InPlaceWidth(), 4);
+  EXPECT_EQ(b.InPlaceWidth(), 1);
+  EXPECT_EQ(c.InPlaceWidth(), 2);
+  const RegularGridDensity ga(dims, glm::dvec3(0.0), glm::dvec3(1.0), a);
+  const RegularGridDensity gb(dims, glm::dvec3(0.0), glm::dvec3(1.0), b);
+  const RegularGridDensity gc(dims, glm::dvec3(0.0), glm::dvec3(1.0), c);
+  auto ca = ga.NewCursor();
+  auto cb = gb.NewCursor();
+  auto cc = gc.NewCursor();
+  RandomStream rng(12);
+  for (int t = 0; t < 5000; ++t)
+  {
+    const glm::dvec3 x(5.0 * rng.Uniform(), 4.0 * rng.Uniform(), 3.0 * rng.Uniform());
+    Evaluation ea, eb, ec;
+    ASSERT_TRUE(ga.Evaluate(x, ca, ea) && gb.Evaluate(x, cb, eb) && gc.Evaluate(x, cc, ec));
+    gb.Prefetch(x);
+    ASSERT_EQ(ea.Density, eb.Density);
+    ASSERT_EQ(ea.Scalar, eb.Scalar);
+    ASSERT_EQ(ea.Density, ec.Density);
+    ASSERT_EQ(ea.Scalar, ec.Scalar);
+  }
+}
+
 // The compact layout (PreClassifyCompact: rho and the scalar as two floats, for scalars
 // that are exactly floats) holds the values of two separate double arrays with the scalars
 // and float-rounded rho: every evaluation, cell summary and chain point is bit for bit

@@ -18,6 +18,8 @@
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
+#include <vtkShortArray.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkImageData.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
@@ -1071,6 +1073,30 @@ TEST(MetropolisPointSampler, FloatInputsAreReadInPlaceOrCopiedAsTheirValuesRequi
   EXPECT_EQ(floats->GetMTime(), before);
   EXPECT_EQ(floats->GetValue(0), 0.0f);
   EXPECT_TRUE(std::isnan(floatsNaN->GetValue(0)));
+  // 8- and 16-bit integer arrays are read in place too: the same points as a float array
+  // of the same (integer) values.
+  {
+    vtkNew<vtkFloatArray> levels;
+    vtkNew<vtkUnsignedCharArray> bytes;
+    vtkNew<vtkShortArray> shorts;
+    for (vtkDataArray* a : { static_cast<vtkDataArray*>(levels), static_cast<vtkDataArray*>(bytes),
+           static_cast<vtkDataArray*>(shorts) })
+    {
+      a->SetName("f");
+      a->SetNumberOfTuples(f->GetNumberOfTuples());
+      for (vtkIdType i = 0; i < f->GetNumberOfTuples(); ++i)
+      {
+        a->SetTuple1(i, std::floor(200.0 * f->GetTuple1(i)));
+      }
+    }
+    vtkNew<vtkPiecewiseFunction> levelRamp;
+    levelRamp->AddPoint(60.0, 0.0);
+    levelRamp->AddPoint(200.0, 1.0);
+    const auto reference = sample(levels, levelRamp);
+    same(reference, sample(bytes, levelRamp), "unsigned char in place vs float");
+    same(reference, sample(shorts, levelRamp), "short in place vs float");
+    EXPECT_EQ(bytes->GetValue(7), static_cast<unsigned char>(std::floor(200.0 * f->GetTuple1(7))));
+  }
   // rho from 1e-300: doubles for both, whatever the input type.
   vtkNew<vtkPiecewiseFunction> deep;
   deep->AddPoint(0.0, 1e-300);
