@@ -1332,6 +1332,26 @@ bool CompactScalars(vtkDataArray* array, int component)
   }
 }
 
+/// The in-place type of an array CompactScalars accepts.
+metropolis::DensityField::InPlaceType InPlaceTypeOf(int vtkType)
+{
+  using T = metropolis::DensityField::InPlaceType;
+  switch (vtkType)
+  {
+    case VTK_CHAR:
+    case VTK_SIGNED_CHAR:
+      return T::Int8;
+    case VTK_UNSIGNED_CHAR:
+      return T::UInt8;
+    case VTK_SHORT:
+      return T::Int16;
+    case VTK_UNSIGNED_SHORT:
+      return T::UInt16;
+    default:
+      return T::Float;
+  }
+}
+
 /// A leaf's scalars (the chosen component or the magnitude, as doubles); counts the
 /// non-finite ones and widens [lo, hi] by the finite ones. A field that will be
 /// pre-classified gets them straight in the odd slots of its (rho, scalar) pairs.
@@ -1367,6 +1387,7 @@ void ExtractLeafScalars(vtkMetropolisPointSampler* self,
     if (range.NonFinite == 0)
     {
       field.ScalarInPlace = array->GetVoidPointer(0);
+      field.InPlaceKind = InPlaceTypeOf(array->GetDataType());
       lo = range.Low;
       hi = range.High;
       return;
@@ -1422,45 +1443,9 @@ void FinishDensityField(vtkMetropolisPointSampler* self,
     const int threads = metropolis::ResolveThreads(self->GetNumberOfThreads());
     if (field.ScalarInPlace && field.RhoFloat.empty())
     {
-      // The array in place (ExtractLeafScalars found it finite): rho as floats only.
-      const void* data = field.ScalarInPlace;
-      field.ScalarInPlace = nullptr;
-      const vtkIdType n = leaf.Array->GetNumberOfTuples();
-      auto classify = [&](const auto* scalars)
-      {
-        if (field.PreClassifyInPlace(scalars, n, threads))
-        {
-          return;
-        }
-        // rho beyond a float's range: the scalars copied, in double pairs.
-        field.Interleaved.resize(2 * static_cast<std::size_t>(n));
-        double* pairs = field.Interleaved.data();
-#pragma omp parallel for schedule(static) num_threads(threads)
-        for (vtkIdType i = 0; i < n; ++i)
-        {
-          pairs[2 * i + 1] = static_cast<double>(scalars[i]);
-        }
-        field.PreClassifyInterleaved(threads);
-      };
-      switch (leaf.Array->GetDataType())
-      {
-        case VTK_CHAR:
-        case VTK_SIGNED_CHAR:
-          classify(static_cast<const signed char*>(data));
-          break;
-        case VTK_UNSIGNED_CHAR:
-          classify(static_cast<const unsigned char*>(data));
-          break;
-        case VTK_SHORT:
-          classify(static_cast<const std::int16_t*>(data));
-          break;
-        case VTK_UNSIGNED_SHORT:
-          classify(static_cast<const std::uint16_t*>(data));
-          break;
-        default:
-          classify(static_cast<const float*>(data));
-          break;
-      }
+      // The array in place (ExtractLeafScalars found it finite): rho as floats only, or
+      // exact double pairs when rho leaves a float's range.
+      field.PreClassifyScalarsInPlace(leaf.Array->GetNumberOfTuples(), threads);
     }
     else if (!field.Compact.empty())
     {

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <limits>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace metropolis
@@ -82,24 +83,30 @@ struct DensityField
   const void* ScalarInPlace = nullptr;
   InPlaceType InPlaceKind = InPlaceType::Float;
 
+  /// f(const T* data) for an in-place array of type `kind`.
+  template<class F>
+  static decltype(auto) WithScalars(InPlaceType kind, const void* data, F&& f)
+  {
+    switch (kind)
+    {
+      case InPlaceType::Int8:
+        return f(static_cast<const signed char*>(data));
+      case InPlaceType::UInt8:
+        return f(static_cast<const unsigned char*>(data));
+      case InPlaceType::Int16:
+        return f(static_cast<const std::int16_t*>(data));
+      case InPlaceType::UInt16:
+        return f(static_cast<const std::uint16_t*>(data));
+      case InPlaceType::Float:
+      default:
+        return f(static_cast<const float*>(data));
+    }
+  }
   /// f(const T* scalars) for the in-place array's type T.
   template<class F>
   decltype(auto) WithScalarsInPlace(F&& f) const
   {
-    switch (this->InPlaceKind)
-    {
-      case InPlaceType::Int8:
-        return f(static_cast<const signed char*>(this->ScalarInPlace));
-      case InPlaceType::UInt8:
-        return f(static_cast<const unsigned char*>(this->ScalarInPlace));
-      case InPlaceType::Int16:
-        return f(static_cast<const std::int16_t*>(this->ScalarInPlace));
-      case InPlaceType::UInt16:
-        return f(static_cast<const std::uint16_t*>(this->ScalarInPlace));
-      case InPlaceType::Float:
-      default:
-        return f(static_cast<const float*>(this->ScalarInPlace));
-    }
+    return WithScalars(this->InPlaceKind, this->ScalarInPlace, std::forward<F>(f));
   }
   /// Bytes a scalar of the in-place array.
   int InPlaceWidth() const
@@ -284,64 +291,81 @@ struct DensityField
     return true;
   }
 
+  /// Pre-classification of the n scalars that ScalarInPlace (of type InPlaceKind, RhoFloat
+  /// still empty) points to: read in place with rho as floats (PreClassifyInPlace) or, when
+  /// some non-zero rho is not a normal float, copied into exact double pairs.
+  void PreClassifyScalarsInPlace(std::int64_t n, int numberOfThreads = 0)
+  {
+    const void* data = this->ScalarInPlace;
+    this->ScalarInPlace = nullptr;
+    const int threads = ResolveThreads(numberOfThreads);
+    WithScalars(this->InPlaceKind, data,
+      [&](const auto* scalars)
+      {
+        if (this->PreClassifyInPlace(scalars, n, threads))
+        {
+          return;
+        }
+        this->Interleaved.resize(2 * static_cast<std::size_t>(n));
+        double* pairs = this->Interleaved.data();
+#pragma omp parallel for schedule(static) num_threads(threads)
+        for (std::int64_t i = 0; i < n; ++i)
+        {
+          pairs[2 * i + 1] = static_cast<double>(scalars[i]);
+        }
+        this->PreClassifyInterleaved(threads);
+      });
+  }
+
   bool IsExcluded(std::int64_t cell) const
   {
     return !this->Excluded.empty() && this->Excluded[static_cast<std::size_t>(cell)] != 0;
+  }
+
+  /// e = the weighted sums of rhoAt and scalarAt over the listed vertices (rho clamped at 0:
+  /// weights of a point on a face may stray below zero by rounding).
+  template<typename Id, class RhoAt, class ScalarAt>
+  static void Weighted(const Id* ids, const double* weights, int n, RhoAt rhoAt,
+    ScalarAt scalarAt, Evaluation& e)
+  {
+    double s = 0.0;
+    double rho = 0.0;
+    for (int i = 0; i < n; ++i)
+    {
+      const std::size_t id = static_cast<std::size_t>(ids[i]);
+      rho += weights[i] * static_cast<double>(rhoAt(id));
+      s += weights[i] * static_cast<double>(scalarAt(id));
+    }
+    e.Scalar = s;
+    e.Density = rho > 0.0 ? rho : 0.0;
   }
 
   /// Evaluate from interpolation weights over the listed vertices.
   template<typename Id>
   void Interpolate(const Id* ids, const double* weights, int n, Evaluation& e) const
   {
+    // Every pre-classified layout: the same sums in the same order, so that equal stored
+    // values give equal evaluations, bit for bit.
     if (this->ScalarInPlace)
     {
-      // The compact layout's sums in the same order, from the two arrays.
       const float* r = this->RhoFloat.data();
-      this->WithScalarsInPlace(
-        [&](const auto* v)
-        {
-          double s = 0.0;
-          double rho = 0.0;
-          for (int i = 0; i < n; ++i)
-          {
-            const std::size_t id = static_cast<std::size_t>(ids[i]);
-            rho += weights[i] * static_cast<double>(r[id]);
-            s += weights[i] * static_cast<double>(v[id]);
-          }
-          e.Scalar = s;
-          e.Density = rho > 0.0 ? rho : 0.0;
-        });
+      this->WithScalarsInPlace([&](const auto* v)
+        { Weighted(ids, weights, n, [r](std::size_t id) { return r[id]; },
+            [v](std::size_t id) { return v[id]; }, e); });
       return;
     }
     if (!this->Compact.empty())
     {
       const float* v = this->Compact.data();
-      double s = 0.0;
-      double rho = 0.0;
-      for (int i = 0; i < n; ++i)
-      {
-        const float* pair = v + 2 * static_cast<std::size_t>(ids[i]);
-        rho += weights[i] * static_cast<double>(pair[0]);
-        s += weights[i] * static_cast<double>(pair[1]);
-      }
-      e.Scalar = s;
-      e.Density = rho > 0.0 ? rho : 0.0;
+      Weighted(ids, weights, n, [v](std::size_t id) { return v[2 * id]; },
+        [v](std::size_t id) { return v[2 * id + 1]; }, e);
       return;
     }
     if (!this->Interleaved.empty())
     {
-      // The same sums in the same order as below, from one array.
       const double* v = this->Interleaved.data();
-      double s = 0.0;
-      double rho = 0.0;
-      for (int i = 0; i < n; ++i)
-      {
-        const double* pair = v + 2 * static_cast<std::size_t>(ids[i]);
-        rho += weights[i] * pair[0];
-        s += weights[i] * pair[1];
-      }
-      e.Scalar = s;
-      e.Density = rho > 0.0 ? rho : 0.0;
+      Weighted(ids, weights, n, [v](std::size_t id) { return v[2 * id]; },
+        [v](std::size_t id) { return v[2 * id + 1]; }, e);
       return;
     }
     double s = 0.0;

@@ -133,86 +133,45 @@ inline float RelativeBoundUp(double b, double scale)
   return std::nextafter(f, std::numeric_limits<float>::infinity());
 }
 
-/// Build the tables. Deterministic (block order) whatever the number of threads. With
-/// cellMeans (one float per cell of the data set, zeroed), each non-zero cell's mean
-/// density mass / volume is written there (a positive mean stays positive), so that the
-/// cell masses need not be kept.
-template<class Density>
-SamplingTables BuildSamplingTables(const Density& density, int threads, float* cellMeans = nullptr)
+namespace detail
 {
-  SamplingTables tables;
-  const std::int64_t n = density.NumberOfCells();
-  constexpr std::int64_t blockSize = 1 << 16;
-  const std::int64_t blocks = (n + blockSize - 1) / blockSize;
-  // A block's non-zero cells, as compactly as the build allows (this is the set-up's peak):
-  // 2-byte offsets in the block, the bounds, and the volumes only when they differ.
-  static_assert(blockSize <= 65536, "offsets are 16-bit");
-  struct Block
+// A block's non-zero cells, as compactly as the build allows (this is the set-up's peak):
+// 2-byte offsets in the block, the bounds, and the volumes only when they differ.
+struct TableBlock
+{
+  std::vector<std::uint16_t> Offsets;
+  std::vector<double> Bound;
+  double FirstVolume = -1.0;
+  std::vector<double> Volume; ///< empty while every volume equals FirstVolume
+  double Mass = 0.0;
+  std::int64_t Degenerate = 0;
+  void AddVolume(double v)
   {
-    std::vector<std::uint16_t> Offsets;
-    std::vector<double> Bound;
-    double FirstVolume = -1.0;
-    std::vector<double> Volume; ///< empty while every volume equals FirstVolume
-    double Mass = 0.0;
-    std::int64_t Degenerate = 0;
-    void AddVolume(double v)
+    if (this->FirstVolume < 0.0)
     {
-      if (this->FirstVolume < 0.0)
-      {
-        this->FirstVolume = v;
-      }
-      if (this->Volume.empty() && v != this->FirstVolume)
-      {
-        this->Volume.assign(this->Offsets.size() - 1, this->FirstVolume);
-      }
-      if (!this->Volume.empty())
-      {
-        this->Volume.push_back(v);
-      }
+      this->FirstVolume = v;
     }
-    double VolumeAt(std::size_t i) const
+    if (this->Volume.empty() && v != this->FirstVolume)
     {
-      return this->Volume.empty() ? this->FirstVolume : this->Volume[i];
+      this->Volume.assign(this->Offsets.size() - 1, this->FirstVolume);
     }
-  };
-  std::vector<Block> parts(static_cast<std::size_t>(blocks));
-#pragma omp parallel num_threads(threads)
-  {
-    auto cursor = density.NewCursor();
-#pragma omp for schedule(dynamic, 1)
-    for (std::int64_t b = 0; b < blocks; ++b)
+    if (!this->Volume.empty())
     {
-      Block& part = parts[static_cast<std::size_t>(b)];
-      const std::int64_t end = std::min(n, (b + 1) * blockSize);
-      for (std::int64_t c = b * blockSize; c < end; ++c)
-      {
-        const CellSummary s = density.Summarize(c, cursor);
-        if (!s.ThreeDimensional)
-        {
-          continue;
-        }
-        if (!(s.Volume > 0.0) || !std::isfinite(s.Volume))
-        {
-          ++part.Degenerate;
-          continue;
-        }
-        if (s.Bound > 0.0)
-        {
-          part.Offsets.push_back(static_cast<std::uint16_t>(c - b * blockSize));
-          part.AddVolume(s.Volume);
-          part.Bound.push_back(s.Bound);
-          part.Mass += s.Mass;
-          if (cellMeans)
-          {
-            const double mean = s.Mass / s.Volume;
-            cellMeans[c] = mean > 0.0
-              ? std::max(static_cast<float>(mean), std::numeric_limits<float>::denorm_min())
-              : 0.0f;
-          }
-        }
-      }
+      this->Volume.push_back(v);
     }
   }
+  double VolumeAt(std::size_t i) const
+  {
+    return this->Volume.empty() ? this->FirstVolume : this->Volume[i];
+  }
+};
+
+/// The tables from the blocks' cells, in block order, freeing each block once copied: the
+/// relative float bounds, the volumes (or one for all), the mass, the volume alias table.
+inline void MergeBlocks(std::vector<TableBlock>& parts, std::int64_t n, std::int64_t blockSize,
+  SamplingTables& tables)
+{
+  using Block = TableBlock;
   std::size_t total = 0;
   double largest = 0.0;
   bool equalVolumes = true;
@@ -262,6 +221,61 @@ SamplingTables BuildSamplingTables(const Density& density, int threads, float* c
   {
     tables.CellsByVolume.Build(tables.CellVolume.data(), tables.CellVolume.size());
   }
+}
+} // namespace detail
+
+/// Build the tables. Deterministic (block order) whatever the number of threads. With
+/// cellMeans (one float per cell of the data set, zeroed), each non-zero cell's mean
+/// density mass / volume is written there (a positive mean stays positive), so that the
+/// cell masses need not be kept.
+template<class Density>
+SamplingTables BuildSamplingTables(const Density& density, int threads, float* cellMeans = nullptr)
+{
+  SamplingTables tables;
+  const std::int64_t n = density.NumberOfCells();
+  constexpr std::int64_t blockSize = 1 << 16;
+  const std::int64_t blocks = (n + blockSize - 1) / blockSize;
+  static_assert(blockSize <= 65536, "offsets are 16-bit");
+  using Block = detail::TableBlock;
+  std::vector<Block> parts(static_cast<std::size_t>(blocks));
+#pragma omp parallel num_threads(threads)
+  {
+    auto cursor = density.NewCursor();
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t b = 0; b < blocks; ++b)
+    {
+      Block& part = parts[static_cast<std::size_t>(b)];
+      const std::int64_t end = std::min(n, (b + 1) * blockSize);
+      for (std::int64_t c = b * blockSize; c < end; ++c)
+      {
+        const CellSummary s = density.Summarize(c, cursor);
+        if (!s.ThreeDimensional)
+        {
+          continue;
+        }
+        if (!(s.Volume > 0.0) || !std::isfinite(s.Volume))
+        {
+          ++part.Degenerate;
+          continue;
+        }
+        if (s.Bound > 0.0)
+        {
+          part.Offsets.push_back(static_cast<std::uint16_t>(c - b * blockSize));
+          part.AddVolume(s.Volume);
+          part.Bound.push_back(s.Bound);
+          part.Mass += s.Mass;
+          if (cellMeans)
+          {
+            const double mean = s.Mass / s.Volume;
+            cellMeans[c] = mean > 0.0
+              ? std::max(static_cast<float>(mean), std::numeric_limits<float>::denorm_min())
+              : 0.0f;
+          }
+        }
+      }
+    }
+  }
+  detail::MergeBlocks(parts, n, blockSize, tables);
   return tables;
 }
 
