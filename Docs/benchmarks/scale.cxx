@@ -205,187 +205,247 @@ Run Execute(vtkMetropolisPointSampler* sampler)
   return run;
 }
 
+
+struct Options
+{
+  std::vector<long> Dimensions = { 64, 256, 512 };
+  std::vector<long> Threads = { 1, 2 };
+  long Points = 4000000;
+  bool Reference = true;
+  long StreamPoints = 0, StreamPasses = 0;
+  std::string Csv;
+};
+
+// Returns false on an unknown option.
+bool ParseOptions(int argc, char* argv[], Options& o)
+{
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string key = argv[i];
+    const bool hasValue = i + 1 < argc;
+    if (key == "--no-reference")
+      o.Reference = false;
+    else if (key == "--dimensions" && hasValue)
+      o.Dimensions = ParseList(argv[++i]);
+    else if (key == "--points" && hasValue)
+      o.Points = std::stol(argv[++i]);
+    else if (key == "--threads" && hasValue)
+      o.Threads = ParseList(argv[++i]);
+    else if (key == "--stream" && hasValue)
+    {
+      const std::string v = argv[++i];
+      o.StreamPoints = std::stol(v.substr(0, v.find(':')));
+      o.StreamPasses = std::stol(v.substr(v.find(':') + 1));
+    }
+    else if (key == "--csv" && hasValue)
+      o.Csv = argv[++i];
+    else
+    {
+      std::cerr << "unknown option " << key << "\n";
+      return false;
+    }
+  }
+  return true;
+}
+
+// The best of three parallel read passes of the array (the set-up's lower bound).
+double ReadPass(const float* m, long vertices, double& sum)
+{
+  double best = 1e30;
+  for (int repeat = 0; repeat < 3; ++repeat)
+  {
+    const double t0 = Now();
+    double s = 0.0;
+#pragma omp parallel for reduction(+ : s) schedule(static)
+    for (long i = 0; i < vertices; ++i)
+    {
+      s += m[i];
+    }
+    best = std::min(best, Now() - t0);
+    sum = s;
+  }
+  return best;
+}
+
+// The set-up and the re-executions of one sampler: its first execution (1,000 points: the
+// set-up's peak), N points on the kept set-up (the points' own peak), a new Seed, a new
+// NumberOfPoints.
+struct SetUpRuns
+{
+  Run First, WithPoints, Seed, More;
+  bool Ok = false;
+  double PeakBeyond() const { return this->First.Peak - this->First.Before; }
+  double PerPoint() const
+  {
+    return (this->WithPoints.Peak - this->WithPoints.Before) /
+      static_cast<double>(this->WithPoints.Points);
+  }
+};
+
+SetUpRuns MeasureSetUp(vtkMetropolisPointSampler* sampler, long points)
+{
+  SetUpRuns r;
+  sampler->SetNumberOfPoints(1000);
+  r.First = Execute(sampler);
+  sampler->SetNumberOfPoints(points);
+  r.WithPoints = Execute(sampler);
+  sampler->SetSeed(7);
+  r.Seed = Execute(sampler);
+  sampler->SetNumberOfPoints(points + 1);
+  r.More = Execute(sampler);
+  sampler->SetNumberOfPoints(points);
+  r.Ok = r.First.Points == 1000 && r.WithPoints.Points == points && r.Seed.Points == points &&
+    r.More.Points == points + 1 && r.More.SetUps == 1;
+  return r;
+}
+
+// An X-ray image of `total` points in `passes` passes on the kept set-up.
+bool MeasureStream(vtkMetropolisPointSampler* sampler, long d, long total, long passes, long points)
+{
+  vtkNew<vtkParticleImageAccumulator> accumulator;
+  accumulator->SetInputConnection(sampler->GetOutputPort(0));
+  accumulator->SetRenderingModel(vtkParticleImageAccumulator::XRAY);
+  accumulator->SetResolution(512, 512);
+  accumulator->SetNumberOfPasses(static_cast<int>(passes));
+  sampler->SetNumberOfPoints(total);
+  const double before = Status("VmRSS");
+  ResetPeak();
+  const double t0 = Now();
+  accumulator->Update();
+  const double seconds = Now() - t0;
+  const double peak = Status("VmHWM");
+  vtkDataArray* count = accumulator->GetOutput()->GetFieldData()->GetArray("NumberOfPoints");
+  const bool whole = count && count->GetComponent(0, 0) == static_cast<double>(total);
+  std::printf("%4ld^3: %ld points in %ld passes (X-ray 512^2): %.1f s = %.2f M points/s, "
+              "peak %.0f MB above the resident %.0f MB (input %.0f MB)%s\n",
+    d, total, passes, seconds, total / seconds / 1e6, (peak - before) / 1e6, before / 1e6,
+    4.0 * d * d * d / 1e6, whole ? "" : " WRONG POINT COUNT");
+  sampler->SetNumberOfPoints(points);
+  return whole && sampler->GetNumberOfSetUps() == 1;
+}
+
+// The sampler's chains against the reference loop, alternated, best of two each, so that
+// both see the same machine. Returns false when a run has the wrong number of points.
+bool MeasureThroughput(vtkMetropolisPointSampler* sampler, const std::vector<float>& rho, long d,
+  long points, long threads, double& best, double& reference)
+{
+  sampler->SetNumberOfThreads(static_cast<int>(threads));
+  sampler->SetSeed(static_cast<vtkTypeUInt32>(100 + threads));
+  bool ok = true;
+  best = 0.0;
+  reference = 0.0;
+  for (int repeat = 0; repeat < 2; ++repeat)
+  {
+    sampler->Modified();
+    const Run r = Execute(sampler);
+    ok = ok && r.Points == points;
+    best = std::max(best, static_cast<double>(points) / r.Seconds);
+    reference = std::max(reference,
+      ReferenceLoop(rho.data(), d, points, static_cast<int>(threads), sampler->GetStepLength()));
+  }
+  std::printf("%4ld^3 %ld thread(s): sampler %.2f M points/s, reference %.2f, ratio %.2f\n", d,
+    threads, best / 1e6, reference / 1e6, best / reference);
+  return ok;
+}
+
+// One CSV row (the throughput columns empty without the reference).
+void Row(std::ostream& table, long d, double readPass, const SetUpRuns& r, long threads,
+  double best, double reference)
+{
+  const long vertices = d * d * d;
+  table << d << "," << vertices << "," << 4.0 * vertices / 1e6 << "," << readPass << ","
+        << r.First.Seconds << "," << r.First.Seconds / readPass << "," << r.PeakBeyond() / 1e6
+        << "," << r.PeakBeyond() / vertices << "," << r.PerPoint() << "," << r.Seed.Seconds << ","
+        << r.More.Seconds << "," << r.More.SetUps << ",";
+  if (threads > 0)
+  {
+    table << threads << "," << best / 1e6 << "," << reference / 1e6 << "," << best / reference;
+  }
+  else
+  {
+    table << ",,,";
+  }
+  table << "\n";
+}
+
+// Every measurement at one size; returns false when a check failed.
+bool MeasureSize(long d, const Options& o, std::ostream& table)
+{
+  vtkNew<vtkTornadoSource> tornado;
+  tornado->SetDimensions(static_cast<int>(d), static_cast<int>(d), static_cast<int>(d));
+  tornado->GenerateVelocityOff();
+  tornado->Update();
+  auto* magnitude = vtkFloatArray::SafeDownCast(
+    tornado->GetOutput()->GetPointData()->GetArray("VelocityMagnitude"));
+  const long vertices = d * d * d;
+  const float* m = magnitude->GetPointer(0);
+  double sum = 0.0;
+  const double readPass = ReadPass(m, vertices, sum);
+  vtkNew<vtkPiecewiseFunction> tf;
+  tf->AddPoint(0.0, 0.0);
+  tf->AddPoint(0.2, 0.0);
+  tf->AddPoint(0.32, 1.0);
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetInputConnection(tornado->GetOutputPort());
+  sampler->SetInputArrayToProcess(
+    0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "VelocityMagnitude");
+  sampler->SetTransferFunction(tf);
+  sampler->SetNumberOfThreads(0);
+  const SetUpRuns r = MeasureSetUp(sampler, o.Points);
+  bool ok = r.Ok;
+  if (o.StreamPoints > 0)
+  {
+    ok = MeasureStream(sampler, d, o.StreamPoints, o.StreamPasses, o.Points) && ok;
+  }
+  if (!o.Reference)
+  {
+    Row(table, d, readPass, r, 0, 0.0, 0.0);
+  }
+  // The reference's grid: rho as floats, built once, outside the timings.
+  std::vector<float> rho(o.Reference ? static_cast<std::size_t>(vertices) : 0);
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < static_cast<long>(rho.size()); ++i)
+  {
+    rho[static_cast<std::size_t>(i)] = static_cast<float>(Funnel(m[i]));
+  }
+  for (long threads : o.Reference ? o.Threads : std::vector<long>())
+  {
+    double best = 0.0, reference = 0.0;
+    ok = MeasureThroughput(sampler, rho, d, o.Points, threads, best, reference) && ok;
+    Row(table, d, readPass, r, threads, best, reference);
+  }
+  std::printf("%4ld^3: input %.0f MB (sum %.3g), read pass %.3f s, set-up %.2f s = %.0fx, peak "
+              "beyond input %.0f MB = %.1f B/vertex, %.1f B/point; re-execution after Seed "
+              "%.2f s, after NumberOfPoints %.2f s (%lld set-up(s) in all)\n",
+    d, 4.0 * vertices / 1e6, sum, readPass, r.First.Seconds, r.First.Seconds / readPass,
+    r.PeakBeyond() / 1e6, r.PeakBeyond() / vertices, r.PerPoint(), r.Seed.Seconds,
+    r.More.Seconds, static_cast<long long>(r.More.SetUps));
+  std::fflush(stdout);
+  return ok;
+}
+
 } // namespace
 
 int main(int argc, char* argv[])
 {
-  std::vector<long> dims = { 64, 256, 512 };
-  std::vector<long> threadCounts = { 1, 2 };
-  long points = 4000000;
-  bool reference = true;
-  long streamPoints = 0, streamPasses = 0;
-  std::string csv;
-  for (int i = 1; i < argc; ++i)
+  Options options;
+  if (!ParseOptions(argc, argv, options))
   {
-    if (std::string(argv[i]) == "--no-reference")
-    {
-      reference = false;
-      for (int j = i; j + 1 < argc; ++j)
-      {
-        argv[j] = argv[j + 1];
-      }
-      --argc;
-      break;
-    }
-  }
-  for (int i = 1; i + 1 < argc; i += 2)
-  {
-    const std::string key = argv[i];
-    if (key == "--dimensions")
-      dims = ParseList(argv[i + 1]);
-    else if (key == "--points")
-      points = std::stol(argv[i + 1]);
-    else if (key == "--threads")
-      threadCounts = ParseList(argv[i + 1]);
-    else if (key == "--stream")
-    {
-      const std::string v = argv[i + 1];
-      streamPoints = std::stol(v.substr(0, v.find(':')));
-      streamPasses = std::stol(v.substr(v.find(':') + 1));
-    }
-    else if (key == "--csv")
-      csv = argv[i + 1];
-    else
-    {
-      std::cerr << "unknown option " << key << "\n";
-      return 2;
-    }
+    return 2;
   }
   std::ostringstream table;
   table << "dimension,vertices,input_MB,read_pass_s,setup_s,setup_over_read,first_peak_beyond_"
-           "input_MB,bytes_per_vertex,bytes_per_point,reexec_seed_s,reexec_points_s,setups,threads,sampler_Mpts_s,"
-           "reference_Mpts_s,ratio\n";
+           "input_MB,bytes_per_vertex,bytes_per_point,reexec_seed_s,reexec_points_s,setups,"
+           "threads,sampler_Mpts_s,reference_Mpts_s,ratio\n";
   bool ok = true;
-  for (long d : dims)
+  for (long d : options.Dimensions)
   {
-    vtkNew<vtkTornadoSource> tornado;
-    tornado->SetDimensions(static_cast<int>(d), static_cast<int>(d), static_cast<int>(d));
-    tornado->GenerateVelocityOff();
-    tornado->Update();
-    vtkImageData* image = tornado->GetOutput();
-    auto* magnitude = vtkFloatArray::SafeDownCast(image->GetPointData()->GetArray("VelocityMagnitude"));
-    const long vertices = d * d * d;
-    const float* m = magnitude->GetPointer(0);
-    // One parallel read pass of the input array (all cores): the set-up's lower bound.
-    double readPass = 1e30;
-    double sum = 0.0;
-    for (int repeat = 0; repeat < 3; ++repeat)
-    {
-      const double t0 = Now();
-      double s = 0.0;
-#pragma omp parallel for reduction(+ : s) schedule(static)
-      for (long i = 0; i < vertices; ++i)
-      {
-        s += m[i];
-      }
-      readPass = std::min(readPass, Now() - t0);
-      sum = s;
-    }
-    vtkNew<vtkPiecewiseFunction> tf;
-    tf->AddPoint(0.0, 0.0);
-    tf->AddPoint(0.2, 0.0);
-    tf->AddPoint(0.32, 1.0);
-    vtkNew<vtkMetropolisPointSampler> sampler;
-    sampler->SetInputConnection(tornado->GetOutputPort());
-    sampler->SetInputArrayToProcess(
-      0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "VelocityMagnitude");
-    sampler->SetTransferFunction(tf);
-    sampler->SetNumberOfThreads(0);
-    // First execution with few points: the set-up (and its peak memory).
-    sampler->SetNumberOfPoints(1000);
-    const Run first = Execute(sampler);
-    sampler->SetNumberOfPoints(points);
-    const Run withPoints = Execute(sampler); // only the chains (the set-up is kept)
-    sampler->SetSeed(7);
-    const Run seed = Execute(sampler);
-    sampler->SetNumberOfPoints(points + 1);
-    const Run more = Execute(sampler);
-    ok = ok && first.Points == 1000 && withPoints.Points == points && seed.Points == points &&
-         more.Points == points + 1;
-    sampler->SetNumberOfPoints(points);
-    // The set-up's peak (1000 points: nothing else), and the points' own (the set-up kept).
-    const double peakBeyond = first.Peak - first.Before;
-    const double perPoint = (withPoints.Peak - withPoints.Before) / static_cast<double>(points);
-    if (streamPoints > 0)
-    {
-      vtkNew<vtkParticleImageAccumulator> accumulator;
-      accumulator->SetInputConnection(sampler->GetOutputPort(0));
-      accumulator->SetRenderingModel(vtkParticleImageAccumulator::XRAY);
-      accumulator->SetResolution(512, 512);
-      accumulator->SetNumberOfPasses(static_cast<int>(streamPasses));
-      sampler->SetNumberOfPoints(streamPoints);
-      const double before = Status("VmRSS");
-      ResetPeak();
-      const double t0 = Now();
-      accumulator->Update();
-      const double seconds = Now() - t0;
-      const double peak = Status("VmHWM");
-      vtkDataArray* total = accumulator->GetOutput()->GetFieldData()->GetArray("NumberOfPoints");
-      const bool whole = total && total->GetComponent(0, 0) == static_cast<double>(streamPoints);
-      ok = ok && whole && sampler->GetNumberOfSetUps() == 1;
-      std::printf("%4ld^3: %ld points in %ld passes (X-ray 512^2): %.1f s = %.2f M points/s, "
-                  "peak %.0f MB above the resident %.0f MB (input %.0f MB)%s\n",
-        d, streamPoints, streamPasses, seconds, streamPoints / seconds / 1e6, (peak - before) / 1e6,
-        before / 1e6, 4.0 * vertices / 1e6, whole ? "" : " WRONG POINT COUNT");
-      sampler->SetNumberOfPoints(points);
-    }
-    if (!reference)
-    {
-      std::printf("%4ld^3: input %.0f MB, read pass %.3f s, set-up %.2f s = %.0fx, peak beyond "
-                  "input %.0f MB = %.1f B/vertex, %.1f B/point; re-execution after Seed %.2f s, "
-                  "after NumberOfPoints %.2f s\n",
-        d, 4.0 * vertices / 1e6, readPass, first.Seconds, first.Seconds / readPass,
-        peakBeyond / 1e6, peakBeyond / vertices, perPoint, seed.Seconds, more.Seconds);
-      table << d << "," << vertices << "," << 4.0 * vertices / 1e6 << "," << readPass << ","
-            << first.Seconds << "," << first.Seconds / readPass << "," << peakBeyond / 1e6 << ","
-            << peakBeyond / vertices << "," << perPoint << "," << seed.Seconds << ","
-            << more.Seconds << "," << more.SetUps << ",,,,\n";
-      ok = ok && more.SetUps == 1;
-      continue;
-    }
-    // The reference's grid: rho as floats, built outside its timing.
-    std::vector<float> rho(static_cast<std::size_t>(vertices));
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < vertices; ++i)
-    {
-      rho[static_cast<std::size_t>(i)] = static_cast<float>(Funnel(m[i]));
-    }
-    for (long threads : threadCounts)
-    {
-      sampler->SetNumberOfThreads(static_cast<int>(threads));
-      sampler->SetSeed(static_cast<vtkTypeUInt32>(100 + threads));
-      // Alternate, best of two each, so that both see the same machine.
-      double best = 0.0, reference = 0.0;
-      for (int repeat = 0; repeat < 2; ++repeat)
-      {
-        sampler->Modified();
-        const Run r = Execute(sampler);
-        ok = ok && r.Points == points;
-        best = std::max(best, static_cast<double>(points) / r.Seconds);
-        reference = std::max(reference,
-          ReferenceLoop(rho.data(), d, points, static_cast<int>(threads), sampler->GetStepLength()));
-      }
-      std::printf("%4ld^3 %ld thread(s): sampler %.2f M points/s, reference %.2f, ratio %.2f\n", d,
-        threads, best / 1e6, reference / 1e6, best / reference);
-      table << d << "," << vertices << "," << 4.0 * vertices / 1e6 << "," << readPass << ","
-            << first.Seconds << "," << first.Seconds / readPass << "," << peakBeyond / 1e6 << ","
-            << peakBeyond / vertices << "," << perPoint << "," << seed.Seconds << "," << more.Seconds << ","
-            << more.SetUps << "," << threads << "," << best / 1e6 << "," << reference / 1e6
-            << "," << best / reference << "\n";
-    }
-    std::printf("%4ld^3: input %.0f MB (sum %.3g), read pass %.3f s, set-up %.2f s = %.0fx, peak "
-                "beyond input %.0f MB = %.1f B/vertex, %.1f B/point; re-execution after Seed %.2f s, after "
-                "NumberOfPoints %.2f s (%lld set-up(s) in all)\n",
-      d, 4.0 * vertices / 1e6, sum, readPass, first.Seconds, first.Seconds / readPass,
-      peakBeyond / 1e6, peakBeyond / vertices, perPoint, seed.Seconds, more.Seconds,
-      static_cast<long long>(more.SetUps));
-    ok = ok && more.SetUps == 1;
-    std::fflush(stdout);
+    ok = MeasureSize(d, options, table) && ok;
   }
   std::cout << table.str();
-  if (!csv.empty())
+  if (!options.Csv.empty())
   {
-    std::ofstream(csv) << table.str();
+    std::ofstream(options.Csv) << table.str();
   }
   if (!ok)
   {
