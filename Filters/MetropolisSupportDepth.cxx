@@ -16,6 +16,8 @@
 #include <vtkPointData.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkDataSetAttributes.h>
 
 #include <algorithm>
 #include <atomic>
@@ -62,7 +64,28 @@ bool PositiveValues(vtkDataArray* array,
   return true;
 }
 
-bool SupportMask(vtkDataSet* source,
+// Cells that carry no density whatever their Density says: ghosts another piece owns,
+// blanked cells, cells a finer AMR level covers (as the sampler leaves them out).
+void ExcludeGhostCells(vtkDataSet* source, std::vector<unsigned char>& mask)
+{
+  vtkUnsignedCharArray* ghosts = source->GetCellGhostArray();
+  if (!ghosts)
+  {
+    return;
+  }
+  const unsigned char excluded = vtkDataSetAttributes::DUPLICATECELL |
+    vtkDataSetAttributes::HIDDENCELL | vtkDataSetAttributes::REFINEDCELL;
+  const vtkIdType n = std::min<vtkIdType>(ghosts->GetNumberOfTuples(), mask.size());
+  for (vtkIdType c = 0; c < n; ++c)
+  {
+    if (ghosts->GetValue(c) & excluded)
+    {
+      mask[static_cast<std::size_t>(c)] = 0;
+    }
+  }
+}
+
+bool SupportMaskOf(vtkDataSet* source,
   std::vector<unsigned char>& mask,
   std::string& error,
   int threads)
@@ -111,6 +134,21 @@ bool SupportMask(vtkDataSet* source,
       }
     }
   }
+  return true;
+}
+
+// mask[c] = 1 where rho > 0 somewhere in cell c: its cell Density, or one of its corners'
+// point Density (rho >= 0 interpolates to 0 only if every corner is 0), ghosts left out.
+bool SupportMask(vtkDataSet* source,
+  std::vector<unsigned char>& mask,
+  std::string& error,
+  int threads)
+{
+  if (!SupportMaskOf(source, mask, error, threads))
+  {
+    return false;
+  }
+  ExcludeGhostCells(source, mask);
   return true;
 }
 

@@ -437,15 +437,26 @@ namespace detail
 struct Job;
 
 /// What one pass leaves for the next (streamed sampling): the tables from the cell
-/// summaries, the chains' state, and the cell-mean density of port 1.
+/// summaries, the chains' state, and port 1's cell means when it needs them.
 template<class Density>
 struct PassState
 {
   bool HaveTables = false;
   metropolis::SamplingTables Tables;
   metropolis::SamplerState<Density> Chains;
-  vtkSmartPointer<vtkFloatArray> CellMeans;
+  vtkSmartPointer<vtkFloatArray> CellMeans; ///< built with the tables when needed
 };
+
+/// Port 1's "Density" on points or cells, replacing any array of that name the input
+/// passed through on either (so that a reader finds one, the sampler's).
+inline void SetPortDensity(vtkDataSet* fieldOutput, vtkDataArray* density, bool onPoints)
+{
+  fieldOutput->GetPointData()->RemoveArray("Density");
+  fieldOutput->GetCellData()->RemoveArray("Density");
+  (onPoints ? static_cast<vtkDataSetAttributes*>(fieldOutput->GetPointData())
+            : fieldOutput->GetCellData())
+    ->AddArray(density);
+}
 
 /// A density set-up with everything it refers to, kept alive between executions.
 struct Session
@@ -453,8 +464,15 @@ struct Session
   virtual ~Session() = default;
   /// The cell tables (built on the first call): the mass, the cells, the cell size.
   virtual const metropolis::SamplingTables& Tables(Job& job, int threads) = 0;
-  /// Port 1's cell-mean density (built with the tables).
-  virtual vtkFloatArray* CellMeans() = 0;
+  /// Port 1's density (FieldDensity, or the cell means built with the tables).
+  virtual vtkDataArray* PortDensity() = 0;
+  /// Whether PortDensity is point data (rho at the vertices, pre-classified) or cell data.
+  bool PortDensityOnPoints = false;
+  /// rho at the vertices (pre-classified) or cells (cell data), as port 1 shows it: the
+  /// very floats the chains read when the scalars are read in place, else a copy. Null:
+  /// post-classified, where rho can be positive inside a cell whose corners are all zero;
+  /// port 1 then gets the cell means from the tables.
+  vtkSmartPointer<vtkDataArray> FieldDensity;
   /// Run pass `pass` of `passes` with job.Settings (after Tables), replaying earlier
   /// passes (without output) if needed.
   virtual bool Pass(Job& job, int pass, int passes) = 0;
@@ -489,7 +507,7 @@ struct Job
   /// (from Offset), so that no second copy is made; null: the job owns its arrays.
   PointArrays* Shared = nullptr;
   vtkIdType Offset = 0;
-  vtkDataSet* FieldOutput; // port 1: the input with the cell-mean density
+  vtkDataSet* FieldOutput; // port 1: the input with rho (Density)
   std::string ScalarName;
   double Bounds[6];
   int Precision;
@@ -548,18 +566,19 @@ struct Job
     }
   }
 
-  /// Port 1: the cell averages of rho (mass / volume; 0 off the support), so that
-  /// downstream filters (the accumulator's z_max) see exactly where rho is not zero. Written
-  /// by the tables' build (Tables), once per set-up.
-  void AddCellMeans(vtkFloatArray* means)
+  /// Port 1: rho where the density is defined, so that downstream filters (the
+  /// accumulator's z_max) see exactly where it is not zero: at the points when
+  /// pre-classified (what the chains interpolate), else the cell averages (mass / volume;
+  /// 0 off the support). Built once per set-up.
+  void AddPortDensity(vtkDataArray* density, bool onPoints)
   {
-    this->FieldOutput->GetCellData()->AddArray(means);
+    SetPortDensity(this->FieldOutput, density, onPoints);
     this->FieldOutput->GetFieldData()->AddArray(
       this->Output->GetFieldData()->GetAbstractArray("TotalMass"));
   }
 
   /// A piece that gets no points: empty arrays of the right names, the field data.
-  void EmptyPiece(const metropolis::SamplingTables* tables, vtkFloatArray* means)
+  void EmptyPiece(const metropolis::SamplingTables* tables, vtkDataArray* density, bool onPoints)
   {
     vtkNew<vtkPoints> points;
     this->Output->SetPoints(points);
@@ -571,41 +590,47 @@ struct Job
     scalars->SetName(this->ScalarName.c_str());
     this->Output->GetPointData()->AddArray(scalars);
     this->AddFieldData(tables ? std::max(0.0, tables->TotalMass) : 0.0, 0.0, 0.0, 0.0, 0.0);
-    if (tables && means)
+    if (tables && density)
     {
-      this->AddCellMeans(means);
+      this->AddPortDensity(density, onPoints);
     }
     else
     {
-      vtkNew<vtkFloatArray> mean;
-      mean->SetName("Density");
-      mean->SetNumberOfTuples(this->FieldOutput->GetNumberOfCells());
-      mean->Fill(0.0);
-      this->FieldOutput->GetCellData()->AddArray(mean);
+      vtkNew<vtkFloatArray> zero;
+      zero->SetName("Density");
+      zero->SetNumberOfTuples(onPoints ? this->FieldOutput->GetNumberOfPoints()
+                                       : this->FieldOutput->GetNumberOfCells());
+      zero->Fill(0.0);
+      SetPortDensity(this->FieldOutput, zero, onPoints);
     }
   }
 
-  /// The tables from the cell summaries, once per set-up.
+  /// The tables from the cell summaries, once per set-up; with port 1's cell means when
+  /// the session has no FieldDensity (cellMeans).
   template<class TableDensity, class Density>
   const metropolis::SamplingTables& Tables(const TableDensity& summaries,
     PassState<Density>& state,
-    int threads)
+    int threads,
+    bool cellMeans)
   {
     if (!state.HaveTables)
     {
-      state.CellMeans = vtkSmartPointer<vtkFloatArray>::New();
-      state.CellMeans->SetName("Density");
-      const vtkIdType cells = summaries.NumberOfCells();
-      metropolis::AllocateLargeTuples(state.CellMeans.GetPointer(), cells);
-      float* means = state.CellMeans->GetPointer(0);
-      // Zeroed by all threads: the first touch of fresh pages is much of the set-up's cost.
-#pragma omp parallel for schedule(static) num_threads(threads)
-      for (vtkIdType c = 0; c < cells; ++c)
+      float* means = nullptr;
+      if (cellMeans)
       {
-        means[c] = 0.0f;
+        state.CellMeans = vtkSmartPointer<vtkFloatArray>::New();
+        state.CellMeans->SetName("Density");
+        const vtkIdType cells = summaries.NumberOfCells();
+        metropolis::AllocateLargeTuples(state.CellMeans.GetPointer(), cells);
+        means = state.CellMeans->GetPointer(0);
+        // Zeroed by all threads: the first touch of fresh pages is much of the set-up's cost.
+#pragma omp parallel for schedule(static) num_threads(threads)
+        for (vtkIdType c = 0; c < cells; ++c)
+        {
+          means[c] = 0.0f;
+        }
       }
-      state.Tables =
-        metropolis::BuildSamplingTables(summaries, threads, state.CellMeans->GetPointer(0));
+      state.Tables = metropolis::BuildSamplingTables(summaries, threads, means);
       state.HaveTables = true;
       if (state.Tables.DegenerateCells > 0)
       {
@@ -707,7 +732,6 @@ struct Job
       ess,
       this->Settings.Chain.StepLength,
       h);
-    this->AddCellMeans(state.CellMeans);
     this->Progress(1.0);
     return true;
   }
@@ -725,11 +749,15 @@ struct SessionOf : Session
 
   const metropolis::SamplingTables& Tables(Job& job, int threads) override
   {
-    return job.Tables(*this->Summaries, this->State, threads);
+    return job.Tables(*this->Summaries, this->State, threads, !this->FieldDensity);
   }
 
   void ResetChains() override { this->State.Chains = metropolis::SamplerState<Density>(); }
-  vtkFloatArray* CellMeans() override { return this->State.CellMeans; }
+  vtkDataArray* PortDensity() override
+  {
+    return this->FieldDensity ? this->FieldDensity.GetPointer()
+                              : static_cast<vtkDataArray*>(this->State.CellMeans.GetPointer());
+  }
 
   bool Pass(Job& job, int pass, int passes) override
   {
@@ -745,7 +773,12 @@ struct SessionOf : Session
         return false;
       }
     }
-    return job.Run(*this->DensityOwner, this->State, pass, passes, false);
+    if (!job.Run(*this->DensityOwner, this->State, pass, passes, false))
+    {
+      return false;
+    }
+    job.AddPortDensity(this->PortDensity(), this->PortDensityOnPoints);
+    return true;
   }
 };
 
@@ -1409,10 +1442,42 @@ void ExtractLeafScalars(vtkMetropolisPointSampler* self,
   nonFinite += range.NonFinite;
 }
 
+/// rho of a pre-classified field not read in place, as port 1's Density: floats for the
+/// compact layout (its own rho), doubles for the double pairs (rho may be 1e-300).
+vtkSmartPointer<vtkDataArray> CopyDensity(
+  const metropolis::DensityField& field, vtkIdType n, int threads)
+{
+  vtkSmartPointer<vtkDataArray> out;
+  auto fill = [&](auto* array)
+  {
+    metropolis::AllocateLargeTuples(array, n);
+    auto* values = array->GetPointer(0);
+    using Value = std::remove_pointer_t<decltype(values)>;
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      values[i] = static_cast<Value>(field.DensityAt(i));
+    }
+    out = array;
+  };
+  if (!field.Compact.empty())
+  {
+    fill(vtkFloatArray::New());
+  }
+  else
+  {
+    fill(vtkDoubleArray::New());
+  }
+  out->UnRegister(nullptr); // the New() above; `out` holds it
+  out->SetName("Density");
+  return out;
+}
+
 /// The density of a leaf from its scalars: the transfer function (or the ramp over
 /// [lo, hi], the whole input's range), the classification, the cells that carry no
-/// density (ghosts owned by another piece, cells hidden by a finer AMR level).
-void FinishDensityField(vtkMetropolisPointSampler* self,
+/// density (ghosts owned by another piece, cells hidden by a finer AMR level). Returns
+/// rho as port 1 shows it when pre-classified (Session::FieldDensity), else null.
+vtkSmartPointer<vtkDataArray> FinishDensityField(vtkMetropolisPointSampler* self,
   const Leaf& leaf,
   metropolis::DensityField& field,
   double lo,
@@ -1441,11 +1506,20 @@ void FinishDensityField(vtkMetropolisPointSampler* self,
     // (rho, scalar) side by side: a chain step reads half the cache lines. The scalars
     // are already in place (ExtractLeafScalars).
     const int threads = metropolis::ResolveThreads(self->GetNumberOfThreads());
+    const vtkIdType n = leaf.Array->GetNumberOfTuples();
     if (field.ScalarInPlace && field.RhoFloat.empty())
     {
       // The array in place (ExtractLeafScalars found it finite): rho as floats only, or
-      // exact double pairs when rho leaves a float's range.
-      field.PreClassifyScalarsInPlace(leaf.Array->GetNumberOfTuples(), threads);
+      // exact double pairs when rho leaves a float's range. The floats are port 1's
+      // Density array itself: stored once.
+      vtkNew<vtkFloatArray> rho;
+      metropolis::AllocateLargeTuples(rho.GetPointer(), n);
+      field.PreClassifyScalarsInPlace(n, threads, rho->GetPointer(0));
+      if (field.RhoExternal)
+      {
+        rho->SetName("Density");
+        return rho;
+      }
     }
     else if (!field.Compact.empty())
     {
@@ -1455,15 +1529,14 @@ void FinishDensityField(vtkMetropolisPointSampler* self,
     {
       field.PreClassifyInterleaved(threads);
     }
+    return CopyDensity(field, n, threads);
   }
-  else
+  for (double& v : field.Scalar)
   {
-    for (double& v : field.Scalar)
-    {
-      // Non-finite scalars must not poison interpolation.
-      v = std::isfinite(v) ? v : 0.0;
-    }
+    // Non-finite scalars must not poison interpolation.
+    v = std::isfinite(v) ? v : 0.0;
   }
+  return nullptr;
 }
 
 /// This rank's share of the points (distributed runs): the one collective of an
@@ -1737,9 +1810,10 @@ void AddCompositeFieldData(vtkMetropolisPointSampler* self,
   AddLeafArrays(reports, fd);
 }
 
-/// Port 1 of a composite input: its structure, each sampled leaf with its cell-mean
-/// Density, the others shallow copies with Density 0 (they carry no density).
-void AssembleCompositeField(vtkCompositeDataSet* input,
+/// Port 1 of a composite input: its structure, each sampled leaf with its Density, the
+/// others shallow copies with Density 0 (they carry no density).
+void AssembleCompositeField(vtkMetropolisPointSampler* self,
+  vtkCompositeDataSet* input,
   vtkCompositeDataSet* fieldOutput,
   std::vector<Leaf>& leaves,
   double totalMass)
@@ -1763,11 +1837,15 @@ void AssembleCompositeField(vtkCompositeDataSet* input,
     }
     vtkSmartPointer<vtkDataSet> copy = vtk::TakeSmartPointer(data->NewInstance());
     copy->ShallowCopy(data);
+    // No density here: a zero rho where the sampled leaves carry theirs (points when
+    // pre-classified, cells when post-classified).
+    const bool onPoints =
+      self->GetClassification() != vtkMetropolisPointSampler::POST_CLASSIFICATION;
     vtkNew<vtkFloatArray> zero;
     zero->SetName("Density");
-    zero->SetNumberOfTuples(copy->GetNumberOfCells());
+    zero->SetNumberOfTuples(onPoints ? copy->GetNumberOfPoints() : copy->GetNumberOfCells());
     zero->Fill(0.0);
-    copy->GetCellData()->AddArray(zero);
+    metropolis::detail::SetPortDensity(copy, zero, onPoints);
     fieldOutput->SetDataSet(it, copy);
   }
   vtkNew<vtkDoubleArray> mass;
@@ -1936,8 +2014,11 @@ SetUp SetUpLeaves(vtkMetropolisPointSampler* self,
   for (std::size_t i = 0; i < leaves.size(); ++i)
   {
     Leaf& leaf = leaves[i];
-    FinishDensityField(self, leaf, fields[i], rampLo, rampHi);
+    vtkSmartPointer<vtkDataArray> density =
+      FinishDensityField(self, leaf, fields[i], rampLo, rampHi);
     leaf.Fresh = BuildSession(self, leaf.Data, std::move(fields[i]));
+    leaf.Fresh->FieldDensity = density;
+    leaf.Fresh->PortDensityOnPoints = density && !leaf.Fresh->Field.CellCentred;
     leaf.Fresh->Scalars = leaf.Array;
     leaf.Fresh->Fingerprint = leaf.Fingerprint;
     leaf.Fresh->SetUpDigest = digest;
@@ -1987,7 +2068,7 @@ double PrepareJobs(vtkMetropolisPointSampler* self,
       leaf.FieldOutput = vtkDataSet::SafeDownCast(fieldOutput);
     }
     job.Output = leaf.Output;
-    // Port 1 shares the input's structure and arrays; it only adds the cell-mean density.
+    // Port 1 shares the input's structure and arrays; it only adds rho (Density).
     leaf.FieldOutput->CopyStructure(leaf.Data);
     leaf.FieldOutput->GetPointData()->PassData(leaf.Data->GetPointData());
     leaf.FieldOutput->GetCellData()->PassData(leaf.Data->GetCellData());
@@ -2054,7 +2135,8 @@ bool RunLeaves(std::vector<Leaf>& leaves,
     }
     if (counts[i] == 0)
     {
-      job.EmptyPiece(&leaf.Set->Tables(job, threads), leaf.Set->CellMeans());
+      job.EmptyPiece(&leaf.Set->Tables(job, threads), leaf.Set->PortDensity(),
+        leaf.Set->PortDensityOnPoints);
       continue;
     }
     if (!leaf.Set->Pass(job, pass, passes))
@@ -2161,7 +2243,8 @@ void WriteEmptyPiece(vtkMetropolisPointSampler* self,
     vtkCompositeDataSet::SafeDownCast(fieldOutput)
       ->CopyStructure(vtkCompositeDataSet::SafeDownCast(input));
   }
-  empty.EmptyPiece(nullptr, nullptr);
+  empty.EmptyPiece(nullptr, nullptr,
+    self->GetClassification() != vtkMetropolisPointSampler::POST_CLASSIFICATION);
   if (scratch)
   {
     std::vector<Leaf> none;
@@ -2297,7 +2380,7 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   {
     AddCompositeFieldData(this, FinishLeafPoints(this, leaves, jobs, *leafPoints, output),
       output, totalMass, mass, distributed, bounds, seed, pass, passes);
-    AssembleCompositeField(vtkCompositeDataSet::SafeDownCast(input),
+    AssembleCompositeField(this, vtkCompositeDataSet::SafeDownCast(input),
       vtkCompositeDataSet::SafeDownCast(fieldOutput), leaves, totalMass);
   }
   this->UpdateProgress(1.0);

@@ -37,11 +37,17 @@
  * NumberOfChains, Seed, StepLength (world units) and CharacteristicCellSize.
  * With a ColorTransferFunction, also the point array "Colors" (RGB bytes).
  *
- * Output port 1: the input's structure (shared, not copied) with one cell
- * array "Density", the cell average of rho (its exact mass over its volume;
- * zero exactly where rho vanishes on the whole cell); for a composite input, a
- * composite of the same structure. It is what vtkParticleImageAccumulator takes
- * as its Source to find z_max.
+ * Output port 1: the input's structure and arrays (shared, not copied) with
+ * one array "Density": rho where it is defined. Pre-classified point data
+ * (the default): a point array, rho at the vertices, which the density
+ * interpolates; when the scalars are read in place these are the very floats
+ * the chains read, stored once. Cell data: a cell array, rho per cell.
+ * Post-classified point data, where rho can be positive inside a cell whose
+ * corners are all zero: a cell array, each cell's exact mass over its volume
+ * (zero exactly where rho vanishes on the whole cell). Cells the input's
+ * vtkGhostType marks as owned elsewhere, hidden or refined carry no density.
+ * For a composite input, a composite of the same structure. It is what
+ * vtkParticleImageAccumulator takes as its Source to find z_max.
  *
  * The output depends on Seed and NumberOfChains only, never on the number of
  * threads. The input is never modified.

@@ -18,8 +18,10 @@
  *
  * z_max comes from the grid when the optional second input (port 1,
  * SetSourceConnection) is connected: the sampler's second output (the input
- * with the cell-mean "Density"), or any data set with a cell or point array
- * "Density". Rays through the pixel centres are intersected with the cells
+ * with rho as "Density"), or any data set with a cell or point array
+ * "Density" (a cell is in the support where its cell value, or one of its
+ * corners' point values, is > 0, unless vtkGhostType marks it as owned
+ * elsewhere, hidden or refined). Rays through the pixel centres are intersected with the cells
  * where rho > 0 by VTK's cell intersection (any cell type; image data walks
  * its columns or meets voxels in closed form, tetrahedra in closed form, with the
  * same results: UseImageFastPath). A pixel

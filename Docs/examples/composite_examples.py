@@ -158,8 +158,8 @@ def example_multiblock():
     check(same, 'the default ramp spans the whole composite')
     field_port = data(sampler, 1)
     print(f'  port 1 (Density Field): {field_port.GetClassName()} of '
-          f'{len(leaves(field_port))} blocks, each with cell array Density: '
-          f'{[l.GetCellData().GetArray("Density") is not None for _, l in leaves(field_port)]}')
+          f'{len(leaves(field_port))} blocks, each with rho at its points (Density): '
+          f'{[l.GetPointData().GetArray("Density") is not None for _, l in leaves(field_port)]}')
     check(field_port.IsA('vtkMultiBlockDataSet'), 'port 1 keeps the multiblock structure')
 
     # The accumulator: the cloud and the composite Density Field (z_max from the grid).

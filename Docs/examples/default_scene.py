@@ -209,8 +209,13 @@ def reference_image(cloud, grid, model, shape, attenuation, pixel):
     else:
         nx, ny, nz = grid.GetDimensions()
         origin, spacing = grid.GetOrigin(), grid.GetSpacing()
-        positive = vtk_to_numpy(grid.GetCellData().GetArray('Density')).reshape(
-            nz - 1, ny - 1, nx - 1) > 0
+        # rho > 0 somewhere in a cell iff at one of its 8 corners (trilinear, rho >= 0).
+        corner = vtk_to_numpy(grid.GetPointData().GetArray('Density')).reshape(nz, ny, nx) > 0
+        positive = np.zeros((nz - 1, ny - 1, nx - 1), dtype=bool)
+        for dz in (0, 1):
+            for dy in (0, 1):
+                for dx in (0, 1):
+                    positive |= corner[dz:nz - 1 + dz, dy:ny - 1 + dy, dx:nx - 1 + dx]
         top = (nz - 2) - np.argmax(positive[::-1], axis=0)
         front = np.where(positive.any(axis=0), origin[2] + (top + 1) * spacing[2], -np.inf)
 

@@ -80,7 +80,12 @@ struct DensityField
     UInt16
   };
   LargeVector<float> RhoFloat;
+  /// Or rho's floats in memory the caller owns (PreClassifyInPlace's `into`: an output
+  /// array that shares them, so that they are stored once); null: RhoFloat holds them.
+  float* RhoExternal = nullptr;
   const void* ScalarInPlace = nullptr;
+  /// rho's floats of the split layout, wherever they are held.
+  const float* RhoData() const { return this->RhoExternal ? this->RhoExternal : this->RhoFloat.data(); }
   InPlaceType InPlaceKind = InPlaceType::Float;
 
   /// f(const T* data) for an in-place array of type `kind`.
@@ -139,7 +144,7 @@ struct DensityField
   {
     if (this->ScalarInPlace)
     {
-      return static_cast<double>(this->RhoFloat[static_cast<std::size_t>(id)]);
+      return static_cast<double>(this->RhoData()[static_cast<std::size_t>(id)]);
     }
     if (!this->Compact.empty())
     {
@@ -257,17 +262,24 @@ struct DensityField
   /// Pre-classification of n scalars read in place (float, every one finite, or 8- or
   /// 16-bit integers): RhoFloat = Function(scalar) as floats. Returns false, and uses
   /// nothing in place, when some non-zero rho is not a normal float; the caller then copies
-  /// the scalars (double pairs).
+  /// the scalars (double pairs). `into`, when given, receives the n floats instead of
+  /// RhoFloat and must outlive the field (RhoExternal).
   template<class T>
-  bool PreClassifyInPlace(const T* scalars, std::int64_t n, int numberOfThreads = 0)
+  bool PreClassifyInPlace(
+    const T* scalars, std::int64_t n, int numberOfThreads = 0, float* into = nullptr)
   {
     this->Mode = Classification::Pre;
     LargeVector<double>().swap(this->Density);
     LargeVector<double>().swap(this->Scalar);
     LargeVector<double>().swap(this->Interleaved);
     LargeVector<float>().swap(this->Compact);
-    this->RhoFloat.resize(static_cast<std::size_t>(n));
-    float* rho = this->RhoFloat.data();
+    LargeVector<float>().swap(this->RhoFloat);
+    this->RhoExternal = into;
+    if (!into)
+    {
+      this->RhoFloat.resize(static_cast<std::size_t>(n));
+    }
+    float* rho = into ? into : this->RhoFloat.data();
     const int threads = ResolveThreads(numberOfThreads);
     std::int64_t outOfRange = 0;
 #pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : outOfRange)
@@ -284,6 +296,7 @@ struct DensityField
     if (outOfRange > 0)
     {
       LargeVector<float>().swap(this->RhoFloat);
+      this->RhoExternal = nullptr;
       return false;
     }
     this->ScalarInPlace = scalars;
@@ -294,7 +307,7 @@ struct DensityField
   /// Pre-classification of the n scalars that ScalarInPlace (of type InPlaceKind, RhoFloat
   /// still empty) points to: read in place with rho as floats (PreClassifyInPlace) or, when
   /// some non-zero rho is not a normal float, copied into exact double pairs.
-  void PreClassifyScalarsInPlace(std::int64_t n, int numberOfThreads = 0)
+  void PreClassifyScalarsInPlace(std::int64_t n, int numberOfThreads = 0, float* into = nullptr)
   {
     const void* data = this->ScalarInPlace;
     this->ScalarInPlace = nullptr;
@@ -302,7 +315,7 @@ struct DensityField
     WithScalars(this->InPlaceKind, data,
       [&](const auto* scalars)
       {
-        if (this->PreClassifyInPlace(scalars, n, threads))
+        if (this->PreClassifyInPlace(scalars, n, threads, into))
         {
           return;
         }
@@ -348,7 +361,7 @@ struct DensityField
     // values give equal evaluations, bit for bit.
     if (this->ScalarInPlace)
     {
-      const float* r = this->RhoFloat.data();
+      const float* r = this->RhoData();
       this->WithScalarsInPlace([&](const auto* v)
         { Weighted(ids, weights, n, [r](std::size_t id) { return r[id]; },
             [v](std::size_t id) { return v[id]; }, e); });

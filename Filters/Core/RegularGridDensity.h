@@ -87,7 +87,7 @@ public:
     const std::int64_t k = std::min(static_cast<std::int64_t>(t.z), this->Dims[2] - 2);
     if (this->Field->ScalarInPlace)
     {
-      this->PrefetchCell(i, j, k, reinterpret_cast<const char*>(this->Field->RhoFloat.data()), 4,
+      this->PrefetchCell(i, j, k, reinterpret_cast<const char*>(this->Field->RhoData()), 4,
         static_cast<const char*>(this->Field->ScalarInPlace), this->Field->InPlaceWidth());
       return;
     }

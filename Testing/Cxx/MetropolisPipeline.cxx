@@ -124,13 +124,28 @@ bool ReferenceImage(vtkPolyData* cloud,
   }
   else
   {
-    vtkDataArray* cells = grid ? grid->GetCellData()->GetArray("Density") : nullptr;
-    if (!cells)
+    vtkDataArray* points = grid ? grid->GetPointData()->GetArray("Density") : nullptr;
+    if (!points)
     {
-      std::cerr << "the density field has no cell array Density\n";
+      std::cerr << "the density field has no point array Density\n";
       return false;
     }
     const int* dims = grid->GetDimensions();
+    // rho > 0 somewhere in a cell: at one of its 8 corners (trilinear, rho >= 0).
+    const auto positive = [&](int ci, int cj, int ck)
+    {
+      for (int c = 0; c < 8; ++c)
+      {
+        const vtkIdType id = (ci + (c & 1)) +
+          static_cast<vtkIdType>(dims[0]) *
+            ((cj + ((c >> 1) & 1)) + static_cast<vtkIdType>(dims[1]) * (ck + (c >> 2)));
+        if (points->GetComponent(id, 0) > 0.0)
+        {
+          return true;
+        }
+      }
+      return false;
+    };
     const double* origin = grid->GetOrigin();
     const double* spacing = grid->GetSpacing();
     const int cx = dims[0] - 1, cy = dims[1] - 1, cz = dims[2] - 1;
@@ -142,9 +157,7 @@ bool ReferenceImage(vtkPolyData* cloud,
       {
         for (int k = cz - 1; k >= 0; --k)
         {
-          const vtkIdType cell =
-            ci + static_cast<vtkIdType>(cx) * (cj + static_cast<vtkIdType>(cy) * k);
-          if (cells->GetComponent(cell, 0) > 0.0)
+          if (positive(ci, cj, k))
           {
             front[ci + static_cast<std::size_t>(cx) * cj] = origin[2] + (k + 1) * spacing[2];
             break;

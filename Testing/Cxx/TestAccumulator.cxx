@@ -19,6 +19,9 @@
 #include <vtkExecutive.h>
 #include <vtkFieldData.h>
 #include <vtkImageData.h>
+#include <vtkDataSetAttributes.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkPointDataToCellData.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -832,6 +835,59 @@ TEST(ParticleImageAccumulator, ZMaxMatchesABall)
     const std::vector<double> vtk = BallDepths(tets, view, up, false, out);
     CheckBall(vtk, out, "tetrahedra, cell intersection");
     ExpectSameDepths(closed, vtk, "tetrahedra: closed form vs cell intersection");
+  }
+}
+
+// Cells the Source's vtkGhostType marks as hidden (or owned elsewhere, or refined) carry no
+// density, whatever their corners' point Density or their cell Density says: with the
+// ball's cells from z = 0.05 up hidden, the front of the support is that plane, through
+// the image columns and through cell intersection alike.
+TEST(ParticleImageAccumulator, GhostCellsLeaveTheSupport)
+{
+  const int kCut = 21; // cells k >= kCut hidden: their lower face z >= -1 + kCut H = 0.05
+  const double zCut = -1.0 + kCut * H;
+  auto image = BallImage();
+  vtkNew<vtkUnsignedCharArray> ghosts;
+  ghosts->SetName(vtkDataSetAttributes::GhostArrayName());
+  ghosts->SetNumberOfTuples(image->GetNumberOfCells());
+  for (vtkIdType c = 0; c < image->GetNumberOfCells(); ++c)
+  {
+    const vtkIdType k = c / (40 * 40);
+    ghosts->SetValue(c, k >= kCut ? vtkDataSetAttributes::HIDDENCELL : 0);
+  }
+  vtkNew<vtkPointDataToCellData> toCells; // the same support as cell Density
+  toCells->SetInputData(image);
+  toCells->Update();
+  vtkSmartPointer<vtkImageData> cellImage = vtkImageData::SafeDownCast(toCells->GetOutput());
+  cellImage->GetPointData()->RemoveArray("Density");
+  ASSERT_NE(cellImage->GetCellData()->GetArray("Density"), nullptr);
+  const glm::dvec3 down(0, 0, -1), up(0, 1, 0);
+  for (vtkImageData* source : { image.GetPointer(), cellImage.GetPointer() })
+  {
+    const char* what = source == image.GetPointer() ? "point Density" : "cell Density";
+    const std::vector<double> whole = BallDepths(source, down, up, true);
+    source->GetCellData()->AddArray(ghosts);
+    for (bool fast : { true, false })
+    {
+      const std::vector<double> cut = BallDepths(source, down, up, fast);
+      ASSERT_EQ(cut.size(), whole.size());
+      int onPlane = 0;
+      for (std::size_t p = 0; p < cut.size(); ++p)
+      {
+        // Only where the whole ball's front lies above the plane does the cut change it.
+        if (whole[p] > zCut + 1e-9)
+        {
+          EXPECT_NEAR(cut[p], zCut, 1e-9) << what << (fast ? " columns" : " cells") << " pixel " << p;
+          ++onPlane;
+        }
+        else
+        {
+          EXPECT_NEAR(cut[p], whole[p], 1e-9) << what << " pixel " << p;
+        }
+      }
+      EXPECT_GT(onPlane, 500) << what;
+    }
+    source->GetCellData()->RemoveArray(vtkDataSetAttributes::GhostArrayName());
   }
 }
 

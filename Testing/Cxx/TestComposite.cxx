@@ -238,7 +238,8 @@ TEST(CompositeSampler, OneBudgetSharedOverTheBlocksByMass)
     EXPECT_LT(check.MaxAbsZ, ZLimit) << "block " << b << "\n" << check.Report();
   }
 
-  // Port 1: the same structure, each block with its cell-mean Density (mass / volume).
+  // Port 1: the same structure, each block with rho at its points (Density), whose mean
+  // over a cell's corners is the cell's mass / volume.
   auto* field = vtkMultiBlockDataSet::SafeDownCast(run.Sampler->GetOutputDataObject(1));
   ASSERT_NE(field, nullptr);
   ASSERT_EQ(field->GetNumberOfBlocks(), 3u);
@@ -246,13 +247,22 @@ TEST(CompositeSampler, OneBudgetSharedOverTheBlocksByMass)
   {
     auto* leaf = vtkImageData::SafeDownCast(field->GetBlock(b));
     ASSERT_NE(leaf, nullptr);
-    vtkDataArray* mean = leaf->GetCellData()->GetArray("Density");
-    ASSERT_NE(mean, nullptr);
+    EXPECT_EQ(leaf->GetCellData()->GetArray("Density"), nullptr);
+    vtkDataArray* rho = leaf->GetPointData()->GetArray("Density");
+    ASSERT_NE(rho, nullptr);
+    ASSERT_EQ(rho->GetNumberOfTuples(), leaf->GetNumberOfPoints());
     const std::vector<double> exact = PointMasses(blocks[b]);
     const double volume = std::pow(leaf->GetSpacing()[0], 3);
+    vtkNew<vtkIdList> corners;
     for (vtkIdType c = 0; c < leaf->GetNumberOfCells(); c += 37)
     {
-      EXPECT_NEAR(mean->GetComponent(c, 0), exact[c] / volume, 1e-6 * exact[c] / volume);
+      leaf->GetCellPoints(c, corners);
+      double mean = 0.0;
+      for (vtkIdType k = 0; k < corners->GetNumberOfIds(); ++k)
+      {
+        mean += rho->GetComponent(corners->GetId(k), 0) / corners->GetNumberOfIds();
+      }
+      EXPECT_NEAR(mean, exact[c] / volume, 1e-6 * exact[c] / volume);
     }
   }
   EXPECT_NEAR(Field(field, "TotalMass"), Sum(masses), 1e-12 * Sum(masses));
@@ -302,11 +312,13 @@ TEST(CompositeSampler, NestedBlocksWithEmptyNullAndUnusableLeaves)
   EXPECT_EQ(fieldInner->GetBlock(0), nullptr);
   auto* skipped = vtkDataSet::SafeDownCast(fieldInner->GetBlock(2));
   ASSERT_NE(skipped, nullptr);
-  vtkDataArray* zero = skipped->GetCellData()->GetArray("Density");
+  vtkDataArray* zero = skipped->GetPointData()->GetArray("Density");
   ASSERT_NE(zero, nullptr);
+  EXPECT_EQ(zero->GetNumberOfTuples(), skipped->GetNumberOfPoints());
   EXPECT_EQ(zero->GetRange()[1], 0.0);
   // The user's blocks are untouched.
   EXPECT_EQ(good->GetCellData()->GetArray("Density"), nullptr);
+  EXPECT_EQ(good->GetPointData()->GetArray("Density"), nullptr);
   EXPECT_EQ(noArray->GetCellData()->GetNumberOfArrays(), 0);
 }
 

@@ -1099,6 +1099,32 @@ bool AllFinite(vtkDataArray* a, bool nonNegative = false)
   return true;
 }
 
+// Port 1's "Density": rho at the points (pre-classified) or cells (post-classified, cell
+// data), on exactly one of them.
+vtkDataArray* PortDensity(vtkDataSet* field)
+{
+  vtkDataArray* p = field->GetPointData()->GetArray("Density");
+  return p ? p : field->GetCellData()->GetArray("Density");
+}
+
+std::string PortDensityProblem(vtkDataSet* field)
+{
+  vtkDataArray* p = field->GetPointData()->GetArray("Density");
+  vtkDataArray* c = field->GetCellData()->GetArray("Density");
+  if (!p == !c)
+  {
+    return p ? "\"Density\" on both the points and the cells" : "no \"Density\" array";
+  }
+  vtkDataArray* d = p ? p : c;
+  const vtkIdType expected = p ? field->GetNumberOfPoints() : field->GetNumberOfCells();
+  if (d->GetNumberOfTuples() != expected || d->GetNumberOfComponents() != 1 || !AllFinite(d, true))
+  {
+    return std::string("its ") + (p ? "point" : "cell") +
+      " \"Density\" has the wrong length, components, or values that are not finite and >= 0";
+  }
+  return "";
+}
+
 // Why the sampler's output is not valid, or "" if it is.
 std::string SamplerOutputProblem(vtkDataObject* input, vtkDataObject* out0, vtkDataObject* out1)
 {
@@ -1183,19 +1209,19 @@ std::string SamplerOutputProblem(vtkDataObject* input, vtkDataObject* out0, vtkD
     for (it->InitTraversal(); !it->IsDoneWithTraversal(); it->GoToNextItem())
     {
       auto* leaf = vtkDataSet::SafeDownCast(it->GetCurrentDataObject());
-      vtkDataArray* d = leaf ? leaf->GetCellData()->GetArray("Density") : nullptr;
-      if (d)
+      if (leaf && PortDensity(leaf))
       {
         anyDensity = true;
-        if (d->GetNumberOfTuples() != leaf->GetNumberOfCells() || !AllFinite(d, true))
+        const std::string problem = PortDensityProblem(leaf);
+        if (!problem.empty())
         {
-          return "a leaf of port 1 has a cell \"Density\" of the wrong length or not finite";
+          return "a leaf of port 1: " + problem;
         }
       }
     }
     if (!anyDensity)
     {
-      return "no leaf of port 1 has a cell array \"Density\"";
+      return "no leaf of port 1 has a \"Density\" array";
     }
   }
   else
@@ -1206,11 +1232,15 @@ std::string SamplerOutputProblem(vtkDataObject* input, vtkDataObject* out0, vtkD
       return "port 1 is " + Describe(out1) + ", not the input's type " + input->GetClassName();
     }
     auto* ds = vtkDataSet::SafeDownCast(input);
-    vtkDataArray* d = field->GetCellData()->GetArray("Density");
-    if (field->GetNumberOfCells() != ds->GetNumberOfCells() || !d ||
-      d->GetNumberOfTuples() != ds->GetNumberOfCells() || !AllFinite(d, true))
+    if (field->GetNumberOfCells() != ds->GetNumberOfCells() ||
+      field->GetNumberOfPoints() != ds->GetNumberOfPoints())
     {
-      return "port 1 lacks the input's cells or a finite cell \"Density\" for each";
+      return "port 1 lacks the input's points or cells";
+    }
+    const std::string problem = PortDensityProblem(field);
+    if (!problem.empty())
+    {
+      return "port 1: " + problem;
     }
   }
   return "";

@@ -1103,3 +1103,105 @@ TEST(MetropolisPointSampler, FloatInputsAreReadInPlaceOrCopiedAsTheirValuesRequi
   deep->AddPoint(1.0, 1.0);
   same(sample(floats, deep), sample(doubles, deep), "float vs double input, rho to 1e-300");
 }
+
+// Port 1 carries rho where it is defined: at the points for pre-classified point data (the
+// in-place floats themselves, kept across a new Seed, or a copy for the other layouts),
+// and each cell's mean when post-classified, where rho = TF(interpolated scalar) is
+// positive inside cells whose corners are all zero.
+TEST(MetropolisPointSampler, PortOneCarriesRhoWhereItIsDefined)
+{
+  const int dims[3] = { 7, 6, 5 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
+  auto base = testdata::MakeImage(
+    dims, origin, spacing, [](double x, double y, double z) { return 0.2 + (x + y + z) / 30.0; });
+  vtkDataArray* f = base->GetPointData()->GetArray("f");
+  vtkNew<vtkFloatArray> floats, floatsNaN;
+  vtkNew<vtkDoubleArray> doubles;
+  for (vtkDataArray* a : { static_cast<vtkDataArray*>(floats),
+         static_cast<vtkDataArray*>(floatsNaN), static_cast<vtkDataArray*>(doubles) })
+  {
+    a->SetName("f");
+    a->SetNumberOfTuples(f->GetNumberOfTuples());
+    for (vtkIdType i = 0; i < f->GetNumberOfTuples(); ++i)
+    {
+      a->SetTuple1(i, f->GetTuple1(i));
+    }
+  }
+  floatsNaN->SetValue(3, std::nanf(""));
+  vtkNew<vtkPiecewiseFunction> ramp;
+  ramp->AddPoint(0.3, 0.0);
+  ramp->AddPoint(1.0, 1.0);
+  vtkNew<vtkPiecewiseFunction> deep; // rho 1e-300 below s = 0.25: not a float
+  deep->AddPoint(0.0, 1e-300);
+  deep->AddPoint(0.25, 1e-300);
+  deep->AddPoint(1.0, 1.0);
+  struct Case
+  {
+    vtkDataArray* Array;
+    vtkPiecewiseFunction* Function;
+    int Type; ///< of port 1's Density
+    const char* What;
+  };
+  for (const Case& c : { Case{ floats, ramp, VTK_FLOAT, "float, in place" },
+         Case{ floatsNaN, ramp, VTK_FLOAT, "float with a NaN, compact copy" },
+         Case{ doubles, ramp, VTK_DOUBLE, "double, double pairs" },
+         Case{ floats, deep, VTK_DOUBLE, "rho to 1e-300, double pairs" } })
+  {
+    auto image = vtkSmartPointer<vtkImageData>::New();
+    image->CopyStructure(base);
+    image->GetPointData()->SetScalars(c.Array);
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetTransferFunction(c.Function);
+    sampler->SetNumberOfPoints(2000);
+    Sample(image, sampler);
+    auto* field = vtkImageData::SafeDownCast(sampler->GetOutputDataObject(1));
+    ASSERT_NE(field, nullptr) << c.What;
+    EXPECT_EQ(field->GetCellData()->GetArray("Density"), nullptr) << c.What;
+    vtkDataArray* rho = field->GetPointData()->GetArray("Density");
+    ASSERT_NE(rho, nullptr) << c.What;
+    ASSERT_EQ(rho->GetNumberOfTuples(), image->GetNumberOfPoints()) << c.What;
+    EXPECT_EQ(rho->GetDataType(), c.Type) << c.What;
+    for (vtkIdType i = 0; i < rho->GetNumberOfTuples(); ++i)
+    {
+      const double s = c.Array->GetTuple1(i);
+      const double exact = std::isnan(s) ? 0.0 : c.Function->GetValue(s);
+      const double stored = c.Type == VTK_FLOAT ? static_cast<float>(exact) : exact;
+      ASSERT_EQ(rho->GetTuple1(i), stored) << c.What << " vertex " << i;
+    }
+    // A chain's knob reuses the set-up: port 1 keeps the same array (stored once).
+    const void* memory = rho->GetVoidPointer(0);
+    sampler->SetSeed(sampler->GetSeed() + 1);
+    sampler->Update();
+    EXPECT_EQ(field->GetPointData()->GetArray("Density")->GetVoidPointer(0), memory) << c.What;
+    EXPECT_EQ(sampler->GetNumberOfSetUps(), 1) << c.What;
+  }
+
+  // Post-classified: s = x on 3 vertices a row, a transfer function that is zero at every
+  // vertex value (0, 1, 2) but 1 at s = 0.5. The cells over 0 <= x <= 1 carry mass, those
+  // over 1 <= x <= 2 none. The mass is the documented 27-point Gauss estimate: of the
+  // three nodes along x (0.5, 0.5 -+ sqrt(3/5) / 2) only the middle one, weight 4/9, sees
+  // the bump, so the mean is 4/9 (the exact integral is 0.1).
+  const int d3[3] = { 3, 3, 3 };
+  auto linear = testdata::MakeImage(d3, origin, spacing, [](double x, double, double) { return x; });
+  vtkNew<vtkPiecewiseFunction> bump;
+  bump->AddPoint(0.4, 0.0);
+  bump->AddPoint(0.5, 1.0);
+  bump->AddPoint(0.6, 0.0);
+  vtkNew<vtkMetropolisPointSampler> post;
+  post->SetTransferFunction(bump);
+  post->SetClassificationToPost();
+  post->SetNumberOfPoints(2000);
+  auto points = Sample(linear, post);
+  EXPECT_EQ(points->GetNumberOfPoints(), 2000);
+  auto* field = vtkImageData::SafeDownCast(post->GetOutputDataObject(1));
+  ASSERT_NE(field, nullptr);
+  EXPECT_EQ(field->GetPointData()->GetArray("Density"), nullptr);
+  vtkDataArray* means = field->GetCellData()->GetArray("Density");
+  ASSERT_NE(means, nullptr);
+  ASSERT_EQ(means->GetNumberOfTuples(), 8);
+  for (vtkIdType cell = 0; cell < 8; ++cell)
+  {
+    EXPECT_NEAR(means->GetTuple1(cell), (cell % 2 == 0) ? 4.0 / 9.0 : 0.0, 1e-7)
+      << "cell " << cell;
+  }
+}

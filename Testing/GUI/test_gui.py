@@ -259,13 +259,19 @@ def plane_of(cloud, shape):
 
 def support_front(grid, b, du, dv, shape):
     """z_max from the grid (Docs/Accumulator.md, z_max: the largest depth of the support on
-    the line through the pixel's centre): the top face of the highest cell of positive
-    cell Density in the cell column under the centre, the larger of two columns for a
-    centre on a cell face (within 1e-9 of a cell); NaN where there is none."""
+    the line through the pixel's centre): the top face of the highest cell where rho > 0
+    (one of its 8 corners' point Density is), in the cell column under the centre, the
+    larger of two columns for a centre on a cell face (within 1e-9 of a cell); NaN where
+    there is none."""
     w, h = shape
     nx, ny, nz = grid.GetDimensions()
     origin, spacing = grid.GetOrigin(), grid.GetSpacing()
-    positive = (cell_array(grid, 'Density') > 0).reshape(nz - 1, ny - 1, nx - 1)
+    corner = (point_array(grid, 'Density') > 0).reshape(nz, ny, nx)
+    positive = np.zeros((nz - 1, ny - 1, nx - 1), dtype=bool)
+    for dz in (0, 1):
+        for dy in (0, 1):
+            for dx in (0, 1):
+                positive |= corner[dz:nz - 1 + dz, dy:ny - 1 + dy, dx:nx - 1 + dx]
     top = (nz - 2) - np.argmax(positive[::-1], axis=0)
     front = np.where(positive.any(axis=0), origin[2] + (top + 1) * spacing[2], -np.inf)
 

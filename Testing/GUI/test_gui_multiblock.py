@@ -175,8 +175,12 @@ def check_sampler(log, sampler, blocks):
               '(and as many points carry its CompositeIndex)')
     density = leaves(sm.Fetch(sampler, idx=1))
     log.check(sorted(density) == sorted(blocks) and
-              all(b.GetCellData().GetArray('Density') is not None for b in density.values()),
-              'Density Field: the input\'s multiblock structure, Density in each block')
+              all(b.GetPointData().GetArray('Density') is not None and
+                  b.GetPointData().GetArray('Density').GetNumberOfTuples() ==
+                  b.GetNumberOfPoints() and b.GetCellData().GetArray('Density') is None
+                  for b in density.values()),
+              'Density Field: the input\'s multiblock structure, rho (Density) at the points '
+              'of each block')
     return leaf_mass, leaf_n, total
 
 

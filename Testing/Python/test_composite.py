@@ -8,7 +8,8 @@ A composite data set is ONE volume: NumberOfPoints is shared over its leaves by 
 (largest remainder of N m_leaf / M), port 0 is one vtkPolyData with the point array
 CompositeIndex (the leaf's flat index, vtkCompositeDataIterator::GetCurrentFlatIndex)
 and the field arrays LeafCompositeIndex, LeafMass, LeafNumberOfPoints and TotalMass;
-port 1 keeps the input's composite structure with a cell array Density in each leaf.
+port 1 keeps the input's composite structure with rho (Density) in each leaf: on the points
+for point data, on the cells for cell data.
 Each case builds its data with plain ParaView sources, filters, readers and writers,
 computes the exact masses (and moments) in numpy from the data the pipeline hands out,
 and checks the sampler and the accumulator (XRay, Illuminant, AttenuatedIlluminant):
@@ -77,6 +78,7 @@ from vtkmodules.util.vtkConstants import VTK_STRING
 from vtkmodules.vtkCommonDataModel import (vtkDataObject, vtkImageData,
                                            vtkUnstructuredGrid)
 from vtkmodules.vtkCommonExecutionModel import vtkStreamingDemandDrivenPipeline
+from vtkmodules.vtkFiltersCore import vtkPointDataToCellData
 
 LoadPlugin(sys.argv[1], remote=False, ns=globals())
 
@@ -441,8 +443,28 @@ def sampled_cloud(checks, sampler, n, expected):
     return points, index, cloud
 
 
+def port_cell_means(leaf, association):
+    """Port 1's Density as cell means: itself for cell data; for point data (rho at the
+    vertices, pre-classified) the mean over each cell's corners, which is the exact mean of
+    the trilinear (voxel) or linear (tetrahedron) interpolant."""
+    if association == 'CELLS':
+        if leaf.GetPointData().GetArray('Density') is not None:
+            raise CaseFailure('port 1 has a point Density for cell data')
+        return vtk_to_numpy(leaf.GetCellData().GetArray('Density')).astype(np.float64)
+    if leaf.GetCellData().GetArray('Density') is not None:
+        raise CaseFailure('port 1 has a cell Density for pre-classified point data')
+    averaging = vtkPointDataToCellData()
+    averaging.SetInputData(leaf)
+    averaging.Update()
+    return vtk_to_numpy(averaging.GetOutput().GetCellData().GetArray('Density')).astype(
+        np.float64)
+
+
 def density_field(checks, sampler, source, expected, association, name, tf):
-    """Port 1: the input's composite structure, Density x cell volume = the leaf mass."""
+    """Port 1: the input's composite structure, with rho (Density) at the points for point
+    data and at the cells for cell data; its cell means x cell volume = the leaf mass over
+    the cells that carry density, and port 1 marks the others in vtkGhostType as the input
+    does (REFINEDCELL, HIDDENCELL), which the accumulator leaves out."""
     field = data_of(sampler, 1)
     checks.require(field is not None and field.GetClassName() == source.GetClassName(),
                    f'port 1 is a {source.GetClassName()} (got '
@@ -453,19 +475,22 @@ def density_field(checks, sampler, source, expected, association, name, tf):
                   f'port 1 leaves {sorted(got)} != input leaves {sorted(want)}')
     for key, (m, _) in expected.items():
         leaf = got.get(key)
-        if not checks.expect(leaf is not None and leaf.GetCellData().GetArray('Density')
-                             is not None, f'port 1 leaf {key} has cell array Density'):
+        data = (leaf.GetCellData() if association == 'CELLS' else leaf.GetPointData()) \
+            if leaf is not None else None
+        if not checks.expect(data is not None and data.GetArray('Density') is not None,
+                             f'port 1 leaf {key} has a {association.lower()[:-1]} array '
+                             f'Density'):
             continue
-        d = vtk_to_numpy(leaf.GetCellData().GetArray('Density')).astype(np.float64)
+        d = port_cell_means(leaf, association)
         _, _, volumes = cell_masses(want[key], association, name, tf)
         vis = visible_cells(want[key])
         checks.expect(abs((d * volumes * vis).sum() - m) <= 1e-6 * m,
-                      f'port 1 leaf {key}: sum Density x volume {(d * volumes).sum()} != '
-                      f'mass {m}')
+                      f'port 1 leaf {key}: sum Density x volume {(d * volumes * vis).sum()} '
+                      f'!= mass {m}')
         if not vis.all():
-            checks.expect(np.all(d[~vis] == 0.0),
-                          f'port 1 leaf {key}: cells covered by a finer level (REFINEDCELL) or '
-                          f'hidden carry density')
+            checks.expect(np.array_equal(visible_cells(leaf), vis),
+                          f'port 1 leaf {key}: vtkGhostType does not mark the cells covered '
+                          f'by a finer level (REFINEDCELL) or hidden as the input does')
     return field
 
 
