@@ -136,11 +136,34 @@ inline float RelativeBoundUp(double b, double scale)
 namespace detail
 {
 // A block's non-zero cells, as compactly as the build allows (this is the set-up's peak):
-// 2-byte offsets in the block, the bounds, and the volumes only when they differ.
+// 2-byte offsets in the block, the bounds (4 bytes when they are floats), and the volumes
+// only when they differ.
 struct TableBlock
 {
   std::vector<std::uint16_t> Offsets;
+  /// The bounds as floats while each is exactly one (always for the float layouts, whose
+  /// bounds are corner values), else all as doubles (Bound): the same values either way.
+  std::vector<float> BoundFloat;
   std::vector<double> Bound;
+  void AddBound(double b)
+  {
+    if (this->Bound.empty())
+    {
+      const float f = static_cast<float>(b);
+      if (static_cast<double>(f) == b)
+      {
+        this->BoundFloat.push_back(f);
+        return;
+      }
+      this->Bound.assign(this->BoundFloat.begin(), this->BoundFloat.end());
+      std::vector<float>().swap(this->BoundFloat);
+    }
+    this->Bound.push_back(b);
+  }
+  double BoundAt(std::size_t i) const
+  {
+    return this->Bound.empty() ? static_cast<double>(this->BoundFloat[i]) : this->Bound[i];
+  }
   double FirstVolume = -1.0;
   std::vector<double> Volume; ///< empty while every volume equals FirstVolume
   double Mass = 0.0;
@@ -181,7 +204,7 @@ inline void MergeBlocks(std::vector<TableBlock>& parts, std::int64_t n, std::int
     total += part.Offsets.size();
     for (std::size_t i = 0; i < part.Offsets.size(); ++i)
     {
-      largest = std::max(largest, part.Bound[i]);
+      largest = std::max(largest, part.BoundAt(i));
       firstVolume = firstVolume < 0.0 ? part.VolumeAt(i) : firstVolume;
       equalVolumes = equalVolumes && part.VolumeAt(i) == firstVolume;
     }
@@ -200,7 +223,7 @@ inline void MergeBlocks(std::vector<TableBlock>& parts, std::int64_t n, std::int
     for (std::size_t i = 0; i < part.Offsets.size(); ++i)
     {
       tables.Cells.Append(first + part.Offsets[i]);
-      tables.CellBound.push_back(RelativeBoundUp(part.Bound[i], largest));
+      tables.CellBound.push_back(RelativeBoundUp(part.BoundAt(i), largest));
       tables.SupportVolume += part.VolumeAt(i);
       if (!equalVolumes)
       {
@@ -262,7 +285,7 @@ SamplingTables BuildSamplingTables(const Density& density, int threads, float* c
         {
           part.Offsets.push_back(static_cast<std::uint16_t>(c - b * blockSize));
           part.AddVolume(s.Volume);
-          part.Bound.push_back(s.Bound);
+          part.AddBound(s.Bound);
           part.Mass += s.Mass;
           if (cellMeans)
           {
