@@ -196,6 +196,10 @@ set_tests_properties(BenchmarkCompositeCost BenchmarkCompositeCostSingle PROPERT
 add_test(NAME BenchmarkScale
   COMMAND MetropolisScale --dimensions 24,40 --points 20000 --threads 1,2 --stream 60000:3)
 set_tests_properties(BenchmarkScale PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+# The compact (pairs) layout beside the in-place one (--pairs: one NaN scalar).
+add_test(NAME BenchmarkScalePairs
+  COMMAND MetropolisScale --dimensions 24 --points 20000 --threads 1 --pairs)
+set_tests_properties(BenchmarkScalePairs PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
 
 # Both start an X server with `xvfb-run -a`, which races when two start at once (both pick
 # the same free display and one fails): never run them together. Each also starts its

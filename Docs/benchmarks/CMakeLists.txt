@@ -13,7 +13,7 @@ endif ()
 # The engine at scale (issue 14): memory per vertex, set-up against a read pass, re-execution,
 # the chains against a plain reference loop, streamed 1024^3.
 add_executable(MetropolisScale scale.cxx)
-target_link_libraries(MetropolisScale PRIVATE MetropolisSampling::Filters
+target_link_libraries(MetropolisScale PRIVATE MetropolisSampling::Filters MetropolisCore
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel OpenMP::OpenMP_CXX)
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(MetropolisScale PRIVATE -Wall -Wextra)

@@ -4,7 +4,18 @@
 // reference Metropolis loop run in the same process (so a noisy machine moves both).
 //
 //   MetropolisScale [--dimensions 64,256,512] [--points 4000000] [--threads 1,2]
-//                   [--no-reference] [--stream POINTS:PASSES] [--csv FILE]
+//                   [--no-reference] [--stream POINTS:PASSES] [--pairs] [--csv FILE]
+//
+// --pairs makes vertex 0's magnitude NaN (rho 0 there either way), which sends the sampler to
+// its compact layout, (rho, scalar) float pairs, 8 bytes a vertex beside the input, instead
+// of reading the array in place with rho's floats apart (4 bytes): the two layouts' chains
+// side by side with the same reference.
+//
+// Floors of the set-up, measured in the same run: the first touch of as many fresh bytes as
+// the set-up's peak (allocated as the sampler does and written once: the kernel zeroes
+// each page on its first write), and one pass that evaluates the transfer function at every
+// vertex into fresh floats (the least a pre-classification can do). A set-up cannot be
+// faster than the first, nor store rho for less than the second.
 //
 // --no-reference skips the reference loop and its float grid (4 bytes a vertex more: at
 // 1024^3 it would not fit beside the sampler on a 23 GB machine); --stream then runs an
@@ -24,6 +35,7 @@
 // Memory: VmHWM is reset (/proc/self/clear_refs) just before an execution; "beyond input"
 // is the execution's peak minus the resident memory before it (the input is resident).
 // Exit status 1 when a run fails or returns the wrong number of points.
+#include "LargeAllocation.h"
 #include "vtkMetropolisPointSampler.h"
 #include "vtkParticleImageAccumulator.h"
 #include "vtkTornadoSource.h"
@@ -213,6 +225,7 @@ struct Options
   long Points = 4000000;
   bool Reference = true;
   long StreamPoints = 0, StreamPasses = 0;
+  bool Pairs = false;
   std::string Csv;
 };
 
@@ -237,6 +250,8 @@ bool ParseOptions(int argc, char* argv[], Options& o)
       o.StreamPoints = std::stol(v.substr(0, v.find(':')));
       o.StreamPasses = std::stol(v.substr(v.find(':') + 1));
     }
+    else if (key == "--pairs")
+      o.Pairs = true;
     else if (key == "--csv" && hasValue)
       o.Csv = argv[++i];
     else
@@ -265,6 +280,37 @@ double ReadPass(const float* m, long vertices, double& sum)
     sum = s;
   }
   return best;
+}
+
+// Seconds to allocate `bytes` as the sampler does (LargeAllocation.h) and write them once.
+double FirstTouch(double bytes)
+{
+  const std::size_t n = static_cast<std::size_t>(bytes);
+  const double t0 = Now();
+  char* p = static_cast<char*>(metropolis::AllocateLarge(n));
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < static_cast<long>(n); i += 4096)
+  {
+    std::memset(p + i, 1, std::min<std::size_t>(4096, n - static_cast<std::size_t>(i)));
+  }
+  const double seconds = Now() - t0;
+  std::free(p);
+  return seconds;
+}
+
+// Seconds of one parallel pass rho = Funnel(m) into fresh floats (pre-classification's least).
+double ClassifyPass(const float* m, long vertices)
+{
+  const double t0 = Now();
+  float* rho = static_cast<float*>(metropolis::AllocateLarge(sizeof(float) * vertices));
+#pragma omp parallel for schedule(static)
+  for (long i = 0; i < vertices; ++i)
+  {
+    rho[i] = static_cast<float>(Funnel(m[i]));
+  }
+  const double seconds = Now() - t0;
+  std::free(rho);
+  return seconds;
 }
 
 // The set-up and the re-executions of one sampler: its first execution (1,000 points: the
@@ -378,9 +424,13 @@ bool MeasureSize(long d, const Options& o, std::ostream& table)
   auto* magnitude = vtkFloatArray::SafeDownCast(
     tornado->GetOutput()->GetPointData()->GetArray("VelocityMagnitude"));
   const long vertices = d * d * d;
+  if (o.Pairs)
+  {
+    magnitude->SetValue(0, std::nanf("")); // the compact (pairs) layout; rho(0) is 0 anyway
+  }
   const float* m = magnitude->GetPointer(0);
   double sum = 0.0;
-  const double readPass = ReadPass(m, vertices, sum);
+  const double readPass = ReadPass(o.Pairs ? m + 1 : m, o.Pairs ? vertices - 1 : vertices, sum);
   vtkNew<vtkPiecewiseFunction> tf;
   tf->AddPoint(0.0, 0.0);
   tf->AddPoint(0.2, 0.0);
@@ -392,6 +442,11 @@ bool MeasureSize(long d, const Options& o, std::ostream& table)
   sampler->SetTransferFunction(tf);
   sampler->SetNumberOfThreads(0);
   const SetUpRuns r = MeasureSetUp(sampler, o.Points);
+  const double touch = FirstTouch(r.PeakBeyond());
+  const double classify = ClassifyPass(m, vertices);
+  std::printf("%4ld^3 set-up floors: first touch of its %.0f MB %.3f s = %.1fx the read pass; "
+              "transfer function into fresh floats %.3f s = %.1fx\n",
+    d, r.PeakBeyond() / 1e6, touch, touch / readPass, classify, classify / readPass);
   bool ok = r.Ok;
   if (o.StreamPoints > 0)
   {
