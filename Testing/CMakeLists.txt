@@ -196,6 +196,12 @@ set_tests_properties(BenchmarkCompositeCost BenchmarkCompositeCostSingle PROPERT
 add_test(NAME BenchmarkScale
   COMMAND MetropolisScale --dimensions 24,40 --points 20000 --threads 1,2 --stream 60000:3)
 set_tests_properties(BenchmarkScale PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+# Tetrahedra: set-up, chains on the kept set-up, first image (a Wavelet here; the brain MRI
+# with --data in Docs/PERFORMANCE.md).
+add_test(NAME BenchmarkTetraSetup
+  COMMAND ${PVPYTHON} "${bench}/tetra_setup.py" --plugin "${plugin_file}" --wavelet 24
+    --points 20000)
+set_tests_properties(BenchmarkTetraSetup PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
 # The compact (pairs) layout beside the in-place one (--pairs: one NaN scalar).
 add_test(NAME BenchmarkScalePairs
   COMMAND MetropolisScale --dimensions 24 --points 20000 --threads 1 --pairs)
