@@ -44,12 +44,34 @@ public:
   /// An index drawn with probability weight[i] / sum(weights).
   std::size_t Sample(RandomStream& rng) const
   {
+    double coin = 0.0;
+    const std::size_t column = this->Column(rng, coin);
+    return this->Resolve(column, coin);
+  }
+  /// Sample in two steps, for draws in batches (the random numbers first, the table's
+  /// memory later): the column and its coin (the same draws as Sample), then the index.
+  std::size_t Column(RandomStream& rng, double& coin) const
+  {
     const std::size_t column = static_cast<std::size_t>(rng.Below(this->Count));
+    coin = this->Uniformly ? 0.0 : rng.Uniform();
+    return column;
+  }
+  std::size_t Resolve(std::size_t column, double coin) const
+  {
     if (this->Uniformly)
     {
       return column;
     }
-    return rng.Uniform() < this->Threshold[column] ? column : this->Alias[column];
+    return coin < this->Threshold[column] ? column : this->Alias[column];
+  }
+  /// Start loading what Resolve(column, .) reads.
+  void Prefetch(std::size_t column) const
+  {
+    if (!this->Uniformly)
+    {
+      __builtin_prefetch(this->Threshold.data() + column);
+      __builtin_prefetch(this->Alias.data() + column);
+    }
   }
 
   std::size_t Size() const { return this->Count; }

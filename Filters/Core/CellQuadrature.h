@@ -48,11 +48,32 @@ inline glm::dvec3 UniformInTetrahedron(const glm::dvec3& p0,
   const glm::dvec3& p1,
   const glm::dvec3& p2,
   const glm::dvec3& p3,
+  double s,
+  double t,
+  double u);
+
+inline glm::dvec3 UniformInTetrahedron(const glm::dvec3& p0,
+  const glm::dvec3& p1,
+  const glm::dvec3& p2,
+  const glm::dvec3& p3,
   RandomStream& rng)
 {
-  double s = rng.Uniform();
-  double t = rng.Uniform();
-  double u = rng.Uniform();
+  const double s = rng.Uniform();
+  const double t = rng.Uniform();
+  const double u = rng.Uniform();
+  return UniformInTetrahedron(p0, p1, p2, p3, s, t, u);
+}
+
+/// The point of uniform numbers s, t, u in [0, 1) folded into the tetrahedron (uniform
+/// in it when they are independent uniforms).
+inline glm::dvec3 UniformInTetrahedron(const glm::dvec3& p0,
+  const glm::dvec3& p1,
+  const glm::dvec3& p2,
+  const glm::dvec3& p3,
+  double s,
+  double t,
+  double u)
+{
   if (s + t > 1.0)
   {
     s = 1.0 - s;

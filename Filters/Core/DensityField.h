@@ -330,6 +330,36 @@ struct DensityField
       });
   }
 
+  /// Start loading vertex (or cell) id's values, whichever layout holds them.
+  void PrefetchValues(std::int64_t id) const
+  {
+    const std::size_t i = static_cast<std::size_t>(id);
+    if (this->ScalarInPlace)
+    {
+      __builtin_prefetch(this->RhoData() + i);
+      __builtin_prefetch(static_cast<const char*>(this->ScalarInPlace) + i * this->InPlaceWidth());
+    }
+    else if (!this->Compact.empty())
+    {
+      __builtin_prefetch(this->Compact.data() + 2 * i);
+    }
+    else if (!this->Interleaved.empty())
+    {
+      __builtin_prefetch(this->Interleaved.data() + 2 * i);
+    }
+    else
+    {
+      if (!this->Scalar.empty())
+      {
+        __builtin_prefetch(this->Scalar.data() + i);
+      }
+      if (!this->Density.empty())
+      {
+        __builtin_prefetch(this->Density.data() + i);
+      }
+    }
+  }
+
   bool IsExcluded(std::int64_t cell) const
   {
     return !this->Excluded.empty() && this->Excluded[static_cast<std::size_t>(cell)] != 0;

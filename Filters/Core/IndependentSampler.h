@@ -3,6 +3,7 @@
 #ifndef MetropolisIndependentSampler_h
 #define MetropolisIndependentSampler_h
 
+#include "ChainKernel.h"
 #include "SamplerPasses.h"
 #include "Threads.h"
 
@@ -21,6 +22,136 @@
 
 namespace metropolis
 {
+
+/// Densities that place a point in a cell from three uniform numbers (PointInCell) get
+/// their independent draws in batches; the others one candidate at a time.
+template<class Density, class = void>
+struct HasPointInCell : std::false_type
+{
+};
+template<class Density>
+struct HasPointInCell<Density,
+  std::void_t<decltype(std::declval<const Density&>().PointInCell(std::int64_t(), nullptr))>>
+  : std::true_type
+{
+};
+
+/// Densities that locate a point by search may take the cell a point is known to lie in
+/// (HintCell, with PrefetchCellData for its vertices).
+template<class Density, class = void>
+struct HasCellHint : std::false_type
+{
+};
+template<class Density>
+struct HasCellHint<Density,
+  std::void_t<decltype(std::declval<const Density&>().HintCell(
+    std::declval<typename Density::Cursor&>(), std::int64_t()))>> : std::true_type
+{
+};
+
+namespace detail
+{
+/// Candidates drawn at once, so that their memory reads (the alias table, the cell's id
+/// and bound, its geometry, the density) are in flight together.
+constexpr int IndependentBatch = 32;
+
+/// One candidate of a batch: its random numbers, drawn in the order of one candidate at a
+/// time, and the stream after them (to stop exactly after the last one used).
+struct IndependentCandidate
+{
+  std::size_t Column = 0;
+  double Coin = 0.0;
+  double R[3] = { 0.0, 0.0, 0.0 };
+  double U = 0.0;
+  std::size_t K = 0;
+  std::int64_t Cell = 0;
+  glm::dvec3 X{ 0.0 };
+  RandomStream After;
+};
+
+/// Chain c's points [begin, end): each candidate draws, in this order, the alias
+/// column and its coin, three uniform numbers for the point in the cell, and u; it is
+/// accepted when u x bound < rho. Batched: all draws of a batch first, then the table
+/// reads, the points, their evaluation in order. The points and the stream afterwards
+/// are those of drawing one candidate at a time.
+template<class Density, class Out, class Stop>
+void IndependentChain(const Density& density, const SamplingTables& tables,
+  const AliasTable& cells, RandomStream& rng, ChainStatistics& stats, std::uint64_t begin,
+  std::uint64_t end, Out& out, Stop&& stop, bool& failed, ProgressPoll& poll)
+{
+  auto cursor = density.NewCursor();
+  std::uint64_t misses = 0;
+  std::uint64_t i = begin;
+  IndependentCandidate batch[IndependentBatch];
+  while (i < end && !stop())
+  {
+    for (IndependentCandidate& c : batch)
+    {
+      c.Column = cells.Column(rng, c.Coin);
+      c.R[0] = rng.Uniform();
+      c.R[1] = rng.Uniform();
+      c.R[2] = rng.Uniform();
+      c.U = rng.Uniform();
+      c.After = rng;
+      cells.Prefetch(c.Column);
+    }
+    for (IndependentCandidate& c : batch)
+    {
+      c.K = cells.Resolve(c.Column, c.Coin);
+      tables.Prefetch(c.K);
+    }
+    for (IndependentCandidate& c : batch)
+    {
+      c.Cell = tables.Cells[c.K];
+      density.PrefetchCellGeometry(c.Cell);
+    }
+    if constexpr (HasCellHint<Density>::value)
+    {
+      for (const IndependentCandidate& c : batch)
+      {
+        density.PrefetchCellData(c.Cell);
+      }
+    }
+    for (IndependentCandidate& c : batch)
+    {
+      c.X = density.PointInCell(c.Cell, c.R);
+      if constexpr (HasPrefetch<Density>::value && !HasCellHint<Density>::value)
+      {
+        density.Prefetch(c.X);
+      }
+    }
+    for (const IndependentCandidate& c : batch)
+    {
+      Evaluation e;
+      ++stats.Steps;
+      if constexpr (HasCellHint<Density>::value)
+      {
+        density.HintCell(cursor, c.Cell); // the point lies in it: no search
+      }
+      if (density.Evaluate(c.X, cursor, e) && e.Density > 0.0 && c.U * tables.Bound(c.K) < e.Density)
+      {
+        ++stats.Accepted;
+        out(i, c.X, e);
+        misses = 0;
+        if ((i & 4095) == 4095)
+        {
+          poll.Add(4096);
+        }
+        if (++i == end)
+        {
+          rng = c.After; // the candidates after this one were never drawn
+          break;
+        }
+      }
+      else if (++misses > 1000000)
+      {
+        failed = true; // rho is numerically zero on the candidates
+        return;
+      }
+    }
+  }
+}
+} // namespace detail
 
 /// Exact independent draws (the statistical limit, tau = 1): a cell with probability
 /// proportional to volume x bound (alias table), a point uniform in it, accepted with
@@ -68,38 +199,53 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
   {
     // Thread-local copies while drawing (neighbouring chains run on other threads).
     RandomStream rng = state.Streams[c];
-    auto cursor = density.NewCursor();
     ChainStatistics stats = state.Chains[c].Statistics;
-    std::uint64_t misses = 0;
-    for (std::uint64_t i = result.ChainOffsets[c]; i < result.ChainOffsets[c + 1]; ++i)
+    const std::uint64_t begin = result.ChainOffsets[c], end = result.ChainOffsets[c + 1];
+    if constexpr (HasPointInCell<Density>::value)
     {
-      for (;;)
+      bool chainFailed = false;
+      detail::IndependentChain(density, tables, cells, rng, stats, begin, end, out,
+        [&] { return poll.Stopped() || failed.load(std::memory_order_relaxed); }, chainFailed,
+        poll);
+      if (chainFailed)
       {
-        if (poll.Stopped() || failed.load(std::memory_order_relaxed))
-        {
-          break;
-        }
-        const std::size_t k = cells.Sample(rng);
-        const glm::dvec3 x = density.UniformPointInCell(tables.Cells[k], rng, cursor);
-        Evaluation e;
-        const double u = rng.Uniform();
-        ++stats.Steps;
-        if (density.Evaluate(x, cursor, e) && e.Density > 0.0 &&
-            u * tables.Bound(k) < e.Density)
-        {
-          ++stats.Accepted;
-          out(i, x, e);
-          misses = 0;
-          break;
-        }
-        if (++misses > 1000000)
-        {
-          failed.store(true); // rho is numerically zero on the candidates
-        }
+        failed.store(true);
       }
-      if ((i & 4095) == 4095)
+    }
+    else
+    {
+      auto cursor = density.NewCursor();
+      std::uint64_t misses = 0;
+      for (std::uint64_t i = begin; i < end; ++i)
       {
-        poll.Add(4096);
+        for (;;)
+        {
+          if (poll.Stopped() || failed.load(std::memory_order_relaxed))
+          {
+            break;
+          }
+          const std::size_t k = cells.Sample(rng);
+          const glm::dvec3 x = density.UniformPointInCell(tables.Cells[k], rng, cursor);
+          Evaluation e;
+          const double u = rng.Uniform();
+          ++stats.Steps;
+          if (density.Evaluate(x, cursor, e) && e.Density > 0.0 &&
+              u * tables.Bound(k) < e.Density)
+          {
+            ++stats.Accepted;
+            out(i, x, e);
+            misses = 0;
+            break;
+          }
+          if (++misses > 1000000)
+          {
+            failed.store(true); // rho is numerically zero on the candidates
+          }
+        }
+        if ((i & 4095) == 4095)
+        {
+          poll.Add(4096);
+        }
       }
     }
     state.Streams[c] = rng;

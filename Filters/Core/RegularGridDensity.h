@@ -145,6 +145,12 @@ public:
     const glm::dvec3 corner = this->CellCorner(cell);
     return corner + this->Spacing * glm::dvec3(rng.Uniform(), rng.Uniform(), rng.Uniform());
   }
+  /// The point of three uniform numbers in the cell (uniform in it; batched draws).
+  glm::dvec3 PointInCell(std::int64_t cell, const double r[3]) const
+  {
+    return this->CellCorner(cell) + this->Spacing * glm::dvec3(r[0], r[1], r[2]);
+  }
+  void PrefetchCellGeometry(std::int64_t) const {} // the corner is arithmetic
 
   /// Paper Rules 2 and 3 jump to "a voxel position with non-zero rho": the grid's
   /// vertices (or, for cell data, the cell centres).

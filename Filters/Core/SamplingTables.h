@@ -36,6 +36,18 @@ public:
   {
     return this->Wide ? this->WideIds[i] : static_cast<std::int64_t>(this->NarrowIds[i]);
   }
+  /// Start loading id i.
+  void Prefetch(std::size_t i) const
+  {
+    if (this->Wide)
+    {
+      __builtin_prefetch(this->WideIds.data() + i);
+    }
+    else
+    {
+      __builtin_prefetch(this->NarrowIds.data() + i);
+    }
+  }
   bool operator==(const CellIdList& o) const
   {
     if (this->size() != o.size())
@@ -110,6 +122,12 @@ struct SamplingTables
     return this->CellVolume.empty() ? this->UniformCellVolume : this->CellVolume[c];
   }
   double Bound(std::size_t c) const { return static_cast<double>(this->CellBound[c]) * this->BoundScale; }
+  /// Start loading what Cells[c] and Bound(c) read.
+  void Prefetch(std::size_t c) const
+  {
+    this->Cells.Prefetch(c);
+    __builtin_prefetch(this->CellBound.data() + c);
+  }
 
   /// The characteristic cell size h: cube root of the mean volume of the non-zero cells.
   double CharacteristicCellSize() const

@@ -98,6 +98,41 @@ public:
     return UniformInTetrahedron(
       this->Point(ids[0]), this->Point(ids[1]), this->Point(ids[2]), this->Point(ids[3]), rng);
   }
+  /// The point of three uniform numbers in the cell (uniform in it; batched draws).
+  glm::dvec3 PointInCell(std::int64_t cell, const double r[3]) const
+  {
+    const std::int64_t* ids = this->Tetrahedra + 4 * cell;
+    return UniformInTetrahedron(this->Point(ids[0]), this->Point(ids[1]), this->Point(ids[2]),
+      this->Point(ids[3]), r[0], r[1], r[2]);
+  }
+  /// Start loading the cell's vertex ids (PointInCell's first reads) and its map.
+  void PrefetchCellGeometry(std::int64_t cell) const
+  {
+    __builtin_prefetch(this->Tetrahedra + 4 * cell);
+    const char* map = reinterpret_cast<const char*>(&this->Maps[static_cast<std::size_t>(cell)]);
+    __builtin_prefetch(map);
+    __builtin_prefetch(map + sizeof(Affine) - 1);
+  }
+  /// Then its vertices' coordinates and values (after PrefetchCellGeometry).
+  void PrefetchCellData(std::int64_t cell) const
+  {
+    const std::int64_t* ids = this->Tetrahedra + 4 * cell;
+    for (int v = 0; v < 4; ++v)
+    {
+      __builtin_prefetch(this->Points + 3 * ids[v]);
+      if (this->Field->CellCentred)
+      {
+        continue;
+      }
+      this->Field->PrefetchValues(ids[v]);
+    }
+    if (this->Field->CellCentred)
+    {
+      this->Field->PrefetchValues(cell);
+    }
+  }
+  /// The next Evaluate tries this cell first (a point known to lie in it: no search).
+  void HintCell(Cursor& cursor, std::int64_t cell) const { cursor.Cell = cell; }
 
   std::int64_t NumberOfCells() const { return this->NumberOfTetrahedra; }
   std::int64_t NumberOfSites() const;

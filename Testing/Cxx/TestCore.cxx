@@ -5,7 +5,9 @@
 #include "Core/CellQuadrature.h"
 #include "Core/MetropolisChain.h"
 #include "Core/MetropolisRandom.h"
+#include "Core/IndependentSampler.h"
 #include "Core/RegularGridDensity.h"
+#include "Core/TetrahedralMeshDensity.h"
 #include "Core/SamplingTables.h"
 #include "Core/TransferFunction.h"
 
@@ -15,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <numeric>
 
 using namespace metropolis;
@@ -807,5 +810,189 @@ TEST(Sampling, InterleavedLayoutChangesNothing)
       [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { pb[i] = x; },
       nullptr);
     EXPECT_TRUE(pa == pb) << (cells ? "cell data" : "point data");
+  }
+}
+
+namespace
+{
+// Tetrahedra: a 3x3x3 lattice of unit cubes, each cut into Kuhn's 6 tetrahedra (conforming),
+// with a random density that vanishes at some vertices.
+struct SmallTetrahedra
+{
+  std::vector<double> Points;
+  std::vector<std::int64_t> Ids;
+  DensityField Field;
+  std::unique_ptr<TetrahedralMeshDensity> Density;
+  SmallTetrahedra()
+  {
+    const int n = 4; // points per axis
+    RandomStream rng(5);
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int i = 0; i < n; ++i)
+        {
+          this->Points.insert(this->Points.end(), { double(i), double(j), 1.5 * k });
+          const double v = rng.Uniform() < 0.3 ? 0.0 : rng.Uniform();
+          this->Field.Scalar.push_back(v);
+          this->Field.Density.push_back(v);
+        }
+    auto id = [n](int i, int j, int k) { return std::int64_t(i + n * (j + n * k)); };
+    const int perms[6][3] = { { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 },
+      { 2, 1, 0 } };
+    for (int k = 0; k + 1 < n; ++k)
+      for (int j = 0; j + 1 < n; ++j)
+        for (int i = 0; i + 1 < n; ++i)
+          for (const auto& p : perms)
+          {
+            int v[3] = { i, j, k };
+            this->Ids.push_back(id(v[0], v[1], v[2]));
+            for (int s = 0; s < 3; ++s)
+            {
+              ++v[p[s]];
+              this->Ids.push_back(id(v[0], v[1], v[2]));
+            }
+          }
+    this->Density = std::make_unique<TetrahedralMeshDensity>(this->Points.data(),
+      std::int64_t(this->Points.size() / 3), this->Ids.data(), std::int64_t(this->Ids.size() / 4),
+      this->Field, 2);
+  }
+  /// The independent sampler's part of the tables (the filter builds them from VTK's cells):
+  /// the tetrahedra with a positive corner, their volumes and corner maxima.
+  SamplingTables Tables() const
+  {
+    SamplingTables t;
+    const std::int64_t cells = std::int64_t(this->Ids.size() / 4);
+    std::vector<double> bounds;
+    t.Cells.Reserve(cells, std::size_t(cells));
+    for (std::int64_t c = 0; c < cells; ++c)
+    {
+      glm::dvec3 p[4];
+      double bound = 0.0;
+      for (int v = 0; v < 4; ++v)
+      {
+        const std::int64_t id = this->Ids[std::size_t(4 * c + v)];
+        p[v] = glm::dvec3(this->Points[3 * id], this->Points[3 * id + 1], this->Points[3 * id + 2]);
+        bound = std::max(bound, this->Field.Density[std::size_t(id)]);
+      }
+      if (bound > 0.0)
+      {
+        t.Cells.Append(c);
+        t.CellVolume.push_back(std::abs(glm::dot(p[1] - p[0], glm::cross(p[2] - p[0], p[3] - p[0]))) / 6.0);
+        bounds.push_back(bound);
+      }
+    }
+    t.BoundScale = *std::max_element(bounds.begin(), bounds.end());
+    for (double b : bounds)
+    {
+      t.CellBound.push_back(RelativeBoundUp(b, t.BoundScale));
+    }
+    return t;
+  }
+};
+
+// One candidate at a time, in the documented order of draws (the alias column and its
+// coin, three uniform numbers for the point in the cell, u): chain c's points.
+template<class Density>
+std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
+  const SamplingTables& tables, std::uint64_t seed, std::uint64_t n, std::uint64_t chains)
+{
+  std::vector<double> weights(tables.Cells.size());
+  for (std::size_t c = 0; c < weights.size(); ++c)
+  {
+    weights[c] = tables.Volume(c) * tables.Bound(c);
+  }
+  AliasTable cells;
+  EXPECT_TRUE(cells.Build(weights));
+  std::vector<RandomStream> streams = RandomStream::MakeStreams(seed, chains + 1);
+  const std::vector<std::uint64_t> offsets = ChainOffsets(n, chains);
+  std::vector<glm::dvec3> points(n);
+  for (std::uint64_t ch = 0; ch < chains; ++ch)
+  {
+    RandomStream& rng = streams[ch];
+    auto cursor = density.NewCursor();
+    for (std::uint64_t i = offsets[ch]; i < offsets[ch + 1]; ++i)
+    {
+      for (;;)
+      {
+        double coin;
+        const std::size_t column = cells.Column(rng, coin);
+        double r[3];
+        r[0] = rng.Uniform();
+        r[1] = rng.Uniform();
+        r[2] = rng.Uniform();
+        const double u = rng.Uniform();
+        const std::size_t k = cells.Resolve(column, coin);
+        const glm::dvec3 x = density.PointInCell(tables.Cells[k], r);
+        Evaluation e;
+        if (density.Evaluate(x, cursor, e) && e.Density > 0.0 && u * tables.Bound(k) < e.Density)
+        {
+          points[i] = x;
+          break;
+        }
+      }
+    }
+  }
+  return points;
+}
+
+// The batched sampler's points, pass by pass, put back in one-pass order (chain c's points
+// of each pass follow its points of the passes before).
+template<class Density>
+std::vector<glm::dvec3> BatchedIndependentDraws(const Density& density,
+  const SamplingTables& tables, std::uint64_t seed, std::uint64_t n, std::uint64_t chains,
+  int threads, int passes)
+{
+  SamplerSettings settings;
+  settings.NumberOfPoints = n;
+  settings.NumberOfChains = chains;
+  settings.Seed = seed;
+  settings.NumberOfThreads = threads;
+  SamplerState<Density> state;
+  const std::vector<std::uint64_t> whole = ChainOffsets(n, chains);
+  std::vector<std::uint64_t> next(whole.begin(), whole.end() - 1);
+  std::vector<glm::dvec3> points(n, glm::dvec3(-1.0));
+  for (int pass = 0; pass < passes; ++pass)
+  {
+    const std::vector<std::uint64_t> offsets = PassOffsets(whole, pass, passes);
+    std::vector<glm::dvec3> got(offsets.back());
+    const SamplerResult result = RunIndependentSamplerPass(density, tables, settings, state, pass,
+      passes, [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { got[i] = x; },
+      nullptr);
+    EXPECT_TRUE(result.Completed);
+    for (std::uint64_t ch = 0; ch < chains; ++ch)
+    {
+      for (std::uint64_t i = offsets[ch]; i < offsets[ch + 1]; ++i)
+      {
+        points[next[ch]++] = got[i];
+      }
+    }
+  }
+  return points;
+}
+} // namespace
+
+// The independent sampler draws its candidates in batches so that their memory reads are in
+// flight together (and, on tetrahedra, evaluates each in the cell it was drawn in): its
+// points are those of one candidate at a time, for 1 and 2 threads, in 1 or 3 passes.
+TEST(Sampling, BatchedIndependentDrawsAreTheSequentialOnes)
+{
+  const SmallGrid grid;
+  const SmallTetrahedra tets;
+  const SamplingTables gridTables = BuildSamplingTables(grid.Density, 2);
+  const SamplingTables tetTables = tets.Tables();
+  const std::uint64_t n = 20011, chains = 5, seed = 77; // n: not a multiple of the batch
+  const auto gridExpected = SequentialIndependentDraws(grid.Density, gridTables, seed, n, chains);
+  const auto tetExpected = SequentialIndependentDraws(*tets.Density, tetTables, seed, n, chains);
+  for (int threads : { 1, 2 })
+  {
+    for (int passes : { 1, 3 })
+    {
+      EXPECT_TRUE(gridExpected ==
+        BatchedIndependentDraws(grid.Density, gridTables, seed, n, chains, threads, passes))
+        << "grid, " << threads << " threads, " << passes << " passes";
+      EXPECT_TRUE(tetExpected ==
+        BatchedIndependentDraws(*tets.Density, tetTables, seed, n, chains, threads, passes))
+        << "tetrahedra, " << threads << " threads, " << passes << " passes";
+    }
   }
 }
