@@ -42,30 +42,9 @@ inline double TetrahedronVolume(const glm::dvec3& p0,
   return std::abs(glm::dot(p1 - p0, glm::cross(p2 - p0, p3 - p0))) / 6.0;
 }
 
-/// A point uniform in the tetrahedron: three uniforms folded into the unit simplex
-/// (Rocchini and Cignoni, 2000), a measure-preserving map.
-inline glm::dvec3 UniformInTetrahedron(const glm::dvec3& p0,
-  const glm::dvec3& p1,
-  const glm::dvec3& p2,
-  const glm::dvec3& p3,
-  double s,
-  double t,
-  double u);
-
-inline glm::dvec3 UniformInTetrahedron(const glm::dvec3& p0,
-  const glm::dvec3& p1,
-  const glm::dvec3& p2,
-  const glm::dvec3& p3,
-  RandomStream& rng)
-{
-  const double s = rng.Uniform();
-  const double t = rng.Uniform();
-  const double u = rng.Uniform();
-  return UniformInTetrahedron(p0, p1, p2, p3, s, t, u);
-}
-
-/// The point of uniform numbers s, t, u in [0, 1) folded into the tetrahedron (uniform
-/// in it when they are independent uniforms).
+/// The point of three numbers s, t, u in [0, 1) folded into the unit simplex and mapped
+/// to the tetrahedron (Rocchini and Cignoni, 2000, a measure-preserving map): uniform in it
+/// when they are independent uniforms.
 inline glm::dvec3 UniformInTetrahedron(const glm::dvec3& p0,
   const glm::dvec3& p1,
   const glm::dvec3& p2,
@@ -92,6 +71,19 @@ inline glm::dvec3 UniformInTetrahedron(const glm::dvec3& p0,
     s = 1.0 - t - tmp;
   }
   return p0 + s * (p1 - p0) + t * (p2 - p0) + u * (p3 - p0);
+}
+
+/// A point uniform in the tetrahedron, from three draws of rng.
+inline glm::dvec3 UniformInTetrahedron(const glm::dvec3& p0,
+  const glm::dvec3& p1,
+  const glm::dvec3& p2,
+  const glm::dvec3& p3,
+  RandomStream& rng)
+{
+  const double s = rng.Uniform();
+  const double t = rng.Uniform();
+  const double u = rng.Uniform();
+  return UniformInTetrahedron(p0, p1, p2, p3, s, t, u);
 }
 
 } // namespace metropolis
