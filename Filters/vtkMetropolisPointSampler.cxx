@@ -1,5 +1,6 @@
 #include "vtkMetropolisPointSampler.h"
 
+#include "Core/MethodChoice.h"
 #include "Core/MetropolisChain.h"
 #include "Core/PointShare.h"
 #include "Core/RegularGridDensity.h"
@@ -45,6 +46,7 @@
 #include <vtkStaticCellLocator.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 #include <vtkTypeInt32Array.h>
+#include <vtkStringArray.h>
 #include <vtkTypeUInt64Array.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnsignedIntArray.h>
@@ -60,6 +62,7 @@
 #include <string>
 #include <unistd.h>
 #include <utility>
+#include <type_traits>
 #include <vector>
 
 vtkStandardNewMacro(vtkMetropolisPointSampler);
@@ -445,6 +448,9 @@ struct PassState
   metropolis::SamplingTables Tables;
   metropolis::SamplerState<Density> Chains;
   vtkSmartPointer<vtkFloatArray> CellMeans; ///< built with the tables when needed
+  /// SamplingMethod Automatic: the pilots' verdict, kept with the chains' state.
+  bool HaveChoice = false;
+  metropolis::MethodChoice Choice;
 };
 
 /// Port 1's "Density" on points or cells, replacing any array of that name the input
@@ -515,6 +521,7 @@ struct Job
   metropolis::SamplerSettings Settings;
   double RelativeStep;
   bool Independent = false;
+  bool Automatic = false; ///< choose Independent by pilots (MethodChoice.h)
   std::function<bool(double)> Progress;
   double GlobalMass = -1.0; ///< distributed: the mass of all pieces; -1: not distributed
   int Pass = 0;             ///< streamed: this execution's pass of Passes
@@ -564,6 +571,31 @@ struct Job
       passArray->InsertNextTuple2(this->Pass, this->Passes);
       fd->AddArray(passArray);
     }
+  }
+
+  /// Which method drew the points ("SamplingMethod": Metropolis or Independent) and, when
+  /// Automatic chose it, the pilots' figures.
+  void AddMethodData(const metropolis::MethodChoice* choice)
+  {
+    vtkFieldData* fd = this->Output->GetFieldData();
+    vtkNew<vtkStringArray> method;
+    method->SetName("SamplingMethod");
+    method->InsertNextValue(this->Independent ? "Independent" : "Metropolis");
+    fd->AddArray(method);
+    if (!choice)
+    {
+      return;
+    }
+    auto addScalar = [fd](const char* name, double value)
+    {
+      vtkNew<vtkDoubleArray> a;
+      a->SetName(name);
+      a->InsertNextValue(value);
+      fd->AddArray(a);
+    };
+    addScalar("AutomaticChainTau", choice->ChainTau);
+    addScalar("AutomaticIndependentAcceptance", choice->IndependentAcceptance);
+    addScalar("AutomaticCandidateCost", choice->CandidateCost);
   }
 
   /// Port 1: rho where the density is defined, so that downstream filters (the
@@ -645,6 +677,44 @@ struct Job
     return state.Tables;
   }
 
+  /// SamplingMethod Automatic: a chains' pilot and an independent pilot of PilotPoints
+  /// (fewer if the run asks for fewer) with the fixed PilotSeed, so that the choice
+  /// depends on the data and the chain settings only; their points are discarded.
+  template<class Density>
+  metropolis::MethodChoice Pilots(const Density& density, const metropolis::SamplingTables& tables)
+  {
+    metropolis::MethodChoice choice;
+    // A candidate's cost against a chain step, measured with Docs/benchmarks/methods.py
+    // (PERFORMANCE.md, "Automatic"): on image data both read the same 8 corners; on
+    // tetrahedra a chain step searches for its cell and a candidate knows it.
+    choice.CandidateCost = std::is_same_v<Density, metropolis::RegularGridDensity> ? 1.5
+      : std::is_same_v<Density, metropolis::TetrahedralMeshDensity>                 ? 0.25
+                                                                                   : 1.0;
+    metropolis::SamplerSettings pilot = this->Settings;
+    pilot.NumberOfPoints = std::min<std::uint64_t>(pilot.NumberOfPoints, metropolis::PilotPoints);
+    pilot.Seed = metropolis::PilotSeed;
+    std::vector<glm::dvec3> points(static_cast<std::size_t>(pilot.NumberOfPoints));
+    metropolis::SamplerState<Density> chains;
+    const metropolis::SamplerResult walked = metropolis::RunSamplerPass(density, tables, pilot,
+      chains, 0, 1,
+      [&points](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation&)
+      { points[i] = x; },
+      nullptr);
+    metropolis::SamplerState<Density> draws;
+    const metropolis::SamplerResult drawn = metropolis::RunIndependentSamplerPass(density, tables,
+      pilot, draws, 0, 1, [](std::uint64_t, const glm::dvec3&, const metropolis::Evaluation&) {},
+      nullptr);
+    if (!walked.Completed || !drawn.Completed)
+    {
+      return choice; // the chains, which report what failed
+    }
+    choice.ChainTau = metropolis::ImageTau(
+      walked.ChainOffsets, [&points](std::uint64_t i) { return points[i]; });
+    choice.IndependentAcceptance = drawn.Statistics.AcceptanceRate();
+    choice.Decide();
+    return choice;
+  }
+
   /// One pass of `passes` on the chains' density (after Prepare); discard replays a pass
   /// without output.
   template<class Density>
@@ -653,6 +723,15 @@ struct Job
     const metropolis::SamplingTables& tables = state.Tables;
     const double h = tables.CharacteristicCellSize();
     this->Settings.Chain.StepLength = this->RelativeStep * h;
+    if (this->Automatic)
+    {
+      if (!state.HaveChoice)
+      {
+        state.Choice = this->Pilots(density, tables);
+        state.HaveChoice = true;
+      }
+      this->Independent = state.Choice.Independent;
+    }
     if (!this->Progress(0.05))
     {
       return false;
@@ -732,6 +811,7 @@ struct Job
       ess,
       this->Settings.Chain.StepLength,
       h);
+    this->AddMethodData(this->Automatic ? &state.Choice : nullptr);
     this->Progress(1.0);
     return true;
   }
@@ -752,7 +832,11 @@ struct SessionOf : Session
     return job.Tables(*this->Summaries, this->State, threads, !this->FieldDensity);
   }
 
-  void ResetChains() override { this->State.Chains = metropolis::SamplerState<Density>(); }
+  void ResetChains() override
+  {
+    this->State.Chains = metropolis::SamplerState<Density>();
+    this->State.HaveChoice = false;
+  }
   vtkDataArray* PortDensity() override
   {
     return this->FieldDensity ? this->FieldDensity.GetPointer()
@@ -2084,6 +2168,7 @@ double PrepareJobs(vtkMetropolisPointSampler* self,
     job.Vertices = self->GetGenerateVertices() && !composite;
     job.RelativeStep = self->GetStepLength();
     job.Independent = self->GetSamplingMethod() == vtkMetropolisPointSampler::INDEPENDENT;
+    job.Automatic = self->GetSamplingMethod() == vtkMetropolisPointSampler::AUTOMATIC;
     job.Pass = pass;
     job.Passes = passes;
     job.Settings.NumberOfChains = static_cast<std::uint64_t>(self->GetNumberOfChains());

@@ -82,7 +82,8 @@ public:
   enum SamplingMethodType
   {
     METROPOLIS = 0,
-    INDEPENDENT = 1
+    INDEPENDENT = 1,
+    AUTOMATIC = 2
   };
   enum ClassificationType
   {
@@ -148,14 +149,20 @@ public:
   ///@}
 
   ///@{
-  /// METROPOLIS (default: the paper's chains) or INDEPENDENT: exact independent draws
-  /// (a cell by volume x bound, a uniform point in it, accepted with probability
-  /// rho / bound), the statistical limit (no correlation) at the cost of the rejections.
-  /// The chain knobs then have no effect.
-  vtkSetClampMacro(SamplingMethod, int, METROPOLIS, INDEPENDENT);
+  /// AUTOMATIC (default), METROPOLIS (the paper's chains) or INDEPENDENT: exact
+  /// independent draws (a cell by volume x bound, a uniform point in it, accepted with
+  /// probability rho / bound), the statistical limit (no correlation) at the cost of the
+  /// rejections; the chain knobs then have no effect. AUTOMATIC runs a pilot of each
+  /// (100,000 points, a fixed seed) and draws with the one that reaches a given image error
+  /// sooner: the chains' measured image tau against the independent draws' cost per point
+  /// (1 / acceptance times a per-grid candidate cost). The output's field data names the
+  /// method used (SamplingMethod) and the pilots' figures; the points are exactly those of
+  /// that method. Deterministic: the choice does not depend on Seed or the threads.
+  vtkSetClampMacro(SamplingMethod, int, METROPOLIS, AUTOMATIC);
   vtkGetMacro(SamplingMethod, int);
   void SetSamplingMethodToMetropolis() { this->SetSamplingMethod(METROPOLIS); }
   void SetSamplingMethodToIndependent() { this->SetSamplingMethod(INDEPENDENT); }
+  void SetSamplingMethodToAutomatic() { this->SetSamplingMethod(AUTOMATIC); }
   ///@}
 
   ///@{
@@ -272,7 +279,7 @@ protected:
   int NumberOfChains = 16;
   int NumberOfThreads = 0;
   int ProposalRules = EXACT;
-  int SamplingMethod = METROPOLIS;
+  int SamplingMethod = AUTOMATIC;
   int Classification = PRE_CLASSIFICATION;
   int ScalarComponent = -1;
   int OutputPointsPrecision = DEFAULT_PRECISION;

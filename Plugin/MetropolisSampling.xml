@@ -122,17 +122,21 @@
         whatever the thread count.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="SamplingMethod" command="SetSamplingMethod"
-                         number_of_elements="1" default_values="0"
+                         number_of_elements="1" default_values="2"
                          panel_visibility="advanced">
         <EnumerationDomain name="enum">
+          <Entry value="2" text="Automatic"/>
           <Entry value="0" text="Metropolis"/>
           <Entry value="1" text="Independent"/>
         </EnumerationDomain>
-        <Documentation>Metropolis (the paper's chains) or Independent: exact independent
-        draws (a cell by volume x bound, a uniform point in it, accepted with probability
-        rho / bound). Independent points are uncorrelated and cost one rejection test per
-        proposal; the chain settings do not apply to them. Which reaches a given image error
-        sooner depends on the grid: see Docs/PERFORMANCE.md.</Documentation>
+        <Documentation>Automatic (default): a pilot of each method (100,000 points, a fixed
+        seed; a few percent of a 4M-point run) and the points drawn with the one that
+        reaches a given image error sooner on this data; the output's field data names it
+        (SamplingMethod) with the pilots' figures. Metropolis: the paper's chains. Independent:
+        exact independent draws (a cell by volume x bound, a uniform point in it, accepted
+        with probability rho / bound), uncorrelated, one rejection test per candidate; the
+        chain settings do not apply to them. Measured choices and times: Docs/PERFORMANCE.md,
+        "Automatic".</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="ProposalRules" command="SetProposalRules"
                          number_of_elements="1" default_values="1"

@@ -6,6 +6,7 @@
 #include "Core/MetropolisChain.h"
 #include "Core/MetropolisRandom.h"
 #include "Core/IndependentSampler.h"
+#include "Core/MethodChoice.h"
 #include "Core/RegularGridDensity.h"
 #include "Core/TetrahedralMeshDensity.h"
 #include "Core/SamplingTables.h"
@@ -994,5 +995,33 @@ TEST(Sampling, BatchedIndependentDrawsAreTheSequentialOnes)
         BatchedIndependentDraws(*tets.Density, tetTables, seed, n, chains, threads, passes))
         << "tetrahedra, " << threads << " threads, " << passes << " passes";
     }
+  }
+}
+
+// ImageTau, the Automatic method's measure of the chains: 1 for independent points, and the
+// exact integrated autocorrelation time of an AR(1)-like walk where each point repeats the
+// previous one with probability r (tau = (1 + r) / (1 - r)).
+TEST(Sampling, ImageTauOfIndependentAndRepeatedPoints)
+{
+  const std::uint64_t n = 200000, chains = 16;
+  const std::vector<std::uint64_t> offsets = ChainOffsets(n, chains);
+  for (double r : { 0.0, 0.5 })
+  {
+    RandomStream rng(11);
+    std::vector<glm::dvec3> points(n);
+    for (std::uint64_t c = 0; c < chains; ++c)
+    {
+      for (std::uint64_t i = offsets[c]; i < offsets[c + 1]; ++i)
+      {
+        const bool repeat = i > offsets[c] && rng.Uniform() < r;
+        points[i] = repeat ? points[i - 1]
+                           : glm::dvec3(rng.Uniform(), rng.Uniform(), rng.Uniform());
+      }
+    }
+    const double tau = ImageTau(offsets, [&](std::uint64_t i) { return points[i]; });
+    const double exact = (1.0 + r) / (1.0 - r);
+    // Batch means over ~1,800 batches: a relative sd of sqrt(2 / 1800) = 3% a bin, less
+    // averaged over the bins.
+    EXPECT_NEAR(tau, exact, 0.1 * exact) << "repeat probability " << r;
   }
 }

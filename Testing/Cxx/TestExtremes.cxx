@@ -266,6 +266,9 @@ TEST(Extremes, EveryArrayType)
   sampler->SetTransferFunction(Linear(0.0, 0.0, 60.0, 1.0));
   sampler->SetNumberOfPoints(5000);
   sampler->SetSeed(3);
+  // The chains: Automatic may choose differently when rho differs in its last bits (the
+  // double array's rho is not the floats' rho), which this test is not about.
+  sampler->SetSamplingMethodToMetropolis();
   auto expected = Sample(reference, sampler);
   std::vector<vtkSmartPointer<vtkDataArray>> arrays = { vtkSmartPointer<vtkCharArray>::New(),
     vtkSmartPointer<vtkUnsignedCharArray>::New(),

@@ -270,6 +270,7 @@ TEST(MetropolisPointSampler, DisconnectedRegionsKeepTheirMassRatio)
     sampler->SetNumberOfPoints(200000);
     sampler->SetJumpInterval(jumps);
     sampler->SetSeed(2);
+    sampler->SetSamplingMethodToMetropolis(); // the chains' behaviour is what is tested
     auto out = Sample(image, sampler);
     const auto check = testdata::CheckDistribution(out, 16, image, masses, left, 2);
     std::cout << "disconnected, JumpInterval " << jumps << ": " << check.Report();
@@ -1203,5 +1204,107 @@ TEST(MetropolisPointSampler, PortOneCarriesRhoWhereItIsDefined)
   {
     EXPECT_NEAR(means->GetTuple1(cell), (cell % 2 == 0) ? 4.0 / 9.0 : 0.0, 1e-7)
       << "cell " << cell;
+  }
+}
+
+namespace
+{
+std::string MethodUsed(vtkPolyData* out)
+{
+  vtkAbstractArray* a = out->GetFieldData()->GetAbstractArray("SamplingMethod");
+  return a ? a->GetVariantValue(0).ToString() : std::string("none");
+}
+bool SamePoints(vtkPolyData* a, vtkPolyData* b)
+{
+  if (a->GetNumberOfPoints() != b->GetNumberOfPoints())
+  {
+    return false;
+  }
+  for (vtkIdType i = 0; i < a->GetNumberOfPoints(); ++i)
+  {
+    double p[3], q[3];
+    a->GetPoint(i, p);
+    b->GetPoint(i, q);
+    if (p[0] != q[0] || p[1] != q[1] || p[2] != q[2])
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
+// SamplingMethod Automatic (the default) runs a pilot of each method and draws with the one
+// whose effort to a given image error is smaller: the chains' measured image tau against
+// the independent draws' candidate cost / acceptance. The choice and its figures are in the
+// field data, the points are exactly the chosen method's, and neither Seed nor the threads
+// change the choice. Two scenes where each method must win:
+//  - two boxes the chains cannot cross (JumpInterval 0): each chain's image is one box, tau
+//    is of the order of the number of points per chain, the independent draws win;
+//  - rho 1 at every other vertex along each axis, 0 elsewhere: every cell holds one
+//    non-zero corner, so its mean is 1/8 of its bound and a point costs the independent
+//    draws 8 candidates of 1.5 steps each, while the chains roam the connected support: the
+//    chains win.
+TEST(MetropolisPointSampler, AutomaticChoosesTheMethodOfLeastEffort)
+{
+  const int dims[3] = { 41, 11, 11 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
+  auto boxes = testdata::MakeImage(dims, origin, spacing, [](double x, double, double)
+    { return (x >= 2 && x <= 8) || (x >= 22 && x <= 40) ? 1.0 : 0.0; });
+  const int cube[3] = { 48, 48, 48 };
+  auto spikes = testdata::MakeImage(cube, origin, spacing, [](double x, double y, double z)
+    {
+      auto even = [](double v) { return static_cast<long>(v) % 2 == 0; };
+      return even(x) && even(y) && even(z) ? 1.0 : 0.0;
+    });
+  vtkNew<vtkPiecewiseFunction> tf;
+  tf->AddPoint(0.0, 0.0);
+  tf->AddPoint(2.0, 2.0);
+  struct Scene
+  {
+    vtkImageData* Data;
+    int Jumps;
+    const char* Expected;
+  };
+  for (const Scene& scene : { Scene{ boxes, 0, "Independent" }, Scene{ spikes, 30, "Metropolis" } })
+  {
+    auto run = [&](int method, vtkTypeUInt32 seed, int threads)
+    {
+      vtkNew<vtkMetropolisPointSampler> sampler;
+      EXPECT_EQ(sampler->GetSamplingMethod(), vtkMetropolisPointSampler::AUTOMATIC);
+      if (method >= 0)
+      {
+        sampler->SetSamplingMethod(method);
+      }
+      sampler->SetTransferFunction(tf);
+      sampler->SetNumberOfPoints(150000);
+      sampler->SetJumpInterval(scene.Jumps);
+      sampler->SetSeed(seed);
+      sampler->SetNumberOfThreads(threads);
+      return Sample(scene.Data, sampler);
+    };
+    auto automatic = run(-1, 4, 2);
+    const double tau = FieldValue(automatic, "AutomaticChainTau");
+    const double acceptance = FieldValue(automatic, "AutomaticIndependentAcceptance");
+    const double cost = FieldValue(automatic, "AutomaticCandidateCost");
+    std::cout << scene.Expected << " scene: chain tau " << tau << ", independent acceptance "
+              << acceptance << ", candidate cost " << cost << ": " << MethodUsed(automatic)
+              << std::endl;
+    EXPECT_EQ(cost, 1.5);
+    EXPECT_GT(acceptance, 0.0);
+    EXPECT_LE(acceptance, 1.0);
+    EXPECT_EQ(MethodUsed(automatic), (cost / acceptance < tau) ? "Independent" : "Metropolis");
+    EXPECT_EQ(MethodUsed(automatic), scene.Expected);
+    const int chosen = MethodUsed(automatic) == "Independent"
+      ? vtkMetropolisPointSampler::INDEPENDENT
+      : vtkMetropolisPointSampler::METROPOLIS;
+    auto explicitRun = run(chosen, 4, 2);
+    EXPECT_TRUE(SamePoints(automatic, explicitRun)) << scene.Expected;
+    EXPECT_EQ(MethodUsed(explicitRun), MethodUsed(automatic));
+    EXPECT_EQ(explicitRun->GetFieldData()->GetArray("AutomaticChainTau"), nullptr);
+    auto other = run(-1, 9, 1);
+    EXPECT_EQ(MethodUsed(other), MethodUsed(automatic)) << "a new Seed, 1 thread";
+    EXPECT_EQ(FieldValue(other, "AutomaticChainTau"), tau) << "the pilots' fixed seed";
+    EXPECT_TRUE(SamePoints(other, run(chosen, 9, 2)));
   }
 }
