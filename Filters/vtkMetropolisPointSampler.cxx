@@ -448,8 +448,9 @@ struct PassState
   metropolis::SamplingTables Tables;
   metropolis::SamplerState<Density> Chains;
   vtkSmartPointer<vtkFloatArray> CellMeans; ///< built with the tables when needed
-  /// SamplingMethod Automatic: the pilots' verdict, kept with the chains' state.
-  bool HaveChoice = false;
+  /// SamplingMethod Automatic: the pilots' verdict, kept while the settings the pilots
+  /// used are the same (ChoiceKey: not Seed, not the number of points beyond the pilots').
+  std::vector<double> ChoiceKey;
   metropolis::MethodChoice Choice;
 };
 
@@ -725,10 +726,16 @@ struct Job
     this->Settings.Chain.StepLength = this->RelativeStep * h;
     if (this->Automatic)
     {
-      if (!state.HaveChoice)
+      const metropolis::ChainSettings& c = this->Settings.Chain;
+      const std::vector<double> key = { static_cast<double>(std::min<std::uint64_t>(
+                                          this->Settings.NumberOfPoints, metropolis::PilotPoints)),
+        static_cast<double>(this->Settings.NumberOfChains), c.StepLength,
+        static_cast<double>(c.JumpInterval), static_cast<double>(c.BurnIn),
+        static_cast<double>(c.Rules), c.RepeatRejected ? 1.0 : 0.0 };
+      if (state.ChoiceKey != key)
       {
         state.Choice = this->Pilots(density, tables);
-        state.HaveChoice = true;
+        state.ChoiceKey = key;
       }
       this->Independent = state.Choice.Independent;
     }
@@ -835,7 +842,6 @@ struct SessionOf : Session
   void ResetChains() override
   {
     this->State.Chains = metropolis::SamplerState<Density>();
-    this->State.HaveChoice = false;
   }
   vtkDataArray* PortDensity() override
   {

@@ -157,7 +157,10 @@ public:
   /// sooner: the chains' measured image tau against the independent draws' cost per point
   /// (1 / acceptance times a per-grid candidate cost). The output's field data names the
   /// method used (SamplingMethod) and the pilots' figures; the points are exactly those of
-  /// that method. Deterministic: the choice does not depend on Seed or the threads.
+  /// that method. Deterministic: the choice does not depend on Seed or the threads, and is
+  /// kept with the set-up until a chain setting changes (a new Seed runs no pilot).
+  /// INDEPENDENT and AUTOMATIC keep an alias table of 12 bytes per cell where rho is not
+  /// zero with the set-up.
   vtkSetClampMacro(SamplingMethod, int, METROPOLIS, AUTOMATIC);
   vtkGetMacro(SamplingMethod, int);
   void SetSamplingMethodToMetropolis() { this->SetSamplingMethod(METROPOLIS); }

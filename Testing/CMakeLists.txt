@@ -202,6 +202,12 @@ add_test(NAME BenchmarkTetraSetup
   COMMAND ${PVPYTHON} "${bench}/tetra_setup.py" --plugin "${plugin_file}" --wavelet 24
     --points 20000)
 set_tests_properties(BenchmarkTetraSetup PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+# Each method's image tau against iid draws and its time (the real volumes need
+# ../shared/data, outside this repository: the smoke run takes the tornado only).
+add_test(NAME BenchmarkRealVolumes
+  COMMAND ${PVPYTHON} "${bench}/real_volumes.py" --plugin "${plugin_file}" --volumes tornado
+    --stride 8 --points 20000 --reference-seeds 3 --resolution 32 --csv "${smoke}/real_volumes.csv")
+set_tests_properties(BenchmarkRealVolumes PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
 # The compact (pairs) layout beside the in-place one (--pairs: one NaN scalar).
 add_test(NAME BenchmarkScalePairs
   COMMAND MetropolisScale --dimensions 24 --points 20000 --threads 1 --pairs)

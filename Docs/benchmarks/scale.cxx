@@ -4,7 +4,12 @@
 // reference Metropolis loop run in the same process (so a noisy machine moves both).
 //
 //   MetropolisScale [--dimensions 64,256,512] [--points 4000000] [--threads 1,2]
-//                   [--no-reference] [--stream POINTS:PASSES] [--pairs] [--csv FILE]
+//                   [--no-reference] [--stream POINTS:PASSES] [--pairs] [--automatic]
+//                   [--csv FILE]
+//
+// The sampler runs its chains (SamplingMethod Metropolis: the reference is a chain);
+// --automatic leaves the default, Automatic, whose pilots and independent alias table (12
+// bytes a non-zero cell) then count in the memory.
 //
 // --pairs makes vertex 0's magnitude NaN (rho 0 there either way), which sends the sampler to
 // its compact layout, (rho, scalar) float pairs, 8 bytes a vertex beside the input, instead
@@ -226,6 +231,7 @@ struct Options
   bool Reference = true;
   long StreamPoints = 0, StreamPasses = 0;
   bool Pairs = false;
+  bool Automatic = false;
   std::string Csv;
 };
 
@@ -252,6 +258,8 @@ bool ParseOptions(int argc, char* argv[], Options& o)
     }
     else if (key == "--pairs")
       o.Pairs = true;
+    else if (key == "--automatic")
+      o.Automatic = true;
     else if (key == "--csv" && hasValue)
       o.Csv = argv[++i];
     else
@@ -441,6 +449,10 @@ bool MeasureSize(long d, const Options& o, std::ostream& table)
     0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "VelocityMagnitude");
   sampler->SetTransferFunction(tf);
   sampler->SetNumberOfThreads(0);
+  if (!o.Automatic)
+  {
+    sampler->SetSamplingMethodToMetropolis();
+  }
   const SetUpRuns r = MeasureSetUp(sampler, o.Points);
   const double touch = FirstTouch(r.PeakBeyond());
   const double classify = ClassifyPass(m, vertices);

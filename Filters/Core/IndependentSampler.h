@@ -61,6 +61,7 @@ struct IndependentCandidate
 {
   std::size_t Column = 0;
   double Coin = 0.0;
+  double V = 0.0; ///< the cell in the drawn block
   double R[3] = { 0.0, 0.0, 0.0 };
   double U = 0.0;
   std::size_t K = 0;
@@ -70,8 +71,8 @@ struct IndependentCandidate
 };
 
 /// Chain c's points [begin, end): each candidate draws, in this order, the alias
-/// column and its coin, three uniform numbers for the point in the cell, and u; it is
-/// accepted when u x bound < rho. Batched: all draws of a batch first, then the table
+/// column and its coin (a block of cells), v (the cell in the block), three uniform
+/// numbers for the point in the cell, and u; it is accepted when u x bound < rho. Batched: all draws of a batch first, then the table
 /// reads, the points, their evaluation in order. The points and the stream afterwards
 /// are those of drawing one candidate at a time.
 template<class Density, class Out, class Stop>
@@ -88,6 +89,7 @@ void IndependentChain(const Density& density, const SamplingTables& tables,
     for (IndependentCandidate& c : batch)
     {
       c.Column = cells.Column(rng, c.Coin);
+      c.V = rng.Uniform();
       c.R[0] = rng.Uniform();
       c.R[1] = rng.Uniform();
       c.R[2] = rng.Uniform();
@@ -97,11 +99,12 @@ void IndependentChain(const Density& density, const SamplingTables& tables,
     }
     for (IndependentCandidate& c : batch)
     {
-      c.K = cells.Resolve(c.Column, c.Coin);
-      tables.Prefetch(c.K);
+      c.K = cells.Resolve(c.Column, c.Coin); // the block, for now
+      tables.PrefetchIndependentBlock(c.K);
     }
     for (IndependentCandidate& c : batch)
     {
+      c.K = tables.IndependentCellIn(c.K, c.V);
       c.Cell = tables.Cells[c.K];
       density.PrefetchCellGeometry(c.Cell);
     }
@@ -154,7 +157,8 @@ void IndependentChain(const Density& density, const SamplingTables& tables,
 } // namespace detail
 
 /// Exact independent draws (the statistical limit, tau = 1): a cell with probability
-/// proportional to volume x bound (alias table), a point uniform in it, accepted with
+/// proportional to volume x bound (an alias table of blocks of cells, then the cell in
+/// its block), a point uniform in it, accepted with
 /// probability rho / bound. Points are written in chain order like RunSampler's, chain c
 /// drawing from stream c, so the output does not depend on the thread count. The
 /// statistics count each proposal as a step and each accepted draw as accepted. Passes
@@ -176,12 +180,7 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
     state.ChainOffsets = ChainOffsets(settings.NumberOfPoints, chains);
     state.Streams = RandomStream::MakeStreams(settings.Seed, chains + 1);
     state.Chains.assign(chains, ChainState<Density>());
-    LargeVector<double> weights(tables.Cells.size());
-    for (std::size_t c = 0; c < weights.size(); ++c)
-    {
-      weights[c] = tables.Volume(c) * tables.Bound(c);
-    }
-    if (!state.IndependentCells.Build(weights.data(), weights.size()))
+    if (tables.IndependentCells().Empty())
     {
       result.StartFailed = true;
       return result;
@@ -189,7 +188,7 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
     state.Started = true;
     state.NextPass = 0;
   }
-  const AliasTable& cells = state.IndependentCells;
+  const AliasTable& cells = tables.IndependentCells();
   result.ChainOffsets = PassOffsets(state.ChainOffsets, pass, passes);
   const int threads = ResolveThreads(settings.NumberOfThreads);
   std::atomic<bool> failed(false);
@@ -224,7 +223,8 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
           {
             break;
           }
-          const std::size_t k = cells.Sample(rng);
+          const std::size_t block = cells.Sample(rng);
+          const std::size_t k = tables.IndependentCellIn(block, rng.Uniform());
           const glm::dvec3 x = density.UniformPointInCell(tables.Cells[k], rng, cursor);
           Evaluation e;
           const double u = rng.Uniform();

@@ -88,7 +88,6 @@ struct SamplerState
   std::vector<std::uint64_t> ChainOffsets; ///< the one-pass layout: n_c per chain
   std::vector<RandomStream> Streams;       ///< chain c uses stream c; the starts, the last
   std::vector<ChainState<Density>> Chains; ///< Metropolis: state after the last pass
-  AliasTable IndependentCells;             ///< Independent: cells by volume x bound
 };
 
 /// Progress and abort for the threads of one pass: any thread adds the steps it took; the

@@ -113,6 +113,12 @@ struct SamplingTables
   /// built by BuildSites when a run uses them (8 bytes a site; the exact rules never do).
   std::vector<std::int64_t> Sites;
   bool HaveSites = false;
+  /// The independent draws' blocks of IndependentBlock consecutive entries of Cells, by
+  /// their sum of volume x bound: built by IndependentCells() on first use, then kept with
+  /// the tables (it depends on nothing else; 12 bytes a block, under 1 byte a cell).
+  static constexpr std::size_t IndependentBlock = 16;
+  mutable AliasTable IndependentCellTable;
+  mutable bool HaveIndependentCells = false;
   double TotalMass = 0.0;           ///< integral of rho over the data set
   double SupportVolume = 0.0;       ///< total volume of Cells
   std::int64_t DegenerateCells = 0; ///< cells skipped for zero or non-finite volume
@@ -127,6 +133,66 @@ struct SamplingTables
   {
     this->Cells.Prefetch(c);
     __builtin_prefetch(this->CellBound.data() + c);
+  }
+
+  /// The independent draws' alias table (built once; call before any parallel use). Empty
+  /// when no cell has a positive, finite weight.
+  const AliasTable& IndependentCells() const
+  {
+    if (!this->HaveIndependentCells)
+    {
+      const std::size_t n = this->Cells.size();
+      std::vector<double> weights((n + IndependentBlock - 1) / IndependentBlock, 0.0);
+      for (std::size_t b = 0; b < weights.size(); ++b)
+      {
+        for (std::size_t c = b * IndependentBlock; c < std::min(n, (b + 1) * IndependentBlock); ++c)
+        {
+          weights[b] += this->Volume(c) * this->Bound(c);
+        }
+      }
+      this->IndependentCellTable.Build(weights.data(), weights.size());
+      this->HaveIndependentCells = true;
+    }
+    return this->IndependentCellTable;
+  }
+  /// The cell of block b where v in [0, 1) falls among its cells' volume x bound: with the
+  /// block drawn by its sum, each entry c of Cells is drawn with probability volume x bound
+  /// / the total, exactly (the same sums in the same order as the block's weight).
+  std::size_t IndependentCellIn(std::size_t b, double v) const
+  {
+    const std::size_t first = b * IndependentBlock;
+    const std::size_t end = std::min(this->Cells.size(), first + IndependentBlock);
+    double total = 0.0;
+    for (std::size_t c = first; c < end; ++c)
+    {
+      total += this->Volume(c) * this->Bound(c);
+    }
+    const double target = v * total;
+    double at = 0.0;
+    std::size_t last = first;
+    for (std::size_t c = first; c < end; ++c)
+    {
+      const double w = this->Volume(c) * this->Bound(c);
+      at += w;
+      last = w > 0.0 ? c : last;
+      if (target < at)
+      {
+        return c;
+      }
+    }
+    return last; // v x total at the block's upper edge by rounding
+  }
+  /// Start loading block b's bounds, volumes and cell ids (IndependentCellIn, Cells[]).
+  void PrefetchIndependentBlock(std::size_t b) const
+  {
+    const std::size_t first = b * IndependentBlock;
+    __builtin_prefetch(this->CellBound.data() + first);
+    this->Cells.Prefetch(first);
+    if (!this->CellVolume.empty())
+    {
+      __builtin_prefetch(this->CellVolume.data() + first);
+      __builtin_prefetch(this->CellVolume.data() + first + IndependentBlock - 1);
+    }
   }
 
   /// The characteristic cell size h: cube root of the mean volume of the non-zero cells.

@@ -892,18 +892,40 @@ struct SmallTetrahedra
 };
 
 // One candidate at a time, in the documented order of draws (the alias column and its
-// coin, three uniform numbers for the point in the cell, u): chain c's points.
+// coin: a block of 16 cells by its sum of volume x bound; v: the cell in it by its own;
+// three uniform numbers for the point in the cell, u): chain c's points.
 template<class Density>
 std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
   const SamplingTables& tables, std::uint64_t seed, std::uint64_t n, std::uint64_t chains)
 {
-  std::vector<double> weights(tables.Cells.size());
-  for (std::size_t c = 0; c < weights.size(); ++c)
+  const std::size_t block = SamplingTables::IndependentBlock;
+  std::vector<double> weights((tables.Cells.size() + block - 1) / block, 0.0);
+  for (std::size_t c = 0; c < tables.Cells.size(); ++c)
   {
-    weights[c] = tables.Volume(c) * tables.Bound(c);
+    weights[c / block] += tables.Volume(c) * tables.Bound(c);
   }
   AliasTable cells;
   EXPECT_TRUE(cells.Build(weights));
+  auto cellIn = [&](std::size_t b, double v)
+  {
+    double total = 0.0;
+    const std::size_t end = std::min(tables.Cells.size(), (b + 1) * block);
+    for (std::size_t c = b * block; c < end; ++c)
+    {
+      total += tables.Volume(c) * tables.Bound(c);
+    }
+    double at = 0.0;
+    for (std::size_t c = b * block; c < end; ++c)
+    {
+      at += tables.Volume(c) * tables.Bound(c);
+      if (v * total < at)
+      {
+        return c;
+      }
+    }
+    ADD_FAILURE() << "v at the block's edge";
+    return end - 1;
+  };
   std::vector<RandomStream> streams = RandomStream::MakeStreams(seed, chains + 1);
   const std::vector<std::uint64_t> offsets = ChainOffsets(n, chains);
   std::vector<glm::dvec3> points(n);
@@ -917,12 +939,13 @@ std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
       {
         double coin;
         const std::size_t column = cells.Column(rng, coin);
+        const double v = rng.Uniform();
         double r[3];
         r[0] = rng.Uniform();
         r[1] = rng.Uniform();
         r[2] = rng.Uniform();
         const double u = rng.Uniform();
-        const std::size_t k = cells.Resolve(column, coin);
+        const std::size_t k = cellIn(cells.Resolve(column, coin), v);
         const glm::dvec3 x = density.PointInCell(tables.Cells[k], r);
         Evaluation e;
         if (density.Evaluate(x, cursor, e) && e.Density > 0.0 && u * tables.Bound(k) < e.Density)

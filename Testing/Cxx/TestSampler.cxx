@@ -827,6 +827,7 @@ TEST(MetropolisPointSampler, DefaultPrecisionKeepsSubCellPrecision)
       [origin](double x, double y, double z)
       { return Smooth((x - origin[0]) * 500, (y - origin[1]) * 500, (z - origin[2]) * 500); });
     std::size_t distinct[3];
+    std::size_t roundedToFloat = 0; // distinct x of the double run, rounded to float
     int types[3];
     for (int precision : { vtkAlgorithm::SINGLE_PRECISION,
            vtkAlgorithm::DOUBLE_PRECISION,
@@ -839,17 +840,23 @@ TEST(MetropolisPointSampler, DefaultPrecisionKeepsSubCellPrecision)
       auto out = Sample(image, sampler);
       types[precision] = out->GetPoints()->GetDataType();
       std::set<double> xs;
+      std::set<float> rounded;
       for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
       {
         double x[3];
         out->GetPoint(i, x);
         xs.insert(x[0]);
+        rounded.insert(static_cast<float>(x[0]));
       }
       distinct[precision] = xs.size();
+      roundedToFloat = precision == vtkAlgorithm::DOUBLE_PRECISION ? rounded.size() : roundedToFloat;
     }
     EXPECT_EQ(types[vtkAlgorithm::DEFAULT_PRECISION], origin == near ? VTK_FLOAT : VTK_DOUBLE);
-    // Default keeps every distinct position that double precision has.
-    EXPECT_EQ(distinct[vtkAlgorithm::DEFAULT_PRECISION], distinct[vtkAlgorithm::DOUBLE_PRECISION]);
+    // Default keeps every distinct position that double precision has, up to float
+    // rounding near the origin (where floats resolve 1e-9 of the 1e-3 cells: two of 5000
+    // independent x may still share a float), all of them far away.
+    EXPECT_EQ(distinct[vtkAlgorithm::DEFAULT_PRECISION],
+      origin == near ? roundedToFloat : distinct[vtkAlgorithm::DOUBLE_PRECISION]);
     if (origin == far)
     {
       // Float at 1e4 resolves 1e-3: the 5e-3 wide grid has at most 6 representable x.
