@@ -159,8 +159,8 @@ public:
   /// method used (SamplingMethod) and the pilots' figures; the points are exactly those of
   /// that method. Deterministic: the choice does not depend on Seed or the threads, and is
   /// kept with the set-up until a chain setting changes (a new Seed runs no pilot).
-  /// INDEPENDENT and AUTOMATIC keep an alias table of 12 bytes per cell where rho is not
-  /// zero with the set-up.
+  /// INDEPENDENT and AUTOMATIC keep an alias table of blocks of 8 cells where rho is not
+  /// zero with the set-up (1.5 bytes such a cell).
   vtkSetClampMacro(SamplingMethod, int, METROPOLIS, AUTOMATIC);
   vtkGetMacro(SamplingMethod, int);
   void SetSamplingMethodToMetropolis() { this->SetSamplingMethod(METROPOLIS); }

@@ -8,7 +8,7 @@
 //                   [--csv FILE]
 //
 // The sampler runs its chains (SamplingMethod Metropolis: the reference is a chain);
-// --automatic leaves the default, Automatic, whose pilots and independent alias table (12
+// --automatic leaves the default, Automatic, whose pilots and independent alias table (1.5
 // bytes a non-zero cell) then count in the memory.
 //
 // --pairs makes vertex 0's magnitude NaN (rho 0 there either way), which sends the sampler to

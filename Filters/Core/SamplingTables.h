@@ -115,8 +115,9 @@ struct SamplingTables
   bool HaveSites = false;
   /// The independent draws' blocks of IndependentBlock consecutive entries of Cells, by
   /// their sum of volume x bound: built by IndependentCells() on first use, then kept with
-  /// the tables (it depends on nothing else; 12 bytes a block, under 1 byte a cell).
-  static constexpr std::size_t IndependentBlock = 16;
+  /// the tables (it depends on nothing else; 12 bytes a block, 1.5 bytes a cell; blocks of
+  /// 16 ran the draws 2x slower, 4 cost 0.4 B/vertex more at 256^3).
+  static constexpr std::size_t IndependentBlock = 8;
   mutable AliasTable IndependentCellTable;
   mutable bool HaveIndependentCells = false;
   double TotalMass = 0.0;           ///< integral of rho over the data set

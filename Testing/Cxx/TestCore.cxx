@@ -892,7 +892,7 @@ struct SmallTetrahedra
 };
 
 // One candidate at a time, in the documented order of draws (the alias column and its
-// coin: a block of 16 cells by its sum of volume x bound; v: the cell in it by its own;
+// coin: a block of 8 cells by its sum of volume x bound; v: the cell in it by its own;
 // three uniform numbers for the point in the cell, u): chain c's points.
 template<class Density>
 std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
