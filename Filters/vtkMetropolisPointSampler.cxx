@@ -1728,6 +1728,7 @@ struct LeafReport
   double Mass;
   vtkIdType Points;
   double AcceptanceRate, EffectiveSampleSize, StepLength, CellSize;
+  std::string Method; ///< the method the leaf was drawn with ("" when it got no points)
 };
 
 /// A composite input's points, one set of arrays for all leaves, each leaf writing its
@@ -1795,7 +1796,10 @@ std::vector<LeafReport> FinishLeafPoints(vtkMetropolisPointSampler* self,
       out ? FieldValue(out, "AcceptanceRate") : 0.0,
       out ? FieldValue(out, "EffectiveSampleSize") : 0.0,
       out ? FieldValue(out, "StepLength") : 0.0,
-      out ? FieldValue(out, "CharacteristicCellSize") : 0.0 });
+      out ? FieldValue(out, "CharacteristicCellSize") : 0.0,
+      out && out->GetFieldData()->GetAbstractArray("SamplingMethod")
+        ? out->GetFieldData()->GetAbstractArray("SamplingMethod")->GetVariantValue(0).ToString()
+        : std::string() });
   }
   arrays.Attach(output, self->GetColorTransferFunction(), self->GetGenerateVertices(),
     metropolis::ResolveThreads(self->GetNumberOfThreads()));
@@ -1828,6 +1832,27 @@ void AddLeafArrays(const std::vector<LeafReport>& reports, vtkFieldData* fd)
     [](const LeafReport& r) { return r.CellSize; });
   addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafAcceptanceRate",
     [](const LeafReport& r) { return r.AcceptanceRate; });
+  // The method each leaf was drawn with (Automatic chooses per leaf), and the whole's:
+  // that method, or "Mixed".
+  vtkNew<vtkStringArray> methods;
+  methods->SetName("LeafSamplingMethod");
+  std::string whole;
+  for (const LeafReport& r : reports)
+  {
+    methods->InsertNextValue(r.Method);
+    if (!r.Method.empty())
+    {
+      whole = whole.empty() || whole == r.Method ? r.Method : std::string("Mixed");
+    }
+  }
+  fd->AddArray(methods);
+  if (!whole.empty())
+  {
+    vtkNew<vtkStringArray> method;
+    method->SetName("SamplingMethod");
+    method->InsertNextValue(whole);
+    fd->AddArray(method);
+  }
 }
 
 /// The field data of a composite input's points: the whole's (acceptance weighted by

@@ -37,6 +37,7 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 #include <numeric>
 
 namespace
@@ -227,6 +228,21 @@ TEST(CompositeSampler, OneBudgetSharedOverTheBlocksByMass)
     EXPECT_NEAR(Field(points, "LeafMass", b), masses[b], 1e-12 * masses[b]);
     EXPECT_EQ(Field(points, "LeafNumberOfPoints", b), counts.at(b + 1));
   }
+  // Automatic (the default) chooses per leaf; each leaf's method is named, and the whole's
+  // is that method when they agree, else "Mixed".
+  vtkAbstractArray* methods = points->GetFieldData()->GetAbstractArray("LeafSamplingMethod");
+  vtkAbstractArray* whole = points->GetFieldData()->GetAbstractArray("SamplingMethod");
+  ASSERT_NE(methods, nullptr);
+  ASSERT_NE(whole, nullptr);
+  ASSERT_EQ(methods->GetNumberOfTuples(), 3);
+  std::set<std::string> used;
+  for (int b = 0; b < 3; ++b)
+  {
+    const std::string m = methods->GetVariantValue(b).ToString();
+    EXPECT_TRUE(m == "Metropolis" || m == "Independent") << m;
+    used.insert(m);
+  }
+  EXPECT_EQ(whole->GetVariantValue(0).ToString(), used.size() == 1 ? *used.begin() : "Mixed");
 
   // Within each block the points follow its density (histogram over 4^3 groups of cells,
   // z-scores with the chains' measured tau).
