@@ -1537,10 +1537,9 @@ void ExtractLeafScalars(vtkMetropolisPointSampler* self,
 vtkSmartPointer<vtkDataArray> CopyDensity(
   const metropolis::DensityField& field, vtkIdType n, int threads)
 {
-  vtkSmartPointer<vtkDataArray> out;
-  auto fill = [&](auto* array)
+  auto fill = [&](auto array) -> vtkSmartPointer<vtkDataArray>
   {
-    metropolis::AllocateLargeTuples(array, n);
+    metropolis::AllocateLargeTuples(array.GetPointer(), n);
     auto* values = array->GetPointer(0);
     using Value = std::remove_pointer_t<decltype(values)>;
 #pragma omp parallel for schedule(static) num_threads(threads)
@@ -1548,17 +1547,11 @@ vtkSmartPointer<vtkDataArray> CopyDensity(
     {
       values[i] = static_cast<Value>(field.DensityAt(i));
     }
-    out = array;
+    return array;
   };
-  if (!field.Compact.empty())
-  {
-    fill(vtkFloatArray::New());
-  }
-  else
-  {
-    fill(vtkDoubleArray::New());
-  }
-  out->UnRegister(nullptr); // the New() above; `out` holds it
+  vtkSmartPointer<vtkDataArray> out = !field.Compact.empty()
+    ? fill(vtkSmartPointer<vtkFloatArray>::New())
+    : fill(vtkSmartPointer<vtkDoubleArray>::New());
   out->SetName("Density");
   return out;
 }

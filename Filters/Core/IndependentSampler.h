@@ -154,6 +154,44 @@ void IndependentChain(const Density& density, const SamplingTables& tables,
     }
   }
 }
+/// The same draws one candidate at a time, for densities whose point in a cell takes a
+/// varying number of random numbers (UniformPointInCell: VTK's general cells).
+template<class Density, class Out, class Stop>
+void IndependentChainOneByOne(const Density& density, const SamplingTables& tables,
+  const AliasTable& cells, RandomStream& rng, ChainStatistics& stats, std::uint64_t begin,
+  std::uint64_t end, Out& out, Stop&& stop, bool& failed, ProgressPoll& poll)
+{
+  auto cursor = density.NewCursor();
+  std::uint64_t misses = 0;
+  for (std::uint64_t i = begin; i < end && !stop(); ++i)
+  {
+    for (;;)
+    {
+      const std::size_t block = cells.Sample(rng);
+      const std::size_t k = tables.IndependentCellIn(block, rng.Uniform());
+      const glm::dvec3 x = density.UniformPointInCell(tables.Cells[k], rng, cursor);
+      Evaluation e;
+      const double u = rng.Uniform();
+      ++stats.Steps;
+      if (density.Evaluate(x, cursor, e) && e.Density > 0.0 && u * tables.Bound(k) < e.Density)
+      {
+        ++stats.Accepted;
+        out(i, x, e);
+        misses = 0;
+        break;
+      }
+      if (++misses > 1000000)
+      {
+        failed = true; // rho is numerically zero on the candidates
+        return;
+      }
+    }
+    if ((i & 4095) == 4095)
+    {
+      poll.Add(4096);
+    }
+  }
+}
 } // namespace detail
 
 /// Exact independent draws (the statistical limit, tau = 1): a cell with probability
@@ -200,53 +238,21 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
     RandomStream rng = state.Streams[c];
     ChainStatistics stats = state.Chains[c].Statistics;
     const std::uint64_t begin = result.ChainOffsets[c], end = result.ChainOffsets[c + 1];
+    bool chainFailed = false;
+    auto stop = [&] { return poll.Stopped() || failed.load(std::memory_order_relaxed); };
     if constexpr (HasPointInCell<Density>::value)
     {
-      bool chainFailed = false;
-      detail::IndependentChain(density, tables, cells, rng, stats, begin, end, out,
-        [&] { return poll.Stopped() || failed.load(std::memory_order_relaxed); }, chainFailed,
-        poll);
-      if (chainFailed)
-      {
-        failed.store(true);
-      }
+      detail::IndependentChain(
+        density, tables, cells, rng, stats, begin, end, out, stop, chainFailed, poll);
     }
     else
     {
-      auto cursor = density.NewCursor();
-      std::uint64_t misses = 0;
-      for (std::uint64_t i = begin; i < end; ++i)
-      {
-        for (;;)
-        {
-          if (poll.Stopped() || failed.load(std::memory_order_relaxed))
-          {
-            break;
-          }
-          const std::size_t block = cells.Sample(rng);
-          const std::size_t k = tables.IndependentCellIn(block, rng.Uniform());
-          const glm::dvec3 x = density.UniformPointInCell(tables.Cells[k], rng, cursor);
-          Evaluation e;
-          const double u = rng.Uniform();
-          ++stats.Steps;
-          if (density.Evaluate(x, cursor, e) && e.Density > 0.0 &&
-              u * tables.Bound(k) < e.Density)
-          {
-            ++stats.Accepted;
-            out(i, x, e);
-            misses = 0;
-            break;
-          }
-          if (++misses > 1000000)
-          {
-            failed.store(true); // rho is numerically zero on the candidates
-          }
-        }
-        if ((i & 4095) == 4095)
-        {
-          poll.Add(4096);
-        }
-      }
+      detail::IndependentChainOneByOne(
+        density, tables, cells, rng, stats, begin, end, out, stop, chainFailed, poll);
+    }
+    if (chainFailed)
+    {
+      failed.store(true);
     }
     state.Streams[c] = rng;
     state.Chains[c].Statistics = stats;
