@@ -841,7 +841,7 @@ struct SessionOf : Session
 
   void ResetChains() override
   {
-    this->State.Chains = metropolis::SamplerState<Density>();
+    this->State.Chains.Restart(); // keeps the independent sweeps' buffers
   }
   vtkDataArray* PortDensity() override
   {
@@ -854,7 +854,7 @@ struct SessionOf : Session
     if (this->State.Chains.Started &&
         this->State.Chains.NextPass > static_cast<std::uint64_t>(pass))
     {
-      this->State.Chains = metropolis::SamplerState<Density>();
+      this->State.Chains.Restart(); // keeps the independent sweeps' buffers
     }
     for (int p = static_cast<int>(this->State.Chains.NextPass); p < pass; ++p)
     {

@@ -9,7 +9,9 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <type_traits>
@@ -44,163 +46,248 @@ struct HasCellHint : std::false_type
 };
 template<class Density>
 struct HasCellHint<Density,
-  std::void_t<decltype(std::declval<const Density&>().HintCell(
-    std::declval<typename Density::Cursor&>(), std::int64_t()))>> : std::true_type
+  std::void_t<decltype(std::declval<const Density&>()
+                         .HintCell(std::declval<typename Density::Cursor&>(), std::int64_t()))>>
+  : std::true_type
 {
 };
 
 namespace detail
 {
-/// Candidates drawn at once, so that their memory reads (the alias table, the cell's id
-/// and bound, its geometry, the density) are in flight together.
-constexpr int IndependentBatch = 32;
-
-/// One candidate of a batch: its random numbers, drawn in the order of one candidate at a
-/// time, and the stream after them (to stop exactly after the last one used).
-struct IndependentCandidate
+/// A chain's sweep: at most this many candidates, sorted by cell (from 2^20 over all chains,
+/// between 2^12 and 2^16 a chain), so that the sweeps of all chains together pass through
+/// memory in order instead of landing anywhere.
+inline std::uint64_t IndependentSweepSize(std::uint64_t chains)
 {
-  std::size_t Column = 0;
-  double Coin = 0.0;
-  double V = 0.0; ///< the cell in the drawn block
-  double R[3] = { 0.0, 0.0, 0.0 };
-  double U = 0.0;
-  std::size_t K = 0;
-  std::int64_t Cell = 0;
-  glm::dvec3 X{ 0.0 };
-  RandomStream After;
+  const std::uint64_t share = (std::uint64_t(1) << 20) / std::max<std::uint64_t>(1, chains);
+  return std::min<std::uint64_t>(std::uint64_t(1) << 16, std::max<std::uint64_t>(4096, share));
+}
+/// The sweeps of a round are cut into this many slices of the cells (equal shares of the
+/// total weight), each a task for one thread that runs every chain's candidates there in
+/// turn while the slice's part of the volume stays in cache (64 slices ran the brain MRI's
+/// draws 14% slower, 1024 no faster).
+constexpr std::size_t IndependentSlices = 256;
+/// How far ahead of the candidate being evaluated a slice finds its block (twice this) and
+/// its cell and point (this), loading what the next stage reads.
+constexpr std::uint64_t IndependentLookAhead = 16;
+
+/// The block b' >= b with prefix[b'] <= t < prefix[b' + 1], for prefix[b] <= t <
+/// prefix[blocks]: a galloping search forward from b (sorted targets move on by a few
+/// blocks each, so this costs O(log distance), not O(log blocks)).
+inline std::size_t BlockAt(const double* prefix, std::size_t blocks, std::size_t b, double t)
+{
+  if (t < prefix[b + 1])
+  {
+    return b;
+  }
+  std::size_t lo = b + 1; // prefix[lo] <= t
+  std::size_t step = 1;
+  std::size_t hi = lo + 1;
+  while (hi < blocks && prefix[hi] <= t)
+  {
+    lo = hi;
+    step *= 2;
+    hi = lo + step;
+  }
+  hi = std::min(hi, blocks); // prefix[hi] > t
+  return static_cast<std::size_t>(std::upper_bound(prefix + lo + 1, prefix + hi + 1, t) - prefix) -
+         1;
+}
+
+/// One chain's sweep of M candidates. Its random numbers:
+///   1. from the chain's stream, M + 1 exponential numbers E = -log(1 - U): their partial
+///      sums over the total of all M + 1, times the total weight, are the M order statistics
+///      of M uniform targets on [0, total) (sorted without a sort; each falls in one block
+///      of the prefix sums); then a key;
+///   2. per candidate j, from the key (SplitMixAt, so any order): v = number 5j (its cell
+///      in the block, IndependentCellIn), numbers 5j+1..5j+3 for its point in the cell
+///      (PointInCell; densities that draw their own take a stream seeded with number 5j+1),
+///      and u = number 5j+4: it is accepted when u x bound < rho;
+///   3. from the chain's stream, the accepted ones shuffled (Fisher-Yates: for q = a-1 down
+///      to 1, swap q with Below(q + 1)), so that the chain's output is in no spatial order.
+/// Given how many fall in each block, the candidates there are independent draws from its
+/// cells by volume x bound: the accepted points are independent draws from rho, and in
+/// random order any run of them is too.
+struct ChainSweep
+{
+  ChainSweep(std::vector<double>& sums, std::vector<DrawnPoint>& accepted)
+    : Sums(sums)
+    , Accepted(accepted)
+  {
+  }
+  std::uint64_t M = 0;
+  double Scale = 0.0;
+  std::uint64_t Key = 0;
+  std::vector<double>& Sums;
+  std::vector<DrawnPoint>& Accepted; ///< slice s's accepted from Begin[s] (then compacted)
+  std::vector<std::uint64_t> Begin;  ///< candidates of slice s: [Begin[s], Begin[s + 1])
+  std::vector<std::uint64_t> Count;  ///< accepted in slice s
+
+  /// Step 1 and the slices' candidate ranges.
+  void Draw(RandomStream& rng, std::uint64_t m, double total)
+  {
+    this->M = m;
+    this->Sums.resize(m);
+    double s = 0.0;
+    for (std::uint64_t j = 0; j < m; ++j)
+    {
+      s -= std::log(1.0 - rng.Uniform()); // 1 - U in (0, 1], exactly
+      this->Sums[j] = s;
+    }
+    s -= std::log(1.0 - rng.Uniform());
+    this->Scale = total / s;
+    this->Key = rng.Next();
+    this->Begin.assign(IndependentSlices + 1, m);
+    this->Begin[0] = 0;
+    std::uint64_t j = 0;
+    for (std::size_t q = 1; q < IndependentSlices; ++q)
+    {
+      const double edge = total * static_cast<double>(q) / static_cast<double>(IndependentSlices);
+      while (j < m && this->Target(j, total) < edge)
+      {
+        ++j;
+      }
+      this->Begin[q] = j;
+    }
+    this->Count.assign(IndependentSlices, 0);
+    this->Accepted.resize(m);
+  }
+  double Target(std::uint64_t j, double total) const
+  {
+    return std::min(this->Sums[j] * this->Scale, std::nextafter(total, 0.0));
+  }
+  /// Step 3: slices' accepted points together, in candidate order, then shuffled; their
+  /// number.
+  std::size_t Finish(RandomStream& rng)
+  {
+    std::size_t a = 0;
+    for (std::size_t q = 0; q < IndependentSlices; ++q)
+    {
+      for (std::uint64_t i = 0; i < this->Count[q]; ++i)
+      {
+        this->Accepted[a++] = this->Accepted[this->Begin[q] + i];
+      }
+    }
+    this->Accepted.resize(a);
+    for (std::size_t q = a; q-- > 1;)
+    {
+      std::swap(this->Accepted[q], this->Accepted[rng.Below(q + 1)]);
+    }
+    return a;
+  }
 };
 
-/// Chain c's points [begin, end): each candidate draws, in this order, the alias
-/// column and its coin (a block of cells), v (the cell in the block), three uniform
-/// numbers for the point in the cell, and u; it is accepted when u x bound < rho. Batched: all draws of a batch first, then the table
-/// reads, the points, their evaluation in order. The points and the stream afterwards
-/// are those of drawing one candidate at a time.
-template<class Density, class Out, class Stop>
-void IndependentChain(const Density& density, const SamplingTables& tables,
-  const AliasTable& cells, RandomStream& rng, ChainStatistics& stats, std::uint64_t begin,
-  std::uint64_t end, Out& out, Stop&& stop, bool& failed, ProgressPoll& poll)
+/// Step 2 for the candidates of slice q of one chain's sweep, as a pipeline: candidate j's
+/// block is found 2 x IndependentLookAhead candidates ahead of its evaluation, its cell and
+/// point IndependentLookAhead ahead, each stage loading what the next one reads.
+template<class Density>
+void SweepSlice(const Density& density,
+  const SamplingTables& tables,
+  ChainSweep& sweep,
+  std::size_t q,
+  typename Density::Cursor& cursor)
 {
-  auto cursor = density.NewCursor();
-  std::uint64_t misses = 0;
-  std::uint64_t i = begin;
-  IndependentCandidate batch[IndependentBatch];
-  while (i < end && !stop())
+  const LargeVector<double>& prefix = tables.IndependentPrefix();
+  const std::size_t blocks = prefix.size() - 1;
+  const double total = prefix.back();
+  const std::uint64_t first = sweep.Begin[q], end = sweep.Begin[q + 1];
+  const std::uint64_t key = sweep.Key;
+  DrawnPoint* accepted = sweep.Accepted.data() + first;
+  std::uint64_t count = 0;
+  if (first == end)
   {
-    for (IndependentCandidate& c : batch)
+    sweep.Count[q] = 0;
+    return;
+  }
+  constexpr std::uint64_t D = IndependentLookAhead;
+  constexpr std::uint64_t Ring = 4 * D; // a power of two above 2 D
+  std::size_t blockOf[Ring];
+  std::size_t entryOf[Ring];
+  glm::dvec3 pointOf[Ring];
+  std::size_t b =
+    static_cast<std::size_t>(
+      std::upper_bound(prefix.data(), prefix.data() + blocks, sweep.Target(first, total)) -
+      prefix.data()) -
+    1;
+  auto findBlock = [&](std::uint64_t j)
+  {
+    b = BlockAt(prefix.data(), blocks, b, sweep.Target(j, total));
+    blockOf[j % Ring] = b;
+    tables.PrefetchIndependentBlock(b);
+  };
+  auto placePoint = [&](std::uint64_t j)
+  {
+    const std::size_t k = tables.IndependentCellIn(blockOf[j % Ring], SplitMixUniform(key, 5 * j));
+    const std::int64_t cell = tables.Cells[k];
+    entryOf[j % Ring] = k;
+    glm::dvec3 x;
+    if constexpr (HasPointInCell<Density>::value)
     {
-      c.Column = cells.Column(rng, c.Coin);
-      c.V = rng.Uniform();
-      c.R[0] = rng.Uniform();
-      c.R[1] = rng.Uniform();
-      c.R[2] = rng.Uniform();
-      c.U = rng.Uniform();
-      c.After = rng;
-      cells.Prefetch(c.Column);
+      const double r[3] = { SplitMixUniform(key, 5 * j + 1),
+        SplitMixUniform(key, 5 * j + 2),
+        SplitMixUniform(key, 5 * j + 3) };
+      x = density.PointInCell(cell, r);
     }
-    for (IndependentCandidate& c : batch)
+    else
     {
-      c.K = cells.Resolve(c.Column, c.Coin); // the block, for now
-      tables.PrefetchIndependentBlock(c.K);
+      RandomStream own(SplitMixAt(key, 5 * j + 1));
+      x = density.UniformPointInCell(cell, own, cursor);
     }
-    for (IndependentCandidate& c : batch)
-    {
-      c.K = tables.IndependentCellIn(c.K, c.V);
-      c.Cell = tables.Cells[c.K];
-      density.PrefetchCellGeometry(c.Cell);
-    }
+    pointOf[j % Ring] = x;
     if constexpr (HasCellHint<Density>::value)
     {
-      for (const IndependentCandidate& c : batch)
-      {
-        density.PrefetchCellData(c.Cell);
-      }
+      density.PrefetchCellData(cell);
     }
-    for (IndependentCandidate& c : batch)
+    else if constexpr (HasPrefetch<Density>::value)
     {
-      c.X = density.PointInCell(c.Cell, c.R);
-      if constexpr (HasPrefetch<Density>::value && !HasCellHint<Density>::value)
-      {
-        density.Prefetch(c.X);
-      }
+      density.Prefetch(x);
     }
-    for (const IndependentCandidate& c : batch)
-    {
-      Evaluation e;
-      ++stats.Steps;
-      if constexpr (HasCellHint<Density>::value)
-      {
-        density.HintCell(cursor, c.Cell); // the point lies in it: no search
-      }
-      if (density.Evaluate(c.X, cursor, e) && e.Density > 0.0 && c.U * tables.Bound(c.K) < e.Density)
-      {
-        ++stats.Accepted;
-        out(i, c.X, e);
-        misses = 0;
-        if ((i & 4095) == 4095)
-        {
-          poll.Add(4096);
-        }
-        if (++i == end)
-        {
-          rng = c.After; // the candidates after this one were never drawn
-          break;
-        }
-      }
-      else if (++misses > 1000000)
-      {
-        failed = true; // rho is numerically zero on the candidates
-        return;
-      }
-    }
-  }
-}
-/// The same draws one candidate at a time, for densities whose point in a cell takes a
-/// varying number of random numbers (UniformPointInCell: VTK's general cells).
-template<class Density, class Out, class Stop>
-void IndependentChainOneByOne(const Density& density, const SamplingTables& tables,
-  const AliasTable& cells, RandomStream& rng, ChainStatistics& stats, std::uint64_t begin,
-  std::uint64_t end, Out& out, Stop&& stop, bool& failed, ProgressPoll& poll)
-{
-  auto cursor = density.NewCursor();
-  std::uint64_t misses = 0;
-  for (std::uint64_t i = begin; i < end && !stop(); ++i)
+  };
+  for (std::uint64_t j = first; j < std::min(end, first + 2 * D); ++j)
   {
-    for (;;)
+    findBlock(j);
+  }
+  for (std::uint64_t j = first; j < std::min(end, first + D); ++j)
+  {
+    placePoint(j);
+  }
+  for (std::uint64_t j = first; j < end; ++j)
+  {
+    if (j + 2 * D < end)
     {
-      const std::size_t block = cells.Sample(rng);
-      const std::size_t k = tables.IndependentCellIn(block, rng.Uniform());
-      const glm::dvec3 x = density.UniformPointInCell(tables.Cells[k], rng, cursor);
-      Evaluation e;
-      const double u = rng.Uniform();
-      ++stats.Steps;
-      if (density.Evaluate(x, cursor, e) && e.Density > 0.0 && u * tables.Bound(k) < e.Density)
-      {
-        ++stats.Accepted;
-        out(i, x, e);
-        misses = 0;
-        break;
-      }
-      if (++misses > 1000000)
-      {
-        failed = true; // rho is numerically zero on the candidates
-        return;
-      }
+      findBlock(j + 2 * D);
     }
-    if ((i & 4095) == 4095)
+    if (j + D < end)
     {
-      poll.Add(4096);
+      placePoint(j + D);
+    }
+    const std::size_t k = entryOf[j % Ring];
+    if constexpr (HasCellHint<Density>::value)
+    {
+      density.HintCell(cursor, tables.Cells[k]); // the point lies in it: no search
+    }
+    Evaluation e;
+    const glm::dvec3& x = pointOf[j % Ring];
+    if (density.Evaluate(x, cursor, e) && e.Density > 0.0 &&
+        SplitMixUniform(key, 5 * j + 4) * tables.Bound(k) < e.Density)
+    {
+      accepted[count++] = DrawnPoint{ x, e };
     }
   }
+  sweep.Count[q] = count;
 }
 } // namespace detail
 
 /// Exact independent draws (the statistical limit, tau = 1): a cell with probability
-/// proportional to volume x bound (an alias table of blocks of cells, then the cell in
-/// its block), a point uniform in it, accepted with
-/// probability rho / bound. Points are written in chain order like RunSampler's, chain c
-/// drawing from stream c, so the output does not depend on the thread count. The
-/// statistics count each proposal as a step and each accepted draw as accepted. Passes
-/// work as for RunSamplerPass.
+/// proportional to volume x bound (the prefix sums of blocks of cells, then the cell in its
+/// block), a point uniform in it, accepted with probability rho / bound. Chain c draws its
+/// candidates in sweeps of min(IndependentSweepSize(chains), its points not yet drawn),
+/// sorted by cell (detail::ChainSweep), and writes each sweep's accepted points in random
+/// order, keeping those past the end of a pass for the next. The sweeps of all chains run
+/// together, slice by slice of the cells, on all threads. Points are written in chain order
+/// like RunSampler's, chain c drawing from stream c: the output depends on neither the
+/// thread count nor the number of passes. The statistics count each candidate as a step
+/// and each accepted draw as accepted. Passes work as for RunSamplerPass.
 template<class Density, class Out>
 SamplerResult RunIndependentSamplerPass(const Density& density,
   const SamplingTables& tables,
@@ -218,7 +305,15 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
     state.ChainOffsets = ChainOffsets(settings.NumberOfPoints, chains);
     state.Streams = RandomStream::MakeStreams(settings.Seed, chains + 1);
     state.Chains.assign(chains, ChainState<Density>());
-    if (tables.IndependentCells().Empty())
+    state.Carry.resize(chains);
+    for (std::vector<DrawnPoint>& held : state.Carry)
+    {
+      held.clear();
+    }
+    state.Drawn.assign(chains, 0);
+    state.SweepSums.resize(chains);
+    state.SweepPoints.resize(chains);
+    if (tables.IndependentPrefix().empty())
     {
       result.StartFailed = true;
       return result;
@@ -226,43 +321,99 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
     state.Started = true;
     state.NextPass = 0;
   }
-  const AliasTable& cells = tables.IndependentCells();
   result.ChainOffsets = PassOffsets(state.ChainOffsets, pass, passes);
   const int threads = ResolveThreads(settings.NumberOfThreads);
-  std::atomic<bool> failed(false);
+  const double total = tables.IndependentPrefix().back();
+  const std::uint64_t sweepSize = detail::IndependentSweepSize(chains);
   ProgressPoll poll(progress, static_cast<double>(result.ChainOffsets.back()));
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-  for (std::int64_t c = 0; c < static_cast<std::int64_t>(chains); ++c)
+  std::vector<std::uint64_t> at(result.ChainOffsets.begin(), result.ChainOffsets.end() - 1);
+  std::vector<std::uint64_t> misses(chains, 0);
+  std::vector<detail::ChainSweep> sweeps;
+  sweeps.reserve(chains);
+  for (std::uint64_t c = 0; c < chains; ++c)
   {
-    // Thread-local copies while drawing (neighbouring chains run on other threads).
-    RandomStream rng = state.Streams[c];
-    ChainStatistics stats = state.Chains[c].Statistics;
-    const std::uint64_t begin = result.ChainOffsets[c], end = result.ChainOffsets[c + 1];
-    bool chainFailed = false;
-    auto stop = [&] { return poll.Stopped() || failed.load(std::memory_order_relaxed); };
-    if constexpr (HasPointInCell<Density>::value)
+    sweeps.emplace_back(state.SweepSums[c], state.SweepPoints[c]);
+  }
+  std::vector<std::int64_t> active;
+  bool failed = false;
+  for (;;)
+  {
+    // Each chain writes what it holds: points carried over, or its last sweep's.
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (std::int64_t c = 0; c < static_cast<std::int64_t>(chains); ++c)
     {
-      detail::IndependentChain(
-        density, tables, cells, rng, stats, begin, end, out, stop, chainFailed, poll);
+      std::vector<DrawnPoint>& held = state.Carry[c];
+      const std::uint64_t end = result.ChainOffsets[c + 1];
+      const std::uint64_t n = std::min<std::uint64_t>(held.size(), end - at[c]);
+      for (std::uint64_t i = 0; i < n; ++i)
+      {
+        out(at[c] + i, held[i].X, held[i].E);
+      }
+      at[c] += n;
+      held.erase(held.begin(), held.begin() + static_cast<std::ptrdiff_t>(n));
     }
-    else
+    active.clear();
+    for (std::uint64_t c = 0; c < chains; ++c)
     {
-      detail::IndependentChainOneByOne(
-        density, tables, cells, rng, stats, begin, end, out, stop, chainFailed, poll);
+      if (at[c] < result.ChainOffsets[c + 1])
+      {
+        active.push_back(static_cast<std::int64_t>(c));
+      }
     }
-    if (chainFailed)
+    if (active.empty() || poll.Stopped())
     {
-      failed.store(true);
+      break;
     }
-    state.Streams[c] = rng;
-    state.Chains[c].Statistics = stats;
+    const std::int64_t count = static_cast<std::int64_t>(active.size());
+#pragma omp parallel num_threads(threads)
+    {
+#pragma omp for schedule(dynamic, 1)
+      for (std::int64_t a = 0; a < count; ++a)
+      {
+        const std::int64_t c = active[a];
+        const std::uint64_t total_c = state.ChainOffsets[c + 1] - state.ChainOffsets[c];
+        sweeps[c].Draw(state.Streams[c], std::min(sweepSize, total_c - state.Drawn[c]), total);
+      }
+      auto cursor = density.NewCursor();
+#pragma omp for schedule(dynamic, 1)
+      for (std::int64_t q = 0; q < static_cast<std::int64_t>(detail::IndependentSlices); ++q)
+      {
+        for (std::int64_t c : active)
+        {
+          detail::SweepSlice(density, tables, sweeps[c], static_cast<std::size_t>(q), cursor);
+        }
+      }
+#pragma omp for schedule(dynamic, 1)
+      for (std::int64_t a = 0; a < count; ++a)
+      {
+        const std::int64_t c = active[a];
+        detail::ChainSweep& sweep = sweeps[c];
+        const std::size_t accepted = sweep.Finish(state.Streams[c]);
+        ChainStatistics& stats = state.Chains[c].Statistics;
+        stats.Steps += sweep.M;
+        stats.Accepted += accepted;
+        state.Drawn[c] += accepted;
+        misses[c] = accepted == 0 ? misses[c] + sweep.M : 0;
+        state.Carry[c].swap(sweep.Accepted); // the carry (empty by now) keeps its room
+      }
+    }
+    std::uint64_t drawn = 0;
+    for (std::int64_t c : active)
+    {
+      drawn += state.Carry[c].size();
+      failed = failed || misses[c] > 1000000; // rho is numerically zero on the candidates
+    }
+    if (failed || !poll.Add(drawn))
+    {
+      break;
+    }
   }
   for (const ChainState<Density>& chain : state.Chains)
   {
     result.Statistics.Add(chain.Statistics);
   }
-  result.StartFailed = failed.load();
-  result.Completed = !poll.Stopped() && !failed.load();
+  result.StartFailed = failed;
+  result.Completed = !poll.Stopped() && !failed;
   state.NextPass = pass + 1;
   return result;
 }

@@ -55,6 +55,23 @@ private:
   std::uint64_t S[4];
 };
 
+/// Counter-based numbers: output `index` of the SplitMix64 sequence started at `key`
+/// (Steele, Lea and Flood 2014), computed directly, so that a sweep of candidates can draw
+/// any candidate's numbers in any order.
+inline std::uint64_t SplitMixAt(std::uint64_t key, std::uint64_t index)
+{
+  std::uint64_t z = key + (index + 1) * 0x9e3779b97f4a7c15ULL;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+/// Uniform in [0, 1) with 53 bits from SplitMixAt.
+inline double SplitMixUniform(std::uint64_t key, std::uint64_t index)
+{
+  return static_cast<double>(SplitMixAt(key, index) >> 11) * 0x1.0p-53;
+}
+
 } // namespace metropolis
 
 #endif

@@ -19,6 +19,13 @@
 namespace metropolis
 {
 
+/// A point drawn and evaluated, kept until it is written.
+struct DrawnPoint
+{
+  glm::dvec3 X{ 0.0 };
+  Evaluation E;
+};
+
 struct SamplerSettings
 {
   std::uint64_t NumberOfPoints = 0;
@@ -50,7 +57,6 @@ inline std::vector<std::uint64_t> ChainOffsets(std::uint64_t points, std::uint64
 /// Chains interleaved on one thread at most (enough to overlap the cache misses of the
 /// density lookups; more only adds state).
 constexpr std::uint64_t MaximumGroupSize = 8;
-
 
 /// Passes (streamed sampling). One execution's points can be drawn in K passes that hold
 /// 1/K of them each: pass k records, in every chain c, the points
@@ -88,6 +94,29 @@ struct SamplerState
   std::vector<std::uint64_t> ChainOffsets; ///< the one-pass layout: n_c per chain
   std::vector<RandomStream> Streams;       ///< chain c uses stream c; the starts, the last
   std::vector<ChainState<Density>> Chains; ///< Metropolis: state after the last pass
+  /// Independent draws: points chain c accepted and has not yet written (its sorted sweep
+  /// that straddled the end of the last pass), and how many it has accepted in all.
+  std::vector<std::vector<DrawnPoint>> Carry;
+  std::vector<std::uint64_t> Drawn;
+  /// Independent draws: each chain's sweep buffers (its sorted targets, its accepted
+  /// points), kept from run to run (Restart) because fresh pages cost more than filling
+  /// them on virtual machines.
+  std::vector<std::vector<double>> SweepSums;
+  std::vector<std::vector<DrawnPoint>> SweepPoints;
+
+  /// A new run (pass 0 next) that keeps the buffers.
+  void Restart()
+  {
+    SamplerState fresh;
+    fresh.SweepSums.swap(this->SweepSums);
+    fresh.SweepPoints.swap(this->SweepPoints);
+    fresh.Carry.swap(this->Carry);
+    for (std::vector<DrawnPoint>& held : fresh.Carry)
+    {
+      held.clear();
+    }
+    *this = std::move(fresh);
+  }
 };
 
 /// Progress and abort for the threads of one pass: any thread adds the steps it took; the
@@ -128,7 +157,10 @@ public:
     return !this->Stopped();
   }
 
-  bool Stopped() const { return this->Stop.load(std::memory_order_relaxed); }
+  bool Stopped() const
+  {
+    return this->Stop.load(std::memory_order_relaxed);
+  }
 
 private:
   void Report(std::uint64_t done)

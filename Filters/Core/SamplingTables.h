@@ -114,11 +114,12 @@ struct SamplingTables
   std::vector<std::int64_t> Sites;
   bool HaveSites = false;
   /// The independent draws' blocks of IndependentBlock consecutive entries of Cells, by
-  /// their sum of volume x bound: built by IndependentCells() on first use, then kept with
-  /// the tables (it depends on nothing else; 12 bytes a block, 1.5 bytes a cell; blocks of
-  /// 16 ran the draws 2x slower, 4 cost 0.4 B/vertex more at 256^3).
+  /// their sum of volume x bound, as prefix sums in the order of Cells (IndependentPrefix:
+  /// entry b is the sum over the blocks before b, the last the total): built on first
+  /// use, then kept with the tables (it depends on nothing else; 8 bytes a block, 1 byte a
+  /// cell; blocks of 16 ran the draws 2x slower, 4 cost 0.4 B/vertex more at 256^3).
   static constexpr std::size_t IndependentBlock = 8;
-  mutable AliasTable IndependentCellTable;
+  mutable LargeVector<double> IndependentBlockSums;
   mutable bool HaveIndependentCells = false;
   double TotalMass = 0.0;           ///< integral of rho over the data set
   double SupportVolume = 0.0;       ///< total volume of Cells
@@ -128,7 +129,10 @@ struct SamplingTables
   {
     return this->CellVolume.empty() ? this->UniformCellVolume : this->CellVolume[c];
   }
-  double Bound(std::size_t c) const { return static_cast<double>(this->CellBound[c]) * this->BoundScale; }
+  double Bound(std::size_t c) const
+  {
+    return static_cast<double>(this->CellBound[c]) * this->BoundScale;
+  }
   /// Start loading what Cells[c] and Bound(c) read.
   void Prefetch(std::size_t c) const
   {
@@ -136,25 +140,41 @@ struct SamplingTables
     __builtin_prefetch(this->CellBound.data() + c);
   }
 
-  /// The independent draws' alias table (built once; call before any parallel use). Empty
-  /// when no cell has a positive, finite weight.
-  const AliasTable& IndependentCells() const
+  /// The independent draws' prefix sums of block weights (built once; call before any
+  /// parallel use): blocks + 1 entries, from 0 to the total. Empty when no cell has a
+  /// positive weight or the total is not finite.
+  const LargeVector<double>& IndependentPrefix() const
   {
     if (!this->HaveIndependentCells)
     {
       const std::size_t n = this->Cells.size();
-      std::vector<double> weights((n + IndependentBlock - 1) / IndependentBlock, 0.0);
-      for (std::size_t b = 0; b < weights.size(); ++b)
+      const std::size_t blocks = (n + IndependentBlock - 1) / IndependentBlock;
+      LargeVector<double>& prefix = this->IndependentBlockSums;
+      prefix.resize(blocks + 1);
+      prefix[0] = 0.0;
+      // The blocks' sums on all threads (first touch of the pages included), then one scan.
+#pragma omp parallel for schedule(static)
+      for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks); ++b)
       {
-        for (std::size_t c = b * IndependentBlock; c < std::min(n, (b + 1) * IndependentBlock); ++c)
+        double w = 0.0; // the sum IndependentCellIn forms, in its order
+        const std::size_t first = static_cast<std::size_t>(b) * IndependentBlock;
+        for (std::size_t c = first; c < std::min(n, first + IndependentBlock); ++c)
         {
-          weights[b] += this->Volume(c) * this->Bound(c);
+          w += this->Volume(c) * this->Bound(c);
         }
+        prefix[b + 1] = w;
       }
-      this->IndependentCellTable.Build(weights.data(), weights.size());
+      for (std::size_t b = 0; b < blocks; ++b)
+      {
+        prefix[b + 1] += prefix[b];
+      }
+      if (!(prefix.back() > 0.0 && std::isfinite(prefix.back())))
+      {
+        prefix.clear();
+      }
       this->HaveIndependentCells = true;
     }
-    return this->IndependentCellTable;
+    return this->IndependentBlockSums;
   }
   /// The cell of block b where v in [0, 1) falls among its cells' volume x bound: with the
   /// block drawn by its sum, each entry c of Cells is drawn with probability volume x bound
@@ -276,7 +296,9 @@ struct TableBlock
 
 /// The tables from the blocks' cells, in block order, freeing each block once copied: the
 /// relative float bounds, the volumes (or one for all), the mass, the volume alias table.
-inline void MergeBlocks(std::vector<TableBlock>& parts, std::int64_t n, std::int64_t blockSize,
+inline void MergeBlocks(std::vector<TableBlock>& parts,
+  std::int64_t n,
+  std::int64_t blockSize,
   SamplingTables& tables)
 {
   using Block = TableBlock;
@@ -375,9 +397,9 @@ SamplingTables BuildSamplingTables(const Density& density, int threads, float* c
           if (cellMeans)
           {
             const double mean = s.Mass / s.Volume;
-            cellMeans[c] = mean > 0.0
-              ? std::max(static_cast<float>(mean), std::numeric_limits<float>::denorm_min())
-              : 0.0f;
+            cellMeans[c] = mean > 0.0 ? std::max(static_cast<float>(mean),
+                                          std::numeric_limits<float>::denorm_min())
+                                      : 0.0f;
           }
         }
       }

@@ -3,13 +3,13 @@
 // chain's invariance under each proposal kernel, and the ESS estimator.
 #include "Core/AliasTable.h"
 #include "Core/CellQuadrature.h"
-#include "Core/MetropolisChain.h"
-#include "Core/MetropolisRandom.h"
 #include "Core/IndependentSampler.h"
 #include "Core/MethodChoice.h"
+#include "Core/MetropolisChain.h"
+#include "Core/MetropolisRandom.h"
 #include "Core/RegularGridDensity.h"
-#include "Core/TetrahedralMeshDensity.h"
 #include "Core/SamplingTables.h"
+#include "Core/TetrahedralMeshDensity.h"
 #include "Core/TransferFunction.h"
 
 #include <vtkNew.h>
@@ -625,8 +625,9 @@ TEST(Sampling, CompactLayoutIsTheFloatRoundedField)
     RandomStream values(3);
     for (std::int64_t i = 0; i < n; ++i)
     {
-      const float s = i == 5 ? std::nanf("")
-                             : (i == 9 ? INFINITY : static_cast<float>(1.0 + 2.0 * values.Uniform()));
+      const float s = i == 5
+                        ? std::nanf("")
+                        : (i == 9 ? INFINITY : static_cast<float>(1.0 + 2.0 * values.Uniform()));
       compact.Compact[2 * static_cast<std::size_t>(i) + 1] = s;
       const bool finite = std::isfinite(s);
       separate.Scalar.push_back(finite ? s : 0.0);
@@ -670,11 +671,17 @@ TEST(Sampling, CompactLayoutIsTheFloatRoundedField)
     settings.Chain.StepLength = 1.5;
     std::vector<glm::dvec3> pa(5000), pb(5000);
     RunSampler(
-      a, ta, settings,
-      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { pa[i] = x; }, nullptr);
+      a,
+      ta,
+      settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { pa[i] = x; },
+      nullptr);
     RunSampler(
-      b, tb, settings,
-      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { pb[i] = x; }, nullptr);
+      b,
+      tb,
+      settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { pb[i] = x; },
+      nullptr);
     EXPECT_TRUE(pa == pb) << (cells ? "cell data" : "point data");
 
     // The split layout (a finite float array read in place, rho as floats): the compact
@@ -704,8 +711,11 @@ TEST(Sampling, CompactLayoutIsTheFloatRoundedField)
     const SamplingTables tc = BuildSamplingTables(c, 2);
     std::vector<glm::dvec3> pc(5000);
     RunSampler(
-      c, tc, settings,
-      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { pc[i] = x; }, nullptr);
+      c,
+      tc,
+      settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { pc[i] = x; },
+      nullptr);
     EXPECT_TRUE(pb == pc) << (cells ? "cell data" : "point data") << ": in place";
     // Out of a float's range: nothing is used in place.
     DensityField wide;
@@ -721,7 +731,8 @@ TEST(Sampling, CompactLayoutIsTheFloatRoundedField)
     tiny.Compact = compact.Compact;
     for (std::int64_t i = 0; i < n; ++i)
     {
-      tiny.Compact[2 * static_cast<std::size_t>(i) + 1] = i == 0 ? 1.0f : static_cast<float>(2.0 + i % 2);
+      tiny.Compact[2 * static_cast<std::size_t>(i) + 1] =
+        i == 0 ? 1.0f : static_cast<float>(2.0 + i % 2);
     }
     EXPECT_FALSE(tiny.PreClassifyCompact());
     ASSERT_TRUE(tiny.Compact.empty());
@@ -838,8 +849,9 @@ struct SmallTetrahedra
           this->Field.Density.push_back(v);
         }
     auto id = [n](int i, int j, int k) { return std::int64_t(i + n * (j + n * k)); };
-    const int perms[6][3] = { { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 },
-      { 2, 1, 0 } };
+    const int perms[6][3] = {
+      { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 }, { 2, 1, 0 }
+    };
     for (int k = 0; k + 1 < n; ++k)
       for (int j = 0; j + 1 < n; ++j)
         for (int i = 0; i + 1 < n; ++i)
@@ -854,8 +866,11 @@ struct SmallTetrahedra
             }
           }
     this->Density = std::make_unique<TetrahedralMeshDensity>(this->Points.data(),
-      std::int64_t(this->Points.size() / 3), this->Ids.data(), std::int64_t(this->Ids.size() / 4),
-      this->Field, 2);
+      std::int64_t(this->Points.size() / 3),
+      this->Ids.data(),
+      std::int64_t(this->Ids.size() / 4),
+      this->Field,
+      2);
   }
   /// The independent sampler's part of the tables (the filter builds them from VTK's cells):
   /// the tetrahedra with a positive corner, their volumes and corner maxima.
@@ -878,7 +893,8 @@ struct SmallTetrahedra
       if (bound > 0.0)
       {
         t.Cells.Append(c);
-        t.CellVolume.push_back(std::abs(glm::dot(p[1] - p[0], glm::cross(p[2] - p[0], p[3] - p[0]))) / 6.0);
+        t.CellVolume.push_back(
+          std::abs(glm::dot(p[1] - p[0], glm::cross(p[2] - p[0], p[3] - p[0]))) / 6.0);
         bounds.push_back(bound);
       }
     }
@@ -891,34 +907,46 @@ struct SmallTetrahedra
   }
 };
 
-// One candidate at a time, in the documented order of draws (the alias column and its
-// coin: a block of 8 cells by its sum of volume x bound; v: the cell in it by its own;
-// three uniform numbers for the point in the cell, u): chain c's points.
+// The documented independent draws, one chain and one candidate at a time: sweeps of
+// m = min(2^16, max(4096, 2^20 / chains), points still to draw) candidates; per sweep m + 1
+// exponential numbers from the chain's stream (their partial sums over the total, times
+// the total weight, are the sorted targets; each falls in one block of 8 cells by its sum
+// of volume x bound), a key, and per candidate j SplitMix numbers 5j (its cell in the
+// block), 5j+1..5j+3 (its point in the cell), 5j+4 (u); the accepted ones shuffled with the
+// chain's stream. Blocks found by binary search, not the sampler's galloping from a slice.
 template<class Density>
 std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
-  const SamplingTables& tables, std::uint64_t seed, std::uint64_t n, std::uint64_t chains)
+  const SamplingTables& tables,
+  std::uint64_t seed,
+  std::uint64_t n,
+  std::uint64_t chains)
 {
   const std::size_t block = SamplingTables::IndependentBlock;
-  std::vector<double> weights((tables.Cells.size() + block - 1) / block, 0.0);
-  for (std::size_t c = 0; c < tables.Cells.size(); ++c)
+  const std::size_t blocks = (tables.Cells.size() + block - 1) / block;
+  std::vector<double> prefix(blocks + 1, 0.0);
+  for (std::size_t b = 0; b < blocks; ++b)
   {
-    weights[c / block] += tables.Volume(c) * tables.Bound(c);
+    double w = 0.0;
+    for (std::size_t c = b * block; c < std::min(tables.Cells.size(), (b + 1) * block); ++c)
+    {
+      w += tables.Volume(c) * tables.Bound(c);
+    }
+    prefix[b + 1] = prefix[b] + w;
   }
-  AliasTable cells;
-  EXPECT_TRUE(cells.Build(weights));
+  const double total = prefix.back();
   auto cellIn = [&](std::size_t b, double v)
   {
-    double total = 0.0;
+    double sum = 0.0;
     const std::size_t end = std::min(tables.Cells.size(), (b + 1) * block);
     for (std::size_t c = b * block; c < end; ++c)
     {
-      total += tables.Volume(c) * tables.Bound(c);
+      sum += tables.Volume(c) * tables.Bound(c);
     }
     double at = 0.0;
     for (std::size_t c = b * block; c < end; ++c)
     {
       at += tables.Volume(c) * tables.Bound(c);
-      if (v * total < at)
+      if (v * sum < at)
       {
         return c;
       }
@@ -926,6 +954,8 @@ std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
     ADD_FAILURE() << "v at the block's edge";
     return end - 1;
   };
+  const std::uint64_t sweep =
+    std::min<std::uint64_t>(65536, std::max<std::uint64_t>(4096, (1u << 20) / chains));
   std::vector<RandomStream> streams = RandomStream::MakeStreams(seed, chains + 1);
   const std::vector<std::uint64_t> offsets = ChainOffsets(n, chains);
   std::vector<glm::dvec3> points(n);
@@ -933,38 +963,60 @@ std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
   {
     RandomStream& rng = streams[ch];
     auto cursor = density.NewCursor();
-    for (std::uint64_t i = offsets[ch]; i < offsets[ch + 1]; ++i)
+    std::uint64_t i = offsets[ch];
+    while (i < offsets[ch + 1])
     {
-      for (;;)
+      const std::uint64_t m = std::min(sweep, offsets[ch + 1] - i);
+      std::vector<double> sums(m);
+      double s = 0.0;
+      for (std::uint64_t j = 0; j < m; ++j)
       {
-        double coin;
-        const std::size_t column = cells.Column(rng, coin);
-        const double v = rng.Uniform();
-        double r[3];
-        r[0] = rng.Uniform();
-        r[1] = rng.Uniform();
-        r[2] = rng.Uniform();
-        const double u = rng.Uniform();
-        const std::size_t k = cellIn(cells.Resolve(column, coin), v);
+        s -= std::log(1.0 - rng.Uniform());
+        sums[j] = s;
+      }
+      s -= std::log(1.0 - rng.Uniform());
+      const std::uint64_t key = rng.Next();
+      std::vector<glm::dvec3> accepted;
+      for (std::uint64_t j = 0; j < m; ++j)
+      {
+        const double t = std::min(sums[j] * (total / s), std::nextafter(total, 0.0));
+        const std::size_t b = static_cast<std::size_t>(
+          std::upper_bound(prefix.begin(), prefix.end() - 1, t) - prefix.begin() - 1);
+        const std::size_t k = cellIn(b, SplitMixUniform(key, 5 * j));
+        const double r[3] = { SplitMixUniform(key, 5 * j + 1),
+          SplitMixUniform(key, 5 * j + 2),
+          SplitMixUniform(key, 5 * j + 3) };
         const glm::dvec3 x = density.PointInCell(tables.Cells[k], r);
         Evaluation e;
-        if (density.Evaluate(x, cursor, e) && e.Density > 0.0 && u * tables.Bound(k) < e.Density)
+        if (density.Evaluate(x, cursor, e) && e.Density > 0.0 &&
+            SplitMixUniform(key, 5 * j + 4) * tables.Bound(k) < e.Density)
         {
-          points[i] = x;
-          break;
+          accepted.push_back(x);
         }
+      }
+      for (std::size_t q = accepted.size(); q-- > 1;)
+      {
+        std::swap(accepted[q], accepted[rng.Below(q + 1)]);
+      }
+      for (const glm::dvec3& x : accepted)
+      {
+        points[i++] = x;
       }
     }
   }
   return points;
 }
 
-// The batched sampler's points, pass by pass, put back in one-pass order (chain c's points
+// The sampler's points, pass by pass, put back in one-pass order (chain c's points
 // of each pass follow its points of the passes before).
 template<class Density>
 std::vector<glm::dvec3> BatchedIndependentDraws(const Density& density,
-  const SamplingTables& tables, std::uint64_t seed, std::uint64_t n, std::uint64_t chains,
-  int threads, int passes)
+  const SamplingTables& tables,
+  std::uint64_t seed,
+  std::uint64_t n,
+  std::uint64_t chains,
+  int threads,
+  int passes)
 {
   SamplerSettings settings;
   settings.NumberOfPoints = n;
@@ -979,8 +1031,14 @@ std::vector<glm::dvec3> BatchedIndependentDraws(const Density& density,
   {
     const std::vector<std::uint64_t> offsets = PassOffsets(whole, pass, passes);
     std::vector<glm::dvec3> got(offsets.back());
-    const SamplerResult result = RunIndependentSamplerPass(density, tables, settings, state, pass,
-      passes, [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { got[i] = x; },
+    const SamplerResult result = RunIndependentSamplerPass(
+      density,
+      tables,
+      settings,
+      state,
+      pass,
+      passes,
+      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { got[i] = x; },
       nullptr);
     EXPECT_TRUE(result.Completed);
     for (std::uint64_t ch = 0; ch < chains; ++ch)
@@ -995,30 +1053,60 @@ std::vector<glm::dvec3> BatchedIndependentDraws(const Density& density,
 }
 } // namespace
 
-// The independent sampler draws its candidates in batches so that their memory reads are in
-// flight together (and, on tetrahedra, evaluates each in the cell it was drawn in): its
-// points are those of one candidate at a time, for 1 and 2 threads, in 1 or 3 passes.
-TEST(Sampling, BatchedIndependentDrawsAreTheSequentialOnes)
+// The independent sampler runs all chains' sweeps together, slice by slice of the cells on
+// all threads, as a pipeline of lookups (and, on tetrahedra, evaluates each candidate in
+// the cell it was drawn in): its points are the documented ones of one chain and one
+// candidate at a time, for 1 and 2 threads, in 1 or 3 passes (a sweep that straddles a
+// pass is carried over), with sweeps of 65,536 (5 chains) and of 4,096 (300 chains).
+TEST(Sampling, SweptIndependentDrawsAreTheSequentialOnes)
 {
   const SmallGrid grid;
   const SmallTetrahedra tets;
   const SamplingTables gridTables = BuildSamplingTables(grid.Density, 2);
   const SamplingTables tetTables = tets.Tables();
-  const std::uint64_t n = 20011, chains = 5, seed = 77; // n: not a multiple of the batch
-  const auto gridExpected = SequentialIndependentDraws(grid.Density, gridTables, seed, n, chains);
-  const auto tetExpected = SequentialIndependentDraws(*tets.Density, tetTables, seed, n, chains);
-  for (int threads : { 1, 2 })
+  const std::uint64_t seed = 77;
+  // n: more than a sweep a chain, and not a multiple of it.
+  for (const auto& [n, chains] : { std::pair<std::uint64_t, std::uint64_t>{ 400011, 5 },
+         std::pair<std::uint64_t, std::uint64_t>{ 1500007, 300 } })
   {
-    for (int passes : { 1, 3 })
+    const auto gridExpected = SequentialIndependentDraws(grid.Density, gridTables, seed, n, chains);
+    const auto tetExpected = SequentialIndependentDraws(*tets.Density, tetTables, seed, n, chains);
+    for (int threads : { 1, 2 })
     {
-      EXPECT_TRUE(gridExpected ==
-        BatchedIndependentDraws(grid.Density, gridTables, seed, n, chains, threads, passes))
-        << "grid, " << threads << " threads, " << passes << " passes";
-      EXPECT_TRUE(tetExpected ==
-        BatchedIndependentDraws(*tets.Density, tetTables, seed, n, chains, threads, passes))
-        << "tetrahedra, " << threads << " threads, " << passes << " passes";
+      for (int passes : { 1, 3 })
+      {
+        EXPECT_TRUE(gridExpected == BatchedIndependentDraws(
+                                      grid.Density, gridTables, seed, n, chains, threads, passes))
+          << "grid, " << chains << " chains, " << threads << " threads, " << passes << " passes";
+        EXPECT_TRUE(tetExpected == BatchedIndependentDraws(
+                                     *tets.Density, tetTables, seed, n, chains, threads, passes))
+          << "tetrahedra, " << chains << " chains, " << threads << " threads, " << passes
+          << " passes";
+      }
     }
   }
+}
+
+// SplitMixAt(key, i) is output i of the SplitMix64 generator seeded with key (Steele, Lea and
+// Flood 2014: state += 0x9e3779b97f4a7c15, then the mix), and SplitMixUniform its top 53 bits.
+TEST(Random, SplitMixAtIsTheSequence)
+{
+  for (std::uint64_t key : { std::uint64_t(0), std::uint64_t(1234567), ~std::uint64_t(0) })
+  {
+    std::uint64_t state = key;
+    for (std::uint64_t i = 0; i < 1000; ++i)
+    {
+      state += 0x9e3779b97f4a7c15ULL;
+      std::uint64_t z = state;
+      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+      z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+      z ^= z >> 31;
+      ASSERT_EQ(SplitMixAt(key, i), z) << key << " " << i;
+      ASSERT_EQ(SplitMixUniform(key, i), static_cast<double>(z >> 11) * 0x1.0p-53);
+    }
+  }
+  // The first output of seed 0 (the reference implementation's published value).
+  EXPECT_EQ(SplitMixAt(0, 0), 0xe220a8397b1dcdafULL);
 }
 
 // ImageTau, the Automatic method's measure of the chains: 1 for independent points, and the
@@ -1037,8 +1125,8 @@ TEST(Sampling, ImageTauOfIndependentAndRepeatedPoints)
       for (std::uint64_t i = offsets[c]; i < offsets[c + 1]; ++i)
       {
         const bool repeat = i > offsets[c] && rng.Uniform() < r;
-        points[i] = repeat ? points[i - 1]
-                           : glm::dvec3(rng.Uniform(), rng.Uniform(), rng.Uniform());
+        points[i] =
+          repeat ? points[i - 1] : glm::dvec3(rng.Uniform(), rng.Uniform(), rng.Uniform());
       }
     }
     const double tau = ImageTau(offsets, [&](std::uint64_t i) { return points[i]; });
