@@ -4,8 +4,8 @@
 #ifndef DensityField_h
 #define DensityField_h
 
-#include "Threads.h"
 #include "LargeAllocation.h"
+#include "Threads.h"
 #include "TransferFunction.h"
 
 #include <algorithm>
@@ -85,7 +85,10 @@ struct DensityField
   float* RhoExternal = nullptr;
   const void* ScalarInPlace = nullptr;
   /// rho's floats of the split layout, wherever they are held.
-  const float* RhoData() const { return this->RhoExternal ? this->RhoExternal : this->RhoFloat.data(); }
+  const float* RhoData() const
+  {
+    return this->RhoExternal ? this->RhoExternal : this->RhoFloat.data();
+  }
   InPlaceType InPlaceKind = InPlaceType::Float;
 
   /// f(const T* data) for an in-place array of type `kind`.
@@ -234,7 +237,7 @@ struct DensityField
       const bool finite = std::isfinite(v);
       const double rho = finite ? this->Function(v) : 0.0;
       if (rho != 0.0 && !(rho >= static_cast<double>(std::numeric_limits<float>::min()) &&
-                           rho <= static_cast<double>(std::numeric_limits<float>::max())))
+                          rho <= static_cast<double>(std::numeric_limits<float>::max())))
       {
         ++outOfRange;
       }
@@ -265,8 +268,10 @@ struct DensityField
   /// the scalars (double pairs). `into`, when given, receives the n floats instead of
   /// RhoFloat and must outlive the field (RhoExternal).
   template<class T>
-  bool PreClassifyInPlace(
-    const T* scalars, std::int64_t n, int numberOfThreads = 0, float* into = nullptr)
+  bool PreClassifyInPlace(const T* scalars,
+    std::int64_t n,
+    int numberOfThreads = 0,
+    float* into = nullptr)
   {
     this->Mode = Classification::Pre;
     LargeVector<double>().swap(this->Density);
@@ -287,7 +292,7 @@ struct DensityField
     {
       const double r = this->Function(static_cast<double>(scalars[i]));
       if (r != 0.0 && !(r >= static_cast<double>(std::numeric_limits<float>::min()) &&
-                         r <= static_cast<double>(std::numeric_limits<float>::max())))
+                        r <= static_cast<double>(std::numeric_limits<float>::max())))
       {
         ++outOfRange;
       }
@@ -312,7 +317,8 @@ struct DensityField
     const void* data = this->ScalarInPlace;
     this->ScalarInPlace = nullptr;
     const int threads = ResolveThreads(numberOfThreads);
-    WithScalars(this->InPlaceKind, data,
+    WithScalars(this->InPlaceKind,
+      data,
       [&](const auto* scalars)
       {
         if (this->PreClassifyInPlace(scalars, n, threads, into))
@@ -368,8 +374,12 @@ struct DensityField
   /// e = the weighted sums of rhoAt and scalarAt over the listed vertices (rho clamped at 0:
   /// weights of a point on a face may stray below zero by rounding).
   template<typename Id, class RhoAt, class ScalarAt>
-  static void Weighted(const Id* ids, const double* weights, int n, RhoAt rhoAt,
-    ScalarAt scalarAt, Evaluation& e)
+  static void Weighted(const Id* ids,
+    const double* weights,
+    int n,
+    RhoAt rhoAt,
+    ScalarAt scalarAt,
+    Evaluation& e)
   {
     double s = 0.0;
     double rho = 0.0;
@@ -383,6 +393,86 @@ struct DensityField
     e.Density = rho > 0.0 ? rho : 0.0;
   }
 
+  /// Weighted for a candidate accepted when t < rho, with t >= 0: rho first, the scalar
+  /// only when accepted (each the same sum as Weighted's). False when rejected.
+  template<typename Id, class RhoAt, class ScalarAt>
+  static bool WeightedIf(const Id* ids,
+    const double* weights,
+    int n,
+    double t,
+    RhoAt rhoAt,
+    ScalarAt scalarAt,
+    Evaluation& e)
+  {
+    double rho = 0.0;
+    for (int i = 0; i < n; ++i)
+    {
+      rho += weights[i] * static_cast<double>(rhoAt(static_cast<std::size_t>(ids[i])));
+    }
+    e.Density = rho > 0.0 ? rho : 0.0;
+    if (!(e.Density > 0.0 && t < e.Density))
+    {
+      return false;
+    }
+    double s = 0.0;
+    for (int i = 0; i < n; ++i)
+    {
+      s += weights[i] * static_cast<double>(scalarAt(static_cast<std::size_t>(ids[i])));
+    }
+    e.Scalar = s;
+    return true;
+  }
+
+  /// Interpolate for a candidate accepted when t < rho (t >= 0; the independent draws):
+  /// pre-classified, the scalars are read only for accepted candidates. The evaluation of
+  /// an accepted one is Interpolate's, bit for bit.
+  template<typename Id>
+  bool InterpolateIf(const Id* ids, const double* weights, int n, double t, Evaluation& e) const
+  {
+    if (this->ScalarInPlace)
+    {
+      const float* r = this->RhoData();
+      return this->WithScalarsInPlace(
+        [&](const auto* v)
+        {
+          return WeightedIf(
+            ids,
+            weights,
+            n,
+            t,
+            [r](std::size_t id) { return r[id]; },
+            [v](std::size_t id) { return v[id]; },
+            e);
+        });
+    }
+    if (!this->Compact.empty())
+    {
+      const float* v = this->Compact.data();
+      return WeightedIf(
+        ids,
+        weights,
+        n,
+        t,
+        [v](std::size_t id) { return v[2 * id]; },
+        [v](std::size_t id) { return v[2 * id + 1]; },
+        e);
+    }
+    if (!this->Interleaved.empty())
+    {
+      const double* v = this->Interleaved.data();
+      return WeightedIf(
+        ids,
+        weights,
+        n,
+        t,
+        [v](std::size_t id) { return v[2 * id]; },
+        [v](std::size_t id) { return v[2 * id + 1]; },
+        e);
+    }
+    this->Interpolate(ids, weights, n, e);
+    return e.Density > 0.0 && t < e.Density;
+  }
+
   /// Evaluate from interpolation weights over the listed vertices.
   template<typename Id>
   void Interpolate(const Id* ids, const double* weights, int n, Evaluation& e) const
@@ -392,23 +482,41 @@ struct DensityField
     if (this->ScalarInPlace)
     {
       const float* r = this->RhoData();
-      this->WithScalarsInPlace([&](const auto* v)
-        { Weighted(ids, weights, n, [r](std::size_t id) { return r[id]; },
-            [v](std::size_t id) { return v[id]; }, e); });
+      this->WithScalarsInPlace(
+        [&](const auto* v)
+        {
+          Weighted(
+            ids,
+            weights,
+            n,
+            [r](std::size_t id) { return r[id]; },
+            [v](std::size_t id) { return v[id]; },
+            e);
+        });
       return;
     }
     if (!this->Compact.empty())
     {
       const float* v = this->Compact.data();
-      Weighted(ids, weights, n, [v](std::size_t id) { return v[2 * id]; },
-        [v](std::size_t id) { return v[2 * id + 1]; }, e);
+      Weighted(
+        ids,
+        weights,
+        n,
+        [v](std::size_t id) { return v[2 * id]; },
+        [v](std::size_t id) { return v[2 * id + 1]; },
+        e);
       return;
     }
     if (!this->Interleaved.empty())
     {
       const double* v = this->Interleaved.data();
-      Weighted(ids, weights, n, [v](std::size_t id) { return v[2 * id]; },
-        [v](std::size_t id) { return v[2 * id + 1]; }, e);
+      Weighted(
+        ids,
+        weights,
+        n,
+        [v](std::size_t id) { return v[2 * id]; },
+        [v](std::size_t id) { return v[2 * id + 1]; },
+        e);
       return;
     }
     double s = 0.0;

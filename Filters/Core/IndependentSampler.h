@@ -52,6 +52,21 @@ struct HasCellHint<Density,
 {
 };
 
+/// Densities that evaluate a candidate for its acceptance test (EvaluateIf: the scalars only
+/// for accepted ones).
+template<class Density, class = void>
+struct HasEvaluateIf : std::false_type
+{
+};
+template<class Density>
+struct HasEvaluateIf<Density,
+  std::void_t<decltype(std::declval<const Density&>().EvaluateIf(std::declval<const glm::dvec3&>(),
+    std::declval<typename Density::Cursor&>(),
+    0.0,
+    std::declval<Evaluation&>()))>> : std::true_type
+{
+};
+
 namespace detail
 {
 /// A chain's sweep: at most this many candidates, sorted by cell (from 2^20 over all chains,
@@ -268,8 +283,17 @@ void SweepSlice(const Density& density,
     }
     Evaluation e;
     const glm::dvec3& x = pointOf[j % Ring];
-    if (density.Evaluate(x, cursor, e) && e.Density > 0.0 &&
-        SplitMixUniform(key, 5 * j + 4) * tables.Bound(k) < e.Density)
+    const double t = SplitMixUniform(key, 5 * j + 4) * tables.Bound(k);
+    bool accept = false;
+    if constexpr (HasEvaluateIf<Density>::value)
+    {
+      accept = density.EvaluateIf(x, cursor, t, e); // the scalars only when accepted
+    }
+    else
+    {
+      accept = density.Evaluate(x, cursor, e) && e.Density > 0.0 && t < e.Density;
+    }
+    if (accept)
     {
       accepted[count++] = DrawnPoint{ x, e };
     }

@@ -30,7 +30,19 @@ public:
 
   Cursor NewCursor() const { return {}; }
 
-  bool Evaluate(const glm::dvec3& x, Cursor&, Evaluation& e) const
+  bool Evaluate(const glm::dvec3& x, Cursor& cursor, Evaluation& e) const
+  {
+    return this->EvaluateAt<false>(x, cursor, 0.0, e);
+  }
+  /// Evaluate for a candidate accepted when t < rho (t >= 0): true when it is, with e as
+  /// Evaluate's; the scalars are read only then (DensityField::InterpolateIf).
+  bool EvaluateIf(const glm::dvec3& x, Cursor& cursor, double t, Evaluation& e) const
+  {
+    return this->EvaluateAt<true>(x, cursor, t, e);
+  }
+
+  template<bool IfAccepted>
+  bool EvaluateAt(const glm::dvec3& x, Cursor&, double threshold, Evaluation& e) const
   {
     const glm::dvec3 t = (x - this->Origin) * this->InverseSpacing;
     // Written so that NaN fails the test.
@@ -49,7 +61,7 @@ public:
     if (this->Field->CellCentred)
     {
       this->Field->AtCell(i + this->CellStride[1] * j + this->CellStride[2] * k, e);
-      return true;
+      return !IfAccepted || (e.Density > 0.0 && threshold < e.Density);
     }
     const double fx = t.x - static_cast<double>(i);
     const double fy = t.y - static_cast<double>(j);
@@ -68,6 +80,10 @@ public:
       fx * gy * fz,
       gx * fy * fz,
       fx * fy * fz };
+    if constexpr (IfAccepted)
+    {
+      return this->Field->InterpolateIf(ids, w, 8, threshold, e);
+    }
     this->Field->Interpolate(ids, w, 8, e);
     return true;
   }
@@ -87,20 +103,25 @@ public:
     const std::int64_t k = std::min(static_cast<std::int64_t>(t.z), this->Dims[2] - 2);
     if (this->Field->ScalarInPlace)
     {
-      this->PrefetchCell(i, j, k, reinterpret_cast<const char*>(this->Field->RhoData()), 4,
-        static_cast<const char*>(this->Field->ScalarInPlace), this->Field->InPlaceWidth());
+      this->PrefetchCell(i,
+        j,
+        k,
+        reinterpret_cast<const char*>(this->Field->RhoData()),
+        4,
+        static_cast<const char*>(this->Field->ScalarInPlace),
+        this->Field->InPlaceWidth());
       return;
     }
     const bool compact = !this->Field->Compact.empty();
     const bool interleaved = compact || !this->Field->Interleaved.empty();
     // `scalar` holds the pairs (8 or 16 bytes a vertex) or the scalars alone (8 bytes).
-    const char* scalar = compact
-      ? reinterpret_cast<const char*>(this->Field->Compact.data())
-      : reinterpret_cast<const char*>(interleaved ? this->Field->Interleaved.data()
-                                                  : this->Field->Scalar.data());
+    const char* scalar =
+      compact ? reinterpret_cast<const char*>(this->Field->Compact.data())
+              : reinterpret_cast<const char*>(
+                  interleaved ? this->Field->Interleaved.data() : this->Field->Scalar.data());
     const char* density = (interleaved || this->Field->Density.empty())
-      ? nullptr
-      : reinterpret_cast<const char*>(this->Field->Density.data());
+                            ? nullptr
+                            : reinterpret_cast<const char*>(this->Field->Density.data());
     this->PrefetchCell(i, j, k, scalar, compact ? 8 : (interleaved ? 16 : 8), density, 8);
   }
 
@@ -109,8 +130,13 @@ public:
   /// Prefetch cell (i, j, k)'s vertices (or the cell) in array a (widthA bytes an item) and
   /// array b (widthB bytes; null: none): each of the cell's four rows of two vertices, its
   /// first and last bytes.
-  void PrefetchCell(std::int64_t i, std::int64_t j, std::int64_t k, const char* a,
-    std::int64_t widthA, const char* b, std::int64_t widthB) const
+  void PrefetchCell(std::int64_t i,
+    std::int64_t j,
+    std::int64_t k,
+    const char* a,
+    std::int64_t widthA,
+    const char* b,
+    std::int64_t widthB) const
   {
     if (this->Field->CellCentred)
     {

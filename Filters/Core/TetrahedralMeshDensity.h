@@ -39,6 +39,18 @@ public:
 
   bool Evaluate(const glm::dvec3& x, Cursor& cursor, Evaluation& e) const
   {
+    return this->EvaluateAt<false>(x, cursor, 0.0, e);
+  }
+  /// Evaluate for a candidate accepted when t < rho (t >= 0): true when it is, with e as
+  /// Evaluate's; the scalars are read only then (DensityField::InterpolateIf).
+  bool EvaluateIf(const glm::dvec3& x, Cursor& cursor, double t, Evaluation& e) const
+  {
+    return this->EvaluateAt<true>(x, cursor, t, e);
+  }
+
+  template<bool IfAccepted>
+  bool EvaluateAt(const glm::dvec3& x, Cursor& cursor, double threshold, Evaluation& e) const
+  {
     double w[4];
     std::int64_t cell = -1;
     if (cursor.Cell >= 0 && this->Inside(cursor.Cell, x, w))
@@ -61,11 +73,13 @@ public:
     if (this->Field->CellCentred)
     {
       this->Field->AtCell(cell, e);
+      return !IfAccepted || (e.Density > 0.0 && threshold < e.Density);
     }
-    else
+    if constexpr (IfAccepted)
     {
-      this->Field->Interpolate(this->Tetrahedra + 4 * cell, w, 4, e);
+      return this->Field->InterpolateIf(this->Tetrahedra + 4 * cell, w, 4, threshold, e);
     }
+    this->Field->Interpolate(this->Tetrahedra + 4 * cell, w, 4, e);
     return true;
   }
 
@@ -102,8 +116,13 @@ public:
   glm::dvec3 PointInCell(std::int64_t cell, const double r[3]) const
   {
     const std::int64_t* ids = this->Tetrahedra + 4 * cell;
-    return UniformInTetrahedron(this->Point(ids[0]), this->Point(ids[1]), this->Point(ids[2]),
-      this->Point(ids[3]), r[0], r[1], r[2]);
+    return UniformInTetrahedron(this->Point(ids[0]),
+      this->Point(ids[1]),
+      this->Point(ids[2]),
+      this->Point(ids[3]),
+      r[0],
+      r[1],
+      r[2]);
   }
   /// Start loading the cell's vertex ids (PointInCell's first reads) and its map.
   void PrefetchCellGeometry(std::int64_t cell) const
