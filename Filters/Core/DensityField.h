@@ -423,54 +423,52 @@ struct DensityField
     return true;
   }
 
+  /// f(rhoAt, scalarAt) with the readers of the pre-classified layout that holds rho and
+  /// the scalar (in place, compact or interleaved pairs), or otherwise() when the values
+  /// are in the separate arrays Density and Scalar (or rho is post-classified).
+  template<class F, class G>
+  decltype(auto) WithValueReaders(F&& f, G&& otherwise) const
+  {
+    if (this->ScalarInPlace)
+    {
+      const float* r = this->RhoData();
+      return this->WithScalarsInPlace([&](const auto* v)
+        { return f([r](std::size_t id) { return r[id]; }, [v](std::size_t id) { return v[id]; }); });
+    }
+    if (!this->Compact.empty())
+    {
+      const float* v = this->Compact.data();
+      return f([v](std::size_t id) { return v[2 * id]; }, [v](std::size_t id) { return v[2 * id + 1]; });
+    }
+    if (!this->Interleaved.empty())
+    {
+      const double* v = this->Interleaved.data();
+      return f([v](std::size_t id) { return v[2 * id]; }, [v](std::size_t id) { return v[2 * id + 1]; });
+    }
+    return otherwise();
+  }
+
   /// Interpolate for a candidate accepted when t < rho (t >= 0; the independent draws):
   /// pre-classified, the scalars are read only for accepted candidates. The evaluation of
   /// an accepted one is Interpolate's, bit for bit.
   template<typename Id>
   bool InterpolateIf(const Id* ids, const double* weights, int n, double t, Evaluation& e) const
   {
-    if (this->ScalarInPlace)
-    {
-      const float* r = this->RhoData();
-      return this->WithScalarsInPlace(
-        [&](const auto* v)
+    return this->WithValueReaders(
+      [&](auto rhoAt, auto scalarAt)
+      { return WeightedIf(ids, weights, n, t, rhoAt, scalarAt, e); },
+      [&]
+      {
+        if (this->Mode == Classification::Pre && !this->Density.empty())
         {
-          return WeightedIf(
-            ids,
-            weights,
-            n,
-            t,
-            [r](std::size_t id) { return r[id]; },
-            [v](std::size_t id) { return v[id]; },
-            e);
-        });
-    }
-    if (!this->Compact.empty())
-    {
-      const float* v = this->Compact.data();
-      return WeightedIf(
-        ids,
-        weights,
-        n,
-        t,
-        [v](std::size_t id) { return v[2 * id]; },
-        [v](std::size_t id) { return v[2 * id + 1]; },
-        e);
-    }
-    if (!this->Interleaved.empty())
-    {
-      const double* v = this->Interleaved.data();
-      return WeightedIf(
-        ids,
-        weights,
-        n,
-        t,
-        [v](std::size_t id) { return v[2 * id]; },
-        [v](std::size_t id) { return v[2 * id + 1]; },
-        e);
-    }
-    this->Interpolate(ids, weights, n, e);
-    return e.Density > 0.0 && t < e.Density;
+          const double* r = this->Density.data();
+          const double* v = this->Scalar.data();
+          return WeightedIf(ids, weights, n, t, [r](std::size_t id) { return r[id]; },
+            [v](std::size_t id) { return v[id]; }, e);
+        }
+        this->Interpolate(ids, weights, n, e);
+        return e.Density > 0.0 && t < e.Density;
+      });
   }
 
   /// Evaluate from interpolation weights over the listed vertices.
@@ -479,44 +477,14 @@ struct DensityField
   {
     // Every pre-classified layout: the same sums in the same order, so that equal stored
     // values give equal evaluations, bit for bit.
-    if (this->ScalarInPlace)
+    if (this->WithValueReaders(
+          [&](auto rhoAt, auto scalarAt)
+          {
+            Weighted(ids, weights, n, rhoAt, scalarAt, e);
+            return true;
+          },
+          [] { return false; }))
     {
-      const float* r = this->RhoData();
-      this->WithScalarsInPlace(
-        [&](const auto* v)
-        {
-          Weighted(
-            ids,
-            weights,
-            n,
-            [r](std::size_t id) { return r[id]; },
-            [v](std::size_t id) { return v[id]; },
-            e);
-        });
-      return;
-    }
-    if (!this->Compact.empty())
-    {
-      const float* v = this->Compact.data();
-      Weighted(
-        ids,
-        weights,
-        n,
-        [v](std::size_t id) { return v[2 * id]; },
-        [v](std::size_t id) { return v[2 * id + 1]; },
-        e);
-      return;
-    }
-    if (!this->Interleaved.empty())
-    {
-      const double* v = this->Interleaved.data();
-      Weighted(
-        ids,
-        weights,
-        n,
-        [v](std::size_t id) { return v[2 * id]; },
-        [v](std::size_t id) { return v[2 * id + 1]; },
-        e);
       return;
     }
     double s = 0.0;
