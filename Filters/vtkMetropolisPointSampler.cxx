@@ -7,20 +7,23 @@
 #include "Core/TetrahedralMeshDensity.h"
 #include "MetropolisDataSetDensity.h"
 #include "MetropolisImageGeometry.h"
-#include "MetropolisPipelineHelpers.h"
 #include "MetropolisLargeArrays.h"
+#include "MetropolisPipelineHelpers.h"
 #include "vtkInformationMetropolisMetaDataKey.h"
 
 #include <vtkArrayDispatch.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellTypes.h>
+#include <vtkColorTransferFunction.h>
 #include <vtkCommunicator.h>
 #include <vtkCompositeDataIterator.h>
 #include <vtkCompositeDataSet.h>
 #include <vtkDataArrayRange.h>
 #include <vtkDataSet.h>
+#include <vtkDiscretizableColorTransferFunction.h>
 #include <vtkDoubleArray.h>
+#include <vtkExecutive.h>
 #include <vtkExtentTranslator.h>
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
@@ -39,14 +42,11 @@
 #include <vtkPointSet.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
-#include <vtkColorTransferFunction.h>
-#include <vtkDiscretizableColorTransferFunction.h>
-#include <vtkExecutive.h>
 #include <vtkScalarsToColors.h>
 #include <vtkStaticCellLocator.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
-#include <vtkTypeInt32Array.h>
 #include <vtkStringArray.h>
+#include <vtkTypeInt32Array.h>
 #include <vtkTypeUInt64Array.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkUnsignedIntArray.h>
@@ -60,9 +60,9 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <unistd.h>
 #include <utility>
-#include <type_traits>
 #include <vector>
 
 vtkStandardNewMacro(vtkMetropolisPointSampler);
@@ -109,8 +109,8 @@ struct ExtractScalars
   };
 
   template<typename ArrayT, typename Out>
-  void operator()(ArrayT* array, int component, int threads, Out* out, int stride,
-    Range& range) const
+  void operator()(ArrayT* array, int component, int threads, Out* out, int stride, Range& range)
+    const
   {
     const auto tuples = vtk::DataArrayTupleRange(array);
     const vtkIdType n = tuples.size();
@@ -143,7 +143,8 @@ struct ExtractScalars
       }
       if (out) // null: the range only
       {
-        out[static_cast<std::size_t>(stride) * static_cast<std::size_t>(i)] = static_cast<Out>(value);
+        out[static_cast<std::size_t>(stride) * static_cast<std::size_t>(i)] =
+          static_cast<Out>(value);
       }
       if (std::isfinite(value))
       {
@@ -299,10 +300,15 @@ bool UseDoublePoints(int precision, const double bounds[6], double h)
 }
 
 /// Refuse what cannot fit before allocating it (the outputs are the bulk).
-bool FitsInMemory(vtkObject* self, vtkIdType n, bool useDouble, bool vertices, bool colors,
+bool FitsInMemory(vtkObject* self,
+  vtkIdType n,
+  bool useDouble,
+  bool vertices,
+  bool colors,
   int passes)
 {
-  const double bytesPerPoint = (useDouble ? 24.0 : 12.0) + 16.0 +
+  const double bytesPerPoint =
+    (useDouble ? 24.0 : 12.0) + 16.0 +
     (vertices ? (n < std::numeric_limits<vtkTypeInt32>::max() ? 8.0 : 16.0) : 0.0) +
     (colors ? 3.0 : 0.0);
   const double required = bytesPerPoint * static_cast<double>(n);
@@ -312,8 +318,7 @@ bool FitsInMemory(vtkObject* self, vtkIdType n, bool useDouble, bool vertices, b
   {
     vtkErrorWithObjectMacro(self,
       << (passes > 1 ? "One pass of " : "NumberOfPoints ") << n << (passes > 1 ? " points" : "")
-      << " needs " << required / 1e9 << " GB for the output; this machine has "
-      << physical / 1e9
+      << " needs " << required / 1e9 << " GB for the output; this machine has " << physical / 1e9
       << " GB of memory. Lower NumberOfPoints, or stream them in more passes (the "
          "accumulator's NumberOfPasses).");
     return false;
@@ -631,8 +636,8 @@ struct Job
     {
       vtkNew<vtkFloatArray> zero;
       zero->SetName("Density");
-      zero->SetNumberOfTuples(onPoints ? this->FieldOutput->GetNumberOfPoints()
-                                       : this->FieldOutput->GetNumberOfCells());
+      zero->SetNumberOfTuples(
+        onPoints ? this->FieldOutput->GetNumberOfPoints() : this->FieldOutput->GetNumberOfCells());
       zero->Fill(0.0);
       SetPortDensity(this->FieldOutput, zero, onPoints);
     }
@@ -688,29 +693,40 @@ struct Job
     // A candidate's cost against a chain step, measured with Docs/benchmarks/methods.py
     // (PERFORMANCE.md, "Automatic"): on image data both read the same 8 corners; on
     // tetrahedra a chain step searches for its cell and a candidate knows it.
-    choice.CandidateCost = std::is_same_v<Density, metropolis::RegularGridDensity> ? 1.5
-      : std::is_same_v<Density, metropolis::TetrahedralMeshDensity>                 ? 0.25
-                                                                                   : 1.0;
+    choice.CandidateCost = std::is_same_v<Density, metropolis::RegularGridDensity>       ? 1.5
+                           : std::is_same_v<Density, metropolis::TetrahedralMeshDensity> ? 0.25
+                                                                                         : 1.0;
     metropolis::SamplerSettings pilot = this->Settings;
     pilot.NumberOfPoints = std::min<std::uint64_t>(pilot.NumberOfPoints, metropolis::PilotPoints);
     pilot.Seed = metropolis::PilotSeed;
     std::vector<glm::dvec3> points(static_cast<std::size_t>(pilot.NumberOfPoints));
     metropolis::SamplerState<Density> chains;
-    const metropolis::SamplerResult walked = metropolis::RunSamplerPass(density, tables, pilot,
-      chains, 0, 1,
+    const metropolis::SamplerResult walked = metropolis::RunSamplerPass(
+      density,
+      tables,
+      pilot,
+      chains,
+      0,
+      1,
       [&points](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation&)
       { points[i] = x; },
       nullptr);
     metropolis::SamplerState<Density> draws;
-    const metropolis::SamplerResult drawn = metropolis::RunIndependentSamplerPass(density, tables,
-      pilot, draws, 0, 1, [](std::uint64_t, const glm::dvec3&, const metropolis::Evaluation&) {},
+    const metropolis::SamplerResult drawn = metropolis::RunIndependentSamplerPass(
+      density,
+      tables,
+      pilot,
+      draws,
+      0,
+      1,
+      [](std::uint64_t, const glm::dvec3&, const metropolis::Evaluation&) {},
       nullptr);
     if (!walked.Completed || !drawn.Completed)
     {
       return choice; // the chains, which report what failed
     }
-    choice.ChainTau = metropolis::ImageTau(
-      walked.ChainOffsets, [&points](std::uint64_t i) { return points[i]; });
+    choice.ChainTau =
+      metropolis::ImageTau(walked.ChainOffsets, [&points](std::uint64_t i) { return points[i]; });
     choice.IndependentAcceptance = drawn.Statistics.AcceptanceRate();
     choice.Decide();
     return choice;
@@ -724,14 +740,25 @@ struct Job
     const metropolis::SamplingTables& tables = state.Tables;
     const double h = tables.CharacteristicCellSize();
     this->Settings.Chain.StepLength = this->RelativeStep * h;
-    if (this->Automatic)
+    // Automatic under the paper's rules: the paper's chains (the independent draws have no
+    // such rules), without pilots.
+    const bool pilots =
+      this->Automatic && this->Settings.Chain.Rules != metropolis::ProposalRules::Paper;
+    if (this->Automatic && !pilots)
+    {
+      this->Independent = false;
+    }
+    if (pilots)
     {
       const metropolis::ChainSettings& c = this->Settings.Chain;
       const std::vector<double> key = { static_cast<double>(std::min<std::uint64_t>(
                                           this->Settings.NumberOfPoints, metropolis::PilotPoints)),
-        static_cast<double>(this->Settings.NumberOfChains), c.StepLength,
-        static_cast<double>(c.JumpInterval), static_cast<double>(c.BurnIn),
-        static_cast<double>(c.Rules), c.RepeatRejected ? 1.0 : 0.0 };
+        static_cast<double>(this->Settings.NumberOfChains),
+        c.StepLength,
+        static_cast<double>(c.JumpInterval),
+        static_cast<double>(c.BurnIn),
+        static_cast<double>(c.Rules),
+        c.RepeatRejected ? 1.0 : 0.0 };
       if (state.ChoiceKey != key)
       {
         state.Choice = this->Pilots(density, tables);
@@ -762,9 +789,12 @@ struct Job
       metropolis::ChainOffsets(this->Settings.NumberOfPoints, chainCount), pass, passes)
                                                  .back());
     const bool useDouble = UseDoublePoints(this->Precision, this->Bounds, h);
-    if (!this->Shared &&
-        !FitsInMemory(this->Self, n, useDouble, this->Vertices,
-          this->Self->GetColorTransferFunction() != nullptr, passes))
+    if (!this->Shared && !FitsInMemory(this->Self,
+                           n,
+                           useDouble,
+                           this->Vertices,
+                           this->Self->GetColorTransferFunction() != nullptr,
+                           passes))
     {
       return false;
     }
@@ -797,7 +827,9 @@ struct Job
     }
     if (own)
     {
-      own->Attach(this->Output, this->Self->GetColorTransferFunction(), this->Vertices,
+      own->Attach(this->Output,
+        this->Self->GetColorTransferFunction(),
+        this->Vertices,
         this->Settings.NumberOfThreads);
     }
     const double* xd = arrays->Doubles ? arrays->Doubles + 3 * at : nullptr;
@@ -818,7 +850,7 @@ struct Job
       ess,
       this->Settings.Chain.StepLength,
       h);
-    this->AddMethodData(this->Automatic ? &state.Choice : nullptr);
+    this->AddMethodData(pilots ? &state.Choice : nullptr);
     this->Progress(1.0);
     return true;
   }
@@ -933,9 +965,13 @@ std::unique_ptr<Session> BuildSession(vtkMetropolisPointSampler* self,
     session->SummaryOwner =
       std::make_unique<metropolis::DataSetDensity>(session->Data, nullptr, session->Field);
     session->Summaries = session->SummaryOwner.get();
-    session->DensityOwner = std::make_unique<metropolis::TetrahedralMeshDensity>(
-      session->Points.data(), nPoints, session->Ids.data(), nCells, session->Field,
-      metropolis::ResolveThreads(self->GetNumberOfThreads()));
+    session->DensityOwner =
+      std::make_unique<metropolis::TetrahedralMeshDensity>(session->Points.data(),
+        nPoints,
+        session->Ids.data(),
+        nCells,
+        session->Field,
+        metropolis::ResolveThreads(self->GetNumberOfThreads()));
     return session;
   }
   using General = metropolis::DataSetDensity;
@@ -992,8 +1028,10 @@ namespace
 std::vector<double> ColorMapDigestOf(vtkScalarsToColors* lut)
 {
   std::vector<double> d = { static_cast<double>(lut->GetVectorMode()),
-    static_cast<double>(lut->GetVectorComponent()), static_cast<double>(lut->GetVectorSize()),
-    static_cast<double>(lut->GetIndexedLookup()), lut->GetAlpha() };
+    static_cast<double>(lut->GetVectorComponent()),
+    static_cast<double>(lut->GetVectorSize()),
+    static_cast<double>(lut->GetIndexedLookup()),
+    lut->GetAlpha() };
   if (lut->GetIndexedLookup())
   {
     for (vtkIdType i = 0; i < lut->GetNumberOfAnnotatedValues(); ++i)
@@ -1003,11 +1041,14 @@ std::vector<double> ColorMapDigestOf(vtkScalarsToColors* lut)
   }
   if (auto* ctf = vtkColorTransferFunction::SafeDownCast(lut))
   {
-    d.insert(d.end(), { static_cast<double>(ctf->GetColorSpace()),
-      static_cast<double>(ctf->GetHSVWrap()), static_cast<double>(ctf->GetScale()),
-      static_cast<double>(ctf->GetClamping()), ctf->GetNanOpacity(),
-      static_cast<double>(ctf->GetUseBelowRangeColor()),
-      static_cast<double>(ctf->GetUseAboveRangeColor()) });
+    d.insert(d.end(),
+      { static_cast<double>(ctf->GetColorSpace()),
+        static_cast<double>(ctf->GetHSVWrap()),
+        static_cast<double>(ctf->GetScale()),
+        static_cast<double>(ctf->GetClamping()),
+        ctf->GetNanOpacity(),
+        static_cast<double>(ctf->GetUseBelowRangeColor()),
+        static_cast<double>(ctf->GetUseAboveRangeColor()) });
     d.insert(d.end(), ctf->GetNanColor(), ctf->GetNanColor() + 3);
     d.insert(d.end(), ctf->GetBelowRangeColor(), ctf->GetBelowRangeColor() + 3);
     d.insert(d.end(), ctf->GetAboveRangeColor(), ctf->GetAboveRangeColor() + 3);
@@ -1144,8 +1185,8 @@ int vtkMetropolisPointSampler::RequestUpdateExtent(vtkInformation* request,
   // asked, so that the executive records each port's data as that piece of its whole
   // extent (ALL_PIECES_EXTENT) and a later request of the other port finds it up to date.
   const int from = request->Has(vtkExecutive::FROM_OUTPUT_PORT())
-    ? std::max(0, request->Get(vtkExecutive::FROM_OUTPUT_PORT()))
-    : 0;
+                     ? std::max(0, request->Get(vtkExecutive::FROM_OUTPUT_PORT()))
+                     : 0;
   vtkInformation* outInfo = outputVector->GetInformationObject(from);
   for (int port = 0; port < outputVector->GetNumberOfInformationObjects(); ++port)
   {
@@ -1160,7 +1201,8 @@ int vtkMetropolisPointSampler::RequestUpdateExtent(vtkInformation* request,
     if (other->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
     {
       other->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
-        other->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
+        other->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()),
+        6);
     }
   }
   // The density is defined by the whole grid: never let a downstream image extent (the
@@ -1259,7 +1301,8 @@ bool CheckSettings(vtkMetropolisPointSampler* self, int pass, int passes)
   if (self->GetTransferFunction() &&
       ConvertTransferFunction(self->GetTransferFunction()).HasNegativeValues())
   {
-    vtkErrorWithObjectMacro(self, "The transfer function has negative values; densities must be >= 0.");
+    vtkErrorWithObjectMacro(
+      self, "The transfer function has negative values; densities must be >= 0.");
     return false;
   }
   return true;
@@ -1299,8 +1342,8 @@ bool CheckArray(vtkMetropolisPointSampler* self, const Leaf& leaf)
     return false;
   }
   const vtkIdType expected = leaf.Association == vtkDataObject::FIELD_ASSOCIATION_CELLS
-    ? leaf.Data->GetNumberOfCells()
-    : leaf.Data->GetNumberOfPoints();
+                               ? leaf.Data->GetNumberOfCells()
+                               : leaf.Data->GetNumberOfPoints();
   if (array->GetNumberOfTuples() != expected)
   {
     vtkErrorWithObjectMacro(self,
@@ -1430,7 +1473,7 @@ bool CollectLeaves(vtkMetropolisPointSampler* self,
 bool PreClassified(vtkMetropolisPointSampler* self, const metropolis::DensityField& field)
 {
   return !(self->GetClassification() == vtkMetropolisPointSampler::POST_CLASSIFICATION &&
-    !field.CellCentred);
+           !field.CellCentred);
 }
 
 /// Whether an array's scalars are all exactly floats: one component of a float or a
@@ -1534,8 +1577,9 @@ void ExtractLeafScalars(vtkMetropolisPointSampler* self,
 
 /// rho of a pre-classified field not read in place, as port 1's Density: floats for the
 /// compact layout (its own rho), doubles for the double pairs (rho may be 1e-300).
-vtkSmartPointer<vtkDataArray> CopyDensity(
-  const metropolis::DensityField& field, vtkIdType n, int threads)
+vtkSmartPointer<vtkDataArray> CopyDensity(const metropolis::DensityField& field,
+  vtkIdType n,
+  int threads)
 {
   auto fill = [&](auto array) -> vtkSmartPointer<vtkDataArray>
   {
@@ -1550,8 +1594,8 @@ vtkSmartPointer<vtkDataArray> CopyDensity(
     return array;
   };
   vtkSmartPointer<vtkDataArray> out = !field.Compact.empty()
-    ? fill(vtkSmartPointer<vtkFloatArray>::New())
-    : fill(vtkSmartPointer<vtkDoubleArray>::New());
+                                        ? fill(vtkSmartPointer<vtkFloatArray>::New())
+                                        : fill(vtkSmartPointer<vtkDoubleArray>::New());
   out->SetName("Density");
   return out;
 }
@@ -1567,17 +1611,18 @@ vtkSmartPointer<vtkDataArray> FinishDensityField(vtkMetropolisPointSampler* self
   double hi)
 {
   field.Function = self->GetTransferFunction()
-    ? ConvertTransferFunction(self->GetTransferFunction())
-    : metropolis::TransferFunction::Ramp(lo, hi);
-  field.Mode = PreClassified(self, field) ? metropolis::Classification::Pre
-                                          : metropolis::Classification::Post;
+                     ? ConvertTransferFunction(self->GetTransferFunction())
+                     : metropolis::TransferFunction::Ramp(lo, hi);
+  field.Mode =
+    PreClassified(self, field) ? metropolis::Classification::Pre : metropolis::Classification::Post;
   if (vtkUnsignedCharArray* ghosts = leaf.Data->GetCellGhostArray())
   {
     const vtkIdType cells = leaf.Data->GetNumberOfCells();
     // REFINEDCELL: covered by a finer AMR level (vtkAMRUtilities::BlankCells), which
     // carries that region's density; HIDDENCELL: blanked.
     const unsigned char excluded = vtkDataSetAttributes::DUPLICATECELL |
-      vtkDataSetAttributes::HIDDENCELL | vtkDataSetAttributes::REFINEDCELL;
+                                   vtkDataSetAttributes::HIDDENCELL |
+                                   vtkDataSetAttributes::REFINEDCELL;
     field.Excluded.assign(static_cast<std::size_t>(cells), 0);
     for (vtkIdType c = 0; c < cells && c < ghosts->GetNumberOfTuples(); ++c)
     {
@@ -1642,14 +1687,21 @@ RankShare ShareOverRanks(vtkMetropolisPointSampler* self,
   RankShare share;
   const int ranks = controller->GetNumberOfProcesses();
   const int rank = controller->GetLocalProcessId();
-  double local[8] = { mass, failed ? 1.0 : 0.0, pieceBounds[0], pieceBounds[1], pieceBounds[2],
-    pieceBounds[3], pieceBounds[4], pieceBounds[5] };
+  double local[8] = { mass,
+    failed ? 1.0 : 0.0,
+    pieceBounds[0],
+    pieceBounds[1],
+    pieceBounds[2],
+    pieceBounds[3],
+    pieceBounds[4],
+    pieceBounds[5] };
   std::vector<double> all(8 * static_cast<std::size_t>(ranks));
   controller->AllGather(local, all.data(), 8);
   bool anyFailed = false;
   std::vector<double> masses(static_cast<std::size_t>(ranks));
-  double bounds[6] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN,
-    VTK_DOUBLE_MAX, VTK_DOUBLE_MIN };
+  double bounds[6] = {
+    VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN
+  };
   for (int r = 0; r < ranks; ++r)
   {
     const double* v = all.data() + 8 * r;
@@ -1677,11 +1729,11 @@ RankShare ShareOverRanks(vtkMetropolisPointSampler* self,
       "to sample.");
     return share;
   }
-  share.Points = metropolis::ShareByMass(masses,
-    static_cast<std::uint64_t>(self->GetNumberOfPoints()))[static_cast<std::size_t>(rank)];
+  share.Points = metropolis::ShareByMass(
+    masses, static_cast<std::uint64_t>(self->GetNumberOfPoints()))[static_cast<std::size_t>(rank)];
   // Distinct, deterministic streams per rank.
   share.Seed = static_cast<std::uint64_t>(self->GetSeed()) ^
-    (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(rank + 1));
+               (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(rank + 1));
   std::copy(bounds, bounds + 6, share.Bounds);
   share.Ok = true;
   return share;
@@ -1712,7 +1764,6 @@ double FieldValue(vtkPolyData* data, const char* name)
   vtkDataArray* a = data->GetFieldData()->GetArray(name);
   return a && a->GetNumberOfTuples() > 0 ? a->GetComponent(0, 0) : 0.0;
 }
-
 
 /// What a leaf's run reported (its field data), kept once its points are copied.
 struct LeafReport
@@ -1752,8 +1803,12 @@ std::unique_ptr<PointArrays> AllocateLeafPoints(vtkMetropolisPointSampler* self,
       useDouble = useDouble || UseDoublePoints(self->GetOutputPointsPrecision(), bounds, h);
     }
   }
-  if (!FitsInMemory(self, total, useDouble, self->GetGenerateVertices(),
-        self->GetColorTransferFunction() != nullptr, passes))
+  if (!FitsInMemory(self,
+        total,
+        useDouble,
+        self->GetGenerateVertices(),
+        self->GetColorTransferFunction() != nullptr,
+        passes))
   {
     return nullptr;
   }
@@ -1764,7 +1819,6 @@ std::unique_ptr<PointArrays> AllocateLeafPoints(vtkMetropolisPointSampler* self,
   }
   return arrays;
 }
-
 
 /// A composite input's points become the output: the leaves' slices with a point array
 /// CompositeIndex naming the leaf (colours mapped once for all points, one vertex each).
@@ -1785,7 +1839,9 @@ std::vector<LeafReport> FinishLeafPoints(vtkMetropolisPointSampler* self,
     const vtkIdType end = i + 1 < leaves.size() ? jobs[i + 1].Offset : arrays.Size;
     std::fill(index->GetPointer(begin), index->GetPointer(end), leaf.FlatIndex);
     vtkPolyData* out = leaf.Output;
-    reports.push_back({ leaf.FlatIndex, leaf.Mass, end - begin,
+    reports.push_back({ leaf.FlatIndex,
+      leaf.Mass,
+      end - begin,
       out ? FieldValue(out, "AcceptanceRate") : 0.0,
       out ? FieldValue(out, "EffectiveSampleSize") : 0.0,
       out ? FieldValue(out, "StepLength") : 0.0,
@@ -1794,7 +1850,9 @@ std::vector<LeafReport> FinishLeafPoints(vtkMetropolisPointSampler* self,
         ? out->GetFieldData()->GetAbstractArray("SamplingMethod")->GetVariantValue(0).ToString()
         : std::string() });
   }
-  arrays.Attach(output, self->GetColorTransferFunction(), self->GetGenerateVertices(),
+  arrays.Attach(output,
+    self->GetColorTransferFunction(),
+    self->GetGenerateVertices(),
     metropolis::ResolveThreads(self->GetNumberOfThreads()));
   output->GetPointData()->AddArray(index);
   return reports;
@@ -1813,17 +1871,22 @@ void AddLeafArrays(const std::vector<LeafReport>& reports, vtkFieldData* fd)
     }
     fd->AddArray(a);
   };
-  addPerLeaf(vtkSmartPointer<vtkUnsignedIntArray>::New(), "LeafCompositeIndex",
+  addPerLeaf(vtkSmartPointer<vtkUnsignedIntArray>::New(),
+    "LeafCompositeIndex",
     [](const LeafReport& r) { return r.FlatIndex; });
-  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafMass",
-    [](const LeafReport& r) { return r.Mass; });
-  addPerLeaf(vtkSmartPointer<vtkTypeUInt64Array>::New(), "LeafNumberOfPoints",
+  addPerLeaf(
+    vtkSmartPointer<vtkDoubleArray>::New(), "LeafMass", [](const LeafReport& r) { return r.Mass; });
+  addPerLeaf(vtkSmartPointer<vtkTypeUInt64Array>::New(),
+    "LeafNumberOfPoints",
     [](const LeafReport& r) { return r.Points; });
-  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafStepLength",
+  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(),
+    "LeafStepLength",
     [](const LeafReport& r) { return r.StepLength; });
-  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafCharacteristicCellSize",
+  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(),
+    "LeafCharacteristicCellSize",
     [](const LeafReport& r) { return r.CellSize; });
-  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafAcceptanceRate",
+  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(),
+    "LeafAcceptanceRate",
     [](const LeafReport& r) { return r.AcceptanceRate; });
   // The method each leaf was drawn with (Automatic chooses per leaf), and the whole's:
   // that method, or "Mixed".
@@ -2053,8 +2116,8 @@ std::vector<double> SetUpDigest(vtkMetropolisPointSampler* self)
 
 /// The set-up of every leaf: the ones kept from the executions before when the data, the
 /// set-up's settings (SetUpDigest) and the default ramp's range are the same (the chains
-/// restart when another knob or the number of passes changed), else built now. rampOverRanks widens a local range
-/// to the global one (distributed runs without a transfer function; else it is null).
+/// restart when another knob or the number of passes changed), else built now. rampOverRanks widens
+/// a local range to the global one (distributed runs without a transfer function; else it is null).
 SetUp SetUpLeaves(vtkMetropolisPointSampler* self,
   std::vector<Leaf>& leaves,
   std::vector<std::unique_ptr<Session>>& kept,
@@ -2070,7 +2133,7 @@ SetUp SetUpLeaves(vtkMetropolisPointSampler* self,
     leaf.Fingerprint = Fingerprint(leaf.Data, leaf.Array);
     leaf.Fingerprint.push_back(leaf.FlatIndex);
     reuse = reuse && kept[i] && kept[i]->Fingerprint == leaf.Fingerprint &&
-      kept[i]->SetUpDigest == digest;
+            kept[i]->SetUpDigest == digest;
   }
   // The scalars of every leaf first: without a transfer function the ramp spans the
   // whole input's range (all leaves, all ranks), not each leaf's.
@@ -2200,8 +2263,8 @@ double PrepareJobs(vtkMetropolisPointSampler* self,
     job.Settings.Chain.JumpInterval = self->GetJumpInterval();
     job.Settings.Chain.BurnIn = static_cast<std::uint64_t>(self->GetBurnIn());
     job.Settings.Chain.Rules = self->GetProposalRules() == vtkMetropolisPointSampler::PAPER
-      ? metropolis::ProposalRules::Paper
-      : metropolis::ProposalRules::Exact;
+                                 ? metropolis::ProposalRules::Paper
+                                 : metropolis::ProposalRules::Exact;
     const std::size_t count = leaves.size();
     job.Progress = [self, i, count](double f)
     {
@@ -2244,8 +2307,8 @@ bool RunLeaves(std::vector<Leaf>& leaves,
     }
     if (counts[i] == 0)
     {
-      job.EmptyPiece(&leaf.Set->Tables(job, threads), leaf.Set->PortDensity(),
-        leaf.Set->PortDensityOnPoints);
+      job.EmptyPiece(
+        &leaf.Set->Tables(job, threads), leaf.Set->PortDensity(), leaf.Set->PortDensityOnPoints);
       continue;
     }
     if (!leaf.Set->Pass(job, pass, passes))
@@ -2285,8 +2348,17 @@ bool SampleLeaves(vtkMetropolisPointSampler* self,
         return false;
       }
     }
-    return RunLeaves(leaves, jobs, counts, composite, distributed, share.Seed,
-      share.GlobalMass, share.Bounds, pass, passes, threads);
+    return RunLeaves(leaves,
+      jobs,
+      counts,
+      composite,
+      distributed,
+      share.Seed,
+      share.GlobalMass,
+      share.Bounds,
+      pass,
+      passes,
+      threads);
   }
   catch (const std::bad_alloc&)
   {
@@ -2352,14 +2424,22 @@ void WriteEmptyPiece(vtkMetropolisPointSampler* self,
     vtkCompositeDataSet::SafeDownCast(fieldOutput)
       ->CopyStructure(vtkCompositeDataSet::SafeDownCast(input));
   }
-  empty.EmptyPiece(nullptr, nullptr,
-    self->GetClassification() != vtkMetropolisPointSampler::POST_CLASSIFICATION);
+  empty.EmptyPiece(
+    nullptr, nullptr, self->GetClassification() != vtkMetropolisPointSampler::POST_CLASSIFICATION);
   if (scratch)
   {
     std::vector<Leaf> none;
     PointArrays nothing(0, false, scalarName, bounds);
-    AddCompositeFieldData(self, FinishLeafPoints(self, none, {}, nothing, output), output,
-      totalMass, 0.0, true, bounds, seed, pass, passes);
+    AddCompositeFieldData(self,
+      FinishLeafPoints(self, none, {}, nothing, output),
+      output,
+      totalMass,
+      0.0,
+      true,
+      bounds,
+      seed,
+      pass,
+      passes);
   }
 }
 
@@ -2395,9 +2475,11 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   // Without a transfer function the default ramp's range is a collective too (first).
   const bool needRange = distributed && !this->TransferFunction;
   bool ranged = false;
-  double pieceBounds[6] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN,
-    VTK_DOUBLE_MAX, VTK_DOUBLE_MIN };
-  metropolis::OnExit exitShare([&]()
+  double pieceBounds[6] = {
+    VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN
+  };
+  metropolis::OnExit exitShare(
+    [&]()
     {
       if (needRange && !ranged)
       {
@@ -2433,8 +2515,7 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
       return RangeOverRanks(this, controller, lo, hi, false);
     };
   }
-  const SetUp setUp =
-    SetUpLeaves(this, leaves, kept, passes, this->NumberOfSetUps, rampOverRanks);
+  const SetUp setUp = SetUpLeaves(this, leaves, kept, passes, this->NumberOfSetUps, rampOverRanks);
   if (setUp == SetUp::Failed)
   {
     return 0;
@@ -2442,14 +2523,23 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   const bool reuse = setUp == SetUp::Reused;
   const int threads = metropolis::ResolveThreads(this->NumberOfThreads);
   std::vector<Job> jobs(leaves.size());
-  const std::string scalarName = OutputScalarName(leaves.empty()
-      ? this->GetInputArrayInformation(0)->Get(vtkDataObject::FIELD_NAME())
-      : leaves.front().Array->GetName());
+  const std::string scalarName = OutputScalarName(
+    leaves.empty() ? this->GetInputArrayInformation(0)->Get(vtkDataObject::FIELD_NAME())
+                   : leaves.front().Array->GetName());
   double mass = 0.0;
   try
   {
-    mass = PrepareJobs(this, leaves, jobs, composite, output, fieldOutput, scalarName, pass,
-      passes, threads, pieceBounds);
+    mass = PrepareJobs(this,
+      leaves,
+      jobs,
+      composite,
+      output,
+      fieldOutput,
+      scalarName,
+      pass,
+      passes,
+      threads,
+      pieceBounds);
   }
   catch (const std::bad_alloc&)
   {
@@ -2459,9 +2549,8 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
 
   // The share of the points: over the ranks (the one collective), then over the leaves.
   shared = distributed;
-  const RankShare share = distributed
-    ? ShareOverRanks(this, controller, mass, false, pieceBounds)
-    : SerialShare(this, mass, pieceBounds);
+  const RankShare share = distributed ? ShareOverRanks(this, controller, mass, false, pieceBounds)
+                                      : SerialShare(this, mass, pieceBounds);
   if (!share.Ok)
   {
     return 0;
@@ -2470,8 +2559,17 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   const std::uint64_t seed = share.Seed;
   const double* bounds = share.Bounds;
   std::unique_ptr<PointArrays> leafPoints;
-  const bool ok = SampleLeaves(this, leaves, jobs, share, composite, distributed, scalarName,
-    pass, passes, threads, leafPoints);
+  const bool ok = SampleLeaves(this,
+    leaves,
+    jobs,
+    share,
+    composite,
+    distributed,
+    scalarName,
+    pass,
+    passes,
+    threads,
+    leafPoints);
   KeepSetUps(leaves, kept, ok, reuse);
   if (!ok)
   {
@@ -2482,15 +2580,26 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
 
   if (leaves.empty())
   {
-    WriteEmptyPiece(this, input, output, fieldOutput, scalarName, totalMass, bounds, seed, pass,
-      passes);
+    WriteEmptyPiece(
+      this, input, output, fieldOutput, scalarName, totalMass, bounds, seed, pass, passes);
   }
   else if (composite)
   {
-    AddCompositeFieldData(this, FinishLeafPoints(this, leaves, jobs, *leafPoints, output),
-      output, totalMass, mass, distributed, bounds, seed, pass, passes);
-    AssembleCompositeField(this, vtkCompositeDataSet::SafeDownCast(input),
-      vtkCompositeDataSet::SafeDownCast(fieldOutput), leaves, totalMass);
+    AddCompositeFieldData(this,
+      FinishLeafPoints(this, leaves, jobs, *leafPoints, output),
+      output,
+      totalMass,
+      mass,
+      distributed,
+      bounds,
+      seed,
+      pass,
+      passes);
+    AssembleCompositeField(this,
+      vtkCompositeDataSet::SafeDownCast(input),
+      vtkCompositeDataSet::SafeDownCast(fieldOutput),
+      leaves,
+      totalMass);
   }
   this->UpdateProgress(1.0);
   return 1;

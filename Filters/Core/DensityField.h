@@ -432,18 +432,22 @@ struct DensityField
     if (this->ScalarInPlace)
     {
       const float* r = this->RhoData();
-      return this->WithScalarsInPlace([&](const auto* v)
-        { return f([r](std::size_t id) { return r[id]; }, [v](std::size_t id) { return v[id]; }); });
+      return this->WithScalarsInPlace(
+        [&](const auto* v) {
+          return f([r](std::size_t id) { return r[id]; }, [v](std::size_t id) { return v[id]; });
+        });
     }
     if (!this->Compact.empty())
     {
       const float* v = this->Compact.data();
-      return f([v](std::size_t id) { return v[2 * id]; }, [v](std::size_t id) { return v[2 * id + 1]; });
+      return f(
+        [v](std::size_t id) { return v[2 * id]; }, [v](std::size_t id) { return v[2 * id + 1]; });
     }
     if (!this->Interleaved.empty())
     {
       const double* v = this->Interleaved.data();
-      return f([v](std::size_t id) { return v[2 * id]; }, [v](std::size_t id) { return v[2 * id + 1]; });
+      return f(
+        [v](std::size_t id) { return v[2 * id]; }, [v](std::size_t id) { return v[2 * id + 1]; });
     }
     return otherwise();
   }
@@ -454,8 +458,7 @@ struct DensityField
   template<typename Id>
   bool InterpolateIf(const Id* ids, const double* weights, int n, double t, Evaluation& e) const
   {
-    return this->WithValueReaders(
-      [&](auto rhoAt, auto scalarAt)
+    return this->WithValueReaders([&](auto rhoAt, auto scalarAt)
       { return WeightedIf(ids, weights, n, t, rhoAt, scalarAt, e); },
       [&]
       {
@@ -463,8 +466,14 @@ struct DensityField
         {
           const double* r = this->Density.data();
           const double* v = this->Scalar.data();
-          return WeightedIf(ids, weights, n, t, [r](std::size_t id) { return r[id]; },
-            [v](std::size_t id) { return v[id]; }, e);
+          return WeightedIf(
+            ids,
+            weights,
+            n,
+            t,
+            [r](std::size_t id) { return r[id]; },
+            [v](std::size_t id) { return v[id]; },
+            e);
         }
         this->Interpolate(ids, weights, n, e);
         return e.Density > 0.0 && t < e.Density;

@@ -67,6 +67,43 @@ struct HasEvaluateIf<Density,
 {
 };
 
+/// Densities that can pick a cell by its exact mass and a point in it from rho itself
+/// (RegularGridDensity::DrawsCellsByMass), where they say so at run time.
+template<class Density, class = void>
+struct HasCellMass : std::false_type
+{
+};
+template<class Density>
+struct HasCellMass<Density,
+  std::void_t<decltype(std::declval<const Density&>().PointInCellByDensity(std::int64_t(),
+    nullptr))>> : std::true_type
+{
+};
+template<class Density>
+bool DrawsByMass(const Density& density)
+{
+  if constexpr (HasCellMass<Density>::value)
+  {
+    return density.DrawsCellsByMass();
+  }
+  return false;
+}
+/// The independent draws' block prefix sums for this density: by exact mass or by volume x
+/// bound.
+template<class Density>
+const LargeVector<double>& IndependentPrefixFor(const SamplingTables& tables,
+  const Density& density)
+{
+  if constexpr (HasCellMass<Density>::value)
+  {
+    if (density.DrawsCellsByMass())
+    {
+      return tables.IndependentPrefix(tables.ByMass(density), true);
+    }
+  }
+  return tables.IndependentPrefix();
+}
+
 namespace detail
 {
 /// A chain's sweep: at most this many candidates, sorted by cell (from 2^20 over all chains,
@@ -194,15 +231,18 @@ struct ChainSweep
 
 /// Step 2 for the candidates of slice q of one chain's sweep, as a pipeline: candidate j's
 /// block is found 2 x IndependentLookAhead candidates ahead of its evaluation, its cell and
-/// point IndependentLookAhead ahead, each stage loading what the next one reads.
-template<class Density>
+/// point IndependentLookAhead ahead, each stage loading what the next one reads. ByMass
+/// (DrawsByMass): the cell by its exact mass and the point from rho itself, nothing
+/// rejected; then the block is found 3 x IndependentLookAhead ahead and its cells' corners
+/// loaded 2 x IndependentLookAhead ahead.
+template<bool ByMass, class Density>
 void SweepSlice(const Density& density,
   const SamplingTables& tables,
   ChainSweep& sweep,
   std::size_t q,
   typename Density::Cursor& cursor)
 {
-  const LargeVector<double>& prefix = tables.IndependentPrefix();
+  const LargeVector<double>& prefix = IndependentPrefixFor(tables, density);
   const std::size_t blocks = prefix.size() - 1;
   const double total = prefix.back();
   const std::uint64_t first = sweep.Begin[q], end = sweep.Begin[q + 1];
@@ -215,52 +255,73 @@ void SweepSlice(const Density& density,
     return;
   }
   constexpr std::uint64_t D = IndependentLookAhead;
-  constexpr std::uint64_t Ring = 4 * D; // a power of two above 2 D
+  constexpr std::uint64_t Ring = 4 * D; // a power of two above 3 D
+  constexpr std::uint64_t Find = ByMass ? 3 * D : 2 * D;
   std::size_t blockOf[Ring];
   std::size_t entryOf[Ring];
   glm::dvec3 pointOf[Ring];
-  std::size_t b =
-    static_cast<std::size_t>(
-      std::upper_bound(prefix.data(), prefix.data() + blocks, sweep.Target(first, total)) -
-      prefix.data()) -
-    1;
+  const double* lowest =
+    std::upper_bound(prefix.data(), prefix.data() + blocks, sweep.Target(first, total));
+  std::size_t b = static_cast<std::size_t>(lowest - prefix.data()) - 1;
   auto findBlock = [&](std::uint64_t j)
   {
     b = BlockAt(prefix.data(), blocks, b, sweep.Target(j, total));
     blockOf[j % Ring] = b;
     tables.PrefetchIndependentBlock(b);
   };
+  auto loadCorners = [&](std::uint64_t j)
+  {
+    if constexpr (ByMass)
+    {
+      const std::size_t at = blockOf[j % Ring] * SamplingTables::IndependentBlock;
+      const std::size_t last =
+        std::min(tables.Cells.size(), at + SamplingTables::IndependentBlock) - 1;
+      density.PrefetchCellDensity(tables.Cells[at]);
+      density.PrefetchCellDensity(tables.Cells[last]);
+    }
+  };
   auto placePoint = [&](std::uint64_t j)
   {
-    const std::size_t k = tables.IndependentCellIn(blockOf[j % Ring], SplitMixUniform(key, 5 * j));
-    const std::int64_t cell = tables.Cells[k];
-    entryOf[j % Ring] = k;
+    const double v = SplitMixUniform(key, 5 * j);
+    const double r[3] = { SplitMixUniform(key, 5 * j + 1),
+      SplitMixUniform(key, 5 * j + 2),
+      SplitMixUniform(key, 5 * j + 3) };
     glm::dvec3 x;
-    if constexpr (HasPointInCell<Density>::value)
+    std::size_t k = 0;
+    if constexpr (ByMass)
     {
-      const double r[3] = { SplitMixUniform(key, 5 * j + 1),
-        SplitMixUniform(key, 5 * j + 2),
-        SplitMixUniform(key, 5 * j + 3) };
-      x = density.PointInCell(cell, r);
+      k = tables.IndependentCellIn(blockOf[j % Ring], v, tables.ByMass(density));
+      x = density.PointInCellByDensity(tables.Cells[k], r);
+    }
+    else if constexpr (HasPointInCell<Density>::value)
+    {
+      k = tables.IndependentCellIn(blockOf[j % Ring], v);
+      x = density.PointInCell(tables.Cells[k], r);
     }
     else
     {
+      k = tables.IndependentCellIn(blockOf[j % Ring], v);
       RandomStream own(SplitMixAt(key, 5 * j + 1));
-      x = density.UniformPointInCell(cell, own, cursor);
+      x = density.UniformPointInCell(tables.Cells[k], own, cursor);
     }
+    entryOf[j % Ring] = k;
     pointOf[j % Ring] = x;
     if constexpr (HasCellHint<Density>::value)
     {
-      density.PrefetchCellData(cell);
+      density.PrefetchCellData(tables.Cells[k]);
     }
     else if constexpr (HasPrefetch<Density>::value)
     {
       density.Prefetch(x);
     }
   };
-  for (std::uint64_t j = first; j < std::min(end, first + 2 * D); ++j)
+  for (std::uint64_t j = first; j < std::min(end, first + Find); ++j)
   {
     findBlock(j);
+  }
+  for (std::uint64_t j = first; ByMass && j < std::min(end, first + 2 * D); ++j)
+  {
+    loadCorners(j);
   }
   for (std::uint64_t j = first; j < std::min(end, first + D); ++j)
   {
@@ -268,9 +329,13 @@ void SweepSlice(const Density& density,
   }
   for (std::uint64_t j = first; j < end; ++j)
   {
-    if (j + 2 * D < end)
+    if (j + Find < end)
     {
-      findBlock(j + 2 * D);
+      findBlock(j + Find);
+    }
+    if (ByMass && j + 2 * D < end)
+    {
+      loadCorners(j + 2 * D);
     }
     if (j + D < end)
     {
@@ -283,15 +348,22 @@ void SweepSlice(const Density& density,
     }
     Evaluation e;
     const glm::dvec3& x = pointOf[j % Ring];
-    const double t = SplitMixUniform(key, 5 * j + 4) * tables.Bound(k);
     bool accept = false;
-    if constexpr (HasEvaluateIf<Density>::value)
+    if constexpr (ByMass)
     {
-      accept = density.EvaluateIf(x, cursor, t, e); // the scalars only when accepted
+      accept = density.Evaluate(x, cursor, e) && e.Density > 0.0; // drawn from rho itself
     }
     else
     {
-      accept = density.Evaluate(x, cursor, e) && e.Density > 0.0 && t < e.Density;
+      const double t = SplitMixUniform(key, 5 * j + 4) * tables.Bound(k);
+      if constexpr (HasEvaluateIf<Density>::value)
+      {
+        accept = density.EvaluateIf(x, cursor, t, e); // the scalars only when accepted
+      }
+      else
+      {
+        accept = density.Evaluate(x, cursor, e) && e.Density > 0.0 && t < e.Density;
+      }
     }
     if (accept)
     {
@@ -337,7 +409,7 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
     state.Drawn.assign(chains, 0);
     state.SweepSums.resize(chains);
     state.SweepPoints.resize(chains);
-    if (tables.IndependentPrefix().empty())
+    if (IndependentPrefixFor(tables, density).empty())
     {
       result.StartFailed = true;
       return result;
@@ -347,7 +419,8 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
   }
   result.ChainOffsets = PassOffsets(state.ChainOffsets, pass, passes);
   const int threads = ResolveThreads(settings.NumberOfThreads);
-  const double total = tables.IndependentPrefix().back();
+  const double total = IndependentPrefixFor(tables, density).back();
+  const bool byMass = DrawsByMass(density);
   const std::uint64_t sweepSize = detail::IndependentSweepSize(chains);
   ProgressPoll poll(progress, static_cast<double>(result.ChainOffsets.back()));
   std::vector<std::uint64_t> at(result.ChainOffsets.begin(), result.ChainOffsets.end() - 1);
@@ -404,7 +477,16 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
       {
         for (std::int64_t c : active)
         {
-          detail::SweepSlice(density, tables, sweeps[c], static_cast<std::size_t>(q), cursor);
+          const std::size_t slice = static_cast<std::size_t>(q);
+          if constexpr (HasCellMass<Density>::value)
+          {
+            if (byMass)
+            {
+              detail::SweepSlice<true>(density, tables, sweeps[c], slice, cursor);
+              continue;
+            }
+          }
+          detail::SweepSlice<false>(density, tables, sweeps[c], slice, cursor);
         }
       }
 #pragma omp for schedule(dynamic, 1)

@@ -52,8 +52,8 @@ double ImageTau(const std::vector<std::uint64_t>& offsets, PointAt&& pointAt)
   const glm::dvec3 scale = double(PilotBins) / glm::max(hi - lo, glm::dvec3(1e-300));
   auto binOf = [&](const glm::dvec3& x)
   {
-    const glm::ivec3 b = glm::clamp(glm::ivec3((x - lo) * scale), glm::ivec3(0),
-      glm::ivec3(PilotBins - 1));
+    const glm::ivec3 b =
+      glm::clamp(glm::ivec3((x - lo) * scale), glm::ivec3(0), glm::ivec3(PilotBins - 1));
     return static_cast<std::size_t>(b.x + PilotBins * (b.y + PilotBins * b.z));
   };
   const std::size_t bins = static_cast<std::size_t>(PilotBins) * PilotBins * PilotBins;

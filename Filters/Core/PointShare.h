@@ -48,7 +48,8 @@ inline std::vector<std::uint64_t> ShareByMass(const std::vector<double>& masses,
     }
   }
   // Largest fraction first; equal fractions to the lower index (stable order).
-  std::stable_sort(remainders.begin(), remainders.end(),
+  std::stable_sort(remainders.begin(),
+    remainders.end(),
     [](const std::pair<double, std::size_t>& a, const std::pair<double, std::size_t>& b)
     { return a.first > b.first; });
   for (std::size_t k = 0; given < points && !remainders.empty(); k = (k + 1) % remainders.size())

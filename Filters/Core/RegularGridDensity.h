@@ -125,6 +125,38 @@ public:
     this->PrefetchCell(i, j, k, scalar, compact ? 8 : (interleaved ? 16 : 8), density, 8);
   }
 
+  /// Start loading the cache lines CellMass(cell) reads: the four rows of two corners of rho
+  /// (with the scalars where they are stored in pairs). No effect on results.
+  void PrefetchCellDensity(std::int64_t cell) const
+  {
+    const std::int64_t i = cell % this->CellStride[1];
+    const std::int64_t j = (cell / this->CellStride[1]) % (this->Dims[1] - 1);
+    const std::int64_t k = cell / this->CellStride[2];
+    if (this->Field->ScalarInPlace)
+    {
+      this->PrefetchCell(
+        i, j, k, reinterpret_cast<const char*>(this->Field->RhoData()), 4, nullptr, 0);
+      return;
+    }
+    if (!this->Field->Compact.empty())
+    {
+      this->PrefetchCell(
+        i, j, k, reinterpret_cast<const char*>(this->Field->Compact.data()), 8, nullptr, 0);
+      return;
+    }
+    if (!this->Field->Interleaved.empty())
+    {
+      this->PrefetchCell(
+        i, j, k, reinterpret_cast<const char*>(this->Field->Interleaved.data()), 16, nullptr, 0);
+      return;
+    }
+    if (!this->Field->Density.empty())
+    {
+      this->PrefetchCell(
+        i, j, k, reinterpret_cast<const char*>(this->Field->Density.data()), 8, nullptr, 0);
+    }
+  }
+
   std::int64_t NumberOfCells() const { return this->CellStride[2] * (this->Dims[2] - 1); }
 
   /// Prefetch cell (i, j, k)'s vertices (or the cell) in array a (widthA bytes an item) and
@@ -178,6 +210,59 @@ public:
   }
   void PrefetchCellGeometry(std::int64_t) const {} // the corner is arithmetic
 
+  /// Whether rho is trilinear in each cell (pre-classified point data): then the
+  /// independent draws pick a cell by its exact mass (CellMass) and a point in it from rho
+  /// itself (PointInCellByDensity), with nothing to reject.
+  bool DrawsCellsByMass() const
+  {
+    return !this->Field->CellCentred && this->Field->Mode == Classification::Pre;
+  }
+  /// The integral of the trilinear rho over the cell: its volume times the mean of its
+  /// corners (0 for a cell left out).
+  double CellMass(std::int64_t cell) const
+  {
+    if (this->Field->IsExcluded(cell))
+    {
+      return 0.0;
+    }
+    double c[8];
+    this->CornerDensities(cell, c);
+    return this->Spacing.x * this->Spacing.y * this->Spacing.z *
+           (((c[0] + c[1]) + (c[2] + c[3])) + ((c[4] + c[5]) + (c[6] + c[7]))) / 8.0;
+  }
+  /// The point of three uniform numbers r drawn from the trilinear rho inside the cell
+  /// (DrawsCellsByMass): x from its marginal (linear, by inversion) with r[0], y from its
+  /// marginal given x with r[1], z given x and y with r[2].
+  glm::dvec3 PointInCellByDensity(std::int64_t cell, const double r[3]) const
+  {
+    double c[8]; // vtkVoxel's order: index = ix + 2 iy + 4 iz
+    this->CornerDensities(cell, c);
+    const double fx =
+      LinearInverse((c[0] + c[2]) + (c[4] + c[6]), (c[1] + c[3]) + (c[5] + c[7]), r[0]);
+    const double d[4] = { c[0] + fx * (c[1] - c[0]),
+      c[2] + fx * (c[3] - c[2]),
+      c[4] + fx * (c[5] - c[4]),
+      c[6] + fx * (c[7] - c[6]) }; // index iy + 2 iz
+    const double fy = LinearInverse(d[0] + d[2], d[1] + d[3], r[1]);
+    const double fz = LinearInverse(d[0] + fy * (d[1] - d[0]), d[2] + fy * (d[3] - d[2]), r[2]);
+    return this->CellCorner(cell) + this->Spacing * glm::dvec3(fx, fy, fz);
+  }
+  /// t in [0, 1] with P(T < t) = u for the density proportional to a (1 - t) + b t on
+  /// [0, 1] (a, b >= 0): the root of (b - a) t^2 + 2 a t = u (a + b), in the form that
+  /// stays exact as b - a goes to 0 and with a = 0 (t = sqrt(u)).
+  static double LinearInverse(double a, double b, double u)
+  {
+    const double largest = std::max(a, b);
+    if (!(largest > 0.0))
+    {
+      return u;
+    }
+    a /= largest; // a and b near 1e-300 would square to 0
+    b /= largest;
+    const double denominator = a + std::sqrt(std::max(0.0, a * a + u * (b * b - a * a)));
+    return denominator > 0.0 ? std::min(1.0, u * (a + b) / denominator) : 0.0;
+  }
+
   /// Paper Rules 2 and 3 jump to "a voxel position with non-zero rho": the grid's
   /// vertices (or, for cell data, the cell centres).
   std::int64_t NumberOfSites() const;
@@ -186,6 +271,32 @@ public:
 
 private:
   glm::dvec3 CellCorner(std::int64_t cell) const;
+  /// rho at the cell's corners, in vtkVoxel's order.
+  void CornerDensities(std::int64_t cell, double c[8]) const
+  {
+    const std::int64_t i = cell % this->CellStride[1];
+    const std::int64_t j = (cell / this->CellStride[1]) % (this->Dims[1] - 1);
+    const std::int64_t k = cell / this->CellStride[2];
+    std::int64_t ids[8];
+    this->CornerIds(i, j, k, ids);
+    this->Field->WithValueReaders(
+      [&](auto rhoAt, auto)
+      {
+        for (int n = 0; n < 8; ++n)
+        {
+          c[n] = static_cast<double>(rhoAt(static_cast<std::size_t>(ids[n])));
+        }
+        return true;
+      },
+      [&]
+      {
+        for (int n = 0; n < 8; ++n)
+        {
+          c[n] = this->Field->Density[static_cast<std::size_t>(ids[n])];
+        }
+        return true;
+      });
+  }
   /// The cell's vertices in vtkVoxel's order.
   void CornerIds(std::int64_t i, std::int64_t j, std::int64_t k, std::int64_t ids[8]) const
   {

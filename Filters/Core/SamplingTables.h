@@ -121,9 +121,10 @@ struct SamplingTables
   static constexpr std::size_t IndependentBlock = 8;
   mutable LargeVector<double> IndependentBlockSums;
   mutable bool HaveIndependentCells = false;
-  double TotalMass = 0.0;           ///< integral of rho over the data set
-  double SupportVolume = 0.0;       ///< total volume of Cells
-  std::int64_t DegenerateCells = 0; ///< cells skipped for zero or non-finite volume
+  mutable bool IndependentByMass = false; ///< the sums are of exact cell masses
+  double TotalMass = 0.0;                 ///< integral of rho over the data set
+  double SupportVolume = 0.0;             ///< total volume of Cells
+  std::int64_t DegenerateCells = 0;       ///< cells skipped for zero or non-finite volume
 
   double Volume(std::size_t c) const
   {
@@ -140,12 +141,52 @@ struct SamplingTables
     __builtin_prefetch(this->CellBound.data() + c);
   }
 
-  /// The independent draws' prefix sums of block weights (built once; call before any
-  /// parallel use): blocks + 1 entries, from 0 to the total. Empty when no cell has a
-  /// positive weight or the total is not finite.
+  /// The weight of entry c of Cells in the independent draws: volume x bound (a
+  /// rejection step follows), or the cell's exact mass where the density gives it
+  /// (nothing to reject: RegularGridDensity::DrawsCellsByMass).
+  struct BoundWeight
+  {
+    const SamplingTables* Tables;
+    double operator()(std::size_t c) const
+    {
+      return this->Tables->Volume(c) * this->Tables->Bound(c);
+    }
+  };
+  /// The masses relative to BoundScale, like the bounds (so that rho near 1e-300 does not
+  /// leave the normal doubles).
+  template<class Density>
+  struct MassWeight
+  {
+    const SamplingTables* Tables;
+    const Density* Field;
+    double Scale;
+    double operator()(std::size_t c) const
+    {
+      return this->Field->CellMass(this->Tables->Cells[c]) * this->Scale;
+    }
+  };
+  BoundWeight ByBound() const { return BoundWeight{ this }; }
+  template<class Density>
+  MassWeight<Density> ByMass(const Density& density) const
+  {
+    return MassWeight<Density>{
+      this, &density, this->BoundScale > 0.0 ? 1.0 / this->BoundScale : 1.0
+    };
+  }
+
+  /// The independent draws' prefix sums of block weights, by volume x bound (built once;
+  /// call before any parallel use): blocks + 1 entries, from 0 to the total. Empty when no
+  /// cell has a positive weight or the total is not finite.
   const LargeVector<double>& IndependentPrefix() const
   {
-    if (!this->HaveIndependentCells)
+    return this->IndependentPrefix(this->ByBound(), false);
+  }
+  /// The same by the weights w, which are the cells' masses (byMass) or not: the tables
+  /// keep one of the two, for the density they were built from.
+  template<class Weight>
+  const LargeVector<double>& IndependentPrefix(const Weight& w, bool byMass) const
+  {
+    if (!this->HaveIndependentCells || this->IndependentByMass != byMass)
     {
       const std::size_t n = this->Cells.size();
       const std::size_t blocks = (n + IndependentBlock - 1) / IndependentBlock;
@@ -156,13 +197,13 @@ struct SamplingTables
 #pragma omp parallel for schedule(static)
       for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks); ++b)
       {
-        double w = 0.0; // the sum IndependentCellIn forms, in its order
+        double sum = 0.0; // the sum IndependentCellIn forms, in its order
         const std::size_t first = static_cast<std::size_t>(b) * IndependentBlock;
         for (std::size_t c = first; c < std::min(n, first + IndependentBlock); ++c)
         {
-          w += this->Volume(c) * this->Bound(c);
+          sum += w(c);
         }
-        prefix[b + 1] = w;
+        prefix[b + 1] = sum;
       }
       for (std::size_t b = 0; b < blocks; ++b)
       {
@@ -173,35 +214,42 @@ struct SamplingTables
         prefix.clear();
       }
       this->HaveIndependentCells = true;
+      this->IndependentByMass = byMass;
     }
     return this->IndependentBlockSums;
   }
-  /// The cell of block b where v in [0, 1) falls among its cells' volume x bound: with the
-  /// block drawn by its sum, each entry c of Cells is drawn with probability volume x bound
-  /// / the total, exactly (the same sums in the same order as the block's weight).
-  std::size_t IndependentCellIn(std::size_t b, double v) const
+  /// The cell of block b where v in [0, 1) falls among its cells' weights w: with the
+  /// block drawn by its sum, each entry c of Cells is drawn with probability w(c) / the
+  /// total, exactly (the same sums in the same order as the block's weight).
+  template<class Weight>
+  std::size_t IndependentCellIn(std::size_t b, double v, const Weight& w) const
   {
     const std::size_t first = b * IndependentBlock;
     const std::size_t end = std::min(this->Cells.size(), first + IndependentBlock);
+    double weights[IndependentBlock];
     double total = 0.0;
     for (std::size_t c = first; c < end; ++c)
     {
-      total += this->Volume(c) * this->Bound(c);
+      weights[c - first] = w(c);
+      total += weights[c - first];
     }
     const double target = v * total;
     double at = 0.0;
     std::size_t last = first;
     for (std::size_t c = first; c < end; ++c)
     {
-      const double w = this->Volume(c) * this->Bound(c);
-      at += w;
-      last = w > 0.0 ? c : last;
+      at += weights[c - first];
+      last = weights[c - first] > 0.0 ? c : last;
       if (target < at)
       {
         return c;
       }
     }
     return last; // v x total at the block's upper edge by rounding
+  }
+  std::size_t IndependentCellIn(std::size_t b, double v) const
+  {
+    return this->IndependentCellIn(b, v, this->ByBound());
   }
   /// Start loading block b's bounds, volumes and cell ids (IndependentCellIn, Cells[]).
   void PrefetchIndependentBlock(std::size_t b) const

@@ -911,9 +911,11 @@ struct SmallTetrahedra
 // m = min(2^16, max(4096, 2^20 / chains), points still to draw) candidates; per sweep m + 1
 // exponential numbers from the chain's stream (their partial sums over the total, times
 // the total weight, are the sorted targets; each falls in one block of 8 cells by its sum
-// of volume x bound), a key, and per candidate j SplitMix numbers 5j (its cell in the
-// block), 5j+1..5j+3 (its point in the cell), 5j+4 (u); the accepted ones shuffled with the
-// chain's stream. Blocks found by binary search, not the sampler's galloping from a slice.
+// of cell weights: volume x bound, or the exact mass where rho is trilinear), a key, and
+// per candidate j SplitMix numbers 5j (its cell in the block), 5j+1..5j+3 (its point in the
+// cell: uniform, or from rho itself by mass), 5j+4 (u, against the bound; by mass nothing
+// is rejected); the accepted ones shuffled with the chain's stream. Blocks found by binary
+// search, not the sampler's galloping from a slice.
 template<class Density>
 std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
   const SamplingTables& tables,
@@ -921,6 +923,19 @@ std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
   std::uint64_t n,
   std::uint64_t chains)
 {
+  // A cell's weight: volume x bound, or its exact mass where rho is trilinear in it.
+  const bool byMass = DrawsByMass(density);
+  auto weight = [&](std::size_t c)
+  {
+    if constexpr (HasCellMass<Density>::value)
+    {
+      if (byMass)
+      {
+        return tables.ByMass(density)(c); // the mass relative to BoundScale
+      }
+    }
+    return tables.Volume(c) * tables.Bound(c);
+  };
   const std::size_t block = SamplingTables::IndependentBlock;
   const std::size_t blocks = (tables.Cells.size() + block - 1) / block;
   std::vector<double> prefix(blocks + 1, 0.0);
@@ -929,7 +944,7 @@ std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
     double w = 0.0;
     for (std::size_t c = b * block; c < std::min(tables.Cells.size(), (b + 1) * block); ++c)
     {
-      w += tables.Volume(c) * tables.Bound(c);
+      w += weight(c);
     }
     prefix[b + 1] = prefix[b] + w;
   }
@@ -940,12 +955,12 @@ std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
     const std::size_t end = std::min(tables.Cells.size(), (b + 1) * block);
     for (std::size_t c = b * block; c < end; ++c)
     {
-      sum += tables.Volume(c) * tables.Bound(c);
+      sum += weight(c);
     }
     double at = 0.0;
     for (std::size_t c = b * block; c < end; ++c)
     {
-      at += tables.Volume(c) * tables.Bound(c);
+      at += weight(c);
       if (v * sum < at)
       {
         return c;
@@ -986,10 +1001,17 @@ std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
         const double r[3] = { SplitMixUniform(key, 5 * j + 1),
           SplitMixUniform(key, 5 * j + 2),
           SplitMixUniform(key, 5 * j + 3) };
-        const glm::dvec3 x = density.PointInCell(tables.Cells[k], r);
+        glm::dvec3 x = density.PointInCell(tables.Cells[k], r);
+        if constexpr (HasCellMass<Density>::value)
+        {
+          if (byMass)
+          {
+            x = density.PointInCellByDensity(tables.Cells[k], r);
+          }
+        }
         Evaluation e;
-        if (density.Evaluate(x, cursor, e) && e.Density > 0.0 &&
-            SplitMixUniform(key, 5 * j + 4) * tables.Bound(k) < e.Density)
+        const bool inside = density.Evaluate(x, cursor, e) && e.Density > 0.0;
+        if (inside && (byMass || SplitMixUniform(key, 5 * j + 4) * tables.Bound(k) < e.Density))
         {
           accepted.push_back(x);
         }
@@ -1107,6 +1129,111 @@ TEST(Random, SplitMixAtIsTheSequence)
   }
   // The first output of seed 0 (the reference implementation's published value).
   EXPECT_EQ(SplitMixAt(0, 0), 0xe220a8397b1dcdafULL);
+}
+
+// LinearInverse(a, b, u) inverts the CDF of the density a (1 - t) + b t on [0, 1]:
+// F(t) = (a t + (b - a) t^2 / 2) / ((a + b) / 2) = u to rounding, also with a or b zero and
+// with b - a down to 1e-15 of a (where the textbook root cancels), and with a and b near
+// 1e-300 (whose squares are 0).
+TEST(Sampling, LinearInverseInvertsTheLinearCdf)
+{
+  const double pairs[][2] = { { 1.0, 1.0 },
+    { 0.0, 1.0 },
+    { 1.0, 0.0 },
+    { 0.2, 3.0 },
+    { 3.0, 0.2 },
+    { 1.0, 1.0 + 1e-15 },
+    { 1.0, 1.0 - 1e-12 },
+    { 1e-300, 1.0 } };
+  for (const auto& ab : pairs)
+  {
+    for (double u : { 0.0, 1e-12, 0.1, 0.5, 0.9, 1.0 - 1e-12 })
+    {
+      const double a = ab[0], b = ab[1];
+      const double t = RegularGridDensity::LinearInverse(a, b, u);
+      ASSERT_GE(t, 0.0);
+      ASSERT_LE(t, 1.0);
+      const double cdf = (a * t + (b - a) * t * t / 2.0) / ((a + b) / 2.0);
+      EXPECT_NEAR(cdf, u, 1e-14) << a << " " << b << " " << u;
+    }
+  }
+  EXPECT_EQ(RegularGridDensity::LinearInverse(0.0, 1.0, 0.25), 0.5); // sqrt(u)
+}
+
+// PointInCellByDensity draws from the trilinear rho inside a cell: over 4 x 4 x 4 sub-cubes
+// of one anisotropic voxel with corners 0, 0.5, 2, 0, 1, 3, 0.25, 0 (two zero corners), the
+// counts of 400,000 draws give a chi-square against the exact sub-cube integrals (the
+// trilinear weights integrate axis by axis) below the 1 - 1e-6 quantile for 63 degrees of
+// freedom (Wilson-Hilferty). A 5% bias in a sub-cube's share would add about 0.05^2 N / 64 ~
+// 16 per such sub-cube, and the textbook mistakes (x's marginal from the wrong face, y
+// given x unweighted) move shares by far more.
+TEST(Sampling, PointsInACellFollowTheTrilinearDensity)
+{
+  const int dims[3] = { 2, 2, 2 };
+  DensityField field;
+  const double corners[8] = { 0.0, 0.5, 2.0, 0.0, 1.0, 3.0, 0.25, 0.0 }; // vtkVoxel order
+  for (double c : corners)
+  {
+    field.Density.push_back(c);
+    field.Scalar.push_back(c);
+  }
+  const glm::dvec3 origin(1.0, -2.0, 0.5), spacing(0.5, 2.0, 1.25);
+  const RegularGridDensity density(dims, origin, spacing, field);
+  ASSERT_TRUE(density.DrawsCellsByMass());
+  double mean = 0.0;
+  for (double c : corners)
+  {
+    mean += c / 8.0;
+  }
+  EXPECT_NEAR(density.CellMass(0), mean * spacing.x * spacing.y * spacing.z, 1e-15);
+  constexpr int n = 4;
+  const std::uint64_t draws = 400000;
+  std::vector<double> count(n * n * n, 0.0);
+  RandomStream rng(99);
+  for (std::uint64_t i = 0; i < draws; ++i)
+  {
+    const double r[3] = { rng.Uniform(), rng.Uniform(), rng.Uniform() };
+    const glm::dvec3 f = (density.PointInCellByDensity(0, r) - origin) / spacing;
+    ASSERT_TRUE(f.x >= 0.0 && f.x <= 1.0 && f.y >= 0.0 && f.y <= 1.0 && f.z >= 0.0 && f.z <= 1.0);
+    const int ix = std::min(n - 1, static_cast<int>(f.x * n));
+    const int iy = std::min(n - 1, static_cast<int>(f.y * n));
+    const int iz = std::min(n - 1, static_cast<int>(f.z * n));
+    count[ix + n * (iy + n * iz)] += 1.0;
+  }
+  // The integral of t (weight of the upper corner) and of 1 - t over [lo, hi].
+  auto upper = [](double lo, double hi) { return (hi * hi - lo * lo) / 2.0; };
+  auto lower = [](double lo, double hi) { return (hi - lo) - (hi * hi - lo * lo) / 2.0; };
+  double chi2 = 0.0, total = 0.0;
+  for (int iz = 0; iz < n; ++iz)
+  {
+    for (int iy = 0; iy < n; ++iy)
+    {
+      for (int ix = 0; ix < n; ++ix)
+      {
+        const double lo[3] = { double(ix) / n, double(iy) / n, double(iz) / n };
+        double mass = 0.0;
+        for (int c = 0; c < 8; ++c)
+        {
+          double w = corners[c];
+          for (int a = 0; a < 3; ++a)
+          {
+            w *= ((c >> a) & 1) ? upper(lo[a], lo[a] + 1.0 / n) : lower(lo[a], lo[a] + 1.0 / n);
+          }
+          mass += w;
+        }
+        const double expected = mass / mean * draws; // mean = the unit cube's integral
+        total += expected;
+        const double d = count[ix + n * (iy + n * iz)] - expected;
+        chi2 += d * d / expected;
+      }
+    }
+  }
+  EXPECT_NEAR(total, double(draws), 1e-6 * draws);
+  const double dof = n * n * n - 1, z = 4.753; // the 1 - 1e-6 normal quantile
+  const double h = 2.0 / (9.0 * dof);
+  const double limit = dof * std::pow(1.0 - h + z * std::sqrt(h), 3.0);
+  EXPECT_LT(chi2, limit) << "chi-square " << chi2 << " on " << dof << " degrees of freedom";
+  std::cout << "trilinear draws in one cell: chi-square " << chi2 << " (limit " << limit << ")\n";
 }
 
 // ImageTau, the Automatic method's measure of the chains: 1 for independent points, and the

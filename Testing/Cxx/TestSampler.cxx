@@ -12,22 +12,22 @@
 
 #include <vtkCallbackCommand.h>
 #include <vtkCellData.h>
-#include <vtkDiscretizableColorTransferFunction.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
+#include <vtkDiscretizableColorTransferFunction.h>
 #include <vtkDoubleArray.h>
 #include <vtkFieldData.h>
 #include <vtkFloatArray.h>
-#include <vtkShortArray.h>
-#include <vtkUnsignedCharArray.h>
 #include <vtkImageData.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkRectilinearGrid.h>
+#include <vtkShortArray.h>
 #include <vtkStaticCellLocator.h>
 #include <vtkStructuredGrid.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 
 #include <gtest/gtest.h>
@@ -141,6 +141,7 @@ TEST(MetropolisPointSampler, RegularGridFollowsTheExactMasses)
   sampler->SetTransferFunction(Ramp());
   sampler->SetNumberOfPoints(400000);
   sampler->SetSeed(5);
+  sampler->SetSamplingMethodToMetropolis(); // the chains (Automatic draws independently here)
   auto out = Sample(image, sampler);
   ASSERT_EQ(out->GetNumberOfPoints(), 400000);
   ASSERT_EQ(out->GetNumberOfVerts(), 400000);
@@ -849,7 +850,8 @@ TEST(MetropolisPointSampler, DefaultPrecisionKeepsSubCellPrecision)
         rounded.insert(static_cast<float>(x[0]));
       }
       distinct[precision] = xs.size();
-      roundedToFloat = precision == vtkAlgorithm::DOUBLE_PRECISION ? rounded.size() : roundedToFloat;
+      roundedToFloat =
+        precision == vtkAlgorithm::DOUBLE_PRECISION ? rounded.size() : roundedToFloat;
     }
     EXPECT_EQ(types[vtkAlgorithm::DEFAULT_PRECISION], origin == near ? VTK_FLOAT : VTK_DOUBLE);
     // Default keeps every distinct position that double precision has, up to float
@@ -1032,7 +1034,8 @@ TEST(MetropolisPointSampler, FloatInputsAreReadInPlaceOrCopiedAsTheirValuesRequi
   };
   vtkNew<vtkFloatArray> floats, floatsNaN;
   vtkNew<vtkDoubleArray> doubles;
-  for (vtkDataArray* a : { static_cast<vtkDataArray*>(floats), static_cast<vtkDataArray*>(floatsNaN),
+  for (vtkDataArray* a : { static_cast<vtkDataArray*>(floats),
+         static_cast<vtkDataArray*>(floatsNaN),
          static_cast<vtkDataArray*>(doubles) })
   {
     a->SetName("f");
@@ -1065,8 +1068,8 @@ TEST(MetropolisPointSampler, FloatInputsAreReadInPlaceOrCopiedAsTheirValuesRequi
       double p[3], q[3];
       a->GetPoint(i, p);
       b->GetPoint(i, q);
-      ASSERT_TRUE(p[0] == q[0] && p[1] == q[1] && p[2] == q[2] &&
-        ra->GetTuple1(i) == rb->GetTuple1(i))
+      ASSERT_TRUE(
+        p[0] == q[0] && p[1] == q[1] && p[2] == q[2] && ra->GetTuple1(i) == rb->GetTuple1(i))
         << what << " point " << i;
     }
   };
@@ -1087,7 +1090,8 @@ TEST(MetropolisPointSampler, FloatInputsAreReadInPlaceOrCopiedAsTheirValuesRequi
     vtkNew<vtkFloatArray> levels;
     vtkNew<vtkUnsignedCharArray> bytes;
     vtkNew<vtkShortArray> shorts;
-    for (vtkDataArray* a : { static_cast<vtkDataArray*>(levels), static_cast<vtkDataArray*>(bytes),
+    for (vtkDataArray* a : { static_cast<vtkDataArray*>(levels),
+           static_cast<vtkDataArray*>(bytes),
            static_cast<vtkDataArray*>(shorts) })
     {
       a->SetName("f");
@@ -1126,7 +1130,8 @@ TEST(MetropolisPointSampler, PortOneCarriesRhoWhereItIsDefined)
   vtkNew<vtkFloatArray> floats, floatsNaN;
   vtkNew<vtkDoubleArray> doubles;
   for (vtkDataArray* a : { static_cast<vtkDataArray*>(floats),
-         static_cast<vtkDataArray*>(floatsNaN), static_cast<vtkDataArray*>(doubles) })
+         static_cast<vtkDataArray*>(floatsNaN),
+         static_cast<vtkDataArray*>(doubles) })
   {
     a->SetName("f");
     a->SetNumberOfTuples(f->GetNumberOfTuples());
@@ -1190,7 +1195,8 @@ TEST(MetropolisPointSampler, PortOneCarriesRhoWhereItIsDefined)
   // three nodes along x (0.5, 0.5 -+ sqrt(3/5) / 2) only the middle one, weight 4/9, sees
   // the bump, so the mean is 4/9 (the exact integral is 0.1).
   const int d3[3] = { 3, 3, 3 };
-  auto linear = testdata::MakeImage(d3, origin, spacing, [](double x, double, double) { return x; });
+  auto linear =
+    testdata::MakeImage(d3, origin, spacing, [](double x, double, double) { return x; });
   vtkNew<vtkPiecewiseFunction> bump;
   bump->AddPoint(0.4, 0.0);
   bump->AddPoint(0.5, 1.0);
@@ -1209,8 +1215,7 @@ TEST(MetropolisPointSampler, PortOneCarriesRhoWhereItIsDefined)
   ASSERT_EQ(means->GetNumberOfTuples(), 8);
   for (vtkIdType cell = 0; cell < 8; ++cell)
   {
-    EXPECT_NEAR(means->GetTuple1(cell), (cell % 2 == 0) ? 4.0 / 9.0 : 0.0, 1e-7)
-      << "cell " << cell;
+    EXPECT_NEAR(means->GetTuple1(cell), (cell % 2 == 0) ? 4.0 / 9.0 : 0.0, 1e-7) << "cell " << cell;
   }
 }
 
@@ -1248,18 +1253,27 @@ bool SamePoints(vtkPolyData* a, vtkPolyData* b)
 // change the choice. Two scenes where each method must win:
 //  - two boxes the chains cannot cross (JumpInterval 0): each chain's image is one box, tau
 //    is of the order of the number of points per chain, the independent draws win;
-//  - rho 1 at every other vertex along each axis, 0 elsewhere: every cell holds one
-//    non-zero corner, so its mean is 1/8 of its bound and a point costs the independent
-//    draws 8 candidates of 1.5 steps each, while the chains roam the connected support: the
-//    chains win.
+//  - rho 1 at every other vertex along each axis, 0 elsewhere, post-classified (the ramp is
+//    the identity, so rho is the same trilinear field, but the independent draws cannot
+//    take it as trilinear and draw by cell bounds): every cell holds one non-zero corner,
+//    so its mean is 1/8 of its bound and a point costs the independent draws 8 candidates
+//    of 1.5 steps each, while the chains roam the connected support: the chains win.
+//    (Pre-classified, the independent draws take each cell by its exact mass and a point
+//    from rho itself, nothing rejected, and win here too.)
 TEST(MetropolisPointSampler, AutomaticChoosesTheMethodOfLeastEffort)
 {
   const int dims[3] = { 41, 11, 11 };
   const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
-  auto boxes = testdata::MakeImage(dims, origin, spacing, [](double x, double, double)
+  auto boxes = testdata::MakeImage(dims,
+    origin,
+    spacing,
+    [](double x, double, double)
     { return (x >= 2 && x <= 8) || (x >= 22 && x <= 40) ? 1.0 : 0.0; });
   const int cube[3] = { 48, 48, 48 };
-  auto spikes = testdata::MakeImage(cube, origin, spacing, [](double x, double y, double z)
+  auto spikes = testdata::MakeImage(cube,
+    origin,
+    spacing,
+    [](double x, double y, double z)
     {
       auto even = [](double v) { return static_cast<long>(v) % 2 == 0; };
       return even(x) && even(y) && even(z) ? 1.0 : 0.0;
@@ -1271,9 +1285,11 @@ TEST(MetropolisPointSampler, AutomaticChoosesTheMethodOfLeastEffort)
   {
     vtkImageData* Data;
     int Jumps;
+    bool Post;
     const char* Expected;
   };
-  for (const Scene& scene : { Scene{ boxes, 0, "Independent" }, Scene{ spikes, 30, "Metropolis" } })
+  for (const Scene& scene :
+    { Scene{ boxes, 0, false, "Independent" }, Scene{ spikes, 30, true, "Metropolis" } })
   {
     auto run = [&](int method, vtkTypeUInt32 seed, int threads)
     {
@@ -1286,6 +1302,8 @@ TEST(MetropolisPointSampler, AutomaticChoosesTheMethodOfLeastEffort)
       sampler->SetTransferFunction(tf);
       sampler->SetNumberOfPoints(150000);
       sampler->SetJumpInterval(scene.Jumps);
+      sampler->SetClassification(scene.Post ? vtkMetropolisPointSampler::POST_CLASSIFICATION
+                                            : vtkMetropolisPointSampler::PRE_CLASSIFICATION);
       sampler->SetSeed(seed);
       sampler->SetNumberOfThreads(threads);
       return Sample(scene.Data, sampler);
@@ -1303,8 +1321,8 @@ TEST(MetropolisPointSampler, AutomaticChoosesTheMethodOfLeastEffort)
     EXPECT_EQ(MethodUsed(automatic), (cost / acceptance < tau) ? "Independent" : "Metropolis");
     EXPECT_EQ(MethodUsed(automatic), scene.Expected);
     const int chosen = MethodUsed(automatic) == "Independent"
-      ? vtkMetropolisPointSampler::INDEPENDENT
-      : vtkMetropolisPointSampler::METROPOLIS;
+                         ? vtkMetropolisPointSampler::INDEPENDENT
+                         : vtkMetropolisPointSampler::METROPOLIS;
     auto explicitRun = run(chosen, 4, 2);
     EXPECT_TRUE(SamePoints(automatic, explicitRun)) << scene.Expected;
     EXPECT_EQ(MethodUsed(explicitRun), MethodUsed(automatic));

@@ -36,7 +36,12 @@ for name in ['TotalMass', 'SourceBounds', 'AcceptanceRate', 'EffectiveSampleSize
     assert field.GetArray(name) is not None, name
 assert field.GetArray('TotalMass').GetValue(0) > 0.0
 assert [field.GetArray('SourceBounds').GetValue(i) for i in range(6)] == [0, 39, 0, 39, 0, 39]
-assert 0.0 < field.GetArray('AcceptanceRate').GetValue(0) < 1.0
+# The default, Automatic, draws independently here, each cell by its exact mass and a point
+# from rho itself: nothing is rejected. The chains reject some of their steps.
+method = first.GetFieldData().GetAbstractArray('SamplingMethod').GetValue(0)
+acceptance = field.GetArray('AcceptanceRate').GetValue(0)
+assert method in ('Independent', 'Metropolis'), method
+assert (acceptance == 1.0) if method == 'Independent' else (0.0 < acceptance < 1.0), (method, acceptance)
 
 # The Color Map Editor's opacity function of the array drives the sampler too.
 opacity = GetOpacityTransferFunction('VelocityMagnitude')
