@@ -254,6 +254,7 @@ void SweepSlice(const Density& density,
     sweep.Count[q] = 0;
     return;
   }
+  const double massScale = tables.BoundScale > 0.0 ? 1.0 / tables.BoundScale : 1.0; // ByMass
   constexpr std::uint64_t D = IndependentLookAhead;
   constexpr std::uint64_t Ring = 4 * D; // a power of two above 3 D
   constexpr std::uint64_t Find = ByMass ? 3 * D : 2 * D;
@@ -290,8 +291,14 @@ void SweepSlice(const Density& density,
     std::size_t k = 0;
     if constexpr (ByMass)
     {
-      k = tables.IndependentCellIn(blockOf[j % Ring], v, tables.ByMass(density));
-      x = density.PointInCellByDensity(tables.Cells[k], r);
+      const std::size_t at = blockOf[j % Ring] * SamplingTables::IndependentBlock;
+      k = density.DrawByMass(tables.Cells,
+        at,
+        std::min(tables.Cells.size(), at + SamplingTables::IndependentBlock),
+        massScale,
+        v,
+        r,
+        x);
     }
     else if constexpr (HasPointInCell<Density>::value)
     {

@@ -230,6 +230,118 @@ public:
     return this->Spacing.x * this->Spacing.y * this->Spacing.z *
            (((c[0] + c[1]) + (c[2] + c[3])) + ((c[4] + c[5]) + (c[6] + c[7]))) / 8.0;
   }
+  /// CellMass(cells[c]) for c in [first, end), into masses (ids increasing, as in the
+  /// sampling tables): runs of neighbouring cells along x step their indices instead of
+  /// dividing, and the layout is dispatched once.
+  template<class Ids>
+  void CellMasses(const Ids& cells, std::size_t first, std::size_t end, double* masses) const
+  {
+    this->CellMasses(cells, first, end, masses, nullptr, nullptr);
+  }
+  /// For the independent draws by mass: entry c of cells[first, end) (at most 8 entries)
+  /// chosen with probability its mass / theirs, v x the sum of masses x scale falling in
+  /// it (IndependentCellIn's sums by ByMass weights, in its order), and into x its point
+  /// from rho (PointInCellByDensity's), reading each cell's corners once.
+  template<class Ids>
+  std::size_t DrawByMass(const Ids& cells,
+    std::size_t first,
+    std::size_t end,
+    double scale,
+    double v,
+    const double r[3],
+    glm::dvec3& x) const
+  {
+    double masses[8];
+    double corners[8][8];
+    glm::dvec3 at[8];
+    this->CellMasses(cells, first, end, masses, corners, at);
+    double total = 0.0;
+    for (std::size_t c = first; c < end; ++c)
+    {
+      masses[c - first] *= scale;
+      total += masses[c - first];
+    }
+    const double target = v * total;
+    double sum = 0.0;
+    std::size_t chosen = first, last = first;
+    for (std::size_t c = first; c < end; ++c)
+    {
+      sum += masses[c - first];
+      last = masses[c - first] > 0.0 ? c : last;
+      chosen = last;
+      if (target < sum)
+      {
+        chosen = c;
+        break;
+      }
+    }
+    x = at[chosen - first] + this->Spacing * this->FractionsFromCorners(corners[chosen - first], r);
+    return chosen;
+  }
+
+  template<class Ids>
+  void CellMasses(const Ids& cells,
+    std::size_t first,
+    std::size_t end,
+    double* masses,
+    double (*corners)[8],
+    glm::dvec3* at) const
+  {
+    const double volume = this->Spacing.x * this->Spacing.y * this->Spacing.z;
+    const std::int64_t sy = this->PointStride[1], sz = this->PointStride[2];
+    auto run = [&](auto rhoAt)
+    {
+      std::int64_t previous = -2, i = 0, j = 0, k = 0;
+      for (std::size_t c = first; c < end; ++c)
+      {
+        const std::int64_t cell = cells[c];
+        if (cell == previous + 1 && i + 1 < this->CellStride[1])
+        {
+          ++i;
+        }
+        else
+        {
+          i = cell % this->CellStride[1];
+          j = (cell / this->CellStride[1]) % (this->Dims[1] - 1);
+          k = cell / this->CellStride[2];
+        }
+        previous = cell;
+        if (this->Field->IsExcluded(cell))
+        {
+          masses[c - first] = 0.0;
+          if (corners)
+          {
+            std::fill(corners[c - first], corners[c - first] + 8, 0.0);
+            at[c - first] = this->Origin;
+          }
+          continue;
+        }
+        const std::size_t v = static_cast<std::size_t>(i + sy * j + sz * k);
+        const std::size_t y = static_cast<std::size_t>(sy), z = static_cast<std::size_t>(sz);
+        // CellMass's sums in CellMass's order.
+        const double c0 = rhoAt(v), c1 = rhoAt(v + 1), c2 = rhoAt(v + y), c3 = rhoAt(v + 1 + y);
+        const double c4 = rhoAt(v + z), c5 = rhoAt(v + 1 + z), c6 = rhoAt(v + y + z),
+                     c7 = rhoAt(v + 1 + y + z);
+        masses[c - first] = volume * (((c0 + c1) + (c2 + c3)) + ((c4 + c5) + (c6 + c7))) / 8.0;
+        if (corners)
+        {
+          const double values[8] = { c0, c1, c2, c3, c4, c5, c6, c7 };
+          std::copy(values, values + 8, corners[c - first]);
+          at[c - first] = this->Origin + this->Spacing * glm::dvec3(static_cast<double>(i),
+                                                           static_cast<double>(j),
+                                                           static_cast<double>(k));
+        }
+      }
+      return true;
+    };
+    this->Field->WithValueReaders([&](auto rhoAt, auto)
+      { return run([rhoAt](std::size_t id) { return static_cast<double>(rhoAt(id)); }); },
+      [&]
+      {
+        const double* r = this->Field->Density.data();
+        return run([r](std::size_t id) { return r[id]; });
+      });
+  }
   /// The point of three uniform numbers r drawn from the trilinear rho inside the cell
   /// (DrawsCellsByMass): x from its marginal (linear, by inversion) with r[0], y from its
   /// marginal given x with r[1], z given x and y with r[2].
@@ -237,6 +349,11 @@ public:
   {
     double c[8]; // vtkVoxel's order: index = ix + 2 iy + 4 iz
     this->CornerDensities(cell, c);
+    return this->CellCorner(cell) + this->Spacing * FractionsFromCorners(c, r);
+  }
+  /// The fractions along x, y, z of PointInCellByDensity's point, from the corners c.
+  static glm::dvec3 FractionsFromCorners(const double c[8], const double r[3])
+  {
     const double fx =
       LinearInverse((c[0] + c[2]) + (c[4] + c[6]), (c[1] + c[3]) + (c[5] + c[7]), r[0]);
     const double d[4] = { c[0] + fx * (c[1] - c[0]),
@@ -245,7 +362,7 @@ public:
       c[6] + fx * (c[7] - c[6]) }; // index iy + 2 iz
     const double fy = LinearInverse(d[0] + d[2], d[1] + d[3], r[1]);
     const double fz = LinearInverse(d[0] + fy * (d[1] - d[0]), d[2] + fy * (d[3] - d[2]), r[2]);
-    return this->CellCorner(cell) + this->Spacing * glm::dvec3(fx, fy, fz);
+    return glm::dvec3(fx, fy, fz);
   }
   /// t in [0, 1] with P(T < t) = u for the density proportional to a (1 - t) + b t on
   /// [0, 1] (a, b >= 0): the root of (b - a) t^2 + 2 a t = u (a + b), in the form that
@@ -257,8 +374,11 @@ public:
     {
       return u;
     }
-    a /= largest; // a and b near 1e-300 would square to 0
-    b /= largest;
+    if (largest < 0x1.0p-400) // near 1e-300 their squares would be 0: scale by 2^600, exactly
+    {
+      a *= 0x1.0p600;
+      b *= 0x1.0p600;
+    }
     const double denominator = a + std::sqrt(std::max(0.0, a * a + u * (b * b - a * a)));
     return denominator > 0.0 ? std::min(1.0, u * (a + b) / denominator) : 0.0;
   }

@@ -141,35 +141,41 @@ struct SamplingTables
     __builtin_prefetch(this->CellBound.data() + c);
   }
 
-  /// The weight of entry c of Cells in the independent draws: volume x bound (a
-  /// rejection step follows), or the cell's exact mass where the density gives it
-  /// (nothing to reject: RegularGridDensity::DrawsCellsByMass).
-  struct BoundWeight
+  /// The weights of entries [first, end) of Cells in the independent draws, into w:
+  /// volume x bound (a rejection step follows), or the cells' exact masses where the
+  /// density gives them (nothing to reject: RegularGridDensity::DrawsCellsByMass), relative
+  /// to BoundScale like the bounds (so that rho near 1e-300 stays in the normal doubles).
+  struct BoundWeights
   {
     const SamplingTables* Tables;
-    double operator()(std::size_t c) const
+    void operator()(std::size_t first, std::size_t end, double* w) const
     {
-      return this->Tables->Volume(c) * this->Tables->Bound(c);
+      for (std::size_t c = first; c < end; ++c)
+      {
+        w[c - first] = this->Tables->Volume(c) * this->Tables->Bound(c);
+      }
     }
   };
-  /// The masses relative to BoundScale, like the bounds (so that rho near 1e-300 does not
-  /// leave the normal doubles).
   template<class Density>
-  struct MassWeight
+  struct MassWeights
   {
     const SamplingTables* Tables;
     const Density* Field;
     double Scale;
-    double operator()(std::size_t c) const
+    void operator()(std::size_t first, std::size_t end, double* w) const
     {
-      return this->Field->CellMass(this->Tables->Cells[c]) * this->Scale;
+      this->Field->CellMasses(this->Tables->Cells, first, end, w);
+      for (std::size_t c = first; c < end; ++c)
+      {
+        w[c - first] *= this->Scale;
+      }
     }
   };
-  BoundWeight ByBound() const { return BoundWeight{ this }; }
+  BoundWeights ByBound() const { return BoundWeights{ this }; }
   template<class Density>
-  MassWeight<Density> ByMass(const Density& density) const
+  MassWeights<Density> ByMass(const Density& density) const
   {
-    return MassWeight<Density>{
+    return MassWeights<Density>{
       this, &density, this->BoundScale > 0.0 ? 1.0 / this->BoundScale : 1.0
     };
   }
@@ -183,8 +189,8 @@ struct SamplingTables
   }
   /// The same by the weights w, which are the cells' masses (byMass) or not: the tables
   /// keep one of the two, for the density they were built from.
-  template<class Weight>
-  const LargeVector<double>& IndependentPrefix(const Weight& w, bool byMass) const
+  template<class Weights>
+  const LargeVector<double>& IndependentPrefix(const Weights& w, bool byMass) const
   {
     if (!this->HaveIndependentCells || this->IndependentByMass != byMass)
     {
@@ -197,11 +203,14 @@ struct SamplingTables
 #pragma omp parallel for schedule(static)
       for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks); ++b)
       {
-        double sum = 0.0; // the sum IndependentCellIn forms, in its order
         const std::size_t first = static_cast<std::size_t>(b) * IndependentBlock;
-        for (std::size_t c = first; c < std::min(n, first + IndependentBlock); ++c)
+        const std::size_t end = std::min(n, first + IndependentBlock);
+        double weights[IndependentBlock];
+        w(first, end, weights);
+        double sum = 0.0; // the sum IndependentCellIn forms, in its order
+        for (std::size_t c = first; c < end; ++c)
         {
-          sum += w(c);
+          sum += weights[c - first];
         }
         prefix[b + 1] = sum;
       }
@@ -221,16 +230,16 @@ struct SamplingTables
   /// The cell of block b where v in [0, 1) falls among its cells' weights w: with the
   /// block drawn by its sum, each entry c of Cells is drawn with probability w(c) / the
   /// total, exactly (the same sums in the same order as the block's weight).
-  template<class Weight>
-  std::size_t IndependentCellIn(std::size_t b, double v, const Weight& w) const
+  template<class Weights>
+  std::size_t IndependentCellIn(std::size_t b, double v, const Weights& w) const
   {
     const std::size_t first = b * IndependentBlock;
     const std::size_t end = std::min(this->Cells.size(), first + IndependentBlock);
     double weights[IndependentBlock];
+    w(first, end, weights);
     double total = 0.0;
     for (std::size_t c = first; c < end; ++c)
     {
-      weights[c - first] = w(c);
       total += weights[c - first];
     }
     const double target = v * total;

@@ -931,7 +931,8 @@ std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
     {
       if (byMass)
       {
-        return tables.ByMass(density)(c); // the mass relative to BoundScale
+        // The mass relative to BoundScale, from CellMass.
+        return density.CellMass(tables.Cells[c]) * (1.0 / tables.BoundScale);
       }
     }
     return tables.Volume(c) * tables.Bound(c);
