@@ -236,25 +236,19 @@ public:
   template<class Ids>
   void CellMasses(const Ids& cells, std::size_t first, std::size_t end, double* masses) const
   {
-    this->CellMasses(cells, first, end, masses, nullptr, nullptr);
+    this->CellMasses(cells, first, end, masses, nullptr);
   }
   /// For the independent draws by mass: entry c of cells[first, end) (at most 8 entries)
   /// chosen with probability its mass / theirs, v x the sum of masses x scale falling in
   /// it (IndependentCellIn's sums by ByMass weights, in its order), and into x its point
-  /// from rho (PointInCellByDensity's), reading each cell's corners once.
+  /// from rho (PointInCellByDensity's), without dividing the chosen cell's id again.
   template<class Ids>
-  std::size_t DrawByMass(const Ids& cells,
-    std::size_t first,
-    std::size_t end,
-    double scale,
-    double v,
-    const double r[3],
-    glm::dvec3& x) const
+  std::size_t DrawByMass(const Ids& cells, std::size_t first, std::size_t end, double scale,
+    double v, const double r[3], glm::dvec3& x) const
   {
     double masses[8];
-    double corners[8][8];
-    glm::dvec3 at[8];
-    this->CellMasses(cells, first, end, masses, corners, at);
+    std::int64_t ijk[8][3];
+    this->CellMasses(cells, first, end, masses, ijk);
     double total = 0.0;
     for (std::size_t c = first; c < end; ++c)
     {
@@ -275,17 +269,38 @@ public:
         break;
       }
     }
-    x = at[chosen - first] + this->Spacing * this->FractionsFromCorners(corners[chosen - first], r);
+    const std::int64_t* at = ijk[chosen - first];
+    std::int64_t ids[8];
+    this->CornerIds(at[0], at[1], at[2], ids);
+    double c[8];
+    this->Field->WithValueReaders(
+      [&](auto rhoAt, auto)
+      {
+        for (int n = 0; n < 8; ++n)
+        {
+          c[n] = static_cast<double>(rhoAt(static_cast<std::size_t>(ids[n])));
+        }
+        return true;
+      },
+      [&]
+      {
+        for (int n = 0; n < 8; ++n)
+        {
+          c[n] = this->Field->Density[static_cast<std::size_t>(ids[n])];
+        }
+        return true;
+      });
+    const glm::dvec3 corner = this->Origin +
+      this->Spacing *
+        glm::dvec3(static_cast<double>(at[0]), static_cast<double>(at[1]), static_cast<double>(at[2]));
+    x = corner + this->Spacing * FractionsFromCorners(c, r);
     return chosen;
   }
 
+  /// CellMasses, with each cell's indices into ijk where asked.
   template<class Ids>
-  void CellMasses(const Ids& cells,
-    std::size_t first,
-    std::size_t end,
-    double* masses,
-    double (*corners)[8],
-    glm::dvec3* at) const
+  void CellMasses(const Ids& cells, std::size_t first, std::size_t end, double* masses,
+    std::int64_t (*ijk)[3]) const
   {
     const double volume = this->Spacing.x * this->Spacing.y * this->Spacing.z;
     const std::int64_t sy = this->PointStride[1], sz = this->PointStride[2];
@@ -306,14 +321,15 @@ public:
           k = cell / this->CellStride[2];
         }
         previous = cell;
+        if (ijk)
+        {
+          ijk[c - first][0] = i;
+          ijk[c - first][1] = j;
+          ijk[c - first][2] = k;
+        }
         if (this->Field->IsExcluded(cell))
         {
           masses[c - first] = 0.0;
-          if (corners)
-          {
-            std::fill(corners[c - first], corners[c - first] + 8, 0.0);
-            at[c - first] = this->Origin;
-          }
           continue;
         }
         const std::size_t v = static_cast<std::size_t>(i + sy * j + sz * k);
@@ -323,18 +339,11 @@ public:
         const double c4 = rhoAt(v + z), c5 = rhoAt(v + 1 + z), c6 = rhoAt(v + y + z),
                      c7 = rhoAt(v + 1 + y + z);
         masses[c - first] = volume * (((c0 + c1) + (c2 + c3)) + ((c4 + c5) + (c6 + c7))) / 8.0;
-        if (corners)
-        {
-          const double values[8] = { c0, c1, c2, c3, c4, c5, c6, c7 };
-          std::copy(values, values + 8, corners[c - first]);
-          at[c - first] = this->Origin + this->Spacing * glm::dvec3(static_cast<double>(i),
-                                                           static_cast<double>(j),
-                                                           static_cast<double>(k));
-        }
       }
       return true;
     };
-    this->Field->WithValueReaders([&](auto rhoAt, auto)
+    this->Field->WithValueReaders(
+      [&](auto rhoAt, auto)
       { return run([rhoAt](std::size_t id) { return static_cast<double>(rhoAt(id)); }); },
       [&]
       {
