@@ -23,12 +23,16 @@ With e(x, y) = mean over kept pixels of ((x - y) / ref)^2:
   e(x_j, ref) = err^2 + v / k, so err^2 = mean_j e(x_j, ref) - v / k and tau = err^2 / v,
   the factor of extra points the method needs for the iid image error.
 
+Seconds (--rounds R, default 5): one sampler per method (set-up and pilots done), timed in R
+interleaved rounds with a new Seed each, the median per method; with --rounds 0 the mean
+over the tau runs' seeds (which includes a first run after NumberOfPoints changed).
+
 The sd of Independent's tau (expected 1) comes from the pixels by the delta method, taking
 them as independent; the run fails when it is off by more than 5 sd, or when a run returns
 the wrong number of points or rebuilds its set-up. Seconds: the sampler's update for N
-points on a kept set-up (the set-up, a first run of 1,000 points, apart), the mean over the
-method's s seeds. Error per second against Metropolis: (tau_M t_M) / (tau t), above 1 when
-the method reaches an image error sooner.
+points on a kept set-up (the set-up, a first run of 1,000 points, apart; see --rounds).
+Error per second against Metropolis: (tau_M t_M) / (tau t), above 1 when the method reaches
+an image error sooner.
 
     pvpython Docs/benchmarks/real_volumes.py --plugin build/.../MetropolisSampling.so
 """
@@ -52,6 +56,8 @@ parser.add_argument('--reference-seeds', type=int, default=8)
 parser.add_argument('--seeds', type=int, default=2, help='seeds pooled per method')
 parser.add_argument('--resolution', type=int, default=256)
 parser.add_argument('--threads', type=int, default=2)
+parser.add_argument('--rounds', type=int, default=5,
+                    help='interleaved timing rounds (0: time the seeds of the tau runs)')
 parser.add_argument('--csv', default=os.path.join(HERE, 'real_volumes.csv'))
 args = parser.parse_args()
 volumes = args.volumes.split(',')
@@ -188,6 +194,33 @@ for label in volumes:
         results[method] = (setup, np.mean(seconds[-S:]), images)
         print(f'  {label} {method}: set-up {setup:.2f} s, {N} points {np.mean(seconds[-S:]):.2f} s '
               f'(runs {", ".join(f"{s:.2f}" for s in seconds)})', flush=True)
+    if args.rounds > 0:
+        # Shared machines drift by tens of percent between minutes: time the methods in
+        # interleaved rounds (one sampler each, set-up and pilots done, a new Seed per round)
+        # and take each method's median; the ratios of one round are the robust figure.
+        samplers = {}
+        for method in methods:
+            sampler = ns['MetropolisPointSampler'](Input=subset, Scalars=['POINTS', array],
+                                                   TransferFunction=tf, SamplingMethod=method,
+                                                   NumberOfThreads=args.threads, NumberOfPoints=N)
+            sampler.UpdatePipeline()
+            samplers[method] = sampler
+        timed = {m: [] for m in methods}
+        for r in range(args.rounds):
+            for method, sampler in samplers.items():
+                sampler.Seed = 1000 + r
+                start = time.perf_counter()
+                sampler.UpdatePipeline()
+                timed[method].append(time.perf_counter() - start)
+        ratios = {m: np.median(np.array(timed[m]) / np.array(timed['Metropolis'])) for m in methods}
+        for method in methods:
+            setup, _, images = results[method]
+            results[method] = (setup, float(np.median(timed[method])), images)
+            print(f'  {label} {method}: interleaved rounds {", ".join(f"{t:.2f}" for t in timed[method])}'
+                  f' s, median {np.median(timed[method]):.2f} s, median ratio to Metropolis '
+                  f'{ratios[method]:.2f}', flush=True)
+        for sampler in samplers.values():
+            Delete(sampler)
     reference = results['Independent'][2]
     for model in models:
         ref = np.mean(reference[model][:K], axis=0)
