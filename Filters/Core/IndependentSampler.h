@@ -415,7 +415,6 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
     }
     state.Drawn.assign(chains, 0);
     state.SweepSums.resize(chains);
-    state.SweepPoints.resize(chains);
     if (IndependentPrefixFor(tables, density).empty())
     {
       result.StartFailed = true;
@@ -436,7 +435,8 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
   sweeps.reserve(chains);
   for (std::uint64_t c = 0; c < chains; ++c)
   {
-    sweeps.emplace_back(state.SweepSums[c], state.SweepPoints[c]);
+    // A chain sweeps only once it has written all it held: its sweep fills the same buffer.
+    sweeps.emplace_back(state.SweepSums[c], state.Carry[c]);
   }
   std::vector<std::int64_t> active;
   bool failed = false;
@@ -507,7 +507,6 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
         stats.Accepted += accepted;
         state.Drawn[c] += accepted;
         misses[c] = accepted == 0 ? misses[c] + sweep.M : 0;
-        state.Carry[c].swap(sweep.Accepted); // the carry (empty by now) keeps its room
       }
     }
     std::uint64_t drawn = 0;

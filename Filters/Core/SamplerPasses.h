@@ -95,21 +95,19 @@ struct SamplerState
   std::vector<RandomStream> Streams;       ///< chain c uses stream c; the starts, the last
   std::vector<ChainState<Density>> Chains; ///< Metropolis: state after the last pass
   /// Independent draws: points chain c accepted and has not yet written (its sorted sweep
-  /// that straddled the end of the last pass), and how many it has accepted in all.
+  /// that straddled the end of the last pass; also the buffer its next sweep fills), and
+  /// how many it has accepted in all.
   std::vector<std::vector<DrawnPoint>> Carry;
   std::vector<std::uint64_t> Drawn;
-  /// Independent draws: each chain's sweep buffers (its sorted targets, its accepted
-  /// points), kept from run to run (Restart) because fresh pages cost more than filling
-  /// them on virtual machines.
+  /// Independent draws: each chain's sorted targets. These and Carry are kept from run to
+  /// run (Restart) because fresh pages cost more than filling them on virtual machines.
   std::vector<std::vector<double>> SweepSums;
-  std::vector<std::vector<DrawnPoint>> SweepPoints;
 
   /// A new run (pass 0 next) that keeps the buffers.
   void Restart()
   {
     SamplerState fresh;
     fresh.SweepSums.swap(this->SweepSums);
-    fresh.SweepPoints.swap(this->SweepPoints);
     fresh.Carry.swap(this->Carry);
     for (std::vector<DrawnPoint>& held : fresh.Carry)
     {
