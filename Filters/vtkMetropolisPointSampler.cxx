@@ -690,9 +690,11 @@ struct Job
   metropolis::MethodChoice Pilots(const Density& density, const metropolis::SamplingTables& tables)
   {
     metropolis::MethodChoice choice;
-    // A candidate's cost against a chain step, measured with Docs/benchmarks/methods.py
-    // (PERFORMANCE.md, "Automatic"): on image data both read the same 8 corners; on
-    // tetrahedra a chain step searches for its cell and a candidate knows it.
+    // A candidate's cost against a chain step, measured with real_volumes.py and
+    // methods-style runs (PERFORMANCE.md, "Automatic"): on image data a candidate drawn by
+    // mass costs 1.3-1.6 chain steps (its block's 8 cell masses, three inversions, then
+    // the evaluation); on tetrahedra 0.2-0.35 (a chain step searches for its cell, a
+    // candidate knows it).
     choice.CandidateCost = std::is_same_v<Density, metropolis::RegularGridDensity>       ? 1.5
                            : std::is_same_v<Density, metropolis::TetrahedralMeshDensity> ? 0.25
                                                                                          : 1.0;

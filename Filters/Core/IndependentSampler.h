@@ -1,5 +1,7 @@
-// Exact independent draws from rho (rejection from the cell tables): the statistical
-// limit the chains are measured against, with the same passes and output order.
+// Exact independent draws from rho (each cell by its exact mass and a point from rho itself
+// where rho is trilinear, else rejection from the cell tables' bounds), in sweeps sorted by
+// cell: the statistical limit the chains are measured against, with the same passes and
+// output layout.
 #ifndef MetropolisIndependentSampler_h
 #define MetropolisIndependentSampler_h
 
@@ -26,7 +28,8 @@ namespace metropolis
 {
 
 /// Densities that place a point in a cell from three uniform numbers (PointInCell) get
-/// their independent draws in batches; the others one candidate at a time.
+/// their candidates from three uniform numbers; the others (VTK's general cells) from a
+/// stream of their own.
 template<class Density, class = void>
 struct HasPointInCell : std::false_type
 {
