@@ -152,20 +152,19 @@ public:
   /// AUTOMATIC (default), METROPOLIS (the paper's chains) or INDEPENDENT: exact
   /// independent draws, the statistical limit (no correlation); the chain knobs then have
   /// no effect. Where rho is trilinear in each cell (pre-classified point data on image
-  /// data) a cell is drawn by its exact mass and a point in it from rho itself (three
-  /// linear inversions): nothing is rejected (AcceptanceRate 1). Elsewhere a cell by volume
-  /// x bound, a uniform point in it, accepted with probability rho / bound. Each chain
-  /// draws its candidates in sweeps sorted by cell (all chains' sweeps together, slice by
-  /// slice of the volume on all threads) and writes each sweep's points in random order.
-  /// AUTOMATIC runs a pilot of each (100,000 points, a fixed seed) and draws with the one
-  /// that reaches a given image error sooner: the chains' measured image tau against the
-  /// independent draws' cost per point (1 / acceptance times a per-grid candidate cost);
-  /// under ProposalRules PAPER it keeps the paper's chains without pilots. The output's
-  /// field data names the method used (SamplingMethod) and the pilots' figures; the points
-  /// are exactly those of that method. Deterministic: the choice does not depend on Seed
-  /// or the threads, and is kept with the set-up until a chain setting changes (a new Seed
-  /// runs no pilot). INDEPENDENT and AUTOMATIC keep prefix sums over blocks of 8 cells where
-  /// rho is not zero with the set-up (1 byte such a cell) and the sweeps' buffers (48 bytes
+  /// data) a cell is drawn by its exact mass and a point in it from rho itself (a corner by
+  /// its value, then a hat per axis): nothing is rejected (AcceptanceRate 1). Elsewhere a cell by
+  /// volume x bound, a uniform point in it, accepted with probability rho / bound. Each chain draws
+  /// its candidates in sweeps sorted by cell (all chains' sweeps together, slice by slice of the
+  /// volume on all threads) and writes each sweep's points in random order. AUTOMATIC runs a pilot
+  /// of each (100,000 points, a fixed seed) and draws with the one that reaches a given image error
+  /// sooner: the chains' measured image tau against the independent draws' cost per point (1 /
+  /// acceptance times a per-grid candidate cost); under ProposalRules PAPER it keeps the paper's
+  /// chains without pilots. The output's field data names the method used (SamplingMethod) and the
+  /// pilots' figures; the points are exactly those of that method. Deterministic: the choice does
+  /// not depend on Seed or the threads, and is kept with the set-up until a chain setting changes
+  /// (a new Seed runs no pilot). INDEPENDENT and AUTOMATIC keep prefix sums over blocks of 8 cells
+  /// where rho is not zero with the set-up (1 byte such a cell) and the sweeps' buffers (48 bytes
   /// a candidate, at most 2^20 candidates) with the filter.
   vtkSetClampMacro(SamplingMethod, int, METROPOLIS, AUTOMATIC);
   vtkGetMacro(SamplingMethod, int);

@@ -154,10 +154,11 @@ inline std::size_t BlockAt(const double* prefix, std::size_t blocks, std::size_t
 ///      sums over the total of all M + 1, times the total weight, are the M order statistics
 ///      of M uniform targets on [0, total) (sorted without a sort; each falls in one block
 ///      of the prefix sums); then a key;
-///   2. per candidate j, from the key (SplitMixAt, so any order): v = number 5j (its cell
-///      in the block, IndependentCellIn), numbers 5j+1..5j+3 for its point in the cell
-///      (PointInCell; densities that draw their own take a stream seeded with number 5j+1),
-///      and u = number 5j+4: it is accepted when u x bound < rho;
+///   2. per candidate j, from the key (SplitMixAt, so any order), numbers 8j..8j+7: v =
+///      number 8j (its cell in the block, IndependentCellIn); its point in the cell from
+///      8j+1..8j+3 (PointInCell; densities that draw their own take a stream seeded with
+///      number 8j+1), or by mass from 8j+1..8j+7 (PointInCellByDensity), nothing rejected;
+///      else u = number 8j+7: it is accepted when u x bound < rho;
 ///   3. from the chain's stream, the accepted ones shuffled (Fisher-Yates: for q = a-1 down
 ///      to 1, swap q with Below(q + 1)), so that the chain's output is in no spatial order.
 /// Given how many fall in each block, the candidates there are independent draws from its
@@ -286,10 +287,12 @@ void SweepSlice(const Density& density,
   };
   auto placePoint = [&](std::uint64_t j)
   {
-    const double v = SplitMixUniform(key, 5 * j);
-    const double r[3] = { SplitMixUniform(key, 5 * j + 1),
-      SplitMixUniform(key, 5 * j + 2),
-      SplitMixUniform(key, 5 * j + 3) };
+    const double v = SplitMixUniform(key, 8 * j);
+    double r[7];
+    for (int n = 0; n < (ByMass ? 7 : 3); ++n)
+    {
+      r[n] = SplitMixUniform(key, 8 * j + 1 + n);
+    }
     glm::dvec3 x;
     std::size_t k = 0;
     if constexpr (ByMass)
@@ -311,7 +314,7 @@ void SweepSlice(const Density& density,
     else
     {
       k = tables.IndependentCellIn(blockOf[j % Ring], v);
-      RandomStream own(SplitMixAt(key, 5 * j + 1));
+      RandomStream own(SplitMixAt(key, 8 * j + 1));
       x = density.UniformPointInCell(tables.Cells[k], own, cursor);
     }
     entryOf[j % Ring] = k;
@@ -365,7 +368,7 @@ void SweepSlice(const Density& density,
     }
     else
     {
-      const double t = SplitMixUniform(key, 5 * j + 4) * tables.Bound(k);
+      const double t = SplitMixUniform(key, 8 * j + 7) * tables.Bound(k);
       if constexpr (HasEvaluateIf<Density>::value)
       {
         accept = density.EvaluateIf(x, cursor, t, e); // the scalars only when accepted

@@ -243,8 +243,13 @@ public:
   /// it (IndependentCellIn's sums by ByMass weights, in its order), and into x its point
   /// from rho (PointInCellByDensity's), without dividing the chosen cell's id again.
   template<class Ids>
-  std::size_t DrawByMass(const Ids& cells, std::size_t first, std::size_t end, double scale,
-    double v, const double r[3], glm::dvec3& x) const
+  std::size_t DrawByMass(const Ids& cells,
+    std::size_t first,
+    std::size_t end,
+    double scale,
+    double v,
+    const double r[3],
+    glm::dvec3& x) const
   {
     double masses[8];
     std::int64_t ijk[8][3];
@@ -290,16 +295,19 @@ public:
         }
         return true;
       });
-    const glm::dvec3 corner = this->Origin +
-      this->Spacing *
-        glm::dvec3(static_cast<double>(at[0]), static_cast<double>(at[1]), static_cast<double>(at[2]));
+    const glm::dvec3 corner = this->Origin + this->Spacing * glm::dvec3(static_cast<double>(at[0]),
+                                                               static_cast<double>(at[1]),
+                                                               static_cast<double>(at[2]));
     x = corner + this->Spacing * FractionsFromCorners(c, r);
     return chosen;
   }
 
   /// CellMasses, with each cell's indices into ijk where asked.
   template<class Ids>
-  void CellMasses(const Ids& cells, std::size_t first, std::size_t end, double* masses,
+  void CellMasses(const Ids& cells,
+    std::size_t first,
+    std::size_t end,
+    double* masses,
     std::int64_t (*ijk)[3]) const
   {
     const double volume = this->Spacing.x * this->Spacing.y * this->Spacing.z;
@@ -342,8 +350,7 @@ public:
       }
       return true;
     };
-    this->Field->WithValueReaders(
-      [&](auto rhoAt, auto)
+    this->Field->WithValueReaders([&](auto rhoAt, auto)
       { return run([rhoAt](std::size_t id) { return static_cast<double>(rhoAt(id)); }); },
       [&]
       {
@@ -351,45 +358,44 @@ public:
         return run([r](std::size_t id) { return r[id]; });
       });
   }
-  /// The point of three uniform numbers r drawn from the trilinear rho inside the cell
-  /// (DrawsCellsByMass): x from its marginal (linear, by inversion) with r[0], y from its
-  /// marginal given x with r[1], z given x and y with r[2].
-  glm::dvec3 PointInCellByDensity(std::int64_t cell, const double r[3]) const
+  /// The point of seven uniform numbers r drawn from the trilinear rho inside the cell
+  /// (DrawsCellsByMass; FractionsFromCorners).
+  glm::dvec3 PointInCellByDensity(std::int64_t cell, const double r[7]) const
   {
     double c[8]; // vtkVoxel's order: index = ix + 2 iy + 4 iz
     this->CornerDensities(cell, c);
     return this->CellCorner(cell) + this->Spacing * FractionsFromCorners(c, r);
   }
-  /// The fractions along x, y, z of PointInCellByDensity's point, from the corners c.
-  static glm::dvec3 FractionsFromCorners(const double c[8], const double r[3])
+  /// The fractions along x, y, z of PointInCellByDensity's point, from the corners c and
+  /// seven uniform numbers r. The trilinear rho is the mixture over the corners of
+  /// rho_c x w_c, and each weight w_c (integral 1/8) is a product of one hat per axis: the
+  /// corner with probability rho_c / the sum of the corners (r[0]), then per axis the
+  /// larger of two uniform numbers (density 2t) where the corner's index is 1 along it, the
+  /// smaller (density 2 (1 - t)) where it is 0. No square root, no division.
+  static glm::dvec3 FractionsFromCorners(const double c[8], const double r[7])
   {
-    const double fx =
-      LinearInverse((c[0] + c[2]) + (c[4] + c[6]), (c[1] + c[3]) + (c[5] + c[7]), r[0]);
-    const double d[4] = { c[0] + fx * (c[1] - c[0]),
-      c[2] + fx * (c[3] - c[2]),
-      c[4] + fx * (c[5] - c[4]),
-      c[6] + fx * (c[7] - c[6]) }; // index iy + 2 iz
-    const double fy = LinearInverse(d[0] + d[2], d[1] + d[3], r[1]);
-    const double fz = LinearInverse(d[0] + fy * (d[1] - d[0]), d[2] + fy * (d[3] - d[2]), r[2]);
-    return glm::dvec3(fx, fy, fz);
-  }
-  /// t in [0, 1] with P(T < t) = u for the density proportional to a (1 - t) + b t on
-  /// [0, 1] (a, b >= 0): the root of (b - a) t^2 + 2 a t = u (a + b), in the form that
-  /// stays exact as b - a goes to 0 and with a = 0 (t = sqrt(u)).
-  static double LinearInverse(double a, double b, double u)
-  {
-    const double largest = std::max(a, b);
-    if (!(largest > 0.0))
+    const double total = ((c[0] + c[1]) + (c[2] + c[3])) + ((c[4] + c[5]) + (c[6] + c[7]));
+    const double target = r[0] * total;
+    double sum = 0.0;
+    int corner = 0, last = 0;
+    for (int n = 0; n < 8; ++n)
     {
-      return u;
+      sum += c[n];
+      last = c[n] > 0.0 ? n : last;
+      corner = last;
+      if (target < sum)
+      {
+        corner = n;
+        break;
+      }
     }
-    if (largest < 0x1.0p-400) // near 1e-300 their squares would be 0: scale by 2^600, exactly
+    glm::dvec3 f;
+    for (int a = 0; a < 3; ++a)
     {
-      a *= 0x1.0p600;
-      b *= 0x1.0p600;
+      const double p = r[1 + 2 * a], q = r[2 + 2 * a];
+      f[a] = ((corner >> a) & 1) ? std::max(p, q) : std::min(p, q);
     }
-    const double denominator = a + std::sqrt(std::max(0.0, a * a + u * (b * b - a * a)));
-    return denominator > 0.0 ? std::min(1.0, u * (a + b) / denominator) : 0.0;
+    return f;
   }
 
   /// Paper Rules 2 and 3 jump to "a voxel position with non-zero rho": the grid's

@@ -912,8 +912,8 @@ struct SmallTetrahedra
 // exponential numbers from the chain's stream (their partial sums over the total, times
 // the total weight, are the sorted targets; each falls in one block of 8 cells by its sum
 // of cell weights: volume x bound, or the exact mass where rho is trilinear), a key, and
-// per candidate j SplitMix numbers 5j (its cell in the block), 5j+1..5j+3 (its point in the
-// cell: uniform, or from rho itself by mass), 5j+4 (u, against the bound; by mass nothing
+// per candidate j SplitMix numbers 8j (its cell in the block), 8j+1..8j+3 (its point in the
+// cell, uniform; by mass 8j+1..8j+7, from rho itself), 8j+7 (u, against the bound; by mass nothing
 // is rejected); the accepted ones shuffled with the chain's stream. Blocks found by binary
 // search, not the sampler's galloping from a slice.
 template<class Density>
@@ -998,10 +998,12 @@ std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
         const double t = std::min(sums[j] * (total / s), std::nextafter(total, 0.0));
         const std::size_t b = static_cast<std::size_t>(
           std::upper_bound(prefix.begin(), prefix.end() - 1, t) - prefix.begin() - 1);
-        const std::size_t k = cellIn(b, SplitMixUniform(key, 5 * j));
-        const double r[3] = { SplitMixUniform(key, 5 * j + 1),
-          SplitMixUniform(key, 5 * j + 2),
-          SplitMixUniform(key, 5 * j + 3) };
+        const std::size_t k = cellIn(b, SplitMixUniform(key, 8 * j));
+        double r[7];
+        for (int n = 0; n < 7; ++n)
+        {
+          r[n] = SplitMixUniform(key, 8 * j + 1 + n);
+        }
         glm::dvec3 x = density.PointInCell(tables.Cells[k], r);
         if constexpr (HasCellMass<Density>::value)
         {
@@ -1012,7 +1014,7 @@ std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
         }
         Evaluation e;
         const bool inside = density.Evaluate(x, cursor, e) && e.Density > 0.0;
-        if (inside && (byMass || SplitMixUniform(key, 5 * j + 4) * tables.Bound(k) < e.Density))
+        if (inside && (byMass || SplitMixUniform(key, 8 * j + 7) * tables.Bound(k) < e.Density))
         {
           accepted.push_back(x);
         }
@@ -1132,109 +1134,90 @@ TEST(Random, SplitMixAtIsTheSequence)
   EXPECT_EQ(SplitMixAt(0, 0), 0xe220a8397b1dcdafULL);
 }
 
-// LinearInverse(a, b, u) inverts the CDF of the density a (1 - t) + b t on [0, 1]:
-// F(t) = (a t + (b - a) t^2 / 2) / ((a + b) / 2) = u to rounding, also with a or b zero and
-// with b - a down to 1e-15 of a (where the textbook root cancels), and with a and b near
-// 1e-300 (whose squares are 0).
-TEST(Sampling, LinearInverseInvertsTheLinearCdf)
-{
-  const double pairs[][2] = { { 1.0, 1.0 },
-    { 0.0, 1.0 },
-    { 1.0, 0.0 },
-    { 0.2, 3.0 },
-    { 3.0, 0.2 },
-    { 1.0, 1.0 + 1e-15 },
-    { 1.0, 1.0 - 1e-12 },
-    { 1e-300, 1.0 } };
-  for (const auto& ab : pairs)
-  {
-    for (double u : { 0.0, 1e-12, 0.1, 0.5, 0.9, 1.0 - 1e-12 })
-    {
-      const double a = ab[0], b = ab[1];
-      const double t = RegularGridDensity::LinearInverse(a, b, u);
-      ASSERT_GE(t, 0.0);
-      ASSERT_LE(t, 1.0);
-      const double cdf = (a * t + (b - a) * t * t / 2.0) / ((a + b) / 2.0);
-      EXPECT_NEAR(cdf, u, 1e-14) << a << " " << b << " " << u;
-    }
-  }
-  EXPECT_EQ(RegularGridDensity::LinearInverse(0.0, 1.0, 0.25), 0.5); // sqrt(u)
-}
-
-// PointInCellByDensity draws from the trilinear rho inside a cell: over 4 x 4 x 4 sub-cubes
-// of one anisotropic voxel with corners 0, 0.5, 2, 0, 1, 3, 0.25, 0 (two zero corners), the
-// counts of 400,000 draws give a chi-square against the exact sub-cube integrals (the
-// trilinear weights integrate axis by axis) below the 1 - 1e-6 quantile for 63 degrees of
-// freedom (Wilson-Hilferty). A 5% bias in a sub-cube's share would add about 0.05^2 N / 64 ~
-// 16 per such sub-cube, and the textbook mistakes (x's marginal from the wrong face, y
-// given x unweighted) move shares by far more.
+// PointInCellByDensity draws from the trilinear rho inside a cell (a corner by its value,
+// then per axis the max or min of two uniform numbers): over 4 x 4 x 4 sub-cubes of one
+// anisotropic voxel with corners 0, 0.5, 2, 0, 1, 3, 0.25, 0 (two zero corners, and at
+// 1e-300 times those), the counts of 400,000 draws give a chi-square against the exact
+// sub-cube integrals (the trilinear weights integrate axis by axis) below the 1 - 1e-6
+// quantile for 63 degrees of freedom (Wilson-Hilferty). A 5% bias in a sub-cube's share
+// would add about 0.05^2 N / 64 ~ 16 per such sub-cube; a max and a min swapped, or the
+// corners in the wrong order, move shares by far more.
 TEST(Sampling, PointsInACellFollowTheTrilinearDensity)
 {
   const int dims[3] = { 2, 2, 2 };
-  DensityField field;
   const double corners[8] = { 0.0, 0.5, 2.0, 0.0, 1.0, 3.0, 0.25, 0.0 }; // vtkVoxel order
-  for (double c : corners)
-  {
-    field.Density.push_back(c);
-    field.Scalar.push_back(c);
-  }
   const glm::dvec3 origin(1.0, -2.0, 0.5), spacing(0.5, 2.0, 1.25);
-  const RegularGridDensity density(dims, origin, spacing, field);
-  ASSERT_TRUE(density.DrawsCellsByMass());
-  double mean = 0.0;
-  for (double c : corners)
+  for (double scale : { 1.0, 1e-300 })
   {
-    mean += c / 8.0;
-  }
-  EXPECT_NEAR(density.CellMass(0), mean * spacing.x * spacing.y * spacing.z, 1e-15);
-  constexpr int n = 4;
-  const std::uint64_t draws = 400000;
-  std::vector<double> count(n * n * n, 0.0);
-  RandomStream rng(99);
-  for (std::uint64_t i = 0; i < draws; ++i)
-  {
-    const double r[3] = { rng.Uniform(), rng.Uniform(), rng.Uniform() };
-    const glm::dvec3 f = (density.PointInCellByDensity(0, r) - origin) / spacing;
-    ASSERT_TRUE(f.x >= 0.0 && f.x <= 1.0 && f.y >= 0.0 && f.y <= 1.0 && f.z >= 0.0 && f.z <= 1.0);
-    const int ix = std::min(n - 1, static_cast<int>(f.x * n));
-    const int iy = std::min(n - 1, static_cast<int>(f.y * n));
-    const int iz = std::min(n - 1, static_cast<int>(f.z * n));
-    count[ix + n * (iy + n * iz)] += 1.0;
-  }
-  // The integral of t (weight of the upper corner) and of 1 - t over [lo, hi].
-  auto upper = [](double lo, double hi) { return (hi * hi - lo * lo) / 2.0; };
-  auto lower = [](double lo, double hi) { return (hi - lo) - (hi * hi - lo * lo) / 2.0; };
-  double chi2 = 0.0, total = 0.0;
-  for (int iz = 0; iz < n; ++iz)
-  {
-    for (int iy = 0; iy < n; ++iy)
+    DensityField field;
+    for (double c : corners)
     {
-      for (int ix = 0; ix < n; ++ix)
+      field.Density.push_back(c * scale);
+      field.Scalar.push_back(c);
+    }
+    const RegularGridDensity density(dims, origin, spacing, field);
+    ASSERT_TRUE(density.DrawsCellsByMass());
+    double mean = 0.0;
+    for (double c : corners)
+    {
+      mean += c / 8.0;
+    }
+    EXPECT_NEAR(density.CellMass(0) / scale, mean * spacing.x * spacing.y * spacing.z, 1e-14);
+    constexpr int n = 4;
+    const std::uint64_t draws = 400000;
+    std::vector<double> count(n * n * n, 0.0);
+    RandomStream rng(99);
+    for (std::uint64_t i = 0; i < draws; ++i)
+    {
+      double r[7];
+      for (double& v : r)
       {
-        const double lo[3] = { double(ix) / n, double(iy) / n, double(iz) / n };
-        double mass = 0.0;
-        for (int c = 0; c < 8; ++c)
+        v = rng.Uniform();
+      }
+      const glm::dvec3 f = (density.PointInCellByDensity(0, r) - origin) / spacing;
+      ASSERT_TRUE(f.x >= 0.0 && f.x <= 1.0 && f.y >= 0.0 && f.y <= 1.0 && f.z >= 0.0 && f.z <= 1.0);
+      const int ix = std::min(n - 1, static_cast<int>(f.x * n));
+      const int iy = std::min(n - 1, static_cast<int>(f.y * n));
+      const int iz = std::min(n - 1, static_cast<int>(f.z * n));
+      count[ix + n * (iy + n * iz)] += 1.0;
+    }
+    // The integral of t (weight of the upper corner) and of 1 - t over [lo, hi].
+    auto upper = [](double lo, double hi) { return (hi * hi - lo * lo) / 2.0; };
+    auto lower = [](double lo, double hi) { return (hi - lo) - (hi * hi - lo * lo) / 2.0; };
+    double chi2 = 0.0, total = 0.0;
+    for (int iz = 0; iz < n; ++iz)
+    {
+      for (int iy = 0; iy < n; ++iy)
+      {
+        for (int ix = 0; ix < n; ++ix)
         {
-          double w = corners[c];
-          for (int a = 0; a < 3; ++a)
+          const double lo[3] = { double(ix) / n, double(iy) / n, double(iz) / n };
+          double mass = 0.0;
+          for (int c = 0; c < 8; ++c)
           {
-            w *= ((c >> a) & 1) ? upper(lo[a], lo[a] + 1.0 / n) : lower(lo[a], lo[a] + 1.0 / n);
+            double w = corners[c];
+            for (int a = 0; a < 3; ++a)
+            {
+              w *= ((c >> a) & 1) ? upper(lo[a], lo[a] + 1.0 / n) : lower(lo[a], lo[a] + 1.0 / n);
+            }
+            mass += w;
           }
-          mass += w;
+          const double expected = mass / mean * draws; // mean = the unit cube's integral
+          total += expected;
+          const double d = count[ix + n * (iy + n * iz)] - expected;
+          chi2 += d * d / expected;
         }
-        const double expected = mass / mean * draws; // mean = the unit cube's integral
-        total += expected;
-        const double d = count[ix + n * (iy + n * iz)] - expected;
-        chi2 += d * d / expected;
       }
     }
+    EXPECT_NEAR(total, double(draws), 1e-6 * draws);
+    const double dof = n * n * n - 1, z = 4.753; // the 1 - 1e-6 normal quantile
+    const double h = 2.0 / (9.0 * dof);
+    const double limit = dof * std::pow(1.0 - h + z * std::sqrt(h), 3.0);
+    EXPECT_LT(chi2, limit) << "scale " << scale << ": chi-square " << chi2 << " on " << dof
+                           << " degrees of freedom";
+    std::cout << "trilinear draws in one cell, scale " << scale << ": chi-square " << chi2
+              << " (limit " << limit << ")\n";
   }
-  EXPECT_NEAR(total, double(draws), 1e-6 * draws);
-  const double dof = n * n * n - 1, z = 4.753; // the 1 - 1e-6 normal quantile
-  const double h = 2.0 / (9.0 * dof);
-  const double limit = dof * std::pow(1.0 - h + z * std::sqrt(h), 3.0);
-  EXPECT_LT(chi2, limit) << "chi-square " << chi2 << " on " << dof << " degrees of freedom";
-  std::cout << "trilinear draws in one cell: chi-square " << chi2 << " (limit " << limit << ")\n";
 }
 
 // ImageTau, the Automatic method's measure of the chains: 1 for independent points, and the
