@@ -692,7 +692,7 @@ struct Job
     metropolis::MethodChoice choice;
     // A candidate's cost against a chain step, measured with real_volumes.py and
     // methods-style runs (PERFORMANCE.md, "Automatic"): on image data a candidate drawn by
-    // mass costs 1.3-1.6 chain steps (its block's 8 cell masses, three inversions, then
+    // mass costs 1.3-1.9 chain steps (its block's 8 cell masses, the point's corner and hats, then
     // the evaluation); on tetrahedra 0.2-0.35 (a chain step searches for its cell, a
     // candidate knows it).
     choice.CandidateCost = std::is_same_v<Density, metropolis::RegularGridDensity>       ? 1.5
