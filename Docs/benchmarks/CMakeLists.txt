@@ -2,7 +2,7 @@
 add_executable(MetropolisErrorVsTime error_vs_time.cxx)
 target_link_libraries(MetropolisErrorVsTime PRIVATE MetropolisSampling::Filters MetropolisCore
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersGeneral
-  OpenMP::OpenMP_CXX)
+  VTK::IOXML OpenMP::OpenMP_CXX)
 target_compile_definitions(MetropolisErrorVsTime PRIVATE
   METROPOLIS_DEFAULT_CSV="${CMAKE_CURRENT_SOURCE_DIR}/error_vs_time.csv"
   METROPOLIS_DEFAULT_TETRAHEDRA_CSV="${CMAKE_CURRENT_SOURCE_DIR}/error_vs_time_tetrahedra.csv")

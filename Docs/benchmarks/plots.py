@@ -9,7 +9,9 @@
   points_or_samples, seconds, rms_relative_error): RMS relative error against seconds,
   log-log, one line per method, one plot per rendering model
   -> Docs/images/error_vs_time_<model>.svg (and error_vs_time_tetrahedra.csv ->
-  Docs/images/error_vs_time_<model>_tetrahedra.svg)
+  Docs/images/error_vs_time_<model>_tetrahedra.svg; error_vs_time_brain.csv and
+  error_vs_time_segmented.csv, MetropolisErrorVsTime --volume brain / segmented, when
+  present -> Docs/images/error_vs_time_<model>_brain.svg, _segmented.svg)
 - Docs/benchmarks/volume_mappers.csv (volume_mappers.py): first and next render seconds
   of VTK's volume mappers and of Metropolis sampling, horizontal bars on a log scale
   -> Docs/images/volume_mappers.svg
@@ -285,6 +287,8 @@ COLUMNS = {
                     'chain_points_per_s_per_core'],
     'error': ERROR_COLUMNS,
     'error_tetrahedra': ERROR_COLUMNS,
+    'error_brain': ERROR_COLUMNS,
+    'error_segmented': ERROR_COLUMNS,
     'mappers': ['what', 'data', 'resolution', 'first_render_s', 'next_render_s', 'notes'],
 }
 
@@ -400,6 +404,16 @@ def error_vs_time_tetrahedra(rows, out):
                   'error_vs_time_tetrahedra.csv')
 
 
+def error_vs_time_brain(rows, out):
+    return error_vs_time(rows, out, '_brain', 'brain MRI 197 x 233 x 189',
+                         'error_vs_time_brain.csv')
+
+
+def error_vs_time_segmented(rows, out):
+    return error_vs_time(rows, out, '_segmented', 'MRI labels (a thin shell) 197 x 233 x 189',
+                         'error_vs_time_segmented.csv')
+
+
 def volume_mappers(rows, out):
     groups = []
     for row in rows:
@@ -435,6 +449,10 @@ def main():
     parser.add_argument('--error', default=None, help='error_vs_time.csv')
     parser.add_argument('--error-tetrahedra', default=None, help='error_vs_time_tetrahedra.csv')
     parser.add_argument('--mappers', default=None, help='volume_mappers.csv')
+    parser.add_argument('--error-brain', default=None,
+                        help='error_vs_time_brain.csv (MetropolisErrorVsTime --volume brain)')
+    parser.add_argument('--error-segmented', default=None,
+                        help='error_vs_time_segmented.csv (--volume segmented)')
     args = parser.parse_args()
     bench = os.path.join(args.root, 'Docs', 'benchmarks')
     out = args.output or os.path.join(args.root, 'Docs', 'images')
@@ -443,6 +461,14 @@ def main():
             ('error_tetrahedra', args.error_tetrahedra or os.path.join(bench, 'error_vs_time_tetrahedra.csv'),
              error_vs_time_tetrahedra),
             ('mappers', args.mappers or os.path.join(bench, 'volume_mappers.csv'), volume_mappers)]
+    # The real volumes need ../shared/data to measure: plotted when their CSV is given or
+    # is in Docs/benchmarks.
+    for kind, name, plot in (('error_brain', 'error_vs_time_brain.csv', error_vs_time_brain),
+                             ('error_segmented', 'error_vs_time_segmented.csv',
+                              error_vs_time_segmented)):
+        given = getattr(args, kind)
+        if given or os.path.exists(os.path.join(bench, name)):
+            jobs.append((kind, given or os.path.join(bench, name), plot))
     failures = []
     for kind, path, plot in jobs:
         if not os.path.exists(path):
