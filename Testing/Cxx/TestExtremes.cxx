@@ -163,38 +163,44 @@ TEST(Extremes, TinySupport)
 }
 
 // Two blobs 10^4 and 10^6 apart in mass, far apart in space: the small one gets its
-// share (for 10^6, about 4 of 4M points: the z-score with the measured tau still holds).
+// share (for 10^6, about 4 of 4M points: the z-score with the measured tau still holds),
+// with the chains (crossing by their jumps) and with the independent draws (the default
+// draws independently here, so both are named).
 TEST(Extremes, MassesFarApart)
 {
   const int dims[3] = { 41, 11, 11 };
   const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
-  for (double ratio : { 1e-4, 1e-6 })
-  {
-    auto image = testdata::MakeImage(dims,
-      origin,
-      spacing,
-      [ratio](double x, double y, double z)
-      {
-        const double r2 = (y - 5) * (y - 5) + (z - 5) * (z - 5);
-        const double big = std::max(0.0, 9.0 - (x - 6) * (x - 6) - r2);
-        const double small = std::max(0.0, 9.0 - (x - 34) * (x - 34) - r2) * ratio;
-        return big + small;
-      });
-    vtkNew<vtkMetropolisPointSampler> sampler;
-    sampler->SetTransferFunction(Linear(0.0, 0.0, 10.0, 10.0));
-    sampler->SetNumberOfPoints(ratio > 1e-5 ? 2000000 : 4000000);
-    sampler->SetJumpInterval(5);
-    auto out = Sample(image, sampler);
-    const std::vector<double> masses = Masses(image, 1.0, 0.0);
-    auto side = [](vtkIdType c) { return (c % 40) >= 20 ? 1 : 0; };
-    const auto check = testdata::CheckDistribution(out, 16, image, masses, side, 2);
-    EXPECT_LT(check.MaxAbsZ, 4.5) << ratio << " " << check.Report();
-    EXPECT_NEAR(check.Expected[1] / ratio, 1.0, 0.2);
-    if (ratio > 1e-5)
+  for (int method :
+    { vtkMetropolisPointSampler::METROPOLIS, vtkMetropolisPointSampler::INDEPENDENT })
+    for (double ratio : { 1e-4, 1e-6 })
     {
-      EXPECT_GT(check.Observed[1] * out->GetNumberOfPoints(), 50) << "the small blob is visited";
+      auto image = testdata::MakeImage(dims,
+        origin,
+        spacing,
+        [ratio](double x, double y, double z)
+        {
+          const double r2 = (y - 5) * (y - 5) + (z - 5) * (z - 5);
+          const double big = std::max(0.0, 9.0 - (x - 6) * (x - 6) - r2);
+          const double small = std::max(0.0, 9.0 - (x - 34) * (x - 34) - r2) * ratio;
+          return big + small;
+        });
+      vtkNew<vtkMetropolisPointSampler> sampler;
+      sampler->SetTransferFunction(Linear(0.0, 0.0, 10.0, 10.0));
+      sampler->SetNumberOfPoints(ratio > 1e-5 ? 2000000 : 4000000);
+      sampler->SetJumpInterval(5);
+      sampler->SetSamplingMethod(method);
+      auto out = Sample(image, sampler);
+      const std::vector<double> masses = Masses(image, 1.0, 0.0);
+      auto side = [](vtkIdType c) { return (c % 40) >= 20 ? 1 : 0; };
+      const auto check = testdata::CheckDistribution(out, 16, image, masses, side, 2);
+      EXPECT_LT(check.MaxAbsZ, 4.5)
+        << "method " << method << ", " << ratio << " " << check.Report();
+      EXPECT_NEAR(check.Expected[1] / ratio, 1.0, 0.2);
+      if (ratio > 1e-5)
+      {
+        EXPECT_GT(check.Observed[1] * out->GetNumberOfPoints(), 50) << "the small blob is visited";
+      }
     }
-  }
 }
 
 // One data set whose density spans 1e-300 to 1 (rho = 10^(-300 t) along x): the
@@ -207,17 +213,23 @@ TEST(Extremes, DensityFrom1e300To1)
     origin,
     spacing,
     [](double x, double, double) { return std::pow(10.0, -300.0 * (1.0 - x)); });
-  vtkNew<vtkMetropolisPointSampler> sampler;
-  sampler->SetTransferFunction(Linear(0.0, 0.0, 1.0, 1.0));
-  sampler->SetNumberOfPoints(300000);
-  auto out = Sample(image, sampler);
-  ASSERT_EQ(out->GetNumberOfPoints(), 300000);
-  ExpectFinite(out);
-  const std::vector<double> masses = Masses(image, 1.0, 0.0);
-  // Groups: the last three slabs of cells along x, and the rest.
-  auto slab = [](vtkIdType c) { return std::max(0, static_cast<int>(c % 30) - 26); };
-  const auto check = testdata::CheckDistribution(out, 16, image, masses, slab, 4);
-  EXPECT_LT(check.MaxAbsZ, 4.5) << check.Report();
+  // Both methods (the default draws independently here).
+  for (int method :
+    { vtkMetropolisPointSampler::METROPOLIS, vtkMetropolisPointSampler::INDEPENDENT })
+  {
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetTransferFunction(Linear(0.0, 0.0, 1.0, 1.0));
+    sampler->SetNumberOfPoints(300000);
+    sampler->SetSamplingMethod(method);
+    auto out = Sample(image, sampler);
+    ASSERT_EQ(out->GetNumberOfPoints(), 300000);
+    ExpectFinite(out);
+    const std::vector<double> masses = Masses(image, 1.0, 0.0);
+    // Groups: the last three slabs of cells along x, and the rest.
+    auto slab = [](vtkIdType c) { return std::max(0, static_cast<int>(c % 30) - 26); };
+    const auto check = testdata::CheckDistribution(out, 16, image, masses, slab, 4);
+    EXPECT_LT(check.MaxAbsZ, 4.5) << "method " << method << " " << check.Report();
+  }
 }
 
 // Densities of 1e-300 and scalars near 1e30 or 1e-30 give the same distribution as the
@@ -226,30 +238,35 @@ TEST(Extremes, DynamicRange)
 {
   const int dims[3] = { 9, 8, 7 };
   const double origin[3] = { 0, 0, 0 }, spacing[3] = { 0.2, 0.2, 0.2 };
-  for (double scale : { 1e-300, 1e-30, 1e30 })
-  {
-    auto image = testdata::MakeImage(dims,
-      origin,
-      spacing,
-      [scale](double x, double y, double z) { return scale * Smooth(x, y, z); });
-    vtkNew<vtkMetropolisPointSampler> sampler;
-    // rho = f for the tiny scales (rho down to 1e-300), rho = f / 1e30 for the large.
-    const double slope = scale > 1 ? 1.0 / scale : 1.0;
-    sampler->SetTransferFunction(Linear(0.0, 0.0, 2.0 * scale, 2.0 * scale * slope));
-    sampler->SetNumberOfPoints(200000);
-    auto out = Sample(image, sampler);
-    ASSERT_EQ(out->GetNumberOfPoints(), 200000) << scale;
-    ExpectFinite(out);
-    const std::vector<double> masses = Masses(image, slope, 0.0);
-    const auto check = testdata::CheckDistribution(out, 16, image, masses, Groups(image), 27);
-    EXPECT_LT(check.MaxAbsZ, 4.5) << "scale " << scale << " " << check.Report();
-    double total = 0.0;
-    for (double m : masses)
+  // Both methods (the default draws independently here).
+  for (int method :
+    { vtkMetropolisPointSampler::METROPOLIS, vtkMetropolisPointSampler::INDEPENDENT })
+    for (double scale : { 1e-300, 1e-30, 1e30 })
     {
-      total += m;
+      auto image = testdata::MakeImage(dims,
+        origin,
+        spacing,
+        [scale](double x, double y, double z) { return scale * Smooth(x, y, z); });
+      vtkNew<vtkMetropolisPointSampler> sampler;
+      sampler->SetSamplingMethod(method);
+      // rho = f for the tiny scales (rho down to 1e-300), rho = f / 1e30 for the large.
+      const double slope = scale > 1 ? 1.0 / scale : 1.0;
+      sampler->SetTransferFunction(Linear(0.0, 0.0, 2.0 * scale, 2.0 * scale * slope));
+      sampler->SetNumberOfPoints(200000);
+      auto out = Sample(image, sampler);
+      ASSERT_EQ(out->GetNumberOfPoints(), 200000) << scale;
+      ExpectFinite(out);
+      const std::vector<double> masses = Masses(image, slope, 0.0);
+      const auto check = testdata::CheckDistribution(out, 16, image, masses, Groups(image), 27);
+      EXPECT_LT(check.MaxAbsZ, 4.5)
+        << "method " << method << ", scale " << scale << " " << check.Report();
+      double total = 0.0;
+      for (double m : masses)
+      {
+        total += m;
+      }
+      EXPECT_NEAR(Field(out, "TotalMass") / total, 1.0, 1e-12) << scale;
     }
-    EXPECT_NEAR(Field(out, "TotalMass") / total, 1.0, 1e-12) << scale;
-  }
 }
 
 // Every VTK numeric array type gives the points the double array gives (same values, same
