@@ -385,6 +385,87 @@ void SweepSlice(const Density& density,
   }
   sweep.Count[q] = count;
 }
+/// Step 1 of a pass's loop: each chain writes what it holds (points carried over, or its
+/// last sweep's) into its output range from at[c], as far as the range goes.
+template<class Density, class Out>
+void WriteHeld(SamplerState<Density>& state,
+  const std::vector<std::uint64_t>& offsets,
+  std::vector<std::uint64_t>& at,
+  Out& out,
+  int threads)
+{
+  const std::int64_t chains = static_cast<std::int64_t>(state.Carry.size());
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (std::int64_t c = 0; c < chains; ++c)
+  {
+    std::vector<DrawnPoint>& held = state.Carry[c];
+    const std::uint64_t n = std::min<std::uint64_t>(held.size(), offsets[c + 1] - at[c]);
+    for (std::uint64_t i = 0; i < n; ++i)
+    {
+      out(at[c] + i, held[i].X, held[i].E);
+    }
+    at[c] += n;
+    held.erase(held.begin(), held.begin() + static_cast<std::ptrdiff_t>(n));
+  }
+}
+
+/// Step 2: one sweep for each active chain, on all threads: their targets (per chain), the
+/// slices (all chains' candidates in each), then each chain's accepted points gathered and
+/// shuffled into what it holds, its statistics and its run of misses.
+template<class Density>
+void SweepRound(const Density& density,
+  const SamplingTables& tables,
+  SamplerState<Density>& state,
+  std::vector<ChainSweep>& sweeps,
+  const std::vector<std::int64_t>& active,
+  std::uint64_t sweepSize,
+  std::vector<std::uint64_t>& misses,
+  int threads)
+{
+  const double total = IndependentPrefixFor(tables, density).back();
+  const bool byMass = DrawsByMass(density);
+  const std::int64_t count = static_cast<std::int64_t>(active.size());
+#pragma omp parallel num_threads(threads)
+  {
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t a = 0; a < count; ++a)
+    {
+      const std::int64_t c = active[a];
+      const std::uint64_t points = state.ChainOffsets[c + 1] - state.ChainOffsets[c];
+      sweeps[c].Draw(state.Streams[c], std::min(sweepSize, points - state.Drawn[c]), total);
+    }
+    auto cursor = density.NewCursor();
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t q = 0; q < static_cast<std::int64_t>(IndependentSlices); ++q)
+    {
+      for (std::int64_t c : active)
+      {
+        const std::size_t slice = static_cast<std::size_t>(q);
+        if constexpr (HasCellMass<Density>::value)
+        {
+          if (byMass)
+          {
+            SweepSlice<true>(density, tables, sweeps[c], slice, cursor);
+            continue;
+          }
+        }
+        SweepSlice<false>(density, tables, sweeps[c], slice, cursor);
+      }
+    }
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t a = 0; a < count; ++a)
+    {
+      const std::int64_t c = active[a];
+      ChainSweep& sweep = sweeps[c];
+      const std::size_t accepted = sweep.Finish(state.Streams[c]);
+      ChainStatistics& stats = state.Chains[c].Statistics;
+      stats.Steps += sweep.M;
+      stats.Accepted += accepted;
+      state.Drawn[c] += accepted;
+      misses[c] = accepted == 0 ? misses[c] + sweep.M : 0;
+    }
+  }
+}
 } // namespace detail
 
 /// Exact independent draws (the statistical limit, tau = 1): a cell with probability
@@ -431,8 +512,6 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
   }
   result.ChainOffsets = PassOffsets(state.ChainOffsets, pass, passes);
   const int threads = ResolveThreads(settings.NumberOfThreads);
-  const double total = IndependentPrefixFor(tables, density).back();
-  const bool byMass = DrawsByMass(density);
   const std::uint64_t sweepSize = detail::IndependentSweepSize(chains);
   ProgressPoll poll(progress, static_cast<double>(result.ChainOffsets.back()));
   std::vector<std::uint64_t> at(result.ChainOffsets.begin(), result.ChainOffsets.end() - 1);
@@ -449,19 +528,7 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
   for (;;)
   {
     // Each chain writes what it holds: points carried over, or its last sweep's.
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
-    for (std::int64_t c = 0; c < static_cast<std::int64_t>(chains); ++c)
-    {
-      std::vector<DrawnPoint>& held = state.Carry[c];
-      const std::uint64_t end = result.ChainOffsets[c + 1];
-      const std::uint64_t n = std::min<std::uint64_t>(held.size(), end - at[c]);
-      for (std::uint64_t i = 0; i < n; ++i)
-      {
-        out(at[c] + i, held[i].X, held[i].E);
-      }
-      at[c] += n;
-      held.erase(held.begin(), held.begin() + static_cast<std::ptrdiff_t>(n));
-    }
+    detail::WriteHeld(state, result.ChainOffsets, at, out, threads);
     active.clear();
     for (std::uint64_t c = 0; c < chains; ++c)
     {
@@ -474,47 +541,7 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
     {
       break;
     }
-    const std::int64_t count = static_cast<std::int64_t>(active.size());
-#pragma omp parallel num_threads(threads)
-    {
-#pragma omp for schedule(dynamic, 1)
-      for (std::int64_t a = 0; a < count; ++a)
-      {
-        const std::int64_t c = active[a];
-        const std::uint64_t total_c = state.ChainOffsets[c + 1] - state.ChainOffsets[c];
-        sweeps[c].Draw(state.Streams[c], std::min(sweepSize, total_c - state.Drawn[c]), total);
-      }
-      auto cursor = density.NewCursor();
-#pragma omp for schedule(dynamic, 1)
-      for (std::int64_t q = 0; q < static_cast<std::int64_t>(detail::IndependentSlices); ++q)
-      {
-        for (std::int64_t c : active)
-        {
-          const std::size_t slice = static_cast<std::size_t>(q);
-          if constexpr (HasCellMass<Density>::value)
-          {
-            if (byMass)
-            {
-              detail::SweepSlice<true>(density, tables, sweeps[c], slice, cursor);
-              continue;
-            }
-          }
-          detail::SweepSlice<false>(density, tables, sweeps[c], slice, cursor);
-        }
-      }
-#pragma omp for schedule(dynamic, 1)
-      for (std::int64_t a = 0; a < count; ++a)
-      {
-        const std::int64_t c = active[a];
-        detail::ChainSweep& sweep = sweeps[c];
-        const std::size_t accepted = sweep.Finish(state.Streams[c]);
-        ChainStatistics& stats = state.Chains[c].Statistics;
-        stats.Steps += sweep.M;
-        stats.Accepted += accepted;
-        state.Drawn[c] += accepted;
-        misses[c] = accepted == 0 ? misses[c] + sweep.M : 0;
-      }
-    }
+    detail::SweepRound(density, tables, state, sweeps, active, sweepSize, misses, threads);
     std::uint64_t drawn = 0;
     for (std::int64_t c : active)
     {

@@ -275,26 +275,8 @@ public:
       }
     }
     const std::int64_t* at = ijk[chosen - first];
-    std::int64_t ids[8];
-    this->CornerIds(at[0], at[1], at[2], ids);
     double c[8];
-    this->Field->WithValueReaders(
-      [&](auto rhoAt, auto)
-      {
-        for (int n = 0; n < 8; ++n)
-        {
-          c[n] = static_cast<double>(rhoAt(static_cast<std::size_t>(ids[n])));
-        }
-        return true;
-      },
-      [&]
-      {
-        for (int n = 0; n < 8; ++n)
-        {
-          c[n] = this->Field->Density[static_cast<std::size_t>(ids[n])];
-        }
-        return true;
-      });
+    this->CornerDensities(at[0], at[1], at[2], c);
     const glm::dvec3 corner = this->Origin + this->Spacing * glm::dvec3(static_cast<double>(at[0]),
                                                                static_cast<double>(at[1]),
                                                                static_cast<double>(at[2]));
@@ -409,9 +391,14 @@ private:
   /// rho at the cell's corners, in vtkVoxel's order.
   void CornerDensities(std::int64_t cell, double c[8]) const
   {
-    const std::int64_t i = cell % this->CellStride[1];
-    const std::int64_t j = (cell / this->CellStride[1]) % (this->Dims[1] - 1);
-    const std::int64_t k = cell / this->CellStride[2];
+    this->CornerDensities(cell % this->CellStride[1],
+      (cell / this->CellStride[1]) % (this->Dims[1] - 1),
+      cell / this->CellStride[2],
+      c);
+  }
+  /// The same for the cell of indices (i, j, k).
+  void CornerDensities(std::int64_t i, std::int64_t j, std::int64_t k, double c[8]) const
+  {
     std::int64_t ids[8];
     this->CornerIds(i, j, k, ids);
     this->Field->WithValueReaders(
