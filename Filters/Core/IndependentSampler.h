@@ -173,6 +173,7 @@ struct ChainSweep
   }
   std::uint64_t M = 0;
   double Scale = 0.0;
+  double Cap = 0.0; ///< the largest double below the total weight
   std::uint64_t Key = 0;
   std::vector<double>& Sums;
   std::vector<DrawnPoint>& Accepted; ///< slice s's accepted from Begin[s] (then compacted)
@@ -192,6 +193,7 @@ struct ChainSweep
     }
     s -= std::log(1.0 - rng.Uniform());
     this->Scale = total / s;
+    this->Cap = std::nextafter(total, 0.0);
     this->Key = rng.Next();
     this->Begin.assign(IndependentSlices + 1, m);
     this->Begin[0] = 0;
@@ -199,7 +201,7 @@ struct ChainSweep
     for (std::size_t q = 1; q < IndependentSlices; ++q)
     {
       const double edge = total * static_cast<double>(q) / static_cast<double>(IndependentSlices);
-      while (j < m && this->Target(j, total) < edge)
+      while (j < m && this->Target(j) < edge)
       {
         ++j;
       }
@@ -208,10 +210,8 @@ struct ChainSweep
     this->Count.assign(IndependentSlices, 0);
     this->Accepted.resize(m);
   }
-  double Target(std::uint64_t j, double total) const
-  {
-    return std::min(this->Sums[j] * this->Scale, std::nextafter(total, 0.0));
-  }
+  /// Candidate j's target in [0, total).
+  double Target(std::uint64_t j) const { return std::min(this->Sums[j] * this->Scale, this->Cap); }
   /// Step 3: slices' accepted points together, in candidate order, then shuffled; their
   /// number.
   std::size_t Finish(RandomStream& rng)
@@ -248,7 +248,6 @@ void SweepSlice(const Density& density,
 {
   const LargeVector<double>& prefix = IndependentPrefixFor(tables, density);
   const std::size_t blocks = prefix.size() - 1;
-  const double total = prefix.back();
   const std::uint64_t first = sweep.Begin[q], end = sweep.Begin[q + 1];
   const std::uint64_t key = sweep.Key;
   DrawnPoint* accepted = sweep.Accepted.data() + first;
@@ -265,12 +264,13 @@ void SweepSlice(const Density& density,
   std::size_t blockOf[Ring];
   std::size_t entryOf[Ring];
   glm::dvec3 pointOf[Ring];
+  Evaluation evaluationOf[ByMass ? Ring : 1]; // ByMass: rho and the scalar at the point
   const double* lowest =
-    std::upper_bound(prefix.data(), prefix.data() + blocks, sweep.Target(first, total));
+    std::upper_bound(prefix.data(), prefix.data() + blocks, sweep.Target(first));
   std::size_t b = static_cast<std::size_t>(lowest - prefix.data()) - 1;
   auto findBlock = [&](std::uint64_t j)
   {
-    b = BlockAt(prefix.data(), blocks, b, sweep.Target(j, total));
+    b = BlockAt(prefix.data(), blocks, b, sweep.Target(j));
     blockOf[j % Ring] = b;
     tables.PrefetchIndependentBlock(b);
   };
@@ -304,7 +304,8 @@ void SweepSlice(const Density& density,
         massScale,
         v,
         r,
-        x);
+        x,
+        evaluationOf[j % Ring]);
     }
     else if constexpr (HasPointInCell<Density>::value)
     {
@@ -319,7 +320,11 @@ void SweepSlice(const Density& density,
     }
     entryOf[j % Ring] = k;
     pointOf[j % Ring] = x;
-    if constexpr (HasCellHint<Density>::value)
+    if constexpr (ByMass)
+    {
+      return; // evaluated where it was drawn
+    }
+    else if constexpr (HasCellHint<Density>::value)
     {
       density.PrefetchCellData(tables.Cells[k]);
     }
@@ -364,7 +369,8 @@ void SweepSlice(const Density& density,
     bool accept = false;
     if constexpr (ByMass)
     {
-      accept = density.Evaluate(x, cursor, e) && e.Density > 0.0; // drawn from rho itself
+      e = evaluationOf[j % Ring];
+      accept = e.Density > 0.0; // drawn from rho itself
     }
     else
     {

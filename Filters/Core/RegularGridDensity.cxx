@@ -24,14 +24,17 @@ RegularGridDensity::RegularGridDensity(const int dims[3],
   this->CellStride[0] = 1;
   this->CellStride[1] = this->Dims[0] - 1;
   this->CellStride[2] = (this->Dims[0] - 1) * (this->Dims[1] - 1);
+  this->InverseCellStride[0] =
+    1.0 / static_cast<double>(std::max<std::int64_t>(1, this->CellStride[1]));
+  this->InverseCellStride[1] =
+    1.0 / static_cast<double>(std::max<std::int64_t>(1, this->Dims[1] - 1));
   this->Last = glm::dvec3(this->Dims[0] - 1, this->Dims[1] - 1, this->Dims[2] - 1);
 }
 
 glm::dvec3 RegularGridDensity::CellCorner(std::int64_t cell) const
 {
-  const std::int64_t i = cell % this->CellStride[1];
-  const std::int64_t j = (cell / this->CellStride[1]) % (this->Dims[1] - 1);
-  const std::int64_t k = cell / this->CellStride[2];
+  std::int64_t i, j, k;
+  this->CellIndices(cell, i, j, k);
   return this->Origin + this->Spacing * glm::dvec3(i, j, k);
 }
 
@@ -50,9 +53,8 @@ CellSummary RegularGridDensity::Summarize(std::int64_t cell, Cursor&) const
     summary.Mass = summary.Volume * summary.Bound;
     return summary;
   }
-  const std::int64_t i = cell % this->CellStride[1];
-  const std::int64_t j = (cell / this->CellStride[1]) % (this->Dims[1] - 1);
-  const std::int64_t k = cell / this->CellStride[2];
+  std::int64_t i, j, k;
+  this->CellIndices(cell, i, j, k);
   std::int64_t ids[8];
   this->CornerIds(i, j, k, ids);
   summary.Bound = this->Field->Bound(ids, 8);

@@ -129,9 +129,8 @@ public:
   /// (with the scalars where they are stored in pairs). No effect on results.
   void PrefetchCellDensity(std::int64_t cell) const
   {
-    const std::int64_t i = cell % this->CellStride[1];
-    const std::int64_t j = (cell / this->CellStride[1]) % (this->Dims[1] - 1);
-    const std::int64_t k = cell / this->CellStride[2];
+    std::int64_t i, j, k;
+    this->CellIndices(cell, i, j, k);
     if (this->Field->ScalarInPlace)
     {
       this->PrefetchCell(
@@ -240,16 +239,19 @@ public:
   }
   /// For the independent draws by mass: entry c of cells[first, end) (at most 8 entries)
   /// chosen with probability its mass / theirs, v x the sum of masses x scale falling in
-  /// it (IndependentCellIn's sums by ByMass weights, in its order), and into x its point
-  /// from rho (PointInCellByDensity's), without dividing the chosen cell's id again.
+  /// it (IndependentCellIn's sums by ByMass weights, in its order), into x its point from
+  /// rho (PointInCellByDensity's), and into e rho and the scalar there, interpolated in the
+  /// chosen cell with the fractions the point was drawn at (Evaluate's weights and sums,
+  /// without locating the point or dividing the cell's id again).
   template<class Ids>
   std::size_t DrawByMass(const Ids& cells,
     std::size_t first,
     std::size_t end,
     double scale,
     double v,
-    const double r[3],
-    glm::dvec3& x) const
+    const double r[7],
+    glm::dvec3& x,
+    Evaluation& e) const
   {
     double masses[8];
     std::int64_t ijk[8][3];
@@ -275,12 +277,25 @@ public:
       }
     }
     const std::int64_t* at = ijk[chosen - first];
+    std::int64_t ids[8];
+    this->CornerIds(at[0], at[1], at[2], ids);
     double c[8];
-    this->CornerDensities(at[0], at[1], at[2], c);
+    this->CornerDensities(ids, c);
     const glm::dvec3 corner = this->Origin + this->Spacing * glm::dvec3(static_cast<double>(at[0]),
                                                                static_cast<double>(at[1]),
                                                                static_cast<double>(at[2]));
-    x = corner + this->Spacing * FractionsFromCorners(c, r);
+    const glm::dvec3 f = FractionsFromCorners(c, r);
+    x = corner + this->Spacing * f;
+    const double gx = 1.0 - f.x, gy = 1.0 - f.y, gz = 1.0 - f.z;
+    const double w[8] = { gx * gy * gz,
+      f.x * gy * gz,
+      gx * f.y * gz,
+      f.x * f.y * gz,
+      gx * gy * f.z,
+      f.x * gy * f.z,
+      gx * f.y * f.z,
+      f.x * f.y * f.z };
+    this->Field->Interpolate(ids, w, 8, e);
     return chosen;
   }
 
@@ -306,9 +321,7 @@ public:
         }
         else
         {
-          i = cell % this->CellStride[1];
-          j = (cell / this->CellStride[1]) % (this->Dims[1] - 1);
-          k = cell / this->CellStride[2];
+          this->CellIndices(cell, i, j, k);
         }
         previous = cell;
         if (ijk)
@@ -386,21 +399,43 @@ public:
   glm::dvec3 SitePosition(std::int64_t site) const;
   double SiteDensity(std::int64_t site) const { return this->Field->At(site); }
 
+  /// The indices (i, j, k) of a cell id, by multiplying with the strides' reciprocals and
+  /// correcting by one where the product rounds (exact for ids below 2^52): no 64-bit
+  /// division, where the independent draws find a cell's indices several times a candidate.
+  static std::int64_t Quotient(std::int64_t n, std::int64_t d, double inverse)
+  {
+    std::int64_t q = static_cast<std::int64_t>(static_cast<double>(n) * inverse);
+    q -= q * d > n ? 1 : 0;
+    q += (q + 1) * d <= n ? 1 : 0;
+    return q;
+  }
+  void CellIndices(std::int64_t cell, std::int64_t& i, std::int64_t& j, std::int64_t& k) const
+  {
+    const std::int64_t row = Quotient(cell, this->CellStride[1], this->InverseCellStride[0]);
+    i = cell - row * this->CellStride[1];
+    k = Quotient(row, this->Dims[1] - 1, this->InverseCellStride[1]);
+    j = row - k * (this->Dims[1] - 1);
+  }
+
 private:
   glm::dvec3 CellCorner(std::int64_t cell) const;
   /// rho at the cell's corners, in vtkVoxel's order.
   void CornerDensities(std::int64_t cell, double c[8]) const
   {
-    this->CornerDensities(cell % this->CellStride[1],
-      (cell / this->CellStride[1]) % (this->Dims[1] - 1),
-      cell / this->CellStride[2],
-      c);
+    std::int64_t i, j, k;
+    this->CellIndices(cell, i, j, k);
+    this->CornerDensities(i, j, k, c);
   }
   /// The same for the cell of indices (i, j, k).
   void CornerDensities(std::int64_t i, std::int64_t j, std::int64_t k, double c[8]) const
   {
     std::int64_t ids[8];
     this->CornerIds(i, j, k, ids);
+    this->CornerDensities(ids, c);
+  }
+  /// The same for the corners of ids (CornerIds').
+  void CornerDensities(const std::int64_t ids[8], double c[8]) const
+  {
     this->Field->WithValueReaders(
       [&](auto rhoAt, auto)
       {
@@ -434,6 +469,7 @@ private:
   std::int64_t Dims[3];
   std::int64_t PointStride[3];
   std::int64_t CellStride[3];
+  double InverseCellStride[2]; ///< 1 / CellStride[1] and 1 / (Dims[1] - 1) (CellIndices)
   glm::dvec3 Origin;
   glm::dvec3 Spacing;
   glm::dvec3 InverseSpacing;

@@ -127,6 +127,43 @@ TEST(RandomStream, StreamsAreUncorrelated)
 
 // The table reproduces weight / sum exactly (up to rounding), never returns a zero
 // weight, and its draws pass a chi-square test.
+// CellIndices replaces three 64-bit divisions by multiplications with reciprocals and a
+// correction: it must give the divisions' quotients exactly, at every id of a small grid
+// and at ids up to 2^50 (grids far beyond 1024^3), where the product rounds most.
+TEST(RegularGrid, CellIndicesAreTheDivisions)
+{
+  const int dims[3] = { 7, 5, 4 };
+  DensityField field;
+  field.Scalar.assign(7 * 5 * 4, 1.0);
+  field.Density.assign(7 * 5 * 4, 1.0);
+  const RegularGridDensity density(dims, glm::dvec3(0.0), glm::dvec3(1.0), field);
+  for (std::int64_t cell = 0; cell < 6 * 4 * 3; ++cell)
+  {
+    std::int64_t i = -1, j = -1, k = -1;
+    density.CellIndices(cell, i, j, k);
+    ASSERT_EQ(i, cell % 6);
+    ASSERT_EQ(j, (cell / 6) % 4);
+    ASSERT_EQ(k, cell / 24);
+  }
+  RandomStream rng(5);
+  for (int n = 0; n < 200000; ++n)
+  {
+    const std::int64_t d = 1 + static_cast<std::int64_t>(rng.Below(n % 2 ? 5000 : (1u << 20)));
+    const std::int64_t id = static_cast<std::int64_t>(rng.Next() >> (14 + n % 40));
+    const std::int64_t q = RegularGridDensity::Quotient(id, d, 1.0 / static_cast<double>(d));
+    ASSERT_EQ(q, id / d) << id << " / " << d;
+    // the ids next to a multiple of d, where a rounded product lands on the wrong side
+    const std::int64_t edge = (id / d) * d;
+    for (std::int64_t e : { edge - 1, edge, edge + 1 })
+    {
+      if (e >= 0)
+      {
+        ASSERT_EQ(RegularGridDensity::Quotient(e, d, 1.0 / static_cast<double>(d)), e / d);
+      }
+    }
+  }
+}
+
 TEST(AliasTable, ExactProbabilitiesAndDraws)
 {
   std::vector<double> w = { 0.0, 1.0, 2.5, 0.0, 10.0, 0.25, 3.0, 7.0, 0.0, 1e-3 };
