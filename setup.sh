@@ -45,7 +45,7 @@ build() {
   cmake --build build -j "$(nproc)"
 }
 
-PLUGIN=build/lib/paraview-plugins/MetropolisSampling/MetropolisSampling.so
+PLUGIN=build/lib/x86_64-linux-gnu/paraview-5.11/plugins/MetropolisSampling/MetropolisSampling.so
 
 case "${1:-test}" in
   build)

@@ -47,8 +47,12 @@ endif ()
 # The sanitizer tests compile the same sources again with their own flags.
 set_property(GLOBAL PROPERTY METROPOLIS_CORE_SOURCES "${core_sources}")
 
+configure_file(MetropolisSamplingVersion.h.in
+  "${CMAKE_CURRENT_BINARY_DIR}/MetropolisSamplingVersion.h" @ONLY)
+
 vtk_module_add_module(MetropolisSampling::Filters
   CLASSES ${classes}
+  HEADERS "${CMAKE_CURRENT_BINARY_DIR}/MetropolisSamplingVersion.h"
   SOURCES
     MetropolisDataSetDensity.cxx
     MetropolisImageGeometry.cxx

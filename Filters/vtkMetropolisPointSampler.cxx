@@ -1,4 +1,5 @@
 #include "vtkMetropolisPointSampler.h"
+#include "MetropolisSamplingVersion.h"
 
 #include "Core/MethodChoice.h"
 #include "Core/MetropolisChain.h"
@@ -66,6 +67,12 @@
 #include <vector>
 
 vtkStandardNewMacro(vtkMetropolisPointSampler);
+
+const char* vtkMetropolisPointSampler::GetVersion()
+{
+  return METROPOLIS_SAMPLING_VERSION;
+}
+
 vtkInformationKeySubclassMacro(vtkMetropolisPointSampler,
   SOURCE_BOUNDS,
   MetropolisMetaData,

@@ -74,6 +74,10 @@ public:
   vtkTypeMacro(vtkMetropolisPointSampler, vtkPolyDataAlgorithm);
   void PrintSelf(ostream& os, vtkIndent indent) override;
 
+  /// The package's version (METROPOLIS_SAMPLING_VERSION: the plugin's, the CMake
+  /// package's and the Debian package's), e.g. "0.1.0".
+  static const char* GetVersion();
+
   enum ProposalRulesType
   {
     PAPER = 0,

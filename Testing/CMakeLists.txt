@@ -69,6 +69,21 @@ add_test(NAME PvpythonTraceState
   COMMAND ${PVPYTHON} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_trace_state.py" "${plugin_file}")
 set_tests_properties(PvpythonTraceState PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")
 
+# The installed package as other projects use it (Docs/examples/cxx, installed_plugin.py),
+# from a scratch prefix; and the Debian package, installed, checked in the GUI and removed.
+set(plugin_subdir "${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}")
+add_test(NAME InstalledPackage
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Install/run_install_test.sh" "${PROJECT_BINARY_DIR}"
+    "${PROJECT_SOURCE_DIR}" "${PROJECT_VERSION}" "${plugin_subdir}")
+set_tests_properties(InstalledPackage PROPERTIES TIMEOUT 600)
+if (CMAKE_INSTALL_PREFIX STREQUAL "/usr")
+  add_test(NAME DebianPackage
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Install/run_deb_test.sh" "${PROJECT_BINARY_DIR}"
+      "${PROJECT_SOURCE_DIR}" "${PROJECT_VERSION}" "${plugin_subdir}")
+  # Installed, the plugin auto-loads into every ParaView process: nothing else runs then.
+  set_tests_properties(DebianPackage PROPERTIES RUN_SERIAL TRUE TIMEOUT 600)
+endif ()
+
 # The plain-C++ core again, compiled into the tests under AddressSanitizer and
 # UndefinedBehaviorSanitizer (any finding stops the test).
 set(core_dir "${PROJECT_SOURCE_DIR}/Filters/Core")

@@ -6,7 +6,7 @@ prints the figures Docs/UserGuide.md quotes ("Composite data: multiblock, partit
 Exodus, AMR"):
 
     OMP_NUM_THREADS=2 pvpython --force-offscreen-rendering Docs/examples/composite_examples.py \
-        --plugin build/lib/paraview-plugins/MetropolisSampling/MetropolisSampling.so
+        --plugin build/lib/x86_64-linux-gnu/paraview-5.11/plugins/MetropolisSampling/MetropolisSampling.so
 
 Optional words pick examples: multiblock exodus amr time (default: all). The exit status
 is 1 if a check of what the documentation states fails.
