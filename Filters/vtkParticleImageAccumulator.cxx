@@ -1,7 +1,7 @@
 #include "vtkParticleImageAccumulator.h"
 
-#include "Core/Threads.h"
 #include "Core/ParticleAccumulator.h"
+#include "Core/Threads.h"
 #include "MetropolisImageGeometry.h"
 #include "MetropolisPipelineHelpers.h"
 #include "MetropolisSupportDepth.h"
@@ -34,8 +34,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <type_traits>
 #include <functional>
+#include <type_traits>
 #include <vector>
 
 vtkStandardNewMacro(vtkParticleImageAccumulator);
@@ -200,8 +200,8 @@ bool LeavesOf(vtkDataObject* data, const char* what, std::vector<T*>& leaves, st
   if (!composite)
   {
     error = std::string("The ") + what + " input is a " +
-      (data ? data->GetClassName() : "null object") + ", not a " + type +
-      " or a composite data set of them.";
+            (data ? data->GetClassName() : "null object") + ", not a " + type +
+            " or a composite data set of them.";
     return false;
   }
   vtkSmartPointer<vtkCompositeDataIterator> it = vtk::TakeSmartPointer(composite->NewIterator());
@@ -215,7 +215,7 @@ bool LeavesOf(vtkDataObject* data, const char* what, std::vector<T*>& leaves, st
       continue;
     }
     error = std::string("Leaf ") + std::to_string(it->GetCurrentFlatIndex()) + " of the " + what +
-      " input is a " + leaf->GetClassName() + ", not a " + type + ".";
+            " input is a " + leaf->GetClassName() + ", not a " + type + ".";
     return false;
   }
   return true;
@@ -429,8 +429,7 @@ public:
   /// counted again.
   void AccumulatePass(const vtkExecution& e, double attenuation)
   {
-    const bool attenuated =
-      this->Sums.Model == metropolis::RenderingModel::AttenuatedIlluminant;
+    const bool attenuated = this->Sums.Model == metropolis::RenderingModel::AttenuatedIlluminant;
     if (this->Sweep == 0)
     {
       for (const PointLeaf& part : e.Parts)
@@ -472,8 +471,13 @@ public:
       WithPointAccess(part.Data->GetPoints(),
         [&](auto&& point)
         {
-          metropolis::AccumulateMore(e.Plane, static_cast<std::uint64_t>(part.Size), point,
-            part.Density, attenuation, this->Sums, colors);
+          metropolis::AccumulateMore(e.Plane,
+            static_cast<std::uint64_t>(part.Size),
+            point,
+            part.Density,
+            attenuation,
+            this->Sums,
+            colors);
         });
     }
   }
@@ -494,8 +498,7 @@ public:
       ++this->Pass;
       return Next::Pass;
     }
-    const bool attenuated =
-      this->Sums.Model == metropolis::RenderingModel::AttenuatedIlluminant;
+    const bool attenuated = this->Sums.Model == metropolis::RenderingModel::AttenuatedIlluminant;
     if (this->Sweep == 0 && attenuated)
     {
       if (e.Controller)
@@ -507,8 +510,7 @@ public:
       bool pending = false;
       for (std::size_t p = 0; p < e.Pixels; ++p)
       {
-        const bool waiting =
-          std::isnan(this->Sums.ZMax[p]) && std::isfinite(this->FromPoints[p]);
+        const bool waiting = std::isnan(this->Sums.ZMax[p]) && std::isfinite(this->FromPoints[p]);
         pending = pending || waiting;
         this->Sums.ZMax[p] = waiting ? this->FromPoints[p] : std::nan("");
       }
@@ -529,8 +531,8 @@ public:
       for (std::size_t p = 0; p < e.Pixels; ++p)
       {
         this->Sums.ZMax[p] = std::isfinite(this->FromGrid[p])
-          ? this->FromGrid[p]
-          : (std::isfinite(this->FromPoints[p]) ? this->FromPoints[p] : 0.0);
+                               ? this->FromGrid[p]
+                               : (std::isfinite(this->FromPoints[p]) ? this->FromPoints[p] : 0.0);
       }
     }
     return Next::Image;
@@ -577,8 +579,13 @@ void vtkParticleImageAccumulator::WriteImage(const vtkExecution& e,
   const double totalMass = FieldScalar(e.Meta, "TotalMass", 1.0);
   std::vector<double> estimate;
   std::vector<double> intensity;
-  metropolis::FinishImage(sums, totalPoints, totalMass, plane.Du * plane.Dv,
-    self->GetMaximumIntensity(), estimate, intensity);
+  metropolis::FinishImage(sums,
+    totalPoints,
+    totalMass,
+    plane.Du * plane.Dv,
+    self->GetMaximumIntensity(),
+    estimate,
+    intensity);
   self->UpdateProgress(0.9);
 
   output->SetExtent(const_cast<int*>(e.Extent));
@@ -647,7 +654,6 @@ void vtkParticleImageAccumulator::WriteImage(const vtkExecution& e,
     }
   }
 }
-
 
 vtkParticleImageAccumulator::vtkParticleImageAccumulator()
   : Internals(new vtkInternals)
@@ -811,7 +817,8 @@ int vtkParticleImageAccumulator::RequestInformation(vtkInformation*,
   const int extent[6] = { 0, width - 1, 0, height - 1, 0, 0 };
   outInfo->Set(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT(), extent, 6);
   metropolis::ImagePlane plane;
-  if (haveBounds && plane.Set(direction, up, geometry.Bounds, width, height))
+  if ((haveBounds || this->ViewHeight > 0.0) &&
+      this->MakePlane(plane, geometry.Bounds, width, height))
   {
     const double origin[3] = { plane.U0 + 0.5 * plane.Du, plane.V0 + 0.5 * plane.Dv, 0.0 };
     const double spacing[3] = { plane.Du, plane.Dv, 1.0 };
@@ -844,7 +851,8 @@ int vtkParticleImageAccumulator::RequestUpdateExtent(vtkInformation*,
     // Structured points (a structured grid as a point set): all of them, never the
     // image's own extent.
     inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(),
-      inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()), 6);
+      inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()),
+      6);
   }
   // Streaming: the pass this execution forms (the first, unless a run is in progress).
   const int pass = this->Internals->Active ? this->Internals->Pass : 0;
@@ -933,7 +941,8 @@ bool vtkParticleImageAccumulator::GatherInputs(vtkDataObject* input,
   // A Source must hold cells: it is there to find z_max (and the plane) from. (Under MPI a
   // rank's piece of it may be empty.)
   if (source && !e.Controller &&
-      std::none_of(e.Sources.begin(), e.Sources.end(),
+      std::none_of(e.Sources.begin(),
+        e.Sources.end(),
         [](vtkDataSet* leaf) { return leaf->GetNumberOfCells() > 0; }))
   {
     vtkErrorMacro("The Source (a " << source->GetClassName()
@@ -1002,15 +1011,28 @@ bool vtkParticleImageAccumulator::SetUpPlane(vtkInformation* outInfo, vtkExecuti
   const int width = e.Extent[1] - e.Extent[0] + 1;
   const int height = e.Extent[3] - e.Extent[2] + 1;
   e.Pixels = static_cast<std::size_t>(width) * height;
-  const glm::dvec3 direction(
-    this->ViewDirection[0], this->ViewDirection[1], this->ViewDirection[2]);
-  const glm::dvec3 up(this->ViewUp[0], this->ViewUp[1], this->ViewUp[2]);
-  if (!e.Plane.Set(direction, up, bounds, width, height))
+  if (!this->MakePlane(e.Plane, bounds, width, height))
   {
     vtkErrorMacro("ViewDirection must be non-zero and not parallel to ViewUp.");
     return false;
   }
   return true;
+}
+
+bool vtkParticleImageAccumulator::MakePlane(metropolis::ImagePlane& plane,
+  const double bounds[6],
+  int width,
+  int height) const
+{
+  const glm::dvec3 direction(
+    this->ViewDirection[0], this->ViewDirection[1], this->ViewDirection[2]);
+  const glm::dvec3 up(this->ViewUp[0], this->ViewUp[1], this->ViewUp[2]);
+  if (this->ViewHeight > 0.0)
+  {
+    const glm::dvec3 center(this->ViewCenter[0], this->ViewCenter[1], this->ViewCenter[2]);
+    return plane.SetWindow(direction, up, center, this->ViewHeight, width, height);
+  }
+  return plane.Set(direction, up, bounds, width, height);
 }
 
 bool vtkParticleImageAccumulator::CheckPass(vtkDataObject* meta, int passes)
@@ -1082,7 +1104,8 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
     }
     return global == 0;
   };
-  metropolis::OnExit exitCheckpoint([&]()
+  metropolis::OnExit exitCheckpoint(
+    [&]()
     {
       if (e.Controller && !checked)
       {
@@ -1144,7 +1167,7 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
       break;
   }
   const std::uint64_t totalPoints = run.ReduceOverRanks(e);
-  if (run.Sums.Outside > 0)
+  if (run.Sums.Outside > 0 && this->ViewHeight <= 0.0) // a window leaves points out by design
   {
     vtkWarningMacro(<< run.Sums.Outside << " of " << totalPoints
                     << " points lie outside the image plane (outside SourceBounds) and "
@@ -1164,6 +1187,9 @@ void vtkParticleImageAccumulator::PrintSelf(ostream& os, vtkIndent indent)
      << " " << this->ViewDirection[2] << "\n";
   os << indent << "ViewUp: " << this->ViewUp[0] << " " << this->ViewUp[1] << " " << this->ViewUp[2]
      << "\n";
+  os << indent << "ViewCenter: " << this->ViewCenter[0] << " " << this->ViewCenter[1] << " "
+     << this->ViewCenter[2] << "\n";
+  os << indent << "ViewHeight: " << this->ViewHeight << "\n";
   os << indent << "Resolution: " << this->Resolution[0] << " " << this->Resolution[1] << "\n";
   os << indent << "UseImageFastPath: " << this->UseImageFastPath << "\n";
   os << indent << "UseColors: " << this->UseColors << "\n";

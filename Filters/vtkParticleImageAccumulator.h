@@ -63,6 +63,11 @@
 #include <cstdint> // for WriteImage
 #include <vector>  // for CheckDensities
 
+namespace metropolis
+{
+class ImagePlane; // Filters/Core/ImagePlane.h (private)
+}
+
 class vtkPointSet;
 class vtkDataObject;
 class vtkImageData;
@@ -113,6 +118,19 @@ public:
   /// Up in the image. Default (0, 1, 0). Must not be parallel to ViewDirection.
   vtkSetVector3Macro(ViewUp, double);
   vtkGetVector3Macro(ViewUp, double);
+  ///@}
+
+  ///@{
+  /// The part of the plane the image covers. ViewHeight 0 (default): the projection of the
+  /// sampler's SourceBounds (images of one scene align pixel for pixel). ViewHeight > 0: a
+  /// window ViewHeight world units tall, with square pixels, centred on the projection of
+  /// ViewCenter: what a render view with parallel projection shows for focal point
+  /// ViewCenter and parallel scale ViewHeight / 2 (points outside it are left out and
+  /// counted in OutsidePoints without a warning).
+  vtkSetVector3Macro(ViewCenter, double);
+  vtkGetVector3Macro(ViewCenter, double);
+  vtkSetClampMacro(ViewHeight, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(ViewHeight, double);
   ///@}
 
   ///@{
@@ -174,12 +192,19 @@ protected:
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// The plane for this view: SourceBounds' projection or the ViewHeight window.
+  bool MakePlane(metropolis::ImagePlane& plane,
+    const double bounds[6],
+    int width,
+    int height) const;
 
   int RenderingModel = XRAY;
   double AttenuationA = 50.0;
   double MaximumIntensity = 255.0;
   double ViewDirection[3] = { 0.0, 0.0, -1.0 };
   double ViewUp[3] = { 0.0, 1.0, 0.0 };
+  double ViewCenter[3] = { 0.0, 0.0, 0.0 };
+  double ViewHeight = 0.0;
   int Resolution[2] = { 0, 0 };
   bool UseImageFastPath = true;
   bool UseColors = true;

@@ -355,6 +355,21 @@
                             default_values="0 1 0">
         <Documentation>Up in the image; must not be parallel to ViewDirection.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="ViewCenter" command="SetViewCenter" number_of_elements="3"
+                            default_values="0 0 0">
+        <Documentation>With ViewHeight > 0: the world point at the image's centre (a render
+        view's focal point).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="ViewHeight" command="SetViewHeight" number_of_elements="1"
+                            default_values="0">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>0: the image covers the projection of the sampled grid's bounds, so
+        images of one scene align pixel for pixel. Above 0: the image is a window this many
+        world units tall (square pixels) around ViewCenter, what a render view with parallel
+        projection shows for parallel scale ViewHeight / 2; points outside it are left out
+        (OutsidePoints). Macros > Metropolis_Image_From_Camera sets both from the
+        view.</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="Resolution" command="SetResolution" number_of_elements="2"
                          default_values="0 0">
         <IntRangeDomain name="range" min="0 0"/>
@@ -406,6 +421,8 @@
       <PropertyGroup label="Image">
         <Property name="ViewDirection"/>
         <Property name="ViewUp"/>
+        <Property name="ViewCenter"/>
+        <Property name="ViewHeight"/>
         <Property name="Resolution"/>
         <Property name="MaximumIntensity"/>
       </PropertyGroup>

@@ -108,12 +108,30 @@ def points_for_error(sampler, accumulator, target, pilot=200000):
     return points
 
 
+def camera_window(view):
+    """(center, height) of what ``view`` shows at its focal point, in world units.
+
+    With parallel projection: the focal point and 2 x the parallel scale, exactly what is
+    drawn. With perspective the paper's parallel projection is only defined at one depth:
+    the window is the one the view's frustum cuts at the focal point (2 d tan(angle / 2),
+    d the camera's distance to it), so the image matches the view in the focal plane and
+    differs from it in front of and behind it.
+    """
+    position = list(view.CameraPosition)
+    focal = list(view.CameraFocalPoint)
+    if getattr(view, 'CameraParallelProjection', 0):
+        return focal, 2.0 * float(view.CameraParallelScale)
+    distance = math.sqrt(sum((f - p) ** 2 for f, p in zip(focal, position)))
+    return focal, 2.0 * distance * math.tan(math.radians(float(view.CameraViewAngle)) / 2.0)
+
+
 def image_from_camera(accumulator, view=None, resolution=None):
-    """Set ViewDirection, ViewUp and Resolution of ``accumulator`` from ``view``'s camera.
+    """Set ViewDirection, ViewUp, ViewCenter, ViewHeight and Resolution of ``accumulator``
+    from ``view``'s camera: its image is then the picture the view shows.
 
     The direction is from the camera's position to its focal point; up is the camera's
-    view-up made orthogonal to it; the resolution is the view's size in pixels unless
-    given. Returns (direction, up, resolution).
+    view-up made orthogonal to it; the window is camera_window's; the resolution is the
+    view's size in pixels unless given. Returns (direction, up, resolution).
     """
     view = view or simple.GetActiveView()
     if view is None or not hasattr(view, 'CameraPosition'):
@@ -125,8 +143,11 @@ def image_from_camera(accumulator, view=None, resolution=None):
     along = sum(u * d for u, d in zip(up, direction))
     up = _normalised([u - along * d for u, d in zip(up, direction)])
     size = list(resolution or view.ViewSize)
+    center, height = camera_window(view)
     accumulator.ViewDirection = direction
     accumulator.ViewUp = up
+    accumulator.ViewCenter = center
+    accumulator.ViewHeight = height
     accumulator.Resolution = size
     return direction, up, size
 

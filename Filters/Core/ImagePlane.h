@@ -65,6 +65,30 @@ public:
     return true;
   }
 
+  /// A window of the plane instead of the source's box: `height` world units tall
+  /// (square pixels of height / pixels tall), centred on the projection of `center`, as a
+  /// render view's parallel projection shows (height = 2 x its parallel scale, center its
+  /// focal point). False as Set, or when height is not positive.
+  bool SetWindow(const glm::dvec3& direction,
+    const glm::dvec3& up,
+    const glm::dvec3& center,
+    double height,
+    int width,
+    int pixelsHigh)
+  {
+    const double unit[6] = { 0, 0, 0, 0, 0, 0 };
+    if (!(height > 0.0) || !std::isfinite(height) ||
+        !this->Set(direction, up, unit, width, pixelsHigh))
+    {
+      return false;
+    }
+    const glm::dvec3 c = this->Project(center);
+    this->Dv = height / pixelsHigh;
+    this->Du = this->Dv;
+    this->U0 = c.x - 0.5 * width * this->Du;
+    this->V0 = c.y - 0.5 * pixelsHigh * this->Dv;
+    return true;
+  }
   /// (u, v, z): the plane coordinates and the depth (larger is nearer the viewer).
   glm::dvec3 Project(const glm::dvec3& x) const
   {

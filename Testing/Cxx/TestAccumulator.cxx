@@ -5,6 +5,7 @@
 // measured correlation predicts; z_max from the grid matches a ball; an oblique view of
 // rotated data equals the axis view; images of two seeds align; the sampler runs once
 // for many views; bad input is a clear error.
+#include "MetropolisRandom.h"
 #include "SamplerTestData.h"
 
 #include "vtkMetropolisPointSampler.h"
@@ -15,18 +16,18 @@
 #include <vtkColorTransferFunction.h>
 #include <vtkCommand.h>
 #include <vtkDataArray.h>
+#include <vtkDataSetAttributes.h>
 #include <vtkDoubleArray.h>
 #include <vtkExecutive.h>
 #include <vtkFieldData.h>
 #include <vtkImageData.h>
-#include <vtkDataSetAttributes.h>
-#include <vtkUnsignedCharArray.h>
-#include <vtkPointDataToCellData.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
+#include <vtkPointDataToCellData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkStringArray.h>
+#include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
 
 #include <glm/glm.hpp>
@@ -877,7 +878,8 @@ TEST(ParticleImageAccumulator, GhostCellsLeaveTheSupport)
         // Only where the whole ball's front lies above the plane does the cut change it.
         if (whole[p] > zCut + 1e-9)
         {
-          EXPECT_NEAR(cut[p], zCut, 1e-9) << what << (fast ? " columns" : " cells") << " pixel " << p;
+          EXPECT_NEAR(cut[p], zCut, 1e-9)
+            << what << (fast ? " columns" : " cells") << " pixel " << p;
           ++onPlane;
         }
         else
@@ -1039,6 +1041,81 @@ TEST(ParticleImageAccumulator, ImagesOfTwoSeedsAlign)
   const double du = static_cast<double>(NX) / (NX + 1);
   EXPECT_NEAR(a.Data->GetSpacing()[0], du, 1e-12);
   EXPECT_NEAR(a.Data->GetOrigin()[0], 0.5 * du, 1e-12);
+}
+
+// ViewHeight > 0: the image is the window a render view shows (centre, height, square
+// pixels, the camera's right and up), not the source's box. The counts are those of the
+// points binned here by that definition, the pixels outside hold nothing, the points
+// outside the window are OutsidePoints, and no warning is raised for them.
+TEST(ParticleImageAccumulator, ViewWindowIsTheCameraFrame)
+{
+  auto points = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> p;
+  vtkNew<vtkDoubleArray> rho;
+  rho->SetName("Density");
+  metropolis::RandomStream rng(11);
+  const int n = 20000;
+  for (int i = 0; i < n; ++i)
+  {
+    p->InsertNextPoint(rng.Uniform() * 2 - 1, rng.Uniform() * 3 - 1, rng.Uniform() - 0.5);
+    rho->InsertNextValue(1.0);
+  }
+  points->SetPoints(p);
+  points->GetPointData()->AddArray(rho);
+  const glm::dvec3 d = glm::normalize(glm::dvec3(-1.0, -2.0, -3.0));
+  const glm::dvec3 upHint(0.0, 0.0, 1.0);
+  const glm::dvec3 center(0.2, 0.4, -0.1);
+  const double height = 1.7;
+  const int W = 37, H = 23;
+  vtkNew<vtkParticleImageAccumulator> accumulator;
+  accumulator->SetInputData(points);
+  accumulator->SetViewDirection(d.x, d.y, d.z);
+  accumulator->SetViewUp(upHint.x, upHint.y, upHint.z);
+  accumulator->SetViewCenter(center.x, center.y, center.z);
+  accumulator->SetViewHeight(height);
+  accumulator->SetResolution(W, H);
+  testdata::ErrorCatcher errors(accumulator);
+  accumulator->Update();
+  EXPECT_EQ(errors.Errors, 0);
+  EXPECT_EQ(errors.Warnings, 0);
+  vtkImageData* image = accumulator->GetOutput();
+  ASSERT_EQ(image->GetDimensions()[0], W);
+  ASSERT_EQ(image->GetDimensions()[1], H);
+  const glm::dvec3 right = glm::normalize(glm::cross(d, upHint));
+  const glm::dvec3 up = glm::cross(right, d);
+  const double dv = height / H;
+  EXPECT_NEAR(image->GetSpacing()[0], dv, 1e-15);
+  EXPECT_NEAR(image->GetSpacing()[1], dv, 1e-15);
+  // The image's centre is the centre's projection.
+  EXPECT_NEAR(image->GetOrigin()[0] + 0.5 * (W - 1) * dv, glm::dot(center, right), 1e-12);
+  EXPECT_NEAR(image->GetOrigin()[1] + 0.5 * (H - 1) * dv, glm::dot(center, up), 1e-12);
+  std::vector<double> expected(static_cast<std::size_t>(W) * H, 0.0);
+  int outside = 0;
+  const double u0 = glm::dot(center, right) - 0.5 * W * dv;
+  const double v0 = glm::dot(center, up) - 0.5 * H * dv;
+  for (int i = 0; i < n; ++i)
+  {
+    double x[3];
+    p->GetPoint(i, x);
+    const glm::dvec3 X(x[0], x[1], x[2]);
+    const double fu = (glm::dot(X, right) - u0) / dv, fv = (glm::dot(X, up) - v0) / dv;
+    if (fu < 0 || fv < 0 || fu >= W || fv >= H)
+    {
+      ++outside;
+      continue;
+    }
+    expected[static_cast<std::size_t>(fu) +
+             static_cast<std::size_t>(W) * static_cast<std::size_t>(fv)] += 1;
+  }
+  ASSERT_GT(outside, n / 10); // the window leaves part of the points out
+  ASSERT_LT(outside, n - n / 10);
+  vtkDataArray* count = image->GetPointData()->GetArray("Count");
+  ASSERT_NE(count, nullptr);
+  for (vtkIdType q = 0; q < count->GetNumberOfTuples(); ++q)
+  {
+    ASSERT_EQ(count->GetTuple1(q), expected[static_cast<std::size_t>(q)]) << "pixel " << q;
+  }
+  EXPECT_EQ(image->GetFieldData()->GetArray("OutsidePoints")->GetTuple1(0), outside);
 }
 
 // The default resolution: image data along each axis gets its point counts (right, up);
