@@ -263,7 +263,7 @@
       <Hints>
         <ShowInMenu category="Metropolis Sampling"/>
         <Visibility replace_input="0"/>
-        <RepresentationType view="RenderView" type="Point Gaussian" port="0"/>
+        <RepresentationType view="RenderView" type="Metropolis Image" port="0"/>
         <RepresentationType view="RenderView" type="Outline" port="1"/>
       </Hints>
     </SourceProxy>

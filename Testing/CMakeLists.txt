@@ -65,6 +65,13 @@ add_test(NAME GuiApplication
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/GUI/run_gui_test.sh" "${plugin_file}"
     "${CMAKE_CURRENT_BINARY_DIR}/gui")
 set_tests_properties(GuiApplication PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+# The Metropolis Image representation in a render view, under Xvfb: the picture against
+# the accumulator's image for each camera, nothing upstream re-executed.
+add_test(NAME PvpythonImageRepresentation
+  COMMAND sh -c "exec ${XVFB_RUN} -a -n $((100 + $$ % 800)) -s '-screen 0 1280x1024x24' \"$@\"" xvfb
+    ${PVPYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_image_representation.py" "${plugin_file}")
+set_tests_properties(PvpythonImageRepresentation PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2"
+  RESOURCE_LOCK xvfb)
 add_test(NAME PvpythonTraceState
   COMMAND ${PVPYTHON} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_trace_state.py" "${plugin_file}")
 set_tests_properties(PvpythonTraceState PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")

@@ -435,7 +435,8 @@ SAMPLER_GROUPS = {
 }
 ACCUMULATOR_GROUPS = {
     'Model': ['RenderingModel', 'AttenuationA', 'UseColors'],
-    'Image': ['ViewDirection', 'ViewUp', 'Resolution', 'MaximumIntensity'],
+    'Image': ['ViewDirection', 'ViewUp', 'ViewCenter', 'ViewHeight', 'Resolution',
+              'MaximumIntensity'],
     'Performance and Streaming': ['NumberOfPasses', 'NumberOfThreads', 'UseImageFastPath'],
 }
 
@@ -523,6 +524,9 @@ def run():
                                      TransferFunction=funnel, NumberOfPoints=300000)
     display = Show(sampler, view)
     Hide(tornado, view)
+    check(display.Representation == 'Metropolis Image',
+          'the points show as Metropolis Image by default')
+    display.SetRepresentationType('Point Gaussian')
     check(display.Representation == 'Point Gaussian', 'the cloud shows as Point Gaussian')
     check(list(display.ColorArrayName) == ['POINTS', 'Density'], 'coloured by Density')
     outline = GetDisplayProperties(OutputPort(sampler, 1), view)

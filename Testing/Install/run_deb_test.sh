@@ -55,7 +55,8 @@ dpkg-deb -f "$deb" Package Version Architecture Depends
 [ "$(dpkg-deb -f "$deb" Version)" = "$version" ] || fail "package version is not $version"
 dpkg-deb -c "$deb" | awk '{print $6}' > "$scratch/contents"
 for file in "$plugins/MetropolisSampling/MetropolisSampling.so" \
-  "$plugins/MetropolisSampling/libMetropolisSamplingFilters.so" "$list"; do
+  "$plugins/MetropolisSampling/libMetropolisSamplingFilters.so" \
+  "$plugins/MetropolisSampling/libMetropolisSamplingRepresentations.so" "$list"; do
   grep -qx "\.$file" "$scratch/contents" || fail "the package lacks $file"
 done
 

@@ -36,7 +36,7 @@ grep -q '<Plugin name="MetropolisSampling" auto_load="1"/>' \
 
 echo "== only public headers"
 headers=$(grep '^\./include/' "$scratch/files" | sed 's|.*/||' | sort | tr '\n' ' ')
-expected="MetropolisSamplingFiltersModule.h MetropolisSamplingVersion.h MetropolisSampling_paraview_plugins.h vtkInformationMetropolisMetaDataKey.h vtkMetropolisPointSampler.h vtkParticleImageAccumulator.h vtkTornadoSource.h "
+expected="MetropolisSamplingFiltersModule.h MetropolisSamplingRepresentationsModule.h MetropolisSamplingVersion.h MetropolisSampling_paraview_plugins.h vtkInformationMetropolisMetaDataKey.h vtkMetropolisImageRepresentation.h vtkMetropolisPointSampler.h vtkParticleImageAccumulator.h vtkTornadoSource.h "
 [ "$headers" = "$expected" ] || fail "headers: $headers; expected: $expected"
 for private in "$source"/Filters/Core/*.h "$source"/Filters/Metropolis[A-Z]*.h; do
   name=$(basename "$private")

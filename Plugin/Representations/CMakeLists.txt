@@ -1,0 +1,5 @@
+vtk_module_add_module(MetropolisSampling::Representations
+  CLASSES vtkMetropolisImageRepresentation)
+if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  vtk_module_compile_options(MetropolisSampling::Representations PRIVATE -Wall -Wextra)
+endif ()

@@ -1,0 +1,418 @@
+#include "vtkMetropolisImageRepresentation.h"
+
+#include "vtkMetropolisPointSampler.h"
+#include "vtkParticleImageAccumulator.h"
+
+#include <vtkActor2D.h>
+#include <vtkAlgorithm.h>
+#include <vtkAlgorithmOutput.h>
+#include <vtkCamera.h>
+#include <vtkCompositeDataSet.h>
+#include <vtkDataArray.h>
+#include <vtkDataObjectTreeIterator.h>
+#include <vtkFieldData.h>
+#include <vtkImageData.h>
+#include <vtkImageMapper.h>
+#include <vtkInformation.h>
+#include <vtkInformationVector.h>
+#include <vtkMapper2D.h>
+#include <vtkMath.h>
+#include <vtkNew.h>
+#include <vtkObjectFactory.h>
+#include <vtkPVRenderView.h>
+#include <vtkPVView.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkRenderWindow.h>
+#include <vtkRenderer.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkViewport.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace
+{
+/// Draws the representation's picture over the viewport: asks the representation for the
+/// picture of the renderer's camera and hands it to VTK's 2-D image mapper, one image
+/// pixel a screen pixel.
+class vtkMetropolisPictureMapper : public vtkMapper2D
+{
+public:
+  static vtkMetropolisPictureMapper* New();
+  vtkTypeMacro(vtkMetropolisPictureMapper, vtkMapper2D);
+  vtkMetropolisImageRepresentation* Owner = nullptr;
+  vtkNew<vtkImageMapper> Image;
+
+  void RenderOverlay(vtkViewport* viewport, vtkActor2D* actor) override
+  {
+    vtkRenderer* renderer = vtkRenderer::SafeDownCast(viewport);
+    vtkImageData* picture =
+      this->Owner && renderer ? this->Owner->UpdatePicture(renderer) : nullptr;
+    if (!picture)
+    {
+      return;
+    }
+    this->Image->SetInputData(picture);
+    this->Image->SetColorWindow(255.0);
+    this->Image->SetColorLevel(127.5);
+    this->Image->RenderOverlay(viewport, actor);
+  }
+  void ReleaseGraphicsResources(vtkWindow* window) override
+  {
+    this->Image->ReleaseGraphicsResources(window);
+  }
+};
+vtkStandardNewMacro(vtkMetropolisPictureMapper);
+
+/// The first n points of a point set with its point arrays and field data (the sampler's
+/// points are in random order: any first n are a random subset).
+vtkSmartPointer<vtkPolyData> FirstPoints(vtkPolyData* points, vtkIdType n)
+{
+  auto subset = vtkSmartPointer<vtkPolyData>::New();
+  vtkNew<vtkPoints> p;
+  p->SetDataType(points->GetPoints()->GetDataType());
+  p->SetNumberOfPoints(n);
+  p->GetData()->InsertTuples(0, n, 0, points->GetPoints()->GetData());
+  subset->SetPoints(p);
+  vtkPointData* from = points->GetPointData();
+  for (int a = 0; a < from->GetNumberOfArrays(); ++a)
+  {
+    vtkDataArray* array = from->GetArray(a);
+    if (!array)
+    {
+      continue;
+    }
+    vtkSmartPointer<vtkDataArray> part = vtk::TakeSmartPointer(array->NewInstance());
+    part->SetName(array->GetName());
+    part->SetNumberOfComponents(array->GetNumberOfComponents());
+    part->SetNumberOfTuples(n);
+    part->InsertTuples(0, n, 0, array);
+    subset->GetPointData()->AddArray(part);
+  }
+  subset->GetFieldData()->ShallowCopy(points->GetFieldData());
+  return subset;
+}
+} // namespace
+
+class vtkMetropolisImageRepresentation::vtkInternals
+{
+public:
+  vtkNew<vtkMetropolisPictureMapper> Mapper;
+  vtkNew<vtkImageData> Picture;
+  /// What the last picture was formed for: the camera, the viewport, the data, the settings.
+  std::array<double, 16> Key{};
+  vtkMTimeType DataTime = 0;
+  vtkMTimeType SettingsTime = 0;
+  bool Valid = false;
+};
+
+vtkStandardNewMacro(vtkMetropolisImageRepresentation);
+
+vtkMetropolisImageRepresentation::vtkMetropolisImageRepresentation()
+  : Internals(new vtkInternals)
+{
+  this->Actor = vtkSmartPointer<vtkActor2D>::New();
+  this->Actor->SetMapper(this->Internals->Mapper);
+  this->Internals->Mapper->Owner = this;
+  this->Accumulator = vtkSmartPointer<vtkParticleImageAccumulator>::New();
+  this->Accumulator->SetRenderingModel(vtkParticleImageAccumulator::ATTENUATED_ILLUMINANT);
+  vtkMath::UninitializeBounds(this->DataBounds);
+}
+
+vtkMetropolisImageRepresentation::~vtkMetropolisImageRepresentation()
+{
+  this->Internals->Mapper->Owner = nullptr;
+  delete this->Internals;
+}
+
+void vtkMetropolisImageRepresentation::SetRenderingModel(int model)
+{
+  this->Accumulator->SetRenderingModel(model);
+  this->Modified();
+}
+int vtkMetropolisImageRepresentation::GetRenderingModel()
+{
+  return this->Accumulator->GetRenderingModel();
+}
+void vtkMetropolisImageRepresentation::SetAttenuationA(double a)
+{
+  this->Accumulator->SetAttenuationA(a);
+}
+void vtkMetropolisImageRepresentation::SetMaximumIntensity(double intensity)
+{
+  this->Accumulator->SetMaximumIntensity(intensity);
+}
+void vtkMetropolisImageRepresentation::SetUseColors(bool use)
+{
+  this->Accumulator->SetUseColors(use);
+}
+void vtkMetropolisImageRepresentation::SetNumberOfThreads(int threads)
+{
+  this->Accumulator->SetNumberOfThreads(threads);
+}
+
+void vtkMetropolisImageRepresentation::SetVisibility(bool visible)
+{
+  this->Superclass::SetVisibility(visible);
+  this->Actor->SetVisibility(visible ? 1 : 0);
+}
+
+int vtkMetropolisImageRepresentation::FillInputPortInformation(int, vtkInformation* info)
+{
+  info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkPointSet");
+  info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
+  info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+  return 1;
+}
+
+int vtkMetropolisImageRepresentation::RequestData(vtkInformation* request,
+  vtkInformationVector** inputVector,
+  vtkInformationVector* outputVector)
+{
+  vtkMath::UninitializeBounds(this->DataBounds);
+  this->Points = nullptr;
+  this->Grid = nullptr;
+  if (inputVector[0]->GetNumberOfInformationObjects() == 1)
+  {
+    vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
+    if (input)
+    {
+      this->Points = vtk::TakeSmartPointer(input->NewInstance());
+      this->Points->ShallowCopy(input);
+      // The sampler's density field, where the sampler runs in this process: z_max from
+      // the grid (its second output, formed in the same execution as the points).
+      // (ParaView delivers a source's output through its post filter, vtkPVPostFilter,
+      // which passes the data on: look through it.)
+      vtkAlgorithmOutput* connection = this->GetInputConnection(0, 0);
+      vtkAlgorithm* producer = connection ? connection->GetProducer() : nullptr;
+      while (producer && producer->IsA("vtkPVPostFilter") &&
+             producer->GetNumberOfInputConnections(0) == 1)
+      {
+        connection = producer->GetInputConnection(0, 0);
+        producer = connection->GetProducer();
+      }
+      if (auto* sampler = vtkMetropolisPointSampler::SafeDownCast(producer))
+      {
+        if (connection->GetIndex() == 0 && sampler->GetNumberOfOutputPorts() > 1)
+        {
+          vtkDataObject* grid = sampler->GetOutputDataObject(1);
+          if (grid)
+          {
+            this->Grid = vtk::TakeSmartPointer(grid->NewInstance());
+            this->Grid->ShallowCopy(grid);
+          }
+        }
+      }
+      // The view's bounds: the sampled grid's (SourceBounds), else the points'.
+      vtkDataArray* bounds =
+        input->GetFieldData() ? input->GetFieldData()->GetArray("SourceBounds") : nullptr;
+      if (bounds && bounds->GetNumberOfValues() == 6)
+      {
+        for (int k = 0; k < 6; ++k)
+        {
+          this->DataBounds[k] = bounds->GetComponent(0, k);
+        }
+      }
+      else if (auto* set = vtkDataSet::SafeDownCast(input))
+      {
+        set->GetBounds(this->DataBounds);
+      }
+    }
+  }
+  this->Internals->Valid = false;
+  return this->Superclass::RequestData(request, inputVector, outputVector);
+}
+
+int vtkMetropolisImageRepresentation::ProcessViewRequest(vtkInformationRequestKey* request_type,
+  vtkInformation* inInfo,
+  vtkInformation* outInfo)
+{
+  if (!this->Superclass::ProcessViewRequest(request_type, inInfo, outInfo))
+  {
+    return 0;
+  }
+  if (request_type == vtkPVView::REQUEST_UPDATE())
+  {
+    vtkPVView::SetPiece(inInfo, this, this->Points);
+    if (vtkMath::AreBoundsInitialized(this->DataBounds))
+    {
+      vtkPVRenderView::SetGeometryBounds(inInfo, this, this->DataBounds);
+    }
+  }
+  else if (request_type == vtkPVView::REQUEST_RENDER())
+  {
+    vtkDataObject* delivered = vtkPVView::GetDeliveredPiece(inInfo, this);
+    if (delivered != this->Delivered.Get())
+    {
+      this->Delivered = delivered;
+      this->Internals->Valid = false;
+    }
+  }
+  return 1;
+}
+
+bool vtkMetropolisImageRepresentation::AddToView(vtkView* view)
+{
+  vtkPVRenderView* renderView = vtkPVRenderView::SafeDownCast(view);
+  if (!renderView)
+  {
+    return false;
+  }
+  renderView->GetRenderer()->AddActor2D(this->Actor);
+  return this->Superclass::AddToView(view);
+}
+
+bool vtkMetropolisImageRepresentation::RemoveFromView(vtkView* view)
+{
+  vtkPVRenderView* renderView = vtkPVRenderView::SafeDownCast(view);
+  if (!renderView)
+  {
+    return false;
+  }
+  renderView->GetRenderer()->RemoveActor2D(this->Actor);
+  return this->Superclass::RemoveFromView(view);
+}
+
+vtkImageData* vtkMetropolisImageRepresentation::GetLastImage()
+{
+  return this->Internals->Valid ? this->Accumulator->GetOutput() : nullptr;
+}
+
+vtkImageData* vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer)
+{
+  vtkInternals& in = *this->Internals;
+  vtkDataObject* data = this->Delivered ? this->Delivered.Get() : this->Points.Get();
+  vtkCamera* camera = renderer->GetActiveCamera();
+  const int* size = renderer->GetSize();
+  if (!data || !camera || size[0] < 1 || size[1] < 1)
+  {
+    return nullptr;
+  }
+  double position[3], focal[3], viewUp[3];
+  camera->GetPosition(position);
+  camera->GetFocalPoint(focal);
+  camera->GetViewUp(viewUp);
+  double direction[3] = { focal[0] - position[0], focal[1] - position[1], focal[2] - position[2] };
+  const double distance = vtkMath::Normalize(direction);
+  if (!(distance > 0.0))
+  {
+    return nullptr;
+  }
+  // The window the view shows at its focal point (the paper's model is a parallel
+  // projection; in perspective only the focal plane is matched).
+  const double height =
+    camera->GetParallelProjection()
+      ? 2.0 * camera->GetParallelScale()
+      : 2.0 * distance * std::tan(vtkMath::RadiansFromDegrees(camera->GetViewAngle()) / 2.0);
+  const bool interactive =
+    renderer->GetRenderWindow() && renderer->GetRenderWindow()->GetDesiredUpdateRate() > 1.0;
+  vtkIdType total = 0;
+  if (auto* set = vtkPointSet::SafeDownCast(data))
+  {
+    total = set->GetNumberOfPoints();
+  }
+  const bool subset = interactive && this->InteractivePoints > 0 &&
+                      total > this->InteractivePoints && vtkPolyData::SafeDownCast(data);
+  const std::array<double, 16> key = { direction[0],
+    direction[1],
+    direction[2],
+    viewUp[0],
+    viewUp[1],
+    viewUp[2],
+    focal[0],
+    focal[1],
+    focal[2],
+    height,
+    static_cast<double>(size[0]),
+    static_cast<double>(size[1]),
+    interactive ? 1.0 : 0.0,
+    static_cast<double>(data->GetMTime()),
+    this->Grid ? static_cast<double>(this->Grid->GetMTime()) : 0.0,
+    0.0 };
+  const vtkMTimeType settings = this->Accumulator->GetMTime();
+  if (in.Valid && key == in.Key && settings == in.SettingsTime)
+  {
+    return in.Picture;
+  }
+  vtkSmartPointer<vtkDataObject> points = data;
+  if (subset)
+  {
+    points = FirstPoints(vtkPolyData::SafeDownCast(data), this->InteractivePoints);
+  }
+  vtkParticleImageAccumulator* accumulator = this->Accumulator;
+  accumulator->SetInputData(points);
+  // z_max from the grid for still renders only: an oblique view rasterises every support
+  // cell, which is too slow to follow a moving camera (interactive renders take z_max
+  // from the pixel's points).
+  if (this->Grid && !interactive)
+  {
+    accumulator->SetInputDataObject(1, this->Grid);
+  }
+  else
+  {
+    accumulator->SetInputConnection(1, nullptr);
+  }
+  accumulator->SetViewDirection(direction);
+  accumulator->SetViewUp(viewUp);
+  accumulator->SetViewCenter(focal);
+  accumulator->SetViewHeight(height);
+  accumulator->SetResolution(size[0], size[1]);
+  accumulator->Update();
+  ++this->NumberOfAccumulations;
+  this->LastPointsUsed = subset ? this->InteractivePoints : total;
+  in.Key = key;
+  in.SettingsTime = accumulator->GetMTime();
+  vtkImageData* image = accumulator->GetOutput();
+  vtkDataArray* intensity = image->GetPointData()->GetArray("Intensity");
+  vtkDataArray* estimate = image->GetPointData()->GetArray("Estimate");
+  vtkDataArray* rgb = image->GetPointData()->GetArray("RGB");
+  const vtkIdType pixels = static_cast<vtkIdType>(size[0]) * size[1];
+  if (!intensity || !estimate || intensity->GetNumberOfTuples() != pixels)
+  {
+    in.Valid = false;
+    return nullptr;
+  }
+  // The paper's picture: grey C_p (or the points' colours), empty pixels transparent.
+  in.Picture->SetDimensions(size[0], size[1], 1);
+  vtkNew<vtkUnsignedCharArray> rgba;
+  rgba->SetNumberOfComponents(4);
+  rgba->SetNumberOfTuples(pixels);
+  rgba->SetName("RGBA");
+  unsigned char* out = rgba->GetPointer(0);
+  const double scale = 255.0 / std::max(accumulator->GetMaximumIntensity(), 1e-300);
+  for (vtkIdType p = 0; p < pixels; ++p)
+  {
+    unsigned char* c = out + 4 * p;
+    if (!(estimate->GetComponent(p, 0) > 0.0))
+    {
+      c[0] = c[1] = c[2] = c[3] = 0;
+      continue;
+    }
+    if (rgb)
+    {
+      for (int k = 0; k < 3; ++k)
+      {
+        c[k] = static_cast<unsigned char>(std::min(255.0, std::max(0.0, rgb->GetComponent(p, k))));
+      }
+    }
+    else
+    {
+      const double v = std::min(255.0, std::max(0.0, intensity->GetComponent(p, 0) * scale));
+      c[0] = c[1] = c[2] = static_cast<unsigned char>(std::lround(v));
+    }
+    c[3] = 255;
+  }
+  in.Picture->GetPointData()->SetScalars(rgba);
+  in.Valid = true;
+  return in.Picture;
+}
+
+void vtkMetropolisImageRepresentation::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "InteractivePoints: " << this->InteractivePoints << "\n";
+  os << indent << "NumberOfAccumulations: " << this->NumberOfAccumulations << "\n";
+}
