@@ -72,6 +72,14 @@ add_test(NAME PvpythonImageRepresentation
     ${PVPYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_image_representation.py" "${plugin_file}")
 set_tests_properties(PvpythonImageRepresentation PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2"
   RESOURCE_LOCK xvfb)
+# The route a user clicks, from an opened volume to a picture that follows the camera
+# (4 clicks), played in the real GUI: the picture against the accumulator's numbers before
+# and after a drag rotates the view, the sampler run once.
+add_test(NAME GuiRoute
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/GUI/run_gui_route.sh" "${plugin_file}"
+    "${CMAKE_CURRENT_BINARY_DIR}/gui-route")
+set_tests_properties(GuiRoute PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300
+  RESOURCE_LOCK xvfb)
 add_test(NAME PvpythonTraceState
   COMMAND ${PVPYTHON} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_trace_state.py" "${plugin_file}")
 set_tests_properties(PvpythonTraceState PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")

@@ -1,0 +1,128 @@
+"""The route test's checks, run by the GUI's Python shell (Run Script, played by route.xml)
+three times: after the volume is opened, after the user's four clicks (Filters >
+Alphabetical > Metropolis Point Sampler, Apply), and after the user dragged in the view.
+Writes RESULT_ROUTE into the output folder (the last line says 'passed' after the third
+run); any failure is written there too.
+
+What is drawn is checked against the numbers behind it: the screenshot's pixels where the
+picture has points against the grey levels of a Particle Image Accumulator set from the
+same camera (metropolis_sampling.image_from_camera), before and after the rotation.
+"""
+import json
+import os
+import time
+import traceback
+
+import numpy as np
+from paraview import servermanager as sm
+from paraview import simple
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkCommand
+from vtkmodules.vtkIOImage import vtkPNGReader
+
+OUTPUT = os.environ['METROPOLIS_GUI_OUTPUT']
+STATE = os.path.join(OUTPUT, 'route_state.json')
+state = json.load(open(STATE)) if os.path.exists(STATE) else {'stage': 0}
+log = open(os.path.join(OUTPUT, 'RESULT_ROUTE'), 'a')
+
+
+def say(text):
+    log.write(text + '\n')
+    log.flush()
+
+
+def check(condition, text):
+    if not condition:
+        raise AssertionError(text)
+    say('ok   ' + text)
+
+
+def sampler_of(view):
+    for proxy in simple.GetSources().values():
+        if proxy.GetXMLName() == 'MetropolisPointSampler':
+            return proxy
+    return None
+
+
+def compare_with_accumulator(view, sampler, name):
+    """The screenshot's lit pixels against the accumulator's image for the view's camera."""
+    import metropolis_sampling
+    view.OrientationAxesVisibility = 0
+    size = [int(v) for v in view.ViewSize]
+    path = os.path.join(OUTPUT, 'route_%s.png' % name)
+    simple.SaveScreenshot(path, view, ImageResolution=size, TransparentBackground=0)
+    reader = vtkPNGReader()
+    reader.SetFileName(path)
+    reader.Update()
+    shot = vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars())
+    w, h = reader.GetOutput().GetDimensions()[:2]
+    shot = shot.reshape(h, w, -1)[:, :, :3].astype(int)
+    display = simple.GetDisplayProperties(sampler, view)
+    reference = simple.ParticleImageAccumulator(Input=simple.OutputPort(sampler, 0),
+                                                Source=simple.OutputPort(sampler, 1))
+    reference.RenderingModel = display.ImageRenderingModel
+    reference.AttenuationA = display.ImageAttenuationA
+    metropolis_sampling.image_from_camera(reference, view)
+    reference.UpdatePipeline()
+    image = sm.Fetch(reference)
+    simple.Delete(reference)
+    check(tuple(image.GetDimensions()[:2]) == (w, h),
+          '%s: the accumulator image is the view size %dx%d' % (name, w, h))
+    intensity = vtk_to_numpy(image.GetPointData().GetArray('Intensity')).reshape(h, w)
+    estimate = vtk_to_numpy(image.GetPointData().GetArray('Estimate')).reshape(h, w)
+    grey = np.floor(np.clip(intensity * 255.0 / reference.MaximumIntensity, 0, 255) + 0.5)
+    lit = estimate > 0
+    check(lit.sum() > 0.02 * w * h, '%s: %d of %d pixels hold points' % (name, lit.sum(), w * h))
+    same = (shot[:, :, 0] == grey) & (shot[:, :, 1] == grey) & (shot[:, :, 2] == grey)
+    check(int((lit & ~same).sum()) == 0,
+          '%s: each of the %d lit pixels is drawn as the accumulator\'s grey level'
+          % (name, lit.sum()))
+    return shot
+
+
+try:
+    view = simple.GetActiveView()
+    now = time.time()
+    if state['stage'] == 0:
+        source = simple.GetActiveSource()
+        check(source is not None and source.GetXMLName() == 'XMLImageDataReader',
+              'the opened volume is selected')
+        state['opened'] = now
+    elif state['stage'] == 1:
+        sampler = sampler_of(view)
+        check(sampler is not None, 'four clicks made a Metropolis Point Sampler')
+        display = simple.GetDisplayProperties(sampler, view)
+        check(display.Representation == 'Metropolis Image',
+              'its points show as Metropolis Image without another click')
+        say('seconds from the open volume to the picture (4 clicks, the sampling of %d '
+            'points and the first render): %.1f' % (sampler.NumberOfPoints, now - state['opened']))
+        compare_with_accumulator(view, sampler, 'after_apply')
+        camera = simple.GetActiveCamera()
+        state['direction'] = list(np.subtract(camera.GetFocalPoint(), camera.GetPosition()))
+        state['points_time'] = sampler.GetClientSideObject().GetOutputDataObject(0).GetMTime()
+        display.SMProxy.UpdatePropertyInformation()
+        state['accumulations'] = display.SMProxy.GetProperty('NumberOfAccumulations').GetElement(0)
+        state['checked'] = time.time()
+    else:
+        sampler = sampler_of(view)
+        camera = simple.GetActiveCamera()
+        direction = np.subtract(camera.GetFocalPoint(), camera.GetPosition())
+        before = np.array(state['direction'])
+        angle = np.degrees(np.arccos(np.dot(direction, before) /
+                                     (np.linalg.norm(direction) * np.linalg.norm(before))))
+        check(angle > 5.0, 'the drag rotated the camera by %.1f degrees' % angle)
+        display = simple.GetDisplayProperties(sampler, view)
+        display.SMProxy.UpdatePropertyInformation()
+        accumulations = display.SMProxy.GetProperty('NumberOfAccumulations').GetElement(0)
+        check(accumulations > state['accumulations'],
+              'the picture was formed again for the moving camera (%d images while rotating)'
+              % (accumulations - state['accumulations']))
+        check(sampler.GetClientSideObject().GetOutputDataObject(0).GetMTime() ==
+              state['points_time'], 'the sampler did not run again')
+        compare_with_accumulator(view, sampler, 'after_rotation')
+        say('passed')
+    state['stage'] += 1
+    json.dump(state, open(STATE, 'w'))
+except Exception:  # noqa: BLE001 - everything goes to RESULT_ROUTE
+    say('FAILED')
+    say(traceback.format_exc())

@@ -1,0 +1,25 @@
+#!/bin/sh
+# The route from an opened volume to a picture that follows the camera, in the real
+# ParaView GUI under a virtual X server, played by ParaView's test player (route.xml) with
+# the plugin found through PV_PLUGIN_PATH as ./setup.sh gui does. Pass if RESULT_ROUTE ends
+# with 'passed'.
+#   run_gui_route.sh <plugin.so> <output folder>
+set -u
+here=$(cd "$(dirname "$0")" && pwd)
+export METROPOLIS_GUI_OUTPUT="$2"
+rm -rf "$METROPOLIS_GUI_OUTPUT"
+mkdir -p "$METROPOLIS_GUI_OUTPUT"
+export PV_PLUGIN_PATH
+PV_PLUGIN_PATH=$(dirname "$1")
+export XDG_RUNTIME_DIR="${XDG_RUNTIME_DIR:-$(mktemp -d)}"
+xvfb-run -a -n $((100 + $$ % 800)) -s "-screen 0 1600x1200x24" \
+  paraview --dr --test-script="$here/route.xml" --data-directory="$here" \
+  --test-directory="$METROPOLIS_GUI_OUTPUT" --exit > "$METROPOLIS_GUI_OUTPUT/paraview.log" 2>&1
+status=$?
+cat "$METROPOLIS_GUI_OUTPUT/RESULT_ROUTE" 2>/dev/null || echo "no RESULT_ROUTE written"
+if [ "$(tail -n 1 "$METROPOLIS_GUI_OUTPUT/RESULT_ROUTE" 2>/dev/null)" = "passed" ]; then
+  exit 0
+fi
+echo "paraview exited with $status; its log:" >&2
+tail -n 40 "$METROPOLIS_GUI_OUTPUT/paraview.log" >&2
+exit 1
