@@ -1,3 +1,18 @@
+# The GUI's part: the sampler's density follows the Color Map Editor's opacity function
+# for its Scalars array, an edit there waiting for Apply (Plugin/GUI).
+set(gui_interfaces)
+set(gui_sources)
+if (PARAVIEW_USE_QT)
+  set(CMAKE_AUTOMOC ON)
+  paraview_plugin_add_auto_start(
+    CLASS_NAME pqMetropolisOpacityBehavior
+    STARTUP startup
+    SHUTDOWN shutdown
+    INTERFACES gui_interfaces
+    SOURCES gui_sources)
+  list(APPEND gui_sources GUI/pqMetropolisOpacityBehavior.cxx GUI/pqMetropolisOpacityBehavior.h)
+endif ()
+
 paraview_add_plugin(MetropolisSampling
   VERSION "${PROJECT_VERSION}"
   MODULES MetropolisSampling::Filters MetropolisSampling::Representations
@@ -6,4 +21,10 @@ paraview_add_plugin(MetropolisSampling
     "${CMAKE_CURRENT_SOURCE_DIR}/Representations/vtk.module"
   SERVER_MANAGER_XML MetropolisSampling.xml Representations/MetropolisImageRepresentation.xml
   PYTHON_MODULES metropolis_sampling.py
+  UI_INTERFACES ${gui_interfaces}
+  SOURCES ${gui_sources}
   XML_DOCUMENTATION ON)
+if (PARAVIEW_USE_QT)
+  target_include_directories(MetropolisSampling PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/GUI")
+  target_link_libraries(MetropolisSampling PRIVATE ParaView::pqApplicationComponents)
+endif ()

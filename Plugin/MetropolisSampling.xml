@@ -71,12 +71,24 @@
         cell's interpolation) or cell data (constant per cell). Vectors use their magnitude
         unless ScalarComponent picks a component.</Documentation>
       </StringVectorProperty>
-      <ProxyProperty name="TransferFunction" command="SetTransferFunction">
+      <IntVectorProperty name="FollowColorMapOpacity" number_of_elements="1"
+                         default_values="1" label="Follow Color Map Opacity">
+        <BooleanDomain name="bool"/>
+        <Documentation>In the GUI: the density is the opacity function the Color Map Editor
+        edits for the Scalars array (as the Volume representation uses it). Edit the curve
+        there (tick "Enable opacity mapping for surfaces" to see it); the sampler re-samples
+        once, at Apply (or at once with auto-apply), not while the curve is dragged. Off, or
+        a TransferFunction given when the sampler is made (a script, a state file): that
+        function is used as it is. No effect in pvpython: set TransferFunction, for example
+        to GetOpacityTransferFunction('array').</Documentation>
+      </IntVectorProperty>
+            <ProxyProperty name="TransferFunction" command="SetTransferFunction">
         <ProxyGroupDomain name="groups">
           <Group name="piecewise_functions"/>
         </ProxyGroupDomain>
         <Documentation>Scalar to density (a piecewise function, for example the array's
-        opacity transfer function). Unset: a ramp from 0 at the array's minimum to 1 at its
+        opacity transfer function; in the GUI, with Follow Color Map Opacity, a copy of
+        the Color Map Editor's that Apply brings up to date). Unset: a ramp from 0 at the array's minimum to 1 at its
         maximum. Negative values are an error.</Documentation>
       </ProxyProperty>
       <ProxyProperty name="ColorTransferFunction" command="SetColorTransferFunction"
@@ -233,6 +245,7 @@
 
       <PropertyGroup label="Density">
         <Property name="Scalars"/>
+        <Property name="FollowColorMapOpacity"/>
         <Property name="TransferFunction"/>
         <Property name="ColorTransferFunction"/>
         <Property name="Classification"/>

@@ -1,13 +1,16 @@
 """The route test's checks, run by the GUI's Python shell (Run Script, played by route.xml)
-three times: after the volume is opened, after the user's four clicks (Filters >
-Alphabetical > Metropolis Point Sampler, Apply), and after the user dragged in the view.
-Writes RESULT_ROUTE into the output folder (the last line says 'passed' after the third
-run); any failure is written there too.
+five times: after the volume is opened; after the user's four clicks (Filters >
+Alphabetical > Metropolis Point Sampler, Apply); after the user dragged in the view; to
+edit the array's opacity function as the Color Map Editor does (nothing may run); and
+after the user clicked Apply (the sampler runs once, with the edited function). Writes
+RESULT_ROUTE into the output folder (the last line says 'passed' after the fifth run);
+any failure is written there too.
 
 What is drawn is checked against the numbers behind it: the screenshot's pixels where the
 picture has points against the grey levels of a Particle Image Accumulator set from the
 same camera (metropolis_sampling.image_from_camera), before and after the rotation.
 """
+import builtins
 import json
 import os
 import time
@@ -22,6 +25,7 @@ from vtkmodules.vtkIOImage import vtkPNGReader
 
 OUTPUT = os.environ['METROPOLIS_GUI_OUTPUT']
 STATE = os.path.join(OUTPUT, 'route_state.json')
+FUNNEL = [0.0, 0.0, 0.5, 0.0, 0.2, 0.0, 0.5, 0.0, 0.32, 1.0, 0.5, 0.0]
 state = json.load(open(STATE)) if os.path.exists(STATE) else {'stage': 0}
 log = open(os.path.join(OUTPUT, 'RESULT_ROUTE'), 'a')
 
@@ -102,8 +106,17 @@ try:
         state['points_time'] = sampler.GetClientSideObject().GetOutputDataObject(0).GetMTime()
         display.SMProxy.UpdatePropertyInformation()
         state['accumulations'] = display.SMProxy.GetProperty('NumberOfAccumulations').GetElement(0)
+        # The density follows the array's opacity function, the Color Map Editor's.
+        check(sampler.FollowColorMapOpacity == 1, 'Follow Color Map Opacity is on')
+        opacity = simple.GetOpacityTransferFunction('VelocityMagnitude')
+        check(list(sampler.TransferFunction.Points) == list(opacity.Points),
+              'the sampler draws from the Color Map Editor\'s opacity function')
+        builtins.metropolis_runs = [0]
+        sampler.GetClientSideObject().AddObserver(
+            vtkCommand.StartEvent, lambda *a: builtins.metropolis_runs.__setitem__(
+                0, builtins.metropolis_runs[0] + 1))
         state['checked'] = time.time()
-    else:
+    elif state['stage'] == 2:
         sampler = sampler_of(view)
         camera = simple.GetActiveCamera()
         direction = np.subtract(camera.GetFocalPoint(), camera.GetPosition())
@@ -120,6 +133,28 @@ try:
         check(sampler.GetClientSideObject().GetOutputDataObject(0).GetMTime() ==
               state['points_time'], 'the sampler did not run again')
         compare_with_accumulator(view, sampler, 'after_rotation')
+        check(builtins.metropolis_runs[0] == 0, 'nothing upstream ran while rotating')
+    elif state['stage'] == 3:
+        # The Color Map Editor's edit of the opacity curve (what a drag there sets).
+        sampler = sampler_of(view)
+        opacity = simple.GetOpacityTransferFunction('VelocityMagnitude')
+        opacity.Points = FUNNEL
+        simple.Render(view)
+        simple.Render(view)
+        check(builtins.metropolis_runs[0] == 0,
+              'editing the opacity function re-samples nothing before Apply')
+        check(list(sampler.TransferFunction.Points) != FUNNEL,
+              'the sampler still has the function of the last Apply')
+        state['edited'] = time.time()
+    else:
+        sampler = sampler_of(view)
+        check(builtins.metropolis_runs[0] == 1,
+              'Apply re-sampled once (%d runs)' % builtins.metropolis_runs[0])
+        check(list(sampler.TransferFunction.Points) == FUNNEL,
+              'the sampler draws from the edited function')
+        say('seconds from the edit to the new picture (Apply, the sampling, the render): %.1f'
+            % (now - state['edited']))
+        compare_with_accumulator(view, sampler, 'after_edit')
         say('passed')
     state['stage'] += 1
     json.dump(state, open(STATE, 'w'))

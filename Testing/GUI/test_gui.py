@@ -426,8 +426,8 @@ def run_macro(name):
 
 
 SAMPLER_GROUPS = {
-    'Density': ['Scalars', 'TransferFunction', 'ColorTransferFunction', 'Classification',
-                'ScalarComponent'],
+    'Density': ['Scalars', 'FollowColorMapOpacity', 'TransferFunction', 'ColorTransferFunction',
+                'Classification', 'ScalarComponent'],
     'Sampling': ['NumberOfPoints', 'Seed', 'SamplingMethod', 'ProposalRules', 'StepLength',
                  'JumpInterval', 'BurnIn', 'NumberOfChains'],
     'Output': ['OutputPointsPrecision', 'GenerateVertices'],
