@@ -1019,6 +1019,31 @@ bool vtkParticleImageAccumulator::SetUpPlane(vtkInformation* outInfo, vtkExecuti
   return true;
 }
 
+vtkDataObject* vtkParticleImageAccumulator::SamplerDensityField()
+{
+  if (!this->UseSamplerDensityField || this->GetNumberOfInputConnections(0) < 1)
+  {
+    return nullptr;
+  }
+  // The points' producer, looking through ParaView's post filter (vtkPVPostFilter), which
+  // passes a source's output on unchanged.
+  vtkAlgorithmOutput* connection = this->GetInputConnection(0, 0);
+  vtkAlgorithm* producer = connection ? connection->GetProducer() : nullptr;
+  while (
+    producer && producer->IsA("vtkPVPostFilter") && producer->GetNumberOfInputConnections(0) == 1)
+  {
+    connection = producer->GetInputConnection(0, 0);
+    producer = connection->GetProducer();
+  }
+  auto* sampler = vtkMetropolisPointSampler::SafeDownCast(producer);
+  if (!sampler || connection->GetIndex() != 0 || sampler->GetNumberOfOutputPorts() < 2)
+  {
+    return nullptr;
+  }
+  // Formed in the same execution as the points this one reads.
+  return sampler->GetOutputDataObject(1);
+}
+
 bool vtkParticleImageAccumulator::MakePlane(metropolis::ImagePlane& plane,
   const double bounds[6],
   int width,
@@ -1075,8 +1100,9 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
   }
 
   vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
-  vtkDataObject* source =
-    this->GetNumberOfInputConnections(1) > 0 ? vtkDataObject::GetData(inputVector[1], 0) : nullptr;
+  vtkDataObject* source = this->GetNumberOfInputConnections(1) > 0
+                            ? vtkDataObject::GetData(inputVector[1], 0)
+                            : this->SamplerDensityField();
   vtkImageData* output = vtkImageData::GetData(outputVector, 0);
   if (!input || !output)
   {
@@ -1190,6 +1216,7 @@ void vtkParticleImageAccumulator::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ViewCenter: " << this->ViewCenter[0] << " " << this->ViewCenter[1] << " "
      << this->ViewCenter[2] << "\n";
   os << indent << "ViewHeight: " << this->ViewHeight << "\n";
+  os << indent << "UseSamplerDensityField: " << this->UseSamplerDensityField << "\n";
   os << indent << "Resolution: " << this->Resolution[0] << " " << this->Resolution[1] << "\n";
   os << indent << "UseImageFastPath: " << this->UseImageFastPath << "\n";
   os << indent << "UseColors: " << this->UseColors << "\n";

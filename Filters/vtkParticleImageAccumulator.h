@@ -134,6 +134,16 @@ public:
   ///@}
 
   ///@{
+  /// Without a Source connection, take the grid for z_max from the Metropolis Point
+  /// Sampler the points come from (its second output, formed with the points), so that
+  /// an accumulator on the sampler's points needs no second input. Default on; off: z_max
+  /// from the pixels' points.
+  vtkSetMacro(UseSamplerDensityField, bool);
+  vtkGetMacro(UseSamplerDensityField, bool);
+  vtkBooleanMacro(UseSamplerDensityField, bool);
+  ///@}
+
+  ///@{
   /// Image size (W, H); a 0 chooses automatically (see the class description).
   vtkSetVector2Macro(Resolution, int);
   vtkGetVector2Macro(Resolution, int);
@@ -192,6 +202,8 @@ protected:
   int RequestInformation(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestUpdateExtent(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
+  /// The density field of the sampler upstream of the points (no Source connected), or null.
+  vtkDataObject* SamplerDensityField();
   /// The plane for this view: SourceBounds' projection or the ViewHeight window.
   bool MakePlane(metropolis::ImagePlane& plane,
     const double bounds[6],
@@ -205,6 +217,7 @@ protected:
   double ViewUp[3] = { 0.0, 1.0, 0.0 };
   double ViewCenter[3] = { 0.0, 0.0, 0.0 };
   double ViewHeight = 0.0;
+  bool UseSamplerDensityField = true;
   int Resolution[2] = { 0, 0 };
   bool UseImageFastPath = true;
   bool UseColors = true;

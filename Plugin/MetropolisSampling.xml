@@ -319,10 +319,21 @@
           <DataType value="vtkDataSet"/>
           <DataType value="vtkCompositeDataSet"/>
         </DataTypeDomain>
-        <Documentation>Optional: the grid with a cell or point array Density (the sampler's
-        Density Field output, a data set or a composite of them), from which
-        AttenuatedIlluminant finds z_max exactly.</Documentation>
+        <Documentation>Optional, and not asked for when the filter is made: the grid with a
+        cell or point array Density from which AttenuatedIlluminant finds z_max exactly.
+        Left empty, the accumulator takes the sampler's Density Field itself (Use Sampler
+        Density Field).</Documentation>
+        <Hints>
+          <Optional/>
+        </Hints>
       </InputProperty>
+      <IntVectorProperty name="UseSamplerDensityField" command="SetUseSamplerDensityField"
+                         number_of_elements="1" default_values="1" panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>With Source empty: the grid for z_max is the Density Field of the
+        Metropolis Point Sampler the points come from (exact z_max, no second input to
+        pick). Off: z_max from the pixels' points (slightly behind the true face).</Documentation>
+      </IntVectorProperty>
 
       <!-- Model -->
       <IntVectorProperty name="RenderingModel" command="SetRenderingModel"
@@ -430,6 +441,7 @@
         <Property name="RenderingModel"/>
         <Property name="AttenuationA"/>
         <Property name="UseColors"/>
+        <Property name="UseSamplerDensityField"/>
       </PropertyGroup>
       <PropertyGroup label="Image">
         <Property name="ViewDirection"/>

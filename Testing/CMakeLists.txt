@@ -68,7 +68,7 @@ set_tests_properties(GuiApplication PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" T
 # The Metropolis Image representation in a render view, under Xvfb: the picture against
 # the accumulator's image for each camera, nothing upstream re-executed.
 add_test(NAME PvpythonImageRepresentation
-  COMMAND sh -c "exec ${XVFB_RUN} -a -n $((100 + $$ % 800)) -s '-screen 0 1280x1024x24' \"$@\"" xvfb
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_xvfb.sh"
     ${PVPYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_image_representation.py" "${plugin_file}")
 set_tests_properties(PvpythonImageRepresentation PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2"
   RESOURCE_LOCK xvfb)

@@ -900,6 +900,7 @@ TEST(ParticleImageAccumulator, ZMaxFromPointsLiesBehindTheGrids)
   auto image = SceneImage();
   Pipeline withGrid(image);
   Pipeline withoutGrid(image, false);
+  withoutGrid.Accumulator->UseSamplerDensityFieldOff();
   withGrid.Accumulator->SetResolution(NX, NY);
   withoutGrid.Accumulator->SetResolution(NX, NY);
   const Image a = withGrid.Run(vtkParticleImageAccumulator::ATTENUATED_ILLUMINANT, 50000);
@@ -917,6 +918,31 @@ TEST(ParticleImageAccumulator, ZMaxFromPointsLiesBehindTheGrids)
     gap += grid[p] - points[p];
   }
   EXPECT_GT(gap / grid.size(), 0.0);
+}
+
+// With no Source connected, the accumulator takes the grid from the sampler its points
+// come from (no second input to pick in the GUI): the same z_max and the same image as
+// with the Source connected, bit for bit, and the field data says the grid was used.
+TEST(ParticleImageAccumulator, FindsTheSamplersDensityField)
+{
+  auto image = SceneImage();
+  Pipeline connected(image);
+  Pipeline found(image, false);
+  connected.Accumulator->SetResolution(NX, NY);
+  found.Accumulator->SetResolution(NX, NY);
+  const Image a = connected.Run(vtkParticleImageAccumulator::ATTENUATED_ILLUMINANT, 50000);
+  const Image b = found.Run(vtkParticleImageAccumulator::ATTENUATED_ILLUMINANT, 50000);
+  const std::string source =
+    b.Data->GetFieldData()->GetAbstractArray("ZMaxSource")->GetVariantValue(0).ToString();
+  EXPECT_EQ(
+    source, a.Data->GetFieldData()->GetAbstractArray("ZMaxSource")->GetVariantValue(0).ToString());
+  EXPECT_NE(source, "Points");
+  EXPECT_EQ(PointArray(a.Data, "ZMax"), PointArray(b.Data, "ZMax"));
+  EXPECT_EQ(PointArray(a.Data, "Estimate"), PointArray(b.Data, "Estimate"));
+  // A new seed: the field found is the one formed with the new points.
+  const Image c = found.Run(vtkParticleImageAccumulator::ATTENUATED_ILLUMINANT, 50000, 2);
+  const Image d = connected.Run(vtkParticleImageAccumulator::ATTENUATED_ILLUMINANT, 50000, 2);
+  EXPECT_EQ(PointArray(c.Data, "Estimate"), PointArray(d.Data, "Estimate"));
 }
 
 // An oblique view of rotated data is the axis view of the data: a cube [-1, 1]^3 of

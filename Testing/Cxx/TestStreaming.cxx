@@ -119,6 +119,10 @@ struct Streamed
     {
       this->Accumulator->SetSourceConnection(this->Sampler->GetOutputPort(1));
     }
+    else
+    {
+      this->Accumulator->UseSamplerDensityFieldOff(); // z_max from the points
+    }
     this->Accumulator->SetRenderingModel(model);
     this->Accumulator->SetAttenuationA(20.0);
     this->Accumulator->SetResolution(24, 20);

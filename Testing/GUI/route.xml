@@ -8,7 +8,8 @@
      (route_check.py), the user drags in the view to rotate it, and the shell checks again:
      the picture followed the camera and nothing upstream ran. The shell then edits the
      array's opacity function as the Color Map Editor does (nothing runs), and the user's
-     fifth click, Apply, re-samples once with it. -->
+     fifth click, Apply, re-samples once with it. Last, the image as data: Filters >
+     Alphabetical > Particle Image Accumulator and Apply, with no dialog for its inputs. -->
 <pqevents>
   <pqevent object="pqClientMainWindow/menubar/menu_View" command="activate" arguments="Python Shell" />
   <pqevent object="pqClientMainWindow/pythonShellDock/pythonShell/runScriptButton" command="activate" arguments="" />
@@ -34,6 +35,11 @@
   <!-- the opacity edit, then the user's Apply -->
   <pqevent object="pqClientMainWindow/pythonShellDock/pythonShell/runScriptButton" command="activate" arguments="" />
   <pqevent object="pqClientMainWindow/pythonShellDock/pythonShell/PythonShellRunScriptDialog" command="filesSelected" arguments="$PARAVIEW_DATA_ROOT/route_check.py" />
+  <pqevent object="pqClientMainWindow/propertiesDock/propertiesPanel/Accept" command="activate" arguments="" />
+  <pqevent object="pqClientMainWindow/pythonShellDock/pythonShell/runScriptButton" command="activate" arguments="" />
+  <pqevent object="pqClientMainWindow/pythonShellDock/pythonShell/PythonShellRunScriptDialog" command="filesSelected" arguments="$PARAVIEW_DATA_ROOT/route_check.py" />
+  <!-- the image as data: Filters > Alphabetical > Particle Image Accumulator, Apply -->
+  <pqevent object="pqClientMainWindow/menubar/menuFilters/Alphabetical" command="activate" arguments="ParticleImageAccumulator" />
   <pqevent object="pqClientMainWindow/propertiesDock/propertiesPanel/Accept" command="activate" arguments="" />
   <pqevent object="pqClientMainWindow/pythonShellDock/pythonShell/runScriptButton" command="activate" arguments="" />
   <pqevent object="pqClientMainWindow/pythonShellDock/pythonShell/PythonShellRunScriptDialog" command="filesSelected" arguments="$PARAVIEW_DATA_ROOT/route_check.py" />

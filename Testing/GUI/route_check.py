@@ -1,9 +1,10 @@
 """The route test's checks, run by the GUI's Python shell (Run Script, played by route.xml)
-five times: after the volume is opened; after the user's four clicks (Filters >
+six times: after the volume is opened; after the user's four clicks (Filters >
 Alphabetical > Metropolis Point Sampler, Apply); after the user dragged in the view; to
 edit the array's opacity function as the Color Map Editor does (nothing may run); and
-after the user clicked Apply (the sampler runs once, with the edited function). Writes
-RESULT_ROUTE into the output folder (the last line says 'passed' after the fifth run);
+after the user clicked Apply (the sampler runs once, with the edited function); after
+the user made a Particle Image Accumulator on the sampler (no dialog, the grid found). Writes
+RESULT_ROUTE into the output folder (the last line says 'passed' after the sixth run);
 any failure is written there too.
 
 What is drawn is checked against the numbers behind it: the screenshot's pixels where the
@@ -70,6 +71,7 @@ def compare_with_accumulator(view, sampler, name):
     reference.UpdatePipeline()
     image = sm.Fetch(reference)
     simple.Delete(reference)
+    simple.SetActiveSource(sampler)  # the user's selection, as before the check
     check(tuple(image.GetDimensions()[:2]) == (w, h),
           '%s: the accumulator image is the view size %dx%d' % (name, w, h))
     intensity = vtk_to_numpy(image.GetPointData().GetArray('Intensity')).reshape(h, w)
@@ -146,7 +148,7 @@ try:
         check(list(sampler.TransferFunction.Points) != FUNNEL,
               'the sampler still has the function of the last Apply')
         state['edited'] = time.time()
-    else:
+    elif state['stage'] == 4:
         sampler = sampler_of(view)
         check(builtins.metropolis_runs[0] == 1,
               'Apply re-sampled once (%d runs)' % builtins.metropolis_runs[0])
@@ -155,6 +157,20 @@ try:
         say('seconds from the edit to the new picture (Apply, the sampling, the render): %.1f'
             % (now - state['edited']))
         compare_with_accumulator(view, sampler, 'after_edit')
+    else:
+        # Filters > Alphabetical > Particle Image Accumulator on the selected sampler, then
+        # Apply: no dialog for a second input; the accumulator found the sampler's grid.
+        accumulator = simple.GetActiveSource()
+        check(accumulator is not None and accumulator.GetXMLName() == 'ParticleImageAccumulator',
+              'four more clicks made a Particle Image Accumulator, with no input dialog')
+        check(accumulator.Source is None or len(accumulator.Source) == 0,
+              'its Source was left empty')
+        accumulator.RenderingModel = 'AttenuatedIlluminant'  # the model that needs z_max
+        accumulator.UpdatePipeline()
+        image = sm.Fetch(accumulator)
+        z = image.GetFieldData().GetAbstractArray('ZMaxSource').GetValue(0)
+        check(z.startswith('Grid'), 'it took z_max from the sampler\'s grid: %s' % z)
+        check(builtins.metropolis_runs[0] == 1, 'the sampler did not run for it')
         say('passed')
     state['stage'] += 1
     json.dump(state, open(STATE, 'w'))

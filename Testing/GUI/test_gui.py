@@ -434,7 +434,7 @@ SAMPLER_GROUPS = {
     'Performance': ['NumberOfThreads', 'UseImageFastPath', 'UseTetrahedralFastPath'],
 }
 ACCUMULATOR_GROUPS = {
-    'Model': ['RenderingModel', 'AttenuationA', 'UseColors'],
+    'Model': ['RenderingModel', 'AttenuationA', 'UseColors', 'UseSamplerDensityField'],
     'Image': ['ViewDirection', 'ViewUp', 'ViewCenter', 'ViewHeight', 'Resolution',
               'MaximumIntensity'],
     'Performance and Streaming': ['NumberOfPasses', 'NumberOfThreads', 'UseImageFastPath'],
@@ -481,6 +481,27 @@ def check_panel(pxm):
         text = domain.GetDomainDescription()
         check(all(t in text for t in types),
               f'{proxy.GetXMLName()}.{port} accepts {" and ".join(types)}')
+    # Every property a user may set, on every proxy of the plugin, is of a kind the panel
+    # makes a widget for (int, double, string, proxy and input properties; an
+    # IdTypeVectorProperty gets none), or names its own panel widget.
+    widgets = ('vtkSMIntVectorProperty', 'vtkSMDoubleVectorProperty',
+               'vtkSMStringVectorProperty', 'vtkSMProxyProperty')
+    settable = 0
+    for group, name in (('sources', 'TornadoSource'), ('filters', 'MetropolisPointSampler'),
+                        ('filters', 'ParticleImageAccumulator'),
+                        ('representations', 'MetropolisImageRepresentation')):
+        proxy = pxm.GetPrototypeProxy(group, name)
+        iterator = sm.vtkSMPropertyIterator()
+        iterator.SetProxy(proxy)
+        iterator.Begin()
+        while not iterator.IsAtEnd():
+            prop = iterator.GetProperty()
+            if not prop.GetInformationOnly() and prop.GetPanelVisibility() != 'never':
+                settable += 1
+                check(any(prop.IsA(kind) for kind in widgets) or prop.GetPanelWidget(),
+                      f'{name}.{iterator.GetKey()} has a widget in the Properties panel')
+            iterator.Next()
+    say(f'{settable} settable properties, each with a widget')
 
 
 def check_composite_domain(tornado):

@@ -25,9 +25,15 @@ for name in ['RenderingModel', 'AttenuationA', 'MaximumIntensity', 'ViewDirectio
              'Resolution', 'Source']:
     assert name in ParticleImageAccumulator(Input=sampler).ListProperties(), name
 
-# The call as the documentation writes it: no grid, z_max from the points.
-plain = ParticleImageAccumulator(Input=sampler, RenderingModel='AttenuatedIlluminant',
+# The call as the documentation writes it: no Source; the accumulator finds the
+# sampler's grid for z_max itself, unless told not to (then z_max from the points).
+found = ParticleImageAccumulator(Input=sampler, RenderingModel='AttenuatedIlluminant',
                                  AttenuationA=50)
+found.UpdatePipeline()
+assert sm.Fetch(found).GetFieldData().GetAbstractArray('ZMaxSource').GetValue(0) == \
+    'Grid (image columns)', sm.Fetch(found).GetFieldData().GetAbstractArray('ZMaxSource').GetValue(0)
+plain = ParticleImageAccumulator(Input=sampler, RenderingModel='AttenuatedIlluminant',
+                                 AttenuationA=50, UseSamplerDensityField=0)
 plain.UpdatePipeline()
 image = sm.Fetch(plain)
 assert image.GetExtent() == (0, 47, 0, 39, 0, 0), image.GetExtent()
