@@ -170,7 +170,7 @@ add_test(NAME BenchmarkStreaming
   COMMAND ${PVPYTHON} "${bench}/streaming.py" --plugin "${plugin_file}" --dimension 24
     --configurations 20000:1,20000:4 --csv "${smoke}/streaming.csv")
 add_test(NAME BenchmarkVolumeMappers
-  COMMAND sh -c "exec ${XVFB_RUN} -a -n $((100 + $$ % 800)) \"$@\"" xvfb
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_xvfb.sh"
     ${PVPYTHON} "${bench}/volume_mappers.py" --plugin "${plugin_file}"
     --dimension 20 --resolution 32 --tets-dimension 8 --points 20000 --tets-points 10000
     --repeat 1 --csv "${smoke}/volume_mappers.csv")

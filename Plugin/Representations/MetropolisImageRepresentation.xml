@@ -15,6 +15,20 @@
           <DataType value="vtkCompositeDataSet"/>
         </DataTypeDomain>
       </InputProperty>
+      <ProxyProperty name="LookupTable" command="SetLookupTable">
+        <ProxyGroupDomain name="groups">
+          <Group name="lookup_tables"/>
+        </ProxyGroupDomain>
+        <Documentation>The display's colour map (shared with the surface representation):
+        the particles' colours for the illuminant models.</Documentation>
+      </ProxyProperty>
+      <StringVectorProperty name="ColorArrayName" command="SetInputArrayToProcess"
+                            element_types="0 0 0 0 2" number_of_elements="5"
+                            default_values="0 0 0 0 ">
+        <Documentation>The point array the display colours by (shared): each particle's
+        colour is the colour map's for its value; none (Solid Color) gives the grey
+        picture.</Documentation>
+      </StringVectorProperty>
       <IntVectorProperty name="Visibility" command="SetVisibility" number_of_elements="1"
                          default_values="1">
         <BooleanDomain name="bool"/>

@@ -26,12 +26,14 @@
 #include <vtkPolyData.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
+#include <vtkScalarsToColors.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkViewport.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <string>
 
 namespace
 {
@@ -152,6 +154,15 @@ void vtkMetropolisImageRepresentation::SetUseColors(bool use)
 void vtkMetropolisImageRepresentation::SetNumberOfThreads(int threads)
 {
   this->Accumulator->SetNumberOfThreads(threads);
+}
+
+void vtkMetropolisImageRepresentation::SetLookupTable(vtkScalarsToColors* table)
+{
+  if (this->LookupTable != table)
+  {
+    this->LookupTable = table;
+    this->Modified();
+  }
 }
 
 void vtkMetropolisImageRepresentation::SetVisibility(bool visible)
@@ -281,6 +292,52 @@ vtkImageData* vtkMetropolisImageRepresentation::GetLastImage()
   return this->Internals->Valid ? this->Accumulator->GetOutput() : nullptr;
 }
 
+vtkDataObject* vtkMetropolisImageRepresentation::ColoredPoints(vtkDataObject* data)
+{
+  vtkPolyData* points = vtkPolyData::SafeDownCast(data);
+  vtkInformation* info = this->GetInputArrayInformation(0);
+  const char* name = info && info->Has(vtkDataObject::FIELD_NAME())
+                       ? info->Get(vtkDataObject::FIELD_NAME())
+                       : nullptr;
+  vtkDataArray* array =
+    points && name && this->LookupTable ? points->GetPointData()->GetArray(name) : nullptr;
+  if (!array || std::string(name) == "Colors")
+  {
+    // Solid Color (or the sampler's own Colors as they are): no colours from the map.
+    if (!points || !points->GetPointData()->GetArray("Colors") ||
+        (name && std::string(name) == "Colors"))
+    {
+      return data;
+    }
+    // The sampler's colours belong to its ColorTransferFunction, not to this display.
+    if (this->ColoredFrom[0] != data->GetMTime() || this->ColoredFrom[1] != 0)
+    {
+      auto plain = vtkSmartPointer<vtkPolyData>::New();
+      plain->ShallowCopy(points);
+      plain->GetPointData()->RemoveArray("Colors");
+      this->Colored = plain;
+      this->ColoredFrom[0] = data->GetMTime();
+      this->ColoredFrom[1] = 0;
+    }
+    return this->Colored;
+  }
+  const vtkMTimeType from[3] = {
+    data->GetMTime(), this->LookupTable->GetMTime(), array->GetMTime()
+  };
+  if (!this->Colored || !std::equal(from, from + 3, this->ColoredFrom))
+  {
+    auto colored = vtkSmartPointer<vtkPolyData>::New();
+    colored->ShallowCopy(points);
+    vtkSmartPointer<vtkUnsignedCharArray> colors =
+      vtk::TakeSmartPointer(this->LookupTable->MapScalars(array, VTK_COLOR_MODE_MAP_SCALARS, -1));
+    colors->SetName("Colors");
+    colored->GetPointData()->AddArray(colors);
+    this->Colored = colored;
+    std::copy(from, from + 3, this->ColoredFrom);
+  }
+  return this->Colored;
+}
+
 vtkImageData* vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer)
 {
   vtkInternals& in = *this->Internals;
@@ -332,15 +389,16 @@ vtkImageData* vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* rende
     static_cast<double>(data->GetMTime()),
     this->Grid ? static_cast<double>(this->Grid->GetMTime()) : 0.0,
     0.0 };
-  const vtkMTimeType settings = this->Accumulator->GetMTime();
+  const vtkMTimeType settings = std::max(this->Accumulator->GetMTime(),
+    std::max(this->GetMTime(), this->LookupTable ? this->LookupTable->GetMTime() : 0));
   if (in.Valid && key == in.Key && settings == in.SettingsTime)
   {
     return in.Picture;
   }
-  vtkSmartPointer<vtkDataObject> points = data;
-  if (subset)
+  vtkSmartPointer<vtkDataObject> points = this->ColoredPoints(data);
+  if (subset && vtkPolyData::SafeDownCast(points))
   {
-    points = FirstPoints(vtkPolyData::SafeDownCast(data), this->InteractivePoints);
+    points = FirstPoints(vtkPolyData::SafeDownCast(points), this->InteractivePoints);
   }
   vtkParticleImageAccumulator* accumulator = this->Accumulator;
   accumulator->SetInputData(points);
@@ -364,7 +422,8 @@ vtkImageData* vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* rende
   ++this->NumberOfAccumulations;
   this->LastPointsUsed = subset ? this->InteractivePoints : total;
   in.Key = key;
-  in.SettingsTime = accumulator->GetMTime();
+  in.SettingsTime = std::max(accumulator->GetMTime(),
+    std::max(this->GetMTime(), this->LookupTable ? this->LookupTable->GetMTime() : 0));
   vtkImageData* image = accumulator->GetOutput();
   vtkDataArray* intensity = image->GetPointData()->GetArray("Intensity");
   vtkDataArray* estimate = image->GetPointData()->GetArray("Estimate");

@@ -35,6 +35,7 @@ class vtkDataObject;
 class vtkImageData;
 class vtkParticleImageAccumulator;
 class vtkRenderer;
+class vtkScalarsToColors;
 
 class METROPOLISSAMPLINGREPRESENTATIONS_EXPORT vtkMetropolisImageRepresentation
   : public vtkPVDataRepresentation
@@ -59,6 +60,15 @@ public:
   void SetMaximumIntensity(double intensity);
   void SetUseColors(bool use);
   void SetNumberOfThreads(int threads);
+  ///@}
+
+  ///@{
+  /// The display's colour map and the point array it colours by (ParaView's LookupTable
+  /// and ColorArrayName). With both, each point takes the colour of its value of that
+  /// array, and the illuminant models draw the mean colour of each pixel's points (the
+  /// paper's colour extension): the legend of that array describes the particles' colours
+  /// (X-ray stays grey). Without (Solid Color): the paper's grey picture.
+  void SetLookupTable(vtkScalarsToColors* table);
   ///@}
 
   ///@{
@@ -89,6 +99,9 @@ protected:
   int RequestData(vtkInformation*, vtkInformationVector**, vtkInformationVector*) override;
   bool AddToView(vtkView* view) override;
   bool RemoveFromView(vtkView* view) override;
+  /// The points to accumulate: with Colors from LookupTable for the colouring array, or
+  /// without any Colors (Solid Color), kept while nothing they are made of changes.
+  vtkDataObject* ColoredPoints(vtkDataObject* data);
 
   vtkIdType InteractivePoints = 1000000;
   vtkIdType NumberOfAccumulations = 0;
@@ -105,6 +118,10 @@ private:
   vtkSmartPointer<vtkDataObject> Delivered; ///< what the view delivered for rendering
   vtkSmartPointer<vtkActor2D> Actor;
   vtkSmartPointer<vtkParticleImageAccumulator> Accumulator;
+  vtkSmartPointer<vtkScalarsToColors> LookupTable;
+  /// The points with each one's colour from LookupTable (Colors), and what they were made of.
+  vtkSmartPointer<vtkDataObject> Colored;
+  vtkMTimeType ColoredFrom[3] = { 0, 0, 0 };
   double DataBounds[6];
 };
 

@@ -14,6 +14,7 @@ same camera (metropolis_sampling.image_from_camera), before and after the rotati
 import builtins
 import json
 import os
+import sys
 import time
 import traceback
 
@@ -50,8 +51,10 @@ def sampler_of(view):
 
 
 def compare_with_accumulator(view, sampler, name):
-    """The screenshot's lit pixels against the accumulator's image for the view's camera."""
-    import metropolis_sampling
+    """The screenshot's lit pixels against the accumulator's image for the view's camera
+    (in the display's colours: picture_reference.py)."""
+    sys.path.insert(0, os.environ['METROPOLIS_TESTING_PYTHON'])
+    from picture_reference import expected_picture
     view.OrientationAxesVisibility = 0
     size = [int(v) for v in view.ViewSize]
     path = os.path.join(OUTPUT, 'route_%s.png' % name)
@@ -63,26 +66,12 @@ def compare_with_accumulator(view, sampler, name):
     w, h = reader.GetOutput().GetDimensions()[:2]
     shot = shot.reshape(h, w, -1)[:, :, :3].astype(int)
     display = simple.GetDisplayProperties(sampler, view)
-    reference = simple.ParticleImageAccumulator(Input=simple.OutputPort(sampler, 0),
-                                                Source=simple.OutputPort(sampler, 1))
-    reference.RenderingModel = display.ImageRenderingModel
-    reference.AttenuationA = display.ImageAttenuationA
-    metropolis_sampling.image_from_camera(reference, view)
-    reference.UpdatePipeline()
-    image = sm.Fetch(reference)
-    simple.Delete(reference)
-    simple.SetActiveSource(sampler)  # the user's selection, as before the check
-    check(tuple(image.GetDimensions()[:2]) == (w, h),
-          '%s: the accumulator image is the view size %dx%d' % (name, w, h))
-    intensity = vtk_to_numpy(image.GetPointData().GetArray('Intensity')).reshape(h, w)
-    estimate = vtk_to_numpy(image.GetPointData().GetArray('Estimate')).reshape(h, w)
-    grey = np.floor(np.clip(intensity * 255.0 / reference.MaximumIntensity, 0, 255) + 0.5)
-    lit = estimate > 0
+    lit, expected = expected_picture(sampler, display, view)
+    check(lit.shape == (h, w), '%s: the accumulator image is the view size %dx%d' % (name, w, h))
     check(lit.sum() > 0.02 * w * h, '%s: %d of %d pixels hold points' % (name, lit.sum(), w * h))
-    same = (shot[:, :, 0] == grey) & (shot[:, :, 1] == grey) & (shot[:, :, 2] == grey)
-    check(int((lit & ~same).sum()) == 0,
-          '%s: each of the %d lit pixels is drawn as the accumulator\'s grey level'
-          % (name, lit.sum()))
+    wrong = lit & (shot != expected).any(axis=2)
+    check(not wrong.any(), '%s: each of the %d lit pixels is drawn as the accumulator gives it '
+          '(coloured by %s)' % (name, lit.sum(), display.ColorArrayName[1] or 'nothing: grey'))
     return shot
 
 

@@ -7,6 +7,7 @@
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
 export METROPOLIS_GUI_OUTPUT="$2"
+export METROPOLIS_TESTING_PYTHON="$here/../Python"
 rm -rf "$METROPOLIS_GUI_OUTPUT"
 mkdir -p "$METROPOLIS_GUI_OUTPUT"
 export PV_PLUGIN_PATH

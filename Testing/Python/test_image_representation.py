@@ -3,12 +3,13 @@
 The sampler's points show by default as 'Metropolis Image'. Its picture is compared pixel
 by pixel with the numbers behind it: a Particle Image Accumulator set from the same camera
 (metropolis_sampling.image_from_camera: direction, up, the window the view shows, the
-view's size) gives Intensity and Estimate; every pixel with Estimate > 0 must be drawn
-grey floor(Intensity x 255 / I_max + 1/2), every other pixel the background. Then the camera
+view's size) gives Intensity, Estimate and RGB; every pixel with Estimate > 0 must be drawn
+as picture_reference.expected_picture says, every other pixel the background. Then the camera
 turns (oblique, and in perspective), the picture changes and matches the accumulator's
 image for the new camera, while neither the sampler nor its source executes again; the
 same camera renders again without a new accumulation; an interactive render uses
-InteractivePoints points; each rendering model matches its accumulator.
+InteractivePoints points; each rendering model matches its accumulator, in grey (Solid
+Color) and coloured by Density through the display's colour map (picture_reference.py).
     pvpython test_image_representation.py <plugin.so>
 """
 import os
@@ -23,7 +24,10 @@ from vtkmodules.vtkCommonCore import vtkCommand
 from vtkmodules.vtkIOImage import vtkPNGReader
 
 LoadPlugin(sys.argv[1], remote=False, ns=globals())
-import metropolis_sampling  # noqa: E402
+import metropolis_sampling  # noqa: E402, F401
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from picture_reference import expected_picture  # noqa: E402
 
 failures = []
 
@@ -54,6 +58,7 @@ display = Show(sampler, view)
 check(display.Representation == 'Metropolis Image',
       'the points show as Metropolis Image by default: %s' % display.Representation)
 rep = display.SMProxy
+ColorBy(display, None)  # Solid Color: the paper's grey picture
 
 
 def info(name):
@@ -61,7 +66,6 @@ def info(name):
     return rep.GetProperty(name).GetElement(0)
 
 
-reference = ParticleImageAccumulator(Input=OutputPort(sampler, 0), Source=OutputPort(sampler, 1))
 folder = tempfile.mkdtemp(prefix='metropolis-rep-')
 
 
@@ -79,31 +83,21 @@ def screenshot(name):
 
 def compare(name, model):
     """The screenshot against the accumulator's image for the view's camera."""
+    display.ImageRenderingModel = model
     Render(view)
     shot = screenshot(name)
-    reference.RenderingModel = model
-    reference.AttenuationA = display.ImageAttenuationA
-    metropolis_sampling.image_from_camera(reference, view)
-    reference.UpdatePipeline()
-    image = sm.Fetch(reference)
-    w, h = image.GetDimensions()[:2]
+    lit, expected = expected_picture(sampler, display, view, ParticleImageAccumulator)
+    h, w = lit.shape
     check((w, h) == (W, H), '%s: the accumulator image is the view size %dx%d' % (name, w, h))
-    intensity = vtk_to_numpy(image.GetPointData().GetArray('Intensity')).reshape(h, w)
-    estimate = vtk_to_numpy(image.GetPointData().GetArray('Estimate')).reshape(h, w)
-    grey = np.floor(np.clip(intensity * 255.0 / reference.MaximumIntensity, 0, 255) + 0.5).astype(int)
-    lit = estimate > 0
     check(lit.sum() > 0.05 * W * H and (~lit).sum() > 0.05 * W * H,
           '%s: %d of %d pixels hold points' % (name, lit.sum(), W * H))
-    same_grey = (shot[:, :, 0] == shot[:, :, 1]) & (shot[:, :, 1] == shot[:, :, 2])
-    drawn = shot[:, :, 0]
-    bad_lit = int((lit & ~(same_grey & (drawn == grey))).sum())
+    wrong = lit & (shot != expected).any(axis=2)
     bad_empty = int((~lit & (shot.sum(axis=2) != 0)).sum())
-    if bad_lit:
-        wrong = lit & ~(same_grey & (drawn == grey))
-        d = (drawn - grey)[wrong]
-        print('   differences: min %d max %d, grey range of wrong %d-%d, same_grey %d' % (
-            d.min(), d.max(), grey[wrong].min(), grey[wrong].max(), int((~same_grey)[wrong].sum())))
-    check(bad_lit == 0, '%s: every lit pixel is drawn as its Intensity (%d differ)' % (name, bad_lit))
+    if wrong.any():
+        d = (shot - expected)[wrong]
+        print('   differences: min %d max %d' % (d.min(), d.max()))
+    check(not wrong.any(), '%s: every lit pixel is drawn as the accumulator gives it (%d differ)'
+          % (name, int(wrong.sum())))
     check(bad_empty == 0, '%s: every empty pixel shows the background (%d differ)' % (name, bad_empty))
     return shot
 
@@ -135,8 +129,15 @@ view.CameraParallelProjection = 0
 compare('perspective', 'AttenuatedIlluminant')
 view.CameraParallelProjection = 1
 for model in ('XRay', 'Illuminant'):
-    display.ImageRenderingModel = model
     compare(model, model)
+# Coloured by a point array: each particle takes the colour map's colour, the illuminant
+# models draw the mean colour (the legend of that array describes them); X-ray stays grey.
+ColorBy(display, ('POINTS', 'Density'))
+for model in ('Illuminant', 'AttenuatedIlluminant', 'XRay'):
+    shot = compare('coloured ' + model, model)
+    if model != 'XRay':
+        check((shot[:, :, 0] != shot[:, :, 2]).any(), 'coloured %s: the picture has colour' % model)
+ColorBy(display, None)
 check(executions == runs, 'neither the sampler nor the tornado ran again: %s, then %s'
       % (runs, executions))
 
