@@ -92,6 +92,14 @@ try:
         say('seconds from the open volume to the picture (4 clicks, the sampling of %d '
             'points and the first render): %.1f' % (sampler.NumberOfPoints, now - state['opened']))
         compare_with_accumulator(view, sampler, 'after_apply')
+        # One legend: the colour map the picture's particles take (Density, by default).
+        legends = set()
+        for shown in view.Representations:
+            table = getattr(shown, 'LookupTable', None)
+            if shown.Visibility and table is not None and \
+                    simple.GetScalarBar(table, view).Visibility:
+                legends.add(simple.GetScalarBar(table, view).Title)
+        check(legends == {'Density'}, 'one legend, the particles\' colour map: %s' % legends)
         camera = simple.GetActiveCamera()
         state['direction'] = list(np.subtract(camera.GetFocalPoint(), camera.GetPosition()))
         state['points_time'] = sampler.GetClientSideObject().GetOutputDataObject(0).GetMTime()
