@@ -1,19 +1,30 @@
 #include "pqMetropolisOpacityBehavior.h"
 
 #include <pqApplicationCore.h>
+#include <pqDataRepresentation.h>
+#include <pqOutputPort.h>
 #include <pqPipelineSource.h>
 #include <pqProxy.h>
 #include <pqServer.h>
 #include <pqServerManagerModel.h>
 #include <vtkCommand.h>
+#include <vtkDataObject.h>
 #include <vtkEventQtSlotConnect.h>
 #include <vtkNew.h>
+#include <vtkPVArrayInformation.h>
+#include <vtkPVDataInformation.h>
+#include <vtkSMPVRepresentationProxy.h>
 #include <vtkSMProperty.h>
 #include <vtkSMPropertyHelper.h>
 #include <vtkSMProxy.h>
 #include <vtkSMSessionProxyManager.h>
+#include <vtkSMSourceProxy.h>
 #include <vtkSMTransferFunctionManager.h>
+#include <vtkSMTransferFunctionProxy.h>
+#include <vtkSMViewProxy.h>
 #include <vtkSmartPointer.h>
+
+#include <QTimer>
 
 #include <string>
 
@@ -133,7 +144,29 @@ void pqMetropolisOpacityBehavior::relink(Follower& follower)
     return;
   }
   vtkNew<vtkSMTransferFunctionManager> manager;
-  follower.Opacity = manager->GetOpacityTransferFunction(array, proxy->GetSessionProxyManager());
+  vtkSMSessionProxyManager* pxm = proxy->GetSessionProxyManager();
+  // The array's colour map and its opacity function take the input's range of the array
+  // when they are new (a fresh map spans [0, 1] whatever the data), and grow to it
+  // otherwise, as ParaView does when a display is coloured by the array (grow on Apply).
+  const bool fresh =
+    !pxm->GetProxy("lookup_tables", (std::string(array) + ".PVLookupTable").c_str());
+  vtkSMPropertyHelper inputs(proxy, "Input");
+  auto* input = vtkSMSourceProxy::SafeDownCast(inputs.GetAsProxy(0));
+  vtkPVDataInformation* info = input ? input->GetDataInformation(inputs.GetOutputPort(0)) : nullptr;
+  const int association = vtkSMPropertyHelper(proxy, "Scalars").GetAsInt(3) == 1
+                            ? vtkDataObject::FIELD_ASSOCIATION_CELLS
+                            : vtkDataObject::FIELD_ASSOCIATION_POINTS;
+  vtkPVArrayInformation* range = info ? info->GetArrayInformation(array, association) : nullptr;
+  if (range)
+  {
+    double bounds[2];
+    range->GetComponentRange(-1, bounds);
+    vtkSMProxy* colors = manager->GetColorTransferFunction(array, pxm);
+    vtkSMTransferFunctionProxy::RescaleTransferFunction(colors, bounds, /*extend=*/!fresh);
+    vtkSMTransferFunctionProxy::RescaleTransferFunction(
+      manager->GetOpacityTransferFunction(array, pxm), bounds, /*extend=*/!fresh);
+  }
+  follower.Opacity = manager->GetOpacityTransferFunction(array, pxm);
   if (follower.Opacity)
   {
     this->Connections->Connect(follower.Opacity->GetProperty("Points"),
@@ -186,12 +219,61 @@ void pqMetropolisOpacityBehavior::modifiedStateChanged(pqServerManagerModelItem*
 {
   auto* source = qobject_cast<pqPipelineSource*>(item);
   auto found = this->Followers.find(source);
-  if (found == this->Followers.end() || !found->Pending)
+  if (found == this->Followers.end())
+  {
+    return;
+  }
+  if (!found->Colored && source->modifiedState() == pqProxy::UNMODIFIED)
+  {
+    // The first Apply: once it has shown the points (after this signal), colour them.
+    found->Colored = true;
+    QPointer<pqPipelineSource> guard(source);
+    QTimer::singleShot(0,
+      this,
+      [this, guard]()
+      {
+        if (guard)
+        {
+          this->colorByScalars(guard);
+        }
+      });
+  }
+  if (!found->Pending)
   {
     return;
   }
   if (source->modifiedState() == pqProxy::UNMODIFIED) // applied
   {
     copyPoints(*found);
+  }
+}
+
+void pqMetropolisOpacityBehavior::colorByScalars(pqPipelineSource* source)
+{
+  // The points' displays colour by the Scalars array, as the Volume representation colours
+  // by the array it takes its opacity from: the Color Map Editor, opened with the sampler
+  // selected, then edits the colour map and the opacity curve the sampler follows, and the
+  // legend is that array's.
+  vtkSMProxy* sampler = source->getProxy();
+  const char* array = vtkSMPropertyHelper(sampler, "Scalars").GetAsString(4);
+  pqOutputPort* port = source->getOutputPort(0);
+  vtkPVDataInformation* info = port ? port->getDataInformation() : nullptr;
+  if (!array || !*array || !info ||
+      !info->GetArrayInformation(array, vtkDataObject::FIELD_ASSOCIATION_POINTS))
+  {
+    return;
+  }
+  for (pqDataRepresentation* display : port->getRepresentations(nullptr))
+  {
+    if (!display || !display->getView() || !display->getProxy()->GetProperty("ColorArrayName"))
+    {
+      continue;
+    }
+    vtkSMPVRepresentationProxy::SetScalarColoring(display->getProxy(), array, vtkDataObject::POINT);
+    vtkNew<vtkSMTransferFunctionManager> manager;
+    manager->UpdateScalarBars(display->getViewProxy(),
+      vtkSMTransferFunctionManager::HIDE_UNUSED_SCALAR_BARS |
+        vtkSMTransferFunctionManager::SHOW_USED_SCALAR_BARS);
+    display->renderViewEventually();
   }
 }

@@ -40,11 +40,14 @@ private:
     vtkSMProxy* Opacity = nullptr; ///< the Color Map Editor's function followed
     vtkSMProxy* Copy = nullptr;    ///< the sampler's TransferFunction
     bool Pending = false;          ///< the editor's function changed since the last Apply
+    bool Colored = false;          ///< its displays were coloured by Scalars (first Apply)
   };
   /// Follow (or stop following) as FollowColorMapOpacity and Scalars say.
   void relink(Follower& follower);
   /// The copy brought up to date with the followed function.
   static void copyPoints(Follower& follower);
+  /// The points' displays coloured by the Scalars array, its legend shown.
+  void colorByScalars(pqPipelineSource* source);
 
   QMap<pqPipelineSource*, Follower> Followers;
   vtkEventQtSlotConnect* Connections;

@@ -99,7 +99,8 @@ try:
             if shown.Visibility and table is not None and \
                     simple.GetScalarBar(table, view).Visibility:
                 legends.add(simple.GetScalarBar(table, view).Title)
-        check(legends == {'Density'}, 'one legend, the particles\' colour map: %s' % legends)
+        check(legends == {'VelocityMagnitude'},
+              'one legend, the colour map of the array the density comes from: %s' % legends)
         camera = simple.GetActiveCamera()
         state['direction'] = list(np.subtract(camera.GetFocalPoint(), camera.GetPosition()))
         state['points_time'] = sampler.GetClientSideObject().GetOutputDataObject(0).GetMTime()
@@ -110,6 +111,15 @@ try:
         opacity = simple.GetOpacityTransferFunction('VelocityMagnitude')
         check(list(sampler.TransferFunction.Points) == list(opacity.Points),
               'the sampler draws from the Color Map Editor\'s opacity function')
+        check(list(display.ColorArrayName) == ['POINTS', 'VelocityMagnitude'],
+              'the points are coloured by that array (the Color Map Editor edits its map and '
+              'opacity with the sampler selected)')
+        volume = sm.Fetch(simple.FindSource('tornado48.vti'))
+        low, high = volume.GetPointData().GetArray('VelocityMagnitude').GetRange()
+        xs = list(sampler.TransferFunction.Points)[0::4]
+        check(abs(xs[0] - low) <= 1e-6 * high and abs(xs[-1] - high) <= 1e-6 * high,
+              'its opacity function (new) spans the volume\'s range %.4g-%.4g: %s'
+              % (low, high, xs))
         builtins.metropolis_runs = [0]
         sampler.GetClientSideObject().AddObserver(
             vtkCommand.StartEvent, lambda *a: builtins.metropolis_runs.__setitem__(
@@ -167,7 +177,9 @@ try:
         image = sm.Fetch(accumulator)
         z = image.GetFieldData().GetAbstractArray('ZMaxSource').GetValue(0)
         check(z.startswith('Grid'), 'it took z_max from the sampler\'s grid: %s' % z)
-        check(builtins.metropolis_runs[0] == 1, 'the sampler did not run for it')
+        check(builtins.metropolis_runs[0] == 1,
+              'the sampler did not run for it (%d runs since the first Apply)'
+              % builtins.metropolis_runs[0])
         say('passed')
     state['stage'] += 1
     json.dump(state, open(STATE, 'w'))
