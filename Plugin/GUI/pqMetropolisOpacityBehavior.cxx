@@ -25,6 +25,7 @@
 #include <vtkSmartPointer.h>
 
 #include <QTimer>
+#include <QVariant>
 
 #include <string>
 
@@ -63,6 +64,11 @@ void pqMetropolisOpacityBehavior::shutdown()
 void pqMetropolisOpacityBehavior::sourceAdded(pqPipelineSource* source)
 {
   vtkSMProxy* proxy = source ? source->getProxy() : nullptr;
+  if (proxy && std::string(proxy->GetXMLName()) == "ParticleImageAccumulator")
+  {
+    this->Images.insert(source); // shown as the paper's images after each Apply
+    return;
+  }
   if (!proxy || std::string(proxy->GetXMLName()) != "MetropolisPointSampler" ||
       !proxy->GetProperty("FollowColorMapOpacity"))
   {
@@ -102,6 +108,7 @@ void pqMetropolisOpacityBehavior::sourceAdded(pqPipelineSource* source)
 
 void pqMetropolisOpacityBehavior::sourceRemoved(pqPipelineSource* source)
 {
+  this->Images.remove(source);
   auto found = this->Followers.find(source);
   if (found == this->Followers.end())
   {
@@ -218,6 +225,22 @@ void pqMetropolisOpacityBehavior::opacityEdited(vtkObject*, unsigned long, void*
 void pqMetropolisOpacityBehavior::modifiedStateChanged(pqServerManagerModelItem* item)
 {
   auto* source = qobject_cast<pqPipelineSource*>(item);
+  if (this->Images.contains(source) && source->modifiedState() == pqProxy::UNMODIFIED)
+  {
+    // Applied: once the Apply has shown the image (after this signal), show it as the
+    // paper's image, in colour where it has colours.
+    QPointer<pqPipelineSource> guard(source);
+    QTimer::singleShot(0,
+      this,
+      [guard]()
+      {
+        if (guard)
+        {
+          showImage(guard);
+        }
+      });
+    return;
+  }
   auto found = this->Followers.find(source);
   if (found == this->Followers.end())
   {
@@ -274,6 +297,83 @@ void pqMetropolisOpacityBehavior::colorByScalars(pqPipelineSource* source)
     manager->UpdateScalarBars(display->getViewProxy(),
       vtkSMTransferFunctionManager::HIDE_UNUSED_SCALAR_BARS |
         vtkSMTransferFunctionManager::SHOW_USED_SCALAR_BARS);
+    display->renderViewEventually();
+  }
+}
+
+void pqMetropolisOpacityBehavior::showImage(pqPipelineSource* source)
+{
+  // The accumulator's image: the illuminant models' colour image (RGB) as its colours,
+  // with no colour map and no legend; otherwise Intensity in grey over [0, I_max], the
+  // paper's figures, with its legend. Only displays coloured by Intensity or RGB change
+  // (a user's other colouring stays), and the grey map is set once a display.
+  pqOutputPort* port = source->getOutputPort(0);
+  vtkPVDataInformation* info = port ? port->getDataInformation() : nullptr;
+  if (!info)
+  {
+    return;
+  }
+  const bool rgb = info->GetArrayInformation("RGB", vtkDataObject::FIELD_ASSOCIATION_POINTS);
+  const double maximum = vtkSMPropertyHelper(source->getProxy(), "MaximumIntensity").GetAsDouble();
+  vtkNew<vtkSMTransferFunctionManager> manager;
+  for (pqDataRepresentation* display : port->getRepresentations(nullptr))
+  {
+    vtkSMProxy* proxy = display ? display->getProxy() : nullptr;
+    if (!proxy || !display->getView() || !proxy->GetProperty("ColorArrayName") ||
+        !proxy->GetProperty("MapScalars"))
+    {
+      continue;
+    }
+    const char* colored = vtkSMPropertyHelper(proxy, "ColorArrayName").GetInputArrayNameToProcess();
+    const std::string current = colored ? colored : "";
+    if (current != "Intensity" && current != "RGB")
+    {
+      continue;
+    }
+    if (rgb)
+    {
+      vtkSMPVRepresentationProxy::SetScalarColoring(proxy, "RGB", vtkDataObject::POINT);
+      vtkSMPropertyHelper(proxy, "MapScalars").Set(0);
+      vtkSMPVRepresentationProxy::SetScalarBarVisibility(proxy, display->getViewProxy(), false);
+    }
+    else
+    {
+      vtkSMPVRepresentationProxy::SetScalarColoring(proxy, "Intensity", vtkDataObject::POINT);
+      vtkSMPropertyHelper(proxy, "MapScalars").Set(1);
+      vtkSMProxy* table = vtkSMPropertyHelper(proxy, "LookupTable").GetAsProxy();
+      // The grey map once, for a display this Apply made (a user's own map stays).
+      if (table && !display->property("MetropolisStyled").toBool())
+      {
+        vtkSMTransferFunctionProxy::ApplyPreset(table, "Grayscale", false);
+        vtkSMTransferFunctionProxy::RescaleTransferFunction(table, 0.0, maximum, false);
+        vtkSMPropertyHelper(table, "AutomaticRescaleRangeMode").Set(-1); // Never
+        table->UpdateVTKObjects();
+      }
+      if (current != "Intensity")
+      {
+        vtkSMPVRepresentationProxy::SetScalarBarVisibility(proxy, display->getViewProxy(), true);
+      }
+    }
+    display->setProperty("MetropolisStyled", true);
+    proxy->UpdateVTKObjects();
+    manager->UpdateScalarBars(
+      display->getViewProxy(), vtkSMTransferFunctionManager::HIDE_UNUSED_SCALAR_BARS);
+    if (rgb)
+    {
+      // The colour widget shows a legend for the new colouring once it sees it (queued):
+      // a colour image has none.
+      QPointer<pqDataRepresentation> guard(display);
+      QTimer::singleShot(0,
+        [guard]()
+        {
+          if (guard && guard->getViewProxy())
+          {
+            vtkSMPVRepresentationProxy::SetScalarBarVisibility(
+              guard->getProxy(), guard->getViewProxy(), false);
+            guard->renderViewEventually();
+          }
+        });
+    }
     display->renderViewEventually();
   }
 }

@@ -9,6 +9,7 @@
 #include <QMap>
 #include <QObject>
 #include <QPointer>
+#include <QSet>
 
 class pqPipelineSource;
 class pqServerManagerModelItem;
@@ -49,7 +50,11 @@ private:
   /// The points' displays coloured by the Scalars array, its legend shown.
   void colorByScalars(pqPipelineSource* source);
 
+  /// The accumulator's image shown as the paper's (grey Intensity, or its RGB colours).
+  static void showImage(pqPipelineSource* source);
+
   QMap<pqPipelineSource*, Follower> Followers;
+  QSet<pqPipelineSource*> Images; ///< the Particle Image Accumulators
   vtkEventQtSlotConnect* Connections;
 };
 

@@ -9,7 +9,8 @@
      the picture followed the camera and nothing upstream ran. The shell then edits the
      array's opacity function as the Color Map Editor does (nothing runs), and the user's
      fifth click, Apply, re-samples once with it. Last, the image as data: Filters >
-     Alphabetical > Particle Image Accumulator and Apply, with no dialog for its inputs. -->
+     Alphabetical > Particle Image Accumulator and Apply, with no dialog for its inputs,
+     shown in grey; then Illuminant picked in the panel and Apply: shown in colour. -->
 <pqevents>
   <pqevent object="pqClientMainWindow/menubar/menu_View" command="activate" arguments="Python Shell" />
   <pqevent object="pqClientMainWindow/pythonShellDock/pythonShell/runScriptButton" command="activate" arguments="" />
@@ -40,6 +41,11 @@
   <pqevent object="pqClientMainWindow/pythonShellDock/pythonShell/PythonShellRunScriptDialog" command="filesSelected" arguments="$PARAVIEW_DATA_ROOT/route_check.py" />
   <!-- the image as data: Filters > Alphabetical > Particle Image Accumulator, Apply -->
   <pqevent object="pqClientMainWindow/menubar/menuFilters/Alphabetical" command="activate" arguments="ParticleImageAccumulator" />
+  <pqevent object="pqClientMainWindow/propertiesDock/propertiesPanel/Accept" command="activate" arguments="" />
+  <pqevent object="pqClientMainWindow/pythonShellDock/pythonShell/runScriptButton" command="activate" arguments="" />
+  <pqevent object="pqClientMainWindow/pythonShellDock/pythonShell/PythonShellRunScriptDialog" command="filesSelected" arguments="$PARAVIEW_DATA_ROOT/route_check.py" />
+  <!-- the colour image: RenderingModel Illuminant in the panel, Apply -->
+  <pqevent object="pqClientMainWindow/propertiesDock/propertiesPanel/scrollArea/qt_scrollarea_viewport/scrollAreaWidgetContents/PropertiesFrame/ProxyPanel/RenderingModel/ComboBox" command="activated" arguments="Illuminant" />
   <pqevent object="pqClientMainWindow/propertiesDock/propertiesPanel/Accept" command="activate" arguments="" />
   <pqevent object="pqClientMainWindow/pythonShellDock/pythonShell/runScriptButton" command="activate" arguments="" />
   <pqevent object="pqClientMainWindow/pythonShellDock/pythonShell/PythonShellRunScriptDialog" command="filesSelected" arguments="$PARAVIEW_DATA_ROOT/route_check.py" />

@@ -1,10 +1,12 @@
 """The route test's checks, run by the GUI's Python shell (Run Script, played by route.xml)
-six times: after the volume is opened; after the user's four clicks (Filters >
+seven times: after the volume is opened; after the user's four clicks (Filters >
 Alphabetical > Metropolis Point Sampler, Apply); after the user dragged in the view; to
 edit the array's opacity function as the Color Map Editor does (nothing may run); and
 after the user clicked Apply (the sampler runs once, with the edited function); after
-the user made a Particle Image Accumulator on the sampler (no dialog, the grid found). Writes
-RESULT_ROUTE into the output folder (the last line says 'passed' after the sixth run);
+the user made a Particle Image Accumulator on the sampler (no dialog, the grid found, the
+image in grey); after the user picked Illuminant with coloured particles (the colour image
+shown in colour). Writes RESULT_ROUTE into the output folder (the last line says 'passed'
+after the seventh run);
 any failure is written there too.
 
 What is drawn is checked against the numbers behind it: the screenshot's pixels where the
@@ -41,6 +43,14 @@ def check(condition, text):
     if not condition:
         raise AssertionError(text)
     say('ok   ' + text)
+
+
+def visible_legends(view, table=None):
+    """The titles of the colour legends shown in the view (of one colour map, if given),
+    found without making any."""
+    return [bar.Title for bar in view.Representations
+            if bar.GetXMLName() == 'ScalarBarWidgetRepresentation' and bar.Visibility and
+            (table is None or bar.LookupTable == table)]
 
 
 def sampler_of(view):
@@ -93,12 +103,7 @@ try:
             'points and the first render): %.1f' % (sampler.NumberOfPoints, now - state['opened']))
         compare_with_accumulator(view, sampler, 'after_apply')
         # One legend: the colour map the picture's particles take (Density, by default).
-        legends = set()
-        for shown in view.Representations:
-            table = getattr(shown, 'LookupTable', None)
-            if shown.Visibility and table is not None and \
-                    simple.GetScalarBar(table, view).Visibility:
-                legends.add(simple.GetScalarBar(table, view).Title)
+        legends = set(visible_legends(view))
         check(legends == {'VelocityMagnitude'},
               'one legend, the colour map of the array the density comes from: %s' % legends)
         camera = simple.GetActiveCamera()
@@ -164,7 +169,7 @@ try:
         say('seconds from the edit to the new picture (Apply, the sampling, the render): %.1f'
             % (now - state['edited']))
         compare_with_accumulator(view, sampler, 'after_edit')
-    else:
+    elif state['stage'] == 5:
         # Filters > Alphabetical > Particle Image Accumulator on the selected sampler, then
         # Apply: no dialog for a second input; the accumulator found the sampler's grid.
         accumulator = simple.GetActiveSource()
@@ -180,6 +185,28 @@ try:
         check(builtins.metropolis_runs[0] == 1,
               'the sampler did not run for it (%d runs since the first Apply)'
               % builtins.metropolis_runs[0])
+        # The image shows as the paper's: Intensity in grey over [0, I_max], its legend.
+        shown = simple.GetDisplayProperties(accumulator, view)
+        check(list(shown.ColorArrayName) == ['POINTS', 'Intensity'], 'the image shows Intensity')
+        rgb = list(shown.LookupTable.RGBPoints)
+        check(rgb[:4] == [0.0, 0.0, 0.0, 0.0] and rgb[-4:] == [255.0, 1.0, 1.0, 1.0],
+              'in grey from 0 to I_max = 255: %s ... %s' % (rgb[:4], rgb[-4:]))
+        check(visible_legends(view, shown.LookupTable) == ['Intensity'],
+              'with its legend (Intensity)')
+        # For the colour image: the particles take the array's colours (as the macro
+        # Metropolis_Use_Array_Color_Map sets); the user picks Illuminant and Apply.
+        sampler = sampler_of(view)
+        sampler.ColorTransferFunction = simple.GetColorTransferFunction('VelocityMagnitude')
+        simple.SetActiveSource(accumulator)
+        state['accumulator'] = True
+    else:
+        accumulator = simple.GetActiveSource()
+        check(accumulator.RenderingModel == 'Illuminant', 'the user picked Illuminant')
+        shown = simple.GetDisplayProperties(accumulator, view)
+        check(list(shown.ColorArrayName) == ['POINTS', 'RGB'] and shown.MapScalars == 0,
+              'the colour image shows in its colours (RGB, Map Scalars off) with no step: %s %s'
+              % (list(shown.ColorArrayName), shown.MapScalars))
+        check(not visible_legends(view, shown.LookupTable), 'and no legend for it')
         say('passed')
     state['stage'] += 1
     json.dump(state, open(STATE, 'w'))
