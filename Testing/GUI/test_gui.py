@@ -660,6 +660,10 @@ def run():
     view.CameraFocalPoint = [31.5, 31.5, 31.5]
     view.CameraViewUp = [0, 0, 1]
     Render(view)
+    sampler.UpdatePipeline()
+    sampler_runs = [0]
+    observer = sampler.GetClientSideObject().AddObserver(
+        'StartEvent', lambda *a: sampler_runs.__setitem__(0, sampler_runs[0] + 1))
     follow = ParticleImageAccumulator(Input=OutputPort(sampler, 0), Source=OutputPort(sampler, 1),
                                       RenderingModel='AttenuatedIlluminant')
     direction, up, size = metropolis_sampling.image_from_camera(follow, view)
@@ -676,6 +680,13 @@ def run():
     made = GetActiveSource()
     check(made.GetXMLName() == 'ParticleImageAccumulator' and
           list(made.Resolution) == list(view.ViewSize), 'macro: an image of what the view shows')
+    made.UpdatePipeline()
+    check(sampler_runs[0] == 0, 'the accumulators and the macro ran the sampler %d times: none'
+          % sampler_runs[0])
+    sampler.GetClientSideObject().RemoveObserver(observer)
+    # The panel's tooltip for Resolution says what 0 means.
+    resolution_help = made.GetProperty('Resolution').GetDocumentation().GetDescription()
+    check('0 chooses' in resolution_help, 'Resolution explains 0 0: ' + resolution_help[:60])
 
     # The paper's three pictures of the default scene: the macro with nothing selected.
     SetActiveSource(None)
