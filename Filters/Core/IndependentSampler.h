@@ -107,6 +107,20 @@ const LargeVector<double>& IndependentPrefixFor(const SamplingTables& tables,
   return tables.IndependentPrefix();
 }
 
+/// The block cache DrawByMass takes (densities that draw by mass), else nothing.
+template<class Density, class = void>
+struct DensityBlockMasses
+{
+  struct type
+  {
+  };
+};
+template<class Density>
+struct DensityBlockMasses<Density, std::void_t<typename Density::BlockMasses>>
+{
+  using type = typename Density::BlockMasses;
+};
+
 namespace detail
 {
 /// A chain's sweep: at most this many candidates, sorted by cell (from 2^20 over all chains,
@@ -219,6 +233,11 @@ struct ChainSweep
     std::size_t a = 0;
     for (std::size_t q = 0; q < IndependentSlices; ++q)
     {
+      if (a == this->Begin[q]) // no gap before this slice (nothing rejected so far): in place
+      {
+        a += this->Count[q];
+        continue;
+      }
       for (std::uint64_t i = 0; i < this->Count[q]; ++i)
       {
         this->Accepted[a++] = this->Accepted[this->Begin[q] + i];
@@ -285,6 +304,8 @@ void SweepSlice(const Density& density,
       density.PrefetchCellDensity(tables.Cells[last]);
     }
   };
+  // ByMass: the last block's masses, reused while candidates stay in it.
+  [[maybe_unused]] typename DensityBlockMasses<Density>::type block{};
   auto placePoint = [&](std::uint64_t j)
   {
     const double v = SplitMixUniform(key, 8 * j);
@@ -305,7 +326,8 @@ void SweepSlice(const Density& density,
         v,
         r,
         x,
-        evaluationOf[j % Ring]);
+        evaluationOf[j % Ring],
+        block);
     }
     else if constexpr (HasPointInCell<Density>::value)
     {

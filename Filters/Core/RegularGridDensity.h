@@ -253,15 +253,50 @@ public:
     glm::dvec3& x,
     Evaluation& e) const
   {
-    double masses[8];
-    std::int64_t ijk[8][3];
-    this->CellMasses(cells, first, end, masses, ijk);
-    double total = 0.0;
-    for (std::size_t c = first; c < end; ++c)
+    BlockMasses block;
+    return this->DrawByMass(cells, first, end, scale, v, r, x, e, block);
+  }
+  /// A block's scaled cell masses and cell indices, kept between the draws of one sweep:
+  /// sorted candidates often fall in the same block in turn (on a small support nearly
+  /// always), and then its masses are not computed again. The same numbers either way.
+  struct BlockMasses
+  {
+    std::size_t First = static_cast<std::size_t>(-1);
+    std::size_t End = 0;
+    double Scale = 0.0;
+    double Masses[8];
+    std::int64_t Indices[8][3];
+    double Total = 0.0;
+  };
+  /// DrawByMass, reusing `block` when it holds cells[first, end) at this scale.
+  template<class Ids>
+  std::size_t DrawByMass(const Ids& cells,
+    std::size_t first,
+    std::size_t end,
+    double scale,
+    double v,
+    const double r[7],
+    glm::dvec3& x,
+    Evaluation& e,
+    BlockMasses& block) const
+  {
+    if (block.First != first || block.End != end || block.Scale != scale)
     {
-      masses[c - first] *= scale;
-      total += masses[c - first];
+      this->CellMasses(cells, first, end, block.Masses, block.Indices);
+      double sum = 0.0;
+      for (std::size_t c = first; c < end; ++c)
+      {
+        block.Masses[c - first] *= scale;
+        sum += block.Masses[c - first];
+      }
+      block.First = first;
+      block.End = end;
+      block.Scale = scale;
+      block.Total = sum;
     }
+    const double* masses = block.Masses;
+    const std::int64_t(*ijk)[3] = block.Indices;
+    const double total = block.Total;
     const double target = v * total;
     double sum = 0.0;
     std::size_t chosen = first, last = first;
