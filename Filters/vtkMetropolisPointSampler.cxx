@@ -1,4 +1,5 @@
 #include "vtkMetropolisPointSampler.h"
+#include <vtkAlgorithmOutput.h>
 #include "MetropolisSamplingVersion.h"
 
 #include "Core/MethodChoice.h"
@@ -71,6 +72,23 @@ vtkStandardNewMacro(vtkMetropolisPointSampler);
 const char* vtkMetropolisPointSampler::GetVersion()
 {
   return METROPOLIS_SAMPLING_VERSION;
+}
+
+vtkDataObject* vtkMetropolisPointSampler::DensityFieldOf(vtkAlgorithmOutput* points)
+{
+  vtkAlgorithm* producer = points ? points->GetProducer() : nullptr;
+  while (
+    producer && producer->IsA("vtkPVPostFilter") && producer->GetNumberOfInputConnections(0) == 1)
+  {
+    points = producer->GetInputConnection(0, 0);
+    producer = points->GetProducer();
+  }
+  auto* sampler = vtkMetropolisPointSampler::SafeDownCast(producer);
+  if (!sampler || points->GetIndex() != 0 || sampler->GetNumberOfOutputPorts() < 2)
+  {
+    return nullptr;
+  }
+  return sampler->GetOutputDataObject(1);
 }
 
 vtkInformationKeySubclassMacro(vtkMetropolisPointSampler,

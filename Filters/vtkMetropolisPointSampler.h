@@ -78,6 +78,12 @@ public:
   /// package's and the Debian package's), e.g. "0.1.0".
   static const char* GetVersion();
 
+  /// The density field (output port 1) of the sampler whose points (output port 0) feed
+  /// `points`, looking through ParaView's post filter (vtkPVPostFilter), which passes a
+  /// source's output on unchanged; null when the points do not come from a sampler. It is
+  /// formed in the same execution as the points, so it is current whenever they are.
+  static vtkDataObject* DensityFieldOf(vtkAlgorithmOutput* points);
+
   enum ProposalRulesType
   {
     PAPER = 0,

@@ -1025,23 +1025,7 @@ vtkDataObject* vtkParticleImageAccumulator::SamplerDensityField()
   {
     return nullptr;
   }
-  // The points' producer, looking through ParaView's post filter (vtkPVPostFilter), which
-  // passes a source's output on unchanged.
-  vtkAlgorithmOutput* connection = this->GetInputConnection(0, 0);
-  vtkAlgorithm* producer = connection ? connection->GetProducer() : nullptr;
-  while (
-    producer && producer->IsA("vtkPVPostFilter") && producer->GetNumberOfInputConnections(0) == 1)
-  {
-    connection = producer->GetInputConnection(0, 0);
-    producer = connection->GetProducer();
-  }
-  auto* sampler = vtkMetropolisPointSampler::SafeDownCast(producer);
-  if (!sampler || connection->GetIndex() != 0 || sampler->GetNumberOfOutputPorts() < 2)
-  {
-    return nullptr;
-  }
-  // Formed in the same execution as the points this one reads.
-  return sampler->GetOutputDataObject(1);
+  return vtkMetropolisPointSampler::DensityFieldOf(this->GetInputConnection(0, 0));
 }
 
 bool vtkParticleImageAccumulator::MakePlane(metropolis::ImagePlane& plane,

@@ -237,25 +237,6 @@ public:
   {
     this->CellMasses(cells, first, end, masses, nullptr);
   }
-  /// For the independent draws by mass: entry c of cells[first, end) (at most 8 entries)
-  /// chosen with probability its mass / theirs, v x the sum of masses x scale falling in
-  /// it (IndependentCellIn's sums by ByMass weights, in its order), into x its point from
-  /// rho (PointInCellByDensity's), and into e rho and the scalar there, interpolated in the
-  /// chosen cell with the fractions the point was drawn at (Evaluate's weights and sums,
-  /// without locating the point or dividing the cell's id again).
-  template<class Ids>
-  std::size_t DrawByMass(const Ids& cells,
-    std::size_t first,
-    std::size_t end,
-    double scale,
-    double v,
-    const double r[7],
-    glm::dvec3& x,
-    Evaluation& e) const
-  {
-    BlockMasses block;
-    return this->DrawByMass(cells, first, end, scale, v, r, x, e, block);
-  }
   /// A block's scaled cell masses and cell indices, kept between the draws of one sweep:
   /// sorted candidates often fall in the same block in turn (on a small support nearly
   /// always), and then its masses are not computed again. The same numbers either way.
@@ -268,7 +249,13 @@ public:
     std::int64_t Indices[8][3];
     double Total = 0.0;
   };
-  /// DrawByMass, reusing `block` when it holds cells[first, end) at this scale.
+  /// For the independent draws by mass: entry c of cells[first, end) (at most 8 entries)
+  /// chosen with probability its mass / theirs, v x the sum of masses x scale falling in
+  /// it (IndependentCellIn's sums by ByMass weights, in its order), into x its point from
+  /// rho (PointInCellByDensity's), and into e rho and the scalar there, interpolated in the
+  /// chosen cell with the fractions the point was drawn at (Evaluate's weights and sums,
+  /// without locating the point or dividing the cell's id again).
+  /// `block` is reused when it holds cells[first, end) at this scale.
   template<class Ids>
   std::size_t DrawByMass(const Ids& cells,
     std::size_t first,

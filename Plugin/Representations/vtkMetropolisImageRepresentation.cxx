@@ -104,11 +104,15 @@ class vtkMetropolisImageRepresentation::vtkInternals
 public:
   vtkNew<vtkMetropolisPictureMapper> Mapper;
   vtkNew<vtkImageData> Picture;
+  vtkNew<vtkUnsignedCharArray> RGBA; ///< the picture's bytes, kept between frames
   /// What the last picture was formed for: the camera, the viewport, the data, the settings.
-  std::array<double, 16> Key{};
-  vtkMTimeType DataTime = 0;
+  std::array<double, 15> Key{};
   vtkMTimeType SettingsTime = 0;
   bool Valid = false;
+  /// The interactive subset and the points it was taken from.
+  vtkSmartPointer<vtkPolyData> Subset;
+  vtkDataObject* SubsetOf = nullptr;
+  vtkMTimeType SubsetTime = 0;
 };
 
 vtkStandardNewMacro(vtkMetropolisImageRepresentation);
@@ -194,28 +198,12 @@ int vtkMetropolisImageRepresentation::RequestData(vtkInformation* request,
       this->Points = vtk::TakeSmartPointer(input->NewInstance());
       this->Points->ShallowCopy(input);
       // The sampler's density field, where the sampler runs in this process: z_max from
-      // the grid (its second output, formed in the same execution as the points).
-      // (ParaView delivers a source's output through its post filter, vtkPVPostFilter,
-      // which passes the data on: look through it.)
-      vtkAlgorithmOutput* connection = this->GetInputConnection(0, 0);
-      vtkAlgorithm* producer = connection ? connection->GetProducer() : nullptr;
-      while (producer && producer->IsA("vtkPVPostFilter") &&
-             producer->GetNumberOfInputConnections(0) == 1)
+      // the grid.
+      if (vtkDataObject* grid =
+            vtkMetropolisPointSampler::DensityFieldOf(this->GetInputConnection(0, 0)))
       {
-        connection = producer->GetInputConnection(0, 0);
-        producer = connection->GetProducer();
-      }
-      if (auto* sampler = vtkMetropolisPointSampler::SafeDownCast(producer))
-      {
-        if (connection->GetIndex() == 0 && sampler->GetNumberOfOutputPorts() > 1)
-        {
-          vtkDataObject* grid = sampler->GetOutputDataObject(1);
-          if (grid)
-          {
-            this->Grid = vtk::TakeSmartPointer(grid->NewInstance());
-            this->Grid->ShallowCopy(grid);
-          }
-        }
+        this->Grid = vtk::TakeSmartPointer(grid->NewInstance());
+        this->Grid->ShallowCopy(grid);
       }
       // The view's bounds: the sampled grid's (SourceBounds), else the points'.
       vtkDataArray* bounds =
@@ -299,113 +287,156 @@ vtkDataObject* vtkMetropolisImageRepresentation::ColoredPoints(vtkDataObject* da
   const char* name = info && info->Has(vtkDataObject::FIELD_NAME())
                        ? info->Get(vtkDataObject::FIELD_NAME())
                        : nullptr;
+  // Coloured by Colors: the sampler's own colours as they are.
+  const bool own = name && std::string(name) == "Colors";
   vtkDataArray* array =
-    points && name && this->LookupTable ? points->GetPointData()->GetArray(name) : nullptr;
-  if (!array || std::string(name) == "Colors")
+    points && name && !own && this->LookupTable ? points->GetPointData()->GetArray(name) : nullptr;
+  if (!points || own || (!array && !points->GetPointData()->GetArray("Colors")))
   {
-    // Solid Color (or the sampler's own Colors as they are): no colours from the map.
-    if (!points || !points->GetPointData()->GetArray("Colors") ||
-        (name && std::string(name) == "Colors"))
-    {
-      return data;
-    }
-    // The sampler's colours belong to its ColorTransferFunction, not to this display.
-    if (this->ColoredFrom[0] != data->GetMTime() || this->ColoredFrom[1] != 0)
-    {
-      auto plain = vtkSmartPointer<vtkPolyData>::New();
-      plain->ShallowCopy(points);
-      plain->GetPointData()->RemoveArray("Colors");
-      this->Colored = plain;
-      this->ColoredFrom[0] = data->GetMTime();
-      this->ColoredFrom[1] = 0;
-    }
+    return data;
+  }
+  // With an array: each point's colour from the colour map. Without (Solid Color): no
+  // colours, the grey picture (the sampler's belong to its ColorTransferFunction).
+  const vtkMTimeType from[3] = {
+    data->GetMTime(), array ? this->LookupTable->GetMTime() : 0, array ? array->GetMTime() : 0
+  };
+  if (this->Colored && array == this->ColoredArray && std::equal(from, from + 3, this->ColoredFrom))
+  {
     return this->Colored;
   }
-  const vtkMTimeType from[3] = {
-    data->GetMTime(), this->LookupTable->GetMTime(), array->GetMTime()
-  };
-  if (!this->Colored || !std::equal(from, from + 3, this->ColoredFrom))
+  auto colored = vtkSmartPointer<vtkPolyData>::New();
+  colored->ShallowCopy(points);
+  if (array)
   {
-    auto colored = vtkSmartPointer<vtkPolyData>::New();
-    colored->ShallowCopy(points);
     vtkSmartPointer<vtkUnsignedCharArray> colors =
       vtk::TakeSmartPointer(this->LookupTable->MapScalars(array, VTK_COLOR_MODE_MAP_SCALARS, -1));
     colors->SetName("Colors");
     colored->GetPointData()->AddArray(colors);
-    this->Colored = colored;
-    std::copy(from, from + 3, this->ColoredFrom);
   }
+  else
+  {
+    colored->GetPointData()->RemoveArray("Colors");
+  }
+  this->Colored = colored;
+  this->ColoredArray = array;
+  std::copy(from, from + 3, this->ColoredFrom);
   return this->Colored;
+}
+
+vtkDataObject* vtkMetropolisImageRepresentation::InteractiveSubset(vtkDataObject* points)
+{
+  // The first InteractivePoints points (a random subset), kept between the frames of one
+  // interaction instead of copied again each frame.
+  vtkInternals& in = *this->Internals;
+  auto* polyData = vtkPolyData::SafeDownCast(points);
+  if (!polyData)
+  {
+    return points;
+  }
+  if (in.Subset && in.SubsetOf == points && in.SubsetTime == points->GetMTime() &&
+      in.Subset->GetNumberOfPoints() == this->InteractivePoints)
+  {
+    return in.Subset;
+  }
+  in.Subset = FirstPoints(polyData, this->InteractivePoints);
+  in.SubsetOf = points;
+  in.SubsetTime = points->GetMTime();
+  return in.Subset;
+}
+
+namespace
+{
+/// What a render view shows, for the accumulator: the camera's direction and view-up, the
+/// window it shows at its focal point (2 x the parallel scale tall; in perspective the
+/// window the frustum cuts at the focal point, the paper's model being a parallel
+/// projection), the viewport in pixels, and whether the view is being interacted with.
+struct ViewFrame
+{
+  double Direction[3];
+  double Up[3];
+  double Focal[3];
+  double Height = 0.0;
+  int Size[2] = { 0, 0 };
+  bool Interactive = false;
+};
+
+bool FrameOf(vtkRenderer* renderer, ViewFrame& frame)
+{
+  vtkCamera* camera = renderer->GetActiveCamera();
+  const int* size = renderer->GetSize();
+  if (!camera || size[0] < 1 || size[1] < 1)
+  {
+    return false;
+  }
+  double position[3];
+  camera->GetPosition(position);
+  camera->GetFocalPoint(frame.Focal);
+  camera->GetViewUp(frame.Up);
+  for (int k = 0; k < 3; ++k)
+  {
+    frame.Direction[k] = frame.Focal[k] - position[k];
+  }
+  const double distance = vtkMath::Normalize(frame.Direction);
+  if (!(distance > 0.0))
+  {
+    return false;
+  }
+  frame.Height =
+    camera->GetParallelProjection()
+      ? 2.0 * camera->GetParallelScale()
+      : 2.0 * distance * std::tan(vtkMath::RadiansFromDegrees(camera->GetViewAngle()) / 2.0);
+  frame.Size[0] = size[0];
+  frame.Size[1] = size[1];
+  frame.Interactive =
+    renderer->GetRenderWindow() && renderer->GetRenderWindow()->GetDesiredUpdateRate() > 1.0;
+  return true;
+}
+} // namespace
+
+vtkMTimeType vtkMetropolisImageRepresentation::SettingsTime()
+{
+  return std::max(this->Accumulator->GetMTime(),
+    std::max(this->GetMTime(), this->LookupTable ? this->LookupTable->GetMTime() : 0));
 }
 
 vtkImageData* vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer)
 {
   vtkInternals& in = *this->Internals;
   vtkDataObject* data = this->Delivered ? this->Delivered.Get() : this->Points.Get();
-  vtkCamera* camera = renderer->GetActiveCamera();
-  const int* size = renderer->GetSize();
-  if (!data || !camera || size[0] < 1 || size[1] < 1)
+  ViewFrame frame;
+  if (!data || !FrameOf(renderer, frame))
   {
     return nullptr;
   }
-  double position[3], focal[3], viewUp[3];
-  camera->GetPosition(position);
-  camera->GetFocalPoint(focal);
-  camera->GetViewUp(viewUp);
-  double direction[3] = { focal[0] - position[0], focal[1] - position[1], focal[2] - position[2] };
-  const double distance = vtkMath::Normalize(direction);
-  if (!(distance > 0.0))
-  {
-    return nullptr;
-  }
-  // The window the view shows at its focal point (the paper's model is a parallel
-  // projection; in perspective only the focal plane is matched).
-  const double height =
-    camera->GetParallelProjection()
-      ? 2.0 * camera->GetParallelScale()
-      : 2.0 * distance * std::tan(vtkMath::RadiansFromDegrees(camera->GetViewAngle()) / 2.0);
-  const bool interactive =
-    renderer->GetRenderWindow() && renderer->GetRenderWindow()->GetDesiredUpdateRate() > 1.0;
-  vtkIdType total = 0;
-  if (auto* set = vtkPointSet::SafeDownCast(data))
-  {
-    total = set->GetNumberOfPoints();
-  }
-  const bool subset = interactive && this->InteractivePoints > 0 &&
+  const vtkIdType total = data->GetNumberOfElements(vtkDataObject::POINT);
+  const bool subset = frame.Interactive && this->InteractivePoints > 0 &&
                       total > this->InteractivePoints && vtkPolyData::SafeDownCast(data);
-  const std::array<double, 16> key = { direction[0],
-    direction[1],
-    direction[2],
-    viewUp[0],
-    viewUp[1],
-    viewUp[2],
-    focal[0],
-    focal[1],
-    focal[2],
-    height,
-    static_cast<double>(size[0]),
-    static_cast<double>(size[1]),
-    interactive ? 1.0 : 0.0,
+  const std::array<double, 15> key = { frame.Direction[0],
+    frame.Direction[1],
+    frame.Direction[2],
+    frame.Up[0],
+    frame.Up[1],
+    frame.Up[2],
+    frame.Focal[0],
+    frame.Focal[1],
+    frame.Focal[2],
+    frame.Height,
+    static_cast<double>(frame.Size[0]),
+    static_cast<double>(frame.Size[1]),
+    frame.Interactive ? 1.0 : 0.0,
     static_cast<double>(data->GetMTime()),
-    this->Grid ? static_cast<double>(this->Grid->GetMTime()) : 0.0,
-    0.0 };
-  const vtkMTimeType settings = std::max(this->Accumulator->GetMTime(),
-    std::max(this->GetMTime(), this->LookupTable ? this->LookupTable->GetMTime() : 0));
-  if (in.Valid && key == in.Key && settings == in.SettingsTime)
+    this->Grid ? static_cast<double>(this->Grid->GetMTime()) : 0.0 };
+  if (in.Valid && key == in.Key && this->SettingsTime() == in.SettingsTime)
   {
-    return in.Picture;
+    return in.Picture; // the same camera, viewport, data and settings
   }
-  vtkSmartPointer<vtkDataObject> points = this->ColoredPoints(data);
-  if (subset && vtkPolyData::SafeDownCast(points))
-  {
-    points = FirstPoints(vtkPolyData::SafeDownCast(points), this->InteractivePoints);
-  }
+  vtkDataObject* points = this->ColoredPoints(data);
   vtkParticleImageAccumulator* accumulator = this->Accumulator;
-  accumulator->SetInputData(points);
+  accumulator->SetInputData(subset ? this->InteractiveSubset(points) : points);
   // z_max from the grid for still renders only: an oblique view rasterises every support
   // cell, which is too slow to follow a moving camera (interactive renders take z_max
   // from the pixel's points).
-  if (this->Grid && !interactive)
+  if (this->Grid && !frame.Interactive)
   {
     accumulator->SetInputDataObject(1, this->Grid);
   }
@@ -413,35 +444,38 @@ vtkImageData* vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* rende
   {
     accumulator->SetInputConnection(1, nullptr);
   }
-  accumulator->SetViewDirection(direction);
-  accumulator->SetViewUp(viewUp);
-  accumulator->SetViewCenter(focal);
-  accumulator->SetViewHeight(height);
-  accumulator->SetResolution(size[0], size[1]);
+  accumulator->SetViewDirection(frame.Direction);
+  accumulator->SetViewUp(frame.Up);
+  accumulator->SetViewCenter(frame.Focal);
+  accumulator->SetViewHeight(frame.Height);
+  accumulator->SetResolution(frame.Size[0], frame.Size[1]);
   accumulator->Update();
   ++this->NumberOfAccumulations;
   this->LastPointsUsed = subset ? this->InteractivePoints : total;
   in.Key = key;
-  in.SettingsTime = std::max(accumulator->GetMTime(),
-    std::max(this->GetMTime(), this->LookupTable ? this->LookupTable->GetMTime() : 0));
-  vtkImageData* image = accumulator->GetOutput();
+  in.SettingsTime = this->SettingsTime();
+  in.Valid = this->FillPicture(accumulator->GetOutput(), frame.Size);
+  return in.Valid ? in.Picture.Get() : nullptr;
+}
+
+bool vtkMetropolisImageRepresentation::FillPicture(vtkImageData* image, const int size[2])
+{
+  // The paper's picture: grey C_p (or the points' colours), empty pixels transparent, in
+  // the RGBA array kept from the last frame (no fresh pages for a frame of the same size).
+  vtkInternals& in = *this->Internals;
   vtkDataArray* intensity = image->GetPointData()->GetArray("Intensity");
   vtkDataArray* estimate = image->GetPointData()->GetArray("Estimate");
   vtkDataArray* rgb = image->GetPointData()->GetArray("RGB");
   const vtkIdType pixels = static_cast<vtkIdType>(size[0]) * size[1];
   if (!intensity || !estimate || intensity->GetNumberOfTuples() != pixels)
   {
-    in.Valid = false;
-    return nullptr;
+    return false;
   }
-  // The paper's picture: grey C_p (or the points' colours), empty pixels transparent.
   in.Picture->SetDimensions(size[0], size[1], 1);
-  vtkNew<vtkUnsignedCharArray> rgba;
-  rgba->SetNumberOfComponents(4);
-  rgba->SetNumberOfTuples(pixels);
-  rgba->SetName("RGBA");
-  unsigned char* out = rgba->GetPointer(0);
-  const double scale = 255.0 / std::max(accumulator->GetMaximumIntensity(), 1e-300);
+  in.RGBA->SetNumberOfComponents(4);
+  in.RGBA->SetNumberOfTuples(pixels);
+  unsigned char* out = in.RGBA->GetPointer(0);
+  const double scale = 255.0 / std::max(this->Accumulator->GetMaximumIntensity(), 1e-300);
   for (vtkIdType p = 0; p < pixels; ++p)
   {
     unsigned char* c = out + 4 * p;
@@ -464,9 +498,10 @@ vtkImageData* vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* rende
     }
     c[3] = 255;
   }
-  in.Picture->GetPointData()->SetScalars(rgba);
-  in.Valid = true;
-  return in.Picture;
+  in.RGBA->Modified();
+  in.Picture->GetPointData()->SetScalars(in.RGBA);
+  in.Picture->Modified();
+  return true;
 }
 
 void vtkMetropolisImageRepresentation::PrintSelf(ostream& os, vtkIndent indent)

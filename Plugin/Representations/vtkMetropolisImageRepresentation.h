@@ -31,6 +31,7 @@
 #include "vtkSmartPointer.h" // for the cached data
 
 class vtkActor2D;
+class vtkDataArray;
 class vtkDataObject;
 class vtkImageData;
 class vtkParticleImageAccumulator;
@@ -102,6 +103,12 @@ protected:
   /// The points to accumulate: with Colors from LookupTable for the colouring array, or
   /// without any Colors (Solid Color), kept while nothing they are made of changes.
   vtkDataObject* ColoredPoints(vtkDataObject* data);
+  /// The first InteractivePoints of the points, kept while they do not change.
+  vtkDataObject* InteractiveSubset(vtkDataObject* points);
+  /// The accumulator's, this one's and the colour map's latest modification.
+  vtkMTimeType SettingsTime();
+  /// The picture's RGBA bytes from the accumulator's image; false if it has none.
+  bool FillPicture(vtkImageData* image, const int size[2]);
 
   vtkIdType InteractivePoints = 1000000;
   vtkIdType NumberOfAccumulations = 0;
@@ -122,6 +129,7 @@ private:
   /// The points with each one's colour from LookupTable (Colors), and what they were made of.
   vtkSmartPointer<vtkDataObject> Colored;
   vtkMTimeType ColoredFrom[3] = { 0, 0, 0 };
+  vtkDataArray* ColoredArray = nullptr; ///< the array the colours were mapped from
   double DataBounds[6];
 };
 

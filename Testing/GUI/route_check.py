@@ -23,9 +23,7 @@ import traceback
 import numpy as np
 from paraview import servermanager as sm
 from paraview import simple
-from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkCommand
-from vtkmodules.vtkIOImage import vtkPNGReader
 
 OUTPUT = os.environ['METROPOLIS_GUI_OUTPUT']
 STATE = os.path.join(OUTPUT, 'route_state.json')
@@ -64,17 +62,11 @@ def compare_with_accumulator(view, sampler, name):
     """The screenshot's lit pixels against the accumulator's image for the view's camera
     (in the display's colours: picture_reference.py)."""
     sys.path.insert(0, os.environ['METROPOLIS_TESTING_PYTHON'])
-    from picture_reference import expected_picture
+    from picture_reference import expected_picture, screenshot
     view.OrientationAxesVisibility = 0
     size = [int(v) for v in view.ViewSize]
-    path = os.path.join(OUTPUT, 'route_%s.png' % name)
-    simple.SaveScreenshot(path, view, ImageResolution=size, TransparentBackground=0)
-    reader = vtkPNGReader()
-    reader.SetFileName(path)
-    reader.Update()
-    shot = vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars())
-    w, h = reader.GetOutput().GetDimensions()[:2]
-    shot = shot.reshape(h, w, -1)[:, :, :3].astype(int)
+    shot = screenshot(view, os.path.join(OUTPUT, 'route_%s.png' % name), size)
+    h, w = shot.shape[:2]
     display = simple.GetDisplayProperties(sampler, view)
     lit, expected = expected_picture(sampler, display, view)
     check(lit.shape == (h, w), '%s: the accumulator image is the view size %dx%d' % (name, w, h))

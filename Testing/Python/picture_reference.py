@@ -5,12 +5,24 @@ grid as Source. When the display colours by a point array, each point is given t
 map's colour for its value first (the array mapped through the display's LookupTable, as
 'Colors'), and the illuminant models' RGB is expected; otherwise grey
 floor(Intensity x 255 / I_max + 1/2). Shared by test_image_representation.py (pvpython)
-and Testing/GUI/route_check.py (the GUI)."""
+and Testing/GUI/route_check.py (the GUI), with the screenshot read back as numbers."""
 import numpy as np
 from paraview import servermanager as sm
 from paraview import simple
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonDataModel import vtkPolyData
+from vtkmodules.vtkIOImage import vtkPNGReader
+
+
+def screenshot(view, path, size):
+    """The view saved at `size` (no transparency) and read back: h x w x 3 integers."""
+    simple.SaveScreenshot(path, view, ImageResolution=list(size), TransparentBackground=0)
+    reader = vtkPNGReader()
+    reader.SetFileName(path)
+    reader.Update()
+    image = reader.GetOutput()
+    w, h = image.GetDimensions()[:2]
+    return vtk_to_numpy(image.GetPointData().GetScalars()).reshape(h, w, -1)[:, :, :3].astype(int)
 
 
 def expected_picture(sampler, display, view, make_accumulator=None):

@@ -19,15 +19,13 @@ import tempfile
 import numpy as np
 from paraview import servermanager as sm
 from paraview.simple import *  # noqa: F401,F403
-from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkCommand
-from vtkmodules.vtkIOImage import vtkPNGReader
 
 LoadPlugin(sys.argv[1], remote=False, ns=globals())
 import metropolis_sampling  # noqa: E402, F401
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from picture_reference import expected_picture  # noqa: E402
+from picture_reference import expected_picture, screenshot as read_screenshot  # noqa: E402
 
 failures = []
 
@@ -70,15 +68,7 @@ folder = tempfile.mkdtemp(prefix='metropolis-rep-')
 
 
 def screenshot(name):
-    path = os.path.join(folder, name + '.png')
-    SaveScreenshot(path, view, ImageResolution=[W, H], TransparentBackground=0)
-    reader = vtkPNGReader()
-    reader.SetFileName(path)
-    reader.Update()
-    image = reader.GetOutput()
-    pixels = vtk_to_numpy(image.GetPointData().GetScalars())
-    dims = image.GetDimensions()
-    return pixels.reshape(dims[1], dims[0], -1)[:, :, :3].astype(int)
+    return read_screenshot(view, os.path.join(folder, name + '.png'), [W, H])
 
 
 def compare(name, model):
