@@ -18,3 +18,11 @@ target_link_libraries(MetropolisScale PRIVATE MetropolisSampling::Filters Metrop
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(MetropolisScale PRIVATE -Wall -Wextra)
 endif ()
+
+# Each SamplingMethod's seconds at equal N on the real volumes, side by side (issue 15).
+add_executable(MetropolisMethodTime method_time.cxx)
+target_link_libraries(MetropolisMethodTime PRIVATE MetropolisSampling::Filters
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOXML)
+if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(MetropolisMethodTime PRIVATE -Wall -Wextra)
+endif ()

@@ -107,20 +107,6 @@ const LargeVector<double>& IndependentPrefixFor(const SamplingTables& tables,
   return tables.IndependentPrefix();
 }
 
-/// The block cache DrawByMass takes (densities that draw by mass), else nothing.
-template<class Density, class = void>
-struct DensityBlockMasses
-{
-  struct type
-  {
-  };
-};
-template<class Density>
-struct DensityBlockMasses<Density, std::void_t<typename Density::BlockMasses>>
-{
-  using type = typename Density::BlockMasses;
-};
-
 namespace detail
 {
 /// A chain's sweep: at most this many candidates, sorted by cell (from 2^20 over all chains,
@@ -171,8 +157,11 @@ inline std::size_t BlockAt(const double* prefix, std::size_t blocks, std::size_t
 ///   2. per candidate j, from the key (SplitMixAt, so any order), numbers 8j..8j+7: v =
 ///      number 8j (its cell in the block, IndependentCellIn); its point in the cell from
 ///      8j+1..8j+3 (PointInCell; densities that draw their own take a stream seeded with
-///      number 8j+1), or by mass from 8j+1..8j+7 (PointInCellByDensity), nothing rejected;
-///      else u = number 8j+7: it is accepted when u x bound < rho;
+///      number 8j+1), and u = number 8j+7: it is accepted when u x bound < rho. By mass
+///      (DrawsByMass): v picks the cell by its stored mass (IndependentCellByMass), the
+///      cell is kept when v's excess in it is below its exact mass (InCellByMass: rejected
+///      at most 2^-23 of the time), its point from rho from 8j+1..8j+7
+///      (PointInCellByDensity);
 ///   3. from the chain's stream, the accepted ones shuffled (Fisher-Yates: for q = a-1 down
 ///      to 1, swap q with Below(q + 1)), so that the chain's output is in no spatial order.
 /// Given how many fall in each block, the candidates there are independent draws from its
@@ -180,7 +169,7 @@ inline std::size_t BlockAt(const double* prefix, std::size_t blocks, std::size_t
 /// random order any run of them is too.
 struct ChainSweep
 {
-  ChainSweep(std::vector<double>& sums, std::vector<DrawnPoint>& accepted)
+  ChainSweep(std::vector<double>& sums, HeldPoints& accepted)
     : Sums(sums)
     , Accepted(accepted)
   {
@@ -190,9 +179,9 @@ struct ChainSweep
   double Cap = 0.0; ///< the largest double below the total weight
   std::uint64_t Key = 0;
   std::vector<double>& Sums;
-  std::vector<DrawnPoint>& Accepted; ///< slice s's accepted from Begin[s] (then compacted)
-  std::vector<std::uint64_t> Begin;  ///< candidates of slice s: [Begin[s], Begin[s + 1])
-  std::vector<std::uint64_t> Count;  ///< accepted in slice s
+  HeldPoints& Accepted;             ///< slice s's accepted from Points[Begin[s]] (then compacted)
+  std::vector<std::uint64_t> Begin; ///< candidates of slice s: [Begin[s], Begin[s + 1])
+  std::vector<std::uint64_t> Count; ///< accepted in slice s
 
   /// Step 1 and the slices' candidate ranges.
   void Draw(RandomStream& rng, std::uint64_t m, double total)
@@ -222,7 +211,11 @@ struct ChainSweep
       this->Begin[q] = j;
     }
     this->Count.assign(IndependentSlices, 0);
-    this->Accepted.resize(m);
+    if (this->Accepted.Points.size() < m)
+    {
+      this->Accepted.Points.resize(m);
+    }
+    this->Accepted.clear();
   }
   /// Candidate j's target in [0, total).
   double Target(std::uint64_t j) const { return std::min(this->Sums[j] * this->Scale, this->Cap); }
@@ -231,6 +224,7 @@ struct ChainSweep
   std::size_t Finish(RandomStream& rng)
   {
     std::size_t a = 0;
+    DrawnPoint* points = this->Accepted.Points.data();
     for (std::size_t q = 0; q < IndependentSlices; ++q)
     {
       if (a == this->Begin[q]) // no gap before this slice (nothing rejected so far): in place
@@ -240,113 +234,134 @@ struct ChainSweep
       }
       for (std::uint64_t i = 0; i < this->Count[q]; ++i)
       {
-        this->Accepted[a++] = this->Accepted[this->Begin[q] + i];
+        points[a++] = points[this->Begin[q] + i];
       }
     }
-    this->Accepted.resize(a);
-    for (std::size_t q = a; q-- > 1;)
+    this->Accepted.Begin = 0;
+    this->Accepted.End = a;
+    // The swaps' partners drawn a batch ahead (the same numbers in the same order) and
+    // loaded while the batch before is swapped: they land anywhere in the sweep's points.
+    constexpr std::size_t Batch = 32;
+    std::size_t partner[Batch];
+    for (std::size_t top = a; top > 1;)
     {
-      std::swap(this->Accepted[q], this->Accepted[rng.Below(q + 1)]);
+      const std::size_t n = std::min(Batch, top - 1); // swaps for q = top-1 down to top-n
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        partner[i] = static_cast<std::size_t>(rng.Below(top - i));
+        __builtin_prefetch(points + partner[i]);
+        __builtin_prefetch(reinterpret_cast<const char*>(points + partner[i] + 1) - 1);
+      }
+      for (std::size_t i = 0; i < n; ++i)
+      {
+        std::swap(points[top - 1 - i], points[partner[i]]);
+      }
+      top -= n;
     }
     return a;
   }
 };
 
-/// Step 2 for the candidates of slice q of one chain's sweep, as a pipeline: candidate j's
-/// block is found 2 x IndependentLookAhead candidates ahead of its evaluation, its cell and
-/// point IndependentLookAhead ahead, each stage loading what the next one reads. ByMass
-/// (DrawsByMass): the cell by its exact mass and the point from rho itself, nothing
-/// rejected; then the block is found 3 x IndependentLookAhead ahead and its cells' corners
-/// loaded 2 x IndependentLookAhead ahead.
-template<bool ByMass, class Density>
+/// The look-ahead of a slice's candidates [first, end): stage 1 (the block of candidate j's
+/// target, found by galloping from the last) runs 2 x IndependentLookAhead candidates ahead
+/// of the last stage, stage 2 IndependentLookAhead ahead, each loading what the next reads;
+/// Ring slots hold what a stage leaves for the next.
+struct SlicePipeline
+{
+  static constexpr std::uint64_t D = IndependentLookAhead;
+  static constexpr std::uint64_t Ring = 4 * D; // a power of two above 2 D
+  const double* Prefix;
+  std::size_t Blocks;
+  std::size_t Block;
+  std::size_t BlockOf[Ring];
+
+  SlicePipeline(const LargeVector<double>& prefix, const ChainSweep& sweep, std::uint64_t first)
+    : Prefix(prefix.data())
+    , Blocks(prefix.size() - 1)
+  {
+    const double* lowest =
+      std::upper_bound(this->Prefix, this->Prefix + this->Blocks, sweep.Target(first));
+    this->Block = static_cast<std::size_t>(lowest - this->Prefix) - 1;
+  }
+  /// Stage 1 for candidate j: its block into BlockOf, that block's tables loaded.
+  void FindBlock(const ChainSweep& sweep, const SamplingTables& tables, std::uint64_t j)
+  {
+    this->Block = BlockAt(this->Prefix, this->Blocks, this->Block, sweep.Target(j));
+    this->BlockOf[j % Ring] = this->Block;
+    tables.PrefetchIndependentBlock(this->Block);
+  }
+  /// Runs the stages over [first, end).
+  template<class Second, class Last>
+  void Run(const ChainSweep& sweep,
+    const SamplingTables& tables,
+    std::uint64_t first,
+    std::uint64_t end,
+    Second&& second,
+    Last&& last)
+  {
+    for (std::uint64_t j = first; j < std::min(end, first + 2 * D); ++j)
+    {
+      this->FindBlock(sweep, tables, j);
+    }
+    for (std::uint64_t j = first; j < std::min(end, first + D); ++j)
+    {
+      second(j);
+    }
+    for (std::uint64_t j = first; j < end; ++j)
+    {
+      if (j + 2 * D < end)
+      {
+        this->FindBlock(sweep, tables, j + 2 * D);
+      }
+      if (j + D < end)
+      {
+        second(j + D);
+      }
+      last(j);
+    }
+  }
+};
+
+/// Step 2 for the candidates of slice q of one chain's sweep (at least one), as a pipeline:
+/// candidate j's block is found 2 x IndependentLookAhead candidates ahead of its evaluation,
+/// its cell and point IndependentLookAhead ahead, each stage loading what the next one reads.
+template<class Density>
 void SweepSlice(const Density& density,
   const SamplingTables& tables,
   ChainSweep& sweep,
   std::size_t q,
   typename Density::Cursor& cursor)
 {
-  const LargeVector<double>& prefix = IndependentPrefixFor(tables, density);
-  const std::size_t blocks = prefix.size() - 1;
   const std::uint64_t first = sweep.Begin[q], end = sweep.Begin[q + 1];
   const std::uint64_t key = sweep.Key;
-  DrawnPoint* accepted = sweep.Accepted.data() + first;
+  DrawnPoint* accepted = sweep.Accepted.Points.data() + first;
   std::uint64_t count = 0;
-  if (first == end)
-  {
-    sweep.Count[q] = 0;
-    return;
-  }
-  const double massScale = tables.BoundScale > 0.0 ? 1.0 / tables.BoundScale : 1.0; // ByMass
-  constexpr std::uint64_t D = IndependentLookAhead;
-  constexpr std::uint64_t Ring = 4 * D; // a power of two above 3 D
-  constexpr std::uint64_t Find = ByMass ? 3 * D : 2 * D;
-  std::size_t blockOf[Ring];
+  SlicePipeline pipeline(tables.IndependentPrefix(), sweep, first);
+  constexpr std::uint64_t Ring = SlicePipeline::Ring;
   std::size_t entryOf[Ring];
   glm::dvec3 pointOf[Ring];
-  Evaluation evaluationOf[ByMass ? Ring : 1]; // ByMass: rho and the scalar at the point
-  const double* lowest =
-    std::upper_bound(prefix.data(), prefix.data() + blocks, sweep.Target(first));
-  std::size_t b = static_cast<std::size_t>(lowest - prefix.data()) - 1;
-  auto findBlock = [&](std::uint64_t j)
-  {
-    b = BlockAt(prefix.data(), blocks, b, sweep.Target(j));
-    blockOf[j % Ring] = b;
-    tables.PrefetchIndependentBlock(b);
-  };
-  auto loadCorners = [&](std::uint64_t j)
-  {
-    if constexpr (ByMass)
-    {
-      const std::size_t at = blockOf[j % Ring] * SamplingTables::IndependentBlock;
-      const std::size_t last =
-        std::min(tables.Cells.size(), at + SamplingTables::IndependentBlock) - 1;
-      density.PrefetchCellDensity(tables.Cells[at]);
-      density.PrefetchCellDensity(tables.Cells[last]);
-    }
-  };
-  // ByMass: the last block's masses, reused while candidates stay in it.
-  [[maybe_unused]] typename DensityBlockMasses<Density>::type block{};
   auto placePoint = [&](std::uint64_t j)
   {
     const double v = SplitMixUniform(key, 8 * j);
-    double r[7];
-    for (int n = 0; n < (ByMass ? 7 : 3); ++n)
-    {
-      r[n] = SplitMixUniform(key, 8 * j + 1 + n);
-    }
+    const std::size_t k = tables.IndependentCellIn(pipeline.BlockOf[j % Ring], v);
     glm::dvec3 x;
-    std::size_t k = 0;
-    if constexpr (ByMass)
+    if constexpr (HasPointInCell<Density>::value)
     {
-      const std::size_t at = blockOf[j % Ring] * SamplingTables::IndependentBlock;
-      k = density.DrawByMass(tables.Cells,
-        at,
-        std::min(tables.Cells.size(), at + SamplingTables::IndependentBlock),
-        massScale,
-        v,
-        r,
-        x,
-        evaluationOf[j % Ring],
-        block);
-    }
-    else if constexpr (HasPointInCell<Density>::value)
-    {
-      k = tables.IndependentCellIn(blockOf[j % Ring], v);
+      double r[3];
+      for (int n = 0; n < 3; ++n)
+      {
+        r[n] = SplitMixUniform(key, 8 * j + 1 + n);
+      }
       x = density.PointInCell(tables.Cells[k], r);
     }
     else
     {
-      k = tables.IndependentCellIn(blockOf[j % Ring], v);
       RandomStream own(SplitMixAt(key, 8 * j + 1));
       x = density.UniformPointInCell(tables.Cells[k], own, cursor);
     }
     entryOf[j % Ring] = k;
     pointOf[j % Ring] = x;
-    if constexpr (ByMass)
-    {
-      return; // evaluated where it was drawn
-    }
-    else if constexpr (HasCellHint<Density>::value)
+    if constexpr (HasCellHint<Density>::value)
     {
       density.PrefetchCellData(tables.Cells[k]);
     }
@@ -355,47 +370,21 @@ void SweepSlice(const Density& density,
       density.Prefetch(x);
     }
   };
-  for (std::uint64_t j = first; j < std::min(end, first + Find); ++j)
-  {
-    findBlock(j);
-  }
-  for (std::uint64_t j = first; ByMass && j < std::min(end, first + 2 * D); ++j)
-  {
-    loadCorners(j);
-  }
-  for (std::uint64_t j = first; j < std::min(end, first + D); ++j)
-  {
-    placePoint(j);
-  }
-  for (std::uint64_t j = first; j < end; ++j)
-  {
-    if (j + Find < end)
+  pipeline.Run(sweep,
+    tables,
+    first,
+    end,
+    placePoint,
+    [&](std::uint64_t j)
     {
-      findBlock(j + Find);
-    }
-    if (ByMass && j + 2 * D < end)
-    {
-      loadCorners(j + 2 * D);
-    }
-    if (j + D < end)
-    {
-      placePoint(j + D);
-    }
-    const std::size_t k = entryOf[j % Ring];
-    if constexpr (HasCellHint<Density>::value)
-    {
-      density.HintCell(cursor, tables.Cells[k]); // the point lies in it: no search
-    }
-    Evaluation e;
-    const glm::dvec3& x = pointOf[j % Ring];
-    bool accept = false;
-    if constexpr (ByMass)
-    {
-      e = evaluationOf[j % Ring];
-      accept = e.Density > 0.0; // drawn from rho itself
-    }
-    else
-    {
+      const std::size_t k = entryOf[j % Ring];
+      if constexpr (HasCellHint<Density>::value)
+      {
+        density.HintCell(cursor, tables.Cells[k]); // the point lies in it: no search
+      }
+      Evaluation e;
+      const glm::dvec3& x = pointOf[j % Ring];
+      bool accept = false;
       const double t = SplitMixUniform(key, 8 * j + 7) * tables.Bound(k);
       if constexpr (HasEvaluateIf<Density>::value)
       {
@@ -405,13 +394,66 @@ void SweepSlice(const Density& density,
       {
         accept = density.Evaluate(x, cursor, e) && e.Density > 0.0 && t < e.Density;
       }
-    }
-    if (accept)
-    {
-      accepted[count++] = DrawnPoint{ x, e };
-    }
-  }
+      if (accept)
+      {
+        accepted[count++] = DrawnPoint{ x, e };
+      }
+    });
   sweep.Count[q] = count;
+}
+
+/// SweepSlice for densities that draw by mass (DrawsByMass): candidate j's block is found
+/// 2 x IndependentLookAhead candidates ahead of its evaluation (loading its stored masses
+/// and cell ids), its cell IndependentLookAhead ahead (loading the cell's corners), then
+/// its point from rho in that cell and its evaluation there (InCellByMass), with the
+/// layout's readers dispatched once for the slice.
+template<class Density>
+void SweepSliceByMass(const Density& density,
+  const SamplingTables& tables,
+  ChainSweep& sweep,
+  std::size_t q)
+{
+  const std::uint64_t first = sweep.Begin[q], end = sweep.Begin[q + 1];
+  const std::uint64_t key = sweep.Key;
+  DrawnPoint* accepted = sweep.Accepted.Points.data() + first;
+  const double scale = tables.MassScale();
+  SlicePipeline pipeline(IndependentPrefixFor(tables, density), sweep, first);
+  constexpr std::uint64_t Ring = SlicePipeline::Ring;
+  std::int64_t cellOf[Ring];
+  double excessOf[Ring];
+  auto findCell = [&](std::uint64_t j)
+  {
+    const std::size_t k = tables.IndependentCellByMass(
+      pipeline.BlockOf[j % Ring], SplitMixUniform(key, 8 * j), excessOf[j % Ring]);
+    cellOf[j % Ring] = tables.Cells[k];
+    density.PrefetchCellValues(cellOf[j % Ring]);
+  };
+  sweep.Count[q] = density.WithReaders(
+    [&](auto rhoAt, auto scalarAt)
+    {
+      std::uint64_t count = 0;
+      pipeline.Run(sweep,
+        tables,
+        first,
+        end,
+        findCell,
+        [&](std::uint64_t j)
+        {
+          double r[7];
+          for (int n = 0; n < 7; ++n)
+          {
+            r[n] = SplitMixUniform(key, 8 * j + 1 + n);
+          }
+          DrawnPoint& p = accepted[count];
+          if (density.InCellByMass(
+                cellOf[j % Ring], excessOf[j % Ring], scale, r, rhoAt, scalarAt, p.X, p.E) &&
+              p.E.Density > 0.0)
+          {
+            ++count;
+          }
+        });
+      return count;
+    });
 }
 /// Step 1 of a pass's loop: each chain writes what it holds (points carried over, or its
 /// last sweep's) into its output range from at[c], as far as the range goes.
@@ -426,14 +468,15 @@ void WriteHeld(SamplerState<Density>& state,
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t c = 0; c < chains; ++c)
   {
-    std::vector<DrawnPoint>& held = state.Carry[c];
+    HeldPoints& held = state.Carry[c];
     const std::uint64_t n = std::min<std::uint64_t>(held.size(), offsets[c + 1] - at[c]);
+    const DrawnPoint* points = held.Points.data() + held.Begin;
     for (std::uint64_t i = 0; i < n; ++i)
     {
-      out(at[c] + i, held[i].X, held[i].E);
+      out(at[c] + i, points[i].X, points[i].E);
     }
     at[c] += n;
-    held.erase(held.begin(), held.begin() + static_cast<std::ptrdiff_t>(n));
+    held.Begin += n;
   }
 }
 
@@ -469,15 +512,20 @@ void SweepRound(const Density& density,
       for (std::int64_t c : active)
       {
         const std::size_t slice = static_cast<std::size_t>(q);
+        if (sweeps[c].Begin[slice] == sweeps[c].Begin[slice + 1])
+        {
+          sweeps[c].Count[slice] = 0; // no candidate of this chain here
+          continue;
+        }
         if constexpr (HasCellMass<Density>::value)
         {
           if (byMass)
           {
-            SweepSlice<true>(density, tables, sweeps[c], slice, cursor);
+            SweepSliceByMass(density, tables, sweeps[c], slice);
             continue;
           }
         }
-        SweepSlice<false>(density, tables, sweeps[c], slice, cursor);
+        SweepSlice(density, tables, sweeps[c], slice, cursor);
       }
     }
 #pragma omp for schedule(dynamic, 1)
@@ -524,7 +572,7 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
     state.Streams = RandomStream::MakeStreams(settings.Seed, chains + 1);
     state.Chains.assign(chains, ChainState<Density>());
     state.Carry.resize(chains);
-    for (std::vector<DrawnPoint>& held : state.Carry)
+    for (HeldPoints& held : state.Carry)
     {
       held.clear();
     }

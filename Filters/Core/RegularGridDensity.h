@@ -101,6 +101,12 @@ public:
     const std::int64_t i = std::min(static_cast<std::int64_t>(t.x), this->Dims[0] - 2);
     const std::int64_t j = std::min(static_cast<std::int64_t>(t.y), this->Dims[1] - 2);
     const std::int64_t k = std::min(static_cast<std::int64_t>(t.z), this->Dims[2] - 2);
+    this->PrefetchValues(i, j, k);
+  }
+  /// Start loading the four rows of two corners of cell (i, j, k) in each array an
+  /// evaluation reads.
+  void PrefetchValues(std::int64_t i, std::int64_t j, std::int64_t k) const
+  {
     if (this->Field->ScalarInPlace)
     {
       this->PrefetchCell(i,
@@ -226,86 +232,55 @@ public:
     }
     double c[8];
     this->CornerDensities(cell, c);
-    return this->Spacing.x * this->Spacing.y * this->Spacing.z *
-           (((c[0] + c[1]) + (c[2] + c[3])) + ((c[4] + c[5]) + (c[6] + c[7]))) / 8.0;
+    return MassOfCorners(this->Spacing, c);
   }
-  /// CellMass(cells[c]) for c in [first, end), into masses (ids increasing, as in the
-  /// sampling tables): runs of neighbouring cells along x step their indices instead of
-  /// dividing, and the layout is dispatched once.
-  template<class Ids>
-  void CellMasses(const Ids& cells, std::size_t first, std::size_t end, double* masses) const
+  /// f(rhoAt, scalarAt) with the readers of the pre-classified layout (DrawsCellsByMass):
+  /// the layout dispatched once for a loop of draws (InCellByMass).
+  template<class F>
+  decltype(auto) WithReaders(F&& f) const
   {
-    this->CellMasses(cells, first, end, masses, nullptr);
+    return this->Field->WithValueReaders(f,
+      [&]
+      {
+        const double* r = this->Field->Density.data();
+        const double* v = this->Field->Scalar.data();
+        return f([r](std::size_t id) { return r[id]; }, [v](std::size_t id) { return v[id]; });
+      });
   }
-  /// A block's scaled cell masses and cell indices, kept between the draws of one sweep:
-  /// sorted candidates often fall in the same block in turn (on a small support nearly
-  /// always), and then its masses are not computed again. The same numbers either way.
-  struct BlockMasses
-  {
-    std::size_t First = static_cast<std::size_t>(-1);
-    std::size_t End = 0;
-    double Scale = 0.0;
-    double Masses[8];
-    std::int64_t Indices[8][3];
-    double Total = 0.0;
-  };
-  /// For the independent draws by mass: entry c of cells[first, end) (at most 8 entries)
-  /// chosen with probability its mass / theirs, v x the sum of masses x scale falling in
-  /// it (IndependentCellIn's sums by ByMass weights, in its order), into x its point from
-  /// rho (PointInCellByDensity's), and into e rho and the scalar there, interpolated in the
-  /// chosen cell with the fractions the point was drawn at (Evaluate's weights and sums,
-  /// without locating the point or dividing the cell's id again).
-  /// `block` is reused when it holds cells[first, end) at this scale.
-  template<class Ids>
-  std::size_t DrawByMass(const Ids& cells,
-    std::size_t first,
-    std::size_t end,
+  /// For the independent draws by mass, the cell drawn with probability its stored mass
+  /// (rounded up, SamplingTables::CellMassUp) over the total: it is kept when `excess` (the
+  /// target's place in the cell's stored mass, uniform on [0, stored)) is below its exact
+  /// mass relative to the tables (CellMass x scale), so that each cell is kept with
+  /// probability exact / stored and cells come by their exact masses. Then into x its point
+  /// from rho (PointInCellByDensity's, from r) and into e rho and the scalar there (Evaluate's
+  /// weights and sums, interpolated in this cell without locating the point). False when the
+  /// cell is not kept (at most 2^-23 of the draws). rhoAt and scalarAt are WithReaders'.
+  template<class RhoAt, class ScalarAt>
+  bool InCellByMass(std::int64_t cell,
+    double excess,
     double scale,
-    double v,
     const double r[7],
+    RhoAt rhoAt,
+    ScalarAt scalarAt,
     glm::dvec3& x,
-    Evaluation& e,
-    BlockMasses& block) const
+    Evaluation& e) const
   {
-    if (block.First != first || block.End != end || block.Scale != scale)
-    {
-      this->CellMasses(cells, first, end, block.Masses, block.Indices);
-      double sum = 0.0;
-      for (std::size_t c = first; c < end; ++c)
-      {
-        block.Masses[c - first] *= scale;
-        sum += block.Masses[c - first];
-      }
-      block.First = first;
-      block.End = end;
-      block.Scale = scale;
-      block.Total = sum;
-    }
-    const double* masses = block.Masses;
-    const std::int64_t(*ijk)[3] = block.Indices;
-    const double total = block.Total;
-    const double target = v * total;
-    double sum = 0.0;
-    std::size_t chosen = first, last = first;
-    for (std::size_t c = first; c < end; ++c)
-    {
-      sum += masses[c - first];
-      last = masses[c - first] > 0.0 ? c : last;
-      chosen = last;
-      if (target < sum)
-      {
-        chosen = c;
-        break;
-      }
-    }
-    const std::int64_t* at = ijk[chosen - first];
+    std::int64_t i, j, k;
+    this->CellIndices(cell, i, j, k);
     std::int64_t ids[8];
-    this->CornerIds(at[0], at[1], at[2], ids);
+    this->CornerIds(i, j, k, ids);
     double c[8];
-    this->CornerDensities(ids, c);
-    const glm::dvec3 corner = this->Origin + this->Spacing * glm::dvec3(static_cast<double>(at[0]),
-                                                               static_cast<double>(at[1]),
-                                                               static_cast<double>(at[2]));
+    for (int n = 0; n < 8; ++n)
+    {
+      c[n] = static_cast<double>(rhoAt(static_cast<std::size_t>(ids[n])));
+    }
+    if (!(excess < MassOfCorners(this->Spacing, c) * scale))
+    {
+      return false;
+    }
+    const glm::dvec3 corner = this->Origin + this->Spacing * glm::dvec3(static_cast<double>(i),
+                                                               static_cast<double>(j),
+                                                               static_cast<double>(k));
     const glm::dvec3 f = FractionsFromCorners(c, r);
     x = corner + this->Spacing * f;
     const double gx = 1.0 - f.x, gy = 1.0 - f.y, gz = 1.0 - f.z;
@@ -317,62 +292,74 @@ public:
       f.x * gy * f.z,
       gx * f.y * f.z,
       f.x * f.y * f.z };
-    this->Field->Interpolate(ids, w, 8, e);
-    return chosen;
+    // DensityField::Weighted's sums in its order (c holds rhoAt's values).
+    double rho = 0.0, s = 0.0;
+    for (int n = 0; n < 8; ++n)
+    {
+      rho += w[n] * c[n];
+      s += w[n] * static_cast<double>(scalarAt(static_cast<std::size_t>(ids[n])));
+    }
+    e.Scalar = s;
+    e.Density = rho > 0.0 ? rho : 0.0;
+    return true;
+  }
+  /// Start loading what InCellByMass(cell) reads: the four rows of two corners in rho and
+  /// the scalars (one array where they are stored in pairs). No effect on results.
+  void PrefetchCellValues(std::int64_t cell) const
+  {
+    std::int64_t i, j, k;
+    this->CellIndices(cell, i, j, k);
+    this->PrefetchValues(i, j, k);
+  }
+  /// The integral of the trilinear rho over a cell of this spacing with corner values c:
+  /// its volume times their mean (CellMass's sums).
+  static double MassOfCorners(const glm::dvec3& spacing, const double c[8])
+  {
+    return spacing.x * spacing.y * spacing.z *
+           (((c[0] + c[1]) + (c[2] + c[3])) + ((c[4] + c[5]) + (c[6] + c[7]))) / 8.0;
   }
 
-  /// CellMasses, with each cell's indices into ijk where asked.
+  /// CellMass(cells[c]) for c in [first, end), into masses (ids increasing, as in the
+  /// sampling tables): runs of neighbouring cells along x step their indices instead of
+  /// dividing, and the layout is dispatched once.
   template<class Ids>
-  void CellMasses(const Ids& cells,
-    std::size_t first,
-    std::size_t end,
-    double* masses,
-    std::int64_t (*ijk)[3]) const
+  void CellMasses(const Ids& cells, std::size_t first, std::size_t end, double* masses) const
   {
-    const double volume = this->Spacing.x * this->Spacing.y * this->Spacing.z;
     const std::int64_t sy = this->PointStride[1], sz = this->PointStride[2];
-    auto run = [&](auto rhoAt)
-    {
-      std::int64_t previous = -2, i = 0, j = 0, k = 0;
-      for (std::size_t c = first; c < end; ++c)
+    this->WithReaders(
+      [&](auto rhoAt, auto)
       {
-        const std::int64_t cell = cells[c];
-        if (cell == previous + 1 && i + 1 < this->CellStride[1])
+        std::int64_t previous = -2, i = 0, j = 0, k = 0;
+        for (std::size_t c = first; c < end; ++c)
         {
-          ++i;
+          const std::int64_t cell = cells[c];
+          if (cell == previous + 1 && i + 1 < this->CellStride[1])
+          {
+            ++i;
+          }
+          else
+          {
+            this->CellIndices(cell, i, j, k);
+          }
+          previous = cell;
+          if (this->Field->IsExcluded(cell))
+          {
+            masses[c - first] = 0.0;
+            continue;
+          }
+          const std::size_t v = static_cast<std::size_t>(i + sy * j + sz * k);
+          const std::size_t y = static_cast<std::size_t>(sy), z = static_cast<std::size_t>(sz);
+          const double corners[8] = { static_cast<double>(rhoAt(v)),
+            static_cast<double>(rhoAt(v + 1)),
+            static_cast<double>(rhoAt(v + y)),
+            static_cast<double>(rhoAt(v + 1 + y)),
+            static_cast<double>(rhoAt(v + z)),
+            static_cast<double>(rhoAt(v + 1 + z)),
+            static_cast<double>(rhoAt(v + y + z)),
+            static_cast<double>(rhoAt(v + 1 + y + z)) };
+          masses[c - first] = MassOfCorners(this->Spacing, corners);
         }
-        else
-        {
-          this->CellIndices(cell, i, j, k);
-        }
-        previous = cell;
-        if (ijk)
-        {
-          ijk[c - first][0] = i;
-          ijk[c - first][1] = j;
-          ijk[c - first][2] = k;
-        }
-        if (this->Field->IsExcluded(cell))
-        {
-          masses[c - first] = 0.0;
-          continue;
-        }
-        const std::size_t v = static_cast<std::size_t>(i + sy * j + sz * k);
-        const std::size_t y = static_cast<std::size_t>(sy), z = static_cast<std::size_t>(sz);
-        // CellMass's sums in CellMass's order.
-        const double c0 = rhoAt(v), c1 = rhoAt(v + 1), c2 = rhoAt(v + y), c3 = rhoAt(v + 1 + y);
-        const double c4 = rhoAt(v + z), c5 = rhoAt(v + 1 + z), c6 = rhoAt(v + y + z),
-                     c7 = rhoAt(v + 1 + y + z);
-        masses[c - first] = volume * (((c0 + c1) + (c2 + c3)) + ((c4 + c5) + (c6 + c7))) / 8.0;
-      }
-      return true;
-    };
-    this->Field->WithValueReaders([&](auto rhoAt, auto)
-      { return run([rhoAt](std::size_t id) { return static_cast<double>(rhoAt(id)); }); },
-      [&]
-      {
-        const double* r = this->Field->Density.data();
-        return run([r](std::size_t id) { return r[id]; });
+        return true;
       });
   }
   /// The point of seven uniform numbers r drawn from the trilinear rho inside the cell
@@ -393,19 +380,17 @@ public:
   {
     const double total = ((c[0] + c[1]) + (c[2] + c[3])) + ((c[4] + c[5]) + (c[6] + c[7]));
     const double target = r[0] * total;
+    // The first corner whose running sum passes the target (the sums never fall: that is
+    // the number of sums at or below it), else the last non-zero one; without branches.
     double sum = 0.0;
-    int corner = 0, last = 0;
+    int below = 0, last = 0;
     for (int n = 0; n < 8; ++n)
     {
       sum += c[n];
+      below += sum <= target ? 1 : 0;
       last = c[n] > 0.0 ? n : last;
-      corner = last;
-      if (target < sum)
-      {
-        corner = n;
-        break;
-      }
     }
+    const int corner = below < 8 ? below : last;
     glm::dvec3 f;
     for (int a = 0; a < 3; ++a)
     {

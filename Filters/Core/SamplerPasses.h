@@ -84,6 +84,18 @@ inline std::vector<std::uint64_t> PassOffsets(const std::vector<std::uint64_t>& 
   return offsets;
 }
 
+/// The points a chain of the independent draws holds and has not yet written:
+/// Points[Begin, End). The buffer only grows (each sweep fills it from the start), so that
+/// no sweep pays for fresh or zeroed memory.
+struct HeldPoints
+{
+  std::vector<DrawnPoint> Points;
+  std::size_t Begin = 0;
+  std::size_t End = 0;
+  std::size_t size() const { return this->End - this->Begin; }
+  void clear() { this->Begin = this->End = 0; }
+};
+
 /// Where the chains of one run stand between its passes (RunSampler and
 /// RunIndependentSampler create it at pass 0 and advance it one pass at a time).
 template<class Density>
@@ -97,7 +109,7 @@ struct SamplerState
   /// Independent draws: points chain c accepted and has not yet written (its sorted sweep
   /// that straddled the end of the last pass; also the buffer its next sweep fills), and
   /// how many it has accepted in all.
-  std::vector<std::vector<DrawnPoint>> Carry;
+  std::vector<HeldPoints> Carry;
   std::vector<std::uint64_t> Drawn;
   /// Independent draws: each chain's sorted targets. These and Carry are kept from run to
   /// run (Restart) because fresh pages cost more than filling them on virtual machines.
@@ -109,7 +121,7 @@ struct SamplerState
     SamplerState fresh;
     fresh.SweepSums.swap(this->SweepSums);
     fresh.Carry.swap(this->Carry);
-    for (std::vector<DrawnPoint>& held : fresh.Carry)
+    for (HeldPoints& held : fresh.Carry)
     {
       held.clear();
     }

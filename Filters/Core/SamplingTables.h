@@ -120,6 +120,12 @@ struct SamplingTables
   /// cell; blocks of 16 ran the draws 2x slower, 4 cost 0.4 B/vertex more at 256^3).
   static constexpr std::size_t IndependentBlock = 8;
   mutable LargeVector<double> IndependentBlockSums;
+  /// Aligned with Cells, for the independent draws by mass (built with their prefix sums,
+  /// which sum these): each cell's exact mass times MassScale(), rounded up to a float (4
+  /// bytes a cell). A cell drawn by it is kept with probability exact / stored (at least
+  /// 1 - 2^-23; RegularGridDensity::InCellByMass), so cells come by their exact masses
+  /// without computing the block's masses again for every draw. Empty otherwise.
+  mutable LargeVector<float> CellMassUp;
   mutable bool HaveIndependentCells = false;
   mutable bool IndependentByMass = false; ///< the sums are of exact cell masses
   double TotalMass = 0.0;                 ///< integral of rho over the data set
@@ -175,9 +181,28 @@ struct SamplingTables
   template<class Density>
   MassWeights<Density> ByMass(const Density& density) const
   {
-    return MassWeights<Density>{
-      this, &density, this->BoundScale > 0.0 ? 1.0 / this->BoundScale : 1.0
-    };
+    return MassWeights<Density>{ this, &density, this->MassScale() };
+  }
+  /// The cells' masses are stored relative to BoundScale x their mean volume (a cell of
+  /// mean volume at the largest bound weighs 1), so that their floats stay normal for any
+  /// spacing and any scale of rho.
+  double MassScale() const
+  {
+    const double unit = this->Cells.empty() ? 0.0
+                                            : this->BoundScale * this->SupportVolume /
+                                                static_cast<double>(this->Cells.size());
+    return unit > 0.0 && std::isfinite(unit) ? 1.0 / unit : 1.0;
+  }
+  /// m as a float no smaller than it (0 stays 0; NaN and overflow pass through to the
+  /// prefix sums, which then refuse the total).
+  static float MassUp(double m)
+  {
+    float f = static_cast<float>(m);
+    if (static_cast<double>(f) < m)
+    {
+      f = std::nextafter(f, std::numeric_limits<float>::infinity());
+    }
+    return f;
   }
 
   /// The independent draws' prefix sums of block weights, by volume x bound (built once;
@@ -199,6 +224,15 @@ struct SamplingTables
       LargeVector<double>& prefix = this->IndependentBlockSums;
       prefix.resize(blocks + 1);
       prefix[0] = 0.0;
+      LargeVector<float>& stored = this->CellMassUp;
+      if (byMass)
+      {
+        stored.resize(n);
+      }
+      else
+      {
+        LargeVector<float>().swap(stored);
+      }
       // The blocks' sums on all threads (first touch of the pages included), then one scan.
 #pragma omp parallel for schedule(static)
       for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks); ++b)
@@ -207,7 +241,12 @@ struct SamplingTables
         const std::size_t end = std::min(n, first + IndependentBlock);
         double weights[IndependentBlock];
         w(first, end, weights);
-        double sum = 0.0; // the sum IndependentCellIn forms, in its order
+        for (std::size_t c = first; byMass && c < end; ++c)
+        {
+          stored[c] = MassUp(weights[c - first]);
+          weights[c - first] = static_cast<double>(stored[c]);
+        }
+        double sum = 0.0; // the sum IndependentCellIn (IndependentCellByMass) forms, in its order
         for (std::size_t c = first; c < end; ++c)
         {
           sum += weights[c - first];
@@ -260,11 +299,42 @@ struct SamplingTables
   {
     return this->IndependentCellIn(b, v, this->ByBound());
   }
+  /// The same by the stored masses (CellMassUp, after IndependentPrefix by mass), with
+  /// `excess`: v x the block's total less the stored masses before the cell, uniform on
+  /// [0, stored) given the cell (at or above it only where v x total reached the block's
+  /// upper edge by rounding).
+  std::size_t IndependentCellByMass(std::size_t b, double v, double& excess) const
+  {
+    const std::size_t first = b * IndependentBlock;
+    const std::size_t end = std::min(this->Cells.size(), first + IndependentBlock);
+    const float* m = this->CellMassUp.data();
+    double total = 0.0;
+    for (std::size_t c = first; c < end; ++c)
+    {
+      total += static_cast<double>(m[c]);
+    }
+    const double target = v * total;
+    // The first cell whose running sum passes the target (the number of sums at or below
+    // it: they never fall), else the last non-zero one; without branches.
+    double at = 0.0, before[IndependentBlock];
+    std::size_t below = 0, last = 0;
+    for (std::size_t c = first; c < end; ++c)
+    {
+      before[c - first] = at;
+      at += static_cast<double>(m[c]);
+      below += at <= target ? 1 : 0;
+      last = m[c] > 0.0f ? c - first : last;
+    }
+    const std::size_t chosen = below < end - first ? below : last;
+    excess = target - before[chosen];
+    return first + chosen;
+  }
   /// Start loading block b's bounds, volumes and cell ids (IndependentCellIn, Cells[]).
   void PrefetchIndependentBlock(std::size_t b) const
   {
     const std::size_t first = b * IndependentBlock;
-    __builtin_prefetch(this->CellBound.data() + first);
+    __builtin_prefetch(
+      this->CellMassUp.empty() ? this->CellBound.data() + first : this->CellMassUp.data() + first);
     this->Cells.Prefetch(first);
     if (!this->CellVolume.empty())
     {

@@ -950,9 +950,11 @@ struct SmallTetrahedra
 // the total weight, are the sorted targets; each falls in one block of 8 cells by its sum
 // of cell weights: volume x bound, or the exact mass where rho is trilinear), a key, and
 // per candidate j SplitMix numbers 8j (its cell in the block), 8j+1..8j+3 (its point in the
-// cell, uniform; by mass 8j+1..8j+7, from rho itself), 8j+7 (u, against the bound; by mass nothing
-// is rejected); the accepted ones shuffled with the chain's stream. Blocks found by binary
-// search, not the sampler's galloping from a slice.
+// cell, uniform), 8j+7 (u, against the bound); by mass, 8j picks the cell by its mass rounded
+// up to a float (relative to MassScale) and the cell is kept when 8j's excess in it is below
+// its exact mass, and 8j+1..8j+7 draw its point from rho itself; the accepted ones shuffled
+// with the chain's stream. Blocks found by binary search, not the sampler's galloping from a
+// slice.
 template<class Density>
 std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
   const SamplingTables& tables,
@@ -968,8 +970,15 @@ std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
     {
       if (byMass)
       {
-        // The mass relative to BoundScale, from CellMass.
-        return density.CellMass(tables.Cells[c]) * (1.0 / tables.BoundScale);
+        // The mass relative to MassScale, from CellMass, rounded up to a float.
+        const double exact = density.CellMass(tables.Cells[c]) * tables.MassScale();
+        float up = static_cast<float>(exact);
+        if (static_cast<double>(up) < exact)
+        {
+          up = std::nextafter(up, 1e30f);
+        }
+        EXPECT_GE(static_cast<double>(up), exact);
+        return static_cast<double>(up);
       }
     }
     return tables.Volume(c) * tables.Bound(c);
@@ -998,14 +1007,15 @@ std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
     double at = 0.0;
     for (std::size_t c = b * block; c < end; ++c)
     {
+      const double before = at;
       at += weight(c);
       if (v * sum < at)
       {
-        return c;
+        return std::pair<std::size_t, double>(c, v * sum - before);
       }
     }
     ADD_FAILURE() << "v at the block's edge";
-    return end - 1;
+    return std::pair<std::size_t, double>(end - 1, 0.0);
   };
   const std::uint64_t sweep =
     std::min<std::uint64_t>(65536, std::max<std::uint64_t>(4096, (1u << 20) / chains));
@@ -1035,7 +1045,7 @@ std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
         const double t = std::min(sums[j] * (total / s), std::nextafter(total, 0.0));
         const std::size_t b = static_cast<std::size_t>(
           std::upper_bound(prefix.begin(), prefix.end() - 1, t) - prefix.begin() - 1);
-        const std::size_t k = cellIn(b, SplitMixUniform(key, 8 * j));
+        const auto [k, excess] = cellIn(b, SplitMixUniform(key, 8 * j));
         double r[7];
         for (int n = 0; n < 7; ++n)
         {
@@ -1049,9 +1059,15 @@ std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
             x = density.PointInCellByDensity(tables.Cells[k], r);
           }
         }
+        bool kept = true; // by mass: the cell kept with probability exact / stored mass
+        if constexpr (HasCellMass<Density>::value)
+        {
+          kept = !byMass || excess < density.CellMass(tables.Cells[k]) * tables.MassScale();
+        }
         Evaluation e;
         const bool inside = density.Evaluate(x, cursor, e) && e.Density > 0.0;
-        if (inside && (byMass || SplitMixUniform(key, 8 * j + 7) * tables.Bound(k) < e.Density))
+        if (kept && inside &&
+            (byMass || SplitMixUniform(key, 8 * j + 7) * tables.Bound(k) < e.Density))
         {
           accepted.push_back(x);
         }
@@ -1147,6 +1163,73 @@ TEST(Sampling, SweptIndependentDrawsAreTheSequentialOnes)
       }
     }
   }
+}
+
+// By mass, a cell is drawn by its stored float mass and kept with probability exact /
+// stored, so the stored masses only propose: with them inflated 1x, 3x and 5x in turn (far
+// beyond the float rounding they absorb), the cells still come by their exact masses
+// (chi-square at 1e-5) and the share kept is sum exact / sum stored within 5 sd. Keeping
+// every drawn cell would shift a 5x cell's share by a factor near 5 / 3.
+TEST(Sampling, StoredMassesOnlyProposeCells)
+{
+  SmallGrid grid;
+  const SamplingTables tables = BuildSamplingTables(grid.Density, 1);
+  struct Inflated
+  {
+    const SamplingTables* Tables;
+    const RegularGridDensity* Density;
+    void operator()(std::size_t first, std::size_t end, double* w) const
+    {
+      this->Tables->ByMass (*this->Density)(first, end, w);
+      for (std::size_t c = first; c < end; ++c)
+      {
+        w[c - first] *= 1.0 + 2.0 * static_cast<double>(c % 3);
+      }
+    }
+  };
+  ASSERT_FALSE(tables.IndependentPrefix(Inflated{ &tables, &grid.Density }, true).empty());
+  double exact = 0.0, stored = 0.0;
+  for (std::size_t c = 0; c < tables.Cells.size(); ++c)
+  {
+    exact += grid.Density.CellMass(tables.Cells[c]) * tables.MassScale();
+    stored += static_cast<double>(tables.CellMassUp[c]);
+  }
+  const std::vector<double> p = grid.CellProbabilities(tables);
+  SamplerSettings settings;
+  settings.NumberOfPoints = 300000;
+  settings.NumberOfChains = 4;
+  settings.NumberOfThreads = 2;
+  settings.Seed = 5;
+  std::vector<std::int64_t> cellOf(settings.NumberOfPoints, -1); // written from all threads
+  const SamplerResult result = RunIndependentSampler(
+    grid.Density,
+    tables,
+    settings,
+    [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { cellOf[i] = grid.CellOf(x); },
+    nullptr);
+  ASSERT_TRUE(result.Completed);
+  std::vector<double> counts(p.size(), 0.0);
+  for (std::int64_t c : cellOf)
+  {
+    ASSERT_GE(c, 0);
+    counts[static_cast<std::size_t>(c)] += 1;
+  }
+  ASSERT_TRUE(tables.IndependentByMass); // the inflated table was used, not rebuilt
+  int dof = -1;
+  for (double q : p)
+  {
+    dof += q > 0 ? 1 : 0;
+  }
+  const double n = static_cast<double>(settings.NumberOfPoints);
+  EXPECT_LT(ChiSquare(counts, p, n), ChiSquareBound(dof));
+  const double a = exact / stored;
+  const double steps = static_cast<double>(result.Statistics.Steps);
+  const double kept = static_cast<double>(result.Statistics.Accepted) / steps;
+  EXPECT_NEAR(kept, a, 5.0 * std::sqrt(a * (1.0 - a) / steps))
+    << "kept " << kept << ", expected " << a;
+  std::cout << "stored masses inflated 1x/3x/5x: kept " << kept << " of the cells drawn (expected "
+            << a << "), chi-square " << ChiSquare(counts, p, n) << " (bound " << ChiSquareBound(dof)
+            << ")\n";
 }
 
 // SplitMixAt(key, i) is output i of the SplitMix64 generator seeded with key (Steele, Lea and
