@@ -1,6 +1,6 @@
 #include "vtkMetropolisPointSampler.h"
-#include <vtkAlgorithmOutput.h>
 #include "MetropolisSamplingVersion.h"
+#include <vtkAlgorithmOutput.h>
 
 #include "Core/MethodChoice.h"
 #include "Core/MetropolisChain.h"
@@ -715,14 +715,12 @@ struct Job
   metropolis::MethodChoice Pilots(const Density& density, const metropolis::SamplingTables& tables)
   {
     metropolis::MethodChoice choice;
-    // A candidate's cost against a chain step, measured with real_volumes.py and
-    // methods-style runs (PERFORMANCE.md, "Automatic"): on image data a candidate drawn by
-    // mass costs 1.3-1.9 chain steps (its block's 8 cell masses, the point's corner and hats, then
-    // the evaluation); on tetrahedra 0.2-0.35 (a chain step searches for its cell, a
-    // candidate knows it).
-    choice.CandidateCost = std::is_same_v<Density, metropolis::RegularGridDensity>       ? 1.5
-                           : std::is_same_v<Density, metropolis::TetrahedralMeshDensity> ? 0.25
-                                                                                         : 1.0;
+    // A candidate's cost against a chain step, measured with MetropolisMethodTime and
+    // methods-style runs (PERFORMANCE.md, "Automatic"): on image data 0.7-0.93 drawn by
+    // mass (the time ratio, nothing rejected) and 0.74-1.02 by bound (the time ratio x the
+    // acceptance, post-classified) on the brain MRI, its labels and the tornado, taken as 1;
+    // on tetrahedra 0.2-0.35 (a chain step searches for its cell, a candidate knows it).
+    choice.CandidateCost = std::is_same_v<Density, metropolis::TetrahedralMeshDensity> ? 0.25 : 1.0;
     metropolis::SamplerSettings pilot = this->Settings;
     pilot.NumberOfPoints = std::min<std::uint64_t>(pilot.NumberOfPoints, metropolis::PilotPoints);
     pilot.Seed = metropolis::PilotSeed;

@@ -14,7 +14,12 @@
 //
 //   MetropolisMethodTime --data ../shared/data/mni_icbm152_t1_2009a.vti
 //                        [--volumes brain,segmented,tornado] [--points 4000000] [--rounds 9]
-//                        [--methods Metropolis,Automatic,Independent] [--threads 2]
+//                        [--methods Metropolis,Automatic,Independent] [--threads 2] [--post]
+//
+// --post: post-classified (the scalar interpolated, then the transfer function), where the
+// independent draws cannot take rho as trilinear and draw cells by volume x bound with a
+// rejection step. Printed with each method: its acceptance rate (AcceptanceRate), so that a
+// candidate's cost in chain steps is its time ratio to the chains x the acceptance.
 #include "vtkMetropolisPointSampler.h"
 #include "vtkTornadoSource.h"
 
@@ -76,6 +81,7 @@ int main(int argc, char** argv)
   std::string data, volumes = "brain,segmented,tornado", methods = "Metropolis,Automatic";
   long long points = 4000000;
   int rounds = 9, threads = 2;
+  bool post = false;
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -92,12 +98,14 @@ int main(int argc, char** argv)
       rounds = std::atoi(argv[++i]);
     else if (a == "--threads" && v)
       threads = std::atoi(argv[++i]);
+    else if (a == "--post")
+      post = true;
     else
     {
       std::cerr << "usage: " << argv[0]
                 << " --data mni_icbm152_t1_2009a.vti [--volumes brain,segmented,tornado]"
                    " [--points N] [--rounds R] [--methods Metropolis,Automatic,Independent]"
-                   " [--threads T]\n";
+                   " [--threads T] [--post]\n";
       return 2;
     }
   }
@@ -190,6 +198,8 @@ int main(int argc, char** argv)
       s->SetTransferFunction(tf);
       s->SetSamplingMethod(MethodOf(m));
       s->SetNumberOfThreads(threads);
+      s->SetClassification(post ? vtkMetropolisPointSampler::POST_CLASSIFICATION
+                                : vtkMetropolisPointSampler::PRE_CLASSIFICATION);
       s->SetNumberOfPoints(1000);
       s->Update();
       s->SetNumberOfPoints(points);
@@ -224,10 +234,13 @@ int main(int argc, char** argv)
     {
       vtkStringArray* drew = vtkStringArray::SafeDownCast(
         samplers[m]->GetOutput()->GetFieldData()->GetAbstractArray("SamplingMethod"));
-      std::printf("%-9s %-11s drew %-11s median %.3f s  / %s: %.2f  (rounds",
+      vtkDataArray* acceptance =
+        samplers[m]->GetOutput()->GetFieldData()->GetArray("AcceptanceRate");
+      std::printf("%-9s %-11s drew %-11s acceptance %.3f median %.3f s  / %s: %.2f  (rounds",
         volume.c_str(),
         methodNames[m].c_str(),
         drew ? drew->GetValue(0).c_str() : "?",
+        acceptance ? acceptance->GetTuple1(0) : -1.0,
         Median(seconds[m]),
         methodNames[0].c_str(),
         Median(ratios[m]));

@@ -217,7 +217,8 @@ public:
 
   /// Whether rho is trilinear in each cell (pre-classified point data): then the
   /// independent draws pick a cell by its exact mass (CellMass) and a point in it from rho
-  /// itself (PointInCellByDensity), with nothing to reject.
+  /// itself (PointInCellByDensity): nothing is rejected but a cell whose stored float mass
+  /// exceeds its exact one (InCellByMass).
   bool DrawsCellsByMass() const
   {
     return !this->Field->CellCentred && this->Field->Mode == Classification::Pre;

@@ -149,8 +149,9 @@ struct SamplingTables
 
   /// The weights of entries [first, end) of Cells in the independent draws, into w:
   /// volume x bound (a rejection step follows), or the cells' exact masses where the
-  /// density gives them (nothing to reject: RegularGridDensity::DrawsCellsByMass), relative
-  /// to BoundScale like the bounds (so that rho near 1e-300 stays in the normal doubles).
+  /// density gives them (RegularGridDensity::DrawsCellsByMass; stored rounded up as floats,
+  /// CellMassUp), relative to MassScale() (so that rho near 1e-300 stays in the normal
+  /// numbers).
   struct BoundWeights
   {
     const SamplingTables* Tables;

@@ -1165,14 +1165,28 @@ TEST(Sampling, SweptIndependentDrawsAreTheSequentialOnes)
   }
 }
 
-// By mass, a cell is drawn by its stored float mass and kept with probability exact /
-// stored, so the stored masses only propose: with them inflated 1x, 3x and 5x in turn (far
+// By mass, a cell is drawn by its stored float mass (at or above the exact one, within a
+// float step) and kept with probability exact / stored, so the stored masses only propose:
+// with them inflated 1x, 3x and 5x in turn (far
 // beyond the float rounding they absorb), the cells still come by their exact masses
 // (chi-square at 1e-5) and the share kept is sum exact / sum stored within 5 sd. Keeping
 // every drawn cell would shift a 5x cell's share by a factor near 5 / 3.
 TEST(Sampling, StoredMassesOnlyProposeCells)
 {
   SmallGrid grid;
+  {
+    // As built: each stored mass at or above the exact one, within a float step.
+    const SamplingTables built = BuildSamplingTables(grid.Density, 1);
+    ASSERT_FALSE(IndependentPrefixFor(built, grid.Density).empty());
+    ASSERT_EQ(built.CellMassUp.size(), built.Cells.size());
+    for (std::size_t c = 0; c < built.Cells.size(); ++c)
+    {
+      const double exact = grid.Density.CellMass(built.Cells[c]) * built.MassScale();
+      const double stored = static_cast<double>(built.CellMassUp[c]);
+      EXPECT_GE(stored, exact) << "cell entry " << c;
+      EXPECT_LE(stored, exact * (1.0 + 0x1.0p-23)) << "cell entry " << c;
+    }
+  }
   const SamplingTables tables = BuildSamplingTables(grid.Density, 1);
   struct Inflated
   {

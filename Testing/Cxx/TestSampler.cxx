@@ -1257,7 +1257,7 @@ bool SamePoints(vtkPolyData* a, vtkPolyData* b)
 //    the identity, so rho is the same trilinear field, but the independent draws cannot
 //    take it as trilinear and draw by cell bounds): every cell holds one non-zero corner,
 //    so its mean is 1/8 of its bound and a point costs the independent draws 8 candidates
-//    of 1.5 steps each, while the chains roam the connected support: the chains win.
+//    of a step each, while the chains roam the connected support: the chains win.
 //    (Pre-classified, the independent draws take each cell by its exact mass and a point
 //    from rho itself, nothing rejected, and win here too.)
 TEST(MetropolisPointSampler, AutomaticChoosesTheMethodOfLeastEffort)
@@ -1315,7 +1315,7 @@ TEST(MetropolisPointSampler, AutomaticChoosesTheMethodOfLeastEffort)
     std::cout << scene.Expected << " scene: chain tau " << tau << ", independent acceptance "
               << acceptance << ", candidate cost " << cost << ": " << MethodUsed(automatic)
               << std::endl;
-    EXPECT_EQ(cost, 1.5);
+    EXPECT_EQ(cost, 1.0);
     EXPECT_GT(acceptance, 0.0);
     EXPECT_LE(acceptance, 1.0);
     EXPECT_EQ(MethodUsed(automatic), (cost / acceptance < tau) ? "Independent" : "Metropolis");
