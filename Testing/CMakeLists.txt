@@ -238,6 +238,16 @@ add_test(NAME BenchmarkRealVolumes
   COMMAND ${PVPYTHON} "${bench}/real_volumes.py" --plugin "${plugin_file}" --volumes tornado
     --stride 8 --points 20000 --reference-seeds 3 --resolution 32 --csv "${smoke}/real_volumes.csv")
 set_tests_properties(BenchmarkRealVolumes PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+# Each SamplingMethod's seconds side by side (issue 15; the real volumes with --data in
+# Docs/PERFORMANCE.md), pre- and post-classified.
+add_test(NAME BenchmarkMethodTime
+  COMMAND MetropolisMethodTime --volumes tornado --tornado-dimension 32 --points 20000
+    --rounds 2 --methods Metropolis,Independent,Automatic)
+add_test(NAME BenchmarkMethodTimePost
+  COMMAND MetropolisMethodTime --volumes tornado --tornado-dimension 32 --points 20000
+    --rounds 2 --methods Metropolis,Independent --post)
+set_tests_properties(BenchmarkMethodTime BenchmarkMethodTimePost PROPERTIES
+  ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
 # The compact (pairs) layout beside the in-place one (--pairs: one NaN scalar).
 add_test(NAME BenchmarkScalePairs
   COMMAND MetropolisScale --dimensions 24 --points 20000 --threads 1 --pairs)

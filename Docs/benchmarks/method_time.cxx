@@ -10,11 +10,14 @@
 // the methods are timed in R rounds, each round every method once (a new Seed a round, the
 // order of the methods turning round by round), so that a drift of the machine falls on all
 // of them alike. Printed per method: the median of its seconds, and the median over rounds
-// of its time over the first method's in the same round.
+// of its time over the first method's in the same round. Exit status 1 when a run returns
+// the wrong number of points, draws with another method than asked (Automatic: with neither
+// of the two) or reports an acceptance rate outside (0, 1].
 //
 //   MetropolisMethodTime --data ../shared/data/mni_icbm152_t1_2009a.vti
 //                        [--volumes brain,segmented,tornado] [--points 4000000] [--rounds 9]
 //                        [--methods Metropolis,Automatic,Independent] [--threads 2] [--post]
+//                        [--tornado-dimension 256]
 //
 // --post: post-classified (the scalar interpolated, then the transfer function), where the
 // independent draws cannot take rho as trilinear and draw cells by volume x bound with a
@@ -80,7 +83,7 @@ int main(int argc, char** argv)
 {
   std::string data, volumes = "brain,segmented,tornado", methods = "Metropolis,Automatic";
   long long points = 4000000;
-  int rounds = 9, threads = 2;
+  int rounds = 9, threads = 2, tornadoDimension = 256;
   bool post = false;
   for (int i = 1; i < argc; ++i)
   {
@@ -98,6 +101,8 @@ int main(int argc, char** argv)
       rounds = std::atoi(argv[++i]);
     else if (a == "--threads" && v)
       threads = std::atoi(argv[++i]);
+    else if (a == "--tornado-dimension" && v)
+      tornadoDimension = std::atoi(argv[++i]);
     else if (a == "--post")
       post = true;
     else
@@ -105,7 +110,7 @@ int main(int argc, char** argv)
       std::cerr << "usage: " << argv[0]
                 << " --data mni_icbm152_t1_2009a.vti [--volumes brain,segmented,tornado]"
                    " [--points N] [--rounds R] [--methods Metropolis,Automatic,Independent]"
-                   " [--threads T] [--post]\n";
+                   " [--threads T] [--post] [--tornado-dimension D]\n";
       return 2;
     }
   }
@@ -118,9 +123,10 @@ int main(int argc, char** argv)
       return 2;
     }
   }
-  if (points < 1000 || rounds < 1 || threads < 1 || methodNames.empty())
+  if (points < 1000 || rounds < 1 || threads < 1 || tornadoDimension < 8 || methodNames.empty())
   {
-    std::cerr << "--points >= 1000, --rounds >= 1, --threads >= 1, one method at least\n";
+    std::cerr << "--points >= 1000, --rounds >= 1, --threads >= 1, --tornado-dimension >= 8, "
+                 "one method at least\n";
     return 2;
   }
   int status = 0;
@@ -135,7 +141,7 @@ int main(int argc, char** argv)
     vtkNew<vtkPiecewiseFunction> tf;
     if (volume == "tornado")
     {
-      tornado->SetDimensions(256, 256, 256);
+      tornado->SetDimensions(tornadoDimension, tornadoDimension, tornadoDimension);
       tornado->SetGenerateVelocity(false);
       scene = tornado;
       arrayName = "VelocityMagnitude";
@@ -244,6 +250,16 @@ int main(int argc, char** argv)
         Median(seconds[m]),
         methodNames[0].c_str(),
         Median(ratios[m]));
+      const std::string used = drew ? drew->GetValue(0) : "";
+      const double a = acceptance ? acceptance->GetTuple1(0) : -1.0;
+      if (!(used == methodNames[m] ||
+            (methodNames[m] == "Automatic" && (used == "Metropolis" || used == "Independent"))) ||
+          !(a > 0.0 && a <= 1.0))
+      {
+        std::cerr << volume << " " << methodNames[m] << ": drew with '" << used << "', acceptance "
+                  << a << "\n";
+        status = 1;
+      }
       for (double x : seconds[m])
       {
         std::printf(" %.3f", x);
