@@ -239,24 +239,20 @@ struct ChainSweep
     }
     this->Accepted.Begin = 0;
     this->Accepted.End = a;
-    // The swaps' partners drawn a batch ahead (the same numbers in the same order) and
-    // loaded while the batch before is swapped: they land anywhere in the sweep's points.
-    constexpr std::size_t Batch = 32;
-    std::size_t partner[Batch];
-    for (std::size_t top = a; top > 1;)
+    // The shuffle permutes the points' indices (a few hundred KB, in cache) rather than the
+    // points themselves: the same swaps, and WriteHeld reads Points[Order[i]].
+    std::vector<std::uint32_t>& order = this->Accepted.Order;
+    if (order.size() < a)
     {
-      const std::size_t n = std::min(Batch, top - 1); // swaps for q = top-1 down to top-n
-      for (std::size_t i = 0; i < n; ++i)
-      {
-        partner[i] = static_cast<std::size_t>(rng.Below(top - i));
-        __builtin_prefetch(points + partner[i]);
-        __builtin_prefetch(reinterpret_cast<const char*>(points + partner[i] + 1) - 1);
-      }
-      for (std::size_t i = 0; i < n; ++i)
-      {
-        std::swap(points[top - 1 - i], points[partner[i]]);
-      }
-      top -= n;
+      order.resize(a);
+    }
+    for (std::size_t i = 0; i < a; ++i)
+    {
+      order[i] = static_cast<std::uint32_t>(i);
+    }
+    for (std::size_t q = a; q-- > 1;)
+    {
+      std::swap(order[q], order[rng.Below(q + 1)]);
     }
     return a;
   }
@@ -419,14 +415,13 @@ void SweepSliceByMass(const Density& density,
   const double scale = tables.MassScale();
   SlicePipeline pipeline(IndependentPrefixFor(tables, density), sweep, first);
   constexpr std::uint64_t Ring = SlicePipeline::Ring;
-  std::int64_t cellOf[Ring];
+  std::int64_t cellOf[Ring][3]; // the cell's indices
   double excessOf[Ring];
   auto findCell = [&](std::uint64_t j)
   {
     const std::size_t k = tables.IndependentCellByMass(
       pipeline.BlockOf[j % Ring], SplitMixUniform(key, 8 * j), excessOf[j % Ring]);
-    cellOf[j % Ring] = tables.Cells[k];
-    density.PrefetchCellValues(cellOf[j % Ring]);
+    density.PrefetchCellValues(tables.Cells[k], cellOf[j % Ring]);
   };
   sweep.Count[q] = density.WithReaders(
     [&](auto rhoAt, auto scalarAt)
@@ -470,10 +465,19 @@ void WriteHeld(SamplerState<Density>& state,
   {
     HeldPoints& held = state.Carry[c];
     const std::uint64_t n = std::min<std::uint64_t>(held.size(), offsets[c + 1] - at[c]);
-    const DrawnPoint* points = held.Points.data() + held.Begin;
+    const DrawnPoint* points = held.Points.data();
+    const std::uint32_t* order = held.Order.data() + held.Begin;
+    constexpr std::uint64_t ahead = 16; // the shuffled points lie anywhere in the sweep's
     for (std::uint64_t i = 0; i < n; ++i)
     {
-      out(at[c] + i, points[i].X, points[i].E);
+      if (i + ahead < n)
+      {
+        const DrawnPoint* next = points + order[i + ahead];
+        __builtin_prefetch(next);
+        __builtin_prefetch(reinterpret_cast<const char*>(next + 1) - 1);
+      }
+      const DrawnPoint& p = points[order[i]];
+      out(at[c] + i, p.X, p.E);
     }
     at[c] += n;
     held.Begin += n;

@@ -248,7 +248,8 @@ public:
         return f([r](std::size_t id) { return r[id]; }, [v](std::size_t id) { return v[id]; });
       });
   }
-  /// For the independent draws by mass, the cell drawn with probability its stored mass
+  /// For the independent draws by mass, the cell of indices ijk (PrefetchCellValues'),
+  /// drawn with probability its stored mass
   /// (rounded up, SamplingTables::CellMassUp) over the total: it is kept when `excess` (the
   /// target's place in the cell's stored mass, uniform on [0, stored)) is below its exact
   /// mass relative to the tables (CellMass x scale), so that each cell is kept with
@@ -257,7 +258,7 @@ public:
   /// weights and sums, interpolated in this cell without locating the point). False when the
   /// cell is not kept (at most 2^-23 of the draws). rhoAt and scalarAt are WithReaders'.
   template<class RhoAt, class ScalarAt>
-  bool InCellByMass(std::int64_t cell,
+  bool InCellByMass(const std::int64_t ijk[3],
     double excess,
     double scale,
     const double r[7],
@@ -266,8 +267,7 @@ public:
     glm::dvec3& x,
     Evaluation& e) const
   {
-    std::int64_t i, j, k;
-    this->CellIndices(cell, i, j, k);
+    const std::int64_t i = ijk[0], j = ijk[1], k = ijk[2];
     std::int64_t ids[8];
     this->CornerIds(i, j, k, ids);
     double c[8];
@@ -304,13 +304,13 @@ public:
     e.Density = rho > 0.0 ? rho : 0.0;
     return true;
   }
-  /// Start loading what InCellByMass(cell) reads: the four rows of two corners in rho and
-  /// the scalars (one array where they are stored in pairs). No effect on results.
-  void PrefetchCellValues(std::int64_t cell) const
+  /// The indices of `cell` into ijk, for InCellByMass, and start loading what it reads
+  /// there: the four rows of two corners in rho and the scalars (one array where they are
+  /// stored in pairs). No effect on results.
+  void PrefetchCellValues(std::int64_t cell, std::int64_t ijk[3]) const
   {
-    std::int64_t i, j, k;
-    this->CellIndices(cell, i, j, k);
-    this->PrefetchValues(i, j, k);
+    this->CellIndices(cell, ijk[0], ijk[1], ijk[2]);
+    this->PrefetchValues(ijk[0], ijk[1], ijk[2]);
   }
   /// The integral of the trilinear rho over a cell of this spacing with corner values c:
   /// its volume times their mean (CellMass's sums).

@@ -84,12 +84,14 @@ inline std::vector<std::uint64_t> PassOffsets(const std::vector<std::uint64_t>& 
   return offsets;
 }
 
-/// The points a chain of the independent draws holds and has not yet written:
-/// Points[Begin, End). The buffer only grows (each sweep fills it from the start), so that
+/// The points a chain of the independent draws holds and has not yet written: for i in
+/// [Begin, End), Points[Order[i]] (its sweep's points in the order of cells, and their
+/// shuffled order). The buffers only grow (each sweep fills them from the start), so that
 /// no sweep pays for fresh or zeroed memory.
 struct HeldPoints
 {
   std::vector<DrawnPoint> Points;
+  std::vector<std::uint32_t> Order;
   std::size_t Begin = 0;
   std::size_t End = 0;
   std::size_t size() const { return this->End - this->Begin; }
