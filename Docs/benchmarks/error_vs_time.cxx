@@ -64,9 +64,9 @@
 #include "TetrahedralMeshDensity.h"
 #include "TransferFunction.h"
 
+#include "benchmark_volumes.h"
 #include "vtkMetropolisPointSampler.h"
 #include "vtkParticleImageAccumulator.h"
-#include "vtkTornadoSource.h"
 
 #include <vtkCellArray.h>
 #include <vtkDataArray.h>
@@ -77,10 +77,7 @@
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
-#include <vtkTrivialProducer.h>
-#include <vtkUnsignedCharArray.h>
 #include <vtkUnstructuredGrid.h>
-#include <vtkXMLImageDataReader.h>
 
 #include <algorithm>
 #include <chrono>
@@ -117,7 +114,7 @@ struct Row
   double Count = 0.0; // points or density evaluations
   double Seconds = 0.0;
   double Error = 0.0;
-  int Seeds = 1;          // sampler rows: the seeds pooled in Error
+  int Seeds = 1;           // sampler rows: the seeds pooled in Error
   double LogErrorSd = 0.0; // sampler rows: the standard deviation of log(error) between seeds
 };
 
@@ -185,7 +182,6 @@ double TimeAtError(const std::vector<Row>& rows, double error, bool& extrapolate
   return std::exp(y0 + t * (y1 - y0));
 }
 
-
 // Student's t and the normal distribution, for the thresholds of the shape checks below.
 // The regularised incomplete beta function I_x(a, b) by its continued fraction (modified
 // Lentz), as in Numerical Recipes' betacf; accurate to ~1e-14 here.
@@ -203,10 +199,9 @@ double IncompleteBeta(double a, double b, double x)
   {
     return 1.0 - IncompleteBeta(b, a, 1.0 - x);
   }
-  const double front =
-    std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) +
-      b * std::log1p(-x)) /
-    a;
+  const double front = std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
+                                a * std::log(x) + b * std::log1p(-x)) /
+                       a;
   const double tiny = 1e-300;
   double f = 1.0, c = 1.0, d = 0.0;
   for (int i = 0; i <= 400; ++i)
@@ -310,7 +305,7 @@ int main(int argc, char* argv[])
     else if (arg == "--reference" && more)
     {
       if (std::sscanf(argv[++i], "%d,%lf,%d", &referenceS, &referenceH, &referenceQ) != 3 ||
-        referenceS < 2 || !(referenceH > 0.0) || referenceQ < 1)
+          referenceS < 2 || !(referenceH > 0.0) || referenceQ < 1)
       {
         std::cerr << "--reference takes S,h,Q (S >= 2, h > 0, Q >= 1)\n";
         return 2;
@@ -359,7 +354,7 @@ int main(int argc, char* argv[])
     return 2;
   }
   if ((volume != "tornado" && volume != "brain" && volume != "segmented") ||
-    (volume != "tornado" && (data.empty() || mesh != "image")))
+      (volume != "tornado" && (data.empty() || mesh != "image")))
   {
     std::cerr << "--volume is tornado, or brain or segmented with --data (the MRI's .vti) on "
                  "the image mesh\n";
@@ -373,8 +368,8 @@ int main(int argc, char* argv[])
   if (counts.empty())
   {
     counts = tetrahedral
-      ? std::vector<long long>{ 250000, 500000, 1000000, 2000000, 4000000, 8000000 }
-      : std::vector<long long>{ 500000, 1000000, 2000000, 4000000, 8000000, 16000000 };
+               ? std::vector<long long>{ 250000, 500000, 1000000, 2000000, 4000000, 8000000 }
+               : std::vector<long long>{ 500000, 1000000, 2000000, 4000000, 8000000, 16000000 };
   }
   if (csv.empty())
   {
@@ -394,72 +389,28 @@ int main(int argc, char* argv[])
     return 2;
   }
 
-  // The scene.
+  // The scene (benchmark_volumes.h).
   auto start = std::chrono::steady_clock::now();
-  vtkNew<vtkTornadoSource> tornado;
-  vtkNew<vtkXMLImageDataReader> reader;
-  vtkNew<vtkTrivialProducer> labelled;
-  vtkNew<vtkImageData> labels;
-  vtkAlgorithm* scene = tornado;
-  vtkImageData* grid = nullptr;
-  std::string arrayName = "VelocityMagnitude";
-  vtkNew<vtkPiecewiseFunction> funnel;
+  BenchmarkVolume scene;
+  const std::string problem = scene.Build(volume, data, dimension);
+  if (!problem.empty())
+  {
+    std::cerr << problem << "\n";
+    return 1;
+  }
+  scene.Source->Update();
+  vtkImageData* grid = scene.Grid();
+  const std::string arrayName = scene.ArrayName;
+  vtkPiecewiseFunction* funnel = scene.Function;
   if (volume == "tornado")
   {
-    tornado->SetDimensions(dimension, dimension, dimension);
-    tornado->Update();
-    grid = tornado->GetOutput();
     std::printf("tornado %d^3 generated in %.2f s\n", dimension, Seconds(start));
-    funnel->AddPoint(0.0, 0.0);
-    funnel->AddPoint(0.2, 0.0);
-    funnel->AddPoint(0.32, 1.0);
   }
   else
   {
-    // The real volumes of real_volumes.py: the MRI's T1 through 60:0, 90:1, 140:0.2, 255:0,
-    // or its labels (uint8: 0 below T1 30, 1 to 70, 2 to 110, 3 above) through 1.5:0, 2:1,
-    // 2.5:0 (label 2 only: a thin shell with sharp edges).
-    reader->SetFileName(data.c_str());
-    reader->Update();
-    grid = reader->GetOutput();
-    vtkDataArray* t1 = grid->GetPointData()->GetArray("T1");
-    if (!t1 || grid->GetNumberOfPoints() == 0)
-    {
-      std::cerr << data << ": no image with a point array T1\n";
-      return 1;
-    }
-    scene = reader;
-    arrayName = "T1";
-    if (volume == "brain")
-    {
-      funnel->AddPoint(60, 0);
-      funnel->AddPoint(90, 1);
-      funnel->AddPoint(140, 0.2);
-      funnel->AddPoint(255, 0);
-    }
-    else
-    {
-      vtkNew<vtkUnsignedCharArray> label;
-      label->SetName("Label");
-      label->SetNumberOfTuples(t1->GetNumberOfTuples());
-      for (vtkIdType i = 0; i < t1->GetNumberOfTuples(); ++i)
-      {
-        const double v = t1->GetComponent(i, 0);
-        label->SetValue(i, static_cast<unsigned char>((v >= 30) + (v >= 70) + (v >= 110)));
-      }
-      labels->CopyStructure(grid);
-      labels->GetPointData()->SetScalars(label);
-      labelled->SetOutput(labels);
-      labelled->Update();
-      grid = labels;
-      scene = labelled;
-      arrayName = "Label";
-      funnel->AddPoint(1.5, 0);
-      funnel->AddPoint(2, 1);
-      funnel->AddPoint(2.5, 0);
-    }
     int* d = grid->GetDimensions();
-    std::printf("%s %d x %d x %d read in %.2f s\n", volume.c_str(), d[0], d[1], d[2], Seconds(start));
+    std::printf(
+      "%s %d x %d x %d read in %.2f s\n", volume.c_str(), d[0], d[1], d[2], Seconds(start));
   }
   // The data set the sampler takes: the image, or its tetrahedra (5 per voxel).
   vtkNew<vtkDataSetTriangleFilter> triangulate;
@@ -467,12 +418,12 @@ int main(int argc, char* argv[])
   if (tetrahedral)
   {
     start = std::chrono::steady_clock::now();
-    triangulate->SetInputConnection(tornado->GetOutputPort());
+    triangulate->SetInputConnection(scene.Tornado->GetOutputPort());
     triangulate->Update();
     input = triangulate->GetOutput();
-    if (input->GetNumberOfCells() != 5 * static_cast<vtkIdType>(dimension - 1) * (dimension - 1) *
-          (dimension - 1) ||
-      !input->GetPointData()->GetArray("VelocityMagnitude"))
+    if (input->GetNumberOfCells() !=
+          5 * static_cast<vtkIdType>(dimension - 1) * (dimension - 1) * (dimension - 1) ||
+        !input->GetPointData()->GetArray("VelocityMagnitude"))
     {
       std::cerr << "the tetrahedralised tornado is not 5 tetrahedra per voxel with "
                    "VelocityMagnitude\n";
@@ -492,7 +443,7 @@ int main(int argc, char* argv[])
   }
   else
   {
-    sampler->SetInputConnection(scene->GetOutputPort());
+    sampler->SetInputConnection(scene.Source->GetOutputPort());
   }
   sampler->SetInputArrayToProcess(
     0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, arrayName.c_str());
@@ -714,8 +665,8 @@ int main(int argc, char* argv[])
           estimate.push_back(r.Estimate(m, p));
           if (reference.Mask[p])
           {
-            largest = std::max(largest,
-              std::abs(estimate.back() - reference.Exact[m][p]) / reference.Exact[m][p]);
+            largest = std::max(
+              largest, std::abs(estimate.back() - reference.Exact[m][p]) / reference.Exact[m][p]);
           }
         }
         const double rms = reference.Error(m, estimate);
@@ -765,14 +716,15 @@ int main(int argc, char* argv[])
       for (std::size_t level = 0; level < levels; ++level)
       {
         const long long n = counts[level];
-        const std::string run = std::string(method.Name) + " seed " +
-          std::to_string(seed + s) + " N=" + std::to_string(n);
+        const std::string run = std::string(method.Name) + " seed " + std::to_string(seed + s) +
+                                " N=" + std::to_string(n);
         sampler->SetNumberOfPoints(n);
         auto t0 = std::chrono::steady_clock::now();
         sampler->Update();
         const double sampling = Seconds(t0);
         vtkPolyData* points = vtkPolyData::SafeDownCast(sampler->GetOutputDataObject(0));
-        const long long produced = points ? static_cast<long long>(points->GetNumberOfPoints()) : -1;
+        const long long produced =
+          points ? static_cast<long long>(points->GetNumberOfPoints()) : -1;
         if (produced != n)
         {
           fail(run + ": the sampler produced " + std::to_string(produced) + " points");
@@ -789,7 +741,7 @@ int main(int argc, char* argv[])
           if (countedPoints != static_cast<double>(n))
           {
             fail(run + " " + Models[m] + ": the image counted " + std::to_string(countedPoints) +
-              " points");
+                 " points");
           }
           if (vtkDataArray* mass = image->GetFieldData()->GetArray("TotalMass"))
           {
@@ -802,8 +754,9 @@ int main(int argc, char* argv[])
           }
           if (!valid)
           {
-            fail(run + " " + Models[m] + ": the image is missing, of the wrong size, or holds a "
-                                         "negative or non-finite estimate");
+            fail(run + " " + Models[m] +
+                 ": the image is missing, of the wrong size, or holds a "
+                 "negative or non-finite estimate");
             runError[at(k, m, s, level)] = NAN;
             runSeconds[at(k, m, s, level)] = sampling + accumulation;
             continue;
@@ -987,18 +940,26 @@ int main(int argc, char* argv[])
   // finding, not a broken estimate): there the bound holds the independent draws only, and
   // the chains' errors must be finite and >= 0.
   const auto capped = [&](const std::string& method)
-  { return volume == "tornado" || method == "Independent" || method == "RayIntegration" ||
-      method == "ExactReference"; };
+  {
+    return volume == "tornado" || method == "Independent" || method == "RayIntegration" ||
+           method == "ExactReference";
+  };
   {
     std::size_t bad = 0;
     for (const Row& r : rows)
     {
       const bool ok = std::isfinite(r.Seconds) && r.Seconds > 0.0 && std::isfinite(r.Error) &&
-        r.Error >= 0.0 && (r.Error < 1.0 || !capped(r.Method));
+                      r.Error >= 0.0 && (r.Error < 1.0 || !capped(r.Method));
       if (!ok)
       {
-        std::snprintf(text, sizeof text, "%s %s %s: seconds %g, error %g", r.Method.c_str(),
-          r.Model.c_str(), r.Parameter.c_str(), r.Seconds, r.Error);
+        std::snprintf(text,
+          sizeof text,
+          "%s %s %s: seconds %g, error %g",
+          r.Method.c_str(),
+          r.Model.c_str(),
+          r.Parameter.c_str(),
+          r.Seconds,
+          r.Error);
         report(false, text);
         ++bad;
       }
@@ -1012,15 +973,20 @@ int main(int argc, char* argv[])
         ++bad;
       }
     }
-    std::snprintf(text, sizeof text,
+    std::snprintf(text,
+      sizeof text,
       "every run: seconds positive and finite, error finite and below 1 (%zu rows, %zu sampler "
       "runs; %zu bad)",
-      rows.size(), runError.size(), bad);
+      rows.size(),
+      runError.size(),
+      bad);
     report(bad == 0, text);
-    std::snprintf(text, sizeof text,
+    std::snprintf(text,
+      sizeof text,
       "every sampler run produced and imaged its N points (%zu runs x 3 images; %zu failures "
       "above)",
-      runError.size() / 3, failures.size());
+      runError.size() / 3,
+      failures.size());
     report(failures.empty(), text);
   }
 
@@ -1040,7 +1006,8 @@ int main(int argc, char* argv[])
         worst = std::max(worst, r.Error);
       }
     }
-    std::snprintf(text, sizeof text,
+    std::snprintf(text,
+      sizeof text,
       "X-ray ray integration with h <= 1 cell equals the exact reference: largest RMS "
       "difference %.2e <= 1e-9",
       worst);
@@ -1064,12 +1031,16 @@ int main(int argc, char* argv[])
         smallestRow = &r;
       }
     }
-    std::snprintf(text, sizeof text,
+    std::snprintf(text,
+      sizeof text,
       "reference convergence: largest RMS change to the coarser references %.2e is at least "
       "10x below the smallest reported error %.2e (%s %s %s): %.1fx",
-      referenceChange, smallest, smallestRow ? smallestRow->Method.c_str() : "",
+      referenceChange,
+      smallest,
+      smallestRow ? smallestRow->Method.c_str() : "",
       smallestRow ? smallestRow->Model.c_str() : "",
-      smallestRow ? smallestRow->Parameter.c_str() : "", smallest / referenceChange);
+      smallestRow ? smallestRow->Parameter.c_str() : "",
+      smallest / referenceChange);
     report(smallest >= 10.0 * referenceChange, text);
   }
 
@@ -1104,8 +1075,10 @@ int main(int argc, char* argv[])
     // the double sums of 1e4-1e7 terms (which round at ~1e-12), plus R.
     const double massRatio = accumulatorMass / (total * plane.Du * plane.Dv);
     const double massTolerance = std::ldexp(1.0, -24) + 1e-9 + R;
-    std::snprintf(text, sizeof text,
-      "the images' total mass / the reference image's mass = %.12f, 1 within %.2e", massRatio,
+    std::snprintf(text,
+      sizeof text,
+      "the images' total mass / the reference image's mass = %.12f, 1 within %.2e",
+      massRatio,
       massTolerance);
     report(std::abs(massRatio - 1.0) <= massTolerance, text);
     for (std::size_t level = 0; level < levels; ++level)
@@ -1127,7 +1100,9 @@ int main(int argc, char* argv[])
       predicted /= static_cast<double>(masked);
       std::printf("  X-ray N=%lld: iid prediction of the RMS error %.4f (fewest expected points "
                   "in a counted pixel %.1f); image tau:",
-        counts[level], std::sqrt(predicted), fewest);
+        counts[level],
+        std::sqrt(predicted),
+        fewest);
       double tau[3];
       for (std::size_t k = 0; k < 3; ++k)
       {
@@ -1141,10 +1116,16 @@ int main(int argc, char* argv[])
       }
       std::printf("\n");
       const double tolerance = z * relativeSd / std::sqrt(static_cast<double>(nSeeds));
-      std::snprintf(text, sizeof text,
+      std::snprintf(text,
+        sizeof text,
         "independent sampler, X-ray, N=%lld: image tau %.3f within 1 +- %.3f (z %.2f x the "
         "predicted sd %.4f / sqrt(%d))",
-        counts[level], tau[2], tolerance, z, relativeSd, seeds);
+        counts[level],
+        tau[2],
+        tolerance,
+        z,
+        relativeSd,
+        seeds);
       report(std::abs(tau[2] - 1.0) <= tolerance, text);
     }
   }
@@ -1200,16 +1181,23 @@ int main(int argc, char* argv[])
           const double ratioN =
             static_cast<double>(counts[level + 1]) / static_cast<double>(counts[level]);
           const double upper = std::exp(mean[level + 1]);
-          const double delta =
-            R < upper ? -0.5 * std::log1p(-(R * R) / (upper * upper)) : INFINITY;
+          const double delta = R < upper ? -0.5 * std::log1p(-(R * R) / (upper * upper)) : INFINITY;
           const double expected = unbiased ? -0.5 * std::log(ratioN) : 0.0;
           const double bound = expected + delta + t * se;
           const double d = mean[level + 1] - mean[level];
-          std::snprintf(text, sizeof text,
+          std::snprintf(text,
+            sizeof text,
             "%s %s N=%lld->%lld: error ratio %.3f <= %.3f (%s %.3f; delta %.1e, noise sd of "
             "log E %.3f)",
-            methods[k].Name, Models[m], counts[level], counts[level + 1], std::exp(d),
-            std::exp(bound), unbiased ? "1/sqrt(k)" : "no growth", std::exp(expected), delta,
+            methods[k].Name,
+            Models[m],
+            counts[level],
+            counts[level + 1],
+            std::exp(d),
+            std::exp(bound),
+            unbiased ? "1/sqrt(k)" : "no growth",
+            std::exp(expected),
+            delta,
             sd);
           report(std::isfinite(d) && d <= bound, text);
         }

@@ -23,21 +23,14 @@
 // independent draws cannot take rho as trilinear and draw cells by volume x bound with a
 // rejection step. Printed with each method: its acceptance rate (AcceptanceRate), so that a
 // candidate's cost in chain steps is its time ratio to the chains x the acceptance.
+#include "benchmark_volumes.h"
 #include "vtkMetropolisPointSampler.h"
-#include "vtkTornadoSource.h"
 
 #include <vtkDataArray.h>
 #include <vtkFieldData.h>
-#include <vtkImageData.h>
-#include <vtkNew.h>
-#include <vtkPiecewiseFunction.h>
-#include <vtkPointData.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 #include <vtkStringArray.h>
-#include <vtkTrivialProducer.h>
-#include <vtkUnsignedCharArray.h>
-#include <vtkXMLImageDataReader.h>
 
 #include <algorithm>
 #include <chrono>
@@ -77,194 +70,195 @@ int MethodOf(const std::string& name)
     return vtkMetropolisPointSampler::AUTOMATIC;
   return -1;
 }
-} // namespace
 
-int main(int argc, char** argv)
+struct Options
 {
-  std::string data, volumes = "brain,segmented,tornado", methods = "Metropolis,Automatic";
-  long long points = 4000000;
-  int rounds = 9, threads = 2, tornadoDimension = 256;
-  bool post = false;
+  std::string Data;
+  std::vector<std::string> Volumes{ "brain", "segmented", "tornado" };
+  std::vector<std::string> Methods{ "Metropolis", "Automatic" };
+  long long Points = 4000000;
+  int Rounds = 9;
+  int Threads = 2;
+  int TornadoDimension = 256;
+  bool Post = false;
+};
+
+/// The options into o; false, with a message, when they do not parse.
+bool Parse(int argc, char** argv, Options& o)
+{
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
-    const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
-    if (a == "--data" && v)
-      data = argv[++i];
-    else if (a == "--volumes" && v)
-      volumes = argv[++i];
-    else if (a == "--methods" && v)
-      methods = argv[++i];
-    else if (a == "--points" && v)
-      points = std::atoll(argv[++i]);
-    else if (a == "--rounds" && v)
-      rounds = std::atoi(argv[++i]);
-    else if (a == "--threads" && v)
-      threads = std::atoi(argv[++i]);
-    else if (a == "--tornado-dimension" && v)
-      tornadoDimension = std::atoi(argv[++i]);
+    const bool value = i + 1 < argc;
+    if (a == "--data" && value)
+      o.Data = argv[++i];
+    else if (a == "--volumes" && value)
+      o.Volumes = Split(argv[++i]);
+    else if (a == "--methods" && value)
+      o.Methods = Split(argv[++i]);
+    else if (a == "--points" && value)
+      o.Points = std::atoll(argv[++i]);
+    else if (a == "--rounds" && value)
+      o.Rounds = std::atoi(argv[++i]);
+    else if (a == "--threads" && value)
+      o.Threads = std::atoi(argv[++i]);
+    else if (a == "--tornado-dimension" && value)
+      o.TornadoDimension = std::atoi(argv[++i]);
     else if (a == "--post")
-      post = true;
+      o.Post = true;
     else
     {
       std::cerr << "usage: " << argv[0]
                 << " --data mni_icbm152_t1_2009a.vti [--volumes brain,segmented,tornado]"
                    " [--points N] [--rounds R] [--methods Metropolis,Automatic,Independent]"
                    " [--threads T] [--post] [--tornado-dimension D]\n";
-      return 2;
+      return false;
     }
   }
-  const std::vector<std::string> methodNames = Split(methods);
-  for (const std::string& m : methodNames)
+  for (const std::string& m : o.Methods)
   {
     if (MethodOf(m) < 0)
     {
       std::cerr << "unknown method " << m << "\n";
-      return 2;
+      return false;
     }
   }
-  if (points < 1000 || rounds < 1 || threads < 1 || tornadoDimension < 8 || methodNames.empty())
+  if (o.Points < 1000 || o.Rounds < 1 || o.Threads < 1 || o.TornadoDimension < 8 ||
+      o.Methods.empty())
   {
     std::cerr << "--points >= 1000, --rounds >= 1, --threads >= 1, --tornado-dimension >= 8, "
                  "one method at least\n";
-    return 2;
+    return false;
   }
-  int status = 0;
-  for (const std::string& volume : Split(volumes))
+  return true;
+}
+
+/// One sampler per method on the volume, each updated with 1,000 points and then with N
+/// (the set-up, the pilots, the output's first pages).
+std::vector<vtkSmartPointer<vtkMetropolisPointSampler>> MakeSamplers(BenchmarkVolume& volume,
+  const Options& o)
+{
+  std::vector<vtkSmartPointer<vtkMetropolisPointSampler>> samplers;
+  for (const std::string& m : o.Methods)
   {
-    vtkNew<vtkTornadoSource> tornado;
-    vtkNew<vtkXMLImageDataReader> reader;
-    vtkNew<vtkTrivialProducer> labelled;
-    vtkNew<vtkImageData> labels;
-    vtkAlgorithm* scene = nullptr;
-    std::string arrayName;
-    vtkNew<vtkPiecewiseFunction> tf;
-    if (volume == "tornado")
-    {
-      tornado->SetDimensions(tornadoDimension, tornadoDimension, tornadoDimension);
-      tornado->SetGenerateVelocity(false);
-      scene = tornado;
-      arrayName = "VelocityMagnitude";
-      tf->AddPoint(0.0, 0.0);
-      tf->AddPoint(0.2, 0.0);
-      tf->AddPoint(0.32, 1.0);
-    }
-    else if (volume == "brain" || volume == "segmented")
-    {
-      reader->SetFileName(data.c_str());
-      reader->Update();
-      vtkImageData* grid = reader->GetOutput();
-      vtkDataArray* t1 = grid ? grid->GetPointData()->GetArray("T1") : nullptr;
-      if (!t1)
-      {
-        std::cerr << "--data " << data << ": no image with a point array T1\n";
-        return 1;
-      }
-      scene = reader;
-      arrayName = "T1";
-      if (volume == "brain")
-      {
-        tf->AddPoint(60, 0);
-        tf->AddPoint(90, 1);
-        tf->AddPoint(140, 0.2);
-        tf->AddPoint(255, 0);
-      }
-      else
-      {
-        vtkNew<vtkUnsignedCharArray> label;
-        label->SetName("Label");
-        label->SetNumberOfTuples(t1->GetNumberOfTuples());
-        for (vtkIdType i = 0; i < t1->GetNumberOfTuples(); ++i)
-        {
-          const double x = t1->GetComponent(i, 0);
-          label->SetValue(i, static_cast<unsigned char>((x >= 30) + (x >= 70) + (x >= 110)));
-        }
-        labels->CopyStructure(grid);
-        labels->GetPointData()->SetScalars(label);
-        labelled->SetOutput(labels);
-        scene = labelled;
-        arrayName = "Label";
-        tf->AddPoint(1.5, 0);
-        tf->AddPoint(2, 1);
-        tf->AddPoint(2.5, 0);
-      }
-    }
-    else
-    {
-      std::cerr << "unknown volume " << volume << "\n";
-      return 2;
-    }
-    std::vector<vtkSmartPointer<vtkMetropolisPointSampler>> samplers;
-    for (const std::string& m : methodNames)
-    {
-      auto s = vtkSmartPointer<vtkMetropolisPointSampler>::New();
-      s->SetInputConnection(scene->GetOutputPort());
-      s->SetInputArrayToProcess(
-        0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, arrayName.c_str());
-      s->SetTransferFunction(tf);
-      s->SetSamplingMethod(MethodOf(m));
-      s->SetNumberOfThreads(threads);
-      s->SetClassification(post ? vtkMetropolisPointSampler::POST_CLASSIFICATION
+    auto s = vtkSmartPointer<vtkMetropolisPointSampler>::New();
+    s->SetInputConnection(volume.Source->GetOutputPort());
+    s->SetInputArrayToProcess(
+      0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, volume.ArrayName.c_str());
+    s->SetTransferFunction(volume.Function);
+    s->SetSamplingMethod(MethodOf(m));
+    s->SetNumberOfThreads(o.Threads);
+    s->SetClassification(o.Post ? vtkMetropolisPointSampler::POST_CLASSIFICATION
                                 : vtkMetropolisPointSampler::PRE_CLASSIFICATION);
-      s->SetNumberOfPoints(1000);
-      s->Update();
-      s->SetNumberOfPoints(points);
-      s->Update();
-      samplers.push_back(s);
-    }
-    const std::size_t k = samplers.size();
-    std::vector<std::vector<double>> seconds(k), ratios(k);
-    for (int r = 0; r < rounds; ++r)
+    s->SetNumberOfPoints(1000);
+    s->Update();
+    s->SetNumberOfPoints(o.Points);
+    s->Update();
+    samplers.push_back(s);
+  }
+  return samplers;
+}
+
+/// The rounds: per method its seconds and its ratio to method 0 in the same round. False
+/// when a run returned the wrong number of points.
+bool TimeRounds(const std::vector<vtkSmartPointer<vtkMetropolisPointSampler>>& samplers,
+  const Options& o,
+  const std::string& volume,
+  std::vector<std::vector<double>>& seconds,
+  std::vector<std::vector<double>>& ratios)
+{
+  bool ok = true;
+  const std::size_t k = samplers.size();
+  seconds.assign(k, {});
+  ratios.assign(k, {});
+  for (int r = 0; r < o.Rounds; ++r)
+  {
+    std::vector<double> t(k);
+    for (std::size_t q = 0; q < k; ++q)
     {
-      std::vector<double> t(k);
-      for (std::size_t q = 0; q < k; ++q)
+      const std::size_t m = (q + static_cast<std::size_t>(r)) % k;
+      samplers[m]->SetSeed(static_cast<unsigned>(11 + r));
+      const auto start = std::chrono::steady_clock::now();
+      samplers[m]->Update();
+      t[m] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (samplers[m]->GetOutput()->GetNumberOfPoints() != o.Points)
       {
-        const std::size_t m = (q + static_cast<std::size_t>(r)) % k;
-        samplers[m]->SetSeed(static_cast<unsigned>(11 + r));
-        const auto start = std::chrono::steady_clock::now();
-        samplers[m]->Update();
-        t[m] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        if (samplers[m]->GetOutput()->GetNumberOfPoints() != points)
-        {
-          std::cerr << volume << " " << methodNames[m] << ": wrong number of points\n";
-          status = 1;
-        }
-      }
-      for (std::size_t m = 0; m < k; ++m)
-      {
-        seconds[m].push_back(t[m]);
-        ratios[m].push_back(t[m] / t[0]);
+        std::cerr << volume << " " << o.Methods[m] << ": wrong number of points\n";
+        ok = false;
       }
     }
     for (std::size_t m = 0; m < k; ++m)
     {
-      vtkStringArray* drew = vtkStringArray::SafeDownCast(
-        samplers[m]->GetOutput()->GetFieldData()->GetAbstractArray("SamplingMethod"));
-      vtkDataArray* acceptance =
-        samplers[m]->GetOutput()->GetFieldData()->GetArray("AcceptanceRate");
-      std::printf("%-9s %-11s drew %-11s acceptance %.3f median %.3f s  / %s: %.2f  (rounds",
-        volume.c_str(),
-        methodNames[m].c_str(),
-        drew ? drew->GetValue(0).c_str() : "?",
-        acceptance ? acceptance->GetTuple1(0) : -1.0,
-        Median(seconds[m]),
-        methodNames[0].c_str(),
-        Median(ratios[m]));
-      const std::string used = drew ? drew->GetValue(0) : "";
-      const double a = acceptance ? acceptance->GetTuple1(0) : -1.0;
-      if (!(used == methodNames[m] ||
-            (methodNames[m] == "Automatic" && (used == "Metropolis" || used == "Independent"))) ||
-          !(a > 0.0 && a <= 1.0))
-      {
-        std::cerr << volume << " " << methodNames[m] << ": drew with '" << used << "', acceptance "
-                  << a << "\n";
-        status = 1;
-      }
-      for (double x : seconds[m])
-      {
-        std::printf(" %.3f", x);
-      }
-      std::printf(")\n");
+      seconds[m].push_back(t[m]);
+      ratios[m].push_back(t[m] / t[0]);
+    }
+  }
+  return ok;
+}
+
+/// Prints method m's line; false when it drew with another method than asked (Automatic:
+/// with neither of the two) or its acceptance rate is outside (0, 1].
+bool Report(vtkMetropolisPointSampler* sampler,
+  const Options& o,
+  std::size_t m,
+  const std::string& volume,
+  const std::vector<double>& seconds,
+  const std::vector<double>& ratios)
+{
+  vtkFieldData* fd = sampler->GetOutput()->GetFieldData();
+  vtkStringArray* drew = vtkStringArray::SafeDownCast(fd->GetAbstractArray("SamplingMethod"));
+  vtkDataArray* acceptance = fd->GetArray("AcceptanceRate");
+  const std::string used = drew ? drew->GetValue(0) : "";
+  const double a = acceptance ? acceptance->GetTuple1(0) : -1.0;
+  const std::string& asked = o.Methods[m];
+  std::printf("%-9s %-11s drew %-11s acceptance %.3f median %.3f s  / %s: %.2f  (rounds",
+    volume.c_str(),
+    asked.c_str(),
+    used.empty() ? "?" : used.c_str(),
+    a,
+    Median(seconds),
+    o.Methods[0].c_str(),
+    Median(ratios));
+  for (double x : seconds)
+  {
+    std::printf(" %.3f", x);
+  }
+  std::printf(")\n");
+  if (!(used == asked ||
+        (asked == "Automatic" && (used == "Metropolis" || used == "Independent"))) ||
+      !(a > 0.0 && a <= 1.0))
+  {
+    std::cerr << volume << " " << asked << ": drew with '" << used << "', acceptance " << a << "\n";
+    return false;
+  }
+  return true;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  Options o;
+  if (!Parse(argc, argv, o))
+  {
+    return 2;
+  }
+  int status = 0;
+  for (const std::string& name : o.Volumes)
+  {
+    BenchmarkVolume volume;
+    const std::string problem = volume.Build(name, o.Data, o.TornadoDimension);
+    if (!problem.empty())
+    {
+      std::cerr << problem << "\n";
+      return name == "tornado" || name == "brain" || name == "segmented" ? 1 : 2;
+    }
+    volume.Tornado->SetGenerateVelocity(false);
+    const auto samplers = MakeSamplers(volume, o);
+    std::vector<std::vector<double>> seconds, ratios;
+    status |= TimeRounds(samplers, o, name, seconds, ratios) ? 0 : 1;
+    for (std::size_t m = 0; m < samplers.size(); ++m)
+    {
+      status |= Report(samplers[m], o, m, name, seconds[m], ratios[m]) ? 0 : 1;
     }
     std::fflush(stdout);
   }

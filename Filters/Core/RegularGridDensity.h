@@ -131,37 +131,6 @@ public:
     this->PrefetchCell(i, j, k, scalar, compact ? 8 : (interleaved ? 16 : 8), density, 8);
   }
 
-  /// Start loading the cache lines CellMass(cell) reads: the four rows of two corners of rho
-  /// (with the scalars where they are stored in pairs). No effect on results.
-  void PrefetchCellDensity(std::int64_t cell) const
-  {
-    std::int64_t i, j, k;
-    this->CellIndices(cell, i, j, k);
-    if (this->Field->ScalarInPlace)
-    {
-      this->PrefetchCell(
-        i, j, k, reinterpret_cast<const char*>(this->Field->RhoData()), 4, nullptr, 0);
-      return;
-    }
-    if (!this->Field->Compact.empty())
-    {
-      this->PrefetchCell(
-        i, j, k, reinterpret_cast<const char*>(this->Field->Compact.data()), 8, nullptr, 0);
-      return;
-    }
-    if (!this->Field->Interleaved.empty())
-    {
-      this->PrefetchCell(
-        i, j, k, reinterpret_cast<const char*>(this->Field->Interleaved.data()), 16, nullptr, 0);
-      return;
-    }
-    if (!this->Field->Density.empty())
-    {
-      this->PrefetchCell(
-        i, j, k, reinterpret_cast<const char*>(this->Field->Density.data()), 8, nullptr, 0);
-    }
-  }
-
   std::int64_t NumberOfCells() const { return this->CellStride[2] * (this->Dims[2] - 1); }
 
   /// Prefetch cell (i, j, k)'s vertices (or the cell) in array a (widthA bytes an item) and

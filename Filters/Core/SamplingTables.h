@@ -267,9 +267,36 @@ struct SamplingTables
     }
     return this->IndependentBlockSums;
   }
-  /// The cell of block b where v in [0, 1) falls among its cells' weights w: with the
-  /// block drawn by its sum, each entry c of Cells is drawn with probability w(c) / the
-  /// total, exactly (the same sums in the same order as the block's weight).
+  /// The entry of w[0, n) (n <= IndependentBlock, weights >= 0) where v in [0, 1) falls
+  /// among their running sums: the first whose sum passes v x the total (the number of sums
+  /// at or below it: they never fall), else, where v x total reached the upper edge by
+  /// rounding, the last non-zero one; without branches. Into `excess`: v x total less the
+  /// weights before the entry (uniform on [0, w) given the entry, but at that edge).
+  static std::size_t ChooseInBlock(const double* w, std::size_t n, double v, double& excess)
+  {
+    double total = 0.0;
+    for (std::size_t c = 0; c < n; ++c)
+    {
+      total += w[c];
+    }
+    const double target = v * total;
+    double at = 0.0, before[IndependentBlock];
+    std::size_t below = 0, last = 0;
+    for (std::size_t c = 0; c < n; ++c)
+    {
+      before[c] = at;
+      at += w[c];
+      below += at <= target ? 1 : 0;
+      last = w[c] > 0.0 ? c : last;
+    }
+    const std::size_t chosen = below < n ? below : last;
+    excess = target - before[chosen];
+    return chosen;
+  }
+  /// The cell of block b where v in [0, 1) falls among its cells' weights w
+  /// (ChooseInBlock): with the block drawn by its sum, each entry c of Cells is drawn with
+  /// probability w(c) / the total, exactly (the same sums in the same order as the block's
+  /// weight).
   template<class Weights>
   std::size_t IndependentCellIn(std::size_t b, double v, const Weights& w) const
   {
@@ -277,58 +304,25 @@ struct SamplingTables
     const std::size_t end = std::min(this->Cells.size(), first + IndependentBlock);
     double weights[IndependentBlock];
     w(first, end, weights);
-    double total = 0.0;
-    for (std::size_t c = first; c < end; ++c)
-    {
-      total += weights[c - first];
-    }
-    const double target = v * total;
-    double at = 0.0;
-    std::size_t last = first;
-    for (std::size_t c = first; c < end; ++c)
-    {
-      at += weights[c - first];
-      last = weights[c - first] > 0.0 ? c : last;
-      if (target < at)
-      {
-        return c;
-      }
-    }
-    return last; // v x total at the block's upper edge by rounding
+    double excess;
+    return first + ChooseInBlock(weights, end - first, v, excess);
   }
   std::size_t IndependentCellIn(std::size_t b, double v) const
   {
     return this->IndependentCellIn(b, v, this->ByBound());
   }
   /// The same by the stored masses (CellMassUp, after IndependentPrefix by mass), with
-  /// `excess`: v x the block's total less the stored masses before the cell, uniform on
-  /// [0, stored) given the cell (at or above it only where v x total reached the block's
-  /// upper edge by rounding).
+  /// ChooseInBlock's `excess` in the cell's stored mass.
   std::size_t IndependentCellByMass(std::size_t b, double v, double& excess) const
   {
     const std::size_t first = b * IndependentBlock;
     const std::size_t end = std::min(this->Cells.size(), first + IndependentBlock);
-    const float* m = this->CellMassUp.data();
-    double total = 0.0;
+    double weights[IndependentBlock];
     for (std::size_t c = first; c < end; ++c)
     {
-      total += static_cast<double>(m[c]);
+      weights[c - first] = static_cast<double>(this->CellMassUp[c]);
     }
-    const double target = v * total;
-    // The first cell whose running sum passes the target (the number of sums at or below
-    // it: they never fall), else the last non-zero one; without branches.
-    double at = 0.0, before[IndependentBlock];
-    std::size_t below = 0, last = 0;
-    for (std::size_t c = first; c < end; ++c)
-    {
-      before[c - first] = at;
-      at += static_cast<double>(m[c]);
-      below += at <= target ? 1 : 0;
-      last = m[c] > 0.0f ? c - first : last;
-    }
-    const std::size_t chosen = below < end - first ? below : last;
-    excess = target - before[chosen];
-    return first + chosen;
+    return first + ChooseInBlock(weights, end - first, v, excess);
   }
   /// Start loading block b's bounds, volumes and cell ids (IndependentCellIn, Cells[]).
   void PrefetchIndependentBlock(std::size_t b) const
