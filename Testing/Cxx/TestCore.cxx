@@ -955,6 +955,126 @@ struct SmallTetrahedra
 // its exact mass, and 8j+1..8j+7 draw its point from rho itself; the accepted ones shuffled
 // with the chain's stream. Blocks found by binary search, not the sampler's galloping from a
 // slice.
+// The reference's cells: a cell's weight (volume x bound, or its exact mass rounded up to a
+// float where rho is trilinear in it), the blocks' prefix sums, the block of a target (by
+// binary search) and the cell of v in a block with v's excess in it.
+template<class Density>
+struct ReferenceCells
+{
+  const Density& Field;
+  const SamplingTables& Tables;
+  const bool ByMass;
+  std::vector<double> Prefix;
+
+  ReferenceCells(const Density& density, const SamplingTables& tables)
+    : Field(density)
+    , Tables(tables)
+    , ByMass(DrawsByMass(density))
+  {
+    const std::size_t blocks = (tables.Cells.size() + Block - 1) / Block;
+    this->Prefix.assign(blocks + 1, 0.0);
+    for (std::size_t b = 0; b < blocks; ++b)
+    {
+      double w = 0.0;
+      for (std::size_t c = b * Block; c < this->End(b); ++c)
+      {
+        w += this->Weight(c);
+      }
+      this->Prefix[b + 1] = this->Prefix[b] + w;
+    }
+  }
+  static constexpr std::size_t Block = SamplingTables::IndependentBlock;
+  std::size_t End(std::size_t b) const
+  {
+    return std::min(this->Tables.Cells.size(), (b + 1) * Block);
+  }
+  double Total() const { return this->Prefix.back(); }
+  /// Entry c's exact mass relative to MassScale (by mass only).
+  double Exact(std::size_t c) const
+  {
+    if constexpr (HasCellMass<Density>::value)
+    {
+      return this->Field.CellMass(this->Tables.Cells[c]) * this->Tables.MassScale();
+    }
+    return 0.0;
+  }
+  double Weight(std::size_t c) const
+  {
+    if (this->ByMass)
+    {
+      const double exact = this->Exact(c);
+      float up = static_cast<float>(exact);
+      if (static_cast<double>(up) < exact)
+      {
+        up = std::nextafter(up, 1e30f);
+      }
+      EXPECT_GE(static_cast<double>(up), exact);
+      return static_cast<double>(up);
+    }
+    return this->Tables.Volume(c) * this->Tables.Bound(c);
+  }
+  std::size_t BlockOf(double t) const
+  {
+    return static_cast<std::size_t>(
+      std::upper_bound(this->Prefix.begin(), this->Prefix.end() - 1, t) - this->Prefix.begin() - 1);
+  }
+  std::pair<std::size_t, double> CellIn(std::size_t b, double v) const
+  {
+    double sum = 0.0;
+    for (std::size_t c = b * Block; c < this->End(b); ++c)
+    {
+      sum += this->Weight(c);
+    }
+    double at = 0.0;
+    for (std::size_t c = b * Block; c < this->End(b); ++c)
+    {
+      const double before = at;
+      at += this->Weight(c);
+      if (v * sum < at)
+      {
+        return { c, v * sum - before };
+      }
+    }
+    ADD_FAILURE() << "v at the block's edge";
+    return { this->End(b) - 1, 0.0 };
+  }
+};
+
+// Candidate j of a sweep of key `key` at target t: its point into x, and whether it is
+// accepted (by mass: its cell kept, with probability exact / stored mass).
+template<class Density>
+bool ReferenceCandidate(const ReferenceCells<Density>& cells,
+  std::uint64_t key,
+  std::uint64_t j,
+  double t,
+  typename Density::Cursor& cursor,
+  glm::dvec3& x)
+{
+  const Density& density = cells.Field;
+  const SamplingTables& tables = cells.Tables;
+  const auto [k, excess] = cells.CellIn(cells.BlockOf(t), SplitMixUniform(key, 8 * j));
+  double r[7];
+  for (int n = 0; n < 7; ++n)
+  {
+    r[n] = SplitMixUniform(key, 8 * j + 1 + n);
+  }
+  x = density.PointInCell(tables.Cells[k], r);
+  if constexpr (HasCellMass<Density>::value)
+  {
+    if (cells.ByMass)
+    {
+      x = density.PointInCellByDensity(tables.Cells[k], r);
+    }
+  }
+  Evaluation e;
+  if (!(density.Evaluate(x, cursor, e) && e.Density > 0.0))
+  {
+    return false;
+  }
+  return cells.ByMass ? excess < cells.Exact(k)
+                      : SplitMixUniform(key, 8 * j + 7) * tables.Bound(k) < e.Density;
+}
+
 template<class Density>
 std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
   const SamplingTables& tables,
@@ -962,61 +1082,8 @@ std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
   std::uint64_t n,
   std::uint64_t chains)
 {
-  // A cell's weight: volume x bound, or its exact mass where rho is trilinear in it.
-  const bool byMass = DrawsByMass(density);
-  auto weight = [&](std::size_t c)
-  {
-    if constexpr (HasCellMass<Density>::value)
-    {
-      if (byMass)
-      {
-        // The mass relative to MassScale, from CellMass, rounded up to a float.
-        const double exact = density.CellMass(tables.Cells[c]) * tables.MassScale();
-        float up = static_cast<float>(exact);
-        if (static_cast<double>(up) < exact)
-        {
-          up = std::nextafter(up, 1e30f);
-        }
-        EXPECT_GE(static_cast<double>(up), exact);
-        return static_cast<double>(up);
-      }
-    }
-    return tables.Volume(c) * tables.Bound(c);
-  };
-  const std::size_t block = SamplingTables::IndependentBlock;
-  const std::size_t blocks = (tables.Cells.size() + block - 1) / block;
-  std::vector<double> prefix(blocks + 1, 0.0);
-  for (std::size_t b = 0; b < blocks; ++b)
-  {
-    double w = 0.0;
-    for (std::size_t c = b * block; c < std::min(tables.Cells.size(), (b + 1) * block); ++c)
-    {
-      w += weight(c);
-    }
-    prefix[b + 1] = prefix[b] + w;
-  }
-  const double total = prefix.back();
-  auto cellIn = [&](std::size_t b, double v)
-  {
-    double sum = 0.0;
-    const std::size_t end = std::min(tables.Cells.size(), (b + 1) * block);
-    for (std::size_t c = b * block; c < end; ++c)
-    {
-      sum += weight(c);
-    }
-    double at = 0.0;
-    for (std::size_t c = b * block; c < end; ++c)
-    {
-      const double before = at;
-      at += weight(c);
-      if (v * sum < at)
-      {
-        return std::pair<std::size_t, double>(c, v * sum - before);
-      }
-    }
-    ADD_FAILURE() << "v at the block's edge";
-    return std::pair<std::size_t, double>(end - 1, 0.0);
-  };
+  const ReferenceCells<Density> cells(density, tables);
+  const double total = cells.Total();
   const std::uint64_t sweep =
     std::min<std::uint64_t>(65536, std::max<std::uint64_t>(4096, (1u << 20) / chains));
   std::vector<RandomStream> streams = RandomStream::MakeStreams(seed, chains + 1);
@@ -1043,31 +1110,8 @@ std::vector<glm::dvec3> SequentialIndependentDraws(const Density& density,
       for (std::uint64_t j = 0; j < m; ++j)
       {
         const double t = std::min(sums[j] * (total / s), std::nextafter(total, 0.0));
-        const std::size_t b = static_cast<std::size_t>(
-          std::upper_bound(prefix.begin(), prefix.end() - 1, t) - prefix.begin() - 1);
-        const auto [k, excess] = cellIn(b, SplitMixUniform(key, 8 * j));
-        double r[7];
-        for (int n = 0; n < 7; ++n)
-        {
-          r[n] = SplitMixUniform(key, 8 * j + 1 + n);
-        }
-        glm::dvec3 x = density.PointInCell(tables.Cells[k], r);
-        if constexpr (HasCellMass<Density>::value)
-        {
-          if (byMass)
-          {
-            x = density.PointInCellByDensity(tables.Cells[k], r);
-          }
-        }
-        bool kept = true; // by mass: the cell kept with probability exact / stored mass
-        if constexpr (HasCellMass<Density>::value)
-        {
-          kept = !byMass || excess < density.CellMass(tables.Cells[k]) * tables.MassScale();
-        }
-        Evaluation e;
-        const bool inside = density.Evaluate(x, cursor, e) && e.Density > 0.0;
-        if (kept && inside &&
-            (byMass || SplitMixUniform(key, 8 * j + 7) * tables.Bound(k) < e.Density))
+        glm::dvec3 x;
+        if (ReferenceCandidate(cells, key, j, t, cursor, x))
         {
           accepted.push_back(x);
         }
