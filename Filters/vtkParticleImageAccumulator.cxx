@@ -1066,6 +1066,64 @@ bool vtkParticleImageAccumulator::CheckPass(vtkDataObject* meta, int passes)
   return true;
 }
 
+namespace
+{
+/// Every rank of a distributed execution passes this once, with whether it failed: all
+/// fail if one does. A rank that leaves before it (an error) passes it on its way out.
+class RankCheckpoint
+{
+public:
+  RankCheckpoint(vtkObject* self, vtkMultiProcessController* controller)
+    : Self(self)
+    , Controller(controller)
+  {
+  }
+  ~RankCheckpoint()
+  {
+    if (this->Controller && !this->Checked)
+    {
+      this->Pass(true);
+    }
+  }
+  RankCheckpoint(const RankCheckpoint&) = delete;
+  RankCheckpoint& operator=(const RankCheckpoint&) = delete;
+  /// True when no rank failed.
+  bool Pass(bool failed)
+  {
+    this->Checked = true;
+    const int local = failed ? 1 : 0;
+    int global = 0;
+    this->Controller->AllReduce(&local, &global, 1, vtkCommunicator::MAX_OP);
+    if (global && !failed)
+    {
+      vtkErrorWithObjectMacro(this->Self, "Another rank failed: no image (see its message).");
+    }
+    return global == 0;
+  }
+
+private:
+  vtkObject* Self;
+  vtkMultiProcessController* Controller;
+  bool Checked = false;
+};
+} // namespace
+
+bool vtkParticleImageAccumulator::CheckParameters()
+{
+  if (!(this->AttenuationA > 0.0) || !std::isfinite(this->AttenuationA))
+  {
+    vtkErrorMacro("AttenuationA must be positive and finite; it is " << this->AttenuationA << ".");
+    return false;
+  }
+  if (!(this->MaximumIntensity > 0.0) || !std::isfinite(this->MaximumIntensity))
+  {
+    vtkErrorMacro(
+      "MaximumIntensity must be positive and finite; it is " << this->MaximumIntensity << ".");
+    return false;
+  }
+  return true;
+}
+
 int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
@@ -1096,45 +1154,13 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
   output->Initialize();
 
   // Distributed (MPI pieces): each rank projects its own points; the per-pixel sums (and
-  // z_max, by maximum) are reduced over all ranks, which all hold the whole image. Every
-  // rank passes the checkpoint once, on its way out if it failed before it.
+  // z_max, by maximum) are reduced over all ranks, which all hold the whole image.
   vtkExecution e;
   e.Self = this;
   e.Controller = metropolis::DistributedController(outputVector->GetInformationObject(0));
-  bool checked = false;
-  auto checkpoint = [&](bool failed)
-  {
-    checked = true;
-    const int local = failed ? 1 : 0;
-    int global = 0;
-    e.Controller->AllReduce(&local, &global, 1, vtkCommunicator::MAX_OP);
-    if (global && !failed)
-    {
-      vtkErrorMacro("Another rank failed: no image (see its message).");
-    }
-    return global == 0;
-  };
-  metropolis::OnExit exitCheckpoint(
-    [&]()
-    {
-      if (e.Controller && !checked)
-      {
-        checkpoint(true);
-      }
-    });
+  RankCheckpoint checkpoint(this, e.Controller);
 
-  if (!(this->AttenuationA > 0.0) || !std::isfinite(this->AttenuationA))
-  {
-    vtkErrorMacro("AttenuationA must be positive and finite; it is " << this->AttenuationA << ".");
-    return 0;
-  }
-  if (!(this->MaximumIntensity > 0.0) || !std::isfinite(this->MaximumIntensity))
-  {
-    vtkErrorMacro(
-      "MaximumIntensity must be positive and finite; it is " << this->MaximumIntensity << ".");
-    return 0;
-  }
-  if (!this->GatherInputs(input, source, e) ||
+  if (!this->CheckParameters() || !this->GatherInputs(input, source, e) ||
       !this->SetUpPlane(outputVector->GetInformationObject(0), e) ||
       !this->CheckPass(e.Meta, passes))
   {
@@ -1147,7 +1173,7 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
   {
     return 0;
   }
-  if (e.Controller && !checkpoint(false))
+  if (e.Controller && !checkpoint.Pass(false))
   {
     return 0;
   }

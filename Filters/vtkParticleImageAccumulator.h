@@ -240,7 +240,8 @@ private:
     std::vector<double>& converted);
   bool UpdatingInput = false; ///< BoundsFromUpdatedInput is updating the input
   // The steps of RequestData.
-  class vtkExecution; // what one execution sees: its inputs as leaves, the image plane
+  class vtkExecution;     // what one execution sees: its inputs as leaves, the image plane
+  bool CheckParameters(); ///< AttenuationA and MaximumIntensity positive and finite
   bool GatherInputs(vtkDataObject* input, vtkDataObject* source, vtkExecution& e);
   bool SetUpPlane(vtkInformation* outInfo, vtkExecution& e);
   bool CheckPass(vtkDataObject* meta, int passes);
