@@ -1584,6 +1584,7 @@ void ExtractLeafScalars(vtkMetropolisPointSampler* self,
       return;
     }
   }
+  range.NonFinite = 0; // counted again by the copy below (the range pass may have counted)
   if (pairs && CompactScalars(array, component))
   {
     field.Compact.resize(2 * n); // (rho, scalar) as floats: PreClassifyCompact

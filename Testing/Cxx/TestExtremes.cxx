@@ -320,36 +320,54 @@ TEST(Extremes, EveryArrayType)
   }
 }
 
-// NaN and Inf scalars: density 0 there, one warning, nothing non-finite in the output,
-// and the rest follows the exact masses (computed with rho = 0 at those vertices).
+// NaN and Inf scalars: density 0 there, one warning that counts them, nothing non-finite in
+// the output, and the rest follows the exact masses (computed with rho = 0 at those
+// vertices). In a double array, and in a float array, whose range pass (for reading it in
+// place) finds them before the compact copy: counted once.
 TEST(Extremes, NaNAndInfScalars)
 {
   const int dims[3] = { 9, 8, 7 };
   const double origin[3] = { 0, 0, 0 }, spacing[3] = { 0.2, 0.2, 0.2 };
-  auto image = testdata::MakeImage(dims, origin, spacing, Smooth);
-  vtkDataArray* f = image->GetPointData()->GetArray("f");
-  for (vtkIdType i = 0; i < f->GetNumberOfTuples(); i += 11)
+  for (bool asFloat : { false, true })
   {
-    f->SetComponent(i, 0, i % 2 ? std::nan("") : INFINITY);
-  }
-  vtkNew<vtkMetropolisPointSampler> sampler;
-  sampler->SetTransferFunction(Linear(0.0, 0.0, 1.0, 1.0));
-  sampler->SetNumberOfPoints(200000);
-  ErrorCatcher messages(sampler);
-  auto out = Sample(image, sampler);
-  EXPECT_EQ(messages.Warnings, 1) << messages.Messages;
-  EXPECT_NE(messages.Messages.find("non-finite"), std::string::npos);
-  ExpectFinite(out);
-  const std::vector<double> masses = testdata::ExactCellMasses(
-    image,
-    [f](vtkIdType i)
+    auto image = testdata::MakeImage(dims, origin, spacing, Smooth);
+    vtkDataArray* f = image->GetPointData()->GetArray("f");
+    int bad = 0;
+    for (vtkIdType i = 0; i < f->GetNumberOfTuples(); i += 11)
     {
-      const double v = f->GetComponent(i, 0);
-      return std::isfinite(v) ? std::min(1.0, std::max(0.0, v)) : 0.0;
-    },
-    false);
-  const auto check = testdata::CheckDistribution(out, 16, image, masses, Groups(image), 27);
-  EXPECT_LT(check.MaxAbsZ, 4.5) << check.Report();
+      f->SetComponent(i, 0, i % 2 ? std::nan("") : INFINITY);
+      ++bad;
+    }
+    if (asFloat)
+    {
+      vtkNew<vtkFloatArray> floats;
+      floats->DeepCopy(f);
+      floats->SetName("f");
+      image->GetPointData()->AddArray(floats); // replaces the double "f"
+      f = image->GetPointData()->GetArray("f");
+      ASSERT_EQ(f->GetDataType(), VTK_FLOAT);
+    }
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetTransferFunction(Linear(0.0, 0.0, 1.0, 1.0));
+    sampler->SetNumberOfPoints(200000);
+    ErrorCatcher messages(sampler);
+    auto out = Sample(image, sampler);
+    EXPECT_EQ(messages.Warnings, 1) << messages.Messages;
+    EXPECT_NE(
+      messages.Messages.find(std::to_string(bad) + " non-finite scalar values"), std::string::npos)
+      << (asFloat ? "float: " : "double: ") << messages.Messages;
+    ExpectFinite(out);
+    const std::vector<double> masses = testdata::ExactCellMasses(
+      image,
+      [f](vtkIdType i)
+      {
+        const double v = f->GetComponent(i, 0);
+        return std::isfinite(v) ? std::min(1.0, std::max(0.0, v)) : 0.0;
+      },
+      false);
+    const auto check = testdata::CheckDistribution(out, 16, image, masses, Groups(image), 27);
+    EXPECT_LT(check.MaxAbsZ, 4.5) << check.Report();
+  }
 }
 
 // Zero-volume tetrahedra (flat, duplicate points) are skipped with a warning; inverted
