@@ -302,6 +302,7 @@ public:
   std::size_t Pixels = 0;
   const char* BoundsFrom = "SourceBounds";
   int Threads = 1;
+  std::vector<double> Occluder; ///< per pixel, the opaque surface's depth (empty: none)
 };
 
 // A run (one execution, or the passes and sweeps of a streamed run, NumberOfPasses > 1)
@@ -391,7 +392,7 @@ public:
   /// First execution, after the checkpoint: z_max and the colour decision reduced over
   /// the ranks, fresh sums; the first sweep weights the pixels whose line meets the
   /// support, the others (NaN) wait for the points' z_max.
-  void BeginShared(const vtkExecution& e)
+  void BeginShared(vtkExecution& e)
   {
     this->Colored = e.Colors;
     if (e.Controller)
@@ -410,6 +411,8 @@ public:
       e.Controller->AllReduce(&local, &all, 1, vtkCommunicator::MIN_OP);
       this->Colored = all == 1;
     }
+    this->Sums.Occluder = std::move(e.Occluder);
+    this->Sums.CountAttenuated = e.Self->GetComputeOpacity();
     metropolis::ResetSums(e.Plane, this->Sums, this->Colored);
     if (this->Sums.Model == metropolis::RenderingModel::AttenuatedIlluminant)
     {
@@ -441,8 +444,11 @@ public:
         WithPointAccess(part.Data->GetPoints(),
           [&](auto&& point)
           {
-            const std::vector<double> z = metropolis::ZMaxFromPoints(
-              e.Plane, static_cast<std::uint64_t>(part.Size), point, -INFINITY);
+            const std::vector<double> z = metropolis::ZMaxFromPoints(e.Plane,
+              static_cast<std::uint64_t>(part.Size),
+              point,
+              -INFINITY,
+              this->Sums.Occluder.empty() ? nullptr : this->Sums.Occluder.data());
             for (std::size_t p = 0; p < e.Pixels; ++p)
             {
               this->FromPoints[p] = std::max(this->FromPoints[p], z[p]);
@@ -454,8 +460,10 @@ public:
       return;
     }
     const std::uint64_t outside = this->Sums.Outside;
+    const std::uint64_t occluded = this->Sums.Occluded;
     this->AccumulatePoints(e, attenuation);
     this->Sums.Outside = outside;
+    this->Sums.Occluded = occluded;
   }
 
   void AccumulatePoints(const vtkExecution& e, double attenuation)
@@ -557,10 +565,11 @@ public:
     {
       ReduceVector(e.Controller, *v, vtkCommunicator::SUM_OP);
     }
-    const std::uint64_t local[2] = { this->Points, sums.Outside };
-    std::uint64_t total[2] = { 0, 0 };
-    e.Controller->AllReduce(local, total, 2, vtkCommunicator::SUM_OP);
+    const std::uint64_t local[3] = { this->Points, sums.Outside, sums.Occluded };
+    std::uint64_t total[3] = { 0, 0, 0 };
+    e.Controller->AllReduce(local, total, 3, vtkCommunicator::SUM_OP);
     sums.Outside = total[1];
+    sums.Occluded = total[2];
     return total[0];
   }
 };
@@ -596,6 +605,19 @@ void vtkParticleImageAccumulator::WriteImage(const vtkExecution& e,
   pd->AddArray(intensityArray);
   pd->SetScalars(intensityArray);
   pd->AddArray(DoubleArray("Estimate", estimate));
+  if (self->GetComputeOpacity())
+  {
+    double unit = self->GetOpacityUnitDistance();
+    if (!(unit > 0.0))
+    {
+      const double h = FieldScalar(e.Meta, "CharacteristicCellSize", 0.0);
+      unit = h > 0.0 && std::isfinite(h) ? h : 1.0;
+    }
+    std::vector<double> opacity;
+    metropolis::FinishOpacity(sums, totalPoints, totalMass, plane.Du * plane.Dv, unit, opacity);
+    pd->AddArray(DoubleArray("Opacity", opacity));
+    AddScalar(output->GetFieldData(), "OpacityUnitDistance", unit);
+  }
   if (!sums.Count.empty())
   {
     vtkNew<vtkTypeUInt64Array> count;
@@ -633,6 +655,10 @@ void vtkParticleImageAccumulator::WriteImage(const vtkExecution& e,
   AddString(fd, "RenderingModel", ModelName(self->GetRenderingModel()));
   AddScalar(fd, "NumberOfPoints", static_cast<double>(totalPoints));
   AddScalar(fd, "OutsidePoints", static_cast<double>(sums.Outside));
+  if (!sums.Occluder.empty())
+  {
+    AddScalar(fd, "OccludedPoints", static_cast<double>(sums.Occluded));
+  }
   AddScalar(fd, "TotalMass", totalMass);
   double peak = 0.0;
   for (double v : estimate)
@@ -658,7 +684,7 @@ void vtkParticleImageAccumulator::WriteImage(const vtkExecution& e,
 vtkParticleImageAccumulator::vtkParticleImageAccumulator()
   : Internals(new vtkInternals)
 {
-  this->SetNumberOfInputPorts(2);
+  this->SetNumberOfInputPorts(3);
 }
 
 vtkParticleImageAccumulator::~vtkParticleImageAccumulator()
@@ -675,10 +701,28 @@ int vtkParticleImageAccumulator::FillInputPortInformation(int port, vtkInformati
     info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
     return 1;
   }
+  if (port == 2)
+  {
+    info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkImageData");
+    info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
+    return 1;
+  }
   info->Set(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkDataSet");
   info->Append(vtkAlgorithm::INPUT_REQUIRED_DATA_TYPE(), "vtkCompositeDataSet");
   info->Set(vtkAlgorithm::INPUT_IS_OPTIONAL(), 1);
   return 1;
+}
+
+void vtkParticleImageAccumulator::SetOccluderData(vtkImageData* occluder)
+{
+  if (occluder)
+  {
+    this->SetInputDataObject(2, occluder);
+  }
+  else
+  {
+    this->SetInputConnection(2, nullptr);
+  }
 }
 
 bool vtkParticleImageAccumulator::BoundsFromUpdatedInput(double bounds[6])
@@ -988,6 +1032,34 @@ bool vtkParticleImageAccumulator::GatherInputs(vtkDataObject* input,
   return true;
 }
 
+bool vtkParticleImageAccumulator::GatherOccluder(vtkImageData* occluder, vtkExecution& e)
+{
+  if (!occluder)
+  {
+    return true;
+  }
+  vtkDataArray* depth = occluder->GetPointData()->GetScalars();
+  const int* dims = occluder->GetDimensions();
+  const std::size_t width = static_cast<std::size_t>(e.Extent[1] - e.Extent[0] + 1);
+  if (!depth || depth->GetNumberOfComponents() != 1 ||
+      static_cast<std::size_t>(depth->GetNumberOfTuples()) != e.Pixels ||
+      static_cast<std::size_t>(dims[0]) != width)
+  {
+    vtkErrorMacro("The Occluder must be image data of the output's "
+      << width << " x " << (width ? e.Pixels / width : 0)
+      << " points with one depth per point (scalars); it has " << dims[0] << " x " << dims[1]
+      << " points and " << (depth ? depth->GetNumberOfTuples() : 0) << " scalars.");
+    return false;
+  }
+  e.Occluder.resize(e.Pixels);
+  for (std::size_t p = 0; p < e.Pixels; ++p)
+  {
+    const double z = depth->GetComponent(static_cast<vtkIdType>(p), 0);
+    e.Occluder[p] = std::isnan(z) ? -INFINITY : z;
+  }
+  return true;
+}
+
 bool vtkParticleImageAccumulator::SetUpPlane(vtkInformation* outInfo, vtkExecution& e)
 {
   double bounds[6];
@@ -1162,7 +1234,11 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
 
   if (!this->CheckParameters() || !this->GatherInputs(input, source, e) ||
       !this->SetUpPlane(outputVector->GetInformationObject(0), e) ||
-      !this->CheckPass(e.Meta, passes))
+      !this->CheckPass(e.Meta, passes) ||
+      !this->GatherOccluder(this->GetNumberOfInputConnections(2) > 0
+                              ? vtkImageData::GetData(inputVector[2], 0)
+                              : nullptr,
+        e))
   {
     return 0;
   }
@@ -1231,4 +1307,6 @@ void vtkParticleImageAccumulator::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "UseImageFastPath: " << this->UseImageFastPath << "\n";
   os << indent << "UseColors: " << this->UseColors << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "ComputeOpacity: " << this->ComputeOpacity << "\n";
+  os << indent << "OpacityUnitDistance: " << this->OpacityUnitDistance << "\n";
 }

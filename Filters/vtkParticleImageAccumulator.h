@@ -191,8 +191,32 @@ public:
   vtkGetMacro(NumberOfPasses, int);
   ///@}
 
+  ///@{
+  /// Opacity: also write a point array Opacity, each pixel's column seen as a medium whose
+  /// extinction is rho per OpacityUnitDistance: 1 - exp(-int rho dl / OpacityUnitDistance)
+  /// over the visible part of the column (estimated from the pixel's count, as X-ray's
+  /// Estimate is). The Metropolis Image representation blends its picture over the
+  /// geometry behind the cloud with it. OpacityUnitDistance 0 (default): the sampler's
+  /// CharacteristicCellSize (field data), else 1 world unit. The attenuated model then
+  /// counts its points too (Count). Default off.
+  vtkSetMacro(ComputeOpacity, bool);
+  vtkGetMacro(ComputeOpacity, bool);
+  vtkBooleanMacro(ComputeOpacity, bool);
+  vtkSetClampMacro(OpacityUnitDistance, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(OpacityUnitDistance, double);
+  ///@}
+
   /// The grid (port 1, optional) for z_max: the sampler's second output port.
   void SetSourceConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
+
+  /// Opaque geometry in front of the points (port 2, optional): image data of the output's
+  /// W x H points whose point scalars are, per pixel, the depth z (as the image plane
+  /// defines it: larger is nearer the viewer) of the nearest opaque surface, -inf or NaN
+  /// where there is none. Points behind it (smaller z) are left out of every sum and of
+  /// z_max from the points, and counted in field data OccludedPoints: the image is that of
+  /// the points in front of the surface. The Metropolis Image representation passes the
+  /// render view's depth buffer here.
+  void SetOccluderData(vtkImageData* occluder);
 
 protected:
   vtkParticleImageAccumulator();
@@ -223,6 +247,8 @@ protected:
   bool UseColors = true;
   int NumberOfThreads = 0;
   int NumberOfPasses = 1;
+  bool ComputeOpacity = false;
+  double OpacityUnitDistance = 0.0;
 
 private:
   class vtkInternals; // the run in progress: begin, accumulate a pass, finish
@@ -245,6 +271,7 @@ private:
   bool GatherInputs(vtkDataObject* input, vtkDataObject* source, vtkExecution& e);
   bool SetUpPlane(vtkInformation* outInfo, vtkExecution& e);
   bool CheckPass(vtkDataObject* meta, int passes);
+  bool GatherOccluder(vtkImageData* occluder, vtkExecution& e);
   void WriteImage(const vtkExecution& e, std::uint64_t totalPoints, vtkImageData* output);
 };
 

@@ -327,6 +327,36 @@
           <Optional/>
         </Hints>
       </InputProperty>
+      <InputProperty name="Occluder" port_index="2" command="SetInputConnection"
+                     null_on_empty="1" panel_visibility="never">
+        <ProxyGroupDomain name="groups">
+          <Group name="sources"/>
+          <Group name="filters"/>
+        </ProxyGroupDomain>
+        <DataTypeDomain name="input_type">
+          <DataType value="vtkImageData"/>
+        </DataTypeDomain>
+        <Documentation>Optional: opaque geometry in front of the points, as image data of
+        the output's size whose scalars are each pixel's depth of the nearest surface.
+        Points behind it are left out.</Documentation>
+        <Hints>
+          <Optional/>
+        </Hints>
+      </InputProperty>
+      <IntVectorProperty name="ComputeOpacity" command="SetComputeOpacity"
+                         number_of_elements="1" default_values="0"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Also write each pixel's opacity (array Opacity): how much of what
+        lies behind the cloud its column hides, from the density along it.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="OpacityUnitDistance" command="SetOpacityUnitDistance"
+                            number_of_elements="1" default_values="0"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>The length over which a column of density 1 hides all but 1/e of
+        what lies behind it. 0: the sampled grid's cell size.</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="UseSamplerDensityField" command="SetUseSamplerDensityField"
                          number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool"/>

@@ -34,6 +34,14 @@ struct PixelSums
   /// c the point's RGB in [0, 1]); empty without colours or for XRay.
   std::vector<double> ColorSum;
   std::uint64_t Outside = 0; ///< points that fell outside the plane
+  /// Opaque geometry in front of the cloud: per pixel the depth of its nearest surface
+  /// (points with a smaller depth, behind it, are hidden; -inf: nothing there). Empty:
+  /// nothing hides the points. Kept by ResetSums.
+  std::vector<double> Occluder;
+  std::uint64_t Occluded = 0; ///< points hidden behind Occluder
+  /// AttenuatedIlluminant: count the points of each pixel too (Count), for the pixel's
+  /// opacity. The other models always count.
+  bool CountAttenuated = false;
 };
 
 /// Per-point colours for the illuminant models: RGB bytes, Stride bytes apart (3 or 4).
@@ -71,6 +79,10 @@ inline void ResetSums(const ImagePlane& plane, PixelSums& sums, bool colored)
   {
     sums.WeightSum.assign(pixels, 0.0);
     sums.WeightedDensitySum.assign(pixels, 0.0);
+    if (sums.CountAttenuated)
+    {
+      sums.Count.assign(pixels, 0);
+    }
   }
   else
   {
@@ -81,6 +93,13 @@ inline void ResetSums(const ImagePlane& plane, PixelSums& sums, bool colored)
     }
   }
   sums.Outside = 0;
+  sums.Occluded = 0;
+}
+
+/// True when the point at depth z in this pixel lies behind the opaque surface there.
+inline bool Hidden(const PixelSums& sums, std::int64_t pixel, double z)
+{
+  return !sums.Occluder.empty() && z < sums.Occluder[static_cast<std::size_t>(pixel)];
 }
 
 /// Add n points to sums (set up by ResetSums): point(i) gives the position, density[i]
@@ -90,6 +109,7 @@ inline void ResetSums(const ImagePlane& plane, PixelSums& sums, bool colored)
 /// point's colour with the weight its density gets: a particle glows with rho times its
 /// colour, so white particles give the grey image. Points added over several calls give
 /// the sums of one call over all of them (the same additions; counts exactly equal).
+/// Points behind sums.Occluder are left out of every sum and counted in sums.Occluded.
 template<class PointAt>
 void AccumulateMore(const ImagePlane& plane,
   std::uint64_t n,
@@ -107,6 +127,11 @@ void AccumulateMore(const ImagePlane& plane,
     if (pixel < 0)
     {
       ++sums.Outside;
+      continue;
+    }
+    if (Hidden(sums, pixel, p.z))
+    {
+      ++sums.Occluded;
       continue;
     }
     switch (sums.Model)
@@ -127,6 +152,10 @@ void AccumulateMore(const ImagePlane& plane,
         if (std::isnan(sums.ZMax[pixel]))
         {
           break;
+        }
+        if (!sums.Count.empty())
+        {
+          ++sums.Count[pixel];
         }
         const double d = sums.ZMax[pixel] - p.z;
         const double w = attenuation / (d * d + attenuation);
@@ -158,19 +187,21 @@ void Accumulate(const ImagePlane& plane,
 
 /// z_max estimated from the points: the largest depth of a point in each pixel. It lies
 /// below the true front face by about the points' spacing along the ray, so it weights
-/// the front points slightly more than the grid's z_max would.
+/// the front points slightly more than the grid's z_max would. With an occluder (per
+/// pixel, as PixelSums::Occluder), only the points in front of it count.
 template<class PointAt>
 std::vector<double> ZMaxFromPoints(const ImagePlane& plane,
   std::uint64_t n,
   PointAt&& point,
-  double empty = 0.0)
+  double empty = 0.0,
+  const double* occluder = nullptr)
 {
   std::vector<double> zmax(static_cast<std::size_t>(plane.Width) * plane.Height, -INFINITY);
   for (std::uint64_t i = 0; i < n; ++i)
   {
     const glm::dvec3 p = plane.Project(point(i));
     const std::int64_t pixel = plane.Pixel(p);
-    if (pixel >= 0)
+    if (pixel >= 0 && !(occluder && p.z < occluder[pixel]))
     {
       zmax[pixel] = std::max(zmax[pixel], p.z);
     }
@@ -226,6 +257,29 @@ inline void FinishImage(const PixelSums& sums,
     {
       intensity[p] = std::min(maxIntensity, estimate[p] * maxIntensity / peak);
     }
+  }
+}
+
+/// The opacity of each pixel's column as an emission-absorption medium whose extinction
+/// is rho per unitDistance: 1 - exp(-tau), tau = int rho dl / unitDistance over the visible
+/// part of the column, estimated as (N_p / N) totalMass / (pixelArea unitDistance). Needs
+/// sums.Count (every model but AttenuatedIlluminant, which counts with CountAttenuated).
+inline void FinishOpacity(const PixelSums& sums,
+  std::uint64_t n,
+  double totalMass,
+  double pixelArea,
+  double unitDistance,
+  std::vector<double>& opacity)
+{
+  opacity.assign(sums.Count.size(), 0.0);
+  if (n == 0 || !(pixelArea > 0.0) || !(unitDistance > 0.0))
+  {
+    return;
+  }
+  const double perPoint = totalMass / (static_cast<double>(n) * pixelArea * unitDistance);
+  for (std::size_t p = 0; p < opacity.size(); ++p)
+  {
+    opacity[p] = sums.Count[p] ? -std::expm1(-static_cast<double>(sums.Count[p]) * perPoint) : 0.0;
   }
 }
 

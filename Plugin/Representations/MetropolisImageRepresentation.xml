@@ -49,6 +49,14 @@
         <DoubleRangeDomain name="range" min="0"/>
         <Documentation>a of eq. 7 (squared depth units): smaller hides more of the back.</Documentation>
       </DoubleVectorProperty>
+      <DoubleVectorProperty name="ImageOpacityUnitDistance" command="SetOpacityUnitDistance"
+                            number_of_elements="1" default_values="0"
+                            label="Opacity Unit Distance" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>How strongly the cloud hides what lies behind it: the length over
+        which a column of density 1 lets 1/e of the background through. Smaller hides
+        more. 0: the sampled grid's cell size.</Documentation>
+      </DoubleVectorProperty>
       <DoubleVectorProperty name="ImageMaximumIntensity" command="SetMaximumIntensity"
                             number_of_elements="1" default_values="255"
                             label="Maximum Intensity" panel_visibility="advanced">
@@ -98,6 +106,7 @@
             <Property name="ImageAttenuationA"/>
             <Property name="ImageUseColors"/>
             <Property name="ImageMaximumIntensity"/>
+            <Property name="ImageOpacityUnitDistance"/>
             <Property name="InteractivePoints"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"

@@ -3,7 +3,6 @@
 #include "vtkMetropolisPointSampler.h"
 #include "vtkParticleImageAccumulator.h"
 
-#include <vtkActor2D.h>
 #include <vtkAlgorithm.h>
 #include <vtkAlgorithmOutput.h>
 #include <vtkCamera.h>
@@ -11,63 +10,64 @@
 #include <vtkDataArray.h>
 #include <vtkDataObjectTreeIterator.h>
 #include <vtkFieldData.h>
+#include <vtkCommunicator.h>
+#include <vtkDoubleArray.h>
 #include <vtkImageData.h>
-#include <vtkImageMapper.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
-#include <vtkMapper2D.h>
 #include <vtkMath.h>
+#include <vtkMatrix4x4.h>
+#include <vtkMultiProcessController.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
+#include <vtkOpenGLRenderWindow.h>
+#include <vtkOpenGLState.h>
 #include <vtkPVRenderView.h>
 #include <vtkPVView.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
+#include <vtkProcessModule.h>
+#include <vtkProp.h>
 #include <vtkRenderWindow.h>
 #include <vtkRenderer.h>
 #include <vtkScalarsToColors.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkViewport.h>
+#include <vtk_glew.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <string>
+#include <vector>
 
 namespace
 {
-/// Draws the representation's picture over the viewport: asks the representation for the
-/// picture of the renderer's camera and hands it to VTK's 2-D image mapper, one image
-/// pixel a screen pixel.
-class vtkMetropolisPictureMapper : public vtkMapper2D
+/// The representation's picture in the render view: drawn in the volumetric pass, after
+/// the opaque geometry, so that the depth buffer holds what lies in front of the cloud.
+/// No bounds (the representation gives the view its bounds), nothing to draw elsewhere.
+class vtkMetropolisPictureProp : public vtkProp
 {
 public:
-  static vtkMetropolisPictureMapper* New();
-  vtkTypeMacro(vtkMetropolisPictureMapper, vtkMapper2D);
+  static vtkMetropolisPictureProp* New();
+  vtkTypeMacro(vtkMetropolisPictureProp, vtkProp);
   vtkMetropolisImageRepresentation* Owner = nullptr;
-  vtkNew<vtkImageMapper> Image;
 
-  void RenderOverlay(vtkViewport* viewport, vtkActor2D* actor) override
+  int RenderVolumetricGeometry(vtkViewport* viewport) override
   {
     vtkRenderer* renderer = vtkRenderer::SafeDownCast(viewport);
-    vtkImageData* picture =
-      this->Owner && renderer ? this->Owner->UpdatePicture(renderer) : nullptr;
-    if (!picture)
+    // Not in hardware selection passes: the picture has no cells to pick.
+    if (!this->Owner || !renderer || renderer->GetSelector())
     {
-      return;
+      return 0;
     }
-    this->Image->SetInputData(picture);
-    this->Image->SetColorWindow(255.0);
-    this->Image->SetColorLevel(127.5);
-    this->Image->RenderOverlay(viewport, actor);
+    return this->Owner->RenderPicture(renderer) ? 1 : 0;
   }
-  void ReleaseGraphicsResources(vtkWindow* window) override
-  {
-    this->Image->ReleaseGraphicsResources(window);
-  }
+  vtkTypeBool HasTranslucentPolygonalGeometry() override { return 0; }
 };
-vtkStandardNewMacro(vtkMetropolisPictureMapper);
+vtkStandardNewMacro(vtkMetropolisPictureProp);
 
 /// The first n points of a point set with its point arrays and field data (the sampler's
 /// points are in random order: any first n are a random subset).
@@ -102,9 +102,19 @@ vtkSmartPointer<vtkPolyData> FirstPoints(vtkPolyData* points, vtkIdType n)
 class vtkMetropolisImageRepresentation::vtkInternals
 {
 public:
-  vtkNew<vtkMetropolisPictureMapper> Mapper;
+  vtkNew<vtkMetropolisPictureProp> Prop;
   vtkNew<vtkImageData> Picture;
   vtkNew<vtkUnsignedCharArray> RGBA; ///< the picture's bytes, kept between frames
+  /// The view's depth buffer for the frame (reduced over ranks), the one the last picture
+  /// was formed with, and the same as the accumulator's Occluder (depth z per pixel).
+  std::vector<float> Depth;
+  std::vector<float> PictureDepth;
+  vtkNew<vtkImageData> Occluder;
+  vtkNew<vtkDoubleArray> OccluderDepth;
+  /// This rank's own depth buffer and what it draws (distributed renders).
+  std::vector<float> LocalDepth;
+  std::vector<unsigned char> Blended;
+  bool WarnedDepth = false;
   /// What the last picture was formed for: the camera, the viewport, the data, the settings.
   std::array<double, 15> Key{};
   vtkMTimeType SettingsTime = 0;
@@ -120,9 +130,8 @@ vtkStandardNewMacro(vtkMetropolisImageRepresentation);
 vtkMetropolisImageRepresentation::vtkMetropolisImageRepresentation()
   : Internals(new vtkInternals)
 {
-  this->Actor = vtkSmartPointer<vtkActor2D>::New();
-  this->Actor->SetMapper(this->Internals->Mapper);
-  this->Internals->Mapper->Owner = this;
+  this->Actor = this->Internals->Prop.Get();
+  this->Internals->Prop->Owner = this;
   this->Accumulator = vtkSmartPointer<vtkParticleImageAccumulator>::New();
   this->Accumulator->SetRenderingModel(vtkParticleImageAccumulator::ATTENUATED_ILLUMINANT);
   vtkMath::UninitializeBounds(this->DataBounds);
@@ -130,7 +139,7 @@ vtkMetropolisImageRepresentation::vtkMetropolisImageRepresentation()
 
 vtkMetropolisImageRepresentation::~vtkMetropolisImageRepresentation()
 {
-  this->Internals->Mapper->Owner = nullptr;
+  this->Internals->Prop->Owner = nullptr;
   delete this->Internals;
 }
 
@@ -235,6 +244,9 @@ int vtkMetropolisImageRepresentation::ProcessViewRequest(vtkInformationRequestKe
   }
   if (request_type == vtkPVView::REQUEST_UPDATE())
   {
+    // The picture's sums and depths are reduced over the ranks while rendering: every rank
+    // must render, also one whose piece is empty (no IceT empty-image shortcut).
+    outInfo->Set(vtkPVRenderView::RENDER_EMPTY_IMAGES(), 1);
     vtkPVView::SetPiece(inInfo, this, this->Points);
     if (vtkMath::AreBoundsInitialized(this->DataBounds))
     {
@@ -260,7 +272,8 @@ bool vtkMetropolisImageRepresentation::AddToView(vtkView* view)
   {
     return false;
   }
-  renderView->GetRenderer()->AddActor2D(this->Actor);
+  renderView->GetRenderer()->AddViewProp(this->Actor);
+  this->View = view;
   return this->Superclass::AddToView(view);
 }
 
@@ -271,7 +284,8 @@ bool vtkMetropolisImageRepresentation::RemoveFromView(vtkView* view)
   {
     return false;
   }
-  renderView->GetRenderer()->RemoveActor2D(this->Actor);
+  renderView->GetRenderer()->RemoveViewProp(this->Actor);
+  this->View = nullptr;
   return this->Superclass::RemoveFromView(view);
 }
 
@@ -344,13 +358,11 @@ vtkDataObject* vtkMetropolisImageRepresentation::InteractiveSubset(vtkDataObject
   return in.Subset;
 }
 
-namespace
-{
 /// What a render view shows, for the accumulator: the camera's direction and view-up, the
 /// window it shows at its focal point (2 x the parallel scale tall; in perspective the
 /// window the frustum cuts at the focal point, the paper's model being a parallel
 /// projection), the viewport in pixels, and whether the view is being interacted with.
-struct ViewFrame
+struct vtkMetropolisImageRepresentation::ViewFrame
 {
   double Direction[3];
   double Up[3];
@@ -360,7 +372,7 @@ struct ViewFrame
   bool Interactive = false;
 };
 
-bool FrameOf(vtkRenderer* renderer, ViewFrame& frame)
+bool vtkMetropolisImageRepresentation::FrameOf(vtkRenderer* renderer, ViewFrame& frame)
 {
   vtkCamera* camera = renderer->GetActiveCamera();
   const int* size = renderer->GetSize();
@@ -391,7 +403,6 @@ bool FrameOf(vtkRenderer* renderer, ViewFrame& frame)
     renderer->GetRenderWindow() && renderer->GetRenderWindow()->GetDesiredUpdateRate() > 1.0;
   return true;
 }
-} // namespace
 
 vtkMTimeType vtkMetropolisImageRepresentation::SettingsTime()
 {
@@ -399,14 +410,224 @@ vtkMTimeType vtkMetropolisImageRepresentation::SettingsTime()
     std::max(this->GetMTime(), this->LookupTable ? this->LookupTable->GetMTime() : 0));
 }
 
-vtkImageData* vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer)
+namespace
+{
+/// The depth buffer of the renderer's viewport in the frame being drawn (the framebuffer
+/// bound for drawing), window depths in [0, 1], row by row from the bottom. False where it
+/// cannot be read (a multisampled framebuffer).
+bool ReadDepth(vtkOpenGLRenderWindow* window,
+  const int origin[2],
+  const int size[2],
+  std::vector<float>& depth)
+{
+  depth.assign(static_cast<std::size_t>(size[0]) * size[1], 1.0f);
+  vtkOpenGLState* state = window->GetState();
+  GLint drawn = 0;
+  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawn);
+  while (glGetError() != GL_NO_ERROR)
+  {
+  }
+  state->PushReadFramebufferBinding();
+  state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<unsigned int>(drawn));
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(origin[0], origin[1], size[0], size[1], GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
+  const bool ok = glGetError() == GL_NO_ERROR;
+  state->PopReadFramebufferBinding();
+  if (!ok)
+  {
+    std::fill(depth.begin(), depth.end(), 1.0f);
+  }
+  return ok;
+}
+
+/// Window depths to the accumulator's depth z = -d . x of the surface point seen through
+/// each pixel's centre (-inf where the buffer holds the far plane: nothing there).
+void OccluderFrom(vtkRenderer* renderer,
+  const double direction[3],
+  const int size[2],
+  const std::vector<float>& depth,
+  double* z)
+{
+  vtkMatrix4x4* projection = renderer->GetActiveCamera()->GetCompositeProjectionTransformMatrix(
+    renderer->GetTiledAspectRatio(), -1.0, 1.0);
+  double inverse[16];
+  vtkMatrix4x4::Invert(*projection->Element, inverse);
+  // z = (a . ndc) / (b . ndc): a = -(d^T inverse[0..2]), b = inverse[3].
+  double a[4];
+  for (int c = 0; c < 4; ++c)
+  {
+    a[c] = -(direction[0] * inverse[c] + direction[1] * inverse[4 + c] +
+      direction[2] * inverse[8 + c]);
+  }
+  const double* b = inverse + 12;
+  for (int j = 0; j < size[1]; ++j)
+  {
+    const double y = 2.0 * (j + 0.5) / size[1] - 1.0;
+    for (int i = 0; i < size[0]; ++i)
+    {
+      const std::size_t p = static_cast<std::size_t>(i) + static_cast<std::size_t>(size[0]) * j;
+      if (!(depth[p] < 1.0f))
+      {
+        z[p] = -INFINITY;
+        continue;
+      }
+      const double x = 2.0 * (i + 0.5) / size[0] - 1.0;
+      const double n = 2.0 * depth[p] - 1.0;
+      z[p] = (a[0] * x + a[1] * y + a[2] * n + a[3]) / (b[0] * x + b[1] * y + b[2] * n + b[3]);
+    }
+  }
+}
+
+/// Blends premultiplied RGBA bytes over the viewport ("over": src + (1 - src alpha) dst),
+/// leaving the GL state as it was.
+void BlendPicture(vtkOpenGLRenderWindow* window,
+  const int origin[2],
+  const int size[2],
+  unsigned char* rgba)
+{
+  vtkOpenGLState* state = window->GetState();
+  vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
+  vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglEnableDisable scissor(state, GL_SCISSOR_TEST);
+  vtkOpenGLState::ScopedglBlendFuncSeparate blendFunction(state);
+  state->vtkglEnable(GL_BLEND);
+  state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
+  window->DrawPixels(origin[0],
+    origin[1],
+    origin[0] + size[0] - 1,
+    origin[1] + size[1] - 1,
+    0,
+    0,
+    size[0] - 1,
+    size[1] - 1,
+    size[0],
+    size[1],
+    4,
+    VTK_UNSIGNED_CHAR,
+    rgba);
+}
+
+/// Writes window depths into the viewport's depth buffer (colours untouched).
+void WriteDepth(vtkOpenGLRenderWindow* window,
+  const int origin[2],
+  const int size[2],
+  std::vector<float>& depth)
+{
+  vtkOpenGLState* state = window->GetState();
+  vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
+  vtkOpenGLState::ScopedglEnableDisable scissor(state, GL_SCISSOR_TEST);
+  vtkOpenGLState::ScopedglColorMask colorMask(state);
+  vtkOpenGLState::ScopedglDepthMask depthMask(state);
+  GLint function = GL_LEQUAL;
+  glGetIntegerv(GL_DEPTH_FUNC, &function);
+  state->vtkglDepthMask(GL_TRUE);
+  window->SetZbufferData(
+    origin[0], origin[1], origin[0] + size[0] - 1, origin[1] + size[1] - 1, depth.data());
+  state->vtkglDepthFunc(static_cast<GLenum>(function));
+}
+} // namespace
+
+bool vtkMetropolisImageRepresentation::DistributedRender() const
+{
+  // Server ranks (pvserver, pvbatch) render together only when the view composites their
+  // images (remote rendering): then every one of them draws each frame.
+  auto* view = vtkPVRenderView::SafeDownCast(this->View);
+  vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
+  const auto type = vtkProcessModule::GetProcessType();
+  const bool server = type == vtkProcessModule::PROCESS_SERVER ||
+    type == vtkProcessModule::PROCESS_BATCH || type == vtkProcessModule::PROCESS_RENDER_SERVER;
+  return view && server && controller && controller->GetNumberOfProcesses() > 1;
+}
+
+bool vtkMetropolisImageRepresentation::RenderPicture(vtkRenderer* renderer)
 {
   vtkInternals& in = *this->Internals;
+  auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow());
+  const bool distributed = this->DistributedRender();
   vtkDataObject* data = this->Delivered ? this->Delivered.Get() : this->Points.Get();
   ViewFrame frame;
-  if (!data || !FrameOf(renderer, frame))
+  // Under MPI every rank reaches the collectives below, whatever it holds (the frame is
+  // the same on all: one camera, one window size).
+  if (!window || !FrameOf(renderer, frame) || (!data && !distributed))
   {
-    return nullptr;
+    return false;
+  }
+  int size[2];
+  int origin[2];
+  renderer->GetTiledSizeAndOrigin(&size[0], &size[1], &origin[0], &origin[1]);
+  if (size[0] != frame.Size[0] || size[1] != frame.Size[1])
+  {
+    return false;
+  }
+  if (!ReadDepth(window, origin, size, in.LocalDepth) && !in.WarnedDepth)
+  {
+    in.WarnedDepth = true;
+    vtkWarningMacro("The view's depth buffer cannot be read (multisampling?): the Metropolis "
+                    "Image is drawn without hiding the particles behind other objects.");
+  }
+  vtkMultiProcessController* controller =
+    distributed ? vtkMultiProcessController::GetGlobalController() : nullptr;
+  if (controller)
+  {
+    in.Depth.resize(in.LocalDepth.size());
+    controller->AllReduce(in.LocalDepth.data(),
+      in.Depth.data(),
+      static_cast<vtkIdType>(in.LocalDepth.size()),
+      vtkCommunicator::MIN_OP);
+  }
+  else
+  {
+    in.Depth = in.LocalDepth;
+  }
+  if (!this->UpdatePicture(renderer, frame, data, controller))
+  {
+    return false;
+  }
+  unsigned char* rgba = in.RGBA->GetPointer(0);
+  if (controller)
+  {
+    // IceT keeps each pixel of the rank whose depth is nearest: blend where this rank's
+    // geometry is the nearest, and on the first rank where there is only background,
+    // whose depth then moves just in front of the far plane so that the pixel is kept.
+    const bool first = controller->GetLocalProcessId() == 0;
+    const std::size_t pixels = in.Depth.size();
+    in.Blended.assign(4 * pixels, 0);
+    bool background = false;
+    for (std::size_t p = 0; p < pixels; ++p)
+    {
+      const bool far = !(in.Depth[p] < 1.0f);
+      const bool mine = far ? first : in.LocalDepth[p] == in.Depth[p];
+      if (mine && rgba[4 * p + 3] > 0)
+      {
+        std::memcpy(in.Blended.data() + 4 * p, rgba + 4 * p, 4);
+        if (far)
+        {
+          in.LocalDepth[p] = std::nextafter(1.0f, 0.0f);
+          background = true;
+        }
+      }
+    }
+    BlendPicture(window, origin, size, in.Blended.data());
+    if (background)
+    {
+      WriteDepth(window, origin, size, in.LocalDepth);
+    }
+    return true;
+  }
+  BlendPicture(window, origin, size, rgba);
+  return true;
+}
+
+bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
+  const ViewFrame& frame,
+  vtkDataObject* data,
+  vtkMultiProcessController* controller)
+{
+  vtkInternals& in = *this->Internals;
+  vtkNew<vtkPolyData> nothing; // a rank without points still takes part
+  if (!data)
+  {
+    data = nothing;
   }
   const vtkIdType total = data->GetNumberOfElements(vtkDataObject::POINT);
   const bool subset = frame.Interactive && this->InteractivePoints > 0 &&
@@ -426,13 +647,16 @@ vtkImageData* vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* rende
     frame.Interactive ? 1.0 : 0.0,
     static_cast<double>(data->GetMTime()),
     this->Grid ? static_cast<double>(this->Grid->GetMTime()) : 0.0 };
-  if (in.Valid && key == in.Key && this->SettingsTime() == in.SettingsTime)
+  // The same camera, viewport, data, settings and geometry in front: the same picture.
+  // (Every rank decides alike: the key and the reduced depth are the same on all.)
+  if (in.Valid && key == in.Key && this->SettingsTime() == in.SettingsTime &&
+      in.Depth == in.PictureDepth)
   {
-    return in.Picture; // the same camera, viewport, data and settings
+    return true;
   }
-  vtkDataObject* points = this->ColoredPoints(data);
+  vtkSmartPointer<vtkDataObject> points = this->ColoredPoints(data);
   vtkParticleImageAccumulator* accumulator = this->Accumulator;
-  accumulator->SetInputData(subset ? this->InteractiveSubset(points) : points);
+  accumulator->SetInputData(subset ? this->InteractiveSubset(points) : points.Get());
   // z_max from the grid for still renders only: an oblique view rasterises every support
   // cell, which is too slow to follow a moving camera (interactive renders take z_max
   // from the pixel's points).
@@ -444,30 +668,58 @@ vtkImageData* vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* rende
   {
     accumulator->SetInputConnection(1, nullptr);
   }
+  // The geometry in front: the depth buffer as the accumulator's depths, where any.
+  if (std::any_of(in.Depth.begin(), in.Depth.end(), [](float d) { return d < 1.0f; }))
+  {
+    in.OccluderDepth->SetNumberOfTuples(static_cast<vtkIdType>(in.Depth.size()));
+    OccluderFrom(renderer, frame.Direction, frame.Size, in.Depth, in.OccluderDepth->GetPointer(0));
+    in.OccluderDepth->Modified();
+    in.Occluder->SetDimensions(frame.Size[0], frame.Size[1], 1);
+    in.Occluder->GetPointData()->SetScalars(in.OccluderDepth);
+    in.Occluder->Modified();
+    accumulator->SetOccluderData(in.Occluder);
+  }
+  else
+  {
+    accumulator->SetOccluderData(nullptr);
+  }
+  accumulator->SetComputeOpacity(true);
   accumulator->SetViewDirection(frame.Direction);
   accumulator->SetViewUp(frame.Up);
   accumulator->SetViewCenter(frame.Focal);
   accumulator->SetViewHeight(frame.Height);
   accumulator->SetResolution(frame.Size[0], frame.Size[1]);
-  accumulator->Update();
+  if (controller)
+  {
+    // Each rank its points; the accumulator adds the sums over the ranks.
+    accumulator->UpdatePiece(
+      controller->GetLocalProcessId(), controller->GetNumberOfProcesses(), 0);
+  }
+  else
+  {
+    accumulator->Update();
+  }
   ++this->NumberOfAccumulations;
   this->LastPointsUsed = subset ? this->InteractivePoints : total;
   in.Key = key;
   in.SettingsTime = this->SettingsTime();
+  in.PictureDepth = in.Depth;
   in.Valid = this->FillPicture(accumulator->GetOutput(), frame.Size);
-  return in.Valid ? in.Picture.Get() : nullptr;
+  return in.Valid;
 }
 
 bool vtkMetropolisImageRepresentation::FillPicture(vtkImageData* image, const int size[2])
 {
-  // The paper's picture: grey C_p (or the points' colours), empty pixels transparent, in
-  // the RGBA array kept from the last frame (no fresh pages for a frame of the same size).
+  // The paper's picture: grey C_p (or the points' colours) with the pixel's opacity,
+  // premultiplied, empty pixels transparent, in the RGBA array kept from the last frame
+  // (no fresh pages for a frame of the same size).
   vtkInternals& in = *this->Internals;
-  vtkDataArray* intensity = image->GetPointData()->GetArray("Intensity");
-  vtkDataArray* estimate = image->GetPointData()->GetArray("Estimate");
-  vtkDataArray* rgb = image->GetPointData()->GetArray("RGB");
+  auto* intensity = vtkDoubleArray::SafeDownCast(image->GetPointData()->GetArray("Intensity"));
+  auto* estimate = vtkDoubleArray::SafeDownCast(image->GetPointData()->GetArray("Estimate"));
+  auto* opacity = vtkDoubleArray::SafeDownCast(image->GetPointData()->GetArray("Opacity"));
+  auto* rgb = vtkUnsignedCharArray::SafeDownCast(image->GetPointData()->GetArray("RGB"));
   const vtkIdType pixels = static_cast<vtkIdType>(size[0]) * size[1];
-  if (!intensity || !estimate || intensity->GetNumberOfTuples() != pixels)
+  if (!intensity || !estimate || !opacity || intensity->GetNumberOfTuples() != pixels)
   {
     return false;
   }
@@ -475,33 +727,36 @@ bool vtkMetropolisImageRepresentation::FillPicture(vtkImageData* image, const in
   in.RGBA->SetNumberOfComponents(4);
   in.RGBA->SetNumberOfTuples(pixels);
   unsigned char* out = in.RGBA->GetPointer(0);
+  const double* c = intensity->GetPointer(0);
+  const double* e = estimate->GetPointer(0);
+  const double* alpha = opacity->GetPointer(0);
+  const unsigned char* colour = rgb ? rgb->GetPointer(0) : nullptr;
   const double scale = 255.0 / std::max(this->Accumulator->GetMaximumIntensity(), 1e-300);
   for (vtkIdType p = 0; p < pixels; ++p)
   {
-    unsigned char* c = out + 4 * p;
-    if (!(estimate->GetComponent(p, 0) > 0.0))
+    unsigned char* o = out + 4 * p;
+    const double a = alpha[p];
+    if (!(e[p] > 0.0) || !(a > 0.0))
     {
-      c[0] = c[1] = c[2] = c[3] = 0;
+      o[0] = o[1] = o[2] = o[3] = 0;
       continue;
     }
-    if (rgb)
+    for (int k = 0; k < 3; ++k)
     {
-      for (int k = 0; k < 3; ++k)
-      {
-        c[k] = static_cast<unsigned char>(std::min(255.0, std::max(0.0, rgb->GetComponent(p, k))));
-      }
+      const double v = colour ? colour[3 * p + k] : std::min(255.0, std::max(0.0, c[p] * scale));
+      o[k] = static_cast<unsigned char>(std::lround(v * a));
     }
-    else
-    {
-      const double v = std::min(255.0, std::max(0.0, intensity->GetComponent(p, 0) * scale));
-      c[0] = c[1] = c[2] = static_cast<unsigned char>(std::lround(v));
-    }
-    c[3] = 255;
+    o[3] = static_cast<unsigned char>(std::lround(255.0 * a));
   }
   in.RGBA->Modified();
   in.Picture->GetPointData()->SetScalars(in.RGBA);
   in.Picture->Modified();
   return true;
+}
+
+void vtkMetropolisImageRepresentation::SetOpacityUnitDistance(double distance)
+{
+  this->Accumulator->SetOpacityUnitDistance(distance);
 }
 
 void vtkMetropolisImageRepresentation::PrintSelf(ostream& os, vtkIndent indent)

@@ -10,8 +10,29 @@
  * viewport's size in pixels, one image pixel a screen pixel, and the window the view
  * shows (2 x the parallel scale tall around the focal point; in perspective the window
  * the frustum cuts at the focal point, the paper's model being a parallel projection),
- * and draws it over the view, empty pixels transparent. Nothing upstream re-executes: a
- * new camera re-accumulates the points only.
+ * and composites it with the rest of the view by depth (see "Depth" below). Nothing
+ * upstream re-executes: a new camera re-accumulates the points only.
+ *
+ * Depth: the picture is formed in the view's volumetric pass, after the opaque geometry
+ * (slices, isosurfaces, outlines, widgets) is drawn, from the view's depth buffer. A
+ * particle behind the opaque surface at its pixel contributes nothing (the accumulator's
+ * Occluder): X-ray integrates, and the illuminant models average, only what lies in
+ * front, and z_max from the points is taken in front of the surface. The picture is then
+ * blended over what is drawn with each pixel's own opacity, the column's emission-
+ * absorption opacity 1 - exp(-int rho dl / u) over its visible part (the accumulator's
+ * Opacity; u: OpacityUnitDistance, by default the sampled grid's characteristic cell
+ * size): a thin cloud lets the geometry behind it show through, a dense one covers it.
+ * Translucent geometry is treated as ParaView treats it for volumes: drawn before the
+ * picture, which is blended over it without hiding the particles behind it. In
+ * perspective the surface's depth is that of the pixel centre's ray, the particles' the
+ * picture's parallel projection (see above).
+ *
+ * Several ranks (pvserver rendering on the server, pvbatch under MPI): the depth buffers
+ * are reduced (nearest) and each rank's points are accumulated against it; the pixels'
+ * sums are then added over the ranks (the accumulator's reduction), so every rank holds
+ * the picture of all the points; each rank blends it where its own geometry is the
+ * nearest, and the first rank where the view shows only background, so that IceT's
+ * depth compositing keeps the blended pixels.
  *
  * While the view is being interacted with, at most InteractivePoints of the points (the
  * first ones, which are a random subset: the sampler's output is in random order) form
@@ -30,10 +51,11 @@
 #include "vtkPVDataRepresentation.h"
 #include "vtkSmartPointer.h" // for the cached data
 
-class vtkActor2D;
 class vtkDataArray;
+class vtkProp;
 class vtkDataObject;
 class vtkImageData;
+class vtkMultiProcessController;
 class vtkParticleImageAccumulator;
 class vtkRenderer;
 class vtkScalarsToColors;
@@ -73,6 +95,13 @@ public:
   ///@}
 
   ///@{
+  /// The length over which a column of density 1 reaches opacity 1 - 1/e when the picture
+  /// is blended over the geometry behind it; 0 (default): the sampled grid's
+  /// characteristic cell size (the points' CharacteristicCellSize), else 1.
+  void SetOpacityUnitDistance(double distance);
+  ///@}
+
+  ///@{
   /// Points used while the view is interacted with (0: all). Default 1,000,000.
   vtkSetClampMacro(InteractivePoints, vtkIdType, 0, VTK_ID_MAX);
   vtkGetMacro(InteractivePoints, vtkIdType);
@@ -88,9 +117,10 @@ public:
   /// The last image formed (the accumulator's output: Intensity, Estimate, ...), or null.
   vtkImageData* GetLastImage();
 
-  /// Forms (or reuses) the picture for this renderer's camera and viewport: RGBA bytes,
-  /// one pixel a screen pixel; null when there is nothing to draw. Called while rendering.
-  vtkImageData* UpdatePicture(vtkRenderer* renderer);
+  /// Forms (or reuses) the picture for this renderer's camera, viewport and depth buffer,
+  /// and blends it into the frame being drawn; false when there is nothing to draw.
+  /// Called in the view's volumetric pass.
+  bool RenderPicture(vtkRenderer* renderer);
 
 protected:
   vtkMetropolisImageRepresentation();
@@ -107,8 +137,11 @@ protected:
   vtkDataObject* InteractiveSubset(vtkDataObject* points);
   /// The accumulator's, this one's and the colour map's latest modification.
   vtkMTimeType SettingsTime();
-  /// The picture's RGBA bytes from the accumulator's image; false if it has none.
+  /// The picture's premultiplied RGBA bytes from the accumulator's image; false if it has
+  /// none.
   bool FillPicture(vtkImageData* image, const int size[2]);
+  /// Whether this render is shared by several ranks (IceT): the collectives run then.
+  bool DistributedRender() const;
 
   vtkIdType InteractivePoints = 1000000;
   vtkIdType NumberOfAccumulations = 0;
@@ -120,10 +153,19 @@ private:
 
   class vtkInternals;
   vtkInternals* Internals;
+  struct ViewFrame; ///< what the view shows, for the accumulator
+  static bool FrameOf(vtkRenderer* renderer, ViewFrame& frame);
+  /// Forms the picture (premultiplied RGBA) for the frame, the points and the reduced
+  /// depth buffer, or keeps the last one when none of them changed; false: nothing to draw.
+  bool UpdatePicture(vtkRenderer* renderer,
+    const ViewFrame& frame,
+    vtkDataObject* data,
+    vtkMultiProcessController* controller);
   vtkSmartPointer<vtkDataObject> Points;    ///< the input, as delivered to the view
   vtkSmartPointer<vtkDataObject> Grid;      ///< the sampler's density field, if local
   vtkSmartPointer<vtkDataObject> Delivered; ///< what the view delivered for rendering
-  vtkSmartPointer<vtkActor2D> Actor;
+  vtkSmartPointer<vtkProp> Actor;
+  vtkView* View = nullptr; ///< the render view this is in (not held)
   vtkSmartPointer<vtkParticleImageAccumulator> Accumulator;
   vtkSmartPointer<vtkScalarsToColors> LookupTable;
   /// The points with each one's colour from LookupTable (Colors), and what they were made of.

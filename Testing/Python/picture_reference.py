@@ -3,8 +3,10 @@ it: a Particle Image Accumulator set from the view's camera (image_from_camera: 
 up, the window the view shows, its size), on the sampler's points, with the sampler's
 grid as Source. When the display colours by a point array, each point is given the colour
 map's colour for its value first (the array mapped through the display's LookupTable, as
-'Colors'), and the illuminant models' RGB is expected; otherwise grey
-floor(Intensity x 255 / I_max + 1/2). Shared by test_image_representation.py (pvpython)
+'Colors'), and the illuminant models' RGB is expected; otherwise grey Intensity x 255 / I_max.
+The picture is blended over what lies behind it with each pixel's Opacity (premultiplied:
+floor(colour x Opacity + 1/2), over a black background exactly that); an occluder (the
+depth of the opaque geometry in front, per pixel) leaves out the points behind it. Shared by test_image_representation.py (pvpython)
 and Testing/GUI/route_check.py (the GUI), with the screenshot read back as numbers."""
 import numpy as np
 from paraview import servermanager as sm
@@ -25,11 +27,29 @@ def screenshot(view, path, size):
     return vtk_to_numpy(image.GetPointData().GetScalars()).reshape(h, w, -1)[:, :, :3].astype(int)
 
 
-def expected_picture(sampler, display, view, make_accumulator=None):
-    """(lit, rgb): the pixels holding points (h x w booleans) and their expected colours
-    (h x w x 3 integers), for the display's model, colouring and the view's camera.
-    make_accumulator: the ParticleImageAccumulator constructor where LoadPlugin put it
-    (paraview.simple's in the GUI)."""
+def occluder_image(depth):
+    """Image data for the accumulator's Occluder from an h x w array of depths (the
+    accumulator's z: larger is nearer; -inf where nothing is in front)."""
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+    h, w = depth.shape
+    image = vtkImageData()
+    image.SetDimensions(w, h, 1)
+    array = numpy_to_vtk(np.ascontiguousarray(depth.reshape(-1), dtype=np.float64), deep=1)
+    array.SetName('Depth')
+    image.GetPointData().SetScalars(array)
+    return image
+
+
+def expected_picture(sampler, display, view, make_accumulator=None, occluder=None,
+                     behind=None, details=None):
+    """(lit, rgb): the pixels the picture covers (h x w booleans) and the expected colours
+    of the view there (h x w x 3 integers), for the display's model, colouring and the
+    view's camera: the premultiplied picture over `behind` (what the view shows without the
+    points, h x w x 3; default black). make_accumulator: the ParticleImageAccumulator
+    constructor where LoadPlugin put it (paraview.simple's in the GUI). occluder: h x w
+    depths of the opaque geometry in front (occluder_image). details: a dict that receives
+    the image's arrays (Opacity, Estimate, Count where there) and its field data."""
     import metropolis_sampling
     array = display.ColorArrayName[1] if display.ColorArrayName else ''
     points = sm.Fetch(sampler)
@@ -52,20 +72,46 @@ def expected_picture(sampler, display, view, make_accumulator=None):
     reference.AttenuationA = display.ImageAttenuationA
     reference.UseColors = 1 if producer is not None or array == 'Colors' else 0
     metropolis_sampling.image_from_camera(reference, view)
+    reference.ComputeOpacity = 1
+    reference.OpacityUnitDistance = display.ImageOpacityUnitDistance
+    occluding = None
+    if occluder is not None:
+        occluding = simple.PVTrivialProducer()
+        occluding.GetClientSideObject().SetOutput(occluder_image(occluder))
+        reference.Occluder = occluding
     reference.UpdatePipeline()
     image = sm.Fetch(reference)
     maximum = reference.MaximumIntensity
     simple.Delete(reference)
+    if occluding is not None:
+        simple.Delete(occluding)
     if producer is not None:
         simple.Delete(producer)
     simple.SetActiveSource(sampler)
     w, h = image.GetDimensions()[:2]
     estimate = vtk_to_numpy(image.GetPointData().GetArray('Estimate')).reshape(h, w)
+    opacity = vtk_to_numpy(image.GetPointData().GetArray('Opacity')).reshape(h, w)
     rgb = image.GetPointData().GetArray('RGB')
     if rgb is not None:
-        expected = vtk_to_numpy(rgb).reshape(h, w, 3).astype(int)
+        colour = vtk_to_numpy(rgb).reshape(h, w, 3).astype(float)
     else:
         intensity = vtk_to_numpy(image.GetPointData().GetArray('Intensity')).reshape(h, w)
-        grey = np.floor(np.clip(intensity * 255.0 / maximum, 0, 255) + 0.5).astype(int)
-        expected = np.repeat(grey[:, :, None], 3, axis=2)
-    return estimate > 0, expected
+        grey = np.clip(intensity * 255.0 / maximum, 0, 255)
+        colour = np.repeat(grey[:, :, None], 3, axis=2)
+    lit = (estimate > 0) & (opacity > 0)
+    alpha = np.where(lit, opacity, 0.0)
+    premultiplied = np.floor(colour * alpha[:, :, None] + 0.5)
+    alpha_byte = np.floor(255.0 * alpha + 0.5)
+    if details is not None:
+        for a in range(image.GetPointData().GetNumberOfArrays()):
+            name = image.GetPointData().GetArrayName(a)
+            details[name] = vtk_to_numpy(image.GetPointData().GetArray(a)).reshape(h, w, -1).squeeze()
+        fd = image.GetFieldData()
+        for a in range(fd.GetNumberOfArrays()):
+            array = fd.GetArray(a)
+            if array is not None:
+                details[fd.GetArrayName(a)] = array.GetTuple(0)[0]
+    if behind is None:
+        return lit, np.where(lit[:, :, None], premultiplied, 0).astype(int)
+    over = premultiplied + behind * (1.0 - alpha_byte[:, :, None] / 255.0)
+    return lit, np.floor(np.clip(over, 0, 255) + 0.5).astype(int)
