@@ -72,6 +72,13 @@ add_test(NAME PvpythonImageRepresentation
     ${PVPYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_image_representation.py" "${plugin_file}")
 set_tests_properties(PvpythonImageRepresentation PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2"
   RESOURCE_LOCK xvfb)
+# The picture composited with opaque geometry by depth: a slab in the cloud and a plane
+# behind it, every model, parallel and perspective, against the occluded accumulator image.
+add_test(NAME PvpythonPictureDepth
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_xvfb.sh"
+    ${PVPYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_picture_depth.py" "${plugin_file}")
+set_tests_properties(PvpythonPictureDepth PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2"
+  RESOURCE_LOCK xvfb TIMEOUT 300)
 # The route a user clicks, from an opened volume to a picture that follows the camera
 # (4 clicks), played in the real GUI: the picture against the accumulator's numbers before
 # and after a drag rotates the view, the sampler run once.

@@ -1,0 +1,140 @@
+"""The Metropolis Image composited with opaque geometry by depth (pvpython, built-in).
+
+An opaque slab lies in the cloud over its left half (its top face at z = 40, inside the
+tornado's 0..47), and a plane lies behind the whole cloud (z = -10); the camera looks down
+-z, with a parallel and then a perspective projection. For every rendering model the
+screenshot is compared with the picture the maths gives: a Particle Image Accumulator on
+the same points whose Occluder is the slab's depth (40) where the slab covers the pixel's
+centre and the plane's (-10) elsewhere, computed here from the camera's window (not read
+from the view), blended with its Opacity over a screenshot of the same view without the
+points. Every pixel (bar a one-pixel band along the slab's edges) must agree within one
+grey level (8-bit blending). The test must be able to fail: the picture without the
+occluder differs from the screenshot on more than a tenth of the slab's pixels with
+points (X-ray, whose dense core stays saturated) and most of them (illuminant models).
+    pvpython test_picture_depth.py <plugin.so>
+"""
+import os
+import sys
+import tempfile
+
+import numpy as np
+from paraview.simple import *  # noqa: F401,F403
+
+LoadPlugin(sys.argv[1], remote=False, ns=globals())
+import metropolis_sampling  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from picture_reference import expected_picture, screenshot as read_screenshot  # noqa: E402
+
+failures = []
+
+
+def check(condition, text):
+    print(('ok   ' if condition else 'FAIL ') + text, flush=True)
+    if not condition:
+        failures.append(text)
+
+
+W, H = 240, 180
+SLAB_TOP, PLANE_Z = 40.0, -10.0
+SLAB_X, SLAB_Y = (-10.0, 21.3), (-10.0, 57.0)
+view = CreateRenderView()
+view.ViewSize = [W, H]
+view.Background = [0.0, 0.0, 0.0]
+view.OrientationAxesVisibility = 0
+view.UseColorPaletteForBackground = 0
+tornado = TornadoSource(Dimensions=[48, 48, 48])
+sampler = MetropolisPointSampler(Input=tornado, Scalars=['POINTS', 'VelocityMagnitude'],
+                                 NumberOfPoints=300000, Seed=5)
+sampler.TransferFunction = CreatePiecewiseFunction(
+    Points=[0.0, 0.0, 0.5, 0.0, 0.2, 0.0, 0.5, 0.0, 0.32, 1.0, 0.5, 0.0])
+display = Show(sampler, view)
+ColorBy(display, None)
+slab = Box(XLength=SLAB_X[1] - SLAB_X[0], YLength=SLAB_Y[1] - SLAB_Y[0], ZLength=2.0,
+           Center=[0.5 * sum(SLAB_X), 0.5 * sum(SLAB_Y), SLAB_TOP - 1.0])
+plane = Plane(Origin=[-300, -300, PLANE_Z], Point1=[350, -300, PLANE_Z], Point2=[-300, 350, PLANE_Z])
+for source, colour in ((slab, [0.9, 0.5, 0.2]), (plane, [0.2, 0.4, 0.8])):
+    shown = Show(source, view)
+    shown.ColorArrayName = ['POINTS', '']
+    shown.AmbientColor = shown.DiffuseColor = colour
+    shown.Ambient, shown.Diffuse = 1.0, 0.0  # flat colours: the same on every pixel
+folder = tempfile.mkdtemp(prefix='metropolis-depth-')
+
+
+def pixel_centres(details, perspective):
+    """World (x, y) where each pixel's centre ray meets the slab's top face."""
+    u0, v0, du = details['origin'][0], details['origin'][1], details['spacing'][0]
+    u = u0 + du * np.arange(W)
+    v = v0 + du * np.arange(H)
+    U, V = np.meshgrid(u, v)
+    if not perspective:
+        return U, V
+    eye = np.array(view.CameraPosition)
+    focal_z = view.CameraFocalPoint[2]
+    t = (SLAB_TOP - eye[2]) / (focal_z - eye[2])
+    return eye[0] + t * (U - eye[0]), eye[1] + t * (V - eye[1])
+
+
+def run(model, perspective):
+    name = '%s %s' % (model, 'perspective' if perspective else 'parallel')
+    display.ImageRenderingModel = model
+    view.CameraParallelProjection = 0 if perspective else 1
+    view.CameraPosition = [23.5, 23.5, 150.0]
+    view.CameraFocalPoint = [23.5, 23.5, 23.5]
+    view.CameraViewUp = [0, 1, 0]
+    view.CameraParallelScale = 30.0
+    view.CameraViewAngle = 30.0
+    Hide(sampler, view)
+    behind = read_screenshot(view, os.path.join(folder, name + ' behind.png'), [W, H])
+    Show(sampler, view)
+    shot = read_screenshot(view, os.path.join(folder, name + '.png'), [W, H])
+    details = {}
+    free_lit, free = expected_picture(sampler, display, view, ParticleImageAccumulator,
+                                      behind=behind, details=details)
+    # The plane of the accumulator's image: its origin and spacing from a bare image.
+    from paraview import servermanager as sm
+    probe = ParticleImageAccumulator(Input=sampler)
+    metropolis_sampling.image_from_camera(probe, view)
+    probe.UpdatePipeline()
+    image = sm.Fetch(probe)
+    Delete(probe)
+    SetActiveSource(sampler)
+    details['origin'], details['spacing'] = image.GetOrigin(), image.GetSpacing()
+    x, y = pixel_centres(details, perspective)
+    inside = (x > SLAB_X[0]) & (x < SLAB_X[1]) & (y > SLAB_Y[0]) & (y < SLAB_Y[1])
+    margin = max(details['spacing'][0] * (1.0 if not perspective else 1.2), 1e-9)
+    edge = np.abs(x - SLAB_X[1]) < 1.5 * margin
+    occluder = np.where(inside, SLAB_TOP, PLANE_Z)
+    lit, expected = expected_picture(sampler, display, view, ParticleImageAccumulator,
+                                     occluder=occluder, behind=behind, details=details)
+    compared = ~edge
+    difference = np.abs(shot - expected).max(axis=2)
+    wrong = compared & (difference > 1)
+    check(inside.sum() > 0.3 * W * H and (~inside).sum() > 0.3 * W * H,
+          '%s: the slab covers %d of %d pixels' % (name, inside.sum(), W * H))
+    check(details.get('OccludedPoints', 0) > 10000,
+          '%s: %d points lie behind the slab' % (name, details.get('OccludedPoints', 0)))
+    under = compared & inside & lit
+    check(under.sum() > 1000, '%s: %d slab pixels show particles in front of it'
+          % (name, under.sum()))
+    if wrong.any():
+        print('   worst difference %d at %d pixels' % (difference[wrong].max(), wrong.sum()))
+    check(not wrong.any(), '%s: every pixel is the occluded picture over the geometry '
+          '(%d of %d differ by more than 1)' % (name, wrong.sum(), compared.sum()))
+    # The power of the comparison: ignoring the slab would be seen.
+    ignored = compared & inside & (np.abs(shot - free).max(axis=2) > 1)
+    check(ignored.sum() > 0.1 * (compared & inside & free_lit).sum(),
+          '%s: the picture ignoring the slab differs on %d of %d slab pixels with points'
+          % (name, ignored.sum(), (compared & inside & free_lit).sum()))
+    # The plane shows through where the cloud is thin (opacity < 1), not only where empty.
+    thin = compared & ~inside & lit & (details['Opacity'] < 0.5)
+    check(thin.sum() > 100 and (shot[thin][:, 2] > 0).all(),
+          '%s: the plane shows through %d thin pixels' % (name, thin.sum()))
+
+
+for perspective in (False, True):
+    for model in ('XRay', 'Illuminant', 'AttenuatedIlluminant'):
+        run(model, perspective)
+print('failed: ' + '; '.join(failures) if failures else 'passed')
+if failures:
+    sys.exit(1)
