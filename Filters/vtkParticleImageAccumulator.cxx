@@ -689,8 +689,11 @@ vtkParticleImageAccumulator::vtkParticleImageAccumulator()
 
 vtkParticleImageAccumulator::~vtkParticleImageAccumulator()
 {
+  this->SetController(nullptr);
   delete this->Internals;
 }
+
+vtkCxxSetObjectMacro(vtkParticleImageAccumulator, Controller, vtkMultiProcessController);
 
 int vtkParticleImageAccumulator::FillInputPortInformation(int port, vtkInformation* info)
 {
@@ -1229,7 +1232,9 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
   // z_max, by maximum) are reduced over all ranks, which all hold the whole image.
   vtkExecution e;
   e.Self = this;
-  e.Controller = metropolis::DistributedController(outputVector->GetInformationObject(0));
+  e.Controller = this->Controller && this->Controller->GetNumberOfProcesses() > 1
+    ? this->Controller
+    : metropolis::DistributedController(outputVector->GetInformationObject(0));
   RankCheckpoint checkpoint(this, e.Controller);
 
   if (!this->CheckParameters() || !this->GatherInputs(input, source, e) ||

@@ -68,6 +68,7 @@ namespace metropolis
 class ImagePlane; // Filters/Core/ImagePlane.h (private)
 }
 
+class vtkMultiProcessController;
 class vtkPointSet;
 class vtkDataObject;
 class vtkImageData;
@@ -206,6 +207,16 @@ public:
   vtkGetMacro(OpacityUnitDistance, double);
   ///@}
 
+  ///@{
+  /// The ranks whose points form one image when the pipeline does not say so (an
+  /// accumulator updated as one whole piece on each rank, as the Metropolis Image
+  /// representation is while the view renders in parallel): each rank accumulates its own
+  /// points, and the sums and z_max are reduced over these ranks, as over the pieces of a
+  /// distributed pipeline. Null (default): the pipeline's pieces decide.
+  void SetController(vtkMultiProcessController* controller);
+  vtkGetObjectMacro(Controller, vtkMultiProcessController);
+  ///@}
+
   /// The grid (port 1, optional) for z_max: the sampler's second output port.
   void SetSourceConnection(vtkAlgorithmOutput* output) { this->SetInputConnection(1, output); }
 
@@ -249,6 +260,7 @@ protected:
   int NumberOfPasses = 1;
   bool ComputeOpacity = false;
   double OpacityUnitDistance = 0.0;
+  vtkMultiProcessController* Controller = nullptr;
 
 private:
   class vtkInternals; // the run in progress: begin, accumulate a pass, finish

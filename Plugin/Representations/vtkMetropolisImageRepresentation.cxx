@@ -230,6 +230,15 @@ int vtkMetropolisImageRepresentation::RequestData(vtkInformation* request,
       }
     }
   }
+  if (!this->Points)
+  {
+    // A process without the input (the client, a separate render server) still needs a
+    // data object of the delivered type: vtkPVDataDeliveryManager::Deliver skips a
+    // representation whose piece is null, and the data server's vtkMPIMoveData would then
+    // send the points to a client that never receives them (it aborts on the wrong tag).
+    // The sampler's points are a vtkPolyData, the type vtkMPIMoveData delivers.
+    this->Points = vtkSmartPointer<vtkPolyData>::New();
+  }
   this->Internals->Valid = false;
   return this->Superclass::RequestData(request, inputVector, outputVector);
 }
@@ -548,9 +557,10 @@ bool vtkMetropolisImageRepresentation::RenderPicture(vtkRenderer* renderer)
   ViewFrame frame;
   // Under MPI every rank reaches the collectives below, whatever it holds (the frame is
   // the same on all: one camera, one window size).
-  if (!window || !FrameOf(renderer, frame) || (!data && !distributed))
+  const bool empty = !data || data->GetNumberOfElements(vtkDataObject::POINT) == 0;
+  if (!window || !FrameOf(renderer, frame) || (empty && !distributed))
   {
-    return false;
+    return false; // e.g. the client while the server renders: nothing delivered here
   }
   int size[2];
   int origin[2];
@@ -629,6 +639,10 @@ bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
   {
     data = nothing;
   }
+  if (!controller && data->GetNumberOfElements(vtkDataObject::POINT) == 0)
+  {
+    return false;
+  }
   const vtkIdType total = data->GetNumberOfElements(vtkDataObject::POINT);
   const bool subset = frame.Interactive && this->InteractivePoints > 0 &&
                       total > this->InteractivePoints && vtkPolyData::SafeDownCast(data);
@@ -649,8 +663,19 @@ bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
     this->Grid ? static_cast<double>(this->Grid->GetMTime()) : 0.0 };
   // The same camera, viewport, data, settings and geometry in front: the same picture.
   // (Every rank decides alike: the key and the reduced depth are the same on all.)
-  if (in.Valid && key == in.Key && this->SettingsTime() == in.SettingsTime &&
-      in.Depth == in.PictureDepth)
+  int changed = in.Valid && key == in.Key && this->SettingsTime() == in.SettingsTime &&
+      in.Depth == in.PictureDepth
+    ? 0
+    : 1;
+  if (controller)
+  {
+    // The ranks' keys differ (modification times are per process): all form the picture
+    // again if any must, since forming it is collective.
+    int any = 0;
+    controller->AllReduce(&changed, &any, 1, vtkCommunicator::MAX_OP);
+    changed = any;
+  }
+  if (!changed)
   {
     return true;
   }
@@ -689,16 +714,9 @@ bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
   accumulator->SetViewCenter(frame.Focal);
   accumulator->SetViewHeight(frame.Height);
   accumulator->SetResolution(frame.Size[0], frame.Size[1]);
-  if (controller)
-  {
-    // Each rank its points; the accumulator adds the sums over the ranks.
-    accumulator->UpdatePiece(
-      controller->GetLocalProcessId(), controller->GetNumberOfProcesses(), 0);
-  }
-  else
-  {
-    accumulator->Update();
-  }
+  // Each rank its points; with a controller the accumulator adds the sums over the ranks.
+  accumulator->SetController(controller);
+  accumulator->Update();
   ++this->NumberOfAccumulations;
   this->LastPointsUsed = subset ? this->InteractivePoints : total;
   in.Key = key;
