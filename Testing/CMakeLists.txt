@@ -257,3 +257,37 @@ set_tests_properties(BenchmarkScalePairs PROPERTIES ENVIRONMENT "OMP_NUM_THREADS
 # the same free display and one fails): never run them together. Each also starts its
 # search at a display number of its own (-n), for runs outside this ctest.
 set_tests_properties(GuiApplication BenchmarkVolumeMappers PROPERTIES RESOURCE_LOCK xvfb)
+
+# Client-server in both rendering modes (issue: client rendering abort). A pvserver of 1
+# and of 2 ranks, a pvpython client showing the sampler as 'Metropolis Image' (X-ray): the
+# client renders (RemoteRenderThreshold high, the points delivered to it) or the server
+# renders (threshold 0, IceT composites 2 ranks); each screenshot against the
+# accumulator's image. The client-rendering ones abort without the representation's
+# placeholder fix ("Wrong tag but don't know how to handle it... 23490", SIGABRT); the
+# 2-rank server rendering draws nothing (background only) until the overlay is composited
+# (WILL_FAIL until then).
+foreach (ranks IN ITEMS 1 2)
+  foreach (mode IN ITEMS client remote)
+    add_test(NAME PvserverImage_${mode}_${ranks}
+      COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_client_modes.sh" ${MPIRUN} ${PVSERVER}
+        ${PVPYTHON} ${ranks} "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_client_modes.py"
+        "${plugin_file}" @PORT@ ${mode} "${CMAKE_CURRENT_BINARY_DIR}/pvserver-image")
+    set_tests_properties(PvserverImage_${mode}_${ranks} PROPERTIES
+      ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300 RESOURCE_LOCK xvfb)
+  endforeach ()
+endforeach ()
+set_tests_properties(PvserverImage_remote_2 PROPERTIES WILL_FAIL TRUE)
+# Two render views, the points as Metropolis Image in both, a Box and a Plane shown and
+# hidden, screenshots: exit status 0. And the same ended by sys.exit with the views alive,
+# ParaView 5.11's own crash at exit (with or without the plugin; WILL_FAIL documents it).
+add_test(NAME PvpythonTwoViews
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_xvfb.sh"
+    ${PVPYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_two_views.py" "${plugin_file}"
+    "${CMAKE_CURRENT_BINARY_DIR}/two-views")
+add_test(NAME PvpythonTwoViewsSysExitUpstream
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_xvfb.sh"
+    ${PVPYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_two_views.py" "${plugin_file}"
+    "${CMAKE_CURRENT_BINARY_DIR}/two-views-sys-exit" --exit sys-exit --no-plugin)
+set_tests_properties(PvpythonTwoViews PvpythonTwoViewsSysExitUpstream PROPERTIES
+  ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 120 RESOURCE_LOCK xvfb)
+set_tests_properties(PvpythonTwoViewsSysExitUpstream PROPERTIES WILL_FAIL TRUE)
