@@ -41,6 +41,34 @@ def occluder_image(depth):
     return image
 
 
+_OCCLUDER_SCRIPT = """
+import numpy as np
+from vtkmodules.util.numpy_support import numpy_to_vtk
+w, h = %d, %d
+depth = np.frombuffer(bytes.fromhex('%s'), dtype='<f8')
+output = self.GetOutput()
+output.SetExtent(0, w - 1, 0, h - 1, 0, 0)
+array = numpy_to_vtk(depth.copy(), deep=1)
+array.SetName('Depth')
+output.GetPointData().SetScalars(array)
+"""
+_OCCLUDER_INFORMATION = """
+from paraview import util
+util.SetOutputWholeExtent(self, [0, %d, 0, %d, 0, 0])
+"""
+
+
+def occluder_source(depth):
+    """A Programmable Source giving the Occluder image of an h x w array of depths on
+    every process that executes it (the server's ranks too, in any session)."""
+    h, w = depth.shape
+    values = np.ascontiguousarray(depth.reshape(-1), dtype='<f8').tobytes().hex()
+    return simple.ProgrammableSource(
+        OutputDataSetType='vtkImageData',
+        Script=_OCCLUDER_SCRIPT % (w, h, values),
+        ScriptRequestInformation=_OCCLUDER_INFORMATION % (w - 1, h - 1))
+
+
 def expected_picture(sampler, display, view, make_accumulator=None, occluder=None,
                      behind=None, details=None):
     """(lit, rgb): the pixels the picture covers (h x w booleans) and the expected colours
@@ -76,8 +104,7 @@ def expected_picture(sampler, display, view, make_accumulator=None, occluder=Non
     reference.OpacityUnitDistance = display.ImageOpacityUnitDistance
     occluding = None
     if occluder is not None:
-        occluding = simple.PVTrivialProducer()
-        occluding.GetClientSideObject().SetOutput(occluder_image(occluder))
+        occluding = occluder_source(occluder)
         reference.Occluder = occluding
     reference.UpdatePipeline()
     image = sm.Fetch(reference)

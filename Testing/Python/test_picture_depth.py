@@ -8,11 +8,16 @@ the same points whose Occluder is the slab's depth (40) where the slab covers th
 centre and the plane's (-10) elsewhere, computed here from the camera's window (not read
 from the view), blended with its Opacity over a screenshot of the same view without the
 points. Every pixel (bar a one-pixel band along the slab's edges) must agree within one
-grey level (8-bit blending). The test must be able to fail: the picture without the
+grey level (8-bit blending). The same script runs in every session: built-in (pvpython),
+pvbatch under mpirun (the ranks hold different points: the reference accumulator adds
+them up as the picture must), and a pvpython client of a pvserver of 1 or more ranks with
+the client or the server rendering (--connect PORT --render client|remote). The test must be able to fail: the picture without the
 occluder differs from the screenshot on more than a tenth of the slab's pixels with
 points (X-ray, whose dense core stays saturated) and most of them (illuminant models).
-    pvpython test_picture_depth.py <plugin.so>
+    pvpython test_picture_depth.py <plugin.so> [--connect PORT --render client|remote]
+        [--models XRay,Illuminant,AttenuatedIlluminant] [--projections parallel,perspective]
 """
+import argparse
 import os
 import sys
 import tempfile
@@ -20,8 +25,22 @@ import tempfile
 import numpy as np
 from paraview.simple import *  # noqa: F401,F403
 
-LoadPlugin(sys.argv[1], remote=False, ns=globals())
+parser = argparse.ArgumentParser()
+parser.add_argument('plugin')
+parser.add_argument('--connect', type=int, default=0)
+parser.add_argument('--render', choices=('client', 'remote'), default='client')
+parser.add_argument('--models', default='XRay,Illuminant,AttenuatedIlluminant')
+parser.add_argument('--projections', default='parallel,perspective')
+args = parser.parse_args()
+if args.connect:
+    Connect('localhost', args.connect)
+    LoadPlugin(args.plugin, remote=True, ns=globals())
+LoadPlugin(args.plugin, remote=False, ns=globals())
 import metropolis_sampling  # noqa: E402
+from paraview import servermanager as sm  # noqa: E402
+RANKS = sm.ActiveConnection.GetNumberOfDataPartitions()
+SESSION = ('client of %d rank(s), %s rendering' % (RANKS, args.render) if args.connect
+           else '%d rank(s)' % RANKS)
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from picture_reference import expected_picture, screenshot as read_screenshot  # noqa: E402
@@ -30,7 +49,7 @@ failures = []
 
 
 def check(condition, text):
-    print(('ok   ' if condition else 'FAIL ') + text, flush=True)
+    print(('ok   ' if condition else 'FAIL ') + '[%s] ' % SESSION + text, flush=True)
     if not condition:
         failures.append(text)
 
@@ -43,6 +62,9 @@ view.ViewSize = [W, H]
 view.Background = [0.0, 0.0, 0.0]
 view.OrientationAxesVisibility = 0
 view.UseColorPaletteForBackground = 0
+view.UseFXAA = 0  # the picture is compared pixel for pixel: no smoothing
+if args.connect:
+    view.RemoteRenderThreshold = 1e9 if args.render == 'client' else 0.0
 tornado = TornadoSource(Dimensions=[48, 48, 48])
 sampler = MetropolisPointSampler(Input=tornado, Scalars=['POINTS', 'VelocityMagnitude'],
                                  NumberOfPoints=300000, Seed=5)
@@ -92,7 +114,6 @@ def run(model, perspective):
     free_lit, free = expected_picture(sampler, display, view, ParticleImageAccumulator,
                                       behind=behind, details=details)
     # The plane of the accumulator's image: its origin and spacing from a bare image.
-    from paraview import servermanager as sm
     probe = ParticleImageAccumulator(Input=sampler)
     metropolis_sampling.image_from_camera(probe, view)
     probe.UpdatePipeline()
@@ -102,7 +123,7 @@ def run(model, perspective):
     details['origin'], details['spacing'] = image.GetOrigin(), image.GetSpacing()
     x, y = pixel_centres(details, perspective)
     inside = (x > SLAB_X[0]) & (x < SLAB_X[1]) & (y > SLAB_Y[0]) & (y < SLAB_Y[1])
-    margin = max(details['spacing'][0] * (1.0 if not perspective else 1.2), 1e-9)
+    margin = details['spacing'][0] * (1.2 if perspective else 1.0)
     edge = np.abs(x - SLAB_X[1]) < 1.5 * margin
     occluder = np.where(inside, SLAB_TOP, PLANE_Z)
     lit, expected = expected_picture(sampler, display, view, ParticleImageAccumulator,
@@ -132,9 +153,14 @@ def run(model, perspective):
           '%s: the plane shows through %d thin pixels' % (name, thin.sum()))
 
 
-for perspective in (False, True):
-    for model in ('XRay', 'Illuminant', 'AttenuatedIlluminant'):
-        run(model, perspective)
+for projection in args.projections.split(','):
+    for model in args.models.split(','):
+        run(model, projection == 'perspective')
 print('failed: ' + '; '.join(failures) if failures else 'passed')
+if args.connect:
+    # The session (its views and their render windows) ends while X and GL are still
+    # there: pvpython 5.11 crashes in sys.exit otherwise (test_two_views.py).
+    Disconnect()
+    sys.exit(1 if failures else 0)
 if failures:
     sys.exit(1)
