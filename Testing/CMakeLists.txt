@@ -265,25 +265,37 @@ set_tests_properties(BenchmarkScalePairs PROPERTIES ENVIRONMENT "OMP_NUM_THREADS
 # search at a display number of its own (-n), for runs outside this ctest.
 set_tests_properties(GuiApplication BenchmarkVolumeMappers PROPERTIES RESOURCE_LOCK xvfb)
 
-# Client-server in both rendering modes (issue: client rendering abort). A pvserver of 1
-# and of 2 ranks, a pvpython client showing the sampler as 'Metropolis Image' (X-ray): the
-# client renders (RemoteRenderThreshold high, the points delivered to it) or the server
-# renders (threshold 0, IceT composites 2 ranks); each screenshot against the
-# accumulator's image. The client-rendering ones abort without the representation's
-# placeholder fix ("Wrong tag but don't know how to handle it... 23490", SIGABRT); the
-# 2-rank server rendering draws nothing (background only) until the overlay is composited
-# (WILL_FAIL until then).
-foreach (ranks IN ITEMS 1 2)
+# The picture in the other sessions users meet, each against the accumulator's image of
+# the same points with the same occluding slab (test_picture_depth.py): pvbatch under
+# mpirun (2 ranks, SaveScreenshot), and a pvpython client of a pvserver of 1, 2 or 4 ranks
+# with the client rendering (RemoteRenderThreshold high: the points delivered to it, z_max
+# from the points) or the server rendering (threshold 0: the ranks reduce the depth
+# buffer and the pixels' sums, IceT composites). Without the representation's empty
+# placeholder the client aborts ("Wrong tag but don't know how to handle it... 23490");
+# drawn as an overlay, 2 remote ranks showed the background only.
+add_test(NAME PvbatchPictureDepth
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_xvfb.sh" ${MPIRUN} --allow-run-as-root
+    --oversubscribe -np 2 ${PVBATCH} "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_picture_depth.py"
+    "${plugin_file}")
+set_tests_properties(PvbatchPictureDepth PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
+  TIMEOUT 300 RESOURCE_LOCK xvfb)
+foreach (ranks IN ITEMS 1 2 4)
   foreach (mode IN ITEMS client remote)
-    add_test(NAME PvserverImage_${mode}_${ranks}
+    if (ranks EQUAL 4 AND mode STREQUAL "client")
+      continue () # the client renders alone: as with 2 ranks
+    endif ()
+    set(scope "")
+    if (NOT ranks EQUAL 1)
+      set(scope --models XRay,AttenuatedIlluminant --projections parallel)
+    endif ()
+    add_test(NAME PvserverPictureDepth_${mode}_${ranks}
       COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_client_modes.sh" ${MPIRUN} ${PVSERVER}
-        ${PVPYTHON} ${ranks} "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_client_modes.py"
-        "${plugin_file}" @PORT@ ${mode} "${CMAKE_CURRENT_BINARY_DIR}/pvserver-image")
-    set_tests_properties(PvserverImage_${mode}_${ranks} PROPERTIES
-      ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300 RESOURCE_LOCK xvfb)
+        ${PVPYTHON} ${ranks} "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_picture_depth.py"
+        "${plugin_file}" --connect @PORT@ --render ${mode} ${scope})
+    set_tests_properties(PvserverPictureDepth_${mode}_${ranks} PROPERTIES
+      ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 400 RESOURCE_LOCK xvfb)
   endforeach ()
 endforeach ()
-set_tests_properties(PvserverImage_remote_2 PROPERTIES WILL_FAIL TRUE)
 # Two render views, the points as Metropolis Image in both, a Box and a Plane shown and
 # hidden, screenshots: exit status 0. And the same ended by sys.exit with the views alive,
 # ParaView 5.11's own crash at exit (with or without the plugin; WILL_FAIL documents it).

@@ -70,14 +70,15 @@ def occluder_source(depth):
 
 
 def expected_picture(sampler, display, view, make_accumulator=None, occluder=None,
-                     behind=None, details=None):
+                     behind=None, details=None, grid=True):
     """(lit, rgb): the pixels the picture covers (h x w booleans) and the expected colours
     of the view there (h x w x 3 integers), for the display's model, colouring and the
     view's camera: the premultiplied picture over `behind` (what the view shows without the
     points, h x w x 3; default black). make_accumulator: the ParticleImageAccumulator
     constructor where LoadPlugin put it (paraview.simple's in the GUI). occluder: h x w
     depths of the opaque geometry in front (occluder_image). details: a dict that receives
-    the image's arrays (Opacity, Estimate, Count where there) and its field data."""
+    the image's arrays (Opacity, Estimate, Count where there) and its field data.
+    grid=False: z_max from the points, as a client that renders without the grid does."""
     import metropolis_sampling
     array = display.ColorArrayName[1] if display.ColorArrayName else ''
     points = sm.Fetch(sampler)
@@ -95,7 +96,10 @@ def expected_picture(sampler, display, view, make_accumulator=None, occluder=Non
     else:
         points_input = simple.OutputPort(sampler, 0)
     make_accumulator = make_accumulator or simple.ParticleImageAccumulator
-    reference = make_accumulator(Input=points_input, Source=simple.OutputPort(sampler, 1))
+    if grid:
+        reference = make_accumulator(Input=points_input, Source=simple.OutputPort(sampler, 1))
+    else:
+        reference = make_accumulator(Input=points_input, UseSamplerDensityField=0)
     reference.RenderingModel = display.ImageRenderingModel
     reference.AttenuationA = display.ImageAttenuationA
     reference.UseColors = 1 if producer is not None or array == 'Colors' else 0

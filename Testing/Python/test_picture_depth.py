@@ -11,7 +11,8 @@ points. Every pixel (bar a one-pixel band along the slab's edges) must agree wit
 grey level (8-bit blending). The same script runs in every session: built-in (pvpython),
 pvbatch under mpirun (the ranks hold different points: the reference accumulator adds
 them up as the picture must), and a pvpython client of a pvserver of 1 or more ranks with
-the client or the server rendering (--connect PORT --render client|remote). The test must be able to fail: the picture without the
+the client or the server rendering (--connect PORT --render client|remote; a client that
+renders has the points, not the grid: the attenuated model's z_max is then the points'). The test must be able to fail: the picture without the
 occluder differs from the screenshot on more than a tenth of the slab's pixels with
 points (X-ray, whose dense core stays saturated) and most of them (illuminant models).
     pvpython test_picture_depth.py <plugin.so> [--connect PORT --render client|remote]
@@ -39,6 +40,7 @@ LoadPlugin(args.plugin, remote=False, ns=globals())
 import metropolis_sampling  # noqa: E402
 from paraview import servermanager as sm  # noqa: E402
 RANKS = sm.ActiveConnection.GetNumberOfDataPartitions()
+GRID = not (args.connect and args.render == 'client')
 SESSION = ('client of %d rank(s), %s rendering' % (RANKS, args.render) if args.connect
            else '%d rank(s)' % RANKS)
 
@@ -112,7 +114,7 @@ def run(model, perspective):
     shot = read_screenshot(view, os.path.join(folder, name + '.png'), [W, H])
     details = {}
     free_lit, free = expected_picture(sampler, display, view, ParticleImageAccumulator,
-                                      behind=behind, details=details)
+                                      behind=behind, details=details, grid=GRID)
     # The plane of the accumulator's image: its origin and spacing from a bare image.
     probe = ParticleImageAccumulator(Input=sampler)
     metropolis_sampling.image_from_camera(probe, view)
@@ -127,10 +129,16 @@ def run(model, perspective):
     edge = np.abs(x - SLAB_X[1]) < 1.5 * margin
     occluder = np.where(inside, SLAB_TOP, PLANE_Z)
     lit, expected = expected_picture(sampler, display, view, ParticleImageAccumulator,
-                                     occluder=occluder, behind=behind, details=details)
+                                     occluder=occluder, behind=behind, details=details,
+                                     grid=GRID)
     compared = ~edge
     difference = np.abs(shot - expected).max(axis=2)
     wrong = compared & (difference > 1)
+    # The harness itself: without the points the view shows the slab and the plane.
+    colours = behind[compared & inside].mean(axis=0), behind[compared & ~inside].mean(axis=0)
+    check(colours[0][0] > colours[0][2] + 50 and colours[1][2] > colours[1][0] + 50,
+          '%s: without the points the slab (%s) and the plane (%s) are drawn'
+          % (name, colours[0].round(), colours[1].round()))
     check(inside.sum() > 0.3 * W * H and (~inside).sum() > 0.3 * W * H,
           '%s: the slab covers %d of %d pixels' % (name, inside.sum(), W * H))
     check(details.get('OccludedPoints', 0) > 10000,
