@@ -35,6 +35,8 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <map>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -146,18 +148,6 @@ void WithPointAccess(vtkPoints* points, F&& f)
         return glm::dvec3(x[0], x[1], x[2]);
       });
   }
-}
-
-vtkSmartPointer<vtkDoubleArray> DoubleArray(const char* name,
-  const std::vector<double>& values,
-  int components = 1)
-{
-  auto array = vtkSmartPointer<vtkDoubleArray>::New();
-  array->SetName(name);
-  array->SetNumberOfComponents(components);
-  array->SetNumberOfTuples(static_cast<vtkIdType>(values.size() / components));
-  std::copy(values.begin(), values.end(), array->GetPointer(0));
-  return array;
 }
 
 void AddVector(vtkFieldData* fd, const char* name, const glm::dvec3& v)
@@ -322,7 +312,56 @@ public:
   std::int64_t SupportCells = -1;
   const char* ZMaxFrom = nullptr;
 
-  void Reset() { *this = vtkInternals(); }
+  /// A fresh run; the per-pixel buffers keep their memory (a run of the same image size
+  /// then touches no new pages: what a render view's picture needs frame after frame).
+  void Reset()
+  {
+    metropolis::PixelSums sums = std::move(this->Sums);
+    std::vector<double> fromGrid = std::move(this->FromGrid);
+    std::vector<double> fromPoints = std::move(this->FromPoints);
+    std::map<std::string, vtkSmartPointer<vtkDataArray>> arrays = std::move(this->Arrays);
+    *this = vtkInternals();
+    this->Sums.Count = std::move(sums.Count);
+    this->Sums.DensitySum = std::move(sums.DensitySum);
+    this->Sums.WeightSum = std::move(sums.WeightSum);
+    this->Sums.WeightedDensitySum = std::move(sums.WeightedDensitySum);
+    this->Sums.ZMax = std::move(sums.ZMax);
+    this->Sums.ColorSum = std::move(sums.ColorSum);
+    this->Sums.Count.clear();
+    this->Sums.DensitySum.clear();
+    this->Sums.WeightSum.clear();
+    this->Sums.WeightedDensitySum.clear();
+    this->Sums.ZMax.clear();
+    this->Sums.ColorSum.clear();
+    this->FromGrid = std::move(fromGrid);
+    this->FromPoints = std::move(fromPoints);
+    this->FromGrid.clear();
+    this->FromPoints.clear();
+    this->Arrays = std::move(arrays);
+  }
+
+  /// The output's arrays of the last image, by name: one that nothing but this holds any
+  /// more (the output was re-initialised and nobody kept it) is filled again in place.
+  std::map<std::string, vtkSmartPointer<vtkDataArray>> Arrays;
+
+  /// An array for the output named `name`, of `tuples` x `components` values of type A:
+  /// the last image's if it is free and alike, else a new one.
+  template<class A>
+  A* OutputArray(const char* name, vtkIdType tuples, int components)
+  {
+    vtkSmartPointer<vtkDataArray>& held = this->Arrays[name];
+    A* array = A::SafeDownCast(held);
+    if (!array || held->GetReferenceCount() != 1 || array->GetNumberOfComponents() != components)
+    {
+      held = vtkSmartPointer<A>::New();
+      array = static_cast<A*>(held.Get());
+      array->SetName(name);
+      array->SetNumberOfComponents(components);
+    }
+    array->SetNumberOfTuples(tuples);
+    array->Modified();
+    return array;
+  }
 
   /// After every execution: continue with the next pass, or end the run (an error, an
   /// abort, the last pass). Other consumers of the sampler must not get the last pass as
@@ -601,10 +640,17 @@ void vtkParticleImageAccumulator::WriteImage(const vtkExecution& e,
   output->SetOrigin(plane.U0 + 0.5 * plane.Du, plane.V0 + 0.5 * plane.Dv, 0.0);
   output->SetSpacing(plane.Du, plane.Dv, 1.0);
   vtkPointData* pd = output->GetPointData();
-  vtkSmartPointer<vtkDoubleArray> intensityArray = DoubleArray("Intensity", intensity);
-  pd->AddArray(intensityArray);
-  pd->SetScalars(intensityArray);
-  pd->AddArray(DoubleArray("Estimate", estimate));
+  vtkInternals& in = *this->Internals;
+  auto addDoubles = [&](const char* name, const std::vector<double>& values, int components)
+  {
+    auto* array = in.OutputArray<vtkDoubleArray>(
+      name, static_cast<vtkIdType>(values.size() / components), components);
+    std::copy(values.begin(), values.end(), array->GetPointer(0));
+    pd->AddArray(array);
+    return array;
+  };
+  pd->SetScalars(addDoubles("Intensity", intensity, 1));
+  addDoubles("Estimate", estimate, 1);
   if (self->GetComputeOpacity())
   {
     double unit = self->GetOpacityUnitDistance();
@@ -615,38 +661,35 @@ void vtkParticleImageAccumulator::WriteImage(const vtkExecution& e,
     }
     std::vector<double> opacity;
     metropolis::FinishOpacity(sums, totalPoints, totalMass, plane.Du * plane.Dv, unit, opacity);
-    pd->AddArray(DoubleArray("Opacity", opacity));
+    addDoubles("Opacity", opacity, 1);
     AddScalar(output->GetFieldData(), "OpacityUnitDistance", unit);
   }
   if (!sums.Count.empty())
   {
-    vtkNew<vtkTypeUInt64Array> count;
-    count->SetName("Count");
-    count->SetNumberOfValues(static_cast<vtkIdType>(e.Pixels));
+    auto* count =
+      in.OutputArray<vtkTypeUInt64Array>("Count", static_cast<vtkIdType>(e.Pixels), 1);
     std::copy(sums.Count.begin(), sums.Count.end(), count->GetPointer(0));
     pd->AddArray(count);
   }
   if (!sums.DensitySum.empty())
   {
-    pd->AddArray(DoubleArray("DensitySum", sums.DensitySum));
+    addDoubles("DensitySum", sums.DensitySum, 1);
   }
   if (!sums.WeightSum.empty())
   {
-    pd->AddArray(DoubleArray("WeightSum", sums.WeightSum));
-    pd->AddArray(DoubleArray("WeightedDensitySum", sums.WeightedDensitySum));
-    pd->AddArray(DoubleArray("ZMax", sums.ZMax));
+    addDoubles("WeightSum", sums.WeightSum, 1);
+    addDoubles("WeightedDensitySum", sums.WeightedDensitySum, 1);
+    addDoubles("ZMax", sums.ZMax, 1);
   }
   if (!sums.ColorSum.empty())
   {
     std::vector<double> colorEstimate;
     std::vector<unsigned char> rgb;
     metropolis::FinishColors(sums, estimate, colorEstimate, rgb);
-    pd->AddArray(DoubleArray("ColorSum", sums.ColorSum, 3));
-    pd->AddArray(DoubleArray("ColorEstimate", colorEstimate, 3));
-    vtkNew<vtkUnsignedCharArray> rgbArray;
-    rgbArray->SetName("RGB");
-    rgbArray->SetNumberOfComponents(3);
-    rgbArray->SetNumberOfTuples(static_cast<vtkIdType>(e.Pixels));
+    addDoubles("ColorSum", sums.ColorSum, 3);
+    addDoubles("ColorEstimate", colorEstimate, 3);
+    auto* rgbArray =
+      in.OutputArray<vtkUnsignedCharArray>("RGB", static_cast<vtkIdType>(e.Pixels), 3);
     std::copy(rgb.begin(), rgb.end(), rgbArray->GetPointer(0));
     pd->AddArray(rgbArray);
   }
