@@ -10,7 +10,17 @@ if (PARAVIEW_USE_QT)
     SHUTDOWN shutdown
     INTERFACES gui_interfaces
     SOURCES gui_sources)
-  list(APPEND gui_sources GUI/pqMetropolisOpacityBehavior.cxx GUI/pqMetropolisOpacityBehavior.h)
+  # The Metropolis Image settings at the top of a display's properties.
+  paraview_plugin_add_property_widget(
+    KIND GROUP_WIDGET
+    TYPE "metropolis_image_settings"
+    CLASS_NAME pqMetropolisImageSettingsWidget
+    INTERFACES settings_interfaces
+    SOURCES settings_sources)
+  list(APPEND gui_interfaces ${settings_interfaces})
+  list(APPEND gui_sources ${settings_sources}
+    GUI/pqMetropolisOpacityBehavior.cxx GUI/pqMetropolisOpacityBehavior.h
+    GUI/pqMetropolisImageSettingsWidget.cxx GUI/pqMetropolisImageSettingsWidget.h)
 endif ()
 
 paraview_add_plugin(MetropolisSampling

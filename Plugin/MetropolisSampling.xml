@@ -32,16 +32,15 @@
   <ProxyGroup name="filters">
     <SourceProxy name="MetropolisPointSampler" class="vtkMetropolisPointSampler"
                  label="Metropolis Point Sampler">
-      <Documentation short_help="Draw points distributed as a transfer-function density."
-                     long_help="Grid-independent Metropolis sampling of a volume (Tanaka et al. 2007).">
-        A transfer function turns the chosen scalar into a density rho &gt;= 0 and Metropolis
-        chains draw NumberOfPoints points distributed as rho, on any data set with 3-D cells
-        (image data, rectilinear, structured and unstructured grids) or a composite of them.
-        Output Points: the points with point arrays Density and the interpolated scalar (and
-        Colors with a ColorTransferFunction) and field data on the sampling (the total mass,
-        the source bounds, chain diagnostics). Output Density Field: the input's cells with
-        their mean density. The full list of arrays is in vtkMetropolisPointSampler.h and
-        Docs/Sampler.md.
+      <Documentation short_help="Scatter points through a volume where its opacity is high."
+                     long_help="Draws points spread through a volume as densely as its transfer function says (Metropolis sampling).">
+        Scatters points through a volume: many where the transfer function (by default the
+        Color Map Editor's opacity for the Scalars array) is high, none where it is zero.
+        Seen as Metropolis Image, the points form a picture like a volume rendering that
+        follows the camera without sampling again. Works on any volume with 3-D cells
+        (image data, rectilinear, structured and unstructured grids, and composites of
+        them). Output Points: the points, with their Density and the scalar at each point.
+        Output Density Field: the input's cells with their mean density.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -54,8 +53,8 @@
         </DataTypeDomain>
         <InputArrayDomain name="input_array" number_of_components="any"
                           attribute_type="any"/>
-        <Documentation>A volume: any vtkDataSet with 3-D cells, or a composite data set
-        of them.</Documentation>
+        <Documentation>A volume: any data set with 3-D cells, or a composite of
+        them.</Documentation>
       </InputProperty>
 
       <!-- Density -->
@@ -67,39 +66,38 @@
             <Property name="Input" function="Input"/>
           </RequiredProperties>
         </ArrayListDomain>
-        <Documentation>The scalar the transfer function maps to density: point data (the
-        cell's interpolation) or cell data (constant per cell). Vectors use their magnitude
-        unless ScalarComponent picks a component.</Documentation>
+        <Documentation>The array the points follow: its opacity in the Color Map Editor
+        (or the transfer function) decides how many points land where. Point or cell data;
+        a vector array uses its magnitude unless Scalar Component picks a component.</Documentation>
       </StringVectorProperty>
       <IntVectorProperty name="FollowColorMapOpacity" number_of_elements="1"
                          default_values="1" label="Follow Color Map Opacity">
         <BooleanDomain name="bool"/>
-        <Documentation>In the GUI: the density is the opacity function the Color Map Editor
-        edits for the Scalars array (as the Volume representation uses it). Edit the curve
-        there (tick "Enable opacity mapping for surfaces" to see it); the sampler re-samples
-        once, at Apply (or at once with auto-apply), not while the curve is dragged. Off, or
-        a TransferFunction given when the sampler is made (a script, a state file): that
-        function is used as it is. No effect in pvpython: set TransferFunction, for example
-        to GetOpacityTransferFunction('array').</Documentation>
+        <Documentation>Take the density from the opacity curve the Color Map
+        Editor shows for the Scalars array, as the Volume representation does. Edit the
+        curve there (tick "Enable opacity mapping for surfaces" if it is hidden), then press
+        Apply: the points are drawn again once, not while you drag. Saved with the state.
+        Off: the sampler keeps the curve it has. In Python scripts set Transfer Function
+        instead.</Documentation>
       </IntVectorProperty>
             <ProxyProperty name="TransferFunction" command="SetTransferFunction">
         <ProxyGroupDomain name="groups">
           <Group name="piecewise_functions"/>
         </ProxyGroupDomain>
-        <Documentation>Scalar to density (a piecewise function, for example the array's
-        opacity transfer function; in the GUI, with Follow Color Map Opacity, a copy of
-        the Color Map Editor's that Apply brings up to date). Unset: a ramp from 0 at the array's minimum to 1 at its
-        maximum. Negative values are an error.</Documentation>
+        <Documentation>The curve from scalar value to density. With Follow Color
+        Map Opacity it is the sampler's own copy of the Color Map Editor's curve, brought up
+        to date by Apply. Unset: the density rises evenly from the array's minimum to its
+        maximum.</Documentation>
       </ProxyProperty>
       <ProxyProperty name="ColorTransferFunction" command="SetColorTransferFunction"
                      null_on_empty="1">
         <ProxyGroupDomain name="groups">
           <Group name="lookup_tables"/>
         </ProxyGroupDomain>
-        <Documentation>Optional scalar to colour, for example the array's colour map
-        (GetColorTransferFunction('VelocityMagnitude')): each point gets an RGB array Colors
-        (3 bytes) from its scalar, and the accumulator's illuminant models average it into a
-        colour image (RGB). Unset: no colours. Its cost: see Docs/PERFORMANCE.md.</Documentation>
+        <Documentation>Optional colour map that gives every point a colour
+        from its scalar (an array Colors), for the Particle Image Accumulator's colour
+        image. Unset: no colours on the points (the Metropolis Image colours them through
+        its own colour map anyway).</Documentation>
       </ProxyProperty>
       <IntVectorProperty name="Classification" command="SetClassification"
                          number_of_elements="1" default_values="0"
@@ -108,30 +106,30 @@
           <Entry value="0" text="PreClassification"/>
           <Entry value="1" text="PostClassification"/>
         </EnumerationDomain>
-        <Documentation>PreClassification (the paper's): the transfer function at the
-        vertices, then interpolation. PostClassification: interpolate the scalar, then apply
-        the function (sharper features; not the paper's method).</Documentation>
+        <Documentation>PreClassification: the density is computed at the grid's
+        points and blended in between (smooth). PostClassification: the scalar is blended
+        first and then turned into density (sharper edges where the curve changes
+        quickly).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="ScalarComponent" command="SetScalarComponent"
                          number_of_elements="1" default_values="-1"
                          panel_visibility="advanced">
         <IntRangeDomain name="range" min="-1"/>
-        <Documentation>Component of a multi-component array; -1 uses the magnitude.</Documentation>
+        <Documentation>Which component of a vector array to use; -1 uses the
+        vector's length.</Documentation>
       </IntVectorProperty>
 
       <!-- Sampling -->
       <IntVectorProperty name="NumberOfPoints" command="SetNumberOfPoints"
                          number_of_elements="1" default_values="1000000">
         <IntRangeDomain name="range" min="0"/>
-        <Documentation>Total points over all chains and all blocks of a composite input (at
-        most 2^31 - 1 from ParaView; the accumulator's NumberOfPasses keeps only a part of
-        them in memory at a time). Time and memory grow linearly; the image noise falls as
-        1/sqrt(points).</Documentation>
+        <Documentation>How many points to draw. More points give a smoother, less
+        noisy picture; time and memory grow in proportion.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="Seed" command="SetSeed" number_of_elements="1"
                          default_values="0">
-        <Documentation>Seed of the random streams. Same seed and chains: same points,
-        whatever the thread count.</Documentation>
+        <Documentation>Starting value of the random numbers: the same seed gives the same
+        points, another seed the same picture with different noise.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="SamplingMethod" command="SetSamplingMethod"
                          number_of_elements="1" default_values="2"
@@ -141,14 +139,11 @@
           <Entry value="0" text="Metropolis"/>
           <Entry value="1" text="Independent"/>
         </EnumerationDomain>
-        <Documentation>Automatic (default): a pilot of each method (100,000 points, a fixed
-        seed; a few percent of a 4M-point run) and the points drawn with the one that
-        reaches a given image error sooner on this data; the output's field data names it
-        (SamplingMethod) with the pilots' figures. Metropolis: the paper's chains. Independent:
-        exact independent draws (a cell by volume x bound, a uniform point in it, accepted
-        with probability rho / bound), uncorrelated, one rejection test per candidate; the
-        chain settings do not apply to them. Measured choices and times: Docs/PERFORMANCE.md,
-        "Automatic".</Documentation>
+        <Documentation>How the points are drawn. Automatic: tries both methods
+        briefly and uses the one that gives a clean picture sooner on this data.
+        Metropolis: random walks through the volume (the chain settings below apply).
+        Independent: every point drawn on its own, uncorrelated (the chain settings do
+        not apply).</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="ProposalRules" command="SetProposalRules"
                          number_of_elements="1" default_values="1"
@@ -157,37 +152,49 @@
           <Entry value="0" text="Paper"/>
           <Entry value="1" text="Exact"/>
         </EnumerationDomain>
-        <Documentation>Exact: every proposal kernel leaves the density invariant (walks
-        outside the data are rejections; jumps land uniformly in the non-zero cells). Paper:
-        Rules 2 and 3 as written (jumps to non-zero grid vertices), a heuristic with a small
-        bias.</Documentation>
+        <Documentation>Exact: the walks follow the density exactly. Paper: the moves
+        of the original method, slightly biased, for comparison with it.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="enabled_state"
+                                   property="SamplingMethod" value="1" inverse="1"/>
+        </Hints>
       </IntVectorProperty>
       <DoubleVectorProperty name="StepLength" command="SetStepLength" number_of_elements="1"
                             default_values="5" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0"/>
-        <Documentation>Rule 1's lambda in units of the characteristic cell size h (the cube
-        root of the mean volume of the non-zero cells: the voxel width on image data). The
-        paper uses 5. Every positive value is exact; it changes only how fast the chain
-        mixes.</Documentation>
+        <Documentation>How far a walk moves at each step, in cells. Any value is
+        correct; it only changes how quickly the walk explores the volume.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="enabled_state"
+                                   property="SamplingMethod" value="1" inverse="1"/>
+        </Hints>
       </DoubleVectorProperty>
       <IntVectorProperty name="JumpInterval" command="SetJumpInterval" number_of_elements="1"
                          default_values="30" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0"/>
-        <Documentation>Mean steps between random jumps (Rule 3), which let the chain move
-        between disconnected regions. 0 disables jumps.</Documentation>
+        <Documentation>How often, on average, a walk jumps to a random place, so that it
+        also reaches parts of the volume that are not connected. 0: never.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="enabled_state"
+                                   property="SamplingMethod" value="1" inverse="1"/>
+        </Hints>
       </IntVectorProperty>
       <IntVectorProperty name="BurnIn" command="SetBurnIn" number_of_elements="1"
                          default_values="0" panel_visibility="advanced">
         <IntRangeDomain name="range" min="0"/>
-        <Documentation>Steps discarded at the start of each chain. Chains start at exact
-        draws from the density, so 0 is unbiased.</Documentation>
+        <Documentation>Steps thrown away at the start of each walk. The walks start in
+        the right places already, so 0 is fine.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="enabled_state"
+                                   property="SamplingMethod" value="1" inverse="1"/>
+        </Hints>
       </IntVectorProperty>
       <IntVectorProperty name="NumberOfChains" command="SetNumberOfChains"
                          number_of_elements="1" default_values="16"
                          panel_visibility="advanced">
         <IntRangeDomain name="range" min="1"/>
-        <Documentation>Independent chains sharing the points; also the most threads that
-        can work at once. The output depends on it.</Documentation>
+        <Documentation>How many random walks share the points; also the most threads
+        that can work at once. Changing it changes the points.</Documentation>
       </IntVectorProperty>
 
       <!-- Output -->
@@ -199,14 +206,15 @@
           <Entry value="1" text="Double"/>
           <Entry value="2" text="Default"/>
         </EnumerationDomain>
-        <Documentation>Default: single precision where it resolves a thousandth of a cell
-        everywhere in the data, otherwise double (data far from the origin).</Documentation>
+        <Documentation>Default: single precision unless the data is so far from
+        the origin that it would blur the points; then double.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="GenerateVertices" command="SetGenerateVertices"
                          number_of_elements="1" default_values="1"
                          panel_visibility="advanced">
         <BooleanDomain name="bool"/>
-        <Documentation>One vertex cell per point so the cloud renders as it is.</Documentation>
+        <Documentation>Give each point a vertex cell, so that other
+        representations (Points, Surface) draw the cloud.</Documentation>
       </IntVectorProperty>
 
       <!-- Performance: none of these changes the output. -->
@@ -214,32 +222,30 @@
                          number_of_elements="1" default_values="0"
                          panel_visibility="advanced">
         <IntRangeDomain name="range" min="0"/>
-        <Documentation>OpenMP threads; 0 uses all cores. Never changes the output.</Documentation>
+        <Documentation>Threads to use; 0 uses all cores. Never changes the
+        points.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="UseImageFastPath" command="SetUseImageFastPath"
                          number_of_elements="1" default_values="1"
                          panel_visibility="advanced">
         <BooleanDomain name="bool"/>
-        <Documentation>On image data, locate cells by arithmetic instead of the cell
-        locator: the same densities, faster.</Documentation>
+        <Documentation>On image data, find cells by arithmetic: the same points,
+        faster.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="UseTetrahedralFastPath" command="SetUseTetrahedralFastPath"
                          number_of_elements="1" default_values="1"
                          panel_visibility="advanced">
         <BooleanDomain name="bool"/>
-        <Documentation>On unstructured grids of tetrahedra only, locate cells by their
-        barycentric maps and a bin grid instead of the cell locator: the same densities
-        (exact inside each cell, where VTK's cells extrapolate up to 1e-3 outside), faster,
-        for extra memory per tetrahedron.</Documentation>
+        <Documentation>On grids made only of tetrahedra, a faster way to find
+        cells: the same points, for some extra memory.</Documentation>
       </IntVectorProperty>
 
       <!-- Information only (a diagnostic for tests): never shown. -->
       <IdTypeVectorProperty name="NumberOfSetUps" command="GetNumberOfSetUps"
                             information_only="1" panel_visibility="never">
         <SimpleIdTypeInformationHelper/>
-        <Documentation>How many times the sampler has built its density set-up (scalars,
-        densities, cell tables, locator). It is kept between executions and reused while the
-        data, the sampler's properties and the number of passes are unchanged. A
+        <Documentation>How many times the sampler has prepared the volume for
+        sampling (it reuses the preparation while the data and settings stay the same). A
         diagnostic.</Documentation>
       </IdTypeVectorProperty>
 
@@ -283,18 +289,13 @@
 
     <SourceProxy name="ParticleImageAccumulator" class="vtkParticleImageAccumulator"
                  label="Particle Image Accumulator">
-      <Documentation short_help="Project sampled points into an image (X-ray, illuminant, attenuated)."
-                     long_help="The three rendering models of Metropolis point sampling (Tanaka et al. 2007).">
-        Projects the points (parallel projection along ViewDirection) and averages them per
-        pixel: XRay counts points (the column integral of rho); Illuminant averages rho (int
-        rho^2 / int rho along the ray); AttenuatedIlluminant weights each point by
-        a / ((z_max - z)^2 + a), z_max being the front face of the region where rho &gt; 0,
-        found from the Source grid (connect the sampler's Density Field output) or, without
-        it, from the points (slightly biased towards the front). The image covers the
-        projected SourceBounds, so images of one scene align whatever the seed or point
-        count. Point arrays: Intensity (0..MaximumIntensity), Estimate (the model's limit),
-        the model's raw sums and, with coloured points, the colour image RGB; the full list
-        is in vtkParticleImageAccumulator.h and Docs/Accumulator.md.
+      <Documentation short_help="Turn sampled points into an image (X-ray, illuminant, attenuated)."
+                     long_help="Makes an image from a Metropolis Point Sampler's points with one of three rendering models.">
+        Makes an image, as data, from a Metropolis Point Sampler's points: the picture the
+        Metropolis Image representation draws, for a fixed direction, with its values
+        (Intensity in grey and, with coloured points, the colour image RGB). Use it to
+        save, compare or process the picture; to look at the volume, the Metropolis Image
+        representation of the sampler's points is simpler.
       </Documentation>
       <InputProperty name="Input" port_index="0" command="SetInputConnection">
         <ProxyGroupDomain name="groups">
@@ -306,8 +307,7 @@
           <DataType value="vtkCompositeDataSet"/>
         </DataTypeDomain>
         <InputArrayDomain name="input_array" attribute_type="point" number_of_components="1"/>
-        <Documentation>Points with a point array Density: the sampler's Points output (a
-        point set, or a composite data set of them).</Documentation>
+        <Documentation>The Metropolis Point Sampler's Points output.</Documentation>
       </InputProperty>
       <InputProperty name="Source" port_index="1" command="SetInputConnection"
                      null_on_empty="1">
@@ -319,10 +319,9 @@
           <DataType value="vtkDataSet"/>
           <DataType value="vtkCompositeDataSet"/>
         </DataTypeDomain>
-        <Documentation>Optional, and not asked for when the filter is made: the grid with a
-        cell or point array Density from which AttenuatedIlluminant finds z_max exactly.
-        Left empty, the accumulator takes the sampler's Density Field itself (Use Sampler
-        Density Field).</Documentation>
+        <Documentation>Optional: the grid whose front surface the AttenuatedIlluminant
+        model measures depth from. Left empty, the sampler's Density Field is used (see Use
+        Sampler Density Field).</Documentation>
         <Hints>
           <Optional/>
         </Hints>
@@ -330,30 +329,32 @@
       <IntVectorProperty name="UseSamplerDensityField" command="SetUseSamplerDensityField"
                          number_of_elements="1" default_values="1" panel_visibility="advanced">
         <BooleanDomain name="bool"/>
-        <Documentation>With Source empty: the grid for z_max is the Density Field of the
-        Metropolis Point Sampler the points come from (exact z_max, no second input to
-        pick). Off: z_max from the pixels' points (slightly behind the true face).</Documentation>
+        <Documentation>With Source empty, find the volume's front surface from
+        the sampler's own Density Field (exact). Off: estimate it from the points (slightly
+        behind the true surface).</Documentation>
       </IntVectorProperty>
 
       <!-- Model -->
       <IntVectorProperty name="RenderingModel" command="SetRenderingModel"
-                         number_of_elements="1" default_values="0">
+                         number_of_elements="1" default_values="2">
         <EnumerationDomain name="enum">
           <Entry value="0" text="XRay"/>
           <Entry value="1" text="Illuminant"/>
           <Entry value="2" text="AttenuatedIlluminant"/>
         </EnumerationDomain>
-        <Documentation>XRay (eq. 4): points per pixel. Illuminant (eq. 5): mean density of
-        the pixel's points. AttenuatedIlluminant (eqs. 6-7): depth-weighted mean density, an
-        effect like opacity without sorting. Each costs one pass over the points; the
-        attenuated model also intersects one ray per pixel with the grid.</Documentation>
+        <Documentation>How the points behind a pixel make its brightness. XRay: the
+        more points, the brighter, like an X-ray. Illuminant: the average glow of the
+        pixel's particles, front and back alike. AttenuatedIlluminant (default, as in the
+        Metropolis Image representation): particles near the front count more, so the front
+        hides what is behind it, as in a volume rendering.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="AttenuationA" command="SetAttenuationA"
                             number_of_elements="1" default_values="50">
         <DoubleRangeDomain name="range" min="0"/>
-        <Documentation>a of eq. 7, in squared world units (must be &gt; 0): a point sqrt(a)
-        behind the front face weighs half as much as one on it. The paper uses 50, 100 and
-        300 on unit-spacing grids. Very large a gives the Illuminant image.</Documentation>
+        <Documentation>How deep the AttenuatedIlluminant image sees into the volume: a
+        smaller value shows only the front surface, a larger one lets more of the inside
+        show through (very large values give the Illuminant image). In squared world units:
+        a particle sqrt(value) behind the front counts half as much as one on it.</Documentation>
         <Hints>
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
                                    property="RenderingModel" value="2"/>
@@ -362,79 +363,71 @@
       <IntVectorProperty name="UseColors" command="SetUseColors" number_of_elements="1"
                          default_values="1">
         <BooleanDomain name="bool"/>
-        <Documentation>When the points carry Colors (the sampler's ColorTransferFunction),
-        Illuminant and AttenuatedIlluminant also output an RGB image: each particle glows
-        with its density times its colour, averaged as the density is (white particles give
-        the grey image). Colour by RGB with Map Scalars off to see it. X-ray ignores colours.
-        Its cost: see Docs/PERFORMANCE.md.</Documentation>
+        <Documentation>With coloured points (the sampler's Color Transfer Function), the
+        Illuminant models also make a colour image, RGB (colour by RGB with Map Scalars off
+        to see it). X-ray images are always grey.</Documentation>
       </IntVectorProperty>
 
       <!-- Image -->
       <DoubleVectorProperty name="ViewDirection" command="SetViewDirection"
                             number_of_elements="3" default_values="0 0 -1">
-        <Documentation>The direction the viewer looks along (parallel projection). The
-        default looks down -z from above: z_max is the face nearest +z.</Documentation>
+        <Documentation>The direction you look along. The default looks down from
+        above (along -z).</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="ViewUp" command="SetViewUp" number_of_elements="3"
                             default_values="0 1 0">
-        <Documentation>Up in the image; must not be parallel to ViewDirection.</Documentation>
+        <Documentation>Which way is up in the image; must not be along View
+        Direction.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="ViewCenter" command="SetViewCenter" number_of_elements="3"
                             default_values="0 0 0">
-        <Documentation>With ViewHeight > 0: the world point at the image's centre (a render
-        view's focal point).</Documentation>
+        <Documentation>The point at the centre of the image, used when View Height is
+        set.</Documentation>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="ViewHeight" command="SetViewHeight" number_of_elements="1"
                             default_values="0">
         <DoubleRangeDomain name="range" min="0"/>
-        <Documentation>0: the image covers the projection of the sampled grid's bounds, so
-        images of one scene align pixel for pixel. Above 0: the image is a window this many
-        world units tall (square pixels) around ViewCenter, what a render view with parallel
-        projection shows for parallel scale ViewHeight / 2; points outside it are left out
-        (OutsidePoints). Macros > Metropolis_Image_From_Camera sets both from the
-        view.</Documentation>
+        <Documentation>0: the image frames the whole volume, so that images of one scene
+        line up. Above 0: the image shows a window this many world units tall around View
+        Center (Macros > Metropolis_Image_From_Camera sets both from the current
+        view).</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="Resolution" command="SetResolution" number_of_elements="2"
                          default_values="0 0">
         <IntRangeDomain name="range" min="0 0"/>
-        <Documentation>Image size W x H. 0 chooses: image data seen along an axis gets its
-        point counts (256 x 256 for a 256^3 volume), anything else 512 pixels along the
-        longer side. At a fixed number of points the pixel noise grows with the resolution
-        (X-ray relative error about sqrt(pixels / points) for a uniform column).</Documentation>
+        <Documentation>The image size in pixels, width and height. 0 0: chosen from the
+        data. More pixels at the same number of points give a noisier image.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="MaximumIntensity" command="SetMaximumIntensity"
                             number_of_elements="1" default_values="255"
                             panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0"/>
-        <Documentation>I_max: the Intensity of the brightest pixel.</Documentation>
+        <Documentation>The brightness of the brightest pixel: 255 is
+        white.</Documentation>
       </DoubleVectorProperty>
 
       <!-- Performance and streaming: none of these changes the image. -->
       <IntVectorProperty name="NumberOfPasses" command="SetNumberOfPasses"
                          number_of_elements="1" default_values="1">
         <IntRangeDomain name="range" min="1"/>
-        <Documentation>Streaming for point counts beyond memory: the sampler draws and this
-        filter adds the points in this many passes, so only 1/NumberOfPasses of them exists at
-        a time. The image is the one-pass image (the chains carry on between passes; counts
-        equal exactly), and the sampler keeps its set-up between passes; the attenuated
-        model sweeps twice when pixels need z_max from the points (no Source connected).
-        Needs the Metropolis Point Sampler upstream; hide its point display (showing the
-        points asks for all of them). Memory and time: see Docs/PERFORMANCE.md.</Documentation>
+        <Documentation>Draw and add the points in this many parts, so that only a part
+        of them is in memory at a time: the same image, for point counts that do not fit
+        in memory. Needs the Metropolis Point Sampler just upstream; hide the sampler's
+        point display meanwhile.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads"
                          number_of_elements="1" default_values="0"
                          panel_visibility="advanced">
         <IntRangeDomain name="range" min="0"/>
-        <Documentation>OpenMP threads for z_max; 0 uses all cores.</Documentation>
+        <Documentation>Threads to use; 0 uses all cores. Never changes the
+        image.</Documentation>
       </IntVectorProperty>
       <IntVectorProperty name="UseImageFastPath" command="SetUseImageFastPath"
                          number_of_elements="1" default_values="1"
                          panel_visibility="advanced">
         <BooleanDomain name="bool"/>
-        <Documentation>Find z_max from the grid in closed form instead of VTK's cell
-        intersection, with the same depths: image data seen along an axis walks its cell
-        columns, image data seen obliquely and all-tetrahedra grids meet each pixel's line
-        directly. Its speed-up: see Docs/PERFORMANCE.md.</Documentation>
+        <Documentation>A faster way to find the volume's front surface on image data
+        and on grids of tetrahedra: the same image.</Documentation>
       </IntVectorProperty>
 
       <PropertyGroup label="Model">

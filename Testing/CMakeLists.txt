@@ -80,6 +80,13 @@ add_test(NAME GuiRoute
     "${CMAKE_CURRENT_BINARY_DIR}/gui-route")
 set_tests_properties(GuiRoute PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300
   RESOURCE_LOCK xvfb)
+# The link to the Color Map Editor across a state file, in two real GUIs: saved by one,
+# loaded by a fresh one, where an opacity edit enables Apply and Apply re-samples once.
+add_test(NAME GuiStateOpacityLink
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/GUI/run_gui_state.sh" "${plugin_file}"
+    "${CMAKE_CURRENT_BINARY_DIR}/gui-state")
+set_tests_properties(GuiStateOpacityLink PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 400
+  RESOURCE_LOCK xvfb)
 add_test(NAME PvpythonTraceState
   COMMAND ${PVPYTHON} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_trace_state.py" "${plugin_file}")
 set_tests_properties(PvpythonTraceState PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")

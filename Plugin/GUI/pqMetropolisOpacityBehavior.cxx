@@ -1,9 +1,13 @@
 #include "pqMetropolisOpacityBehavior.h"
 
+#include <pqActiveObjects.h>
 #include <pqApplicationCore.h>
 #include <pqDataRepresentation.h>
+#include <pqRepresentation.h>
+#include <pqView.h>
 #include <pqOutputPort.h>
 #include <pqPipelineSource.h>
+#include <pqPropertiesPanel.h>
 #include <pqProxy.h>
 #include <pqServer.h>
 #include <pqServerManagerModel.h>
@@ -24,10 +28,14 @@
 #include <vtkSMViewProxy.h>
 #include <vtkSmartPointer.h>
 
+#include <QApplication>
 #include <QTimer>
 #include <QVariant>
 
 #include <string>
+#include <vector>
+
+const char* const pqMetropolisOpacityBehavior::CopyAnnotation = "MetropolisSampling.OpacityCopy";
 
 pqMetropolisOpacityBehavior::pqMetropolisOpacityBehavior(QObject* parent)
   : QObject(parent)
@@ -53,12 +61,21 @@ void pqMetropolisOpacityBehavior::startup()
     &pqServerManagerModel::modifiedStateChanged,
     this,
     &pqMetropolisOpacityBehavior::modifiedStateChanged);
+  QObject::connect(model,
+    &pqServerManagerModel::representationAdded,
+    this,
+    &pqMetropolisOpacityBehavior::representationAdded);
+  QObject::connect(model,
+    &pqServerManagerModel::preRepresentationRemoved,
+    this,
+    &pqMetropolisOpacityBehavior::representationRemoved);
 }
 
 void pqMetropolisOpacityBehavior::shutdown()
 {
   this->Connections->Disconnect();
   this->Followers.clear();
+  this->HiddenLegends.clear();
 }
 
 void pqMetropolisOpacityBehavior::sourceAdded(pqPipelineSource* source)
@@ -74,23 +91,8 @@ void pqMetropolisOpacityBehavior::sourceAdded(pqPipelineSource* source)
   {
     return;
   }
-  // A function given when the sampler was made (a script, a state file) is the user's
-  // choice: the sampler keeps it and follows nothing.
-  if (vtkSMPropertyHelper(proxy, "TransferFunction").GetAsProxy())
-  {
-    vtkSMPropertyHelper(proxy, "FollowColorMapOpacity").Set(0);
-    return;
-  }
   Follower& follower = this->Followers[source];
   follower.Source = source;
-  // The sampler's own copy, registered so that state files and traces keep it.
-  vtkSMSessionProxyManager* pxm = proxy->GetSessionProxyManager();
-  vtkSmartPointer<vtkSMProxy> copy;
-  copy.TakeReference(pxm->NewProxy("piecewise_functions", "PiecewiseFunction"));
-  const std::string name = std::string(source->getSMName().toUtf8().constData()) + "_Opacity";
-  pxm->RegisterProxy("piecewise_functions", name.c_str(), copy);
-  follower.Copy = copy;
-  vtkSMPropertyHelper(proxy, "TransferFunction").Set(copy);
   this->Connections->Connect(proxy->GetProperty("Scalars"),
     vtkCommand::ModifiedEvent,
     this,
@@ -101,9 +103,115 @@ void pqMetropolisOpacityBehavior::sourceAdded(pqPipelineSource* source)
     this,
     SLOT(linkChanged(vtkObject*, unsigned long, void*)),
     source);
-  this->relink(follower);
+  vtkSMProxy* given = vtkSMPropertyHelper(proxy, "TransferFunction").GetAsProxy();
+  if (given && isCopyOf(given, source))
+  {
+    // A state file brought back the sampler with its copy: the link is restored once the
+    // whole state is loaded (the array's colour map and opacity function with it), as it
+    // was saved, and nothing re-samples.
+    follower.Copy = given;
+    follower.Colored = true;
+    QPointer<pqPipelineSource> guard(source);
+    QTimer::singleShot(0,
+      this,
+      [this, guard]()
+      {
+        auto found = guard ? this->Followers.find(guard.data()) : this->Followers.end();
+        if (found != this->Followers.end())
+        {
+          this->relink(*found, /*rescale=*/false);
+          showToPanels(found->Source);
+          this->markIfStale(*found);
+        }
+      });
+    return;
+  }
+  if (given)
+  {
+    // A function given when the sampler was made (a script) is the user's choice: the
+    // sampler keeps it and follows nothing until Follow Color Map Opacity is ticked.
+    vtkSMPropertyHelper(proxy, "FollowColorMapOpacity").Set(0);
+    return;
+  }
+  this->makeCopy(follower);
+  this->relink(follower, /*rescale=*/true);
   copyPoints(follower); // the first Apply samples the editor's function as it is now
   proxy->UpdateVTKObjects();
+}
+
+bool pqMetropolisOpacityBehavior::isCopyOf(vtkSMProxy* function, pqPipelineSource* source)
+{
+  // Marked so when made (the mark is saved in state files); a state saved before the mark
+  // is recognised by the name the copy is registered under.
+  if (function->HasAnnotation(CopyAnnotation))
+  {
+    return true;
+  }
+  vtkSMSessionProxyManager* pxm = function->GetSessionProxyManager();
+  const char* name = pxm ? pxm->GetProxyName("piecewise_functions", function) : nullptr;
+  return name && std::string(name) == copyName(source);
+}
+
+std::string pqMetropolisOpacityBehavior::copyName(pqPipelineSource* source)
+{
+  return std::string(source->getSMName().toUtf8().constData()) + "_Opacity";
+}
+
+void pqMetropolisOpacityBehavior::makeCopy(Follower& follower)
+{
+  // The sampler's own copy, registered so that state files and traces keep it.
+  vtkSMProxy* proxy = follower.Source->getProxy();
+  vtkSMSessionProxyManager* pxm = proxy->GetSessionProxyManager();
+  vtkSmartPointer<vtkSMProxy> copy;
+  copy.TakeReference(pxm->NewProxy("piecewise_functions", "PiecewiseFunction"));
+  copy->SetAnnotation(CopyAnnotation, "1");
+  const std::string name = copyName(follower.Source);
+  pxm->RegisterProxy("piecewise_functions", name.c_str(), copy);
+  follower.Copy = copy;
+  vtkSMPropertyHelper(proxy, "TransferFunction").Set(copy);
+}
+
+void pqMetropolisOpacityBehavior::showToPanels(pqPipelineSource* source)
+{
+  // The Properties panel's Apply covers only the sources it has shown (the ones selected
+  // so far): a sampler loaded from a state and not selected yet would stay modified with
+  // Apply grey after an opacity edit. Each panel shows it once, out of sight (nothing is
+  // drawn in between), and goes back to the active source; the selection is unchanged.
+  pqActiveObjects& active = pqActiveObjects::instance();
+  pqProxy* current = active.activePort();
+  if (!current)
+  {
+    current = active.activeSource();
+  }
+  for (QWidget* window : QApplication::topLevelWidgets())
+  {
+    for (pqPropertiesPanel* panel : window->findChildren<pqPropertiesPanel*>())
+    {
+      panel->setPipelineProxy(source);
+      panel->setPipelineProxy(current);
+    }
+  }
+}
+
+void pqMetropolisOpacityBehavior::markIfStale(Follower& follower)
+{
+  // Saved with an opacity edit not applied yet: the editor's curve differs from the one
+  // sampled, and Apply samples it, as before saving.
+  if (!follower.Opacity || !follower.Copy || !follower.Source)
+  {
+    return;
+  }
+  const std::vector<double> edited =
+    vtkSMPropertyHelper(follower.Opacity, "Points").GetDoubleArray();
+  const std::vector<double> sampled = vtkSMPropertyHelper(follower.Copy, "Points").GetDoubleArray();
+  if (edited != sampled)
+  {
+    follower.Pending = true;
+    if (follower.Source->modifiedState() == pqProxy::UNMODIFIED)
+    {
+      follower.Source->setModifiedState(pqProxy::MODIFIED);
+    }
+  }
 }
 
 void pqMetropolisOpacityBehavior::sourceRemoved(pqPipelineSource* source)
@@ -133,7 +241,7 @@ void pqMetropolisOpacityBehavior::sourceRemoved(pqPipelineSource* source)
   this->Followers.erase(found);
 }
 
-void pqMetropolisOpacityBehavior::relink(Follower& follower)
+void pqMetropolisOpacityBehavior::relink(Follower& follower, bool rescale)
 {
   vtkSMProxy* proxy = follower.Source->getProxy();
   if (follower.Opacity)
@@ -164,7 +272,7 @@ void pqMetropolisOpacityBehavior::relink(Follower& follower)
                             ? vtkDataObject::FIELD_ASSOCIATION_CELLS
                             : vtkDataObject::FIELD_ASSOCIATION_POINTS;
   vtkPVArrayInformation* range = info ? info->GetArrayInformation(array, association) : nullptr;
-  if (range)
+  if (range && rescale)
   {
     double bounds[2];
     range->GetComponentRange(-1, bounds);
@@ -202,7 +310,13 @@ void pqMetropolisOpacityBehavior::linkChanged(vtkObject*, unsigned long, void* c
   {
     return;
   }
-  this->relink(*found);
+  if (!found->Copy && vtkSMPropertyHelper(found->Source->getProxy(), "FollowColorMapOpacity").GetAsInt())
+  {
+    // Ticked on a sampler that had a function of its own: from now on it samples a copy
+    // of the editor's.
+    this->makeCopy(*found);
+  }
+  this->relink(*found, /*rescale=*/true);
   // The new array's function takes effect with the Apply the Scalars change waits for.
   found->Pending = found->Opacity != nullptr;
 }
@@ -375,5 +489,154 @@ void pqMetropolisOpacityBehavior::showImage(pqPipelineSource* source)
         });
     }
     display->renderViewEventually();
+  }
+}
+
+namespace
+{
+/// The properties of a display that decide whether a Metropolis Image shows colours.
+const char* const LegendProperties[] = { "Representation", "ImageRenderingModel",
+  "ImageUseColors", "ColorArrayName", "LookupTable", "Visibility" };
+}
+
+void pqMetropolisOpacityBehavior::representationAdded(pqRepresentation* representation)
+{
+  auto* display = qobject_cast<pqDataRepresentation*>(representation);
+  vtkSMProxy* proxy = display ? display->getProxy() : nullptr;
+  // Every geometry display has the Metropolis Image among its representation types.
+  if (!proxy || !proxy->GetProperty("ImageRenderingModel") || !proxy->GetProperty("Representation"))
+  {
+    return;
+  }
+  for (const char* name : LegendProperties)
+  {
+    if (vtkSMProperty* property = proxy->GetProperty(name))
+    {
+      this->Connections->Connect(property,
+        vtkCommand::ModifiedEvent,
+        this,
+        SLOT(legendInputChanged(vtkObject*, unsigned long, void*)),
+        display);
+    }
+  }
+}
+
+void pqMetropolisOpacityBehavior::representationRemoved(pqRepresentation* representation)
+{
+  vtkSMProxy* proxy = representation ? representation->getProxy() : nullptr;
+  if (!proxy || !proxy->GetProperty("ImageRenderingModel"))
+  {
+    return;
+  }
+  for (const char* name : LegendProperties)
+  {
+    if (vtkSMProperty* property = proxy->GetProperty(name))
+    {
+      this->Connections->Disconnect(property);
+    }
+  }
+}
+
+void pqMetropolisOpacityBehavior::legendInputChanged(vtkObject*, unsigned long, void* clientData)
+{
+  // Once the change is complete (ParaView's colour widget shows a legend for a new
+  // colouring after setting it): one update for the view however many properties moved.
+  QPointer<pqDataRepresentation> display(static_cast<pqDataRepresentation*>(clientData));
+  if (!display)
+  {
+    return;
+  }
+  QPointer<pqView> view(display->getView());
+  if (!view || this->LegendUpdates.contains(view))
+  {
+    return;
+  }
+  this->LegendUpdates.insert(view);
+  pqView* queued = view;
+  QTimer::singleShot(0,
+    this,
+    [this, view, queued]()
+    {
+      this->LegendUpdates.remove(queued);
+      if (view)
+      {
+        this->updateLegends(view);
+      }
+    });
+}
+
+bool pqMetropolisOpacityBehavior::showsGrey(vtkSMProxy* display)
+{
+  const char* type = vtkSMPropertyHelper(display, "Representation").GetAsString();
+  if (!type || std::string(type) != "Metropolis Image")
+  {
+    return false;
+  }
+  // X-ray counts points: grey whatever the colour map; the illuminant models draw the
+  // particles' colours only with Use Point Colors.
+  return vtkSMPropertyHelper(display, "ImageRenderingModel").GetAsInt() == 0 ||
+    !vtkSMPropertyHelper(display, "ImageUseColors").GetAsInt();
+}
+
+void pqMetropolisOpacityBehavior::updateLegends(pqView* view)
+{
+  // A colour map's legend in this view is hidden while the only visible displays coloured
+  // by it are Metropolis Images drawn in grey, and shown again (if this hid it) once a
+  // display shows that map's colours again.
+  vtkSMProxy* viewProxy = view->getProxy();
+  QMap<vtkSMProxy*, QPair<bool, bool>> tables; // map: (a grey picture, a coloured display)
+  for (pqRepresentation* representation : view->getRepresentations())
+  {
+    auto* display = qobject_cast<pqDataRepresentation*>(representation);
+    vtkSMProxy* proxy = display ? display->getProxy() : nullptr;
+    if (!proxy || !display->isVisible() || !proxy->GetProperty("LookupTable") ||
+        !proxy->GetProperty("ColorArrayName"))
+    {
+      continue;
+    }
+    vtkSMProxy* table = vtkSMPropertyHelper(proxy, "LookupTable").GetAsProxy();
+    const char* array = vtkSMPropertyHelper(proxy, "ColorArrayName").GetInputArrayNameToProcess();
+    if (!table || !array || !*array)
+    {
+      continue;
+    }
+    QPair<bool, bool>& seen = tables[table];
+    if (proxy->GetProperty("ImageRenderingModel") && showsGrey(proxy))
+    {
+      seen.first = true;
+    }
+    else
+    {
+      seen.second = true;
+    }
+  }
+  bool changed = false;
+  for (auto it = tables.begin(); it != tables.end(); ++it)
+  {
+    vtkSMProxy* bar = vtkSMTransferFunctionProxy::FindScalarBarRepresentation(it.key(), viewProxy);
+    const QPair<vtkSMProxy*, vtkSMProxy*> key(it.key(), viewProxy);
+    if (!bar)
+    {
+      continue;
+    }
+    const bool shown = vtkSMPropertyHelper(bar, "Visibility").GetAsInt() != 0;
+    if (it.value().first && !it.value().second && shown)
+    {
+      vtkSMPropertyHelper(bar, "Visibility").Set(0);
+      bar->UpdateVTKObjects();
+      this->HiddenLegends.insert(key);
+      changed = true;
+    }
+    else if (it.value().second && !shown && this->HiddenLegends.contains(key))
+    {
+      vtkSMPropertyHelper(bar, "Visibility").Set(1);
+      bar->UpdateVTKObjects();
+      this->HiddenLegends.remove(key);
+      changed = true;
+    }
+  }
+  if (changed)
+  {
+    view->render();
   }
 }

@@ -8,10 +8,15 @@
 
 #include <QMap>
 #include <QObject>
+#include <QPair>
 #include <QPointer>
 #include <QSet>
 
+#include <string>
+
 class pqPipelineSource;
+class pqRepresentation;
+class pqView;
 class pqServerManagerModelItem;
 class vtkEventQtSlotConnect;
 class vtkObject;
@@ -33,6 +38,9 @@ private Q_SLOTS:
   void modifiedStateChanged(pqServerManagerModelItem* item);
   void linkChanged(vtkObject* property, unsigned long, void* clientData);
   void opacityEdited(vtkObject* property, unsigned long, void* clientData);
+  void representationAdded(pqRepresentation* representation);
+  void representationRemoved(pqRepresentation* representation);
+  void legendInputChanged(vtkObject* property, unsigned long, void* clientData);
 
 private:
   struct Follower
@@ -43,8 +51,21 @@ private:
     bool Pending = false;          ///< the editor's function changed since the last Apply
     bool Colored = false;          ///< its displays were coloured by Scalars (first Apply)
   };
-  /// Follow (or stop following) as FollowColorMapOpacity and Scalars say.
-  void relink(Follower& follower);
+  /// Follow (or stop following) as FollowColorMapOpacity and Scalars say; rescale: the
+  /// array's colour map and opacity function take (or grow to) the input's range.
+  void relink(Follower& follower, bool rescale);
+  /// The sampler's own registered copy of the followed function, as its TransferFunction.
+  void makeCopy(Follower& follower);
+  /// The Properties panels made to know source (so that their Apply covers it).
+  static void showToPanels(pqPipelineSource* source);
+  /// After a state is loaded: Apply needed where the editor's curve is not the one sampled.
+  static void markIfStale(Follower& follower);
+  /// Whether function is the copy this behavior made for source (in this session or in
+  /// the one that saved the state).
+  static bool isCopyOf(vtkSMProxy* function, pqPipelineSource* source);
+  static std::string copyName(pqPipelineSource* source);
+  /// The annotation that marks a copy (kept in state files).
+  static const char* const CopyAnnotation;
   /// The copy brought up to date with the followed function.
   static void copyPoints(Follower& follower);
   /// The points' displays coloured by the Scalars array, its legend shown.
@@ -53,7 +74,15 @@ private:
   /// The accumulator's image shown as the paper's (grey Intensity, or its RGB colours).
   static void showImage(pqPipelineSource* source);
 
+  /// The legends of the view's colour maps as its Metropolis Images show them: none for
+  /// a map only grey pictures use (X-ray, or Use Point Colors off).
+  void updateLegends(pqView* view);
+  /// Whether a display is a Metropolis Image drawn in grey.
+  static bool showsGrey(vtkSMProxy* display);
+
   QMap<pqPipelineSource*, Follower> Followers;
+  QSet<QPair<vtkSMProxy*, vtkSMProxy*>> HiddenLegends; ///< (colour map, view) hidden here
+  QSet<pqView*> LegendUpdates;                          ///< views with an update queued
   QSet<pqPipelineSource*> Images; ///< the Particle Image Accumulators
   vtkEventQtSlotConnect* Connections;
 };

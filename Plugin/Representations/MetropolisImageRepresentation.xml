@@ -3,11 +3,12 @@
     <RepresentationProxy name="MetropolisImageRepresentation"
                          class="vtkMetropolisImageRepresentation"
                          processes="client|dataserver|renderserver">
-      <Documentation short_help="The particle image of the points for the view's camera.">
-        The paper's image (Tanaka et al. 2007) of a Metropolis Point Sampler's points,
-        formed on every render for the view's own camera (direction, view-up, size in
-        pixels, the window it shows) and drawn over the view. A new camera re-accumulates
-        the points; nothing upstream runs again.
+      <Documentation short_help="A volume-rendering-like picture made from the sampled points.">
+        Shows a Metropolis Point Sampler's points as a picture of the volume they were
+        drawn from, like a volume rendering: each pixel is made from the points seen
+        through it. The picture is made again for every camera (rotating or zooming never
+        re-samples) and drawn over the view. Rendering Model chooses how the points make a
+        pixel; the colour map colours the particles for the illuminant models.
       </Documentation>
       <InputProperty name="Input" command="SetInputConnection">
         <DataTypeDomain name="input_type" composite_data_supported="1">
@@ -19,15 +20,14 @@
         <ProxyGroupDomain name="groups">
           <Group name="lookup_tables"/>
         </ProxyGroupDomain>
-        <Documentation>The display's colour map (shared with the surface representation):
-        the particles' colours for the illuminant models.</Documentation>
+        <Documentation>The colour map the particles take their colours from (Illuminant
+        and AttenuatedIlluminant models).</Documentation>
       </ProxyProperty>
       <StringVectorProperty name="ColorArrayName" command="SetInputArrayToProcess"
                             element_types="0 0 0 0 2" number_of_elements="5"
                             default_values="0 0 0 0 ">
-        <Documentation>The point array the display colours by (shared): each particle's
-        colour is the colour map's for its value; none (Solid Color) gives the grey
-        picture.</Documentation>
+        <Documentation>The point array that colours the particles through the colour map.
+        Solid Color gives a grey picture.</Documentation>
       </StringVectorProperty>
       <IntVectorProperty name="Visibility" command="SetVisibility" number_of_elements="1"
                          default_values="1">
@@ -40,44 +40,61 @@
           <Entry value="1" text="Illuminant"/>
           <Entry value="2" text="AttenuatedIlluminant"/>
         </EnumerationDomain>
-        <Documentation>XRay (eq. 4): points per pixel. Illuminant (eq. 5): mean density of
-        the pixel's points. AttenuatedIlluminant (eqs. 6-7): depth-weighted mean density,
-        front hides back.</Documentation>
+        <Documentation>How the points behind a pixel make its brightness. XRay: the more
+        points, the brighter, like an X-ray; grey, with no colour legend. Illuminant: each
+        particle glows with its density and colour, and the pixel shows their average,
+        front and back alike. AttenuatedIlluminant: the same, but particles near the front
+        count more, so the front hides what is behind it, as in a volume rendering; the
+        slowest of the three.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="ImageAttenuationA" command="SetAttenuationA"
                             number_of_elements="1" default_values="50" label="Attenuation A">
         <DoubleRangeDomain name="range" min="0"/>
-        <Documentation>a of eq. 7 (squared depth units): smaller hides more of the back.</Documentation>
+        <Documentation>How deep the AttenuatedIlluminant picture sees into the volume: a
+        smaller value shows only the front surface, a larger one lets more of the inside
+        show through. In squared world units: a particle sqrt(value) behind the front counts
+        half as much as one on it.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                   property="ImageRenderingModel" value="2"/>
+        </Hints>
       </DoubleVectorProperty>
       <DoubleVectorProperty name="ImageMaximumIntensity" command="SetMaximumIntensity"
                             number_of_elements="1" default_values="255"
                             label="Maximum Intensity" panel_visibility="advanced">
         <DoubleRangeDomain name="range" min="0"/>
-        <Documentation>I_max: the brightest pixel's grey level (255 white).</Documentation>
+        <Documentation>The brightness of the brightest pixel: 255 is white, smaller values
+        make the whole picture darker.</Documentation>
       </DoubleVectorProperty>
       <IntVectorProperty name="ImageUseColors" command="SetUseColors" number_of_elements="1"
                          default_values="1" label="Use Point Colors">
         <BooleanDomain name="bool"/>
-        <Documentation>Where the points carry colours (the sampler's Colors, from its
-        ColorTransferFunction), the illuminant models draw them (RGB); else grey.</Documentation>
+        <Documentation>Draw the particles in the colours of the array the display is
+        coloured by (Illuminant and AttenuatedIlluminant models). Off: a grey picture, and
+        no colour legend.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                   property="ImageRenderingModel" values="1 2"/>
+        </Hints>
       </IntVectorProperty>
       <IntVectorProperty name="InteractivePoints" command="SetInteractivePoints"
                             number_of_elements="1" default_values="1000000"
                             panel_visibility="advanced">
         <IntRangeDomain name="range" min="0"/>
-        <Documentation>Points that form the image while the view is rotated or zoomed (a
-        random subset: the first ones); all of them once it stops. 0: always all.</Documentation>
+        <Documentation>How many of the points make the picture while the view is being
+        rotated or zoomed, so that it follows the mouse; all of them once it stops. 0 uses
+        all of them always.</Documentation>
       </IntVectorProperty>
       <IdTypeVectorProperty name="NumberOfAccumulations" command="GetNumberOfAccumulations"
                             information_only="1">
         <SimpleIdTypeInformationHelper/>
-        <Documentation>Renders that formed a new image so far (a render with the same
-        camera, viewport, data and settings reuses the last one).</Documentation>
+        <Documentation>How many times the picture has been made so far (a render with the
+        same camera, size, data and settings reuses the last picture).</Documentation>
       </IdTypeVectorProperty>
       <IdTypeVectorProperty name="LastPointsUsed" command="GetLastPointsUsed"
                             information_only="1">
         <SimpleIdTypeInformationHelper/>
-        <Documentation>The points the last image was formed from.</Documentation>
+        <Documentation>How many points made the last picture.</Documentation>
       </IdTypeVectorProperty>
     </RepresentationProxy>
   </ProxyGroup>
@@ -93,7 +110,11 @@
           <Exception name="Visibility"/>
         </ShareProperties>
         <ExposedProperties>
-          <PropertyGroup label="Metropolis Image">
+          <!-- At the top of the Display section: ParaView's panel places groups that share
+               a label together, in the place of the first, and the display's first group is
+               "Coloring". The group's widget (Plugin/GUI/pqMetropolisImageSettingsWidget)
+               draws its own "Metropolis Image" header. -->
+          <PropertyGroup label="Coloring" panel_widget="metropolis_image_settings">
             <Property name="ImageRenderingModel"/>
             <Property name="ImageAttenuationA"/>
             <Property name="ImageUseColors"/>
