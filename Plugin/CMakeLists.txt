@@ -33,7 +33,10 @@ paraview_add_plugin(MetropolisSampling
   PYTHON_MODULES metropolis_sampling.py
   UI_INTERFACES ${gui_interfaces}
   SOURCES ${gui_sources}
-  XML_DOCUMENTATION ON)
+  XML_DOCUMENTATION ON
+  # The Metropolis Image representation's page in Help (the filters' pages come from
+  # their XML).
+  DOCUMENTATION_DIR "${CMAKE_CURRENT_SOURCE_DIR}/GUI/Documentation")
 if (PARAVIEW_USE_QT)
   target_include_directories(MetropolisSampling PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/GUI")
   target_link_libraries(MetropolisSampling PRIVATE ParaView::pqApplicationComponents)

@@ -87,6 +87,14 @@ add_test(NAME GuiStateOpacityLink
     "${CMAKE_CURRENT_BINARY_DIR}/gui-state")
 set_tests_properties(GuiStateOpacityLink PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 400
   RESOURCE_LOCK xvfb)
+# The Metropolis Image display settings in the real GUI: under the colouring in the
+# Display section, Attenuation A and Use Point Colors shown for the models that use them,
+# and no colour legend over a grey X-ray picture.
+add_test(NAME GuiDisplayPanel
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/GUI/run_gui_panel.sh" "${plugin_file}"
+    "${CMAKE_CURRENT_BINARY_DIR}/gui-panel")
+set_tests_properties(GuiDisplayPanel PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300
+  RESOURCE_LOCK xvfb)
 add_test(NAME PvpythonTraceState
   COMMAND ${PVPYTHON} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_trace_state.py" "${plugin_file}")
 set_tests_properties(PvpythonTraceState PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2")

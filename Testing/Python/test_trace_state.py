@@ -33,7 +33,7 @@ def build():
     accumulator = ParticleImageAccumulator(registrationName='Image',
                                            Input=OutputPort(sampler, 0),
                                            Source=OutputPort(sampler, 1),
-                                           RenderingModel='AttenuatedIlluminant',
+                                           RenderingModel='Illuminant',  # not the default
                                            AttenuationA=80.0, ViewDirection=[0.0, 1.0, 0.0],
                                            ViewUp=[0.0, 0.0, 1.0])
     accumulator.UpdatePipeline()
@@ -47,7 +47,7 @@ tracer.SetFullyTraceSupplementalProxies(True)
 original = image_values(build())
 trace = sm.vtkSMTrace.StopTrace()
 assert 'ParticleImageAccumulator(' in trace and 'MetropolisPointSampler(' in trace, trace
-assert "RenderingModel = 'AttenuatedIlluminant'" in trace, trace
+assert "RenderingModel = 'Illuminant'" in trace, trace
 assert 'Points = [0.0, 0.0, 0.5, 0.0, 0.2' in trace, trace
 with open(os.path.join(folder, 'trace.py'), 'w') as f:
     f.write(trace)
@@ -66,6 +66,6 @@ assert FindSource('Image') is None
 LoadState(state)
 loaded = FindSource('Image')
 assert loaded is not None, 'the state recreates the accumulator'
-assert loaded.RenderingModel == 'AttenuatedIlluminant' and loaded.AttenuationA == 80.0
+assert loaded.RenderingModel == 'Illuminant' and loaded.AttenuationA == 80.0
 assert image_values(loaded) == original, 'the loaded state gives the same image'
 print('trace and state test passed')
