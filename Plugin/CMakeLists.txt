@@ -13,7 +13,8 @@ if (PARAVIEW_USE_QT)
   # The Metropolis Image settings at the top of a display's properties.
   paraview_plugin_add_property_widget(
     KIND GROUP_WIDGET
-    TYPE "metropolis_image_settings"
+    # The name the XML gives (it lists the labels, for the panel's search box).
+    TYPE "metropolis_image_settings Rendering Model Attenuation A Use Point Colors Maximum Intensity Interactive Points"
     CLASS_NAME pqMetropolisImageSettingsWidget
     INTERFACES settings_interfaces
     SOURCES settings_sources)

@@ -395,7 +395,7 @@
       <IntVectorProperty name="Resolution" command="SetResolution" number_of_elements="2"
                          default_values="0 0">
         <IntRangeDomain name="range" min="0 0"/>
-        <Documentation>The image size in pixels, width and height. 0 0: chosen from the
+        <Documentation>The image size in pixels, width and height; 0 chooses it from the
         data. More pixels at the same number of points give a noisier image.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="MaximumIntensity" command="SetMaximumIntensity"

@@ -5,7 +5,7 @@
 // label of the display's first group ("Coloring") and draws its own header, "Metropolis
 // Image", with the standard widget of each of its properties (their decorators, such as
 // Attenuation A shown only for AttenuatedIlluminant, and the advanced ones behind the
-// gear). PropertyGroup panel_widget="metropolis_image_settings"
+// gear). PropertyGroup panel_widget="metropolis_image_settings ..."
 // (Plugin/Representations/MetropolisImageRepresentation.xml).
 #ifndef pqMetropolisImageSettingsWidget_h
 #define pqMetropolisImageSettingsWidget_h

@@ -113,8 +113,11 @@
           <!-- At the top of the Display section: ParaView's panel places groups that share
                a label together, in the place of the first, and the display's first group is
                "Coloring". The group's widget (Plugin/GUI/pqMetropolisImageSettingsWidget)
-               draws its own "Metropolis Image" header. -->
-          <PropertyGroup label="Coloring" panel_widget="metropolis_image_settings">
+               draws its own "Metropolis Image" header. The panel's search box matches a
+               group's widget by its name and label only: the name lists the properties'
+               labels, so that searching for them finds the group. -->
+          <PropertyGroup label="Coloring"
+                         panel_widget="metropolis_image_settings Rendering Model Attenuation A Use Point Colors Maximum Intensity Interactive Points">
             <Property name="ImageRenderingModel"/>
             <Property name="ImageAttenuationA"/>
             <Property name="ImageUseColors"/>
