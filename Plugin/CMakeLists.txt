@@ -10,7 +10,18 @@ if (PARAVIEW_USE_QT)
     SHUTDOWN shutdown
     INTERFACES gui_interfaces
     SOURCES gui_sources)
-  list(APPEND gui_sources GUI/pqMetropolisOpacityBehavior.cxx GUI/pqMetropolisOpacityBehavior.h)
+  # The Metropolis Image settings at the top of a display's properties.
+  paraview_plugin_add_property_widget(
+    KIND GROUP_WIDGET
+    # The name the XML gives (it lists the labels, for the panel's search box).
+    TYPE "metropolis_image_settings Rendering Model Attenuation A Use Point Colors Maximum Intensity Interactive Points"
+    CLASS_NAME pqMetropolisImageSettingsWidget
+    INTERFACES settings_interfaces
+    SOURCES settings_sources)
+  list(APPEND gui_interfaces ${settings_interfaces})
+  list(APPEND gui_sources ${settings_sources}
+    GUI/pqMetropolisOpacityBehavior.cxx GUI/pqMetropolisOpacityBehavior.h
+    GUI/pqMetropolisImageSettingsWidget.cxx GUI/pqMetropolisImageSettingsWidget.h)
 endif ()
 
 paraview_add_plugin(MetropolisSampling
@@ -23,7 +34,10 @@ paraview_add_plugin(MetropolisSampling
   PYTHON_MODULES metropolis_sampling.py
   UI_INTERFACES ${gui_interfaces}
   SOURCES ${gui_sources}
-  XML_DOCUMENTATION ON)
+  XML_DOCUMENTATION ON
+  # The Metropolis Image representation's page in Help (the filters' pages come from
+  # their XML).
+  DOCUMENTATION_DIR "${CMAKE_CURRENT_SOURCE_DIR}/GUI/Documentation")
 if (PARAVIEW_USE_QT)
   target_include_directories(MetropolisSampling PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/GUI")
   target_link_libraries(MetropolisSampling PRIVATE ParaView::pqApplicationComponents)
