@@ -320,7 +320,9 @@ public:
     std::vector<double> fromGrid = std::move(this->FromGrid);
     std::vector<double> fromPoints = std::move(this->FromPoints);
     std::map<std::string, vtkSmartPointer<vtkDataArray>> arrays = std::move(this->Arrays);
+    ScratchBuffers scratch = std::move(this->Scratch);
     *this = vtkInternals();
+    this->Scratch = std::move(scratch);
     this->Sums.Count = std::move(sums.Count);
     this->Sums.DensitySum = std::move(sums.DensitySum);
     this->Sums.WeightSum = std::move(sums.WeightSum);
@@ -339,6 +341,18 @@ public:
     this->FromPoints.clear();
     this->Arrays = std::move(arrays);
   }
+
+  /// Per-pixel working space of one execution, kept with its memory between runs.
+  struct ScratchBuffers
+  {
+    std::vector<double> Depth; ///< a leaf's largest point depth per pixel
+    std::vector<double> Estimate;
+    std::vector<double> Intensity;
+    std::vector<double> Opacity;
+    std::vector<double> ColorEstimate;
+    std::vector<unsigned char> RGB;
+  };
+  ScratchBuffers Scratch;
 
   /// The output's arrays of the last image, by name: one that nothing but this holds any
   /// more (the output was re-initialised and nobody kept it) is filled again in place.
@@ -483,9 +497,11 @@ public:
         WithPointAccess(part.Data->GetPoints(),
           [&](auto&& point)
           {
-            const std::vector<double> z = metropolis::ZMaxFromPoints(e.Plane,
+            std::vector<double>& z = this->Scratch.Depth;
+            metropolis::ZMaxFromPoints(e.Plane,
               static_cast<std::uint64_t>(part.Size),
               point,
+              z,
               -INFINITY,
               this->Sums.Occluder.empty() ? nullptr : this->Sums.Occluder.data());
             for (std::size_t p = 0; p < e.Pixels; ++p)
@@ -625,8 +641,8 @@ void vtkParticleImageAccumulator::WriteImage(const vtkExecution& e,
   const std::int64_t supportCells = this->Internals->SupportCells;
   const metropolis::ImagePlane& plane = e.Plane;
   const double totalMass = FieldScalar(e.Meta, "TotalMass", 1.0);
-  std::vector<double> estimate;
-  std::vector<double> intensity;
+  std::vector<double>& estimate = this->Internals->Scratch.Estimate;
+  std::vector<double>& intensity = this->Internals->Scratch.Intensity;
   metropolis::FinishImage(sums,
     totalPoints,
     totalMass,
@@ -659,7 +675,7 @@ void vtkParticleImageAccumulator::WriteImage(const vtkExecution& e,
       const double h = FieldScalar(e.Meta, "CharacteristicCellSize", 0.0);
       unit = h > 0.0 && std::isfinite(h) ? h : 1.0;
     }
-    std::vector<double> opacity;
+    std::vector<double>& opacity = this->Internals->Scratch.Opacity;
     metropolis::FinishOpacity(sums, totalPoints, totalMass, plane.Du * plane.Dv, unit, opacity);
     addDoubles("Opacity", opacity, 1);
     AddScalar(output->GetFieldData(), "OpacityUnitDistance", unit);
@@ -683,8 +699,8 @@ void vtkParticleImageAccumulator::WriteImage(const vtkExecution& e,
   }
   if (!sums.ColorSum.empty())
   {
-    std::vector<double> colorEstimate;
-    std::vector<unsigned char> rgb;
+    std::vector<double>& colorEstimate = this->Internals->Scratch.ColorEstimate;
+    std::vector<unsigned char>& rgb = this->Internals->Scratch.RGB;
     metropolis::FinishColors(sums, estimate, colorEstimate, rgb);
     addDoubles("ColorSum", sums.ColorSum, 3);
     addDoubles("ColorEstimate", colorEstimate, 3);

@@ -190,13 +190,14 @@ void Accumulate(const ImagePlane& plane,
 /// the front points slightly more than the grid's z_max would. With an occluder (per
 /// pixel, as PixelSums::Occluder), only the points in front of it count.
 template<class PointAt>
-std::vector<double> ZMaxFromPoints(const ImagePlane& plane,
+void ZMaxFromPoints(const ImagePlane& plane,
   std::uint64_t n,
   PointAt&& point,
+  std::vector<double>& zmax,
   double empty = 0.0,
   const double* occluder = nullptr)
 {
-  std::vector<double> zmax(static_cast<std::size_t>(plane.Width) * plane.Height, -INFINITY);
+  zmax.assign(static_cast<std::size_t>(plane.Width) * plane.Height, -INFINITY);
   for (std::uint64_t i = 0; i < n; ++i)
   {
     const glm::dvec3 p = plane.Project(point(i));
@@ -210,6 +211,18 @@ std::vector<double> ZMaxFromPoints(const ImagePlane& plane,
   {
     z = std::isfinite(z) ? z : empty;
   }
+}
+
+/// The same, returned (a fresh vector).
+template<class PointAt>
+std::vector<double> ZMaxFromPoints(const ImagePlane& plane,
+  std::uint64_t n,
+  PointAt&& point,
+  double empty = 0.0,
+  const double* occluder = nullptr)
+{
+  std::vector<double> zmax;
+  ZMaxFromPoints(plane, n, point, zmax, empty, occluder);
   return zmax;
 }
 
