@@ -65,13 +65,31 @@ def compare_with_accumulator(view, sampler, name):
     from picture_reference import expected_picture, screenshot
     view.OrientationAxesVisibility = 0
     size = [int(v) for v in view.ViewSize]
+    # What the view shows without the points (its background, the outline): the picture
+    # is blended over it with each pixel's opacity.
+    display = simple.GetDisplayProperties(sampler, view)
+    display.Visibility = 0
+    behind = screenshot(view, os.path.join(OUTPUT, 'route_%s_behind.png' % name), size)
+    display.Visibility = 1
     shot = screenshot(view, os.path.join(OUTPUT, 'route_%s.png' % name), size)
     h, w = shot.shape[:2]
-    display = simple.GetDisplayProperties(sampler, view)
-    lit, expected = expected_picture(sampler, display, view)
+    lit, expected = expected_picture(sampler, display, view, behind=behind)
     check(lit.shape == (h, w), '%s: the accumulator image is the view size %dx%d' % (name, w, h))
     check(lit.sum() > 0.02 * w * h, '%s: %d of %d pixels hold points' % (name, lit.sum(), w * h))
-    wrong = lit & (shot != expected).any(axis=2)
+    # (within one level: 8-bit blending over the background). Pixels where other geometry
+    # is drawn (the Density Field's outline) are left out: an edge in front of the cloud
+    # hides the particles behind it (PvpythonPictureDepth checks that, pixel for pixel).
+    flat = behind.reshape(-1, 3)
+    colours, counts = np.unique(flat, axis=0, return_counts=True)
+    background = colours[np.argmax(counts)]
+    clear = (np.abs(behind - background) <= 1).all(axis=2)
+    wrong = lit & clear & (np.abs(shot - expected) > 1).any(axis=2)
+    check(clear.mean() > 0.9, '%s: the background is one colour on %.3f of the pixels'
+          % (name, clear.mean()))
+    if wrong.any():
+        say('%s: %d pixels differ, by at most %d; rows %s, columns %s' % (
+            name, wrong.sum(), np.abs(shot - expected)[wrong].max(),
+            np.unique(np.nonzero(wrong)[0])[:12], np.unique(np.nonzero(wrong)[1])[:12]))
     check(not wrong.any(), '%s: each of the %d lit pixels is drawn as the accumulator gives it '
           '(coloured by %s)' % (name, lit.sum(), display.ColorArrayName[1] or 'nothing: grey'))
     return shot
