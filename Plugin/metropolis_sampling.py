@@ -23,12 +23,33 @@ After ``LoadPlugin(...)`` (or Tools > Manage Plugins in the GUI) the module impo
 The macros in the plugin's Macros folder (Macros > Import new macro... in the GUI) call
 these on the active source and view.
 """
+import atexit
 import math
+import sys
 
 from paraview import simple
 
 MODELS = ('XRay', 'Illuminant', 'AttenuatedIlluminant')
 
+
+def _delete_views_at_exit():
+    """pvpython and pvbatch 5.11 crash (SIGSEGV in vtkOpenGLFXAAFilter::FreeGLObjects under
+    ~vtkPVRenderView) when a script ends with sys.exit() while render views are alive:
+    sys.exit skips their finalisation, and the views are destroyed by static destructors
+    after libGL has gone, with or without this plugin. Deleting the views while Python
+    ends, before those destructors, avoids it. Only for a script's run (the GUI's Python
+    shell has no __main__.__file__ and ends its views itself)."""
+    main = sys.modules.get('__main__')
+    if not getattr(main, '__file__', None):
+        return
+    try:
+        for view in list(simple.GetViews()):
+            simple.Delete(view)
+    except Exception:  # noqa: BLE001 (the session may be gone already)
+        pass
+
+
+atexit.register(_delete_views_at_exit)
 
 def _constructor(name):
     """paraview.simple's creation function of one of the plugin's proxies, wherever the

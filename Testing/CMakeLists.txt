@@ -322,6 +322,12 @@ add_test(NAME PvpythonTwoViewsSysExitUpstream
   COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_xvfb.sh"
     ${PVPYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_two_views.py" "${plugin_file}"
     "${CMAKE_CURRENT_BINARY_DIR}/two-views-sys-exit" --exit sys-exit --no-plugin)
-set_tests_properties(PvpythonTwoViews PvpythonTwoViewsSysExitUpstream PROPERTIES
+# The workaround: importing metropolis_sampling installs an exit hook that deletes the
+# views while Python ends, so the same script ended by sys.exit exits 0.
+add_test(NAME PvpythonTwoViewsSysExit
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_xvfb.sh"
+    ${PVPYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_two_views.py" "${plugin_file}"
+    "${CMAKE_CURRENT_BINARY_DIR}/two-views-hook" --exit sys-exit --import-module)
+set_tests_properties(PvpythonTwoViews PvpythonTwoViewsSysExit PvpythonTwoViewsSysExitUpstream PROPERTIES
   ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 120 RESOURCE_LOCK xvfb)
 set_tests_properties(PvpythonTwoViewsSysExitUpstream PROPERTIES WILL_FAIL TRUE)

@@ -24,12 +24,16 @@ parser.add_argument('folder', nargs='?', default=None)
 parser.add_argument('--representation', default='Metropolis Image')
 parser.add_argument('--fxaa', type=int, default=None)
 parser.add_argument('--no-plugin', action='store_true')
+parser.add_argument('--import-module', action='store_true',
+                    help='import metropolis_sampling (its exit hook deletes the views)')
 parser.add_argument('--exit', choices=('clean', 'sys-exit'), default='clean')
 args = parser.parse_args()
 folder = args.folder or tempfile.mkdtemp(prefix='metropolis-two-views-')
 os.makedirs(folder, exist_ok=True)
 if not args.no_plugin:
     LoadPlugin(args.plugin, remote=False, ns=globals())
+    if args.import_module:
+        import metropolis_sampling  # noqa: F401
 
 views = [CreateRenderView() for _ in range(2)]
 for view in views:
