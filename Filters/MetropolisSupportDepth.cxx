@@ -14,7 +14,9 @@
 #include <vtkMatrix3x3.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
+#include <vtkRectilinearGrid.h>
 #include <vtkSmartPointer.h>
+#include <vtkStructuredGrid.h>
 #include <vtkUnstructuredGrid.h>
 #include <vtkUnsignedCharArray.h>
 #include <vtkDataSetAttributes.h>
@@ -85,6 +87,78 @@ void ExcludeGhostCells(vtkDataSet* source, std::vector<unsigned char>& mask)
   }
 }
 
+// Point dimensions of image data, rectilinear or structured grids with cells in 3-D.
+bool StructuredDimensions(vtkDataSet* source, int dims[3])
+{
+  if (auto* image = vtkImageData::SafeDownCast(source))
+  {
+    image->GetDimensions(dims);
+  }
+  else if (auto* rectilinear = vtkRectilinearGrid::SafeDownCast(source))
+  {
+    rectilinear->GetDimensions(dims);
+  }
+  else if (auto* structured = vtkStructuredGrid::SafeDownCast(source))
+  {
+    structured->GetDimensions(dims);
+  }
+  else
+  {
+    return false;
+  }
+  return dims[0] >= 2 && dims[1] >= 2 && dims[2] >= 2;
+}
+
+// mask[cell (i, j, k)] = 1 when one of the point values at i..i+1, j..j+1, k..k+1 is.
+void StructuredCellMask(const std::vector<unsigned char>& positive,
+  const int dims[3],
+  std::vector<unsigned char>& mask,
+  int threads)
+{
+  const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
+  // Along x: (nx - 1) x ny x nz.
+  std::vector<unsigned char> x(static_cast<std::size_t>((nx - 1) * ny * nz));
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::int64_t row = 0; row < ny * nz; ++row)
+  {
+    const unsigned char* p = positive.data() + row * nx;
+    unsigned char* o = x.data() + row * (nx - 1);
+    for (std::int64_t i = 0; i + 1 < nx; ++i)
+    {
+      o[i] = p[i] | p[i + 1];
+    }
+  }
+  // Along y: (nx - 1) x (ny - 1) x nz.
+  std::vector<unsigned char> xy(static_cast<std::size_t>((nx - 1) * (ny - 1) * nz));
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::int64_t k = 0; k < nz; ++k)
+  {
+    for (std::int64_t j = 0; j + 1 < ny; ++j)
+    {
+      const unsigned char* a = x.data() + (k * ny + j) * (nx - 1);
+      const unsigned char* b = a + (nx - 1);
+      unsigned char* o = xy.data() + (k * (ny - 1) + j) * (nx - 1);
+      for (std::int64_t i = 0; i + 1 < nx; ++i)
+      {
+        o[i] = a[i] | b[i];
+      }
+    }
+  }
+  // Along z: the cells.
+  const std::int64_t slice = (nx - 1) * (ny - 1);
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::int64_t k = 0; k < nz - 1; ++k)
+  {
+    const unsigned char* a = xy.data() + k * slice;
+    const unsigned char* b = a + slice;
+    unsigned char* o = mask.data() + k * slice;
+    for (std::int64_t c = 0; c < slice; ++c)
+    {
+      o[c] = a[c] | b[c];
+    }
+  }
+}
+
 bool SupportMaskOf(vtkDataSet* source,
   std::vector<unsigned char>& mask,
   std::string& error,
@@ -110,6 +184,15 @@ bool SupportMaskOf(vtkDataSet* source,
   mask.assign(static_cast<std::size_t>(cells), 0);
   if (cells == 0)
   {
+    return true;
+  }
+  int dims[3] = { 0, 0, 0 };
+  if (StructuredDimensions(source, dims) &&
+      static_cast<vtkIdType>(dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1) == cells)
+  {
+    // Hexahedra of a structured grid: a cell's corners are i..i+1 x j..j+1 x k..k+1, so
+    // the mask is the points' positivity ORed over neighbours along x, then y, then z.
+    StructuredCellMask(positive, dims, mask, threads);
     return true;
   }
   {
@@ -467,6 +550,55 @@ struct BoxKind
   }
 };
 
+// The support cells a line can enter first, of image data's voxels (c = i + nx (j + ny k)):
+// a support cell whose every face turned towards the viewer borders another support cell
+// is entered, on any line through it, where the line leaves that neighbour or later
+// (closed cells), so it never holds the largest depth: only the others are rasterised.
+// The same z_max; on a solid volume a shell of cells instead of all of them.
+std::vector<unsigned char> FrontShell(const std::vector<unsigned char>& mask,
+  const int dims[3],
+  const ImagePlane& plane,
+  int threads)
+{
+  const std::int64_t n[3] = { dims[0] - 1, dims[1] - 1, dims[2] - 1 };
+  const std::int64_t stride[3] = { 1, n[0], n[0] * n[1] };
+  int step[3]; // towards the viewer (depth z = -d . x grows along +axis where d < 0)
+  for (int a = 0; a < 3; ++a)
+  {
+    step[a] = plane.Direction[a] < 0.0 ? 1 : (plane.Direction[a] > 0.0 ? -1 : 0);
+  }
+  std::vector<unsigned char> shell(mask.size(), 0);
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::int64_t k = 0; k < n[2]; ++k)
+  {
+    for (std::int64_t j = 0; j < n[1]; ++j)
+    {
+      for (std::int64_t i = 0; i < n[0]; ++i)
+      {
+        const std::int64_t c = i + stride[1] * j + stride[2] * k;
+        if (!mask[static_cast<std::size_t>(c)])
+        {
+          continue;
+        }
+        const std::int64_t ijk[3] = { i, j, k };
+        bool front = false;
+        for (int a = 0; a < 3 && !front; ++a)
+        {
+          if (step[a] == 0)
+          {
+            continue; // faces along the line: no line enters through them
+          }
+          const std::int64_t next = ijk[a] + step[a];
+          front = next < 0 || next >= n[a] ||
+            !mask[static_cast<std::size_t>(c + step[a] * stride[a])];
+        }
+        shell[static_cast<std::size_t>(c)] = front ? 1 : 0;
+      }
+    }
+  }
+  return shell;
+}
+
 // Tetrahedra: the line's barycentric coordinates are affine along it.
 struct TetraKind
 {
@@ -543,14 +675,25 @@ bool ComputeSupportDepth(vtkDataSet* source,
   bool allowFastPaths,
   int threads,
   SupportDepthResult& result,
-  std::string& error)
+  std::string& error,
+  SupportMaskCache* cache)
 {
-  std::vector<unsigned char> mask;
-  if (!SupportMask(source, mask, error, threads))
+  SupportMaskCache local;
+  SupportMaskCache& held = cache ? *cache : local;
+  if (held.Source != source || held.Time != source->GetMTime() || held.Mask.empty())
   {
-    return false;
+    held = SupportMaskCache();
+    if (!SupportMask(source, held.Mask, error, threads))
+    {
+      held = SupportMaskCache();
+      return false;
+    }
+    held.Source = source;
+    held.Time = source->GetMTime();
+    held.Count = std::count(held.Mask.begin(), held.Mask.end(), static_cast<unsigned char>(1));
   }
-  result.SupportCells = std::count(mask.begin(), mask.end(), static_cast<unsigned char>(1));
+  const std::vector<unsigned char>& mask = held.Mask;
+  result.SupportCells = held.Count;
   result.ZMax.assign(
     static_cast<std::size_t>(plane.Width) * plane.Height, std::numeric_limits<double>::quiet_NaN());
   if (allowFastPaths && ImageDepth(source, plane, mask, result.ZMax, threads))
@@ -568,7 +711,7 @@ bool ComputeSupportDepth(vtkDataSet* source,
     const double* spacing = image->GetSpacing();
     RasteriseDepth(source,
       plane,
-      mask,
+      FrontShell(mask, dims, plane, threads),
       result.ZMax,
       threads,
       [&]() {

@@ -20,6 +20,9 @@
 
 #include "Core/ImagePlane.h"
 
+#include <vtkType.h> // vtkMTimeType
+
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -36,6 +39,17 @@ struct SupportDepthResult
     ""; ///< "Grid (image columns)", "(voxel boxes)", "(tetrahedra)" or "(cell intersection)"
 };
 
+/// The support's cells of one source, kept between calls while the source (its geometry,
+/// its arrays) does not change: a render view's camera moves, its grid does not. Keyed by
+/// the source and its modification time.
+struct SupportMaskCache
+{
+  const vtkDataSet* Source = nullptr;
+  vtkMTimeType Time = 0;
+  std::vector<unsigned char> Mask; ///< 1 for a cell where rho > 0 somewhere (not a ghost)
+  std::int64_t Count = 0;
+};
+
 /// False with `error` set when the source has no usable "Density" array. With
 /// allowFastPaths, image data and all-tetrahedra grids use closed forms (the same depths as
 /// VTK's cell intersection, tested); otherwise every cell goes through IntersectWithLine.
@@ -44,7 +58,8 @@ bool ComputeSupportDepth(vtkDataSet* source,
   bool allowFastPaths,
   int threads,
   SupportDepthResult& result,
-  std::string& error);
+  std::string& error,
+  SupportMaskCache* cache = nullptr);
 
 } // namespace metropolis
 

@@ -321,8 +321,10 @@ public:
     std::vector<double> fromPoints = std::move(this->FromPoints);
     std::map<std::string, vtkSmartPointer<vtkDataArray>> arrays = std::move(this->Arrays);
     ScratchBuffers scratch = std::move(this->Scratch);
+    std::vector<metropolis::SupportMaskCache> masks = std::move(this->Masks);
     *this = vtkInternals();
     this->Scratch = std::move(scratch);
+    this->Masks = std::move(masks);
     this->Sums.Count = std::move(sums.Count);
     this->Sums.DensitySum = std::move(sums.DensitySum);
     this->Sums.WeightSum = std::move(sums.WeightSum);
@@ -353,6 +355,9 @@ public:
     std::vector<unsigned char> RGB;
   };
   ScratchBuffers Scratch;
+  /// The Source leaves' support cells, kept while a leaf does not change (a new camera
+  /// only rasterises them again).
+  std::vector<metropolis::SupportMaskCache> Masks;
 
   /// The output's arrays of the last image, by name: one that nothing but this holds any
   /// more (the output was re-initialised and nobody kept it) is filled again in place.
@@ -416,15 +421,18 @@ public:
     }
     this->SupportCells = 0;
     this->ZMaxFrom = "Grid";
-    for (vtkDataSet* leaf : e.Sources)
+    this->Masks.resize(e.Sources.size());
+    for (std::size_t leafIndex = 0; leafIndex < e.Sources.size(); ++leafIndex)
     {
+      vtkDataSet* leaf = e.Sources[leafIndex];
       if (leaf->GetNumberOfCells() == 0)
       {
         continue;
       }
       metropolis::SupportDepthResult depth;
       std::string error;
-      if (!metropolis::ComputeSupportDepth(leaf, e.Plane, fastPaths, e.Threads, depth, error))
+      if (!metropolis::ComputeSupportDepth(
+            leaf, e.Plane, fastPaths, e.Threads, depth, error, &this->Masks[leafIndex]))
       {
         vtkErrorWithObjectMacro(e.Self, << error);
         return false;
