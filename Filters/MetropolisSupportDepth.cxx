@@ -496,7 +496,9 @@ inline bool EnterConvex(const double* l0,
       leave = std::min(leave, s);
     }
   }
-  if (enter > leave)
+  // A line that only touches the cell (an edge or a corner: enter = leave up to rounding)
+  // meets it, as VTK's cell intersection with its tolerance does.
+  if (enter > leave + 1e-12)
   {
     return false;
   }

@@ -39,6 +39,7 @@
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <random>
 #include <vector>
 
 using testdata::ErrorCatcher;
@@ -779,6 +780,100 @@ void CheckBall(const std::vector<double>& zmax, vtkImageData* image, const char*
 }
 
 } // namespace
+
+// A support full of holes (4% of the points positive at random): an oblique view's voxel
+// boxes, which rasterise only the cells a line can enter first (the front shell), give VTK's
+// cell intersection's depths over every cell, pixel for pixel, lines that only touch a cell
+// at an edge included; a second camera on the same grid (its support kept) too, and one
+// after the Density changed. The support's cell count is that of cells with a positive
+// corner, counted here.
+TEST(ParticleImageAccumulator, VoxelBoxesOfAHollowSupportAreTheCellIntersections)
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(21, 17, 19);
+  image->SetSpacing(0.5, 0.75, 0.6);
+  image->SetOrigin(-1.0, 0.5, 2.0);
+  vtkNew<vtkDoubleArray> rho;
+  rho->SetName("Density");
+  rho->SetNumberOfValues(image->GetNumberOfPoints());
+  std::mt19937_64 random(11);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (vtkIdType i = 0; i < rho->GetNumberOfValues(); ++i)
+  {
+    rho->SetValue(i, uniform(random) < 0.04 ? 1.0 : 0.0);
+  }
+  image->GetPointData()->AddArray(rho);
+  vtkNew<vtkPolyData> points;
+  vtkNew<vtkPoints> p;
+  p->InsertNextPoint(4.0, 6.5, 7.4);
+  points->SetPoints(p);
+  vtkNew<vtkDoubleArray> pointRho;
+  pointRho->SetName("Density");
+  pointRho->InsertNextValue(1.0);
+  points->GetPointData()->AddArray(pointRho);
+  auto depths = [&](vtkParticleImageAccumulator* accumulator, const glm::dvec3& d, bool fast)
+  {
+    accumulator->SetInputData(points);
+    accumulator->SetInputData(1, image);
+    accumulator->SetRenderingModelToAttenuatedIlluminant();
+    accumulator->SetViewDirection(d.x, d.y, d.z);
+    accumulator->SetViewUp(0.0, 0.0, 1.0);
+    accumulator->SetResolution(64, 56);
+    accumulator->SetUseImageFastPath(fast);
+    accumulator->Update();
+    return PointArray(accumulator->GetOutput(), "ZMax");
+  };
+  const glm::dvec3 directions[2] = { glm::normalize(glm::dvec3(0.8, -0.45, 0.3)),
+    glm::normalize(glm::dvec3(-0.3, 0.6, -0.74)) };
+  vtkNew<vtkParticleImageAccumulator> kept; // one accumulator for both cameras
+  for (const glm::dvec3& d : directions)
+  {
+    vtkNew<vtkParticleImageAccumulator> general;
+    const std::vector<double> exact = depths(general, d, false);
+    const std::vector<double> boxes = depths(kept, d, true);
+    EXPECT_EQ(std::string(kept->GetOutput()
+                            ->GetFieldData()
+                            ->GetAbstractArray("ZMaxSource")
+                            ->GetVariantValue(0)
+                            .ToString()),
+      "Grid (voxel boxes)");
+    ExpectSameDepths(boxes,
+      exact,
+      d.x > 0 ? "hollow support, first camera" : "hollow support, second camera (support kept)");
+  }
+  const int* dims = image->GetDimensions();
+  int withPositiveCorner = 0;
+  for (int k = 0; k + 1 < dims[2]; ++k)
+  {
+    for (int j = 0; j + 1 < dims[1]; ++j)
+    {
+      for (int i = 0; i + 1 < dims[0]; ++i)
+      {
+        bool positive = false;
+        for (int corner = 0; corner < 8; ++corner)
+        {
+          int ijk[3] = { i + (corner & 1), j + ((corner >> 1) & 1), k + ((corner >> 2) & 1) };
+          positive = positive || rho->GetValue(image->ComputePointId(ijk)) > 0.0;
+        }
+        withPositiveCorner += positive ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_EQ(kept->GetOutput()->GetFieldData()->GetArray("SupportCells")->GetTuple1(0),
+    withPositiveCorner);
+  EXPECT_GT(withPositiveCorner, 500);
+  EXPECT_LT(withPositiveCorner, 4000);
+  // A changed Density (the same grid object) is seen: the kept support is not reused.
+  for (vtkIdType i = 0; i < rho->GetNumberOfValues(); ++i)
+  {
+    rho->SetValue(i, 1.0 - rho->GetValue(i));
+  }
+  rho->Modified();
+  vtkNew<vtkParticleImageAccumulator> general;
+  ExpectSameDepths(depths(kept, directions[0], true),
+    depths(general, directions[0], false),
+    "after the Density changed");
+}
 
 // z_max from the grid matches the ball along the axis and obliquely, through the image
 // columns and through cell intersection; the two paths agree exactly where both apply;
