@@ -1,7 +1,7 @@
 """Inside the ParaView GUI (paraview --script=gui_drag.py): the scene for gui_drag.sh.
 
 Set up by environment variables (gui_drag.sh sets them):
-  GUI_DRAG_OUT     folder for the logs (frames.tsv, ready, timerlog.txt, setup.txt)
+  GUI_DRAG_OUT     folder for the logs (frames.tsv, ready, timerlog.tsv, setup.txt)
   GUI_DRAG_DATA    the MRI (.vti, array T1)
   GUI_DRAG_MODEL   XRay | Illuminant | AttenuatedIlluminant | Volume
   GUI_DRAG_POINTS  sampler's NumberOfPoints (default 1000000)
@@ -15,8 +15,8 @@ render of the view's render window is logged to frames.tsv by observers: start a
 DesiredUpdateRate at its start (what the representation tests: > 1 means interactive),
 vtkPVRenderView's UsedLODForLastRender, the representation's NumberOfAccumulations and
 LastPointsUsed after the render, and whether a mouse interaction was in progress
-(interactor Start/EndInteractionEvent). After every still render ParaView's vtkTimerLog is
-dumped to timerlog.txt (the events that Tools > Timer Log shows).
+(interactor Start/EndInteractionEvent). Twice a second (when it grew) ParaView's vtkTimerLog is
+dumped to timerlog.tsv (the events that Tools > Timer Log shows).
 """
 import os
 import time
@@ -42,7 +42,10 @@ def note(*args):
 
 t0 = time.time()
 if model != 'Volume' and not hasattr(pvs, 'MetropolisPointSampler'):
+    # PV_PLUGIN_PATH did not load it (e.g. caught mid-rebuild): load it by hand; its proxies
+    # then appear in this namespace, not in paraview.simple's.
     pvs.LoadPlugin(plugin, remote=False, ns=globals())
+    pvs.MetropolisPointSampler = globals()['MetropolisPointSampler']
     note('loaded plugin by LoadPlugin', plugin)
 
 reader = pvs.XMLImageDataReader(registrationName=os.path.basename(data), FileName=[data])
@@ -72,7 +75,7 @@ else:
     pvs.ColorBy(display, ('POINTS', 'T1'))
     display.ImageRenderingModel = model
     display.InteractivePoints = ipoints
-    metropolis = display.GetSubProxy('MetropolisImageRepresentation')
+    metropolis = display  # the exposed information properties of its subproxy
     pvs.SetActiveSource(sampler)
 pvs.ResetCamera(view)
 view.Update()
@@ -82,16 +85,17 @@ iren = view.GetInteractor()
 pvview = view.GetClientSideObject()
 state = {'interacting': 0, 'start': 0.0, 'rate': 0.0, 'n': 0, 'still': 0}
 frames = open(os.path.join(out, 'frames.tsv'), 'w')
-print('start\tend\tdesired_update_rate\tused_lod\tinteracting\taccumulations\tpoints_used',
+print('start\tend\tdesired_update_rate\tused_lod\tinteracting\taccumulations\tpoints_used'
+      '\twidth\theight',
       file=frames, flush=True)
 
 
 def rep_info():
     if metropolis is None:
         return -1, -1
-    metropolis.UpdatePropertyInformation()
-    return (metropolis.GetProperty('NumberOfAccumulations').GetElement(0),
-            metropolis.GetProperty('LastPointsUsed').GetElement(0))
+    metropolis.SMProxy.UpdatePropertyInformation()
+    return (metropolis.SMProxy.GetProperty('NumberOfAccumulations').GetElement(0),
+            metropolis.SMProxy.GetProperty('LastPointsUsed').GetElement(0))
 
 
 def on_start(obj, event):
@@ -102,12 +106,20 @@ def on_start(obj, event):
 def on_end(obj, event):
     end = time.time()
     acc, used = rep_info()
-    print('%.4f\t%.4f\t%g\t%d\t%d\t%d\t%d' % (state['start'], end, state['rate'],
-                                             pvview.GetUsedLODForLastRender(),
-                                             state['interacting'], acc, used),
+    print('%.4f\t%.4f\t%g\t%d\t%d\t%d\t%d\t%d\t%d'
+          % ((state['start'], end, state['rate'], pvview.GetUsedLODForLastRender(),
+              state['interacting'], acc, used) + tuple(obj.GetSize())),
           file=frames, flush=True)
-    if state['rate'] <= 1.0 and not state['interacting']:
-        vtkTimerLog.DumpLog(os.path.join(out, 'timerlog.txt'))
+
+
+def dump_timer_log():
+    # Every event (what Tools > Timer Log lists): index, type (0 standalone, 1 start,
+    # 2 end, 3 inserted), wall time since the log began, text.
+    with open(os.path.join(out, 'timerlog.tsv'), 'w') as f:
+        for i in range(vtkTimerLog.GetNumberOfEvents()):
+            print('%d\t%d\t%.6f\t%s' % (i, vtkTimerLog.GetEventType(i),
+                                        vtkTimerLog.GetEventWallTime(i),
+                                        vtkTimerLog.GetEventString(i)), file=f)
 
 
 def on_interaction(flag):
@@ -122,7 +134,21 @@ renwin.AddObserver(vtkCommand.EndEvent, on_end)
 iren.AddObserver(vtkCommand.StartInteractionEvent, on_interaction(1))
 iren.AddObserver(vtkCommand.EndInteractionEvent, on_interaction(0))
 
+
+def on_timer(obj, event):
+    # The timer log, whenever it grew, twice a second (QVTKInteractor's Qt timers): a dump
+    # from inside a render would miss that render's own end.
+    n = vtkTimerLog.GetNumberOfEvents()
+    if n != state['n']:
+        state['n'] = n
+        dump_timer_log()
+
+
+iren.AddObserver(vtkCommand.TimerEvent, on_timer)
+iren.CreateRepeatingTimer(500)
+
 vtkTimerLog.SetLogging(1)
+vtkTimerLog.SetMaxEntries(1000000)  # VTK's default of 100 wraps within a drag
 vtkTimerLog.ResetLog()
 pvs.Render(view)
 note('model %s, points %d, InteractivePoints %d, view size %s, render window size %s, '

@@ -10,10 +10,13 @@
 # mode), sets the model and InteractivePoints = 200000, and logs every render (frames.tsv).
 # Then a real xdotool drag: mousedown, 100 mousemoves over about 3.5 s, mouseup, in the view;
 # wait until the view is idle for 4 s, take a screenshot, close everything.
-# Results: one line per model in $OUT/summary.tsv and a table on stdout (gui_drag_report.py).
+# Results: a table per run and per model (medians) on stdout and in $OUT/summary.md
+# (gui_drag_report.py; see its columns).
 #
 # Environment: PLUGIN (the .so), DATA (the .vti), OUT (default /tmp/gui-drag), POINTS,
-# IPOINTS, SIZE (1024x768), STEPS (100), STEP_S (0.035), DX (3 pixels a step).
+# IPOINTS, SIZE (1024x768), STEPS (100), STEP_S (0.035), DX (3 pixels a step), REPEAT (1).
+# Per run: $OUT/<model>-r<k>/ (frames.tsv, timerlog.tsv, drag.txt, setup.txt, before/after.png);
+# the last run's screenshot of each model: $OUT/<model>.png.
 set -u
 HERE=$(cd "$(dirname "$0")" && pwd)
 ROOT=$(cd "$HERE/../.." && pwd)
@@ -27,12 +30,15 @@ SIZE=${SIZE:-1024x768}
 STEPS=${STEPS:-100}
 STEP_S=${STEP_S:-0.035}
 DX=${DX:-3}
+REPEAT=${REPEAT:-1}   # runs of each model, interleaved (the machine's load varies)
+# REPS="2 3": redo just those runs (their folders are replaced; the report covers only them)
 MODELS=${*:-XRay Illuminant AttenuatedIlluminant Volume}
 PYTHON=/usr/bin/python3   # Debian's, which has numpy and PIL
 
 for tool in xdotool import xwininfo openbox Xvfb; do
   command -v $tool >/dev/null || { apt-get install -y xdotool imagemagick x11-utils openbox xvfb >/dev/null || exit 1; break; }
 done
+$PYTHON -c 'import numpy, PIL' 2>/dev/null || apt-get install -y python3-numpy python3-pil >/dev/null
 [ -f "$PLUGIN" ] || { echo "no plugin at $PLUGIN" >&2; exit 1; }
 mkdir -p "$OUT"
 
@@ -48,9 +54,11 @@ trap cleanup EXIT
 now() { date +%s.%N; }
 
 run_model() {
-  local model=$1 dir=$OUT/$1 disp=:$((70 + RANDOM % 200))
-  rm -rf "$dir"; mkdir -p "$dir/home"
-  echo "== $model (display $disp, $(uptime | sed 's/.*load/load/'))"
+  local model=$1 dir=$OUT/$2 disp=:$((70 + RANDOM % 200))
+  rm -rf "$dir"; mkdir -p "$dir/home"; chmod 700 "$dir/home"
+  echo "== $2 (display $disp, $(uptime | sed 's/.*load/load/'))"
+  { git -C "$ROOT" log -1 --format='commit %h %ci'
+    ls -l --time-style=+%H:%M:%S "$PLUGIN" | awk '{print "plugin built", $6}'; } >"$dir/build.txt"
   Xvfb $disp -screen 0 1600x1000x24 -nolisten tcp >"$dir/xvfb.log" 2>&1 &
   PIDS+=($!)
   for _ in $(seq 50); do DISPLAY=$disp xdpyinfo >/dev/null 2>&1 && break; sleep 0.2; done
@@ -60,7 +68,7 @@ run_model() {
   DISPLAY=$disp HOME=$dir/home XDG_RUNTIME_DIR=$dir/home PV_PLUGIN_PATH=$(dirname "$PLUGIN") \
     GUI_DRAG_OUT=$dir GUI_DRAG_DATA=$DATA GUI_DRAG_MODEL=$model GUI_DRAG_POINTS=$POINTS \
     GUI_DRAG_IPOINTS=$IPOINTS GUI_DRAG_SIZE=$SIZE GUI_DRAG_PLUGIN=$PLUGIN \
-    nice -n 5 timeout 300 paraview --dr --script="$HERE/gui_drag.py" >"$dir/paraview.log" 2>&1 &
+    nice -n 5 timeout 300 paraview --dr --script="$HERE_PY/gui_drag.py" >"$dir/paraview.log" 2>&1 &
   local pv=$!
   PIDS+=($pv)
   export DISPLAY=$disp
@@ -72,13 +80,18 @@ run_model() {
   done
   [ -n "$win" ] || { echo "no ParaView window"; cleanup; return 1; }
   xdotool windowmove "$win" 0 0 windowsize "$win" 1600 1000
-  for _ in $(seq 240); do [ -f "$dir/ready" ] && break; sleep 0.5; done
+  for _ in $(seq 240); do
+    [ -f "$dir/ready" ] && break
+    grep -q Traceback "$dir/paraview.log" && break
+    kill -0 $pv 2>/dev/null || break
+    sleep 0.5
+  done
   [ -f "$dir/ready" ] || { echo "gui_drag.py never got ready"; cat "$dir/paraview.log"; cleanup; return 1; }
   # Dismiss any dialog, let the GUI settle (the resize renders again).
   sleep 4
   import -window root "$dir/before.png"
   # Where the view is: the bounding box of the background colour in the screenshot.
-  read -r x0 y0 x1 y1 < <($PYTHON "$HERE/gui_drag_report.py" --locate "$dir/before.png")
+  read -r x0 y0 x1 y1 < <($PYTHON "$HERE_PY/gui_drag_report.py" --locate "$dir/before.png")
   echo "view at $x0,$y0 - $x1,$y1 (window $win)"
   echo "$x0 $y0 $x1 $y1" >"$dir/view_box.txt"
   local cx=$(( (x0 + x1) / 2 - STEPS * DX / 2 )) cy=$(( (y0 + y1) / 2 ))
@@ -86,11 +99,10 @@ run_model() {
   sleep 1
   local down up
   down=$(now)
-  xdotool mousedown 1
-  for i in $(seq $STEPS); do
-    xdotool mousemove $((cx + i * DX)) $((cy + i / 4))
-    sleep "$STEP_S"
-  done
+  # One xdotool process for the whole drag (a process per move is too slow on 2 cores).
+  local chain=(mousedown 1)
+  for i in $(seq $STEPS); do chain+=(mousemove $((cx + i * DX)) $((cy + i / 4)) sleep "$STEP_S"); done
+  xdotool "${chain[@]}"
   up=$(now)
   xdotool mouseup 1
   echo "$down $up" >"$dir/drag.txt"
@@ -109,5 +121,11 @@ run_model() {
   unset DISPLAY
 }
 
-for model in $MODELS; do run_model "$model"; done
-$PYTHON "$HERE/gui_drag_report.py" --report "$OUT" $MODELS | tee "$OUT/summary.md"
+# A private copy of the helpers: another checkout operation (a stash, a rebase) must not
+# swap them under a run.
+cp "$HERE/gui_drag.py" "$HERE/gui_drag_report.py" "$OUT/" && HERE_PY=$OUT
+RUNS=()
+for rep in ${REPS:-$(seq $REPEAT)}; do
+  for model in $MODELS; do run_model "$model" "$model-r$rep"; RUNS+=("$model-r$rep"); done
+done
+$PYTHON "$HERE_PY/gui_drag_report.py" --report "$OUT" "${RUNS[@]}" | tee "$OUT/summary.md"
