@@ -5,7 +5,7 @@ Set up by environment variables (gui_drag.sh sets them):
   GUI_DRAG_DATA    the MRI (.vti, array T1)
   GUI_DRAG_MODEL   XRay | Illuminant | AttenuatedIlluminant | Volume
   GUI_DRAG_POINTS  sampler's NumberOfPoints (default 1000000)
-  GUI_DRAG_IPOINTS the display's InteractivePoints (default 200000)
+  GUI_DRAG_IPOINTS the display's InteractivePoints (default 1000000, the display's own)
   GUI_DRAG_PLUGIN  MetropolisSampling.so, loaded if PV_PLUGIN_PATH did not load it
   GUI_DRAG_SIZE    view size, e.g. 1024x768 (the layout's preview mode locks it)
 
@@ -29,7 +29,7 @@ out = os.environ['GUI_DRAG_OUT']
 data = os.environ['GUI_DRAG_DATA']
 model = os.environ.get('GUI_DRAG_MODEL', 'AttenuatedIlluminant')
 points = int(os.environ.get('GUI_DRAG_POINTS', '1000000'))
-ipoints = int(os.environ.get('GUI_DRAG_IPOINTS', '200000'))
+ipoints = int(os.environ.get('GUI_DRAG_IPOINTS', '1000000'))
 size = [int(v) for v in os.environ.get('GUI_DRAG_SIZE', '1024x768').split('x')]
 plugin = os.environ.get('GUI_DRAG_PLUGIN')
 

@@ -7,7 +7,7 @@
 # For each model: a fresh Xvfb (1600x1000x24) + openbox, `paraview --dr` with the plugin
 # (PV_PLUGIN_PATH) running gui_drag.py, which opens the MRI, samples 1M points, shows them as
 # Metropolis Image coloured by T1 (or the reader as Volume) in a 1024x768 view (layout preview
-# mode), sets the model and InteractivePoints = 200000, and logs every render (frames.tsv).
+# mode), sets the model and InteractivePoints (IPOINTS, default 1,000,000: the display's default), and logs every render (frames.tsv).
 # Then a real xdotool drag: mousedown, 100 mousemoves over about 3.5 s, mouseup, in the view;
 # wait until the view is idle for 4 s, take a screenshot, close everything.
 # Results: a table per run and per model (medians) on stdout and in $OUT/summary.md
@@ -25,7 +25,7 @@ DATA=${DATA:-$ROOT/../shared/data/mni_icbm152_t1_2009a.vti}
 [ -f "$DATA" ] || DATA=/work/shared/data/mni_icbm152_t1_2009a.vti
 OUT=${OUT:-/tmp/gui-drag}
 POINTS=${POINTS:-1000000}
-IPOINTS=${IPOINTS:-200000}
+IPOINTS=${IPOINTS:-1000000}
 SIZE=${SIZE:-1024x768}
 STEPS=${STEPS:-100}
 STEP_S=${STEP_S:-0.035}

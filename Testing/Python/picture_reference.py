@@ -142,6 +142,8 @@ def expected_picture(sampler, display, view, make_accumulator=None, occluder=Non
             array = fd.GetArray(a)
             if array is not None:
                 details[fd.GetArrayName(a)] = array.GetTuple(0)[0]
+            elif fd.GetAbstractArray(a) is not None:
+                details[fd.GetArrayName(a)] = fd.GetAbstractArray(a).GetVariantValue(0).ToString()
     if behind is None:
         return lit, np.where(lit[:, :, None], premultiplied, 0).astype(int)
     over = premultiplied + behind * (1.0 - alpha_byte[:, :, None] / 255.0)

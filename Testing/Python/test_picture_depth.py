@@ -147,7 +147,12 @@ def run(model, perspective):
     check(under.sum() > 1000, '%s: %d slab pixels show particles in front of it'
           % (name, under.sum()))
     if wrong.any():
-        print('   worst difference %d at %d pixels' % (difference[wrong].max(), wrong.sum()))
+        rows, columns = np.nonzero(wrong)
+        print('   worst difference %d at %d pixels (rows %d-%d, columns %d-%d); the reference\'s '
+              'z_max from %s, %s points outside, %s occluded' % (
+                  difference[wrong].max(), wrong.sum(), rows.min(), rows.max(), columns.min(),
+                  columns.max(), details.get('ZMaxSource'), details.get('OutsidePoints'),
+                  details.get('OccludedPoints')), flush=True)
     check(not wrong.any(), '%s: every pixel is the occluded picture over the geometry '
           '(%d of %d differ by more than 1)' % (name, wrong.sum(), compared.sum()))
     # The power of the comparison: ignoring the slab would be seen.
