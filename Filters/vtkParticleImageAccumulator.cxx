@@ -250,7 +250,6 @@ struct PointLeaf
   vtkPointSet* Data = nullptr;
   vtkIdType Size = 0;
   const double* Density = nullptr;
-  std::vector<double> Converted;
   metropolis::PointColors Colors;
 };
 
@@ -353,6 +352,7 @@ public:
     std::vector<double> Opacity;
     std::vector<double> ColorEstimate;
     std::vector<unsigned char> RGB;
+    std::vector<std::vector<double>> Densities; ///< a float Density as doubles, per leaf
   };
   ScratchBuffers Scratch;
   /// The Source leaves' support cells, kept while a leaf does not change (a new camera
@@ -1074,7 +1074,10 @@ bool vtkParticleImageAccumulator::GatherInputs(vtkDataObject* input,
     part.Data = e.PointSets[k];
     part.Size = part.Data->GetNumberOfPoints();
     e.Points += part.Size;
-    if (!this->CheckDensities(part.Data, allowEmpty, part.Density, part.Converted))
+    // (a float Density is converted into doubles kept between executions, leaf by leaf)
+    std::vector<std::vector<double>>& converted = this->Internals->Scratch.Densities;
+    converted.resize(std::max(converted.size(), e.PointSets.size()));
+    if (!this->CheckDensities(part.Data, allowEmpty, part.Density, converted[k]))
     {
       return false;
     }

@@ -759,12 +759,13 @@ bool vtkMetropolisImageRepresentation::FillPicture(vtkImageData* image, const in
       o[0] = o[1] = o[2] = o[3] = 0;
       continue;
     }
+    // Rounded half up (all values >= 0: floor(x + 1/2), as the tests expect).
     for (int k = 0; k < 3; ++k)
     {
       const double v = colour ? colour[3 * p + k] : std::min(255.0, std::max(0.0, c[p] * scale));
-      o[k] = static_cast<unsigned char>(std::lround(v * a));
+      o[k] = static_cast<unsigned char>(v * a + 0.5);
     }
-    o[3] = static_cast<unsigned char>(std::lround(255.0 * a));
+    o[3] = static_cast<unsigned char>(255.0 * a + 0.5);
   }
   in.RGBA->Modified();
   in.Picture->GetPointData()->SetScalars(in.RGBA);
