@@ -99,6 +99,13 @@
         <Documentation>How many times the picture has been made so far (a render with the
         same camera, size, data and settings reuses the last picture).</Documentation>
       </IdTypeVectorProperty>
+      <StringVectorProperty name="LastZMaxSource" command="GetLastZMaxSource"
+                            information_only="1">
+        <SimpleStringInformationHelper/>
+        <Documentation>Where the last attenuated picture took the depth of the volume's
+        front face from: the sampler's density field ("Grid ...") or the pixels' points
+        ("Points").</Documentation>
+      </StringVectorProperty>
       <IdTypeVectorProperty name="LastPointsUsed" command="GetLastPointsUsed"
                             information_only="1">
         <SimpleIdTypeInformationHelper/>
@@ -139,6 +146,7 @@
           </PropertyGroup>
           <Property name="NumberOfAccumulations"/>
           <Property name="LastPointsUsed"/>
+          <Property name="LastZMaxSource"/>
         </ExposedProperties>
       </SubProxy>
     </Extension>

@@ -3,6 +3,7 @@
 #include "vtkMetropolisPointSampler.h"
 #include "vtkParticleImageAccumulator.h"
 
+#include <vtkAbstractArray.h>
 #include <vtkAlgorithm.h>
 #include <vtkAlgorithmOutput.h>
 #include <vtkCamera.h>
@@ -33,6 +34,7 @@
 #include <vtkRenderer.h>
 #include <vtkScalarsToColors.h>
 #include <vtkUnsignedCharArray.h>
+#include <vtkVariant.h>
 #include <vtkViewport.h>
 #include <vtk_glew.h>
 
@@ -579,6 +581,12 @@ bool vtkMetropolisImageRepresentation::RenderPicture(vtkRenderer* renderer)
     distributed ? vtkMultiProcessController::GetGlobalController() : nullptr;
   if (controller)
   {
+    // Interactive or still as the first rank says: the others' render windows are driven
+    // by the compositor and may keep the rate of an earlier render (a picture formed from
+    // the grid on one rank and from the points on another would be neither).
+    int interactive = frame.Interactive ? 1 : 0;
+    controller->Broadcast(&interactive, 1, 0);
+    frame.Interactive = interactive != 0;
     in.Depth.resize(in.LocalDepth.size());
     controller->AllReduce(in.LocalDepth.data(),
       in.Depth.data(),
@@ -722,6 +730,9 @@ bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
   in.Key = key;
   in.SettingsTime = this->SettingsTime();
   in.PictureDepth = in.Depth;
+  vtkAbstractArray* zmaxFrom =
+    accumulator->GetOutput()->GetFieldData()->GetAbstractArray("ZMaxSource");
+  this->LastZMaxSource = zmaxFrom ? zmaxFrom->GetVariantValue(0).ToString() : std::string();
   in.Valid = this->FillPicture(accumulator->GetOutput(), frame.Size);
   return in.Valid;
 }

@@ -51,6 +51,8 @@
 #include "vtkPVDataRepresentation.h"
 #include "vtkSmartPointer.h" // for the cached data
 
+#include <string> // for LastZMaxSource
+
 class vtkDataArray;
 class vtkProp;
 class vtkDataObject;
@@ -112,6 +114,9 @@ public:
   /// camera and data reuses the last image), and the points the last one used.
   vtkGetMacro(NumberOfAccumulations, vtkIdType);
   vtkGetMacro(LastPointsUsed, vtkIdType);
+  /// Where the last picture's z_max came from (the attenuated model): "Grid (...)" from the
+  /// sampler's density field, "Points" from the pixels' points; "" for the other models.
+  const char* GetLastZMaxSource() { return this->LastZMaxSource.c_str(); }
   ///@}
 
   /// The last image formed (the accumulator's output: Intensity, Estimate, ...), or null.
@@ -146,6 +151,7 @@ protected:
   vtkIdType InteractivePoints = 1000000;
   vtkIdType NumberOfAccumulations = 0;
   vtkIdType LastPointsUsed = 0;
+  std::string LastZMaxSource;
 
 private:
   vtkMetropolisImageRepresentation(const vtkMetropolisImageRepresentation&) = delete;

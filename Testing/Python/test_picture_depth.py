@@ -112,6 +112,11 @@ def run(model, perspective):
     behind = read_screenshot(view, os.path.join(folder, name + ' behind.png'), [W, H])
     Show(sampler, view)
     shot = read_screenshot(view, os.path.join(folder, name + '.png'), [W, H])
+    display.SMProxy.UpdatePropertyInformation()
+    zmax_from = display.SMProxy.GetProperty('LastZMaxSource').GetElement(0)
+    if model == 'AttenuatedIlluminant' and not args.connect:  # (a client holds its own copy)
+        check(zmax_from.startswith('Grid'),
+              '%s: the still picture took z_max from %s' % (name, zmax_from))
     details = {}
     free_lit, free = expected_picture(sampler, display, view, ParticleImageAccumulator,
                                       behind=behind, details=details, grid=GRID)
@@ -134,6 +139,20 @@ def run(model, perspective):
     compared = ~edge
     difference = np.abs(shot - expected).max(axis=2)
     wrong = compared & (difference > 1)
+    if wrong.any() and args.connect and args.render == 'remote' and GRID and \
+            model == 'AttenuatedIlluminant':
+        # ParaView 5.11 now and then draws a frame on the client although the server
+        # renders (RemoteRenderThreshold 0): the client forms the picture from the points
+        # delivered to it, with their z_max, the picture right for that mode. Exactly that
+        # picture is accepted then, and said.
+        _, on_client = expected_picture(sampler, display, view, ParticleImageAccumulator,
+                                        occluder=occluder, behind=behind, grid=False)
+        if not (compared & (np.abs(shot - on_client).max(axis=2) > 1)).any():
+            print('   this frame was drawn on the client: the picture is the client\'s '
+                  '(z_max from the points), pixel for pixel', flush=True)
+            expected = on_client
+            difference = np.abs(shot - expected).max(axis=2)
+            wrong = compared & (difference > 1)
     # The harness itself: without the points the view shows the slab and the plane.
     colours = behind[compared & inside].mean(axis=0), behind[compared & ~inside].mean(axis=0)
     check(colours[0][0] > colours[0][2] + 50 and colours[1][2] > colours[1][0] + 50,
