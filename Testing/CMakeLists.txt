@@ -83,23 +83,23 @@ set_tests_properties(PvpythonPictureDepth PROPERTIES ENVIRONMENT "OMP_NUM_THREAD
 # (4 clicks), played in the real GUI: the picture against the accumulator's numbers before
 # and after a drag rotates the view, the sampler run once.
 add_test(NAME GuiRoute
-  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/GUI/run_gui_route.sh" "${plugin_file}"
-    "${CMAKE_CURRENT_BINARY_DIR}/gui-route")
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/GUI/run_gui_player.sh" "${plugin_file}"
+    "${CMAKE_CURRENT_BINARY_DIR}/gui-route" ROUTE route.xml)
 set_tests_properties(GuiRoute PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300
   RESOURCE_LOCK xvfb)
 # The link to the Color Map Editor across a state file, in two real GUIs: saved by one,
 # loaded by a fresh one, where an opacity edit enables Apply and Apply re-samples once.
 add_test(NAME GuiStateOpacityLink
-  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/GUI/run_gui_state.sh" "${plugin_file}"
-    "${CMAKE_CURRENT_BINARY_DIR}/gui-state")
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/GUI/run_gui_player.sh" "${plugin_file}"
+    "${CMAKE_CURRENT_BINARY_DIR}/gui-state" STATE state_save.xml state_load.xml)
 set_tests_properties(GuiStateOpacityLink PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 400
   RESOURCE_LOCK xvfb)
 # The Metropolis Image display settings in the real GUI: under the colouring in the
 # Display section, Attenuation A and Use Point Colors shown for the models that use them,
 # and no colour legend over a grey X-ray picture.
 add_test(NAME GuiDisplayPanel
-  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/GUI/run_gui_panel.sh" "${plugin_file}"
-    "${CMAKE_CURRENT_BINARY_DIR}/gui-panel")
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/GUI/run_gui_player.sh" "${plugin_file}"
+    "${CMAKE_CURRENT_BINARY_DIR}/gui-panel" PANEL panel.xml)
 set_tests_properties(GuiDisplayPanel PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300
   RESOURCE_LOCK xvfb)
 add_test(NAME PvpythonTraceState

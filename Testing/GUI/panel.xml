@@ -1,5 +1,5 @@
 <?xml version="1.0" ?>
-<!-- The Metropolis Image display settings, played in the real GUI (run_gui_panel.sh): the
+<!-- The Metropolis Image display settings, played in the real GUI (run_gui_player.sh): the
      volume (the shell writes it, File > Open, Apply), Filters > Alphabetical > Metropolis
      Point Sampler, Apply. The settings are in the Display section's first group, under
      the colouring; Attenuation A and Use Point Colors show for AttenuatedIlluminant. The

@@ -1,5 +1,5 @@
 <?xml version="1.0" ?>
-<!-- The second, fresh ParaView of the state test (run_gui_state.sh): File > Load State
+<!-- The second, fresh ParaView of the state test (run_gui_player.sh): File > Load State
      (the dialog, OK in Load State Options); the shell checks that Follow Color Map Opacity
      came back with the link (Apply is grey); the shell edits the opacity curve as the
      Color Map Editor does: Apply turns on; the user's Apply; the shell checks that the

@@ -1,5 +1,5 @@
 <?xml version="1.0" ?>
-<!-- The first ParaView of the state test (run_gui_state.sh): the volume (the shell writes
+<!-- The first ParaView of the state test (run_gui_player.sh): the volume (the shell writes
      it, File > Open, Apply), Filters > Alphabetical > Metropolis Point Sampler, Apply; the
      shell checks that the sampler follows the Color Map Editor's opacity; File > Save
      State. -->
