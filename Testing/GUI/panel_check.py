@@ -5,28 +5,17 @@ Display section (a grey picture: no colour legend); after AttenuatedIlluminant a
 legend is back). Writes RESULT_PANEL into the output folder (the last line says 'passed'
 after the third run); any failure is written there too.
 """
-import json
 import os
-import traceback
+import sys
 
 from paraview import simple
 
-OUTPUT = os.environ['METROPOLIS_GUI_OUTPUT']
-STATE = os.path.join(OUTPUT, 'panel_stage.json')
+sys.path.insert(0, os.environ['METROPOLIS_GUI_SCRIPTS'])
+from gui_stages import OUTPUT, Stages  # noqa: E402
+
 ARRAY = 'VelocityMagnitude'
-state = json.load(open(STATE)) if os.path.exists(STATE) else {'stage': 0}
-log = open(os.path.join(OUTPUT, 'RESULT_PANEL'), 'a')
-
-
-def say(text):
-    log.write(text + '\n')
-    log.flush()
-
-
-def check(condition, text):
-    if not condition:
-        raise AssertionError(text)
-    say('ok   ' + text)
+stages = Stages('PANEL')
+state, say, check = stages.state, stages.say, stages.check
 
 
 def legends(view):
@@ -65,8 +54,6 @@ try:
         check(legends(view) == [ARRAY], 'the coloured picture has its legend again: %s'
               % legends(view))
         say('passed')
-    state['stage'] += 1
-    json.dump(state, open(STATE, 'w'))
+    stages.next()
 except Exception:  # noqa: BLE001 - everything goes to RESULT_PANEL
-    say('FAILED')
-    say(traceback.format_exc())
+    stages.failed()

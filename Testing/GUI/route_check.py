@@ -14,33 +14,21 @@ picture has points against the grey levels of a Particle Image Accumulator set f
 same camera (metropolis_sampling.image_from_camera), before and after the rotation.
 """
 import builtins
-import json
 import os
 import sys
 import time
-import traceback
 
 import numpy as np
 from paraview import servermanager as sm
 from paraview import simple
 from vtkmodules.vtkCommonCore import vtkCommand
 
-OUTPUT = os.environ['METROPOLIS_GUI_OUTPUT']
-STATE = os.path.join(OUTPUT, 'route_state.json')
+sys.path.insert(0, os.environ['METROPOLIS_GUI_SCRIPTS'])
+from gui_stages import OUTPUT, Stages  # noqa: E402
+
 FUNNEL = [0.0, 0.0, 0.5, 0.0, 0.2, 0.0, 0.5, 0.0, 0.32, 1.0, 0.5, 0.0]
-state = json.load(open(STATE)) if os.path.exists(STATE) else {'stage': 0}
-log = open(os.path.join(OUTPUT, 'RESULT_ROUTE'), 'a')
-
-
-def say(text):
-    log.write(text + '\n')
-    log.flush()
-
-
-def check(condition, text):
-    if not condition:
-        raise AssertionError(text)
-    say('ok   ' + text)
+stages = Stages('ROUTE')
+state, say, check = stages.state, stages.say, stages.check
 
 
 def visible_legends(view, table=None):
@@ -218,8 +206,6 @@ try:
               % (list(shown.ColorArrayName), shown.MapScalars))
         check(not visible_legends(view, shown.LookupTable), 'and no legend for it')
         say('passed')
-    state['stage'] += 1
-    json.dump(state, open(STATE, 'w'))
+    stages.next()
 except Exception:  # noqa: BLE001 - everything goes to RESULT_ROUTE
-    say('FAILED')
-    say(traceback.format_exc())
+    stages.failed()

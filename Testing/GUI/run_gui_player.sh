@@ -13,6 +13,7 @@ plugin="$1"; output="$2"; name="$3"; shift 3
 here=$(cd "$(dirname "$0")" && pwd)
 export METROPOLIS_GUI_OUTPUT="$output"
 export METROPOLIS_TESTING_PYTHON="$here/../Python"
+export METROPOLIS_GUI_SCRIPTS="$here"
 rm -rf "$METROPOLIS_GUI_OUTPUT"
 mkdir -p "$METROPOLIS_GUI_OUTPUT"
 export PV_PLUGIN_PATH

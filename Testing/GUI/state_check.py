@@ -9,9 +9,8 @@ zero). Writes RESULT_STATE into the output folder (the last line says 'passed' a
 fourth run); any failure is written there too.
 """
 import builtins
-import json
 import os
-import traceback
+import sys
 
 import numpy as np
 from paraview import servermanager as sm
@@ -19,24 +18,14 @@ from paraview import simple
 from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkCommonCore import vtkCommand
 
-OUTPUT = os.environ['METROPOLIS_GUI_OUTPUT']
-STATE = os.path.join(OUTPUT, 'state_stage.json')
+sys.path.insert(0, os.environ['METROPOLIS_GUI_SCRIPTS'])
+from gui_stages import OUTPUT, Stages  # noqa: E402
+
 ARRAY = 'VelocityMagnitude'
 # The edit: density only for VelocityMagnitude between 0.2 and 0.5 (a tent at 0.32).
 FUNNEL = [0.0, 0.0, 0.5, 0.0, 0.2, 0.0, 0.5, 0.0, 0.32, 1.0, 0.5, 0.0]
-state = json.load(open(STATE)) if os.path.exists(STATE) else {'stage': 0}
-log = open(os.path.join(OUTPUT, 'RESULT_STATE'), 'a')
-
-
-def say(text):
-    log.write(text + '\n')
-    log.flush()
-
-
-def check(condition, text):
-    if not condition:
-        raise AssertionError(text)
-    say('ok   ' + text)
+stages = Stages('STATE')
+state, say, check = stages.state, stages.say, stages.check
 
 
 def sampler_of():
@@ -101,8 +90,6 @@ try:
               'after Apply %.3f of the %d points lie where the edited curve is not zero '
               '(%.3f before the edit)' % (share, count, state['share']))
         say('passed')
-    state['stage'] += 1
-    json.dump(state, open(STATE, 'w'))
+    stages.next()
 except Exception:  # noqa: BLE001 - everything goes to RESULT_STATE
-    say('FAILED')
-    say(traceback.format_exc())
+    stages.failed()
