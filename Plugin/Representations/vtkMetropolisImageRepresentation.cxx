@@ -547,7 +547,16 @@ bool vtkMetropolisImageRepresentation::DistributedRender() const
   const auto type = vtkProcessModule::GetProcessType();
   const bool server = type == vtkProcessModule::PROCESS_SERVER ||
     type == vtkProcessModule::PROCESS_BATCH || type == vtkProcessModule::PROCESS_RENDER_SERVER;
-  return view && server && controller && controller->GetNumberOfProcesses() > 1;
+  if (!view || !server || !controller || controller->GetNumberOfProcesses() < 2)
+  {
+    return false;
+  }
+  // Only when the view composites this frame over the ranks: a frame rendered by one
+  // process alone (the data delivered to it) has no partner for the collectives.
+  vtkRenderWindow* window = view->GetRenderWindow();
+  const bool interactive = window && window->GetDesiredUpdateRate() > 1.0;
+  return interactive ? view->GetUseDistributedRenderingForLODRender()
+                     : view->GetUseDistributedRenderingForRender();
 }
 
 bool vtkMetropolisImageRepresentation::RenderPicture(vtkRenderer* renderer)
