@@ -315,32 +315,29 @@ public:
   /// then touches no new pages: what a render view's picture needs frame after frame).
   void Reset()
   {
-    metropolis::PixelSums sums = std::move(this->Sums);
-    std::vector<double> fromGrid = std::move(this->FromGrid);
-    std::vector<double> fromPoints = std::move(this->FromPoints);
-    std::map<std::string, vtkSmartPointer<vtkDataArray>> arrays = std::move(this->Arrays);
-    ScratchBuffers scratch = std::move(this->Scratch);
-    std::vector<metropolis::SupportMaskCache> masks = std::move(this->Masks);
-    *this = vtkInternals();
-    this->Scratch = std::move(scratch);
-    this->Masks = std::move(masks);
-    this->Sums.Count = std::move(sums.Count);
-    this->Sums.DensitySum = std::move(sums.DensitySum);
-    this->Sums.WeightSum = std::move(sums.WeightSum);
-    this->Sums.WeightedDensitySum = std::move(sums.WeightedDensitySum);
-    this->Sums.ZMax = std::move(sums.ZMax);
-    this->Sums.ColorSum = std::move(sums.ColorSum);
-    this->Sums.Count.clear();
-    this->Sums.DensitySum.clear();
-    this->Sums.WeightSum.clear();
-    this->Sums.WeightedDensitySum.clear();
-    this->Sums.ZMax.clear();
-    this->Sums.ColorSum.clear();
-    this->FromGrid = std::move(fromGrid);
-    this->FromPoints = std::move(fromPoints);
-    this->FromGrid.clear();
-    this->FromPoints.clear();
-    this->Arrays = std::move(arrays);
+    vtkInternals fresh;
+    // The buffers move into the fresh state emptied (their memory kept).
+    auto keep = [](std::vector<double>& to, std::vector<double>& from)
+    {
+      to.swap(from);
+      to.clear();
+    };
+    for (auto member : { &metropolis::PixelSums::DensitySum,
+           &metropolis::PixelSums::WeightSum,
+           &metropolis::PixelSums::WeightedDensitySum,
+           &metropolis::PixelSums::ZMax,
+           &metropolis::PixelSums::ColorSum })
+    {
+      keep(fresh.Sums.*member, this->Sums.*member);
+    }
+    fresh.Sums.Count.swap(this->Sums.Count);
+    fresh.Sums.Count.clear();
+    keep(fresh.FromGrid, this->FromGrid);
+    keep(fresh.FromPoints, this->FromPoints);
+    fresh.Arrays = std::move(this->Arrays);
+    fresh.Scratch = std::move(this->Scratch);
+    fresh.Masks = std::move(this->Masks);
+    *this = std::move(fresh);
   }
 
   /// Per-pixel working space of one execution, kept with its memory between runs.
@@ -1125,10 +1122,20 @@ bool vtkParticleImageAccumulator::GatherOccluder(vtkImageData* occluder, vtkExec
     return false;
   }
   e.Occluder.resize(e.Pixels);
-  for (std::size_t p = 0; p < e.Pixels; ++p)
+  if (auto* doubles = vtkDoubleArray::FastDownCast(depth))
   {
-    const double z = depth->GetComponent(static_cast<vtkIdType>(p), 0);
-    e.Occluder[p] = std::isnan(z) ? -INFINITY : z;
+    std::copy(doubles->GetPointer(0), doubles->GetPointer(0) + e.Pixels, e.Occluder.begin());
+  }
+  else
+  {
+    for (std::size_t p = 0; p < e.Pixels; ++p)
+    {
+      e.Occluder[p] = depth->GetComponent(static_cast<vtkIdType>(p), 0);
+    }
+  }
+  for (double& z : e.Occluder)
+  {
+    z = std::isnan(z) ? -INFINITY : z;
   }
   return true;
 }

@@ -1,5 +1,7 @@
 #include "vtkMetropolisImageRepresentation.h"
 
+#include "MetropolisPictureCompositing.h"
+
 #include "vtkMetropolisPointSampler.h"
 #include "vtkParticleImageAccumulator.h"
 
@@ -17,12 +19,10 @@
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
 #include <vtkMath.h>
-#include <vtkMatrix4x4.h>
 #include <vtkMultiProcessController.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
 #include <vtkOpenGLRenderWindow.h>
-#include <vtkOpenGLState.h>
 #include <vtkPVRenderView.h>
 #include <vtkPVView.h>
 #include <vtkPointData.h>
@@ -36,12 +36,10 @@
 #include <vtkUnsignedCharArray.h>
 #include <vtkVariant.h>
 #include <vtkViewport.h>
-#include <vtk_glew.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <string>
 #include <vector>
 
@@ -421,123 +419,6 @@ vtkMTimeType vtkMetropolisImageRepresentation::SettingsTime()
     std::max(this->GetMTime(), this->LookupTable ? this->LookupTable->GetMTime() : 0));
 }
 
-namespace
-{
-/// The depth buffer of the renderer's viewport in the frame being drawn (the framebuffer
-/// bound for drawing), window depths in [0, 1], row by row from the bottom. False where it
-/// cannot be read (a multisampled framebuffer).
-bool ReadDepth(vtkOpenGLRenderWindow* window,
-  const int origin[2],
-  const int size[2],
-  std::vector<float>& depth)
-{
-  depth.assign(static_cast<std::size_t>(size[0]) * size[1], 1.0f);
-  vtkOpenGLState* state = window->GetState();
-  GLint drawn = 0;
-  glGetIntegerv(GL_DRAW_FRAMEBUFFER_BINDING, &drawn);
-  while (glGetError() != GL_NO_ERROR)
-  {
-  }
-  state->PushReadFramebufferBinding();
-  state->vtkglBindFramebuffer(GL_READ_FRAMEBUFFER, static_cast<unsigned int>(drawn));
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(origin[0], origin[1], size[0], size[1], GL_DEPTH_COMPONENT, GL_FLOAT, depth.data());
-  const bool ok = glGetError() == GL_NO_ERROR;
-  state->PopReadFramebufferBinding();
-  if (!ok)
-  {
-    std::fill(depth.begin(), depth.end(), 1.0f);
-  }
-  return ok;
-}
-
-/// Window depths to the accumulator's depth z = -d . x of the surface point seen through
-/// each pixel's centre (-inf where the buffer holds the far plane: nothing there).
-void OccluderFrom(vtkRenderer* renderer,
-  const double direction[3],
-  const int size[2],
-  const std::vector<float>& depth,
-  double* z)
-{
-  vtkMatrix4x4* projection = renderer->GetActiveCamera()->GetCompositeProjectionTransformMatrix(
-    renderer->GetTiledAspectRatio(), -1.0, 1.0);
-  double inverse[16];
-  vtkMatrix4x4::Invert(*projection->Element, inverse);
-  // z = (a . ndc) / (b . ndc): a = -(d^T inverse[0..2]), b = inverse[3].
-  double a[4];
-  for (int c = 0; c < 4; ++c)
-  {
-    a[c] = -(direction[0] * inverse[c] + direction[1] * inverse[4 + c] +
-      direction[2] * inverse[8 + c]);
-  }
-  const double* b = inverse + 12;
-  for (int j = 0; j < size[1]; ++j)
-  {
-    const double y = 2.0 * (j + 0.5) / size[1] - 1.0;
-    for (int i = 0; i < size[0]; ++i)
-    {
-      const std::size_t p = static_cast<std::size_t>(i) + static_cast<std::size_t>(size[0]) * j;
-      if (!(depth[p] < 1.0f))
-      {
-        z[p] = -INFINITY;
-        continue;
-      }
-      const double x = 2.0 * (i + 0.5) / size[0] - 1.0;
-      const double n = 2.0 * depth[p] - 1.0;
-      z[p] = (a[0] * x + a[1] * y + a[2] * n + a[3]) / (b[0] * x + b[1] * y + b[2] * n + b[3]);
-    }
-  }
-}
-
-/// Blends premultiplied RGBA bytes over the viewport ("over": src + (1 - src alpha) dst),
-/// leaving the GL state as it was.
-void BlendPicture(vtkOpenGLRenderWindow* window,
-  const int origin[2],
-  const int size[2],
-  unsigned char* rgba)
-{
-  vtkOpenGLState* state = window->GetState();
-  vtkOpenGLState::ScopedglEnableDisable blend(state, GL_BLEND);
-  vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
-  vtkOpenGLState::ScopedglEnableDisable scissor(state, GL_SCISSOR_TEST);
-  vtkOpenGLState::ScopedglBlendFuncSeparate blendFunction(state);
-  state->vtkglEnable(GL_BLEND);
-  state->vtkglBlendFuncSeparate(GL_ONE, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
-  window->DrawPixels(origin[0],
-    origin[1],
-    origin[0] + size[0] - 1,
-    origin[1] + size[1] - 1,
-    0,
-    0,
-    size[0] - 1,
-    size[1] - 1,
-    size[0],
-    size[1],
-    4,
-    VTK_UNSIGNED_CHAR,
-    rgba);
-}
-
-/// Writes window depths into the viewport's depth buffer (colours untouched).
-void WriteDepth(vtkOpenGLRenderWindow* window,
-  const int origin[2],
-  const int size[2],
-  std::vector<float>& depth)
-{
-  vtkOpenGLState* state = window->GetState();
-  vtkOpenGLState::ScopedglEnableDisable depthTest(state, GL_DEPTH_TEST);
-  vtkOpenGLState::ScopedglEnableDisable scissor(state, GL_SCISSOR_TEST);
-  vtkOpenGLState::ScopedglColorMask colorMask(state);
-  vtkOpenGLState::ScopedglDepthMask depthMask(state);
-  GLint function = GL_LEQUAL;
-  glGetIntegerv(GL_DEPTH_FUNC, &function);
-  state->vtkglDepthMask(GL_TRUE);
-  window->SetZbufferData(
-    origin[0], origin[1], origin[0] + size[0] - 1, origin[1] + size[1] - 1, depth.data());
-  state->vtkglDepthFunc(static_cast<GLenum>(function));
-}
-} // namespace
-
 bool vtkMetropolisImageRepresentation::DistributedRender() const
 {
   // Server ranks (pvserver, pvbatch) render together only when the view composites their
@@ -552,35 +433,35 @@ bool vtkMetropolisImageRepresentation::DistributedRender() const
     return false;
   }
   // Only when the view composites this frame over the ranks: a frame rendered by one
-  // process alone (the data delivered to it) has no partner for the collectives.
-  vtkRenderWindow* window = view->GetRenderWindow();
-  const bool interactive = window && window->GetDesiredUpdateRate() > 1.0;
-  return interactive ? view->GetUseDistributedRenderingForLODRender()
-                     : view->GetUseDistributedRenderingForRender();
+  // process alone (the data delivered to it) has no partner for the collectives. The
+  // view's own choice for this render, made alike on every rank (not this rank's window's
+  // update rate, which the compositor's ranks may keep from an earlier render).
+  return view->GetUsedLODForLastRender() ? view->GetUseDistributedRenderingForLODRender()
+                                         : view->GetUseDistributedRenderingForRender();
 }
 
 bool vtkMetropolisImageRepresentation::RenderPicture(vtkRenderer* renderer)
 {
+  namespace picture = metropolis::picture;
   vtkInternals& in = *this->Internals;
-  auto* window = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow());
+  picture::Viewport view;
+  view.Window = vtkOpenGLRenderWindow::SafeDownCast(renderer->GetRenderWindow());
   const bool distributed = this->DistributedRender();
   vtkDataObject* data = this->Delivered ? this->Delivered.Get() : this->Points.Get();
   ViewFrame frame;
   // Under MPI every rank reaches the collectives below, whatever it holds (the frame is
   // the same on all: one camera, one window size).
   const bool empty = !data || data->GetNumberOfElements(vtkDataObject::POINT) == 0;
-  if (!window || !FrameOf(renderer, frame) || (empty && !distributed))
+  if (!view.Window || !FrameOf(renderer, frame) || (empty && !distributed))
   {
     return false; // e.g. the client while the server renders: nothing delivered here
   }
-  int size[2];
-  int origin[2];
-  renderer->GetTiledSizeAndOrigin(&size[0], &size[1], &origin[0], &origin[1]);
-  if (size[0] != frame.Size[0] || size[1] != frame.Size[1])
+  renderer->GetTiledSizeAndOrigin(&view.Size[0], &view.Size[1], &view.Origin[0], &view.Origin[1]);
+  if (view.Size[0] != frame.Size[0] || view.Size[1] != frame.Size[1])
   {
     return false;
   }
-  if (!ReadDepth(window, origin, size, in.LocalDepth) && !in.WarnedDepth)
+  if (!picture::ReadDepth(view, in.LocalDepth) && !in.WarnedDepth)
   {
     in.WarnedDepth = true;
     vtkWarningMacro("The view's depth buffer cannot be read (multisampling?): the Metropolis "
@@ -588,82 +469,56 @@ bool vtkMetropolisImageRepresentation::RenderPicture(vtkRenderer* renderer)
   }
   vtkMultiProcessController* controller =
     distributed ? vtkMultiProcessController::GetGlobalController() : nullptr;
-  if (controller)
-  {
-    // Interactive or still as the first rank says: the others' render windows are driven
-    // by the compositor and may keep the rate of an earlier render (a picture formed from
-    // the grid on one rank and from the points on another would be neither).
-    int interactive = frame.Interactive ? 1 : 0;
-    controller->Broadcast(&interactive, 1, 0);
-    frame.Interactive = interactive != 0;
-    in.Depth.resize(in.LocalDepth.size());
-    controller->AllReduce(in.LocalDepth.data(),
-      in.Depth.data(),
-      static_cast<vtkIdType>(in.LocalDepth.size()),
-      vtkCommunicator::MIN_OP);
-  }
-  else
-  {
-    in.Depth = in.LocalDepth;
-  }
+  this->ShareFrame(controller, frame);
   if (!this->UpdatePicture(renderer, frame, data, controller))
   {
     return false;
   }
   unsigned char* rgba = in.RGBA->GetPointer(0);
-  if (controller)
+  if (!controller)
   {
-    // IceT keeps each pixel of the rank whose depth is nearest: blend where this rank's
-    // geometry is the nearest, and on the first rank where there is only background,
-    // whose depth then moves just in front of the far plane so that the pixel is kept.
-    const bool first = controller->GetLocalProcessId() == 0;
-    const std::size_t pixels = in.Depth.size();
-    in.Blended.assign(4 * pixels, 0);
-    bool background = false;
-    for (std::size_t p = 0; p < pixels; ++p)
-    {
-      const bool far = !(in.Depth[p] < 1.0f);
-      const bool mine = far ? first : in.LocalDepth[p] == in.Depth[p];
-      if (mine && rgba[4 * p + 3] > 0)
-      {
-        std::memcpy(in.Blended.data() + 4 * p, rgba + 4 * p, 4);
-        if (far)
-        {
-          in.LocalDepth[p] = std::nextafter(1.0f, 0.0f);
-          background = true;
-        }
-      }
-    }
-    BlendPicture(window, origin, size, in.Blended.data());
-    if (background)
-    {
-      WriteDepth(window, origin, size, in.LocalDepth);
-    }
+    picture::BlendPicture(view, rgba);
     return true;
   }
-  BlendPicture(window, origin, size, rgba);
+  picture::RankDepths depths;
+  depths.Local = &in.LocalDepth;
+  depths.Global = &in.Depth;
+  depths.Blended = &in.Blended;
+  depths.First = controller->GetLocalProcessId() == 0;
+  picture::BlendOverRanks(view, depths, rgba);
   return true;
 }
 
-bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
-  const ViewFrame& frame,
-  vtkDataObject* data,
-  vtkMultiProcessController* controller)
+void vtkMetropolisImageRepresentation::ShareFrame(
+  vtkMultiProcessController* controller,
+  ViewFrame& frame)
 {
   vtkInternals& in = *this->Internals;
-  vtkNew<vtkPolyData> nothing; // a rank without points still takes part
-  if (!data)
+  if (!controller)
   {
-    data = nothing;
+    in.Depth = in.LocalDepth;
+    return;
   }
-  if (!controller && data->GetNumberOfElements(vtkDataObject::POINT) == 0)
-  {
-    return false;
-  }
-  const vtkIdType total = data->GetNumberOfElements(vtkDataObject::POINT);
-  const bool subset = frame.Interactive && this->InteractivePoints > 0 &&
-                      total > this->InteractivePoints && vtkPolyData::SafeDownCast(data);
-  const std::array<double, 15> key = { frame.Direction[0],
+  // Interactive or still as the first rank says: the others' render windows are driven by
+  // the compositor and may keep the rate of an earlier render (a picture formed from the
+  // grid on one rank and from the points on another would be neither). The depth in
+  // front: the nearest over the ranks.
+  int interactive = frame.Interactive ? 1 : 0;
+  controller->Broadcast(&interactive, 1, 0);
+  frame.Interactive = interactive != 0;
+  in.Depth.resize(in.LocalDepth.size());
+  controller->AllReduce(in.LocalDepth.data(),
+    in.Depth.data(),
+    static_cast<vtkIdType>(in.LocalDepth.size()),
+    vtkCommunicator::MIN_OP);
+}
+
+std::array<double, 15> vtkMetropolisImageRepresentation::PictureKey(const ViewFrame& frame,
+  vtkDataObject* data,
+  vtkDataObject* grid)
+{
+  // What the picture is formed for: the camera, the viewport, the data, the grid.
+  return { frame.Direction[0],
     frame.Direction[1],
     frame.Direction[2],
     frame.Up[0],
@@ -677,9 +532,27 @@ bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
     static_cast<double>(frame.Size[1]),
     frame.Interactive ? 1.0 : 0.0,
     static_cast<double>(data->GetMTime()),
-    this->Grid ? static_cast<double>(this->Grid->GetMTime()) : 0.0 };
+    grid ? static_cast<double>(grid->GetMTime()) : 0.0 };
+}
+
+bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
+  const ViewFrame& frame,
+  vtkDataObject* data,
+  vtkMultiProcessController* controller)
+{
+  vtkInternals& in = *this->Internals;
+  vtkNew<vtkPolyData> nothing; // a rank without points still takes part
+  if (!data)
+  {
+    data = nothing;
+  }
+  const vtkIdType total = data->GetNumberOfElements(vtkDataObject::POINT);
+  if (!controller && total == 0)
+  {
+    return false;
+  }
+  const std::array<double, 15> key = PictureKey(frame, data, this->Grid);
   // The same camera, viewport, data, settings and geometry in front: the same picture.
-  // (Every rank decides alike: the key and the reduced depth are the same on all.)
   int changed = in.Valid && key == in.Key && this->SettingsTime() == in.SettingsTime &&
       in.Depth == in.PictureDepth
     ? 0
@@ -696,12 +569,36 @@ bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
   {
     return true;
   }
+  const bool subset = frame.Interactive && this->InteractivePoints > 0 &&
+    total > this->InteractivePoints && vtkPolyData::SafeDownCast(data);
   vtkSmartPointer<vtkDataObject> points = this->ColoredPoints(data);
+  this->SetUpAccumulator(renderer, frame, subset ? this->InteractiveSubset(points) : points.Get());
+  // Each rank its points; with a controller the accumulator adds the sums over the ranks.
   vtkParticleImageAccumulator* accumulator = this->Accumulator;
-  accumulator->SetInputData(subset ? this->InteractiveSubset(points) : points.Get());
-  // z_max from the grid for still renders only: an oblique view rasterises every support
-  // cell, which is too slow to follow a moving camera (interactive renders take z_max
-  // from the pixel's points).
+  accumulator->SetController(controller);
+  accumulator->Update();
+  ++this->NumberOfAccumulations;
+  this->LastPointsUsed = subset ? this->InteractivePoints : total;
+  in.Key = key;
+  in.SettingsTime = this->SettingsTime();
+  in.PictureDepth = in.Depth;
+  vtkAbstractArray* zmaxFrom =
+    accumulator->GetOutput()->GetFieldData()->GetAbstractArray("ZMaxSource");
+  this->LastZMaxSource = zmaxFrom ? zmaxFrom->GetVariantValue(0).ToString() : std::string();
+  in.Valid = this->FillPicture(accumulator->GetOutput(), frame.Size);
+  return in.Valid;
+}
+
+void vtkMetropolisImageRepresentation::SetUpAccumulator(vtkRenderer* renderer,
+  const ViewFrame& frame,
+  vtkDataObject* points)
+{
+  vtkInternals& in = *this->Internals;
+  vtkParticleImageAccumulator* accumulator = this->Accumulator;
+  accumulator->SetInputData(points);
+  // z_max from the grid for still renders only: an oblique view rasterises the support's
+  // front cells, too slow to follow a moving camera (interactive renders take z_max from
+  // the pixel's points).
   if (this->Grid && !frame.Interactive)
   {
     accumulator->SetInputDataObject(1, this->Grid);
@@ -714,7 +611,8 @@ bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
   if (std::any_of(in.Depth.begin(), in.Depth.end(), [](float d) { return d < 1.0f; }))
   {
     in.OccluderDepth->SetNumberOfTuples(static_cast<vtkIdType>(in.Depth.size()));
-    OccluderFrom(renderer, frame.Direction, frame.Size, in.Depth, in.OccluderDepth->GetPointer(0));
+    metropolis::picture::OccluderFrom(
+      renderer, frame.Direction, frame.Size, in.Depth, in.OccluderDepth->GetPointer(0));
     in.OccluderDepth->Modified();
     in.Occluder->SetDimensions(frame.Size[0], frame.Size[1], 1);
     in.Occluder->GetPointData()->SetScalars(in.OccluderDepth);
@@ -731,19 +629,6 @@ bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
   accumulator->SetViewCenter(frame.Focal);
   accumulator->SetViewHeight(frame.Height);
   accumulator->SetResolution(frame.Size[0], frame.Size[1]);
-  // Each rank its points; with a controller the accumulator adds the sums over the ranks.
-  accumulator->SetController(controller);
-  accumulator->Update();
-  ++this->NumberOfAccumulations;
-  this->LastPointsUsed = subset ? this->InteractivePoints : total;
-  in.Key = key;
-  in.SettingsTime = this->SettingsTime();
-  in.PictureDepth = in.Depth;
-  vtkAbstractArray* zmaxFrom =
-    accumulator->GetOutput()->GetFieldData()->GetAbstractArray("ZMaxSource");
-  this->LastZMaxSource = zmaxFrom ? zmaxFrom->GetVariantValue(0).ToString() : std::string();
-  in.Valid = this->FillPicture(accumulator->GetOutput(), frame.Size);
-  return in.Valid;
 }
 
 bool vtkMetropolisImageRepresentation::FillPicture(vtkImageData* image, const int size[2])

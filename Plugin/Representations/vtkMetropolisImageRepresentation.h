@@ -51,6 +51,7 @@
 #include "vtkPVDataRepresentation.h"
 #include "vtkSmartPointer.h" // for the cached data
 
+#include <array>  // for PictureKey
 #include <string> // for LastZMaxSource
 
 class vtkDataArray;
@@ -167,6 +168,16 @@ private:
     const ViewFrame& frame,
     vtkDataObject* data,
     vtkMultiProcessController* controller);
+  /// Under MPI: the first rank's interactive flag for all, and the depth buffer reduced to
+  /// the nearest over the ranks (Internals' Depth; LocalDepth is this rank's).
+  void ShareFrame(vtkMultiProcessController* controller, ViewFrame& frame);
+  /// The accumulator set for the frame: the points, the grid (still renders), the depth
+  /// buffer as its Occluder, the opacity, the view's window.
+  void SetUpAccumulator(vtkRenderer* renderer, const ViewFrame& frame, vtkDataObject* points);
+  /// What a picture is formed for (the camera, the viewport, the data, the grid).
+  static std::array<double, 15> PictureKey(const ViewFrame& frame,
+    vtkDataObject* data,
+    vtkDataObject* grid);
   vtkSmartPointer<vtkDataObject> Points;    ///< the input, as delivered to the view
   vtkSmartPointer<vtkDataObject> Grid;      ///< the sampler's density field, if local
   vtkSmartPointer<vtkDataObject> Delivered; ///< what the view delivered for rendering
