@@ -574,8 +574,14 @@ bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
   vtkSmartPointer<vtkDataObject> points = this->ColoredPoints(data);
   this->SetUpAccumulator(renderer, frame, subset ? this->InteractiveSubset(points) : points.Get());
   // Each rank its points; with a controller the accumulator adds the sums over the ranks.
+  // Then every rank must execute it (its reductions are collective), also one whose own
+  // inputs did not change since the last picture: the decision above is the ranks'.
   vtkParticleImageAccumulator* accumulator = this->Accumulator;
   accumulator->SetController(controller);
+  if (controller)
+  {
+    accumulator->Modified();
+  }
   accumulator->Update();
   ++this->NumberOfAccumulations;
   this->LastPointsUsed = subset ? this->InteractivePoints : total;
