@@ -1,5 +1,7 @@
 #include "MetropolisPipelineHelpers.h"
 
+#include <vtkAlgorithm.h>
+#include <vtkAlgorithmOutput.h>
 #include <vtkCellType.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
@@ -38,6 +40,23 @@ vtkUnstructuredGrid* TetrahedralGrid(vtkDataSet* data)
     }
   }
   return grid;
+}
+
+vtkDataObject* SamplerDensityField(vtkAlgorithmOutput* points)
+{
+  vtkAlgorithm* producer = points ? points->GetProducer() : nullptr;
+  while (
+    producer && producer->IsA("vtkPVPostFilter") && producer->GetNumberOfInputConnections(0) == 1)
+  {
+    points = producer->GetInputConnection(0, 0);
+    producer = points->GetProducer();
+  }
+  if (!producer || !producer->IsA("vtkMetropolisPointSampler") || points->GetIndex() != 0 ||
+    producer->GetNumberOfOutputPorts() < 2)
+  {
+    return nullptr;
+  }
+  return producer->GetOutputDataObject(1);
 }
 
 vtkMultiProcessController* DistributedController(vtkInformation* outputInformation)

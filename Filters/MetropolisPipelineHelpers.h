@@ -7,6 +7,8 @@
 #include <functional>
 #include <utility>
 
+class vtkAlgorithmOutput;
+class vtkDataObject;
 class vtkDataSet;
 class vtkImageData;
 class vtkInformation;
@@ -22,6 +24,13 @@ vtkImageData* AxisAlignedImage(vtkDataSet* data);
 
 /// An unstructured grid of tetrahedra only (at least one), or nullptr.
 vtkUnstructuredGrid* TetrahedralGrid(vtkDataSet* data);
+
+/// The density field (output port 1) of the vtkMetropolisPointSampler whose points
+/// (output port 0) feed `points`, looking through ParaView's post filter (vtkPVPostFilter),
+/// which passes a source's output on unchanged; null when the points do not come from a
+/// sampler. The producers are recognised by class name, so that neither filter's header is
+/// needed here.
+vtkDataObject* SamplerDensityField(vtkAlgorithmOutput* points);
 
 /// The MPI controller when the request on this output (UPDATE_NUMBER_OF_PIECES) is one
 /// piece per rank of the global controller, else nullptr: the filters then run serially.

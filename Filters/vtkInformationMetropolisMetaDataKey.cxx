@@ -3,6 +3,28 @@
 #include <vtkInformation.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 
+vtkInformationKeySubclassMacro(vtkMetropolisSamplingKeys,
+  SOURCE_BOUNDS,
+  MetropolisMetaData,
+  DoubleVector);
+vtkInformationKeySubclassMacro(vtkMetropolisSamplingKeys,
+  SOURCE_DIMENSIONS,
+  MetropolisMetaData,
+  DoubleVector);
+vtkInformationKeySubclassMacro(vtkMetropolisSamplingKeys,
+  SOURCE_AXES,
+  MetropolisMetaData,
+  DoubleVector);
+vtkInformationKeyRestrictedMacro(vtkMetropolisSamplingKeys, DATA_PASS, IntegerVector, 2);
+
+vtkInformationIntegerVectorKey* vtkMetropolisSamplingKeys::PASS()
+{
+  // Never deleted: the key manager would delete it after this library (a plugin) is gone.
+  static vtkInformationMetropolisPassKey* key = new vtkInformationMetropolisPassKey(
+    "PASS", "vtkMetropolisSamplingKeys", vtkMetropolisSamplingKeys::DATA_PASS());
+  return key;
+}
+
 void vtkInformationMetropolisMetaDataKey::CopyDefaultInformation(vtkInformation* request,
   vtkInformation* fromInfo,
   vtkInformation* toInfo)

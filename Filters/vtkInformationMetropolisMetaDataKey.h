@@ -76,4 +76,27 @@ private:
   void operator=(const vtkInformationMetropolisPassKey&) = delete;
 };
 
+/**
+ * @class   vtkMetropolisSamplingKeys
+ * @brief   the information keys the sampler publishes and the accumulator reads
+ *
+ * Kept apart from both filters so that neither depends on the other: the sampler sets
+ * them, the accumulator (and any consumer) reads them. vtkMetropolisPointSampler's
+ * static methods of the same names return these keys.
+ */
+class METROPOLISSAMPLINGFILTERS_EXPORT vtkMetropolisSamplingKeys
+{
+public:
+  /// The source grid's geometry for an image-data input, published on port 0 in
+  /// RequestInformation: bounds (6), dimensions (3) and axes (9, the direction matrix).
+  static vtkInformationDoubleVectorKey* SOURCE_BOUNDS();
+  static vtkInformationDoubleVectorKey* SOURCE_DIMENSIONS();
+  static vtkInformationDoubleVectorKey* SOURCE_AXES();
+
+  /// Streamed sampling: the request (pass, passes) on output port 0, and the pass an
+  /// output holds (pipeline meta-data).
+  static vtkInformationIntegerVectorKey* PASS();
+  static vtkInformationIntegerVectorKey* DATA_PASS();
+};
+
 #endif

@@ -76,41 +76,28 @@ const char* vtkMetropolisPointSampler::GetVersion()
 
 vtkDataObject* vtkMetropolisPointSampler::DensityFieldOf(vtkAlgorithmOutput* points)
 {
-  vtkAlgorithm* producer = points ? points->GetProducer() : nullptr;
-  while (
-    producer && producer->IsA("vtkPVPostFilter") && producer->GetNumberOfInputConnections(0) == 1)
-  {
-    points = producer->GetInputConnection(0, 0);
-    producer = points->GetProducer();
-  }
-  auto* sampler = vtkMetropolisPointSampler::SafeDownCast(producer);
-  if (!sampler || points->GetIndex() != 0 || sampler->GetNumberOfOutputPorts() < 2)
-  {
-    return nullptr;
-  }
-  return sampler->GetOutputDataObject(1);
+  return metropolis::SamplerDensityField(points);
 }
 
-vtkInformationKeySubclassMacro(vtkMetropolisPointSampler,
-  SOURCE_BOUNDS,
-  MetropolisMetaData,
-  DoubleVector);
-vtkInformationKeySubclassMacro(vtkMetropolisPointSampler,
-  SOURCE_DIMENSIONS,
-  MetropolisMetaData,
-  DoubleVector);
-vtkInformationKeySubclassMacro(vtkMetropolisPointSampler,
-  SOURCE_AXES,
-  MetropolisMetaData,
-  DoubleVector);
-vtkInformationKeyRestrictedMacro(vtkMetropolisPointSampler, DATA_PASS, IntegerVector, 2);
-
+vtkInformationDoubleVectorKey* vtkMetropolisPointSampler::SOURCE_BOUNDS()
+{
+  return vtkMetropolisSamplingKeys::SOURCE_BOUNDS();
+}
+vtkInformationDoubleVectorKey* vtkMetropolisPointSampler::SOURCE_DIMENSIONS()
+{
+  return vtkMetropolisSamplingKeys::SOURCE_DIMENSIONS();
+}
+vtkInformationDoubleVectorKey* vtkMetropolisPointSampler::SOURCE_AXES()
+{
+  return vtkMetropolisSamplingKeys::SOURCE_AXES();
+}
 vtkInformationIntegerVectorKey* vtkMetropolisPointSampler::PASS()
 {
-  // Never deleted: the key manager would delete it after this library (a plugin) is gone.
-  static vtkInformationMetropolisPassKey* key = new vtkInformationMetropolisPassKey(
-    "PASS", "vtkMetropolisPointSampler", vtkMetropolisPointSampler::DATA_PASS());
-  return key;
+  return vtkMetropolisSamplingKeys::PASS();
+}
+vtkInformationIntegerVectorKey* vtkMetropolisPointSampler::DATA_PASS()
+{
+  return vtkMetropolisSamplingKeys::DATA_PASS();
 }
 
 vtkCxxSetObjectMacro(vtkMetropolisPointSampler, TransferFunction, vtkPiecewiseFunction);

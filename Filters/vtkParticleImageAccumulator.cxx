@@ -5,7 +5,7 @@
 #include "MetropolisImageGeometry.h"
 #include "MetropolisPipelineHelpers.h"
 #include "MetropolisSupportDepth.h"
-#include "vtkMetropolisPointSampler.h"
+#include "vtkInformationMetropolisMetaDataKey.h"
 
 #include <vtkAlgorithmOutput.h>
 #include <vtkCommunicator.h>
@@ -394,7 +394,7 @@ public:
     if (this->Active && inputInfo)
     {
       const int whole[2] = { 0, 1 };
-      inputInfo->Set(vtkMetropolisPointSampler::PASS(), whole, 2);
+      inputInfo->Set(vtkMetropolisSamplingKeys::PASS(), whole, 2);
     }
     this->Reset();
   }
@@ -828,7 +828,7 @@ bool vtkParticleImageAccumulator::BoundsFromUpdatedInput(double bounds[6])
   request->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
   // Streaming: the first pass (a sampler upstream would otherwise draw all points at once).
   const int first[2] = { 0, this->NumberOfPasses };
-  request->Set(vtkMetropolisPointSampler::PASS(), first, 2);
+  request->Set(vtkMetropolisSamplingKeys::PASS(), first, 2);
   producer->Update(connection->GetIndex(), requests);
   vtkDataObject* points = producer->GetOutputDataObject(connection->GetIndex());
   if (SourceBoundsOf(points, bounds))
@@ -872,20 +872,20 @@ int vtkParticleImageAccumulator::RequestInformation(vtkInformation*,
   {
     haveBounds = haveImage = true;
   }
-  else if (inInfo->Has(vtkMetropolisPointSampler::SOURCE_BOUNDS()))
+  else if (inInfo->Has(vtkMetropolisSamplingKeys::SOURCE_BOUNDS()))
   {
-    inInfo->Get(vtkMetropolisPointSampler::SOURCE_BOUNDS(), geometry.Bounds);
+    inInfo->Get(vtkMetropolisSamplingKeys::SOURCE_BOUNDS(), geometry.Bounds);
     haveBounds = true;
-    if (inInfo->Has(vtkMetropolisPointSampler::SOURCE_DIMENSIONS()) &&
-        inInfo->Has(vtkMetropolisPointSampler::SOURCE_AXES()))
+    if (inInfo->Has(vtkMetropolisSamplingKeys::SOURCE_DIMENSIONS()) &&
+        inInfo->Has(vtkMetropolisSamplingKeys::SOURCE_AXES()))
     {
       double dims[3];
-      inInfo->Get(vtkMetropolisPointSampler::SOURCE_DIMENSIONS(), dims);
+      inInfo->Get(vtkMetropolisSamplingKeys::SOURCE_DIMENSIONS(), dims);
       for (int a = 0; a < 3; ++a)
       {
         geometry.Dimensions[a] = static_cast<int>(dims[a]);
       }
-      inInfo->Get(vtkMetropolisPointSampler::SOURCE_AXES(), geometry.Axes);
+      inInfo->Get(vtkMetropolisSamplingKeys::SOURCE_AXES(), geometry.Axes);
       haveImage = true;
     }
   }
@@ -968,7 +968,7 @@ int vtkParticleImageAccumulator::RequestUpdateExtent(vtkInformation*,
   // Streaming: the pass this execution forms (the first, unless a run is in progress).
   const int pass = this->Internals->Active ? this->Internals->Pass : 0;
   const int passRequest[2] = { pass, this->NumberOfPasses };
-  inInfo->Set(vtkMetropolisPointSampler::PASS(), passRequest, 2);
+  inInfo->Set(vtkMetropolisSamplingKeys::PASS(), passRequest, 2);
   if (this->GetNumberOfInputConnections(1) > 0)
   {
     vtkInformation* sourceInfo = inputVector[1]->GetInformationObject(0);
@@ -1177,7 +1177,7 @@ vtkDataObject* vtkParticleImageAccumulator::SamplerDensityField()
   {
     return nullptr;
   }
-  return vtkMetropolisPointSampler::DensityFieldOf(this->GetInputConnection(0, 0));
+  return metropolis::SamplerDensityField(this->GetInputConnection(0, 0));
 }
 
 bool vtkParticleImageAccumulator::MakePlane(metropolis::ImagePlane& plane,
