@@ -57,12 +57,28 @@ vtk_module_add_module(MetropolisSampling::Filters
     MetropolisDataSetDensity.cxx
     MetropolisImageGeometry.cxx
     MetropolisPipelineHelpers.cxx
+    MetropolisSamplerDistribution.cxx
+    MetropolisSamplerLeaves.cxx
+    MetropolisSamplerOutput.cxx
+    MetropolisSamplerPoints.cxx
+    MetropolisSamplerRun.cxx
+    MetropolisSamplerScalars.cxx
+    MetropolisSamplerSetUp.cxx
     MetropolisSupportDepth.cxx
   PRIVATE_HEADERS ${core_headers}
     MetropolisDataSetDensity.h
     MetropolisImageGeometry.h
     MetropolisLargeArrays.h
     MetropolisPipelineHelpers.h
+    MetropolisSamplerDistribution.h
+    MetropolisSamplerExecution.h
+    MetropolisSamplerLeaves.h
+    MetropolisSamplerOptions.h
+    MetropolisSamplerOutput.h
+    MetropolisSamplerPoints.h
+    MetropolisSamplerRun.h
+    MetropolisSamplerScalars.h
+    MetropolisSamplerSetUp.h
     MetropolisSupportDepth.h)
 vtk_module_link(MetropolisSampling::Filters PRIVATE MetropolisCore)
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

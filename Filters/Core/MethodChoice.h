@@ -8,16 +8,21 @@
 //    bins, by batch means inside each chain about the pooled mean (ImageTau);
 //  - the independent draws' acceptance rate a: a point costs 1/a candidates.
 // The cost of a candidate against a chain step is a per-grid constant measured by the
-// benchmarks (IndependentCandidateCost), not a clock: the choice depends only on the data,
-// the settings and the pilots' fixed seed, so it is deterministic.
+// benchmarks (CandidateCost), not a clock: the choice depends only on the data, the
+// settings and the pilots' fixed seed, so it is deterministic. The whole policy is here;
+// the VTK layer only calls ChooseMethod.
 #ifndef MetropolisMethodChoice_h
 #define MetropolisMethodChoice_h
+
+#include "IndependentSampler.h"
+#include "MetropolisSampler.h"
 
 #include <glm/glm.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 namespace metropolis
@@ -136,6 +141,108 @@ struct MethodChoice
                                              : 1e300;
   }
   void Decide() { this->Independent = this->IndependentEffort() < this->ChainEffort(); }
+};
+
+class TetrahedralMeshDensity;
+
+/// A candidate's cost against a chain step, per kind of grid, measured with the benchmark
+/// MetropolisMethodTime (Docs/PERFORMANCE.md, "Real volumes and the automatic choice"): on
+/// image data the two cost about the same, drawn by mass or by bound; on tetrahedra a
+/// candidate costs a fraction of a step (a chain step searches for its cell, a candidate
+/// knows it).
+template<class Density>
+constexpr double CandidateCost()
+{
+  return std::is_same_v<Density, TetrahedralMeshDensity> ? 0.25 : 1.0;
+}
+
+/// Automatic under the paper's rules draws with the paper's chains, without pilots: the
+/// independent draws have no such rules.
+inline bool UsesPilots(const ChainSettings& chain)
+{
+  return chain.Rules != ProposalRules::Paper;
+}
+
+/// The pilots' settings: the run's chains and rules, PilotPoints (fewer if the run asks
+/// for fewer) and the fixed PilotSeed, so that the choice depends on the data and the
+/// chain settings only.
+inline SamplerSettings PilotSettings(SamplerSettings settings)
+{
+  settings.NumberOfPoints = std::min<std::uint64_t>(settings.NumberOfPoints, PilotPoints);
+  settings.Seed = PilotSeed;
+  return settings;
+}
+
+/// A chains' pilot and an independent pilot (PilotSettings); their points are discarded.
+template<class Density>
+MethodChoice RunPilots(const Density& density,
+  const SamplingTables& tables,
+  const SamplerSettings& settings)
+{
+  MethodChoice choice;
+  choice.CandidateCost = CandidateCost<Density>();
+  const SamplerSettings pilot = PilotSettings(settings);
+  std::vector<glm::dvec3> points(static_cast<std::size_t>(pilot.NumberOfPoints));
+  SamplerState<Density> chains;
+  const SamplerResult walked = RunSamplerPass(
+    density,
+    tables,
+    pilot,
+    chains,
+    0,
+    1,
+    [&points](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { points[i] = x; },
+    nullptr);
+  SamplerState<Density> draws;
+  const SamplerResult drawn = RunIndependentSamplerPass(
+    density,
+    tables,
+    pilot,
+    draws,
+    0,
+    1,
+    [](std::uint64_t, const glm::dvec3&, const Evaluation&) {},
+    nullptr);
+  if (!walked.Completed || !drawn.Completed)
+  {
+    return choice; // the chains, which report what failed
+  }
+  choice.ChainTau = ImageTau(walked.ChainOffsets, [&points](std::uint64_t i) { return points[i]; });
+  choice.IndependentAcceptance = drawn.Statistics.AcceptanceRate();
+  choice.Decide();
+  return choice;
+}
+
+/// The pilots' verdict for a leaf, kept while the settings the pilots use are the same
+/// (not the Seed, not the number of points beyond the pilots').
+class KeptChoice
+{
+public:
+  template<class Density>
+  const MethodChoice& For(const Density& density,
+    const SamplingTables& tables,
+    const SamplerSettings& settings)
+  {
+    const ChainSettings& c = settings.Chain;
+    const std::vector<double> key = { static_cast<double>(
+                                        std::min<std::uint64_t>(settings.NumberOfPoints, PilotPoints)),
+      static_cast<double>(settings.NumberOfChains),
+      c.StepLength,
+      static_cast<double>(c.JumpInterval),
+      static_cast<double>(c.BurnIn),
+      static_cast<double>(c.Rules),
+      c.RepeatRejected ? 1.0 : 0.0 };
+    if (this->Key != key)
+    {
+      this->Choice = RunPilots(density, tables, settings);
+      this->Key = key;
+    }
+    return this->Choice;
+  }
+
+private:
+  std::vector<double> Key;
+  MethodChoice Choice;
 };
 
 } // namespace metropolis

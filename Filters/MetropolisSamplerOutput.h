@@ -1,0 +1,34 @@
+// The outputs of vtkMetropolisPointSampler from a run's reports: port 0's points and field
+// data (a data set's, a composite's with one tuple per leaf, an empty MPI piece's) and
+// port 1's density field. Every field-data array the sampler writes is written here.
+#ifndef MetropolisSamplerOutput_h
+#define MetropolisSamplerOutput_h
+
+namespace metropolis
+{
+namespace sampler
+{
+
+struct RankShare;
+struct RunResult;
+struct SamplerExecution;
+
+/// A data-set input's outputs: its points (or an empty piece) and port 1.
+void WriteDataSetOutput(const SamplerExecution& e, RunResult& run, const RankShare& share);
+
+/// A composite input's outputs: the leaves' points as one cloud with CompositeIndex, the
+/// whole's field data and the Leaf* arrays; port 1 with the input's structure.
+/// pieceMass: this piece's leaves' mass.
+void WriteCompositeOutput(const SamplerExecution& e,
+  RunResult& run,
+  const RankShare& share,
+  double pieceMass);
+
+/// An MPI piece with no leaves: no mass, no points, but the same arrays and the global
+/// field data.
+void WriteEmptyPiece(const SamplerExecution& e, const RankShare& share);
+
+} // namespace sampler
+} // namespace metropolis
+
+#endif

@@ -1,0 +1,160 @@
+#include "MetropolisSamplerPoints.h"
+
+#include "MetropolisLargeArrays.h"
+
+#include <vtkAlgorithm.h>
+#include <vtkCellArray.h>
+#include <vtkFloatArray.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkScalarsToColors.h>
+#include <vtkTypeInt32Array.h>
+#include <vtkTypeInt64Array.h>
+#include <vtkUnsignedCharArray.h>
+
+#include <cmath>
+#include <limits>
+#include <unistd.h>
+
+namespace metropolis
+{
+namespace sampler
+{
+namespace
+{
+
+// One vertex cell per point, in the smallest index type that holds n.
+template<typename IdArray>
+void SetIdentityVertices(vtkCellArray* verts, vtkIdType n, int threads)
+{
+  vtkNew<IdArray> offsets;
+  vtkNew<IdArray> connectivity;
+  metropolis::AllocateLargeTuples(offsets.GetPointer(), n + 1);
+  metropolis::AllocateLargeTuples(connectivity.GetPointer(), n);
+  auto* o = offsets->GetPointer(0);
+  auto* c = connectivity->GetPointer(0);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    o[i] = static_cast<typename IdArray::ValueType>(i);
+    c[i] = static_cast<typename IdArray::ValueType>(i);
+  }
+  o[n] = static_cast<typename IdArray::ValueType>(n);
+  verts->SetData(offsets, connectivity);
+}
+
+} // namespace
+
+bool UseDoublePoints(int precision, const double bounds[6], double h)
+{
+  if (precision != vtkAlgorithm::DEFAULT_PRECISION)
+  {
+    return precision == vtkAlgorithm::DOUBLE_PRECISION;
+  }
+  double maxAbs = 0.0;
+  for (int i = 0; i < 6; ++i)
+  {
+    maxAbs = std::max(maxAbs, std::abs(bounds[i]));
+  }
+  return maxAbs * std::ldexp(1.0, -23) > 1e-3 * h;
+}
+
+bool FitsInMemory(vtkObject* reporter, vtkIdType n, const PointsLayout& layout, int passes)
+{
+  const double bytesPerPoint =
+    (layout.Double ? 24.0 : 12.0) + 16.0 +
+    (layout.Vertices ? (n < std::numeric_limits<vtkTypeInt32>::max() ? 8.0 : 16.0) : 0.0) +
+    (layout.Colors ? 3.0 : 0.0);
+  const double required = bytesPerPoint * static_cast<double>(n);
+  const double physical =
+    static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
+  if (physical > 0.0 && required > physical)
+  {
+    vtkErrorWithObjectMacro(reporter,
+      << (passes > 1 ? "One pass of " : "NumberOfPoints ") << n << (passes > 1 ? " points" : "")
+      << " needs " << required / 1e9 << " GB for the output; this machine has " << physical / 1e9
+      << " GB of memory. Lower NumberOfPoints, or stream them in more passes (the "
+         "accumulator's NumberOfPasses).");
+    return false;
+  }
+  return true;
+}
+
+PointArrays::PointArrays(vtkIdType n,
+  bool useDouble,
+  const std::string& scalarName,
+  const double bounds[6])
+  : Size(n)
+{
+  if (useDouble)
+  {
+    auto doubles = vtkSmartPointer<vtkDoubleArray>::New();
+    doubles->SetNumberOfComponents(3);
+    metropolis::AllocateLargeTuples(doubles.GetPointer(), n);
+    this->Doubles = doubles->GetPointer(0);
+    this->Coordinates = doubles;
+  }
+  else
+  {
+    auto floats = vtkSmartPointer<vtkFloatArray>::New();
+    floats->SetNumberOfComponents(3);
+    metropolis::AllocateLargeTuples(floats.GetPointer(), n);
+    this->Floats = floats->GetPointer(0);
+    this->Coordinates = floats;
+  }
+  this->Densities->SetName("Density");
+  metropolis::AllocateLargeTuples(this->Densities.GetPointer(), n);
+  this->Scalars->SetName(scalarName.c_str());
+  metropolis::AllocateLargeTuples(this->Scalars.GetPointer(), n);
+  this->Rho = this->Densities->GetPointer(0);
+  this->S = this->Scalars->GetPointer(0);
+  for (int a = 0; a < 3; ++a)
+  {
+    this->Lower[a] = static_cast<float>(bounds[2 * a]);
+    if (static_cast<double>(this->Lower[a]) < bounds[2 * a])
+    {
+      this->Lower[a] = std::nextafter(this->Lower[a], std::numeric_limits<float>::infinity());
+    }
+    this->Upper[a] = static_cast<float>(bounds[2 * a + 1]);
+    if (static_cast<double>(this->Upper[a]) > bounds[2 * a + 1])
+    {
+      this->Upper[a] = std::nextafter(this->Upper[a], -std::numeric_limits<float>::infinity());
+    }
+    this->Upper[a] = std::max(this->Upper[a], this->Lower[a]);
+  }
+}
+
+void PointArrays::Attach(vtkPolyData* output, vtkScalarsToColors* lut, bool vertices, int threads)
+{
+  vtkNew<vtkPoints> points;
+  points->SetData(this->Coordinates);
+  output->SetPoints(points);
+  output->GetPointData()->AddArray(this->Densities);
+  output->GetPointData()->SetScalars(this->Densities);
+  output->GetPointData()->AddArray(this->Scalars);
+  if (lut)
+  {
+    // The lookup table's own mapping (range, log scale, NaN colour), once for all points.
+    vtkSmartPointer<vtkUnsignedCharArray> colors = vtk::TakeSmartPointer(
+      lut->MapScalars(this->Scalars, VTK_COLOR_MODE_MAP_SCALARS, -1, VTK_RGB));
+    colors->SetName("Colors");
+    output->GetPointData()->AddArray(colors);
+  }
+  if (vertices)
+  {
+    vtkNew<vtkCellArray> verts;
+    if (this->Size < std::numeric_limits<vtkTypeInt32>::max())
+    {
+      SetIdentityVertices<vtkTypeInt32Array>(verts, this->Size, threads);
+    }
+    else
+    {
+      SetIdentityVertices<vtkTypeInt64Array>(verts, this->Size, threads);
+    }
+    output->SetVerts(verts);
+  }
+}
+
+} // namespace sampler
+} // namespace metropolis

@@ -1,0 +1,96 @@
+// The point arrays one run of vtkMetropolisPointSampler writes into (coordinates, Density,
+// the scalar), how they become an output (colours through the lookup table, one vertex
+// per point), and the checks made before allocating them.
+#ifndef MetropolisSamplerPoints_h
+#define MetropolisSamplerPoints_h
+
+#include "Core/DensityField.h"
+
+#include <vtkDoubleArray.h>
+#include <vtkNew.h>
+#include <vtkSmartPointer.h>
+
+#include <glm/glm.hpp>
+
+#include <cstdint>
+#include <string>
+
+class vtkDataArray;
+class vtkObject;
+class vtkPolyData;
+class vtkScalarsToColors;
+
+namespace metropolis
+{
+namespace sampler
+{
+
+/// Double-precision output points when asked for (vtkAlgorithm's precision), or by
+/// default when float cannot resolve a thousandth of a cell (h) at the largest coordinate.
+bool UseDoublePoints(int precision, const double bounds[6], double h);
+
+/// What the output of n points needs: coordinates, vertices, colours.
+struct PointsLayout
+{
+  bool Double = false;
+  bool Vertices = false;
+  bool Colors = false;
+};
+
+/// Refuses (with an error) what cannot fit in this machine's memory before allocating it
+/// (the outputs are the bulk); passes > 1 words the error for one streamed pass.
+bool FitsInMemory(vtkObject* reporter, vtkIdType n, const PointsLayout& layout, int passes);
+
+struct PointArrays
+{
+  vtkSmartPointer<vtkDataArray> Coordinates;
+  vtkNew<vtkDoubleArray> Densities;
+  vtkNew<vtkDoubleArray> Scalars;
+  double* Doubles = nullptr;
+  float* Floats = nullptr;
+  double* Rho = nullptr;
+  double* S = nullptr;
+  float Lower[3], Upper[3]; ///< the largest float box inside the bounds
+  vtkIdType Size;
+
+  PointArrays(vtkIdType n, bool useDouble, const std::string& scalarName, const double bounds[6]);
+
+  void Write(std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& e)
+  {
+    if (this->Doubles)
+    {
+      this->Doubles[3 * i] = x.x;
+      this->Doubles[3 * i + 1] = x.y;
+      this->Doubles[3 * i + 2] = x.z;
+    }
+    else
+    {
+      // Rounded to float, a point on the data's boundary (the Paper rules jump to
+      // vertices) could land an ulp outside: keep it within the float-rounded bounds.
+      for (int a = 0; a < 3; ++a)
+      {
+        this->Floats[3 * i + a] =
+          std::min(std::max(static_cast<float>(x[a]), this->Lower[a]), this->Upper[a]);
+      }
+    }
+    this->Rho[i] = e.Density;
+    this->S[i] = e.Scalar;
+  }
+
+  /// Point i as doubles.
+  glm::dvec3 At(std::uint64_t i) const
+  {
+    return this->Doubles
+      ? glm::dvec3(this->Doubles[3 * i], this->Doubles[3 * i + 1], this->Doubles[3 * i + 2])
+      : glm::dvec3(this->Floats[3 * i], this->Floats[3 * i + 1], this->Floats[3 * i + 2]);
+  }
+
+  /// The arrays become the output's points and point data: Density (the scalars), the
+  /// scalar, "Colors" through lut (if any), one vertex per point (if vertices).
+  void Attach(vtkPolyData* output, vtkScalarsToColors* lut, bool vertices, int threads);
+};
+
+} // namespace sampler
+} // namespace metropolis
+
+#endif

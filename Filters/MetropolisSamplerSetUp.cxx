@@ -1,0 +1,362 @@
+#include "MetropolisSamplerSetUp.h"
+
+#include "MetropolisLargeArrays.h"
+#include "MetropolisPipelineHelpers.h"
+#include "MetropolisSamplerExecution.h"
+
+#include <vtkCellArray.h>
+#include <vtkImageData.h>
+#include <vtkMatrix3x3.h>
+#include <vtkPointSet.h>
+#include <vtkPoints.h>
+#include <vtkStaticCellLocator.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <cstring>
+#include <limits>
+
+namespace metropolis
+{
+namespace sampler
+{
+namespace
+{
+
+void AddBits(std::vector<std::uint64_t>& f, double v)
+{
+  std::uint64_t b;
+  std::memcpy(&b, &v, sizeof b);
+  f.push_back(b);
+}
+
+void AddObject(std::vector<std::uint64_t>& f, vtkObject* o)
+{
+  f.push_back(reinterpret_cast<std::uintptr_t>(o));
+  f.push_back(o ? static_cast<std::uint64_t>(o->GetMTime()) : 0);
+}
+
+// What identifies the data a set-up was built from, shared by shallow copies: the scalar
+// array, the geometry and the cells (the arrays themselves and their modification times),
+// the ghost array, the leaf's place in a composite.
+std::vector<std::uint64_t> Fingerprint(const Leaf& leaf)
+{
+  vtkDataSet* input = leaf.Data;
+  std::vector<std::uint64_t> f;
+  f.push_back(static_cast<std::uint64_t>(input->GetDataObjectType()));
+  f.push_back(static_cast<std::uint64_t>(input->GetNumberOfPoints()));
+  f.push_back(static_cast<std::uint64_t>(input->GetNumberOfCells()));
+  AddObject(f, leaf.Array);
+  AddObject(f, input->GetCellGhostArray());
+  if (auto* image = vtkImageData::SafeDownCast(input))
+  {
+    const int* extent = image->GetExtent();
+    for (int i = 0; i < 6; ++i)
+    {
+      f.push_back(static_cast<std::uint64_t>(static_cast<std::int64_t>(extent[i])));
+    }
+    for (int i = 0; i < 3; ++i)
+    {
+      AddBits(f, image->GetOrigin()[i]);
+      AddBits(f, image->GetSpacing()[i]);
+    }
+    for (int i = 0; i < 9; ++i)
+    {
+      AddBits(f, image->GetDirectionMatrix()->GetData()[i]);
+    }
+  }
+  else if (auto* points = vtkPointSet::SafeDownCast(input))
+  {
+    AddObject(f, points->GetPoints() ? points->GetPoints()->GetData() : nullptr);
+    if (auto* grid = vtkUnstructuredGrid::SafeDownCast(input))
+    {
+      AddObject(f, grid->GetCells() ? grid->GetCells()->GetConnectivityArray() : nullptr);
+      AddObject(f, grid->GetCellTypesArray());
+    }
+    else
+    {
+      f.push_back(static_cast<std::uint64_t>(input->GetMTime())); // other point sets
+    }
+  }
+  else
+  {
+    f.push_back(static_cast<std::uint64_t>(input->GetMTime())); // other data sets
+  }
+  f.push_back(leaf.FlatIndex);
+  return f;
+}
+
+// The input as an unstructured grid of tetrahedra only (and few enough for 32-bit cell
+// lists), or nullptr.
+vtkUnstructuredGrid* TetrahedraOnly(vtkDataSet* input, bool allowed)
+{
+  vtkUnstructuredGrid* grid = allowed ? metropolis::TetrahedralGrid(input) : nullptr;
+  return grid && grid->GetNumberOfCells() < std::numeric_limits<std::int32_t>::max() ? grid
+                                                                                     : nullptr;
+}
+
+/// Image data: rho on the voxels in closed form.
+void SetUpImage(LeafSetUp& setUp, vtkImageData* image)
+{
+  auto& typed = setUp.Typed.emplace<ImageSetUp>();
+  const double* spacing = image->GetSpacing();
+  double origin[3];
+  image->GetPoint(0, origin); // the first point of the extent, which need not start at 0
+  typed.DensityOwner = std::make_unique<metropolis::RegularGridDensity>(image->GetDimensions(),
+    glm::dvec3(origin[0], origin[1], origin[2]),
+    glm::dvec3(spacing[0], spacing[1], spacing[2]),
+    setUp.Field);
+  typed.Summaries = typed.DensityOwner.get();
+}
+
+/// Tetrahedra located by their own barycentric maps and a bin grid; the tables come from
+/// the general path's cell summaries (no locator needed for those).
+void SetUpTetrahedra(LeafSetUp& setUp, vtkUnstructuredGrid* tetrahedra, int threads)
+{
+  auto& typed = setUp.Typed.emplace<TetrahedraSetUp>();
+  const vtkIdType nPoints = tetrahedra->GetNumberOfPoints();
+  const vtkIdType nCells = tetrahedra->GetNumberOfCells();
+  setUp.Points.resize(static_cast<std::size_t>(3 * nPoints));
+  for (vtkIdType i = 0; i < nPoints; ++i)
+  {
+    tetrahedra->GetPoint(i, setUp.Points.data() + 3 * i);
+  }
+  setUp.Ids.resize(static_cast<std::size_t>(4 * nCells));
+  vtkCellArray* cells = tetrahedra->GetCells();
+  for (vtkIdType c = 0; c < nCells; ++c)
+  {
+    vtkIdType count;
+    const vtkIdType* cellIds;
+    cells->GetCellAtId(c, count, cellIds);
+    std::copy(cellIds, cellIds + 4, setUp.Ids.data() + 4 * c);
+  }
+  setUp.Data = vtk::TakeSmartPointer(tetrahedra->NewInstance());
+  setUp.Data->ShallowCopy(tetrahedra);
+  typed.SummaryOwner =
+    std::make_unique<metropolis::DataSetDensity>(setUp.Data, nullptr, setUp.Field);
+  typed.Summaries = typed.SummaryOwner.get();
+  typed.DensityOwner = std::make_unique<metropolis::TetrahedralMeshDensity>(
+    setUp.Points.data(), nPoints, setUp.Ids.data(), nCells, setUp.Field, threads);
+}
+
+/// Any data set, through a fresh cell locator of the chosen kind (so that executing never
+/// modifies the filter's members) on a shallow copy (so that the user's data set is never
+/// touched).
+void SetUpGeneral(LeafSetUp& setUp, vtkDataSet* input, const SetUpOptions& options)
+{
+  auto& typed = setUp.Typed.emplace<GeneralSetUp>();
+  if (options.Locator)
+  {
+    setUp.Locator = vtk::TakeSmartPointer(options.Locator->NewInstance());
+    setUp.Locator->SetNumberOfCellsPerNode(options.LocatorCellsPerNode);
+  }
+  else
+  {
+    setUp.Locator = vtkSmartPointer<vtkStaticCellLocator>::New();
+  }
+  setUp.Data = vtk::TakeSmartPointer(input->NewInstance());
+  setUp.Data->ShallowCopy(input);
+  setUp.Locator->SetDataSet(setUp.Data);
+  setUp.Locator->BuildLocator();
+  typed.DensityOwner =
+    std::make_unique<metropolis::DataSetDensity>(setUp.Data, setUp.Locator, setUp.Field);
+  typed.Summaries = typed.DensityOwner.get();
+}
+
+/// A leaf's set-up: the density evaluation for its kind of grid (image, tetrahedra, any
+/// data set), which owns the field and everything the density refers to.
+std::unique_ptr<LeafSetUp> BuildLeafSetUp(const SamplerExecution& e,
+  const LeafRun& leaf,
+  metropolis::DensityField&& field)
+{
+  const SetUpOptions& options = e.Options.SetUp;
+  auto setUp = std::make_unique<LeafSetUp>();
+  setUp->Field = std::move(field);
+  vtkImageData* image = metropolis::AxisAlignedImage(leaf.Data);
+  if (image && options.UseImageFastPath)
+  {
+    SetUpImage(*setUp, image);
+  }
+  else if (vtkUnstructuredGrid* tetrahedra =
+             TetrahedraOnly(leaf.Data, options.UseTetrahedralFastPath))
+  {
+    SetUpTetrahedra(*setUp, tetrahedra, e.Options.Run.Threads);
+  }
+  else
+  {
+    SetUpGeneral(*setUp, leaf.Data, options);
+  }
+  return setUp;
+}
+
+/// The tables from the cell summaries, once per set-up; with port 1's cell means when
+/// the set-up has no FieldDensity (cellMeans).
+template<class Typed>
+const metropolis::SamplingTables& TablesOf(Typed& typed,
+  bool cellMeans,
+  bool paperRules,
+  int threads,
+  vtkObject* reporter)
+{
+  auto& state = typed.State;
+  if (!state.HaveTables)
+  {
+    float* means = nullptr;
+    if (cellMeans)
+    {
+      state.CellMeans = vtkSmartPointer<vtkFloatArray>::New();
+      state.CellMeans->SetName("Density");
+      const vtkIdType cells = typed.Summaries->NumberOfCells();
+      metropolis::AllocateLargeTuples(state.CellMeans.GetPointer(), cells);
+      means = state.CellMeans->GetPointer(0);
+      // Zeroed by all threads: the first touch of fresh pages is much of the set-up's cost.
+#pragma omp parallel for schedule(static) num_threads(threads)
+      for (vtkIdType c = 0; c < cells; ++c)
+      {
+        means[c] = 0.0f;
+      }
+    }
+    state.Tables = metropolis::BuildSamplingTables(*typed.Summaries, threads, means);
+    state.HaveTables = true;
+    if (state.Tables.DegenerateCells > 0)
+    {
+      vtkWarningWithObjectMacro(reporter,
+        << state.Tables.DegenerateCells << " cells with zero or non-finite volume were skipped.");
+    }
+  }
+  if (paperRules)
+  {
+    metropolis::BuildSites(*typed.Summaries, state.Tables, threads); // once, when first needed
+  }
+  return state.Tables;
+}
+
+} // namespace
+
+const metropolis::SamplingTables& LeafSetUp::Tables(bool paperRules,
+  int threads,
+  vtkObject* reporter)
+{
+  const bool cellMeans = !this->FieldDensity;
+  return std::visit([&](auto& typed) -> const metropolis::SamplingTables&
+    { return TablesOf(typed, cellMeans, paperRules, threads, reporter); },
+    this->Typed);
+}
+
+vtkDataArray* LeafSetUp::PortDensity()
+{
+  if (this->FieldDensity)
+  {
+    return this->FieldDensity;
+  }
+  return std::visit(
+    [](auto& typed) { return static_cast<vtkDataArray*>(typed.State.CellMeans.GetPointer()); },
+    this->Typed);
+}
+
+void LeafSetUp::ResetChains()
+{
+  std::visit([](auto& typed) { typed.State.Chains.Restart(); }, // keeps the sweeps' buffers
+    this->Typed);
+}
+
+SetUpPlan SetUpCache::Plan(SamplerExecution& e)
+{
+  SetUpPlan plan;
+  plan.Reuse = this->Kept.size() == e.Leaves.size() && !e.Leaves.empty();
+  for (std::size_t i = 0; i < e.Leaves.size(); ++i)
+  {
+    LeafRun& leaf = e.Leaves[i];
+    leaf.Fingerprint = Fingerprint(leaf);
+    plan.Reuse = plan.Reuse && this->Kept[i] && this->Kept[i]->Fingerprint == leaf.Fingerprint &&
+                 this->Kept[i]->Options == e.Options.SetUp;
+  }
+  // The scalars of every leaf first: without a transfer function the ramp spans the
+  // whole input's range (all leaves, all ranks), not each leaf's.
+  plan.Low = std::numeric_limits<double>::infinity();
+  plan.High = -plan.Low;
+  if (plan.Reuse)
+  {
+    for (const auto& setUp : this->Kept)
+    {
+      plan.Low = std::min(plan.Low, setUp->ScalarLow);
+      plan.High = std::max(plan.High, setUp->ScalarHigh);
+    }
+    return plan;
+  }
+  this->Kept.clear(); // free the old set-up before building the new one (peak memory)
+  plan.Scalars = ExtractAllScalars(e);
+  plan.Low = plan.Scalars.Low;
+  plan.High = plan.Scalars.High;
+  return plan;
+}
+
+SetUpOutcome SetUpCache::Finish(SamplerExecution& e,
+  SetUpPlan plan,
+  double rampLow,
+  double rampHigh)
+{
+  const RunOptions& run = e.Options.Run;
+  if (plan.Reuse &&
+      (this->Kept.front()->RampLow != rampLow || this->Kept.front()->RampHigh != rampHigh))
+  {
+    plan.Reuse = false; // another rank's data changed the default ramp
+    this->Kept.clear();
+    plan.Scalars = ExtractAllScalars(e);
+  }
+  if (plan.Reuse)
+  {
+    for (std::size_t i = 0; i < e.Leaves.size(); ++i)
+    {
+      LeafSetUp& setUp = *this->Kept[i];
+      if (setUp.FilterTime != run.FilterTime || setUp.Passes != e.Passes)
+      {
+        setUp.ResetChains(); // a chain's knob changed (Seed, NumberOfPoints, ...)
+        setUp.FilterTime = run.FilterTime;
+        setUp.Passes = e.Passes;
+      }
+      e.Leaves[i].SetUp = &setUp;
+    }
+    return SetUpOutcome::Reused;
+  }
+  this->Kept.clear();
+  for (std::size_t i = 0; i < e.Leaves.size(); ++i)
+  {
+    LeafRun& leaf = e.Leaves[i];
+    metropolis::DensityField& field = plan.Scalars.Fields[i];
+    vtkSmartPointer<vtkDataArray> density = FinishDensityField(e, leaf, field, rampLow, rampHigh);
+    std::unique_ptr<LeafSetUp> setUp = BuildLeafSetUp(e, leaf, std::move(field));
+    setUp->FieldDensity = density;
+    setUp->PortDensityOnPoints = density && !setUp->Field.CellCentred;
+    setUp->Scalars = leaf.Array;
+    setUp->Fingerprint = leaf.Fingerprint;
+    setUp->Options = e.Options.SetUp;
+    setUp->FilterTime = run.FilterTime;
+    setUp->Passes = e.Passes;
+    setUp->ScalarLow = plan.Scalars.Ranges[i].first;
+    setUp->ScalarHigh = plan.Scalars.Ranges[i].second;
+    setUp->RampLow = rampLow;
+    setUp->RampHigh = rampHigh;
+    leaf.SetUp = setUp.get();
+    e.Fresh.push_back(std::move(setUp));
+  }
+  return SetUpOutcome::Built;
+}
+
+void SetUpCache::Keep(SamplerExecution& e, bool ok, SetUpOutcome outcome)
+{
+  if (!ok)
+  {
+    this->Kept.clear();
+    return;
+  }
+  if (outcome == SetUpOutcome::Built)
+  {
+    for (auto& setUp : e.Fresh)
+    {
+      this->Kept.push_back(std::move(setUp));
+    }
+  }
+}
+
+} // namespace sampler
+} // namespace metropolis
