@@ -246,9 +246,7 @@ bool RunEveryLeaf(SamplerExecution& e, const RankShare& share, RunResult& result
   return true;
 }
 
-} // namespace
-
-double PrepareLeaves(SamplerExecution& e)
+double PrepareEveryLeaf(SamplerExecution& e)
 {
   const RunOptions& run = e.Options.Run;
   double mass = 0.0;
@@ -274,6 +272,21 @@ double PrepareLeaves(SamplerExecution& e)
     mass += leaf.Mass;
   }
   return mass;
+}
+
+} // namespace
+
+std::optional<double> PrepareLeaves(SamplerExecution& e)
+{
+  try
+  {
+    return PrepareEveryLeaf(e);
+  }
+  catch (const std::bad_alloc&)
+  {
+    vtkErrorWithObjectMacro(e.Filter, "Out of memory while setting up: sample a smaller data set.");
+    return std::nullopt;
+  }
 }
 
 RunResult RunLeaves(SamplerExecution& e, const RankShare& share)

@@ -9,6 +9,7 @@
 #include "MetropolisSamplerPoints.h"
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace metropolis
@@ -44,8 +45,9 @@ struct RunResult
 };
 
 /// Each leaf's port-1 output (the input's structure and arrays), bounds (widening the
-/// piece's) and tables; returns the mass of this piece's leaves.
-double PrepareLeaves(SamplerExecution& e);
+/// piece's) and tables; returns the mass of this piece's leaves, or nothing (with an
+/// error) when out of memory.
+std::optional<double> PrepareLeaves(SamplerExecution& e);
 
 /// The share of this piece's points (share) over its leaves by mass, then every leaf's
 /// pass, each with its own streams.

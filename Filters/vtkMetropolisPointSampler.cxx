@@ -248,6 +248,36 @@ int vtkMetropolisPointSampler::RequestInformation(vtkInformation*,
   return 1;
 }
 
+namespace
+{
+/// Distributed: each rank takes its piece of the input (an extent split for structured
+/// data).
+void RequestPiece(vtkInformation* inInfo, vtkInformation* outInfo, int pieces)
+{
+  using SDDP = vtkStreamingDemandDrivenPipeline;
+  inInfo->Set(SDDP::UPDATE_PIECE_NUMBER(), outInfo->Get(SDDP::UPDATE_PIECE_NUMBER()));
+  inInfo->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), pieces);
+  inInfo->Set(SDDP::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
+  if (!inInfo->Has(SDDP::WHOLE_EXTENT()))
+  {
+    // No whole extent (a composite, unstructured data): the pieces alone say what to
+    // read; a downstream image's extent must not reach structured leaves upstream.
+    inInfo->Remove(SDDP::UPDATE_EXTENT());
+    return;
+  }
+  vtkNew<vtkExtentTranslator> translator;
+  translator->SetWholeExtent(inInfo->Get(SDDP::WHOLE_EXTENT()));
+  translator->SetPiece(outInfo->Get(SDDP::UPDATE_PIECE_NUMBER()));
+  translator->SetNumberOfPieces(pieces);
+  translator->SetGhostLevel(0);
+  translator->PieceToExtent();
+  inInfo->Set(SDDP::UPDATE_EXTENT(), translator->GetExtent(), 6);
+  // The extent is the piece: upstream must not split it again.
+  inInfo->Set(SDDP::UPDATE_PIECE_NUMBER(), 0);
+  inInfo->Set(SDDP::UPDATE_NUMBER_OF_PIECES(), 1);
+}
+} // namespace
+
 int vtkMetropolisPointSampler::RequestUpdateExtent(vtkInformation* request,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
@@ -287,30 +317,7 @@ int vtkMetropolisPointSampler::RequestUpdateExtent(vtkInformation* request,
                        : 1;
   if (pieces > 1)
   {
-    // Distributed: each rank takes its piece (an extent split for structured data).
-    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(),
-      outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()));
-    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), pieces);
-    inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_GHOST_LEVELS(), 0);
-    if (inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
-    {
-      vtkNew<vtkExtentTranslator> translator;
-      translator->SetWholeExtent(inInfo->Get(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()));
-      translator->SetPiece(outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER()));
-      translator->SetNumberOfPieces(pieces);
-      translator->SetGhostLevel(0);
-      translator->PieceToExtent();
-      inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), translator->GetExtent(), 6);
-      // The extent is the piece: upstream must not split it again.
-      inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_PIECE_NUMBER(), 0);
-      inInfo->Set(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES(), 1);
-    }
-    else
-    {
-      // No whole extent (a composite, unstructured data): the pieces alone say what to
-      // read; a downstream image's extent must not reach structured leaves upstream.
-      inInfo->Remove(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT());
-    }
+    RequestPiece(inInfo, outInfo, pieces);
     return 1;
   }
   if (inInfo->Has(vtkStreamingDemandDrivenPipeline::WHOLE_EXTENT()))
@@ -371,6 +378,35 @@ SamplerOptions ReadOptions(vtkMetropolisPointSampler* self)
   r.Colors = self->GetColorTransferFunction();
   r.FilterTime = self->GetMTime();
   return o;
+}
+
+/// The execution's inputs and outputs (cleared), its options, its pass and its
+/// distribution: the MPI controller when every rank samples the piece it holds.
+SamplerExecution Begin(vtkMetropolisPointSampler* self,
+  vtkInformationVector* inputVector,
+  vtkInformationVector* outputVector)
+{
+  SamplerExecution e;
+  e.Filter = self;
+  e.Input = vtkDataObject::GetData(inputVector, 0);
+  e.Output = vtkPolyData::GetData(outputVector, 0);
+  e.FieldOutput = vtkDataObject::GetData(outputVector, 1);
+  if (!e.Input || !e.Output || !e.FieldOutput)
+  {
+    return e;
+  }
+  e.Output->Initialize();
+  e.FieldOutput->Initialize();
+  e.Options = ReadOptions(self);
+  int pass[2];
+  vtkInformation* outInfo = outputVector->GetInformationObject(0);
+  static_cast<vtkInformationMetropolisPassKey*>(vtkMetropolisSamplingKeys::PASS())
+    ->GetPass(outInfo, pass);
+  e.Pass = pass[0];
+  e.Passes = pass[1];
+  e.Controller = metropolis::DistributedController(outInfo);
+  e.Composite = e.Input->IsA("vtkCompositeDataSet") != 0;
+  return e;
 }
 
 /// The settings that do not depend on the data.
@@ -467,29 +503,13 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   vtkInformationVector** inputVector,
   vtkInformationVector* outputVector)
 {
-  SamplerExecution e;
-  e.Filter = this;
-  e.Input = vtkDataObject::GetData(inputVector[0], 0);
-  e.Output = vtkPolyData::GetData(outputVector, 0);
-  e.FieldOutput = vtkDataObject::GetData(outputVector, 1);
+  SamplerExecution e = Begin(this, inputVector[0], outputVector);
   if (!e.Input || !e.Output || !e.FieldOutput)
   {
     vtkErrorMacro("Missing input or output.");
     return 0;
   }
-  e.Output->Initialize();
-  e.FieldOutput->Initialize();
-  e.Options = ReadOptions(this);
-  int pass[2];
-  vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  static_cast<vtkInformationMetropolisPassKey*>(PASS())->GetPass(outInfo, pass);
-  e.Pass = pass[0];
-  e.Passes = pass[1];
-  // Distributed (MPI pieces, pvbatch/pvserver): every rank samples the piece it holds.
-  e.Controller = metropolis::DistributedController(outInfo);
-  e.Composite = e.Input->IsA("vtkCompositeDataSet") != 0;
   PendingCollectives collectives(e); // made on the way out by a rank that fails before them
-
   auto arrayOf = [this](vtkDataSet* data, int& association)
   { return this->GetInputArrayToProcess(0, data, association); };
   if (!CheckSettings(e) ||
@@ -505,17 +525,8 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
     return 0;
   }
   this->NumberOfSetUps += *setUp == SetUpOutcome::Built && !e.Leaves.empty() ? 1 : 0;
-  double mass = 0.0;
-  try
-  {
-    mass = PrepareLeaves(e);
-  }
-  catch (const std::bad_alloc&)
-  {
-    vtkErrorMacro("Out of memory while setting up: sample a smaller data set.");
-    return 0;
-  }
-  const RankShare share = Share(e, mass, collectives);
+  const std::optional<double> mass = PrepareLeaves(e);
+  const RankShare share = mass ? Share(e, *mass, collectives) : RankShare();
   if (!share.Ok)
   {
     return 0;
@@ -528,7 +539,7 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
     e.FieldOutput->Initialize();
     return this->CheckAbort() ? 1 : 0;
   }
-  WriteOutputs(e, run, share, mass);
+  WriteOutputs(e, run, share, *mass);
   this->UpdateProgress(1.0);
   return 1;
 }
