@@ -1,0 +1,987 @@
+"""Bit-for-bit digests of everything the sampler and the accumulator output, per case.
+
+For a refactor that must not change any output: every case (grid types, composites, AMR,
+a time series; Metropolis, Independent and Automatic; 1 and 2 threads; colours, post-
+classification, streamed passes, re-execution after changing only NumberOfPoints or Seed)
+runs in a fresh pvpython process per plugin, with LD_LIBRARY_PATH set to the plugin's
+folder (as compare_builds.py does), and a SHA-256 is taken of all the outputs hold:
+port 0 (points' coordinate bytes, cells, every point / cell / field array's name, type,
+components and bytes, strings included, active attributes), port 1 (the density field,
+composite structure and block names included) and, for some cases, the accumulator's image
+(XRay, Illuminant, AttenuatedIlluminant; one pass and streamed). Each case's digest covers
+its parts (port0, port1, image:<model>, ...) and the sampler's NumberOfSetUps, so that a
+difference says which part changed; the inputs are digested too (input:<name>), to tell a
+changed input from a changed sampler.
+
+    pvpython Testing/Benchmarks/compare_outputs.py --plugin A.so [--plugin B.so] [--out d.json]
+    pvpython Testing/Benchmarks/compare_outputs.py --plugin new/MetropolisSampling.so --against d.json
+
+One plugin: prints each case's digest. Two plugins (or one plugin and --against a saved
+file, or the same plugin twice for a run-to-run check): a table case | A | B | same, and
+the exit status is 1 if any case differs or is missing on one side. --out writes the
+digests of the (last) plugin as JSON. --cases REGEX runs only the matching cases. The run
+also reports, as "invariants", facts that should hold within one build (outputs that do not
+depend on the number of threads, a reused set-up giving what a fresh sampler gives, a
+streamed image equal to the one-pass image); they are informational, not compared.
+About a minute of CPU per plugin (208 cases; 15 s to 2 min of wall time on a shared
+2-core machine).
+"""
+import argparse
+import hashlib
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+parser.add_argument('--plugin', action='append', default=[],
+                    help='MetropolisSampling.so of a build (give one or two)')
+parser.add_argument('--against', help='digests saved by --out, compared as build A')
+parser.add_argument('--out', help='write the digests (of the last plugin) to this JSON file')
+parser.add_argument('--cases', help='only the cases whose name matches this regular expression')
+parser.add_argument('--verbose', action='store_true', help='print every part\'s digest')
+parser.add_argument('--one', help=argparse.SUPPRESS)
+args = parser.parse_args()
+
+N = 20000                 # points per sampler run
+METHODS = ('Metropolis', 'Independent', 'Automatic')
+THREADS = (1, 2)
+MODELS = ('XRay', 'Illuminant', 'AttenuatedIlluminant')
+CORE = [0.0, 0.0, 0.5, 0.0, 0.2, 0.0, 0.5, 0.0, 0.32, 1.0, 0.5, 0.0]   # tornado funnel
+RAMP_F = [0.0, 0.0, 0.5, 0.0, 1.5, 1.5, 0.5, 0.0]                       # f of the test grids
+
+
+# ---------------------------------------------------------------------------------------
+# Digests of VTK data objects (child process)
+
+def _update(h, *items):
+    for item in items:
+        if isinstance(item, (bytes, bytearray)):
+            data = bytes(item)
+        else:
+            data = repr(item).encode()
+            if b'_p_void' in data:   # a C pointer the wrapping could not size: an address
+                raise RuntimeError(f'digest of a pointer: {item!r}')
+        h.update(len(data).to_bytes(8, 'little'))
+        h.update(data)
+
+
+def _array_bytes(a):
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    if a.IsA('vtkDataArray'):
+        if a.GetNumberOfTuples() == 0:
+            return b''
+        try:
+            return vtk_to_numpy(a).tobytes()
+        except Exception:   # noqa: BLE001: bit arrays and other odd layouts
+            n = a.GetNumberOfTuples() * a.GetNumberOfComponents()
+            return repr([a.GetComponent(i // a.GetNumberOfComponents(),
+                                        i % a.GetNumberOfComponents())
+                         for i in range(n)]).encode()
+    n = a.GetNumberOfValues()
+    if a.IsA('vtkStringArray'):
+        return repr([a.GetValue(i) for i in range(n)]).encode()
+    return repr([a.GetVariantValue(i).ToString() for i in range(n)]).encode()
+
+
+def hash_array(h, a):
+    if a is None:
+        _update(h, 'null array')
+        return
+    names = [a.GetComponentName(c) for c in range(a.GetNumberOfComponents())] \
+        if a.HasAComponentName() else []
+    _update(h, 'array', a.GetName(), a.GetClassName(), a.GetDataType(),
+            a.GetNumberOfComponents(), a.GetNumberOfTuples(), names, _array_bytes(a))
+
+
+def hash_field(h, fd, label):
+    if fd is None:
+        _update(h, label, None)
+        return
+    _update(h, label, fd.GetClassName(), fd.GetNumberOfArrays())
+    for i in range(fd.GetNumberOfArrays()):
+        hash_array(h, fd.GetAbstractArray(i))
+    if fd.IsA('vtkDataSetAttributes'):
+        # which array is the active Scalars, Vectors, ... (attribute types 0..NUM_ATTRIBUTES)
+        active = []
+        for t in range(fd.NUM_ATTRIBUTES):
+            a = fd.GetAbstractAttribute(t)
+            active.append(None if a is None else a.GetName())
+        _update(h, 'active', active)
+
+
+def hash_cells(h, label, cells):
+    if cells is None:
+        _update(h, label, None)
+        return
+    _update(h, label, cells.GetNumberOfCells())
+    hash_array(h, cells.GetOffsetsArray())
+    hash_array(h, cells.GetConnectivityArray())
+
+
+def hash_dataset(h, ds):
+    from vtkmodules.vtkCommonDataModel import vtkDataObject
+    _update(h, 'dataset', ds.GetClassName(), ds.GetNumberOfPoints(), ds.GetNumberOfCells())
+    if ds.IsA('vtkImageData'):
+        m = ds.GetDirectionMatrix()
+        _update(h, 'image', ds.GetExtent(), ds.GetOrigin(), ds.GetSpacing(),
+                [m.GetElement(i, j) for i in range(3) for j in range(3)])
+    elif ds.IsA('vtkRectilinearGrid'):
+        _update(h, 'rectilinear', ds.GetExtent())
+        for c in (ds.GetXCoordinates(), ds.GetYCoordinates(), ds.GetZCoordinates()):
+            hash_array(h, c)
+    if ds.IsA('vtkPointSet'):
+        points = ds.GetPoints()
+        hash_array(h, None if points is None else points.GetData())
+    if ds.IsA('vtkStructuredGrid') or ds.IsA('vtkExplicitStructuredGrid'):
+        _update(h, 'extent', ds.GetExtent())
+    if ds.IsA('vtkPolyData'):
+        hash_cells(h, 'verts', ds.GetVerts())
+        hash_cells(h, 'lines', ds.GetLines())
+        hash_cells(h, 'polys', ds.GetPolys())
+        hash_cells(h, 'strips', ds.GetStrips())
+    elif ds.IsA('vtkUnstructuredGrid'):
+        hash_array(h, ds.GetCellTypesArray())
+        hash_cells(h, 'cells', ds.GetCells())
+    elif ds.IsA('vtkExplicitStructuredGrid'):
+        hash_cells(h, 'cells', ds.GetCells())
+    hash_field(h, ds.GetPointData(), 'point data')
+    hash_field(h, ds.GetCellData(), 'cell data')
+
+
+def hash_metadata(h, owner, i):
+    from vtkmodules.vtkCommonDataModel import vtkCompositeDataSet
+    if owner.HasMetaData(i):
+        meta = owner.GetMetaData(i)
+        _update(h, 'name', meta.Get(vtkCompositeDataSet.NAME())
+                if meta.Has(vtkCompositeDataSet.NAME()) else None)
+    else:
+        _update(h, 'no metadata')
+
+
+def hash_object(h, obj):
+    from vtkmodules.vtkCommonCore import vtkIndent
+    from vtkmodules.vtkCommonDataModel import vtkDataObject
+    if obj is None:
+        _update(h, 'null')
+        return
+    _update(h, 'object', obj.GetClassName())
+    info = obj.GetInformation()
+    if info is not None and info.Has(vtkDataObject.DATA_TIME_STEP()):
+        _update(h, 'time', info.Get(vtkDataObject.DATA_TIME_STEP()))
+    if obj.IsA('vtkDataSet'):
+        hash_dataset(h, obj)
+        hash_field(h, obj.GetFieldData(), 'field data')
+        return
+    if obj.IsA('vtkUniformGridAMR'):
+        levels = obj.GetNumberOfLevels()
+        _update(h, 'amr', levels, [obj.GetNumberOfDataSets(l) for l in range(levels)])
+        overlapping = obj.IsA('vtkOverlappingAMR')
+        if overlapping:
+            bounds = [0.0] * 6
+            obj.GetBounds(bounds)   # (GetOrigin() gives a bare pointer; each grid's own
+            _update(h, 'bounds', bounds)   # origin is digested with the grid)
+        for level in range(levels):
+            if overlapping:
+                s = [0.0] * 3
+                obj.GetSpacing(level, s)
+                _update(h, 'level', level, s, obj.GetRefinementRatio(level))
+            for i in range(obj.GetNumberOfDataSets(level)):
+                if overlapping:
+                    box = obj.GetAMRBox(level, i)
+                    lo, hi = [0] * 3, [0] * 3
+                    box.GetDimensions(lo, hi)   # (GetLoCorner gives a bare pointer)
+                    _update(h, 'box', lo, hi)
+                hash_object(h, obj.GetDataSet(level, i))
+    elif obj.IsA('vtkPartitionedDataSetCollection'):
+        n = obj.GetNumberOfPartitionedDataSets()
+        _update(h, 'collection', n)
+        assembly = obj.GetDataAssembly()
+        _update(h, 'assembly', None if assembly is None else assembly.SerializeToXML(vtkIndent()))
+        for i in range(n):
+            hash_metadata(h, obj, i)
+            hash_object(h, obj.GetPartitionedDataSet(i))
+    elif obj.IsA('vtkPartitionedDataSet'):   # vtkMultiPieceDataSet too
+        n = obj.GetNumberOfPartitions()
+        _update(h, 'partitions', n)
+        for i in range(n):
+            hash_metadata(h, obj, i)
+            hash_object(h, obj.GetPartitionAsDataObject(i))
+    elif obj.IsA('vtkMultiBlockDataSet'):
+        n = obj.GetNumberOfBlocks()
+        _update(h, 'blocks', n)
+        for i in range(n):
+            hash_metadata(h, obj, i)
+            hash_object(h, obj.GetBlock(i))
+    elif obj.IsA('vtkCompositeDataSet'):
+        it = obj.NewIterator()
+        it.SkipEmptyNodesOff()
+        it.InitTraversal()
+        while not it.IsDoneWithTraversal():
+            _update(h, 'leaf', it.GetCurrentFlatIndex())
+            hash_object(h, it.GetCurrentDataObject())
+            it.GoToNextItem()
+    hash_field(h, obj.GetFieldData(), 'field data')
+
+
+def digest(obj):
+    h = hashlib.sha256()
+    hash_object(h, obj)
+    return h.hexdigest()
+
+
+def combine(parts):
+    h = hashlib.sha256()
+    for key in sorted(parts):
+        _update(h, key, parts[key])
+    return h.hexdigest()
+
+
+# ---------------------------------------------------------------------------------------
+# Test data built in VTK (deterministic, independent of the plugin)
+
+def field_f(x, y, z):
+    import numpy as np
+    return np.maximum(0.0, 1.0 + 0.5 * np.sin(x / 4.0) * np.cos(y / 5.0) - z / 30.0)
+
+
+def add_point_field(ds, name='f'):
+    import numpy as np
+    from vtkmodules.util.numpy_support import vtk_to_numpy, numpy_to_vtk
+    if ds.IsA('vtkPointSet'):
+        p = vtk_to_numpy(ds.GetPoints().GetData()).astype(np.float64)
+    else:
+        p = np.array([ds.GetPoint(i) for i in range(ds.GetNumberOfPoints())])
+    a = numpy_to_vtk(np.ascontiguousarray(field_f(p[:, 0], p[:, 1], p[:, 2])), deep=1)
+    a.SetName(name)
+    ds.GetPointData().AddArray(a)
+    ds.GetPointData().SetActiveScalars(name)
+    return ds
+
+
+def add_cell_field(ds, name='c'):
+    import numpy as np
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkFiltersCore import vtkCellCenters
+    centres = vtkCellCenters()
+    centres.SetInputData(ds)
+    centres.Update()
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    p = vtk_to_numpy(centres.GetOutput().GetPoints().GetData()).astype(np.float64)
+    a = numpy_to_vtk(np.ascontiguousarray(field_f(p[:, 0], p[:, 1], p[:, 2])), deep=1)
+    a.SetName(name)
+    ds.GetCellData().AddArray(a)
+    return ds
+
+
+def make_image(dims=(24, 24, 24), origin=(0.0, 0.0, 0.0), spacing=(1.0, 1.0, 1.0),
+               direction=None, cls='vtkImageData'):
+    import vtkmodules.vtkCommonDataModel as dm
+    image = getattr(dm, cls)()
+    image.SetDimensions(*dims)
+    image.SetOrigin(*origin)
+    image.SetSpacing(*spacing)
+    if direction is not None:
+        image.SetDirectionMatrix(*direction)
+    return add_point_field(image)
+
+
+def rotation():
+    import math
+    a, b = math.radians(30.0), math.radians(20.0)
+    rz = [[math.cos(a), -math.sin(a), 0.0], [math.sin(a), math.cos(a), 0.0], [0.0, 0.0, 1.0]]
+    rx = [[1.0, 0.0, 0.0], [0.0, math.cos(b), -math.sin(b)], [0.0, math.sin(b), math.cos(b)]]
+    m = [[sum(rz[i][k] * rx[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
+    return [m[i][j] for i in range(3) for j in range(3)]
+
+
+def make_hidden_image():
+    """An image whose vtkGhostType marks cells hidden (32) and duplicated (1): no density."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    image = make_image((20, 20, 20))
+    nc = image.GetNumberOfCells()
+    g = np.zeros(nc, np.uint8)
+    i = np.arange(nc) % 19
+    g[i < 4] = 32
+    g[(i >= 15) & (np.arange(nc) // 19 % 19 < 5)] = 1
+    a = numpy_to_vtk(g, deep=1)
+    a.SetName('vtkGhostType')
+    image.GetCellData().AddArray(a)
+    return image
+
+
+def graded(n, length, grading):
+    import numpy as np
+    t = np.linspace(0.0, 1.0, n)
+    return length * (grading ** t - 1.0) / (grading - 1.0)
+
+
+def make_rectilinear():
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonDataModel import vtkRectilinearGrid
+    grid = vtkRectilinearGrid()
+    grid.SetDimensions(24, 20, 22)
+    for setter, n, length, g in ((grid.SetXCoordinates, 24, 23.0, 3.0),
+                                 (grid.SetYCoordinates, 20, 19.0, 0.5),
+                                 (grid.SetZCoordinates, 22, 21.0, 2.0)):
+        setter(numpy_to_vtk(graded(n, length, g), deep=1))
+    return add_point_field(grid)
+
+
+def lattice(nx, ny, nz, shear=True):
+    import numpy as np
+    z, y, x = np.meshgrid(np.arange(nz, dtype=float), np.arange(ny, dtype=float),
+                          np.arange(nx, dtype=float), indexing='ij')
+    x, y, z = x.ravel(), y.ravel(), z.ravel()
+    if shear:
+        x, y, z = x + 0.3 * y, y + 0.1 * z, z + 0.15 * x + 0.05 * np.sin(y)
+    return np.ascontiguousarray(np.stack([x, y, z], axis=1))
+
+
+def vtk_points(p):
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonCore import vtkPoints
+    points = vtkPoints()
+    points.SetData(numpy_to_vtk(p, deep=1))
+    return points
+
+
+def make_structured():
+    from vtkmodules.vtkCommonDataModel import vtkStructuredGrid
+    grid = vtkStructuredGrid()
+    grid.SetDimensions(20, 18, 16)
+    grid.SetPoints(vtk_points(lattice(20, 18, 16)))
+    return add_point_field(grid)
+
+
+def hex_connectivity(nx, ny, nz):
+    import numpy as np
+    k, j, i = np.meshgrid(np.arange(nz - 1), np.arange(ny - 1), np.arange(nx - 1),
+                          indexing='ij')
+    base = (i + nx * (j + ny * k)).ravel()
+    dx, dy, dz = 1, nx, nx * ny
+    return np.stack([base, base + dx, base + dx + dy, base + dy, base + dz,
+                     base + dz + dx, base + dz + dx + dy, base + dz + dy], axis=1)
+
+
+def cell_array(conn):
+    import numpy as np
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonCore import VTK_ID_TYPE
+    from vtkmodules.vtkCommonDataModel import vtkCellArray
+    flat = [np.asarray(c, np.int64) for c in conn]
+    offsets = np.concatenate([[0], np.cumsum([len(c) for c in flat])]).astype(np.int64)
+    cells = vtkCellArray()
+    cells.SetData(numpy_to_vtk(offsets, deep=1, array_type=VTK_ID_TYPE),
+                  numpy_to_vtk(np.concatenate(flat).astype(np.int64), deep=1,
+                               array_type=VTK_ID_TYPE))
+    return cells
+
+
+def make_hexahedra():
+    from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid, VTK_HEXAHEDRON
+    nx, ny, nz = 16, 15, 14
+    grid = vtkUnstructuredGrid()
+    grid.SetPoints(vtk_points(lattice(nx, ny, nz)))
+    conn = hex_connectivity(nx, ny, nz)
+    grid.SetCells(VTK_HEXAHEDRON, cell_array(list(conn)))
+    return add_point_field(grid)
+
+
+def make_explicit_structured():
+    from vtkmodules.vtkCommonDataModel import vtkExplicitStructuredGrid
+    nx, ny, nz = 14, 13, 12
+    grid = vtkExplicitStructuredGrid()
+    grid.SetDimensions(nx, ny, nz)
+    grid.SetPoints(vtk_points(lattice(nx, ny, nz)))
+    grid.SetCells(cell_array(list(hex_connectivity(nx, ny, nz))))
+    return add_point_field(grid)
+
+
+def make_mixed():
+    """Boxes of a sheared lattice, each a hexahedron, two wedges, six pyramids around an
+    added centre point or six (Kuhn) tetrahedra, by (i + j + k) mod 4."""
+    import numpy as np
+    from vtkmodules.vtkCommonDataModel import (vtkUnstructuredGrid, VTK_HEXAHEDRON,
+                                               VTK_WEDGE, VTK_PYRAMID, VTK_TETRA)
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    nx, ny, nz = 11, 10, 9
+    p = lattice(nx, ny, nz)
+    points = [p]
+    extra = len(p)
+    types, conn = [], []
+    for (i, j, k), h in zip(np.ndindex(nz - 1, ny - 1, nx - 1), hex_connectivity(nx, ny, nz)):
+        kind = (i + j + k) % 4
+        c = [int(v) for v in h]   # 0..3 bottom (counter-clockwise), 4..7 top
+        if kind == 0:
+            types.append(VTK_HEXAHEDRON)
+            conn.append(c)
+        elif kind == 1:   # split along the diagonal plane through edges 0-4 and 2-6
+            types += [VTK_WEDGE, VTK_WEDGE]
+            conn += [[c[0], c[1], c[2], c[4], c[5], c[6]], [c[0], c[2], c[3], c[4], c[6], c[7]]]
+        elif kind == 2:
+            centre = p[c].mean(axis=0)
+            points.append(centre[None, :])
+            m = extra
+            extra += 1
+            faces = [[c[0], c[3], c[2], c[1]], [c[4], c[5], c[6], c[7]],
+                     [c[0], c[1], c[5], c[4]], [c[1], c[2], c[6], c[5]],
+                     [c[2], c[3], c[7], c[6]], [c[3], c[0], c[4], c[7]]]
+            for f in faces:
+                types.append(VTK_PYRAMID)
+                conn.append(f + [m])
+        else:
+            corners = [c[0], c[1], c[3], c[2], c[4], c[5], c[7], c[6]]   # bit order x,y,z
+            for order in ((1, 2, 4), (1, 4, 2), (2, 1, 4), (2, 4, 1), (4, 1, 2), (4, 2, 1)):
+                ids, corner = [corners[0]], 0
+                for bit in order:
+                    corner |= bit
+                    ids.append(corners[corner])
+                types.append(VTK_TETRA)
+                conn.append(ids)
+    grid = vtkUnstructuredGrid()
+    grid.SetPoints(vtk_points(np.ascontiguousarray(np.concatenate(points))))
+    grid.SetCells(numpy_to_vtk(np.array(types, np.uint8), deep=1), cell_array(conn))
+    return add_point_field(grid)
+
+
+def make_surface():
+    """Quads only (a vtkUnstructuredGrid without 3-D cells): the sampler refuses it."""
+    import numpy as np
+    from vtkmodules.vtkCommonDataModel import vtkUnstructuredGrid, VTK_QUAD
+    nx, ny = 10, 10
+    p = lattice(nx, ny, 1, shear=False)
+    j, i = np.meshgrid(np.arange(ny - 1), np.arange(nx - 1), indexing='ij')
+    b = (i + nx * j).ravel()
+    grid = vtkUnstructuredGrid()
+    grid.SetPoints(vtk_points(p))
+    grid.SetCells(VTK_QUAD, cell_array(list(np.stack([b, b + 1, b + 1 + nx, b + nx], 1))))
+    return add_point_field(grid)
+
+
+def translated(ds, offset):
+    from vtkmodules.vtkCommonTransforms import vtkTransform
+    from vtkmodules.vtkFiltersGeneral import vtkTransformFilter
+    t = vtkTransform()
+    t.Translate(*offset)
+    f = vtkTransformFilter()
+    f.SetTransform(t)
+    f.SetInputData(ds)
+    f.Update()
+    out = f.GetOutput().NewInstance()
+    out.DeepCopy(f.GetOutput())
+    return out
+
+
+def make_multiblock():
+    """Mixed leaves with names, a null node and a nested block."""
+    from vtkmodules.vtkCommonDataModel import vtkMultiBlockDataSet, vtkCompositeDataSet
+    root = vtkMultiBlockDataSet()
+    leaves = [('image', make_image((14, 14, 14))),
+              ('null', None),
+              ('structured', translated(make_structured(), (30.0, 0.0, 0.0))),
+              ('nested', None)]
+    nested = vtkMultiBlockDataSet()
+    nested.SetBlock(0, translated(make_mixed(), (0.0, 30.0, 0.0)))
+    nested.GetMetaData(0).Set(vtkCompositeDataSet.NAME(), 'mixed')
+    nested.SetBlock(1, make_surface())
+    nested.GetMetaData(1).Set(vtkCompositeDataSet.NAME(), 'surface (no volume)')
+    for i, (name, ds) in enumerate(leaves):
+        root.SetBlock(i, nested if name == 'nested' else ds)
+        root.GetMetaData(i).Set(vtkCompositeDataSet.NAME(), name)
+    return root
+
+
+def make_collection():
+    from vtkmodules.vtkCommonDataModel import (vtkPartitionedDataSetCollection,
+                                               vtkPartitionedDataSet, vtkCompositeDataSet,
+                                               vtkDataAssembly)
+    pdc = vtkPartitionedDataSetCollection()
+    first = vtkPartitionedDataSet()
+    first.SetPartition(0, make_image((12, 12, 12)))
+    first.SetPartition(1, make_image((12, 12, 12), origin=(11.0, 0.0, 0.0)))
+    second = vtkPartitionedDataSet()
+    second.SetPartition(0, translated(make_hexahedra(), (0.0, 0.0, 30.0)))
+    pdc.SetPartitionedDataSet(0, first)
+    pdc.SetPartitionedDataSet(1, second)
+    pdc.GetMetaData(0).Set(vtkCompositeDataSet.NAME(), 'images')
+    pdc.GetMetaData(1).Set(vtkCompositeDataSet.NAME(), 'hexahedra')
+    assembly = vtkDataAssembly()
+    node = assembly.AddNode('grids')
+    assembly.AddDataSetIndex(node, 0)
+    assembly.AddDataSetIndex(node, 1)
+    pdc.SetDataAssembly(assembly)
+    return pdc
+
+
+def make_partitioned():
+    from vtkmodules.vtkCommonDataModel import vtkPartitionedDataSet
+    pds = vtkPartitionedDataSet()
+    pds.SetPartition(0, make_image((12, 12, 12)))
+    pds.SetPartition(1, make_image((12, 12, 12), origin=(0.0, 11.0, 0.0)))
+    return pds
+
+
+def make_nonoverlapping_amr():
+    from vtkmodules.vtkCommonDataModel import vtkNonOverlappingAMR
+    amr = vtkNonOverlappingAMR()
+    amr.Initialize(2, [1, 1])
+    amr.SetDataSet(0, 0, make_image((12, 12, 12), cls='vtkUniformGrid'))
+    amr.SetDataSet(1, 0, make_image((12, 12, 12), origin=(11.0, 0.0, 0.0),
+                                    spacing=(0.5, 0.5, 0.5), cls='vtkUniformGrid'))
+    return amr
+
+
+def write_time_series(folder):
+    """Three .vti images of a moving blob listed in a .pvd."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+    from vtkmodules.vtkIOXML import vtkXMLImageDataWriter
+    entries = []
+    times = [0.0, 1.0, 2.5]
+    for k, t in enumerate(times):
+        im = vtkImageData()
+        im.SetDimensions(20, 20, 20)
+        im.SetSpacing(1.0 / 19, 1.0 / 19, 1.0 / 19)
+        z, y, x = np.meshgrid(*[np.linspace(0, 1, 20)] * 3, indexing='ij')
+        c = (0.3 + 0.1 * t, 0.5 - 0.05 * t, 0.4 + 0.05 * t)
+        blob = np.exp(-((x - c[0]) ** 2 + (y - c[1]) ** 2 + (z - c[2]) ** 2) / (2 * 0.1 ** 2))
+        a = numpy_to_vtk(blob.ravel(), deep=1)
+        a.SetName('Blob')
+        im.GetPointData().AddArray(a)
+        name = f'blob_{k}.vti'
+        w = vtkXMLImageDataWriter()
+        w.SetFileName(os.path.join(folder, name))
+        w.SetInputData(im)
+        w.SetDataModeToBinary()
+        w.Write()
+        entries.append(f'    <DataSet timestep="{t!r}" part="0" file="{name}"/>')
+    pvd = os.path.join(folder, 'blob.pvd')
+    with open(pvd, 'w') as f:
+        f.write('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n'
+                '  <Collection>\n' + '\n'.join(entries) + '\n  </Collection>\n</VTKFile>\n')
+    return pvd, times
+
+
+# ---------------------------------------------------------------------------------------
+# The cases (child process)
+
+def run_cases(plugin, pattern):
+    from paraview import servermanager as sm
+    from paraview.simple import (LoadPlugin, CreatePiecewiseFunction, GetColorTransferFunction,
+                                 Tetrahedralize, PointDatatoCellData, PVTrivialProducer,
+                                 AMRGaussianPulseSource, OpenDataFile, Delete, OutputPort)
+    ns = globals()   # LoadPlugin adds the plugin's proxies' functions here
+    LoadPlugin(plugin, remote=False, ns=ns)
+    Tornado, Sampler = ns['TornadoSource'], ns['MetropolisPointSampler']
+    Accumulator = ns['ParticleImageAccumulator']
+    loaded = sorted({line.split()[-1] for line in open('/proc/self/maps')
+                     if 'libMetropolisSampling' in line or 'MetropolisSampling.so' in line})
+    want = re.compile(pattern) if pattern else None
+    results, invariants, timings = {}, [], {}
+    scratch = tempfile.mkdtemp(prefix='metropolis_digest_')
+
+    def selected(name):
+        return want is None or want.search(name)
+
+    def record(name, parts):
+        results[name] = dict(digest=combine(parts), parts=parts)
+
+    def invariant(text, holds):
+        invariants.append([text, bool(holds)])
+
+    def producer(data):
+        tp = PVTrivialProducer()
+        tp.GetClientSideObject().SetOutput(data)
+        return tp
+
+    def set_ups(sampler):
+        sampler.UpdatePropertyInformation()
+        return int(sampler.GetPropertyValue('NumberOfSetUps'))
+
+    funnel = CreatePiecewiseFunction(Points=CORE)
+    ramp_f = CreatePiecewiseFunction(Points=RAMP_F)
+    identity = CreatePiecewiseFunction(Points=[0.0, 0.0, 0.5, 0.0, 1.0, 1.0, 0.5, 0.0])
+    lut = GetColorTransferFunction('VelocityMagnitude')
+    lut.ApplyPreset('Jet', True)
+    lut.RescaleTransferFunction(0.2, 0.32)
+
+    # name -> (proxy factory, Scalars, transfer function, extra sampler properties)
+    tornado = Tornado(Dimensions=[24, 24, 24])
+    inputs = {}
+    inputs['tornado'] = (tornado, ['POINTS', 'VelocityMagnitude'], funnel, {})
+    inputs['tornado-cells'] = (PointDatatoCellData(Input=tornado),
+                               ['CELLS', 'VelocityMagnitude'], funnel, {})
+    inputs['tornado-vector-magnitude'] = (tornado, ['POINTS', 'Velocity'], funnel,
+                                          dict(ScalarComponent=-1))
+    inputs['tornado-vector-component'] = (
+        tornado, ['POINTS', 'Velocity'],
+        CreatePiecewiseFunction(Points=[-0.3, 1.0, 0.5, 0.0, 0.0, 0.0, 0.5, 0.0,
+                                        0.3, 1.0, 0.5, 0.0]), dict(ScalarComponent=2))
+    inputs['tornado-tetrahedra'] = (Tetrahedralize(Input=Tornado(Dimensions=[16, 16, 16])),
+                                    ['POINTS', 'VelocityMagnitude'], funnel, {})
+    builders = [('image', lambda: make_image((24, 24, 24), origin=(-3.0, 2.0, 1.0),
+                                             spacing=(1.0, 0.8, 1.2))),
+                ('image-oblique', lambda: make_image((24, 24, 24), origin=(5.0, -2.0, 3.0),
+                                                     direction=rotation())),
+                ('image-hidden-cells', make_hidden_image),
+                ('image-cell-data', lambda: add_cell_field(make_image((22, 22, 22)))),
+                ('rectilinear', make_rectilinear),
+                ('structured', make_structured),
+                ('explicit-structured', make_explicit_structured),
+                ('ug-hexahedra', make_hexahedra),
+                ('ug-mixed', make_mixed),
+                ('multiblock', make_multiblock),
+                ('partitioned', make_partitioned),
+                ('collection', make_collection),
+                ('amr-nonoverlapping', make_nonoverlapping_amr)]
+    for name, build in builders:
+        scalars = ['CELLS', 'c'] if name == 'image-cell-data' else ['POINTS', 'f']
+        inputs[name] = (producer(build()), scalars, ramp_f, {})
+    pulse = AMRGaussianPulseSource()
+    inputs['amr-gaussian-pulse'] = (pulse, ['CELLS', 'Gaussian-Pulse'], identity,
+                                    dict(StepLength=2, JumpInterval=5))
+
+    def sampler_for(key, **props):
+        proxy, scalars, tf, extra = inputs[key]
+        settings = dict(Input=proxy, Scalars=scalars, NumberOfPoints=N, Seed=7,
+                        NumberOfThreads=2)
+        if tf is not None:
+            settings['TransferFunction'] = tf
+        settings.update(extra)
+        settings.update(props)
+        return catch_messages(Sampler(**settings))
+
+    def outputs(sampler, parts=None, prefix=''):
+        parts = {} if parts is None else parts
+        obj = sampler.GetClientSideObject()
+        parts[prefix + 'port0'] = digest(obj.GetOutputDataObject(0))
+        parts[prefix + 'port1'] = digest(obj.GetOutputDataObject(1))
+        return parts
+
+    message_counts = {}
+
+    def summary(sampler):
+        """What the case produced, in words (part of the record, to read)."""
+        obj = sampler.GetClientSideObject()
+        cloud, field = obj.GetOutputDataObject(0), obj.GetOutputDataObject(1)
+        method = cloud.GetFieldData().GetAbstractArray('SamplingMethod') if cloud else None
+        messages = message_counts.get(sampler.GetGlobalID(), {})
+        return (f'{cloud.GetNumberOfPoints() if cloud else None} points, '
+                f'{method.GetValue(0) if method else "no method"}, port 1 '
+                f'{field.GetClassName() if field else None}, '
+                f'{messages.get("ErrorEvent", 0)} errors, '
+                f'{messages.get("WarningEvent", 0)} warnings')
+
+    def catch_messages(sampler):
+        obj = sampler.GetClientSideObject()
+        counts = message_counts.setdefault(sampler.GetGlobalID(), {})
+
+        def seen(o, event):
+            counts[event] = counts.get(event, 0) + 1
+        for event in ('ErrorEvent', 'WarningEvent'):
+            obj.AddObserver(event, seen)
+        return sampler
+
+    def run(name, key, **props):
+        if not selected(name):
+            return None
+        start = time.perf_counter()
+        sampler = sampler_for(key, **props)
+        sampler.UpdatePipeline()
+        parts = outputs(sampler)
+        parts['setups'] = set_ups(sampler)
+        parts['summary'] = summary(sampler)
+        record(name, parts)
+        Delete(sampler)
+        timings[name] = time.perf_counter() - start
+        return results[name]
+
+    # 1. Inputs, each digested (a changed input explains a changed output).
+    for key, (proxy, _, _, _) in inputs.items():
+        if selected('input:' + key):
+            proxy.UpdatePipeline()
+            record('input:' + key, dict(data=digest(proxy.GetClientSideObject()
+                                                    .GetOutputDataObject(0))))
+
+    # 2. Every input x method x threads.
+    for key in inputs:
+        for method in METHODS:
+            got = {t: run(f'{key}/{method}/t{t}', key, SamplingMethod=method,
+                          NumberOfThreads=t) for t in THREADS}
+            if all(got.values()):
+                invariant(f'{key}/{method}: threads 1 and 2 give the same outputs',
+                          got[1]['digest'] == got[2]['digest'])
+
+    # 3. Settings, on the tornado (an image: the fast path) and the tetrahedra.
+    for key in ('tornado', 'tornado-tetrahedra', 'ug-mixed'):
+        if key not in inputs:
+            continue
+        run(f'{key}/post-classification', key, Classification='PostClassification')
+        run(f'{key}/post-classification/Metropolis', key,
+            Classification='PostClassification', SamplingMethod='Metropolis')
+        run(f'{key}/no-fast-path', key, UseImageFastPath=0, UseTetrahedralFastPath=0,
+            SamplingMethod='Metropolis')
+    run('tornado/colors', 'tornado', ColorTransferFunction=lut)
+    run('tornado/ramp (no transfer function)', 'tornado', TransferFunction=None)
+    run('tornado/paper-rules', 'tornado', SamplingMethod='Metropolis', ProposalRules='Paper')
+    run('tornado/chains-burnin-step', 'tornado', SamplingMethod='Metropolis',
+        NumberOfChains=5, BurnIn=100, StepLength=2.5, JumpInterval=0)
+    run('tornado/double-no-vertices', 'tornado', OutputPointsPrecision='Double',
+        GenerateVertices=0)
+    run('tornado/threads-0', 'tornado', NumberOfThreads=0)
+    run('tornado/no-points', 'tornado', NumberOfPoints=0)
+    run('tornado/100k-points/Metropolis', 'tornado', NumberOfPoints=100000,
+        SamplingMethod='Metropolis')
+    run('tornado-tetrahedra/100k-points', 'tornado-tetrahedra', NumberOfPoints=100000)
+    run('tornado/odd-points-3-threads', 'tornado', NumberOfPoints=12345, NumberOfThreads=3)
+    if 'multiblock' in inputs:
+        run('multiblock/post-classification', 'multiblock', Classification='PostClassification')
+        run('multiblock/colors', 'multiblock', ColorTransferFunction=lut)
+    if selected('rejected/surface'):
+        surface = producer(make_surface())
+        inputs['surface'] = (surface, ['POINTS', 'f'], ramp_f, {})
+        run('rejected/surface', 'surface')
+
+    # 4. Re-execution with only NumberOfPoints or Seed changed (the set-up is reused), and a
+    # fresh sampler with the final settings.
+    for key in ('tornado', 'tornado-tetrahedra', 'image', 'structured', 'multiblock',
+                'collection', 'amr-gaussian-pulse'):
+        name = f'{key}/re-execute'
+        if key not in inputs or not selected(name):
+            continue
+        start = time.perf_counter()
+        for method in ('Metropolis', 'Automatic'):
+            sampler = sampler_for(key, SamplingMethod=method)
+            steps = {}
+            sampler.UpdatePipeline()
+            steps['first'] = outputs(sampler)
+            sampler.NumberOfPoints = N + 5000
+            sampler.UpdatePipeline()
+            steps['points'] = outputs(sampler)
+            sampler.Seed = 11
+            sampler.UpdatePipeline()
+            steps['seed'] = outputs(sampler)
+            count = set_ups(sampler)
+            for step, parts in steps.items():
+                parts['setups-after-all'] = count
+                record(f'{name}/{method}/{step}', parts)
+            Delete(sampler)
+            fresh = sampler_for(key, SamplingMethod=method, NumberOfPoints=N + 5000, Seed=11)
+            fresh.UpdatePipeline()
+            same = outputs(fresh) == {k: v for k, v in steps['seed'].items() if 'port' in k}
+            invariant(f'{name}/{method}: the reused set-up gives what a fresh sampler gives',
+                      same)
+            invariant(f'{name}/{method}: one set-up for three executions ({count})', count == 1)
+            Delete(fresh)
+        timings[name] = time.perf_counter() - start
+
+    # 5. The accumulator: three models, one pass and streamed, with and without Source.
+    def images(name, key, passes=(1, 3), threads=(2,), source=False, sampler_props=None,
+               extra_models=True, resolution=None):
+        if key not in inputs or not selected(name):
+            return
+        start = time.perf_counter()
+        sampler = sampler_for(key, **(sampler_props or {}))
+        sampler.UpdatePipeline()
+        parts = outputs(sampler)
+        one_pass = {}
+        for model in MODELS:
+            for p in passes:
+                for t in threads:
+                    kw = dict(Input=OutputPort(sampler, 0), RenderingModel=model,
+                              NumberOfPasses=p, NumberOfThreads=t)
+                    if source:
+                        kw['Source'] = OutputPort(sampler, 1)
+                    if resolution:
+                        kw['Resolution'] = resolution
+                    acc = Accumulator(**kw)
+                    acc.UpdatePipeline()
+                    d = digest(acc.GetClientSideObject().GetOutputDataObject(0))
+                    parts[f'image:{model}/passes{p}/t{t}'] = d
+                    if p == 1:
+                        one_pass.setdefault(model, d)
+                    else:
+                        invariant(f'{name}: {model} in {p} passes = one pass (bits)',
+                                  d == one_pass.get(model))
+                    Delete(acc)
+            if len(threads) > 1:
+                invariant(f'{name}: {model} image independent of the accumulator threads',
+                          len({v for k, v in parts.items()
+                               if k.startswith(f'image:{model}/passes1/')}) == 1)
+        if extra_models:
+            acc = Accumulator(Input=OutputPort(sampler, 0), RenderingModel=MODELS[2],
+                              UseSamplerDensityField=0, NumberOfThreads=2,
+                              Resolution=resolution or [0, 0])
+            for p in passes:
+                acc.NumberOfPasses = p
+                acc.UpdatePipeline()
+                parts[f'image:AttenuatedIlluminant-from-points/passes{p}'] = digest(
+                    acc.GetClientSideObject().GetOutputDataObject(0))
+            Delete(acc)
+            acc = Accumulator(Input=OutputPort(sampler, 0), RenderingModel='Illuminant',
+                              ComputeOpacity=1, ViewDirection=[0.3, -0.5, -0.8],
+                              ViewUp=[0, 0, 1], Resolution=[40, 30], NumberOfThreads=2)
+            acc.UpdatePipeline()
+            parts['image:Illuminant-oblique-opacity'] = digest(
+                acc.GetClientSideObject().GetOutputDataObject(0))
+            Delete(acc)
+        # The sampler's own update after its consumer streamed: the proxy's request keeps
+        # the last PASS (the base build gives the last pass's points here, not the whole
+        # cloud), so this is recorded, and compared, as it is.
+        sampler.UpdatePipeline()
+        after = outputs(sampler, prefix='after-streaming:')
+        invariant(f'{name}: the sampler\'s own update after the accumulators gives the '
+                  f'whole cloud again', after['after-streaming:port0'] == parts['port0'])
+        parts.update(after)
+        parts['setups'] = set_ups(sampler)
+        record(name, parts)
+        Delete(sampler)
+        timings[name] = time.perf_counter() - start
+
+    images('accumulator/tornado-colors', 'tornado', threads=(1, 2),
+           sampler_props=dict(ColorTransferFunction=lut))
+    images('accumulator/tornado-colors/source-port1', 'tornado', passes=(1,), source=True,
+           sampler_props=dict(ColorTransferFunction=lut), extra_models=False)
+    images('accumulator/tornado-metropolis', 'tornado', passes=(1, 4),
+           sampler_props=dict(SamplingMethod='Metropolis'), extra_models=False)
+    images('accumulator/image-oblique', 'image-oblique', passes=(1, 2))
+    images('accumulator/tornado-tetrahedra', 'tornado-tetrahedra', passes=(1, 3))
+    images('accumulator/ug-mixed', 'ug-mixed', passes=(1,), extra_models=False,
+           resolution=[40, 36])
+    images('accumulator/multiblock', 'multiblock', passes=(1, 2), source=True,
+           sampler_props=dict(ColorTransferFunction=lut), resolution=[48, 40])
+    images('accumulator/amr-gaussian-pulse', 'amr-gaussian-pulse', passes=(1, 2))
+
+    # 6. A time series (.pvd of .vti): each time step, backwards and back again.
+    if selected('time-series'):
+        start = time.perf_counter()
+        pvd, times = write_time_series(scratch)
+        reader = OpenDataFile(pvd)
+        tf = CreatePiecewiseFunction(Points=[0.0, 0.0, 0.5, 0.0, 1.0, 1.0, 0.5, 0.0])
+        sampler = Sampler(Input=reader, Scalars=['POINTS', 'Blob'], TransferFunction=tf,
+                          NumberOfPoints=N, Seed=19, NumberOfThreads=2)
+        acc = Accumulator(Input=OutputPort(sampler, 0), RenderingModel='XRay',
+                          NumberOfThreads=2)
+        seen = {}
+        for t in times[::-1] + times[:1]:
+            sampler.UpdatePipeline(time=t)
+            acc.UpdatePipeline(time=t)
+            parts = outputs(sampler)
+            parts['image:XRay'] = digest(acc.GetClientSideObject().GetOutputDataObject(0))
+            if t in seen:
+                invariant(f'time-series: t = {t} again gives the same outputs',
+                          seen[t] == parts)
+            else:
+                seen[t] = parts
+                record(f'time-series/t={t}', parts)
+        Delete(acc)
+        Delete(sampler)
+        timings['time-series'] = time.perf_counter() - start
+    shutil.rmtree(scratch, ignore_errors=True)
+    return dict(plugin=plugin, loaded=loaded, cases=results, invariants=invariants,
+                timings=timings)
+
+
+# ---------------------------------------------------------------------------------------
+# Driver (parent process)
+
+if args.one:
+    start = time.perf_counter()
+    out = run_cases(args.one, args.cases)
+    out['seconds'] = time.perf_counter() - start
+    print('RESULT ' + json.dumps(out))
+    sys.exit(0)
+
+
+def run_plugin(plugin):
+    plugin = os.path.abspath(plugin)
+    if not os.path.isfile(plugin):
+        sys.exit(f'no plugin {plugin}')
+    folder = os.path.dirname(plugin)
+    env = dict(os.environ, LD_LIBRARY_PATH=folder)
+    pvpython = shutil.which('pvpython') or 'pvpython'
+    command = [pvpython, os.path.abspath(__file__), '--one', plugin]
+    if args.cases:
+        command += ['--cases', args.cases]
+    start = time.perf_counter()
+    out = subprocess.run(command, capture_output=True, text=True, env=env)
+    wall = time.perf_counter() - start
+    line = [x for x in out.stdout.splitlines() if x.startswith('RESULT ')]
+    if out.returncode != 0 or not line:
+        sys.exit(f'{plugin} failed (exit {out.returncode}):\n{out.stdout[-3000:]}\n'
+                 f'{out.stderr[-3000:]}')
+    result = json.loads(line[0][7:])
+    result['wall_seconds'] = wall
+    stray = [p for p in result['loaded'] if 'libMetropolisSampling' in p and
+             os.path.dirname(p) != folder]
+    print(f'{plugin}: {len(result["cases"])} cases in {wall:.1f} s (pvpython included)')
+    for path in result['loaded']:
+        print(f'  loaded {path}')
+    if stray:
+        print(f'  WARNING: libraries loaded from outside {folder}: {stray}')
+    broken = [text for text, holds in result['invariants'] if not holds]
+    print(f'  invariants: {len(result["invariants"]) - len(broken)} of '
+          f'{len(result["invariants"])} hold')
+    for text in broken:
+        print(f'    does not hold: {text}')
+    slow = sorted(result['timings'].items(), key=lambda kv: -kv[1])[:3]
+    print('  slowest: ' + ', '.join(f'{k} {v:.1f} s' for k, v in slow))
+    return result
+
+
+runs = []
+if args.against:
+    with open(args.against) as f:
+        saved = json.load(f)
+    saved.setdefault('plugin', args.against)
+    runs.append(saved)
+if not args.plugin:
+    sys.exit('give --plugin (one or two)')
+if len(args.plugin) + len(runs) > 2:
+    sys.exit('compare two builds at most (two --plugin, or one --plugin and --against)')
+for plugin in args.plugin:
+    runs.append(run_plugin(plugin))
+
+if args.out:
+    with open(args.out, 'w') as f:
+        json.dump(runs[-1], f, indent=1, sort_keys=True)
+    print(f'digests written to {args.out}')
+
+if len(runs) == 1:
+    for name, case in runs[0]['cases'].items():
+        print(f'{case["digest"][:16]}  {name}')
+        if args.verbose:
+            for part, value in case['parts'].items():
+                print(f'    {part}: {value}')
+    sys.exit(0)
+
+a, b = runs[0]['cases'], runs[1]['cases']
+if args.cases:
+    pattern = re.compile(args.cases)
+    a = {k: v for k, v in a.items() if pattern.search(k)}
+names = list(a) + [k for k in b if k not in a]
+width = max(len(n) for n in names)
+print(f'\nA = {runs[0]["plugin"]}\nB = {runs[1]["plugin"]}')
+print(f'{"case":<{width}} | A                | B                | same')
+differ = 0
+for name in names:
+    da, db = a.get(name), b.get(name)
+    same = da is not None and db is not None and da['digest'] == db['digest']
+    differ += not same
+    print(f'{name:<{width}} | {da["digest"][:16] if da else "(missing)       "} | '
+          f'{db["digest"][:16] if db else "(missing)       "} | {"yes" if same else "NO"}')
+    if da and db and not same:
+        for part in sorted(set(da['parts']) | set(db['parts'])):
+            if da['parts'].get(part) != db['parts'].get(part):
+                print(f'{"":<{width}}     differs: {part}: {str(da["parts"].get(part))[:16]} '
+                      f'vs {str(db["parts"].get(part))[:16]}')
+print(f'{len(names) - differ} of {len(names)} cases the same'
+      + ('' if not differ else f'; {differ} DIFFER'))
+sys.exit(1 if differ else 0)
