@@ -35,6 +35,7 @@
 #include <chrono>
 #include <cmath>
 #include <set>
+#include <sstream>
 #include <string>
 
 namespace
@@ -1332,4 +1333,28 @@ TEST(MetropolisPointSampler, AutomaticChoosesTheMethodOfLeastEffort)
     EXPECT_EQ(FieldValue(other, "AutomaticChainTau"), tau) << "the pilots' fixed seed";
     EXPECT_TRUE(SamePoints(other, run(chosen, 9, 2)));
   }
+}
+
+// PrintSelf names every property's value as the API spells it: the default method is
+// Automatic, and each method prints as its own name (a two-way ternary once printed the
+// default as "Metropolis").
+TEST(MetropolisPointSampler, PrintSelfNamesTheSamplingMethod)
+{
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  auto printed = [&sampler]()
+  {
+    std::ostringstream os;
+    sampler->Print(os);
+    const std::string text = os.str();
+    const std::size_t at = text.find("SamplingMethod: ");
+    EXPECT_NE(at, std::string::npos) << text;
+    return at == std::string::npos ? std::string()
+                                   : text.substr(at + 16, text.find('\n', at) - at - 16);
+  };
+  EXPECT_EQ(sampler->GetSamplingMethod(), vtkMetropolisPointSampler::AUTOMATIC);
+  EXPECT_EQ(printed(), "Automatic");
+  sampler->SetSamplingMethod(vtkMetropolisPointSampler::INDEPENDENT);
+  EXPECT_EQ(printed(), "Independent");
+  sampler->SetSamplingMethod(vtkMetropolisPointSampler::METROPOLIS);
+  EXPECT_EQ(printed(), "Metropolis");
 }
