@@ -9,6 +9,7 @@
 #include <vtkCellData.h>
 #include <vtkPointData.h>
 
+#include <functional>
 #include <new>
 
 namespace metropolis
@@ -65,15 +66,26 @@ bool DrawIndependently(LeafPass& r, const Density& density, PassState<Density>& 
   return report.Chosen && report.Choice.Independent;
 }
 
-template<class Density, class Write, class Progress>
-metropolis::SamplerResult Draw(bool independent, const Density& density,
-  PassState<Density>& state, const LeafPass& r, int pass, Write&& write, Progress&& progress)
+/// Which pass a leaf draws, how, and whom it tells of its progress.
+struct Drawing
 {
-  return independent
+  int Pass;
+  bool Independent;
+  std::function<bool(double)> Progress; ///< empty: no progress
+};
+
+template<class Density, class Write>
+metropolis::SamplerResult Draw(const LeafPass& r,
+  const Density& density,
+  PassState<Density>& state,
+  const Drawing& d,
+  Write&& write)
+{
+  return d.Independent
     ? metropolis::RunIndependentSamplerPass(
-        density, state.Tables, r.Settings, state.Chains, pass, r.E.Passes, write, progress)
+        density, state.Tables, r.Settings, state.Chains, d.Pass, r.E.Passes, write, d.Progress)
     : metropolis::RunSamplerPass(
-        density, state.Tables, r.Settings, state.Chains, pass, r.E.Passes, write, progress);
+        density, state.Tables, r.Settings, state.Chains, d.Pass, r.E.Passes, write, d.Progress);
 }
 
 /// The arrays a pass writes into: the shared ones, or its own (null, with an error, if
@@ -122,7 +134,7 @@ bool RunPass(LeafPass& r, const Density& density, PassState<Density>& state, int
     // Replaying a pass nobody asked for (passes requested out of order): the chains
     // must advance through it, its points go nowhere.
     auto nowhere = [](std::uint64_t, const glm::dvec3&, const metropolis::Evaluation&) {};
-    return Draw(independent, density, state, r, pass, nowhere, nullptr).Completed;
+    return Draw(r, density, state, Drawing{ pass, independent, nullptr }, nowhere).Completed;
   }
   const vtkIdType n = PassPoints(r.Settings, pass, r.E.Passes);
   PointArrays* arrays = r.Shared;
@@ -139,7 +151,7 @@ bool RunPass(LeafPass& r, const Density& density, PassState<Density>& state, int
   auto write = [arrays, at](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& e)
   { arrays->Write(at + i, x, e); };
   const metropolis::SamplerResult result =
-    Draw(independent, density, state, r, pass, write, progress);
+    Draw(r, density, state, Drawing{ pass, independent, progress }, write);
   if (result.StartFailed)
   {
     vtkErrorWithObjectMacro(r.E.Filter,

@@ -36,10 +36,23 @@ struct ExtractScalars
     std::int64_t NonFinite = 0;
   };
 
-  template<typename ArrayT, typename Out>
-  void operator()(ArrayT* array, int component, int threads, Out* out, int stride, Range& range)
-    const
+  /// Where the values go: out[stride * i] (null: the range only).
+  template<typename Out>
+  struct Target
   {
+    int Component;
+    int Threads;
+    Out* Values;
+    int Stride;
+  };
+
+  template<typename ArrayT, typename Out>
+  void operator()(ArrayT* array, const Target<Out>& target, Range& range) const
+  {
+    const int component = target.Component;
+    const int threads = target.Threads;
+    Out* out = target.Values;
+    const int stride = target.Stride;
     const auto tuples = vtk::DataArrayTupleRange(array);
     const vtkIdType n = tuples.size();
     const int width = tuples.GetTupleSize();
@@ -139,15 +152,15 @@ bool PreClassified(const SetUpOptions& options, const metropolis::DensityField& 
   return !(options.PostClassified && !field.CellCentred);
 }
 
-/// The scalars (range only when out is null) of one array, into out[stride * i].
+/// The scalars of one array into the target (its range only when it has no values).
 template<typename Out>
-void Extract(vtkDataArray* array, int component, int threads, Out* out, int stride,
+void Extract(vtkDataArray* array,
+  const ExtractScalars::Target<Out>& target,
   ExtractScalars::Range& range)
 {
-  if (!vtkArrayDispatch::Dispatch::Execute(
-        array, ExtractScalars{}, component, threads, out, stride, range))
+  if (!vtkArrayDispatch::Dispatch::Execute(array, ExtractScalars{}, target, range))
   {
-    ExtractScalars{}(array, component, threads, out, stride, range);
+    ExtractScalars{}(array, target, range);
   }
 }
 
@@ -177,7 +190,7 @@ LeafRange ExtractLeafScalars(const SamplerExecution& e,
   if (pairs && array->GetNumberOfComponents() == 1 && array->HasStandardMemoryLayout() &&
       CompactScalars(array, component))
   {
-    Extract(array, component, threads, static_cast<float*>(nullptr), 1, range);
+    Extract(array, ExtractScalars::Target<float>{ component, threads, nullptr, 1 }, range);
     if (range.NonFinite == 0)
     {
       field.ScalarInPlace = array->GetVoidPointer(0);
@@ -189,13 +202,18 @@ LeafRange ExtractLeafScalars(const SamplerExecution& e,
   if (pairs && CompactScalars(array, component))
   {
     field.Compact.resize(2 * n); // (rho, scalar) as floats: PreClassifyCompact
-    Extract(array, component, threads, field.Compact.data() + 1, 2, range);
+    Extract(array,
+      ExtractScalars::Target<float>{ component, threads, field.Compact.data() + 1, 2 },
+      range);
   }
   else
   {
     metropolis::LargeVector<double>& out = pairs ? field.Interleaved : field.Scalar;
     out.resize(pairs ? 2 * n : n);
-    Extract(array, component, threads, out.data() + (pairs ? 1 : 0), pairs ? 2 : 1, range);
+    Extract(array,
+      ExtractScalars::Target<double>{
+        component, threads, out.data() + (pairs ? 1 : 0), pairs ? 2 : 1 },
+      range);
   }
   return { range.Low, range.High, range.NonFinite };
 }
