@@ -92,19 +92,20 @@ bool DrawsByMass(const Density& density)
   return false;
 }
 /// The independent draws' block prefix sums for this density: by exact mass or by volume x
-/// bound.
+/// bound (built on `threads` threads where not yet built).
 template<class Density>
 const LargeVector<double>& IndependentPrefixFor(const SamplingTables& tables,
-  const Density& density)
+  const Density& density,
+  int threads)
 {
   if constexpr (HasCellMass<Density>::value)
   {
     if (density.DrawsCellsByMass())
     {
-      return tables.IndependentPrefix(tables.ByMass(density), true);
+      return tables.IndependentPrefix(tables.ByMass(density), true, threads);
     }
   }
-  return tables.IndependentPrefix();
+  return tables.IndependentPrefix(threads);
 }
 
 namespace detail
@@ -332,7 +333,7 @@ void SweepSlice(const Density& density,
   const std::uint64_t key = sweep.Key;
   DrawnPoint* accepted = sweep.Accepted.Points.data() + first;
   std::uint64_t count = 0;
-  SlicePipeline pipeline(tables.IndependentPrefix(), sweep, first);
+  SlicePipeline pipeline(tables.BuiltIndependentPrefix(), sweep, first);
   constexpr std::uint64_t Ring = SlicePipeline::Ring;
   std::size_t entryOf[Ring];
   glm::dvec3 pointOf[Ring];
@@ -413,7 +414,7 @@ void SweepSliceByMass(const Density& density,
   const std::uint64_t key = sweep.Key;
   DrawnPoint* accepted = sweep.Accepted.Points.data() + first;
   const double scale = tables.MassScale();
-  SlicePipeline pipeline(IndependentPrefixFor(tables, density), sweep, first);
+  SlicePipeline pipeline(tables.BuiltIndependentPrefix(), sweep, first);
   constexpr std::uint64_t Ring = SlicePipeline::Ring;
   std::int64_t cellOf[Ring][3]; // the cell's indices
   double excessOf[Ring];
@@ -497,7 +498,7 @@ void SweepRound(const Density& density,
   std::vector<std::uint64_t>& misses,
   int threads)
 {
-  const double total = IndependentPrefixFor(tables, density).back();
+  const double total = IndependentPrefixFor(tables, density, threads).back();
   const bool byMass = DrawsByMass(density);
   const std::int64_t count = static_cast<std::int64_t>(active.size());
 #pragma omp parallel num_threads(threads)
@@ -582,7 +583,7 @@ SamplerResult RunIndependentSamplerPass(const Density& density,
     }
     state.Drawn.assign(chains, 0);
     state.SweepSums.resize(chains);
-    if (IndependentPrefixFor(tables, density).empty())
+    if (IndependentPrefixFor(tables, density, settings.NumberOfThreads).empty())
     {
       result.StartFailed = true;
       return result;

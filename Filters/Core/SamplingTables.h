@@ -8,6 +8,7 @@
 #include "AliasTable.h"
 #include "DensityField.h"
 #include "MetropolisRandom.h"
+#include "Threads.h"
 
 #include <glm/glm.hpp>
 
@@ -206,17 +207,18 @@ struct SamplingTables
     return f;
   }
 
-  /// The independent draws' prefix sums of block weights, by volume x bound (built once;
-  /// call before any parallel use): blocks + 1 entries, from 0 to the total. Empty when no
-  /// cell has a positive weight or the total is not finite.
-  const LargeVector<double>& IndependentPrefix() const
+  /// The independent draws' prefix sums of block weights, by volume x bound (built once, on
+  /// `threads` threads as ResolveThreads reads it; call before any parallel use): blocks + 1
+  /// entries, from 0 to the total. Empty when no cell has a positive weight or the total is
+  /// not finite.
+  const LargeVector<double>& IndependentPrefix(int threads) const
   {
-    return this->IndependentPrefix(this->ByBound(), false);
+    return this->IndependentPrefix(this->ByBound(), false, threads);
   }
   /// The same by the weights w, which are the cells' masses (byMass) or not: the tables
   /// keep one of the two, for the density they were built from.
   template<class Weights>
-  const LargeVector<double>& IndependentPrefix(const Weights& w, bool byMass) const
+  const LargeVector<double>& IndependentPrefix(const Weights& w, bool byMass, int threads) const
   {
     if (!this->HaveIndependentCells || this->IndependentByMass != byMass)
     {
@@ -234,8 +236,9 @@ struct SamplingTables
       {
         LargeVector<float>().swap(stored);
       }
-      // The blocks' sums on all threads (first touch of the pages included), then one scan.
-#pragma omp parallel for schedule(static)
+      // The blocks' sums on the requested threads (first touch of the pages included), each
+      // block alone, then one scan in block order: the same sums whatever the count.
+#pragma omp parallel for schedule(static) num_threads(ResolveThreads(threads))
       for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks); ++b)
       {
         const std::size_t first = static_cast<std::size_t>(b) * IndependentBlock;
@@ -267,6 +270,9 @@ struct SamplingTables
     }
     return this->IndependentBlockSums;
   }
+  /// The prefix sums as IndependentPrefix last built them: a read, for the draws' parallel
+  /// loops (their run built them first).
+  const LargeVector<double>& BuiltIndependentPrefix() const { return this->IndependentBlockSums; }
   /// The entry of w[0, n) (n <= IndependentBlock, weights >= 0) where v in [0, 1) falls
   /// among their running sums: the first whose sum passes v x the total (the number of sums
   /// at or below it: they never fall), else, where v x total reached the upper edge by

@@ -17,9 +17,14 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <memory>
 #include <numeric>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 using namespace metropolis;
 
@@ -1221,7 +1226,7 @@ TEST(Sampling, StoredMassesOnlyProposeCells)
   {
     // As built: each stored mass at or above the exact one, within a float step.
     const SamplingTables built = BuildSamplingTables(grid.Density, 1);
-    ASSERT_FALSE(IndependentPrefixFor(built, grid.Density).empty());
+    ASSERT_FALSE(IndependentPrefixFor(built, grid.Density, 1).empty());
     ASSERT_EQ(built.CellMassUp.size(), built.Cells.size());
     for (std::size_t c = 0; c < built.Cells.size(); ++c)
     {
@@ -1245,7 +1250,7 @@ TEST(Sampling, StoredMassesOnlyProposeCells)
       }
     }
   };
-  ASSERT_FALSE(tables.IndependentPrefix(Inflated{ &tables, &grid.Density }, true).empty());
+  ASSERT_FALSE(tables.IndependentPrefix(Inflated{ &tables, &grid.Density }, true, 1).empty());
   double exact = 0.0, stored = 0.0;
   for (std::size_t c = 0; c < tables.Cells.size(); ++c)
   {
@@ -1424,4 +1429,101 @@ TEST(Sampling, ImageTauOfIndependentAndRepeatedPoints)
     // averaged over the bins.
     EXPECT_NEAR(tau, exact, 0.1 * exact) << "repeat probability " << r;
   }
+}
+
+namespace
+{
+// A grid density that records the largest OpenMP team any of its calls ran in: the calls the
+// tables (Summarize, SiteDensity), the independent draws' prefix sums (CellMasses) and the
+// chains (Evaluate) make of every density, so that each parallel loop over them is seen.
+struct TeamRecordingGrid : RegularGridDensity
+{
+  using RegularGridDensity::RegularGridDensity;
+  mutable std::atomic<int> LargestTeam{ 0 };
+  void Record() const
+  {
+#ifdef _OPENMP
+    const int team = omp_get_num_threads();
+    int seen = this->LargestTeam.load();
+    while (team > seen && !this->LargestTeam.compare_exchange_weak(seen, team))
+    {
+    }
+#endif
+  }
+  CellSummary Summarize(std::int64_t cell, Cursor& cursor) const
+  {
+    this->Record();
+    return this->RegularGridDensity::Summarize(cell, cursor);
+  }
+  double SiteDensity(std::int64_t site) const
+  {
+    this->Record();
+    return this->RegularGridDensity::SiteDensity(site);
+  }
+  bool Evaluate(const glm::dvec3& x, Cursor& cursor, Evaluation& e) const
+  {
+    this->Record();
+    return this->RegularGridDensity::Evaluate(x, cursor, e);
+  }
+  template<class Ids>
+  void CellMasses(const Ids& cells, std::size_t first, std::size_t end, double* masses) const
+  {
+    this->Record();
+    this->RegularGridDensity::CellMasses(cells, first, end, masses);
+  }
+};
+} // namespace
+
+// Threads.h: every parallel loop honours the requested thread count. With OpenMP offering 4
+// threads, a run asked for 1 (or 2) builds its tables, sites and independent draws' prefix
+// sums and runs both samplers in teams of at most that many (0 asks for all: 4, which shows
+// the recording sees the teams); and the tables, the prefix sums and the points are the same
+// whatever the count.
+TEST(Threads, EveryLoopHonoursTheRequestedCount)
+{
+#ifndef _OPENMP
+  GTEST_SKIP() << "built without OpenMP";
+#else
+  const int offered = omp_get_max_threads();
+  omp_set_num_threads(4);
+  DensityField field;
+  const int dims[3] = { 5, 4, 3 };
+  const TeamRecordingGrid density(
+    dims, glm::dvec3(0.0), glm::dvec3(1.0, 2.0, 0.5), SmallGrid::Fill(field, dims));
+  ASSERT_TRUE(density.DrawsCellsByMass());
+  std::vector<double> firstPrefix;
+  std::vector<glm::dvec3> firstPoints;
+  for (int threads : { 1, 2, 0 })
+  {
+    density.LargestTeam = 0;
+    SamplingTables tables = BuildSamplingTables(density, threads);
+    BuildSites(density, tables, threads);
+    SamplerSettings settings;
+    settings.NumberOfPoints = 20000;
+    settings.NumberOfChains = 8;
+    settings.NumberOfThreads = threads;
+    settings.Seed = 3;
+    std::vector<glm::dvec3> points(2 * settings.NumberOfPoints);
+    ASSERT_TRUE(RunIndependentSampler(density, tables, settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { points[i] = x; }, nullptr)
+                  .Completed);
+    ASSERT_TRUE(tables.IndependentByMass);
+    ASSERT_TRUE(RunSampler(density, tables, settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&)
+      { points[settings.NumberOfPoints + i] = x; }, nullptr)
+                  .Completed);
+    EXPECT_EQ(density.LargestTeam.load(), threads > 0 ? threads : 4)
+      << threads << " thread(s) requested";
+    const std::vector<double> prefix(
+      tables.IndependentBlockSums.begin(), tables.IndependentBlockSums.end());
+    if (firstPrefix.empty())
+    {
+      firstPrefix = prefix;
+      firstPoints = points;
+    }
+    EXPECT_TRUE(prefix == firstPrefix) << threads << " thread(s) requested";
+    EXPECT_TRUE(points == firstPoints) << threads << " thread(s) requested";
+  }
+  omp_set_num_threads(offered);
+#endif
 }
