@@ -120,8 +120,8 @@ inline std::uint64_t IndependentSweepSize(std::uint64_t chains)
 }
 /// The sweeps of a round are cut into this many slices of the cells (equal shares of the
 /// total weight), each a task for one thread that runs every chain's candidates there in
-/// turn while the slice's part of the volume stays in cache (64 slices ran the brain MRI's
-/// draws 14% slower, 1024 no faster).
+/// turn while the slice's part of the volume stays in cache (fewer, larger slices outgrow
+/// the cache; more, smaller ones gain nothing).
 constexpr std::size_t IndependentSlices = 256;
 /// How far ahead of the candidate being evaluated a slice finds its block (twice this) and
 /// its cell and point (this), loading what the next stage reads.

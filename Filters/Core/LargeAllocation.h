@@ -1,7 +1,7 @@
 // Large buffers backed by transparent huge pages where the kernel allows it (Linux
 // madvise mode, Debian's default). The chains read the per-vertex arrays at random, and a
-// fresh output of 10M points is written once: with 4 KiB pages both are dominated by TLB
-// misses and page faults (measured on the tornado 256^3: 1.6 s of set-up became 0.27 s).
+// fresh output of millions of points is written once: with 4 KiB pages both are dominated
+// by TLB misses and page faults, which huge pages mostly remove.
 // Memory from AllocateLarge is released with std::free, so VTK arrays can own it
 // (VTK_DATA_ARRAY_FREE).
 #ifndef LargeAllocation_h

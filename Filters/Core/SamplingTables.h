@@ -118,7 +118,8 @@ struct SamplingTables
   /// their sum of volume x bound, as prefix sums in the order of Cells (IndependentPrefix:
   /// entry b is the sum over the blocks before b, the last the total): built on first
   /// use, then kept with the tables (it depends on nothing else; 8 bytes a block, 1 byte a
-  /// cell; blocks of 16 ran the draws 2x slower, 4 cost 0.4 B/vertex more at 256^3).
+  /// cell): longer blocks cost each draw a longer scan inside its block, shorter ones more
+  /// memory a cell.
   static constexpr std::size_t IndependentBlock = 8;
   mutable LargeVector<double> IndependentBlockSums;
   /// Aligned with Cells, for the independent draws by mass (built with their prefix sums,
@@ -598,8 +599,8 @@ bool DrawExact(const Density& density,
     return false;
   }
   // Cumulative weights (volume x bound) per run of 4096 cells, and a scan inside the run:
-  // 2 bytes a cell instead of 8 (at 1024^3 a full cumulative array was 1.5 GB), for the few
-  // draws (one per chain) this serves.
+  // 2 bytes a cell instead of 8 (a full cumulative array would rival the density itself on
+  // the largest grids), for the few draws (one per chain) this serves.
   const std::size_t cells = tables.Cells.size();
   const std::size_t run = 4096;
   std::vector<double> cumulative((cells + run - 1) / run);
