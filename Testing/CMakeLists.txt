@@ -13,6 +13,7 @@ function (metropolis_gtest name)
 endfunction ()
 
 metropolis_gtest(TestCore)
+metropolis_gtest(TestReference)
 metropolis_gtest(TestSampler VTK::RenderingCore)
 metropolis_gtest(TestAccumulatorCore)
 metropolis_gtest(TestAccumulator VTK::RenderingCore VTK::FiltersCore)
