@@ -74,11 +74,26 @@ bool ChainStep(const Density& density,
   return true;
 }
 
+/// One uniform proposal in entry k of tables.Cells, kept with probability rho / bound_k:
+/// given that it is kept, its density in the cell is rho(x) / mass_k.
+template<class Density>
+bool TryInCell(const Density& density,
+  const SamplingTables& tables,
+  std::size_t k,
+  RandomStream& rng,
+  typename Density::Cursor& cursor,
+  glm::dvec3& x,
+  Evaluation& e)
+{
+  x = density.UniformPointInCell(tables.Cells[k], rng, cursor);
+  return density.Evaluate(x, cursor, e) && rng.Uniform() * tables.Bound(k) < e.Density;
+}
+
 /// An exact independent draw (section 2.1: under pre-classification a cell's mass is known
-/// in closed form): entry k of tables.Cells with probability mass_k / TotalMass from
-/// byMass (an alias table over the cells' exact masses, aligned with Cells), then a point of
-/// that cell with density proportional to rho there, by uniform proposals kept with
-/// probability rho / bound, the cell kept on a miss. False if a million misses in a row.
+/// in closed form): entry k with probability mass_k / TotalMass from byMass (an alias table
+/// over the cells' exact masses, aligned with Cells), then a point of that cell with density
+/// proportional to rho there (TryInCell until one is kept, the cell kept on a miss). False
+/// after a million misses in a row.
 template<class Density>
 bool DrawByMass(const Density& density,
   const SamplingTables& tables,
@@ -91,10 +106,9 @@ bool DrawByMass(const Density& density,
   const std::size_t k = byMass.Sample(rng); // P(k) = mass_k / sum of the masses
   for (int miss = 0; miss < 1000000; ++miss)
   {
-    x = density.UniformPointInCell(tables.Cells[k], rng, cursor);
-    if (density.Evaluate(x, cursor, e) && rng.Uniform() * tables.Bound(k) < e.Density)
+    if (TryInCell(density, tables, k, rng, cursor, x, e))
     {
-      return true; // density in cell k: rho(x) / mass_k
+      return true;
     }
   }
   return false;
@@ -102,9 +116,8 @@ bool DrawByMass(const Density& density,
 
 /// The rejection draw from the cells' bounds (any rho, post-classified included, where no
 /// mass is known in closed form): entry k with probability volume_k x bound_k from byBound
-/// (an alias table over those, aligned with Cells), a point uniform in it, kept with
-/// probability rho / bound_k; a miss draws the cell again. The kept point's density is
-/// rho(x) / TotalMass. False if a million misses in a row.
+/// (an alias table over those, aligned with Cells), then TryInCell; a miss draws the cell
+/// again, so the kept point's density is rho(x) / TotalMass. False after a million misses.
 template<class Density>
 bool DrawByBound(const Density& density,
   const SamplingTables& tables,
@@ -114,11 +127,10 @@ bool DrawByBound(const Density& density,
   glm::dvec3& x,
   Evaluation& e)
 {
+  // P(k) = volume_k bound_k / their sum, P(kept | k) = mass_k / (volume_k bound_k).
   for (int miss = 0; miss < 1000000; ++miss)
   {
-    const std::size_t k = byBound.Sample(rng); // P(k) = volume_k bound_k / their sum
-    x = density.UniformPointInCell(tables.Cells[k], rng, cursor);
-    if (density.Evaluate(x, cursor, e) && rng.Uniform() * tables.Bound(k) < e.Density)
+    if (TryInCell(density, tables, byBound.Sample(rng), rng, cursor, x, e))
     {
       return true;
     }

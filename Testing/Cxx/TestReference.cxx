@@ -284,20 +284,20 @@ TEST(Reference, DrawsFollowTheExactMasses)
   const std::vector<double> p = grid.CellProbabilities(tables);
   auto cell = [](const glm::dvec3& x) { return GridBin(x, 1); };
   const std::uint64_t n = 200000;
-  ExpectMasses(Counts(ReferenceDraws(grid.Density, n,
-                        [&](RandomStream& rng, auto& cursor, glm::dvec3& x, Evaluation& e) {
-                          return reference::DrawByMass(
-                            grid.Density, tables, byMass, rng, cursor, x, e);
-                        }),
-                 p.size(), cell),
-    p, "grid, reference by mass");
-  ExpectMasses(Counts(ReferenceDraws(grid.Density, n,
-                        [&](RandomStream& rng, auto& cursor, glm::dvec3& x, Evaluation& e) {
-                          return reference::DrawByBound(
-                            grid.Density, tables, byBound, rng, cursor, x, e);
-                        }),
-                 p.size(), cell),
-    p, "grid, reference by bound");
+  for (const bool drawByMass : { true, false })
+  {
+    const std::vector<glm::dvec3> points = ReferenceDraws(grid.Density,
+      n,
+      [&](RandomStream& rng, auto& cursor, glm::dvec3& x, Evaluation& e)
+      {
+        return drawByMass
+                 ? reference::DrawByMass(grid.Density, tables, byMass, rng, cursor, x, e)
+                 : reference::DrawByBound(grid.Density, tables, byBound, rng, cursor, x, e);
+      });
+    ExpectMasses(Counts(points, p.size(), cell),
+      p,
+      drawByMass ? "grid, reference by mass" : "grid, reference by bound");
+  }
   const SmallTetrahedra tets;
   const SamplingTables tetTables = tets.Tables();
   const AliasTable tetByBound = ByVolumeTimesBound(tetTables);
