@@ -8,6 +8,7 @@
 #include "AliasTable.h"
 #include "DensityField.h"
 #include "MetropolisRandom.h"
+#include "Threads.h"
 
 #include <glm/glm.hpp>
 
@@ -117,7 +118,8 @@ struct SamplingTables
   /// their sum of volume x bound, as prefix sums in the order of Cells (IndependentPrefix:
   /// entry b is the sum over the blocks before b, the last the total): built on first
   /// use, then kept with the tables (it depends on nothing else; 8 bytes a block, 1 byte a
-  /// cell; blocks of 16 ran the draws 2x slower, 4 cost 0.4 B/vertex more at 256^3).
+  /// cell): longer blocks cost each draw a longer scan inside its block, shorter ones more
+  /// memory a cell.
   static constexpr std::size_t IndependentBlock = 8;
   mutable LargeVector<double> IndependentBlockSums;
   /// Aligned with Cells, for the independent draws by mass (built with their prefix sums,
@@ -206,17 +208,18 @@ struct SamplingTables
     return f;
   }
 
-  /// The independent draws' prefix sums of block weights, by volume x bound (built once;
-  /// call before any parallel use): blocks + 1 entries, from 0 to the total. Empty when no
-  /// cell has a positive weight or the total is not finite.
-  const LargeVector<double>& IndependentPrefix() const
+  /// The independent draws' prefix sums of block weights, by volume x bound (built once, on
+  /// `threads` threads as ResolveThreads reads it; call before any parallel use): blocks + 1
+  /// entries, from 0 to the total. Empty when no cell has a positive weight or the total is
+  /// not finite.
+  const LargeVector<double>& IndependentPrefix(int threads) const
   {
-    return this->IndependentPrefix(this->ByBound(), false);
+    return this->IndependentPrefix(this->ByBound(), false, threads);
   }
   /// The same by the weights w, which are the cells' masses (byMass) or not: the tables
   /// keep one of the two, for the density they were built from.
   template<class Weights>
-  const LargeVector<double>& IndependentPrefix(const Weights& w, bool byMass) const
+  const LargeVector<double>& IndependentPrefix(const Weights& w, bool byMass, int threads) const
   {
     if (!this->HaveIndependentCells || this->IndependentByMass != byMass)
     {
@@ -234,8 +237,9 @@ struct SamplingTables
       {
         LargeVector<float>().swap(stored);
       }
-      // The blocks' sums on all threads (first touch of the pages included), then one scan.
-#pragma omp parallel for schedule(static)
+      // The blocks' sums on the requested threads (first touch of the pages included), each
+      // block alone, then one scan in block order: the same sums whatever the count.
+#pragma omp parallel for schedule(static) num_threads(ResolveThreads(threads))
       for (std::int64_t b = 0; b < static_cast<std::int64_t>(blocks); ++b)
       {
         const std::size_t first = static_cast<std::size_t>(b) * IndependentBlock;
@@ -267,6 +271,9 @@ struct SamplingTables
     }
     return this->IndependentBlockSums;
   }
+  /// The prefix sums as IndependentPrefix last built them: a read, for the draws' parallel
+  /// loops (their run built them first).
+  const LargeVector<double>& BuiltIndependentPrefix() const { return this->IndependentBlockSums; }
   /// The entry of w[0, n) (n <= IndependentBlock, weights >= 0) where v in [0, 1) falls
   /// among their running sums: the first whose sum passes v x the total (the number of sums
   /// at or below it: they never fall), else, where v x total reached the upper edge by
@@ -592,8 +599,8 @@ bool DrawExact(const Density& density,
     return false;
   }
   // Cumulative weights (volume x bound) per run of 4096 cells, and a scan inside the run:
-  // 2 bytes a cell instead of 8 (at 1024^3 a full cumulative array was 1.5 GB), for the few
-  // draws (one per chain) this serves.
+  // 2 bytes a cell instead of 8 (a full cumulative array would rival the density itself on
+  // the largest grids), for the few draws (one per chain) this serves.
   const std::size_t cells = tables.Cells.size();
   const std::size_t run = 4096;
   std::vector<double> cumulative((cells + run - 1) / run);

@@ -11,42 +11,25 @@
 #include "Core/SamplingTables.h"
 #include "Core/TetrahedralMeshDensity.h"
 #include "Core/TransferFunction.h"
+#include "CoreTestFields.h"
 
 #include <vtkNew.h>
 #include <vtkPiecewiseFunction.h>
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <memory>
 #include <numeric>
 
-using namespace metropolis;
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
-namespace
-{
-// Pearson's statistic against expected probabilities.
-double ChiSquare(const std::vector<double>& counts, const std::vector<double>& p, double n)
-{
-  double chi2 = 0.0;
-  for (std::size_t i = 0; i < counts.size(); ++i)
-  {
-    if (p[i] > 0)
-    {
-      const double e = n * p[i];
-      chi2 += (counts[i] - e) * (counts[i] - e) / e;
-    }
-  }
-  return chi2;
-}
-// The chi-square quantile for a small false-alarm rate (Wilson-Hilferty, z = 4.26: p = 1e-5).
-double ChiSquareBound(double dof)
-{
-  const double z = 4.26;
-  const double a = 2.0 / (9.0 * dof);
-  return dof * std::pow(1.0 - a + z * std::sqrt(a), 3.0);
-}
-}
+using namespace metropolis;
+using namespace coretest;
+
 
 // The same seed and stream index reproduce the sequence; different streams differ.
 TEST(RandomStream, ReproducibleAndDistinctStreams)
@@ -318,47 +301,6 @@ TEST(Kernels, CubeQuadrature)
 
 namespace
 {
-// A 5x4x3-point grid with a density that vanishes on part of it.
-struct SmallGrid
-{
-  int Dims[3] = { 5, 4, 3 };
-  DensityField Field;
-  RegularGridDensity Density;
-  SmallGrid()
-    : Density(Dims, glm::dvec3(0.0), glm::dvec3(1.0, 2.0, 0.5), Fill(Field, Dims))
-  {
-  }
-  static const DensityField& Fill(DensityField& f, const int dims[3])
-  {
-    RandomStream rng(21);
-    const int n = dims[0] * dims[1] * dims[2];
-    for (int i = 0; i < n; ++i)
-    {
-      const double v = rng.Uniform() < 0.3 ? 0.0 : rng.Uniform();
-      f.Scalar.push_back(v);
-      f.Density.push_back(v);
-    }
-    return f;
-  }
-  std::vector<double> CellProbabilities(const SamplingTables& tables) const
-  {
-    auto cursor = this->Density.NewCursor();
-    std::vector<double> p(static_cast<std::size_t>(this->Density.NumberOfCells()), 0.0);
-    for (std::int64_t c = 0; c < this->Density.NumberOfCells(); ++c)
-    {
-      p[c] = this->Density.Summarize(c, cursor).Mass / tables.TotalMass;
-    }
-    return p;
-  }
-  std::int64_t CellOf(const glm::dvec3& x) const
-  {
-    const int i = std::min(static_cast<int>(x.x / 1.0), Dims[0] - 2);
-    const int j = std::min(static_cast<int>(x.y / 2.0), Dims[1] - 2);
-    const int k = std::min(static_cast<int>(x.z / 0.5), Dims[2] - 2);
-    return i + (Dims[0] - 1) * (j + (Dims[1] - 1) * k);
-  }
-};
-
 // Run the sampler and return (cell of each point, chain offsets).
 std::vector<std::int64_t> SampleCells(const SmallGrid& grid,
   const SamplingTables& tables,
@@ -864,86 +806,6 @@ TEST(Sampling, InterleavedLayoutChangesNothing)
 
 namespace
 {
-// Tetrahedra: a 3x3x3 lattice of unit cubes, each cut into Kuhn's 6 tetrahedra (conforming),
-// with a random density that vanishes at some vertices.
-struct SmallTetrahedra
-{
-  std::vector<double> Points;
-  std::vector<std::int64_t> Ids;
-  DensityField Field;
-  std::unique_ptr<TetrahedralMeshDensity> Density;
-  SmallTetrahedra()
-  {
-    const int n = 4; // points per axis
-    RandomStream rng(5);
-    for (int k = 0; k < n; ++k)
-      for (int j = 0; j < n; ++j)
-        for (int i = 0; i < n; ++i)
-        {
-          this->Points.insert(this->Points.end(), { double(i), double(j), 1.5 * k });
-          const double v = rng.Uniform() < 0.3 ? 0.0 : rng.Uniform();
-          this->Field.Scalar.push_back(v);
-          this->Field.Density.push_back(v);
-        }
-    auto id = [n](int i, int j, int k) { return std::int64_t(i + n * (j + n * k)); };
-    const int perms[6][3] = {
-      { 0, 1, 2 }, { 0, 2, 1 }, { 1, 0, 2 }, { 1, 2, 0 }, { 2, 0, 1 }, { 2, 1, 0 }
-    };
-    for (int k = 0; k + 1 < n; ++k)
-      for (int j = 0; j + 1 < n; ++j)
-        for (int i = 0; i + 1 < n; ++i)
-          for (const auto& p : perms)
-          {
-            int v[3] = { i, j, k };
-            this->Ids.push_back(id(v[0], v[1], v[2]));
-            for (int s = 0; s < 3; ++s)
-            {
-              ++v[p[s]];
-              this->Ids.push_back(id(v[0], v[1], v[2]));
-            }
-          }
-    this->Density = std::make_unique<TetrahedralMeshDensity>(this->Points.data(),
-      std::int64_t(this->Points.size() / 3),
-      this->Ids.data(),
-      std::int64_t(this->Ids.size() / 4),
-      this->Field,
-      2);
-  }
-  /// The independent sampler's part of the tables (the filter builds them from VTK's cells):
-  /// the tetrahedra with a positive corner, their volumes and corner maxima.
-  SamplingTables Tables() const
-  {
-    SamplingTables t;
-    const std::int64_t cells = std::int64_t(this->Ids.size() / 4);
-    std::vector<double> bounds;
-    t.Cells.Reserve(cells, std::size_t(cells));
-    for (std::int64_t c = 0; c < cells; ++c)
-    {
-      glm::dvec3 p[4];
-      double bound = 0.0;
-      for (int v = 0; v < 4; ++v)
-      {
-        const std::int64_t id = this->Ids[std::size_t(4 * c + v)];
-        p[v] = glm::dvec3(this->Points[3 * id], this->Points[3 * id + 1], this->Points[3 * id + 2]);
-        bound = std::max(bound, this->Field.Density[std::size_t(id)]);
-      }
-      if (bound > 0.0)
-      {
-        t.Cells.Append(c);
-        t.CellVolume.push_back(
-          std::abs(glm::dot(p[1] - p[0], glm::cross(p[2] - p[0], p[3] - p[0]))) / 6.0);
-        bounds.push_back(bound);
-      }
-    }
-    t.BoundScale = *std::max_element(bounds.begin(), bounds.end());
-    for (double b : bounds)
-    {
-      t.CellBound.push_back(RelativeBoundUp(b, t.BoundScale));
-    }
-    return t;
-  }
-};
-
 // The documented independent draws, one chain and one candidate at a time: sweeps of
 // m = min(2^16, max(4096, 2^20 / chains), points still to draw) candidates; per sweep m + 1
 // exponential numbers from the chain's stream (their partial sums over the total, times
@@ -1221,7 +1083,7 @@ TEST(Sampling, StoredMassesOnlyProposeCells)
   {
     // As built: each stored mass at or above the exact one, within a float step.
     const SamplingTables built = BuildSamplingTables(grid.Density, 1);
-    ASSERT_FALSE(IndependentPrefixFor(built, grid.Density).empty());
+    ASSERT_FALSE(IndependentPrefixFor(built, grid.Density, 1).empty());
     ASSERT_EQ(built.CellMassUp.size(), built.Cells.size());
     for (std::size_t c = 0; c < built.Cells.size(); ++c)
     {
@@ -1245,7 +1107,7 @@ TEST(Sampling, StoredMassesOnlyProposeCells)
       }
     }
   };
-  ASSERT_FALSE(tables.IndependentPrefix(Inflated{ &tables, &grid.Density }, true).empty());
+  ASSERT_FALSE(tables.IndependentPrefix(Inflated{ &tables, &grid.Density }, true, 1).empty());
   double exact = 0.0, stored = 0.0;
   for (std::size_t c = 0; c < tables.Cells.size(); ++c)
   {
@@ -1424,4 +1286,101 @@ TEST(Sampling, ImageTauOfIndependentAndRepeatedPoints)
     // averaged over the bins.
     EXPECT_NEAR(tau, exact, 0.1 * exact) << "repeat probability " << r;
   }
+}
+
+namespace
+{
+// A grid density that records the largest OpenMP team any of its calls ran in: the calls the
+// tables (Summarize, SiteDensity), the independent draws' prefix sums (CellMasses) and the
+// chains (Evaluate) make of every density, so that each parallel loop over them is seen.
+struct TeamRecordingGrid : RegularGridDensity
+{
+  using RegularGridDensity::RegularGridDensity;
+  mutable std::atomic<int> LargestTeam{ 0 };
+  void Record() const
+  {
+#ifdef _OPENMP
+    const int team = omp_get_num_threads();
+    int seen = this->LargestTeam.load();
+    while (team > seen && !this->LargestTeam.compare_exchange_weak(seen, team))
+    {
+    }
+#endif
+  }
+  CellSummary Summarize(std::int64_t cell, Cursor& cursor) const
+  {
+    this->Record();
+    return this->RegularGridDensity::Summarize(cell, cursor);
+  }
+  double SiteDensity(std::int64_t site) const
+  {
+    this->Record();
+    return this->RegularGridDensity::SiteDensity(site);
+  }
+  bool Evaluate(const glm::dvec3& x, Cursor& cursor, Evaluation& e) const
+  {
+    this->Record();
+    return this->RegularGridDensity::Evaluate(x, cursor, e);
+  }
+  template<class Ids>
+  void CellMasses(const Ids& cells, std::size_t first, std::size_t end, double* masses) const
+  {
+    this->Record();
+    this->RegularGridDensity::CellMasses(cells, first, end, masses);
+  }
+};
+} // namespace
+
+// Threads.h: every parallel loop honours the requested thread count. With OpenMP offering 4
+// threads, a run asked for 1 (or 2) builds its tables, sites and independent draws' prefix
+// sums and runs both samplers in teams of at most that many (0 asks for all: 4, which shows
+// the recording sees the teams); and the tables, the prefix sums and the points are the same
+// whatever the count.
+TEST(Threads, EveryLoopHonoursTheRequestedCount)
+{
+#ifndef _OPENMP
+  GTEST_SKIP() << "built without OpenMP";
+#else
+  const int offered = omp_get_max_threads();
+  omp_set_num_threads(4);
+  DensityField field;
+  const int dims[3] = { 5, 4, 3 };
+  const TeamRecordingGrid density(
+    dims, glm::dvec3(0.0), glm::dvec3(1.0, 2.0, 0.5), SmallGrid::Fill(field, dims));
+  ASSERT_TRUE(density.DrawsCellsByMass());
+  std::vector<double> firstPrefix;
+  std::vector<glm::dvec3> firstPoints;
+  for (int threads : { 1, 2, 0 })
+  {
+    density.LargestTeam = 0;
+    SamplingTables tables = BuildSamplingTables(density, threads);
+    BuildSites(density, tables, threads);
+    SamplerSettings settings;
+    settings.NumberOfPoints = 20000;
+    settings.NumberOfChains = 8;
+    settings.NumberOfThreads = threads;
+    settings.Seed = 3;
+    std::vector<glm::dvec3> points(2 * settings.NumberOfPoints);
+    ASSERT_TRUE(RunIndependentSampler(density, tables, settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { points[i] = x; }, nullptr)
+                  .Completed);
+    ASSERT_TRUE(tables.IndependentByMass);
+    ASSERT_TRUE(RunSampler(density, tables, settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&)
+      { points[settings.NumberOfPoints + i] = x; }, nullptr)
+                  .Completed);
+    EXPECT_EQ(density.LargestTeam.load(), threads > 0 ? threads : 4)
+      << threads << " thread(s) requested";
+    const std::vector<double> prefix(
+      tables.IndependentBlockSums.begin(), tables.IndependentBlockSums.end());
+    if (firstPrefix.empty())
+    {
+      firstPrefix = prefix;
+      firstPoints = points;
+    }
+    EXPECT_TRUE(prefix == firstPrefix) << threads << " thread(s) requested";
+    EXPECT_TRUE(points == firstPoints) << threads << " thread(s) requested";
+  }
+  omp_set_num_threads(offered);
+#endif
 }
