@@ -58,12 +58,22 @@ vtk_module_add_module(MetropolisSampling::Filters
     MetropolisImageGeometry.cxx
     MetropolisPipelineHelpers.cxx
     MetropolisSupportDepth.cxx
+    ParticleImageDepth.cxx
+    ParticleImageInputs.cxx
+    ParticleImageReduction.cxx
+    ParticleImageRun.cxx
+    ParticleImageWriter.cxx
   PRIVATE_HEADERS ${core_headers}
     MetropolisDataSetDensity.h
     MetropolisImageGeometry.h
     MetropolisLargeArrays.h
     MetropolisPipelineHelpers.h
-    MetropolisSupportDepth.h)
+    MetropolisSupportDepth.h
+    ParticleImageDepth.h
+    ParticleImageInputs.h
+    ParticleImageReduction.h
+    ParticleImageRun.h
+    ParticleImageWriter.h)
 vtk_module_link(MetropolisSampling::Filters PRIVATE MetropolisCore)
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   vtk_module_compile_options(MetropolisSampling::Filters PRIVATE -Wall -Wextra)

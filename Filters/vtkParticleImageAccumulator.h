@@ -60,12 +60,13 @@
 #include "MetropolisSamplingFiltersModule.h"
 #include "vtkImageAlgorithm.h"
 
-#include <cstdint> // for WriteImage
-#include <vector>  // for CheckDensities
-
 namespace metropolis
 {
-class ImagePlane; // Filters/Core/ImagePlane.h (private)
+class ImagePlane;              // Filters/Core/ImagePlane.h (private)
+struct ImageGeometry;          // Filters/MetropolisImageGeometry.h
+class ParticleImageRun;        // Filters/ParticleImageRun.h
+struct ParticleImageExecution; // Filters/ParticleImageInputs.h
+class RankCheckpoint;          // Filters/ParticleImageReduction.h
 }
 
 class vtkMultiProcessController;
@@ -263,28 +264,31 @@ protected:
   vtkMultiProcessController* Controller = nullptr;
 
 private:
-  class vtkInternals; // the run in progress: begin, accumulate a pass, finish
+  // The run in progress: begin, accumulate a pass, finish.
+  using vtkInternals = metropolis::ParticleImageRun;
   vtkInternals* Internals;
 
   vtkParticleImageAccumulator(const vtkParticleImageAccumulator&) = delete;
   void operator=(const vtkParticleImageAccumulator&) = delete;
 
   bool BoundsFromUpdatedInput(double bounds[6]);
-  /// The point array "Density" of one point set as doubles (a pointer into the array, or
-  /// into `converted`); false, with an error, if it is missing, misshapen or negative.
-  bool CheckDensities(vtkPointSet* input,
-    bool allowEmpty,
-    const double*& density,
-    std::vector<double>& converted);
+  /// Resolution 0: the size from the source's geometry, or from the updated input's bounds.
+  bool AutomaticResolution(metropolis::ImageGeometry& geometry,
+    bool haveBounds,
+    bool haveImage,
+    int size[2]);
   bool UpdatingInput = false; ///< BoundsFromUpdatedInput is updating the input
   // The steps of RequestData.
-  class vtkExecution;     // what one execution sees: its inputs as leaves, the image plane
+  // What one execution sees: its inputs as leaves, the image plane.
+  using vtkExecution = metropolis::ParticleImageExecution;
+  bool SetUpExecution(vtkInformationVector** inputVector, vtkInformation* outInfo, vtkExecution& e);
   bool CheckParameters(); ///< AttenuationA and MaximumIntensity positive and finite
   bool GatherInputs(vtkDataObject* input, vtkDataObject* source, vtkExecution& e);
   bool SetUpPlane(vtkInformation* outInfo, vtkExecution& e);
   bool CheckPass(vtkDataObject* meta, int passes);
   bool GatherOccluder(vtkImageData* occluder, vtkExecution& e);
-  void WriteImage(const vtkExecution& e, std::uint64_t totalPoints, vtkImageData* output);
+  bool BeginRun(vtkExecution& e, metropolis::RankCheckpoint& checkpoint);
+  void FinishImage(const vtkExecution& e, vtkImageData* output);
 };
 
 #endif
