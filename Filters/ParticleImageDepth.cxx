@@ -99,9 +99,8 @@ void FinalZMax(const std::vector<double>& fromGrid,
 {
   for (std::size_t p = 0; p < zmax.size(); ++p)
   {
-    zmax[p] = std::isfinite(fromGrid[p])
-                ? fromGrid[p]
-                : (std::isfinite(fromPoints[p]) ? fromPoints[p] : 0.0);
+    zmax[p] = std::isfinite(fromGrid[p]) ? fromGrid[p]
+                                         : (std::isfinite(fromPoints[p]) ? fromPoints[p] : 0.0);
   }
 }
 

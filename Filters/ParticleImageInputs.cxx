@@ -45,7 +45,10 @@ bool UnionOfBoundsOf(const std::vector<T*>& sets, double bounds[6])
 }
 
 template<class T>
-bool LeavesOfType(vtkDataObject* data, const char* what, std::vector<T*>& leaves, std::string& error)
+bool LeavesOfType(vtkDataObject* data,
+  const char* what,
+  std::vector<T*>& leaves,
+  std::string& error)
 {
   const char* type = std::is_same<T, vtkPointSet>::value ? "vtkPointSet" : "vtkDataSet";
   if (auto* one = T::SafeDownCast(data))
@@ -313,10 +316,9 @@ OccluderDepths ReadOccluder(vtkImageData* occluder, const ParticleImageExecution
   {
     std::ostringstream error;
     error << "The Occluder must be image data of the output's " << width << " x "
-          << (width ? e.Pixels / width : 0)
-          << " points with one depth per point (scalars); it has " << dims[0] << " x "
-          << dims[1] << " points and " << (depth ? depth->GetNumberOfTuples() : 0)
-          << " scalars.";
+          << (width ? e.Pixels / width : 0) << " points with one depth per point (scalars); it has "
+          << dims[0] << " x " << dims[1] << " points and "
+          << (depth ? depth->GetNumberOfTuples() : 0) << " scalars.";
     result.Error = error.str();
     return result;
   }

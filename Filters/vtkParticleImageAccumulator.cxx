@@ -7,12 +7,12 @@
 #include "vtkInformationMetropolisMetaDataKey.h"
 
 #include <vtkAlgorithmOutput.h>
+#include <vtkFieldData.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
 #include <vtkInformationDoubleVectorKey.h>
 #include <vtkInformationVector.h>
 #include <vtkIntArray.h>
-#include <vtkFieldData.h>
 #include <vtkMultiProcessController.h>
 #include <vtkNew.h>
 #include <vtkObjectFactory.h>
@@ -227,9 +227,8 @@ int vtkParticleImageAccumulator::RequestInformation(vtkInformation*,
   vtkInformationVector* outputVector)
 {
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
-  KnownGeometry known = GeometryFromInformation(this->GetNumberOfInputConnections(1) > 0
-      ? inputVector[1]->GetInformationObject(0)
-      : nullptr,
+  KnownGeometry known = GeometryFromInformation(
+    this->GetNumberOfInputConnections(1) > 0 ? inputVector[1]->GetInformationObject(0) : nullptr,
     inputVector[0]->GetInformationObject(0));
   int size[2] = { this->Resolution[0], this->Resolution[1] };
   if (size[0] < 0 || size[1] < 0)
@@ -318,8 +317,8 @@ bool vtkParticleImageAccumulator::GatherInputs(vtkDataObject* input,
   vtkDataObject* source,
   vtkExecution& e)
 {
-  const metropolis::GatherReport report = metropolis::GatherInputs(
-    input, source, this->UseColors, this->Internals->Scratch.Densities, e);
+  const metropolis::GatherReport report =
+    metropolis::GatherInputs(input, source, this->UseColors, this->Internals->Scratch.Densities, e);
   if (!report.Error.empty())
   {
     vtkErrorMacro(<< report.Error);
@@ -438,11 +437,10 @@ bool vtkParticleImageAccumulator::SetUpExecution(vtkInformationVector** inputVec
 {
   vtkDataObject* input = vtkDataObject::GetData(inputVector[0], 0);
   vtkDataObject* source = this->GetNumberOfInputConnections(1) > 0
-    ? vtkDataObject::GetData(inputVector[1], 0)
-    : this->SamplerDensityField();
-  vtkImageData* occluder = this->GetNumberOfInputConnections(2) > 0
-    ? vtkImageData::GetData(inputVector[2], 0)
-    : nullptr;
+                            ? vtkDataObject::GetData(inputVector[1], 0)
+                            : this->SamplerDensityField();
+  vtkImageData* occluder =
+    this->GetNumberOfInputConnections(2) > 0 ? vtkImageData::GetData(inputVector[2], 0) : nullptr;
   if (!this->CheckParameters() || !this->GatherInputs(input, source, e) ||
       !this->SetUpPlane(outInfo, e) || !this->CheckPass(e.Meta, this->NumberOfPasses) ||
       !this->GatherOccluder(occluder, e))
@@ -531,8 +529,8 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   vtkExecution e;
   e.Controller = this->Controller && this->Controller->GetNumberOfProcesses() > 1
-    ? this->Controller
-    : metropolis::DistributedController(outInfo);
+                   ? this->Controller
+                   : metropolis::DistributedController(outInfo);
   metropolis::RankCheckpoint checkpoint(this, e.Controller);
   if (!this->SetUpExecution(inputVector, outInfo, e))
   {
@@ -561,7 +559,8 @@ int vtkParticleImageAccumulator::RequestData(vtkInformation* request,
 void vtkParticleImageAccumulator::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
-  os << indent << "RenderingModel: " << metropolis::ModelName(ModelOf(this->RenderingModel)) << "\n";
+  os << indent << "RenderingModel: " << metropolis::ModelName(ModelOf(this->RenderingModel))
+     << "\n";
   os << indent << "AttenuationA: " << this->AttenuationA << "\n";
   os << indent << "MaximumIntensity: " << this->MaximumIntensity << "\n";
   os << indent << "ViewDirection: " << this->ViewDirection[0] << " " << this->ViewDirection[1]
