@@ -19,6 +19,7 @@ set(core_headers
   Core/LargeAllocation.h
   Core/ParticleAccumulator.h
   Core/RayIntegration.h
+  Core/MethodChoice.h
   Core/MetropolisChain.h
   Core/ChainKernel.h
   Core/SamplerPasses.h
@@ -30,6 +31,7 @@ set(core_headers
   Core/TetrahedralMeshDensity.h
   Core/Threads.h
   Core/PointShare.h
+  Core/ReferenceSampler.h
   Core/SamplingTables.h
   Core/TransferFunction.h)
 

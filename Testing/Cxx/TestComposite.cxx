@@ -624,7 +624,7 @@ TEST(CompositeAccumulator, LeavesReduceExactlyAsOnePointSetAndOneGrid)
 TEST(CompositeAccumulator, ACompositeInputStreamsLikeOneDataSet)
 {
   CompositeExecutive executive;
-  const double o0[3] = { 0, 0, 0 }, o1[3] = { 2.5, 0, 0 };
+  const double o0[3] = { 0, 0, 0 };
   vtkNew<vtkMultiBlockDataSet> input;
   input->SetBlock(0, Block(o0, 8, 0.25));
   input->SetBlock(1, testdata::MakeTensorGrid(testdata::UniformCoordinates(6, 2.0, 2.5),
