@@ -23,6 +23,7 @@ parser.add_argument('--points', type=int, default=10000000)
 parser.add_argument('--threads', type=int, default=1)
 parser.add_argument('--repeat', type=int, default=3)
 parser.add_argument('--grids', default='regular:64,regular:256,regular:512,tetrahedra:56')
+parser.add_argument('--method', default='Automatic', help='SamplingMethod: Metropolis, Independent or Automatic')
 parser.add_argument('--one', help=argparse.SUPPRESS)
 args = parser.parse_args()
 
@@ -41,7 +42,8 @@ def measure(plugin, kind, d):
     for n in (1000, args.points):
         sampler = ns['MetropolisPointSampler'](Input=source, Scalars=['POINTS', 'VelocityMagnitude'],
                                                TransferFunction=funnel, NumberOfPoints=n,
-                                               NumberOfThreads=args.threads)
+                                               NumberOfThreads=args.threads,
+                                               SamplingMethod=args.method)
         vtk_object = sampler.GetClientSideObject()
         vtk_object.Update()
         vtk_object.Modified()
@@ -58,7 +60,8 @@ if args.one:
     sys.exit(0)
 
 pvpython = shutil.which('pvpython') or 'pvpython'
-print(f'{args.points} points, {args.threads} thread(s), best of {args.repeat}, A = {args.a}, B = {args.b}')
+print(f'{args.points} points, {args.threads} thread(s), {args.method}, best of {args.repeat}, '
+      f'A = {args.a}, B = {args.b}')
 print('grid | A: total s | B: total s | A: chains M/s/core | B: chains M/s/core | B / A throughput')
 for item in args.grids.split(','):
     kind, d = item.split(':')
@@ -68,6 +71,7 @@ for item in args.grids.split(','):
             env = dict(os.environ, LD_LIBRARY_PATH=os.path.dirname(os.path.abspath(plugin)))
             out = subprocess.run([pvpython, __file__, '--a', args.a, '--b', args.b, '--points',
                                   str(args.points), '--threads', str(args.threads),
+                                  '--method', args.method,
                                   '--one', f'{plugin}|{kind}|{d}'],
                                  capture_output=True, text=True, env=env)
             line = [x for x in out.stdout.splitlines() if x.startswith('RESULT ')]
