@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstdint>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -84,6 +85,10 @@ struct RunOptions
   bool GenerateVertices = true;
   vtkScalarsToColors* Colors = nullptr; ///< the colour transfer function, or null
   vtkMTimeType FilterTime = 0; ///< the filter's MTime: kept chains restart when it changed
+  /// The chosen input array's name (the points' scalar is named after the array a leaf
+  /// has; this names it for a piece with no leaves).
+  std::string ArrayName;
+  bool HasArrayName = false;
 
   /// The core's settings for these options (points, seed and step are each leaf's).
   metropolis::SamplerSettings Settings() const

@@ -377,6 +377,9 @@ SamplerOptions ReadOptions(vtkMetropolisPointSampler* self)
   r.GenerateVertices = self->GetGenerateVertices();
   r.Colors = self->GetColorTransferFunction();
   r.FilterTime = self->GetMTime();
+  const char* name = self->GetInputArrayInformation(0)->Get(vtkDataObject::FIELD_NAME());
+  r.HasArrayName = name != nullptr;
+  r.ArrayName = name ? name : "";
   return o;
 }
 
@@ -447,8 +450,9 @@ bool AdoptLeaves(SamplerExecution& e, const std::optional<std::vector<Leaf>>& le
   {
     e.Leaves.emplace_back(leaf);
   }
+  const RunOptions& run = e.Options.Run;
   e.ScalarName = OutputScalarName(leaves->empty()
-      ? e.Filter->GetInputArrayInformation(0)->Get(vtkDataObject::FIELD_NAME())
+      ? (run.HasArrayName ? run.ArrayName.c_str() : nullptr)
       : leaves->front().Array->GetName());
   return true;
 }
