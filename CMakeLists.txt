@@ -26,6 +26,12 @@ set(CMAKE_LIBRARY_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR
 set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_LIBDIR}")
 set(BUILD_SHARED_LIBS ON)
 
+# The warning flags of the project's own targets, linked privately (tests, benchmarks).
+add_library(MetropolisWarnings INTERFACE)
+if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(MetropolisWarnings INTERFACE -Wall -Wextra)
+endif ()
+
 paraview_plugin_scan(
   PLUGIN_FILES "${CMAKE_CURRENT_SOURCE_DIR}/Plugin/paraview.plugin"
   PROVIDES_PLUGINS plugins
@@ -63,35 +69,15 @@ install(FILES
   DESTINATION "${CMAKE_INSTALL_LIBDIR}/cmake/MetropolisSampling"
   COMPONENT development)
 
-# The Debian package (cpack -G DEB in the build folder): everything installed, under /usr;
-# its maintainer scripts register the plugin list with ParaView (Plugin/debian).
-set(CPACK_GENERATOR DEB)
-set(CPACK_PACKAGE_NAME "paraview-plugin-metropolis-sampling")
-set(CPACK_PACKAGE_VERSION "${PROJECT_VERSION}")
-set(CPACK_PACKAGING_INSTALL_PREFIX "/usr")
-set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
-  "Grid-independent Metropolis point sampling for ParaView and VTK")
-set(CPACK_PACKAGE_CONTACT "MetropolisSampling developers <metropolis-sampling@localhost>")
-set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
-set(CPACK_DEBIAN_PACKAGE_SECTION science)
-# Built against this ParaView's VTK: the same minor version only.
-math(EXPR next_minor "${ParaView_VERSION_MINOR} + 1")
-set(CPACK_DEBIAN_PACKAGE_DEPENDS
-  "paraview (>= ${ParaView_VERSION_MAJOR}.${ParaView_VERSION_MINOR}), paraview (<< ${ParaView_VERSION_MAJOR}.${next_minor}), libgomp1")
-set(CPACK_DEBIAN_PACKAGE_SUGGESTS "paraview-dev, python3-paraview")
-set(METROPOLIS_DEB_PLUGINS_FILE
-  "/usr/${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}/MetropolisSampling.plugins.xml")
-foreach (script IN ITEMS postinst prerm)
-  configure_file("Plugin/debian/${script}.in" "${PROJECT_BINARY_DIR}/debian/${script}" @ONLY
-    FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
-      WORLD_READ WORLD_EXECUTE)
-endforeach ()
-set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
-  "${PROJECT_BINARY_DIR}/debian/postinst;${PROJECT_BINARY_DIR}/debian/prerm")
-set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
-include(CPack)
+# The Debian package (cpack -G DEB in the build folder): cmake/Packaging.cmake.
+include(cmake/Packaging.cmake)
 
-add_subdirectory(Docs/benchmarks)
+# The compiled benchmarks (Testing/Benchmarks) and the benchmarks' smoke tests: off for
+# users, on in CI (setup.sh test).
+option(METROPOLIS_BUILD_BENCHMARKS "Build the benchmark programs and their smoke tests" OFF)
+if (METROPOLIS_BUILD_BENCHMARKS)
+  add_subdirectory(Testing/Benchmarks)
+endif ()
 
 include(CTest)
 if (BUILD_TESTING)

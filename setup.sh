@@ -2,7 +2,8 @@
 # Set-up, build and the two README commands.
 #   ./setup.sh demo [args]   install what is missing, build, render the default scene
 #   ./setup.sh gui           the same, then ParaView with the plugin and its macros
-#   ./setup.sh test          install what is missing, build, run every test through ctest
+#   ./setup.sh test          install what is missing, build (with the benchmarks), run every
+#                            test through ctest
 #   ./setup.sh build         install what is missing and build
 # Debian 12 packages only; apt-get runs only when something is missing.
 set -euo pipefail
@@ -41,7 +42,7 @@ install_packages() {
 }
 
 build() {
-  cmake -S . -B build >/dev/null
+  cmake -S . -B build "$@" >/dev/null
   cmake --build build -j "$(nproc)"
 }
 
@@ -59,8 +60,9 @@ case "${1:-test}" in
     pvpython Docs/examples/default_scene.py --plugin "$PLUGIN" "$@"
     ;;
   test)
+    # The benchmarks' smoke tests too (METROPOLIS_BUILD_BENCHMARKS, off for users).
     install_packages
-    build
+    build -DMETROPOLIS_BUILD_BENCHMARKS=ON
     ctest --test-dir build --output-on-failure -j "$(nproc)"
     ;;
   gui)

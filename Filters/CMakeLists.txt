@@ -18,7 +18,6 @@ set(core_headers
   Core/ImagePlane.h
   Core/LargeAllocation.h
   Core/ParticleAccumulator.h
-  Core/RayIntegration.h
   Core/MetropolisChain.h
   Core/ChainKernel.h
   Core/SamplerPasses.h

@@ -8,7 +8,7 @@ set(_dot_source "${CMAKE_CURRENT_LIST_DIR}/Cxx/TestDataObjectTypes.cxx")
 add_executable(TestDataObjectTypes "${_dot_source}")
 target_link_libraries(TestDataObjectTypes PRIVATE SamplerTestData MetropolisSampling::Filters
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel)
-target_compile_options(TestDataObjectTypes PRIVATE -Wall -Wextra)
+target_link_libraries(TestDataObjectTypes PRIVATE MetropolisWarnings)
 # The hypertree-grid and AMR Gaussian-pulse cases use these sources (ParaView ships both).
 target_link_libraries(TestDataObjectTypes PRIVATE VTK::FiltersSources VTK::FiltersAMR)
 target_compile_definitions(TestDataObjectTypes PRIVATE DOT_HAVE_HTG_SOURCE DOT_HAVE_AMR_PULSE)

@@ -1,4 +1,4 @@
-// Power tests of the accumulator (issue 13, "the accumulator"): each is aimed at one
+// Power tests of the accumulator: each is aimed at one
 // plausible bug and fails on it. The accumulator is fed exact independent points whose
 // positions and densities this file draws itself, from a density with closed-form
 // marginals, so the expected values are exact (closed forms and this file's own

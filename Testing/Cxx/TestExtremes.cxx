@@ -1,4 +1,4 @@
-// Issue 6's extremes, each with the behaviour it specifies: huge and zero point counts,
+// The extremes, each with the behaviour it specifies: huge and zero point counts,
 // a tiny support, masses far apart, a dynamic range of 1e-300 and scalars near 1e30,
 // every VTK array type, NaN and Inf, degenerate and inverted tetrahedra, data far from the
 // origin, extreme anisotropy, one cell, and two samplers running at once.

@@ -1,4 +1,4 @@
-// Power of the sampler's statistical checks (issue 13). Two kinds of check, each shown to
+// Power of the sampler's statistical checks. Two kinds of check, each shown to
 // reject a sampler that is slightly wrong, with fixed seeds:
 //  - pooled over all cells: the score statistic, the points' mean of log(cell mean
 //    density), on a density spanning a factor 45, on an image and on graded tetrahedra.

@@ -1,4 +1,4 @@
-// Specifications of metropolis::IntegrateRays (Filters/Core/RayIntegration.h), the
+// Specifications of metropolis::IntegrateRays (Testing/Reference/RayIntegration.h), the
 // deterministic integrator of the three rendering models' per-pixel limits: at high order
 // it equals the exact column limits (computed here cell by cell, independently of the
 // density classes) on the accumulator tests' scene; it is exact for polynomials in closed

@@ -104,10 +104,10 @@ echo "run_mutations: syncing $repo (commit $commit) into $src"
   done
 if [ ! -f "$build/CMakeCache.txt" ]; then
   echo "run_mutations: configuring $build"
-  cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=Release > "$logs/configure.log" 2>&1 ||
+  cmake -S "$src" -B "$build" -DCMAKE_BUILD_TYPE=Release -DMETROPOLIS_BUILD_BENCHMARKS=ON > "$logs/configure.log" 2>&1 ||
     { tail -30 "$logs/configure.log"; echo "run_mutations: configure failed" >&2; exit 2; }
 else
-  cmake "$build" > "$logs/configure.log" 2>&1 ||
+  cmake "$build" -DMETROPOLIS_BUILD_BENCHMARKS=ON > "$logs/configure.log" 2>&1 ||
     { tail -30 "$logs/configure.log"; echo "run_mutations: configure failed" >&2; exit 2; }
 fi
 alltests="$(cd "$build" && ctest -N | sed -n 's/^ *Test *#[0-9]*: //p')"

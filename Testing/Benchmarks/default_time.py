@@ -3,8 +3,8 @@ scalars, the transfer function and 4M points) on a volume, for comparing builds 
 alternating processes (two plugins cannot load into one process):
 
     for i in 1 2 3 4 5; do
-      pvpython Docs/benchmarks/default_time.py <old build's MetropolisSampling.so> brain 5
-      pvpython Docs/benchmarks/default_time.py <this build's MetropolisSampling.so> brain 5
+      pvpython Testing/Benchmarks/default_time.py <old build's MetropolisSampling.so> brain 5
+      pvpython Testing/Benchmarks/default_time.py <this build's MetropolisSampling.so> brain 5
     done
 
 Volumes: brain, segmented, tornado (as real_volumes.py; the data in ../shared/data). A

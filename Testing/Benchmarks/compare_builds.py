@@ -6,7 +6,7 @@ best time of each is kept; the ratio B / A is what to read (the machine is share
 sampler runs twice per process and the second (warm) execution is timed; "chains" is the
 throughput beyond the set-up, as in performance.py: (N - 1000) / (t_N - t_1000).
 
-    pvpython Docs/benchmarks/compare_builds.py --a old/MetropolisSampling.so --b new/MetropolisSampling.so
+    pvpython Testing/Benchmarks/compare_builds.py --a old/MetropolisSampling.so --b new/MetropolisSampling.so
 """
 import argparse
 import json

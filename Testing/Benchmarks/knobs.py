@@ -4,7 +4,7 @@ The tornado (D^3, default transfer function), N points; for each setting: second
 (sampling only, all cores), acceptance rate and the batch-means effective sample size.
 The TV distance to the exact block masses (as in rules_bias.py) shows accuracy.
 
-    pvpython Docs/benchmarks/knobs.py --plugin build/.../MetropolisSampling.so
+    pvpython Testing/Benchmarks/knobs.py --plugin build/.../MetropolisSampling.so
 """
 from tornado_blocks import Scene, parse
 

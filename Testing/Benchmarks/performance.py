@@ -26,7 +26,7 @@ checks hold at full size and in the ctest smoke run):
   that every rate is finite and positive (if the set-up's time is not below N's, the
   chains' rate measures timing noise: raise --points).
 
-    pvpython Docs/benchmarks/performance.py --plugin build/.../MetropolisSampling.so
+    pvpython Testing/Benchmarks/performance.py --plugin build/.../MetropolisSampling.so
 """
 import argparse
 import csv

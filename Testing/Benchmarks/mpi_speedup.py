@@ -5,7 +5,7 @@ Tornado D^3, N points, the attenuated model with z_max from the grid: each repet
 changes the seed, so the sampler and the accumulator re-execute on every rank; the best of
 --repeats is printed (rank 0's wall clock, which waits for the reductions).
 
-    OMP_NUM_THREADS=1 mpirun -np 2 pvbatch Docs/benchmarks/mpi_speedup.py --plugin <so>
+    OMP_NUM_THREADS=1 mpirun -np 2 pvbatch Testing/Benchmarks/mpi_speedup.py --plugin <so>
 """
 import argparse
 import time

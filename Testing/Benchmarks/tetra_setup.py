@@ -2,7 +2,7 @@
 
 The brain MRI of ../shared/data (T1, 197 x 233 x 189), subsampled by --stride with
 ExtractSubset and cut into tetrahedra with Tetrahedralize (5 a voxel: 5.34M at stride 2),
-the transfer function of issue 15 (60:0, 90:1, 140:0.2, 255:0). It reports, in one process:
+the real volumes' transfer function (60:0, 90:1, 140:0.2, 255:0). It reports, in one process:
 
 - the set-up: the first execution with 1,000 points;
 - the chains: --points points on the kept set-up (it fails if the set-up was rebuilt);
@@ -12,7 +12,7 @@ the transfer function of issue 15 (60:0, 90:1, 140:0.2, 255:0). It reports, in o
 Without --data (the ctest smoke run) the volume is a Wavelet of --wavelet^3 points, RTData,
 with the transfer function rescaled to its range.
 
-    pvpython Docs/benchmarks/tetra_setup.py --plugin build/.../MetropolisSampling.so \\
+    pvpython Testing/Benchmarks/tetra_setup.py --plugin build/.../MetropolisSampling.so \\
         --data ../shared/data/mni_icbm152_t1_2009a.vti
 """
 import argparse

@@ -7,7 +7,7 @@ independent draws of the same N (the noise floor, from the multinomial:
 E[TV] ~ sum sqrt(p (1-p) / (2 pi N))), the share of points sitting exactly on grid
 vertices, acceptance, ESS and seconds.
 
-    pvpython Docs/benchmarks/rules_bias.py --plugin build/.../MetropolisSampling.so
+    pvpython Testing/Benchmarks/rules_bias.py --plugin build/.../MetropolisSampling.so
 """
 import math
 

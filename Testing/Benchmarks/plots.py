@@ -1,18 +1,18 @@
 #!/usr/bin/env python3
 """SVG plots of the benchmark CSVs, in plain Python 3 (no matplotlib, no numpy).
 
-- Docs/benchmarks/performance.csv (performance.py): the sampler's throughput, M points
+- Testing/Benchmarks/performance.csv (performance.py): the sampler's throughput, M points
   per second per core, against the number of grid cells, for regular grids and
   tetrahedral meshes: the grid-independence curve (the paper's Fig. 13)
   -> Docs/images/throughput.svg
-- Docs/benchmarks/error_vs_time.csv (columns method, model, parameter,
+- Testing/Benchmarks/error_vs_time.csv (columns method, model, parameter,
   points_or_samples, seconds, rms_relative_error): RMS relative error against seconds,
   log-log, one line per method, one plot per rendering model
   -> Docs/images/error_vs_time_<model>.svg (and error_vs_time_tetrahedra.csv ->
   Docs/images/error_vs_time_<model>_tetrahedra.svg; error_vs_time_brain.csv and
   error_vs_time_segmented.csv, MetropolisErrorVsTime --volume brain / segmented, when
   present -> Docs/images/error_vs_time_<model>_brain.svg, _segmented.svg)
-- Docs/benchmarks/volume_mappers.csv (volume_mappers.py): first and next render seconds
+- Testing/Benchmarks/volume_mappers.csv (volume_mappers.py): first and next render seconds
   of VTK's volume mappers and of Metropolis sampling, horizontal bars on a log scale
   -> Docs/images/volume_mappers.svg
 
@@ -25,7 +25,7 @@ a plot reads is a finite number (times and rates positive, errors >= 0; a volume
 times may be empty only with a note saying why); the error CSVs hold sampler rows for
 each of the three models; and each input gave at least one plot.
 
-    python3 Docs/benchmarks/plots.py [--root REPO] [--output Docs/images]
+    python3 Testing/Benchmarks/plots.py [--root REPO] [--output Docs/images]
         [--performance CSV] [--error CSV] [--error-tetrahedra CSV] [--mappers CSV]
 """
 import argparse
@@ -454,7 +454,7 @@ def main():
     parser.add_argument('--error-segmented', default=None,
                         help='error_vs_time_segmented.csv (--volume segmented)')
     args = parser.parse_args()
-    bench = os.path.join(args.root, 'Docs', 'benchmarks')
+    bench = os.path.join(args.root, 'Testing', 'Benchmarks')
     out = args.output or os.path.join(args.root, 'Docs', 'images')
     jobs = [('performance', args.performance or os.path.join(bench, 'performance.csv'), throughput),
             ('error', args.error or os.path.join(bench, 'error_vs_time.csv'), error_vs_time),
@@ -462,7 +462,7 @@ def main():
              error_vs_time_tetrahedra),
             ('mappers', args.mappers or os.path.join(bench, 'volume_mappers.csv'), volume_mappers)]
     # The real volumes need ../shared/data to measure: plotted when their CSV is given or
-    # is in Docs/benchmarks.
+    # is in Testing/Benchmarks.
     for kind, name, plot in (('error_brain', 'error_vs_time_brain.csv', error_vs_time_brain),
                              ('error_segmented', 'error_vs_time_segmented.csv',
                               error_vs_time_segmented)):

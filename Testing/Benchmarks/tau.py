@@ -8,7 +8,7 @@ corner densities), over the columns holding at least a quarter of the mean mass;
 seeds pooled. Seconds are sampling only; "cost" = tau x seconds, the time to reach the
 independent sampler's error at this N.
 
-    pvpython Docs/benchmarks/tau.py --plugin build/.../MetropolisSampling.so
+    pvpython Testing/Benchmarks/tau.py --plugin build/.../MetropolisSampling.so
 """
 import time
 

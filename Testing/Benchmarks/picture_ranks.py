@@ -11,9 +11,9 @@ buffer and the pixels' sums every frame): the difference is what the distributed
 costs. The bytes a pixel reduces per frame are printed beside (one float of depth, then the
 model's sums: see the table in PERFORMANCE.md).
 
-    xvfb-run -a -s "-screen 0 1600x1200x24" pvpython Docs/benchmarks/picture_ranks.py --plugin $P
+    xvfb-run -a -s "-screen 0 1600x1200x24" pvpython Testing/Benchmarks/picture_ranks.py --plugin $P
     xvfb-run -a -s "-screen 0 1600x1200x24" mpirun --allow-run-as-root -np 2 pvbatch \\
-        Docs/benchmarks/picture_ranks.py --plugin $P
+        Testing/Benchmarks/picture_ranks.py --plugin $P
 """
 import argparse
 import os

@@ -34,7 +34,7 @@ points on a kept set-up (the set-up, a first run of 1,000 points, apart; see --r
 Error per second against Metropolis: (tau_M t_M) / (tau t), above 1 when the method reaches
 an image error sooner.
 
-    pvpython Docs/benchmarks/real_volumes.py --plugin build/.../MetropolisSampling.so
+    pvpython Testing/Benchmarks/real_volumes.py --plugin build/.../MetropolisSampling.so
 """
 import argparse
 import csv

@@ -54,8 +54,8 @@
 //   MetropolisErrorVsTime [--mesh image|tetrahedra] [--dimension 256 (image), 64 (tetrahedra)]
 //                         [--points 500000,1000000,... (image), 250000,...,8000000 (tetrahedra)]
 //                         [--seed 1] [--seeds 2 (at least 2)] [--attenuation 50]
-//                         [--csv Docs/benchmarks/error_vs_time.csv (image),
-//                                Docs/benchmarks/error_vs_time_tetrahedra.csv (tetrahedra)]
+//                         [--csv Testing/Benchmarks/error_vs_time.csv (image),
+//                                Testing/Benchmarks/error_vs_time_tetrahedra.csv (tetrahedra)]
 //                         [--reference S,h,Q (tetrahedra; default 8,0.025,2)]
 #include "DensityField.h"
 #include "ImagePlane.h"

@@ -4,7 +4,7 @@ The tornado (D^3, default transfer function), N points sampled once; each accumu
 configuration re-executed three times, the best time kept (the sampler does not re-run).
 Ratios are to the X-ray time of the same run.
 
-    pvpython Docs/benchmarks/accumulator.py --plugin build/.../MetropolisSampling.so
+    pvpython Testing/Benchmarks/accumulator.py --plugin build/.../MetropolisSampling.so
 """
 import argparse
 import time

@@ -1,5 +1,5 @@
 // Seconds of each SamplingMethod at equal N on the real volumes, side by side in one process
-// (issue 15's time target: Automatic at most 1.25x the chains' time).
+// (the time target: Automatic at most 1.25x the chains' time).
 //
 // Volumes: as real_volumes.py and MetropolisErrorVsTime --volume: the brain MRI (T1 through
 // 60:0, 90:1, 140:0.2, 255:0), its uint8 labels (T1 at 30 / 70 / 110) through 1.5:0, 2:1,

@@ -2,7 +2,7 @@
 # Interactive speed of the Metropolis Image representation (and of ParaView's Volume) in the
 # real ParaView GUI while a user drags the mouse in the render view.
 #
-#   Docs/benchmarks/gui_drag.sh [MODEL ...]     (default: XRay Illuminant AttenuatedIlluminant Volume)
+#   Testing/Benchmarks/gui_drag.sh [MODEL ...]     (default: XRay Illuminant AttenuatedIlluminant Volume)
 #
 # For each model: a fresh Xvfb (1600x1000x24) + openbox, `paraview --dr` with the plugin
 # (PV_PLUGIN_PATH) running gui_drag.py, which opens the MRI, samples 1M points, shows them as

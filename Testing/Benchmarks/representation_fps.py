@@ -11,7 +11,7 @@ Each rendering model and InteractivePoints value in turn; seconds per frame as t
 over the frames, frames per second as its inverse; the sampling (once) is timed apart and
 checked not to run again.
 
-    xvfb-run -a -s "-screen 0 1600x1200x24" pvpython Docs/benchmarks/representation_fps.py \
+    xvfb-run -a -s "-screen 0 1600x1200x24" pvpython Testing/Benchmarks/representation_fps.py \
         --plugin build/lib/x86_64-linux-gnu/paraview-5.11/plugins/MetropolisSampling/MetropolisSampling.so
 """
 import argparse

@@ -1,5 +1,5 @@
 // Deterministic ray integration of the three rendering models' per-pixel limits: what
-// ray casting computes for the picture the Metropolis points converge to (issue 5).
+// ray casting computes for the picture the Metropolis points converge to.
 //
 // For pixel p of a metropolis::ImagePlane (the pixels of vtkParticleImageAccumulator)
 // the column is the pixel's footprint times the depth range of the source's bounds, and

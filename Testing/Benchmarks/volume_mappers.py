@@ -22,7 +22,7 @@ really renders again. Each is the best of --repeat. For ours, "first" is samplin
 the model's image and "next" is re-projection with that model. Ratios are the mapper's
 time over ours with X-ray (first over sampling + X-ray, next over X-ray re-projection).
 
-    xvfb-run -a pvpython Docs/benchmarks/volume_mappers.py --plugin build/.../MetropolisSampling.so
+    xvfb-run -a pvpython Testing/Benchmarks/volume_mappers.py --plugin build/.../MetropolisSampling.so
 """
 import argparse
 import csv

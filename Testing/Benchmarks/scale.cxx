@@ -1,4 +1,4 @@
-// The engine at scale (issue 14): for each tornado size, the sampler's peak resident
+// The engine at scale: for each tornado size, the sampler's peak resident
 // memory beyond the input, its set-up against one read pass of the input array, the
 // re-execution after a chain knob changes, and the chains' throughput as a ratio to a plain
 // reference Metropolis loop run in the same process (so a noisy machine moves both).

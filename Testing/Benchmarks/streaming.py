@@ -6,7 +6,7 @@ K, one model; it reports the seconds of the accumulator's update (sampling plus
 accumulation), the process's peak resident memory, the points one pass holds, and checks
 that the image equals the one-pass image of the same process when --check is given.
 
-    pvpython Docs/benchmarks/streaming.py --plugin build/.../MetropolisSampling.so
+    pvpython Testing/Benchmarks/streaming.py --plugin build/.../MetropolisSampling.so
 """
 import argparse
 import csv

@@ -1,0 +1,25 @@
+# The benchmark programs (METROPOLIS_BUILD_BENCHMARKS); Testing/CMakeLists.txt runs each at
+# smoke size.
+
+# Error against time, per rendering model, against the exact limits (the test oracle
+# Testing/Reference/RayIntegration.h).
+add_executable(MetropolisErrorVsTime error_vs_time.cxx)
+target_include_directories(MetropolisErrorVsTime PRIVATE "${PROJECT_SOURCE_DIR}/Testing/Reference")
+target_link_libraries(MetropolisErrorVsTime PRIVATE MetropolisSampling::Filters MetropolisCore
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersGeneral
+  VTK::IOXML OpenMP::OpenMP_CXX MetropolisWarnings)
+target_compile_definitions(MetropolisErrorVsTime PRIVATE
+  METROPOLIS_DEFAULT_CSV="${CMAKE_CURRENT_SOURCE_DIR}/error_vs_time.csv"
+  METROPOLIS_DEFAULT_TETRAHEDRA_CSV="${CMAKE_CURRENT_SOURCE_DIR}/error_vs_time_tetrahedra.csv")
+
+# The engine at scale: memory per vertex, set-up against a read pass, re-execution, the
+# chains against a plain reference loop, streamed 1024^3.
+add_executable(MetropolisScale scale.cxx)
+target_link_libraries(MetropolisScale PRIVATE MetropolisSampling::Filters MetropolisCore
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel OpenMP::OpenMP_CXX
+  MetropolisWarnings)
+
+# Each SamplingMethod's seconds at equal N on the real volumes, side by side.
+add_executable(MetropolisMethodTime method_time.cxx)
+target_link_libraries(MetropolisMethodTime PRIVATE MetropolisSampling::Filters
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOXML MetropolisWarnings)
