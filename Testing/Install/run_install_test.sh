@@ -4,7 +4,10 @@
 # plain-C++ core's; no installed CMake file or run path naming the build or source tree;
 # the downstream C++ example (Docs/examples/cxx) configured with CMAKE_PREFIX_PATH=<prefix>
 # alone, built, run (--version, then its pipeline and checks); the pvpython example
-# loading the installed plugin by name from the prefix's plugin folder.
+# loading the installed plugin by name from the prefix's plugin folder; the package's
+# MetropolisSampling_PLUGIN_DIRECTORY, as find_package gives it, naming the prefix's own
+# plugin folder, both for this build and for one configured with the prefix /usr/local
+# (where the library folder is lib, not lib/<multiarch>), built and installed here.
 #   run_install_test.sh <build dir> <source dir> <version> <plugin dir relative to prefix>
 set -eu
 build=$(cd "$1" && pwd)
@@ -17,6 +20,23 @@ prefix=$scratch/prefix
 fail() {
   echo "FAILED: $*" >&2
   exit 1
+}
+# check_package <prefix> <plugin folder relative to it>: find_package(MetropolisSampling)
+# with CMAKE_PREFIX_PATH=<prefix> alone gives this version and, as the plugin folder, the
+# prefix's own, which holds the plugin.
+check_package() {
+  probe=$scratch/probe-$(basename "$1")
+  env -u MetropolisSampling_DIR cmake -S "$source/Testing/Install/package_probe" -B "$probe" \
+    -DCMAKE_PREFIX_PATH="$1" > "$probe.log" 2>&1 || {
+    cat "$probe.log"
+    fail "find_package(MetropolisSampling) from $1"
+  }
+  cat "$probe/package.txt"
+  grep -qx "version=$version" "$probe/package.txt" || fail "the package's version is not $version"
+  grep -qxF "plugin_directory=$1/$2" "$probe/package.txt" ||
+    fail "MetropolisSampling_PLUGIN_DIRECTORY is not $1/$2"
+  test -f "$1/$2/MetropolisSampling/MetropolisSampling.so" ||
+    fail "no MetropolisSampling/ in MetropolisSampling_PLUGIN_DIRECTORY"
 }
 
 echo "== cmake --install $build --prefix $prefix"
@@ -57,6 +77,9 @@ for library in $(grep '\.so$' "$scratch/files"); do
   echo "$library: run path ${runpath:-none}"
 done
 
+echo "== the package's variables from the prefix"
+check_package "$prefix" "$plugins"
+
 echo "== the downstream C++ example against the prefix only"
 env -u MetropolisSampling_DIR cmake -S "$source/Docs/examples/cxx" -B "$scratch/cxx" \
   -DCMAKE_PREFIX_PATH="$prefix" -DCMAKE_BUILD_TYPE=Release > "$scratch/cxx.log" 2>&1 || {
@@ -87,4 +110,19 @@ OMP_NUM_THREADS=2 pvpython --plugin-search-paths="$prefix/$plugins/MetropolisSam
   --expect-file "$prefix/$plugins/MetropolisSampling/MetropolisSampling.so" 2>&1 |
   tee "$scratch/python.log"
 [ "$(tail -n 1 "$scratch/python.log")" = passed ] || fail "the pvpython example"
+
+echo "== configured for /usr/local: built, installed into a scratch prefix, found there"
+local_build=$scratch/local-build
+local_prefix=$scratch/local
+cmake -S "$source" -B "$local_build" -DCMAKE_INSTALL_PREFIX=/usr/local -DBUILD_TESTING=OFF \
+  -DMETROPOLIS_BUILD_BENCHMARKS=OFF > "$scratch/local.log" 2>&1 &&
+  cmake --build "$local_build" -j 2 >> "$scratch/local.log" 2>&1 &&
+  cmake --install "$local_build" --prefix "$local_prefix" >> "$scratch/local.log" 2>&1 || {
+  tail -n 30 "$scratch/local.log"
+  fail "configuring, building or installing with the prefix /usr/local"
+}
+local_libdir=$(sed -n 's/^CMAKE_INSTALL_LIBDIR:PATH=//p' "$local_build/CMakeCache.txt")
+local_plugins=$local_libdir/paraview-${plugins#*/paraview-}
+echo "library folder $local_libdir, plugins in $local_plugins"
+check_package "$local_prefix" "$local_plugins"
 echo passed
