@@ -112,10 +112,11 @@ OMP_NUM_THREADS=2 pvpython --plugin-search-paths="$prefix/$plugins/MetropolisSam
 [ "$(tail -n 1 "$scratch/python.log")" = passed ] || fail "the pvpython example"
 
 echo "== configured for /usr/local: built, installed into a scratch prefix, found there"
+# Unoptimised (CMAKE_BUILD_TYPE None), to build faster: only its package is looked at.
 local_build=$scratch/local-build
 local_prefix=$scratch/local
-cmake -S "$source" -B "$local_build" -DCMAKE_INSTALL_PREFIX=/usr/local -DBUILD_TESTING=OFF \
-  -DMETROPOLIS_BUILD_BENCHMARKS=OFF > "$scratch/local.log" 2>&1 &&
+cmake -S "$source" -B "$local_build" -DCMAKE_INSTALL_PREFIX=/usr/local -DCMAKE_BUILD_TYPE=None \
+  -DBUILD_TESTING=OFF -DMETROPOLIS_BUILD_BENCHMARKS=OFF > "$scratch/local.log" 2>&1 &&
   cmake --build "$local_build" -j 2 >> "$scratch/local.log" 2>&1 &&
   cmake --install "$local_build" --prefix "$local_prefix" >> "$scratch/local.log" 2>&1 || {
   tail -n 30 "$scratch/local.log"
