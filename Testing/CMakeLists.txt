@@ -89,6 +89,7 @@ if (unit_tests)
   endfunction ()
 
   metropolis_gtest(TestCore)
+  metropolis_gtest(TestReference)
   metropolis_gtest(TestSampler VTK::RenderingCore)
   metropolis_gtest(TestAccumulatorCore)
   metropolis_gtest(TestAccumulator VTK::RenderingCore VTK::FiltersCore)
