@@ -8,6 +8,7 @@
 #include <vtkCellType.h>
 #include <vtkDataArray.h>
 #include <vtkDataSet.h>
+#include <vtkDataSetAttributes.h>
 #include <vtkGenericCell.h>
 #include <vtkIdList.h>
 #include <vtkImageData.h>
@@ -17,15 +18,18 @@
 #include <vtkRectilinearGrid.h>
 #include <vtkSmartPointer.h>
 #include <vtkStructuredGrid.h>
-#include <vtkUnstructuredGrid.h>
 #include <vtkUnsignedCharArray.h>
-#include <vtkDataSetAttributes.h>
+#include <vtkUnstructuredGrid.h>
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <glm/glm.hpp>
 #include <limits>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace metropolis
 {
@@ -36,47 +40,59 @@ namespace
 // neighbouring columns are searched), as the cells' inclusive intersection tests do.
 constexpr double FaceSlack = 1e-9;
 
-// positive[i] = value i of a one-component array is > 0 (NaN is not).
-bool PositiveValues(vtkDataArray* array,
-  vtkIdType expected,
-  const char* where,
-  std::vector<unsigned char>& positive,
-  std::string& error,
-  int threads)
+// Per-cell (or per-point) flags, or why there are none.
+struct Flags
+{
+  std::vector<unsigned char> Values;
+  std::string Error;
+  bool Ok = true;
+};
+
+Flags Failure(std::string error)
+{
+  Flags flags;
+  flags.Error = std::move(error);
+  flags.Ok = false;
+  return flags;
+}
+
+// Flag i = value i of a one-component array is > 0 (NaN is not).
+Flags PositiveValues(vtkDataArray* array, vtkIdType expected, const char* where, int threads)
 {
   if (array->GetNumberOfComponents() != 1)
   {
-    error = std::string("The Source's ") + where + " array \"Density\" has " +
-            std::to_string(array->GetNumberOfComponents()) + " components; it must have one.";
-    return false;
+    return Failure(std::string("The Source's ") + where + " array \"Density\" has " +
+                   std::to_string(array->GetNumberOfComponents()) +
+                   " components; it must have one.");
   }
   if (array->GetNumberOfTuples() != expected)
   {
-    error = std::string("The Source's ") + where + " array \"Density\" has " +
-            std::to_string(array->GetNumberOfTuples()) + " values; expected " +
-            std::to_string(expected) + ".";
-    return false;
+    return Failure(std::string("The Source's ") + where + " array \"Density\" has " +
+                   std::to_string(array->GetNumberOfTuples()) + " values; expected " +
+                   std::to_string(expected) + ".");
   }
-  positive.assign(static_cast<std::size_t>(expected), 0);
+  Flags positive;
+  positive.Values.assign(static_cast<std::size_t>(expected), 0);
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (vtkIdType i = 0; i < expected; ++i)
   {
-    positive[static_cast<std::size_t>(i)] = array->GetComponent(i, 0) > 0.0 ? 1 : 0;
+    positive.Values[static_cast<std::size_t>(i)] = array->GetComponent(i, 0) > 0.0 ? 1 : 0;
   }
-  return true;
+  return positive;
 }
 
 // Cells that carry no density whatever their Density says: ghosts another piece owns,
 // blanked cells, cells a finer AMR level covers (as the sampler leaves them out).
-void ExcludeGhostCells(vtkDataSet* source, std::vector<unsigned char>& mask)
+std::vector<unsigned char> WithoutGhostCells(vtkDataSet* source, std::vector<unsigned char> mask)
 {
   vtkUnsignedCharArray* ghosts = source->GetCellGhostArray();
   if (!ghosts)
   {
-    return;
+    return mask;
   }
   const unsigned char excluded = vtkDataSetAttributes::DUPLICATECELL |
-    vtkDataSetAttributes::HIDDENCELL | vtkDataSetAttributes::REFINEDCELL;
+                                 vtkDataSetAttributes::HIDDENCELL |
+                                 vtkDataSetAttributes::REFINEDCELL;
   const vtkIdType n = std::min<vtkIdType>(ghosts->GetNumberOfTuples(), mask.size());
   for (vtkIdType c = 0; c < n; ++c)
   {
@@ -85,6 +101,7 @@ void ExcludeGhostCells(vtkDataSet* source, std::vector<unsigned char>& mask)
       mask[static_cast<std::size_t>(c)] = 0;
     }
   }
+  return mask;
 }
 
 // Point dimensions of image data, rectilinear or structured grids with cells in 3-D.
@@ -110,9 +127,8 @@ bool StructuredDimensions(vtkDataSet* source, int dims[3])
 }
 
 // mask[cell (i, j, k)] = 1 when one of the point values at i..i+1, j..j+1, k..k+1 is.
-void StructuredCellMask(const std::vector<unsigned char>& positive,
+std::vector<unsigned char> StructuredCellMask(const std::vector<unsigned char>& positive,
   const int dims[3],
-  std::vector<unsigned char>& mask,
   int threads)
 {
   const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
@@ -146,6 +162,7 @@ void StructuredCellMask(const std::vector<unsigned char>& positive,
   }
   // Along z: the cells.
   const std::int64_t slice = (nx - 1) * (ny - 1);
+  std::vector<unsigned char> mask(static_cast<std::size_t>(slice * (nz - 1)));
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (std::int64_t k = 0; k < nz - 1; ++k)
   {
@@ -157,44 +174,16 @@ void StructuredCellMask(const std::vector<unsigned char>& positive,
       o[c] = a[c] | b[c];
     }
   }
+  return mask;
 }
 
-bool SupportMaskOf(vtkDataSet* source,
-  std::vector<unsigned char>& mask,
-  std::string& error,
+// Any cell type: a cell is flagged when one of its points is.
+std::vector<unsigned char> CellsWithPositivePoint(vtkDataSet* source,
+  const std::vector<unsigned char>& positive,
   int threads)
 {
   const vtkIdType cells = source->GetNumberOfCells();
-  if (vtkDataArray* cellDensity = source->GetCellData()->GetArray("Density"))
-  {
-    return PositiveValues(cellDensity, cells, "cell", mask, error, threads);
-  }
-  vtkDataArray* pointDensity = source->GetPointData()->GetArray("Density");
-  if (!pointDensity)
-  {
-    error = "The Source has no \"Density\" array (cell or point data) to find where rho > 0: "
-            "connect the sampler's second output (the density field), or add one.";
-    return false;
-  }
-  std::vector<unsigned char> positive;
-  if (!PositiveValues(pointDensity, source->GetNumberOfPoints(), "point", positive, error, threads))
-  {
-    return false;
-  }
-  mask.assign(static_cast<std::size_t>(cells), 0);
-  if (cells == 0)
-  {
-    return true;
-  }
-  int dims[3] = { 0, 0, 0 };
-  if (StructuredDimensions(source, dims) &&
-      static_cast<vtkIdType>(dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1) == cells)
-  {
-    // Hexahedra of a structured grid: a cell's corners are i..i+1 x j..j+1 x k..k+1, so
-    // the mask is the points' positivity ORed over neighbours along x, then y, then z.
-    StructuredCellMask(positive, dims, mask, threads);
-    return true;
-  }
+  std::vector<unsigned char> mask(static_cast<std::size_t>(cells), 0);
   {
     // The first call builds any internal structure; later calls are thread-safe.
     vtkNew<vtkIdList> ids;
@@ -217,22 +206,62 @@ bool SupportMaskOf(vtkDataSet* source,
       }
     }
   }
-  return true;
+  return mask;
+}
+
+// The cells of a point Density's support: those with a positive corner.
+std::vector<unsigned char> PointSupportCells(vtkDataSet* source,
+  const std::vector<unsigned char>& positive,
+  int threads)
+{
+  const vtkIdType cells = source->GetNumberOfCells();
+  if (cells == 0)
+  {
+    return {};
+  }
+  int dims[3] = { 0, 0, 0 };
+  if (StructuredDimensions(source, dims) &&
+      static_cast<vtkIdType>(dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1) == cells)
+  {
+    // Hexahedra of a structured grid: a cell's corners are i..i+1 x j..j+1 x k..k+1, so
+    // the mask is the points' positivity ORed over neighbours along x, then y, then z.
+    return StructuredCellMask(positive, dims, threads);
+  }
+  return CellsWithPositivePoint(source, positive, threads);
+}
+
+Flags SupportMaskOf(vtkDataSet* source, int threads)
+{
+  if (vtkDataArray* cellDensity = source->GetCellData()->GetArray("Density"))
+  {
+    return PositiveValues(cellDensity, source->GetNumberOfCells(), "cell", threads);
+  }
+  vtkDataArray* pointDensity = source->GetPointData()->GetArray("Density");
+  if (!pointDensity)
+  {
+    return Failure("The Source has no \"Density\" array (cell or point data) to find where "
+                   "rho > 0: connect the sampler's second output (the density field), or add one.");
+  }
+  Flags positive = PositiveValues(pointDensity, source->GetNumberOfPoints(), "point", threads);
+  if (!positive.Ok)
+  {
+    return positive;
+  }
+  Flags mask;
+  mask.Values = PointSupportCells(source, positive.Values, threads);
+  return mask;
 }
 
 // mask[c] = 1 where rho > 0 somewhere in cell c: its cell Density, or one of its corners'
 // point Density (rho >= 0 interpolates to 0 only if every corner is 0), ghosts left out.
-bool SupportMask(vtkDataSet* source,
-  std::vector<unsigned char>& mask,
-  std::string& error,
-  int threads)
+Flags SupportMask(vtkDataSet* source, int threads)
 {
-  if (!SupportMaskOf(source, mask, error, threads))
+  Flags mask = SupportMaskOf(source, threads);
+  if (mask.Ok)
   {
-    return false;
+    mask.Values = WithoutGhostCells(source, std::move(mask.Values));
   }
-  ExcludeGhostCells(source, mask);
-  return true;
+  return mask;
 }
 
 // The axis index (0, 1, 2) a unit vector lies along, or -1.
@@ -248,90 +277,133 @@ int AxisOf(const glm::dvec3& v)
   return -1;
 }
 
-// Image data seen along one of its axes: walk the cell columns. False when not applicable.
-bool ImageDepth(vtkDataSet* source,
+// The cell columns along one axis whose closed extents contain a coordinate.
+struct ColumnRange
+{
+  std::int64_t Lo;
+  std::int64_t Hi;
+};
+
+// Image data seen along one of its axes: the view along axis A, right along B, up along C.
+struct ColumnWalk
+{
+  double Origin[3];
+  double Spacing[3];
+  std::int64_t N[3]; // cells along each axis
+  std::int64_t Stride[3];
+  int A, B, C;
+  double SignRight, SignUp;
+  bool ViewerOnPlus; // depth z = -d.x grows along +axis A
+
+  ColumnRange Columns(int axis, double x) const
+  {
+    const double f = (x - this->Origin[axis]) / this->Spacing[axis];
+    return { std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(f - 1.0 - FaceSlack))),
+      std::min<std::int64_t>(
+        this->N[axis] - 1, static_cast<std::int64_t>(std::floor(f + FaceSlack))) };
+  }
+};
+
+std::optional<ColumnWalk> ColumnWalkOf(vtkImageData* image, const ImagePlane& plane)
+{
+  const int* dims = image->GetDimensions();
+  ColumnWalk w;
+  w.A = AxisOf(plane.Direction);
+  w.B = AxisOf(plane.Right);
+  w.C = AxisOf(plane.Up);
+  if (w.A < 0 || w.B < 0 || w.C < 0 || dims[0] < 2 || dims[1] < 2 || dims[2] < 2)
+  {
+    return std::nullopt;
+  }
+  image->GetPoint(0, w.Origin);
+  image->GetSpacing(w.Spacing);
+  for (int a = 0; a < 3; ++a)
+  {
+    w.N[a] = dims[a] - 1;
+  }
+  w.Stride[0] = 1;
+  w.Stride[1] = w.N[0];
+  w.Stride[2] = w.N[0] * w.N[1];
+  w.SignRight = plane.Right[w.B] > 0 ? 1.0 : -1.0;
+  w.SignUp = plane.Up[w.C] > 0 ? 1.0 : -1.0;
+  w.ViewerOnPlus = plane.Direction[w.A] < 0;
+  return w;
+}
+
+// The depth where the column starting at cell `base` first meets the support, seen from
+// the viewer's side: the face of that cell turned towards the viewer. -inf when it misses.
+double ColumnEntry(const ColumnWalk& w, const std::vector<unsigned char>& mask, std::int64_t base)
+{
+  const int a = w.A;
+  const double* origin = w.Origin;
+  const double* spacing = w.Spacing;
+  for (std::int64_t step = 0; step < w.N[a]; ++step)
+  {
+    const std::int64_t ka = w.ViewerOnPlus ? w.N[a] - 1 - step : step;
+    if (mask[static_cast<std::size_t>(base + ka * w.Stride[a])])
+    {
+      return w.ViewerOnPlus ? origin[a] + static_cast<double>(ka + 1) * spacing[a]
+                            : -(origin[a] + static_cast<double>(ka) * spacing[a]);
+    }
+  }
+  return -std::numeric_limits<double>::infinity();
+}
+
+// z_max of pixel p: the largest entry depth over the columns its centre lies on (more than
+// one on a face).
+double ColumnsDepth(const ColumnWalk& w,
   const ImagePlane& plane,
   const std::vector<unsigned char>& mask,
-  std::vector<double>& zmax,
+  std::int64_t p)
+{
+  const std::int64_t width = plane.Width;
+  const double u = plane.U0 + (static_cast<double>(p % width) + 0.5) * plane.Du;
+  const double v = plane.V0 + (static_cast<double>(p / width) + 0.5) * plane.Dv;
+  const ColumnRange right = w.Columns(w.B, w.SignRight * u);
+  const ColumnRange up = w.Columns(w.C, w.SignUp * v);
+  double best = -std::numeric_limits<double>::infinity();
+  for (std::int64_t ib = right.Lo; ib <= right.Hi; ++ib)
+  {
+    for (std::int64_t ic = up.Lo; ic <= up.Hi; ++ic)
+    {
+      best = std::max(best, ColumnEntry(w, mask, ib * w.Stride[w.B] + ic * w.Stride[w.C]));
+    }
+  }
+  return std::isfinite(best) ? best : std::numeric_limits<double>::quiet_NaN();
+}
+
+// Image data seen along one of its axes: walk the cell columns. None when not applicable.
+std::optional<std::vector<double>> ImageDepth(vtkDataSet* source,
+  const ImagePlane& plane,
+  const std::vector<unsigned char>& mask,
   int threads)
 {
   vtkImageData* image = AxisAlignedImage(source);
-  if (!image)
+  const std::optional<ColumnWalk> walk =
+    image ? ColumnWalkOf(image, plane) : std::optional<ColumnWalk>();
+  if (!walk)
   {
-    return false;
+    return std::nullopt;
   }
-  const int* dims = image->GetDimensions();
-  const double* spacing = image->GetSpacing();
-  const int a = AxisOf(plane.Direction);
-  const int b = AxisOf(plane.Right);
-  const int c = AxisOf(plane.Up);
-  if (a < 0 || b < 0 || c < 0 || dims[0] < 2 || dims[1] < 2 || dims[2] < 2)
-  {
-    return false;
-  }
-  double origin[3];
-  image->GetPoint(0, origin);
-  const std::int64_t n[3] = { dims[0] - 1, dims[1] - 1, dims[2] - 1 };
-  const double signRight = plane.Right[b] > 0 ? 1.0 : -1.0;
-  const double signUp = plane.Up[c] > 0 ? 1.0 : -1.0;
-  const bool viewerOnPlus = plane.Direction[a] < 0; // depth z = -d.x grows along +axis a
-  const std::int64_t stride[3] = { 1, n[0], n[0] * n[1] };
-  // The cell columns along an axis whose closed extent contains coordinate x.
-  auto columns = [&](int axis, double x, std::int64_t& lo, std::int64_t& hi)
-  {
-    const double f = (x - origin[axis]) / spacing[axis];
-    lo = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::ceil(f - 1.0 - FaceSlack)));
-    hi = std::min<std::int64_t>(n[axis] - 1, static_cast<std::int64_t>(std::floor(f + FaceSlack)));
-  };
-  const std::int64_t width = plane.Width;
-  const std::int64_t pixels = width * plane.Height;
+  const std::int64_t pixels = static_cast<std::int64_t>(plane.Width) * plane.Height;
+  std::vector<double> zmax(static_cast<std::size_t>(pixels));
 #pragma omp parallel for schedule(static) num_threads(threads)
   for (std::int64_t p = 0; p < pixels; ++p)
   {
-    const double u = plane.U0 + (static_cast<double>(p % width) + 0.5) * plane.Du;
-    const double v = plane.V0 + (static_cast<double>(p / width) + 0.5) * plane.Dv;
-    std::int64_t b0, b1, c0, c1;
-    columns(b, signRight * u, b0, b1);
-    columns(c, signUp * v, c0, c1);
-    double best = -std::numeric_limits<double>::infinity();
-    for (std::int64_t ib = b0; ib <= b1; ++ib)
-    {
-      for (std::int64_t ic = c0; ic <= c1; ++ic)
-      {
-        const std::int64_t base = ib * stride[b] + ic * stride[c];
-        for (std::int64_t step = 0; step < n[a]; ++step)
-        {
-          const std::int64_t ka = viewerOnPlus ? n[a] - 1 - step : step;
-          if (mask[static_cast<std::size_t>(base + ka * stride[a])])
-          {
-            const double z = viewerOnPlus ? origin[a] + static_cast<double>(ka + 1) * spacing[a]
-                                          : -(origin[a] + static_cast<double>(ka) * spacing[a]);
-            best = std::max(best, z);
-            break;
-          }
-        }
-      }
-    }
-    zmax[static_cast<std::size_t>(p)] =
-      std::isfinite(best) ? best : std::numeric_limits<double>::quiet_NaN();
+    zmax[static_cast<std::size_t>(p)] = ColumnsDepth(*walk, plane, mask, p);
   }
-  return true;
+  return zmax;
 }
 
-// Any data set: rasterise each support cell over the pixel centres of its projected box.
-// Every support cell rasterised over the pixel centres its projected bounding box covers;
-// the line through each centre meets the cell where CellKind::Depth says (the largest
-// depth on the line inside the cell). CellKind is made once per thread:
-//   bool Bounds(vtkIdType c, double b[6]);
-//   bool Depth(vtkIdType c, const glm::dvec3& front, const glm::dvec3& back, double& z);
-// front and back are the line's ends in front of and behind the data.
-template<class MakeKind>
-void RasteriseDepth(vtkDataSet* source,
-  const ImagePlane& plane,
-  const std::vector<unsigned char>& mask,
-  std::vector<double>& zmax,
-  int threads,
-  MakeKind&& makeKind)
+// The depths of a line's ends in front of and behind the data.
+struct LineDepths
+{
+  double Front;
+  double Back;
+};
+
+// The data's bounding box projected on the view direction, with a margin either side.
+LineDepths DataDepths(vtkDataSet* source, const ImagePlane& plane)
 {
   double bounds[6];
   source->GetBounds(bounds);
@@ -348,86 +420,143 @@ void RasteriseDepth(vtkDataSet* source,
     extent = std::max(extent, bounds[2 * a + 1] - bounds[2 * a]);
   }
   const double margin = 0.01 * std::max(extent, 1e-300);
-  const double zFront = zhi + margin;
-  const double zBack = zlo - margin;
+  return { zhi + margin, zlo - margin };
+}
 
-  const std::size_t pixels = static_cast<std::size_t>(plane.Width) * plane.Height;
-  std::vector<std::atomic<double>> best(pixels);
-  for (auto& z : best)
+// The pixels i0..i1 x j0..j1 whose centres lie in a box's projection.
+struct PixelSpan
+{
+  int I0, I1, J0, J1;
+};
+
+PixelSpan CoveredPixels(const ImagePlane& plane, const double b[6])
+{
+  double ulo = INFINITY, uhi = -INFINITY, vlo = INFINITY, vhi = -INFINITY;
+  for (int k = 0; k < 8; ++k)
   {
-    z.store(-INFINITY, std::memory_order_relaxed);
+    const glm::dvec3 p =
+      plane.Project(glm::dvec3(b[k & 1], b[2 + ((k >> 1) & 1)], b[4 + ((k >> 2) & 1)]));
+    ulo = std::min(ulo, p.x);
+    uhi = std::max(uhi, p.x);
+    vlo = std::min(vlo, p.y);
+    vhi = std::max(vhi, p.y);
   }
-  const vtkIdType cells = source->GetNumberOfCells();
-  if (cells > 0)
+  // Pixel centres U0 + (i + 1/2) du inside [ulo, uhi] (and likewise for v).
+  return { std::max(0, static_cast<int>(std::ceil((ulo - plane.U0) / plane.Du - 0.5 - FaceSlack))),
+    std::min(
+      plane.Width - 1, static_cast<int>(std::floor((uhi - plane.U0) / plane.Du - 0.5 + FaceSlack))),
+    std::max(0, static_cast<int>(std::ceil((vlo - plane.V0) / plane.Dv - 0.5 - FaceSlack))),
+    std::min(plane.Height - 1,
+      static_cast<int>(std::floor((vhi - plane.V0) / plane.Dv - 0.5 + FaceSlack))) };
+}
+
+// The largest depth per pixel so far, raised by any thread (a compare-and-swap maximum).
+struct SharedMaxima
+{
+  explicit SharedMaxima(std::size_t pixels)
+    : Slots(pixels)
   {
-    // The first calls build any internal structure; later calls are thread-safe.
+    for (auto& z : this->Slots)
+    {
+      z.store(-INFINITY, std::memory_order_relaxed);
+    }
+  }
+  void Raise(std::size_t p, double z)
+  {
+    std::atomic<double>& slot = this->Slots[p];
+    double previous = slot.load(std::memory_order_relaxed);
+    while (previous < z && !slot.compare_exchange_weak(previous, z, std::memory_order_relaxed))
+    {
+    }
+  }
+  // NaN where no line met the support.
+  std::vector<double> Depths() const
+  {
+    std::vector<double> zmax(this->Slots.size());
+    for (std::size_t p = 0; p < zmax.size(); ++p)
+    {
+      const double z = this->Slots[p].load(std::memory_order_relaxed);
+      zmax[p] = std::isfinite(z) ? z : std::numeric_limits<double>::quiet_NaN();
+    }
+    return zmax;
+  }
+
+  std::vector<std::atomic<double>> Slots;
+};
+
+// One cell over the pixel centres its projected bounding box covers; the line through each
+// centre meets the cell where Kind::Depth says.
+template<class Kind>
+void RasteriseCell(Kind& kind,
+  vtkIdType c,
+  const ImagePlane& plane,
+  const LineDepths& ends,
+  SharedMaxima& best)
+{
+  double b[6];
+  if (!kind.Bounds(c, b))
+  {
+    return;
+  }
+  const PixelSpan span = CoveredPixels(plane, b);
+  for (int j = span.J0; j <= span.J1; ++j)
+  {
+    const double v = plane.V0 + (j + 0.5) * plane.Dv;
+    for (int i = span.I0; i <= span.I1; ++i)
+    {
+      const double u = plane.U0 + (i + 0.5) * plane.Du;
+      const glm::dvec3 front = u * plane.Right + v * plane.Up - ends.Front * plane.Direction;
+      const glm::dvec3 back = u * plane.Right + v * plane.Up - ends.Back * plane.Direction;
+      if (const std::optional<double> z = kind.Depth(c, front, back))
+      {
+        best.Raise(static_cast<std::size_t>(i) + plane.Width * static_cast<std::size_t>(j), *z);
+      }
+    }
+  }
+}
+
+// The first calls build any internal structure; later calls are thread-safe.
+void BuildCellStructures(vtkDataSet* source)
+{
+  if (source->GetNumberOfCells() > 0)
+  {
     vtkNew<vtkGenericCell> cell;
     source->GetCell(0, cell);
     double b[6];
     source->GetCellBounds(0, b);
   }
+}
+
+// Any data set: every support cell rasterised over the pixel centres its projected bounding
+// box covers; the line through each centre meets the cell where CellKind::Depth says (the
+// largest depth on the line inside the cell). CellKind is made once per thread:
+//   bool Bounds(vtkIdType c, double b[6]);
+//   std::optional<double> Depth(vtkIdType c, const glm::dvec3& front, const glm::dvec3& back);
+// front and back are the line's ends in front of and behind the data.
+template<class MakeKind>
+std::vector<double> RasteriseDepth(vtkDataSet* source,
+  const ImagePlane& plane,
+  const std::vector<unsigned char>& mask,
+  int threads,
+  MakeKind&& makeKind)
+{
+  const LineDepths ends = DataDepths(source, plane);
+  SharedMaxima best(static_cast<std::size_t>(plane.Width) * plane.Height);
+  const vtkIdType cells = source->GetNumberOfCells();
+  BuildCellStructures(source);
 #pragma omp parallel num_threads(threads)
   {
     auto kind = makeKind();
 #pragma omp for schedule(dynamic, 4096)
     for (vtkIdType c = 0; c < cells; ++c)
     {
-      if (!mask[static_cast<std::size_t>(c)])
+      if (mask[static_cast<std::size_t>(c)])
       {
-        continue;
-      }
-      double b[6];
-      if (!kind.Bounds(c, b))
-      {
-        continue;
-      }
-      double ulo = INFINITY, uhi = -INFINITY, vlo = INFINITY, vhi = -INFINITY;
-      for (int k = 0; k < 8; ++k)
-      {
-        const glm::dvec3 p =
-          plane.Project(glm::dvec3(b[k & 1], b[2 + ((k >> 1) & 1)], b[4 + ((k >> 2) & 1)]));
-        ulo = std::min(ulo, p.x);
-        uhi = std::max(uhi, p.x);
-        vlo = std::min(vlo, p.y);
-        vhi = std::max(vhi, p.y);
-      }
-      // Pixel centres U0 + (i + 1/2) du inside [ulo, uhi] (and likewise for v).
-      const int i0 =
-        std::max(0, static_cast<int>(std::ceil((ulo - plane.U0) / plane.Du - 0.5 - FaceSlack)));
-      const int i1 = std::min(plane.Width - 1,
-        static_cast<int>(std::floor((uhi - plane.U0) / plane.Du - 0.5 + FaceSlack)));
-      const int j0 =
-        std::max(0, static_cast<int>(std::ceil((vlo - plane.V0) / plane.Dv - 0.5 - FaceSlack)));
-      const int j1 = std::min(plane.Height - 1,
-        static_cast<int>(std::floor((vhi - plane.V0) / plane.Dv - 0.5 + FaceSlack)));
-      for (int j = j0; j <= j1; ++j)
-      {
-        const double v = plane.V0 + (j + 0.5) * plane.Dv;
-        for (int i = i0; i <= i1; ++i)
-        {
-          const double u = plane.U0 + (i + 0.5) * plane.Du;
-          const glm::dvec3 front = u * plane.Right + v * plane.Up - zFront * plane.Direction;
-          const glm::dvec3 back = u * plane.Right + v * plane.Up - zBack * plane.Direction;
-          double z;
-          if (kind.Depth(c, front, back, z))
-          {
-            std::atomic<double>& slot =
-              best[static_cast<std::size_t>(i) + plane.Width * static_cast<std::size_t>(j)];
-            double previous = slot.load(std::memory_order_relaxed);
-            while (
-              previous < z && !slot.compare_exchange_weak(previous, z, std::memory_order_relaxed))
-            {
-            }
-          }
-        }
+        RasteriseCell(kind, c, plane, ends, best);
       }
     }
   }
-  for (std::size_t p = 0; p < pixels; ++p)
-  {
-    const double z = best[p].load(std::memory_order_relaxed);
-    zmax[p] = std::isfinite(z) ? z : std::numeric_limits<double>::quiet_NaN();
-  }
+  return best.Depths();
 }
 
 // Any cell type: the cell's own IntersectWithLine (VTK's cell machinery).
@@ -444,7 +573,7 @@ struct VtkCellKind
     this->Source->GetCellBounds(c, b);
     return true;
   }
-  bool Depth(vtkIdType c, const glm::dvec3& front, const glm::dvec3& back, double& z)
+  std::optional<double> Depth(vtkIdType c, const glm::dvec3& front, const glm::dvec3& back)
   {
     if (this->Loaded != c)
     {
@@ -457,22 +586,19 @@ struct VtkCellKind
     int subId;
     if (!this->Cell->IntersectWithLine(p1, p2, this->Tolerance, t, x, pcoords, subId))
     {
-      return false;
+      return std::nullopt;
     }
-    z = -glm::dot(this->Plane->Direction, glm::dvec3(x[0], x[1], x[2]));
-    return true;
+    return -glm::dot(this->Plane->Direction, glm::dvec3(x[0], x[1], x[2]));
   }
 };
 
 // Where the line front + s (back - front), s in [0, 1], enters a convex cell whose inside
 // is {x : l_q(x) >= 0} for affine l_q, given l_q at both ends: the largest s at which some
 // l_q turns non-negative, if all are non-negative there. The depth there, linearly.
-inline bool EnterConvex(const double* l0,
+inline std::optional<double> EnterConvex(const double* l0,
   const double* l1,
   int n,
-  double zFront,
-  double zBack,
-  double& z)
+  const LineDepths& ends)
 {
   double enter = 0.0, leave = 1.0;
   for (int q = 0; q < n; ++q)
@@ -482,7 +608,7 @@ inline bool EnterConvex(const double* l0,
     {
       if (l0[q] < 0.0)
       {
-        return false;
+        return std::nullopt;
       }
       continue;
     }
@@ -500,10 +626,15 @@ inline bool EnterConvex(const double* l0,
   // meets it, as VTK's cell intersection with its tolerance does.
   if (enter > leave + 1e-12)
   {
-    return false;
+    return std::nullopt;
   }
-  z = zFront + enter * (zBack - zFront);
-  return true;
+  return ends.Front + enter * (ends.Back - ends.Front);
+}
+
+// The depths of a line's ends along the view.
+LineDepths DepthsOf(const ImagePlane& plane, const glm::dvec3& front, const glm::dvec3& back)
+{
+  return { -glm::dot(plane.Direction, front), -glm::dot(plane.Direction, back) };
 }
 
 // The voxels of image data (identity direction matrix), any view: boxes, so the line's
@@ -531,7 +662,7 @@ struct BoxKind
     this->Box(c, b);
     return true;
   }
-  bool Depth(vtkIdType c, const glm::dvec3& front, const glm::dvec3& back, double& z) const
+  std::optional<double> Depth(vtkIdType c, const glm::dvec3& front, const glm::dvec3& back) const
   {
     double b[6];
     this->Box(c, b);
@@ -543,12 +674,7 @@ struct BoxKind
       l0[2 * a + 1] = b[2 * a + 1] - front[a];
       l1[2 * a + 1] = b[2 * a + 1] - back[a];
     }
-    return EnterConvex(l0,
-      l1,
-      6,
-      -glm::dot(this->Plane->Direction, front),
-      -glm::dot(this->Plane->Direction, back),
-      z);
+    return EnterConvex(l0, l1, 6, DepthsOf(*this->Plane, front, back));
   }
 };
 
@@ -591,8 +717,8 @@ std::vector<unsigned char> FrontShell(const std::vector<unsigned char>& mask,
             continue; // faces along the line: no line enters through them
           }
           const std::int64_t next = ijk[a] + step[a];
-          front = next < 0 || next >= n[a] ||
-            !mask[static_cast<std::size_t>(c + step[a] * stride[a])];
+          front =
+            next < 0 || next >= n[a] || !mask[static_cast<std::size_t>(c + step[a] * stride[a])];
         }
         shell[static_cast<std::size_t>(c)] = front ? 1 : 0;
       }
@@ -607,7 +733,7 @@ struct TetraKind
   vtkUnstructuredGrid* Grid;
   const ImagePlane* Plane;
   vtkSmartPointer<vtkIdList> Ids = vtkSmartPointer<vtkIdList>::New();
-  glm::dvec3 P[4];
+  glm::dvec3 P[4] = {};
   glm::dmat3 Inverse{ 1.0 };
   bool Flat = false;
   vtkIdType Loaded = -1;
@@ -650,27 +776,147 @@ struct TetraKind
     }
     return true;
   }
-  bool Depth(vtkIdType c, const glm::dvec3& front, const glm::dvec3& back, double& z)
+  std::optional<double> Depth(vtkIdType c, const glm::dvec3& front, const glm::dvec3& back)
   {
     if (!this->Load(c))
     {
-      return false;
+      return std::nullopt;
     }
     const glm::dvec3 b0 = this->Inverse * (front - this->P[0]);
     const glm::dvec3 b1 = this->Inverse * (back - this->P[0]);
     const double l0[4] = { 1.0 - b0.x - b0.y - b0.z, b0.x, b0.y, b0.z };
     const double l1[4] = { 1.0 - b1.x - b1.y - b1.z, b1.x, b1.y, b1.z };
-    return EnterConvex(l0,
-      l1,
-      4,
-      -glm::dot(this->Plane->Direction, front),
-      -glm::dot(this->Plane->Direction, back),
-      z);
+    return EnterConvex(l0, l1, 4, DepthsOf(*this->Plane, front, back));
   }
 };
 
+// The line-intersection tolerance of VTK's cells: a small fraction of the data's extent.
+double CellTolerance(vtkDataSet* source)
+{
+  double bounds[6];
+  source->GetBounds(bounds);
+  double extent = 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    extent = std::max(extent, bounds[2 * a + 1] - bounds[2 * a]);
+  }
+  return 1e-9 * std::max(extent, 1e-300);
+}
+
+// Image data, any view: only the front shell's voxels, as boxes.
+std::vector<double> VoxelBoxDepth(vtkImageData* image,
+  const ImagePlane& plane,
+  const std::vector<unsigned char>& mask,
+  int threads)
+{
+  const int* dims = image->GetDimensions();
+  const std::int64_t cells[2] = { dims[0] - 1, dims[1] - 1 };
+  double origin[3];
+  image->GetPoint(0, origin);
+  const double* spacing = image->GetSpacing();
+  return RasteriseDepth(image,
+    plane,
+    FrontShell(mask, dims, plane, threads),
+    threads,
+    [&]() {
+      return BoxKind{ origin, spacing, cells, &plane };
+    });
+}
+
+// All-tetrahedra grids, any view: barycentric coordinates along the line.
+std::vector<double> TetraDepth(vtkUnstructuredGrid* grid,
+  const ImagePlane& plane,
+  const std::vector<unsigned char>& mask,
+  int threads)
+{
+  return RasteriseDepth(grid, plane, mask, threads, [&]() { return TetraKind{ grid, &plane }; });
+}
+
+// Any data set: VTK's own cell intersection.
+std::vector<double> CellIntersectionDepth(vtkDataSet* source,
+  const ImagePlane& plane,
+  const std::vector<unsigned char>& mask,
+  int threads)
+{
+  const double tolerance = CellTolerance(source);
+  return RasteriseDepth(source,
+    plane,
+    mask,
+    threads,
+    [&]() {
+      return VtkCellKind{ source, &plane, tolerance };
+    });
+}
+
+// z_max and the method that found it.
+struct MethodDepth
+{
+  std::vector<double> ZMax;
+  const char* Method;
+};
+
+// The fastest method that applies to the source.
+MethodDepth DepthOf(const SupportDepthRequest& request, const std::vector<unsigned char>& mask)
+{
+  vtkDataSet* source = request.Source;
+  const ImagePlane& plane = *request.Plane;
+  const int threads = request.Threads;
+  if (request.AllowFastPaths)
+  {
+    if (std::optional<std::vector<double>> zmax = ImageDepth(source, plane, mask, threads))
+    {
+      return { std::move(*zmax), "Grid (image columns)" };
+    }
+    if (vtkImageData* image = AxisAlignedImage(source))
+    {
+      return { VoxelBoxDepth(image, plane, mask, threads), "Grid (voxel boxes)" };
+    }
+    if (vtkUnstructuredGrid* grid = metropolis::TetrahedralGrid(source))
+    {
+      return { TetraDepth(grid, plane, mask, threads), "Grid (tetrahedra)" };
+    }
+  }
+  return { CellIntersectionDepth(source, plane, mask, threads), "Grid (cell intersection)" };
+}
+
+// Rebuilds the held support mask unless it is the source's, unchanged since.
+bool RefreshMask(vtkDataSet* source, int threads, SupportMaskCache& held, std::string& error)
+{
+  if (held.Source != source || held.Time != source->GetMTime() || held.Mask.empty())
+  {
+    held = SupportMaskCache();
+    Flags mask = SupportMask(source, threads);
+    if (!mask.Ok)
+    {
+      error = std::move(mask.Error);
+      return false;
+    }
+    held.Mask = std::move(mask.Values);
+    held.Source = source;
+    held.Time = source->GetMTime();
+    held.Count = std::count(held.Mask.begin(), held.Mask.end(), static_cast<unsigned char>(1));
+  }
+  return true;
+}
 
 } // namespace
+
+bool ComputeSupportDepth(const SupportDepthRequest& request,
+  SupportDepthResult& result,
+  std::string& error)
+{
+  SupportMaskCache local;
+  SupportMaskCache& held = request.Cache ? *request.Cache : local;
+  if (!RefreshMask(request.Source, request.Threads, held, error))
+  {
+    return false;
+  }
+  result.SupportCells = held.Count;
+  MethodDepth depth = DepthOf(request, held.Mask);
+  result.ZMax = std::move(depth.ZMax);
+  result.Method = depth.Method;
+  return true;
+}
 
 bool ComputeSupportDepth(vtkDataSet* source,
   const ImagePlane& plane,
@@ -680,80 +926,7 @@ bool ComputeSupportDepth(vtkDataSet* source,
   std::string& error,
   SupportMaskCache* cache)
 {
-  SupportMaskCache local;
-  SupportMaskCache& held = cache ? *cache : local;
-  if (held.Source != source || held.Time != source->GetMTime() || held.Mask.empty())
-  {
-    held = SupportMaskCache();
-    if (!SupportMask(source, held.Mask, error, threads))
-    {
-      held = SupportMaskCache();
-      return false;
-    }
-    held.Source = source;
-    held.Time = source->GetMTime();
-    held.Count = std::count(held.Mask.begin(), held.Mask.end(), static_cast<unsigned char>(1));
-  }
-  const std::vector<unsigned char>& mask = held.Mask;
-  result.SupportCells = held.Count;
-  result.ZMax.assign(
-    static_cast<std::size_t>(plane.Width) * plane.Height, std::numeric_limits<double>::quiet_NaN());
-  if (allowFastPaths && ImageDepth(source, plane, mask, result.ZMax, threads))
-  {
-    result.Method = "Grid (image columns)";
-    return true;
-  }
-  vtkImageData* image = AxisAlignedImage(source);
-  if (allowFastPaths && image)
-  {
-    const int* dims = image->GetDimensions();
-    const std::int64_t cells[2] = { dims[0] - 1, dims[1] - 1 };
-    double origin[3];
-    image->GetPoint(0, origin);
-    const double* spacing = image->GetSpacing();
-    RasteriseDepth(source,
-      plane,
-      FrontShell(mask, dims, plane, threads),
-      result.ZMax,
-      threads,
-      [&]() {
-        return BoxKind{ origin, spacing, cells, &plane };
-      });
-    result.Method = "Grid (voxel boxes)";
-    return true;
-  }
-  if (allowFastPaths && metropolis::TetrahedralGrid(source) != nullptr)
-  {
-    vtkUnstructuredGrid* grid = vtkUnstructuredGrid::SafeDownCast(source);
-    RasteriseDepth(source,
-      plane,
-      mask,
-      result.ZMax,
-      threads,
-      [&]() {
-        return TetraKind{ grid, &plane };
-      });
-    result.Method = "Grid (tetrahedra)";
-    return true;
-  }
-  double bounds[6];
-  source->GetBounds(bounds);
-  double extent = 0.0;
-  for (int a = 0; a < 3; ++a)
-  {
-    extent = std::max(extent, bounds[2 * a + 1] - bounds[2 * a]);
-  }
-  const double tolerance = 1e-9 * std::max(extent, 1e-300);
-  RasteriseDepth(source,
-    plane,
-    mask,
-    result.ZMax,
-    threads,
-    [&]() {
-      return VtkCellKind{ source, &plane, tolerance };
-    });
-  result.Method = "Grid (cell intersection)";
-  return true;
+  return ComputeSupportDepth({ source, &plane, allowFastPaths, threads, cache }, result, error);
 }
 
 } // namespace metropolis

@@ -50,9 +50,24 @@ struct SupportMaskCache
   std::int64_t Count = 0;
 };
 
-/// False with `error` set when the source has no usable "Density" array. With
-/// allowFastPaths, image data and all-tetrahedra grids use closed forms (the same depths as
-/// VTK's cell intersection, tested); otherwise every cell goes through IntersectWithLine.
+/// What to compute z_max of, and how. With AllowFastPaths, image data and all-tetrahedra
+/// grids use closed forms (the same depths as VTK's cell intersection, tested); otherwise
+/// every cell goes through IntersectWithLine. Cache, when given, keeps the support's cells.
+struct SupportDepthRequest
+{
+  vtkDataSet* Source = nullptr;
+  const ImagePlane* Plane = nullptr;
+  bool AllowFastPaths = true;
+  int Threads = 1;
+  SupportMaskCache* Cache = nullptr;
+};
+
+/// False with `error` set when the source has no usable "Density" array.
+bool ComputeSupportDepth(const SupportDepthRequest& request,
+  SupportDepthResult& result,
+  std::string& error);
+
+/// The same, for callers not yet passing a request.
 bool ComputeSupportDepth(vtkDataSet* source,
   const ImagePlane& plane,
   bool allowFastPaths,

@@ -378,7 +378,7 @@ TEST(ExactScene, ZMaxIsTheExactFrontFace)
     {
       SupportDepthResult result;
       std::string error;
-      ASSERT_TRUE(ComputeSupportDepth(image, plane, fast, 2, result, error)) << error;
+      ASSERT_TRUE(ComputeSupportDepth({ image, &plane, fast, 2 }, result, error)) << error;
       ASSERT_EQ(result.ZMax.size(), static_cast<std::size_t>(cells[0] * cells[1]));
       double worst = 0.0;
       for (int pj = 0; pj < cells[1]; ++pj)
