@@ -27,6 +27,122 @@ void TetraCorners(vtkPoints* points, vtkIdType t, glm::dvec3 q[4])
     q[k] = glm::dvec3(v[0], v[1], v[2]);
   }
 }
+
+// The loaded cell's points and their ids, read once per cell.
+struct LoadedCell
+{
+  vtkGenericCell* Cell;
+  vtkPoints* Points;
+  const vtkIdType* Ids;
+  int N;
+};
+
+LoadedCell LoadedCellOf(vtkGenericCell* cell)
+{
+  return { cell,
+    cell->GetPoints(),
+    cell->GetPointIds()->GetPointer(0),
+    static_cast<int>(cell->GetNumberOfPoints()) };
+}
+
+// A point of the unit cube mapped into the cell's parametric domain, and the map's
+// Jacobian (the collapsed Duffy map for wedges and tetrahedra).
+struct ParametricPoint
+{
+  double R[3];
+  double Collapse = 1.0;
+};
+
+ParametricPoint CollapsedPoint(int type, const glm::dvec3& u)
+{
+  ParametricPoint p;
+  if (type == VTK_WEDGE)
+  {
+    p.R[0] = u.x;
+    p.R[1] = (1.0 - u.x) * u.y;
+    p.R[2] = u.z;
+    p.Collapse = 1.0 - u.x;
+  }
+  else if (type == VTK_TETRA)
+  {
+    p.R[0] = u.x;
+    p.R[1] = (1.0 - u.x) * u.y;
+    p.R[2] = (1.0 - u.x) * (1.0 - u.y) * u.z;
+    p.Collapse = (1.0 - u.x) * (1.0 - u.x) * (1.0 - u.y);
+  }
+  else
+  {
+    p.R[0] = u.x;
+    p.R[1] = u.y;
+    p.R[2] = u.z;
+  }
+  return p;
+}
+
+// |det J| of the cell's map at parametric point r; derivatives is scratch (3 per point).
+double JacobianDeterminant(const LoadedCell& cell, double r[3], std::vector<double>& derivatives)
+{
+  cell.Cell->InterpolateDerivs(r, derivatives.data());
+  glm::dmat3 jacobian(0.0);
+  for (int i = 0; i < cell.N; ++i)
+  {
+    double x[3];
+    cell.Points->GetPoint(i, x);
+    for (int a = 0; a < 3; ++a)
+    {
+      for (int d = 0; d < 3; ++d)
+      {
+        jacobian[d][a] += x[a] * derivatives[d * cell.N + i];
+      }
+    }
+  }
+  return std::abs(glm::determinant(jacobian));
+}
+
+// rho at parametric point r of the cursor's cell.
+double ParametricDensity(const DensityField& field,
+  const LoadedCell& cell,
+  double r[3],
+  DataSetDensity::Cursor& cursor)
+{
+  Evaluation e;
+  if (field.CellCentred)
+  {
+    field.AtCell(cursor.CellId, e);
+  }
+  else
+  {
+    cell.Cell->InterpolateFunctions(r, cursor.Weights.data());
+    field.Interpolate(cell.Ids, cursor.Weights.data(), cell.N, e);
+  }
+  return e.Density;
+}
+
+// The centroid rule on each tetrahedron of the decomposition held in the cursor.
+double CentroidRuleMass(const DensityField& field, DataSetDensity::Cursor& cursor)
+{
+  const LoadedCell cell = LoadedCellOf(cursor.Cell);
+  const vtkIdType tets = cursor.TetraPoints->GetNumberOfPoints() / 4;
+  double mass = 0.0;
+  for (vtkIdType t = 0; t < tets; ++t)
+  {
+    glm::dvec3 q[4];
+    TetraCorners(cursor.TetraPoints, t, q);
+    double centre[3] = { 0, 0, 0 };
+    for (int a = 0; a < 3; ++a)
+    {
+      centre[a] = 0.25 * (q[0][a] + q[1][a] + q[2][a] + q[3][a]);
+    }
+    double pc[3];
+    double dist2;
+    int subId;
+    cell.Cell->EvaluatePosition(centre, nullptr, subId, pc, dist2, cursor.Weights.data());
+    Evaluation e;
+    field.Interpolate(cell.Ids, cursor.Weights.data(), cell.N, e);
+    mass += TetrahedronVolume(q[0], q[1], q[2], q[3]) * e.Density;
+  }
+  return mass;
+}
 }
 
 DataSetDensity::DataSetDensity(vtkDataSet* data,
@@ -155,66 +271,65 @@ double DataSetDensity::IntegrateParametric(int type, Cursor& cursor, bool densit
 {
   // Integrate |J| (and rho |J|) over the cell's parametric domain, written as the unit
   // cube: wedges and tetrahedra through the collapsed (Duffy) map of the cube.
-  vtkGenericCell* cell = cursor.Cell;
-  const int n = static_cast<int>(cell->GetNumberOfPoints());
-  vtkPoints* points = cell->GetPoints();
-  const vtkIdType* ids = cell->GetPointIds()->GetPointer(0);
+  const LoadedCell cell = LoadedCellOf(cursor.Cell);
   return IntegrateOverUnitCube(
     [&](const glm::dvec3& u)
     {
-      double r[3];
-      double collapse = 1.0;
-      if (type == VTK_WEDGE)
-      {
-        r[0] = u.x;
-        r[1] = (1.0 - u.x) * u.y;
-        r[2] = u.z;
-        collapse = 1.0 - u.x;
-      }
-      else if (type == VTK_TETRA)
-      {
-        r[0] = u.x;
-        r[1] = (1.0 - u.x) * u.y;
-        r[2] = (1.0 - u.x) * (1.0 - u.y) * u.z;
-        collapse = (1.0 - u.x) * (1.0 - u.x) * (1.0 - u.y);
-      }
-      else
-      {
-        r[0] = u.x;
-        r[1] = u.y;
-        r[2] = u.z;
-      }
-      cell->InterpolateDerivs(r, cursor.Derivatives.data());
-      glm::dmat3 jacobian(0.0);
-      for (int i = 0; i < n; ++i)
-      {
-        double x[3];
-        points->GetPoint(i, x);
-        for (int a = 0; a < 3; ++a)
-        {
-          for (int d = 0; d < 3; ++d)
-          {
-            jacobian[d][a] += x[a] * cursor.Derivatives[d * n + i];
-          }
-        }
-      }
-      const double volumeFactor = std::abs(glm::determinant(jacobian)) * collapse;
+      ParametricPoint r = CollapsedPoint(type, u); // VTK reads r through a non-const pointer
+      const double volumeFactor = JacobianDeterminant(cell, r.R, cursor.Derivatives) * r.Collapse;
       if (!densityToo)
       {
         return volumeFactor;
       }
-      Evaluation e;
-      if (this->Field->CellCentred)
-      {
-        this->Field->AtCell(cursor.CellId, e);
-      }
-      else
-      {
-        cell->InterpolateFunctions(r, cursor.Weights.data());
-        this->Field->Interpolate(ids, cursor.Weights.data(), n, e);
-      }
-      return volumeFactor * e.Density;
+      return volumeFactor * ParametricDensity(*this->Field, cell, r.R, cursor);
     });
+}
+
+double DataSetDensity::CellVolume(int type, Cursor& cursor) const
+{
+  if (type == VTK_VOXEL)
+  {
+    const double* b = cursor.Bounds;
+    return (b[1] - b[0]) * (b[3] - b[2]) * (b[5] - b[4]);
+  }
+  if (type == VTK_TETRA)
+  {
+    glm::dvec3 q[4];
+    TetraCorners(cursor.Cell->GetPoints(), 0, q);
+    return TetrahedronVolume(q[0], q[1], q[2], q[3]);
+  }
+  return this->DecompositionVolume(cursor);
+}
+
+double DataSetDensity::CellMass(int type, const CellSummary& summary, Cursor& cursor) const
+{
+  const bool closedForm = type == VTK_VOXEL || type == VTK_TETRA;
+  const bool parametric =
+    closedForm || type == VTK_HEXAHEDRON || type == VTK_WEDGE || type == VTK_PYRAMID;
+  if (this->Field->CellCentred)
+  {
+    // Planar-faced cells: the decomposition volume is exact; warped hexahedra need |J|.
+    return summary.Bound * (parametric && !closedForm
+                               ? this->IntegrateParametric(type, cursor, false)
+                               : summary.Volume);
+  }
+  if (closedForm && this->Field->Mode == Classification::Pre)
+  {
+    // Trilinear boxes and linear tetrahedra: volume times the mean of the vertex values.
+    const LoadedCell cell = LoadedCellOf(cursor.Cell);
+    double sum = 0.0;
+    for (int i = 0; i < cell.N; ++i)
+    {
+      sum += this->Field->DensityAt(cell.Ids[i]);
+    }
+    return summary.Volume * sum / cell.N;
+  }
+  if (parametric)
+  {
+    return this->IntegrateParametric(type, cursor, true);
+  }
+  // Other 3-D cells: the tetrahedra DecompositionVolume left in the cursor.
+  return CentroidRuleMass(*this->Field, cursor);
 }
 
 CellSummary DataSetDensity::Summarize(std::int64_t cellId, Cursor& cursor) const
@@ -232,77 +347,17 @@ CellSummary DataSetDensity::Summarize(std::int64_t cellId, Cursor& cursor) const
     return summary;
   }
   this->LoadCell(cellId, cursor);
-  vtkGenericCell* cell = cursor.Cell;
-  const int n = static_cast<int>(cell->GetNumberOfPoints());
-  const vtkIdType* ids = cell->GetPointIds()->GetPointer(0);
-  if (type == VTK_VOXEL)
-  {
-    const double* b = cursor.Bounds;
-    summary.Volume = (b[1] - b[0]) * (b[3] - b[2]) * (b[5] - b[4]);
-  }
-  else if (type == VTK_TETRA)
-  {
-    glm::dvec3 q[4];
-    TetraCorners(cell->GetPoints(), 0, q);
-    summary.Volume = TetrahedronVolume(q[0], q[1], q[2], q[3]);
-  }
-  else
-  {
-    summary.Volume = this->DecompositionVolume(cursor);
-  }
-  summary.Bound =
-    this->Field->CellCentred ? this->Field->DensityAt(cellId) : this->Field->Bound(ids, n);
+  summary.Volume = this->CellVolume(type, cursor);
+  summary.Bound = this->Field->CellCentred
+                    ? this->Field->DensityAt(cellId)
+                    : this->Field->Bound(cursor.Cell->GetPointIds()->GetPointer(0),
+                        static_cast<int>(cursor.Cell->GetNumberOfPoints()));
   if (!(summary.Bound > 0.0) || !(summary.Volume > 0.0))
   {
     summary.Bound = std::max(0.0, summary.Bound);
     return summary;
   }
-  const bool closedForm = type == VTK_VOXEL || type == VTK_TETRA;
-  const bool parametric =
-    closedForm || type == VTK_HEXAHEDRON || type == VTK_WEDGE || type == VTK_PYRAMID;
-  if (this->Field->CellCentred)
-  {
-    // Planar-faced cells: the decomposition volume is exact; warped hexahedra need |J|.
-    summary.Mass =
-      summary.Bound *
-      (parametric && !closedForm ? this->IntegrateParametric(type, cursor, false) : summary.Volume);
-  }
-  else if (closedForm && this->Field->Mode == Classification::Pre)
-  {
-    // Trilinear boxes and linear tetrahedra: volume times the mean of the vertex values.
-    double sum = 0.0;
-    for (int i = 0; i < n; ++i)
-    {
-      sum += this->Field->DensityAt(ids[i]);
-    }
-    summary.Mass = summary.Volume * sum / n;
-  }
-  else if (parametric)
-  {
-    summary.Mass = this->IntegrateParametric(type, cursor, true);
-  }
-  else
-  {
-    // Other 3-D cells: the centroid rule on each tetrahedron of VTK's decomposition.
-    const vtkIdType tets = cursor.TetraPoints->GetNumberOfPoints() / 4;
-    for (vtkIdType t = 0; t < tets; ++t)
-    {
-      glm::dvec3 q[4];
-      TetraCorners(cursor.TetraPoints, t, q);
-      double centre[3] = { 0, 0, 0 };
-      for (int a = 0; a < 3; ++a)
-      {
-        centre[a] = 0.25 * (q[0][a] + q[1][a] + q[2][a] + q[3][a]);
-      }
-      double pc[3];
-      double dist2;
-      int subId;
-      cell->EvaluatePosition(centre, nullptr, subId, pc, dist2, cursor.Weights.data());
-      Evaluation e;
-      this->Field->Interpolate(ids, cursor.Weights.data(), n, e);
-      summary.Mass += TetrahedronVolume(q[0], q[1], q[2], q[3]) * e.Density;
-    }
-  }
+  summary.Mass = this->CellMass(type, summary, cursor);
   return summary;
 }
 

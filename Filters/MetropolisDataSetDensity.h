@@ -63,6 +63,10 @@ private:
   void LoadCell(vtkIdType cell, Cursor& cursor) const;
   double DecompositionVolume(Cursor& cursor) const;
   double IntegrateParametric(int type, Cursor& cursor, bool densityToo) const;
+  /// The volume of the loaded cell; other than voxels and tetrahedra it leaves the cell's
+  /// tetrahedral decomposition in the cursor, which CellMass then uses.
+  double CellVolume(int type, Cursor& cursor) const;
+  double CellMass(int type, const CellSummary& summary, Cursor& cursor) const;
 
   vtkDataSet* Data;
   vtkAbstractCellLocator* Locator;

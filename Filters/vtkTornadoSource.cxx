@@ -1,5 +1,6 @@
 #include "vtkTornadoSource.h"
 
+#include "Core/Threads.h"
 #include "MetropolisLargeArrays.h"
 
 #include <vtkFloatArray.h>
@@ -8,9 +9,101 @@
 #include <vtkInformationVector.h>
 #include <vtkObjectFactory.h>
 #include <vtkPointData.h>
+#include <vtkSmartPointer.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 
 #include <cmath>
+
+namespace
+{
+// The piece to fill: its extent, its points along each axis, the whole grid's spacing in
+// [0, 1]^3 and the time.
+struct TornadoBox
+{
+  int Extent[6];
+  vtkIdType Points[3];
+  double Step[3];
+  double Time;
+};
+
+// Crawfis's formula: a spiral funnel whose centre and radius change with height.
+struct FunnelSlice
+{
+  double Z, Xc, Yc, R, R2;
+};
+
+FunnelSlice FunnelAt(double z, double t)
+{
+  return { z,
+    0.5 + 0.1 * std::sin(0.04 * t + 10.0 * z),
+    0.5 + 0.1 * std::cos(0.03 * t + 3.0 * z),
+    0.1 + 0.4 * z * z + 0.1 * z * std::sin(8.0 * z),
+    0.2 + 0.1 * z };
+}
+
+struct VelocityVector
+{
+  double U[3];
+};
+
+VelocityVector VelocityAt(const FunnelSlice& f, double x, double y)
+{
+  const double z = f.Z, xc = f.Xc, yc = f.Yc, r = f.R, r2 = f.R2;
+  double temp = std::sqrt((y - yc) * (y - yc) + (x - xc) * (x - xc));
+  double scale = std::abs(r - temp);
+  scale = scale > r2 ? 0.8 - scale : 1.0;
+  double z0 = 0.1 * (0.1 - temp * z);
+  z0 = z0 < 0.0 ? 0.0 : z0;
+  temp = std::sqrt(temp * temp + z0 * z0);
+  scale = (r + r2 - temp) * scale / (temp + 1e-11);
+  scale = scale / (1.0 + z);
+  return { { scale * (y - yc) + 0.1 * (x - xc), scale * -(x - xc) + 0.1 * (y - yc), scale * z0 } };
+}
+
+struct TornadoArrays
+{
+  vtkSmartPointer<vtkFloatArray> Velocity; ///< filled only when asked for
+  vtkSmartPointer<vtkFloatArray> Magnitude;
+};
+
+TornadoArrays FillTornado(const TornadoBox& box, bool withVelocity)
+{
+  const vtkIdType nx = box.Points[0], ny = box.Points[1], nz = box.Points[2];
+  TornadoArrays arrays{ vtkSmartPointer<vtkFloatArray>::New(),
+    vtkSmartPointer<vtkFloatArray>::New() };
+  arrays.Velocity->SetName("Velocity");
+  arrays.Velocity->SetNumberOfComponents(3);
+  if (withVelocity)
+  {
+    metropolis::AllocateLargeTuples(arrays.Velocity.GetPointer(), nx * ny * nz);
+  }
+  arrays.Magnitude->SetName("VelocityMagnitude");
+  metropolis::AllocateLargeTuples(arrays.Magnitude.GetPointer(), nx * ny * nz);
+  float* v = withVelocity ? arrays.Velocity->GetPointer(0) : nullptr;
+  float* m = arrays.Magnitude->GetPointer(0);
+  // The source has no NumberOfThreads property: all the threads OpenMP offers, stated.
+#pragma omp parallel for schedule(static) num_threads(metropolis::ResolveThreads(0))
+  for (vtkIdType kz = 0; kz < nz; ++kz)
+  {
+    const FunnelSlice slice = FunnelAt((box.Extent[4] + kz) * box.Step[2], box.Time);
+    for (vtkIdType ky = 0; ky < ny; ++ky)
+    {
+      const double y = (box.Extent[2] + ky) * box.Step[1];
+      for (vtkIdType kx = 0; kx < nx; ++kx)
+      {
+        const VelocityVector u = VelocityAt(slice, (box.Extent[0] + kx) * box.Step[0], y);
+        const vtkIdType id = kx + nx * (ky + ny * kz);
+        for (int c = 0; v && c < 3; ++c)
+        {
+          v[3 * id + c] = static_cast<float>(u.U[c]);
+        }
+        m[id] = static_cast<float>(std::sqrt(u.U[0] * u.U[0] + u.U[1] * u.U[1] + u.U[2] * u.U[2]));
+      }
+    }
+  }
+  return arrays;
+}
+} // namespace
 
 vtkStandardNewMacro(vtkTornadoSource);
 
@@ -50,70 +143,23 @@ int vtkTornadoSource::RequestData(vtkInformation*,
 {
   vtkInformation* outInfo = outputVector->GetInformationObject(0);
   vtkImageData* output = vtkImageData::GetData(outInfo);
-  int extent[6];
-  outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), extent);
-  output->SetExtent(extent);
+  TornadoBox box;
+  outInfo->Get(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), box.Extent);
+  output->SetExtent(box.Extent);
   output->SetOrigin(0, 0, 0);
   output->SetSpacing(1, 1, 1);
-  const vtkIdType nx = extent[1] - extent[0] + 1;
-  const vtkIdType ny = extent[3] - extent[2] + 1;
-  const vtkIdType nz = extent[5] - extent[4] + 1;
-  vtkNew<vtkFloatArray> velocity;
-  velocity->SetName("Velocity");
-  velocity->SetNumberOfComponents(3);
+  for (int a = 0; a < 3; ++a)
+  {
+    box.Points[a] = box.Extent[2 * a + 1] - box.Extent[2 * a] + 1;
+    box.Step[a] = 1.0 / (this->Dimensions[a] - 1.0);
+  }
+  box.Time = this->Time;
+  const TornadoArrays arrays = FillTornado(box, this->GenerateVelocity != 0);
   if (this->GenerateVelocity)
   {
-    metropolis::AllocateLargeTuples(velocity.GetPointer(), nx * ny * nz);
+    output->GetPointData()->SetVectors(arrays.Velocity);
   }
-  vtkNew<vtkFloatArray> magnitude;
-  magnitude->SetName("VelocityMagnitude");
-  metropolis::AllocateLargeTuples(magnitude.GetPointer(), nx * ny * nz);
-  float* v = this->GenerateVelocity ? velocity->GetPointer(0) : nullptr;
-  float* m = magnitude->GetPointer(0);
-  const double dx = 1.0 / (this->Dimensions[0] - 1.0);
-  const double dy = 1.0 / (this->Dimensions[1] - 1.0);
-  const double dz = 1.0 / (this->Dimensions[2] - 1.0);
-  const double t = this->Time;
-#pragma omp parallel for schedule(static)
-  for (vtkIdType kz = 0; kz < nz; ++kz)
-  {
-    // Crawfis's formula: a spiral funnel whose centre and radius change with height.
-    const double z = (extent[4] + kz) * dz;
-    const double xc = 0.5 + 0.1 * std::sin(0.04 * t + 10.0 * z);
-    const double yc = 0.5 + 0.1 * std::cos(0.03 * t + 3.0 * z);
-    const double r = 0.1 + 0.4 * z * z + 0.1 * z * std::sin(8.0 * z);
-    const double r2 = 0.2 + 0.1 * z;
-    for (vtkIdType ky = 0; ky < ny; ++ky)
-    {
-      const double y = (extent[2] + ky) * dy;
-      for (vtkIdType kx = 0; kx < nx; ++kx)
-      {
-        const double x = (extent[0] + kx) * dx;
-        double temp = std::sqrt((y - yc) * (y - yc) + (x - xc) * (x - xc));
-        double scale = std::abs(r - temp);
-        scale = scale > r2 ? 0.8 - scale : 1.0;
-        double z0 = 0.1 * (0.1 - temp * z);
-        z0 = z0 < 0.0 ? 0.0 : z0;
-        temp = std::sqrt(temp * temp + z0 * z0);
-        scale = (r + r2 - temp) * scale / (temp + 1e-11);
-        scale = scale / (1.0 + z);
-        const double u[3] = {
-          scale * (y - yc) + 0.1 * (x - xc), scale * -(x - xc) + 0.1 * (y - yc), scale * z0
-        };
-        const vtkIdType id = kx + nx * (ky + ny * kz);
-        for (int c = 0; v && c < 3; ++c)
-        {
-          v[3 * id + c] = static_cast<float>(u[c]);
-        }
-        m[id] = static_cast<float>(std::sqrt(u[0] * u[0] + u[1] * u[1] + u[2] * u[2]));
-      }
-    }
-  }
-  if (this->GenerateVelocity)
-  {
-    output->GetPointData()->SetVectors(velocity);
-  }
-  output->GetPointData()->SetScalars(magnitude);
+  output->GetPointData()->SetScalars(arrays.Magnitude);
   return 1;
 }
 
