@@ -918,15 +918,4 @@ bool ComputeSupportDepth(const SupportDepthRequest& request,
   return true;
 }
 
-bool ComputeSupportDepth(vtkDataSet* source,
-  const ImagePlane& plane,
-  bool allowFastPaths,
-  int threads,
-  SupportDepthResult& result,
-  std::string& error,
-  SupportMaskCache* cache)
-{
-  return ComputeSupportDepth({ source, &plane, allowFastPaths, threads, cache }, result, error);
-}
-
 } // namespace metropolis

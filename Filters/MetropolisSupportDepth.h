@@ -67,15 +67,6 @@ bool ComputeSupportDepth(const SupportDepthRequest& request,
   SupportDepthResult& result,
   std::string& error);
 
-/// The same, for callers not yet passing a request.
-bool ComputeSupportDepth(vtkDataSet* source,
-  const ImagePlane& plane,
-  bool allowFastPaths,
-  int threads,
-  SupportDepthResult& result,
-  std::string& error,
-  SupportMaskCache* cache = nullptr);
-
 } // namespace metropolis
 
 #endif

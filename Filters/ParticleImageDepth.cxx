@@ -33,7 +33,7 @@ GridDepth DepthFromGrid(const ParticleImageExecution& e,
     }
     SupportDepthResult depth;
     if (!ComputeSupportDepth(
-          leaf, e.Plane, fastPaths, e.Threads, depth, grid.Error, &masks[leafIndex]))
+          { leaf, &e.Plane, fastPaths, e.Threads, &masks[leafIndex] }, depth, grid.Error))
     {
       grid.Failed = true;
       return grid;
