@@ -66,6 +66,7 @@ vtk_module_add_module(MetropolisSampling::Filters
     MetropolisSamplerScalars.cxx
     MetropolisSamplerSetUp.cxx
     MetropolisSupportDepth.cxx
+    MetropolisSupportMask.cxx
     ParticleImageDepth.cxx
     ParticleImageInputs.cxx
     ParticleImageReduction.cxx
@@ -86,6 +87,7 @@ vtk_module_add_module(MetropolisSampling::Filters
     MetropolisSamplerScalars.h
     MetropolisSamplerSetUp.h
     MetropolisSupportDepth.h
+    MetropolisSupportMask.h
     ParticleImageDepth.h
     ParticleImageInputs.h
     ParticleImageReduction.h

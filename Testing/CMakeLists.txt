@@ -97,8 +97,9 @@ if (unit_tests)
   metropolis_gtest(TestSweep)
   metropolis_gtest(TestStreaming VTK::RenderingCore)
   metropolis_gtest(TestRayIntegration)
-  # The test oracle (deterministic ray integration), not part of the product.
+  # The test oracle (deterministic ray integration, its quadrature), not part of the product.
   target_include_directories(TestRayIntegration PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Reference")
+  target_include_directories(TestAccumulator PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Reference")
   metropolis_gtest(TestComposite VTK::ImagingCore VTK::FiltersGeneral VTK::RenderingCore)
   metropolis_gtest(TestAccumulatorPower VTK::RenderingCore)
   metropolis_gtest(TestPower)

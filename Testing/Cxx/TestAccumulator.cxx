@@ -5,6 +5,7 @@
 // measured correlation predicts; z_max from the grid matches a ball; an oblique view of
 // rotated data equals the axis view; images of two seeds align; the sampler runs once
 // for many views; bad input is a clear error.
+#include "RayIntegration.h" // Gauss-Legendre nodes
 #include "MetropolisRandom.h"
 #include "SamplerTestData.h"
 
@@ -91,37 +92,6 @@ struct Node
   double Z, Weight, Rho;
 };
 
-// Gauss-Legendre nodes and weights on [0, 1].
-void Gauss(int n, std::vector<double>& x, std::vector<double>& w)
-{
-  x.assign(n, 0.0);
-  w.assign(n, 0.0);
-  for (int i = 0; i < n; ++i)
-  {
-    double t = std::cos(M_PI * (i + 0.75) / (n + 0.5));
-    double dp = 0.0;
-    for (int it = 0; it < 100; ++it)
-    {
-      double p0 = 1.0, p1 = t;
-      for (int k = 2; k <= n; ++k)
-      {
-        const double p2 = ((2 * k - 1) * t * p1 - (k - 1) * p0) / k;
-        p0 = p1;
-        p1 = p2;
-      }
-      dp = n * (t * p1 - p0) / (t * t - 1.0);
-      const double dt = p1 / dp;
-      t -= dt;
-      if (std::abs(dt) < 1e-15)
-      {
-        break;
-      }
-    }
-    x[i] = 0.5 * (1.0 - t);
-    w[i] = 1.0 / ((1.0 - t * t) * dp * dp);
-  }
-}
-
 struct ColumnLimits
 {
   double I1 = 0, I2 = 0, I3 = 0, I5 = 0; // int rho^k over the column
@@ -152,8 +122,8 @@ void VoxelNodes(vtkImageData* image, int i, int j, int k, Visit&& visit)
     v[b] = f->GetComponent(image->ComputePointId(const_cast<int*>(ijk)), 0);
   }
   std::vector<double> gx, wx, gz, wz;
-  Gauss(3, gx, wx);
-  Gauss(10, gz, wz);
+  metropolis::GaussLegendre01(3, gx, wx);
+  metropolis::GaussLegendre01(10, gz, wz);
   for (int a = 0; a < 3; ++a)
   {
     for (int b = 0; b < 3; ++b)
@@ -179,7 +149,7 @@ template<class Visit>
 void TetraNodes(const glm::dvec3 p[4], const double rho[4], Visit&& visit)
 {
   std::vector<double> g, w;
-  Gauss(6, g, w);
+  metropolis::GaussLegendre01(6, g, w);
   const double volume = std::abs(glm::dot(p[1] - p[0], glm::cross(p[2] - p[0], p[3] - p[0]))) / 6.0;
   for (int a = 0; a < 6; ++a)
   {

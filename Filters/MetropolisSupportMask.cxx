@@ -1,0 +1,244 @@
+#include "MetropolisSupportMask.h"
+
+#include <vtkCell.h>
+#include <vtkCellData.h>
+#include <vtkCellType.h>
+#include <vtkDataArray.h>
+#include <vtkDataSet.h>
+#include <vtkDataSetAttributes.h>
+#include <vtkGenericCell.h>
+#include <vtkIdList.h>
+#include <vtkImageData.h>
+#include <vtkPointData.h>
+#include <vtkRectilinearGrid.h>
+#include <vtkSmartPointer.h>
+#include <vtkStructuredGrid.h>
+#include <vtkUnsignedCharArray.h>
+
+#include <algorithm>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace metropolis
+{
+namespace
+{
+
+SupportFlags Failure(std::string error)
+{
+  SupportFlags flags;
+  flags.Error = std::move(error);
+  flags.Ok = false;
+  return flags;
+}
+
+// Flag i = value i of a one-component array is > 0 (NaN is not).
+SupportFlags PositiveValues(vtkDataArray* array, vtkIdType expected, const char* where, int threads)
+{
+  if (array->GetNumberOfComponents() != 1)
+  {
+    return Failure(std::string("The Source's ") + where + " array \"Density\" has " +
+                   std::to_string(array->GetNumberOfComponents()) +
+                   " components; it must have one.");
+  }
+  if (array->GetNumberOfTuples() != expected)
+  {
+    return Failure(std::string("The Source's ") + where + " array \"Density\" has " +
+                   std::to_string(array->GetNumberOfTuples()) + " values; expected " +
+                   std::to_string(expected) + ".");
+  }
+  SupportFlags positive;
+  positive.Values.assign(static_cast<std::size_t>(expected), 0);
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (vtkIdType i = 0; i < expected; ++i)
+  {
+    positive.Values[static_cast<std::size_t>(i)] = array->GetComponent(i, 0) > 0.0 ? 1 : 0;
+  }
+  return positive;
+}
+
+// Cells that carry no density whatever their Density says: ghosts another piece owns,
+// blanked cells, cells a finer AMR level covers (as the sampler leaves them out).
+std::vector<unsigned char> WithoutGhostCells(vtkDataSet* source, std::vector<unsigned char> mask)
+{
+  vtkUnsignedCharArray* ghosts = source->GetCellGhostArray();
+  if (!ghosts)
+  {
+    return mask;
+  }
+  const unsigned char excluded = vtkDataSetAttributes::DUPLICATECELL |
+                                 vtkDataSetAttributes::HIDDENCELL |
+                                 vtkDataSetAttributes::REFINEDCELL;
+  const vtkIdType n = std::min<vtkIdType>(ghosts->GetNumberOfTuples(), mask.size());
+  for (vtkIdType c = 0; c < n; ++c)
+  {
+    if (ghosts->GetValue(c) & excluded)
+    {
+      mask[static_cast<std::size_t>(c)] = 0;
+    }
+  }
+  return mask;
+}
+
+// Point dimensions of image data, rectilinear or structured grids with cells in 3-D.
+bool StructuredDimensions(vtkDataSet* source, int dims[3])
+{
+  if (auto* image = vtkImageData::SafeDownCast(source))
+  {
+    image->GetDimensions(dims);
+  }
+  else if (auto* rectilinear = vtkRectilinearGrid::SafeDownCast(source))
+  {
+    rectilinear->GetDimensions(dims);
+  }
+  else if (auto* structured = vtkStructuredGrid::SafeDownCast(source))
+  {
+    structured->GetDimensions(dims);
+  }
+  else
+  {
+    return false;
+  }
+  return dims[0] >= 2 && dims[1] >= 2 && dims[2] >= 2;
+}
+
+// mask[cell (i, j, k)] = 1 when one of the point values at i..i+1, j..j+1, k..k+1 is.
+std::vector<unsigned char> StructuredCellMask(const std::vector<unsigned char>& positive,
+  const int dims[3],
+  int threads)
+{
+  const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
+  // Along x: (nx - 1) x ny x nz.
+  std::vector<unsigned char> x(static_cast<std::size_t>((nx - 1) * ny * nz));
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::int64_t row = 0; row < ny * nz; ++row)
+  {
+    const unsigned char* p = positive.data() + row * nx;
+    unsigned char* o = x.data() + row * (nx - 1);
+    for (std::int64_t i = 0; i + 1 < nx; ++i)
+    {
+      o[i] = p[i] | p[i + 1];
+    }
+  }
+  // Along y: (nx - 1) x (ny - 1) x nz.
+  std::vector<unsigned char> xy(static_cast<std::size_t>((nx - 1) * (ny - 1) * nz));
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::int64_t k = 0; k < nz; ++k)
+  {
+    for (std::int64_t j = 0; j + 1 < ny; ++j)
+    {
+      const unsigned char* a = x.data() + (k * ny + j) * (nx - 1);
+      const unsigned char* b = a + (nx - 1);
+      unsigned char* o = xy.data() + (k * (ny - 1) + j) * (nx - 1);
+      for (std::int64_t i = 0; i + 1 < nx; ++i)
+      {
+        o[i] = a[i] | b[i];
+      }
+    }
+  }
+  // Along z: the cells.
+  const std::int64_t slice = (nx - 1) * (ny - 1);
+  std::vector<unsigned char> mask(static_cast<std::size_t>(slice * (nz - 1)));
+#pragma omp parallel for num_threads(threads) schedule(static)
+  for (std::int64_t k = 0; k < nz - 1; ++k)
+  {
+    const unsigned char* a = xy.data() + k * slice;
+    const unsigned char* b = a + slice;
+    unsigned char* o = mask.data() + k * slice;
+    for (std::int64_t c = 0; c < slice; ++c)
+    {
+      o[c] = a[c] | b[c];
+    }
+  }
+  return mask;
+}
+
+// Any cell type: a cell is flagged when one of its points is.
+std::vector<unsigned char> CellsWithPositivePoint(vtkDataSet* source,
+  const std::vector<unsigned char>& positive,
+  int threads)
+{
+  const vtkIdType cells = source->GetNumberOfCells();
+  std::vector<unsigned char> mask(static_cast<std::size_t>(cells), 0);
+  {
+    // The first call builds any internal structure; later calls are thread-safe.
+    vtkNew<vtkIdList> ids;
+    source->GetCellPoints(0, ids);
+  }
+#pragma omp parallel num_threads(threads)
+  {
+    vtkNew<vtkIdList> ids;
+#pragma omp for schedule(static)
+    for (vtkIdType c = 0; c < cells; ++c)
+    {
+      source->GetCellPoints(c, ids);
+      for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+      {
+        if (positive[static_cast<std::size_t>(ids->GetId(k))])
+        {
+          mask[static_cast<std::size_t>(c)] = 1;
+          break;
+        }
+      }
+    }
+  }
+  return mask;
+}
+
+// The cells of a point Density's support: those with a positive corner.
+std::vector<unsigned char> PointSupportCells(vtkDataSet* source,
+  const std::vector<unsigned char>& positive,
+  int threads)
+{
+  const vtkIdType cells = source->GetNumberOfCells();
+  if (cells == 0)
+  {
+    return {};
+  }
+  int dims[3] = { 0, 0, 0 };
+  if (StructuredDimensions(source, dims) &&
+      static_cast<vtkIdType>(dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1) == cells)
+  {
+    // Hexahedra of a structured grid: a cell's corners are i..i+1 x j..j+1 x k..k+1, so
+    // the mask is the points' positivity ORed over neighbours along x, then y, then z.
+    return StructuredCellMask(positive, dims, threads);
+  }
+  return CellsWithPositivePoint(source, positive, threads);
+}
+
+SupportFlags SupportMaskOf(vtkDataSet* source, int threads)
+{
+  if (vtkDataArray* cellDensity = source->GetCellData()->GetArray("Density"))
+  {
+    return PositiveValues(cellDensity, source->GetNumberOfCells(), "cell", threads);
+  }
+  vtkDataArray* pointDensity = source->GetPointData()->GetArray("Density");
+  if (!pointDensity)
+  {
+    return Failure("The Source has no \"Density\" array (cell or point data) to find where "
+                   "rho > 0: connect the sampler's second output (the density field), or add one.");
+  }
+  SupportFlags positive = PositiveValues(pointDensity, source->GetNumberOfPoints(), "point", threads);
+  if (!positive.Ok)
+  {
+    return positive;
+  }
+  SupportFlags mask;
+  mask.Values = PointSupportCells(source, positive.Values, threads);
+  return mask;
+}
+
+} // namespace
+
+SupportFlags SupportMask(vtkDataSet* source, int threads)
+{
+  SupportFlags mask = SupportMaskOf(source, threads);
+  if (mask.Ok)
+  {
+    mask.Values = WithoutGhostCells(source, std::move(mask.Values));
+  }
+  return mask;
+}
+
+} // namespace metropolis
