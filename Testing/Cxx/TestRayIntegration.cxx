@@ -3,7 +3,9 @@
 // it equals the exact column limits (computed here cell by cell, independently of the
 // density classes) on the accumulator tests' scene; it is exact for polynomials in closed
 // form; one ray per pixel with the midpoint rule converges at second order in the step;
-// tetrahedra split from the voxels give the voxels' limits where the interpolants agree.
+// tetrahedra split from the voxels give the voxels' limits where the interpolants agree;
+// and metropolis::IntegrateEmissionAbsorption, the emission-absorption integral of a volume
+// ray caster, matches its closed form through a slab at second order in the step.
 #include "SamplerTestData.h"
 
 #include "DensityField.h"
@@ -19,6 +21,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <iostream>
@@ -410,6 +413,92 @@ TEST(RayIntegration, TetrahedraGiveTheVoxelsLimits)
     {
       // Different interpolants: the comparison above is not vacuous.
       EXPECT_GT(worst, 1e-4);
+    }
+  }
+}
+
+namespace
+{
+// A box of constant extinction sigma whose scalar is the world z: its colour, linear in the
+// scalar, is linear in depth.
+struct Slab
+{
+  struct Cursor
+  {
+  };
+  double Sigma = 1.0;
+  double Bounds[6] = { 0, 0, 0, 0, 0, 0 };
+  Cursor NewCursor() const { return {}; }
+  bool Evaluate(const glm::dvec3& x, Cursor&, metropolis::Evaluation& e) const
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      if (x[a] < this->Bounds[2 * a] || x[a] > this->Bounds[2 * a + 1])
+      {
+        return false;
+      }
+    }
+    e.Density = this->Sigma;
+    e.Scalar = x.z;
+    return true;
+  }
+};
+} // namespace
+
+// (e) The emission-absorption integral of a ray caster: through a slab of constant sigma
+// with a colour c = c0 + c1 z, seen down -z (t = zhi - z from the front, L = 3 deep),
+//   C = a (1 - e^{-sigma L}) + b (1 - e^{-sigma L} (1 + sigma L)) / sigma,
+//   a = c0 + c1 zhi, b = -c1, and Alpha = 1 - e^{-sigma L}.
+// Alpha is exact at any step (sigma is constant on every slice); C converges at second
+// order with the midpoint rule: each slice's error is -c1 sigma^2 h^3 / 12 times its
+// transmittance, so the error falls 4-fold when the step halves (3.9995 to 4.0000 at the
+// steps below, where sigma h <= 0.1). Optical depths 0.1 (thin), 1 and 10 (nearly opaque).
+TEST(RayIntegration, EmissionAbsorptionMatchesTheClosedForm)
+{
+  Slab slab;
+  const double bounds[6] = { 0, 4, 0, 3, -1, 2 };
+  std::copy(bounds, bounds + 6, slab.Bounds);
+  const double L = 3.0, zhi = 2.0;
+  const glm::dvec3 c0(0.2, 0.9, 0.5), c1(0.1, -0.2, 0.0);
+  const auto colorOf = [&](double s) { return c0 + c1 * s; };
+  metropolis::ImagePlane plane;
+  ASSERT_TRUE(plane.Set({ 0, 0, -1 }, { 0, 1, 0 }, bounds, 4, 3));
+  for (double tau : { 0.1, 1.0, 10.0 })
+  {
+    slab.Sigma = tau / L;
+    const double s = slab.Sigma;
+    const double transmitted = std::exp(-s * L);
+    const glm::dvec3 a = c0 + c1 * zhi, b = -c1;
+    const glm::dvec3 exact =
+      a * (1.0 - transmitted) + b * ((1.0 - transmitted * (1.0 + s * L)) / s);
+    const int n0 = std::max(16, static_cast<int>(std::ceil(10.0 * tau)));
+    double errors[3][2];
+    for (int level = 0; level < 3; ++level)
+    {
+      const RaySettings settings = Settings(1, L / (n0 << level), RayRule::Midpoint);
+      const metropolis::EmissionAbsorption ea =
+        metropolis::IntegrateEmissionAbsorption(slab, plane, bounds, settings, colorOf);
+      for (std::size_t p = 0; p < ea.Alpha.size(); ++p)
+      {
+        EXPECT_NEAR(ea.Alpha[p], 1.0 - transmitted, 1e-13) << "tau " << tau << " pixel " << p;
+        EXPECT_EQ(ea.Color[3 * p], ea.Color[0]); // every pixel sees the same slab
+      }
+      for (int channel = 0; channel < 2; ++channel)
+      {
+        errors[level][channel] = ea.Color[static_cast<std::size_t>(channel)] - exact[channel];
+      }
+      // The blue channel is constant: exact at any step.
+      EXPECT_NEAR(ea.Color[2], exact[2], 1e-13) << "tau " << tau;
+    }
+    for (int channel = 0; channel < 2; ++channel)
+    {
+      for (int level = 0; level + 1 < 3; ++level)
+      {
+        const double ratio = errors[level][channel] / errors[level + 1][channel];
+        EXPECT_NEAR(ratio, 4.0, 0.01) << "tau " << tau << " channel " << channel;
+      }
+      // And the error is small: below 1e-3 of the colour at the coarsest step.
+      EXPECT_LT(std::abs(errors[0][channel]), 1e-3 * std::abs(exact[channel])) << "tau " << tau;
     }
   }
 }

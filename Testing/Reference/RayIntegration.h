@@ -1,5 +1,6 @@
 // Deterministic ray integration of the three rendering models' per-pixel limits: what
-// ray casting computes for the picture the Metropolis points converge to.
+// ray casting computes for the picture the Metropolis points converge to; and the
+// emission-absorption integral a volume ray caster computes (IntegrateEmissionAbsorption).
 //
 // For pixel p of a metropolis::ImagePlane (the pixels of vtkParticleImageAccumulator)
 // the column is the pixel's footprint times the depth range of the source's bounds, and
@@ -150,6 +151,36 @@ inline void DepthNodes(double zlo,
   }
 }
 
+/// The depths a source's bounds span on the plane (larger nearer the viewer).
+struct DepthRange
+{
+  double Low = INFINITY;
+  double High = -INFINITY;
+};
+
+inline DepthRange DepthRangeOf(const ImagePlane& plane, const double bounds[6])
+{
+  DepthRange range;
+  for (int c = 0; c < 8; ++c)
+  {
+    const glm::dvec3 corner(bounds[c & 1], bounds[2 + ((c >> 1) & 1)], bounds[4 + ((c >> 2) & 1)]);
+    const double z = plane.Project(corner).z;
+    range.Low = std::min(range.Low, z);
+    range.High = std::max(range.High, z);
+  }
+  return range;
+}
+
+/// The threads of a run: the settings' count, else OpenMP's default.
+inline int RayThreads(const RaySettings& settings)
+{
+#ifdef _OPENMP
+  return settings.NumberOfThreads > 0 ? settings.NumberOfThreads : omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
 /// Integrate the columns of every pixel of the plane. bounds: the source's bounds (the
 /// depth range is their projection's); zmax: W x H depths (nullptr: W1 = W2 = 0).
 template<class Density>
@@ -170,16 +201,9 @@ RayIntegrals IntegrateRays(const Density& density,
   out.W1.assign(pixels, 0.0);
   out.W2.assign(pixels, 0.0);
 
-  double zlo = INFINITY, zhi = -INFINITY;
-  for (int c = 0; c < 8; ++c)
-  {
-    const glm::dvec3 corner(bounds[c & 1], bounds[2 + ((c >> 1) & 1)], bounds[4 + ((c >> 2) & 1)]);
-    const double z = plane.Project(corner).z;
-    zlo = std::min(zlo, z);
-    zhi = std::max(zhi, z);
-  }
   std::vector<double> zs, zw;
-  DepthNodes(zlo, zhi, settings, zs, zw);
+  const DepthRange range = DepthRangeOf(plane, bounds);
+  DepthNodes(range.Low, range.High, settings, zs, zw);
   std::vector<double> gx, gw;
   const int side = std::max(1, settings.RaysPerSide);
   GaussLegendre01(side, gx, gw);
@@ -187,11 +211,7 @@ RayIntegrals IntegrateRays(const Density& density,
                 static_cast<std::uint64_t>(zs.size());
   const double a = settings.AttenuationA;
   const std::int64_t count = static_cast<std::int64_t>(pixels);
-  int threads = settings.NumberOfThreads > 0 ? settings.NumberOfThreads : 1;
-#ifdef _OPENMP
-  threads = settings.NumberOfThreads > 0 ? settings.NumberOfThreads : omp_get_max_threads();
-#endif
-  (void)threads;
+  const int threads = RayThreads(settings);
 
 #pragma omp parallel num_threads(threads)
   {
@@ -239,6 +259,94 @@ RayIntegrals IntegrateRays(const Density& density,
       out.I2[static_cast<std::size_t>(p)] = out.PixelArea * i2;
       out.W1[static_cast<std::size_t>(p)] = out.PixelArea * w1;
       out.W2[static_cast<std::size_t>(p)] = out.PixelArea * w2;
+    }
+  }
+  return out;
+}
+
+/// The emission-absorption image of a volume ray caster, per pixel i + W j: the average
+/// over the pixel's S x S rays of the colour C (RGB) and the opacity Alpha.
+struct EmissionAbsorption
+{
+  int Width = 0;
+  int Height = 0;
+  std::vector<double> Color; ///< 3 per pixel
+  std::vector<double> Alpha;
+  std::uint64_t Samples = 0; ///< density evaluations
+};
+
+/// The emission-absorption integral along each ray, front (the viewer's side) to back:
+///   C = int c(s) sigma T dt,  T(t) = exp(-int_0^t sigma),  Alpha = 1 - T(back),
+/// with sigma the density's rho (the extinction coefficient, per world unit), c =
+/// colorOf(scalar) an RGB colour (glm::dvec3) and t the distance from the front of the
+/// source's depth range. Each depth node stands for a slice as thick as its weight, with
+/// its sigma and c constant, composited front to back (colour += c (1 - e^-d) T, T *=
+/// e^-d, d = weight x sigma): exact for media constant along the ray's slices, and of
+/// second order in the step with the midpoint rule for smooth ones (tested against closed
+/// forms).
+template<class Density, class ColorOf>
+EmissionAbsorption IntegrateEmissionAbsorption(const Density& density,
+  const ImagePlane& plane,
+  const double bounds[6],
+  const RaySettings& settings,
+  ColorOf&& colorOf)
+{
+  EmissionAbsorption out;
+  out.Width = plane.Width;
+  out.Height = plane.Height;
+  const std::size_t pixels =
+    static_cast<std::size_t>(plane.Width) * static_cast<std::size_t>(plane.Height);
+  out.Color.assign(3 * pixels, 0.0);
+  out.Alpha.assign(pixels, 0.0);
+  std::vector<double> zs, zw;
+  const DepthRange range = DepthRangeOf(plane, bounds);
+  DepthNodes(range.Low, range.High, settings, zs, zw);
+  std::vector<double> gx, gw;
+  const int side = std::max(1, settings.RaysPerSide);
+  GaussLegendre01(side, gx, gw);
+  out.Samples = static_cast<std::uint64_t>(pixels) * static_cast<std::uint64_t>(side * side) *
+                static_cast<std::uint64_t>(zs.size());
+  const std::int64_t count = static_cast<std::int64_t>(pixels);
+#pragma omp parallel num_threads(RayThreads(settings))
+  {
+    typename Density::Cursor cursor = density.NewCursor();
+    Evaluation e;
+#pragma omp for schedule(dynamic, 16)
+    for (std::int64_t p = 0; p < count; ++p)
+    {
+      const std::int64_t i = p % plane.Width;
+      const std::int64_t j = p / plane.Width;
+      glm::dvec3 color(0.0);
+      double alpha = 0.0;
+      for (int b = 0; b < side; ++b)
+      {
+        const double v = plane.V0 + (static_cast<double>(j) + gx[b]) * plane.Dv;
+        for (int c = 0; c < side; ++c)
+        {
+          const double u = plane.U0 + (static_cast<double>(i) + gx[c]) * plane.Du;
+          const glm::dvec3 base = u * plane.Right + v * plane.Up;
+          glm::dvec3 ray(0.0);
+          double transmittance = 1.0;
+          for (std::size_t k = zs.size(); k-- > 0;) // the largest depth (the front) first
+          {
+            const glm::dvec3 x = base - zs[k] * plane.Direction;
+            if (!density.Evaluate(x, cursor, e) || !(e.Density > 0.0))
+            {
+              continue;
+            }
+            const double absorbed = -std::expm1(-zw[k] * e.Density);
+            ray += glm::dvec3(colorOf(e.Scalar)) * (absorbed * transmittance);
+            transmittance *= 1.0 - absorbed;
+          }
+          color += gw[b] * gw[c] * ray;
+          alpha += gw[b] * gw[c] * (1.0 - transmittance);
+        }
+      }
+      for (int a = 0; a < 3; ++a)
+      {
+        out.Color[3 * static_cast<std::size_t>(p) + static_cast<std::size_t>(a)] = color[a];
+      }
+      out.Alpha[static_cast<std::size_t>(p)] = alpha;
     }
   }
   return out;
