@@ -25,6 +25,7 @@ set(core_headers
   Core/MetropolisSampler.h
   Core/IndependentSampler.h
   Core/EffectiveSampleSize.h
+  Core/EmissionAbsorption.h
   Core/MetropolisRandom.h
   Core/RegularGridDensity.h
   Core/TetrahedralMeshDensity.h

@@ -90,6 +90,7 @@ if (unit_tests)
 
   metropolis_gtest(TestCore)
   metropolis_gtest(TestReference)
+  metropolis_gtest(TestEmissionAbsorption)
   metropolis_gtest(TestSampler VTK::RenderingCore)
   metropolis_gtest(TestAccumulatorCore)
   metropolis_gtest(TestAccumulator VTK::RenderingCore VTK::FiltersCore)
