@@ -52,7 +52,7 @@ vtkDataObject* SamplerDensityField(vtkAlgorithmOutput* points)
     producer = points->GetProducer();
   }
   if (!producer || !producer->IsA("vtkMetropolisPointSampler") || points->GetIndex() != 0 ||
-    producer->GetNumberOfOutputPorts() < 2)
+      producer->GetNumberOfOutputPorts() < 2)
   {
     return nullptr;
   }
@@ -63,8 +63,8 @@ vtkMultiProcessController* DistributedController(vtkInformation* outputInformati
 {
   const int pieces =
     outputInformation->Has(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
-    ? outputInformation->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
-    : 1;
+      ? outputInformation->Get(vtkStreamingDemandDrivenPipeline::UPDATE_NUMBER_OF_PIECES())
+      : 1;
   vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
   return pieces > 1 && controller && controller->GetNumberOfProcesses() == pieces ? controller
                                                                                   : nullptr;

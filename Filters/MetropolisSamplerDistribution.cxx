@@ -58,11 +58,10 @@ RankShare ShareOverRanks(const SamplerExecution& e, double mass, bool failed)
       "to sample.");
     return share;
   }
-  share.Points = metropolis::ShareByMass(
-    masses, e.Options.Run.NumberOfPoints)[static_cast<std::size_t>(rank)];
+  share.Points =
+    metropolis::ShareByMass(masses, e.Options.Run.NumberOfPoints)[static_cast<std::size_t>(rank)];
   // Distinct, deterministic streams per rank.
-  share.Seed =
-    e.Options.Run.Seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(rank + 1));
+  share.Seed = e.Options.Run.Seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(rank + 1));
   std::copy(bounds, bounds + 6, share.Bounds);
   share.Ok = true;
   return share;
@@ -103,8 +102,8 @@ PendingCollectives::~PendingCollectives()
   const SamplerExecution& e = this->Execution;
   if (e.RangeOverRanks() && !this->Ranged)
   {
-    RangeOverRanks(e, std::numeric_limits<double>::infinity(),
-      -std::numeric_limits<double>::infinity(), true);
+    RangeOverRanks(
+      e, std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(), true);
   }
   if (e.Distributed() && !this->Shared)
   {

@@ -39,9 +39,9 @@ struct LeafRun : Leaf
   LeafSetUp* SetUp = nullptr; ///< kept from an execution before, or built by this one
   vtkSmartPointer<vtkDataSet> FieldOutput;
   double Bounds[6] = { 0, 0, 0, 0, 0, 0 }; ///< the leaf's own (SourceBounds serially)
-  double Mass = 0.0;        ///< its tables' mass; 0 when no cell has mass
-  std::uint64_t Points = 0; ///< its share of this piece's points
-  vtkIdType Offset = 0;     ///< composite inputs: where its points start in the shared arrays
+  double Mass = 0.0;                       ///< its tables' mass; 0 when no cell has mass
+  std::uint64_t Points = 0;                ///< its share of this piece's points
+  vtkIdType Offset = 0; ///< composite inputs: where its points start in the shared arrays
 };
 
 struct SamplerExecution
@@ -58,9 +58,13 @@ struct SamplerExecution
   bool Composite = false;
   std::vector<LeafRun> Leaves;
   std::vector<std::unique_ptr<LeafSetUp>> Fresh; ///< the set-ups built by this execution
-  std::string ScalarName;                       ///< the sampled scalar's name on the points
-  double PieceBounds[6] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MIN, VTK_DOUBLE_MAX, VTK_DOUBLE_MIN,
-    VTK_DOUBLE_MAX, VTK_DOUBLE_MIN }; ///< the union of this piece's leaves' bounds
+  std::string ScalarName;                        ///< the sampled scalar's name on the points
+  double PieceBounds[6] = { VTK_DOUBLE_MAX,
+    VTK_DOUBLE_MIN,
+    VTK_DOUBLE_MAX,
+    VTK_DOUBLE_MIN,
+    VTK_DOUBLE_MAX,
+    VTK_DOUBLE_MIN }; ///< the union of this piece's leaves' bounds
 
   bool Distributed() const { return this->Controller != nullptr; }
   /// The default ramp's range is a collective over the ranks (no transfer function).

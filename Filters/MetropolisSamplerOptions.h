@@ -29,14 +29,14 @@ namespace sampler
 /// bit-identical for any number of threads) nor the output's (precision, vertices, colours).
 struct SetUpOptions
 {
-  bool HasTransferFunction = false;               ///< false: the default ramp
-  std::vector<std::array<double, 4>> Nodes;       ///< (x, y, midpoint, sharpness)
-  int Clamping = 1;                               ///< vtkPiecewiseFunction::GetClamping
-  bool PostClassified = false;                    ///< Classification POST_CLASSIFICATION
-  int ScalarComponent = -1;                       ///< -1: the magnitude
+  bool HasTransferFunction = false;         ///< false: the default ramp
+  std::vector<std::array<double, 4>> Nodes; ///< (x, y, midpoint, sharpness)
+  int Clamping = 1;                         ///< vtkPiecewiseFunction::GetClamping
+  bool PostClassified = false;              ///< Classification POST_CLASSIFICATION
+  int ScalarComponent = -1;                 ///< -1: the magnitude
   bool UseImageFastPath = true;
   bool UseTetrahedralFastPath = true;
-  vtkAbstractCellLocator* Locator = nullptr;      ///< the kind to build; null: static
+  vtkAbstractCellLocator* Locator = nullptr; ///< the kind to build; null: static
   vtkMTimeType LocatorTime = 0;
   int LocatorCellsPerNode = 0;
 
@@ -57,13 +57,14 @@ struct SetUpOptions
 
   bool operator==(const SetUpOptions& o) const
   {
-    const bool sameFunction = this->HasTransferFunction == o.HasTransferFunction &&
+    const bool sameFunction =
+      this->HasTransferFunction == o.HasTransferFunction &&
       (!this->HasTransferFunction || (this->Nodes == o.Nodes && this->Clamping == o.Clamping));
     return sameFunction && this->PostClassified == o.PostClassified &&
-      this->ScalarComponent == o.ScalarComponent &&
-      this->UseImageFastPath == o.UseImageFastPath &&
-      this->UseTetrahedralFastPath == o.UseTetrahedralFastPath && this->Locator == o.Locator &&
-      this->LocatorTime == o.LocatorTime && this->LocatorCellsPerNode == o.LocatorCellsPerNode;
+           this->ScalarComponent == o.ScalarComponent &&
+           this->UseImageFastPath == o.UseImageFastPath &&
+           this->UseTetrahedralFastPath == o.UseTetrahedralFastPath && this->Locator == o.Locator &&
+           this->LocatorTime == o.LocatorTime && this->LocatorCellsPerNode == o.LocatorCellsPerNode;
   }
   bool operator!=(const SetUpOptions& o) const { return !(*this == o); }
 };
@@ -74,8 +75,8 @@ struct RunOptions
   std::uint64_t NumberOfPoints = 0;
   std::uint64_t Seed = 0;
   std::uint64_t NumberOfChains = 1;
-  int Threads = 1;          ///< resolved (never 0)
-  double StepLength = 5.0;  ///< in units of the characteristic cell size
+  int Threads = 1;         ///< resolved (never 0)
+  double StepLength = 5.0; ///< in units of the characteristic cell size
   int JumpInterval = 30;
   std::uint64_t BurnIn = 0;
   bool PaperRules = false;
@@ -84,7 +85,7 @@ struct RunOptions
   int OutputPointsPrecision = 0;
   bool GenerateVertices = true;
   vtkScalarsToColors* Colors = nullptr; ///< the colour transfer function, or null
-  vtkMTimeType FilterTime = 0; ///< the filter's MTime: kept chains restart when it changed
+  vtkMTimeType FilterTime = 0;          ///< the filter's MTime: kept chains restart when it changed
   /// The chosen input array's name (the points' scalar is named after the array a leaf
   /// has; this names it for a piece with no leaves).
   std::string ArrayName;

@@ -190,17 +190,23 @@ void AddLeafArrays(const std::vector<LeafFigures>& leaves, vtkFieldData* fd)
     }
     fd->AddArray(a);
   };
-  addPerLeaf(vtkSmartPointer<vtkUnsignedIntArray>::New(), "LeafCompositeIndex",
+  addPerLeaf(vtkSmartPointer<vtkUnsignedIntArray>::New(),
+    "LeafCompositeIndex",
     [](const LeafFigures& l) { return l.FlatIndex; });
-  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafMass",
+  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(),
+    "LeafMass",
     [](const LeafFigures& l) { return l.Mass; });
-  addPerLeaf(vtkSmartPointer<vtkTypeUInt64Array>::New(), "LeafNumberOfPoints",
+  addPerLeaf(vtkSmartPointer<vtkTypeUInt64Array>::New(),
+    "LeafNumberOfPoints",
     [](const LeafFigures& l) { return l.Points; });
-  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafStepLength",
+  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(),
+    "LeafStepLength",
     [](const LeafFigures& l) { return l.Report->StepLength; });
-  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafCharacteristicCellSize",
+  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(),
+    "LeafCharacteristicCellSize",
     [](const LeafFigures& l) { return l.Report->CellSize; });
-  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(), "LeafAcceptanceRate",
+  addPerLeaf(vtkSmartPointer<vtkDoubleArray>::New(),
+    "LeafAcceptanceRate",
     [](const LeafFigures& l) { return l.Report->AcceptanceRate; });
   vtkNew<vtkStringArray> methods;
   methods->SetName("LeafSamplingMethod");
@@ -264,8 +270,8 @@ std::vector<LeafFigures> AttachLeafPoints(const SamplerExecution& e,
     std::fill(index->GetPointer(leaf.Offset), index->GetPointer(end), leaf.FlatIndex);
     figures.push_back({ leaf.FlatIndex, leaf.Mass, end - leaf.Offset, &run.Reports[i] });
   }
-  arrays.Attach(e.Output, e.Options.Run.Colors, e.Options.Run.GenerateVertices,
-    e.Options.Run.Threads);
+  arrays.Attach(
+    e.Output, e.Options.Run.Colors, e.Options.Run.GenerateVertices, e.Options.Run.Threads);
   e.Output->GetPointData()->AddArray(index);
   return figures;
 }

@@ -81,8 +81,8 @@ struct PointArrays
   glm::dvec3 At(std::uint64_t i) const
   {
     return this->Doubles
-      ? glm::dvec3(this->Doubles[3 * i], this->Doubles[3 * i + 1], this->Doubles[3 * i + 2])
-      : glm::dvec3(this->Floats[3 * i], this->Floats[3 * i + 1], this->Floats[3 * i + 2]);
+             ? glm::dvec3(this->Doubles[3 * i], this->Doubles[3 * i + 1], this->Doubles[3 * i + 2])
+             : glm::dvec3(this->Floats[3 * i], this->Floats[3 * i + 1], this->Floats[3 * i + 2]);
   }
 
   /// The arrays become the output's points and point data: Density (the scalars), the

@@ -50,7 +50,9 @@ vtkIdType PassPoints(const metropolis::SamplerSettings& settings, int pass, int 
 
 /// Whether the leaf draws independently: SamplingMethod, or the pilots' verdict.
 template<class Density>
-bool DrawIndependently(LeafPass& r, const Density& density, PassState<Density>& state,
+bool DrawIndependently(LeafPass& r,
+  const Density& density,
+  PassState<Density>& state,
   PassReport& report)
 {
   const RunOptions& run = r.E.Options.Run;
@@ -81,11 +83,22 @@ metropolis::SamplerResult Draw(const LeafPass& r,
   const Drawing& d,
   Write&& write)
 {
-  return d.Independent
-    ? metropolis::RunIndependentSamplerPass(
-        density, state.Tables, r.Settings, state.Chains, d.Pass, r.E.Passes, write, d.Progress)
-    : metropolis::RunSamplerPass(
-        density, state.Tables, r.Settings, state.Chains, d.Pass, r.E.Passes, write, d.Progress);
+  return d.Independent ? metropolis::RunIndependentSamplerPass(density,
+                           state.Tables,
+                           r.Settings,
+                           state.Chains,
+                           d.Pass,
+                           r.E.Passes,
+                           write,
+                           d.Progress)
+                       : metropolis::RunSamplerPass(density,
+                           state.Tables,
+                           r.Settings,
+                           state.Chains,
+                           d.Pass,
+                           r.E.Passes,
+                           write,
+                           d.Progress);
 }
 
 /// The arrays a pass writes into: the shared ones, or its own (null, with an error, if
@@ -105,8 +118,10 @@ std::unique_ptr<PointArrays> OwnArrays(const LeafPass& r, vtkIdType n, double h)
 }
 
 /// The effective sample size of the points a pass wrote from `at`.
-double PassEffectiveSampleSize(const PointArrays& arrays, std::uint64_t at,
-  const metropolis::SamplerResult& result, int threads)
+double PassEffectiveSampleSize(const PointArrays& arrays,
+  std::uint64_t at,
+  const metropolis::SamplerResult& result,
+  int threads)
 {
   return metropolis::EffectiveSampleSize(
     result.ChainOffsets,
@@ -117,7 +132,10 @@ double PassEffectiveSampleSize(const PointArrays& arrays, std::uint64_t at,
 
 /// One pass of the leaf's chains (report null: a replay whose points go nowhere).
 template<class Density>
-bool RunPass(LeafPass& r, const Density& density, PassState<Density>& state, int pass,
+bool RunPass(LeafPass& r,
+  const Density& density,
+  PassState<Density>& state,
+  int pass,
   PassReport* report)
 {
   const double h = state.Tables.CharacteristicCellSize();
@@ -177,8 +195,7 @@ bool RunPass(LeafPass& r, const Density& density, PassState<Density>& state, int
 /// Pass `pass` of the leaf, replaying the passes before it (without output) when the
 /// chains are not there yet, restarting them when they are past it.
 template<class Density>
-bool RunLeafPass(LeafPass& r, const Density& density, PassState<Density>& state,
-  PassReport& report)
+bool RunLeafPass(LeafPass& r, const Density& density, PassState<Density>& state, PassReport& report)
 {
   const int pass = r.E.Pass;
   if (state.Chains.Started && state.Chains.NextPass > static_cast<std::uint64_t>(pass))
@@ -214,8 +231,7 @@ std::unique_ptr<PointArrays> AllocateLeafPoints(SamplerExecution& e, const RankS
     {
       const double h =
         leaf.SetUp->Tables(run.PaperRules, run.Threads, e.Filter).CharacteristicCellSize();
-      layout.Double =
-        layout.Double || UseDoublePoints(run.OutputPointsPrecision, share.Bounds, h);
+      layout.Double = layout.Double || UseDoublePoints(run.OutputPointsPrecision, share.Bounds, h);
     }
   }
   layout.Vertices = run.GenerateVertices;
@@ -234,8 +250,12 @@ bool RunEveryLeaf(SamplerExecution& e, const RankShare& share, RunResult& result
   for (std::size_t i = 0; i < e.Leaves.size(); ++i)
   {
     LeafRun& leaf = e.Leaves[i];
-    LeafPass r{ e, i, run.Settings(), e.Composite || e.Distributed() ? share.Bounds : leaf.Bounds,
-      result.Shared.get(), leaf.Offset };
+    LeafPass r{ e,
+      i,
+      run.Settings(),
+      e.Composite || e.Distributed() ? share.Bounds : leaf.Bounds,
+      result.Shared.get(),
+      leaf.Offset };
     r.Settings.NumberOfPoints = leaf.Points;
     r.Settings.Seed = e.Composite ? metropolis::PartSeed(share.Seed, leaf.FlatIndex) : share.Seed;
     PassReport& report = result.Reports[i];
@@ -265,8 +285,8 @@ double PrepareEveryLeaf(SamplerExecution& e)
   for (LeafRun& leaf : e.Leaves)
   {
     leaf.FieldOutput = e.Composite
-      ? vtk::TakeSmartPointer(leaf.Data->NewInstance())
-      : vtkSmartPointer<vtkDataSet>(vtkDataSet::SafeDownCast(e.FieldOutput));
+                         ? vtk::TakeSmartPointer(leaf.Data->NewInstance())
+                         : vtkSmartPointer<vtkDataSet>(vtkDataSet::SafeDownCast(e.FieldOutput));
     // Port 1 shares the input's structure and arrays; it only adds rho (Density).
     leaf.FieldOutput->CopyStructure(leaf.Data);
     leaf.FieldOutput->GetPointData()->PassData(leaf.Data->GetPointData());

@@ -23,8 +23,8 @@ struct SamplerExecution;
 /// What one leaf's pass measured.
 struct PassReport
 {
-  bool Ran = false;      ///< false: the leaf's share was no points
-  double Mass = 0.0;     ///< the leaf's tables' mass
+  bool Ran = false;  ///< false: the leaf's share was no points
+  double Mass = 0.0; ///< the leaf's tables' mass
   double AcceptanceRate = 0.0;
   double EffectiveSampleSize = 0.0;
   double StepLength = 0.0; ///< world units

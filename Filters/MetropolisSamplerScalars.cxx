@@ -266,9 +266,7 @@ void ExcludeCells(vtkDataSet* data, metropolis::DensityField& field)
 
 /// rho at the vertices or cells, (rho, scalar) side by side: a chain step reads half the
 /// cache lines. The scalars are already in place (ExtractLeafScalars).
-vtkSmartPointer<vtkDataArray> PreClassify(metropolis::DensityField& field,
-  vtkIdType n,
-  int threads)
+vtkSmartPointer<vtkDataArray> PreClassify(metropolis::DensityField& field, vtkIdType n, int threads)
 {
   if (field.ScalarInPlace && field.RhoFloat.empty())
   {

@@ -248,8 +248,8 @@ vtkDataArray* LeafSetUp::PortDensity()
   {
     return this->FieldDensity;
   }
-  return std::visit(
-    [](auto& typed) { return static_cast<vtkDataArray*>(typed.State.CellMeans.GetPointer()); },
+  return std::visit([](auto& typed)
+    { return static_cast<vtkDataArray*>(typed.State.CellMeans.GetPointer()); },
     this->Typed);
 }
 

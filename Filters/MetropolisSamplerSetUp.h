@@ -62,8 +62,7 @@ struct TypedSetUp
   PassState<Density> State;
 };
 using ImageSetUp = TypedSetUp<metropolis::RegularGridDensity, metropolis::RegularGridDensity>;
-using TetrahedraSetUp =
-  TypedSetUp<metropolis::DataSetDensity, metropolis::TetrahedralMeshDensity>;
+using TetrahedraSetUp = TypedSetUp<metropolis::DataSetDensity, metropolis::TetrahedralMeshDensity>;
 using GeneralSetUp = TypedSetUp<metropolis::DataSetDensity, metropolis::DataSetDensity>;
 
 /// A leaf's set-up with everything it refers to.

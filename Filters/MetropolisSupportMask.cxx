@@ -219,7 +219,8 @@ SupportFlags SupportMaskOf(vtkDataSet* source, int threads)
     return Failure("The Source has no \"Density\" array (cell or point data) to find where "
                    "rho > 0: connect the sampler's second output (the density field), or add one.");
   }
-  SupportFlags positive = PositiveValues(pointDensity, source->GetNumberOfPoints(), "point", threads);
+  SupportFlags positive =
+    PositiveValues(pointDensity, source->GetNumberOfPoints(), "point", threads);
   if (!positive.Ok)
   {
     return positive;

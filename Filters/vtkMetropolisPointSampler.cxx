@@ -429,8 +429,7 @@ bool CheckSettings(const SamplerExecution& e)
               << "NumberOfPasses - 1, and NumberOfPasses is at least 1.");
     return false;
   }
-  if (e.Options.SetUp.HasTransferFunction &&
-      e.Options.SetUp.Function(0.0, 1.0).HasNegativeValues())
+  if (e.Options.SetUp.HasTransferFunction && e.Options.SetUp.Function(0.0, 1.0).HasNegativeValues())
   {
     vtkErrorWithObjectMacro(
       e.Filter, "The transfer function has negative values; densities must be >= 0.");
@@ -451,9 +450,9 @@ bool AdoptLeaves(SamplerExecution& e, const std::optional<std::vector<Leaf>>& le
     e.Leaves.emplace_back(leaf);
   }
   const RunOptions& run = e.Options.Run;
-  e.ScalarName = OutputScalarName(leaves->empty()
-      ? (run.HasArrayName ? run.ArrayName.c_str() : nullptr)
-      : leaves->front().Array->GetName());
+  e.ScalarName =
+    OutputScalarName(leaves->empty() ? (run.HasArrayName ? run.ArrayName.c_str() : nullptr)
+                                     : leaves->front().Array->GetName());
   return true;
 }
 
@@ -517,8 +516,8 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   auto arrayOf = [this](vtkDataSet* data, int& association)
   { return this->GetInputArrayToProcess(0, data, association); };
   if (!CheckSettings(e) ||
-    !AdoptLeaves(e,
-      CollectLeaves(this, arrayOf, e.Input, e.Options.SetUp.ScalarComponent, e.Distributed())))
+      !AdoptLeaves(
+        e, CollectLeaves(this, arrayOf, e.Input, e.Options.SetUp.ScalarComponent, e.Distributed())))
   {
     return 0;
   }
@@ -561,9 +560,9 @@ void vtkMetropolisPointSampler::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfChains: " << this->NumberOfChains << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "SamplingMethod: "
-     << (this->SamplingMethod == AUTOMATIC     ? "Automatic"
-            : this->SamplingMethod == INDEPENDENT ? "Independent"
-                                                  : "Metropolis")
+     << (this->SamplingMethod == AUTOMATIC      ? "Automatic"
+          : this->SamplingMethod == INDEPENDENT ? "Independent"
+                                                : "Metropolis")
      << "\n";
   os << indent << "ProposalRules: " << (this->ProposalRules == PAPER ? "Paper" : "Exact") << "\n";
   os << indent << "Classification: "

@@ -224,8 +224,8 @@ public:
     const SamplerSettings& settings)
   {
     const ChainSettings& c = settings.Chain;
-    const std::vector<double> key = { static_cast<double>(
-                                        std::min<std::uint64_t>(settings.NumberOfPoints, PilotPoints)),
+    const std::vector<double> key = { static_cast<double>(std::min<std::uint64_t>(
+                                        settings.NumberOfPoints, PilotPoints)),
       static_cast<double>(settings.NumberOfChains),
       c.StepLength,
       static_cast<double>(c.JumpInterval),

@@ -75,8 +75,11 @@ metropolis::EmissionAbsorptionImage Picture(double sigma, std::uint64_t n, std::
   const std::vector<glm::dvec3> x = Draws(n, seed);
   const double mass = sigma * 4.0 * 3.0 * L;
   return metropolis::CompositePoints(
-    Plane(), n, [&x](std::uint64_t i) { return x[i]; },
-    [&x](std::uint64_t i) { return ColorAt(x[i].z); }, mass);
+    Plane(),
+    n,
+    [&x](std::uint64_t i) { return x[i]; },
+    [&x](std::uint64_t i) { return ColorAt(x[i].z); },
+    mass);
 }
 
 double ScaledExtinction(double sigma, double delta)
@@ -148,14 +151,13 @@ TEST(EmissionAbsorption, MeanIsTheScaledMediumsClosedForm)
         }
       }
     }
-    const double expected[4] = { scaled.Alpha, scaled.Color[0], scaled.Color[1],
-      scaled.Color[2] };
+    const double expected[4] = { scaled.Alpha, scaled.Color[0], scaled.Color[1], scaled.Color[2] };
     const double naive[4] = { exact.Alpha, exact.Color[0], exact.Color[1], exact.Color[2] };
     const char* names[4] = { "Alpha", "red", "green", "blue" };
     for (int q = 0; q < 4; ++q)
     {
-      const PixelStatistics st =
-        Statistics(values[q].size(), [&](std::size_t i) { return values[q][i]; }, naive[q]);
+      const PixelStatistics st = Statistics(
+        values[q].size(), [&](std::size_t i) { return values[q][i]; }, naive[q]);
       std::cout << "tau " << tau << " " << names[q] << ": mean " << st.Mean << ", derived "
                 << expected[q] << ", unscaled " << naive[q] << ", standard error "
                 << st.StandardError << std::endl;
@@ -186,12 +188,12 @@ TEST(EmissionAbsorption, NoiseFallsAsOneOverTheSquareRootOfN)
       const double delta = metropolis::OpticalDepthPerPoint(Plane(), sigma * 36.0, n);
       const Exact mean = ClosedForm(ScaledExtinction(sigma, delta));
       const metropolis::EmissionAbsorptionImage image = Picture(sigma, n, 11 + level);
-      rms[level] = Statistics(image.Alpha.size(),
-        [&](std::size_t p) { return image.Color[3 * p]; }, mean.Color[0])
+      rms[level] = Statistics(
+        image.Alpha.size(), [&](std::size_t p) { return image.Color[3 * p]; }, mean.Color[0])
                      .RmsAbout;
     }
-    std::cout << "tau " << tau << ": RMS error of red at N and 16 N " << rms[0] << ", "
-              << rms[1] << ", ratio " << rms[0] / rms[1] << std::endl;
+    std::cout << "tau " << tau << ": RMS error of red at N and 16 N " << rms[0] << ", " << rms[1]
+              << ", ratio " << rms[0] / rms[1] << std::endl;
     EXPECT_NEAR(rms[0] / rms[1], 4.0, 1.7) << "tau " << tau;
   }
 }
