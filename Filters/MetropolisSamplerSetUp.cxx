@@ -5,11 +5,14 @@
 #include "MetropolisSamplerExecution.h"
 
 #include <vtkCellArray.h>
+#include <vtkExplicitStructuredGrid.h>
 #include <vtkImageData.h>
 #include <vtkMatrix3x3.h>
 #include <vtkPointSet.h>
 #include <vtkPoints.h>
+#include <vtkRectilinearGrid.h>
 #include <vtkStaticCellLocator.h>
+#include <vtkStructuredGrid.h>
 #include <vtkUnstructuredGrid.h>
 
 #include <cstring>
@@ -35,25 +38,23 @@ void AddObject(std::vector<std::uint64_t>& f, vtkObject* o)
   f.push_back(o ? static_cast<std::uint64_t>(o->GetMTime()) : 0);
 }
 
-// What identifies the data a set-up was built from, shared by shallow copies: the scalar
-// array, the geometry and the cells (the arrays themselves and their modification times),
-// the ghost array, the leaf's place in a composite.
-std::vector<std::uint64_t> Fingerprint(const Leaf& leaf)
+void AddExtent(std::vector<std::uint64_t>& f, const int extent[6])
 {
-  vtkDataSet* input = leaf.Data;
-  std::vector<std::uint64_t> f;
-  f.push_back(static_cast<std::uint64_t>(input->GetDataObjectType()));
-  f.push_back(static_cast<std::uint64_t>(input->GetNumberOfPoints()));
-  f.push_back(static_cast<std::uint64_t>(input->GetNumberOfCells()));
-  AddObject(f, leaf.Array);
-  AddObject(f, input->GetCellGhostArray());
+  for (int i = 0; i < 6; ++i)
+  {
+    f.push_back(static_cast<std::uint64_t>(static_cast<std::int64_t>(extent[i])));
+  }
+}
+
+// The geometry and cells of a leaf by what defines them (the arrays themselves and their
+// modification times), not by the data object's MTime: a pass-through filter upstream
+// (ParaView puts one before every filter) shallow-copies the attributes on every
+// execution, which moves that MTime while nothing the set-up reads changed.
+void AddGeometry(std::vector<std::uint64_t>& f, vtkDataSet* input)
+{
   if (auto* image = vtkImageData::SafeDownCast(input))
   {
-    const int* extent = image->GetExtent();
-    for (int i = 0; i < 6; ++i)
-    {
-      f.push_back(static_cast<std::uint64_t>(static_cast<std::int64_t>(extent[i])));
-    }
+    AddExtent(f, image->GetExtent());
     for (int i = 0; i < 3; ++i)
     {
       AddBits(f, image->GetOrigin()[i]);
@@ -64,6 +65,13 @@ std::vector<std::uint64_t> Fingerprint(const Leaf& leaf)
       AddBits(f, image->GetDirectionMatrix()->GetData()[i]);
     }
   }
+  else if (auto* rectilinear = vtkRectilinearGrid::SafeDownCast(input))
+  {
+    AddExtent(f, rectilinear->GetExtent());
+    AddObject(f, rectilinear->GetXCoordinates());
+    AddObject(f, rectilinear->GetYCoordinates());
+    AddObject(f, rectilinear->GetZCoordinates());
+  }
   else if (auto* points = vtkPointSet::SafeDownCast(input))
   {
     AddObject(f, points->GetPoints() ? points->GetPoints()->GetData() : nullptr);
@@ -71,6 +79,16 @@ std::vector<std::uint64_t> Fingerprint(const Leaf& leaf)
     {
       AddObject(f, grid->GetCells() ? grid->GetCells()->GetConnectivityArray() : nullptr);
       AddObject(f, grid->GetCellTypesArray());
+    }
+    else if (auto* structured = vtkStructuredGrid::SafeDownCast(input))
+    {
+      AddExtent(f, structured->GetExtent());
+    }
+    else if (auto* explicitGrid = vtkExplicitStructuredGrid::SafeDownCast(input))
+    {
+      AddExtent(f, explicitGrid->GetExtent());
+      AddObject(
+        f, explicitGrid->GetCells() ? explicitGrid->GetCells()->GetConnectivityArray() : nullptr);
     }
     else
     {
@@ -81,6 +99,21 @@ std::vector<std::uint64_t> Fingerprint(const Leaf& leaf)
   {
     f.push_back(static_cast<std::uint64_t>(input->GetMTime())); // other data sets
   }
+}
+
+// What identifies the data a set-up was built from, shared by shallow copies: the scalar
+// array, the geometry and the cells, the ghost array, the leaf's place in a composite.
+std::vector<std::uint64_t> Fingerprint(const Leaf& leaf)
+{
+  vtkDataSet* input = leaf.Data;
+  std::vector<std::uint64_t> f;
+  f.push_back(static_cast<std::uint64_t>(input->GetDataObjectType()));
+  f.push_back(static_cast<std::uint64_t>(input->GetNumberOfPoints()));
+  f.push_back(static_cast<std::uint64_t>(input->GetNumberOfCells()));
+  AddObject(f, leaf.Array);
+  AddObject(f, input->GetCellGhostArray());
+  AddObject(f, input->GetPointGhostArray()); // blanked points hide structured cells
+  AddGeometry(f, input);
   f.push_back(leaf.FlatIndex);
   return f;
 }

@@ -1358,3 +1358,87 @@ TEST(MetropolisPointSampler, PrintSelfNamesTheSamplingMethod)
   sampler->SetSamplingMethod(vtkMetropolisPointSampler::METROPOLIS);
   EXPECT_EQ(printed(), "Metropolis");
 }
+
+// A set-up that nothing changed is reused: on structured and rectilinear grids, as on
+// images and unstructured grids, a re-execution after a chain's knob keeps the set-up
+// although the input's attributes were touched (a pass-through filter upstream, as
+// ParaView puts before every filter, shallow-copies them on every execution, which moves
+// the data object's MTime); a change to what the set-up reads (the coordinates) builds a
+// new one. The kept set-up's points equal a fresh sampler's.
+TEST(MetropolisPointSampler, StructuredGridsKeepTheirSetUpWhenOnlyTheirAttributesAreTouched)
+{
+  const int n[3] = { 7, 6, 5 };
+  vtkNew<vtkRectilinearGrid> rectilinear;
+  rectilinear->SetDimensions(n[0], n[1], n[2]);
+  vtkSmartPointer<vtkDoubleArray> axes[3];
+  for (int a = 0; a < 3; ++a)
+  {
+    axes[a] = vtkSmartPointer<vtkDoubleArray>::New();
+    for (int i = 0; i < n[a]; ++i)
+    {
+      axes[a]->InsertNextValue(0.2 * i + 0.05 * (i % 2));
+    }
+  }
+  rectilinear->SetXCoordinates(axes[0]);
+  rectilinear->SetYCoordinates(axes[1]);
+  rectilinear->SetZCoordinates(axes[2]);
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkDoubleArray> f;
+  f->SetName("f");
+  for (vtkIdType i = 0; i < rectilinear->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    rectilinear->GetPoint(i, x);
+    points->InsertNextPoint(x);
+    f->InsertNextValue(Smooth(x[0], x[1], x[2]));
+  }
+  rectilinear->GetPointData()->SetScalars(f);
+  vtkNew<vtkStructuredGrid> structured;
+  structured->SetDimensions(n[0], n[1], n[2]);
+  structured->SetPoints(points);
+  structured->GetPointData()->SetScalars(f);
+  for (vtkDataSet* data :
+    { static_cast<vtkDataSet*>(rectilinear), static_cast<vtkDataSet*>(structured) })
+  {
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetTransferFunction(Ramp());
+    sampler->SetNumberOfPoints(2001);
+    Sample(data, sampler);
+    ASSERT_EQ(sampler->GetNumberOfSetUps(), 1) << data->GetClassName();
+    // What a pass-through filter's shallow copy does to the input's attributes.
+    data->GetPointData()->Modified();
+    data->GetCellData()->Modified();
+    data->Modified();
+    sampler->SetSeed(77);
+    const vtkSmartPointer<vtkPolyData> kept = Sample(data, sampler);
+    EXPECT_EQ(sampler->GetNumberOfSetUps(), 1) << data->GetClassName();
+    vtkNew<vtkMetropolisPointSampler> fresh;
+    fresh->SetTransferFunction(Ramp());
+    fresh->SetNumberOfPoints(2001);
+    fresh->SetSeed(77);
+    const vtkSmartPointer<vtkPolyData> once = Sample(data, fresh);
+    ASSERT_EQ(kept->GetNumberOfPoints(), once->GetNumberOfPoints());
+    for (vtkIdType i = 0; i < kept->GetNumberOfPoints(); i += 97)
+    {
+      double a[3], b[3];
+      kept->GetPoint(i, a);
+      once->GetPoint(i, b);
+      EXPECT_EQ(a[0], b[0]);
+      EXPECT_EQ(a[1], b[1]);
+      EXPECT_EQ(a[2], b[2]);
+    }
+    // The coordinates changed (and the data object with them, as a producer's output
+    // does): a new set-up.
+    if (auto* grid = vtkRectilinearGrid::SafeDownCast(data))
+    {
+      grid->GetXCoordinates()->Modified();
+    }
+    else
+    {
+      vtkStructuredGrid::SafeDownCast(data)->GetPoints()->GetData()->Modified();
+    }
+    data->Modified();
+    Sample(data, sampler);
+    EXPECT_EQ(sampler->GetNumberOfSetUps(), 2) << data->GetClassName();
+  }
+}
