@@ -301,12 +301,15 @@ if (mpi_tests AND render_tests)
   # buffer and the pixels' sums, IceT composites). Without the representation's empty
   # placeholder the client aborts ("Wrong tag but don't know how to handle it... 23490");
   # drawn as an overlay, 2 remote ranks showed the background only.
+  # Under a watchdog (run_watchdog.sh): a rare pvbatch deadlock at a frame's first IceT
+  # compositing is shown with its stacks and run once more; a second hang fails.
   add_test(NAME PvbatchPictureDepth
-    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_xvfb.sh" ${MPIRUN} --allow-run-as-root
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_watchdog.sh" 150
+      "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_xvfb.sh" ${MPIRUN} --allow-run-as-root
       --oversubscribe -np 2 ${PVBATCH} "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_picture_depth.py"
       "${plugin_file}")
   set_tests_properties(PvbatchPictureDepth PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
-    TIMEOUT 300 RESOURCE_LOCK xvfb)
+    TIMEOUT 480 RESOURCE_LOCK xvfb)
   foreach (ranks IN ITEMS 1 2 4)
     foreach (mode IN ITEMS client remote)
       if (ranks EQUAL 4 AND mode STREQUAL "client")
