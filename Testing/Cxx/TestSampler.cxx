@@ -760,45 +760,62 @@ TEST(MetropolisPointSampler, AbortStopsQuickly)
   std::cout << "abort honoured after " << seconds << " s\n";
 }
 
+namespace
+{
+// A rectilinear grid of n[0] x n[1] x n[2] points graded along each axis (spacings 0.1,
+// 0.2, 0.3 in turn) with the point array f = Smooth, and the structured grid of the same
+// points and array.
+struct GradedGrids
+{
+  vtkNew<vtkRectilinearGrid> Rectilinear;
+  vtkNew<vtkStructuredGrid> Structured;
+
+  explicit GradedGrids(const int n[3])
+  {
+    this->Rectilinear->SetDimensions(n[0], n[1], n[2]);
+    vtkNew<vtkPoints> points;
+    points->SetDataTypeToDouble();
+    vtkSmartPointer<vtkDoubleArray> axes[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      axes[a] = vtkSmartPointer<vtkDoubleArray>::New();
+      double x = 0.0;
+      for (int i = 0; i < n[a]; ++i)
+      {
+        axes[a]->InsertNextValue(x);
+        x += 0.1 * (1.0 + i % 3);
+      }
+    }
+    this->Rectilinear->SetXCoordinates(axes[0]);
+    this->Rectilinear->SetYCoordinates(axes[1]);
+    this->Rectilinear->SetZCoordinates(axes[2]);
+    vtkNew<vtkDoubleArray> f;
+    f->SetName("f");
+    for (vtkIdType i = 0; i < this->Rectilinear->GetNumberOfPoints(); ++i)
+    {
+      double x[3];
+      this->Rectilinear->GetPoint(i, x);
+      points->InsertNextPoint(x);
+      f->InsertNextValue(Smooth(x[0], x[1], x[2]));
+    }
+    this->Rectilinear->GetPointData()->SetScalars(f);
+    this->Structured->SetDimensions(n[0], n[1], n[2]);
+    this->Structured->SetPoints(points);
+    this->Structured->GetPointData()->SetScalars(f);
+  }
+};
+} // namespace
+
 // Rectilinear grids (voxels, graded spacing) and structured grids (hexahedra) take the
 // general path and follow the exact masses like image data.
 TEST(MetropolisPointSampler, RectilinearAndStructuredGridsFollowTheExactMasses)
 {
   const int n[3] = { 12, 10, 8 };
-  vtkNew<vtkRectilinearGrid> rectilinear;
-  rectilinear->SetDimensions(n[0], n[1], n[2]);
-  vtkNew<vtkPoints> points;
-  points->SetDataTypeToDouble();
-  vtkSmartPointer<vtkDoubleArray> axes[3];
-  for (int a = 0; a < 3; ++a)
-  {
-    axes[a] = vtkSmartPointer<vtkDoubleArray>::New();
-    double x = 0.0;
-    for (int i = 0; i < n[a]; ++i)
-    {
-      axes[a]->InsertNextValue(x);
-      x += 0.1 * (1.0 + i % 3);
-    }
-  }
-  rectilinear->SetXCoordinates(axes[0]);
-  rectilinear->SetYCoordinates(axes[1]);
-  rectilinear->SetZCoordinates(axes[2]);
-  vtkNew<vtkDoubleArray> f;
-  f->SetName("f");
-  for (vtkIdType i = 0; i < rectilinear->GetNumberOfPoints(); ++i)
-  {
-    double x[3];
-    rectilinear->GetPoint(i, x);
-    points->InsertNextPoint(x);
-    f->InsertNextValue(Smooth(x[0], x[1], x[2]));
-  }
-  rectilinear->GetPointData()->SetScalars(f);
-  vtkNew<vtkStructuredGrid> structured;
-  structured->SetDimensions(n[0], n[1], n[2]);
-  structured->SetPoints(points);
-  structured->GetPointData()->SetScalars(f);
-  for (vtkDataSet* data : { static_cast<vtkDataSet*>(rectilinear.GetPointer()),
-         static_cast<vtkDataSet*>(structured.GetPointer()) })
+  GradedGrids grids(n);
+  vtkRectilinearGrid* rectilinear = grids.Rectilinear;
+  vtkStructuredGrid* structured = grids.Structured;
+  for (vtkDataSet* data :
+    { static_cast<vtkDataSet*>(rectilinear), static_cast<vtkDataSet*>(structured) })
   {
     vtkNew<vtkMetropolisPointSampler> sampler;
     sampler->SetTransferFunction(Ramp());
@@ -1368,35 +1385,9 @@ TEST(MetropolisPointSampler, PrintSelfNamesTheSamplingMethod)
 TEST(MetropolisPointSampler, StructuredGridsKeepTheirSetUpWhenOnlyTheirAttributesAreTouched)
 {
   const int n[3] = { 7, 6, 5 };
-  vtkNew<vtkRectilinearGrid> rectilinear;
-  rectilinear->SetDimensions(n[0], n[1], n[2]);
-  vtkSmartPointer<vtkDoubleArray> axes[3];
-  for (int a = 0; a < 3; ++a)
-  {
-    axes[a] = vtkSmartPointer<vtkDoubleArray>::New();
-    for (int i = 0; i < n[a]; ++i)
-    {
-      axes[a]->InsertNextValue(0.2 * i + 0.05 * (i % 2));
-    }
-  }
-  rectilinear->SetXCoordinates(axes[0]);
-  rectilinear->SetYCoordinates(axes[1]);
-  rectilinear->SetZCoordinates(axes[2]);
-  vtkNew<vtkPoints> points;
-  vtkNew<vtkDoubleArray> f;
-  f->SetName("f");
-  for (vtkIdType i = 0; i < rectilinear->GetNumberOfPoints(); ++i)
-  {
-    double x[3];
-    rectilinear->GetPoint(i, x);
-    points->InsertNextPoint(x);
-    f->InsertNextValue(Smooth(x[0], x[1], x[2]));
-  }
-  rectilinear->GetPointData()->SetScalars(f);
-  vtkNew<vtkStructuredGrid> structured;
-  structured->SetDimensions(n[0], n[1], n[2]);
-  structured->SetPoints(points);
-  structured->GetPointData()->SetScalars(f);
+  GradedGrids grids(n);
+  vtkRectilinearGrid* rectilinear = grids.Rectilinear;
+  vtkStructuredGrid* structured = grids.Structured;
   for (vtkDataSet* data :
     { static_cast<vtkDataSet*>(rectilinear), static_cast<vtkDataSet*>(structured) })
   {
