@@ -181,6 +181,34 @@ inline int RayThreads(const RaySettings& settings)
 #endif
 }
 
+/// The quadrature of a plane's columns: the depth nodes along every ray, and the S x S
+/// ray positions in a pixel (Gauss-Legendre on [0, 1], weights summing to 1).
+struct ColumnNodes
+{
+  std::vector<double> Depths, DepthWeights;
+  std::vector<double> Positions, PositionWeights;
+  int Side = 1;
+  /// Density evaluations for a plane of `pixels` pixels.
+  std::uint64_t Samples(std::size_t pixels) const
+  {
+    return static_cast<std::uint64_t>(pixels) *
+           static_cast<std::uint64_t>(this->Side * this->Side) *
+           static_cast<std::uint64_t>(this->Depths.size());
+  }
+};
+
+inline ColumnNodes ColumnNodesOf(const ImagePlane& plane,
+  const double bounds[6],
+  const RaySettings& settings)
+{
+  ColumnNodes nodes;
+  const DepthRange range = DepthRangeOf(plane, bounds);
+  DepthNodes(range.Low, range.High, settings, nodes.Depths, nodes.DepthWeights);
+  nodes.Side = std::max(1, settings.RaysPerSide);
+  GaussLegendre01(nodes.Side, nodes.Positions, nodes.PositionWeights);
+  return nodes;
+}
+
 /// Integrate the columns of every pixel of the plane. bounds: the source's bounds (the
 /// depth range is their projection's); zmax: W x H depths (nullptr: W1 = W2 = 0).
 template<class Density>
@@ -201,14 +229,11 @@ RayIntegrals IntegrateRays(const Density& density,
   out.W1.assign(pixels, 0.0);
   out.W2.assign(pixels, 0.0);
 
-  std::vector<double> zs, zw;
-  const DepthRange range = DepthRangeOf(plane, bounds);
-  DepthNodes(range.Low, range.High, settings, zs, zw);
-  std::vector<double> gx, gw;
-  const int side = std::max(1, settings.RaysPerSide);
-  GaussLegendre01(side, gx, gw);
-  out.Samples = static_cast<std::uint64_t>(pixels) * static_cast<std::uint64_t>(side * side) *
-                static_cast<std::uint64_t>(zs.size());
+  const ColumnNodes nodes = ColumnNodesOf(plane, bounds, settings);
+  const std::vector<double>&zs = nodes.Depths, &zw = nodes.DepthWeights;
+  const std::vector<double>&gx = nodes.Positions, &gw = nodes.PositionWeights;
+  const int side = nodes.Side;
+  out.Samples = nodes.Samples(pixels);
   const double a = settings.AttenuationA;
   const std::int64_t count = static_cast<std::int64_t>(pixels);
   const int threads = RayThreads(settings);
@@ -298,14 +323,11 @@ EmissionAbsorption IntegrateEmissionAbsorption(const Density& density,
     static_cast<std::size_t>(plane.Width) * static_cast<std::size_t>(plane.Height);
   out.Color.assign(3 * pixels, 0.0);
   out.Alpha.assign(pixels, 0.0);
-  std::vector<double> zs, zw;
-  const DepthRange range = DepthRangeOf(plane, bounds);
-  DepthNodes(range.Low, range.High, settings, zs, zw);
-  std::vector<double> gx, gw;
-  const int side = std::max(1, settings.RaysPerSide);
-  GaussLegendre01(side, gx, gw);
-  out.Samples = static_cast<std::uint64_t>(pixels) * static_cast<std::uint64_t>(side * side) *
-                static_cast<std::uint64_t>(zs.size());
+  const ColumnNodes nodes = ColumnNodesOf(plane, bounds, settings);
+  const std::vector<double>&zs = nodes.Depths, &zw = nodes.DepthWeights;
+  const std::vector<double>&gx = nodes.Positions, &gw = nodes.PositionWeights;
+  const int side = nodes.Side;
+  out.Samples = nodes.Samples(pixels);
   const std::int64_t count = static_cast<std::int64_t>(pixels);
 #pragma omp parallel num_threads(RayThreads(settings))
   {
