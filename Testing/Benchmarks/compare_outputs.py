@@ -572,116 +572,97 @@ def write_time_series(folder):
 # ---------------------------------------------------------------------------------------
 # The cases (child process)
 
-def run_cases(plugin, pattern):
-    from paraview import servermanager as sm
-    from paraview.simple import (LoadPlugin, CreatePiecewiseFunction, GetColorTransferFunction,
-                                 Tetrahedralize, PointDatatoCellData, PVTrivialProducer,
-                                 AMRGaussianPulseSource, OpenDataFile, Delete, OutputPort)
-    ns = globals()   # LoadPlugin adds the plugin's proxies' functions here
-    LoadPlugin(plugin, remote=False, ns=ns)
-    Tornado, Sampler = ns['TornadoSource'], ns['MetropolisPointSampler']
-    Accumulator = ns['ParticleImageAccumulator']
-    loaded = sorted({line.split()[-1] for line in open('/proc/self/maps')
-                     if 'libMetropolisSampling' in line or 'MetropolisSampling.so' in line})
-    want = re.compile(pattern) if pattern else None
-    results, invariants, timings = {}, [], {}
-    scratch = tempfile.mkdtemp(prefix='metropolis_digest_')
+class Cases:
+    """The cases of one plugin in this (child) process: the inputs, the helpers every case
+    uses, and the groups of cases as methods; results, invariants and timings collected."""
 
-    def selected(name):
-        return want is None or want.search(name)
+    def __init__(self, plugin, pattern):
+        from paraview import simple
+        self.simple = simple
+        ns = globals()   # LoadPlugin adds the plugin's proxies' functions here
+        simple.LoadPlugin(plugin, remote=False, ns=ns)
+        self.Tornado, self.Sampler = ns['TornadoSource'], ns['MetropolisPointSampler']
+        self.Accumulator = ns['ParticleImageAccumulator']
+        self.plugin = plugin
+        self.loaded = sorted({line.split()[-1] for line in open('/proc/self/maps')
+                              if 'libMetropolisSampling' in line
+                              or 'MetropolisSampling.so' in line})
+        self.want = re.compile(pattern) if pattern else None
+        self.results, self.invariants, self.timings = {}, [], {}
+        self.message_counts = {}
+        self.scratch = tempfile.mkdtemp(prefix='metropolis_digest_')
+        self.funnel = simple.CreatePiecewiseFunction(Points=CORE)
+        self.ramp_f = simple.CreatePiecewiseFunction(Points=RAMP_F)
+        self.lut = simple.GetColorTransferFunction('VelocityMagnitude')
+        self.lut.ApplyPreset('Jet', True)
+        self.lut.RescaleTransferFunction(0.2, 0.32)
+        self.inputs = self.make_inputs()
 
-    def record(name, parts):
-        results[name] = dict(digest=combine(parts), parts=parts)
+    # -- helpers ---------------------------------------------------------------------------
+    def selected(self, name):
+        return self.want is None or self.want.search(name)
 
-    def invariant(text, holds):
-        invariants.append([text, bool(holds)])
+    def record(self, name, parts):
+        self.results[name] = dict(digest=combine(parts), parts=parts)
 
-    def producer(data):
-        tp = PVTrivialProducer()
+    def invariant(self, text, holds):
+        self.invariants.append([text, bool(holds)])
+
+    def producer(self, data):
+        tp = self.simple.PVTrivialProducer()
         tp.GetClientSideObject().SetOutput(data)
         return tp
 
+    @staticmethod
     def set_ups(sampler):
         sampler.UpdatePropertyInformation()
         return int(sampler.GetPropertyValue('NumberOfSetUps'))
 
-    funnel = CreatePiecewiseFunction(Points=CORE)
-    ramp_f = CreatePiecewiseFunction(Points=RAMP_F)
-    identity = CreatePiecewiseFunction(Points=[0.0, 0.0, 0.5, 0.0, 1.0, 1.0, 0.5, 0.0])
-    lut = GetColorTransferFunction('VelocityMagnitude')
-    lut.ApplyPreset('Jet', True)
-    lut.RescaleTransferFunction(0.2, 0.32)
+    def make_inputs(self):
+        """name -> (proxy, Scalars, transfer function, extra sampler properties)"""
+        simple = self.simple
+        funnel = self.funnel
+        tornado = self.Tornado(Dimensions=[24, 24, 24])
+        inputs = {}
+        inputs['tornado'] = (tornado, ['POINTS', 'VelocityMagnitude'], funnel, {})
+        inputs['tornado-cells'] = (simple.PointDatatoCellData(Input=tornado),
+                                   ['CELLS', 'VelocityMagnitude'], funnel, {})
+        inputs['tornado-vector-magnitude'] = (tornado, ['POINTS', 'Velocity'], funnel,
+                                              dict(ScalarComponent=-1))
+        inputs['tornado-vector-component'] = (
+            tornado, ['POINTS', 'Velocity'],
+            simple.CreatePiecewiseFunction(Points=[-0.3, 1.0, 0.5, 0.0, 0.0, 0.0, 0.5, 0.0,
+                                                   0.3, 1.0, 0.5, 0.0]), dict(ScalarComponent=2))
+        inputs['tornado-tetrahedra'] = (
+            simple.Tetrahedralize(Input=self.Tornado(Dimensions=[16, 16, 16])),
+            ['POINTS', 'VelocityMagnitude'], funnel, {})
+        builders = [('image', lambda: make_image((24, 24, 24), origin=(-3.0, 2.0, 1.0),
+                                                 spacing=(1.0, 0.8, 1.2))),
+                    ('image-oblique', lambda: make_image((24, 24, 24), origin=(5.0, -2.0, 3.0),
+                                                         direction=rotation())),
+                    ('image-hidden-cells', make_hidden_image),
+                    ('image-cell-data', lambda: add_cell_field(make_image((22, 22, 22)))),
+                    ('rectilinear', make_rectilinear),
+                    ('structured', make_structured),
+                    ('explicit-structured', make_explicit_structured),
+                    ('ug-hexahedra', make_hexahedra),
+                    ('ug-mixed', make_mixed),
+                    ('multiblock', make_multiblock),
+                    ('partitioned', make_partitioned),
+                    ('collection', make_collection),
+                    ('amr-nonoverlapping', make_nonoverlapping_amr)]
+        for name, build in builders:
+            scalars = ['CELLS', 'c'] if name == 'image-cell-data' else ['POINTS', 'f']
+            inputs[name] = (self.producer(build()), scalars, self.ramp_f, {})
+        identity = simple.CreatePiecewiseFunction(Points=[0.0, 0.0, 0.5, 0.0, 1.0, 1.0, 0.5, 0.0])
+        inputs['amr-gaussian-pulse'] = (simple.AMRGaussianPulseSource(),
+                                        ['CELLS', 'Gaussian-Pulse'], identity,
+                                        dict(StepLength=2, JumpInterval=5))
+        return inputs
 
-    # name -> (proxy factory, Scalars, transfer function, extra sampler properties)
-    tornado = Tornado(Dimensions=[24, 24, 24])
-    inputs = {}
-    inputs['tornado'] = (tornado, ['POINTS', 'VelocityMagnitude'], funnel, {})
-    inputs['tornado-cells'] = (PointDatatoCellData(Input=tornado),
-                               ['CELLS', 'VelocityMagnitude'], funnel, {})
-    inputs['tornado-vector-magnitude'] = (tornado, ['POINTS', 'Velocity'], funnel,
-                                          dict(ScalarComponent=-1))
-    inputs['tornado-vector-component'] = (
-        tornado, ['POINTS', 'Velocity'],
-        CreatePiecewiseFunction(Points=[-0.3, 1.0, 0.5, 0.0, 0.0, 0.0, 0.5, 0.0,
-                                        0.3, 1.0, 0.5, 0.0]), dict(ScalarComponent=2))
-    inputs['tornado-tetrahedra'] = (Tetrahedralize(Input=Tornado(Dimensions=[16, 16, 16])),
-                                    ['POINTS', 'VelocityMagnitude'], funnel, {})
-    builders = [('image', lambda: make_image((24, 24, 24), origin=(-3.0, 2.0, 1.0),
-                                             spacing=(1.0, 0.8, 1.2))),
-                ('image-oblique', lambda: make_image((24, 24, 24), origin=(5.0, -2.0, 3.0),
-                                                     direction=rotation())),
-                ('image-hidden-cells', make_hidden_image),
-                ('image-cell-data', lambda: add_cell_field(make_image((22, 22, 22)))),
-                ('rectilinear', make_rectilinear),
-                ('structured', make_structured),
-                ('explicit-structured', make_explicit_structured),
-                ('ug-hexahedra', make_hexahedra),
-                ('ug-mixed', make_mixed),
-                ('multiblock', make_multiblock),
-                ('partitioned', make_partitioned),
-                ('collection', make_collection),
-                ('amr-nonoverlapping', make_nonoverlapping_amr)]
-    for name, build in builders:
-        scalars = ['CELLS', 'c'] if name == 'image-cell-data' else ['POINTS', 'f']
-        inputs[name] = (producer(build()), scalars, ramp_f, {})
-    pulse = AMRGaussianPulseSource()
-    inputs['amr-gaussian-pulse'] = (pulse, ['CELLS', 'Gaussian-Pulse'], identity,
-                                    dict(StepLength=2, JumpInterval=5))
-
-    def sampler_for(key, **props):
-        proxy, scalars, tf, extra = inputs[key]
-        settings = dict(Input=proxy, Scalars=scalars, NumberOfPoints=N, Seed=7,
-                        NumberOfThreads=2)
-        if tf is not None:
-            settings['TransferFunction'] = tf
-        settings.update(extra)
-        settings.update(props)
-        return catch_messages(Sampler(**settings))
-
-    def outputs(sampler, parts=None, prefix=''):
-        parts = {} if parts is None else parts
+    def catch_messages(self, sampler):
         obj = sampler.GetClientSideObject()
-        parts[prefix + 'port0'] = digest(obj.GetOutputDataObject(0))
-        parts[prefix + 'port1'] = digest(obj.GetOutputDataObject(1))
-        return parts
-
-    message_counts = {}
-
-    def summary(sampler):
-        """What the case produced, in words (part of the record, to read)."""
-        obj = sampler.GetClientSideObject()
-        cloud, field = obj.GetOutputDataObject(0), obj.GetOutputDataObject(1)
-        method = cloud.GetFieldData().GetAbstractArray('SamplingMethod') if cloud else None
-        messages = message_counts.get(sampler.GetGlobalID(), {})
-        return (f'{cloud.GetNumberOfPoints() if cloud else None} points, '
-                f'{method.GetValue(0) if method else "no method"}, port 1 '
-                f'{field.GetClassName() if field else None}, '
-                f'{messages.get("ErrorEvent", 0)} errors, '
-                f'{messages.get("WarningEvent", 0)} warnings')
-
-    def catch_messages(sampler):
-        obj = sampler.GetClientSideObject()
-        counts = message_counts.setdefault(sampler.GetGlobalID(), {})
+        counts = self.message_counts.setdefault(sampler.GetGlobalID(), {})
 
         def seen(o, event):
             counts[event] = counts.get(event, 0) + 1
@@ -689,204 +670,265 @@ def run_cases(plugin, pattern):
             obj.AddObserver(event, seen)
         return sampler
 
-    def run(name, key, **props):
-        if not selected(name):
+    def sampler_for(self, key, **props):
+        proxy, scalars, tf, extra = self.inputs[key]
+        settings = dict(Input=proxy, Scalars=scalars, NumberOfPoints=N, Seed=7,
+                        NumberOfThreads=2)
+        if tf is not None:
+            settings['TransferFunction'] = tf
+        settings.update(extra)
+        settings.update(props)
+        return self.catch_messages(self.Sampler(**settings))
+
+    @staticmethod
+    def outputs(sampler, parts=None, prefix=''):
+        parts = {} if parts is None else parts
+        obj = sampler.GetClientSideObject()
+        parts[prefix + 'port0'] = digest(obj.GetOutputDataObject(0))
+        parts[prefix + 'port1'] = digest(obj.GetOutputDataObject(1))
+        return parts
+
+    def summary(self, sampler):
+        """What the case produced, in words (part of the record, to read)."""
+        obj = sampler.GetClientSideObject()
+        cloud, field = obj.GetOutputDataObject(0), obj.GetOutputDataObject(1)
+        method = cloud.GetFieldData().GetAbstractArray('SamplingMethod') if cloud else None
+        messages = self.message_counts.get(sampler.GetGlobalID(), {})
+        return (f'{cloud.GetNumberOfPoints() if cloud else None} points, '
+                f'{method.GetValue(0) if method else "no method"}, port 1 '
+                f'{field.GetClassName() if field else None}, '
+                f'{messages.get("ErrorEvent", 0)} errors, '
+                f'{messages.get("WarningEvent", 0)} warnings')
+
+    def run(self, name, key, **props):
+        if not self.selected(name):
             return None
         start = time.perf_counter()
-        sampler = sampler_for(key, **props)
+        sampler = self.sampler_for(key, **props)
         sampler.UpdatePipeline()
-        parts = outputs(sampler)
-        parts['setups'] = set_ups(sampler)
-        parts['summary'] = summary(sampler)
-        record(name, parts)
-        Delete(sampler)
-        timings[name] = time.perf_counter() - start
-        return results[name]
+        parts = self.outputs(sampler)
+        parts['setups'] = self.set_ups(sampler)
+        parts['summary'] = self.summary(sampler)
+        self.record(name, parts)
+        self.simple.Delete(sampler)
+        self.timings[name] = time.perf_counter() - start
+        return self.results[name]
 
-    # 1. Inputs, each digested (a changed input explains a changed output).
-    for key, (proxy, _, _, _) in inputs.items():
-        if selected('input:' + key):
-            proxy.UpdatePipeline()
-            record('input:' + key, dict(data=digest(proxy.GetClientSideObject()
-                                                    .GetOutputDataObject(0))))
+    # -- the groups of cases ---------------------------------------------------------------
+    def digest_inputs(self):
+        """Inputs, each digested (a changed input explains a changed output)."""
+        for key, (proxy, _, _, _) in self.inputs.items():
+            if self.selected('input:' + key):
+                proxy.UpdatePipeline()
+                self.record('input:' + key, dict(data=digest(proxy.GetClientSideObject()
+                                                             .GetOutputDataObject(0))))
 
-    # 2. Every input x method x threads.
-    for key in inputs:
-        for method in METHODS:
-            got = {t: run(f'{key}/{method}/t{t}', key, SamplingMethod=method,
-                          NumberOfThreads=t) for t in THREADS}
-            if all(got.values()):
-                invariant(f'{key}/{method}: threads 1 and 2 give the same outputs',
-                          got[1]['digest'] == got[2]['digest'])
+    def methods_and_threads(self):
+        """Every input x method x threads."""
+        for key in self.inputs:
+            for method in METHODS:
+                got = {t: self.run(f'{key}/{method}/t{t}', key, SamplingMethod=method,
+                                   NumberOfThreads=t) for t in THREADS}
+                if all(got.values()):
+                    self.invariant(f'{key}/{method}: threads 1 and 2 give the same outputs',
+                                   got[1]['digest'] == got[2]['digest'])
 
-    # 3. Settings, on the tornado (an image: the fast path) and the tetrahedra.
-    for key in ('tornado', 'tornado-tetrahedra', 'ug-mixed'):
-        if key not in inputs:
-            continue
-        run(f'{key}/post-classification', key, Classification='PostClassification')
-        run(f'{key}/post-classification/Metropolis', key,
-            Classification='PostClassification', SamplingMethod='Metropolis')
-        run(f'{key}/no-fast-path', key, UseImageFastPath=0, UseTetrahedralFastPath=0,
+    def settings(self):
+        """Settings, on the tornado (an image: the fast path), tetrahedra and mixed cells."""
+        run, lut = self.run, self.lut
+        for key in ('tornado', 'tornado-tetrahedra', 'ug-mixed'):
+            run(f'{key}/post-classification', key, Classification='PostClassification')
+            run(f'{key}/post-classification/Metropolis', key,
+                Classification='PostClassification', SamplingMethod='Metropolis')
+            run(f'{key}/no-fast-path', key, UseImageFastPath=0, UseTetrahedralFastPath=0,
+                SamplingMethod='Metropolis')
+        run('tornado/colors', 'tornado', ColorTransferFunction=lut)
+        run('tornado/ramp (no transfer function)', 'tornado', TransferFunction=None)
+        run('tornado/paper-rules', 'tornado', SamplingMethod='Metropolis', ProposalRules='Paper')
+        run('tornado/chains-burnin-step', 'tornado', SamplingMethod='Metropolis',
+            NumberOfChains=5, BurnIn=100, StepLength=2.5, JumpInterval=0)
+        run('tornado/double-no-vertices', 'tornado', OutputPointsPrecision='Double',
+            GenerateVertices=0)
+        run('tornado/threads-0', 'tornado', NumberOfThreads=0)
+        run('tornado/no-points', 'tornado', NumberOfPoints=0)
+        run('tornado/100k-points/Metropolis', 'tornado', NumberOfPoints=100000,
             SamplingMethod='Metropolis')
-    run('tornado/colors', 'tornado', ColorTransferFunction=lut)
-    run('tornado/ramp (no transfer function)', 'tornado', TransferFunction=None)
-    run('tornado/paper-rules', 'tornado', SamplingMethod='Metropolis', ProposalRules='Paper')
-    run('tornado/chains-burnin-step', 'tornado', SamplingMethod='Metropolis',
-        NumberOfChains=5, BurnIn=100, StepLength=2.5, JumpInterval=0)
-    run('tornado/double-no-vertices', 'tornado', OutputPointsPrecision='Double',
-        GenerateVertices=0)
-    run('tornado/threads-0', 'tornado', NumberOfThreads=0)
-    run('tornado/no-points', 'tornado', NumberOfPoints=0)
-    run('tornado/100k-points/Metropolis', 'tornado', NumberOfPoints=100000,
-        SamplingMethod='Metropolis')
-    run('tornado-tetrahedra/100k-points', 'tornado-tetrahedra', NumberOfPoints=100000)
-    run('tornado/odd-points-3-threads', 'tornado', NumberOfPoints=12345, NumberOfThreads=3)
-    if 'multiblock' in inputs:
+        run('tornado-tetrahedra/100k-points', 'tornado-tetrahedra', NumberOfPoints=100000)
+        run('tornado/odd-points-3-threads', 'tornado', NumberOfPoints=12345, NumberOfThreads=3)
         run('multiblock/post-classification', 'multiblock', Classification='PostClassification')
         run('multiblock/colors', 'multiblock', ColorTransferFunction=lut)
-    if selected('rejected/surface'):
-        surface = producer(make_surface())
-        inputs['surface'] = (surface, ['POINTS', 'f'], ramp_f, {})
-        run('rejected/surface', 'surface')
+        if self.selected('rejected/surface'):
+            self.inputs['surface'] = (self.producer(make_surface()), ['POINTS', 'f'],
+                                      self.ramp_f, {})
+            run('rejected/surface', 'surface')
 
-    # 4. Re-execution with only NumberOfPoints or Seed changed (the set-up is reused), and a
-    # fresh sampler with the final settings.
-    for key in ('tornado', 'tornado-tetrahedra', 'image', 'structured', 'multiblock',
-                'collection', 'amr-gaussian-pulse'):
-        name = f'{key}/re-execute'
-        if key not in inputs or not selected(name):
-            continue
-        start = time.perf_counter()
-        for method in ('Metropolis', 'Automatic'):
-            sampler = sampler_for(key, SamplingMethod=method)
-            steps = {}
-            sampler.UpdatePipeline()
-            steps['first'] = outputs(sampler)
-            sampler.NumberOfPoints = N + 5000
-            sampler.UpdatePipeline()
-            steps['points'] = outputs(sampler)
-            sampler.Seed = 11
-            sampler.UpdatePipeline()
-            steps['seed'] = outputs(sampler)
-            count = set_ups(sampler)
-            for step, parts in steps.items():
-                parts['setups-after-all'] = count
-                record(f'{name}/{method}/{step}', parts)
-            Delete(sampler)
-            fresh = sampler_for(key, SamplingMethod=method, NumberOfPoints=N + 5000, Seed=11)
-            fresh.UpdatePipeline()
-            same = outputs(fresh) == {k: v for k, v in steps['seed'].items() if 'port' in k}
-            invariant(f'{name}/{method}: the reused set-up gives what a fresh sampler gives',
-                      same)
-            invariant(f'{name}/{method}: one set-up for three executions ({count})', count == 1)
-            Delete(fresh)
-        timings[name] = time.perf_counter() - start
+    def re_execution(self):
+        """Re-execution with only NumberOfPoints or Seed changed (the set-up is reused), and
+        a fresh sampler with the final settings."""
+        for key in ('tornado', 'tornado-tetrahedra', 'image', 'structured', 'multiblock',
+                    'collection', 'amr-gaussian-pulse'):
+            name = f'{key}/re-execute'
+            if not self.selected(name):
+                continue
+            start = time.perf_counter()
+            for method in ('Metropolis', 'Automatic'):
+                self.re_execute(name, key, method)
+            self.timings[name] = time.perf_counter() - start
 
-    # 5. The accumulator: three models, one pass and streamed, with and without Source.
-    def images(name, key, passes=(1, 3), threads=(2,), source=False, sampler_props=None,
-               extra_models=True, resolution=None):
-        if key not in inputs or not selected(name):
-            return
-        start = time.perf_counter()
-        sampler = sampler_for(key, **(sampler_props or {}))
+    def re_execute(self, name, key, method):
+        sampler = self.sampler_for(key, SamplingMethod=method)
+        steps = {}
         sampler.UpdatePipeline()
-        parts = outputs(sampler)
+        steps['first'] = self.outputs(sampler)
+        sampler.NumberOfPoints = N + 5000
+        sampler.UpdatePipeline()
+        steps['points'] = self.outputs(sampler)
+        sampler.Seed = 11
+        sampler.UpdatePipeline()
+        steps['seed'] = self.outputs(sampler)
+        count = self.set_ups(sampler)
+        for step, parts in steps.items():
+            parts['setups-after-all'] = count
+            self.record(f'{name}/{method}/{step}', parts)
+        self.simple.Delete(sampler)
+        fresh = self.sampler_for(key, SamplingMethod=method, NumberOfPoints=N + 5000, Seed=11)
+        fresh.UpdatePipeline()
+        same = self.outputs(fresh) == {k: v for k, v in steps['seed'].items() if 'port' in k}
+        self.invariant(f'{name}/{method}: the reused set-up gives what a fresh sampler gives',
+                       same)
+        self.invariant(f'{name}/{method}: one set-up for three executions ({count})',
+                       count == 1)
+        self.simple.Delete(fresh)
+
+    def model_images(self, name, sampler, parts, passes, threads, source, resolution):
+        """The three models' images, one pass and streamed, at each accumulator thread count."""
         one_pass = {}
         for model in MODELS:
             for p in passes:
                 for t in threads:
-                    kw = dict(Input=OutputPort(sampler, 0), RenderingModel=model,
+                    kw = dict(Input=self.simple.OutputPort(sampler, 0), RenderingModel=model,
                               NumberOfPasses=p, NumberOfThreads=t)
                     if source:
-                        kw['Source'] = OutputPort(sampler, 1)
+                        kw['Source'] = self.simple.OutputPort(sampler, 1)
                     if resolution:
                         kw['Resolution'] = resolution
-                    acc = Accumulator(**kw)
+                    acc = self.Accumulator(**kw)
                     acc.UpdatePipeline()
                     d = digest(acc.GetClientSideObject().GetOutputDataObject(0))
                     parts[f'image:{model}/passes{p}/t{t}'] = d
                     if p == 1:
                         one_pass.setdefault(model, d)
                     else:
-                        invariant(f'{name}: {model} in {p} passes = one pass (bits)',
-                                  d == one_pass.get(model))
-                    Delete(acc)
+                        self.invariant(f'{name}: {model} in {p} passes = one pass (bits)',
+                                       d == one_pass.get(model))
+                    self.simple.Delete(acc)
             if len(threads) > 1:
-                invariant(f'{name}: {model} image independent of the accumulator threads',
-                          len({v for k, v in parts.items()
-                               if k.startswith(f'image:{model}/passes1/')}) == 1)
-        if extra_models:
-            acc = Accumulator(Input=OutputPort(sampler, 0), RenderingModel=MODELS[2],
-                              UseSamplerDensityField=0, NumberOfThreads=2,
-                              Resolution=resolution or [0, 0])
-            for p in passes:
-                acc.NumberOfPasses = p
-                acc.UpdatePipeline()
-                parts[f'image:AttenuatedIlluminant-from-points/passes{p}'] = digest(
-                    acc.GetClientSideObject().GetOutputDataObject(0))
-            Delete(acc)
-            acc = Accumulator(Input=OutputPort(sampler, 0), RenderingModel='Illuminant',
-                              ComputeOpacity=1, ViewDirection=[0.3, -0.5, -0.8],
-                              ViewUp=[0, 0, 1], Resolution=[40, 30], NumberOfThreads=2)
+                self.invariant(f'{name}: {model} image independent of the accumulator threads',
+                               len({v for k, v in parts.items()
+                                    if k.startswith(f'image:{model}/passes1/')}) == 1)
+
+    def other_images(self, sampler, parts, passes, resolution):
+        """z_max from the points (no grid), and an oblique view with opacity."""
+        OutputPort = self.simple.OutputPort
+        acc = self.Accumulator(Input=OutputPort(sampler, 0), RenderingModel=MODELS[2],
+                               UseSamplerDensityField=0, NumberOfThreads=2,
+                               Resolution=resolution or [0, 0])
+        for p in passes:
+            acc.NumberOfPasses = p
             acc.UpdatePipeline()
-            parts['image:Illuminant-oblique-opacity'] = digest(
+            parts[f'image:AttenuatedIlluminant-from-points/passes{p}'] = digest(
                 acc.GetClientSideObject().GetOutputDataObject(0))
-            Delete(acc)
+        self.simple.Delete(acc)
+        acc = self.Accumulator(Input=OutputPort(sampler, 0), RenderingModel='Illuminant',
+                               ComputeOpacity=1, ViewDirection=[0.3, -0.5, -0.8],
+                               ViewUp=[0, 0, 1], Resolution=[40, 30], NumberOfThreads=2)
+        acc.UpdatePipeline()
+        parts['image:Illuminant-oblique-opacity'] = digest(
+            acc.GetClientSideObject().GetOutputDataObject(0))
+        self.simple.Delete(acc)
+
+    def images(self, name, key, passes=(1, 3), threads=(2,), source=False, sampler_props=None,
+               extra_models=True, resolution=None):
+        """The accumulator: three models, one pass and streamed, with and without Source."""
+        if not self.selected(name):
+            return
+        start = time.perf_counter()
+        sampler = self.sampler_for(key, **(sampler_props or {}))
+        sampler.UpdatePipeline()
+        parts = self.outputs(sampler)
+        self.model_images(name, sampler, parts, passes, threads, source, resolution)
+        if extra_models:
+            self.other_images(sampler, parts, passes, resolution)
         # The sampler's own update after its consumer streamed: the proxy's request keeps
         # the last PASS (the base build gives the last pass's points here, not the whole
         # cloud), so this is recorded, and compared, as it is.
         sampler.UpdatePipeline()
-        after = outputs(sampler, prefix='after-streaming:')
-        invariant(f'{name}: the sampler\'s own update after the accumulators gives the '
-                  f'whole cloud again', after['after-streaming:port0'] == parts['port0'])
+        after = self.outputs(sampler, prefix='after-streaming:')
+        self.invariant(f'{name}: the sampler\'s own update after the accumulators gives the '
+                       f'whole cloud again', after['after-streaming:port0'] == parts['port0'])
         parts.update(after)
-        parts['setups'] = set_ups(sampler)
-        record(name, parts)
-        Delete(sampler)
-        timings[name] = time.perf_counter() - start
+        parts['setups'] = self.set_ups(sampler)
+        self.record(name, parts)
+        self.simple.Delete(sampler)
+        self.timings[name] = time.perf_counter() - start
 
-    images('accumulator/tornado-colors', 'tornado', threads=(1, 2),
-           sampler_props=dict(ColorTransferFunction=lut))
-    images('accumulator/tornado-colors/source-port1', 'tornado', passes=(1,), source=True,
-           sampler_props=dict(ColorTransferFunction=lut), extra_models=False)
-    images('accumulator/tornado-metropolis', 'tornado', passes=(1, 4),
-           sampler_props=dict(SamplingMethod='Metropolis'), extra_models=False)
-    images('accumulator/image-oblique', 'image-oblique', passes=(1, 2))
-    images('accumulator/tornado-tetrahedra', 'tornado-tetrahedra', passes=(1, 3))
-    images('accumulator/ug-mixed', 'ug-mixed', passes=(1,), extra_models=False,
-           resolution=[40, 36])
-    images('accumulator/multiblock', 'multiblock', passes=(1, 2), source=True,
-           sampler_props=dict(ColorTransferFunction=lut), resolution=[48, 40])
-    images('accumulator/amr-gaussian-pulse', 'amr-gaussian-pulse', passes=(1, 2))
+    def accumulator(self):
+        images, lut = self.images, self.lut
+        images('accumulator/tornado-colors', 'tornado', threads=(1, 2),
+               sampler_props=dict(ColorTransferFunction=lut))
+        images('accumulator/tornado-colors/source-port1', 'tornado', passes=(1,), source=True,
+               sampler_props=dict(ColorTransferFunction=lut), extra_models=False)
+        images('accumulator/tornado-metropolis', 'tornado', passes=(1, 4),
+               sampler_props=dict(SamplingMethod='Metropolis'), extra_models=False)
+        images('accumulator/image-oblique', 'image-oblique', passes=(1, 2))
+        images('accumulator/tornado-tetrahedra', 'tornado-tetrahedra', passes=(1, 3))
+        images('accumulator/ug-mixed', 'ug-mixed', passes=(1,), extra_models=False,
+               resolution=[40, 36])
+        images('accumulator/multiblock', 'multiblock', passes=(1, 2), source=True,
+               sampler_props=dict(ColorTransferFunction=lut), resolution=[48, 40])
+        images('accumulator/amr-gaussian-pulse', 'amr-gaussian-pulse', passes=(1, 2))
 
-    # 6. A time series (.pvd of .vti): each time step, backwards and back again.
-    if selected('time-series'):
+    def time_series(self):
+        """A time series (.pvd of .vti): each time step, backwards and back again."""
+        if not self.selected('time-series'):
+            return
+        simple = self.simple
         start = time.perf_counter()
-        pvd, times = write_time_series(scratch)
-        reader = OpenDataFile(pvd)
-        tf = CreatePiecewiseFunction(Points=[0.0, 0.0, 0.5, 0.0, 1.0, 1.0, 0.5, 0.0])
-        sampler = Sampler(Input=reader, Scalars=['POINTS', 'Blob'], TransferFunction=tf,
-                          NumberOfPoints=N, Seed=19, NumberOfThreads=2)
-        acc = Accumulator(Input=OutputPort(sampler, 0), RenderingModel='XRay',
-                          NumberOfThreads=2)
+        pvd, times = write_time_series(self.scratch)
+        reader = simple.OpenDataFile(pvd)
+        tf = simple.CreatePiecewiseFunction(Points=[0.0, 0.0, 0.5, 0.0, 1.0, 1.0, 0.5, 0.0])
+        sampler = self.Sampler(Input=reader, Scalars=['POINTS', 'Blob'], TransferFunction=tf,
+                               NumberOfPoints=N, Seed=19, NumberOfThreads=2)
+        acc = self.Accumulator(Input=simple.OutputPort(sampler, 0), RenderingModel='XRay',
+                               NumberOfThreads=2)
         seen = {}
         for t in times[::-1] + times[:1]:
             sampler.UpdatePipeline(time=t)
             acc.UpdatePipeline(time=t)
-            parts = outputs(sampler)
+            parts = self.outputs(sampler)
             parts['image:XRay'] = digest(acc.GetClientSideObject().GetOutputDataObject(0))
             if t in seen:
-                invariant(f'time-series: t = {t} again gives the same outputs',
-                          seen[t] == parts)
+                self.invariant(f'time-series: t = {t} again gives the same outputs',
+                               seen[t] == parts)
             else:
                 seen[t] = parts
-                record(f'time-series/t={t}', parts)
-        Delete(acc)
-        Delete(sampler)
-        timings['time-series'] = time.perf_counter() - start
-    shutil.rmtree(scratch, ignore_errors=True)
-    return dict(plugin=plugin, loaded=loaded, cases=results, invariants=invariants,
-                timings=timings)
+                self.record(f'time-series/t={t}', parts)
+        simple.Delete(acc)
+        simple.Delete(sampler)
+        self.timings['time-series'] = time.perf_counter() - start
+
+
+def run_cases(plugin, pattern):
+    cases = Cases(plugin, pattern)
+    cases.digest_inputs()
+    cases.methods_and_threads()
+    cases.settings()
+    cases.re_execution()
+    cases.accumulator()
+    cases.time_series()
+    shutil.rmtree(cases.scratch, ignore_errors=True)
+    return dict(plugin=plugin, loaded=cases.loaded, cases=cases.results,
+                invariants=cases.invariants, timings=cases.timings)
 
 
 # ---------------------------------------------------------------------------------------
