@@ -252,8 +252,6 @@ TEST(MetropolisPointSampler, FloatInputsAreReadInPlaceOrCopiedAsTheirValuesRequi
   same(sample(floats, deep), sample(doubles, deep), "float vs double input, rho to 1e-300");
 }
 
-
-
 // A set-up that nothing changed is reused: on structured and rectilinear grids, as on
 // images and unstructured grids, a re-execution after a chain's knob keeps the set-up
 // although the input's attributes were touched (a pass-through filter upstream, as
