@@ -3,23 +3,42 @@
 //
 // A pixel of area A whose column holds optical depth tau = int sigma dl gets, of N points
 // drawn from a total mass M = int sigma dV, about N A tau / M: each point stands for an
-// equal share Delta = M / (N A) of the column's optical depth. In depth order from the
-// viewer, the k-th point (k = 0, 1, ...) sees the transmittance exp(-k Delta) in front of
-// it and absorbs 1 - exp(-Delta) of what reaches it, so
-//   Alpha = 1 - exp(-n Delta),  C = (1 - exp(-Delta)) sum_k c_k exp(-k Delta),
-// the front-to-back compositing of n equal slices. For points that form a Poisson process
-// along the column (exact independent draws, up to O(1/N)), the mean of the estimate is
-// the exact integral of the same medium with its extinction scaled by
-//   s(Delta) = (1 - exp(-Delta)) / Delta = 1 - Delta / 2 + O(Delta^2)
-// (each point absorbs 1 - e^-Delta of an optical depth Delta: Campbell's theorem), so
-//   E[1 - Alpha] = exp(-tau s(Delta)), a bias of about -exp(-tau) tau Delta / 2, O(1/N);
-// and Var[1 - Alpha] = exp(-2 tau s(2 Delta)) - exp(-2 tau s(Delta)), about
-// exp(-2 tau) tau Delta: a standard deviation exp(-tau) sqrt(tau M / (N A)), O(1/sqrt(N)).
-// The colour has the same orders (its mean is the scaled medium's colour). Chains are
-// correlated: they widen the noise, not the mean.
-// Points in a pixel lie across its footprint: the estimate is the footprint's, as a
-// ray caster's one ray per pixel is the centre's (the two differ where sigma varies across
-// a pixel).
+// equal share Delta = M / (N A) of the column's optical depth (OpticalDepthPerPoint). In
+// depth order from the viewer, each point absorbs a share a of the light that reaches it
+// and emits its colour c with it:
+//   T = (1 - a)^n,  Alpha = 1 - T,  C = a sum_k c_k (1 - a)^k   (k = 0 the nearest),
+// the front-to-back compositing of n equal slices.
+//
+// The choice a = Delta makes the estimate unbiased. For points that form a Poisson process
+// along the column, E[(1 - a)^n] = exp(-a tau / Delta), and by Mecke's formula
+//   E[C] = int c(t) sigma(t) (a / Delta) exp(-(a / Delta) tau(t)) dt,
+// tau(t) the optical depth in front of t: with a = Delta both are the exact integral,
+// E[T] = exp(-tau) and E[C] = int c sigma T dt. (The slices' own absorption, a =
+// 1 - exp(-Delta), would give the medium with sigma scaled by (1 - e^-Delta) / Delta, a bias
+// of about -exp(-tau) tau Delta / 2 in Alpha.) N independent draws are multinomial, not
+// Poisson: then E[T] = (1 - tau / N)^N = exp(-tau) (1 - tau^2 / (2 N) + ...), a bias of
+// order tau^2 / N_total, with N_total all the points, not the pixel's. The variance:
+//   Var[T] = exp(-2 tau) (exp(tau Delta) - 1), about exp(-2 tau) tau Delta,
+// a standard deviation exp(-tau) sqrt(tau M / (N A)), O(1/sqrt(N)); the colour has the
+// same order. a must not exceed 1: PointAbsorption clamps it, and with Delta > 1 (fewer
+// points in a pixel than optical depths in its column) the estimate is biased, too opaque
+// where points fall and too clear between. Chains' points are correlated: overdispersed
+// counts raise E[T] by about tau Delta (t_int - 1) / 2 (t_int the chain's integrated
+// autocorrelation of the pixel count), so the exact mean needs independent draws.
+//
+// Averages of independent estimates (passes of a streamed run, NumberOfPasses > 1, each
+// composited on its own with its own Delta = P M / (N A)) keep the mean exact and the
+// variance about that of one estimate from all the points (for tau Delta << 1).
+//
+// Bricks (ranks, blocks) composite in visibility order: each brick's picture of its own
+// points, with its own M and N, is exact in the mean for its part of the medium, and
+// C = C_front + T_front C_back, T = T_front T_back along a ray whose bricks do not overlap
+// in depth is the whole column's. CompositeLayers orders them per pixel by their nearest
+// point (exact where the bricks' points do not interleave in depth inside a pixel).
+//
+// Points in a pixel lie across its footprint: the estimate is the footprint's, where a ray
+// caster's one ray per pixel is the centre's (the two differ where sigma varies across a
+// pixel).
 #ifndef MetropolisEmissionAbsorption_h
 #define MetropolisEmissionAbsorption_h
 
@@ -30,6 +49,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -40,7 +60,12 @@ struct EmissionAbsorptionImage
 {
   std::vector<double> Color; ///< RGB per pixel i + W j, premultiplied by its alpha
   std::vector<double> Alpha;
-  std::uint64_t Outside = 0; ///< points that fell outside the plane
+  /// The depth of the nearest visible point per pixel (larger is nearer the viewer), -inf
+  /// where none: the order of bricks in CompositeLayers.
+  std::vector<double> Front;
+  std::uint64_t Points = 0;   ///< points composited
+  std::uint64_t Outside = 0;  ///< points that fell outside the plane
+  std::uint64_t Occluded = 0; ///< points behind the occluder
 };
 
 /// The optical depth each of n points stands for on a pixel of the plane: M / (N A).
@@ -49,70 +74,194 @@ inline double OpticalDepthPerPoint(const ImagePlane& plane, double totalMass, st
   return n > 0 ? totalMass / (static_cast<double>(n) * plane.Du * plane.Dv) : 0.0;
 }
 
-/// Composites the n points (pointAt(i): position; colorAt(i): RGB as glm::dvec3) of a cloud
-/// of total mass totalMass front to back in every pixel (see above). Points of equal depth
-/// keep their order in the cloud, so the result is deterministic.
-template<class PointAt, class ColorAt>
+/// The share of the light each point absorbs: Delta, which makes the estimate unbiased
+/// (see above), up to 1.
+inline double PointAbsorption(double delta)
+{
+  return std::min(std::max(delta, 0.0), 1.0);
+}
+
+/// An image with nothing in it: colour 0, alpha 0, no front.
+inline void ClearImage(EmissionAbsorptionImage& image, std::size_t pixels)
+{
+  image.Color.assign(3 * pixels, 0.0);
+  image.Alpha.assign(pixels, 0.0);
+  image.Front.assign(pixels, -std::numeric_limits<double>::infinity());
+  image.Points = image.Outside = image.Occluded = 0;
+}
+
+/// Composites points front to back in every pixel, each absorbing `absorption` (use
+/// PointAbsorption(OpticalDepthPerPoint(...))). forEachPoint(visit) must call
+/// visit(glm::dvec3 x, std::uint32_t key) for every point, in the same order each time (it
+/// is called twice); colorOf(key) gives the point's RGB (glm::dvec3), e.g. from packed
+/// bytes. Points behind occluder[pixel] (a smaller depth; nullptr: nothing) are left out.
+/// Points of equal depth keep their order, so the result is deterministic and the same for
+/// any number of threads. Memory: 8 bytes a point.
+template<class ForEachPoint, class ColorOf>
 EmissionAbsorptionImage CompositePoints(const ImagePlane& plane,
-  std::uint64_t n,
-  PointAt&& pointAt,
-  ColorAt&& colorAt,
-  double totalMass)
+  ForEachPoint&& forEachPoint,
+  ColorOf&& colorOf,
+  double absorption,
+  const double* occluder = nullptr,
+  int threads = 1)
 {
   const std::size_t pixels =
     static_cast<std::size_t>(plane.Width) * static_cast<std::size_t>(plane.Height);
   EmissionAbsorptionImage image;
-  image.Color.assign(3 * pixels, 0.0);
-  image.Alpha.assign(pixels, 0.0);
-  // The points by pixel (a counting sort), each with its depth.
-  std::vector<std::int64_t> pixelOf(static_cast<std::size_t>(n));
-  std::vector<double> depth(static_cast<std::size_t>(n));
+  ClearImage(image, pixels);
+  // The points by pixel (a counting sort): each slot holds a point's depth and key.
   std::vector<std::uint64_t> start(pixels + 1, 0);
-  for (std::uint64_t i = 0; i < n; ++i)
-  {
-    const glm::dvec3 p = plane.Project(pointAt(i));
-    pixelOf[i] = plane.Pixel(p);
-    depth[i] = p.z;
-    if (pixelOf[i] < 0)
+  forEachPoint(
+    [&](const glm::dvec3& x, std::uint32_t)
     {
-      ++image.Outside;
-      continue;
-    }
-    ++start[static_cast<std::size_t>(pixelOf[i]) + 1];
-  }
+      const glm::dvec3 p = plane.Project(x);
+      const std::int64_t pixel = plane.Pixel(p);
+      if (pixel < 0)
+      {
+        ++image.Outside;
+      }
+      else if (occluder && p.z < occluder[pixel])
+      {
+        ++image.Occluded;
+      }
+      else
+      {
+        ++start[static_cast<std::size_t>(pixel) + 1];
+      }
+    });
   std::partial_sum(start.begin(), start.end(), start.begin());
-  std::vector<std::uint64_t> order(start.back());
+  image.Points = start.back();
+  std::vector<float> depth(start.back());
+  std::vector<std::uint32_t> key(start.back());
   std::vector<std::uint64_t> next(start.begin(), start.end() - 1);
-  for (std::uint64_t i = 0; i < n; ++i)
+  forEachPoint(
+    [&](const glm::dvec3& x, std::uint32_t k)
+    {
+      const glm::dvec3 p = plane.Project(x);
+      const std::int64_t pixel = plane.Pixel(p);
+      if (pixel >= 0 && !(occluder && p.z < occluder[pixel]))
+      {
+        const std::uint64_t slot = next[static_cast<std::size_t>(pixel)]++;
+        depth[slot] = static_cast<float>(p.z);
+        key[slot] = k;
+        image.Front[static_cast<std::size_t>(pixel)] =
+          std::max(image.Front[static_cast<std::size_t>(pixel)], p.z);
+      }
+    });
+  const std::int64_t count = static_cast<std::int64_t>(pixels);
+#pragma omp parallel num_threads(std::max(threads, 1))
   {
-    if (pixelOf[i] >= 0)
+    std::vector<std::uint64_t> order;
+#pragma omp for schedule(dynamic, 256)
+    for (std::int64_t p = 0; p < count; ++p)
     {
-      order[next[static_cast<std::size_t>(pixelOf[i])]++] = i;
+      const std::uint64_t first = start[static_cast<std::size_t>(p)];
+      const std::uint64_t last = start[static_cast<std::size_t>(p) + 1];
+      if (first == last)
+      {
+        continue;
+      }
+      order.resize(last - first);
+      std::iota(order.begin(), order.end(), first);
+      // The viewer's side first: depth grows towards the viewer.
+      std::stable_sort(order.begin(),
+        order.end(),
+        [&depth](std::uint64_t a, std::uint64_t b) { return depth[a] > depth[b]; });
+      glm::dvec3 color(0.0);
+      double transmittance = 1.0;
+      for (const std::uint64_t s : order)
+      {
+        color += glm::dvec3(colorOf(key[s])) * (absorption * transmittance);
+        transmittance *= 1.0 - absorption;
+      }
+      for (int a = 0; a < 3; ++a)
+      {
+        image.Color[3 * static_cast<std::size_t>(p) + static_cast<std::size_t>(a)] = color[a];
+      }
+      image.Alpha[static_cast<std::size_t>(p)] = 1.0 - transmittance;
     }
-  }
-  const double delta = OpticalDepthPerPoint(plane, totalMass, n);
-  const double absorbed = -std::expm1(-delta);
-  for (std::size_t p = 0; p < pixels; ++p)
-  {
-    auto first = order.begin() + static_cast<std::ptrdiff_t>(start[p]);
-    auto last = order.begin() + static_cast<std::ptrdiff_t>(start[p + 1]);
-    // The viewer's side first: depth grows towards the viewer.
-    std::stable_sort(
-      first, last, [&depth](std::uint64_t a, std::uint64_t b) { return depth[a] > depth[b]; });
-    glm::dvec3 color(0.0);
-    double transmittance = 1.0;
-    for (auto it = first; it != last; ++it)
-    {
-      color += glm::dvec3(colorAt(*it)) * (absorbed * transmittance);
-      transmittance *= 1.0 - absorbed;
-    }
-    for (int a = 0; a < 3; ++a)
-    {
-      image.Color[3 * p + static_cast<std::size_t>(a)] = color[a];
-    }
-    image.Alpha[p] = 1.0 - transmittance;
   }
   return image;
+}
+
+/// Adds an estimate into a running sum (the passes of a streamed run; their mean is the
+/// sum scaled by 1 / passes, ScaleImage). The front is the nearest of the two.
+inline void AddImage(EmissionAbsorptionImage& sum, const EmissionAbsorptionImage& image)
+{
+  for (std::size_t i = 0; i < sum.Color.size(); ++i)
+  {
+    sum.Color[i] += image.Color[i];
+  }
+  for (std::size_t p = 0; p < sum.Alpha.size(); ++p)
+  {
+    sum.Alpha[p] += image.Alpha[p];
+    sum.Front[p] = std::max(sum.Front[p], image.Front[p]);
+  }
+  sum.Points += image.Points;
+  sum.Outside += image.Outside;
+  sum.Occluded += image.Occluded;
+}
+
+inline void ScaleImage(EmissionAbsorptionImage& image, double factor)
+{
+  for (double& c : image.Color)
+  {
+    c *= factor;
+  }
+  for (double& a : image.Alpha)
+  {
+    a *= factor;
+  }
+}
+
+/// The pictures of bricks composited per pixel in visibility order, the nearest front
+/// first: C = C_1 + T_1 C_2 + T_1 T_2 C_3 ..., T = T_1 T_2 ... layer(l) gives brick l's
+/// image; equal fronts keep the layers' order.
+template<class LayerAt>
+void CompositeLayers(std::size_t layers,
+  LayerAt&& layer,
+  std::size_t pixels,
+  EmissionAbsorptionImage& out)
+{
+  ClearImage(out, pixels);
+  std::vector<std::size_t> order(layers);
+  for (std::size_t p = 0; p < pixels; ++p)
+  {
+    std::iota(order.begin(), order.end(), std::size_t(0));
+    std::stable_sort(order.begin(),
+      order.end(),
+      [&](std::size_t a, std::size_t b) { return layer(a).Front[p] > layer(b).Front[p]; });
+    double transmittance = 1.0;
+    for (const std::size_t l : order)
+    {
+      const EmissionAbsorptionImage& in = layer(l);
+      for (int a = 0; a < 3; ++a)
+      {
+        out.Color[3 * p + static_cast<std::size_t>(a)] +=
+          transmittance * in.Color[3 * p + static_cast<std::size_t>(a)];
+      }
+      transmittance *= 1.0 - in.Alpha[p];
+      out.Front[p] = std::max(out.Front[p], in.Front[p]);
+    }
+    out.Alpha[p] = 1.0 - transmittance;
+  }
+  for (std::size_t l = 0; l < layers; ++l)
+  {
+    out.Points += layer(l).Points;
+    out.Outside += layer(l).Outside;
+    out.Occluded += layer(l).Occluded;
+  }
+}
+
+/// RGB bytes packed into a key (r | g << 8 | b << 16) and back, as colours in [0, 1].
+inline std::uint32_t PackColor(const unsigned char* rgb)
+{
+  return static_cast<std::uint32_t>(rgb[0]) | (static_cast<std::uint32_t>(rgb[1]) << 8) |
+    (static_cast<std::uint32_t>(rgb[2]) << 16);
+}
+inline glm::dvec3 UnpackColor(std::uint32_t key)
+{
+  return glm::dvec3(key & 255u, (key >> 8) & 255u, (key >> 16) & 255u) / 255.0;
 }
 
 } // namespace metropolis
