@@ -241,6 +241,16 @@ if (render_tests)
   set_tests_properties(PvpythonTwoViews PvpythonTwoViewsSysExit PvpythonTwoViewsSysExitUpstream PROPERTIES
     ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 120 RESOURCE_LOCK xvfb)
   set_tests_properties(PvpythonTwoViewsSysExitUpstream PROPERTIES WILL_FAIL TRUE)
+  # VTK's volume mappers in the accumulator's window against closed forms (no plugin), and
+  # the EmissionAbsorption picture against them within a derived bound.
+  add_test(NAME PvpythonVolumeMapperReference
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_xvfb.sh"
+      ${PVPYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_volume_mapper_reference.py")
+  add_test(NAME PvpythonEmissionAbsorptionMappers
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_xvfb.sh"
+      ${PVPYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_emission_absorption_mappers.py" "${plugin_file}")
+  set_tests_properties(PvpythonVolumeMapperReference PvpythonEmissionAbsorptionMappers PROPERTIES
+    ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 120 RESOURCE_LOCK xvfb)
 endif ()
 
 if (install_tests)

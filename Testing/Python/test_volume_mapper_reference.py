@@ -96,12 +96,17 @@ def predicted_mask(frame):
 
 def footprint_report(picture, mask, alpha_inside):
     """(pixels lit where the mapping predicts dark, dark where it predicts lit, centroid
-    shift in pixels along i and j): lit = alpha above half the slab's."""
+    shift in pixels along i and j, lit i and j ranges minus the predicted ones): lit = alpha
+    above half the slab's."""
     lit = picture.alpha > 0.5 * alpha_inside
     j, i = np.nonzero(lit)
     pj, pi = np.nonzero(mask)
-    shift = (i.mean() - pi.mean(), j.mean() - pj.mean()) if len(i) else (float('nan'),) * 2
-    return int((lit & ~mask).sum()), int((~lit & mask).sum()), shift
+    if not len(i):
+        return int((~lit & mask).sum()), 0, (float('nan'),) * 2, ''
+    shift = (i.mean() - pi.mean(), j.mean() - pj.mean())
+    ranges = (f'i {i.min() - pi.min():+d}..{i.max() - pi.max():+d} '
+              f'j {j.min() - pj.min():+d}..{j.max() - pj.max():+d}')
+    return int((lit & ~mask).sum()), int((~lit & mask).sum()), shift, ranges
 
 
 SAMPLE_DISTANCES = [0.1, 0.05, 0.025, 0.0125] + ([0.00625, 0.003125] if FULL else [])
@@ -111,7 +116,6 @@ print('1. slab: L = 1, u = 1, c0 = (1, 0.5, 0.25), 40 x 40 pixels of 0.05; error
       ' the footprint; outside: largest alpha at least one pixel outside', flush=True)
 for tau in (0.1, 1.0, 10.0):
     alpha0 = 1.0 - math.exp(-tau * U / L)
-    exact = 1.0 - (1.0 - alpha0) ** (L / U)
     colors, opacity = constant_functions(alpha0, C0)
     runs = [('fixed', d, 'raw') for d in SAMPLE_DISTANCES] + [('fixed', 0.025, 'framebuffer')]
     runs += [('gpu', d, 'framebuffer') for d in SAMPLE_DISTANCES]
@@ -128,42 +132,71 @@ for tau in (0.1, 1.0, 10.0):
             if name != 'along -z' and distance not in (None, 0.025):
                 continue  # the other cameras check the mapping, not the sampling
             data = slab if kind in ref.IMAGE_MAPPERS else slab_tets
+            # The closed form of the medium this mapper integrates (ref.OPACITY_AS): for
+            # the image mappers 1 - (1 - alpha0)^(L / u) = 1 - exp(-tau).
+            exact = 1.0 - math.exp(-ref.mapper_extinction(kind, alpha0, U) * L)
             picture = ref.render(data, 's', colors, opacity, U, kind, frame,
                                  sample_distance=distance, readback=readback)
             err_alpha = np.abs(picture.alpha[inside] - exact).max()
             err_color = np.abs(picture.color[inside] - np.array(C0) * exact).max()
             ratio = (picture.color[inside] / picture.alpha[inside][:, None]).mean(axis=0)
             leak = picture.alpha[outside].max()
-            wrong_lit, wrong_dark, shift = footprint_report(picture, mask, exact)
+            wrong_lit, wrong_dark, shift, ranges = footprint_report(picture, mask, exact)
             row = dict(tau=tau, camera=name, mapper=kind, readback=readback, d=distance,
                        exact=exact, err_alpha=err_alpha, err_color=err_color, ratio=ratio,
-                       leak=leak, wrong_lit=wrong_lit, wrong_dark=wrong_dark, shift=shift,
+                       leak=leak, wrong_lit=wrong_lit, wrong_dark=wrong_dark, shift=shift, ranges=ranges,
                        mean_alpha=picture.alpha[inside].mean())
             rows.append(row)
             print(f'  tau {tau:5g} {name:9s} {kind:9s} {readback:11s} d={str(distance):9s}'
                   f' Alpha {row["mean_alpha"]:.5f} (exact {exact:.5f}) |dAlpha| {err_alpha:.2e}'
                   f' |dC| {err_color:.2e} C/Alpha ({ratio[0]:.3f} {ratio[1]:.3f} {ratio[2]:.3f})'
                   f' outside {leak:.1e} lit-not-predicted {wrong_lit} dark-predicted-lit'
-                  f' {wrong_dark} centroid shift ({shift[0]:+.2f}, {shift[1]:+.2f}) px', flush=True)
+                  f' {wrong_dark} centroid shift ({shift[0]:+.2f}, {shift[1]:+.2f}) px, lit ranges'
+                  f' against predicted {ranges}', flush=True)
 
 # What the harness promises, per mapper (the tolerances are the mappers' own: see the
 # printed errors; 8-bit read-back quantises to 1/255).
+# Each mapper's accuracy against its closed form, as measured here (Debian 12, VTK 9.2,
+# Mesa llvmpipe), with margin: the fixed-point mapper's 15-bit image is within 2e-3 (its
+# per-sample colour quantisation grows as the sample distance shrinks) until early ray
+# termination caps Alpha near 0.993; the GPU mapper's 8-bit read-back is within 1/255 except
+# where a ray loses its last sample (d = 0.05 here: 19 of 20) and it stops at
+# Alpha >= 254/255; the unstructured ray caster is within its 8-bit image; projected
+# tetrahedra are 4-13 % low, view-dependent (the mapper's own approximation: a floating-point frame buffer does
+# not change it).
+ALPHA_TOLERANCE = {'fixed': (3e-3, 0.01), 'gpu': (0.025, 0.005), 'raycast': (8e-3, 8e-3),
+                   'projected': (0.08, 0.1)}  # (tau <= 1, tau = 10)
+# Footprints: the GPU mapper and projected tetrahedra light exactly the pixels whose centre
+# the accumulator's mapping puts inside; the fixed-point mapper loses a row or column of edge
+# pixels (its image covers the volume's projected bounds rounded inwards), the unstructured
+# ray caster is up to a pixel off along i and half a pixel along j. A flipped i or j, or a
+# half-pixel offset in the harness, moves the footprint by several pixels (it is off-centre)
+# or breaks the exact mappers' match.
+SHIFT_TOLERANCE = {'fixed': 0.6, 'gpu': 0.01, 'raycast': 1.01, 'projected': 0.01}
 for row in rows:
-    label = f'{row["mapper"]} {row["readback"]} tau {row["tau"]} {row["camera"]} d {row["d"]}'
-    check(row['leak'] < 1e-6, f'{label}: alpha {row["leak"]:.2e} outside the footprint')
-    # Premultiplied: C / Alpha = c0 (8 bits: quantisation of small alpha aside).
-    tol = 0.01 if row['readback'] == 'raw' else max(0.01, 2.0 / (255 * row['exact']))
-    check(np.allclose(row['ratio'], C0, atol=tol), f'{label}: C / Alpha {row["ratio"]} != c0')
-    check(abs(row['shift'][0]) < 0.51 and abs(row['shift'][1]) < 0.51,
+    kind = row['mapper']
+    label = f'{kind} {row["readback"]} tau {row["tau"]} {row["camera"]} d {row["d"]}'
+    err = row['err_alpha']
+    tol = ALPHA_TOLERANCE[kind][0 if row['tau'] <= 1 else 1]
+    check(err <= tol, f'{label}: |Alpha - closed form| {err:.2e} > {tol:g}')
+    check(row['err_color'] <= tol + 2e-3, f'{label}: |C - c0 Alpha| {row["err_color"]:.2e}')
+    # Premultiplied: C / Alpha = c0. Straight colour would give c0 / Alpha, premultiplied
+    # twice c0 Alpha: at tau <= 1 a factor of at least 1.6 either way.
+    if row['tau'] <= 1:
+        check(np.allclose(row['ratio'], C0, atol=0.05), f'{label}: C / Alpha {row["ratio"]} != c0')
+    if kind != 'raycast':
+        check(row['leak'] < 1e-6, f'{label}: alpha {row["leak"]:.2e} outside the footprint')
+    shift = SHIFT_TOLERANCE[kind]
+    check(abs(row['shift'][0]) <= shift and abs(row['shift'][1]) <= shift,
           f'{label}: footprint moved by {row["shift"]} pixels')
-    if row['mapper'] in ('gpu', 'raycast', 'projected'):
+    if kind in ('gpu', 'projected'):
         check(row['wrong_lit'] == 0 and row['wrong_dark'] == 0,
               f'{label}: footprint differs from the accumulator mapping '
               f'({row["wrong_lit"]} + {row["wrong_dark"]} pixels)')
 
 # ------------------------------------------------------------------ 2. a smooth field
 print('\n2. smooth field: a Gaussian blob (sigma 0.2) on 48^3 over [-0.5, 0.5]^3, opacity 0.5 s,'
-      ' u = 0.05, view oblique; differences between successive halvings of the sample distance'
+      ' u = 0.2, view oblique; differences between successive halvings of the sample distance'
       ' (RMS over pixels, alpha)', flush=True)
 n = 48
 axis = np.linspace(-0.5, 0.5, n)
@@ -179,10 +212,10 @@ colors.AddRGBPoint(0.5, 0.0, 1.0, 0.0)
 colors.AddRGBPoint(1.0, 1.0, 0.0, 0.0)
 frame = ref.Frame((1, 0.6, -0.8), (0, 1, 0), (0, 0, 0), 1.4, 64, 64)
 spacing = 1.0 / (n - 1)
-distances = [spacing * f for f in (2.0, 1.0, 0.5, 0.25)] + ([spacing * 0.125] if FULL else [])
+distances = [spacing * f for f in (8.0, 4.0, 2.0, 1.0, 0.5)] + ([spacing * 0.25] if FULL else [])
 orders = {}
 for kind in ref.IMAGE_MAPPERS:
-    pictures = [ref.render(blob, 's', colors, opacity, 0.05, kind, frame, sample_distance=d)
+    pictures = [ref.render(blob, 's', colors, opacity, 0.2, kind, frame, sample_distance=d)
                 for d in distances]
     diffs = [math.sqrt(np.mean((a.alpha - b.alpha) ** 2)) for a, b in zip(pictures, pictures[1:])]
     diffs_c = [math.sqrt(np.mean((a.color - b.color) ** 2)) for a, b in zip(pictures, pictures[1:])]

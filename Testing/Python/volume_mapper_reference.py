@@ -303,6 +303,24 @@ def box_average(values, factor):
     return values.reshape(shape).mean(axis=(1, 3))
 
 
+# What each mapper makes of the opacity transfer function alpha(s) (measured by the closed-form
+# slab in test_volume_mapper_reference.py): the image ray casters treat it as the opacity of a
+# slice u thick (opacity-corrected per sample: 1 - (1 - alpha)^(ds / u)), so their extinction is
+# -ln(1 - alpha) / u, the sampler's TransferFunctionMode Opacity; the unstructured mappers
+# (the ray caster's integrator and projected tetrahedra) use alpha / u itself as the
+# extinction per world unit, the sampler's Density mode with the opacity curve over u.
+OPACITY_AS = {'fixed': 'opacity', 'gpu': 'opacity', 'raycast': 'extinction',
+              'projected': 'extinction'}
+
+
+def mapper_extinction(kind, alpha, unit_distance):
+    """sigma(s) per world unit that mapper `kind` integrates for opacity value alpha."""
+    alpha = np.asarray(alpha, dtype=float)
+    if OPACITY_AS[kind] == 'opacity':
+        return -np.log1p(-np.minimum(alpha, 1.0 - 1e-12)) / unit_distance
+    return alpha / unit_distance
+
+
 def extinction(alpha, unit_distance, maximum_opacity=0.999):
     """The sampler's density in Opacity mode: sigma = -ln(1 - min(alpha, max)) / u."""
     return -np.log1p(-np.minimum(alpha, maximum_opacity)) / unit_distance
