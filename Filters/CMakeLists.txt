@@ -69,6 +69,7 @@ vtk_module_add_module(MetropolisSampling::Filters
     MetropolisSupportDepth.cxx
     MetropolisSupportMask.cxx
     ParticleImageDepth.cxx
+    ParticleImageEmission.cxx
     ParticleImageInputs.cxx
     ParticleImageReduction.cxx
     ParticleImageRun.cxx
@@ -90,6 +91,7 @@ vtk_module_add_module(MetropolisSampling::Filters
     MetropolisSupportDepth.h
     MetropolisSupportMask.h
     ParticleImageDepth.h
+    ParticleImageEmission.h
     ParticleImageInputs.h
     ParticleImageReduction.h
     ParticleImageRun.h

@@ -33,6 +33,9 @@ struct SetUpOptions
   std::vector<std::array<double, 4>> Nodes; ///< (x, y, midpoint, sharpness)
   int Clamping = 1;                         ///< vtkPiecewiseFunction::GetClamping
   bool PostClassified = false;              ///< Classification POST_CLASSIFICATION
+  bool Opacity = false;                     ///< TransferFunctionMode OPACITY
+  double UnitDistance = 1.0;                ///< ScalarOpacityUnitDistance (Opacity)
+  double MaximumOpacity = 0.999;            ///< MaximumOpacity (Opacity)
   int ScalarComponent = -1;                 ///< -1: the magnitude
   bool UseImageFastPath = true;
   bool UseTetrahedralFastPath = true;
@@ -40,19 +43,23 @@ struct SetUpOptions
   vtkMTimeType LocatorTime = 0;
   int LocatorCellsPerNode = 0;
 
-  /// The transfer function, or the default ramp over [lo, hi].
+  /// The transfer function, or the default ramp over [lo, hi]; in Opacity mode read as
+  /// an opacity and turned into extinction.
   metropolis::TransferFunction Function(double lo, double hi) const
   {
-    if (!this->HasTransferFunction)
+    metropolis::TransferFunction f = metropolis::TransferFunction::Ramp(lo, hi);
+    if (this->HasTransferFunction)
     {
-      return metropolis::TransferFunction::Ramp(lo, hi);
+      std::vector<metropolis::TransferFunctionNode> nodes;
+      for (const auto& n : this->Nodes)
+      {
+        nodes.push_back({ n[0], n[1], n[2], n[3] });
+      }
+      f = metropolis::TransferFunction(std::move(nodes), this->Clamping != 0);
     }
-    std::vector<metropolis::TransferFunctionNode> nodes;
-    for (const auto& n : this->Nodes)
-    {
-      nodes.push_back({ n[0], n[1], n[2], n[3] });
-    }
-    return metropolis::TransferFunction(std::move(nodes), this->Clamping != 0);
+    return this->Opacity ? metropolis::TransferFunction::Extinction(
+                             std::move(f), this->UnitDistance, this->MaximumOpacity)
+                         : f;
   }
 
   bool operator==(const SetUpOptions& o) const
@@ -60,7 +67,10 @@ struct SetUpOptions
     const bool sameFunction =
       this->HasTransferFunction == o.HasTransferFunction &&
       (!this->HasTransferFunction || (this->Nodes == o.Nodes && this->Clamping == o.Clamping));
-    return sameFunction && this->PostClassified == o.PostClassified &&
+    const bool sameMode = this->Opacity == o.Opacity &&
+      (!this->Opacity ||
+        (this->UnitDistance == o.UnitDistance && this->MaximumOpacity == o.MaximumOpacity));
+    return sameFunction && sameMode && this->PostClassified == o.PostClassified &&
            this->ScalarComponent == o.ScalarComponent &&
            this->UseImageFastPath == o.UseImageFastPath &&
            this->UseTetrahedralFastPath == o.UseTetrahedralFastPath && this->Locator == o.Locator &&

@@ -85,6 +85,14 @@ void AddCloudFigures(const SamplerExecution& e, const CloudFigures& f, vtkFieldD
   seed->SetName("Seed");
   seed->InsertNextValue(f.Seed);
   fd->AddArray(seed);
+  // Opacity mode: Density is the extinction the map's opacity gives (absent: the map's
+  // value itself, the default, whose output stays as it was).
+  if (e.Options.SetUp.Opacity)
+  {
+    AddString(fd, "TransferFunctionMode", "Opacity");
+    AddScalar(fd, "ScalarOpacityUnitDistance", e.Options.SetUp.UnitDistance);
+    AddScalar(fd, "MaximumOpacity", e.Options.SetUp.MaximumOpacity);
+  }
   if (e.Passes > 1)
   {
     vtkNew<vtkIntArray> pass;

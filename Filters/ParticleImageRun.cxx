@@ -1,6 +1,7 @@
 #include "ParticleImageRun.h"
 
 #include "ParticleImageDepth.h"
+#include "ParticleImageEmission.h"
 #include "vtkInformationMetropolisMetaDataKey.h"
 
 #include <vtkCommunicator.h>
@@ -8,6 +9,7 @@
 #include <vtkPointSet.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
 
+#include <algorithm>
 #include <cmath>
 #include <utility>
 
@@ -35,6 +37,7 @@ void ParticleImageRun::Reset()
   fresh.Sums.Count.clear();
   keep(fresh.FromGrid, this->FromGrid);
   keep(fresh.FromPoints, this->FromPoints);
+  fresh.Emission = std::move(this->Emission);
   fresh.Image = std::move(this->Image);
   fresh.Scratch = std::move(this->Scratch);
   fresh.Masks = std::move(this->Masks);
@@ -92,6 +95,11 @@ void ParticleImageRun::BeginShared(ParticleImageExecution& e, bool countAttenuat
   }
   this->Sums.Occluder = std::move(e.Occluder);
   this->Sums.CountAttenuated = countAttenuated;
+  if (this->Emitting())
+  {
+    ClearImage(this->Emission, e.Pixels);
+    return;
+  }
   ResetSums(e.Plane, this->Sums, this->Colored);
   if (this->Attenuated())
   {
@@ -101,6 +109,20 @@ void ParticleImageRun::BeginShared(ParticleImageExecution& e, bool countAttenuat
 
 void ParticleImageRun::AccumulatePass(const ParticleImageExecution& e, double attenuation)
 {
+  if (this->Emitting())
+  {
+    // Each pass its own picture, with its own share of optical depth; averaged at the end.
+    const double share = EmissionShare(e);
+    this->LargestShare = std::max(this->LargestShare, share);
+    const EmissionAbsorptionImage pass =
+      CompositeExecution(e, this->Colored, share, this->Sums.Occluder);
+    AddImage(this->Emission, pass);
+    ++this->EmissionPasses;
+    this->Tally.Points += static_cast<std::uint64_t>(e.Points);
+    this->Tally.Outside += pass.Outside;
+    this->Tally.Occluded += pass.Occluded;
+    return;
+  }
   const bool firstSweep = this->Sweep == 0;
   if (firstSweep && this->Attenuated())
   {
@@ -190,6 +212,25 @@ ParticleImageRun::Next ParticleImageRun::FinishPass(const ParticleImageExecution
 
 PointTally ParticleImageRun::ReduceOverRanks(const ParticleImageExecution& e)
 {
+  if (this->Emitting())
+  {
+    if (this->EmissionPasses > 1)
+    {
+      ScaleImage(this->Emission, 1.0 / this->EmissionPasses);
+    }
+    if (!e.Controller)
+    {
+      return this->Tally;
+    }
+    CompositeOverRanks(e.Controller, this->Emission);
+    double share = this->LargestShare;
+    e.Controller->AllReduce(&this->LargestShare, &share, 1, vtkCommunicator::MAX_OP);
+    this->LargestShare = share;
+    const std::uint64_t local[3] = { this->Tally.Points, this->Tally.Outside, this->Tally.Occluded };
+    std::uint64_t total[3] = { 0, 0, 0 };
+    e.Controller->AllReduce(local, total, 3, vtkCommunicator::SUM_OP);
+    return PointTally{ total[0], total[1], total[2] };
+  }
   if (!e.Controller)
   {
     return this->Tally;

@@ -6,6 +6,7 @@
 #ifndef ParticleImageRun_h
 #define ParticleImageRun_h
 
+#include "Core/EmissionAbsorption.h"
 #include "Core/ParticleAccumulator.h"
 #include "MetropolisSupportDepth.h"
 #include "ParticleImageInputs.h"
@@ -28,6 +29,11 @@ public:
   int Sweep = 0;       ///< 0: all pixels; 1: the pixels that needed z_max from the points
   int Pass = 0;        ///< the pass the next execution asks the sampler for
   PixelSums Sums;
+  /// EmissionAbsorption: the passes' pictures summed (their mean once all are in), the
+  /// passes composited, and the largest optical depth a point stood for.
+  EmissionAbsorptionImage Emission;
+  int EmissionPasses = 0;
+  double LargestShare = 0.0;
   bool Colored = false;
   std::vector<double> FromGrid;   ///< z_max from the grid, -inf where the line misses it
   std::vector<double> FromPoints; ///< the points' largest depth per pixel so far
@@ -95,11 +101,18 @@ public:
   /// What the image is formed from, with the tally of all ranks.
   ImageSums Finished(const PointTally& total) const
   {
-    return ImageSums{ &this->Sums, total, this->ZMaxFrom, this->SupportCells };
+    ImageSums image{ &this->Sums, total, this->ZMaxFrom, this->SupportCells };
+    if (this->Emitting())
+    {
+      image.Emission = &this->Emission;
+      image.OpticalDepthPerPoint = this->LargestShare;
+    }
+    return image;
   }
 
 private:
   bool Attenuated() const { return this->Sums.Model == RenderingModel::AttenuatedIlluminant; }
+  bool Emitting() const { return this->Sums.Model == RenderingModel::EmissionAbsorption; }
   /// Adds the points of e to the sums; returns the points it left out.
   PointTally AccumulatePoints(const ParticleImageExecution& e, double attenuation);
 };

@@ -10,6 +10,7 @@
 #include <vtkUnsignedCharArray.h>
 
 #include <algorithm>
+#include <cmath>
 
 namespace metropolis
 {
@@ -141,6 +142,45 @@ void WriteFieldData(const ParticleImageExecution& e,
   }
 }
 
+/// EmissionAbsorption: Estimate and Opacity the picture's alpha, ColorEstimate its
+/// premultiplied colour C, RGB its bytes (255 C: the picture over black, as a ray caster
+/// draws it), Intensity I_max times the mean of C's three channels (I_max Alpha for white
+/// points).
+void FinishEmission(const EmissionAbsorptionImage& picture,
+  const ImageOptions& options,
+  ImageBuffers& buffers)
+{
+  const std::size_t pixels = picture.Alpha.size();
+  buffers.Estimate = picture.Alpha;
+  buffers.Opacity = picture.Alpha;
+  buffers.ColorEstimate = picture.Color;
+  buffers.Intensity.assign(pixels, 0.0);
+  buffers.RGB.assign(3 * pixels, 0);
+  for (std::size_t p = 0; p < pixels; ++p)
+  {
+    double sum = 0.0;
+    for (std::size_t k = 0; k < 3; ++k)
+    {
+      const double c = std::min(std::max(picture.Color[3 * p + k], 0.0), 1.0);
+      sum += c;
+      buffers.RGB[3 * p + k] = static_cast<unsigned char>(std::lround(255.0 * c));
+    }
+    buffers.Intensity[p] = options.MaximumIntensity * sum / 3.0;
+  }
+}
+
+void WriteEmission(const ImageSums& image, ImageBuffers& buffers, vtkImageData* output)
+{
+  vtkPointData* pd = output->GetPointData();
+  const vtkIdType pixels = static_cast<vtkIdType>(buffers.Opacity.size());
+  AddDoubles(buffers, pd, "Opacity", buffers.Opacity, 1);
+  AddDoubles(buffers, pd, "ColorEstimate", buffers.ColorEstimate, 3);
+  auto* rgbArray = buffers.OutputArray<vtkUnsignedCharArray>("RGB", pixels, 3);
+  std::copy(buffers.RGB.begin(), buffers.RGB.end(), rgbArray->GetPointer(0));
+  pd->AddArray(rgbArray);
+  AddScalar(output->GetFieldData(), "OpticalDepthPerPoint", image.OpticalDepthPerPoint);
+}
+
 } // namespace
 
 const char* ModelName(RenderingModel model)
@@ -151,6 +191,8 @@ const char* ModelName(RenderingModel model)
       return "Illuminant";
     case RenderingModel::AttenuatedIlluminant:
       return "AttenuatedIlluminant";
+    case RenderingModel::EmissionAbsorption:
+      return "EmissionAbsorption";
     default:
       return "XRay";
   }
@@ -161,6 +203,11 @@ void FinishEstimates(const ImagePlane& plane,
   const ImageOptions& options,
   ImageBuffers& buffers)
 {
+  if (image.Emission)
+  {
+    FinishEmission(*image.Emission, options, buffers);
+    return;
+  }
   FinishImage(*image.Sums,
     image.Tally.Points,
     options.TotalMass,
@@ -183,7 +230,14 @@ void WriteImage(const ParticleImageExecution& e,
   vtkPointData* pd = output->GetPointData();
   pd->SetScalars(AddDoubles(buffers, pd, "Intensity", buffers.Intensity, 1));
   AddDoubles(buffers, pd, "Estimate", buffers.Estimate, 1);
-  WriteSums(e, image, options, buffers, output);
+  if (image.Emission)
+  {
+    WriteEmission(image, buffers, output);
+  }
+  else
+  {
+    WriteSums(e, image, options, buffers, output);
+  }
   WriteFieldData(e, image, options, buffers.Estimate, output->GetFieldData());
 }
 

@@ -4,6 +4,7 @@
 #ifndef ParticleImageWriter_h
 #define ParticleImageWriter_h
 
+#include "Core/EmissionAbsorption.h"
 #include "Core/ParticleAccumulator.h"
 #include "ParticleImageInputs.h"
 #include "ParticleImageReduction.h"
@@ -42,6 +43,10 @@ struct ImageSums
   PointTally Tally;
   const char* ZMaxFrom = nullptr; ///< null: not the attenuated model
   std::int64_t SupportCells = -1;
+  /// EmissionAbsorption: the picture (over all passes and ranks), and the largest optical
+  /// depth a point stood for.
+  const EmissionAbsorptionImage* Emission = nullptr;
+  double OpticalDepthPerPoint = 0.0;
 };
 
 /// The image's per-pixel results and output arrays, kept with their memory between runs:

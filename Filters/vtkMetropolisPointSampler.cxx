@@ -354,6 +354,9 @@ SamplerOptions ReadOptions(vtkMetropolisPointSampler* self)
     }
   }
   s.PostClassified = self->GetClassification() == vtkMetropolisPointSampler::POST_CLASSIFICATION;
+  s.Opacity = self->GetTransferFunctionMode() == vtkMetropolisPointSampler::OPACITY;
+  s.UnitDistance = self->GetScalarOpacityUnitDistance();
+  s.MaximumOpacity = self->GetMaximumOpacity();
   s.ScalarComponent = self->GetScalarComponent();
   s.UseImageFastPath = self->GetUseImageFastPath();
   s.UseTetrahedralFastPath = self->GetUseTetrahedralFastPath();
@@ -568,6 +571,10 @@ void vtkMetropolisPointSampler::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "Classification: "
      << (this->Classification == PRE_CLASSIFICATION ? "PreClassification" : "PostClassification")
      << "\n";
+  os << indent << "TransferFunctionMode: "
+     << (this->TransferFunctionMode == OPACITY ? "Opacity" : "Density") << "\n";
+  os << indent << "ScalarOpacityUnitDistance: " << this->ScalarOpacityUnitDistance << "\n";
+  os << indent << "MaximumOpacity: " << this->MaximumOpacity << "\n";
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
   os << indent << "OutputPointsPrecision: " << this->OutputPointsPrecision << "\n";
   os << indent << "GenerateVertices: " << this->GenerateVertices << "\n";

@@ -199,6 +199,44 @@ public:
   void SetClassificationToPost() { this->SetClassification(POST_CLASSIFICATION); }
   ///@}
 
+  enum TransferFunctionModeType
+  {
+    DENSITY = 0,
+    OPACITY = 1
+  };
+
+  ///@{
+  /// What the transfer function's value is. DENSITY (default, the paper's): rho itself.
+  /// OPACITY: an opacity alpha per ScalarOpacityUnitDistance u, as the Volume
+  /// representation and VTK's ray casters read the Color Map Editor's opacity: rho is the
+  /// extinction coefficient sigma = -ln(1 - min(alpha, MaximumOpacity)) / u per world unit
+  /// (a layer of thickness d lets (1 - alpha)^(d / u) of the light through, the casters'
+  /// opacity correction), what vtkParticleImageAccumulator's EMISSION_ABSORPTION model
+  /// composites. VTK's ray casters interpolate the scalar and then classify it: with
+  /// POST_CLASSIFICATION the density is theirs exactly.
+  vtkSetClampMacro(TransferFunctionMode, int, DENSITY, OPACITY);
+  vtkGetMacro(TransferFunctionMode, int);
+  void SetTransferFunctionModeToDensity() { this->SetTransferFunctionMode(DENSITY); }
+  void SetTransferFunctionModeToOpacity() { this->SetTransferFunctionMode(OPACITY); }
+  ///@}
+
+  ///@{
+  /// OPACITY mode: u, the length over which the opacity alpha applies (vtkVolumeProperty's
+  /// ScalarOpacityUnitDistance). Default 1 world unit; > 0.
+  vtkSetClampMacro(ScalarOpacityUnitDistance, double, 1e-300, VTK_DOUBLE_MAX);
+  vtkGetMacro(ScalarOpacityUnitDistance, double);
+  ///@}
+
+  ///@{
+  /// OPACITY mode: the largest opacity used, in [0, 0.999999]. Default 0.999: an opacity of
+  /// 1 in the map becomes sigma = ln(1000) / u = 6.9 / u, a layer one unit distance thick
+  /// lets 0.1% through (a ray caster lets nothing through: the difference is below half of
+  /// one 8-bit level after one unit distance). The clamp keeps sigma finite; the points are
+  /// then spent where the map is opaque in proportion to 6.9 / u.
+  vtkSetClampMacro(MaximumOpacity, double, 0.0, 0.999999);
+  vtkGetMacro(MaximumOpacity, double);
+  ///@}
+
   ///@{
   /// Component of a multi-component array; -1 (default) uses the magnitude.
   vtkSetClampMacro(ScalarComponent, int, -1, VTK_INT_MAX);
@@ -299,6 +337,9 @@ protected:
   int ProposalRules = EXACT;
   int SamplingMethod = AUTOMATIC;
   int Classification = PRE_CLASSIFICATION;
+  int TransferFunctionMode = DENSITY;
+  double ScalarOpacityUnitDistance = 1.0;
+  double MaximumOpacity = 0.999;
   int ScalarComponent = -1;
   int OutputPointsPrecision = DEFAULT_PRECISION;
   bool GenerateVertices = true;

@@ -39,6 +39,8 @@ metropolis::RenderingModel ModelOf(int model)
       return metropolis::RenderingModel::Illuminant;
     case vtkParticleImageAccumulator::ATTENUATED_ILLUMINANT:
       return metropolis::RenderingModel::AttenuatedIlluminant;
+    case vtkParticleImageAccumulator::EMISSION_ABSORPTION:
+      return metropolis::RenderingModel::EmissionAbsorption;
     default:
       return metropolis::RenderingModel::XRay;
   }
@@ -431,6 +433,20 @@ bool vtkParticleImageAccumulator::CheckParameters()
   return true;
 }
 
+bool vtkParticleImageAccumulator::CheckEmission(const vtkExecution& e)
+{
+  // The optical depth a point stands for needs the mass its cloud was drawn from.
+  if (this->RenderingModel == EMISSION_ABSORPTION &&
+      !(metropolis::FieldScalar(e.Meta, "TotalMass", -1.0) >= 0.0))
+  {
+    vtkErrorMacro("EmissionAbsorption needs the points' TotalMass (field data, written by "
+                  "the Metropolis Point Sampler): the optical depth each point stands for "
+                  "is TotalMass / (points x pixel area).");
+    return false;
+  }
+  return true;
+}
+
 bool vtkParticleImageAccumulator::SetUpExecution(vtkInformationVector** inputVector,
   vtkInformation* outInfo,
   vtkExecution& e)
@@ -442,6 +458,7 @@ bool vtkParticleImageAccumulator::SetUpExecution(vtkInformationVector** inputVec
   vtkImageData* occluder =
     this->GetNumberOfInputConnections(2) > 0 ? vtkImageData::GetData(inputVector[2], 0) : nullptr;
   if (!this->CheckParameters() || !this->GatherInputs(input, source, e) ||
+      !this->CheckEmission(e) ||
       !this->SetUpPlane(outInfo, e) || !this->CheckPass(e.Meta, this->NumberOfPasses) ||
       !this->GatherOccluder(occluder, e))
   {
@@ -486,6 +503,14 @@ void vtkParticleImageAccumulator::FinishImage(const vtkExecution& e, vtkImageDat
     vtkWarningMacro(<< total.Outside << " of " << total.Points
                     << " points lie outside the image plane (outside SourceBounds) and "
                        "were not counted.");
+  }
+  if (this->RenderingModel == EMISSION_ABSORPTION && run.LargestShare > 1.0)
+  {
+    vtkWarningMacro("EmissionAbsorption: each point stands for an optical depth of "
+      << run.LargestShare
+      << " in a pixel, more than 1: too few points for this image (each absorbs all the "
+         "light that reaches it), so the picture is too opaque where points fall and too "
+         "clear between. Use more points or fewer pixels.");
   }
   metropolis::ImageOptions options;
   options.TotalMass = metropolis::FieldScalar(e.Meta, "TotalMass", 1.0);

@@ -13,6 +13,25 @@
  * - ATTENUATED_ILLUMINANT (eqs. 6-7): c_p = sum w rho / sum w with
  *   w = a / ((z_max - z)^2 + a); z_max is the depth of the front face of the
  *   region where rho > 0 on the line through the pixel's centre.
+ * - EMISSION_ABSORPTION: the integral a volume ray caster computes, with rho the
+ *   extinction coefficient sigma per world unit (the sampler's TransferFunctionMode
+ *   OPACITY makes it the extinction the Color Map Editor's opacity gives): per pixel
+ *   C = int c sigma T dl and Alpha = 1 - T(back), T the transmittance in front, c the
+ *   points' colours ("Colors"; white without them). The pixel's points, in depth order,
+ *   each absorb Delta = M / (N A) (M TotalMass, N the points, A the pixel's area: the
+ *   optical depth a point stands for) and emit their colour with it, front to back. For
+ *   independent draws the mean is exact up to tau^2 / (2 N) (tau the column's optical
+ *   depth) and the standard deviation about T sqrt(tau Delta); Delta > 1 (fewer points
+ *   in a pixel than optical depths in its column) is biased and warned about. Chains'
+ *   correlated points raise T by about tau Delta (t - 1) / 2, t their autocorrelation
+ *   time. Streamed passes are averaged, each with its own Delta (the same mean, about the
+ *   same noise); under MPI each rank's picture of its own piece (Delta from its
+ *   PieceMass) is composited per pixel in the order of the ranks' nearest points: exact
+ *   where the ranks' points do not interleave in depth inside a pixel (bricks). Point
+ *   arrays Opacity (Alpha, also Estimate), ColorEstimate (C, premultiplied), RGB
+ *   (255 C: the picture over black) and Intensity (I_max times C's mean channel); field
+ *   data OpticalDepthPerPoint (the largest Delta). The derivation is in
+ *   Filters/Core/EmissionAbsorption.h.
  *
  * Only the sums the chosen model needs are accumulated and stored.
  *
@@ -85,16 +104,18 @@ public:
   {
     XRAY = 0,
     ILLUMINANT = 1,
-    ATTENUATED_ILLUMINANT = 2
+    ATTENUATED_ILLUMINANT = 2,
+    EMISSION_ABSORPTION = 3
   };
 
   ///@{
-  /// XRAY (default), ILLUMINANT or ATTENUATED_ILLUMINANT.
-  vtkSetClampMacro(RenderingModel, int, XRAY, ATTENUATED_ILLUMINANT);
+  /// XRAY (default), ILLUMINANT, ATTENUATED_ILLUMINANT or EMISSION_ABSORPTION.
+  vtkSetClampMacro(RenderingModel, int, XRAY, EMISSION_ABSORPTION);
   vtkGetMacro(RenderingModel, int);
   void SetRenderingModelToXRay() { this->SetRenderingModel(XRAY); }
   void SetRenderingModelToIlluminant() { this->SetRenderingModel(ILLUMINANT); }
   void SetRenderingModelToAttenuatedIlluminant() { this->SetRenderingModel(ATTENUATED_ILLUMINANT); }
+  void SetRenderingModelToEmissionAbsorption() { this->SetRenderingModel(EMISSION_ABSORPTION); }
   ///@}
 
   ///@{
@@ -283,6 +304,7 @@ private:
   using vtkExecution = metropolis::ParticleImageExecution;
   bool SetUpExecution(vtkInformationVector** inputVector, vtkInformation* outInfo, vtkExecution& e);
   bool CheckParameters(); ///< AttenuationA and MaximumIntensity positive and finite
+  bool CheckEmission(const vtkExecution& e); ///< EmissionAbsorption has a TotalMass
   bool GatherInputs(vtkDataObject* input, vtkDataObject* source, vtkExecution& e);
   bool SetUpPlane(vtkInformation* outInfo, vtkExecution& e);
   bool CheckPass(vtkDataObject* meta, int passes);

@@ -111,6 +111,50 @@
         first and then turned into density (sharper edges where the curve changes
         quickly).</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="TransferFunctionMode" command="SetTransferFunctionMode"
+                         number_of_elements="1" default_values="0"
+                         label="Transfer Function Mode">
+        <EnumerationDomain name="enum">
+          <Entry value="0" text="Density"/>
+          <Entry value="1" text="Opacity"/>
+        </EnumerationDomain>
+        <Documentation>Density (the paper's): the curve's value is the density of
+        points. Opacity: the curve is an opacity, read as the Volume representation reads
+        the Color Map Editor's opacity: the density is the extinction
+        -ln(1 - opacity) / Scalar Opacity Unit Distance, so that the Metropolis Image's
+        EmissionAbsorption model draws the picture the Volume representation draws (use
+        PostClassification for the same interpolation as its ray casters).</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="ScalarOpacityUnitDistance"
+                            command="SetScalarOpacityUnitDistance"
+                            number_of_elements="1" default_values="1.0"
+                            label="Scalar Opacity Unit Distance">
+        <BoundsDomain name="bounds" mode="approximate_cell_length">
+          <RequiredProperties>
+            <Property name="Input" function="Input"/>
+          </RequiredProperties>
+        </BoundsDomain>
+        <Documentation>Opacity mode: the distance over which the curve's opacity
+        applies, as the Volume representation's property of the same name (by default the
+        same: the data's diagonal over the cube root of its cell count). Halving it makes
+        the volume look twice as thick.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                   property="TransferFunctionMode" value="1"/>
+        </Hints>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="MaximumOpacity" command="SetMaximumOpacity"
+                            number_of_elements="1" default_values="0.999"
+                            panel_visibility="advanced" label="Maximum Opacity">
+        <DoubleRangeDomain name="range" min="0" max="0.999999"/>
+        <Documentation>Opacity mode: opacities above this count as this (an opacity
+        of 1 would be an infinite density). At 0.999 a layer one unit distance thick lets
+        0.1% of the light through, where a ray caster lets none.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                   property="TransferFunctionMode" value="1"/>
+        </Hints>
+      </DoubleVectorProperty>
       <IntVectorProperty name="ScalarComponent" command="SetScalarComponent"
                          number_of_elements="1" default_values="-1"
                          panel_visibility="advanced">
@@ -254,6 +298,9 @@
         <Property name="FollowColorMapOpacity"/>
         <Property name="TransferFunction"/>
         <Property name="ColorTransferFunction"/>
+        <Property name="TransferFunctionMode"/>
+        <Property name="ScalarOpacityUnitDistance"/>
+        <Property name="MaximumOpacity"/>
         <Property name="Classification"/>
         <Property name="ScalarComponent"/>
       </PropertyGroup>
@@ -371,12 +418,16 @@
           <Entry value="0" text="XRay"/>
           <Entry value="1" text="Illuminant"/>
           <Entry value="2" text="AttenuatedIlluminant"/>
+          <Entry value="3" text="EmissionAbsorption"/>
         </EnumerationDomain>
         <Documentation>How the points behind a pixel make its brightness. XRay: the
         more points, the brighter, like an X-ray. Illuminant: the average glow of the
         pixel's particles, front and back alike. AttenuatedIlluminant (default, as in the
         Metropolis Image representation): particles near the front count more, so the front
-        hides what is behind it, as in a volume rendering.</Documentation>
+        hides what is behind it, as in a volume rendering. EmissionAbsorption: the picture
+        the Volume representation's ray casters compute (colour and opacity along each
+        ray); set the sampler's Transfer Function Mode to Opacity so that the colour map's
+        opacity drives it as it drives the Volume representation.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="AttenuationA" command="SetAttenuationA"
                             number_of_elements="1" default_values="50">

@@ -19,7 +19,9 @@ enum class RenderingModel
 {
   XRay,                ///< eq. 4: C_p = N_p I_max / N_max
   Illuminant,          ///< eq. 5: c_p = (1/N_p) sum rho_j
-  AttenuatedIlluminant ///< eqs. 6-7: c_p = sum w rho / sum w, w = a / ((z_max - z)^2 + a)
+  AttenuatedIlluminant, ///< eqs. 6-7: c_p = sum w rho / sum w, w = a / ((z_max - z)^2 + a)
+  EmissionAbsorption    ///< a volume ray caster's integral, rho the extinction
+                        ///< (EmissionAbsorption.h; not formed from PixelSums)
 };
 
 struct PixelSums
@@ -167,6 +169,8 @@ void AccumulateMore(const ImagePlane& plane,
         }
         break;
       }
+      case RenderingModel::EmissionAbsorption:
+        break;
     }
   }
 }
@@ -255,6 +259,8 @@ inline void FinishImage(const PixelSums& sums,
       case RenderingModel::AttenuatedIlluminant:
         estimate[p] =
           sums.WeightSum[p] > 0.0 ? sums.WeightedDensitySum[p] / sums.WeightSum[p] : 0.0;
+        break;
+      case RenderingModel::EmissionAbsorption:
         break;
     }
   }

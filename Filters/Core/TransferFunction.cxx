@@ -26,7 +26,16 @@ TransferFunction TransferFunction::Ramp(double lo, double hi)
   return TransferFunction({ { lo, 0.0, 0.5, 0.0 }, { hi, 1.0, 0.5, 0.0 } }, true);
 }
 
-double TransferFunction::operator()(double x) const
+TransferFunction TransferFunction::Extinction(TransferFunction opacity,
+  double unitDistance,
+  double maximumOpacity)
+{
+  opacity.UnitDistance = unitDistance;
+  opacity.MaximumOpacity = std::min(std::max(maximumOpacity, 0.0), 1.0 - 1e-12);
+  return opacity;
+}
+
+double TransferFunction::Value(double x) const
 {
   const std::size_t n = this->Nodes.size();
   if (n == 0)
@@ -88,20 +97,20 @@ double TransferFunction::operator()(double x) const
 
 double TransferFunction::Maximum(double lo, double hi) const
 {
-  double best = std::max((*this)(lo), (*this)(hi));
-  if (this->Constant || this->Nodes.size() < 2)
+  double best = std::max(this->Value(lo), this->Value(hi));
+  if (!this->Constant && this->Nodes.size() >= 2)
   {
-    // One node: a constant (clamping) or zero everywhere but at the node itself.
-    return best;
-  }
-  for (const TransferFunctionNode& node : this->Nodes)
-  {
-    if (node.X >= lo && node.X <= hi)
+    // (One node: a constant (clamping) or zero everywhere but at the node itself.)
+    for (const TransferFunctionNode& node : this->Nodes)
     {
-      best = std::max(best, node.Y);
+      if (node.X >= lo && node.X <= hi)
+      {
+        best = std::max(best, node.Y);
+      }
     }
   }
-  return best;
+  // Extinction is increasing in the opacity: the supremum of the one is at the other's.
+  return this->UnitDistance > 0.0 ? this->ExtinctionOf(best) : best;
 }
 
 bool TransferFunction::HasNegativeValues() const

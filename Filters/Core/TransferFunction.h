@@ -5,6 +5,8 @@
 #ifndef TransferFunction_h
 #define TransferFunction_h
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 namespace metropolis
@@ -28,12 +30,30 @@ public:
   /// (lo == hi) gives the constant 1: a uniform density over the data set.
   static TransferFunction Ramp(double lo, double hi);
 
-  double operator()(double x) const;
+  /// The function read as an opacity alpha per unit distance u, as VTK's volume ray
+  /// casters read their scalar opacity: the value becomes the extinction coefficient
+  ///   sigma = -ln(1 - min(alpha, maximumOpacity)) / u   (per world unit),
+  /// so that a slab of thickness d lets exp(-sigma d) = (1 - alpha)^(d / u) through, the
+  /// casters' opacity correction. maximumOpacity < 1 keeps sigma finite (alpha = 1 would be
+  /// opaque in no depth at all); negative alpha counts as 0. sigma is increasing in alpha,
+  /// so Maximum stays the supremum.
+  static TransferFunction Extinction(TransferFunction opacity,
+    double unitDistance,
+    double maximumOpacity);
+
+  double operator()(double x) const
+  {
+    const double v = this->Value(x);
+    return this->UnitDistance > 0.0 ? this->ExtinctionOf(v) : v;
+  }
 
   /// The supremum of the function over [lo, hi]. Every segment of a piecewise
   /// function is monotone between its two node values, so the supremum is at an
   /// end of the interval or at a node inside it.
   double Maximum(double lo, double hi) const;
+
+  /// True when the function's values are opacities turned into extinction.
+  bool IsExtinction() const { return this->UnitDistance > 0.0; }
 
   /// True when some node value is negative or NaN (densities must be >= 0).
   bool HasNegativeValues() const;
@@ -44,9 +64,17 @@ public:
   bool GetClamping() const { return this->Clamping; }
 
 private:
+  double Value(double x) const; ///< the piecewise function itself
+  double ExtinctionOf(double alpha) const
+  {
+    return -std::log1p(-std::min(std::max(alpha, 0.0), this->MaximumOpacity)) / this->UnitDistance;
+  }
+
   std::vector<TransferFunctionNode> Nodes;
   bool Clamping = true;
   bool Constant = false;
+  double UnitDistance = 0.0; ///< > 0: values are opacities, turned into extinction
+  double MaximumOpacity = 1.0;
 };
 
 } // namespace metropolis

@@ -39,13 +39,18 @@
           <Entry value="0" text="XRay"/>
           <Entry value="1" text="Illuminant"/>
           <Entry value="2" text="AttenuatedIlluminant"/>
+          <Entry value="3" text="EmissionAbsorption"/>
         </EnumerationDomain>
         <Documentation>How the points behind a pixel make its brightness. XRay: the more
         points, the brighter, like an X-ray; grey, with no colour legend. Illuminant: each
         particle glows with its density and colour, and the pixel shows their average,
         front and back alike. AttenuatedIlluminant: the same, but particles near the front
         count more, so the front hides what is behind it, as in a volume rendering; the
-        slowest of the three.</Documentation>
+        slowest of the paper's three. EmissionAbsorption: the Volume representation's
+        picture, colour and opacity integrated along each ray from the particles in depth
+        order; with the sampler's Transfer Function Mode set to Opacity the colour map's
+        opacity and Scalar Opacity Unit Distance drive it as they drive the Volume
+        representation.</Documentation>
       </IntVectorProperty>
       <DoubleVectorProperty name="ImageAttenuationA" command="SetAttenuationA"
                             number_of_elements="1" default_values="50" label="Attenuation A">

@@ -661,7 +661,25 @@ bool vtkMetropolisImageRepresentation::FillPicture(vtkImageData* image, const in
   const double* alpha = opacity->GetPointer(0);
   const unsigned char* colour = rgb ? rgb->GetPointer(0) : nullptr;
   const double scale = 255.0 / std::max(this->Accumulator->GetMaximumIntensity(), 1e-300);
-  for (vtkIdType p = 0; p < pixels; ++p)
+  auto* emitted = this->Accumulator->GetRenderingModel() ==
+      vtkParticleImageAccumulator::EMISSION_ABSORPTION
+    ? vtkDoubleArray::SafeDownCast(image->GetPointData()->GetArray("ColorEstimate"))
+    : nullptr;
+  if (emitted)
+  {
+    // The ray caster's picture, already premultiplied: C and Alpha as bytes.
+    const double* color = emitted->GetPointer(0);
+    for (vtkIdType p = 0; p < pixels; ++p)
+    {
+      unsigned char* o = out + 4 * p;
+      for (int k = 0; k < 3; ++k)
+      {
+        o[k] = static_cast<unsigned char>(std::min(1.0, std::max(0.0, color[3 * p + k])) * 255.0 + 0.5);
+      }
+      o[3] = static_cast<unsigned char>(std::min(1.0, std::max(0.0, alpha[p])) * 255.0 + 0.5);
+    }
+  }
+  for (vtkIdType p = 0; p < pixels && !emitted; ++p)
   {
     unsigned char* o = out + 4 * p;
     const double a = alpha[p];
