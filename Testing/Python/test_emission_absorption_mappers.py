@@ -3,8 +3,8 @@
     run_xvfb.sh pvpython Testing/Python/test_emission_absorption_mappers.py PLUGIN.so [--mapper-only]
 
 Scene: a 48^3 image data over [-0.5, 0.5]^3 holding two Gaussian blobs (made here with
-numpy: no data files), a colour map and an opacity curve peaking at 0.6 (unit distance
-u = 0.05: columns of optical depth up to about 3, so no mapper's early ray termination at
+numpy: no data files), a colour map and an opacity curve peaking at 0.25 (unit distance
+u = 0.05: columns of optical depth up to about 1.6, so no mapper's early ray termination at
 Alpha ~ 0.99 is reached), an axis-aligned and an oblique camera, 96 x 96 pixels.
 
 Ours: MetropolisPointSampler (independent draws, post-classification, TransferFunctionMode
@@ -86,7 +86,7 @@ scalars.SetName('blobs')
 grid.GetPointData().SetScalars(scalars)
 SPACING = 1.0 / (n - 1)
 
-OPACITY = [(0.0, 0.0), (0.1, 0.0), (0.6, 0.35), (1.0, 0.6)]
+OPACITY = [(0.0, 0.0), (0.1, 0.0), (0.6, 0.12), (1.0, 0.25)]
 COLORS = [(0.1, 0.1, 0.2, 0.9), (0.4, 0.1, 0.8, 0.4), (0.7, 0.9, 0.8, 0.1), (1.0, 1.0, 0.2, 0.1)]
 
 

@@ -179,10 +179,14 @@ for row in rows:
     err = row['err_alpha']
     tol = ALPHA_TOLERANCE[kind][0 if row['tau'] <= 1 else 1]
     check(err <= tol, f'{label}: |Alpha - closed form| {err:.2e} > {tol:g}')
-    check(row['err_color'] <= tol + 2e-3, f'{label}: |C - c0 Alpha| {row["err_color"]:.2e}')
+    # The fixed-point mapper's colour loses about half a 15-bit step a sample: L / d of them.
+    floor = (L / row['d']) * 2.0 ** -15 if kind == 'fixed' and row['readback'] == 'raw' else 0.0
+    check(row['err_color'] <= tol + 2e-3 + floor,
+          f'{label}: |C - c0 Alpha| {row["err_color"]:.2e}')
     # Premultiplied: C / Alpha = c0. Straight colour would give c0 / Alpha, premultiplied
-    # twice c0 Alpha: at tau <= 1 a factor of at least 1.6 either way.
-    if row['tau'] <= 1:
+    # twice c0 Alpha: at tau <= 1 a factor of at least 1.6 either way (not where the
+    # fixed-point colour floor reaches 5 % of the colour: d < 0.01 at tau 0.1).
+    if row['tau'] <= 1 and floor < 0.05 * 0.25 * row['exact']:
         check(np.allclose(row['ratio'], C0, atol=0.05), f'{label}: C / Alpha {row["ratio"]} != c0')
     if kind != 'raycast':
         check(row['leak'] < 1e-6, f'{label}: alpha {row["leak"]:.2e} outside the footprint')
