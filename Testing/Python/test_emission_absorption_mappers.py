@@ -37,7 +37,8 @@ where either picture has Alpha > 0.005:
 - k = 2: the bias terms are estimates good to a factor of about 1.5, and the noise term's
   mean over thousands of pixels is within a few per cent.
 Then the same with two plausible bugs, which must exceed the bound by the same k: the
-sampler in Density mode instead of Opacity, and the unit distance off by a factor 2.
+sampler in Density mode instead of Opacity, and the unit distance off by a factor 2; and,
+reported only, subtler ones (u off by 10 %, PreClassification).
 --mapper-only: only the mapper-side terms (before EmissionAbsorption is in the plugin).
 """
 import math
@@ -56,7 +57,7 @@ from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy  # noqa: E4
 
 PLUGIN = sys.argv[1]
 MAPPER_ONLY = '--mapper-only' in sys.argv
-N_POINTS = 1000000
+N_POINTS = 4000000
 U = 0.05
 K = 2.0
 RESOLUTION = 96
@@ -130,12 +131,12 @@ def mapper_terms(kind, frame):
 
 
 # ------------------------------------------------------------------ our side
-def ours(frames, seed, mode='Opacity', unit=U):
+def ours(frames, seed, mode='Opacity', unit=U, classification='PostClassification'):
     """Our pictures (premultiplied colour (H, W, 3), alpha (H, W), Delta) for each frame,
     from one sampler run."""
+    # MetropolisPointSampler and ParticleImageAccumulator: this script's globals (LoadPlugin).
     from paraview.simple import (CreatePiecewiseFunction, GetColorTransferFunction,
-                                 MetropolisPointSampler, OutputPort, ParticleImageAccumulator,
-                                 PVTrivialProducer, Delete)
+                                 OutputPort, PVTrivialProducer, Delete)
     from paraview import servermanager as sm
     producer = PVTrivialProducer()
     producer.GetClientSideObject().SetOutput(grid)
@@ -148,7 +149,7 @@ def ours(frames, seed, mode='Opacity', unit=U):
                                      TransferFunction=opacity, ColorTransferFunction=lut,
                                      NumberOfPoints=N_POINTS, Seed=seed,
                                      SamplingMethod='Independent',
-                                     Classification='PostClassification',
+                                     Classification=classification,
                                      TransferFunctionMode=mode, ScalarOpacityUnitDistance=unit,
                                      MaximumOpacity=0.999)
     pictures = {}
@@ -211,17 +212,23 @@ seed_a = ours(CAMERAS, seed=1)
 seed_b = ours(CAMERAS, seed=2)
 bugs = {'Density mode': ours(CAMERAS, seed=3, mode='Density'),
         'unit distance x 2': ours(CAMERAS, seed=3, unit=2 * U)}
+# Subtler ones, reported (not asserted): how small a difference the bound still sees.
+subtle = {'unit distance x 1.1': ours(CAMERAS, seed=3, unit=1.1 * U),
+          'PreClassification': ours(CAMERAS, seed=3, classification='PreClassification')}
 
 
 def rms_and_bound(camera, kind, picture, label):
     fine, terms = references[camera, kind]
     color, alpha, delta = picture
+    # The noise of the correct estimate (two seeds), whatever picture is compared: a bug's
+    # picture against the correct one would count the bug as noise.
+    color_a, alpha_a, _ = seed_a[camera]
     color_b, alpha_b, _ = seed_b[camera]
     lit = (fine.alpha > 0.005) | (alpha > 0.005)
     results = []
-    for part, ours_v, other_v, ref_v in (('alpha', alpha, alpha_b, fine.alpha),
-                                         ('color', color, color_b, fine.color)):
-        noise2 = (ours_v - other_v) ** 2 / 2
+    for part, ours_v, one, other, ref_v in (('alpha', alpha, alpha_a, alpha_b, fine.alpha),
+                                            ('color', color, color_a, color_b, fine.color)):
+        noise2 = (one - other) ** 2 / 2
         budget = mean_over(lit, noise2) + sum(mean_over(lit, terms[part][t])
                                               for t in ('mapper_err', 'footprint', 'q'))
         rms = math.sqrt(mean_over(lit, (ours_v - ref_v) ** 2))
@@ -249,6 +256,11 @@ for camera in CAMERAS:
                         rms_and_bound(camera, kind, pictures[camera], bug))
             check(worst > 1.0, f'{camera} {kind}: with {bug}, RMS / bound {worst:.1f} > 1 '
                                '(the bug is caught)')
+        for bug, pictures in subtle.items():
+            worst = max(rms / bound for part, rms, bound, _ in
+                        rms_and_bound(camera, kind, pictures[camera], bug))
+            print(f'  (reported) {camera} {kind}: with {bug}, RMS / bound {worst:.2f}')
+
 
 elapsed = time.perf_counter() - started
 print(f'\n{elapsed:.1f} s')
