@@ -220,11 +220,13 @@ def mesh_case(name, mesh, array, pv_source):
         for n in (POINTS if factor == 1 else POINTS[-1:]):
             rgba, sampling, accumulate, reprojection = ours_pictures(
                 pv_source, array, scaled, colors, unit, 'Density', n, frame)
-            rms, psnr = errors(rgba, reference)
-            record(data=name, resolution=size, what='ours EmissionAbsorption (Density alpha/u)',
-                   setting=f'N {n}', reference='unstructured ray caster', rms=f'{rms:.3e}',
-                   psnr_db=f'{psnr:.1f}', first_s=f'{sampling + accumulate:.3f}',
-                   next_s=f'{reprojection:.3f}')
+            for ref_name, against in (('unstructured ray caster', reference),
+                                      ('projected tetrahedra', pictures['projected'][0])):
+                rms, psnr = errors(rgba, against)
+                record(data=name, resolution=size,
+                       what='ours EmissionAbsorption (Density alpha/u)', setting=f'N {n}',
+                       reference=ref_name, rms=f'{rms:.3e}', psnr_db=f'{psnr:.1f}',
+                       first_s=f'{sampling + accumulate:.3f}', next_s=f'{reprojection:.3f}')
 
 
 def only(data, array):
