@@ -57,7 +57,39 @@ parser.add_argument('--repeat', type=int, default=2)
 parser.add_argument('--single-above', type=float, default=30.0)
 parser.add_argument('--skip', default='', help='comma-separated data sets to leave out')
 parser.add_argument('--csv', default=os.path.join(HERE, 'emission_absorption_mappers.csv'))
+parser.add_argument('--markdown-only', action='store_true',
+                    help='only write the markdown table (beside the CSV) from --csv')
 args = parser.parse_args()
+FIELDS = ['data', 'resolution', 'what', 'setting', 'reference', 'rms', 'psnr_db', 'first_s',
+          'next_s']
+
+
+def write_markdown(rows, notes=()):
+    path = os.path.splitext(args.csv)[0] + '.md'
+    lines = ['# EmissionAbsorption against VTK\'s volume mappers',
+             '',
+             f'`{os.path.basename(__file__)}` ({platform.node()}, {os.cpu_count()} cores; the',
+             'machine of volume_mappers_machine.txt: Mesa llvmpipe for the OpenGL mappers, so',
+             'their times are CPU times). RMS and PSNR over all pixels, premultiplied colour and',
+             'alpha together; "first" = a fresh mapper\'s first frame (ours: sampling + image),',
+             '"next" = the camera turned 1 degree (ours: re-projection only).',
+             '',
+             '| data | image | what | setting | against | RMS | PSNR dB | first s | next s |',
+             '|---|---|---|---|---|---:|---:|---:|---:|']
+    for r in rows:
+        lines.append(f"| {r['data']} | {r['resolution']} | {r['what']} | {r['setting']} "
+                     f"| {r['reference']} | {r['rms']} | {r['psnr_db']} | {r['first_s']} "
+                     f"| {r['next_s']} |")
+    lines += [''] + [f'Note: {n}' for n in notes]
+    with open(path, 'w') as f:
+        f.write('\n'.join(lines) + '\n')
+    return path
+
+
+if args.markdown_only:
+    with open(args.csv) as f:
+        print('wrote ' + write_markdown(list(csv.DictReader(f))))
+    sys.exit(0)
 LoadPlugin(args.plugin, remote=False, ns=globals())
 
 W, H = (int(x) for x in args.resolution.lower().split('x'))
@@ -259,10 +291,8 @@ if 'tets' not in skip:
     mesh_case(f'tornado {args.tets_dimension}^3 tetrahedralised ({mesh.GetNumberOfCells()} tets)',
               mesh, 'VelocityMagnitude', tets)
 
-fields = ['data', 'resolution', 'what', 'setting', 'reference', 'rms', 'psnr_db', 'first_s',
-          'next_s']
 with open(args.csv, 'w', newline='') as f:
-    writer = csv.DictWriter(f, fieldnames=fields)
+    writer = csv.DictWriter(f, fieldnames=FIELDS)
     writer.writeheader()
     writer.writerows(rows)
 print(f'\n{platform.node()}, {os.cpu_count()} cores (machine: see volume_mappers_machine.txt)')
@@ -273,4 +303,4 @@ for r in rows:
           f"| {r['rms']} | {r['psnr_db']} | {r['first_s']} | {r['next_s']} |")
 for note in notes:
     print('note: ' + note)
-print(f'wrote {args.csv}')
+print(f'wrote {args.csv} and {write_markdown(rows, notes)}')

@@ -235,5 +235,32 @@ for kind in ref.IMAGE_MAPPERS:
 # differences falling as d halves. (The GPU mapper's 8-bit read-back floors at ~1e-3.)
 check(orders['fixed'][0] > 0.8, f'fixed-point mapper: order {orders["fixed"]}, expected >= 1')
 
+# ------------------------------------------------------------------ 3. shading on
+# The shading variant renders with every mapper and changes the image mappers' picture
+# (the headlight on the blob's gradient); alpha does not depend on shading. The unstructured
+# mappers ignore shading: the ray caster's picture is unchanged, projected tetrahedra's
+# changes by no more than its own run-to-run variation (up to 4/255: it is not
+# deterministic here), so neither is asserted.
+print('\n3. shading on (ambient 0.3, diffuse 0.7, specular 0.2, power 10), the blob above', flush=True)
+shading = dict(ambient=0.3, diffuse=0.7, specular=0.2, power=10.0)
+blob_tets = tetrahedra(image((-0.5, -0.5, -0.5), (1.0 / 15,) * 3, (16, 16, 16),
+                             np.exp(-(np.meshgrid(*(np.linspace(-0.5, 0.5, 16),) * 3,
+                                                  indexing='ij')[0] ** 2 +
+                                      np.meshgrid(*(np.linspace(-0.5, 0.5, 16),) * 3,
+                                                  indexing='ij')[1] ** 2) / (2 * 0.2 ** 2))))
+small = ref.Frame((1, 0.6, -0.8), (0, 1, 0), (0, 0, 0), 1.4, 48, 48)
+for kind in ref.IMAGE_MAPPERS + ref.MESH_MAPPERS:
+    data = blob if kind in ref.IMAGE_MAPPERS else blob_tets
+    d = spacing if kind in ref.IMAGE_MAPPERS else None
+    plain = ref.render(data, 's', colors, opacity, 0.2, kind, small, sample_distance=d)
+    lit = ref.render(data, 's', colors, opacity, 0.2, kind, small, sample_distance=d,
+                     shading=shading)
+    dc = float(np.abs(lit.color - plain.color).max())
+    da = float(np.abs(lit.alpha - plain.alpha).max())
+    print(f'  {kind}: max |C(shaded) - C(unshaded)| {dc:.3f}, max |dAlpha| {da:.1e}')
+    if kind in ('fixed', 'gpu'):
+        check(dc > 0.01, f'{kind}: shading on changed nothing ({dc:.3g})')
+        check(da < 0.01, f'{kind}: shading changed alpha by {da:.3g}')
+
 print('\nFAILED:\n  ' + '\n  '.join(failures) if failures else '\nOK')
 sys.exit(1 if failures else 0)

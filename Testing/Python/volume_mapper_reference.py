@@ -43,7 +43,28 @@ closed-form test checks C / Alpha = c0 for every mapper, which would fail by a f
 if a mapper were not premultiplied (or premultiplied twice).
 
 Shading: ``shading=dict(ambient=.., diffuse=.., specular=.., power=..)`` turns it on with the
-renderer's default headlight; None (the default) is shading off.
+renderer's default headlight; None (the default) is shading off. The unstructured mappers
+ignore it.
+
+What the closed-form test measured (VTK 9.2 from Debian 12, Mesa llvmpipe under Xvfb):
+
+- opacity: the image ray casters integrate sigma = -ln(1 - alpha) / u, the unstructured
+  mappers sigma = alpha / u (OPACITY_AS, mapper_extinction): with alpha0 = 0.632 and L = u a
+  slab shows Alpha 0.632 with the former and 0.468 with the latter;
+- accuracy on a constant slab (exact for any sample distance that divides L): fixed-point
+  15-bit image within 1e-4 in Alpha, its colour off by about half a 15-bit step a sample
+  (L / d of them: 5e-3 at 320 samples); GPU within 1/255 except where a ray loses its last
+  sample (19 of 20 at d = L / 20: Alpha 0.612 for 0.632); early ray termination caps
+  Alpha at 0.993 (fixed point) and 254/255 (GPU); the unstructured ray caster within its
+  8-bit image; projected tetrahedra 4-13 % low, view-dependent, and not deterministic from
+  run to run (up to 4/255);
+- footprint against the accumulator's pixel mapping: GPU and projected tetrahedra exact;
+  the fixed-point mapper loses the first row and column of edge pixels (its ray-cast image
+  covers the projected bounds rounded inwards); the unstructured ray caster is shifted by
+  up to one pixel along i and half a pixel along j;
+- smooth field: the fixed-point mapper's error falls as d^1 (successive halvings' ratios
+  give orders 0.99, 0.95) down to its 15-bit floor (~3e-4 RMS); the GPU mapper's more slowly
+  (0.7, 0.5, 0.5) towards its 8-bit floor (~1e-3).
 """
 import math
 
