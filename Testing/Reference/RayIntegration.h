@@ -374,6 +374,82 @@ EmissionAbsorption IntegrateEmissionAbsorption(const Density& density,
   return out;
 }
 
+/// The exact mean of the estimate from points (Core/EmissionAbsorption.h): the points of a
+/// pixel are composited in depth order across its whole footprint, so their mean is the
+/// emission-absorption integral of the pixel's medium averaged across the footprint at
+/// each depth, sigma_bar(t) and (c sigma)_bar(t) over the S x S positions, one column per
+/// pixel: C = int (c sigma)_bar T_bar dt, T_bar = exp(-int sigma_bar). A ray caster's
+/// average of S x S rays (IntegrateEmissionAbsorption) differs from it where sigma varies
+/// across the pixel (by Jensen's inequality, at second order in that variation); for media
+/// constant across a pixel the two are the same.
+template<class Density, class ColorOf>
+EmissionAbsorption IntegrateFootprintEmissionAbsorption(const Density& density,
+  const ImagePlane& plane,
+  const double bounds[6],
+  const RaySettings& settings,
+  ColorOf&& colorOf)
+{
+  EmissionAbsorption out;
+  out.Width = plane.Width;
+  out.Height = plane.Height;
+  const std::size_t pixels =
+    static_cast<std::size_t>(plane.Width) * static_cast<std::size_t>(plane.Height);
+  out.Color.assign(3 * pixels, 0.0);
+  out.Alpha.assign(pixels, 0.0);
+  const ColumnNodes nodes = ColumnNodesOf(plane, bounds, settings);
+  const std::vector<double>&zs = nodes.Depths, &zw = nodes.DepthWeights;
+  const std::vector<double>&gx = nodes.Positions, &gw = nodes.PositionWeights;
+  const int side = nodes.Side;
+  out.Samples = nodes.Samples(pixels);
+  const std::int64_t count = static_cast<std::int64_t>(pixels);
+#pragma omp parallel num_threads(RayThreads(settings))
+  {
+    typename Density::Cursor cursor = density.NewCursor();
+    Evaluation e;
+#pragma omp for schedule(dynamic, 16)
+    for (std::int64_t p = 0; p < count; ++p)
+    {
+      const std::int64_t i = p % plane.Width;
+      const std::int64_t j = p / plane.Width;
+      glm::dvec3 color(0.0);
+      double transmittance = 1.0;
+      for (std::size_t k = zs.size(); k-- > 0;) // the largest depth (the front) first
+      {
+        double sigma = 0.0;
+        glm::dvec3 emitted(0.0);
+        for (int b = 0; b < side; ++b)
+        {
+          const double v = plane.V0 + (static_cast<double>(j) + gx[b]) * plane.Dv;
+          for (int c = 0; c < side; ++c)
+          {
+            const double u = plane.U0 + (static_cast<double>(i) + gx[c]) * plane.Du;
+            const glm::dvec3 x = u * plane.Right + v * plane.Up - zs[k] * plane.Direction;
+            if (density.Evaluate(x, cursor, e) && e.Density > 0.0)
+            {
+              sigma += gw[b] * gw[c] * e.Density;
+              emitted += gw[b] * gw[c] * e.Density * glm::dvec3(colorOf(e.Scalar));
+            }
+          }
+        }
+        if (!(sigma > 0.0))
+        {
+          continue;
+        }
+        // A slice of constant sigma_bar and colour (c sigma)_bar / sigma_bar.
+        const double absorbed = -std::expm1(-zw[k] * sigma);
+        color += emitted / sigma * (absorbed * transmittance);
+        transmittance *= 1.0 - absorbed;
+      }
+      for (int a = 0; a < 3; ++a)
+      {
+        out.Color[3 * static_cast<std::size_t>(p) + static_cast<std::size_t>(a)] = color[a];
+      }
+      out.Alpha[static_cast<std::size_t>(p)] = 1.0 - transmittance;
+    }
+  }
+  return out;
+}
+
 } // namespace metropolis
 
 #endif
