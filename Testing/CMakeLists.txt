@@ -283,6 +283,18 @@ if (mpi_tests)
       "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_mpi.py")
   set_tests_properties(MpiPvserverClient PROPERTIES FIXTURES_REQUIRED mpi_reference
     ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
+  # MPI, EmissionAbsorption: two ranks' bricks composited front to back, against serial.
+  add_test(NAME MpiEmissionReference
+    COMMAND ${PVBATCH} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_mpi_emission.py"
+      "${plugin_file}" reference "${CMAKE_CURRENT_BINARY_DIR}/mpi_emission.npz")
+  add_test(NAME MpiEmissionTwoRanks
+    COMMAND ${MPIRUN} --allow-run-as-root --oversubscribe -np 2
+      ${PVBATCH} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_mpi_emission.py"
+      "${plugin_file}" compare "${CMAKE_CURRENT_BINARY_DIR}/mpi_emission.npz")
+  set_tests_properties(MpiEmissionReference PROPERTIES FIXTURES_SETUP mpi_emission
+    ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+  set_tests_properties(MpiEmissionTwoRanks PROPERTIES FIXTURES_REQUIRED mpi_emission
+    ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300)
   # MPI with a composite input: ranks hold pieces of the leaves, the share is global.
   add_test(NAME MpiCompositeReference
     COMMAND ${PVBATCH} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_mpi_composite.py"
