@@ -334,7 +334,7 @@ if (mpi_tests AND render_tests)
       endif ()
       set(scope "")
       if (NOT ranks EQUAL 1)
-        set(scope --models XRay,AttenuatedIlluminant --projections parallel)
+        set(scope --models XRay,AttenuatedIlluminant,EmissionAbsorption --projections parallel)
       endif ()
       add_test(NAME PvserverPictureDepth_${mode}_${ranks}
         COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_client_modes.sh" ${MPIRUN} ${PVSERVER}

@@ -5,7 +5,8 @@ grid as Source. When the display colours by a point array, each point is given t
 map's colour for its value first (the array mapped through the display's LookupTable, as
 'Colors'), and the illuminant models' RGB is expected; otherwise grey Intensity x 255 / I_max.
 The picture is blended over what lies behind it with each pixel's Opacity (premultiplied:
-floor(colour x Opacity + 1/2), over a black background exactly that); an occluder (the
+floor(colour x Opacity + 1/2), over a black background exactly that; EmissionAbsorption's
+colour is premultiplied already, floor(255 C + 1/2)); an occluder (the
 depth of the opaque geometry in front, per pixel) leaves out the points behind it. Shared by test_image_representation.py (pvpython)
 and Testing/GUI/route_check.py (the GUI), with the screenshot read back as numbers."""
 import numpy as np
@@ -132,6 +133,10 @@ def expected_picture(sampler, display, view, make_accumulator=None, occluder=Non
     lit = (estimate > 0) & (opacity > 0)
     alpha = np.where(lit, opacity, 0.0)
     premultiplied = np.floor(colour * alpha[:, :, None] + 0.5)
+    if image.GetFieldData().GetAbstractArray('RenderingModel').GetValue(0) == 'EmissionAbsorption':
+        # The ray caster's picture is premultiplied already: C as bytes.
+        emitted = vtk_to_numpy(image.GetPointData().GetArray('ColorEstimate')).reshape(h, w, 3)
+        premultiplied = np.where(lit[:, :, None], np.floor(np.clip(emitted, 0, 1) * 255.0 + 0.5), 0)
     alpha_byte = np.floor(255.0 * alpha + 0.5)
     if details is not None:
         for a in range(image.GetPointData().GetNumberOfArrays()):

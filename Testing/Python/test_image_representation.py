@@ -118,12 +118,12 @@ compare('zoomed', 'AttenuatedIlluminant')
 view.CameraParallelProjection = 0
 compare('perspective', 'AttenuatedIlluminant')
 view.CameraParallelProjection = 1
-for model in ('XRay', 'Illuminant'):
+for model in ('XRay', 'Illuminant', 'EmissionAbsorption'):
     compare(model, model)
 # Coloured by a point array: each particle takes the colour map's colour, the illuminant
 # models draw the mean colour (the legend of that array describes them); X-ray stays grey.
 ColorBy(display, ('POINTS', 'Density'))
-for model in ('Illuminant', 'AttenuatedIlluminant', 'XRay'):
+for model in ('Illuminant', 'AttenuatedIlluminant', 'EmissionAbsorption', 'XRay'):
     shot = compare('coloured ' + model, model)
     if model != 'XRay':
         check((shot[:, :, 0] != shot[:, :, 2]).any(), 'coloured %s: the picture has colour' % model)

@@ -16,7 +16,7 @@ renders has the points, not the grid: the attenuated model's z_max is then the p
 occluder differs from the screenshot on more than a tenth of the slab's pixels with
 points (X-ray, whose dense core stays saturated) and most of them (illuminant models).
     pvpython test_picture_depth.py <plugin.so> [--connect PORT --render client|remote]
-        [--models XRay,Illuminant,AttenuatedIlluminant] [--projections parallel,perspective]
+        [--models XRay,Illuminant,AttenuatedIlluminant,EmissionAbsorption] [--projections parallel,perspective]
 """
 import argparse
 import os
@@ -30,7 +30,7 @@ parser = argparse.ArgumentParser()
 parser.add_argument('plugin')
 parser.add_argument('--connect', type=int, default=0)
 parser.add_argument('--render', choices=('client', 'remote'), default='client')
-parser.add_argument('--models', default='XRay,Illuminant,AttenuatedIlluminant')
+parser.add_argument('--models', default='XRay,Illuminant,AttenuatedIlluminant,EmissionAbsorption')
 parser.add_argument('--projections', default='parallel,perspective')
 args = parser.parse_args()
 if args.connect:
