@@ -5,6 +5,7 @@
 #include <vtkMultiProcessController.h>
 #include <vtkPointSet.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -39,37 +40,50 @@ double EmissionShare(const ParticleImageExecution& e)
 EmissionAbsorptionImage CompositeExecution(const ParticleImageExecution& e,
   bool colored,
   double delta,
-  const std::vector<double>& occluder)
+  const std::vector<double>& occluder,
+  CompositeScratch& scratch)
 {
   constexpr std::uint32_t white = 0xFFFFFFu;
-  auto eachPoint = [&](auto&& visit)
+  // The leaves' points as one range: leaf l holds the global indices offset[l]..offset[l+1].
+  std::vector<std::uint64_t> offset(1, 0);
+  for (const PointLeaf& part : e.Parts)
   {
-    for (const PointLeaf& part : e.Parts)
+    offset.push_back(offset.back() + static_cast<std::uint64_t>(std::max<vtkIdType>(part.Size, 0)));
+  }
+  auto forRange = [&](std::uint64_t begin, std::uint64_t end, auto&& visit)
+  {
+    for (std::size_t l = 0; l < e.Parts.size(); ++l)
     {
-      if (part.Size == 0)
+      const std::uint64_t lo = std::max(begin, offset[l]);
+      const std::uint64_t hi = std::min(end, offset[l + 1]);
+      if (lo >= hi)
       {
         continue;
       }
+      const PointLeaf& part = e.Parts[l];
       const PointColors colors = colored ? part.Colors : PointColors();
       WithPointAccess(part.Data->GetPoints(),
         [&](auto&& point)
         {
-          for (vtkIdType i = 0; i < part.Size; ++i)
+          for (std::uint64_t g = lo; g < hi; ++g)
           {
+            const std::uint64_t i = g - offset[l];
             const std::uint32_t key = colors
               ? PackColor(colors.Data + static_cast<std::size_t>(colors.Stride) * i)
               : white;
-            visit(point(static_cast<std::uint64_t>(i)), key);
+            visit(point(i), key);
           }
         });
     }
   };
   return CompositePoints(e.Plane,
-    eachPoint,
+    offset.back(),
+    forRange,
     UnpackColor,
     PointAbsorption(delta),
     occluder.empty() ? nullptr : occluder.data(),
-    e.Threads);
+    e.Threads,
+    &scratch);
 }
 
 void CompositeOverRanks(vtkMultiProcessController* controller, EmissionAbsorptionImage& image)

@@ -21,10 +21,12 @@ double EmissionShare(const ParticleImageExecution& e);
 
 /// The picture of this execution's points (every leaf; colours where `colored`, white
 /// otherwise), each absorbing PointAbsorption(delta); points behind the occluder left out.
+/// scratch: the working memory, kept between executions.
 EmissionAbsorptionImage CompositeExecution(const ParticleImageExecution& e,
   bool colored,
   double delta,
-  const std::vector<double>& occluder);
+  const std::vector<double>& occluder,
+  CompositeScratch& scratch);
 
 /// The ranks' pictures composited per pixel in the order of their nearest points (every
 /// rank then holds the whole picture), and their tallies added.

@@ -115,7 +115,7 @@ void ParticleImageRun::AccumulatePass(const ParticleImageExecution& e, double at
     const double share = EmissionShare(e);
     this->LargestShare = std::max(this->LargestShare, share);
     const EmissionAbsorptionImage pass =
-      CompositeExecution(e, this->Colored, share, this->Sums.Occluder);
+      CompositeExecution(e, this->Colored, share, this->Sums.Occluder, this->Scratch.Composite);
     AddImage(this->Emission, pass);
     ++this->EmissionPasses;
     this->Tally.Points += static_cast<std::uint64_t>(e.Points);

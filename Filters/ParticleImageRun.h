@@ -46,6 +46,7 @@ public:
   {
     std::vector<double> Depth;                  ///< a leaf's largest point depth per pixel
     std::vector<std::vector<double>> Densities; ///< a float Density as doubles, per leaf
+    CompositeScratch Composite;                 ///< EmissionAbsorption's sorted points
   };
   ScratchBuffers Scratch;
   ImageBuffers Image;

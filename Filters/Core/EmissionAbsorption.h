@@ -49,7 +49,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <functional>
 #include <limits>
+#include <memory>
+#include <utility>
 #include <numeric>
 #include <vector>
 
@@ -90,96 +94,164 @@ inline void ClearImage(EmissionAbsorptionImage& image, std::size_t pixels)
   image.Points = image.Outside = image.Occluded = 0;
 }
 
-/// Composites points front to back in every pixel, each absorbing `absorption` (use
-/// PointAbsorption(OpticalDepthPerPoint(...))). forEachPoint(visit) must call
-/// visit(glm::dvec3 x, std::uint32_t key) for every point, in the same order each time (it
-/// is called twice); colorOf(key) gives the point's RGB (glm::dvec3), e.g. from packed
-/// bytes. Points behind occluder[pixel] (a smaller depth; nullptr: nothing) are left out.
-/// Points of equal depth keep their order, so the result is deterministic and the same for
-/// any number of threads. Memory: 8 bytes a point.
-template<class ForEachPoint, class ColorOf>
+/// A point's depth and key as one sortable word: the float depth's bits made monotone in
+/// the high half (a larger word is nearer the viewer), the key in the low half.
+inline std::uint64_t DepthKey(double z, std::uint32_t key)
+{
+  const float f = static_cast<float>(z);
+  std::uint32_t bits;
+  std::memcpy(&bits, &f, sizeof bits);
+  bits = (bits & 0x80000000u) ? ~bits : (bits | 0x80000000u);
+  return (static_cast<std::uint64_t>(bits) << 32) | key;
+}
+
+/// Working memory of CompositePoints, kept between calls by a caller that composites
+/// often (a render view's frames): its pages are touched once.
+struct CompositeScratch
+{
+  std::unique_ptr<std::uint64_t[]> Slots; ///< uninitialised: every used slot is written
+  std::size_t Capacity = 0;
+  std::vector<std::uint64_t> Counts; ///< per thread and pixel
+  std::uint64_t* SlotsFor(std::size_t n)
+  {
+    if (n > this->Capacity)
+    {
+      this->Slots.reset(new std::uint64_t[n]);
+      this->Capacity = n;
+    }
+    return this->Slots.get();
+  }
+};
+
+/// Composites n points front to back in every pixel, each absorbing `absorption` (use
+/// PointAbsorption(OpticalDepthPerPoint(...))). forRange(begin, end, visit) must call
+/// visit(glm::dvec3 x, std::uint32_t key) for the points begin..end-1, in order, the same
+/// each time (each range is visited twice, from several threads at once); colorOf(key)
+/// gives the point's RGB (glm::dvec3), e.g. from packed bytes. Points behind
+/// occluder[pixel] (a smaller depth; nullptr: nothing) are left out. A pixel's points are
+/// sorted by (depth as a float, key), nearest first: the result depends neither on the
+/// points' order nor on the number of threads. Memory: 8 bytes a point, and a count per
+/// pixel and thread.
+template<class ForRange, class ColorOf>
 EmissionAbsorptionImage CompositePoints(const ImagePlane& plane,
-  ForEachPoint&& forEachPoint,
+  std::uint64_t n,
+  ForRange&& forRange,
   ColorOf&& colorOf,
   double absorption,
   const double* occluder = nullptr,
-  int threads = 1)
+  int threads = 1,
+  CompositeScratch* scratch = nullptr)
 {
   const std::size_t pixels =
     static_cast<std::size_t>(plane.Width) * static_cast<std::size_t>(plane.Height);
   EmissionAbsorptionImage image;
   ClearImage(image, pixels);
-  // The points by pixel (a counting sort): each slot holds a point's depth and key.
-  std::vector<std::uint64_t> start(pixels + 1, 0);
-  forEachPoint(
-    [&](const glm::dvec3& x, std::uint32_t)
-    {
-      const glm::dvec3 p = plane.Project(x);
-      const std::int64_t pixel = plane.Pixel(p);
-      if (pixel < 0)
-      {
-        ++image.Outside;
-      }
-      else if (occluder && p.z < occluder[pixel])
-      {
-        ++image.Occluded;
-      }
-      else
-      {
-        ++start[static_cast<std::size_t>(pixel) + 1];
-      }
-    });
-  std::partial_sum(start.begin(), start.end(), start.begin());
-  image.Points = start.back();
-  std::vector<float> depth(start.back());
-  std::vector<std::uint32_t> key(start.back());
-  std::vector<std::uint64_t> next(start.begin(), start.end() - 1);
-  forEachPoint(
-    [&](const glm::dvec3& x, std::uint32_t k)
-    {
-      const glm::dvec3 p = plane.Project(x);
-      const std::int64_t pixel = plane.Pixel(p);
-      if (pixel >= 0 && !(occluder && p.z < occluder[pixel]))
-      {
-        const std::uint64_t slot = next[static_cast<std::size_t>(pixel)]++;
-        depth[slot] = static_cast<float>(p.z);
-        key[slot] = k;
-        image.Front[static_cast<std::size_t>(pixel)] =
-          std::max(image.Front[static_cast<std::size_t>(pixel)], p.z);
-      }
-    });
-  const std::int64_t count = static_cast<std::int64_t>(pixels);
-#pragma omp parallel num_threads(std::max(threads, 1))
+  CompositeScratch local;
+  CompositeScratch& work = scratch ? *scratch : local;
+  // Few points a thread are not worth a thread's counts.
+  const int teams = static_cast<int>(std::max<std::uint64_t>(
+    1, std::min<std::uint64_t>(static_cast<std::uint64_t>(std::max(threads, 1)), n / 65536)));
+  // The points by pixel (a counting sort over each thread's contiguous range): each slot
+  // holds a point's depth and key.
+  work.Counts.assign(static_cast<std::size_t>(teams) * pixels, 0);
+  std::uint64_t outside = 0, occluded = 0;
+  auto rangeOf = [n, teams](int t)
   {
-    std::vector<std::uint64_t> order;
-#pragma omp for schedule(dynamic, 256)
-    for (std::int64_t p = 0; p < count; ++p)
+    return std::make_pair(n * static_cast<std::uint64_t>(t) / static_cast<std::uint64_t>(teams),
+      n * static_cast<std::uint64_t>(t + 1) / static_cast<std::uint64_t>(teams));
+  };
+#pragma omp parallel for schedule(static, 1) num_threads(teams) reduction(+ : outside, occluded)
+  for (int t = 0; t < teams; ++t)
+  {
+    std::uint64_t* counts = work.Counts.data() + static_cast<std::size_t>(t) * pixels;
+    const auto range = rangeOf(t);
+    forRange(range.first,
+      range.second,
+      [&](const glm::dvec3& x, std::uint32_t)
+      {
+        const glm::dvec3 p = plane.Project(x);
+        const std::int64_t pixel = plane.Pixel(p);
+        if (pixel < 0)
+        {
+          ++outside;
+        }
+        else if (occluder && p.z < occluder[pixel])
+        {
+          ++occluded;
+        }
+        else
+        {
+          ++counts[pixel];
+        }
+      });
+  }
+  image.Outside = outside;
+  image.Occluded = occluded;
+  // Each (pixel, thread) its first slot: pixels in order, threads in order within a pixel.
+  std::vector<std::uint64_t> start(pixels + 1, 0);
+  std::uint64_t total = 0;
+  for (std::size_t p = 0; p < pixels; ++p)
+  {
+    start[p] = total;
+    for (int t = 0; t < teams; ++t)
     {
-      const std::uint64_t first = start[static_cast<std::size_t>(p)];
-      const std::uint64_t last = start[static_cast<std::size_t>(p) + 1];
-      if (first == last)
-      {
-        continue;
-      }
-      order.resize(last - first);
-      std::iota(order.begin(), order.end(), first);
-      // The viewer's side first: depth grows towards the viewer.
-      std::stable_sort(order.begin(),
-        order.end(),
-        [&depth](std::uint64_t a, std::uint64_t b) { return depth[a] > depth[b]; });
-      glm::dvec3 color(0.0);
-      double transmittance = 1.0;
-      for (const std::uint64_t s : order)
-      {
-        color += glm::dvec3(colorOf(key[s])) * (absorption * transmittance);
-        transmittance *= 1.0 - absorption;
-      }
-      for (int a = 0; a < 3; ++a)
-      {
-        image.Color[3 * static_cast<std::size_t>(p) + static_cast<std::size_t>(a)] = color[a];
-      }
-      image.Alpha[static_cast<std::size_t>(p)] = 1.0 - transmittance;
+      std::uint64_t& c = work.Counts[static_cast<std::size_t>(t) * pixels + p];
+      const std::uint64_t here = c;
+      c = total;
+      total += here;
     }
+  }
+  start[pixels] = total;
+  image.Points = total;
+  std::uint64_t* slots = work.SlotsFor(static_cast<std::size_t>(total));
+#pragma omp parallel for schedule(static, 1) num_threads(teams)
+  for (int t = 0; t < teams; ++t)
+  {
+    std::uint64_t* next = work.Counts.data() + static_cast<std::size_t>(t) * pixels;
+    const auto range = rangeOf(t);
+    forRange(range.first,
+      range.second,
+      [&](const glm::dvec3& x, std::uint32_t k)
+      {
+        const glm::dvec3 p = plane.Project(x);
+        const std::int64_t pixel = plane.Pixel(p);
+        if (pixel >= 0 && !(occluder && p.z < occluder[pixel]))
+        {
+          slots[next[pixel]++] = DepthKey(p.z, k);
+        }
+      });
+  }
+  const std::int64_t count = static_cast<std::int64_t>(pixels);
+#pragma omp parallel for schedule(dynamic, 256) num_threads(std::max(threads, 1))
+  for (std::int64_t p = 0; p < count; ++p)
+  {
+    std::uint64_t* first = slots + start[static_cast<std::size_t>(p)];
+    std::uint64_t* last = slots + start[static_cast<std::size_t>(p) + 1];
+    if (first == last)
+    {
+      continue;
+    }
+    // The viewer's side first: depth grows towards the viewer.
+    std::sort(first, last, std::greater<std::uint64_t>());
+    glm::dvec3 color(0.0);
+    double transmittance = 1.0;
+    for (const std::uint64_t* it = first; it != last; ++it)
+    {
+      color += glm::dvec3(colorOf(static_cast<std::uint32_t>(*it & 0xFFFFFFFFu))) *
+        (absorption * transmittance);
+      transmittance *= 1.0 - absorption;
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      image.Color[3 * static_cast<std::size_t>(p) + static_cast<std::size_t>(a)] = color[a];
+    }
+    image.Alpha[static_cast<std::size_t>(p)] = 1.0 - transmittance;
+    // The nearest point's depth (as a float, like the order).
+    const std::uint32_t bits = static_cast<std::uint32_t>(*first >> 32);
+    const std::uint32_t raw = (bits & 0x80000000u) ? (bits & 0x7FFFFFFFu) : ~bits;
+    float front;
+    std::memcpy(&front, &raw, sizeof front);
+    image.Front[static_cast<std::size_t>(p)] = front;
   }
   return image;
 }

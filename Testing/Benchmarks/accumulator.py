@@ -44,6 +44,16 @@ configurations = [
      dict(Input=points, Source=grid, RenderingModel='AttenuatedIlluminant',
           ViewDirection=[1, 1, -1], ViewUp=[0, 0, 1], UseImageFastPath=0)),
     ('XRay at 1024x1024', dict(Input=points, RenderingModel='XRay', Resolution=[1024, 1024])),
+    ('EmissionAbsorption', dict(Input=points, RenderingModel='EmissionAbsorption')),
+    ('EmissionAbsorption, 1 thread',
+     dict(Input=points, RenderingModel='EmissionAbsorption', NumberOfThreads=1)),
+    ('EmissionAbsorption, oblique view',
+     dict(Input=points, RenderingModel='EmissionAbsorption', ViewDirection=[1, 1, -1],
+          ViewUp=[0, 0, 1])),
+    ('EmissionAbsorption at 1024x768',
+     dict(Input=points, RenderingModel='EmissionAbsorption', Resolution=[1024, 768])),
+    ('EmissionAbsorption at 2048x1536',
+     dict(Input=points, RenderingModel='EmissionAbsorption', Resolution=[2048, 1536])),
 ]
 print(f'{"configuration":52} | seconds | ratio to XRay | points/s')
 reference = None

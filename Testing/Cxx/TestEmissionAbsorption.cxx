@@ -71,12 +71,12 @@ std::vector<glm::dvec3> Draws(std::uint64_t n, std::uint64_t seed)
   return x;
 }
 
-/// Visits the points with their index as the key.
+/// Visits a range of the points with their index as the key.
 auto EachOf(const std::vector<glm::dvec3>& x)
 {
-  return [&x](auto&& visit)
+  return [&x](std::uint64_t begin, std::uint64_t end, auto&& visit)
   {
-    for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::uint64_t i = begin; i < end; ++i)
     {
       visit(x[i], static_cast<std::uint32_t>(i));
     }
@@ -118,7 +118,7 @@ metropolis::EmissionAbsorptionImage Picture(double sigma, std::uint64_t n, std::
   const metropolis::ImagePlane plane = Plane();
   const double a =
     metropolis::PointAbsorption(metropolis::OpticalDepthPerPoint(plane, mass, n));
-  return metropolis::CompositePoints(plane, EachOf(x), ColorOfPoint(x), a);
+  return metropolis::CompositePoints(plane, x.size(), EachOf(x), ColorOfPoint(x), a);
 }
 
 struct PixelStatistics
@@ -254,8 +254,7 @@ TEST(EmissionAbsorption, OneColourGivesItsColourTimesTheOpacity)
   const glm::dvec3 c(0.3, 0.6, 0.9);
   const double a = metropolis::PointAbsorption(metropolis::OpticalDepthPerPoint(plane, mass, n));
   EXPECT_NEAR(a, 0.03, 1e-15);
-  const metropolis::EmissionAbsorptionImage image = metropolis::CompositePoints(
-    plane, EachOf(x), [&c](std::uint32_t) { return c; }, a);
+  const metropolis::EmissionAbsorptionImage image = metropolis::CompositePoints(plane, x.size(), EachOf(x), [&c](std::uint32_t) { return c; }, a);
   std::vector<std::uint64_t> counts(image.Alpha.size(), 0);
   for (const glm::dvec3& p : x)
   {
@@ -270,10 +269,15 @@ TEST(EmissionAbsorption, OneColourGivesItsColourTimesTheOpacity)
       EXPECT_NEAR(image.Color[3 * p + static_cast<std::size_t>(k)], c[k] * alpha, 1e-12);
     }
   }
-  const metropolis::EmissionAbsorptionImage threaded =
-    metropolis::CompositePoints(plane, EachOf(x), ColorOfPoint(x), a, nullptr, 3);
+  // Enough points for three threads' ranges (65,536 points a thread at least), in
+  // reversed order too: the same bits.
+  std::vector<glm::dvec3> many = Draws(300000, 4);
+  metropolis::CompositeScratch scratch;
+  const metropolis::EmissionAbsorptionImage threaded = metropolis::CompositePoints(
+    plane, many.size(), EachOf(many), ColorOfPoint(many), a, nullptr, 3, &scratch);
   const metropolis::EmissionAbsorptionImage serial =
-    metropolis::CompositePoints(plane, EachOf(x), ColorOfPoint(x), a, nullptr, 1);
+    metropolis::CompositePoints(plane, many.size(), EachOf(many), ColorOfPoint(many), a, nullptr, 1);
+  EXPECT_EQ(threaded.Points, many.size());
   EXPECT_EQ(threaded.Color, serial.Color);
   EXPECT_EQ(threaded.Alpha, serial.Alpha);
 }
@@ -334,10 +338,10 @@ TEST(EmissionAbsorption, BricksCompositeInDepthOrder)
   auto colorOf = [](const std::vector<glm::dvec3>& points)
   { return [&points](std::uint32_t i) { return ColorAt(points[i].z); }; };
   const metropolis::EmissionAbsorptionImage all =
-    metropolis::CompositePoints(plane, EachOf(x), colorOf(x), a);
+    metropolis::CompositePoints(plane, x.size(), EachOf(x), colorOf(x), a);
   const metropolis::EmissionAbsorptionImage layers[2] = {
-    metropolis::CompositePoints(plane, EachOf(back), colorOf(back), a),
-    metropolis::CompositePoints(plane, EachOf(front), colorOf(front), a)
+    metropolis::CompositePoints(plane, back.size(), EachOf(back), colorOf(back), a),
+    metropolis::CompositePoints(plane, front.size(), EachOf(front), colorOf(front), a)
   };
   metropolis::EmissionAbsorptionImage composed;
   metropolis::CompositeLayers(
@@ -386,10 +390,9 @@ TEST(EmissionAbsorption, OccluderHidesWhatIsBehindIt)
     }
   }
   const double a = metropolis::PointAbsorption(metropolis::OpticalDepthPerPoint(plane, 36.0, n));
-  const metropolis::EmissionAbsorptionImage seen = metropolis::CompositePoints(
-    plane, EachOf(x), ColorOfPoint(x), a, occluder.data());
+  const metropolis::EmissionAbsorptionImage seen = metropolis::CompositePoints(plane, x.size(), EachOf(x), ColorOfPoint(x), a, occluder.data());
   const metropolis::EmissionAbsorptionImage expected =
-    metropolis::CompositePoints(plane, EachOf(visible), ColorOfPoint(visible), a);
+    metropolis::CompositePoints(plane, visible.size(), EachOf(visible), ColorOfPoint(visible), a);
   EXPECT_EQ(seen.Occluded, hidden);
   EXPECT_EQ(seen.Points, n - hidden);
   EXPECT_EQ(seen.Alpha, expected.Alpha);
