@@ -59,8 +59,8 @@ What the closed-form test measured (VTK 9.2 from Debian 12, Mesa llvmpipe under 
   8-bit image; projected tetrahedra 4-13 % low, view-dependent, and not deterministic from
   run to run (up to 4/255);
 - footprint against the accumulator's pixel mapping: GPU and projected tetrahedra exact;
-  the fixed-point mapper loses the first row and column of edge pixels (its ray-cast image
-  covers the projected bounds rounded inwards); the unstructured ray caster is shifted by
+  the fixed-point mapper loses up to one row or column of edge pixels on a side (its
+  ray-cast image covers the projected bounds rounded inwards); the unstructured ray caster is shifted by
   up to one pixel along i and half a pixel along j;
 - smooth field: the fixed-point mapper's error falls as d^1 (successive halvings' ratios
   give orders 0.99, 0.95) down to its 15-bit floor (~3e-4 RMS); the GPU mapper's more slowly
