@@ -167,9 +167,10 @@ for tau in (0.1, 1.0, 10.0):
 ALPHA_TOLERANCE = {'fixed': (3e-3, 0.01), 'gpu': (0.025, 0.005), 'raycast': (8e-3, 8e-3),
                    'projected': (0.08, 0.1)}  # (tau <= 1, tau = 10)
 # Footprints: the GPU mapper and projected tetrahedra light exactly the pixels whose centre
-# the accumulator's mapping puts inside; the fixed-point mapper loses up to a row or column of
-# edge pixels on a side (its image covers the volume's projected bounds rounded inwards), the unstructured
-# ray caster is up to a pixel off along i and half a pixel along j. A flipped i or j, or a
+# the accumulator's mapping puts inside; the fixed-point mapper loses up to a row or column
+# of edge pixels on a side (its image covers the volume's projected bounds rounded
+# inwards), the unstructured ray caster is up to a pixel off along i and half a pixel along
+# j. A flipped i or j, or a
 # half-pixel offset in the harness, moves the footprint by several pixels (it is off-centre)
 # or breaks the exact mappers' match.
 SHIFT_TOLERANCE = {'fixed': 0.6, 'gpu': 0.01, 'raycast': 1.01, 'projected': 0.01}

@@ -60,8 +60,8 @@ What the closed-form test measured (VTK 9.2 from Debian 12, Mesa llvmpipe under 
   run to run (up to 4/255);
 - footprint against the accumulator's pixel mapping: GPU and projected tetrahedra exact;
   the fixed-point mapper loses up to one row or column of edge pixels on a side (its
-  ray-cast image covers the projected bounds rounded inwards); the unstructured ray caster is shifted by
-  up to one pixel along i and half a pixel along j;
+  ray-cast image covers the projected bounds rounded inwards); the unstructured ray caster
+  is shifted by up to one pixel along i and half a pixel along j;
 - smooth field: the fixed-point mapper's error falls as d^1 (successive halvings' ratios
   give orders 0.99, 0.95) down to its 15-bit floor (~3e-4 RMS); the GPU mapper's more slowly
   (0.7, 0.5, 0.5) towards its 8-bit floor (~1e-3).
