@@ -33,7 +33,8 @@ struct SetUpOptions
   std::vector<std::array<double, 4>> Nodes; ///< (x, y, midpoint, sharpness)
   int Clamping = 1;                         ///< vtkPiecewiseFunction::GetClamping
   bool PostClassified = false;              ///< Classification POST_CLASSIFICATION
-  bool Opacity = false;                     ///< TransferFunctionMode OPACITY
+  bool Opacity = false;                     ///< TransferFunctionMode OPACITY or UNSTRUCTURED_OPACITY
+  bool LinearOpacity = false;               ///< TransferFunctionMode UNSTRUCTURED_OPACITY
   double UnitDistance = 1.0;                ///< ScalarOpacityUnitDistance (Opacity)
   double MaximumOpacity = 0.999;            ///< MaximumOpacity (Opacity)
   int ScalarComponent = -1;                 ///< -1: the magnitude
@@ -57,6 +58,10 @@ struct SetUpOptions
       }
       f = metropolis::TransferFunction(std::move(nodes), this->Clamping != 0);
     }
+    if (this->Opacity && this->LinearOpacity)
+    {
+      return metropolis::TransferFunction::LinearExtinction(std::move(f), this->UnitDistance);
+    }
     return this->Opacity ? metropolis::TransferFunction::Extinction(
                              std::move(f), this->UnitDistance, this->MaximumOpacity)
                          : f;
@@ -67,7 +72,7 @@ struct SetUpOptions
     const bool sameFunction =
       this->HasTransferFunction == o.HasTransferFunction &&
       (!this->HasTransferFunction || (this->Nodes == o.Nodes && this->Clamping == o.Clamping));
-    const bool sameMode = this->Opacity == o.Opacity &&
+    const bool sameMode = this->Opacity == o.Opacity && this->LinearOpacity == o.LinearOpacity &&
       (!this->Opacity ||
         (this->UnitDistance == o.UnitDistance && this->MaximumOpacity == o.MaximumOpacity));
     return sameFunction && sameMode && this->PostClassified == o.PostClassified &&

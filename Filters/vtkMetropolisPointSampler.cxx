@@ -354,7 +354,9 @@ SamplerOptions ReadOptions(vtkMetropolisPointSampler* self)
     }
   }
   s.PostClassified = self->GetClassification() == vtkMetropolisPointSampler::POST_CLASSIFICATION;
-  s.Opacity = self->GetTransferFunctionMode() == vtkMetropolisPointSampler::OPACITY;
+  s.Opacity = self->GetTransferFunctionMode() != vtkMetropolisPointSampler::DENSITY;
+  s.LinearOpacity =
+    self->GetTransferFunctionMode() == vtkMetropolisPointSampler::UNSTRUCTURED_OPACITY;
   s.UnitDistance = self->GetScalarOpacityUnitDistance();
   s.MaximumOpacity = self->GetMaximumOpacity();
   s.ScalarComponent = self->GetScalarComponent();
@@ -572,7 +574,11 @@ void vtkMetropolisPointSampler::PrintSelf(ostream& os, vtkIndent indent)
      << (this->Classification == PRE_CLASSIFICATION ? "PreClassification" : "PostClassification")
      << "\n";
   os << indent << "TransferFunctionMode: "
-     << (this->TransferFunctionMode == OPACITY ? "Opacity" : "Density") << "\n";
+     << (this->TransferFunctionMode == OPACITY
+            ? "Opacity"
+            : (this->TransferFunctionMode == UNSTRUCTURED_OPACITY ? "UnstructuredOpacity"
+                                                                  : "Density"))
+     << "\n";
   os << indent << "ScalarOpacityUnitDistance: " << this->ScalarOpacityUnitDistance << "\n";
   os << indent << "MaximumOpacity: " << this->MaximumOpacity << "\n";
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";

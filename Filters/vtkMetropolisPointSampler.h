@@ -202,7 +202,8 @@ public:
   enum TransferFunctionModeType
   {
     DENSITY = 0,
-    OPACITY = 1
+    OPACITY = 1,
+    UNSTRUCTURED_OPACITY = 2
   };
 
   ///@{
@@ -213,11 +214,20 @@ public:
   /// (a layer of thickness d lets (1 - alpha)^(d / u) of the light through, the casters'
   /// opacity correction), what vtkParticleImageAccumulator's EMISSION_ABSORPTION model
   /// composites. VTK's ray casters interpolate the scalar and then classify it: with
-  /// POST_CLASSIFICATION the density is theirs exactly.
-  vtkSetClampMacro(TransferFunctionMode, int, DENSITY, OPACITY);
+  /// POST_CLASSIFICATION the density is theirs exactly. UNSTRUCTURED_OPACITY: the opacity
+  /// as VTK's unstructured-grid mappers read it (vtkProjectedTetrahedraMapper,
+  /// vtkUnstructuredGridVolumeRayCastMapper, which the Volume representation uses for
+  /// unstructured grids): sigma = alpha / u (measured: a slab of alpha = 0.632 one unit
+  /// distance thick shows 0.468 there, 0.632 in the image ray casters; MaximumOpacity
+  /// does not apply).
+  vtkSetClampMacro(TransferFunctionMode, int, DENSITY, UNSTRUCTURED_OPACITY);
   vtkGetMacro(TransferFunctionMode, int);
   void SetTransferFunctionModeToDensity() { this->SetTransferFunctionMode(DENSITY); }
   void SetTransferFunctionModeToOpacity() { this->SetTransferFunctionMode(OPACITY); }
+  void SetTransferFunctionModeToUnstructuredOpacity()
+  {
+    this->SetTransferFunctionMode(UNSTRUCTURED_OPACITY);
+  }
   ///@}
 
   ///@{

@@ -35,6 +35,13 @@ TransferFunction TransferFunction::Extinction(TransferFunction opacity,
   return opacity;
 }
 
+TransferFunction TransferFunction::LinearExtinction(TransferFunction opacity, double unitDistance)
+{
+  opacity.UnitDistance = unitDistance;
+  opacity.Linear = true;
+  return opacity;
+}
+
 double TransferFunction::Value(double x) const
 {
   const std::size_t n = this->Nodes.size();

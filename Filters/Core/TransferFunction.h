@@ -41,6 +41,11 @@ public:
     double unitDistance,
     double maximumOpacity);
 
+  /// The function read as VTK's unstructured-grid volume mappers read their opacity
+  /// (vtkProjectedTetrahedraMapper, vtkUnstructuredGridVolumeRayCastMapper): the value over
+  /// the unit distance is the extinction itself, sigma = max(alpha, 0) / u.
+  static TransferFunction LinearExtinction(TransferFunction opacity, double unitDistance);
+
   double operator()(double x) const
   {
     const double v = this->Value(x);
@@ -67,7 +72,9 @@ private:
   double Value(double x) const; ///< the piecewise function itself
   double ExtinctionOf(double alpha) const
   {
-    return -std::log1p(-std::min(std::max(alpha, 0.0), this->MaximumOpacity)) / this->UnitDistance;
+    return this->Linear
+      ? std::max(alpha, 0.0) / this->UnitDistance
+      : -std::log1p(-std::min(std::max(alpha, 0.0), this->MaximumOpacity)) / this->UnitDistance;
   }
 
   std::vector<TransferFunctionNode> Nodes;
@@ -75,6 +82,7 @@ private:
   bool Constant = false;
   double UnitDistance = 0.0; ///< > 0: values are opacities, turned into extinction
   double MaximumOpacity = 1.0;
+  bool Linear = false; ///< sigma = alpha / u (LinearExtinction)
 };
 
 } // namespace metropolis

@@ -101,15 +101,17 @@ struct Medium
   }
 };
 
-Medium MakeMedium(double unitDistance)
+Medium MakeMedium(double unitDistance, bool linear = false)
 {
   std::vector<metropolis::TransferFunctionNode> nodes;
   for (const auto& n : OpacityNodes)
   {
     nodes.push_back({ n[0], n[1], 0.5, 0.0 });
   }
-  return Medium{ metropolis::TransferFunction::Extinction(
-    metropolis::TransferFunction(nodes, true), unitDistance, MaximumOpacity) };
+  metropolis::TransferFunction opacity(nodes, true);
+  return Medium{ linear
+      ? metropolis::TransferFunction::LinearExtinction(opacity, unitDistance)
+      : metropolis::TransferFunction::Extinction(opacity, unitDistance, MaximumOpacity) };
 }
 
 struct Scene
@@ -171,7 +173,8 @@ std::vector<double> Values(vtkImageData* image, const char* name)
 
 metropolis::EmissionAbsorption Reference(const glm::dvec3& direction,
   int side,
-  double unitDistance = UnitDistance)
+  double unitDistance = UnitDistance,
+  bool linear = false)
 {
   metropolis::ImagePlane plane;
   const double bounds[6] = { 0, 1, 0, 1, 0, 1 };
@@ -180,7 +183,7 @@ metropolis::EmissionAbsorption Reference(const glm::dvec3& direction,
   settings.RaysPerSide = 6;
   settings.Step = 1.0 / 512.0;
   return metropolis::IntegrateFootprintEmissionAbsorption(
-    MakeMedium(unitDistance), plane, bounds, settings, QuantisedColor);
+    MakeMedium(unitDistance, linear), plane, bounds, settings, QuantisedColor);
 }
 
 const glm::dvec3 Views[2] = { { 0.0, 0.0, -1.0 }, { 0.6, -0.3, -1.0 } };
@@ -336,6 +339,31 @@ TEST(EmissionAbsorptionPipeline, TheMeanIsUnbiasedAndTheMediumIsTheCastersOne)
   const double doubled = rmsOverNoise(scene.Run(1000000, 3, view, small));
   scene.Sampler->SetScalarOpacityUnitDistance(UnitDistance);
   const double right = rmsOverNoise(scene.Run(1000000, 3, view, small));
+  // The unstructured mappers' reading, sigma = alpha / u: its own medium, not the other.
+  scene.Sampler->SetTransferFunctionModeToUnstructuredOpacity();
+  vtkImageData* linear = scene.Run(1000000, 3, view, small);
+  const double linearAgainstLog = rmsOverNoise(linear);
+  const metropolis::EmissionAbsorption linearExact = Reference(view, small, UnitDistance, true);
+  const std::vector<double> linearAlpha = Values(linear, "Opacity");
+  const double d = linear->GetFieldData()->GetArray("OpticalDepthPerPoint")->GetComponent(0, 0);
+  double linearZ2 = 0.0;
+  int linearPixels = 0;
+  for (std::size_t p = 0; p < linearExact.Alpha.size(); ++p)
+  {
+    const double t = 1.0 - linearExact.Alpha[p];
+    const double sd = t * std::sqrt(std::expm1(-std::log(t) * d));
+    if (sd > 0.0)
+    {
+      linearZ2 += std::pow((linearAlpha[p] - linearExact.Alpha[p]) / sd, 2);
+      ++linearPixels;
+    }
+  }
+  linearZ2 /= linearPixels;
+  scene.Sampler->SetTransferFunctionModeToOpacity();
+  std::cout << "UnstructuredOpacity: mean z^2 against its medium " << linearZ2
+            << ", RMS over the noise against the ray casters' " << linearAgainstLog << std::endl;
+  EXPECT_NEAR(linearZ2, 1.0, 0.35);
+  EXPECT_GT(linearAgainstLog, 10.0);
   std::cout << "RMS error over the derived noise: Opacity mode " << right << ", Density mode "
             << density << ", unit distance doubled " << doubled << std::endl;
   EXPECT_LT(right, 1.5);
