@@ -28,6 +28,7 @@ set(core_headers
   Core/EmissionAbsorption.h
   Core/MetropolisRandom.h
   Core/RegularGridDensity.h
+  Core/ScalarGradient.h
   Core/TetrahedralMeshDensity.h
   Core/Threads.h
   Core/PointShare.h
@@ -61,6 +62,7 @@ vtk_module_add_module(MetropolisSampling::Filters
     MetropolisPipelineHelpers.cxx
     MetropolisSamplerDistribution.cxx
     MetropolisSamplerLeaves.cxx
+    MetropolisSamplerNormals.cxx
     MetropolisSamplerOutput.cxx
     MetropolisSamplerPoints.cxx
     MetropolisSamplerRun.cxx
@@ -81,6 +83,7 @@ vtk_module_add_module(MetropolisSampling::Filters
     MetropolisSamplerDistribution.h
     MetropolisSamplerExecution.h
     MetropolisSamplerLeaves.h
+    MetropolisSamplerNormals.h
     MetropolisSamplerOptions.h
     MetropolisSamplerOutput.h
     MetropolisSamplerPoints.h

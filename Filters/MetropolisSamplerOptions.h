@@ -84,6 +84,7 @@ struct RunOptions
   bool Automatic = false;   ///< SamplingMethod Automatic: chosen by pilots (MethodChoice.h)
   int OutputPointsPrecision = 0;
   bool GenerateVertices = true;
+  bool GenerateNormals = false; ///< Normals and GradientMagnitude (MetropolisSamplerNormals)
   vtkScalarsToColors* Colors = nullptr; ///< the colour transfer function, or null
   vtkMTimeType FilterTime = 0;          ///< the filter's MTime: kept chains restart when it changed
   /// The chosen input array's name (the points' scalar is named after the array a leaf

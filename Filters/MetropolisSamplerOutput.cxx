@@ -160,6 +160,16 @@ void WriteNoPoints(const SamplerExecution& e)
   vtkNew<vtkDoubleArray> scalars;
   scalars->SetName(e.ScalarName.c_str());
   e.Output->GetPointData()->AddArray(scalars);
+  if (e.Options.Run.GenerateNormals)
+  {
+    vtkNew<vtkFloatArray> normals;
+    normals->SetName("Normals");
+    normals->SetNumberOfComponents(3);
+    e.Output->GetPointData()->SetNormals(normals);
+    vtkNew<vtkFloatArray> magnitudes;
+    magnitudes->SetName("GradientMagnitude");
+    e.Output->GetPointData()->AddArray(magnitudes);
+  }
 }
 
 /// What a composite's leaf reports: its place, mass, points and figures, its method ("":
@@ -389,6 +399,10 @@ void WriteEmptyPiece(const SamplerExecution& e, const RankShare& share)
   vtkCompositeDataSet::SafeDownCast(e.FieldOutput)
     ->CopyStructure(vtkCompositeDataSet::SafeDownCast(e.Input));
   PointArrays nothing(0, false, e.ScalarName, share.Bounds);
+  if (e.Options.Run.GenerateNormals)
+  {
+    nothing.AllocateGradients();
+  }
   RunResult none;
   AddCompositeFieldData(e, AttachLeafPoints(e, none, nothing), share, 0.0);
 }

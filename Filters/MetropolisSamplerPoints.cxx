@@ -65,7 +65,7 @@ bool FitsInMemory(vtkObject* reporter, vtkIdType n, const PointsLayout& layout, 
   const double bytesPerPoint =
     (layout.Double ? 24.0 : 12.0) + 16.0 +
     (layout.Vertices ? (n < std::numeric_limits<vtkTypeInt32>::max() ? 8.0 : 16.0) : 0.0) +
-    (layout.Colors ? 3.0 : 0.0);
+    (layout.Colors ? 3.0 : 0.0) + (layout.Normals ? 16.0 : 0.0);
   const double required = bytesPerPoint * static_cast<double>(n);
   const double physical =
     static_cast<double>(sysconf(_SC_PHYS_PAGES)) * static_cast<double>(sysconf(_SC_PAGE_SIZE));
@@ -125,6 +125,17 @@ PointArrays::PointArrays(vtkIdType n,
   }
 }
 
+void PointArrays::AllocateGradients()
+{
+  this->Normals = vtkSmartPointer<vtkFloatArray>::New();
+  this->Normals->SetName("Normals");
+  this->Normals->SetNumberOfComponents(3);
+  metropolis::AllocateLargeTuples(this->Normals.GetPointer(), this->Size);
+  this->GradientMagnitudes = vtkSmartPointer<vtkFloatArray>::New();
+  this->GradientMagnitudes->SetName("GradientMagnitude");
+  metropolis::AllocateLargeTuples(this->GradientMagnitudes.GetPointer(), this->Size);
+}
+
 void PointArrays::Attach(vtkPolyData* output, vtkScalarsToColors* lut, bool vertices, int threads)
 {
   vtkNew<vtkPoints> points;
@@ -140,6 +151,11 @@ void PointArrays::Attach(vtkPolyData* output, vtkScalarsToColors* lut, bool vert
       lut->MapScalars(this->Scalars, VTK_COLOR_MODE_MAP_SCALARS, -1, VTK_RGB));
     colors->SetName("Colors");
     output->GetPointData()->AddArray(colors);
+  }
+  if (this->Normals)
+  {
+    output->GetPointData()->SetNormals(this->Normals);
+    output->GetPointData()->AddArray(this->GradientMagnitudes);
   }
   if (vertices)
   {

@@ -5,8 +5,10 @@
 #define MetropolisSamplerPoints_h
 
 #include "Core/DensityField.h"
+#include "Core/ScalarGradient.h"
 
 #include <vtkDoubleArray.h>
+#include <vtkFloatArray.h>
 #include <vtkNew.h>
 #include <vtkSmartPointer.h>
 
@@ -29,12 +31,13 @@ namespace sampler
 /// default when float cannot resolve a thousandth of a cell (h) at the largest coordinate.
 bool UseDoublePoints(int precision, const double bounds[6], double h);
 
-/// What the output of n points needs: coordinates, vertices, colours.
+/// What the output of n points needs: coordinates, vertices, colours, normals.
 struct PointsLayout
 {
   bool Double = false;
   bool Vertices = false;
   bool Colors = false;
+  bool Normals = false; ///< Normals and GradientMagnitude
 };
 
 /// Refuses (with an error) what cannot fit in this machine's memory before allocating it
@@ -77,6 +80,21 @@ struct PointArrays
     this->S[i] = e.Scalar;
   }
 
+  /// GenerateNormals: the shading normals (-grad s / |grad s|) and |grad s| of every point
+  /// (AllocateGradients); null otherwise.
+  vtkSmartPointer<vtkFloatArray> Normals;
+  vtkSmartPointer<vtkFloatArray> GradientMagnitudes;
+  void AllocateGradients();
+  void WriteGradient(std::uint64_t i, const glm::dvec3& gradient)
+  {
+    const metropolis::ShadingNormal n = metropolis::ShadingNormalOf(gradient);
+    float* normal = this->Normals->GetPointer(static_cast<vtkIdType>(3 * i));
+    normal[0] = n.Normal[0];
+    normal[1] = n.Normal[1];
+    normal[2] = n.Normal[2];
+    this->GradientMagnitudes->SetValue(static_cast<vtkIdType>(i), n.Magnitude);
+  }
+
   /// Point i as doubles.
   glm::dvec3 At(std::uint64_t i) const
   {
@@ -86,7 +104,8 @@ struct PointArrays
   }
 
   /// The arrays become the output's points and point data: Density (the scalars), the
-  /// scalar, "Colors" through lut (if any), one vertex per point (if vertices).
+  /// scalar, "Colors" through lut (if any), Normals (the active normals) and
+  /// GradientMagnitude (if allocated), one vertex per point (if vertices).
   void Attach(vtkPolyData* output, vtkScalarsToColors* lut, bool vertices, int threads);
 };
 

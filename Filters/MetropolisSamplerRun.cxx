@@ -4,6 +4,7 @@
 #include "Core/PointShare.h"
 #include "MetropolisSamplerDistribution.h"
 #include "MetropolisSamplerExecution.h"
+#include "MetropolisSamplerNormals.h"
 
 #include <vtkAlgorithm.h>
 #include <vtkCellData.h>
@@ -110,6 +111,7 @@ std::unique_ptr<PointArrays> OwnArrays(const LeafPass& r, vtkIdType n, double h)
   layout.Double = UseDoublePoints(run.OutputPointsPrecision, r.Bounds, h);
   layout.Vertices = run.GenerateVertices;
   layout.Colors = run.Colors != nullptr;
+  layout.Normals = run.GenerateNormals;
   if (!FitsInMemory(r.E.Filter, n, layout, r.E.Passes))
   {
     return nullptr;
@@ -236,6 +238,7 @@ std::unique_ptr<PointArrays> AllocateLeafPoints(SamplerExecution& e, const RankS
   }
   layout.Vertices = run.GenerateVertices;
   layout.Colors = run.Colors != nullptr;
+  layout.Normals = run.GenerateNormals;
   if (!FitsInMemory(e.Filter, total, layout, e.Passes))
   {
     return nullptr;
@@ -341,6 +344,10 @@ RunResult RunLeaves(SamplerExecution& e, const RankShare& share)
       return result;
     }
     result.Ok = RunEveryLeaf(e, share, result);
+    if (result.Ok && e.Options.Run.GenerateNormals)
+    {
+      WriteNormals(e, result);
+    }
   }
   catch (const std::bad_alloc&)
   {

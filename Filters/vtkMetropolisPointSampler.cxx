@@ -375,6 +375,7 @@ SamplerOptions ReadOptions(vtkMetropolisPointSampler* self)
   r.Automatic = self->GetSamplingMethod() == vtkMetropolisPointSampler::AUTOMATIC;
   r.OutputPointsPrecision = self->GetOutputPointsPrecision();
   r.GenerateVertices = self->GetGenerateVertices();
+  r.GenerateNormals = self->GetGenerateNormals();
   r.Colors = self->GetColorTransferFunction();
   r.FilterTime = self->GetMTime();
   const char* name = self->GetInputArrayInformation(0)->Get(vtkDataObject::FIELD_NAME());
@@ -571,6 +572,7 @@ void vtkMetropolisPointSampler::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "ScalarComponent: " << this->ScalarComponent << "\n";
   os << indent << "OutputPointsPrecision: " << this->OutputPointsPrecision << "\n";
   os << indent << "GenerateVertices: " << this->GenerateVertices << "\n";
+  os << indent << "GenerateNormals: " << this->GenerateNormals << "\n";
   os << indent << "UseImageFastPath: " << this->UseImageFastPath << "\n";
   os << indent << "UseTetrahedralFastPath: " << this->UseTetrahedralFastPath << "\n";
   os << indent << "CellLocator: " << this->CellLocator << "\n";

@@ -221,6 +221,24 @@ public:
   ///@}
 
   ///@{
+  /// Each point also carries the gradient of the sampled scalar (the chosen array, its
+  /// component or magnitude), from the interpolant of the cell the point lies in: trilinear
+  /// on voxels, constant on tetrahedra, VTK's shape-function derivatives through the
+  /// Jacobian on other cells. Arrays "Normals" (float, 3 components, unit, the active
+  /// normals) = -grad s / |grad s|, the sign VTK's volume mappers shade with (the fixed-point
+  /// mapper encodes s(x - d) - s(x + d); the GPU mapper dots +grad with the reversed light
+  /// direction): normals point from high scalars to low, out of a bright region; and
+  /// "GradientMagnitude" (float) = |grad s| in scalar units per world unit. A zero gradient
+  /// gives the normal (0, 0, 0). Cell-data scalars are piecewise constant: their gradient is
+  /// that of the point data vtkCellDataToPointData makes of them, interpolated in the same
+  /// cell. Computed in a pass after sampling; the points are the same either way. Default
+  /// off.
+  vtkSetMacro(GenerateNormals, bool);
+  vtkGetMacro(GenerateNormals, bool);
+  vtkBooleanMacro(GenerateNormals, bool);
+  ///@}
+
+  ///@{
   /// Locate cells of vtkImageData by arithmetic instead of the cell locator (same
   /// densities, tested). Default on.
   vtkSetMacro(UseImageFastPath, bool);
@@ -302,6 +320,7 @@ protected:
   int ScalarComponent = -1;
   int OutputPointsPrecision = DEFAULT_PRECISION;
   bool GenerateVertices = true;
+  bool GenerateNormals = false;
   bool UseImageFastPath = true;
   bool UseTetrahedralFastPath = true;
 

@@ -216,6 +216,17 @@
         <Documentation>Give each point a vertex cell, so that other
         representations (Points, Surface) draw the cloud.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="GenerateNormals" command="SetGenerateNormals"
+                         number_of_elements="1" default_values="0"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Give each point the gradient of the sampled scalar, from the
+        cell the point lies in: "Normals" (unit, pointing down the gradient, out of bright
+        regions, as VTK's volume mappers shade; the active normals) and
+        "GradientMagnitude" (scalar units per world unit). Cell-data scalars use the
+        point data Cell Data to Point Data would give them. The points stay the same.
+        Costs 16 bytes a point and COST_PLACEHOLDER.</Documentation>
+      </IntVectorProperty>
 
       <!-- Performance: none of these changes the output. -->
       <IntVectorProperty name="NumberOfThreads" command="SetNumberOfThreads"
@@ -270,6 +281,7 @@
       <PropertyGroup label="Output">
         <Property name="OutputPointsPrecision"/>
         <Property name="GenerateVertices"/>
+        <Property name="GenerateNormals"/>
       </PropertyGroup>
       <PropertyGroup label="Performance">
         <Property name="NumberOfThreads"/>

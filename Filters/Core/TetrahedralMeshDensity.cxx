@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace metropolis
 {
@@ -141,6 +142,45 @@ std::int64_t TetrahedralMeshDensity::Locate(const glm::dvec3& x, double w[4]) co
     }
   }
   return -1;
+}
+
+std::int64_t TetrahedralMeshDensity::NearestCell(const glm::dvec3& x) const
+{
+  const glm::dvec3 t = glm::clamp((x - this->Lower) * this->InverseBinSize,
+    glm::dvec3(0.0),
+    glm::dvec3(static_cast<double>(this->Bins[0]),
+      static_cast<double>(this->Bins[1]),
+      static_cast<double>(this->Bins[2])));
+  if (!(t.x >= 0.0 && t.y >= 0.0 && t.z >= 0.0))
+  {
+    return -1; // NaN
+  }
+  const std::int64_t i = std::min(static_cast<std::int64_t>(t.x), this->Bins[0] - 1);
+  const std::int64_t j = std::min(static_cast<std::int64_t>(t.y), this->Bins[1] - 1);
+  const std::int64_t k = std::min(static_cast<std::int64_t>(t.z), this->Bins[2] - 1);
+  const std::size_t b = static_cast<std::size_t>(i + this->Bins[0] * (j + this->Bins[1] * k));
+  std::int64_t nearest = -1;
+  double best = -std::numeric_limits<double>::infinity();
+  for (std::int64_t s = this->BinStart[b]; s < this->BinStart[b + 1]; ++s)
+  {
+    const std::int64_t cell = this->BinCells[static_cast<std::size_t>(s)];
+    const Affine& a = this->Maps[static_cast<std::size_t>(cell)];
+    if (!a.Valid)
+    {
+      continue;
+    }
+    const glm::dvec3 d = x - a.Origin;
+    const double l1 = glm::dot(a.Rows[0], d);
+    const double l2 = glm::dot(a.Rows[1], d);
+    const double l3 = glm::dot(a.Rows[2], d);
+    const double least = std::min(std::min(1.0 - l1 - l2 - l3, l1), std::min(l2, l3));
+    if (least > best)
+    {
+      best = least;
+      nearest = cell;
+    }
+  }
+  return nearest;
 }
 
 std::int64_t TetrahedralMeshDensity::NumberOfSites() const

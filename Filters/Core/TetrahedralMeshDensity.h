@@ -153,6 +153,33 @@ public:
   /// The next Evaluate tries this cell first (a point known to lie in it: no search).
   void HintCell(Cursor& cursor, std::int64_t cell) const { cursor.Cell = cell; }
 
+  /// The cell holding x, as the chains search it (-1: none).
+  std::int64_t FindCell(const glm::dvec3& x) const
+  {
+    double w[4];
+    return this->Locate(x, w);
+  }
+  /// Of the cells x's bin lists, the one x is least outside of (its smallest barycentric
+  /// coordinate the largest): for a point rounded to float just off the mesh. -1: none.
+  std::int64_t NearestCell(const glm::dvec3& x) const;
+  /// The gradient of the linear interpolant of valueAt(vertex id) over the cell: constant
+  /// in it, from its barycentric map (zero for a degenerate cell).
+  template<class ValueAt>
+  glm::dvec3 LinearGradient(std::int64_t cell, ValueAt&& valueAt) const
+  {
+    const Affine& a = this->Maps[static_cast<std::size_t>(cell)];
+    if (!a.Valid)
+    {
+      return glm::dvec3(0.0);
+    }
+    const std::int64_t* ids = this->Tetrahedra + 4 * cell;
+    const double s0 = static_cast<double>(valueAt(ids[0]));
+    // s = s0 + sum_r (s_r - s0) l_r, and grad l_r is row r - 1 of the map.
+    return (static_cast<double>(valueAt(ids[1])) - s0) * a.Rows[0] +
+           (static_cast<double>(valueAt(ids[2])) - s0) * a.Rows[1] +
+           (static_cast<double>(valueAt(ids[3])) - s0) * a.Rows[2];
+  }
+
   std::int64_t NumberOfCells() const { return this->NumberOfTetrahedra; }
   std::int64_t NumberOfSites() const;
   glm::dvec3 SitePosition(std::int64_t site) const;
