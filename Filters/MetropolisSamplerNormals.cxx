@@ -1,7 +1,6 @@
 #include "MetropolisSamplerNormals.h"
 
 #include "Core/ScalarGradient.h"
-#include "MetropolisPipelineHelpers.h"
 #include "MetropolisSamplerExecution.h"
 #include "MetropolisSamplerRun.h"
 
@@ -13,6 +12,7 @@
 #include <vtkGenericCell.h>
 #include <vtkIdList.h>
 #include <vtkImageData.h>
+#include <vtkMatrix3x3.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 
@@ -107,8 +107,10 @@ std::int64_t WriteSlice(const Slice& slice, int threads, MakeScratch&& make, Gra
   return missed;
 }
 
-/// Axis-aligned image data: the voxel by index arithmetic (the fast path's, the last
-/// voxel owning the far faces), the trilinear gradient in closed form.
+/// Image data: the voxel by index arithmetic (the fast path's, the last voxel owning the
+/// far faces), the trilinear gradient in closed form in index space, mapped to world
+/// coordinates through the direction matrix and spacing (grad_x = M^-T grad_index, with
+/// x = first point + M index). vtkVoxel is not used: it assumes axis-aligned voxels.
 std::int64_t ImageGradients(vtkImageData* image,
   const PointScalars& s,
   const Slice& slice,
@@ -118,7 +120,29 @@ std::int64_t ImageGradients(vtkImageData* image,
   double first[3];
   image->GetPoint(0, first);
   const glm::dvec3 origin(first[0], first[1], first[2]);
-  const glm::dvec3 spacing(image->GetSpacing()[0], image->GetSpacing()[1], image->GetSpacing()[2]);
+  const double* spacing = image->GetSpacing();
+  vtkMatrix3x3* direction = image->GetDirectionMatrix();
+  glm::dmat3 toIndex(0.0); // toIndex[column][row]
+  if (direction->IsIdentity())
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      toIndex[a][a] = 1.0 / spacing[a]; // the fast path's own arithmetic
+    }
+  }
+  else
+  {
+    glm::dmat3 toWorld;
+    for (int row = 0; row < 3; ++row)
+    {
+      for (int column = 0; column < 3; ++column)
+      {
+        toWorld[column][row] = direction->GetElement(row, column) * spacing[column];
+      }
+    }
+    toIndex = glm::inverse(toWorld);
+  }
+  const glm::dmat3 gradientToWorld = glm::transpose(toIndex);
   const std::int64_t d[3] = { dims[0], dims[1], dims[2] };
   const bool volume = d[0] >= 2 && d[1] >= 2 && d[2] >= 2 && s.Field;
   return WriteSlice(
@@ -132,7 +156,7 @@ std::int64_t ImageGradients(vtkImageData* image,
       {
         return glm::dvec3(0.0);
       }
-      const glm::dvec3 t = (x - origin) / spacing;
+      const glm::dvec3 t = toIndex * (x - origin);
       std::int64_t index[3];
       glm::dvec3 f;
       for (int a = 0; a < 3; ++a)
@@ -157,7 +181,7 @@ std::int64_t ImageGradients(vtkImageData* image,
       {
         values[c] = s(corners[c]);
       }
-      return metropolis::TrilinearGradient(values, f, spacing);
+      return gradientToWorld * metropolis::TrilinearGradient(values, f, glm::dvec3(1.0));
     });
 }
 
@@ -333,9 +357,9 @@ std::int64_t LeafGradients(const SamplerExecution& e, const LeafRun& leaf, const
   const int threads = e.Options.Run.Threads;
   const PointScalars s = ScalarsAtPoints(leaf, threads);
   LeafSetUp& setUp = *leaf.SetUp;
-  if (std::holds_alternative<ImageSetUp>(setUp.Typed))
+  if (auto* image = vtkImageData::SafeDownCast(leaf.Data))
   {
-    return ImageGradients(metropolis::AxisAlignedImage(leaf.Data), s, slice, threads);
+    return ImageGradients(image, s, slice, threads); // whichever path sampled it
   }
   if (auto* tetrahedra = std::get_if<TetrahedraSetUp>(&setUp.Typed))
   {
