@@ -373,6 +373,11 @@ if (benchmark_tests)
   add_test(NAME BenchmarkScalePairs
     COMMAND MetropolisScale --dimensions 24 --points 20000 --threads 1 --pairs)
   set_tests_properties(BenchmarkScalePairs PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+  # GenerateNormals' cost at smoke size: fails when a run lacks its arrays or sets up again.
+  add_test(NAME BenchmarkNormalsCost
+    COMMAND MetropolisNormalsCost --dimension 24 --points 20000 --tetra-dimension 12
+      --tetra-points 20000 --rounds 1)
+  set_tests_properties(BenchmarkNormalsCost PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
 endif ()
 
 if (benchmark_python_tests)

@@ -23,3 +23,9 @@ target_link_libraries(MetropolisScale PRIVATE MetropolisSampling::Filters Metrop
 add_executable(MetropolisMethodTime method_time.cxx)
 target_link_libraries(MetropolisMethodTime PRIVATE MetropolisSampling::Filters
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOXML MetropolisWarnings)
+
+# What GenerateNormals costs: seconds and peak memory with and without, image and tetrahedra.
+add_executable(MetropolisNormalsCost normals_cost.cxx)
+target_link_libraries(MetropolisNormalsCost PRIVATE MetropolisSampling::Filters
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersGeneral
+  MetropolisWarnings)

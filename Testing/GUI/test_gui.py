@@ -430,7 +430,7 @@ SAMPLER_GROUPS = {
                 'Classification', 'ScalarComponent'],
     'Sampling': ['NumberOfPoints', 'Seed', 'SamplingMethod', 'ProposalRules', 'StepLength',
                  'JumpInterval', 'BurnIn', 'NumberOfChains'],
-    'Output': ['OutputPointsPrecision', 'GenerateVertices'],
+    'Output': ['OutputPointsPrecision', 'GenerateVertices', 'GenerateNormals'],
     'Performance': ['NumberOfThreads', 'UseImageFastPath', 'UseTetrahedralFastPath'],
 }
 ACCUMULATOR_GROUPS = {
