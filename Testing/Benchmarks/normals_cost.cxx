@@ -3,12 +3,14 @@
 // 0.32:1; dimension^3 points) and on a tetrahedral mesh of it (vtkDataSetTriangleFilter of
 // a tetra-dimension^3 tornado: 5 tetrahedra a voxel, the tetrahedral fast path).
 //
-// Per grid, one execution sets up (untimed); then in each round, on the same Seed, one
-// execution without normals and one with (the same points: the set-up is reused and the
-// chains restart), each with the previous output released and VmHWM reset
-// (/proc/self/clear_refs) just before it. Printed: the median seconds of each, their ratio,
-// and each execution's peak beyond the resident memory before it (the input and set-up are
-// resident). Exit status 1 when a run returns the wrong number of points, rebuilds the
+// Per grid, one execution sets up (untimed: the set-up and SamplingMethod Automatic's
+// pilots); then in each round one execution without normals and one with, on the same Seed
+// (the same points: the set-up and the method's choice are reused, the chains restart),
+// each with the previous output released and VmHWM reset (/proc/self/clear_refs) just
+// before it; which of the two goes first alternates. Printed: the median seconds of each,
+// the median over rounds of their difference per point, each execution's peak beyond the
+// resident memory before it (the input and set-up are resident) and the difference per
+// point. Exit status 1 when a run returns the wrong number of points, rebuilds the
 // set-up, or the normals run lacks its arrays.
 //
 //   MetropolisNormalsCost [--dimension 256] [--points 10000000] [--tetra-dimension 64]
@@ -104,13 +106,17 @@ bool Measure(const char* name, vtkDataObject* input, vtkIdType points, int threa
   sampler->SetNumberOfThreads(threads);
   sampler->Update(); // the set-up
   const vtkIdType setUps = sampler->GetNumberOfSetUps();
-  std::vector<double> off, on, offMemory, onMemory;
+  std::vector<double> off, on, offMemory, onMemory, difference;
   bool ok = true;
   for (int r = 0; r < rounds; ++r)
   {
-    sampler->SetSeed(static_cast<vtkTypeUInt32>(r + 1));
-    const Run without = Execute(sampler, false, points);
-    const Run with = Execute(sampler, true, points);
+    // Alternate which goes first, so that a drift of the (shared) machine falls on both.
+    const bool offFirst = r % 2 == 0;
+    const Run first = Execute(sampler, !offFirst, points);
+    const Run second = Execute(sampler, offFirst, points);
+    const Run& without = offFirst ? first : second;
+    const Run& with = offFirst ? second : first;
+    difference.push_back(with.Seconds - without.Seconds);
     ok = ok && without.Ok && with.Ok && sampler->GetNumberOfSetUps() == setUps;
     off.push_back(without.Seconds);
     on.push_back(with.Seconds);
@@ -119,13 +125,13 @@ bool Measure(const char* name, vtkDataObject* input, vtkIdType points, int threa
   }
   const double t0 = Median(off), t1 = Median(on);
   const double m0 = Median(offMemory) / 1e6, m1 = Median(onMemory) / 1e6;
-  std::printf("%-26s %10lld %8d | %8.3f %8.3f %6.3f | %9.1f %9.1f %7.1f\n",
+  std::printf("%-26s %10lld %8d | %8.3f %8.3f %8.1f | %9.1f %9.1f %7.1f\n",
     name,
     static_cast<long long>(points),
     threads,
     t0,
     t1,
-    t1 / t0,
+    Median(difference) * 1e9 / static_cast<double>(points),
     m0,
     m1,
     (m1 - m0) * 1e6 / static_cast<double>(points));
@@ -161,13 +167,13 @@ int main(int argc, char* argv[])
       return 2;
     }
   }
-  std::printf("%-26s %10s %8s | %8s %8s %6s | %9s %9s %7s\n",
+  std::printf("%-26s %10s %8s | %8s %8s %8s | %9s %9s %7s\n",
     "input",
     "points",
     "threads",
     "off s",
     "on s",
-    "on/off",
+    "ns/point",
     "off MB",
     "on MB",
     "B/point");
