@@ -85,10 +85,25 @@ struct Slice
   vtkIdType End;
 };
 
+/// No prefetch.
+struct NoPrefetch
+{
+  void operator()(const glm::dvec3&) const {}
+};
+
+/// How many points ahead a pass starts loading what a point's gradient reads: the grid is
+/// read again at random (the chains had it in cache), so the pass is memory-bound.
+constexpr vtkIdType PrefetchDistance = 8;
+
 /// gradientAt(x, scratch, found) for every point of the slice, over the threads (each with
-/// its scratch from make()); returns how many points lay in no cell (gradient zero).
-template<class MakeScratch, class GradientAt>
-std::int64_t WriteSlice(const Slice& slice, int threads, MakeScratch&& make, GradientAt&& gradientAt)
+/// its scratch from make()), prefetch(x) for the point PrefetchDistance ahead (no effect on
+/// results); returns how many points lay in no cell (gradient zero).
+template<class MakeScratch, class GradientAt, class Prefetch = NoPrefetch>
+std::int64_t WriteSlice(const Slice& slice,
+  int threads,
+  MakeScratch&& make,
+  GradientAt&& gradientAt,
+  Prefetch&& prefetch = NoPrefetch())
 {
   std::int64_t missed = 0;
   PointArrays& arrays = *slice.Arrays;
@@ -98,6 +113,10 @@ std::int64_t WriteSlice(const Slice& slice, int threads, MakeScratch&& make, Gra
 #pragma omp for schedule(static)
     for (vtkIdType i = slice.Begin; i < slice.End; ++i)
     {
+      if (i + PrefetchDistance < slice.End)
+      {
+        prefetch(arrays.At(i + PrefetchDistance));
+      }
       bool found = true;
       const glm::dvec3 gradient = gradientAt(arrays.At(i), scratch, found);
       arrays.WriteGradient(static_cast<std::uint64_t>(i), gradient);
@@ -111,10 +130,12 @@ std::int64_t WriteSlice(const Slice& slice, int threads, MakeScratch&& make, Gra
 /// far faces), the trilinear gradient in closed form in index space, mapped to world
 /// coordinates through the direction matrix and spacing (grad_x = M^-T grad_index, with
 /// x = first point + M index). vtkVoxel is not used: it assumes axis-aligned voxels.
+template<class Prefetch>
 std::int64_t ImageGradients(vtkImageData* image,
   const PointScalars& s,
   const Slice& slice,
-  int threads)
+  int threads,
+  Prefetch&& prefetch)
 {
   const int* dims = image->GetDimensions();
   double first[3];
@@ -182,7 +203,8 @@ std::int64_t ImageGradients(vtkImageData* image,
         values[c] = s(corners[c]);
       }
       return gradientToWorld * metropolis::TrilinearGradient(values, f, glm::dvec3(1.0));
-    });
+    },
+    prefetch);
 }
 
 /// Tetrahedra: the cell the chains' search finds (or, for a point rounded to float just off
@@ -202,7 +224,8 @@ std::int64_t TetrahedraGradients(const metropolis::TetrahedralMeshDensity& mesh,
       cell = cell >= 0 ? cell : mesh.NearestCell(x);
       found = cell >= 0 && s.Field;
       return found ? mesh.LinearGradient(cell, s) : glm::dvec3(0.0);
-    });
+    },
+    [&mesh](const glm::dvec3& x) { mesh.Prefetch(x); });
 }
 
 /// What one thread of the general path reuses.
@@ -359,7 +382,15 @@ std::int64_t LeafGradients(const SamplerExecution& e, const LeafRun& leaf, const
   LeafSetUp& setUp = *leaf.SetUp;
   if (auto* image = vtkImageData::SafeDownCast(leaf.Data))
   {
-    return ImageGradients(image, s, slice, threads); // whichever path sampled it
+    // Whichever path sampled it; the fast path's grid knows what a point reads.
+    auto* fast = std::get_if<ImageSetUp>(&setUp.Typed);
+    if (fast && !s.Values)
+    {
+      const metropolis::RegularGridDensity& grid = *fast->DensityOwner;
+      return ImageGradients(
+        image, s, slice, threads, [&grid](const glm::dvec3& x) { grid.Prefetch(x); });
+    }
+    return ImageGradients(image, s, slice, threads, NoPrefetch());
   }
   if (auto* tetrahedra = std::get_if<TetrahedraSetUp>(&setUp.Typed))
   {
