@@ -189,14 +189,9 @@ std::int64_t ImageGradients(vtkImageData* image,
       const std::int64_t v = index[0] + d[0] * (index[1] + d[1] * index[2]);
       const std::int64_t row = d[0];
       const std::int64_t slab = d[0] * d[1];
-      const std::int64_t corners[8] = { v,
-        v + 1,
-        v + row,
-        v + row + 1,
-        v + slab,
-        v + slab + 1,
-        v + slab + row,
-        v + slab + row + 1 };
+      const std::int64_t corners[8] = {
+        v, v + 1, v + row, v + row + 1, v + slab, v + slab + 1, v + slab + row, v + slab + row + 1
+      };
       double values[8];
       for (int c = 0; c < 8; ++c)
       {
@@ -428,8 +423,9 @@ void WriteNormals(const SamplerExecution& e, RunResult& run)
   if (missed > 0)
   {
     vtkWarningWithObjectMacro(e.Filter,
-      << missed << " points lie in no 3-D cell the normals could be computed in: their Normals "
-                   "are (0, 0, 0).");
+      << missed
+      << " points lie in no 3-D cell the normals could be computed in: their Normals "
+         "are (0, 0, 0).");
   }
 }
 

@@ -13,7 +13,9 @@ namespace metropolis
 
 /// The gradient (world units) of the trilinear interpolant of s[8] (vtkVoxel's point order)
 /// at fractions f of an axis-aligned voxel of the given spacing.
-inline glm::dvec3 TrilinearGradient(const double s[8], const glm::dvec3& f, const glm::dvec3& spacing)
+inline glm::dvec3 TrilinearGradient(const double s[8],
+  const glm::dvec3& f,
+  const glm::dvec3& spacing)
 {
   const glm::dvec3 g = 1.0 - f;
   // Each derivative is the bilinear blend of the four edge differences along its axis.

@@ -63,8 +63,7 @@ void ExpectGradients(vtkPolyData* out,
     const glm::dvec3 exact = g(PointOf(out, i));
     const double length = glm::length(exact);
     worstNormal = std::max(worstNormal, glm::length(NormalOf(normals, i) + exact / length));
-    worstMagnitude =
-      std::max(worstMagnitude, std::abs(magnitudes->GetValue(i) - length) / length);
+    worstMagnitude = std::max(worstMagnitude, std::abs(magnitudes->GetValue(i) - length) / length);
   }
   EXPECT_LT(worstNormal, Relative) << what;
   EXPECT_LT(worstMagnitude, Relative) << what;
@@ -285,7 +284,8 @@ TEST(SamplerNormals, LinearFieldOnImageData)
     sampler->SetUseImageFastPath(fast);
     sampler->GenerateNormalsOn();
     auto out = Sample(image, sampler);
-    ExpectGradients(out, [](const glm::dvec3&) { return A; }, fast ? "fast path" : "general");
+    ExpectGradients(
+      out, [](const glm::dvec3&) { return A; }, fast ? "fast path" : "general");
   }
 }
 
@@ -295,19 +295,19 @@ TEST(SamplerNormals, LinearFieldOnImageData)
 // vtkVoxel's own functions would get the second wrong: they assume axis-aligned voxels.
 TEST(SamplerNormals, ImageDataWithADirectionMatrix)
 {
-  const glm::dmat3 turn(
-    std::cos(0.5), std::sin(0.5), 0, -std::sin(0.5), std::cos(0.5), 0, 0, 0, 1);
+  const glm::dmat3 turn(std::cos(0.5), std::sin(0.5), 0, -std::sin(0.5), std::cos(0.5), 0, 0, 0, 1);
   for (const glm::dmat3& r : { turn, Rotation() })
   {
     auto image = OrientedImage(r, Linear);
     ExpectGradients(
       SampleWithNormals(image, 20000), [](const glm::dvec3&) { return A; }, "linear, rotated");
     // s = i j k of the continuous index (i, j, k) = M^-1 (x - origin), M = r diag(spacing).
-    const glm::dvec3 spacing(image->GetSpacing()[0], image->GetSpacing()[1], image->GetSpacing()[2]);
+    const glm::dvec3 spacing(
+      image->GetSpacing()[0], image->GetSpacing()[1], image->GetSpacing()[2]);
     const glm::dvec3 origin(image->GetOrigin()[0], image->GetOrigin()[1], image->GetOrigin()[2]);
-    const glm::dmat3 toIndex = glm::inverse(r * glm::dmat3(glm::dvec3(spacing.x, 0, 0),
-                                                  glm::dvec3(0, spacing.y, 0),
-                                                  glm::dvec3(0, 0, spacing.z)));
+    const glm::dmat3 toIndex = glm::inverse(
+      r * glm::dmat3(
+            glm::dvec3(spacing.x, 0, 0), glm::dvec3(0, spacing.y, 0), glm::dvec3(0, 0, spacing.z)));
     auto trilinear = OrientedImage(r,
       [&](double x, double y, double z)
       {
@@ -326,7 +326,8 @@ TEST(SamplerNormals, ImageDataWithADirectionMatrix)
                t.z <= dims[2] - 1;
       });
     // The gradient of i j k in index space, to world: M^-T (j k, i k, i j).
-    ExpectGradients(out,
+    ExpectGradients(
+      out,
       [&](const glm::dvec3& x)
       {
         const glm::dvec3 t = toIndex * (x - origin);
@@ -345,7 +346,8 @@ TEST(SamplerNormals, TrilinearFieldOnImageData)
   auto image = testdata::MakeImage(
     dims, origin, spacing, [](double x, double y, double z) { return x * y * z; });
   auto out = SampleWithNormals(image, 20000);
-  ExpectGradients(out,
+  ExpectGradients(
+    out,
     [](const glm::dvec3& x) { return glm::dvec3(x.y * x.z, x.x * x.z, x.x * x.y); },
     "s = x y z");
 }
@@ -362,7 +364,8 @@ TEST(SamplerNormals, LinearFieldOnTetrahedraHexahedraWedgesAndPyramids)
     sampler->SetNumberOfPoints(20000);
     sampler->SetUseTetrahedralFastPath(fast);
     sampler->GenerateNormalsOn();
-    ExpectGradients(Sample(tetrahedra, sampler),
+    ExpectGradients(
+      Sample(tetrahedra, sampler),
       [](const glm::dvec3&) { return A; },
       fast ? "tetrahedra, fast path" : "tetrahedra, locator");
   }
@@ -380,7 +383,8 @@ TEST(SamplerNormals, LinearFieldOnTetrahedraHexahedraWedgesAndPyramids)
       x[1] = y.y;
       x[2] = y.z;
     });
-  ExpectGradients(SampleWithNormals(hexahedra, 20000),
+  ExpectGradients(
+    SampleWithNormals(hexahedra, 20000),
     [r](const glm::dvec3&) { return r * A; },
     "rotated hexahedra");
   auto mixed = testdata::MakeMixedCells(Linear);
@@ -394,9 +398,8 @@ TEST(SamplerNormals, LinearFieldOnTetrahedraHexahedraWedgesAndPyramids)
 // interpolation in that cell. Both the fast path and the locator.
 TEST(SamplerNormals, QuadraticFieldOnTetrahedraTakesTheCellHoldingThePoint)
 {
-  auto grid = testdata::MakeGradedTetrahedra(5,
-    3.0,
-    [](double x, double y, double z) { return 1.0 + x * x + 2.0 * y * y - z * z + x * z; });
+  auto grid = testdata::MakeGradedTetrahedra(
+    5, 3.0, [](double x, double y, double z) { return 1.0 + x * x + 2.0 * y * y - z * z + x * z; });
   for (bool fast : { true, false })
   {
     vtkNew<vtkMetropolisPointSampler> sampler;
@@ -451,7 +454,8 @@ TEST(SamplerNormals, CellDataUsesThePointDataCellDataToPointDataGives)
         }
         return interior;
       });
-    ExpectGradients(inner, [](const glm::dvec3&) { return A; }, "cell data, interior");
+    ExpectGradients(
+      inner, [](const glm::dvec3&) { return A; }, "cell data, interior");
   }
 }
 
@@ -481,7 +485,8 @@ TEST(SamplerNormals, AConstantFieldHasNoNormal)
 {
   const int dims[3] = { 5, 5, 5 };
   const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
-  auto image = testdata::MakeImage(dims, origin, spacing, [](double, double, double) { return 1.0; });
+  auto image =
+    testdata::MakeImage(dims, origin, spacing, [](double, double, double) { return 1.0; });
   vtkNew<vtkMetropolisPointSampler> sampler;
   sampler->SetTransferFunction(testdata::IdentityFunction());
   sampler->SetNumberOfPoints(2000);
