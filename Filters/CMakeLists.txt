@@ -18,6 +18,7 @@ set(core_headers
   Core/ImagePlane.h
   Core/LargeAllocation.h
   Core/ParticleAccumulator.h
+  Core/PointShading.h
   Core/MethodChoice.h
   Core/MetropolisChain.h
   Core/ChainKernel.h

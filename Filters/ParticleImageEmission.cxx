@@ -61,16 +61,30 @@ EmissionAbsorptionImage CompositeExecution(const ParticleImageExecution& e,
         continue;
       }
       const PointLeaf& part = e.Parts[l];
-      const PointColors colors = colored ? part.Colors : PointColors();
+      PointColors colors = colored ? part.Colors : PointColors();
+      const bool shaded = e.Shading.On && e.Normals && part.Normals;
+      if (shaded)
+      {
+        colors.Normals = part.Normals;
+        colors.Shading = &e.Shading;
+      }
       WithPointAccess(part.Data->GetPoints(),
         [&](auto&& point)
         {
           for (std::uint64_t g = lo; g < hi; ++g)
           {
             const std::uint64_t i = g - offset[l];
-            const std::uint32_t key = colors
-              ? PackColor(colors.Data + static_cast<std::size_t>(colors.Stride) * i)
-              : white;
+            std::uint32_t key = white;
+            if (shaded)
+            {
+              // The shaded colour (white points shaded too), as bytes like the colours.
+              key = PackColor(colors ? colors.At(i)
+                                     : e.Shading.Shade(glm::dvec3(1.0), part.Normals + 3 * i));
+            }
+            else if (colors)
+            {
+              key = PackColor(colors.Data + static_cast<std::size_t>(colors.Stride) * i);
+            }
             visit(point(i), key);
           }
         });

@@ -188,6 +188,16 @@ PointColors ColorsOf(const PointLeaf& part)
   return colors;
 }
 
+/// The leaf's float normals (the sampler's GenerateNormals), one per point, or null.
+const float* NormalsOf(const PointLeaf& part)
+{
+  auto* normals = vtkFloatArray::SafeDownCast(part.Data->GetPointData()->GetArray("Normals"));
+  return normals && normals->GetNumberOfTuples() == part.Size &&
+      normals->GetNumberOfComponents() == 3
+    ? normals->GetPointer(0)
+    : nullptr;
+}
+
 /// A Source must hold cells: it is there to find z_max (and the plane) from. (Under MPI a
 /// rank's piece of it may be empty.)
 std::string CheckSourceCells(vtkDataObject* source, const ParticleImageExecution& e)
@@ -278,6 +288,7 @@ GatherReport GatherInputs(vtkDataObject* input,
   const bool allowEmpty = e.Controller || input->IsA("vtkCompositeDataSet");
   e.Parts.resize(e.PointSets.size());
   e.Colors = useColors;
+  e.Normals = true;
   converted.resize(std::max(converted.size(), e.PointSets.size()));
   for (std::size_t k = 0; k < e.PointSets.size(); ++k)
   {
@@ -294,6 +305,8 @@ GatherReport GatherInputs(vtkDataObject* input,
     part.Density = density.Values;
     // Colours: only if every point set with points has them.
     part.Colors = ColorsOf(part);
+    part.Normals = NormalsOf(part);
+    e.Normals = e.Normals && (part.Normals || part.Size == 0);
     if (!part.Colors && part.Size > 0)
     {
       e.Colors = false;
@@ -301,6 +314,7 @@ GatherReport GatherInputs(vtkDataObject* input,
     }
   }
   e.Colors = e.Colors && e.Points > 0;
+  e.Normals = e.Normals && e.Points > 0;
   return report;
 }
 

@@ -36,6 +36,7 @@ struct PointLeaf
   vtkIdType Size = 0;
   const double* Density = nullptr;
   PointColors Colors;
+  const float* Normals = nullptr; ///< "Normals", 3 floats a point, or null
 };
 
 /// What one execution sees: the points and the Source as leaves, the image plane, the
@@ -49,6 +50,8 @@ struct ParticleImageExecution
   vtkDataObject* Meta = nullptr; ///< where the sampler's field data is
   vtkIdType Points = 0;          ///< this rank's points in this execution
   bool Colors = false;           ///< every point set with points has RGB(A) colours
+  bool Normals = false;          ///< every point set with points has float Normals
+  PointShading Shading;          ///< Shade and its coefficients; the light from the plane
   ImagePlane Plane;
   int Extent[6];
   std::size_t Pixels = 0;

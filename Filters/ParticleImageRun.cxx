@@ -155,7 +155,12 @@ PointTally ParticleImageRun::AccumulatePoints(const ParticleImageExecution& e, d
     {
       continue;
     }
-    const PointColors colors = this->Colored ? part.Colors : PointColors();
+    PointColors colors = this->Colored ? part.Colors : PointColors();
+    if (e.Shading.On && e.Normals)
+    {
+      colors.Normals = part.Normals;
+      colors.Shading = &e.Shading;
+    }
     WithPointAccess(part.Data->GetPoints(),
       [&](auto&& point)
       {

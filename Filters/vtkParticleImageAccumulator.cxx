@@ -465,6 +465,17 @@ bool vtkParticleImageAccumulator::SetUpExecution(vtkInformationVector** inputVec
     return false;
   }
   e.Threads = metropolis::ResolveThreads(this->NumberOfThreads);
+  e.Shading.On = this->Shade;
+  e.Shading.Ambient = this->Ambient;
+  e.Shading.Diffuse = this->Diffuse;
+  e.Shading.Specular = this->Specular;
+  e.Shading.SpecularPower = this->SpecularPower;
+  e.Shading.Light = -e.Plane.Direction; // a headlight
+  if (this->Shade && !e.Normals && e.Points > 0)
+  {
+    vtkWarningMacro("Shade needs the points' Normals (float, 3 components: the Metropolis "
+                    "Point Sampler's GenerateNormals); the picture is not shaded.");
+  }
   return true;
 }
 
@@ -602,4 +613,7 @@ void vtkParticleImageAccumulator::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "ComputeOpacity: " << this->ComputeOpacity << "\n";
   os << indent << "OpacityUnitDistance: " << this->OpacityUnitDistance << "\n";
+  os << indent << "Shade: " << this->Shade << " (Ambient " << this->Ambient << ", Diffuse "
+     << this->Diffuse << ", Specular " << this->Specular << ", SpecularPower "
+     << this->SpecularPower << ")\n";
 }

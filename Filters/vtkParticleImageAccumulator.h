@@ -230,6 +230,28 @@ public:
   ///@}
 
   ///@{
+  /// Shading (the Volume representation's Shade): each point's colour is lit by a headlight
+  /// from its normal (point array "Normals", floats: the sampler's GenerateNormals), Phong,
+  /// two-sided: c (Ambient + Diffuse |n . l|) + Specular |n . l|^SpecularPower, clamped to
+  /// [0, 1], l minus ViewDirection (Filters/Core/PointShading.h). Used by the models that
+  /// have colour: EmissionAbsorption (white points without colours) and the illuminant
+  /// models' colour image (points with colours). Without normals on the points: a warning,
+  /// and no shading. Default off; Ambient 0, Diffuse 1, Specular 0, SpecularPower 100 (the
+  /// render view's surface defaults).
+  vtkSetMacro(Shade, bool);
+  vtkGetMacro(Shade, bool);
+  vtkBooleanMacro(Shade, bool);
+  vtkSetClampMacro(Ambient, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(Ambient, double);
+  vtkSetClampMacro(Diffuse, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(Diffuse, double);
+  vtkSetClampMacro(Specular, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(Specular, double);
+  vtkSetClampMacro(SpecularPower, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(SpecularPower, double);
+  ///@}
+
+  ///@{
   /// The ranks whose points form one image when the pipeline does not say so (an
   /// accumulator updated as one whole piece on each rank, as the Metropolis Image
   /// representation is while the view renders in parallel): each rank accumulates its own
@@ -282,6 +304,11 @@ protected:
   int NumberOfPasses = 1;
   bool ComputeOpacity = false;
   double OpacityUnitDistance = 0.0;
+  bool Shade = false;
+  double Ambient = 0.0;
+  double Diffuse = 1.0;
+  double Specular = 0.0;
+  double SpecularPower = 100.0;
   vtkMultiProcessController* Controller = nullptr;
 
 private:

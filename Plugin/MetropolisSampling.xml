@@ -408,6 +408,37 @@
           <Optional/>
         </Hints>
       </InputProperty>
+      <IntVectorProperty name="Shade" command="SetShade" number_of_elements="1"
+                         default_values="0">
+        <BooleanDomain name="bool"/>
+        <Documentation>Light the particles from the viewer, as the Volume
+        representation's Shade does, using the points' Normals (tick the sampler's Generate
+        Normals). Used by EmissionAbsorption, and by the illuminant models' colour image.
+        Costs little here (a few per cent of the image); the normals cost the sampler about
+        50-70 ns a point on image data and 16 bytes a point.</Documentation>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="Ambient" command="SetAmbient" number_of_elements="1"
+                            default_values="0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Shade: the light every particle gets whatever its normal.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Diffuse" command="SetDiffuse" number_of_elements="1"
+                            default_values="1" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Shade: the light a particle facing the viewer gets (times the
+        cosine of its normal's angle to the view).</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Specular" command="SetSpecular" number_of_elements="1"
+                            default_values="0" panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Shade: the white highlight of particles facing the viewer.</Documentation>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="SpecularPower" command="SetSpecularPower"
+                            number_of_elements="1" default_values="100"
+                            panel_visibility="advanced">
+        <DoubleRangeDomain name="range" min="0"/>
+        <Documentation>Shade: how tight the highlight is.</Documentation>
+      </DoubleVectorProperty>
       <IntVectorProperty name="ComputeOpacity" command="SetComputeOpacity"
                          number_of_elements="1" default_values="0"
                          panel_visibility="advanced">
@@ -534,6 +565,11 @@
         <Property name="RenderingModel"/>
         <Property name="AttenuationA"/>
         <Property name="UseColors"/>
+        <Property name="Shade"/>
+        <Property name="Ambient"/>
+        <Property name="Diffuse"/>
+        <Property name="Specular"/>
+        <Property name="SpecularPower"/>
         <Property name="UseSamplerDensityField"/>
       </PropertyGroup>
       <PropertyGroup label="Image">

@@ -331,6 +331,16 @@ inline std::uint32_t PackColor(const unsigned char* rgb)
   return static_cast<std::uint32_t>(rgb[0]) | (static_cast<std::uint32_t>(rgb[1]) << 8) |
     (static_cast<std::uint32_t>(rgb[2]) << 16);
 }
+/// A colour in [0, 1] rounded to bytes and packed.
+inline std::uint32_t PackColor(const glm::dvec3& c)
+{
+  unsigned char rgb[3];
+  for (int k = 0; k < 3; ++k)
+  {
+    rgb[k] = static_cast<unsigned char>(std::floor(255.0 * std::min(std::max(c[k], 0.0), 1.0) + 0.5));
+  }
+  return PackColor(rgb);
+}
 inline glm::dvec3 UnpackColor(std::uint32_t key)
 {
   return glm::dvec3(key & 255u, (key >> 8) & 255u, (key >> 16) & 255u) / 255.0;

@@ -4,6 +4,7 @@
 #define ParticleAccumulator_h
 
 #include "ImagePlane.h"
+#include "PointShading.h"
 
 #include <glm/glm.hpp>
 
@@ -46,12 +47,24 @@ struct PixelSums
   bool CountAttenuated = false;
 };
 
-/// Per-point colours for the illuminant models: RGB bytes, Stride bytes apart (3 or 4).
+/// Per-point colours for the illuminant models: RGB bytes, Stride bytes apart (3 or 4);
+/// with Shading on and Normals (3 floats a point), each shaded (PointShading.h).
 struct PointColors
 {
   const unsigned char* Data = nullptr;
   int Stride = 3;
+  const float* Normals = nullptr;
+  const PointShading* Shading = nullptr;
   explicit operator bool() const { return this->Data != nullptr; }
+  bool Shaded() const { return this->Normals && this->Shading && this->Shading->On; }
+
+  /// Point i's colour in [0, 1], shaded where it is to be.
+  glm::dvec3 At(std::uint64_t i) const
+  {
+    const unsigned char* c = this->Data + static_cast<std::size_t>(this->Stride) * i;
+    const glm::dvec3 colour(c[0] / 255.0, c[1] / 255.0, c[2] / 255.0);
+    return this->Shaded() ? this->Shading->Shade(colour, this->Normals + 3 * i) : colour;
+  }
 };
 
 inline void AddColor(std::vector<double>& sum,
@@ -60,11 +73,11 @@ inline void AddColor(std::vector<double>& sum,
   const PointColors& colors,
   std::uint64_t i)
 {
-  const unsigned char* c = colors.Data + static_cast<std::size_t>(colors.Stride) * i;
+  const glm::dvec3 c = colors.At(i);
   double* s = sum.data() + 3 * pixel;
-  s[0] += weight * (c[0] / 255.0);
-  s[1] += weight * (c[1] / 255.0);
-  s[2] += weight * (c[2] / 255.0);
+  s[0] += weight * c[0];
+  s[1] += weight * c[1];
+  s[2] += weight * c[2];
 }
 
 /// Zeroed sums for the model (ZMax is kept), with colour sums when colored.

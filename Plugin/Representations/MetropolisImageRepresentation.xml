@@ -87,9 +87,38 @@
         no colour legend.</Documentation>
         <Hints>
           <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
-                                   property="ImageRenderingModel" values="1 2"/>
+                                   property="ImageRenderingModel" values="1 2 3"/>
         </Hints>
       </IntVectorProperty>
+      <IntVectorProperty name="ImageShade" command="SetShade" number_of_elements="1"
+                         default_values="0" label="Shade">
+        <BooleanDomain name="bool"/>
+        <Documentation>Light the particles from the viewer, as the Volume
+        representation's Shade does: needs the sampler's Generate Normals. The Lighting
+        section's Ambient, Diffuse, Specular and Specular Power set the light.
+        EmissionAbsorption shades white particles too; the illuminant models shade the
+        colour picture (colour the display by an array).</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                   property="ImageRenderingModel" values="1 2 3"/>
+        </Hints>
+      </IntVectorProperty>
+      <DoubleVectorProperty name="Ambient" command="SetAmbient" number_of_elements="1"
+                            default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Diffuse" command="SetDiffuse" number_of_elements="1"
+                            default_values="1">
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="Specular" command="SetSpecular" number_of_elements="1"
+                            default_values="0">
+        <DoubleRangeDomain name="range" min="0" max="1"/>
+      </DoubleVectorProperty>
+      <DoubleVectorProperty name="SpecularPower" command="SetSpecularPower"
+                            number_of_elements="1" default_values="100">
+        <DoubleRangeDomain name="range" min="0" max="100"/>
+      </DoubleVectorProperty>
       <IntVectorProperty name="InteractivePoints" command="SetInteractivePoints"
                             number_of_elements="1" default_values="1000000"
                             panel_visibility="advanced">
@@ -137,10 +166,11 @@
                group's widget by its name and label only: the name lists the properties'
                labels, so that searching for them finds the group. -->
           <PropertyGroup label="Coloring"
-                         panel_widget="metropolis_image_settings Rendering Model Attenuation A Use Point Colors Maximum Intensity Interactive Points">
+                         panel_widget="metropolis_image_settings Rendering Model Attenuation A Use Point Colors Shade Maximum Intensity Interactive Points">
             <Property name="ImageRenderingModel"/>
             <Property name="ImageAttenuationA"/>
             <Property name="ImageUseColors"/>
+            <Property name="ImageShade"/>
             <Property name="ImageMaximumIntensity"/>
             <Property name="ImageOpacityUnitDistance"/>
             <Property name="InteractivePoints"/>

@@ -168,6 +168,26 @@ void vtkMetropolisImageRepresentation::SetNumberOfThreads(int threads)
 {
   this->Accumulator->SetNumberOfThreads(threads);
 }
+void vtkMetropolisImageRepresentation::SetShade(bool shade)
+{
+  this->Accumulator->SetShade(shade);
+}
+void vtkMetropolisImageRepresentation::SetAmbient(double value)
+{
+  this->Accumulator->SetAmbient(value);
+}
+void vtkMetropolisImageRepresentation::SetDiffuse(double value)
+{
+  this->Accumulator->SetDiffuse(value);
+}
+void vtkMetropolisImageRepresentation::SetSpecular(double value)
+{
+  this->Accumulator->SetSpecular(value);
+}
+void vtkMetropolisImageRepresentation::SetSpecularPower(double value)
+{
+  this->Accumulator->SetSpecularPower(value);
+}
 
 void vtkMetropolisImageRepresentation::SetLookupTable(vtkScalarsToColors* table)
 {

@@ -87,6 +87,14 @@ public:
   void SetMaximumIntensity(double intensity);
   void SetUseColors(bool use);
   void SetNumberOfThreads(int threads);
+  /// Shading from the points' Normals (the accumulator's Shade): the Volume
+  /// representation's Shade; the coefficients are the display's Lighting (shared with the
+  /// Surface representation's Ambient, Diffuse, Specular and Specular Power).
+  void SetShade(bool shade);
+  void SetAmbient(double value);
+  void SetDiffuse(double value);
+  void SetSpecular(double value);
+  void SetSpecularPower(double value);
   ///@}
 
   ///@{

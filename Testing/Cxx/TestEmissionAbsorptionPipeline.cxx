@@ -402,3 +402,132 @@ TEST(EmissionAbsorptionPipeline, StreamedPassesAgreeWithTheExactIntegral)
   std::cout << "4 passes: Delta per pass " << delta << ", mean z^2 of Alpha " << z2 << std::endl;
   EXPECT_NEAR(z2, 1.0, 0.35);
 }
+
+namespace
+{
+/// p = (x + 1/2)(y + 1/2)(z + 1/2): trilinear, so the grid's interpolant and its gradient
+/// are p's own.
+double Product(const glm::dvec3& x)
+{
+  return (x.x + 0.5) * (x.y + 0.5) * (x.z + 0.5);
+}
+
+struct ProductMedium
+{
+  struct Cursor
+  {
+  };
+  metropolis::TransferFunction Sigma;
+  Cursor NewCursor() const { return {}; }
+  bool Evaluate(const glm::dvec3& x, Cursor&, metropolis::Evaluation& e) const
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      if (x[a] < 0.0 || x[a] > 1.0)
+      {
+        return false;
+      }
+    }
+    e.Scalar = Product(x);
+    e.Density = this->Sigma(e.Scalar);
+    return true;
+  }
+};
+} // namespace
+
+// Shading: white points lit by a headlight, c = 0.2 + 0.8 |n . l| (n = -grad p / |grad p|,
+// the sampler's Normals, l minus the view direction), as bytes like the points' colours,
+// against the exact integral of the same shaded medium, pixel by pixel: the colour's mean
+// square error over the two seeds' noise is 1 within 0.35, oblique view. Shading off, or
+// lit from the side, is far outside.
+TEST(EmissionAbsorptionPipeline, ShadedPicturesAgreeWithTheShadedIntegral)
+{
+  auto image = Volume();
+  vtkNew<vtkDoubleArray> p;
+  p->SetName("p");
+  p->SetNumberOfTuples(image->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < image->GetNumberOfPoints(); ++i)
+  {
+    double x[3];
+    image->GetPoint(i, x);
+    p->SetValue(i, Product({ x[0], x[1], x[2] }));
+  }
+  image->GetPointData()->AddArray(p);
+  vtkNew<vtkPiecewiseFunction> opacity;
+  opacity->AddPoint(0.125, 0.0);
+  opacity->AddPoint(0.8, 0.4);
+  opacity->AddPoint(3.375, 0.9);
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetInputData(image);
+  sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "p");
+  sampler->SetTransferFunction(opacity);
+  sampler->SetTransferFunctionModeToOpacity();
+  sampler->SetScalarOpacityUnitDistance(0.5);
+  sampler->SetClassificationToPost();
+  sampler->SetSamplingMethodToIndependent();
+  sampler->SetGenerateNormals(true);
+  sampler->SetNumberOfPoints(3000000);
+  vtkNew<vtkParticleImageAccumulator> accumulator;
+  accumulator->SetInputConnection(sampler->GetOutputPort());
+  accumulator->SetRenderingModelToEmissionAbsorption();
+  const glm::dvec3 view = glm::normalize(Views[1]);
+  accumulator->SetViewDirection(view.x, view.y, view.z);
+  accumulator->SetViewUp(0.0, 1.0, 0.0);
+  const int side = 24;
+  accumulator->SetResolution(side, side);
+  accumulator->ShadeOn();
+  accumulator->SetAmbient(0.2);
+  accumulator->SetDiffuse(0.8);
+
+  std::vector<metropolis::TransferFunctionNode> nodes = { { 0.125, 0.0, 0.5, 0.0 },
+    { 0.8, 0.4, 0.5, 0.0 }, { 3.375, 0.9, 0.5, 0.0 } };
+  const ProductMedium medium{ metropolis::TransferFunction::Extinction(
+    metropolis::TransferFunction(nodes, true), 0.5, MaximumOpacity) };
+  auto shadedReference = [&](const glm::dvec3& light)
+  {
+    metropolis::ImagePlane plane;
+    const double bounds[6] = { 0, 1, 0, 1, 0, 1 };
+    plane.Set(view, { 0, 1, 0 }, bounds, side, side);
+    metropolis::RaySettings settings;
+    settings.RaysPerSide = 6;
+    settings.Step = 1.0 / 512.0;
+    return metropolis::IntegrateFootprintEmissionAbsorption(medium,
+      plane,
+      bounds,
+      settings,
+      [&light](double, const glm::dvec3& x)
+      {
+        const glm::dvec3 g((x.y + 0.5) * (x.z + 0.5), (x.x + 0.5) * (x.z + 0.5),
+          (x.x + 0.5) * (x.y + 0.5));
+        const double d = std::abs(glm::dot(-glm::normalize(g), light));
+        return glm::dvec3(std::floor(255.0 * (0.2 + 0.8 * d) + 0.5) / 255.0);
+      });
+  };
+  const metropolis::EmissionAbsorption ref = shadedReference(-view);
+  const metropolis::EmissionAbsorption side_lit =
+    shadedReference(glm::normalize(glm::cross(view, glm::dvec3(0, 1, 0))));
+  std::vector<double> color[2];
+  for (int seed = 0; seed < 2; ++seed)
+  {
+    sampler->SetSeed(20 + seed);
+    accumulator->Update();
+    color[seed] = Values(accumulator->GetOutput(), "ColorEstimate");
+  }
+  accumulator->ShadeOff();
+  accumulator->Update();
+  const std::vector<double> unshaded = Values(accumulator->GetOutput(), "ColorEstimate");
+  double squares = 0.0, halves = 0.0, off = 0.0, sideways = 0.0;
+  for (std::size_t i = 0; i < ref.Color.size(); ++i)
+  {
+    squares += 0.5 * (std::pow(color[0][i] - ref.Color[i], 2) + std::pow(color[1][i] - ref.Color[i], 2));
+    halves += 0.5 * std::pow(color[0][i] - color[1][i], 2);
+    off += std::pow(unshaded[i] - ref.Color[i], 2);
+    sideways += 0.5 * (std::pow(color[0][i] - side_lit.Color[i], 2) +
+                        std::pow(color[1][i] - side_lit.Color[i], 2));
+  }
+  std::cout << "shaded colour error / seed noise " << squares / halves << "; unshaded "
+            << off / halves << ", lit from the side " << sideways / halves << std::endl;
+  EXPECT_NEAR(squares / halves, 1.0, 0.35);
+  EXPECT_GT(off / halves, 10.0);
+  EXPECT_GT(sideways / halves, 10.0);
+}

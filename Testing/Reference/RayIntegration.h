@@ -32,6 +32,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #ifdef _OPENMP
@@ -374,6 +375,21 @@ EmissionAbsorption IntegrateEmissionAbsorption(const Density& density,
   return out;
 }
 
+/// colorOf(scalar) or, where the colour depends on the position too (shading),
+/// colorOf(scalar, x).
+template<class ColorOf>
+glm::dvec3 ColorAt(ColorOf&& colorOf, double scalar, const glm::dvec3& x)
+{
+  if constexpr (std::is_invocable_v<ColorOf, double, const glm::dvec3&>)
+  {
+    return glm::dvec3(colorOf(scalar, x));
+  }
+  else
+  {
+    return glm::dvec3(colorOf(scalar));
+  }
+}
+
 /// The exact mean of the estimate from points (Core/EmissionAbsorption.h): the points of a
 /// pixel are composited in depth order across its whole footprint, so their mean is the
 /// emission-absorption integral of the pixel's medium averaged across the footprint at
@@ -427,7 +443,7 @@ EmissionAbsorption IntegrateFootprintEmissionAbsorption(const Density& density,
             if (density.Evaluate(x, cursor, e) && e.Density > 0.0)
             {
               sigma += gw[b] * gw[c] * e.Density;
-              emitted += gw[b] * gw[c] * e.Density * glm::dvec3(colorOf(e.Scalar));
+              emitted += gw[b] * gw[c] * e.Density * ColorAt(colorOf, e.Scalar, x);
             }
           }
         }
