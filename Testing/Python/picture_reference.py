@@ -106,6 +106,11 @@ def expected_picture(sampler, display, view, make_accumulator=None, occluder=Non
     reference.UseColors = 1 if producer is not None or array == 'Colors' else 0
     metropolis_sampling.image_from_camera(reference, view)
     reference.ComputeOpacity = 1
+    reference.Shade = display.ImageShade
+    reference.Ambient = display.Ambient
+    reference.Diffuse = display.Diffuse
+    reference.Specular = display.Specular
+    reference.SpecularPower = display.SpecularPower
     reference.OpacityUnitDistance = display.ImageOpacityUnitDistance
     occluding = None
     if occluder is not None:

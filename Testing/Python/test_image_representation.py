@@ -131,6 +131,24 @@ ColorBy(display, None)
 check(executions == runs, 'neither the sampler nor the tornado ran again: %s, then %s'
       % (runs, executions))
 
+# Shade: the points' Normals light the picture (the display's Lighting coefficients), as
+# the accumulator with the same settings draws it.
+sampler.GenerateNormals = 1
+display.ImageShade = 1
+display.Ambient = 0.2
+display.Diffuse = 0.8
+for model in ('EmissionAbsorption', 'Illuminant'):
+    ColorBy(display, ('POINTS', 'Density') if model == 'Illuminant' else None)
+    shot = compare('shaded ' + model, model)
+display.ImageShade = 0
+plain = compare('unshaded EmissionAbsorption', 'EmissionAbsorption')
+ColorBy(display, None)
+display.ImageShade = 1
+shaded = compare('shaded EmissionAbsorption again', 'EmissionAbsorption')
+check(np.abs(shaded - plain).sum() > 0, 'shading changes the picture')
+display.ImageShade = 0
+sampler.GenerateNormals = 0
+
 # While interacting, InteractivePoints of the points; all of them when it stops.
 display.InteractivePoints = 50000
 camera.Azimuth(10)
