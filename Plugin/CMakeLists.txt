@@ -14,7 +14,7 @@ if (PARAVIEW_USE_QT)
   paraview_plugin_add_property_widget(
     KIND GROUP_WIDGET
     # The name the XML gives (it lists the labels, for the panel's search box).
-    TYPE "metropolis_image_settings Rendering Model Attenuation A Use Point Colors Maximum Intensity Interactive Points"
+    TYPE "metropolis_image_settings Rendering Model Attenuation A Use Point Colors Shade Maximum Intensity Interactive Points"
     CLASS_NAME pqMetropolisImageSettingsWidget
     INTERFACES settings_interfaces
     SOURCES settings_sources)

@@ -171,7 +171,9 @@ if {'brain', 'segmented'} & set(volumes):
 probe = ns['MetropolisPointSampler'](Input=reader or ns['TornadoSource'](Dimensions=[8] * 3))
 probe_image = ns['ParticleImageAccumulator'](Input=probe)
 methods = list(probe.SamplingMethod.Available)
-models = list(probe_image.RenderingModel.Available)
+# The paper's three models: their pixels are means of points (the iid RMS below);
+# EmissionAbsorption composites in depth order (its own benchmark: emission_absorption_mappers.py).
+models = [m for m in probe_image.RenderingModel.Available if m != 'EmissionAbsorption']
 Delete(probe_image)
 Delete(probe)
 if 'Independent' not in methods or 'Metropolis' not in methods:

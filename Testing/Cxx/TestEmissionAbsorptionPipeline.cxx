@@ -78,13 +78,15 @@ glm::dvec3 QuantisedColor(double s)
   return glm::floor(255.0 * c + 0.5) / 255.0;
 }
 
-/// sigma(x) in closed form, as a density for the ray integration.
+/// sigma(x) = Sigma(scalarOf(x)) in closed form on the unit cube, as a density for the ray
+/// integration.
 struct Medium
 {
   struct Cursor
   {
   };
   metropolis::TransferFunction Sigma;
+  double (*ScalarOf)(const glm::dvec3&) = ScalarAt;
   Cursor NewCursor() const { return {}; }
   bool Evaluate(const glm::dvec3& x, Cursor&, metropolis::Evaluation& e) const
   {
@@ -95,7 +97,7 @@ struct Medium
         return false;
       }
     }
-    e.Scalar = ScalarAt(x);
+    e.Scalar = this->ScalarOf(x);
     e.Density = this->Sigma(e.Scalar);
     return true;
   }
@@ -412,27 +414,6 @@ double Product(const glm::dvec3& x)
   return (x.x + 0.5) * (x.y + 0.5) * (x.z + 0.5);
 }
 
-struct ProductMedium
-{
-  struct Cursor
-  {
-  };
-  metropolis::TransferFunction Sigma;
-  Cursor NewCursor() const { return {}; }
-  bool Evaluate(const glm::dvec3& x, Cursor&, metropolis::Evaluation& e) const
-  {
-    for (int a = 0; a < 3; ++a)
-    {
-      if (x[a] < 0.0 || x[a] > 1.0)
-      {
-        return false;
-      }
-    }
-    e.Scalar = Product(x);
-    e.Density = this->Sigma(e.Scalar);
-    return true;
-  }
-};
 } // namespace
 
 // Shading: white points lit by a headlight, c = 0.2 + 0.8 |n . l| (n = -grad p / |grad p|,
@@ -481,8 +462,9 @@ TEST(EmissionAbsorptionPipeline, ShadedPicturesAgreeWithTheShadedIntegral)
 
   std::vector<metropolis::TransferFunctionNode> nodes = { { 0.125, 0.0, 0.5, 0.0 },
     { 0.8, 0.4, 0.5, 0.0 }, { 3.375, 0.9, 0.5, 0.0 } };
-  const ProductMedium medium{ metropolis::TransferFunction::Extinction(
-    metropolis::TransferFunction(nodes, true), 0.5, MaximumOpacity) };
+  const Medium medium{ metropolis::TransferFunction::Extinction(
+                         metropolis::TransferFunction(nodes, true), 0.5, MaximumOpacity),
+    Product };
   auto shadedReference = [&](const glm::dvec3& light)
   {
     metropolis::ImagePlane plane;

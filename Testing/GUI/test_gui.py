@@ -427,6 +427,7 @@ def run_macro(name):
 
 SAMPLER_GROUPS = {
     'Density': ['Scalars', 'FollowColorMapOpacity', 'TransferFunction', 'ColorTransferFunction',
+                'TransferFunctionMode', 'ScalarOpacityUnitDistance', 'MaximumOpacity',
                 'Classification', 'ScalarComponent'],
     'Sampling': ['NumberOfPoints', 'Seed', 'SamplingMethod', 'ProposalRules', 'StepLength',
                  'JumpInterval', 'BurnIn', 'NumberOfChains'],
@@ -434,7 +435,8 @@ SAMPLER_GROUPS = {
     'Performance': ['NumberOfThreads', 'UseImageFastPath', 'UseTetrahedralFastPath'],
 }
 ACCUMULATOR_GROUPS = {
-    'Model': ['RenderingModel', 'AttenuationA', 'UseColors', 'UseSamplerDensityField'],
+    'Model': ['RenderingModel', 'AttenuationA', 'UseColors', 'Shade', 'Ambient', 'Diffuse',
+              'Specular', 'SpecularPower', 'UseSamplerDensityField'],
     'Image': ['ViewDirection', 'ViewUp', 'ViewCenter', 'ViewHeight', 'Resolution',
               'MaximumIntensity'],
     'Performance and Streaming': ['NumberOfPasses', 'NumberOfThreads', 'UseImageFastPath'],

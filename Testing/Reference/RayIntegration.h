@@ -33,6 +33,7 @@
 #include <cmath>
 #include <cstdint>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #ifdef _OPENMP
@@ -301,21 +302,14 @@ struct EmissionAbsorption
   std::uint64_t Samples = 0; ///< density evaluations
 };
 
-/// The emission-absorption integral along each ray, front (the viewer's side) to back:
-///   C = int c(s) sigma T dt,  T(t) = exp(-int_0^t sigma),  Alpha = 1 - T(back),
-/// with sigma the density's rho (the extinction coefficient, per world unit), c =
-/// colorOf(scalar) an RGB colour (glm::dvec3) and t the distance from the front of the
-/// source's depth range. Each depth node stands for a slice as thick as its weight, with
-/// its sigma and c constant, composited front to back (colour += c (1 - e^-d) T, T *=
-/// e^-d, d = weight x sigma): exact for media constant along the ray's slices, and of
-/// second order in the step with the midpoint rule for smooth ones (tested against closed
-/// forms).
-template<class Density, class ColorOf>
-EmissionAbsorption IntegrateEmissionAbsorption(const Density& density,
+/// The emission-absorption image of a plane, pixel by pixel (OpenMP over pixels):
+/// pixelOf(i, j, nodes, cursor, evaluation) returns the pixel's (colour, alpha).
+template<class Density, class PixelOf>
+EmissionAbsorption EmissionAbsorptionPixels(const Density& density,
   const ImagePlane& plane,
   const double bounds[6],
   const RaySettings& settings,
-  ColorOf&& colorOf)
+  PixelOf&& pixelOf)
 {
   EmissionAbsorption out;
   out.Width = plane.Width;
@@ -325,9 +319,6 @@ EmissionAbsorption IntegrateEmissionAbsorption(const Density& density,
   out.Color.assign(3 * pixels, 0.0);
   out.Alpha.assign(pixels, 0.0);
   const ColumnNodes nodes = ColumnNodesOf(plane, bounds, settings);
-  const std::vector<double>&zs = nodes.Depths, &zw = nodes.DepthWeights;
-  const std::vector<double>&gx = nodes.Positions, &gw = nodes.PositionWeights;
-  const int side = nodes.Side;
   out.Samples = nodes.Samples(pixels);
   const std::int64_t count = static_cast<std::int64_t>(pixels);
 #pragma omp parallel num_threads(RayThreads(settings))
@@ -337,39 +328,13 @@ EmissionAbsorption IntegrateEmissionAbsorption(const Density& density,
 #pragma omp for schedule(dynamic, 16)
     for (std::int64_t p = 0; p < count; ++p)
     {
-      const std::int64_t i = p % plane.Width;
-      const std::int64_t j = p / plane.Width;
-      glm::dvec3 color(0.0);
-      double alpha = 0.0;
-      for (int b = 0; b < side; ++b)
-      {
-        const double v = plane.V0 + (static_cast<double>(j) + gx[b]) * plane.Dv;
-        for (int c = 0; c < side; ++c)
-        {
-          const double u = plane.U0 + (static_cast<double>(i) + gx[c]) * plane.Du;
-          const glm::dvec3 base = u * plane.Right + v * plane.Up;
-          glm::dvec3 ray(0.0);
-          double transmittance = 1.0;
-          for (std::size_t k = zs.size(); k-- > 0;) // the largest depth (the front) first
-          {
-            const glm::dvec3 x = base - zs[k] * plane.Direction;
-            if (!density.Evaluate(x, cursor, e) || !(e.Density > 0.0))
-            {
-              continue;
-            }
-            const double absorbed = -std::expm1(-zw[k] * e.Density);
-            ray += glm::dvec3(colorOf(e.Scalar)) * (absorbed * transmittance);
-            transmittance *= 1.0 - absorbed;
-          }
-          color += gw[b] * gw[c] * ray;
-          alpha += gw[b] * gw[c] * (1.0 - transmittance);
-        }
-      }
+      const std::pair<glm::dvec3, double> pixel =
+        pixelOf(p % plane.Width, p / plane.Width, nodes, cursor, e);
       for (int a = 0; a < 3; ++a)
       {
-        out.Color[3 * static_cast<std::size_t>(p) + static_cast<std::size_t>(a)] = color[a];
+        out.Color[3 * static_cast<std::size_t>(p) + static_cast<std::size_t>(a)] = pixel.first[a];
       }
-      out.Alpha[static_cast<std::size_t>(p)] = alpha;
+      out.Alpha[static_cast<std::size_t>(p)] = pixel.second;
     }
   }
   return out;
@@ -390,6 +355,60 @@ glm::dvec3 ColorAt(ColorOf&& colorOf, double scalar, const glm::dvec3& x)
   }
 }
 
+/// The emission-absorption integral along each ray, front (the viewer's side) to back:
+///   C = int c(s) sigma T dt,  T(t) = exp(-int_0^t sigma),  Alpha = 1 - T(back),
+/// with sigma the density's rho (the extinction coefficient, per world unit), c =
+/// colorOf(scalar) an RGB colour (glm::dvec3) and t the distance from the front of the
+/// source's depth range. Each depth node stands for a slice as thick as its weight, with
+/// its sigma and c constant, composited front to back (colour += c (1 - e^-d) T, T *=
+/// e^-d, d = weight x sigma): exact for media constant along the ray's slices, and of
+/// second order in the step with the midpoint rule for smooth ones (tested against closed
+/// forms).
+template<class Density, class ColorOf>
+EmissionAbsorption IntegrateEmissionAbsorption(const Density& density,
+  const ImagePlane& plane,
+  const double bounds[6],
+  const RaySettings& settings,
+  ColorOf&& colorOf)
+{
+  return EmissionAbsorptionPixels(density,
+    plane,
+    bounds,
+    settings,
+    [&](std::int64_t i, std::int64_t j, const ColumnNodes& nodes, auto& cursor, Evaluation& e)
+    {
+      const std::vector<double>&zs = nodes.Depths, &zw = nodes.DepthWeights;
+      const std::vector<double>&gx = nodes.Positions, &gw = nodes.PositionWeights;
+      glm::dvec3 color(0.0);
+      double alpha = 0.0;
+      for (int b = 0; b < nodes.Side; ++b)
+      {
+        const double v = plane.V0 + (static_cast<double>(j) + gx[b]) * plane.Dv;
+        for (int c = 0; c < nodes.Side; ++c)
+        {
+          const double u = plane.U0 + (static_cast<double>(i) + gx[c]) * plane.Du;
+          const glm::dvec3 base = u * plane.Right + v * plane.Up;
+          glm::dvec3 ray(0.0);
+          double transmittance = 1.0;
+          for (std::size_t k = zs.size(); k-- > 0;) // the largest depth (the front) first
+          {
+            const glm::dvec3 x = base - zs[k] * plane.Direction;
+            if (!density.Evaluate(x, cursor, e) || !(e.Density > 0.0))
+            {
+              continue;
+            }
+            const double absorbed = -std::expm1(-zw[k] * e.Density);
+            ray += ColorAt(colorOf, e.Scalar, x) * (absorbed * transmittance);
+            transmittance *= 1.0 - absorbed;
+          }
+          color += gw[b] * gw[c] * ray;
+          alpha += gw[b] * gw[c] * (1.0 - transmittance);
+        }
+      }
+      return std::make_pair(color, alpha);
+    });
+}
+
 /// The exact mean of the estimate from points (Core/EmissionAbsorption.h): the points of a
 /// pixel are composited in depth order across its whole footprint, so their mean is the
 /// emission-absorption integral of the pixel's medium averaged across the footprint at
@@ -405,38 +424,24 @@ EmissionAbsorption IntegrateFootprintEmissionAbsorption(const Density& density,
   const RaySettings& settings,
   ColorOf&& colorOf)
 {
-  EmissionAbsorption out;
-  out.Width = plane.Width;
-  out.Height = plane.Height;
-  const std::size_t pixels =
-    static_cast<std::size_t>(plane.Width) * static_cast<std::size_t>(plane.Height);
-  out.Color.assign(3 * pixels, 0.0);
-  out.Alpha.assign(pixels, 0.0);
-  const ColumnNodes nodes = ColumnNodesOf(plane, bounds, settings);
-  const std::vector<double>&zs = nodes.Depths, &zw = nodes.DepthWeights;
-  const std::vector<double>&gx = nodes.Positions, &gw = nodes.PositionWeights;
-  const int side = nodes.Side;
-  out.Samples = nodes.Samples(pixels);
-  const std::int64_t count = static_cast<std::int64_t>(pixels);
-#pragma omp parallel num_threads(RayThreads(settings))
-  {
-    typename Density::Cursor cursor = density.NewCursor();
-    Evaluation e;
-#pragma omp for schedule(dynamic, 16)
-    for (std::int64_t p = 0; p < count; ++p)
+  return EmissionAbsorptionPixels(density,
+    plane,
+    bounds,
+    settings,
+    [&](std::int64_t i, std::int64_t j, const ColumnNodes& nodes, auto& cursor, Evaluation& e)
     {
-      const std::int64_t i = p % plane.Width;
-      const std::int64_t j = p / plane.Width;
+      const std::vector<double>&zs = nodes.Depths, &zw = nodes.DepthWeights;
+      const std::vector<double>&gx = nodes.Positions, &gw = nodes.PositionWeights;
       glm::dvec3 color(0.0);
       double transmittance = 1.0;
       for (std::size_t k = zs.size(); k-- > 0;) // the largest depth (the front) first
       {
         double sigma = 0.0;
         glm::dvec3 emitted(0.0);
-        for (int b = 0; b < side; ++b)
+        for (int b = 0; b < nodes.Side; ++b)
         {
           const double v = plane.V0 + (static_cast<double>(j) + gx[b]) * plane.Dv;
-          for (int c = 0; c < side; ++c)
+          for (int c = 0; c < nodes.Side; ++c)
           {
             const double u = plane.U0 + (static_cast<double>(i) + gx[c]) * plane.Du;
             const glm::dvec3 x = u * plane.Right + v * plane.Up - zs[k] * plane.Direction;
@@ -456,14 +461,8 @@ EmissionAbsorption IntegrateFootprintEmissionAbsorption(const Density& density,
         color += emitted / sigma * (absorbed * transmittance);
         transmittance *= 1.0 - absorbed;
       }
-      for (int a = 0; a < 3; ++a)
-      {
-        out.Color[3 * static_cast<std::size_t>(p) + static_cast<std::size_t>(a)] = color[a];
-      }
-      out.Alpha[static_cast<std::size_t>(p)] = 1.0 - transmittance;
-    }
-  }
-  return out;
+      return std::make_pair(color, 1.0 - transmittance);
+    });
 }
 
 } // namespace metropolis
