@@ -10,6 +10,16 @@ if (PARAVIEW_USE_QT)
     SHUTDOWN shutdown
     INTERFACES gui_interfaces
     SOURCES gui_sources)
+  # A refining picture is rendered again until its last step.
+  paraview_plugin_add_auto_start(
+    CLASS_NAME pqMetropolisRefinementBehavior
+    STARTUP startup
+    SHUTDOWN shutdown
+    INTERFACES refinement_interfaces
+    SOURCES refinement_sources)
+  list(APPEND gui_interfaces ${refinement_interfaces})
+  list(APPEND gui_sources ${refinement_sources}
+    GUI/pqMetropolisRefinementBehavior.cxx GUI/pqMetropolisRefinementBehavior.h)
   # The Metropolis Image settings at the top of a display's properties.
   paraview_plugin_add_property_widget(
     KIND GROUP_WIDGET

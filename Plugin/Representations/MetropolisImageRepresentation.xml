@@ -127,6 +127,24 @@
         rotated or zoomed, so that it follows the mouse; all of them once it stops. 0 uses
         all of them always.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="RefinementSteps" command="SetRefinementSteps"
+                         number_of_elements="1" default_values="1" label="Refinement Steps"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="1" max="4096"/>
+        <Documentation>EmissionAbsorption: draw the picture in this many steps, each
+        from another share of the points, averaged as they come: the first picture comes
+        this many times sooner, the whole one after the last step at no extra cost. 1: all
+        points at once.</Documentation>
+        <Hints>
+          <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
+                                   property="ImageRenderingModel" value="3"/>
+        </Hints>
+      </IntVectorProperty>
+      <IntVectorProperty name="RefinementStep" command="GetRefinementStep"
+                         information_only="1">
+        <SimpleIntInformationHelper/>
+        <Documentation>How many refinement steps the last picture holds.</Documentation>
+      </IntVectorProperty>
       <IdTypeVectorProperty name="NumberOfAccumulations" command="GetNumberOfAccumulations"
                             information_only="1">
         <SimpleIdTypeInformationHelper/>
@@ -174,12 +192,14 @@
             <Property name="ImageMaximumIntensity"/>
             <Property name="ImageOpacityUnitDistance"/>
             <Property name="InteractivePoints"/>
+            <Property name="RefinementSteps"/>
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"
                                        property="Representation" value="Metropolis Image"/>
             </Hints>
           </PropertyGroup>
           <Property name="NumberOfAccumulations"/>
+          <Property name="RefinementStep"/>
           <Property name="LastPointsUsed"/>
           <Property name="LastZMaxSource"/>
         </ExposedProperties>

@@ -71,13 +71,14 @@ vtkStandardNewMacro(vtkMetropolisPictureProp);
 
 /// The first n points of a point set with its point arrays and field data (the sampler's
 /// points are in random order: any first n are a random subset).
-vtkSmartPointer<vtkPolyData> FirstPoints(vtkPolyData* points, vtkIdType n)
+vtkSmartPointer<vtkPolyData> PointRange(vtkPolyData* points, vtkIdType begin, vtkIdType end)
 {
+  const vtkIdType n = end - begin;
   auto subset = vtkSmartPointer<vtkPolyData>::New();
   vtkNew<vtkPoints> p;
   p->SetDataType(points->GetPoints()->GetDataType());
   p->SetNumberOfPoints(n);
-  p->GetData()->InsertTuples(0, n, 0, points->GetPoints()->GetData());
+  p->GetData()->InsertTuples(0, n, begin, points->GetPoints()->GetData());
   subset->SetPoints(p);
   vtkPointData* from = points->GetPointData();
   for (int a = 0; a < from->GetNumberOfArrays(); ++a)
@@ -91,11 +92,16 @@ vtkSmartPointer<vtkPolyData> FirstPoints(vtkPolyData* points, vtkIdType n)
     part->SetName(array->GetName());
     part->SetNumberOfComponents(array->GetNumberOfComponents());
     part->SetNumberOfTuples(n);
-    part->InsertTuples(0, n, 0, array);
+    part->InsertTuples(0, n, begin, array);
     subset->GetPointData()->AddArray(part);
   }
   subset->GetFieldData()->ShallowCopy(points->GetFieldData());
   return subset;
+}
+
+vtkSmartPointer<vtkPolyData> FirstPoints(vtkPolyData* points, vtkIdType n)
+{
+  return PointRange(points, 0, n);
 }
 } // namespace
 
@@ -119,6 +125,11 @@ public:
   std::array<double, 15> Key{};
   vtkMTimeType SettingsTime = 0;
   bool Valid = false;
+  /// Refinement (EmissionAbsorption, RefinementSteps > 1): the steps the picture holds, and
+  /// their pictures' running mean (premultiplied colour, alpha).
+  int Step = 0;
+  std::vector<double> MeanColor;
+  std::vector<double> MeanAlpha;
   /// The interactive subset and the points it was taken from.
   vtkSmartPointer<vtkPolyData> Subset;
   vtkDataObject* SubsetOf = nullptr;
@@ -585,34 +596,100 @@ bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
     controller->AllReduce(&changed, &any, 1, vtkCommunicator::MAX_OP);
     changed = any;
   }
-  if (!changed)
+  // Refinement: the same picture with fewer steps in it than asked for takes the next step
+  // (the ranks take their steps together: every rank renders every frame).
+  const int steps = this->RefinementSteps;
+  const bool refining = steps > 1 && !frame.Interactive && vtkPolyData::SafeDownCast(data) &&
+    this->Accumulator->GetRenderingModel() == vtkParticleImageAccumulator::EMISSION_ABSORPTION;
+  if (!changed && !(refining && in.Step < steps))
   {
     return true;
   }
-  const bool subset = frame.Interactive && this->InteractivePoints > 0 &&
+  if (changed)
+  {
+    in.Step = 0;
+  }
+  const bool subset = !refining && frame.Interactive && this->InteractivePoints > 0 &&
     total > this->InteractivePoints && vtkPolyData::SafeDownCast(data);
   vtkSmartPointer<vtkDataObject> points = this->ColoredPoints(data);
+  vtkIdType used = subset ? this->InteractivePoints : total;
+  if (refining)
+  {
+    // Step k of K: the k-th of K equal runs of the points (a random subset each: the
+    // sampler's output is in random order).
+    const vtkIdType begin = total * in.Step / steps;
+    const vtkIdType end = total * (in.Step + 1) / steps;
+    points = PointRange(vtkPolyData::SafeDownCast(points), begin, end);
+    used = end - begin;
+  }
   this->SetUpAccumulator(renderer, frame, subset ? this->InteractiveSubset(points) : points.Get());
   // Each rank its points; with a controller the accumulator adds the sums over the ranks.
   // Then every rank must execute it (its reductions are collective), also one whose own
   // inputs did not change since the last picture: the decision above is the ranks'.
   vtkParticleImageAccumulator* accumulator = this->Accumulator;
   accumulator->SetController(controller);
-  if (controller)
+  if (controller || refining)
   {
     accumulator->Modified();
   }
   accumulator->Update();
   ++this->NumberOfAccumulations;
-  this->LastPointsUsed = subset ? this->InteractivePoints : total;
+  this->LastPointsUsed = used;
   in.Key = key;
   in.SettingsTime = this->SettingsTime();
   in.PictureDepth = in.Depth;
   vtkAbstractArray* zmaxFrom =
     accumulator->GetOutput()->GetFieldData()->GetAbstractArray("ZMaxSource");
   this->LastZMaxSource = zmaxFrom ? zmaxFrom->GetVariantValue(0).ToString() : std::string();
+  if (refining)
+  {
+    this->AverageSteps(accumulator->GetOutput());
+  }
+  else
+  {
+    in.Step = 0;
+  }
+  this->RefinementStep = in.Step;
   in.Valid = this->FillPicture(accumulator->GetOutput(), frame.Size);
   return in.Valid;
+}
+
+void vtkMetropolisImageRepresentation::AverageSteps(vtkImageData* image)
+{
+  // The steps' pictures averaged: each is an unbiased estimate from its own points (with
+  // its own optical depth a point), so their mean is too, with about the noise of one
+  // picture of all of them. The image's Opacity, Estimate and ColorEstimate become it.
+  vtkInternals& in = *this->Internals;
+  auto* color = vtkDoubleArray::SafeDownCast(image->GetPointData()->GetArray("ColorEstimate"));
+  auto* alpha = vtkDoubleArray::SafeDownCast(image->GetPointData()->GetArray("Opacity"));
+  auto* estimate = vtkDoubleArray::SafeDownCast(image->GetPointData()->GetArray("Estimate"));
+  if (!color || !alpha || !estimate)
+  {
+    return;
+  }
+  const std::size_t pixels = static_cast<std::size_t>(alpha->GetNumberOfTuples());
+  if (in.Step == 0 || in.MeanAlpha.size() != pixels)
+  {
+    in.MeanColor.assign(3 * pixels, 0.0);
+    in.MeanAlpha.assign(pixels, 0.0);
+    in.Step = 0;
+  }
+  const double weight = 1.0 / (in.Step + 1);
+  double* c = color->GetPointer(0);
+  double* a = alpha->GetPointer(0);
+  double* e = estimate->GetPointer(0);
+  for (std::size_t p = 0; p < pixels; ++p)
+  {
+    in.MeanAlpha[p] += (a[p] - in.MeanAlpha[p]) * weight;
+    a[p] = e[p] = in.MeanAlpha[p];
+    for (std::size_t k = 0; k < 3; ++k)
+    {
+      double& mean = in.MeanColor[3 * p + k];
+      mean += (c[3 * p + k] - mean) * weight;
+      c[3 * p + k] = mean;
+    }
+  }
+  ++in.Step;
 }
 
 void vtkMetropolisImageRepresentation::SetUpAccumulator(vtkRenderer* renderer,
@@ -731,5 +808,6 @@ void vtkMetropolisImageRepresentation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
   os << indent << "InteractivePoints: " << this->InteractivePoints << "\n";
+  os << indent << "RefinementSteps: " << this->RefinementSteps << "\n";
   os << indent << "NumberOfAccumulations: " << this->NumberOfAccumulations << "\n";
 }

@@ -120,6 +120,21 @@ public:
   ///@}
 
   ///@{
+  /// Views that refine (EmissionAbsorption): with K > 1 still renders of an unchanged view
+  /// each add one more of K equal runs of the points, and the picture is the mean of the
+  /// steps' pictures so far: a first picture from N / K points at 1 / K of the cost, the
+  /// whole after K renders at the cost of one picture of all of them (each step's work is
+  /// kept), with the same exact mean and about the same noise as one picture of all the
+  /// points. A new camera, new data or a setting starts again at step 1. Interactive
+  /// renders keep using InteractivePoints. The ParaView GUI renders again until the last
+  /// step; a script calls Render() K times. Default 1 (off); the other models ignore it.
+  vtkSetClampMacro(RefinementSteps, int, 1, 4096);
+  vtkGetMacro(RefinementSteps, int);
+  /// The steps the last picture holds (0: not refining).
+  vtkGetMacro(RefinementStep, int);
+  ///@}
+
+  ///@{
   /// Renders so far that accumulated the points (for tests: a render with an unchanged
   /// camera and data reuses the last image), and the points the last one used.
   vtkGetMacro(NumberOfAccumulations, vtkIdType);
@@ -155,10 +170,15 @@ protected:
   /// The picture's premultiplied RGBA bytes from the accumulator's image; false if it has
   /// none.
   bool FillPicture(vtkImageData* image, const int size[2]);
+  /// Refinement: the image's Opacity, Estimate and ColorEstimate become the mean of the
+  /// steps' pictures so far.
+  void AverageSteps(vtkImageData* image);
   /// Whether this render is shared by several ranks (IceT): the collectives run then.
   bool DistributedRender() const;
 
   vtkIdType InteractivePoints = 1000000;
+  int RefinementSteps = 1;
+  int RefinementStep = 0;
   vtkIdType NumberOfAccumulations = 0;
   vtkIdType LastPointsUsed = 0;
   std::string LastZMaxSource;

@@ -158,6 +158,79 @@ check(info('LastPointsUsed') == 50000, 'an interactive render uses InteractivePo
 Render(view)
 check(info('LastPointsUsed') == N, 'the still render after it uses all points: %d'
       % info('LastPointsUsed'))
+# Views that refine (EmissionAbsorption, RefinementSteps K = 4): still renders of one view
+# each add a quarter of the points; the picture drawn is the mean of the quarters' pictures
+# so far, each formed here by an accumulator on that quarter alone; after K renders nothing
+# is accumulated again; a new camera starts at step 1.
+from vtkmodules.vtkCommonCore import vtkPoints  # noqa: E402
+from vtkmodules.vtkCommonDataModel import vtkPolyData  # noqa: E402
+from vtkmodules.util.numpy_support import vtk_to_numpy  # noqa: E402
+
+
+def quarter(points, k, steps):
+    n = points.GetNumberOfPoints()
+    begin, end = n * k // steps, n * (k + 1) // steps
+    part = vtkPolyData()
+    coordinates = vtkPoints()
+    coordinates.SetDataType(points.GetPoints().GetDataType())
+    coordinates.SetNumberOfPoints(end - begin)
+    coordinates.GetData().InsertTuples(0, end - begin, begin, points.GetPoints().GetData())
+    part.SetPoints(coordinates)
+    for a in range(points.GetPointData().GetNumberOfArrays()):
+        array = points.GetPointData().GetArray(a)
+        piece = array.NewInstance()
+        piece.SetName(array.GetName())
+        piece.SetNumberOfComponents(array.GetNumberOfComponents())
+        piece.SetNumberOfTuples(end - begin)
+        piece.InsertTuples(0, end - begin, begin, array)
+        part.GetPointData().AddArray(piece)
+    part.GetFieldData().ShallowCopy(points.GetFieldData())
+    return part
+
+
+steps = 4
+display.ImageRenderingModel = 'EmissionAbsorption'
+display.RefinementSteps = steps
+camera.Azimuth(7)
+cloud = sm.Fetch(sampler)
+means = None
+for k in range(steps):
+    shot = screenshot('refine %d' % k)  # (a screenshot is a still render: one more step)
+    check(info('RefinementStep') == k + 1, 'render %d holds %d steps: %d'
+          % (k + 1, k + 1, info('RefinementStep')))
+    check(info('LastPointsUsed') == N * (k + 1) // steps - N * k // steps,
+          'step %d used a quarter of the points: %d' % (k + 1, info('LastPointsUsed')))
+    producer = PVTrivialProducer()
+    producer.GetClientSideObject().SetOutput(quarter(cloud, k, steps))
+    reference = ParticleImageAccumulator(Input=producer, RenderingModel='EmissionAbsorption',
+                                         UseColors=0)
+    metropolis_sampling.image_from_camera(reference, view)
+    reference.UpdatePipeline()
+    image = sm.Fetch(reference)
+    h, w = image.GetDimensions()[1], image.GetDimensions()[0]
+    colour = vtk_to_numpy(image.GetPointData().GetArray('ColorEstimate')).reshape(h, w, 3)
+    alpha = vtk_to_numpy(image.GetPointData().GetArray('Opacity')).reshape(h, w)
+    Delete(reference)
+    Delete(producer)
+    SetActiveSource(sampler)
+    if means is None:
+        means = [colour.copy(), alpha.copy()]
+    else:
+        means[0] += (colour - means[0]) / (k + 1)
+        means[1] += (alpha - means[1]) / (k + 1)
+    expected = np.floor(np.clip(means[0], 0, 1) * 255.0 + 0.5).astype(int)
+    lit = means[1] > 0
+    wrong = int((lit & (shot != expected).any(axis=2)).sum())
+    check(wrong == 0, 'step %d: the picture is the mean of the quarters so far (%d pixels differ)'
+          % (k + 1, wrong))
+accumulations = info('NumberOfAccumulations')
+Render(view)
+check(info('NumberOfAccumulations') == accumulations and info('RefinementStep') == steps,
+      'after the last step the same view renders without accumulating')
+camera.Azimuth(5)
+Render(view)
+check(info('RefinementStep') == 1, 'a new camera starts again at step 1: %d' % info('RefinementStep'))
+display.RefinementSteps = 1
 print('failed: ' + '; '.join(failures) if failures else 'passed')
 if failures:
     # (only on failure: sys.exit after rendering under Xvfb crashes pvpython 5.11's
