@@ -2,7 +2,8 @@
 # Run the ParaView GUI under a virtual X server: test_gui.py (--script), then the
 # multiblock case played as a user would through the widgets (multiblock.xml: the Python
 # shell writes a .vtm, the File Open dialog opens it, Apply, the shell runs
-# test_gui_multiblock.py). Pass only if RESULT and RESULT_MULTIBLOCK both end with 'passed'.
+# test_gui_multiblock.py), then the refining picture (refine_setup.py, a pause, refine_check.py).
+# Pass only if RESULT, RESULT_MULTIBLOCK and RESULT_REFINE all end with 'passed'.
 #   run_gui_test.sh <plugin.so> <output folder>
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
@@ -21,7 +22,7 @@ xvfb-run -a -n $((100 + $$ % 800)) -s "-screen 0 1600x1200x24" \
   > "$METROPOLIS_GUI_OUTPUT/paraview.log" 2>&1
 status=$?
 passed=yes
-for result in RESULT RESULT_MULTIBLOCK; do
+for result in RESULT RESULT_MULTIBLOCK RESULT_REFINE; do
   cat "$METROPOLIS_GUI_OUTPUT/$result" 2>/dev/null || echo "no $result written"
   if [ "$(tail -n 1 "$METROPOLIS_GUI_OUTPUT/$result" 2>/dev/null)" != "passed" ]; then
     passed=no
