@@ -450,6 +450,11 @@ if (benchmark_plot_tests)
       ${PVPYTHON} "${bench}/volume_mappers.py" --plugin "${plugin_file}"
       --dimension 20 --resolution 32 --tets-dimension 8 --points 20000 --tets-points 10000
       --repeat 1 --csv "${smoke}/volume_mappers.csv")
+  add_test(NAME BenchmarkRefinement
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_xvfb.sh"
+      ${PVPYTHON} "${bench}/refinement.py" --plugin "${plugin_file}"
+      --points 20000 --steps 4 --size 64 48 --dimension 16)
+  set_tests_properties(BenchmarkRefinement PROPERTIES RESOURCE_LOCK xvfb TIMEOUT 120)
   # The plots of the smoke runs' own CSVs (the committed ones are checked by the same code
   # whenever the documented command regenerates Docs/images).
   add_test(NAME BenchmarkPlots
