@@ -2,13 +2,27 @@
 
 #include <vtkAlgorithm.h>
 #include <vtkAlgorithmOutput.h>
+#include <vtkCellData.h>
 #include <vtkCellType.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
 #include <vtkMatrix3x3.h>
 #include <vtkMultiProcessController.h>
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
 #include <vtkStreamingDemandDrivenPipeline.h>
+#include <vtkStructuredGrid.h>
 #include <vtkUnstructuredGrid.h>
+
+
+
+
+
+
+
 
 namespace metropolis
 {
@@ -22,6 +36,39 @@ vtkImageData* AxisAlignedImage(vtkDataSet* data)
   }
   const double* spacing = image->GetSpacing();
   return spacing[0] > 0 && spacing[1] > 0 && spacing[2] > 0 ? image : nullptr;
+}
+
+bool IsObliqueImage(vtkDataSet* data)
+{
+  vtkImageData* image = vtkImageData::SafeDownCast(data);
+  return image && !image->GetDirectionMatrix()->IsIdentity();
+}
+
+vtkSmartPointer<vtkDataSet> GeneralPathData(vtkDataSet* data)
+{
+  if (!IsObliqueImage(data))
+  {
+    vtkSmartPointer<vtkDataSet> copy = vtk::TakeSmartPointer(data->NewInstance());
+    copy->ShallowCopy(data);
+    return copy;
+  }
+  vtkImageData* image = vtkImageData::SafeDownCast(data);
+  auto grid = vtkSmartPointer<vtkStructuredGrid>::New();
+  grid->SetExtent(image->GetExtent());
+  vtkNew<vtkPoints> points;
+  points->SetDataTypeToDouble();
+  const vtkIdType n = image->GetNumberOfPoints();
+  points->SetNumberOfPoints(n);
+  double* x = static_cast<vtkDoubleArray*>(points->GetData())->GetPointer(0);
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    image->GetPoint(i, x + 3 * i); // the direction matrix applied
+  }
+  grid->SetPoints(points);
+  grid->GetPointData()->ShallowCopy(image->GetPointData());
+  grid->GetCellData()->ShallowCopy(image->GetCellData());
+  grid->GetFieldData()->ShallowCopy(image->GetFieldData());
+  return grid;
 }
 
 vtkUnstructuredGrid* TetrahedralGrid(vtkDataSet* data)

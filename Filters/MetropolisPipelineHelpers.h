@@ -4,6 +4,7 @@
 #ifndef MetropolisPipelineHelpers_h
 #define MetropolisPipelineHelpers_h
 
+#include <vtkSmartPointer.h>
 #include <functional>
 #include <utility>
 
@@ -21,6 +22,16 @@ namespace metropolis
 /// Image data whose closed forms apply (axis-aligned: identity direction, positive
 /// spacing), or nullptr.
 vtkImageData* AxisAlignedImage(vtkDataSet* data);
+
+/// True for image data whose direction matrix is not the identity (rotated or permuted
+/// axes). VTK 9.1 hands out its cells as vtkVoxel, whose bounds, parametric coordinates and
+/// line intersection assume axis-aligned voxels: such an image must not go through them.
+bool IsObliqueImage(vtkDataSet* data);
+
+/// The data set the general (cell-location) path may use: an oblique image (IsObliqueImage)
+/// as the structured grid of its world points (hexahedra, the same point and cell ids, the
+/// arrays shared; 24 bytes a point more), anything else a shallow copy of itself.
+vtkSmartPointer<vtkDataSet> GeneralPathData(vtkDataSet* data);
 
 /// An unstructured grid of tetrahedra only (at least one), or nullptr.
 vtkUnstructuredGrid* TetrahedralGrid(vtkDataSet* data);

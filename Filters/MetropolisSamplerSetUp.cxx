@@ -186,8 +186,8 @@ void SetUpGeneral(LeafSetUp& setUp, vtkDataSet* input, const SetUpOptions& optio
   {
     setUp.Locator = vtkSmartPointer<vtkStaticCellLocator>::New();
   }
-  setUp.Data = vtk::TakeSmartPointer(input->NewInstance());
-  setUp.Data->ShallowCopy(input);
+  // (An oblique image as hexahedra: vtkVoxel assumes axis-aligned voxels.)
+  setUp.Data = metropolis::GeneralPathData(input);
   setUp.Locator->SetDataSet(setUp.Data);
   setUp.Locator->BuildLocator();
   typed.DensityOwner =

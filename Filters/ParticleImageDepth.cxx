@@ -1,5 +1,7 @@
 #include "ParticleImageDepth.h"
 
+#include "MetropolisPipelineHelpers.h"
+
 #include <vtkDataSet.h>
 #include <vtkPointSet.h>
 
@@ -29,6 +31,11 @@ GridDepth DepthFromGrid(const ParticleImageExecution& e,
     vtkDataSet* leaf = e.Sources[leafIndex];
     if (leaf->GetNumberOfCells() == 0)
     {
+      continue;
+    }
+    if (IsObliqueImage(leaf))
+    {
+      ++grid.ObliqueLeaves;
       continue;
     }
     SupportDepthResult depth;

@@ -23,6 +23,9 @@ struct GridDepth
   const char* From = "Points"; ///< field data ZMaxSource
   bool Failed = false;         ///< a Source leaf has no usable density: Error says why
   std::string Error;
+  /// Source leaves left out: image data with a direction matrix (their pixels take z_max
+  /// from the points; VTK's voxels cannot be intersected there).
+  int ObliqueLeaves = 0;
 };
 
 /// z_max from the Source's leaves of e (none: every pixel waits for the points), in

@@ -76,7 +76,8 @@ bool ParticleImageRun::BeginLocal(const ParticleImageExecution& e,
   this->FromGrid = std::move(grid.ZMax);
   this->FromPoints.assign(e.Pixels, -INFINITY);
   this->SupportCells = grid.SupportCells;
-  this->ZMaxFrom = grid.From;
+  this->ZMaxFrom = grid.ObliqueLeaves > 0 && grid.SupportCells == 0 ? "Points" : grid.From;
+  this->ObliqueSources = grid.ObliqueLeaves;
   error = grid.Error;
   return !grid.Failed;
 }

@@ -40,6 +40,7 @@ public:
   PointTally Tally;               ///< this rank's points, all passes, and those left out
   std::int64_t SupportCells = -1;
   const char* ZMaxFrom = nullptr;
+  int ObliqueSources = 0; ///< Source leaves left out of z_max from the grid (oblique images)
 
   /// Per-pixel working space of one execution, kept with its memory between runs.
   struct ScratchBuffers

@@ -489,6 +489,13 @@ bool vtkParticleImageAccumulator::BeginRun(vtkExecution& e, metropolis::RankChec
     vtkErrorMacro(<< error);
     return false;
   }
+  if (first && run.ObliqueSources > 0)
+  {
+    vtkWarningMacro(<< run.ObliqueSources
+                    << " Source leaves are image data with a direction matrix, whose voxels "
+                       "VTK intersects as if axis-aligned: their pixels take z_max from the "
+                       "points instead.");
+  }
   if (e.Controller && !checkpoint.Pass(false))
   {
     return false;
