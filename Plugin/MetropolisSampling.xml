@@ -117,15 +117,15 @@
         <EnumerationDomain name="enum">
           <Entry value="0" text="Density"/>
           <Entry value="1" text="Opacity"/>
-          <Entry value="2" text="Opacity (unstructured mappers)"/>
+          <Entry value="2" text="UnstructuredOpacity"/>
         </EnumerationDomain>
         <Documentation>Density (the paper's): the curve's value is the density of
         points. Opacity: the curve is an opacity, read as the Volume representation reads
         the Color Map Editor's opacity: the density is the extinction
         -ln(1 - opacity) / Scalar Opacity Unit Distance, so that the Metropolis Image's
         EmissionAbsorption model draws the picture the Volume representation draws (use
-        PostClassification for the same interpolation as its ray casters). Opacity
-        (unstructured mappers): the opacity as the Volume representation reads it on
+        PostClassification for the same interpolation as its ray casters).
+        UnstructuredOpacity: the opacity as the Volume representation reads it on
         unstructured grids (projected tetrahedra, the unstructured ray caster), whose
         extinction is opacity / unit distance: a curve of 0.63 there looks like 0.47 on
         image data.</Documentation>
