@@ -17,13 +17,6 @@
 #include <vtkStructuredGrid.h>
 #include <vtkUnstructuredGrid.h>
 
-
-
-
-
-
-
-
 namespace metropolis
 {
 

@@ -4,9 +4,9 @@
 #ifndef MetropolisPipelineHelpers_h
 #define MetropolisPipelineHelpers_h
 
-#include <vtkSmartPointer.h>
 #include <functional>
 #include <utility>
+#include <vtkSmartPointer.h>
 
 class vtkAlgorithmOutput;
 class vtkDataObject;

@@ -33,11 +33,11 @@ struct SetUpOptions
   std::vector<std::array<double, 4>> Nodes; ///< (x, y, midpoint, sharpness)
   int Clamping = 1;                         ///< vtkPiecewiseFunction::GetClamping
   bool PostClassified = false;              ///< Classification POST_CLASSIFICATION
-  bool Opacity = false;                     ///< TransferFunctionMode OPACITY or UNSTRUCTURED_OPACITY
-  bool LinearOpacity = false;               ///< TransferFunctionMode UNSTRUCTURED_OPACITY
-  double UnitDistance = 1.0;                ///< ScalarOpacityUnitDistance (Opacity)
-  double MaximumOpacity = 0.999;            ///< MaximumOpacity (Opacity)
-  int ScalarComponent = -1;                 ///< -1: the magnitude
+  bool Opacity = false;          ///< TransferFunctionMode OPACITY or UNSTRUCTURED_OPACITY
+  bool LinearOpacity = false;    ///< TransferFunctionMode UNSTRUCTURED_OPACITY
+  double UnitDistance = 1.0;     ///< ScalarOpacityUnitDistance (Opacity)
+  double MaximumOpacity = 0.999; ///< MaximumOpacity (Opacity)
+  int ScalarComponent = -1;      ///< -1: the magnitude
   bool UseImageFastPath = true;
   bool UseTetrahedralFastPath = true;
   vtkAbstractCellLocator* Locator = nullptr; ///< the kind to build; null: static
@@ -73,8 +73,8 @@ struct SetUpOptions
       this->HasTransferFunction == o.HasTransferFunction &&
       (!this->HasTransferFunction || (this->Nodes == o.Nodes && this->Clamping == o.Clamping));
     const bool sameMode = this->Opacity == o.Opacity && this->LinearOpacity == o.LinearOpacity &&
-      (!this->Opacity ||
-        (this->UnitDistance == o.UnitDistance && this->MaximumOpacity == o.MaximumOpacity));
+                          (!this->Opacity || (this->UnitDistance == o.UnitDistance &&
+                                               this->MaximumOpacity == o.MaximumOpacity));
     return sameFunction && sameMode && this->PostClassified == o.PostClassified &&
            this->ScalarComponent == o.ScalarComponent &&
            this->UseImageFastPath == o.UseImageFastPath &&

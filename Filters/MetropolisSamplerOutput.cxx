@@ -89,8 +89,9 @@ void AddCloudFigures(const SamplerExecution& e, const CloudFigures& f, vtkFieldD
   // value itself, the default, whose output stays as it was).
   if (e.Options.SetUp.Opacity)
   {
-    AddString(
-      fd, "TransferFunctionMode", e.Options.SetUp.LinearOpacity ? "UnstructuredOpacity" : "Opacity");
+    AddString(fd,
+      "TransferFunctionMode",
+      e.Options.SetUp.LinearOpacity ? "UnstructuredOpacity" : "Opacity");
     AddScalar(fd, "ScalarOpacityUnitDistance", e.Options.SetUp.UnitDistance);
     AddScalar(fd, "MaximumOpacity", e.Options.SetUp.MaximumOpacity);
   }

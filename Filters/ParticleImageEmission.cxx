@@ -78,8 +78,8 @@ EmissionAbsorptionImage CompositeExecution(const ParticleImageExecution& e,
             if (shaded)
             {
               // The shaded colour (white points shaded too), as bytes like the colours.
-              key = PackColor(colors ? colors.At(i)
-                                     : e.Shading.Shade(glm::dvec3(1.0), part.Normals + 3 * i));
+              key = PackColor(
+                colors ? colors.At(i) : e.Shading.Shade(glm::dvec3(1.0), part.Normals + 3 * i));
             }
             else if (colors)
             {
@@ -131,7 +131,8 @@ void CompositeOverRanks(vtkMultiProcessController* controller, EmissionAbsorptio
     {
       for (int a = 0; a < 3; ++a)
       {
-        layer.Color[3 * p + static_cast<std::size_t>(a)] = from[5 * p + static_cast<std::size_t>(a)];
+        layer.Color[3 * p + static_cast<std::size_t>(a)] =
+          from[5 * p + static_cast<std::size_t>(a)];
       }
       layer.Alpha[p] = from[5 * p + 3];
       layer.Front[p] = from[5 * p + 4];

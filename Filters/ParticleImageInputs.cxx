@@ -193,9 +193,9 @@ const float* NormalsOf(const PointLeaf& part)
 {
   auto* normals = vtkFloatArray::SafeDownCast(part.Data->GetPointData()->GetArray("Normals"));
   return normals && normals->GetNumberOfTuples() == part.Size &&
-      normals->GetNumberOfComponents() == 3
-    ? normals->GetPointer(0)
-    : nullptr;
+             normals->GetNumberOfComponents() == 3
+           ? normals->GetPointer(0)
+           : nullptr;
 }
 
 /// A Source must hold cells: it is there to find z_max (and the plane) from. (Under MPI a

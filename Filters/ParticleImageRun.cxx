@@ -232,7 +232,9 @@ PointTally ParticleImageRun::ReduceOverRanks(const ParticleImageExecution& e)
     double share = this->LargestShare;
     e.Controller->AllReduce(&this->LargestShare, &share, 1, vtkCommunicator::MAX_OP);
     this->LargestShare = share;
-    const std::uint64_t local[3] = { this->Tally.Points, this->Tally.Outside, this->Tally.Occluded };
+    const std::uint64_t local[3] = {
+      this->Tally.Points, this->Tally.Outside, this->Tally.Occluded
+    };
     std::uint64_t total[3] = { 0, 0, 0 };
     e.Controller->AllReduce(local, total, 3, vtkCommunicator::SUM_OP);
     return PointTally{ total[0], total[1], total[2] };

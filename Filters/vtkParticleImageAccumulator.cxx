@@ -458,9 +458,8 @@ bool vtkParticleImageAccumulator::SetUpExecution(vtkInformationVector** inputVec
   vtkImageData* occluder =
     this->GetNumberOfInputConnections(2) > 0 ? vtkImageData::GetData(inputVector[2], 0) : nullptr;
   if (!this->CheckParameters() || !this->GatherInputs(input, source, e) ||
-      !this->CheckEmission(e) ||
-      !this->SetUpPlane(outInfo, e) || !this->CheckPass(e.Meta, this->NumberOfPasses) ||
-      !this->GatherOccluder(occluder, e))
+      !this->CheckEmission(e) || !this->SetUpPlane(outInfo, e) ||
+      !this->CheckPass(e.Meta, this->NumberOfPasses) || !this->GatherOccluder(occluder, e))
   {
     return false;
   }
@@ -524,7 +523,8 @@ void vtkParticleImageAccumulator::FinishImage(const vtkExecution& e, vtkImageDat
   }
   if (this->RenderingModel == EMISSION_ABSORPTION && run.LargestShare > 1.0)
   {
-    vtkWarningMacro("EmissionAbsorption: each point stands for an optical depth of "
+    vtkWarningMacro(
+      "EmissionAbsorption: each point stands for an optical depth of "
       << run.LargestShare
       << " in a pixel, more than 1: too few points for this image (each absorbs all the "
          "light that reaches it), so the picture is too opaque where points fall and too "

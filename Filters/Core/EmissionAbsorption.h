@@ -53,8 +53,8 @@
 #include <functional>
 #include <limits>
 #include <memory>
-#include <utility>
 #include <numeric>
+#include <utility>
 #include <vector>
 
 namespace metropolis
@@ -238,7 +238,7 @@ EmissionAbsorptionImage CompositePoints(const ImagePlane& plane,
     for (const std::uint64_t* it = first; it != last; ++it)
     {
       color += glm::dvec3(colorOf(static_cast<std::uint32_t>(*it & 0xFFFFFFFFu))) *
-        (absorption * transmittance);
+               (absorption * transmittance);
       transmittance *= 1.0 - absorption;
     }
     for (int a = 0; a < 3; ++a)
@@ -329,7 +329,7 @@ void CompositeLayers(std::size_t layers,
 inline std::uint32_t PackColor(const unsigned char* rgb)
 {
   return static_cast<std::uint32_t>(rgb[0]) | (static_cast<std::uint32_t>(rgb[1]) << 8) |
-    (static_cast<std::uint32_t>(rgb[2]) << 16);
+         (static_cast<std::uint32_t>(rgb[2]) << 16);
 }
 /// A colour in [0, 1] rounded to bytes and packed.
 inline std::uint32_t PackColor(const glm::dvec3& c)
@@ -337,7 +337,8 @@ inline std::uint32_t PackColor(const glm::dvec3& c)
   unsigned char rgb[3];
   for (int k = 0; k < 3; ++k)
   {
-    rgb[k] = static_cast<unsigned char>(std::floor(255.0 * std::min(std::max(c[k], 0.0), 1.0) + 0.5));
+    rgb[k] =
+      static_cast<unsigned char>(std::floor(255.0 * std::min(std::max(c[k], 0.0), 1.0) + 0.5));
   }
   return PackColor(rgb);
 }

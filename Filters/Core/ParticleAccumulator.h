@@ -18,8 +18,8 @@ namespace metropolis
 
 enum class RenderingModel
 {
-  XRay,                ///< eq. 4: C_p = N_p I_max / N_max
-  Illuminant,          ///< eq. 5: c_p = (1/N_p) sum rho_j
+  XRay,                 ///< eq. 4: C_p = N_p I_max / N_max
+  Illuminant,           ///< eq. 5: c_p = (1/N_p) sum rho_j
   AttenuatedIlluminant, ///< eqs. 6-7: c_p = sum w rho / sum w, w = a / ((z_max - z)^2 + a)
   EmissionAbsorption    ///< a volume ray caster's integral, rho the extinction
                         ///< (EmissionAbsorption.h; not formed from PixelSums)

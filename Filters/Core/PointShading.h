@@ -28,9 +28,9 @@ struct PointShading
   /// The shaded colour of colour c (RGB in [0, 1]) at a point of normal n (unit or zero).
   glm::dvec3 Shade(const glm::dvec3& c, const float* n) const
   {
-    const double d =
-      std::abs(static_cast<double>(n[0]) * this->Light.x + static_cast<double>(n[1]) * this->Light.y +
-        static_cast<double>(n[2]) * this->Light.z);
+    const double d = std::abs(static_cast<double>(n[0]) * this->Light.x +
+                              static_cast<double>(n[1]) * this->Light.y +
+                              static_cast<double>(n[2]) * this->Light.z);
     const double specular =
       this->Specular > 0.0 && d > 0.0 ? this->Specular * std::pow(d, this->SpecularPower) : 0.0;
     const glm::dvec3 shaded = c * (this->Ambient + this->Diffuse * d) + glm::dvec3(specular);

@@ -72,9 +72,9 @@ private:
   double Value(double x) const; ///< the piecewise function itself
   double ExtinctionOf(double alpha) const
   {
-    return this->Linear
-      ? std::max(alpha, 0.0) / this->UnitDistance
-      : -std::log1p(-std::min(std::max(alpha, 0.0), this->MaximumOpacity)) / this->UnitDistance;
+    return this->Linear ? std::max(alpha, 0.0) / this->UnitDistance
+                        : -std::log1p(-std::min(std::max(alpha, 0.0), this->MaximumOpacity)) /
+                            this->UnitDistance;
   }
 
   std::vector<TransferFunctionNode> Nodes;

@@ -65,8 +65,11 @@ void pqMetropolisRefinementBehavior::shutdown() {}
 
 void pqMetropolisRefinementBehavior::viewAdded(pqView* view)
 {
-  QObject::connect(
-    view, &pqView::endRender, this, &pqMetropolisRefinementBehavior::rendered, Qt::UniqueConnection);
+  QObject::connect(view,
+    &pqView::endRender,
+    this,
+    &pqMetropolisRefinementBehavior::rendered,
+    Qt::UniqueConnection);
 }
 
 void pqMetropolisRefinementBehavior::rendered()
@@ -75,11 +78,14 @@ void pqMetropolisRefinementBehavior::rendered()
   if (view && Refining(view))
   {
     // The next step once the event loop is idle (pqView::render coalesces requests).
-    QTimer::singleShot(0, view, [view]() {
-      if (view)
+    QTimer::singleShot(0,
+      view,
+      [view]()
       {
-        view->render();
-      }
-    });
+        if (view)
+        {
+          view->render();
+        }
+      });
   }
 }

@@ -9,12 +9,12 @@
 #include <vtkAlgorithm.h>
 #include <vtkAlgorithmOutput.h>
 #include <vtkCamera.h>
+#include <vtkCommunicator.h>
 #include <vtkCompositeDataSet.h>
 #include <vtkDataArray.h>
 #include <vtkDataObjectTreeIterator.h>
-#include <vtkFieldData.h>
-#include <vtkCommunicator.h>
 #include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
 #include <vtkImageData.h>
 #include <vtkInformation.h>
 #include <vtkInformationVector.h>
@@ -458,7 +458,8 @@ bool vtkMetropolisImageRepresentation::DistributedRender() const
   vtkMultiProcessController* controller = vtkMultiProcessController::GetGlobalController();
   const auto type = vtkProcessModule::GetProcessType();
   const bool server = type == vtkProcessModule::PROCESS_SERVER ||
-    type == vtkProcessModule::PROCESS_BATCH || type == vtkProcessModule::PROCESS_RENDER_SERVER;
+                      type == vtkProcessModule::PROCESS_BATCH ||
+                      type == vtkProcessModule::PROCESS_RENDER_SERVER;
   if (!view || !server || !controller || controller->GetNumberOfProcesses() < 2)
   {
     return false;
@@ -520,8 +521,7 @@ bool vtkMetropolisImageRepresentation::RenderPicture(vtkRenderer* renderer)
   return true;
 }
 
-void vtkMetropolisImageRepresentation::ShareFrame(
-  vtkMultiProcessController* controller,
+void vtkMetropolisImageRepresentation::ShareFrame(vtkMultiProcessController* controller,
   ViewFrame& frame)
 {
   vtkInternals& in = *this->Internals;
@@ -585,9 +585,9 @@ bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
   const std::array<double, 15> key = PictureKey(frame, data, this->Grid);
   // The same camera, viewport, data, settings and geometry in front: the same picture.
   int changed = in.Valid && key == in.Key && this->SettingsTime() == in.SettingsTime &&
-      in.Depth == in.PictureDepth
-    ? 0
-    : 1;
+                    in.Depth == in.PictureDepth
+                  ? 0
+                  : 1;
   if (controller)
   {
     // The ranks' keys differ (modification times are per process): all form the picture
@@ -599,7 +599,8 @@ bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
   // Refinement: the same picture with fewer steps in it than asked for takes the next step
   // (the ranks take their steps together: every rank renders every frame).
   const int steps = this->RefinementSteps;
-  const bool refining = steps > 1 && !frame.Interactive && vtkPolyData::SafeDownCast(data) &&
+  const bool refining =
+    steps > 1 && !frame.Interactive && vtkPolyData::SafeDownCast(data) &&
     this->Accumulator->GetRenderingModel() == vtkParticleImageAccumulator::EMISSION_ABSORPTION;
   if (!changed && !(refining && in.Step < steps))
   {
@@ -610,7 +611,7 @@ bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
     in.Step = 0;
   }
   const bool subset = !refining && frame.Interactive && this->InteractivePoints > 0 &&
-    total > this->InteractivePoints && vtkPolyData::SafeDownCast(data);
+                      total > this->InteractivePoints && vtkPolyData::SafeDownCast(data);
   vtkSmartPointer<vtkDataObject> points = this->ColoredPoints(data);
   vtkIdType used = subset ? this->InteractivePoints : total;
   if (refining)
@@ -758,10 +759,10 @@ bool vtkMetropolisImageRepresentation::FillPicture(vtkImageData* image, const in
   const double* alpha = opacity->GetPointer(0);
   const unsigned char* colour = rgb ? rgb->GetPointer(0) : nullptr;
   const double scale = 255.0 / std::max(this->Accumulator->GetMaximumIntensity(), 1e-300);
-  auto* emitted = this->Accumulator->GetRenderingModel() ==
-      vtkParticleImageAccumulator::EMISSION_ABSORPTION
-    ? vtkDoubleArray::SafeDownCast(image->GetPointData()->GetArray("ColorEstimate"))
-    : nullptr;
+  auto* emitted =
+    this->Accumulator->GetRenderingModel() == vtkParticleImageAccumulator::EMISSION_ABSORPTION
+      ? vtkDoubleArray::SafeDownCast(image->GetPointData()->GetArray("ColorEstimate"))
+      : nullptr;
   if (emitted)
   {
     // The ray caster's picture, already premultiplied: C and Alpha as bytes.
@@ -771,7 +772,8 @@ bool vtkMetropolisImageRepresentation::FillPicture(vtkImageData* image, const in
       unsigned char* o = out + 4 * p;
       for (int k = 0; k < 3; ++k)
       {
-        o[k] = static_cast<unsigned char>(std::min(1.0, std::max(0.0, color[3 * p + k])) * 255.0 + 0.5);
+        o[k] =
+          static_cast<unsigned char>(std::min(1.0, std::max(0.0, color[3 * p + k])) * 255.0 + 0.5);
       }
       o[3] = static_cast<unsigned char>(std::min(1.0, std::max(0.0, alpha[p])) * 255.0 + 0.5);
     }

@@ -79,8 +79,8 @@ public:
   ///@{
   /// The accumulator's settings (vtkParticleImageAccumulator): XRAY (0), ILLUMINANT (1),
   /// ATTENUATED_ILLUMINANT (2, default) or EMISSION_ABSORPTION (3: the ray casters'
-  /// picture, its colour and alpha blended as they are); a; I_max; the points' colours (RGB) when they
-  /// carry them.
+  /// picture, its colour and alpha blended as they are); a; I_max; the points' colours (RGB) when
+  /// they carry them.
   void SetRenderingModel(int model);
   int GetRenderingModel();
   void SetAttenuationA(double a);

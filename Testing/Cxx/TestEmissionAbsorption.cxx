@@ -116,8 +116,7 @@ metropolis::EmissionAbsorptionImage Picture(double sigma, std::uint64_t n, std::
   const std::vector<glm::dvec3> x = Draws(n, seed);
   const double mass = sigma * 4.0 * 3.0 * L;
   const metropolis::ImagePlane plane = Plane();
-  const double a =
-    metropolis::PointAbsorption(metropolis::OpticalDepthPerPoint(plane, mass, n));
+  const double a = metropolis::PointAbsorption(metropolis::OpticalDepthPerPoint(plane, mass, n));
   return metropolis::CompositePoints(plane, x.size(), EachOf(x), ColorOfPoint(x), a);
 }
 
@@ -193,8 +192,8 @@ TEST(EmissionAbsorption, MeanIsTheExactIntegral)
       const PixelStatistics st = Statistics(
         values[q].size(), [&](std::size_t i) { return values[q][i]; }, expected[q]);
       std::cout << "tau " << tau << " " << names[q] << ": mean " << st.Mean << ", exact "
-                << expected[q] << ", sliced " << naive[q] << ", standard error "
-                << st.StandardError << std::endl;
+                << expected[q] << ", sliced " << naive[q] << ", standard error " << st.StandardError
+                << std::endl;
       EXPECT_NEAR(st.Mean, expected[q], 5.0 * st.StandardError + 1e-15)
         << "tau " << tau << " " << names[q];
       if (tau >= 1.0 && q < 3)
@@ -254,7 +253,8 @@ TEST(EmissionAbsorption, OneColourGivesItsColourTimesTheOpacity)
   const glm::dvec3 c(0.3, 0.6, 0.9);
   const double a = metropolis::PointAbsorption(metropolis::OpticalDepthPerPoint(plane, mass, n));
   EXPECT_NEAR(a, 0.03, 1e-15);
-  const metropolis::EmissionAbsorptionImage image = metropolis::CompositePoints(plane, x.size(), EachOf(x), [&c](std::uint32_t) { return c; }, a);
+  const metropolis::EmissionAbsorptionImage image = metropolis::CompositePoints(
+    plane, x.size(), EachOf(x), [&c](std::uint32_t) { return c; }, a);
   std::vector<std::uint64_t> counts(image.Alpha.size(), 0);
   for (const glm::dvec3& p : x)
   {
@@ -275,8 +275,8 @@ TEST(EmissionAbsorption, OneColourGivesItsColourTimesTheOpacity)
   metropolis::CompositeScratch scratch;
   const metropolis::EmissionAbsorptionImage threaded = metropolis::CompositePoints(
     plane, many.size(), EachOf(many), ColorOfPoint(many), a, nullptr, 3, &scratch);
-  const metropolis::EmissionAbsorptionImage serial =
-    metropolis::CompositePoints(plane, many.size(), EachOf(many), ColorOfPoint(many), a, nullptr, 1);
+  const metropolis::EmissionAbsorptionImage serial = metropolis::CompositePoints(
+    plane, many.size(), EachOf(many), ColorOfPoint(many), a, nullptr, 1);
   EXPECT_EQ(threaded.Points, many.size());
   EXPECT_EQ(threaded.Color, serial.Color);
   EXPECT_EQ(threaded.Alpha, serial.Alpha);
@@ -306,13 +306,13 @@ TEST(EmissionAbsorption, PassesAveragedKeepTheMeanAndTheNoise)
     whole.insert(whole.end(), one.Alpha.begin(), one.Alpha.end());
   }
   const double mean = MultinomialMean(sigma, n / passes).Alpha;
-  const PixelStatistics a =
-    Statistics(averaged.size(), [&](std::size_t i) { return averaged[i]; }, mean);
+  const PixelStatistics a = Statistics(
+    averaged.size(), [&](std::size_t i) { return averaged[i]; }, mean);
   const PixelStatistics w = Statistics(
     whole.size(), [&](std::size_t i) { return whole[i]; }, MultinomialMean(sigma, n).Alpha);
   std::cout << "passes averaged: mean " << a.Mean << " (exact " << mean << ", SE "
-            << a.StandardError << "), RMS " << a.RmsAbout << "; one pass of all: RMS "
-            << w.RmsAbout << std::endl;
+            << a.StandardError << "), RMS " << a.RmsAbout << "; one pass of all: RMS " << w.RmsAbout
+            << std::endl;
   EXPECT_NEAR(a.Mean, mean, 5.0 * a.StandardError);
   // 1920 columns each: an RMS has a relative spread of about 1 / sqrt(3840) = 0.016; the
   // derived ratio of the two noises is sqrt((e^{tau P Delta} - 1) / (P (e^{tau Delta} - 1)))
@@ -390,7 +390,8 @@ TEST(EmissionAbsorption, OccluderHidesWhatIsBehindIt)
     }
   }
   const double a = metropolis::PointAbsorption(metropolis::OpticalDepthPerPoint(plane, 36.0, n));
-  const metropolis::EmissionAbsorptionImage seen = metropolis::CompositePoints(plane, x.size(), EachOf(x), ColorOfPoint(x), a, occluder.data());
+  const metropolis::EmissionAbsorptionImage seen =
+    metropolis::CompositePoints(plane, x.size(), EachOf(x), ColorOfPoint(x), a, occluder.data());
   const metropolis::EmissionAbsorptionImage expected =
     metropolis::CompositePoints(plane, visible.size(), EachOf(visible), ColorOfPoint(visible), a);
   EXPECT_EQ(seen.Occluded, hidden);

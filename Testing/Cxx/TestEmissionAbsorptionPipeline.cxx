@@ -111,9 +111,9 @@ Medium MakeMedium(double unitDistance, bool linear = false)
     nodes.push_back({ n[0], n[1], 0.5, 0.0 });
   }
   metropolis::TransferFunction opacity(nodes, true);
-  return Medium{ linear
-      ? metropolis::TransferFunction::LinearExtinction(opacity, unitDistance)
-      : metropolis::TransferFunction::Extinction(opacity, unitDistance, MaximumOpacity) };
+  return Medium{ linear ? metropolis::TransferFunction::LinearExtinction(opacity, unitDistance)
+                        : metropolis::TransferFunction::Extinction(
+                            opacity, unitDistance, MaximumOpacity) };
 }
 
 struct Scene
@@ -258,8 +258,8 @@ TEST(EmissionAbsorptionPipeline, PicturesAgreeWithTheExactIntegralWithinTheDeriv
       for (int k = 0; k < 3; ++k)
       {
         const std::size_t i = 3 * p + static_cast<std::size_t>(k);
-        squares[k] += 0.5 * (std::pow(color[0][i] - ref.Color[i], 2) +
-                              std::pow(color[1][i] - ref.Color[i], 2));
+        squares[k] +=
+          0.5 * (std::pow(color[0][i] - ref.Color[i], 2) + std::pow(color[1][i] - ref.Color[i], 2));
         halves[k] += 0.5 * std::pow(color[0][i] - color[1][i], 2);
       }
     }
@@ -460,8 +460,9 @@ TEST(EmissionAbsorptionPipeline, ShadedPicturesAgreeWithTheShadedIntegral)
   accumulator->SetAmbient(0.2);
   accumulator->SetDiffuse(0.8);
 
-  std::vector<metropolis::TransferFunctionNode> nodes = { { 0.125, 0.0, 0.5, 0.0 },
-    { 0.8, 0.4, 0.5, 0.0 }, { 3.375, 0.9, 0.5, 0.0 } };
+  std::vector<metropolis::TransferFunctionNode> nodes = {
+    { 0.125, 0.0, 0.5, 0.0 }, { 0.8, 0.4, 0.5, 0.0 }, { 3.375, 0.9, 0.5, 0.0 }
+  };
   const Medium medium{ metropolis::TransferFunction::Extinction(
                          metropolis::TransferFunction(nodes, true), 0.5, MaximumOpacity),
     Product };
@@ -479,8 +480,8 @@ TEST(EmissionAbsorptionPipeline, ShadedPicturesAgreeWithTheShadedIntegral)
       settings,
       [&light](double, const glm::dvec3& x)
       {
-        const glm::dvec3 g((x.y + 0.5) * (x.z + 0.5), (x.x + 0.5) * (x.z + 0.5),
-          (x.x + 0.5) * (x.y + 0.5));
+        const glm::dvec3 g(
+          (x.y + 0.5) * (x.z + 0.5), (x.x + 0.5) * (x.z + 0.5), (x.x + 0.5) * (x.y + 0.5));
         const double d = std::abs(glm::dot(-glm::normalize(g), light));
         return glm::dvec3(std::floor(255.0 * (0.2 + 0.8 * d) + 0.5) / 255.0);
       });
@@ -501,7 +502,8 @@ TEST(EmissionAbsorptionPipeline, ShadedPicturesAgreeWithTheShadedIntegral)
   double squares = 0.0, halves = 0.0, off = 0.0, sideways = 0.0;
   for (std::size_t i = 0; i < ref.Color.size(); ++i)
   {
-    squares += 0.5 * (std::pow(color[0][i] - ref.Color[i], 2) + std::pow(color[1][i] - ref.Color[i], 2));
+    squares +=
+      0.5 * (std::pow(color[0][i] - ref.Color[i], 2) + std::pow(color[1][i] - ref.Color[i], 2));
     halves += 0.5 * std::pow(color[0][i] - color[1][i], 2);
     off += std::pow(unshaded[i] - ref.Color[i], 2);
     sideways += 0.5 * (std::pow(color[0][i] - side_lit.Color[i], 2) +

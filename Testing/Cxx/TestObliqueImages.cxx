@@ -92,8 +92,8 @@ vtkSmartPointer<vtkPolyData> Sample(vtkDataSet* data, bool independent)
   return out;
 }
 
-const double Rotated[9] = { 0.8, -0.6, 0.0, 0.6, 0.8, 0.0, 0.0, 0.0, 1.0 };    // 36.9 deg about z
-const double Permuted[9] = { 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0 };   // axes cycled
+const double Rotated[9] = { 0.8, -0.6, 0.0, 0.6, 0.8, 0.0, 0.0, 0.0, 1.0 };      // 36.9 deg about z
+const double Permuted[9] = { 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 1.0, 0.0, 0.0 };      // axes cycled
 const double Oblique[9] = { 0.36, 0.48, -0.8, -0.8, 0.6, 0.0, 0.48, 0.64, 0.6 }; // a rotation
 
 } // namespace
@@ -151,7 +151,8 @@ TEST(ObliqueImages, AccumulatorTakesZMaxFromThePointsWithAWarning)
   int warnings = 0;
   vtkNew<vtkCallbackCommand> count;
   count->SetClientData(&warnings);
-  count->SetCallback([](vtkObject*, unsigned long, void* data, void*) { ++*static_cast<int*>(data); });
+  count->SetCallback(
+    [](vtkObject*, unsigned long, void* data, void*) { ++*static_cast<int*>(data); });
   accumulator->AddObserver(vtkCommand::WarningEvent, count);
   accumulator->Update();
   EXPECT_EQ(warnings, 1);
