@@ -186,7 +186,49 @@ DataSetDensity::Cursor DataSetDensity::NewCursor() const
   cursor.TetraIds = vtkSmartPointer<vtkIdList>::New();
   cursor.TetraPoints = vtkSmartPointer<vtkPoints>::New();
   cursor.TetraPoints->SetDataTypeToDouble();
+  cursor.Candidates = vtkSmartPointer<vtkIdList>::New();
   return cursor;
+}
+
+namespace
+{
+double SmallestWeight(const std::vector<double>& weights, vtkIdType n)
+{
+  return n > 0 ? *std::min_element(weights.begin(), weights.begin() + n) : -INFINITY;
+}
+} // namespace
+
+vtkIdType DataSetDensity::MostInside(double p[3], vtkIdType found, Cursor& cursor) const
+{
+  const double e = 1e-9 * (1.0 + std::abs(p[0]) + std::abs(p[1]) + std::abs(p[2]));
+  double box[6] = { p[0] - e, p[0] + e, p[1] - e, p[1] + e, p[2] - e, p[2] + e };
+  this->Locator->FindCellsWithinBounds(box, cursor.Candidates);
+  vtkIdType best = found;
+  double bestWeight = SmallestWeight(cursor.Weights, cursor.Cell->GetNumberOfPoints());
+  double pcoords[3], dist2;
+  int subId = 0;
+  for (vtkIdType k = 0; k < cursor.Candidates->GetNumberOfIds(); ++k)
+  {
+    const vtkIdType id = cursor.Candidates->GetId(k);
+    if (id == found)
+    {
+      continue;
+    }
+    this->Data->GetCell(id, cursor.Cell);
+    if (cursor.Cell->GetCellDimension() == 3 &&
+        cursor.Cell->EvaluatePosition(p, nullptr, subId, pcoords, dist2, cursor.Weights.data()) >= 0)
+    {
+      const double w = SmallestWeight(cursor.Weights, cursor.Cell->GetNumberOfPoints());
+      if (w > bestWeight)
+      {
+        bestWeight = w;
+        best = id;
+      }
+    }
+  }
+  this->Data->GetCell(best, cursor.Cell);
+  cursor.Cell->EvaluatePosition(p, nullptr, subId, pcoords, dist2, cursor.Weights.data());
+  return best;
 }
 
 void DataSetDensity::LoadCell(vtkIdType cell, Cursor& cursor) const
@@ -226,6 +268,12 @@ bool DataSetDensity::Evaluate(const glm::dvec3& x, Cursor& cursor, Evaluation& e
     {
       cursor.CellId = -1;
       return false;
+    }
+    // Outside the cell by more than rounding: the point may lie in a neighbour, whose own
+    // interpolant (not this one's extrapolated) is the field there.
+    if (SmallestWeight(cursor.Weights, cursor.Cell->GetNumberOfPoints()) < -1e-12)
+    {
+      found = this->MostInside(p, found, cursor);
     }
     cursor.CellId = found;
     cursor.Cell->GetBounds(cursor.Bounds);

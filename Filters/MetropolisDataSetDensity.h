@@ -40,12 +40,18 @@ public:
     std::vector<double> Derivatives;
     vtkSmartPointer<vtkIdList> TetraIds;
     vtkSmartPointer<vtkPoints> TetraPoints;
+    vtkSmartPointer<vtkIdList> Candidates; ///< cells near a point the locator placed loosely
   };
 
   /// The locator must be built on data; both must outlive this object and stay unchanged.
   DataSetDensity(vtkDataSet* data, vtkAbstractCellLocator* locator, const DensityField& field);
 
   Cursor NewCursor() const;
+  /// Of the cells whose bounds hold p, the one p lies most inside (the largest smallest
+  /// interpolation weight), loaded into the cursor with its weights; `found` (the
+  /// locator's answer, which VTK's cells give up to 1e-3 outside their parametric range)
+  /// if none holds p better. Returns the cell.
+  vtkIdType MostInside(double p[3], vtkIdType found, Cursor& cursor) const;
   bool Evaluate(const glm::dvec3& x, Cursor& cursor, Evaluation& e) const;
 
   std::int64_t NumberOfCells() const;

@@ -99,6 +99,7 @@ if (unit_tests)
   metropolis_gtest(TestAccumulator VTK::RenderingCore VTK::FiltersCore)
   metropolis_gtest(TestEmissionAbsorptionPipeline VTK::RenderingCore)
   metropolis_gtest(TestObliqueImages VTK::RenderingCore)
+  metropolis_gtest(TestPointAttributes VTK::RenderingCore)
   target_include_directories(TestEmissionAbsorptionPipeline
     PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Reference")
   metropolis_gtest(TestExtremes)
