@@ -70,8 +70,32 @@ def occluder_source(depth):
         ScriptRequestInformation=_OCCLUDER_INFORMATION % (w - 1, h - 1))
 
 
+def reevaluated(points, sampler):
+    """A copy of the sampler's points whose Density and other point arrays are re-evaluated
+    at each point's position by VTK's own interpolation (vtkCompositeDataProbeFilter) of the
+    sampler's density field (port 1: the input's arrays and the pre-classified Density),
+    not taken from the points: a picture formed from them sees a wrong attribute (issue 29's
+    oracle). Pre-classified point data only (the default)."""
+    from vtkmodules.vtkFiltersCore import vtkCompositeDataProbeFilter
+    field = sm.Fetch(sampler, idx=1)
+    probe = vtkCompositeDataProbeFilter()
+    probe.SetInputData(points)
+    probe.SetSourceData(field)
+    probe.Update()
+    probed = probe.GetOutput()
+    copy = vtkPolyData()
+    copy.ShallowCopy(points)
+    for a in range(points.GetPointData().GetNumberOfArrays()):
+        name = points.GetPointData().GetArrayName(a)
+        array = probed.GetPointData().GetArray(name)
+        if name not in ('Colors', 'CompositeIndex') and array is not None:
+            copy.GetPointData().RemoveArray(name)
+            copy.GetPointData().AddArray(array)
+    return copy
+
+
 def expected_picture(sampler, display, view, make_accumulator=None, occluder=None,
-                     behind=None, details=None, grid=True):
+                     behind=None, details=None, grid=True, reevaluate=False):
     """(lit, rgb): the pixels the picture covers (h x w booleans) and the expected colours
     of the view there (h x w x 3 integers), for the display's model, colouring and the
     view's camera: the premultiplied picture over `behind` (what the view shows without the
@@ -79,18 +103,23 @@ def expected_picture(sampler, display, view, make_accumulator=None, occluder=Non
     constructor where LoadPlugin put it (paraview.simple's in the GUI). occluder: h x w
     depths of the opaque geometry in front (occluder_image). details: a dict that receives
     the image's arrays (Opacity, Estimate, Count where there) and its field data.
-    grid=False: z_max from the points, as a client that renders without the grid does."""
+    grid=False: z_max from the points, as a client that renders without the grid does.
+    reevaluate: the points' attributes re-evaluated at their positions (reevaluated)."""
     import metropolis_sampling
     array = display.ColorArrayName[1] if display.ColorArrayName else ''
     points = sm.Fetch(sampler)
+    if reevaluate:
+        points = reevaluated(points, sampler)
     producer = None
-    if array and array != 'Colors' and points.GetPointData().GetArray(array) is not None:
+    if reevaluate or (array and array != 'Colors' and
+                      points.GetPointData().GetArray(array) is not None):
         colored = vtkPolyData()
         colored.ShallowCopy(points)
-        table = display.LookupTable.GetClientSideObject()
-        colors = table.MapScalars(points.GetPointData().GetArray(array), 1, -1)
-        colors.SetName('Colors')
-        colored.GetPointData().AddArray(colors)
+        if array and array != 'Colors' and points.GetPointData().GetArray(array) is not None:
+            table = display.LookupTable.GetClientSideObject()
+            colors = table.MapScalars(points.GetPointData().GetArray(array), 1, -1)
+            colors.SetName('Colors')
+            colored.GetPointData().AddArray(colors)
         producer = simple.PVTrivialProducer()
         producer.GetClientSideObject().SetOutput(colored)
         points_input = producer

@@ -92,12 +92,26 @@ def compare(name, model):
     return shot
 
 
+def compare_reevaluated(name, shot):
+    """The screenshot against a reference whose points' attributes are re-evaluated at their
+    positions by VTK's interpolation (picture_reference.reevaluated): a wrong Density or
+    scalar on the points changes the picture. The points are floats, so the re-evaluated
+    values differ from the sampler's by the field's change over a float rounding (about
+    1e-7 of them): within one level of 255 on every pixel."""
+    lit, expected = expected_picture(sampler, display, view, ParticleImageAccumulator,
+                                     reevaluate=True)
+    worst = int(np.abs(shot - expected)[lit].max()) if lit.any() else 0
+    check(worst <= 1, '%s: drawn as the points re-evaluated at their positions give it (largest '
+          'difference %d levels)' % (name, worst))
+
+
 view.CameraParallelProjection = 1
 view.CameraPosition = [23.5, 23.5, 150.0]
 view.CameraFocalPoint = [23.5, 23.5, 23.5]
 view.CameraViewUp = [0, 1, 0]
 ResetCamera(view)
 first = compare('down-z', 'AttenuatedIlluminant')
+compare_reevaluated('down-z', first)
 runs = dict(executions)
 accumulations = info('NumberOfAccumulations')
 check(info('LastPointsUsed') == N, 'a still render uses all %d points' % N)
@@ -125,6 +139,7 @@ for model in ('XRay', 'Illuminant', 'EmissionAbsorption'):
 ColorBy(display, ('POINTS', 'Density'))
 for model in ('Illuminant', 'AttenuatedIlluminant', 'EmissionAbsorption', 'XRay'):
     shot = compare('coloured ' + model, model)
+    compare_reevaluated('coloured ' + model, shot)
     if model != 'XRay':
         check((shot[:, :, 0] != shot[:, :, 2]).any(), 'coloured %s: the picture has colour' % model)
 ColorBy(display, None)
