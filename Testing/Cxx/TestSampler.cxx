@@ -4,6 +4,8 @@
 // general path's densities; bad input is a clear error and the input is never touched.
 #include "SamplerTestHelpers.h"
 
+#include <vtkIdList.h>
+
 // A procedural regular grid (anisotropic spacing, origin off zero): 27 groups of cells
 // get the fraction of points their exact mass predicts; TotalMass equals the exact
 // integral (closed form per voxel) to rounding; SourceBounds are the input's bounds.
@@ -65,6 +67,52 @@ TEST(MetropolisPointSampler, GradedTetrahedraFollowTheExactMasses)
   std::cout << "tetrahedra: acceptance " << FieldValue(out, "AcceptanceRate") << ", ESS "
             << FieldValue(out, "EffectiveSampleSize") << ", h "
             << FieldValue(out, "CharacteristicCellSize") << "\n";
+}
+
+// The chains themselves on unequal cells (issue 29: Automatic draws independently on most
+// grids, so the chains' bias had a single catcher, TestPower): forced Metropolis on the
+// graded tetrahedra (cell volumes varying 12-fold along two axes), rho on two plateaus
+// tenfold apart (0.1 and 1, a steep ramp between). The cells wholly on each plateau and
+// those between are three groups whose counts must match their exact masses within the z
+// limit, with the chains' measured correlation: a chain that targets rho^1.05 or rho^0.95
+// moves the thin plateau's share by 0.1^(+-0.05), about 11%, several standard deviations.
+TEST(MetropolisPointSampler, ChainsOnGradedTetrahedraFollowTheExactMasses)
+{
+  auto grid = testdata::MakeGradedTetrahedra(10, 12.0, Smooth);
+  vtkDataArray* f = grid->GetPointData()->GetArray("f");
+  double range[2];
+  f->GetRange(range);
+  const double mid = 0.5 * (range[0] + range[1]), step = 0.05 * (range[1] - range[0]);
+  vtkNew<vtkPiecewiseFunction> plateaus;
+  plateaus->AddPoint(range[0], 0.1);
+  plateaus->AddPoint(mid - step, 0.1);
+  plateaus->AddPoint(mid + step, 1.0);
+  plateaus->AddPoint(range[1], 1.0);
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetTransferFunction(plateaus);
+  sampler->SetSamplingMethodToMetropolis();
+  sampler->SetNumberOfPoints(1500000);
+  sampler->SetSeed(9);
+  auto out = Sample(grid, sampler);
+  const auto masses = testdata::ExactCellMasses(
+    grid, [&](vtkIdType i) { return plateaus->GetValue(f->GetComponent(i, 0)); }, false);
+  // 0: every vertex on the thin plateau, 1: on the thick one, 2: between.
+  auto plateauOf = [&](vtkIdType cell)
+  {
+    vtkNew<vtkIdList> ids;
+    grid->GetCellPoints(cell, ids);
+    bool thin = true, thick = true;
+    for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+    {
+      const double v = f->GetComponent(ids->GetId(k), 0);
+      thin = thin && v <= mid - step;
+      thick = thick && v >= mid + step;
+    }
+    return thin ? 0 : (thick ? 1 : 2);
+  };
+  const auto check = testdata::CheckDistribution(out, 16, grid, masses, plateauOf, 3);
+  EXPECT_LT(check.MaxAbsZ, ZLimit) << check.Report();
+  std::cout << "chains on graded tetrahedra, two plateaus: " << check.Report() << "\n";
 }
 
 // The independent method draws exactly from rho with no correlation: on the regular grid
