@@ -28,7 +28,9 @@
 #include <vtkGenericCell.h>
 #include <vtkIdList.h>
 #include <vtkImageData.h>
+#include <vtkDataSetAttributes.h>
 #include <vtkMultiBlockDataSet.h>
+#include <vtkPartitionedDataSet.h>
 #include <vtkNew.h>
 #include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
@@ -195,6 +197,26 @@ std::vector<Case> Cases()
   const double shifted[3] = { 2.0, 0.0, 0.0 };
   blocks->SetBlock(1, testdata::MakeImage(dims, shifted, spacing, Field));
   cases.push_back({ "multiblock of two images", blocks });
+  auto partitions = vtkSmartPointer<vtkPartitionedDataSet>::New();
+  partitions->SetNumberOfPartitions(2);
+  partitions->SetPartition(0, testdata::MakeGradedTetrahedra(4, 3.0, Field));
+  partitions->SetPartition(1, testdata::MakeImage(dims, shifted, spacing, Field));
+  cases.push_back({ "partitioned: tetrahedra and an image", partitions });
+  // Ghost cells: a layer owned elsewhere and a hidden one carry no density; no point may
+  // lie in them (checked below).
+  auto ghosted = testdata::MakeImage(dims, origin, spacing, Field);
+  vtkNew<vtkUnsignedCharArray> ghosts;
+  ghosts->SetName(vtkDataSetAttributes::GhostArrayName());
+  ghosts->SetNumberOfTuples(ghosted->GetNumberOfCells());
+  for (vtkIdType cell = 0; cell < ghosted->GetNumberOfCells(); ++cell)
+  {
+    const vtkIdType i = cell % (dims[0] - 1), k = cell / ((dims[0] - 1) * (dims[1] - 1));
+    ghosts->SetValue(cell, i == 0 ? vtkDataSetAttributes::DUPLICATECELL
+        : k == dims[2] - 2    ? vtkDataSetAttributes::HIDDENCELL
+                              : 0);
+  }
+  ghosted->GetCellData()->AddArray(ghosts);
+  cases.push_back({ "image with ghost cells", ghosted });
   return cases;
 }
 
@@ -203,7 +225,14 @@ std::vector<Case> Cases()
 std::vector<vtkDataSet*> Leaves(vtkDataObject* data)
 {
   std::vector<vtkDataSet*> leaves;
-  if (auto* blocks = vtkMultiBlockDataSet::SafeDownCast(data))
+  if (auto* partitions = vtkPartitionedDataSet::SafeDownCast(data))
+  {
+    for (unsigned p = 0; p < partitions->GetNumberOfPartitions(); ++p)
+    {
+      leaves.push_back(partitions->GetPartition(p));
+    }
+  }
+  else if (auto* blocks = vtkMultiBlockDataSet::SafeDownCast(data))
   {
     for (unsigned b = 0; b < blocks->GetNumberOfBlocks(); ++b)
     {
@@ -223,6 +252,17 @@ struct Oracle
   vtkNew<vtkStaticCellLocator> Locator;
   vtkNew<vtkGenericCell> Cell;
   vtkNew<vtkIdList> Candidates;
+  vtkIdType Found = -1; ///< the cell of the last At
+  /// Whether the last At's cell is a ghost the sampler must not sample (owned elsewhere,
+  /// hidden or refined).
+  bool InGhost() const
+  {
+    vtkUnsignedCharArray* ghosts = this->Data->GetCellGhostArray();
+    return ghosts && this->Found >= 0 &&
+      (ghosts->GetValue(this->Found) &
+        (vtkDataSetAttributes::DUPLICATECELL | vtkDataSetAttributes::HIDDENCELL |
+          vtkDataSetAttributes::REFINEDCELL));
+  }
   std::vector<double> Weights = std::vector<double>(64);
   vtkDataArray* Scalars;
   bool CellData;
@@ -277,6 +317,7 @@ struct Oracle
     {
       return false;
     }
+    this->Found = cell;
     this->Data->GetCell(cell, this->Cell);
     if (this->CellData)
     {
@@ -355,7 +396,7 @@ TEST(PointAttributes, EveryPointCarriesTheFieldAtItsPosition)
             vtkUnsignedCharArray::SafeDownCast(points->GetPointData()->GetArray("Colors"));
           vtkDataArray* leafOf = points->GetPointData()->GetArray("CompositeIndex");
           ASSERT_TRUE(density && scalar && colors) << label;
-          int missing = 0, wrongDensity = 0, wrongScalar = 0, wrongColor = 0;
+          int missing = 0, wrongDensity = 0, wrongScalar = 0, wrongColor = 0, inGhosts = 0;
           double worst = 0.0;
           for (vtkIdType p = 0; p < points->GetNumberOfPoints(); ++p)
           {
@@ -370,6 +411,7 @@ TEST(PointAttributes, EveryPointCarriesTheFieldAtItsPosition)
               ++missing;
               continue;
             }
+            inGhosts += oracles[leaf]->InGhost() ? 1 : 0;
             const double ds = std::abs(scalar->GetComponent(p, 0) - s);
             const double dr = std::abs(density->GetComponent(p, 0) - rho);
             worst = std::max(worst, std::max(ds, dr));
@@ -386,6 +428,7 @@ TEST(PointAttributes, EveryPointCarriesTheFieldAtItsPosition)
             }
           }
           EXPECT_EQ(missing, 0) << label;
+          EXPECT_EQ(inGhosts, 0) << label;
           EXPECT_EQ(wrongScalar, 0) << label << " (worst difference " << worst << ")";
           EXPECT_EQ(wrongDensity, 0) << label << " (worst difference " << worst << ")";
           EXPECT_EQ(wrongColor, 0) << label;
