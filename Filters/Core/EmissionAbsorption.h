@@ -105,6 +105,16 @@ inline std::uint64_t DepthKey(double z, std::uint32_t key)
   return (static_cast<std::uint64_t>(bits) << 32) | key;
 }
 
+/// The depth (as the float DepthKey kept) of a DepthKey word.
+inline double DepthOfKey(std::uint64_t word)
+{
+  const std::uint32_t bits = static_cast<std::uint32_t>(word >> 32);
+  const std::uint32_t raw = (bits & 0x80000000u) ? (bits & 0x7FFFFFFFu) : ~bits;
+  float depth;
+  std::memcpy(&depth, &raw, sizeof depth);
+  return depth;
+}
+
 /// Working memory of CompositePoints, kept between calls by a caller that composites
 /// often (a render view's frames): its pages are touched once.
 struct CompositeScratch
@@ -123,15 +133,84 @@ struct CompositeScratch
   }
 };
 
+namespace detail
+{
+/// Where a point goes: its pixel, or Outside / Behind (the occluder hides it).
+constexpr std::int64_t Outside = -1;
+constexpr std::int64_t Behind = -2;
+inline std::int64_t PixelOf(const ImagePlane& plane,
+  const glm::dvec3& x,
+  const double* occluder,
+  double& z)
+{
+  const glm::dvec3 p = plane.Project(x);
+  const std::int64_t pixel = plane.Pixel(p);
+  z = p.z;
+  return pixel < 0 ? Outside : (occluder && p.z < occluder[pixel] ? Behind : pixel);
+}
+
+/// The counts per (thread, pixel) become each one's first slot, pixels in order and
+/// threads in order within a pixel; start[p] is pixel p's first slot. Returns the total.
+inline std::uint64_t SlotsFromCounts(std::vector<std::uint64_t>& counts,
+  int teams,
+  std::size_t pixels,
+  std::vector<std::uint64_t>& start)
+{
+  start.assign(pixels + 1, 0);
+  std::uint64_t total = 0;
+  for (std::size_t p = 0; p < pixels; ++p)
+  {
+    start[p] = total;
+    for (int t = 0; t < teams; ++t)
+    {
+      std::uint64_t& c = counts[static_cast<std::size_t>(t) * pixels + p];
+      const std::uint64_t here = c;
+      c = total;
+      total += here;
+    }
+  }
+  start[pixels] = total;
+  return total;
+}
+
+/// One pixel's points (DepthKey words) sorted nearest first and composited into pixel p.
+template<class ColorOf>
+void CompositePixel(std::uint64_t* first,
+  std::uint64_t* last,
+  ColorOf&& colorOf,
+  double absorption,
+  std::size_t p,
+  EmissionAbsorptionImage& image)
+{
+  // The viewer's side first: depth grows towards the viewer.
+  std::sort(first, last, std::greater<std::uint64_t>());
+  glm::dvec3 color(0.0);
+  double transmittance = 1.0;
+  for (const std::uint64_t* it = first; it != last; ++it)
+  {
+    color += glm::dvec3(colorOf(static_cast<std::uint32_t>(*it & 0xFFFFFFFFu))) *
+             (absorption * transmittance);
+    transmittance *= 1.0 - absorption;
+  }
+  for (std::size_t a = 0; a < 3; ++a)
+  {
+    image.Color[3 * p + a] = color[static_cast<int>(a)];
+  }
+  image.Alpha[p] = 1.0 - transmittance;
+  image.Front[p] = DepthOfKey(*first);
+}
+} // namespace detail
+
 /// Composites n points front to back in every pixel, each absorbing `absorption` (use
 /// PointAbsorption(OpticalDepthPerPoint(...))). forRange(begin, end, visit) must call
 /// visit(glm::dvec3 x, std::uint32_t key) for the points begin..end-1, in order, the same
-/// each time (each range is visited twice, from several threads at once); colorOf(key)
-/// gives the point's RGB (glm::dvec3), e.g. from packed bytes. Points behind
-/// occluder[pixel] (a smaller depth; nullptr: nothing) are left out. A pixel's points are
-/// sorted by (depth as a float, key), nearest first: the result depends neither on the
-/// points' order nor on the number of threads. Memory: 8 bytes a point, and a count per
-/// pixel and thread.
+/// each time (each range is visited twice, from several threads at once: once to count
+/// the pixels' points, once to place them, which costs a second projection instead of 4
+/// bytes a point); colorOf(key) gives the point's RGB (glm::dvec3), e.g. from packed
+/// bytes. Points behind occluder[pixel] (a smaller depth; nullptr: nothing) are left out. A
+/// pixel's points are sorted by (depth as a float, key), nearest first: the result depends
+/// neither on the points' order nor on the number of threads. Memory: 8 bytes a point, and
+/// a count per pixel and thread.
 template<class ForRange, class ColorOf>
 EmissionAbsorptionImage CompositePoints(const ImagePlane& plane,
   std::uint64_t n,
@@ -151,15 +230,14 @@ EmissionAbsorptionImage CompositePoints(const ImagePlane& plane,
   // Few points a thread are not worth a thread's counts.
   const int teams = static_cast<int>(std::max<std::uint64_t>(
     1, std::min<std::uint64_t>(static_cast<std::uint64_t>(std::max(threads, 1)), n / 65536)));
-  // The points by pixel (a counting sort over each thread's contiguous range): each slot
-  // holds a point's depth and key.
-  work.Counts.assign(static_cast<std::size_t>(teams) * pixels, 0);
-  std::uint64_t outside = 0, occluded = 0;
   auto rangeOf = [n, teams](int t)
   {
     return std::make_pair(n * static_cast<std::uint64_t>(t) / static_cast<std::uint64_t>(teams),
       n * static_cast<std::uint64_t>(t + 1) / static_cast<std::uint64_t>(teams));
   };
+  // The points by pixel (a counting sort over each thread's contiguous range).
+  work.Counts.assign(static_cast<std::size_t>(teams) * pixels, 0);
+  std::uint64_t outside = 0, occluded = 0;
 #pragma omp parallel for schedule(static, 1) num_threads(teams) reduction(+ : outside, occluded)
   for (int t = 0; t < teams; ++t)
   {
@@ -169,41 +247,27 @@ EmissionAbsorptionImage CompositePoints(const ImagePlane& plane,
       range.second,
       [&](const glm::dvec3& x, std::uint32_t)
       {
-        const glm::dvec3 p = plane.Project(x);
-        const std::int64_t pixel = plane.Pixel(p);
-        if (pixel < 0)
+        double z;
+        const std::int64_t pixel = detail::PixelOf(plane, x, occluder, z);
+        if (pixel >= 0)
+        {
+          ++counts[pixel];
+        }
+        else if (pixel == detail::Outside)
         {
           ++outside;
         }
-        else if (occluder && p.z < occluder[pixel])
-        {
-          ++occluded;
-        }
         else
         {
-          ++counts[pixel];
+          ++occluded;
         }
       });
   }
   image.Outside = outside;
   image.Occluded = occluded;
-  // Each (pixel, thread) its first slot: pixels in order, threads in order within a pixel.
-  std::vector<std::uint64_t> start(pixels + 1, 0);
-  std::uint64_t total = 0;
-  for (std::size_t p = 0; p < pixels; ++p)
-  {
-    start[p] = total;
-    for (int t = 0; t < teams; ++t)
-    {
-      std::uint64_t& c = work.Counts[static_cast<std::size_t>(t) * pixels + p];
-      const std::uint64_t here = c;
-      c = total;
-      total += here;
-    }
-  }
-  start[pixels] = total;
-  image.Points = total;
-  std::uint64_t* slots = work.SlotsFor(static_cast<std::size_t>(total));
+  std::vector<std::uint64_t> start;
+  image.Points = detail::SlotsFromCounts(work.Counts, teams, pixels, start);
+  std::uint64_t* slots = work.SlotsFor(static_cast<std::size_t>(image.Points));
 #pragma omp parallel for schedule(static, 1) num_threads(teams)
   for (int t = 0; t < teams; ++t)
   {
@@ -213,11 +277,11 @@ EmissionAbsorptionImage CompositePoints(const ImagePlane& plane,
       range.second,
       [&](const glm::dvec3& x, std::uint32_t k)
       {
-        const glm::dvec3 p = plane.Project(x);
-        const std::int64_t pixel = plane.Pixel(p);
-        if (pixel >= 0 && !(occluder && p.z < occluder[pixel]))
+        double z;
+        const std::int64_t pixel = detail::PixelOf(plane, x, occluder, z);
+        if (pixel >= 0)
         {
-          slots[next[pixel]++] = DepthKey(p.z, k);
+          slots[next[pixel]++] = DepthKey(z, k);
         }
       });
   }
@@ -225,33 +289,11 @@ EmissionAbsorptionImage CompositePoints(const ImagePlane& plane,
 #pragma omp parallel for schedule(dynamic, 256) num_threads(std::max(threads, 1))
   for (std::int64_t p = 0; p < count; ++p)
   {
-    std::uint64_t* first = slots + start[static_cast<std::size_t>(p)];
-    std::uint64_t* last = slots + start[static_cast<std::size_t>(p) + 1];
-    if (first == last)
+    const std::size_t q = static_cast<std::size_t>(p);
+    if (start[q] < start[q + 1])
     {
-      continue;
+      detail::CompositePixel(slots + start[q], slots + start[q + 1], colorOf, absorption, q, image);
     }
-    // The viewer's side first: depth grows towards the viewer.
-    std::sort(first, last, std::greater<std::uint64_t>());
-    glm::dvec3 color(0.0);
-    double transmittance = 1.0;
-    for (const std::uint64_t* it = first; it != last; ++it)
-    {
-      color += glm::dvec3(colorOf(static_cast<std::uint32_t>(*it & 0xFFFFFFFFu))) *
-               (absorption * transmittance);
-      transmittance *= 1.0 - absorption;
-    }
-    for (int a = 0; a < 3; ++a)
-    {
-      image.Color[3 * static_cast<std::size_t>(p) + static_cast<std::size_t>(a)] = color[a];
-    }
-    image.Alpha[static_cast<std::size_t>(p)] = 1.0 - transmittance;
-    // The nearest point's depth (as a float, like the order).
-    const std::uint32_t bits = static_cast<std::uint32_t>(*first >> 32);
-    const std::uint32_t raw = (bits & 0x80000000u) ? (bits & 0x7FFFFFFFu) : ~bits;
-    float front;
-    std::memcpy(&front, &raw, sizeof front);
-    image.Front[static_cast<std::size_t>(p)] = front;
   }
   return image;
 }
