@@ -1,7 +1,7 @@
 vtk_module_add_module(MetropolisSampling::Representations
   CLASSES vtkMetropolisImageRepresentation
-  SOURCES MetropolisPictureCompositing.cxx
-  PRIVATE_HEADERS MetropolisPictureCompositing.h)
+  SOURCES MetropolisPictureCompositing.cxx MetropolisPictureRefinement.cxx
+  PRIVATE_HEADERS MetropolisPictureCompositing.h MetropolisPictureRefinement.h)
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   vtk_module_compile_options(MetropolisSampling::Representations PRIVATE -Wall -Wextra)
 endif ()

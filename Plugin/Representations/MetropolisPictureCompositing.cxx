@@ -55,8 +55,8 @@ void OccluderFrom(vtkRenderer* renderer,
   double a[4];
   for (int c = 0; c < 4; ++c)
   {
-    a[c] = -(direction[0] * inverse[c] + direction[1] * inverse[4 + c] +
-      direction[2] * inverse[8 + c]);
+    a[c] =
+      -(direction[0] * inverse[c] + direction[1] * inverse[4 + c] + direction[2] * inverse[8 + c]);
   }
   const double* b = inverse + 12;
   for (int j = 0; j < size[1]; ++j)

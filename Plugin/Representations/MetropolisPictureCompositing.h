@@ -47,7 +47,7 @@ void WriteDepth(const Viewport& view, std::vector<float>& depth);
 /// This rank's and all ranks' (nearest) depths, and the buffer for its share.
 struct RankDepths
 {
-  std::vector<float>* Local = nullptr;  ///< this rank's; background pixels it blends change
+  std::vector<float>* Local = nullptr; ///< this rank's; background pixels it blends change
   const std::vector<float>* Global = nullptr;
   std::vector<unsigned char>* Blended = nullptr;
   bool First = false; ///< the first rank blends the pixels where only background is

@@ -1,6 +1,7 @@
 #include "vtkMetropolisImageRepresentation.h"
 
 #include "MetropolisPictureCompositing.h"
+#include "MetropolisPictureRefinement.h"
 
 #include "vtkMetropolisPointSampler.h"
 #include "vtkParticleImageAccumulator.h"
@@ -71,37 +72,25 @@ vtkStandardNewMacro(vtkMetropolisPictureProp);
 
 /// The first n points of a point set with its point arrays and field data (the sampler's
 /// points are in random order: any first n are a random subset).
-vtkSmartPointer<vtkPolyData> PointRange(vtkPolyData* points, vtkIdType begin, vtkIdType end)
+/// EmissionAbsorption's picture, premultiplied already: its colour C and alpha as bytes
+/// (rounded half up, as the tests expect).
+void EmittedBytes(const double* color, const double* alpha, vtkIdType pixels, unsigned char* out)
 {
-  const vtkIdType n = end - begin;
-  auto subset = vtkSmartPointer<vtkPolyData>::New();
-  vtkNew<vtkPoints> p;
-  p->SetDataType(points->GetPoints()->GetDataType());
-  p->SetNumberOfPoints(n);
-  p->GetData()->InsertTuples(0, n, begin, points->GetPoints()->GetData());
-  subset->SetPoints(p);
-  vtkPointData* from = points->GetPointData();
-  for (int a = 0; a < from->GetNumberOfArrays(); ++a)
+  for (vtkIdType p = 0; p < pixels; ++p)
   {
-    vtkDataArray* array = from->GetArray(a);
-    if (!array)
+    unsigned char* o = out + 4 * p;
+    for (int k = 0; k < 3; ++k)
     {
-      continue;
+      o[k] =
+        static_cast<unsigned char>(std::min(1.0, std::max(0.0, color[3 * p + k])) * 255.0 + 0.5);
     }
-    vtkSmartPointer<vtkDataArray> part = vtk::TakeSmartPointer(array->NewInstance());
-    part->SetName(array->GetName());
-    part->SetNumberOfComponents(array->GetNumberOfComponents());
-    part->SetNumberOfTuples(n);
-    part->InsertTuples(0, n, begin, array);
-    subset->GetPointData()->AddArray(part);
+    o[3] = static_cast<unsigned char>(std::min(1.0, std::max(0.0, alpha[p])) * 255.0 + 0.5);
   }
-  subset->GetFieldData()->ShallowCopy(points->GetFieldData());
-  return subset;
 }
 
 vtkSmartPointer<vtkPolyData> FirstPoints(vtkPolyData* points, vtkIdType n)
 {
-  return PointRange(points, 0, n);
+  return metropolis::picture::PointRange(points, 0, n);
 }
 } // namespace
 
@@ -127,9 +116,7 @@ public:
   bool Valid = false;
   /// Refinement (EmissionAbsorption, RefinementSteps > 1): the steps the picture holds, and
   /// their pictures' running mean (premultiplied colour, alpha).
-  int Step = 0;
-  std::vector<double> MeanColor;
-  std::vector<double> MeanAlpha;
+  metropolis::picture::StepMean Steps;
   /// The interactive subset and the points it was taken from.
   vtkSmartPointer<vtkPolyData> Subset;
   vtkDataObject* SubsetOf = nullptr;
@@ -602,28 +589,17 @@ bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
   const bool refining =
     steps > 1 && !frame.Interactive && vtkPolyData::SafeDownCast(data) &&
     this->Accumulator->GetRenderingModel() == vtkParticleImageAccumulator::EMISSION_ABSORPTION;
-  if (!changed && !(refining && in.Step < steps))
+  if (!changed && !(refining && in.Steps.Steps < steps))
   {
     return true;
   }
   if (changed)
   {
-    in.Step = 0;
+    in.Steps.Reset();
   }
-  const bool subset = !refining && frame.Interactive && this->InteractivePoints > 0 &&
-                      total > this->InteractivePoints && vtkPolyData::SafeDownCast(data);
-  vtkSmartPointer<vtkDataObject> points = this->ColoredPoints(data);
-  vtkIdType used = subset ? this->InteractivePoints : total;
-  if (refining)
-  {
-    // Step k of K: the k-th of K equal runs of the points (a random subset each: the
-    // sampler's output is in random order).
-    const vtkIdType begin = total * in.Step / steps;
-    const vtkIdType end = total * (in.Step + 1) / steps;
-    points = PointRange(vtkPolyData::SafeDownCast(points), begin, end);
-    used = end - begin;
-  }
-  this->SetUpAccumulator(renderer, frame, subset ? this->InteractiveSubset(points) : points.Get());
+  vtkIdType used = total;
+  vtkSmartPointer<vtkDataObject> points = this->PicturePoints(frame, data, refining, used);
+  this->SetUpAccumulator(renderer, frame, points);
   // Each rank its points; with a controller the accumulator adds the sums over the ranks.
   // Then every rank must execute it (its reductions are collective), also one whose own
   // inputs did not change since the last picture: the decision above is the ranks'.
@@ -644,53 +620,44 @@ bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
   this->LastZMaxSource = zmaxFrom ? zmaxFrom->GetVariantValue(0).ToString() : std::string();
   if (refining)
   {
-    this->AverageSteps(accumulator->GetOutput());
+    in.Steps.Add(accumulator->GetOutput());
   }
   else
   {
-    in.Step = 0;
+    in.Steps.Reset();
   }
-  this->RefinementStep = in.Step;
+  this->RefinementStep = in.Steps.Steps;
   in.Valid = this->FillPicture(accumulator->GetOutput(), frame.Size);
   return in.Valid;
 }
 
-void vtkMetropolisImageRepresentation::AverageSteps(vtkImageData* image)
+vtkSmartPointer<vtkDataObject> vtkMetropolisImageRepresentation::PicturePoints(
+  const ViewFrame& frame,
+  vtkDataObject* data,
+  bool refining,
+  vtkIdType& used)
 {
-  // The steps' pictures averaged: each is an unbiased estimate from its own points (with
-  // its own optical depth a point), so their mean is too, with about the noise of one
-  // picture of all of them. The image's Opacity, Estimate and ColorEstimate become it.
   vtkInternals& in = *this->Internals;
-  auto* color = vtkDoubleArray::SafeDownCast(image->GetPointData()->GetArray("ColorEstimate"));
-  auto* alpha = vtkDoubleArray::SafeDownCast(image->GetPointData()->GetArray("Opacity"));
-  auto* estimate = vtkDoubleArray::SafeDownCast(image->GetPointData()->GetArray("Estimate"));
-  if (!color || !alpha || !estimate)
+  const vtkIdType total = data->GetNumberOfElements(vtkDataObject::POINT);
+  vtkSmartPointer<vtkDataObject> points = this->ColoredPoints(data);
+  if (refining)
   {
-    return;
+    // Step k of K: the k-th of K equal runs of the points (a random subset each: the
+    // sampler's output is in random order).
+    const int steps = this->RefinementSteps;
+    const vtkIdType begin = total * in.Steps.Steps / steps;
+    const vtkIdType end = total * (in.Steps.Steps + 1) / steps;
+    used = end - begin;
+    return metropolis::picture::PointRange(vtkPolyData::SafeDownCast(points), begin, end);
   }
-  const std::size_t pixels = static_cast<std::size_t>(alpha->GetNumberOfTuples());
-  if (in.Step == 0 || in.MeanAlpha.size() != pixels)
+  if (frame.Interactive && this->InteractivePoints > 0 && total > this->InteractivePoints &&
+      vtkPolyData::SafeDownCast(data))
   {
-    in.MeanColor.assign(3 * pixels, 0.0);
-    in.MeanAlpha.assign(pixels, 0.0);
-    in.Step = 0;
+    used = this->InteractivePoints;
+    return this->InteractiveSubset(points);
   }
-  const double weight = 1.0 / (in.Step + 1);
-  double* c = color->GetPointer(0);
-  double* a = alpha->GetPointer(0);
-  double* e = estimate->GetPointer(0);
-  for (std::size_t p = 0; p < pixels; ++p)
-  {
-    in.MeanAlpha[p] += (a[p] - in.MeanAlpha[p]) * weight;
-    a[p] = e[p] = in.MeanAlpha[p];
-    for (std::size_t k = 0; k < 3; ++k)
-    {
-      double& mean = in.MeanColor[3 * p + k];
-      mean += (c[3 * p + k] - mean) * weight;
-      c[3 * p + k] = mean;
-    }
-  }
-  ++in.Step;
+  used = total;
+  return points;
 }
 
 void vtkMetropolisImageRepresentation::SetUpAccumulator(vtkRenderer* renderer,
@@ -765,18 +732,7 @@ bool vtkMetropolisImageRepresentation::FillPicture(vtkImageData* image, const in
       : nullptr;
   if (emitted)
   {
-    // The ray caster's picture, already premultiplied: C and Alpha as bytes.
-    const double* color = emitted->GetPointer(0);
-    for (vtkIdType p = 0; p < pixels; ++p)
-    {
-      unsigned char* o = out + 4 * p;
-      for (int k = 0; k < 3; ++k)
-      {
-        o[k] =
-          static_cast<unsigned char>(std::min(1.0, std::max(0.0, color[3 * p + k])) * 255.0 + 0.5);
-      }
-      o[3] = static_cast<unsigned char>(std::min(1.0, std::max(0.0, alpha[p])) * 255.0 + 0.5);
-    }
+    EmittedBytes(emitted->GetPointer(0), alpha, pixels, out);
   }
   for (vtkIdType p = 0; p < pixels && !emitted; ++p)
   {

@@ -170,9 +170,6 @@ protected:
   /// The picture's premultiplied RGBA bytes from the accumulator's image; false if it has
   /// none.
   bool FillPicture(vtkImageData* image, const int size[2]);
-  /// Refinement: the image's Opacity, Estimate and ColorEstimate become the mean of the
-  /// steps' pictures so far.
-  void AverageSteps(vtkImageData* image);
   /// Whether this render is shared by several ranks (IceT): the collectives run then.
   bool DistributedRender() const;
 
@@ -190,6 +187,12 @@ private:
   class vtkInternals;
   vtkInternals* Internals;
   struct ViewFrame; ///< what the view shows, for the accumulator
+  /// The points this picture is formed from: a refinement step's run of them, the
+  /// interactive subset, or all (coloured by ColoredPoints); `used` their number.
+  vtkSmartPointer<vtkDataObject> PicturePoints(const ViewFrame& frame,
+    vtkDataObject* data,
+    bool refining,
+    vtkIdType& used);
   static bool FrameOf(vtkRenderer* renderer, ViewFrame& frame);
   /// Forms the picture (premultiplied RGBA) for the frame, the points and the reduced
   /// depth buffer, or keeps the last one when none of them changed; false: nothing to draw.
