@@ -173,6 +173,81 @@ inline std::uint64_t SlotsFromCounts(std::vector<std::uint64_t>& counts,
   return total;
 }
 
+/// Counts each thread's points per pixel (counts: teams x pixels), and those outside the
+/// plane or behind the occluder.
+template<class ForRange, class RangeOf>
+void CountPixels(const ImagePlane& plane,
+  const double* occluder,
+  ForRange&& forRange,
+  RangeOf&& rangeOf,
+  int teams,
+  std::uint64_t* counts,
+  EmissionAbsorptionImage& image)
+{
+  const std::size_t pixels =
+    static_cast<std::size_t>(plane.Width) * static_cast<std::size_t>(plane.Height);
+  std::uint64_t outside = 0, occluded = 0;
+#pragma omp parallel for schedule(static, 1) num_threads(teams) reduction(+ : outside, occluded)
+  for (int t = 0; t < teams; ++t)
+  {
+    std::uint64_t* mine = counts + static_cast<std::size_t>(t) * pixels;
+    const auto range = rangeOf(t);
+    forRange(range.first,
+      range.second,
+      [&](const glm::dvec3& x, std::uint32_t)
+      {
+        double z;
+        const std::int64_t pixel = PixelOf(plane, x, occluder, z);
+        if (pixel >= 0)
+        {
+          ++mine[pixel];
+        }
+        else if (pixel == Outside)
+        {
+          ++outside;
+        }
+        else
+        {
+          ++occluded;
+        }
+      });
+  }
+  image.Outside = outside;
+  image.Occluded = occluded;
+}
+
+/// Writes each thread's points into their slots (next: teams x pixels, each one's next
+/// slot, from SlotsFromCounts).
+template<class ForRange, class RangeOf>
+void PlacePoints(const ImagePlane& plane,
+  const double* occluder,
+  ForRange&& forRange,
+  RangeOf&& rangeOf,
+  int teams,
+  std::uint64_t* next,
+  std::uint64_t* slots)
+{
+  const std::size_t pixels =
+    static_cast<std::size_t>(plane.Width) * static_cast<std::size_t>(plane.Height);
+#pragma omp parallel for schedule(static, 1) num_threads(teams)
+  for (int t = 0; t < teams; ++t)
+  {
+    std::uint64_t* mine = next + static_cast<std::size_t>(t) * pixels;
+    const auto range = rangeOf(t);
+    forRange(range.first,
+      range.second,
+      [&](const glm::dvec3& x, std::uint32_t k)
+      {
+        double z;
+        const std::int64_t pixel = PixelOf(plane, x, occluder, z);
+        if (pixel >= 0)
+        {
+          slots[mine[pixel]++] = DepthKey(z, k);
+        }
+      });
+  }
+}
+
 /// One pixel's points (DepthKey words) sorted nearest first and composited into pixel p.
 template<class ColorOf>
 void CompositePixel(std::uint64_t* first,
@@ -235,56 +310,13 @@ EmissionAbsorptionImage CompositePoints(const ImagePlane& plane,
     return std::make_pair(n * static_cast<std::uint64_t>(t) / static_cast<std::uint64_t>(teams),
       n * static_cast<std::uint64_t>(t + 1) / static_cast<std::uint64_t>(teams));
   };
-  // The points by pixel (a counting sort over each thread's contiguous range).
+  // The points by pixel: a counting sort over each thread's contiguous range.
   work.Counts.assign(static_cast<std::size_t>(teams) * pixels, 0);
-  std::uint64_t outside = 0, occluded = 0;
-#pragma omp parallel for schedule(static, 1) num_threads(teams) reduction(+ : outside, occluded)
-  for (int t = 0; t < teams; ++t)
-  {
-    std::uint64_t* counts = work.Counts.data() + static_cast<std::size_t>(t) * pixels;
-    const auto range = rangeOf(t);
-    forRange(range.first,
-      range.second,
-      [&](const glm::dvec3& x, std::uint32_t)
-      {
-        double z;
-        const std::int64_t pixel = detail::PixelOf(plane, x, occluder, z);
-        if (pixel >= 0)
-        {
-          ++counts[pixel];
-        }
-        else if (pixel == detail::Outside)
-        {
-          ++outside;
-        }
-        else
-        {
-          ++occluded;
-        }
-      });
-  }
-  image.Outside = outside;
-  image.Occluded = occluded;
+  detail::CountPixels(plane, occluder, forRange, rangeOf, teams, work.Counts.data(), image);
   std::vector<std::uint64_t> start;
   image.Points = detail::SlotsFromCounts(work.Counts, teams, pixels, start);
   std::uint64_t* slots = work.SlotsFor(static_cast<std::size_t>(image.Points));
-#pragma omp parallel for schedule(static, 1) num_threads(teams)
-  for (int t = 0; t < teams; ++t)
-  {
-    std::uint64_t* next = work.Counts.data() + static_cast<std::size_t>(t) * pixels;
-    const auto range = rangeOf(t);
-    forRange(range.first,
-      range.second,
-      [&](const glm::dvec3& x, std::uint32_t k)
-      {
-        double z;
-        const std::int64_t pixel = detail::PixelOf(plane, x, occluder, z);
-        if (pixel >= 0)
-        {
-          slots[next[pixel]++] = DepthKey(z, k);
-        }
-      });
-  }
+  detail::PlacePoints(plane, occluder, forRange, rangeOf, teams, work.Counts.data(), slots);
   const std::int64_t count = static_cast<std::int64_t>(pixels);
 #pragma omp parallel for schedule(dynamic, 256) num_threads(std::max(threads, 1))
   for (std::int64_t p = 0; p < count; ++p)

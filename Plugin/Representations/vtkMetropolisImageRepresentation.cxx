@@ -610,24 +610,34 @@ bool vtkMetropolisImageRepresentation::UpdatePicture(vtkRenderer* renderer,
     accumulator->Modified();
   }
   accumulator->Update();
+  in.Key = key;
+  return this->KeepPicture(frame, used, refining);
+}
+
+bool vtkMetropolisImageRepresentation::KeepPicture(const ViewFrame& frame,
+  vtkIdType used,
+  bool refining)
+{
+  // What the picture was formed for and from, and the picture itself (a refinement step's
+  // joins the mean of the steps so far).
+  vtkInternals& in = *this->Internals;
+  vtkImageData* image = this->Accumulator->GetOutput();
   ++this->NumberOfAccumulations;
   this->LastPointsUsed = used;
-  in.Key = key;
   in.SettingsTime = this->SettingsTime();
   in.PictureDepth = in.Depth;
-  vtkAbstractArray* zmaxFrom =
-    accumulator->GetOutput()->GetFieldData()->GetAbstractArray("ZMaxSource");
+  vtkAbstractArray* zmaxFrom = image->GetFieldData()->GetAbstractArray("ZMaxSource");
   this->LastZMaxSource = zmaxFrom ? zmaxFrom->GetVariantValue(0).ToString() : std::string();
   if (refining)
   {
-    in.Steps.Add(accumulator->GetOutput());
+    in.Steps.Add(image);
   }
   else
   {
     in.Steps.Reset();
   }
   this->RefinementStep = in.Steps.Steps;
-  in.Valid = this->FillPicture(accumulator->GetOutput(), frame.Size);
+  in.Valid = this->FillPicture(image, frame.Size);
   return in.Valid;
 }
 

@@ -193,6 +193,8 @@ private:
     vtkDataObject* data,
     bool refining,
     vtkIdType& used);
+  /// After the accumulator ran: the picture kept, with what it was formed for and from.
+  bool KeepPicture(const ViewFrame& frame, vtkIdType used, bool refining);
   static bool FrameOf(vtkRenderer* renderer, ViewFrame& frame);
   /// Forms the picture (premultiplied RGBA) for the frame, the points and the reduced
   /// depth buffer, or keeps the last one when none of them changed; false: nothing to draw.
