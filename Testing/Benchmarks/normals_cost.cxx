@@ -15,6 +15,7 @@
 //
 //   MetropolisNormalsCost [--dimension 256] [--points 10000000] [--tetra-dimension 64]
 //                         [--tetra-points 2000000] [--threads 2] [--rounds 3]
+#include "benchmark_process.h"
 #include "vtkMetropolisPointSampler.h"
 #include "vtkTornadoSource.h"
 
@@ -37,26 +38,8 @@
 namespace
 {
 
-double Now()
-{
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-// /proc/self/status fields in bytes.
-double Status(const char* key)
-{
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  const std::size_t n = std::strlen(key);
-  while (std::getline(in, line))
-  {
-    if (line.compare(0, n, key) == 0 && line[n] == ':')
-    {
-      return std::stod(line.substr(n + 1)) * 1024.0;
-    }
-  }
-  return 0.0;
-}
+using benchmark_process::Now;
+using benchmark_process::Status;
 
 double Median(std::vector<double> v)
 {

@@ -41,6 +41,7 @@
 // is the execution's peak minus the resident memory before it (the input is resident).
 // Exit status 1 when a run fails or returns the wrong number of points.
 #include "LargeAllocation.h"
+#include "benchmark_process.h"
 #include "vtkMetropolisPointSampler.h"
 #include "vtkParticleImageAccumulator.h"
 #include "vtkTornadoSource.h"
@@ -70,26 +71,8 @@
 namespace
 {
 
-double Now()
-{
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-// /proc/self/status fields in bytes.
-double Status(const char* key)
-{
-  std::ifstream in("/proc/self/status");
-  std::string line;
-  const std::size_t n = std::strlen(key);
-  while (std::getline(in, line))
-  {
-    if (line.compare(0, n, key) == 0 && line[n] == ':')
-    {
-      return std::stod(line.substr(n + 1)) * 1024.0;
-    }
-  }
-  return 0.0;
-}
+using benchmark_process::Now;
+using benchmark_process::Status;
 
 void ResetPeak()
 {
@@ -222,7 +205,6 @@ Run Execute(vtkMetropolisPointSampler* sampler)
   return run;
 }
 
-
 struct Options
 {
   std::vector<long> Dimensions = { 64, 256, 512 };
@@ -332,7 +314,7 @@ struct SetUpRuns
   double PerPoint() const
   {
     return (this->WithPoints.Peak - this->WithPoints.Before) /
-      static_cast<double>(this->WithPoints.Points);
+           static_cast<double>(this->WithPoints.Points);
   }
 };
 
@@ -349,7 +331,7 @@ SetUpRuns MeasureSetUp(vtkMetropolisPointSampler* sampler, long points)
   r.More = Execute(sampler);
   sampler->SetNumberOfPoints(points);
   r.Ok = r.First.Points == 1000 && r.WithPoints.Points == points && r.Seed.Points == points &&
-    r.More.Points == points + 1 && r.More.SetUps == 1;
+         r.More.Points == points + 1 && r.More.SetUps == 1;
   return r;
 }
 
@@ -372,16 +354,28 @@ bool MeasureStream(vtkMetropolisPointSampler* sampler, long d, long total, long 
   const bool whole = count && count->GetComponent(0, 0) == static_cast<double>(total);
   std::printf("%4ld^3: %ld points in %ld passes (X-ray 512^2): %.1f s = %.2f M points/s, "
               "peak %.0f MB above the resident %.0f MB (input %.0f MB)%s\n",
-    d, total, passes, seconds, total / seconds / 1e6, (peak - before) / 1e6, before / 1e6,
-    4.0 * d * d * d / 1e6, whole ? "" : " WRONG POINT COUNT");
+    d,
+    total,
+    passes,
+    seconds,
+    total / seconds / 1e6,
+    (peak - before) / 1e6,
+    before / 1e6,
+    4.0 * d * d * d / 1e6,
+    whole ? "" : " WRONG POINT COUNT");
   sampler->SetNumberOfPoints(points);
   return whole && sampler->GetNumberOfSetUps() == 1;
 }
 
 // The sampler's chains against the reference loop, alternated, best of two each, so that
 // both see the same machine. Returns false when a run has the wrong number of points.
-bool MeasureThroughput(vtkMetropolisPointSampler* sampler, const std::vector<float>& rho, long d,
-  long points, long threads, double& best, double& reference)
+bool MeasureThroughput(vtkMetropolisPointSampler* sampler,
+  const std::vector<float>& rho,
+  long d,
+  long points,
+  long threads,
+  double& best,
+  double& reference)
 {
   sampler->SetNumberOfThreads(static_cast<int>(threads));
   sampler->SetSeed(static_cast<vtkTypeUInt32>(100 + threads));
@@ -397,14 +391,23 @@ bool MeasureThroughput(vtkMetropolisPointSampler* sampler, const std::vector<flo
     reference = std::max(reference,
       ReferenceLoop(rho.data(), d, points, static_cast<int>(threads), sampler->GetStepLength()));
   }
-  std::printf("%4ld^3 %ld thread(s): sampler %.2f M points/s, reference %.2f, ratio %.2f\n", d,
-    threads, best / 1e6, reference / 1e6, best / reference);
+  std::printf("%4ld^3 %ld thread(s): sampler %.2f M points/s, reference %.2f, ratio %.2f\n",
+    d,
+    threads,
+    best / 1e6,
+    reference / 1e6,
+    best / reference);
   return ok;
 }
 
 // One CSV row (the throughput columns empty without the reference).
-void Row(std::ostream& table, long d, double readPass, const SetUpRuns& r, long threads,
-  double best, double reference)
+void Row(std::ostream& table,
+  long d,
+  double readPass,
+  const SetUpRuns& r,
+  long threads,
+  double best,
+  double reference)
 {
   const long vertices = d * d * d;
   table << d << "," << vertices << "," << 4.0 * vertices / 1e6 << "," << readPass << ","
@@ -458,7 +461,12 @@ bool MeasureSize(long d, const Options& o, std::ostream& table)
   const double classify = ClassifyPass(m, vertices);
   std::printf("%4ld^3 set-up floors: first touch of its %.0f MB %.3f s = %.1fx the read pass; "
               "transfer function into fresh floats %.3f s = %.1fx\n",
-    d, r.PeakBeyond() / 1e6, touch, touch / readPass, classify, classify / readPass);
+    d,
+    r.PeakBeyond() / 1e6,
+    touch,
+    touch / readPass,
+    classify,
+    classify / readPass);
   bool ok = r.Ok;
   if (o.StreamPoints > 0)
   {
@@ -484,9 +492,18 @@ bool MeasureSize(long d, const Options& o, std::ostream& table)
   std::printf("%4ld^3: input %.0f MB (sum %.3g), read pass %.3f s, set-up %.2f s = %.0fx, peak "
               "beyond input %.0f MB = %.1f B/vertex, %.1f B/point; re-execution after Seed "
               "%.2f s, after NumberOfPoints %.2f s (%lld set-up(s) in all)\n",
-    d, 4.0 * vertices / 1e6, sum, readPass, r.First.Seconds, r.First.Seconds / readPass,
-    r.PeakBeyond() / 1e6, r.PeakBeyond() / vertices, r.PerPoint(), r.Seed.Seconds,
-    r.More.Seconds, static_cast<long long>(r.More.SetUps));
+    d,
+    4.0 * vertices / 1e6,
+    sum,
+    readPass,
+    r.First.Seconds,
+    r.First.Seconds / readPass,
+    r.PeakBeyond() / 1e6,
+    r.PeakBeyond() / vertices,
+    r.PerPoint(),
+    r.Seed.Seconds,
+    r.More.Seconds,
+    static_cast<long long>(r.More.SetUps));
   std::fflush(stdout);
   return ok;
 }
