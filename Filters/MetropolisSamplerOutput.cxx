@@ -190,6 +190,7 @@ struct LeafFigures
   double Mass;
   vtkIdType Points;
   const PassReport* Report;
+  const char* Storage; ///< the leaf's DensityField layout (DensityField::StorageName)
   std::string Method() const
   {
     return this->Report->Ran ? (this->Report->Independent ? "Independent" : "Metropolis") : "";
@@ -197,8 +198,9 @@ struct LeafFigures
 };
 
 /// One tuple per leaf: LeafCompositeIndex, LeafMass, LeafNumberOfPoints, LeafStepLength,
-/// LeafCharacteristicCellSize, LeafAcceptanceRate, LeafSamplingMethod; and the whole's
-/// SamplingMethod: the leaves' method, or "Mixed" (Automatic chooses per leaf).
+/// LeafCharacteristicCellSize, LeafAcceptanceRate, LeafSamplingMethod, LeafDensityStorage;
+/// and the whole's SamplingMethod: the leaves' method, or "Mixed" (Automatic chooses per
+/// leaf).
 void AddLeafArrays(const std::vector<LeafFigures>& leaves, vtkFieldData* fd)
 {
   auto addPerLeaf = [fd, &leaves](vtkDataArray* a, const char* name, auto value)
@@ -241,6 +243,13 @@ void AddLeafArrays(const std::vector<LeafFigures>& leaves, vtkFieldData* fd)
     }
   }
   fd->AddArray(methods);
+  vtkNew<vtkStringArray> storage;
+  storage->SetName("LeafDensityStorage");
+  for (const LeafFigures& l : leaves)
+  {
+    storage->InsertNextValue(l.Storage);
+  }
+  fd->AddArray(storage);
   if (!whole.empty())
   {
     AddString(fd, "SamplingMethod", whole);
@@ -288,7 +297,11 @@ std::vector<LeafFigures> AttachLeafPoints(const SamplerExecution& e,
     const LeafRun& leaf = e.Leaves[i];
     const vtkIdType end = i + 1 < e.Leaves.size() ? e.Leaves[i + 1].Offset : arrays.Size;
     std::fill(index->GetPointer(leaf.Offset), index->GetPointer(end), leaf.FlatIndex);
-    figures.push_back({ leaf.FlatIndex, leaf.Mass, end - leaf.Offset, &run.Reports[i] });
+    figures.push_back({ leaf.FlatIndex,
+      leaf.Mass,
+      end - leaf.Offset,
+      &run.Reports[i],
+      leaf.SetUp ? leaf.SetUp->Field.StorageName() : "" });
   }
   arrays.Attach(
     e.Output, e.Options.Run.Colors, e.Options.Run.GenerateVertices, e.Options.Run.Threads);
@@ -366,6 +379,10 @@ void WriteDataSetOutput(const SamplerExecution& e, RunResult& run, const RankSha
     f.CellSize = report.CellSize;
     AddCloudFigures(e, f, e.Output->GetFieldData());
     AddMethodData(report, e.Output->GetFieldData());
+    if (leaf.SetUp)
+    {
+      AddString(e.Output->GetFieldData(), "DensityStorage", leaf.SetUp->Field.StorageName());
+    }
   }
   else
   {

@@ -142,6 +142,28 @@ struct DensityField
   /// Cells left out of the density (rho = 0 there, never sampled): ghost cells of a
   /// distributed piece, which another rank owns. Empty: none.
   LargeVector<unsigned char> Excluded;
+  /// The layout that holds rho and the scalars, by the name the sampler's output reports
+  /// (DensityStorage): "InPlace" (rho as floats, the scalars read from the input's own
+  /// array: 4 bytes a vertex or cell), "FloatPairs" ((rho, scalar) as floats: 8 bytes),
+  /// "DoublePairs" ((rho, scalar) as doubles: 16 bytes), "Scalars" (post-classified: the
+  /// scalars as doubles, rho evaluated at each position: 8 bytes) or "Separate" (rho and
+  /// the scalar in two arrays of doubles: 16 bytes).
+  const char* StorageName() const
+  {
+    if (this->ScalarInPlace)
+    {
+      return "InPlace";
+    }
+    if (!this->Compact.empty())
+    {
+      return "FloatPairs";
+    }
+    if (!this->Interleaved.empty())
+    {
+      return "DoublePairs";
+    }
+    return this->Mode == Classification::Post && this->Density.empty() ? "Scalars" : "Separate";
+  }
   /// rho and the scalar at a vertex or cell, from whichever layout holds them.
   double DensityAt(std::int64_t id) const
   {
