@@ -3,6 +3,8 @@
 #include "Core/MetropolisChain.h"
 #include "vtkMetropolisPointSampler.h"
 
+#include <vtkAMRBox.h>
+#include <vtkAMRUtilities.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkCommand.h>
@@ -13,6 +15,7 @@
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkStaticCellLocator.h>
+#include <vtkUniformGrid.h>
 
 #include <glm/glm.hpp>
 
@@ -487,6 +490,41 @@ DistributionCheck CheckDistribution(vtkPolyData* output,
     check.MaxAbsZ = std::max(check.MaxAbsZ, std::abs(z));
   }
   return check;
+}
+
+vtkSmartPointer<vtkOverlappingAMR> MakeTwoLevelAmr(const Field& f)
+{
+  auto amr = vtkSmartPointer<vtkOverlappingAMR>::New();
+  const int blocks[2] = { 1, 1 };
+  amr->Initialize(2, blocks);
+  const double origin[3] = { 0, 0, 0 };
+  amr->SetOrigin(origin);
+  amr->SetGridDescription(VTK_XYZ_GRID);
+  for (int level = 0; level < 2; ++level)
+  {
+    const double h = level == 0 ? 0.125 : 0.0625;
+    const double spacing[3] = { h, h, h };
+    amr->SetSpacing(level, spacing);
+    const int lo[3] = { 0, 0, 0 }, hi[3] = { 7, 7, 7 };
+    amr->SetAMRBox(level, 0, vtkAMRBox(lo, hi));
+    auto grid = vtkSmartPointer<vtkUniformGrid>::New();
+    grid->SetOrigin(0, 0, 0);
+    grid->SetSpacing(h, h, h);
+    grid->SetDimensions(9, 9, 9);
+    vtkNew<vtkDoubleArray> values;
+    values->SetName("f");
+    values->SetNumberOfTuples(grid->GetNumberOfPoints());
+    for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i)
+    {
+      const double* x = grid->GetPoint(i);
+      values->SetValue(i, f(x[0], x[1], x[2]));
+    }
+    grid->GetPointData()->AddArray(values);
+    amr->SetDataSet(level, 0, grid);
+    amr->SetRefinementRatio(level, 2);
+  }
+  vtkAMRUtilities::BlankCells(amr);
+  return amr;
 }
 
 } // namespace testdata

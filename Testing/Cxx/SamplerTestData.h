@@ -7,6 +7,7 @@
 #include <vtkDataSet.h>
 #include <vtkImageData.h>
 #include <vtkNew.h>
+#include <vtkOverlappingAMR.h>
 #include <vtkPolyData.h>
 #include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
@@ -61,6 +62,11 @@ vtkSmartPointer<vtkUnstructuredGrid> MakeTensorGrid(const std::vector<double>& x
   const Field& f,
   bool tetrahedra = true,
   const Transform& transform = {});
+
+/// Two AMR levels over [0,1]^3: level 0 of 8^3 cells (h 1/8), level 1 of 8^3 cells (h
+/// 1/16) refining [0, 1/2]^3, each with point array "f" = f; the refined coarse cells are
+/// blanked (vtkAMRUtilities::BlankCells: REFINEDCELL), as ParaView's AMR readers hand them.
+vtkSmartPointer<vtkOverlappingAMR> MakeTwoLevelAmr(const Field& f);
 
 /// cells + 1 coordinates from 0 to length, widths in geometric progression (last/first =
 /// grading).

@@ -37,8 +37,8 @@
 
 #include <cmath>
 #include <map>
-#include <set>
 #include <numeric>
+#include <set>
 
 namespace
 {
@@ -100,8 +100,7 @@ struct SamplerRun
   {
     this->Producer->SetOutput(input);
     this->Sampler->SetInputConnection(this->Producer->GetOutputPort());
-    this->Sampler->SetInputArrayToProcess(
-      0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, array);
+    this->Sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, array);
     this->Sampler->SetTransferFunction(testdata::IdentityFunction());
     this->Sampler->SetNumberOfPoints(points);
     this->Sampler->SetNumberOfChains(16);
@@ -164,8 +163,8 @@ TEST(PointShare, LargestRemainderSumsToTheBudgetWithinOnePointOfTheExactShare)
     }
   }
   // 10 points over three equal masses: 3.33 each; the leftover point to the first.
-  EXPECT_EQ(metropolis::ShareByMass({ 1.0, 1.0, 1.0 }, 10),
-    (std::vector<std::uint64_t>{ 4, 3, 3 }));
+  EXPECT_EQ(
+    metropolis::ShareByMass({ 1.0, 1.0, 1.0 }, 10), (std::vector<std::uint64_t>{ 4, 3, 3 }));
   // The largest fraction wins: 0.6 of 1 point beats 0.4.
   EXPECT_EQ(metropolis::ShareByMass({ 0.4, 0.6 }, 1), (std::vector<std::uint64_t>{ 0, 1 }));
 }
@@ -193,8 +192,9 @@ TEST(CompositeSampler, OneBudgetSharedOverTheBlocksByMass)
   // Three disjoint blocks whose masses differ (about 1 : 8 : 3.4): a per-block budget, or
   // N / blocks each, is far from the share.
   const double o0[3] = { 0, 0, 0 }, o1[3] = { 3, 0, 0 }, o2[3] = { 0, 3, 0 };
-  vtkSmartPointer<vtkImageData> blocks[3] = { Block(o0, 8, 0.125), Block(o1, 8, 0.25),
-    Block(o2, 6, 0.25) };
+  vtkSmartPointer<vtkImageData> blocks[3] = {
+    Block(o0, 8, 0.125), Block(o1, 8, 0.25), Block(o2, 6, 0.25)
+  };
   vtkNew<vtkMultiBlockDataSet> input;
   for (int b = 0; b < 3; ++b)
   {
@@ -249,8 +249,8 @@ TEST(CompositeSampler, OneBudgetSharedOverTheBlocksByMass)
   for (int b = 0; b < 3; ++b)
   {
     vtkSmartPointer<vtkPolyData> leaf = LeafPoints(points, b + 1);
-    const testdata::DistributionCheck check = testdata::CheckDistribution(leaf, 16, blocks[b],
-      PointMasses(blocks[b]), testdata::SpatialGroups(blocks[b], 4, 4, 4), 64);
+    const testdata::DistributionCheck check = testdata::CheckDistribution(
+      leaf, 16, blocks[b], PointMasses(blocks[b]), testdata::SpatialGroups(blocks[b], 4, 4, 4), 64);
     EXPECT_LT(check.MaxAbsZ, ZLimit) << "block " << b << "\n" << check.Report();
   }
 
@@ -390,8 +390,8 @@ TEST(CompositeSampler, PartitionedCollectionIsTheVolumeItPartitions)
   const testdata::DistributionCheck check = testdata::CheckDistribution(
     points, 64, whole, PointMasses(whole), testdata::SpatialGroups(whole, 4, 4, 4), 64);
   EXPECT_LT(check.MaxAbsZ, ZLimit) << check.Report();
-  EXPECT_NE(vtkPartitionedDataSetCollection::SafeDownCast(run.Sampler->GetOutputDataObject(1)),
-    nullptr);
+  EXPECT_NE(
+    vtkPartitionedDataSetCollection::SafeDownCast(run.Sampler->GetOutputDataObject(1)), nullptr);
 }
 
 namespace
@@ -402,38 +402,7 @@ namespace
 // region is 3/2; counting the refined region twice would give 3/2 + 5/32.
 vtkSmartPointer<vtkOverlappingAMR> TwoLevelAmr()
 {
-  auto amr = vtkSmartPointer<vtkOverlappingAMR>::New();
-  const int blocks[2] = { 1, 1 };
-  amr->Initialize(2, blocks);
-  const double origin[3] = { 0, 0, 0 };
-  amr->SetOrigin(origin);
-  amr->SetGridDescription(VTK_XYZ_GRID);
-  for (int level = 0; level < 2; ++level)
-  {
-    const double h = level == 0 ? 0.125 : 0.0625;
-    const double spacing[3] = { h, h, h };
-    amr->SetSpacing(level, spacing);
-    const int lo[3] = { 0, 0, 0 }, hi[3] = { 7, 7, 7 };
-    vtkAMRBox box(lo, hi);
-    amr->SetAMRBox(level, 0, box);
-    auto grid = vtkSmartPointer<vtkUniformGrid>::New();
-    grid->SetOrigin(0, 0, 0);
-    grid->SetSpacing(h, h, h);
-    grid->SetDimensions(9, 9, 9);
-    vtkNew<vtkDoubleArray> f;
-    f->SetName("f");
-    f->SetNumberOfTuples(grid->GetNumberOfPoints());
-    for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i)
-    {
-      f->SetValue(i, 1.0 + grid->GetPoint(i)[0]);
-    }
-    grid->GetPointData()->AddArray(f);
-    amr->SetDataSet(level, 0, grid);
-  }
-  amr->SetRefinementRatio(0, 2);
-  amr->SetRefinementRatio(1, 2);
-  vtkAMRUtilities::BlankCells(amr);
-  return amr;
+  return testdata::MakeTwoLevelAmr([](double x, double, double) { return 1.0 + x; });
 }
 
 } // namespace
@@ -460,8 +429,7 @@ TEST(CompositeSampler, OverlappingAmrCountsEachRegionOnce)
   for (vtkIdType i = 0; i < n; ++i)
   {
     const double* x = points->GetPoint(i);
-    if (index->GetValue(i) == coarse && x[0] < 0.5 - 1e-9 && x[1] < 0.5 - 1e-9 &&
-        x[2] < 0.5 - 1e-9)
+    if (index->GetValue(i) == coarse && x[0] < 0.5 - 1e-9 && x[1] < 0.5 - 1e-9 && x[2] < 0.5 - 1e-9)
     {
       ++inOctantFromCoarse;
     }
@@ -559,7 +527,7 @@ vtkSmartPointer<vtkMultiBlockDataSet> Cut(vtkPolyData* all, int pieces)
     piece->GetFieldData()->ShallowCopy(all->GetFieldData());
     blocks->SetBlock(k, piece);
   }
-  blocks->SetBlock(pieces, nullptr);                                // a null leaf
+  blocks->SetBlock(pieces, nullptr);                                 // a null leaf
   blocks->SetBlock(pieces + 1, vtkSmartPointer<vtkPolyData>::New()); // an empty one
   return blocks;
 }
@@ -567,8 +535,8 @@ vtkSmartPointer<vtkMultiBlockDataSet> Cut(vtkPolyData* all, int pieces)
 void ExpectSameImage(vtkImageData* a, vtkImageData* b, const char* what)
 {
   ASSERT_EQ(a->GetNumberOfPoints(), b->GetNumberOfPoints()) << what;
-  for (const char* name : { "Count", "DensitySum", "WeightSum", "WeightedDensitySum", "ZMax",
-         "Estimate" })
+  for (const char* name :
+    { "Count", "DensitySum", "WeightSum", "WeightedDensitySum", "ZMax", "Estimate" })
   {
     vtkDataArray* x = a->GetPointData()->GetArray(name);
     vtkDataArray* y = b->GetPointData()->GetArray(name);
@@ -611,7 +579,8 @@ TEST(CompositeAccumulator, LeavesReduceExactlyAsOnePointSetAndOneGrid)
     slabs->SetBlock(k, voi->GetOutput());
   }
   vtkSmartPointer<vtkMultiBlockDataSet> pieces = Cut(cloud, 3);
-  for (int model : { vtkParticleImageAccumulator::XRAY, vtkParticleImageAccumulator::ILLUMINANT,
+  for (int model : { vtkParticleImageAccumulator::XRAY,
+         vtkParticleImageAccumulator::ILLUMINANT,
          vtkParticleImageAccumulator::ATTENUATED_ILLUMINANT })
   {
     vtkSmartPointer<vtkImageData> one = Accumulate(cloud, field, model);
@@ -627,11 +596,13 @@ TEST(CompositeAccumulator, ACompositeInputStreamsLikeOneDataSet)
   const double o0[3] = { 0, 0, 0 };
   vtkNew<vtkMultiBlockDataSet> input;
   input->SetBlock(0, Block(o0, 8, 0.25));
-  input->SetBlock(1, testdata::MakeTensorGrid(testdata::UniformCoordinates(6, 2.0, 2.5),
-                       testdata::UniformCoordinates(6, 2.0), testdata::UniformCoordinates(6, 2.0),
-                       Ramp));
-  for (int model : { vtkParticleImageAccumulator::XRAY,
-         vtkParticleImageAccumulator::ATTENUATED_ILLUMINANT })
+  input->SetBlock(1,
+    testdata::MakeTensorGrid(testdata::UniformCoordinates(6, 2.0, 2.5),
+      testdata::UniformCoordinates(6, 2.0),
+      testdata::UniformCoordinates(6, 2.0),
+      Ramp));
+  for (int model :
+    { vtkParticleImageAccumulator::XRAY, vtkParticleImageAccumulator::ATTENUATED_ILLUMINANT })
   {
     vtkImageData* images[2];
     vtkSmartPointer<vtkImageData> kept[2];
@@ -658,7 +629,8 @@ TEST(CompositeAccumulator, ACompositeInputStreamsLikeOneDataSet)
     ASSERT_NE(c1, nullptr);
     for (vtkIdType i = 0; i < c0->GetNumberOfTuples(); ++i)
     {
-      ASSERT_NEAR(c0->GetComponent(i, 0), c1->GetComponent(i, 0),
+      ASSERT_NEAR(c0->GetComponent(i, 0),
+        c1->GetComponent(i, 0),
         1e-12 * std::max(1.0, c0->GetComponent(i, 0)))
         << i;
     }

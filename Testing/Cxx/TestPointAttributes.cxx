@@ -27,8 +27,6 @@
 
 #include "vtkMetropolisPointSampler.h"
 
-#include <vtkAMRBox.h>
-#include <vtkAMRUtilities.h>
 #include <vtkCellData.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkCompositeDataIterator.h>
@@ -278,31 +276,6 @@ vtkSmartPointer<vtkUniformGrid> UniformGrid(int cells, double h, const double or
   return grid;
 }
 
-/// Two levels over [0,1]^3: level 0 of 8^3 cells, level 1 of 8^3 cells of half the width
-/// refining [0, 1/2]^3; the refined coarse cells are blanked (REFINEDCELL), as ParaView's
-/// AMR readers hand them.
-vtkSmartPointer<vtkOverlappingAMR> OverlappingAmr()
-{
-  auto amr = vtkSmartPointer<vtkOverlappingAMR>::New();
-  const int blocks[2] = { 1, 1 };
-  amr->Initialize(2, blocks);
-  const double origin[3] = { 0, 0, 0 };
-  amr->SetOrigin(origin);
-  amr->SetGridDescription(VTK_XYZ_GRID);
-  for (int level = 0; level < 2; ++level)
-  {
-    const double h = level == 0 ? 0.125 : 0.0625;
-    const double spacing[3] = { h, h, h };
-    amr->SetSpacing(level, spacing);
-    const int lo[3] = { 0, 0, 0 }, hi[3] = { 7, 7, 7 };
-    amr->SetAMRBox(level, 0, vtkAMRBox(lo, hi));
-    amr->SetDataSet(level, 0, UniformGrid(8, h, origin));
-    amr->SetRefinementRatio(level, 2);
-  }
-  vtkAMRUtilities::BlankCells(amr);
-  return amr;
-}
-
 vtkSmartPointer<vtkNonOverlappingAMR> NonOverlappingAmr()
 {
   auto amr = vtkSmartPointer<vtkNonOverlappingAMR>::New();
@@ -422,7 +395,7 @@ std::vector<Case> Cases()
   assembly->AddDataSetIndex(assembly->AddNode("sides"), 1);
   collection->SetDataAssembly(assembly);
   add("partitioned collection with an assembly", collection);
-  add("overlapping AMR (refined cells blanked)", OverlappingAmr());
+  add("overlapping AMR (refined cells blanked)", testdata::MakeTwoLevelAmr(Field));
   add("non-overlapping AMR", NonOverlappingAmr());
   // Ghost cells: a layer owned elsewhere and a hidden one carry no density; no point may
   // lie in them (checked below).
