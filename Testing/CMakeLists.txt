@@ -71,7 +71,7 @@ set(plugin_subdir "${CMAKE_INSTALL_LIBDIR}/${PARAVIEW_PLUGIN_SUBDIR}")
 # The C++ pipeline route (no test framework).
 add_executable(MetropolisPipeline Cxx/MetropolisPipeline.cxx)
 target_link_libraries(MetropolisPipeline PRIVATE MetropolisSampling::Filters VTK::IOXML VTK::IOImage
-  VTK::ImagingCore)
+  VTK::ImagingCore VTK::FiltersCore)
 add_test(NAME MetropolisPipeline
   COMMAND MetropolisPipeline "${CMAKE_CURRENT_BINARY_DIR}/pipeline.vtp" 100000 64)
 

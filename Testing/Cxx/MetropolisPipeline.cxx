@@ -3,6 +3,9 @@
 // written files read back and checked against the numbers: each image's arrays against a
 // reference image formed here, in plain C++, from the points read back from the .vtp
 // (the models' formulas of Docs/Accumulator.md), and each PNG against that reference.
+// Then the same references formed from the points' positions alone, their Density
+// re-evaluated by VTK's own interpolation of the sampler's density field (vtkProbeFilter;
+// issue 29's oracle), so that a wrong Density on the points fails here too.
 //   MetropolisPipeline <output.vtp> [points] [dimension]
 // writes <output.vtp>, <output.vtp>.png (attenuated), <output.vtp>.xray.png and
 // <output.vtp>.illuminant.png.
@@ -21,6 +24,7 @@
 #include <vtkPiecewiseFunction.h>
 #include <vtkPointData.h>
 #include <vtkPolyData.h>
+#include <vtkProbeFilter.h>
 #include <vtkXMLPolyDataReader.h>
 #include <vtkXMLPolyDataWriter.h>
 
@@ -136,7 +140,8 @@ bool ReferenceImage(vtkPolyData* cloud,
     {
       for (int c = 0; c < 8; ++c)
       {
-        const vtkIdType id = (ci + (c & 1)) +
+        const vtkIdType id =
+          (ci + (c & 1)) +
           static_cast<vtkIdType>(dims[0]) *
             ((cj + ((c >> 1) & 1)) + static_cast<vtkIdType>(dims[1]) * (ck + (c >> 2)));
         if (points->GetComponent(id, 0) > 0.0)
@@ -343,6 +348,67 @@ bool CheckPNG(const std::string& png, const Reference& ref, int width, int heigh
   return wrong == 0;
 }
 
+/// A copy of the cloud whose Density is re-evaluated at each point's position by VTK's
+/// trilinear interpolation of the sampler's density field (port 1's pre-classified
+/// Density), not read from the points.
+vtkSmartPointer<vtkPolyData> Reevaluated(vtkPolyData* cloud, vtkImageData* grid)
+{
+  vtkNew<vtkProbeFilter> probe;
+  probe->SetInputData(cloud);
+  probe->SetSourceData(grid);
+  probe->Update();
+  auto copy = vtkSmartPointer<vtkPolyData>::New();
+  copy->ShallowCopy(cloud);
+  copy->GetPointData()->RemoveArray("Density");
+  copy->GetPointData()->AddArray(probe->GetOutput()->GetPointData()->GetArray("Density"));
+  return copy;
+}
+
+/// The largest difference between the points' own Density and the re-evaluated one, as a
+/// fraction of the largest Density.
+double LargestDensityDifference(vtkPolyData* cloud, vtkPolyData* reevaluated)
+{
+  vtkDataArray* own = cloud->GetPointData()->GetArray("Density");
+  vtkDataArray* probed = reevaluated->GetPointData()->GetArray("Density");
+  double diff = 0.0, scale = 0.0;
+  for (vtkIdType k = 0; k < cloud->GetNumberOfPoints(); ++k)
+  {
+    diff = std::max(diff, std::abs(own->GetComponent(k, 0) - probed->GetComponent(k, 0)));
+    scale = std::max(scale, std::abs(probed->GetComponent(k, 0)));
+  }
+  return scale > 0.0 ? diff / scale : diff;
+}
+
+/// The image against the reference from the re-evaluated points: their Density differs
+/// from the points' own by the field's change over a float rounding of the position (the
+/// points are floats), a relative 1e-6 of the largest (measured below); every array of the
+/// image within 1e-5 of its largest value. A point's Density off by a wrong interpolation
+/// weight is off by up to the field's range.
+bool CheckReevaluated(const char* label, vtkImageData* image, const Reference& ref)
+{
+  constexpr double Bound = 1e-5;
+  bool good = true;
+  std::cout << label << ", re-evaluated points: max difference relative to the largest value "
+            << "(bound " << Bound << "):";
+  const std::pair<const char*, const std::vector<double>*> arrays[] = { { "DensitySum",
+                                                                          &ref.DensitySum },
+    { "WeightedDensitySum", &ref.WeightedDensitySum },
+    { "Estimate", &ref.Estimate },
+    { "Intensity", &ref.Intensity } };
+  for (const auto& [name, expected] : arrays)
+  {
+    if (expected->empty())
+    {
+      continue;
+    }
+    const double diff = RelativeDifference(image, name, *expected);
+    std::cout << " " << name << " " << diff;
+    good = good && diff <= Bound;
+  }
+  std::cout << (good ? "" : "  FAILED") << "\n";
+  return good;
+}
+
 } // namespace
 
 int main(int argc, char* argv[])
@@ -427,6 +493,19 @@ int main(int argc, char* argv[])
       std::string(argv[1]) + ".png" }
   };
   bool good = true;
+  const vtkSmartPointer<vtkPolyData> reevaluated = Reevaluated(cloud, grid);
+  const double off = LargestDensityDifference(cloud, reevaluated);
+  std::cout << "the points' Density against VTK's interpolation at their positions: at most " << off
+            << " of the largest\n";
+  // The points are floats: a point's own Density is the field at its position before the
+  // rounding to float, off by the field's change over a rounding (measured 3.1e-6 of the
+  // largest, where the funnel is steepest); a wrong interpolation weight is off by up to
+  // the whole range.
+  if (!(off <= 1e-4))
+  {
+    std::cerr << "a point's Density is not the field at its position\n";
+    good = false;
+  }
   for (const auto& m : models)
   {
     vtkNew<vtkParticleImageAccumulator> accumulator;
@@ -457,12 +536,19 @@ int main(int argc, char* argv[])
     }
     good = CheckImage(m.name, image, ref, points) && good;
     good = CheckPNG(m.png, ref, dims[0], dims[1]) && good;
+    Reference fromPositions;
+    if (!ReferenceImage(reevaluated, grid, m.model, dims[0], dims[1], fromPositions))
+    {
+      return 1;
+    }
+    good = CheckReevaluated(m.name, image, fromPositions) && good;
   }
   if (!good)
   {
     std::cerr << "an image differs from its reference\n";
     return 1;
   }
-  std::cout << "the three images and their PNGs equal the references from the points\n";
+  std::cout << "the three images and their PNGs equal the references from the points, and "
+               "the references from the points' positions with their Density re-evaluated\n";
   return 0;
 }

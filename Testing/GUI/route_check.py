@@ -80,6 +80,14 @@ def compare_with_accumulator(view, sampler, name):
             np.unique(np.nonzero(wrong)[0])[:12], np.unique(np.nonzero(wrong)[1])[:12]))
     check(not wrong.any(), '%s: each of the %d lit pixels is drawn as the accumulator gives it '
           '(coloured by %s)' % (name, lit.sum(), display.ColorArrayName[1] or 'nothing: grey'))
+    # From the points' positions alone, their attributes re-evaluated by VTK's interpolation
+    # of the density field (issue 29's oracle): a wrong Density or scalar on the points
+    # changes this picture. Within two levels (the blending, and the attributes at float
+    # positions).
+    _, from_positions = expected_picture(sampler, display, view, behind=behind, reevaluate=True)
+    worst = int(np.abs(shot - from_positions)[lit & clear].max()) if (lit & clear).any() else 0
+    check(worst <= 2, '%s: drawn as the points re-evaluated at their positions give it (largest '
+          'difference %d levels)' % (name, worst))
     return shot
 
 

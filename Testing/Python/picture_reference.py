@@ -70,28 +70,19 @@ def occluder_source(depth):
         ScriptRequestInformation=_OCCLUDER_INFORMATION % (w - 1, h - 1))
 
 
-def reevaluated(points, sampler):
-    """A copy of the sampler's points whose Density and other point arrays are re-evaluated
-    at each point's position by VTK's own interpolation (vtkCompositeDataProbeFilter) of the
-    sampler's density field (port 1: the input's arrays and the pre-classified Density),
+def reevaluated(sampler):
+    """A filter giving the sampler's points with their Density and the input's point arrays
+    re-evaluated at each point's position by VTK's own interpolation of the sampler's
+    density field (port 1: the input's arrays and the pre-classified Density; ParaView's
+    Resample With Dataset, vtkPResampleWithDataSet, so in every session and on every rank),
     not taken from the points: a picture formed from them sees a wrong attribute (issue 29's
-    oracle). Pre-classified point data only (the default)."""
-    from vtkmodules.vtkFiltersCore import vtkCompositeDataProbeFilter
-    field = sm.Fetch(sampler, idx=1)
-    probe = vtkCompositeDataProbeFilter()
-    probe.SetInputData(points)
-    probe.SetSourceData(field)
-    probe.Update()
-    probed = probe.GetOutput()
-    copy = vtkPolyData()
-    copy.ShallowCopy(points)
-    for a in range(points.GetPointData().GetNumberOfArrays()):
-        name = points.GetPointData().GetArrayName(a)
-        array = probed.GetPointData().GetArray(name)
-        if name not in ('Colors', 'CompositeIndex') and array is not None:
-            copy.GetPointData().RemoveArray(name)
-            copy.GetPointData().AddArray(array)
-    return copy
+    oracle). The points' own arrays are dropped (Colors: the display's colour map is applied
+    to the re-evaluated scalar); their field data (TotalMass, PieceMass, SourceBounds) are
+    kept. Pre-classified point data only (the default). (Not a Programmable Filter: creating
+    one in pvpython 5.11 empties the information properties of the representations shown.)"""
+    return simple.ResampleWithDataset(
+        SourceDataArrays=simple.OutputPort(sampler, 1), DestinationMesh=simple.OutputPort(sampler, 0),
+        PassPointArrays=0, PassFieldArrays=1)
 
 
 def expected_picture(sampler, display, view, make_accumulator=None, occluder=None,
@@ -107,24 +98,23 @@ def expected_picture(sampler, display, view, make_accumulator=None, occluder=Non
     reevaluate: the points' attributes re-evaluated at their positions (reevaluated)."""
     import metropolis_sampling
     array = display.ColorArrayName[1] if display.ColorArrayName else ''
-    points = sm.Fetch(sampler)
-    if reevaluate:
-        points = reevaluated(points, sampler)
+    source = reevaluated(sampler) if reevaluate else sampler
+    points = sm.Fetch(source) if array and array != 'Colors' else None
     producer = None
-    if reevaluate or (array and array != 'Colors' and
-                      points.GetPointData().GetArray(array) is not None):
+    if points is not None and points.GetPointData().GetArray(array) is not None:
+        # The colour map applied here, on a producer of the client (pvpython and the GUI
+        # built in, pvbatch's root).
         colored = vtkPolyData()
         colored.ShallowCopy(points)
-        if array and array != 'Colors' and points.GetPointData().GetArray(array) is not None:
-            table = display.LookupTable.GetClientSideObject()
-            colors = table.MapScalars(points.GetPointData().GetArray(array), 1, -1)
-            colors.SetName('Colors')
-            colored.GetPointData().AddArray(colors)
+        table = display.LookupTable.GetClientSideObject()
+        colors = table.MapScalars(points.GetPointData().GetArray(array), 1, -1)
+        colors.SetName('Colors')
+        colored.GetPointData().AddArray(colors)
         producer = simple.PVTrivialProducer()
         producer.GetClientSideObject().SetOutput(colored)
         points_input = producer
     else:
-        points_input = simple.OutputPort(sampler, 0)
+        points_input = simple.OutputPort(source, 0)
     make_accumulator = make_accumulator or simple.ParticleImageAccumulator
     if grid:
         reference = make_accumulator(Input=points_input, Source=simple.OutputPort(sampler, 1))
@@ -153,6 +143,8 @@ def expected_picture(sampler, display, view, make_accumulator=None, occluder=Non
         simple.Delete(occluding)
     if producer is not None:
         simple.Delete(producer)
+    if source is not sampler:
+        simple.Delete(source)
     simple.SetActiveSource(sampler)
     w, h = image.GetDimensions()[:2]
     estimate = vtk_to_numpy(image.GetPointData().GetArray('Estimate')).reshape(h, w)

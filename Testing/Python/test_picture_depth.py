@@ -139,6 +139,7 @@ def run(model, perspective):
     compared = ~edge
     difference = np.abs(shot - expected).max(axis=2)
     wrong = compared & (difference > 1)
+    on_the_client = False
     if wrong.any() and args.connect and args.render == 'remote' and GRID and \
             model == 'AttenuatedIlluminant':
         # ParaView 5.11 now and then draws a frame on the client although the server
@@ -151,6 +152,7 @@ def run(model, perspective):
             print('   this frame was drawn on the client: the picture is the client\'s '
                   '(z_max from the points), pixel for pixel', flush=True)
             expected = on_client
+            on_the_client = True
             difference = np.abs(shot - expected).max(axis=2)
             wrong = compared & (difference > 1)
     # The harness itself: without the points the view shows the slab and the plane.
@@ -174,6 +176,16 @@ def run(model, perspective):
                   details.get('OccludedPoints')), flush=True)
     check(not wrong.any(), '%s: every pixel is the occluded picture over the geometry '
           '(%d of %d differ by more than 1)' % (name, wrong.sum(), compared.sum()))
+    # The same picture from the points' positions alone, their attributes re-evaluated by
+    # VTK's interpolation of the density field (issue 29's oracle): a wrong Density or
+    # colour on the points fails here. Within two levels: one of the blending, one of the
+    # attributes at float positions (a relative 1e-6 or so of the field).
+    _, from_positions = expected_picture(sampler, display, view, ParticleImageAccumulator,
+                                         occluder=occluder, behind=behind,
+                                         grid=GRID and not on_the_client, reevaluate=True)
+    worst = int(np.abs(shot - from_positions).max(axis=2)[compared].max())
+    check(worst <= 2, '%s: drawn as the points re-evaluated at their positions give it '
+          '(largest difference %d levels)' % (name, worst))
     # The power of the comparison: ignoring the slab would be seen.
     ignored = compared & inside & (np.abs(shot - free).max(axis=2) > 1)
     check(ignored.sum() > 0.1 * (compared & inside & free_lit).sum(),
