@@ -258,6 +258,32 @@ double RelativeDifference(vtkImageData* image,
   return scale > 0.0 ? diff / scale : diff;
 }
 
+/// Each array the reference holds against the image's: the largest difference relative to
+/// its largest value within `bound`, printed after `separator`.
+bool CheckArrays(vtkImageData* image, const Reference& ref, double bound, const char* separator)
+{
+  const std::pair<const char*, const std::vector<double>*> arrays[] = { { "DensitySum",
+                                                                          &ref.DensitySum },
+    { "WeightSum", &ref.WeightSum },
+    { "WeightedDensitySum", &ref.WeightedDensitySum },
+    { "ZMax", &ref.ZMax },
+    { "Estimate", &ref.Estimate },
+    { "Intensity", &ref.Intensity } };
+  bool good = true;
+  for (const auto& [name, expected] : arrays)
+  {
+    if (expected->empty())
+    {
+      continue;
+    }
+    const double diff = RelativeDifference(image, name, *expected);
+    std::cout << separator << name << " " << diff;
+    separator = ", ";
+    good = good && diff <= bound;
+  }
+  return good;
+}
+
 /// The accumulator's image against the reference from the same points. The reference does
 /// the accumulator's floating-point operations on the same numbers in the same order (one
 /// point at a time, in the points' order), so it agrees to the last bit (measured: 0).
@@ -296,24 +322,7 @@ bool CheckImage(const char* label, vtkImageData* image, const Reference& ref, vt
     separator = ", ";
     good = good && equal;
   }
-  const std::pair<const char*, const std::vector<double>*> arrays[] = { { "DensitySum",
-                                                                          &ref.DensitySum },
-    { "WeightSum", &ref.WeightSum },
-    { "WeightedDensitySum", &ref.WeightedDensitySum },
-    { "ZMax", &ref.ZMax },
-    { "Estimate", &ref.Estimate },
-    { "Intensity", &ref.Intensity } };
-  for (const auto& [name, expected] : arrays)
-  {
-    if (expected->empty())
-    {
-      continue;
-    }
-    const double diff = RelativeDifference(image, name, *expected);
-    std::cout << separator << name << " " << diff;
-    separator = ", ";
-    good = good && diff <= tolerance;
-  }
+  good = CheckArrays(image, ref, tolerance, separator) && good;
   std::cout << (good ? "" : "  FAILED") << "\n";
   return good;
 }
@@ -390,21 +399,7 @@ bool CheckReevaluated(const char* label, vtkImageData* image, const Reference& r
   bool good = true;
   std::cout << label << ", re-evaluated points: max difference relative to the largest value "
             << "(bound " << Bound << "):";
-  const std::pair<const char*, const std::vector<double>*> arrays[] = { { "DensitySum",
-                                                                          &ref.DensitySum },
-    { "WeightedDensitySum", &ref.WeightedDensitySum },
-    { "Estimate", &ref.Estimate },
-    { "Intensity", &ref.Intensity } };
-  for (const auto& [name, expected] : arrays)
-  {
-    if (expected->empty())
-    {
-      continue;
-    }
-    const double diff = RelativeDifference(image, name, *expected);
-    std::cout << " " << name << " " << diff;
-    good = good && diff <= Bound;
-  }
+  good = CheckArrays(image, ref, Bound, " ");
   std::cout << (good ? "" : "  FAILED") << "\n";
   return good;
 }
