@@ -563,6 +563,60 @@ std::string ReportedStorage(vtkPolyData* points)
   return all;
 }
 
+/// Port 1 (the density field) against the oracle, for a data set input. Pre-classified (and
+/// cell data): its Density is rho at each vertex (cell), the transfer function of the stored
+/// value (0 where that is not finite), within `bound`. Post-classified point data: its cell
+/// Density (the cell's mean of rho) is positive in every sampled cell whose centre has a
+/// positive rho (rho = f(s) is continuous, so positive near the centre), and zero in ghost
+/// cells.
+void CheckPortOne(vtkDataSet* field,
+  Oracle& oracle,
+  vtkPiecewiseFunction* tf,
+  bool post,
+  double bound,
+  const std::string& label)
+{
+  const bool onCells = oracle.CellData || post;
+  vtkDataArray* density = onCells ? field->GetCellData()->GetArray("Density")
+                                  : field->GetPointData()->GetArray("Density");
+  ASSERT_NE(density, nullptr) << label << ": port 1 has no " << (onCells ? "cell" : "point")
+                              << " Density";
+  int wrong = 0;
+  if (!post || oracle.CellData)
+  {
+    for (vtkIdType id = 0; id < density->GetNumberOfTuples(); ++id)
+    {
+      bool finite = true;
+      const double v = oracle.Value(id, finite);
+      const double rho = finite ? tf->GetValue(v) : 0.0;
+      wrong += std::abs(density->GetComponent(id, 0) - rho) > bound ? 1 : 0;
+    }
+    EXPECT_EQ(wrong, 0) << label << ": port 1's Density differs from rho at the "
+                        << (onCells ? "cells" : "vertices");
+    return;
+  }
+  vtkNew<vtkGenericCell> cell;
+  vtkUnsignedCharArray* ghosts = field->GetCellGhostArray();
+  for (vtkIdType id = 0; id < field->GetNumberOfCells(); ++id)
+  {
+    field->GetCell(id, cell);
+    double pcoords[3], centre[3], weights[64];
+    int subId = 0;
+    cell->GetParametricCenter(pcoords);
+    cell->EvaluateLocation(subId, pcoords, centre, weights);
+    double s = 0.0, rho = 0.0;
+    const bool ghost = ghosts && ghosts->GetValue(id) != 0;
+    if (!oracle.At(centre, tf, true, s, rho))
+    {
+      continue;
+    }
+    const double mean = density->GetComponent(id, 0);
+    wrong += ghost ? (mean != 0.0) : (rho > bound && !(mean > 0.0));
+  }
+  EXPECT_EQ(wrong, 0) << label << ": cells whose centre has rho > 0 with no mass on port 1 "
+                      << "(or a ghost cell with mass)";
+}
+
 } // namespace
 
 TEST(PointAttributes, EveryPointCarriesTheFieldAtItsPosition)
@@ -664,6 +718,10 @@ TEST(PointAttributes, EveryPointCarriesTheFieldAtItsPosition)
           EXPECT_EQ(wrongScalar, 0) << label << " (worst " << worstScalar << ")";
           EXPECT_EQ(wrongDensity, 0) << label << " (worst " << worstDensity << ")";
           EXPECT_EQ(wrongColor, 0) << label;
+          if (auto* field = vtkDataSet::SafeDownCast(sampler->GetOutputDataObject(1)))
+          {
+            CheckPortOne(field, *oracles.begin()->second, tf, post != 0, densityBound, label);
+          }
           std::cout << label << ": largest differences " << worstScalar / (2.0 * c.Values.Scale)
                     << " (scalar) and " << worstDensity / c.Values.RhoScale
                     << " (rho) of the range\n";

@@ -3,13 +3,15 @@
 # the repository, rebuild incrementally, run ctest, and report which mutations the suite
 # catches. Not run by CI (one rebuild per mutation).
 #
-#   Testing/mutations/run_mutations.sh [--quick] [--only NAME]... [--jobs N]
+#   Testing/mutations/run_mutations.sh [--quick] [--only NAME]... [--jobs N] [--test-jobs N]
 #        [--scratch DIR] [--list FILE] [--core "TestA TestB"] [--timeout S] [--results FILE]
 #
 #   --quick      run only each mutation's expected catchers plus the core set (and build
 #                only what they need); default: build everything, run every ctest test
 #   --only NAME  run only this mutation (repeatable; NAME as in the list's first column)
-#   --jobs N     parallel build jobs (default 2); ctest runs tests one at a time
+#   --jobs N     parallel build jobs (default 2)
+#   --test-jobs N  ctest -j N (default 1: one test at a time; tests that share Xvfb or MPI
+#                keep their RESOURCE_LOCK either way)
 #   --scratch    scratch folder (default ${TMPDIR:-/tmp}/metropolis-mutations). It is
 #                reused: the working tree (git ls-files, plus untracked files that git does
 #                not ignore) is synced into DIR/src, copying only files whose content
@@ -37,6 +39,7 @@ list="$here/mutations.txt"
 scratch="${TMPDIR:-/tmp}/metropolis-mutations"
 quick=0
 jobs=2
+test_jobs=1
 timeout=900
 results=""
 core="TestCore TestAccumulatorCore"
@@ -46,6 +49,7 @@ while [ $# -gt 0 ]; do
     --quick) quick=1 ;;
     --only) only+=("$2"); shift ;;
     --jobs) jobs="$2"; shift ;;
+    --test-jobs) test_jobs="$2"; shift ;;
     --scratch) scratch="$2"; shift ;;
     --list) list="$2"; shift ;;
     --core) core="$2"; shift ;;
@@ -145,7 +149,7 @@ run_tests() { # $1: newline-separated names, $2: log
   local re
   re="$(printf '%s\n' "$1" | sed '/^$/d; s/[][\.*^$+?(){}|]/\\&/g' | paste -sd'|')"
   [ -z "$re" ] && return 0
-  (cd "$build" && ctest -R "^($re)\$" --timeout "$timeout" --output-on-failure) < /dev/null > "$2" 2>&1 || true
+  (cd "$build" && ctest -j "$test_jobs" -R "^($re)\$" --timeout "$timeout" --output-on-failure) < /dev/null > "$2" 2>&1 || true
   sed -n '/The following tests FAILED:/,$p' "$2" |
     sed -n 's/^[[:space:]]*[0-9]* - \(.*\) (\(.*\))[[:space:]]*$/\1 \2/p' |
     while read -r name why; do
