@@ -396,6 +396,10 @@ if (benchmark_tests)
       --rounds 2 --methods Metropolis,Independent --post)
   set_tests_properties(BenchmarkMethodTime BenchmarkMethodTimePost PROPERTIES
     ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+  # The default draws beside the plain loop of Docs/PERFORMANCE.md (smoke size).
+  add_test(NAME BenchmarkDefaultDraws
+    COMMAND MetropolisDefaultDraws --dimension 32 --points 20000 --threads 1,2 --rounds 2)
+  set_tests_properties(BenchmarkDefaultDraws PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
   # The compact (pairs) layout beside the in-place one (--pairs: one NaN scalar).
   add_test(NAME BenchmarkScalePairs
     COMMAND MetropolisScale --dimensions 24 --points 20000 --threads 1 --pairs)

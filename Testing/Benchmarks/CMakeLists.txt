@@ -29,3 +29,10 @@ add_executable(MetropolisNormalsCost normals_cost.cxx)
 target_link_libraries(MetropolisNormalsCost PRIVATE MetropolisSampling::Filters
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::FiltersGeneral
   MetropolisWarnings)
+
+# The default draws (Automatic) against the plain Metropolis loop of Docs/PERFORMANCE.md,
+# side by side in one process (issue 28).
+add_executable(MetropolisDefaultDraws default_draws.cxx)
+target_link_libraries(MetropolisDefaultDraws PRIVATE MetropolisSampling::Filters
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOXML OpenMP::OpenMP_CXX
+  MetropolisWarnings)
