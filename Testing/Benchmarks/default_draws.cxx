@@ -19,6 +19,7 @@
 // hold every step.
 #include "benchmark_process.h"
 #include "benchmark_volumes.h"
+#include "plain_loop.h"
 #include "vtkMetropolisPointSampler.h"
 
 #include <vtkFloatArray.h>
@@ -40,54 +41,18 @@ using benchmark_process::Now;
 namespace
 {
 
-// ---- The plain loop (Docs/PERFORMANCE.md, "The default draws against the plain loop") ----
-struct Rng // xoshiro256+
-{
-  std::uint64_t s[4];
-  explicit Rng(std::uint64_t seed)
-  {
-    for (auto& w : s)
-    {
-      std::uint64_t z = (seed += 0x9e3779b97f4a7c15ull);
-      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-      z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-      w = z ^ (z >> 31);
-    }
-  }
-  double Uniform()
-  {
-    const std::uint64_t r = s[0] + s[3], t = s[1] << 17;
-    s[2] ^= s[0], s[3] ^= s[1], s[1] ^= s[2], s[0] ^= s[3], s[2] ^= t;
-    s[3] = (s[3] << 45) | (s[3] >> 19);
-    return static_cast<double>(r >> 11) * 0x1.0p-53;
-  }
-};
-
-/// Trilinear rho at (x, y, z) in cell units on a d^3 float grid.
-double Rho(const float* rho, long d, double x, double y, double z)
-{
-  const long i = std::min(static_cast<long>(x), d - 2), j = std::min(static_cast<long>(y), d - 2),
-             k = std::min(static_cast<long>(z), d - 2);
-  const double fx = x - i, fy = y - j, fz = z - k;
-  const float* c = rho + i + d * (j + d * k);
-  const long sy = d, sz = d * d;
-  const double a = c[0] + fx * (c[1] - c[0]), b = c[sy] + fx * (c[sy + 1] - c[sy]);
-  const double e = c[sz] + fx * (c[sz + 1] - c[sz]);
-  const double f = c[sy + sz] + fx * (c[sy + sz + 1] - c[sy + sz]);
-  const double front = a + fy * (b - a), back = e + fy * (f - e);
-  return front + fz * (back - front);
-}
-
+// ---- The plain loop (Docs/PERFORMANCE.md, "The default draws against the plain loop"), with
+// plain_loop.h's xoshiro256+ and trilinear rho ----
 /// n steps of one chain, each binned into `image` (w x w counts over the grid's x and y).
 void PlainLoop(const float* rho, long d, long n, std::uint64_t seed, int w, std::uint32_t* image)
 {
-  Rng rng(seed);
+  plain_loop::Xoshiro rng(seed);
   const double last = static_cast<double>(d - 1), lambda = 5.0, toPixel = w / last;
   double x = 0, y = 0, z = 0, r = 0;
   while (!(r > 0)) // a start where rho > 0
   {
     x = rng.Uniform() * last, y = rng.Uniform() * last, z = rng.Uniform() * last;
-    r = Rho(rho, d, x, y, z);
+    r = plain_loop::Trilinear(rho, d, x, y, z);
   }
   for (long step = 0; step < n; ++step)
   {
@@ -99,7 +64,7 @@ void PlainLoop(const float* rho, long d, long n, std::uint64_t seed, int w, std:
     }
     if (px >= 0 && py >= 0 && pz >= 0 && px <= last && py <= last && pz <= last)
     {
-      const double q = Rho(rho, d, px, py, pz);
+      const double q = plain_loop::Trilinear(rho, d, px, py, pz);
       if (q > 0 && (q >= r || rng.Uniform() * r < q))
       {
         x = px, y = py, z = pz, r = q;
