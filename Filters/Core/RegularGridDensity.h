@@ -172,6 +172,72 @@ public:
   }
 
   CellSummary Summarize(std::int64_t cell, Cursor&) const;
+  /// Whether SummarizeRange applies: rho trilinear (pre-classified point data) and no cell
+  /// left out.
+  bool SummarizesRanges() const
+  {
+    return this->DrawsCellsByMass() && this->Field->Excluded.empty();
+  }
+  /// visit(c, Summarize(c)) for every cell c of [first, end) in order, the same summaries
+  /// bit for bit (the bound the largest corner, the mass the volume times the corners' sum in
+  /// vtkVoxel's order over 8), with the layout's reader dispatched once and the cells walked
+  /// along their rows: each cell reads the four corners its left neighbour did not (no
+  /// index arithmetic, half the loads). Only where SummarizesRanges().
+  template<class Visit>
+  void SummarizeRange(std::int64_t first, std::int64_t end, Visit&& visit) const
+  {
+    const double volume = this->Spacing.x * this->Spacing.y * this->Spacing.z;
+    const std::int64_t sy = this->PointStride[1], sz = this->PointStride[2];
+    const std::int64_t rowCells = this->CellStride[1];
+    this->WithReaders(
+      [&](auto rhoAt, auto)
+      {
+        std::int64_t c = first;
+        while (c < end)
+        {
+          std::int64_t i, j, k;
+          this->CellIndices(c, i, j, k);
+          const std::int64_t rowEnd = std::min(end, c + (rowCells - i));
+          std::size_t v = static_cast<std::size_t>(i + sy * j + sz * k);
+          // The corners (0,0,0), (0,1,0), (0,0,1), (0,1,1) of the first cell; each step
+          // along the row takes its right face as the next cell's left.
+          double left[4] = { static_cast<double>(rhoAt(v)),
+            static_cast<double>(rhoAt(v + sy)),
+            static_cast<double>(rhoAt(v + sz)),
+            static_cast<double>(rhoAt(v + sy + sz)) };
+          for (; c < rowEnd; ++c, ++v)
+          {
+            const double right[4] = { static_cast<double>(rhoAt(v + 1)),
+              static_cast<double>(rhoAt(v + 1 + sy)),
+              static_cast<double>(rhoAt(v + 1 + sz)),
+              static_cast<double>(rhoAt(v + 1 + sy + sz)) };
+            const double corners[8] = {
+              left[0], right[0], left[1], right[1], left[2], right[2], left[3], right[3]
+            };
+            CellSummary summary;
+            summary.Volume = volume;
+            double hi = 0.0;
+            for (double r : corners)
+            {
+              hi = std::max(hi, r);
+            }
+            summary.Bound = hi;
+            if (hi > 0.0)
+            {
+              double sum = 0.0;
+              for (double r : corners)
+              {
+                sum += r;
+              }
+              summary.Mass = volume * sum / 8.0;
+            }
+            visit(c, summary);
+            std::copy(right, right + 4, left);
+          }
+        }
+        return true;
+      });
+  }
   glm::dvec3 UniformPointInCell(std::int64_t cell, RandomStream& rng, Cursor&) const
   {
     const glm::dvec3 corner = this->CellCorner(cell);

@@ -17,6 +17,8 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 #ifdef _OPENMP
@@ -273,7 +275,10 @@ struct SamplingTables
   }
   /// The prefix sums as IndependentPrefix last built them: a read, for the draws' parallel
   /// loops (their run built them first).
-  const LargeVector<double>& BuiltIndependentPrefix() const { return this->IndependentBlockSums; }
+  const LargeVector<double>& BuiltIndependentPrefix() const
+  {
+    return this->IndependentBlockSums;
+  }
   /// The entry of w[0, n) (n <= IndependentBlock, weights >= 0) where v in [0, 1) falls
   /// among their running sums: the first whose sum passes v x the total (the number of sums
   /// at or below it: they never fall), else, where v x total reached the upper edge by
@@ -487,6 +492,20 @@ inline void MergeBlocks(std::vector<TableBlock>& parts,
 /// cellMeans (one float per cell of the data set, zeroed), each non-zero cell's mean
 /// density mass / volume is written there (a positive mean stays positive), so that the
 /// cell masses need not be kept.
+namespace detail
+{
+/// Densities that summarize a run of cells at once (RegularGridDensity::SummarizeRange).
+template<class Density, class = void>
+struct SummarizesRanges : std::false_type
+{
+};
+template<class Density>
+struct SummarizesRanges<Density,
+  std::void_t<decltype(std::declval<const Density&>().SummarizesRanges())>> : std::true_type
+{
+};
+} // namespace detail
+
 template<class Density>
 SamplingTables BuildSamplingTables(const Density& density, int threads, float* cellMeans = nullptr)
 {
@@ -505,17 +524,16 @@ SamplingTables BuildSamplingTables(const Density& density, int threads, float* c
     {
       Block& part = parts[static_cast<std::size_t>(b)];
       const std::int64_t end = std::min(n, (b + 1) * blockSize);
-      for (std::int64_t c = b * blockSize; c < end; ++c)
+      auto add = [&](std::int64_t c, const CellSummary& s)
       {
-        const CellSummary s = density.Summarize(c, cursor);
         if (!s.ThreeDimensional)
         {
-          continue;
+          return;
         }
         if (!(s.Volume > 0.0) || !std::isfinite(s.Volume))
         {
           ++part.Degenerate;
-          continue;
+          return;
         }
         if (s.Bound > 0.0)
         {
@@ -531,6 +549,18 @@ SamplingTables BuildSamplingTables(const Density& density, int threads, float* c
                                       : 0.0f;
           }
         }
+      };
+      if constexpr (detail::SummarizesRanges<Density>::value)
+      {
+        if (density.SummarizesRanges())
+        {
+          density.SummarizeRange(b * blockSize, end, add);
+          continue;
+        }
+      }
+      for (std::int64_t c = b * blockSize; c < end; ++c)
+      {
+        add(c, density.Summarize(c, cursor));
       }
     }
   }
