@@ -69,6 +69,14 @@ double TransferFunction::Value(double x) const
   }
   const TransferFunctionNode& a = this->Nodes[idx - 1];
   const TransferFunctionNode& b = this->Nodes[idx];
+  // A segment that is +0 at both ends is +0 throughout, in every branch below (the step, the
+  // line, the Hermite curve's sum of zero products clamped to [0, 0]): the transparent
+  // background most transfer functions have, for one comparison (the set-up evaluates the
+  // function at every vertex).
+  if (a.Y == 0.0 && b.Y == 0.0 && !std::signbit(a.Y) && !std::signbit(b.Y))
+  {
+    return 0.0;
+  }
   const double midpoint = std::min(std::max(a.Midpoint, 0.00001), 0.99999);
   const double sharpness = a.Sharpness;
   double s = (x - a.X) / (b.X - a.X);

@@ -14,6 +14,10 @@
 // and of the ratio sampler / loop in the same round.
 //
 //   MetropolisDefaultDraws [--dimension 256] [--points 20000000] [--threads 1,2] [--rounds 5]
+//                          [--jump-interval 30]
+//
+// --jump-interval N: the loop jumps with probability 1/N (0: never, a pure random walk,
+// which stays in cache far more).
 //
 // Exit status 1 when a run returns the wrong number of points or the loop's image does not
 // hold every step.
@@ -44,7 +48,13 @@ namespace
 // ---- The plain loop (Docs/PERFORMANCE.md, "The default draws against the plain loop"), with
 // plain_loop.h's xoshiro256+ and trilinear rho ----
 /// n steps of one chain, each binned into `image` (w x w counts over the grid's x and y).
-void PlainLoop(const float* rho, long d, long n, std::uint64_t seed, int w, std::uint32_t* image)
+void PlainLoop(const float* rho,
+  long d,
+  long n,
+  std::uint64_t seed,
+  int w,
+  std::uint32_t* image,
+  double jump = 1.0 / 30.0)
 {
   plain_loop::Xoshiro rng(seed);
   const double last = static_cast<double>(d - 1), lambda = 5.0, toPixel = w / last;
@@ -56,8 +66,12 @@ void PlainLoop(const float* rho, long d, long n, std::uint64_t seed, int w, std:
   }
   for (long step = 0; step < n; ++step)
   {
-    double px = rng.Uniform() * last, py = rng.Uniform() * last, pz = rng.Uniform() * last;
-    if (rng.Uniform() >= 1.0 / 30.0) // a walk step, else the jump drawn above
+    double px, py, pz;
+    if (rng.Uniform() < jump) // a jump to a uniform position of the grid
+    {
+      px = rng.Uniform() * last, py = rng.Uniform() * last, pz = rng.Uniform() * last;
+    }
+    else // a walk step
     {
       px = x + lambda * (2 * rng.Uniform() - 1), py = y + lambda * (2 * rng.Uniform() - 1);
       pz = z + lambda * (2 * rng.Uniform() - 1);
@@ -100,7 +114,7 @@ double Median(std::vector<double> v)
 
 int main(int argc, char* argv[])
 {
-  int dimension = 256, rounds = 5;
+  int dimension = 256, rounds = 5, jumpInterval = 30;
   long points = 20000000;
   std::vector<int> threadCounts = { 1, 2 };
   for (int a = 1; a + 1 < argc; a += 2)
@@ -114,6 +128,8 @@ int main(int argc, char* argv[])
       threadCounts = Ints(value);
     else if (key == "--rounds")
       rounds = std::atoi(value.c_str());
+    else if (key == "--jump-interval")
+      jumpInterval = std::atoi(value.c_str());
     else
     {
       std::fprintf(stderr, "unknown option %s\n", key.c_str());
@@ -165,7 +181,13 @@ int main(int argc, char* argv[])
       {
         const int t = omp_get_thread_num();
         const long begin = points * t / threads, end = points * (t + 1) / threads;
-        PlainLoop(rho.data(), d, end - begin, 1234 + 17 * r + t, w, images[t].data());
+        PlainLoop(rho.data(),
+          d,
+          end - begin,
+          1234 + 17 * r + t,
+          w,
+          images[t].data(),
+          jumpInterval > 0 ? 1.0 / jumpInterval : 0.0);
       }
       const double looped = Now() - start;
       std::uint64_t binned = 0;
