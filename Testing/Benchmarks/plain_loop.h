@@ -33,7 +33,7 @@ struct Xoshiro
   }
 };
 
-double Trilinear(const float* rho, long d, double x, double y, double z)
+inline double Trilinear(const float* rho, long d, double x, double y, double z)
 {
   const long i = std::min(static_cast<long>(x), d - 2), j = std::min(static_cast<long>(y), d - 2),
              k = std::min(static_cast<long>(z), d - 2);
