@@ -10,6 +10,7 @@
 #include "MetropolisSamplerOptions.h"
 #include "MetropolisSamplerSetUp.h"
 
+#include <vtkCellArray.h>
 #include <vtkDataSet.h>
 #include <vtkSmartPointer.h>
 
@@ -59,6 +60,10 @@ struct SamplerExecution
   std::vector<LeafRun> Leaves;
   std::vector<std::unique_ptr<LeafSetUp>> Fresh; ///< the set-ups built by this execution
   std::string ScalarName;                        ///< the sampled scalar's name on the points
+  /// The filter's vertex cells kept between executions (one per point, 0..n-1): the same
+  /// object again while the number of points stays (they never change; nothing writes an
+  /// input's cells). Null: built anew.
+  vtkSmartPointer<vtkCellArray>* Vertices = nullptr;
   double PieceBounds[6] = { VTK_DOUBLE_MAX,
     VTK_DOUBLE_MIN,
     VTK_DOUBLE_MAX,

@@ -303,8 +303,11 @@ std::vector<LeafFigures> AttachLeafPoints(const SamplerExecution& e,
       &run.Reports[i],
       leaf.SetUp ? leaf.SetUp->Field.StorageName() : "" });
   }
-  arrays.Attach(
-    e.Output, e.Options.Run.Colors, e.Options.Run.GenerateVertices, e.Options.Run.Threads);
+  arrays.Attach(e.Output,
+    e.Options.Run.Colors,
+    e.Options.Run.GenerateVertices,
+    e.Options.Run.Threads,
+    e.Vertices);
   e.Output->GetPointData()->AddArray(index);
   return figures;
 }
@@ -372,7 +375,8 @@ void WriteDataSetOutput(const SamplerExecution& e, RunResult& run, const RankSha
   if (report.Ran)
   {
     const RunOptions& options = e.Options.Run;
-    report.Points->Attach(e.Output, options.Colors, options.GenerateVertices, options.Threads);
+    report.Points->Attach(
+      e.Output, options.Colors, options.GenerateVertices, options.Threads, e.Vertices);
     f.AcceptanceRate = report.AcceptanceRate;
     f.EffectiveSampleSize = report.EffectiveSampleSize;
     f.StepLength = report.StepLength;

@@ -136,7 +136,11 @@ void PointArrays::AllocateGradients()
   metropolis::AllocateLargeTuples(this->GradientMagnitudes.GetPointer(), this->Size);
 }
 
-void PointArrays::Attach(vtkPolyData* output, vtkScalarsToColors* lut, bool vertices, int threads)
+void PointArrays::Attach(vtkPolyData* output,
+  vtkScalarsToColors* lut,
+  bool vertices,
+  int threads,
+  vtkSmartPointer<vtkCellArray>* kept)
 {
   vtkNew<vtkPoints> points;
   points->SetData(this->Coordinates);
@@ -159,6 +163,11 @@ void PointArrays::Attach(vtkPolyData* output, vtkScalarsToColors* lut, bool vert
   }
   if (vertices)
   {
+    if (kept && *kept && (*kept)->GetNumberOfCells() == this->Size)
+    {
+      output->SetVerts(*kept); // 0..n-1 again: no new pages, no writes
+      return;
+    }
     vtkNew<vtkCellArray> verts;
     if (this->Size < std::numeric_limits<vtkTypeInt32>::max())
     {
@@ -169,6 +178,10 @@ void PointArrays::Attach(vtkPolyData* output, vtkScalarsToColors* lut, bool vert
       SetIdentityVertices<vtkTypeInt64Array>(verts, this->Size, threads);
     }
     output->SetVerts(verts);
+    if (kept)
+    {
+      *kept = verts.GetPointer();
+    }
   }
 }
 

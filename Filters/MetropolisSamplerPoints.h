@@ -7,6 +7,7 @@
 #include "Core/DensityField.h"
 #include "Core/ScalarGradient.h"
 
+#include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
 #include <vtkFloatArray.h>
 #include <vtkNew.h>
@@ -105,8 +106,13 @@ struct PointArrays
 
   /// The arrays become the output's points and point data: Density (the scalars), the
   /// scalar, "Colors" through lut (if any), Normals (the active normals) and
-  /// GradientMagnitude (if allocated), one vertex per point (if vertices).
-  void Attach(vtkPolyData* output, vtkScalarsToColors* lut, bool vertices, int threads);
+  /// GradientMagnitude (if allocated), one vertex per point (if vertices; the cells kept
+  /// in *kept when it holds as many, else new ones kept there).
+  void Attach(vtkPolyData* output,
+    vtkScalarsToColors* lut,
+    bool vertices,
+    int threads,
+    vtkSmartPointer<vtkCellArray>* kept = nullptr);
 };
 
 } // namespace sampler

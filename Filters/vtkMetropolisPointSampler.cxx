@@ -12,6 +12,7 @@
 #include "MetropolisImageGeometry.h"
 
 #include <vtkAbstractCellLocator.h>
+#include <vtkCellArray.h>
 #include <vtkColorTransferFunction.h>
 #include <vtkCompositeDataSet.h>
 #include <vtkDataSetAttributes.h>
@@ -75,6 +76,7 @@ class vtkMetropolisPointSampler::vtkInternals
 {
 public:
   metropolis::sampler::SetUpCache SetUps; // per leaf, between executions
+  vtkSmartPointer<vtkCellArray> Vertices; // the output's vertex cells, between executions
 };
 
 vtkMetropolisPointSampler::vtkMetropolisPointSampler()
@@ -513,6 +515,7 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   vtkInformationVector* outputVector)
 {
   SamplerExecution e = Begin(this, inputVector[0], outputVector);
+  e.Vertices = &this->Internals->Vertices;
   if (!e.Input || !e.Output || !e.FieldOutput)
   {
     vtkErrorMacro("Missing input or output.");

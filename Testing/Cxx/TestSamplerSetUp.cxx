@@ -4,6 +4,8 @@
 // scalars' values; structured grids keep theirs across a pass-through's shallow copy.
 #include "SamplerTestHelpers.h"
 
+#include <vtkCellArray.h>
+
 TEST(MetropolisPointSampler, AColourMapTouchedWithoutAChangeDoesNotReSample)
 {
   // ParaView's colour maps call Modified() when a mapper builds them to render, with
@@ -308,4 +310,56 @@ TEST(MetropolisPointSampler, StructuredGridsKeepTheirSetUpWhenOnlyTheirAttribute
     Sample(data, sampler);
     EXPECT_EQ(sampler->GetNumberOfSetUps(), 2) << data->GetClassName();
   }
+}
+
+namespace
+{
+/// Whether the cells are one vertex per point, 0..n-1, in order.
+bool IdentityVertices(vtkCellArray* verts, vtkIdType n)
+{
+  if (!verts || verts->GetNumberOfCells() != n || verts->GetNumberOfConnectivityIds() != n)
+  {
+    return false;
+  }
+  for (vtkIdType c = 0; c < n; ++c)
+  {
+    if (verts->GetCellSize(c) != 1 || verts->GetConnectivityArray()->GetComponent(c, 0) != c)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
+// The vertex cells (one a point, 0..n-1) never change for a number of points: a
+// re-execution with as many points hands out the same cells again (no new pages, issue 28),
+// an output held downstream keeps correct cells, and another number of points gets new ones.
+TEST(MetropolisPointSampler, VertexCellsAreKeptWhileTheNumberOfPointsStays)
+{
+  const int dims[3] = { 9, 9, 9 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
+  vtkSmartPointer<vtkImageData> image = testdata::MakeImage(
+    dims, origin, spacing, [](double x, double, double) { return 0.5 + x / 16; });
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetInputData(image);
+  sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "f");
+  sampler->SetNumberOfPoints(5000);
+  sampler->Update();
+  vtkCellArray* first = sampler->GetOutput()->GetVerts();
+  ASSERT_TRUE(IdentityVertices(first, 5000));
+  vtkNew<vtkPolyData> downstream; // as a downstream filter holds its input
+  downstream->ShallowCopy(sampler->GetOutput());
+  sampler->SetSeed(9);
+  sampler->Update();
+  EXPECT_EQ(sampler->GetOutput()->GetVerts(), first);
+  EXPECT_TRUE(IdentityVertices(sampler->GetOutput()->GetVerts(), 5000));
+  sampler->SetNumberOfPoints(6000);
+  sampler->Update();
+  EXPECT_TRUE(IdentityVertices(sampler->GetOutput()->GetVerts(), 6000));
+  EXPECT_TRUE(IdentityVertices(downstream->GetVerts(), 5000));
+  EXPECT_EQ(downstream->GetNumberOfPoints(), 5000);
+  sampler->SetGenerateVertices(false);
+  sampler->Update();
+  EXPECT_EQ(sampler->GetOutput()->GetNumberOfVerts(), 0);
 }
