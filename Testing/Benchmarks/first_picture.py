@@ -1,0 +1,42 @@
+"""Seconds to the first picture of a big volume (issue 28's first target): the tornado's
+VelocityMagnitude (float, in memory, generated before the clock starts) through the funnel,
+a fresh Metropolis Point Sampler at its defaults asked for N points (the set-up,
+Automatic's pilots, the draws), then an X-ray Particle Image Accumulator of 512 x 512 on
+them (the first picture); then the same after a new Seed (the set-up kept).
+
+    pvpython Testing/Benchmarks/first_picture.py <MetropolisSampling.so> [dimension 1024]
+        [points 10000000]
+"""
+import sys
+import time
+
+from paraview.simple import *  # noqa: F401,F403
+
+plugin = sys.argv[1]
+dimension = int(sys.argv[2]) if len(sys.argv) > 2 else 1024
+points = int(sys.argv[3]) if len(sys.argv) > 3 else 10000000
+ns = globals()
+LoadPlugin(plugin, remote=False, ns=ns)
+tornado = ns['TornadoSource'](Dimensions=[dimension] * 3, GenerateVelocity=0)
+tornado.UpdatePipeline()
+sampler = ns['MetropolisPointSampler'](Input=tornado, Scalars=['POINTS', 'VelocityMagnitude'],
+                                       NumberOfPoints=points)
+sampler.TransferFunction = CreatePiecewiseFunction(
+    Points=[0.0, 0.0, 0.5, 0.0, 0.2, 0.0, 0.5, 0.0, 0.32, 1.0, 0.5, 0.0])
+image = ns['ParticleImageAccumulator'](Input=sampler, Source=OutputPort(sampler, 1))
+image.RenderingModel = 'XRay'
+image.Resolution = [512, 512]
+start = time.time()
+sampler.UpdatePipeline()
+sampled = time.time()
+image.UpdatePipeline()
+pictured = time.time()
+sampler.Seed = 7
+sampler.UpdatePipeline()
+resampled = time.time()
+image.UpdatePipeline()
+again = time.time()
+print('tornado %d^3, %d points: sampler %.2f s (set-up, pilots, draws), X-ray 512^2 %.2f s, '
+      'first picture %.2f s; after a new Seed: sampler %.2f s, picture %.2f s'
+      % (dimension, points, sampled - start, pictured - sampled, pictured - start,
+         resampled - pictured, again - resampled))
