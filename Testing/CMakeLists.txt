@@ -461,6 +461,9 @@ if (benchmark_plot_tests)
       ${PVPYTHON} "${bench}/refinement.py" --plugin "${plugin_file}"
       --points 20000 --steps 4 --size 64 48 --dimension 16)
   set_tests_properties(BenchmarkRefinement PROPERTIES RESOURCE_LOCK xvfb TIMEOUT 120)
+  add_test(NAME BenchmarkFirstPicture
+    COMMAND ${PVPYTHON} "${bench}/first_picture.py" "${plugin_file}" 32 20000)
+  set_tests_properties(BenchmarkFirstPicture PROPERTIES TIMEOUT 120)
   # The plots of the smoke runs' own CSVs (the committed ones are checked by the same code
   # whenever the documented command regenerates Docs/images).
   add_test(NAME BenchmarkPlots
