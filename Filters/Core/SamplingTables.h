@@ -488,10 +488,6 @@ inline void MergeBlocks(std::vector<TableBlock>& parts,
 }
 } // namespace detail
 
-/// Build the tables. Deterministic (block order) whatever the number of threads. With
-/// cellMeans (one float per cell of the data set, zeroed), each non-zero cell's mean
-/// density mass / volume is written there (a positive mean stays positive), so that the
-/// cell masses need not be kept.
 namespace detail
 {
 /// Densities that summarize a run of cells at once (RegularGridDensity::SummarizeRange).
@@ -505,6 +501,11 @@ struct SummarizesRanges<Density,
 {
 };
 } // namespace detail
+
+/// Build the tables. Deterministic (block order) whatever the number of threads. With
+/// cellMeans (one float per cell of the data set, zeroed), each non-zero cell's mean
+/// density mass / volume is written there (a positive mean stays positive), so that the
+/// cell masses need not be kept.
 
 template<class Density>
 SamplingTables BuildSamplingTables(const Density& density, int threads, float* cellMeans = nullptr)
