@@ -486,10 +486,7 @@ inline void MergeBlocks(std::vector<TableBlock>& parts,
     tables.CellsByVolume.Build(tables.CellVolume.data(), tables.CellVolume.size());
   }
 }
-} // namespace detail
 
-namespace detail
-{
 /// Densities that summarize a run of cells at once (RegularGridDensity::SummarizeRange).
 template<class Density, class = void>
 struct SummarizesRanges : std::false_type
