@@ -45,6 +45,8 @@ struct LeafRun : Leaf
   vtkIdType Offset = 0; ///< composite inputs: where its points start in the shared arrays
 };
 
+struct KeptPointArrays; // MetropolisSamplerPoints.h
+
 struct SamplerExecution
 {
   vtkAlgorithm* Filter = nullptr; ///< errors, warnings, progress, abort, the input array
@@ -64,6 +66,9 @@ struct SamplerExecution
   /// object again while the number of points stays (they never change; nothing writes an
   /// input's cells). Null: built anew.
   vtkSmartPointer<vtkCellArray>* Vertices = nullptr;
+  /// The filter's output point arrays kept between executions, written again where nobody
+  /// else holds them (KeptPointArrays). Null: always new ones.
+  KeptPointArrays* Arrays = nullptr;
   double PieceBounds[6] = { VTK_DOUBLE_MAX,
     VTK_DOUBLE_MIN,
     VTK_DOUBLE_MAX,

@@ -81,32 +81,77 @@ bool FitsInMemory(vtkObject* reporter, vtkIdType n, const PointsLayout& layout, 
   return true;
 }
 
+namespace
+{
+// *kept when nobody but the filter holds it and it has n tuples of its type's components,
+// written again (its name set, marked modified so that cached ranges go); else a new
+// array of n tuples, kept there.
+template<typename ArrayType>
+vtkSmartPointer<ArrayType> Free(vtkSmartPointer<vtkDataArray>* kept,
+  vtkIdType n,
+  int components,
+  KeptPointArrays* counts)
+{
+  if (kept && *kept && (*kept)->GetReferenceCount() == 1 && ArrayType::SafeDownCast(*kept) &&
+      (*kept)->GetNumberOfComponents() == components && (*kept)->GetNumberOfTuples() == n)
+  {
+    ++counts->Reused;
+    (*kept)->Modified();
+    return ArrayType::SafeDownCast(*kept);
+  }
+  auto fresh = vtkSmartPointer<ArrayType>::New();
+  fresh->SetNumberOfComponents(components);
+  metropolis::AllocateLargeTuples(fresh.GetPointer(), n);
+  if (kept)
+  {
+    *kept = fresh;
+  }
+  return fresh;
+}
+} // namespace
+
 PointArrays::PointArrays(vtkIdType n,
   bool useDouble,
   const std::string& scalarName,
-  const double bounds[6])
+  const double bounds[6],
+  KeptPointArrays* kept)
   : Size(n)
 {
+  vtkSmartPointer<vtkDataArray> densities, scalars;
+  if (kept)
+  {
+    densities = kept->Densities;
+    scalars = kept->Scalars;
+  }
+  vtkSmartPointer<vtkDataArray>* coordinates = kept ? &kept->Coordinates : nullptr;
   if (useDouble)
   {
-    auto doubles = vtkSmartPointer<vtkDoubleArray>::New();
-    doubles->SetNumberOfComponents(3);
-    metropolis::AllocateLargeTuples(doubles.GetPointer(), n);
+    auto doubles = Free<vtkDoubleArray>(coordinates, n, 3, kept);
     this->Doubles = doubles->GetPointer(0);
     this->Coordinates = doubles;
   }
   else
   {
-    auto floats = vtkSmartPointer<vtkFloatArray>::New();
-    floats->SetNumberOfComponents(3);
-    metropolis::AllocateLargeTuples(floats.GetPointer(), n);
+    auto floats = Free<vtkFloatArray>(coordinates, n, 3, kept);
     this->Floats = floats->GetPointer(0);
     this->Coordinates = floats;
   }
+  // The kept Density and scalar are held here too while they are looked at: their count is
+  // the kept pointers' own then, plus these.
+  if (kept)
+  {
+    kept->Densities = nullptr;
+    kept->Scalars = nullptr;
+  }
+  this->Densities = Free<vtkDoubleArray>(kept ? &densities : nullptr, n, 1, kept);
+  this->Scalars = Free<vtkDoubleArray>(kept ? &scalars : nullptr, n, 1, kept);
+  if (kept)
+  {
+    kept->Densities = this->Densities;
+    kept->Scalars = this->Scalars;
+  }
   this->Densities->SetName("Density");
-  metropolis::AllocateLargeTuples(this->Densities.GetPointer(), n);
   this->Scalars->SetName(scalarName.c_str());
-  metropolis::AllocateLargeTuples(this->Scalars.GetPointer(), n);
   this->Rho = this->Densities->GetPointer(0);
   this->S = this->Scalars->GetPointer(0);
   for (int a = 0; a < 3; ++a)

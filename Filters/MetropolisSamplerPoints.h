@@ -45,11 +45,26 @@ struct PointsLayout
 /// (the outputs are the bulk); passes > 1 words the error for one streamed pass.
 bool FitsInMemory(vtkObject* reporter, vtkIdType n, const PointsLayout& layout, int passes);
 
+/// The point arrays of the filter's last output (coordinates, Density, the scalar), kept
+/// between executions so that the next one writes into them instead of touching fresh
+/// pages, when nobody else holds them: an array is taken again only while this is its one
+/// reference (the executive has released the old output before the filter runs; a
+/// downstream filter, a representation or a script that still holds the old output, its
+/// points or an array of it holds a reference, and then new arrays are made and the old
+/// ones are left as they are).
+struct KeptPointArrays
+{
+  vtkSmartPointer<vtkDataArray> Coordinates;
+  vtkSmartPointer<vtkDoubleArray> Densities;
+  vtkSmartPointer<vtkDoubleArray> Scalars;
+  std::uint64_t Reused = 0; ///< arrays written again (a diagnostic, for tests)
+};
+
 struct PointArrays
 {
   vtkSmartPointer<vtkDataArray> Coordinates;
-  vtkNew<vtkDoubleArray> Densities;
-  vtkNew<vtkDoubleArray> Scalars;
+  vtkSmartPointer<vtkDoubleArray> Densities;
+  vtkSmartPointer<vtkDoubleArray> Scalars;
   double* Doubles = nullptr;
   float* Floats = nullptr;
   double* Rho = nullptr;
@@ -57,7 +72,14 @@ struct PointArrays
   float Lower[3], Upper[3]; ///< the largest float box inside the bounds
   vtkIdType Size;
 
-  PointArrays(vtkIdType n, bool useDouble, const std::string& scalarName, const double bounds[6]);
+  /// Arrays for n points: those in *kept where they are free and of this size and type
+  /// (KeptPointArrays), else new ones; either way they are kept there for the next
+  /// execution (kept may be null: always new ones).
+  PointArrays(vtkIdType n,
+    bool useDouble,
+    const std::string& scalarName,
+    const double bounds[6],
+    KeptPointArrays* kept = nullptr);
 
   void Write(std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& e)
   {

@@ -116,7 +116,7 @@ std::unique_ptr<PointArrays> OwnArrays(const LeafPass& r, vtkIdType n, double h)
   {
     return nullptr;
   }
-  return std::make_unique<PointArrays>(n, layout.Double, r.E.ScalarName, r.Bounds);
+  return std::make_unique<PointArrays>(n, layout.Double, r.E.ScalarName, r.Bounds, r.E.Arrays);
 }
 
 /// The effective sample size of the points a pass wrote from `at`.
@@ -243,7 +243,7 @@ std::unique_ptr<PointArrays> AllocateLeafPoints(SamplerExecution& e, const RankS
   {
     return nullptr;
   }
-  return std::make_unique<PointArrays>(total, layout.Double, e.ScalarName, share.Bounds);
+  return std::make_unique<PointArrays>(total, layout.Double, e.ScalarName, share.Bounds, e.Arrays);
 }
 
 bool RunEveryLeaf(SamplerExecution& e, const RankShare& share, RunResult& result)

@@ -2,6 +2,7 @@
 
 #include "MetropolisLargeArrays.h"
 #include "MetropolisSamplerExecution.h"
+#include "MetropolisSamplerPoints.h"
 
 #include <vtkAlgorithm.h>
 #include <vtkArrayDispatch.h>
@@ -266,15 +267,39 @@ void ExcludeCells(vtkDataSet* data, metropolis::DensityField& field)
 
 /// rho at the vertices or cells, (rho, scalar) side by side: a chain step reads half the
 /// cache lines. The scalars are already in place (ExtractLeafScalars).
-vtkSmartPointer<vtkDataArray> PreClassify(metropolis::DensityField& field, vtkIdType n, int threads)
+vtkSmartPointer<vtkDataArray> PreClassify(metropolis::DensityField& field,
+  vtkIdType n,
+  int threads,
+  vtkSmartPointer<vtkDataArray>* recycled,
+  KeptPointArrays* counts)
 {
   if (field.ScalarInPlace && field.RhoFloat.empty())
   {
     // The array in place (ExtractLeafScalars found it finite): rho as floats only, or
     // exact double pairs when rho leaves a float's range. The floats are port 1's
-    // Density array itself: stored once.
-    vtkNew<vtkFloatArray> rho;
-    metropolis::AllocateLargeTuples(rho.GetPointer(), n);
+    // Density array itself: stored once. The replaced set-up's floats are written again
+    // when nobody else holds them (a representation or filter showing port 1 does).
+    vtkSmartPointer<vtkFloatArray> rho;
+    if (recycled && *recycled && (*recycled)->GetReferenceCount() == 1 &&
+        vtkFloatArray::SafeDownCast(*recycled) && (*recycled)->GetNumberOfComponents() == 1 &&
+        (*recycled)->GetNumberOfTuples() == n)
+    {
+      rho = vtkFloatArray::SafeDownCast(*recycled);
+      rho->Modified();
+      if (counts)
+      {
+        ++counts->Reused;
+      }
+    }
+    else
+    {
+      rho = vtkSmartPointer<vtkFloatArray>::New();
+      metropolis::AllocateLargeTuples(rho.GetPointer(), n);
+    }
+    if (recycled)
+    {
+      *recycled = nullptr;
+    }
     field.PreClassifyScalarsInPlace(n, threads, rho->GetPointer(0));
     if (field.RhoExternal)
     {
@@ -323,7 +348,8 @@ vtkSmartPointer<vtkDataArray> FinishDensityField(const SamplerExecution& e,
   const Leaf& leaf,
   metropolis::DensityField& field,
   double lo,
-  double hi)
+  double hi,
+  vtkSmartPointer<vtkDataArray>* recycled)
 {
   const SetUpOptions& options = e.Options.SetUp;
   field.Function = options.Function(lo, hi);
@@ -332,7 +358,8 @@ vtkSmartPointer<vtkDataArray> FinishDensityField(const SamplerExecution& e,
   ExcludeCells(leaf.Data, field);
   if (field.Mode == metropolis::Classification::Pre)
   {
-    return PreClassify(field, leaf.Array->GetNumberOfTuples(), e.Options.Run.Threads);
+    return PreClassify(
+      field, leaf.Array->GetNumberOfTuples(), e.Options.Run.Threads, recycled, e.Arrays);
   }
   for (double& v : field.Scalar)
   {

@@ -38,11 +38,14 @@ ScalarFields ExtractAllScalars(const SamplerExecution& e);
 /// [lo, hi], the whole input's range), the classification, the cells that carry no
 /// density (ghosts owned by another piece, cells hidden by a finer AMR level). Returns
 /// rho as port 1 shows it when pre-classified (LeafSetUp::FieldDensity), else null.
+/// `recycled` (may be null): the replaced set-up's port-1 floats, written again instead of
+/// new ones when they are the only reference left to them and of the same size.
 vtkSmartPointer<vtkDataArray> FinishDensityField(const SamplerExecution& e,
   const Leaf& leaf,
   metropolis::DensityField& field,
   double lo,
-  double hi);
+  double hi,
+  vtkSmartPointer<vtkDataArray>* recycled = nullptr);
 
 } // namespace sampler
 } // namespace metropolis

@@ -228,7 +228,8 @@ const metropolis::SamplingTables& TablesOf(Typed& typed,
   bool cellMeans,
   bool paperRules,
   int threads,
-  vtkObject* reporter)
+  vtkObject* reporter,
+  metropolis::SamplingTables& recycled)
 {
   auto& state = typed.State;
   if (!state.HaveTables)
@@ -248,7 +249,7 @@ const metropolis::SamplingTables& TablesOf(Typed& typed,
         means[c] = 0.0f;
       }
     }
-    state.Tables = metropolis::BuildSamplingTables(*typed.Summaries, threads, means);
+    state.Tables = metropolis::BuildSamplingTables(*typed.Summaries, threads, means, &recycled);
     state.HaveTables = true;
     if (state.Tables.DegenerateCells > 0)
     {
@@ -271,7 +272,7 @@ const metropolis::SamplingTables& LeafSetUp::Tables(bool paperRules,
 {
   const bool cellMeans = !this->FieldDensity;
   return std::visit([&](auto& typed) -> const metropolis::SamplingTables&
-    { return TablesOf(typed, cellMeans, paperRules, threads, reporter); },
+    { return TablesOf(typed, cellMeans, paperRules, threads, reporter, this->Recycled); },
     this->Typed);
 }
 
@@ -316,7 +317,26 @@ SetUpPlan SetUpCache::Plan(SamplerExecution& e)
     }
     return plan;
   }
-  this->Kept.clear(); // free the old set-up before building the new one (peak memory)
+  // The old set-ups' large buffers go to the new ones of the same leaves (an edit of the
+  // transfer function, a time step of the same size: pages already touched are written
+  // again); the rest of the old set-ups is freed before the new ones are built (peak
+  // memory).
+  if (this->Kept.size() == e.Leaves.size())
+  {
+    plan.Recycled.resize(this->Kept.size());
+    for (std::size_t i = 0; i < this->Kept.size(); ++i)
+    {
+      if (!this->Kept[i])
+      {
+        continue;
+      }
+      plan.Recycled[i].Density = this->Kept[i]->FieldDensity;
+      std::visit([&](auto& typed)
+        { plan.Recycled[i].Tables.AdoptBuffers(std::move(typed.State.Tables)); },
+        this->Kept[i]->Typed);
+    }
+  }
+  this->Kept.clear();
   plan.Scalars = ExtractAllScalars(e);
   plan.Low = plan.Scalars.Low;
   plan.High = plan.Scalars.High;
@@ -356,8 +376,14 @@ SetUpOutcome SetUpCache::Finish(SamplerExecution& e,
   {
     LeafRun& leaf = e.Leaves[i];
     metropolis::DensityField& field = plan.Scalars.Fields[i];
-    vtkSmartPointer<vtkDataArray> density = FinishDensityField(e, leaf, field, rampLow, rampHigh);
+    RecycledBuffers* recycled = i < plan.Recycled.size() ? &plan.Recycled[i] : nullptr;
+    vtkSmartPointer<vtkDataArray> density = FinishDensityField(
+      e, leaf, field, rampLow, rampHigh, recycled ? &recycled->Density : nullptr);
     std::unique_ptr<LeafSetUp> setUp = BuildLeafSetUp(e, leaf, std::move(field));
+    if (recycled)
+    {
+      setUp->Recycled = std::move(recycled->Tables);
+    }
     setUp->FieldDensity = density;
     setUp->PortDensityOnPoints = density && !setUp->Field.CellCentred;
     setUp->Scalars = leaf.Array;

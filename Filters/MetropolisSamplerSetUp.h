@@ -100,17 +100,30 @@ struct LeafSetUp
   vtkSmartPointer<vtkAbstractCellLocator> Locator;
   metropolis::LargeVector<double> Points;
   metropolis::LargeVector<std::int64_t> Ids;
+  /// The tables of the set-up this one replaced, for the first Tables() to write into
+  /// (SamplingTables::AdoptBuffers); empty after.
+  metropolis::SamplingTables Recycled;
   /// Last: destroyed first, since the evaluators refer to the members above.
   std::variant<ImageSetUp, TetrahedraSetUp, GeneralSetUp> Typed;
 };
 
 /// The set-up step's first half: the leaves' fingerprints, whether the kept set-ups match
 /// them and the options, and the scalars (with their range) when they do not.
+/// The large buffers of a kept set-up that is replaced, for the new one of the same leaf:
+/// port 1's Density floats (written again where nobody else holds them and the size is the
+/// same) and the tables' buffers.
+struct RecycledBuffers
+{
+  vtkSmartPointer<vtkDataArray> Density;
+  metropolis::SamplingTables Tables;
+};
+
 struct SetUpPlan
 {
   bool Reuse = false;
-  ScalarFields Scalars; ///< empty when reused
-  double Low = 0.0;     ///< the scalars' range over this piece's leaves
+  ScalarFields Scalars;                  ///< empty when reused
+  std::vector<RecycledBuffers> Recycled; ///< per leaf, when the kept set-ups are replaced
+  double Low = 0.0;                      ///< the scalars' range over this piece's leaves
   double High = 0.0;
 };
 

@@ -75,8 +75,9 @@ vtkCxxSetObjectMacro(vtkMetropolisPointSampler, ColorTransferFunction, vtkScalar
 class vtkMetropolisPointSampler::vtkInternals
 {
 public:
-  metropolis::sampler::SetUpCache SetUps; // per leaf, between executions
-  vtkSmartPointer<vtkCellArray> Vertices; // the output's vertex cells, between executions
+  metropolis::sampler::SetUpCache SetUps;      // per leaf, between executions
+  vtkSmartPointer<vtkCellArray> Vertices;      // the output's vertex cells, between executions
+  metropolis::sampler::KeptPointArrays Arrays; // the output's point arrays, between executions
 };
 
 vtkMetropolisPointSampler::vtkMetropolisPointSampler()
@@ -93,6 +94,11 @@ vtkMetropolisPointSampler::~vtkMetropolisPointSampler()
   this->SetColorTransferFunction(nullptr);
   this->SetCellLocator(nullptr);
   delete this->Internals;
+}
+
+vtkIdType vtkMetropolisPointSampler::GetNumberOfOutputArraysReused()
+{
+  return static_cast<vtkIdType>(this->Internals->Arrays.Reused);
 }
 
 namespace
@@ -516,6 +522,7 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
 {
   SamplerExecution e = Begin(this, inputVector[0], outputVector);
   e.Vertices = &this->Internals->Vertices;
+  e.Arrays = &this->Internals->Arrays;
   if (!e.Input || !e.Output || !e.FieldOutput)
   {
     vtkErrorMacro("Missing input or output.");

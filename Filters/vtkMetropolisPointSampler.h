@@ -336,6 +336,18 @@ public:
   /// the number of passes are unchanged. A diagnostic, for tests and benchmarks.
   vtkGetMacro(NumberOfSetUps, vtkIdType);
 
+  /// How many output arrays executions have written again instead of allocating new ones:
+  /// port 0's coordinates, Density and scalar (the filter keeps its last output's point
+  /// arrays, and an execution of the same number of points reuses each), and port 1's
+  /// Density floats when a set-up is rebuilt for the same leaf and size (after an edit of
+  /// the transfer function, or a time step; the in-place layouts of float, 8- and 16-bit
+  /// scalars). An array is reused only where its one reference is the filter's: the
+  /// executive has released the old outputs, and no downstream filter, representation or
+  /// script kept them, their points or the array; anything that still holds one keeps it
+  /// unchanged. This spares touching fresh pages: 28 bytes a point with float coordinates,
+  /// 4 a vertex for port 1. A diagnostic, for tests and benchmarks.
+  vtkIdType GetNumberOfOutputArraysReused();
+
   /// Include the transfer functions' modification times.
   vtkMTimeType GetMTime() override;
 

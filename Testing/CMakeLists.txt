@@ -400,6 +400,13 @@ if (benchmark_tests)
   add_test(NAME BenchmarkDefaultDraws
     COMMAND MetropolisDefaultDraws --dimension 32 --points 20000 --threads 1,2 --rounds 2)
   set_tests_properties(BenchmarkDefaultDraws PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+  # A re-execution after a transfer-function edit (smoke size; --hold-field 1 as well).
+  add_test(NAME BenchmarkTransferFunctionEdit
+    COMMAND MetropolisTransferFunctionEdit --dimension 32 --points 20000 --rounds 2)
+  add_test(NAME BenchmarkTransferFunctionEditHeld
+    COMMAND MetropolisTransferFunctionEdit --dimension 32 --points 20000 --rounds 2 --hold-field 1)
+  set_tests_properties(BenchmarkTransferFunctionEdit BenchmarkTransferFunctionEditHeld PROPERTIES
+    ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
   # The compact (pairs) layout beside the in-place one (--pairs: one NaN scalar).
   add_test(NAME BenchmarkScalePairs
     COMMAND MetropolisScale --dimensions 24 --points 20000 --threads 1 --pairs)

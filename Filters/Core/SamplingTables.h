@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <type_traits>
@@ -30,6 +31,22 @@ namespace metropolis
 
 /// The ids of the cells where rho is not identically zero, 4 bytes each when every id of
 /// the data set fits (fewer than 2^32 cells), else 8.
+/// The next float above f: std::nextafter(f, +infinity), by one step of its bits where f
+/// is finite and not negative (the tables round millions of values up, and the library
+/// call costs more than the rest of the rounding).
+inline float FloatAbove(float f)
+{
+  if (std::isfinite(f) && !std::signbit(f))
+  {
+    std::uint32_t bits;
+    std::memcpy(&bits, &f, sizeof bits);
+    ++bits; // the largest finite float goes to +infinity, as nextafter does
+    std::memcpy(&f, &bits, sizeof f);
+    return f;
+  }
+  return std::nextafter(f, std::numeric_limits<float>::infinity());
+}
+
 class CellIdList
 {
 public:
@@ -65,6 +82,14 @@ public:
       }
     }
     return true;
+  }
+  /// Takes old's buffers, emptied but with their memory, to be filled again.
+  void AdoptBuffers(CellIdList&& old)
+  {
+    this->NarrowIds = std::move(old.NarrowIds);
+    this->WideIds = std::move(old.WideIds);
+    this->NarrowIds.clear();
+    this->WideIds.clear();
   }
   /// Room for `count` ids of a data set of `cells` cells (their width chosen from it).
   void Reserve(std::int64_t cells, std::size_t count)
@@ -136,6 +161,25 @@ struct SamplingTables
   double SupportVolume = 0.0;             ///< total volume of Cells
   std::int64_t DegenerateCells = 0;       ///< cells skipped for zero or non-finite volume
 
+  /// Takes the large buffers of old tables (cell ids, volumes, bounds, the independent
+  /// draws' masses and block sums), emptied but with their memory, so that tables built
+  /// again (a set-up rebuilt after an edit of the transfer function, or for a time step of
+  /// the same size) write into pages already touched instead of fresh ones the kernel must
+  /// zero; a table that outgrows its old buffer gets a new one.
+  void AdoptBuffers(SamplingTables&& old)
+  {
+    this->Cells.AdoptBuffers(std::move(old.Cells));
+    auto take = [](auto& mine, auto& theirs)
+    {
+      mine = std::move(theirs);
+      mine.clear();
+    };
+    take(this->CellVolume, old.CellVolume);
+    take(this->CellBound, old.CellBound);
+    take(this->IndependentBlockSums, old.IndependentBlockSums);
+    take(this->CellMassUp, old.CellMassUp);
+  }
+
   double Volume(std::size_t c) const
   {
     return this->CellVolume.empty() ? this->UniformCellVolume : this->CellVolume[c];
@@ -205,7 +249,7 @@ struct SamplingTables
     float f = static_cast<float>(m);
     if (static_cast<double>(f) < m)
     {
-      f = std::nextafter(f, std::numeric_limits<float>::infinity());
+      f = FloatAbove(f);
     }
     return f;
   }
@@ -367,9 +411,9 @@ inline float RelativeBoundUp(double b, double scale)
   float f = static_cast<float>(r);
   if (static_cast<double>(f) < r)
   {
-    f = std::nextafter(f, std::numeric_limits<float>::infinity());
+    f = FloatAbove(f);
   }
-  return std::nextafter(f, std::numeric_limits<float>::infinity());
+  return FloatAbove(f);
 }
 
 namespace detail
@@ -502,12 +546,20 @@ struct SummarizesRanges<Density,
 /// Build the tables. Deterministic (block order) whatever the number of threads. With
 /// cellMeans (one float per cell of the data set, zeroed), each non-zero cell's mean
 /// density mass / volume is written there (a positive mean stays positive), so that the
-/// cell masses need not be kept.
-
+/// cell masses need not be kept. With recycled (old tables), their buffers are written
+/// again (SamplingTables::AdoptBuffers); recycled is left empty.
 template<class Density>
-SamplingTables BuildSamplingTables(const Density& density, int threads, float* cellMeans = nullptr)
+SamplingTables BuildSamplingTables(const Density& density,
+  int threads,
+  float* cellMeans = nullptr,
+  SamplingTables* recycled = nullptr)
 {
   SamplingTables tables;
+  if (recycled)
+  {
+    tables.AdoptBuffers(std::move(*recycled));
+    *recycled = SamplingTables();
+  }
   const std::int64_t n = density.NumberOfCells();
   constexpr std::int64_t blockSize = 1 << 16;
   const std::int64_t blocks = (n + blockSize - 1) / blockSize;

@@ -36,3 +36,8 @@ add_executable(MetropolisDefaultDraws default_draws.cxx)
 target_link_libraries(MetropolisDefaultDraws PRIVATE MetropolisSampling::Filters
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOXML OpenMP::OpenMP_CXX
   MetropolisWarnings)
+
+# A re-execution after an edit of the transfer function: time, fresh pages (issue 28).
+add_executable(MetropolisTransferFunctionEdit transfer_function_edit.cxx)
+target_link_libraries(MetropolisTransferFunctionEdit PRIVATE MetropolisSampling::Filters
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOXML MetropolisWarnings)

@@ -3,10 +3,12 @@
 #ifndef benchmark_process_h
 #define benchmark_process_h
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <fstream>
 #include <string>
+#include <vector>
 
 namespace benchmark_process
 {
@@ -31,6 +33,14 @@ inline double Status(const char* key)
     }
   }
   return 0.0;
+}
+
+/// The median of v (0 when empty).
+inline double Median(std::vector<double> v)
+{
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n == 0 ? 0.0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
 } // namespace benchmark_process

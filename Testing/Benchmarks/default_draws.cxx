@@ -4,9 +4,11 @@
 // The sampler at its defaults (SamplingMethod Automatic, which draws independently by mass
 // on the tornado) on vtkTornadoSource's VelocityMagnitude through the funnel (0:0, 0.2:0,
 // 0.32:1), re-executed with a new Seed each round: the set-up and Automatic's choice are
-// kept, the output is new (its fresh pages counted in: the previous output's arrays may be
-// held downstream, so they are not reused). Beside it, in the same process and in
-// alternating rounds, PlainLoop below, the 40-line Metropolis loop of Docs/PERFORMANCE.md:
+// kept. The sampler writes its output into its last output's arrays where nobody else holds
+// them (vtkMetropolisPointSampler::GetNumberOfOutputArraysReused); with --hold-outputs 1
+// this program holds the last output (a shallow copy, as a downstream filter does), so
+// each execution's output is new and its fresh pages are counted in. Beside it, in the same process
+// and in alternating rounds, PlainLoop below, the 40-line Metropolis loop of Docs/PERFORMANCE.md:
 // one chain a thread, uniform steps of 5 cells, a jump to a uniform position with
 // probability 1/30, trilinear rho on a float grid (rho precomputed, outside its timing),
 // every step binned into a 512 x 512 count image (one a thread). It writes no point cloud.
@@ -14,7 +16,7 @@
 // and of the ratio sampler / loop in the same round.
 //
 //   MetropolisDefaultDraws [--dimension 256] [--points 20000000] [--threads 1,2] [--rounds 5]
-//                          [--jump-interval 30]
+//                          [--jump-interval 30] [--hold-outputs 0]
 //
 // --jump-interval N: the loop jumps with probability 1/N (0: never, a pure random walk,
 // which stays in cache far more).
@@ -26,6 +28,7 @@
 #include "plain_loop.h"
 #include "vtkMetropolisPointSampler.h"
 
+#include <vtkFieldData.h>
 #include <vtkFloatArray.h>
 #include <vtkPolyData.h>
 
@@ -40,6 +43,7 @@
 #include <string>
 #include <vector>
 
+using benchmark_process::Median;
 using benchmark_process::Now;
 
 namespace
@@ -103,18 +107,12 @@ std::vector<int> Ints(const std::string& s)
   return out;
 }
 
-double Median(std::vector<double> v)
-{
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
 
 } // namespace
 
 int main(int argc, char* argv[])
 {
-  int dimension = 256, rounds = 5, jumpInterval = 30;
+  int dimension = 256, rounds = 5, jumpInterval = 30, holdOutputs = 0;
   long points = 20000000;
   std::vector<int> threadCounts = { 1, 2 };
   for (int a = 1; a + 1 < argc; a += 2)
@@ -130,6 +128,8 @@ int main(int argc, char* argv[])
       rounds = std::atoi(value.c_str());
     else if (key == "--jump-interval")
       jumpInterval = std::atoi(value.c_str());
+    else if (key == "--hold-outputs")
+      holdOutputs = std::atoi(value.c_str());
     else
     {
       std::fprintf(stderr, "unknown option %s\n", key.c_str());
@@ -165,9 +165,17 @@ int main(int argc, char* argv[])
     double start = Now();
     sampler->Update(); // the set-up, Automatic's pilots and the first draws
     const double first = Now() - start;
+    vtkAbstractArray* used =
+      sampler->GetOutputDataObject(0)->GetFieldData()->GetAbstractArray("SamplingMethod");
+    const std::string method = used ? used->GetVariantValue(0).ToString() : "?";
     std::vector<double> samplerRate, loopRate, ratio;
+    vtkNew<vtkPolyData> held; // --hold-outputs 1: the last output, as a downstream filter holds it
     for (int r = 0; r < rounds; ++r)
     {
+      if (holdOutputs)
+      {
+        held->ShallowCopy(sampler->GetOutputDataObject(0));
+      }
       sampler->SetSeed(static_cast<std::uint64_t>(r + 2));
       start = Now();
       sampler->Update();
@@ -206,12 +214,14 @@ int main(int argc, char* argv[])
         "  %d thread(s), round %d: sampler %.3f s, loop %.3f s\n", threads, r + 1, drawn, looped);
     }
     std::printf("%d thread(s): first execution %.2f s; re-executions %.2f M points/s, loop %.2f "
-                "M steps/s, ratio %.2f\n",
+                "M steps/s, ratio %.2f; output arrays reused %lld; %s\n",
       threads,
       first,
       Median(samplerRate),
       Median(loopRate),
-      Median(ratio));
+      Median(ratio),
+      static_cast<long long>(sampler->GetNumberOfOutputArraysReused()),
+      method.c_str());
   }
   if (!good)
   {

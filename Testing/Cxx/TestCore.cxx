@@ -20,6 +20,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <numeric>
 
@@ -29,7 +30,6 @@
 
 using namespace metropolis;
 using namespace coretest;
-
 
 // The same seed and stream index reproduce the sequence; different streams differ.
 TEST(RandomStream, ReproducibleAndDistinctStreams)
@@ -536,6 +536,47 @@ TEST(Sampling, TablesBoundEveryCellFromAboveInFloats)
 
 // 8- and 16-bit scalars read in place give the evaluations of a float array of the same
 // values, bit for bit, and report their own width for prefetching.
+// FloatAbove (the tables' rounding up) is std::nextafter(f, +infinity) for every float:
+// zeros, subnormals, normals, the largest finite, infinities, NaN, negatives.
+TEST(Sampling, FloatAboveIsNextAfterTowardsInfinity)
+{
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<float> values = { 0.0f,
+    -0.0f,
+    std::numeric_limits<float>::denorm_min(),
+    std::numeric_limits<float>::min(),
+    std::nextafter(std::numeric_limits<float>::min(), 0.0f),
+    1.0f,
+    -1.0f,
+    std::numeric_limits<float>::max(),
+    -std::numeric_limits<float>::max(),
+    inf,
+    -inf,
+    -std::numeric_limits<float>::denorm_min() };
+  RandomStream rng(7);
+  for (int i = 0; i < 100000; ++i)
+  {
+    std::uint32_t bits = static_cast<std::uint32_t>(rng.Next());
+    float f;
+    std::memcpy(&f, &bits, sizeof f);
+    values.push_back(f);
+  }
+  for (const float f : values)
+  {
+    const float want = std::nextafter(f, inf);
+    const float got = FloatAbove(f);
+    if (std::isnan(f))
+    {
+      EXPECT_TRUE(std::isnan(got));
+      continue;
+    }
+    std::uint32_t a, b;
+    std::memcpy(&a, &want, sizeof a);
+    std::memcpy(&b, &got, sizeof b);
+    ASSERT_EQ(a, b) << f;
+  }
+}
+
 TEST(Sampling, IntegerScalarsInPlaceEqualTheirFloatValues)
 {
   const int dims[3] = { 6, 5, 4 };
@@ -1361,13 +1402,21 @@ TEST(Threads, EveryLoopHonoursTheRequestedCount)
     settings.NumberOfThreads = threads;
     settings.Seed = 3;
     std::vector<glm::dvec3> points(2 * settings.NumberOfPoints);
-    ASSERT_TRUE(RunIndependentSampler(density, tables, settings,
-      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { points[i] = x; }, nullptr)
+    ASSERT_TRUE(RunIndependentSampler(
+      density,
+      tables,
+      settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { points[i] = x; },
+      nullptr)
                   .Completed);
     ASSERT_TRUE(tables.IndependentByMass);
-    ASSERT_TRUE(RunSampler(density, tables, settings,
+    ASSERT_TRUE(RunSampler(
+      density,
+      tables,
+      settings,
       [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&)
-      { points[settings.NumberOfPoints + i] = x; }, nullptr)
+      { points[settings.NumberOfPoints + i] = x; },
+      nullptr)
                   .Completed);
     EXPECT_EQ(density.LargestTeam.load(), threads > 0 ? threads : 4)
       << threads << " thread(s) requested";

@@ -5,6 +5,7 @@
 #include "SamplerTestHelpers.h"
 
 #include <vtkCellArray.h>
+#include <vtkMultiBlockDataSet.h>
 
 TEST(MetropolisPointSampler, AColourMapTouchedWithoutAChangeDoesNotReSample)
 {
@@ -330,6 +331,25 @@ bool IdentityVertices(vtkCellArray* verts, vtkIdType n)
   }
   return true;
 }
+
+/// 9^3 unit voxels with f = 0.5 + x / 16.
+vtkSmartPointer<vtkImageData> RampImage()
+{
+  const int dims[3] = { 9, 9, 9 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
+  return testdata::MakeImage(
+    dims, origin, spacing, [](double x, double, double) { return 0.5 + x / 16; });
+}
+
+/// A sampler of `points` points of the point array "f" of data, not yet updated.
+vtkSmartPointer<vtkMetropolisPointSampler> SamplerOf(vtkDataObject* data, vtkIdType points)
+{
+  auto sampler = vtkSmartPointer<vtkMetropolisPointSampler>::New();
+  sampler->SetInputData(data);
+  sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "f");
+  sampler->SetNumberOfPoints(points);
+  return sampler;
+}
 } // namespace
 
 // The vertex cells (one a point, 0..n-1) never change for a number of points: a
@@ -337,14 +357,7 @@ bool IdentityVertices(vtkCellArray* verts, vtkIdType n)
 // an output held downstream keeps correct cells, and another number of points gets new ones.
 TEST(MetropolisPointSampler, VertexCellsAreKeptWhileTheNumberOfPointsStays)
 {
-  const int dims[3] = { 9, 9, 9 };
-  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
-  vtkSmartPointer<vtkImageData> image = testdata::MakeImage(
-    dims, origin, spacing, [](double x, double, double) { return 0.5 + x / 16; });
-  vtkNew<vtkMetropolisPointSampler> sampler;
-  sampler->SetInputData(image);
-  sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "f");
-  sampler->SetNumberOfPoints(5000);
+  vtkSmartPointer<vtkMetropolisPointSampler> sampler = SamplerOf(RampImage(), 5000);
   sampler->Update();
   vtkCellArray* first = sampler->GetOutput()->GetVerts();
   ASSERT_TRUE(IdentityVertices(first, 5000));
@@ -362,4 +375,276 @@ TEST(MetropolisPointSampler, VertexCellsAreKeptWhileTheNumberOfPointsStays)
   sampler->SetGenerateVertices(false);
   sampler->Update();
   EXPECT_EQ(sampler->GetOutput()->GetNumberOfVerts(), 0);
+}
+
+namespace
+{
+/// The output's coordinates, Density and scalar "f", copied.
+std::vector<double> Values(vtkPolyData* out)
+{
+  std::vector<double> v;
+  vtkDataArray* arrays[3] = { out->GetPoints()->GetData(),
+    out->GetPointData()->GetArray("Density"),
+    out->GetPointData()->GetArray("f") };
+  for (vtkDataArray* a : arrays)
+  {
+    for (vtkIdType i = 0; a && i < a->GetNumberOfValues(); ++i)
+    {
+      v.push_back(a->GetComponent(i / a->GetNumberOfComponents(), i % a->GetNumberOfComponents()));
+    }
+  }
+  return v;
+}
+
+/// A fresh sampler's output on `data` with `seed` (and `points`).
+std::vector<double> FreshValues(vtkDataObject* data, std::uint64_t seed, vtkIdType points)
+{
+  vtkSmartPointer<vtkMetropolisPointSampler> fresh = SamplerOf(data, points);
+  fresh->SetSeed(seed);
+  fresh->Update();
+  return Values(vtkPolyData::SafeDownCast(fresh->GetOutputDataObject(0)));
+}
+} // namespace
+
+// Issue 28: a re-execution writes its points into the last output's arrays where nobody
+// else holds them (no fresh pages), with exactly a fresh sampler's values and their cached
+// ranges gone; an output, its points or an array that a downstream filter or a script
+// still holds is left as it was, and the new output gets new arrays for what is held.
+TEST(MetropolisPointSampler, OutputArraysAreWrittenAgainOnlyWhereNobodyHoldsThem)
+{
+  const int dims[3] = { 9, 9, 9 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
+  vtkSmartPointer<vtkImageData> image = RampImage();
+  vtkSmartPointer<vtkMetropolisPointSampler> sampler = SamplerOf(image, 5000);
+  sampler->Update();
+  EXPECT_EQ(sampler->GetNumberOfOutputArraysReused(), 0);
+  double before[2];
+  sampler->GetOutput()->GetPointData()->GetArray("Density")->GetRange(before); // cached
+  vtkDataArray* density = sampler->GetOutput()->GetPointData()->GetArray("Density");
+
+  // Nobody holds the output: all three arrays are written again.
+  sampler->SetSeed(9);
+  sampler->Update();
+  EXPECT_EQ(sampler->GetNumberOfOutputArraysReused(), 3);
+  EXPECT_EQ(sampler->GetOutput()->GetPointData()->GetArray("Density"), density);
+  const std::vector<double> nine = FreshValues(image, 9, 5000);
+  EXPECT_TRUE(Values(sampler->GetOutput()) == nine);
+  double after[2], expected[2] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MIN };
+  density->GetRange(after);
+  for (vtkIdType i = 0; i < 5000; ++i)
+  {
+    expected[0] = std::min(expected[0], nine[3 * 5000 + i]);
+    expected[1] = std::max(expected[1], nine[3 * 5000 + i]);
+  }
+  EXPECT_EQ(after[0], expected[0]);
+  EXPECT_EQ(after[1], expected[1]);
+  EXPECT_TRUE(before[0] != after[0] || before[1] != after[1]); // the old range is gone
+
+  // A downstream filter holds the output: it keeps seed 9's points; nothing is reused.
+  vtkNew<vtkPolyData> downstream;
+  downstream->ShallowCopy(sampler->GetOutput());
+  sampler->SetSeed(10);
+  sampler->Update();
+  EXPECT_EQ(sampler->GetNumberOfOutputArraysReused(), 3);
+  EXPECT_TRUE(Values(downstream) == nine);
+  EXPECT_TRUE(Values(sampler->GetOutput()) == FreshValues(image, 10, 5000));
+  downstream->Initialize();
+
+  // A script holds seed 10's Density alone: the coordinates and the scalar are reused.
+  vtkSmartPointer<vtkDataArray> held = sampler->GetOutput()->GetPointData()->GetArray("Density");
+  const std::vector<double> ten = FreshValues(image, 10, 5000);
+  sampler->SetSeed(11);
+  sampler->Update();
+  EXPECT_EQ(sampler->GetNumberOfOutputArraysReused(), 5);
+  EXPECT_NE(sampler->GetOutput()->GetPointData()->GetArray("Density"), held.GetPointer());
+  for (vtkIdType i = 0; i < 5000; ++i)
+  {
+    ASSERT_EQ(held->GetComponent(i, 0), ten[3 * 5000 + i]);
+  }
+  EXPECT_TRUE(Values(sampler->GetOutput()) == FreshValues(image, 11, 5000));
+
+  // Another number of points, or double coordinates: new arrays of the new size or type.
+  sampler->SetNumberOfPoints(6000);
+  sampler->Update();
+  EXPECT_EQ(sampler->GetNumberOfOutputArraysReused(), 5);
+  EXPECT_TRUE(Values(sampler->GetOutput()) == FreshValues(image, 11, 6000));
+  sampler->SetOutputPointsPrecision(vtkAlgorithm::DOUBLE_PRECISION);
+  sampler->Update();
+  EXPECT_EQ(sampler->GetNumberOfOutputArraysReused(), 7); // Density and the scalar
+  EXPECT_EQ(sampler->GetOutput()->GetPoints()->GetDataType(), VTK_DOUBLE);
+
+  // A composite input's one set of arrays is reused the same way.
+  vtkNew<vtkMultiBlockDataSet> blocks;
+  blocks->SetNumberOfBlocks(2);
+  blocks->SetBlock(0, image);
+  vtkSmartPointer<vtkImageData> shifted = testdata::MakeImage(
+    dims, origin, spacing, [](double, double y, double) { return 0.5 + y / 16; });
+  blocks->SetBlock(1, shifted);
+  vtkSmartPointer<vtkMetropolisPointSampler> composite = SamplerOf(blocks, 4000);
+  composite->Update();
+  composite->SetSeed(5);
+  composite->Update();
+  EXPECT_EQ(composite->GetNumberOfOutputArraysReused(), 3);
+  EXPECT_TRUE(Values(vtkPolyData::SafeDownCast(composite->GetOutputDataObject(0))) ==
+              FreshValues(blocks, 5, 4000));
+}
+
+namespace
+{
+/// Port 1's Density of a sampler, copied.
+std::vector<double> PortOneDensity(vtkMetropolisPointSampler* sampler)
+{
+  std::vector<double> v;
+  vtkDataSet* field = vtkDataSet::SafeDownCast(sampler->GetOutputDataObject(1));
+  vtkDataArray* a = field ? field->GetPointData()->GetArray("Density") : nullptr;
+  a = a || !field ? a : field->GetCellData()->GetArray("Density"); // post-classified
+  for (vtkIdType i = 0; a && i < a->GetNumberOfTuples(); ++i)
+  {
+    v.push_back(a->GetComponent(i, 0));
+  }
+  return v;
+}
+} // namespace
+
+// Issue 28: a set-up rebuilt after an edit of the transfer function writes its tables and
+// port 1's Density floats into the replaced set-up's buffers (no fresh pages where the
+// sizes did not grow), with exactly a fresh sampler's points and port 1, whether the edit
+// widens or narrows the support; port 1's Density held downstream is left as it was.
+// Pre-classified floats (read in place: port 1's floats are recycled too), doubles (double
+// pairs), and post-classified floats drawn independently (the tables' bounds drive the
+// draws there).
+TEST(MetropolisPointSampler, ATransferFunctionEditWritesIntoTheReplacedSetUpsBuffers)
+{
+  const int dims[3] = { 17, 17, 17 };
+  const double origin[3] = { 0, 0, 0 }, spacing[3] = { 1, 1, 1 };
+  struct Case
+  {
+    bool Floats, Post;
+  };
+  for (const Case c : { Case{ true, false }, Case{ false, false }, Case{ true, true } })
+  {
+    const bool floats = c.Floats;
+    auto configure = [&](vtkMetropolisPointSampler* s)
+    {
+      if (c.Post)
+      {
+        s->SetClassificationToPost();
+        s->SetSamplingMethodToIndependent();
+      }
+    };
+    vtkSmartPointer<vtkImageData> image = testdata::MakeImage(dims,
+      origin,
+      spacing,
+      [](double x, double y, double z) { return std::sin(x / 3) * std::cos(y / 4) + z / 32; });
+    if (floats)
+    {
+      vtkNew<vtkFloatArray> f;
+      f->DeepCopy(image->GetPointData()->GetArray("f"));
+      f->SetName("f");
+      image->GetPointData()->RemoveArray("f");
+      image->GetPointData()->SetScalars(f);
+    }
+    auto funnel = [](vtkPiecewiseFunction* tf, double low)
+    {
+      tf->RemoveAllPoints();
+      tf->AddPoint(-2.0, 0.0);
+      tf->AddPoint(low, 0.0);
+      tf->AddPoint(1.5, 1.0);
+    };
+    auto fresh = [&](double low, vtkIdType n)
+    {
+      vtkNew<vtkPiecewiseFunction> tf;
+      funnel(tf, low);
+      vtkSmartPointer<vtkMetropolisPointSampler> s = SamplerOf(image, n);
+      s->SetTransferFunction(tf);
+      configure(s);
+      s->Update();
+      return std::make_pair(
+        Values(vtkPolyData::SafeDownCast(s->GetOutputDataObject(0))), PortOneDensity(s));
+    };
+    vtkNew<vtkPiecewiseFunction> tf;
+    funnel(tf, 0.0);
+    vtkSmartPointer<vtkMetropolisPointSampler> sampler = SamplerOf(image, 3000);
+    sampler->SetTransferFunction(tf);
+    configure(sampler);
+    sampler->Update();
+    vtkDataSet* field = vtkDataSet::SafeDownCast(sampler->GetOutputDataObject(1));
+    ASSERT_NE(field, nullptr);
+    ASSERT_FALSE(PortOneDensity(sampler).empty());
+    const vtkIdType reused = sampler->GetNumberOfOutputArraysReused();
+    // Widen the support, then narrow it below the first: each a new set-up in the old
+    // buffers, point for point a fresh sampler's.
+    const double lows[3] = { -0.5, 0.4, 0.0 };
+    vtkIdType expected = reused;
+    // Each array's range, cached by VTK on the array, must follow its new values.
+    auto cacheRange = [&]()
+    {
+      double r[2];
+      vtkDataSet::SafeDownCast(sampler->GetOutputDataObject(1))
+        ->GetPointData()
+        ->GetArray("Density")
+        ->GetRange(r);
+      sampler->GetOutput()->GetPointData()->GetArray("Density")->GetRange(r);
+    };
+    auto checkRange = [&](vtkDataArray* a)
+    {
+      double r[2];
+      a->GetRange(r);
+      double lo = VTK_DOUBLE_MAX, hi = -VTK_DOUBLE_MAX;
+      for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+      {
+        lo = std::min(lo, a->GetComponent(i, 0));
+        hi = std::max(hi, a->GetComponent(i, 0));
+      }
+      EXPECT_EQ(r[0], lo);
+      EXPECT_EQ(r[1], hi);
+    };
+    for (int k = 0; k < 3; ++k)
+    {
+      if (!c.Post)
+      {
+        cacheRange();
+      }
+      funnel(tf, lows[k]);
+      sampler->Update();
+      if (!c.Post)
+      {
+        checkRange(vtkDataSet::SafeDownCast(sampler->GetOutputDataObject(1))
+                     ->GetPointData()
+                     ->GetArray("Density"));
+        checkRange(sampler->GetOutput()->GetPointData()->GetArray("Density"));
+      }
+      EXPECT_EQ(sampler->GetNumberOfSetUps(), k + 2);
+      expected += 3 + (floats && !c.Post ? 1 : 0); // port 0's three; port 1's floats in place
+      EXPECT_EQ(sampler->GetNumberOfOutputArraysReused(), expected) << floats << " " << k;
+      const auto want = fresh(lows[k], 3000);
+      EXPECT_TRUE(Values(sampler->GetOutput()) == want.first) << floats << " " << k;
+      EXPECT_TRUE(PortOneDensity(sampler) == want.second) << floats << " " << k;
+    }
+    if (c.Post)
+    {
+      continue; // port 1's cell means are new arrays each time
+    }
+    double range[2];
+    field = vtkDataSet::SafeDownCast(sampler->GetOutputDataObject(1));
+    field->GetPointData()->GetArray("Density")->GetRange(range);
+    const std::vector<double> now = PortOneDensity(sampler);
+    EXPECT_EQ(range[0], *std::min_element(now.begin(), now.end()));
+    EXPECT_EQ(range[1], *std::max_element(now.begin(), now.end()));
+
+    // Port 1's Density held (as a representation showing port 1 holds it): kept as it was,
+    // the new set-up gets new floats.
+    vtkSmartPointer<vtkDataArray> held = field->GetPointData()->GetArray("Density");
+    funnel(tf, 0.7);
+    sampler->Update();
+    expected += 3;
+    EXPECT_EQ(sampler->GetNumberOfOutputArraysReused(), expected) << floats;
+    for (vtkIdType i = 0; i < held->GetNumberOfTuples(); ++i)
+    {
+      ASSERT_EQ(held->GetComponent(i, 0), now[static_cast<std::size_t>(i)]);
+    }
+    const auto want = fresh(0.7, 3000);
+    EXPECT_TRUE(Values(sampler->GetOutput()) == want.first) << floats;
+    EXPECT_TRUE(PortOneDensity(sampler) == want.second) << floats;
+  }
 }
