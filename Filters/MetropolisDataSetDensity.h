@@ -7,6 +7,7 @@
 #ifndef MetropolisDataSetDensity_h
 #define MetropolisDataSetDensity_h
 
+#include "Core/CellQuadrature.h"
 #include "Core/DensityField.h"
 #include "Core/MetropolisRandom.h"
 #include "MetropolisSamplingFiltersModule.h"
@@ -65,6 +66,68 @@ public:
   glm::dvec3 SitePosition(std::int64_t site) const;
   double SiteDensity(std::int64_t site) const { return this->Field->At(site); }
 
+  /// A mesh of tetrahedra only, given as the tetrahedral fast path holds it: the points as
+  /// doubles (3 a point) and 4 vertex ids a cell, in the data's order (both must outlive
+  /// this object). Where rho is linear in each cell or constant (pre-classified point
+  /// data, cell data), the cell summaries then come from these arrays (SummarizeRange)
+  /// rather than from VTK's cells: the same arithmetic on the same values as Summarize,
+  /// so the same tables, without a vtkGenericCell a cell.
+  void UseTetrahedra(const double* points, const std::int64_t* ids)
+  {
+    this->TetraPoints = points;
+    this->TetraIds = ids;
+  }
+  bool SummarizesRanges() const
+  {
+    return this->TetraPoints &&
+           (this->Field->CellCentred || this->Field->Mode == Classification::Pre);
+  }
+  /// Summarize(c) for c in [first, end) into add(c, summary), for SummarizesRanges().
+  template<class Add>
+  void SummarizeRange(std::int64_t first, std::int64_t end, Add&& add) const
+  {
+    for (std::int64_t c = first; c < end; ++c)
+    {
+      CellSummary summary;
+      if (this->Field->IsExcluded(c))
+      {
+        summary.ThreeDimensional = false;
+        add(c, summary);
+        continue;
+      }
+      const std::int64_t* ids = this->TetraIds + 4 * c;
+      glm::dvec3 q[4];
+      for (int k = 0; k < 4; ++k)
+      {
+        const double* p = this->TetraPoints + 3 * ids[k];
+        q[k] = glm::dvec3(p[0], p[1], p[2]);
+      }
+      summary.Volume = TetrahedronVolume(q[0], q[1], q[2], q[3]);
+      summary.Bound =
+        this->Field->CellCentred ? this->Field->DensityAt(c) : this->Field->Bound(ids, 4);
+      if (!(summary.Bound > 0.0) || !(summary.Volume > 0.0))
+      {
+        summary.Bound = std::max(0.0, summary.Bound);
+        add(c, summary);
+        continue;
+      }
+      if (this->Field->CellCentred)
+      {
+        summary.Mass = summary.Bound * summary.Volume;
+      }
+      else
+      {
+        double sum = 0.0;
+        for (int k = 0; k < 4; ++k)
+        {
+          sum += this->Field->DensityAt(ids[k]);
+        }
+        summary.Mass = summary.Volume * sum / 4;
+      }
+      add(c, summary);
+    }
+  }
+
 private:
   void LoadCell(vtkIdType cell, Cursor& cursor) const;
   double DecompositionVolume(Cursor& cursor) const;
@@ -79,6 +142,8 @@ private:
   const DensityField* Field;
   int MaxCellSize;
   std::vector<glm::dvec3> CellCentres; ///< Paper-rule sites for cell data
+  const double* TetraPoints = nullptr; ///< UseTetrahedra's
+  const std::int64_t* TetraIds = nullptr;
 };
 
 } // namespace metropolis

@@ -206,6 +206,10 @@ void PointArrays::Attach(vtkPolyData* output,
     output->GetPointData()->SetNormals(this->Normals);
     output->GetPointData()->AddArray(this->GradientMagnitudes);
   }
+  if (!vertices && kept)
+  {
+    *kept = nullptr; // no vertex cells now: do not hold the last ones' memory
+  }
   if (vertices)
   {
     if (kept && *kept && (*kept)->GetNumberOfCells() == this->Size)

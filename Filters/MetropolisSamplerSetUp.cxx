@@ -166,6 +166,7 @@ void SetUpTetrahedra(LeafSetUp& setUp, vtkUnstructuredGrid* tetrahedra, int thre
   setUp.Data->ShallowCopy(tetrahedra);
   typed.SummaryOwner =
     std::make_unique<metropolis::DataSetDensity>(setUp.Data, nullptr, setUp.Field);
+  typed.SummaryOwner->UseTetrahedra(setUp.Points.data(), setUp.Ids.data());
   typed.Summaries = typed.SummaryOwner.get();
   typed.DensityOwner = std::make_unique<metropolis::TetrahedralMeshDensity>(
     setUp.Points.data(), nPoints, setUp.Ids.data(), nCells, setUp.Field, threads);
