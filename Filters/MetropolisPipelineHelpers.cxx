@@ -2,6 +2,7 @@
 
 #include <vtkAlgorithm.h>
 #include <vtkAlgorithmOutput.h>
+#include <vtkCellArray.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
 #include <vtkDoubleArray.h>
@@ -72,9 +73,15 @@ vtkUnstructuredGrid* TetrahedralGrid(vtkDataSet* data)
     return nullptr;
   }
   const vtkIdType n = grid->GetNumberOfCells();
+  vtkCellArray* cells = grid->GetCells();
+  if (!cells || cells->GetNumberOfCells() != n || cells->GetNumberOfConnectivityIds() != 4 * n)
+  {
+    return nullptr;
+  }
   for (vtkIdType c = 0; c < n; ++c)
   {
-    if (grid->GetCellType(c) != VTK_TETRA)
+    // Four ids each (the fast path reads cell c's at 4c..4c+3 of the connectivity).
+    if (grid->GetCellType(c) != VTK_TETRA || cells->GetCellSize(c) != 4)
     {
       return nullptr;
     }

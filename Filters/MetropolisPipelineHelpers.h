@@ -33,7 +33,8 @@ bool IsObliqueImage(vtkDataSet* data);
 /// arrays shared; 24 bytes a point more), anything else a shallow copy of itself.
 vtkSmartPointer<vtkDataSet> GeneralPathData(vtkDataSet* data);
 
-/// An unstructured grid of tetrahedra only (at least one), or nullptr.
+/// An unstructured grid of tetrahedra only (at least one, with four point ids each), or
+/// nullptr.
 vtkUnstructuredGrid* TetrahedralGrid(vtkDataSet* data);
 
 /// The density field (output port 1) of the vtkMetropolisPointSampler whose points

@@ -153,14 +153,28 @@ void SetUpTetrahedra(LeafSetUp& setUp, vtkUnstructuredGrid* tetrahedra, int thre
   {
     tetrahedra->GetPoint(i, setUp.Points.data() + 3 * i);
   }
+  // The cells' four ids each, copied on all threads (the first touch of the copy's pages
+  // included): every cell is a tetrahedron, so cell c's ids are entries 4c..4c+3 of the
+  // connectivity.
   setUp.Ids.resize(static_cast<std::size_t>(4 * nCells));
-  vtkCellArray* cells = tetrahedra->GetCells();
-  for (vtkIdType c = 0; c < nCells; ++c)
+  std::int64_t* ids = setUp.Ids.data();
+  auto copyIds = [&](auto* connectivity)
   {
-    vtkIdType count;
-    const vtkIdType* cellIds;
-    cells->GetCellAtId(c, count, cellIds);
-    std::copy(cellIds, cellIds + 4, setUp.Ids.data() + 4 * c);
+    const auto* from = connectivity->GetPointer(0);
+#pragma omp parallel for schedule(static) num_threads(metropolis::ResolveThreads(threads))
+    for (vtkIdType k = 0; k < 4 * nCells; ++k)
+    {
+      ids[k] = static_cast<std::int64_t>(from[k]);
+    }
+  };
+  vtkCellArray* cells = tetrahedra->GetCells();
+  if (cells->IsStorage64Bit())
+  {
+    copyIds(cells->GetConnectivityArray64());
+  }
+  else
+  {
+    copyIds(cells->GetConnectivityArray32());
   }
   setUp.Data = vtk::TakeSmartPointer(tetrahedra->NewInstance());
   setUp.Data->ShallowCopy(tetrahedra);

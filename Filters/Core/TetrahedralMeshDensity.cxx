@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace metropolis
 {
@@ -19,6 +20,8 @@ TetrahedralMeshDensity::TetrahedralMeshDensity(const double* points,
   , NumberOfTetrahedra(numberOfTetrahedra)
   , Field(&field)
 {
+  static_assert(std::is_trivially_default_constructible<Affine>::value,
+    "resize must not write the maps: the parallel fill is their first touch");
   const std::size_t n = static_cast<std::size_t>(numberOfTetrahedra);
   this->Maps.resize(n);
   glm::dvec3 lower(INFINITY), upper(-INFINITY);
@@ -40,7 +43,11 @@ TetrahedralMeshDensity::TetrahedralMeshDensity(const double* points,
     Affine& a = this->Maps[static_cast<std::size_t>(c)];
     if (!(std::abs(det) > 1e-14 * scale) || !std::isfinite(det))
     {
-      continue; // degenerate: never found, as VTK's cells never contain a point either
+      // Degenerate: never found, as VTK's cells never contain a point either.
+      a.Origin = glm::dvec3(0.0);
+      a.Rows[0] = a.Rows[1] = a.Rows[2] = glm::dvec3(0.0);
+      a.Valid = false;
+      continue;
     }
     // Barycentric l1..l3 = inverse(edges) (x - p0): the rows of the inverse.
     const glm::dmat3 inverse = glm::inverse(edges);

@@ -218,11 +218,13 @@ private:
 
   std::int64_t Locate(const glm::dvec3& x, double w[4]) const;
 
+  /// Trivially constructible, so that sizing the maps writes nothing and the parallel
+  /// loop that fills every one is the first touch of their pages (on all threads).
   struct Affine
   {
-    glm::dvec3 Origin{ 0.0 };
+    glm::dvec3 Origin;
     glm::dvec3 Rows[3];
-    bool Valid = false;
+    bool Valid;
   };
 
   const double* Points;
