@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <type_traits>
+#include <vector>
 
 namespace metropolis
 {
@@ -107,23 +108,49 @@ TetrahedralMeshDensity::TetrahedralMeshDensity(const double* points,
       }
     }
   };
-  // Counting pass, prefix sums, filling pass (compressed rows of cells per bin).
-  this->BinStart.assign(static_cast<std::size_t>(bins + 1), 0);
-  for (std::int64_t c = 0; c < numberOfTetrahedra; ++c)
+  // Counting pass, prefix sums, filling pass (compressed rows of cells per bin), on all
+  // threads and the same lists as one pass in cell order: the cells in `chunks` contiguous
+  // runs, each counted per bin on its own; bin b's list then holds run 0's cells in b, then
+  // run 1's, ..., each run filling its own places (so every list is in increasing order).
+  const std::int64_t chunks =
+    std::max<std::int64_t>(1, std::min<std::int64_t>(threads, numberOfTetrahedra / 65536 + 1));
+  auto chunkBegin = [&](std::int64_t k) { return numberOfTetrahedra * k / chunks; };
+  std::vector<LargeVector<std::int64_t>> places(static_cast<std::size_t>(chunks));
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+  for (std::int64_t k = 0; k < chunks; ++k)
   {
-    forEachBin(c, [&](std::size_t bin) { ++this->BinStart[bin + 1]; });
+    LargeVector<std::int64_t>& count = places[static_cast<std::size_t>(k)];
+    count.assign(static_cast<std::size_t>(bins), 0);
+    for (std::int64_t c = chunkBegin(k); c < chunkBegin(k + 1); ++c)
+    {
+      forEachBin(c, [&](std::size_t bin) { ++count[bin]; });
+    }
   }
+  this->BinStart.resize(static_cast<std::size_t>(bins + 1));
+  std::int64_t at = 0;
   for (std::int64_t b = 0; b < bins; ++b)
   {
-    this->BinStart[b + 1] += this->BinStart[b];
+    this->BinStart[static_cast<std::size_t>(b)] = at;
+    for (std::int64_t k = 0; k < chunks; ++k)
+    {
+      std::int64_t& place = places[static_cast<std::size_t>(k)][static_cast<std::size_t>(b)];
+      const std::int64_t count = place;
+      place = at; // where run k's cells in bin b start
+      at += count;
+    }
   }
-  this->BinCells.resize(static_cast<std::size_t>(this->BinStart[bins]));
-  LargeVector<std::int64_t> fill(this->BinStart.begin(), this->BinStart.end() - 1);
-  for (std::int64_t c = 0; c < numberOfTetrahedra; ++c)
+  this->BinStart[static_cast<std::size_t>(bins)] = at;
+  this->BinCells.resize(static_cast<std::size_t>(at));
+#pragma omp parallel for schedule(static, 1) num_threads(threads)
+  for (std::int64_t k = 0; k < chunks; ++k)
   {
-    forEachBin(c,
-      [&](std::size_t bin)
-      { this->BinCells[static_cast<std::size_t>(fill[bin]++)] = static_cast<std::int32_t>(c); });
+    LargeVector<std::int64_t>& place = places[static_cast<std::size_t>(k)];
+    for (std::int64_t c = chunkBegin(k); c < chunkBegin(k + 1); ++c)
+    {
+      forEachBin(c,
+        [&](std::size_t bin)
+        { this->BinCells[static_cast<std::size_t>(place[bin]++)] = static_cast<std::int32_t>(c); });
+    }
   }
 }
 
