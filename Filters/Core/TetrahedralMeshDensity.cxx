@@ -113,7 +113,7 @@ TetrahedralMeshDensity::TetrahedralMeshDensity(const double* points,
   // runs, each counted per bin on its own; bin b's list then holds run 0's cells in b, then
   // run 1's, ..., each run filling its own places (so every list is in increasing order).
   const std::int64_t chunks =
-    std::max<std::int64_t>(1, std::min<std::int64_t>(threads, numberOfTetrahedra / 65536 + 1));
+    std::max<std::int64_t>(1, std::min<std::int64_t>(threads, numberOfTetrahedra / 16384 + 1));
   auto chunkBegin = [&](std::int64_t k) { return numberOfTetrahedra * k / chunks; };
   std::vector<LargeVector<std::int64_t>> places(static_cast<std::size_t>(chunks));
 #pragma omp parallel for schedule(static, 1) num_threads(threads)

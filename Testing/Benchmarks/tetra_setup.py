@@ -26,6 +26,8 @@ parser.add_argument('--stride', type=int, default=2)
 parser.add_argument('--wavelet', type=int, default=16)
 parser.add_argument('--points', type=int, default=4000000)
 parser.add_argument('--threads', type=int, default=2)
+parser.add_argument('--method', default='Automatic', choices=['Automatic', 'Independent', 'Metropolis'],
+                    help='SamplingMethod (the output says which one drew the points)')
 args = parser.parse_args()
 
 from paraview.simple import (CreatePiecewiseFunction, ExtractSubset, LoadPlugin, OutputPort,
@@ -56,6 +58,7 @@ function = CreatePiecewiseFunction(
 sampler = ns['MetropolisPointSampler'](Input=tetrahedra, Scalars=['POINTS', array])
 sampler.TransferFunction = function
 sampler.NumberOfThreads = args.threads
+sampler.SamplingMethod = args.method
 sampler.NumberOfPoints = 1000
 t = time.time()
 sampler.UpdatePipeline()
@@ -74,7 +77,9 @@ sampler.UpdatePropertyInformation()
 setups = sampler.GetPropertyValue('NumberOfSetUps')
 points = sampler.GetDataInformation().GetNumberOfPoints()
 rate = args.points / chains / 1e6
-print(f'set-up {setup:.2f} s; {args.points} points on the kept set-up {chains:.2f} s = '
+used = sampler.GetClientSideObject().GetOutputDataObject(0).GetFieldData().GetAbstractArray(
+    'SamplingMethod').GetValue(0)
+print(f'set-up {setup:.2f} s; {args.points} points on the kept set-up ({used}) {chains:.2f} s = '
       f'{rate:.2f} M points/s ({rate / args.threads:.2f} per core, {args.threads} threads); '
       f'X-ray 256^2 {image:.2f} s; first image {setup + chains + image:.2f} s; '
       f'{setups} set-up(s)', flush=True)

@@ -403,6 +403,64 @@ TEST(MetropolisPointSampler, ThreadCountDoesNotChangeTheOutput)
   }
 }
 
+// Issue 28: the tetrahedral fast path's bin grid is built on all threads in runs of cells;
+// on 1, 2 and 3 threads (1, 2 and 3 runs of 48,000 tetrahedra) every tetrahedron's
+// centroid is found with its own rho (the mean of its corners: every cell is in the bins),
+// and random points in and around the mesh get bit-identical answers.
+TEST(MetropolisPointSampler, TetrahedralBinsAreTheSameOnAnyThreadCount)
+{
+  auto grid = testdata::MakeGradedTetrahedra(20, 5.0, Smooth);
+  vtkDataArray* f = grid->GetPointData()->GetArray("f");
+  const vtkIdType n = grid->GetNumberOfCells();
+  std::vector<double> points(3 * grid->GetNumberOfPoints());
+  for (vtkIdType i = 0; i < grid->GetNumberOfPoints(); ++i)
+  {
+    grid->GetPoint(i, points.data() + 3 * i);
+  }
+  std::vector<std::int64_t> ids;
+  for (vtkIdType c = 0; c < n; ++c)
+  {
+    vtkIdType count;
+    const vtkIdType* cell;
+    grid->GetCellPoints(c, count, cell);
+    ids.insert(ids.end(), cell, cell + 4);
+  }
+  const metropolis::DensityField field = EquivalenceField(0, grid, f);
+  std::vector<std::vector<double>> answers;
+  for (int threads = 1; threads <= 3; ++threads)
+  {
+    const metropolis::TetrahedralMeshDensity fast(
+      points.data(), grid->GetNumberOfPoints(), ids.data(), n, field, threads);
+    auto cursor = fast.NewCursor();
+    for (vtkIdType c = 0; c < n; ++c)
+    {
+      glm::dvec3 centre(0.0);
+      double mean = 0.0;
+      for (int k = 0; k < 4; ++k)
+      {
+        const std::int64_t v = ids[static_cast<std::size_t>(4 * c + k)];
+        centre += 0.25 * glm::dvec3(points[3 * v], points[3 * v + 1], points[3 * v + 2]);
+        mean += 0.25 * field.DensityAt(v);
+      }
+      metropolis::Evaluation e;
+      ASSERT_TRUE(fast.Evaluate(centre, cursor, e)) << threads << " threads, cell " << c;
+      ASSERT_NEAR(e.Density, mean, 1e-12) << threads << " threads, cell " << c;
+    }
+    std::vector<double> answer;
+    metropolis::RandomStream rng(11);
+    for (int i = 0; i < 20000; ++i)
+    {
+      const glm::dvec3 x(
+        -0.1 + 1.2 * rng.Uniform(), -0.1 + 1.2 * rng.Uniform(), -0.1 + 1.2 * rng.Uniform());
+      metropolis::Evaluation e;
+      answer.push_back(fast.Evaluate(x, cursor, e) ? e.Density : -1.0);
+    }
+    answers.push_back(answer);
+  }
+  EXPECT_TRUE(answers[0] == answers[1]);
+  EXPECT_TRUE(answers[0] == answers[2]);
+}
+
 // The arithmetic image path and the cell-locator path give the same rho (to 1e-12) and
 // the same inside/outside answer at random points in and around the grid, for pre- and
 // post-classification and cell data.
