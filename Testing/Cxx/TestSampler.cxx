@@ -403,6 +403,57 @@ TEST(MetropolisPointSampler, ThreadCountDoesNotChangeTheOutput)
   }
 }
 
+// A cell's bound is the largest of all its corners: single tetrahedra (0,0,0), (1,0,0),
+// (0,1,0), (0,0,1) whose only non-zero corner is each of the four in turn (rho = f, the
+// default ramp, so rho is that corner's barycentric coordinate). Exactly: TotalMass =
+// V / 4 = 1/24, and the non-zero corner's coordinate t has density 12 t (1 - t)^2: mean
+// 0.4, variance 0.04, so the mean of N independent draws lies within 4.5 sd of 0.4.
+TEST(MetropolisPointSampler, ATetrahedronWithOneNonZeroCornerHasItsMass)
+{
+  const double corners[4][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+  for (int hot = 0; hot < 4; ++hot)
+  {
+    vtkNew<vtkPoints> points;
+    vtkNew<vtkDoubleArray> f;
+    f->SetName("f");
+    for (int k = 0; k < 4; ++k)
+    {
+      points->InsertNextPoint(corners[k]);
+      f->InsertNextValue(k == hot ? 1.0 : 0.0);
+    }
+    vtkNew<vtkUnstructuredGrid> grid;
+    grid->SetPoints(points);
+    const vtkIdType ids[4] = { 0, 1, 2, 3 };
+    grid->InsertNextCell(VTK_TETRA, 4, ids);
+    grid->GetPointData()->AddArray(f);
+    for (const bool independent : { true, false })
+    {
+      vtkNew<vtkMetropolisPointSampler> sampler;
+      sampler->SetInputData(grid);
+      sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "f");
+      sampler->SetNumberOfPoints(100000);
+      if (independent)
+      {
+        sampler->SetSamplingMethodToIndependent();
+      }
+      sampler->Update();
+      vtkPolyData* out = sampler->GetOutput();
+      ASSERT_EQ(out->GetNumberOfPoints(), 100000) << "corner " << hot;
+      EXPECT_NEAR(FieldValue(out, "TotalMass"), 1.0 / 24.0, 1e-15) << "corner " << hot;
+      double mean = 0.0;
+      for (vtkIdType i = 0; i < out->GetNumberOfPoints(); ++i)
+      {
+        double x[3];
+        out->GetPoint(i, x);
+        mean += (hot == 0 ? 1.0 - x[0] - x[1] - x[2] : x[hot - 1]) / 100000.0;
+      }
+      const double tau = 100000.0 / FieldValue(out, "EffectiveSampleSize");
+      EXPECT_NEAR(mean, 0.4, 4.5 * std::sqrt(0.04 * tau / 100000.0))
+        << "corner " << hot << (independent ? " independent" : " Automatic");
+    }
+  }
+}
+
 // Issue 28: the tetrahedral fast path's bin grid is built on all threads in runs of cells;
 // on 1, 2 and 3 threads (1, 2 and 3 runs of 48,000 tetrahedra) every tetrahedron's
 // centroid is found with its own rho (the mean of its corners: every cell is in the bins),
