@@ -150,6 +150,176 @@ public:
       this->Field->PrefetchValues(cell);
     }
   }
+  /// Whether rho is linear in each cell (pre-classified point data): then the independent
+  /// draws pick a cell by its exact mass (CellMass) and a point in it from rho itself
+  /// (PointInCellByDensity), as on image data: nothing is rejected but a cell whose stored
+  /// float mass exceeds its exact one (InCellByMass).
+  bool DrawsCellsByMass() const
+  {
+    return !this->Field->CellCentred && this->Field->Mode == Classification::Pre;
+  }
+  /// The integral of the linear rho over the cell: its volume times the mean of its
+  /// corners (0 for a cell left out).
+  double CellMass(std::int64_t cell) const
+  {
+    if (this->Field->IsExcluded(cell))
+    {
+      return 0.0;
+    }
+    double c[4];
+    const std::int64_t* ids = this->Tetrahedra + 4 * cell;
+    for (int k = 0; k < 4; ++k)
+    {
+      c[k] = this->Field->DensityAt(ids[k]);
+    }
+    return this->MassOfCorners(cell, c);
+  }
+  /// CellMass(cells[c]) for c in [first, end), into masses, with the layout dispatched
+  /// once (WithReaders: the same values InCellByMass reads).
+  template<class Ids>
+  void CellMasses(const Ids& cells, std::size_t first, std::size_t end, double* masses) const
+  {
+    this->WithReaders(
+      [&](auto rhoAt, auto)
+      {
+        for (std::size_t c = first; c < end; ++c)
+        {
+          const std::int64_t cell = cells[c];
+          if (this->Field->IsExcluded(cell))
+          {
+            masses[c - first] = 0.0;
+            continue;
+          }
+          const std::int64_t* ids = this->Tetrahedra + 4 * cell;
+          double v[4];
+          for (int k = 0; k < 4; ++k)
+          {
+            v[k] = static_cast<double>(rhoAt(static_cast<std::size_t>(ids[k])));
+          }
+          masses[c - first] = this->MassOfCorners(cell, v);
+        }
+        return true;
+      });
+  }
+  /// f(rhoAt, scalarAt) with the readers of the pre-classified layout (DrawsCellsByMass).
+  template<class F>
+  decltype(auto) WithReaders(F&& f) const
+  {
+    return this->Field->WithValueReaders(f,
+      [&]
+      {
+        const double* r = this->Field->Density.data();
+        const double* v = this->Field->Scalar.data();
+        return f([r](std::size_t id) { return r[id]; }, [v](std::size_t id) { return v[id]; });
+      });
+  }
+  /// The point of numbers r[0..4] drawn from the linear rho inside the cell (r[5], r[6]
+  /// unused; DrawsCellsByMass), from the corner values c: the linear rho is the mixture
+  /// over the corners of rho_k x lambda_k, and lambda_k's share of the cell is
+  /// Dirichlet(2, 1, 1, 1) in the barycentric coordinates. The corner with probability
+  /// rho_k / the sum (r[0]), then the spacings of four sorted uniform numbers (r[1..4]):
+  /// with a <= b <= c <= d, lambda_k = b (the first two spacings together) and the other
+  /// corners, in order, c - b, d - c, 1 - d. Into w the barycentric coordinates.
+  glm::dvec3 PointFromCorners(std::int64_t cell,
+    const double c[4],
+    const double r[7],
+    double w[4]) const
+  {
+    const double total = (c[0] + c[1]) + (c[2] + c[3]);
+    const double target = r[0] * total;
+    double sum = 0.0;
+    int below = 0, last = 0;
+    for (int k = 0; k < 4; ++k)
+    {
+      sum += c[k];
+      below += sum <= target ? 1 : 0;
+      last = c[k] > 0.0 ? k : last;
+    }
+    const int corner = below < 4 ? below : last;
+    double u[4] = { r[1], r[2], r[3], r[4] };
+    auto order = [&](int i, int j)
+    {
+      const double lo = std::min(u[i], u[j]), hi = std::max(u[i], u[j]);
+      u[i] = lo;
+      u[j] = hi;
+    };
+    order(0, 1);
+    order(2, 3);
+    order(0, 2);
+    order(1, 3);
+    order(1, 2);
+    const double rest[3] = { u[2] - u[1], u[3] - u[2], 1.0 - u[3] };
+    for (int k = 0, o = 0; k < 4; ++k)
+    {
+      w[k] = k == corner ? u[1] : rest[o++];
+    }
+    const std::int64_t* ids = this->Tetrahedra + 4 * cell;
+    return w[0] * this->Point(ids[0]) + w[1] * this->Point(ids[1]) + w[2] * this->Point(ids[2]) +
+           w[3] * this->Point(ids[3]);
+  }
+  glm::dvec3 PointInCellByDensity(std::int64_t cell, const double r[7]) const
+  {
+    double c[4], w[4];
+    const std::int64_t* ids = this->Tetrahedra + 4 * cell;
+    this->WithReaders(
+      [&](auto rhoAt, auto)
+      {
+        for (int k = 0; k < 4; ++k)
+        {
+          c[k] = static_cast<double>(rhoAt(static_cast<std::size_t>(ids[k])));
+        }
+        return true;
+      });
+    return this->PointFromCorners(cell, c, r, w);
+  }
+  /// For the independent draws by mass: the cell h[0] (PrefetchCellValues'), drawn with
+  /// probability its stored mass, is kept when `excess` is below its exact mass relative
+  /// to the tables (CellMass x scale), as on image data
+  /// (RegularGridDensity::InCellByMass); then into x its point from rho
+  /// (PointFromCorners) and into e rho and the scalar there, interpolated with the point's
+  /// own barycentric coordinates. False when the cell is not kept.
+  template<class RhoAt, class ScalarAt>
+  bool InCellByMass(const std::int64_t h[3],
+    double excess,
+    double scale,
+    const double r[7],
+    RhoAt rhoAt,
+    ScalarAt scalarAt,
+    glm::dvec3& x,
+    Evaluation& e) const
+  {
+    const std::int64_t cell = h[0];
+    const std::int64_t* ids = this->Tetrahedra + 4 * cell;
+    double c[4];
+    for (int k = 0; k < 4; ++k)
+    {
+      c[k] = static_cast<double>(rhoAt(static_cast<std::size_t>(ids[k])));
+    }
+    if (!(excess < this->MassOfCorners(cell, c) * scale))
+    {
+      return false;
+    }
+    double w[4];
+    x = this->PointFromCorners(cell, c, r, w);
+    double rho = 0.0, s = 0.0;
+    for (int k = 0; k < 4; ++k)
+    {
+      rho += w[k] * c[k];
+      s += w[k] * static_cast<double>(scalarAt(static_cast<std::size_t>(ids[k])));
+    }
+    e.Scalar = s;
+    e.Density = rho > 0.0 ? rho : 0.0;
+    return true;
+  }
+  /// The cell's handle for InCellByMass (h[0] = cell), and start loading what it reads.
+  void PrefetchCellValues(std::int64_t cell, std::int64_t h[3]) const
+  {
+    h[0] = cell;
+    h[1] = h[2] = 0;
+    __builtin_prefetch(this->Tetrahedra + 4 * cell);
+    this->PrefetchCellData(cell);
+  }
+
   /// The next Evaluate tries this cell first (a point known to lie in it: no search).
   void HintCell(Cursor& cursor, std::int64_t cell) const { cursor.Cell = cell; }
 
@@ -189,6 +359,16 @@ private:
   glm::dvec3 Point(std::int64_t id) const
   {
     return glm::dvec3(this->Points[3 * id], this->Points[3 * id + 1], this->Points[3 * id + 2]);
+  }
+
+  /// The cell's volume (from its corners, as the tables' summaries compute it) times the
+  /// mean of the corner values c.
+  double MassOfCorners(std::int64_t cell, const double c[4]) const
+  {
+    const std::int64_t* ids = this->Tetrahedra + 4 * cell;
+    const double volume = TetrahedronVolume(
+      this->Point(ids[0]), this->Point(ids[1]), this->Point(ids[2]), this->Point(ids[3]));
+    return volume * (((c[0] + c[1]) + (c[2] + c[3])) / 4);
   }
 
   /// Barycentric weights of x in the cell (vertex order); false outside (or degenerate).

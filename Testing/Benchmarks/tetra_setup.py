@@ -77,9 +77,11 @@ sampler.UpdatePropertyInformation()
 setups = sampler.GetPropertyValue('NumberOfSetUps')
 points = sampler.GetDataInformation().GetNumberOfPoints()
 rate = args.points / chains / 1e6
-used = sampler.GetClientSideObject().GetOutputDataObject(0).GetFieldData().GetAbstractArray(
-    'SamplingMethod').GetValue(0)
-print(f'set-up {setup:.2f} s; {args.points} points on the kept set-up ({used}) {chains:.2f} s = '
+fields = sampler.GetClientSideObject().GetOutputDataObject(0).GetFieldData()
+used = fields.GetAbstractArray('SamplingMethod').GetValue(0)
+acceptance = fields.GetArray('AcceptanceRate').GetValue(0)
+print(f'set-up {setup:.2f} s; {args.points} points on the kept set-up ({used}, acceptance '
+      f'{acceptance:.3f}) {chains:.2f} s = '
       f'{rate:.2f} M points/s ({rate / args.threads:.2f} per core, {args.threads} threads); '
       f'X-ray 256^2 {image:.2f} s; first image {setup + chains + image:.2f} s; '
       f'{setups} set-up(s)', flush=True)

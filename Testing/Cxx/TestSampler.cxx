@@ -454,6 +454,60 @@ TEST(MetropolisPointSampler, ATetrahedronWithOneNonZeroCornerHasItsMass)
   }
 }
 
+// The independent draws by mass in a tetrahedron (issue 28: rho is linear there, so a
+// point comes from rho itself): corners 1, 2, 3, 4 through the identity transfer function.
+// Under rho = sum c_k lambda_k on the simplex, E[lambda_j] = (c_j + C) / (5 C), C = 10:
+// 0.22, 0.24, 0.26, 0.28; each lambda's variance is below 0.04, so each mean of N draws
+// lies within 4.5 sd of its value. TotalMass is V x the mean, 1/6 x 2.5.
+TEST(MetropolisPointSampler, PointsInATetrahedronFollowItsLinearDensity)
+{
+  const double corners[4][3] = { { 0, 0, 0 }, { 1, 0, 0 }, { 0, 1, 0 }, { 0, 0, 1 } };
+  vtkNew<vtkPoints> points;
+  vtkNew<vtkDoubleArray> f;
+  f->SetName("f");
+  for (int k = 0; k < 4; ++k)
+  {
+    points->InsertNextPoint(corners[k]);
+    f->InsertNextValue(k + 1.0);
+  }
+  vtkNew<vtkUnstructuredGrid> grid;
+  grid->SetPoints(points);
+  const vtkIdType ids[4] = { 0, 1, 2, 3 };
+  grid->InsertNextCell(VTK_TETRA, 4, ids);
+  grid->GetPointData()->AddArray(f);
+  vtkNew<vtkPiecewiseFunction> identity;
+  identity->AddPoint(0.0, 0.0);
+  identity->AddPoint(4.0, 4.0);
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetInputData(grid);
+  sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "f");
+  sampler->SetTransferFunction(identity);
+  sampler->SetSamplingMethodToIndependent();
+  const vtkIdType n = 200000;
+  sampler->SetNumberOfPoints(n);
+  sampler->Update();
+  vtkPolyData* out = sampler->GetOutput();
+  ASSERT_EQ(out->GetNumberOfPoints(), n);
+  EXPECT_NEAR(FieldValue(out, "TotalMass"), 2.5 / 6.0, 1e-15);
+  EXPECT_NEAR(FieldValue(out, "AcceptanceRate"), 1.0, 1e-3); // drawn from rho: none rejected
+  double mean[4] = { 0, 0, 0, 0 };
+  for (vtkIdType i = 0; i < n; ++i)
+  {
+    double x[3];
+    out->GetPoint(i, x);
+    const double lambda[4] = { 1.0 - x[0] - x[1] - x[2], x[0], x[1], x[2] };
+    for (int k = 0; k < 4; ++k)
+    {
+      mean[k] += lambda[k] / static_cast<double>(n);
+    }
+  }
+  for (int k = 0; k < 4; ++k)
+  {
+    EXPECT_NEAR(mean[k], (k + 1.0 + 10.0) / 50.0, 4.5 * std::sqrt(0.04 / static_cast<double>(n)))
+      << "corner " << k;
+  }
+}
+
 // Issue 28: the tetrahedral fast path's bin grid is built on all threads in runs of cells;
 // on 1, 2 and 3 threads (1, 2 and 3 runs of 48,000 tetrahedra) every tetrahedron's
 // centroid is found with its own rho (the mean of its corners: every cell is in the bins),
