@@ -31,6 +31,18 @@ namespace metropolis
 
 /// The ids of the cells where rho is not identically zero, 4 bytes each when every id of
 /// the data set fits (fewer than 2^32 cells), else 8.
+/// Lets go of v's memory where it holds more than twice what `needed` elements take (a
+/// buffer adopted from larger tables, SamplingTables::AdoptBuffers), so that tables
+/// rebuilt for smaller data do not keep the larger one's memory.
+template<class Vector>
+void FitCapacity(Vector& v, std::size_t needed)
+{
+  if (v.capacity() > 2 * needed + 4096)
+  {
+    Vector().swap(v);
+  }
+}
+
 /// The next float above f: std::nextafter(f, +infinity), by one step of its bits where f
 /// is finite and not negative (the tables round millions of values up, and the library
 /// call costs more than the rest of the rounding).
@@ -91,10 +103,13 @@ public:
     this->NarrowIds.clear();
     this->WideIds.clear();
   }
-  /// Room for `count` ids of a data set of `cells` cells (their width chosen from it).
+  /// Room for `count` ids of a data set of `cells` cells (their width chosen from it); an
+  /// adopted buffer more than twice as large is let go (FitCapacity).
   void Reserve(std::int64_t cells, std::size_t count)
   {
     this->Wide = cells > static_cast<std::int64_t>(UINT32_MAX);
+    FitCapacity(this->NarrowIds, this->Wide ? 0 : count);
+    FitCapacity(this->WideIds, this->Wide ? count : 0);
     this->NarrowIds.clear();
     this->WideIds.clear();
     if (this->Wide)
@@ -272,6 +287,8 @@ struct SamplingTables
       const std::size_t n = this->Cells.size();
       const std::size_t blocks = (n + IndependentBlock - 1) / IndependentBlock;
       LargeVector<double>& prefix = this->IndependentBlockSums;
+      FitCapacity(prefix, blocks + 1);
+      FitCapacity(this->CellMassUp, byMass ? n : 0);
       prefix.resize(blocks + 1);
       prefix[0] = 0.0;
       LargeVector<float>& stored = this->CellMassUp;
@@ -495,6 +512,8 @@ inline void MergeBlocks(std::vector<TableBlock>& parts,
     }
   }
   tables.Cells.Reserve(n, total);
+  FitCapacity(tables.CellBound, total);
+  FitCapacity(tables.CellVolume, equalVolumes ? 0 : total);
   tables.CellBound.reserve(total);
   tables.BoundScale = largest;
   if (!equalVolumes)

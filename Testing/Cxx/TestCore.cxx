@@ -536,6 +536,61 @@ TEST(Sampling, TablesBoundEveryCellFromAboveInFloats)
 
 // 8- and 16-bit scalars read in place give the evaluations of a float array of the same
 // values, bit for bit, and report their own width for prefetching.
+// Tables built into adopted buffers (SamplingTables::AdoptBuffers, issue 28) are the tables
+// built afresh, entry for entry, whether the old tables were larger or smaller; buffers
+// more than twice the new size are let go (FitCapacity), so that smaller data does not keep
+// the larger one's memory.
+TEST(Sampling, TablesInAdoptedBuffersAreFreshTables)
+{
+  auto gridOf = [](int d, double cut, DensityField& field)
+  {
+    field = DensityField();
+    field.Function = TransferFunction({ { cut, 0.0, 0.5, 0.0 }, { 1.0, 1.0, 0.5, 0.0 } }, true);
+    RandomStream values(9);
+    for (std::int64_t i = 0; i < std::int64_t(d) * d * d; ++i)
+    {
+      field.Scalar.push_back(values.Uniform());
+    }
+    field.PreClassify();
+    const int dims[3] = { d, d, d };
+    return RegularGridDensity(dims, glm::dvec3(0.0), glm::dvec3(1.0), field);
+  };
+  auto same = [](const SamplingTables& a, const SamplingTables& b)
+  {
+    bool equal = a.Cells.size() == b.Cells.size() && a.CellBound == b.CellBound &&
+                 a.TotalMass == b.TotalMass && a.SupportVolume == b.SupportVolume &&
+                 a.BoundScale == b.BoundScale && a.CellMassUp == b.CellMassUp &&
+                 a.IndependentBlockSums == b.IndependentBlockSums;
+    for (std::size_t c = 0; equal && c < a.Cells.size(); ++c)
+    {
+      equal = a.Cells[c] == b.Cells[c];
+    }
+    return equal;
+  };
+  // Large then small (a tenth of the cells), small then large, and the same size again.
+  const int sizes[4][2] = { { 48, 0 }, { 20, 0 }, { 48, 0 }, { 48, 1 } };
+  DensityField oldField, newField;
+  RegularGridDensity previous = gridOf(sizes[0][0], 0.3, oldField);
+  SamplingTables old = BuildSamplingTables(previous, 2);
+  old.IndependentPrefix(old.ByMass(previous), true, 2);
+  for (int k = 1; k < 4; ++k)
+  {
+    const double cut = sizes[k][1] ? 0.6 : 0.3;
+    DensityField field;
+    const RegularGridDensity grid = gridOf(sizes[k][0], cut, field);
+    SamplingTables recycled = std::move(old);
+    SamplingTables built = BuildSamplingTables(grid, 2, nullptr, &recycled);
+    built.IndependentPrefix(built.ByMass(grid), true, 2);
+    SamplingTables fresh = BuildSamplingTables(grid, 2);
+    fresh.IndependentPrefix(fresh.ByMass(grid), true, 2);
+    EXPECT_TRUE(same(built, fresh)) << "step " << k;
+    EXPECT_LE(built.CellBound.capacity(), 2 * built.CellBound.size() + 4096) << "step " << k;
+    EXPECT_LE(built.CellMassUp.capacity(), 2 * built.CellMassUp.size() + 4096) << "step " << k;
+    oldField = std::move(field); // the tables refer to no field: only their buffers move on
+    old = std::move(built);
+  }
+}
+
 // FloatAbove (the tables' rounding up) is std::nextafter(f, +infinity) for every float:
 // zeros, subnormals, normals, the largest finite, infinities, NaN, negatives.
 TEST(Sampling, FloatAboveIsNextAfterTowardsInfinity)
