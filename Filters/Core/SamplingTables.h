@@ -132,6 +132,29 @@ public:
       this->NarrowIds.push_back(static_cast<std::uint32_t>(id));
     }
   }
+  /// `count` ids after Reserve, to be written with Set (any order, any thread).
+  void Resize(std::size_t count)
+  {
+    if (this->Wide)
+    {
+      this->WideIds.resize(count);
+    }
+    else
+    {
+      this->NarrowIds.resize(count);
+    }
+  }
+  void Set(std::size_t i, std::int64_t id)
+  {
+    if (this->Wide)
+    {
+      this->WideIds[i] = id;
+    }
+    else
+    {
+      this->NarrowIds[i] = static_cast<std::uint32_t>(id);
+    }
+  }
 
 private:
   bool Wide = false;
@@ -489,51 +512,112 @@ struct TableBlock
   }
 };
 
-/// The tables from the blocks' cells, in block order, freeing each block once copied: the
-/// relative float bounds, the volumes (or one for all), the mass, the volume alias table.
+/// The tables from the blocks' cells, in block order: the relative float bounds, the
+/// volumes (or one for all), the mass, the volume alias table. On `threads` threads with
+/// the serial loop's results: each block's entries go to their place (the blocks' counts'
+/// prefix) in parallel, while one thread forms the support volume as the serial loop did
+/// (one running sum in entry order: the same bits); a block is freed once copied where its
+/// volumes are one value (image data), else once the sum has read it.
 inline void MergeBlocks(std::vector<TableBlock>& parts,
   std::int64_t n,
   std::int64_t blockSize,
-  SamplingTables& tables)
+  SamplingTables& tables,
+  int threads)
 {
   using Block = TableBlock;
-  std::size_t total = 0;
+  const std::int64_t count = static_cast<std::int64_t>(parts.size());
+  std::vector<std::size_t> at(parts.size() + 1, 0);
+  std::vector<double> largestOf(parts.size(), 0.0), firstOf(parts.size(), -1.0);
+  std::vector<char> equalOf(parts.size(), 1);
+#pragma omp parallel for schedule(dynamic, 16) num_threads(threads)
+  for (std::int64_t b = 0; b < count; ++b)
+  {
+    const Block& part = parts[static_cast<std::size_t>(b)];
+    const std::size_t k = static_cast<std::size_t>(b);
+    at[k + 1] = part.Offsets.size();
+    for (std::size_t i = 0; i < part.Offsets.size(); ++i)
+    {
+      largestOf[k] = std::max(largestOf[k], part.BoundAt(i));
+      firstOf[k] = firstOf[k] < 0.0 ? part.VolumeAt(i) : firstOf[k];
+      equalOf[k] = equalOf[k] && part.VolumeAt(i) == firstOf[k];
+    }
+  }
   double largest = 0.0;
   bool equalVolumes = true;
   double firstVolume = -1.0;
-  for (const Block& part : parts)
+  for (std::size_t b = 0; b < parts.size(); ++b)
   {
-    total += part.Offsets.size();
-    for (std::size_t i = 0; i < part.Offsets.size(); ++i)
+    largest = std::max(largest, largestOf[b]);
+    if (at[b + 1] > 0)
     {
-      largest = std::max(largest, part.BoundAt(i));
-      firstVolume = firstVolume < 0.0 ? part.VolumeAt(i) : firstVolume;
-      equalVolumes = equalVolumes && part.VolumeAt(i) == firstVolume;
+      firstVolume = firstVolume < 0.0 ? firstOf[b] : firstVolume;
+      equalVolumes = equalVolumes && equalOf[b] && firstOf[b] == firstVolume;
     }
+    at[b + 1] += at[b];
   }
+  const std::size_t total = at.back();
   tables.Cells.Reserve(n, total);
+  tables.Cells.Resize(total);
   FitCapacity(tables.CellBound, total);
   FitCapacity(tables.CellVolume, equalVolumes ? 0 : total);
-  tables.CellBound.reserve(total);
+  tables.CellBound.resize(total);
   tables.BoundScale = largest;
   if (!equalVolumes)
   {
-    tables.CellVolume.reserve(total);
+    tables.CellVolume.resize(total);
   }
-  for (std::size_t b = 0; b < parts.size(); ++b)
+  double supportVolume = 0.0;
+#pragma omp parallel num_threads(threads)
   {
-    Block& part = parts[b];
-    const std::int64_t first = static_cast<std::int64_t>(b) * blockSize;
-    for (std::size_t i = 0; i < part.Offsets.size(); ++i)
+#pragma omp single nowait
     {
-      tables.Cells.Append(first + part.Offsets[i]);
-      tables.CellBound.push_back(RelativeBoundUp(part.BoundAt(i), largest));
-      tables.SupportVolume += part.VolumeAt(i);
-      if (!equalVolumes)
+      for (std::size_t b = 0; b < parts.size(); ++b) // the running sum in entry order
       {
-        tables.CellVolume.push_back(part.VolumeAt(i));
+        const Block& part = parts[b];
+        if (part.Volume.empty())
+        {
+          // Its count from the prefix: the copy may free the block's entries meanwhile.
+          for (std::size_t i = at[b]; i < at[b + 1]; ++i)
+          {
+            supportVolume += part.FirstVolume;
+          }
+        }
+        else
+        {
+          for (double v : part.Volume)
+          {
+            supportVolume += v;
+          }
+        }
       }
     }
+#pragma omp for schedule(dynamic, 16) nowait
+    for (std::int64_t b = 0; b < count; ++b)
+    {
+      Block& part = parts[static_cast<std::size_t>(b)];
+      const std::int64_t first = b * blockSize;
+      const std::size_t place = at[static_cast<std::size_t>(b)];
+      for (std::size_t i = 0; i < part.Offsets.size(); ++i)
+      {
+        tables.Cells.Set(place + i, first + part.Offsets[i]);
+        tables.CellBound[place + i] = RelativeBoundUp(part.BoundAt(i), largest);
+        if (!equalVolumes)
+        {
+          tables.CellVolume[place + i] = part.VolumeAt(i);
+        }
+      }
+      if (part.Volume.empty())
+      {
+        // The sum reads only the count and FirstVolume of such a block: keep those.
+        std::vector<std::uint16_t>().swap(part.Offsets);
+        std::vector<float>().swap(part.BoundFloat);
+        std::vector<double>().swap(part.Bound);
+      }
+    }
+  }
+  tables.SupportVolume += supportVolume;
+  for (Block& part : parts)
+  {
     tables.TotalMass += part.Mass;
     tables.DegenerateCells += part.Degenerate;
     part = Block();
@@ -633,7 +717,7 @@ SamplingTables BuildSamplingTables(const Density& density,
       }
     }
   }
-  detail::MergeBlocks(parts, n, blockSize, tables);
+  detail::MergeBlocks(parts, n, blockSize, tables, ResolveThreads(threads));
   return tables;
 }
 
