@@ -35,6 +35,7 @@ set(core_headers
   Core/PointShare.h
   Core/ReferenceSampler.h
   Core/SamplingTables.h
+  Core/BuildSamplingTables.h
   Core/TransferFunction.h)
 
 # The core as its own static library: it links no VTK. The VTK module uses it privately;

@@ -1,5 +1,6 @@
 #include "MetropolisSamplerSetUp.h"
 
+#include "Core/BuildSamplingTables.h"
 #include "MetropolisLargeArrays.h"
 #include "MetropolisPipelineHelpers.h"
 #include "MetropolisSamplerExecution.h"

@@ -474,6 +474,28 @@ struct DensityField
     return otherwise();
   }
 
+  /// Whether rho is the cells' interpolant of the vertex values (pre-classified point data):
+  /// trilinear in voxels, linear in tetrahedra, so that a cell's exact mass and a point from
+  /// rho itself are in closed form (the independent draws by mass).
+  bool InterpolatesVertexDensity() const
+  {
+    return !this->CellCentred && this->Mode == Classification::Pre;
+  }
+  /// f(rhoAt, scalarAt) with the readers of pre-classified point data, whatever the layout
+  /// (WithValueReaders, else the doubles of Density and Scalar): the layout dispatched once
+  /// for a loop of draws by mass.
+  template<class F>
+  decltype(auto) WithPreClassifiedReaders(F&& f) const
+  {
+    return this->WithValueReaders(f,
+      [&]
+      {
+        const double* r = this->Density.data();
+        const double* v = this->Scalar.data();
+        return f([r](std::size_t id) { return r[id]; }, [v](std::size_t id) { return v[id]; });
+      });
+  }
+
   /// Interpolate for a candidate accepted when t < rho (t >= 0; the independent draws):
   /// pre-classified, the scalars are read only for accepted candidates. The evaluation of
   /// an accepted one is Interpolate's, bit for bit.

@@ -254,10 +254,7 @@ public:
   /// independent draws pick a cell by its exact mass (CellMass) and a point in it from rho
   /// itself (PointInCellByDensity): nothing is rejected but a cell whose stored float mass
   /// exceeds its exact one (InCellByMass).
-  bool DrawsCellsByMass() const
-  {
-    return !this->Field->CellCentred && this->Field->Mode == Classification::Pre;
-  }
+  bool DrawsCellsByMass() const { return this->Field->InterpolatesVertexDensity(); }
   /// The integral of the trilinear rho over the cell: its volume times the mean of its
   /// corners (0 for a cell left out).
   double CellMass(std::int64_t cell) const
@@ -275,13 +272,7 @@ public:
   template<class F>
   decltype(auto) WithReaders(F&& f) const
   {
-    return this->Field->WithValueReaders(f,
-      [&]
-      {
-        const double* r = this->Field->Density.data();
-        const double* v = this->Field->Scalar.data();
-        return f([r](std::size_t id) { return r[id]; }, [v](std::size_t id) { return v[id]; });
-      });
+    return this->Field->WithPreClassifiedReaders(std::forward<F>(f));
   }
   /// For the independent draws by mass, the cell of indices ijk (PrefetchCellValues'),
   /// drawn with probability its stored mass

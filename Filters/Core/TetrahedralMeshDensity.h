@@ -154,10 +154,7 @@ public:
   /// draws pick a cell by its exact mass (CellMass) and a point in it from rho itself
   /// (PointInCellByDensity), as on image data: nothing is rejected but a cell whose stored
   /// float mass exceeds its exact one (InCellByMass).
-  bool DrawsCellsByMass() const
-  {
-    return !this->Field->CellCentred && this->Field->Mode == Classification::Pre;
-  }
+  bool DrawsCellsByMass() const { return this->Field->InterpolatesVertexDensity(); }
   /// The integral of the linear rho over the cell: its volume times the mean of its
   /// corners (0 for a cell left out).
   double CellMass(std::int64_t cell) const
@@ -205,13 +202,7 @@ public:
   template<class F>
   decltype(auto) WithReaders(F&& f) const
   {
-    return this->Field->WithValueReaders(f,
-      [&]
-      {
-        const double* r = this->Field->Density.data();
-        const double* v = this->Field->Scalar.data();
-        return f([r](std::size_t id) { return r[id]; }, [v](std::size_t id) { return v[id]; });
-      });
+    return this->Field->WithPreClassifiedReaders(std::forward<F>(f));
   }
   /// The point of numbers r[0..4] drawn from the linear rho inside the cell (r[5], r[6]
   /// unused; DrawsCellsByMass), from the corner values c: the linear rho is the mixture

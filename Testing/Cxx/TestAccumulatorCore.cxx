@@ -1,6 +1,7 @@
 // Unit tests of the image plane and the rendering models' sums, without a pipeline. The
 // points are exact independent draws from a trilinear density on a regular grid, so the
 // noise of each pixel is multinomial and the thresholds follow from it.
+#include "Core/BuildSamplingTables.h"
 #include "Core/ImagePlane.h"
 #include "Core/MetropolisRandom.h"
 #include "Core/ParticleAccumulator.h"

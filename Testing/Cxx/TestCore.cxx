@@ -2,6 +2,7 @@
 // table, the transfer function, the uniform-in-cell kernels, exact draws, the
 // chain's invariance under each proposal kernel, and the ESS estimator.
 #include "Core/AliasTable.h"
+#include "Core/BuildSamplingTables.h"
 #include "Core/CellQuadrature.h"
 #include "Core/IndependentSampler.h"
 #include "Core/MethodChoice.h"

@@ -16,6 +16,7 @@
 // named alternative is computed from its exact shift and asserted beside it.
 #include "SamplerTestData.h"
 
+#include "Core/BuildSamplingTables.h"
 #include "Core/MetropolisChain.h"
 #include "Core/SamplerPasses.h"
 #include "MetropolisDataSetDensity.h"
@@ -302,7 +303,7 @@ double VoxelIntegral(const Monomial& m, const double r[8])
   for (int c = 0; c < 8; ++c)
   {
     s += r[c] * AxisIntegral(m.U, c & 1) * AxisIntegral(m.V, (c >> 1) & 1) *
-      AxisIntegral(m.W, (c >> 2) & 1);
+         AxisIntegral(m.W, (c >> 2) & 1);
   }
   return s;
 }
@@ -315,7 +316,8 @@ void CornerDensities(vtkImageData* image, int i, int j, int k, double r[8])
   vtkDataArray* f = image->GetPointData()->GetArray("f");
   for (int c = 0; c < 8; ++c)
   {
-    const vtkIdType id = (i + (c & 1)) + dims[0] * ((j + ((c >> 1) & 1)) + dims[1] * (k + (c >> 2)));
+    const vtkIdType id =
+      (i + (c & 1)) + dims[0] * ((j + ((c >> 1) & 1)) + dims[1] * (k + (c >> 2)));
     r[c] = f->GetComponent(id, 0);
   }
 }
@@ -379,7 +381,8 @@ TEST(Power, ScoreRejectsDroppedRejections)
   auto image = HighContrastImage(16);
   metropolis::DensityField field;
   vtkDataArray* f = image->GetPointData()->GetArray("f");
-  field.Function = metropolis::TransferFunction({ { 0.0, 0.0, 0.5, 0.0 }, { 2.0, 2.0, 0.5, 0.0 } }, true);
+  field.Function =
+    metropolis::TransferFunction({ { 0.0, 0.0, 0.5, 0.0 }, { 2.0, 2.0, 0.5, 0.0 } }, true);
   for (vtkIdType i = 0; i < image->GetNumberOfPoints(); ++i)
   {
     field.Scalar.push_back(f->GetComponent(i, 0));
@@ -541,9 +544,9 @@ void CheckTetrahedronMoments(unsigned seed, double* maxAbsZ)
       for (int k = 0; k < 3; ++k)
         e[a][k] = p[a + 1][k] - p[0][k];
     volume[c] = std::abs(e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) -
-                  e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
-                  e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0])) /
-      6.0;
+                         e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+                         e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0])) /
+                6.0;
   }
   // Statistics: l0, l1, l2, l0^2, score. Exact integrals over a tetrahedron of volume V
   // (Dirichlet moments): int l_a l_b = V (1 + delta_ab) / 20, int l_a^2 l_b = V / 60 (a != b),

@@ -4,6 +4,7 @@
 // masses, and finer bins against the reference's own draws, each by a chi-square test at a
 // false-alarm rate of 1e-5 (CoreTestFields.h's ChiSquareBound). Seeds are fixed.
 #include "Core/AliasTable.h"
+#include "Core/BuildSamplingTables.h"
 #include "Core/IndependentSampler.h"
 #include "Core/MetropolisChain.h"
 #include "Core/ReferenceSampler.h"
@@ -301,13 +302,16 @@ TEST(Reference, DrawsFollowTheExactMasses)
   const SmallTetrahedra tets;
   const SamplingTables tetTables = tets.Tables();
   const AliasTable tetByBound = ByVolumeTimesBound(tetTables);
-  ExpectMasses(Counts(ReferenceDraws(*tets.Density, n,
+  ExpectMasses(Counts(ReferenceDraws(*tets.Density,
+                        n,
                         [&](RandomStream& rng, auto& cursor, glm::dvec3& x, Evaluation& e) {
                           return reference::DrawByBound(
                             *tets.Density, tetTables, tetByBound, rng, cursor, x, e);
                         }),
-                 27, [](const glm::dvec3& x) { return TetraBin(x, 1); }),
-    CubeProbabilities(tets), "tetrahedra, reference by bound");
+                 27,
+                 [](const glm::dvec3& x) { return TetraBin(x, 1); }),
+    CubeProbabilities(tets),
+    "tetrahedra, reference by bound");
 }
 
 // The independent sampler by mass (the grid's pre-classified trilinear rho: a cell by its
@@ -365,8 +369,10 @@ TEST(Reference, IndependentDrawsByBoundAreTheReference)
   const int dims[3] = { 5, 4, 3 };
   SmallGrid::Fill(field, dims);
   field.Mode = Classification::Post;
-  field.Function = TransferFunction(
-    { { 0.0, 0.0, 0.5, 0.0 }, { 0.3, 0.0, 0.5, 0.0 }, { 0.6, 1.0, 0.3, 0.4 }, { 1.0, 0.2, 0.5, 0.0 } },
+  field.Function = TransferFunction({ { 0.0, 0.0, 0.5, 0.0 },
+                                      { 0.3, 0.0, 0.5, 0.0 },
+                                      { 0.6, 1.0, 0.3, 0.4 },
+                                      { 1.0, 0.2, 0.5, 0.0 } },
     true);
   LargeVector<double>().swap(field.Density);
   const RegularGridDensity post(dims, glm::dvec3(0.0), glm::dvec3(1.0, 2.0, 0.5), field);

@@ -4,6 +4,8 @@
 // general path's densities; bad input is a clear error and the input is never touched.
 #include "SamplerTestHelpers.h"
 
+#include "Core/BuildSamplingTables.h"
+
 #include <vtkIdList.h>
 
 // A procedural regular grid (anisotropic spacing, origin off zero): 27 groups of cells
