@@ -79,29 +79,29 @@ struct TableBlock
   }
 };
 
-/// The tables from the blocks' cells, in block order: the relative float bounds, the
-/// volumes (or one for all), the mass, the volume alias table. On `threads` threads with
-/// the serial loop's results: each block's entries go to their place (the blocks' counts'
-/// prefix) in parallel, while one thread forms the support volume as the serial loop did
-/// (one running sum in entry order: the same bits); a block is freed once copied where its
-/// volumes are one value (image data), else once the sum has read it.
-inline void MergeBlocks(std::vector<TableBlock>& parts,
-  std::int64_t n,
-  std::int64_t blockSize,
-  SamplingTables& tables,
-  int threads)
+/// What the merge needs of all blocks before copying: where each block's entries start
+/// (At, the counts' prefix; At.back() the total), the largest bound, the first volume and
+/// whether all volumes equal it (the serial loop's answers, from per-block ones).
+struct BlockLayout
 {
-  using Block = TableBlock;
+  std::vector<std::size_t> At;
+  double Largest = 0.0;
+  double FirstVolume = -1.0;
+  bool EqualVolumes = true;
+};
+inline BlockLayout LayOutBlocks(const std::vector<TableBlock>& parts, int threads)
+{
   const std::int64_t count = static_cast<std::int64_t>(parts.size());
-  std::vector<std::size_t> at(parts.size() + 1, 0);
+  BlockLayout layout;
+  layout.At.assign(parts.size() + 1, 0);
   std::vector<double> largestOf(parts.size(), 0.0), firstOf(parts.size(), -1.0);
   std::vector<char> equalOf(parts.size(), 1);
 #pragma omp parallel for schedule(dynamic, 16) num_threads(threads)
   for (std::int64_t b = 0; b < count; ++b)
   {
-    const Block& part = parts[static_cast<std::size_t>(b)];
+    const TableBlock& part = parts[static_cast<std::size_t>(b)];
     const std::size_t k = static_cast<std::size_t>(b);
-    at[k + 1] = part.Offsets.size();
+    layout.At[k + 1] = part.Offsets.size();
     for (std::size_t i = 0; i < part.Offsets.size(); ++i)
     {
       largestOf[k] = std::max(largestOf[k], part.BoundAt(i));
@@ -109,91 +109,124 @@ inline void MergeBlocks(std::vector<TableBlock>& parts,
       equalOf[k] = equalOf[k] && part.VolumeAt(i) == firstOf[k];
     }
   }
-  double largest = 0.0;
-  bool equalVolumes = true;
-  double firstVolume = -1.0;
   for (std::size_t b = 0; b < parts.size(); ++b)
   {
-    largest = std::max(largest, largestOf[b]);
-    if (at[b + 1] > 0)
+    layout.Largest = std::max(layout.Largest, largestOf[b]);
+    if (layout.At[b + 1] > 0)
     {
-      firstVolume = firstVolume < 0.0 ? firstOf[b] : firstVolume;
-      equalVolumes = equalVolumes && equalOf[b] && firstOf[b] == firstVolume;
+      layout.FirstVolume = layout.FirstVolume < 0.0 ? firstOf[b] : layout.FirstVolume;
+      layout.EqualVolumes = layout.EqualVolumes && equalOf[b] && firstOf[b] == layout.FirstVolume;
     }
-    at[b + 1] += at[b];
+    layout.At[b + 1] += layout.At[b];
   }
-  const std::size_t total = at.back();
+  return layout;
+}
+
+/// The blocks' volumes as one running sum in entry order (the serial loop's bits). A block
+/// of one volume is read through its count (from `at`) and FirstVolume only, so that the
+/// copy may free its entries meanwhile.
+inline double SupportVolumeInOrder(const std::vector<TableBlock>& parts,
+  const std::vector<std::size_t>& at)
+{
+  double supportVolume = 0.0;
+  for (std::size_t b = 0; b < parts.size(); ++b)
+  {
+    const TableBlock& part = parts[b];
+    if (part.Volume.empty())
+    {
+      for (std::size_t i = at[b]; i < at[b + 1]; ++i)
+      {
+        supportVolume += part.FirstVolume;
+      }
+    }
+    else
+    {
+      for (double v : part.Volume)
+      {
+        supportVolume += v;
+      }
+    }
+  }
+  return supportVolume;
+}
+
+/// Block b's entries into the tables from `place`; a block of one volume is then freed but
+/// for what SupportVolumeInOrder reads.
+inline void CopyBlock(TableBlock& part,
+  std::int64_t first,
+  std::size_t place,
+  const BlockLayout& layout,
+  SamplingTables& tables)
+{
+  for (std::size_t i = 0; i < part.Offsets.size(); ++i)
+  {
+    tables.Cells.Set(place + i, first + part.Offsets[i]);
+    tables.CellBound[place + i] = RelativeBoundUp(part.BoundAt(i), layout.Largest);
+    if (!layout.EqualVolumes)
+    {
+      tables.CellVolume[place + i] = part.VolumeAt(i);
+    }
+  }
+  if (part.Volume.empty())
+  {
+    std::vector<std::uint16_t>().swap(part.Offsets);
+    std::vector<float>().swap(part.BoundFloat);
+    std::vector<double>().swap(part.Bound);
+  }
+}
+
+/// The tables from the blocks' cells, in block order: the relative float bounds, the
+/// volumes (or one for all), the mass, the volume alias table. On `threads` threads with
+/// the serial loop's results: each block's entries go to their place (LayOutBlocks) in
+/// parallel (CopyBlock), while one thread forms the support volume as the serial loop did
+/// (SupportVolumeInOrder: the same bits); a block is freed once copied where its volumes
+/// are one value (image data), else once the sum has read it.
+inline void MergeBlocks(std::vector<TableBlock>& parts,
+  std::int64_t n,
+  std::int64_t blockSize,
+  SamplingTables& tables,
+  int threads)
+{
+  const BlockLayout layout = LayOutBlocks(parts, threads);
+  const std::size_t total = layout.At.back();
   tables.Cells.Reserve(n, total);
   tables.Cells.Resize(total);
   FitCapacity(tables.CellBound, total);
-  FitCapacity(tables.CellVolume, equalVolumes ? 0 : total);
+  FitCapacity(tables.CellVolume, layout.EqualVolumes ? 0 : total);
   tables.CellBound.resize(total);
-  tables.BoundScale = largest;
-  if (!equalVolumes)
+  tables.BoundScale = layout.Largest;
+  if (!layout.EqualVolumes)
   {
     tables.CellVolume.resize(total);
   }
+  const std::int64_t count = static_cast<std::int64_t>(parts.size());
   double supportVolume = 0.0;
 #pragma omp parallel num_threads(threads)
   {
 #pragma omp single nowait
-    {
-      for (std::size_t b = 0; b < parts.size(); ++b) // the running sum in entry order
-      {
-        const Block& part = parts[b];
-        if (part.Volume.empty())
-        {
-          // Its count from the prefix: the copy may free the block's entries meanwhile.
-          for (std::size_t i = at[b]; i < at[b + 1]; ++i)
-          {
-            supportVolume += part.FirstVolume;
-          }
-        }
-        else
-        {
-          for (double v : part.Volume)
-          {
-            supportVolume += v;
-          }
-        }
-      }
-    }
+    supportVolume = SupportVolumeInOrder(parts, layout.At);
 #pragma omp for schedule(dynamic, 16) nowait
     for (std::int64_t b = 0; b < count; ++b)
     {
-      Block& part = parts[static_cast<std::size_t>(b)];
-      const std::int64_t first = b * blockSize;
-      const std::size_t place = at[static_cast<std::size_t>(b)];
-      for (std::size_t i = 0; i < part.Offsets.size(); ++i)
-      {
-        tables.Cells.Set(place + i, first + part.Offsets[i]);
-        tables.CellBound[place + i] = RelativeBoundUp(part.BoundAt(i), largest);
-        if (!equalVolumes)
-        {
-          tables.CellVolume[place + i] = part.VolumeAt(i);
-        }
-      }
-      if (part.Volume.empty())
-      {
-        // The sum reads only the count and FirstVolume of such a block: keep those.
-        std::vector<std::uint16_t>().swap(part.Offsets);
-        std::vector<float>().swap(part.BoundFloat);
-        std::vector<double>().swap(part.Bound);
-      }
+      CopyBlock(parts[static_cast<std::size_t>(b)],
+        b * blockSize,
+        layout.At[static_cast<std::size_t>(b)],
+        layout,
+        tables);
     }
   }
   tables.SupportVolume += supportVolume;
-  for (Block& part : parts)
+  for (TableBlock& part : parts)
   {
     tables.TotalMass += part.Mass;
     tables.DegenerateCells += part.Degenerate;
-    part = Block();
+    part = TableBlock();
   }
-  if (total > 0 && equalVolumes)
+  if (total > 0 && layout.EqualVolumes)
   {
     // Equal volumes (an image's voxels): one value for all, and a uniform draw.
-    tables.UniformCellVolume = firstVolume;
-    tables.CellsByVolume.BuildUniform(total, firstVolume);
+    tables.UniformCellVolume = layout.FirstVolume;
+    tables.CellsByVolume.BuildUniform(total, layout.FirstVolume);
   }
   else
   {
