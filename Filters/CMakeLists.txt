@@ -33,6 +33,7 @@ set(core_headers
   Core/TetrahedralMeshDensity.h
   Core/Threads.h
   Core/PointShare.h
+  Core/PreviewSampler.h
   Core/ReferenceSampler.h
   Core/SamplingTables.h
   Core/BuildSamplingTables.h
@@ -67,6 +68,7 @@ vtk_module_add_module(MetropolisSampling::Filters
     MetropolisSamplerNormals.cxx
     MetropolisSamplerOutput.cxx
     MetropolisSamplerPoints.cxx
+    MetropolisSamplerPreview.cxx
     MetropolisSamplerRun.cxx
     MetropolisSamplerScalars.cxx
     MetropolisSamplerSetUp.cxx
@@ -88,6 +90,7 @@ vtk_module_add_module(MetropolisSampling::Filters
     MetropolisSamplerLeaves.h
     MetropolisSamplerNormals.h
     MetropolisSamplerOptions.h
+    MetropolisSamplerPreview.h
     MetropolisSamplerOutput.h
     MetropolisSamplerPoints.h
     MetropolisSamplerRun.h

@@ -3,6 +3,7 @@
 #include "MetropolisLargeArrays.h"
 #include "MetropolisSamplerDistribution.h"
 #include "MetropolisSamplerExecution.h"
+#include "MetropolisSamplerPoints.h"
 #include "MetropolisSamplerRun.h"
 
 #include <vtkCellData.h>
@@ -394,6 +395,34 @@ void WriteDataSetOutput(const SamplerExecution& e, RunResult& run, const RankSha
     AddCloudFigures(e, f, e.Output->GetFieldData());
   }
   WriteLeafField(leaf, f.TotalMass);
+}
+
+void WritePreviewOutput(const SamplerExecution& e, PointArrays& points, const PreviewFigures& f)
+{
+  const RunOptions& options = e.Options.Run;
+  points.Attach(e.Output, options.Colors, options.GenerateVertices, options.Threads, e.Vertices);
+  CloudFigures figures;
+  figures.TotalMass = f.TotalMass;
+  figures.Bounds = f.Bounds;
+  figures.Seed = f.Seed;
+  figures.AcceptanceRate = f.Acceptance;
+  figures.EffectiveSampleSize = static_cast<double>(points.Size);
+  figures.CellSize = f.CellSize;
+  vtkFieldData* fd = e.Output->GetFieldData();
+  AddCloudFigures(e, figures, fd);
+  AddString(fd, "SamplingMethod", "Preview");
+  AddScalar(fd, "TotalMassStandardError", f.MassError);
+  vtkNew<vtkIntArray> preview;
+  preview->SetName("Preview");
+  preview->InsertNextValue(1);
+  fd->AddArray(preview);
+  // Port 1: the input as it is; its Density is the full run's (rho at every vertex).
+  auto* field = vtkDataSet::SafeDownCast(e.FieldOutput);
+  field->ShallowCopy(e.Input);
+  field->GetPointData()->RemoveArray("Density");
+  field->GetCellData()->RemoveArray("Density");
+  AddScalar(field->GetFieldData(), "TotalMass", f.TotalMass);
+  field->GetFieldData()->AddArray(preview);
 }
 
 void WriteCompositeOutput(const SamplerExecution& e,

@@ -309,6 +309,23 @@ void LeafSetUp::ResetChains()
     this->Typed);
 }
 
+bool SetUpCache::Matches(const SamplerExecution& e) const
+{
+  if (this->Kept.size() != e.Leaves.size() || e.Leaves.empty())
+  {
+    return false;
+  }
+  for (std::size_t i = 0; i < e.Leaves.size(); ++i)
+  {
+    if (!this->Kept[i] || this->Kept[i]->Fingerprint != Fingerprint(e.Leaves[i]) ||
+        this->Kept[i]->Options != e.Options.SetUp)
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
 SetUpPlan SetUpCache::Plan(SamplerExecution& e)
 {
   SetUpPlan plan;

@@ -141,6 +141,9 @@ public:
   /// those that cannot be reused (before the new ones are built: peak memory) and extracts
   /// the scalars then.
   SetUpPlan Plan(SamplerExecution& e);
+  /// Whether the kept set-ups are those of the execution's leaves and options (Plan would
+  /// reuse them), without changing anything.
+  bool Matches(const SamplerExecution& e) const;
   /// Reuses the kept set-ups when the default ramp's range [rampLow, rampHigh] (over all
   /// leaves and ranks) is theirs too, else builds new ones (SamplerExecution::Fresh); each
   /// leaf's LeafRun::SetUp points at its set-up.

@@ -4,6 +4,7 @@
 #include "MetropolisSamplerDistribution.h"
 #include "MetropolisSamplerExecution.h"
 #include "MetropolisSamplerOutput.h"
+#include "MetropolisSamplerPreview.h"
 #include "MetropolisSamplerRun.h"
 #include "MetropolisSamplingVersion.h"
 #include "vtkInformationMetropolisMetaDataKey.h"
@@ -538,6 +539,26 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
     return 0;
   }
   SetUpCache& cache = this->Internals->SetUps;
+  // After a preview, the full run; else a preview where one is asked for, the set-up is
+  // to be built and the input allows it (the full run when it draws nothing).
+  const bool previewed = this->PreviewShown;
+  this->PreviewShown = false;
+  if (!previewed && this->PreviewPoints > 0 && !cache.Matches(e) &&
+      PreviewRefusal(e, this->PreviewMinimumVertices).empty())
+  {
+    if (RunPreview(e, this->PreviewPoints))
+    {
+      this->PreviewShown = true;
+      this->UpdateProgress(1.0);
+      return 1;
+    }
+    e.Output->Initialize();
+    e.FieldOutput->Initialize();
+    if (this->CheckAbort())
+    {
+      return 1;
+    }
+  }
   const std::optional<SetUpOutcome> setUp = SetUp(e, cache, collectives);
   if (!setUp)
   {
@@ -561,6 +582,14 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   WriteOutputs(e, run, share, *mass);
   this->UpdateProgress(1.0);
   return 1;
+}
+
+void vtkMetropolisPointSampler::RefinePreview()
+{
+  if (this->PreviewShown)
+  {
+    this->Modified();
+  }
 }
 
 void vtkMetropolisPointSampler::PrintSelf(ostream& os, vtkIndent indent)
@@ -597,6 +626,9 @@ void vtkMetropolisPointSampler::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "GenerateVertices: " << this->GenerateVertices << "\n";
   os << indent << "GenerateNormals: " << this->GenerateNormals << "\n";
   os << indent << "UseImageFastPath: " << this->UseImageFastPath << "\n";
+  os << indent << "PreviewPoints: " << this->PreviewPoints << "\n";
+  os << indent << "PreviewMinimumVertices: " << this->PreviewMinimumVertices << "\n";
+  os << indent << "PreviewShown: " << this->PreviewShown << "\n";
   os << indent << "UseTetrahedralFastPath: " << this->UseTetrahedralFastPath << "\n";
   os << indent << "CellLocator: " << this->CellLocator << "\n";
 }

@@ -287,6 +287,30 @@ public:
   ///@}
 
   ///@{
+  /// A preview before the full run, for the ParaView GUI (its behaviour turns it on) and
+  /// scripts that want one. PreviewPoints > 0: an execution that would build a new set-up
+  /// (the first one, a new transfer function, a new time step) for an axis-aligned image of
+  /// at least PreviewMinimumVertices vertices (one data set, serial, one pass, no ghost
+  /// cells, one-component float, double, 8- or 16-bit point scalars, pre-classified,
+  /// without normals) instead outputs min(PreviewPoints, NumberOfPoints) exact independent
+  /// draws from the same rho, made without the set-up (one pass over the scalars for a bound
+  /// of rho on each block of 8^3 cells, then rejection from the blocks). The picture is of
+  /// the right density with fewer points: its error is statistical only (about 1 /
+  /// sqrt(points in a pixel)). The output's field data has Preview = 1, SamplingMethod
+  /// "Preview" and TotalMass estimated from the acceptance (TotalMassStandardError); port 1
+  /// holds the input without Density. The next execution runs in full (RefinePreview).
+  /// Default 0: no preview (scripts get the full run at once).
+  vtkSetClampMacro(PreviewPoints, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(PreviewPoints, vtkIdType);
+  vtkSetClampMacro(PreviewMinimumVertices, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(PreviewMinimumVertices, vtkIdType);
+  ///@}
+  /// Whether the last execution's output is a preview.
+  vtkGetMacro(PreviewShown, bool);
+  /// After a preview, Modified(), so that the next update runs in full; nothing otherwise.
+  void RefinePreview();
+
+  ///@{
   /// Locate cells of vtkImageData by arithmetic instead of the cell locator (same
   /// densities, tested). Default on.
   vtkSetMacro(UseImageFastPath, bool);
@@ -386,8 +410,11 @@ protected:
   bool GenerateNormals = false;
   bool UseImageFastPath = true;
   bool UseTetrahedralFastPath = true;
+  vtkIdType PreviewPoints = 0;
+  vtkIdType PreviewMinimumVertices = vtkIdType(1) << 25;
 
 private:
+  bool PreviewShown = false;
   class vtkInternals;
   vtkInternals* Internals; // the set-ups kept between executions
   vtkIdType NumberOfSetUps = 0;

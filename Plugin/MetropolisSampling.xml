@@ -302,6 +302,27 @@
         cells: the same points, for some extra memory.</Documentation>
       </IntVectorProperty>
 
+      <!-- The preview: set by the GUI's behaviour (pqMetropolisRefinementBehavior) on every
+           sampler it creates, never shown, saved or traced, so that scripts and state files
+           get the full run at once. -->
+      <IdTypeVectorProperty name="PreviewPoints" command="SetPreviewPoints"
+                            number_of_elements="1" default_values="0" is_internal="1"
+                            panel_visibility="never">
+        <Documentation>Points of the preview drawn before the full run when a large image
+        volume (at least 2^25 vertices) has to be prepared again: exact draws of the same
+        density, fewer of them, in about a second; the next update runs in full. 0: no
+        preview.</Documentation>
+      </IdTypeVectorProperty>
+      <IntVectorProperty name="PreviewShown" command="GetPreviewShown"
+                         information_only="1" panel_visibility="never">
+        <SimpleIntInformationHelper/>
+        <Documentation>Whether the last output is a preview.</Documentation>
+      </IntVectorProperty>
+      <Property name="RefinePreview" command="RefinePreview" is_internal="1"
+                panel_visibility="never">
+        <Documentation>After a preview, the next update runs in full.</Documentation>
+      </Property>
+
       <!-- Information only (a diagnostic for tests): never shown. -->
       <IdTypeVectorProperty name="NumberOfSetUps" command="GetNumberOfSetUps"
                             information_only="1" panel_visibility="never">

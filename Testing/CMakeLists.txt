@@ -104,6 +104,7 @@ if (unit_tests)
     PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}/Reference")
   metropolis_gtest(TestExtremes)
   metropolis_gtest(TestSweep)
+  metropolis_gtest(TestPreview VTK::RenderingCore)
   metropolis_gtest(TestStreaming VTK::RenderingCore)
   metropolis_gtest(TestRayIntegration)
   # The test oracle (deterministic ray integration, its quadrature), not part of the product.
@@ -209,6 +210,14 @@ if (gui_tests)
     COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/GUI/run_gui_player.sh" "${plugin_file}"
       "${CMAKE_CURRENT_BINARY_DIR}/gui-panel" PANEL panel.xml)
   set_tests_properties(GuiDisplayPanel PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300
+    RESOURCE_LOCK xvfb)
+  # The preview of a large volume (36M vertices): the first picture a preview, then the full
+  # run asked for by the GUI's behaviour and drawn with no click; both pictures against the
+  # sampler's numbers.
+  add_test(NAME GuiPreview
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/GUI/run_gui_player.sh" "${plugin_file}"
+      "${CMAKE_CURRENT_BINARY_DIR}/gui-preview" PREVIEW preview.xml)
+  set_tests_properties(GuiPreview PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300
     RESOURCE_LOCK xvfb)
 endif ()
 

@@ -15,6 +15,23 @@
 namespace metropolis
 {
 
+/// The trilinear weights of the point at fractions (fx, fy, fz) of a voxel, in vtkVoxel's
+/// point order (index = ix + 2 iy + 4 iz).
+inline void VoxelWeights(double fx, double fy, double fz, double w[8])
+{
+  const double gx = 1.0 - fx;
+  const double gy = 1.0 - fy;
+  const double gz = 1.0 - fz;
+  w[0] = gx * gy * gz;
+  w[1] = fx * gy * gz;
+  w[2] = gx * fy * gz;
+  w[3] = fx * fy * gz;
+  w[4] = gx * gy * fz;
+  w[5] = fx * gy * fz;
+  w[6] = gx * fy * fz;
+  w[7] = fx * fy * fz;
+}
+
 class RegularGridDensity
 {
 public:
@@ -68,18 +85,8 @@ public:
     const double fz = t.z - static_cast<double>(k);
     std::int64_t ids[8];
     this->CornerIds(i, j, k, ids);
-    const double gx = 1.0 - fx;
-    const double gy = 1.0 - fy;
-    const double gz = 1.0 - fz;
-    // vtkVoxel's point order and weights.
-    const double w[8] = { gx * gy * gz,
-      fx * gy * gz,
-      gx * fy * gz,
-      fx * fy * gz,
-      gx * gy * fz,
-      fx * gy * fz,
-      gx * fy * fz,
-      fx * fy * fz };
+    double w[8];
+    VoxelWeights(fx, fy, fz, w);
     if constexpr (IfAccepted)
     {
       return this->Field->InterpolateIf(ids, w, 8, threshold, e);

@@ -1,13 +1,19 @@
 #include "pqMetropolisRefinementBehavior.h"
 
 #include <pqApplicationCore.h>
+#include <pqDataRepresentation.h>
+#include <pqOutputPort.h>
+#include <pqPipelineFilter.h>
+#include <pqPipelineSource.h>
 #include <pqRepresentation.h>
 #include <pqServerManagerModel.h>
 #include <pqView.h>
 #include <vtkSMPropertyHelper.h>
 #include <vtkSMProxy.h>
 
+#include <QList>
 #include <QPointer>
+#include <QSet>
 #include <QTimer>
 
 #include <cstring>
@@ -41,6 +47,60 @@ bool Refining(pqView* view)
   }
   return false;
 }
+
+/// The GUI's preview: this many points (the sampler draws min(this, NumberOfPoints)).
+constexpr vtkIdType PreviewPoints = 1000000;
+/// How long the preview stays alone on the screen before the full run starts.
+constexpr int PreviewDelayMilliseconds = 250;
+
+/// Whether a sampler upstream of the view's visible representations has a preview for its
+/// output; with `refine`, asks each such sampler for its full run.
+bool Previews(pqView* view, bool refine)
+{
+  QList<pqPipelineSource*> pending;
+  for (pqRepresentation* representation : view->getRepresentations())
+  {
+    auto* data = qobject_cast<pqDataRepresentation*>(representation);
+    if (data && data->isVisible() && data->getInput())
+    {
+      pending.push_back(data->getInput());
+    }
+  }
+  QSet<pqPipelineSource*> seen;
+  bool any = false;
+  while (!pending.isEmpty())
+  {
+    pqPipelineSource* source = pending.takeFirst();
+    if (!source || seen.contains(source))
+    {
+      continue;
+    }
+    seen.insert(source);
+    if (auto* filter = qobject_cast<pqPipelineFilter*>(source))
+    {
+      for (pqOutputPort* port : filter->getAllInputs())
+      {
+        pending.push_back(port ? port->getSource() : nullptr);
+      }
+    }
+    vtkSMProxy* sampler = source->getProxy();
+    if (!sampler || !sampler->GetProperty("PreviewShown") || !sampler->GetProperty("RefinePreview"))
+    {
+      continue;
+    }
+    sampler->UpdatePropertyInformation(sampler->GetProperty("PreviewShown"));
+    if (vtkSMPropertyHelper(sampler, "PreviewShown").GetAsInt() != 0)
+    {
+      if (refine)
+      {
+        sampler->InvokeCommand("RefinePreview");
+        sampler->MarkModified(sampler); // the representations downstream update on the next render
+      }
+      any = true;
+    }
+  }
+  return any;
+}
 } // namespace
 
 pqMetropolisRefinementBehavior::pqMetropolisRefinementBehavior(QObject* parent)
@@ -59,6 +119,18 @@ void pqMetropolisRefinementBehavior::startup()
   {
     this->viewAdded(view);
   }
+  QObject::connect(
+    model, &pqServerManagerModel::sourceAdded, this, &pqMetropolisRefinementBehavior::sourceAdded);
+}
+
+void pqMetropolisRefinementBehavior::sourceAdded(pqPipelineSource* source)
+{
+  vtkSMProxy* proxy = source ? source->getProxy() : nullptr;
+  if (proxy && proxy->GetProperty("PreviewPoints") && proxy->GetProperty("RefinePreview"))
+  {
+    vtkSMPropertyHelper(proxy, "PreviewPoints").Set(PreviewPoints);
+    proxy->UpdateProperty("PreviewPoints");
+  }
 }
 
 void pqMetropolisRefinementBehavior::shutdown() {}
@@ -75,7 +147,27 @@ void pqMetropolisRefinementBehavior::viewAdded(pqView* view)
 void pqMetropolisRefinementBehavior::rendered()
 {
   QPointer<pqView> view = qobject_cast<pqView*>(this->sender());
-  if (view && Refining(view))
+  if (!view)
+  {
+    return;
+  }
+  if (Previews(view, false))
+  {
+    // The full run a moment later: the preview's frame reaches the screen first (the full
+    // run blocks the event loop for as long as it takes), and nothing before it updates the
+    // sampler again.
+    QTimer::singleShot(PreviewDelayMilliseconds,
+      view,
+      [view]()
+      {
+        if (view && Previews(view, true))
+        {
+          view->render();
+        }
+      });
+    return;
+  }
+  if (Refining(view))
   {
     // The next step once the event loop is idle (pqView::render coalesces requests).
     QTimer::singleShot(0,

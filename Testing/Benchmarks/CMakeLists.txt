@@ -41,3 +41,9 @@ target_link_libraries(MetropolisDefaultDraws PRIVATE MetropolisSampling::Filters
 add_executable(MetropolisTransferFunctionEdit transfer_function_edit.cxx)
 target_link_libraries(MetropolisTransferFunctionEdit PRIVATE MetropolisSampling::Filters
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel VTK::IOXML MetropolisWarnings)
+
+# The preview of a large volume before its set-up, against the full first execution (issue 28).
+add_executable(MetropolisPreview preview.cxx)
+target_link_libraries(MetropolisPreview PRIVATE MetropolisSampling::Filters MetropolisCore
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel OpenMP::OpenMP_CXX
+  MetropolisWarnings)

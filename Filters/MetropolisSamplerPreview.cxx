@@ -1,0 +1,191 @@
+#include "MetropolisSamplerPreview.h"
+
+#include "Core/PreviewSampler.h"
+#include "MetropolisPipelineHelpers.h"
+#include "MetropolisSamplerExecution.h"
+#include "MetropolisSamplerOutput.h"
+#include "MetropolisSamplerPoints.h"
+
+#include <vtkAlgorithm.h>
+#include <vtkDataArray.h>
+#include <vtkImageData.h>
+#include <vtkPointData.h>
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+
+namespace metropolis
+{
+namespace sampler
+{
+namespace
+{
+/// f(const T* values) for the array's value type, where the preview reads it in place;
+/// false (f not called) for any other type.
+template<class F>
+bool WithValues(vtkDataArray* array, F&& f)
+{
+  void* data = array->GetVoidPointer(0);
+  switch (array->GetDataType())
+  {
+    case VTK_FLOAT:
+      f(static_cast<const float*>(data));
+      return true;
+    case VTK_DOUBLE:
+      f(static_cast<const double*>(data));
+      return true;
+    case VTK_SIGNED_CHAR:
+    case VTK_CHAR:
+      f(static_cast<const signed char*>(data));
+      return true;
+    case VTK_UNSIGNED_CHAR:
+      f(static_cast<const unsigned char*>(data));
+      return true;
+    case VTK_SHORT:
+      f(static_cast<const std::int16_t*>(data));
+      return true;
+    case VTK_UNSIGNED_SHORT:
+      f(static_cast<const std::uint16_t*>(data));
+      return true;
+    default:
+      return false;
+  }
+}
+
+bool PreviewType(int type)
+{
+  return type == VTK_FLOAT || type == VTK_DOUBLE || type == VTK_SIGNED_CHAR || type == VTK_CHAR ||
+         type == VTK_UNSIGNED_CHAR || type == VTK_SHORT || type == VTK_UNSIGNED_SHORT;
+}
+} // namespace
+
+std::string PreviewRefusal(const SamplerExecution& e, vtkIdType minimumVertices)
+{
+  if (e.Composite || e.Distributed() || e.Passes > 1 || e.Leaves.size() != 1)
+  {
+    return "the preview samples one data set, serially and in one pass";
+  }
+  const LeafRun& leaf = e.Leaves.front();
+  vtkImageData* image = AxisAlignedImage(leaf.Data);
+  if (!image || !e.Options.SetUp.UseImageFastPath)
+  {
+    return "the preview samples axis-aligned image data";
+  }
+  if (image->GetNumberOfPoints() < minimumVertices)
+  {
+    return "the volume is smaller than the preview's minimum";
+  }
+  if (image->GetCellGhostArray() || image->GetPointGhostArray())
+  {
+    return "the preview does not leave out ghost cells";
+  }
+  vtkDataArray* array = leaf.Array;
+  if (leaf.Association != vtkDataObject::FIELD_ASSOCIATION_POINTS || !array ||
+      array->GetNumberOfComponents() != 1 || !array->HasStandardMemoryLayout() ||
+      !PreviewType(array->GetDataType()) ||
+      array->GetNumberOfTuples() != image->GetNumberOfPoints())
+  {
+    return "the preview reads one-component point scalars (float, double, 8- or 16-bit) in place";
+  }
+  if (e.Options.SetUp.PostClassified || e.Options.Run.GenerateNormals)
+  {
+    return "the preview draws pre-classified densities without normals";
+  }
+  return "";
+}
+
+bool RunPreview(SamplerExecution& e, vtkIdType points)
+{
+  const LeafRun& leaf = e.Leaves.front();
+  vtkImageData* image = AxisAlignedImage(leaf.Data);
+  vtkDataArray* array = leaf.Array;
+  const SetUpOptions& setUp = e.Options.SetUp;
+  const RunOptions& run = e.Options.Run;
+  double lo = 0.0, hi = 1.0;
+  if (!setUp.HasTransferFunction)
+  {
+    double range[2];
+    array->GetFiniteRange(range, 0); // cached by the array while it is unchanged
+    lo = range[0];
+    hi = range[1];
+  }
+  const metropolis::TransferFunction f = setUp.Function(lo, hi);
+  if (!f.HasPositiveValues() || f.HasNegativeValues() || !(lo <= hi))
+  {
+    return false; // the full run says why
+  }
+  double origin[3];
+  image->GetPoint(0, origin); // the first point of the extent, which need not start at 0
+  const metropolis::PreviewGrid grid =
+    metropolis::PreviewGrid::Of(image->GetDimensions(), origin, image->GetSpacing());
+  const std::uint64_t n =
+    std::min<std::uint64_t>(static_cast<std::uint64_t>(points), run.NumberOfPoints);
+  if (n == 0)
+  {
+    return false;
+  }
+  double bounds[6];
+  image->GetBounds(bounds);
+  const double h = std::cbrt(std::abs(grid.Spacing.x * grid.Spacing.y * grid.Spacing.z));
+  PointsLayout layout;
+  layout.Double = UseDoublePoints(run.OutputPointsPrecision, bounds, h);
+  layout.Vertices = run.GenerateVertices;
+  layout.Colors = run.Colors != nullptr;
+  if (!FitsInMemory(e.Filter, static_cast<vtkIdType>(n), layout, 1))
+  {
+    return false;
+  }
+  // The preview's stream is its own: a seed of the run's (the full run's points are not
+  // these).
+  const std::uint64_t seed = metropolis::SplitMixAt(run.Seed, 0x70726576ULL);
+  std::unique_ptr<PointArrays> arrays;
+  metropolis::PreviewResult result;
+  vtkAlgorithm* filter = e.Filter;
+  WithValues(array,
+    [&](const auto* s)
+    {
+      const metropolis::PreviewBlocks blocks =
+        metropolis::BuildPreviewBlocks(s, grid, f, run.Threads);
+      filter->UpdateProgress(0.4);
+      if (!blocks.Ok() || filter->CheckAbort())
+      {
+        return;
+      }
+      arrays = std::make_unique<PointArrays>(
+        static_cast<vtkIdType>(n), layout.Double, e.ScalarName, bounds, e.Arrays);
+      PointArrays* out = arrays.get();
+      result = metropolis::DrawPreview(
+        s,
+        grid,
+        f,
+        blocks,
+        n,
+        seed,
+        run.Threads,
+        [out](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& v)
+        { out->Write(i, x, v); },
+        [filter](double done)
+        {
+          filter->UpdateProgress(0.4 + 0.6 * done);
+          return !filter->CheckAbort();
+        });
+    });
+  if (!result.Ok || !arrays)
+  {
+    return false;
+  }
+  PreviewFigures figures;
+  figures.TotalMass = result.Mass;
+  figures.MassError = result.MassError;
+  figures.Acceptance =
+    static_cast<double>(result.Accepted) / static_cast<double>(result.Candidates);
+  figures.CellSize = h;
+  figures.Bounds = bounds;
+  figures.Seed = run.Seed;
+  WritePreviewOutput(e, *arrays, figures);
+  return true;
+}
+
+} // namespace sampler
+} // namespace metropolis

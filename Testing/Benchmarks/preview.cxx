@@ -1,0 +1,223 @@
+// The preview (issue 28: a coarse picture of a large volume within a second, then refined):
+// on the tornado of the given size (float VelocityMagnitude in memory, the funnel 0.2 -> 0.32),
+// in one process and alternating, each round
+//   - one read pass over the array (the memory floor),
+//   - the preview's block pass (BuildPreviewBlocks: the least and largest scalar of each
+//     8^3-cell block, the transfer function's supremum there) and its draws (DrawPreview),
+//   - the sampler's first execution with PreviewPoints (the preview, as the GUI gets it),
+//     then the refining execution, and a fresh sampler's first execution without a preview;
+//   - an X-ray image (512^2) of each output.
+//
+//   MetropolisPreview [--dimension 512] [--preview 1000000] [--points 10000000]
+//                     [--threads 2] [--rounds 3] [--core-only]
+#include "PreviewSampler.h"
+#include "benchmark_process.h"
+#include "vtkMetropolisPointSampler.h"
+#include "vtkParticleImageAccumulator.h"
+#include "vtkTornadoSource.h"
+
+#include <vtkFieldData.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkTrivialProducer.h>
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+#include <vector>
+
+namespace
+{
+using benchmark_process::Median;
+using benchmark_process::Now;
+
+double ReadPass(const float* v, std::int64_t n, int threads)
+{
+  double sum = 0.0;
+#pragma omp parallel for reduction(+ : sum) num_threads(threads) schedule(static)
+  for (std::int64_t i = 0; i < n; ++i)
+  {
+    sum += v[i];
+  }
+  return sum;
+}
+
+double FieldScalar(vtkDataObject* data, const char* name)
+{
+  vtkDataArray* a = data->GetFieldData()->GetArray(name);
+  return a ? a->GetTuple1(0) : -1.0;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  int dimension = 512, threads = 2, rounds = 3;
+  long long preview = 1000000, points = 10000000;
+  bool coreOnly = false;
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    auto next = [&]() { return i + 1 < argc ? std::atoll(argv[++i]) : 0LL; };
+    if (a == "--dimension")
+      dimension = static_cast<int>(next());
+    else if (a == "--preview")
+      preview = next();
+    else if (a == "--points")
+      points = next();
+    else if (a == "--threads")
+      threads = static_cast<int>(next());
+    else if (a == "--rounds")
+      rounds = static_cast<int>(next());
+    else if (a == "--core-only")
+      coreOnly = true;
+    else
+    {
+      std::fprintf(stderr, "unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  vtkNew<vtkTornadoSource> tornado;
+  tornado->SetDimensions(dimension, dimension, dimension);
+  tornado->SetGenerateVelocity(false);
+  const double t0 = Now();
+  tornado->Update();
+  vtkImageData* image = tornado->GetOutput();
+  auto* magnitude =
+    vtkFloatArray::SafeDownCast(image->GetPointData()->GetArray("VelocityMagnitude"));
+  if (!magnitude)
+  {
+    std::fprintf(stderr, "no float VelocityMagnitude\n");
+    return 1;
+  }
+  std::printf("%d^3 tornado in %.2f s\n", dimension, Now() - t0);
+  const float* s = magnitude->GetPointer(0);
+  const std::int64_t n = image->GetNumberOfPoints();
+  double origin[3];
+  image->GetPoint(0, origin); // the first point of the extent, which need not start at 0
+  const metropolis::PreviewGrid grid =
+    metropolis::PreviewGrid::Of(image->GetDimensions(), origin, image->GetSpacing());
+  const metropolis::TransferFunction f(
+    { { 0.0, 0.0, 0.5, 0.0 }, { 0.2, 0.0, 0.5, 0.0 }, { 0.32, 1.0, 0.5, 0.0 } }, true);
+  vtkNew<vtkPiecewiseFunction> function;
+  function->AddPoint(0.0, 0.0);
+  function->AddPoint(0.2, 0.0);
+  function->AddPoint(0.32, 1.0);
+
+  std::vector<double> read, blocksTime, drawTime, acceptance;
+  std::vector<double> previewRun, previewImage, refineRun, fullRun, fullImage;
+  for (int r = 0; r < rounds; ++r)
+  {
+    double t = Now();
+    volatile double sum = ReadPass(s, n, threads);
+    (void)sum;
+    read.push_back(Now() - t);
+    t = Now();
+    const metropolis::PreviewBlocks blocks = metropolis::BuildPreviewBlocks(s, grid, f, threads);
+    blocksTime.push_back(Now() - t);
+    std::vector<float> xyz(static_cast<std::size_t>(3 * preview));
+    t = Now();
+    const metropolis::PreviewResult result = metropolis::DrawPreview(s,
+      grid,
+      f,
+      blocks,
+      static_cast<std::uint64_t>(preview),
+      7 + r,
+      threads,
+      [&](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation&)
+      {
+        xyz[3 * i] = static_cast<float>(x.x);
+        xyz[3 * i + 1] = static_cast<float>(x.y);
+        xyz[3 * i + 2] = static_cast<float>(x.z);
+      });
+    drawTime.push_back(Now() - t);
+    acceptance.push_back(static_cast<double>(result.Accepted) / result.Candidates);
+    std::printf("round %d: read %.3f s, blocks %.3f s, %lld preview points %.3f s "
+                "(acceptance %.3f, mass %.6g +- %.2g)\n",
+      r,
+      read.back(),
+      blocksTime.back(),
+      preview,
+      drawTime.back(),
+      acceptance.back(),
+      result.Mass,
+      result.MassError);
+    if (coreOnly)
+    {
+      continue;
+    }
+    auto run = [&](bool withPreview,
+                 std::vector<double>& sampled,
+                 std::vector<double>& imaged,
+                 std::vector<double>* refined)
+    {
+      vtkNew<vtkMetropolisPointSampler> sampler;
+      sampler->SetInputConnection(tornado->GetOutputPort());
+      sampler->SetInputArrayToProcess(
+        0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "VelocityMagnitude");
+      sampler->SetTransferFunction(function);
+      sampler->SetNumberOfPoints(points);
+      sampler->SetNumberOfThreads(threads);
+      sampler->SetPreviewPoints(withPreview ? preview : 0);
+      vtkNew<vtkParticleImageAccumulator> accumulator;
+      accumulator->SetInputConnection(sampler->GetOutputPort());
+      accumulator->SetResolution(512, 512);
+      accumulator->SetNumberOfThreads(threads);
+      double u = Now();
+      sampler->Update();
+      sampled.push_back(Now() - u);
+      u = Now();
+      accumulator->Update();
+      imaged.push_back(Now() - u);
+      const bool shown = sampler->GetPreviewShown();
+      std::printf("  %s: sampler %.3f s (%s, TotalMass %.6g), image %.3f s\n",
+        withPreview ? "preview" : "full first execution",
+        sampled.back(),
+        shown ? "a preview" : "the full run",
+        FieldScalar(sampler->GetOutput(), "TotalMass"),
+        imaged.back());
+      if (refined)
+      {
+        u = Now();
+        sampler->RefinePreview();
+        sampler->Update();
+        accumulator->Update();
+        refined->push_back(Now() - u);
+        std::printf("  refined: %.3f s (%s, TotalMass %.6g)\n",
+          refined->back(),
+          sampler->GetPreviewShown() ? "still a preview" : "the full run",
+          FieldScalar(sampler->GetOutput(), "TotalMass"));
+      }
+    };
+    run(true, previewRun, previewImage, &refineRun);
+    run(false, fullRun, fullImage, nullptr);
+  }
+  std::printf("medians over %d rounds, %d threads, %d^3: read pass %.3f s; blocks %.3f s (%.1fx "
+              "the read pass); %lld preview points %.3f s (acceptance %.3f)\n",
+    rounds,
+    threads,
+    dimension,
+    Median(read),
+    Median(blocksTime),
+    Median(blocksTime) / Median(read),
+    preview,
+    Median(drawTime),
+    Median(acceptance));
+  if (!coreOnly)
+  {
+    std::printf("preview execution %.3f s + image %.3f s = %.3f s to the preview; refined "
+                "(set-up and %lld points) %.3f s; a fresh sampler without preview %.3f s + "
+                "image %.3f s\n",
+      Median(previewRun),
+      Median(previewImage),
+      Median(previewRun) + Median(previewImage),
+      points,
+      Median(refineRun),
+      Median(fullRun),
+      Median(fullImage));
+  }
+  return 0;
+}

@@ -1,0 +1,579 @@
+// The preview (PreviewPoints): exact independent draws from rho without a set-up, for the
+// first picture of a large image volume.
+//  - Core (PreviewSampler.h): every block's bound is at least rho at each of its vertices
+//    and is the transfer function's supremum over its scalars; the draws' cell frequencies
+//    follow the exact trilinear masses (chi-square at 1e-5), their mean position within the
+//    cells is the exact one, the mass estimate lies within 4.5 standard errors of the exact
+//    mass, rho at each point is the trilinear one; NaN scalars count as rho 0; the output
+//    is the same on 1 and 3 threads.
+//  - The sampler: a preview first (Preview = 1, no set-up, port 1 without Density), the
+//    full run after RefinePreview, bit for bit a fresh sampler's; a kept set-up is reused
+//    without a preview; a new transfer function previews again; inputs it cannot preview
+//    run in full at once.
+#include "SamplerTestData.h"
+
+#include "Core/PreviewSampler.h"
+#include "CoreTestFields.h"
+#include "vtkMetropolisPointSampler.h"
+#include "vtkParticleImageAccumulator.h"
+
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkFieldData.h>
+#include <vtkFloatArray.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkPiecewiseFunction.h>
+#include <vtkPointData.h>
+#include <vtkPolyData.h>
+#include <vtkStringArray.h>
+#include <vtkUnsignedCharArray.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace
+{
+using coretest::ChiSquare;
+using coretest::ChiSquareBound;
+
+// 21 x 14 x 11 vertices: 20 x 13 x 10 cells, so that the last blocks along every axis are
+// partial (8 + 8 + 4, 8 + 5, 8 + 2 cells).
+struct PreviewField
+{
+  metropolis::PreviewGrid Grid;
+  std::vector<float> S;
+  metropolis::TransferFunction F;
+  PreviewField()
+    : F({ { 0.0, 0.0, 0.5, 0.0 },
+          { 0.3, 0.0, 0.5, 0.0 },
+          { 0.6, 1.0, 0.3, 0.4 },
+          { 1.0, 0.4, 0.5, 0.0 } },
+        true)
+  {
+    const std::int64_t dims[3] = { 21, 14, 11 };
+    for (int a = 0; a < 3; ++a)
+    {
+      this->Grid.Dims[a] = dims[a];
+    }
+    this->Grid.Origin = glm::dvec3(-1.0, 2.0, 0.5);
+    this->Grid.Spacing = glm::dvec3(0.5, 0.25, 1.0);
+    // A smooth field with some noise: the blocks' ranges differ, some reach the function's
+    // peak (0.6) and some do not, and rho is 0 (below 0.3) on part of the grid.
+    metropolis::RandomStream rng(5);
+    this->S.resize(static_cast<std::size_t>(dims[0] * dims[1] * dims[2]));
+    for (std::int64_t k = 0; k < dims[2]; ++k)
+      for (std::int64_t j = 0; j < dims[1]; ++j)
+        for (std::int64_t i = 0; i < dims[0]; ++i)
+        {
+          const double v =
+            0.5 + 0.4 * std::sin(0.3 * i + 0.2 * j) * std::cos(0.25 * k) + 0.08 * rng.Symmetric();
+          this->S[static_cast<std::size_t>(this->Vertex(i, j, k))] = static_cast<float>(v);
+        }
+  }
+  std::int64_t Vertex(std::int64_t i, std::int64_t j, std::int64_t k) const
+  {
+    return i + this->Grid.Dims[0] * (j + this->Grid.Dims[1] * k);
+  }
+  double Rho(std::int64_t v) const
+  {
+    const double s = static_cast<double>(this->S[static_cast<std::size_t>(v)]);
+    return std::isfinite(s) ? this->F(s) : 0.0;
+  }
+  std::int64_t Cells(int a) const { return this->Grid.Dims[a] - 1; }
+  std::size_t CellOf(const glm::dvec3& x) const
+  {
+    std::int64_t c[3];
+    for (int a = 0; a < 3; ++a)
+    {
+      const double t = (x[a] - this->Grid.Origin[a]) / this->Grid.Spacing[a];
+      c[a] = std::min<std::int64_t>(
+        std::max<std::int64_t>(static_cast<std::int64_t>(t), 0), this->Cells(a) - 1);
+    }
+    return static_cast<std::size_t>(c[0] + this->Cells(0) * (c[1] + this->Cells(1) * c[2]));
+  }
+  /// The corners' rho of cell (i, j, k) in vtkVoxel order.
+  void Corners(std::int64_t i, std::int64_t j, std::int64_t k, double c[8]) const
+  {
+    for (int n = 0; n < 8; ++n)
+    {
+      c[n] = this->Rho(this->Vertex(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1)));
+    }
+  }
+  /// Exact masses per cell, and the exact integral of x * rho over the whole grid.
+  std::vector<double> Masses(double& total, double& firstMomentX) const
+  {
+    const double volume = this->Grid.Spacing.x * this->Grid.Spacing.y * this->Grid.Spacing.z;
+    std::vector<double> m;
+    total = 0.0;
+    firstMomentX = 0.0;
+    for (std::int64_t k = 0; k < this->Cells(2); ++k)
+    {
+      for (std::int64_t j = 0; j < this->Cells(1); ++j)
+      {
+        for (std::int64_t i = 0; i < this->Cells(0); ++i)
+        {
+          double c[8];
+          this->Corners(i, j, k, c);
+          double sum = 0.0, fx = 0.0;
+          for (int n = 0; n < 8; ++n)
+          {
+            sum += c[n];
+            // int f w_n over the unit cube: 1/3 (x index 1) or 1/6 (0) along x, 1/2 twice.
+            fx += c[n] * ((n & 1) ? 1.0 / 3.0 : 1.0 / 6.0) * 0.25;
+          }
+          const double mass = volume * sum / 8.0;
+          m.push_back(mass);
+          total += mass;
+          const double x0 = this->Grid.Origin.x + this->Grid.Spacing.x * static_cast<double>(i);
+          firstMomentX += x0 * mass + this->Grid.Spacing.x * volume * fx;
+        }
+      }
+    }
+    return m;
+  }
+};
+
+struct Drawn
+{
+  std::vector<glm::dvec3> X;
+  std::vector<metropolis::Evaluation> E;
+};
+
+Drawn Draw(const PreviewField& field,
+  const metropolis::PreviewBlocks& blocks,
+  std::uint64_t n,
+  std::uint64_t seed,
+  int threads,
+  metropolis::PreviewResult& result)
+{
+  Drawn d;
+  d.X.resize(n);
+  d.E.resize(n);
+  result = metropolis::DrawPreview(field.S.data(),
+    field.Grid,
+    field.F,
+    blocks,
+    n,
+    seed,
+    threads,
+    [&](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& e)
+    {
+      d.X[i] = x;
+      d.E[i] = e;
+    });
+  return d;
+}
+} // namespace
+
+TEST(PreviewCore, EveryBlockBoundsRhoAtItsVerticesWithTheFunctionsSupremum)
+{
+  PreviewField field;
+  field.S[static_cast<std::size_t>(field.Vertex(3, 4, 5))] =
+    std::numeric_limits<float>::quiet_NaN();
+  const metropolis::PreviewBlocks blocks =
+    metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 3);
+  ASSERT_TRUE(blocks.Ok());
+  EXPECT_EQ(blocks.Count[0], 3);
+  EXPECT_EQ(blocks.Count[1], 2);
+  EXPECT_EQ(blocks.Count[2], 2);
+  double weight = 0.0;
+  for (std::size_t b = 0; b < blocks.Bound.size(); ++b)
+  {
+    std::int64_t first[3], cells[3];
+    blocks.Cells(field.Grid, b, first, cells);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo, rho = 0.0;
+    for (std::int64_t k = first[2]; k <= first[2] + cells[2]; ++k)
+      for (std::int64_t j = first[1]; j <= first[1] + cells[1]; ++j)
+        for (std::int64_t i = first[0]; i <= first[0] + cells[0]; ++i)
+        {
+          const double s = field.S[static_cast<std::size_t>(field.Vertex(i, j, k))];
+          if (std::isfinite(s))
+          {
+            lo = std::min(lo, s);
+            hi = std::max(hi, s);
+          }
+          rho = std::max(rho, field.Rho(field.Vertex(i, j, k)));
+        }
+    EXPECT_GE(blocks.Bound[b], rho) << "block " << b;
+    EXPECT_EQ(blocks.Bound[b], field.F.Maximum(lo, hi)) << "block " << b;
+    weight += blocks.Bound[b] * static_cast<double>(cells[0] * cells[1] * cells[2]) *
+              field.Grid.Spacing.x * field.Grid.Spacing.y * field.Grid.Spacing.z;
+  }
+  EXPECT_NEAR(blocks.Weight, weight, 1e-12 * weight);
+  // The field is not trivial for this test: the bounds differ between blocks.
+  EXPECT_GT(*std::max_element(blocks.Bound.begin(), blocks.Bound.end()),
+    1.2 * *std::min_element(blocks.Bound.begin(), blocks.Bound.end()));
+}
+
+// 300,000 draws: the cells' counts against the exact trilinear masses (chi-square at 1e-5),
+// the mean x against the exact first moment (4.5 standard deviations of the sample mean),
+// the mass estimate against the exact mass (4.5 of its standard errors), rho at every point
+// the trilinear interpolation of the corners' rho.
+TEST(PreviewCore, DrawsFollowTheExactDensity)
+{
+  PreviewField field;
+  field.S[static_cast<std::size_t>(field.Vertex(10, 6, 4))] =
+    std::numeric_limits<float>::quiet_NaN();
+  const metropolis::PreviewBlocks blocks =
+    metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 2);
+  const std::uint64_t n = 300000;
+  metropolis::PreviewResult result;
+  const Drawn d = Draw(field, blocks, n, 11, 2, result);
+  ASSERT_TRUE(result.Ok);
+  double total = 0.0, momentX = 0.0;
+  const std::vector<double> masses = field.Masses(total, momentX);
+  std::vector<double> p(masses.size()), counts(masses.size(), 0.0);
+  int dof = -1;
+  for (std::size_t c = 0; c < masses.size(); ++c)
+  {
+    p[c] = masses[c] / total;
+    dof += p[c] > 0 ? 1 : 0;
+  }
+  double sumX = 0.0, sumX2 = 0.0;
+  for (std::uint64_t i = 0; i < n; ++i)
+  {
+    const glm::dvec3& x = d.X[i];
+    const std::size_t c = field.CellOf(x);
+    counts[c] += 1;
+    sumX += x.x;
+    sumX2 += x.x * x.x;
+    // rho at the point: the corners' trilinear interpolation.
+    const std::int64_t ci = static_cast<std::int64_t>(c) % field.Cells(0);
+    const std::int64_t cj = (static_cast<std::int64_t>(c) / field.Cells(0)) % field.Cells(1);
+    const std::int64_t ck = static_cast<std::int64_t>(c) / (field.Cells(0) * field.Cells(1));
+    double corners[8];
+    field.Corners(ci, cj, ck, corners);
+    const double f[3] = { (x.x - field.Grid.Origin.x) / field.Grid.Spacing.x - ci,
+      (x.y - field.Grid.Origin.y) / field.Grid.Spacing.y - cj,
+      (x.z - field.Grid.Origin.z) / field.Grid.Spacing.z - ck };
+    double rho = 0.0;
+    for (int m = 0; m < 8; ++m)
+    {
+      rho += corners[m] * ((m & 1) ? f[0] : 1 - f[0]) * ((m & 2) ? f[1] : 1 - f[1]) *
+             ((m & 4) ? f[2] : 1 - f[2]);
+    }
+    ASSERT_GT(d.E[i].Density, 0.0);
+    ASSERT_NEAR(d.E[i].Density, rho, 1e-12);
+  }
+  EXPECT_LT(ChiSquare(counts, p, static_cast<double>(n)), ChiSquareBound(dof));
+  const double meanX = sumX / n, varX = sumX2 / n - meanX * meanX;
+  EXPECT_NEAR(meanX, momentX / total, 4.5 * std::sqrt(varX / n));
+  EXPECT_GE(result.Accepted, n);
+  EXPECT_EQ(result.Candidates % metropolis::PreviewChunk, 0u);
+  EXPECT_NEAR(result.Mass, total, 4.5 * result.MassError);
+  EXPECT_LT(result.MassError, 0.01 * total);
+}
+
+// The preview's points depend on the seed only: 1 and 3 threads give the same points.
+TEST(PreviewCore, TheSameDrawsOnAnyThreadCount)
+{
+  PreviewField field;
+  const metropolis::PreviewBlocks one =
+    metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 1);
+  const metropolis::PreviewBlocks three =
+    metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 3);
+  ASSERT_EQ(one.Bound, three.Bound);
+  metropolis::PreviewResult r1, r3;
+  const Drawn a = Draw(field, one, 100000, 3, 1, r1);
+  const Drawn b = Draw(field, three, 100000, 3, 3, r3);
+  EXPECT_EQ(r1.Mass, r3.Mass);
+  EXPECT_EQ(r1.Candidates, r3.Candidates);
+  for (std::size_t i = 0; i < a.X.size(); ++i)
+  {
+    ASSERT_EQ(a.X[i], b.X[i]) << i;
+    ASSERT_EQ(a.E[i].Scalar, b.E[i].Scalar) << i;
+  }
+}
+
+// rho = 0 everywhere: no table, nothing drawn.
+TEST(PreviewCore, NothingToDrawWhereRhoVanishes)
+{
+  PreviewField field;
+  for (float& v : field.S)
+  {
+    v = 0.1f; // below the function's support
+  }
+  const metropolis::PreviewBlocks blocks =
+    metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 2);
+  EXPECT_FALSE(blocks.Ok());
+  metropolis::PreviewResult result;
+  Draw(field, blocks, 10, 1, 2, result);
+  EXPECT_FALSE(result.Ok);
+}
+
+namespace
+{
+// A float image of d^3 points with the scalar "s" = a smooth field in [0, 1].
+vtkSmartPointer<vtkImageData> FloatImage(int d)
+{
+  auto image = vtkSmartPointer<vtkImageData>::New();
+  image->SetDimensions(d, d, d);
+  image->SetOrigin(-1.0, 0.0, 2.0);
+  image->SetSpacing(0.5, 0.75, 0.25);
+  vtkNew<vtkFloatArray> s;
+  s->SetName("s");
+  s->SetNumberOfTuples(static_cast<vtkIdType>(d) * d * d);
+  for (int k = 0; k < d; ++k)
+    for (int j = 0; j < d; ++j)
+      for (int i = 0; i < d; ++i)
+      {
+        const double v = 0.5 + 0.5 * std::sin(0.3 * i) * std::cos(0.2 * j + 0.1 * k);
+        s->SetValue(i + d * (j + d * k), static_cast<float>(v));
+      }
+  image->GetPointData()->SetScalars(s);
+  return image;
+}
+
+vtkSmartPointer<vtkPiecewiseFunction> Funnel()
+{
+  auto f = vtkSmartPointer<vtkPiecewiseFunction>::New();
+  f->AddPoint(0.0, 0.0);
+  f->AddPoint(0.4, 0.0);
+  f->AddPoint(0.9, 1.0);
+  return f;
+}
+
+void Configure(vtkMetropolisPointSampler* sampler, vtkDataObject* input)
+{
+  sampler->SetInputData(input);
+  sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "s");
+  sampler->SetTransferFunction(Funnel());
+  sampler->SetNumberOfPoints(40000);
+  sampler->SetSeed(4);
+  sampler->SetNumberOfThreads(2);
+}
+
+double FieldValue(vtkDataObject* data, const char* name)
+{
+  vtkDataArray* a = data->GetFieldData()->GetArray(name);
+  return a ? a->GetTuple1(0) : std::numeric_limits<double>::quiet_NaN();
+}
+
+std::string Method(vtkDataObject* data)
+{
+  auto* a = vtkStringArray::SafeDownCast(data->GetFieldData()->GetAbstractArray("SamplingMethod"));
+  return a ? a->GetValue(0) : "";
+}
+
+bool SamePoints(vtkPolyData* a, vtkPolyData* b)
+{
+  if (a->GetNumberOfPoints() != b->GetNumberOfPoints())
+  {
+    return false;
+  }
+  for (vtkIdType i = 0; i < a->GetNumberOfPoints(); ++i)
+  {
+    double x[3], y[3];
+    a->GetPoint(i, x);
+    b->GetPoint(i, y);
+    if (x[0] != y[0] || x[1] != y[1] || x[2] != y[2])
+    {
+      return false;
+    }
+  }
+  return true;
+}
+} // namespace
+
+// A preview, then the full run after RefinePreview, equal to a fresh sampler's; a kept
+// set-up is reused without one; a new transfer function previews again.
+TEST(PreviewSampler, PreviewThenTheFullRun)
+{
+  vtkSmartPointer<vtkImageData> image = FloatImage(24);
+  const float before =
+    vtkFloatArray::SafeDownCast(image->GetPointData()->GetArray("s"))->GetValue(777);
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  Configure(sampler, image);
+  sampler->SetPreviewPoints(15000);
+  sampler->SetPreviewMinimumVertices(0);
+  sampler->Update();
+  ASSERT_TRUE(sampler->GetPreviewShown());
+  vtkPolyData* preview = sampler->GetOutput();
+  EXPECT_EQ(preview->GetNumberOfPoints(), 15000);
+  EXPECT_EQ(FieldValue(preview, "Preview"), 1.0);
+  EXPECT_EQ(Method(preview), "Preview");
+  EXPECT_EQ(preview->GetNumberOfVerts(), 15000);
+  EXPECT_EQ(sampler->GetNumberOfSetUps(), 0);
+  const double estimate = FieldValue(preview, "TotalMass");
+  const double error = FieldValue(preview, "TotalMassStandardError");
+  auto* field = vtkDataSet::SafeDownCast(sampler->GetOutputDataObject(1));
+  ASSERT_NE(field, nullptr);
+  EXPECT_EQ(field->GetPointData()->GetArray("Density"), nullptr);
+  EXPECT_NE(field->GetPointData()->GetArray("s"), nullptr);
+  EXPECT_EQ(FieldValue(field, "Preview"), 1.0);
+  vtkDataArray* rho = preview->GetPointData()->GetArray("Density");
+  ASSERT_NE(rho, nullptr);
+  EXPECT_GT(rho->GetRange()[0], 0.0);
+
+  // Nothing changed: no execution. Then RefinePreview: the full run.
+  sampler->Update();
+  EXPECT_TRUE(sampler->GetPreviewShown());
+  sampler->RefinePreview();
+  sampler->Update();
+  EXPECT_FALSE(sampler->GetPreviewShown());
+  EXPECT_EQ(sampler->GetNumberOfSetUps(), 1);
+  vtkPolyData* full = sampler->GetOutput();
+  EXPECT_EQ(full->GetNumberOfPoints(), 40000);
+  EXPECT_NE(Method(full), "Preview");
+  EXPECT_TRUE(std::isnan(FieldValue(full, "Preview")));
+  const double exact = FieldValue(full, "TotalMass");
+  EXPECT_NEAR(estimate, exact, 4.5 * error);
+  EXPECT_LT(error, 0.02 * exact);
+  EXPECT_NE(
+    vtkDataSet::SafeDownCast(sampler->GetOutputDataObject(1))->GetPointData()->GetArray("Density"),
+    nullptr);
+
+  vtkNew<vtkMetropolisPointSampler> fresh;
+  Configure(fresh, image);
+  fresh->Update();
+  EXPECT_TRUE(SamePoints(full, fresh->GetOutput()));
+
+  // A new Seed reuses the set-up: no preview.
+  sampler->SetSeed(5);
+  sampler->Update();
+  EXPECT_FALSE(sampler->GetPreviewShown());
+  EXPECT_EQ(sampler->GetOutput()->GetNumberOfPoints(), 40000);
+  // A new transfer function needs a new set-up: a preview again, then the full run.
+  vtkSmartPointer<vtkPiecewiseFunction> edited = Funnel();
+  edited->AddPoint(0.95, 0.5);
+  sampler->SetTransferFunction(edited);
+  sampler->Update();
+  EXPECT_TRUE(sampler->GetPreviewShown());
+  sampler->RefinePreview();
+  sampler->Update();
+  EXPECT_FALSE(sampler->GetPreviewShown());
+  EXPECT_EQ(sampler->GetNumberOfSetUps(), 2);
+  // RefinePreview after a full run changes nothing.
+  const vtkMTimeType time = sampler->GetMTime();
+  sampler->RefinePreview();
+  EXPECT_EQ(sampler->GetMTime(), time);
+  EXPECT_EQ(
+    vtkFloatArray::SafeDownCast(image->GetPointData()->GetArray("s"))->GetValue(777), before);
+}
+
+// The X-ray image of a preview integrates to its estimated TotalMass, as the full run's
+// does to its exact one: the accumulator takes a preview like any cloud.
+TEST(PreviewSampler, TheAccumulatorImagesAPreview)
+{
+  vtkSmartPointer<vtkImageData> image = FloatImage(20);
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  Configure(sampler, image);
+  sampler->SetPreviewPoints(10000);
+  sampler->SetPreviewMinimumVertices(0);
+  vtkNew<vtkParticleImageAccumulator> accumulator;
+  accumulator->SetInputConnection(sampler->GetOutputPort());
+  accumulator->SetResolution(32, 32);
+  accumulator->Update();
+  ASSERT_TRUE(sampler->GetPreviewShown());
+  vtkImageData* picture = accumulator->GetOutput();
+  vtkDataArray* estimate = picture->GetPointData()->GetArray("Estimate");
+  ASSERT_NE(estimate, nullptr);
+  double sum = 0.0;
+  for (vtkIdType i = 0; i < estimate->GetNumberOfTuples(); ++i)
+  {
+    sum += estimate->GetTuple1(i);
+  }
+  double spacing[3];
+  picture->GetSpacing(spacing);
+  const double mass = FieldValue(sampler->GetOutput(), "TotalMass");
+  EXPECT_EQ(FieldValue(picture, "TotalMass"), mass);
+  EXPECT_NEAR(sum * spacing[0] * spacing[1], mass, 1e-6 * mass);
+}
+
+// Inputs the preview cannot take run in full at once: below the minimum size, a
+// three-component array, post-classified, with normals, an 8-bit array under the minimum,
+// a composite, tetrahedra.
+TEST(PreviewSampler, WhatItCannotPreviewRunsInFull)
+{
+  vtkSmartPointer<vtkImageData> image = FloatImage(12);
+  vtkNew<vtkFloatArray> vectors;
+  vectors->SetName("v");
+  vectors->SetNumberOfComponents(3);
+  vectors->SetNumberOfTuples(image->GetNumberOfPoints());
+  vectors->Fill(0.5);
+  image->GetPointData()->AddArray(vectors);
+  struct Case
+  {
+    const char* Name;
+    std::function<void(vtkMetropolisPointSampler*)> Set;
+  };
+  const std::vector<Case> cases = {
+    { "below the minimum",
+      [](vtkMetropolisPointSampler* s) { s->SetPreviewMinimumVertices(2000); } },
+    { "three components",
+      [](vtkMetropolisPointSampler* s)
+      {
+        s->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "v");
+        s->SetScalarComponent(1);
+      } },
+    { "post-classified",
+      [](vtkMetropolisPointSampler* s)
+      { s->SetClassification(vtkMetropolisPointSampler::POST_CLASSIFICATION); } },
+    { "normals", [](vtkMetropolisPointSampler* s) { s->SetGenerateNormals(true); } },
+  };
+  for (const Case& c : cases)
+  {
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    Configure(sampler, image);
+    sampler->SetPreviewPoints(1000);
+    sampler->SetPreviewMinimumVertices(0);
+    c.Set(sampler);
+    sampler->Update();
+    EXPECT_FALSE(sampler->GetPreviewShown()) << c.Name;
+    EXPECT_EQ(sampler->GetOutput()->GetNumberOfPoints(), 40000) << c.Name;
+    EXPECT_EQ(sampler->GetNumberOfSetUps(), 1) << c.Name;
+  }
+  const int cells = 3;
+  vtkSmartPointer<vtkUnstructuredGrid> tetrahedra = testdata::MakeGradedTetrahedra(
+    cells, 2.0, [](double x, double y, double z) { return 0.5 + 0.4 * x * y * z; });
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetInputData(tetrahedra);
+  sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "f");
+  sampler->SetTransferFunction(Funnel());
+  sampler->SetNumberOfPoints(1000);
+  sampler->SetPreviewPoints(100);
+  sampler->SetPreviewMinimumVertices(0);
+  sampler->Update();
+  EXPECT_FALSE(sampler->GetPreviewShown());
+  EXPECT_EQ(sampler->GetOutput()->GetNumberOfPoints(), 1000);
+}
+
+// An 8-bit array previews too (read in place), and its estimate agrees with the full run.
+TEST(PreviewSampler, EightBitScalars)
+{
+  const int d = 20;
+  vtkNew<vtkImageData> image;
+  image->SetDimensions(d, d, d);
+  vtkNew<vtkUnsignedCharArray> s;
+  s->SetName("s");
+  s->SetNumberOfTuples(d * d * d);
+  for (vtkIdType i = 0; i < d * d * d; ++i)
+  {
+    s->SetValue(i, static_cast<unsigned char>((i * 37) % 251));
+  }
+  image->GetPointData()->SetScalars(s);
+  auto f = vtkSmartPointer<vtkPiecewiseFunction>::New();
+  f->AddPoint(0.0, 0.0);
+  f->AddPoint(100.0, 0.0);
+  f->AddPoint(200.0, 1.0);
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetInputData(image);
+  sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "s");
+  sampler->SetTransferFunction(f);
+  sampler->SetNumberOfPoints(20000);
+  sampler->SetPreviewPoints(20000);
+  sampler->SetPreviewMinimumVertices(0);
+  sampler->Update();
+  ASSERT_TRUE(sampler->GetPreviewShown());
+  const double estimate = FieldValue(sampler->GetOutput(), "TotalMass");
+  const double error = FieldValue(sampler->GetOutput(), "TotalMassStandardError");
+  sampler->RefinePreview();
+  sampler->Update();
+  EXPECT_NEAR(estimate, FieldValue(sampler->GetOutput(), "TotalMass"), 4.5 * error);
+}
