@@ -103,7 +103,11 @@ vtkDataObject* SamplerDensityField(vtkAlgorithmOutput* points)
   {
     return nullptr;
   }
-  return producer->GetOutputDataObject(1);
+  vtkDataObject* field = producer->GetOutputDataObject(1);
+  // A preview's field holds no Density (the full run computes it): no grid to take the
+  // support from.
+  vtkFieldData* data = field ? field->GetFieldData() : nullptr;
+  return data && data->GetArray("Preview") ? nullptr : field;
 }
 
 vtkMultiProcessController* DistributedController(vtkInformation* outputInformation)

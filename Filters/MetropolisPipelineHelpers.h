@@ -40,7 +40,8 @@ vtkUnstructuredGrid* TetrahedralGrid(vtkDataSet* data);
 /// The density field (output port 1) of the vtkMetropolisPointSampler whose points
 /// (output port 0) feed `points`, looking through ParaView's post filter (vtkPVPostFilter),
 /// which passes a source's output on unchanged; null when the points do not come from a
-/// sampler. The producers are recognised by class name, so that neither filter's header is
+/// sampler, or when its last output is a preview (no Density). The producers are recognised
+/// by class name, so that neither filter's header is
 /// needed here.
 vtkDataObject* SamplerDensityField(vtkAlgorithmOutput* points);
 

@@ -1,7 +1,7 @@
 <?xml version="1.0" ?>
 <!-- The preview of a large volume in the real GUI (run_gui_player.sh ... PREVIEW preview.xml):
      the Python shell builds a 330^3 tornado (36M vertices) and its sampler shown as a
-     Metropolis Image and renders once (preview_setup.py: the first picture is the preview the
+     Metropolis Image (its default model) and renders once (preview_setup.py: the first picture is the preview the
      GUI's behaviour asked for); the player pauses while the event loop runs (the behaviour
      asks for the full run and renders again, with no click); preview_check.py checks both
      pictures against the numbers behind them. -->

@@ -51,8 +51,9 @@ try:
     lines.append('TotalMass: preview %s +- %s, full run %.9g' % (mass, error, exact))
     lines.append('pictures in 10x10 blocks: %d lit, mean |preview - full| / mean full %.3f, correlation %.4f; '
                  'largest pixel difference %d levels' % (lit.sum(), difference, correlation, different))
-    ok = (representation == 'Metropolis Image' and int(asked) == 1000000 and int(shown) == 1 and int(setups) == 0 and int(points) == 1000000 and
-          shown_now == 0 and setups_now == 1 and points_now == 4000000 and
+    ok = (representation.startswith('Metropolis Image') and int(asked) == 1000000 and int(shown) == 1 and int(setups) == 0 and int(points) == 1000000 and
+          shown_now == 0 and setups_now == 1 and
+          points_now == int(os.environ.get('METROPOLIS_PREVIEW_POINTS', '4000000')) and
           abs(float(mass) - exact) < 4.5 * float(error) and lit.sum() > 200 and
           difference < 0.15 and correlation > 0.95 and different > 0)
     lines.append('passed' if ok else 'FAILED')

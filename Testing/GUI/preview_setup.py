@@ -1,6 +1,6 @@
 """The preview in the GUI (run from the Python shell by preview.xml): a 330^3 tornado (36M
-vertices, above the preview's minimum of 2^25) sampled with 4M points and shown as an X-ray
-Metropolis Image; one render. The GUI's behaviour has set PreviewPoints (1M) on the new
+vertices, above the preview's minimum of 2^25) sampled with 4M points and shown as a
+Metropolis Image in its default model (attenuated illuminant particles); one render. The GUI's behaviour has set PreviewPoints (1M) on the new
 sampler, so the first execution is a preview: its time, the sampler's state and the frame
 drawn (read back without rendering again) are written for preview_check.py."""
 import os
@@ -11,14 +11,17 @@ from vtkmodules.vtkIOImage import vtkPNGWriter
 from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 
 OUTPUT = os.environ['METROPOLIS_GUI_OUTPUT']
-tornado = simple.TornadoSource(Dimensions=[330, 330, 330])
+# (METROPOLIS_PREVIEW_SIZE and METROPOLIS_PREVIEW_POINTS change the scene for a measurement:
+# Docs/PERFORMANCE.md runs it at 1024^3 with 10M points.)
+size = int(os.environ.get('METROPOLIS_PREVIEW_SIZE', '330'))
+tornado = simple.TornadoSource(Dimensions=[size, size, size])
 simple.RenameSource('BigTornado', tornado)
 tornado.UpdatePipeline()
 opacity = simple.CreatePiecewiseFunction(Points=[0.0, 0.0, 0.5, 0.0, 0.2, 0.0, 0.5, 0.0,
                                                  0.32, 1.0, 0.5, 0.0])
 sampler = simple.MetropolisPointSampler(Input=tornado, Scalars=['POINTS', 'VelocityMagnitude'],
                                         TransferFunction=opacity, FollowColorMapOpacity=0,
-                                        NumberOfPoints=4000000)
+                                        NumberOfPoints=int(os.environ.get('METROPOLIS_PREVIEW_POINTS', '4000000')))
 simple.RenameSource('PreviewSampler', sampler)
 # As Apply does: the sampler shown (its pipeline updated: the preview), then one render.
 view = simple.GetActiveViewOrCreate('RenderView')
@@ -38,7 +41,7 @@ mass = information.GetArrayInformation('TotalMass').GetComponentRange(0)[0]
 standard = information.GetArrayInformation('TotalMassStandardError')
 error = standard.GetComponentRange(0)[0] if standard else -1.0
 representation = display.SMProxy.GetProperty('Representation').GetElement(0)
-display.ImageRenderingModel = 'XRay'
+model = display.SMProxy.GetProperty('ImageRenderingModel').GetElement(0)  # the default: what a user sees
 simple.Render(view)
 seconds = time.time() - start
 proxy = sampler.SMProxy
@@ -61,4 +64,4 @@ writer.Write()
 with open(os.path.join(OUTPUT, 'PREVIEW_FIRST'), 'w') as f:
     f.write('%d %d %d %.3f %.3f %.9g %.9g %d\n' % (asked, shown, setups, updated, seconds, mass,
                                                   error, points))
-    f.write(representation + '\n')
+    f.write('%s (model %d)\n' % (representation, model))
