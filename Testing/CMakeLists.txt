@@ -416,6 +416,11 @@ if (benchmark_tests)
     COMMAND MetropolisTransferFunctionEdit --dimension 32 --points 20000 --rounds 2 --hold-field 1)
   set_tests_properties(BenchmarkTransferFunctionEdit BenchmarkTransferFunctionEditHeld PROPERTIES
     ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+  # The preview beside the full first execution (smoke size: fails when the first execution
+  # is not a preview or the refined one is not the full run).
+  add_test(NAME BenchmarkPreview
+    COMMAND MetropolisPreview --dimension 40 --points 50000 --preview 10000 --rounds 1)
+  set_tests_properties(BenchmarkPreview PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
   # The compact (pairs) layout beside the in-place one (--pairs: one NaN scalar).
   add_test(NAME BenchmarkScalePairs
     COMMAND MetropolisScale --dimensions 24 --points 20000 --threads 1 --pairs)

@@ -90,6 +90,9 @@ struct DensityField
     return this->RhoExternal ? this->RhoExternal : this->RhoFloat.data();
   }
   InPlaceType InPlaceKind = InPlaceType::Float;
+  /// The least and largest of rho's floats of the split layout (PreClassifyInPlace), for
+  /// port 1's range without another pass.
+  float RhoRange[2] = { 0.0f, 0.0f };
 
   /// f(const T* data) for an in-place array of type `kind`.
   template<class F>
@@ -309,7 +312,9 @@ struct DensityField
     float* rho = into ? into : this->RhoFloat.data();
     const int threads = ResolveThreads(numberOfThreads);
     std::int64_t outOfRange = 0;
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : outOfRange)
+    float low = std::numeric_limits<float>::infinity(), high = -low;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : outOfRange) \
+  reduction(min : low) reduction(max : high)
     for (std::int64_t i = 0; i < n; ++i)
     {
       const double r = this->Function(static_cast<double>(scalars[i]));
@@ -318,8 +323,13 @@ struct DensityField
       {
         ++outOfRange;
       }
-      rho[i] = static_cast<float>(r);
+      const float value = static_cast<float>(r);
+      rho[i] = value;
+      low = std::min(low, value);
+      high = std::max(high, value);
     }
+    this->RhoRange[0] = low;
+    this->RhoRange[1] = high;
     if (outOfRange > 0)
     {
       LargeVector<float>().swap(this->RhoFloat);

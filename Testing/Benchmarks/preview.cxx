@@ -4,12 +4,14 @@
 //   - one read pass over the array (the memory floor),
 //   - the preview's block pass (BuildPreviewBlocks: the least and largest scalar of each
 //     8^3-cell block, the transfer function's supremum there) and its draws (DrawPreview),
-//   - the sampler's first execution with PreviewPoints (the preview, as the GUI gets it),
-//     then the refining execution, and a fresh sampler's first execution without a preview;
+//   - the sampler's first execution with PreviewPoints (the preview, as the GUI gets it;
+//     PreviewMinimumVertices 0, so any size previews), then the refining execution, and a
+//     fresh sampler's first execution without a preview;
 //   - an X-ray image (512^2) of each output.
 //
 //   MetropolisPreview [--dimension 512] [--preview 1000000] [--points 10000000]
 //                     [--threads 2] [--rounds 3] [--core-only]
+// Exit status 1 when a preview is not drawn or not refined into the full run.
 #include "PreviewSampler.h"
 #include "benchmark_process.h"
 #include "vtkMetropolisPointSampler.h"
@@ -109,6 +111,7 @@ int main(int argc, char** argv)
 
   std::vector<double> read, blocksTime, drawTime, acceptance;
   std::vector<double> previewRun, previewImage, refineRun, fullRun, fullImage;
+  bool failed = false;
   for (int r = 0; r < rounds; ++r)
   {
     double t = Now();
@@ -135,6 +138,7 @@ int main(int argc, char** argv)
       });
     drawTime.push_back(Now() - t);
     acceptance.push_back(static_cast<double>(result.Accepted) / result.Candidates);
+    failed = failed || !result.Ok;
     std::printf("round %d: read %.3f s, blocks %.3f s, %lld preview points %.3f s "
                 "(acceptance %.3f, mass %.6g +- %.2g)\n",
       r,
@@ -162,6 +166,7 @@ int main(int argc, char** argv)
       sampler->SetNumberOfPoints(points);
       sampler->SetNumberOfThreads(threads);
       sampler->SetPreviewPoints(withPreview ? preview : 0);
+      sampler->SetPreviewMinimumVertices(0); // whatever the size (the GUI's minimum is 2^25)
       vtkNew<vtkParticleImageAccumulator> accumulator;
       accumulator->SetInputConnection(sampler->GetOutputPort());
       accumulator->SetResolution(512, 512);
@@ -173,6 +178,8 @@ int main(int argc, char** argv)
       accumulator->Update();
       imaged.push_back(Now() - u);
       const bool shown = sampler->GetPreviewShown();
+      failed = failed || shown != withPreview ||
+               sampler->GetOutput()->GetNumberOfPoints() != (withPreview ? preview : points);
       std::printf("  %s: sampler %.3f s (%s, TotalMass %.6g), image %.3f s\n",
         withPreview ? "preview" : "full first execution",
         sampled.back(),
@@ -186,6 +193,8 @@ int main(int argc, char** argv)
         sampler->Update();
         accumulator->Update();
         refined->push_back(Now() - u);
+        failed = failed || sampler->GetPreviewShown() ||
+                 sampler->GetOutput()->GetNumberOfPoints() != points;
         std::printf("  refined: %.3f s (%s, TotalMass %.6g)\n",
           refined->back(),
           sampler->GetPreviewShown() ? "still a preview" : "the full run",
@@ -218,6 +227,11 @@ int main(int argc, char** argv)
       Median(refineRun),
       Median(fullRun),
       Median(fullImage));
+  }
+  if (failed)
+  {
+    std::fprintf(stderr, "FAILED: a preview was not drawn, or not refined into the full run\n");
+    return 1;
   }
   return 0;
 }

@@ -2,8 +2,11 @@
 // defined, the Automatic method choice and its figures, PrintSelf.
 #include "SamplerTestHelpers.h"
 
+#include <vtkInformation.h>
+
 // Port 1 carries rho where it is defined: at the points for pre-classified point data (the
-// in-place floats themselves, kept across a new Seed, or a copy for the other layouts),
+// in-place floats themselves, with their range in VTK's cache, kept across a new Seed, or a
+// copy for the other layouts),
 // and each cell's mean when post-classified, where rho = TF(interpolated scalar) is
 // positive inside cells whose corners are all zero.
 TEST(MetropolisPointSampler, PortOneCarriesRhoWhereItIsDefined)
@@ -67,12 +70,56 @@ TEST(MetropolisPointSampler, PortOneCarriesRhoWhereItIsDefined)
       const double stored = c.Type == VTK_FLOAT ? static_cast<float>(exact) : exact;
       ASSERT_EQ(rho->GetTuple1(i), stored) << c.What << " vertex " << i;
     }
+    if (c.Type == VTK_FLOAT && c.Array == floats.GetPointer())
+    {
+      // The in-place floats come with their range in VTK's cache (found while they were
+      // written), equal to the values' own.
+      EXPECT_TRUE(rho->GetInformation()->Has(vtkDataArray::PER_COMPONENT())) << c.What;
+      EXPECT_TRUE(rho->GetInformation()->Has(vtkDataArray::PER_FINITE_COMPONENT())) << c.What;
+      double low = VTK_DOUBLE_MAX, high = -VTK_DOUBLE_MAX;
+      for (vtkIdType i = 0; i < rho->GetNumberOfTuples(); ++i)
+      {
+        low = std::min(low, rho->GetTuple1(i));
+        high = std::max(high, rho->GetTuple1(i));
+      }
+      EXPECT_EQ(rho->GetRange()[0], low) << c.What;
+      EXPECT_EQ(rho->GetRange()[1], high) << c.What;
+      EXPECT_EQ(rho->GetFiniteRange()[0], low) << c.What;
+      EXPECT_EQ(rho->GetFiniteRange()[1], high) << c.What;
+    }
     // A chain's knob reuses the set-up: port 1 keeps the same array (stored once).
     const void* memory = rho->GetVoidPointer(0);
     sampler->SetSeed(sampler->GetSeed() + 1);
     sampler->Update();
     EXPECT_EQ(field->GetPointData()->GetArray("Density")->GetVoidPointer(0), memory) << c.What;
     EXPECT_EQ(sampler->GetNumberOfSetUps(), 1) << c.What;
+  }
+
+  // An edit of the transfer function writes the same floats again (nobody else holds them):
+  // the cached range is the new function's, not the old one's.
+  {
+    auto image = vtkSmartPointer<vtkImageData>::New();
+    image->CopyStructure(base);
+    image->GetPointData()->SetScalars(floats);
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetTransferFunction(ramp);
+    sampler->SetNumberOfPoints(2000);
+    Sample(image, sampler);
+    vtkNew<vtkPiecewiseFunction> half;
+    half->AddPoint(0.3, 0.0);
+    half->AddPoint(1.0, 0.5);
+    sampler->SetTransferFunction(half);
+    sampler->Update();
+    vtkDataArray* rho = vtkImageData::SafeDownCast(sampler->GetOutputDataObject(1))
+                          ->GetPointData()
+                          ->GetArray("Density");
+    double high = 0.0;
+    for (vtkIdType i = 0; i < rho->GetNumberOfTuples(); ++i)
+    {
+      high = std::max(high, rho->GetTuple1(i));
+    }
+    EXPECT_EQ(rho->GetRange()[1], high);
+    EXPECT_NEAR(high, half->GetValue(floats->GetRange()[1]), 1e-6);
   }
 
   // Post-classified: s = x on 3 vertices a row, a transfer function that is zero at every
