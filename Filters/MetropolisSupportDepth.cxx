@@ -109,7 +109,7 @@ std::optional<ColumnWalk> ColumnWalkOf(vtkImageData* image, const ImagePlane& pl
 
 // The depth where the column starting at cell `base` first meets the support, seen from
 // the viewer's side: the face of that cell turned towards the viewer. -inf when it misses.
-double ColumnEntry(const ColumnWalk& w, const std::vector<unsigned char>& mask, std::int64_t base)
+double ColumnEntry(const ColumnWalk& w, const CellFlags& mask, std::int64_t base)
 {
   const int a = w.A;
   const double* origin = w.Origin;
@@ -130,7 +130,7 @@ double ColumnEntry(const ColumnWalk& w, const std::vector<unsigned char>& mask, 
 // one on a face).
 double ColumnsDepth(const ColumnWalk& w,
   const ImagePlane& plane,
-  const std::vector<unsigned char>& mask,
+  const CellFlags& mask,
   std::int64_t p)
 {
   const std::int64_t width = plane.Width;
@@ -152,7 +152,7 @@ double ColumnsDepth(const ColumnWalk& w,
 // Image data seen along one of its axes: walk the cell columns. None when not applicable.
 std::optional<std::vector<double>> ImageDepth(vtkDataSet* source,
   const ImagePlane& plane,
-  const std::vector<unsigned char>& mask,
+  const CellFlags& mask,
   int threads)
 {
   vtkImageData* image = AxisAlignedImage(source);
@@ -313,7 +313,7 @@ void BuildCellStructures(vtkDataSet* source)
 template<class MakeKind>
 std::vector<double> RasteriseDepth(vtkDataSet* source,
   const ImagePlane& plane,
-  const std::vector<unsigned char>& mask,
+  const CellFlags& mask,
   int threads,
   MakeKind&& makeKind)
 {
@@ -460,10 +460,7 @@ struct BoxKind
 // is entered, on any line through it, where the line leaves that neighbour or later
 // (closed cells), so it never holds the largest depth: only the others are rasterised.
 // The same z_max; on a solid volume a shell of cells instead of all of them.
-std::vector<unsigned char> FrontShell(const std::vector<unsigned char>& mask,
-  const int dims[3],
-  const ImagePlane& plane,
-  int threads)
+CellFlags FrontShell(const CellFlags& mask, const int dims[3], const ImagePlane& plane, int threads)
 {
   const std::int64_t n[3] = { dims[0] - 1, dims[1] - 1, dims[2] - 1 };
   const std::int64_t stride[3] = { 1, n[0], n[0] * n[1] };
@@ -472,7 +469,7 @@ std::vector<unsigned char> FrontShell(const std::vector<unsigned char>& mask,
   {
     step[a] = plane.Direction[a] < 0.0 ? 1 : (plane.Direction[a] > 0.0 ? -1 : 0);
   }
-  std::vector<unsigned char> shell(mask.size(), 0);
+  CellFlags shell(mask.size(), 0);
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (std::int64_t k = 0; k < n[2]; ++k)
   {
@@ -583,7 +580,7 @@ double CellTolerance(vtkDataSet* source)
 // Image data, any view: only the front shell's voxels, as boxes.
 std::vector<double> VoxelBoxDepth(vtkImageData* image,
   const ImagePlane& plane,
-  const std::vector<unsigned char>& mask,
+  const CellFlags& mask,
   int threads)
 {
   const int* dims = image->GetDimensions();
@@ -603,7 +600,7 @@ std::vector<double> VoxelBoxDepth(vtkImageData* image,
 // All-tetrahedra grids, any view: barycentric coordinates along the line.
 std::vector<double> TetraDepth(vtkUnstructuredGrid* grid,
   const ImagePlane& plane,
-  const std::vector<unsigned char>& mask,
+  const CellFlags& mask,
   int threads)
 {
   return RasteriseDepth(grid, plane, mask, threads, [&]() { return TetraKind{ grid, &plane }; });
@@ -612,7 +609,7 @@ std::vector<double> TetraDepth(vtkUnstructuredGrid* grid,
 // Any data set: VTK's own cell intersection.
 std::vector<double> CellIntersectionDepth(vtkDataSet* source,
   const ImagePlane& plane,
-  const std::vector<unsigned char>& mask,
+  const CellFlags& mask,
   int threads)
 {
   const double tolerance = CellTolerance(source);
@@ -633,7 +630,7 @@ struct MethodDepth
 };
 
 // The fastest method that applies to the source.
-MethodDepth DepthOf(const SupportDepthRequest& request, const std::vector<unsigned char>& mask)
+MethodDepth DepthOf(const SupportDepthRequest& request, const CellFlags& mask)
 {
   vtkDataSet* source = request.Source;
   const ImagePlane& plane = *request.Plane;

@@ -19,6 +19,7 @@
 #define MetropolisSupportDepth_h
 
 #include "Core/ImagePlane.h"
+#include "MetropolisSupportMask.h" // CellFlags
 
 #include <vtkType.h> // vtkMTimeType
 
@@ -46,7 +47,7 @@ struct SupportMaskCache
 {
   const vtkDataSet* Source = nullptr;
   vtkMTimeType Time = 0;
-  std::vector<unsigned char> Mask; ///< 1 for a cell where rho > 0 somewhere (not a ghost)
+  CellFlags Mask; ///< 1 for a cell where rho > 0 somewhere (not a ghost)
   std::int64_t Count = 0;
 };
 

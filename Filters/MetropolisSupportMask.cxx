@@ -6,6 +6,8 @@
 #include <vtkDataArray.h>
 #include <vtkDataSet.h>
 #include <vtkDataSetAttributes.h>
+#include <vtkDoubleArray.h>
+#include <vtkFloatArray.h>
 #include <vtkGenericCell.h>
 #include <vtkIdList.h>
 #include <vtkImageData.h>
@@ -49,18 +51,38 @@ SupportFlags PositiveValues(vtkDataArray* array, vtkIdType expected, const char*
                    std::to_string(expected) + ".");
   }
   SupportFlags positive;
-  positive.Values.assign(static_cast<std::size_t>(expected), 0);
-#pragma omp parallel for schedule(static) num_threads(threads)
-  for (vtkIdType i = 0; i < expected; ++i)
+  positive.Values.resize(static_cast<std::size_t>(expected)); // each written below
+  unsigned char* flags = positive.Values.data();
+  auto flag = [&](const auto* values)
   {
-    positive.Values[static_cast<std::size_t>(i)] = array->GetComponent(i, 0) > 0.0 ? 1 : 0;
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (vtkIdType i = 0; i < expected; ++i)
+    {
+      flags[i] = values[i] > 0 ? 1 : 0;
+    }
+  };
+  if (auto* floats = vtkFloatArray::SafeDownCast(array))
+  {
+    flag(floats->GetPointer(0)); // the sampler's in-place floats: read directly
+  }
+  else if (auto* doubles = vtkDoubleArray::SafeDownCast(array))
+  {
+    flag(doubles->GetPointer(0));
+  }
+  else
+  {
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (vtkIdType i = 0; i < expected; ++i)
+    {
+      flags[i] = array->GetComponent(i, 0) > 0.0 ? 1 : 0;
+    }
   }
   return positive;
 }
 
 // Cells that carry no density whatever their Density says: ghosts another piece owns,
 // blanked cells, cells a finer AMR level covers (as the sampler leaves them out).
-std::vector<unsigned char> WithoutGhostCells(vtkDataSet* source, std::vector<unsigned char> mask)
+CellFlags WithoutGhostCells(vtkDataSet* source, CellFlags mask)
 {
   vtkUnsignedCharArray* ghosts = source->GetCellGhostArray();
   if (!ghosts)
@@ -103,64 +125,37 @@ bool StructuredDimensions(vtkDataSet* source, int dims[3])
   return dims[0] >= 2 && dims[1] >= 2 && dims[2] >= 2;
 }
 
-// mask[cell (i, j, k)] = 1 when one of the point values at i..i+1, j..j+1, k..k+1 is.
-std::vector<unsigned char> StructuredCellMask(const std::vector<unsigned char>& positive,
-  const int dims[3],
-  int threads)
+// mask[cell (i, j, k)] = 1 when one of the point values at i..i+1, j..j+1, k..k+1 is: one
+// pass over the four rows of points each row of cells touches.
+CellFlags StructuredCellMask(const CellFlags& positive, const int dims[3], int threads)
 {
   const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
-  // Along x: (nx - 1) x ny x nz.
-  std::vector<unsigned char> x(static_cast<std::size_t>((nx - 1) * ny * nz));
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (std::int64_t row = 0; row < ny * nz; ++row)
-  {
-    const unsigned char* p = positive.data() + row * nx;
-    unsigned char* o = x.data() + row * (nx - 1);
-    for (std::int64_t i = 0; i + 1 < nx; ++i)
-    {
-      o[i] = p[i] | p[i + 1];
-    }
-  }
-  // Along y: (nx - 1) x (ny - 1) x nz.
-  std::vector<unsigned char> xy(static_cast<std::size_t>((nx - 1) * (ny - 1) * nz));
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (std::int64_t k = 0; k < nz; ++k)
-  {
-    for (std::int64_t j = 0; j + 1 < ny; ++j)
-    {
-      const unsigned char* a = x.data() + (k * ny + j) * (nx - 1);
-      const unsigned char* b = a + (nx - 1);
-      unsigned char* o = xy.data() + (k * (ny - 1) + j) * (nx - 1);
-      for (std::int64_t i = 0; i + 1 < nx; ++i)
-      {
-        o[i] = a[i] | b[i];
-      }
-    }
-  }
-  // Along z: the cells.
-  const std::int64_t slice = (nx - 1) * (ny - 1);
-  std::vector<unsigned char> mask(static_cast<std::size_t>(slice * (nz - 1)));
+  CellFlags mask(static_cast<std::size_t>((nx - 1) * (ny - 1) * (nz - 1))); // each written below
 #pragma omp parallel for num_threads(threads) schedule(static)
   for (std::int64_t k = 0; k < nz - 1; ++k)
   {
-    const unsigned char* a = xy.data() + k * slice;
-    const unsigned char* b = a + slice;
-    unsigned char* o = mask.data() + k * slice;
-    for (std::int64_t c = 0; c < slice; ++c)
+    for (std::int64_t j = 0; j + 1 < ny; ++j)
     {
-      o[c] = a[c] | b[c];
+      const unsigned char* a = positive.data() + (k * ny + j) * nx; // row (j, k)
+      const unsigned char* b = a + nx;                              // (j + 1, k)
+      const unsigned char* c = a + nx * ny;                         // (j, k + 1)
+      const unsigned char* d = c + nx;                              // (j + 1, k + 1)
+      unsigned char* o = mask.data() + (k * (ny - 1) + j) * (nx - 1);
+      for (std::int64_t i = 0; i + 1 < nx; ++i)
+      {
+        o[i] = static_cast<unsigned char>(
+          (a[i] | a[i + 1]) | (b[i] | b[i + 1]) | (c[i] | c[i + 1]) | (d[i] | d[i + 1]));
+      }
     }
   }
   return mask;
 }
 
 // Any cell type: a cell is flagged when one of its points is.
-std::vector<unsigned char> CellsWithPositivePoint(vtkDataSet* source,
-  const std::vector<unsigned char>& positive,
-  int threads)
+CellFlags CellsWithPositivePoint(vtkDataSet* source, const CellFlags& positive, int threads)
 {
   const vtkIdType cells = source->GetNumberOfCells();
-  std::vector<unsigned char> mask(static_cast<std::size_t>(cells), 0);
+  CellFlags mask(static_cast<std::size_t>(cells), 0);
   {
     // The first call builds any internal structure; later calls are thread-safe.
     vtkNew<vtkIdList> ids;
@@ -187,9 +182,7 @@ std::vector<unsigned char> CellsWithPositivePoint(vtkDataSet* source,
 }
 
 // The cells of a point Density's support: those with a positive corner.
-std::vector<unsigned char> PointSupportCells(vtkDataSet* source,
-  const std::vector<unsigned char>& positive,
-  int threads)
+CellFlags PointSupportCells(vtkDataSet* source, const CellFlags& positive, int threads)
 {
   const vtkIdType cells = source->GetNumberOfCells();
   if (cells == 0)

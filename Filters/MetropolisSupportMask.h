@@ -5,6 +5,8 @@
 #ifndef MetropolisSupportMask_h
 #define MetropolisSupportMask_h
 
+#include "Core/LargeAllocation.h"
+
 #include <string>
 #include <vector>
 
@@ -13,10 +15,14 @@ class vtkDataSet;
 namespace metropolis
 {
 
+/// One flag a cell (or point): huge pages, and not zeroed when allocated by size (every
+/// flag is then written; a gigabyte of flags at 1024^3 is not written twice).
+using CellFlags = std::vector<unsigned char, LargeAllocator<unsigned char>>;
+
 /// Per-cell (or per-point) flags, or why there are none.
 struct SupportFlags
 {
-  std::vector<unsigned char> Values;
+  CellFlags Values;
   std::string Error;
   bool Ok = true;
 };
