@@ -1,5 +1,6 @@
 #include "MetropolisSamplerPoints.h"
 
+#include "Core/Threads.h"
 #include "MetropolisLargeArrays.h"
 
 #include <vtkAlgorithm.h>
@@ -13,9 +14,11 @@
 #include <vtkTypeInt64Array.h>
 #include <vtkUnsignedCharArray.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <unistd.h>
+#include <vector>
 
 namespace metropolis
 {
@@ -181,6 +184,71 @@ void PointArrays::AllocateGradients()
   metropolis::AllocateLargeTuples(this->GradientMagnitudes.GetPointer(), this->Size);
 }
 
+void PointArrays::CacheRanges(int threads) const
+{
+  // Per thread: x, y, z, Density, scalar (least, largest); the scalar's also over finite
+  // values (a post-classified scalar may be NaN; VTK's GetRange skips NaN, GetFiniteRange
+  // infinities too); the squared norm of the coordinates.
+  constexpr int Slots = 7;
+  const int team = ResolveThreads(threads);
+  std::vector<double> found(static_cast<std::size_t>(2 * Slots * team));
+  const vtkIdType n = this->Size;
+#pragma omp parallel num_threads(team)
+  {
+#ifdef _OPENMP
+    double* mine = found.data() + 2 * Slots * omp_get_thread_num();
+#else
+    double* mine = found.data();
+#endif
+    for (int k = 0; k < Slots; ++k)
+    {
+      mine[2 * k] = VTK_DOUBLE_MAX;
+      mine[2 * k + 1] = -VTK_DOUBLE_MAX;
+    }
+    auto add = [mine](int k, double v)
+    {
+      mine[2 * k] = v < mine[2 * k] ? v : mine[2 * k]; // NaN changes neither
+      mine[2 * k + 1] = v > mine[2 * k + 1] ? v : mine[2 * k + 1];
+    };
+#pragma omp for schedule(static)
+    for (vtkIdType i = 0; i < n; ++i)
+    {
+      double squared = 0.0;
+      for (int a = 0; a < 3; ++a)
+      {
+        const double x =
+          this->Doubles ? this->Doubles[3 * i + a] : static_cast<double>(this->Floats[3 * i + a]);
+        add(a, x);
+        squared += x * x;
+      }
+      add(6, squared);
+      add(3, this->Rho[i]);
+      add(4, this->S[i]);
+      if (std::isfinite(this->S[i]))
+      {
+        add(5, this->S[i]);
+      }
+    }
+  }
+  double all[2 * Slots];
+  for (int k = 0; k < Slots; ++k)
+  {
+    all[2 * k] = VTK_DOUBLE_MAX;
+    all[2 * k + 1] = -VTK_DOUBLE_MAX;
+    for (int t = 0; t < team; ++t)
+    {
+      all[2 * k] = std::min(all[2 * k], found[static_cast<std::size_t>(2 * (Slots * t + k))]);
+      all[2 * k + 1] =
+        std::max(all[2 * k + 1], found[static_cast<std::size_t>(2 * (Slots * t + k) + 1)]);
+    }
+  }
+  // Coordinates and Density are finite: their finite ranges are their ranges.
+  metropolis::SetCachedRanges(this->Coordinates, all, all);
+  metropolis::SetCachedNormRanges(this->Coordinates, all + 12, all + 12);
+  metropolis::SetCachedRanges(this->Densities, all + 6, all + 6);
+  metropolis::SetCachedRanges(this->Scalars, all + 8, all + 10);
+}
+
 void PointArrays::Attach(vtkPolyData* output,
   vtkScalarsToColors* lut,
   bool vertices,
@@ -206,6 +274,7 @@ void PointArrays::Attach(vtkPolyData* output,
     output->GetPointData()->SetNormals(this->Normals);
     output->GetPointData()->AddArray(this->GradientMagnitudes);
   }
+  this->CacheRanges(threads); // last: vtkPoints::SetData may name (modify) the coordinates
   if (!vertices && kept)
   {
     *kept = nullptr; // no vertex cells now: do not hold the last ones' memory

@@ -126,8 +126,14 @@ struct PointArrays
              : glm::dvec3(this->Floats[3 * i], this->Floats[3 * i + 1], this->Floats[3 * i + 2]);
   }
 
-  /// The arrays become the output's points and point data: Density (the scalars), the
-  /// scalar, "Colors" through lut (if any), Normals (the active normals) and
+  /// The ranges of the coordinates (per component), Density and the scalar, found in one
+  /// parallel pass and put into VTK's range cache of each array (vtkDataArray::GetRange,
+  /// GetFiniteRange): ParaView's data information of the output reads them from there
+  /// instead of passing over every point on one thread. Attach calls it.
+  void CacheRanges(int threads) const;
+
+  /// The arrays become the output's points and point data (their ranges cached): Density (the
+  /// scalars), the scalar, "Colors" through lut (if any), Normals (the active normals) and
   /// GradientMagnitude (if allocated), one vertex per point (if vertices; the cells kept
   /// in *kept when it holds as many, else new ones kept there).
   void Attach(vtkPolyData* output,

@@ -11,11 +11,6 @@
 #include <vtkDataSetAttributes.h>
 #include <vtkDoubleArray.h>
 #include <vtkFloatArray.h>
-#include <vtkInformation.h>
-#include <vtkInformationDoubleVectorKey.h>
-#include <vtkInformationInformationVectorKey.h>
-#include <vtkInformationVector.h>
-#include <vtkNew.h>
 #include <vtkUnsignedCharArray.h>
 
 #include <cmath>
@@ -270,21 +265,6 @@ void ExcludeCells(vtkDataSet* data, metropolis::DensityField& field)
   }
 }
 
-/// A one-component array's range (and finite range: the values are finite) as VTK caches it
-/// (vtkDataArray::GetRange / GetFiniteRange), valid until the array is next modified.
-void SetCachedRange(vtkDataArray* array, double low, double high)
-{
-  const double range[2] = { low, high };
-  for (vtkInformationInformationVectorKey* key :
-    { vtkDataArray::PER_COMPONENT(), vtkDataArray::PER_FINITE_COMPONENT() })
-  {
-    vtkNew<vtkInformationVector> components;
-    components->SetNumberOfInformationObjects(1);
-    components->GetInformationObject(0)->Set(vtkDataArray::COMPONENT_RANGE(), range, 2);
-    array->GetInformation()->Set(key, components);
-  }
-}
-
 /// rho at the vertices or cells, (rho, scalar) side by side: a chain step reads half the
 /// cache lines. The scalars are already in place (ExtractLeafScalars).
 vtkSmartPointer<vtkDataArray> PreClassify(metropolis::DensityField& field,
@@ -326,7 +306,8 @@ vtkSmartPointer<vtkDataArray> PreClassify(metropolis::DensityField& field,
       rho->SetName("Density");
       // Its range, found while it was written, in the array's own range cache: ParaView's
       // data information asks for it (a pass over every vertex otherwise: seconds at 1024^3).
-      SetCachedRange(rho, field.RhoRange[0], field.RhoRange[1]);
+      const double range[2] = { field.RhoRange[0], field.RhoRange[1] }; // finite
+      metropolis::SetCachedRanges(rho, range, range);
       return rho;
     }
   }

@@ -152,6 +152,60 @@ TEST(MetropolisPointSampler, PortOneCarriesRhoWhereItIsDefined)
   }
 }
 
+// Port 0's coordinates (per component), Density and scalar carry their ranges in VTK's
+// cache (one parallel pass after sampling), equal to the values' own, also after a new Seed
+// writes the kept arrays again.
+TEST(MetropolisPointSampler, PortZeroRangesAreCachedAndExact)
+{
+  const int dims[3] = { 9, 8, 7 };
+  const double origin[3] = { -2, 1, 0.5 }, spacing[3] = { 0.5, 1, 0.25 };
+  auto image = testdata::MakeImage(
+    dims, origin, spacing, [](double x, double y, double z) { return 0.4 + 0.05 * (x + y - z); });
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetTransferFunction(Ramp());
+  sampler->SetNumberOfPoints(5000);
+  Sample(image, sampler);
+  for (int round = 0; round < 2; ++round)
+  {
+    vtkPolyData* out = sampler->GetOutput();
+    vtkDataArray* arrays[3] = { out->GetPoints()->GetData(),
+      out->GetPointData()->GetArray("Density"),
+      out->GetPointData()->GetArray("f") };
+    for (vtkDataArray* a : arrays)
+    {
+      ASSERT_NE(a, nullptr);
+      ASSERT_TRUE(a->GetInformation()->Has(vtkDataArray::PER_COMPONENT())) << a->GetName();
+      for (int c = 0; c < a->GetNumberOfComponents(); ++c)
+      {
+        double low = VTK_DOUBLE_MAX, high = -VTK_DOUBLE_MAX;
+        for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+        {
+          low = std::min(low, a->GetComponent(i, c));
+          high = std::max(high, a->GetComponent(i, c));
+        }
+        EXPECT_EQ(a->GetRange(c)[0], low) << a->GetName() << " " << c << " round " << round;
+        EXPECT_EQ(a->GetRange(c)[1], high) << a->GetName() << " " << c << " round " << round;
+        EXPECT_EQ(a->GetFiniteRange(c)[0], low) << a->GetName() << " " << c;
+        EXPECT_EQ(a->GetFiniteRange(c)[1], high) << a->GetName() << " " << c;
+      }
+    }
+    // The coordinates' norm range, as VTK computes it on a copy that has no cache.
+    vtkSmartPointer<vtkDataArray> copy = vtk::TakeSmartPointer(arrays[0]->NewInstance());
+    copy->DeepCopy(arrays[0]);
+    copy->GetInformation()->Clear();
+    copy->Modified();
+    EXPECT_EQ(arrays[0]->GetRange(-1)[0], copy->GetRange(-1)[0]) << "round " << round;
+    EXPECT_EQ(arrays[0]->GetRange(-1)[1], copy->GetRange(-1)[1]) << "round " << round;
+    EXPECT_EQ(arrays[0]->GetFiniteRange(-1)[1], copy->GetFiniteRange(-1)[1]) << "round " << round;
+    double bounds[6];
+    out->GetBounds(bounds);
+    EXPECT_EQ(bounds[0], arrays[0]->GetRange(0)[0]);
+    EXPECT_EQ(bounds[5], arrays[0]->GetRange(2)[1]);
+    sampler->SetSeed(sampler->GetSeed() + 1); // the kept arrays written again
+    sampler->Update();
+  }
+}
+
 namespace
 {
 std::string MethodUsed(vtkPolyData* out)
