@@ -14,7 +14,7 @@ OUTPUT = os.environ['METROPOLIS_GUI_OUTPUT']
 # (METROPOLIS_PREVIEW_SIZE and METROPOLIS_PREVIEW_POINTS change the scene for a measurement:
 # Docs/PERFORMANCE.md runs it at 1024^3 with 10M points.)
 size = int(os.environ.get('METROPOLIS_PREVIEW_SIZE', '330'))
-tornado = simple.TornadoSource(Dimensions=[size, size, size])
+tornado = simple.TornadoSource(Dimensions=[size, size, size], GenerateVelocity=0)
 simple.RenameSource('BigTornado', tornado)
 tornado.UpdatePipeline()
 opacity = simple.CreatePiecewiseFunction(Points=[0.0, 0.0, 0.5, 0.0, 0.2, 0.0, 0.5, 0.0,
