@@ -21,10 +21,6 @@ TetrahedralMeshDensity::TetrahedralMeshDensity(const double* points,
   , NumberOfTetrahedra(numberOfTetrahedra)
   , Field(&field)
 {
-  static_assert(std::is_trivially_default_constructible<Affine>::value,
-    "resize must not write the maps: the parallel fill is their first touch");
-  const std::size_t n = static_cast<std::size_t>(numberOfTetrahedra);
-  this->Maps.resize(n);
   glm::dvec3 lower(INFINITY), upper(-INFINITY);
   for (std::int64_t p = 0; p < numberOfPoints; ++p)
   {
@@ -32,10 +28,20 @@ TetrahedralMeshDensity::TetrahedralMeshDensity(const double* points,
     upper = glm::max(upper, this->Point(p));
   }
   const int threads = ResolveThreads(numberOfThreads);
+  this->BuildMaps(threads);
+  this->SizeBins(lower, upper);
+  this->FillBins(threads);
+}
+
+void TetrahedralMeshDensity::BuildMaps(int threads)
+{
+  static_assert(std::is_trivially_default_constructible<Affine>::value,
+    "resize must not write the maps: the parallel fill is their first touch");
+  this->Maps.resize(static_cast<std::size_t>(this->NumberOfTetrahedra));
 #pragma omp parallel for schedule(static) num_threads(threads)
-  for (std::int64_t c = 0; c < numberOfTetrahedra; ++c)
+  for (std::int64_t c = 0; c < this->NumberOfTetrahedra; ++c)
   {
-    const std::int64_t* ids = tetrahedra + 4 * c;
+    const std::int64_t* ids = this->Tetrahedra + 4 * c;
     const glm::dvec3 p0 = this->Point(ids[0]);
     const glm::dmat3 edges(
       this->Point(ids[1]) - p0, this->Point(ids[2]) - p0, this->Point(ids[3]) - p0);
@@ -59,9 +65,13 @@ TetrahedralMeshDensity::TetrahedralMeshDensity(const double* points,
     a.Origin = p0;
     a.Valid = true;
   }
+}
+
+void TetrahedralMeshDensity::SizeBins(const glm::dvec3& lower, const glm::dvec3& upper)
+{
   // About two tetrahedra per bin, bins as cubic as the box allows.
   const glm::dvec3 extent = glm::max(upper - lower, glm::dvec3(1e-300));
-  const double target = std::max(1.0, static_cast<double>(numberOfTetrahedra) / 2.0);
+  const double target = std::max(1.0, static_cast<double>(this->NumberOfTetrahedra) / 2.0);
   const double side = std::cbrt(extent.x * extent.y * extent.z / target);
   for (int a = 0; a < 3; ++a)
   {
@@ -70,33 +80,39 @@ TetrahedralMeshDensity::TetrahedralMeshDensity(const double* points,
   }
   this->Lower = lower;
   this->InverseBinSize = glm::dvec3(this->Bins[0], this->Bins[1], this->Bins[2]) / extent;
-  const std::int64_t bins = this->Bins[0] * this->Bins[1] * this->Bins[2];
-  auto binRange = [&](std::int64_t c, std::int64_t lo[3], std::int64_t hi[3])
+}
+
+void TetrahedralMeshDensity::BinRange(std::int64_t c, std::int64_t lo[3], std::int64_t hi[3]) const
+{
+  const std::int64_t* ids = this->Tetrahedra + 4 * c;
+  glm::dvec3 bl = this->Point(ids[0]), bu = bl;
+  for (int k = 1; k < 4; ++k)
   {
-    const std::int64_t* ids = tetrahedra + 4 * c;
-    glm::dvec3 bl = this->Point(ids[0]), bu = bl;
-    for (int k = 1; k < 4; ++k)
-    {
-      bl = glm::min(bl, this->Point(ids[k]));
-      bu = glm::max(bu, this->Point(ids[k]));
-    }
-    for (int a = 0; a < 3; ++a)
-    {
-      lo[a] = std::clamp<std::int64_t>(
-        static_cast<std::int64_t>((bl[a] - lower[a]) * this->InverseBinSize[a]),
-        0,
-        this->Bins[a] - 1);
-      hi[a] = std::clamp<std::int64_t>(
-        static_cast<std::int64_t>((bu[a] - lower[a]) * this->InverseBinSize[a]),
-        0,
-        this->Bins[a] - 1);
-    }
-  };
+    bl = glm::min(bl, this->Point(ids[k]));
+    bu = glm::max(bu, this->Point(ids[k]));
+  }
+  for (int a = 0; a < 3; ++a)
+  {
+    lo[a] = std::clamp<std::int64_t>(
+      static_cast<std::int64_t>((bl[a] - this->Lower[a]) * this->InverseBinSize[a]),
+      0,
+      this->Bins[a] - 1);
+    hi[a] = std::clamp<std::int64_t>(
+      static_cast<std::int64_t>((bu[a] - this->Lower[a]) * this->InverseBinSize[a]),
+      0,
+      this->Bins[a] - 1);
+  }
+}
+
+void TetrahedralMeshDensity::FillBins(int threads)
+{
+  const std::int64_t n = this->NumberOfTetrahedra;
+  const std::int64_t bins = this->Bins[0] * this->Bins[1] * this->Bins[2];
   // visit(b) for every bin b that cell c's bounding box overlaps.
   auto forEachBin = [&](std::int64_t c, auto&& visit)
   {
     std::int64_t lo[3], hi[3];
-    binRange(c, lo, hi);
+    this->BinRange(c, lo, hi);
     for (std::int64_t k = lo[2]; k <= hi[2]; ++k)
     {
       for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
@@ -113,8 +129,8 @@ TetrahedralMeshDensity::TetrahedralMeshDensity(const double* points,
   // runs, each counted per bin on its own; bin b's list then holds run 0's cells in b, then
   // run 1's, ..., each run filling its own places (so every list is in increasing order).
   const std::int64_t chunks =
-    std::max<std::int64_t>(1, std::min<std::int64_t>(threads, numberOfTetrahedra / 16384 + 1));
-  auto chunkBegin = [&](std::int64_t k) { return numberOfTetrahedra * k / chunks; };
+    std::max<std::int64_t>(1, std::min<std::int64_t>(threads, n / 16384 + 1));
+  auto chunkBegin = [&](std::int64_t k) { return n * k / chunks; };
   std::vector<LargeVector<std::int64_t>> places(static_cast<std::size_t>(chunks));
 #pragma omp parallel for schedule(static, 1) num_threads(threads)
   for (std::int64_t k = 0; k < chunks; ++k)

@@ -389,6 +389,14 @@ private:
 
   std::int64_t Locate(const glm::dvec3& x, double w[4]) const;
 
+  // The constructor's steps: every tetrahedron's barycentric map (on all threads, their
+  // first touch); the bin grid's size over the points' box; its lists of cells per bin.
+  void BuildMaps(int threads);
+  void SizeBins(const glm::dvec3& lower, const glm::dvec3& upper);
+  void FillBins(int threads);
+  /// The bins [lo, hi] (inclusive, per axis) that tetrahedron c's bounding box overlaps.
+  void BinRange(std::int64_t c, std::int64_t lo[3], std::int64_t hi[3]) const;
+
   /// Trivially constructible, so that sizing the maps writes nothing and the parallel
   /// loop that fills every one is the first touch of their pages (on all threads).
   struct Affine
