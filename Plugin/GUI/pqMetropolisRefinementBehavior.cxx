@@ -15,6 +15,7 @@
 #include <QPointer>
 #include <QSet>
 #include <QTimer>
+#include <QtGlobal>
 
 #include <cstring>
 
@@ -48,8 +49,14 @@ bool Refining(pqView* view)
   return false;
 }
 
-/// The GUI's preview: this many points (the sampler draws min(this, NumberOfPoints)).
-constexpr vtkIdType PreviewPoints = 1000000;
+/// The GUI's preview: this many points (the sampler draws min(this, NumberOfPoints)), or
+/// the environment's METROPOLIS_PREVIEW_POINTS (0: no preview).
+vtkIdType PreviewPoints()
+{
+  bool ok = false;
+  const qlonglong asked = qEnvironmentVariableIntValue("METROPOLIS_PREVIEW_POINTS", &ok);
+  return ok && asked >= 0 ? static_cast<vtkIdType>(asked) : vtkIdType(1000000);
+}
 /// How long the preview stays alone on the screen before the full run starts.
 constexpr int PreviewDelayMilliseconds = 250;
 
@@ -128,7 +135,7 @@ void pqMetropolisRefinementBehavior::sourceAdded(pqPipelineSource* source)
   vtkSMProxy* proxy = source ? source->getProxy() : nullptr;
   if (proxy && proxy->GetProperty("PreviewPoints") && proxy->GetProperty("RefinePreview"))
   {
-    vtkSMPropertyHelper(proxy, "PreviewPoints").Set(PreviewPoints);
+    vtkSMPropertyHelper(proxy, "PreviewPoints").Set(PreviewPoints());
     proxy->UpdateProperty("PreviewPoints");
   }
 }
