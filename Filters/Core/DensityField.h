@@ -425,6 +425,26 @@ struct DensityField
     e.Density = rho > 0.0 ? rho : 0.0;
   }
 
+  /// Weighted when rho's values at the vertices are already read (rho[i] for ids[i], as
+  /// rhoAt gives them): the same sums in the same order, the scalars from scalarAt.
+  template<typename Id, class ScalarAt>
+  static void WeightedKnown(const Id* ids,
+    const double* weights,
+    const double* rho,
+    int n,
+    ScalarAt scalarAt,
+    Evaluation& e)
+  {
+    double sum = 0.0, s = 0.0;
+    for (int i = 0; i < n; ++i)
+    {
+      sum += weights[i] * rho[i];
+      s += weights[i] * static_cast<double>(scalarAt(static_cast<std::size_t>(ids[i])));
+    }
+    e.Scalar = s;
+    e.Density = sum > 0.0 ? sum : 0.0;
+  }
+
   /// Weighted for a candidate accepted when t < rho, with t >= 0: rho first, the scalar
   /// only when accepted (each the same sum as Weighted's). False when rejected.
   template<typename Id, class RhoAt, class ScalarAt>

@@ -317,24 +317,9 @@ public:
                                                                static_cast<double>(k));
     const glm::dvec3 f = FractionsFromCorners(c, r);
     x = corner + this->Spacing * f;
-    const double gx = 1.0 - f.x, gy = 1.0 - f.y, gz = 1.0 - f.z;
-    const double w[8] = { gx * gy * gz,
-      f.x * gy * gz,
-      gx * f.y * gz,
-      f.x * f.y * gz,
-      gx * gy * f.z,
-      f.x * gy * f.z,
-      gx * f.y * f.z,
-      f.x * f.y * f.z };
-    // DensityField::Weighted's sums in its order (c holds rhoAt's values).
-    double rho = 0.0, s = 0.0;
-    for (int n = 0; n < 8; ++n)
-    {
-      rho += w[n] * c[n];
-      s += w[n] * static_cast<double>(scalarAt(static_cast<std::size_t>(ids[n])));
-    }
-    e.Scalar = s;
-    e.Density = rho > 0.0 ? rho : 0.0;
+    double w[8];
+    VoxelWeights(f.x, f.y, f.z, w);
+    DensityField::WeightedKnown(ids, w, c, 8, scalarAt, e); // Evaluate's sums, c from rhoAt
     return true;
   }
   /// The indices of `cell` into ijk, for InCellByMass, and start loading what it reads

@@ -292,14 +292,7 @@ public:
     }
     double w[4];
     x = this->PointFromCorners(cell, c, r, w);
-    double rho = 0.0, s = 0.0;
-    for (int k = 0; k < 4; ++k)
-    {
-      rho += w[k] * c[k];
-      s += w[k] * static_cast<double>(scalarAt(static_cast<std::size_t>(ids[k])));
-    }
-    e.Scalar = s;
-    e.Density = rho > 0.0 ? rho : 0.0;
+    DensityField::WeightedKnown(ids, w, c, 4, scalarAt, e); // c from rhoAt
     return true;
   }
   /// The cell's handle for InCellByMass (h[0] = cell), and start loading what it reads.
