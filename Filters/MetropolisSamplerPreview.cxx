@@ -58,6 +58,68 @@ bool PreviewType(int type)
   return type == VTK_FLOAT || type == VTK_DOUBLE || type == VTK_SIGNED_CHAR || type == VTK_CHAR ||
          type == VTK_UNSIGNED_CHAR || type == VTK_SHORT || type == VTK_UNSIGNED_SHORT;
 }
+/// The transfer function of the preview (the default ramp over the array's finite range,
+/// cached by the array while it is unchanged), into f; false when it has no positive or
+/// some negative value.
+bool PreviewFunction(const SetUpOptions& setUp,
+  vtkDataArray* array,
+  metropolis::TransferFunction& f)
+{
+  double range[2] = { 0.0, 1.0 };
+  if (!setUp.HasTransferFunction)
+  {
+    array->GetFiniteRange(range, 0);
+  }
+  f = setUp.Function(range[0], range[1]);
+  return f.HasPositiveValues() && !f.HasNegativeValues() && range[0] <= range[1];
+}
+/// The preview's n points into new (or kept) output arrays, its figures into result; null
+/// when nothing was drawn (rho vanishes, or the user aborted).
+std::unique_ptr<PointArrays> DrawPreviewPoints(SamplerExecution& e,
+  vtkDataArray* array,
+  const metropolis::PreviewGrid& grid,
+  const metropolis::TransferFunction& f,
+  std::uint64_t n,
+  bool doublePoints,
+  const double bounds[6],
+  metropolis::PreviewResult& result)
+{
+  // The preview's stream is its own: a seed of the run's (the full run's points are not
+  // these).
+  const int threads = e.Options.Run.Threads;
+  const std::uint64_t seed = metropolis::SplitMixAt(e.Options.Run.Seed, 0x70726576ULL);
+  std::unique_ptr<PointArrays> arrays;
+  vtkAlgorithm* filter = e.Filter;
+  WithValues(array,
+    [&](const auto* s)
+    {
+      const metropolis::PreviewBlocks blocks = metropolis::BuildPreviewBlocks(s, grid, f, threads);
+      filter->UpdateProgress(0.4);
+      if (!blocks.Ok() || filter->CheckAbort())
+      {
+        return;
+      }
+      arrays = std::make_unique<PointArrays>(
+        static_cast<vtkIdType>(n), doublePoints, e.ScalarName, bounds, e.Arrays);
+      PointArrays* out = arrays.get();
+      result = metropolis::DrawPreview(
+        s,
+        grid,
+        f,
+        blocks,
+        n,
+        seed,
+        threads,
+        [out](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& v)
+        { out->Write(i, x, v); },
+        [filter](double done)
+        {
+          filter->UpdateProgress(0.4 + 0.6 * done);
+          return !filter->CheckAbort();
+        });
+    });
+  return result.Ok ? std::move(arrays) : nullptr;
+}
 } // namespace
 
 std::string PreviewRefusal(const SamplerExecution& e, vtkIdType minimumVertices)
@@ -100,18 +162,9 @@ bool RunPreview(SamplerExecution& e, vtkIdType points)
   const LeafRun& leaf = e.Leaves.front();
   vtkImageData* image = AxisAlignedImage(leaf.Data);
   vtkDataArray* array = leaf.Array;
-  const SetUpOptions& setUp = e.Options.SetUp;
   const RunOptions& run = e.Options.Run;
-  double lo = 0.0, hi = 1.0;
-  if (!setUp.HasTransferFunction)
-  {
-    double range[2];
-    array->GetFiniteRange(range, 0); // cached by the array while it is unchanged
-    lo = range[0];
-    hi = range[1];
-  }
-  const metropolis::TransferFunction f = setUp.Function(lo, hi);
-  if (!f.HasPositiveValues() || f.HasNegativeValues() || !(lo <= hi))
+  metropolis::TransferFunction f;
+  if (!PreviewFunction(e.Options.SetUp, array, f))
   {
     return false; // the full run says why
   }
@@ -136,41 +189,9 @@ bool RunPreview(SamplerExecution& e, vtkIdType points)
   {
     return false;
   }
-  // The preview's stream is its own: a seed of the run's (the full run's points are not
-  // these).
-  const std::uint64_t seed = metropolis::SplitMixAt(run.Seed, 0x70726576ULL);
-  std::unique_ptr<PointArrays> arrays;
   metropolis::PreviewResult result;
-  vtkAlgorithm* filter = e.Filter;
-  WithValues(array,
-    [&](const auto* s)
-    {
-      const metropolis::PreviewBlocks blocks =
-        metropolis::BuildPreviewBlocks(s, grid, f, run.Threads);
-      filter->UpdateProgress(0.4);
-      if (!blocks.Ok() || filter->CheckAbort())
-      {
-        return;
-      }
-      arrays = std::make_unique<PointArrays>(
-        static_cast<vtkIdType>(n), layout.Double, e.ScalarName, bounds, e.Arrays);
-      PointArrays* out = arrays.get();
-      result = metropolis::DrawPreview(
-        s,
-        grid,
-        f,
-        blocks,
-        n,
-        seed,
-        run.Threads,
-        [out](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& v)
-        { out->Write(i, x, v); },
-        [filter](double done)
-        {
-          filter->UpdateProgress(0.4 + 0.6 * done);
-          return !filter->CheckAbort();
-        });
-    });
+  std::unique_ptr<PointArrays> arrays =
+    DrawPreviewPoints(e, array, grid, f, n, layout.Double, bounds, result);
   if (!result.Ok || !arrays)
   {
     return false;

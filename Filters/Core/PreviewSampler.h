@@ -88,6 +88,43 @@ struct PreviewBlocks
   }
 };
 
+/// lo[i], hi[i]: the least and largest scalar at x index i over the vertex rows j0..j1 of
+/// the planes k0..k1 (elementwise, in memory order; written so that NaN changes neither).
+template<class T>
+void ColumnRanges(const T* s,
+  const PreviewGrid& g,
+  std::int64_t j0,
+  std::int64_t j1,
+  std::int64_t k0,
+  std::int64_t k1,
+  std::vector<T>& lo,
+  std::vector<T>& hi)
+{
+  const std::int64_t nx = g.Dims[0], ny = g.Dims[1];
+  std::fill(lo.begin(),
+    lo.end(),
+    std::numeric_limits<T>::has_infinity ? std::numeric_limits<T>::infinity()
+                                         : std::numeric_limits<T>::max());
+  std::fill(hi.begin(),
+    hi.end(),
+    std::numeric_limits<T>::has_infinity ? -std::numeric_limits<T>::infinity()
+                                         : std::numeric_limits<T>::lowest());
+  for (std::int64_t k = k0; k <= k1; ++k)
+  {
+    for (std::int64_t j = j0; j <= j1; ++j)
+    {
+      const T* row = s + nx * (j + ny * k);
+      for (std::int64_t i = 0; i < nx; ++i)
+      {
+        const T v = row[i];
+        // Written so that NaN changes neither.
+        lo[i] = v < lo[i] ? v : lo[i];
+        hi[i] = v > hi[i] ? v : hi[i];
+      }
+    }
+  }
+}
+
 /// The blocks of g's cells with rho's bound on each, from the scalars s (vertex i + nx (j +
 /// ny k)), on `threads` threads. A non-finite scalar counts as rho 0 at its vertex (as in
 /// the set-up): NaN takes no part in the range, and an infinite scalar only widens it (a
@@ -120,33 +157,12 @@ PreviewBlocks BuildPreviewBlocks(const T* s,
     for (std::int64_t r = 0; r < rows; ++r)
     {
       // The row of blocks (., by, bz): each x's least and largest scalar over the row's
-      // vertex rows (elementwise, in memory order), then each block's over its columns.
+      // vertex rows, then each block's over its columns.
       const std::int64_t by = r % blocks.Count[1], bz = r / blocks.Count[1];
       const std::int64_t j0 = by * PreviewBlockCells, k0 = bz * PreviewBlockCells;
       const std::int64_t j1 = std::min(j0 + PreviewBlockCells, ny - 1);
       const std::int64_t k1 = std::min(k0 + PreviewBlockCells, g.Dims[2] - 1);
-      std::fill(lo.begin(),
-        lo.end(),
-        std::numeric_limits<T>::has_infinity ? std::numeric_limits<T>::infinity()
-                                             : std::numeric_limits<T>::max());
-      std::fill(hi.begin(),
-        hi.end(),
-        std::numeric_limits<T>::has_infinity ? -std::numeric_limits<T>::infinity()
-                                             : std::numeric_limits<T>::lowest());
-      for (std::int64_t k = k0; k <= k1; ++k)
-      {
-        for (std::int64_t j = j0; j <= j1; ++j)
-        {
-          const T* row = s + nx * (j + ny * k);
-          for (std::int64_t i = 0; i < nx; ++i)
-          {
-            const T v = row[i];
-            // Written so that NaN changes neither.
-            lo[i] = v < lo[i] ? v : lo[i];
-            hi[i] = v > hi[i] ? v : hi[i];
-          }
-        }
-      }
+      ColumnRanges(s, g, j0, j1, k0, k1, lo, hi);
       const double volumeRow =
         cellVolume * static_cast<double>((j1 - j0) * (k1 - k0)); // cells in y and z
       for (std::int64_t bx = 0; bx < blocks.Count[0]; ++bx)
@@ -223,6 +239,74 @@ Evaluation PreviewEvaluate(const T* s,
   return e;
 }
 
+/// A chunk of the preview's draws: its candidates and the accepted ones among them.
+struct PreviewChunkDraws
+{
+  std::vector<glm::dvec3> X;
+  std::vector<Evaluation> E;
+  std::uint64_t Candidates = 0;
+};
+
+/// PreviewChunk candidates from RandomStream(key) into c (DrawPreview's step 1).
+template<class T>
+void DrawPreviewChunk(const T* s,
+  const PreviewGrid& g,
+  const TransferFunction& f,
+  const PreviewBlocks& blocks,
+  std::uint64_t key,
+  PreviewChunkDraws& c)
+{
+  RandomStream rng(key);
+  const std::int64_t sy = g.Dims[0], sz = g.Dims[0] * g.Dims[1];
+  c.X.clear();
+  c.E.clear();
+  // In batches: every candidate's numbers and cell first, loading its corners' rows,
+  // then the evaluations (the corners lie anywhere in a volume far larger than the
+  // caches).
+  constexpr std::uint64_t Batch = 32;
+  std::int64_t cellOf[Batch][3];
+  double fractionOf[Batch][3], thresholdOf[Batch];
+  for (std::uint64_t q0 = 0; q0 < PreviewChunk; q0 += Batch)
+  {
+    for (std::uint64_t q = 0; q < Batch; ++q)
+    {
+      const std::size_t b = blocks.Table.Sample(rng);
+      std::int64_t first[3], cells[3];
+      blocks.Cells(g, b, first, cells);
+      for (int a = 0; a < 3; ++a)
+      {
+        const double t = rng.Uniform() * static_cast<double>(cells[a]);
+        const std::int64_t i = std::min(static_cast<std::int64_t>(t), cells[a] - 1);
+        cellOf[q][a] = first[a] + i;
+        fractionOf[q][a] = t - static_cast<double>(i);
+      }
+      thresholdOf[q] = rng.Uniform() * blocks.Bound[b];
+      const T* corner = s + cellOf[q][0] + sy * cellOf[q][1] + sz * cellOf[q][2];
+      __builtin_prefetch(corner);
+      __builtin_prefetch(corner + 1);
+      __builtin_prefetch(corner + sy);
+      __builtin_prefetch(corner + sy + 1);
+      __builtin_prefetch(corner + sz);
+      __builtin_prefetch(corner + sz + 1);
+      __builtin_prefetch(corner + sz + sy);
+      __builtin_prefetch(corner + sz + sy + 1);
+    }
+    for (std::uint64_t q = 0; q < Batch; ++q)
+    {
+      const Evaluation e = PreviewEvaluate(s, g, f, cellOf[q], fractionOf[q]);
+      if (thresholdOf[q] < e.Density)
+      {
+        c.X.push_back(
+          g.Origin + g.Spacing * glm::dvec3(static_cast<double>(cellOf[q][0]) + fractionOf[q][0],
+                                   static_cast<double>(cellOf[q][1]) + fractionOf[q][1],
+                                   static_cast<double>(cellOf[q][2]) + fractionOf[q][2]));
+        c.E.push_back(e);
+      }
+    }
+  }
+  c.Candidates = PreviewChunk;
+}
+
 /// n exact independent draws from rho on g (BuildPreviewBlocks' blocks), written as
 /// out(i, x, e) for i in [0, n) (x in world coordinates, e = rho and the scalar there).
 /// Chunk c of PreviewChunk candidates draws from RandomStream(SplitMixAt(seed, c)): per
@@ -249,75 +333,24 @@ PreviewResult DrawPreview(const T* s,
   const int team = ResolveThreads(threads);
   // Chunks in waves of a few per thread; each keeps its accepted points until they are
   // written in chunk order.
-  struct Chunk
-  {
-    std::vector<glm::dvec3> X;
-    std::vector<Evaluation> E;
-    std::uint64_t Candidates = 0;
-  };
   const std::size_t wave = static_cast<std::size_t>(4 * team);
-  const std::int64_t sy = g.Dims[0], sz = g.Dims[0] * g.Dims[1];
-  std::vector<Chunk> chunks(wave);
+  std::vector<PreviewChunkDraws> chunks(wave);
   std::uint64_t written = 0, chunk = 0, emptyRun = 0;
   while (written < n)
   {
 #pragma omp parallel for schedule(dynamic, 1) num_threads(team)
     for (std::int64_t w = 0; w < static_cast<std::int64_t>(wave); ++w)
     {
-      Chunk& c = chunks[static_cast<std::size_t>(w)];
-      c.X.clear();
-      c.E.clear();
-      RandomStream rng(SplitMixAt(seed, chunk + static_cast<std::uint64_t>(w)));
-      // In batches: every candidate's numbers and cell first, loading its corners' rows,
-      // then the evaluations (the corners lie anywhere in a volume far larger than the
-      // caches).
-      constexpr std::uint64_t Batch = 32;
-      std::int64_t cellOf[Batch][3];
-      double fractionOf[Batch][3], thresholdOf[Batch];
-      for (std::uint64_t q0 = 0; q0 < PreviewChunk; q0 += Batch)
-      {
-        for (std::uint64_t q = 0; q < Batch; ++q)
-        {
-          const std::size_t b = blocks.Table.Sample(rng);
-          std::int64_t first[3], cells[3];
-          blocks.Cells(g, b, first, cells);
-          for (int a = 0; a < 3; ++a)
-          {
-            const double t = rng.Uniform() * static_cast<double>(cells[a]);
-            const std::int64_t i = std::min(static_cast<std::int64_t>(t), cells[a] - 1);
-            cellOf[q][a] = first[a] + i;
-            fractionOf[q][a] = t - static_cast<double>(i);
-          }
-          thresholdOf[q] = rng.Uniform() * blocks.Bound[b];
-          const T* corner = s + cellOf[q][0] + sy * cellOf[q][1] + sz * cellOf[q][2];
-          __builtin_prefetch(corner);
-          __builtin_prefetch(corner + 1);
-          __builtin_prefetch(corner + sy);
-          __builtin_prefetch(corner + sy + 1);
-          __builtin_prefetch(corner + sz);
-          __builtin_prefetch(corner + sz + 1);
-          __builtin_prefetch(corner + sz + sy);
-          __builtin_prefetch(corner + sz + sy + 1);
-        }
-        for (std::uint64_t q = 0; q < Batch; ++q)
-        {
-          const Evaluation e = PreviewEvaluate(s, g, f, cellOf[q], fractionOf[q]);
-          if (thresholdOf[q] < e.Density)
-          {
-            c.X.push_back(
-              g.Origin +
-              g.Spacing * glm::dvec3(static_cast<double>(cellOf[q][0]) + fractionOf[q][0],
-                            static_cast<double>(cellOf[q][1]) + fractionOf[q][1],
-                            static_cast<double>(cellOf[q][2]) + fractionOf[q][2]));
-            c.E.push_back(e);
-          }
-        }
-      }
-      c.Candidates = PreviewChunk;
+      DrawPreviewChunk(s,
+        g,
+        f,
+        blocks,
+        SplitMixAt(seed, chunk + static_cast<std::uint64_t>(w)),
+        chunks[static_cast<std::size_t>(w)]);
     }
     for (std::size_t w = 0; w < wave && written < n; ++w)
     {
-      const Chunk& c = chunks[w];
+      const PreviewChunkDraws& c = chunks[w];
       result.Candidates += c.Candidates;
       result.Accepted += c.X.size();
       const std::uint64_t take = std::min<std::uint64_t>(c.X.size(), n - written);
