@@ -33,7 +33,7 @@ set(core_headers
   Core/TetrahedralMeshDensity.h
   Core/Threads.h
   Core/PointShare.h
-  Core/PreviewSampler.h
+  Core/BlockSampler.h
   Core/ReferenceSampler.h
   Core/SamplingTables.h
   Core/BuildSamplingTables.h
@@ -68,6 +68,7 @@ vtk_module_add_module(MetropolisSampling::Filters
     MetropolisSamplerNormals.cxx
     MetropolisSamplerOutput.cxx
     MetropolisSamplerPoints.cxx
+    MetropolisSamplerBlocks.cxx
     MetropolisSamplerPreview.cxx
     MetropolisSamplerRun.cxx
     MetropolisSamplerScalars.cxx

@@ -40,9 +40,10 @@ struct LeafRun : Leaf
   LeafSetUp* SetUp = nullptr; ///< kept from an execution before, or built by this one
   vtkSmartPointer<vtkDataSet> FieldOutput;
   double Bounds[6] = { 0, 0, 0, 0, 0, 0 }; ///< the leaf's own (SourceBounds serially)
-  double Mass = 0.0;                       ///< its tables' mass; 0 when no cell has mass
-  std::uint64_t Points = 0;                ///< its share of this piece's points
-  vtkIdType Offset = 0; ///< composite inputs: where its points start in the shared arrays
+  double Mass = 0.0;        ///< its tables' (or blocks') mass; 0 when no cell has mass
+  bool ByBlocks = false;    ///< it draws by blocks (MetropolisSamplerBlocks.h): no cell tables
+  std::uint64_t Points = 0; ///< its share of this piece's points
+  vtkIdType Offset = 0;     ///< composite inputs: where its points start in the shared arrays
 };
 
 struct KeptPointArrays; // MetropolisSamplerPoints.h

@@ -97,6 +97,9 @@ struct RunOptions
   bool PaperRules = false;
   bool Independent = false; ///< SamplingMethod Independent
   bool Automatic = false;   ///< SamplingMethod Automatic: chosen by pilots (MethodChoice.h)
+  /// BlockDrawMinimumVertices: the independent draws (and Automatic, without pilots) go by
+  /// blocks on an image of at least this many vertices (MetropolisSamplerBlocks.h).
+  std::int64_t BlockMinimumVertices = std::int64_t(1) << 25;
   int OutputPointsPrecision = 0;
   bool GenerateVertices = true;
   bool GenerateNormals = false; ///< Normals and GradientMagnitude (MetropolisSamplerNormals)

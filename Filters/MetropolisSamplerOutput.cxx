@@ -111,6 +111,10 @@ void AddCloudFigures(const SamplerExecution& e, const CloudFigures& f, vtkFieldD
 void AddMethodData(const PassReport& report, vtkFieldData* fd)
 {
   AddString(fd, "SamplingMethod", report.Independent ? "Independent" : "Metropolis");
+  if (report.ByBlocks)
+  {
+    AddString(fd, "IndependentDraws", "ByBlocks");
+  }
   if (report.Chosen)
   {
     AddScalar(fd, "AutomaticChainTau", report.Choice.ChainTau);

@@ -1,6 +1,6 @@
 #include "MetropolisSamplerPreview.h"
 
-#include "Core/PreviewSampler.h"
+#include "Core/BlockSampler.h"
 #include "MetropolisPipelineHelpers.h"
 #include "MetropolisSamplerExecution.h"
 #include "MetropolisSamplerOutput.h"
@@ -77,12 +77,12 @@ bool PreviewFunction(const SetUpOptions& setUp,
 /// when nothing was drawn (rho vanishes, or the user aborted).
 std::unique_ptr<PointArrays> DrawPreviewPoints(SamplerExecution& e,
   vtkDataArray* array,
-  const metropolis::PreviewGrid& grid,
+  const metropolis::BlockGrid& grid,
   const metropolis::TransferFunction& f,
   std::uint64_t n,
   bool doublePoints,
   const double bounds[6],
-  metropolis::PreviewResult& result)
+  metropolis::BlockDrawResult& result)
 {
   // The preview's stream is its own: a seed of the run's (the full run's points are not
   // these).
@@ -93,7 +93,7 @@ std::unique_ptr<PointArrays> DrawPreviewPoints(SamplerExecution& e,
   WithValues(array,
     [&](const auto* s)
     {
-      const metropolis::PreviewBlocks blocks = metropolis::BuildPreviewBlocks(s, grid, f, threads);
+      const metropolis::SamplingBlocks blocks = metropolis::BuildPreviewBlocks(s, grid, f, threads);
       filter->UpdateProgress(0.4);
       if (!blocks.Ok() || filter->CheckAbort())
       {
@@ -102,11 +102,11 @@ std::unique_ptr<PointArrays> DrawPreviewPoints(SamplerExecution& e,
       arrays = std::make_unique<PointArrays>(
         static_cast<vtkIdType>(n), doublePoints, e.ScalarName, bounds, e.Arrays);
       PointArrays* out = arrays.get();
-      result = metropolis::DrawPreview(
-        s,
+      result = metropolis::DrawFromBlocks(
         grid,
-        f,
         blocks,
+        metropolis::PreviewCorners<std::remove_cv_t<std::remove_pointer_t<decltype(s)>>>{
+          s, grid, f },
         n,
         seed,
         threads,
@@ -170,8 +170,8 @@ bool RunPreview(SamplerExecution& e, vtkIdType points)
   }
   double origin[3];
   image->GetPoint(0, origin); // the first point of the extent, which need not start at 0
-  const metropolis::PreviewGrid grid =
-    metropolis::PreviewGrid::Of(image->GetDimensions(), origin, image->GetSpacing());
+  const metropolis::BlockGrid grid =
+    metropolis::BlockGrid::Of(image->GetDimensions(), origin, image->GetSpacing());
   const std::uint64_t n =
     std::min<std::uint64_t>(static_cast<std::uint64_t>(points), run.NumberOfPoints);
   if (n == 0)
@@ -189,7 +189,7 @@ bool RunPreview(SamplerExecution& e, vtkIdType points)
   {
     return false;
   }
-  metropolis::PreviewResult result;
+  metropolis::BlockDrawResult result;
   std::unique_ptr<PointArrays> arrays =
     DrawPreviewPoints(e, array, grid, f, n, layout.Double, bounds, result);
   if (!result.Ok || !arrays)

@@ -1,6 +1,6 @@
 // The preview of vtkMetropolisPointSampler (PreviewPoints): on an execution that would
 // build a set-up for a large image volume, a few exact independent draws from rho without
-// one (Core/PreviewSampler.h), so that the first picture comes within about a second; the
+// one (Core/BlockSampler.h), so that the first picture comes within about a second; the
 // next execution (RefinePreview) runs in full.
 #ifndef MetropolisSamplerPreview_h
 #define MetropolisSamplerPreview_h

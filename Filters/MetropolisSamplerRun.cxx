@@ -2,6 +2,7 @@
 
 #include "Core/EffectiveSampleSize.h"
 #include "Core/PointShare.h"
+#include "MetropolisSamplerBlocks.h"
 #include "MetropolisSamplerDistribution.h"
 #include "MetropolisSamplerExecution.h"
 #include "MetropolisSamplerNormals.h"
@@ -263,6 +264,17 @@ bool RunEveryLeaf(SamplerExecution& e, const RankShare& share, RunResult& result
     r.Settings.Seed = e.Composite ? metropolis::PartSeed(share.Seed, leaf.FlatIndex) : share.Seed;
     PassReport& report = result.Reports[i];
     report.Seed = r.Settings.Seed;
+    if (leaf.ByBlocks)
+    {
+      report.Mass = leaf.Mass;
+      auto progress = [&r](double f) { return r.Progress(f); };
+      if (leaf.Points > 0 &&
+          !RunBlockPass(e, leaf, leaf.Points, r.Settings.Seed, r.Bounds, progress, report))
+      {
+        return false;
+      }
+      continue;
+    }
     const metropolis::SamplingTables& tables =
       leaf.SetUp->Tables(run.PaperRules, run.Threads, e.Filter);
     if (leaf.Points == 0)
@@ -299,6 +311,15 @@ double PrepareEveryLeaf(SamplerExecution& e)
     {
       e.PieceBounds[2 * a] = std::min(e.PieceBounds[2 * a], leaf.Bounds[2 * a]);
       e.PieceBounds[2 * a + 1] = std::max(e.PieceBounds[2 * a + 1], leaf.Bounds[2 * a + 1]);
+    }
+    leaf.ByBlocks = BlockRefusal(e, leaf).empty();
+    if (leaf.ByBlocks)
+    {
+      // Drawn by blocks: their exact mass, and no cell tables.
+      const metropolis::SamplingBlocks& blocks = LeafBlocks(e, leaf);
+      leaf.Mass = blocks.Ok() && blocks.Mass > 0.0 ? blocks.Mass : 0.0;
+      mass += leaf.Mass;
+      continue;
     }
     const metropolis::SamplingTables& tables =
       leaf.SetUp->Tables(run.PaperRules, run.Threads, e.Filter);

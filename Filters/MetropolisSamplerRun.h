@@ -31,7 +31,8 @@ struct PassReport
   double CellSize = 0.0;   ///< the characteristic cell size h
   std::uint64_t Seed = 0;  ///< the leaf's streams' seed
   bool Independent = false;
-  bool Chosen = false; ///< SamplingMethod Automatic chose by the pilots (Choice)
+  bool ByBlocks = false; ///< drawn by blocks (MetropolisSamplerBlocks.h): no pilots, no tables
+  bool Chosen = false;   ///< SamplingMethod Automatic chose by the pilots (Choice)
   metropolis::MethodChoice Choice;
   std::unique_ptr<PointArrays> Points; ///< a data-set input's points (composites: shared)
 };

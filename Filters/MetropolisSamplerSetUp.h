@@ -6,6 +6,7 @@
 #ifndef MetropolisSamplerSetUp_h
 #define MetropolisSamplerSetUp_h
 
+#include "Core/BlockSampler.h"
 #include "Core/LargeAllocation.h"
 #include "Core/MethodChoice.h"
 #include "Core/RegularGridDensity.h"
@@ -103,6 +104,8 @@ struct LeafSetUp
   /// The tables of the set-up this one replaced, for the first Tables() to write into
   /// (SamplingTables::AdoptBuffers); empty after.
   metropolis::SamplingTables Recycled;
+  /// The draws by blocks' bounds and masses (image data; built on first use: LeafBlocks).
+  std::unique_ptr<metropolis::SamplingBlocks> Blocks;
   /// Last: destroyed first, since the evaluators refer to the members above.
   std::variant<ImageSetUp, TetrahedraSetUp, GeneralSetUp> Typed;
 };

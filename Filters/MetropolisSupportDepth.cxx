@@ -668,7 +668,15 @@ bool RefreshMask(vtkDataSet* source, int threads, SupportMaskCache& held, std::s
     held.Mask = std::move(mask.Values);
     held.Source = source;
     held.Time = source->GetMTime();
-    held.Count = std::count(held.Mask.begin(), held.Mask.end(), static_cast<unsigned char>(1));
+    const std::int64_t cells = static_cast<std::int64_t>(held.Mask.size());
+    const unsigned char* flags = held.Mask.data();
+    std::int64_t count = 0;
+#pragma omp parallel for reduction(+ : count) schedule(static) num_threads(threads)
+    for (std::int64_t c = 0; c < cells; ++c)
+    {
+      count += flags[c];
+    }
+    held.Count = static_cast<decltype(held.Count)>(count);
   }
   return true;
 }

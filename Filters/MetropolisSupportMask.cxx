@@ -125,9 +125,13 @@ bool StructuredDimensions(vtkDataSet* source, int dims[3])
   return dims[0] >= 2 && dims[1] >= 2 && dims[2] >= 2;
 }
 
-// mask[cell (i, j, k)] = 1 when one of the point values at i..i+1, j..j+1, k..k+1 is: one
-// pass over the four rows of points each row of cells touches.
-CellFlags StructuredCellMask(const CellFlags& positive, const int dims[3], int threads)
+// mask[cell (i, j, k)] = 1 when one of the point values v at i..i+1, j..j+1, k..k+1 is > 0
+// (NaN is not): one pass over the four rows of points each row of cells touches. Read
+// straight from a float or double Density, with no flag a vertex in between, so that a
+// large volume's mask touches half the fresh bytes (the kernel's zeroing of them was most
+// of a first still render at 1024^3); other arrays go through their flags (0 or 1).
+template<class T>
+CellFlags StructuredCellMaskOfValues(const T* v, const int dims[3], int threads)
 {
   const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
   CellFlags mask(static_cast<std::size_t>((nx - 1) * (ny - 1) * (nz - 1))); // each written below
@@ -136,19 +140,46 @@ CellFlags StructuredCellMask(const CellFlags& positive, const int dims[3], int t
   {
     for (std::int64_t j = 0; j + 1 < ny; ++j)
     {
-      const unsigned char* a = positive.data() + (k * ny + j) * nx; // row (j, k)
-      const unsigned char* b = a + nx;                              // (j + 1, k)
-      const unsigned char* c = a + nx * ny;                         // (j, k + 1)
-      const unsigned char* d = c + nx;                              // (j + 1, k + 1)
+      const T* a = v + (k * ny + j) * nx; // row (j, k)
+      const T* b = a + nx;                // (j + 1, k)
+      const T* c = a + nx * ny;           // (j, k + 1)
+      const T* d = c + nx;                // (j + 1, k + 1)
       unsigned char* o = mask.data() + (k * (ny - 1) + j) * (nx - 1);
       for (std::int64_t i = 0; i + 1 < nx; ++i)
       {
-        o[i] = static_cast<unsigned char>(
-          (a[i] | a[i + 1]) | (b[i] | b[i + 1]) | (c[i] | c[i + 1]) | (d[i] | d[i + 1]));
+        o[i] =
+          static_cast<unsigned char>(((a[i] > 0) | (a[i + 1] > 0)) | ((b[i] > 0) | (b[i + 1] > 0)) |
+                                     ((c[i] > 0) | (c[i + 1] > 0)) | ((d[i] > 0) | (d[i + 1] > 0)));
       }
     }
   }
   return mask;
+}
+
+// The structured cell mask of float or double point values without the vertices' flags;
+// false (mask untouched) for another array or grid.
+bool DirectStructuredMask(vtkDataSet* source, vtkDataArray* values, int threads, CellFlags& mask)
+{
+  int dims[3] = { 0, 0, 0 };
+  if (values->GetNumberOfComponents() != 1 ||
+      values->GetNumberOfTuples() != source->GetNumberOfPoints() ||
+      !StructuredDimensions(source, dims) ||
+      static_cast<vtkIdType>(dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1) !=
+        source->GetNumberOfCells())
+  {
+    return false;
+  }
+  if (auto* floats = vtkFloatArray::SafeDownCast(values))
+  {
+    mask = StructuredCellMaskOfValues(floats->GetPointer(0), dims, threads);
+    return true;
+  }
+  if (auto* doubles = vtkDoubleArray::SafeDownCast(values))
+  {
+    mask = StructuredCellMaskOfValues(doubles->GetPointer(0), dims, threads);
+    return true;
+  }
+  return false;
 }
 
 // Any cell type: a cell is flagged when one of its points is.
@@ -194,8 +225,8 @@ CellFlags PointSupportCells(vtkDataSet* source, const CellFlags& positive, int t
       static_cast<vtkIdType>(dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1) == cells)
   {
     // Hexahedra of a structured grid: a cell's corners are i..i+1 x j..j+1 x k..k+1, so
-    // the mask is the points' positivity ORed over neighbours along x, then y, then z.
-    return StructuredCellMask(positive, dims, threads);
+    // a cell is flagged when one of its eight corners is.
+    return StructuredCellMaskOfValues(positive.data(), dims, threads);
   }
   return CellsWithPositivePoint(source, positive, threads);
 }
@@ -212,13 +243,17 @@ SupportFlags SupportMaskOf(vtkDataSet* source, int threads)
     return Failure("The Source has no \"Density\" array (cell or point data) to find where "
                    "rho > 0: connect the sampler's second output (the density field), or add one.");
   }
+  SupportFlags mask;
+  if (DirectStructuredMask(source, pointDensity, threads, mask.Values))
+  {
+    return mask;
+  }
   SupportFlags positive =
     PositiveValues(pointDensity, source->GetNumberOfPoints(), "point", threads);
   if (!positive.Ok)
   {
     return positive;
   }
-  SupportFlags mask;
   mask.Values = PointSupportCells(source, positive.Values, threads);
   return mask;
 }

@@ -387,6 +387,7 @@ SamplerOptions ReadOptions(vtkMetropolisPointSampler* self)
   r.PaperRules = self->GetProposalRules() == vtkMetropolisPointSampler::PAPER;
   r.Independent = self->GetSamplingMethod() == vtkMetropolisPointSampler::INDEPENDENT;
   r.Automatic = self->GetSamplingMethod() == vtkMetropolisPointSampler::AUTOMATIC;
+  r.BlockMinimumVertices = static_cast<std::int64_t>(self->GetBlockDrawMinimumVertices());
   r.OutputPointsPrecision = self->GetOutputPointsPrecision();
   r.GenerateVertices = self->GetGenerateVertices();
   r.GenerateNormals = self->GetGenerateNormals();
@@ -628,6 +629,7 @@ void vtkMetropolisPointSampler::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "UseImageFastPath: " << this->UseImageFastPath << "\n";
   os << indent << "PreviewPoints: " << this->PreviewPoints << "\n";
   os << indent << "PreviewMinimumVertices: " << this->PreviewMinimumVertices << "\n";
+  os << indent << "BlockDrawMinimumVertices: " << this->BlockDrawMinimumVertices << "\n";
   os << indent << "PreviewShown: " << this->PreviewShown << "\n";
   os << indent << "UseTetrahedralFastPath: " << this->UseTetrahedralFastPath << "\n";
   os << indent << "CellLocator: " << this->CellLocator << "\n";

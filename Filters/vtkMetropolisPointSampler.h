@@ -305,6 +305,24 @@ public:
   vtkSetClampMacro(PreviewMinimumVertices, vtkIdType, 0, VTK_ID_MAX);
   vtkGetMacro(PreviewMinimumVertices, vtkIdType);
   ///@}
+  ///@{
+  /// The independent draws of a large image volume, by blocks. On an axis-aligned image of
+  /// at least BlockDrawMinimumVertices vertices (one data set, serial, one pass, no ghost or
+  /// blanked cells, pre-classified point scalars, without normals or the paper's rules),
+  /// SamplingMethod Independent draws its exact independent points by blocks of 8^3 cells
+  /// (a block with probability bound x volume, a point uniform in it accepted with
+  /// probability rho / bound, rho from port 1's Density floats) instead of by each cell's
+  /// mass, and Automatic takes those draws without pilots. No cell table is built: the
+  /// set-up is rho's floats and one pass over them for each block's bound (its largest
+  /// vertex value) and exact mass, about 2 bytes a vertex and most of the set-up's time less
+  /// (Docs/PERFORMANCE.md); a candidate is accepted with probability about 0.8-0.9 instead
+  /// of 1. The points are as exact either way; their number assignment differs (the same
+  /// for any number of threads). The output's field data has IndependentDraws "ByBlocks".
+  /// Default 2^25 (322^3); VTK_ID_MAX: never.
+  vtkSetClampMacro(BlockDrawMinimumVertices, vtkIdType, 0, VTK_ID_MAX);
+  vtkGetMacro(BlockDrawMinimumVertices, vtkIdType);
+  ///@}
+
   /// Whether the last execution's output is a preview.
   vtkGetMacro(PreviewShown, bool);
   /// After a preview, Modified(), so that the next update runs in full; nothing otherwise.
@@ -412,6 +430,7 @@ protected:
   bool UseTetrahedralFastPath = true;
   vtkIdType PreviewPoints = 0;
   vtkIdType PreviewMinimumVertices = vtkIdType(1) << 25;
+  vtkIdType BlockDrawMinimumVertices = vtkIdType(1) << 25;
 
 private:
   bool PreviewShown = false;

@@ -301,6 +301,19 @@
         <Documentation>On grids made only of tetrahedra, a faster way to find
         cells: the same points, for some extra memory.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="BlockDrawMinimumVertices"
+                         command="SetBlockDrawMinimumVertices"
+                         number_of_elements="1" default_values="33554432"
+                         panel_visibility="advanced">
+        <IntRangeDomain name="range" min="0"/>
+        <Documentation>On image data of at least this many vertices (default 2^25, a
+        322^3 volume), the Independent and Automatic methods draw their points by blocks
+        of 8^3 cells, without the per-cell tables: exact independent points as before,
+        other ones for the same seed, for about 2 bytes a vertex less and a set-up 1.5-3x
+        faster (at 1024^3: 3.4-6.6 s instead of 10-16 s), each point about as fast on a
+        kept set-up. Automatic then skips its pilots. Larger than the volume (up to
+        2147483647): by each cell's mass; 0: by blocks at any size.</Documentation>
+      </IntVectorProperty>
 
       <!-- The preview: set by the GUI's behaviour (pqMetropolisRefinementBehavior) on every
            sampler it creates, never shown, saved or traced, so that scripts and state files
@@ -362,6 +375,7 @@
         <Property name="NumberOfThreads"/>
         <Property name="UseImageFastPath"/>
         <Property name="UseTetrahedralFastPath"/>
+        <Property name="BlockDrawMinimumVertices"/>
       </PropertyGroup>
 
       <OutputPort name="Points" index="0"/>

@@ -5,6 +5,7 @@
 #define AliasTable_h
 
 #include "MetropolisRandom.h"
+#include "PrefetchLine.h"
 
 #include <cmath>
 #include <cstdint>
@@ -69,8 +70,8 @@ public:
   {
     if (!this->Uniformly)
     {
-      __builtin_prefetch(this->Threshold.data() + column);
-      __builtin_prefetch(this->Alias.data() + column);
+      PrefetchLine(this->Threshold.data() + column);
+      PrefetchLine(this->Alias.data() + column);
     }
   }
 

@@ -5,6 +5,7 @@
 #define DensityField_h
 
 #include "LargeAllocation.h"
+#include "PrefetchLine.h"
 #include "Threads.h"
 #include "TransferFunction.h"
 
@@ -374,26 +375,26 @@ struct DensityField
     const std::size_t i = static_cast<std::size_t>(id);
     if (this->ScalarInPlace)
     {
-      __builtin_prefetch(this->RhoData() + i);
-      __builtin_prefetch(static_cast<const char*>(this->ScalarInPlace) + i * this->InPlaceWidth());
+      PrefetchLine(this->RhoData() + i);
+      PrefetchLine(static_cast<const char*>(this->ScalarInPlace) + i * this->InPlaceWidth());
     }
     else if (!this->Compact.empty())
     {
-      __builtin_prefetch(this->Compact.data() + 2 * i);
+      PrefetchLine(this->Compact.data() + 2 * i);
     }
     else if (!this->Interleaved.empty())
     {
-      __builtin_prefetch(this->Interleaved.data() + 2 * i);
+      PrefetchLine(this->Interleaved.data() + 2 * i);
     }
     else
     {
       if (!this->Scalar.empty())
       {
-        __builtin_prefetch(this->Scalar.data() + i);
+        PrefetchLine(this->Scalar.data() + i);
       }
       if (!this->Density.empty())
       {
-        __builtin_prefetch(this->Density.data() + i);
+        PrefetchLine(this->Density.data() + i);
       }
     }
   }

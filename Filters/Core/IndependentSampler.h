@@ -6,6 +6,7 @@
 #define MetropolisIndependentSampler_h
 
 #include "ChainKernel.h"
+#include "PrefetchLine.h"
 #include "SamplerPasses.h"
 #include "Threads.h"
 
@@ -474,8 +475,8 @@ void WriteHeld(SamplerState<Density>& state,
       if (i + ahead < n)
       {
         const DrawnPoint* next = points + order[i + ahead];
-        __builtin_prefetch(next);
-        __builtin_prefetch(reinterpret_cast<const char*>(next + 1) - 1);
+        PrefetchLine(next);
+        PrefetchLine(reinterpret_cast<const char*>(next + 1) - 1);
       }
       const DrawnPoint& p = points[order[i]];
       out(at[c] + i, p.X, p.E);

@@ -6,6 +6,7 @@
 
 #include "DensityField.h"
 #include "MetropolisRandom.h"
+#include "PrefetchLine.h"
 
 #include <glm/glm.hpp>
 
@@ -154,10 +155,10 @@ public:
     if (this->Field->CellCentred)
     {
       const std::int64_t cell = i + this->CellStride[1] * j + this->CellStride[2] * k;
-      __builtin_prefetch(a + widthA * cell);
+      PrefetchLine(a + widthA * cell);
       if (b)
       {
-        __builtin_prefetch(b + widthB * cell);
+        PrefetchLine(b + widthB * cell);
       }
       return;
     }
@@ -168,12 +169,12 @@ public:
       v + this->PointStride[1] + this->PointStride[2] };
     for (std::int64_t r : rows)
     {
-      __builtin_prefetch(a + widthA * r);
-      __builtin_prefetch(a + widthA * (r + 2) - 1);
+      PrefetchLine(a + widthA * r);
+      PrefetchLine(a + widthA * (r + 2) - 1);
       if (b)
       {
-        __builtin_prefetch(b + widthB * r);
-        __builtin_prefetch(b + widthB * (r + 2) - 1);
+        PrefetchLine(b + widthB * r);
+        PrefetchLine(b + widthB * (r + 2) - 1);
       }
     }
   }
@@ -321,6 +322,24 @@ public:
     VoxelWeights(f.x, f.y, f.z, w);
     DensityField::WeightedKnown(ids, w, c, 8, scalarAt, e); // Evaluate's sums, c from rhoAt
     return true;
+  }
+  /// EvaluateIf at fractions f of cell ijk, the cell given instead of located (the draws by
+  /// blocks, Core/BlockSampler.h): rho's trilinear sum from its corners first, the scalar
+  /// only when threshold < rho. Pre-classified point data with no cell left out
+  /// (DrawsCellsByMass); rhoAt and scalarAt are WithReaders'.
+  template<class RhoAt, class ScalarAt>
+  bool EvaluateInCellIf(const std::int64_t ijk[3],
+    const double f[3],
+    double threshold,
+    RhoAt rhoAt,
+    ScalarAt scalarAt,
+    Evaluation& e) const
+  {
+    std::int64_t ids[8];
+    this->CornerIds(ijk[0], ijk[1], ijk[2], ids);
+    double w[8];
+    VoxelWeights(f[0], f[1], f[2], w);
+    return DensityField::WeightedIf(ids, w, 8, threshold, rhoAt, scalarAt, e);
   }
   /// The indices of `cell` into ijk, for InCellByMass, and start loading what it reads
   /// there: the four rows of two corners in rho and the scalars (one array where they are

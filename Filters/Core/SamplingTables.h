@@ -8,6 +8,7 @@
 #include "AliasTable.h"
 #include "DensityField.h"
 #include "MetropolisRandom.h"
+#include "PrefetchLine.h"
 #include "Threads.h"
 
 #include <glm/glm.hpp>
@@ -73,11 +74,11 @@ public:
   {
     if (this->Wide)
     {
-      __builtin_prefetch(this->WideIds.data() + i);
+      PrefetchLine(this->WideIds.data() + i);
     }
     else
     {
-      __builtin_prefetch(this->NarrowIds.data() + i);
+      PrefetchLine(this->NarrowIds.data() + i);
     }
   }
   bool operator==(const CellIdList& o) const
@@ -230,7 +231,7 @@ struct SamplingTables
   void Prefetch(std::size_t c) const
   {
     this->Cells.Prefetch(c);
-    __builtin_prefetch(this->CellBound.data() + c);
+    PrefetchLine(this->CellBound.data() + c);
   }
 
   /// The weights of entries [first, end) of Cells in the independent draws, into w:
@@ -424,13 +425,13 @@ struct SamplingTables
   void PrefetchIndependentBlock(std::size_t b) const
   {
     const std::size_t first = b * IndependentBlock;
-    __builtin_prefetch(
+    PrefetchLine(
       this->CellMassUp.empty() ? this->CellBound.data() + first : this->CellMassUp.data() + first);
     this->Cells.Prefetch(first);
     if (!this->CellVolume.empty())
     {
-      __builtin_prefetch(this->CellVolume.data() + first);
-      __builtin_prefetch(this->CellVolume.data() + first + IndependentBlock - 1);
+      PrefetchLine(this->CellVolume.data() + first);
+      PrefetchLine(this->CellVolume.data() + first + IndependentBlock - 1);
     }
   }
 

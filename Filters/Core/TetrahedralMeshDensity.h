@@ -10,6 +10,7 @@
 #include "CellQuadrature.h"
 #include "DensityField.h"
 #include "MetropolisRandom.h"
+#include "PrefetchLine.h"
 
 #include <glm/glm.hpp>
 
@@ -101,7 +102,7 @@ public:
     const std::int64_t last = std::min<std::int64_t>(this->BinStart[b + 1], first + 4);
     for (std::int64_t s = first; s < last; ++s)
     {
-      __builtin_prefetch(
+      PrefetchLine(
         &this->Maps[static_cast<std::size_t>(this->BinCells[static_cast<std::size_t>(s)])]);
     }
   }
@@ -127,10 +128,10 @@ public:
   /// Start loading the cell's vertex ids (PointInCell's first reads) and its map.
   void PrefetchCellGeometry(std::int64_t cell) const
   {
-    __builtin_prefetch(this->Tetrahedra + 4 * cell);
+    PrefetchLine(this->Tetrahedra + 4 * cell);
     const char* map = reinterpret_cast<const char*>(&this->Maps[static_cast<std::size_t>(cell)]);
-    __builtin_prefetch(map);
-    __builtin_prefetch(map + sizeof(Affine) - 1);
+    PrefetchLine(map);
+    PrefetchLine(map + sizeof(Affine) - 1);
   }
   /// Then its vertices' coordinates and values (after PrefetchCellGeometry).
   void PrefetchCellData(std::int64_t cell) const
@@ -138,7 +139,7 @@ public:
     const std::int64_t* ids = this->Tetrahedra + 4 * cell;
     for (int v = 0; v < 4; ++v)
     {
-      __builtin_prefetch(this->Points + 3 * ids[v]);
+      PrefetchLine(this->Points + 3 * ids[v]);
       if (this->Field->CellCentred)
       {
         continue;
@@ -300,7 +301,7 @@ public:
   {
     h[0] = cell;
     h[1] = h[2] = 0;
-    __builtin_prefetch(this->Tetrahedra + 4 * cell);
+    PrefetchLine(this->Tetrahedra + 4 * cell);
     this->PrefetchCellData(cell);
   }
 

@@ -16,7 +16,10 @@
 // and of the ratio sampler / loop in the same round.
 //
 //   MetropolisDefaultDraws [--dimension 256] [--points 20000000] [--threads 1,2] [--rounds 5]
-//                          [--jump-interval 30] [--hold-outputs 0]
+//                          [--jump-interval 30] [--hold-outputs 0] [--block-minimum V]
+//
+// --block-minimum sets BlockDrawMinimumVertices (0: the draws by blocks at any size; the
+// default 2^25 keeps a 256^3 volume on the draws by mass).
 //
 // --jump-interval N: the loop jumps with probability 1/N (0: never, a pure random walk,
 // which stays in cache far more).
@@ -107,12 +110,12 @@ std::vector<int> Ints(const std::string& s)
   return out;
 }
 
-
 } // namespace
 
 int main(int argc, char* argv[])
 {
   int dimension = 256, rounds = 5, jumpInterval = 30, holdOutputs = 0;
+  long blockMinimum = -1;
   long points = 20000000;
   std::vector<int> threadCounts = { 1, 2 };
   for (int a = 1; a + 1 < argc; a += 2)
@@ -130,6 +133,8 @@ int main(int argc, char* argv[])
       jumpInterval = std::atoi(value.c_str());
     else if (key == "--hold-outputs")
       holdOutputs = std::atoi(value.c_str());
+    else if (key == "--block-minimum")
+      blockMinimum = std::atol(value.c_str());
     else
     {
       std::fprintf(stderr, "unknown option %s\n", key.c_str());
@@ -162,6 +167,10 @@ int main(int argc, char* argv[])
     sampler->SetTransferFunction(volume.Function);
     sampler->SetNumberOfPoints(points);
     sampler->SetNumberOfThreads(threads);
+    if (blockMinimum >= 0)
+    {
+      sampler->SetBlockDrawMinimumVertices(blockMinimum);
+    }
     double start = Now();
     sampler->Update(); // the set-up, Automatic's pilots and the first draws
     const double first = Now() - start;

@@ -3,7 +3,7 @@
 // in one process and alternating, each round
 //   - one read pass over the array (the memory floor),
 //   - the preview's block pass (BuildPreviewBlocks: the least and largest scalar of each
-//     8^3-cell block, the transfer function's supremum there) and its draws (DrawPreview),
+//     8^3-cell block, the transfer function's supremum there) and its draws (DrawFromBlocks),
 //   - the sampler's first execution with PreviewPoints (the preview, as the GUI gets it;
 //     PreviewMinimumVertices 0, so any size previews), then the refining execution, and a
 //     fresh sampler's first execution without a preview;
@@ -12,7 +12,7 @@
 //   MetropolisPreview [--dimension 512] [--preview 1000000] [--points 10000000]
 //                     [--threads 2] [--rounds 3] [--core-only]
 // Exit status 1 when a preview is not drawn or not refined into the full run.
-#include "PreviewSampler.h"
+#include "BlockSampler.h"
 #include "benchmark_process.h"
 #include "vtkMetropolisPointSampler.h"
 #include "vtkParticleImageAccumulator.h"
@@ -100,8 +100,8 @@ int main(int argc, char** argv)
   const std::int64_t n = image->GetNumberOfPoints();
   double origin[3];
   image->GetPoint(0, origin); // the first point of the extent, which need not start at 0
-  const metropolis::PreviewGrid grid =
-    metropolis::PreviewGrid::Of(image->GetDimensions(), origin, image->GetSpacing());
+  const metropolis::BlockGrid grid =
+    metropolis::BlockGrid::Of(image->GetDimensions(), origin, image->GetSpacing());
   const metropolis::TransferFunction f(
     { { 0.0, 0.0, 0.5, 0.0 }, { 0.2, 0.0, 0.5, 0.0 }, { 0.32, 1.0, 0.5, 0.0 } }, true);
   vtkNew<vtkPiecewiseFunction> function;
@@ -119,14 +119,13 @@ int main(int argc, char** argv)
     (void)sum;
     read.push_back(Now() - t);
     t = Now();
-    const metropolis::PreviewBlocks blocks = metropolis::BuildPreviewBlocks(s, grid, f, threads);
+    const metropolis::SamplingBlocks blocks = metropolis::BuildPreviewBlocks(s, grid, f, threads);
     blocksTime.push_back(Now() - t);
     std::vector<float> xyz(static_cast<std::size_t>(3 * preview));
     t = Now();
-    const metropolis::PreviewResult result = metropolis::DrawPreview(s,
-      grid,
-      f,
+    const metropolis::BlockDrawResult result = metropolis::DrawFromBlocks(grid,
       blocks,
+      metropolis::PreviewCorners<float>{ s, grid, f },
       static_cast<std::uint64_t>(preview),
       7 + r,
       threads,

@@ -5,11 +5,13 @@
 //
 //   MetropolisScale [--dimensions 64,256,512] [--points 4000000] [--threads 1,2]
 //                   [--no-reference] [--stream POINTS:PASSES] [--pairs] [--automatic]
-//                   [--csv FILE]
+//                   [--block-minimum VERTICES] [--csv FILE]
 //
 // The sampler runs its chains (SamplingMethod Metropolis: the reference is a chain);
-// --automatic leaves the default, Automatic, whose pilots and independent alias table (1.5
-// bytes a non-zero cell) then count in the memory.
+// --automatic leaves the default, Automatic: below BlockDrawMinimumVertices its pilots and
+// independent alias table (1.5 bytes a non-zero cell) then count in the memory; at or above
+// it the independent draws by blocks (no cell tables). --block-minimum sets
+// BlockDrawMinimumVertices (9000000000000000000: never by blocks).
 //
 // --pairs makes vertex 0's magnitude NaN (rho 0 there either way), which sends the sampler to
 // its compact layout, (rho, scalar) float pairs, 8 bytes a vertex beside the input, instead
@@ -182,6 +184,7 @@ struct Options
   long StreamPoints = 0, StreamPasses = 0;
   bool Pairs = false;
   bool Automatic = false;
+  long BlockMinimum = -1; ///< BlockDrawMinimumVertices (-1: the sampler's default)
   std::string Csv;
 };
 
@@ -210,6 +213,8 @@ bool ParseOptions(int argc, char* argv[], Options& o)
       o.Pairs = true;
     else if (key == "--automatic")
       o.Automatic = true;
+    else if (key == "--block-minimum" && hasValue)
+      o.BlockMinimum = std::stol(argv[++i]);
     else if (key == "--csv" && hasValue)
       o.Csv = argv[++i];
     else
@@ -423,6 +428,10 @@ bool MeasureSize(long d, const Options& o, std::ostream& table)
   if (!o.Automatic)
   {
     sampler->SetSamplingMethodToMetropolis();
+  }
+  if (o.BlockMinimum >= 0)
+  {
+    sampler->SetBlockDrawMinimumVertices(o.BlockMinimum);
   }
   const SetUpRuns r = MeasureSetUp(sampler, o.Points);
   const double touch = FirstTouch(r.PeakBeyond());

@@ -1,6 +1,6 @@
 // The preview (PreviewPoints): exact independent draws from rho without a set-up, for the
 // first picture of a large image volume.
-//  - Core (PreviewSampler.h): every block's bound is at least rho at each of its vertices
+//  - Core (BlockSampler.h): every block's bound is at least rho at each of its vertices
 //    and is the transfer function's supremum over its scalars; the draws' cell frequencies
 //    follow the exact trilinear masses (chi-square at 1e-5), their mean position within the
 //    cells is the exact one, the mass estimate lies within 4.5 standard errors of the exact
@@ -10,9 +10,10 @@
 //    full run after RefinePreview, bit for bit a fresh sampler's; a kept set-up is reused
 //    without a preview; a new transfer function previews again; inputs it cannot preview
 //    run in full at once.
+#include "BlockTestData.h"
 #include "SamplerTestData.h"
 
-#include "Core/PreviewSampler.h"
+#include "Core/BlockSampler.h"
 #include "CoreTestFields.h"
 #include "vtkMetropolisPointSampler.h"
 #include "vtkParticleImageAccumulator.h"
@@ -41,142 +42,15 @@ namespace
 {
 using coretest::ChiSquare;
 using coretest::ChiSquareBound;
-
-// 21 x 14 x 11 vertices: 20 x 13 x 10 cells, so that the last blocks along every axis are
-// partial (8 + 8 + 4, 8 + 5, 8 + 2 cells).
-struct PreviewField
-{
-  metropolis::PreviewGrid Grid;
-  std::vector<float> S;
-  metropolis::TransferFunction F;
-  PreviewField()
-    : F({ { 0.0, 0.0, 0.5, 0.0 },
-          { 0.3, 0.0, 0.5, 0.0 },
-          { 0.6, 1.0, 0.3, 0.4 },
-          { 1.0, 0.4, 0.5, 0.0 } },
-        true)
-  {
-    const std::int64_t dims[3] = { 21, 14, 11 };
-    for (int a = 0; a < 3; ++a)
-    {
-      this->Grid.Dims[a] = dims[a];
-    }
-    this->Grid.Origin = glm::dvec3(-1.0, 2.0, 0.5);
-    this->Grid.Spacing = glm::dvec3(0.5, 0.25, 1.0);
-    // A smooth field with some noise: the blocks' ranges differ, some reach the function's
-    // peak (0.6) and some do not, and rho is 0 (below 0.3) on part of the grid.
-    metropolis::RandomStream rng(5);
-    this->S.resize(static_cast<std::size_t>(dims[0] * dims[1] * dims[2]));
-    for (std::int64_t k = 0; k < dims[2]; ++k)
-      for (std::int64_t j = 0; j < dims[1]; ++j)
-        for (std::int64_t i = 0; i < dims[0]; ++i)
-        {
-          const double v =
-            0.5 + 0.4 * std::sin(0.3 * i + 0.2 * j) * std::cos(0.25 * k) + 0.08 * rng.Symmetric();
-          this->S[static_cast<std::size_t>(this->Vertex(i, j, k))] = static_cast<float>(v);
-        }
-  }
-  std::int64_t Vertex(std::int64_t i, std::int64_t j, std::int64_t k) const
-  {
-    return i + this->Grid.Dims[0] * (j + this->Grid.Dims[1] * k);
-  }
-  double Rho(std::int64_t v) const
-  {
-    const double s = static_cast<double>(this->S[static_cast<std::size_t>(v)]);
-    return std::isfinite(s) ? this->F(s) : 0.0;
-  }
-  std::int64_t Cells(int a) const { return this->Grid.Dims[a] - 1; }
-  std::size_t CellOf(const glm::dvec3& x) const
-  {
-    std::int64_t c[3];
-    for (int a = 0; a < 3; ++a)
-    {
-      const double t = (x[a] - this->Grid.Origin[a]) / this->Grid.Spacing[a];
-      c[a] = std::min<std::int64_t>(
-        std::max<std::int64_t>(static_cast<std::int64_t>(t), 0), this->Cells(a) - 1);
-    }
-    return static_cast<std::size_t>(c[0] + this->Cells(0) * (c[1] + this->Cells(1) * c[2]));
-  }
-  /// The corners' rho of cell (i, j, k) in vtkVoxel order.
-  void Corners(std::int64_t i, std::int64_t j, std::int64_t k, double c[8]) const
-  {
-    for (int n = 0; n < 8; ++n)
-    {
-      c[n] = this->Rho(this->Vertex(i + (n & 1), j + ((n >> 1) & 1), k + ((n >> 2) & 1)));
-    }
-  }
-  /// Exact masses per cell, and the exact integral of x * rho over the whole grid.
-  std::vector<double> Masses(double& total, double& firstMomentX) const
-  {
-    const double volume = this->Grid.Spacing.x * this->Grid.Spacing.y * this->Grid.Spacing.z;
-    std::vector<double> m;
-    total = 0.0;
-    firstMomentX = 0.0;
-    for (std::int64_t k = 0; k < this->Cells(2); ++k)
-    {
-      for (std::int64_t j = 0; j < this->Cells(1); ++j)
-      {
-        for (std::int64_t i = 0; i < this->Cells(0); ++i)
-        {
-          double c[8];
-          this->Corners(i, j, k, c);
-          double sum = 0.0, fx = 0.0;
-          for (int n = 0; n < 8; ++n)
-          {
-            sum += c[n];
-            // int f w_n over the unit cube: 1/3 (x index 1) or 1/6 (0) along x, 1/2 twice.
-            fx += c[n] * ((n & 1) ? 1.0 / 3.0 : 1.0 / 6.0) * 0.25;
-          }
-          const double mass = volume * sum / 8.0;
-          m.push_back(mass);
-          total += mass;
-          const double x0 = this->Grid.Origin.x + this->Grid.Spacing.x * static_cast<double>(i);
-          firstMomentX += x0 * mass + this->Grid.Spacing.x * volume * fx;
-        }
-      }
-    }
-    return m;
-  }
-};
-
-struct Drawn
-{
-  std::vector<glm::dvec3> X;
-  std::vector<metropolis::Evaluation> E;
-};
-
-Drawn Draw(const PreviewField& field,
-  const metropolis::PreviewBlocks& blocks,
-  std::uint64_t n,
-  std::uint64_t seed,
-  int threads,
-  metropolis::PreviewResult& result)
-{
-  Drawn d;
-  d.X.resize(n);
-  d.E.resize(n);
-  result = metropolis::DrawPreview(field.S.data(),
-    field.Grid,
-    field.F,
-    blocks,
-    n,
-    seed,
-    threads,
-    [&](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation& e)
-    {
-      d.X[i] = x;
-      d.E[i] = e;
-    });
-  return d;
-}
+using namespace blocktest;
 } // namespace
 
 TEST(PreviewCore, EveryBlockBoundsRhoAtItsVerticesWithTheFunctionsSupremum)
 {
-  PreviewField field;
+  BlockField field;
   field.S[static_cast<std::size_t>(field.Vertex(3, 4, 5))] =
     std::numeric_limits<float>::quiet_NaN();
-  const metropolis::PreviewBlocks blocks =
+  const metropolis::SamplingBlocks blocks =
     metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 3);
   ASSERT_TRUE(blocks.Ok());
   EXPECT_EQ(blocks.Count[0], 3);
@@ -217,13 +91,13 @@ TEST(PreviewCore, EveryBlockBoundsRhoAtItsVerticesWithTheFunctionsSupremum)
 // the trilinear interpolation of the corners' rho.
 TEST(PreviewCore, DrawsFollowTheExactDensity)
 {
-  PreviewField field;
+  BlockField field;
   field.S[static_cast<std::size_t>(field.Vertex(10, 6, 4))] =
     std::numeric_limits<float>::quiet_NaN();
-  const metropolis::PreviewBlocks blocks =
+  const metropolis::SamplingBlocks blocks =
     metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 2);
   const std::uint64_t n = 300000;
-  metropolis::PreviewResult result;
+  metropolis::BlockDrawResult result;
   const Drawn d = Draw(field, blocks, n, 11, 2, result);
   ASSERT_TRUE(result.Ok);
   double total = 0.0, momentX = 0.0;
@@ -265,7 +139,7 @@ TEST(PreviewCore, DrawsFollowTheExactDensity)
   const double meanX = sumX / n, varX = sumX2 / n - meanX * meanX;
   EXPECT_NEAR(meanX, momentX / total, 4.5 * std::sqrt(varX / n));
   EXPECT_GE(result.Accepted, n);
-  EXPECT_EQ(result.Candidates % metropolis::PreviewChunk, 0u);
+  EXPECT_EQ(result.Candidates % metropolis::BlockChunk, 0u);
   EXPECT_NEAR(result.Mass, total, 4.5 * result.MassError);
   EXPECT_LT(result.MassError, 0.01 * total);
 }
@@ -273,13 +147,13 @@ TEST(PreviewCore, DrawsFollowTheExactDensity)
 // The preview's points depend on the seed only: 1 and 3 threads give the same points.
 TEST(PreviewCore, TheSameDrawsOnAnyThreadCount)
 {
-  PreviewField field;
-  const metropolis::PreviewBlocks one =
+  BlockField field;
+  const metropolis::SamplingBlocks one =
     metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 1);
-  const metropolis::PreviewBlocks three =
+  const metropolis::SamplingBlocks three =
     metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 3);
   ASSERT_EQ(one.Bound, three.Bound);
-  metropolis::PreviewResult r1, r3;
+  metropolis::BlockDrawResult r1, r3;
   const Drawn a = Draw(field, one, 100000, 3, 1, r1);
   const Drawn b = Draw(field, three, 100000, 3, 3, r3);
   EXPECT_EQ(r1.Mass, r3.Mass);
@@ -294,92 +168,18 @@ TEST(PreviewCore, TheSameDrawsOnAnyThreadCount)
 // rho = 0 everywhere: no table, nothing drawn.
 TEST(PreviewCore, NothingToDrawWhereRhoVanishes)
 {
-  PreviewField field;
+  BlockField field;
   for (float& v : field.S)
   {
     v = 0.1f; // below the function's support
   }
-  const metropolis::PreviewBlocks blocks =
+  const metropolis::SamplingBlocks blocks =
     metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 2);
   EXPECT_FALSE(blocks.Ok());
-  metropolis::PreviewResult result;
+  metropolis::BlockDrawResult result;
   Draw(field, blocks, 10, 1, 2, result);
   EXPECT_FALSE(result.Ok);
 }
-
-namespace
-{
-// A float image of d^3 points with the scalar "s" = a smooth field in [0, 1].
-vtkSmartPointer<vtkImageData> FloatImage(int d)
-{
-  auto image = vtkSmartPointer<vtkImageData>::New();
-  image->SetDimensions(d, d, d);
-  image->SetOrigin(-1.0, 0.0, 2.0);
-  image->SetSpacing(0.5, 0.75, 0.25);
-  vtkNew<vtkFloatArray> s;
-  s->SetName("s");
-  s->SetNumberOfTuples(static_cast<vtkIdType>(d) * d * d);
-  for (int k = 0; k < d; ++k)
-    for (int j = 0; j < d; ++j)
-      for (int i = 0; i < d; ++i)
-      {
-        const double v = 0.5 + 0.5 * std::sin(0.3 * i) * std::cos(0.2 * j + 0.1 * k);
-        s->SetValue(i + d * (j + d * k), static_cast<float>(v));
-      }
-  image->GetPointData()->SetScalars(s);
-  return image;
-}
-
-vtkSmartPointer<vtkPiecewiseFunction> Funnel()
-{
-  auto f = vtkSmartPointer<vtkPiecewiseFunction>::New();
-  f->AddPoint(0.0, 0.0);
-  f->AddPoint(0.4, 0.0);
-  f->AddPoint(0.9, 1.0);
-  return f;
-}
-
-void Configure(vtkMetropolisPointSampler* sampler, vtkDataObject* input)
-{
-  sampler->SetInputData(input);
-  sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "s");
-  sampler->SetTransferFunction(Funnel());
-  sampler->SetNumberOfPoints(40000);
-  sampler->SetSeed(4);
-  sampler->SetNumberOfThreads(2);
-}
-
-double FieldValue(vtkDataObject* data, const char* name)
-{
-  vtkDataArray* a = data->GetFieldData()->GetArray(name);
-  return a ? a->GetTuple1(0) : std::numeric_limits<double>::quiet_NaN();
-}
-
-std::string Method(vtkDataObject* data)
-{
-  auto* a = vtkStringArray::SafeDownCast(data->GetFieldData()->GetAbstractArray("SamplingMethod"));
-  return a ? a->GetValue(0) : "";
-}
-
-bool SamePoints(vtkPolyData* a, vtkPolyData* b)
-{
-  if (a->GetNumberOfPoints() != b->GetNumberOfPoints())
-  {
-    return false;
-  }
-  for (vtkIdType i = 0; i < a->GetNumberOfPoints(); ++i)
-  {
-    double x[3], y[3];
-    a->GetPoint(i, x);
-    b->GetPoint(i, y);
-    if (x[0] != y[0] || x[1] != y[1] || x[2] != y[2])
-    {
-      return false;
-    }
-  }
-  return true;
-}
-} // namespace
 
 // A preview, then the full run after RefinePreview, equal to a fresh sampler's; a kept
 // set-up is reused without one; a new transfer function previews again.

@@ -432,7 +432,8 @@ SAMPLER_GROUPS = {
     'Sampling': ['NumberOfPoints', 'Seed', 'SamplingMethod', 'ProposalRules', 'StepLength',
                  'JumpInterval', 'BurnIn', 'NumberOfChains'],
     'Output': ['OutputPointsPrecision', 'GenerateVertices', 'GenerateNormals'],
-    'Performance': ['NumberOfThreads', 'UseImageFastPath', 'UseTetrahedralFastPath'],
+    'Performance': ['NumberOfThreads', 'UseImageFastPath', 'UseTetrahedralFastPath',
+                    'BlockDrawMinimumVertices'],
 }
 ACCUMULATOR_GROUPS = {
     'Model': ['RenderingModel', 'AttenuationA', 'UseColors', 'Shade', 'Ambient', 'Diffuse',

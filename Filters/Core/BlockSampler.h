@@ -1,0 +1,631 @@
+// Exact independent draws from a large image volume's rho by blocks of cells, without any
+// per-cell table: the preview (a few points before the set-up exists) and the full run's
+// independent draws on large images (vtkMetropolisPointSampler::BlockDrawMinimumVertices).
+//
+// The cells are grouped in blocks of BlockCells^3. Each block has a bound of rho on it; a
+// candidate is a block drawn with probability bound x volume (an alias table), a point
+// uniform in it, accepted with probability rho / bound. Accepted points are exact
+// independent draws from rho, whatever the bounds (as long as they bound): the bounds
+// only set the acceptance. Two sources of bounds and rho:
+//  - the preview (BuildPreviewBlocks, PreviewCorners): one pass over the scalars, read in
+//    place, takes the least and largest scalar of each block; the transfer function's
+//    supremum over that range (TransferFunction::Maximum) bounds rho on the block, since
+//    rho there interpolates the transfer function's values at the block's vertices
+//    (pre-classified point data); rho at a candidate comes from its eight corners' scalars
+//    through the transfer function (no stored rho);
+//  - the full run (BuildRhoBlocks): rho's floats at the vertices (port 1's Density) give
+//    each block's largest vertex value (rho is trilinear in a cell, so it is largest at a
+//    corner: the tightest bound) and its exact mass in the same pass; the candidates are
+//    evaluated by the density itself (RegularGridDensity::EvaluateInCellIf).
+// The preview's error is statistical and known (the pixel counts' Poisson-like noise;
+// Docs/Sampler.md, Preview); its candidates' acceptance gives an unbiased estimate of the
+// total mass (the X-ray picture's scale) with its standard error.
+#ifndef MetropolisBlockSampler_h
+#define MetropolisBlockSampler_h
+
+#include "AliasTable.h"
+#include "DensityField.h"
+#include "MetropolisRandom.h"
+#include "PrefetchLine.h"
+#include "RegularGridDensity.h"
+#include "Threads.h"
+#include "TransferFunction.h"
+
+#include <glm/glm.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <vector>
+
+namespace metropolis
+{
+
+/// Cells along each edge of a block.
+constexpr std::int64_t BlockCells = 8;
+/// Candidates in one chunk of the draws: each chunk has its own stream, and the
+/// accepted points are taken in chunk order, so the output depends on neither the thread
+/// count nor how far past the last needed chunk the threads ran.
+constexpr std::uint64_t BlockChunk = 16384;
+
+/// An axis-aligned grid of point scalars: dims vertices, the first at origin.
+struct BlockGrid
+{
+  std::int64_t Dims[3] = { 0, 0, 0 };
+  glm::dvec3 Origin{ 0.0 };
+  glm::dvec3 Spacing{ 1.0 };
+  /// The grid of an image's point counts, first point and spacing.
+  static BlockGrid Of(const int dims[3], const double origin[3], const double spacing[3])
+  {
+    BlockGrid g;
+    for (int a = 0; a < 3; ++a)
+    {
+      g.Dims[a] = dims[a];
+      g.Origin[a] = origin[a];
+      g.Spacing[a] = spacing[a];
+    }
+    return g;
+  }
+};
+
+/// The blocks' bounds of rho and the table that draws a block by bound x volume.
+struct SamplingBlocks
+{
+  std::int64_t Count[3] = { 0, 0, 0 }; ///< blocks along each axis
+  std::vector<double> Bound;           ///< per block (x fastest): rho <= Bound there
+  AliasTable Table;                    ///< over the blocks, weights Bound x volume
+  double Weight = 0.0;                 ///< the sum of those weights (world units)
+  /// The exact integral of rho (BuildRhoBlocks: the sum of the blocks' cell masses); the
+  /// preview's blocks have none (-1: it is estimated from the acceptance).
+  double Mass = -1.0;
+  /// False when no block has a positive bound (rho is zero everywhere, or the blocks'
+  /// weights are not finite).
+  bool Ok() const { return !this->Table.Empty(); }
+  /// Block b's first cell and its cells along each axis.
+  void Cells(const BlockGrid& g, std::size_t b, std::int64_t first[3], std::int64_t n[3]) const
+  {
+    const std::int64_t bx = static_cast<std::int64_t>(b) % this->Count[0];
+    const std::int64_t rest = static_cast<std::int64_t>(b) / this->Count[0];
+    const std::int64_t index[3] = { bx, rest % this->Count[1], rest / this->Count[1] };
+    for (int a = 0; a < 3; ++a)
+    {
+      first[a] = index[a] * BlockCells;
+      n[a] = std::min(BlockCells, g.Dims[a] - 1 - first[a]);
+    }
+  }
+};
+
+/// lo[i], hi[i]: the least and largest scalar at x index i over the vertex rows j0..j1 of
+/// the planes k0..k1 (elementwise, in memory order; written so that NaN changes neither).
+template<class T>
+void ColumnRanges(const T* s,
+  const BlockGrid& g,
+  std::int64_t j0,
+  std::int64_t j1,
+  std::int64_t k0,
+  std::int64_t k1,
+  std::vector<T>& lo,
+  std::vector<T>& hi)
+{
+  const std::int64_t nx = g.Dims[0], ny = g.Dims[1];
+  std::fill(lo.begin(),
+    lo.end(),
+    std::numeric_limits<T>::has_infinity ? std::numeric_limits<T>::infinity()
+                                         : std::numeric_limits<T>::max());
+  std::fill(hi.begin(),
+    hi.end(),
+    std::numeric_limits<T>::has_infinity ? -std::numeric_limits<T>::infinity()
+                                         : std::numeric_limits<T>::lowest());
+  for (std::int64_t k = k0; k <= k1; ++k)
+  {
+    for (std::int64_t j = j0; j <= j1; ++j)
+    {
+      const T* row = s + nx * (j + ny * k);
+      for (std::int64_t i = 0; i < nx; ++i)
+      {
+        const T v = row[i];
+        // Written so that NaN changes neither.
+        lo[i] = v < lo[i] ? v : lo[i];
+        hi[i] = v > hi[i] ? v : hi[i];
+      }
+    }
+  }
+}
+
+namespace detail
+{
+/// The vertex rows j0..j1 of the planes k0..k1 that a row of blocks (., by, bz) spans.
+struct BlockRow
+{
+  std::int64_t J0, J1, K0, K1;
+};
+
+/// blocks.Count for g; false when an axis has fewer than two vertices (no cells).
+inline bool CountBlocks(const BlockGrid& g, SamplingBlocks& blocks)
+{
+  for (int a = 0; a < 3; ++a)
+  {
+    if (g.Dims[a] < 2)
+    {
+      return false;
+    }
+    blocks.Count[a] = (g.Dims[a] - 2) / BlockCells + 1;
+  }
+  return true;
+}
+
+/// Row r (= by + Count[1] bz) of blocks.
+inline BlockRow RowOf(const BlockGrid& g, const SamplingBlocks& blocks, std::int64_t r)
+{
+  const std::int64_t by = r % blocks.Count[1], bz = r / blocks.Count[1];
+  BlockRow row;
+  row.J0 = by * BlockCells;
+  row.K0 = bz * BlockCells;
+  row.J1 = std::min(row.J0 + BlockCells, g.Dims[1] - 1);
+  row.K1 = std::min(row.K0 + BlockCells, g.Dims[2] - 1);
+  return row;
+}
+
+/// The blocks' alias table from their weights (bound x volume), and their sum.
+inline void FinishBlocks(SamplingBlocks& blocks, const std::vector<double>& weights)
+{
+  double sum = 0.0;
+  for (double w : weights)
+  {
+    sum += w;
+  }
+  if (sum > 0.0 && std::isfinite(sum) && blocks.Table.Build(weights))
+  {
+    blocks.Weight = sum;
+  }
+}
+
+/// visit(r, row, scratch) for every row of blocks, on `threads` threads, each thread with
+/// its own Scratch(g.Dims[0]).
+template<class Scratch, class Visit>
+void ForEachBlockRow(const BlockGrid& g, const SamplingBlocks& blocks, int threads, Visit&& visit)
+{
+  const std::int64_t rows = blocks.Count[1] * blocks.Count[2];
+#pragma omp parallel num_threads(ResolveThreads(threads))
+  {
+    Scratch scratch(static_cast<std::size_t>(g.Dims[0]));
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t r = 0; r < rows; ++r)
+    {
+      visit(r, RowOf(g, blocks, r), scratch);
+    }
+  }
+}
+} // namespace detail
+
+/// The blocks of g's cells with rho's bound on each, from the scalars s (vertex i + nx (j +
+/// ny k)), on `threads` threads. A non-finite scalar counts as rho 0 at its vertex (as in
+/// the set-up): NaN takes no part in the range, and an infinite scalar only widens it (a
+/// looser bound, never a wrong one).
+template<class T>
+SamplingBlocks BuildPreviewBlocks(const T* s,
+  const BlockGrid& g,
+  const TransferFunction& f,
+  int threads)
+{
+  SamplingBlocks blocks;
+  if (!detail::CountBlocks(g, blocks))
+  {
+    return blocks;
+  }
+  const std::int64_t nx = g.Dims[0];
+  const std::size_t total =
+    static_cast<std::size_t>(blocks.Count[0] * blocks.Count[1] * blocks.Count[2]);
+  blocks.Bound.assign(total, 0.0);
+  std::vector<double> weights(total, 0.0);
+  const double cellVolume = g.Spacing.x * g.Spacing.y * g.Spacing.z;
+  struct Ranges
+  {
+    explicit Ranges(std::size_t n)
+      : Lo(n)
+      , Hi(n)
+    {
+    }
+    std::vector<T> Lo, Hi;
+  };
+  detail::ForEachBlockRow<Ranges>(g,
+    blocks,
+    threads,
+    [&](std::int64_t r, const detail::BlockRow& row, Ranges& ranges)
+    {
+      // Each x's least and largest scalar over the row's vertex rows, then each block's
+      // over its columns.
+      ColumnRanges(s, g, row.J0, row.J1, row.K0, row.K1, ranges.Lo, ranges.Hi);
+      const double volumeRow =
+        cellVolume * static_cast<double>((row.J1 - row.J0) * (row.K1 - row.K0));
+      for (std::int64_t bx = 0; bx < blocks.Count[0]; ++bx)
+      {
+        const std::int64_t i0 = bx * BlockCells;
+        const std::int64_t i1 = std::min(i0 + BlockCells, nx - 1);
+        double a = static_cast<double>(ranges.Lo[i0]), b = static_cast<double>(ranges.Hi[i0]);
+        for (std::int64_t i = i0 + 1; i <= i1; ++i)
+        {
+          a = std::min(a, static_cast<double>(ranges.Lo[i]));
+          b = std::max(b, static_cast<double>(ranges.Hi[i]));
+        }
+        const std::size_t block = static_cast<std::size_t>(bx + blocks.Count[0] * r);
+        const double bound = a <= b ? f.Maximum(a, b) : 0.0; // a > b: no finite scalar
+        blocks.Bound[block] = bound > 0.0 ? bound : 0.0;
+        weights[block] = blocks.Bound[block] * volumeRow * static_cast<double>(i1 - i0);
+      }
+    });
+  detail::FinishBlocks(blocks, weights);
+  return blocks;
+}
+
+/// The blocks of g's cells from rho's values at the vertices (rho[i + nx (j + ny k)], finite
+/// and >= 0, as pre-classification writes them; rho trilinear in each cell), on `threads`
+/// threads: each block's bound is its largest vertex value, and its mass the exact
+/// integral of rho over its cells, the sum over its vertices of rho x (cells of the block
+/// sharing the vertex) x cell volume / 8 (each cell's mass is its volume times the mean of
+/// its corners). Mass is the blocks' masses summed in block order.
+inline SamplingBlocks BuildRhoBlocks(const float* rho, const BlockGrid& g, int threads)
+{
+  SamplingBlocks blocks;
+  if (!detail::CountBlocks(g, blocks))
+  {
+    return blocks;
+  }
+  const std::int64_t nx = g.Dims[0], ny = g.Dims[1];
+  const std::size_t total =
+    static_cast<std::size_t>(blocks.Count[0] * blocks.Count[1] * blocks.Count[2]);
+  blocks.Bound.assign(total, 0.0);
+  std::vector<double> weights(total, 0.0), masses(total, 0.0);
+  const double cellVolume = g.Spacing.x * g.Spacing.y * g.Spacing.z;
+  struct Columns
+  {
+    explicit Columns(std::size_t n)
+      : Max(n)
+      , Sum(n)
+    {
+    }
+    std::vector<float> Max;
+    std::vector<double> Sum; ///< over the row's vertices, each times its cells in y and z
+  };
+  detail::ForEachBlockRow<Columns>(g,
+    blocks,
+    threads,
+    [&](std::int64_t r, const detail::BlockRow& row, Columns& columns)
+    {
+      std::fill(columns.Max.begin(), columns.Max.end(), 0.0f);
+      std::fill(columns.Sum.begin(), columns.Sum.end(), 0.0);
+      for (std::int64_t k = row.K0; k <= row.K1; ++k)
+      {
+        const double wz = (k == row.K0 || k == row.K1) ? 1.0 : 2.0;
+        for (std::int64_t j = row.J0; j <= row.J1; ++j)
+        {
+          const double w = wz * ((j == row.J0 || j == row.J1) ? 1.0 : 2.0);
+          const float* v = rho + nx * (j + ny * k);
+          for (std::int64_t i = 0; i < nx; ++i)
+          {
+            columns.Max[i] = std::max(columns.Max[i], v[i]);
+            columns.Sum[i] += w * static_cast<double>(v[i]);
+          }
+        }
+      }
+      const double volumeRow =
+        cellVolume * static_cast<double>((row.J1 - row.J0) * (row.K1 - row.K0));
+      for (std::int64_t bx = 0; bx < blocks.Count[0]; ++bx)
+      {
+        const std::int64_t i0 = bx * BlockCells;
+        const std::int64_t i1 = std::min(i0 + BlockCells, nx - 1);
+        float bound = columns.Max[i0];
+        double sum = columns.Sum[i0] + columns.Sum[i1];
+        for (std::int64_t i = i0 + 1; i < i1; ++i)
+        {
+          bound = std::max(bound, columns.Max[i]);
+          sum += 2.0 * columns.Sum[i];
+        }
+        bound = std::max(bound, columns.Max[i1]);
+        const std::size_t block = static_cast<std::size_t>(bx + blocks.Count[0] * r);
+        const double blockVolume = volumeRow * static_cast<double>(i1 - i0);
+        blocks.Bound[block] = static_cast<double>(bound);
+        weights[block] = blocks.Bound[block] * blockVolume;
+        masses[block] = sum * cellVolume / 8.0;
+      }
+    });
+  detail::FinishBlocks(blocks, weights);
+  double mass = 0.0;
+  for (double m : masses)
+  {
+    mass += m;
+  }
+  blocks.Mass = mass;
+  return blocks;
+}
+
+/// What the preview's draws report.
+struct BlockDrawResult
+{
+  bool Ok = false;              ///< the points were drawn (false: aborted, or rho ~ 0)
+  std::uint64_t Candidates = 0; ///< in the chunks up to the one that completed the points
+  std::uint64_t Accepted = 0;   ///< of those (at least the points asked for)
+  /// The total mass estimated from the acceptance (Weight x Accepted / Candidates) and its
+  /// standard error (binomial).
+  double Mass = 0.0;
+  double MassError = 0.0;
+};
+
+/// rho and the scalar at fractions (fx, fy, fz) of cell (i, j, k) of g: the trilinear
+/// interpolation of the transfer function's values at its corners (a non-finite scalar
+/// gives rho 0 and scalar 0 at its vertex, as the set-up's layouts do).
+template<class T>
+Evaluation PreviewEvaluate(const T* s,
+  const BlockGrid& g,
+  const TransferFunction& f,
+  const std::int64_t cell[3],
+  const double fraction[3])
+{
+  const std::int64_t nx = g.Dims[0], sy = nx, sz = nx * g.Dims[1];
+  const std::int64_t v = cell[0] + sy * cell[1] + sz * cell[2];
+  const std::int64_t ids[8] = {
+    v, v + 1, v + sy, v + 1 + sy, v + sz, v + 1 + sz, v + sy + sz, v + 1 + sy + sz
+  };
+  double w[8];
+  VoxelWeights(fraction[0], fraction[1], fraction[2], w);
+  Evaluation e;
+  double rho = 0.0, scalar = 0.0;
+  for (int n = 0; n < 8; ++n)
+  {
+    const double value = static_cast<double>(s[ids[n]]);
+    if (std::isfinite(value))
+    {
+      rho += w[n] * f(value);
+      scalar += w[n] * value;
+    }
+  }
+  e.Density = rho > 0.0 ? rho : 0.0;
+  e.Scalar = scalar;
+  return e;
+}
+
+/// A chunk of the preview's draws: its candidates and the accepted ones among them.
+struct BlockChunkDraws
+{
+  std::vector<glm::dvec3> X;
+  std::vector<Evaluation> E;
+  std::uint64_t Candidates = 0;
+};
+
+/// The preview's candidates: rho and the scalar from the eight corners' scalars s through
+/// the transfer function f (PreviewEvaluate).
+template<class T>
+struct PreviewCorners
+{
+  const T* S;
+  const BlockGrid& G;
+  const TransferFunction& F;
+  /// Start loading cell's eight corners.
+  void Prefetch(const std::int64_t cell[3]) const
+  {
+    const std::int64_t sy = this->G.Dims[0], sz = this->G.Dims[0] * this->G.Dims[1];
+    const T* corner = this->S + cell[0] + sy * cell[1] + sz * cell[2];
+    PrefetchLine(corner);
+    PrefetchLine(corner + 1);
+    PrefetchLine(corner + sy);
+    PrefetchLine(corner + sy + 1);
+    PrefetchLine(corner + sz);
+    PrefetchLine(corner + sz + 1);
+    PrefetchLine(corner + sz + sy);
+    PrefetchLine(corner + sz + sy + 1);
+  }
+  /// Whether the candidate at fraction of cell is accepted (threshold < rho), with rho and
+  /// the scalar there in e.
+  bool Accept(const std::int64_t cell[3],
+    const double fraction[3],
+    double threshold,
+    Evaluation& e) const
+  {
+    e = PreviewEvaluate(this->S, this->G, this->F, cell, fraction);
+    return threshold < e.Density;
+  }
+};
+
+/// The full run's candidates: evaluated by the density itself (a RegularGridDensity's
+/// EvaluateInCellIf, with its pre-classified readers rhoAt and scalarAt).
+template<class Density, class RhoAt, class ScalarAt>
+struct DensityCorners
+{
+  const Density& D;
+  RhoAt RhoReader;
+  ScalarAt ScalarReader;
+  /// Start loading cell's corners in rho and the scalars.
+  void Prefetch(const std::int64_t cell[3]) const
+  {
+    this->D.PrefetchValues(cell[0], cell[1], cell[2]);
+  }
+  bool Accept(const std::int64_t cell[3],
+    const double fraction[3],
+    double threshold,
+    Evaluation& e) const
+  {
+    return this->D.EvaluateInCellIf(
+      cell, fraction, threshold, this->RhoReader, this->ScalarReader, e);
+  }
+};
+
+/// BlockChunk candidates from RandomStream(key) into c (DrawFromBlocks' step 1); corners
+/// evaluates them (PreviewCorners, or the full run's DensityCorners). Each candidate takes,
+/// in this order, the alias table's column and coin, three uniform fractions of its block's
+/// box and u (accepted when u x bound < rho).
+template<class Corners>
+void DrawBlockChunk(const BlockGrid& g,
+  const SamplingBlocks& blocks,
+  const Corners& corners,
+  std::uint64_t key,
+  BlockChunkDraws& c)
+{
+  RandomStream rng(key);
+  c.X.clear();
+  c.E.clear();
+  // A pipeline of batches, since the table's entries and the corners lie anywhere in
+  // memory far larger than the caches: batch k + 2 draws its numbers and loads its table
+  // columns, batch k + 1 resolves its blocks and cells and loads their bounds and corners,
+  // batch k is evaluated.
+  constexpr std::uint64_t Batch = 32, Batches = BlockChunk / Batch;
+  struct Candidate
+  {
+    std::size_t Column, Block;
+    double Coin, R[3], U;
+    std::int64_t Cell[3];
+    double Fraction[3];
+  };
+  Candidate ring[3][Batch];
+  auto numbers = [&](Candidate* batch)
+  {
+    for (std::uint64_t q = 0; q < Batch; ++q)
+    {
+      Candidate& d = batch[q];
+      d.Column = blocks.Table.Column(rng, d.Coin);
+      for (double& r : d.R)
+      {
+        r = rng.Uniform();
+      }
+      d.U = rng.Uniform();
+      blocks.Table.Prefetch(d.Column);
+    }
+  };
+  auto cells = [&](Candidate* batch)
+  {
+    for (std::uint64_t q = 0; q < Batch; ++q)
+    {
+      Candidate& d = batch[q];
+      d.Block = blocks.Table.Resolve(d.Column, d.Coin);
+      std::int64_t first[3], n[3];
+      blocks.Cells(g, d.Block, first, n);
+      for (int a = 0; a < 3; ++a)
+      {
+        const double t = d.R[a] * static_cast<double>(n[a]);
+        const std::int64_t i = std::min(static_cast<std::int64_t>(t), n[a] - 1);
+        d.Cell[a] = first[a] + i;
+        d.Fraction[a] = t - static_cast<double>(i);
+      }
+      PrefetchLine(blocks.Bound.data() + d.Block);
+      corners.Prefetch(d.Cell);
+    }
+  };
+  auto evaluate = [&](const Candidate* batch)
+  {
+    for (std::uint64_t q = 0; q < Batch; ++q)
+    {
+      const Candidate& d = batch[q];
+      Evaluation e;
+      if (corners.Accept(d.Cell, d.Fraction, d.U * blocks.Bound[d.Block], e))
+      {
+        c.X.push_back(
+          g.Origin + g.Spacing * glm::dvec3(static_cast<double>(d.Cell[0]) + d.Fraction[0],
+                                   static_cast<double>(d.Cell[1]) + d.Fraction[1],
+                                   static_cast<double>(d.Cell[2]) + d.Fraction[2]));
+        c.E.push_back(e);
+      }
+    }
+  };
+  for (std::uint64_t k = 0; k < Batches + 2; ++k)
+  {
+    if (k < Batches)
+    {
+      numbers(ring[k % 3]);
+    }
+    if (k >= 1 && k - 1 < Batches)
+    {
+      cells(ring[(k - 1) % 3]);
+    }
+    if (k >= 2)
+    {
+      evaluate(ring[(k - 2) % 3]);
+    }
+  }
+  c.Candidates = BlockChunk;
+}
+
+/// n exact independent draws from rho on g (BuildPreviewBlocks' or BuildRhoBlocks' blocks,
+/// candidates evaluated by corners: DrawBlockChunk), written as out(i, x, e) for i in
+/// [0, n) (x in world coordinates, e = rho and the scalar there).
+/// Chunk c of BlockChunk candidates draws from RandomStream(SplitMixAt(seed, c)): per
+/// candidate the block (AliasTable::Sample), three uniform fractions of the block's box, and
+/// u, accepted when u x bound < rho. The accepted points, in chunk order, are the output:
+/// the same for any thread count (out is called from several threads, each i once).
+/// progress(fraction) returning false stops the draws
+/// (Ok false).
+template<class Corners, class Out>
+BlockDrawResult DrawFromBlocks(const BlockGrid& g,
+  const SamplingBlocks& blocks,
+  const Corners& corners,
+  std::uint64_t n,
+  std::uint64_t seed,
+  int threads,
+  Out&& out,
+  const std::function<bool(double)>& progress = nullptr)
+{
+  BlockDrawResult result;
+  if (!blocks.Ok())
+  {
+    return result;
+  }
+  const int team = ResolveThreads(threads);
+  // Chunks in waves of a few per thread; each keeps its accepted points until they are
+  // written in chunk order.
+  const std::size_t wave = static_cast<std::size_t>(4 * team);
+  std::vector<BlockChunkDraws> chunks(wave);
+  std::vector<std::uint64_t> start(wave), take(wave);
+  std::uint64_t written = 0, chunk = 0, emptyRun = 0;
+  while (written < n)
+  {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(team)
+    for (std::int64_t w = 0; w < static_cast<std::int64_t>(wave); ++w)
+    {
+      DrawBlockChunk(g,
+        blocks,
+        corners,
+        SplitMixAt(seed, chunk + static_cast<std::uint64_t>(w)),
+        chunks[static_cast<std::size_t>(w)]);
+    }
+    // Each chunk's place in the output, in chunk order; then the chunks' points written
+    // there on all threads.
+    std::size_t used = 0;
+    for (std::size_t w = 0; w < wave && written < n; ++w)
+    {
+      const BlockChunkDraws& c = chunks[w];
+      result.Candidates += c.Candidates;
+      result.Accepted += c.X.size();
+      start[w] = written;
+      take[w] = std::min<std::uint64_t>(c.X.size(), n - written);
+      written += take[w];
+      used = w + 1;
+      emptyRun = c.X.empty() ? emptyRun + c.Candidates : 0;
+    }
+#pragma omp parallel for schedule(dynamic, 1) num_threads(team)
+    for (std::int64_t w = 0; w < static_cast<std::int64_t>(used); ++w)
+    {
+      const BlockChunkDraws& c = chunks[static_cast<std::size_t>(w)];
+      const std::uint64_t first = start[static_cast<std::size_t>(w)];
+      for (std::uint64_t i = 0; i < take[static_cast<std::size_t>(w)]; ++i)
+      {
+        out(first + i, c.X[i], c.E[i]);
+      }
+    }
+    chunk += wave;
+    if (emptyRun > (std::uint64_t(1) << 26) || (progress && !progress(double(written) / n)))
+    {
+      return result; // rho is numerically zero on the candidates, or stopped
+    }
+  }
+  const double p = static_cast<double>(result.Accepted) / static_cast<double>(result.Candidates);
+  result.Mass = blocks.Weight * p;
+  result.MassError =
+    blocks.Weight * std::sqrt(p * (1.0 - p) / static_cast<double>(result.Candidates));
+  result.Ok = true;
+  return result;
+}
+
+} // namespace metropolis
+
+#endif

@@ -1,0 +1,49 @@
+// The independent draws by blocks of vtkMetropolisPointSampler (BlockDrawMinimumVertices):
+// on a large image volume, SamplingMethod Independent and Automatic draw exact independent
+// points from rho by blocks of cells (Core/BlockSampler.h) instead of by each cell's mass,
+// so that no cell table is built: the set-up is rho's floats (port 1's Density) and one
+// pass over them for the blocks' bounds and exact masses.
+#ifndef MetropolisSamplerBlocks_h
+#define MetropolisSamplerBlocks_h
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+namespace metropolis
+{
+struct SamplingBlocks;
+namespace sampler
+{
+
+struct LeafRun;
+struct PassReport;
+struct SamplerExecution;
+
+/// Why the leaf does not draw by blocks in this execution ("": it does). It does when the
+/// method is Independent or Automatic and the leaf is the execution's only one, serial and
+/// in one pass, an axis-aligned image of at least BlockDrawMinimumVertices vertices on the
+/// image fast path, pre-classified point data (port 1's Density floats at the vertices),
+/// without ghost or blanked cells, normals or the paper's rules.
+std::string BlockRefusal(const SamplerExecution& e, const LeafRun& leaf);
+
+/// The leaf's blocks, built from its set-up's rho floats on the first call and kept with
+/// the set-up.
+const metropolis::SamplingBlocks& LeafBlocks(const SamplerExecution& e, const LeafRun& leaf);
+
+/// The leaf's `points` points by blocks from seed into new (or kept) arrays, and what was
+/// measured into report (Mass the blocks' exact mass, AcceptanceRate the candidates',
+/// Independent and ByBlocks set). False on an abort (progress returned false) or when the
+/// points do not fit in memory (with an error).
+bool RunBlockPass(const SamplerExecution& e,
+  const LeafRun& leaf,
+  std::uint64_t points,
+  std::uint64_t seed,
+  const double bounds[6],
+  const std::function<bool(double)>& progress,
+  PassReport& report);
+
+} // namespace sampler
+} // namespace metropolis
+
+#endif
