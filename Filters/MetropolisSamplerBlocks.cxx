@@ -151,7 +151,6 @@ bool RunBlockPass(const SamplerExecution& e,
   }
   const std::vector<std::uint64_t> one{ 0, points };
   report.Ran = true;
-  report.Mass = blocks.Mass;
   report.AcceptanceRate =
     static_cast<double>(result.Accepted) / static_cast<double>(result.Candidates);
   report.EffectiveSampleSize = metropolis::EffectiveSampleSize(

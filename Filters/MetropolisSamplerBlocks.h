@@ -32,8 +32,8 @@ std::string BlockRefusal(const SamplerExecution& e, const LeafRun& leaf);
 const metropolis::SamplingBlocks& LeafBlocks(const SamplerExecution& e, const LeafRun& leaf);
 
 /// The leaf's `points` points by blocks from seed into new (or kept) arrays, and what was
-/// measured into report (Mass the blocks' exact mass, AcceptanceRate the candidates',
-/// Independent and ByBlocks set). False on an abort (progress returned false) or when the
+/// measured into report (AcceptanceRate the candidates', Independent and ByBlocks set; the
+/// caller sets Mass, the leaf's: the blocks' exact mass). False on an abort (progress returned false) or when the
 /// points do not fit in memory (with an error).
 bool RunBlockPass(const SamplerExecution& e,
   const LeafRun& leaf,

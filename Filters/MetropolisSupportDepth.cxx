@@ -109,7 +109,7 @@ std::optional<ColumnWalk> ColumnWalkOf(vtkImageData* image, const ImagePlane& pl
 
 // The depth where the column starting at cell `base` first meets the support, seen from
 // the viewer's side: the face of that cell turned towards the viewer. -inf when it misses.
-double ColumnEntry(const ColumnWalk& w, const CellFlags& mask, std::int64_t base)
+double ColumnEntry(const ColumnWalk& w, const CellBits& mask, std::int64_t base)
 {
   const int a = w.A;
   const double* origin = w.Origin;
@@ -130,7 +130,7 @@ double ColumnEntry(const ColumnWalk& w, const CellFlags& mask, std::int64_t base
 // one on a face).
 double ColumnsDepth(const ColumnWalk& w,
   const ImagePlane& plane,
-  const CellFlags& mask,
+  const CellBits& mask,
   std::int64_t p)
 {
   const std::int64_t width = plane.Width;
@@ -152,7 +152,7 @@ double ColumnsDepth(const ColumnWalk& w,
 // Image data seen along one of its axes: walk the cell columns. None when not applicable.
 std::optional<std::vector<double>> ImageDepth(vtkDataSet* source,
   const ImagePlane& plane,
-  const CellFlags& mask,
+  const CellBits& mask,
   int threads)
 {
   vtkImageData* image = AxisAlignedImage(source);
@@ -313,7 +313,7 @@ void BuildCellStructures(vtkDataSet* source)
 template<class MakeKind>
 std::vector<double> RasteriseDepth(vtkDataSet* source,
   const ImagePlane& plane,
-  const CellFlags& mask,
+  const CellBits& mask,
   int threads,
   MakeKind&& makeKind)
 {
@@ -460,7 +460,7 @@ struct BoxKind
 // is entered, on any line through it, where the line leaves that neighbour or later
 // (closed cells), so it never holds the largest depth: only the others are rasterised.
 // The same z_max; on a solid volume a shell of cells instead of all of them.
-CellFlags FrontShell(const CellFlags& mask, const int dims[3], const ImagePlane& plane, int threads)
+CellBits FrontShell(const CellBits& mask, const int dims[3], const ImagePlane& plane, int threads)
 {
   const std::int64_t n[3] = { dims[0] - 1, dims[1] - 1, dims[2] - 1 };
   const std::int64_t stride[3] = { 1, n[0], n[0] * n[1] };
@@ -469,32 +469,39 @@ CellFlags FrontShell(const CellFlags& mask, const int dims[3], const ImagePlane&
   {
     step[a] = plane.Direction[a] < 0.0 ? 1 : (plane.Direction[a] > 0.0 ? -1 : 0);
   }
-  CellFlags shell(mask.size(), 0);
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (std::int64_t k = 0; k < n[2]; ++k)
+  CellBits shell(mask.size(), threads);
+#pragma omp parallel num_threads(threads)
   {
-    for (std::int64_t j = 0; j < n[1]; ++j)
+    std::vector<unsigned char> flags(static_cast<std::size_t>(n[0]));
+#pragma omp for schedule(static)
+    for (std::int64_t k = 0; k < n[2]; ++k)
     {
-      for (std::int64_t i = 0; i < n[0]; ++i)
+      for (std::int64_t j = 0; j < n[1]; ++j)
       {
-        const std::int64_t c = i + stride[1] * j + stride[2] * k;
-        if (!mask[static_cast<std::size_t>(c)])
+        for (std::int64_t i = 0; i < n[0]; ++i)
         {
-          continue;
-        }
-        const std::int64_t ijk[3] = { i, j, k };
-        bool front = false;
-        for (int a = 0; a < 3 && !front; ++a)
-        {
-          if (step[a] == 0)
+          const std::int64_t c = i + stride[1] * j + stride[2] * k;
+          flags[static_cast<std::size_t>(i)] = 0;
+          if (!mask[static_cast<std::size_t>(c)])
           {
-            continue; // faces along the line: no line enters through them
+            continue;
           }
-          const std::int64_t next = ijk[a] + step[a];
-          front =
-            next < 0 || next >= n[a] || !mask[static_cast<std::size_t>(c + step[a] * stride[a])];
+          const std::int64_t ijk[3] = { i, j, k };
+          bool front = false;
+          for (int a = 0; a < 3 && !front; ++a)
+          {
+            if (step[a] == 0)
+            {
+              continue; // faces along the line: no line enters through them
+            }
+            const std::int64_t next = ijk[a] + step[a];
+            front =
+              next < 0 || next >= n[a] || !mask[static_cast<std::size_t>(c + step[a] * stride[a])];
+          }
+          flags[static_cast<std::size_t>(i)] = front ? 1 : 0;
         }
-        shell[static_cast<std::size_t>(c)] = front ? 1 : 0;
+        CellBitRun(shell, static_cast<std::size_t>(stride[1] * j + stride[2] * k))
+          .PushFlags(flags.data(), flags.size());
       }
     }
   }
@@ -580,7 +587,7 @@ double CellTolerance(vtkDataSet* source)
 // Image data, any view: only the front shell's voxels, as boxes.
 std::vector<double> VoxelBoxDepth(vtkImageData* image,
   const ImagePlane& plane,
-  const CellFlags& mask,
+  const CellBits& mask,
   int threads)
 {
   const int* dims = image->GetDimensions();
@@ -600,7 +607,7 @@ std::vector<double> VoxelBoxDepth(vtkImageData* image,
 // All-tetrahedra grids, any view: barycentric coordinates along the line.
 std::vector<double> TetraDepth(vtkUnstructuredGrid* grid,
   const ImagePlane& plane,
-  const CellFlags& mask,
+  const CellBits& mask,
   int threads)
 {
   return RasteriseDepth(grid, plane, mask, threads, [&]() { return TetraKind{ grid, &plane }; });
@@ -609,7 +616,7 @@ std::vector<double> TetraDepth(vtkUnstructuredGrid* grid,
 // Any data set: VTK's own cell intersection.
 std::vector<double> CellIntersectionDepth(vtkDataSet* source,
   const ImagePlane& plane,
-  const CellFlags& mask,
+  const CellBits& mask,
   int threads)
 {
   const double tolerance = CellTolerance(source);
@@ -630,7 +637,7 @@ struct MethodDepth
 };
 
 // The fastest method that applies to the source.
-MethodDepth DepthOf(const SupportDepthRequest& request, const CellFlags& mask)
+MethodDepth DepthOf(const SupportDepthRequest& request, const CellBits& mask)
 {
   vtkDataSet* source = request.Source;
   const ImagePlane& plane = *request.Plane;
@@ -668,15 +675,7 @@ bool RefreshMask(vtkDataSet* source, int threads, SupportMaskCache& held, std::s
     held.Mask = std::move(mask.Values);
     held.Source = source;
     held.Time = source->GetMTime();
-    const std::int64_t cells = static_cast<std::int64_t>(held.Mask.size());
-    const unsigned char* flags = held.Mask.data();
-    std::int64_t count = 0;
-#pragma omp parallel for reduction(+ : count) schedule(static) num_threads(threads)
-    for (std::int64_t c = 0; c < cells; ++c)
-    {
-      count += flags[c];
-    }
-    held.Count = static_cast<decltype(held.Count)>(count);
+    held.Count = held.Mask.CountSet(threads);
   }
   return true;
 }

@@ -19,7 +19,7 @@
 #define MetropolisSupportDepth_h
 
 #include "Core/ImagePlane.h"
-#include "MetropolisSupportMask.h" // CellFlags
+#include "MetropolisSupportMask.h" // CellBits
 
 #include <vtkType.h> // vtkMTimeType
 
@@ -47,7 +47,7 @@ struct SupportMaskCache
 {
   const vtkDataSet* Source = nullptr;
   vtkMTimeType Time = 0;
-  CellFlags Mask; ///< 1 for a cell where rho > 0 somewhere (not a ghost)
+  CellBits Mask; ///< set for a cell where rho > 0 somewhere (not a ghost)
   std::int64_t Count = 0;
 };
 

@@ -35,54 +35,93 @@ SupportFlags Failure(std::string error)
   return flags;
 }
 
-// Flag i = value i of a one-component array is > 0 (NaN is not).
-SupportFlags PositiveValues(vtkDataArray* array, vtkIdType expected, const char* where, int threads)
+// An error when the array is not one value a point (or cell) of `expected`; "" when it is.
+std::string CheckDensityArray(vtkDataArray* array, vtkIdType expected, const char* where)
 {
   if (array->GetNumberOfComponents() != 1)
   {
-    return Failure(std::string("The Source's ") + where + " array \"Density\" has " +
-                   std::to_string(array->GetNumberOfComponents()) +
-                   " components; it must have one.");
+    return std::string("The Source's ") + where + " array \"Density\" has " +
+           std::to_string(array->GetNumberOfComponents()) + " components; it must have one.";
   }
   if (array->GetNumberOfTuples() != expected)
   {
-    return Failure(std::string("The Source's ") + where + " array \"Density\" has " +
-                   std::to_string(array->GetNumberOfTuples()) + " values; expected " +
-                   std::to_string(expected) + ".");
+    return std::string("The Source's ") + where + " array \"Density\" has " +
+           std::to_string(array->GetNumberOfTuples()) + " values; expected " +
+           std::to_string(expected) + ".";
   }
-  SupportFlags positive;
-  positive.Values.resize(static_cast<std::size_t>(expected)); // each written below
-  unsigned char* flags = positive.Values.data();
-  auto flag = [&](const auto* values)
-  {
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (vtkIdType i = 0; i < expected; ++i)
-    {
-      flags[i] = values[i] > 0 ? 1 : 0;
-    }
-  };
+  return "";
+}
+
+// visit(positive) for value i > 0 (NaN is not) of a one-component array, i in [first, end)
+// in order, the float and double arrays read directly (the sampler's in-place floats).
+template<class Visit>
+void VisitPositive(vtkDataArray* array, vtkIdType first, vtkIdType end, Visit&& visit)
+{
   if (auto* floats = vtkFloatArray::SafeDownCast(array))
   {
-    flag(floats->GetPointer(0)); // the sampler's in-place floats: read directly
+    const float* v = floats->GetPointer(0);
+    for (vtkIdType i = first; i < end; ++i)
+    {
+      visit(v[i] > 0);
+    }
   }
   else if (auto* doubles = vtkDoubleArray::SafeDownCast(array))
   {
-    flag(doubles->GetPointer(0));
+    const double* v = doubles->GetPointer(0);
+    for (vtkIdType i = first; i < end; ++i)
+    {
+      visit(v[i] > 0);
+    }
   }
   else
   {
-#pragma omp parallel for schedule(static) num_threads(threads)
-    for (vtkIdType i = 0; i < expected; ++i)
+    for (vtkIdType i = first; i < end; ++i)
     {
-      flags[i] = array->GetComponent(i, 0) > 0.0 ? 1 : 0;
+      visit(array->GetComponent(i, 0) > 0.0);
     }
   }
-  return positive;
+}
+
+// Piece p of [0, n) cut into `parts` contiguous pieces.
+std::pair<vtkIdType, vtkIdType> Piece(vtkIdType n, vtkIdType parts, vtkIdType p)
+{
+  return { n * p / parts, n * (p + 1) / parts };
+}
+
+// Flag i of a one-component point array: value i > 0 (NaN is not).
+CellFlags PositivePoints(vtkDataArray* array, vtkIdType expected, int threads)
+{
+  CellFlags flags(static_cast<std::size_t>(expected)); // each written below
+  const vtkIdType parts = 8 * static_cast<vtkIdType>(threads);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (vtkIdType p = 0; p < parts; ++p)
+  {
+    const std::pair<vtkIdType, vtkIdType> piece = Piece(expected, parts, p);
+    unsigned char* out = flags.data() + piece.first;
+    VisitPositive(
+      array, piece.first, piece.second, [&out](bool positive) { *out++ = positive ? 1 : 0; });
+  }
+  return flags;
+}
+
+// The cells of a one-component cell array whose value is > 0 (NaN is not).
+CellBits PositiveCells(vtkDataArray* array, vtkIdType cells, int threads)
+{
+  CellBits bits(static_cast<std::size_t>(cells), threads);
+  const vtkIdType parts = 8 * static_cast<vtkIdType>(threads);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (vtkIdType p = 0; p < parts; ++p)
+  {
+    const std::pair<vtkIdType, vtkIdType> piece = Piece(cells, parts, p);
+    CellBitRun run(bits, static_cast<std::size_t>(piece.first));
+    VisitPositive(array, piece.first, piece.second, [&run](bool positive) { run.Push(positive); });
+  }
+  return bits;
 }
 
 // Cells that carry no density whatever their Density says: ghosts another piece owns,
 // blanked cells, cells a finer AMR level covers (as the sampler leaves them out).
-CellFlags WithoutGhostCells(vtkDataSet* source, CellFlags mask)
+CellBits WithoutGhostCells(vtkDataSet* source, CellBits mask)
 {
   vtkUnsignedCharArray* ghosts = source->GetCellGhostArray();
   if (!ghosts)
@@ -97,7 +136,7 @@ CellFlags WithoutGhostCells(vtkDataSet* source, CellFlags mask)
   {
     if (ghosts->GetValue(c) & excluded)
     {
-      mask[static_cast<std::size_t>(c)] = 0;
+      mask.Clear(static_cast<std::size_t>(c));
     }
   }
   return mask;
@@ -131,81 +170,65 @@ bool StructuredDimensions(vtkDataSet* source, int dims[3])
 // large volume's mask touches half the fresh bytes (the kernel's zeroing of them was most
 // of a first still render at 1024^3); other arrays go through their flags (0 or 1).
 template<class T>
-CellFlags StructuredCellMaskOfValues(const T* v, const int dims[3], int threads)
+CellBits StructuredCellMaskOfValues(const T* v, const int dims[3], int threads)
 {
   const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
-  CellFlags mask(static_cast<std::size_t>((nx - 1) * (ny - 1) * (nz - 1))); // each written below
-#pragma omp parallel for num_threads(threads) schedule(static)
-  for (std::int64_t k = 0; k < nz - 1; ++k)
+  CellBits mask(static_cast<std::size_t>((nx - 1) * (ny - 1) * (nz - 1)), threads);
+#pragma omp parallel num_threads(threads)
   {
-    for (std::int64_t j = 0; j + 1 < ny; ++j)
+    std::vector<unsigned char> flags(static_cast<std::size_t>(nx - 1));
+#pragma omp for schedule(static)
+    for (std::int64_t k = 0; k < nz - 1; ++k)
     {
-      const T* a = v + (k * ny + j) * nx; // row (j, k)
-      const T* b = a + nx;                // (j + 1, k)
-      const T* c = a + nx * ny;           // (j, k + 1)
-      const T* d = c + nx;                // (j + 1, k + 1)
-      unsigned char* o = mask.data() + (k * (ny - 1) + j) * (nx - 1);
-      for (std::int64_t i = 0; i + 1 < nx; ++i)
+      for (std::int64_t j = 0; j + 1 < ny; ++j)
       {
-        o[i] =
-          static_cast<unsigned char>(((a[i] > 0) | (a[i + 1] > 0)) | ((b[i] > 0) | (b[i + 1] > 0)) |
-                                     ((c[i] > 0) | (c[i + 1] > 0)) | ((d[i] > 0) | (d[i + 1] > 0)));
+        const T* a = v + (k * ny + j) * nx; // row (j, k)
+        const T* b = a + nx;                // (j + 1, k)
+        const T* c = a + nx * ny;           // (j, k + 1)
+        const T* d = c + nx;                // (j + 1, k + 1)
+        // The row's flags as bytes (the compiler vectorises this loop), then packed.
+        for (std::int64_t i = 0; i + 1 < nx; ++i)
+        {
+          const bool near = ((a[i] > 0) | (a[i + 1] > 0)) | ((b[i] > 0) | (b[i + 1] > 0));
+          const bool far = ((c[i] > 0) | (c[i + 1] > 0)) | ((d[i] > 0) | (d[i + 1] > 0));
+          flags[static_cast<std::size_t>(i)] = static_cast<unsigned char>(near | far);
+        }
+        CellBitRun row(mask, static_cast<std::size_t>((k * (ny - 1) + j) * (nx - 1)));
+        row.PushFlags(flags.data(), flags.size());
       }
     }
   }
   return mask;
 }
 
-// The structured cell mask of float or double point values without the vertices' flags;
-// false (mask untouched) for another array or grid.
-bool DirectStructuredMask(vtkDataSet* source, vtkDataArray* values, int threads, CellFlags& mask)
-{
-  int dims[3] = { 0, 0, 0 };
-  if (values->GetNumberOfComponents() != 1 ||
-      values->GetNumberOfTuples() != source->GetNumberOfPoints() ||
-      !StructuredDimensions(source, dims) ||
-      static_cast<vtkIdType>(dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1) !=
-        source->GetNumberOfCells())
-  {
-    return false;
-  }
-  if (auto* floats = vtkFloatArray::SafeDownCast(values))
-  {
-    mask = StructuredCellMaskOfValues(floats->GetPointer(0), dims, threads);
-    return true;
-  }
-  if (auto* doubles = vtkDoubleArray::SafeDownCast(values))
-  {
-    mask = StructuredCellMaskOfValues(doubles->GetPointer(0), dims, threads);
-    return true;
-  }
-  return false;
-}
-
 // Any cell type: a cell is flagged when one of its points is.
-CellFlags CellsWithPositivePoint(vtkDataSet* source, const CellFlags& positive, int threads)
+CellBits CellsWithPositivePoint(vtkDataSet* source, const CellFlags& positive, int threads)
 {
   const vtkIdType cells = source->GetNumberOfCells();
-  CellFlags mask(static_cast<std::size_t>(cells), 0);
+  CellBits mask(static_cast<std::size_t>(cells), threads);
   {
     // The first call builds any internal structure; later calls are thread-safe.
     vtkNew<vtkIdList> ids;
     source->GetCellPoints(0, ids);
   }
+  const vtkIdType parts = 8 * static_cast<vtkIdType>(threads);
 #pragma omp parallel num_threads(threads)
   {
     vtkNew<vtkIdList> ids;
-#pragma omp for schedule(static)
-    for (vtkIdType c = 0; c < cells; ++c)
+#pragma omp for schedule(dynamic, 1)
+    for (vtkIdType p = 0; p < parts; ++p)
     {
-      source->GetCellPoints(c, ids);
-      for (vtkIdType k = 0; k < ids->GetNumberOfIds(); ++k)
+      const std::pair<vtkIdType, vtkIdType> piece = Piece(cells, parts, p);
+      CellBitRun run(mask, static_cast<std::size_t>(piece.first));
+      for (vtkIdType c = piece.first; c < piece.second; ++c)
       {
-        if (positive[static_cast<std::size_t>(ids->GetId(k))])
+        source->GetCellPoints(c, ids);
+        bool any = false;
+        for (vtkIdType k = 0; k < ids->GetNumberOfIds() && !any; ++k)
         {
-          mask[static_cast<std::size_t>(c)] = 1;
-          break;
+          any = positive[static_cast<std::size_t>(ids->GetId(k))] != 0;
         }
+        run.Push(any);
       }
     }
   }
@@ -213,7 +236,7 @@ CellFlags CellsWithPositivePoint(vtkDataSet* source, const CellFlags& positive, 
 }
 
 // The cells of a point Density's support: those with a positive corner.
-CellFlags PointSupportCells(vtkDataSet* source, const CellFlags& positive, int threads)
+CellBits PointSupportCells(vtkDataSet* source, vtkDataArray* density, int threads)
 {
   const vtkIdType cells = source->GetNumberOfCells();
   if (cells == 0)
@@ -221,21 +244,40 @@ CellFlags PointSupportCells(vtkDataSet* source, const CellFlags& positive, int t
     return {};
   }
   int dims[3] = { 0, 0, 0 };
-  if (StructuredDimensions(source, dims) &&
-      static_cast<vtkIdType>(dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1) == cells)
+  const bool hexahedra =
+    StructuredDimensions(source, dims) &&
+    static_cast<vtkIdType>(dims[0] - 1) * (dims[1] - 1) * (dims[2] - 1) == cells;
+  // Hexahedra of a structured grid: a cell's corners are i..i+1 x j..j+1 x k..k+1, so a
+  // cell is flagged when one of its eight corners is; float and double values are read
+  // straight, other arrays through their points' flags.
+  if (hexahedra)
   {
-    // Hexahedra of a structured grid: a cell's corners are i..i+1 x j..j+1 x k..k+1, so
-    // a cell is flagged when one of its eight corners is.
-    return StructuredCellMaskOfValues(positive.data(), dims, threads);
+    if (auto* floats = vtkFloatArray::SafeDownCast(density))
+    {
+      return StructuredCellMaskOfValues(floats->GetPointer(0), dims, threads);
+    }
+    if (auto* doubles = vtkDoubleArray::SafeDownCast(density))
+    {
+      return StructuredCellMaskOfValues(doubles->GetPointer(0), dims, threads);
+    }
   }
-  return CellsWithPositivePoint(source, positive, threads);
+  const CellFlags positive = PositivePoints(density, source->GetNumberOfPoints(), threads);
+  return hexahedra ? StructuredCellMaskOfValues(positive.data(), dims, threads)
+                   : CellsWithPositivePoint(source, positive, threads);
 }
 
 SupportFlags SupportMaskOf(vtkDataSet* source, int threads)
 {
   if (vtkDataArray* cellDensity = source->GetCellData()->GetArray("Density"))
   {
-    return PositiveValues(cellDensity, source->GetNumberOfCells(), "cell", threads);
+    const std::string error = CheckDensityArray(cellDensity, source->GetNumberOfCells(), "cell");
+    if (!error.empty())
+    {
+      return Failure(error);
+    }
+    SupportFlags mask;
+    mask.Values = PositiveCells(cellDensity, source->GetNumberOfCells(), threads);
+    return mask;
   }
   vtkDataArray* pointDensity = source->GetPointData()->GetArray("Density");
   if (!pointDensity)
@@ -243,22 +285,43 @@ SupportFlags SupportMaskOf(vtkDataSet* source, int threads)
     return Failure("The Source has no \"Density\" array (cell or point data) to find where "
                    "rho > 0: connect the sampler's second output (the density field), or add one.");
   }
+  const std::string error = CheckDensityArray(pointDensity, source->GetNumberOfPoints(), "point");
+  if (!error.empty())
+  {
+    return Failure(error);
+  }
   SupportFlags mask;
-  if (DirectStructuredMask(source, pointDensity, threads, mask.Values))
-  {
-    return mask;
-  }
-  SupportFlags positive =
-    PositiveValues(pointDensity, source->GetNumberOfPoints(), "point", threads);
-  if (!positive.Ok)
-  {
-    return positive;
-  }
-  mask.Values = PointSupportCells(source, positive.Values, threads);
+  mask.Values = PointSupportCells(source, pointDensity, threads);
   return mask;
 }
 
 } // namespace
+
+CellBits::CellBits(std::size_t n, int threads)
+  : Words((n + 63) / 64)
+  , Size(n)
+{
+  std::uint64_t* w = this->Words.data();
+  const std::int64_t words = static_cast<std::int64_t>(this->Words.size());
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t i = 0; i < words; ++i)
+  {
+    w[i] = 0;
+  }
+}
+
+std::int64_t CellBits::CountSet(int threads) const
+{
+  const std::uint64_t* w = this->Words.data();
+  const std::int64_t words = static_cast<std::int64_t>(this->Words.size());
+  std::int64_t count = 0;
+#pragma omp parallel for reduction(+ : count) schedule(static) num_threads(threads)
+  for (std::int64_t i = 0; i < words; ++i)
+  {
+    count += __builtin_popcountll(w[i]);
+  }
+  return count;
+}
 
 SupportFlags SupportMask(vtkDataSet* source, int threads)
 {

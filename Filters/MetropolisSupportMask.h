@@ -7,6 +7,11 @@
 
 #include "Core/LargeAllocation.h"
 
+#include <cstddef>
+#include <cstdint>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 #include <string>
 #include <vector>
 
@@ -15,19 +20,137 @@ class vtkDataSet;
 namespace metropolis
 {
 
-/// One flag a cell (or point): huge pages, and not zeroed when allocated by size (every
-/// flag is then written; a gigabyte of flags at 1024^3 is not written twice).
+/// One flag a point (a byte): huge pages, and not zeroed when allocated by size (every
+/// flag is then written).
 using CellFlags = std::vector<unsigned char, LargeAllocator<unsigned char>>;
 
-/// Per-cell (or per-point) flags, or why there are none.
+/// One bit a cell, in words of 64 (cell c is bit c % 64 of word c / 64): a 1024^3 volume's
+/// mask is 128 MB, where a byte a cell was 1 GB whose fresh pages the kernel's zeroing made
+/// most of a first still render.
+class CellBits
+{
+public:
+  CellBits() = default;
+  /// n cells, none set (the words zeroed on `threads` threads).
+  CellBits(std::size_t n, int threads);
+  std::size_t size() const { return this->Size; }
+  bool empty() const { return this->Size == 0; }
+  bool operator[](std::size_t c) const { return ((this->Words[c >> 6] >> (c & 63)) & 1u) != 0; }
+  /// Clears cell c (no other thread writing its word).
+  void Clear(std::size_t c) { this->Words[c >> 6] &= ~(std::uint64_t(1) << (c & 63)); }
+  /// How many cells are set, on `threads` threads.
+  std::int64_t CountSet(int threads) const;
+  /// Word w (cells 64 w .. 64 w + 63), for writers.
+  std::uint64_t* Word(std::size_t w) { return this->Words.data() + w; }
+
+private:
+  std::vector<std::uint64_t, LargeAllocator<std::uint64_t>> Words;
+  std::size_t Size = 0;
+};
+
+/// The flags of the consecutive cells first, first + 1, ... written into a CellBits a word
+/// at a time: a word the run covers whole is stored, a word it shares with another run (at
+/// its ends) ORed atomically, so that runs on different threads may meet inside a word.
+class CellBitRun
+{
+public:
+  CellBitRun(CellBits& bits, std::size_t first)
+    : Bits(bits)
+    , Cell(first)
+    , Whole((first & 63) == 0)
+  {
+  }
+  CellBitRun(const CellBitRun&) = delete;
+  CellBitRun& operator=(const CellBitRun&) = delete;
+  /// The last word, shared with whatever run follows.
+  ~CellBitRun()
+  {
+    if ((this->Cell & 63) != 0 && this->Pending != 0)
+    {
+      __atomic_fetch_or(this->Bits.Word(this->Cell >> 6), this->Pending, __ATOMIC_RELAXED);
+    }
+  }
+  /// The next cell's flag.
+  void Push(bool flag)
+  {
+    this->Pending |= static_cast<std::uint64_t>(flag) << (this->Cell & 63);
+    if ((++this->Cell & 63) == 0) // its word is complete
+    {
+      std::uint64_t* word = this->Bits.Word((this->Cell - 1) >> 6);
+      if (this->Whole)
+      {
+        if (this->Pending != 0)
+        {
+          *word = this->Pending; // this run's alone
+        }
+      }
+      else if (this->Pending != 0)
+      {
+        __atomic_fetch_or(word, this->Pending, __ATOMIC_RELAXED);
+      }
+      this->Pending = 0;
+      this->Whole = true;
+    }
+  }
+
+  /// The next n cells' flags (bytes, 0 or not), 64 at a time where the words allow.
+  void PushFlags(const unsigned char* flags, std::size_t n)
+  {
+    std::size_t i = 0;
+    for (; i < n && (this->Cell & 63) != 0; ++i)
+    {
+      this->Push(flags[i] != 0);
+    }
+    for (; i + 64 <= n; i += 64)
+    {
+      // A whole word of this run's: the flags packed and stored.
+      *this->Bits.Word(this->Cell >> 6) = PackFlags(flags + i);
+      this->Cell += 64;
+    }
+    for (; i < n; ++i)
+    {
+      this->Push(flags[i] != 0);
+    }
+  }
+  /// Bit b = flags[b] != 0, b in [0, 64).
+  static std::uint64_t PackFlags(const unsigned char* flags)
+  {
+#if defined(__SSE2__)
+    const __m128i zero = _mm_setzero_si128();
+    std::uint64_t word = 0;
+    for (int q = 0; q < 4; ++q)
+    {
+      const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(flags + 16 * q));
+      const int zeros = _mm_movemask_epi8(_mm_cmpeq_epi8(v, zero));
+      word |= static_cast<std::uint64_t>(~zeros & 0xffff) << (16 * q);
+    }
+    return word;
+#else
+    std::uint64_t word = 0;
+    for (int b = 0; b < 64; ++b)
+    {
+      word |= static_cast<std::uint64_t>(flags[b] != 0) << b;
+    }
+    return word;
+#endif
+  }
+
+private:
+  CellBits& Bits;
+  std::size_t Cell;
+  bool Whole; ///< the run covers the current word from its first cell
+  std::uint64_t Pending = 0;
+};
+
+/// Per-cell flags, or why there are none.
 struct SupportFlags
 {
-  CellFlags Values;
+  CellBits Values;
   std::string Error;
   bool Ok = true;
 };
 
-/// mask[c] = 1 where rho > 0 somewhere in cell c: its cell Density, or one of its corners'
+/// mask[c] set where rho > 0 somewhere in cell c: its cell Density, or one of its corners'
 /// point Density (rho >= 0 interpolates to 0 only if every corner is 0), ghosts left out.
 SupportFlags SupportMask(vtkDataSet* source, int threads);
 

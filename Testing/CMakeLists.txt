@@ -106,6 +106,7 @@ if (unit_tests)
   metropolis_gtest(TestSweep)
   metropolis_gtest(TestPreview VTK::RenderingCore)
   metropolis_gtest(TestBlockDraws)
+  metropolis_gtest(TestSupportMask)
   metropolis_gtest(TestStreaming VTK::RenderingCore)
   metropolis_gtest(TestRayIntegration)
   # The test oracle (deterministic ray integration, its quadrature), not part of the product.

@@ -42,54 +42,11 @@ TransferFunction TransferFunction::LinearExtinction(TransferFunction opacity, do
   return opacity;
 }
 
-double TransferFunction::Value(double x) const
+double TransferFunction::Curve(const TransferFunctionNode& a,
+  const TransferFunctionNode& b,
+  double s)
 {
-  const std::size_t n = this->Nodes.size();
-  if (n == 0)
-  {
-    return 0.0;
-  }
-  if (this->Constant)
-  {
-    return this->Nodes[0].Y;
-  }
-  // First node with X >= x; vtkPiecewiseFunction walks to the same node.
-  const auto it = std::lower_bound(this->Nodes.begin(),
-    this->Nodes.end(),
-    x,
-    [](const TransferFunctionNode& node, double v) { return node.X < v; });
-  const std::size_t idx = static_cast<std::size_t>(it - this->Nodes.begin());
-  if (idx >= n)
-  {
-    return this->Clamping ? this->Nodes[n - 1].Y : 0.0;
-  }
-  if (idx == 0)
-  {
-    return this->Clamping ? this->Nodes[0].Y : 0.0;
-  }
-  const TransferFunctionNode& a = this->Nodes[idx - 1];
-  const TransferFunctionNode& b = this->Nodes[idx];
-  // A segment that is +0 at both ends is +0 throughout, in every branch below (the step, the
-  // line, the Hermite curve's sum of zero products clamped to [0, 0]): the transparent
-  // background most transfer functions have, for one comparison (the set-up evaluates the
-  // function at every vertex).
-  if (a.Y == 0.0 && b.Y == 0.0 && !std::signbit(a.Y) && !std::signbit(b.Y))
-  {
-    return 0.0;
-  }
-  const double midpoint = std::min(std::max(a.Midpoint, 0.00001), 0.99999);
   const double sharpness = a.Sharpness;
-  double s = (x - a.X) / (b.X - a.X);
-  // The midpoint is where the curve passes through (y1 + y2) / 2.
-  s = s < midpoint ? 0.5 * s / midpoint : 0.5 + 0.5 * (s - midpoint) / (1.0 - midpoint);
-  if (sharpness > 0.99)
-  {
-    return s < 0.5 ? a.Y : b.Y;
-  }
-  if (sharpness < 0.01)
-  {
-    return (1.0 - s) * a.Y + s * b.Y;
-  }
   // Sharpness in between: a Hermite curve on a sharpened parameter, clamped to the nodes' range.
   if (s < 0.5)
   {
