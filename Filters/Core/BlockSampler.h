@@ -261,6 +261,42 @@ SamplingBlocks BuildPreviewBlocks(const T* s,
   return blocks;
 }
 
+namespace detail
+{
+/// Per x index, over the vertex rows of a row of blocks: rho's largest value, and its sum
+/// with each vertex counted once per cell of the row's blocks in y and z sharing it.
+struct RhoColumns
+{
+  explicit RhoColumns(std::size_t n)
+    : Max(n)
+    , Sum(n)
+  {
+  }
+  void Gather(const float* rho, const BlockGrid& g, const BlockRow& row)
+  {
+    const std::int64_t nx = g.Dims[0], ny = g.Dims[1];
+    std::fill(this->Max.begin(), this->Max.end(), 0.0f);
+    std::fill(this->Sum.begin(), this->Sum.end(), 0.0);
+    for (std::int64_t k = row.K0; k <= row.K1; ++k)
+    {
+      const double wz = (k == row.K0 || k == row.K1) ? 1.0 : 2.0;
+      for (std::int64_t j = row.J0; j <= row.J1; ++j)
+      {
+        const double w = wz * ((j == row.J0 || j == row.J1) ? 1.0 : 2.0);
+        const float* v = rho + nx * (j + ny * k);
+        for (std::int64_t i = 0; i < nx; ++i)
+        {
+          this->Max[i] = std::max(this->Max[i], v[i]);
+          this->Sum[i] += w * static_cast<double>(v[i]);
+        }
+      }
+    }
+  }
+  std::vector<float> Max;
+  std::vector<double> Sum;
+};
+} // namespace detail
+
 /// The blocks of g's cells from rho's values at the vertices (rho[i + nx (j + ny k)], finite
 /// and >= 0, as pre-classification writes them; rho trilinear in each cell), on `threads`
 /// threads: each block's bound is its largest vertex value, and its mass the exact
@@ -274,43 +310,18 @@ inline SamplingBlocks BuildRhoBlocks(const float* rho, const BlockGrid& g, int t
   {
     return blocks;
   }
-  const std::int64_t nx = g.Dims[0], ny = g.Dims[1];
+  const std::int64_t nx = g.Dims[0];
   const std::size_t total =
     static_cast<std::size_t>(blocks.Count[0] * blocks.Count[1] * blocks.Count[2]);
   blocks.Bound.assign(total, 0.0);
   std::vector<double> weights(total, 0.0), masses(total, 0.0);
   const double cellVolume = g.Spacing.x * g.Spacing.y * g.Spacing.z;
-  struct Columns
-  {
-    explicit Columns(std::size_t n)
-      : Max(n)
-      , Sum(n)
-    {
-    }
-    std::vector<float> Max;
-    std::vector<double> Sum; ///< over the row's vertices, each times its cells in y and z
-  };
-  detail::ForEachBlockRow<Columns>(g,
+  detail::ForEachBlockRow<detail::RhoColumns>(g,
     blocks,
     threads,
-    [&](std::int64_t r, const detail::BlockRow& row, Columns& columns)
+    [&](std::int64_t r, const detail::BlockRow& row, detail::RhoColumns& columns)
     {
-      std::fill(columns.Max.begin(), columns.Max.end(), 0.0f);
-      std::fill(columns.Sum.begin(), columns.Sum.end(), 0.0);
-      for (std::int64_t k = row.K0; k <= row.K1; ++k)
-      {
-        const double wz = (k == row.K0 || k == row.K1) ? 1.0 : 2.0;
-        for (std::int64_t j = row.J0; j <= row.J1; ++j)
-        {
-          const double w = wz * ((j == row.J0 || j == row.J1) ? 1.0 : 2.0);
-          const float* v = rho + nx * (j + ny * k);
-          for (std::int64_t i = 0; i < nx; ++i)
-          {
-            columns.Max[i] = std::max(columns.Max[i], v[i]);
-            columns.Sum[i] += w * static_cast<double>(v[i]);
-          }
-        }
-      }
+      columns.Gather(rho, g, row);
       const double volumeRow =
         cellVolume * static_cast<double>((row.J1 - row.J0) * (row.K1 - row.K0));
       for (std::int64_t bx = 0; bx < blocks.Count[0]; ++bx)
@@ -452,6 +463,86 @@ struct DensityCorners
   }
 };
 
+namespace detail
+{
+/// One candidate of DrawBlockChunk's pipeline: its numbers, then its block and cell.
+struct BlockCandidate
+{
+  std::size_t Column, Block;
+  double Coin, R[3], U;
+  std::int64_t Cell[3];
+  double Fraction[3];
+};
+/// Candidates in a batch of DrawBlockChunk's pipeline.
+constexpr std::uint64_t BlockBatch = 32;
+
+/// Step 1: each candidate's numbers, in this order: the alias table's column and coin,
+/// three uniform fractions of its block's box, u; its table column loaded.
+inline void DrawNumbers(const SamplingBlocks& blocks, RandomStream& rng, BlockCandidate* batch)
+{
+  for (std::uint64_t q = 0; q < BlockBatch; ++q)
+  {
+    BlockCandidate& d = batch[q];
+    d.Column = blocks.Table.Column(rng, d.Coin);
+    for (double& r : d.R)
+    {
+      r = rng.Uniform();
+    }
+    d.U = rng.Uniform();
+    blocks.Table.Prefetch(d.Column);
+  }
+}
+
+/// Step 2: each candidate's block (the table resolved) and cell; its block's bound and its
+/// corners loaded.
+template<class Corners>
+void LocateCandidates(const BlockGrid& g,
+  const SamplingBlocks& blocks,
+  const Corners& corners,
+  BlockCandidate* batch)
+{
+  for (std::uint64_t q = 0; q < BlockBatch; ++q)
+  {
+    BlockCandidate& d = batch[q];
+    d.Block = blocks.Table.Resolve(d.Column, d.Coin);
+    std::int64_t first[3], n[3];
+    blocks.Cells(g, d.Block, first, n);
+    for (int a = 0; a < 3; ++a)
+    {
+      const double t = d.R[a] * static_cast<double>(n[a]);
+      const std::int64_t i = std::min(static_cast<std::int64_t>(t), n[a] - 1);
+      d.Cell[a] = first[a] + i;
+      d.Fraction[a] = t - static_cast<double>(i);
+    }
+    PrefetchLine(blocks.Bound.data() + d.Block);
+    corners.Prefetch(d.Cell);
+  }
+}
+
+/// Step 3: each candidate evaluated, the accepted ones (u x bound < rho) into c.
+template<class Corners>
+void EvaluateCandidates(const BlockGrid& g,
+  const SamplingBlocks& blocks,
+  const Corners& corners,
+  const BlockCandidate* batch,
+  BlockChunkDraws& c)
+{
+  for (std::uint64_t q = 0; q < BlockBatch; ++q)
+  {
+    const BlockCandidate& d = batch[q];
+    Evaluation e;
+    if (corners.Accept(d.Cell, d.Fraction, d.U * blocks.Bound[d.Block], e))
+    {
+      c.X.push_back(
+        g.Origin + g.Spacing * glm::dvec3(static_cast<double>(d.Cell[0]) + d.Fraction[0],
+                                 static_cast<double>(d.Cell[1]) + d.Fraction[1],
+                                 static_cast<double>(d.Cell[2]) + d.Fraction[2]));
+      c.E.push_back(e);
+    }
+  }
+}
+} // namespace detail
+
 /// BlockChunk candidates from RandomStream(key) into c (DrawFromBlocks' step 1); corners
 /// evaluates them (PreviewCorners, or the full run's DensityCorners). Each candidate takes,
 /// in this order, the alias table's column and coin, three uniform fractions of its block's
@@ -470,81 +561,49 @@ void DrawBlockChunk(const BlockGrid& g,
   // memory far larger than the caches: batch k + 2 draws its numbers and loads its table
   // columns, batch k + 1 resolves its blocks and cells and loads their bounds and corners,
   // batch k is evaluated.
-  constexpr std::uint64_t Batch = 32, Batches = BlockChunk / Batch;
-  struct Candidate
-  {
-    std::size_t Column, Block;
-    double Coin, R[3], U;
-    std::int64_t Cell[3];
-    double Fraction[3];
-  };
-  Candidate ring[3][Batch];
-  auto numbers = [&](Candidate* batch)
-  {
-    for (std::uint64_t q = 0; q < Batch; ++q)
-    {
-      Candidate& d = batch[q];
-      d.Column = blocks.Table.Column(rng, d.Coin);
-      for (double& r : d.R)
-      {
-        r = rng.Uniform();
-      }
-      d.U = rng.Uniform();
-      blocks.Table.Prefetch(d.Column);
-    }
-  };
-  auto cells = [&](Candidate* batch)
-  {
-    for (std::uint64_t q = 0; q < Batch; ++q)
-    {
-      Candidate& d = batch[q];
-      d.Block = blocks.Table.Resolve(d.Column, d.Coin);
-      std::int64_t first[3], n[3];
-      blocks.Cells(g, d.Block, first, n);
-      for (int a = 0; a < 3; ++a)
-      {
-        const double t = d.R[a] * static_cast<double>(n[a]);
-        const std::int64_t i = std::min(static_cast<std::int64_t>(t), n[a] - 1);
-        d.Cell[a] = first[a] + i;
-        d.Fraction[a] = t - static_cast<double>(i);
-      }
-      PrefetchLine(blocks.Bound.data() + d.Block);
-      corners.Prefetch(d.Cell);
-    }
-  };
-  auto evaluate = [&](const Candidate* batch)
-  {
-    for (std::uint64_t q = 0; q < Batch; ++q)
-    {
-      const Candidate& d = batch[q];
-      Evaluation e;
-      if (corners.Accept(d.Cell, d.Fraction, d.U * blocks.Bound[d.Block], e))
-      {
-        c.X.push_back(
-          g.Origin + g.Spacing * glm::dvec3(static_cast<double>(d.Cell[0]) + d.Fraction[0],
-                                   static_cast<double>(d.Cell[1]) + d.Fraction[1],
-                                   static_cast<double>(d.Cell[2]) + d.Fraction[2]));
-        c.E.push_back(e);
-      }
-    }
-  };
+  constexpr std::uint64_t Batches = BlockChunk / detail::BlockBatch;
+  detail::BlockCandidate ring[3][detail::BlockBatch];
   for (std::uint64_t k = 0; k < Batches + 2; ++k)
   {
     if (k < Batches)
     {
-      numbers(ring[k % 3]);
+      detail::DrawNumbers(blocks, rng, ring[k % 3]);
     }
     if (k >= 1 && k - 1 < Batches)
     {
-      cells(ring[(k - 1) % 3]);
+      detail::LocateCandidates(g, blocks, corners, ring[(k - 1) % 3]);
     }
     if (k >= 2)
     {
-      evaluate(ring[(k - 2) % 3]);
+      detail::EvaluateCandidates(g, blocks, corners, ring[(k - 2) % 3], c);
     }
   }
   c.Candidates = BlockChunk;
 }
+
+namespace detail
+{
+/// out(start[w] + i, ...) for the first take[w] points of chunks w < used, on team threads.
+template<class Out>
+void WriteChunks(const std::vector<BlockChunkDraws>& chunks,
+  const std::vector<std::uint64_t>& start,
+  const std::vector<std::uint64_t>& take,
+  std::size_t used,
+  int team,
+  Out&& out)
+{
+#pragma omp parallel for schedule(dynamic, 1) num_threads(team)
+  for (std::int64_t w = 0; w < static_cast<std::int64_t>(used); ++w)
+  {
+    const BlockChunkDraws& c = chunks[static_cast<std::size_t>(w)];
+    const std::uint64_t first = start[static_cast<std::size_t>(w)];
+    for (std::uint64_t i = 0; i < take[static_cast<std::size_t>(w)]; ++i)
+    {
+      out(first + i, c.X[i], c.E[i]);
+    }
+  }
+}
+} // namespace detail
 
 /// n exact independent draws from rho on g (BuildPreviewBlocks' or BuildRhoBlocks' blocks,
 /// candidates evaluated by corners: DrawBlockChunk), written as out(i, x, e) for i in
@@ -602,16 +661,7 @@ BlockDrawResult DrawFromBlocks(const BlockGrid& g,
       used = w + 1;
       emptyRun = c.X.empty() ? emptyRun + c.Candidates : 0;
     }
-#pragma omp parallel for schedule(dynamic, 1) num_threads(team)
-    for (std::int64_t w = 0; w < static_cast<std::int64_t>(used); ++w)
-    {
-      const BlockChunkDraws& c = chunks[static_cast<std::size_t>(w)];
-      const std::uint64_t first = start[static_cast<std::size_t>(w)];
-      for (std::uint64_t i = 0; i < take[static_cast<std::size_t>(w)]; ++i)
-      {
-        out(first + i, c.X[i], c.E[i]);
-      }
-    }
+    detail::WriteChunks(chunks, start, take, used, team, out);
     chunk += wave;
     if (emptyRun > (std::uint64_t(1) << 26) || (progress && !progress(double(written) / n)))
     {
