@@ -23,7 +23,8 @@ struct SamplerExecution;
 /// Why the leaf does not draw by blocks in this execution ("": it does). It does when the
 /// method is Independent or Automatic and the leaf is the execution's only one, serial and
 /// in one pass, an axis-aligned image of at least BlockDrawMinimumVertices vertices on the
-/// image fast path, pre-classified point data (port 1's Density floats at the vertices),
+/// image fast path, pre-classified point data with port 1's Density in floats at the
+/// vertices (scalars read in place or as float pairs; double scalars keep doubles),
 /// without ghost or blanked cells, normals or the paper's rules.
 std::string BlockRefusal(const SamplerExecution& e, const LeafRun& leaf);
 

@@ -10,13 +10,15 @@
 //    Automatic takes it without pilots; the points depend on the seed only (not on the
 //    threads or NumberOfChains); a new Seed keeps the set-up, and the chains on the same
 //    set-up build their tables then; inputs it cannot take draw by mass; a preview refines
-//    into it bit for bit.
+//    into it bit for bit; every storage layout of the scalars (in place, float pairs; the
+//    double pairs by mass) gives the exact mass.
 #include "BlockTestData.h"
 #include "CoreTestFields.h"
 #include "SamplerTestData.h"
 
 #include <vtkCellData.h>
 #include <vtkDataSetAttributes.h>
+#include <vtkDoubleArray.h>
 #include <vtkMultiBlockDataSet.h>
 #include <vtkNew.h>
 #include <vtkUnsignedCharArray.h>
@@ -465,4 +467,72 @@ TEST(BlockDrawsSampler, ZeroDensityIsAnError)
   sampler->Update();
   EXPECT_GT(errors.Errors, 0);
   EXPECT_EQ(sampler->GetOutput()->GetNumberOfPoints(), 0);
+}
+
+// Every storage layout of the scalars: in place (float, 8-bit), float pairs (floats with a
+// NaN), double pairs (double scalars: port 1's Density is doubles, which the draws by
+// blocks do not read, so they draw by mass). Each gives the draws by mass' TotalMass, and
+// points where rho > 0.
+TEST(BlockDrawsSampler, EveryStorageLayout)
+{
+  struct Case
+  {
+    const char* Name;
+    vtkSmartPointer<vtkDataArray> Scalars;
+    const char* Storage;
+    bool ByBlocks;
+  };
+  const int d = 14;
+  vtkSmartPointer<vtkImageData> base = FloatImage(d);
+  auto* s = vtkFloatArray::SafeDownCast(base->GetPointData()->GetArray("s"));
+  vtkNew<vtkFloatArray> withNaN;
+  withNaN->DeepCopy(s);
+  withNaN->SetValue(100, std::numeric_limits<float>::quiet_NaN());
+  vtkNew<vtkUnsignedCharArray> bytes;
+  vtkNew<vtkDoubleArray> doubles;
+  bytes->SetNumberOfTuples(s->GetNumberOfTuples());
+  doubles->SetNumberOfTuples(s->GetNumberOfTuples());
+  for (vtkIdType i = 0; i < s->GetNumberOfTuples(); ++i)
+  {
+    bytes->SetValue(i, static_cast<unsigned char>(255.0f * s->GetValue(i)));
+    doubles->SetValue(i, s->GetValue(i));
+  }
+  const std::vector<Case> cases = { { "float", s, "InPlace", true },
+    { "float with a NaN", withNaN, "FloatPairs", true },
+    { "8-bit", bytes, "InPlace", true },
+    { "double", doubles, "DoublePairs", false } };
+  for (const Case& c : cases)
+  {
+    vtkNew<vtkImageData> image;
+    image->CopyStructure(base);
+    c.Scalars->SetName("s");
+    image->GetPointData()->SetScalars(c.Scalars);
+    vtkNew<vtkMetropolisPointSampler> blocks, mass;
+    ConfigureBlocks(blocks, image);
+    Configure(mass, image);
+    mass->SetSamplingMethodToIndependent();
+    if (c.Scalars == bytes.Get())
+    {
+      vtkNew<vtkPiecewiseFunction> f;
+      f->AddPoint(0.0, 0.0);
+      f->AddPoint(100.0, 0.0);
+      f->AddPoint(230.0, 1.0);
+      blocks->SetTransferFunction(f);
+      mass->SetTransferFunction(f);
+    }
+    blocks->Update();
+    mass->Update();
+    vtkPolyData* out = blocks->GetOutput();
+    ASSERT_EQ(out->GetNumberOfPoints(), 40000) << c.Name;
+    auto* storage =
+      vtkStringArray::SafeDownCast(out->GetFieldData()->GetAbstractArray("DensityStorage"));
+    ASSERT_NE(storage, nullptr) << c.Name;
+    EXPECT_EQ(storage->GetValue(0), c.Storage) << c.Name;
+    EXPECT_EQ(IndependentDraws(out), c.ByBlocks ? "ByBlocks" : "") << c.Name;
+    const double exact = FieldValue(mass->GetOutput(), "TotalMass");
+    EXPECT_NEAR(FieldValue(out, "TotalMass"), exact, 1e-12 * exact) << c.Name;
+    vtkDataArray* density = out->GetPointData()->GetArray("Density");
+    const double least = density->GetRange(0)[0];
+    EXPECT_GT(least, 0.0) << c.Name;
+  }
 }
