@@ -44,7 +44,7 @@ sampler.UpdatePipeline()
 resampled = time.time()
 image.UpdatePipeline()
 again = time.time()
-print('tornado %d^3, %d points: sampler %.2f s (set-up, pilots, draws), X-ray 512^2 %.2f s, '
+print('tornado %d^3, %d points: sampler %.2f s (set-up, the choice of method, draws), X-ray 512^2 %.2f s, '
       'first picture %.2f s; after a new Seed: sampler %.2f s, picture %.2f s'
       % (dimension, points, sampled - start, pictured - sampled, pictured - start,
          resampled - pictured, again - resampled))
