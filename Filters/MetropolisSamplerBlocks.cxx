@@ -21,16 +21,6 @@ namespace sampler
 {
 namespace
 {
-/// The grid of the leaf's image: its point counts, first point and spacing, as its
-/// RegularGridDensity has them.
-metropolis::BlockGrid GridOf(const LeafRun& leaf)
-{
-  vtkImageData* image = AxisAlignedImage(leaf.Data);
-  double origin[3];
-  image->GetPoint(0, origin); // the first point of the extent, which need not start at 0
-  return metropolis::BlockGrid::Of(image->GetDimensions(), origin, image->GetSpacing());
-}
-
 /// The points drawn by blocks into out (d's readers dispatched once).
 template<class Out>
 metropolis::BlockDrawResult Draw(const metropolis::RegularGridDensity& d,
@@ -53,6 +43,13 @@ metropolis::BlockDrawResult Draw(const metropolis::RegularGridDensity& d,
     });
 }
 } // namespace
+
+metropolis::BlockGrid BlockGridOf(vtkImageData* image)
+{
+  double origin[3];
+  image->GetPoint(0, origin); // the first point of the extent, which need not start at 0
+  return metropolis::BlockGrid::Of(image->GetDimensions(), origin, image->GetSpacing());
+}
 
 std::string BlockRefusal(const SamplerExecution& e, const LeafRun& leaf)
 {
@@ -99,8 +96,8 @@ const metropolis::SamplingBlocks& LeafBlocks(const SamplerExecution& e, const Le
   if (!setUp.Blocks)
   {
     const float* rho = vtkFloatArray::SafeDownCast(setUp.FieldDensity)->GetPointer(0);
-    setUp.Blocks = std::make_unique<metropolis::SamplingBlocks>(
-      metropolis::BuildRhoBlocks(rho, GridOf(leaf), e.Options.Run.Threads));
+    setUp.Blocks = std::make_unique<metropolis::SamplingBlocks>(metropolis::BuildRhoBlocks(
+      rho, BlockGridOf(AxisAlignedImage(leaf.Data)), e.Options.Run.Threads));
   }
   return *setUp.Blocks;
 }
@@ -114,20 +111,15 @@ bool RunBlockPass(const SamplerExecution& e,
   PassReport& report)
 {
   const RunOptions& run = e.Options.Run;
-  const metropolis::BlockGrid grid = GridOf(leaf);
+  const metropolis::BlockGrid grid = BlockGridOf(AxisAlignedImage(leaf.Data));
   const metropolis::SamplingBlocks& blocks = LeafBlocks(e, leaf);
   const double h = std::cbrt(std::abs(grid.Spacing.x * grid.Spacing.y * grid.Spacing.z));
-  PointsLayout layout;
-  layout.Double = UseDoublePoints(run.OutputPointsPrecision, bounds, h);
-  layout.Vertices = run.GenerateVertices;
-  layout.Colors = run.Colors != nullptr;
-  const vtkIdType n = static_cast<vtkIdType>(points);
-  if (!FitsInMemory(e.Filter, n, layout, 1))
+  report.Points = NewLeafArrays(e, static_cast<vtkIdType>(points), bounds, h);
+  PointArrays* arrays = report.Points.get();
+  if (!arrays)
   {
     return false;
   }
-  report.Points = std::make_unique<PointArrays>(n, layout.Double, e.ScalarName, bounds, e.Arrays);
-  PointArrays* arrays = report.Points.get();
   const auto& density = *std::get<ImageSetUp>(leaf.SetUp->Typed).DensityOwner;
   const metropolis::BlockDrawResult result = Draw(
     density,

@@ -10,8 +10,11 @@
 #include <functional>
 #include <string>
 
+class vtkImageData;
+
 namespace metropolis
 {
+struct BlockGrid;
 struct SamplingBlocks;
 namespace sampler
 {
@@ -19,6 +22,10 @@ namespace sampler
 struct LeafRun;
 struct PassReport;
 struct SamplerExecution;
+
+/// The grid of an image as its RegularGridDensity has it: point counts, first point of the
+/// extent, spacing (the preview's and the draws by blocks').
+metropolis::BlockGrid BlockGridOf(vtkImageData* image);
 
 /// Why the leaf does not draw by blocks in this execution ("": it does). It does when the
 /// method is Independent or Automatic and the leaf is the execution's only one, serial and
@@ -34,8 +41,8 @@ const metropolis::SamplingBlocks& LeafBlocks(const SamplerExecution& e, const Le
 
 /// The leaf's `points` points by blocks from seed into new (or kept) arrays, and what was
 /// measured into report (AcceptanceRate the candidates', Independent and ByBlocks set; the
-/// caller sets Mass, the leaf's: the blocks' exact mass). False on an abort (progress returned false) or when the
-/// points do not fit in memory (with an error).
+/// caller sets Mass, the leaf's: the blocks' exact mass). False on an abort (progress returned
+/// false) or when the points do not fit in memory (with an error).
 bool RunBlockPass(const SamplerExecution& e,
   const LeafRun& leaf,
   std::uint64_t points,

@@ -2,9 +2,11 @@
 
 #include "Core/BlockSampler.h"
 #include "MetropolisPipelineHelpers.h"
+#include "MetropolisSamplerBlocks.h"
 #include "MetropolisSamplerExecution.h"
 #include "MetropolisSamplerOutput.h"
 #include "MetropolisSamplerPoints.h"
+#include "MetropolisSamplerRun.h"
 
 #include <vtkAlgorithm.h>
 #include <vtkDataArray.h>
@@ -73,15 +75,16 @@ bool PreviewFunction(const SetUpOptions& setUp,
   f = setUp.Function(range[0], range[1]);
   return f.HasPositiveValues() && !f.HasNegativeValues() && range[0] <= range[1];
 }
-/// The preview's n points into new (or kept) output arrays, its figures into result; null
-/// when nothing was drawn (rho vanishes, or the user aborted).
+/// The preview's n points into new (or kept) output arrays (NewLeafArrays: bounds, h), its
+/// figures into result; null when nothing was drawn (rho vanishes, the points do not fit in
+/// memory, or the user aborted).
 std::unique_ptr<PointArrays> DrawPreviewPoints(SamplerExecution& e,
   vtkDataArray* array,
   const metropolis::BlockGrid& grid,
   const metropolis::TransferFunction& f,
   std::uint64_t n,
-  bool doublePoints,
   const double bounds[6],
+  double h,
   metropolis::BlockDrawResult& result)
 {
   // The preview's stream is its own: a seed of the run's (the full run's points are not
@@ -95,12 +98,11 @@ std::unique_ptr<PointArrays> DrawPreviewPoints(SamplerExecution& e,
     {
       const metropolis::SamplingBlocks blocks = metropolis::BuildPreviewBlocks(s, grid, f, threads);
       filter->UpdateProgress(0.4);
-      if (!blocks.Ok() || filter->CheckAbort())
+      if (!blocks.Ok() || filter->CheckAbort() ||
+          !(arrays = NewLeafArrays(e, static_cast<vtkIdType>(n), bounds, h)))
       {
         return;
       }
-      arrays = std::make_unique<PointArrays>(
-        static_cast<vtkIdType>(n), doublePoints, e.ScalarName, bounds, e.Arrays);
       PointArrays* out = arrays.get();
       result = metropolis::DrawFromBlocks(
         grid,
@@ -168,10 +170,7 @@ bool RunPreview(SamplerExecution& e, vtkIdType points)
   {
     return false; // the full run says why
   }
-  double origin[3];
-  image->GetPoint(0, origin); // the first point of the extent, which need not start at 0
-  const metropolis::BlockGrid grid =
-    metropolis::BlockGrid::Of(image->GetDimensions(), origin, image->GetSpacing());
+  const metropolis::BlockGrid grid = BlockGridOf(image);
   const std::uint64_t n =
     std::min<std::uint64_t>(static_cast<std::uint64_t>(points), run.NumberOfPoints);
   if (n == 0)
@@ -181,17 +180,8 @@ bool RunPreview(SamplerExecution& e, vtkIdType points)
   double bounds[6];
   image->GetBounds(bounds);
   const double h = std::cbrt(std::abs(grid.Spacing.x * grid.Spacing.y * grid.Spacing.z));
-  PointsLayout layout;
-  layout.Double = UseDoublePoints(run.OutputPointsPrecision, bounds, h);
-  layout.Vertices = run.GenerateVertices;
-  layout.Colors = run.Colors != nullptr;
-  if (!FitsInMemory(e.Filter, static_cast<vtkIdType>(n), layout, 1))
-  {
-    return false;
-  }
   metropolis::BlockDrawResult result;
-  std::unique_ptr<PointArrays> arrays =
-    DrawPreviewPoints(e, array, grid, f, n, layout.Double, bounds, result);
+  std::unique_ptr<PointArrays> arrays = DrawPreviewPoints(e, array, grid, f, n, bounds, h, result);
   if (!result.Ok || !arrays)
   {
     return false;

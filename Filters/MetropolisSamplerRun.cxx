@@ -103,23 +103,6 @@ metropolis::SamplerResult Draw(const LeafPass& r,
                            d.Progress);
 }
 
-/// The arrays a pass writes into: the shared ones, or its own (null, with an error, if
-/// they cannot fit).
-std::unique_ptr<PointArrays> OwnArrays(const LeafPass& r, vtkIdType n, double h)
-{
-  const RunOptions& run = r.E.Options.Run;
-  PointsLayout layout;
-  layout.Double = UseDoublePoints(run.OutputPointsPrecision, r.Bounds, h);
-  layout.Vertices = run.GenerateVertices;
-  layout.Colors = run.Colors != nullptr;
-  layout.Normals = run.GenerateNormals;
-  if (!FitsInMemory(r.E.Filter, n, layout, r.E.Passes))
-  {
-    return nullptr;
-  }
-  return std::make_unique<PointArrays>(n, layout.Double, r.E.ScalarName, r.Bounds, r.E.Arrays);
-}
-
 /// The effective sample size of the points a pass wrote from `at`.
 double PassEffectiveSampleSize(const PointArrays& arrays,
   std::uint64_t at,
@@ -162,7 +145,7 @@ bool RunPass(LeafPass& r,
   const std::uint64_t at = arrays ? static_cast<std::uint64_t>(r.Offset) : 0;
   if (!arrays)
   {
-    out.Points = OwnArrays(r, n, h);
+    out.Points = NewLeafArrays(r.E, n, r.Bounds, h);
     if (!(arrays = out.Points.get()))
     {
       return false;
@@ -331,6 +314,24 @@ double PrepareEveryLeaf(SamplerExecution& e)
 }
 
 } // namespace
+
+std::unique_ptr<PointArrays> NewLeafArrays(const SamplerExecution& e,
+  vtkIdType n,
+  const double bounds[6],
+  double h)
+{
+  const RunOptions& run = e.Options.Run;
+  PointsLayout layout;
+  layout.Double = UseDoublePoints(run.OutputPointsPrecision, bounds, h);
+  layout.Vertices = run.GenerateVertices;
+  layout.Colors = run.Colors != nullptr;
+  layout.Normals = run.GenerateNormals;
+  if (!FitsInMemory(e.Filter, n, layout, e.Passes))
+  {
+    return nullptr;
+  }
+  return std::make_unique<PointArrays>(n, layout.Double, e.ScalarName, bounds, e.Arrays);
+}
 
 std::optional<double> PrepareLeaves(SamplerExecution& e)
 {

@@ -45,6 +45,15 @@ struct RunResult
   std::unique_ptr<PointArrays> Shared;
 };
 
+/// The arrays of one data set's n points (bounds the points', h its characteristic cell
+/// size: single or double precision by OutputPointsPrecision), the filter's last output's
+/// arrays where nobody else holds them; null, with an error, when they cannot fit in
+/// memory (FitsInMemory).
+std::unique_ptr<PointArrays> NewLeafArrays(const SamplerExecution& e,
+  vtkIdType n,
+  const double bounds[6],
+  double h);
+
 /// Each leaf's port-1 output (the input's structure and arrays), bounds (widening the
 /// piece's) and tables; returns the mass of this piece's leaves, or nothing (with an
 /// error) when out of memory.

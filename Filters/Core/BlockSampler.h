@@ -143,18 +143,22 @@ struct BlockRow
   std::int64_t J0, J1, K0, K1;
 };
 
-/// blocks.Count for g; false when an axis has fewer than two vertices (no cells).
-inline bool CountBlocks(const BlockGrid& g, SamplingBlocks& blocks)
+/// blocks.Count for g and blocks.Bound (zeros), and how many blocks there are: 0 when an
+/// axis has fewer than two vertices (no cells).
+inline std::size_t StartBlocks(const BlockGrid& g, SamplingBlocks& blocks)
 {
   for (int a = 0; a < 3; ++a)
   {
     if (g.Dims[a] < 2)
     {
-      return false;
+      return 0;
     }
     blocks.Count[a] = (g.Dims[a] - 2) / BlockCells + 1;
   }
-  return true;
+  const std::size_t total =
+    static_cast<std::size_t>(blocks.Count[0] * blocks.Count[1] * blocks.Count[2]);
+  blocks.Bound.assign(total, 0.0);
+  return total;
 }
 
 /// Row r (= by + Count[1] bz) of blocks.
@@ -212,14 +216,12 @@ SamplingBlocks BuildPreviewBlocks(const T* s,
   int threads)
 {
   SamplingBlocks blocks;
-  if (!detail::CountBlocks(g, blocks))
+  const std::size_t total = detail::StartBlocks(g, blocks);
+  if (total == 0)
   {
     return blocks;
   }
   const std::int64_t nx = g.Dims[0];
-  const std::size_t total =
-    static_cast<std::size_t>(blocks.Count[0] * blocks.Count[1] * blocks.Count[2]);
-  blocks.Bound.assign(total, 0.0);
   std::vector<double> weights(total, 0.0);
   const double cellVolume = g.Spacing.x * g.Spacing.y * g.Spacing.z;
   struct Ranges
@@ -306,14 +308,12 @@ struct RhoColumns
 inline SamplingBlocks BuildRhoBlocks(const float* rho, const BlockGrid& g, int threads)
 {
   SamplingBlocks blocks;
-  if (!detail::CountBlocks(g, blocks))
+  const std::size_t total = detail::StartBlocks(g, blocks);
+  if (total == 0)
   {
     return blocks;
   }
   const std::int64_t nx = g.Dims[0];
-  const std::size_t total =
-    static_cast<std::size_t>(blocks.Count[0] * blocks.Count[1] * blocks.Count[2]);
-  blocks.Bound.assign(total, 0.0);
   std::vector<double> weights(total, 0.0), masses(total, 0.0);
   const double cellVolume = g.Spacing.x * g.Spacing.y * g.Spacing.z;
   detail::ForEachBlockRow<detail::RhoColumns>(g,
