@@ -324,12 +324,20 @@ std::vector<double> RasteriseDepth(vtkDataSet* source,
 #pragma omp parallel num_threads(threads)
   {
     auto kind = makeKind();
-#pragma omp for schedule(dynamic, 4096)
-    for (vtkIdType c = 0; c < cells; ++c)
+    // The set cells a word at a time (the maxima do not depend on the order): a solid
+    // volume's shell is a small part of its cells.
+    const std::int64_t words = static_cast<std::int64_t>(mask.WordCount());
+#pragma omp for schedule(dynamic, 64)
+    for (std::int64_t w = 0; w < words; ++w)
     {
-      if (mask[static_cast<std::size_t>(c)])
+      for (std::uint64_t bits = mask.WordAt(static_cast<std::size_t>(w)); bits != 0;
+           bits &= bits - 1)
       {
-        RasteriseCell(kind, c, plane, ends, best);
+        const vtkIdType c = static_cast<vtkIdType>(64 * w + __builtin_ctzll(bits));
+        if (c < cells)
+        {
+          RasteriseCell(kind, c, plane, ends, best);
+        }
       }
     }
   }
@@ -455,6 +463,8 @@ struct BoxKind
   }
 };
 
+} // namespace
+
 // The support cells a line can enter first, of image data's voxels (c = i + nx (j + ny k)):
 // a support cell whose every face turned towards the viewer borders another support cell
 // is entered, on any line through it, where the line leaves that neighbour or later
@@ -470,43 +480,64 @@ CellBits FrontShell(const CellBits& mask, const int dims[3], const ImagePlane& p
     step[a] = plane.Direction[a] < 0.0 ? 1 : (plane.Direction[a] > 0.0 ? -1 : 0);
   }
   CellBits shell(mask.size(), threads);
-#pragma omp parallel num_threads(threads)
+  // A row of cells (j, k) 64 at a time: a cell is on the shell where it is set and, along
+  // some axis with a step, its neighbour towards the viewer is outside the grid or unset.
+  // The neighbours' bits are the mask's at the row shifted by the step's stride; a row's
+  // end cell has no neighbour along x, a row with none along y or z reads none.
+#pragma omp parallel for schedule(static) num_threads(threads)
+  for (std::int64_t k = 0; k < n[2]; ++k)
   {
-    std::vector<unsigned char> flags(static_cast<std::size_t>(n[0]));
-#pragma omp for schedule(static)
-    for (std::int64_t k = 0; k < n[2]; ++k)
+    const bool zInside = step[2] != 0 && k + step[2] >= 0 && k + step[2] < n[2];
+    for (std::int64_t j = 0; j < n[1]; ++j)
     {
-      for (std::int64_t j = 0; j < n[1]; ++j)
+      const bool yInside = step[1] != 0 && j + step[1] >= 0 && j + step[1] < n[1];
+      const std::int64_t row = stride[1] * j + stride[2] * k;
+      CellBitRun run(shell, static_cast<std::size_t>(row));
+      for (std::int64_t i = 0; i < n[0]; i += 64)
       {
-        for (std::int64_t i = 0; i < n[0]; ++i)
+        const unsigned count = static_cast<unsigned>(std::min<std::int64_t>(64, n[0] - i));
+        const std::uint64_t lanes =
+          count == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << count) - 1;
+        const std::int64_t c = row + i;
+        const std::uint64_t set = mask.Bits64(static_cast<std::size_t>(c)) & lanes;
+        if (set == 0)
         {
-          const std::int64_t c = i + stride[1] * j + stride[2] * k;
-          flags[static_cast<std::size_t>(i)] = 0;
-          if (!mask[static_cast<std::size_t>(c)])
-          {
-            continue;
-          }
-          const std::int64_t ijk[3] = { i, j, k };
-          bool front = false;
-          for (int a = 0; a < 3 && !front; ++a)
-          {
-            if (step[a] == 0)
-            {
-              continue; // faces along the line: no line enters through them
-            }
-            const std::int64_t next = ijk[a] + step[a];
-            front =
-              next < 0 || next >= n[a] || !mask[static_cast<std::size_t>(c + step[a] * stride[a])];
-          }
-          flags[static_cast<std::size_t>(i)] = front ? 1 : 0;
+          run.PushBits(0, count);
+          continue;
         }
-        CellBitRun(shell, static_cast<std::size_t>(stride[1] * j + stride[2] * k))
-          .PushFlags(flags.data(), flags.size());
+        std::uint64_t covered = ~std::uint64_t(0); // behind a set neighbour on every axis
+        if (step[0] > 0)
+        {
+          std::uint64_t next = mask.Bits64(static_cast<std::size_t>(c + 1));
+          if (i + count == n[0]) // the row's last cell: none to its +x
+          {
+            next &= ~(std::uint64_t(1) << (count - 1));
+          }
+          covered &= next;
+        }
+        else if (step[0] < 0)
+        {
+          // Cell i - 1's bit at lane i: the word before shifted in; the row's first has none.
+          covered &= i == 0 ? mask.Bits64(static_cast<std::size_t>(c)) << 1
+                            : mask.Bits64(static_cast<std::size_t>(c - 1));
+        }
+        if (step[1] != 0)
+        {
+          covered &= yInside ? mask.Bits64(static_cast<std::size_t>(c + step[1] * stride[1])) : 0;
+        }
+        if (step[2] != 0)
+        {
+          covered &= zInside ? mask.Bits64(static_cast<std::size_t>(c + step[2] * stride[2])) : 0;
+        }
+        run.PushBits(set & ~covered, count);
       }
     }
   }
   return shell;
 }
+
+namespace
+{
 
 // Tetrahedra: the line's barycentric coordinates are affine along it.
 struct TetraKind

@@ -63,6 +63,12 @@ struct SupportDepthRequest
   SupportMaskCache* Cache = nullptr;
 };
 
+/// Of image data's support cells (mask; dims the image's point dimensions, cells numbered
+/// i + nx (j + ny k)), those a line along plane.Direction can enter first: a support cell
+/// whose every face turned towards the viewer borders another support cell is entered
+/// where the line leaves that neighbour or later, so it never holds the largest depth.
+CellBits FrontShell(const CellBits& mask, const int dims[3], const ImagePlane& plane, int threads);
+
 /// False with `error` set when the source has no usable "Density" array.
 bool ComputeSupportDepth(const SupportDepthRequest& request,
   SupportDepthResult& result,

@@ -42,6 +42,25 @@ public:
   std::int64_t CountSet(int threads) const;
   /// Word w (cells 64 w .. 64 w + 63), for writers.
   std::uint64_t* Word(std::size_t w) { return this->Words.data() + w; }
+  /// The number of words, and word w's cells (bit b: cell 64 w + b), for readers.
+  std::size_t WordCount() const { return this->Words.size(); }
+  std::uint64_t WordAt(std::size_t w) const { return this->Words[w]; }
+  /// Cells first .. first + 63 as bits 0 .. 63 (cells past the end read as unset).
+  std::uint64_t Bits64(std::size_t first) const
+  {
+    const std::size_t w = first >> 6;
+    const unsigned o = static_cast<unsigned>(first & 63);
+    if (w >= this->Words.size())
+    {
+      return 0;
+    }
+    std::uint64_t bits = this->Words[w] >> o;
+    if (o != 0 && w + 1 < this->Words.size())
+    {
+      bits |= this->Words[w + 1] << (64 - o);
+    }
+    return bits;
+  }
 
 private:
   std::vector<std::uint64_t, LargeAllocator<std::uint64_t>> Words;
@@ -91,6 +110,32 @@ public:
       this->Pending = 0;
       this->Whole = true;
     }
+  }
+
+  /// The next `count` cells' flags (1 to 64 of them), bit b of `bits` for the b-th; the bits
+  /// at and above `count` must be 0.
+  void PushBits(std::uint64_t bits, unsigned count)
+  {
+    const unsigned offset = static_cast<unsigned>(this->Cell & 63);
+    this->Pending |= bits << offset;
+    if (offset + count >= 64) // the current word is complete
+    {
+      std::uint64_t* word = this->Bits.Word(this->Cell >> 6);
+      if (this->Pending != 0)
+      {
+        if (this->Whole)
+        {
+          *word = this->Pending; // this run's alone
+        }
+        else
+        {
+          __atomic_fetch_or(word, this->Pending, __ATOMIC_RELAXED);
+        }
+      }
+      this->Pending = offset != 0 ? bits >> (64 - offset) : 0;
+      this->Whole = true;
+    }
+    this->Cell += count;
   }
 
   /// The next n cells' flags (bytes, 0 or not), 64 at a time where the words allow.

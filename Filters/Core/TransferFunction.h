@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 #include <vector>
 
 namespace metropolis
@@ -47,7 +48,11 @@ public:
   /// the unit distance is the extinction itself, sigma = max(alpha, 0) / u.
   static TransferFunction LinearExtinction(TransferFunction opacity, double unitDistance);
 
-  double operator()(double x) const
+#if defined(__GNUC__)
+  __attribute__((always_inline))
+#endif
+  double
+  operator()(double x) const
   {
     const double v = this->Value(x);
     return this->UnitDistance > 0.0 ? this->ExtinctionOf(v) : v;
@@ -59,22 +64,40 @@ public:
   double Maximum(double lo, double hi) const;
 
   /// True when the function's values are opacities turned into extinction.
-  bool IsExtinction() const { return this->UnitDistance > 0.0; }
+  bool IsExtinction() const
+  {
+    return this->UnitDistance > 0.0;
+  }
 
   /// True when some node value is negative or NaN (densities must be >= 0).
   bool HasNegativeValues() const;
   /// True when the function is positive somewhere.
   bool HasPositiveValues() const;
 
-  const std::vector<TransferFunctionNode>& GetNodes() const { return this->Nodes; }
-  bool GetClamping() const { return this->Clamping; }
+  const std::vector<TransferFunctionNode>& GetNodes() const
+  {
+    return this->Nodes;
+  }
+  bool GetClamping() const
+  {
+    return this->Clamping;
+  }
 
 private:
   /// The piecewise function itself, inline: the set-up evaluates it at every vertex (the
-  /// lookup and the step and linear segments here; the Hermite curve in Curve).
-  double Value(double x) const
+  /// lookup and the step and linear segments here; the Hermite curve in Curve). It reads
+  /// the nodes' abscissae and the segments' constants from contiguous arrays (Prepare) and
+  /// gives the same doubles as vtkPiecewiseFunction's formula written out node by node:
+  /// every operation on x is the same, in the same order; only work whose result is known
+  /// exactly is skipped (a zero segment, the identity remap of a midpoint of 0.5). Always
+  /// inlined: called out of line it costs as much as it computes.
+#if defined(__GNUC__)
+  __attribute__((always_inline))
+#endif
+  double
+  Value(double x) const
   {
-    const std::size_t n = this->Nodes.size();
+    const std::size_t n = this->Xs.size();
     if (n == 0)
     {
       return 0.0;
@@ -83,12 +106,28 @@ private:
     {
       return this->Nodes[0].Y;
     }
-    // First node with X >= x; vtkPiecewiseFunction walks to the same node.
-    const auto it = std::lower_bound(this->Nodes.begin(),
-      this->Nodes.end(),
-      x,
-      [](const TransferFunctionNode& node, double v) { return node.X < v; });
-    const std::size_t idx = static_cast<std::size_t>(it - this->Nodes.begin());
+    // Below the first node or above the last one that is not +0 (Prepare), the function is
+    // +0: one comparison for the transparent background of most transfer functions.
+    if (x <= this->ZeroBelow || x > this->ZeroAbove)
+    {
+      return 0.0;
+    }
+    // The first node with X >= x, which is vtkPiecewiseFunction's: the number of nodes
+    // with X < x (sorted; a NaN x counts none). A few nodes are counted without branches.
+    std::size_t idx = 0;
+    if (n <= 8)
+    {
+      const double* xs = this->Xs.data();
+      for (std::size_t k = 0; k < n; ++k)
+      {
+        idx += xs[k] < x ? 1 : 0;
+      }
+    }
+    else
+    {
+      idx = static_cast<std::size_t>(
+        std::lower_bound(this->Xs.begin(), this->Xs.end(), x) - this->Xs.begin());
+    }
     if (idx >= n)
     {
       return this->Clamping ? this->Nodes[n - 1].Y : 0.0;
@@ -97,31 +136,57 @@ private:
     {
       return this->Clamping ? this->Nodes[0].Y : 0.0;
     }
-    const TransferFunctionNode& a = this->Nodes[idx - 1];
-    const TransferFunctionNode& b = this->Nodes[idx];
     // A segment that is +0 at both ends is +0 throughout, in every branch below (the step,
     // the line, the Hermite curve's sum of zero products clamped to [0, 0]): the transparent
     // background most transfer functions have, for one comparison.
-    if (a.Y == 0.0 && b.Y == 0.0 && !std::signbit(a.Y) && !std::signbit(b.Y))
+    if (this->Kinds[idx - 1] == SegmentKind::Zero)
     {
       return 0.0;
     }
-    const double midpoint = std::min(std::max(a.Midpoint, 0.00001), 0.99999);
-    double s = (x - a.X) / (b.X - a.X);
-    // The midpoint is where the curve passes through (y1 + y2) / 2.
-    s = s < midpoint ? 0.5 * s / midpoint : 0.5 + 0.5 * (s - midpoint) / (1.0 - midpoint);
-    if (a.Sharpness > 0.99)
+    const Segment& g = this->Segments[idx - 1];
+    double s = (x - g.X0) / g.Width;
+    // The midpoint is where the curve passes through (y1 + y2) / 2. With a midpoint of 0.5
+    // (ParaView's default) the remap is the identity in floating point too, 0 <= s <= 1
+    // being exact halvings and doublings and an exact s - 0.5, unless s is subnormal.
+    if (!g.HalfMidpoint || (s < 0x1p-1021 && s != 0.0))
     {
-      return s < 0.5 ? a.Y : b.Y;
+      s = s < g.Midpoint ? 0.5 * s / g.Midpoint : 0.5 + 0.5 * (s - g.Midpoint) / g.Rest;
     }
-    if (a.Sharpness < 0.01)
+    if (g.Kind == SegmentKind::Step)
     {
-      return (1.0 - s) * a.Y + s * b.Y;
+      return s < 0.5 ? g.Y0 : g.Y1;
     }
-    return Curve(a, b, s);
+    if (g.Kind == SegmentKind::Line)
+    {
+      return (1.0 - s) * g.Y0 + s * g.Y1;
+    }
+    return Curve(g, s);
   }
-  /// Value's Hermite curve between nodes a and b at parameter s (after the midpoint).
-  static double Curve(const TransferFunctionNode& a, const TransferFunctionNode& b, double s);
+
+  enum class SegmentKind : unsigned char
+  {
+    Zero,  ///< +0 at both nodes: +0 throughout
+    Step,  ///< sharpness > 0.99
+    Line,  ///< sharpness < 0.01
+    Curve, ///< the Hermite curve
+  };
+  /// The constants of the segment from node k to node k + 1, as Value's formula uses them.
+  struct Segment
+  {
+    double X0;        ///< node k's X
+    double Width;     ///< node k + 1's X - node k's X
+    double Midpoint;  ///< node k's midpoint, clamped to [0.00001, 0.99999]
+    double Rest;      ///< 1 - Midpoint
+    double Y0;        ///< node k's value
+    double Y1;        ///< node k + 1's value
+    double Sharpness; ///< node k's sharpness
+    SegmentKind Kind;
+    bool HalfMidpoint; ///< Midpoint == 0.5
+  };
+  /// Xs and Segments from Nodes (sorted).
+  void Prepare();
+  /// Value's Hermite curve on segment g at parameter s (after the midpoint).
+  static double Curve(const Segment& g, double s);
   double ExtinctionOf(double alpha) const
   {
     return this->Linear ? std::max(alpha, 0.0) / this->UnitDistance
@@ -130,6 +195,12 @@ private:
   }
 
   std::vector<TransferFunctionNode> Nodes;
+  std::vector<double> Xs;         ///< the nodes' X, contiguous (Value's lookup)
+  std::vector<Segment> Segments;  ///< Nodes.size() - 1 of them
+  std::vector<SegmentKind> Kinds; ///< the segments' kinds, apart (Value's first test)
+  /// The function is +0 at every x <= ZeroBelow and every x > ZeroAbove (NaN: nowhere).
+  double ZeroBelow = std::numeric_limits<double>::quiet_NaN();
+  double ZeroAbove = std::numeric_limits<double>::quiet_NaN();
   bool Clamping = true;
   bool Constant = false;
   double UnitDistance = 0.0; ///< > 0: values are opacities, turned into extinction

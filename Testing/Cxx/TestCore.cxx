@@ -1,6 +1,6 @@
 // Unit tests of the sampling core, without a pipeline: random streams, the alias
-// table, the transfer function, the uniform-in-cell kernels, exact draws, the
-// chain's invariance under each proposal kernel, and the ESS estimator.
+// table, the uniform-in-cell kernels, exact draws, the chain's invariance under each
+// proposal kernel, and the ESS estimator (the transfer function: TestTransferFunction).
 #include "Core/AliasTable.h"
 #include "Core/BuildSamplingTables.h"
 #include "Core/CellQuadrature.h"
@@ -13,9 +13,6 @@
 #include "Core/TetrahedralMeshDensity.h"
 #include "Core/TransferFunction.h"
 #include "CoreTestFields.h"
-
-#include <vtkNew.h>
-#include <vtkPiecewiseFunction.h>
 
 #include <gtest/gtest.h>
 
@@ -186,81 +183,6 @@ TEST(AliasTable, EqualWeightsAndInvalidInput)
   EXPECT_FALSE(table.Build({ 1.0, -1.0 }));
   EXPECT_FALSE(table.Build({ 1.0, std::nan("") }));
   EXPECT_TRUE(table.Empty());
-}
-
-// The core's transfer function equals vtkPiecewiseFunction::GetValue everywhere, for
-// random nodes with midpoints and sharpness, clamping on and off, at and between nodes.
-TEST(TransferFunction, MatchesVtkPiecewiseFunction)
-{
-  RandomStream rng(11);
-  for (int trial = 0; trial < 200; ++trial)
-  {
-    vtkNew<vtkPiecewiseFunction> vtkf;
-    vtkf->SetClamping(trial % 2);
-    std::vector<TransferFunctionNode> nodes;
-    const int count = 1 + static_cast<int>(rng.Below(6));
-    for (int i = 0; i < count; ++i)
-    {
-      const double x = 10.0 * rng.Uniform() - 5.0;
-      const double y = rng.Uniform() < 0.2 ? 0.0 : rng.Uniform();
-      const double mid = rng.Uniform();
-      const double sharp = trial % 3 == 0 ? 0.0 : rng.Uniform();
-      vtkf->AddPoint(x, y, mid, sharp);
-    }
-    for (int i = 0; i < vtkf->GetSize(); ++i)
-    {
-      double v[4];
-      vtkf->GetNodeValue(i, v);
-      nodes.push_back({ v[0], v[1], v[2], v[3] });
-    }
-    const TransferFunction f(nodes, vtkf->GetClamping() != 0);
-    for (int i = 0; i < 200; ++i)
-    {
-      const double x = 12.0 * rng.Uniform() - 6.0;
-      ASSERT_NEAR(f(x), vtkf->GetValue(x), 1e-12) << "trial " << trial << " x " << x;
-    }
-    for (const auto& node : nodes)
-    {
-      ASSERT_NEAR(f(node.X), vtkf->GetValue(node.X), 1e-12);
-    }
-    // Maximum is a supremum: no sampled value exceeds it, and a scan that includes points
-    // next to every node reaches it on piecewise-linear functions.
-    const double lo = -3.0 + rng.Uniform();
-    const double hi = lo + 4.0 * rng.Uniform();
-    const double m = f.Maximum(lo, hi);
-    double scanned = 0.0;
-    for (int i = 0; i <= 2000; ++i)
-    {
-      const double v = f(lo + (hi - lo) * i / 2000.0);
-      ASSERT_LE(v, m + 1e-15);
-      scanned = std::max(scanned, v);
-    }
-    for (const auto& node : nodes)
-    {
-      for (double x : { node.X - 1e-9, node.X, node.X + 1e-9 })
-      {
-        if (x >= lo && x <= hi)
-        {
-          scanned = std::max(scanned, f(x));
-        }
-      }
-    }
-    if (trial % 3 == 0)
-    {
-      EXPECT_NEAR(scanned, m, 1e-6) << "trial " << trial;
-    }
-  }
-}
-
-TEST(TransferFunction, RampAndSigns)
-{
-  const TransferFunction ramp = TransferFunction::Ramp(2.0, 4.0);
-  EXPECT_DOUBLE_EQ(ramp(2.0), 0.0);
-  EXPECT_DOUBLE_EQ(ramp(3.0), 0.5);
-  EXPECT_DOUBLE_EQ(ramp(4.0), 1.0);
-  EXPECT_DOUBLE_EQ(TransferFunction::Ramp(1.0, 1.0)(7.0), 1.0);
-  EXPECT_TRUE(TransferFunction({ { 0, -0.1, 0.5, 0 } }, true).HasNegativeValues());
-  EXPECT_FALSE(TransferFunction({ { 0, 0.0, 0.5, 0 } }, true).HasPositiveValues());
 }
 
 // Uniform in a tetrahedron: each barycentric coordinate exceeds 1/2 with probability

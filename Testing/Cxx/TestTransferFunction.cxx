@@ -1,0 +1,278 @@
+// The core's transfer function (Filters/Core/TransferFunction.h): vtkPiecewiseFunction's
+// values, and the same doubles as its formula written out node by node, which the fast
+// lookup (the nodes' contiguous abscissae, the +0 background's bounds, the identity remap
+// of a midpoint of 0.5) must give bit for bit: the reference outputs depend on them.
+#include "Core/MetropolisRandom.h"
+#include "Core/TransferFunction.h"
+
+#include <vtkNew.h>
+#include <vtkPiecewiseFunction.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <vector>
+
+using namespace metropolis;
+
+namespace
+{
+// vtkPiecewiseFunction's formula as the core wrote it before its lookup was prepared: the
+// first node with X >= x by binary search over the nodes, then the segment's remap by its
+// midpoint, then the step, the line or the Hermite curve, every time.
+double NodeByNode(const std::vector<TransferFunctionNode>& nodes, bool clamping, double x)
+{
+  const std::size_t n = nodes.size();
+  if (n == 0)
+  {
+    return 0.0;
+  }
+  const auto it = std::lower_bound(nodes.begin(),
+    nodes.end(),
+    x,
+    [](const TransferFunctionNode& node, double v) { return node.X < v; });
+  const std::size_t idx = static_cast<std::size_t>(it - nodes.begin());
+  if (idx >= n)
+  {
+    return clamping ? nodes[n - 1].Y : 0.0;
+  }
+  if (idx == 0)
+  {
+    return clamping ? nodes[0].Y : 0.0;
+  }
+  const TransferFunctionNode& a = nodes[idx - 1];
+  const TransferFunctionNode& b = nodes[idx];
+  if (a.Y == 0.0 && b.Y == 0.0 && !std::signbit(a.Y) && !std::signbit(b.Y))
+  {
+    return 0.0;
+  }
+  const double midpoint = std::min(std::max(a.Midpoint, 0.00001), 0.99999);
+  double s = (x - a.X) / (b.X - a.X);
+  s = s < midpoint ? 0.5 * s / midpoint : 0.5 + 0.5 * (s - midpoint) / (1.0 - midpoint);
+  if (a.Sharpness > 0.99)
+  {
+    return s < 0.5 ? a.Y : b.Y;
+  }
+  if (a.Sharpness < 0.01)
+  {
+    return (1.0 - s) * a.Y + s * b.Y;
+  }
+  const double sharpness = a.Sharpness;
+  if (s < 0.5)
+  {
+    s = 0.5 * std::pow(s * 2.0, 1.0 + 10.0 * sharpness);
+  }
+  else if (s > 0.5)
+  {
+    s = 1.0 - 0.5 * std::pow((1.0 - s) * 2.0, 1.0 + 10.0 * sharpness);
+  }
+  const double ss = s * s;
+  const double sss = ss * s;
+  const double h1 = 2.0 * sss - 3.0 * ss + 1.0;
+  const double h2 = -2.0 * sss + 3.0 * ss;
+  const double h3 = sss - 2.0 * ss + s;
+  const double h4 = sss - ss;
+  const double tangent = (1.0 - sharpness) * (b.Y - a.Y);
+  const double value = h1 * a.Y + h2 * b.Y + h3 * tangent + h4 * tangent;
+  return std::min(std::max(value, std::min(a.Y, b.Y)), std::max(a.Y, b.Y));
+}
+
+bool SameBits(double a, double b)
+{
+  return (std::isnan(a) && std::isnan(b)) || std::memcmp(&a, &b, sizeof a) == 0;
+}
+
+/// Whether f gives NodeByNode's doubles at x; the failure names the case.
+::testing::AssertionResult SameAsNodeByNode(const TransferFunction& f,
+  const std::vector<TransferFunctionNode>& sorted,
+  bool clamping,
+  double x)
+{
+  const double expected = NodeByNode(sorted, clamping, x);
+  const double got = f(x);
+  if (SameBits(got, expected))
+  {
+    return ::testing::AssertionSuccess();
+  }
+  return ::testing::AssertionFailure()
+         << "x " << std::hexfloat << x << ": " << got << " against " << expected << " ("
+         << sorted.size() << " nodes, clamping " << clamping << ")";
+}
+} // namespace
+
+// The core's transfer function equals vtkPiecewiseFunction::GetValue everywhere, for
+// random nodes with midpoints and sharpness, clamping on and off, at and between nodes.
+TEST(TransferFunction, MatchesVtkPiecewiseFunction)
+{
+  RandomStream rng(11);
+  for (int trial = 0; trial < 200; ++trial)
+  {
+    vtkNew<vtkPiecewiseFunction> vtkf;
+    vtkf->SetClamping(trial % 2);
+    std::vector<TransferFunctionNode> nodes;
+    const int count = 1 + static_cast<int>(rng.Below(6));
+    for (int i = 0; i < count; ++i)
+    {
+      const double x = 10.0 * rng.Uniform() - 5.0;
+      const double y = rng.Uniform() < 0.2 ? 0.0 : rng.Uniform();
+      const double mid = rng.Uniform();
+      const double sharp = trial % 3 == 0 ? 0.0 : rng.Uniform();
+      vtkf->AddPoint(x, y, mid, sharp);
+    }
+    for (int i = 0; i < vtkf->GetSize(); ++i)
+    {
+      double v[4];
+      vtkf->GetNodeValue(i, v);
+      nodes.push_back({ v[0], v[1], v[2], v[3] });
+    }
+    const TransferFunction f(nodes, vtkf->GetClamping() != 0);
+    for (int i = 0; i < 200; ++i)
+    {
+      const double x = 12.0 * rng.Uniform() - 6.0;
+      ASSERT_NEAR(f(x), vtkf->GetValue(x), 1e-12) << "trial " << trial << " x " << x;
+    }
+    for (const auto& node : nodes)
+    {
+      ASSERT_NEAR(f(node.X), vtkf->GetValue(node.X), 1e-12);
+    }
+    // Maximum is a supremum: no sampled value exceeds it, and a scan that includes points
+    // next to every node reaches it on piecewise-linear functions.
+    const double lo = -3.0 + rng.Uniform();
+    const double hi = lo + 4.0 * rng.Uniform();
+    const double m = f.Maximum(lo, hi);
+    double scanned = 0.0;
+    for (int i = 0; i <= 2000; ++i)
+    {
+      const double v = f(lo + (hi - lo) * i / 2000.0);
+      ASSERT_LE(v, m + 1e-15);
+      scanned = std::max(scanned, v);
+    }
+    for (const auto& node : nodes)
+    {
+      for (double x : { node.X - 1e-9, node.X, node.X + 1e-9 })
+      {
+        if (x >= lo && x <= hi)
+        {
+          scanned = std::max(scanned, f(x));
+        }
+      }
+    }
+    if (trial % 3 == 0)
+    {
+      EXPECT_NEAR(scanned, m, 1e-6) << "trial " << trial;
+    }
+  }
+}
+
+TEST(TransferFunction, RampAndSigns)
+{
+  const TransferFunction ramp = TransferFunction::Ramp(2.0, 4.0);
+  EXPECT_DOUBLE_EQ(ramp(2.0), 0.0);
+  EXPECT_DOUBLE_EQ(ramp(3.0), 0.5);
+  EXPECT_DOUBLE_EQ(ramp(4.0), 1.0);
+  EXPECT_DOUBLE_EQ(TransferFunction::Ramp(1.0, 1.0)(7.0), 1.0);
+  EXPECT_TRUE(TransferFunction({ { 0, -0.1, 0.5, 0 } }, true).HasNegativeValues());
+  EXPECT_FALSE(TransferFunction({ { 0, 0.0, 0.5, 0 } }, true).HasPositiveValues());
+}
+
+// The prepared lookup gives the node-by-node formula's doubles bit for bit, with NaN for
+// NaN: random functions of 1 to 14 nodes (the counted and the binary-searched lookup),
+// clamping on and off, +0 and -0 and positive values (so +0 backgrounds below, above, in
+// the middle and not at all), midpoints of 0.5 half the time, steps, lines, curves and the
+// thresholds between them, repeated abscissae; at the nodes, next to them, in between,
+// at +-infinity and NaN. Then the remap's one exception: with a midpoint of 0.5 and a
+// parameter s below 2^-1021 (a segment 1e300 wide), 0.5 s rounds, and the formula's
+// value is not s.
+TEST(TransferFunction, SameDoublesAsTheNodeByNodeFormula)
+{
+  RandomStream rng(29);
+  const double inf = std::numeric_limits<double>::infinity();
+  const double sharpnesses[] = { 0.0, 0.005, 0.01, 0.5, 0.99, 0.995, 1.0 };
+  for (int trial = 0; trial < 4000; ++trial)
+  {
+    const bool clamping = trial % 2 == 0;
+    const int count = 1 + static_cast<int>(rng.Below(14));
+    std::vector<TransferFunctionNode> nodes;
+    for (int i = 0; i < count; ++i)
+    {
+      const double x = rng.Uniform() < 0.15 ? static_cast<double>(rng.Below(4)) // repeats
+                                            : 10.0 * rng.Uniform() - 5.0;
+      const double u = rng.Uniform();
+      const double y = u < 0.3 ? 0.0 : (u < 0.35 ? -0.0 : rng.Uniform());
+      const double mid = rng.Uniform() < 0.5 ? 0.5 : rng.Uniform();
+      const double sharp = sharpnesses[rng.Below(7)];
+      nodes.push_back({ x, y, mid, sharp });
+    }
+    const TransferFunction f(nodes, clamping);
+    std::vector<TransferFunctionNode> sorted = nodes;
+    std::stable_sort(sorted.begin(),
+      sorted.end(),
+      [](const TransferFunctionNode& a, const TransferFunctionNode& b) { return a.X < b.X; });
+    std::vector<double> xs = { inf, -inf, std::nan(""), 0.0, -0.0 };
+    for (const TransferFunctionNode& node : sorted)
+    {
+      xs.push_back(node.X);
+      xs.push_back(std::nextafter(node.X, inf));
+      xs.push_back(std::nextafter(node.X, -inf));
+    }
+    for (int i = 0; i < 100; ++i)
+    {
+      xs.push_back(12.0 * rng.Uniform() - 6.0);
+    }
+    for (double x : xs)
+    {
+      ASSERT_TRUE(SameAsNodeByNode(f, sorted, clamping, x)) << "trial " << trial;
+    }
+  }
+  // s subnormal: a ramp from +0 over 1e300, at x = k 1e-20 (s = k 1e-320, odd and even
+  // last bits), for a line, a step and a curve, with a midpoint of 0.5 and of 0.4.
+  for (double sharp : { 0.0, 1.0, 0.5 })
+  {
+    for (double mid : { 0.5, 0.4 })
+    {
+      const std::vector<TransferFunctionNode> ramp = { { 0.0, 0.0, mid, sharp },
+        { 1e300, 1.0, 0.5, 0.0 } };
+      const TransferFunction f(ramp, true);
+      for (int k = 1; k <= 64; ++k)
+      {
+        ASSERT_TRUE(SameAsNodeByNode(f, ramp, true, k * 1e-20));
+      }
+      ASSERT_TRUE(SameAsNodeByNode(f, ramp, true, 0x1p-1021 * 1e300));
+    }
+  }
+}
+
+// The +0 background's bounds (Prepare's ZeroBelow and ZeroAbove): the function is 0 up to
+// the first node that is not, and past the last one, only where the edges are +0.
+TEST(TransferFunction, BackgroundBoundsFollowTheEdges)
+{
+  // A funnel: +0 below 0.2, a ramp to 1, clamped at 1 above 0.32.
+  const TransferFunction funnel(
+    { { 0.0, 0.0, 0.5, 0.0 }, { 0.2, 0.0, 0.5, 0.0 }, { 0.32, 1.0, 0.5, 0.0 } }, true);
+  EXPECT_EQ(funnel(-7.0), 0.0);
+  EXPECT_EQ(funnel(0.2), 0.0);
+  EXPECT_EQ(funnel(0.26), 0.5);
+  EXPECT_EQ(funnel(0.5), 1.0);
+  EXPECT_EQ(funnel(1e300), 1.0);
+  // The same without clamping is +0 outside [0, 0.32].
+  const TransferFunction open(
+    { { 0.0, 0.0, 0.5, 0.0 }, { 0.2, 0.0, 0.5, 0.0 }, { 0.32, 1.0, 0.5, 0.0 } }, false);
+  EXPECT_EQ(open(0.5), 0.0);
+  EXPECT_EQ(open(0.32), 1.0);
+  // A clamped -0 edge stays -0 (the background is +0 only).
+  const TransferFunction negative({ { 0.0, -0.0, 0.5, 0.0 }, { 1.0, 1.0, 0.5, 0.0 } }, true);
+  EXPECT_TRUE(std::signbit(negative(-1.0)));
+  // A hump: +0, 1 in the middle, +0 again, clamped: 0 on both sides.
+  const TransferFunction hump({ { 0.0, 0.0, 0.5, 0.0 },
+                                { 1.0, 1.0, 0.5, 0.0 },
+                                { 2.0, 0.0, 0.5, 0.0 },
+                                { 3.0, 0.0, 0.5, 0.0 } },
+    true);
+  EXPECT_EQ(hump(0.5), 0.5);
+  EXPECT_EQ(hump(1.5), 0.5);
+  EXPECT_EQ(hump(2.5), 0.0);
+  EXPECT_EQ(hump(-1.0), 0.0);
+}
