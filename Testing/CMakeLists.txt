@@ -424,6 +424,11 @@ if (benchmark_tests)
   add_test(NAME BenchmarkPreview
     COMMAND MetropolisPreview --dimension 40 --points 50000 --preview 10000 --rounds 1)
   set_tests_properties(BenchmarkPreview PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
+  # The fresh-page floor and the transfer function's pass (smoke size: fails when the
+  # prepared lookup's floats are not the node-by-node formula's).
+  add_test(NAME BenchmarkFirstTouch
+    COMMAND MetropolisFirstTouch --megabytes 16 --dimension 48 --rounds 1)
+  set_tests_properties(BenchmarkFirstTouch PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2" TIMEOUT 300)
   # The compact (pairs) layout beside the in-place one (--pairs: one NaN scalar).
   add_test(NAME BenchmarkScalePairs
     COMMAND MetropolisScale --dimensions 24 --points 20000 --threads 1 --pairs)

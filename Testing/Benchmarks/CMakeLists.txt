@@ -47,3 +47,10 @@ add_executable(MetropolisPreview preview.cxx)
 target_link_libraries(MetropolisPreview PRIVATE MetropolisSampling::Filters MetropolisCore
   VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel OpenMP::OpenMP_CXX
   MetropolisWarnings)
+
+# What bounds a large volume's set-up here: fresh pages (4 KiB, huge, after the host took
+# them back) and the transfer function's pass, node by node against the prepared lookup.
+add_executable(MetropolisFirstTouch first_touch.cxx)
+target_link_libraries(MetropolisFirstTouch PRIVATE MetropolisSampling::Filters MetropolisCore
+  VTK::CommonCore VTK::CommonDataModel VTK::CommonExecutionModel OpenMP::OpenMP_CXX
+  MetropolisWarnings)
