@@ -164,38 +164,80 @@ bool StructuredDimensions(vtkDataSet* source, int dims[3])
   return dims[0] >= 2 && dims[1] >= 2 && dims[2] >= 2;
 }
 
+// A plane of point values v (nx x ny) as rows of bits, W words a row: bit i of row j's
+// words is set where the value at i or at i + 1 is > 0 (NaN is not), the two points a
+// cell i shares along x. `flags` holds W * 64 bytes, those past nx zero.
+template<class T>
+void PlanePairBits(const T* v,
+  std::int64_t nx,
+  std::int64_t ny,
+  std::int64_t words,
+  std::vector<unsigned char>& flags,
+  std::vector<std::uint64_t>& bits)
+{
+  for (std::int64_t j = 0; j < ny; ++j)
+  {
+    const T* row = v + j * nx;
+    for (std::int64_t i = 0; i < nx; ++i) // the compiler vectorises this loop
+    {
+      flags[static_cast<std::size_t>(i)] = row[i] > 0 ? 1 : 0;
+    }
+    std::uint64_t* out = bits.data() + j * words;
+    std::uint64_t next = CellBitRun::PackFlags(flags.data());
+    for (std::int64_t w = 0; w < words; ++w)
+    {
+      const std::uint64_t here = next;
+      next = w + 1 < words ? CellBitRun::PackFlags(flags.data() + 64 * (w + 1)) : 0;
+      out[w] = here | (here >> 1) | (next << 63);
+    }
+  }
+}
+
 // mask[cell (i, j, k)] = 1 when one of the point values v at i..i+1, j..j+1, k..k+1 is > 0
-// (NaN is not): one pass over the four rows of points each row of cells touches. Read
-// straight from a float or double Density, with no flag a vertex in between, so that a
-// large volume's mask touches half the fresh bytes (the kernel's zeroing of them was most
-// of a first still render at 1024^3); other arrays go through their flags (0 or 1).
+// (NaN is not). Read straight from a float or double Density, with no flag a vertex in
+// between, so that a large volume's mask touches half the fresh bytes (the kernel's zeroing
+// of them was most of a first still render at 1024^3); other arrays go through their flags
+// (0 or 1). Each plane of points is read once a thread, into rows of bits whose bit i
+// covers the cells' two points along x (PlanePairBits); a row of cells is then the OR of
+// four such rows, 64 cells a word.
 template<class T>
 CellBits StructuredCellMaskOfValues(const T* v, const int dims[3], int threads)
 {
   const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
-  CellBits mask(static_cast<std::size_t>((nx - 1) * (ny - 1) * (nz - 1)), threads);
+  const std::int64_t cellsX = nx - 1;
+  const std::int64_t words = (nx + 63) / 64;
+  CellBits mask(static_cast<std::size_t>(cellsX * (ny - 1) * (nz - 1)), threads);
 #pragma omp parallel num_threads(threads)
   {
-    std::vector<unsigned char> flags(static_cast<std::size_t>(nx - 1));
+    std::vector<unsigned char> flags(static_cast<std::size_t>(64 * words), 0);
+    std::vector<std::uint64_t> near(static_cast<std::size_t>(words * ny));
+    std::vector<std::uint64_t> far(near.size());
+    std::int64_t nearPlane = -1; // the plane `near` holds
 #pragma omp for schedule(static)
     for (std::int64_t k = 0; k < nz - 1; ++k)
     {
+      if (nearPlane != k)
+      {
+        PlanePairBits(v + k * nx * ny, nx, ny, words, flags, near);
+      }
+      PlanePairBits(v + (k + 1) * nx * ny, nx, ny, words, flags, far);
       for (std::int64_t j = 0; j + 1 < ny; ++j)
       {
-        const T* a = v + (k * ny + j) * nx; // row (j, k)
-        const T* b = a + nx;                // (j + 1, k)
-        const T* c = a + nx * ny;           // (j, k + 1)
-        const T* d = c + nx;                // (j + 1, k + 1)
-        // The row's flags as bytes (the compiler vectorises this loop), then packed.
-        for (std::int64_t i = 0; i + 1 < nx; ++i)
+        const std::uint64_t* a = near.data() + j * words; // row (j, k)
+        const std::uint64_t* b = a + words;               // (j + 1, k)
+        const std::uint64_t* c = far.data() + j * words;  // (j, k + 1)
+        const std::uint64_t* d = c + words;               // (j + 1, k + 1)
+        CellBitRun row(mask, static_cast<std::size_t>((k * (ny - 1) + j) * cellsX));
+        for (std::int64_t w = 0; 64 * w < cellsX; ++w)
         {
-          const bool near = ((a[i] > 0) | (a[i + 1] > 0)) | ((b[i] > 0) | (b[i + 1] > 0));
-          const bool far = ((c[i] > 0) | (c[i + 1] > 0)) | ((d[i] > 0) | (d[i + 1] > 0));
-          flags[static_cast<std::size_t>(i)] = static_cast<unsigned char>(near | far);
+          const unsigned count = static_cast<unsigned>(std::min<std::int64_t>(64, cellsX - 64 * w));
+          const std::uint64_t lanes =
+            count == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << count) - 1;
+          row.PushBits((a[w] | b[w] | c[w] | d[w]) & lanes, count);
         }
-        CellBitRun row(mask, static_cast<std::size_t>((k * (ny - 1) + j) * (nx - 1)));
-        row.PushFlags(flags.data(), flags.size());
       }
+      near.swap(far);
+      nearPlane = k + 1;
     }
   }
   return mask;

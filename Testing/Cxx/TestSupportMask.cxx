@@ -110,11 +110,14 @@ TEST(SupportMask, RunsOfBitsMeetInsideWords)
 
 namespace
 {
-// A 67 x 9 x 5-point image: rows of 66 cells, so that rows share words.
-vtkNew<vtkImageData> OddImage()
+// Images whose rows of cells share words (66 and 128 cells a row), fill them (64), or are
+// one cell long.
+const int OddSizes[][3] = { { 67, 9, 5 }, { 65, 4, 3 }, { 129, 3, 4 }, { 2, 5, 3 } };
+
+vtkNew<vtkImageData> OddImage(const int* size)
 {
   vtkNew<vtkImageData> image;
-  image->SetDimensions(67, 9, 5);
+  image->SetDimensions(size[0], size[1], size[2]);
   return image;
 }
 
@@ -153,15 +156,17 @@ std::vector<bool> Expected(vtkImageData* image, const std::vector<double>& v, bo
 TEST(SupportMask, EveryCellOfAnOddImage)
 {
   std::mt19937_64 rng(9);
-  for (int kind = 0; kind < 4; ++kind) // float, double, int point Density; cell Density
+  for (int test = 0; test < 16; ++test)
   {
-    vtkNew<vtkImageData> image = OddImage();
+    const int kind = test % 4; // float, double, int point Density; cell Density
+    vtkNew<vtkImageData> image = OddImage(OddSizes[test / 4]);
     const bool cells = kind == 3;
     const vtkIdType n = cells ? image->GetNumberOfCells() : image->GetNumberOfPoints();
     std::vector<double> v(static_cast<std::size_t>(n));
     for (auto& x : v)
     {
-      x = (rng() % 5 == 0) ? 1.0 + static_cast<double>(rng() % 7) : 0.0;
+      const auto r = rng() % 10;
+      x = r < 2 ? 1.0 + static_cast<double>(rng() % 7) : (r == 2 ? -2.0 : 0.0); // -2: not > 0
     }
     vtkSmartPointer<vtkDataArray> density;
     if (kind == 1)
@@ -190,8 +195,9 @@ TEST(SupportMask, EveryCellOfAnOddImage)
     (cells ? static_cast<vtkDataSetAttributes*>(image->GetCellData()) : image->GetPointData())
       ->AddArray(density);
     image->AllocateCellGhostArray();
-    image->GetCellGhostArray()->SetValue(130, vtkDataSetAttributes::DUPLICATECELL);
-    image->GetCellGhostArray()->SetValue(131, vtkDataSetAttributes::DUPLICATECELL);
+    const vtkIdType cellCount = image->GetNumberOfCells();
+    image->GetCellGhostArray()->SetValue(130 % cellCount, vtkDataSetAttributes::DUPLICATECELL);
+    image->GetCellGhostArray()->SetValue(131 % cellCount, vtkDataSetAttributes::DUPLICATECELL);
     const std::vector<bool> expected = Expected(image, v, cells);
     for (int threads : { 1, 3 })
     {
@@ -201,7 +207,8 @@ TEST(SupportMask, EveryCellOfAnOddImage)
       std::int64_t set = 0;
       for (std::size_t c = 0; c < expected.size(); ++c)
       {
-        ASSERT_EQ(mask.Values[c], expected[c]) << "kind " << kind << ", cell " << c;
+        ASSERT_EQ(mask.Values[c], expected[c])
+          << "kind " << kind << ", size " << test / 4 << ", cell " << c;
         set += expected[c] ? 1 : 0;
       }
       EXPECT_EQ(mask.Values.CountSet(threads), set);
