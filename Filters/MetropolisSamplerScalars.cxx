@@ -173,6 +173,11 @@ struct LeafRange
   std::int64_t NonFinite = 0;
 };
 
+LeafRange CopyLeafScalars(const SamplerExecution& e,
+  const Leaf& leaf,
+  metropolis::DensityField& field,
+  ExtractScalars::Range range);
+
 /// A leaf's scalars (the chosen component or the magnitude, as doubles). A field that will
 /// be pre-classified gets them straight in the odd slots of its (rho, scalar) pairs; a
 /// float or 8/16-bit array that is all finite is read in place (FinishDensityField).
@@ -186,11 +191,19 @@ LeafRange ExtractLeafScalars(const SamplerExecution& e,
   const int component = array->GetNumberOfComponents() == 1 ? 0 : options.ScalarComponent;
   const int threads = e.Options.Run.Threads;
   const bool pairs = PreClassified(options, field);
-  const std::size_t n = static_cast<std::size_t>(array->GetNumberOfTuples());
   ExtractScalars::Range range;
   if (pairs && array->GetNumberOfComponents() == 1 && array->HasStandardMemoryLayout() &&
       CompactScalars(array, component))
   {
+    if (options.HasTransferFunction)
+    {
+      // The range is not needed (no default ramp): the pre-classification checks the
+      // scalars and finds it in its own pass (CheckFinite), and copies them if it must.
+      field.ScalarInPlace = array->GetVoidPointer(0);
+      field.InPlaceKind = InPlaceTypeOf(array->GetDataType());
+      field.CheckFinite = true;
+      return { range.Low, range.High, 0 };
+    }
     Extract(array, ExtractScalars::Target<float>{ component, threads, nullptr, 1 }, range);
     if (range.NonFinite == 0)
     {
@@ -200,6 +213,22 @@ LeafRange ExtractLeafScalars(const SamplerExecution& e,
     }
   }
   range.NonFinite = 0; // counted again by the copy below (the range pass may have counted)
+  return CopyLeafScalars(e, leaf, field, range);
+}
+
+/// A leaf's scalars copied (ExtractLeafScalars when they are not read in place): floats
+/// pairs for scalars that are exactly floats, else doubles, with their range.
+LeafRange CopyLeafScalars(const SamplerExecution& e,
+  const Leaf& leaf,
+  metropolis::DensityField& field,
+  ExtractScalars::Range range)
+{
+  vtkDataArray* array = leaf.Array;
+  const SetUpOptions& options = e.Options.SetUp;
+  const int component = array->GetNumberOfComponents() == 1 ? 0 : options.ScalarComponent;
+  const int threads = e.Options.Run.Threads;
+  const bool pairs = PreClassified(options, field);
+  const std::size_t n = static_cast<std::size_t>(array->GetNumberOfTuples());
   if (pairs && CompactScalars(array, component))
   {
     field.Compact.resize(2 * n); // (rho, scalar) as floats: PreClassifyCompact
@@ -300,7 +329,10 @@ vtkSmartPointer<vtkDataArray> PreClassify(metropolis::DensityField& field,
     {
       *recycled = nullptr;
     }
-    field.PreClassifyScalarsInPlace(n, threads, rho->GetPointer(0));
+    if (!field.PreClassifyScalarsInPlace(n, threads, rho->GetPointer(0)))
+    {
+      return nullptr; // non-finite scalars: the caller copies them (FinishDensityField)
+    }
     if (field.RhoExternal)
     {
       rho->SetName("Density");
@@ -362,8 +394,22 @@ vtkSmartPointer<vtkDataArray> FinishDensityField(const SamplerExecution& e,
   ExcludeCells(leaf.Data, field);
   if (field.Mode == metropolis::Classification::Pre)
   {
-    return PreClassify(
-      field, leaf.Array->GetNumberOfTuples(), e.Options.Run.Threads, recycled, e.Arrays);
+    const vtkIdType n = leaf.Array->GetNumberOfTuples();
+    vtkSmartPointer<vtkDataArray> density =
+      PreClassify(field, n, e.Options.Run.Threads, recycled, e.Arrays);
+    if (field.NonFiniteInPlace > 0)
+    {
+      // The scalars read in place were not all finite (CheckFinite): copied as they would
+      // have been had a range pass found it first, with the same warning.
+      const LeafRange range = CopyLeafScalars(e, leaf, field, ExtractScalars::Range());
+      field.ScalarRange[0] = range.Low;
+      field.ScalarRange[1] = range.High;
+      vtkWarningWithObjectMacro(
+        e.Filter, << range.NonFinite << " non-finite scalar values: the density is 0 there.");
+      field.NonFiniteInPlace = 0;
+      density = PreClassify(field, n, e.Options.Run.Threads, nullptr, e.Arrays);
+    }
+    return density;
   }
   for (double& v : field.Scalar)
   {

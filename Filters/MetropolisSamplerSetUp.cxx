@@ -382,7 +382,7 @@ SetUpOutcome SetUpCache::Finish(SamplerExecution& e,
   double rampHigh)
 {
   const RunOptions& run = e.Options.Run;
-  if (plan.Reuse &&
+  if (plan.Reuse && !e.Options.SetUp.HasTransferFunction &&
       (this->Kept.front()->RampLow != rampLow || this->Kept.front()->RampHigh != rampHigh))
   {
     plan.Reuse = false; // another rank's data changed the default ramp
@@ -412,6 +412,10 @@ SetUpOutcome SetUpCache::Finish(SamplerExecution& e,
     RecycledBuffers* recycled = i < plan.Recycled.size() ? &plan.Recycled[i] : nullptr;
     vtkSmartPointer<vtkDataArray> density = FinishDensityField(
       e, leaf, field, rampLow, rampHigh, recycled ? &recycled->Density : nullptr);
+    if (field.ScalarRangeFound) // found by the pre-classification (no range pass before)
+    {
+      plan.Scalars.Ranges[i] = { field.ScalarRange[0], field.ScalarRange[1] };
+    }
     std::unique_ptr<LeafSetUp> setUp = BuildLeafSetUp(e, leaf, std::move(field));
     if (recycled)
     {

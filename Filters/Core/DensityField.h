@@ -94,6 +94,14 @@ struct DensityField
   /// The least and largest of rho's floats of the split layout (PreClassifyInPlace), for
   /// port 1's range without another pass.
   float RhoRange[2] = { 0.0f, 0.0f };
+  /// ScalarInPlace's floating-point scalars are not yet known to be finite: the
+  /// pre-classification checks them in its own pass (instead of a range pass before it) and
+  /// finds their range (ScalarRange). NonFiniteInPlace: how many it found not finite, in
+  /// which case nothing is left in place and the caller copies the scalars.
+  bool CheckFinite = false;
+  std::int64_t NonFiniteInPlace = 0;
+  double ScalarRange[2] = { 0.0, 0.0 }; ///< the checked scalars' finite least and largest
+  bool ScalarRangeFound = false;        ///< ScalarRange holds them
 
   /// f(const T* data) for an in-place array of type `kind`.
   template<class F>
@@ -314,24 +322,60 @@ struct DensityField
     const int threads = ResolveThreads(numberOfThreads);
     std::int64_t outOfRange = 0;
     float low = std::numeric_limits<float>::infinity(), high = -low;
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : outOfRange) \
-  reduction(min : low) reduction(max : high)
-    for (std::int64_t i = 0; i < n; ++i)
+    const bool check = this->CheckFinite && std::is_floating_point<T>::value;
+    this->CheckFinite = false;
+    std::int64_t nonFinite = 0;
+    double scalarLow = std::numeric_limits<double>::infinity(), scalarHigh = -scalarLow;
+    // The scalars' finiteness and range only where no pass before has found them.
+    const auto classify = [&](auto checking)
     {
-      const double r = this->Function(static_cast<double>(scalars[i]));
-      if (r != 0.0 && !(r >= static_cast<double>(std::numeric_limits<float>::min()) &&
-                        r <= static_cast<double>(std::numeric_limits<float>::max())))
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : outOfRange, nonFinite) \
+  reduction(min : low, scalarLow) reduction(max : high, scalarHigh)
+      for (std::int64_t i = 0; i < n; ++i)
       {
-        ++outOfRange;
+        const double v = static_cast<double>(scalars[i]);
+        if (decltype(checking)::value)
+        {
+          if (std::isfinite(v))
+          {
+            scalarLow = std::min(scalarLow, v);
+            scalarHigh = std::max(scalarHigh, v);
+          }
+          else
+          {
+            ++nonFinite;
+          }
+        }
+        const double r = this->Function(v);
+        if (r != 0.0 && !(r >= static_cast<double>(std::numeric_limits<float>::min()) &&
+                          r <= static_cast<double>(std::numeric_limits<float>::max())))
+        {
+          ++outOfRange;
+        }
+        const float value = static_cast<float>(r);
+        rho[i] = value;
+        low = std::min(low, value);
+        high = std::max(high, value);
       }
-      const float value = static_cast<float>(r);
-      rho[i] = value;
-      low = std::min(low, value);
-      high = std::max(high, value);
+    };
+    if (check)
+    {
+      classify(std::true_type());
+    }
+    else
+    {
+      classify(std::false_type());
     }
     this->RhoRange[0] = low;
     this->RhoRange[1] = high;
-    if (outOfRange > 0)
+    if (check)
+    {
+      this->ScalarRange[0] = scalarLow;
+      this->ScalarRange[1] = scalarHigh;
+      this->ScalarRangeFound = true;
+    }
+    this->NonFiniteInPlace = nonFinite;
+    if (nonFinite > 0 || outOfRange > 0)
     {
       LargeVector<float>().swap(this->RhoFloat);
       this->RhoExternal = nullptr;
@@ -344,8 +388,10 @@ struct DensityField
 
   /// Pre-classification of the n scalars that ScalarInPlace (of type InPlaceKind, RhoFloat
   /// still empty) points to: read in place with rho as floats (PreClassifyInPlace) or, when
-  /// some non-zero rho is not a normal float, copied into exact double pairs.
-  void PreClassifyScalarsInPlace(std::int64_t n, int numberOfThreads = 0, float* into = nullptr)
+  /// some non-zero rho is not a normal float, copied into exact double pairs. False, with
+  /// no layout at all, when CheckFinite found non-finite scalars (NonFiniteInPlace): the
+  /// caller copies them, with rho 0 there.
+  bool PreClassifyScalarsInPlace(std::int64_t n, int numberOfThreads = 0, float* into = nullptr)
   {
     const void* data = this->ScalarInPlace;
     this->ScalarInPlace = nullptr;
@@ -354,7 +400,7 @@ struct DensityField
       data,
       [&](const auto* scalars)
       {
-        if (this->PreClassifyInPlace(scalars, n, threads, into))
+        if (this->PreClassifyInPlace(scalars, n, threads, into) || this->NonFiniteInPlace > 0)
         {
           return;
         }
@@ -367,6 +413,7 @@ struct DensityField
         }
         this->PreClassifyInterleaved(threads);
       });
+    return this->NonFiniteInPlace == 0;
   }
 
   /// Start loading vertex (or cell) id's values, whichever layout holds them.

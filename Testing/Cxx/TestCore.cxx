@@ -16,9 +16,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <numeric>
 
@@ -552,6 +554,49 @@ TEST(Sampling, FloatAboveIsNextAfterTowardsInfinity)
     std::memcpy(&a, &want, sizeof a);
     std::memcpy(&b, &got, sizeof b);
     ASSERT_EQ(a, b) << f;
+  }
+}
+
+// The pre-classification's own check of scalars read in place (CheckFinite, which replaces
+// the range pass before it when a transfer function is given): finite floats give the
+// unchecked floats of rho bit for bit and their exact least and largest; one NaN or inf
+// leaves nothing in place and counts them (the caller copies); integers need no check.
+TEST(Sampling, InPlaceScalarsCheckedWhileClassified)
+{
+  const std::int64_t n = 1000;
+  const TransferFunction function({ { 0.2, 0.0, 0.5, 0.0 }, { 0.7, 1.0, 0.5, 0.0 } }, true);
+  std::vector<float> scalars(static_cast<std::size_t>(n));
+  RandomStream values(31);
+  for (float& v : scalars)
+  {
+    v = static_cast<float>(2.0 * values.Uniform() - 0.5);
+  }
+  const auto [low, high] = std::minmax_element(scalars.begin(), scalars.end());
+  for (int threads : { 1, 3 })
+  {
+    DensityField checked, unchecked;
+    checked.Function = unchecked.Function = function;
+    checked.ScalarInPlace = unchecked.ScalarInPlace = scalars.data();
+    checked.CheckFinite = true;
+    ASSERT_TRUE(checked.PreClassifyScalarsInPlace(n, threads));
+    ASSERT_TRUE(unchecked.PreClassifyScalarsInPlace(n, threads));
+    ASSERT_TRUE(checked.ScalarRangeFound);
+    EXPECT_FALSE(unchecked.ScalarRangeFound);
+    EXPECT_EQ(checked.ScalarRange[0], static_cast<double>(*low));
+    EXPECT_EQ(checked.ScalarRange[1], static_cast<double>(*high));
+    EXPECT_EQ(std::memcmp(checked.RhoData(), unchecked.RhoData(), sizeof(float) * n), 0);
+    EXPECT_EQ(checked.ScalarInPlace, scalars.data());
+    std::vector<float> bad = scalars;
+    bad[17] = std::numeric_limits<float>::quiet_NaN();
+    bad[999] = -std::numeric_limits<float>::infinity();
+    DensityField refused;
+    refused.Function = function;
+    refused.ScalarInPlace = bad.data();
+    refused.CheckFinite = true;
+    EXPECT_FALSE(refused.PreClassifyScalarsInPlace(n, threads));
+    EXPECT_EQ(refused.NonFiniteInPlace, 2);
+    EXPECT_EQ(refused.ScalarInPlace, nullptr);
+    EXPECT_TRUE(refused.RhoFloat.empty() && refused.Interleaved.empty() && refused.Compact.empty());
   }
 }
 
