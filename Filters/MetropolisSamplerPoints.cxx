@@ -6,6 +6,7 @@
 #include <vtkAlgorithm.h>
 #include <vtkCellArray.h>
 #include <vtkFloatArray.h>
+#include <vtkObjectFactory.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -184,7 +185,55 @@ void PointArrays::AllocateGradients()
   metropolis::AllocateLargeTuples(this->GradientMagnitudes.GetPointer(), this->Size);
 }
 
-void PointArrays::CacheRanges(int threads) const
+namespace
+{
+/// Points whose bounds the sampler found while it cached the coordinates' ranges (one
+/// parallel pass over them): vtkPoints::ComputeBounds passes over every point again on one
+/// thread, which ParaView's data information and the render view's bounds call (0.35 s
+/// for 10M points). The known bounds hold while the points and their array are unmodified
+/// since they were set (the modification time then is theirs); after any change the
+/// bounds are computed as vtkPoints computes them.
+class vtkMetropolisPoints : public vtkPoints
+{
+public:
+  static vtkMetropolisPoints* New();
+  vtkTypeMacro(vtkMetropolisPoints, vtkPoints);
+  /// bounds: (xmin, xmax, ymin, ymax, zmin, zmax) of the current data, exactly.
+  void SetKnownBounds(const double bounds[6])
+  {
+    std::copy(bounds, bounds + 6, this->Known);
+    this->KnownTime = this->GetMTime();
+  }
+  void ComputeBounds() override
+  {
+    if (this->KnownTime != 0 && this->GetMTime() == this->KnownTime &&
+        this->GetNumberOfPoints() > 0)
+    {
+      if (this->ComputeTime.GetMTime() < this->KnownTime)
+      {
+        std::copy(this->Known, this->Known + 6, this->Bounds);
+        this->ComputeTime.Modified();
+      }
+      return;
+    }
+    this->KnownTime = 0;
+    this->Superclass::ComputeBounds();
+  }
+
+protected:
+  vtkMetropolisPoints() = default;
+  ~vtkMetropolisPoints() override = default;
+
+private:
+  double Known[6] = { 0, 0, 0, 0, 0, 0 };
+  vtkMTimeType KnownTime = 0;
+  vtkMetropolisPoints(const vtkMetropolisPoints&) = delete;
+  void operator=(const vtkMetropolisPoints&) = delete;
+};
+vtkStandardNewMacro(vtkMetropolisPoints);
+} // namespace
+
+void PointArrays::CacheRanges(int threads, double* bounds) const
 {
   // Per thread: x, y, z, Density, scalar (least, largest); the scalar's also over finite
   // values (a post-classified scalar may be NaN; VTK's GetRange skips NaN, GetFiniteRange
@@ -247,6 +296,10 @@ void PointArrays::CacheRanges(int threads) const
   metropolis::SetCachedNormRanges(this->Coordinates, all + 12, all + 12);
   metropolis::SetCachedRanges(this->Densities, all + 6, all + 6);
   metropolis::SetCachedRanges(this->Scalars, all + 8, all + 10);
+  if (bounds)
+  {
+    std::copy(all, all + 6, bounds);
+  }
 }
 
 void PointArrays::Attach(vtkPolyData* output,
@@ -255,7 +308,7 @@ void PointArrays::Attach(vtkPolyData* output,
   int threads,
   vtkSmartPointer<vtkCellArray>* kept)
 {
-  vtkNew<vtkPoints> points;
+  vtkNew<vtkMetropolisPoints> points;
   points->SetData(this->Coordinates);
   output->SetPoints(points);
   output->GetPointData()->AddArray(this->Densities);
@@ -274,7 +327,9 @@ void PointArrays::Attach(vtkPolyData* output,
     output->GetPointData()->SetNormals(this->Normals);
     output->GetPointData()->AddArray(this->GradientMagnitudes);
   }
-  this->CacheRanges(threads); // last: vtkPoints::SetData may name (modify) the coordinates
+  double bounds[6];
+  this->CacheRanges(threads, bounds); // last: vtkPoints::SetData may name (modify) the coordinates
+  points->SetKnownBounds(bounds);
   if (!vertices && kept)
   {
     *kept = nullptr; // no vertex cells now: do not hold the last ones' memory

@@ -129,8 +129,9 @@ struct PointArrays
   /// The ranges of the coordinates (per component), Density and the scalar, found in one
   /// parallel pass and put into VTK's range cache of each array (vtkDataArray::GetRange,
   /// GetFiniteRange): ParaView's data information of the output reads them from there
-  /// instead of passing over every point on one thread. Attach calls it.
-  void CacheRanges(int threads) const;
+  /// instead of passing over every point on one thread. Attach calls it. bounds (when
+  /// given): the coordinates' least and largest per axis, as vtkPoints::GetBounds gives them.
+  void CacheRanges(int threads, double* bounds = nullptr) const;
 
   /// The arrays become the output's points and point data (their ranges cached): Density (the
   /// scalars), the scalar, "Colors" through lut (if any), Normals (the active normals) and

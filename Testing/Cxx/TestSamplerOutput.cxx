@@ -197,12 +197,43 @@ TEST(MetropolisPointSampler, PortZeroRangesAreCachedAndExact)
     EXPECT_EQ(arrays[0]->GetRange(-1)[0], copy->GetRange(-1)[0]) << "round " << round;
     EXPECT_EQ(arrays[0]->GetRange(-1)[1], copy->GetRange(-1)[1]) << "round " << round;
     EXPECT_EQ(arrays[0]->GetFiniteRange(-1)[1], copy->GetFiniteRange(-1)[1]) << "round " << round;
-    double bounds[6];
+    // The points' bounds (known from the same pass: no pass of vtkPoints' own) are those a
+    // plain vtkPoints computes on a copy, bit for bit.
+    vtkNew<vtkPoints> plain;
+    plain->SetData(copy);
+    double bounds[6], expected[6];
     out->GetBounds(bounds);
-    EXPECT_EQ(bounds[0], arrays[0]->GetRange(0)[0]);
-    EXPECT_EQ(bounds[5], arrays[0]->GetRange(2)[1]);
+    plain->GetBounds(expected);
+    for (int k = 0; k < 6; ++k)
+    {
+      EXPECT_EQ(bounds[k], expected[k]) << "bound " << k << ", round " << round;
+    }
+    EXPECT_TRUE(out->GetPoints()->IsA("vtkPoints"));
     sampler->SetSeed(sampler->GetSeed() + 1); // the kept arrays written again
     sampler->Update();
+  }
+  // A point moved after the execution: the bounds follow it (known bounds are dropped once
+  // the points are modified), through the points and through the data set.
+  vtkPolyData* out = sampler->GetOutput();
+  vtkSmartPointer<vtkPolyData> moved = vtkSmartPointer<vtkPolyData>::New();
+  moved->DeepCopy(out);
+  double before[6];
+  out->GetPoints()->GetBounds(before);
+  const double far = static_cast<float>(before[1] + 7.0), low = static_cast<float>(before[2] - 1.0);
+  out->GetPoints()->SetPoint(3, far, low, before[5]); // float coordinates: exact
+  out->GetPoints()->Modified();
+  double after[6];
+  out->GetPoints()->GetBounds(after);
+  EXPECT_EQ(after[1], far);
+  EXPECT_EQ(after[2], low);
+  out->GetBounds(after);
+  EXPECT_EQ(after[1], far);
+  // A deep copy (a points object of the same class) computes its own bounds.
+  double copied[6];
+  moved->GetBounds(copied);
+  for (int k = 0; k < 6; ++k)
+  {
+    EXPECT_EQ(copied[k], before[k]) << "bound " << k;
   }
 }
 
