@@ -296,6 +296,55 @@ struct DensityField
     return false;
   }
 
+  /// What one pass of ClassifyInto found: rho's non-zero values outside a normal float's
+  /// range, rho's least and largest float, and with Check the scalars' non-finite count
+  /// and finite least and largest.
+  struct ClassifiedPass
+  {
+    std::int64_t OutOfRange = 0;
+    std::int64_t NonFinite = 0;
+    float Low = 0.0f, High = 0.0f;
+    double ScalarLow = 0.0, ScalarHigh = 0.0;
+  };
+  /// rho[i] = Function(scalars[i]) as floats, on `threads` threads; with Check the scalars'
+  /// finiteness and range in the same pass (CheckFinite).
+  template<bool Check, class T>
+  ClassifiedPass ClassifyInto(const T* scalars, std::int64_t n, int threads, float* rho) const
+  {
+    std::int64_t outOfRange = 0, nonFinite = 0;
+    float low = std::numeric_limits<float>::infinity(), high = -low;
+    double scalarLow = std::numeric_limits<double>::infinity(), scalarHigh = -scalarLow;
+#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : outOfRange, nonFinite) \
+  reduction(min : low, scalarLow) reduction(max : high, scalarHigh)
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      const double v = static_cast<double>(scalars[i]);
+      if (Check)
+      {
+        if (std::isfinite(v))
+        {
+          scalarLow = std::min(scalarLow, v);
+          scalarHigh = std::max(scalarHigh, v);
+        }
+        else
+        {
+          ++nonFinite;
+        }
+      }
+      const double r = this->Function(v);
+      if (r != 0.0 && !(r >= static_cast<double>(std::numeric_limits<float>::min()) &&
+                        r <= static_cast<double>(std::numeric_limits<float>::max())))
+      {
+        ++outOfRange;
+      }
+      const float value = static_cast<float>(r);
+      rho[i] = value;
+      low = std::min(low, value);
+      high = std::max(high, value);
+    }
+    return { outOfRange, nonFinite, low, high, scalarLow, scalarHigh };
+  }
+
   /// Pre-classification of n scalars read in place (float, every one finite, or 8- or
   /// 16-bit integers): RhoFloat = Function(scalar) as floats. Returns false, and uses
   /// nothing in place, when some non-zero rho is not a normal float; the caller then copies
@@ -320,62 +369,20 @@ struct DensityField
     }
     float* rho = into ? into : this->RhoFloat.data();
     const int threads = ResolveThreads(numberOfThreads);
-    std::int64_t outOfRange = 0;
-    float low = std::numeric_limits<float>::infinity(), high = -low;
     const bool check = this->CheckFinite && std::is_floating_point<T>::value;
     this->CheckFinite = false;
-    std::int64_t nonFinite = 0;
-    double scalarLow = std::numeric_limits<double>::infinity(), scalarHigh = -scalarLow;
-    // The scalars' finiteness and range only where no pass before has found them.
-    const auto classify = [&](auto checking)
-    {
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : outOfRange, nonFinite) \
-  reduction(min : low, scalarLow) reduction(max : high, scalarHigh)
-      for (std::int64_t i = 0; i < n; ++i)
-      {
-        const double v = static_cast<double>(scalars[i]);
-        if (decltype(checking)::value)
-        {
-          if (std::isfinite(v))
-          {
-            scalarLow = std::min(scalarLow, v);
-            scalarHigh = std::max(scalarHigh, v);
-          }
-          else
-          {
-            ++nonFinite;
-          }
-        }
-        const double r = this->Function(v);
-        if (r != 0.0 && !(r >= static_cast<double>(std::numeric_limits<float>::min()) &&
-                          r <= static_cast<double>(std::numeric_limits<float>::max())))
-        {
-          ++outOfRange;
-        }
-        const float value = static_cast<float>(r);
-        rho[i] = value;
-        low = std::min(low, value);
-        high = std::max(high, value);
-      }
-    };
+    const ClassifiedPass pass = check ? this->ClassifyInto<true>(scalars, n, threads, rho)
+                                      : this->ClassifyInto<false>(scalars, n, threads, rho);
+    this->RhoRange[0] = pass.Low;
+    this->RhoRange[1] = pass.High;
     if (check)
     {
-      classify(std::true_type());
-    }
-    else
-    {
-      classify(std::false_type());
-    }
-    this->RhoRange[0] = low;
-    this->RhoRange[1] = high;
-    if (check)
-    {
-      this->ScalarRange[0] = scalarLow;
-      this->ScalarRange[1] = scalarHigh;
+      this->ScalarRange[0] = pass.ScalarLow;
+      this->ScalarRange[1] = pass.ScalarHigh;
       this->ScalarRangeFound = true;
     }
-    this->NonFiniteInPlace = nonFinite;
-    if (nonFinite > 0 || outOfRange > 0)
+    this->NonFiniteInPlace = pass.NonFinite;
+    if (pass.NonFinite > 0 || pass.OutOfRange > 0)
     {
       LargeVector<float>().swap(this->RhoFloat);
       this->RhoExternal = nullptr;
