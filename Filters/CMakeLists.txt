@@ -60,6 +60,7 @@ vtk_module_add_module(MetropolisSampling::Filters
   CLASSES ${classes}
   HEADERS "${CMAKE_CURRENT_BINARY_DIR}/MetropolisSamplingVersion.h"
   SOURCES
+    MetropolisComputedDensity.cxx
     MetropolisDataSetDensity.cxx
     MetropolisImageGeometry.cxx
     MetropolisPipelineHelpers.cxx
@@ -82,6 +83,7 @@ vtk_module_add_module(MetropolisSampling::Filters
     ParticleImageRun.cxx
     ParticleImageWriter.cxx
   PRIVATE_HEADERS ${core_headers}
+    MetropolisComputedDensity.h
     MetropolisDataSetDensity.h
     MetropolisImageGeometry.h
     MetropolisLargeArrays.h

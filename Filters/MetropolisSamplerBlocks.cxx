@@ -51,7 +51,7 @@ metropolis::BlockGrid BlockGridOf(vtkImageData* image)
   return metropolis::BlockGrid::Of(image->GetDimensions(), origin, image->GetSpacing());
 }
 
-std::string BlockRefusal(const SamplerExecution& e, const LeafRun& leaf)
+std::string BlockRefusalOf(const SamplerExecution& e, vtkDataSet* data)
 {
   const RunOptions& run = e.Options.Run;
   if (!run.Independent && !run.Automatic)
@@ -62,8 +62,8 @@ std::string BlockRefusal(const SamplerExecution& e, const LeafRun& leaf)
   {
     return "the draws by blocks sample one data set, serially and in one pass";
   }
-  vtkImageData* image = AxisAlignedImage(leaf.Data);
-  if (!image || !leaf.SetUp || !std::holds_alternative<ImageSetUp>(leaf.SetUp->Typed))
+  vtkImageData* image = AxisAlignedImage(data);
+  if (!image || !e.Options.SetUp.UseImageFastPath)
   {
     return "the draws by blocks sample axis-aligned image data on the image fast path";
   }
@@ -71,21 +71,43 @@ std::string BlockRefusal(const SamplerExecution& e, const LeafRun& leaf)
   {
     return "the volume is smaller than BlockDrawMinimumVertices";
   }
+  if (e.Options.SetUp.PostClassified)
+  {
+    return "the draws by blocks read pre-classified point densities";
+  }
+  if (run.GenerateNormals || run.PaperRules)
+  {
+    return "the draws by blocks write no normals and follow no paper rules";
+  }
+  return "";
+}
+
+std::string BlockRefusal(const SamplerExecution& e, const LeafRun& leaf)
+{
+  const std::string refusal = BlockRefusalOf(e, leaf.Data);
+  if (!refusal.empty())
+  {
+    return refusal;
+  }
+  vtkImageData* image = AxisAlignedImage(leaf.Data);
+  if (!leaf.SetUp || !std::holds_alternative<ImageSetUp>(leaf.SetUp->Typed))
+  {
+    return "the draws by blocks sample axis-aligned image data on the image fast path";
+  }
   const LeafSetUp& setUp = *leaf.SetUp;
+  // rho's floats at the vertices: computed from the scalars (the Computed layout: port 1's
+  // array, whatever was done to it since, is not read) or stored in port 1's array.
   auto* rho = vtkFloatArray::SafeDownCast(setUp.FieldDensity);
-  if (!setUp.PortDensityOnPoints || !rho || rho->GetNumberOfComponents() != 1 ||
-      rho->GetNumberOfTuples() != image->GetNumberOfPoints() ||
-      !setUp.Field.InterpolatesVertexDensity() || e.Options.SetUp.PostClassified)
+  const bool floats =
+    setUp.Field.RhoComputed || (rho && rho->GetNumberOfComponents() == 1 &&
+                                 rho->GetNumberOfTuples() == image->GetNumberOfPoints());
+  if (!setUp.PortDensityOnPoints || !floats || !setUp.Field.InterpolatesVertexDensity())
   {
     return "the draws by blocks read pre-classified point densities";
   }
   if (!setUp.Field.Excluded.empty())
   {
     return "the draws by blocks do not leave out ghost or blanked cells";
-  }
-  if (run.GenerateNormals || run.PaperRules)
-  {
-    return "the draws by blocks write no normals and follow no paper rules";
   }
   return "";
 }
@@ -95,9 +117,24 @@ const metropolis::SamplingBlocks& LeafBlocks(const SamplerExecution& e, const Le
   LeafSetUp& setUp = *leaf.SetUp;
   if (!setUp.Blocks)
   {
-    const float* rho = vtkFloatArray::SafeDownCast(setUp.FieldDensity)->GetPointer(0);
-    setUp.Blocks = std::make_unique<metropolis::SamplingBlocks>(metropolis::BuildRhoBlocks(
-      rho, BlockGridOf(AxisAlignedImage(leaf.Data)), e.Options.Run.Threads));
+    const metropolis::BlockGrid grid = BlockGridOf(AxisAlignedImage(leaf.Data));
+    const int threads = e.Options.Run.Threads;
+    const metropolis::DensityField& field = setUp.Field;
+    if (field.RhoComputed) // no floats stored: rho from the scalars, row by row
+    {
+      setUp.Blocks = field.WithScalarsInPlace(
+        [&](const auto* scalars)
+        {
+          return std::make_unique<metropolis::SamplingBlocks>(
+            metropolis::BuildComputedRhoBlocks(scalars, field.Function, grid, threads));
+        });
+    }
+    else
+    {
+      const float* rho = vtkFloatArray::SafeDownCast(setUp.FieldDensity)->GetPointer(0);
+      setUp.Blocks = std::make_unique<metropolis::SamplingBlocks>(
+        metropolis::BuildRhoBlocks(rho, grid, threads));
+    }
   }
   return *setUp.Blocks;
 }

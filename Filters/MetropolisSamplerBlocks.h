@@ -10,6 +10,7 @@
 #include <functional>
 #include <string>
 
+class vtkDataSet;
 class vtkImageData;
 
 namespace metropolis
@@ -26,6 +27,12 @@ struct SamplerExecution;
 /// The grid of an image as its RegularGridDensity has it: point counts, first point of the
 /// extent, spacing (the preview's and the draws by blocks').
 metropolis::BlockGrid BlockGridOf(vtkImageData* image);
+
+/// What of BlockRefusal the execution and its one data set decide before a set-up ("": the
+/// leaf will draw by blocks if its set-up allows): the method, one serial data set in one
+/// pass, an axis-aligned image on the fast path of at least BlockDrawMinimumVertices
+/// vertices, pre-classified, without normals or the paper's rules.
+std::string BlockRefusalOf(const SamplerExecution& e, vtkDataSet* data);
 
 /// Why the leaf does not draw by blocks in this execution ("": it does). It does when the
 /// method is Independent or Automatic and the leaf is the execution's only one, serial and

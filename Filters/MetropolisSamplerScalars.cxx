@@ -1,6 +1,8 @@
 #include "MetropolisSamplerScalars.h"
 
+#include "MetropolisComputedDensity.h"
 #include "MetropolisLargeArrays.h"
+#include "MetropolisSamplerBlocks.h"
 #include "MetropolisSamplerExecution.h"
 #include "MetropolisSamplerPoints.h"
 
@@ -300,9 +302,33 @@ vtkSmartPointer<vtkDataArray> PreClassify(metropolis::DensityField& field,
   vtkIdType n,
   int threads,
   vtkSmartPointer<vtkDataArray>* recycled,
-  KeptPointArrays* counts)
+  KeptPointArrays* counts,
+  vtkDataArray* computedFrom = nullptr)
 {
-  if (field.ScalarInPlace && field.RhoFloat.empty())
+  if (field.ScalarInPlace && field.RhoFloat.empty() && computedFrom)
+  {
+    // A large volume read in place: no float stored for rho (the Computed layout). Port
+    // 1's Density computes it from the same scalars when read; the pass checks the
+    // scalars and finds rho's range for its range cache.
+    if (recycled)
+    {
+      *recycled = nullptr;
+    }
+    if (!field.PreClassifyScalarsInPlace(n, threads, nullptr, true))
+    {
+      return nullptr; // non-finite scalars: the caller copies them (FinishDensityField)
+    }
+    if (field.RhoComputed)
+    {
+      auto rho = vtkSmartPointer<ComputedDensityArray>::New();
+      rho->Bind(computedFrom, field.InPlaceKind, field.Function);
+      rho->SetName("Density");
+      const double range[2] = { field.RhoRange[0], field.RhoRange[1] }; // finite
+      metropolis::SetCachedRanges(rho, range, range);
+      return rho;
+    }
+  }
+  else if (field.ScalarInPlace && field.RhoFloat.empty())
   {
     // The array in place (ExtractLeafScalars found it finite): rho as floats only, or
     // exact double pairs when rho leaves a float's range. The floats are port 1's
@@ -395,8 +421,13 @@ vtkSmartPointer<vtkDataArray> FinishDensityField(const SamplerExecution& e,
   if (field.Mode == metropolis::Classification::Pre)
   {
     const vtkIdType n = leaf.Array->GetNumberOfTuples();
-    vtkSmartPointer<vtkDataArray> density =
-      PreClassify(field, n, e.Options.Run.Threads, recycled, e.Arrays);
+    // A volume that will draw by blocks (at least BlockDrawMinimumVertices vertices): rho
+    // is computed where read, not stored (0 bytes a vertex instead of 4). The chains and
+    // the draws by mass, which read rho many times a point, keep it stored.
+    const bool computed =
+      !field.CellCentred && field.Excluded.empty() && BlockRefusalOf(e, leaf.Data).empty();
+    vtkSmartPointer<vtkDataArray> density = PreClassify(
+      field, n, e.Options.Run.Threads, recycled, e.Arrays, computed ? leaf.Array : nullptr);
     if (field.NonFiniteInPlace > 0)
     {
       // The scalars read in place were not all finite (CheckFinite): copied as they would

@@ -1,5 +1,7 @@
 #include "MetropolisSupportMask.h"
 
+#include "MetropolisComputedDensity.h"
+
 #include <vtkCell.h>
 #include <vtkCellData.h>
 #include <vtkCellType.h>
@@ -164,11 +166,12 @@ bool StructuredDimensions(vtkDataSet* source, int dims[3])
   return dims[0] >= 2 && dims[1] >= 2 && dims[2] >= 2;
 }
 
-// A plane of point values v (nx x ny) as rows of bits, W words a row: bit i of row j's
-// words is set where the value at i or at i + 1 is > 0 (NaN is not), the two points a
-// cell i shares along x. `flags` holds W * 64 bytes, those past nx zero.
-template<class T>
-void PlanePairBits(const T* v,
+// A plane of points (nx x ny, the first point `first`) as rows of bits, W words a row:
+// bit i of row j's words is set where positive(point) holds at i or at i + 1, the two
+// points a cell i shares along x. `flags` holds W * 64 bytes, those past nx zero.
+template<class Positive>
+void PlanePairBits(const Positive& positive,
+  std::int64_t first,
   std::int64_t nx,
   std::int64_t ny,
   std::int64_t words,
@@ -177,10 +180,10 @@ void PlanePairBits(const T* v,
 {
   for (std::int64_t j = 0; j < ny; ++j)
   {
-    const T* row = v + j * nx;
-    for (std::int64_t i = 0; i < nx; ++i) // the compiler vectorises this loop
+    const std::int64_t row = first + j * nx;
+    for (std::int64_t i = 0; i < nx; ++i) // vectorised for the stored values
     {
-      flags[static_cast<std::size_t>(i)] = row[i] > 0 ? 1 : 0;
+      flags[static_cast<std::size_t>(i)] = positive(row + i) ? 1 : 0;
     }
     std::uint64_t* out = bits.data() + j * words;
     std::uint64_t next = CellBitRun::PackFlags(flags.data());
@@ -199,9 +202,9 @@ void PlanePairBits(const T* v,
 // of them was most of a first still render at 1024^3); other arrays go through their flags
 // (0 or 1). Each plane of points is read once a thread, into rows of bits whose bit i
 // covers the cells' two points along x (PlanePairBits); a row of cells is then the OR of
-// four such rows, 64 cells a word.
-template<class T>
-CellBits StructuredCellMaskOfValues(const T* v, const int dims[3], int threads)
+// four such rows, 64 cells a word. positive(point) says whether rho > 0 there.
+template<class Positive>
+CellBits StructuredCellMaskOf(const Positive& positive, const int dims[3], int threads)
 {
   const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
   const std::int64_t cellsX = nx - 1;
@@ -218,9 +221,9 @@ CellBits StructuredCellMaskOfValues(const T* v, const int dims[3], int threads)
     {
       if (nearPlane != k)
       {
-        PlanePairBits(v + k * nx * ny, nx, ny, words, flags, near);
+        PlanePairBits(positive, k * nx * ny, nx, ny, words, flags, near);
       }
-      PlanePairBits(v + (k + 1) * nx * ny, nx, ny, words, flags, far);
+      PlanePairBits(positive, (k + 1) * nx * ny, nx, ny, words, flags, far);
       for (std::int64_t j = 0; j + 1 < ny; ++j)
       {
         const std::uint64_t* a = near.data() + j * words; // row (j, k)
@@ -241,6 +244,13 @@ CellBits StructuredCellMaskOfValues(const T* v, const int dims[3], int threads)
     }
   }
   return mask;
+}
+
+// StructuredCellMaskOf the point values v (> 0; NaN is not).
+template<class T>
+CellBits StructuredCellMaskOfValues(const T* v, const int dims[3], int threads)
+{
+  return StructuredCellMaskOf([v](std::int64_t p) { return v[p] > 0; }, dims, threads);
 }
 
 // Any cell type: a cell is flagged when one of its points is.
@@ -294,6 +304,24 @@ CellBits PointSupportCells(vtkDataSet* source, vtkDataArray* density, int thread
   // straight, other arrays through their points' flags.
   if (hexahedra)
   {
+    auto* computed = metropolis::sampler::ComputedDensityArray::SafeDownCast(density);
+    if (computed && computed->Computes())
+    {
+      // The sampler's Density of a large volume, computed from its scalars: rho's floats
+      // from them here too, never stored.
+      return computed->WithScalarValues(
+        [&](const auto* s, const metropolis::TransferFunction& f)
+        {
+          return StructuredCellMaskOf([s, &f](std::int64_t p)
+            { return metropolis::DensityField::RhoOf(f, s[p]) > 0; },
+            dims,
+            threads);
+        });
+    }
+    if (computed && computed->OwnValues())
+    {
+      return StructuredCellMaskOfValues(computed->OwnValues(), dims, threads);
+    }
     if (auto* floats = vtkFloatArray::SafeDownCast(density))
     {
       return StructuredCellMaskOfValues(floats->GetPointer(0), dims, threads);

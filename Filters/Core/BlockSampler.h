@@ -272,11 +272,15 @@ struct RhoColumns
   explicit RhoColumns(std::size_t n)
     : Max(n)
     , Sum(n)
+    , Row(n)
   {
   }
-  void Gather(const float* rho, const BlockGrid& g, const BlockRow& row)
+  /// rowAt(j, k, scratch) gives vertex row (j, k)'s nx values of rho (a pointer into the
+  /// stored floats, or scratch filled with them).
+  template<class RowAt>
+  void Gather(RowAt&& rowAt, const BlockGrid& g, const BlockRow& row)
   {
-    const std::int64_t nx = g.Dims[0], ny = g.Dims[1];
+    const std::int64_t nx = g.Dims[0];
     std::fill(this->Max.begin(), this->Max.end(), 0.0f);
     std::fill(this->Sum.begin(), this->Sum.end(), 0.0);
     for (std::int64_t k = row.K0; k <= row.K1; ++k)
@@ -285,7 +289,7 @@ struct RhoColumns
       for (std::int64_t j = row.J0; j <= row.J1; ++j)
       {
         const double w = wz * ((j == row.J0 || j == row.J1) ? 1.0 : 2.0);
-        const float* v = rho + nx * (j + ny * k);
+        const float* v = rowAt(j, k, this->Row.data());
         for (std::int64_t i = 0; i < nx; ++i)
         {
           this->Max[i] = std::max(this->Max[i], v[i]);
@@ -296,6 +300,7 @@ struct RhoColumns
   }
   std::vector<float> Max;
   std::vector<double> Sum;
+  std::vector<float> Row; ///< scratch for a computed row
 };
 } // namespace detail
 
@@ -304,8 +309,10 @@ struct RhoColumns
 /// threads: each block's bound is its largest vertex value, and its mass the exact
 /// integral of rho over its cells, the sum over its vertices of rho x (cells of the block
 /// sharing the vertex) x cell volume / 8 (each cell's mass is its volume times the mean of
-/// its corners). Mass is the blocks' masses summed in block order.
-inline SamplingBlocks BuildRhoBlocks(const float* rho, const BlockGrid& g, int threads)
+/// its corners). Mass is the blocks' masses summed in block order. rowAt(j, k, scratch)
+/// gives vertex row (j, k)'s values (RhoColumns::Gather).
+template<class RowAt>
+SamplingBlocks BuildRhoBlocksOfRows(RowAt&& rowAt, const BlockGrid& g, int threads)
 {
   SamplingBlocks blocks;
   const std::size_t total = detail::StartBlocks(g, blocks);
@@ -321,7 +328,7 @@ inline SamplingBlocks BuildRhoBlocks(const float* rho, const BlockGrid& g, int t
     threads,
     [&](std::int64_t r, const detail::BlockRow& row, detail::RhoColumns& columns)
     {
-      columns.Gather(rho, g, row);
+      columns.Gather(rowAt, g, row);
       const double volumeRow =
         cellVolume * static_cast<double>((row.J1 - row.J0) * (row.K1 - row.K0));
       for (std::int64_t bx = 0; bx < blocks.Count[0]; ++bx)
@@ -351,6 +358,40 @@ inline SamplingBlocks BuildRhoBlocks(const float* rho, const BlockGrid& g, int t
   }
   blocks.Mass = mass;
   return blocks;
+}
+
+/// BuildRhoBlocksOfRows from rho's stored floats at the vertices (rho[i + nx (j + ny k)]).
+inline SamplingBlocks BuildRhoBlocks(const float* rho, const BlockGrid& g, int threads)
+{
+  const std::int64_t nx = g.Dims[0], ny = g.Dims[1];
+  return BuildRhoBlocksOfRows([rho, nx, ny](std::int64_t j, std::int64_t k, float*)
+    { return rho + nx * (j + ny * k); },
+    g,
+    threads);
+}
+
+/// BuildRhoBlocksOfRows from the scalars s at the vertices, rho = f(s) rounded to float
+/// computed row by row (DensityField's Computed layout: the same floats, so the same
+/// blocks bit for bit).
+template<class T>
+SamplingBlocks BuildComputedRhoBlocks(const T* s,
+  const TransferFunction& f,
+  const BlockGrid& g,
+  int threads)
+{
+  const std::int64_t nx = g.Dims[0], ny = g.Dims[1];
+  return BuildRhoBlocksOfRows(
+    [s, &f, nx, ny](std::int64_t j, std::int64_t k, float* row)
+    {
+      const T* v = s + nx * (j + ny * k);
+      for (std::int64_t i = 0; i < nx; ++i)
+      {
+        row[i] = DensityField::RhoOf(f, v[i]);
+      }
+      return static_cast<const float*>(row);
+    },
+    g,
+    threads);
 }
 
 /// What the preview's draws report.

@@ -81,14 +81,26 @@ struct DensityField
     UInt16
   };
   LargeVector<float> RhoFloat;
+  /// Or no floats at all (RhoComputed, the "Computed" layout: 0 bytes a vertex): rho at a
+  /// vertex is Function(scalar) rounded to float, computed where it is read (RhoAt), the
+  /// same float the split layout stores, so that every evaluation, bound and mass is the
+  /// same bit for bit. For volumes too large to hold a float a vertex beside the input
+  /// (PreClassifyInPlace's `computed`).
+  bool RhoComputed = false;
   /// Or rho's floats in memory the caller owns (PreClassifyInPlace's `into`: an output
   /// array that shares them, so that they are stored once); null: RhoFloat holds them.
   float* RhoExternal = nullptr;
   const void* ScalarInPlace = nullptr;
-  /// rho's floats of the split layout, wherever they are held.
+  /// rho's floats of the split layout, wherever they are held (null when RhoComputed).
   const float* RhoData() const
   {
     return this->RhoExternal ? this->RhoExternal : this->RhoFloat.data();
+  }
+  /// rho of scalar v as the split layout stores it: Function(v) rounded to float.
+  template<class T>
+  static float RhoOf(const TransferFunction& f, T v)
+  {
+    return static_cast<float>(f(static_cast<double>(v)));
   }
   InPlaceType InPlaceKind = InPlaceType::Float;
   /// The least and largest of rho's floats of the split layout (PreClassifyInPlace), for
@@ -164,7 +176,7 @@ struct DensityField
   {
     if (this->ScalarInPlace)
     {
-      return "InPlace";
+      return this->RhoComputed ? "Computed" : "InPlace";
     }
     if (!this->Compact.empty())
     {
@@ -181,6 +193,11 @@ struct DensityField
   {
     if (this->ScalarInPlace)
     {
+      if (this->RhoComputed)
+      {
+        return this->WithScalarsInPlace(
+          [this, id](const auto* v) { return static_cast<double>(RhoOf(this->Function, v[id])); });
+      }
       return static_cast<double>(this->RhoData()[static_cast<std::size_t>(id)]);
     }
     if (!this->Compact.empty())
@@ -307,8 +324,9 @@ struct DensityField
     double ScalarLow = 0.0, ScalarHigh = 0.0;
   };
   /// rho[i] = Function(scalars[i]) as floats, on `threads` threads; with Check the scalars'
-  /// finiteness and range in the same pass (CheckFinite).
-  template<bool Check, class T>
+  /// finiteness and range in the same pass (CheckFinite). Without Store nothing is written
+  /// (rho unused): the pass only finds what the Computed layout needs to know.
+  template<bool Check, bool Store, class T>
   ClassifiedPass ClassifyInto(const T* scalars, std::int64_t n, int threads, float* rho) const
   {
     std::int64_t outOfRange = 0, nonFinite = 0;
@@ -338,7 +356,10 @@ struct DensityField
         ++outOfRange;
       }
       const float value = static_cast<float>(r);
-      rho[i] = value;
+      if (Store)
+      {
+        rho[i] = value;
+      }
       low = std::min(low, value);
       high = std::max(high, value);
     }
@@ -349,13 +370,20 @@ struct DensityField
   /// 16-bit integers): RhoFloat = Function(scalar) as floats. Returns false, and uses
   /// nothing in place, when some non-zero rho is not a normal float; the caller then copies
   /// the scalars (double pairs). `into`, when given, receives the n floats instead of
-  /// RhoFloat and must outlive the field (RhoExternal).
+  /// RhoFloat and must outlive the field (RhoExternal). With `computed` no float is
+  /// stored (RhoComputed; `into` unused): the same pass checks the scalars and rho's range.
   template<class T>
   bool PreClassifyInPlace(const T* scalars,
     std::int64_t n,
     int numberOfThreads = 0,
-    float* into = nullptr)
+    float* into = nullptr,
+    bool computed = false)
   {
+    this->RhoComputed = false;
+    if (computed)
+    {
+      into = nullptr;
+    }
     this->Mode = Classification::Pre;
     LargeVector<double>().swap(this->Density);
     LargeVector<double>().swap(this->Scalar);
@@ -363,7 +391,7 @@ struct DensityField
     LargeVector<float>().swap(this->Compact);
     LargeVector<float>().swap(this->RhoFloat);
     this->RhoExternal = into;
-    if (!into)
+    if (!into && !computed)
     {
       this->RhoFloat.resize(static_cast<std::size_t>(n));
     }
@@ -371,8 +399,11 @@ struct DensityField
     const int threads = ResolveThreads(numberOfThreads);
     const bool check = this->CheckFinite && std::is_floating_point<T>::value;
     this->CheckFinite = false;
-    const ClassifiedPass pass = check ? this->ClassifyInto<true>(scalars, n, threads, rho)
-                                      : this->ClassifyInto<false>(scalars, n, threads, rho);
+    const ClassifiedPass pass =
+      computed ? (check ? this->ClassifyInto<true, false>(scalars, n, threads, rho)
+                        : this->ClassifyInto<false, false>(scalars, n, threads, rho))
+               : (check ? this->ClassifyInto<true, true>(scalars, n, threads, rho)
+                        : this->ClassifyInto<false, true>(scalars, n, threads, rho));
     this->RhoRange[0] = pass.Low;
     this->RhoRange[1] = pass.High;
     if (check)
@@ -390,6 +421,7 @@ struct DensityField
     }
     this->ScalarInPlace = scalars;
     this->InPlaceKind = InPlaceTypeOf<T>();
+    this->RhoComputed = computed;
     return true;
   }
 
@@ -398,7 +430,10 @@ struct DensityField
   /// some non-zero rho is not a normal float, copied into exact double pairs. False, with
   /// no layout at all, when CheckFinite found non-finite scalars (NonFiniteInPlace): the
   /// caller copies them, with rho 0 there.
-  bool PreClassifyScalarsInPlace(std::int64_t n, int numberOfThreads = 0, float* into = nullptr)
+  bool PreClassifyScalarsInPlace(std::int64_t n,
+    int numberOfThreads = 0,
+    float* into = nullptr,
+    bool computed = false)
   {
     const void* data = this->ScalarInPlace;
     this->ScalarInPlace = nullptr;
@@ -407,7 +442,8 @@ struct DensityField
       data,
       [&](const auto* scalars)
       {
-        if (this->PreClassifyInPlace(scalars, n, threads, into) || this->NonFiniteInPlace > 0)
+        if (this->PreClassifyInPlace(scalars, n, threads, into, computed) ||
+            this->NonFiniteInPlace > 0)
         {
           return;
         }
@@ -429,7 +465,10 @@ struct DensityField
     const std::size_t i = static_cast<std::size_t>(id);
     if (this->ScalarInPlace)
     {
-      PrefetchLine(this->RhoData() + i);
+      if (!this->RhoComputed)
+      {
+        PrefetchLine(this->RhoData() + i);
+      }
       PrefetchLine(static_cast<const char*>(this->ScalarInPlace) + i * this->InPlaceWidth());
     }
     else if (!this->Compact.empty())
@@ -538,6 +577,16 @@ struct DensityField
   {
     if (this->ScalarInPlace)
     {
+      if (this->RhoComputed)
+      {
+        const TransferFunction* fn = &this->Function;
+        return this->WithScalarsInPlace(
+          [&](const auto* v)
+          {
+            return f([fn, v](std::size_t id) { return RhoOf(*fn, v[id]); },
+              [v](std::size_t id) { return v[id]; });
+          });
+      }
       const float* r = this->RhoData();
       return this->WithScalarsInPlace(
         [&](const auto* v) {

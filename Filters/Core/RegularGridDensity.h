@@ -117,12 +117,18 @@ public:
   {
     if (this->Field->ScalarInPlace)
     {
+      const char* scalars = static_cast<const char*>(this->Field->ScalarInPlace);
+      if (this->Field->RhoComputed) // rho from the scalars alone
+      {
+        this->PrefetchCell(i, j, k, scalars, this->Field->InPlaceWidth(), nullptr, 0);
+        return;
+      }
       this->PrefetchCell(i,
         j,
         k,
         reinterpret_cast<const char*>(this->Field->RhoData()),
         4,
-        static_cast<const char*>(this->Field->ScalarInPlace),
+        scalars,
         this->Field->InPlaceWidth());
       return;
     }

@@ -90,6 +90,16 @@ TEST(BlockDrawsCore, EveryBlockHasItsLargestVertexRhoAndTheExactMass)
   EXPECT_EQ(one.Bound, blocks.Bound);
   EXPECT_EQ(one.Mass, blocks.Mass);
   EXPECT_EQ(one.Weight, blocks.Weight);
+  // And from the scalars with rho computed row by row (the Computed layout), on 1 and 3
+  // threads: the same floats, so the same blocks bit for bit.
+  for (int threads : { 1, 3 })
+  {
+    const metropolis::SamplingBlocks computed =
+      metropolis::BuildComputedRhoBlocks(field.S.data(), field.F, field.Grid, threads);
+    EXPECT_EQ(computed.Bound, blocks.Bound) << threads;
+    EXPECT_EQ(computed.Mass, blocks.Mass) << threads;
+    EXPECT_EQ(computed.Weight, blocks.Weight) << threads;
+  }
 }
 
 TEST(BlockDrawsCore, NothingToDrawWhereRhoVanishes)
@@ -103,6 +113,12 @@ TEST(BlockDrawsCore, NothingToDrawWhereRhoVanishes)
 
 namespace
 {
+std::string StorageOf(vtkDataObject* data)
+{
+  auto* a = vtkStringArray::SafeDownCast(data->GetFieldData()->GetAbstractArray("DensityStorage"));
+  return a ? a->GetValue(0) : "";
+}
+
 std::string IndependentDraws(vtkDataObject* data)
 {
   auto* a =
@@ -187,16 +203,19 @@ TEST(BlockDrawsSampler, PointsFollowTheExactCellMasses)
   EXPECT_EQ(Method(points), "Independent");
   EXPECT_EQ(IndependentDraws(points), "ByBlocks");
   auto* field = vtkImageData::SafeDownCast(sampler->GetOutputDataObject(1));
-  auto* rho = vtkFloatArray::SafeDownCast(field->GetPointData()->GetArray("Density"));
+  vtkDataArray* rho = field->GetPointData()->GetArray("Density");
   ASSERT_NE(rho, nullptr);
+  EXPECT_EQ(StorageOf(points), "Computed"); // the draws by blocks' volumes store no rho
   const float* s = vtkFloatArray::SafeDownCast(image->GetPointData()->GetArray("s"))->GetPointer(0);
   vtkPiecewiseFunction* f = sampler->GetTransferFunction();
+  std::vector<float> floats(static_cast<std::size_t>(rho->GetNumberOfTuples()));
   for (vtkIdType v = 0; v < rho->GetNumberOfTuples(); ++v)
   {
-    ASSERT_EQ(rho->GetValue(v), static_cast<float>(f->GetValue(s[v]))) << v;
+    floats[static_cast<std::size_t>(v)] = static_cast<float>(rho->GetComponent(v, 0));
+    ASSERT_EQ(floats[static_cast<std::size_t>(v)], static_cast<float>(f->GetValue(s[v]))) << v;
   }
   double total = 0.0;
-  const std::vector<double> masses = CellMasses(image, rho->GetPointer(0), total);
+  const std::vector<double> masses = CellMasses(image, floats.data(), total);
   EXPECT_NEAR(FieldValue(points, "TotalMass"), total, 1e-12 * total);
   // The acceptance estimates mass / (sum over the 8^3-cell blocks of their largest vertex
   // rho x volume): within 4.5 standard deviations of a binomial over the n / p candidates.
@@ -216,7 +235,8 @@ TEST(BlockDrawsSampler, PointsFollowTheExactCellMasses)
           for (int j = by; j <= ey; ++j)
             for (int i = bx; i <= ex; ++i)
             {
-              largest = std::max(largest, rho->GetValue(i + dims[0] * (j + dims[1] * k)));
+              largest = std::max(
+                largest, floats[static_cast<std::size_t>(i + dims[0] * (j + dims[1] * k))]);
             }
         weight += largest * volume * (ex - bx) * (ey - by) * (ez - bz);
       }
@@ -234,7 +254,7 @@ TEST(BlockDrawsSampler, PointsFollowTheExactCellMasses)
     double x[3];
     points->GetPoint(i, x);
     vtkIdType cell = 0;
-    const double r = Trilinear(image, rho->GetPointer(0), x, cell);
+    const double r = Trilinear(image, floats.data(), x, cell);
     const double value = Trilinear(image, s, x, cell);
     // The points are stored as floats: rho and the scalar there to their rounding.
     ASSERT_NEAR(density->GetTuple1(i), r, 1e-5 * (1.0 + r)) << i;
@@ -254,8 +274,8 @@ TEST(BlockDrawsSampler, PointsFollowTheExactCellMasses)
         double fx = 0.0;
         for (int m = 0; m < 8; ++m)
         {
-          fx += rho->GetValue(
-                  (i + (m & 1)) + dims[0] * ((j + ((m >> 1) & 1)) + dims[1] * (k + (m >> 2)))) *
+          fx += floats[static_cast<std::size_t>(
+                  (i + (m & 1)) + dims[0] * ((j + ((m >> 1) & 1)) + dims[1] * (k + (m >> 2))))] *
                 ((m & 1) ? 1.0 / 12.0 : 1.0 / 24.0);
         }
         momentX += (image->GetOrigin()[0] + h[0] * i) * masses[c] + h[0] * volume * fx;
@@ -312,14 +332,17 @@ TEST(BlockDrawsSampler, TheDrawsByMassTotalMassAndDensity)
     FieldValue(byBlocks->GetOutput(), "TotalMass"));
   auto density = [](vtkMetropolisPointSampler* s)
   {
-    return vtkFloatArray::SafeDownCast(
-      vtkDataSet::SafeDownCast(s->GetOutputDataObject(1))->GetPointData()->GetArray("Density"));
+    return vtkDataSet::SafeDownCast(s->GetOutputDataObject(1))->GetPointData()->GetArray("Density");
   };
+  // Port 1's Density computed where read (byBlocks) and stored (byMass: below the
+  // threshold): the same floats.
   ASSERT_NE(density(byBlocks), nullptr);
+  ASSERT_NE(vtkFloatArray::SafeDownCast(density(byMass)), nullptr);
+  EXPECT_EQ(vtkFloatArray::SafeDownCast(density(byBlocks)), nullptr);
   ASSERT_EQ(density(byBlocks)->GetNumberOfTuples(), density(byMass)->GetNumberOfTuples());
   for (vtkIdType v = 0; v < density(byMass)->GetNumberOfTuples(); ++v)
   {
-    ASSERT_EQ(density(byBlocks)->GetValue(v), density(byMass)->GetValue(v)) << v;
+    ASSERT_EQ(density(byBlocks)->GetComponent(v, 0), density(byMass)->GetComponent(v, 0)) << v;
   }
   EXPECT_NEAR(FieldValue(byBlocks->GetOutput(), "EffectiveSampleSize"), 40000.0, 0.1 * 40000.0);
 }
@@ -497,9 +520,9 @@ TEST(BlockDrawsSampler, EveryStorageLayout)
     bytes->SetValue(i, static_cast<unsigned char>(255.0f * s->GetValue(i)));
     doubles->SetValue(i, s->GetValue(i));
   }
-  const std::vector<Case> cases = { { "float", s, "InPlace", true },
+  const std::vector<Case> cases = { { "float", s, "Computed", true },
     { "float with a NaN", withNaN, "FloatPairs", true },
-    { "8-bit", bytes, "InPlace", true },
+    { "8-bit", bytes, "Computed", true },
     { "double", doubles, "DoublePairs", false } };
   for (const Case& c : cases)
   {
