@@ -17,6 +17,7 @@
 
 #include "Core/DensityField.h"
 #include "Core/TransferFunction.h"
+#include "MetropolisSupportMask.h"
 
 #include <vtkFloatArray.h>
 #include <vtkGenericDataArray.h>
@@ -48,6 +49,12 @@ public:
 
   /// Whether the values are computed from the scalars (Bind), not yet floats of its own.
   bool Computes() const { return !this->FloatCopy && this->Scalars; }
+  /// The image's cells where rho > 0 somewhere (one bit a cell, as SupportMask finds
+  /// them from the values), when the set-up found them in its pass over rho (the draws by
+  /// blocks); null otherwise, and once the array has floats of its own (they may have been
+  /// written).
+  void SetSupportBits(std::shared_ptr<const CellBits> bits) { this->Support = std::move(bits); }
+  const CellBits* SupportBits() const { return this->Computes() ? this->Support.get() : nullptr; }
   /// Its own floats once it has them (null while it Computes).
   const float* OwnValues() const { return this->Owned; }
   /// f(const T* scalars, const TransferFunction& function) for the bound scalars' type T:
@@ -129,6 +136,7 @@ private:
   std::shared_ptr<const TransferFunction> Function;
   vtkSmartPointer<vtkFloatArray> FloatCopy; ///< its own floats' storage, once it has them
   float* Owned = nullptr;                   ///< FloatCopy's values
+  std::shared_ptr<const CellBits> Support;
 };
 
 } // namespace sampler

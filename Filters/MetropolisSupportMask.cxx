@@ -230,14 +230,8 @@ CellBits StructuredCellMaskOf(const Positive& positive, const int dims[3], int t
         const std::uint64_t* b = a + words;               // (j + 1, k)
         const std::uint64_t* c = far.data() + j * words;  // (j, k + 1)
         const std::uint64_t* d = c + words;               // (j + 1, k + 1)
-        CellBitRun row(mask, static_cast<std::size_t>((k * (ny - 1) + j) * cellsX));
-        for (std::int64_t w = 0; 64 * w < cellsX; ++w)
-        {
-          const unsigned count = static_cast<unsigned>(std::min<std::int64_t>(64, cellsX - 64 * w));
-          const std::uint64_t lanes =
-            count == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << count) - 1;
-          row.PushBits((a[w] | b[w] | c[w] | d[w]) & lanes, count);
-        }
+        PushCellRow(
+          mask, static_cast<std::size_t>((k * (ny - 1) + j) * cellsX), cellsX, a, b, c, d);
       }
       near.swap(far);
       nearPlane = k + 1;
@@ -305,6 +299,10 @@ CellBits PointSupportCells(vtkDataSet* source, vtkDataArray* density, int thread
   if (hexahedra)
   {
     auto* computed = metropolis::sampler::ComputedDensityArray::SafeDownCast(density);
+    if (computed && computed->SupportBits())
+    {
+      return *computed->SupportBits(); // found by the set-up from the same floats
+    }
     if (computed && computed->Computes())
     {
       // The sampler's Density of a large volume, computed from its scalars: rho's floats

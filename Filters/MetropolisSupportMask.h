@@ -7,6 +7,7 @@
 
 #include "Core/LargeAllocation.h"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #if defined(__SSE2__)
@@ -186,6 +187,27 @@ private:
   bool Whole; ///< the run covers the current word from its first cell
   std::uint64_t Pending = 0;
 };
+
+/// The cells of one row of an image's cells, cellsX of them from cell `first`, from the
+/// pair bits (a cell's two vertices along x, 64 cells a word) of its four vertex rows
+/// (j, k), (j + 1, k), (j, k + 1), (j + 1, k + 1): a cell is set where one of its eight
+/// corners is.
+inline void PushCellRow(CellBits& mask,
+  std::size_t first,
+  std::int64_t cellsX,
+  const std::uint64_t* a,
+  const std::uint64_t* b,
+  const std::uint64_t* c,
+  const std::uint64_t* d)
+{
+  CellBitRun row(mask, first);
+  for (std::int64_t w = 0; 64 * w < cellsX; ++w)
+  {
+    const unsigned count = static_cast<unsigned>(std::min<std::int64_t>(64, cellsX - 64 * w));
+    const std::uint64_t lanes = count == 64 ? ~std::uint64_t(0) : (std::uint64_t(1) << count) - 1;
+    row.PushBits((a[w] | b[w] | c[w] | d[w]) & lanes, count);
+  }
+}
 
 /// Per-cell flags, or why there are none.
 struct SupportFlags

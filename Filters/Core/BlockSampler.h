@@ -41,6 +41,10 @@
 #include <limits>
 #include <vector>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace metropolis
 {
 
@@ -267,6 +271,41 @@ namespace detail
 {
 /// Per x index, over the vertex rows of a row of blocks: rho's largest value, and its sum
 /// with each vertex counted once per cell of the row's blocks in y and z sharing it.
+/// Bit b set where v[b] > 0 (NaN is not), b < n <= 64; the bits from n on unset.
+inline std::uint64_t PositiveBits(const float* v, std::int64_t n)
+{
+  std::uint64_t bits = 0;
+  std::int64_t b = 0;
+#if defined(__SSE2__)
+  const __m128 zero = _mm_setzero_ps();
+  for (; b + 4 <= n; b += 4)
+  {
+    const int four = _mm_movemask_ps(_mm_cmpgt_ps(_mm_loadu_ps(v + b), zero));
+    bits |= static_cast<std::uint64_t>(four) << b;
+  }
+#endif
+  for (; b < n; ++b)
+  {
+    bits |= static_cast<std::uint64_t>(v[b] > 0.0f) << b;
+  }
+  return bits;
+}
+
+/// A row of nx vertex values as the bits of its cells along x, (nx + 63) / 64 words: bit i
+/// set where the value at i or at i + 1 is > 0 (the two vertices cell i has on the row).
+inline void RowPairBits(const float* v, std::int64_t nx, std::uint64_t* bits)
+{
+  const std::int64_t words = (nx + 63) / 64;
+  std::uint64_t next = PositiveBits(v, std::min<std::int64_t>(64, nx));
+  for (std::int64_t w = 0; w < words; ++w)
+  {
+    const std::uint64_t here = next;
+    const std::int64_t start = 64 * (w + 1);
+    next = start < nx ? PositiveBits(v + start, std::min<std::int64_t>(64, nx - start)) : 0;
+    bits[w] = here | (here >> 1) | (next << 63);
+  }
+}
+
 struct RhoColumns
 {
   explicit RhoColumns(std::size_t n)
@@ -275,6 +314,10 @@ struct RhoColumns
     , Row(n)
   {
   }
+  /// With Pairs sized (BlockCells + 1)^2 x Words, Gather also keeps every vertex row's
+  /// RowPairBits, row (j, k) at Words x ((j - J0) + (BlockCells + 1) (k - K0)).
+  std::vector<std::uint64_t> Pairs;
+  std::int64_t Words = 0;
   /// rowAt(j, k, scratch) gives vertex row (j, k)'s nx values of rho (a pointer into the
   /// stored floats, or scratch filled with them).
   template<class RowAt>
@@ -295,6 +338,12 @@ struct RhoColumns
           this->Max[i] = std::max(this->Max[i], v[i]);
           this->Sum[i] += w * static_cast<double>(v[i]);
         }
+        if (!this->Pairs.empty())
+        {
+          RowPairBits(v,
+            nx,
+            this->Pairs.data() + this->Words * ((j - row.J0) + (BlockCells + 1) * (k - row.K0)));
+        }
       }
     }
   }
@@ -310,9 +359,16 @@ struct RhoColumns
 /// integral of rho over its cells, the sum over its vertices of rho x (cells of the block
 /// sharing the vertex) x cell volume / 8 (each cell's mass is its volume times the mean of
 /// its corners). Mass is the blocks' masses summed in block order. rowAt(j, k, scratch)
-/// gives vertex row (j, k)'s values (RhoColumns::Gather).
+/// gives vertex row (j, k)'s values (RhoColumns::Gather). With `cellRows`, each row of
+/// blocks' vertex rows are also handed as RowPairBits (RowCellBits: the cells where rho > 0
+/// somewhere, from the same floats).
+using RowCellBits =
+  std::function<void(const detail::BlockRow& row, const std::uint64_t* pairs, std::int64_t words)>;
 template<class RowAt>
-SamplingBlocks BuildRhoBlocksOfRows(RowAt&& rowAt, const BlockGrid& g, int threads)
+SamplingBlocks BuildRhoBlocksOfRows(RowAt&& rowAt,
+  const BlockGrid& g,
+  int threads,
+  const RowCellBits* cellRows = nullptr)
 {
   SamplingBlocks blocks;
   const std::size_t total = detail::StartBlocks(g, blocks);
@@ -328,7 +384,17 @@ SamplingBlocks BuildRhoBlocksOfRows(RowAt&& rowAt, const BlockGrid& g, int threa
     threads,
     [&](std::int64_t r, const detail::BlockRow& row, detail::RhoColumns& columns)
     {
+      if (cellRows && columns.Pairs.empty())
+      {
+        columns.Words = (nx + 63) / 64;
+        columns.Pairs.resize(
+          static_cast<std::size_t>((BlockCells + 1) * (BlockCells + 1) * columns.Words));
+      }
       columns.Gather(rowAt, g, row);
+      if (cellRows)
+      {
+        (*cellRows)(row, columns.Pairs.data(), columns.Words);
+      }
       const double volumeRow =
         cellVolume * static_cast<double>((row.J1 - row.J0) * (row.K1 - row.K0));
       for (std::int64_t bx = 0; bx < blocks.Count[0]; ++bx)
@@ -377,7 +443,8 @@ template<class T>
 SamplingBlocks BuildComputedRhoBlocks(const T* s,
   const TransferFunction& f,
   const BlockGrid& g,
-  int threads)
+  int threads,
+  const RowCellBits* cellRows = nullptr)
 {
   const std::int64_t nx = g.Dims[0], ny = g.Dims[1];
   return BuildRhoBlocksOfRows(
@@ -391,7 +458,8 @@ SamplingBlocks BuildComputedRhoBlocks(const T* s,
       return static_cast<const float*>(row);
     },
     g,
-    threads);
+    threads,
+    cellRows);
 }
 
 /// What the preview's draws report.

@@ -356,25 +356,57 @@ TEST(ComputedDensity, Port1DensityReadsAsTheStoredFloats)
   EXPECT_LE(again->GetActualMemorySize(), 1u);
 }
 
+namespace
+{
+void ExpectSameMask(vtkDataSet* a, vtkDataSet* b, int threads, const std::string& what)
+{
+  const metropolis::SupportFlags ma = metropolis::SupportMask(a, threads);
+  const metropolis::SupportFlags mb = metropolis::SupportMask(b, threads);
+  ASSERT_TRUE(ma.Ok && mb.Ok) << ma.Error << mb.Error;
+  ASSERT_EQ(ma.Values.size(), mb.Values.size()) << what;
+  ASSERT_EQ(ma.Values.WordCount(), mb.Values.WordCount()) << what;
+  const std::int64_t set = mb.Values.CountSet(threads);
+  EXPECT_GT(set, 0) << what;
+  EXPECT_LT(set, a->GetNumberOfCells()) << what; // holes: the test can tell a wrong mask
+  for (std::size_t w = 0; w < ma.Values.WordCount(); ++w)
+  {
+    ASSERT_EQ(ma.Values.WordAt(w), mb.Values.WordAt(w)) << what << " word " << w;
+  }
+}
+} // namespace
+
+// The mask of port 1's computed Density: the cell bits the set-up found in its pass over
+// rho (the draws by blocks), and computed from the scalars for an array without them, both
+// equal to the stored floats' mask. 17^3 (a row of cells in one word) and 70^3 (rows of 69
+// cells over two words, nine blocks a row: rows of different blocks' threads meet inside
+// words).
 TEST(ComputedDensity, TheSupportMaskOfTheStoredFloats)
 {
-  // A funnel that is zero over part of the image, so that the mask has holes.
-  ComputedAndStored run(17);
-  vtkDataSet* a = run.ComputedField();
-  vtkDataSet* b = run.StoredField();
-  ASSERT_NE(ComputedDensityArray::SafeDownCast(a->GetPointData()->GetArray("Density")), nullptr);
-  for (int threads : { 1, 3 })
+  // The funnel is zero over part of the image, so that the mask has holes.
+  for (int d : { 17, 70 })
   {
-    const metropolis::SupportFlags ma = metropolis::SupportMask(a, threads);
-    const metropolis::SupportFlags mb = metropolis::SupportMask(b, threads);
-    ASSERT_TRUE(ma.Ok && mb.Ok) << ma.Error << mb.Error;
-    ASSERT_EQ(ma.Values.WordCount(), mb.Values.WordCount());
-    const std::int64_t set = mb.Values.CountSet(threads);
-    EXPECT_GT(set, 0);
-    EXPECT_LT(set, a->GetNumberOfCells()); // holes: the test can tell a wrong mask
-    for (std::size_t w = 0; w < ma.Values.WordCount(); ++w)
+    ComputedAndStored run(d);
+    vtkDataSet* a = run.ComputedField();
+    vtkDataSet* b = run.StoredField();
+    auto* computed = ComputedDensityArray::SafeDownCast(a->GetPointData()->GetArray("Density"));
+    ASSERT_NE(computed, nullptr);
+    ASSERT_NE(computed->SupportBits(), nullptr) << d; // found by the draws by blocks' set-up
+    // The same function bound by hand: no bits, the mask from the scalars.
+    vtkNew<vtkImageData> bare;
+    bare->CopyStructure(run.Image);
+    vtkNew<ComputedDensityArray> unbound;
+    vtkDataArray* scalars = run.Image->GetPointData()->GetArray("s");
+    const metropolis::TransferFunction f( // Funnel()'s nodes
+      { { 0.0, 0.0, 0.5, 0.0 }, { 0.4, 0.0, 0.5, 0.0 }, { 0.9, 1.0, 0.5, 0.0 } },
+      true);
+    unbound->Bind(scalars, metropolis::DensityField::InPlaceType::Float, f);
+    unbound->SetName("Density");
+    bare->GetPointData()->AddArray(unbound);
+    ASSERT_EQ(unbound->SupportBits(), nullptr);
+    for (int threads : { 1, 3 })
     {
-      ASSERT_EQ(ma.Values.WordAt(w), mb.Values.WordAt(w)) << w;
+      ExpectSameMask(a, b, threads, "the set-up's bits, " + std::to_string(d));
+      ExpectSameMask(bare, b, threads, "from the scalars, " + std::to_string(d));
     }
   }
 }
