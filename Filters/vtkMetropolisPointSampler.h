@@ -311,13 +311,17 @@ public:
   /// blanked cells, pre-classified point scalars, without normals or the paper's rules),
   /// SamplingMethod Independent draws its exact independent points by blocks of 8^3 cells
   /// (a block with probability bound x volume, a point uniform in it accepted with
-  /// probability rho / bound, rho from port 1's Density floats) instead of by each cell's
+  /// probability rho / bound, rho trilinear from its vertices) instead of by each cell's
   /// mass, and Automatic takes those draws without pilots. No cell table is built: the
   /// set-up is rho's floats and one pass over them for each block's bound (its largest
   /// vertex value) and exact mass, about 2 bytes a vertex and most of the set-up's time less
   /// (Docs/PERFORMANCE.md); a candidate is accepted with probability about 0.8-0.9 instead
   /// of 1. The points are as exact either way; their number assignment differs (the same
   /// for any number of threads). The output's field data has IndependentDraws "ByBlocks".
+  /// When the scalars are read in place (finite float, 8- or 16-bit integers) such a set-up
+  /// stores no rho (DensityStorage "Computed"): rho's float is computed from the scalar
+  /// where it is read, the same float bit for bit, and port 1's Density computes it when it
+  /// is read (Filters/MetropolisComputedDensity.h): 4 bytes a vertex less (Docs/Sampler.md).
   /// Default 2^25 (322^3); VTK_ID_MAX: never.
   vtkSetClampMacro(BlockDrawMinimumVertices, vtkIdType, 0, VTK_ID_MAX);
   vtkGetMacro(BlockDrawMinimumVertices, vtkIdType);

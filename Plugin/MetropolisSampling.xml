@@ -311,7 +311,11 @@
         of 8^3 cells, without the per-cell tables: exact independent points as before,
         other ones for the same seed, for about 2 bytes a vertex less and a set-up 1.5-3x
         faster (at 1024^3: 3.4-6.6 s instead of 10-16 s), each point about as fast on a
-        kept set-up. Automatic then skips its pilots. Larger than the volume (up to
+        kept set-up. Automatic then skips its pilots. Such a volume whose scalars are read in
+        place (finite float, 8- or 16-bit integers) stores no density at all: rho is computed
+        from the scalars where it is read, and the Density Field's Density when it is read
+        (4 bytes a vertex less: 4.3 GB at 1024^3; the first update at 1024^3 about 4.5 s
+        instead of 7.2-7.4 s; the same points and values). Larger than the volume (up to
         2147483647): by each cell's mass; 0: by blocks at any size.</Documentation>
       </IntVectorProperty>
 

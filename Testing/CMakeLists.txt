@@ -353,6 +353,22 @@ if (mpi_tests AND render_tests)
       "${plugin_file}")
   set_tests_properties(PvbatchPictureDepth PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=1"
     TIMEOUT 480 RESOURCE_LOCK xvfb)
+  # Port 1's computed Density (a volume drawn by blocks stores no rho) as a ParaView user
+  # meets it: data information, fetched, filtered, saved, shown as a Slice and a Volume
+  # (pixel for pixel the stored floats' pictures), builtin and as a 1-rank server's client.
+  add_test(NAME PvpythonComputedDensity
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_xvfb.sh"
+      ${PVPYTHON} "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_computed_density.py" "${plugin_file}")
+  set_tests_properties(PvpythonComputedDensity PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2"
+    TIMEOUT 300 RESOURCE_LOCK xvfb)
+  foreach (mode IN ITEMS client remote)
+    add_test(NAME PvserverComputedDensity_${mode}
+      COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_client_modes.sh" ${MPIRUN} ${PVSERVER}
+        ${PVPYTHON} 1 "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_computed_density.py"
+        "${plugin_file}" --connect @PORT@ --render ${mode})
+    set_tests_properties(PvserverComputedDensity_${mode} PROPERTIES
+      ENVIRONMENT "OMP_NUM_THREADS=1" TIMEOUT 300 RESOURCE_LOCK xvfb)
+  endforeach ()
   foreach (ranks IN ITEMS 1 2 4)
     foreach (mode IN ITEMS client remote)
       if (ranks EQUAL 4 AND mode STREQUAL "client")
