@@ -135,7 +135,11 @@ void ConfigureMethod(vtkMetropolisPointSampler* sampler, vtkImageData* image, in
 struct ComputedAndStored
 {
   explicit ComputedAndStored(int d)
-    : Image(FloatImage(d))
+    : ComputedAndStored(FloatImage(d))
+  {
+  }
+  explicit ComputedAndStored(vtkSmartPointer<vtkImageData> image)
+    : Image(image)
     , Soa(StructureOfArraysCopy(Image))
   {
     ConfigureMethod(this->Computed, this->Image, 0);
@@ -375,17 +379,32 @@ void ExpectSameMask(vtkDataSet* a, vtkDataSet* b, int threads, const std::string
 }
 } // namespace
 
+/// d^3 points whose scalars are positive under Funnel() at one vertex in ten, at random:
+/// many cells have a single positive corner (any of the eight), so that a mask that misses a
+/// corner misses cells.
+vtkSmartPointer<vtkImageData> SparseImage(int d)
+{
+  vtkSmartPointer<vtkImageData> image = FloatImage(d);
+  vtkDataArray* s = image->GetPointData()->GetArray("s");
+  metropolis::RandomStream rng(12);
+  for (vtkIdType i = 0; i < s->GetNumberOfTuples(); ++i)
+  {
+    s->SetComponent(i, 0, 0.4 / 0.9 * rng.Uniform()); // > 0.4 with probability 0.1
+  }
+  return image;
+}
+
 // The mask of port 1's computed Density: the cell bits the set-up found in its pass over
 // rho (the draws by blocks), and computed from the scalars for an array without them, both
-// equal to the stored floats' mask. 17^3 (a row of cells in one word) and 70^3 (rows of 69
+// equal to the stored floats' mask. 17^3 (a row of cells in one word), 70^3 (rows of 69
 // cells over two words, nine blocks a row: rows of different blocks' threads meet inside
-// words).
+// words), and 70^3 with sparse positive vertices (cells with one positive corner).
 TEST(ComputedDensity, TheSupportMaskOfTheStoredFloats)
 {
-  // The funnel is zero over part of the image, so that the mask has holes.
-  for (int d : { 17, 70 })
+  // The funnel is zero over part of each image, so that the mask has holes.
+  for (int d : { 17, 70, -70 })
   {
-    ComputedAndStored run(d);
+    ComputedAndStored run(d > 0 ? FloatImage(d) : SparseImage(-d));
     vtkDataSet* a = run.ComputedField();
     vtkDataSet* b = run.StoredField();
     auto* computed = ComputedDensityArray::SafeDownCast(a->GetPointData()->GetArray("Density"));

@@ -760,12 +760,52 @@ TEST(Sampling, CompactLayoutIsTheFloatRoundedField)
       [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { pc[i] = x; },
       nullptr);
     EXPECT_TRUE(pb == pc) << (cells ? "cell data" : "point data") << ": in place";
+    // The Computed layout (no floats stored: rho from the scalars where read): the split
+    // layout's values, evaluations, tables and points, bit for bit.
+    DensityField computed;
+    computed.CellCentred = cells;
+    computed.Function = function;
+    ASSERT_TRUE(computed.PreClassifyInPlace(inPlace.data(), n, 2, nullptr, true));
+    ASSERT_TRUE(computed.RhoComputed);
+    EXPECT_TRUE(computed.RhoFloat.empty());
+    EXPECT_STREQ(computed.StorageName(), "Computed");
+    EXPECT_EQ(computed.RhoRange[0], split.RhoRange[0]);
+    EXPECT_EQ(computed.RhoRange[1], split.RhoRange[1]);
+    for (std::int64_t i = 0; i < n; ++i)
+    {
+      ASSERT_EQ(computed.DensityAt(i), split.DensityAt(i)) << i;
+      ASSERT_EQ(computed.ScalarAt(i), split.ScalarAt(i)) << i;
+    }
+    const RegularGridDensity d(dims, glm::dvec3(0.5), glm::dvec3(1.0, 2.0, 0.5), computed);
+    auto cd = d.NewCursor();
+    for (int t = 0; t < 20000; ++t)
+    {
+      const glm::dvec3 x(
+        0.5 + 6.2 * rng.Uniform(), 0.5 + 10.2 * rng.Uniform(), 0.5 + 2.2 * rng.Uniform());
+      Evaluation ec, ed;
+      ASSERT_EQ(c.Evaluate(x, cc, ec), d.Evaluate(x, cd, ed));
+      ASSERT_EQ(ec.Density, ed.Density);
+      ASSERT_EQ(ec.Scalar, ed.Scalar);
+    }
+    const SamplingTables td = BuildSamplingTables(d, 2);
+    EXPECT_EQ(td.TotalMass, tc.TotalMass);
+    std::vector<glm::dvec3> pd(5000);
+    RunSampler(
+      d,
+      td,
+      settings,
+      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { pd[i] = x; },
+      nullptr);
+    EXPECT_TRUE(pd == pc) << (cells ? "cell data" : "point data") << ": computed";
     // Out of a float's range: nothing is used in place.
     DensityField wide;
     wide.Function = TransferFunction({ { 0.0, 1e-300, 0.5, 0.0 }, { 9.0, 1.0, 0.5, 0.0 } }, true);
     EXPECT_FALSE(wide.PreClassifyInPlace(inPlace.data(), n));
     EXPECT_EQ(wide.ScalarInPlace, nullptr);
     EXPECT_TRUE(wide.RhoFloat.empty());
+    EXPECT_FALSE(wide.PreClassifyInPlace(inPlace.data(), n, 2, nullptr, true));
+    EXPECT_EQ(wide.ScalarInPlace, nullptr);
+    EXPECT_FALSE(wide.RhoComputed);
 
     // rho down to 1e-300 (the extremes tests' range): not a float; the exact double pairs.
     DensityField tiny;
