@@ -643,6 +643,25 @@ TEST(Sampling, IntegerScalarsInPlaceEqualTheirFloatValues)
   }
 }
 
+/// q's evaluations at 20,000 random positions inside the layout tests' 7 x 6 x 5 grid (origin
+/// 0.5, spacing (1, 2, 0.5)), bit for bit p's.
+void ExpectSameEvaluations(const RegularGridDensity& p,
+  const RegularGridDensity& q,
+  RandomStream& rng)
+{
+  auto cp = p.NewCursor();
+  auto cq = q.NewCursor();
+  for (int t = 0; t < 20000; ++t)
+  {
+    const glm::dvec3 x(
+      0.5 + 6.2 * rng.Uniform(), 0.5 + 10.2 * rng.Uniform(), 0.5 + 2.2 * rng.Uniform());
+    Evaluation ep, eq;
+    ASSERT_EQ(p.Evaluate(x, cp, ep), q.Evaluate(x, cq, eq));
+    ASSERT_EQ(ep.Density, eq.Density);
+    ASSERT_EQ(ep.Scalar, eq.Scalar);
+  }
+}
+
 // The compact layout (PreClassifyCompact: rho and the scalar as two floats, for scalars
 // that are exactly floats) holds the values of two separate double arrays with the scalars
 // and float-rounded rho: every evaluation, cell summary and chain point is bit for bit
@@ -689,15 +708,7 @@ TEST(Sampling, CompactLayoutIsTheFloatRoundedField)
     auto ca = a.NewCursor();
     auto cb = b.NewCursor();
     RandomStream rng(4);
-    for (int t = 0; t < 20000; ++t)
-    {
-      const glm::dvec3 x(
-        0.5 + 6.2 * rng.Uniform(), 0.5 + 10.2 * rng.Uniform(), 0.5 + 2.2 * rng.Uniform());
-      Evaluation ea, eb;
-      ASSERT_EQ(a.Evaluate(x, ca, ea), b.Evaluate(x, cb, eb));
-      ASSERT_EQ(ea.Density, eb.Density);
-      ASSERT_EQ(ea.Scalar, eb.Scalar);
-    }
+    ExpectSameEvaluations(a, b, rng);
     for (std::int64_t c = 0; c < a.NumberOfCells(); ++c)
     {
       const CellSummary sa = a.Summarize(c, ca);
@@ -741,24 +752,21 @@ TEST(Sampling, CompactLayoutIsTheFloatRoundedField)
     ASSERT_EQ(split.ScalarInPlace, inPlace.data());
     ASSERT_EQ(split.RhoFloat.size(), static_cast<std::size_t>(n));
     const RegularGridDensity c(dims, glm::dvec3(0.5), glm::dvec3(1.0, 2.0, 0.5), split);
-    auto cc = c.NewCursor();
-    for (int t = 0; t < 20000; ++t)
+    // q's points (its tables built on 2 threads).
+    auto pointsOf = [&](const RegularGridDensity& q, const SamplingTables& tq)
     {
-      const glm::dvec3 x(
-        0.5 + 6.2 * rng.Uniform(), 0.5 + 10.2 * rng.Uniform(), 0.5 + 2.2 * rng.Uniform());
-      Evaluation eb, ec;
-      ASSERT_EQ(b.Evaluate(x, cb, eb), c.Evaluate(x, cc, ec));
-      ASSERT_EQ(eb.Density, ec.Density);
-      ASSERT_EQ(eb.Scalar, ec.Scalar);
-    }
+      std::vector<glm::dvec3> points(5000);
+      RunSampler(
+        q,
+        tq,
+        settings,
+        [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { points[i] = x; },
+        nullptr);
+      return points;
+    };
+    ExpectSameEvaluations(b, c, rng);
     const SamplingTables tc = BuildSamplingTables(c, 2);
-    std::vector<glm::dvec3> pc(5000);
-    RunSampler(
-      c,
-      tc,
-      settings,
-      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { pc[i] = x; },
-      nullptr);
+    const std::vector<glm::dvec3> pc = pointsOf(c, tc);
     EXPECT_TRUE(pb == pc) << (cells ? "cell data" : "point data") << ": in place";
     // The Computed layout (no floats stored: rho from the scalars where read): the split
     // layout's values, evaluations, tables and points, bit for bit.
@@ -777,26 +785,10 @@ TEST(Sampling, CompactLayoutIsTheFloatRoundedField)
       ASSERT_EQ(computed.ScalarAt(i), split.ScalarAt(i)) << i;
     }
     const RegularGridDensity d(dims, glm::dvec3(0.5), glm::dvec3(1.0, 2.0, 0.5), computed);
-    auto cd = d.NewCursor();
-    for (int t = 0; t < 20000; ++t)
-    {
-      const glm::dvec3 x(
-        0.5 + 6.2 * rng.Uniform(), 0.5 + 10.2 * rng.Uniform(), 0.5 + 2.2 * rng.Uniform());
-      Evaluation ec, ed;
-      ASSERT_EQ(c.Evaluate(x, cc, ec), d.Evaluate(x, cd, ed));
-      ASSERT_EQ(ec.Density, ed.Density);
-      ASSERT_EQ(ec.Scalar, ed.Scalar);
-    }
+    ExpectSameEvaluations(c, d, rng);
     const SamplingTables td = BuildSamplingTables(d, 2);
     EXPECT_EQ(td.TotalMass, tc.TotalMass);
-    std::vector<glm::dvec3> pd(5000);
-    RunSampler(
-      d,
-      td,
-      settings,
-      [&](std::uint64_t i, const glm::dvec3& x, const Evaluation&) { pd[i] = x; },
-      nullptr);
-    EXPECT_TRUE(pd == pc) << (cells ? "cell data" : "point data") << ": computed";
+    EXPECT_TRUE(pointsOf(d, td) == pc) << (cells ? "cell data" : "point data") << ": computed";
     // Out of a float's range: nothing is used in place.
     DensityField wide;
     wide.Function = TransferFunction({ { 0.0, 1e-300, 0.5, 0.0 }, { 9.0, 1.0, 0.5, 0.0 } }, true);
@@ -864,15 +856,7 @@ TEST(Sampling, InterleavedLayoutChangesNothing)
     auto ca = a.NewCursor();
     auto cb = b.NewCursor();
     RandomStream rng(4);
-    for (int t = 0; t < 20000; ++t)
-    {
-      const glm::dvec3 x(
-        0.5 + 6.2 * rng.Uniform(), 0.5 + 10.2 * rng.Uniform(), 0.5 + 2.2 * rng.Uniform());
-      Evaluation ea, eb;
-      ASSERT_EQ(a.Evaluate(x, ca, ea), b.Evaluate(x, cb, eb));
-      ASSERT_EQ(ea.Density, eb.Density);
-      ASSERT_EQ(ea.Scalar, eb.Scalar);
-    }
+    ExpectSameEvaluations(a, b, rng);
     for (std::int64_t c = 0; c < a.NumberOfCells(); ++c)
     {
       const CellSummary sa = a.Summarize(c, ca);
