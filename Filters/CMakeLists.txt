@@ -34,6 +34,7 @@ set(core_headers
   Core/Threads.h
   Core/PointShare.h
   Core/BlockSampler.h
+  Core/PairBits.h
   Core/ReferenceSampler.h
   Core/SamplingTables.h
   Core/BuildSamplingTables.h

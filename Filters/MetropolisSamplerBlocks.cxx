@@ -43,6 +43,43 @@ metropolis::BlockDrawResult Draw(const metropolis::RegularGridDensity& d,
         grid, blocks, corners, points, seed, threads, out, progress);
     });
 }
+/// The blocks of a Computed field (rho from its scalars, row by row), and from the same
+/// rows into `support` the cells where rho > 0 (port 1's support mask: the picture's depth
+/// would otherwise compute rho at every vertex again).
+std::unique_ptr<metropolis::SamplingBlocks> ComputedBlocks(const metropolis::DensityField& field,
+  const metropolis::BlockGrid& grid,
+  int threads,
+  std::shared_ptr<metropolis::CellBits>& support)
+{
+  const std::int64_t cellsX = grid.Dims[0] - 1, cellsY = grid.Dims[1] - 1;
+  auto bits = std::make_shared<metropolis::CellBits>(
+    static_cast<std::size_t>(cellsX * cellsY * (grid.Dims[2] - 1)), threads);
+  const metropolis::RowCellBits cellRows =
+    [&](const metropolis::detail::BlockRow& row, const std::uint64_t* pairs, std::int64_t words)
+  {
+    const std::int64_t stride = metropolis::BlockCells + 1;
+    for (std::int64_t k = row.K0; k < row.K1; ++k)
+    {
+      for (std::int64_t j = row.J0; j < row.J1; ++j)
+      {
+        const std::uint64_t* a = pairs + words * ((j - row.J0) + stride * (k - row.K0));
+        const std::uint64_t* b = a + words;          // (j + 1, k)
+        const std::uint64_t* c = a + words * stride; // (j, k + 1)
+        const std::uint64_t* d = c + words;          // (j + 1, k + 1)
+        metropolis::PushCellRow(
+          *bits, static_cast<std::size_t>((k * cellsY + j) * cellsX), cellsX, a, b, c, d);
+      }
+    }
+  };
+  auto blocks = field.WithScalarsInPlace(
+    [&](const auto* scalars)
+    {
+      return std::make_unique<metropolis::SamplingBlocks>(
+        metropolis::BuildComputedRhoBlocks(scalars, field.Function, grid, threads, &cellRows));
+    });
+  support = std::move(bits);
+  return blocks;
+}
 } // namespace
 
 metropolis::BlockGrid BlockGridOf(vtkImageData* image)
@@ -123,37 +160,11 @@ const metropolis::SamplingBlocks& LeafBlocks(const SamplerExecution& e, const Le
     const metropolis::DensityField& field = setUp.Field;
     if (field.RhoComputed) // no floats stored: rho from the scalars, row by row
     {
-      // The cells where rho > 0 from the same rows, for port 1's Density: the support mask
-      // that a picture's depth needs would otherwise compute rho at every vertex again.
-      const std::int64_t cellsX = grid.Dims[0] - 1, cellsY = grid.Dims[1] - 1;
-      auto bits = std::make_shared<metropolis::CellBits>(
-        static_cast<std::size_t>(cellsX * cellsY * (grid.Dims[2] - 1)), threads);
-      const metropolis::RowCellBits cellRows =
-        [&](const metropolis::detail::BlockRow& row, const std::uint64_t* pairs, std::int64_t words)
-      {
-        const std::int64_t stride = metropolis::BlockCells + 1;
-        for (std::int64_t k = row.K0; k < row.K1; ++k)
-        {
-          for (std::int64_t j = row.J0; j < row.J1; ++j)
-          {
-            const std::uint64_t* a = pairs + words * ((j - row.J0) + stride * (k - row.K0));
-            const std::uint64_t* b = a + words;          // (j + 1, k)
-            const std::uint64_t* c = a + words * stride; // (j, k + 1)
-            const std::uint64_t* d = c + words;          // (j + 1, k + 1)
-            metropolis::PushCellRow(
-              *bits, static_cast<std::size_t>((k * cellsY + j) * cellsX), cellsX, a, b, c, d);
-          }
-        }
-      };
-      setUp.Blocks = field.WithScalarsInPlace(
-        [&](const auto* scalars)
-        {
-          return std::make_unique<metropolis::SamplingBlocks>(
-            metropolis::BuildComputedRhoBlocks(scalars, field.Function, grid, threads, &cellRows));
-        });
+      std::shared_ptr<metropolis::CellBits> support;
+      setUp.Blocks = ComputedBlocks(field, grid, threads, support);
       if (auto* port = ComputedDensityArray::SafeDownCast(setUp.FieldDensity))
       {
-        port->SetSupportBits(std::move(bits));
+        port->SetSupportBits(std::move(support));
       }
     }
     else

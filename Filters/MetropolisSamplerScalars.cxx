@@ -296,6 +296,27 @@ void ExcludeCells(vtkDataSet* data, metropolis::DensityField& field)
   }
 }
 
+/// Port 1's n floats for the stored split layout: the replaced set-up's (`old`), written
+/// again when nobody else holds them (a representation or filter showing port 1 does),
+/// else new ones.
+vtkSmartPointer<vtkFloatArray> PortFloats(vtkIdType n, vtkDataArray* old, KeptPointArrays* counts)
+{
+  auto* floats = vtkFloatArray::SafeDownCast(old);
+  if (floats && floats->GetReferenceCount() == 1 && floats->GetNumberOfComponents() == 1 &&
+      floats->GetNumberOfTuples() == n)
+  {
+    floats->Modified();
+    if (counts)
+    {
+      ++counts->Reused;
+    }
+    return floats;
+  }
+  auto rho = vtkSmartPointer<vtkFloatArray>::New();
+  metropolis::AllocateLargeTuples(rho.GetPointer(), n);
+  return rho;
+}
+
 /// rho at the vertices or cells, (rho, scalar) side by side: a chain step reads half the
 /// cache lines. The scalars are already in place (ExtractLeafScalars).
 vtkSmartPointer<vtkDataArray> PreClassify(metropolis::DensityField& field,
@@ -305,68 +326,46 @@ vtkSmartPointer<vtkDataArray> PreClassify(metropolis::DensityField& field,
   KeptPointArrays* counts,
   vtkDataArray* computedFrom = nullptr)
 {
-  if (field.ScalarInPlace && field.RhoFloat.empty() && computedFrom)
-  {
-    // A large volume read in place: no float stored for rho (the Computed layout). Port
-    // 1's Density computes it from the same scalars when read; the pass checks the
-    // scalars and finds rho's range for its range cache.
-    if (recycled)
-    {
-      *recycled = nullptr;
-    }
-    if (!field.PreClassifyScalarsInPlace(n, threads, nullptr, true))
-    {
-      return nullptr; // non-finite scalars: the caller copies them (FinishDensityField)
-    }
-    if (field.RhoComputed)
-    {
-      auto rho = vtkSmartPointer<ComputedDensityArray>::New();
-      rho->Bind(computedFrom, field.InPlaceKind, field.Function);
-      rho->SetName("Density");
-      const double range[2] = { field.RhoRange[0], field.RhoRange[1] }; // finite
-      metropolis::SetCachedRanges(rho, range, range);
-      return rho;
-    }
-  }
-  else if (field.ScalarInPlace && field.RhoFloat.empty())
+  if (field.ScalarInPlace && field.RhoFloat.empty())
   {
     // The array in place (ExtractLeafScalars found it finite): rho as floats only, or
     // exact double pairs when rho leaves a float's range. The floats are port 1's
     // Density array itself: stored once. The replaced set-up's floats are written again
-    // when nobody else holds them (a representation or filter showing port 1 does).
-    vtkSmartPointer<vtkFloatArray> rho;
-    if (recycled && *recycled && (*recycled)->GetReferenceCount() == 1 &&
-        vtkFloatArray::SafeDownCast(*recycled) && (*recycled)->GetNumberOfComponents() == 1 &&
-        (*recycled)->GetNumberOfTuples() == n)
-    {
-      rho = vtkFloatArray::SafeDownCast(*recycled);
-      rho->Modified();
-      if (counts)
-      {
-        ++counts->Reused;
-      }
-    }
-    else
-    {
-      rho = vtkSmartPointer<vtkFloatArray>::New();
-      metropolis::AllocateLargeTuples(rho.GetPointer(), n);
-    }
+    // when nobody else holds them (a representation or filter showing port 1 does). With
+    // computedFrom (a volume that draws by blocks) no float is stored: port 1's Density
+    // computes rho from those scalars when read (the Computed layout), and the same pass
+    // only checks the scalars and finds rho's range.
+    const vtkSmartPointer<vtkFloatArray> rho =
+      computedFrom ? nullptr : PortFloats(n, recycled ? recycled->GetPointer() : nullptr, counts);
     if (recycled)
     {
       *recycled = nullptr;
     }
-    if (!field.PreClassifyScalarsInPlace(n, threads, rho->GetPointer(0)))
+    if (!field.PreClassifyScalarsInPlace(
+          n, threads, rho ? rho->GetPointer(0) : nullptr, computedFrom != nullptr))
     {
       return nullptr; // non-finite scalars: the caller copies them (FinishDensityField)
     }
-    if (field.RhoExternal)
+    vtkSmartPointer<vtkDataArray> port;
+    if (field.RhoComputed)
     {
-      rho->SetName("Density");
-      // Its range, found while it was written, in the array's own range cache: ParaView's
-      // data information asks for it (a pass over every vertex otherwise: seconds at 1024^3).
+      auto computed = vtkSmartPointer<ComputedDensityArray>::New();
+      computed->Bind(computedFrom, field.InPlaceKind, field.Function);
+      port = computed;
+    }
+    else if (field.RhoExternal)
+    {
+      port = rho;
+    }
+    if (port)
+    {
+      port->SetName("Density");
+      // Its range, found while it was written (or checked), in the array's own range
+      // cache: ParaView's data information asks for it (a pass over every vertex
+      // otherwise: seconds at 1024^3).
       const double range[2] = { field.RhoRange[0], field.RhoRange[1] }; // finite
-      metropolis::SetCachedRanges(rho, range, range);
-      return rho;
+      metropolis::SetCachedRanges(port, range, range);
+      return port;
     }
   }
   else if (!field.Compact.empty())

@@ -1,5 +1,6 @@
 #include "MetropolisSupportMask.h"
 
+#include "Core/PairBits.h"
 #include "MetropolisComputedDensity.h"
 
 #include <vtkCell.h>
@@ -166,45 +167,33 @@ bool StructuredDimensions(vtkDataSet* source, int dims[3])
   return dims[0] >= 2 && dims[1] >= 2 && dims[2] >= 2;
 }
 
-// A plane of points (nx x ny, the first point `first`) as rows of bits, W words a row:
-// bit i of row j's words is set where positive(point) holds at i or at i + 1, the two
-// points a cell i shares along x. `flags` holds W * 64 bytes, those past nx zero.
-template<class Positive>
-void PlanePairBits(const Positive& positive,
+// A plane of points (nx x ny, the first point `first`) as rows of bits, W words a row
+// (RowPairBits). rowAt(p, scratch) gives the nx values of the row starting at point p
+// (a pointer into the array, or scratch filled with them).
+template<class RowAt>
+void PlanePairBits(const RowAt& rowAt,
   std::int64_t first,
   std::int64_t nx,
   std::int64_t ny,
   std::int64_t words,
-  std::vector<unsigned char>& flags,
+  std::vector<float>& scratch,
   std::vector<std::uint64_t>& bits)
 {
   for (std::int64_t j = 0; j < ny; ++j)
   {
-    const std::int64_t row = first + j * nx;
-    for (std::int64_t i = 0; i < nx; ++i) // vectorised for the stored values
-    {
-      flags[static_cast<std::size_t>(i)] = positive(row + i) ? 1 : 0;
-    }
-    std::uint64_t* out = bits.data() + j * words;
-    std::uint64_t next = CellBitRun::PackFlags(flags.data());
-    for (std::int64_t w = 0; w < words; ++w)
-    {
-      const std::uint64_t here = next;
-      next = w + 1 < words ? CellBitRun::PackFlags(flags.data() + 64 * (w + 1)) : 0;
-      out[w] = here | (here >> 1) | (next << 63);
-    }
+    RowPairBits(rowAt(first + j * nx, scratch.data()), nx, bits.data() + j * words);
   }
 }
 
-// mask[cell (i, j, k)] = 1 when one of the point values v at i..i+1, j..j+1, k..k+1 is > 0
+// mask[cell (i, j, k)] = 1 when one of the point values at i..i+1, j..j+1, k..k+1 is > 0
 // (NaN is not). Read straight from a float or double Density, with no flag a vertex in
 // between, so that a large volume's mask touches half the fresh bytes (the kernel's zeroing
 // of them was most of a first still render at 1024^3); other arrays go through their flags
 // (0 or 1). Each plane of points is read once a thread, into rows of bits whose bit i
 // covers the cells' two points along x (PlanePairBits); a row of cells is then the OR of
-// four such rows, 64 cells a word. positive(point) says whether rho > 0 there.
-template<class Positive>
-CellBits StructuredCellMaskOf(const Positive& positive, const int dims[3], int threads)
+// four such rows, 64 cells a word. rowAt is PlanePairBits'.
+template<class RowAt>
+CellBits StructuredCellMaskOf(const RowAt& rowAt, const int dims[3], int threads)
 {
   const std::int64_t nx = dims[0], ny = dims[1], nz = dims[2];
   const std::int64_t cellsX = nx - 1;
@@ -212,7 +201,7 @@ CellBits StructuredCellMaskOf(const Positive& positive, const int dims[3], int t
   CellBits mask(static_cast<std::size_t>(cellsX * (ny - 1) * (nz - 1)), threads);
 #pragma omp parallel num_threads(threads)
   {
-    std::vector<unsigned char> flags(static_cast<std::size_t>(64 * words), 0);
+    std::vector<float> scratch(static_cast<std::size_t>(nx));
     std::vector<std::uint64_t> near(static_cast<std::size_t>(words * ny));
     std::vector<std::uint64_t> far(near.size());
     std::int64_t nearPlane = -1; // the plane `near` holds
@@ -221,9 +210,9 @@ CellBits StructuredCellMaskOf(const Positive& positive, const int dims[3], int t
     {
       if (nearPlane != k)
       {
-        PlanePairBits(positive, k * nx * ny, nx, ny, words, flags, near);
+        PlanePairBits(rowAt, k * nx * ny, nx, ny, words, scratch, near);
       }
-      PlanePairBits(positive, (k + 1) * nx * ny, nx, ny, words, flags, far);
+      PlanePairBits(rowAt, (k + 1) * nx * ny, nx, ny, words, scratch, far);
       for (std::int64_t j = 0; j + 1 < ny; ++j)
       {
         const std::uint64_t* a = near.data() + j * words; // row (j, k)
@@ -244,7 +233,7 @@ CellBits StructuredCellMaskOf(const Positive& positive, const int dims[3], int t
 template<class T>
 CellBits StructuredCellMaskOfValues(const T* v, const int dims[3], int threads)
 {
-  return StructuredCellMaskOf([v](std::int64_t p) { return v[p] > 0; }, dims, threads);
+  return StructuredCellMaskOf([v](std::int64_t p, float*) { return v + p; }, dims, threads);
 }
 
 // Any cell type: a cell is flagged when one of its points is.
@@ -310,8 +299,15 @@ CellBits PointSupportCells(vtkDataSet* source, vtkDataArray* density, int thread
       return computed->WithScalarValues(
         [&](const auto* s, const metropolis::TransferFunction& f)
         {
-          return StructuredCellMaskOf([s, &f](std::int64_t p)
-            { return metropolis::DensityField::RhoOf(f, s[p]) > 0; },
+          return StructuredCellMaskOf(
+            [s, &f, &dims](std::int64_t p, float* row)
+            {
+              for (std::int64_t i = 0; i < dims[0]; ++i)
+              {
+                row[i] = metropolis::DensityField::RhoOf(f, s[p + i]);
+              }
+              return static_cast<const float*>(row);
+            },
             dims,
             threads);
         });

@@ -26,6 +26,7 @@
 #include "AliasTable.h"
 #include "DensityField.h"
 #include "MetropolisRandom.h"
+#include "PairBits.h"
 #include "PrefetchLine.h"
 #include "RegularGridDensity.h"
 #include "Threads.h"
@@ -40,10 +41,6 @@
 #include <functional>
 #include <limits>
 #include <vector>
-
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 namespace metropolis
 {
@@ -271,41 +268,6 @@ namespace detail
 {
 /// Per x index, over the vertex rows of a row of blocks: rho's largest value, and its sum
 /// with each vertex counted once per cell of the row's blocks in y and z sharing it.
-/// Bit b set where v[b] > 0 (NaN is not), b < n <= 64; the bits from n on unset.
-inline std::uint64_t PositiveBits(const float* v, std::int64_t n)
-{
-  std::uint64_t bits = 0;
-  std::int64_t b = 0;
-#if defined(__SSE2__)
-  const __m128 zero = _mm_setzero_ps();
-  for (; b + 4 <= n; b += 4)
-  {
-    const int four = _mm_movemask_ps(_mm_cmpgt_ps(_mm_loadu_ps(v + b), zero));
-    bits |= static_cast<std::uint64_t>(four) << b;
-  }
-#endif
-  for (; b < n; ++b)
-  {
-    bits |= static_cast<std::uint64_t>(v[b] > 0.0f) << b;
-  }
-  return bits;
-}
-
-/// A row of nx vertex values as the bits of its cells along x, (nx + 63) / 64 words: bit i
-/// set where the value at i or at i + 1 is > 0 (the two vertices cell i has on the row).
-inline void RowPairBits(const float* v, std::int64_t nx, std::uint64_t* bits)
-{
-  const std::int64_t words = (nx + 63) / 64;
-  std::uint64_t next = PositiveBits(v, std::min<std::int64_t>(64, nx));
-  for (std::int64_t w = 0; w < words; ++w)
-  {
-    const std::uint64_t here = next;
-    const std::int64_t start = 64 * (w + 1);
-    next = start < nx ? PositiveBits(v + start, std::min<std::int64_t>(64, nx - start)) : 0;
-    bits[w] = here | (here >> 1) | (next << 63);
-  }
-}
-
 struct RhoColumns
 {
   explicit RhoColumns(std::size_t n)
