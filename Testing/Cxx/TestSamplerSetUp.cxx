@@ -599,14 +599,27 @@ TEST(MetropolisPointSampler, ATransferFunctionEditWritesIntoTheReplacedSetUpsBuf
       EXPECT_EQ(r[0], lo);
       EXPECT_EQ(r[1], hi);
     };
+    auto portOne = [&]() // port 1's Density: on the points, or the cells when post-classified
+    {
+      vtkDataSet* data = vtkDataSet::SafeDownCast(sampler->GetOutputDataObject(1));
+      vtkDataArray* points = data->GetPointData()->GetArray("Density");
+      return points ? points : data->GetCellData()->GetArray("Density");
+    };
     for (int k = 0; k < 3; ++k)
     {
+      vtkDataArray* before = portOne();
+      ASSERT_NE(before, nullptr);
+      const vtkMTimeType beforeTime = before->GetMTime();
       if (!c.Post)
       {
         cacheRange();
       }
       funnel(tf, lows[k]);
       sampler->Update();
+      if (portOne() == before) // written again: modified, so that what reads it knows
+      {
+        EXPECT_GT(portOne()->GetMTime(), beforeTime) << floats << " " << k;
+      }
       if (!c.Post)
       {
         checkRange(vtkDataSet::SafeDownCast(sampler->GetOutputDataObject(1))
