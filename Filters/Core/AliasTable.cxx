@@ -41,39 +41,53 @@ bool AliasTable::Build(const double* weights, std::size_t n)
     this->Uniformly = true;
     return true;
   }
-  this->Threshold.assign(n, 1.0);
+  // Vose's construction, with each column's scaled weight kept in Threshold itself (a
+  // column leaves the small stack with its threshold final and is not touched again) and
+  // both stacks in one buffer of n entries, small from the front and large from the back
+  // (a column is in at most one of them): the same table as two stacks and a copy of the
+  // weights, in half the memory, which is what its time goes to for millions of columns.
+  this->Threshold.resize(n);
   this->Alias.resize(n);
-  std::vector<double> scaled(n);
-  std::vector<std::uint32_t> small;
-  std::vector<std::uint32_t> large;
+  double* scaled = this->Threshold.data();
+  std::uint32_t* alias = this->Alias.data();
+  std::vector<std::uint32_t> stacks(n);
+  std::uint32_t* small = stacks.data();     // small[0 .. smalls)
+  std::uint32_t* large = stacks.data() + n; // large[-larges .. -1], the last at -larges
+  std::size_t smalls = 0, larges = 0;
+  const double count = static_cast<double>(n);
   for (std::size_t i = 0; i < n; ++i)
   {
-    scaled[i] = weights[i] * static_cast<double>(n) / total;
-    this->Alias[i] = static_cast<std::uint32_t>(i);
-    (scaled[i] < 1.0 ? small : large).push_back(static_cast<std::uint32_t>(i));
+    scaled[i] = weights[i] * count / total;
+    alias[i] = static_cast<std::uint32_t>(i);
+    if (scaled[i] < 1.0)
+    {
+      small[smalls++] = static_cast<std::uint32_t>(i);
+    }
+    else
+    {
+      *(large - ++larges) = static_cast<std::uint32_t>(i);
+    }
   }
-  while (!small.empty() && !large.empty())
+  while (smalls > 0 && larges > 0)
   {
-    const std::uint32_t s = small.back();
-    small.pop_back();
-    const std::uint32_t l = large.back();
-    this->Threshold[s] = scaled[s];
-    this->Alias[s] = l;
+    const std::uint32_t s = small[--smalls];
+    const std::uint32_t l = *(large - larges);
+    alias[s] = l; // Threshold[s] is scaled[s] already
     scaled[l] = (scaled[l] + scaled[s]) - 1.0;
     if (scaled[l] < 1.0)
     {
-      large.pop_back();
-      small.push_back(l);
+      --larges;
+      small[smalls++] = l;
     }
   }
   // Whatever is left is 1 up to rounding: those columns keep themselves.
-  for (std::uint32_t i : small)
+  for (std::size_t q = 0; q < smalls; ++q)
   {
-    this->Threshold[i] = 1.0;
+    scaled[small[q]] = 1.0;
   }
-  for (std::uint32_t i : large)
+  for (std::size_t q = 1; q <= larges; ++q)
   {
-    this->Threshold[i] = 1.0;
+    scaled[*(large - q)] = 1.0;
   }
   return true;
 }

@@ -6,10 +6,14 @@ the clock starts) through the funnel, a Metropolis Point Sampler asked for N poi
     after a camera move;
   - with `preview`: the same with PreviewPoints = 1M (what the GUI's behaviour sets), the
     preview's update to its first Render, then the full run asked for (RefinePreview) and
-    its Render.
+    its Render;
+  - with `outline`: the tornado shown in the view as an Outline and rendered before the
+    clock starts, as in the GUI, where Apply on the source has already shown it (the view's
+    window exists and ParaView has made its representation types once): then the clock
+    measures what Apply on the sampler costs there.
 
     xvfb-run -a pvpython Testing/Benchmarks/view_first_picture.py <MetropolisSampling.so>
-        [dimension 1024] [points 10000000] [preview]
+        [dimension 1024] [points 10000000] [preview] [outline]
 """
 import sys
 import time
@@ -19,7 +23,8 @@ from paraview.simple import *  # noqa: F401,F403
 plugin = sys.argv[1]
 dimension = int(sys.argv[2]) if len(sys.argv) > 2 else 1024
 points = int(sys.argv[3]) if len(sys.argv) > 3 else 10000000
-preview = len(sys.argv) > 4 and sys.argv[4] == 'preview'
+preview = 'preview' in sys.argv[4:]
+outline = 'outline' in sys.argv[4:]
 ns = globals()
 LoadPlugin(plugin, remote=False, ns=ns)
 tornado = ns['TornadoSource'](Dimensions=[dimension] * 3, GenerateVelocity=0)
@@ -36,6 +41,9 @@ if preview:
     sampler.SMProxy.UpdateVTKObjects()
 view = CreateRenderView()
 view.ViewSize = [512, 512]
+if outline:
+    Show(tornado, view, Representation='Outline')
+    Render(view)
 t0 = time.time()
 sampler.UpdatePipeline()
 t1 = time.time()

@@ -172,6 +172,82 @@ TEST(AliasTable, ExactProbabilitiesAndDraws)
   EXPECT_LT(ChiSquare(counts, expected, n), ChiSquareBound(6));
 }
 
+// Vose's construction as written before its buffers were shared (two stacks, a copy of
+// the scaled weights): the table the draws' documented number assignment is made of.
+void ReferenceVose(const std::vector<double>& w,
+  std::vector<double>& threshold,
+  std::vector<std::uint32_t>& alias)
+{
+  const std::size_t n = w.size();
+  const double total = std::accumulate(w.begin(), w.end(), 0.0);
+  threshold.assign(n, 1.0);
+  alias.resize(n);
+  std::vector<double> scaled(n);
+  std::vector<std::uint32_t> small, large;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    scaled[i] = w[i] * static_cast<double>(n) / total;
+    alias[i] = static_cast<std::uint32_t>(i);
+    (scaled[i] < 1.0 ? small : large).push_back(static_cast<std::uint32_t>(i));
+  }
+  while (!small.empty() && !large.empty())
+  {
+    const std::uint32_t s = small.back();
+    small.pop_back();
+    const std::uint32_t l = large.back();
+    threshold[s] = scaled[s];
+    alias[s] = l;
+    scaled[l] = (scaled[l] + scaled[s]) - 1.0;
+    if (scaled[l] < 1.0)
+    {
+      large.pop_back();
+      small.push_back(l);
+    }
+  }
+}
+
+// The table is the reference construction's, column for column: each column resolves to
+// itself for a coin just below its threshold and to its alias at the threshold (so both
+// are checked exactly), for weights with zeros, ties, wide ranges and sizes from 1 to 10^5.
+TEST(AliasTable, SameTableAsTheReferenceConstruction)
+{
+  RandomStream rng(11);
+  for (std::size_t n : { 1, 2, 3, 7, 64, 1000, 100000 })
+  {
+    for (int kind = 0; kind < 3; ++kind)
+    {
+      std::vector<double> w(n);
+      for (double& v : w)
+      {
+        const double u = rng.Uniform();
+        v = kind == 0 ? u : kind == 1 ? (u < 0.3 ? 0.0 : std::floor(4 * u)) : std::exp(40 * u - 20);
+      }
+      w[n / 2] += 1.0; // a positive weight
+      std::vector<double> threshold;
+      std::vector<std::uint32_t> alias;
+      ReferenceVose(w, threshold, alias);
+      AliasTable table;
+      ASSERT_TRUE(table.Build(w));
+      for (std::size_t c = 0; c < n; ++c)
+      {
+        const double t = threshold[c];
+        if (t > 0.0)
+        {
+          ASSERT_EQ(table.Resolve(c, std::nextafter(t, -1.0)), c) << n << " " << kind;
+        }
+        if (t < 1.0)
+        {
+          ASSERT_EQ(table.Resolve(c, t), alias[c]) << n << " " << kind;
+        }
+        else
+        {
+          ASSERT_EQ(table.Resolve(c, std::nextafter(1.0, 0.0)), c) << n << " " << kind;
+        }
+      }
+    }
+  }
+}
+
 TEST(AliasTable, EqualWeightsAndInvalidInput)
 {
   AliasTable table;
