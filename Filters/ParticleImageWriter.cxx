@@ -57,6 +57,31 @@ vtkDoubleArray* AddDoubles(ImageBuffers& buffers,
   return array;
 }
 
+/// The model's sums as point arrays (SumArrays).
+void WriteSumArrays(const ParticleImageExecution& e,
+  const PixelSums& sums,
+  ImageBuffers& buffers,
+  vtkPointData* pd)
+{
+  if (!sums.Count.empty())
+  {
+    auto* count =
+      buffers.OutputArray<vtkTypeUInt64Array>("Count", static_cast<vtkIdType>(e.Pixels), 1);
+    std::copy(sums.Count.begin(), sums.Count.end(), count->GetPointer(0));
+    pd->AddArray(count);
+  }
+  if (!sums.DensitySum.empty())
+  {
+    AddDoubles(buffers, pd, "DensitySum", sums.DensitySum, 1);
+  }
+  if (!sums.WeightSum.empty())
+  {
+    AddDoubles(buffers, pd, "WeightSum", sums.WeightSum, 1);
+    AddDoubles(buffers, pd, "WeightedDensitySum", sums.WeightedDensitySum, 1);
+    AddDoubles(buffers, pd, "ZMax", sums.ZMax, 1);
+  }
+}
+
 /// Opacity (with ComputeOpacity), the model's sums and the colour image.
 void WriteSums(const ParticleImageExecution& e,
   const ImageSums& image,
@@ -77,27 +102,25 @@ void WriteSums(const ParticleImageExecution& e,
     AddDoubles(buffers, pd, "Opacity", buffers.Opacity, 1);
     AddScalar(output->GetFieldData(), "OpacityUnitDistance", options.OpacityUnitDistance);
   }
-  if (!sums.Count.empty())
+  if (options.SumArrays)
   {
-    auto* count =
-      buffers.OutputArray<vtkTypeUInt64Array>("Count", static_cast<vtkIdType>(e.Pixels), 1);
-    std::copy(sums.Count.begin(), sums.Count.end(), count->GetPointer(0));
-    pd->AddArray(count);
+    WriteSumArrays(e, sums, buffers, pd);
   }
-  if (!sums.DensitySum.empty())
+  else
   {
-    AddDoubles(buffers, pd, "DensitySum", sums.DensitySum, 1);
-  }
-  if (!sums.WeightSum.empty())
-  {
-    AddDoubles(buffers, pd, "WeightSum", sums.WeightSum, 1);
-    AddDoubles(buffers, pd, "WeightedDensitySum", sums.WeightedDensitySum, 1);
-    AddDoubles(buffers, pd, "ZMax", sums.ZMax, 1);
+    for (const char* name :
+      { "Count", "DensitySum", "WeightSum", "WeightedDensitySum", "ZMax", "ColorSum" })
+    {
+      buffers.Release(name);
+    }
   }
   if (!sums.ColorSum.empty())
   {
     FinishColors(sums, buffers.Estimate, buffers.ColorEstimate, buffers.RGB);
-    AddDoubles(buffers, pd, "ColorSum", sums.ColorSum, 3);
+    if (options.SumArrays)
+    {
+      AddDoubles(buffers, pd, "ColorSum", sums.ColorSum, 3);
+    }
     AddDoubles(buffers, pd, "ColorEstimate", buffers.ColorEstimate, 3);
     auto* rgbArray =
       buffers.OutputArray<vtkUnsignedCharArray>("RGB", static_cast<vtkIdType>(e.Pixels), 3);

@@ -34,6 +34,7 @@ struct ImageOptions
   bool ComputeOpacity = false;
   double OpacityUnitDistance = 1.0; ///< resolved: the property, or the sampler's cell size, or 1
   double AttenuationA = 50.0;
+  bool SumArrays = true; ///< the sums too (Count, DensitySum, ...), not only the picture's arrays
 };
 
 /// What the image is formed from: a finished run's sums (over all ranks) and its tally.
@@ -79,6 +80,8 @@ public:
     array->Modified();
     return array;
   }
+  /// Lets go of the array `name` (an image that no longer writes it).
+  void Release(const char* name) { this->Arrays.erase(name); }
 
 private:
   std::map<std::string, vtkSmartPointer<vtkDataArray>> Arrays;

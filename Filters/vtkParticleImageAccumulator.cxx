@@ -534,6 +534,7 @@ void vtkParticleImageAccumulator::FinishImage(const vtkExecution& e, vtkImageDat
   options.TotalMass = metropolis::FieldScalar(e.Meta, "TotalMass", 1.0);
   options.MaximumIntensity = this->MaximumIntensity;
   options.ComputeOpacity = this->ComputeOpacity;
+  options.SumArrays = this->SumArrays;
   options.OpacityUnitDistance = OpacityUnit(this->OpacityUnitDistance, e.Meta);
   options.AttenuationA = this->AttenuationA;
   const metropolis::ImageSums image = run.Finished(total);
@@ -619,6 +620,7 @@ void vtkParticleImageAccumulator::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "UseColors: " << this->UseColors << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "ComputeOpacity: " << this->ComputeOpacity << "\n";
+  os << indent << "SumArrays: " << this->SumArrays << "\n";
   os << indent << "OpacityUnitDistance: " << this->OpacityUnitDistance << "\n";
   os << indent << "Shade: " << this->Shade << " (Ambient " << this->Ambient << ", Diffuse "
      << this->Diffuse << ", Specular " << this->Specular << ", SpecularPower "

@@ -230,6 +230,19 @@ public:
   ///@}
 
   ///@{
+  /// SumArrays: also write the per-pixel sums the estimates are formed from (Count,
+  /// DensitySum; WeightSum, WeightedDensitySum and ZMax for the illuminant models; ColorSum
+  /// with colours), for checks and for combining images by hand. Off, the image holds what
+  /// a picture needs (Intensity, Estimate, Opacity, ColorEstimate, RGB, field data), the
+  /// same values bit for bit: 8 to 48 bytes a pixel fewer (2 to 12 MB at 512 x 512) to
+  /// allocate and copy on each execution. The Metropolis Image representation turns it off
+  /// (its first picture of a preview 0.03 s sooner at 512 x 512). Default on.
+  vtkSetMacro(SumArrays, bool);
+  vtkGetMacro(SumArrays, bool);
+  vtkBooleanMacro(SumArrays, bool);
+  ///@}
+
+  ///@{
   /// Shading (the Volume representation's Shade): each point's colour is lit by a headlight
   /// from its normal (point array "Normals", floats: the sampler's GenerateNormals), Phong,
   /// two-sided: c (Ambient + Diffuse |n . l|) + Specular |n . l|^SpecularPower, clamped to
@@ -303,6 +316,7 @@ protected:
   int NumberOfThreads = 0;
   int NumberOfPasses = 1;
   bool ComputeOpacity = false;
+  bool SumArrays = true;
   double OpacityUnitDistance = 0.0;
   bool Shade = false;
   double Ambient = 0.0;

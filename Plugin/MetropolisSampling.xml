@@ -485,6 +485,15 @@
         <Documentation>Also write each pixel's opacity (array Opacity): how much of what
         lies behind the cloud its column hides, from the density along it.</Documentation>
       </IntVectorProperty>
+      <IntVectorProperty name="SumArrays" command="SetSumArrays"
+                         number_of_elements="1" default_values="1"
+                         panel_visibility="advanced">
+        <BooleanDomain name="bool"/>
+        <Documentation>Also write the per-pixel sums the estimates come from (Count,
+        DensitySum, WeightSum, WeightedDensitySum, ZMax, ColorSum). Off: only the
+        picture's arrays, the same values; 8 to 48 bytes a pixel less to allocate and
+        copy each time (2 to 12 MB at 512 x 512).</Documentation>
+      </IntVectorProperty>
       <DoubleVectorProperty name="OpacityUnitDistance" command="SetOpacityUnitDistance"
                             number_of_elements="1" default_values="0"
                             panel_visibility="advanced">

@@ -705,6 +705,7 @@ void vtkMetropolisImageRepresentation::SetUpAccumulator(vtkRenderer* renderer,
     accumulator->SetOccluderData(nullptr);
   }
   accumulator->SetComputeOpacity(true);
+  accumulator->SetSumArrays(false); // the picture's arrays only (FillPicture, refinement)
   accumulator->SetViewDirection(frame.Direction);
   accumulator->SetViewUp(frame.Up);
   accumulator->SetViewCenter(frame.Focal);

@@ -5,8 +5,8 @@
 // measured correlation predicts; z_max from the grid matches a ball; an oblique view of
 // rotated data equals the axis view; images of two seeds align; the sampler runs once
 // for many views; bad input is a clear error.
-#include "RayIntegration.h" // Gauss-Legendre nodes
 #include "MetropolisRandom.h"
+#include "RayIntegration.h" // Gauss-Legendre nodes
 #include "SamplerTestData.h"
 
 #include "vtkMetropolisPointSampler.h"
@@ -829,8 +829,8 @@ TEST(ParticleImageAccumulator, VoxelBoxesOfAHollowSupportAreTheCellIntersections
       }
     }
   }
-  EXPECT_EQ(kept->GetOutput()->GetFieldData()->GetArray("SupportCells")->GetTuple1(0),
-    withPositiveCorner);
+  EXPECT_EQ(
+    kept->GetOutput()->GetFieldData()->GetArray("SupportCells")->GetTuple1(0), withPositiveCorner);
   EXPECT_GT(withPositiveCorner, 500);
   EXPECT_LT(withPositiveCorner, 4000);
   // A changed Density (the same grid object) is seen: the kept support is not reused.
@@ -1422,6 +1422,84 @@ TEST(ParticleImageAccumulator, WhiteParticlesGiveTheGreyImage)
   pipeline.Accumulator->UseColorsOff();
   const Image plain = pipeline.Run(vtkParticleImageAccumulator::ILLUMINANT, 40000);
   EXPECT_EQ(plain.Data->GetPointData()->GetArray("RGB"), nullptr);
+}
+
+// SumArrays off (what the Metropolis Image representation asks for): the sums are not
+// written, every other array and the field data are those of the same run with them, bit
+// for bit, for each model with colours and opacity; on again, the sums come back.
+TEST(ParticleImageAccumulator, SumArraysOffKeepsThePictureArrays)
+{
+  auto image = SceneImage();
+  Pipeline pipeline(image);
+  pipeline.Sampler->SetColorTransferFunction(Colors(false));
+  pipeline.Accumulator->ComputeOpacityOn();
+  const char* sums[] = {
+    "Count", "DensitySum", "WeightSum", "WeightedDensitySum", "ZMax", "ColorSum"
+  };
+  for (int model : { vtkParticleImageAccumulator::XRAY,
+         vtkParticleImageAccumulator::ILLUMINANT,
+         vtkParticleImageAccumulator::ATTENUATED_ILLUMINANT })
+  {
+    pipeline.Accumulator->SumArraysOn();
+    const Image all = pipeline.Run(model, 20000);
+    pipeline.Accumulator->SumArraysOff();
+    const Image picture = pipeline.Run(model, 20000);
+    vtkPointData* a = all.Data->GetPointData();
+    vtkPointData* b = picture.Data->GetPointData();
+    ASSERT_NE(a->GetArray("Count"), nullptr) << ModelName(model);
+    if (model == vtkParticleImageAccumulator::ATTENUATED_ILLUMINANT)
+    {
+      ASSERT_NE(a->GetArray("WeightSum"), nullptr);
+      ASSERT_NE(a->GetArray("ZMax"), nullptr);
+    }
+    if (model != vtkParticleImageAccumulator::XRAY) // X-ray has no colours
+    {
+      ASSERT_NE(a->GetArray("ColorSum"), nullptr) << ModelName(model);
+    }
+    for (const char* name : sums)
+    {
+      EXPECT_EQ(b->GetArray(name), nullptr) << name << " " << ModelName(model);
+    }
+    int kept = 0;
+    for (int i = 0; i < a->GetNumberOfArrays(); ++i)
+    {
+      vtkDataArray* x = a->GetArray(i);
+      if (std::find_if(std::begin(sums),
+            std::end(sums),
+            [&](const char* n) { return std::string(n) == x->GetName(); }) != std::end(sums))
+      {
+        continue;
+      }
+      vtkDataArray* y = b->GetArray(x->GetName());
+      ASSERT_NE(y, nullptr) << x->GetName() << " " << ModelName(model);
+      ASSERT_EQ(x->GetNumberOfValues(), y->GetNumberOfValues()) << x->GetName();
+      for (vtkIdType v = 0; v < x->GetNumberOfValues(); ++v)
+      {
+        ASSERT_EQ(x->GetVariantValue(v), y->GetVariantValue(v)) << x->GetName() << " " << v;
+      }
+      ++kept;
+    }
+    // Intensity, Estimate, Opacity; with colours ColorEstimate and RGB
+    EXPECT_EQ(kept, model == vtkParticleImageAccumulator::XRAY ? 3 : 5) << ModelName(model);
+    EXPECT_EQ(b->GetNumberOfArrays(), kept) << ModelName(model);
+    vtkFieldData* fa = all.Data->GetFieldData();
+    vtkFieldData* fb = picture.Data->GetFieldData();
+    ASSERT_EQ(fa->GetNumberOfArrays(), fb->GetNumberOfArrays());
+    for (int i = 0; i < fa->GetNumberOfArrays(); ++i)
+    {
+      vtkAbstractArray* x = fa->GetAbstractArray(i);
+      vtkAbstractArray* y = fb->GetAbstractArray(x->GetName());
+      ASSERT_NE(y, nullptr) << x->GetName();
+      for (vtkIdType v = 0; v < x->GetNumberOfValues(); ++v)
+      {
+        EXPECT_EQ(x->GetVariantValue(v), y->GetVariantValue(v)) << x->GetName();
+      }
+    }
+  }
+  pipeline.Accumulator->SumArraysOn();
+  EXPECT_NE(
+    pipeline.Run(vtkParticleImageAccumulator::XRAY, 20000).Data->GetPointData()->GetArray("Count"),
+    nullptr);
 }
 
 // A colour ramp c(s) = (s/2, 0, 1 - s/2) with s = rho: the channels split the estimate
