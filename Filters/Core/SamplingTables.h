@@ -369,25 +369,31 @@ struct SamplingTables
   /// at or below it: they never fall), else, where v x total reached the upper edge by
   /// rounding, the last non-zero one; without branches. Into `excess`: v x total less the
   /// weights before the entry (uniform on [0, w) given the entry, but at that edge).
-  static std::size_t ChooseInBlock(const double* w, std::size_t n, double v, double& excess)
+  ///
+  /// The running sums come first (the last is the total: the same sum in the same order),
+  /// then how many of them the target passes; with N a block's length the loops are
+  /// unrolled (every block but the last). w may be floats (converted to double exactly).
+  template<std::size_t N = 0, class T>
+  static std::size_t ChooseInBlock(const T* w, std::size_t length, double v, double& excess)
   {
-    double total = 0.0;
+    const std::size_t n = N > 0 ? N : length;
+    double sums[IndependentBlock + 1];
+    sums[0] = 0.0;
+    std::size_t last = 0;
     for (std::size_t c = 0; c < n; ++c)
     {
-      total += w[c];
+      const double weight = static_cast<double>(w[c]);
+      sums[c + 1] = sums[c] + weight;
+      last = weight > 0.0 ? c : last;
     }
-    const double target = v * total;
-    double at = 0.0, before[IndependentBlock];
-    std::size_t below = 0, last = 0;
-    for (std::size_t c = 0; c < n; ++c)
+    const double target = v * sums[n];
+    std::size_t below = 0;
+    for (std::size_t c = 1; c <= n; ++c)
     {
-      before[c] = at;
-      at += w[c];
-      below += at <= target ? 1 : 0;
-      last = w[c] > 0.0 ? c : last;
+      below += sums[c] <= target ? 1 : 0;
     }
     const std::size_t chosen = below < n ? below : last;
-    excess = target - before[chosen];
+    excess = target - sums[chosen];
     return chosen;
   }
   /// The cell of block b where v in [0, 1) falls among its cells' weights w
@@ -414,12 +420,10 @@ struct SamplingTables
   {
     const std::size_t first = b * IndependentBlock;
     const std::size_t end = std::min(this->Cells.size(), first + IndependentBlock);
-    double weights[IndependentBlock];
-    for (std::size_t c = first; c < end; ++c)
-    {
-      weights[c - first] = static_cast<double>(this->CellMassUp[c]);
-    }
-    return first + ChooseInBlock(weights, end - first, v, excess);
+    const float* weights = this->CellMassUp.data() + first;
+    return first + (end - first == IndependentBlock
+                       ? ChooseInBlock<IndependentBlock>(weights, IndependentBlock, v, excess)
+                       : ChooseInBlock(weights, end - first, v, excess));
   }
   /// Start loading block b's bounds, volumes and cell ids (IndependentCellIn, Cells[]).
   void PrefetchIndependentBlock(std::size_t b) const
