@@ -50,7 +50,7 @@ bool AliasTable::Build(const double* weights, std::size_t n)
   this->Alias.resize(n);
   double* scaled = this->Threshold.data();
   std::uint32_t* alias = this->Alias.data();
-  std::vector<std::uint32_t> stacks(n);
+  LargeVector<std::uint32_t> stacks(n);     // written before it is read
   std::uint32_t* small = stacks.data();     // small[0 .. smalls)
   std::uint32_t* large = stacks.data() + n; // large[-larges .. -1], the last at -larges
   std::size_t smalls = 0, larges = 0;

@@ -4,6 +4,7 @@
 #ifndef AliasTable_h
 #define AliasTable_h
 
+#include "LargeAllocation.h"
 #include "MetropolisRandom.h"
 #include "PrefetchLine.h"
 
@@ -87,8 +88,10 @@ public:
 
 private:
   std::size_t Count = 0;
-  std::vector<double> Threshold; ///< empty when Uniformly (no column needs an alias)
-  std::vector<std::uint32_t> Alias;
+  /// Huge pages for millions of columns (the preview's blocks at 1024^3: 2M columns),
+  /// whose fresh memory is most of the table's cost.
+  LargeVector<double> Threshold; ///< empty when Uniformly (no column needs an alias)
+  LargeVector<std::uint32_t> Alias;
   double Total = 0.0;
   bool Uniformly = false;
 };

@@ -76,7 +76,7 @@ struct BlockGrid
 struct SamplingBlocks
 {
   std::int64_t Count[3] = { 0, 0, 0 }; ///< blocks along each axis
-  std::vector<double> Bound;           ///< per block (x fastest): rho <= Bound there
+  LargeVector<double> Bound;           ///< per block (x fastest): rho <= Bound there
   AliasTable Table;                    ///< over the blocks, weights Bound x volume
   double Weight = 0.0;                 ///< the sum of those weights (world units)
   /// The exact integral of rho (BuildRhoBlocks: the sum of the blocks' cell masses); the
@@ -175,14 +175,14 @@ inline BlockRow RowOf(const BlockGrid& g, const SamplingBlocks& blocks, std::int
 }
 
 /// The blocks' alias table from their weights (bound x volume), and their sum.
-inline void FinishBlocks(SamplingBlocks& blocks, const std::vector<double>& weights)
+inline void FinishBlocks(SamplingBlocks& blocks, const LargeVector<double>& weights)
 {
   double sum = 0.0;
   for (double w : weights)
   {
     sum += w;
   }
-  if (sum > 0.0 && std::isfinite(sum) && blocks.Table.Build(weights))
+  if (sum > 0.0 && std::isfinite(sum) && blocks.Table.Build(weights.data(), weights.size()))
   {
     blocks.Weight = sum;
   }
@@ -223,7 +223,7 @@ SamplingBlocks BuildPreviewBlocks(const T* s,
     return blocks;
   }
   const std::int64_t nx = g.Dims[0];
-  std::vector<double> weights(total, 0.0);
+  LargeVector<double> weights(total, 0.0);
   const double cellVolume = g.Spacing.x * g.Spacing.y * g.Spacing.z;
   struct Ranges
   {
@@ -339,7 +339,7 @@ SamplingBlocks BuildRhoBlocksOfRows(RowAt&& rowAt,
     return blocks;
   }
   const std::int64_t nx = g.Dims[0];
-  std::vector<double> weights(total, 0.0), masses(total, 0.0);
+  LargeVector<double> weights(total, 0.0), masses(total, 0.0);
   const double cellVolume = g.Spacing.x * g.Spacing.y * g.Spacing.z;
   detail::ForEachBlockRow<detail::RhoColumns>(g,
     blocks,

@@ -20,10 +20,6 @@
 namespace metropolis
 {
 
-/// A vector for the per-vertex and per-cell arrays (huge pages when large).
-template<class T>
-using LargeVector = std::vector<T, LargeAllocator<T>>;
-
 enum class Classification
 {
   /// The paper's order: transfer function at the vertices, then the cell's interpolation.

@@ -12,6 +12,7 @@
 #include <new>
 #include <type_traits>
 #include <utility>
+#include <vector>
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -83,6 +84,10 @@ struct LargeAllocator
     return false;
   }
 };
+
+/// A vector for the per-vertex and per-cell arrays (huge pages when large).
+template<class T>
+using LargeVector = std::vector<T, LargeAllocator<T>>;
 
 } // namespace metropolis
 
