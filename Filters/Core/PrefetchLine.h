@@ -15,7 +15,7 @@ inline void PrefetchLine(const void* p)
 #if defined(__GNUC__) && defined(__x86_64__)
   asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(p)));
 #else
-  PrefetchLine(p);
+  __builtin_prefetch(p);
 #endif
 }
 
