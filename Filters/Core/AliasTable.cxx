@@ -59,14 +59,14 @@ bool AliasTable::Build(const double* weights, std::size_t n)
   {
     scaled[i] = weights[i] * count / total;
     alias[i] = static_cast<std::uint32_t>(i);
-    if (scaled[i] < 1.0)
-    {
-      small[smalls++] = static_cast<std::uint32_t>(i);
-    }
-    else
-    {
-      *(large - ++larges) = static_cast<std::uint32_t>(i);
-    }
+    // Onto its stack without a branch (the weights' order is random to a predictor): i is
+    // written to both stacks' next free slots (distinct while smalls + larges = i < n - 1,
+    // the same slot for the last column) and only its own stack grows.
+    const std::size_t isSmall = scaled[i] < 1.0 ? 1 : 0;
+    small[smalls] = static_cast<std::uint32_t>(i);
+    *(large - larges - 1) = static_cast<std::uint32_t>(i);
+    smalls += isSmall;
+    larges += 1 - isSmall;
   }
   while (smalls > 0 && larges > 0)
   {
@@ -74,11 +74,12 @@ bool AliasTable::Build(const double* weights, std::size_t n)
     const std::uint32_t l = *(large - larges);
     alias[s] = l; // Threshold[s] is scaled[s] already
     scaled[l] = (scaled[l] + scaled[s]) - 1.0;
-    if (scaled[l] < 1.0)
-    {
-      --larges;
-      small[smalls++] = l;
-    }
+    // l moves to the small stack when it falls below 1, without a branch: the slot s left
+    // is free, so l is written there either way.
+    const std::size_t drops = scaled[l] < 1.0 ? 1 : 0;
+    small[smalls] = l;
+    smalls += drops;
+    larges -= drops;
   }
   // Whatever is left is 1 up to rounding: those columns keep themselves.
   for (std::size_t q = 0; q < smalls; ++q)
