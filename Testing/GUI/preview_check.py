@@ -53,7 +53,7 @@ try:
                  'largest pixel difference %d levels' % (lit.sum(), difference, correlation, different))
     ok = (representation.startswith('Metropolis Image') and int(asked) == 1000000 and int(shown) == 1 and int(setups) == 0 and int(points) == 1000000 and
           shown_now == 0 and setups_now == 1 and
-          points_now == int(os.environ.get('METROPOLIS_PREVIEW_POINTS', '4000000')) and
+          points_now == int(os.environ.get('METROPOLIS_SAMPLER_POINTS', os.environ.get('METROPOLIS_PREVIEW_POINTS', '4000000'))) and
           abs(float(mass) - exact) < 4.5 * float(error) and lit.sum() > 200 and
           difference < 0.15 and correlation > 0.95 and different > 0)
     lines.append('passed' if ok else 'FAILED')

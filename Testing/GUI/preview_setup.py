@@ -12,7 +12,10 @@ from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 
 OUTPUT = os.environ['METROPOLIS_GUI_OUTPUT']
 # (METROPOLIS_PREVIEW_SIZE and METROPOLIS_PREVIEW_POINTS change the scene for a measurement:
-# Docs/PERFORMANCE.md runs it at 1024^3 with 10M points.)
+# Docs/PERFORMANCE.md runs it at 1024^3 with 10M points. METROPOLIS_PREVIEW_POINTS also sets
+# the behaviour's PreviewPoints; METROPOLIS_SAMPLER_POINTS, where set, is the sampler's
+# NumberOfPoints instead, so that the GUI's 1M preview points of a 10M-point sampler can be
+# measured.)
 size = int(os.environ.get('METROPOLIS_PREVIEW_SIZE', '330'))
 tornado = simple.TornadoSource(Dimensions=[size, size, size], GenerateVelocity=0)
 simple.RenameSource('BigTornado', tornado)
@@ -21,7 +24,7 @@ opacity = simple.CreatePiecewiseFunction(Points=[0.0, 0.0, 0.5, 0.0, 0.2, 0.0, 0
                                                  0.32, 1.0, 0.5, 0.0])
 sampler = simple.MetropolisPointSampler(Input=tornado, Scalars=['POINTS', 'VelocityMagnitude'],
                                         TransferFunction=opacity, FollowColorMapOpacity=0,
-                                        NumberOfPoints=int(os.environ.get('METROPOLIS_PREVIEW_POINTS', '4000000')))
+                                        NumberOfPoints=int(os.environ.get('METROPOLIS_SAMPLER_POINTS', os.environ.get('METROPOLIS_PREVIEW_POINTS', '4000000'))))
 simple.RenameSource('PreviewSampler', sampler)
 # As Apply does: the sampler shown (its pipeline updated: the preview), then one render.
 view = simple.GetActiveViewOrCreate('RenderView')
