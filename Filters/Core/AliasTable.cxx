@@ -41,6 +41,12 @@ bool AliasTable::Build(const double* weights, std::size_t n)
     this->Uniformly = true;
     return true;
   }
+  this->BuildColumns(weights, n, total);
+  return true;
+}
+
+void AliasTable::BuildColumns(const double* weights, std::size_t n, double total)
+{
   // Vose's construction, with each column's scaled weight kept in Threshold itself (a
   // column leaves the small stack with its threshold final and is not touched again) and
   // both stacks in one buffer of n entries, small from the front and large from the back
@@ -90,7 +96,6 @@ bool AliasTable::Build(const double* weights, std::size_t n)
   {
     scaled[*(large - q)] = 1.0;
   }
-  return true;
 }
 
 std::vector<double> AliasTable::Probabilities() const

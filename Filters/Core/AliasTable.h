@@ -87,6 +87,9 @@ public:
   std::vector<double> Probabilities() const;
 
 private:
+  /// The columns of n weights (not all equal) whose positive finite sum is total.
+  void BuildColumns(const double* weights, std::size_t n, double total);
+
   std::size_t Count = 0;
   /// Huge pages for millions of columns (the preview's blocks at 1024^3: 2M columns),
   /// whose fresh memory is most of the table's cost.
