@@ -89,6 +89,7 @@ if (unit_tests)
   endfunction ()
 
   metropolis_gtest(TestCore)
+  metropolis_gtest(TestRandomAndTables)
   metropolis_gtest(TestTransferFunction)
   metropolis_gtest(TestReference)
   metropolis_gtest(TestEmissionAbsorption)
@@ -123,7 +124,7 @@ if (unit_tests)
   # UndefinedBehaviorSanitizer (any finding stops the test).
   set(core_dir "${PROJECT_SOURCE_DIR}/Filters/Core")
   get_property(sanitized_core_sources GLOBAL PROPERTY METROPOLIS_CORE_SOURCES)
-  foreach (name IN ITEMS TestCore TestTransferFunction TestAccumulatorCore)
+  foreach (name IN ITEMS TestCore TestRandomAndTables TestTransferFunction TestAccumulatorCore)
     add_executable(${name}Sanitized Cxx/${name}.cxx ${sanitized_core_sources})
     target_include_directories(${name}Sanitized PRIVATE "${PROJECT_SOURCE_DIR}/Filters" "${core_dir}")
     target_compile_options(${name}Sanitized PRIVATE -O1 -g -fno-omit-frame-pointer
