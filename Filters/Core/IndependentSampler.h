@@ -128,12 +128,27 @@ constexpr std::size_t IndependentSlices = 256;
 /// its cell and point (this), loading what the next stage reads.
 constexpr std::uint64_t IndependentLookAhead = 16;
 
+constexpr std::size_t BlockWindow = 16;
 /// The block b' >= b with prefix[b'] <= t < prefix[b' + 1], for prefix[b] <= t <
 /// prefix[blocks]: a galloping search forward from b (sorted targets move on by a few
 /// blocks each, so this costs O(log distance), not O(log blocks)).
 inline std::size_t BlockAt(const double* prefix, std::size_t blocks, std::size_t b, double t)
 {
-  if (t < prefix[b + 1])
+  if (b + BlockWindow <= blocks)
+  {
+    // Most targets move on by fewer than BlockWindow blocks: count the sums at or below t
+    // among the next ones (the same block, without a branch on each).
+    std::size_t below = 0;
+    for (std::size_t n = 1; n <= BlockWindow; ++n)
+    {
+      below += prefix[b + n] <= t ? 1 : 0;
+    }
+    if (below < BlockWindow)
+    {
+      return b + below;
+    }
+  }
+  else if (t < prefix[b + 1])
   {
     return b;
   }

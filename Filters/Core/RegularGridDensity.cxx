@@ -29,6 +29,9 @@ RegularGridDensity::RegularGridDensity(const int dims[3],
   this->InverseCellStride[1] =
     1.0 / static_cast<double>(std::max<std::int64_t>(1, this->Dims[1] - 1));
   this->Last = glm::dvec3(this->Dims[0] - 1, this->Dims[1] - 1, this->Dims[2] - 1);
+  this->NarrowCells = this->CellStride[2] * (this->Dims[2] - 1) < (std::int64_t(1) << 32);
+  this->RowDivider = NarrowDivider(static_cast<std::uint64_t>(this->CellStride[1]));
+  this->SlabDivider = NarrowDivider(static_cast<std::uint64_t>(this->Dims[1] - 1));
 }
 
 glm::dvec3 RegularGridDensity::CellCorner(std::int64_t cell) const

@@ -6,6 +6,7 @@
 
 #include "DensityField.h"
 #include "MetropolisRandom.h"
+#include "NarrowDivision.h"
 #include "PrefetchLine.h"
 
 #include <glm/glm.hpp>
@@ -460,8 +461,19 @@ public:
     q += (q + 1) * d <= n ? 1 : 0;
     return q;
   }
+  /// Below 2^32 cells, by NarrowDivider's single multiplications (the same indices).
   void CellIndices(std::int64_t cell, std::int64_t& i, std::int64_t& j, std::int64_t& k) const
   {
+    if (this->NarrowCells)
+    {
+      const std::uint64_t n = static_cast<std::uint64_t>(cell);
+      const std::uint64_t row = this->RowDivider.Quotient(n);
+      const std::uint64_t slab = this->SlabDivider.Quotient(row);
+      i = static_cast<std::int64_t>(n - row * static_cast<std::uint64_t>(this->CellStride[1]));
+      k = static_cast<std::int64_t>(slab);
+      j = static_cast<std::int64_t>(row - slab * static_cast<std::uint64_t>(this->Dims[1] - 1));
+      return;
+    }
     const std::int64_t row = Quotient(cell, this->CellStride[1], this->InverseCellStride[0]);
     i = cell - row * this->CellStride[1];
     k = Quotient(row, this->Dims[1] - 1, this->InverseCellStride[1]);
@@ -521,6 +533,9 @@ private:
   std::int64_t PointStride[3];
   std::int64_t CellStride[3];
   double InverseCellStride[2]; ///< 1 / CellStride[1] and 1 / (Dims[1] - 1) (CellIndices)
+  bool NarrowCells = false;    ///< fewer than 2^32 cells: CellIndices by the dividers
+  NarrowDivider RowDivider;    ///< by CellStride[1]
+  NarrowDivider SlabDivider;   ///< by Dims[1] - 1
   glm::dvec3 Origin;
   glm::dvec3 Spacing;
   glm::dvec3 InverseSpacing;

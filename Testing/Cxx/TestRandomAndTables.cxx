@@ -3,12 +3,15 @@
 // the alias table (its probabilities, its draws, and its columns against the reference
 // construction). Split out of TestCore, which keeps the kernels, the draws and the chains.
 #include "Core/AliasTable.h"
+#include "Core/IndependentSampler.h"
 #include "Core/MetropolisRandom.h"
+#include "Core/NarrowDivision.h"
 #include "Core/RegularGridDensity.h"
 #include "CoreTestFields.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <numeric>
@@ -126,6 +129,156 @@ TEST(RegularGrid, CellIndicesAreTheDivisions)
       if (e >= 0)
       {
         ASSERT_EQ(RegularGridDensity::Quotient(e, d, 1.0 / static_cast<double>(d)), e / d);
+      }
+    }
+  }
+}
+
+// NarrowDivider's one multiplication is the division for every numerator below 2^32:
+// divisors 1 (no 64-bit multiplier: n itself), small ones, powers of two and their
+// neighbours up to 2^32, random ones; numerators at 0, at the multiples of d and one either
+// side (where a multiplier rounded the wrong way first fails: floor instead of ceil fails at
+// n = d for every d that is not a power of two), at 2^32 - 1, and at random.
+TEST(RegularGrid, NarrowDividerIsTheDivision)
+{
+  std::vector<std::uint64_t> divisors = { 1, 2, 3, 5, 6, 7, 255, 256, 257, 1023, 1024, 1025 };
+  for (int b = 11; b <= 32; ++b)
+  {
+    for (std::int64_t off : { -1, 0, 1 })
+    {
+      const std::int64_t d = (std::int64_t(1) << b) + off;
+      if (d <= (std::int64_t(1) << 32))
+      {
+        divisors.push_back(static_cast<std::uint64_t>(d));
+      }
+    }
+  }
+  RandomStream rng(11);
+  for (int n = 0; n < 300; ++n)
+  {
+    divisors.push_back(1 + (rng.Next() >> (32 + n % 32)));
+  }
+  const std::uint64_t top = (std::uint64_t(1) << 32) - 1;
+  for (const std::uint64_t d : divisors)
+  {
+    const NarrowDivider divider(d);
+    auto check = [&](std::uint64_t n)
+    {
+      if (n <= top)
+      {
+        ASSERT_EQ(divider.Quotient(n), n / d) << n << " / " << d;
+      }
+    };
+    for (std::uint64_t n : { std::uint64_t(0), std::uint64_t(1), d - 1, d, d + 1, top - 1, top })
+    {
+      check(n);
+    }
+    const std::uint64_t last = top / d; // the largest quotient
+    for (std::uint64_t q : { std::uint64_t(1), std::uint64_t(2), last / 2, last - 1, last })
+    {
+      check(q * d - 1);
+      check(q * d);
+      check(q * d + 1);
+    }
+    for (int n = 0; n < 2000; ++n)
+    {
+      const std::uint64_t q = rng.Next() % (last + 1);
+      check(q * d + rng.Next() % d);
+      check(rng.Next() >> 32);
+    }
+  }
+}
+
+// Grids of fewer than 2^32 cells find the indices by NarrowDivider, larger ones by
+// Quotient: both give the divisions at ids up to their last cell, on either side of 2^32
+// cells and with one-cell rows and slabs (divisor 1).
+TEST(RegularGrid, CellIndicesOnEitherSideOf2To32Cells)
+{
+  DensityField field;                           // CellIndices reads the dimensions only
+  const int grids[][3] = { { 65537, 257, 257 }, // 65536 x 256 x 256 = 2^32 cells: Quotient
+    { 65536, 257, 257 },                        // 2^32 - 2^16 cells: NarrowDivider
+    { 70001, 301, 301 },                        // 6.3e9 cells
+    { 2, 2, 1000001 },                          // rows and slabs of one cell
+    { 2, 70001, 3 } };
+  RandomStream rng(12);
+  for (const auto& dims : grids)
+  {
+    const RegularGridDensity density(dims, glm::dvec3(0.0), glm::dvec3(1.0), field);
+    const std::int64_t nx = dims[0] - 1, ny = dims[1] - 1;
+    const std::int64_t cells = nx * ny * (dims[2] - 1);
+    std::vector<std::int64_t> ids = {
+      0, 1, nx - 1, nx, nx * ny - 1, nx * ny, cells - 1, cells - 2
+    };
+    for (int n = 0; n < 100000; ++n)
+    {
+      ids.push_back(static_cast<std::int64_t>(rng.Next() % static_cast<std::uint64_t>(cells)));
+    }
+    for (const std::int64_t cell : ids)
+    {
+      if (cell < 0 || cell >= cells)
+      {
+        continue;
+      }
+      std::int64_t i = -1, j = -1, k = -1;
+      density.CellIndices(cell, i, j, k);
+      ASSERT_EQ(i, cell % nx) << cell;
+      ASSERT_EQ(j, (cell / nx) % ny) << cell;
+      ASSERT_EQ(k, cell / (nx * ny)) << cell;
+    }
+  }
+}
+
+// The independent draws' block search (detail::BlockAt: a count over the next
+// detail::BlockWindow sums, else galloping) finds the block std::upper_bound gives, from
+// any block at or below the target: targets a few blocks on, past the window, at its
+// edge, near the last block (where the window does not fit) and between equal sums (empty
+// blocks, which no target may land in).
+TEST(IndependentDraws, BlockAtIsTheUpperBound)
+{
+  RandomStream rng(13);
+  for (const std::size_t blocks : { std::size_t(1),
+         std::size_t(5),
+         std::size_t(16),
+         std::size_t(17),
+         std::size_t(40),
+         std::size_t(3000) })
+  {
+    std::vector<double> prefix(blocks + 1, 0.0);
+    for (std::size_t b = 0; b < blocks; ++b)
+    {
+      const double w = b % 7 == 3 ? 0.0 : (b % 5 == 1 ? 1e-9 : rng.Uniform()); // some empty
+      prefix[b + 1] = prefix[b] + w;
+    }
+    const double total = prefix.back();
+    auto reference = [&](double t)
+    {
+      return static_cast<std::size_t>(
+               std::upper_bound(prefix.begin(), prefix.end(), t) - prefix.begin()) -
+             1;
+    };
+    for (int n = 0; n < 20000; ++n)
+    {
+      double t = rng.Uniform() * total;
+      if (n % 4 == 0) // exactly at a block's first sum
+      {
+        t = prefix[rng.Below(blocks)];
+      }
+      t = std::min(t, std::nextafter(total, 0.0)); // the sweeps' Cap: targets below the total
+      const std::size_t want = reference(t);
+      ASSERT_LT(want, blocks);
+      // start anywhere from 40 blocks below it (galloping past the window) to the block itself
+      const std::size_t back = std::min<std::size_t>(want, rng.Below(41));
+      std::size_t start = want - back;
+      while (start > 0 && prefix[start] > t)
+      {
+        --start;
+      }
+      ASSERT_EQ(detail::BlockAt(prefix.data(), blocks, start, t), want)
+        << "blocks " << blocks << ", from " << start << ", t " << t;
+      const std::size_t edge = want >= detail::BlockWindow ? want - detail::BlockWindow : 0;
+      if (prefix[edge] <= t) // the window's last sum, and the first past it
+      {
+        ASSERT_EQ(detail::BlockAt(prefix.data(), blocks, edge, t), want);
       }
     }
   }
