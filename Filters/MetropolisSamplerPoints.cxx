@@ -244,17 +244,16 @@ void PointArrays::CacheRanges(int threads, double* bounds) const
   const vtkIdType n = this->Size;
 #pragma omp parallel num_threads(team)
   {
-#ifdef _OPENMP
-    double* mine = found.data() + 2 * Slots * omp_get_thread_num();
-#else
-    double* mine = found.data();
-#endif
+    // This thread's extremes in its own variables, written to `found` once at the end: the
+    // threads' slots share cache lines, and updating them there point by point made two
+    // threads take 3x one's time (false sharing).
+    double mine[2 * Slots];
     for (int k = 0; k < Slots; ++k)
     {
       mine[2 * k] = VTK_DOUBLE_MAX;
       mine[2 * k + 1] = -VTK_DOUBLE_MAX;
     }
-    auto add = [mine](int k, double v)
+    auto add = [&mine](int k, double v)
     {
       mine[2 * k] = v < mine[2 * k] ? v : mine[2 * k]; // NaN changes neither
       mine[2 * k + 1] = v > mine[2 * k + 1] ? v : mine[2 * k + 1];
@@ -278,6 +277,11 @@ void PointArrays::CacheRanges(int threads, double* bounds) const
         add(5, this->S[i]);
       }
     }
+#ifdef _OPENMP
+    std::copy(mine, mine + 2 * Slots, found.data() + 2 * Slots * omp_get_thread_num());
+#else
+    std::copy(mine, mine + 2 * Slots, found.data());
+#endif
   }
   double all[2 * Slots];
   for (int k = 0; k < Slots; ++k)

@@ -200,9 +200,12 @@ struct ChainSweep
   std::vector<std::uint64_t> Begin; ///< candidates of slice s: [Begin[s], Begin[s + 1])
   std::vector<std::uint64_t> Count; ///< accepted in slice s
 
-  /// Step 1 and the slices' candidate ranges.
-  void Draw(RandomStream& rng, std::uint64_t m, double total)
+  /// Step 1 and the slices' candidate ranges. (The chains' streams lie side by side, two
+  /// to a cache line: each sweep draws from a copy of its own, so that threads drawing for
+  /// neighbouring chains do not write to one line at every number.)
+  void Draw(RandomStream& stream, std::uint64_t m, double total)
   {
+    RandomStream rng = stream;
     this->M = m;
     this->Sums.resize(m);
     double s = 0.0;
@@ -215,6 +218,7 @@ struct ChainSweep
     this->Scale = total / s;
     this->Cap = std::nextafter(total, 0.0);
     this->Key = rng.Next();
+    stream = rng;
     this->Begin.assign(IndependentSlices + 1, m);
     this->Begin[0] = 0;
     std::uint64_t j = 0;
@@ -238,8 +242,10 @@ struct ChainSweep
   double Target(std::uint64_t j) const { return std::min(this->Sums[j] * this->Scale, this->Cap); }
   /// Step 3: slices' accepted points together, in candidate order, then shuffled; their
   /// number.
-  std::size_t Finish(RandomStream& rng)
+  std::size_t Finish(RandomStream& stream)
   {
+    RandomStream rng = stream; // a copy, as in Draw
+
     std::size_t a = 0;
     DrawnPoint* points = this->Accepted.Points.data();
     for (std::size_t q = 0; q < IndependentSlices; ++q)
@@ -271,6 +277,7 @@ struct ChainSweep
     {
       std::swap(order[q], order[rng.Below(q + 1)]);
     }
+    stream = rng;
     return a;
   }
 };

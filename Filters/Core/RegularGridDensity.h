@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 
 namespace metropolis
 {
@@ -440,7 +441,15 @@ public:
     for (int a = 0; a < 3; ++a)
     {
       const double p = r[1 + 2 * a], q = r[2 + 2 * a];
-      f[a] = ((corner >> a) & 1) ? std::max(p, q) : std::min(p, q);
+      // The larger or the smaller by a mask, not a branch: the corner is random, and GCC's
+      // branch here was mispredicted half the time on each axis.
+      const std::uint64_t take = 0 - static_cast<std::uint64_t>((corner >> a) & 1);
+      std::uint64_t larger, smaller;
+      const double hi = std::max(p, q), lo = std::min(p, q);
+      std::memcpy(&larger, &hi, sizeof larger);
+      std::memcpy(&smaller, &lo, sizeof smaller);
+      const std::uint64_t chosen = (larger & take) | (smaller & ~take);
+      std::memcpy(&f[a], &chosen, sizeof chosen);
     }
     return f;
   }
