@@ -55,15 +55,19 @@ double EffectiveSampleSize(const std::vector<std::uint64_t>& offsets,
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t c = 0; c < chains; ++c)
   {
+    // Sums in local variables, stored once: neighbouring chains' partials share cache
+    // lines, and threads writing them point by point wait on each other. The same sums.
+    double sum[4] = { 0, 0, 0, 0 };
     for (std::uint64_t i = offsets[c]; i < offsets[c + 1]; ++i)
     {
       double v[4];
       statistic(i, v);
       for (int s = 0; s < 4; ++s)
       {
-        partial[c].Sum[s] += v[s];
+        sum[s] += v[s];
       }
     }
+    std::copy(sum, sum + 4, partial[c].Sum);
   }
   double mean[4] = { 0, 0, 0, 0 };
   for (const Partial& p : partial)
@@ -80,7 +84,7 @@ double EffectiveSampleSize(const std::vector<std::uint64_t>& offsets,
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::int64_t c = 0; c < chains; ++c)
   {
-    Partial& part = partial[c];
+    Partial part = partial[c]; // a local copy, as above, stored back at the end
     const std::uint64_t n = offsets[c + 1] - offsets[c];
     const std::uint64_t b =
       std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::sqrt(static_cast<double>(n))));
@@ -104,6 +108,7 @@ double EffectiveSampleSize(const std::vector<std::uint64_t>& offsets,
       }
       ++part.Batches;
     }
+    partial[c] = part;
   }
   double variance[4] = { 0, 0, 0, 0 };
   double batchVariance[4] = { 0, 0, 0, 0 };

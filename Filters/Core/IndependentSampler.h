@@ -491,7 +491,9 @@ void WriteHeld(SamplerState<Density>& state,
     const std::uint64_t n = std::min<std::uint64_t>(held.size(), offsets[c + 1] - at[c]);
     const DrawnPoint* points = held.Points.data();
     const std::uint32_t* order = held.Order.data() + held.Begin;
-    constexpr std::uint64_t ahead = 16; // the shuffled points lie anywhere in the sweep's
+    // The shuffled points lie anywhere in the sweep's buffer (MBs): loaded 128 points ahead
+    // (16 ahead wrote 3-4% fewer points a second at 256^3; 256 no more than 128).
+    constexpr std::uint64_t ahead = 128;
     for (std::uint64_t i = 0; i < n; ++i)
     {
       if (i + ahead < n)
