@@ -3,6 +3,9 @@
 #include "SamplerTestHelpers.h"
 
 #include <vtkInformation.h>
+#include <vtkMultiBlockDataSet.h>
+
+#include <string>
 
 // Port 1 carries rho where it is defined: at the points for pre-classified point data (the
 // in-place floats themselves, with their range in VTK's cache, kept across a new Seed, or a
@@ -152,10 +155,102 @@ TEST(MetropolisPointSampler, PortOneCarriesRhoWhereItIsDefined)
   }
 }
 
-// Port 0's coordinates (per component), Density and scalar carry their ranges in VTK's
-// cache (one parallel pass after sampling), equal to the values' own, also after a new Seed
-// writes the kept arrays again.
+namespace
+{
+/// Port 0's coordinates (per component), Density and scalar carry their ranges in VTK's
+/// cache, equal to the values' own; the norm range and the bounds are VTK's on a copy.
+void ExpectCachedRangesExact(vtkPolyData* out, const std::string& what)
+{
+  vtkDataArray* arrays[3] = { out->GetPoints()->GetData(),
+    out->GetPointData()->GetArray("Density"),
+    out->GetPointData()->GetArray("f") };
+  for (vtkDataArray* a : arrays)
+  {
+    ASSERT_NE(a, nullptr) << what;
+    ASSERT_TRUE(a->GetInformation()->Has(vtkDataArray::PER_COMPONENT())) << a->GetName();
+    for (int c = 0; c < a->GetNumberOfComponents(); ++c)
+    {
+      double low = VTK_DOUBLE_MAX, high = -VTK_DOUBLE_MAX;
+      for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
+      {
+        low = std::min(low, a->GetComponent(i, c));
+        high = std::max(high, a->GetComponent(i, c));
+      }
+      EXPECT_EQ(a->GetRange(c)[0], low) << a->GetName() << " " << c << ", " << what;
+      EXPECT_EQ(a->GetRange(c)[1], high) << a->GetName() << " " << c << ", " << what;
+      EXPECT_EQ(a->GetFiniteRange(c)[0], low) << a->GetName() << " " << c << ", " << what;
+      EXPECT_EQ(a->GetFiniteRange(c)[1], high) << a->GetName() << " " << c << ", " << what;
+    }
+  }
+  // The coordinates' norm range, as VTK computes it on a copy that has no cache.
+  vtkSmartPointer<vtkDataArray> copy = vtk::TakeSmartPointer(arrays[0]->NewInstance());
+  copy->DeepCopy(arrays[0]);
+  copy->GetInformation()->Clear();
+  copy->Modified();
+  EXPECT_EQ(arrays[0]->GetRange(-1)[0], copy->GetRange(-1)[0]) << what;
+  EXPECT_EQ(arrays[0]->GetRange(-1)[1], copy->GetRange(-1)[1]) << what;
+  EXPECT_EQ(arrays[0]->GetFiniteRange(-1)[1], copy->GetFiniteRange(-1)[1]) << what;
+  // The points' bounds (known from the same extremes: no pass of vtkPoints' own) are those
+  // a plain vtkPoints computes on a copy, bit for bit.
+  vtkNew<vtkPoints> plain;
+  plain->SetData(copy);
+  double bounds[6], expected[6];
+  out->GetBounds(bounds);
+  plain->GetBounds(expected);
+  for (int k = 0; k < 6; ++k)
+  {
+    EXPECT_EQ(bounds[k], expected[k]) << "bound " << k << ", " << what;
+  }
+  EXPECT_TRUE(out->GetPoints()->IsA("vtkPoints"));
+}
+} // namespace
+
+// The ranges and bounds are exact for each method (the independent draws, the chains and
+// Automatic's choice) and for a composite input whose leaves share the arrays; also after a
+// new Seed writes the kept arrays again.
 TEST(MetropolisPointSampler, PortZeroRangesAreCachedAndExact)
+{
+  const int dims[3] = { 9, 8, 7 };
+  const double origin[3] = { -2, 1, 0.5 }, spacing[3] = { 0.5, 1, 0.25 };
+  auto image = testdata::MakeImage(
+    dims, origin, spacing, [](double x, double y, double z) { return 0.4 + 0.05 * (x + y - z); });
+  for (const int method : { vtkMetropolisPointSampler::AUTOMATIC,
+         vtkMetropolisPointSampler::INDEPENDENT,
+         vtkMetropolisPointSampler::METROPOLIS })
+  {
+    vtkNew<vtkMetropolisPointSampler> sampler;
+    sampler->SetTransferFunction(Ramp());
+    sampler->SetNumberOfPoints(5000);
+    sampler->SetSamplingMethod(method);
+    Sample(image, sampler);
+    for (int round = 0; round < 2; ++round)
+    {
+      ExpectCachedRangesExact(sampler->GetOutput(),
+        "method " + std::to_string(method) + ", round " + std::to_string(round));
+      sampler->SetSeed(sampler->GetSeed() + 1); // the kept arrays written again
+      sampler->Update();
+    }
+  }
+  // Two leaves drawn independently into one cloud (the leaves' points share the arrays).
+  const double shifted[3] = { 3, -1, 2 };
+  auto second = testdata::MakeImage(
+    dims, shifted, spacing, [](double x, double y, double z) { return 0.3 + 0.02 * (x - y + z); });
+  vtkNew<vtkMultiBlockDataSet> blocks;
+  blocks->SetNumberOfBlocks(2);
+  blocks->SetBlock(0, image);
+  blocks->SetBlock(1, second);
+  vtkNew<vtkMetropolisPointSampler> sampler;
+  sampler->SetInputData(blocks);
+  sampler->SetInputArrayToProcess(0, 0, 0, vtkDataObject::FIELD_ASSOCIATION_POINTS, "f");
+  sampler->SetTransferFunction(Ramp());
+  sampler->SetNumberOfPoints(6000);
+  sampler->SetSamplingMethodToIndependent();
+  sampler->Update();
+  ASSERT_EQ(sampler->GetOutput()->GetNumberOfPoints(), 6000);
+  ExpectCachedRangesExact(sampler->GetOutput(), "two leaves");
+}
+
+TEST(MetropolisPointSampler, PortZeroBoundsFollowMovedPoints)
 {
   const int dims[3] = { 9, 8, 7 };
   const double origin[3] = { -2, 1, 0.5 }, spacing[3] = { 0.5, 1, 0.25 };
@@ -165,53 +260,6 @@ TEST(MetropolisPointSampler, PortZeroRangesAreCachedAndExact)
   sampler->SetTransferFunction(Ramp());
   sampler->SetNumberOfPoints(5000);
   Sample(image, sampler);
-  for (int round = 0; round < 2; ++round)
-  {
-    vtkPolyData* out = sampler->GetOutput();
-    vtkDataArray* arrays[3] = { out->GetPoints()->GetData(),
-      out->GetPointData()->GetArray("Density"),
-      out->GetPointData()->GetArray("f") };
-    for (vtkDataArray* a : arrays)
-    {
-      ASSERT_NE(a, nullptr);
-      ASSERT_TRUE(a->GetInformation()->Has(vtkDataArray::PER_COMPONENT())) << a->GetName();
-      for (int c = 0; c < a->GetNumberOfComponents(); ++c)
-      {
-        double low = VTK_DOUBLE_MAX, high = -VTK_DOUBLE_MAX;
-        for (vtkIdType i = 0; i < a->GetNumberOfTuples(); ++i)
-        {
-          low = std::min(low, a->GetComponent(i, c));
-          high = std::max(high, a->GetComponent(i, c));
-        }
-        EXPECT_EQ(a->GetRange(c)[0], low) << a->GetName() << " " << c << " round " << round;
-        EXPECT_EQ(a->GetRange(c)[1], high) << a->GetName() << " " << c << " round " << round;
-        EXPECT_EQ(a->GetFiniteRange(c)[0], low) << a->GetName() << " " << c;
-        EXPECT_EQ(a->GetFiniteRange(c)[1], high) << a->GetName() << " " << c;
-      }
-    }
-    // The coordinates' norm range, as VTK computes it on a copy that has no cache.
-    vtkSmartPointer<vtkDataArray> copy = vtk::TakeSmartPointer(arrays[0]->NewInstance());
-    copy->DeepCopy(arrays[0]);
-    copy->GetInformation()->Clear();
-    copy->Modified();
-    EXPECT_EQ(arrays[0]->GetRange(-1)[0], copy->GetRange(-1)[0]) << "round " << round;
-    EXPECT_EQ(arrays[0]->GetRange(-1)[1], copy->GetRange(-1)[1]) << "round " << round;
-    EXPECT_EQ(arrays[0]->GetFiniteRange(-1)[1], copy->GetFiniteRange(-1)[1]) << "round " << round;
-    // The points' bounds (known from the same pass: no pass of vtkPoints' own) are those a
-    // plain vtkPoints computes on a copy, bit for bit.
-    vtkNew<vtkPoints> plain;
-    plain->SetData(copy);
-    double bounds[6], expected[6];
-    out->GetBounds(bounds);
-    plain->GetBounds(expected);
-    for (int k = 0; k < 6; ++k)
-    {
-      EXPECT_EQ(bounds[k], expected[k]) << "bound " << k << ", round " << round;
-    }
-    EXPECT_TRUE(out->GetPoints()->IsA("vtkPoints"));
-    sampler->SetSeed(sampler->GetSeed() + 1); // the kept arrays written again
-    sampler->Update();
-  }
   // A point moved after the execution: the bounds follow it (known bounds are dropped once
   // the points are modified), through the points and through the data set.
   vtkPolyData* out = sampler->GetOutput();
