@@ -128,16 +128,20 @@ constexpr std::size_t IndependentSlices = 256;
 /// its cell and point (this), loading what the next stage reads.
 constexpr std::uint64_t IndependentLookAhead = 16;
 
+/// How many blocks past the last one BlockAt looks at without a branch (95% of the
+/// sorted targets at 256^3 move on by fewer: Docs/PERFORMANCE.md, "The default draws at
+/// the loop's speed").
 constexpr std::size_t BlockWindow = 16;
 /// The block b' >= b with prefix[b'] <= t < prefix[b' + 1], for prefix[b] <= t <
-/// prefix[blocks]: a galloping search forward from b (sorted targets move on by a few
-/// blocks each, so this costs O(log distance), not O(log blocks)).
+/// prefix[blocks]: the sums at or below t among the next BlockWindow counted (compares and
+/// adds, no branch on each: the distance is random to a predictor), and past them a
+/// galloping search (sorted targets move on by a few blocks each, so this costs
+/// O(log distance), not O(log blocks)).
 inline std::size_t BlockAt(const double* prefix, std::size_t blocks, std::size_t b, double t)
 {
+  std::size_t lo = b + 1; // below, past the two returns: prefix[lo] <= t
   if (b + BlockWindow <= blocks)
   {
-    // Most targets move on by fewer than BlockWindow blocks: count the sums at or below t
-    // among the next ones (the same block, without a branch on each).
     std::size_t below = 0;
     for (std::size_t n = 1; n <= BlockWindow; ++n)
     {
@@ -147,12 +151,12 @@ inline std::size_t BlockAt(const double* prefix, std::size_t blocks, std::size_t
     {
       return b + below;
     }
+    lo = b + BlockWindow; // all of the window's sums are at or below t
   }
   else if (t < prefix[b + 1])
   {
     return b;
   }
-  std::size_t lo = b + 1; // prefix[lo] <= t
   std::size_t step = 1;
   std::size_t hi = lo + 1;
   while (hi < blocks && prefix[hi] <= t)
@@ -245,7 +249,6 @@ struct ChainSweep
   std::size_t Finish(RandomStream& stream)
   {
     RandomStream rng = stream; // a copy, as in Draw
-
     std::size_t a = 0;
     DrawnPoint* points = this->Accepted.Points.data();
     for (std::size_t q = 0; q < IndependentSlices; ++q)
