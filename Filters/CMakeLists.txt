@@ -8,6 +8,7 @@ set(classes
 set(core_sources
   Core/AliasTable.cxx
   Core/MetropolisRandom.cxx
+  Core/RecycledMemory.cxx
   Core/RegularGridDensity.cxx
   Core/TetrahedralMeshDensity.cxx
   Core/TransferFunction.cxx)
@@ -35,6 +36,7 @@ set(core_headers
   Core/PointShare.h
   Core/BlockSampler.h
   Core/PairBits.h
+  Core/RecycledMemory.h
   Core/ReferenceSampler.h
   Core/SamplingTables.h
   Core/BuildSamplingTables.h

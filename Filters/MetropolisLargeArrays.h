@@ -5,6 +5,7 @@
 #define MetropolisLargeArrays_h
 
 #include "Core/LargeAllocation.h"
+#include "Core/RecycledMemory.h"
 
 #include <vtkAbstractArray.h>
 #include <vtkDataArray.h>
@@ -29,6 +30,25 @@ void AllocateLargeTuples(ArrayT* array, vtkIdType tuples)
   const vtkIdType values = tuples * array->GetNumberOfComponents();
   void* memory = AllocateLarge(sizeof(Value) * static_cast<std::size_t>(values));
   array->SetArray(static_cast<Value*>(memory), values, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
+}
+
+/// The same from `pool` (RecycledMemory): a block a released output left there, else new
+/// memory; either way the array's free function gives it back to the pool. A null pool:
+/// AllocateLargeTuples(array, tuples).
+template<class ArrayT>
+void AllocateLargeTuples(ArrayT* array, vtkIdType tuples, RecycledMemory* pool)
+{
+  if (!pool)
+  {
+    AllocateLargeTuples(array, tuples);
+    return;
+  }
+  using Value = typename ArrayT::ValueType;
+  const vtkIdType values = tuples * array->GetNumberOfComponents();
+  void* memory = pool->Allocate(sizeof(Value) * static_cast<std::size_t>(values));
+  array->SetArray(
+    static_cast<Value*>(memory), values, 0, vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
+  array->SetArrayFreeFunction(&RecycledMemory::Release);
 }
 
 /// Puts ranges into VTK's range cache of `array` (what vtkDataArray::GetRange(c) and

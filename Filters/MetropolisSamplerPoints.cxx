@@ -105,7 +105,7 @@ vtkSmartPointer<ArrayType> Free(vtkSmartPointer<vtkDataArray>* kept,
   }
   auto fresh = vtkSmartPointer<ArrayType>::New();
   fresh->SetNumberOfComponents(components);
-  metropolis::AllocateLargeTuples(fresh.GetPointer(), n);
+  metropolis::AllocateLargeTuples(fresh.GetPointer(), n, counts ? counts->Memory.get() : nullptr);
   if (kept)
   {
     *kept = fresh;

@@ -5,6 +5,7 @@
 #define MetropolisSamplerPoints_h
 
 #include "Core/DensityField.h"
+#include "Core/RecycledMemory.h"
 #include "Core/ScalarGradient.h"
 
 #include <vtkCellArray.h>
@@ -16,6 +17,7 @@
 #include <glm/glm.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 class vtkDataArray;
@@ -51,13 +53,16 @@ bool FitsInMemory(vtkObject* reporter, vtkIdType n, const PointsLayout& layout, 
 /// reference (the executive has released the old output before the filter runs; a
 /// downstream filter, a representation or a script that still holds the old output, its
 /// points or an array of it holds a reference, and then new arrays are made and the old
-/// ones are left as they are).
+/// ones are left as they are). New arrays come from Memory: when the output that held
+/// the old ones is let go, their memory waits there for the next execution (RecycledMemory:
+/// no fresh pages to zero; at most one output's worth is kept).
 struct KeptPointArrays
 {
   vtkSmartPointer<vtkDataArray> Coordinates;
   vtkSmartPointer<vtkDoubleArray> Densities;
   vtkSmartPointer<vtkDoubleArray> Scalars;
   std::uint64_t Reused = 0; ///< arrays written again (a diagnostic, for tests)
+  std::shared_ptr<metropolis::RecycledMemory> Memory = metropolis::RecycledMemory::Create();
 };
 
 struct PointArrays

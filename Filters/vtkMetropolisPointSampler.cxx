@@ -102,6 +102,11 @@ vtkIdType vtkMetropolisPointSampler::GetNumberOfOutputArraysReused()
   return static_cast<vtkIdType>(this->Internals->Arrays.Reused);
 }
 
+vtkIdType vtkMetropolisPointSampler::GetNumberOfOutputArraysRecycled()
+{
+  return static_cast<vtkIdType>(this->Internals->Arrays.Memory->GetFigures().Taken);
+}
+
 namespace
 {
 // What a colour map maps, read without building it (no side effects).
@@ -525,6 +530,18 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   SamplerExecution e = Begin(this, inputVector[0], outputVector);
   e.Vertices = &this->Internals->Vertices;
   e.Arrays = &this->Internals->Arrays;
+  // The memory this execution's new arrays take from released outputs; at the end, what
+  // it did not take is freed (RecycledMemory).
+  struct Round
+  {
+    metropolis::RecycledMemory& Memory;
+    explicit Round(metropolis::RecycledMemory& m)
+      : Memory(m)
+    {
+      this->Memory.BeginRound();
+    }
+    ~Round() { this->Memory.EndRound(); }
+  } round(*e.Arrays->Memory);
   if (!e.Input || !e.Output || !e.FieldOutput)
   {
     vtkErrorMacro("Missing input or output.");
@@ -633,4 +650,8 @@ void vtkMetropolisPointSampler::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "PreviewShown: " << this->PreviewShown << "\n";
   os << indent << "UseTetrahedralFastPath: " << this->UseTetrahedralFastPath << "\n";
   os << indent << "CellLocator: " << this->CellLocator << "\n";
+  os << indent << "NumberOfSetUps: " << this->NumberOfSetUps << "\n";
+  os << indent << "NumberOfOutputArraysReused: " << this->GetNumberOfOutputArraysReused() << "\n";
+  os << indent << "NumberOfOutputArraysRecycled: " << this->GetNumberOfOutputArraysRecycled()
+     << "\n";
 }

@@ -394,6 +394,18 @@ public:
   /// 4 a vertex for port 1. A diagnostic, for tests and benchmarks.
   vtkIdType GetNumberOfOutputArraysReused();
 
+  /// How many new port-0 point arrays executions have written into memory that an earlier
+  /// output of this filter let go, instead of fresh pages. When something still holds the
+  /// last output, the next execution needs new arrays (above); once the holder lets it go
+  /// (a representation or filter that took the next output, a script that dropped it), its
+  /// blocks wait for this filter's next execution of the same sizes, which writes into
+  /// them without the kernel zeroing fresh pages first (about 3% of the default draws).
+  /// At most one output's worth waits, the blocks the next execution does not take are
+  /// freed, and waiting blocks are advised MADV_FREE: the kernel takes their pages back
+  /// under memory pressure. Deleting the filter frees them. A diagnostic, for tests and
+  /// benchmarks.
+  vtkIdType GetNumberOfOutputArraysRecycled();
+
   /// Include the transfer functions' modification times.
   vtkMTimeType GetMTime() override;
 

@@ -90,6 +90,7 @@ if (unit_tests)
 
   metropolis_gtest(TestCore)
   metropolis_gtest(TestRandomAndTables)
+  metropolis_gtest(TestRecycledMemory)
   metropolis_gtest(TestTransferFunction)
   metropolis_gtest(TestReference)
   metropolis_gtest(TestEmissionAbsorption)
@@ -124,7 +125,8 @@ if (unit_tests)
   # UndefinedBehaviorSanitizer (any finding stops the test).
   set(core_dir "${PROJECT_SOURCE_DIR}/Filters/Core")
   get_property(sanitized_core_sources GLOBAL PROPERTY METROPOLIS_CORE_SOURCES)
-  foreach (name IN ITEMS TestCore TestRandomAndTables TestTransferFunction TestAccumulatorCore)
+  foreach (name IN ITEMS TestCore TestRandomAndTables TestRecycledMemory TestTransferFunction
+      TestAccumulatorCore)
     add_executable(${name}Sanitized Cxx/${name}.cxx ${sanitized_core_sources})
     target_include_directories(${name}Sanitized PRIVATE "${PROJECT_SOURCE_DIR}/Filters" "${core_dir}")
     target_compile_options(${name}Sanitized PRIVATE -O1 -g -fno-omit-frame-pointer
@@ -141,10 +143,13 @@ endif ()
 
 # pvpython and pvbatch with the plugin.
 if (python_tests)
+  # Under Xvfb: the test renders a view (the output's memory between executions).
   add_test(NAME PvpythonSampler
-    COMMAND ${PVPYTHON} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_sampler.py" "${plugin_file}")
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_xvfb.sh"
+      ${PVPYTHON} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_sampler.py" "${plugin_file}")
   add_test(NAME PvbatchSampler
-    COMMAND ${PVBATCH} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_sampler.py" "${plugin_file}")
+    COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/Python/run_xvfb.sh"
+      ${PVBATCH} --force-offscreen-rendering "${CMAKE_CURRENT_SOURCE_DIR}/Python/test_sampler.py" "${plugin_file}")
   add_test(NAME DocsExample
     COMMAND ${PVPYTHON} --force-offscreen-rendering "${PROJECT_SOURCE_DIR}/Docs/examples/default_scene.py"
       --plugin "${plugin_file}" --dimension 64 --points 200000

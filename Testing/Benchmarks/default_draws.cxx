@@ -223,13 +223,14 @@ int main(int argc, char* argv[])
         "  %d thread(s), round %d: sampler %.3f s, loop %.3f s\n", threads, r + 1, drawn, looped);
     }
     std::printf("%d thread(s): first execution %.2f s; re-executions %.2f M points/s, loop %.2f "
-                "M steps/s, ratio %.2f; output arrays reused %lld; %s\n",
+                "M steps/s, ratio %.2f; output arrays reused %lld, recycled %lld; %s\n",
       threads,
       first,
       Median(samplerRate),
       Median(loopRate),
       Median(ratio),
       static_cast<long long>(sampler->GetNumberOfOutputArraysReused()),
+      static_cast<long long>(sampler->GetNumberOfOutputArraysRecycled()),
       method.c_str());
   }
   if (!good)

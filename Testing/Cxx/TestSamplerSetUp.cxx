@@ -491,6 +491,78 @@ TEST(MetropolisPointSampler, OutputArraysAreWrittenAgainOnlyWhereNobodyHoldsThem
 
 namespace
 {
+/// The memory of port 0's coordinates, Density and scalar, sorted.
+std::vector<void*> PointMemory(vtkPolyData* out)
+{
+  std::vector<void*> m = { out->GetPoints()->GetData()->GetVoidPointer(0),
+    out->GetPointData()->GetArray("Density")->GetVoidPointer(0),
+    out->GetPointData()->GetArray("f")->GetVoidPointer(0) };
+  std::sort(m.begin(), m.end());
+  return m;
+}
+} // namespace
+
+// Issue 28: while a representation shows the last output, the next execution needs new
+// arrays; when the representation takes that one and lets the old one go, the old arrays'
+// memory goes to the execution after (RecycledMemory: no fresh pages for the kernel to
+// zero), which writes exactly a fresh sampler's values into it. What is still held is never
+// written, another size gets new memory, and arrays outlive a deleted sampler.
+TEST(MetropolisPointSampler, ReleasedOutputsMemoryIsWrittenByTheNextExecution)
+{
+  constexpr vtkIdType n = 600000; // 4.8 MB of Density: pooled (RecycledMemory::PooledMinimum)
+  vtkSmartPointer<vtkImageData> image = RampImage();
+  vtkSmartPointer<vtkMetropolisPointSampler> sampler = SamplerOf(image, n);
+  sampler->SetSeed(3);
+  sampler->Update();
+  vtkNew<vtkPolyData> shown; // as a representation holds what it shows
+  shown->ShallowCopy(sampler->GetOutput());
+  const std::vector<void*> third = PointMemory(sampler->GetOutput());
+  const std::vector<double> three = Values(sampler->GetOutput());
+
+  sampler->SetSeed(4);
+  sampler->Update(); // seed 3's output is held: new arrays, and nothing was let go yet
+  EXPECT_EQ(sampler->GetNumberOfOutputArraysReused(), 0);
+  EXPECT_EQ(sampler->GetNumberOfOutputArraysRecycled(), 0);
+  EXPECT_TRUE(Values(shown) == three);
+  const std::vector<double> four = Values(sampler->GetOutput());
+  EXPECT_TRUE(four == FreshValues(image, 4, n));
+
+  shown->ShallowCopy(sampler->GetOutput()); // seed 3's arrays let go: their memory waits
+  sampler->SetSeed(5);
+  sampler->Update();
+  EXPECT_EQ(sampler->GetNumberOfOutputArraysReused(), 0);
+  EXPECT_EQ(sampler->GetNumberOfOutputArraysRecycled(), 3);
+  EXPECT_TRUE(PointMemory(sampler->GetOutput()) == third);
+  EXPECT_TRUE(Values(sampler->GetOutput()) == FreshValues(image, 5, n));
+  EXPECT_TRUE(Values(shown) == four); // still held: untouched
+
+  // A larger size (24 and 16 MiB blocks against 8 and 6): new memory, none of the smaller
+  // blocks that wait (they are freed).
+  shown->ShallowCopy(sampler->GetOutput());
+  sampler->SetNumberOfPoints(2000000);
+  sampler->Update();
+  EXPECT_EQ(sampler->GetNumberOfOutputArraysRecycled(), 3);
+  const std::vector<double> larger = Values(sampler->GetOutput());
+  EXPECT_TRUE(larger == FreshValues(image, 5, 2000000));
+
+  // The sampler deleted while its output is shown: the arrays stay valid, and are freed
+  // when let go (the pool is gone).
+  shown->ShallowCopy(sampler->GetOutput());
+  sampler = nullptr;
+  EXPECT_TRUE(Values(shown) == larger);
+  // A script may grow an array it holds: VTK moves it to memory of its own (the block goes
+  // back through the free function) and keeps its values.
+  vtkSmartPointer<vtkDataArray> density = shown->GetPointData()->GetArray("Density");
+  const double last = density->GetComponent(2000000 - 1, 0);
+  density->InsertNextTuple1(0.25);
+  ASSERT_EQ(density->GetNumberOfTuples(), 2000001);
+  EXPECT_EQ(density->GetComponent(2000000 - 1, 0), last);
+  EXPECT_EQ(density->GetComponent(2000000, 0), 0.25);
+  shown->Initialize();
+}
+
+namespace
+{
 /// Port 1's Density of a sampler, copied.
 std::vector<double> PortOneDensity(vtkMetropolisPointSampler* sampler)
 {

@@ -3,7 +3,8 @@
 Checks: the plugin loads; the proxy has the documented properties; a transfer function
 from CreatePiecewiseFunction and one from GetOpacityTransferFunction give the same points
 (same function, same seed); editing the opacity function re-executes the sampler;
-enumerations take their names; the output carries its arrays and field data.
+enumerations take their names; the output carries its arrays and field data; in a render
+view, each execution writes into the memory of the output two before it.
 """
 import sys
 
@@ -67,4 +68,31 @@ sampler.ProposalRules = 'Paper'
 sampler.Classification = 'PostClassification'
 sampler.UpdatePipeline()
 assert sm.Fetch(sampler).GetNumberOfPoints() == N
+
+
+# Issue 28: in a render view, ParaView's post filter and the representation hold each output
+# until the next replaces it, so every execution needs new point arrays; once the older
+# output is let go, its memory goes to the next execution (no fresh pages to zero). Read
+# from the sampler's PrintSelf (the plugin's class is not wrapped into Python).
+def diagnostic(proxy, name):
+    for line in str(proxy.GetClientSideObject()).splitlines():
+        if line.strip().startswith(name + ':'):
+            return int(line.split(':')[1])
+    raise AssertionError(name + ' not printed')
+
+
+shown = MetropolisPointSampler(Input=source, Scalars=['POINTS', 'VelocityMagnitude'],
+                               TransferFunction=function, NumberOfPoints=600000, Seed=3)
+view = CreateRenderView()
+Show(shown, view)
+Render(view)
+for seed in range(4, 8):
+    shown.Seed = seed
+    Render(view)
+    assert sm.Fetch(shown).GetNumberOfPoints() == 600000
+# Seed 4's output is new memory (seed 3's still shown); from seed 5 on each takes the three
+# arrays of the output two before.
+assert diagnostic(shown, 'NumberOfOutputArraysReused') == 0
+assert diagnostic(shown, 'NumberOfOutputArraysRecycled') == 9, \
+    diagnostic(shown, 'NumberOfOutputArraysRecycled')
 print('pvpython sampler test passed')
