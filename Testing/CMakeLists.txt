@@ -90,6 +90,10 @@ if (unit_tests)
 
   metropolis_gtest(TestCore)
   metropolis_gtest(TestRandomAndTables)
+  # The same numbers without AVX-512 (SplitMixUniforms' plain path, on any processor).
+  add_test(NAME TestRandomAndTablesPlain COMMAND TestRandomAndTables --gtest_filter=Random.*)
+  set_tests_properties(TestRandomAndTablesPlain PROPERTIES ENVIRONMENT
+    "OMP_NUM_THREADS=2;METROPOLIS_NO_AVX512=1")
   metropolis_gtest(TestRecycledMemory)
   metropolis_gtest(TestTransferFunction)
   metropolis_gtest(TestReference)

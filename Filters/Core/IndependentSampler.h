@@ -307,7 +307,11 @@ struct SlicePipeline
     this->Block = static_cast<std::size_t>(lowest - this->Prefix) - 1;
   }
   /// Stage 1 for candidate j: its block into BlockOf, that block's tables loaded.
-  void FindBlock(const ChainSweep& sweep, const SamplingTables& tables, std::uint64_t j)
+#if defined(__GNUC__)
+  __attribute__((always_inline)) // inlined into the sweeps (see SweepSliceByMass)
+#endif
+  void
+  FindBlock(const ChainSweep& sweep, const SamplingTables& tables, std::uint64_t j)
   {
     this->Block = BlockAt(this->Prefix, this->Blocks, this->Block, sweep.Target(j));
     this->BlockOf[j % Ring] = this->Block;
@@ -444,10 +448,22 @@ void SweepSliceByMass(const Density& density,
   constexpr std::uint64_t Ring = SlicePipeline::Ring;
   std::int64_t cellOf[Ring][3]; // the cell's indices
   double excessOf[Ring];
+  // Candidate j's eight numbers (SplitMixUniform(key, 8 j + n)) at uniformOf[(j - first) %
+  // Ring], made Chunk candidates at a time when stage 2 reaches the first of them (several
+  // numbers an instruction: SplitMixUniforms); the last stage reads them D candidates later.
+  constexpr std::uint64_t Chunk = SlicePipeline::D;
+  static_assert(Ring % Chunk == 0 && Ring >= 2 * Chunk + SlicePipeline::D, "ring too small");
+  double uniformOf[Ring][8];
   auto findCell = [&](std::uint64_t j)
   {
+    const std::uint64_t slot = (j - first) % Ring;
+    if ((j - first) % Chunk == 0)
+    {
+      SplitMixUniforms(
+        key, 8 * j, 8 * static_cast<std::size_t>(std::min(Chunk, end - j)), uniformOf[slot]);
+    }
     const std::size_t k = tables.IndependentCellByMass(
-      pipeline.BlockOf[j % Ring], SplitMixUniform(key, 8 * j), excessOf[j % Ring]);
+      pipeline.BlockOf[j % Ring], uniformOf[slot][0], excessOf[j % Ring]);
     density.PrefetchCellValues(tables.Cells[k], cellOf[j % Ring]);
   };
   sweep.Count[q] = density.WithReaders(
@@ -461,11 +477,7 @@ void SweepSliceByMass(const Density& density,
         findCell,
         [&](std::uint64_t j)
         {
-          double r[7];
-          for (int n = 0; n < 7; ++n)
-          {
-            r[n] = SplitMixUniform(key, 8 * j + 1 + n);
-          }
+          const double* r = uniformOf[(j - first) % Ring] + 1;
           DrawnPoint& p = accepted[count];
           if (density.InCellByMass(
                 cellOf[j % Ring], excessOf[j % Ring], scale, r, rhoAt, scalarAt, p.X, p.E) &&

@@ -7,6 +7,7 @@
 #ifndef MetropolisRandom_h
 #define MetropolisRandom_h
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -71,6 +72,16 @@ inline double SplitMixUniform(std::uint64_t key, std::uint64_t index)
 {
   return static_cast<double>(SplitMixAt(key, index) >> 11) * 0x1.0p-53;
 }
+
+/// out[i] = SplitMixUniform(key, first + i) for i < count, bit for bit, several at a time
+/// where the processor has AVX-512 (F and DQ: eight 64-bit products an instruction; chosen
+/// once, at run time; the environment variable METROPOLIS_NO_AVX512=1 turns it off), else
+/// one at a time. The independent draws take a candidate's eight numbers so
+/// (IndependentSampler.h).
+void SplitMixUniforms(std::uint64_t key, std::uint64_t first, std::size_t count, double* out);
+
+/// Whether SplitMixUniforms uses AVX-512 on this processor (a diagnostic).
+bool SplitMixUniformsVectorized();
 
 } // namespace metropolis
 

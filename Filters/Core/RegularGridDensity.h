@@ -422,7 +422,11 @@ public:
   /// corner with probability rho_c / the sum of the corners (r[0]), then per axis the
   /// larger of two uniform numbers (density 2t) where the corner's index is 1 along it, the
   /// smaller (density 2 (1 - t)) where it is 0. No square root, no division.
-  static glm::dvec3 FractionsFromCorners(const double c[8], const double r[7])
+#if defined(__GNUC__)
+  __attribute__((always_inline)) // inlined into the sweeps (see SweepSliceByMass)
+#endif
+  static glm::dvec3
+  FractionsFromCorners(const double c[8], const double r[7])
   {
     const double total = ((c[0] + c[1]) + (c[2] + c[3])) + ((c[4] + c[5]) + (c[6] + c[7]));
     const double target = r[0] * total;
@@ -458,7 +462,10 @@ public:
   /// vertices (or, for cell data, the cell centres).
   std::int64_t NumberOfSites() const;
   glm::dvec3 SitePosition(std::int64_t site) const;
-  double SiteDensity(std::int64_t site) const { return this->Field->At(site); }
+  double SiteDensity(std::int64_t site) const
+  {
+    return this->Field->At(site);
+  }
 
   /// The indices (i, j, k) of a cell id, by multiplying with the strides' reciprocals and
   /// correcting by one where the product rounds (exact for ids below 2^52): no 64-bit
@@ -527,7 +534,11 @@ private:
       });
   }
   /// The cell's vertices in vtkVoxel's order.
-  void CornerIds(std::int64_t i, std::int64_t j, std::int64_t k, std::int64_t ids[8]) const
+#if defined(__GNUC__)
+  __attribute__((always_inline)) // inlined into the sweeps (see SweepSliceByMass)
+#endif
+  void
+  CornerIds(std::int64_t i, std::int64_t j, std::int64_t k, std::int64_t ids[8]) const
   {
     const std::int64_t v = i + this->PointStride[1] * j + this->PointStride[2] * k;
     const std::int64_t sy = this->PointStride[1];

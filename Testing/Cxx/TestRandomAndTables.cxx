@@ -14,7 +14,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <numeric>
+#include <string>
 #include <vector>
 
 using namespace metropolis;
@@ -422,4 +425,50 @@ TEST(Random, SplitMixAtIsTheSequence)
   }
   // The first output of seed 0 (the reference implementation's published value).
   EXPECT_EQ(SplitMixAt(0, 0), 0xe220a8397b1dcdafULL);
+}
+
+// SplitMixUniforms is SplitMixUniform bit for bit, from any first index and for any count
+// (whole vectors of eight and the rest), and keys whose sums wrap modulo 2^64; on a
+// processor with AVX-512 (this VM and CI's) the vector path, else the plain one.
+TEST(Random, SplitMixUniformsAreSplitMixUniform)
+{
+  std::printf("SplitMixUniforms: %s\n",
+    SplitMixUniformsVectorized() ? "AVX-512, eight at a time" : "one at a time");
+  const char* off = std::getenv("METROPOLIS_NO_AVX512");
+  if (off && std::string(off) == "1")
+  {
+    EXPECT_FALSE(SplitMixUniformsVectorized()); // TestRandomAndTablesPlain: the plain path
+  }
+  std::vector<double> out(200 + 1);
+  for (std::uint64_t key : { std::uint64_t(0),
+         std::uint64_t(0x9e3779b97f4a7c15ULL),
+         ~std::uint64_t(0),
+         std::uint64_t(1) << 63 })
+  {
+    for (std::uint64_t first : { std::uint64_t(0),
+           std::uint64_t(1),
+           std::uint64_t(7),
+           std::uint64_t(8 * 123456789ULL),
+           ~std::uint64_t(0) - 300 })
+    {
+      for (std::size_t count : { std::size_t(0),
+             std::size_t(1),
+             std::size_t(7),
+             std::size_t(8),
+             std::size_t(9),
+             std::size_t(16),
+             std::size_t(128),
+             std::size_t(200) })
+      {
+        out.assign(out.size(), -1.0);
+        SplitMixUniforms(key, first, count, out.data());
+        for (std::size_t i = 0; i < count; ++i)
+        {
+          ASSERT_EQ(out[i], SplitMixUniform(key, first + i))
+            << key << " " << first << " " << count << " " << i;
+        }
+        EXPECT_EQ(out[count], -1.0) << "wrote past count " << count; // nothing beyond
+      }
+    }
+  }
 }
