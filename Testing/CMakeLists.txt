@@ -89,6 +89,9 @@ if (unit_tests)
   endfunction ()
 
   metropolis_gtest(TestCore)
+  # The draws' plain path (their numbers one at a time, without AVX-512), on any processor.
+  add_test(NAME TestCorePlain COMMAND TestCore)
+  set_tests_properties(TestCorePlain PROPERTIES ENVIRONMENT "OMP_NUM_THREADS=2;METROPOLIS_NO_AVX512=1")
   metropolis_gtest(TestRandomAndTables)
   # The same numbers without AVX-512 (SplitMixUniforms' plain path, on any processor).
   add_test(NAME TestRandomAndTablesPlain COMMAND TestRandomAndTables --gtest_filter=Random.*)

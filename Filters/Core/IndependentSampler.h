@@ -433,9 +433,10 @@ void SweepSlice(const Density& density,
 /// 2 x IndependentLookAhead candidates ahead of its evaluation (loading its stored masses
 /// and cell ids), its cell IndependentLookAhead ahead (loading the cell's corners), then
 /// its point from rho in that cell and its evaluation there (InCellByMass), with the
-/// layout's readers dispatched once for the slice.
-template<class Density>
-void SweepSliceByMass(const Density& density,
+/// layout's readers dispatched once for the slice. Batched: a candidate's eight numbers
+/// made eight an instruction, Chunk candidates at a time (SweepSliceByMass chooses).
+template<bool Batched, class Density>
+void SweepSliceByMassWith(const Density& density,
   const SamplingTables& tables,
   ChainSweep& sweep,
   std::size_t q)
@@ -448,22 +449,35 @@ void SweepSliceByMass(const Density& density,
   constexpr std::uint64_t Ring = SlicePipeline::Ring;
   std::int64_t cellOf[Ring][3]; // the cell's indices
   double excessOf[Ring];
-  // Candidate j's eight numbers (SplitMixUniform(key, 8 j + n)) at uniformOf[(j - first) %
-  // Ring], made Chunk candidates at a time when stage 2 reaches the first of them (several
-  // numbers an instruction: SplitMixUniforms); the last stage reads them D candidates later.
+  // Candidate j's eight numbers, SplitMixUniform(key, 8 j + n). Batched, they are made
+  // Chunk candidates at a time when stage 2 reaches the first of them, into
+  // uniformOf[(j - first) % Ring], and the last stage reads them D candidates later (18.0
+  // against 16.5 M points/s at 256^3 with AVX-512). Else each stage makes its own inline:
+  // made one at a time through the buffer they ran at 15.8, and with the choice a branch
+  // in one compiled sweep at 15.5. The same numbers either way.
+  constexpr bool batched = Batched;
   constexpr std::uint64_t Chunk = SlicePipeline::D;
   static_assert(Ring % Chunk == 0 && Ring >= 2 * Chunk + SlicePipeline::D, "ring too small");
   double uniformOf[Ring][8];
   auto findCell = [&](std::uint64_t j)
   {
-    const std::uint64_t slot = (j - first) % Ring;
-    if ((j - first) % Chunk == 0)
+    double v;
+    if constexpr (batched)
     {
-      SplitMixUniforms(
-        key, 8 * j, 8 * static_cast<std::size_t>(std::min(Chunk, end - j)), uniformOf[slot]);
+      const std::uint64_t slot = (j - first) % Ring;
+      if ((j - first) % Chunk == 0)
+      {
+        SplitMixUniforms(
+          key, 8 * j, 8 * static_cast<std::size_t>(std::min(Chunk, end - j)), uniformOf[slot]);
+      }
+      v = uniformOf[slot][0];
     }
-    const std::size_t k = tables.IndependentCellByMass(
-      pipeline.BlockOf[j % Ring], uniformOf[slot][0], excessOf[j % Ring]);
+    else
+    {
+      v = SplitMixUniform(key, 8 * j);
+    }
+    const std::size_t k =
+      tables.IndependentCellByMass(pipeline.BlockOf[j % Ring], v, excessOf[j % Ring]);
     density.PrefetchCellValues(tables.Cells[k], cellOf[j % Ring]);
   };
   sweep.Count[q] = density.WithReaders(
@@ -477,7 +491,16 @@ void SweepSliceByMass(const Density& density,
         findCell,
         [&](std::uint64_t j)
         {
+          double own[7];
           const double* r = uniformOf[(j - first) % Ring] + 1;
+          if constexpr (!batched)
+          {
+            for (int n = 0; n < 7; ++n)
+            {
+              own[n] = SplitMixUniform(key, 8 * j + 1 + n);
+            }
+            r = own;
+          }
           DrawnPoint& p = accepted[count];
           if (density.InCellByMass(
                 cellOf[j % Ring], excessOf[j % Ring], scale, r, rhoAt, scalarAt, p.X, p.E) &&
@@ -488,6 +511,22 @@ void SweepSliceByMass(const Density& density,
         });
       return count;
     });
+}
+/// SweepSliceByMassWith, batched where SplitMixUniforms makes eight numbers an instruction.
+template<class Density>
+void SweepSliceByMass(const Density& density,
+  const SamplingTables& tables,
+  ChainSweep& sweep,
+  std::size_t q)
+{
+  if (SplitMixUniformsVectorized())
+  {
+    SweepSliceByMassWith<true>(density, tables, sweep, q);
+  }
+  else
+  {
+    SweepSliceByMassWith<false>(density, tables, sweep, q);
+  }
 }
 /// Step 1 of a pass's loop: each chain writes what it holds (points carried over, or its
 /// last sweep's) into its output range from at[c], as far as the range goes.
