@@ -134,13 +134,12 @@ void RecycledMemory::EndRound()
   std::vector<Block> stale;
   {
     std::lock_guard<std::mutex> hold(TheRegistry().Lock);
-    if (this->Asked.empty())
-    {
-      return;
-    }
     stale.swap(this->Kept);
-    this->Budget.swap(this->Asked);
-    this->Asked.clear();
+    if (!this->Asked.empty())
+    {
+      this->Budget.swap(this->Asked);
+      this->Asked.clear();
+    }
   }
   for (const Block& b : stale)
   {

@@ -49,8 +49,9 @@ public:
   static void Release(void* block);
 
   /// A round is one execution: Allocate between BeginRound and EndRound counts as asked
-  /// for in it. EndRound, when the round asked for anything, frees the kept blocks it did
-  /// not take and makes its sizes the ones kept from now on.
+  /// for in it. EndRound frees the kept blocks the round did not take (also when it asked
+  /// for nothing: its arrays were written again in place, and nothing held needs them),
+  /// and, when it asked for anything, makes its sizes the ones kept from now on.
   void BeginRound();
   void EndRound();
 

@@ -109,8 +109,8 @@ TEST(RecycledMemory, AnotherSizeGetsNewMemory)
 }
 
 // At most one output's worth waits: released blocks beyond the last round's sizes are
-// freed, and a round that asks for nothing (its arrays written again in place) leaves
-// what waits.
+// freed. A round that asks for nothing (its arrays written again in place) frees what
+// waits too, but keeps the sizes: a later release of them is kept again.
 TEST(RecycledMemory, AtMostTheLastRoundsSizesWait)
 {
   auto pool = RecycledMemory::Create();
@@ -124,14 +124,23 @@ TEST(RecycledMemory, AtMostTheLastRoundsSizesWait)
   RecycledMemory::Release(second);
   EXPECT_EQ(pool->GetFigures().KeptBlocks, 1u); // one 8 MiB block asked for in the last round
   pool->BeginRound();
-  pool->EndRound(); // asked for nothing
-  EXPECT_EQ(pool->GetFigures().KeptBlocks, 1u);
-  pool->BeginRound();
   void* third = pool->Allocate(8 * MiB);
   pool->EndRound();
   EXPECT_TRUE(third == first || third == second);
   EXPECT_EQ(pool->GetFigures().Taken, 1u);
   RecycledMemory::Release(third);
+  EXPECT_EQ(pool->GetFigures().KeptBlocks, 1u);
+  pool->BeginRound();
+  pool->EndRound(); // asked for nothing: what waits is freed
+  EXPECT_EQ(pool->GetFigures().KeptBlocks, 0u);
+  pool->BeginRound();
+  void* fourth = pool->Allocate(8 * MiB); // new memory
+  pool->EndRound();
+  EXPECT_EQ(pool->GetFigures().Allocated, 3u);
+  pool->BeginRound();
+  pool->EndRound(); // the sizes stay
+  RecycledMemory::Release(fourth);
+  EXPECT_EQ(pool->GetFigures().KeptBlocks, 1u);
 }
 
 // Released after its pool is gone, a block is freed (and its record with it); so is one
