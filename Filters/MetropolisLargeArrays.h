@@ -22,32 +22,25 @@ namespace metropolis
 {
 
 /// Give `array` (a vtkAOSDataArrayTemplate: vtkFloatArray, vtkDoubleArray, ...) room for
-/// `tuples` tuples of its current number of components; the array owns the memory.
+/// `tuples` tuples of its current number of components; the array owns the memory. With a
+/// pool (RecycledMemory), the memory is a block a released output left there where there
+/// is one, and the array's free function gives it back to the pool.
 template<class ArrayT>
-void AllocateLargeTuples(ArrayT* array, vtkIdType tuples)
+void AllocateLargeTuples(ArrayT* array, vtkIdType tuples, RecycledMemory* pool = nullptr)
 {
   using Value = typename ArrayT::ValueType;
   const vtkIdType values = tuples * array->GetNumberOfComponents();
-  void* memory = AllocateLarge(sizeof(Value) * static_cast<std::size_t>(values));
-  array->SetArray(static_cast<Value*>(memory), values, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
-}
-
-/// The same from `pool` (RecycledMemory): a block a released output left there, else new
-/// memory; either way the array's free function gives it back to the pool. A null pool:
-/// AllocateLargeTuples(array, tuples).
-template<class ArrayT>
-void AllocateLargeTuples(ArrayT* array, vtkIdType tuples, RecycledMemory* pool)
-{
+  const std::size_t bytes = sizeof(Value) * static_cast<std::size_t>(values);
   if (!pool)
   {
-    AllocateLargeTuples(array, tuples);
+    array->SetArray(
+      static_cast<Value*>(AllocateLarge(bytes)), values, 0, vtkAbstractArray::VTK_DATA_ARRAY_FREE);
     return;
   }
-  using Value = typename ArrayT::ValueType;
-  const vtkIdType values = tuples * array->GetNumberOfComponents();
-  void* memory = pool->Allocate(sizeof(Value) * static_cast<std::size_t>(values));
-  array->SetArray(
-    static_cast<Value*>(memory), values, 0, vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
+  array->SetArray(static_cast<Value*>(pool->Allocate(bytes)),
+    values,
+    0,
+    vtkAbstractArray::VTK_DATA_ARRAY_USER_DEFINED);
   array->SetArrayFreeFunction(&RecycledMemory::Release);
 }
 

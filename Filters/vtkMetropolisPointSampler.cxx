@@ -532,16 +532,7 @@ int vtkMetropolisPointSampler::RequestData(vtkInformation*,
   e.Arrays = &this->Internals->Arrays;
   // The memory this execution's new arrays take from released outputs; at the end, what
   // it did not take is freed (RecycledMemory).
-  struct Round
-  {
-    metropolis::RecycledMemory& Memory;
-    explicit Round(metropolis::RecycledMemory& m)
-      : Memory(m)
-    {
-      this->Memory.BeginRound();
-    }
-    ~Round() { this->Memory.EndRound(); }
-  } round(*e.Arrays->Memory);
+  const metropolis::RecycledMemory::Round round(*e.Arrays->Memory);
   if (!e.Input || !e.Output || !e.FieldOutput)
   {
     vtkErrorMacro("Missing input or output.");

@@ -455,14 +455,13 @@ void SweepSliceByMassWith(const Density& density,
   // against 16.5 M points/s at 256^3 with AVX-512). Else each stage makes its own inline:
   // made one at a time through the buffer they ran at 15.8, and with the choice a branch
   // in one compiled sweep at 15.5. The same numbers either way.
-  constexpr bool batched = Batched;
   constexpr std::uint64_t Chunk = SlicePipeline::D;
   static_assert(Ring % Chunk == 0 && Ring >= 2 * Chunk + SlicePipeline::D, "ring too small");
   double uniformOf[Ring][8];
   auto findCell = [&](std::uint64_t j)
   {
     double v;
-    if constexpr (batched)
+    if constexpr (Batched)
     {
       const std::uint64_t slot = (j - first) % Ring;
       if ((j - first) % Chunk == 0)
@@ -493,7 +492,7 @@ void SweepSliceByMassWith(const Density& density,
         {
           double own[7];
           const double* r = uniformOf[(j - first) % Ring] + 1;
-          if constexpr (!batched)
+          if constexpr (!Batched)
           {
             for (int n = 0; n < 7; ++n)
             {

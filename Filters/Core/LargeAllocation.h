@@ -21,15 +21,26 @@
 namespace metropolis
 {
 
+/// A huge page (Linux, x86-64) and the smallest allocation AllocateLarge backs with them.
+constexpr std::size_t HugePageBytes = std::size_t(2) << 20;
+constexpr std::size_t LargeAllocationMinimum = 2 * HugePageBytes;
+
+/// The bytes AllocateLarge takes for `bytes` of at least LargeAllocationMinimum: whole huge
+/// pages.
+constexpr std::size_t LargeAllocationSize(std::size_t bytes)
+{
+  return (bytes + HugePageBytes - 1) / HugePageBytes * HugePageBytes;
+}
+
 /// At least `bytes` bytes, aligned to 2 MiB and advised for huge pages when large; free
 /// with std::free. Throws std::bad_alloc on failure.
 inline void* AllocateLarge(std::size_t bytes)
 {
-  constexpr std::size_t huge = std::size_t(2) << 20;
+  constexpr std::size_t huge = HugePageBytes;
   void* p = nullptr;
-  if (bytes >= 2 * huge)
+  if (bytes >= LargeAllocationMinimum)
   {
-    const std::size_t rounded = (bytes + huge - 1) / huge * huge;
+    const std::size_t rounded = LargeAllocationSize(bytes);
     if (posix_memalign(&p, huge, rounded) != 0)
     {
       throw std::bad_alloc();

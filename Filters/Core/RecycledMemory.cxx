@@ -34,12 +34,6 @@ Registry& TheRegistry()
   static Registry* registry = new Registry;
   return *registry;
 }
-
-std::size_t Rounded(std::size_t bytes)
-{
-  constexpr std::size_t huge = std::size_t(2) << 20;
-  return (bytes + huge - 1) / huge * huge;
-}
 } // namespace
 
 std::shared_ptr<RecycledMemory> RecycledMemory::Create()
@@ -66,7 +60,7 @@ void* RecycledMemory::Allocate(std::size_t bytes)
   {
     return AllocateLarge(bytes);
   }
-  const std::size_t size = Rounded(bytes);
+  const std::size_t size = LargeAllocationSize(bytes);
   Registry& registry = TheRegistry();
   std::lock_guard<std::mutex> hold(registry.Lock);
   this->Asked.push_back(size);

@@ -20,6 +20,8 @@
 #ifndef RecycledMemory_h
 #define RecycledMemory_h
 
+#include "LargeAllocation.h"
+
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -54,6 +56,22 @@ public:
   /// and, when it asked for anything, makes its sizes the ones kept from now on.
   void BeginRound();
   void EndRound();
+  /// BeginRound on construction, EndRound on destruction (every way out of an execution).
+  class Round
+  {
+  public:
+    explicit Round(RecycledMemory& memory)
+      : Memory(memory)
+    {
+      this->Memory.BeginRound();
+    }
+    ~Round() { this->Memory.EndRound(); }
+    Round(const Round&) = delete;
+    Round& operator=(const Round&) = delete;
+
+  private:
+    RecycledMemory& Memory;
+  };
 
   struct Figures
   {
@@ -68,7 +86,7 @@ public:
   static std::size_t BlocksOut();
 
   /// The smallest block that is pooled (AllocateLarge's huge-page path).
-  static constexpr std::size_t PooledMinimum = std::size_t(4) << 20;
+  static constexpr std::size_t PooledMinimum = LargeAllocationMinimum;
 
 private:
   RecycledMemory() = default;
