@@ -429,12 +429,72 @@ void SweepSlice(const Density& density,
   sweep.Count[q] = count;
 }
 
+/// Candidate j's eight numbers, SplitMixUniform(key, 8 j + n), for the pipeline of a
+/// slice's candidates [First, End). Batched, they are made Chunk candidates at a time when
+/// stage 2 reaches the first of them (SplitMixUniforms: eight an instruction with
+/// AVX-512), into Made[(j - First) % Ring], and the last stage reads them D candidates
+/// later (18.0 against 16.5 M points/s at 256^3). Else each stage makes its own inline:
+/// made one at a time through the buffer they ran at 15.8, and with the choice a branch in
+/// one compiled sweep at 15.5. The same numbers either way.
+template<bool Batched>
+struct CandidateNumbers
+{
+  static constexpr std::uint64_t Ring = SlicePipeline::Ring;
+  static constexpr std::uint64_t Chunk = SlicePipeline::D;
+  static_assert(Ring % Chunk == 0 && Ring >= 2 * Chunk + SlicePipeline::D, "ring too small");
+  std::uint64_t Key, First, End;
+  double Made[Ring][8]; ///< batched: written by Cell before Point reads it
+
+  CandidateNumbers(std::uint64_t key, std::uint64_t first, std::uint64_t end)
+    : Key(key)
+    , First(first)
+    , End(end)
+  {
+  }
+
+  /// Stage 2's: number 0, which picks the cell in its block.
+  double Cell(std::uint64_t j)
+  {
+    if constexpr (Batched)
+    {
+      const std::uint64_t slot = (j - this->First) % Ring;
+      if ((j - this->First) % Chunk == 0)
+      {
+        SplitMixUniforms(this->Key,
+          8 * j,
+          8 * static_cast<std::size_t>(std::min(Chunk, this->End - j)),
+          this->Made[slot]);
+      }
+      return this->Made[slot][0];
+    }
+    else
+    {
+      return SplitMixUniform(this->Key, 8 * j);
+    }
+  }
+  /// The last stage's: numbers 1 to 7, the point in the cell (own: room for them).
+  const double* Point(std::uint64_t j, double own[7]) const
+  {
+    if constexpr (Batched)
+    {
+      return this->Made[(j - this->First) % Ring] + 1;
+    }
+    else
+    {
+      for (int n = 0; n < 7; ++n)
+      {
+        own[n] = SplitMixUniform(this->Key, 8 * j + 1 + n);
+      }
+      return own;
+    }
+  }
+};
+
 /// SweepSlice for densities that draw by mass (DrawsByMass): candidate j's block is found
 /// 2 x IndependentLookAhead candidates ahead of its evaluation (loading its stored masses
 /// and cell ids), its cell IndependentLookAhead ahead (loading the cell's corners), then
 /// its point from rho in that cell and its evaluation there (InCellByMass), with the
-/// layout's readers dispatched once for the slice. Batched: a candidate's eight numbers
-/// made eight an instruction, Chunk candidates at a time (SweepSliceByMass chooses).
+/// layout's readers dispatched once for the slice. Batched: CandidateNumbers'.
 template<bool Batched, class Density>
 void SweepSliceByMassWith(const Density& density,
   const SamplingTables& tables,
@@ -442,41 +502,17 @@ void SweepSliceByMassWith(const Density& density,
   std::size_t q)
 {
   const std::uint64_t first = sweep.Begin[q], end = sweep.Begin[q + 1];
-  const std::uint64_t key = sweep.Key;
   DrawnPoint* accepted = sweep.Accepted.Points.data() + first;
   const double scale = tables.MassScale();
   SlicePipeline pipeline(tables.BuiltIndependentPrefix(), sweep, first);
   constexpr std::uint64_t Ring = SlicePipeline::Ring;
   std::int64_t cellOf[Ring][3]; // the cell's indices
   double excessOf[Ring];
-  // Candidate j's eight numbers, SplitMixUniform(key, 8 j + n). Batched, they are made
-  // Chunk candidates at a time when stage 2 reaches the first of them, into
-  // uniformOf[(j - first) % Ring], and the last stage reads them D candidates later (18.0
-  // against 16.5 M points/s at 256^3 with AVX-512). Else each stage makes its own inline:
-  // made one at a time through the buffer they ran at 15.8, and with the choice a branch
-  // in one compiled sweep at 15.5. The same numbers either way.
-  constexpr std::uint64_t Chunk = SlicePipeline::D;
-  static_assert(Ring % Chunk == 0 && Ring >= 2 * Chunk + SlicePipeline::D, "ring too small");
-  double uniformOf[Ring][8];
+  CandidateNumbers<Batched> numbers(sweep.Key, first, end);
   auto findCell = [&](std::uint64_t j)
   {
-    double v;
-    if constexpr (Batched)
-    {
-      const std::uint64_t slot = (j - first) % Ring;
-      if ((j - first) % Chunk == 0)
-      {
-        SplitMixUniforms(
-          key, 8 * j, 8 * static_cast<std::size_t>(std::min(Chunk, end - j)), uniformOf[slot]);
-      }
-      v = uniformOf[slot][0];
-    }
-    else
-    {
-      v = SplitMixUniform(key, 8 * j);
-    }
     const std::size_t k =
-      tables.IndependentCellByMass(pipeline.BlockOf[j % Ring], v, excessOf[j % Ring]);
+      tables.IndependentCellByMass(pipeline.BlockOf[j % Ring], numbers.Cell(j), excessOf[j % Ring]);
     density.PrefetchCellValues(tables.Cells[k], cellOf[j % Ring]);
   };
   sweep.Count[q] = density.WithReaders(
@@ -491,15 +527,7 @@ void SweepSliceByMassWith(const Density& density,
         [&](std::uint64_t j)
         {
           double own[7];
-          const double* r = uniformOf[(j - first) % Ring] + 1;
-          if constexpr (!Batched)
-          {
-            for (int n = 0; n < 7; ++n)
-            {
-              own[n] = SplitMixUniform(key, 8 * j + 1 + n);
-            }
-            r = own;
-          }
+          const double* r = numbers.Point(j, own);
           DrawnPoint& p = accepted[count];
           if (density.InCellByMass(
                 cellOf[j % Ring], excessOf[j % Ring], scale, r, rhoAt, scalarAt, p.X, p.E) &&
