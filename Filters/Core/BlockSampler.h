@@ -2,7 +2,8 @@
 // per-cell table: the preview (a few points before the set-up exists) and the full run's
 // independent draws on large images (vtkMetropolisPointSampler::BlockDrawMinimumVertices).
 //
-// The cells are grouped in blocks of BlockCells^3. Each block has a bound of rho on it; a
+// The cells are grouped in blocks of Edge^3 (BlockCells; the preview's blocks are larger on
+// large volumes, PreviewBlockEdge). Each block has a bound of rho on it; a
 // candidate is a block drawn with probability bound x volume (an alias table), a point
 // uniform in it, accepted with probability rho / bound. Accepted points are exact
 // independent draws from rho, whatever the bounds (as long as they bound): the bounds
@@ -45,8 +46,15 @@
 namespace metropolis
 {
 
-/// Cells along each edge of a block.
+/// Cells along each edge of a block (the full run's blocks, and the preview's smallest).
 constexpr std::int64_t BlockCells = 8;
+/// The most blocks the preview makes (PreviewBlockEdge): its tables (bounds, weights and
+/// the alias table's 24 bytes a block) stay under 10 MB, where 8^3-cell blocks of a 1024^3
+/// volume would take 2M blocks and 80 MB of fresh memory, whose page faults cost more than
+/// the looser bounds of larger blocks (Docs/PERFORMANCE.md, issue 28, stop 42).
+constexpr std::size_t PreviewMaximumBlocks = std::size_t(1) << 18;
+/// The largest block edge the preview takes.
+constexpr std::int64_t PreviewLargestEdge = 64;
 /// Candidates in one chunk of the draws: each chunk has its own stream, and the
 /// accepted points are taken in chunk order, so the output depends on neither the thread
 /// count nor how far past the last needed chunk the threads ran.
@@ -75,6 +83,7 @@ struct BlockGrid
 /// The blocks' bounds of rho and the table that draws a block by bound x volume.
 struct SamplingBlocks
 {
+  std::int64_t Edge = BlockCells;      ///< cells along each edge of a block
   std::int64_t Count[3] = { 0, 0, 0 }; ///< blocks along each axis
   LargeVector<double> Bound;           ///< per block (x fastest): rho <= Bound there
   AliasTable Table;                    ///< over the blocks, weights Bound x volume
@@ -93,47 +102,29 @@ struct SamplingBlocks
     const std::int64_t index[3] = { bx, rest % this->Count[1], rest / this->Count[1] };
     for (int a = 0; a < 3; ++a)
     {
-      first[a] = index[a] * BlockCells;
-      n[a] = std::min(BlockCells, g.Dims[a] - 1 - first[a]);
+      first[a] = index[a] * this->Edge;
+      n[a] = std::min(this->Edge, g.Dims[a] - 1 - first[a]);
     }
   }
 };
 
-/// lo[i], hi[i]: the least and largest scalar at x index i over the vertex rows j0..j1 of
-/// the planes k0..k1 (elementwise, in memory order; written so that NaN changes neither).
+/// lo[i], hi[i] widened to take row[i], for i < n (elementwise; written so that NaN changes
+/// neither).
 template<class T>
-void ColumnRanges(const T* s,
-  const BlockGrid& g,
-  std::int64_t j0,
-  std::int64_t j1,
-  std::int64_t k0,
-  std::int64_t k1,
-  std::vector<T>& lo,
-  std::vector<T>& hi)
+void FoldRow(const T* row, std::int64_t n, T* lo, T* hi)
 {
-  const std::int64_t nx = g.Dims[0], ny = g.Dims[1];
-  std::fill(lo.begin(),
-    lo.end(),
-    std::numeric_limits<T>::has_infinity ? std::numeric_limits<T>::infinity()
-                                         : std::numeric_limits<T>::max());
-  std::fill(hi.begin(),
-    hi.end(),
-    std::numeric_limits<T>::has_infinity ? -std::numeric_limits<T>::infinity()
-                                         : std::numeric_limits<T>::lowest());
-  for (std::int64_t k = k0; k <= k1; ++k)
+  for (std::int64_t i = 0; i < n; ++i)
   {
-    for (std::int64_t j = j0; j <= j1; ++j)
-    {
-      const T* row = s + nx * (j + ny * k);
-      for (std::int64_t i = 0; i < nx; ++i)
-      {
-        const T v = row[i];
-        // Written so that NaN changes neither.
-        lo[i] = v < lo[i] ? v : lo[i];
-        hi[i] = v > hi[i] ? v : hi[i];
-      }
-    }
+    const T v = row[i];
+    lo[i] = v < lo[i] ? v : lo[i];
+    hi[i] = v > hi[i] ? v : hi[i];
   }
+}
+
+/// Blocks of edge cells along an axis of `vertices` vertices (at least 2).
+constexpr std::int64_t BlocksAlong(std::int64_t vertices, std::int64_t edge)
+{
+  return (vertices - 2) / edge + 1;
 }
 
 namespace detail
@@ -144,17 +135,18 @@ struct BlockRow
   std::int64_t J0, J1, K0, K1;
 };
 
-/// blocks.Count for g and blocks.Bound (zeros), and how many blocks there are: 0 when an
-/// axis has fewer than two vertices (no cells).
-inline std::size_t StartBlocks(const BlockGrid& g, SamplingBlocks& blocks)
+/// blocks.Edge, blocks.Count for g and blocks.Bound (zeros), and how many blocks there
+/// are: 0 when an axis has fewer than two vertices (no cells).
+inline std::size_t StartBlocks(const BlockGrid& g, std::int64_t edge, SamplingBlocks& blocks)
 {
+  blocks.Edge = edge;
   for (int a = 0; a < 3; ++a)
   {
     if (g.Dims[a] < 2)
     {
       return 0;
     }
-    blocks.Count[a] = (g.Dims[a] - 2) / BlockCells + 1;
+    blocks.Count[a] = BlocksAlong(g.Dims[a], edge);
   }
   const std::size_t total =
     static_cast<std::size_t>(blocks.Count[0] * blocks.Count[1] * blocks.Count[2]);
@@ -167,10 +159,10 @@ inline BlockRow RowOf(const BlockGrid& g, const SamplingBlocks& blocks, std::int
 {
   const std::int64_t by = r % blocks.Count[1], bz = r / blocks.Count[1];
   BlockRow row;
-  row.J0 = by * BlockCells;
-  row.K0 = bz * BlockCells;
-  row.J1 = std::min(row.J0 + BlockCells, g.Dims[1] - 1);
-  row.K1 = std::min(row.K0 + BlockCells, g.Dims[2] - 1);
+  row.J0 = by * blocks.Edge;
+  row.K0 = bz * blocks.Edge;
+  row.J1 = std::min(row.J0 + blocks.Edge, g.Dims[1] - 1);
+  row.K1 = std::min(row.K0 + blocks.Edge, g.Dims[2] - 1);
   return row;
 }
 
@@ -206,60 +198,120 @@ void ForEachBlockRow(const BlockGrid& g, const SamplingBlocks& blocks, int threa
 }
 } // namespace detail
 
-/// The blocks of g's cells with rho's bound on each, from the scalars s (vertex i + nx (j +
-/// ny k)), on `threads` threads. A non-finite scalar counts as rho 0 at its vertex (as in
-/// the set-up): NaN takes no part in the range, and an infinite scalar only widens it (a
-/// looser bound, never a wrong one).
+/// The preview's block edge on g: BlockCells, doubled (up to PreviewLargestEdge) while there
+/// would be more than PreviewMaximumBlocks blocks. 8 up to 513^3 vertices, 16 up to 1025^3.
+inline std::int64_t PreviewBlockEdge(const BlockGrid& g)
+{
+  std::int64_t edge = BlockCells;
+  auto blocks = [&g](std::int64_t e)
+  {
+    double n = 1.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      n *= g.Dims[a] < 2 ? 0.0 : static_cast<double>(BlocksAlong(g.Dims[a], e));
+    }
+    return n;
+  };
+  while (edge < PreviewLargestEdge && blocks(edge) > static_cast<double>(PreviewMaximumBlocks))
+  {
+    edge *= 2;
+  }
+  return edge;
+}
+
+/// The blocks of edge^3 of g's cells (PreviewBlockEdge; any edge >= 1 draws exactly) with
+/// rho's bound on each, from the scalars s (vertex i + nx (j + ny k)), on `threads`
+/// threads. A non-finite scalar counts as rho 0 at its vertex (as in the set-up): NaN takes
+/// no part in the range, and an infinite scalar only widens it (a looser bound, never a
+/// wrong one).
 template<class T>
 SamplingBlocks BuildPreviewBlocks(const T* s,
   const BlockGrid& g,
   const TransferFunction& f,
-  int threads)
+  int threads,
+  std::int64_t edge)
 {
   SamplingBlocks blocks;
-  const std::size_t total = detail::StartBlocks(g, blocks);
+  const std::size_t total = detail::StartBlocks(g, edge, blocks);
   if (total == 0)
   {
     return blocks;
   }
-  const std::int64_t nx = g.Dims[0];
+  const std::int64_t nx = g.Dims[0], ny = g.Dims[1], nz = g.Dims[2];
   LargeVector<double> weights(total, 0.0);
   const double cellVolume = g.Spacing.x * g.Spacing.y * g.Spacing.z;
-  struct Ranges
+  // A task is a layer of blocks (bz) and a group of consecutive block rows in it, whose
+  // ranges (each x's least and largest scalar over a block row's vertex rows) fit in
+  // about 256 KiB. Its planes are read one after the other, each plane's rows of the group
+  // in memory order (contiguous), and each row is folded into the one or two block rows
+  // that hold it: the scalars stream through once (the planes and rows on a boundary
+  // twice), where a block row at a time would read 17 short pieces of 17 planes.
+  constexpr std::int64_t RangeBytes = std::int64_t(256) << 10;
+  const std::int64_t group = std::max<std::int64_t>(1,
+    std::min<std::int64_t>(RangeBytes / (2 * nx * static_cast<std::int64_t>(sizeof(T))),
+      blocks.Count[1]));
+  const std::int64_t groups = (blocks.Count[1] + group - 1) / group;
+  const std::int64_t tasks = groups * blocks.Count[2];
+  const T highest = std::numeric_limits<T>::has_infinity ? std::numeric_limits<T>::infinity()
+                                                          : std::numeric_limits<T>::max();
+  const T lowest = std::numeric_limits<T>::has_infinity ? -std::numeric_limits<T>::infinity()
+                                                         : std::numeric_limits<T>::lowest();
+#pragma omp parallel num_threads(ResolveThreads(threads))
   {
-    explicit Ranges(std::size_t n)
-      : Lo(n)
-      , Hi(n)
+    std::vector<T> lo(static_cast<std::size_t>(group * nx)), hi(lo.size());
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t t = 0; t < tasks; ++t)
     {
-    }
-    std::vector<T> Lo, Hi;
-  };
-  detail::ForEachBlockRow<Ranges>(g,
-    blocks,
-    threads,
-    [&](std::int64_t r, const detail::BlockRow& row, Ranges& ranges)
-    {
-      // Each x's least and largest scalar over the row's vertex rows, then each block's
-      // over its columns.
-      ColumnRanges(s, g, row.J0, row.J1, row.K0, row.K1, ranges.Lo, ranges.Hi);
-      const double volumeRow =
-        cellVolume * static_cast<double>((row.J1 - row.J0) * (row.K1 - row.K0));
-      for (std::int64_t bx = 0; bx < blocks.Count[0]; ++bx)
+      const std::int64_t bz = t / groups, by0 = (t % groups) * group;
+      const std::int64_t by1 = std::min(by0 + group, blocks.Count[1]); // past the last
+      std::fill(lo.begin(), lo.begin() + (by1 - by0) * nx, highest);
+      std::fill(hi.begin(), hi.begin() + (by1 - by0) * nx, lowest);
+      const std::int64_t k0 = bz * edge, k1 = std::min(k0 + edge, nz - 1);
+      const std::int64_t j0 = by0 * edge, j1 = std::min(by1 * edge, ny - 1);
+      for (std::int64_t k = k0; k <= k1; ++k)
       {
-        const std::int64_t i0 = bx * BlockCells;
-        const std::int64_t i1 = std::min(i0 + BlockCells, nx - 1);
-        double a = static_cast<double>(ranges.Lo[i0]), b = static_cast<double>(ranges.Hi[i0]);
-        for (std::int64_t i = i0 + 1; i <= i1; ++i)
+        for (std::int64_t j = j0; j <= j1; ++j)
         {
-          a = std::min(a, static_cast<double>(ranges.Lo[i]));
-          b = std::max(b, static_cast<double>(ranges.Hi[i]));
+          // Vertex row j is in block rows j / edge and, on a boundary, the one before.
+          const T* row = s + nx * (j + ny * k);
+          const std::int64_t by = j / edge;
+          if (by < by1)
+          {
+            FoldRow(row, nx, lo.data() + (by - by0) * nx, hi.data() + (by - by0) * nx);
+          }
+          if (j % edge == 0 && by > by0)
+          {
+            FoldRow(row, nx, lo.data() + (by - 1 - by0) * nx, hi.data() + (by - 1 - by0) * nx);
+          }
         }
-        const std::size_t block = static_cast<std::size_t>(bx + blocks.Count[0] * r);
-        const double bound = a <= b ? f.Maximum(a, b) : 0.0; // a > b: no finite scalar
-        blocks.Bound[block] = bound > 0.0 ? bound : 0.0;
-        weights[block] = blocks.Bound[block] * volumeRow * static_cast<double>(i1 - i0);
       }
-    });
+      // Each block's range over its columns, and its bound.
+      for (std::int64_t by = by0; by < by1; ++by)
+      {
+        const detail::BlockRow row = detail::RowOf(g, blocks, by + blocks.Count[1] * bz);
+        const T* rowLo = lo.data() + (by - by0) * nx;
+        const T* rowHi = hi.data() + (by - by0) * nx;
+        const double volumeRow =
+          cellVolume * static_cast<double>((row.J1 - row.J0) * (row.K1 - row.K0));
+        for (std::int64_t bx = 0; bx < blocks.Count[0]; ++bx)
+        {
+          const std::int64_t i0 = bx * edge;
+          const std::int64_t i1 = std::min(i0 + edge, nx - 1);
+          double a = static_cast<double>(rowLo[i0]), b = static_cast<double>(rowHi[i0]);
+          for (std::int64_t i = i0 + 1; i <= i1; ++i)
+          {
+            a = std::min(a, static_cast<double>(rowLo[i]));
+            b = std::max(b, static_cast<double>(rowHi[i]));
+          }
+          const std::size_t block =
+            static_cast<std::size_t>(bx + blocks.Count[0] * (by + blocks.Count[1] * bz));
+          const double bound = a <= b ? f.Maximum(a, b) : 0.0; // a > b: no finite scalar
+          blocks.Bound[block] = bound > 0.0 ? bound : 0.0;
+          weights[block] = blocks.Bound[block] * volumeRow * static_cast<double>(i1 - i0);
+        }
+      }
+    }
+  }
   detail::FinishBlocks(blocks, weights);
   return blocks;
 }
@@ -333,7 +385,7 @@ SamplingBlocks BuildRhoBlocksOfRows(RowAt&& rowAt,
   const RowCellBits* cellRows = nullptr)
 {
   SamplingBlocks blocks;
-  const std::size_t total = detail::StartBlocks(g, blocks);
+  const std::size_t total = detail::StartBlocks(g, BlockCells, blocks);
   if (total == 0)
   {
     return blocks;

@@ -3,14 +3,17 @@
 // in one process and alternating, each round
 //   - one read pass over the array (the memory floor),
 //   - the preview's block pass (BuildPreviewBlocks: the least and largest scalar of each
-//     8^3-cell block, the transfer function's supremum there) and its draws (DrawFromBlocks),
+//     block of cells, PreviewBlockEdge^3 of them, the transfer function's supremum there)
+//     and its draws (DrawFromBlocks),
 //   - the sampler's first execution with PreviewPoints (the preview, as the GUI gets it;
 //     PreviewMinimumVertices 0, so any size previews), then the refining execution, and a
 //     fresh sampler's first execution without a preview;
 //   - an X-ray image (512^2) of each output.
 //
 //   MetropolisPreview [--dimension 512] [--preview 1000000] [--points 10000000]
-//                     [--threads 2] [--rounds 3] [--core-only]
+//                     [--threads 2] [--rounds 3] [--core-only] [--edges 8,0]
+// --edges: the block pass and draws with each block edge in turn, each round (0: the
+// preview's own, PreviewBlockEdge; the medians are the last one's).
 // Exit status 1 when a preview is not drawn or not refined into the full run.
 #include "BlockSampler.h"
 #include "benchmark_process.h"
@@ -37,11 +40,30 @@ namespace
 using benchmark_process::Median;
 using benchmark_process::Now;
 
+/// One pass reading v (the memory floor): 16 independent sums a thread, so that the adds
+/// vectorise and the pass is bound by the memory, not by one chain of dependent adds (a
+/// single double sum, as before stop 42, ran at 0.35 s for 1024^3 against 0.15 s).
 double ReadPass(const float* v, std::int64_t n, int threads)
 {
+  constexpr std::int64_t Lanes = 16;
   double sum = 0.0;
-#pragma omp parallel for reduction(+ : sum) num_threads(threads) schedule(static)
-  for (std::int64_t i = 0; i < n; ++i)
+#pragma omp parallel num_threads(threads) reduction(+ : sum)
+  {
+    float lanes[Lanes] = {};
+#pragma omp for schedule(static)
+    for (std::int64_t b = 0; b < n / Lanes; ++b)
+    {
+      for (std::int64_t l = 0; l < Lanes; ++l)
+      {
+        lanes[l] += v[Lanes * b + l];
+      }
+    }
+    for (float l : lanes)
+    {
+      sum += l;
+    }
+  }
+  for (std::int64_t i = n / Lanes * Lanes; i < n; ++i)
   {
     sum += v[i];
   }
@@ -60,6 +82,7 @@ int main(int argc, char** argv)
   int dimension = 512, threads = 2, rounds = 3;
   long long preview = 1000000, points = 10000000;
   bool coreOnly = false;
+  std::vector<long long> edges{ 0 }; // 0: the preview's own (PreviewBlockEdge)
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -76,6 +99,14 @@ int main(int argc, char** argv)
       rounds = static_cast<int>(next());
     else if (a == "--core-only")
       coreOnly = true;
+    else if (a == "--edges" && i + 1 < argc)
+    {
+      edges.clear();
+      for (const char* e = argv[++i]; *e; e += std::strcspn(e, ",") + (e[std::strcspn(e, ",")] ? 1 : 0))
+      {
+        edges.push_back(std::atoll(e));
+      }
+    }
     else
     {
       std::fprintf(stderr, "unknown argument %s\n", a.c_str());
@@ -118,36 +149,50 @@ int main(int argc, char** argv)
     volatile double sum = ReadPass(s, n, threads);
     (void)sum;
     read.push_back(Now() - t);
-    t = Now();
-    const metropolis::SamplingBlocks blocks = metropolis::BuildPreviewBlocks(s, grid, f, threads);
-    blocksTime.push_back(Now() - t);
-    std::vector<float> xyz(static_cast<std::size_t>(3 * preview));
-    t = Now();
-    const metropolis::BlockDrawResult result = metropolis::DrawFromBlocks(grid,
-      blocks,
-      metropolis::PreviewCorners<float>{ s, grid, f },
-      static_cast<std::uint64_t>(preview),
-      7 + r,
-      threads,
-      [&](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation&)
+    for (std::size_t k = 0; k < edges.size(); ++k)
+    {
+      const std::int64_t edge = edges[k] > 0 ? edges[k] : metropolis::PreviewBlockEdge(grid);
+      t = Now();
+      const metropolis::SamplingBlocks blocks =
+        metropolis::BuildPreviewBlocks(s, grid, f, threads, edge);
+      const double built = Now() - t;
+      std::vector<float> xyz(static_cast<std::size_t>(3 * preview));
+      t = Now();
+      const metropolis::BlockDrawResult result = metropolis::DrawFromBlocks(grid,
+        blocks,
+        metropolis::PreviewCorners<float>{ s, grid, f },
+        static_cast<std::uint64_t>(preview),
+        7 + r,
+        threads,
+        [&](std::uint64_t i, const glm::dvec3& x, const metropolis::Evaluation&)
+        {
+          xyz[3 * i] = static_cast<float>(x.x);
+          xyz[3 * i + 1] = static_cast<float>(x.y);
+          xyz[3 * i + 2] = static_cast<float>(x.z);
+        });
+      const double drawn = Now() - t;
+      const double accepted = static_cast<double>(result.Accepted) / result.Candidates;
+      failed = failed || !result.Ok;
+      std::printf("round %d, edge %lld (%zu blocks): read %.3f s, blocks %.3f s, %lld preview "
+                  "points %.3f s, both %.3f s (acceptance %.3f, mass %.6g +- %.2g)\n",
+        r,
+        static_cast<long long>(edge),
+        blocks.Bound.size(),
+        read.back(),
+        built,
+        preview,
+        drawn,
+        built + drawn,
+        accepted,
+        result.Mass,
+        result.MassError);
+      if (k + 1 == edges.size()) // the medians below: the last edge listed
       {
-        xyz[3 * i] = static_cast<float>(x.x);
-        xyz[3 * i + 1] = static_cast<float>(x.y);
-        xyz[3 * i + 2] = static_cast<float>(x.z);
-      });
-    drawTime.push_back(Now() - t);
-    acceptance.push_back(static_cast<double>(result.Accepted) / result.Candidates);
-    failed = failed || !result.Ok;
-    std::printf("round %d: read %.3f s, blocks %.3f s, %lld preview points %.3f s "
-                "(acceptance %.3f, mass %.6g +- %.2g)\n",
-      r,
-      read.back(),
-      blocksTime.back(),
-      preview,
-      drawTime.back(),
-      acceptance.back(),
-      result.Mass,
-      result.MassError);
+        blocksTime.push_back(built);
+        drawTime.push_back(drawn);
+        acceptance.push_back(accepted);
+      }
+    }
     if (coreOnly)
     {
       continue;

@@ -45,17 +45,31 @@ using coretest::ChiSquareBound;
 using namespace blocktest;
 } // namespace
 
-TEST(PreviewCore, EveryBlockBoundsRhoAtItsVerticesWithTheFunctionsSupremum)
+// The preview's blocks have 8 cells along each edge, more on large volumes
+// (PreviewBlockEdge); the core tests run with 8, 16 (one block and a partial one along x,
+// one partial block along y and z) and 3 (an edge that divides no axis).
+class PreviewEdge : public ::testing::TestWithParam<std::int64_t>
 {
+};
+INSTANTIATE_TEST_SUITE_P(PreviewCore, PreviewEdge, ::testing::Values(8, 16, 3));
+
+TEST_P(PreviewEdge, EveryBlockBoundsRhoAtItsVerticesWithTheFunctionsSupremum)
+{
+  const std::int64_t edge = GetParam();
   BlockField field;
   field.S[static_cast<std::size_t>(field.Vertex(3, 4, 5))] =
     std::numeric_limits<float>::quiet_NaN();
   const metropolis::SamplingBlocks blocks =
-    metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 3);
+    metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 3, edge);
   ASSERT_TRUE(blocks.Ok());
-  EXPECT_EQ(blocks.Count[0], 3);
-  EXPECT_EQ(blocks.Count[1], 2);
-  EXPECT_EQ(blocks.Count[2], 2);
+  EXPECT_EQ(blocks.Edge, edge);
+  for (int a = 0; a < 3; ++a)
+  {
+    // 20 x 13 x 10 cells: the blocks cover every cell, the last one partial where the edge
+    // does not divide the axis.
+    EXPECT_EQ(blocks.Count[a], (field.Cells(a) + edge - 1) / edge) << "axis " << a;
+  }
+  std::int64_t covered = 0;
   double weight = 0.0;
   for (std::size_t b = 0; b < blocks.Bound.size(); ++b)
   {
@@ -76,26 +90,37 @@ TEST(PreviewCore, EveryBlockBoundsRhoAtItsVerticesWithTheFunctionsSupremum)
         }
     EXPECT_GE(blocks.Bound[b], rho) << "block " << b;
     EXPECT_EQ(blocks.Bound[b], field.F.Maximum(lo, hi)) << "block " << b;
+    for (int a = 0; a < 3; ++a)
+    {
+      EXPECT_LE(cells[a], edge);
+      EXPECT_EQ(first[a] % edge, 0);
+    }
+    covered += cells[0] * cells[1] * cells[2];
     weight += blocks.Bound[b] * static_cast<double>(cells[0] * cells[1] * cells[2]) *
               field.Grid.Spacing.x * field.Grid.Spacing.y * field.Grid.Spacing.z;
   }
+  EXPECT_EQ(covered, field.Cells(0) * field.Cells(1) * field.Cells(2));
   EXPECT_NEAR(blocks.Weight, weight, 1e-12 * weight);
-  // The field is not trivial for this test: the bounds differ between blocks.
-  EXPECT_GT(*std::max_element(blocks.Bound.begin(), blocks.Bound.end()),
-    1.2 * *std::min_element(blocks.Bound.begin(), blocks.Bound.end()));
+  // The field is not trivial for this test: the bounds differ between blocks (except for
+  // the two blocks of 16, which both reach the function's peak).
+  if (edge != 16)
+  {
+    EXPECT_GT(*std::max_element(blocks.Bound.begin(), blocks.Bound.end()),
+      1.2 * *std::min_element(blocks.Bound.begin(), blocks.Bound.end()));
+  }
 }
 
 // 300,000 draws: the cells' counts against the exact trilinear masses (chi-square at 1e-5),
 // the mean x against the exact first moment (4.5 standard deviations of the sample mean),
 // the mass estimate against the exact mass (4.5 of its standard errors), rho at every point
 // the trilinear interpolation of the corners' rho.
-TEST(PreviewCore, DrawsFollowTheExactDensity)
+TEST_P(PreviewEdge, DrawsFollowTheExactDensity)
 {
   BlockField field;
   field.S[static_cast<std::size_t>(field.Vertex(10, 6, 4))] =
     std::numeric_limits<float>::quiet_NaN();
   const metropolis::SamplingBlocks blocks =
-    metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 2);
+    metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 2, GetParam());
   const std::uint64_t n = 300000;
   metropolis::BlockDrawResult result;
   const Drawn d = Draw(field, blocks, n, 11, 2, result);
@@ -145,13 +170,13 @@ TEST(PreviewCore, DrawsFollowTheExactDensity)
 }
 
 // The preview's points depend on the seed only: 1 and 3 threads give the same points.
-TEST(PreviewCore, TheSameDrawsOnAnyThreadCount)
+TEST_P(PreviewEdge, TheSameDrawsOnAnyThreadCount)
 {
   BlockField field;
   const metropolis::SamplingBlocks one =
-    metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 1);
+    metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 1, GetParam());
   const metropolis::SamplingBlocks three =
-    metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 3);
+    metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 3, GetParam());
   ASSERT_EQ(one.Bound, three.Bound);
   metropolis::BlockDrawResult r1, r3;
   const Drawn a = Draw(field, one, 100000, 3, 1, r1);
@@ -173,12 +198,47 @@ TEST(PreviewCore, NothingToDrawWhereRhoVanishes)
   {
     v = 0.1f; // below the function's support
   }
-  const metropolis::SamplingBlocks blocks =
-    metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 2);
+  const metropolis::SamplingBlocks blocks = metropolis::BuildPreviewBlocks(
+    field.S.data(), field.Grid, field.F, 2, metropolis::BlockCells);
   EXPECT_FALSE(blocks.Ok());
   metropolis::BlockDrawResult result;
   Draw(field, blocks, 10, 1, 2, result);
   EXPECT_FALSE(result.Ok);
+}
+
+// The preview's edge: 8 cells while that makes at most PreviewMaximumBlocks (2^18) blocks
+// (up to 513^3 vertices), doubled beyond, 64 at most; flat and degenerate grids.
+TEST(PreviewCore, LargeVolumesTakeLargerBlocks)
+{
+  auto edgeOf = [](std::int64_t nx, std::int64_t ny, std::int64_t nz)
+  {
+    metropolis::BlockGrid g;
+    g.Dims[0] = nx;
+    g.Dims[1] = ny;
+    g.Dims[2] = nz;
+    return metropolis::PreviewBlockEdge(g);
+  };
+  EXPECT_EQ(edgeOf(330, 330, 330), 8);
+  EXPECT_EQ(edgeOf(513, 513, 513), 8); // 64^3 blocks, exactly the most
+  EXPECT_EQ(edgeOf(514, 513, 513), 16);
+  EXPECT_EQ(edgeOf(1024, 1024, 1024), 16);
+  EXPECT_EQ(edgeOf(1025, 1025, 1025), 16);
+  EXPECT_EQ(edgeOf(1026, 1025, 1025), 32);
+  EXPECT_EQ(edgeOf(2048, 2048, 2048), 32);
+  EXPECT_EQ(edgeOf(100000, 100000, 100000), 64); // the largest, however many blocks
+  EXPECT_EQ(edgeOf(8193, 8193, 2), 16);          // a flat grid: 512^2 blocks
+  EXPECT_EQ(edgeOf(8194, 8193, 2), 32);
+  EXPECT_EQ(edgeOf(1, 5000, 5000), 8);           // no cells: nothing to enlarge
+  for (std::int64_t n : { 600, 1024, 1500, 2049, 3000 })
+  {
+    metropolis::BlockGrid g;
+    g.Dims[0] = g.Dims[1] = g.Dims[2] = n;
+    const std::int64_t edge = metropolis::PreviewBlockEdge(g);
+    const double blocks = std::pow(static_cast<double>(metropolis::BlocksAlong(n, edge)), 3);
+    const double half = std::pow(static_cast<double>(metropolis::BlocksAlong(n, edge / 2)), 3);
+    EXPECT_LE(blocks, static_cast<double>(metropolis::PreviewMaximumBlocks)) << n;
+    EXPECT_GT(half, static_cast<double>(metropolis::PreviewMaximumBlocks)) << n;
+  }
 }
 
 // A preview, then the full run after RefinePreview, equal to a fresh sampler's; a kept
