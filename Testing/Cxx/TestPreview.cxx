@@ -206,6 +206,57 @@ TEST(PreviewCore, NothingToDrawWhereRhoVanishes)
   EXPECT_FALSE(result.Ok);
 }
 
+// Rows so long that the pass takes one block row at a time (a task's ranges stay near 256
+// KiB: 40,001 floats a row), so that the rows on the boundaries between its tasks are read
+// by two of them: every block's bound is still the function's supremum over exactly its
+// vertices' scalars.
+TEST(PreviewCore, LongRowsAreFoldedOneBlockRowAtATime)
+{
+  metropolis::BlockGrid g;
+  g.Dims[0] = 40001;
+  g.Dims[1] = 20;
+  g.Dims[2] = 4;
+  const metropolis::TransferFunction f(
+    { { 0.0, 0.0, 0.5, 0.0 }, { 0.5, 1.0, 0.5, 0.0 }, { 1.0, 0.2, 0.5, 0.0 } }, true);
+  std::vector<float> s(static_cast<std::size_t>(g.Dims[0] * g.Dims[1] * g.Dims[2]));
+  metropolis::RandomStream rng(17);
+  for (float& v : s)
+  {
+    v = static_cast<float>(0.3 * rng.Uniform());
+  }
+  // One vertex on each boundary row between block rows (y = 8 and 16) and planes (z = 0..3
+  // are one layer of 3 cells) reaches the function's peak; nothing else does.
+  auto at = [&g](std::int64_t i, std::int64_t j, std::int64_t k)
+  { return static_cast<std::size_t>(i + g.Dims[0] * (j + g.Dims[1] * k)); };
+  s[at(100, 8, 1)] = 0.5f;
+  s[at(39990, 16, 3)] = 0.5f;
+  const metropolis::SamplingBlocks blocks = metropolis::BuildPreviewBlocks(s.data(), g, f, 2, 8);
+  ASSERT_TRUE(blocks.Ok());
+  ASSERT_EQ(blocks.Count[1], 3);
+  for (std::size_t b = 0; b < blocks.Bound.size(); ++b)
+  {
+    std::int64_t first[3], cells[3];
+    blocks.Cells(g, b, first, cells);
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::int64_t k = first[2]; k <= first[2] + cells[2]; ++k)
+      for (std::int64_t j = first[1]; j <= first[1] + cells[1]; ++j)
+        for (std::int64_t i = first[0]; i <= first[0] + cells[0]; ++i)
+        {
+          lo = std::min(lo, static_cast<double>(s[at(i, j, k)]));
+          hi = std::max(hi, static_cast<double>(s[at(i, j, k)]));
+        }
+    ASSERT_EQ(blocks.Bound[b], f.Maximum(lo, hi)) << "block " << b;
+  }
+  // The peaks are in the blocks on both sides of their boundary rows.
+  auto bound = [&blocks](std::int64_t bx, std::int64_t by)
+  { return blocks.Bound[static_cast<std::size_t>(bx + blocks.Count[0] * by)]; };
+  EXPECT_EQ(bound(12, 0), 1.0);
+  EXPECT_EQ(bound(12, 1), 1.0);
+  EXPECT_EQ(bound(4998, 1), 1.0);
+  EXPECT_EQ(bound(4998, 2), 1.0);
+  EXPECT_LT(bound(12, 2), 1.0);
+}
+
 // The preview's edge: 8 cells while that makes at most PreviewMaximumBlocks (2^18) blocks
 // (up to 513^3 vertices), doubled beyond, 64 at most; flat and degenerate grids.
 TEST(PreviewCore, LargeVolumesTakeLargerBlocks)
