@@ -40,36 +40,6 @@ namespace
 using benchmark_process::Median;
 using benchmark_process::Now;
 
-/// One pass reading v (the memory floor): 16 independent sums a thread, so that the adds
-/// vectorise and the pass is bound by the memory, not by one chain of dependent adds (a
-/// single double sum, as before stop 42, ran at 0.35 s for 1024^3 against 0.15 s).
-double ReadPass(const float* v, std::int64_t n, int threads)
-{
-  constexpr std::int64_t Lanes = 16;
-  double sum = 0.0;
-#pragma omp parallel num_threads(threads) reduction(+ : sum)
-  {
-    float lanes[Lanes] = {};
-#pragma omp for schedule(static)
-    for (std::int64_t b = 0; b < n / Lanes; ++b)
-    {
-      for (std::int64_t l = 0; l < Lanes; ++l)
-      {
-        lanes[l] += v[Lanes * b + l];
-      }
-    }
-    for (float l : lanes)
-    {
-      sum += l;
-    }
-  }
-  for (std::int64_t i = n / Lanes * Lanes; i < n; ++i)
-  {
-    sum += v[i];
-  }
-  return sum;
-}
-
 double FieldScalar(vtkDataObject* data, const char* name)
 {
   vtkDataArray* a = data->GetFieldData()->GetArray(name);
@@ -145,10 +115,9 @@ int main(int argc, char** argv)
   bool failed = false;
   for (int r = 0; r < rounds; ++r)
   {
+    double sum = 0.0;
+    read.push_back(benchmark_process::ReadPass(s, n, threads, sum));
     double t = Now();
-    volatile double sum = ReadPass(s, n, threads);
-    (void)sum;
-    read.push_back(Now() - t);
     for (std::size_t k = 0; k < edges.size(); ++k)
     {
       const std::int64_t edge = edges[k] > 0 ? edges[k] : metropolis::PreviewBlockEdge(grid);

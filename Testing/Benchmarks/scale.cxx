@@ -226,21 +226,17 @@ bool ParseOptions(int argc, char* argv[], Options& o)
   return true;
 }
 
-// The best of three parallel read passes of the array (the set-up's lower bound).
-double ReadPass(const float* m, long vertices, double& sum)
+// The best of three parallel read passes of the array (the set-up's lower bound:
+// benchmark_process::ReadPass, vectorised since stop 42), and the best of three of the
+// scalar-sum pass the ratios of stops up to 41 were taken against.
+double ReadPass(const float* m, long vertices, double& sum, double& scalar)
 {
   double best = 1e30;
+  scalar = 1e30;
   for (int repeat = 0; repeat < 3; ++repeat)
   {
-    const double t0 = Now();
-    double s = 0.0;
-#pragma omp parallel for reduction(+ : s) schedule(static)
-    for (long i = 0; i < vertices; ++i)
-    {
-      s += m[i];
-    }
-    best = std::min(best, Now() - t0);
-    sum = s;
+    best = std::min(best, benchmark_process::ReadPass(m, vertices, 0, sum));
+    scalar = std::min(scalar, benchmark_process::ScalarSumPass(m, vertices, 0));
   }
   return best;
 }
@@ -413,8 +409,9 @@ bool MeasureSize(long d, const Options& o, std::ostream& table)
     magnitude->SetValue(0, std::nanf("")); // the compact (pairs) layout; rho(0) is 0 anyway
   }
   const float* m = magnitude->GetPointer(0);
-  double sum = 0.0;
-  const double readPass = ReadPass(o.Pairs ? m + 1 : m, o.Pairs ? vertices - 1 : vertices, sum);
+  double sum = 0.0, scalarPass = 0.0;
+  const double readPass =
+    ReadPass(o.Pairs ? m + 1 : m, o.Pairs ? vertices - 1 : vertices, sum, scalarPass);
   vtkNew<vtkPiecewiseFunction> tf;
   tf->AddPoint(0.0, 0.0);
   tf->AddPoint(0.2, 0.0);
@@ -466,7 +463,8 @@ bool MeasureSize(long d, const Options& o, std::ostream& table)
     ok = MeasureThroughput(sampler, rho, d, o.Points, threads, best, reference) && ok;
     Row(table, d, readPass, r, threads, best, reference);
   }
-  std::printf("%4ld^3: input %.0f MB (sum %.3g), read pass %.3f s, set-up %.2f s = %.0fx, peak "
+  std::printf("%4ld^3: input %.0f MB (sum %.3g), read pass %.3f s, set-up %.2f s = %.0fx (%.1fx "
+              "the scalar-sum pass of %.3f s that stops up to 41 used), peak "
               "beyond input %.0f MB = %.1f B/vertex, %.1f B/point; re-execution after Seed "
               "%.2f s, after NumberOfPoints %.2f s (%lld set-up(s) in all)\n",
     d,
@@ -475,6 +473,8 @@ bool MeasureSize(long d, const Options& o, std::ostream& table)
     readPass,
     r.First.Seconds,
     r.First.Seconds / readPass,
+    r.First.Seconds / scalarPass,
+    scalarPass,
     r.PeakBeyond() / 1e6,
     r.PeakBeyond() / vertices,
     r.PerPoint(),
