@@ -43,13 +43,13 @@ metropolis::BlockDrawResult Draw(const metropolis::RegularGridDensity& d,
         grid, blocks, corners, points, seed, threads, out, progress);
     });
 }
-/// The blocks of a Computed field (rho from its scalars, row by row), and from the same
-/// rows into `support` the cells where rho > 0 (port 1's support mask: the picture's depth
-/// would otherwise compute rho at every vertex again).
+} // namespace
+
 std::unique_ptr<metropolis::SamplingBlocks> ComputedBlocks(const metropolis::DensityField& field,
   const metropolis::BlockGrid& grid,
   int threads,
-  std::shared_ptr<metropolis::CellBits>& support)
+  std::shared_ptr<metropolis::CellBits>& support,
+  metropolis::DensityField::ClassifiedPass* checked)
 {
   const std::int64_t cellsX = grid.Dims[0] - 1, cellsY = grid.Dims[1] - 1;
   auto bits = std::make_shared<metropolis::CellBits>(
@@ -75,12 +75,12 @@ std::unique_ptr<metropolis::SamplingBlocks> ComputedBlocks(const metropolis::Den
     [&](const auto* scalars)
     {
       return std::make_unique<metropolis::SamplingBlocks>(
-        metropolis::BuildComputedRhoBlocks(scalars, field.Function, grid, threads, &cellRows));
+        metropolis::BuildComputedRhoBlocks(
+          scalars, field.Function, grid, threads, &cellRows, checked));
     });
   support = std::move(bits);
   return blocks;
 }
-} // namespace
 
 metropolis::BlockGrid BlockGridOf(vtkImageData* image)
 {

@@ -6,8 +6,11 @@
 #ifndef MetropolisSamplerBlocks_h
 #define MetropolisSamplerBlocks_h
 
+#include "Core/DensityField.h"
+
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 
 class vtkDataSet;
@@ -16,6 +19,7 @@ class vtkImageData;
 namespace metropolis
 {
 struct BlockGrid;
+class CellBits;
 struct SamplingBlocks;
 namespace sampler
 {
@@ -42,8 +46,19 @@ std::string BlockRefusalOf(const SamplerExecution& e, vtkDataSet* data);
 /// without ghost or blanked cells, normals or the paper's rules.
 std::string BlockRefusal(const SamplerExecution& e, const LeafRun& leaf);
 
-/// The leaf's blocks, built from its set-up's rho floats on the first call and kept with
-/// the set-up.
+/// The blocks of a Computed field (rho from its scalars in place, row by row), and from the
+/// same rows into `support` the cells where rho > 0 (port 1's support mask: the picture's
+/// depth would otherwise compute rho at every vertex again). With `checked`, the same pass
+/// finds what DensityField::ClassifyInto would (BuildComputedRhoBlocks): the set-up of a
+/// volume that draws by blocks then evaluates the transfer function once a vertex.
+std::unique_ptr<metropolis::SamplingBlocks> ComputedBlocks(const metropolis::DensityField& field,
+  const metropolis::BlockGrid& grid,
+  int threads,
+  std::shared_ptr<metropolis::CellBits>& support,
+  metropolis::DensityField::ClassifiedPass* checked = nullptr);
+
+/// The leaf's blocks: the set-up's (FinishDensityField built them with its check of the
+/// scalars), else built from its rho floats on the first call and kept with the set-up.
 const metropolis::SamplingBlocks& LeafBlocks(const SamplerExecution& e, const LeafRun& leaf);
 
 /// The leaf's `points` points by blocks from seed into new (or kept) arrays, and what was

@@ -2,8 +2,10 @@
 
 #include "MetropolisComputedDensity.h"
 #include "MetropolisLargeArrays.h"
+#include "Core/BlockSampler.h"
 #include "MetropolisSamplerBlocks.h"
 #include "MetropolisSamplerExecution.h"
+#include "MetropolisPipelineHelpers.h"
 #include "MetropolisSamplerPoints.h"
 
 #include <vtkAlgorithm.h>
@@ -324,7 +326,8 @@ vtkSmartPointer<vtkDataArray> PreClassify(metropolis::DensityField& field,
   int threads,
   vtkSmartPointer<vtkDataArray>* recycled,
   KeptPointArrays* counts,
-  vtkDataArray* computedFrom = nullptr)
+  vtkDataArray* computedFrom = nullptr,
+  const metropolis::DensityField::ClassifiedPass* checked = nullptr)
 {
   if (field.ScalarInPlace && field.RhoFloat.empty())
   {
@@ -334,7 +337,8 @@ vtkSmartPointer<vtkDataArray> PreClassify(metropolis::DensityField& field,
     // when nobody else holds them (a representation or filter showing port 1 does). With
     // computedFrom (a volume that draws by blocks) no float is stored: port 1's Density
     // computes rho from those scalars when read (the Computed layout), and the same pass
-    // only checks the scalars and finds rho's range.
+    // only checks the scalars and finds rho's range (or `checked` has found them: the
+    // caller's pass that built the blocks).
     const vtkSmartPointer<vtkFloatArray> rho =
       computedFrom ? nullptr : PortFloats(n, recycled ? recycled->GetPointer() : nullptr, counts);
     if (recycled)
@@ -342,7 +346,7 @@ vtkSmartPointer<vtkDataArray> PreClassify(metropolis::DensityField& field,
       *recycled = nullptr;
     }
     if (!field.PreClassifyScalarsInPlace(
-          n, threads, rho ? rho->GetPointer(0) : nullptr, computedFrom != nullptr))
+          n, threads, rho ? rho->GetPointer(0) : nullptr, computedFrom != nullptr, checked))
     {
       return nullptr; // non-finite scalars: the caller copies them (FinishDensityField)
     }
@@ -410,7 +414,8 @@ vtkSmartPointer<vtkDataArray> FinishDensityField(const SamplerExecution& e,
   metropolis::DensityField& field,
   double lo,
   double hi,
-  vtkSmartPointer<vtkDataArray>* recycled)
+  vtkSmartPointer<vtkDataArray>* recycled,
+  ComputedLeafBlocks* blocks)
 {
   const SetUpOptions& options = e.Options.SetUp;
   field.Function = options.Function(lo, hi);
@@ -425,8 +430,30 @@ vtkSmartPointer<vtkDataArray> FinishDensityField(const SamplerExecution& e,
     // the draws by mass, which read rho many times a point, keep it stored.
     const bool computed =
       !field.CellCentred && field.Excluded.empty() && BlockRefusalOf(e, leaf.Data).empty();
-    vtkSmartPointer<vtkDataArray> density = PreClassify(
-      field, n, e.Options.Run.Threads, recycled, e.Arrays, computed ? leaf.Array : nullptr);
+    // There the blocks are built now, in the pass that also checks the scalars and finds
+    // rho's range, so that the transfer function is evaluated once a vertex (twice before
+    // stop 42: a check pass, then the blocks' pass on the first draws).
+    metropolis::DensityField::ClassifiedPass checked;
+    ComputedLeafBlocks built;
+    if (computed && blocks && field.ScalarInPlace && field.RhoFloat.empty())
+    {
+      built.Blocks = ComputedBlocks(field,
+        BlockGridOf(AxisAlignedImage(leaf.Data)),
+        e.Options.Run.Threads,
+        built.Support,
+        &checked);
+    }
+    vtkSmartPointer<vtkDataArray> density = PreClassify(field,
+      n,
+      e.Options.Run.Threads,
+      recycled,
+      e.Arrays,
+      computed ? leaf.Array : nullptr,
+      built.Blocks ? &checked : nullptr);
+    if (field.RhoComputed && built.Blocks)
+    {
+      *blocks = std::move(built); // else rho left a float's range, or a scalar is not finite
+    }
     if (field.NonFiniteInPlace > 0)
     {
       // The scalars read in place were not all finite (CheckFinite): copied as they would

@@ -1,6 +1,8 @@
 #include "MetropolisSamplerSetUp.h"
 
+#include "Core/BlockSampler.h"
 #include "Core/BuildSamplingTables.h"
+#include "MetropolisComputedDensity.h"
 #include "MetropolisLargeArrays.h"
 #include "MetropolisPipelineHelpers.h"
 #include "MetropolisSamplerExecution.h"
@@ -410,8 +412,9 @@ SetUpOutcome SetUpCache::Finish(SamplerExecution& e,
     LeafRun& leaf = e.Leaves[i];
     metropolis::DensityField& field = plan.Scalars.Fields[i];
     RecycledBuffers* recycled = i < plan.Recycled.size() ? &plan.Recycled[i] : nullptr;
+    ComputedLeafBlocks blocks;
     vtkSmartPointer<vtkDataArray> density = FinishDensityField(
-      e, leaf, field, rampLow, rampHigh, recycled ? &recycled->Density : nullptr);
+      e, leaf, field, rampLow, rampHigh, recycled ? &recycled->Density : nullptr, &blocks);
     if (field.ScalarRangeFound) // found by the pre-classification (no range pass before)
     {
       plan.Scalars.Ranges[i] = { field.ScalarRange[0], field.ScalarRange[1] };
@@ -423,6 +426,14 @@ SetUpOutcome SetUpCache::Finish(SamplerExecution& e,
     }
     setUp->FieldDensity = density;
     setUp->PortDensityOnPoints = density && !setUp->Field.CellCentred;
+    if (blocks.Blocks)
+    {
+      setUp->Blocks = std::move(blocks.Blocks);
+      if (auto* port = ComputedDensityArray::SafeDownCast(density))
+      {
+        port->SetSupportBits(std::move(blocks.Support));
+      }
+    }
     setUp->Scalars = leaf.Array;
     setUp->Fingerprint = leaf.Fingerprint;
     setUp->Options = e.Options.SetUp;

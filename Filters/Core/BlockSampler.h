@@ -452,28 +452,100 @@ inline SamplingBlocks BuildRhoBlocks(const float* rho, const BlockGrid& g, int t
 
 /// BuildRhoBlocksOfRows from the scalars s at the vertices, rho = f(s) rounded to float
 /// computed row by row (DensityField's Computed layout: the same floats, so the same
-/// blocks bit for bit).
+/// blocks bit for bit). With `checked`, the same pass also finds what
+/// DensityField::ClassifyInto<true, false> finds over every vertex (so the set-up evaluates
+/// the transfer function once a vertex, not twice): rho's least and largest float, the
+/// scalars' finite least and largest, and counts of non-finite scalars and of non-zero rho
+/// outside a normal float's range that are 0 exactly when there are none (a vertex on a
+/// boundary between block rows is counted again). Blocks built from non-finite scalars or
+/// such rho are not the field's: the caller discards them.
 template<class T>
 SamplingBlocks BuildComputedRhoBlocks(const T* s,
   const TransferFunction& f,
   const BlockGrid& g,
   int threads,
-  const RowCellBits* cellRows = nullptr)
+  const RowCellBits* cellRows = nullptr,
+  DensityField::ClassifiedPass* checked = nullptr)
 {
   const std::int64_t nx = g.Dims[0], ny = g.Dims[1];
-  return BuildRhoBlocksOfRows(
-    [s, &f, nx, ny](std::int64_t j, std::int64_t k, float* row)
+  if (!checked)
+  {
+    return BuildRhoBlocksOfRows(
+      [s, &f, nx, ny](std::int64_t j, std::int64_t k, float* row)
+      {
+        const T* v = s + nx * (j + ny * k);
+        for (std::int64_t i = 0; i < nx; ++i)
+        {
+          row[i] = DensityField::RhoOf(f, v[i]);
+        }
+        return static_cast<const float*>(row);
+      },
+      g,
+      threads,
+      cellRows);
+  }
+  // Each thread's figures, merged after the pass.
+  DensityField::ClassifiedPass none;
+  none.Low = std::numeric_limits<float>::infinity();
+  none.High = -none.Low;
+  none.ScalarLow = std::numeric_limits<double>::infinity();
+  none.ScalarHigh = -none.ScalarLow;
+  std::vector<DensityField::ClassifiedPass> parts(
+    static_cast<std::size_t>(ResolveThreads(threads)), none);
+  SamplingBlocks blocks = BuildRhoBlocksOfRows(
+    [s, &f, nx, ny, &parts](std::int64_t j, std::int64_t k, float* row)
     {
+      // The row's figures in locals (the threads' parts share cache lines), then merged.
       const T* v = s + nx * (j + ny * k);
+      std::int64_t outOfRange = 0, nonFinite = 0;
+      float low = std::numeric_limits<float>::infinity(), high = -low;
+      double scalarLow = std::numeric_limits<double>::infinity(), scalarHigh = -scalarLow;
       for (std::int64_t i = 0; i < nx; ++i)
       {
-        row[i] = DensityField::RhoOf(f, v[i]);
+        const double x = static_cast<double>(v[i]);
+        if (std::isfinite(x))
+        {
+          scalarLow = std::min(scalarLow, x);
+          scalarHigh = std::max(scalarHigh, x);
+        }
+        else
+        {
+          ++nonFinite;
+        }
+        const double r = f(x);
+        if (r != 0.0 && !(r >= static_cast<double>(std::numeric_limits<float>::min()) &&
+                          r <= static_cast<double>(std::numeric_limits<float>::max())))
+        {
+          ++outOfRange;
+        }
+        const float value = static_cast<float>(r); // DensityField::RhoOf
+        row[i] = value;
+        low = std::min(low, value);
+        high = std::max(high, value);
       }
+      DensityField::ClassifiedPass& p = parts[static_cast<std::size_t>(omp_get_thread_num())];
+      p.OutOfRange += outOfRange;
+      p.NonFinite += nonFinite;
+      p.Low = std::min(p.Low, low);
+      p.High = std::max(p.High, high);
+      p.ScalarLow = std::min(p.ScalarLow, scalarLow);
+      p.ScalarHigh = std::max(p.ScalarHigh, scalarHigh);
       return static_cast<const float*>(row);
     },
     g,
     threads,
     cellRows);
+  *checked = none;
+  for (const DensityField::ClassifiedPass& p : parts)
+  {
+    checked->OutOfRange += p.OutOfRange;
+    checked->NonFinite += p.NonFinite;
+    checked->Low = std::min(checked->Low, p.Low);
+    checked->High = std::max(checked->High, p.High);
+    checked->ScalarLow = std::min(checked->ScalarLow, p.ScalarLow);
+    checked->ScalarHigh = std::max(checked->ScalarHigh, p.ScalarHigh);
+  }
+  return blocks;
 }
 
 /// What the preview's draws report.

@@ -368,12 +368,15 @@ struct DensityField
   /// the scalars (double pairs). `into`, when given, receives the n floats instead of
   /// RhoFloat and must outlive the field (RhoExternal). With `computed` no float is
   /// stored (RhoComputed; `into` unused): the same pass checks the scalars and rho's range.
+  /// `found`, with `computed`: that pass's figures, found by the caller over the same
+  /// scalars and function (BuildComputedRhoBlocks' `checked`): no pass here.
   template<class T>
   bool PreClassifyInPlace(const T* scalars,
     std::int64_t n,
     int numberOfThreads = 0,
     float* into = nullptr,
-    bool computed = false)
+    bool computed = false,
+    const ClassifiedPass* found = nullptr)
   {
     this->RhoComputed = false;
     if (computed)
@@ -395,11 +398,24 @@ struct DensityField
     const int threads = ResolveThreads(numberOfThreads);
     const bool check = this->CheckFinite && std::is_floating_point<T>::value;
     this->CheckFinite = false;
-    const ClassifiedPass pass =
-      computed ? (check ? this->ClassifyInto<true, false>(scalars, n, threads, rho)
-                        : this->ClassifyInto<false, false>(scalars, n, threads, rho))
-               : (check ? this->ClassifyInto<true, true>(scalars, n, threads, rho)
-                        : this->ClassifyInto<false, true>(scalars, n, threads, rho));
+    ClassifiedPass pass;
+    if (computed && found)
+    {
+      pass = *found;
+      if (!check) // as ClassifyInto<false, false> reports them
+      {
+        pass.NonFinite = 0;
+        pass.ScalarLow = std::numeric_limits<double>::infinity();
+        pass.ScalarHigh = -pass.ScalarLow;
+      }
+    }
+    else
+    {
+      pass = computed ? (check ? this->ClassifyInto<true, false>(scalars, n, threads, rho)
+                               : this->ClassifyInto<false, false>(scalars, n, threads, rho))
+                      : (check ? this->ClassifyInto<true, true>(scalars, n, threads, rho)
+                               : this->ClassifyInto<false, true>(scalars, n, threads, rho));
+    }
     this->RhoRange[0] = pass.Low;
     this->RhoRange[1] = pass.High;
     if (check)
@@ -429,7 +445,8 @@ struct DensityField
   bool PreClassifyScalarsInPlace(std::int64_t n,
     int numberOfThreads = 0,
     float* into = nullptr,
-    bool computed = false)
+    bool computed = false,
+    const ClassifiedPass* found = nullptr)
   {
     const void* data = this->ScalarInPlace;
     this->ScalarInPlace = nullptr;
@@ -438,7 +455,7 @@ struct DensityField
       data,
       [&](const auto* scalars)
       {
-        if (this->PreClassifyInPlace(scalars, n, threads, into, computed) ||
+        if (this->PreClassifyInPlace(scalars, n, threads, into, computed, found) ||
             this->NonFiniteInPlace > 0)
         {
           return;

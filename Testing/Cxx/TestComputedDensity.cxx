@@ -238,6 +238,52 @@ TEST(ComputedDensity, OnlyWhereTheDrawsAreByBlocks)
     nullptr);
 }
 
+// Where rho leaves a normal float's range (a transfer function of values about 1e-41 on
+// part of the scalars) or a scalar is not finite, the Computed layout does not hold: the
+// set-up's one pass that builds the blocks also finds that (stop 42; before, a pass of its
+// own did), and the set-up takes the exact double pairs instead, with the same points as
+// the structure-of-arrays copy that takes them directly.
+TEST(ComputedDensity, NotWhereRhoLeavesAFloatOrAScalarIsNotFinite)
+{
+  vtkSmartPointer<vtkImageData> image = FloatImage(11);
+  vtkNew<vtkPiecewiseFunction> tiny;
+  tiny->AddPoint(0.0, 0.0);
+  tiny->AddPoint(0.5, 1e-41); // below the smallest normal float (1.2e-38), not zero
+  tiny->AddPoint(0.9, 1.0);
+  vtkSmartPointer<vtkImageData> soa = StructureOfArraysCopy<float>(image);
+  vtkNew<vtkMetropolisPointSampler> inPlace, copied;
+  ConfigureMethod(inPlace, image, 0);
+  ConfigureMethod(copied, soa, 0);
+  inPlace->SetTransferFunction(tiny);
+  copied->SetTransferFunction(tiny);
+  inPlace->Update();
+  copied->Update();
+  EXPECT_EQ(StorageOf(inPlace->GetOutput()), "DoublePairs");
+  EXPECT_EQ(StorageOf(copied->GetOutput()), "DoublePairs");
+  EXPECT_GT(inPlace->GetOutput()->GetNumberOfPoints(), 0);
+  EXPECT_TRUE(SamePoints(inPlace->GetOutput(), copied->GetOutput()));
+  EXPECT_EQ(ComputedDensityArray::SafeDownCast(
+              vtkDataSet::SafeDownCast(inPlace->GetOutputDataObject(1))->GetPointData()->GetArray("Density")),
+    nullptr);
+
+  // A NaN scalar: copied with rho 0 there (and a warning), not Computed; the same points
+  // as the copy's.
+  vtkSmartPointer<vtkImageData> nan = FloatImage(11);
+  vtkFloatArray::SafeDownCast(nan->GetPointData()->GetArray("s"))->SetValue(100, std::nanf(""));
+  vtkSmartPointer<vtkImageData> nanSoa = StructureOfArraysCopy<float>(nan);
+  vtkNew<vtkMetropolisPointSampler> nanInPlace, nanCopied;
+  ConfigureMethod(nanInPlace, nan, 0);
+  ConfigureMethod(nanCopied, nanSoa, 0);
+  testdata::ErrorCatcher warnings(nanInPlace);
+  testdata::ErrorCatcher copyWarnings(nanCopied);
+  nanInPlace->Update();
+  nanCopied->Update();
+  EXPECT_NE(StorageOf(nanInPlace->GetOutput()), "Computed");
+  EXPECT_NE(StorageOf(nanInPlace->GetOutput()), "");
+  EXPECT_NE(warnings.Messages.find("non-finite"), std::string::npos) << warnings.Messages;
+  EXPECT_TRUE(SamePoints(nanInPlace->GetOutput(), nanCopied->GetOutput()));
+}
+
 TEST(ComputedDensity, Port1DensityReadsAsTheStoredFloats)
 {
   ComputedAndStored run(13);
