@@ -74,9 +74,8 @@ std::unique_ptr<metropolis::SamplingBlocks> ComputedBlocks(const metropolis::Den
   auto blocks = field.WithScalarsInPlace(
     [&](const auto* scalars)
     {
-      return std::make_unique<metropolis::SamplingBlocks>(
-        metropolis::BuildComputedRhoBlocks(
-          scalars, field.Function, grid, threads, &cellRows, checked));
+      return std::make_unique<metropolis::SamplingBlocks>(metropolis::BuildComputedRhoBlocks(
+        scalars, field.Function, grid, threads, &cellRows, checked));
     });
   support = std::move(bits);
   return blocks;

@@ -96,7 +96,8 @@ std::unique_ptr<PointArrays> DrawPreviewPoints(SamplerExecution& e,
   WithValues(array,
     [&](const auto* s)
     {
-      const metropolis::SamplingBlocks blocks = metropolis::BuildPreviewBlocks(s, grid, f, threads, metropolis::PreviewBlockEdge(grid));
+      const metropolis::SamplingBlocks blocks =
+        metropolis::BuildPreviewBlocks(s, grid, f, threads, metropolis::PreviewBlockEdge(grid));
       filter->UpdateProgress(0.4);
       if (!blocks.Ok() || filter->CheckAbort() ||
           !(arrays = NewLeafArrays(e, static_cast<vtkIdType>(n), bounds, h)))

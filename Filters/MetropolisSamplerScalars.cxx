@@ -1,11 +1,11 @@
 #include "MetropolisSamplerScalars.h"
 
+#include "Core/BlockSampler.h"
 #include "MetropolisComputedDensity.h"
 #include "MetropolisLargeArrays.h"
-#include "Core/BlockSampler.h"
+#include "MetropolisPipelineHelpers.h"
 #include "MetropolisSamplerBlocks.h"
 #include "MetropolisSamplerExecution.h"
-#include "MetropolisPipelineHelpers.h"
 #include "MetropolisSamplerPoints.h"
 
 #include <vtkAlgorithm.h>

@@ -248,14 +248,14 @@ SamplingBlocks BuildPreviewBlocks(const T* s,
   // twice), where a block row at a time would read 17 short pieces of 17 planes.
   constexpr std::int64_t RangeBytes = std::int64_t(256) << 10;
   const std::int64_t group = std::max<std::int64_t>(1,
-    std::min<std::int64_t>(RangeBytes / (2 * nx * static_cast<std::int64_t>(sizeof(T))),
-      blocks.Count[1]));
+    std::min<std::int64_t>(
+      RangeBytes / (2 * nx * static_cast<std::int64_t>(sizeof(T))), blocks.Count[1]));
   const std::int64_t groups = (blocks.Count[1] + group - 1) / group;
   const std::int64_t tasks = groups * blocks.Count[2];
   const T highest = std::numeric_limits<T>::has_infinity ? std::numeric_limits<T>::infinity()
-                                                          : std::numeric_limits<T>::max();
+                                                         : std::numeric_limits<T>::max();
   const T lowest = std::numeric_limits<T>::has_infinity ? -std::numeric_limits<T>::infinity()
-                                                         : std::numeric_limits<T>::lowest();
+                                                        : std::numeric_limits<T>::lowest();
 #pragma omp parallel num_threads(ResolveThreads(threads))
   {
     std::vector<T> lo(static_cast<std::size_t>(group * nx)), hi(lo.size());

@@ -72,7 +72,8 @@ int main(int argc, char** argv)
     else if (a == "--edges" && i + 1 < argc)
     {
       edges.clear();
-      for (const char* e = argv[++i]; *e; e += std::strcspn(e, ",") + (e[std::strcspn(e, ",")] ? 1 : 0))
+      for (const char* e = argv[++i]; *e;
+           e += std::strcspn(e, ",") + (e[std::strcspn(e, ",")] ? 1 : 0))
       {
         edges.push_back(std::atoll(e));
       }

@@ -262,8 +262,10 @@ TEST(ComputedDensity, NotWhereRhoLeavesAFloatOrAScalarIsNotFinite)
   EXPECT_EQ(StorageOf(copied->GetOutput()), "DoublePairs");
   EXPECT_GT(inPlace->GetOutput()->GetNumberOfPoints(), 0);
   EXPECT_TRUE(SamePoints(inPlace->GetOutput(), copied->GetOutput()));
-  EXPECT_EQ(ComputedDensityArray::SafeDownCast(
-              vtkDataSet::SafeDownCast(inPlace->GetOutputDataObject(1))->GetPointData()->GetArray("Density")),
+  EXPECT_EQ(
+    ComputedDensityArray::SafeDownCast(vtkDataSet::SafeDownCast(inPlace->GetOutputDataObject(1))
+                                         ->GetPointData()
+                                         ->GetArray("Density")),
     nullptr);
 
   // A NaN scalar: copied with rho 0 there (and a warning), not Computed; the same points

@@ -198,8 +198,8 @@ TEST(PreviewCore, NothingToDrawWhereRhoVanishes)
   {
     v = 0.1f; // below the function's support
   }
-  const metropolis::SamplingBlocks blocks = metropolis::BuildPreviewBlocks(
-    field.S.data(), field.Grid, field.F, 2, metropolis::BlockCells);
+  const metropolis::SamplingBlocks blocks =
+    metropolis::BuildPreviewBlocks(field.S.data(), field.Grid, field.F, 2, metropolis::BlockCells);
   EXPECT_FALSE(blocks.Ok());
   metropolis::BlockDrawResult result;
   Draw(field, blocks, 10, 1, 2, result);
@@ -279,7 +279,7 @@ TEST(PreviewCore, LargeVolumesTakeLargerBlocks)
   EXPECT_EQ(edgeOf(100000, 100000, 100000), 64); // the largest, however many blocks
   EXPECT_EQ(edgeOf(8193, 8193, 2), 16);          // a flat grid: 512^2 blocks
   EXPECT_EQ(edgeOf(8194, 8193, 2), 32);
-  EXPECT_EQ(edgeOf(1, 5000, 5000), 8);           // no cells: nothing to enlarge
+  EXPECT_EQ(edgeOf(1, 5000, 5000), 8); // no cells: nothing to enlarge
   for (std::int64_t n : { 600, 1024, 1500, 2049, 3000 })
   {
     metropolis::BlockGrid g;
