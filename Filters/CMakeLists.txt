@@ -35,6 +35,7 @@ set(core_headers
   Core/Threads.h
   Core/PointShare.h
   Core/BlockSampler.h
+  Core/PreviewBlocks.h
   Core/PairBits.h
   Core/RecycledMemory.h
   Core/ReferenceSampler.h

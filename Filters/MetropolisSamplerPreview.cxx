@@ -1,6 +1,6 @@
 #include "MetropolisSamplerPreview.h"
 
-#include "Core/BlockSampler.h"
+#include "Core/PreviewBlocks.h"
 #include "MetropolisPipelineHelpers.h"
 #include "MetropolisSamplerBlocks.h"
 #include "MetropolisSamplerExecution.h"

@@ -409,6 +409,30 @@ ScalarFields ExtractAllScalars(const SamplerExecution& e)
   return scalars;
 }
 
+namespace
+{
+/// A leaf that will draw by blocks with rho computed from its scalars in place: its blocks
+/// now, in the pass that also checks the scalars and finds rho's range (`checked`), so that
+/// the transfer function is evaluated once a vertex (twice before stop 42: a check pass,
+/// then the blocks' pass on the first draws). Nothing where the scalars are not in place.
+ComputedLeafBlocks BlocksFirst(const SamplerExecution& e,
+  const Leaf& leaf,
+  const metropolis::DensityField& field,
+  metropolis::DensityField::ClassifiedPass& checked)
+{
+  ComputedLeafBlocks built;
+  if (field.ScalarInPlace && field.RhoFloat.empty())
+  {
+    built.Blocks = ComputedBlocks(field,
+      BlockGridOf(AxisAlignedImage(leaf.Data)),
+      e.Options.Run.Threads,
+      built.Support,
+      &checked);
+  }
+  return built;
+}
+} // namespace
+
 vtkSmartPointer<vtkDataArray> FinishDensityField(const SamplerExecution& e,
   const Leaf& leaf,
   metropolis::DensityField& field,
@@ -430,19 +454,9 @@ vtkSmartPointer<vtkDataArray> FinishDensityField(const SamplerExecution& e,
     // the draws by mass, which read rho many times a point, keep it stored.
     const bool computed =
       !field.CellCentred && field.Excluded.empty() && BlockRefusalOf(e, leaf.Data).empty();
-    // There the blocks are built now, in the pass that also checks the scalars and finds
-    // rho's range, so that the transfer function is evaluated once a vertex (twice before
-    // stop 42: a check pass, then the blocks' pass on the first draws).
     metropolis::DensityField::ClassifiedPass checked;
-    ComputedLeafBlocks built;
-    if (computed && blocks && field.ScalarInPlace && field.RhoFloat.empty())
-    {
-      built.Blocks = ComputedBlocks(field,
-        BlockGridOf(AxisAlignedImage(leaf.Data)),
-        e.Options.Run.Threads,
-        built.Support,
-        &checked);
-    }
+    ComputedLeafBlocks built =
+      computed && blocks ? BlocksFirst(e, leaf, field, checked) : ComputedLeafBlocks();
     vtkSmartPointer<vtkDataArray> density = PreClassify(field,
       n,
       e.Options.Run.Threads,

@@ -8,12 +8,9 @@
 // uniform in it, accepted with probability rho / bound. Accepted points are exact
 // independent draws from rho, whatever the bounds (as long as they bound): the bounds
 // only set the acceptance. Two sources of bounds and rho:
-//  - the preview (BuildPreviewBlocks, PreviewCorners): one pass over the scalars, read in
-//    place, takes the least and largest scalar of each block; the transfer function's
-//    supremum over that range (TransferFunction::Maximum) bounds rho on the block, since
-//    rho there interpolates the transfer function's values at the block's vertices
-//    (pre-classified point data); rho at a candidate comes from its eight corners' scalars
-//    through the transfer function (no stored rho);
+//  - the preview (PreviewBlocks.h: BuildPreviewBlocks, PreviewCorners): the least and
+//    largest scalar of each block, read in place, bound rho through the transfer function's
+//    supremum; rho at a candidate comes from its eight corners' scalars (no stored rho);
 //  - the full run (BuildRhoBlocks): rho's floats at the vertices (port 1's Density) give
 //    each block's largest vertex value (rho is trilinear in a cell, so it is largest at a
 //    corner: the tightest bound) and its exact mass in the same pass; the candidates are
@@ -48,13 +45,6 @@ namespace metropolis
 
 /// Cells along each edge of a block (the full run's blocks, and the preview's smallest).
 constexpr std::int64_t BlockCells = 8;
-/// The most blocks the preview makes (PreviewBlockEdge): its tables (bounds, weights and
-/// the alias table's 24 bytes a block) stay under 10 MB, where 8^3-cell blocks of a 1024^3
-/// volume would take 2M blocks and 80 MB of fresh memory, whose page faults cost more than
-/// the looser bounds of larger blocks (Docs/PERFORMANCE.md, issue 28, stop 42).
-constexpr std::size_t PreviewMaximumBlocks = std::size_t(1) << 18;
-/// The largest block edge the preview takes.
-constexpr std::int64_t PreviewLargestEdge = 64;
 /// Candidates in one chunk of the draws: each chunk has its own stream, and the
 /// accepted points are taken in chunk order, so the output depends on neither the thread
 /// count nor how far past the last needed chunk the threads ran.
@@ -107,19 +97,6 @@ struct SamplingBlocks
     }
   }
 };
-
-/// lo[i], hi[i] widened to take row[i], for i < n (elementwise; written so that NaN changes
-/// neither).
-template<class T>
-void FoldRow(const T* row, std::int64_t n, T* lo, T* hi)
-{
-  for (std::int64_t i = 0; i < n; ++i)
-  {
-    const T v = row[i];
-    lo[i] = v < lo[i] ? v : lo[i];
-    hi[i] = v > hi[i] ? v : hi[i];
-  }
-}
 
 /// Blocks of edge cells along an axis of `vertices` vertices (at least 2).
 constexpr std::int64_t BlocksAlong(std::int64_t vertices, std::int64_t edge)
@@ -197,124 +174,6 @@ void ForEachBlockRow(const BlockGrid& g, const SamplingBlocks& blocks, int threa
   }
 }
 } // namespace detail
-
-/// The preview's block edge on g: BlockCells, doubled (up to PreviewLargestEdge) while there
-/// would be more than PreviewMaximumBlocks blocks. 8 up to 513^3 vertices, 16 up to 1025^3.
-inline std::int64_t PreviewBlockEdge(const BlockGrid& g)
-{
-  std::int64_t edge = BlockCells;
-  auto blocks = [&g](std::int64_t e)
-  {
-    double n = 1.0;
-    for (int a = 0; a < 3; ++a)
-    {
-      n *= g.Dims[a] < 2 ? 0.0 : static_cast<double>(BlocksAlong(g.Dims[a], e));
-    }
-    return n;
-  };
-  while (edge < PreviewLargestEdge && blocks(edge) > static_cast<double>(PreviewMaximumBlocks))
-  {
-    edge *= 2;
-  }
-  return edge;
-}
-
-/// The blocks of edge^3 of g's cells (PreviewBlockEdge; any edge >= 1 draws exactly) with
-/// rho's bound on each, from the scalars s (vertex i + nx (j + ny k)), on `threads`
-/// threads. A non-finite scalar counts as rho 0 at its vertex (as in the set-up): NaN takes
-/// no part in the range, and an infinite scalar only widens it (a looser bound, never a
-/// wrong one).
-template<class T>
-SamplingBlocks BuildPreviewBlocks(const T* s,
-  const BlockGrid& g,
-  const TransferFunction& f,
-  int threads,
-  std::int64_t edge)
-{
-  SamplingBlocks blocks;
-  const std::size_t total = detail::StartBlocks(g, edge, blocks);
-  if (total == 0)
-  {
-    return blocks;
-  }
-  const std::int64_t nx = g.Dims[0], ny = g.Dims[1], nz = g.Dims[2];
-  LargeVector<double> weights(total, 0.0);
-  const double cellVolume = g.Spacing.x * g.Spacing.y * g.Spacing.z;
-  // A task is a layer of blocks (bz) and a group of consecutive block rows in it, whose
-  // ranges (each x's least and largest scalar over a block row's vertex rows) fit in
-  // about 256 KiB. Its planes are read one after the other, each plane's rows of the group
-  // in memory order (contiguous), and each row is folded into the one or two block rows
-  // that hold it: the scalars stream through once (the planes and rows on a boundary
-  // twice), where a block row at a time would read 17 short pieces of 17 planes.
-  constexpr std::int64_t RangeBytes = std::int64_t(256) << 10;
-  const std::int64_t group = std::max<std::int64_t>(1,
-    std::min<std::int64_t>(
-      RangeBytes / (2 * nx * static_cast<std::int64_t>(sizeof(T))), blocks.Count[1]));
-  const std::int64_t groups = (blocks.Count[1] + group - 1) / group;
-  const std::int64_t tasks = groups * blocks.Count[2];
-  const T highest = std::numeric_limits<T>::has_infinity ? std::numeric_limits<T>::infinity()
-                                                         : std::numeric_limits<T>::max();
-  const T lowest = std::numeric_limits<T>::has_infinity ? -std::numeric_limits<T>::infinity()
-                                                        : std::numeric_limits<T>::lowest();
-#pragma omp parallel num_threads(ResolveThreads(threads))
-  {
-    std::vector<T> lo(static_cast<std::size_t>(group * nx)), hi(lo.size());
-#pragma omp for schedule(dynamic, 1)
-    for (std::int64_t t = 0; t < tasks; ++t)
-    {
-      const std::int64_t bz = t / groups, by0 = (t % groups) * group;
-      const std::int64_t by1 = std::min(by0 + group, blocks.Count[1]); // past the last
-      std::fill(lo.begin(), lo.begin() + (by1 - by0) * nx, highest);
-      std::fill(hi.begin(), hi.begin() + (by1 - by0) * nx, lowest);
-      const std::int64_t k0 = bz * edge, k1 = std::min(k0 + edge, nz - 1);
-      const std::int64_t j0 = by0 * edge, j1 = std::min(by1 * edge, ny - 1);
-      for (std::int64_t k = k0; k <= k1; ++k)
-      {
-        for (std::int64_t j = j0; j <= j1; ++j)
-        {
-          // Vertex row j is in block rows j / edge and, on a boundary, the one before.
-          const T* row = s + nx * (j + ny * k);
-          const std::int64_t by = j / edge;
-          if (by < by1)
-          {
-            FoldRow(row, nx, lo.data() + (by - by0) * nx, hi.data() + (by - by0) * nx);
-          }
-          if (j % edge == 0 && by > by0)
-          {
-            FoldRow(row, nx, lo.data() + (by - 1 - by0) * nx, hi.data() + (by - 1 - by0) * nx);
-          }
-        }
-      }
-      // Each block's range over its columns, and its bound.
-      for (std::int64_t by = by0; by < by1; ++by)
-      {
-        const detail::BlockRow row = detail::RowOf(g, blocks, by + blocks.Count[1] * bz);
-        const T* rowLo = lo.data() + (by - by0) * nx;
-        const T* rowHi = hi.data() + (by - by0) * nx;
-        const double volumeRow =
-          cellVolume * static_cast<double>((row.J1 - row.J0) * (row.K1 - row.K0));
-        for (std::int64_t bx = 0; bx < blocks.Count[0]; ++bx)
-        {
-          const std::int64_t i0 = bx * edge;
-          const std::int64_t i1 = std::min(i0 + edge, nx - 1);
-          double a = static_cast<double>(rowLo[i0]), b = static_cast<double>(rowHi[i0]);
-          for (std::int64_t i = i0 + 1; i <= i1; ++i)
-          {
-            a = std::min(a, static_cast<double>(rowLo[i]));
-            b = std::max(b, static_cast<double>(rowHi[i]));
-          }
-          const std::size_t block =
-            static_cast<std::size_t>(bx + blocks.Count[0] * (by + blocks.Count[1] * bz));
-          const double bound = a <= b ? f.Maximum(a, b) : 0.0; // a > b: no finite scalar
-          blocks.Bound[block] = bound > 0.0 ? bound : 0.0;
-          weights[block] = blocks.Bound[block] * volumeRow * static_cast<double>(i1 - i0);
-        }
-      }
-    }
-  }
-  detail::FinishBlocks(blocks, weights);
-  return blocks;
-}
 
 namespace detail
 {
@@ -452,13 +311,13 @@ inline SamplingBlocks BuildRhoBlocks(const float* rho, const BlockGrid& g, int t
 
 /// BuildRhoBlocksOfRows from the scalars s at the vertices, rho = f(s) rounded to float
 /// computed row by row (DensityField's Computed layout: the same floats, so the same
-/// blocks bit for bit). With `checked`, the same pass also finds what
-/// DensityField::ClassifyInto<true, false> finds over every vertex (so the set-up evaluates
-/// the transfer function once a vertex, not twice): rho's least and largest float, the
-/// scalars' finite least and largest, and counts of non-finite scalars and of non-zero rho
-/// outside a normal float's range that are 0 exactly when there are none (a vertex on a
-/// boundary between block rows is counted again). Blocks built from non-finite scalars or
-/// such rho are not the field's: the caller discards them.
+/// blocks bit for bit). With `checked`, what the same pass found over every vertex, as
+/// DensityField::ClassifyInto<true, false> finds it (so the set-up evaluates the transfer
+/// function once a vertex, not twice): rho's least and largest float, the scalars' finite
+/// least and largest, and counts of non-finite scalars and of non-zero rho outside a normal
+/// float's range that are 0 exactly when there are none (a vertex on a boundary between
+/// block rows is counted again). Blocks built from non-finite scalars or such rho are not
+/// the field's: the caller discards them.
 template<class T>
 SamplingBlocks BuildComputedRhoBlocks(const T* s,
   const TransferFunction& f,
@@ -468,82 +327,47 @@ SamplingBlocks BuildComputedRhoBlocks(const T* s,
   DensityField::ClassifiedPass* checked = nullptr)
 {
   const std::int64_t nx = g.Dims[0], ny = g.Dims[1];
-  if (!checked)
-  {
-    return BuildRhoBlocksOfRows(
-      [s, &f, nx, ny](std::int64_t j, std::int64_t k, float* row)
-      {
-        const T* v = s + nx * (j + ny * k);
-        for (std::int64_t i = 0; i < nx; ++i)
-        {
-          row[i] = DensityField::RhoOf(f, v[i]);
-        }
-        return static_cast<const float*>(row);
-      },
-      g,
-      threads,
-      cellRows);
-  }
   // Each thread's figures, merged after the pass.
-  DensityField::ClassifiedPass none;
-  none.Low = std::numeric_limits<float>::infinity();
-  none.High = -none.Low;
-  none.ScalarLow = std::numeric_limits<double>::infinity();
-  none.ScalarHigh = -none.ScalarLow;
   std::vector<DensityField::ClassifiedPass> parts(
-    static_cast<std::size_t>(ResolveThreads(threads)), none);
+    static_cast<std::size_t>(ResolveThreads(threads)), DensityField::ClassifiedPass::None());
   SamplingBlocks blocks = BuildRhoBlocksOfRows(
     [s, &f, nx, ny, &parts](std::int64_t j, std::int64_t k, float* row)
     {
       // The row's figures in locals (the threads' parts share cache lines), then merged.
       const T* v = s + nx * (j + ny * k);
-      std::int64_t outOfRange = 0, nonFinite = 0;
-      float low = std::numeric_limits<float>::infinity(), high = -low;
-      double scalarLow = std::numeric_limits<double>::infinity(), scalarHigh = -scalarLow;
+      DensityField::ClassifiedPass r = DensityField::ClassifiedPass::None();
       for (std::int64_t i = 0; i < nx; ++i)
       {
         const double x = static_cast<double>(v[i]);
         if (std::isfinite(x))
         {
-          scalarLow = std::min(scalarLow, x);
-          scalarHigh = std::max(scalarHigh, x);
+          r.ScalarLow = std::min(r.ScalarLow, x);
+          r.ScalarHigh = std::max(r.ScalarHigh, x);
         }
         else
         {
-          ++nonFinite;
+          ++r.NonFinite;
         }
-        const double r = f(x);
-        if (r != 0.0 && !(r >= static_cast<double>(std::numeric_limits<float>::min()) &&
-                          r <= static_cast<double>(std::numeric_limits<float>::max())))
-        {
-          ++outOfRange;
-        }
-        const float value = static_cast<float>(r); // DensityField::RhoOf
+        const double rho = f(x);
+        r.OutOfRange += DensityField::OutOfFloatRange(rho) ? 1 : 0;
+        const float value = static_cast<float>(rho); // DensityField::RhoOf
         row[i] = value;
-        low = std::min(low, value);
-        high = std::max(high, value);
+        r.Low = std::min(r.Low, value);
+        r.High = std::max(r.High, value);
       }
-      DensityField::ClassifiedPass& p = parts[static_cast<std::size_t>(omp_get_thread_num())];
-      p.OutOfRange += outOfRange;
-      p.NonFinite += nonFinite;
-      p.Low = std::min(p.Low, low);
-      p.High = std::max(p.High, high);
-      p.ScalarLow = std::min(p.ScalarLow, scalarLow);
-      p.ScalarHigh = std::max(p.ScalarHigh, scalarHigh);
+      parts[static_cast<std::size_t>(omp_get_thread_num())].Merge(r);
       return static_cast<const float*>(row);
     },
     g,
     threads,
     cellRows);
-  *checked = none;
-  for (const DensityField::ClassifiedPass& p : parts)
+  if (checked)
   {
-    checked->OutOfRange += p.OutOfRange;
-    checked->NonFinite += p.NonFinite;
-    checked->Low = std::min(checked->Low, p.Low);
-    checked->High = std::max(checked->High, p.High);
-    checked->ScalarLow = std::min(checked->ScalarLow, p.ScalarLow);
-    checked->ScalarHigh = std::max(checked->ScalarHigh, p.ScalarHigh);
+    *checked = DensityField::ClassifiedPass::None();
+    for (const DensityField::ClassifiedPass& p : parts)
+    {
+      checked->Merge(p);
+    }
   }
   return blocks;
 }
@@ -560,79 +384,12 @@ struct BlockDrawResult
   double MassError = 0.0;
 };
 
-/// rho and the scalar at fractions (fx, fy, fz) of cell (i, j, k) of g: the trilinear
-/// interpolation of the transfer function's values at its corners (a non-finite scalar
-/// gives rho 0 and scalar 0 at its vertex, as the set-up's layouts do).
-template<class T>
-Evaluation PreviewEvaluate(const T* s,
-  const BlockGrid& g,
-  const TransferFunction& f,
-  const std::int64_t cell[3],
-  const double fraction[3])
-{
-  const std::int64_t nx = g.Dims[0], sy = nx, sz = nx * g.Dims[1];
-  const std::int64_t v = cell[0] + sy * cell[1] + sz * cell[2];
-  const std::int64_t ids[8] = {
-    v, v + 1, v + sy, v + 1 + sy, v + sz, v + 1 + sz, v + sy + sz, v + 1 + sy + sz
-  };
-  double w[8];
-  VoxelWeights(fraction[0], fraction[1], fraction[2], w);
-  Evaluation e;
-  double rho = 0.0, scalar = 0.0;
-  for (int n = 0; n < 8; ++n)
-  {
-    const double value = static_cast<double>(s[ids[n]]);
-    if (std::isfinite(value))
-    {
-      rho += w[n] * f(value);
-      scalar += w[n] * value;
-    }
-  }
-  e.Density = rho > 0.0 ? rho : 0.0;
-  e.Scalar = scalar;
-  return e;
-}
-
 /// A chunk of the preview's draws: its candidates and the accepted ones among them.
 struct BlockChunkDraws
 {
   std::vector<glm::dvec3> X;
   std::vector<Evaluation> E;
   std::uint64_t Candidates = 0;
-};
-
-/// The preview's candidates: rho and the scalar from the eight corners' scalars s through
-/// the transfer function f (PreviewEvaluate).
-template<class T>
-struct PreviewCorners
-{
-  const T* S;
-  const BlockGrid& G;
-  const TransferFunction& F;
-  /// Start loading cell's eight corners.
-  void Prefetch(const std::int64_t cell[3]) const
-  {
-    const std::int64_t sy = this->G.Dims[0], sz = this->G.Dims[0] * this->G.Dims[1];
-    const T* corner = this->S + cell[0] + sy * cell[1] + sz * cell[2];
-    PrefetchLine(corner);
-    PrefetchLine(corner + 1);
-    PrefetchLine(corner + sy);
-    PrefetchLine(corner + sy + 1);
-    PrefetchLine(corner + sz);
-    PrefetchLine(corner + sz + 1);
-    PrefetchLine(corner + sz + sy);
-    PrefetchLine(corner + sz + sy + 1);
-  }
-  /// Whether the candidate at fraction of cell is accepted (threshold < rho), with rho and
-  /// the scalar there in e.
-  bool Accept(const std::int64_t cell[3],
-    const double fraction[3],
-    double threshold,
-    Evaluation& e) const
-  {
-    e = PreviewEvaluate(this->S, this->G, this->F, cell, fraction);
-    return threshold < e.Density;
-  }
 };
 
 /// The full run's candidates: evaluated by the density itself (a RegularGridDensity's

@@ -318,7 +318,34 @@ struct DensityField
     std::int64_t NonFinite = 0;
     float Low = 0.0f, High = 0.0f;
     double ScalarLow = 0.0, ScalarHigh = 0.0;
+    /// Nothing seen yet: no count, empty ranges.
+    static ClassifiedPass None()
+    {
+      ClassifiedPass p;
+      p.Low = std::numeric_limits<float>::infinity();
+      p.High = -p.Low;
+      p.ScalarLow = std::numeric_limits<double>::infinity();
+      p.ScalarHigh = -p.ScalarLow;
+      return p;
+    }
+    /// Widened to take what `other` saw.
+    void Merge(const ClassifiedPass& other)
+    {
+      this->OutOfRange += other.OutOfRange;
+      this->NonFinite += other.NonFinite;
+      this->Low = std::min(this->Low, other.Low);
+      this->High = std::max(this->High, other.High);
+      this->ScalarLow = std::min(this->ScalarLow, other.ScalarLow);
+      this->ScalarHigh = std::max(this->ScalarHigh, other.ScalarHigh);
+    }
   };
+  /// rho non-zero and outside a normal float's range: the in-place float layouts cannot
+  /// hold it.
+  static bool OutOfFloatRange(double r)
+  {
+    return r != 0.0 && !(r >= static_cast<double>(std::numeric_limits<float>::min()) &&
+                         r <= static_cast<double>(std::numeric_limits<float>::max()));
+  }
   /// rho[i] = Function(scalars[i]) as floats, on `threads` threads; with Check the scalars'
   /// finiteness and range in the same pass (CheckFinite). Without Store nothing is written
   /// (rho unused): the pass only finds what the Computed layout needs to know.
@@ -346,8 +373,7 @@ struct DensityField
         }
       }
       const double r = this->Function(v);
-      if (r != 0.0 && !(r >= static_cast<double>(std::numeric_limits<float>::min()) &&
-                        r <= static_cast<double>(std::numeric_limits<float>::max())))
+      if (OutOfFloatRange(r))
       {
         ++outOfRange;
       }
@@ -405,8 +431,8 @@ struct DensityField
       if (!check) // as ClassifyInto<false, false> reports them
       {
         pass.NonFinite = 0;
-        pass.ScalarLow = std::numeric_limits<double>::infinity();
-        pass.ScalarHigh = -pass.ScalarLow;
+        pass.ScalarLow = ClassifiedPass::None().ScalarLow;
+        pass.ScalarHigh = ClassifiedPass::None().ScalarHigh;
       }
     }
     else

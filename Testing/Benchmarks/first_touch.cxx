@@ -196,15 +196,9 @@ int main(int argc, char** argv)
   std::vector<double> read, byNode, byLookup;
   for (int r = 0; r < rounds; ++r)
   {
+    double sum = 0.0; // a vectorised pass since stop 42 (benchmark_process::ReadPass)
+    read.push_back(benchmark_process::ReadPass(v, n, threads, sum));
     double t = Now();
-    double sum = 0.0;
-#pragma omp parallel for reduction(+ : sum) schedule(static) num_threads(threads)
-    for (std::int64_t i = 0; i < n; ++i)
-    {
-      sum += v[i];
-    }
-    read.push_back(Now() - t);
-    t = Now();
 #pragma omp parallel for schedule(static) num_threads(threads)
     for (std::int64_t i = 0; i < n; ++i)
     {

@@ -15,7 +15,7 @@
 // --edges: the block pass and draws with each block edge in turn, each round (0: the
 // preview's own, PreviewBlockEdge; the medians are the last one's).
 // Exit status 1 when a preview is not drawn or not refined into the full run.
-#include "BlockSampler.h"
+#include "PreviewBlocks.h"
 #include "benchmark_process.h"
 #include "vtkMetropolisPointSampler.h"
 #include "vtkParticleImageAccumulator.h"

@@ -4,7 +4,7 @@
 #ifndef BlockTestData_h
 #define BlockTestData_h
 
-#include "Core/BlockSampler.h"
+#include "Core/PreviewBlocks.h"
 #include "vtkMetropolisPointSampler.h"
 
 #include <vtkDataArray.h>

@@ -1,6 +1,6 @@
 // The preview (PreviewPoints): exact independent draws from rho without a set-up, for the
 // first picture of a large image volume.
-//  - Core (BlockSampler.h): every block's bound is at least rho at each of its vertices
+//  - Core (PreviewBlocks.h, BlockSampler.h): every block's bound is at least rho at each of its vertices
 //    and is the transfer function's supremum over its scalars; the draws' cell frequencies
 //    follow the exact trilinear masses (chi-square at 1e-5), their mean position within the
 //    cells is the exact one, the mass estimate lies within 4.5 standard errors of the exact
@@ -13,7 +13,7 @@
 #include "BlockTestData.h"
 #include "SamplerTestData.h"
 
-#include "Core/BlockSampler.h"
+#include "Core/PreviewBlocks.h"
 #include "CoreTestFields.h"
 #include "vtkMetropolisPointSampler.h"
 #include "vtkParticleImageAccumulator.h"
