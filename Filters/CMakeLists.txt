@@ -7,6 +7,8 @@ set(classes
 # The sampling core: plain C++ (GLM), no VTK types; tests and benchmarks use it directly.
 set(core_sources
   Core/AliasTable.cxx
+  Core/Avx512.cxx
+  Core/ClassifyRows.cxx
   Core/MetropolisRandom.cxx
   Core/RecycledMemory.cxx
   Core/RegularGridDensity.cxx
@@ -14,6 +16,8 @@ set(core_sources
   Core/TransferFunction.cxx)
 set(core_headers
   Core/AliasTable.h
+  Core/Avx512.h
+  Core/ClassifyRows.h
   Core/CellQuadrature.h
   Core/DensityField.h
   Core/ImagePlane.h
@@ -52,7 +56,10 @@ target_include_directories(MetropolisCore PUBLIC "$<BUILD_INTERFACE:${CMAKE_CURR
 target_link_libraries(MetropolisCore PUBLIC glm::glm OpenMP::OpenMP_CXX)
 set_target_properties(MetropolisCore PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if (CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  target_compile_options(MetropolisCore PRIVATE -Wall -Wextra)
+  # No contraction into fused multiply-adds: the AVX-512 kernels (TransferFunction.cxx's
+  # Evaluate) must give the plain path's doubles, which the baseline x86-64 computes with
+  # separate products and sums.
+  target_compile_options(MetropolisCore PRIVATE -Wall -Wextra -ffp-contract=off)
 endif ()
 # The sanitizer tests compile the same sources again with their own flags.
 set_property(GLOBAL PROPERTY METROPOLIS_CORE_SOURCES "${core_sources}")

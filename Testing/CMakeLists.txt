@@ -99,6 +99,10 @@ if (unit_tests)
     "OMP_NUM_THREADS=2;METROPOLIS_NO_AVX512=1")
   metropolis_gtest(TestRecycledMemory)
   metropolis_gtest(TestTransferFunction)
+  # The same doubles without AVX-512 (Evaluate's and ClassifyRow's plain paths).
+  add_test(NAME TestTransferFunctionPlain COMMAND TestTransferFunction)
+  set_tests_properties(TestTransferFunctionPlain PROPERTIES ENVIRONMENT
+    "OMP_NUM_THREADS=2;METROPOLIS_NO_AVX512=1")
   metropolis_gtest(TestReference)
   metropolis_gtest(TestEmissionAbsorption)
   metropolis_gtest(TestSampler VTK::RenderingCore)
@@ -137,7 +141,7 @@ if (unit_tests)
     add_executable(${name}Sanitized Cxx/${name}.cxx ${sanitized_core_sources})
     target_include_directories(${name}Sanitized PRIVATE "${PROJECT_SOURCE_DIR}/Filters" "${core_dir}")
     target_compile_options(${name}Sanitized PRIVATE -O1 -g -fno-omit-frame-pointer
-      -fsanitize=address,undefined -fno-sanitize-recover=all)
+      -fsanitize=address,undefined -fno-sanitize-recover=all -ffp-contract=off)
     target_link_options(${name}Sanitized PRIVATE -fsanitize=address,undefined)
     target_link_libraries(${name}Sanitized PRIVATE GTest::gtest_main glm::glm OpenMP::OpenMP_CXX
       VTK::CommonDataModel)

@@ -157,73 +157,138 @@ inline void FinishBlocks(SamplingBlocks& blocks, const LargeVector<double>& weig
   }
 }
 
-/// visit(r, row, scratch) for every row of blocks, on `threads` threads, each thread with
-/// its own Scratch(g.Dims[0]).
-template<class Scratch, class Visit>
-void ForEachBlockRow(const BlockGrid& g, const SamplingBlocks& blocks, int threads, Visit&& visit)
-{
-  const std::int64_t rows = blocks.Count[1] * blocks.Count[2];
-#pragma omp parallel num_threads(ResolveThreads(threads))
-  {
-    Scratch scratch(static_cast<std::size_t>(g.Dims[0]));
-#pragma omp for schedule(dynamic, 1)
-    for (std::int64_t r = 0; r < rows; ++r)
-    {
-      visit(r, RowOf(g, blocks, r), scratch);
-    }
-  }
-}
 } // namespace detail
 
 namespace detail
 {
-/// Per x index, over the vertex rows of a row of blocks: rho's largest value, and its sum
-/// with each vertex counted once per cell of the row's blocks in y and z sharing it.
+/// Per x index, over the vertex rows of each of a group of rows of blocks: rho's largest
+/// value, and its sum with each vertex counted once per cell of the row's blocks in y and z
+/// sharing it (Fold); with Words > 0 also every vertex row's RowPairBits, row (j, k) of the
+/// group's row q at Words x ((j - J0) + (BlockCells + 1) (k - K0)) of PairsOf(q).
 struct RhoColumns
 {
-  explicit RhoColumns(std::size_t n)
-    : Max(n)
-    , Sum(n)
-    , Row(n)
+  RhoColumns(std::int64_t rows, std::int64_t nx, std::int64_t words)
+    : Max(static_cast<std::size_t>(rows * nx))
+    , Sum(Max.size())
+    , Row(static_cast<std::size_t>(nx))
+    , Pairs(static_cast<std::size_t>(rows * (BlockCells + 1) * (BlockCells + 1) * words))
+    , Nx(nx)
+    , Words(words)
   {
   }
-  /// With Pairs sized (BlockCells + 1)^2 x Words, Gather also keeps every vertex row's
-  /// RowPairBits, row (j, k) at Words x ((j - J0) + (BlockCells + 1) (k - K0)).
-  std::vector<std::uint64_t> Pairs;
-  std::int64_t Words = 0;
-  /// rowAt(j, k, scratch) gives vertex row (j, k)'s nx values of rho (a pointer into the
-  /// stored floats, or scratch filled with them).
-  template<class RowAt>
-  void Gather(RowAt&& rowAt, const BlockGrid& g, const BlockRow& row)
+  void Reset(std::int64_t rows)
   {
-    const std::int64_t nx = g.Dims[0];
-    std::fill(this->Max.begin(), this->Max.end(), 0.0f);
-    std::fill(this->Sum.begin(), this->Sum.end(), 0.0);
-    for (std::int64_t k = row.K0; k <= row.K1; ++k)
-    {
-      const double wz = (k == row.K0 || k == row.K1) ? 1.0 : 2.0;
-      for (std::int64_t j = row.J0; j <= row.J1; ++j)
-      {
-        const double w = wz * ((j == row.J0 || j == row.J1) ? 1.0 : 2.0);
-        const float* v = rowAt(j, k, this->Row.data());
-        for (std::int64_t i = 0; i < nx; ++i)
-        {
-          this->Max[i] = std::max(this->Max[i], v[i]);
-          this->Sum[i] += w * static_cast<double>(v[i]);
-        }
-        if (!this->Pairs.empty())
-        {
-          RowPairBits(v,
-            nx,
-            this->Pairs.data() + this->Words * ((j - row.J0) + (BlockCells + 1) * (k - row.K0)));
-        }
-      }
-    }
+    std::fill(this->Max.begin(), this->Max.begin() + rows * this->Nx, 0.0f);
+    std::fill(this->Sum.begin(), this->Sum.begin() + rows * this->Nx, 0.0);
+  }
+  float* MaxOf(std::int64_t q) { return this->Max.data() + q * this->Nx; }
+  double* SumOf(std::int64_t q) { return this->Sum.data() + q * this->Nx; }
+  std::uint64_t* PairsOf(std::int64_t q)
+  {
+    return this->Pairs.data() + q * (BlockCells + 1) * (BlockCells + 1) * this->Words;
   }
   std::vector<float> Max;
   std::vector<double> Sum;
   std::vector<float> Row; ///< scratch for a computed row
+  std::vector<std::uint64_t> Pairs;
+  std::int64_t Nx, Words;
 };
+
+/// The tasks of a pass over the blocks' scalars in memory order, on `threads` threads: a
+/// task is a layer of blocks (bz) and a group of its consecutive block rows (by0 .. by1 - 1)
+/// whose scratch (rowBytes a block row) fits in about 256 KiB; task(bz, by0, by1, scratch)
+/// with each thread's scratch from make(group).
+template<class MakeScratch, class Task>
+void ForEachBlockTask(const SamplingBlocks& blocks,
+  std::int64_t rowBytes,
+  int threads,
+  MakeScratch&& make,
+  Task&& task)
+{
+  constexpr std::int64_t ScratchBytes = std::int64_t(256) << 10;
+  const std::int64_t group = std::max<std::int64_t>(
+    1, std::min<std::int64_t>(ScratchBytes / std::max<std::int64_t>(rowBytes, 1), blocks.Count[1]));
+  const std::int64_t groups = (blocks.Count[1] + group - 1) / group;
+  const std::int64_t tasks = groups * blocks.Count[2];
+#pragma omp parallel num_threads(ResolveThreads(threads))
+  {
+    auto scratch = make(group);
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t t = 0; t < tasks; ++t)
+    {
+      const std::int64_t bz = t / groups, by0 = (t % groups) * group;
+      task(bz, by0, std::min(by0 + group, blocks.Count[1]), scratch); // by1: past the last
+    }
+  }
+}
+
+/// Vertex row (j, k)'s values v into the group's row q (block row `row`): its largest
+/// values and weighted sums (FoldRhoRow), and its pair bits (a copy of `pairs` when given,
+/// else computed; returns where they are).
+inline const std::uint64_t* FoldIntoRow(RhoColumns& columns,
+  std::int64_t q,
+  const BlockRow& row,
+  std::int64_t j,
+  std::int64_t k,
+  const float* v,
+  const std::uint64_t* pairs)
+{
+  const double wz = (k == row.K0 || k == row.K1) ? 1.0 : 2.0;
+  const double w = wz * ((j == row.J0 || j == row.J1) ? 1.0 : 2.0);
+  FoldRhoRow(v, columns.Nx, w, columns.MaxOf(q), columns.SumOf(q));
+  if (columns.Words == 0)
+  {
+    return nullptr;
+  }
+  std::uint64_t* into =
+    columns.PairsOf(q) + columns.Words * ((j - row.J0) + (BlockCells + 1) * (k - row.K0));
+  if (pairs)
+  {
+    std::copy(pairs, pairs + columns.Words, into);
+  }
+  else
+  {
+    RowPairBits(v, columns.Nx, into);
+  }
+  return into;
+}
+
+/// One task of BuildRhoBlocksOfRows: the rows of blocks by0 .. by1 - 1 of layer bz, read
+/// plane after plane, each plane's vertex rows of the group in memory order: each vertex
+/// row is taken once (rowAt) and folded into the one or two block rows that hold it, each
+/// block row's rows in the order (k, then j) of one block row at a time.
+template<class RowAt>
+void FoldBlockTask(RowAt&& rowAt,
+  const BlockGrid& g,
+  const SamplingBlocks& blocks,
+  std::int64_t bz,
+  std::int64_t by0,
+  std::int64_t by1,
+  RhoColumns& columns)
+{
+  columns.Reset(by1 - by0);
+  const BlockRow first = RowOf(g, blocks, by0 + blocks.Count[1] * bz);
+  const std::int64_t j1 = std::min(by1 * BlockCells, g.Dims[1] - 1);
+  for (std::int64_t k = first.K0; k <= first.K1; ++k)
+  {
+    for (std::int64_t j = first.J0; j <= j1; ++j)
+    {
+      const float* v = rowAt(j, k, columns.Row.data());
+      const std::int64_t by = j / BlockCells;
+      const std::uint64_t* pairs = nullptr;
+      if (by < by1)
+      {
+        pairs = FoldIntoRow(
+          columns, by - by0, RowOf(g, blocks, by + blocks.Count[1] * bz), j, k, v, nullptr);
+      }
+      if (j % BlockCells == 0 && by > by0) // on the boundary with the block row before
+      {
+        FoldIntoRow(
+          columns, by - 1 - by0, RowOf(g, blocks, by - 1 + blocks.Count[1] * bz), j, k, v, pairs);
+      }
+    }
+  }
+}
 } // namespace detail
 
 /// The blocks of g's cells from rho's values at the vertices (rho[i + nx (j + ny k)], finite
@@ -232,9 +297,11 @@ struct RhoColumns
 /// integral of rho over its cells, the sum over its vertices of rho x (cells of the block
 /// sharing the vertex) x cell volume / 8 (each cell's mass is its volume times the mean of
 /// its corners). Mass is the blocks' masses summed in block order. rowAt(j, k, scratch)
-/// gives vertex row (j, k)'s values (RhoColumns::Gather). With `cellRows`, each row of
-/// blocks' vertex rows are also handed as RowPairBits (RowCellBits: the cells where rho > 0
-/// somewhere, from the same floats).
+/// gives vertex row (j, k)'s values, a pointer to them or to scratch (nx floats) filled
+/// with them; it is called once for each row of each layer of blocks (the planes between
+/// two layers twice), from `threads` threads. With `cellRows`, each row of blocks' vertex
+/// rows are also handed as RowPairBits (RowCellBits: the cells where rho > 0 somewhere,
+/// from the same floats).
 using RowCellBits =
   std::function<void(const detail::BlockRow& row, const std::uint64_t* pairs, std::int64_t words)>;
 template<class RowAt>
@@ -250,43 +317,51 @@ SamplingBlocks BuildRhoBlocksOfRows(RowAt&& rowAt,
     return blocks;
   }
   const std::int64_t nx = g.Dims[0];
+  const std::int64_t words = cellRows ? (nx + 63) / 64 : 0;
   LargeVector<double> weights(total, 0.0), masses(total, 0.0);
   const double cellVolume = g.Spacing.x * g.Spacing.y * g.Spacing.z;
-  detail::ForEachBlockRow<detail::RhoColumns>(g,
+  // FoldBlockTask's tasks: the scalars stream through once, the planes between layers
+  // twice, where a block row at a time would take each of 9 short pieces of 9 planes and
+  // the rows between block rows twice.
+  const std::int64_t rowBytes = nx * 12 + (BlockCells + 1) * (BlockCells + 1) * words * 8;
+  detail::ForEachBlockTask(
     blocks,
+    rowBytes,
     threads,
-    [&](std::int64_t r, const detail::BlockRow& row, detail::RhoColumns& columns)
+    [nx, words](std::int64_t group) { return detail::RhoColumns(group, nx, words); },
+    [&](std::int64_t bz, std::int64_t by0, std::int64_t by1, detail::RhoColumns& columns)
     {
-      if (cellRows && columns.Pairs.empty())
+      detail::FoldBlockTask(rowAt, g, blocks, bz, by0, by1, columns);
+      for (std::int64_t by = by0; by < by1; ++by)
       {
-        columns.Words = (nx + 63) / 64;
-        columns.Pairs.resize(
-          static_cast<std::size_t>((BlockCells + 1) * (BlockCells + 1) * columns.Words));
-      }
-      columns.Gather(rowAt, g, row);
-      if (cellRows)
-      {
-        (*cellRows)(row, columns.Pairs.data(), columns.Words);
-      }
-      const double volumeRow =
-        cellVolume * static_cast<double>((row.J1 - row.J0) * (row.K1 - row.K0));
-      for (std::int64_t bx = 0; bx < blocks.Count[0]; ++bx)
-      {
-        const std::int64_t i0 = bx * BlockCells;
-        const std::int64_t i1 = std::min(i0 + BlockCells, nx - 1);
-        float bound = columns.Max[i0];
-        double sum = columns.Sum[i0] + columns.Sum[i1];
-        for (std::int64_t i = i0 + 1; i < i1; ++i)
+        const std::int64_t r = by + blocks.Count[1] * bz;
+        const detail::BlockRow row = detail::RowOf(g, blocks, r);
+        if (cellRows)
         {
-          bound = std::max(bound, columns.Max[i]);
-          sum += 2.0 * columns.Sum[i];
+          (*cellRows)(row, columns.PairsOf(by - by0), words);
         }
-        bound = std::max(bound, columns.Max[i1]);
-        const std::size_t block = static_cast<std::size_t>(bx + blocks.Count[0] * r);
-        const double blockVolume = volumeRow * static_cast<double>(i1 - i0);
-        blocks.Bound[block] = static_cast<double>(bound);
-        weights[block] = blocks.Bound[block] * blockVolume;
-        masses[block] = sum * cellVolume / 8.0;
+        const float* max = columns.MaxOf(by - by0);
+        const double* sum = columns.SumOf(by - by0);
+        const double volumeRow =
+          cellVolume * static_cast<double>((row.J1 - row.J0) * (row.K1 - row.K0));
+        for (std::int64_t bx = 0; bx < blocks.Count[0]; ++bx)
+        {
+          const std::int64_t i0 = bx * BlockCells;
+          const std::int64_t i1 = std::min(i0 + BlockCells, nx - 1);
+          float bound = max[i0];
+          double blockSum = sum[i0] + sum[i1];
+          for (std::int64_t i = i0 + 1; i < i1; ++i)
+          {
+            bound = std::max(bound, max[i]);
+            blockSum += 2.0 * sum[i];
+          }
+          bound = std::max(bound, max[i1]);
+          const std::size_t block = static_cast<std::size_t>(bx + blocks.Count[0] * r);
+          const double blockVolume = volumeRow * static_cast<double>(i1 - i0);
+          blocks.Bound[block] = static_cast<double>(bound);
+          weights[block] = blocks.Bound[block] * blockVolume;
+          masses[block] = blockSum * cellVolume / 8.0;
+        }
       }
     });
   detail::FinishBlocks(blocks, weights);
@@ -328,34 +403,16 @@ SamplingBlocks BuildComputedRhoBlocks(const T* s,
 {
   const std::int64_t nx = g.Dims[0], ny = g.Dims[1];
   // Each thread's figures, merged after the pass.
-  std::vector<DensityField::ClassifiedPass> parts(
-    static_cast<std::size_t>(ResolveThreads(threads)), DensityField::ClassifiedPass::None());
+  std::vector<ThreadPass> parts(static_cast<std::size_t>(ResolveThreads(threads)));
   SamplingBlocks blocks = BuildRhoBlocksOfRows(
     [s, &f, nx, ny, &parts](std::int64_t j, std::int64_t k, float* row)
     {
-      // The row's figures in locals (the threads' parts share cache lines), then merged.
-      const T* v = s + nx * (j + ny * k);
-      DensityField::ClassifiedPass r = DensityField::ClassifiedPass::None();
-      for (std::int64_t i = 0; i < nx; ++i)
-      {
-        const double x = static_cast<double>(v[i]);
-        if (std::isfinite(x))
-        {
-          r.ScalarLow = std::min(r.ScalarLow, x);
-          r.ScalarHigh = std::max(r.ScalarHigh, x);
-        }
-        else
-        {
-          ++r.NonFinite;
-        }
-        const double rho = f(x);
-        r.OutOfRange += DensityField::OutOfFloatRange(rho) ? 1 : 0;
-        const float value = static_cast<float>(rho); // DensityField::RhoOf
-        row[i] = value;
-        r.Low = std::min(r.Low, value);
-        r.High = std::max(r.High, value);
-      }
-      parts[static_cast<std::size_t>(omp_get_thread_num())].Merge(r);
+      // DensityField::RhoOf's floats
+      ClassifyRow<true>(f,
+        s + nx * (j + ny * k),
+        nx,
+        row,
+        parts[static_cast<std::size_t>(omp_get_thread_num())].Pass);
       return static_cast<const float*>(row);
     },
     g,
@@ -364,9 +421,9 @@ SamplingBlocks BuildComputedRhoBlocks(const T* s,
   if (checked)
   {
     *checked = DensityField::ClassifiedPass::None();
-    for (const DensityField::ClassifiedPass& p : parts)
+    for (const ThreadPass& p : parts)
     {
-      checked->Merge(p);
+      checked->Merge(p.Pass);
     }
   }
   return blocks;
@@ -535,6 +592,23 @@ void DrawBlockChunk(const BlockGrid& g,
 
 namespace detail
 {
+/// How many chunks the next wave of DrawFromBlocks draws, for `left` points still to write:
+/// the chunks the blocks' expected acceptance (Mass / Weight, where Mass is known) says they
+/// take, and a quarter more, from 1 to `most`. Which chunks are drawn, and so the points,
+/// do not depend on it: a few points take one chunk, not `most` (16 on 4 threads).
+inline std::size_t WaveOf(const SamplingBlocks& blocks, std::uint64_t left, std::size_t most)
+{
+  const double p = blocks.Weight > 0.0 ? blocks.Mass / blocks.Weight : 0.0;
+  if (!(p > 0.0 && p <= 1.0))
+  {
+    return most;
+  }
+  const double chunks = 1.25 * static_cast<double>(left) / (p * static_cast<double>(BlockChunk));
+  return chunks >= static_cast<double>(most)
+           ? most
+           : std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(chunks)));
+}
+
 /// out(start[w] + i, ...) for the first take[w] points of chunks w < used, on team threads.
 template<class Out>
 void WriteChunks(const std::vector<BlockChunkDraws>& chunks,
@@ -584,12 +658,13 @@ BlockDrawResult DrawFromBlocks(const BlockGrid& g,
   const int team = ResolveThreads(threads);
   // Chunks in waves of a few per thread; each keeps its accepted points until they are
   // written in chunk order.
-  const std::size_t wave = static_cast<std::size_t>(4 * team);
-  std::vector<BlockChunkDraws> chunks(wave);
-  std::vector<std::uint64_t> start(wave), take(wave);
+  const std::size_t most = static_cast<std::size_t>(4 * team);
+  std::vector<BlockChunkDraws> chunks(most);
+  std::vector<std::uint64_t> start(most), take(most);
   std::uint64_t written = 0, chunk = 0, emptyRun = 0;
   while (written < n)
   {
+    const std::size_t wave = detail::WaveOf(blocks, n - written, most);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(team)
     for (std::int64_t w = 0; w < static_cast<std::int64_t>(wave); ++w)
     {

@@ -4,6 +4,7 @@
 #ifndef DensityField_h
 #define DensityField_h
 
+#include "ClassifyRows.h"
 #include "LargeAllocation.h"
 #include "PrefetchLine.h"
 #include "Threads.h"
@@ -309,42 +310,13 @@ struct DensityField
     return false;
   }
 
-  /// What one pass of ClassifyInto found: rho's non-zero values outside a normal float's
-  /// range, rho's least and largest float, and with Check the scalars' non-finite count
-  /// and finite least and largest.
-  struct ClassifiedPass
-  {
-    std::int64_t OutOfRange = 0;
-    std::int64_t NonFinite = 0;
-    float Low = 0.0f, High = 0.0f;
-    double ScalarLow = 0.0, ScalarHigh = 0.0;
-    /// Nothing seen yet: no count, empty ranges.
-    static ClassifiedPass None()
-    {
-      ClassifiedPass p;
-      p.Low = std::numeric_limits<float>::infinity();
-      p.High = -p.Low;
-      p.ScalarLow = std::numeric_limits<double>::infinity();
-      p.ScalarHigh = -p.ScalarLow;
-      return p;
-    }
-    /// Widened to take what `other` saw.
-    void Merge(const ClassifiedPass& other)
-    {
-      this->OutOfRange += other.OutOfRange;
-      this->NonFinite += other.NonFinite;
-      this->Low = std::min(this->Low, other.Low);
-      this->High = std::max(this->High, other.High);
-      this->ScalarLow = std::min(this->ScalarLow, other.ScalarLow);
-      this->ScalarHigh = std::max(this->ScalarHigh, other.ScalarHigh);
-    }
-  };
+  /// What one pass of ClassifyInto found (ClassifyRows.h).
+  using ClassifiedPass = metropolis::ClassifiedPass;
   /// rho non-zero and outside a normal float's range: the in-place float layouts cannot
   /// hold it.
   static bool OutOfFloatRange(double r)
   {
-    return r != 0.0 && !(r >= static_cast<double>(std::numeric_limits<float>::min()) &&
-                         r <= static_cast<double>(std::numeric_limits<float>::max()));
+    return metropolis::OutOfFloatRange(r);
   }
   /// rho[i] = Function(scalars[i]) as floats, on `threads` threads; with Check the scalars'
   /// finiteness and range in the same pass (CheckFinite). Without Store nothing is written
@@ -352,40 +324,29 @@ struct DensityField
   template<bool Check, bool Store, class T>
   ClassifiedPass ClassifyInto(const T* scalars, std::int64_t n, int threads, float* rho) const
   {
-    std::int64_t outOfRange = 0, nonFinite = 0;
-    float low = std::numeric_limits<float>::infinity(), high = -low;
-    double scalarLow = std::numeric_limits<double>::infinity(), scalarHigh = -scalarLow;
-#pragma omp parallel for schedule(static) num_threads(threads) reduction(+ : outOfRange, nonFinite) \
-  reduction(min : low, scalarLow) reduction(max : high, scalarHigh)
-    for (std::int64_t i = 0; i < n; ++i)
+    // Pieces of 4096 values (ClassifyRow), statically shared; each thread's figures merged.
+    constexpr std::int64_t piece = 4096;
+    const std::int64_t pieces = (n + piece - 1) / piece;
+    const int team = ResolveThreads(threads);
+    std::vector<ClassifiedPass> parts(static_cast<std::size_t>(team), ClassifiedPass::None());
+#pragma omp parallel num_threads(team)
     {
-      const double v = static_cast<double>(scalars[i]);
-      if (Check)
+      ClassifiedPass part = ClassifiedPass::None();
+      float scratch[Store ? 1 : piece];
+#pragma omp for schedule(static)
+      for (std::int64_t p = 0; p < pieces; ++p)
       {
-        if (std::isfinite(v))
-        {
-          scalarLow = std::min(scalarLow, v);
-          scalarHigh = std::max(scalarHigh, v);
-        }
-        else
-        {
-          ++nonFinite;
-        }
+        const std::int64_t first = p * piece, m = std::min(piece, n - first);
+        ClassifyRow<Check>(this->Function, scalars + first, m, Store ? rho + first : scratch, part);
       }
-      const double r = this->Function(v);
-      if (OutOfFloatRange(r))
-      {
-        ++outOfRange;
-      }
-      const float value = static_cast<float>(r);
-      if (Store)
-      {
-        rho[i] = value;
-      }
-      low = std::min(low, value);
-      high = std::max(high, value);
+      parts[static_cast<std::size_t>(omp_get_thread_num())] = part;
     }
-    return { outOfRange, nonFinite, low, high, scalarLow, scalarHigh };
+    ClassifiedPass found = ClassifiedPass::None();
+    for (const ClassifiedPass& part : parts)
+    {
+      found.Merge(part);
+    }
+    return found; // without Check, the scalars' figures are None()'s
   }
 
   /// Pre-classification of n scalars read in place (float, every one finite, or 8- or

@@ -1,5 +1,7 @@
 #include "MetropolisRandom.h"
 
+#include "Avx512.h"
+
 #include <cstdlib>
 #include <string>
 
@@ -132,10 +134,7 @@ using UniformsFunction = void (*)(std::uint64_t, std::uint64_t, std::size_t, dou
 UniformsFunction ChooseUniforms()
 {
 #ifdef METROPOLIS_SPLITMIX_AVX512
-  const char* off = std::getenv("METROPOLIS_NO_AVX512");
-  __builtin_cpu_init();
-  if (!(off && *off && std::string(off) != "0") && __builtin_cpu_supports("avx512f") &&
-      __builtin_cpu_supports("avx512dq"))
+  if (UseAvx512())
   {
     return &SplitMixUniformsAvx512;
   }

@@ -188,32 +188,23 @@ SamplingBlocks BuildPreviewBlocks(const T* s,
   }
   const std::int64_t nx = g.Dims[0];
   LargeVector<double> weights(total, 0.0);
-  // A task is a layer of blocks (bz) and a group of consecutive block rows in it whose
-  // ranges fit in about 256 KiB (FoldPreviewTask): the scalars stream through once (the
-  // planes and rows on a boundary twice), where a block row at a time would read 17 short
-  // pieces of 17 planes.
-  constexpr std::int64_t RangeBytes = std::int64_t(256) << 10;
-  const std::int64_t group = std::max<std::int64_t>(1,
-    std::min<std::int64_t>(
-      RangeBytes / (2 * nx * static_cast<std::int64_t>(sizeof(T))), blocks.Count[1]));
-  const std::int64_t groups = (blocks.Count[1] + group - 1) / group;
-  const std::int64_t tasks = groups * blocks.Count[2];
-#pragma omp parallel num_threads(ResolveThreads(threads))
-  {
-    detail::PreviewRanges<T> ranges(group, nx);
-#pragma omp for schedule(dynamic, 1)
-    for (std::int64_t t = 0; t < tasks; ++t)
+  // A task is a layer of blocks and a group of its block rows (ForEachBlockTask): the
+  // scalars stream through once (the planes and rows on a boundary twice), where a block
+  // row at a time would read 17 short pieces of 17 planes.
+  detail::ForEachBlockTask(
+    blocks,
+    2 * nx * static_cast<std::int64_t>(sizeof(T)),
+    threads,
+    [nx](std::int64_t group) { return detail::PreviewRanges<T>(group, nx); },
+    [&](std::int64_t bz, std::int64_t by0, std::int64_t by1, detail::PreviewRanges<T>& ranges)
     {
-      const std::int64_t bz = t / groups, by0 = (t % groups) * group;
-      const std::int64_t by1 = std::min(by0 + group, blocks.Count[1]); // past the last
       detail::FoldPreviewTask(s, g, edge, bz, by0, by1, ranges);
       for (std::int64_t by = by0; by < by1; ++by)
       {
         detail::BoundPreviewRow(
           g, f, by, bz, ranges.LoOf(by - by0), ranges.HiOf(by - by0), blocks, weights);
       }
-    }
-  }
+    });
   detail::FinishBlocks(blocks, weights);
   return blocks;
 }

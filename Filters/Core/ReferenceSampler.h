@@ -51,9 +51,9 @@ bool ChainStep(const Density& density,
   }
   else
   {
-    y = paper ? site()
-              : density.UniformPointInCell(
-                  tables.Cells[tables.CellsByVolume.Sample(rng)], rng, cursor);
+    y = paper
+          ? site()
+          : density.UniformPointInCell(tables.Cells[tables.CellsByVolume.Sample(rng)], rng, cursor);
   }
   Evaluation proposed;
   bool inside = density.Evaluate(y, cursor, proposed);

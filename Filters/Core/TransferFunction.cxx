@@ -1,8 +1,15 @@
 #include "TransferFunction.h"
 
+#include "Avx512.h"
+#include "ClassifyRows.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace metropolis
 {
@@ -84,7 +91,354 @@ void TransferFunction::Prepare()
     }
     this->ZeroAbove = this->Nodes[j].X;
   }
+  this->PrepareWide();
 }
+
+void TransferFunction::PrepareWide()
+{
+  WideConstants& w = this->Wide;
+  w = WideConstants();
+  const std::size_t n = this->Nodes.size();
+  w.Usable = n >= 1 && n <= WideNodes &&
+             std::none_of(this->Xs.begin(), this->Xs.end(), [](double x) { return std::isnan(x); });
+  if (!w.Usable)
+  {
+    return;
+  }
+  w.Nodes = static_cast<int>(n);
+  std::copy(this->Xs.begin(), this->Xs.end(), w.Xs);
+  for (std::size_t k = 0; k + 1 < n; ++k)
+  {
+    const Segment& g = this->Segments[k];
+    w.X0[k] = g.X0;
+    w.Width[k] = g.Width;
+    w.Midpoint[k] = g.Midpoint;
+    w.Rest[k] = g.Rest;
+    w.Y0[k] = g.Y0;
+    w.Y1[k] = g.Y1;
+    const auto bit = static_cast<std::uint16_t>(1u << k);
+    w.Step |= g.Kind == SegmentKind::Step ? bit : 0;
+    w.Line |= g.Kind == SegmentKind::Line ? bit : 0;
+    w.Curve |= g.Kind == SegmentKind::Curve ? bit : 0;
+    w.Half |= g.HalfMidpoint ? bit : 0;
+  }
+  w.ZeroBelow = this->ZeroBelow;
+  w.ZeroAbove = this->ZeroAbove;
+  w.Below = this->Clamping ? this->Nodes[0].Y : 0.0;
+  w.Above = this->Clamping ? this->Nodes[n - 1].Y : 0.0;
+}
+
+namespace
+{
+#if defined(__GNUC__) && defined(__x86_64__)
+#define METROPOLIS_TRANSFER_AVX512 1
+// (GCC 12 warns that _mm512_undefined_*'s deliberately unset value, which the intrinsics
+// pass for lanes that no mask leaves unset, may be used: none is.)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+/// Entry `segment` of each lane from a table of 16 in two registers.
+__attribute__((target("avx512f,avx512dq"))) inline __m512d At(const __m512d* t, __m512i segment)
+{
+  return _mm512_permutex2var_pd(t[0], segment, t[1]);
+}
+
+/// Value's constants in registers (WideConstants): the segments' in two registers of 8.
+struct WideTables
+{
+  __m512d ZeroBelow, ZeroAbove, Below, Above;
+  __m512d X0[2], Width[2], Midpoint[2], Rest[2], Y0[2], Y1[2];
+  __m512i Step, Line, Curve, Half, Nodes, LastSegment;
+  const double* Xs;
+  int Count;
+};
+
+__attribute__((target("avx512f,avx512dq"), always_inline)) inline void Pair(const double* t,
+  __m512d* into)
+{
+  into[0] = _mm512_loadu_pd(t);
+  into[1] = _mm512_loadu_pd(t + 8);
+}
+
+__attribute__((target("avx512f,avx512dq"), always_inline)) inline WideTables TablesOf(
+  const TransferFunction::WideConstants& w)
+{
+  WideTables t;
+  t.ZeroBelow = _mm512_set1_pd(w.ZeroBelow);
+  t.ZeroAbove = _mm512_set1_pd(w.ZeroAbove);
+  t.Below = _mm512_set1_pd(w.Below);
+  t.Above = _mm512_set1_pd(w.Above);
+  Pair(w.X0, t.X0);
+  Pair(w.Width, t.Width);
+  Pair(w.Midpoint, t.Midpoint);
+  Pair(w.Rest, t.Rest);
+  Pair(w.Y0, t.Y0);
+  Pair(w.Y1, t.Y1);
+  t.Step = _mm512_set1_epi64(w.Step);
+  t.Line = _mm512_set1_epi64(w.Line);
+  t.Curve = _mm512_set1_epi64(w.Curve);
+  t.Half = _mm512_set1_epi64(w.Half);
+  t.Nodes = _mm512_set1_epi64(w.Nodes);
+  t.LastSegment = _mm512_set1_epi64(std::max(w.Nodes - 2, 0));
+  t.Xs = w.Xs;
+  t.Count = w.Nodes;
+  return t;
+}
+
+/// Value at eight x; `curve` gets the lanes on a Hermite curve (their values unset, for the
+/// caller). Each operation is Value's, in its order, on the lanes Value would take it on
+/// (this file is compiled with -ffp-contract=off: no product and sum is fused).
+__attribute__((target("avx512f,avx512dq"), always_inline)) inline __m512d Values8(
+  const WideTables& t,
+  __m512d v,
+  __mmask8& curve)
+{
+  const __m512d half = _mm512_set1_pd(0.5), zero = _mm512_setzero_pd();
+  const __m512i ones = _mm512_set1_epi64(1);
+  // x <= ZeroBelow or x > ZeroAbove: +0 (NaN bounds: never).
+  const __mmask8 background =
+    _mm512_cmp_pd_mask(v, t.ZeroBelow, _CMP_LE_OQ) | _mm512_cmp_pd_mask(v, t.ZeroAbove, _CMP_GT_OQ);
+  curve = 0;
+  if (background == 0xff) // the transparent background most volumes are mostly made of
+  {
+    return zero;
+  }
+  // idx = the nodes with X < x (a NaN x counts none).
+  __m512i idx = _mm512_setzero_si512();
+  for (int k = 0; k < t.Count; ++k)
+  {
+    const __mmask8 less = _mm512_cmp_pd_mask(_mm512_set1_pd(t.Xs[k]), v, _CMP_LT_OQ);
+    idx = _mm512_mask_add_epi64(idx, less, idx, ones);
+  }
+  const __mmask8 past = _mm512_cmpge_epi64_mask(idx, t.Nodes) & ~background;
+  const __mmask8 before = _mm512_cmpeq_epi64_mask(idx, _mm512_setzero_si512()) & ~background;
+  __m512d r = _mm512_mask_mov_pd(zero, past, t.Above);
+  r = _mm512_mask_mov_pd(r, before, t.Below);
+  // The lanes inside a segment: its kind's bit, as Value's Kinds (Zero: no bit, +0).
+  const __m512i segment = _mm512_max_epi64(
+    _mm512_min_epi64(_mm512_sub_epi64(idx, ones), t.LastSegment), _mm512_setzero_si512());
+  const __mmask8 inside = static_cast<__mmask8>(~(background | past | before));
+  const __m512i bit = _mm512_sllv_epi64(ones, segment);
+  const __mmask8 step = _mm512_mask_test_epi64_mask(inside, t.Step, bit);
+  const __mmask8 line = _mm512_mask_test_epi64_mask(inside, t.Line, bit);
+  curve = _mm512_mask_test_epi64_mask(inside, t.Curve, bit);
+  if (step | line)
+  {
+    const __m512d m = At(t.Midpoint, segment);
+    __m512d s = _mm512_div_pd(_mm512_sub_pd(v, At(t.X0, segment)), At(t.Width, segment));
+    // Not a midpoint of 0.5, or s subnormal: the remap.
+    const __mmask8 whole = _mm512_mask_test_epi64_mask(step | line, t.Half, bit);
+    const __mmask8 remap =
+      static_cast<__mmask8>((step | line) & ~whole) |
+      (_mm512_mask_cmp_pd_mask(step | line, s, _mm512_set1_pd(0x1p-1021), _CMP_LT_OQ) &
+        _mm512_cmp_pd_mask(s, zero, _CMP_NEQ_UQ));
+    if (remap)
+    {
+      const __mmask8 first = _mm512_mask_cmp_pd_mask(remap, s, m, _CMP_LT_OQ);
+      const __m512d low = _mm512_div_pd(_mm512_mul_pd(half, s), m);
+      const __m512d high = _mm512_add_pd(
+        half, _mm512_div_pd(_mm512_mul_pd(half, _mm512_sub_pd(s, m)), At(t.Rest, segment)));
+      s = _mm512_mask_mov_pd(s, first, low);
+      s = _mm512_mask_mov_pd(s, static_cast<__mmask8>(remap & ~first), high);
+    }
+    const __m512d a = At(t.Y0, segment), b = At(t.Y1, segment);
+    const __mmask8 toFirst = _mm512_mask_cmp_pd_mask(step, s, half, _CMP_LT_OQ);
+    r = _mm512_mask_mov_pd(r, step, b);
+    r = _mm512_mask_mov_pd(r, toFirst, a);
+    r = _mm512_mask_mov_pd(r,
+      line,
+      _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(_mm512_set1_pd(1.0), s), a), _mm512_mul_pd(s, b)));
+  }
+  return r;
+}
+
+/// The lanes Values8 leaves to one at a time: those on a curve, then every lane's
+/// extinction where the function has one (TransferFunction::FinishLanes).
+using FinishLanes = void (*)(const TransferFunction&, const double*, double*, unsigned);
+
+/// Evaluate for x[0..n), n a multiple of 8, eight at a time.
+__attribute__((target("avx512f,avx512dq"))) void ValuesAvx512(const TransferFunction& f,
+  const TransferFunction::WideConstants& w,
+  FinishLanes finish,
+  bool extinction,
+  const double* x,
+  std::size_t n,
+  double* y)
+{
+  const WideTables t = TablesOf(w);
+  for (std::size_t i = 0; i < n; i += 8)
+  {
+    __mmask8 curve;
+    _mm512_storeu_pd(y + i, Values8(t, _mm512_loadu_pd(x + i), curve));
+    if (curve || extinction)
+    {
+      finish(f, x + i, y + i, curve);
+    }
+  }
+}
+
+/// Eight scalars of type T as doubles (exactly).
+__attribute__((target("avx512f,avx512dq"), always_inline)) inline __m512d Load8(const float* x)
+{
+  return _mm512_cvtps_pd(_mm256_loadu_ps(x));
+}
+__attribute__((target("avx512f,avx512dq"), always_inline)) inline __m512d Load8(const double* x)
+{
+  return _mm512_loadu_pd(x);
+}
+
+/// ClassifyRow (ClassifyRows.h) eight at a time: the values as ValuesAvx512 finds them, then
+/// the figures lane by lane with the comparisons of ClassifyOne: vminpd(a, b) is a < b ? a
+/// : b and vmaxpd(a, b) is a > b ? a : b, which are std::min(b, a) and std::max(b, a); the
+/// conversion to float rounds as static_cast does (the current rounding mode). The lanes'
+/// figures are merged at the end in lane order; the rest (n mod 8) one at a time.
+template<class T>
+__attribute__((target("avx512f,avx512dq"))) void ClassifyAvx512(const TransferFunction& f,
+  const TransferFunction::WideConstants& w,
+  FinishLanes finish,
+  bool extinction,
+  const T* x,
+  std::int64_t n,
+  float* rho,
+  bool check,
+  ClassifiedPass& found)
+{
+  const WideTables t = TablesOf(w);
+  const double inf = std::numeric_limits<double>::infinity();
+  const float infF = std::numeric_limits<float>::infinity();
+  const __m512d infinity = _mm512_set1_pd(inf), zero = _mm512_setzero_pd();
+  const __m512d floatMin = _mm512_set1_pd(static_cast<double>(std::numeric_limits<float>::min()));
+  const __m512d floatMax = _mm512_set1_pd(static_cast<double>(std::numeric_limits<float>::max()));
+  __m512d scalarLow = _mm512_set1_pd(inf), scalarHigh = _mm512_set1_pd(-inf);
+  __m256 low = _mm256_set1_ps(infF), high = _mm256_set1_ps(-infF);
+  std::int64_t nonFinite = 0, outOfRange = 0;
+  std::int64_t i = 0;
+  for (; i + 8 <= n; i += 8)
+  {
+    const __m512d v = Load8(x + i);
+    if (check)
+    {
+      const __mmask8 finite = _mm512_cmp_pd_mask(_mm512_abs_pd(v), infinity, _CMP_LT_OQ);
+      nonFinite += 8 - __builtin_popcount(finite);
+      scalarLow = _mm512_mask_min_pd(scalarLow, finite, v, scalarLow);
+      scalarHigh = _mm512_mask_max_pd(scalarHigh, finite, v, scalarHigh);
+    }
+    __mmask8 curve;
+    __m512d r = Values8(t, v, curve);
+    if (curve || extinction)
+    {
+      alignas(64) double xs[8], ys[8];
+      _mm512_store_pd(xs, v);
+      _mm512_store_pd(ys, r);
+      finish(f, xs, ys, curve);
+      r = _mm512_load_pd(ys);
+    }
+    const __mmask8 inRange =
+      _mm512_cmp_pd_mask(r, floatMin, _CMP_GE_OQ) & _mm512_cmp_pd_mask(r, floatMax, _CMP_LE_OQ);
+    const __mmask8 nonZero = _mm512_cmp_pd_mask(r, zero, _CMP_NEQ_UQ);
+    outOfRange += __builtin_popcount(static_cast<unsigned>(nonZero & ~inRange) & 0xffu);
+    const __m256 stored = _mm512_cvtpd_ps(r);
+    _mm256_storeu_ps(rho + i, stored);
+    low = _mm256_min_ps(stored, low);
+    high = _mm256_max_ps(stored, high);
+  }
+  alignas(64) double sl[8], sh[8];
+  alignas(32) float fl[8], fh[8];
+  _mm512_store_pd(sl, scalarLow);
+  _mm512_store_pd(sh, scalarHigh);
+  _mm256_store_ps(fl, low);
+  _mm256_store_ps(fh, high);
+  ClassifiedPass r = found;
+  r.NonFinite += nonFinite;
+  r.OutOfRange += outOfRange;
+  for (int q = 0; q < 8; ++q)
+  {
+    r.Low = std::min(r.Low, fl[q]);
+    r.High = std::max(r.High, fh[q]);
+    if (check)
+    {
+      r.ScalarLow = std::min(r.ScalarLow, sl[q]);
+      r.ScalarHigh = std::max(r.ScalarHigh, sh[q]);
+    }
+  }
+  for (; i < n; ++i)
+  {
+    const double v = static_cast<double>(x[i]);
+    rho[i] = detail::ClassifyOne(v, f(v), check, r);
+  }
+  found = r;
+}
+#pragma GCC diagnostic pop
+#endif
+} // namespace
+
+bool TransferFunction::EvaluatesWide() const
+{
+#ifdef METROPOLIS_TRANSFER_AVX512
+  return this->Wide.Usable && !this->Constant && UseAvx512();
+#else
+  return false;
+#endif
+}
+
+void TransferFunction::FinishLanes(const TransferFunction& f,
+  const double* x,
+  double* y,
+  unsigned curve)
+{
+  for (; curve != 0; curve &= curve - 1)
+  {
+    const int q = __builtin_ctz(curve);
+    y[q] = f.Value(x[q]);
+  }
+  if (f.UnitDistance > 0.0)
+  {
+    for (int q = 0; q < 8; ++q)
+    {
+      y[q] = f.ExtinctionOf(y[q]);
+    }
+  }
+}
+
+void TransferFunction::Evaluate(const double* x, std::size_t n, double* y) const
+{
+  std::size_t done = 0;
+#ifdef METROPOLIS_TRANSFER_AVX512
+  if (this->EvaluatesWide())
+  {
+    done = n / 8 * 8;
+    ValuesAvx512(*this, this->Wide, &FinishLanes, this->UnitDistance > 0.0, x, done, y);
+  }
+#endif
+  for (std::size_t i = done; i < n; ++i)
+  {
+    y[i] = (*this)(x[i]);
+  }
+}
+
+template<class T>
+void TransferFunction::ClassifyWide(const T* x,
+  std::int64_t n,
+  float* rho,
+  bool check,
+  ClassifiedPass& found) const
+{
+#ifdef METROPOLIS_TRANSFER_AVX512
+  ClassifyAvx512(
+    *this, this->Wide, &FinishLanes, this->UnitDistance > 0.0, x, n, rho, check, found);
+#else
+  (void)x, (void)n, (void)rho, (void)check, (void)found;
+#endif
+}
+template void TransferFunction::ClassifyWide(const float*,
+  std::int64_t,
+  float*,
+  bool,
+  ClassifiedPass&) const;
+template void TransferFunction::ClassifyWide(const double*,
+  std::int64_t,
+  float*,
+  bool,
+  ClassifiedPass&) const;
 
 TransferFunction TransferFunction::Ramp(double lo, double hi)
 {

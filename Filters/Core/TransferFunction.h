@@ -8,11 +8,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 #include <vector>
 
 namespace metropolis
 {
+
+struct ClassifiedPass; // ClassifyRows.h
 
 struct TransferFunctionNode
 {
@@ -57,6 +60,24 @@ public:
     const double v = this->Value(x);
     return this->UnitDistance > 0.0 ? this->ExtinctionOf(v) : v;
   }
+
+  /// y[i] = (*this)(x[i]) for i < n, the same doubles bit for bit. Eight at a time with
+  /// AVX-512 (UseAvx512) for functions of at most WideNodes nodes, not NaN: the nodes
+  /// counted below x, the segment's constants permuted from registers, then the same
+  /// operations as Value lane by lane (compiled without contraction into fused
+  /// multiply-adds). Lanes on a Hermite curve, and the extinction's logarithm, are computed
+  /// one at a time; so is everything on the plain path.
+  void Evaluate(const double* x, std::size_t n, double* y) const;
+  /// ClassifyRow's work (ClassifyRows.h) for float or double scalars, where EvaluatesWide():
+  /// Evaluate's values and the figures in one pass, eight at a time.
+  /// (Defined for T float and double.)
+  template<class T>
+  void ClassifyWide(const T* x, std::int64_t n, float* rho, bool check, ClassifiedPass& found)
+    const;
+  /// The most nodes Evaluate takes eight at a time (two registers of segments).
+  static constexpr std::size_t WideNodes = 17;
+  /// Whether Evaluate takes this function eight at a time on this processor.
+  bool EvaluatesWide() const;
 
   /// The supremum of the function over [lo, hi]. Every segment of a piecewise
   /// function is monotone between its two node values, so the supremum is at an
@@ -183,8 +204,12 @@ private:
     SegmentKind Kind;
     bool HalfMidpoint; ///< Midpoint == 0.5
   };
-  /// Xs and Segments from Nodes (sorted).
+  /// Xs and Segments from Nodes (sorted); Wide from them.
   void Prepare();
+  void PrepareWide();
+  /// What the vector path leaves to one lane at a time, for eight lanes x, y: Value on the
+  /// lanes of `curve` (a Hermite curve), then the extinction of all eight if there is one.
+  static void FinishLanes(const TransferFunction& f, const double* x, double* y, unsigned curve);
   /// Value's Hermite curve on segment g at parameter s (after the midpoint).
   static double Curve(const Segment& g, double s);
   double ExtinctionOf(double alpha) const
@@ -206,6 +231,23 @@ private:
   double UnitDistance = 0.0; ///< > 0: values are opacities, turned into extinction
   double MaximumOpacity = 1.0;
   bool Linear = false; ///< sigma = alpha / u (LinearExtinction)
+
+public:
+  /// Value's constants as Evaluate's vector path reads them (PrepareWide): the segments'
+  /// in arrays of 16 (unused entries 0) and their kinds as bit masks.
+  struct WideConstants
+  {
+    bool Usable = false; ///< 1 to WideNodes nodes, none NaN, not Constant
+    int Nodes = 0;
+    double Xs[WideNodes] = {};
+    double X0[16] = {}, Width[16] = {}, Midpoint[16] = {}, Rest[16] = {}, Y0[16] = {}, Y1[16] = {};
+    std::uint16_t Step = 0, Line = 0, Curve = 0, Half = 0; ///< bit k: segment k's kind
+    double ZeroBelow = 0.0, ZeroAbove = 0.0;
+    double Below = 0.0, Above = 0.0; ///< the value below the first node, above the last
+  };
+
+private:
+  WideConstants Wide;
 };
 
 } // namespace metropolis

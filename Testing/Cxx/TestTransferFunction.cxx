@@ -2,6 +2,8 @@
 // values, and the same doubles as its formula written out node by node, which the fast
 // lookup (the nodes' contiguous abscissae, the +0 background's bounds, the identity remap
 // of a midpoint of 0.5) must give bit for bit: the reference outputs depend on them.
+#include "Core/Avx512.h"
+#include "Core/ClassifyRows.h"
 #include "Core/MetropolisRandom.h"
 #include "Core/TransferFunction.h"
 
@@ -12,8 +14,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <string>
 #include <vector>
 
 using namespace metropolis;
@@ -275,4 +281,235 @@ TEST(TransferFunction, BackgroundBoundsFollowTheEdges)
   EXPECT_EQ(hump(1.5), 0.5);
   EXPECT_EQ(hump(2.5), 0.0);
   EXPECT_EQ(hump(-1.0), 0.0);
+}
+
+namespace
+{
+/// Random functions as SameDoublesAsTheNodeByNodeFormula draws them, with up to `most`
+/// nodes: repeated abscissae, +0, -0 and positive values, midpoints of 0.5 and others, and
+/// every kind of segment (steps, lines, Hermite curves).
+TransferFunction RandomFunction(RandomStream& rng, int most, bool clamping)
+{
+  const double sharpnesses[] = { 0.0, 0.005, 0.01, 0.5, 0.99, 0.995, 1.0 };
+  const int count = 1 + static_cast<int>(rng.Below(static_cast<std::uint64_t>(most)));
+  std::vector<TransferFunctionNode> nodes;
+  for (int i = 0; i < count; ++i)
+  {
+    const double x =
+      rng.Uniform() < 0.15 ? static_cast<double>(rng.Below(4)) : 10.0 * rng.Uniform() - 5.0;
+    const double u = rng.Uniform();
+    const double y = u < 0.3 ? 0.0 : (u < 0.35 ? -0.0 : rng.Uniform());
+    const double mid = rng.Uniform() < 0.5 ? 0.5 : rng.Uniform();
+    nodes.push_back({ x, y, mid, sharpnesses[rng.Below(7)] });
+  }
+  return TransferFunction(nodes, clamping);
+}
+
+/// Abscissae for f: the special values, each node, its neighbours, and uniform ones, in a
+/// random order and a count that is no multiple of 8 (so the vector path's rest is used).
+std::vector<double> Abscissae(RandomStream& rng, const TransferFunction& f)
+{
+  const double inf = std::numeric_limits<double>::infinity();
+  std::vector<double> xs = { inf, -inf, std::nan(""), 0.0, -0.0 };
+  for (const TransferFunctionNode& node : f.GetNodes())
+  {
+    xs.push_back(node.X);
+    xs.push_back(std::nextafter(node.X, inf));
+    xs.push_back(std::nextafter(node.X, -inf));
+  }
+  while (xs.size() < 203)
+  {
+    xs.push_back(12.0 * rng.Uniform() - 6.0);
+  }
+  for (std::size_t i = xs.size() - 1; i > 0; --i)
+  {
+    std::swap(xs[i], xs[static_cast<std::size_t>(rng.Below(i + 1))]);
+  }
+  return xs;
+}
+
+::testing::AssertionResult EvaluatesAsOneAtATime(const TransferFunction& f,
+  const std::vector<double>& xs)
+{
+  std::vector<double> ys(xs.size());
+  f.Evaluate(xs.data(), xs.size(), ys.data());
+  for (std::size_t i = 0; i < xs.size(); ++i)
+  {
+    if (!SameBits(ys[i], f(xs[i])))
+    {
+      return ::testing::AssertionFailure()
+             << "x " << std::hexfloat << xs[i] << " (entry " << i << "): " << ys[i] << " against "
+             << f(xs[i]) << " (" << f.GetNodes().size() << " nodes, wide " << f.EvaluatesWide()
+             << ")";
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
+bool PlainPathAsked()
+{
+  const char* off = std::getenv("METROPOLIS_NO_AVX512");
+  return off && std::string(off) == "1";
+}
+} // namespace
+
+// Evaluate gives operator()'s doubles bit for bit, eight at a time where the processor has
+// AVX-512 (this VM's and CI's) and the function at most WideNodes nodes, else one at a time:
+// random functions of 1 to 20 nodes, clamped or not, read as densities, opacities turned
+// into extinction and linear extinction; rows all in the +0 background; s subnormal.
+TEST(TransferFunction, EvaluateIsOperatorLaneByLane)
+{
+  std::printf("Evaluate: %s\n",
+    TransferFunction::Ramp(0.0, 1.0).EvaluatesWide() ? "AVX-512, eight at a time"
+                                                     : "one at a time");
+  RandomStream rng(31);
+  int wide = 0;
+  for (int trial = 0; trial < 3000; ++trial)
+  {
+    const TransferFunction f = RandomFunction(rng, 20, trial % 2 == 0);
+    const std::vector<double> xs = Abscissae(rng, f);
+    const bool usable = f.GetNodes().size() <= TransferFunction::WideNodes;
+    EXPECT_EQ(f.EvaluatesWide(), usable && UseAvx512()) << "trial " << trial;
+    wide += f.EvaluatesWide() ? 1 : 0;
+    ASSERT_TRUE(EvaluatesAsOneAtATime(f, xs)) << "trial " << trial;
+    ASSERT_TRUE(EvaluatesAsOneAtATime(TransferFunction::Extinction(f, 0.7, 0.999), xs))
+      << "trial " << trial;
+    ASSERT_TRUE(EvaluatesAsOneAtATime(TransferFunction::LinearExtinction(f, 0.7), xs))
+      << "trial " << trial;
+  }
+  if (PlainPathAsked())
+  {
+    EXPECT_EQ(wide, 0); // TestTransferFunctionPlain: the plain path
+  }
+  // The constant (a degenerate ramp) and a row all in the background, then one lane out.
+  const TransferFunction constant = TransferFunction::Ramp(2.0, 2.0);
+  EXPECT_FALSE(constant.EvaluatesWide());
+  EXPECT_TRUE(EvaluatesAsOneAtATime(constant, { 1.0, 2.0, 3.0, std::nan("") }));
+  const TransferFunction funnel(
+    { { 0.0, 0.0, 0.5, 0.0 }, { 0.2, 0.0, 0.5, 0.0 }, { 0.32, 1.0, 0.5, 0.0 } }, true);
+  std::vector<double> background(64, 0.1);
+  EXPECT_TRUE(EvaluatesAsOneAtATime(funnel, background));
+  background[37] = 0.25;
+  EXPECT_TRUE(EvaluatesAsOneAtATime(funnel, background));
+  std::vector<double> y(64);
+  funnel.Evaluate(background.data(), background.size(), y.data());
+  EXPECT_EQ(y[37], funnel(0.25));
+  EXPECT_GT(y[37], 0.0);
+  // s subnormal (the identity remap's exception) for a line, a step and a curve.
+  for (double sharp : { 0.0, 1.0, 0.5 })
+  {
+    for (double mid : { 0.5, 0.4 })
+    {
+      const TransferFunction ramp({ { 0.0, 0.0, mid, sharp }, { 1e300, 1.0, 0.5, 0.0 } }, true);
+      std::vector<double> xs;
+      for (int k = 1; k <= 64; ++k)
+      {
+        xs.push_back(k * 1e-20);
+      }
+      xs.push_back(0x1p-1021 * 1e300);
+      EXPECT_TRUE(EvaluatesAsOneAtATime(ramp, xs));
+    }
+  }
+}
+
+namespace
+{
+template<class T>
+::testing::AssertionResult ClassifiesAsOneAtATime(const TransferFunction& f,
+  const std::vector<T>& x,
+  std::int64_t n)
+{
+  for (bool check : { true, false })
+  {
+    std::vector<float> got(static_cast<std::size_t>(n)), expected(got.size());
+    ClassifiedPass a = ClassifiedPass::None(), b = ClassifiedPass::None();
+    if (check)
+    {
+      ClassifyRow<true>(f, x.data(), n, got.data(), a);
+      detail::ClassifyRowScalar<true>(f, x.data(), n, expected.data(), b);
+    }
+    else
+    {
+      ClassifyRow<false>(f, x.data(), n, got.data(), a);
+      detail::ClassifyRowScalar<false>(f, x.data(), n, expected.data(), b);
+    }
+    if (std::memcmp(got.data(), expected.data(), got.size() * sizeof(float)) != 0)
+    {
+      return ::testing::AssertionFailure() << "floats differ, n " << n << ", check " << check;
+    }
+    // Equal figures (-0 and +0 alike: the lanes are merged in another order).
+    if (a.OutOfRange != b.OutOfRange || a.NonFinite != b.NonFinite || !(a.Low == b.Low) ||
+        !(a.High == b.High) || !(a.ScalarLow == b.ScalarLow) || !(a.ScalarHigh == b.ScalarHigh))
+    {
+      return ::testing::AssertionFailure()
+             << "figures differ, n " << n << ", check " << check << ": out of range "
+             << a.OutOfRange << "/" << b.OutOfRange << ", non-finite " << a.NonFinite << "/"
+             << b.NonFinite << ", rho " << a.Low << ".." << a.High << " / " << b.Low << ".."
+             << b.High << ", scalars " << a.ScalarLow << ".." << a.ScalarHigh << " / "
+             << b.ScalarLow << ".." << b.ScalarHigh;
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+} // namespace
+
+// ClassifyRow (the set-up's pass: rho's floats and the checks' figures) equals one value at
+// a time for float, double and 16-bit scalars, rows of every length around the vector's
+// 8 and the chunk's 256, with non-finite scalars and rho beyond a float's range (above
+// FLT_MAX, below FLT_MIN) in some rows.
+TEST(ClassifyRows, SameFloatsAndFiguresAsOneAtATime)
+{
+  RandomStream rng(37);
+  const double inf = std::numeric_limits<double>::infinity();
+  for (int trial = 0; trial < 600; ++trial)
+  {
+    TransferFunction f = RandomFunction(rng, 12, trial % 2 == 0);
+    if (trial % 5 == 1 || trial % 5 == 2) // values a float cannot hold
+    {
+      std::vector<TransferFunctionNode> nodes = f.GetNodes();
+      for (TransferFunctionNode& node : nodes)
+      {
+        node.Y *= trial % 5 == 1 ? 1e300 : 1e-300;
+      }
+      f = TransferFunction(nodes, f.GetClamping());
+    }
+    const std::int64_t lengths[] = { 1, 7, 8, 9, 255, 256, 257, 1000 };
+    const std::int64_t n = lengths[trial % 8];
+    std::vector<double> d(static_cast<std::size_t>(n));
+    std::vector<float> s(d.size());
+    std::vector<std::int16_t> i16(d.size());
+    for (std::size_t i = 0; i < d.size(); ++i)
+    {
+      const double u = rng.Uniform();
+      d[i] =
+        u < 0.02 ? std::nan("") : (u < 0.04 ? (u < 0.03 ? inf : -inf) : 12.0 * rng.Uniform() - 6.0);
+      if (trial % 3 == 0 && u >= 0.04)
+      {
+        d[i] = rng.Uniform() < 0.5 ? -5.5 : d[i]; // runs of the background
+      }
+      s[i] = static_cast<float>(d[i]);
+      i16[i] = static_cast<std::int16_t>(rng.Below(13)) - 6;
+    }
+    ASSERT_TRUE(ClassifiesAsOneAtATime(f, d, n)) << "trial " << trial << " (double)";
+    ASSERT_TRUE(ClassifiesAsOneAtATime(f, s, n)) << "trial " << trial << " (float)";
+    ASSERT_TRUE(ClassifiesAsOneAtATime(f, i16, n)) << "trial " << trial << " (int16)";
+  }
+  // The figures themselves on a known row: NaN and infinities are counted and left out of
+  // the scalars' range; 1e300 x a ramp's value leaves a float's range.
+  const TransferFunction ramp({ { 0.0, 0.0, 0.5, 0.0 }, { 1.0, 1e300, 0.5, 0.0 } }, true);
+  std::vector<double> row(19, 0.0);
+  row[3] = std::nan("");
+  row[11] = inf;
+  row[12] = -inf;
+  row[17] = 0.5;
+  row[18] = -2.0;
+  std::vector<float> rho(row.size());
+  ClassifiedPass found = ClassifiedPass::None();
+  ClassifyRow<true>(ramp, row.data(), 19, rho.data(), found);
+  EXPECT_EQ(found.NonFinite, 3);
+  EXPECT_EQ(found.ScalarLow, -2.0);
+  EXPECT_EQ(found.ScalarHigh, 0.5);
+  EXPECT_EQ(found.OutOfRange, 2); // 0.5e300 and the clamped 1e300 at +inf
+  EXPECT_EQ(found.Low, 0.0f);
+  EXPECT_EQ(found.High, inf);
 }
