@@ -112,8 +112,9 @@ struct BlockRow
   std::int64_t J0, J1, K0, K1;
 };
 
-/// blocks.Edge, blocks.Count for g and blocks.Bound (zeros), and how many blocks there
-/// are: 0 when an axis has fewer than two vertices (no cells).
+/// blocks.Edge, blocks.Count for g and blocks.Bound (sized, not written: the passes write
+/// every block's, so its pages are first touched there, on all threads), and how many
+/// blocks there are: 0 when an axis has fewer than two vertices (no cells).
 inline std::size_t StartBlocks(const BlockGrid& g, std::int64_t edge, SamplingBlocks& blocks)
 {
   blocks.Edge = edge;
@@ -127,7 +128,7 @@ inline std::size_t StartBlocks(const BlockGrid& g, std::int64_t edge, SamplingBl
   }
   const std::size_t total =
     static_cast<std::size_t>(blocks.Count[0] * blocks.Count[1] * blocks.Count[2]);
-  blocks.Bound.assign(total, 0.0);
+  blocks.Bound = LargeVector<double>(total);
   return total;
 }
 
@@ -318,7 +319,7 @@ SamplingBlocks BuildRhoBlocksOfRows(RowAt&& rowAt,
   }
   const std::int64_t nx = g.Dims[0];
   const std::int64_t words = cellRows ? (nx + 63) / 64 : 0;
-  LargeVector<double> weights(total, 0.0), masses(total, 0.0);
+  LargeVector<double> weights(total), masses(total); // every block written by its task
   const double cellVolume = g.Spacing.x * g.Spacing.y * g.Spacing.z;
   // FoldBlockTask's tasks: the scalars stream through once, the planes between layers
   // twice, where a block row at a time would take each of 9 short pieces of 9 planes and

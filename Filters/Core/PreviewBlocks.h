@@ -187,7 +187,7 @@ SamplingBlocks BuildPreviewBlocks(const T* s,
     return blocks;
   }
   const std::int64_t nx = g.Dims[0];
-  LargeVector<double> weights(total, 0.0);
+  LargeVector<double> weights(total); // every block written by its task
   // A task is a layer of blocks and a group of its block rows (ForEachBlockTask): the
   // scalars stream through once (the planes and rows on a boundary twice), where a block
   // row at a time would read 17 short pieces of 17 planes.

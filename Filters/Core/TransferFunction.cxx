@@ -185,20 +185,23 @@ __attribute__((target("avx512f,avx512dq"), always_inline)) inline WideTables Tab
 }
 
 /// Value at eight x; `curve` gets the lanes on a Hermite curve (their values unset, for the
-/// caller). Each operation is Value's, in its order, on the lanes Value would take it on
+/// caller), `background` whether all eight are in the +0 background (x <= ZeroBelow or
+/// x > ZeroAbove). Each operation is Value's, in its order, on the lanes Value would take it on
 /// (this file is compiled with -ffp-contract=off: no product and sum is fused).
 __attribute__((target("avx512f,avx512dq"), always_inline)) inline __m512d Values8(
   const WideTables& t,
   __m512d v,
-  __mmask8& curve)
+  __mmask8& curve,
+  bool& background)
 {
   const __m512d half = _mm512_set1_pd(0.5), zero = _mm512_setzero_pd();
   const __m512i ones = _mm512_set1_epi64(1);
   // x <= ZeroBelow or x > ZeroAbove: +0 (NaN bounds: never).
-  const __mmask8 background =
+  const __mmask8 below =
     _mm512_cmp_pd_mask(v, t.ZeroBelow, _CMP_LE_OQ) | _mm512_cmp_pd_mask(v, t.ZeroAbove, _CMP_GT_OQ);
   curve = 0;
-  if (background == 0xff) // the transparent background most volumes are mostly made of
+  background = below == 0xff;
+  if (background) // the transparent background most volumes are mostly made of
   {
     return zero;
   }
@@ -209,14 +212,14 @@ __attribute__((target("avx512f,avx512dq"), always_inline)) inline __m512d Values
     const __mmask8 less = _mm512_cmp_pd_mask(_mm512_set1_pd(t.Xs[k]), v, _CMP_LT_OQ);
     idx = _mm512_mask_add_epi64(idx, less, idx, ones);
   }
-  const __mmask8 past = _mm512_cmpge_epi64_mask(idx, t.Nodes) & ~background;
-  const __mmask8 before = _mm512_cmpeq_epi64_mask(idx, _mm512_setzero_si512()) & ~background;
+  const __mmask8 past = _mm512_cmpge_epi64_mask(idx, t.Nodes) & ~below;
+  const __mmask8 before = _mm512_cmpeq_epi64_mask(idx, _mm512_setzero_si512()) & ~below;
   __m512d r = _mm512_mask_mov_pd(zero, past, t.Above);
   r = _mm512_mask_mov_pd(r, before, t.Below);
   // The lanes inside a segment: its kind's bit, as Value's Kinds (Zero: no bit, +0).
   const __m512i segment = _mm512_max_epi64(
     _mm512_min_epi64(_mm512_sub_epi64(idx, ones), t.LastSegment), _mm512_setzero_si512());
-  const __mmask8 inside = static_cast<__mmask8>(~(background | past | before));
+  const __mmask8 inside = static_cast<__mmask8>(~(below | past | before));
   const __m512i bit = _mm512_sllv_epi64(ones, segment);
   const __mmask8 step = _mm512_mask_test_epi64_mask(inside, t.Step, bit);
   const __mmask8 line = _mm512_mask_test_epi64_mask(inside, t.Line, bit);
@@ -268,7 +271,8 @@ __attribute__((target("avx512f,avx512dq"))) void ValuesAvx512(const TransferFunc
   for (std::size_t i = 0; i < n; i += 8)
   {
     __mmask8 curve;
-    _mm512_storeu_pd(y + i, Values8(t, _mm512_loadu_pd(x + i), curve));
+    bool background;
+    _mm512_storeu_pd(y + i, Values8(t, _mm512_loadu_pd(x + i), curve, background));
     if (curve || extinction)
     {
       finish(f, x + i, y + i, curve);
@@ -312,18 +316,29 @@ __attribute__((target("avx512f,avx512dq"))) void ClassifyAvx512(const TransferFu
   __m256 low = _mm256_set1_ps(infF), high = _mm256_set1_ps(-infF);
   std::int64_t nonFinite = 0, outOfRange = 0;
   std::int64_t i = 0;
+  bool zeros = false; // some eight were all in the +0 background
   for (; i + 8 <= n; i += 8)
   {
     const __m512d v = Load8(x + i);
     if (check)
     {
       const __mmask8 finite = _mm512_cmp_pd_mask(_mm512_abs_pd(v), infinity, _CMP_LT_OQ);
-      nonFinite += 8 - __builtin_popcount(finite);
+      if (finite != 0xff)
+      {
+        nonFinite += 8 - __builtin_popcount(finite);
+      }
       scalarLow = _mm512_mask_min_pd(scalarLow, finite, v, scalarLow);
       scalarHigh = _mm512_mask_max_pd(scalarHigh, finite, v, scalarHigh);
     }
     __mmask8 curve;
-    __m512d r = Values8(t, v, curve);
+    bool background;
+    __m512d r = Values8(t, v, curve, background);
+    if (background && !extinction) // eight +0: in range, and +0 joins rho's range once
+    {
+      _mm256_storeu_ps(rho + i, _mm256_setzero_ps());
+      zeros = true;
+      continue;
+    }
     if (curve || extinction)
     {
       alignas(64) double xs[8], ys[8];
@@ -334,8 +349,12 @@ __attribute__((target("avx512f,avx512dq"))) void ClassifyAvx512(const TransferFu
     }
     const __mmask8 inRange =
       _mm512_cmp_pd_mask(r, floatMin, _CMP_GE_OQ) & _mm512_cmp_pd_mask(r, floatMax, _CMP_LE_OQ);
-    const __mmask8 nonZero = _mm512_cmp_pd_mask(r, zero, _CMP_NEQ_UQ);
-    outOfRange += __builtin_popcount(static_cast<unsigned>(nonZero & ~inRange) & 0xffu);
+    const __mmask8 outside = _mm512_mask_cmp_pd_mask(
+      static_cast<__mmask8>(~inRange), r, zero, _CMP_NEQ_UQ); // OutOfFloatRange
+    if (outside)
+    {
+      outOfRange += __builtin_popcount(outside);
+    }
     const __m256 stored = _mm512_cvtpd_ps(r);
     _mm256_storeu_ps(rho + i, stored);
     low = _mm256_min_ps(stored, low);
@@ -350,6 +369,11 @@ __attribute__((target("avx512f,avx512dq"))) void ClassifyAvx512(const TransferFu
   ClassifiedPass r = found;
   r.NonFinite += nonFinite;
   r.OutOfRange += outOfRange;
+  if (zeros)
+  {
+    r.Low = std::min(r.Low, 0.0f);
+    r.High = std::max(r.High, 0.0f);
+  }
   for (int q = 0; q < 8; ++q)
   {
     r.Low = std::min(r.Low, fl[q]);
