@@ -15,8 +15,8 @@
 // them anywhere (the next writer then gets zeroed pages), so what waits here between two
 // executions costs nothing the system needs.
 //
-// Blocks below AllocateLarge's huge-page size (4 MiB) are not pooled: malloc already
-// reuses them.
+// Blocks below AllocateLarge's huge-page size (1 MiB since issue 28, stop 43; 4 MiB
+// before) are not pooled: malloc already reuses them.
 #ifndef RecycledMemory_h
 #define RecycledMemory_h
 
