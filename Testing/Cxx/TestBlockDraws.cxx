@@ -102,6 +102,56 @@ TEST(BlockDrawsCore, EveryBlockHasItsLargestVertexRhoAndTheExactMass)
   }
 }
 
+// The waves of chunks (DrawFromBlocks): as many chunks as the blocks' acceptance (Mass /
+// Weight) says the points take, a quarter more, from 1 to the largest wave (detail::WaveOf);
+// and the points do not depend on the waves' sizes: with the acceptance overestimated
+// (Mass = Weight), every wave is too small and more waves follow, and the chunks drawn are
+// still 0, 1, 2, ... in order, so the points are the same bit for bit.
+TEST(BlockDrawsCore, WavesSizedByTheAcceptanceDrawTheSameChunks)
+{
+  BlockField field;
+  const metropolis::SamplingBlocks blocks =
+    metropolis::BuildComputedRhoBlocks(field.S.data(), field.F, field.Grid, 2);
+  ASSERT_TRUE(blocks.Ok());
+  const double p = blocks.Mass / blocks.Weight;
+  ASSERT_LT(p, 0.75); // so that waves sized for an acceptance of 1 fall short
+  const std::uint64_t chunk = metropolis::BlockChunk;
+  EXPECT_EQ(metropolis::detail::WaveOf(blocks, 1, 8), 1u);
+  EXPECT_EQ(metropolis::detail::WaveOf(blocks, std::uint64_t(1) << 40, 8), 8u);
+  const auto expected = static_cast<std::size_t>(std::ceil(1.25 * 20000.0 / (p * chunk)));
+  EXPECT_EQ(metropolis::detail::WaveOf(blocks, 20000, 8), std::min<std::size_t>(expected, 8));
+  metropolis::SamplingBlocks unknown = blocks;
+  unknown.Mass = -1.0; // the preview's blocks: no mass known
+  EXPECT_EQ(metropolis::detail::WaveOf(unknown, 1, 8), 8u);
+  metropolis::SamplingBlocks optimistic = blocks;
+  optimistic.Mass = optimistic.Weight;
+  // About 2.6 chunks' points: the true waves take them in one wave (of 4 chunks, fewer than
+  // the largest wave on 2 or 3 threads), the optimistic ones in two or more smaller waves.
+  const auto n = static_cast<std::uint64_t>(2.6 * p * static_cast<double>(chunk));
+  const metropolis::PreviewCorners<float> corners{ field.S.data(), field.Grid, field.F };
+  for (int threads : { 1, 2, 3 })
+  {
+    std::vector<double> a(3 * n), b(3 * n);
+    const auto into = [](std::vector<double>& x)
+    {
+      return [&x](std::uint64_t i, const glm::dvec3& at, const metropolis::Evaluation&)
+      {
+        x[3 * i] = at.x;
+        x[3 * i + 1] = at.y;
+        x[3 * i + 2] = at.z;
+      };
+    };
+    const metropolis::BlockDrawResult ra =
+      metropolis::DrawFromBlocks(field.Grid, blocks, corners, n, 41, threads, into(a));
+    const metropolis::BlockDrawResult rb =
+      metropolis::DrawFromBlocks(field.Grid, optimistic, corners, n, 41, threads, into(b));
+    ASSERT_TRUE(ra.Ok && rb.Ok);
+    EXPECT_EQ(a, b) << threads << " threads";
+    EXPECT_EQ(ra.Candidates, rb.Candidates);
+    EXPECT_EQ(ra.Candidates, 3 * chunk); // the points took chunks 0, 1 and 2
+  }
+}
+
 TEST(BlockDrawsCore, NothingToDrawWhereRhoVanishes)
 {
   BlockField field;
