@@ -290,11 +290,86 @@ __attribute__((target("avx512f,avx512dq"), always_inline)) inline __m512d Load8(
   return _mm512_loadu_pd(x);
 }
 
+/// ClassifyRow's figures eight lanes at a time, with the comparisons of ClassifyOne lane by
+/// lane: vminpd(a, b) is a < b ? a : b and vmaxpd(a, b) is a > b ? a : b, which are
+/// std::min(b, a) and std::max(b, a); the conversion to float rounds as static_cast does
+/// (the current rounding mode). MergeInto merges the lanes in lane order.
+struct LaneFigures
+{
+  __m512d ScalarLow, ScalarHigh;
+  __m256 Low, High;
+  std::int64_t NonFinite = 0, OutOfRange = 0;
+  bool Zeros = false; ///< some eight were all +0 (the background)
+
+  __attribute__((target("avx512f,avx512dq"), always_inline)) void Start()
+  {
+    const double inf = std::numeric_limits<double>::infinity();
+    this->ScalarLow = _mm512_set1_pd(inf);
+    this->ScalarHigh = _mm512_set1_pd(-inf);
+    this->Low = _mm256_set1_ps(std::numeric_limits<float>::infinity());
+    this->High = _mm256_set1_ps(-std::numeric_limits<float>::infinity());
+  }
+  /// The scalars' non-finite count and finite range.
+  __attribute__((target("avx512f,avx512dq"), always_inline)) void AddScalars(__m512d v)
+  {
+    const __m512d infinity = _mm512_set1_pd(std::numeric_limits<double>::infinity());
+    const __mmask8 finite = _mm512_cmp_pd_mask(_mm512_abs_pd(v), infinity, _CMP_LT_OQ);
+    if (finite != 0xff)
+    {
+      this->NonFinite += 8 - __builtin_popcount(finite);
+    }
+    this->ScalarLow = _mm512_mask_min_pd(this->ScalarLow, finite, v, this->ScalarLow);
+    this->ScalarHigh = _mm512_mask_max_pd(this->ScalarHigh, finite, v, this->ScalarHigh);
+  }
+  /// rho's values r: out of a normal float's range (OutOfFloatRange), and their floats'
+  /// range; returns the floats.
+  __attribute__((target("avx512f,avx512dq"), always_inline)) __m256 AddValues(__m512d r)
+  {
+    const __m512d floatMin = _mm512_set1_pd(static_cast<double>(std::numeric_limits<float>::min()));
+    const __m512d floatMax = _mm512_set1_pd(static_cast<double>(std::numeric_limits<float>::max()));
+    const __mmask8 inRange =
+      _mm512_cmp_pd_mask(r, floatMin, _CMP_GE_OQ) & _mm512_cmp_pd_mask(r, floatMax, _CMP_LE_OQ);
+    const __mmask8 outside =
+      _mm512_mask_cmp_pd_mask(static_cast<__mmask8>(~inRange), r, _mm512_setzero_pd(), _CMP_NEQ_UQ);
+    if (outside)
+    {
+      this->OutOfRange += __builtin_popcount(outside);
+    }
+    const __m256 stored = _mm512_cvtpd_ps(r);
+    this->Low = _mm256_min_ps(stored, this->Low);
+    this->High = _mm256_max_ps(stored, this->High);
+    return stored;
+  }
+  __attribute__((target("avx512f,avx512dq"))) void MergeInto(ClassifiedPass& r, bool check) const
+  {
+    alignas(64) double sl[8], sh[8];
+    alignas(32) float fl[8], fh[8];
+    _mm512_store_pd(sl, this->ScalarLow);
+    _mm512_store_pd(sh, this->ScalarHigh);
+    _mm256_store_ps(fl, this->Low);
+    _mm256_store_ps(fh, this->High);
+    r.NonFinite += this->NonFinite;
+    r.OutOfRange += this->OutOfRange;
+    if (this->Zeros)
+    {
+      r.Low = std::min(r.Low, 0.0f);
+      r.High = std::max(r.High, 0.0f);
+    }
+    for (int q = 0; q < 8; ++q)
+    {
+      r.Low = std::min(r.Low, fl[q]);
+      r.High = std::max(r.High, fh[q]);
+      if (check)
+      {
+        r.ScalarLow = std::min(r.ScalarLow, sl[q]);
+        r.ScalarHigh = std::max(r.ScalarHigh, sh[q]);
+      }
+    }
+  }
+};
+
 /// ClassifyRow (ClassifyRows.h) eight at a time: the values as ValuesAvx512 finds them, then
-/// the figures lane by lane with the comparisons of ClassifyOne: vminpd(a, b) is a < b ? a
-/// : b and vmaxpd(a, b) is a > b ? a : b, which are std::min(b, a) and std::max(b, a); the
-/// conversion to float rounds as static_cast does (the current rounding mode). The lanes'
-/// figures are merged at the end in lane order; the rest (n mod 8) one at a time.
+/// their figures (LaneFigures); the rest (n mod 8) one at a time.
 template<class T>
 __attribute__((target("avx512f,avx512dq"))) void ClassifyAvx512(const TransferFunction& f,
   const TransferFunction::WideConstants& w,
@@ -307,28 +382,15 @@ __attribute__((target("avx512f,avx512dq"))) void ClassifyAvx512(const TransferFu
   ClassifiedPass& found)
 {
   const WideTables t = TablesOf(w);
-  const double inf = std::numeric_limits<double>::infinity();
-  const float infF = std::numeric_limits<float>::infinity();
-  const __m512d infinity = _mm512_set1_pd(inf), zero = _mm512_setzero_pd();
-  const __m512d floatMin = _mm512_set1_pd(static_cast<double>(std::numeric_limits<float>::min()));
-  const __m512d floatMax = _mm512_set1_pd(static_cast<double>(std::numeric_limits<float>::max()));
-  __m512d scalarLow = _mm512_set1_pd(inf), scalarHigh = _mm512_set1_pd(-inf);
-  __m256 low = _mm256_set1_ps(infF), high = _mm256_set1_ps(-infF);
-  std::int64_t nonFinite = 0, outOfRange = 0;
+  LaneFigures lanes;
+  lanes.Start();
   std::int64_t i = 0;
-  bool zeros = false; // some eight were all in the +0 background
   for (; i + 8 <= n; i += 8)
   {
     const __m512d v = Load8(x + i);
     if (check)
     {
-      const __mmask8 finite = _mm512_cmp_pd_mask(_mm512_abs_pd(v), infinity, _CMP_LT_OQ);
-      if (finite != 0xff)
-      {
-        nonFinite += 8 - __builtin_popcount(finite);
-      }
-      scalarLow = _mm512_mask_min_pd(scalarLow, finite, v, scalarLow);
-      scalarHigh = _mm512_mask_max_pd(scalarHigh, finite, v, scalarHigh);
+      lanes.AddScalars(v);
     }
     __mmask8 curve;
     bool background;
@@ -336,7 +398,7 @@ __attribute__((target("avx512f,avx512dq"))) void ClassifyAvx512(const TransferFu
     if (background && !extinction) // eight +0: in range, and +0 joins rho's range once
     {
       _mm256_storeu_ps(rho + i, _mm256_setzero_ps());
-      zeros = true;
+      lanes.Zeros = true;
       continue;
     }
     if (curve || extinction)
@@ -347,43 +409,10 @@ __attribute__((target("avx512f,avx512dq"))) void ClassifyAvx512(const TransferFu
       finish(f, xs, ys, curve);
       r = _mm512_load_pd(ys);
     }
-    const __mmask8 inRange =
-      _mm512_cmp_pd_mask(r, floatMin, _CMP_GE_OQ) & _mm512_cmp_pd_mask(r, floatMax, _CMP_LE_OQ);
-    const __mmask8 outside = _mm512_mask_cmp_pd_mask(
-      static_cast<__mmask8>(~inRange), r, zero, _CMP_NEQ_UQ); // OutOfFloatRange
-    if (outside)
-    {
-      outOfRange += __builtin_popcount(outside);
-    }
-    const __m256 stored = _mm512_cvtpd_ps(r);
-    _mm256_storeu_ps(rho + i, stored);
-    low = _mm256_min_ps(stored, low);
-    high = _mm256_max_ps(stored, high);
+    _mm256_storeu_ps(rho + i, lanes.AddValues(r));
   }
-  alignas(64) double sl[8], sh[8];
-  alignas(32) float fl[8], fh[8];
-  _mm512_store_pd(sl, scalarLow);
-  _mm512_store_pd(sh, scalarHigh);
-  _mm256_store_ps(fl, low);
-  _mm256_store_ps(fh, high);
   ClassifiedPass r = found;
-  r.NonFinite += nonFinite;
-  r.OutOfRange += outOfRange;
-  if (zeros)
-  {
-    r.Low = std::min(r.Low, 0.0f);
-    r.High = std::max(r.High, 0.0f);
-  }
-  for (int q = 0; q < 8; ++q)
-  {
-    r.Low = std::min(r.Low, fl[q]);
-    r.High = std::max(r.High, fh[q]);
-    if (check)
-    {
-      r.ScalarLow = std::min(r.ScalarLow, sl[q]);
-      r.ScalarHigh = std::max(r.ScalarHigh, sh[q]);
-    }
-  }
+  lanes.MergeInto(r, check);
   for (; i < n; ++i)
   {
     const double v = static_cast<double>(x[i]);

@@ -237,7 +237,8 @@ public:
   /// in arrays of 16 (unused entries 0) and their kinds as bit masks.
   struct WideConstants
   {
-    bool Usable = false; ///< 1 to WideNodes nodes, none NaN, not Constant
+    bool Usable = false; ///< 1 to WideNodes nodes, none NaN (Constant, which Ramp sets after
+                         ///< Prepare, is checked by EvaluatesWide)
     int Nodes = 0;
     double Xs[WideNodes] = {};
     double X0[16] = {}, Width[16] = {}, Midpoint[16] = {}, Rest[16] = {}, Y0[16] = {}, Y1[16] = {};
