@@ -25,7 +25,7 @@ namespace metropolis
 /// half a huge page. On the development VM a 4 KiB page's fault costs about 10 us, 2.5 ms a
 /// MB, where a huge page's costs its zeroing, about 0.3 ms a MB, so from 1 MiB a huge page
 /// is cheaper even rounded up (the blocks' 2 MB tables and the alias table's 1-2 MB arrays
-/// at 512^3: the set-up 0.10 -> 0.07 s, issue 28, stop 43; at most 1 MiB more a buffer).
+/// at 512^3: 13-17% off the set-up, issue 28, stop 43; at most 1 MiB more a buffer).
 constexpr std::size_t HugePageBytes = std::size_t(2) << 20;
 constexpr std::size_t LargeAllocationMinimum = HugePageBytes / 2;
 
