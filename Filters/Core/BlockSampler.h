@@ -290,6 +290,41 @@ void FoldBlockTask(RowAt&& rowAt,
     }
   }
 }
+/// The bounds, weights and masses of block row r from its columns' largest values `max`
+/// and weighted sums `sum` (RhoColumns): each block's largest vertex value over its
+/// columns, and its mass, the columns' sums (the ends once, the interior twice) x cell
+/// volume / 8.
+inline void BoundRhoRow(const BlockGrid& g,
+  std::int64_t r,
+  const float* max,
+  const double* sum,
+  SamplingBlocks& blocks,
+  LargeVector<double>& weights,
+  LargeVector<double>& masses)
+{
+  const std::int64_t nx = g.Dims[0];
+  const BlockRow row = RowOf(g, blocks, r);
+  const double cellVolume = g.Spacing.x * g.Spacing.y * g.Spacing.z;
+  const double volumeRow = cellVolume * static_cast<double>((row.J1 - row.J0) * (row.K1 - row.K0));
+  for (std::int64_t bx = 0; bx < blocks.Count[0]; ++bx)
+  {
+    const std::int64_t i0 = bx * BlockCells;
+    const std::int64_t i1 = std::min(i0 + BlockCells, nx - 1);
+    float bound = max[i0];
+    double blockSum = sum[i0] + sum[i1];
+    for (std::int64_t i = i0 + 1; i < i1; ++i)
+    {
+      bound = std::max(bound, max[i]);
+      blockSum += 2.0 * sum[i];
+    }
+    bound = std::max(bound, max[i1]);
+    const std::size_t block = static_cast<std::size_t>(bx + blocks.Count[0] * r);
+    const double blockVolume = volumeRow * static_cast<double>(i1 - i0);
+    blocks.Bound[block] = static_cast<double>(bound);
+    weights[block] = blocks.Bound[block] * blockVolume;
+    masses[block] = blockSum * cellVolume / 8.0;
+  }
+}
 } // namespace detail
 
 /// The blocks of g's cells from rho's values at the vertices (rho[i + nx (j + ny k)], finite
@@ -320,7 +355,6 @@ SamplingBlocks BuildRhoBlocksOfRows(RowAt&& rowAt,
   const std::int64_t nx = g.Dims[0];
   const std::int64_t words = cellRows ? (nx + 63) / 64 : 0;
   LargeVector<double> weights(total), masses(total); // every block written by its task
-  const double cellVolume = g.Spacing.x * g.Spacing.y * g.Spacing.z;
   // FoldBlockTask's tasks: the scalars stream through once, the planes between layers
   // twice, where a block row at a time would take each of 9 short pieces of 9 planes and
   // the rows between block rows twice.
@@ -341,28 +375,8 @@ SamplingBlocks BuildRhoBlocksOfRows(RowAt&& rowAt,
         {
           (*cellRows)(row, columns.PairsOf(by - by0), words);
         }
-        const float* max = columns.MaxOf(by - by0);
-        const double* sum = columns.SumOf(by - by0);
-        const double volumeRow =
-          cellVolume * static_cast<double>((row.J1 - row.J0) * (row.K1 - row.K0));
-        for (std::int64_t bx = 0; bx < blocks.Count[0]; ++bx)
-        {
-          const std::int64_t i0 = bx * BlockCells;
-          const std::int64_t i1 = std::min(i0 + BlockCells, nx - 1);
-          float bound = max[i0];
-          double blockSum = sum[i0] + sum[i1];
-          for (std::int64_t i = i0 + 1; i < i1; ++i)
-          {
-            bound = std::max(bound, max[i]);
-            blockSum += 2.0 * sum[i];
-          }
-          bound = std::max(bound, max[i1]);
-          const std::size_t block = static_cast<std::size_t>(bx + blocks.Count[0] * r);
-          const double blockVolume = volumeRow * static_cast<double>(i1 - i0);
-          blocks.Bound[block] = static_cast<double>(bound);
-          weights[block] = blocks.Bound[block] * blockVolume;
-          masses[block] = blockSum * cellVolume / 8.0;
-        }
+        detail::BoundRhoRow(
+          g, r, columns.MaxOf(by - by0), columns.SumOf(by - by0), blocks, weights, masses);
       }
     });
   detail::FinishBlocks(blocks, weights);

@@ -184,6 +184,44 @@ __attribute__((target("avx512f,avx512dq"), always_inline)) inline WideTables Tab
   return t;
 }
 
+/// Values8's lanes on a step (`step`) or a line (`line`) segment: s across the segment,
+/// the midpoint's remap where the midpoint is not 0.5 or s is subnormal, then the step's or
+/// the line's value, into r (Value's operations in Value's order).
+__attribute__((target("avx512f,avx512dq"), always_inline)) inline __m512d StepsAndLines(
+  const WideTables& t,
+  __m512d v,
+  __m512i segment,
+  __m512i bit,
+  __mmask8 step,
+  __mmask8 line,
+  __m512d r)
+{
+  const __m512d half = _mm512_set1_pd(0.5);
+  const __m512d m = At(t.Midpoint, segment);
+  __m512d s = _mm512_div_pd(_mm512_sub_pd(v, At(t.X0, segment)), At(t.Width, segment));
+  const __mmask8 whole = _mm512_mask_test_epi64_mask(step | line, t.Half, bit);
+  const __mmask8 remap =
+    static_cast<__mmask8>((step | line) & ~whole) |
+    (_mm512_mask_cmp_pd_mask(step | line, s, _mm512_set1_pd(0x1p-1021), _CMP_LT_OQ) &
+      _mm512_cmp_pd_mask(s, _mm512_setzero_pd(), _CMP_NEQ_UQ));
+  if (remap)
+  {
+    const __mmask8 first = _mm512_mask_cmp_pd_mask(remap, s, m, _CMP_LT_OQ);
+    const __m512d low = _mm512_div_pd(_mm512_mul_pd(half, s), m);
+    const __m512d high = _mm512_add_pd(
+      half, _mm512_div_pd(_mm512_mul_pd(half, _mm512_sub_pd(s, m)), At(t.Rest, segment)));
+    s = _mm512_mask_mov_pd(s, first, low);
+    s = _mm512_mask_mov_pd(s, static_cast<__mmask8>(remap & ~first), high);
+  }
+  const __m512d a = At(t.Y0, segment), b = At(t.Y1, segment);
+  const __mmask8 toFirst = _mm512_mask_cmp_pd_mask(step, s, half, _CMP_LT_OQ);
+  r = _mm512_mask_mov_pd(r, step, b);
+  r = _mm512_mask_mov_pd(r, toFirst, a);
+  return _mm512_mask_mov_pd(r,
+    line,
+    _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(_mm512_set1_pd(1.0), s), a), _mm512_mul_pd(s, b)));
+}
+
 /// Value at eight x; `curve` gets the lanes on a Hermite curve (their values unset, for the
 /// caller), `background` whether all eight are in the +0 background (x <= ZeroBelow or
 /// x > ZeroAbove). Each operation is Value's, in its order, on the lanes Value would take it on
@@ -194,7 +232,7 @@ __attribute__((target("avx512f,avx512dq"), always_inline)) inline __m512d Values
   __mmask8& curve,
   bool& background)
 {
-  const __m512d half = _mm512_set1_pd(0.5), zero = _mm512_setzero_pd();
+  const __m512d zero = _mm512_setzero_pd();
   const __m512i ones = _mm512_set1_epi64(1);
   // x <= ZeroBelow or x > ZeroAbove: +0 (NaN bounds: never).
   const __mmask8 below =
@@ -226,30 +264,7 @@ __attribute__((target("avx512f,avx512dq"), always_inline)) inline __m512d Values
   curve = _mm512_mask_test_epi64_mask(inside, t.Curve, bit);
   if (step | line)
   {
-    const __m512d m = At(t.Midpoint, segment);
-    __m512d s = _mm512_div_pd(_mm512_sub_pd(v, At(t.X0, segment)), At(t.Width, segment));
-    // Not a midpoint of 0.5, or s subnormal: the remap.
-    const __mmask8 whole = _mm512_mask_test_epi64_mask(step | line, t.Half, bit);
-    const __mmask8 remap =
-      static_cast<__mmask8>((step | line) & ~whole) |
-      (_mm512_mask_cmp_pd_mask(step | line, s, _mm512_set1_pd(0x1p-1021), _CMP_LT_OQ) &
-        _mm512_cmp_pd_mask(s, zero, _CMP_NEQ_UQ));
-    if (remap)
-    {
-      const __mmask8 first = _mm512_mask_cmp_pd_mask(remap, s, m, _CMP_LT_OQ);
-      const __m512d low = _mm512_div_pd(_mm512_mul_pd(half, s), m);
-      const __m512d high = _mm512_add_pd(
-        half, _mm512_div_pd(_mm512_mul_pd(half, _mm512_sub_pd(s, m)), At(t.Rest, segment)));
-      s = _mm512_mask_mov_pd(s, first, low);
-      s = _mm512_mask_mov_pd(s, static_cast<__mmask8>(remap & ~first), high);
-    }
-    const __m512d a = At(t.Y0, segment), b = At(t.Y1, segment);
-    const __mmask8 toFirst = _mm512_mask_cmp_pd_mask(step, s, half, _CMP_LT_OQ);
-    r = _mm512_mask_mov_pd(r, step, b);
-    r = _mm512_mask_mov_pd(r, toFirst, a);
-    r = _mm512_mask_mov_pd(r,
-      line,
-      _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(_mm512_set1_pd(1.0), s), a), _mm512_mul_pd(s, b)));
+    r = StepsAndLines(t, v, segment, bit, step, line, r);
   }
   return r;
 }
