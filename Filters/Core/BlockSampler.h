@@ -444,24 +444,29 @@ SamplingBlocks BuildComputedRhoBlocks(const T* s,
   return blocks;
 }
 
-/// What the preview's draws report.
+/// What the draws report.
 struct BlockDrawResult
 {
-  bool Ok = false;              ///< the points were drawn (false: aborted, or rho ~ 0)
-  std::uint64_t Candidates = 0; ///< in the chunks up to the one that completed the points
-  std::uint64_t Accepted = 0;   ///< of those (at least the points asked for)
+  bool Ok = false; ///< the points were drawn (false: aborted, or rho ~ 0)
+  /// The candidates up to the one that completed the points: whole chunks where the blocks'
+  /// mass is not known (the preview); where it is (the full run), the chunk that completed
+  /// them counts up to the batch that held its last point (DrawFromBlocks).
+  std::uint64_t Candidates = 0;
+  std::uint64_t Accepted = 0; ///< of those (at least the points asked for)
   /// The total mass estimated from the acceptance (Weight x Accepted / Candidates) and its
   /// standard error (binomial).
   double Mass = 0.0;
   double MassError = 0.0;
 };
 
-/// A chunk of the preview's draws: its candidates and the accepted ones among them.
+/// A chunk of the draws: its candidates and the accepted ones among them.
 struct BlockChunkDraws
 {
   std::vector<glm::dvec3> X;
   std::vector<Evaluation> E;
   std::uint64_t Candidates = 0;
+  /// The accepted candidates after each batch evaluated (BlockBatch candidates a batch).
+  std::vector<std::uint32_t> AcceptedBy;
 };
 
 /// The full run's candidates: evaluated by the density itself (a RegularGridDensity's
@@ -570,17 +575,21 @@ void EvaluateCandidates(const BlockGrid& g,
 /// BlockChunk candidates from RandomStream(key) into c (DrawFromBlocks' step 1); corners
 /// evaluates them (PreviewCorners, or the full run's DensityCorners). Each candidate takes,
 /// in this order, the alias table's column and coin, three uniform fractions of its block's
-/// box and u (accepted when u x bound < rho).
+/// box and u (accepted when u x bound < rho). The chunk stops after the batch that brings
+/// its accepted candidates to `need`: the ones after them would not be written. Its
+/// accepted candidates are those of the whole chunk's draws up to there.
 template<class Corners>
 void DrawBlockChunk(const BlockGrid& g,
   const SamplingBlocks& blocks,
   const Corners& corners,
   std::uint64_t key,
-  BlockChunkDraws& c)
+  BlockChunkDraws& c,
+  std::uint64_t need = std::numeric_limits<std::uint64_t>::max())
 {
   RandomStream rng(key);
   c.X.clear();
   c.E.clear();
+  c.AcceptedBy.clear();
   // A pipeline of batches, since the table's entries and the corners lie anywhere in
   // memory far larger than the caches: batch k + 2 draws its numbers and loads its table
   // columns, batch k + 1 resolves its blocks and cells and loads their bounds and corners,
@@ -600,9 +609,14 @@ void DrawBlockChunk(const BlockGrid& g,
     if (k >= 2)
     {
       detail::EvaluateCandidates(g, blocks, corners, ring[(k - 2) % 3], c);
+      c.AcceptedBy.push_back(static_cast<std::uint32_t>(c.X.size()));
+      if (c.X.size() >= need)
+      {
+        break;
+      }
     }
   }
-  c.Candidates = BlockChunk;
+  c.Candidates = detail::BlockBatch * c.AcceptedBy.size();
 }
 
 namespace detail
@@ -653,6 +667,13 @@ void WriteChunks(const std::vector<BlockChunkDraws>& chunks,
 /// candidate the block (AliasTable::Sample), three uniform fractions of the block's box, and
 /// u, accepted when u x bound < rho. The accepted points, in chunk order, are the output:
 /// the same for any thread count (out is called from several threads, each i once).
+/// Where the blocks' mass is known (the full run), a chunk stops once it holds the points
+/// still to write (DrawBlockChunk's need): 1,000 points take about 1,000 / acceptance
+/// candidates, not a chunk of 16,384. The candidates then counted of the chunk that
+/// completed the points are those up to the batch that held its last point written, so
+/// that they do not depend on the waves (nor on the thread count). The preview, whose mass
+/// is estimated from the acceptance, draws whole chunks: a fixed number of candidates, not
+/// a stopping rule, so that Accepted / Candidates is unbiased.
 /// progress(fraction) returning false stops the draws
 /// (Ok false).
 template<class Corners, class Out>
@@ -677,9 +698,11 @@ BlockDrawResult DrawFromBlocks(const BlockGrid& g,
   std::vector<BlockChunkDraws> chunks(most);
   std::vector<std::uint64_t> start(most), take(most);
   std::uint64_t written = 0, chunk = 0, emptyRun = 0;
+  const bool stopEarly = blocks.Mass >= 0.0;
   while (written < n)
   {
     const std::size_t wave = detail::WaveOf(blocks, n - written, most);
+    const std::uint64_t need = stopEarly ? n - written : std::numeric_limits<std::uint64_t>::max();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(team)
     for (std::int64_t w = 0; w < static_cast<std::int64_t>(wave); ++w)
     {
@@ -687,7 +710,8 @@ BlockDrawResult DrawFromBlocks(const BlockGrid& g,
         blocks,
         corners,
         SplitMixAt(seed, chunk + static_cast<std::uint64_t>(w)),
-        chunks[static_cast<std::size_t>(w)]);
+        chunks[static_cast<std::size_t>(w)],
+        need);
     }
     // Each chunk's place in the output, in chunk order; then the chunks' points written
     // there on all threads.
@@ -695,11 +719,23 @@ BlockDrawResult DrawFromBlocks(const BlockGrid& g,
     for (std::size_t w = 0; w < wave && written < n; ++w)
     {
       const BlockChunkDraws& c = chunks[w];
-      result.Candidates += c.Candidates;
-      result.Accepted += c.X.size();
       start[w] = written;
       take[w] = std::min<std::uint64_t>(c.X.size(), n - written);
       written += take[w];
+      if (stopEarly && written == n)
+      {
+        // The batches up to the one that held the last point written.
+        const auto last = std::lower_bound(
+          c.AcceptedBy.begin(), c.AcceptedBy.end(), static_cast<std::uint32_t>(take[w]));
+        result.Candidates +=
+          detail::BlockBatch * static_cast<std::uint64_t>(last - c.AcceptedBy.begin() + 1);
+        result.Accepted += *last;
+      }
+      else
+      {
+        result.Candidates += c.Candidates;
+        result.Accepted += c.X.size();
+      }
       used = w + 1;
       emptyRun = c.X.empty() ? emptyRun + c.Candidates : 0;
     }

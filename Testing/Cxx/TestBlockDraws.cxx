@@ -41,6 +41,12 @@ std::vector<float> RhoFloats(const BlockField& field)
   }
   return rho;
 }
+
+/// The field's blocks from its scalars (the Computed layout's), on 2 threads.
+metropolis::SamplingBlocks ComputedBlocksOf(const BlockField& field)
+{
+  return metropolis::BuildComputedRhoBlocks(field.S.data(), field.F, field.Grid, 2);
+}
 } // namespace
 
 TEST(BlockDrawsCore, EveryBlockHasItsLargestVertexRhoAndTheExactMass)
@@ -110,8 +116,7 @@ TEST(BlockDrawsCore, EveryBlockHasItsLargestVertexRhoAndTheExactMass)
 TEST(BlockDrawsCore, WavesSizedByTheAcceptanceDrawTheSameChunks)
 {
   BlockField field;
-  const metropolis::SamplingBlocks blocks =
-    metropolis::BuildComputedRhoBlocks(field.S.data(), field.F, field.Grid, 2);
+  const metropolis::SamplingBlocks blocks = ComputedBlocksOf(field);
   ASSERT_TRUE(blocks.Ok());
   const double p = blocks.Mass / blocks.Weight;
   ASSERT_LT(p, 0.75); // so that waves sized for an acceptance of 1 fall short
@@ -148,7 +153,93 @@ TEST(BlockDrawsCore, WavesSizedByTheAcceptanceDrawTheSameChunks)
     ASSERT_TRUE(ra.Ok && rb.Ok);
     EXPECT_EQ(a, b) << threads << " threads";
     EXPECT_EQ(ra.Candidates, rb.Candidates);
-    EXPECT_EQ(ra.Candidates, 3 * chunk); // the points took chunks 0, 1 and 2
+    EXPECT_EQ(ra.Accepted, rb.Accepted);
+    // The points took chunks 0, 1 and part of 2 (AFullRunStopsItsLastChunkAtItsLastPoint).
+    EXPECT_GT(ra.Candidates, 2 * chunk);
+    EXPECT_LT(ra.Candidates, 3 * chunk);
+  }
+}
+
+// The full run's chunks stop at the points they must give (DrawBlockChunk's need): the
+// points are those of whole chunks (the preview's blocks, whose mass is not known, draw
+// whole chunks), and the candidates counted are those of chunks 0 and 1 and of chunk 2 up
+// to the batch of 32 that held its last point written, whatever the waves: found here from
+// the three chunks drawn whole, one at a time.
+TEST(BlockDrawsCore, AFullRunStopsItsLastChunkAtItsLastPoint)
+{
+  BlockField field;
+  const metropolis::SamplingBlocks blocks = ComputedBlocksOf(field);
+  ASSERT_TRUE(blocks.Ok());
+  const double p = blocks.Mass / blocks.Weight;
+  const std::uint64_t chunk = metropolis::BlockChunk, batch = metropolis::detail::BlockBatch;
+  const auto n = static_cast<std::uint64_t>(2.6 * p * static_cast<double>(chunk));
+  const std::uint64_t seed = 41;
+  const metropolis::PreviewCorners<float> corners{ field.S.data(), field.Grid, field.F };
+  metropolis::BlockChunkDraws whole[3];
+  for (std::uint64_t c = 0; c < 3; ++c)
+  {
+    metropolis::DrawBlockChunk(
+      field.Grid, blocks, corners, metropolis::SplitMixAt(seed, c), whole[c]);
+    ASSERT_EQ(whole[c].Candidates, chunk);
+    ASSERT_EQ(whole[c].AcceptedBy.size(), chunk / batch);
+    ASSERT_EQ(whole[c].AcceptedBy.back(), whole[c].X.size());
+  }
+  const std::uint64_t before = whole[0].X.size() + whole[1].X.size();
+  ASSERT_LT(before, n);
+  ASSERT_GT(before + whole[2].X.size(), n);
+  std::uint64_t batches = 0;
+  while (whole[2].AcceptedBy[batches] < n - before)
+  {
+    ++batches;
+  }
+  const std::uint64_t expected = 2 * chunk + batch * (batches + 1);
+  const std::uint64_t accepted = before + whole[2].AcceptedBy[batches];
+  ASSERT_LT(expected, 3 * chunk);
+
+  // A chunk asked for fewer points stops after the batch that completes them.
+  metropolis::BlockChunkDraws part;
+  metropolis::DrawBlockChunk(
+    field.Grid, blocks, corners, metropolis::SplitMixAt(seed, 2), part, n - before);
+  EXPECT_EQ(part.Candidates, batch * (batches + 1));
+  EXPECT_EQ(part.X.size(), whole[2].AcceptedBy[batches]);
+
+  std::vector<double> reference;
+  for (const auto& c : whole)
+  {
+    for (const glm::dvec3& x : c.X)
+    {
+      reference.insert(reference.end(), { x.x, x.y, x.z });
+    }
+  }
+  reference.resize(3 * n);
+  metropolis::SamplingBlocks unknown = blocks;
+  unknown.Mass = -1.0;
+  metropolis::SamplingBlocks optimistic = blocks;
+  optimistic.Mass = optimistic.Weight; // waves of one chunk: chunk 2 in a wave of its own
+  for (int threads : { 1, 2, 3 })
+  {
+    const metropolis::SamplingBlocks* const kinds[] = { &blocks, &optimistic, &unknown };
+    for (const metropolis::SamplingBlocks* b : kinds)
+    {
+      std::vector<double> x(3 * n);
+      const metropolis::BlockDrawResult r = metropolis::DrawFromBlocks(field.Grid,
+        *b,
+        corners,
+        n,
+        seed,
+        threads,
+        [&x](std::uint64_t i, const glm::dvec3& at, const metropolis::Evaluation&)
+        {
+          x[3 * i] = at.x;
+          x[3 * i + 1] = at.y;
+          x[3 * i + 2] = at.z;
+        });
+      ASSERT_TRUE(r.Ok);
+      EXPECT_EQ(x, reference) << threads << " threads";
+      const bool known = b != &unknown;
+      EXPECT_EQ(r.Candidates, known ? expected : 3 * chunk) << threads << " threads";
+      EXPECT_EQ(r.Accepted, known ? accepted : before + whole[2].X.size()) << threads;
+    }
   }
 }
 
