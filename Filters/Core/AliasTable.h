@@ -42,6 +42,15 @@ public:
   {
     return this->Build(weights.data(), weights.size());
   }
+  /// Build in place, without a copy of the weights: the caller writes n weights into
+  /// WeightsFor(n) (the table's own threshold array), then calls BuildInPlace, which
+  /// builds the table Build would from them. `scratch` (n doubles the caller no longer
+  /// needs, or nullptr) holds the construction's stacks, where Build allocates them:
+  /// the draws by blocks' set-up hands its blocks' masses after summing them, so that the
+  /// table takes no fresh memory but its aliases (a fresh page costs up to 2 ms a MB on the
+  /// development VM, issue 28).
+  double* WeightsFor(std::size_t n);
+  bool BuildInPlace(double* scratch = nullptr);
 
   /// An index drawn with probability weight[i] / sum(weights).
   std::size_t Sample(RandomStream& rng) const
@@ -87,8 +96,17 @@ public:
   std::vector<double> Probabilities() const;
 
 private:
-  /// The columns of n weights (not all equal) whose positive finite sum is total.
-  void BuildColumns(const double* weights, std::size_t n, double total);
+  /// Empties the table (no column).
+  void Reset();
+  /// Whether n weights are a table's (non-negative, finite, their sum in index order,
+  /// `total`, positive and finite), and whether they are all equal. On true, Count and
+  /// Total are set, and Uniformly when they are all equal.
+  bool Accept(const double* weights, std::size_t n);
+  /// The columns of n weights (not all equal) whose positive finite sum is total, into
+  /// Threshold (which may hold the weights themselves) and Alias; `stacks` is n entries of
+  /// scratch (indices below 2^32, exact in either type).
+  template<class Index>
+  void BuildColumns(const double* weights, std::size_t n, double total, Index* stacks);
 
   std::size_t Count = 0;
   /// Huge pages for millions of columns (the preview's blocks at 1024^3: 2M columns),

@@ -113,8 +113,9 @@ struct BlockRow
 };
 
 /// blocks.Edge, blocks.Count for g and blocks.Bound (sized, not written: the passes write
-/// every block's, so its pages are first touched there, on all threads), and how many
-/// blocks there are: 0 when an axis has fewer than two vertices (no cells).
+/// every block's, so its pages are first touched there, on all threads, as are the table's
+/// weights, blocks.Table.WeightsFor), and how many blocks there are: 0 when an axis has
+/// fewer than two vertices (no cells).
 inline std::size_t StartBlocks(const BlockGrid& g, std::int64_t edge, SamplingBlocks& blocks)
 {
   blocks.Edge = edge;
@@ -144,17 +145,14 @@ inline BlockRow RowOf(const BlockGrid& g, const SamplingBlocks& blocks, std::int
   return row;
 }
 
-/// The blocks' alias table from their weights (bound x volume), and their sum.
-inline void FinishBlocks(SamplingBlocks& blocks, const LargeVector<double>& weights)
+/// The blocks' alias table from their weights (bound x volume), written into
+/// blocks.Table.WeightsFor, and their sum; `scratch` (a double a block, or
+/// nullptr) is the table's stacks (AliasTable::BuildInPlace).
+inline void FinishBlocks(SamplingBlocks& blocks, double* scratch = nullptr)
 {
-  double sum = 0.0;
-  for (double w : weights)
+  if (blocks.Table.BuildInPlace(scratch))
   {
-    sum += w;
-  }
-  if (sum > 0.0 && std::isfinite(sum) && blocks.Table.Build(weights.data(), weights.size()))
-  {
-    blocks.Weight = sum;
+    blocks.Weight = blocks.Table.TotalWeight();
   }
 }
 
@@ -299,8 +297,8 @@ inline void BoundRhoRow(const BlockGrid& g,
   const float* max,
   const double* sum,
   SamplingBlocks& blocks,
-  LargeVector<double>& weights,
-  LargeVector<double>& masses)
+  double* weights,
+  double* masses)
 {
   const std::int64_t nx = g.Dims[0];
   const BlockRow row = RowOf(g, blocks, r);
@@ -354,7 +352,10 @@ SamplingBlocks BuildRhoBlocksOfRows(RowAt&& rowAt,
   }
   const std::int64_t nx = g.Dims[0];
   const std::int64_t words = cellRows ? (nx + 63) / 64 : 0;
-  LargeVector<double> weights(total), masses(total); // every block written by its task
+  // Every block's weight and mass written by its task: the weights into the table's own
+  // storage, the masses into a buffer that then holds the table's stacks.
+  double* weights = blocks.Table.WeightsFor(total);
+  LargeVector<double> masses(total);
   // FoldBlockTask's tasks: the scalars stream through once, the planes between layers
   // twice, where a block row at a time would take each of 9 short pieces of 9 planes and
   // the rows between block rows twice.
@@ -376,16 +377,16 @@ SamplingBlocks BuildRhoBlocksOfRows(RowAt&& rowAt,
           (*cellRows)(row, columns.PairsOf(by - by0), words);
         }
         detail::BoundRhoRow(
-          g, r, columns.MaxOf(by - by0), columns.SumOf(by - by0), blocks, weights, masses);
+          g, r, columns.MaxOf(by - by0), columns.SumOf(by - by0), blocks, weights, masses.data());
       }
     });
-  detail::FinishBlocks(blocks, weights);
   double mass = 0.0;
   for (double m : masses)
   {
     mass += m;
   }
   blocks.Mass = mass;
+  detail::FinishBlocks(blocks, masses.data());
   return blocks;
 }
 

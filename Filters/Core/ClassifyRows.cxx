@@ -1,4 +1,5 @@
 #include "ClassifyRows.h"
+#include "PairBits.h"
 
 #if defined(__GNUC__) && defined(__x86_64__)
 #include <immintrin.h>
@@ -37,9 +38,54 @@ __attribute__((target("avx512f,avx512dq"))) void FoldRhoRowAvx512(const float* v
     sum[i] += w * static_cast<double>(v[i]);
   }
 }
+
+/// Bits b of v[0 .. n) > 0, n <= 64 (the lanes from n on not loaded, unset).
+__attribute__((target("avx512f,avx512dq"), always_inline)) inline std::uint64_t Positive64(
+  const float* v,
+  std::int64_t n)
+{
+  const __m512 zero = _mm512_setzero_ps();
+  std::uint64_t bits = 0;
+  for (std::int64_t q = 0; 16 * q < n; ++q)
+  {
+    const std::int64_t left = n - 16 * q;
+    const __mmask16 lanes =
+      left >= 16 ? static_cast<__mmask16>(0xffff) : static_cast<__mmask16>((1u << left) - 1);
+    const __m512 x = _mm512_maskz_loadu_ps(lanes, v + 16 * q);
+    bits |= static_cast<std::uint64_t>(_mm512_mask_cmp_ps_mask(lanes, x, zero, _CMP_GT_OQ))
+            << (16 * q);
+  }
+  return bits;
+}
+
+__attribute__((target("avx512f,avx512dq"))) void RowPairBitsAvx512(const float* v,
+  std::int64_t nx,
+  std::uint64_t* bits)
+{
+  // Each word's vertices' bits, then each cell's: its vertex's or the next one's (the
+  // next word's first for the last lane).
+  const std::int64_t words = (nx + 63) / 64;
+  if (words == 0)
+  {
+    return;
+  }
+  for (std::int64_t w = 0; w < words; ++w)
+  {
+    bits[w] = Positive64(v + 64 * w, std::min<std::int64_t>(64, nx - 64 * w));
+  }
+  for (std::int64_t w = 0; w + 1 < words; ++w)
+  {
+    bits[w] |= (bits[w] >> 1) | (bits[w + 1] << 63);
+  }
+  bits[words - 1] |= bits[words - 1] >> 1;
+}
 #pragma GCC diagnostic pop
 #else
 void FoldRhoRowAvx512(const float*, std::int64_t, double, float*, double*)
+{
+  // Not built without AVX-512 (UseAvx512 is false there).
+}
+void RowPairBitsAvx512(const float*, std::int64_t, std::uint64_t*)
 {
   // Not built without AVX-512 (UseAvx512 is false there).
 }

@@ -5,6 +5,8 @@
 #ifndef MetropolisPairBits_h
 #define MetropolisPairBits_h
 
+#include "Avx512.h"
+
 #include <algorithm>
 #include <cstdint>
 
@@ -61,6 +63,25 @@ void RowPairBits(const T* v, std::int64_t nx, std::uint64_t* bits)
     next = start < nx ? PositiveBits(v + start, std::min<std::int64_t>(64, nx - start)) : 0;
     bits[w] = here | (here >> 1) | (next << 63);
   }
+}
+
+namespace detail
+{
+/// RowPairBits of floats sixteen comparisons at a time (AVX-512; only where UseAvx512()).
+/// The same bits: a lane is set where v > 0 (an ordered comparison: NaN is not).
+void RowPairBitsAvx512(const float* v, std::int64_t nx, std::uint64_t* bits);
+}
+
+/// RowPairBits of floats: AVX-512 where the processor has it (the blocks' set-up takes
+/// every vertex row's, 10% of its pass with four comparisons at a time).
+inline void RowPairBits(const float* v, std::int64_t nx, std::uint64_t* bits)
+{
+  if (UseAvx512())
+  {
+    detail::RowPairBitsAvx512(v, nx, bits);
+    return;
+  }
+  RowPairBits<float>(v, nx, bits);
 }
 
 } // namespace metropolis

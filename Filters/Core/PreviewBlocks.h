@@ -143,7 +143,7 @@ void BoundPreviewRow(const BlockGrid& g,
   const T* rowLo,
   const T* rowHi,
   SamplingBlocks& blocks,
-  LargeVector<double>& weights)
+  double* weights)
 {
   const std::int64_t nx = g.Dims[0], edge = blocks.Edge;
   const BlockRow row = RowOf(g, blocks, by + blocks.Count[1] * bz);
@@ -187,7 +187,7 @@ SamplingBlocks BuildPreviewBlocks(const T* s,
     return blocks;
   }
   const std::int64_t nx = g.Dims[0];
-  LargeVector<double> weights(total); // every block written by its task
+  double* weights = blocks.Table.WeightsFor(total); // every block written by its task
   // A task is a layer of blocks and a group of its block rows (ForEachBlockTask): the
   // scalars stream through once (the planes and rows on a boundary twice), where a block
   // row at a time would read 17 short pieces of 17 planes.
@@ -205,7 +205,7 @@ SamplingBlocks BuildPreviewBlocks(const T* s,
           g, f, by, bz, ranges.LoOf(by - by0), ranges.HiOf(by - by0), blocks, weights);
       }
     });
-  detail::FinishBlocks(blocks, weights);
+  detail::FinishBlocks(blocks);
   return blocks;
 }
 

@@ -350,7 +350,9 @@ void ReferenceVose(const std::vector<double>& w,
 
 // The table is the reference construction's, column for column: each column resolves to
 // itself for a coin just below its threshold and to its alias at the threshold (so both
-// are checked exactly), for weights with zeros, ties, wide ranges and sizes from 1 to 10^5.
+// are checked exactly), for weights with zeros, ties, wide ranges and sizes from 1 to 10^5;
+// built from a copy (Build) or in place (BuildInPlace, its stacks in the caller's doubles
+// or its own).
 TEST(AliasTable, SameTableAsTheReferenceConstruction)
 {
   RandomStream rng(11);
@@ -368,22 +370,33 @@ TEST(AliasTable, SameTableAsTheReferenceConstruction)
       std::vector<double> threshold;
       std::vector<std::uint32_t> alias;
       ReferenceVose(w, threshold, alias);
-      AliasTable table;
-      ASSERT_TRUE(table.Build(w));
-      for (std::size_t c = 0; c < n; ++c)
+      const double total = std::accumulate(w.begin(), w.end(), 0.0);
+      AliasTable copied, inPlace, ownStacks;
+      ASSERT_TRUE(copied.Build(w));
+      std::copy(w.begin(), w.end(), inPlace.WeightsFor(n));
+      std::vector<double> scratch(n, -1.0);
+      ASSERT_TRUE(inPlace.BuildInPlace(scratch.data()));
+      std::copy(w.begin(), w.end(), ownStacks.WeightsFor(n));
+      ASSERT_TRUE(ownStacks.BuildInPlace());
+      for (const AliasTable* table : { &copied, &inPlace, &ownStacks })
       {
-        const double t = threshold[c];
-        if (t > 0.0)
+        ASSERT_EQ(table->Size(), n);
+        ASSERT_EQ(table->TotalWeight(), total);
+        for (std::size_t c = 0; c < n; ++c)
         {
-          ASSERT_EQ(table.Resolve(c, std::nextafter(t, -1.0)), c) << n << " " << kind;
-        }
-        if (t < 1.0)
-        {
-          ASSERT_EQ(table.Resolve(c, t), alias[c]) << n << " " << kind;
-        }
-        else
-        {
-          ASSERT_EQ(table.Resolve(c, std::nextafter(1.0, 0.0)), c) << n << " " << kind;
+          const double t = threshold[c];
+          if (t > 0.0)
+          {
+            ASSERT_EQ(table->Resolve(c, std::nextafter(t, -1.0)), c) << n << " " << kind;
+          }
+          if (t < 1.0)
+          {
+            ASSERT_EQ(table->Resolve(c, t), alias[c]) << n << " " << kind;
+          }
+          else
+          {
+            ASSERT_EQ(table->Resolve(c, std::nextafter(1.0, 0.0)), c) << n << " " << kind;
+          }
         }
       }
     }
@@ -403,6 +416,24 @@ TEST(AliasTable, EqualWeightsAndInvalidInput)
   EXPECT_FALSE(table.Build({ 1.0, -1.0 }));
   EXPECT_FALSE(table.Build({ 1.0, std::nan("") }));
   EXPECT_TRUE(table.Empty());
+  // In place: the same verdicts, and an empty table after a refusal.
+  const std::vector<std::vector<double>> refused = {
+    {}, { 0.0, 0.0 }, { 1.0, -1.0 }, { 1.0, std::nan("") }, { 1.0, INFINITY }
+  };
+  for (const std::vector<double>& w : refused)
+  {
+    std::copy(w.begin(), w.end(), table.WeightsFor(w.size()));
+    EXPECT_FALSE(table.BuildInPlace()) << w.size();
+    EXPECT_TRUE(table.Empty());
+  }
+  std::fill_n(table.WeightsFor(5), 5, 2.0);
+  ASSERT_TRUE(table.BuildInPlace());
+  EXPECT_TRUE(table.Uniform());
+  EXPECT_EQ(table.TotalWeight(), 10.0);
+  for (double p : table.Probabilities())
+  {
+    EXPECT_DOUBLE_EQ(p, 0.2);
+  }
 }
 
 // SplitMixAt(key, i) is output i of the SplitMix64 generator seeded with key (Steele, Lea and

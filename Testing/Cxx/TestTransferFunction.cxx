@@ -5,6 +5,7 @@
 #include "Core/Avx512.h"
 #include "Core/ClassifyRows.h"
 #include "Core/MetropolisRandom.h"
+#include "Core/PairBits.h"
 #include "Core/TransferFunction.h"
 
 #include <vtkNew.h>
@@ -512,4 +513,44 @@ TEST(ClassifyRows, SameFloatsAndFiguresAsOneAtATime)
   EXPECT_EQ(found.OutOfRange, 2); // 0.5e300 and the clamped 1e300 at +inf
   EXPECT_EQ(found.Low, 0.0f);
   EXPECT_EQ(found.High, inf);
+}
+
+// The pair bits of a row of floats (a cell's two vertices along x, the support's cells) the
+// same sixteen comparisons at a time as one at a time: rows of every length around the
+// comparison's 16 and the word's 64, with +0, -0, negatives, subnormals, NaN and infinities
+// among the values, on the path this processor takes (RowPairBits) and on AVX-512 itself
+// where the processor has it.
+TEST(PairBits, SameBitsSixteenAtATime)
+{
+  RandomStream rng(53);
+  const float special[] = { 0.0f, -0.0f, -1.0f, 1e-42f, -1e-42f, std::nanf(""),
+    std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(), 0.25f };
+  for (std::int64_t n = 1; n <= 300; ++n)
+  {
+    for (int trial = 0; trial < 4; ++trial)
+    {
+      std::vector<float> v(static_cast<std::size_t>(n));
+      for (float& x : v)
+      {
+        // Mostly zeros (the background), runs of positive values, the special values.
+        const double u = rng.Uniform();
+        x = u < 0.5 ? 0.0f : u < 0.8 ? special[rng.Below(9)] : static_cast<float>(u);
+      }
+      const std::size_t words = static_cast<std::size_t>((n + 63) / 64);
+      std::vector<std::uint64_t> one(words, 7), fast(words, 7), wide(words, 7);
+      RowPairBits<float>(v.data(), n, one.data());
+      RowPairBits(v.data(), n, fast.data());
+      ASSERT_EQ(fast, one) << n;
+      for (std::int64_t i = 0; i < n; ++i)
+      {
+        const bool set = v[i] > 0.0f || (i + 1 < n && v[i + 1] > 0.0f);
+        ASSERT_EQ(((one[i / 64] >> (i % 64)) & 1u) != 0, set) << n << " " << i;
+      }
+      if (UseAvx512())
+      {
+        detail::RowPairBitsAvx512(v.data(), n, wide.data());
+        ASSERT_EQ(wide, one) << n;
+      }
+    }
+  }
 }
