@@ -94,6 +94,21 @@ void TransferFunction::Prepare()
   this->PrepareWide();
 }
 
+namespace
+{
+/// The largest float <= d (NaN for NaN; -inf below -FLT_MAX, FLT_MAX from it to +inf
+/// exclusive).
+float FloatAtMost(double d)
+{
+  float f = static_cast<float>(d);
+  if (static_cast<double>(f) > d)
+  {
+    f = std::nextafter(f, -std::numeric_limits<float>::infinity());
+  }
+  return f;
+}
+} // namespace
+
 void TransferFunction::PrepareWide()
 {
   WideConstants& w = this->Wide;
@@ -124,6 +139,8 @@ void TransferFunction::PrepareWide()
   }
   w.ZeroBelow = this->ZeroBelow;
   w.ZeroAbove = this->ZeroAbove;
+  w.ZeroBelowFloat = FloatAtMost(this->ZeroBelow);
+  w.ZeroAboveFloat = FloatAtMost(this->ZeroAbove);
   w.Below = this->Clamping ? this->Nodes[0].Y : 0.0;
   w.Above = this->Clamping ? this->Nodes[n - 1].Y : 0.0;
 }
@@ -312,6 +329,7 @@ __attribute__((target("avx512f,avx512dq"), always_inline)) inline __m512d Load8(
 struct LaneFigures
 {
   __m512d ScalarLow, ScalarHigh;
+  __m512 ScalarLowFloat, ScalarHighFloat; ///< float scalars sixteen at a time
   __m256 Low, High;
   std::int64_t NonFinite = 0, OutOfRange = 0;
   bool Zeros = false; ///< some eight were all +0 (the background)
@@ -321,6 +339,8 @@ struct LaneFigures
     const double inf = std::numeric_limits<double>::infinity();
     this->ScalarLow = _mm512_set1_pd(inf);
     this->ScalarHigh = _mm512_set1_pd(-inf);
+    this->ScalarLowFloat = _mm512_set1_ps(std::numeric_limits<float>::infinity());
+    this->ScalarHighFloat = _mm512_set1_ps(-std::numeric_limits<float>::infinity());
     this->Low = _mm256_set1_ps(std::numeric_limits<float>::infinity());
     this->High = _mm256_set1_ps(-std::numeric_limits<float>::infinity());
   }
@@ -335,6 +355,20 @@ struct LaneFigures
     }
     this->ScalarLow = _mm512_mask_min_pd(this->ScalarLow, finite, v, this->ScalarLow);
     this->ScalarHigh = _mm512_mask_max_pd(this->ScalarHigh, finite, v, this->ScalarHigh);
+  }
+  /// Sixteen float scalars' non-finite count and finite range (their doubles' figures).
+  __attribute__((target("avx512f,avx512dq"), always_inline)) void AddScalars(__m512 x)
+  {
+    const __m512 infinity = _mm512_set1_ps(std::numeric_limits<float>::infinity());
+    const __mmask16 finite = _mm512_cmp_ps_mask(_mm512_abs_ps(x), infinity, _CMP_LT_OQ);
+    if (finite != 0xffff)
+    {
+      this->NonFinite += 16 - __builtin_popcount(finite);
+    }
+    this->ScalarLowFloat =
+      _mm512_mask_min_ps(this->ScalarLowFloat, finite, x, this->ScalarLowFloat);
+    this->ScalarHighFloat =
+      _mm512_mask_max_ps(this->ScalarHighFloat, finite, x, this->ScalarHighFloat);
   }
   /// rho's values r: out of a normal float's range (OutOfFloatRange), and their floats'
   /// range; returns the floats.
@@ -358,9 +392,12 @@ struct LaneFigures
   __attribute__((target("avx512f,avx512dq"))) void MergeInto(ClassifiedPass& r, bool check) const
   {
     alignas(64) double sl[8], sh[8];
+    alignas(64) float slf[16], shf[16];
     alignas(32) float fl[8], fh[8];
     _mm512_store_pd(sl, this->ScalarLow);
     _mm512_store_pd(sh, this->ScalarHigh);
+    _mm512_store_ps(slf, this->ScalarLowFloat);
+    _mm512_store_ps(shf, this->ScalarHighFloat);
     _mm256_store_ps(fl, this->Low);
     _mm256_store_ps(fh, this->High);
     r.NonFinite += this->NonFinite;
@@ -380,8 +417,87 @@ struct LaneFigures
         r.ScalarHigh = std::max(r.ScalarHigh, sh[q]);
       }
     }
+    for (int q = 0; q < 16 && check; ++q)
+    {
+      r.ScalarLow = std::min(r.ScalarLow, static_cast<double>(slf[q]));
+      r.ScalarHigh = std::max(r.ScalarHigh, static_cast<double>(shf[q]));
+    }
   }
 };
+
+/// ClassifyAvx512's first step on `groups` (<= 64) groups of sixteen float scalars x: their
+/// figures (LaneFigures::AddScalars), and +0 into rho for each group wholly in the
+/// background (compared as floats with the largest floats at or below its bounds: the same
+/// verdicts as the doubles'); returns the other groups (bit g: group g), all of them where
+/// the function has an extinction. A loop of its own: the background's few registers, not
+/// the whole function's.
+__attribute__((target("avx512f,avx512dq"), noinline)) std::uint64_t BackgroundGroups(
+  const TransferFunction::WideConstants& w,
+  const float* x,
+  std::int64_t groups,
+  float* rho,
+  bool check,
+  bool extinction,
+  LaneFigures& lanes)
+{
+  const __m512 zeroBelow = _mm512_set1_ps(w.ZeroBelowFloat);
+  const __m512 zeroAbove = _mm512_set1_ps(w.ZeroAboveFloat);
+  LaneFigures figures = lanes;
+  std::uint64_t others = 0;
+  bool zeros = false;
+  for (std::int64_t g = 0; g < groups; ++g)
+  {
+    const __m512 v = _mm512_loadu_ps(x + 16 * g);
+    if (check)
+    {
+      figures.AddScalars(v);
+    }
+    const __mmask16 background =
+      _mm512_cmp_ps_mask(v, zeroBelow, _CMP_LE_OQ) | _mm512_cmp_ps_mask(v, zeroAbove, _CMP_GT_OQ);
+    if (background == 0xffff && !extinction)
+    {
+      _mm512_storeu_ps(rho + 16 * g, _mm512_setzero_ps());
+      zeros = true;
+    }
+    else
+    {
+      others |= std::uint64_t(1) << g;
+    }
+  }
+  figures.Zeros = figures.Zeros || zeros;
+  lanes = figures;
+  return others;
+}
+
+/// Eight values of ClassifyAvx512 (doubles v, whose scalars' figures are taken) into rho.
+__attribute__((target("avx512f,avx512dq"), always_inline)) inline void ClassifyEight(
+  const WideTables& t,
+  const TransferFunction& f,
+  FinishLanes finish,
+  bool extinction,
+  __m512d v,
+  float* rho,
+  LaneFigures& lanes)
+{
+  __mmask8 curve;
+  bool background;
+  __m512d r = Values8(t, v, curve, background);
+  if (background && !extinction) // eight +0: in range, and +0 joins rho's range once
+  {
+    _mm256_storeu_ps(rho, _mm256_setzero_ps());
+    lanes.Zeros = true;
+    return;
+  }
+  if (curve || extinction)
+  {
+    alignas(64) double xs[8], ys[8];
+    _mm512_store_pd(xs, v);
+    _mm512_store_pd(ys, r);
+    finish(f, xs, ys, curve);
+    r = _mm512_load_pd(ys);
+  }
+  _mm256_storeu_ps(rho, lanes.AddValues(r));
+}
 
 /// ClassifyRow (ClassifyRows.h) eight at a time: the values as ValuesAvx512 finds them, then
 /// their figures (LaneFigures); the rest (n mod 8) one at a time.
@@ -400,6 +516,29 @@ __attribute__((target("avx512f,avx512dq"))) void ClassifyAvx512(const TransferFu
   LaneFigures lanes;
   lanes.Start();
   std::int64_t i = 0;
+  if constexpr (std::is_same<T, float>::value)
+  {
+    // Sixteen floats at a time, 1,024 at a time: the background's groups first (+0), then
+    // the others as two times eight doubles.
+    for (; i + 16 <= n; i += 1024)
+    {
+      const std::int64_t groups = std::min<std::int64_t>(64, (n - i) / 16);
+      std::uint64_t others = BackgroundGroups(w, x + i, groups, rho + i, check, extinction, lanes);
+      for (; others != 0; others &= others - 1)
+      {
+        const std::int64_t at = i + 16 * __builtin_ctzll(others);
+        const __m512 v = _mm512_loadu_ps(x + at);
+        const __m256 low = _mm512_castps512_ps256(v);
+        const __m256 high = _mm256_castpd_ps(_mm512_extractf64x4_pd(_mm512_castps_pd(v), 1));
+        ClassifyEight(t, f, finish, extinction, _mm512_cvtps_pd(low), rho + at, lanes);
+        ClassifyEight(t, f, finish, extinction, _mm512_cvtps_pd(high), rho + at + 8, lanes);
+      }
+      if (groups < 64)
+      {
+        i += 16 * groups - 1024; // the rest (fewer than 16) below
+      }
+    }
+  }
   for (; i + 8 <= n; i += 8)
   {
     const __m512d v = Load8(x + i);
@@ -407,24 +546,7 @@ __attribute__((target("avx512f,avx512dq"))) void ClassifyAvx512(const TransferFu
     {
       lanes.AddScalars(v);
     }
-    __mmask8 curve;
-    bool background;
-    __m512d r = Values8(t, v, curve, background);
-    if (background && !extinction) // eight +0: in range, and +0 joins rho's range once
-    {
-      _mm256_storeu_ps(rho + i, _mm256_setzero_ps());
-      lanes.Zeros = true;
-      continue;
-    }
-    if (curve || extinction)
-    {
-      alignas(64) double xs[8], ys[8];
-      _mm512_store_pd(xs, v);
-      _mm512_store_pd(ys, r);
-      finish(f, xs, ys, curve);
-      r = _mm512_load_pd(ys);
-    }
-    _mm256_storeu_ps(rho + i, lanes.AddValues(r));
+    ClassifyEight(t, f, finish, extinction, v, rho + i, lanes);
   }
   ClassifiedPass r = found;
   lanes.MergeInto(r, check);

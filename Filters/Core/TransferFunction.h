@@ -244,6 +244,10 @@ public:
     double X0[16] = {}, Width[16] = {}, Midpoint[16] = {}, Rest[16] = {}, Y0[16] = {}, Y1[16] = {};
     std::uint16_t Step = 0, Line = 0, Curve = 0, Half = 0; ///< bit k: segment k's kind
     double ZeroBelow = 0.0, ZeroAbove = 0.0;
+    /// The largest floats <= ZeroBelow and <= ZeroAbove (NaN where they are): for a float
+    /// x, x <= ZeroBelow exactly when x <= ZeroBelowFloat and x > ZeroAbove exactly when
+    /// x > ZeroAboveFloat, so that float scalars find the background sixteen at a time.
+    float ZeroBelowFloat = 0.0f, ZeroAboveFloat = 0.0f;
     double Below = 0.0, Above = 0.0; ///< the value below the first node, above the last
   };
 

@@ -515,6 +515,62 @@ TEST(ClassifyRows, SameFloatsAndFiguresAsOneAtATime)
   EXPECT_EQ(found.High, inf);
 }
 
+// Float scalars find the background sixteen at a time by comparing them, as floats, with
+// the largest floats at or below its bounds (WideConstants::ZeroBelowFloat, ZeroAboveFloat):
+// the same verdicts as the doubles' at every float next to a bound that no float holds
+// (0.2, 0.32), that a float holds (0.25, 0.75), beyond a float's range (+-1e300) and at
+// the infinities, in runs of sixteen all in the background but one.
+TEST(ClassifyRows, FloatsFindTheBackgroundAtItsBounds)
+{
+  const double bounds[][2] = { { 0.2, 0.32 },
+    { 0.25, 0.75 },
+    { -1e300, 1e300 },
+    { -std::numeric_limits<double>::infinity(), 0.5 } };
+  for (const auto& b : bounds)
+  {
+    for (bool clamping : { true, false })
+    {
+      // +0 up to b[0], a ramp to 1, then 1 (clamping) or +0 (not) past b[1]: the
+      // background is x <= b[0], and x > b[1] without clamping.
+      const TransferFunction f({ { b[0], 0.0, 0.5, 0.0 }, { b[1], 1.0, 0.5, 0.0 } }, clamping);
+      std::vector<float> near;
+      for (double edge : { b[0], b[1] })
+      {
+        float x = static_cast<float>(edge);
+        for (int q = 0; q < 4; ++q)
+        {
+          x = std::nextafter(x, -std::numeric_limits<float>::infinity());
+        }
+        for (int q = 0; q < 9; ++q)
+        {
+          near.push_back(x);
+          x = std::nextafter(x, std::numeric_limits<float>::infinity());
+        }
+      }
+      near.push_back(std::numeric_limits<float>::infinity());
+      near.push_back(-std::numeric_limits<float>::infinity());
+      near.push_back(std::numeric_limits<float>::max());
+      near.push_back(-std::numeric_limits<float>::max());
+      for (float x : near)
+      {
+        // Sixteen copies of a background value, one of them x (in each place in turn).
+        const float background = static_cast<float>(b[0]) <= b[0]
+                                   ? static_cast<float>(b[0])
+                                   : std::nextafter(static_cast<float>(b[0]), -INFINITY);
+        for (std::size_t at = 0; at < 16; at += 5)
+        {
+          std::vector<float> row(40, background);
+          row[at] = x;
+          row[16 + at] = x;
+          ASSERT_TRUE(ClassifiesAsOneAtATime(f, row, 40))
+            << std::hexfloat << "x " << x << " bounds " << b[0] << ", " << b[1] << " clamping "
+            << clamping;
+        }
+      }
+    }
+  }
+}
+
 // The pair bits of a row of floats (a cell's two vertices along x, the support's cells) the
 // same sixteen comparisons at a time as one at a time: rows of every length around the
 // comparison's 16 and the word's 64, with +0, -0, negatives, subnormals, NaN and infinities
@@ -523,8 +579,15 @@ TEST(ClassifyRows, SameFloatsAndFiguresAsOneAtATime)
 TEST(PairBits, SameBitsSixteenAtATime)
 {
   RandomStream rng(53);
-  const float special[] = { 0.0f, -0.0f, -1.0f, 1e-42f, -1e-42f, std::nanf(""),
-    std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity(), 0.25f };
+  const float special[] = { 0.0f,
+    -0.0f,
+    -1.0f,
+    1e-42f,
+    -1e-42f,
+    std::nanf(""),
+    std::numeric_limits<float>::infinity(),
+    -std::numeric_limits<float>::infinity(),
+    0.25f };
   for (std::int64_t n = 1; n <= 300; ++n)
   {
     for (int trial = 0; trial < 4; ++trial)
