@@ -32,7 +32,7 @@ void ComputedDensityArray::Bind(vtkDataArray* scalars,
   this->Function = std::make_shared<const TransferFunction>(f);
   this->FloatCopy = nullptr;
   this->Owned = nullptr;
-  this->Support = nullptr;
+  this->Bricks = nullptr;
   this->Superclass::SetNumberOfComponents(1); // also sizes vtkGenericDataArray's tuple buffer //
                                               // also sizes vtkGenericDataArray's tuple buffer
   this->Size = scalars->GetNumberOfTuples();
@@ -45,7 +45,7 @@ bool ComputedDensityArray::AllocateTuples(vtkIdType numTuples)
   // A new allocation: its own floats, the old values not kept.
   this->Scalars = nullptr;
   this->Function = nullptr;
-  this->Support = nullptr;
+  this->Bricks = nullptr;
   this->FloatCopy = vtkSmartPointer<vtkFloatArray>::New();
   this->FloatCopy->SetNumberOfValues(numTuples * this->NumberOfComponents);
   this->Owned = this->FloatCopy->GetPointer(0);
@@ -96,7 +96,7 @@ void ComputedDensityArray::OwnFloats()
   this->Owned = out;
   this->Scalars = nullptr;
   this->Function = nullptr;
-  this->Support = nullptr;
+  this->Bricks = nullptr;
 }
 
 void* ComputedDensityArray::GetVoidPointer(vtkIdType valueIdx)

@@ -16,6 +16,7 @@
 #define MetropolisComputedDensity_h
 
 #include "Core/DensityField.h"
+#include "Core/SupportBricks.h"
 #include "Core/TransferFunction.h"
 #include "MetropolisSupportMask.h"
 
@@ -49,12 +50,18 @@ public:
 
   /// Whether the values are computed from the scalars (Bind), not yet floats of its own.
   bool Computes() const { return !this->FloatCopy && this->Scalars; }
-  /// The image's cells where rho > 0 somewhere (one bit a cell, as SupportMask finds
-  /// them from the values), when the set-up found them in its pass over rho (the draws by
-  /// blocks); null otherwise, and once the array has floats of its own (they may have been
-  /// written).
-  void SetSupportBits(std::shared_ptr<const CellBits> bits) { this->Support = std::move(bits); }
-  const CellBits* SupportBits() const { return this->Computes() ? this->Support.get() : nullptr; }
+  /// The image's cells where rho > 0 somewhere (block by block; SupportMask takes one bit
+  /// a cell from them, CellBitsOf), when the set-up found them in its pass over rho (the
+  /// draws by blocks); null otherwise, and once the array has floats of its own (they may
+  /// have been written).
+  void SetSupportBricks(std::shared_ptr<const SupportBricks> bricks)
+  {
+    this->Bricks = std::move(bricks);
+  }
+  const SupportBricks* SupportCells() const
+  {
+    return this->Computes() ? this->Bricks.get() : nullptr;
+  }
   /// Its own floats once it has them (null while it Computes).
   const float* OwnValues() const { return this->Owned; }
   /// f(const T* scalars, const TransferFunction& function) for the bound scalars' type T:
@@ -136,7 +143,7 @@ private:
   std::shared_ptr<const TransferFunction> Function;
   vtkSmartPointer<vtkFloatArray> FloatCopy; ///< its own floats' storage, once it has them
   float* Owned = nullptr;                   ///< FloatCopy's values
-  std::shared_ptr<const CellBits> Support;
+  std::shared_ptr<const SupportBricks> Bricks;
 };
 
 } // namespace sampler

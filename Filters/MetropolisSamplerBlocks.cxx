@@ -48,36 +48,17 @@ metropolis::BlockDrawResult Draw(const metropolis::RegularGridDensity& d,
 std::unique_ptr<metropolis::SamplingBlocks> ComputedBlocks(const metropolis::DensityField& field,
   const metropolis::BlockGrid& grid,
   int threads,
-  std::shared_ptr<metropolis::CellBits>& support,
+  std::shared_ptr<metropolis::SupportBricks>& support,
   metropolis::DensityField::ClassifiedPass* checked)
 {
-  const std::int64_t cellsX = grid.Dims[0] - 1, cellsY = grid.Dims[1] - 1;
-  auto bits = std::make_shared<metropolis::CellBits>(
-    static_cast<std::size_t>(cellsX * cellsY * (grid.Dims[2] - 1)), threads);
-  const metropolis::RowCellBits cellRows =
-    [&](const metropolis::detail::BlockRow& row, const std::uint64_t* pairs, std::int64_t words)
-  {
-    const std::int64_t stride = metropolis::BlockCells + 1;
-    for (std::int64_t k = row.K0; k < row.K1; ++k)
-    {
-      for (std::int64_t j = row.J0; j < row.J1; ++j)
-      {
-        const std::uint64_t* a = pairs + words * ((j - row.J0) + stride * (k - row.K0));
-        const std::uint64_t* b = a + words;          // (j + 1, k)
-        const std::uint64_t* c = a + words * stride; // (j, k + 1)
-        const std::uint64_t* d = c + words;          // (j + 1, k + 1)
-        metropolis::PushCellRow(
-          *bits, static_cast<std::size_t>((k * cellsY + j) * cellsX), cellsX, a, b, c, d);
-      }
-    }
-  };
+  auto bricks = std::make_shared<metropolis::SupportBricks>();
   auto blocks = field.WithScalarsInPlace(
     [&](const auto* scalars)
     {
       return std::make_unique<metropolis::SamplingBlocks>(metropolis::BuildComputedRhoBlocks(
-        scalars, field.Function, grid, threads, &cellRows, checked));
+        scalars, field.Function, grid, threads, bricks.get(), checked));
     });
-  support = std::move(bits);
+  support = std::move(bricks);
   return blocks;
 }
 
@@ -159,11 +140,11 @@ const metropolis::SamplingBlocks& LeafBlocks(const SamplerExecution& e, const Le
     const metropolis::DensityField& field = setUp.Field;
     if (field.RhoComputed) // no floats stored: rho from the scalars, row by row
     {
-      std::shared_ptr<metropolis::CellBits> support;
+      std::shared_ptr<metropolis::SupportBricks> support;
       setUp.Blocks = ComputedBlocks(field, grid, threads, support);
       if (auto* port = ComputedDensityArray::SafeDownCast(setUp.FieldDensity))
       {
-        port->SetSupportBits(std::move(support));
+        port->SetSupportBricks(std::move(support));
       }
     }
     else

@@ -19,7 +19,7 @@ class vtkImageData;
 namespace metropolis
 {
 struct BlockGrid;
-class CellBits;
+class SupportBricks;
 struct SamplingBlocks;
 namespace sampler
 {
@@ -47,14 +47,15 @@ std::string BlockRefusalOf(const SamplerExecution& e, vtkDataSet* data);
 std::string BlockRefusal(const SamplerExecution& e, const LeafRun& leaf);
 
 /// The blocks of a Computed field (rho from its scalars in place, row by row), and from the
-/// same rows into `support` the cells where rho > 0 (port 1's support mask: the picture's
-/// depth would otherwise compute rho at every vertex again). With `checked`, the same pass
+/// same rows into `support` the cells where rho > 0, block by block (SupportBricks: port 1's
+/// support mask, from which the picture's depth takes one bit a cell instead of computing
+/// rho at every vertex again). With `checked`, the same pass
 /// finds what DensityField::ClassifyInto would (BuildComputedRhoBlocks): the set-up of a
 /// volume that draws by blocks then evaluates the transfer function once a vertex.
 std::unique_ptr<metropolis::SamplingBlocks> ComputedBlocks(const metropolis::DensityField& field,
   const metropolis::BlockGrid& grid,
   int threads,
-  std::shared_ptr<metropolis::CellBits>& support,
+  std::shared_ptr<metropolis::SupportBricks>& support,
   metropolis::DensityField::ClassifiedPass* checked = nullptr);
 
 /// The leaf's blocks: the set-up's (FinishDensityField built them with its check of the

@@ -17,7 +17,7 @@ class vtkDataArray;
 
 namespace metropolis
 {
-class CellBits;
+class SupportBricks;
 struct SamplingBlocks;
 namespace sampler
 {
@@ -38,12 +38,12 @@ struct ScalarFields
 ScalarFields ExtractAllScalars(const SamplerExecution& e);
 
 /// The blocks of a leaf that draws by blocks in the Computed layout, built by
-/// FinishDensityField, and port 1's support bits from the same pass (for LeafSetUp::Blocks
-/// and ComputedDensityArray::SetSupportBits).
+/// FinishDensityField, and port 1's support from the same pass (for LeafSetUp::Blocks and
+/// ComputedDensityArray::SetSupportBricks).
 struct ComputedLeafBlocks
 {
   std::unique_ptr<metropolis::SamplingBlocks> Blocks;
-  std::shared_ptr<metropolis::CellBits> Support;
+  std::shared_ptr<metropolis::SupportBricks> Support;
 };
 
 /// The density of a leaf from its scalars: the transfer function (or the ramp over

@@ -431,7 +431,7 @@ SetUpOutcome SetUpCache::Finish(SamplerExecution& e,
       setUp->Blocks = std::move(blocks.Blocks);
       if (auto* port = ComputedDensityArray::SafeDownCast(density))
       {
-        port->SetSupportBits(std::move(blocks.Support));
+        port->SetSupportBricks(std::move(blocks.Support));
       }
     }
     setUp->Scalars = leaf.Array;

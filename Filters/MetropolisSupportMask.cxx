@@ -288,9 +288,9 @@ CellBits PointSupportCells(vtkDataSet* source, vtkDataArray* density, int thread
   if (hexahedra)
   {
     auto* computed = metropolis::sampler::ComputedDensityArray::SafeDownCast(density);
-    if (computed && computed->SupportBits())
+    if (computed && computed->SupportCells())
     {
-      return *computed->SupportBits(); // found by the set-up from the same floats
+      return CellBitsOf(*computed->SupportCells(), threads); // the set-up's, same floats
     }
     if (computed && computed->Computes())
     {
@@ -372,6 +372,49 @@ CellBits::CellBits(std::size_t n, int threads)
   {
     w[i] = 0;
   }
+}
+
+CellBits CellBitsOf(const SupportBricks& bricks, int threads)
+{
+  const std::int64_t nx = bricks.Cells[0], ny = bricks.Cells[1], nz = bricks.Cells[2];
+  CellBits bits(static_cast<std::size_t>(nx * ny * nz), threads);
+  const std::int64_t edge = SupportBricks::Edge;
+  const std::int64_t words = (nx + 63) / 64;
+  // A row of cells at a time: its bytes, eight cells a block, gathered into words, then
+  // pushed (rows of different threads meet inside words); the rows of a row of blocks
+  // without a set cell are left as the zeroed words they are.
+#pragma omp parallel num_threads(threads)
+  {
+    std::vector<std::uint64_t> row(static_cast<std::size_t>(words));
+#pragma omp for schedule(dynamic, 1)
+    for (std::int64_t r = 0; r < bricks.Count[1] * bricks.Count[2]; ++r)
+    {
+      if (!bricks.RowAny(r))
+      {
+        continue;
+      }
+      const std::int64_t by = r % bricks.Count[1], bz = r / bricks.Count[1];
+      for (std::int64_t k = edge * bz; k < std::min(edge * (bz + 1), nz); ++k)
+      {
+        for (std::int64_t j = edge * by; j < std::min(edge * (by + 1), ny); ++j)
+        {
+          std::fill(row.begin(), row.end(), 0);
+          for (std::int64_t i0 = 0; i0 < nx; i0 += edge)
+          {
+            row[static_cast<std::size_t>(i0 / 64)] |=
+              static_cast<std::uint64_t>(bricks.Byte(i0, j, k)) << (i0 % 64);
+          }
+          CellBitRun run(bits, static_cast<std::size_t>(nx * (j + ny * k)));
+          for (std::int64_t w = 0; w < words; ++w)
+          {
+            run.PushBits(row[static_cast<std::size_t>(w)],
+              static_cast<unsigned>(std::min<std::int64_t>(64, nx - 64 * w)));
+          }
+        }
+      }
+    }
+  }
+  return bits;
 }
 
 std::int64_t CellBits::CountSet(int threads) const

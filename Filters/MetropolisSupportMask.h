@@ -6,6 +6,7 @@
 #define MetropolisSupportMask_h
 
 #include "Core/LargeAllocation.h"
+#include "Core/SupportBricks.h"
 
 #include <algorithm>
 #include <cstddef>
@@ -208,6 +209,10 @@ inline void PushCellRow(CellBits& mask,
     row.PushBits((a[w] | b[w] | c[w] | d[w]) & lanes, count);
   }
 }
+
+/// One bit a cell from the cells' support block by block (the draws by blocks' set-up),
+/// on `threads` threads: cell (i, j, k) of the image is bit i + cells[0] (j + cells[1] k).
+CellBits CellBitsOf(const SupportBricks& bricks, int threads);
 
 /// Per-cell flags, or why there are none.
 struct SupportFlags

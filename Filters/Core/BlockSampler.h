@@ -27,6 +27,7 @@
 #include "PairBits.h"
 #include "PrefetchLine.h"
 #include "RegularGridDensity.h"
+#include "SupportBricks.h"
 #include "Threads.h"
 #include "TransferFunction.h"
 
@@ -333,16 +334,13 @@ inline void BoundRhoRow(const BlockGrid& g,
 /// its corners). Mass is the blocks' masses summed in block order. rowAt(j, k, scratch)
 /// gives vertex row (j, k)'s values, a pointer to them or to scratch (nx floats) filled
 /// with them; it is called once for each row of each layer of blocks (the planes between
-/// two layers twice), from `threads` threads. With `cellRows`, each row of blocks' vertex
-/// rows are also handed as RowPairBits (RowCellBits: the cells where rho > 0 somewhere,
-/// from the same floats).
-using RowCellBits =
-  std::function<void(const detail::BlockRow& row, const std::uint64_t* pairs, std::int64_t words)>;
+/// two layers twice), from `threads` threads. With `support`, also the cells where rho > 0
+/// somewhere, from the same floats (their vertex rows' RowPairBits, SupportBricks::AddRow).
 template<class RowAt>
 SamplingBlocks BuildRhoBlocksOfRows(RowAt&& rowAt,
   const BlockGrid& g,
   int threads,
-  const RowCellBits* cellRows = nullptr)
+  SupportBricks* support = nullptr)
 {
   SamplingBlocks blocks;
   const std::size_t total = detail::StartBlocks(g, BlockCells, blocks);
@@ -351,7 +349,12 @@ SamplingBlocks BuildRhoBlocksOfRows(RowAt&& rowAt,
     return blocks;
   }
   const std::int64_t nx = g.Dims[0];
-  const std::int64_t words = cellRows ? (nx + 63) / 64 : 0;
+  const std::int64_t words = support ? (nx + 63) / 64 : 0;
+  if (support)
+  {
+    const std::int64_t cells[3] = { g.Dims[0] - 1, g.Dims[1] - 1, g.Dims[2] - 1 };
+    support->Start(cells, blocks.Count);
+  }
   // Every block's weight and mass written by its task: the weights into the table's own
   // storage, the masses into a buffer that then holds the table's stacks.
   double* weights = blocks.Table.WeightsFor(total);
@@ -371,13 +374,13 @@ SamplingBlocks BuildRhoBlocksOfRows(RowAt&& rowAt,
       for (std::int64_t by = by0; by < by1; ++by)
       {
         const std::int64_t r = by + blocks.Count[1] * bz;
-        const detail::BlockRow row = detail::RowOf(g, blocks, r);
-        if (cellRows)
-        {
-          (*cellRows)(row, columns.PairsOf(by - by0), words);
-        }
         detail::BoundRhoRow(
           g, r, columns.MaxOf(by - by0), columns.SumOf(by - by0), blocks, weights, masses.data());
+        if (support)
+        {
+          support->AddRow(
+            r, columns.PairsOf(by - by0), words, blocks.Bound.data() + r * blocks.Count[0]);
+        }
       }
     });
   double mass = 0.0;
@@ -414,7 +417,7 @@ SamplingBlocks BuildComputedRhoBlocks(const T* s,
   const TransferFunction& f,
   const BlockGrid& g,
   int threads,
-  const RowCellBits* cellRows = nullptr,
+  SupportBricks* support = nullptr,
   DensityField::ClassifiedPass* checked = nullptr)
 {
   const std::int64_t nx = g.Dims[0], ny = g.Dims[1];
@@ -433,7 +436,7 @@ SamplingBlocks BuildComputedRhoBlocks(const T* s,
     },
     g,
     threads,
-    cellRows);
+    support);
   if (checked)
   {
     *checked = DensityField::ClassifiedPass::None();

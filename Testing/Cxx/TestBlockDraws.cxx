@@ -14,6 +14,7 @@
 //    double pairs by mass) gives the exact mass.
 #include "BlockTestData.h"
 #include "CoreTestFields.h"
+#include "MetropolisSupportMask.h"
 #include "SamplerTestData.h"
 
 #include <vtkCellData.h>
@@ -240,6 +241,83 @@ TEST(BlockDrawsCore, AFullRunStopsItsLastChunkAtItsLastPoint)
       EXPECT_EQ(r.Candidates, known ? expected : 3 * chunk) << threads << " threads";
       EXPECT_EQ(r.Accepted, known ? accepted : before + whole[2].X.size()) << threads;
     }
+  }
+}
+
+// The cells' support found in the blocks' pass (SupportBricks): a cell is set where one of
+// its eight corners has rho > 0, block by block (None, All, or its 64 bytes), on a grid of
+// partial blocks along every axis (69 x 44 x 36 cells: rows over two words) with a ball of
+// positive rho, isolated positive vertices outside it and a hole inside, on 1 and 3
+// threads; one bit a cell from it (CellBitsOf) is the same. A block takes 4 bytes, and 64
+// more where it is partly in the support.
+TEST(BlockDrawsCore, TheSupportBricksAreTheCellsWithAPositiveCorner)
+{
+  const std::int64_t dims[3] = { 70, 45, 37 };
+  metropolis::BlockGrid grid;
+  for (int a = 0; a < 3; ++a)
+  {
+    grid.Dims[a] = dims[a];
+  }
+  grid.Spacing = glm::dvec3(1.0);
+  const metropolis::TransferFunction f(
+    { { 0.0, 0.0, 0.5, 0.0 }, { 0.5, 0.0, 0.5, 0.0 }, { 1.0, 1.0, 0.5, 0.0 } }, true);
+  std::vector<float> s(static_cast<std::size_t>(dims[0] * dims[1] * dims[2]), 0.0f);
+  metropolis::RandomStream rng(23);
+  for (std::int64_t k = 0; k < dims[2]; ++k)
+    for (std::int64_t j = 0; j < dims[1]; ++j)
+      for (std::int64_t i = 0; i < dims[0]; ++i)
+      {
+        const double r = std::hypot(i - 30.0, j - 20.0, k - 18.0);
+        const bool inside = r < 16.0 && r > 3.0;
+        s[static_cast<std::size_t>(i + dims[0] * (j + dims[1] * k))] =
+          inside || rng.Uniform() < 0.002 ? 0.9f : 0.2f;
+      }
+  const auto positive = [&](std::int64_t i, std::int64_t j, std::int64_t k)
+  { return f(s[static_cast<std::size_t>(i + dims[0] * (j + dims[1] * k))]) > 0.0; };
+  for (int threads : { 1, 3 })
+  {
+    metropolis::SupportBricks bricks;
+    const metropolis::SamplingBlocks blocks =
+      metropolis::BuildComputedRhoBlocks(s.data(), f, grid, threads, &bricks);
+    ASSERT_TRUE(blocks.Ok());
+    const metropolis::CellBits bits = metropolis::CellBitsOf(bricks, threads);
+    const std::int64_t cells[3] = { dims[0] - 1, dims[1] - 1, dims[2] - 1 };
+    ASSERT_EQ(bits.size(), static_cast<std::size_t>(cells[0] * cells[1] * cells[2]));
+    std::int64_t set = 0;
+    for (std::int64_t k = 0; k < cells[2]; ++k)
+      for (std::int64_t j = 0; j < cells[1]; ++j)
+        for (std::int64_t i = 0; i < cells[0]; ++i)
+        {
+          bool any = false;
+          for (int c = 0; c < 8; ++c)
+          {
+            any = any || positive(i + (c & 1), j + ((c >> 1) & 1), k + (c >> 2));
+          }
+          set += any ? 1 : 0;
+          ASSERT_EQ(bricks.Cell(i, j, k), any) << i << " " << j << " " << k;
+          ASSERT_EQ(bits[static_cast<std::size_t>(i + cells[0] * (j + cells[1] * k))], any)
+            << i << " " << j << " " << k << ", " << threads << " threads";
+        }
+    EXPECT_EQ(bits.CountSet(threads), set);
+    int kinds[3] = { 0, 0, 0 };
+    for (std::int64_t bz = 0; bz < bricks.Count[2]; ++bz)
+      for (std::int64_t by = 0; by < bricks.Count[1]; ++by)
+        for (std::int64_t bx = 0; bx < bricks.Count[0]; ++bx)
+        {
+          const std::uint32_t state = bricks.StateOf(bx, by, bz);
+          ++kinds[std::min<std::uint32_t>(state, 2)];
+          EXPECT_EQ(state == metropolis::SupportBricks::None,
+            blocks.Bound[static_cast<std::size_t>(
+              bx + blocks.Count[0] * (by + blocks.Count[1] * bz))] == 0.0);
+        }
+    EXPECT_GT(kinds[0], 0);
+    EXPECT_GT(kinds[1], 0);
+    EXPECT_GT(kinds[2], 0);
+    // Four bytes a block, a pointer a row of blocks, 64 bytes a partial block.
+    const std::size_t rows = static_cast<std::size_t>(bricks.Count[1] * bricks.Count[2]);
+    EXPECT_EQ(bricks.MemoryBytes(),
+      4 * static_cast<std::size_t>(kinds[0] + kinds[1] + kinds[2]) +
+        rows * sizeof(std::unique_ptr<std::uint8_t[]>) + 64 * static_cast<std::size_t>(kinds[2]));
   }
 }
 

@@ -457,7 +457,7 @@ TEST(ComputedDensity, TheSupportMaskOfTheStoredFloats)
     vtkDataSet* b = run.StoredField();
     auto* computed = ComputedDensityArray::SafeDownCast(a->GetPointData()->GetArray("Density"));
     ASSERT_NE(computed, nullptr);
-    ASSERT_NE(computed->SupportBits(), nullptr) << d; // found by the draws by blocks' set-up
+    ASSERT_NE(computed->SupportCells(), nullptr) << d; // found by the draws by blocks' set-up
     // The same function bound by hand: no bits, the mask from the scalars.
     vtkNew<vtkImageData> bare;
     bare->CopyStructure(run.Image);
@@ -469,7 +469,7 @@ TEST(ComputedDensity, TheSupportMaskOfTheStoredFloats)
     unbound->Bind(scalars, metropolis::DensityField::InPlaceType::Float, f);
     unbound->SetName("Density");
     bare->GetPointData()->AddArray(unbound);
-    ASSERT_EQ(unbound->SupportBits(), nullptr);
+    ASSERT_EQ(unbound->SupportCells(), nullptr);
     for (int threads : { 1, 3 })
     {
       ExpectSameMask(a, b, threads, "the set-up's bits, " + std::to_string(d));
