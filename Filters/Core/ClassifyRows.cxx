@@ -17,6 +17,17 @@ namespace detail
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 // vmaxps(v, max) is v > max ? v : max, std::max(max, v); the product and the sum are
 // separate (no contraction: -ffp-contract=off).
+__attribute__((target("avx512f,avx512dq"), always_inline)) inline void FoldEight(const float* v,
+  __m512d weight,
+  float* max,
+  double* sum)
+{
+  const __m256 value = _mm256_loadu_ps(v);
+  _mm256_storeu_ps(max, _mm256_max_ps(value, _mm256_loadu_ps(max)));
+  _mm512_storeu_pd(
+    sum, _mm512_add_pd(_mm512_loadu_pd(sum), _mm512_mul_pd(weight, _mm512_cvtps_pd(value))));
+}
+
 __attribute__((target("avx512f,avx512dq"))) void FoldRhoRowAvx512(const float* v,
   std::int64_t n,
   double w,
@@ -25,12 +36,21 @@ __attribute__((target("avx512f,avx512dq"))) void FoldRhoRowAvx512(const float* v
 {
   const __m512d weight = _mm512_set1_pd(w);
   std::int64_t i = 0;
+  // Sixteen +0 (the background) change nothing: max and sum start at +0 and only grow
+  // (a sum of non-negative products is never -0), so max(+0, max) and sum + w x +0 are
+  // max and sum.
+  for (; i + 16 <= n; i += 16)
+  {
+    const __m512i bits = _mm512_loadu_si512(v + i);
+    if (_mm512_test_epi32_mask(bits, bits) != 0)
+    {
+      FoldEight(v + i, weight, max + i, sum + i);
+      FoldEight(v + i + 8, weight, max + i + 8, sum + i + 8);
+    }
+  }
   for (; i + 8 <= n; i += 8)
   {
-    const __m256 value = _mm256_loadu_ps(v + i);
-    _mm256_storeu_ps(max + i, _mm256_max_ps(value, _mm256_loadu_ps(max + i)));
-    _mm512_storeu_pd(sum + i,
-      _mm512_add_pd(_mm512_loadu_pd(sum + i), _mm512_mul_pd(weight, _mm512_cvtps_pd(value))));
+    FoldEight(v + i, weight, max + i, sum + i);
   }
   for (; i < n; ++i)
   {

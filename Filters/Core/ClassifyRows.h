@@ -113,7 +113,9 @@ void FoldRhoRowAvx512(const float* v, std::int64_t n, double w, float* max, doub
 
 /// The blocks' fold of a row of rho's floats v (BuildRhoBlocksOfRows): max[i] =
 /// std::max(max[i], v[i]) and sum[i] += w x v[i] (a product, then a sum), for i < n; eight
-/// at a time where the processor has AVX-512, with the same floats and doubles.
+/// at a time where the processor has AVX-512, with the same floats and doubles. max and
+/// sum are the pass's: from +0, never below it and never -0 (the wide path skips sixteen
+/// +0 values, which leave such a max and sum as they are).
 inline void FoldRhoRow(const float* v, std::int64_t n, double w, float* max, double* sum)
 {
   if (UseAvx512())

@@ -571,6 +571,42 @@ TEST(ClassifyRows, FloatsFindTheBackgroundAtItsBounds)
   }
 }
 
+// The blocks' fold of rows of rho (FoldRhoRow: the largest value and the weighted sum a
+// column) the same floats and doubles sixteen and eight at a time as one at a time, over
+// rows of every length around 8 and 16 with runs of +0 (the background, which the wide
+// path skips sixteen at a time), -0, subnormals and positive values, folded with the
+// weights 1, 2 and 4 into columns that start at +0.
+TEST(ClassifyRows, FoldsAsOneAtATime)
+{
+  RandomStream rng(61);
+  for (std::int64_t n = 1; n <= 100; ++n)
+  {
+    std::vector<float> maxOne(static_cast<std::size_t>(n), 0.0f), maxFast(maxOne);
+    std::vector<double> sumOne(static_cast<std::size_t>(n), 0.0), sumFast(sumOne);
+    for (double w : { 1.0, 2.0, 4.0, 2.0 })
+    {
+      std::vector<float> v(static_cast<std::size_t>(n));
+      for (std::int64_t i = 0; i < n; ++i)
+      {
+        const double u = rng.Uniform();
+        const bool background = (i / 16 + static_cast<std::int64_t>(w)) % 3 != 0;
+        v[static_cast<std::size_t>(i)] = background && u < 0.97 ? 0.0f
+                                         : u < 0.2              ? -0.0f
+                                         : u < 0.3              ? 1e-42f
+                                                                : static_cast<float>(u);
+      }
+      for (std::int64_t i = 0; i < n; ++i)
+      {
+        maxOne[i] = std::max(maxOne[i], v[i]);
+        sumOne[i] += w * static_cast<double>(v[i]);
+      }
+      FoldRhoRow(v.data(), n, w, maxFast.data(), sumFast.data());
+      ASSERT_EQ(std::memcmp(maxOne.data(), maxFast.data(), maxOne.size() * sizeof(float)), 0) << n;
+      ASSERT_EQ(std::memcmp(sumOne.data(), sumFast.data(), sumOne.size() * sizeof(double)), 0) << n;
+    }
+  }
+}
+
 // The pair bits of a row of floats (a cell's two vertices along x, the support's cells) the
 // same sixteen comparisons at a time as one at a time: rows of every length around the
 // comparison's 16 and the word's 64, with +0, -0, negatives, subnormals, NaN and infinities
