@@ -463,10 +463,10 @@ bool MeasureSize(long d, const Options& o, std::ostream& table)
     ok = MeasureThroughput(sampler, rho, d, o.Points, threads, best, reference) && ok;
     Row(table, d, readPass, r, threads, best, reference);
   }
-  std::printf("%4ld^3: input %.0f MB (sum %.3g), read pass %.3f s, set-up %.2f s = %.0fx (%.1fx "
+  std::printf("%4ld^3: input %.0f MB (sum %.3g), read pass %.4f s, set-up %.4f s = %.1fx (%.1fx "
               "the scalar-sum pass of %.3f s that stops up to 41 used), peak "
-              "beyond input %.0f MB = %.1f B/vertex, %.1f B/point; re-execution after Seed "
-              "%.2f s, after NumberOfPoints %.2f s (%lld set-up(s) in all)\n",
+              "beyond input %.1f MB = %.2f B/vertex, %.1f B/point; re-execution after Seed "
+              "%.4f s, after NumberOfPoints %.4f s (%lld set-up(s) in all)\n",
     d,
     4.0 * vertices / 1e6,
     sum,
