@@ -642,6 +642,26 @@ inline std::size_t WaveOf(const SamplingBlocks& blocks, std::uint64_t left, std:
            : std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(chunks)));
 }
 
+/// Chunk c's candidates and accepted ones into result: the whole chunk's, or where it
+/// completed the points of a run that stops early (`last`), those up to the batch that held
+/// the last of its `take` points written.
+inline void CountChunk(const BlockChunkDraws& c,
+  std::uint64_t take,
+  bool last,
+  BlockDrawResult& result)
+{
+  if (!last)
+  {
+    result.Candidates += c.Candidates;
+    result.Accepted += c.X.size();
+    return;
+  }
+  const auto batch =
+    std::lower_bound(c.AcceptedBy.begin(), c.AcceptedBy.end(), static_cast<std::uint32_t>(take));
+  result.Candidates += BlockBatch * static_cast<std::uint64_t>(batch - c.AcceptedBy.begin() + 1);
+  result.Accepted += *batch;
+}
+
 /// out(start[w] + i, ...) for the first take[w] points of chunks w < used, on team threads.
 template<class Out>
 void WriteChunks(const std::vector<BlockChunkDraws>& chunks,
@@ -726,20 +746,7 @@ BlockDrawResult DrawFromBlocks(const BlockGrid& g,
       start[w] = written;
       take[w] = std::min<std::uint64_t>(c.X.size(), n - written);
       written += take[w];
-      if (stopEarly && written == n)
-      {
-        // The batches up to the one that held the last point written.
-        const auto last = std::lower_bound(
-          c.AcceptedBy.begin(), c.AcceptedBy.end(), static_cast<std::uint32_t>(take[w]));
-        result.Candidates +=
-          detail::BlockBatch * static_cast<std::uint64_t>(last - c.AcceptedBy.begin() + 1);
-        result.Accepted += *last;
-      }
-      else
-      {
-        result.Candidates += c.Candidates;
-        result.Accepted += c.X.size();
-      }
+      detail::CountChunk(c, take[w], stopEarly && written == n, result);
       used = w + 1;
       emptyRun = c.X.empty() ? emptyRun + c.Candidates : 0;
     }

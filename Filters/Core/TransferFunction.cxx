@@ -520,7 +520,7 @@ __attribute__((target("avx512f,avx512dq"))) void ClassifyAvx512(const TransferFu
   {
     // Sixteen floats at a time, 1,024 at a time: the background's groups first (+0), then
     // the others as two times eight doubles.
-    for (; i + 16 <= n; i += 1024)
+    while (i + 16 <= n)
     {
       const std::int64_t groups = std::min<std::int64_t>(64, (n - i) / 16);
       std::uint64_t others = BackgroundGroups(w, x + i, groups, rho + i, check, extinction, lanes);
@@ -533,10 +533,7 @@ __attribute__((target("avx512f,avx512dq"))) void ClassifyAvx512(const TransferFu
         ClassifyEight(t, f, finish, extinction, _mm512_cvtps_pd(low), rho + at, lanes);
         ClassifyEight(t, f, finish, extinction, _mm512_cvtps_pd(high), rho + at + 8, lanes);
       }
-      if (groups < 64)
-      {
-        i += 16 * groups - 1024; // the rest (fewer than 16) below
-      }
+      i += 16 * groups; // the rest (fewer than 16) below
     }
   }
   for (; i + 8 <= n; i += 8)
